@@ -1,0 +1,298 @@
+//! The lifted task: a PDDL domain and problem as plain, index-based data.
+//!
+//! This is the only input the solver takes. The front end (`ctask-check`) resolves names,
+//! types and arities and produces this structure; nothing here knows about source text.
+//! All invariants a well-formed task satisfies are listed on [`LiftedTask`]; the grounder
+//! relies on them and the front end guarantees them.
+
+use std::fmt;
+
+macro_rules! index_type {
+    ($(#[$doc:meta])* $name:ident) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
+        pub struct $name(pub u32);
+
+        impl $name {
+            /// The index as a `usize`, for indexing the owning vector.
+            #[inline]
+            pub fn idx(self) -> usize {
+                self.0 as usize
+            }
+
+            /// Wraps a vector position; positions beyond `u32::MAX` are an invariant violation.
+            #[inline]
+            pub fn from_idx(i: usize) -> Self {
+                Self(u32::try_from(i).expect("index fits in u32: task sizes are bounded by the parser"))
+            }
+        }
+    };
+}
+pub(crate) use index_type;
+
+index_type!(
+    /// A type in [`LiftedTask::types`]. `TypeId(0)` is always `object`.
+    TypeId
+);
+index_type!(
+    /// An object or constant in [`LiftedTask::objects`].
+    ObjectId
+);
+index_type!(
+    /// A predicate in [`LiftedTask::predicates`].
+    PredId
+);
+index_type!(
+    /// A lifted action in [`LiftedTask::actions`].
+    ActionId
+);
+index_type!(
+    /// A variable in the variable table of the enclosing action (or of the goal).
+    VarId
+);
+
+/// The root type every other type descends from.
+pub const OBJECT_TYPE: TypeId = TypeId(0);
+
+/// A declared type and its direct supertypes (more than one only through `either` in the
+/// declaration, which PDDL permits but rarely sees).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TypeDef {
+    pub name: String,
+    pub parents: Vec<TypeId>,
+}
+
+/// An object (problem object or domain constant) and the types it was declared with.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Object {
+    pub name: String,
+    /// Declared types; the object belongs to each of them and all their ancestors.
+    pub types: Vec<TypeId>,
+}
+
+/// A typed variable: an action parameter or a quantified variable.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Var {
+    pub name: String,
+    /// The variable ranges over objects belonging to any of these types (`either`).
+    pub types: Vec<TypeId>,
+}
+
+/// A predicate declaration.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Predicate {
+    pub name: String,
+    /// One entry per argument: the types the argument may take.
+    pub params: Vec<Vec<TypeId>>,
+}
+
+/// An argument of an atom.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Term {
+    Var(VarId),
+    Object(ObjectId),
+}
+
+/// A predicate applied to terms.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Atom {
+    pub pred: PredId,
+    pub args: Vec<Term>,
+}
+
+/// A ground atom: a predicate applied to objects.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct GroundAtom {
+    pub pred: PredId,
+    pub args: Vec<ObjectId>,
+}
+
+/// A goal description (precondition, effect condition or goal).
+///
+/// Quantifiers name variables of the enclosing variable table; a well-formed formula never
+/// uses a quantified variable outside its quantifier.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Formula {
+    True,
+    False,
+    Atom(Atom),
+    Equals(Term, Term),
+    Not(Box<Formula>),
+    And(Vec<Formula>),
+    Or(Vec<Formula>),
+    Imply(Box<Formula>, Box<Formula>),
+    Exists(Vec<VarId>, Box<Formula>),
+    Forall(Vec<VarId>, Box<Formula>),
+}
+
+/// An action effect.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Effect {
+    And(Vec<Effect>),
+    Add(Atom),
+    Delete(Atom),
+    Forall(Vec<VarId>, Box<Effect>),
+    When(Formula, Box<Effect>),
+}
+
+/// A lifted action schema.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Action {
+    pub name: String,
+    /// All variables of the schema: the first `num_params` are the parameters, the rest are
+    /// introduced by quantifiers in the precondition or effect.
+    pub vars: Vec<Var>,
+    pub num_params: usize,
+    pub precondition: Formula,
+    pub effect: Effect,
+}
+
+impl Action {
+    /// The parameter variables, in declaration order.
+    pub fn params(&self) -> &[Var] {
+        &self.vars[..self.num_params]
+    }
+}
+
+/// A PDDL domain together with one problem's objects, initial state and goal.
+///
+/// Invariants (established by the front end):
+/// - `types[0]` is `object`; the parent relation is acyclic.
+/// - every `TypeId`, `ObjectId`, `PredId` and `VarId` indexes its table;
+/// - atoms have exactly as many arguments as their predicate has parameters;
+/// - `init` and `goal` contain no variables except those quantified inside `goal`, whose
+///   variables index `goal_vars`.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct LiftedTask {
+    pub domain_name: String,
+    pub problem_name: String,
+    pub types: Vec<TypeDef>,
+    pub objects: Vec<Object>,
+    pub predicates: Vec<Predicate>,
+    pub actions: Vec<Action>,
+    pub init: Vec<GroundAtom>,
+    pub goal: Formula,
+    pub goal_vars: Vec<Var>,
+}
+
+impl Default for Formula {
+    fn default() -> Self {
+        Formula::True
+    }
+}
+
+impl LiftedTask {
+    /// A task with only the `object` type, ready to be filled in.
+    pub fn new(domain_name: impl Into<String>, problem_name: impl Into<String>) -> Self {
+        LiftedTask {
+            domain_name: domain_name.into(),
+            problem_name: problem_name.into(),
+            types: vec![TypeDef { name: "object".into(), parents: Vec::new() }],
+            ..Default::default()
+        }
+    }
+
+    /// For every type, the objects that belong to it (directly or through a subtype),
+    /// in object order.
+    pub fn objects_by_type(&self) -> Vec<Vec<ObjectId>> {
+        let ancestors = self.type_ancestors();
+        let mut by_type = vec![Vec::new(); self.types.len()];
+        for (i, obj) in self.objects.iter().enumerate() {
+            let mut member = vec![false; self.types.len()];
+            member[OBJECT_TYPE.idx()] = true;
+            for t in &obj.types {
+                for a in &ancestors[t.idx()] {
+                    member[a.idx()] = true;
+                }
+            }
+            for (t, m) in member.iter().enumerate() {
+                if *m {
+                    by_type[t].push(ObjectId::from_idx(i));
+                }
+            }
+        }
+        by_type
+    }
+
+    /// For every type, itself and all its ancestors (each once).
+    pub fn type_ancestors(&self) -> Vec<Vec<TypeId>> {
+        (0..self.types.len())
+            .map(|t| {
+                let mut seen = vec![false; self.types.len()];
+                let mut stack = vec![TypeId::from_idx(t)];
+                let mut out = Vec::new();
+                while let Some(x) = stack.pop() {
+                    if std::mem::replace(&mut seen[x.idx()], true) {
+                        continue;
+                    }
+                    out.push(x);
+                    stack.extend(self.types[x.idx()].parents.iter().copied());
+                }
+                out
+            })
+            .collect()
+    }
+
+    /// The objects a variable with the given `either` types ranges over, sorted and unique.
+    pub fn domain_of(&self, by_type: &[Vec<ObjectId>], types: &[TypeId]) -> Vec<ObjectId> {
+        let mut out: Vec<ObjectId> = types.iter().flat_map(|t| by_type[t.idx()].iter().copied()).collect();
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// Writes a ground atom as `(pred a b)`.
+    pub fn fmt_atom(&self, atom: &GroundAtom) -> String {
+        let mut s = format!("({}", self.predicates[atom.pred.idx()].name);
+        for a in &atom.args {
+            s.push(' ');
+            s.push_str(&self.objects[a.idx()].name);
+        }
+        s.push(')');
+        s
+    }
+
+    /// Looks up an object by name (case-sensitive; the front end lower-cases PDDL names).
+    pub fn object_named(&self, name: &str) -> Option<ObjectId> {
+        self.objects.iter().position(|o| o.name == name).map(ObjectId::from_idx)
+    }
+
+    /// Looks up a predicate by name.
+    pub fn predicate_named(&self, name: &str) -> Option<PredId> {
+        self.predicates.iter().position(|p| p.name == name).map(PredId::from_idx)
+    }
+
+    /// Looks up an action by name.
+    pub fn action_named(&self, name: &str) -> Option<ActionId> {
+        self.actions.iter().position(|a| a.name == name).map(ActionId::from_idx)
+    }
+}
+
+/// One step of a plan: a lifted action and the objects bound to its parameters.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct PlanStep {
+    pub action: ActionId,
+    pub args: Vec<ObjectId>,
+}
+
+impl PlanStep {
+    /// Writes the step in IPC format, `(name a b)`.
+    pub fn display<'a>(&'a self, task: &'a LiftedTask) -> impl fmt::Display + 'a {
+        StepDisplay { step: self, task }
+    }
+}
+
+struct StepDisplay<'a> {
+    step: &'a PlanStep,
+    task: &'a LiftedTask,
+}
+
+impl fmt::Display for StepDisplay<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "({}", self.task.actions[self.step.action.idx()].name)?;
+        for a in &self.step.args {
+            write!(f, " {}", self.task.objects[a.idx()].name)?;
+        }
+        write!(f, ")")
+    }
+}

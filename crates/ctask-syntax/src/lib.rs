@@ -1,0 +1,11 @@
+//! Source text for ctask: files, spans, diagnostics as data, and the parsers for PDDL
+//! (standalone or embedded in `.ctask` files). Parsing never fails: every entry point
+//! returns what it could build together with diagnostics.
+
+pub mod diagnostic;
+pub mod source;
+pub mod span;
+
+pub use diagnostic::{Diagnostic, Label, Severity, has_errors};
+pub use source::{Position, SourceFile, SourceMap};
+pub use span::{FileId, Span};
