@@ -1,9 +1,23 @@
 //! Classical planning for ctask: a lifted PDDL task goes in, a grounded task and plans come
 //! out. The crate takes plain data ([`lifted::LiftedTask`]) and knows nothing of source text.
 //!
-//! Pipeline: [`ground`] (relaxed reachability, static folding) → [`search`] with a
-//! [`heuristic`] → [`validate`] (an independent check on the lifted task).
+//! Pipeline: [`ground()`] (relaxed reachability, static folding) → [`planner::plan`] (a
+//! [`search`] engine with a [`heuristic`]) → [`validate()`] (an independent check on the
+//! lifted task).
 
+pub mod ground;
+pub mod heuristic;
 pub mod lifted;
+pub mod planner;
+pub mod search;
+pub mod state;
+pub mod task;
+pub mod validate;
 
+pub use ground::{GroundConfig, GroundError, GroundStats, Reachability, ground};
 pub use lifted::*;
+pub use planner::{HeuristicKind, PlannerConfig, SearchKind, plan};
+pub use search::{Budget, Exhausted, Outcome, SearchStats};
+pub use state::{StateBits, StateBitsMut};
+pub use task::{CondEffect, FactId, Goal, GoalConj, GroundTask, OpId, Operator};
+pub use validate::{PlanError, validate, validate_from};

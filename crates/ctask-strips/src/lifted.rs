@@ -187,7 +187,10 @@ impl LiftedTask {
         LiftedTask {
             domain_name: domain_name.into(),
             problem_name: problem_name.into(),
-            types: vec![TypeDef { name: "object".into(), parents: Vec::new() }],
+            types: vec![TypeDef {
+                name: "object".into(),
+                parents: Vec::new(),
+            }],
             ..Default::default()
         }
     }
@@ -235,7 +238,10 @@ impl LiftedTask {
 
     /// The objects a variable with the given `either` types ranges over, sorted and unique.
     pub fn domain_of(&self, by_type: &[Vec<ObjectId>], types: &[TypeId]) -> Vec<ObjectId> {
-        let mut out: Vec<ObjectId> = types.iter().flat_map(|t| by_type[t.idx()].iter().copied()).collect();
+        let mut out: Vec<ObjectId> = types
+            .iter()
+            .flat_map(|t| by_type[t.idx()].iter().copied())
+            .collect();
         out.sort_unstable();
         out.dedup();
         out
@@ -254,17 +260,26 @@ impl LiftedTask {
 
     /// Looks up an object by name (case-sensitive; the front end lower-cases PDDL names).
     pub fn object_named(&self, name: &str) -> Option<ObjectId> {
-        self.objects.iter().position(|o| o.name == name).map(ObjectId::from_idx)
+        self.objects
+            .iter()
+            .position(|o| o.name == name)
+            .map(ObjectId::from_idx)
     }
 
     /// Looks up a predicate by name.
     pub fn predicate_named(&self, name: &str) -> Option<PredId> {
-        self.predicates.iter().position(|p| p.name == name).map(PredId::from_idx)
+        self.predicates
+            .iter()
+            .position(|p| p.name == name)
+            .map(PredId::from_idx)
     }
 
     /// Looks up an action by name.
     pub fn action_named(&self, name: &str) -> Option<ActionId> {
-        self.actions.iter().position(|a| a.name == name).map(ActionId::from_idx)
+        self.actions
+            .iter()
+            .position(|a| a.name == name)
+            .map(ActionId::from_idx)
     }
 }
 

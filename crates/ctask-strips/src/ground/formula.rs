@@ -1,0 +1,276 @@
+//! Ground formulas: lifted formulas instantiated under a binding, quantifiers expanded over
+//! their finite domains, static atoms and equalities evaluated away.
+
+use super::atoms::AtomTable;
+use crate::lifted::{Formula, ObjectId, PredId, Term};
+
+/// A ground formula over fluent atoms (by atom id).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum GFormula {
+    True,
+    False,
+    /// `Lit(true, a)` is the atom, `Lit(false, a)` its negation.
+    Lit(bool, u32),
+    And(Vec<GFormula>),
+    Or(Vec<GFormula>),
+}
+
+/// A conjunction of fluent literals (atom ids), one disjunct of a DNF.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Conj {
+    pub pos: Vec<u32>,
+    pub neg: Vec<u32>,
+}
+
+/// What instantiation needs to know about the task.
+#[derive(Debug)]
+pub struct Ctx<'a> {
+    pub is_static: &'a [bool],
+    /// For every variable of the current table, the objects it ranges over.
+    pub domains: &'a [Vec<ObjectId>],
+}
+
+/// Values of the variables of the current table; `None` where unbound.
+pub type Binding = [Option<ObjectId>];
+
+pub fn resolve(t: Term, b: &Binding) -> ObjectId {
+    match t {
+        Term::Object(o) => o,
+        Term::Var(v) => b[v.idx()].expect("variable bound: the front end scopes every variable"),
+    }
+}
+
+fn mk_and(mut parts: Vec<GFormula>) -> GFormula {
+    match parts.len() {
+        0 => GFormula::True,
+        1 => parts.pop().expect("one part"),
+        _ => GFormula::And(parts),
+    }
+}
+
+fn mk_or(mut parts: Vec<GFormula>) -> GFormula {
+    match parts.len() {
+        0 => GFormula::False,
+        1 => parts.pop().expect("one part"),
+        _ => GFormula::Or(parts),
+    }
+}
+
+/// Instantiates `f` (negated when `neg`) under `b`. Quantified variables are bound in `b`
+/// while their body is instantiated and unbound again afterwards.
+pub fn instantiate(
+    ctx: &Ctx<'_>,
+    atoms: &mut AtomTable,
+    f: &Formula,
+    b: &mut Binding,
+    neg: bool,
+) -> GFormula {
+    let mut args = Vec::new();
+    inst(ctx, atoms, f, b, neg, &mut args)
+}
+
+fn inst(
+    ctx: &Ctx<'_>,
+    atoms: &mut AtomTable,
+    f: &Formula,
+    b: &mut Binding,
+    neg: bool,
+    args: &mut Vec<ObjectId>,
+) -> GFormula {
+    let truth = |v: bool| {
+        if v != neg {
+            GFormula::True
+        } else {
+            GFormula::False
+        }
+    };
+    match f {
+        Formula::True => truth(true),
+        Formula::False => truth(false),
+        Formula::Atom(a) => {
+            args.clear();
+            args.extend(a.args.iter().map(|t| resolve(*t, b)));
+            if ctx.is_static[a.pred.idx()] {
+                truth(atoms.holds_initially(a.pred, args))
+            } else {
+                GFormula::Lit(!neg, atoms.intern(a.pred, args))
+            }
+        }
+        Formula::Equals(x, y) => truth(resolve(*x, b) == resolve(*y, b)),
+        Formula::Not(g) => inst(ctx, atoms, g, b, !neg, args),
+        Formula::And(fs) | Formula::Or(fs) => {
+            let conj = matches!(f, Formula::And(_)) != neg;
+            junction(conj, fs.iter().map(|g| (g, neg)), ctx, atoms, b, args)
+        }
+        Formula::Imply(x, y) => {
+            // a → b is ¬a ∨ b; negated it is a ∧ ¬b.
+            let parts = [(&**x, !neg), (&**y, neg)];
+            junction(neg, parts.into_iter(), ctx, atoms, b, args)
+        }
+        Formula::Exists(vs, g) | Formula::Forall(vs, g) => {
+            let conj = matches!(f, Formula::Forall(..)) != neg;
+            let mut parts = Vec::new();
+            let short = quantify(ctx, atoms, vs, g, b, neg, conj, &mut parts, args);
+            if short {
+                return if conj {
+                    GFormula::False
+                } else {
+                    GFormula::True
+                };
+            }
+            if conj { mk_and(parts) } else { mk_or(parts) }
+        }
+    }
+}
+
+fn junction<'f>(
+    conj: bool,
+    parts: impl Iterator<Item = (&'f Formula, bool)>,
+    ctx: &Ctx<'_>,
+    atoms: &mut AtomTable,
+    b: &mut Binding,
+    args: &mut Vec<ObjectId>,
+) -> GFormula {
+    let mut out = Vec::new();
+    for (g, n) in parts {
+        match inst(ctx, atoms, g, b, n, args) {
+            GFormula::True if conj => {}
+            GFormula::False if !conj => {}
+            GFormula::False if conj => return GFormula::False,
+            GFormula::True if !conj => return GFormula::True,
+            GFormula::And(xs) if conj => out.extend(xs),
+            GFormula::Or(xs) if !conj => out.extend(xs),
+            x => out.push(x),
+        }
+    }
+    if conj { mk_and(out) } else { mk_or(out) }
+}
+
+/// Expands a quantifier over the cartesian product of its variables' domains. Returns true
+/// when the expansion short-circuits (a false conjunct or a true disjunct).
+#[allow(clippy::too_many_arguments)]
+fn quantify(
+    ctx: &Ctx<'_>,
+    atoms: &mut AtomTable,
+    vs: &[crate::lifted::VarId],
+    g: &Formula,
+    b: &mut Binding,
+    neg: bool,
+    conj: bool,
+    parts: &mut Vec<GFormula>,
+    args: &mut Vec<ObjectId>,
+) -> bool {
+    let Some((v, rest)) = vs.split_first() else {
+        match inst(ctx, atoms, g, b, neg, args) {
+            GFormula::True if conj => {}
+            GFormula::False if !conj => {}
+            GFormula::False | GFormula::True => return true,
+            GFormula::And(xs) if conj => parts.extend(xs),
+            GFormula::Or(xs) if !conj => parts.extend(xs),
+            x => parts.push(x),
+        }
+        return false;
+    };
+    let saved = b[v.idx()];
+    for &o in &ctx.domains[v.idx()] {
+        b[v.idx()] = Some(o);
+        if quantify(ctx, atoms, rest, g, b, neg, conj, parts, args) {
+            b[v.idx()] = saved;
+            return true;
+        }
+    }
+    b[v.idx()] = saved;
+    false
+}
+
+/// Replaces literals over atoms relaxed reachability never reached: such an atom is false
+/// in every reachable state.
+pub fn simplify_unreached(f: &GFormula, reached: &[bool]) -> GFormula {
+    match f {
+        GFormula::True | GFormula::False => f.clone(),
+        GFormula::Lit(pos, a) => {
+            if reached[*a as usize] {
+                f.clone()
+            } else if *pos {
+                GFormula::False
+            } else {
+                GFormula::True
+            }
+        }
+        GFormula::And(xs) | GFormula::Or(xs) => {
+            let conj = matches!(f, GFormula::And(_));
+            let mut out = Vec::new();
+            for x in xs {
+                match simplify_unreached(x, reached) {
+                    GFormula::True if conj => {}
+                    GFormula::False if !conj => {}
+                    GFormula::False if conj => return GFormula::False,
+                    GFormula::True if !conj => return GFormula::True,
+                    y => out.push(y),
+                }
+            }
+            if conj { mk_and(out) } else { mk_or(out) }
+        }
+    }
+}
+
+/// Converts to disjunctive normal form, dropping contradictory disjuncts. Returns `None`
+/// when the result would have more than `cap` disjuncts.
+pub fn dnf(f: &GFormula, cap: usize) -> Option<Vec<Conj>> {
+    let mut out = match f {
+        GFormula::True => vec![Conj::default()],
+        GFormula::False => Vec::new(),
+        GFormula::Lit(true, a) => vec![Conj {
+            pos: vec![*a],
+            neg: Vec::new(),
+        }],
+        GFormula::Lit(false, a) => vec![Conj {
+            pos: Vec::new(),
+            neg: vec![*a],
+        }],
+        GFormula::Or(xs) => {
+            let mut acc = Vec::new();
+            for x in xs {
+                acc.extend(dnf(x, cap)?);
+                if acc.len() > cap {
+                    return None;
+                }
+            }
+            acc
+        }
+        GFormula::And(xs) => {
+            let mut acc = vec![Conj::default()];
+            for x in xs {
+                let d = dnf(x, cap)?;
+                if d.len() * acc.len() > cap {
+                    return None;
+                }
+                let mut next = Vec::with_capacity(d.len() * acc.len());
+                for a in &acc {
+                    for c in &d {
+                        let mut n = a.clone();
+                        n.pos.extend_from_slice(&c.pos);
+                        n.neg.extend_from_slice(&c.neg);
+                        next.push(n);
+                    }
+                }
+                acc = next;
+            }
+            acc
+        }
+    };
+    for c in &mut out {
+        c.pos.sort_unstable();
+        c.pos.dedup();
+        c.neg.sort_unstable();
+        c.neg.dedup();
+    }
+    out.retain(|c| !c.pos.iter().any(|a| c.neg.binary_search(a).is_ok()));
+    Some(out)
+}
+
+/// Whether an atom of predicate `p` over `args` is static and true initially: a helper for
+/// stages that check literals outside a formula.
+pub fn static_holds(atoms: &mut AtomTable, p: PredId, args: &[ObjectId]) -> bool {
+    atoms.holds_initially(p, args)
+}

@@ -1,0 +1,234 @@
+//! Eager best-first search: successors are evaluated when generated. With `f = h` it is
+//! greedy best-first search, with `f = g + h` A*, with `f = g + w·h` weighted A*. With
+//! preferred operators, successors reached by one also enter a second open list, and the
+//! two lists alternate (the preferred one boosted whenever the best h improves).
+
+use super::registry::{Registry, StateId};
+use super::successors::Successors;
+use super::{Budget, Exhausted, Outcome, SearchStats};
+use crate::heuristic::Heuristic;
+use crate::task::{Goal, GroundTask, OpId};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::time::Instant;
+
+/// How an eager search orders its open list.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct EagerConfig {
+    /// Weight of g in f (0 for greedy search, 1 for A* and weighted A*).
+    pub g_weight: u32,
+    /// Weight of h in f.
+    pub h_weight: u32,
+    /// Re-open closed states reached again with a lower g (needed for optimality with
+    /// inconsistent heuristics; harmless with consistent ones).
+    pub reopen: bool,
+    /// Use the heuristic's preferred operators with a second, boosted open list.
+    pub preferred: bool,
+}
+
+impl EagerConfig {
+    pub fn gbfs(preferred: bool) -> Self {
+        EagerConfig {
+            g_weight: 0,
+            h_weight: 1,
+            reopen: false,
+            preferred,
+        }
+    }
+
+    pub fn astar() -> Self {
+        EagerConfig {
+            g_weight: 1,
+            h_weight: 1,
+            reopen: true,
+            preferred: false,
+        }
+    }
+
+    pub fn wastar(w: u32) -> Self {
+        EagerConfig {
+            g_weight: 1,
+            h_weight: w,
+            reopen: true,
+            preferred: false,
+        }
+    }
+}
+
+/// Boost given to the preferred open list whenever the best heuristic value improves.
+pub const PREFERRED_BOOST: i64 = 1000;
+
+pub(crate) struct Space {
+    pub g: Vec<u32>,
+    pub parent: Vec<u32>,
+    pub op: Vec<u32>,
+}
+
+impl Space {
+    pub fn new() -> Self {
+        Space {
+            g: Vec::new(),
+            parent: Vec::new(),
+            op: Vec::new(),
+        }
+    }
+
+    pub fn add(&mut self, g: u32, parent: u32, op: u32) {
+        self.g.push(g);
+        self.parent.push(parent);
+        self.op.push(op);
+    }
+
+    /// The operators on the path from the root to `id`.
+    pub fn plan(&self, mut id: StateId) -> Vec<OpId> {
+        let mut ops = Vec::new();
+        while self.parent[id.idx()] != u32::MAX {
+            ops.push(OpId(self.op[id.idx()]));
+            id = StateId(self.parent[id.idx()]);
+        }
+        ops.reverse();
+        ops
+    }
+}
+
+type Entry = Reverse<(u64, u32, u64, u32)>;
+
+/// Runs an eager best-first search from `init` to `goal`.
+pub fn eager_search(
+    task: &GroundTask,
+    init: &[u64],
+    goal: &Goal,
+    h: &mut dyn Heuristic,
+    cfg: EagerConfig,
+    budget: &Budget,
+) -> (Outcome, SearchStats) {
+    let t0 = Instant::now();
+    let mut stats = SearchStats::default();
+    let outcome = run(task, init, goal, h, cfg, budget, &mut stats);
+    stats.time = t0.elapsed();
+    (outcome, stats)
+}
+
+fn run(
+    task: &GroundTask,
+    init: &[u64],
+    goal: &Goal,
+    h: &mut dyn Heuristic,
+    cfg: EagerConfig,
+    budget: &Budget,
+    stats: &mut SearchStats,
+) -> Outcome {
+    let succ = Successors::new(task);
+    let mut reg = Registry::new(task.words());
+    let mut space = Space::new();
+    let mut closed: Vec<bool> = Vec::new();
+    let mut hval: Vec<u32> = Vec::new();
+    let mut open: [BinaryHeap<Entry>; 2] = [BinaryHeap::new(), BinaryHeap::new()];
+    let mut priority = [0i64; 2];
+    let mut seq = 0u64;
+    let f = |g: u32, hv: u32| g as u64 * cfg.g_weight as u64 + hv as u64 * cfg.h_weight as u64;
+
+    let (root, _) = reg.insert(init);
+    stats.evaluated += 1;
+    let Some(h0) = h.evaluate(init, goal, None) else {
+        stats.dead_ends += 1;
+        return Outcome::Unsolvable;
+    };
+    space.add(0, u32::MAX, u32::MAX);
+    closed.push(false);
+    hval.push(h0);
+    open[0].push(Reverse((f(0, h0), h0, seq, root.0)));
+    let mut best_h = h0;
+    let mut applicable = Vec::new();
+    let mut preferred = Vec::new();
+    let mut child = vec![0u64; task.words()];
+    loop {
+        // Pick the non-empty list with the lowest priority counter.
+        let which = match (open[0].is_empty(), open[1].is_empty()) {
+            (true, true) => return Outcome::Unsolvable,
+            (false, true) => 0,
+            (true, false) => 1,
+            (false, false) => usize::from(priority[1] < priority[0]),
+        };
+        priority[which] += 1;
+        let Reverse((_, _, _, id)) = open[which].pop().expect("chosen list is non-empty");
+        let id = StateId(id);
+        if closed[id.idx()] {
+            continue;
+        }
+        let state = reg.get(id).to_vec();
+        if goal.holds(&state) {
+            return Outcome::Solved(space.plan(id));
+        }
+        if let Some(e) = budget.exhausted(stats.expanded) {
+            return Outcome::Exhausted(e);
+        }
+        if budget_memory_exceeded(&reg) {
+            return Outcome::Exhausted(Exhausted::Memory);
+        }
+        closed[id.idx()] = true;
+        stats.expanded += 1;
+        preferred.clear();
+        if cfg.preferred {
+            stats.evaluated += 1;
+            h.evaluate(&state, goal, Some(&mut preferred));
+        }
+        succ.applicable(task, &state, &mut applicable);
+        let g = space.g[id.idx()];
+        for &o in &applicable {
+            let op = task.op(o);
+            task.apply_into(op, &state, &mut child);
+            stats.generated += 1;
+            let cg = g + op.cost;
+            let (cid, new) = reg.insert(&child);
+            let is_pref = cfg.preferred && preferred.contains(&o);
+            if new {
+                space.add(cg, id.0, o.0);
+                closed.push(false);
+                stats.evaluated += 1;
+                match h.evaluate(&child, goal, None) {
+                    None => {
+                        stats.dead_ends += 1;
+                        hval.push(u32::MAX);
+                        closed[cid.idx()] = true;
+                        continue;
+                    }
+                    Some(hv) => {
+                        hval.push(hv);
+                        if hv < best_h {
+                            best_h = hv;
+                            if cfg.preferred {
+                                priority[1] -= PREFERRED_BOOST;
+                            }
+                        }
+                    }
+                }
+            } else if cfg.reopen && cg < space.g[cid.idx()] && hval[cid.idx()] != u32::MAX {
+                space.g[cid.idx()] = cg;
+                space.parent[cid.idx()] = id.0;
+                space.op[cid.idx()] = o.0;
+                if closed[cid.idx()] {
+                    closed[cid.idx()] = false;
+                    stats.reopened += 1;
+                }
+            } else {
+                continue;
+            }
+            let hv = hval[cid.idx()];
+            seq += 1;
+            let e = Reverse((f(cg, hv), hv, seq, cid.0));
+            if is_pref {
+                open[1].push(e);
+            }
+            open[0].push(e);
+        }
+        stats.registered = reg.len() as u64;
+    }
+}
+
+/// The search gives up before the state arena outgrows this many bytes.
+pub const MAX_REGISTRY_BYTES: usize = 12 << 30;
+
+pub(crate) fn budget_memory_exceeded(reg: &Registry) -> bool {
+    reg.bytes() > MAX_REGISTRY_BYTES
+}

@@ -1,0 +1,309 @@
+//! Plan validation on the lifted task, independent of grounding and search: states are
+//! sets of ground atoms, formulas are evaluated directly with quantifiers ranging over the
+//! typed objects, and effects follow PDDL semantics (conditions read the old state; deletes
+//! first, then adds).
+
+use crate::lifted::{Effect, Formula, GroundAtom, LiftedTask, ObjectId, PlanStep, Term, Var};
+use rustc_hash::FxHashSet;
+use std::fmt;
+
+/// Why a plan is not valid.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum PlanError {
+    /// Step `step` (0-based) names an action or arguments that do not fit.
+    BadStep { step: usize, reason: String },
+    /// Step `step` is not applicable; `reason` names a precondition that fails.
+    NotApplicable { step: usize, reason: String },
+    /// After the last step the goal does not hold; `reason` names a failing part.
+    GoalNotReached { reason: String },
+}
+
+impl fmt::Display for PlanError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PlanError::BadStep { step, reason } => write!(f, "step {}: {reason}", step + 1),
+            PlanError::NotApplicable { step, reason } => {
+                write!(f, "step {} is not applicable: {reason}", step + 1)
+            }
+            PlanError::GoalNotReached { reason } => {
+                write!(f, "the goal does not hold after the plan: {reason}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for PlanError {}
+
+struct Eval<'a> {
+    task: &'a LiftedTask,
+    by_type: Vec<Vec<ObjectId>>,
+}
+
+type State = FxHashSet<GroundAtom>;
+
+impl Eval<'_> {
+    fn term(&self, t: Term, b: &[Option<ObjectId>]) -> ObjectId {
+        match t {
+            Term::Object(o) => o,
+            Term::Var(v) => {
+                b[v.idx()].expect("variable bound: the front end scopes every variable")
+            }
+        }
+    }
+
+    fn atom(&self, a: &crate::lifted::Atom, b: &[Option<ObjectId>]) -> GroundAtom {
+        GroundAtom {
+            pred: a.pred,
+            args: a.args.iter().map(|t| self.term(*t, b)).collect(),
+        }
+    }
+
+    fn domain(&self, vars: &[Var], v: crate::lifted::VarId) -> Vec<ObjectId> {
+        self.task.domain_of(&self.by_type, &vars[v.idx()].types)
+    }
+
+    /// Evaluates `f`; on failure returns a description of a part that fails.
+    fn holds(
+        &self,
+        f: &Formula,
+        s: &State,
+        vars: &[Var],
+        b: &mut Vec<Option<ObjectId>>,
+    ) -> Result<(), String> {
+        match f {
+            Formula::True => Ok(()),
+            Formula::False => Err("the formula is false".into()),
+            Formula::Atom(a) => {
+                let g = self.atom(a, b);
+                if s.contains(&g) {
+                    Ok(())
+                } else {
+                    Err(format!("{} does not hold", self.task.fmt_atom(&g)))
+                }
+            }
+            Formula::Equals(x, y) => {
+                let (x, y) = (self.term(*x, b), self.term(*y, b));
+                if x == y {
+                    Ok(())
+                } else {
+                    let n = |o: ObjectId| &self.task.objects[o.idx()].name;
+                    Err(format!("{} and {} are different", n(x), n(y)))
+                }
+            }
+            Formula::Not(g) => match self.holds(g, s, vars, b) {
+                Ok(()) => Err(format!("{} holds but must not", self.describe(g, vars, b))),
+                Err(_) => Ok(()),
+            },
+            Formula::And(fs) => fs.iter().try_for_each(|g| self.holds(g, s, vars, b)),
+            Formula::Or(fs) => {
+                let mut reasons = Vec::new();
+                for g in fs {
+                    match self.holds(g, s, vars, b) {
+                        Ok(()) => return Ok(()),
+                        Err(r) => reasons.push(r),
+                    }
+                }
+                Err(format!("no alternative holds ({})", reasons.join("; ")))
+            }
+            Formula::Imply(x, y) => match self.holds(x, s, vars, b) {
+                Ok(()) => self.holds(y, s, vars, b),
+                Err(_) => Ok(()),
+            },
+            Formula::Exists(vs, g) => {
+                if self.exists(vs, g, s, vars, b) {
+                    Ok(())
+                } else {
+                    Err(format!(
+                        "no binding satisfies {}",
+                        self.describe(f, vars, b)
+                    ))
+                }
+            }
+            Formula::Forall(vs, g) => self.forall(vs, g, s, vars, b),
+        }
+    }
+
+    fn exists(
+        &self,
+        vs: &[crate::lifted::VarId],
+        g: &Formula,
+        s: &State,
+        vars: &[Var],
+        b: &mut Vec<Option<ObjectId>>,
+    ) -> bool {
+        let Some((v, rest)) = vs.split_first() else {
+            return self.holds(g, s, vars, b).is_ok();
+        };
+        for o in self.domain(vars, *v) {
+            b[v.idx()] = Some(o);
+            if self.exists(rest, g, s, vars, b) {
+                b[v.idx()] = None;
+                return true;
+            }
+        }
+        b[v.idx()] = None;
+        false
+    }
+
+    fn forall(
+        &self,
+        vs: &[crate::lifted::VarId],
+        g: &Formula,
+        s: &State,
+        vars: &[Var],
+        b: &mut Vec<Option<ObjectId>>,
+    ) -> Result<(), String> {
+        let Some((v, rest)) = vs.split_first() else {
+            return self.holds(g, s, vars, b);
+        };
+        for o in self.domain(vars, *v) {
+            b[v.idx()] = Some(o);
+            if let Err(r) = self.forall(rest, g, s, vars, b) {
+                let name = &vars[v.idx()].name;
+                let obj = &self.task.objects[o.idx()].name;
+                b[v.idx()] = None;
+                return Err(format!("for {name} = {obj}: {r}"));
+            }
+        }
+        b[v.idx()] = None;
+        Ok(())
+    }
+
+    fn describe(&self, f: &Formula, _vars: &[Var], b: &[Option<ObjectId>]) -> String {
+        match f {
+            Formula::Atom(a) => self.task.fmt_atom(&self.atom(a, b)),
+            Formula::Equals(x, y) => {
+                let n = |o: ObjectId| self.task.objects[o.idx()].name.clone();
+                format!("(= {} {})", n(self.term(*x, b)), n(self.term(*y, b)))
+            }
+            _ => "a subformula".into(),
+        }
+    }
+
+    fn effects(
+        &self,
+        e: &Effect,
+        s: &State,
+        vars: &[Var],
+        b: &mut Vec<Option<ObjectId>>,
+        add: &mut Vec<GroundAtom>,
+        del: &mut Vec<GroundAtom>,
+    ) {
+        match e {
+            Effect::And(es) => es
+                .iter()
+                .for_each(|x| self.effects(x, s, vars, b, add, del)),
+            Effect::Add(a) => add.push(self.atom(a, b)),
+            Effect::Delete(a) => del.push(self.atom(a, b)),
+            Effect::When(c, x) => {
+                if self.holds(c, s, vars, b).is_ok() {
+                    self.effects(x, s, vars, b, add, del);
+                }
+            }
+            Effect::Forall(vs, x) => self.forall_effects(vs, x, s, vars, b, add, del),
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn forall_effects(
+        &self,
+        vs: &[crate::lifted::VarId],
+        x: &Effect,
+        s: &State,
+        vars: &[Var],
+        b: &mut Vec<Option<ObjectId>>,
+        add: &mut Vec<GroundAtom>,
+        del: &mut Vec<GroundAtom>,
+    ) {
+        let Some((v, rest)) = vs.split_first() else {
+            return self.effects(x, s, vars, b, add, del);
+        };
+        for o in self.domain(vars, *v) {
+            b[v.idx()] = Some(o);
+            self.forall_effects(rest, x, s, vars, b, add, del);
+        }
+        b[v.idx()] = None;
+    }
+}
+
+/// The state after each step, for callers that replay a plan.
+pub fn validate(task: &LiftedTask, plan: &[PlanStep]) -> Result<Vec<GroundAtom>, PlanError> {
+    validate_from(task, &task.init, &task.goal, &task.goal_vars, plan)
+}
+
+/// Validates `plan` from `init` against `goal`. On success returns the final state, sorted.
+pub fn validate_from(
+    task: &LiftedTask,
+    init: &[GroundAtom],
+    goal: &Formula,
+    goal_vars: &[Var],
+    plan: &[PlanStep],
+) -> Result<Vec<GroundAtom>, PlanError> {
+    let ev = Eval {
+        task,
+        by_type: task.objects_by_type(),
+    };
+    let mut s: State = init.iter().cloned().collect();
+    for (i, step) in plan.iter().enumerate() {
+        let Some(action) = task.actions.get(step.action.idx()) else {
+            return Err(PlanError::BadStep {
+                step: i,
+                reason: "unknown action".into(),
+            });
+        };
+        if step.args.len() != action.num_params {
+            return Err(PlanError::BadStep {
+                step: i,
+                reason: format!(
+                    "`{}` takes {} arguments, the step gives {}",
+                    action.name,
+                    action.num_params,
+                    step.args.len()
+                ),
+            });
+        }
+        let mut b = vec![None; action.vars.len()];
+        for (k, (p, o)) in action.params().iter().zip(&step.args).enumerate() {
+            let Some(obj) = task.objects.get(o.idx()) else {
+                return Err(PlanError::BadStep {
+                    step: i,
+                    reason: format!("argument {} is not an object", k + 1),
+                });
+            };
+            if !task.domain_of(&ev.by_type, &p.types).contains(o) {
+                let tn: Vec<&str> = p
+                    .types
+                    .iter()
+                    .map(|t| task.types[t.idx()].name.as_str())
+                    .collect();
+                return Err(PlanError::BadStep {
+                    step: i,
+                    reason: format!(
+                        "`{}` is not of type {} required for parameter {} of `{}`",
+                        obj.name,
+                        tn.join(" or "),
+                        p.name,
+                        action.name
+                    ),
+                });
+            }
+            b[k] = Some(*o);
+        }
+        if let Err(reason) = ev.holds(&action.precondition, &s, &action.vars, &mut b) {
+            return Err(PlanError::NotApplicable { step: i, reason });
+        }
+        let (mut add, mut del) = (Vec::new(), Vec::new());
+        ev.effects(&action.effect, &s, &action.vars, &mut b, &mut add, &mut del);
+        for a in &del {
+            s.remove(a);
+        }
+        s.extend(add);
+    }
+    let mut b = vec![None; goal_vars.len()];
+    if let Err(reason) = ev.holds(goal, &s, goal_vars, &mut b) {
+        return Err(PlanError::GoalNotReached { reason });
+    }
+    let mut out: Vec<GroundAtom> = s.into_iter().collect();
+    out.sort();
+    Ok(out)
+}
