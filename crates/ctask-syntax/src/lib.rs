@@ -3,6 +3,7 @@
 //! returns what it could build together with diagnostics.
 
 pub mod diagnostic;
+pub mod pddl;
 pub mod source;
 pub mod span;
 

@@ -1,0 +1,78 @@
+//! A diagnostic list with a cap, so that garbage input cannot produce millions of messages.
+
+use super::codes;
+use crate::diagnostic::{Diagnostic, Severity};
+
+/// How many diagnostics one parse (or one lowering) reports before it stops listing them.
+pub const MAX_DIAGNOSTICS: usize = 100;
+
+/// Collects diagnostics up to [`MAX_DIAGNOSTICS`], then adds a single "too many errors"
+/// diagnostic and drops the rest. Errors are counted even when dropped, so callers can still
+/// tell whether a region of the input had errors.
+#[derive(Debug, Default)]
+pub struct Diags {
+    list: Vec<Diagnostic>,
+    errors: usize,
+    full: bool,
+}
+
+impl Diags {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    pub fn push(&mut self, d: Diagnostic) {
+        if d.severity == Severity::Error {
+            self.errors += 1;
+        }
+        if self.full {
+            return;
+        }
+        if self.list.len() == MAX_DIAGNOSTICS {
+            self.full = true;
+            self.list.push(Diagnostic::error(
+                codes::TOO_MANY_ERRORS,
+                format!("too many errors; only the first {MAX_DIAGNOSTICS} diagnostics are shown"),
+                d.span,
+            ));
+            return;
+        }
+        self.list.push(d);
+    }
+
+    /// The number of errors pushed so far, including dropped ones.
+    pub fn error_count(&self) -> usize {
+        self.errors
+    }
+
+    /// True once the cap is reached.
+    pub fn is_full(&self) -> bool {
+        self.full
+    }
+
+    pub fn as_slice(&self) -> &[Diagnostic] {
+        &self.list
+    }
+
+    pub fn into_vec(self) -> Vec<Diagnostic> {
+        self.list
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::span::{FileId, Span};
+
+    #[test]
+    fn caps_the_list_and_keeps_counting() {
+        let mut d = Diags::new();
+        for i in 0..(MAX_DIAGNOSTICS + 50) {
+            d.push(Diagnostic::error("X", "e", Span::new(FileId(0), i, i)));
+        }
+        assert_eq!(d.error_count(), MAX_DIAGNOSTICS + 50);
+        let v = d.into_vec();
+        assert_eq!(v.len(), MAX_DIAGNOSTICS + 1);
+        assert_eq!(v.last().map(|d| d.code), Some(codes::TOO_MANY_ERRORS));
+    }
+}

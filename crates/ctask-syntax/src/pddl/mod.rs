@@ -1,0 +1,17 @@
+//! PDDL: lexer, parser and syntax tree.
+//!
+//! [`parse_pddl`] reads any number of `(define …)` forms from a byte range of a text (a
+//! standalone `.pddl` file, or a block embedded in a `.ctask` file) and returns the tree it
+//! built together with diagnostics. Name resolution and type checking live in `ctask-check`.
+
+pub mod ast;
+pub mod codes;
+mod diags;
+pub mod lexer;
+mod parser;
+pub mod suggest;
+
+pub use ast::PddlItem;
+pub use diags::{Diags, MAX_DIAGNOSTICS};
+pub use lexer::{Token, TokenKind, tokenize};
+pub use parser::{MAX_DEPTH, parse_pddl};
