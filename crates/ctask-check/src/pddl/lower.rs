@@ -1,0 +1,983 @@
+//! Lowering a PDDL domain and problem to a [`LiftedTask`]: resolves names, checks arities,
+//! types and requirements, and builds the index-based model the planner takes.
+
+use std::collections::{HashMap, HashSet};
+
+use ctask_strips::{
+    Action, ActionId, Atom, Effect, Formula, GroundAtom, LiftedTask, OBJECT_TYPE, Object, ObjectId,
+    PredId, Predicate, Term, TypeDef, TypeId, Var, VarId,
+};
+use ctask_syntax::pddl::Diags;
+use ctask_syntax::pddl::ast::{self, EffKind, GdKind, RequirementKind, TypeSpec, Typed};
+use ctask_syntax::pddl::suggest::did_you_mean;
+use ctask_syntax::{Diagnostic, Severity, Span};
+
+use super::codes;
+
+/// Where each entity of a lowered task was declared, indexed like the task's tables; for
+/// editor hovers and for messages of later stages.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct TaskSpans {
+    /// The declaring name of each type; `None` for `object` and for supertypes that are
+    /// only mentioned after a `-`.
+    pub types: Vec<Option<Span>>,
+    pub objects: Vec<Span>,
+    pub predicates: Vec<Span>,
+    pub actions: Vec<Span>,
+}
+
+/// Everything [`lower_with_spans`] produces.
+#[derive(Clone, Debug)]
+pub struct Lowered {
+    /// The task, present only when neither the syntax trees nor the checks had errors.
+    pub task: Option<LiftedTask>,
+    /// Declaration spans; filled even when `task` is `None`, as far as checking got.
+    pub spans: TaskSpans,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+/// Checks a domain and a problem and lowers them to a [`LiftedTask`]. The task is returned
+/// only when there are no errors, and then satisfies every invariant documented on
+/// [`LiftedTask`]. Trees that came from a parse with errors are checked, but never lowered.
+pub fn lower(
+    domain: &ast::Domain,
+    problem: &ast::Problem,
+) -> (Option<LiftedTask>, Vec<Diagnostic>) {
+    let l = lower_with_spans(domain, problem);
+    (l.task, l.diagnostics)
+}
+
+/// Like [`lower`], and also returns where everything was declared.
+pub fn lower_with_spans(domain: &ast::Domain, problem: &ast::Problem) -> Lowered {
+    let mut l = Lowerer::new(domain, problem);
+    l.domain(domain);
+    l.problem(domain, problem);
+    let ok = l.diags.error_count() == 0 && !domain.has_syntax_errors && !problem.has_syntax_errors;
+    Lowered {
+        task: ok.then_some(l.task),
+        spans: l.spans,
+        diagnostics: l.diags.into_vec(),
+    }
+}
+
+/// The requirements in force: the declared ones with abbreviations expanded.
+fn requirement_set(lists: &[Option<&Vec<ast::Requirement>>]) -> HashSet<RequirementKind> {
+    let mut set = HashSet::new();
+    let mut any_section = false;
+    for list in lists.iter().flatten() {
+        any_section = true;
+        for r in list.iter() {
+            set.extend(r.kind.expand().iter().copied());
+        }
+    }
+    if !any_section {
+        // A domain without `(:requirements …)` is a STRIPS domain.
+        set.insert(RequirementKind::Strips);
+    }
+    set
+}
+
+/// The subtype relation, with constant-time queries when every type has one parent.
+#[derive(Default)]
+struct Hierarchy {
+    parents: Vec<Vec<TypeId>>,
+    /// Entry and exit times of a depth-first walk from `object` over the child relation;
+    /// present when the hierarchy is a tree, where `a <= b` iff `b`'s interval holds `a`'s.
+    intervals: Option<Vec<(u32, u32)>>,
+    /// True when some type has several parents (through `either` in `:types`).
+    multi: bool,
+}
+
+impl Hierarchy {
+    fn new(parents: Vec<Vec<TypeId>>) -> Self {
+        let multi = parents.iter().skip(1).any(|p| p.len() != 1);
+        let intervals = (!multi).then(|| {
+            let mut children = vec![Vec::new(); parents.len()];
+            for (t, ps) in parents.iter().enumerate().skip(1) {
+                children[ps[0].idx()].push(t);
+            }
+            let mut iv = vec![(0u32, 0u32); parents.len()];
+            let mut clock = 0u32;
+            let mut stack = vec![(OBJECT_TYPE.idx(), 0usize)];
+            iv[0].0 = 0;
+            while let Some((node, next)) = stack.last_mut() {
+                if let Some(&c) = children[*node].get(*next) {
+                    *next += 1;
+                    clock += 1;
+                    iv[c].0 = clock;
+                    stack.push((c, 0));
+                } else {
+                    iv[*node].1 = clock;
+                    stack.pop();
+                }
+            }
+            iv
+        });
+        Hierarchy {
+            parents,
+            intervals,
+            multi,
+        }
+    }
+
+    /// True when every object of type `a` is also of type `b`.
+    fn is_sub(&self, a: TypeId, b: TypeId) -> bool {
+        if b == OBJECT_TYPE || a == b {
+            return true;
+        }
+        if let Some(iv) = &self.intervals {
+            let (ia, ib) = (iv[a.idx()], iv[b.idx()]);
+            return ib.0 <= ia.0 && ia.1 <= ib.1;
+        }
+        let mut seen = HashSet::new();
+        let mut stack = vec![a];
+        while let Some(t) = stack.pop() {
+            if t == b {
+                return true;
+            }
+            if seen.insert(t) {
+                stack.extend(self.parents[t.idx()].iter().copied());
+            }
+        }
+        false
+    }
+
+    /// True when some object could be of both types.
+    fn overlaps(&self, a: TypeId, b: TypeId) -> bool {
+        if self.is_sub(a, b) || self.is_sub(b, a) {
+            return true;
+        }
+        self.multi
+            && (0..self.parents.len()).any(|t| {
+                let t = TypeId::from_idx(t);
+                self.is_sub(t, a) && self.is_sub(t, b)
+            })
+    }
+}
+
+/// Which formula is being lowered, for requirement checks, visibility and messages.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Place {
+    Precondition,
+    Condition,
+    Goal,
+}
+
+impl Place {
+    fn in_problem(self) -> bool {
+        self == Place::Goal
+    }
+
+    fn describe(self) -> &'static str {
+        match self {
+            Place::Precondition => "a precondition",
+            Place::Condition => "an effect condition",
+            Place::Goal => "the goal",
+        }
+    }
+}
+
+/// The variables of one action (or of the goal) and those visible at the current point.
+#[derive(Default)]
+struct Scope {
+    vars: Vec<Var>,
+    visible: Vec<(String, VarId)>,
+}
+
+impl Scope {
+    fn lookup(&self, name: &str) -> Option<VarId> {
+        self.visible
+            .iter()
+            .rev()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| *v)
+    }
+}
+
+struct Lowerer {
+    diags: Diags,
+    task: LiftedTask,
+    spans: TaskSpans,
+    type_ids: HashMap<String, TypeId>,
+    object_ids: HashMap<String, ObjectId>,
+    num_constants: usize,
+    pred_ids: HashMap<String, PredId>,
+    pred_param_spans: Vec<Vec<Span>>,
+    action_ids: HashMap<String, ActionId>,
+    hier: Hierarchy,
+    domain_reqs: HashSet<RequirementKind>,
+    problem_reqs: HashSet<RequirementKind>,
+    warned: HashSet<(RequirementKind, bool)>,
+}
+
+impl Lowerer {
+    fn new(domain: &ast::Domain, problem: &ast::Problem) -> Self {
+        let domain_reqs = requirement_set(&[domain.requirements.as_ref()]);
+        let problem_reqs =
+            requirement_set(&[domain.requirements.as_ref(), problem.requirements.as_ref()]);
+        let mut type_ids = HashMap::new();
+        type_ids.insert("object".to_string(), OBJECT_TYPE);
+        Lowerer {
+            diags: Diags::new(),
+            task: LiftedTask::new(domain.name.text.clone(), problem.name.text.clone()),
+            spans: TaskSpans {
+                types: vec![None],
+                ..Default::default()
+            },
+            type_ids,
+            object_ids: HashMap::new(),
+            num_constants: 0,
+            pred_ids: HashMap::new(),
+            pred_param_spans: Vec::new(),
+            action_ids: HashMap::new(),
+            hier: Hierarchy::default(),
+            domain_reqs,
+            problem_reqs,
+            warned: HashSet::new(),
+        }
+    }
+
+    fn push(&mut self, d: Diagnostic) {
+        self.diags.push(d);
+    }
+
+    /// Warns (once per requirement and per domain or problem) when `what` is used without
+    /// its requirement. A warning, not an error: many published domains omit requirements
+    /// and plan fine.
+    fn require(&mut self, kind: RequirementKind, in_problem: bool, span: Span, what: &str) {
+        let set = if in_problem {
+            &self.problem_reqs
+        } else {
+            &self.domain_reqs
+        };
+        if set.contains(&kind) || !self.warned.insert((kind, in_problem)) {
+            return;
+        }
+        let kw = kind.keyword();
+        let whose = if in_problem {
+            "the problem and its domain do not"
+        } else {
+            "the domain does not"
+        };
+        self.push(
+            Diagnostic::warning(
+                codes::UNDECLARED_REQUIREMENT,
+                format!("{what} needs the requirement `{kw}`, which {whose} declare"),
+                span,
+            )
+            .with_hint(format!("add `{kw}` to `(:requirements …)`")),
+        );
+    }
+
+    fn type_name(&self, t: TypeId) -> &str {
+        &self.task.types[t.idx()].name
+    }
+
+    fn types_text(&self, types: &[TypeId]) -> String {
+        match types {
+            [t] => format!("`{}`", self.type_name(*t)),
+            _ => {
+                let names: Vec<&str> = types.iter().map(|t| self.type_name(*t)).collect();
+                format!("`(either {})`", names.join(" "))
+            }
+        }
+    }
+
+    // ----- types -----
+
+    fn add_type(&mut self, name: &str) -> TypeId {
+        if let Some(&id) = self.type_ids.get(name) {
+            return id;
+        }
+        let id = TypeId::from_idx(self.task.types.len());
+        self.task.types.push(TypeDef {
+            name: name.to_string(),
+            parents: Vec::new(),
+        });
+        self.spans.types.push(None);
+        self.type_ids.insert(name.to_string(), id);
+        id
+    }
+
+    fn types(&mut self, d: &ast::Domain) {
+        if let Some(first) = d.types.first() {
+            self.require(
+                RequirementKind::Typing,
+                false,
+                first.name.span,
+                "declaring types",
+            );
+        }
+        for entry in &d.types {
+            let name = entry.name.text.as_str();
+            if name == "object" {
+                let to_object = match &entry.ty {
+                    TypeSpec::Implicit => true,
+                    TypeSpec::Name(n) => n.text == "object",
+                    TypeSpec::Either(..) => false,
+                };
+                if !to_object {
+                    self.push(Diagnostic::error(
+                        codes::OBJECT_SUPERTYPE,
+                        "the type `object` is the root of every hierarchy and cannot have a supertype",
+                        entry.name.span,
+                    ));
+                }
+                continue;
+            }
+            let id = self.add_type(name);
+            if let Some(first) = self.spans.types[id.idx()] {
+                self.push(
+                    Diagnostic::error(
+                        codes::DUPLICATE_TYPE,
+                        format!("the type `{name}` is declared twice"),
+                        entry.name.span,
+                    )
+                    .with_label(first, "first declared here"),
+                );
+                continue;
+            }
+            self.spans.types[id.idx()] = Some(entry.name.span);
+            let parents: Vec<TypeId> = match &entry.ty {
+                TypeSpec::Implicit => vec![OBJECT_TYPE],
+                TypeSpec::Name(n) => vec![self.add_type(&n.text)],
+                TypeSpec::Either(ns, _) => ns.iter().map(|n| self.add_type(&n.text)).collect(),
+            };
+            let mut parents = parents;
+            parents.sort_unstable();
+            parents.dedup();
+            self.task.types[id.idx()].parents = parents;
+        }
+        // Supertypes that are only mentioned after a `-` descend from `object`.
+        for t in self.task.types.iter_mut().skip(1) {
+            if t.parents.is_empty() {
+                t.parents.push(OBJECT_TYPE);
+            }
+        }
+        self.break_cycles(d);
+        let parents = self.task.types.iter().map(|t| t.parents.clone()).collect();
+        self.hier = Hierarchy::new(parents);
+    }
+
+    /// Reports every cycle of the supertype relation and removes the edge that closes it, so
+    /// that the hierarchy is acyclic afterwards.
+    fn break_cycles(&mut self, d: &ast::Domain) {
+        let n = self.task.types.len();
+        let mut color = vec![0u8; n];
+        for start in 1..n {
+            if color[start] != 0 {
+                continue;
+            }
+            color[start] = 1;
+            let mut stack = vec![(start, 0usize)];
+            while let Some(&(node, i)) = stack.last() {
+                let Some(&p) = self.task.types[node].parents.get(i) else {
+                    color[node] = 2;
+                    stack.pop();
+                    continue;
+                };
+                if let Some(top) = stack.last_mut() {
+                    top.1 += 1;
+                }
+                match color[p.idx()] {
+                    0 => {
+                        color[p.idx()] = 1;
+                        stack.push((p.idx(), 0));
+                    }
+                    1 => {
+                        let from = stack.iter().position(|&(t, _)| t == p.idx()).unwrap_or(0);
+                        let mut path: Vec<&str> = stack[from..]
+                            .iter()
+                            .map(|&(t, _)| self.task.types[t].name.as_str())
+                            .collect();
+                        path.push(self.task.types[p.idx()].name.as_str());
+                        let message =
+                            format!("the type hierarchy has a cycle: {}", path.join(" - "));
+                        let span = stack[from..]
+                            .iter()
+                            .rev()
+                            .find_map(|&(t, _)| self.spans.types[t])
+                            .unwrap_or(d.name.span);
+                        self.push(
+                            Diagnostic::error(codes::TYPE_CYCLE, message, span)
+                                .with_hint("in `a - b`, `b` is the supertype of `a`; a type cannot be its own ancestor"),
+                        );
+                        let ps = &mut self.task.types[node].parents;
+                        ps.retain(|&x| x != p);
+                        if ps.is_empty() {
+                            ps.push(OBJECT_TYPE);
+                        }
+                        if let Some(top) = stack.last_mut() {
+                            top.1 = 0;
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+
+    /// The types a typed-list entry names; unknown ones are reported and replaced by `object`.
+    fn resolve_types(&mut self, spec: &TypeSpec, in_problem: bool) -> Vec<TypeId> {
+        let names: Vec<&ast::Name> = match spec {
+            TypeSpec::Implicit => return vec![OBJECT_TYPE],
+            TypeSpec::Name(n) => vec![n],
+            TypeSpec::Either(ns, _) => ns.iter().collect(),
+        };
+        if let Some(span) = spec.span() {
+            self.require(RequirementKind::Typing, in_problem, span, "a typed list");
+        }
+        let mut out = Vec::new();
+        for n in names {
+            match self.type_ids.get(&n.text) {
+                Some(&t) => out.push(t),
+                None => {
+                    let mut d = Diagnostic::error(
+                        codes::UNKNOWN_TYPE,
+                        format!("unknown type `{}`", n.text),
+                        n.span,
+                    );
+                    if let Some(s) =
+                        did_you_mean(&n.text, self.task.types.iter().map(|t| t.name.as_str()))
+                    {
+                        d = d.with_hint(format!("did you mean `{s}`?"));
+                    } else if self.task.types.len() == 1 {
+                        d = d.with_hint("declare it in the domain's `(:types …)`");
+                    }
+                    self.push(d);
+                }
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        if out.is_empty() {
+            out.push(OBJECT_TYPE);
+        }
+        out
+    }
+
+    // ----- objects -----
+
+    fn declare_object(&mut self, entry: &Typed, is_constant: bool) {
+        let types = self.resolve_types(&entry.ty, !is_constant);
+        let name = &entry.name.text;
+        if let Some(&id) = self.object_ids.get(name) {
+            let first = self.spans.objects[id.idx()];
+            if !is_constant
+                && id.idx() < self.num_constants
+                && self.task.objects[id.idx()].types == types
+            {
+                self.push(
+                    Diagnostic::warning(
+                        codes::OBJECT_REPEATS_CONSTANT,
+                        format!("the object `{name}` repeats a constant of the domain"),
+                        entry.name.span,
+                    )
+                    .with_label(first, "declared as a constant here"),
+                );
+            } else {
+                let what = if is_constant { "constant" } else { "object" };
+                self.push(
+                    Diagnostic::error(
+                        codes::DUPLICATE_OBJECT,
+                        format!("the {what} `{name}` is declared twice"),
+                        entry.name.span,
+                    )
+                    .with_label(first, "first declared here"),
+                );
+            }
+            return;
+        }
+        let id = ObjectId::from_idx(self.task.objects.len());
+        self.task.objects.push(Object {
+            name: name.clone(),
+            types,
+        });
+        self.spans.objects.push(entry.name.span);
+        self.object_ids.insert(name.clone(), id);
+    }
+
+    // ----- domain -----
+
+    fn domain(&mut self, d: &ast::Domain) {
+        self.types(d);
+        for c in &d.constants {
+            self.declare_object(c, true);
+        }
+        self.num_constants = self.task.objects.len();
+        for p in &d.predicates {
+            self.predicate(p);
+        }
+        for a in &d.actions {
+            self.action(a);
+        }
+    }
+
+    /// Reports a repeated name in one variable list (parameters or a quantifier).
+    /// In a predicate declaration the names are mere placeholders, so a repeat is only a
+    /// warning there (the IPC logistics domain declares `(in ?obj ?obj)`).
+    fn check_unique_vars(&mut self, list: &[Typed], what: &str, severity: Severity) {
+        let mut seen: HashMap<&str, Span> = HashMap::new();
+        for v in list {
+            if let Some(first) = seen.get(v.name.text.as_str()) {
+                self.push(
+                    Diagnostic::new(
+                        severity,
+                        codes::DUPLICATE_VARIABLE,
+                        format!("the {what} `{}` is declared twice", v.name.text),
+                        v.name.span,
+                    )
+                    .with_label(*first, "first declared here"),
+                );
+            } else {
+                seen.insert(&v.name.text, v.name.span);
+            }
+        }
+    }
+
+    fn predicate(&mut self, p: &ast::PredicateDecl) {
+        self.check_unique_vars(&p.params, "parameter", Severity::Warning);
+        let params: Vec<Vec<TypeId>> = p
+            .params
+            .iter()
+            .map(|v| self.resolve_types(&v.ty, false))
+            .collect();
+        if let Some(&id) = self.pred_ids.get(&p.name.text) {
+            let first = self.spans.predicates[id.idx()];
+            self.push(
+                Diagnostic::error(
+                    codes::DUPLICATE_PREDICATE,
+                    format!("the predicate `{}` is declared twice", p.name.text),
+                    p.name.span,
+                )
+                .with_label(first, "first declared here"),
+            );
+            return;
+        }
+        let id = PredId::from_idx(self.task.predicates.len());
+        self.task.predicates.push(Predicate {
+            name: p.name.text.clone(),
+            params,
+        });
+        self.spans.predicates.push(p.name.span);
+        self.pred_param_spans
+            .push(p.params.iter().map(|v| v.name.span).collect());
+        self.pred_ids.insert(p.name.text.clone(), id);
+    }
+
+    /// Adds the variables of a list to the scope and makes them visible.
+    fn bind(
+        &mut self,
+        scope: &mut Scope,
+        list: &[Typed],
+        in_problem: bool,
+        what: &str,
+    ) -> Vec<VarId> {
+        self.check_unique_vars(list, what, Severity::Error);
+        list.iter()
+            .map(|v| {
+                let types = self.resolve_types(&v.ty, in_problem);
+                let id = VarId::from_idx(scope.vars.len());
+                scope.vars.push(Var {
+                    name: v.name.text.clone(),
+                    types,
+                });
+                scope.visible.push((v.name.text.clone(), id));
+                id
+            })
+            .collect()
+    }
+
+    fn action(&mut self, a: &ast::ActionDecl) {
+        let mut scope = Scope::default();
+        self.bind(&mut scope, &a.params, false, "parameter");
+        let num_params = scope.vars.len();
+        let precondition = match &a.precondition {
+            Some(g) => self.gd(g, &mut scope, Place::Precondition),
+            None => Formula::True,
+        };
+        let effect = match &a.effect {
+            Some(e) => self.eff(e, &mut scope),
+            None => Effect::And(Vec::new()),
+        };
+        if let Some(&id) = self.action_ids.get(&a.name.text) {
+            let first = self.spans.actions[id.idx()];
+            self.push(
+                Diagnostic::error(
+                    codes::DUPLICATE_ACTION,
+                    format!("the action `{}` is declared twice", a.name.text),
+                    a.name.span,
+                )
+                .with_label(first, "first declared here"),
+            );
+            return;
+        }
+        let id = ActionId::from_idx(self.task.actions.len());
+        self.task.actions.push(Action {
+            name: a.name.text.clone(),
+            vars: scope.vars,
+            num_params,
+            precondition,
+            effect,
+        });
+        self.spans.actions.push(a.name.span);
+        self.action_ids.insert(a.name.text.clone(), id);
+    }
+
+    // ----- formulas -----
+
+    fn gd(&mut self, gd: &ast::Gd, scope: &mut Scope, place: Place) -> Formula {
+        let in_problem = place.in_problem();
+        let at = place.describe();
+        match &gd.kind {
+            GdKind::Atom(a) => self
+                .atom(a, scope, place)
+                .map_or(Formula::False, Formula::Atom),
+            GdKind::Equals(x, y) => {
+                self.require(
+                    RequirementKind::Equality,
+                    in_problem,
+                    gd.span,
+                    &format!("`=` in {at}"),
+                );
+                match (
+                    self.term(x, scope, in_problem),
+                    self.term(y, scope, in_problem),
+                ) {
+                    (Some(x), Some(y)) => Formula::Equals(x, y),
+                    _ => Formula::False,
+                }
+            }
+            GdKind::And(v) if v.is_empty() => Formula::True,
+            GdKind::And(v) => Formula::And(v.iter().map(|g| self.gd(g, scope, place)).collect()),
+            GdKind::Or(v) => {
+                self.require(
+                    RequirementKind::DisjunctivePreconditions,
+                    in_problem,
+                    gd.span,
+                    &format!("`or` in {at}"),
+                );
+                if v.is_empty() {
+                    Formula::False
+                } else {
+                    Formula::Or(v.iter().map(|g| self.gd(g, scope, place)).collect())
+                }
+            }
+            GdKind::Not(g) => {
+                // `(not (= …))` is written by many domains that declare only `:equality`.
+                if !matches!(g.kind, GdKind::Equals(..)) {
+                    self.require(
+                        RequirementKind::NegativePreconditions,
+                        in_problem,
+                        gd.span,
+                        &format!("`not` in {at}"),
+                    );
+                }
+                Formula::Not(Box::new(self.gd(g, scope, place)))
+            }
+            GdKind::Imply(a, b) => {
+                self.require(
+                    RequirementKind::DisjunctivePreconditions,
+                    in_problem,
+                    gd.span,
+                    &format!("`imply` in {at}"),
+                );
+                let a = self.gd(a, scope, place);
+                let b = self.gd(b, scope, place);
+                Formula::Imply(Box::new(a), Box::new(b))
+            }
+            GdKind::Exists(vars, body) | GdKind::Forall(vars, body) => {
+                let exists = matches!(gd.kind, GdKind::Exists(..));
+                let (kind, word) = if exists {
+                    (RequirementKind::ExistentialPreconditions, "exists")
+                } else {
+                    (RequirementKind::UniversalPreconditions, "forall")
+                };
+                self.require(kind, in_problem, gd.span, &format!("`{word}` in {at}"));
+                let mark = scope.visible.len();
+                let ids = self.bind(scope, vars, in_problem, "quantified variable");
+                let body = Box::new(self.gd(body, scope, place));
+                scope.visible.truncate(mark);
+                if exists {
+                    Formula::Exists(ids, body)
+                } else {
+                    Formula::Forall(ids, body)
+                }
+            }
+            GdKind::Error => Formula::False,
+        }
+    }
+
+    fn eff(&mut self, e: &ast::Eff, scope: &mut Scope) -> Effect {
+        match &e.kind {
+            EffKind::And(v) => Effect::And(v.iter().map(|x| self.eff(x, scope)).collect()),
+            EffKind::Add(a) => self
+                .atom(a, scope, Place::Precondition)
+                .map_or(Effect::And(Vec::new()), Effect::Add),
+            EffKind::Delete(a) => self
+                .atom(a, scope, Place::Precondition)
+                .map_or(Effect::And(Vec::new()), Effect::Delete),
+            EffKind::Forall(vars, body) => {
+                self.require(
+                    RequirementKind::ConditionalEffects,
+                    false,
+                    e.span,
+                    "`forall` in an effect",
+                );
+                let mark = scope.visible.len();
+                let ids = self.bind(scope, vars, false, "quantified variable");
+                let body = Box::new(self.eff(body, scope));
+                scope.visible.truncate(mark);
+                Effect::Forall(ids, body)
+            }
+            EffKind::When(cond, body) => {
+                self.require(RequirementKind::ConditionalEffects, false, e.span, "`when`");
+                let cond = self.gd(cond, scope, Place::Condition);
+                Effect::When(cond, Box::new(self.eff(body, scope)))
+            }
+            EffKind::Error => Effect::And(Vec::new()),
+        }
+    }
+
+    /// Resolves a term. In the domain only constants are visible; in the problem every object.
+    fn term(&mut self, t: &ast::Term, scope: &Scope, in_problem: bool) -> Option<Term> {
+        match t {
+            ast::Term::Var(n) => {
+                if let Some(v) = scope.lookup(&n.text) {
+                    return Some(Term::Var(v));
+                }
+                let mut d = Diagnostic::error(
+                    codes::UNKNOWN_VARIABLE,
+                    format!("unknown variable `{}`", n.text),
+                    n.span,
+                );
+                if let Some(s) =
+                    did_you_mean(&n.text, scope.visible.iter().map(|(n, _)| n.as_str()))
+                {
+                    d = d.with_hint(format!("did you mean `{s}`?"));
+                } else if scope.visible.is_empty() {
+                    let hint = if in_problem {
+                        "the goal can only use variables of an enclosing `exists` or `forall`"
+                    } else {
+                        "declare it in `:parameters` or in an enclosing `exists` or `forall`"
+                    };
+                    d = d.with_hint(hint);
+                }
+                self.push(d);
+                None
+            }
+            ast::Term::Name(n) => {
+                let visible = if in_problem {
+                    self.task.objects.len()
+                } else {
+                    self.num_constants
+                };
+                match self.object_ids.get(&n.text) {
+                    Some(&o) if o.idx() < visible => Some(Term::Object(o)),
+                    Some(&o) => {
+                        self.push(
+                            Diagnostic::error(
+                                codes::UNKNOWN_OBJECT,
+                                format!("unknown constant `{}`: it is an object of the problem, not of the domain", n.text),
+                                n.span,
+                            )
+                            .with_label(self.spans.objects[o.idx()], "declared in the problem here")
+                            .with_hint("actions can only name the domain's `(:constants …)`"),
+                        );
+                        None
+                    }
+                    None => {
+                        let what = if in_problem { "object" } else { "constant" };
+                        let mut d = Diagnostic::error(
+                            codes::UNKNOWN_OBJECT,
+                            format!("unknown {what} `{}`", n.text),
+                            n.span,
+                        );
+                        let cands = self.task.objects[..visible].iter().map(|o| o.name.as_str());
+                        if let Some(s) = did_you_mean(&n.text, cands) {
+                            d = d.with_hint(format!("did you mean `{s}`?"));
+                        } else if !in_problem {
+                            d = d.with_hint("a name in an action must be a constant declared in `(:constants …)`; variables start with `?`");
+                        }
+                        self.push(d);
+                        None
+                    }
+                }
+            }
+        }
+    }
+
+    /// Resolves and checks an atom: its predicate, its arity and the types of its arguments.
+    fn atom(&mut self, a: &ast::AtomAst, scope: &Scope, place: Place) -> Option<Atom> {
+        let in_problem = place.in_problem();
+        let args: Vec<Option<Term>> = a
+            .args
+            .iter()
+            .map(|t| self.term(t, scope, in_problem))
+            .collect();
+        let Some(&pred) = self.pred_ids.get(&a.pred.text) else {
+            let mut d = Diagnostic::error(
+                codes::UNKNOWN_PREDICATE,
+                format!("unknown predicate `{}`", a.pred.text),
+                a.pred.span,
+            );
+            if let Some(s) = did_you_mean(
+                &a.pred.text,
+                self.task.predicates.iter().map(|p| p.name.as_str()),
+            ) {
+                d = d.with_hint(format!("did you mean `{s}`?"));
+            } else if self.type_ids.contains_key(&a.pred.text) {
+                d = d.with_hint(format!(
+                    "`{}` is a type; with `:typing`, write `?x - {}` instead",
+                    a.pred.text, a.pred.text
+                ));
+            }
+            self.push(d);
+            return None;
+        };
+        let arity = self.task.predicates[pred.idx()].params.len();
+        if arity != a.args.len() {
+            let s = |n: usize| if n == 1 { "" } else { "s" };
+            self.push(
+                Diagnostic::error(
+                    codes::WRONG_ARITY,
+                    format!(
+                        "the predicate `{}` takes {arity} argument{}, but {} {} given",
+                        a.pred.text,
+                        s(arity),
+                        a.args.len(),
+                        if a.args.len() == 1 { "is" } else { "are" }
+                    ),
+                    a.pred.span,
+                )
+                .with_label(self.spans.predicates[pred.idx()], "declared here"),
+            );
+            return None;
+        }
+        let mut ok = true;
+        let mut out = Vec::with_capacity(args.len());
+        for (i, (arg, ast_arg)) in args.into_iter().zip(&a.args).enumerate() {
+            let Some(arg) = arg else {
+                ok = false;
+                continue;
+            };
+            let want = &self.task.predicates[pred.idx()].params[i];
+            let fits = match arg {
+                Term::Object(o) => self.task.objects[o.idx()]
+                    .types
+                    .iter()
+                    .any(|&t| want.iter().any(|&w| self.hier.is_sub(t, w))),
+                Term::Var(v) => scope.vars[v.idx()]
+                    .types
+                    .iter()
+                    .any(|&t| want.iter().any(|&w| self.hier.overlaps(t, w))),
+            };
+            if !fits {
+                ok = false;
+                let want = self.types_text(want);
+                let (has, never) = match arg {
+                    Term::Object(o) => {
+                        (self.types_text(&self.task.objects[o.idx()].types), "is not")
+                    }
+                    Term::Var(v) => (self.types_text(&scope.vars[v.idx()].types), "can never be"),
+                };
+                let name = &ast_arg.name().text;
+                self.push(
+                    Diagnostic::error(
+                        codes::TYPE_MISMATCH,
+                        format!(
+                            "`{name}` has type {has} and {never} of type {want}, which argument {} of `{}` requires",
+                            i + 1,
+                            a.pred.text
+                        ),
+                        ast_arg.span(),
+                    )
+                    .with_label(self.pred_param_spans[pred.idx()][i], "the parameter is declared here"),
+                );
+            }
+            out.push(arg);
+        }
+        ok.then_some(Atom { pred, args: out })
+    }
+
+    // ----- problem -----
+
+    fn problem(&mut self, d: &ast::Domain, p: &ast::Problem) {
+        match &p.domain {
+            Some(n) if n.text != d.name.text => self.push(
+                Diagnostic::error(
+                    codes::DOMAIN_NAME_MISMATCH,
+                    format!(
+                        "the problem is for domain `{}`, but the domain is `{}`",
+                        n.text, d.name.text
+                    ),
+                    n.span,
+                )
+                .with_label(d.name.span, "the domain is named here"),
+            ),
+            Some(_) => {}
+            None => self.push(Diagnostic::warning(
+                codes::NO_DOMAIN_NAMED,
+                "the problem does not name its domain with `(:domain …)`",
+                p.name.span,
+            )),
+        }
+        for o in &p.objects {
+            self.declare_object(o, false);
+        }
+        let mut seen: HashSet<GroundAtom> = HashSet::new();
+        let empty = Scope::default();
+        for a in &p.init {
+            let mut ground = true;
+            for t in &a.args {
+                if let ast::Term::Var(v) = t {
+                    ground = false;
+                    self.push(Diagnostic::error(
+                        codes::VARIABLE_IN_INIT,
+                        format!(
+                            "the initial state lists facts, so it cannot use the variable `{}`",
+                            v.text
+                        ),
+                        v.span,
+                    ));
+                }
+            }
+            if !ground {
+                continue;
+            }
+            if let Some(atom) = self.atom(a, &empty, Place::Goal) {
+                let args = atom
+                    .args
+                    .iter()
+                    .filter_map(|t| match t {
+                        Term::Object(o) => Some(*o),
+                        Term::Var(_) => None,
+                    })
+                    .collect();
+                let g = GroundAtom {
+                    pred: atom.pred,
+                    args,
+                };
+                if seen.insert(g.clone()) {
+                    self.task.init.push(g);
+                }
+            }
+        }
+        let mut scope = Scope::default();
+        self.task.goal = match &p.goal {
+            Some(g) => self.gd(g, &mut scope, Place::Goal),
+            None => {
+                // A parse with errors may have lost the goal; that is reported already.
+                if !p.has_syntax_errors {
+                    self.push(Diagnostic::error(
+                        codes::MISSING_GOAL,
+                        "the problem has no `(:goal …)`",
+                        p.name.span,
+                    ));
+                }
+                Formula::True
+            }
+        };
+        self.task.goal_vars = scope.vars;
+    }
+}
