@@ -50,7 +50,15 @@ pub fn lower(
 /// Like [`lower`], and also returns where everything was declared.
 pub fn lower_with_spans(domain: &ast::Domain, problem: &ast::Problem) -> Lowered {
     let mut l = Lowerer::new(domain, problem);
-    l.domain(domain);
+    l.domain_declarations(domain);
+    // Problem objects are declared before actions are checked, only so that an action naming
+    // one gets the precise message ("an object of the problem, not a constant").
+    for o in &problem.objects {
+        l.declare_object(o, false);
+    }
+    for a in &domain.actions {
+        l.action(a);
+    }
     l.problem(domain, problem);
     let ok = l.diags.error_count() == 0 && !domain.has_syntax_errors && !problem.has_syntax_errors;
     Lowered {
@@ -448,11 +456,10 @@ impl Lowerer {
                 }
             }
         }
+        // An entry whose types are all unknown keeps no type: that was reported, and the
+        // type checks skip such entries instead of piling up follow-on errors.
         out.sort_unstable();
         out.dedup();
-        if out.is_empty() {
-            out.push(OBJECT_TYPE);
-        }
         out
     }
 
@@ -499,7 +506,7 @@ impl Lowerer {
 
     // ----- domain -----
 
-    fn domain(&mut self, d: &ast::Domain) {
+    fn domain_declarations(&mut self, d: &ast::Domain) {
         self.types(d);
         for c in &d.constants {
             self.declare_object(c, true);
@@ -507,9 +514,6 @@ impl Lowerer {
         self.num_constants = self.task.objects.len();
         for p in &d.predicates {
             self.predicate(p);
-        }
-        for a in &d.actions {
-            self.action(a);
         }
     }
 
@@ -863,6 +867,9 @@ impl Lowerer {
             };
             let want = &self.task.predicates[pred.idx()].params[i];
             let fits = match arg {
+                _ if want.is_empty() => true,
+                Term::Object(o) if self.task.objects[o.idx()].types.is_empty() => true,
+                Term::Var(v) if scope.vars[v.idx()].types.is_empty() => true,
                 Term::Object(o) => self.task.objects[o.idx()]
                     .types
                     .iter()
@@ -921,9 +928,6 @@ impl Lowerer {
                 "the problem does not name its domain with `(:domain …)`",
                 p.name.span,
             )),
-        }
-        for o in &p.objects {
-            self.declare_object(o, false);
         }
         let mut seen: HashSet<GroundAtom> = HashSet::new();
         let empty = Scope::default();

@@ -146,11 +146,15 @@ impl<'a> Parser<'a> {
         t.kind == TokenKind::Name && self.text(t).eq_ignore_ascii_case(word)
     }
 
-    /// True at a keyword or at `(` followed by a keyword: inside a formula or a list this
-    /// means the list was left unclosed and the next part of the enclosing form begins.
+    /// True at an action part keyword (`:effect`, …) or at `(` followed by a keyword: inside
+    /// a formula or a list this means the list was left unclosed and the next part of the
+    /// enclosing form begins. Other keywords are just misplaced and get skipped.
     fn at_recovery_point(&mut self) -> bool {
-        match self.peek().kind {
-            TokenKind::Keyword => true,
+        let t = self.peek();
+        match t.kind {
+            TokenKind::Keyword => ACTION_PARTS
+                .iter()
+                .any(|k| self.text(t).eq_ignore_ascii_case(k)),
             TokenKind::LParen => self.peek2().kind == TokenKind::Keyword,
             _ => false,
         }
@@ -766,8 +770,8 @@ impl<'a> Parser<'a> {
                     }));
                     in_garbage = false;
                 }
-                TokenKind::RParen | TokenKind::Eof | TokenKind::Keyword => break,
-                TokenKind::LParen if self.peek2().kind == TokenKind::Keyword => break,
+                TokenKind::RParen | TokenKind::Eof => break,
+                _ if self.at_recovery_point() => break,
                 _ => {
                     if !in_garbage {
                         self.expected(&format!("{what}, `-` or `)`"), t);
@@ -860,9 +864,8 @@ impl<'a> Parser<'a> {
                         });
                     }
                 }
-                TokenKind::RParen | TokenKind::Eof | TokenKind::Keyword | TokenKind::LParen => {
-                    break;
-                }
+                TokenKind::RParen | TokenKind::Eof | TokenKind::LParen => break,
+                _ if self.at_recovery_point() => break,
                 _ => {
                     if !in_garbage {
                         self.expected("a `(` starting a predicate declaration, or `)`", t);
@@ -1033,9 +1036,8 @@ impl<'a> Parser<'a> {
                         }
                     }
                 }
-                TokenKind::RParen | TokenKind::Eof | TokenKind::Keyword | TokenKind::LParen => {
-                    break;
-                }
+                TokenKind::RParen | TokenKind::Eof | TokenKind::LParen => break,
+                _ if self.at_recovery_point() => break,
                 _ => {
                     if !in_garbage {
                         self.expected("a `(` starting an initial fact, or `)`", t);
@@ -1077,8 +1079,8 @@ impl<'a> Parser<'a> {
                     self.bump();
                     args.push(Term::Var(self.name_of(t)));
                 }
-                TokenKind::RParen | TokenKind::Eof | TokenKind::Keyword => break,
-                TokenKind::LParen if self.peek2().kind == TokenKind::Keyword => break,
+                TokenKind::RParen | TokenKind::Eof => break,
+                _ if self.at_recovery_point() => break,
                 TokenKind::LParen => {
                     self.unsupported(
                         codes::UNSUPPORTED_EXPRESSION,
@@ -1401,6 +1403,9 @@ impl<'a> Parser<'a> {
         }
     }
 }
+
+/// The keywords of an action's body.
+const ACTION_PARTS: &[&str] = &[":parameters", ":precondition", ":effect"];
 
 /// Words that start a formula or effect rather than an atom.
 const CONNECTIVES: &[&str] = &["and", "or", "not", "imply", "exists", "forall", "when"];
