@@ -227,7 +227,7 @@ impl Lowerer {
         type_ids.insert("object".to_string(), OBJECT_TYPE);
         Lowerer {
             diags: Diags::new(),
-            task: LiftedTask::new(domain.name.text.clone(), problem.name.text.clone()),
+            task: LiftedTask::new(domain.name.text.to_string(), problem.name.text.to_string()),
             spans: TaskSpans {
                 types: vec![None],
                 ..Default::default()
@@ -437,7 +437,7 @@ impl Lowerer {
         }
         let mut out = Vec::new();
         for n in names {
-            match self.type_ids.get(&n.text) {
+            match self.type_ids.get(n.text.as_str()) {
                 Some(&t) => out.push(t),
                 None => {
                     let mut d = Diagnostic::error(
@@ -467,7 +467,7 @@ impl Lowerer {
 
     fn declare_object(&mut self, entry: &Typed, is_constant: bool) {
         let types = self.resolve_types(&entry.ty, !is_constant);
-        let name = &entry.name.text;
+        let name = entry.name.text.as_str();
         if let Some(&id) = self.object_ids.get(name) {
             let first = self.spans.objects[id.idx()];
             if !is_constant
@@ -497,11 +497,11 @@ impl Lowerer {
         }
         let id = ObjectId::from_idx(self.task.objects.len());
         self.task.objects.push(Object {
-            name: name.clone(),
+            name: name.to_string(),
             types,
         });
         self.spans.objects.push(entry.name.span);
-        self.object_ids.insert(name.clone(), id);
+        self.object_ids.insert(name.to_string(), id);
     }
 
     // ----- domain -----
@@ -546,7 +546,7 @@ impl Lowerer {
             .iter()
             .map(|v| self.resolve_types(&v.ty, false))
             .collect();
-        if let Some(&id) = self.pred_ids.get(&p.name.text) {
+        if let Some(&id) = self.pred_ids.get(p.name.text.as_str()) {
             let first = self.spans.predicates[id.idx()];
             self.push(
                 Diagnostic::error(
@@ -560,13 +560,13 @@ impl Lowerer {
         }
         let id = PredId::from_idx(self.task.predicates.len());
         self.task.predicates.push(Predicate {
-            name: p.name.text.clone(),
+            name: p.name.text.to_string(),
             params,
         });
         self.spans.predicates.push(p.name.span);
         self.pred_param_spans
             .push(p.params.iter().map(|v| v.name.span).collect());
-        self.pred_ids.insert(p.name.text.clone(), id);
+        self.pred_ids.insert(p.name.text.to_string(), id);
     }
 
     /// Adds the variables of a list to the scope and makes them visible.
@@ -583,10 +583,10 @@ impl Lowerer {
                 let types = self.resolve_types(&v.ty, in_problem);
                 let id = VarId::from_idx(scope.vars.len());
                 scope.vars.push(Var {
-                    name: v.name.text.clone(),
+                    name: v.name.text.to_string(),
                     types,
                 });
-                scope.visible.push((v.name.text.clone(), id));
+                scope.visible.push((v.name.text.to_string(), id));
                 id
             })
             .collect()
@@ -604,7 +604,7 @@ impl Lowerer {
             Some(e) => self.eff(e, &mut scope),
             None => Effect::And(Vec::new()),
         };
-        if let Some(&id) = self.action_ids.get(&a.name.text) {
+        if let Some(&id) = self.action_ids.get(a.name.text.as_str()) {
             let first = self.spans.actions[id.idx()];
             self.push(
                 Diagnostic::error(
@@ -618,14 +618,14 @@ impl Lowerer {
         }
         let id = ActionId::from_idx(self.task.actions.len());
         self.task.actions.push(Action {
-            name: a.name.text.clone(),
+            name: a.name.text.to_string(),
             vars: scope.vars,
             num_params,
             precondition,
             effect,
         });
         self.spans.actions.push(a.name.span);
-        self.action_ids.insert(a.name.text.clone(), id);
+        self.action_ids.insert(a.name.text.to_string(), id);
     }
 
     // ----- formulas -----
@@ -776,7 +776,7 @@ impl Lowerer {
                 } else {
                     self.num_constants
                 };
-                match self.object_ids.get(&n.text) {
+                match self.object_ids.get(n.text.as_str()) {
                     Some(&o) if o.idx() < visible => Some(Term::Object(o)),
                     Some(&o) => {
                         self.push(
@@ -819,7 +819,7 @@ impl Lowerer {
             .iter()
             .map(|t| self.term(t, scope, in_problem))
             .collect();
-        let Some(&pred) = self.pred_ids.get(&a.pred.text) else {
+        let Some(&pred) = self.pred_ids.get(a.pred.text.as_str()) else {
             let mut d = Diagnostic::error(
                 codes::UNKNOWN_PREDICATE,
                 format!("unknown predicate `{}`", a.pred.text),
@@ -830,7 +830,7 @@ impl Lowerer {
                 self.task.predicates.iter().map(|p| p.name.as_str()),
             ) {
                 d = d.with_hint(format!("did you mean `{s}`?"));
-            } else if self.type_ids.contains_key(&a.pred.text) {
+            } else if self.type_ids.contains_key(a.pred.text.as_str()) {
                 d = d.with_hint(format!(
                     "`{}` is a type; with `:typing`, write `?x - {}` instead",
                     a.pred.text, a.pred.text
@@ -929,7 +929,6 @@ impl Lowerer {
                 p.name.span,
             )),
         }
-        let mut seen: HashSet<GroundAtom> = HashSet::new();
         let empty = Scope::default();
         for a in &p.init {
             let mut ground = true;
@@ -958,15 +957,13 @@ impl Lowerer {
                         Term::Var(_) => None,
                     })
                     .collect();
-                let g = GroundAtom {
+                self.task.init.push(GroundAtom {
                     pred: atom.pred,
                     args,
-                };
-                if seen.insert(g.clone()) {
-                    self.task.init.push(g);
-                }
+                });
             }
         }
+        dedup_keep_first(&mut self.task.init);
         let mut scope = Scope::default();
         self.task.goal = match &p.goal {
             Some(g) => self.gd(g, &mut scope, Place::Goal),
@@ -984,4 +981,22 @@ impl Lowerer {
         };
         self.task.goal_vars = scope.vars;
     }
+}
+
+/// Removes repeated facts, keeping the first occurrence of each in place. Sorting positions
+/// instead of hashing copies keeps the extra memory at four bytes per fact.
+fn dedup_keep_first(facts: &mut Vec<GroundAtom>) {
+    let mut order: Vec<u32> = (0..facts.len() as u32).collect();
+    order.sort_by(|&a, &b| facts[a as usize].cmp(&facts[b as usize]).then(a.cmp(&b)));
+    let mut keep = vec![true; facts.len()];
+    for w in order.windows(2) {
+        if facts[w[0] as usize] == facts[w[1] as usize] {
+            keep[w[1] as usize] = false;
+        }
+    }
+    let mut i = 0;
+    facts.retain(|_| {
+        i += 1;
+        keep[i - 1]
+    });
 }

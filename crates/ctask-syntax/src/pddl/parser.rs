@@ -7,7 +7,7 @@
 //! [`MAX_DEPTH`] parentheses: deeper groups are skipped by a loop that counts parentheses,
 //! so neither parsing nor dropping the tree can overflow the stack.
 
-use std::collections::VecDeque;
+use std::collections::{HashMap, VecDeque};
 use std::ops::Range;
 
 use super::ast::*;
@@ -66,6 +66,9 @@ struct Parser<'a> {
     open: Vec<Span>,
     prev_end: usize,
     eof_reported: bool,
+    /// Every distinct name seen so far, so that repeated names share one allocation.
+    symbols: HashMap<String, Sym>,
+    scratch: String,
     /// Where the last "expected …" error was reported, so that recovery in enclosing
     /// constructs does not report the same token again.
     last_error_at: Option<u32>,
@@ -90,6 +93,8 @@ impl<'a> Parser<'a> {
             prev_end: range.start.min(text.len()),
             eof_reported: false,
             last_error_at: None,
+            symbols: HashMap::new(),
+            scratch: String::new(),
         }
     }
 
@@ -133,11 +138,21 @@ impl<'a> Parser<'a> {
         self.text(t).to_ascii_lowercase()
     }
 
-    fn name_of(&self, t: Token) -> Name {
-        Name {
-            text: self.lower(t),
-            span: t.span,
-        }
+    /// The lower-cased, interned name of a token.
+    fn name_of(&mut self, t: Token) -> Name {
+        let raw = self.lexer.slice(t.span);
+        self.scratch.clear();
+        self.scratch
+            .extend(raw.chars().map(|c| c.to_ascii_lowercase()));
+        let text = match self.symbols.get(self.scratch.as_str()) {
+            Some(s) => s.clone(),
+            None => {
+                let s = Sym::new(&self.scratch);
+                self.symbols.insert(self.scratch.clone(), s.clone());
+                s
+            }
+        };
+        Name { text, span: t.span }
     }
 
     /// True when the token after the next is the name `word`.
@@ -404,7 +419,7 @@ impl<'a> Parser<'a> {
         let name = self
             .expect_name(&format!("the {kind} name"))
             .unwrap_or(Name {
-                text: String::new(),
+                text: Sym::new(""),
                 span: kw.span,
             });
         self.close(Some("`)` after the name"), false);
@@ -956,7 +971,7 @@ impl<'a> Parser<'a> {
             }
         }
         let name = name.unwrap_or(Name {
-            text: String::new(),
+            text: Sym::new(""),
             span: kw.span,
         });
         Some(ActionDecl {
@@ -1527,10 +1542,10 @@ mod tests {
             .iter()
             .map(|t| {
                 let parent = match &t.ty {
-                    TypeSpec::Name(n) => Some(n.text.clone()),
+                    TypeSpec::Name(n) => Some(n.text.to_string()),
                     _ => None,
                 };
-                (t.name.text.clone(), parent)
+                (t.name.text.to_string(), parent)
             })
             .collect();
         assert_eq!(
