@@ -148,5 +148,7 @@ pub fn parse_plan(
             steps.push(PlanStep { action, args: objs });
         }
     }
+    // Lexer and step diagnostics were collected separately; present them in text order.
+    diags.sort_by_key(|d| d.span.start);
     (ok.then_some(steps), diags)
 }
