@@ -1,1 +1,58 @@
-fn main() {}
+//! The `ctask` command-line tool.
+
+mod plan;
+mod render;
+
+use clap::{Parser, Subcommand};
+use std::io::IsTerminal;
+use std::process::ExitCode;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "ctask",
+    version,
+    about = "Hierarchical configuration-space task planning"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Solve a PDDL domain and problem with the embedded classical planner.
+    Plan(plan::PlanArgs),
+}
+
+/// Output format of commands that report to tools as well as people.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Format {
+    #[default]
+    Text,
+    Json,
+}
+
+/// Whether to colour output written to standard error.
+pub fn stderr_color() -> bool {
+    std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none()
+}
+
+fn main() -> ExitCode {
+    let args: Vec<std::ffi::OsString> = std::env::args_os().collect();
+    let cli = match Cli::try_parse_from(&args) {
+        Ok(c) => c,
+        Err(e) => {
+            let code = match e.kind() {
+                clap::error::ErrorKind::DisplayHelp | clap::error::ErrorKind::DisplayVersion => 0,
+                // `ctask plan` reserves 2 for "proved unsolvable": a usage error is an input error.
+                _ if args.get(1).is_some_and(|a| a == "plan") => 1,
+                _ => 2,
+            };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match cli.command {
+        Command::Plan(a) => plan::run(a),
+    }
+}

@@ -1,0 +1,268 @@
+//! `ctask plan` end to end: the real binary, real files, exit codes and output formats.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn ctask() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_ctask"))
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn example() -> (PathBuf, PathBuf) {
+    let d = root().join("examples/pddl");
+    (
+        d.join("tabletop-domain.pddl"),
+        d.join("tabletop-problem.pddl"),
+    )
+}
+
+fn tmp(name: &str, text: &[u8]) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("ctask-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let p = dir.join(name);
+    std::fs::write(&p, text).expect("write temp file");
+    p
+}
+
+fn code(o: &Output) -> i32 {
+    o.status.code().expect("exited normally")
+}
+
+#[test]
+fn solves_the_shipped_example_and_prints_an_ipc_plan() {
+    let (d, p) = example();
+    let out = ctask().arg("plan").arg(&d).arg(&p).output().expect("runs");
+    assert_eq!(
+        code(&out),
+        0,
+        "stderr: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8(out.stdout).expect("utf-8");
+    let lines: Vec<&str> = stdout.lines().collect();
+    let last = lines.last().expect("output");
+    assert!(
+        last.starts_with("; cost = ") && last.ends_with(" (unit cost)"),
+        "{last}"
+    );
+    let n: usize = last["; cost = ".len()..last.len() - " (unit cost)".len()]
+        .parse()
+        .expect("cost");
+    assert_eq!(n, lines.len() - 1);
+    assert!(
+        lines[..n]
+            .iter()
+            .all(|l| l.starts_with('(') && l.ends_with(')'))
+    );
+    let stderr = String::from_utf8(out.stderr).expect("utf-8");
+    for word in [
+        "facts",
+        "operators",
+        "expanded",
+        "evaluated",
+        "ground",
+        "search",
+    ] {
+        assert!(stderr.contains(word), "statistics name {word}: {stderr}");
+    }
+}
+
+#[test]
+fn plan_file_round_trips_through_validate() {
+    let (d, p) = example();
+    let plan = std::env::temp_dir().join(format!("ctask-plan-{}.txt", std::process::id()));
+    let out = ctask()
+        .arg("plan")
+        .arg(&d)
+        .arg(&p)
+        .arg("--plan-file")
+        .arg(&plan)
+        .output()
+        .expect("runs");
+    assert_eq!(code(&out), 0);
+    let out = ctask()
+        .arg("plan")
+        .arg(&d)
+        .arg(&p)
+        .arg("--validate")
+        .arg(&plan)
+        .output()
+        .expect("runs");
+    assert_eq!(code(&out), 0, "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("plan valid"));
+    // Placing the tray without picking it up: the message names the step, the failing
+    // precondition, and points at the step's line in the plan file.
+    let bad = tmp(
+        "broken.plan",
+        b"; comment\n(drive counter shelf)\n(PLACE tray1 shelf)\n",
+    );
+    let out = ctask()
+        .arg("plan")
+        .arg(&d)
+        .arg(&p)
+        .arg("--validate")
+        .arg(&bad)
+        .output()
+        .expect("runs");
+    assert_eq!(code(&out), 1);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("step 2 is not applicable: (holding tray1) does not hold"),
+        "{err}"
+    );
+    assert!(err.contains("broken.plan:3:1"), "{err}");
+    // An empty plan does not reach the goal.
+    let empty = tmp("empty.plan", b"; nothing\n");
+    let out = ctask()
+        .arg("plan")
+        .arg(&d)
+        .arg(&p)
+        .arg("--validate")
+        .arg(&empty)
+        .output()
+        .expect("runs");
+    assert_eq!(code(&out), 1);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("goal does not hold"));
+}
+
+#[test]
+fn json_output_has_status_plan_and_statistics() {
+    let (d, p) = example();
+    let out = ctask()
+        .arg("plan")
+        .arg(&d)
+        .arg(&p)
+        .args([
+            "--format",
+            "json",
+            "--search",
+            "astar",
+            "--heuristic",
+            "max",
+        ])
+        .output()
+        .expect("runs");
+    assert_eq!(code(&out), 0);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    assert_eq!(v["status"], "solved");
+    let plan = v["plan"].as_array().expect("plan array");
+    assert_eq!(v["cost"].as_u64(), Some(plan.len() as u64));
+    for k in [
+        "facts",
+        "operators",
+        "expanded",
+        "evaluated",
+        "generated",
+        "ground_time_s",
+        "search_time_s",
+        "total_time_s",
+    ] {
+        assert!(v["stats"][k].is_number(), "stats.{k}");
+    }
+}
+
+#[test]
+fn exit_codes_distinguish_unsolvable_budget_and_input_errors() {
+    let (d, _) = example();
+    // The tray cannot be on two tables at once: unsolvable, proved by exhausting the space.
+    let unsolvable = tmp(
+        "unsolvable.pddl",
+        b"(define (problem two-places) (:domain tabletop)
+           (:objects a b - table t - tray)
+           (:init (robot-at a) (hand-empty) (on t a))
+           (:goal (and (on t a) (on t b))))",
+    );
+    let out = ctask()
+        .arg("plan")
+        .arg(&d)
+        .arg(&unsolvable)
+        .output()
+        .expect("runs");
+    assert_eq!(code(&out), 2, "{}", String::from_utf8_lossy(&out.stderr));
+    // One expansion is not enough for the example.
+    let (_, p) = example();
+    let out = ctask()
+        .arg("plan")
+        .arg(&d)
+        .arg(&p)
+        .args(["--max-expansions", "1"])
+        .output()
+        .expect("runs");
+    assert_eq!(code(&out), 3);
+    let out = ctask()
+        .arg("plan")
+        .arg(&d)
+        .arg(&p)
+        .args(["--timeout", "0"])
+        .output()
+        .expect("runs");
+    assert_eq!(code(&out), 3);
+    // Input errors: a missing file, a broken problem, a bad flag.
+    let out = ctask()
+        .arg("plan")
+        .arg(&d)
+        .arg("/nonexistent/problem.pddl")
+        .output()
+        .expect("runs");
+    assert_eq!(code(&out), 1);
+    let broken = tmp("broken.pddl", b"(define (problem p) (:domain tabletop) (:objects a - table) (:init (robot-at a)) (:goal (robot-at nowhere)))");
+    let out = ctask()
+        .arg("plan")
+        .arg(&d)
+        .arg(&broken)
+        .output()
+        .expect("runs");
+    assert_eq!(code(&out), 1);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("nowhere"));
+    let out = ctask()
+        .arg("plan")
+        .arg(&d)
+        .arg(&p)
+        .args(["--search", "nonsense"])
+        .output()
+        .expect("runs");
+    assert_eq!(code(&out), 1);
+}
+
+#[test]
+fn hostile_inputs_end_in_diagnostics_with_exit_1() {
+    let (d, _) = example();
+    let nested = format!(
+        "(define (problem p) (:domain tabletop) (:goal {}{}))",
+        "(".repeat(100_000),
+        ")".repeat(100_000)
+    );
+    let mut binary = vec![0u8; 4096];
+    for (i, b) in binary.iter_mut().enumerate() {
+        *b = (i * 7919 % 251) as u8;
+    }
+    let cases: Vec<(&str, Vec<u8>)> = vec![
+        ("nested.pddl", nested.into_bytes()),
+        ("binary.pddl", binary),
+        ("truncated.pddl", b"(define (problem p) (:domain tabletop) (:objects a b".to_vec()),
+        ("latin1.pddl", b"(define (problem caf\xe9) (:domain tabletop))".to_vec()),
+        ("fluents.pddl", b"(define (problem p) (:domain tabletop) (:requirements :fluents) (:init) (:goal (and)))".to_vec()),
+    ];
+    for (name, bytes) in cases {
+        let f = tmp(name, &bytes);
+        let out = ctask().arg("plan").arg(&d).arg(&f).output().expect("runs");
+        assert_eq!(
+            code(&out),
+            1,
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("Error") || err.contains("error"),
+            "{name} gives a diagnostic: {err}"
+        );
+        assert!(
+            err.contains(name),
+            "{name}: the diagnostic names the file: {err}"
+        );
+    }
+}
