@@ -34,7 +34,8 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT_OUT = REPO / "bench" / "out" / "generated"
-DEFAULT_SHARED = Path("/work/shared/benchmarks/pddl")
+# ../shared beside the checkout, wherever the checkout is.
+DEFAULT_SHARED = Path(__file__).resolve().parents[3] / "shared" / "benchmarks" / "pddl"
 
 # Default suite: the first size of each list is the headline instance.
 DEFAULT_SIZES = {

@@ -41,7 +41,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
-SHARED = Path("/work/shared/benchmarks/pddl")
+# ../shared beside the checkout, wherever the checkout is.
+SHARED = Path(__file__).resolve().parents[3] / "shared" / "benchmarks" / "pddl"
 DEFAULT_CTASK = REPO / "target" / "release" / "ctask"
 DEFAULT_OUT = REPO / "bench" / "out" / "pddl.tsv"
 DEFAULT_GENERATED = REPO / "bench" / "out" / "generated"

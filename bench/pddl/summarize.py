@@ -37,7 +37,8 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT_TSV = REPO / "bench" / "out" / "pddl.tsv"
-DEFAULT_PEERS = Path("/work/shared/benchmarks/peers/classical.tsv")
+# ../shared beside the checkout, wherever the checkout is.
+DEFAULT_PEERS = Path(__file__).resolve().parents[3] / "shared" / "benchmarks" / "peers" / "classical.tsv"
 FD = "fd-lazy-ff"
 PEER_PYPERPLAN = "pyperplan-gbf-hff"
 INF = math.inf
