@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Run `ctask plan` and pyperplan side by side over the PDDL benchmarks.
 
-For every problem of the shared IPC set (/work/shared/benchmarks/pddl/<domain>/)
+For every problem of the shared IPC set (../shared/benchmarks/pddl/<domain>/)
 and, with --include-generated, of the generated large instances (gen.py), each
 selected planner is run once, sequentially, under a wall-clock limit. The
 child runs in its own session/process group, which is SIGKILLed at the limit.
