@@ -266,3 +266,16 @@ fn hostile_inputs_end_in_diagnostics_with_exit_1() {
         );
     }
 }
+
+#[test]
+fn a_100_mb_file_is_refused_with_a_diagnostic() {
+    let (d, _) = example();
+    let mut big = b"(define (problem p) (:domain tabletop) (:objects ".to_vec();
+    big.resize(100 << 20, b'a');
+    let f = tmp("huge.pddl", &big);
+    let out = ctask().arg("plan").arg(&d).arg(&f).output().expect("runs");
+    std::fs::remove_file(&f).ok();
+    assert_eq!(code(&out), 1);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("E0002") && err.contains("too large") && err.contains("huge.pddl"), "{err}");
+}
