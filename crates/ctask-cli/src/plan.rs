@@ -117,6 +117,8 @@ pub fn run(args: PlanArgs) -> ExitCode {
     let (task, diags) =
         ctask_check::pddl::load_task(&mut rep.sources, (&dpath, &domain), (&ppath, &problem));
     rep.diags = diags;
+    // Checks run in passes; the reader wants the findings in source order.
+    rep.diags.sort_by_key(|d| (d.span.file, d.span.start));
     let Some(task) = task.filter(|_| !has_errors(&rep.diags)) else {
         return rep.input_error();
     };
