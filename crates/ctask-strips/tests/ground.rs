@@ -104,3 +104,80 @@ fn grounding_limits_are_honoured() {
     };
     assert_eq!(ground(&t, &past).err(), Some(GroundError::Timeout));
 }
+
+/// A task built to blow up grounding: `n` objects, an action with `params` unconstrained
+/// parameters, and an effect under `forall` over `fvars` variables.
+fn explosive(n: usize, params: usize, fvars: usize) -> LiftedTask {
+    let mut b = B::new();
+    let p = b.pred("p", &[OBJECT_TYPE]);
+    let q = b.pred("q", &vec![OBJECT_TYPE; fvars.max(1)]);
+    for i in 0..n {
+        b.obj(&format!("o{i}"), OBJECT_TYPE);
+    }
+    let vars = vec![OBJECT_TYPE; params + fvars];
+    let fv: Vec<VarId> = (params..params + fvars).map(|i| VarId(i as u32)).collect();
+    let args: Vec<Term> = fv.iter().map(|v| Term::Var(*v)).collect();
+    let eff = if fvars == 0 {
+        add(p, &[v(0)])
+    } else {
+        Effect::Forall(fv, Box::new(add(q, &args)))
+    };
+    b.action("boom", &vars, params, Formula::True, eff);
+    b.t.goal = at(p, &[o(ObjectId(0))]);
+    b.t
+}
+
+#[test]
+fn unconstrained_parameters_hit_the_operator_limit_not_memory() {
+    // 50^8 bindings: stopped at the operator cap without building them all.
+    let t = explosive(50, 8, 0);
+    let config = GroundConfig {
+        max_ops: 100_000,
+        ..GroundConfig::default()
+    };
+    assert!(matches!(ground(&t, &config), Err(GroundError::TooLarge(_))));
+}
+
+#[test]
+fn universal_effects_and_quantified_goals_hit_the_work_limit() {
+    // One operator whose forall effect ranges over 100^5 tuples.
+    let t = explosive(100, 1, 5);
+    let config = GroundConfig {
+        max_work: 1_000_000,
+        ..GroundConfig::default()
+    };
+    match ground(&t, &config) {
+        Err(GroundError::TooLarge(msg)) => assert!(msg.contains("grounding limit"), "{msg}"),
+        other => panic!("expected TooLarge, got {:?}", other.map(|(_, s)| s)),
+    }
+    // A goal quantified over 60^5 tuples.
+    let mut t = explosive(60, 1, 0);
+    let vars: Vec<VarId> = (0..5).map(VarId).collect();
+    t.goal_vars = vec![
+        Var {
+            name: "?x".into(),
+            types: vec![OBJECT_TYPE]
+        };
+        5
+    ];
+    let p = t.predicate_named("p").expect("p");
+    t.goal = Formula::Forall(
+        vars,
+        Box::new(Formula::Or(vec![at(p, &[v(0)]), at(p, &[v(4)])])),
+    );
+    assert!(matches!(ground(&t, &config), Err(GroundError::TooLarge(_))));
+    // The same limits are generous for real tasks.
+    assert!(ground(&gripper(10), &config).is_ok());
+}
+
+#[test]
+fn a_deadline_stops_an_explosive_grounding() {
+    let t = explosive(100, 1, 5);
+    let deadline = std::time::Instant::now() + std::time::Duration::from_millis(50);
+    let config = GroundConfig {
+        max_work: u64::MAX,
+        deadline: Some(deadline),
+        ..GroundConfig::default()
+    };
+    assert_eq!(ground(&t, &config).err(), Some(GroundError::Timeout));
+}

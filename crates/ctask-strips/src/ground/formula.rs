@@ -26,6 +26,8 @@ pub struct Conj {
 #[derive(Debug)]
 pub struct Ctx<'a> {
     pub is_static: &'a [bool],
+    /// Every quantifier step is counted here; expansion stops once it says so.
+    pub work: &'a super::work::Work,
     /// For every variable of the current table, the objects it ranges over.
     pub domains: &'a [Vec<ObjectId>],
 }
@@ -173,6 +175,11 @@ fn quantify(
     };
     let saved = b[v.idx()];
     for &o in &ctx.domains[v.idx()] {
+        if !ctx.work.tick() {
+            // The caller reports the overflow; the value returned no longer matters.
+            b[v.idx()] = saved;
+            return true;
+        }
         b[v.idx()] = Some(o);
         if quantify(ctx, atoms, rest, g, b, neg, conj, parts, args) {
             b[v.idx()] = saved;

@@ -11,6 +11,7 @@ pub mod build;
 pub mod formula;
 pub mod normalize;
 pub mod reachability;
+pub mod work;
 
 use crate::lifted::{Effect, GroundAtom, LiftedTask, ObjectId, PredId};
 use crate::state::StateBitsMut;
@@ -38,6 +39,9 @@ pub struct GroundConfig {
     pub reachability: Reachability,
     /// Grounding gives up beyond this many operators (or atoms, for `AllFluents`).
     pub max_ops: usize,
+    /// Grounding gives up after this many elementary steps (join candidates, bindings,
+    /// quantifier and universal-effect expansions), whatever the operator count.
+    pub max_work: u64,
     pub deadline: Option<Instant>,
 }
 
@@ -45,7 +49,8 @@ impl Default for GroundConfig {
     fn default() -> Self {
         GroundConfig {
             reachability: Reachability::FromInit,
-            max_ops: 20_000_000,
+            max_ops: 4_000_000,
+            max_work: 1_000_000_000,
             deadline: None,
         }
     }
@@ -179,8 +184,9 @@ pub fn ground(
         max_ops: config.max_ops,
         deadline: config.deadline,
     };
+    let work = work::Work::new(config.max_work, config.deadline);
     let mut reached = reachability::reach(
-        task, &schemas, &effects, &is_static, &domains, atoms, &initial, &limits,
+        task, &schemas, &effects, &is_static, &domains, atoms, &initial, &limits, &work,
     )?;
     stats.reached_atoms = reached.reached.iter().filter(|r| **r).count();
     stats.proto_ops = reached.ops.len();
@@ -195,10 +201,12 @@ pub fn ground(
         .collect();
     let ctx = Ctx {
         is_static: &is_static,
+        work: &work,
         domains: &goal_domains,
     };
     let mut b = vec![None; task.goal_vars.len()];
     let goal_formula = instantiate(&ctx, &mut reached.atoms, &task.goal, &mut b, false);
+    work.check("instantiating the goal")?;
     reached.reached.resize(reached.atoms.len(), false);
     let names: Vec<String> = task.actions.iter().map(|a| a.name.clone()).collect();
     // In `FromInit` mode the relaxed pruning starts from the problem's fluent init atoms;

@@ -100,6 +100,7 @@ struct Fixpoint<'a> {
     index: Index,
     ops: Vec<ProtoOp>,
     limits: &'a Limits,
+    work: &'a super::work::Work,
 }
 
 /// Runs the fixpoint from the atoms in `initial` (already interned and marked in init).
@@ -112,6 +113,7 @@ pub fn reach(
     atoms: AtomTable,
     initial: &[u32],
     limits: &Limits,
+    work: &super::work::Work,
 ) -> Result<Reached, GroundError> {
     let nobj = task.objects.len();
     let plans: Vec<Plan<'_>> = schemas
@@ -154,6 +156,7 @@ pub fn reach(
         },
         ops: Vec::new(),
         limits,
+        work,
     };
     for &id in initial {
         fp.index.reach(&fp.atoms, id);
@@ -165,6 +168,7 @@ pub fn reach(
             found.clear();
             let mut b = vec![None; task.actions[p.schema.action].vars.len()];
             fp.finish(p, &mut b, &mut found);
+            work.check("enumerating parameter bindings")?;
             fp.process(si, p, &found)?;
         }
     }
@@ -191,6 +195,7 @@ pub fn reach(
                     .collect();
                 fp.join(p, delta, &ranges, &mut done, &mut b, &mut found);
             }
+            work.check("joining preconditions")?;
             fp.process(si, p, &found)?;
         }
         old_end = cur_end;
@@ -243,6 +248,9 @@ impl Fixpoint<'_> {
         done[next] = true;
         let mut newly = Vec::with_capacity(atom.args.len());
         'cand: for &id in &list[start..end] {
+            if !self.work.tick() {
+                break;
+            }
             let fact = &self.atoms.atoms[id as usize];
             newly.clear();
             for (t, &o) in atom.args.iter().zip(&fact.args) {
@@ -322,6 +330,9 @@ impl Fixpoint<'_> {
     ) {
         if let Some((&v, rest)) = free.split_first() {
             for &o in &self.domains[p.schema.action][v] {
+                if !self.work.tick() {
+                    break;
+                }
                 b[v] = Some(o);
                 self.enumerate(p, rest, b, found);
             }
@@ -334,6 +345,10 @@ impl Fixpoint<'_> {
                 Lit::Neq(x, y) if resolve(*x, b) == resolve(*y, b) => return,
                 _ => {}
             }
+        }
+        if found.len() + self.ops.len() >= self.limits.max_ops {
+            self.work.overflow();
+            return;
         }
         found.push(
             p.schema
@@ -356,6 +371,7 @@ impl Fixpoint<'_> {
         let ctx_domains = &all_domains[p.schema.action];
         let ctx = Ctx {
             is_static: self.is_static,
+            work: self.work,
             domains: ctx_domains,
         };
         let mut args = Vec::new();
@@ -438,6 +454,8 @@ impl Fixpoint<'_> {
                     self.index.reach(&self.atoms, e.atom);
                 }
             }
+            // An expansion cut short by the work limit must not become an operator.
+            self.work.check("instantiating operators")?;
             self.ops.push(op);
         }
         Ok(())
@@ -454,6 +472,9 @@ impl Fixpoint<'_> {
         if let Some(v) = e.fvars.get(k) {
             let saved = b[v.idx()];
             for &o in &ctx.domains[v.idx()] {
+                if !ctx.work.tick() {
+                    break;
+                }
                 b[v.idx()] = Some(o);
                 self.ground_effect(ctx, e, k + 1, b, out);
             }
