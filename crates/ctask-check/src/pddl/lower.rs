@@ -1,7 +1,7 @@
 //! Lowering a PDDL domain and problem to a [`LiftedTask`]: resolves names, checks arities,
 //! types and requirements, and builds the index-based model the planner takes.
 
-use std::collections::{HashMap, HashSet};
+use ctask_syntax::pddl::hash::{FastMap as HashMap, FastSet as HashSet};
 
 use ctask_strips::{
     Action, ActionId, Atom, Effect, Formula, GroundAtom, LiftedTask, OBJECT_TYPE, Object, ObjectId,
@@ -70,7 +70,7 @@ pub fn lower_with_spans(domain: &ast::Domain, problem: &ast::Problem) -> Lowered
 
 /// The requirements in force: the declared ones with abbreviations expanded.
 fn requirement_set(lists: &[Option<&Vec<ast::Requirement>>]) -> HashSet<RequirementKind> {
-    let mut set = HashSet::new();
+    let mut set = HashSet::default();
     let mut any_section = false;
     for list in lists.iter().flatten() {
         any_section = true;
@@ -137,7 +137,7 @@ impl Hierarchy {
             let (ia, ib) = (iv[a.idx()], iv[b.idx()]);
             return ib.0 <= ia.0 && ia.1 <= ib.1;
         }
-        let mut seen = HashSet::new();
+        let mut seen = HashSet::default();
         let mut stack = vec![a];
         while let Some(t) = stack.pop() {
             if t == b {
@@ -223,7 +223,7 @@ impl Lowerer {
         let domain_reqs = requirement_set(&[domain.requirements.as_ref()]);
         let problem_reqs =
             requirement_set(&[domain.requirements.as_ref(), problem.requirements.as_ref()]);
-        let mut type_ids = HashMap::new();
+        let mut type_ids = HashMap::default();
         type_ids.insert("object".to_string(), OBJECT_TYPE);
         Lowerer {
             diags: Diags::new(),
@@ -233,15 +233,15 @@ impl Lowerer {
                 ..Default::default()
             },
             type_ids,
-            object_ids: HashMap::new(),
+            object_ids: HashMap::default(),
             num_constants: 0,
-            pred_ids: HashMap::new(),
+            pred_ids: HashMap::default(),
             pred_param_spans: Vec::new(),
-            action_ids: HashMap::new(),
+            action_ids: HashMap::default(),
             hier: Hierarchy::default(),
             domain_reqs,
             problem_reqs,
-            warned: HashSet::new(),
+            warned: HashSet::default(),
         }
     }
 
@@ -521,7 +521,7 @@ impl Lowerer {
     /// In a predicate declaration the names are mere placeholders, so a repeat is only a
     /// warning there (the IPC logistics domain declares `(in ?obj ?obj)`).
     fn check_unique_vars(&mut self, list: &[Typed], what: &str, severity: Severity) {
-        let mut seen: HashMap<&str, Span> = HashMap::new();
+        let mut seen: HashMap<&str, Span> = HashMap::default();
         for v in list {
             if let Some(first) = seen.get(v.name.text.as_str()) {
                 self.push(
@@ -983,16 +983,16 @@ impl Lowerer {
     }
 }
 
-/// Removes repeated facts, keeping the first occurrence of each in place. Sorting positions
-/// instead of hashing copies keeps the extra memory at four bytes per fact.
+/// Removes repeated facts, keeping the first occurrence of each in place. The set holds
+/// references, so no fact is copied.
 fn dedup_keep_first(facts: &mut Vec<GroundAtom>) {
-    let mut order: Vec<u32> = (0..facts.len() as u32).collect();
-    order.sort_by(|&a, &b| facts[a as usize].cmp(&facts[b as usize]).then(a.cmp(&b)));
-    let mut keep = vec![true; facts.len()];
-    for w in order.windows(2) {
-        if facts[w[0] as usize] == facts[w[1] as usize] {
-            keep[w[1] as usize] = false;
-        }
+    let keep: Vec<bool> = {
+        let mut seen: HashSet<&GroundAtom> = HashSet::default();
+        seen.reserve(facts.len());
+        facts.iter().map(|f| seen.insert(f)).collect()
+    };
+    if keep.iter().all(|&k| k) {
+        return;
     }
     let mut i = 0;
     facts.retain(|_| {

@@ -14,11 +14,21 @@ pub struct Diags {
     list: Vec<Diagnostic>,
     errors: usize,
     full: bool,
+    /// The code of the "too many errors" diagnostic; `None` means the PDDL parser's.
+    overflow_code: Option<&'static str>,
 }
 
 impl Diags {
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// A list whose "too many errors" diagnostic has `code`, for front ends other than PDDL.
+    pub fn with_overflow_code(code: &'static str) -> Self {
+        Diags {
+            overflow_code: Some(code),
+            ..Self::default()
+        }
     }
 
     pub fn push(&mut self, d: Diagnostic) {
@@ -31,7 +41,7 @@ impl Diags {
         if self.list.len() == MAX_DIAGNOSTICS {
             self.full = true;
             self.list.push(Diagnostic::error(
-                codes::TOO_MANY_ERRORS,
+                self.overflow_code.unwrap_or(codes::TOO_MANY_ERRORS),
                 format!("too many errors; only the first {MAX_DIAGNOSTICS} diagnostics are shown"),
                 d.span,
             ));

@@ -7,6 +7,7 @@
 pub mod ast;
 pub mod codes;
 mod diags;
+pub mod hash;
 pub mod lexer;
 mod parser;
 pub mod suggest;

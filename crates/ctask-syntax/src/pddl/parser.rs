@@ -7,12 +7,13 @@
 //! [`MAX_DEPTH`] parentheses: deeper groups are skipped by a loop that counts parentheses,
 //! so neither parsing nor dropping the tree can overflow the stack.
 
-use std::collections::{HashMap, VecDeque};
+use std::collections::VecDeque;
 use std::ops::Range;
 
 use super::ast::*;
 use super::codes;
 use super::diags::Diags;
+use super::hash::FastMap;
 use super::lexer::{Lexer, Token, TokenKind};
 use super::suggest::did_you_mean;
 use crate::diagnostic::Diagnostic;
@@ -67,7 +68,7 @@ struct Parser<'a> {
     prev_end: usize,
     eof_reported: bool,
     /// Every distinct name seen so far, so that repeated names share one allocation.
-    symbols: HashMap<String, Sym>,
+    symbols: FastMap<String, Sym>,
     scratch: String,
     /// Where the last "expected …" error was reported, so that recovery in enclosing
     /// constructs does not report the same token again.
@@ -93,7 +94,7 @@ impl<'a> Parser<'a> {
             prev_end: range.start.min(text.len()),
             eof_reported: false,
             last_error_at: None,
-            symbols: HashMap::new(),
+            symbols: FastMap::default(),
             scratch: String::new(),
         }
     }
@@ -141,14 +142,20 @@ impl<'a> Parser<'a> {
     /// The lower-cased, interned name of a token.
     fn name_of(&mut self, t: Token) -> Name {
         let raw = self.lexer.slice(t.span);
-        self.scratch.clear();
-        self.scratch
-            .extend(raw.chars().map(|c| c.to_ascii_lowercase()));
-        let text = match self.symbols.get(self.scratch.as_str()) {
+        // Most PDDL is already lower case; copy only names that need folding.
+        let key = if raw.bytes().any(|b| b.is_ascii_uppercase()) {
+            self.scratch.clear();
+            self.scratch
+                .extend(raw.chars().map(|c| c.to_ascii_lowercase()));
+            self.scratch.as_str()
+        } else {
+            raw
+        };
+        let text = match self.symbols.get(key) {
             Some(s) => s.clone(),
             None => {
-                let s = Sym::new(&self.scratch);
-                self.symbols.insert(self.scratch.clone(), s.clone());
+                let s = Sym::new(key);
+                self.symbols.insert(key.to_string(), s.clone());
                 s
             }
         };
