@@ -1,7 +1,8 @@
-//! Source text for ctask: files, spans, diagnostics as data, and the parsers for PDDL
-//! (standalone or embedded in `.ctask` files). Parsing never fails: every entry point
+//! Source text for ctask: files, spans, diagnostics as data, and the parsers for `.ctask`
+//! files and for PDDL (standalone or embedded in `.ctask` files). Parsing never fails: every entry point
 //! returns what it could build together with diagnostics.
 
+pub mod ctask;
 pub mod diagnostic;
 pub mod pddl;
 pub mod source;

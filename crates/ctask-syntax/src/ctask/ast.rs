@@ -1,0 +1,638 @@
+//! The `.ctask` syntax tree. Every node carries its span (byte offsets into the file).
+//!
+//! The tree holds what parsed: an item with a syntax error is left out and its name is kept
+//! in [`Module::broken`], so that the checker does not report every use of it as unknown.
+//! Nesting is bounded by [`super::MAX_NESTING`], so walking and dropping the tree
+//! recursively is safe.
+
+use crate::span::Span;
+
+/// A name as written.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Ident {
+    pub text: String,
+    pub span: Span,
+}
+
+/// A string literal with its escapes resolved.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StrLit {
+    pub value: String,
+    pub span: Span,
+}
+
+/// A unit suffix of a number.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Unit {
+    M,
+    Cm,
+    Mm,
+    Rad,
+    Deg,
+    S,
+    Ms,
+}
+
+impl Unit {
+    pub fn of(s: &str) -> Option<Unit> {
+        Some(match s {
+            "m" => Unit::M,
+            "cm" => Unit::Cm,
+            "mm" => Unit::Mm,
+            "rad" => Unit::Rad,
+            "deg" => Unit::Deg,
+            "s" => Unit::S,
+            "ms" => Unit::Ms,
+            _ => return None,
+        })
+    }
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Unit::M => "m",
+            Unit::Cm => "cm",
+            Unit::Mm => "mm",
+            Unit::Rad => "rad",
+            Unit::Deg => "deg",
+            Unit::S => "s",
+            Unit::Ms => "ms",
+        }
+    }
+}
+
+/// A number and its optional unit, as written.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Number {
+    pub value: f64,
+    pub unit: Option<Unit>,
+    pub span: Span,
+}
+
+/// `lo..hi`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    pub lo: Number,
+    pub hi: Number,
+    pub span: Span,
+}
+
+/// `(a, b, c)` or `[a, b, c]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Numbers {
+    pub items: Vec<Number>,
+    pub span: Span,
+}
+
+/// `a.b.c`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Path {
+    pub parts: Vec<Ident>,
+    pub span: Span,
+}
+
+impl Path {
+    /// The first name (every path has one).
+    pub fn head(&self) -> &Ident {
+        &self.parts[0]
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShapeKind {
+    Box,
+    Cylinder,
+    Sphere,
+    Capsule,
+}
+
+impl ShapeKind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ShapeKind::Box => "box",
+            ShapeKind::Cylinder => "cylinder",
+            ShapeKind::Sphere => "sphere",
+            ShapeKind::Capsule => "capsule",
+        }
+    }
+}
+
+/// `box(1, 2, 3)`, `cylinder(r: 0.1, h: 0.2)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Shape {
+    pub kind: ShapeKind,
+    pub kind_span: Span,
+    pub args: Vec<Arg>,
+    pub span: Span,
+}
+
+/// A value in an argument or field position.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    /// `free`: the whole range of an axis.
+    Free(Span),
+    Range(Range),
+    Number(Number),
+    /// `(…)`.
+    Vector(Numbers),
+    /// `[…]`.
+    List(Numbers),
+    Shape(Shape),
+    /// `any glass`: every entity of a class or kind, as alternatives.
+    Any(Ident, Span),
+    String(StrLit),
+    Path(Path),
+}
+
+impl Value {
+    pub fn span(&self) -> Span {
+        match self {
+            Value::Free(s) | Value::Any(_, s) => *s,
+            Value::Range(r) => r.span,
+            Value::Number(n) => n.span,
+            Value::Vector(v) | Value::List(v) => v.span,
+            Value::Shape(s) => s.span,
+            Value::String(s) => s.span,
+            Value::Path(p) => p.span,
+        }
+    }
+
+    /// What the value is, for messages ("expected a range, found a number").
+    pub fn describe(&self) -> &'static str {
+        match self {
+            Value::Free(_) => "`free`",
+            Value::Range(_) => "a range",
+            Value::Number(_) => "a number",
+            Value::Vector(_) => "a vector",
+            Value::List(_) => "a list",
+            Value::Shape(_) => "a shape",
+            Value::Any(..) => "`any …`",
+            Value::String(_) => "a string",
+            Value::Path(_) => "a name",
+        }
+    }
+}
+
+/// `[name:] value`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Arg {
+    pub name: Option<Ident>,
+    pub value: Value,
+    pub span: Span,
+}
+
+/// `name: value` in a `{ … }` block.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Field {
+    pub name: Ident,
+    pub value: Value,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Rotation {
+    Yaw(Number),
+    Rpy(Numbers),
+    /// `quat (w, x, y, z)`.
+    Quat(Numbers),
+}
+
+/// `at (x, y[, z]) [yaw θ | rpy (r, p, y) | quat (w, x, y, z)]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct At {
+    pub position: Numbers,
+    pub rotation: Option<(Rotation, Span)>,
+    pub span: Span,
+}
+
+// ----- items -----
+
+/// One parsed file.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Module {
+    pub items: Vec<Item>,
+    /// Items that did not parse: their keyword and name (if the splitter found one).
+    pub broken: Vec<(&'static str, Ident)>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Item {
+    pub kind: ItemKind,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ItemKind {
+    Import(StrLit),
+    Robot(Robot),
+    World(World),
+    Domain(Domain),
+    Bind(Bind),
+    Predicate(PredicateDef),
+    Fact(FactDef),
+    Extern(ExternDef),
+    Action(ActionDef),
+    Task(TaskDef),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Robot {
+    pub name: Ident,
+    /// `= urdf "path"`.
+    pub urdf: Option<StrLit>,
+    pub parts: Vec<RobotPart>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum RobotPart {
+    /// `base planar { x: …, y: …, yaw: …, footprint: … }`.
+    Base(Vec<Field>, Span),
+    Chain(Chain),
+    Hand(HandDef),
+    /// `group NAME = [a, b]`.
+    Group(Ident, Vec<Ident>, Span),
+    Config(ConfigDef),
+}
+
+/// `chain NAME from PARENT [at …] { joint … }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chain {
+    pub name: Ident,
+    pub from: Ident,
+    pub at: Option<At>,
+    pub joints: Vec<JointDef>,
+    pub span: Span,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    Revolute,
+    Prismatic,
+    Fixed,
+}
+
+/// An axis as written: a named one (`x`, `-y`) or a vector.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AxisDef {
+    Named {
+        axis: u8,
+        negative: bool,
+        span: Span,
+    },
+    Vector(Numbers),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointDef {
+    pub name: Ident,
+    pub kind: JointKind,
+    pub kind_span: Span,
+    pub axis: Option<AxisDef>,
+    pub limit: Option<Range>,
+    /// The link after the joint and where the shape sits in the link frame.
+    pub link: Option<(Shape, Option<At>)>,
+    /// Where the joint sits in the previous link's frame.
+    pub at: Option<At>,
+    pub span: Span,
+}
+
+/// `hand NAME on CHAIN_OR_LINK { open w  closed w  tcp (…) }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HandDef {
+    pub name: Ident,
+    pub on: Ident,
+    pub open: Option<Number>,
+    pub closed: Option<Number>,
+    pub tcp: Option<At>,
+    pub span: Span,
+}
+
+/// `config NAME: GROUP = [values]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConfigDef {
+    pub name: Ident,
+    pub group: Ident,
+    pub values: Numbers,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct World {
+    pub name: Ident,
+    pub kind: WorldKind,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum WorldKind {
+    /// `= gate_traversal { walls: 8, … }`.
+    Gates(Vec<Field>, Span),
+    Scene(Vec<WorldPart>),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum WorldPart {
+    /// `robot NAME [at …]`.
+    Robot(Ident, Option<At>, Span),
+    Entity(EntityDef),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EntityKind {
+    Surface,
+    Obstacle,
+    Object,
+    Region,
+}
+
+impl EntityKind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            EntityKind::Surface => "surface",
+            EntityKind::Obstacle => "obstacle",
+            EntityKind::Object => "object",
+            EntityKind::Region => "region",
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Placement {
+    /// `on SURFACE at (x, y) [yaw θ]`: relative to the centre of the surface's top.
+    On(Ident, At),
+    /// `at (x, y, z) [rotation]`: the shape's centre in the world frame.
+    At(At),
+}
+
+/// `object NAME: SHAPE PLACEMENT [as CLASS]`, and the same for the other kinds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EntityDef {
+    pub kind: EntityKind,
+    pub name: Ident,
+    pub shape: Shape,
+    pub placement: Placement,
+    pub class: Option<Ident>,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Domain {
+    pub name: Ident,
+    pub source: DomainSource,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum DomainSource {
+    /// The byte range of the PDDL text between the braces.
+    Inline(Span),
+    File(StrLit),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bind {
+    pub domain: Ident,
+    pub types: Vec<BindType>,
+    pub predicates: Vec<BindPredicate>,
+    pub actions: Vec<BindAction>,
+}
+
+/// One alternative of `type T = …`: a kind or class name, or an explicit `{a, b}` set.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Selector {
+    Name(Ident),
+    Set(Vec<Ident>, Span),
+}
+
+/// `type PDDL_TYPE = SELECTOR | SELECTOR`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BindType {
+    pub pddl_type: Ident,
+    pub selectors: Vec<Selector>,
+    pub span: Span,
+}
+
+/// `predicate p(x, y) = CONDITION`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BindPredicate {
+    pub name: Ident,
+    pub params: Vec<Ident>,
+    pub params_span: Span,
+    pub body: Cond,
+    pub span: Span,
+}
+
+/// `action a(x, y) -> ACTION`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BindAction {
+    pub name: Ident,
+    pub params: Vec<Ident>,
+    pub params_span: Span,
+    pub body: Expr,
+    pub span: Span,
+}
+
+/// `name: kind | kind`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    pub name: Ident,
+    pub types: Vec<Ident>,
+    pub span: Span,
+}
+
+/// `predicate NAME(params) = CONDITION`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PredicateDef {
+    pub name: Ident,
+    pub params: Vec<Param>,
+    pub body: Cond,
+}
+
+/// `fact NAME(params)`: a discrete state variable, changed by `set`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FactDef {
+    pub name: Ident,
+    pub params: Vec<Param>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExternKind {
+    Predicate,
+    Sampler,
+    Planner,
+}
+
+impl ExternKind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ExternKind::Predicate => "predicate",
+            ExternKind::Sampler => "sampler",
+            ExternKind::Planner => "planner",
+        }
+    }
+}
+
+/// `extern predicate|sampler NAME(params)`, `extern planner NAME`: registered from Rust.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExternDef {
+    pub kind: ExternKind,
+    pub name: Ident,
+    pub params: Vec<Param>,
+}
+
+/// `action NAME(params) = ACTION`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ActionDef {
+    pub name: Ident,
+    pub params: Vec<Param>,
+    pub body: Expr,
+}
+
+/// `task NAME in WORLD = ACTION [goal CONDITION]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TaskDef {
+    pub name: Ident,
+    pub world: Ident,
+    pub body: Expr,
+    pub goal: Option<Cond>,
+}
+
+// ----- actions -----
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expr {
+    pub kind: ExprKind,
+    pub span: Span,
+}
+
+/// Options of the planning actions.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Opts {
+    pub via: Option<Ident>,
+    pub budget: Option<Number>,
+    pub count: Option<Number>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum MoveTarget {
+    Named(Ident),
+    Values(Numbers),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HandSetting {
+    Open,
+    Close,
+}
+
+/// `name(args)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Call {
+    pub name: Ident,
+    pub args: Vec<Arg>,
+    pub args_span: Span,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExprKind {
+    Sequence(Vec<Expr>),
+    Parallel(Vec<Expr>),
+    Repeat(Cond, Vec<Expr>),
+    Checkpoint(Vec<Expr>),
+    /// `move GROUP to CONFIG`.
+    Move(Ident, MoveTarget, Opts),
+    /// `pose GROUP at … [in FRAME]`.
+    Pose(Ident, At, Option<Path>, Opts),
+    /// `poses GROUP from SAMPLER(args)`.
+    Poses(Ident, Call, Opts),
+    /// `tsr GROUP { frame: …, x: …, … }`.
+    Tsr(Ident, Vec<Field>, Opts),
+    /// `hand [HAND] open|close`.
+    Hand(Option<Ident>, HandSetting),
+    /// `attach OBJECT to HAND`.
+    Attach(Path, Ident),
+    /// `detach OBJECT [onto SURFACE]`.
+    Detach(Path, Option<Path>),
+    /// `set [not] FACT(args)`.
+    Set(bool, Call),
+    /// `plan DOMAIN goal (PDDL)`: the span is the PDDL goal text.
+    Plan(Ident, Span),
+    Automaton(Automaton),
+    Traverse,
+    Call(Call),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Automaton {
+    pub starts: Vec<Ident>,
+    pub accepts: Vec<Ident>,
+    pub states: Vec<StateDef>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct StateDef {
+    pub name: Ident,
+    pub branches: Vec<Branch>,
+    pub span: Span,
+}
+
+/// An action of a state and where its configurations go.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Branch {
+    pub action: Expr,
+    pub transitions: Vec<Transition>,
+}
+
+/// `-> TARGET [when GUARD]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Transition {
+    pub target: Ident,
+    pub guard: Option<Cond>,
+    pub span: Span,
+}
+
+// ----- conditions -----
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CmpOp {
+    Lt,
+    Le,
+    Gt,
+    Ge,
+}
+
+impl CmpOp {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CmpOp::Lt => "<",
+            CmpOp::Le => "<=",
+            CmpOp::Gt => ">",
+            CmpOp::Ge => ">=",
+        }
+    }
+}
+
+/// `name(args)` or `domain.name(args)` in a condition.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PredCall {
+    pub name: Path,
+    pub args: Vec<Arg>,
+    pub args_span: Span,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cond {
+    pub kind: CondKind,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum CondKind {
+    True,
+    False,
+    Pred(PredCall),
+    /// `distance(a, b) < 0.1`.
+    Compare(PredCall, CmpOp, Number),
+    Not(Box<Cond>),
+    And(Vec<Cond>),
+    Or(Vec<Cond>),
+}

@@ -1,0 +1,1699 @@
+//! Parsing one item with the pest grammar (`grammar/ctask.pest`) and turning its pairs into
+//! the typed syntax tree. Pest errors become diagnostics; this module never panics on input.
+
+use pest::Parser as _;
+use pest::iterators::Pair;
+
+use super::ast::*;
+use super::codes;
+use crate::diagnostic::Diagnostic;
+use crate::pddl::Diags;
+use crate::span::{FileId, Span};
+
+#[derive(pest_derive::Parser)]
+#[grammar = "../../../grammar/ctask.pest"]
+pub(crate) struct Grammar;
+
+type P<'i> = Pair<'i, Rule>;
+
+/// Parses `text[start..end]` as one item. Spans are offsets into the whole `text`.
+pub(crate) fn parse_item(
+    file: FileId,
+    text: &str,
+    start: usize,
+    end: usize,
+    diags: &mut Diags,
+) -> Option<Item> {
+    let src = &text[start..end];
+    match Grammar::parse(Rule::item, src) {
+        Ok(mut pairs) => {
+            let pair = pairs.next()?;
+            let mut c = Conv {
+                file,
+                base: start,
+                diags,
+            };
+            c.item(pair)
+        }
+        Err(e) => {
+            diags.push(syntax_error(file, text, start, src, &e));
+            None
+        }
+    }
+}
+
+/// Builds the "expected …, found …" diagnostic for a pest error, re-parsing the item with
+/// pest's error detail turned on to learn which literal tokens (`{`, `=`, …) would fit.
+fn syntax_error(
+    file: FileId,
+    text: &str,
+    base: usize,
+    src: &str,
+    e: &pest::error::Error<Rule>,
+) -> Diagnostic {
+    let pos = match e.location {
+        pest::error::InputLocation::Pos(p) => p,
+        pest::error::InputLocation::Span((a, _)) => a,
+    };
+    let mut expected: Vec<String> = Vec::new();
+    if let pest::error::ErrorVariant::ParsingError { positives, .. } = &e.variant {
+        let mut seen_action = false;
+        let mut seen_cond = false;
+        for r in positives {
+            let d = describe(*r);
+            if ACTION_STARTS.contains(r) {
+                if !seen_action {
+                    seen_action = true;
+                    expected.push("an action".into());
+                }
+                continue;
+            }
+            if COND_STARTS.contains(r) {
+                if !seen_cond {
+                    seen_cond = true;
+                    expected.push("a condition".into());
+                }
+                continue;
+            }
+            if let Some(d) = d
+                && !expected.iter().any(|x| x == d)
+            {
+                expected.push(d.to_string());
+            }
+        }
+    }
+    // Literal tokens are only known with error detail, which costs time, so it is only
+    // turned on to explain an error. The flag is process-wide; another parse running at the
+    // same time only gets slower, never different.
+    if src.len() <= 1 << 20 {
+        pest::set_error_detail(true);
+        if let Err(e2) = Grammar::parse(Rule::item, src)
+            && let Some(att) = e2.parse_attempts()
+            && att.max_position == pos
+        {
+            // Pest does not name the token type, but displays a literal token as itself.
+            for t in att.expected_tokens() {
+                let token = t.to_string();
+                let s = format!("`{token}`");
+                let punctuation = !token.is_empty()
+                    && token
+                        .chars()
+                        .all(|c| c.is_ascii_punctuation() && c != '"' && c != '\\');
+                if punctuation && token != "//" && token != "/*" && !expected.contains(&s) {
+                    expected.push(s);
+                }
+            }
+        }
+        pest::set_error_detail(false);
+    }
+    let at = base + pos;
+    let (found, span) = found_at(file, text, at);
+    let what = match expected.len() {
+        0 => "something else".to_string(),
+        1 => expected[0].clone(),
+        n if n <= 8 => format!("{} or {}", expected[..n - 1].join(", "), expected[n - 1]),
+        _ => format!("{}, …", expected[..8].join(", ")),
+    };
+    Diagnostic::error(
+        codes::SYNTAX,
+        format!("expected {what}, found {found}"),
+        span,
+    )
+}
+
+/// The token at a byte offset, for "found …", and its span.
+fn found_at(file: FileId, text: &str, at: usize) -> (String, Span) {
+    let mut at = at.min(text.len());
+    while !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    let rest = &text[at..];
+    let Some(c) = rest.chars().next() else {
+        return ("end of file".into(), Span::new(file, at, at));
+    };
+    let len = if c.is_alphanumeric() || c == '_' {
+        rest.find(|ch: char| !(ch.is_alphanumeric() || ch == '_' || ch == '-' || ch == '.'))
+            .unwrap_or(rest.len())
+    } else {
+        c.len_utf8()
+    };
+    let len = len.min(40);
+    let mut end = at + len;
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    let shown: String = text[at..end].chars().take(24).collect();
+    let shown = if c.is_control() && c != '\n' {
+        format!("the character U+{:04X}", c as u32)
+    } else if c == '\n' {
+        "end of line".to_string()
+    } else {
+        format!("`{shown}`")
+    };
+    (
+        shown,
+        Span::new(file, at, end.max(at + c.len_utf8().min(text.len() - at))),
+    )
+}
+
+/// Rules that begin an action expression: listed together as "an action" in messages.
+const ACTION_STARTS: &[Rule] = &[
+    Rule::k_sequence,
+    Rule::k_parallel,
+    Rule::k_repeat,
+    Rule::k_checkpoint,
+    Rule::k_move,
+    Rule::k_pose,
+    Rule::k_poses,
+    Rule::k_tsr,
+    Rule::k_hand,
+    Rule::k_attach,
+    Rule::k_detach,
+    Rule::k_set,
+    Rule::k_plan,
+    Rule::k_automaton,
+    Rule::k_traverse,
+    Rule::call,
+    Rule::sequence,
+    Rule::parallel,
+    Rule::repeat,
+    Rule::checkpoint,
+    Rule::move_to,
+    Rule::pose,
+    Rule::poses,
+    Rule::tsr,
+    Rule::hand_move,
+    Rule::attach,
+    Rule::detach,
+    Rule::set_fact,
+    Rule::plan,
+    Rule::automaton,
+    Rule::traverse,
+];
+
+/// Rules that begin a condition.
+const COND_STARTS: &[Rule] = &[
+    Rule::k_not,
+    Rule::k_true,
+    Rule::k_false,
+    Rule::compare,
+    Rule::pred_call,
+    Rule::cond,
+    Rule::cond_and,
+    Rule::cond_not,
+];
+
+/// How a rule reads in "expected …".
+fn describe(r: Rule) -> Option<&'static str> {
+    use Rule::*;
+    Some(match r {
+        ident | path => "a name",
+        number | num => "a number",
+        string => "a string",
+        range => "a range `lo..hi`",
+        vector => "a vector `(…)`",
+        list => "a list `[…]`",
+        names => "a list of names `[…]`",
+        shape | shape_kind => "a shape (`box`, `cylinder`, `sphere`, `capsule`)",
+        value => "a value",
+        arg => "an argument",
+        field => "a field `name: value`",
+        fields => "`{`",
+        rotation => "a rotation (`yaw`, `rpy`, `quat`)",
+        at => "`at`",
+        unit => "a unit",
+        import | k_import => "`import`",
+        robot | k_robot => "`robot`",
+        world | k_world => "`world`",
+        domain | k_domain => "`domain`",
+        bind | k_bind => "`bind`",
+        predicate | k_predicate => "`predicate`",
+        fact | k_fact => "`fact`",
+        extern_decl | k_extern => "`extern`",
+        action | k_action => "`action`",
+        task | k_task => "`task`",
+        urdf_src => "`=`",
+        robot_body | world_body => "`{`",
+        base | k_base => "`base`",
+        chain | k_chain => "`chain`",
+        joint | k_joint => "`joint`",
+        joint_kind => "a joint kind (`revolute`, `prismatic`, `fixed`)",
+        axis | k_axis => "`axis`",
+        axis_name => "an axis (`x`, `y`, `z`)",
+        limit | k_limit => "`limit`",
+        link | k_link => "`link`",
+        hand | k_hand => "`hand`",
+        hand_open | k_open => "`open`",
+        hand_closed | k_closed => "`closed`",
+        k_close => "`close`",
+        hand_setting => "`open` or `close`",
+        tcp | k_tcp => "`tcp`",
+        group | k_group => "`group`",
+        config | k_config => "`config`",
+        gate_world => "`=`",
+        robot_at => "`robot`",
+        entity | entity_kind => "an entity (`surface`, `obstacle`, `object`, `region`)",
+        on_surface | k_on => "`on`",
+        class_tag | k_as => "`as`",
+        pddl_file | k_file => "`file`",
+        pddl_block => "`{`",
+        k_pddl => "`pddl`",
+        k_urdf => "`urdf`",
+        k_planar => "`planar`",
+        k_from => "`from`",
+        k_at => "`at`",
+        k_yaw => "`yaw`",
+        k_rpy => "`rpy`",
+        k_quat => "`quat`",
+        k_gate_traversal => "`gate_traversal`",
+        k_surface => "`surface`",
+        k_obstacle => "`obstacle`",
+        k_object => "`object`",
+        k_region => "`region`",
+        k_revolute => "`revolute`",
+        k_prismatic => "`prismatic`",
+        k_fixed => "`fixed`",
+        k_type | bind_type => "`type`",
+        bind_pred => "`predicate`",
+        bind_action => "`action`",
+        selector => "a kind, a class or `{names}`",
+        placeholders | params | args => "`(`",
+        param => "a parameter `name: kind`",
+        param_type => "a kind",
+        extern_pred => "`predicate`",
+        extern_sampler | k_sampler => "`sampler`",
+        extern_planner | k_planner => "`planner`",
+        k_in => "`in`",
+        k_goal | task_goal => "`goal`",
+        sexpr => "a PDDL formula `(…)`",
+        k_until => "`until`",
+        k_to => "`to`",
+        via | k_via => "`via`",
+        budget | k_budget => "`budget`",
+        count | k_count => "`count`",
+        k_onto => "`onto`",
+        auto_start | k_start => "`start`",
+        auto_accept | k_accept => "`accept`",
+        auto_state | k_state => "`state`",
+        branch => "an action",
+        transition => "`->`",
+        k_when => "`when`",
+        k_any | any => "`any`",
+        k_free => "`free`",
+        k_and => "`and`",
+        k_or => "`or`",
+        cmp_op => "a comparison (`<`, `<=`, `>`, `>=`)",
+        k_box => "`box`",
+        k_cylinder => "`cylinder`",
+        k_sphere => "`sphere`",
+        k_capsule => "`capsule`",
+        EOI => "the end of the item",
+        _ => return None,
+    })
+}
+
+/// Turns pairs into syntax nodes. The grammar guarantees the shape of every pair, but the
+/// conversion still checks and skips instead of unwrapping, so that a grammar change can only
+/// lose a node, never panic.
+struct Conv<'d> {
+    file: FileId,
+    base: usize,
+    diags: &'d mut Diags,
+}
+
+impl Conv<'_> {
+    fn span(&self, p: &P) -> Span {
+        let s = p.as_span();
+        Span::new(self.file, self.base + s.start(), self.base + s.end())
+    }
+
+    fn ident(&self, p: P) -> Ident {
+        Ident {
+            text: p.as_str().to_string(),
+            span: self.span(&p),
+        }
+    }
+
+    fn duplicate(&mut self, what: &str, span: Span, first: Span) {
+        self.diags.push(
+            Diagnostic::error(
+                codes::DUPLICATE_PART,
+                format!("{what} is given twice"),
+                span,
+            )
+            .with_label(first, "first given here"),
+        );
+    }
+
+    fn string(&self, p: P) -> StrLit {
+        let raw = p.as_str();
+        let inner = raw
+            .strip_prefix('"')
+            .and_then(|r| r.strip_suffix('"'))
+            .unwrap_or(raw);
+        let mut value = String::with_capacity(inner.len());
+        let mut chars = inner.chars();
+        while let Some(c) = chars.next() {
+            if c == '\\' {
+                match chars.next() {
+                    Some('n') => value.push('\n'),
+                    Some('t') => value.push('\t'),
+                    Some(o) => value.push(o),
+                    None => {}
+                }
+            } else {
+                value.push(c);
+            }
+        }
+        StrLit {
+            value,
+            span: self.span(&p),
+        }
+    }
+
+    fn number(&mut self, p: P) -> Number {
+        let span = self.span(&p);
+        let mut value = 0.0;
+        let mut unit = None;
+        for c in p.into_inner() {
+            match c.as_rule() {
+                Rule::num => {
+                    value = c.as_str().parse::<f64>().unwrap_or(f64::INFINITY);
+                    if !value.is_finite() {
+                        self.diags.push(Diagnostic::error(
+                            codes::BAD_NUMBER,
+                            "this number is too large",
+                            span,
+                        ));
+                        value = 0.0;
+                    }
+                }
+                Rule::unit => unit = Unit::of(c.as_str()),
+                _ => {}
+            }
+        }
+        Number { value, unit, span }
+    }
+
+    fn numbers(&mut self, p: P) -> Numbers {
+        let span = self.span(&p);
+        let items = p
+            .into_inner()
+            .filter(|c| c.as_rule() == Rule::number)
+            .map(|c| self.number(c))
+            .collect();
+        Numbers { items, span }
+    }
+
+    fn range(&mut self, p: P) -> Range {
+        let span = self.span(&p);
+        let mut ns = p
+            .into_inner()
+            .filter(|c| c.as_rule() == Rule::number)
+            .map(|c| self.number(c));
+        let zero = Number {
+            value: 0.0,
+            unit: None,
+            span,
+        };
+        let lo = ns.next().unwrap_or(zero);
+        let hi = ns.next().unwrap_or(zero);
+        Range { lo, hi, span }
+    }
+
+    fn path(&self, p: P) -> Path {
+        let span = self.span(&p);
+        let parts: Vec<Ident> = p
+            .into_inner()
+            .filter(|c| c.as_rule() == Rule::ident)
+            .map(|c| self.ident(c))
+            .collect();
+        if parts.is_empty() {
+            return Path {
+                parts: vec![Ident {
+                    text: String::new(),
+                    span,
+                }],
+                span,
+            };
+        }
+        Path { parts, span }
+    }
+
+    fn shape(&mut self, p: P) -> Shape {
+        let span = self.span(&p);
+        let mut kind = ShapeKind::Box;
+        let mut kind_span = span;
+        let mut args = Vec::new();
+        for c in p.into_inner() {
+            match c.as_rule() {
+                Rule::shape_kind => {
+                    kind_span = self.span(&c);
+                    kind = match c.as_str() {
+                        "cylinder" => ShapeKind::Cylinder,
+                        "sphere" => ShapeKind::Sphere,
+                        "capsule" => ShapeKind::Capsule,
+                        _ => ShapeKind::Box,
+                    };
+                }
+                Rule::arg => args.push(self.arg(c)),
+                _ => {}
+            }
+        }
+        Shape {
+            kind,
+            kind_span,
+            args,
+            span,
+        }
+    }
+
+    fn value(&mut self, p: P) -> Value {
+        let span = self.span(&p);
+        let Some(c) = p.into_inner().next() else {
+            return Value::Free(span);
+        };
+        match c.as_rule() {
+            Rule::k_free => Value::Free(span),
+            Rule::range => Value::Range(self.range(c)),
+            Rule::number => Value::Number(self.number(c)),
+            Rule::vector => Value::Vector(self.numbers(c)),
+            Rule::list => Value::List(self.numbers(c)),
+            Rule::shape => Value::Shape(self.shape(c)),
+            Rule::any => {
+                let name = c
+                    .into_inner()
+                    .find(|x| x.as_rule() == Rule::ident)
+                    .map(|x| self.ident(x))
+                    .unwrap_or(Ident {
+                        text: String::new(),
+                        span,
+                    });
+                Value::Any(name, span)
+            }
+            Rule::string => Value::String(self.string(c)),
+            _ => Value::Path(self.path(c)),
+        }
+    }
+
+    fn arg(&mut self, p: P) -> Arg {
+        let span = self.span(&p);
+        let mut name = None;
+        let mut value = Value::Free(span);
+        for c in p.into_inner() {
+            match c.as_rule() {
+                Rule::ident => name = Some(self.ident(c)),
+                Rule::value => value = self.value(c),
+                _ => {}
+            }
+        }
+        Arg { name, value, span }
+    }
+
+    fn args(&mut self, p: P) -> Vec<Arg> {
+        p.into_inner()
+            .filter(|c| c.as_rule() == Rule::arg)
+            .map(|c| self.arg(c))
+            .collect()
+    }
+
+    fn fields(&mut self, p: P) -> Vec<Field> {
+        let mut out: Vec<Field> = Vec::new();
+        for f in p.into_inner().filter(|c| c.as_rule() == Rule::field) {
+            let span = self.span(&f);
+            let mut name = None;
+            let mut value = Value::Free(span);
+            for c in f.into_inner() {
+                match c.as_rule() {
+                    Rule::ident => name = Some(self.ident(c)),
+                    Rule::value => value = self.value(c),
+                    _ => {}
+                }
+            }
+            let Some(name) = name else { continue };
+            if let Some(first) = out.iter().find(|x| x.name.text == name.text) {
+                let first = first.name.span;
+                self.duplicate(&format!("the field `{}`", name.text), name.span, first);
+                continue;
+            }
+            out.push(Field { name, value, span });
+        }
+        out
+    }
+
+    fn rotation(&mut self, p: P) -> (Rotation, Span) {
+        let span = self.span(&p);
+        let mut kind = "yaw";
+        let mut rot = None;
+        for c in p.into_inner() {
+            match c.as_rule() {
+                Rule::k_rpy => kind = "rpy",
+                Rule::k_quat => kind = "quat",
+                Rule::number => rot = Some(Rotation::Yaw(self.number(c))),
+                Rule::vector => {
+                    let v = self.numbers(c);
+                    rot = Some(if kind == "quat" {
+                        Rotation::Quat(v)
+                    } else {
+                        Rotation::Rpy(v)
+                    });
+                }
+                _ => {}
+            }
+        }
+        let rot = rot.unwrap_or(Rotation::Yaw(Number {
+            value: 0.0,
+            unit: None,
+            span,
+        }));
+        (rot, span)
+    }
+
+    fn at(&mut self, p: P) -> At {
+        let span = self.span(&p);
+        let mut position = Numbers {
+            items: Vec::new(),
+            span,
+        };
+        let mut rotation = None;
+        for c in p.into_inner() {
+            match c.as_rule() {
+                Rule::vector => position = self.numbers(c),
+                Rule::rotation => rotation = Some(self.rotation(c)),
+                _ => {}
+            }
+        }
+        At {
+            position,
+            rotation,
+            span,
+        }
+    }
+
+    fn idents(&self, p: P) -> Vec<Ident> {
+        p.into_inner()
+            .filter(|c| c.as_rule() == Rule::ident)
+            .map(|c| self.ident(c))
+            .collect()
+    }
+
+    fn params(&mut self, p: P) -> Vec<Param> {
+        let mut out = Vec::new();
+        for q in p.into_inner().filter(|c| c.as_rule() == Rule::param) {
+            let span = self.span(&q);
+            let mut name = None;
+            let mut types = Vec::new();
+            for c in q.into_inner() {
+                match c.as_rule() {
+                    Rule::ident => name = Some(self.ident(c)),
+                    Rule::param_type => types = self.idents(c),
+                    _ => {}
+                }
+            }
+            if let Some(name) = name {
+                out.push(Param { name, types, span });
+            }
+        }
+        out
+    }
+
+    // ----- items -----
+
+    fn item(&mut self, p: P) -> Option<Item> {
+        let span = self.span(&p);
+        let kind = match p.as_rule() {
+            Rule::import => {
+                let s = p.into_inner().find(|c| c.as_rule() == Rule::string)?;
+                ItemKind::Import(self.string(s))
+            }
+            Rule::robot => ItemKind::Robot(self.robot(p)?),
+            Rule::world => ItemKind::World(self.world(p)?),
+            Rule::domain => ItemKind::Domain(self.domain(p)?),
+            Rule::bind => ItemKind::Bind(self.bind(p)?),
+            Rule::predicate => {
+                let mut name = None;
+                let mut params = Vec::new();
+                let mut body = None;
+                for c in p.into_inner() {
+                    match c.as_rule() {
+                        Rule::ident => name = Some(self.ident(c)),
+                        Rule::params => params = self.params(c),
+                        Rule::cond => body = Some(self.cond(c)),
+                        _ => {}
+                    }
+                }
+                ItemKind::Predicate(PredicateDef {
+                    name: name?,
+                    params,
+                    body: body?,
+                })
+            }
+            Rule::fact => {
+                let mut name = None;
+                let mut params = Vec::new();
+                for c in p.into_inner() {
+                    match c.as_rule() {
+                        Rule::ident => name = Some(self.ident(c)),
+                        Rule::params => params = self.params(c),
+                        _ => {}
+                    }
+                }
+                ItemKind::Fact(FactDef {
+                    name: name?,
+                    params,
+                })
+            }
+            Rule::extern_decl => {
+                let inner = p.into_inner().find(|c| {
+                    matches!(
+                        c.as_rule(),
+                        Rule::extern_pred | Rule::extern_sampler | Rule::extern_planner
+                    )
+                })?;
+                let kind = match inner.as_rule() {
+                    Rule::extern_pred => ExternKind::Predicate,
+                    Rule::extern_sampler => ExternKind::Sampler,
+                    _ => ExternKind::Planner,
+                };
+                let mut name = None;
+                let mut params = Vec::new();
+                for c in inner.into_inner() {
+                    match c.as_rule() {
+                        Rule::ident => name = Some(self.ident(c)),
+                        Rule::params => params = self.params(c),
+                        _ => {}
+                    }
+                }
+                ItemKind::Extern(ExternDef {
+                    kind,
+                    name: name?,
+                    params,
+                })
+            }
+            Rule::action => {
+                let mut name = None;
+                let mut params = Vec::new();
+                let mut body = None;
+                for c in p.into_inner() {
+                    match c.as_rule() {
+                        Rule::ident => name = Some(self.ident(c)),
+                        Rule::params => params = self.params(c),
+                        r if is_expr(r) => body = Some(self.expr(c)),
+                        _ => {}
+                    }
+                }
+                ItemKind::Action(ActionDef {
+                    name: name?,
+                    params,
+                    body: body?,
+                })
+            }
+            Rule::task => {
+                let mut ids = Vec::new();
+                let mut body = None;
+                let mut goal = None;
+                for c in p.into_inner() {
+                    match c.as_rule() {
+                        Rule::ident => ids.push(self.ident(c)),
+                        Rule::task_goal => {
+                            goal = c
+                                .into_inner()
+                                .find(|x| x.as_rule() == Rule::cond)
+                                .map(|x| self.cond(x))
+                        }
+                        r if is_expr(r) => body = Some(self.expr(c)),
+                        _ => {}
+                    }
+                }
+                let mut ids = ids.into_iter();
+                ItemKind::Task(TaskDef {
+                    name: ids.next()?,
+                    world: ids.next()?,
+                    body: body?,
+                    goal,
+                })
+            }
+            _ => return None,
+        };
+        Some(Item { kind, span })
+    }
+
+    fn robot(&mut self, p: P) -> Option<Robot> {
+        let mut name = None;
+        let mut urdf = None;
+        let mut parts = Vec::new();
+        for c in p.into_inner() {
+            match c.as_rule() {
+                Rule::ident => name = Some(self.ident(c)),
+                Rule::urdf_src => {
+                    urdf = c
+                        .into_inner()
+                        .find(|x| x.as_rule() == Rule::string)
+                        .map(|x| self.string(x))
+                }
+                Rule::robot_body => {
+                    for part in c.into_inner() {
+                        if let Some(x) = self.robot_part(part) {
+                            parts.push(x);
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        Some(Robot {
+            name: name?,
+            urdf,
+            parts,
+        })
+    }
+
+    fn robot_part(&mut self, p: P) -> Option<RobotPart> {
+        let span = self.span(&p);
+        Some(match p.as_rule() {
+            Rule::base => {
+                let f = p.into_inner().find(|c| c.as_rule() == Rule::fields)?;
+                RobotPart::Base(self.fields(f), span)
+            }
+            Rule::chain => {
+                let mut ids = Vec::new();
+                let mut at = None;
+                let mut joints = Vec::new();
+                for c in p.into_inner() {
+                    match c.as_rule() {
+                        Rule::ident => ids.push(self.ident(c)),
+                        Rule::at => at = Some(self.at(c)),
+                        Rule::joint => {
+                            if let Some(j) = self.joint(c) {
+                                joints.push(j)
+                            }
+                        }
+                        _ => {}
+                    }
+                }
+                let mut ids = ids.into_iter();
+                RobotPart::Chain(Chain {
+                    name: ids.next()?,
+                    from: ids.next()?,
+                    at,
+                    joints,
+                    span,
+                })
+            }
+            Rule::hand => {
+                let mut ids = Vec::new();
+                let mut open: Option<Number> = None;
+                let mut closed: Option<Number> = None;
+                let mut tcp: Option<At> = None;
+                for c in p.into_inner() {
+                    let cspan = self.span(&c);
+                    match c.as_rule() {
+                        Rule::ident => ids.push(self.ident(c)),
+                        Rule::hand_open | Rule::hand_closed => {
+                            let is_open = c.as_rule() == Rule::hand_open;
+                            let n = c
+                                .into_inner()
+                                .find(|x| x.as_rule() == Rule::number)
+                                .map(|x| self.number(x));
+                            let slot = if is_open { &mut open } else { &mut closed };
+                            if let Some(first) = slot {
+                                let first = first.span;
+                                let what = if is_open { "`open`" } else { "`closed`" };
+                                self.duplicate(what, cspan, first);
+                            } else {
+                                *slot = n;
+                            }
+                        }
+                        Rule::tcp => {
+                            if let Some(first) = &tcp {
+                                let first = first.span;
+                                self.duplicate("`tcp`", cspan, first);
+                                continue;
+                            }
+                            let mut at = At {
+                                position: Numbers {
+                                    items: Vec::new(),
+                                    span: cspan,
+                                },
+                                rotation: None,
+                                span: cspan,
+                            };
+                            for x in c.into_inner() {
+                                match x.as_rule() {
+                                    Rule::vector => at.position = self.numbers(x),
+                                    Rule::rotation => at.rotation = Some(self.rotation(x)),
+                                    _ => {}
+                                }
+                            }
+                            tcp = Some(at);
+                        }
+                        _ => {}
+                    }
+                }
+                let mut ids = ids.into_iter();
+                RobotPart::Hand(HandDef {
+                    name: ids.next()?,
+                    on: ids.next()?,
+                    open,
+                    closed,
+                    tcp,
+                    span,
+                })
+            }
+            Rule::group => {
+                let mut name = None;
+                let mut members = Vec::new();
+                for c in p.into_inner() {
+                    match c.as_rule() {
+                        Rule::ident => name = Some(self.ident(c)),
+                        Rule::names => members = self.idents(c),
+                        _ => {}
+                    }
+                }
+                RobotPart::Group(name?, members, span)
+            }
+            Rule::config => {
+                let mut ids = Vec::new();
+                let mut values = None;
+                for c in p.into_inner() {
+                    match c.as_rule() {
+                        Rule::ident => ids.push(self.ident(c)),
+                        Rule::list => values = Some(self.numbers(c)),
+                        _ => {}
+                    }
+                }
+                let mut ids = ids.into_iter();
+                RobotPart::Config(ConfigDef {
+                    name: ids.next()?,
+                    group: ids.next()?,
+                    values: values?,
+                    span,
+                })
+            }
+            _ => return None,
+        })
+    }
+
+    fn joint(&mut self, p: P) -> Option<JointDef> {
+        let span = self.span(&p);
+        let mut name = None;
+        let mut kind = JointKind::Revolute;
+        let mut kind_span = span;
+        let mut axis: Option<AxisDef> = None;
+        let mut axis_span = span;
+        let mut limit: Option<Range> = None;
+        let mut link: Option<(Shape, Option<At>)> = None;
+        let mut link_span = span;
+        let mut at: Option<At> = None;
+        for c in p.into_inner() {
+            let cspan = self.span(&c);
+            match c.as_rule() {
+                Rule::ident => name = Some(self.ident(c)),
+                Rule::joint_kind => {
+                    kind_span = cspan;
+                    kind = match c.as_str() {
+                        "prismatic" => JointKind::Prismatic,
+                        "fixed" => JointKind::Fixed,
+                        _ => JointKind::Revolute,
+                    };
+                }
+                Rule::axis => {
+                    if axis.is_some() {
+                        self.duplicate("`axis`", cspan, axis_span);
+                        continue;
+                    }
+                    axis_span = cspan;
+                    for x in c.into_inner() {
+                        match x.as_rule() {
+                            Rule::axis_name => {
+                                let s = x.as_str();
+                                let negative = s.starts_with('-');
+                                let axis_char = s.trim_start_matches('-');
+                                axis = Some(AxisDef::Named {
+                                    axis: match axis_char {
+                                        "x" => 0,
+                                        "y" => 1,
+                                        _ => 2,
+                                    },
+                                    negative,
+                                    span: self.span(&x),
+                                });
+                            }
+                            Rule::vector => axis = Some(AxisDef::Vector(self.numbers(x))),
+                            _ => {}
+                        }
+                    }
+                }
+                Rule::limit => {
+                    if let Some(first) = &limit {
+                        let first = first.span;
+                        self.duplicate("`limit`", cspan, first);
+                        continue;
+                    }
+                    limit = c
+                        .into_inner()
+                        .find(|x| x.as_rule() == Rule::range)
+                        .map(|x| self.range(x));
+                }
+                Rule::link => {
+                    if link.is_some() {
+                        self.duplicate("`link`", cspan, link_span);
+                        continue;
+                    }
+                    link_span = cspan;
+                    let mut shape = None;
+                    let mut lat = None;
+                    for x in c.into_inner() {
+                        match x.as_rule() {
+                            Rule::shape => shape = Some(self.shape(x)),
+                            Rule::at => lat = Some(self.at(x)),
+                            _ => {}
+                        }
+                    }
+                    link = shape.map(|s| (s, lat));
+                }
+                Rule::at => {
+                    if let Some(first) = &at {
+                        let first = first.span;
+                        self.duplicate("`at`", cspan, first);
+                        continue;
+                    }
+                    at = Some(self.at(c));
+                }
+                _ => {}
+            }
+        }
+        Some(JointDef {
+            name: name?,
+            kind,
+            kind_span,
+            axis,
+            limit,
+            link,
+            at,
+            span,
+        })
+    }
+
+    fn world(&mut self, p: P) -> Option<World> {
+        let mut name = None;
+        let mut kind = None;
+        for c in p.into_inner() {
+            let cspan = self.span(&c);
+            match c.as_rule() {
+                Rule::ident => name = Some(self.ident(c)),
+                Rule::gate_world => {
+                    let f = c.into_inner().find(|x| x.as_rule() == Rule::fields);
+                    let fields = f.map(|f| self.fields(f)).unwrap_or_default();
+                    kind = Some(WorldKind::Gates(fields, cspan));
+                }
+                Rule::world_body => {
+                    let mut parts = Vec::new();
+                    for x in c.into_inner() {
+                        let xspan = self.span(&x);
+                        match x.as_rule() {
+                            Rule::robot_at => {
+                                let mut id = None;
+                                let mut at = None;
+                                for y in x.into_inner() {
+                                    match y.as_rule() {
+                                        Rule::ident => id = Some(self.ident(y)),
+                                        Rule::at => at = Some(self.at(y)),
+                                        _ => {}
+                                    }
+                                }
+                                if let Some(id) = id {
+                                    parts.push(WorldPart::Robot(id, at, xspan));
+                                }
+                            }
+                            Rule::entity => {
+                                if let Some(e) = self.entity(x) {
+                                    parts.push(WorldPart::Entity(e));
+                                }
+                            }
+                            _ => {}
+                        }
+                    }
+                    kind = Some(WorldKind::Scene(parts));
+                }
+                _ => {}
+            }
+        }
+        Some(World {
+            name: name?,
+            kind: kind?,
+        })
+    }
+
+    fn entity(&mut self, p: P) -> Option<EntityDef> {
+        let span = self.span(&p);
+        let mut kind = EntityKind::Object;
+        let mut name = None;
+        let mut shape = None;
+        let mut placement = None;
+        let mut class = None;
+        for c in p.into_inner() {
+            match c.as_rule() {
+                Rule::entity_kind => {
+                    kind = match c.as_str() {
+                        "surface" => EntityKind::Surface,
+                        "obstacle" => EntityKind::Obstacle,
+                        "region" => EntityKind::Region,
+                        _ => EntityKind::Object,
+                    }
+                }
+                Rule::ident => name = Some(self.ident(c)),
+                Rule::shape => shape = Some(self.shape(c)),
+                Rule::at => placement = Some(Placement::At(self.at(c))),
+                Rule::on_surface => {
+                    let mut s = None;
+                    let mut at = None;
+                    for x in c.into_inner() {
+                        match x.as_rule() {
+                            Rule::ident => s = Some(self.ident(x)),
+                            Rule::at => at = Some(self.at(x)),
+                            _ => {}
+                        }
+                    }
+                    if let (Some(s), Some(at)) = (s, at) {
+                        placement = Some(Placement::On(s, at));
+                    }
+                }
+                Rule::class_tag => {
+                    class = c
+                        .into_inner()
+                        .find(|x| x.as_rule() == Rule::ident)
+                        .map(|x| self.ident(x))
+                }
+                _ => {}
+            }
+        }
+        Some(EntityDef {
+            kind,
+            name: name?,
+            shape: shape?,
+            placement: placement?,
+            class,
+            span,
+        })
+    }
+
+    fn domain(&mut self, p: P) -> Option<Domain> {
+        let mut name = None;
+        let mut source = None;
+        for c in p.into_inner() {
+            match c.as_rule() {
+                Rule::ident => name = Some(self.ident(c)),
+                Rule::pddl_file => {
+                    source = c
+                        .into_inner()
+                        .find(|x| x.as_rule() == Rule::string)
+                        .map(|x| DomainSource::File(self.string(x)))
+                }
+                Rule::pddl_block => {
+                    source = c
+                        .into_inner()
+                        .find(|x| x.as_rule() == Rule::pddl_text)
+                        .map(|x| DomainSource::Inline(self.span(&x)))
+                }
+                _ => {}
+            }
+        }
+        Some(Domain {
+            name: name?,
+            source: source?,
+        })
+    }
+
+    fn bind(&mut self, p: P) -> Option<Bind> {
+        let mut domain = None;
+        let mut b = Bind {
+            domain: Ident {
+                text: String::new(),
+                span: self.span(&p),
+            },
+            types: Vec::new(),
+            predicates: Vec::new(),
+            actions: Vec::new(),
+        };
+        for c in p.into_inner() {
+            let span = self.span(&c);
+            match c.as_rule() {
+                Rule::ident => domain = Some(self.ident(c)),
+                Rule::bind_type => {
+                    let mut name = None;
+                    let mut selectors = Vec::new();
+                    for x in c.into_inner() {
+                        match x.as_rule() {
+                            Rule::ident => name = Some(self.ident(x)),
+                            Rule::selector => {
+                                let xspan = self.span(&x);
+                                let is_set = x.as_str().starts_with('{');
+                                let ids = self.idents(x);
+                                if is_set {
+                                    selectors.push(Selector::Set(ids, xspan));
+                                } else if let Some(id) = ids.into_iter().next() {
+                                    selectors.push(Selector::Name(id));
+                                }
+                            }
+                            _ => {}
+                        }
+                    }
+                    if let Some(name) = name {
+                        b.types.push(BindType {
+                            pddl_type: name,
+                            selectors,
+                            span,
+                        });
+                    }
+                }
+                Rule::bind_pred | Rule::bind_action => {
+                    let is_pred = c.as_rule() == Rule::bind_pred;
+                    let mut name = None;
+                    let mut params = Vec::new();
+                    let mut params_span = span;
+                    let mut cond = None;
+                    let mut expr = None;
+                    for x in c.into_inner() {
+                        match x.as_rule() {
+                            Rule::ident => name = Some(self.ident(x)),
+                            Rule::placeholders => {
+                                params_span = self.span(&x);
+                                params = self.idents(x);
+                            }
+                            Rule::cond => cond = Some(self.cond(x)),
+                            r if is_expr(r) => expr = Some(self.expr(x)),
+                            _ => {}
+                        }
+                    }
+                    let Some(name) = name else { continue };
+                    if is_pred {
+                        if let Some(body) = cond {
+                            b.predicates.push(BindPredicate {
+                                name,
+                                params,
+                                params_span,
+                                body,
+                                span,
+                            });
+                        }
+                    } else if let Some(body) = expr {
+                        b.actions.push(BindAction {
+                            name,
+                            params,
+                            params_span,
+                            body,
+                            span,
+                        });
+                    }
+                }
+                _ => {}
+            }
+        }
+        b.domain = domain?;
+        Some(b)
+    }
+
+    // ----- actions -----
+
+    fn block(&mut self, p: P) -> Vec<Expr> {
+        p.into_inner()
+            .filter(|c| is_expr(c.as_rule()))
+            .map(|c| self.expr(c))
+            .collect()
+    }
+
+    fn opts(&mut self, c: P, opts: &mut Opts) -> bool {
+        let span = self.span(&c);
+        match c.as_rule() {
+            Rule::via => {
+                if let Some(first) = &opts.via {
+                    let first = first.span;
+                    self.duplicate("`via`", span, first);
+                } else {
+                    opts.via = c
+                        .into_inner()
+                        .find(|x| x.as_rule() == Rule::ident)
+                        .map(|x| self.ident(x));
+                }
+            }
+            Rule::budget | Rule::count => {
+                let is_budget = c.as_rule() == Rule::budget;
+                let n = c
+                    .into_inner()
+                    .find(|x| x.as_rule() == Rule::number)
+                    .map(|x| self.number(x));
+                let slot = if is_budget {
+                    &mut opts.budget
+                } else {
+                    &mut opts.count
+                };
+                if let Some(first) = slot {
+                    let first = first.span;
+                    let what = if is_budget { "`budget`" } else { "`count`" };
+                    self.duplicate(what, span, first);
+                } else {
+                    *slot = n;
+                }
+            }
+            _ => return false,
+        }
+        true
+    }
+
+    fn call(&mut self, p: P) -> Call {
+        let span = self.span(&p);
+        let mut name = Ident {
+            text: String::new(),
+            span,
+        };
+        let mut args = Vec::new();
+        let mut args_span = span;
+        for c in p.into_inner() {
+            match c.as_rule() {
+                Rule::ident => name = self.ident(c),
+                Rule::args => {
+                    args_span = self.span(&c);
+                    args = self.args(c);
+                }
+                _ => {}
+            }
+        }
+        Call {
+            name,
+            args,
+            args_span,
+            span,
+        }
+    }
+
+    fn expr(&mut self, p: P) -> Expr {
+        let span = self.span(&p);
+        let rule = p.as_rule();
+        let kind = match rule {
+            Rule::sequence => ExprKind::Sequence(self.block(p)),
+            Rule::parallel => ExprKind::Parallel(self.block(p)),
+            Rule::checkpoint => ExprKind::Checkpoint(self.block(p)),
+            Rule::repeat => {
+                let mut cond = None;
+                let mut body = Vec::new();
+                for c in p.into_inner() {
+                    match c.as_rule() {
+                        Rule::cond => cond = Some(self.cond(c)),
+                        r if is_expr(r) => body.push(self.expr(c)),
+                        _ => {}
+                    }
+                }
+                let cond = cond.unwrap_or(Cond {
+                    kind: CondKind::True,
+                    span,
+                });
+                ExprKind::Repeat(cond, body)
+            }
+            Rule::move_to | Rule::pose | Rule::poses | Rule::tsr => {
+                let mut group = None;
+                let mut opts = Opts::default();
+                let mut target = None;
+                let mut at = None;
+                let mut frame = None;
+                let mut sampler = None;
+                let mut fields = Vec::new();
+                for c in p.into_inner() {
+                    let r = c.as_rule();
+                    match r {
+                        Rule::ident if group.is_none() => group = Some(self.ident(c)),
+                        Rule::ident => target = Some(MoveTarget::Named(self.ident(c))),
+                        Rule::list => target = Some(MoveTarget::Values(self.numbers(c))),
+                        Rule::at => at = Some(self.at(c)),
+                        Rule::path => frame = Some(self.path(c)),
+                        Rule::call => sampler = Some(self.call(c)),
+                        Rule::fields => fields = self.fields(c),
+                        _ => {
+                            self.opts(c, &mut opts);
+                        }
+                    }
+                }
+                let group = group.unwrap_or(Ident {
+                    text: String::new(),
+                    span,
+                });
+                match rule {
+                    Rule::move_to => ExprKind::Move(
+                        group,
+                        target.unwrap_or(MoveTarget::Values(Numbers {
+                            items: Vec::new(),
+                            span,
+                        })),
+                        opts,
+                    ),
+                    Rule::pose => ExprKind::Pose(
+                        group,
+                        at.unwrap_or(At {
+                            position: Numbers {
+                                items: Vec::new(),
+                                span,
+                            },
+                            rotation: None,
+                            span,
+                        }),
+                        frame,
+                        opts,
+                    ),
+                    Rule::poses => ExprKind::Poses(
+                        group,
+                        sampler.unwrap_or(Call {
+                            name: Ident {
+                                text: String::new(),
+                                span,
+                            },
+                            args: Vec::new(),
+                            args_span: span,
+                            span,
+                        }),
+                        opts,
+                    ),
+                    _ => ExprKind::Tsr(group, fields, opts),
+                }
+            }
+            Rule::hand_move => {
+                let mut hand = None;
+                let mut setting = HandSetting::Open;
+                for c in p.into_inner() {
+                    match c.as_rule() {
+                        Rule::ident => hand = Some(self.ident(c)),
+                        Rule::hand_setting => {
+                            if c.as_str() == "close" {
+                                setting = HandSetting::Close;
+                            }
+                        }
+                        _ => {}
+                    }
+                }
+                ExprKind::Hand(hand, setting)
+            }
+            Rule::attach => {
+                let mut obj = None;
+                let mut hand = None;
+                for c in p.into_inner() {
+                    match c.as_rule() {
+                        Rule::path => obj = Some(self.path(c)),
+                        Rule::ident => hand = Some(self.ident(c)),
+                        _ => {}
+                    }
+                }
+                match (obj, hand) {
+                    (Some(o), Some(h)) => ExprKind::Attach(o, h),
+                    _ => ExprKind::Sequence(Vec::new()),
+                }
+            }
+            Rule::detach => {
+                let mut paths = Vec::new();
+                for c in p.into_inner() {
+                    if c.as_rule() == Rule::path {
+                        paths.push(self.path(c));
+                    }
+                }
+                let mut it = paths.into_iter();
+                match it.next() {
+                    Some(o) => ExprKind::Detach(o, it.next()),
+                    None => ExprKind::Sequence(Vec::new()),
+                }
+            }
+            Rule::set_fact => {
+                let mut negated = false;
+                let mut call = Call {
+                    name: Ident {
+                        text: String::new(),
+                        span,
+                    },
+                    args: Vec::new(),
+                    args_span: span,
+                    span,
+                };
+                let mut first = None;
+                for c in p.into_inner() {
+                    match c.as_rule() {
+                        Rule::k_not => negated = true,
+                        Rule::ident => {
+                            let id = self.ident(c);
+                            first = Some(id.span);
+                            call.name = id;
+                        }
+                        Rule::args => {
+                            call.args_span = self.span(&c);
+                            call.args = self.args(c);
+                        }
+                        _ => {}
+                    }
+                }
+                if let Some(f) = first {
+                    call.span = f.join(call.args_span);
+                }
+                ExprKind::Set(negated, call)
+            }
+            Rule::plan => {
+                let mut domain = None;
+                let mut goal = span;
+                for c in p.into_inner() {
+                    match c.as_rule() {
+                        Rule::ident => domain = Some(self.ident(c)),
+                        Rule::sexpr => goal = self.span(&c),
+                        _ => {}
+                    }
+                }
+                ExprKind::Plan(
+                    domain.unwrap_or(Ident {
+                        text: String::new(),
+                        span,
+                    }),
+                    goal,
+                )
+            }
+            Rule::automaton => ExprKind::Automaton(self.automaton(p)),
+            Rule::traverse => ExprKind::Traverse,
+            _ => ExprKind::Call(self.call(p)),
+        };
+        Expr { kind, span }
+    }
+
+    fn automaton(&mut self, p: P) -> Automaton {
+        let mut a = Automaton {
+            starts: Vec::new(),
+            accepts: Vec::new(),
+            states: Vec::new(),
+        };
+        for c in p.into_inner() {
+            let span = self.span(&c);
+            match c.as_rule() {
+                Rule::auto_start => a.starts.extend(self.idents(c)),
+                Rule::auto_accept => a.accepts.extend(self.idents(c)),
+                Rule::auto_state => {
+                    let mut name = None;
+                    let mut branches = Vec::new();
+                    for x in c.into_inner() {
+                        match x.as_rule() {
+                            Rule::ident => name = Some(self.ident(x)),
+                            Rule::branch => branches.push(self.branch(x)),
+                            _ => {}
+                        }
+                    }
+                    if let Some(name) = name {
+                        a.states.push(StateDef {
+                            name,
+                            branches,
+                            span,
+                        });
+                    }
+                }
+                _ => {}
+            }
+        }
+        a
+    }
+
+    fn branch(&mut self, p: P) -> Branch {
+        let span = self.span(&p);
+        let mut action = None;
+        let mut transitions = Vec::new();
+        for c in p.into_inner() {
+            let cspan = self.span(&c);
+            match c.as_rule() {
+                Rule::transition => {
+                    let mut target = None;
+                    let mut guard = None;
+                    for x in c.into_inner() {
+                        match x.as_rule() {
+                            Rule::ident => target = Some(self.ident(x)),
+                            Rule::cond => guard = Some(self.cond(x)),
+                            _ => {}
+                        }
+                    }
+                    if let Some(target) = target {
+                        transitions.push(Transition {
+                            target,
+                            guard,
+                            span: cspan,
+                        });
+                    }
+                }
+                r if is_expr(r) => action = Some(self.expr(c)),
+                _ => {}
+            }
+        }
+        Branch {
+            action: action.unwrap_or(Expr {
+                kind: ExprKind::Sequence(Vec::new()),
+                span,
+            }),
+            transitions,
+        }
+    }
+
+    // ----- conditions -----
+
+    fn pred_call(&mut self, p: P) -> PredCall {
+        let span = self.span(&p);
+        let mut name = None;
+        let mut args = Vec::new();
+        let mut args_span = span;
+        for c in p.into_inner() {
+            match c.as_rule() {
+                Rule::path => name = Some(self.path(c)),
+                Rule::args => {
+                    args_span = self.span(&c);
+                    args = self.args(c);
+                }
+                _ => {}
+            }
+        }
+        PredCall {
+            name: name.unwrap_or(Path {
+                parts: vec![Ident {
+                    text: String::new(),
+                    span,
+                }],
+                span,
+            }),
+            args,
+            args_span,
+            span,
+        }
+    }
+
+    fn cond(&mut self, p: P) -> Cond {
+        let span = self.span(&p);
+        let rule = p.as_rule();
+        match rule {
+            Rule::cond | Rule::cond_and => {
+                let mut parts: Vec<Cond> = p
+                    .into_inner()
+                    .filter(|c| matches!(c.as_rule(), Rule::cond_and | Rule::cond_not))
+                    .map(|c| self.cond(c))
+                    .collect();
+                if parts.len() == 1 {
+                    return parts.pop().expect("one element: checked by the length");
+                }
+                let kind = if rule == Rule::cond {
+                    CondKind::Or(parts)
+                } else {
+                    CondKind::And(parts)
+                };
+                Cond { kind, span }
+            }
+            Rule::cond_not => {
+                let mut negated = false;
+                let mut inner = None;
+                for c in p.into_inner() {
+                    match c.as_rule() {
+                        Rule::k_not => negated = true,
+                        Rule::k_true => {
+                            inner = Some(Cond {
+                                kind: CondKind::True,
+                                span,
+                            })
+                        }
+                        Rule::k_false => {
+                            inner = Some(Cond {
+                                kind: CondKind::False,
+                                span,
+                            })
+                        }
+                        Rule::cond | Rule::cond_not => inner = Some(self.cond(c)),
+                        Rule::pred_call => {
+                            inner = Some(Cond {
+                                kind: CondKind::Pred(self.pred_call(c)),
+                                span,
+                            })
+                        }
+                        Rule::compare => {
+                            let mut call = None;
+                            let mut op = CmpOp::Lt;
+                            let mut n = None;
+                            for x in c.into_inner() {
+                                match x.as_rule() {
+                                    Rule::pred_call => call = Some(self.pred_call(x)),
+                                    Rule::cmp_op => {
+                                        op = match x.as_str() {
+                                            "<=" => CmpOp::Le,
+                                            ">" => CmpOp::Gt,
+                                            ">=" => CmpOp::Ge,
+                                            _ => CmpOp::Lt,
+                                        }
+                                    }
+                                    Rule::number => n = Some(self.number(x)),
+                                    _ => {}
+                                }
+                            }
+                            if let (Some(call), Some(n)) = (call, n) {
+                                inner = Some(Cond {
+                                    kind: CondKind::Compare(call, op, n),
+                                    span,
+                                });
+                            }
+                        }
+                        _ => {}
+                    }
+                }
+                let inner = inner.unwrap_or(Cond {
+                    kind: CondKind::True,
+                    span,
+                });
+                if negated {
+                    Cond {
+                        kind: CondKind::Not(Box::new(inner)),
+                        span,
+                    }
+                } else {
+                    inner
+                }
+            }
+            _ => Cond {
+                kind: CondKind::True,
+                span,
+            },
+        }
+    }
+}
+
+fn is_expr(r: Rule) -> bool {
+    use Rule::*;
+    matches!(
+        r,
+        sequence
+            | parallel
+            | repeat
+            | checkpoint
+            | move_to
+            | poses
+            | pose
+            | tsr
+            | hand_move
+            | attach
+            | detach
+            | set_fact
+            | plan
+            | automaton
+            | traverse
+            | call
+    )
+}
