@@ -51,11 +51,11 @@ fn reports_unknown_actions_arities_objects_and_types() {
 #[test]
 fn reports_malformed_lines() {
     let task = blocks();
-    let text = "0: (pick a)\n(pick a\n()\n";
+    let text = "oops (pick a)\n(pick a\n()\n";
     let (steps, diags) = parse_plan(FileId(0), text, &task);
     assert!(steps.is_none());
     let codes: Vec<&str> = diags.iter().map(|d| d.code).collect();
-    assert_eq!(codes, ["P0605", "P0001", "P0605", "P0605"], "{diags:?}");
+    assert_eq!(codes, ["P0605", "P0605", "P0605"], "{diags:?}");
 }
 
 #[test]
@@ -70,4 +70,20 @@ fn an_object_of_the_wrong_type_is_reported() {
     let (steps, diags) = parse_plan(FileId(1), "(pick h)", &task);
     assert!(steps.is_none());
     assert_eq!(diags.iter().map(|d| d.code).collect::<Vec<_>>(), ["P0604"]);
+}
+
+#[test]
+fn reads_numbered_steps_with_durations_as_other_planners_write_them() {
+    let task = blocks();
+    let text = "0: (pick a) [1]\n1.000: (STACK a c)  [1.000] ; done\n";
+    let (steps, diags) = parse_plan(FileId(0), text, &task);
+    assert!(diags.is_empty(), "{diags:?}");
+    assert_eq!(steps.expect("a valid plan").len(), 2);
+    // Spans still point into the original text.
+    let (_, diags) = parse_plan(FileId(0), "3: (fly a)\n", &task);
+    assert_eq!(diags.len(), 1);
+    assert_eq!(diags[0].span.start, 4);
+    // A bracket that is not a number is not silently dropped.
+    let (steps, diags) = parse_plan(FileId(0), "(pick a) [x]\n", &task);
+    assert!(steps.is_none() && !diags.is_empty());
 }

@@ -6,6 +6,49 @@ use ctask_syntax::{Diagnostic, FileId, Span};
 
 use super::codes;
 
+/// Blanks out the decorations other planners put around steps — a leading `12:` or
+/// `12.000:` and a trailing `[1]` or `[1.000]` — keeping every byte offset, so plans in that
+/// style read as plain IPC plans and spans still point into the original text.
+fn mask_timestamps(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for line in text.split_inclusive('\n') {
+        let code_end = line.find(';').unwrap_or(line.len());
+        let (code, comment) = line.split_at(code_end);
+        let mut chars: Vec<char> = code.chars().collect();
+        // `N:` or `N.M:` before the first `(`.
+        let lead = chars.iter().take_while(|c| c.is_whitespace()).count();
+        let digits = chars[lead..]
+            .iter()
+            .take_while(|c| c.is_ascii_digit() || **c == '.')
+            .count();
+        if digits > 0 && chars.get(lead + digits) == Some(&':') {
+            for c in &mut chars[lead..=lead + digits] {
+                *c = ' ';
+            }
+        }
+        // `[cost]` after the last `)`.
+        if let Some(close) = chars.iter().rposition(|c| *c == ')') {
+            let rest: String = chars[close + 1..].iter().collect();
+            let t = rest.trim();
+            if t.starts_with('[')
+                && t.ends_with(']')
+                && t[1..t.len() - 1]
+                    .chars()
+                    .all(|c| c.is_ascii_digit() || c == '.')
+            {
+                for c in &mut chars[close + 1..] {
+                    if !c.is_whitespace() {
+                        *c = ' ';
+                    }
+                }
+            }
+        }
+        out.extend(chars);
+        out.push_str(comment);
+    }
+    out
+}
+
 /// Reads a plan for `task` from `text`. Names are case-insensitive. Unknown actions, wrong
 /// argument counts, unknown objects and objects of the wrong type are reported with their
 /// spans; the plan is returned only when every step is valid in that sense (whether it is
@@ -15,7 +58,8 @@ pub fn parse_plan(
     text: &str,
     task: &LiftedTask,
 ) -> (Option<Vec<PlanStep>>, Vec<Diagnostic>) {
-    let (tokens, mut diags) = tokenize(file, text, 0..text.len());
+    let masked = mask_timestamps(text);
+    let (tokens, mut diags) = tokenize(file, &masked, 0..masked.len());
     let ancestors = task.type_ancestors();
     let mut steps = Vec::new();
     let mut ok = diags.is_empty();
