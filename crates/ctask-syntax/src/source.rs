@@ -23,8 +23,17 @@ impl SourceFile {
     pub fn new(path: impl Into<String>, text: impl Into<String>) -> Self {
         let text = text.into();
         let mut line_starts = vec![0u32];
-        line_starts.extend(text.bytes().enumerate().filter(|(_, b)| *b == b'\n').map(|(i, _)| i as u32 + 1));
-        SourceFile { path: path.into(), text, line_starts }
+        line_starts.extend(
+            text.bytes()
+                .enumerate()
+                .filter(|(_, b)| *b == b'\n')
+                .map(|(i, _)| i as u32 + 1),
+        );
+        SourceFile {
+            path: path.into(),
+            text,
+            line_starts,
+        }
     }
 
     /// The zero-based line containing byte `offset` (clamped to the text).
@@ -46,7 +55,10 @@ impl SourceFile {
         let offset = self.clamp_to_char(offset);
         let line = self.line_of(offset);
         let start = self.line_starts[line] as usize;
-        Position { line: line as u32, character: self.text[start..offset].chars().count() as u32 }
+        Position {
+            line: line as u32,
+            character: self.text[start..offset].chars().count() as u32,
+        }
     }
 
     /// Line and column (in UTF-16 code units, as LSP counts them) of a byte offset.
@@ -54,7 +66,10 @@ impl SourceFile {
         let offset = self.clamp_to_char(offset);
         let line = self.line_of(offset);
         let start = self.line_starts[line] as usize;
-        Position { line: line as u32, character: self.text[start..offset].encode_utf16().count() as u32 }
+        Position {
+            line: line as u32,
+            character: self.text[start..offset].encode_utf16().count() as u32,
+        }
     }
 
     /// The byte offset of a UTF-16 position; positions past a line's end or the file's end
@@ -64,7 +79,10 @@ impl SourceFile {
             return self.text.len();
         };
         let start = start as usize;
-        let end = self.line_starts.get(pos.line as usize + 1).map_or(self.text.len(), |&e| e as usize);
+        let end = self
+            .line_starts
+            .get(pos.line as usize + 1)
+            .map_or(self.text.len(), |&e| e as usize);
         let mut units = 0u32;
         for (i, ch) in self.text[start..end].char_indices() {
             if units >= pos.character || ch == '\n' {
@@ -103,7 +121,11 @@ impl SourceMap {
     /// Adds a file from raw bytes. Bytes that are not UTF-8, or too many of them, produce a
     /// diagnostic pointing at the first bad byte; the file is then added with the valid
     /// prefix only (so positions still resolve) and the caller should stop there.
-    pub fn add_bytes(&mut self, path: impl Into<String>, bytes: &[u8]) -> (FileId, Option<Diagnostic>) {
+    pub fn add_bytes(
+        &mut self,
+        path: impl Into<String>,
+        bytes: &[u8],
+    ) -> (FileId, Option<Diagnostic>) {
         let path = path.into();
         if bytes.len() > Self::MAX_FILE_BYTES {
             let id = self.add(path, String::new());
@@ -127,7 +149,10 @@ impl SourceMap {
                 let id = self.add(path, prefix);
                 let d = Diagnostic::error(
                     "E0001",
-                    format!("file is not valid UTF-8: invalid byte 0x{:02x} at offset {valid}", bytes[valid]),
+                    format!(
+                        "file is not valid UTF-8: invalid byte 0x{:02x} at offset {valid}",
+                        bytes[valid]
+                    ),
                     Span::new(id, valid, valid),
                 )
                 .with_hint("ctask reads source files as UTF-8 text; is this a binary file?");
@@ -141,6 +166,9 @@ impl SourceMap {
     }
 
     pub fn files(&self) -> impl Iterator<Item = (FileId, &SourceFile)> {
-        self.files.iter().enumerate().map(|(i, f)| (FileId(i as u32), f))
+        self.files
+            .iter()
+            .enumerate()
+            .map(|(i, f)| (FileId(i as u32), f))
     }
 }
