@@ -277,5 +277,8 @@ fn a_100_mb_file_is_refused_with_a_diagnostic() {
     std::fs::remove_file(&f).ok();
     assert_eq!(code(&out), 1);
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("E0002") && err.contains("too large") && err.contains("huge.pddl"), "{err}");
+    assert!(
+        err.contains("E0002") && err.contains("too large") && err.contains("huge.pddl"),
+        "{err}"
+    );
 }
