@@ -1,0 +1,640 @@
+//! Collision checking of a robot (and the objects it carries) against a static world and
+//! against itself, with a broad phase on axis-aligned boxes and distance queries.
+//!
+//! A [`CollisionModel`] is built once per robot and world; queries take the link poses from
+//! forward kinematics and a [`CollisionWorkspace`] of preallocated buffers, so a check
+//! allocates nothing. All shapes are closed sets: touching counts as collision.
+
+use crate::fk::forward_kinematics;
+use crate::narrow;
+use crate::pose::{Pose, Vector3, pose_is_finite};
+use crate::robot::{LinkId, Robot};
+use crate::shapes::{Shape, ShapeError, Solid};
+use crate::world::{ObjectId, World};
+use parry3d_f64::bounding_volume::Aabb;
+use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
+
+/// Worlds with at most this many objects are scanned linearly: a packed array of boxes beats
+/// walking a tree at these sizes, and the tree takes over where the scan would grow linearly.
+const LINEAR_SCAN_MAX: usize = 16;
+
+/// Which robot geometry is checked against what.
+#[derive(Clone, Debug, Default)]
+pub struct CollisionConfig {
+    /// Link pairs tested for self-collision. Pairs of a link with itself are ignored.
+    pub self_pairs: Vec<(LinkId, LinkId)>,
+}
+
+impl CollisionConfig {
+    /// Self-collision between every pair of links that are not joined by a joint: the usual
+    /// default when adjacent links overlap at their joints by design.
+    pub fn non_adjacent(robot: &Robot) -> Self {
+        let n = robot.links().len();
+        let mut self_pairs = Vec::new();
+        for a in 0..n {
+            for b in a + 1..n {
+                let (la, lb) = (LinkId::from_idx(a), LinkId::from_idx(b));
+                let adjacent = robot.joints().iter().any(|j| {
+                    (j.parent == la && j.child == lb) || (j.parent == lb && j.child == la)
+                });
+                if !adjacent {
+                    self_pairs.push((la, lb));
+                }
+            }
+        }
+        CollisionConfig { self_pairs }
+    }
+}
+
+/// A part of a contact.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ContactPart {
+    /// Geometry `index` (position in the link's geometry list) of a robot link.
+    Link { link: LinkId, index: usize },
+    /// An object carried by the robot.
+    Attached(usize),
+    /// A world obstacle.
+    World(ObjectId),
+}
+
+/// The first colliding pair found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Contact {
+    pub a: ContactPart,
+    pub b: ContactPart,
+}
+
+/// An object rigidly attached to a link (a grasped cup): it moves with the link, collides
+/// with the world and with every robot link except `touch_links` and the link it is on.
+#[derive(Clone, Debug)]
+pub struct Attachment {
+    pub name: String,
+    pub link: LinkId,
+    pub shape: Shape,
+    /// Pose of the object in the link frame.
+    pub pose: Pose,
+    pub touch_links: Vec<LinkId>,
+}
+
+#[derive(Clone, Debug)]
+struct RobotGeom {
+    link: LinkId,
+    origin: Pose,
+    solid: Solid,
+    part: ContactPart,
+}
+
+/// Preallocated buffers for queries: link poses, then per robot geometry its world pose and
+/// box.
+#[derive(Clone, Debug)]
+pub struct CollisionWorkspace {
+    pub link_poses: Vec<Pose>,
+    geom_poses: Vec<Pose>,
+    geom_boxes: Vec<[f64; 6]>,
+}
+
+/// Why a collision model could not be built or changed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CollisionError {
+    Shape { name: String, error: ShapeError },
+    NonFinitePose { name: String },
+    UnknownLink(LinkId),
+}
+
+impl std::fmt::Display for CollisionError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CollisionError::Shape { name, error } => write!(f, "`{name}`: {error}"),
+            CollisionError::NonFinitePose { name } => write!(f, "`{name}` has a non-finite pose"),
+            CollisionError::UnknownLink(l) => write!(f, "unknown link {}", l.0),
+        }
+    }
+}
+
+impl std::error::Error for CollisionError {}
+
+/// The robot's geometry, the world's obstacles with their broad phase, and the pairs to test.
+#[derive(Clone, Debug)]
+pub struct CollisionModel {
+    n_links: usize,
+    geoms: Vec<RobotGeom>,
+    /// Geometry pairs for self-collision, as indices into `geoms`.
+    self_pairs: Vec<(u32, u32)>,
+    config: CollisionConfig,
+    attachments: Vec<Attachment>,
+    n_link_geoms: usize,
+    world_solids: Vec<Solid>,
+    world_poses: Vec<Pose>,
+    world_ids: Vec<ObjectId>,
+    world_boxes: Vec<[f64; 6]>,
+    world_bvh: Option<Bvh>,
+}
+
+#[inline]
+fn boxes_overlap(a: &[f64; 6], b: &[f64; 6]) -> bool {
+    // Inclusive comparisons, matching the closed-set narrow phase.
+    a[0] <= b[3] && b[0] <= a[3] && a[1] <= b[4] && b[1] <= a[4] && a[2] <= b[5] && b[2] <= a[5]
+}
+
+#[inline]
+fn pack(lo: Vector3, hi: Vector3) -> [f64; 6] {
+    [lo.x, lo.y, lo.z, hi.x, hi.y, hi.z]
+}
+
+/// Squared distance between two boxes (0 when they overlap).
+#[inline]
+fn box_gap_sq(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    let mut s = 0.0;
+    for k in 0..3 {
+        let g = (a[k] - b[k + 3]).max(b[k] - a[k + 3]).max(0.0);
+        s += g * g;
+    }
+    s
+}
+
+impl CollisionModel {
+    pub fn new(robot: &Robot, world: &World, config: CollisionConfig) -> Self {
+        let mut geoms = Vec::new();
+        for (li, link) in robot.links().iter().enumerate() {
+            for (gi, g) in link.geometry.iter().enumerate() {
+                geoms.push(RobotGeom {
+                    link: LinkId::from_idx(li),
+                    origin: g.origin,
+                    solid: g.solid.clone(),
+                    part: ContactPart::Link {
+                        link: LinkId::from_idx(li),
+                        index: gi,
+                    },
+                });
+            }
+        }
+        let n_link_geoms = geoms.len();
+        let mut world_solids = Vec::new();
+        let mut world_poses = Vec::new();
+        let mut world_ids = Vec::new();
+        let mut world_boxes = Vec::new();
+        for (i, o) in world.objects().iter().enumerate() {
+            let id = ObjectId::from_idx(i);
+            let pose = world.object_pose(id);
+            let (lo, hi) = o.solid.aabb(&pose);
+            world_boxes.push(pack(lo, hi));
+            world_solids.push(o.solid.clone());
+            world_poses.push(pose);
+            world_ids.push(id);
+        }
+        let world_bvh = (world_boxes.len() > LINEAR_SCAN_MAX).then(|| {
+            let leaves: Vec<Aabb> = world_boxes
+                .iter()
+                .map(|b| {
+                    Aabb::new(
+                        parry3d_f64::math::Vector::new(b[0], b[1], b[2]),
+                        parry3d_f64::math::Vector::new(b[3], b[4], b[5]),
+                    )
+                })
+                .collect();
+            Bvh::from_leaves(BvhBuildStrategy::default(), &leaves)
+        });
+        let mut m = CollisionModel {
+            n_links: robot.links().len(),
+            geoms,
+            self_pairs: Vec::new(),
+            config,
+            attachments: Vec::new(),
+            n_link_geoms,
+            world_solids,
+            world_poses,
+            world_ids,
+            world_boxes,
+            world_bvh,
+        };
+        m.rebuild_pairs();
+        m
+    }
+
+    /// Expands the link pairs of the configuration (and the attachments' rules) into geometry
+    /// pairs, once, so that a check only walks a flat list.
+    fn rebuild_pairs(&mut self) {
+        let mut pairs = Vec::new();
+        let mut wanted = vec![false; self.n_links * self.n_links];
+        for &(a, b) in &self.config.self_pairs {
+            if a != b && a.idx() < self.n_links && b.idx() < self.n_links {
+                wanted[a.idx() * self.n_links + b.idx()] = true;
+                wanted[b.idx() * self.n_links + a.idx()] = true;
+            }
+        }
+        for i in 0..self.n_link_geoms {
+            for j in i + 1..self.n_link_geoms {
+                let (a, b) = (self.geoms[i].link, self.geoms[j].link);
+                if wanted[a.idx() * self.n_links + b.idx()] {
+                    pairs.push((i as u32, j as u32));
+                }
+            }
+        }
+        for (k, att) in self.attachments.iter().enumerate() {
+            let gi = self.n_link_geoms + k;
+            for j in 0..self.n_link_geoms {
+                let l = self.geoms[j].link;
+                if l != att.link && !att.touch_links.contains(&l) {
+                    pairs.push((j as u32, gi as u32));
+                }
+            }
+        }
+        self.self_pairs = pairs;
+    }
+
+    pub fn workspace(&self) -> CollisionWorkspace {
+        CollisionWorkspace {
+            link_poses: vec![Pose::identity(); self.n_links],
+            geom_poses: vec![Pose::identity(); self.geoms.len()],
+            geom_boxes: vec![[0.0; 6]; self.geoms.len()],
+        }
+    }
+
+    /// Number of world obstacles.
+    pub fn world_len(&self) -> usize {
+        self.world_solids.len()
+    }
+
+    /// Number of geometry pairs tested for self-collision.
+    pub fn self_pair_count(&self) -> usize {
+        self.self_pairs.len()
+    }
+
+    /// Attaches an object to a link; returns its index among the attachments.
+    pub fn attach(&mut self, att: Attachment) -> Result<usize, CollisionError> {
+        if att.link.idx() >= self.n_links {
+            return Err(CollisionError::UnknownLink(att.link));
+        }
+        if !pose_is_finite(&att.pose) {
+            return Err(CollisionError::NonFinitePose { name: att.name });
+        }
+        let solid = Solid::new(&att.shape).map_err(|error| CollisionError::Shape {
+            name: att.name.clone(),
+            error,
+        })?;
+        let k = self.attachments.len();
+        self.geoms.push(RobotGeom {
+            link: att.link,
+            origin: att.pose,
+            solid,
+            part: ContactPart::Attached(k),
+        });
+        self.attachments.push(att);
+        self.rebuild_pairs();
+        Ok(k)
+    }
+
+    /// Removes every attached object (a hand opened).
+    pub fn detach_all(&mut self) {
+        self.geoms.truncate(self.n_link_geoms);
+        self.attachments.clear();
+        self.rebuild_pairs();
+    }
+
+    pub fn attachments(&self) -> &[Attachment] {
+        &self.attachments
+    }
+
+    /// Places every robot geometry from the link poses and computes its box.
+    #[inline]
+    fn place(&self, link_poses: &[Pose], ws: &mut CollisionWorkspace) {
+        // A workspace made before an attach has too few slots; growing it here keeps the
+        // query correct (and allocates only that once).
+        if ws.geom_poses.len() < self.geoms.len() {
+            ws.geom_poses.resize(self.geoms.len(), Pose::identity());
+            ws.geom_boxes.resize(self.geoms.len(), [0.0; 6]);
+        }
+        for (i, g) in self.geoms.iter().enumerate() {
+            let p = link_poses[g.link.idx()] * g.origin;
+            let (lo, hi) = g.solid.aabb(&p);
+            ws.geom_poses[i] = p;
+            ws.geom_boxes[i] = pack(lo, hi);
+        }
+    }
+
+    /// The first world obstacle that robot geometry `i` (already placed) touches.
+    #[inline]
+    fn world_hit(&self, i: usize, ws: &CollisionWorkspace) -> Option<usize> {
+        let bb = &ws.geom_boxes[i];
+        let g = &self.geoms[i];
+        let p = &ws.geom_poses[i];
+        let test = |o: usize| {
+            boxes_overlap(bb, &self.world_boxes[o])
+                && narrow::intersects(&g.solid, p, &self.world_solids[o], &self.world_poses[o])
+        };
+        match &self.world_bvh {
+            None => (0..self.world_solids.len()).find(|&o| test(o)),
+            Some(bvh) => {
+                let q = Aabb::new(
+                    parry3d_f64::math::Vector::new(bb[0], bb[1], bb[2]),
+                    parry3d_f64::math::Vector::new(bb[3], bb[4], bb[5]),
+                );
+                bvh.intersect_aabb(&q)
+                    .map(|o| o as usize)
+                    .find(|&o| test(o))
+            }
+        }
+    }
+
+    #[inline]
+    fn self_hit(&self, ws: &CollisionWorkspace) -> Option<(usize, usize)> {
+        self.self_pairs
+            .iter()
+            .map(|&(i, j)| (i as usize, j as usize))
+            .find(|&(i, j)| {
+                boxes_overlap(&ws.geom_boxes[i], &ws.geom_boxes[j])
+                    && narrow::intersects(
+                        &self.geoms[i].solid,
+                        &ws.geom_poses[i],
+                        &self.geoms[j].solid,
+                        &ws.geom_poses[j],
+                    )
+            })
+    }
+
+    /// The first contact for the given link poses, world contacts first.
+    pub fn first_contact(
+        &self,
+        link_poses: &[Pose],
+        ws: &mut CollisionWorkspace,
+    ) -> Option<Contact> {
+        self.place(link_poses, ws);
+        for i in 0..self.geoms.len() {
+            if let Some(o) = self.world_hit(i, ws) {
+                return Some(Contact {
+                    a: self.geoms[i].part,
+                    b: ContactPart::World(self.world_ids[o]),
+                });
+            }
+        }
+        self.self_hit(ws).map(|(i, j)| Contact {
+            a: self.geoms[i].part,
+            b: self.geoms[j].part,
+        })
+    }
+
+    /// Whether the robot at these link poses touches the world or itself.
+    #[inline]
+    pub fn in_collision(&self, link_poses: &[Pose], ws: &mut CollisionWorkspace) -> bool {
+        // Placing and testing geometry by geometry lets the first hit end the check before the
+        // remaining geometry is even placed.
+        if ws.geom_poses.len() < self.geoms.len() {
+            self.place(link_poses, ws);
+        }
+        for (i, g) in self.geoms.iter().enumerate() {
+            let p = link_poses[g.link.idx()] * g.origin;
+            let (lo, hi) = g.solid.aabb(&p);
+            ws.geom_poses[i] = p;
+            ws.geom_boxes[i] = pack(lo, hi);
+            if self.world_hit(i, ws).is_some() {
+                return true;
+            }
+        }
+        self.self_hit(ws).is_some()
+    }
+
+    /// Forward kinematics into the workspace, then [`CollisionModel::in_collision`].
+    #[inline]
+    pub fn config_in_collision(
+        &self,
+        robot: &Robot,
+        q: &[f64],
+        ws: &mut CollisionWorkspace,
+    ) -> bool {
+        let mut poses = std::mem::take(&mut ws.link_poses);
+        forward_kinematics(robot, q, &mut poses);
+        let hit = self.in_collision(&poses, ws);
+        ws.link_poses = poses;
+        hit
+    }
+
+    /// The smallest distance between robot geometry (and attachments) and the world; 0 when
+    /// they touch, infinity for an empty world. Pairs whose boxes are farther apart than the
+    /// best distance so far are skipped.
+    pub fn world_distance(&self, link_poses: &[Pose], ws: &mut CollisionWorkspace) -> f64 {
+        self.place(link_poses, ws);
+        let mut best = f64::INFINITY;
+        for (i, g) in self.geoms.iter().enumerate() {
+            for o in 0..self.world_solids.len() {
+                if box_gap_sq(&ws.geom_boxes[i], &self.world_boxes[o]) >= best * best {
+                    continue;
+                }
+                let d = narrow::distance(
+                    &g.solid,
+                    &ws.geom_poses[i],
+                    &self.world_solids[o],
+                    &self.world_poses[o],
+                );
+                best = best.min(d);
+                if best <= 0.0 {
+                    return 0.0;
+                }
+            }
+        }
+        best
+    }
+
+    /// The smallest distance between the self-collision pairs; infinity when there are none.
+    pub fn self_distance(&self, link_poses: &[Pose], ws: &mut CollisionWorkspace) -> f64 {
+        self.place(link_poses, ws);
+        let mut best = f64::INFINITY;
+        for &(i, j) in &self.self_pairs {
+            let (i, j) = (i as usize, j as usize);
+            if box_gap_sq(&ws.geom_boxes[i], &ws.geom_boxes[j]) >= best * best {
+                continue;
+            }
+            best = best.min(narrow::distance(
+                &self.geoms[i].solid,
+                &ws.geom_poses[i],
+                &self.geoms[j].solid,
+                &ws.geom_poses[j],
+            ));
+        }
+        best
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pose::Point3;
+    use crate::robot::{JointKind, RobotBuilder, VarLimit};
+
+    /// A three-link arm of unit-length capsules (radius 0.25) turning about z at the origin.
+    fn arm() -> Robot {
+        let mut b = RobotBuilder::new("arm");
+        let cap = Shape::capsule(Point3::origin(), Point3::new(1.0, 0.0, 0.0), 0.25);
+        b.link("base").link("l1").link("l2").link("l3");
+        b.geometry("l1", cap.clone(), Pose::identity());
+        b.geometry("l2", cap.clone(), Pose::identity());
+        b.geometry("l3", cap, Pose::identity());
+        let z = JointKind::Revolute {
+            axis: Vector3::z_axis(),
+        };
+        let lim = vec![VarLimit::new(-3.2, 3.2)];
+        b.joint("j1", z.clone(), "base", "l1", Pose::identity(), lim.clone());
+        b.joint(
+            "j2",
+            z.clone(),
+            "l1",
+            "l2",
+            Pose::translation(1.0, 0.0, 0.0),
+            lim.clone(),
+        );
+        b.joint("j3", z, "l2", "l3", Pose::translation(1.0, 0.0, 0.0), lim);
+        b.build().expect("valid arm")
+    }
+
+    fn wall_at(x: f64) -> World {
+        let mut w = World::new();
+        w.add_object(
+            "wall",
+            Shape::cuboid(0.5, 2.0, 0.5),
+            World::WORLD,
+            Pose::translation(x, 0.0, 0.0),
+        )
+        .expect("valid box");
+        w
+    }
+
+    #[test]
+    fn robot_against_world_and_itself() {
+        let r = arm();
+        // Stretched out, the tip's end cap reaches x = 3.25; the wall's face is at x - 0.5.
+        // All these numbers are exact in binary, so "touching" is exactly touching.
+        let touching = CollisionModel::new(&r, &wall_at(3.75), CollisionConfig::non_adjacent(&r));
+        assert_eq!(
+            touching.self_pair_count(),
+            1,
+            "only l1-l3 are non-adjacent with geometry"
+        );
+        let mut ws = touching.workspace();
+        assert!(touching.config_in_collision(&r, &[0.0, 0.0, 0.0], &mut ws));
+        let c = touching
+            .first_contact(&ws.link_poses.clone(), &mut ws)
+            .expect("a contact");
+        assert_eq!(c.b, ContactPart::World(ObjectId(0)));
+        let apart =
+            CollisionModel::new(&r, &wall_at(3.75 + 1e-9), CollisionConfig::non_adjacent(&r));
+        assert!(!apart.config_in_collision(&r, &[0.0, 0.0, 0.0], &mut ws));
+        let m = apart;
+        // Folded back onto itself: l3 crosses l1.
+        assert!(m.config_in_collision(&r, &[0.0, 2.8, 2.8], &mut ws));
+        let mut fk = vec![Pose::identity(); r.links().len()];
+        forward_kinematics(&r, &[0.0, 2.8, 2.8], &mut fk);
+        let c = m.first_contact(&fk, &mut ws).expect("self contact");
+        assert!(matches!(c.b, ContactPart::Link { .. }));
+        assert_eq!(m.self_distance(&fk, &mut ws), 0.0);
+        // Folded up out of the wall's reach.
+        forward_kinematics(&r, &[1.5, 0.5, 0.5], &mut fk);
+        assert!(!m.in_collision(&fk, &mut ws));
+        assert!(m.world_distance(&fk, &mut ws) > 0.0);
+        assert!(m.self_distance(&fk, &mut ws) > 0.0);
+    }
+
+    #[test]
+    fn attached_object_moves_with_the_link() {
+        let r = arm();
+        let mut w = World::new();
+        w.add_object(
+            "post",
+            Shape::cuboid(0.1, 0.1, 1.0),
+            World::WORLD,
+            Pose::translation(1.0, 2.5, 0.0),
+        )
+        .expect("valid");
+        let mut m = CollisionModel::new(&r, &w, CollisionConfig::default());
+        let mut ws = m.workspace();
+        // Pointing straight up along y, beside the post at x = 1.
+        let q = [std::f64::consts::FRAC_PI_2, 0.0, 0.0];
+        assert!(!m.config_in_collision(&r, &q, &mut ws));
+        let l3 = r.link_by_name("l3").expect("exists");
+        m.attach(Attachment {
+            name: "stick".into(),
+            link: l3,
+            shape: Shape::cuboid(0.3, 0.02, 0.02),
+            pose: Pose::translation(1.2, 0.0, 0.0),
+            touch_links: vec![],
+        })
+        .expect("valid attachment");
+        // The stick continues the arm upwards (y in [2.9, 3.5]): clear of the post.
+        assert!(!m.config_in_collision(&r, &q, &mut ws));
+        m.detach_all();
+        m.attach(Attachment {
+            name: "cross bar".into(),
+            link: l3,
+            shape: Shape::cuboid(0.02, 1.0, 0.02),
+            pose: Pose::translation(0.5, 0.0, 0.0),
+            touch_links: vec![],
+        })
+        .expect("valid attachment");
+        // Across the arm at y = 2.5 it spans x in [-1, 1] and reaches the post.
+        let mut fk = vec![Pose::identity(); r.links().len()];
+        forward_kinematics(&r, &q, &mut fk);
+        let c = m.first_contact(&fk, &mut ws);
+        assert!(
+            matches!(
+                c,
+                Some(Contact {
+                    a: ContactPart::Attached(0),
+                    b: ContactPart::World(_)
+                })
+            ),
+            "{c:?}"
+        );
+        assert!(
+            m.attach(Attachment {
+                name: "bad".into(),
+                link: l3,
+                shape: Shape::sphere(0.0),
+                pose: Pose::identity(),
+                touch_links: vec![],
+            })
+            .is_err()
+        );
+    }
+
+    #[test]
+    fn many_objects_use_the_tree_and_agree_with_the_scan() {
+        let r = arm();
+        let mut w = World::new();
+        let mut rng = crate::rng::SeededRng::new(5);
+        for i in 0..60 {
+            let p = Pose::translation(
+                rng.range(-3.0, 3.0),
+                rng.range(-3.0, 3.0),
+                rng.range(-0.3, 0.3),
+            );
+            w.add_object(
+                format!("b{i}"),
+                Shape::cuboid(0.1, 0.1, 0.1),
+                World::WORLD,
+                p,
+            )
+            .expect("valid");
+        }
+        let m = CollisionModel::new(&r, &w, CollisionConfig::default());
+        assert!(m.world_bvh.is_some());
+        let mut ws = m.workspace();
+        let mut fk = vec![Pose::identity(); r.links().len()];
+        for _ in 0..500 {
+            let q = [
+                rng.range(-3.0, 3.0),
+                rng.range(-3.0, 3.0),
+                rng.range(-3.0, 3.0),
+            ];
+            forward_kinematics(&r, &q, &mut fk);
+            let fast = m.in_collision(&fk, &mut ws);
+            // Brute force over every pair, no broad phase.
+            let mut slow = false;
+            for (i, g) in m.geoms.iter().enumerate() {
+                let p = fk[g.link.idx()] * g.origin;
+                for o in 0..m.world_solids.len() {
+                    slow |= narrow::intersects(&g.solid, &p, &m.world_solids[o], &m.world_poses[o]);
+                }
+                let _ = i;
+            }
+            assert_eq!(fast, slow, "q = {q:?}");
+        }
+    }
+}

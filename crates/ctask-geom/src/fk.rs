@@ -1,0 +1,169 @@
+//! Forward kinematics: the world pose of every link for a configuration, in one pass over the
+//! topologically sorted joints. Writes into a caller-provided slice, so the hot path (one call
+//! per validity check) allocates nothing.
+
+use crate::pose::{Pose, Vector3};
+use crate::robot::{JointKind, Robot, ToolId};
+use nalgebra::{Translation3, UnitQuaternion};
+
+/// The motion a joint applies for its variables `q` (as many as the joint has).
+#[inline]
+pub fn joint_motion(kind: &JointKind, q: &[f64]) -> Pose {
+    match kind {
+        JointKind::Fixed => Pose::identity(),
+        JointKind::Revolute { axis } => Pose::from_parts(
+            Translation3::identity(),
+            UnitQuaternion::from_axis_angle(axis, q[0]),
+        ),
+        JointKind::Prismatic { axis } => Pose::from_parts(
+            Translation3::from(axis.into_inner() * q[0]),
+            UnitQuaternion::identity(),
+        ),
+        JointKind::Planar => Pose::from_parts(
+            Translation3::new(q[0], q[1], 0.0),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), q[2]),
+        ),
+    }
+}
+
+/// Writes the world pose of every link (indexed by `LinkId`) into `out`.
+///
+/// `q` must hold `robot.n_vars()` values and `out` `robot.links().len()` poses; both are
+/// sized by the caller from the same robot, so a mismatch is a programming error.
+#[inline]
+pub fn forward_kinematics(robot: &Robot, q: &[f64], out: &mut [Pose]) {
+    debug_assert_eq!(q.len(), robot.n_vars(), "configuration length");
+    debug_assert_eq!(out.len(), robot.links().len(), "output length");
+    out[robot.root().idx()] = robot.base_pose;
+    for j in robot.joints() {
+        let parent = out[j.parent.idx()];
+        let dof = j.kind.dof();
+        out[j.child.idx()] = if dof == 0 {
+            parent * j.origin
+        } else {
+            parent * j.origin * joint_motion(&j.kind, &q[j.first_var..j.first_var + dof])
+        };
+    }
+}
+
+/// Forward kinematics for many configurations at once: `qs` holds them back to back and
+/// `out` receives `robot.links().len()` poses per configuration.
+pub fn forward_kinematics_batch(robot: &Robot, qs: &[f64], out: &mut [Pose]) {
+    let n = robot.n_vars().max(1);
+    let l = robot.links().len();
+    for (q, o) in qs.chunks_exact(n).zip(out.chunks_exact_mut(l)) {
+        forward_kinematics(robot, &q[..robot.n_vars()], o);
+    }
+}
+
+/// The world pose of a tool frame, given the link poses from [`forward_kinematics`].
+#[inline]
+pub fn tool_pose(robot: &Robot, link_poses: &[Pose], tool: ToolId) -> Pose {
+    let t = robot.tool(tool);
+    link_poses[t.link.idx()] * t.offset
+}
+
+/// The pose of a joint's frame before its own motion (parent link pose times origin): the
+/// frame its axis is expressed in.
+#[inline]
+pub fn joint_frame(robot: &Robot, link_poses: &[Pose], joint: crate::robot::JointId) -> Pose {
+    let j = robot.joint(joint);
+    link_poses[j.parent.idx()] * j.origin
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::{RobotBuilder, VarLimit};
+    use std::f64::consts::FRAC_PI_2;
+
+    /// A two-link planar arm on a mobile base, with a fixed tool.
+    pub(crate) fn base_arm() -> Robot {
+        let mut b = RobotBuilder::new("base_arm");
+        b.link("world")
+            .link("base")
+            .link("l1")
+            .link("l2")
+            .link("flange");
+        b.joint(
+            "base",
+            JointKind::Planar,
+            "world",
+            "base",
+            Pose::identity(),
+            vec![
+                VarLimit::new(-5.0, 5.0),
+                VarLimit::new(-5.0, 5.0),
+                VarLimit::angle(),
+            ],
+        );
+        let z = JointKind::Revolute {
+            axis: Vector3::z_axis(),
+        };
+        b.joint(
+            "j1",
+            z.clone(),
+            "base",
+            "l1",
+            Pose::identity(),
+            vec![VarLimit::new(-3.0, 3.0)],
+        );
+        b.joint(
+            "j2",
+            z,
+            "l1",
+            "l2",
+            Pose::translation(1.0, 0.0, 0.0),
+            vec![VarLimit::new(-3.0, 3.0)],
+        );
+        b.joint(
+            "tip",
+            JointKind::Fixed,
+            "l2",
+            "flange",
+            Pose::translation(1.0, 0.0, 0.0),
+            vec![],
+        );
+        b.tool("tcp", "flange", Pose::translation(0.0, 0.0, 0.1));
+        b.build().expect("valid test robot")
+    }
+
+    #[test]
+    fn planar_arm_known_configurations() {
+        let r = base_arm();
+        let mut out = vec![Pose::identity(); r.links().len()];
+        let flange = r.link_by_name("flange").expect("exists").idx();
+        forward_kinematics(&r, &[0.0, 0.0, 0.0, 0.0, 0.0], &mut out);
+        assert!((out[flange].translation.vector - Vector3::new(2.0, 0.0, 0.0)).norm() < 1e-12);
+        forward_kinematics(&r, &[0.0, 0.0, 0.0, FRAC_PI_2, 0.0], &mut out);
+        assert!((out[flange].translation.vector - Vector3::new(0.0, 2.0, 0.0)).norm() < 1e-12);
+        forward_kinematics(&r, &[0.0, 0.0, 0.0, FRAC_PI_2, -FRAC_PI_2], &mut out);
+        assert!((out[flange].translation.vector - Vector3::new(1.0, 1.0, 0.0)).norm() < 1e-12);
+        // Base moved to (1, 2) and turned a quarter: the arm now points along +y from there.
+        forward_kinematics(&r, &[1.0, 2.0, FRAC_PI_2, 0.0, 0.0], &mut out);
+        assert!((out[flange].translation.vector - Vector3::new(1.0, 4.0, 0.0)).norm() < 1e-12);
+        let tcp = tool_pose(&r, &out, r.tool_by_name("tcp").expect("exists"));
+        assert!((tcp.translation.vector - Vector3::new(1.0, 4.0, 0.1)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn prismatic_and_batch() {
+        let mut b = RobotBuilder::new("slider");
+        b.link("a").link("b");
+        b.joint(
+            "p",
+            JointKind::Prismatic {
+                axis: Vector3::y_axis(),
+            },
+            "a",
+            "b",
+            Pose::translation(0.0, 0.0, 1.0),
+            vec![VarLimit::new(0.0, 1.0)],
+        );
+        let r = b.build().expect("valid");
+        let mut out = vec![Pose::identity(); 2 * 2];
+        forward_kinematics_batch(&r, &[0.25, 0.75], &mut out);
+        assert!((out[1].translation.vector - Vector3::new(0.0, 0.25, 1.0)).norm() < 1e-12);
+        assert!((out[3].translation.vector - Vector3::new(0.0, 0.75, 1.0)).norm() < 1e-12);
+    }
+}

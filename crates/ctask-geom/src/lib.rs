@@ -1,0 +1,37 @@
+//! Geometry for ctask: shapes, poses and world frames, robots as kinematic trees, forward and
+//! inverse kinematics, collision checking with a broad phase, Task Space Regions, and URDF
+//! loading. The crate takes plain data and knows nothing of `.ctask` source text.
+//!
+//! Poses and linear algebra are nalgebra (`f64`); narrow-phase collision is parry3d-f64, whose
+//! glam-based types appear only in [`convert`].
+
+pub mod collision;
+pub mod convert;
+pub mod fk;
+pub mod ik;
+pub mod narrow;
+pub mod pose;
+pub mod rng;
+pub mod robot;
+pub mod segment;
+pub mod shapes;
+pub mod tsr;
+pub mod urdf;
+pub mod world;
+
+pub use collision::{
+    Attachment, CollisionConfig, CollisionError, CollisionModel, CollisionWorkspace, Contact,
+    ContactPart,
+};
+pub use fk::{forward_kinematics, forward_kinematics_batch, tool_pose};
+pub use ik::{IkConfig, IkError, IkSolution, project_to_tsr, solve_ik, tool_jacobian};
+pub use pose::{Point3, Pose, Vector3, pose_from_xyz_rpy, pose_is_finite};
+pub use rng::SeededRng;
+pub use robot::{
+    Geometry, Hand, HandId, Joint, JointGroup, JointId, JointKind, Link, LinkId, ModelError, Robot,
+    RobotBuilder, Tool, ToolId, VarLimit,
+};
+pub use shapes::{Shape, ShapeError};
+pub use tsr::{Tsr, TsrError};
+pub use urdf::{MeshFiles, MeshSource, NoMeshes, UrdfError, UrdfOptions, robot_from_urdf};
+pub use world::{FrameId, ObjectId, World, WorldObject};
