@@ -1,0 +1,137 @@
+//! The action library. General-purpose actions (thesis §3.1) are generic over the domain;
+//! each lives in its own file with tests of its semantics.
+
+pub mod checkpoint;
+pub mod parallel;
+pub mod primitive;
+pub mod repetition;
+pub mod sequence;
+
+pub use checkpoint::Checkpoint;
+pub use parallel::Parallel;
+pub use primitive::{EdgeSolver, Primitive};
+pub use repetition::Repetition;
+pub use sequence::Sequence;
+
+use crate::action::{Action, Cx, Domain};
+use crate::policy::OptionKey;
+
+/// Chooses, through the policy, one of the children that has work; `None` when none has.
+pub(crate) fn choose_child<D: Domain>(
+    id: crate::ActionId,
+    children: &[Box<dyn Action<D>>],
+    cx: &mut Cx<'_, D>,
+) -> Option<usize> {
+    let ready: Vec<usize> = (0..children.len())
+        .filter(|i| children[*i].has_work())
+        .collect();
+    if ready.is_empty() {
+        return None;
+    }
+    let keys: Vec<OptionKey> = ready
+        .iter()
+        .map(|i| OptionKey {
+            action: id,
+            item: *i as u64,
+        })
+        .collect();
+    Some(ready[cx.policy.choose(&keys, cx.rng)])
+}
+
+#[cfg(test)]
+pub(crate) mod testing {
+    //! A number-line domain for testing action semantics without geometry: a state is an
+    //! integer, a primitive action adds a constant and may fail with some probability.
+
+    use super::primitive::EdgeSolver;
+    use crate::action::{ActionTable, Cx, Domain};
+    use crate::graph::{StateId, TrajectoryGraph};
+    use crate::policy::{Normalized, Policy};
+    use crate::stats::Stats;
+    use ctask_geom::rng::SeededRng;
+
+    #[derive(Debug, Default)]
+    pub struct Line;
+
+    impl Domain for Line {
+        type State = i64;
+        type Traj = (i64, i64);
+    }
+
+    /// Adds `delta`; succeeds with probability `p`; refuses to go past `limit`.
+    #[derive(Debug)]
+    pub struct Add {
+        pub delta: i64,
+        pub p: f64,
+        pub limit: i64,
+    }
+
+    impl EdgeSolver<Line> for Add {
+        fn solve(
+            &mut self,
+            _: &Line,
+            from: &i64,
+            rng: &mut SeededRng,
+            _: &mut Stats,
+        ) -> Option<(i64, (i64, i64))> {
+            let to = from + self.delta;
+            (rng.uniform() < self.p && to.abs() <= self.limit).then_some((to, (*from, to)))
+        }
+    }
+
+    pub fn add(delta: i64) -> Add {
+        Add {
+            delta,
+            p: 1.0,
+            limit: i64::MAX,
+        }
+    }
+
+    /// Everything a test needs to step actions.
+    pub struct Bench {
+        pub domain: Line,
+        pub graph: TrajectoryGraph<i64, (i64, i64)>,
+        pub rng: SeededRng,
+        pub policy: Box<dyn Policy>,
+        pub stats: Stats,
+        pub table: ActionTable,
+    }
+
+    impl Bench {
+        pub fn new(seed: u64) -> Self {
+            Bench {
+                domain: Line,
+                graph: TrajectoryGraph::new(),
+                rng: SeededRng::new(seed),
+                policy: Box::new(Normalized::default()),
+                stats: Stats::default(),
+                table: ActionTable::new(),
+            }
+        }
+
+        pub fn cx(&mut self) -> Cx<'_, Line> {
+            Cx {
+                domain: &self.domain,
+                graph: &mut self.graph,
+                rng: &mut self.rng,
+                policy: self.policy.as_mut(),
+                stats: &mut self.stats,
+            }
+        }
+
+        /// Steps `a` up to `n` times from a start state `start`; returns the goal states.
+        pub fn run(&mut self, a: &mut dyn crate::Action<Line>, start: i64, n: usize) -> Vec<i64> {
+            let s = self.graph.add_start(start);
+            let mut out: Vec<StateId> = Vec::new();
+            a.push_start(s, &mut self.cx());
+            for _ in 0..n {
+                if !a.has_work() {
+                    break;
+                }
+                let mut cx = self.cx();
+                a.step(&mut cx, &mut out);
+            }
+            out.iter().map(|s| *self.graph.state(*s)).collect()
+        }
+    }
+}

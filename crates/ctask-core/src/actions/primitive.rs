@@ -1,0 +1,128 @@
+//! A primitive action: it solves edges directly with an [`EdgeSolver`] (a motion planner,
+//! a hand movement, a virtual change of state). Each step chooses one of its start states
+//! through the policy and tries to reach a new state from it.
+
+use crate::action::{Action, ActionId, Cx, Domain};
+use crate::graph::StateId;
+use crate::policy::OptionKey;
+use crate::stats::Stats;
+use ctask_geom::rng::SeededRng;
+
+/// Plans one edge from a state: `Some((reached state, trajectory))` on success.
+pub trait EdgeSolver<D: Domain> {
+    fn solve(
+        &mut self,
+        domain: &D,
+        from: &D::State,
+        rng: &mut SeededRng,
+        stats: &mut Stats,
+    ) -> Option<(D::State, D::Traj)>;
+
+    /// True when solving again from the same state cannot give anything new (a
+    /// deterministic solver), so the state leaves the start set after one attempt.
+    fn deterministic(&self) -> bool {
+        false
+    }
+}
+
+pub struct Primitive<D: Domain> {
+    id: ActionId,
+    solver: Box<dyn EdgeSolver<D>>,
+    starts: Vec<StateId>,
+}
+
+impl<D: Domain> std::fmt::Debug for Primitive<D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Primitive")
+            .field("id", &self.id)
+            .field("starts", &self.starts.len())
+            .finish()
+    }
+}
+
+impl<D: Domain> Primitive<D> {
+    pub fn new(id: ActionId, solver: Box<dyn EdgeSolver<D>>) -> Self {
+        Primitive {
+            id,
+            solver,
+            starts: Vec::new(),
+        }
+    }
+}
+
+impl<D: Domain> Action<D> for Primitive<D> {
+    fn id(&self) -> ActionId {
+        self.id
+    }
+
+    fn push_start(&mut self, state: StateId, _cx: &mut Cx<'_, D>) {
+        self.starts.push(state);
+    }
+
+    fn step(&mut self, cx: &mut Cx<'_, D>, out: &mut Vec<StateId>) -> bool {
+        if self.starts.is_empty() {
+            return false;
+        }
+        let keys: Vec<OptionKey> = self
+            .starts
+            .iter()
+            .map(|s| OptionKey {
+                action: self.id,
+                item: s.index() as u64,
+            })
+            .collect();
+        let pick = cx.policy.choose(&keys, cx.rng);
+        let from = self.starts[pick];
+        let state = cx.graph.state(from).clone();
+        let result = self.solver.solve(cx.domain, &state, cx.rng, cx.stats);
+        cx.stats.attempt(self.id, result.is_some());
+        cx.policy.feedback(keys[pick], result.is_some());
+        if self.solver.deterministic() {
+            self.starts.remove(pick);
+        }
+        if let Some((to, traj)) = result {
+            let id = cx.graph.add_reached(from, to, self.id, traj);
+            out.push(id);
+        }
+        true
+    }
+
+    fn has_work(&self) -> bool {
+        !self.starts.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::actions::testing::{Add, Bench, add};
+
+    #[test]
+    fn each_success_adds_a_reached_state_with_its_trajectory() {
+        let mut b = Bench::new(1);
+        let id = b.table.register("add");
+        let mut a = Primitive::new(id, Box::new(add(3)));
+        let goals = b.run(&mut a, 10, 3);
+        // Every step extends one of the start states (only the root is a start state).
+        assert_eq!(goals, [13, 13, 13]);
+        assert_eq!(b.stats.per_action[&id].attempts, 3);
+        assert_eq!(b.graph.num_states(), 4);
+    }
+
+    #[test]
+    fn failures_are_counted_and_budget_bounded() {
+        let mut b = Bench::new(2);
+        let id = b.table.register("never");
+        let mut a = Primitive::new(
+            id,
+            Box::new(Add {
+                delta: 1,
+                p: 0.0,
+                limit: 100,
+            }),
+        );
+        assert!(b.run(&mut a, 0, 50).is_empty());
+        assert_eq!(b.stats.per_action[&id].attempts, 50);
+        assert_eq!(b.stats.most_failing().map(|(a, _)| a), Some(id));
+    }
+}
