@@ -1,5 +1,6 @@
 //! The `ctask` command-line tool.
 
+mod check;
 mod plan;
 mod render;
 
@@ -20,6 +21,8 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Check .ctask files and report their diagnostics.
+    Check(check::CheckArgs),
     /// Solve a PDDL domain and problem with the embedded classical planner.
     Plan(plan::PlanArgs),
 }
@@ -53,6 +56,7 @@ fn main() -> ExitCode {
         }
     };
     match cli.command {
+        Command::Check(a) => check::run(a),
         Command::Plan(a) => plan::run(a),
     }
 }

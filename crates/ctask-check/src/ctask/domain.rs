@@ -1,0 +1,676 @@
+//! Embedded PDDL domains, their bindings to the world, and `plan` instances per task.
+
+use std::collections::HashMap;
+
+use ctask_strips::{OBJECT_TYPE, PredId, TypeId};
+use ctask_syntax::ctask::ast;
+use ctask_syntax::pddl::ast::{self as pddl, Gd, GdKind, Name, Sym, TypeSpec, Typed};
+use ctask_syntax::pddl::{PddlItem, parse_pddl};
+use ctask_syntax::{Diagnostic, FileId, Span};
+
+use super::expr::Ctx;
+use super::{Checker, DefKind, codes};
+use crate::model::*;
+use crate::pddl::{TaskSpans, lower_with_spans};
+
+/// What the checker keeps about a domain beyond the model: its syntax tree (to lower plan
+/// instances against), declaration spans, and whether it lowered cleanly.
+pub(crate) struct DomainInfo {
+    pub ast: Option<pddl::Domain>,
+    pub spans: TaskSpans,
+    pub ok: bool,
+    /// For each PDDL type: the entity kinds and classes the binding maps into it (its
+    /// subtypes included).
+    pub types: Vec<EntityType>,
+    /// Calls and world needs of the binding's action bodies.
+    pub calls: Vec<(ActionId, Span)>,
+    pub needs: Vec<(super::Need, Span)>,
+    pub plans: Vec<PlanId>,
+    pub bind_span: Option<Span>,
+}
+
+fn synthetic_problem(domain: &pddl::Domain, objects: Vec<Typed>, goal: Gd) -> pddl::Problem {
+    pddl::Problem {
+        name: Name {
+            text: Sym::new("ctask"),
+            span: domain.name.span,
+        },
+        span: domain.span,
+        domain: Some(domain.name.clone()),
+        requirements: None,
+        objects,
+        init: Vec::new(),
+        goal: Some(goal),
+        has_syntax_errors: false,
+    }
+}
+
+impl Checker<'_> {
+    pub(super) fn domain(&mut self, file: FileId, d: &ast::Domain, _span: Span) {
+        let (pfile, range) = match &d.source {
+            ast::DomainSource::Inline(s) => (file, s.range()),
+            ast::DomainSource::File(lit) => match self.load_file(file, lit, "PDDL file") {
+                Some(id) => (id, 0..self.sources.get(id).text.len()),
+                None => {
+                    self.push_domain(d, None, TaskSpans::default(), false, None);
+                    return;
+                }
+            },
+        };
+        let (items, ds) = {
+            let text = &self.sources.get(pfile).text;
+            parse_pddl(pfile, text, range)
+        };
+        for x in ds {
+            self.push(x);
+        }
+        let mut domain = None;
+        for it in items {
+            match it {
+                PddlItem::Domain(x) if domain.is_none() => domain = Some(x),
+                PddlItem::Domain(x) => self.push(Diagnostic::warning(
+                    crate::pddl::codes::EXTRA_DEFINITION,
+                    "a further PDDL domain in this block is ignored: one `domain` item holds one PDDL domain",
+                    x.name.span,
+                )),
+                PddlItem::Problem(x) => self.push(
+                    Diagnostic::warning(
+                        crate::pddl::codes::EXTRA_DEFINITION,
+                        "a PDDL problem here is ignored: problems come from the world and the `plan … goal …` of a task",
+                        x.name.span,
+                    ),
+                ),
+            }
+        }
+        let Some(domain) = domain else {
+            self.push(
+                Diagnostic::error(
+                    crate::pddl::codes::MISSING_DOMAIN_OR_PROBLEM,
+                    "no PDDL domain found",
+                    d.name.span,
+                )
+                .with_hint("the block needs a `(define (domain NAME) …)` form"),
+            );
+            self.push_domain(d, None, TaskSpans::default(), false, None);
+            return;
+        };
+        let empty = Gd {
+            kind: GdKind::And(Vec::new()),
+            span: domain.name.span,
+        };
+        let problem = synthetic_problem(&domain, Vec::new(), empty);
+        let lowered = lower_with_spans(&domain, &problem);
+        for x in lowered.diagnostics {
+            self.push(x);
+        }
+        let ok = lowered.task.is_some();
+        let lifted = lowered.task;
+        self.push_domain(d, Some(domain), lowered.spans, ok, lifted);
+    }
+
+    fn push_domain(
+        &mut self,
+        d: &ast::Domain,
+        ast: Option<pddl::Domain>,
+        spans: TaskSpans,
+        ok: bool,
+        lifted: Option<ctask_strips::LiftedTask>,
+    ) {
+        let lifted = lifted.unwrap_or_else(|| ctask_strips::LiftedTask::new(&d.name.text, ""));
+        let ntypes = lifted.types.len();
+        self.model.domains.push(Domain {
+            name: d.name.text.clone(),
+            span: d.name.span,
+            lifted,
+            binding: None,
+        });
+        self.domain_info.push(DomainInfo {
+            ast,
+            spans,
+            ok,
+            types: vec![EntityType::default(); ntypes],
+            calls: Vec::new(),
+            needs: Vec::new(),
+            plans: Vec::new(),
+            bind_span: None,
+        });
+    }
+
+    pub(super) fn bind(&mut self, _file: FileId, b: &ast::Bind, span: Span) {
+        let Some(def) = self.defs.get(&b.domain.text).copied() else {
+            if !self.broken.contains(&b.domain.text) {
+                let cands = self.names_of(&[DefKind::Domain]);
+                self.unknown(
+                    codes::UNKNOWN_NAME,
+                    "domain",
+                    &b.domain,
+                    cands.iter().map(String::as_str),
+                );
+            }
+            return;
+        };
+        if def.kind != DefKind::Domain {
+            self.push(
+                Diagnostic::error(
+                    codes::WRONG_TYPE,
+                    format!(
+                        "`{}` is {}, not a domain",
+                        b.domain.text,
+                        def.kind.with_article()
+                    ),
+                    b.domain.span,
+                )
+                .with_label(def.span, "defined here"),
+            );
+            return;
+        }
+        let di = def.index;
+        if let Some(first) = self.domain_info[di].bind_span {
+            self.push(
+                Diagnostic::error(
+                    codes::DUPLICATE_BINDING,
+                    format!("the domain `{}` is bound twice", b.domain.text),
+                    b.domain.span,
+                )
+                .with_label(first, "first bound here"),
+            );
+            return;
+        }
+        self.domain_info[di].bind_span = Some(b.domain.span);
+        if !self.domain_info[di].ok {
+            // The domain has errors of its own; checking its binding would only echo them.
+            return;
+        }
+        let lifted = self.model.domains[di].lifted.clone();
+        let pspans = self.domain_info[di].spans.clone();
+        let dname = b.domain.text.clone();
+
+        // Types: each PDDL type to selections of entities.
+        let mut direct: Vec<Vec<Selector>> = vec![Vec::new(); lifted.types.len()];
+        let mut direct_ty: Vec<EntityType> = vec![EntityType::default(); lifted.types.len()];
+        let mut type_span: Vec<Option<Span>> = vec![None; lifted.types.len()];
+        for t in &b.types {
+            let lower = t.pddl_type.text.to_ascii_lowercase();
+            let Some(ti) = lifted.types.iter().position(|x| x.name == lower) else {
+                self.unknown(
+                    codes::UNKNOWN_PDDL_NAME,
+                    &format!("type of the domain `{dname}`"),
+                    &t.pddl_type,
+                    lifted.types.iter().map(|x| x.name.as_str()),
+                );
+                continue;
+            };
+            if let Some(first) = type_span[ti] {
+                self.push(
+                    Diagnostic::error(
+                        codes::DUPLICATE,
+                        format!("the type `{lower}` is bound twice"),
+                        t.pddl_type.span,
+                    )
+                    .with_label(first, "first bound here"),
+                );
+                continue;
+            }
+            type_span[ti] = Some(t.pddl_type.span);
+            for s in &t.selectors {
+                match s {
+                    ast::Selector::Name(n) => {
+                        if let Some(k) = EntityKind::of(&n.text) {
+                            direct[ti].push(Selector::Kind(k));
+                            direct_ty[ti].kinds.push(k);
+                        } else if n.text == "entity" {
+                            for k in EntityKind::ALL {
+                                direct[ti].push(Selector::Kind(k));
+                                direct_ty[ti].kinds.push(k);
+                            }
+                        } else if self.classes.contains_key(&n.text) {
+                            direct[ti].push(Selector::Class(n.text.clone()));
+                            direct_ty[ti].classes.push(n.text.clone());
+                        } else {
+                            let mut cands: Vec<String> =
+                                ["object", "surface", "obstacle", "region", "entity"]
+                                    .iter()
+                                    .map(|s| s.to_string())
+                                    .collect();
+                            cands.extend(self.classes.keys().cloned());
+                            self.unknown(
+                                codes::UNKNOWN_ENTITY,
+                                "kind or class",
+                                n,
+                                cands.iter().map(String::as_str),
+                            );
+                        }
+                    }
+                    ast::Selector::Set(names, _) => {
+                        let mut v = Vec::new();
+                        for n in names {
+                            match self.entities.get(&n.text).cloned() {
+                                Some((k, _)) => {
+                                    direct_ty[ti].kinds.push(k);
+                                    v.push(n.text.clone());
+                                }
+                                None => {
+                                    let cands: Vec<String> =
+                                        self.entities.keys().cloned().collect();
+                                    self.unknown(
+                                        codes::UNKNOWN_ENTITY,
+                                        "entity",
+                                        n,
+                                        cands.iter().map(String::as_str),
+                                    );
+                                }
+                            }
+                        }
+                        direct[ti].push(Selector::Names(v));
+                    }
+                }
+            }
+        }
+        // A type covers what is mapped into it and into its subtypes.
+        let mut children: Vec<Vec<usize>> = vec![Vec::new(); lifted.types.len()];
+        for (i, t) in lifted.types.iter().enumerate() {
+            for p in &t.parents {
+                children[p.idx()].push(i);
+            }
+        }
+        let mut covered: Vec<EntityType> = vec![EntityType::default(); lifted.types.len()];
+        for (i, c) in covered.iter_mut().enumerate() {
+            let mut stack = vec![i];
+            let mut seen = vec![false; lifted.types.len()];
+            while let Some(t) = stack.pop() {
+                if std::mem::replace(&mut seen[t], true) {
+                    continue;
+                }
+                c.kinds.extend(direct_ty[t].kinds.iter().copied());
+                c.classes.extend(direct_ty[t].classes.iter().cloned());
+                stack.extend(children[t].iter().copied());
+            }
+            c.kinds.sort_by_key(|k| *k as u8);
+            c.kinds.dedup();
+            c.classes.sort();
+            c.classes.dedup();
+        }
+        for (i, t) in lifted.types.iter().enumerate() {
+            let is_leaf = children[i].is_empty();
+            let object_only = i == OBJECT_TYPE.idx() && lifted.types.len() > 1;
+            if is_leaf && !object_only && direct[i].is_empty() {
+                let mut d = Diagnostic::error(
+                    codes::UNBOUND_TYPE,
+                    format!(
+                        "the binding of `{dname}` maps no entities to the PDDL type `{}`",
+                        t.name
+                    ),
+                    b.domain.span,
+                )
+                .with_hint(format!(
+                    "add `type {} = object` (or a class, or `{{a, b}}`) to the binding",
+                    t.name
+                ));
+                if let Some(Some(s)) = pspans.types.get(i) {
+                    d = d.with_label(*s, "declared here");
+                }
+                self.push(d);
+            }
+        }
+        self.domain_info[di].types = covered.clone();
+        let param_ty = |types: &[TypeId]| -> EntityType {
+            let mut e = EntityType::default();
+            for t in types {
+                let c = &covered[t.idx()];
+                e.kinds.extend(c.kinds.iter().copied());
+                e.classes.extend(c.classes.iter().cloned());
+            }
+            e.kinds.sort_by_key(|k| *k as u8);
+            e.kinds.dedup();
+            e.classes.sort();
+            e.classes.dedup();
+            e
+        };
+
+        // Predicates.
+        let mut preds: Vec<Option<PredicateBinding>> = vec![None; lifted.predicates.len()];
+        let mut pred_span: Vec<Option<Span>> = vec![None; lifted.predicates.len()];
+        for p in &b.predicates {
+            let lower = p.name.text.to_ascii_lowercase();
+            let Some(pi) = lifted.predicates.iter().position(|x| x.name == lower) else {
+                self.unknown(
+                    codes::UNKNOWN_PDDL_NAME,
+                    &format!("predicate of the domain `{dname}`"),
+                    &p.name,
+                    lifted.predicates.iter().map(|x| x.name.as_str()),
+                );
+                continue;
+            };
+            if let Some(first) = pred_span[pi] {
+                self.push(
+                    Diagnostic::error(
+                        codes::DUPLICATE,
+                        format!("the predicate `{lower}` is bound twice"),
+                        p.name.span,
+                    )
+                    .with_label(first, "first bound here"),
+                );
+                continue;
+            }
+            pred_span[pi] = Some(p.name.span);
+            let decl = &lifted.predicates[pi];
+            let params = self.placeholders(
+                &p.params,
+                p.params_span,
+                &decl.params,
+                &param_ty,
+                &lower,
+                pspans.predicates.get(pi).copied(),
+            );
+            let mut ctx = Ctx::new(params.clone());
+            ctx.binding = true;
+            let cond = self.cond(&p.body, &params, Some(&mut ctx));
+            preds[pi] = Some(PredicateBinding {
+                pred: PredId::from_idx(pi),
+                params,
+                cond,
+                span: p.span,
+            });
+        }
+        // Actions.
+        let mut acts: Vec<Option<ActionBinding>> = vec![None; lifted.actions.len()];
+        let mut act_span: Vec<Option<Span>> = vec![None; lifted.actions.len()];
+        let mut calls = Vec::new();
+        let mut needs = Vec::new();
+        let mut plans = Vec::new();
+        for a in &b.actions {
+            let lower = a.name.text.to_ascii_lowercase();
+            let Some(ai) = lifted.actions.iter().position(|x| x.name == lower) else {
+                self.unknown(
+                    codes::UNKNOWN_PDDL_NAME,
+                    &format!("action of the domain `{dname}`"),
+                    &a.name,
+                    lifted.actions.iter().map(|x| x.name.as_str()),
+                );
+                continue;
+            };
+            if let Some(first) = act_span[ai] {
+                self.push(
+                    Diagnostic::error(
+                        codes::DUPLICATE,
+                        format!("the action `{lower}` is bound twice"),
+                        a.name.span,
+                    )
+                    .with_label(first, "first bound here"),
+                );
+                continue;
+            }
+            act_span[ai] = Some(a.name.span);
+            let decl = &lifted.actions[ai];
+            let ptypes: Vec<Vec<TypeId>> = decl.params().iter().map(|v| v.types.clone()).collect();
+            let params = self.placeholders(
+                &a.params,
+                a.params_span,
+                &ptypes,
+                &param_ty,
+                &lower,
+                pspans.actions.get(ai).copied(),
+            );
+            let mut ctx = Ctx::new(params.clone());
+            ctx.binding = true;
+            let body = self.expr(&a.body, &mut ctx);
+            calls.extend(ctx.calls);
+            needs.extend(ctx.needs);
+            plans.extend(ctx.plans);
+            acts[ai] = Some(ActionBinding {
+                action: ctask_strips::ActionId::from_idx(ai),
+                params,
+                body,
+                span: a.span,
+            });
+        }
+        let unbound_preds: Vec<usize> = (0..preds.len()).filter(|i| preds[*i].is_none()).collect();
+        let unbound_acts: Vec<usize> = (0..acts.len()).filter(|i| acts[*i].is_none()).collect();
+        for (list, what, code, names, decl_spans) in [
+            (
+                &unbound_preds,
+                "predicate",
+                codes::UNBOUND_PREDICATE,
+                lifted
+                    .predicates
+                    .iter()
+                    .map(|p| p.name.clone())
+                    .collect::<Vec<_>>(),
+                &pspans.predicates,
+            ),
+            (
+                &unbound_acts,
+                "action",
+                codes::UNBOUND_ACTION,
+                lifted
+                    .actions
+                    .iter()
+                    .map(|p| p.name.clone())
+                    .collect::<Vec<_>>(),
+                &pspans.actions,
+            ),
+        ] {
+            if list.is_empty() {
+                continue;
+            }
+            let shown: Vec<String> = list.iter().map(|i| format!("`{}`", names[*i])).collect();
+            let mut d = Diagnostic::error(
+                code,
+                format!(
+                    "the binding of `{dname}` leaves the {what}{} {} unbound",
+                    if list.len() > 1 { "s" } else { "" },
+                    shown.join(", ")
+                ),
+                b.domain.span,
+            )
+            .with_hint(if what == "predicate" {
+                format!("add `predicate {}(…) = CONDITION`", names[list[0]])
+            } else {
+                format!("add `action {}(…) -> ACTION`", names[list[0]])
+            });
+            for i in list.iter().take(4) {
+                if let Some(s) = decl_spans.get(*i) {
+                    d = d.with_label(*s, "declared here");
+                }
+            }
+            self.push(d);
+        }
+        let binding = Binding {
+            span,
+            types: direct,
+            predicates: preds.into_iter().flatten().collect(),
+            actions: acts.into_iter().flatten().collect(),
+        };
+        self.model.domains[di].binding = Some(binding);
+        let info = &mut self.domain_info[di];
+        info.calls = calls;
+        info.needs = needs;
+        info.plans = plans;
+    }
+
+    /// The parameters of a bound predicate or action: one placeholder per PDDL parameter,
+    /// typed by what the binding maps into the parameter's types.
+    #[allow(clippy::too_many_arguments)]
+    fn placeholders(
+        &mut self,
+        names: &[ast::Ident],
+        span: Span,
+        types: &[Vec<TypeId>],
+        param_ty: &dyn Fn(&[TypeId]) -> EntityType,
+        pddl_name: &str,
+        decl: Option<Span>,
+    ) -> Vec<Param> {
+        if names.len() != types.len() {
+            let mut d = Diagnostic::error(
+                codes::WRONG_ARITY,
+                format!(
+                    "`{pddl_name}` has {} parameter{} in the domain, but {} {} written here",
+                    types.len(),
+                    if types.len() == 1 { "" } else { "s" },
+                    names.len(),
+                    if names.len() == 1 { "is" } else { "are" }
+                ),
+                span,
+            );
+            if let Some(s) = decl {
+                d = d.with_label(s, "declared here");
+            }
+            self.push(d);
+        }
+        let mut out: Vec<Param> = Vec::new();
+        for (i, n) in names.iter().enumerate() {
+            if out.iter().any(|p| p.name == n.text) {
+                self.push(Diagnostic::error(
+                    codes::DUPLICATE,
+                    format!("the placeholder `{}` is written twice", n.text),
+                    n.span,
+                ));
+            }
+            let ty = types
+                .get(i)
+                .map(|t| param_ty(t))
+                .unwrap_or_else(EntityType::any);
+            out.push(Param {
+                name: n.text.clone(),
+                ty,
+                span: n.span,
+            });
+        }
+        out
+    }
+
+    /// Parses the goal of a `plan` expression and records it.
+    pub(super) fn plan_expr(&mut self, domain: &ast::Ident, goal: Span) -> Option<PlanId> {
+        let def = self.lookup(domain, &[DefKind::Domain], "domain", &[])?;
+        let (gd, ds) = {
+            let text = &self.sources.get(goal.file).text;
+            ctask_syntax::ctask::parse_goal(text, goal)
+        };
+        let syntax_ok = ds.is_empty();
+        for d in ds {
+            self.push(d);
+        }
+        let id = PlanId::from_idx(self.model.plans.len());
+        self.model.plans.push(Plan {
+            domain: DomainId::from_idx(def.index),
+            goal_span: goal,
+        });
+        self.plan_goals.push(syntax_ok.then_some(gd));
+        self.plan_refs.push(domain.span);
+        Some(id)
+    }
+
+    /// Every plan must name a bound domain.
+    pub(super) fn check_plans_bound(&mut self) {
+        for (i, p) in self.model.plans.iter().enumerate() {
+            let di = p.domain.idx();
+            if self.domain_info[di].bind_span.is_none() {
+                let name = self.model.domains[di].name.clone();
+                let d = Diagnostic::error(
+                    codes::DOMAIN_NOT_BOUND,
+                    format!("the domain `{name}` has no binding, so it cannot plan"),
+                    self.plan_refs[i],
+                )
+                .with_label(self.model.domains[di].span, "the domain")
+                .with_hint(format!(
+                    "add `bind {name} {{ type … predicate … action … }}`"
+                ));
+                self.diags.push(d);
+            }
+        }
+    }
+
+    /// Lowers a plan against one world: the world's entities become the problem's objects.
+    pub(super) fn plan_instance(
+        &mut self,
+        plan: PlanId,
+        scene: &Scene,
+        reported: &mut std::collections::HashSet<(&'static str, Span)>,
+    ) -> Option<PlanInstance> {
+        let di = self.model.plans[plan.idx()].domain.idx();
+        let info = &self.domain_info[di];
+        if !info.ok || info.bind_span.is_none() {
+            return None;
+        }
+        let goal = self.plan_goals[plan.idx()].clone()?;
+        let ast = info.ast.clone()?;
+        let binding = self.model.domains[di].binding.clone()?;
+        let lifted = &self.model.domains[di].lifted;
+        let mut objects = Vec::new();
+        let mut seen: HashMap<String, Span> = HashMap::new();
+        for e in &scene.entities {
+            // The first PDDL type (in declaration order) whose binding selects the entity.
+            let ty = binding.types.iter().enumerate().find_map(|(ti, sels)| {
+                sels.iter()
+                    .any(|s| match s {
+                        Selector::Kind(k) => *k == e.kind,
+                        Selector::Class(c) => e.class.as_deref() == Some(c.as_str()),
+                        Selector::Names(ns) => ns.contains(&e.name),
+                    })
+                    .then_some(ti)
+            });
+            let Some(ti) = ty else { continue };
+            let lower = e.name.to_ascii_lowercase();
+            if let Some(first) = seen.get(&lower) {
+                let key = (codes::DUPLICATE, e.span);
+                if reported.insert(key) {
+                    self.diags.push(
+                        Diagnostic::error(
+                            codes::DUPLICATE,
+                            format!(
+                                "`{}` names the same PDDL object as another entity (PDDL ignores case)",
+                                e.name
+                            ),
+                            e.span,
+                        )
+                        .with_label(*first, "the other entity"),
+                    );
+                }
+                continue;
+            }
+            seen.insert(lower.clone(), e.span);
+            objects.push(Typed {
+                name: Name {
+                    text: Sym::new(&lower),
+                    span: e.span,
+                },
+                ty: TypeSpec::Name(Name {
+                    text: Sym::new(&lifted.types[ti].name),
+                    span: binding.span,
+                }),
+            });
+        }
+        let problem = synthetic_problem(&ast, objects, goal);
+        let lowered = lower_with_spans(&ast, &problem);
+        for d in lowered.diagnostics {
+            // Domain diagnostics were reported when the domain was checked; report the
+            // goal's once even when several tasks share the plan.
+            if d.span.file == ast.span.file
+                && d.span.start >= ast.span.start
+                && d.span.end <= ast.span.end
+            {
+                continue;
+            }
+            if reported.insert((d.code, d.span)) {
+                self.diags.push(d);
+            }
+        }
+        let task = lowered.task?;
+        let entities = task
+            .objects
+            .iter()
+            .map(|o| {
+                scene
+                    .entities
+                    .iter()
+                    .position(|e| e.name.eq_ignore_ascii_case(&o.name))
+                    .map(EntityId::from_idx)
+            })
+            .collect();
+        Some(PlanInstance {
+            plan,
+            task,
+            entities,
+        })
+    }
+}

@@ -1,0 +1,1560 @@
+//! Action expressions, conditions, automata, tasks, and the call-graph checks (cycles, per
+//! task world requirements).
+
+use std::collections::HashSet;
+
+use ctask_syntax::ctask::ast;
+use ctask_syntax::pddl::suggest::did_you_mean;
+use ctask_syntax::{Diagnostic, FileId, Span};
+
+use super::builtins::{self, OptionKind};
+use super::values::Quantity;
+use super::{Checker, DefKind, Need, codes};
+use crate::model::*;
+
+/// The context of one body being lowered: its parameters, and what it reaches outside
+/// itself.
+pub(crate) struct Ctx {
+    pub params: Vec<Param>,
+    /// True inside a binding, where kind mismatches are binding errors (C0404).
+    pub binding: bool,
+    pub in_guard: bool,
+    pub calls: Vec<(ActionId, Span)>,
+    pub needs: Vec<(Need, Span)>,
+    pub plans: Vec<PlanId>,
+    pub traverses: Vec<Span>,
+}
+
+impl Ctx {
+    pub fn new(params: Vec<Param>) -> Self {
+        Ctx {
+            params,
+            binding: false,
+            in_guard: false,
+            calls: Vec::new(),
+            needs: Vec::new(),
+            plans: Vec::new(),
+            traverses: Vec::new(),
+        }
+    }
+}
+
+const PRED_KINDS: &[DefKind] = &[DefKind::Predicate, DefKind::Fact, DefKind::ExternPredicate];
+
+impl Checker<'_> {
+    pub(super) fn finish_ctx(&mut self, ctx: Ctx, ai: usize) {
+        self.calls[ai] = ctx.calls;
+        self.needs[ai] = ctx.needs;
+        self.plans_in[ai] = ctx.plans;
+        self.traverses[ai] = ctx.traverses;
+    }
+
+    fn type_error_code(ctx: &Ctx) -> &'static str {
+        if ctx.binding {
+            codes::BINDING_TYPE_MISMATCH
+        } else {
+            codes::WRONG_TYPE
+        }
+    }
+
+    /// An entity argument: a parameter, a world entity, or `any CLASS`.
+    fn term(&mut self, v: &ast::Value, want: &EntityType, ctx: &mut Ctx, what: &str) -> Term {
+        let path = match v {
+            ast::Value::Path(p) => p,
+            ast::Value::Any(sel, span) => {
+                let (selector, ty) = if let Some(k) = EntityKind::of(&sel.text) {
+                    (
+                        Selector::Kind(k),
+                        EntityType {
+                            kinds: vec![k],
+                            classes: Vec::new(),
+                        },
+                    )
+                } else if self.classes.contains_key(&sel.text) {
+                    (
+                        Selector::Class(sel.text.clone()),
+                        EntityType {
+                            kinds: Vec::new(),
+                            classes: vec![sel.text.clone()],
+                        },
+                    )
+                } else {
+                    let mut cands: Vec<String> = ["object", "surface", "obstacle", "region"]
+                        .iter()
+                        .map(|s| s.to_string())
+                        .collect();
+                    cands.extend(self.classes.keys().cloned());
+                    self.unknown(
+                        codes::UNKNOWN_ENTITY,
+                        "kind or class",
+                        sel,
+                        cands.iter().map(String::as_str),
+                    );
+                    return Term::Any(Selector::Names(Vec::new()));
+                };
+                if !self.type_fits(&ty, want) {
+                    let code = Self::type_error_code(ctx);
+                    self.push(Diagnostic::error(
+                        code,
+                        format!(
+                            "`any {}` does not fit {what}, which takes {}",
+                            sel.text,
+                            want.describe()
+                        ),
+                        *span,
+                    ));
+                }
+                return Term::Any(selector);
+            }
+            other => {
+                self.push(Diagnostic::error(
+                    codes::WRONG_VALUE,
+                    format!("expected an entity for {what}, found {}", other.describe()),
+                    other.span(),
+                ));
+                return Term::Entity(String::new());
+            }
+        };
+        if path.parts.len() > 1 {
+            self.push(
+                Diagnostic::error(
+                    codes::WRONG_VALUE,
+                    format!("expected an entity for {what}, found a path"),
+                    path.span,
+                )
+                .with_hint(
+                    "`.top` and the like name frames, which only `tsr` and `pose … in` take",
+                ),
+            );
+        }
+        let name = path.head();
+        if let Some(i) = ctx.params.iter().position(|p| p.name == name.text) {
+            let pty = ctx.params[i].ty.clone();
+            if !self.type_fits(&pty, want) {
+                let code = Self::type_error_code(ctx);
+                let mut d = Diagnostic::error(
+                    code,
+                    format!(
+                        "`{}` is declared `{}`, but {what} takes {}",
+                        name.text,
+                        pty.describe(),
+                        want.describe()
+                    ),
+                    name.span,
+                )
+                .with_label(ctx.params[i].span, "the parameter is declared here");
+                if ctx.binding {
+                    d = d.with_hint("the PDDL parameter's type is mapped to these kinds by the binding's `type` lines");
+                }
+                self.push(d);
+            }
+            return Term::Param(ParamId::from_idx(i));
+        }
+        if let Some((k, class)) = self.entities.get(&name.text).cloned() {
+            let fits =
+                want.kinds.contains(&k) || class.as_ref().is_some_and(|c| want.classes.contains(c));
+            if !fits {
+                let code = Self::type_error_code(ctx);
+                self.push(Diagnostic::error(
+                    code,
+                    format!(
+                        "`{}` is {} {}{}, but {what} takes {}",
+                        name.text,
+                        if k == EntityKind::Object || k == EntityKind::Obstacle {
+                            "an"
+                        } else {
+                            "a"
+                        },
+                        k.as_str(),
+                        class.map(|c| format!(" ({c})")).unwrap_or_default(),
+                        want.describe()
+                    ),
+                    name.span,
+                ));
+            }
+            ctx.needs.push((Need::Entity(name.text.clone()), name.span));
+            return Term::Entity(name.text.clone());
+        }
+        let mut cands: Vec<String> = ctx.params.iter().map(|p| p.name.clone()).collect();
+        cands.extend(self.entities.keys().cloned());
+        self.unknown(
+            codes::UNKNOWN_ENTITY,
+            "entity or parameter",
+            name,
+            cands.iter().map(String::as_str),
+        );
+        Term::Entity(name.text.clone())
+    }
+
+    fn frame(&mut self, p: &ast::Path, ctx: &mut Ctx) -> Frame {
+        if p.parts.len() == 1 && p.head().text == "world" {
+            return Frame::World;
+        }
+        let head = ast::Path {
+            parts: vec![p.head().clone()],
+            span: p.head().span,
+        };
+        let term = self.term(&ast::Value::Path(head), &EntityType::any(), ctx, "a frame");
+        let anchor = match p.parts.get(1) {
+            None => Anchor::Centre,
+            Some(a) => match a.text.as_str() {
+                "top" => Anchor::Top,
+                "bottom" => Anchor::Bottom,
+                "centre" | "center" => Anchor::Centre,
+                _ => {
+                    self.unknown(
+                        codes::UNKNOWN_FIELD,
+                        "frame anchor",
+                        a,
+                        ["top", "bottom", "centre"],
+                    );
+                    Anchor::Centre
+                }
+            },
+        };
+        if p.parts.len() > 2 {
+            self.error(
+                codes::WRONG_VALUE,
+                "a frame is `ENTITY` or `ENTITY.ANCHOR`",
+                p.span,
+            );
+        }
+        Frame::Entity(term, anchor)
+    }
+
+    fn need_group(&mut self, g: &ast::Ident, ctx: &mut Ctx) {
+        if !self.groups.contains_key(&g.text) {
+            let cands: Vec<String> = self.groups.keys().cloned().collect();
+            self.unknown(
+                codes::UNKNOWN_ROBOT_PART,
+                "joint group",
+                g,
+                cands.iter().map(String::as_str),
+            );
+            return;
+        }
+        ctx.needs.push((Need::Group(g.text.clone()), g.span));
+    }
+
+    fn need_hand(&mut self, h: &ast::Ident, ctx: &mut Ctx) {
+        if !self.hands.contains_key(&h.text) {
+            let cands: Vec<String> = self.hands.keys().cloned().collect();
+            self.unknown(
+                codes::UNKNOWN_ROBOT_PART,
+                "hand",
+                h,
+                cands.iter().map(String::as_str),
+            );
+            return;
+        }
+        ctx.needs.push((Need::Hand(h.text.clone()), h.span));
+    }
+
+    fn planning(
+        &mut self,
+        opts: &ast::Opts,
+        default_planner: &str,
+        takes_count: bool,
+        constrained: bool,
+        at: Span,
+    ) -> Planning {
+        let mut planner = default_planner.to_string();
+        if let Some(v) = &opts.via {
+            planner = v.text.clone();
+            match builtins::planner(&v.text) {
+                Some(b) => {
+                    if constrained && !b.constrained {
+                        self.push(
+                            Diagnostic::warning(
+                                codes::PLANNER_MISMATCH,
+                                format!(
+                                    "`{}` cannot keep the hand inside a task space region",
+                                    v.text
+                                ),
+                                v.span,
+                            )
+                            .with_hint("use `via cbirrt` (or a constrained planner registered with `extern planner`)"),
+                        );
+                    }
+                }
+                None => {
+                    let extra: Vec<&str> =
+                        builtins::BUILTIN_PLANNERS.iter().map(|p| p.name).collect();
+                    let _ = self.lookup(v, &[DefKind::ExternPlanner], "planner", &extra);
+                }
+            }
+        }
+        let budget = opts.budget.map(|n| {
+            let s = self.quantity(&n, Quantity::Duration);
+            if s <= 0.0 {
+                self.error(codes::OUT_OF_RANGE, "a budget must be positive", n.span);
+            }
+            s
+        });
+        let mut count = builtins::DEFAULT_COUNT;
+        if let Some(n) = &opts.count {
+            if !takes_count {
+                self.push(Diagnostic::warning(
+                    codes::UNKNOWN_FIELD,
+                    "`count` does not apply here and is ignored",
+                    n.span,
+                ));
+            }
+            let v = self.quantity(n, Quantity::Plain);
+            if v < 1.0 || v.fract() != 0.0 || v > 1e6 {
+                self.error(
+                    codes::OUT_OF_RANGE,
+                    "a count is a whole number from 1 to 1000000",
+                    n.span,
+                );
+            } else {
+                count = v as u32;
+            }
+        }
+        let _ = at;
+        Planning {
+            planner,
+            budget,
+            count,
+        }
+    }
+
+    fn seq(&mut self, body: &[ast::Expr], span: Span, ctx: &mut Ctx) -> Expr {
+        if body.len() == 1 {
+            return self.expr(&body[0], ctx);
+        }
+        let items = body.iter().map(|e| self.expr(e, ctx)).collect();
+        Expr {
+            kind: ExprKind::Sequence(items),
+            span,
+        }
+    }
+
+    pub(super) fn expr(&mut self, e: &ast::Expr, ctx: &mut Ctx) -> Expr {
+        let span = e.span;
+        let kind = match &e.kind {
+            ast::ExprKind::Sequence(v) => {
+                ExprKind::Sequence(v.iter().map(|x| self.expr(x, ctx)).collect())
+            }
+            ast::ExprKind::Parallel(v) => {
+                if v.is_empty() {
+                    self.error(
+                        codes::MISSING,
+                        "a parallel action needs at least one alternative",
+                        span,
+                    );
+                }
+                ExprKind::Parallel(v.iter().map(|x| self.expr(x, ctx)).collect())
+            }
+            ast::ExprKind::Checkpoint(v) => ExprKind::Checkpoint(Box::new(self.seq(v, span, ctx))),
+            ast::ExprKind::Repeat(c, body) => {
+                if body.is_empty() {
+                    self.error(codes::MISSING, "`repeat` needs an action to repeat", span);
+                }
+                let until = self.cond(c, &ctx.params.clone(), Some(ctx));
+                ExprKind::Repeat {
+                    until,
+                    body: Box::new(self.seq(body, span, ctx)),
+                }
+            }
+            ast::ExprKind::Move(g, target, opts) => {
+                self.need_group(g, ctx);
+                let target = match target {
+                    ast::MoveTarget::Named(c) => {
+                        let known = self.model.robots.iter().any(|r| {
+                            r.group(&g.text)
+                                .is_some_and(|gi| r.config(gi, &c.text).is_some())
+                        });
+                        if !known && self.groups.contains_key(&g.text) {
+                            let cands: Vec<String> = self
+                                .model
+                                .robots
+                                .iter()
+                                .flat_map(|r| {
+                                    let gi = r.group(&g.text);
+                                    r.configs
+                                        .iter()
+                                        .filter(move |c| Some(c.group) == gi)
+                                        .map(|c| c.name.clone())
+                                })
+                                .collect();
+                            self.unknown(
+                                codes::UNKNOWN_ROBOT_PART,
+                                &format!("configuration of `{}`", g.text),
+                                c,
+                                cands.iter().map(String::as_str),
+                            );
+                        } else {
+                            ctx.needs
+                                .push((Need::Config(g.text.clone(), c.text.clone()), c.span));
+                        }
+                        ConfigTarget::Named(c.text.clone())
+                    }
+                    ast::MoveTarget::Values(v) => {
+                        let robot = self
+                            .model
+                            .robots
+                            .iter()
+                            .position(|r| r.group(&g.text).is_some());
+                        let values = match robot {
+                            Some(ri) => {
+                                let r = self.model.robots[ri].clone();
+                                let gi = r.group(&g.text).expect("found by the search above");
+                                self.config_values(&r, gi, v)
+                            }
+                            None => v.items.iter().map(|n| n.value).collect(),
+                        };
+                        ConfigTarget::Values(values)
+                    }
+                };
+                let planning = self.planning(opts, builtins::DEFAULT_PLANNER, false, false, span);
+                ExprKind::Move {
+                    group: g.text.clone(),
+                    target,
+                    planning,
+                }
+            }
+            ast::ExprKind::Pose(g, at, frame, opts) => {
+                self.need_group(g, ctx);
+                let pose = self.pose(at, &[3]);
+                let frame = match frame {
+                    Some(p) => self.frame(p, ctx),
+                    None => Frame::World,
+                };
+                let planning = self.planning(opts, builtins::DEFAULT_PLANNER, true, false, span);
+                ExprKind::Pose {
+                    group: g.text.clone(),
+                    pose,
+                    frame,
+                    planning,
+                }
+            }
+            ast::ExprKind::Poses(g, call, opts) => {
+                self.need_group(g, ctx);
+                let (builtin, args) = self.sampler_args(call, ctx);
+                let planning = self.planning(opts, builtins::DEFAULT_PLANNER, true, false, span);
+                ExprKind::Poses {
+                    group: g.text.clone(),
+                    sampler: call.name.text.clone(),
+                    builtin,
+                    args,
+                    planning,
+                }
+            }
+            ast::ExprKind::Tsr(g, fields, opts) => {
+                self.need_group(g, ctx);
+                let tsr = self.tsr(fields, span, ctx);
+                let planning = self.planning(opts, builtins::DEFAULT_TSR_PLANNER, true, true, span);
+                ExprKind::Tsr {
+                    group: g.text.clone(),
+                    tsr,
+                    planning,
+                }
+            }
+            ast::ExprKind::Hand(h, setting) => {
+                if let Some(h) = h {
+                    self.need_hand(h, ctx);
+                }
+                ExprKind::Hand {
+                    hand: h.as_ref().map(|h| h.text.clone()),
+                    open: *setting == ast::HandSetting::Open,
+                }
+            }
+            ast::ExprKind::Attach(o, h) => {
+                let want = EntityType {
+                    kinds: vec![EntityKind::Object],
+                    classes: Vec::new(),
+                };
+                let object = self.term(&ast::Value::Path(o.clone()), &want, ctx, "`attach`");
+                self.need_hand(h, ctx);
+                ExprKind::Attach {
+                    object,
+                    hand: h.text.clone(),
+                }
+            }
+            ast::ExprKind::Detach(o, onto) => {
+                let want = EntityType {
+                    kinds: vec![EntityKind::Object],
+                    classes: Vec::new(),
+                };
+                let object = self.term(&ast::Value::Path(o.clone()), &want, ctx, "`detach`");
+                let onto = onto.as_ref().map(|p| {
+                    let want = EntityType {
+                        kinds: vec![EntityKind::Object, EntityKind::Surface, EntityKind::Region],
+                        classes: Vec::new(),
+                    };
+                    self.term(&ast::Value::Path(p.clone()), &want, ctx, "`onto`")
+                });
+                ExprKind::Detach { object, onto }
+            }
+            ast::ExprKind::Set(neg, call) => {
+                match self.lookup(&call.name, &[DefKind::Fact], "fact", &[]) {
+                    Some(def) => {
+                        let params = self.model.facts[def.index].params.clone();
+                        let args = self.args(&call.args, &params, call.span, &call.name.text, ctx);
+                        ExprKind::Set {
+                            fact: FactId::from_idx(def.index),
+                            args,
+                            value: !*neg,
+                        }
+                    }
+                    None => ExprKind::Sequence(Vec::new()),
+                }
+            }
+            ast::ExprKind::Plan(d, goal) => match self.plan_expr(d, *goal) {
+                Some(id) => {
+                    ctx.plans.push(id);
+                    ExprKind::Plan(id)
+                }
+                None => ExprKind::Sequence(Vec::new()),
+            },
+            ast::ExprKind::Automaton(a) => ExprKind::Automaton(self.automaton(a, span, ctx)),
+            ast::ExprKind::Traverse => {
+                ctx.traverses.push(span);
+                ExprKind::Traverse
+            }
+            ast::ExprKind::Call(call) => {
+                match self.lookup(&call.name, &[DefKind::Action], "action", &[]) {
+                    Some(def) => {
+                        let params = self.model.actions[def.index].params.clone();
+                        let args =
+                            self.args(&call.args, &params, call.args_span, &call.name.text, ctx);
+                        let id = ActionId::from_idx(def.index);
+                        ctx.calls.push((id, call.name.span));
+                        ExprKind::Call { action: id, args }
+                    }
+                    None => ExprKind::Sequence(Vec::new()),
+                }
+            }
+        };
+        Expr { kind, span }
+    }
+
+    /// Positional arguments against parameters: count and kinds.
+    fn args(
+        &mut self,
+        args: &[ast::Arg],
+        params: &[Param],
+        span: Span,
+        name: &str,
+        ctx: &mut Ctx,
+    ) -> Vec<Term> {
+        if args.len() != params.len() {
+            self.push(Diagnostic::error(
+                codes::WRONG_ARITY,
+                format!(
+                    "`{name}` takes {} argument{}, but {} {} given",
+                    params.len(),
+                    if params.len() == 1 { "" } else { "s" },
+                    args.len(),
+                    if args.len() == 1 { "is" } else { "are" }
+                ),
+                span,
+            ));
+        }
+        let mut out = Vec::new();
+        for (i, a) in args.iter().enumerate() {
+            if let Some(n) = &a.name {
+                self.push(Diagnostic::error(
+                    codes::WRONG_VALUE,
+                    format!(
+                        "`{name}` takes positional arguments; `{}:` is not allowed",
+                        n.text
+                    ),
+                    n.span,
+                ));
+            }
+            let want = params.get(i).map_or_else(EntityType::any, |p| p.ty.clone());
+            let what = params.get(i).map_or_else(
+                || "an extra argument".to_string(),
+                |p| format!("`{}`", p.name),
+            );
+            out.push(self.term(&a.value, &want, ctx, &what));
+        }
+        out
+    }
+
+    fn sampler_args(
+        &mut self,
+        call: &ast::Call,
+        ctx: &mut Ctx,
+    ) -> (bool, Vec<(Option<String>, SamplerValue)>) {
+        let mut out = Vec::new();
+        if let Some(s) = builtins::sampler(&call.name.text) {
+            let positional: Vec<&ast::Arg> =
+                call.args.iter().filter(|a| a.name.is_none()).collect();
+            if positional.len() != s.params.len() {
+                self.push(Diagnostic::error(
+                    codes::WRONG_ARITY,
+                    format!(
+                        "`{}` takes {} positional argument{}, but {} {} given",
+                        s.name,
+                        s.params.len(),
+                        if s.params.len() == 1 { "" } else { "s" },
+                        positional.len(),
+                        if positional.len() == 1 { "is" } else { "are" }
+                    ),
+                    call.args_span,
+                ));
+            }
+            let mut seen: Vec<&str> = Vec::new();
+            for a in &call.args {
+                match &a.name {
+                    None => {
+                        let i = out
+                            .iter()
+                            .filter(|(n, _): &&(Option<String>, _)| n.is_none())
+                            .count();
+                        let (pname, kinds) = s.params.get(i).copied().unwrap_or(("extra", &[]));
+                        let want = EntityType {
+                            kinds: if kinds.is_empty() {
+                                EntityKind::ALL.to_vec()
+                            } else {
+                                kinds.to_vec()
+                            },
+                            classes: Vec::new(),
+                        };
+                        let t =
+                            self.term(&a.value, &want, ctx, &format!("`{pname}` of `{}`", s.name));
+                        out.push((None, SamplerValue::Term(t)));
+                    }
+                    Some(n) => {
+                        let Some((_, kind, _)) = s.options.iter().find(|o| o.0 == n.text) else {
+                            self.unknown(
+                                codes::UNKNOWN_FIELD,
+                                &format!("option of `{}`", s.name),
+                                n,
+                                s.options.iter().map(|o| o.0),
+                            );
+                            continue;
+                        };
+                        seen.push(s.options.iter().find(|o| o.0 == n.text).map_or("", |o| o.0));
+                        let v = match (kind, &a.value) {
+                            (OptionKind::Entity(k), v) => {
+                                let want = EntityType {
+                                    kinds: k.to_vec(),
+                                    classes: Vec::new(),
+                                };
+                                SamplerValue::Term(self.term(
+                                    v,
+                                    &want,
+                                    ctx,
+                                    &format!("`{}`", n.text),
+                                ))
+                            }
+                            (OptionKind::LengthRange, ast::Value::Range(r)) => {
+                                let iv = self.interval(r, Quantity::Length, true);
+                                if iv.lo < 0.0 {
+                                    self.error(
+                                        codes::BAD_SIZE,
+                                        "a radius cannot be negative",
+                                        r.span,
+                                    );
+                                }
+                                SamplerValue::Range(iv)
+                            }
+                            (OptionKind::LengthRange, ast::Value::Number(x)) => {
+                                let v = self.length(x);
+                                SamplerValue::Range(Interval::point(v))
+                            }
+                            (OptionKind::Word(words), ast::Value::Path(p))
+                                if p.parts.len() == 1
+                                    && words.contains(&p.head().text.as_str()) =>
+                            {
+                                SamplerValue::Word(p.head().text.clone())
+                            }
+                            (OptionKind::Word(words), v) => {
+                                let mut d = Diagnostic::error(
+                                    codes::WRONG_VALUE,
+                                    format!(
+                                        "`{}` is one of {}",
+                                        n.text,
+                                        words
+                                            .iter()
+                                            .map(|w| format!("`{w}`"))
+                                            .collect::<Vec<_>>()
+                                            .join(", ")
+                                    ),
+                                    v.span(),
+                                );
+                                if let ast::Value::Path(p) = v
+                                    && let Some(s) =
+                                        did_you_mean(&p.head().text, words.iter().copied())
+                                {
+                                    d = d.with_hint(format!("did you mean `{s}`?"));
+                                }
+                                self.push(d);
+                                continue;
+                            }
+                            (OptionKind::LengthRange, v) => {
+                                self.push(Diagnostic::error(
+                                    codes::WRONG_VALUE,
+                                    format!("expected a range `lo..hi`, found {}", v.describe()),
+                                    v.span(),
+                                ));
+                                continue;
+                            }
+                        };
+                        out.push((Some(n.text.clone()), v));
+                    }
+                }
+            }
+            for (name, _, required) in s.options {
+                if *required && !seen.contains(name) {
+                    self.push(Diagnostic::error(
+                        codes::MISSING,
+                        format!("`{}` needs the option `{name}:`", s.name),
+                        call.span,
+                    ));
+                }
+            }
+            return (true, out);
+        }
+        let extra: Vec<&str> = builtins::BUILTIN_SAMPLERS.iter().map(|s| s.name).collect();
+        if let Some(def) = self.lookup(&call.name, &[DefKind::ExternSampler], "sampler", &extra) {
+            let params = self.model.externs[def.index].params.clone();
+            let terms = self.args(&call.args, &params, call.args_span, &call.name.text, ctx);
+            out = terms
+                .into_iter()
+                .map(|t| (None, SamplerValue::Term(t)))
+                .collect();
+        }
+        (false, out)
+    }
+
+    fn tsr(&mut self, fields: &[ast::Field], span: Span, ctx: &mut Ctx) -> Tsr {
+        const AXES: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
+        let mut frame = Frame::World;
+        let mut bounds: [Option<Interval>; 6] = [Some(Interval::point(0.0)); 6];
+        let mut has_frame = false;
+        for f in fields {
+            if f.name.text == "frame" {
+                has_frame = true;
+                match &f.value {
+                    ast::Value::Path(p) => frame = self.frame(p, ctx),
+                    v => self.push(Diagnostic::error(
+                        codes::WRONG_VALUE,
+                        format!(
+                            "expected a frame such as `table.top`, found {}",
+                            v.describe()
+                        ),
+                        v.span(),
+                    )),
+                }
+                continue;
+            }
+            let Some(i) = AXES.iter().position(|a| *a == f.name.text) else {
+                let mut cands = vec!["frame"];
+                cands.extend(AXES);
+                self.unknown(codes::UNKNOWN_FIELD, "TSR field", &f.name, cands);
+                continue;
+            };
+            let q = if i < 3 {
+                Quantity::Length
+            } else {
+                Quantity::Angle
+            };
+            bounds[i] = match &f.value {
+                ast::Value::Free(_) => None,
+                ast::Value::Number(n) => Some(Interval::point(self.quantity(n, q))),
+                ast::Value::Range(r) => Some(self.interval(r, q, true)),
+                v => {
+                    self.push(Diagnostic::error(
+                        codes::WRONG_VALUE,
+                        format!(
+                            "expected a number, a range or `free`, found {}",
+                            v.describe()
+                        ),
+                        v.span(),
+                    ));
+                    None
+                }
+            };
+        }
+        if !has_frame {
+            self.push(
+                Diagnostic::warning(
+                    codes::MISSING,
+                    "this TSR has no `frame:`, so its bounds are in the world frame",
+                    span,
+                )
+                .with_hint("write `frame: world` to say so"),
+            );
+        }
+        Tsr { frame, bounds }
+    }
+
+    fn automaton(&mut self, a: &ast::Automaton, span: Span, ctx: &mut Ctx) -> Automaton {
+        let mut names: Vec<(String, Span)> = Vec::new();
+        for s in &a.states {
+            if let Some((_, first)) = names.iter().find(|(n, _)| *n == s.name.text) {
+                self.push(
+                    Diagnostic::error(
+                        codes::DUPLICATE,
+                        format!("the state `{}` is defined twice", s.name.text),
+                        s.name.span,
+                    )
+                    .with_label(*first, "first defined here"),
+                );
+                continue;
+            }
+            names.push((s.name.text.clone(), s.name.span));
+        }
+        let with_body = names.len();
+        for acc in &a.accepts {
+            if !names.iter().any(|(n, _)| *n == acc.text) {
+                names.push((acc.text.clone(), acc.span));
+            }
+        }
+        let resolve = |c: &mut Self, id: &ast::Ident| -> Option<StateId> {
+            match names.iter().position(|(n, _)| *n == id.text) {
+                Some(i) => Some(StateId::from_idx(i)),
+                None => {
+                    c.unknown(
+                        codes::UNKNOWN_STATE,
+                        "state",
+                        id,
+                        names.iter().map(|(n, _)| n.as_str()),
+                    );
+                    None
+                }
+            }
+        };
+        let start = match a.starts.as_slice() {
+            [] => {
+                self.push(
+                    Diagnostic::error(
+                        codes::AUTOMATON_START,
+                        "this automaton has no start state",
+                        span,
+                    )
+                    .with_hint("add `start STATE`"),
+                );
+                None
+            }
+            [s] => resolve(self, s),
+            [s, rest @ ..] => {
+                for r in rest {
+                    self.push(
+                        Diagnostic::error(
+                            codes::AUTOMATON_START,
+                            "an automaton has one start state",
+                            r.span,
+                        )
+                        .with_label(s.span, "the first start state"),
+                    );
+                }
+                resolve(self, s)
+            }
+        };
+        let accepting: Vec<StateId> = a.accepts.iter().filter_map(|x| resolve(self, x)).collect();
+        if a.accepts.is_empty() {
+            self.push(
+                Diagnostic::error(
+                    codes::NO_ACCEPTING_STATE,
+                    "this automaton has no accepting state",
+                    span,
+                )
+                .with_hint("add `accept STATE`: configurations reaching it leave the automaton"),
+            );
+        }
+        let mut states: Vec<State> = names
+            .iter()
+            .map(|(n, s)| State {
+                name: n.clone(),
+                branches: Vec::new(),
+                span: *s,
+            })
+            .collect();
+        let mut seen = HashSet::new();
+        for s in &a.states {
+            let Some(i) = names.iter().position(|(n, _)| *n == s.name.text) else {
+                continue;
+            };
+            if !seen.insert(i) {
+                continue;
+            }
+            if accepting.contains(&StateId::from_idx(i)) && !s.branches.is_empty() {
+                self.push(Diagnostic::error(
+                    codes::DUPLICATE,
+                    format!("`{}` is accepting: its configurations leave the automaton, so it cannot run actions", s.name.text),
+                    s.name.span,
+                ));
+            }
+            if s.branches.is_empty() && !accepting.contains(&StateId::from_idx(i)) {
+                self.push(Diagnostic::warning(
+                    codes::EMPTY_STATE,
+                    format!(
+                        "the state `{}` has no actions and drops every configuration",
+                        s.name.text
+                    ),
+                    s.name.span,
+                ));
+            }
+            let mut branches = Vec::new();
+            for b in &s.branches {
+                let action = self.expr(&b.action, ctx);
+                let mut transitions = Vec::new();
+                for t in &b.transitions {
+                    let target = resolve(self, &t.target);
+                    let guard = t.guard.as_ref().map(|g| {
+                        let was = ctx.in_guard;
+                        ctx.in_guard = true;
+                        let c = self.cond(g, &ctx.params.clone(), Some(ctx));
+                        ctx.in_guard = was;
+                        c
+                    });
+                    if let Some(target) = target {
+                        transitions.push(Transition {
+                            target,
+                            guard,
+                            span: t.span,
+                        });
+                    }
+                }
+                branches.push(Branch {
+                    action,
+                    transitions,
+                });
+            }
+            states[i].branches = branches;
+        }
+        let start = start.unwrap_or(StateId(0));
+        // Reachability from the start over transitions.
+        if !states.is_empty() && start.idx() < states.len() {
+            let mut reach = vec![false; states.len()];
+            let mut stack = vec![start.idx()];
+            while let Some(i) = stack.pop() {
+                if std::mem::replace(&mut reach[i], true) {
+                    continue;
+                }
+                for b in &states[i].branches {
+                    for t in &b.transitions {
+                        stack.push(t.target.idx());
+                    }
+                }
+            }
+            for (i, r) in reach.iter().enumerate() {
+                if !r && i < with_body {
+                    self.push(Diagnostic::warning(
+                        codes::UNREACHABLE_STATE,
+                        format!(
+                            "the state `{}` is unreachable from the start state",
+                            states[i].name
+                        ),
+                        states[i].span,
+                    ));
+                }
+            }
+            if !a.accepts.is_empty()
+                && a.starts.len() == 1
+                && !accepting.iter().any(|s| reach[s.idx()])
+            {
+                let mut d = Diagnostic::error(
+                    codes::NO_ACCEPTING_STATE,
+                    "no accepting state is reachable from the start state",
+                    a.starts[0].span,
+                );
+                for acc in &a.accepts {
+                    d = d.with_label(acc.span, "accepting, but unreachable");
+                }
+                self.push(d);
+            }
+        }
+        Automaton {
+            states,
+            start,
+            accepting,
+        }
+    }
+
+    /// Lowers a condition; `params` are the enclosing definition's parameters.
+    pub(super) fn cond(&mut self, c: &ast::Cond, params: &[Param], ctx: Option<&mut Ctx>) -> Cond {
+        let mut own;
+        let ctx = match ctx {
+            Some(c) => c,
+            None => {
+                own = Ctx::new(params.to_vec());
+                &mut own
+            }
+        };
+        self.cond_in(c, ctx)
+    }
+
+    fn cond_in(&mut self, c: &ast::Cond, ctx: &mut Ctx) -> Cond {
+        match &c.kind {
+            ast::CondKind::True => Cond::True,
+            ast::CondKind::False => Cond::False,
+            ast::CondKind::Not(x) => Cond::Not(Box::new(self.cond_in(x, ctx))),
+            ast::CondKind::And(v) => Cond::And(v.iter().map(|x| self.cond_in(x, ctx)).collect()),
+            ast::CondKind::Or(v) => Cond::Or(v.iter().map(|x| self.cond_in(x, ctx)).collect()),
+            ast::CondKind::Pred(p) => self.pred(p, None, ctx),
+            ast::CondKind::Compare(p, op, n) => {
+                let op = match op {
+                    ast::CmpOp::Lt => CmpOp::Lt,
+                    ast::CmpOp::Le => CmpOp::Le,
+                    ast::CmpOp::Gt => CmpOp::Gt,
+                    ast::CmpOp::Ge => CmpOp::Ge,
+                };
+                let value = self.length(n);
+                self.pred(p, Some((op, value, n.span)), ctx)
+            }
+        }
+    }
+
+    fn guard_error(&mut self, ctx: &Ctx, span: Span, msg: String) -> bool {
+        if ctx.in_guard {
+            self.push(
+                Diagnostic::error(codes::GUARD_NOT_BOUND, msg, span)
+                    .with_hint("a guard is a bound predicate: a built-in, a `predicate`, a `fact`, an `extern predicate`, or `DOMAIN.pred` of a bound domain"),
+            );
+            return true;
+        }
+        false
+    }
+
+    fn pred(&mut self, p: &ast::PredCall, cmp: Option<(CmpOp, f64, Span)>, ctx: &mut Ctx) -> Cond {
+        if p.name.parts.len() == 2 {
+            return self.bound_pred(p, cmp, ctx);
+        }
+        if p.name.parts.len() > 2 {
+            self.error(
+                codes::WRONG_VALUE,
+                "a predicate is `NAME` or `DOMAIN.NAME`",
+                p.name.span,
+            );
+            return Cond::True;
+        }
+        let name = p.name.head();
+        if let Some(b) = builtins::predicate(&name.text) {
+            let n = p.args.len();
+            let max = b.params.len();
+            let min = max - b.optional;
+            if n < min || n > max {
+                let want = if min == max {
+                    format!("{max}")
+                } else {
+                    format!("{min} or {max}")
+                };
+                self.push(Diagnostic::error(
+                    codes::WRONG_ARITY,
+                    format!("`{}` takes {want} arguments, but {n} are given", b.name),
+                    p.args_span,
+                ));
+            }
+            let mut args = Vec::new();
+            for (i, a) in p.args.iter().enumerate() {
+                let (pname, kinds) = b.params.get(i).copied().unwrap_or(("extra", &[]));
+                if kinds.is_empty() && i < b.params.len() {
+                    // A hand name.
+                    match &a.value {
+                        ast::Value::Path(h) if h.parts.len() == 1 => {
+                            self.need_hand(h.head(), ctx);
+                            args.push(Term::Entity(h.head().text.clone()));
+                        }
+                        v => self.push(Diagnostic::error(
+                            codes::WRONG_VALUE,
+                            format!("expected a hand for `{pname}`, found {}", v.describe()),
+                            v.span(),
+                        )),
+                    }
+                    continue;
+                }
+                let want = EntityType {
+                    kinds: kinds.to_vec(),
+                    classes: Vec::new(),
+                };
+                args.push(self.term(&a.value, &want, ctx, &format!("`{pname}` of `{}`", b.name)));
+            }
+            return match (b.measure, cmp) {
+                (true, Some((op, value, _))) => Cond::Compare {
+                    measure: b.name,
+                    args,
+                    op,
+                    value,
+                },
+                (true, None) => {
+                    self.push(
+                        Diagnostic::error(
+                            codes::WRONG_VALUE,
+                            format!("`{}` is a measure, not a predicate", b.name),
+                            p.span,
+                        )
+                        .with_hint(format!("compare it with a number: `{}(…) < 0.1`", b.name)),
+                    );
+                    Cond::True
+                }
+                (false, Some((_, _, span))) => {
+                    self.push(Diagnostic::error(
+                        codes::WRONG_VALUE,
+                        format!(
+                            "`{}` is true or false and cannot be compared with a number",
+                            b.name
+                        ),
+                        span,
+                    ));
+                    Cond::Builtin { name: b.name, args }
+                }
+                (false, None) => Cond::Builtin { name: b.name, args },
+            };
+        }
+        if let Some((_, _, span)) = cmp {
+            self.push(Diagnostic::error(
+                codes::WRONG_VALUE,
+                "only built-in measures such as `distance` can be compared with a number",
+                span,
+            ));
+        }
+        let def = match self.defs.get(&name.text).copied() {
+            Some(d) if PRED_KINDS.contains(&d.kind) => {
+                self.used.insert((d.kind, d.index));
+                d
+            }
+            Some(d) => {
+                let msg = format!(
+                    "`{}` is {}, not a predicate",
+                    name.text,
+                    d.kind.with_article()
+                );
+                if !self.guard_error(ctx, name.span, msg.clone()) {
+                    self.push(
+                        Diagnostic::error(codes::WRONG_TYPE, msg, name.span)
+                            .with_label(d.span, "defined here"),
+                    );
+                }
+                return Cond::True;
+            }
+            None => {
+                if !self.broken.contains(&name.text) {
+                    let mut cands = self.names_of(PRED_KINDS);
+                    cands.extend(
+                        builtins::BUILTIN_PREDICATES
+                            .iter()
+                            .map(|b| b.name.to_string()),
+                    );
+                    if ctx.in_guard {
+                        let mut d = Diagnostic::error(
+                            codes::GUARD_NOT_BOUND,
+                            format!("the guard `{}` is not a bound predicate", name.text),
+                            name.span,
+                        );
+                        if let Some(s) = did_you_mean(&name.text, cands.iter().map(String::as_str))
+                        {
+                            d = d.with_hint(format!("did you mean `{s}`?"));
+                        }
+                        self.push(d);
+                    } else {
+                        self.unknown(
+                            codes::UNKNOWN_NAME,
+                            "predicate",
+                            name,
+                            cands.iter().map(String::as_str),
+                        );
+                    }
+                }
+                return Cond::True;
+            }
+        };
+        let params = match def.kind {
+            DefKind::Predicate => self.model.predicates[def.index].params.clone(),
+            DefKind::Fact => self.model.facts[def.index].params.clone(),
+            _ => self.model.externs[def.index].params.clone(),
+        };
+        let args = self.args(&p.args, &params, p.args_span, &name.text, ctx);
+        match def.kind {
+            DefKind::Predicate => Cond::User {
+                pred: PredicateId::from_idx(def.index),
+                args,
+            },
+            DefKind::Fact => Cond::Fact {
+                fact: FactId::from_idx(def.index),
+                args,
+            },
+            _ => Cond::Extern {
+                ext: ExternId::from_idx(def.index),
+                args,
+            },
+        }
+    }
+
+    /// `DOMAIN.pred(args)`: a PDDL predicate evaluated through the domain's binding.
+    fn bound_pred(
+        &mut self,
+        p: &ast::PredCall,
+        cmp: Option<(CmpOp, f64, Span)>,
+        ctx: &mut Ctx,
+    ) -> Cond {
+        if let Some((_, _, span)) = cmp {
+            self.error(
+                codes::WRONG_VALUE,
+                "a PDDL predicate cannot be compared with a number",
+                span,
+            );
+        }
+        let dname = &p.name.parts[0];
+        let pname = &p.name.parts[1];
+        let Some(def) = self.lookup(dname, &[DefKind::Domain], "domain", &[]) else {
+            return Cond::True;
+        };
+        let lifted = &self.model.domains[def.index].lifted;
+        let lower = pname.text.to_ascii_lowercase();
+        let Some(pi) = lifted.predicates.iter().position(|x| x.name == lower) else {
+            let cands: Vec<String> = lifted.predicates.iter().map(|x| x.name.clone()).collect();
+            if self.domain_info[def.index].ok {
+                let code = if ctx.in_guard {
+                    codes::GUARD_NOT_BOUND
+                } else {
+                    codes::UNKNOWN_PDDL_NAME
+                };
+                self.unknown(
+                    code,
+                    &format!("predicate of the domain `{}`", dname.text),
+                    pname,
+                    cands.iter().map(String::as_str),
+                );
+            }
+            return Cond::True;
+        };
+        let arity = lifted.predicates[pi].params.len();
+        if p.args.len() != arity {
+            self.push(Diagnostic::error(
+                codes::WRONG_ARITY,
+                format!(
+                    "`{lower}` takes {arity} arguments, but {} are given",
+                    p.args.len()
+                ),
+                p.args_span,
+            ));
+        }
+        let args = p
+            .args
+            .iter()
+            .map(|a| self.term(&a.value, &EntityType::any(), ctx, &format!("`{lower}`")))
+            .collect();
+        self.bound_uses
+            .push((DomainId::from_idx(def.index), pi, pname.span, ctx.in_guard));
+        Cond::Bound {
+            domain: DomainId::from_idx(def.index),
+            pred: ctask_strips::PredId::from_idx(pi),
+            args,
+        }
+    }
+
+    /// `DOMAIN.pred` needs a binding of that predicate; checked once all bindings are read.
+    pub(super) fn check_bound_uses(&mut self) {
+        for (d, pi, span, guard) in std::mem::take(&mut self.bound_uses) {
+            let bound = self.model.domains[d.idx()]
+                .binding
+                .as_ref()
+                .is_some_and(|b| b.predicates.iter().any(|x| x.pred.idx() == pi));
+            if !bound && self.domain_info[d.idx()].ok {
+                let code = if guard {
+                    codes::GUARD_NOT_BOUND
+                } else {
+                    codes::UNBOUND_PREDICATE
+                };
+                let name = self.model.domains[d.idx()].lifted.predicates[pi]
+                    .name
+                    .clone();
+                self.push(
+                    Diagnostic::error(
+                        code,
+                        format!("`{name}` has no binding, so it cannot be evaluated"),
+                        span,
+                    )
+                    .with_hint(format!("bind it: `predicate {name}(…) = CONDITION`")),
+                );
+            }
+        }
+    }
+
+    pub(super) fn predicate_cycles(&mut self, _items: &[(FileId, &ast::Item)]) {
+        let n = self.model.predicates.len();
+        let edges: Vec<Vec<(usize, Span)>> = (0..n)
+            .map(|i| {
+                let mut out = Vec::new();
+                collect_user_preds(&self.model.predicates[i].body, &mut out);
+                out.into_iter()
+                    .map(|p| (p, self.model.predicates[i].span))
+                    .collect()
+            })
+            .collect();
+        let names: Vec<String> = self
+            .model
+            .predicates
+            .iter()
+            .map(|p| p.name.clone())
+            .collect();
+        let spans: Vec<Span> = self.model.predicates.iter().map(|p| p.span).collect();
+        for cycle in find_cycles(&edges) {
+            let first = cycle[0];
+            let path: Vec<&str> = cycle.iter().map(|i| names[*i].as_str()).collect();
+            let mut d = Diagnostic::error(
+                codes::CYCLE,
+                format!(
+                    "the predicate `{}` depends on itself: {} → {}",
+                    names[first],
+                    path.join(" → "),
+                    names[first]
+                ),
+                spans[first],
+            );
+            for i in cycle.iter().skip(1) {
+                d = d.with_label(spans[*i], "part of the cycle");
+            }
+            self.push(d);
+        }
+    }
+
+    pub(super) fn action_cycles(&mut self) {
+        let edges: Vec<Vec<(usize, Span)>> = self
+            .calls
+            .iter()
+            .map(|v| v.iter().map(|(a, s)| (a.idx(), *s)).collect())
+            .collect();
+        let names: Vec<String> = self.model.actions.iter().map(|a| a.name.clone()).collect();
+        for cycle in find_cycles(&edges) {
+            // Report at the call that closes the cycle, in the first action of it.
+            let first = cycle[0];
+            let next = cycle.get(1).copied().unwrap_or(first);
+            let call = edges[first]
+                .iter()
+                .find(|(t, _)| *t == next)
+                .map_or(self.model.actions[first].span, |(_, s)| *s);
+            let path: Vec<&str> = cycle.iter().map(|i| names[*i].as_str()).collect();
+            let mut d = Diagnostic::error(
+                codes::CYCLE,
+                format!(
+                    "the action `{}` calls itself: {} → {}",
+                    names[first],
+                    path.join(" → "),
+                    names[first]
+                ),
+                call,
+            )
+            .with_hint(
+                "an action that repeats is written with `repeat until …`, not by calling itself",
+            );
+            for w in cycle.windows(2).skip(1) {
+                if let Some((_, s)) = edges[w[0]].iter().find(|(t, _)| *t == w[1]) {
+                    d = d.with_label(*s, "part of the cycle");
+                }
+            }
+            self.push(d);
+        }
+    }
+
+    pub(super) fn task(&mut self, _file: FileId, t: &ast::TaskDef, _span: Span) {
+        let world = self.lookup(&t.world, &[DefKind::World], "world", &[]);
+        let mut ctx = Ctx::new(Vec::new());
+        let body = self.expr(&t.body, &mut ctx);
+        let goal = t.goal.as_ref().map(|g| self.cond(g, &[], Some(&mut ctx)));
+        let Some(wdef) = world else { return };
+        let wid = WorldId::from_idx(wdef.index);
+        let w = self.model.worlds[wdef.index].clone();
+        let robot = w.scene().and_then(|s| s.robots.first()).map(|r| r.robot);
+        // Everything the task reaches: its body, the actions it calls, the bindings of the
+        // domains it plans with, and so on.
+        let mut needs: Vec<(Need, Span)> = ctx.needs.clone();
+        let mut plans: Vec<PlanId> = ctx.plans.clone();
+        let mut traverses: Vec<Span> = ctx.traverses.clone();
+        let mut stack: Vec<usize> = ctx.calls.iter().map(|(a, _)| a.idx()).collect();
+        let mut seen_actions = HashSet::new();
+        let mut seen_domains = HashSet::new();
+        let mut pi = 0;
+        loop {
+            while let Some(a) = stack.pop() {
+                if !seen_actions.insert(a) {
+                    continue;
+                }
+                needs.extend(self.needs[a].iter().cloned());
+                plans.extend(self.plans_in[a].iter().copied());
+                traverses.extend(self.traverses[a].iter().copied());
+                stack.extend(self.calls[a].iter().map(|(x, _)| x.idx()));
+            }
+            if pi >= plans.len() {
+                break;
+            }
+            while pi < plans.len() {
+                let d = self.model.plans[plans[pi].idx()].domain.idx();
+                pi += 1;
+                if seen_domains.insert(d) {
+                    let info = &self.domain_info[d];
+                    needs.extend(info.needs.iter().cloned());
+                    plans.extend(info.plans.iter().copied());
+                    stack.extend(info.calls.iter().map(|(x, _)| x.idx()));
+                }
+            }
+        }
+        let mut instances = Vec::new();
+        match &w.kind {
+            WorldKind::Gates(_) => {
+                if traverses.is_empty() {
+                    self.push(
+                        Diagnostic::error(
+                            codes::WRONG_WORLD,
+                            format!("`{}` is a gate world; its tasks are `traverse`", w.name),
+                            t.body.span,
+                        )
+                        .with_label(w.span, "the world"),
+                    );
+                }
+                if let Some((_, s)) = needs.first() {
+                    self.push(
+                        Diagnostic::error(
+                            codes::WRONG_WORLD,
+                            format!(
+                                "a gate world has no robot or entities, but this task uses them"
+                            ),
+                            *s,
+                        )
+                        .with_label(t.world.span, "the task's world"),
+                    );
+                }
+            }
+            WorldKind::Scene(scene) => {
+                for s in &traverses {
+                    self.push(
+                        Diagnostic::error(
+                            codes::WRONG_WORLD,
+                            "`traverse` runs in a gate world (`world NAME = gate_traversal { … }`)",
+                            *s,
+                        )
+                        .with_label(t.world.span, "the task's world"),
+                    );
+                }
+                self.check_needs(&needs, scene, robot, t, &w.name);
+                let mut done = HashSet::new();
+                let mut reported = std::mem::take(&mut self.reported);
+                for p in &plans {
+                    if done.insert(*p)
+                        && let Some(inst) = self.plan_instance(*p, scene, &mut reported)
+                    {
+                        instances.push(inst);
+                    }
+                }
+                self.reported = reported;
+            }
+        }
+        self.model.tasks.push(Task {
+            name: t.name.text.clone(),
+            span: t.name.span,
+            world: wid,
+            robot,
+            body,
+            goal,
+            plans: instances,
+        });
+    }
+
+    fn check_needs(
+        &mut self,
+        needs: &[(Need, Span)],
+        scene: &Scene,
+        robot: Option<RobotId>,
+        t: &ast::TaskDef,
+        wname: &str,
+    ) {
+        let mut reported = HashSet::new();
+        let r = robot.map(|r| self.model.robots[r.idx()].clone());
+        for (need, span) in needs {
+            if !reported.insert(*span) {
+                continue;
+            }
+            let msg = match need {
+                Need::Entity(n) if scene.entity(n).is_none() => {
+                    format!("the world `{wname}` has no entity `{n}`")
+                }
+                Need::Group(g) => match &r {
+                    None => format!("the world `{wname}` has no robot to move the group `{g}`"),
+                    Some(r) if r.group(g).is_none() => {
+                        format!(
+                            "the robot `{}` of world `{wname}` has no group `{g}`",
+                            r.name
+                        )
+                    }
+                    _ => continue,
+                },
+                Need::Hand(h) => match &r {
+                    None => format!("the world `{wname}` has no robot with the hand `{h}`"),
+                    Some(r) if r.hand(h).is_none() => {
+                        format!(
+                            "the robot `{}` of world `{wname}` has no hand `{h}`",
+                            r.name
+                        )
+                    }
+                    _ => continue,
+                },
+                Need::Config(g, c) => match &r {
+                    Some(r) if r.group(g).is_some_and(|gi| r.config(gi, c).is_none()) => {
+                        format!("the robot `{}` has no configuration `{c}` of `{g}`", r.name)
+                    }
+                    _ => continue,
+                },
+                _ => continue,
+            };
+            self.push(
+                Diagnostic::error(codes::WRONG_WORLD, msg, *span).with_label(
+                    t.name.span,
+                    format!("used by this task, which runs in `{wname}`"),
+                ),
+            );
+        }
+    }
+}
+
+fn collect_user_preds(c: &Cond, out: &mut Vec<usize>) {
+    match c {
+        Cond::User { pred, .. } => out.push(pred.idx()),
+        Cond::Not(x) => collect_user_preds(x, out),
+        Cond::And(v) | Cond::Or(v) => v.iter().for_each(|x| collect_user_preds(x, out)),
+        _ => {}
+    }
+}
+
+/// The elementary cycles of a graph, one per strongly connected component that has one,
+/// each listed from its smallest node. Iterative, so deep call chains cannot overflow.
+fn find_cycles(edges: &[Vec<(usize, Span)>]) -> Vec<Vec<usize>> {
+    let n = edges.len();
+    // Colours: 0 unvisited, 1 on the stack, 2 done.
+    let mut colour = vec![0u8; n];
+    let mut cycles = Vec::new();
+    let mut in_cycle = vec![false; n];
+    for root in 0..n {
+        if colour[root] != 0 {
+            continue;
+        }
+        let mut stack: Vec<(usize, usize)> = vec![(root, 0)];
+        colour[root] = 1;
+        while let Some((node, next)) = stack.last_mut() {
+            let node = *node;
+            if let Some(&(t, _)) = edges[node].get(*next) {
+                *next += 1;
+                if t >= n {
+                    continue;
+                }
+                match colour[t] {
+                    0 => {
+                        colour[t] = 1;
+                        stack.push((t, 0));
+                    }
+                    1 => {
+                        let pos = stack.iter().position(|(x, _)| *x == t).unwrap_or(0);
+                        let cycle: Vec<usize> = stack[pos..].iter().map(|(x, _)| *x).collect();
+                        if !cycle.iter().any(|x| in_cycle[*x]) {
+                            for x in &cycle {
+                                in_cycle[*x] = true;
+                            }
+                            cycles.push(cycle);
+                        }
+                    }
+                    _ => {}
+                }
+            } else {
+                colour[node] = 2;
+                stack.pop();
+            }
+        }
+    }
+    cycles
+}

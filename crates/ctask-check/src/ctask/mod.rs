@@ -1,0 +1,740 @@
+//! Checking `.ctask` programs: name resolution, kinds and arities, robots and worlds in
+//! metres and radians, embedded PDDL with its bindings, automata, cycles and unused
+//! definitions; the result is the typed [`crate::model::Model`] plus diagnostics.
+//!
+//! The checker does no IO. Imports, URDF files and `pddl file` blocks arrive through a
+//! [`SourceLoader`]: the CLI passes one that reads the filesystem, tests pass
+//! [`MemoryLoader`].
+
+pub mod builtins;
+pub mod codes;
+mod domain;
+mod expr;
+mod robot;
+mod values;
+mod world;
+
+use std::collections::{BTreeMap, HashMap, HashSet};
+
+use ctask_syntax::ctask::ast;
+use ctask_syntax::pddl::Diags;
+use ctask_syntax::pddl::suggest::did_you_mean;
+use ctask_syntax::{Diagnostic, FileId, SourceMap, Span};
+
+pub use builtins::{BUILTIN_PLANNERS, BUILTIN_PREDICATES, BUILTIN_SAMPLERS};
+
+use crate::model::*;
+
+/// Reads the files a program refers to. `from` is the path of the file that refers (as the
+/// loader returned it earlier, or as the caller named the root file), `path` is what the
+/// program wrote; the result is the path to show in messages and the file's bytes.
+pub trait SourceLoader {
+    fn load(&mut self, from: &str, path: &str) -> Result<(String, Vec<u8>), String>;
+}
+
+/// A loader over files held in memory, for tests and embedding. Paths are joined to the
+/// directory of `from` and normalised (`a/./b/../c` is `a/c`).
+#[derive(Debug, Default, Clone)]
+pub struct MemoryLoader {
+    pub files: HashMap<String, Vec<u8>>,
+}
+
+impl MemoryLoader {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    pub fn with(mut self, path: &str, bytes: impl Into<Vec<u8>>) -> Self {
+        self.files.insert(path.to_string(), bytes.into());
+        self
+    }
+}
+
+/// `path` relative to the directory of `from`, with `.` and `..` resolved lexically.
+pub fn join_relative(from: &str, path: &str) -> String {
+    let mut parts: Vec<&str> = if path.starts_with('/') {
+        Vec::new()
+    } else {
+        let dir = from.rsplit_once('/').map_or("", |(d, _)| d);
+        dir.split('/').filter(|p| !p.is_empty()).collect()
+    };
+    for p in path.split('/') {
+        match p {
+            "" | "." => {}
+            ".." => {
+                parts.pop();
+            }
+            p => parts.push(p),
+        }
+    }
+    let joined = parts.join("/");
+    if from.starts_with('/') || path.starts_with('/') {
+        format!("/{joined}")
+    } else {
+        joined
+    }
+}
+
+impl SourceLoader for MemoryLoader {
+    fn load(&mut self, from: &str, path: &str) -> Result<(String, Vec<u8>), String> {
+        let full = join_relative(from, path);
+        match self.files.get(&full) {
+            Some(b) => Ok((full, b.clone())),
+            None => Err(format!("no such file: {full}")),
+        }
+    }
+}
+
+/// What [`check`] produces.
+#[derive(Debug)]
+pub struct Checked {
+    /// The model, complete as far as checking got; use it only when `diagnostics` has no
+    /// error.
+    pub model: Model,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+/// How many diagnostics one check reports before it stops listing them.
+pub const MAX_DIAGNOSTICS: usize = 200;
+
+/// Checks the `.ctask` file `path` with contents `bytes` (and whatever it imports).
+pub fn check(
+    sources: &mut SourceMap,
+    path: &str,
+    bytes: &[u8],
+    loader: &mut dyn SourceLoader,
+) -> Checked {
+    let (file, err) = sources.add_bytes(path, bytes);
+    let mut c = Checker::new(sources, loader);
+    if let Some(d) = err {
+        c.diags.push(d);
+        return c.finish();
+    }
+    c.load_root(file);
+    c.run();
+    c.finish()
+}
+
+/// Checks text already in `sources`.
+pub fn check_file(sources: &mut SourceMap, file: FileId, loader: &mut dyn SourceLoader) -> Checked {
+    let mut c = Checker::new(sources, loader);
+    c.load_root(file);
+    c.run();
+    c.finish()
+}
+
+/// The kinds of top-level names.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, PartialOrd, Ord)]
+pub(crate) enum DefKind {
+    Robot,
+    World,
+    Domain,
+    Predicate,
+    Fact,
+    ExternPredicate,
+    ExternSampler,
+    ExternPlanner,
+    Action,
+    Task,
+}
+
+impl DefKind {
+    /// The kind with its indefinite article, for messages ("an action").
+    fn with_article(self) -> String {
+        let d = self.describe();
+        let article = if d.starts_with(['a', 'e', 'i', 'o', 'u']) {
+            "an"
+        } else {
+            "a"
+        };
+        format!("{article} {d}")
+    }
+
+    fn describe(self) -> &'static str {
+        match self {
+            DefKind::Robot => "robot",
+            DefKind::World => "world",
+            DefKind::Domain => "domain",
+            DefKind::Predicate => "predicate",
+            DefKind::Fact => "fact",
+            DefKind::ExternPredicate => "extern predicate",
+            DefKind::ExternSampler => "extern sampler",
+            DefKind::ExternPlanner => "extern planner",
+            DefKind::Action => "action",
+            DefKind::Task => "task",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Def {
+    pub kind: DefKind,
+    /// The index in the model table of that kind (for externs, in `Model::externs`).
+    pub index: usize,
+    pub span: Span,
+}
+
+/// Where an action body reaches into the world: checked again per task against the task's
+/// world and robot.
+#[derive(Clone, Debug)]
+pub(crate) enum Need {
+    Entity(String),
+    Group(String),
+    Hand(String),
+    Config(String, String),
+}
+
+pub(crate) struct Checker<'a> {
+    pub sources: &'a mut SourceMap,
+    pub loader: &'a mut dyn SourceLoader,
+    pub diags: Diags,
+    pub model: Model,
+    /// Parsed files in load order; the root first.
+    pub modules: Vec<(FileId, ast::Module)>,
+    pub defs: HashMap<String, Def>,
+    /// Names of items that did not parse, so their uses are not reported as unknown.
+    pub broken: HashSet<String>,
+    /// Uses of each definition, for the unused-definition warnings.
+    pub used: HashSet<(DefKind, usize)>,
+    /// Every entity name in any world, with its kind and class (from the first world that
+    /// has it).
+    pub entities: BTreeMap<String, (EntityKind, Option<String>)>,
+    /// Every class, with the kinds of the entities that have it.
+    pub classes: BTreeMap<String, Vec<EntityKind>>,
+    /// Every group, hand and config name of any robot.
+    pub groups: BTreeMap<String, Vec<RobotId>>,
+    pub hands: BTreeMap<String, Vec<RobotId>>,
+    /// Calls from each action body (and each binding, under `None`) and their spans.
+    pub calls: Vec<Vec<(ActionId, Span)>>,
+    pub needs: Vec<Vec<(Need, Span)>>,
+    pub plans_in: Vec<Vec<PlanId>>,
+    /// Where `traverse` appears in each action.
+    pub traverses: Vec<Vec<Span>>,
+    /// The file the check started from.
+    pub root: Option<FileId>,
+    pub domain_info: Vec<domain::DomainInfo>,
+    /// The parsed goal of each plan (`None` after a syntax error in it).
+    pub plan_goals: Vec<Option<ctask_syntax::pddl::ast::Gd>>,
+    /// Where each plan names its domain.
+    pub plan_refs: Vec<Span>,
+    /// `DOMAIN.pred` uses: domain, predicate index, span, and whether in a guard.
+    pub bound_uses: Vec<(DomainId, usize, Span, bool)>,
+    /// Diagnostics of plan instances already reported (several tasks may share a plan).
+    pub reported: HashSet<(&'static str, Span)>,
+}
+
+impl<'a> Checker<'a> {
+    fn new(sources: &'a mut SourceMap, loader: &'a mut dyn SourceLoader) -> Self {
+        Checker {
+            sources,
+            loader,
+            diags: Diags::with_overflow_code(ctask_syntax::ctask::codes::TOO_MANY_ERRORS),
+            model: Model::default(),
+            modules: Vec::new(),
+            defs: HashMap::new(),
+            broken: HashSet::new(),
+            used: HashSet::new(),
+            entities: BTreeMap::new(),
+            classes: BTreeMap::new(),
+            groups: BTreeMap::new(),
+            hands: BTreeMap::new(),
+            calls: Vec::new(),
+            needs: Vec::new(),
+            plans_in: Vec::new(),
+            traverses: Vec::new(),
+            root: None,
+            domain_info: Vec::new(),
+            plan_goals: Vec::new(),
+            plan_refs: Vec::new(),
+            bound_uses: Vec::new(),
+            reported: HashSet::new(),
+        }
+    }
+
+    fn finish(self) -> Checked {
+        Checked {
+            model: self.model,
+            diagnostics: self.diags.into_vec(),
+        }
+    }
+
+    pub fn push(&mut self, d: Diagnostic) {
+        self.diags.push(d);
+    }
+
+    pub fn error(&mut self, code: &'static str, msg: impl Into<String>, span: Span) {
+        self.diags.push(Diagnostic::error(code, msg, span));
+    }
+
+    /// Reports an unknown name with a "did you mean" hint from `candidates`.
+    pub fn unknown<'c>(
+        &mut self,
+        code: &'static str,
+        what: &str,
+        name: &ast::Ident,
+        candidates: impl IntoIterator<Item = &'c str>,
+    ) {
+        let mut d = Diagnostic::error(code, format!("unknown {what} `{}`", name.text), name.span);
+        if let Some(s) = did_you_mean(&name.text, candidates) {
+            d = d.with_hint(format!("did you mean `{s}`?"));
+        }
+        self.diags.push(d);
+    }
+
+    // ----- loading -----
+
+    fn load_root(&mut self, file: FileId) {
+        self.root = Some(file);
+        let mut seen: HashSet<String> = HashSet::new();
+        seen.insert(self.sources.get(file).path.clone());
+        let mut queue = vec![file];
+        while let Some(f) = queue.pop() {
+            let (module, ds) = {
+                let text = &self.sources.get(f).text;
+                ctask_syntax::ctask::parse(f, text)
+            };
+            for d in ds {
+                self.push(d);
+            }
+            let from = self.sources.get(f).path.clone();
+            for item in &module.items {
+                let ast::ItemKind::Import(s) = &item.kind else {
+                    continue;
+                };
+                match self.loader.load(&from, &s.value) {
+                    Ok((path, bytes)) => {
+                        if !seen.insert(path.clone()) {
+                            // Each file is loaded once, so import cycles are harmless.
+                            continue;
+                        }
+                        let (id, err) = self.sources.add_bytes(path, &bytes);
+                        match err {
+                            Some(d) => {
+                                self.push(d.with_label(s.span, "imported here"));
+                            }
+                            None => queue.push(id),
+                        }
+                    }
+                    Err(e) => self.push(
+                        Diagnostic::error(
+                            codes::CANNOT_READ,
+                            format!("cannot import `{}`: {e}", s.value),
+                            s.span,
+                        )
+                        .with_hint("imports are read relative to the importing file"),
+                    ),
+                }
+            }
+            self.modules.push((f, module));
+        }
+    }
+
+    /// Loads a file a program refers to (URDF, PDDL) and adds it to the source map.
+    pub fn load_file(&mut self, from: FileId, lit: &ast::StrLit, what: &str) -> Option<FileId> {
+        let from_path = self.sources.get(from).path.clone();
+        match self.loader.load(&from_path, &lit.value) {
+            Ok((path, bytes)) => {
+                let (id, err) = self.sources.add_bytes(path, &bytes);
+                match err {
+                    Some(d) => {
+                        self.push(d.with_label(lit.span, format!("the {what} named here")));
+                        None
+                    }
+                    None => Some(id),
+                }
+            }
+            Err(e) => {
+                self.push(
+                    Diagnostic::error(
+                        codes::CANNOT_READ,
+                        format!("cannot read the {what} `{}`: {e}", lit.value),
+                        lit.span,
+                    )
+                    .with_hint("paths are read relative to the .ctask file"),
+                );
+                None
+            }
+        }
+    }
+
+    // ----- the passes -----
+
+    fn run(&mut self) {
+        let modules = std::mem::take(&mut self.modules);
+        for (_, m) in &modules {
+            for (_, id) in &m.broken {
+                self.broken.insert(id.text.clone());
+            }
+        }
+        self.declare(&modules);
+        let items: Vec<(FileId, &ast::Item)> = modules
+            .iter()
+            .flat_map(|(f, m)| m.items.iter().map(move |i| (*f, i)))
+            .collect();
+
+        for (f, i) in &items {
+            if let ast::ItemKind::Robot(r) = &i.kind {
+                self.robot(*f, r, i.span);
+            }
+        }
+        for (_, i) in &items {
+            if let ast::ItemKind::World(w) = &i.kind {
+                self.world(w, i.span);
+            }
+        }
+        for (f, i) in &items {
+            if let ast::ItemKind::Domain(d) = &i.kind {
+                self.domain(*f, d, i.span);
+            }
+        }
+        // Signatures before bodies, so that any body may use any definition.
+        for (_, i) in &items {
+            match &i.kind {
+                ast::ItemKind::Fact(d) => {
+                    let params = self.params(&d.params);
+                    self.model.facts.push(FactDef {
+                        name: d.name.text.clone(),
+                        params,
+                        span: d.name.span,
+                    });
+                }
+                ast::ItemKind::Extern(d) => {
+                    let params = self.params(&d.params);
+                    let kind = match d.kind {
+                        ast::ExternKind::Predicate => ExternKind::Predicate,
+                        ast::ExternKind::Sampler => ExternKind::Sampler,
+                        ast::ExternKind::Planner => ExternKind::Planner,
+                    };
+                    self.model.externs.push(Extern {
+                        name: d.name.text.clone(),
+                        kind,
+                        params,
+                        span: d.name.span,
+                    });
+                }
+                ast::ItemKind::Predicate(d) => {
+                    let params = self.params(&d.params);
+                    self.model.predicates.push(PredicateDef {
+                        name: d.name.text.clone(),
+                        params,
+                        body: Cond::True,
+                        span: d.name.span,
+                    });
+                }
+                ast::ItemKind::Action(d) => {
+                    let params = self.params(&d.params);
+                    self.model.actions.push(ActionDef {
+                        name: d.name.text.clone(),
+                        params,
+                        body: Expr {
+                            kind: ExprKind::Sequence(Vec::new()),
+                            span: d.body.span,
+                        },
+                        span: d.name.span,
+                    });
+                    self.calls.push(Vec::new());
+                    self.needs.push(Vec::new());
+                    self.plans_in.push(Vec::new());
+                    self.traverses.push(Vec::new());
+                }
+                _ => {}
+            }
+        }
+        let mut pi = 0;
+        let mut ai = 0;
+        for (_, i) in &items {
+            match &i.kind {
+                ast::ItemKind::Predicate(d) => {
+                    let params = self.model.predicates[pi].params.clone();
+                    let body = self.cond(&d.body, &params, None);
+                    self.model.predicates[pi].body = body;
+                    pi += 1;
+                }
+                ast::ItemKind::Action(d) => {
+                    let params = self.model.actions[ai].params.clone();
+                    let mut ctx = expr::Ctx::new(params);
+                    let body = self.expr(&d.body, &mut ctx);
+                    self.model.actions[ai].body = body;
+                    self.finish_ctx(ctx, ai);
+                    ai += 1;
+                }
+                _ => {}
+            }
+        }
+        for (f, i) in &items {
+            if let ast::ItemKind::Bind(b) = &i.kind {
+                self.bind(*f, b, i.span);
+            }
+        }
+        self.check_plans_bound();
+        self.check_bound_uses();
+        self.predicate_cycles(&items);
+        self.action_cycles();
+        for (f, i) in &items {
+            if let ast::ItemKind::Task(t) = &i.kind {
+                self.task(*f, t, i.span);
+            }
+        }
+        self.unused(&items);
+        self.modules = modules;
+    }
+
+    /// Registers every top-level name and reports duplicates.
+    fn declare(&mut self, modules: &[(FileId, ast::Module)]) {
+        let mut counters: HashMap<DefKind, usize> = HashMap::new();
+        let mut externs = 0usize;
+        for (_, m) in modules {
+            for item in &m.items {
+                let (kind, name) = match &item.kind {
+                    ast::ItemKind::Robot(r) => (DefKind::Robot, &r.name),
+                    ast::ItemKind::World(w) => (DefKind::World, &w.name),
+                    ast::ItemKind::Domain(d) => (DefKind::Domain, &d.name),
+                    ast::ItemKind::Predicate(p) => (DefKind::Predicate, &p.name),
+                    ast::ItemKind::Fact(p) => (DefKind::Fact, &p.name),
+                    ast::ItemKind::Extern(e) => (
+                        match e.kind {
+                            ast::ExternKind::Predicate => DefKind::ExternPredicate,
+                            ast::ExternKind::Sampler => DefKind::ExternSampler,
+                            ast::ExternKind::Planner => DefKind::ExternPlanner,
+                        },
+                        &e.name,
+                    ),
+                    ast::ItemKind::Action(a) => (DefKind::Action, &a.name),
+                    ast::ItemKind::Task(t) => (DefKind::Task, &t.name),
+                    ast::ItemKind::Import(_) | ast::ItemKind::Bind(_) => continue,
+                };
+                let index = if matches!(
+                    kind,
+                    DefKind::ExternPredicate | DefKind::ExternSampler | DefKind::ExternPlanner
+                ) {
+                    externs += 1;
+                    externs - 1
+                } else {
+                    let c = counters.entry(kind).or_insert(0);
+                    *c += 1;
+                    *c - 1
+                };
+                let builtin = match kind {
+                    DefKind::Predicate | DefKind::ExternPredicate | DefKind::Fact => {
+                        builtins::predicate(&name.text).is_some()
+                    }
+                    DefKind::ExternSampler => builtins::sampler(&name.text).is_some(),
+                    DefKind::ExternPlanner => builtins::planner(&name.text).is_some(),
+                    _ => false,
+                };
+                if builtin {
+                    self.push(
+                        Diagnostic::error(
+                            codes::DUPLICATE,
+                            format!("`{}` is a built-in name", name.text),
+                            name.span,
+                        )
+                        .with_hint("choose another name; built-ins cannot be redefined"),
+                    );
+                }
+                if let Some(first) = self.defs.get(&name.text) {
+                    let d = Diagnostic::error(
+                        codes::DUPLICATE,
+                        format!(
+                            "`{}` is defined twice (first as {})",
+                            name.text,
+                            first.kind.with_article()
+                        ),
+                        name.span,
+                    )
+                    .with_label(first.span, "first defined here");
+                    self.push(d);
+                    continue;
+                }
+                self.defs.insert(
+                    name.text.clone(),
+                    Def {
+                        kind,
+                        index,
+                        span: name.span,
+                    },
+                );
+            }
+        }
+    }
+
+    /// Candidate names of the given kinds, for "did you mean".
+    pub fn names_of(&self, kinds: &[DefKind]) -> Vec<String> {
+        let mut v: Vec<String> = self
+            .defs
+            .iter()
+            .filter(|(_, d)| kinds.contains(&d.kind))
+            .map(|(n, _)| n.clone())
+            .collect();
+        v.sort();
+        v
+    }
+
+    /// Looks up a top-level name of one of `kinds`, marking it used; reports unknown names
+    /// (unless an item of that name failed to parse) and names of another kind.
+    pub fn lookup(
+        &mut self,
+        name: &ast::Ident,
+        kinds: &[DefKind],
+        what: &str,
+        extra: &[&str],
+    ) -> Option<Def> {
+        match self.defs.get(&name.text).copied() {
+            Some(d) if kinds.contains(&d.kind) => {
+                self.used.insert((d.kind, d.index));
+                Some(d)
+            }
+            Some(d) => {
+                self.push(
+                    Diagnostic::error(
+                        codes::WRONG_TYPE,
+                        format!(
+                            "`{}` is {}, not {} {what}",
+                            name.text,
+                            d.kind.with_article(),
+                            if what.starts_with(['a', 'e', 'i', 'o', 'u']) {
+                                "an"
+                            } else {
+                                "a"
+                            }
+                        ),
+                        name.span,
+                    )
+                    .with_label(d.span, "defined here"),
+                );
+                None
+            }
+            None => {
+                if !self.broken.contains(&name.text) {
+                    let mut cands = self.names_of(kinds);
+                    cands.extend(extra.iter().map(|s| s.to_string()));
+                    self.unknown(
+                        codes::UNKNOWN_NAME,
+                        what,
+                        name,
+                        cands.iter().map(String::as_str),
+                    );
+                }
+                None
+            }
+        }
+    }
+
+    /// Lowers parameter declarations `name: kind | class`.
+    pub fn params(&mut self, params: &[ast::Param]) -> Vec<Param> {
+        let mut out: Vec<Param> = Vec::new();
+        for p in params {
+            if let Some(first) = out.iter().find(|q| q.name == p.name.text) {
+                let first = first.span;
+                self.push(
+                    Diagnostic::error(
+                        codes::DUPLICATE,
+                        format!("the parameter `{}` is declared twice", p.name.text),
+                        p.name.span,
+                    )
+                    .with_label(first, "first declared here"),
+                );
+            }
+            let ty = self.entity_type(&p.types);
+            out.push(Param {
+                name: p.name.text.clone(),
+                ty,
+                span: p.name.span,
+            });
+        }
+        out
+    }
+
+    /// `object | surface | glass`: kinds, `entity` (every kind), or classes.
+    pub fn entity_type(&mut self, names: &[ast::Ident]) -> EntityType {
+        let mut ty = EntityType::default();
+        for n in names {
+            if n.text == "entity" {
+                ty.kinds.extend(EntityKind::ALL);
+            } else if let Some(k) = EntityKind::of(&n.text) {
+                ty.kinds.push(k);
+            } else if self.classes.contains_key(&n.text) {
+                ty.classes.push(n.text.clone());
+            } else {
+                let mut cands: Vec<&str> =
+                    vec!["object", "surface", "obstacle", "region", "entity"];
+                cands.extend(self.classes.keys().map(String::as_str));
+                let cands: Vec<String> = cands.into_iter().map(String::from).collect();
+                let mut d = Diagnostic::error(
+                    codes::UNKNOWN_KIND,
+                    format!("unknown kind `{}`", n.text),
+                    n.span,
+                )
+                .with_hint(
+                    "a parameter is an `object`, `surface`, `obstacle`, `region`, `entity`, or a class named with `as` in a world",
+                );
+                if let Some(s) = did_you_mean(&n.text, cands.iter().map(String::as_str)) {
+                    d = d.with_hint(format!("did you mean `{s}`?"));
+                }
+                self.push(d);
+                ty.kinds.extend(EntityKind::ALL);
+            }
+        }
+        ty.kinds.sort_by_key(|k| *k as u8);
+        ty.kinds.dedup();
+        ty
+    }
+
+    /// True when every entity `sub` admits is admitted by `sup` (across all worlds).
+    pub fn type_fits(&self, sub: &EntityType, sup: &EntityType) -> bool {
+        sub.kinds.iter().all(|k| sup.kinds.contains(k))
+            && sub.classes.iter().all(|c| {
+                sup.classes.contains(c)
+                    || self
+                        .classes
+                        .get(c)
+                        .is_some_and(|ks| ks.iter().all(|k| sup.kinds.contains(k)))
+            })
+    }
+
+    /// Reports definitions nothing refers to.
+    fn unused(&mut self, items: &[(FileId, &ast::Item)]) {
+        let root = self.modules_root();
+        for (f, i) in items {
+            // Definitions of imported files are a library: only the root file's count.
+            if Some(*f) != root {
+                continue;
+            }
+            let (kind, name) = match &i.kind {
+                ast::ItemKind::Action(a) => (DefKind::Action, &a.name),
+                ast::ItemKind::Predicate(p) => (DefKind::Predicate, &p.name),
+                ast::ItemKind::Fact(p) => (DefKind::Fact, &p.name),
+                ast::ItemKind::Extern(e) => (
+                    match e.kind {
+                        ast::ExternKind::Predicate => DefKind::ExternPredicate,
+                        ast::ExternKind::Sampler => DefKind::ExternSampler,
+                        ast::ExternKind::Planner => DefKind::ExternPlanner,
+                    },
+                    &e.name,
+                ),
+                ast::ItemKind::Robot(r) => (DefKind::Robot, &r.name),
+                ast::ItemKind::World(w) => (DefKind::World, &w.name),
+                ast::ItemKind::Domain(d) => (DefKind::Domain, &d.name),
+                _ => continue,
+            };
+            let Some(def) = self.defs.get(&name.text).copied() else {
+                continue;
+            };
+            if def.span != name.span || self.used.contains(&(kind, def.index)) {
+                continue;
+            }
+            self.push(
+                Diagnostic::warning(
+                    codes::UNUSED,
+                    format!("the {} `{}` is never used", kind.describe(), name.text),
+                    name.span,
+                )
+                .with_hint("remove it, or use it from a task"),
+            );
+        }
+    }
+
+    fn modules_root(&self) -> Option<FileId> {
+        self.root
+    }
+}

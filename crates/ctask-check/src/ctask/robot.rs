@@ -1,0 +1,761 @@
+//! Robots: a planar base, serial chains, hands, groups and configurations, written in the
+//! `.ctask` file or read from URDF (with urdf-rs) and completed in the `.ctask` file.
+
+use std::f64::consts::PI;
+
+use ctask_syntax::ctask::ast;
+use ctask_syntax::{Diagnostic, FileId, Span};
+
+use super::values::Quantity;
+use super::{Checker, codes};
+use crate::model::*;
+
+/// URDF files nested deeper than this are refused before the XML parser (which recurses)
+/// sees them.
+const MAX_URDF_DEPTH: usize = 64;
+
+/// How far along z a link shape reaches from its joint: where the next joint sits by default.
+fn reach(shape: &Shape) -> f64 {
+    match *shape {
+        Shape::Box { size } => size[2],
+        Shape::Cylinder { height, .. } => height,
+        Shape::Sphere { .. } => 0.0,
+        Shape::Capsule { length, .. } => length,
+    }
+}
+
+impl Checker<'_> {
+    pub(super) fn robot(&mut self, file: FileId, r: &ast::Robot, _span: Span) {
+        let mut robot = Robot {
+            name: r.name.text.clone(),
+            span: r.name.span,
+            source: RobotSource::Inline,
+            base: None,
+            links: vec![Link {
+                name: "base".into(),
+                parent_joint: None,
+                shapes: Vec::new(),
+            }],
+            joints: Vec::new(),
+            groups: Vec::new(),
+            hands: Vec::new(),
+            configs: Vec::new(),
+        };
+        if let Some(u) = &r.urdf {
+            if let Some(id) = self.load_file(file, u, "URDF file") {
+                robot.source = RobotSource::Urdf(self.sources.get(id).path.clone());
+                let text = self.sources.get(id).text.clone();
+                self.urdf(&text, u.span, &mut robot);
+            }
+        }
+        // Chains remember their last link, so hands and later chains can mount on them.
+        let mut chains: Vec<(String, LinkId, Vec<JointId>)> = Vec::new();
+        let mut base_span: Option<Span> = None;
+        for part in &r.parts {
+            match part {
+                ast::RobotPart::Base(fields, span) => {
+                    if let Some(first) = base_span {
+                        self.push(
+                            Diagnostic::error(codes::DUPLICATE, "a second base", *span)
+                                .with_label(first, "the first base"),
+                        );
+                        continue;
+                    }
+                    base_span = Some(*span);
+                    let base = self.base(fields, *span);
+                    if let Some(fp) = base.footprint {
+                        robot.links[0]
+                            .shapes
+                            .push((fp, Pose::from_translation([0.0, 0.0, fp.half_height()])));
+                    }
+                    robot.base = Some(base);
+                    robot.groups.push(Group {
+                        name: "base".into(),
+                        kind: GroupKind::Base,
+                        span: *span,
+                    });
+                }
+                ast::RobotPart::Chain(c) => self.chain(c, &mut robot, &mut chains),
+                _ => {}
+            }
+        }
+        for part in &r.parts {
+            match part {
+                ast::RobotPart::Group(name, members, span) => {
+                    self.group(name, members, *span, &mut robot, &chains)
+                }
+                ast::RobotPart::Hand(h) => self.hand(h, &mut robot, &chains),
+                _ => {}
+            }
+        }
+        for part in &r.parts {
+            if let ast::RobotPart::Config(c) = part {
+                self.config(c, &mut robot);
+            }
+        }
+        let id = RobotId::from_idx(self.model.robots.len());
+        for g in &robot.groups {
+            self.groups.entry(g.name.clone()).or_default().push(id);
+        }
+        for h in &robot.hands {
+            self.hands.entry(h.name.clone()).or_default().push(id);
+        }
+        self.model.robots.push(robot);
+    }
+
+    fn base(&mut self, fields: &[ast::Field], span: Span) -> PlanarBase {
+        let mut base = PlanarBase {
+            x: Interval { lo: -1.0, hi: 1.0 },
+            y: Interval { lo: -1.0, hi: 1.0 },
+            yaw: None,
+            footprint: None,
+        };
+        let mut seen = [false; 2];
+        for f in fields {
+            match (f.name.text.as_str(), &f.value) {
+                ("x", ast::Value::Range(r)) => {
+                    seen[0] = true;
+                    base.x = self.interval(r, Quantity::Length, false);
+                }
+                ("y", ast::Value::Range(r)) => {
+                    seen[1] = true;
+                    base.y = self.interval(r, Quantity::Length, false);
+                }
+                ("yaw", ast::Value::Free(_)) => base.yaw = None,
+                ("yaw", ast::Value::Range(r)) => {
+                    base.yaw = Some(self.interval(r, Quantity::Angle, false))
+                }
+                ("footprint", ast::Value::Shape(s)) => base.footprint = Some(self.shape(s)),
+                ("x" | "y" | "yaw" | "footprint", v) => {
+                    let want = match f.name.text.as_str() {
+                        "footprint" => "a shape",
+                        "yaw" => "a range or `free`",
+                        _ => "a range `lo..hi`",
+                    };
+                    self.push(Diagnostic::error(
+                        codes::WRONG_VALUE,
+                        format!("expected {want}, found {}", v.describe()),
+                        v.span(),
+                    ));
+                }
+                _ => self.unknown(
+                    codes::UNKNOWN_FIELD,
+                    "base field",
+                    &f.name,
+                    ["x", "y", "yaw", "footprint"],
+                ),
+            }
+        }
+        if !(seen[0] && seen[1]) {
+            self.push(
+                Diagnostic::error(
+                    codes::MISSING,
+                    "a planar base needs its workspace bounds `x` and `y`",
+                    span,
+                )
+                .with_hint("for example `base planar { x: -5..5, y: -5..5, yaw: free }`"),
+            );
+        }
+        base
+    }
+
+    /// Finds the link a chain or hand mounts on: `base` (the root), a chain (its last link),
+    /// or a link by name.
+    fn mount(
+        &mut self,
+        name: &ast::Ident,
+        robot: &Robot,
+        chains: &[(String, LinkId, Vec<JointId>)],
+        what: &str,
+    ) -> Option<(LinkId, Option<usize>)> {
+        if name.text == "base" {
+            return Some((LinkId(0), None));
+        }
+        if let Some(i) = chains.iter().position(|c| c.0 == name.text) {
+            return Some((chains[i].1, Some(i)));
+        }
+        if let Some(i) = robot.links.iter().position(|l| l.name == name.text) {
+            return Some((LinkId::from_idx(i), None));
+        }
+        let mut cands: Vec<&str> = vec!["base"];
+        cands.extend(chains.iter().map(|c| c.0.as_str()));
+        cands.extend(robot.links.iter().map(|l| l.name.as_str()));
+        self.unknown(codes::UNKNOWN_ROBOT_PART, what, name, cands);
+        None
+    }
+
+    fn chain(
+        &mut self,
+        c: &ast::Chain,
+        robot: &mut Robot,
+        chains: &mut Vec<(String, LinkId, Vec<JointId>)>,
+    ) {
+        let parent = self
+            .mount(&c.from, robot, chains, "chain, link or `base`")
+            .map_or(LinkId(0), |m| m.0);
+        let mut mount = match &c.at {
+            Some(at) => self.pose(at, &[3]),
+            None => Pose::IDENTITY,
+        };
+        let mut prev_reach = 0.0;
+        let mut last = parent;
+        let mut joints = Vec::new();
+        for (i, j) in c.joints.iter().enumerate() {
+            if robot.joints.iter().any(|x| x.name == j.name.text) {
+                let first = robot
+                    .joints
+                    .iter()
+                    .find(|x| x.name == j.name.text)
+                    .map_or(j.name.span, |x| x.span);
+                self.push(
+                    Diagnostic::error(
+                        codes::DUPLICATE,
+                        format!("the joint `{}` is defined twice", j.name.text),
+                        j.name.span,
+                    )
+                    .with_label(first, "first defined here"),
+                );
+                continue;
+            }
+            let own = match &j.at {
+                Some(at) => self.pose(at, &[3]),
+                None => Pose::from_translation([0.0, 0.0, if i == 0 { 0.0 } else { prev_reach }]),
+            };
+            let origin = if i == 0 { mount.compose(&own) } else { own };
+            mount = Pose::IDENTITY;
+            let kind = match j.kind {
+                ast::JointKind::Revolute => JointKind::Revolute,
+                ast::JointKind::Prismatic => JointKind::Prismatic,
+                ast::JointKind::Fixed => JointKind::Fixed,
+            };
+            let axis = match &j.axis {
+                None => [0.0, 0.0, 1.0],
+                Some(ast::AxisDef::Named { axis, negative, .. }) => {
+                    let mut a = [0.0; 3];
+                    a[*axis as usize] = if *negative { -1.0 } else { 1.0 };
+                    a
+                }
+                Some(ast::AxisDef::Vector(v)) => self.axis_vector(v),
+            };
+            let limits = match (kind, &j.limit) {
+                (JointKind::Fixed, _) => Interval::point(0.0),
+                (JointKind::Revolute, None) => Interval { lo: -PI, hi: PI },
+                (JointKind::Revolute, Some(r)) => {
+                    let iv = self.interval(r, Quantity::Angle, false);
+                    if iv.lo < -2.0 * PI - 1e-9 || iv.hi > 2.0 * PI + 1e-9 {
+                        self.push(
+                            Diagnostic::error(
+                                codes::OUT_OF_LIMITS,
+                                "a revolute joint's limits must lie within one turn either way (-2π..2π)",
+                                r.span,
+                            )
+                            .with_hint("angles without a unit are radians; write `deg` for degrees"),
+                        );
+                    }
+                    iv
+                }
+                (JointKind::Prismatic, Some(r)) => self.interval(r, Quantity::Length, false),
+                (JointKind::Prismatic, None) => {
+                    self.push(Diagnostic::error(
+                        codes::MISSING,
+                        format!(
+                            "the prismatic joint `{}` needs a `limit` in metres",
+                            j.name.text
+                        ),
+                        j.name.span,
+                    ));
+                    Interval { lo: 0.0, hi: 0.1 }
+                }
+            };
+            let jid = JointId::from_idx(robot.joints.len());
+            let child = LinkId::from_idx(robot.links.len());
+            let mut shapes = Vec::new();
+            prev_reach = 0.0;
+            if let Some((s, at)) = &j.link {
+                let shape = self.shape(s);
+                prev_reach = reach(&shape);
+                let pose = match at {
+                    Some(at) => self.pose(at, &[3]),
+                    None => Pose::from_translation([0.0, 0.0, prev_reach / 2.0]),
+                };
+                shapes.push((shape, pose));
+            }
+            robot.links.push(Link {
+                name: j.name.text.clone(),
+                parent_joint: Some(jid),
+                shapes,
+            });
+            robot.joints.push(Joint {
+                name: j.name.text.clone(),
+                kind,
+                parent: last,
+                child,
+                origin,
+                axis,
+                limits,
+                span: j.name.span,
+            });
+            if kind != JointKind::Fixed {
+                joints.push(jid);
+            }
+            last = child;
+        }
+        if c.joints.is_empty() {
+            self.push(Diagnostic::warning(
+                codes::MISSING,
+                format!("the chain `{}` has no joints", c.name.text),
+                c.name.span,
+            ));
+        }
+        if let Some(first) = robot.groups.iter().find(|g| g.name == c.name.text) {
+            let first = first.span;
+            self.push(
+                Diagnostic::error(
+                    codes::DUPLICATE,
+                    format!("the group `{}` is defined twice", c.name.text),
+                    c.name.span,
+                )
+                .with_label(first, "first defined here"),
+            );
+            return;
+        }
+        robot.groups.push(Group {
+            name: c.name.text.clone(),
+            kind: GroupKind::Joints(joints.clone()),
+            span: c.name.span,
+        });
+        chains.push((c.name.text.clone(), last, joints));
+    }
+
+    fn axis_vector(&mut self, v: &ast::Numbers) -> [f64; 3] {
+        if v.items.len() != 3 {
+            self.push(Diagnostic::error(
+                codes::WRONG_ARITY,
+                format!("an axis has 3 components, found {}", v.items.len()),
+                v.span,
+            ));
+            return [0.0, 0.0, 1.0];
+        }
+        let a = [v.items[0].value, v.items[1].value, v.items[2].value];
+        let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        if n < 1e-9 {
+            self.push(Diagnostic::error(
+                codes::OUT_OF_RANGE,
+                "an axis cannot be the zero vector",
+                v.span,
+            ));
+            return [0.0, 0.0, 1.0];
+        }
+        [a[0] / n, a[1] / n, a[2] / n]
+    }
+
+    fn group(
+        &mut self,
+        name: &ast::Ident,
+        members: &[ast::Ident],
+        span: Span,
+        robot: &mut Robot,
+        chains: &[(String, LinkId, Vec<JointId>)],
+    ) {
+        let mut base = false;
+        let mut joints: Vec<JointId> = Vec::new();
+        for m in members {
+            if m.text == "base" && robot.base.is_some() {
+                base = true;
+            } else if let Some(c) = chains.iter().find(|c| c.0 == m.text) {
+                joints.extend(c.2.iter().copied());
+            } else if let Some(g) = robot.groups.iter().find(|g| g.name == m.text) {
+                match &g.kind {
+                    GroupKind::Base => base = true,
+                    GroupKind::Joints(j) => joints.extend(j.iter().copied()),
+                    GroupKind::BaseAndJoints(j) => {
+                        base = true;
+                        joints.extend(j.iter().copied())
+                    }
+                }
+            } else if let Some(i) = robot.joints.iter().position(|j| j.name == m.text) {
+                if robot.joints[i].kind == JointKind::Fixed {
+                    self.push(Diagnostic::error(
+                        codes::WRONG_TYPE,
+                        format!("the joint `{}` is fixed and cannot be in a group", m.text),
+                        m.span,
+                    ));
+                    continue;
+                }
+                joints.push(JointId::from_idx(i));
+            } else {
+                let mut cands: Vec<&str> = robot.joints.iter().map(|j| j.name.as_str()).collect();
+                cands.extend(robot.groups.iter().map(|g| g.name.as_str()));
+                self.unknown(codes::UNKNOWN_ROBOT_PART, "joint or group", m, cands);
+            }
+        }
+        if let Some(first) = robot.groups.iter().find(|g| g.name == name.text) {
+            let first = first.span;
+            self.push(
+                Diagnostic::error(
+                    codes::DUPLICATE,
+                    format!("the group `{}` is defined twice", name.text),
+                    name.span,
+                )
+                .with_label(first, "first defined here"),
+            );
+            return;
+        }
+        let mut seen = std::collections::HashSet::new();
+        joints.retain(|j| seen.insert(*j));
+        let kind = match (base, joints.is_empty()) {
+            (true, true) => GroupKind::Base,
+            (true, false) => GroupKind::BaseAndJoints(joints),
+            (false, _) => GroupKind::Joints(joints),
+        };
+        robot.groups.push(Group {
+            name: name.text.clone(),
+            kind,
+            span,
+        });
+        let _ = span;
+    }
+
+    fn hand(
+        &mut self,
+        h: &ast::HandDef,
+        robot: &mut Robot,
+        chains: &[(String, LinkId, Vec<JointId>)],
+    ) {
+        let Some((link, chain)) = self.mount(&h.on, robot, chains, "chain or link") else {
+            return;
+        };
+        let group = match chain {
+            Some(i) => robot.group(&chains[i].0),
+            None => robot
+                .groups
+                .iter()
+                .position(|g| match &g.kind {
+                    GroupKind::Joints(j) | GroupKind::BaseAndJoints(j) => j
+                        .last()
+                        .is_some_and(|j| robot.joints[j.idx()].child == link),
+                    GroupKind::Base => false,
+                })
+                .map(GroupId::from_idx),
+        };
+        let open = h.open.map_or(0.08, |n| self.length(&n));
+        let closed = h.closed.map_or(0.0, |n| self.length(&n));
+        for (v, n) in [(open, h.open), (closed, h.closed)] {
+            if let Some(n) = n
+                && v < 0.0
+            {
+                self.push(Diagnostic::error(
+                    codes::BAD_SIZE,
+                    "a finger opening cannot be negative",
+                    n.span,
+                ));
+            }
+        }
+        if open < closed {
+            self.push(Diagnostic::error(
+                codes::BAD_RANGE,
+                "the hand opens less than it closes",
+                h.name.span,
+            ));
+        }
+        let tcp = match &h.tcp {
+            Some(at) => self.pose(at, &[3]),
+            None => Pose::IDENTITY,
+        };
+        if let Some(first) = robot.hands.iter().find(|x| x.name == h.name.text) {
+            let first = first.span;
+            self.push(
+                Diagnostic::error(
+                    codes::DUPLICATE,
+                    format!("the hand `{}` is defined twice", h.name.text),
+                    h.name.span,
+                )
+                .with_label(first, "first defined here"),
+            );
+            return;
+        }
+        robot.hands.push(Hand {
+            name: h.name.text.clone(),
+            link,
+            group,
+            open,
+            closed,
+            tcp,
+            span: h.name.span,
+        });
+    }
+
+    fn config(&mut self, c: &ast::ConfigDef, robot: &mut Robot) {
+        let Some(g) = robot.group(&c.group.text) else {
+            let cands: Vec<&str> = robot.groups.iter().map(|g| g.name.as_str()).collect();
+            self.unknown(codes::UNKNOWN_ROBOT_PART, "group", &c.group, cands);
+            return;
+        };
+        let values = self.config_values(robot, g, &c.values);
+        if let Some(first) = robot
+            .configs
+            .iter()
+            .find(|x| x.group == g && x.name == c.name.text)
+        {
+            let first = first.span;
+            self.push(
+                Diagnostic::error(
+                    codes::DUPLICATE,
+                    format!(
+                        "the configuration `{}` of `{}` is defined twice",
+                        c.name.text, c.group.text
+                    ),
+                    c.name.span,
+                )
+                .with_label(first, "first defined here"),
+            );
+            return;
+        }
+        robot.configs.push(Config {
+            name: c.name.text.clone(),
+            group: g,
+            values,
+            span: c.name.span,
+        });
+    }
+
+    /// Checks the values of a configuration of `group` against its size and joint limits.
+    pub(super) fn config_values(
+        &mut self,
+        robot: &Robot,
+        g: GroupId,
+        values: &ast::Numbers,
+    ) -> Vec<f64> {
+        let group = &robot.groups[g.idx()];
+        // Each value's quantity and limits, in configuration order.
+        let mut slots: Vec<(String, Quantity, Option<Interval>)> = Vec::new();
+        let joints: &[JointId] = match &group.kind {
+            GroupKind::Base => &[],
+            GroupKind::Joints(j) | GroupKind::BaseAndJoints(j) => j,
+        };
+        if matches!(group.kind, GroupKind::Base | GroupKind::BaseAndJoints(_))
+            && let Some(b) = &robot.base
+        {
+            slots.push(("x".into(), Quantity::Length, Some(b.x)));
+            slots.push(("y".into(), Quantity::Length, Some(b.y)));
+            slots.push(("yaw".into(), Quantity::Angle, b.yaw));
+        }
+        for j in joints {
+            let joint = &robot.joints[j.idx()];
+            let q = if joint.kind == JointKind::Prismatic {
+                Quantity::Length
+            } else {
+                Quantity::Angle
+            };
+            slots.push((joint.name.clone(), q, Some(joint.limits)));
+        }
+        if values.items.len() != slots.len() {
+            self.push(
+                Diagnostic::error(
+                    codes::WRONG_ARITY,
+                    format!(
+                        "the group `{}` has {} degrees of freedom, but {} values are given",
+                        group.name,
+                        slots.len(),
+                        values.items.len()
+                    ),
+                    values.span,
+                )
+                .with_label(group.span, "the group is defined here"),
+            );
+        }
+        let mut out = Vec::new();
+        for (n, (name, q, lim)) in values.items.iter().zip(&slots) {
+            let v = self.quantity(n, *q);
+            if let Some(l) = lim
+                && !(l.lo - 1e-9..=l.hi + 1e-9).contains(&v)
+            {
+                self.push(Diagnostic::error(
+                    codes::OUT_OF_LIMITS,
+                    format!(
+                        "{} is outside the limits of `{name}` ({:.4}..{:.4})",
+                        n.value, l.lo, l.hi
+                    ),
+                    n.span,
+                ));
+            }
+            out.push(v);
+        }
+        out
+    }
+
+    /// Fills `robot` with the links and joints of a URDF text; errors point at `at`.
+    fn urdf(&mut self, text: &str, at: Span, robot: &mut Robot) {
+        // The XML parser recurses over element nesting; refuse deep files before it runs.
+        let mut depth = 0usize;
+        let mut max = 0usize;
+        let b = text.as_bytes();
+        for i in 0..b.len() {
+            if b[i] == b'<' {
+                match b.get(i + 1) {
+                    Some(b'/') => depth = depth.saturating_sub(1),
+                    Some(b'?') | Some(b'!') => {}
+                    _ => {
+                        depth += 1;
+                        max = max.max(depth);
+                    }
+                }
+            } else if b[i] == b'>' && i > 0 && b[i - 1] == b'/' {
+                depth = depth.saturating_sub(1);
+            }
+        }
+        if max > MAX_URDF_DEPTH {
+            self.push(Diagnostic::error(
+                codes::BAD_URDF,
+                format!("the URDF file nests elements deeper than {MAX_URDF_DEPTH} levels"),
+                at,
+            ));
+            return;
+        }
+        let u = match urdf_rs::read_from_string(text) {
+            Ok(u) => u,
+            Err(e) => {
+                let msg: String = e.to_string().chars().take(300).collect();
+                self.push(Diagnostic::error(
+                    codes::BAD_URDF,
+                    format!("the URDF file does not parse: {msg}"),
+                    at,
+                ));
+                return;
+            }
+        };
+        let is_child: std::collections::HashSet<&str> =
+            u.joints.iter().map(|j| j.child.link.as_str()).collect();
+        let roots: Vec<&urdf_rs::Link> = u
+            .links
+            .iter()
+            .filter(|l| !is_child.contains(l.name.as_str()))
+            .collect();
+        if roots.len() != 1 {
+            self.push(Diagnostic::error(
+                codes::BAD_URDF,
+                format!(
+                    "a URDF robot needs exactly one root link, this one has {}",
+                    roots.len()
+                ),
+                at,
+            ));
+            return;
+        }
+        let shapes = |l: &urdf_rs::Link| -> Vec<(Shape, Pose)> {
+            l.collision
+                .iter()
+                .filter_map(|c| {
+                    let o = &c.origin;
+                    let pose = Pose::from_rpy(o.xyz.0, o.rpy.0[0], o.rpy.0[1], o.rpy.0[2]);
+                    let shape = match &c.geometry {
+                        urdf_rs::Geometry::Box { size } => Shape::Box { size: size.0 },
+                        urdf_rs::Geometry::Cylinder { radius, length } => Shape::Cylinder {
+                            radius: *radius,
+                            height: *length,
+                        },
+                        urdf_rs::Geometry::Capsule { radius, length } => Shape::Capsule {
+                            radius: *radius,
+                            length: *length,
+                        },
+                        urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
+                        // Meshes need files the checker does not read; the link keeps its
+                        // other shapes.
+                        urdf_rs::Geometry::Mesh { .. } => return None,
+                    };
+                    Some((shape, pose))
+                })
+                .collect()
+        };
+        robot.links.clear();
+        robot.links.push(Link {
+            name: roots[0].name.clone(),
+            parent_joint: None,
+            shapes: shapes(roots[0]),
+        });
+        // Joints in breadth-first order from the root, so that parents come first.
+        let mut frontier = vec![roots[0].name.clone()];
+        let mut placed = std::collections::HashSet::new();
+        while let Some(parent) = frontier.pop() {
+            for j in u.joints.iter().filter(|j| j.parent.link == parent) {
+                if !placed.insert(j.name.clone()) {
+                    continue;
+                }
+                let kind = match j.joint_type {
+                    urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+                        JointKind::Revolute
+                    }
+                    urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+                    urdf_rs::JointType::Fixed => JointKind::Fixed,
+                    ref other => {
+                        self.push(Diagnostic::error(
+                            codes::BAD_URDF,
+                            format!(
+                                "the URDF joint `{}` is {other:?}, which ctask does not support (revolute, continuous, prismatic and fixed are)",
+                                j.name
+                            ),
+                            at,
+                        ));
+                        JointKind::Fixed
+                    }
+                };
+                let limits = match (kind, &j.joint_type) {
+                    (JointKind::Fixed, _) => Interval::point(0.0),
+                    (_, urdf_rs::JointType::Continuous) => Interval { lo: -PI, hi: PI },
+                    _ => {
+                        let (lo, hi) = (j.limit.lower, j.limit.upper);
+                        if !(lo.is_finite() && hi.is_finite()) || lo > hi {
+                            self.push(Diagnostic::error(
+                                codes::BAD_RANGE,
+                                format!("the URDF joint `{}` has no usable limits", j.name),
+                                at,
+                            ));
+                            Interval { lo: -PI, hi: PI }
+                        } else {
+                            Interval { lo, hi }
+                        }
+                    }
+                };
+                let a = j.axis.xyz.0;
+                let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+                let axis = if n > 1e-9 {
+                    [a[0] / n, a[1] / n, a[2] / n]
+                } else {
+                    [1.0, 0.0, 0.0]
+                };
+                let parent_id = robot
+                    .links
+                    .iter()
+                    .position(|l| l.name == parent)
+                    .map_or(LinkId(0), LinkId::from_idx);
+                let jid = JointId::from_idx(robot.joints.len());
+                let child = LinkId::from_idx(robot.links.len());
+                let link = u.links.iter().find(|l| l.name == j.child.link);
+                robot.links.push(Link {
+                    name: j.child.link.clone(),
+                    parent_joint: Some(jid),
+                    shapes: link.map(shapes).unwrap_or_default(),
+                });
+                let o = &j.origin;
+                robot.joints.push(Joint {
+                    name: j.name.clone(),
+                    kind,
+                    parent: parent_id,
+                    child,
+                    origin: Pose::from_rpy(o.xyz.0, o.rpy.0[0], o.rpy.0[1], o.rpy.0[2]),
+                    axis,
+                    limits,
+                    span: at,
+                });
+                frontier.push(j.child.link.clone());
+            }
+        }
+        if placed.len() != u.joints.len() {
+            self.push(Diagnostic::error(
+                codes::BAD_URDF,
+                "some URDF joints are not connected to the root link",
+                at,
+            ));
+        }
+    }
+}

@@ -1,0 +1,92 @@
+//! `ctask check FILE…`: parse and check `.ctask` files and report their diagnostics.
+
+use crate::Format;
+use crate::render::{diagnostics_json, render};
+use ctask_check::ctask::{SourceLoader, check};
+use ctask_syntax::{SourceMap, has_errors};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(clap::Args, Debug)]
+pub struct CheckArgs {
+    /// The `.ctask` files to check; each is checked on its own, with what it imports.
+    #[arg(required = true, value_name = "FILE")]
+    files: Vec<PathBuf>,
+    /// Output format: `text` renders diagnostics for people on standard error, `json`
+    /// prints them as one JSON object on standard output.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
+}
+
+/// Exit codes of `ctask check`.
+const CLEAN: u8 = 0;
+const ERRORS: u8 = 1;
+const IO_ERROR: u8 = 2;
+
+/// Reads imports, URDF and PDDL files relative to the file that names them.
+#[derive(Debug)]
+struct FsLoader;
+
+impl SourceLoader for FsLoader {
+    fn load(&mut self, from: &str, path: &str) -> Result<(String, Vec<u8>), String> {
+        let full = Path::new(from)
+            .parent()
+            .unwrap_or_else(|| Path::new(""))
+            .join(path);
+        match std::fs::read(&full) {
+            Ok(b) => Ok((full.display().to_string(), b)),
+            Err(e) => Err(e.to_string()),
+        }
+    }
+}
+
+pub fn run(args: CheckArgs) -> ExitCode {
+    let mut sources = SourceMap::new();
+    let mut diags = Vec::new();
+    let mut io_error = false;
+    for f in &args.files {
+        let bytes = match std::fs::read(f) {
+            Ok(b) => b,
+            Err(e) => {
+                eprintln!("error: cannot read `{}`: {e}", f.display());
+                io_error = true;
+                continue;
+            }
+        };
+        let checked = check(
+            &mut sources,
+            &f.display().to_string(),
+            &bytes,
+            &mut FsLoader,
+        );
+        diags.extend(checked.diagnostics);
+    }
+    // Checks run in passes; the reader wants the findings in source order.
+    diags.sort_by_key(|d| (d.span.file, d.span.start));
+    match args.format {
+        Format::Text => {
+            if !diags.is_empty() {
+                render(
+                    &sources,
+                    &diags,
+                    crate::stderr_color(),
+                    &mut std::io::stderr().lock(),
+                );
+            }
+        }
+        Format::Json => {
+            println!(
+                "{}",
+                json!({ "diagnostics": diagnostics_json(&sources, &diags) })
+            );
+        }
+    }
+    if io_error {
+        ExitCode::from(IO_ERROR)
+    } else if has_errors(&diags) {
+        ExitCode::from(ERRORS)
+    } else {
+        ExitCode::from(CLEAN)
+    }
+}
