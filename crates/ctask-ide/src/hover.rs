@@ -1,0 +1,74 @@
+//! Hover: what the name under the cursor is.
+
+use ctask_syntax::Span;
+
+use crate::analysis::Analysis;
+use crate::index::DefKind;
+
+/// What a hover shows, as data; the editor server renders it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Hover {
+    /// The name the hover is about.
+    pub span: Span,
+    /// "action", "PDDL predicate", "file", …
+    pub kind: &'static str,
+    /// The definition's one-line signature (or the file's path).
+    pub signature: String,
+    /// Further lines: where it is defined, its arity, its binding.
+    pub notes: Vec<String>,
+}
+
+/// The hover at byte `offset` of the analysed file.
+pub fn hover(a: &Analysis, offset: usize) -> Option<Hover> {
+    let ix = &a.index;
+    if let Some(l) = ix
+        .file_links
+        .iter()
+        .find(|l| l.span.start as usize <= offset && offset <= l.span.end as usize)
+    {
+        return Some(Hover {
+            span: l.span,
+            kind: "file",
+            signature: l.target.clone(),
+            notes: Vec::new(),
+        });
+    }
+    let occ = ix.occurrence_at(offset)?;
+    let def = ix.def(occ.def);
+    let mut notes = Vec::new();
+    if let Some(p) = def.parent {
+        let p = ix.def(p);
+        notes.push(format!("in {} `{}`", p.kind.describe(), p.name));
+    }
+    if def.span.file != crate::MAIN {
+        notes.push(format!("defined in {}", a.sources.get(def.span.file).path));
+    }
+    match def.kind {
+        DefKind::PddlPredicate | DefKind::PddlAction => {
+            if let Some(n) = def.arity {
+                notes.push(format!("arity {n}"));
+            }
+            match &def.binding {
+                Some(b) => notes.push(format!("bound by `{b}`")),
+                None => notes.push("not bound in this file".to_string()),
+            }
+        }
+        DefKind::Domain => {
+            let members: Vec<_> = ix.domain_members(occ.def).collect();
+            let count = |k: DefKind| members.iter().filter(|m| ix.def(**m).kind == k).count();
+            notes.push(format!(
+                "{} types, {} predicates, {} actions",
+                count(DefKind::PddlType),
+                count(DefKind::PddlPredicate),
+                count(DefKind::PddlAction)
+            ));
+        }
+        _ => {}
+    }
+    Some(Hover {
+        span: occ.span,
+        kind: def.kind.describe(),
+        signature: def.signature.clone(),
+        notes,
+    })
+}

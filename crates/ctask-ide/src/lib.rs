@@ -1,0 +1,25 @@
+//! Editor analyses of `.ctask` files, as plain data: diagnostics, hover, go to definition,
+//! document symbols, completion, semantic tokens and formatting. Positions are byte offsets
+//! and results are spans into [`Analysis::sources`]; this crate knows nothing of LSP or
+//! JSON (the editor server, `ctask-lsp`, converts) and does no IO (files arrive through a
+//! [`SourceLoader`], the checker's).
+
+mod analysis;
+mod completion;
+mod definition;
+mod format;
+mod hover;
+pub mod index;
+pub mod keywords;
+mod symbols;
+mod tokens;
+
+pub use analysis::{Analysis, DomainTree, MAIN, analyze};
+pub use completion::{Completion, CompletionKind, completions};
+pub use ctask_check::ctask::{MemoryLoader, SourceLoader};
+pub use definition::{Target, definition};
+pub use format::format;
+pub use hover::{Hover, hover};
+pub use index::{DefId, DefKind, Index};
+pub use symbols::{Symbol, document_symbols};
+pub use tokens::{SemanticToken, TokenClass, semantic_tokens};
