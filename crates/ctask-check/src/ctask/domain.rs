@@ -192,9 +192,10 @@ impl Checker<'_> {
         for t in &b.types {
             let lower = t.pddl_type.text.to_ascii_lowercase();
             let Some(ti) = lifted.types.iter().position(|x| x.name == lower) else {
-                self.unknown(
+                self.unknown_in(
                     codes::UNKNOWN_PDDL_NAME,
-                    &format!("type of the domain `{dname}`"),
+                    &format!("the domain `{dname}`"),
+                    "type",
                     &t.pddl_type,
                     lifted.types.iter().map(|x| x.name.as_str()),
                 );
@@ -333,9 +334,10 @@ impl Checker<'_> {
         for p in &b.predicates {
             let lower = p.name.text.to_ascii_lowercase();
             let Some(pi) = lifted.predicates.iter().position(|x| x.name == lower) else {
-                self.unknown(
+                self.unknown_in(
                     codes::UNKNOWN_PDDL_NAME,
-                    &format!("predicate of the domain `{dname}`"),
+                    &format!("the domain `{dname}`"),
+                    "predicate",
                     &p.name,
                     lifted.predicates.iter().map(|x| x.name.as_str()),
                 );
@@ -381,9 +383,10 @@ impl Checker<'_> {
         for a in &b.actions {
             let lower = a.name.text.to_ascii_lowercase();
             let Some(ai) = lifted.actions.iter().position(|x| x.name == lower) else {
-                self.unknown(
+                self.unknown_in(
                     codes::UNKNOWN_PDDL_NAME,
-                    &format!("action of the domain `{dname}`"),
+                    &format!("the domain `{dname}`"),
+                    "action",
                     &a.name,
                     lifted.actions.iter().map(|x| x.name.as_str()),
                 );

@@ -378,9 +378,10 @@ impl Checker<'_> {
                                         .map(|c| c.name.clone())
                                 })
                                 .collect();
-                            self.unknown(
+                            self.unknown_in(
                                 codes::UNKNOWN_ROBOT_PART,
-                                &format!("configuration of `{}`", g.text),
+                                &format!("`{}`", g.text),
+                                "configuration",
                                 c,
                                 cands.iter().map(String::as_str),
                             );
@@ -391,20 +392,13 @@ impl Checker<'_> {
                         ConfigTarget::Named(c.text.clone())
                     }
                     ast::MoveTarget::Values(v) => {
-                        let robot = self
-                            .model
-                            .robots
-                            .iter()
-                            .position(|r| r.group(&g.text).is_some());
-                        let values = match robot {
-                            Some(ri) => {
-                                let r = self.model.robots[ri].clone();
-                                let gi = r.group(&g.text).expect("found by the search above");
-                                self.config_values(&r, gi, v)
-                            }
-                            None => v.items.iter().map(|n| n.value).collect(),
-                        };
-                        ConfigTarget::Values(values)
+                        // The count and limits depend on the robot, so each task checks them
+                        // against its own; here units only become metres and radians.
+                        ctx.needs
+                            .push((Need::Values(g.text.clone(), v.clone()), v.span));
+                        ConfigTarget::Values(
+                            v.items.iter().map(super::values::base_units).collect(),
+                        )
                     }
                 };
                 let planning = self.planning(opts, builtins::DEFAULT_PLANNER, false, false, span);
@@ -1043,9 +1037,9 @@ impl Checker<'_> {
                 ));
             }
             let mut args = Vec::new();
-            for (i, a) in p.args.iter().enumerate() {
-                let (pname, kinds) = b.params.get(i).copied().unwrap_or(("extra", &[]));
-                if kinds.is_empty() && i < b.params.len() {
+            for (i, a) in p.args.iter().enumerate().take(b.params.len()) {
+                let (pname, kinds) = b.params[i];
+                if kinds.is_empty() {
                     // A hand name.
                     match &a.value {
                         ast::Value::Path(h) if h.parts.len() == 1 => {
@@ -1206,9 +1200,10 @@ impl Checker<'_> {
                 } else {
                     codes::UNKNOWN_PDDL_NAME
                 };
-                self.unknown(
+                self.unknown_in(
                     code,
-                    &format!("predicate of the domain `{}`", dname.text),
+                    &format!("the domain `{}`", dname.text),
+                    "predicate",
                     pname,
                     cands.iter().map(String::as_str),
                 );
@@ -1485,6 +1480,14 @@ impl Checker<'_> {
                     }
                     _ => continue,
                 },
+                Need::Values(g, v) => {
+                    if let Some(r) = &r
+                        && let Some(gi) = r.group(g)
+                    {
+                        self.config_values(r, gi, v);
+                    }
+                    continue;
+                }
                 Need::Config(g, c) => match &r {
                     Some(r) if r.group(g).is_some_and(|gi| r.config(gi, c).is_none()) => {
                         format!("the robot `{}` has no configuration `{c}` of `{g}`", r.name)

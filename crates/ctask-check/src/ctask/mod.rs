@@ -182,6 +182,8 @@ pub(crate) enum Need {
     Group(String),
     Hand(String),
     Config(String, String),
+    /// Literal configuration values for a group.
+    Values(String, ast::Numbers),
 }
 
 pub(crate) struct Checker<'a> {
@@ -264,6 +266,26 @@ impl<'a> Checker<'a> {
 
     pub fn error(&mut self, code: &'static str, msg: impl Into<String>, span: Span) {
         self.diags.push(Diagnostic::error(code, msg, span));
+    }
+
+    /// Reports "`{container}` has no {what} `name`" with a "did you mean" hint.
+    pub fn unknown_in<'c>(
+        &mut self,
+        code: &'static str,
+        container: &str,
+        what: &str,
+        name: &ast::Ident,
+        candidates: impl IntoIterator<Item = &'c str>,
+    ) {
+        let mut d = Diagnostic::error(
+            code,
+            format!("{container} has no {what} `{}`", name.text),
+            name.span,
+        );
+        if let Some(s) = did_you_mean(&name.text, candidates) {
+            d = d.with_hint(format!("did you mean `{s}`?"));
+        }
+        self.diags.push(d);
     }
 
     /// Reports an unknown name with a "did you mean" hint from `candidates`.
@@ -360,7 +382,9 @@ impl<'a> Checker<'a> {
     // ----- the passes -----
 
     fn run(&mut self) {
-        let modules = std::mem::take(&mut self.modules);
+        let mut modules = std::mem::take(&mut self.modules);
+        // Imported files first: a name the root file redefines is reported in the root.
+        modules.reverse();
         for (_, m) in &modules {
             for (_, id) in &m.broken {
                 self.broken.insert(id.text.clone());
@@ -476,6 +500,7 @@ impl<'a> Checker<'a> {
             }
         }
         self.unused(&items);
+        modules.reverse();
         self.modules = modules;
     }
 
@@ -672,7 +697,8 @@ impl<'a> Checker<'a> {
                     d = d.with_hint(format!("did you mean `{s}`?"));
                 }
                 self.push(d);
-                ty.kinds.extend(EntityKind::ALL);
+                // An unknown kind fits everywhere, so that its uses are not reported again.
+                return EntityType::default();
             }
         }
         ty.kinds.sort_by_key(|k| *k as u8);

@@ -191,7 +191,7 @@ impl Checker<'_> {
         chains: &mut Vec<(String, LinkId, Vec<JointId>)>,
     ) {
         let parent = self
-            .mount(&c.from, robot, chains, "chain, link or `base`")
+            .mount(&c.from, robot, chains, "chain or link")
             .map_or(LinkId(0), |m| m.0);
         let mut mount = match &c.at {
             Some(at) => self.pose(at, &[3]),
@@ -488,7 +488,14 @@ impl Checker<'_> {
     fn config(&mut self, c: &ast::ConfigDef, robot: &mut Robot) {
         let Some(g) = robot.group(&c.group.text) else {
             let cands: Vec<&str> = robot.groups.iter().map(|g| g.name.as_str()).collect();
-            self.unknown(codes::UNKNOWN_ROBOT_PART, "group", &c.group, cands);
+            let container = format!("the robot `{}`", robot.name);
+            self.unknown_in(
+                codes::UNKNOWN_ROBOT_PART,
+                &container,
+                "group",
+                &c.group,
+                cands,
+            );
             return;
         };
         let values = self.config_values(robot, g, &c.values);

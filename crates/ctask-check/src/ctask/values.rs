@@ -28,6 +28,18 @@ impl Quantity {
     }
 }
 
+/// A number in base units (m, rad, s) whatever its unit, for values whose quantity is only
+/// known later; the unit is checked where it is.
+pub(crate) fn base_units(n: &ast::Number) -> f64 {
+    let f = match n.unit {
+        None | Some(Unit::M) | Some(Unit::Rad) | Some(Unit::S) => 1.0,
+        Some(Unit::Cm) => 0.01,
+        Some(Unit::Mm) | Some(Unit::Ms) => 0.001,
+        Some(Unit::Deg) => std::f64::consts::PI / 180.0,
+    };
+    n.value * f
+}
+
 impl Checker<'_> {
     /// The value of a number in base units (m, rad, s), reporting a unit that does not fit.
     pub fn quantity(&mut self, n: &ast::Number, q: Quantity) -> f64 {

@@ -45,6 +45,9 @@ impl Checker<'_> {
                 }
                 continue;
             };
+            if f.name.text == "walls" {
+                has_walls = true;
+            }
             let v = self.quantity(n, super::values::Quantity::Plain);
             let whole = v.fract() == 0.0 && v >= 0.0 && v <= u32::MAX as f64;
             let bad = |c: &mut Self, msg: &str| {
@@ -61,10 +64,7 @@ impl Checker<'_> {
                 "walls" | "gates" if v < 1.0 => {
                     bad(self, &format!("`{}` must be at least 1", f.name.text))
                 }
-                "walls" => {
-                    has_walls = true;
-                    g.walls = v as u32
-                }
+                "walls" => g.walls = v as u32,
                 "gates" => g.gates = v as u32,
                 "seed" => g.seed = v as u64,
                 "open" if !(v > 0.0 && v < 1.0) => bad(

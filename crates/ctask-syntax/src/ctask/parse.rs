@@ -25,99 +25,134 @@ pub(crate) fn parse_item(
     diags: &mut Diags,
 ) -> Option<Item> {
     let src = &text[start..end];
+    let convert = |pairs: pest::iterators::Pairs<Rule>, diags: &mut Diags| {
+        let mut c = Conv {
+            file,
+            base: start,
+            diags,
+        };
+        pairs.into_iter().next().and_then(|p| c.item(p))
+    };
     match Grammar::parse(Rule::item, src) {
-        Ok(mut pairs) => {
-            let pair = pairs.next()?;
-            let mut c = Conv {
-                file,
-                base: start,
-                diags,
-            };
-            c.item(pair)
-        }
+        Ok(pairs) => convert(pairs, diags),
         Err(e) => {
-            diags.push(syntax_error(file, text, start, src, &e));
+            let (d, pos, complete) = syntax_error(file, text, start, src, &e);
+            diags.push(d);
+            // Text after a complete item (a stray word, a second item on its line) should
+            // not cost the item itself: parse the part before the error again.
+            if complete
+                && pos > 0
+                && pos < src.len()
+                && let Ok(pairs) = Grammar::parse(Rule::item, &src[..pos])
+            {
+                return convert(pairs, diags);
+            }
             None
         }
     }
 }
 
 /// Builds the "expected …, found …" diagnostic for a pest error, re-parsing the item with
-/// pest's error detail turned on to learn which literal tokens (`{`, `=`, …) would fit.
+/// pest's error detail turned on to learn the farthest position reached and which literal
+/// tokens (`{`, `=`, …) would fit there. Also returns the error's offset in `src` and
+/// whether the item could have ended there.
 fn syntax_error(
     file: FileId,
     text: &str,
     base: usize,
     src: &str,
     e: &pest::error::Error<Rule>,
-) -> Diagnostic {
-    let pos = match e.location {
+) -> (Diagnostic, usize, bool) {
+    let mut pos = match e.location {
         pest::error::InputLocation::Pos(p) => p,
         pest::error::InputLocation::Span((a, _)) => a,
     };
-    let mut expected: Vec<String> = Vec::new();
+    let mut rules: Vec<Rule> = Vec::new();
     if let pest::error::ErrorVariant::ParsingError { positives, .. } = &e.variant {
-        let mut seen_action = false;
-        let mut seen_cond = false;
-        for r in positives {
-            let d = describe(*r);
-            if ACTION_STARTS.contains(r) {
-                if !seen_action {
-                    seen_action = true;
-                    expected.push("an action".into());
-                }
-                continue;
-            }
-            if COND_STARTS.contains(r) {
-                if !seen_cond {
-                    seen_cond = true;
-                    expected.push("a condition".into());
-                }
-                continue;
-            }
-            if let Some(d) = d
-                && !expected.iter().any(|x| x == d)
-            {
-                expected.push(d.to_string());
-            }
-        }
+        rules.extend(positives.iter().copied());
     }
-    // Literal tokens are only known with error detail, which costs time, so it is only
-    // turned on to explain an error. The flag is process-wide; another parse running at the
-    // same time only gets slower, never different.
+    let mut tokens: Vec<String> = Vec::new();
+    // Error detail costs time, so it is only turned on to explain an error. The flag is
+    // process-wide; another parse running at the same time only gets slower, never
+    // different.
     if src.len() <= 1 << 20 {
         pest::set_error_detail(true);
         if let Err(e2) = Grammar::parse(Rule::item, src)
             && let Some(att) = e2.parse_attempts()
-            && att.max_position == pos
+            && att.max_position >= pos
         {
+            if att.max_position > pos {
+                pos = att.max_position;
+                rules.clear();
+            }
+            for cs in att.call_stacks() {
+                if let Some(r) = cs.deepest.get_rule().or(cs.parent.as_ref()) {
+                    rules.push(*r);
+                }
+            }
             // Pest does not name the token type, but displays a literal token as itself.
             for t in att.expected_tokens() {
                 let token = t.to_string();
-                let s = format!("`{token}`");
                 let punctuation = !token.is_empty()
                     && token
                         .chars()
                         .all(|c| c.is_ascii_punctuation() && c != '"' && c != '\\');
-                if punctuation && token != "//" && token != "/*" && !expected.contains(&s) {
-                    expected.push(s);
+                if punctuation && !matches!(token.as_str(), "//" | "/*" | "_" | "-") {
+                    tokens.push(format!("`{token}`"));
                 }
             }
         }
         pest::set_error_detail(false);
     }
+    let complete = rules.contains(&Rule::EOI);
+    let mut expected: Vec<String> = Vec::new();
+    let mut seen_action = false;
+    let mut seen_cond = false;
+    for r in &rules {
+        if ACTION_STARTS.contains(r) {
+            if !std::mem::replace(&mut seen_action, true) {
+                expected.push("an action".into());
+            }
+            continue;
+        }
+        if COND_STARTS.contains(r) {
+            if !std::mem::replace(&mut seen_cond, true) {
+                expected.push("a condition".into());
+            }
+            continue;
+        }
+        if let Some(d) = describe(*r)
+            && !expected.iter().any(|x| x == d)
+        {
+            expected.push(d.to_string());
+        }
+    }
+    for t in tokens {
+        if !expected.contains(&t) {
+            expected.push(t);
+        }
+    }
     let at = base + pos;
-    let (found, span) = found_at(file, text, at);
+    let (found, span) = if pos >= src.len() {
+        let at = base + src.trim_end().len();
+        ("the end of the item".to_string(), Span::new(file, at, at))
+    } else {
+        found_at(file, text, at)
+    };
     let what = match expected.len() {
         0 => "something else".to_string(),
         1 => expected[0].clone(),
         n if n <= 8 => format!("{} or {}", expected[..n - 1].join(", "), expected[n - 1]),
         _ => format!("{}, …", expected[..8].join(", ")),
     };
-    Diagnostic::error(
-        codes::SYNTAX,
-        format!("expected {what}, found {found}"),
-        span,
+    (
+        Diagnostic::error(
+            codes::SYNTAX,
+            format!("expected {what}, found {found}"),
+            span,
+        ),
+        pos,
+        complete,
     )
 }
 

@@ -242,12 +242,17 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
     let mut in_garbage = false;
     let mut expect_name = false;
     let mut last_end = 0usize;
+    let mut prev_word: Option<&str> = None;
     loop {
         let Some(t) = lex.next() else { break };
         let s = t.span.range();
         let word = &text[s.clone()];
         let is_item_kw = t.kind == TokenKind::Ident && ITEM_KEYWORDS.contains(&word);
+        // `extern predicate NAME` is one item: the kind after `extern` starts nothing.
+        let after_extern = prev_word == Some("extern");
+        prev_word = (t.kind == TokenKind::Ident).then_some(word);
         let starts_item = is_item_kw
+            && !after_extern
             && (depth == 0 || (!NESTABLE.contains(&word) || at_line_start(text, s.start)));
         if starts_item {
             if let Some(c) = chunks.last_mut()
@@ -346,7 +351,8 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
     if let Some(c) = chunks.last_mut()
         && c.end == usize::MAX
     {
-        c.end = text.len();
+        // Trailing comments and blanks are not part of the item.
+        c.end = last_end.max(c.start);
     }
     // Trailing comments and blanks belong to the last item; pest skips them.
     for i in 0..chunks.len().saturating_sub(1) {
