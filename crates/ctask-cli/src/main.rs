@@ -1,6 +1,8 @@
 //! The `ctask` command-line tool.
 
 mod check;
+mod fmt;
+mod lsp;
 mod plan;
 mod render;
 
@@ -25,6 +27,10 @@ enum Command {
     Check(check::CheckArgs),
     /// Solve a PDDL domain and problem with the embedded classical planner.
     Plan(plan::PlanArgs),
+    /// Serve the Language Server Protocol on standard input and output (for editors).
+    Lsp(lsp::LspArgs),
+    /// Normalise the indentation and blank lines of .ctask files.
+    Fmt(fmt::FmtArgs),
 }
 
 /// Output format of commands that report to tools as well as people.
@@ -58,5 +64,7 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Check(a) => check::run(a),
         Command::Plan(a) => plan::run(a),
+        Command::Lsp(a) => lsp::run(a),
+        Command::Fmt(a) => fmt::run(a),
     }
 }

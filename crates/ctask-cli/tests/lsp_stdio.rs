@@ -1,0 +1,454 @@
+//! `ctask lsp` driven over stdio with JSON-RPC messages, as an editor drives it: the life
+//! cycle, every feature on an example, and the robustness cases (malformed JSON, unknown
+//! methods, positions past the end, UTF-16 columns, edit storms).
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::process::{Child, ChildStdin, Command, Stdio};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, channel};
+use std::time::Duration;
+
+use serde_json::{Value, json};
+
+/// How long to wait for a message before the test gives up. It only keeps a broken server
+/// from hanging the test run; it is not a performance threshold.
+const PATIENCE: Duration = Duration::from_secs(120);
+
+struct Client {
+    child: Child,
+    stdin: ChildStdin,
+    messages: Receiver<Value>,
+    next_id: i64,
+}
+
+impl Client {
+    fn start() -> Client {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_ctask"))
+            .arg("lsp")
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("the ctask binary starts");
+        let stdin = child.stdin.take().unwrap();
+        let stdout = child.stdout.take().unwrap();
+        let (tx, rx) = channel();
+        std::thread::spawn(move || {
+            let mut r = BufReader::new(stdout);
+            loop {
+                let mut len = None;
+                loop {
+                    let mut line = String::new();
+                    if r.read_line(&mut line).unwrap_or(0) == 0 {
+                        return;
+                    }
+                    let line = line.trim_end();
+                    if line.is_empty() {
+                        break;
+                    }
+                    if let Some(v) = line.strip_prefix("Content-Length: ") {
+                        len = v.parse::<usize>().ok();
+                    }
+                }
+                let mut body = vec![0; len.expect("every message has a Content-Length")];
+                if r.read_exact(&mut body).is_err() {
+                    return;
+                }
+                let v: Value = serde_json::from_slice(&body).expect("the server writes JSON");
+                if tx.send(v).is_err() {
+                    return;
+                }
+            }
+        });
+        Client {
+            child,
+            stdin,
+            messages: rx,
+            next_id: 1,
+        }
+    }
+
+    fn raw(&mut self, bytes: &[u8]) {
+        self.stdin.write_all(bytes).unwrap();
+        self.stdin.flush().unwrap();
+    }
+
+    fn send(&mut self, v: &Value) {
+        let body = v.to_string();
+        self.raw(format!("Content-Length: {}\r\n\r\n{body}", body.len()).as_bytes());
+    }
+
+    fn notify(&mut self, method: &str, params: Value) {
+        self.send(&json!({"jsonrpc": "2.0", "method": method, "params": params}));
+    }
+
+    fn request_id(&mut self, method: &str, params: Value) -> i64 {
+        let id = self.next_id;
+        self.next_id += 1;
+        self.send(&json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params}));
+        id
+    }
+
+    /// Sends a request and returns its response (skipping notifications in between).
+    fn request(&mut self, method: &str, params: Value) -> Value {
+        let id = self.request_id(method, params);
+        self.response(json!(id))
+    }
+
+    fn next(&self) -> Value {
+        match self.messages.recv_timeout(PATIENCE) {
+            Ok(v) => v,
+            Err(RecvTimeoutError::Timeout) => panic!("the server sent nothing"),
+            Err(RecvTimeoutError::Disconnected) => panic!("the server closed its output"),
+        }
+    }
+
+    fn response(&self, id: Value) -> Value {
+        loop {
+            let m = self.next();
+            if m.get("method").is_none() && m["id"] == id {
+                return m;
+            }
+        }
+    }
+
+    /// The next diagnostics published for `uri` with `version` (earlier ones are skipped).
+    fn diagnostics(&self, uri: &str, version: i64) -> Vec<Value> {
+        loop {
+            let m = self.next();
+            if m["method"] == "textDocument/publishDiagnostics"
+                && m["params"]["uri"] == uri
+                && m["params"]["version"] == version
+            {
+                return m["params"]["diagnostics"].as_array().unwrap().clone();
+            }
+        }
+    }
+
+    fn initialize(&mut self) -> Value {
+        let r = self.request(
+            "initialize",
+            json!({"processId": null, "rootUri": null, "capabilities": {}}),
+        );
+        self.notify("initialized", json!({}));
+        r
+    }
+
+    fn open(&mut self, uri: &str, text: &str) {
+        self.notify(
+            "textDocument/didOpen",
+            json!({"textDocument": {"uri": uri, "languageId": "ctask", "version": 1, "text": text}}),
+        );
+    }
+
+    /// `shutdown`, `exit`, and the exit code.
+    fn finish(mut self) -> i32 {
+        let r = self.request("shutdown", Value::Null);
+        assert_eq!(r["result"], Value::Null);
+        self.notify("exit", Value::Null);
+        self.child.wait().unwrap().code().unwrap()
+    }
+}
+
+fn example(name: &str) -> String {
+    std::fs::read_to_string(format!(
+        "{}/../../examples/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+fn example_uri(name: &str) -> String {
+    let p = std::fs::canonicalize(format!(
+        "{}/../../examples/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    format!("file://{}", p.display())
+}
+
+fn pos(text: &str, needle: &str, inside: usize) -> Value {
+    let off = text.find(needle).expect("needle in text") + inside;
+    let line = text[..off].matches('\n').count();
+    let start = text[..off].rfind('\n').map_or(0, |i| i + 1);
+    let character: usize = text[start..off].encode_utf16().count();
+    json!({"line": line, "character": character})
+}
+
+#[test]
+fn features_on_an_example() {
+    let mut c = Client::start();
+    let init = c.initialize();
+    let caps = &init["result"]["capabilities"];
+    assert_eq!(caps["textDocumentSync"]["change"], 2, "incremental sync");
+    for cap in [
+        "hoverProvider",
+        "definitionProvider",
+        "documentSymbolProvider",
+        "completionProvider",
+        "semanticTokensProvider",
+        "documentFormattingProvider",
+    ] {
+        assert!(!caps[cap].is_null(), "{cap} missing");
+    }
+
+    // The example, with an unknown action and a second `grasp` (a diagnostic with a label).
+    let uri = example_uri("pick_place.ctask");
+    let text = example("pick_place.ctask").replace("  drive_near(s)", "  drive_nearr(s)")
+        + "\naction grasp(o: object) = hand close\n";
+    c.open(&uri, &text);
+    let diags = c.diagnostics(&uri, 1);
+    let codes: Vec<&str> = diags.iter().map(|d| d["code"].as_str().unwrap()).collect();
+    assert_eq!(codes, ["C0101", "C0201"], "{diags:#?}");
+    let unknown = &diags[0];
+    assert_eq!(unknown["range"]["start"], pos(&text, "drive_nearr(s)", 0));
+    assert_eq!(unknown["severity"], 1);
+    assert_eq!(unknown["source"], "ctask");
+    assert!(
+        unknown["message"]
+            .as_str()
+            .unwrap()
+            .contains("did you mean `drive_near`?")
+    );
+    let related = &diags[1]["relatedInformation"][0];
+    assert_eq!(related["message"], "first defined here");
+    assert_eq!(related["location"]["uri"], uri.as_str());
+    assert_eq!(
+        related["location"]["range"]["start"],
+        pos(&text, "grasp(o: object) = sequence", 0)
+    );
+
+    let at = |needle: &str, inside: usize| json!({"textDocument": {"uri": uri}, "position": pos(&text, needle, inside)});
+    let h = c.request("textDocument/hover", at("pick_place(glass", 2));
+    let value = h["result"]["contents"]["value"].as_str().unwrap();
+    assert!(
+        value.contains("action pick_place(o: object, s: surface)"),
+        "{value}"
+    );
+
+    let d = c.request("textDocument/definition", at("move arm to tuck", 12));
+    let loc = &d["result"][0];
+    assert_eq!(loc["uri"], uri.as_str());
+    assert_eq!(loc["range"]["start"], pos(&text, "tuck: arm", 0));
+
+    let s = c.request(
+        "textDocument/documentSymbol",
+        json!({"textDocument": {"uri": uri}}),
+    );
+    let names: Vec<&str> = s["result"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names[..3], ["mm", "kitchen", "drive_near"]);
+
+    let comp = c.request("textDocument/completion", at("  grasp(o)\n", 2));
+    let labels: Vec<&str> = comp["result"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|i| i["label"].as_str().unwrap())
+        .collect();
+    for want in ["grasp", "place", "o", "s", "sequence", "table_b"] {
+        assert!(labels.contains(&want), "{want} not offered");
+    }
+
+    let t = c.request(
+        "textDocument/semanticTokens/full",
+        json!({"textDocument": {"uri": uri}}),
+    );
+    let data = t["result"]["data"].as_array().unwrap();
+    assert!(data.len() > 500 && data.len() % 5 == 0);
+    // The first token is `robot` (a keyword, type 0) on the first line of code.
+    assert_eq!(
+        data[..5],
+        [json!(3), json!(0), json!(5), json!(0), json!(0)]
+    );
+
+    // Formatting a misindented copy gives back one edit with the example's layout.
+    let messy = text.replace("\n  hand close\n", "\n        hand close\n");
+    c.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [{"text": messy}]}),
+    );
+    let f = c.request(
+        "textDocument/formatting",
+        json!({"textDocument": {"uri": uri}, "options": {"tabSize": 2, "insertSpaces": true}}),
+    );
+    assert_eq!(f["result"][0]["newText"].as_str().unwrap(), text);
+
+    assert_eq!(c.finish(), 0);
+}
+
+#[test]
+fn protocol_errors_are_answered_and_the_server_carries_on() {
+    let mut c = Client::start();
+    // Before `initialize`, requests are refused.
+    let r = c.request("textDocument/hover", json!({}));
+    assert_eq!(r["error"]["code"], -32002);
+    c.initialize();
+
+    // A body that is not JSON: ParseError with id null.
+    c.raw(b"Content-Length: 9\r\n\r\n{not json");
+    let r = c.response(Value::Null);
+    assert_eq!(r["error"]["code"], -32700);
+    // JSON that is not a message: InvalidRequest, with the id when there is one.
+    c.send(&json!({"jsonrpc": "2.0", "id": 99}));
+    assert_eq!(c.response(json!(99))["error"]["code"], -32600);
+    c.send(&json!([1, 2, 3]));
+    assert_eq!(c.response(Value::Null)["error"]["code"], -32600);
+    // Garbage headers and stray bytes before a good message are skipped.
+    c.raw(b"X-Nonsense\r\nnot a header at all\r\n\r\n");
+    let r = c.request("textDocument/nonsense", json!({}));
+    assert_eq!(r["error"]["code"], -32601);
+    // Unknown notifications are ignored; malformed parameters of known ones too.
+    c.notify("$/unknown", json!({"x": 1}));
+    c.notify("textDocument/didOpen", json!({"textDocument": 5}));
+    // Bad parameters of a request: InvalidParams.
+    let r = c.request("textDocument/hover", json!({"textDocument": 5}));
+    assert_eq!(r["error"]["code"], -32602);
+    // A query about a document that is not open: null.
+    let r = c.request(
+        "textDocument/hover",
+        json!({"textDocument": {"uri": "file:///nowhere.ctask"}, "position": {"line": 0, "character": 0}}),
+    );
+    assert_eq!(r["result"], Value::Null);
+
+    // Positions past the end of lines and of the file are clamped, not errors.
+    let uri = "file:///tmp/ctask-lsp-test/clamp.ctask";
+    c.open(uri, "action a(o: object) = hand open\n");
+    c.diagnostics(uri, 1);
+    for (line, character) in [(0, 500), (7, 3), (u32::MAX, u32::MAX)] {
+        let r = c.request(
+            "textDocument/hover",
+            json!({"textDocument": {"uri": uri}, "position": {"line": line, "character": character}}),
+        );
+        assert!(r.get("error").is_none(), "{r}");
+        let r = c.request(
+            "textDocument/completion",
+            json!({"textDocument": {"uri": uri}, "position": {"line": line, "character": character}}),
+        );
+        assert!(r["result"].is_array(), "{r}");
+    }
+    c.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [
+            {"range": {"start": {"line": 90, "character": 0}, "end": {"line": 99, "character": 9}}, "text": "\ntask t in w = a(x)\n"},
+        ]}),
+    );
+    let d = c.diagnostics(uri, 2);
+    // The text went to the end of the file: the task names an unknown world.
+    assert!(d.iter().any(|d| d["range"]["start"]["line"] == 2), "{d:#?}");
+
+    // After `shutdown`, requests are invalid; `exit` then ends with 0.
+    let r = c.request("shutdown", Value::Null);
+    assert_eq!(r["result"], Value::Null);
+    let r = c.request("textDocument/hover", json!({}));
+    assert_eq!(r["error"]["code"], -32600);
+    c.notify("exit", Value::Null);
+    assert_eq!(c.child.wait().unwrap().code(), Some(0));
+}
+
+#[test]
+fn exit_without_shutdown_is_code_1() {
+    let mut c = Client::start();
+    c.initialize();
+    c.notify("exit", Value::Null);
+    assert_eq!(c.child.wait().unwrap().code(), Some(1));
+}
+
+#[test]
+fn utf16_columns_with_astral_characters() {
+    let mut c = Client::start();
+    c.initialize();
+    let uri = "file:///tmp/ctask-lsp-test/utf16.ctask";
+    // Comments with characters outside the basic plane put the names at UTF-16 columns
+    // that differ from byte and character columns.
+    let text =
+        "/* 😀😀 é */ action a(o: object) = hand open\n/* 🤖 */ action b(o: object) = zz(o)\n";
+    c.open(uri, text);
+    let d = c.diagnostics(uri, 1);
+    let unknown = d
+        .iter()
+        .find(|d| d["code"] == "C0101")
+        .expect("unknown action");
+    assert_eq!(
+        unknown["range"]["start"],
+        json!({"line": 1, "character": 31})
+    );
+    assert_eq!(unknown["range"]["start"], pos(text, "zz(o)", 0));
+
+    // Edits by UTF-16 ranges, one of them starting inside a surrogate pair (which clamps
+    // past the pair instead of splitting it).
+    c.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [
+            {"range": {"start": {"line": 1, "character": 31}, "end": {"line": 1, "character": 33}}, "text": "a"},
+            {"range": {"start": {"line": 0, "character": 4}, "end": {"line": 0, "character": 4}}, "text": "x"},
+        ]}),
+    );
+    let d = c.diagnostics(uri, 2);
+    assert!(d.iter().all(|d| d["code"] != "C0101"), "{d:#?}");
+    let h = c.request(
+        "textDocument/hover",
+        json!({"textDocument": {"uri": uri}, "position": {"line": 1, "character": 31}}),
+    );
+    let v = h["result"]["contents"]["value"].as_str().unwrap();
+    assert!(v.contains("action a(o: object)"), "{v}");
+    assert_eq!(c.finish(), 0);
+}
+
+#[test]
+fn an_edit_storm_ends_in_the_diagnostics_of_the_last_version() {
+    let mut c = Client::start();
+    c.initialize();
+    let uri = example_uri("blocks_rearrange.ctask");
+    let text = example("blocks_rearrange.ctask");
+    c.open(&uri, &text);
+    // Type a new action one character at a time, with no pause between keystrokes, and
+    // ask for completions and hovers in between as an editor does.
+    let typed = "\naction extra(o: block) = sequence { grasp(o) place_on(o, T) bogus(o) }\n";
+    let end_line = text.matches('\n').count();
+    let mut version = 1;
+    let mut col = 0u32;
+    let mut line = end_line as u32;
+    for ch in typed.chars() {
+        version += 1;
+        c.notify(
+            "textDocument/didChange",
+            json!({"textDocument": {"uri": uri, "version": version}, "contentChanges": [
+                {"range": {"start": {"line": line, "character": col}, "end": {"line": line, "character": col}}, "text": ch.to_string()},
+            ]}),
+        );
+        if ch == '\n' {
+            line += 1;
+            col = 0;
+        } else {
+            col += 1;
+        }
+        if version % 10 == 0 {
+            let id = c.request_id(
+                "textDocument/completion",
+                json!({"textDocument": {"uri": uri}, "position": {"line": line, "character": col}}),
+            );
+            let _ = id;
+        }
+    }
+    let d = c.diagnostics(&uri, version);
+    let bogus: Vec<&Value> = d.iter().filter(|d| d["code"] == "C0101").collect();
+    assert_eq!(bogus.len(), 1, "{d:#?}");
+    assert_eq!(bogus[0]["range"]["start"]["line"], end_line + 1);
+    // The document the server holds is exactly the text typed.
+    let full = text.clone() + typed;
+    let h = c.request(
+        "textDocument/hover",
+        json!({"textDocument": {"uri": uri}, "position": pos(&full, "extra(o", 1)}),
+    );
+    assert!(
+        h["result"]["contents"]["value"]
+            .as_str()
+            .unwrap()
+            .contains("action extra(o: block)")
+    );
+    assert_eq!(c.finish(), 0);
+}
