@@ -1,0 +1,113 @@
+//! `ctask lsp` with a real third-party client: Neovim's built-in LSP client, headless,
+//! set up by `editors/neovim/ctask.lua`, opening a copy of an example with an injected
+//! error and writing the diagnostics it received to a file. Skips (with the reason
+//! printed) where `nvim` is not installed; `.ci/run` installs it.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// How long Neovim may take before the test gives up on it. It only keeps a broken setup
+/// from hanging the test run; it is not a performance threshold.
+const PATIENCE: Duration = Duration::from_secs(120);
+
+fn find_nvim() -> Option<PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .map(|d| d.join("nvim"))
+        .find(|p| p.is_file())
+}
+
+const SCRIPT: &str = r#"
+local root = os.getenv('CTASK_REPO')
+package.path = root .. '/editors/neovim/?.lua;' .. package.path
+require('ctask').setup({ cmd = { os.getenv('CTASK_BIN'), 'lsp' } })
+vim.cmd('edit ' .. vim.fn.fnameescape(os.getenv('CTASK_FILE')))
+local buf = vim.api.nvim_get_current_buf()
+local function code(d)
+  if d.code then return d.code end
+  local lsp = d.user_data and d.user_data.lsp
+  return lsp and lsp.code or '?'
+end
+local got = vim.wait(100000, function() return #vim.diagnostic.get(buf) > 0 end, 50)
+local lines = { 'filetype\t' .. vim.bo[buf].filetype, 'waited\t' .. tostring(got) }
+for _, d in ipairs(vim.diagnostic.get(buf)) do
+  local msg = d.message:gsub('\n', ' ')
+  table.insert(lines, string.format('%s\t%d\t%d\t%s', code(d), d.lnum, d.col, msg))
+end
+vim.fn.writefile(lines, os.getenv('CTASK_OUT'))
+for _, c in pairs(vim.lsp.get_active_clients()) do c.stop() end
+vim.wait(5000, function() return #vim.lsp.get_active_clients() == 0 end, 50)
+vim.cmd('qa!')
+"#;
+
+#[test]
+fn neovim_shows_the_diagnostics_of_an_example() {
+    let Some(nvim) = find_nvim() else {
+        println!("skipped: `nvim` is not on PATH (apt-get install neovim)");
+        return;
+    };
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let repo = std::fs::canonicalize(repo).unwrap();
+    let dir = std::env::temp_dir().join(format!("ctask-nvim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(repo.join("examples/pick_place.ctask")).unwrap();
+    let broken = text.replace("  drive_near(s)", "  drive_nearr(s)");
+    assert_ne!(
+        broken, text,
+        "the example still has the line the test breaks"
+    );
+    let file = dir.join("pick_place.ctask");
+    std::fs::write(&file, &broken).unwrap();
+    let script = dir.join("test.lua");
+    std::fs::write(&script, SCRIPT).unwrap();
+    let out = dir.join("diagnostics.tsv");
+
+    let mut child = Command::new(&nvim)
+        .args(["--headless", "--clean", "-i", "NONE", "-n", "-c"])
+        .arg(format!("luafile {}", script.display()))
+        .env("CTASK_REPO", &repo)
+        .env("CTASK_BIN", env!("CARGO_BIN_EXE_ctask"))
+        .env("CTASK_FILE", &file)
+        .env("CTASK_OUT", &out)
+        // Neovim's logs and state go to the scratch directory, not the user's home.
+        .env("XDG_STATE_HOME", dir.join("state"))
+        .env("XDG_CACHE_HOME", dir.join("cache"))
+        .env("XDG_DATA_HOME", dir.join("data"))
+        .env("XDG_CONFIG_HOME", dir.join("config"))
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("nvim starts");
+    let start = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if start.elapsed() > PATIENCE {
+            let _ = child.kill();
+            panic!("nvim did not finish");
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    let report = std::fs::read_to_string(&out).unwrap_or_else(|e| {
+        let mut err = String::new();
+        if let Some(mut s) = child.stderr.take() {
+            use std::io::Read;
+            let _ = s.read_to_string(&mut err);
+        }
+        panic!("no report from nvim ({status}): {e}\n{err}")
+    });
+    let lines: Vec<&str> = report.lines().collect();
+    assert_eq!(lines[0], "filetype\tctask", "{report}");
+    assert_eq!(lines[1], "waited\ttrue", "{report}");
+    // Neovim counts lines from 0, like LSP.
+    let line = broken[..broken.find("drive_nearr").unwrap()]
+        .matches('\n')
+        .count();
+    let want = format!("C0101\t{line}\t2\tunknown action `drive_nearr`");
+    assert!(lines[2..].iter().any(|l| l.starts_with(&want)), "{report}");
+    println!("{report}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
