@@ -5,6 +5,7 @@
 
 pub mod action;
 pub mod actions;
+pub mod geo;
 pub mod graph;
 pub mod policy;
 pub mod search;

@@ -1,0 +1,53 @@
+//! Attach (a virtual action, thesis §2.2 item 4): the object becomes rigidly attached to
+//! the hand's link, at the pose it has relative to that link now. It is refused when the
+//! object is farther than `reach` from the tool frame, so a plan cannot grasp at a distance.
+
+use super::scene::{GeoState, Held, Scene, Segment};
+use crate::actions::EdgeSolver;
+use crate::stats::Stats;
+use ctask_geom::{Pose, SeededRng, ToolId, forward_kinematics, tool_pose};
+
+#[derive(Clone, Debug)]
+pub struct AttachSolver {
+    pub object: usize,
+    pub tool: ToolId,
+    pub reach: f64,
+}
+
+impl EdgeSolver<Scene> for AttachSolver {
+    fn solve(
+        &mut self,
+        scene: &Scene,
+        from: &GeoState,
+        _rng: &mut SeededRng,
+        _stats: &mut Stats,
+    ) -> Option<(GeoState, Segment)> {
+        if from.held.get(self.object)?.is_some() || from.held.iter().any(Option::is_some) {
+            return None;
+        }
+        let mut links = vec![Pose::identity(); scene.robot.links().len()];
+        forward_kinematics(&scene.robot, &from.q, &mut links);
+        let tcp = tool_pose(&scene.robot, &links, self.tool);
+        let obj = from.objects[self.object];
+        if (obj.translation.vector - tcp.translation.vector).norm() > self.reach {
+            return None;
+        }
+        let link = scene.robot.tool(self.tool).link;
+        let mut to = from.clone();
+        to.held[self.object] = Some(Held {
+            link,
+            rel: links[link.idx()].inverse() * obj,
+        });
+        Some((
+            to,
+            Segment::Attach {
+                object: self.object,
+                link,
+            },
+        ))
+    }
+
+    fn deterministic(&self) -> bool {
+        true
+    }
+}

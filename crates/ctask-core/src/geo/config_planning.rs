@@ -1,0 +1,205 @@
+//! Configuration planning (thesis §3.2.1): move one joint group from the state it is in to
+//! a target configuration with a sampling-based motion planner, then shorten the path.
+//! The other joints, the objects and the held objects stay as they are (held ones move
+//! with the robot and are collision-checked as part of it).
+
+use super::scene::{GeoState, Scene, Segment};
+use crate::actions::EdgeSolver;
+use crate::stats::Stats;
+use ctask_geom::SeededRng;
+use ctask_motion::{
+    AnySpace, Planner, Prm, PrmConfig, Problem, RobotChecker, Rrt, RrtConfig, RrtConnect,
+    RrtConnectConfig, SimplifyConfig, SpaceInfo, Termination, group_space, simplify,
+};
+use std::time::Instant;
+
+/// The primitive planners a configuration planning action may use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum MotionPlannerKind {
+    /// Bidirectional RRT (RRT-Connect), the thesis' BiRRT.
+    #[default]
+    RrtConnect,
+    Rrt,
+    Prm,
+}
+
+impl MotionPlannerKind {
+    pub fn by_name(name: &str) -> Option<Self> {
+        match name {
+            "birrt" | "rrt_connect" | "rrt-connect" | "rrtconnect" => Some(Self::RrtConnect),
+            "rrt" => Some(Self::Rrt),
+            "prm" => Some(Self::Prm),
+            _ => None,
+        }
+    }
+
+    fn planner(self) -> Box<dyn Planner<AnySpace>> {
+        match self {
+            Self::RrtConnect => Box::new(RrtConnect::new(RrtConnectConfig::default())),
+            Self::Rrt => Box::new(Rrt::new(RrtConfig::default())),
+            Self::Prm => Box::new(Prm::new(PrmConfig::default())),
+        }
+    }
+}
+
+/// Planner choice and budget of one planning call.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MotionSettings {
+    pub planner: MotionPlannerKind,
+    /// CPU-time budget of one call, in seconds.
+    pub budget_s: f64,
+    pub simplify: bool,
+}
+
+impl Default for MotionSettings {
+    fn default() -> Self {
+        MotionSettings {
+            planner: MotionPlannerKind::RrtConnect,
+            budget_s: 1.0,
+            simplify: true,
+        }
+    }
+}
+
+/// Plans `group` (its robot variables `vars`) to `target`.
+#[derive(Clone, Debug)]
+pub struct ConfigPlanning {
+    pub group: String,
+    pub vars: Vec<usize>,
+    pub target: Vec<f64>,
+    pub settings: MotionSettings,
+}
+
+/// Plans a group from `from` to `target`; the path lists the group's variables.
+pub fn plan_group(
+    scene: &Scene,
+    from: &GeoState,
+    vars: &[usize],
+    target: &[f64],
+    settings: &MotionSettings,
+    rng: &mut SeededRng,
+    stats: &mut Stats,
+) -> Option<Vec<Vec<f64>>> {
+    let t0 = Instant::now();
+    let model = scene.collision_model(from).ok()?;
+    let space = group_space(&scene.robot, vars, scene.max_step, scene.max_step).ok()?;
+    let mut checker =
+        RobotChecker::new(&scene.robot, &model, vars.to_vec(), from.q.clone()).ok()?;
+    let mut si = SpaceInfo::new(&space, &mut checker);
+    let start: Vec<f64> = vars.iter().map(|v| from.q[*v]).collect();
+    let mut planner = settings.planner.planner();
+    let sol = planner.solve(
+        &mut si,
+        &Problem::single(start, target.to_vec()),
+        &Termination::seconds(settings.budget_s),
+        rng,
+    );
+    stats.count("motion_calls", 1);
+    let mut path = sol.path.clone();
+    if sol.solved() && settings.simplify {
+        simplify(&mut si, &mut path, &SimplifyConfig::default(), rng);
+    }
+    stats.count(
+        "collision_checks",
+        si.stats.validity_checks + sol.stats.validity_checks,
+    );
+    stats.add_time("motion", t0.elapsed());
+    sol.solved().then_some(path)
+}
+
+impl EdgeSolver<Scene> for ConfigPlanning {
+    fn solve(
+        &mut self,
+        scene: &Scene,
+        from: &GeoState,
+        rng: &mut SeededRng,
+        stats: &mut Stats,
+    ) -> Option<(GeoState, Segment)> {
+        if self.target.len() != self.vars.len() {
+            return None;
+        }
+        let path = plan_group(
+            scene,
+            from,
+            &self.vars,
+            &self.target,
+            &self.settings,
+            rng,
+            stats,
+        )?;
+        let mut to = from.clone();
+        for (v, x) in self.vars.iter().zip(&self.target) {
+            to.q[*v] = *x;
+        }
+        Some((
+            to,
+            Segment::Motion {
+                group: self.group.clone(),
+                vars: self.vars.clone(),
+                path,
+            },
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geo::scene::tests::arm_scene;
+
+    #[test]
+    fn plans_around_the_post_and_keeps_the_rest_of_the_state() {
+        let (scene, start) = arm_scene();
+        let mut solver = ConfigPlanning {
+            group: "arm".into(),
+            vars: vec![0, 1],
+            target: vec![3.0, 0.0],
+            settings: MotionSettings::default(),
+        };
+        let mut rng = SeededRng::new(1);
+        let mut stats = Stats::default();
+        let (to, seg) = solver
+            .solve(&scene, &start, &mut rng, &mut stats)
+            .expect("a path exists around the post");
+        assert_eq!(to.q, vec![3.0, 0.0, 0.0]);
+        assert_eq!(to.objects, start.objects);
+        let Segment::Motion { path, vars, .. } = seg else {
+            panic!("a motion segment")
+        };
+        assert_eq!(vars, vec![0, 1]);
+        assert_eq!(path.first(), Some(&vec![0.0, 0.0]));
+        assert_eq!(path.last(), Some(&vec![3.0, 0.0]));
+        // Every waypoint is collision-free, and the straight swing would not have been.
+        for w in &path {
+            let mut s = start.clone();
+            s.q[0] = w[0];
+            s.q[1] = w[1];
+            assert!(scene.valid(&s), "{w:?}");
+        }
+        assert!(stats.counters["collision_checks"] > 0);
+    }
+
+    #[test]
+    fn a_target_in_collision_fails_honestly() {
+        let (scene, start) = arm_scene();
+        let mut solver = ConfigPlanning {
+            group: "arm".into(),
+            vars: vec![0, 1],
+            target: vec![std::f64::consts::FRAC_PI_2, 0.0],
+            settings: MotionSettings {
+                budget_s: 0.05,
+                ..MotionSettings::default()
+            },
+        };
+        assert!(
+            solver
+                .solve(
+                    &scene,
+                    &start,
+                    &mut SeededRng::new(2),
+                    &mut Stats::default()
+                )
+                .is_none()
+        );
+    }
+}

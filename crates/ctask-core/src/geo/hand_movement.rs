@@ -1,0 +1,113 @@
+//! Hand movement (thesis §3.2.5): the finger joints move straight to a target setting
+//! (open or closed). The motion is checked against the fixed geometry only: closing on an
+//! object is the point of the motion, so contact with movable objects is intended.
+
+use super::scene::{GeoState, Scene, Segment};
+use crate::actions::EdgeSolver;
+use crate::stats::Stats;
+use ctask_geom::{CollisionModel, SeededRng};
+
+#[derive(Clone, Debug)]
+pub struct HandMovement {
+    pub group: String,
+    pub vars: Vec<usize>,
+    pub target: Vec<f64>,
+}
+
+impl EdgeSolver<Scene> for HandMovement {
+    fn solve(
+        &mut self,
+        scene: &Scene,
+        from: &GeoState,
+        _rng: &mut SeededRng,
+        stats: &mut Stats,
+    ) -> Option<(GeoState, Segment)> {
+        if self.target.len() != self.vars.len() || self.target.iter().any(|x| !x.is_finite()) {
+            return None;
+        }
+        let start: Vec<f64> = self.vars.iter().map(|v| from.q[*v]).collect();
+        let dist = start
+            .iter()
+            .zip(&self.target)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f64>()
+            .sqrt();
+        let n = ((dist / scene.max_step).ceil() as usize).max(1);
+        let model = CollisionModel::new(&scene.robot, &scene.fixed, scene.collision.clone());
+        let mut ws = model.workspace();
+        let mut q = from.q.clone();
+        for k in 1..=n {
+            let t = k as f64 / n as f64;
+            for (i, v) in self.vars.iter().enumerate() {
+                q[*v] = start[i] + t * (self.target[i] - start[i]);
+            }
+            stats.count("collision_checks", 1);
+            if model.config_in_collision(&scene.robot, &q, &mut ws) {
+                return None;
+            }
+        }
+        let mut to = from.clone();
+        for (v, x) in self.vars.iter().zip(&self.target) {
+            to.q[*v] = *x;
+        }
+        Some((
+            to,
+            Segment::Motion {
+                group: self.group.clone(),
+                vars: self.vars.clone(),
+                path: vec![start, self.target.clone()],
+            },
+        ))
+    }
+
+    fn deterministic(&self) -> bool {
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geo::scene::tests::arm_scene;
+
+    #[test]
+    fn opens_the_hand_in_one_straight_segment() {
+        let (scene, start) = arm_scene();
+        let mut h = HandMovement {
+            group: "hand".into(),
+            vars: vec![2],
+            target: vec![0.04],
+        };
+        let (to, seg) = h
+            .solve(
+                &scene,
+                &start,
+                &mut SeededRng::new(0),
+                &mut Stats::default(),
+            )
+            .expect("free");
+        assert_eq!(to.q[2], 0.04);
+        assert_eq!(
+            seg,
+            Segment::Motion {
+                group: "hand".into(),
+                vars: vec![2],
+                path: vec![vec![0.0], vec![0.04]]
+            }
+        );
+        let mut bad = HandMovement {
+            group: "hand".into(),
+            vars: vec![2],
+            target: vec![f64::NAN],
+        };
+        assert!(
+            bad.solve(
+                &scene,
+                &start,
+                &mut SeededRng::new(0),
+                &mut Stats::default()
+            )
+            .is_none()
+        );
+    }
+}

@@ -1,0 +1,17 @@
+//! The robot domain: configuration-space states of one robot among fixed obstacles and
+//! movable objects, the trajectory segments between them, and the primitive actions of
+//! thesis §3.2 and §2.2 item 4 that plan them.
+
+pub mod attach;
+pub mod config_planning;
+pub mod detach;
+pub mod hand_movement;
+pub mod scene;
+pub mod set_fact;
+
+pub use attach::AttachSolver;
+pub use config_planning::{ConfigPlanning, MotionPlannerKind, MotionSettings};
+pub use detach::DetachSolver;
+pub use hand_movement::HandMovement;
+pub use scene::{GeoState, Held, Movable, Scene, Segment};
+pub use set_fact::SetFact;
