@@ -6,6 +6,7 @@ pub mod attach;
 pub mod config_planning;
 pub mod detach;
 pub mod hand_movement;
+pub mod reach;
 pub mod scene;
 pub mod set_fact;
 
@@ -13,5 +14,6 @@ pub use attach::AttachSolver;
 pub use config_planning::{ConfigPlanning, MotionPlannerKind, MotionSettings};
 pub use detach::DetachSolver;
 pub use hand_movement::HandMovement;
+pub use reach::{FrameRef, PoseRegion, Reach, ReachConfig};
 pub use scene::{GeoState, Held, Movable, Scene, Segment};
 pub use set_fact::SetFact;

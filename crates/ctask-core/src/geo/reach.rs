@@ -1,0 +1,372 @@
+//! Reaching hand poses (thesis §3.2.2–3.2.4): the pose action, the sampled pose set action
+//! and the TSR action are one meta-action with different pose generators. For each start
+//! state it generates intermediate goal states — configurations whose tool frame is at a
+//! pose drawn from a Task Space Region placed in that state's geometry (a grasp follows the
+//! object to where it is in that state) — and delegates each (start, goal) edge to
+//! configuration planning. Each step the policy chooses between growing the goal set of a
+//! start state and planning one of its open edges.
+
+use super::config_planning::{MotionSettings, plan_group};
+use super::scene::{GeoState, Scene, Segment};
+use crate::action::{Action, ActionId, Cx};
+use crate::graph::StateId;
+use crate::policy::OptionKey;
+use ctask_geom::{IkConfig, Pose, ToolId, Tsr, solve_ik};
+
+/// What a region is placed relative to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FrameRef {
+    /// A fixed pose in the world (a surface's top, a bin).
+    World(Pose),
+    /// A movable object, wherever it is in the state.
+    Object(usize),
+}
+
+/// A Task Space Region in a state's geometry: `bounds` (x, y, z, roll, pitch, yaw) around
+/// `offset` in the frame. A single pose is a region with zero bounds; a grasp set is a
+/// region free in yaw about the object's axis.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PoseRegion {
+    pub frame: FrameRef,
+    pub offset: Pose,
+    pub bounds: [[f64; 2]; 6],
+}
+
+impl PoseRegion {
+    pub fn tsr(&self, scene: &Scene, s: &GeoState) -> Option<Tsr> {
+        let frame = match self.frame {
+            FrameRef::World(p) => p,
+            FrameRef::Object(i) => *scene.object_poses(s).get(i)?,
+        };
+        Tsr::new(frame, self.offset, self.bounds).ok()
+    }
+}
+
+/// Settings of a reach action.
+#[derive(Clone, Debug)]
+pub struct ReachConfig {
+    /// Goal states generated per start state at most (the `count` of the action).
+    pub goals_per_start: usize,
+    /// Planning attempts per (start, goal) edge.
+    pub tries_per_edge: u32,
+    /// Pose draws per start state that may fail IK or collision before the start is given up.
+    pub max_generation_failures: u32,
+    pub ik: IkConfig,
+    pub motion: MotionSettings,
+}
+
+impl Default for ReachConfig {
+    fn default() -> Self {
+        // A few IK restarts per draw: a failed draw is cheap to replace with another one.
+        let ik = IkConfig {
+            restarts: 3,
+            ..IkConfig::default()
+        };
+        ReachConfig {
+            goals_per_start: 8,
+            tries_per_edge: 2,
+            max_generation_failures: 40,
+            ik,
+            motion: MotionSettings::default(),
+        }
+    }
+}
+
+#[derive(Debug)]
+struct Goal {
+    state: StateId,
+    tries: u32,
+    done: bool,
+}
+
+#[derive(Debug)]
+struct Start {
+    state: StateId,
+    goals: Vec<Goal>,
+    failures: u32,
+}
+
+#[derive(Debug)]
+pub struct Reach {
+    id: ActionId,
+    pub group: String,
+    pub vars: Vec<usize>,
+    pub tool: ToolId,
+    pub region: PoseRegion,
+    pub config: ReachConfig,
+    starts: Vec<Start>,
+}
+
+impl Reach {
+    pub fn new(
+        id: ActionId,
+        group: String,
+        vars: Vec<usize>,
+        tool: ToolId,
+        region: PoseRegion,
+        config: ReachConfig,
+    ) -> Self {
+        Reach {
+            id,
+            group,
+            vars,
+            tool,
+            region,
+            config,
+            starts: Vec::new(),
+        }
+    }
+
+    fn can_generate(&self, s: &Start) -> bool {
+        s.goals.len() < self.config.goals_per_start
+            && s.failures < self.config.max_generation_failures
+    }
+
+    fn open(&self, g: &Goal) -> bool {
+        !g.done && g.tries < self.config.tries_per_edge
+    }
+
+    /// Draws a pose in the region placed in the start state and solves IK for it.
+    fn generate(&mut self, si: usize, cx: &mut Cx<'_, Scene>) {
+        let from = cx.graph.state(self.starts[si].state).clone();
+        let scene = cx.domain;
+        let tsr = self.region.tsr(scene, &from);
+        cx.stats.count("ik_calls", 1);
+        // Exact IK to a pose drawn from the region suits arms with enough joints; an arm
+        // that cannot match every drawn pose instead moves from a random configuration of
+        // its group until its tool lies in the region.
+        let q = tsr.as_ref().and_then(|t| {
+            let pose = t.sample(cx.rng);
+            if let Ok(sol) = solve_ik(
+                &scene.robot,
+                self.tool,
+                &self.vars,
+                &pose,
+                &from.q,
+                &self.config.ik,
+                cx.rng,
+            ) {
+                return Some(sol.q);
+            }
+            let limits = scene.robot.var_limits();
+            let mut q = from.q.clone();
+            for v in &self.vars {
+                q[*v] = cx.rng.range(limits[*v].lo, limits[*v].hi);
+            }
+            let d = ctask_geom::project_to_tsr(
+                &scene.robot,
+                self.tool,
+                &self.vars,
+                t,
+                &mut q,
+                1e-4,
+                &self.config.ik,
+            )?;
+            (d <= 1e-4).then_some(q)
+        });
+        let goal = q
+            .map(|q| GeoState { q, ..from.clone() })
+            .filter(|g| scene.valid(g));
+        match goal {
+            Some(g) => {
+                let (id, _) = cx.graph.add_intermediate(self.starts[si].state, g, self.id);
+                self.starts[si].goals.push(Goal {
+                    state: id,
+                    tries: 0,
+                    done: false,
+                });
+            }
+            None => self.starts[si].failures += 1,
+        }
+    }
+
+    fn plan(&mut self, si: usize, gi: usize, cx: &mut Cx<'_, Scene>, out: &mut Vec<StateId>) {
+        let (from_id, goal_id) = (self.starts[si].state, self.starts[si].goals[gi].state);
+        let from = cx.graph.state(from_id).clone();
+        let target: Vec<f64> = self
+            .vars
+            .iter()
+            .map(|v| cx.graph.state(goal_id).q[*v])
+            .collect();
+        let path = plan_group(
+            cx.domain,
+            &from,
+            &self.vars,
+            &target,
+            &self.config.motion,
+            cx.rng,
+            cx.stats,
+        );
+        cx.stats.attempt(self.id, path.is_some());
+        let goal = &mut self.starts[si].goals[gi];
+        goal.tries += 1;
+        if let Some(path) = path {
+            goal.done = true;
+            cx.graph.add_trajectory(
+                from_id,
+                goal_id,
+                self.id,
+                Segment::Motion {
+                    group: self.group.clone(),
+                    vars: self.vars.clone(),
+                    path,
+                },
+            );
+            out.push(goal_id);
+        }
+    }
+}
+
+/// The option `item` encodes the start and, for planning options, the goal (+1; 0 means
+/// "generate a goal").
+fn item(start: usize, goal: Option<usize>) -> u64 {
+    ((start as u64) << 32) | goal.map_or(0, |g| g as u64 + 1)
+}
+
+impl Action<Scene> for Reach {
+    fn id(&self) -> ActionId {
+        self.id
+    }
+
+    fn push_start(&mut self, state: StateId, _cx: &mut Cx<'_, Scene>) {
+        self.starts.push(Start {
+            state,
+            goals: Vec::new(),
+            failures: 0,
+        });
+    }
+
+    fn step(&mut self, cx: &mut Cx<'_, Scene>, out: &mut Vec<StateId>) -> bool {
+        let mut options: Vec<(usize, Option<usize>)> = Vec::new();
+        for (si, s) in self.starts.iter().enumerate() {
+            if self.can_generate(s) {
+                options.push((si, None));
+            }
+            for (gi, g) in s.goals.iter().enumerate() {
+                if self.open(g) {
+                    options.push((si, Some(gi)));
+                }
+            }
+        }
+        if options.is_empty() {
+            return false;
+        }
+        let keys: Vec<OptionKey> = options
+            .iter()
+            .map(|(s, g)| OptionKey {
+                action: self.id,
+                item: item(*s, *g),
+            })
+            .collect();
+        let (si, gi) = options[cx.policy.choose(&keys, cx.rng)];
+        match gi {
+            None => self.generate(si, cx),
+            Some(gi) => self.plan(si, gi, cx, out),
+        }
+        true
+    }
+
+    fn has_work(&self) -> bool {
+        self.starts
+            .iter()
+            .any(|s| self.can_generate(s) || s.goals.iter().any(|g| self.open(g)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geo::scene::tests::arm_scene;
+    use crate::graph::TrajectoryGraph;
+    use crate::policy::Normalized;
+    use crate::search::{SearchBudget, SearchOutcome, find_path};
+    use crate::stats::Stats;
+    use ctask_geom::{SeededRng, forward_kinematics, tool_pose};
+
+    fn run(
+        region: PoseRegion,
+        seed: u64,
+    ) -> (Scene, TrajectoryGraph<GeoState, Segment>, SearchOutcome) {
+        let (scene, start) = arm_scene();
+        let tool = scene.robot.tool_by_name("tcp").expect("tcp");
+        let mut reach = Reach::new(
+            ActionId(0),
+            "arm".into(),
+            vec![0, 1],
+            tool,
+            region,
+            ReachConfig::default(),
+        );
+        let mut graph = TrajectoryGraph::new();
+        let s = graph.add_start(start);
+        let mut rng = SeededRng::new(seed);
+        let mut policy = Normalized::default();
+        let mut stats = Stats::default();
+        let out = {
+            let mut cx = Cx {
+                domain: &scene,
+                graph: &mut graph,
+                rng: &mut rng,
+                policy: &mut policy,
+                stats: &mut stats,
+            };
+            find_path(
+                &mut reach,
+                s,
+                &mut cx,
+                &SearchBudget {
+                    max_iterations: Some(200),
+                    ..Default::default()
+                },
+            )
+        };
+        (scene, graph, out)
+    }
+
+    #[test]
+    fn reaches_a_pose_region_placed_on_the_cube() {
+        // Tool position anywhere within 4 cm (in x, y) of a point 10 cm above the cube, any yaw;
+        // the planar arm cannot change roll or pitch, which are identity here.
+        let region = PoseRegion {
+            frame: FrameRef::Object(0),
+            offset: Pose::translation(0.0, 0.0, 0.26),
+            bounds: [
+                [-0.04, 0.04],
+                [-0.04, 0.04],
+                [0.0, 0.0],
+                [0.0, 0.0],
+                [0.0, 0.0],
+                [-3.2, 3.2],
+            ],
+        };
+        let (scene, graph, out) = run(region.clone(), 3);
+        let SearchOutcome::Solved(g) = out else {
+            panic!("{out:?}")
+        };
+        let state = graph.state(g);
+        let mut links = vec![Pose::identity(); scene.robot.links().len()];
+        forward_kinematics(&scene.robot, &state.q, &mut links);
+        let tcp = tool_pose(
+            &scene.robot,
+            &links,
+            scene.robot.tool_by_name("tcp").expect("tcp"),
+        );
+        let tsr = region.tsr(&scene, state).expect("region");
+        assert!(tsr.distance(&tcp) < 1e-3, "tool at {tcp:?}");
+        assert_eq!(graph.path_to(g).len(), 1);
+    }
+
+    #[test]
+    fn an_unreachable_region_runs_out_of_work_without_a_plan() {
+        let region = PoseRegion {
+            frame: FrameRef::World(Pose::translation(5.0, 5.0, 0.5)),
+            offset: Pose::identity(),
+            bounds: [[0.0, 0.0]; 6],
+        };
+        let (_, _, out) = run(region, 4);
+        assert_eq!(
+            out,
+            SearchOutcome::Stopped(crate::search::StopReason::NoWork)
+        );
+    }
+}
