@@ -3,12 +3,14 @@
 
 pub mod checkpoint;
 pub mod parallel;
+pub mod pddl;
 pub mod primitive;
 pub mod repetition;
 pub mod sequence;
 
 pub use checkpoint::Checkpoint;
 pub use parallel::Parallel;
+pub use pddl::PddlAction;
 pub use primitive::{EdgeSolver, Primitive};
 pub use repetition::Repetition;
 pub use sequence::Sequence;

@@ -1,0 +1,242 @@
+//! The PDDL action (thesis §3.3.1, Fig. 3.8): a parallel action whose children are
+//! sequences made by a symbolic planner. For each start state, the bound predicates are
+//! evaluated on that state to give the symbolic initial state, the embedded STRIPS planner
+//! plans from it (on a grounding made once for the domain and objects), and the state is
+//! handed to the sequence of bound actions for that plan. Start states with the same plan
+//! share one sequence, so different start configurations can yield different sequences.
+
+use super::choose_child;
+use super::sequence::Sequence;
+use crate::action::{Action, ActionId, Cx, Domain};
+use crate::graph::StateId;
+use ctask_strips::{
+    Budget, GroundAtom, GroundTask, LiftedTask, Outcome, PlanStep, PlannerConfig, plan,
+};
+use std::time::Instant;
+
+/// The true atoms of a state (the bound predicates evaluated on it). Atoms of static
+/// predicates must agree with the grounding's statics.
+pub type Evaluate<D> = Box<dyn Fn(&D, &<D as Domain>::State) -> Vec<GroundAtom>>;
+
+/// Builds the ctask action bound to one symbolic step.
+pub type Bind<D> = Box<dyn FnMut(&PlanStep) -> Option<Box<dyn Action<D>>>>;
+
+pub struct PddlAction<D: Domain> {
+    id: ActionId,
+    lifted: LiftedTask,
+    ground: GroundTask,
+    goal: ctask_strips::Goal,
+    evaluate: Evaluate<D>,
+    bind: Bind<D>,
+    seq_id: Box<dyn FnMut(&[PlanStep]) -> ActionId>,
+    /// One sequence per distinct plan, in the order plans were first found.
+    plans: Vec<Vec<PlanStep>>,
+    children: Vec<Box<dyn Action<D>>>,
+    pub planner: PlannerConfig,
+    pub budget_s: f64,
+}
+
+impl<D: Domain> std::fmt::Debug for PddlAction<D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PddlAction")
+            .field("id", &self.id)
+            .field("plans", &self.plans.len())
+            .finish()
+    }
+}
+
+impl<D: Domain> PddlAction<D> {
+    /// `ground` must be ground with `Reachability::AllFluents` (so any evaluated state can be
+    /// planned from); `goal` is over its facts. `seq_id` registers the sequence made for a
+    /// new plan.
+    pub fn new(
+        id: ActionId,
+        lifted: LiftedTask,
+        ground: GroundTask,
+        goal: ctask_strips::Goal,
+        evaluate: Evaluate<D>,
+        bind: Bind<D>,
+        seq_id: Box<dyn FnMut(&[PlanStep]) -> ActionId>,
+    ) -> Self {
+        PddlAction {
+            id,
+            lifted,
+            ground,
+            goal,
+            evaluate,
+            bind,
+            seq_id,
+            plans: Vec::new(),
+            children: Vec::new(),
+            planner: PlannerConfig::default(),
+            budget_s: 5.0,
+        }
+    }
+
+    /// The symbolic plans found so far, one per child sequence.
+    pub fn plans(&self) -> &[Vec<PlanStep>] {
+        &self.plans
+    }
+
+    pub fn lifted(&self) -> &LiftedTask {
+        &self.lifted
+    }
+}
+
+impl<D: Domain + 'static> Action<D> for PddlAction<D> {
+    fn id(&self) -> ActionId {
+        self.id
+    }
+
+    fn push_start(&mut self, state: StateId, cx: &mut Cx<'_, D>) {
+        let t0 = Instant::now();
+        let atoms = (self.evaluate)(cx.domain, cx.graph.state(state));
+        let statics: std::collections::BTreeSet<&GroundAtom> =
+            self.ground.statics.atoms.iter().collect();
+        let is_static = |a: &GroundAtom| statics.contains(a) || self.ground.fact(a).is_none();
+        let init = self.ground.state_from_atoms(&atoms, is_static);
+        let outcome = init.ok().map(|init| {
+            plan(
+                &self.ground,
+                &init,
+                &self.goal,
+                self.planner,
+                &Budget::seconds(self.budget_s),
+            )
+            .0
+        });
+        cx.stats.count("symbolic_plans", 1);
+        cx.stats.add_time("symbolic", t0.elapsed());
+        let Some(Outcome::Solved(ops)) = outcome else {
+            cx.stats.attempt(self.id, false);
+            return;
+        };
+        cx.stats.attempt(self.id, true);
+        let steps: Vec<PlanStep> = ops.iter().map(|o| self.ground.op(*o).step()).collect();
+        let child = match self.plans.iter().position(|p| *p == steps) {
+            Some(i) => i,
+            None => {
+                let mut actions = Vec::with_capacity(steps.len());
+                for s in &steps {
+                    match (self.bind)(s) {
+                        Some(a) => actions.push(a),
+                        // A step without a binding cannot be executed; the checker rules this
+                        // out for checked files, so only embedding code can get here.
+                        None => return,
+                    }
+                }
+                let sid = (self.seq_id)(&steps);
+                self.plans.push(steps);
+                self.children.push(Box::new(Sequence::new(sid, actions)));
+                self.children.len() - 1
+            }
+        };
+        self.children[child].push_start(state, cx);
+    }
+
+    fn step(&mut self, cx: &mut Cx<'_, D>, out: &mut Vec<StateId>) -> bool {
+        let Some(i) = choose_child(self.id, &self.children, cx) else {
+            return false;
+        };
+        self.children[i].step(cx, out);
+        true
+    }
+
+    fn has_work(&self) -> bool {
+        self.children.iter().any(|c| c.has_work())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::actions::Primitive;
+    use crate::actions::testing::{Bench, Line, add};
+    use ctask_strips::{GroundConfig, ObjectId, Reachability, ground};
+    use std::cell::RefCell;
+    use std::rc::Rc;
+
+    const DOMAIN: &str = "(define (domain line) (:requirements :strips)
+        (:predicates (at ?n) (succ ?a ?b) (succ2 ?a ?b))
+        (:action step :parameters (?a ?b) :precondition (and (at ?a) (succ ?a ?b))
+          :effect (and (at ?b) (not (at ?a))))
+        (:action jump :parameters (?a ?b) :precondition (and (at ?a) (succ2 ?a ?b))
+          :effect (and (at ?b) (not (at ?a)))))
+      (define (problem p) (:domain line) (:objects n0 n1 n2 n3 n4 n5)
+        (:init (at n0) (succ n0 n1) (succ n1 n2) (succ n2 n3) (succ n3 n4) (succ n4 n5)
+               (succ2 n0 n2) (succ2 n1 n3) (succ2 n2 n4) (succ2 n3 n5))
+        (:goal (at n4)))";
+
+    #[test]
+    fn each_start_state_gets_the_sequence_its_symbolic_state_calls_for() {
+        let mut sources = ctask_syntax::SourceMap::new();
+        let (task, diags) =
+            ctask_check::pddl::load_files(&mut sources, &[("line.pddl", DOMAIN.as_bytes())]);
+        assert!(diags.is_empty(), "{diags:?}");
+        let lifted = task.expect("a task");
+        let (g, _) = ground(
+            &lifted,
+            &GroundConfig {
+                reachability: Reachability::AllFluents,
+                ..GroundConfig::default()
+            },
+        )
+        .expect("grounds");
+        let goal = g.goal.clone();
+        let at = lifted.predicate_named("at").expect("at");
+        let statics: Vec<GroundAtom> = lifted
+            .init
+            .iter()
+            .filter(|a| a.pred != at)
+            .cloned()
+            .collect();
+        // The bound predicate `at` reads the number line; the others are static.
+        let evaluate: Evaluate<Line> = Box::new(move |_, s: &i64| {
+            let mut v = statics.clone();
+            if (0..6).contains(s) {
+                v.push(GroundAtom {
+                    pred: at,
+                    args: vec![ObjectId(*s as u32)],
+                });
+            }
+            v
+        });
+        let mut b = Bench::new(21);
+        let table = Rc::new(RefCell::new(std::mem::take(&mut b.table)));
+        let (t1, t2, t3) = (table.clone(), table.clone(), table.clone());
+        let step = lifted.action_named("step").expect("step");
+        let bind: Bind<Line> = Box::new(move |s: &PlanStep| {
+            let delta = if s.action == step { 1 } else { 2 };
+            let id = t1.borrow_mut().register(format!("bound{delta}"));
+            Some(Box::new(Primitive::new(id, Box::new(add(delta)))) as Box<dyn Action<Line>>)
+        });
+        let seq_id = Box::new(move |steps: &[PlanStep]| {
+            t2.borrow_mut()
+                .register(format!("plan of {} steps", steps.len()))
+        });
+        let id = t3.borrow_mut().register("pddl");
+        let mut act = PddlAction::new(id, lifted, g, goal, evaluate, bind, seq_id);
+        // Two start states: 0 and 3.
+        let s0 = b.graph.add_start(0);
+        let s3 = b.graph.add_start(3);
+        act.push_start(s0, &mut b.cx());
+        act.push_start(s3, &mut b.cx());
+        // A start state the bound predicates say nothing of gets no plan (and no sequence).
+        let sx = b.graph.add_start(40);
+        act.push_start(sx, &mut b.cx());
+        assert_eq!(act.plans().len(), 2, "{:?}", act.plans());
+        let mut out = Vec::new();
+        for _ in 0..50 {
+            act.step(&mut b.cx(), &mut out);
+        }
+        let reached: std::collections::BTreeSet<i64> =
+            out.iter().map(|s| *b.graph.state(*s)).collect();
+        assert_eq!(reached.into_iter().collect::<Vec<_>>(), [4]);
+        // From 0 the planner jumps twice or mixes steps; from 3 a single step suffices.
+        let lens: Vec<usize> = act.plans().iter().map(Vec::len).collect();
+        assert!(lens.contains(&1), "{lens:?}");
+        assert_eq!(b.stats.counters["symbolic_plans"], 3);
+        assert_eq!(b.stats.per_action[&id].attempts, 3);
+        assert_eq!(b.stats.per_action[&id].successes, 2);
+    }
+}
