@@ -1,6 +1,7 @@
 //! The action library. General-purpose actions (thesis §3.1) are generic over the domain;
 //! each lives in its own file with tests of its semantics.
 
+pub mod automaton;
 pub mod checkpoint;
 pub mod parallel;
 pub mod pddl;
@@ -8,6 +9,7 @@ pub mod primitive;
 pub mod repetition;
 pub mod sequence;
 
+pub use automaton::{Automaton, AutomatonState, Target, Transition};
 pub use checkpoint::Checkpoint;
 pub use parallel::Parallel;
 pub use pddl::PddlAction;

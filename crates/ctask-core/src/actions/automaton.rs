@@ -1,0 +1,236 @@
+//! The automaton action (thesis §3.3.2, Fig. 3.9): each automaton state is a sub-action;
+//! the goal states a sub-action produces are routed by the transition rules of its state —
+//! the first rule whose guard holds sends the configuration on to another automaton state
+//! or, for an accepting target, out of the action. It is a repetition over a parallel of
+//! the state actions, with the routing in place of the repetition's single condition.
+
+use crate::action::{Action, ActionId, Cx, Domain};
+use crate::graph::StateId;
+use crate::policy::OptionKey;
+use rustc_hash::FxHashMap;
+
+/// A guard on a configuration (a bound predicate, or a combination of them).
+pub type Guard<D> = Box<dyn Fn(&D, &<D as Domain>::State) -> bool>;
+
+/// Where a transition goes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Target {
+    State(usize),
+    Accept,
+}
+
+pub struct Transition<D: Domain> {
+    pub guard: Option<Guard<D>>,
+    pub target: Target,
+}
+
+impl<D: Domain> std::fmt::Debug for Transition<D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Transition")
+            .field("guarded", &self.guard.is_some())
+            .field("target", &self.target)
+            .finish()
+    }
+}
+
+pub struct AutomatonState<D: Domain> {
+    pub name: String,
+    pub action: Box<dyn Action<D>>,
+    pub transitions: Vec<Transition<D>>,
+}
+
+impl<D: Domain> std::fmt::Debug for AutomatonState<D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("AutomatonState")
+            .field("name", &self.name)
+            .field("transitions", &self.transitions)
+            .finish()
+    }
+}
+
+pub struct Automaton<D: Domain> {
+    id: ActionId,
+    states: Vec<AutomatonState<D>>,
+    start: usize,
+    max_visits: u32,
+    /// How many automaton states each configuration has passed through.
+    visits: FxHashMap<StateId, u32>,
+}
+
+impl<D: Domain> std::fmt::Debug for Automaton<D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Automaton")
+            .field("id", &self.id)
+            .field("states", &self.states.len())
+            .finish()
+    }
+}
+
+impl<D: Domain> Automaton<D> {
+    /// `max_visits` bounds how many automaton states one line of configurations passes
+    /// through, so a cycle whose guards never let go cannot grow the graph forever.
+    pub fn new(
+        id: ActionId,
+        states: Vec<AutomatonState<D>>,
+        start: usize,
+        max_visits: u32,
+    ) -> Self {
+        Automaton {
+            id,
+            states,
+            start,
+            max_visits,
+            visits: FxHashMap::default(),
+        }
+    }
+
+    fn visits_of(&self, cx: &Cx<'_, D>, s: StateId) -> u32 {
+        let mut at = s;
+        loop {
+            if let Some(v) = self.visits.get(&at) {
+                return *v;
+            }
+            match cx.graph.node(at).reached_by {
+                Some(e) => at = cx.graph.endpoints(e).0,
+                None => return 0,
+            }
+        }
+    }
+}
+
+impl<D: Domain> Action<D> for Automaton<D> {
+    fn id(&self) -> ActionId {
+        self.id
+    }
+
+    fn push_start(&mut self, state: StateId, cx: &mut Cx<'_, D>) {
+        if let Some(s) = self.states.get_mut(self.start) {
+            self.visits.insert(state, 1);
+            s.action.push_start(state, cx);
+        }
+    }
+
+    fn step(&mut self, cx: &mut Cx<'_, D>, out: &mut Vec<StateId>) -> bool {
+        let ready: Vec<usize> = (0..self.states.len())
+            .filter(|i| self.states[*i].action.has_work())
+            .collect();
+        if ready.is_empty() {
+            return false;
+        }
+        let keys: Vec<OptionKey> = ready
+            .iter()
+            .map(|i| OptionKey {
+                action: self.id,
+                item: *i as u64,
+            })
+            .collect();
+        let i = ready[cx.policy.choose(&keys, cx.rng)];
+        let mut produced = Vec::new();
+        self.states[i].action.step(cx, &mut produced);
+        for s in produced {
+            let target = self.states[i]
+                .transitions
+                .iter()
+                .find(|t| {
+                    t.guard
+                        .as_ref()
+                        .is_none_or(|g| g(cx.domain, cx.graph.state(s)))
+                })
+                .map(|t| t.target);
+            match target {
+                Some(Target::Accept) => out.push(s),
+                Some(Target::State(j)) => {
+                    let v = self.visits_of(cx, s) + 1;
+                    if v <= self.max_visits && j < self.states.len() {
+                        self.visits.insert(s, v);
+                        self.states[j].action.push_start(s, cx);
+                    }
+                }
+                // No rule applies: the configuration is a dead end of the automaton.
+                None => {}
+            }
+        }
+        true
+    }
+
+    fn has_work(&self) -> bool {
+        self.states.iter().any(|s| s.action.has_work())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::actions::Primitive;
+    use crate::actions::testing::{Bench, Line, add};
+
+    /// A two-state automaton: `up` adds 3 and loops while below 6; at 6 or more it goes to
+    /// `down`, which subtracts 1 and accepts on an even number.
+    fn machine(b: &mut Bench) -> Automaton<Line> {
+        let (u, d) = (b.table.register("up"), b.table.register("down"));
+        let up = AutomatonState {
+            name: "up".into(),
+            action: Box::new(Primitive::new(u, Box::new(add(3)))),
+            transitions: vec![
+                Transition {
+                    guard: Some(Box::new(|_, s: &i64| *s < 6)),
+                    target: Target::State(0),
+                },
+                Transition {
+                    guard: None,
+                    target: Target::State(1),
+                },
+            ],
+        };
+        let down = AutomatonState {
+            name: "down".into(),
+            action: Box::new(Primitive::new(d, Box::new(add(-1)))),
+            transitions: vec![
+                Transition {
+                    guard: Some(Box::new(|_, s: &i64| s % 2 == 0)),
+                    target: Target::Accept,
+                },
+                Transition {
+                    guard: None,
+                    target: Target::State(1),
+                },
+            ],
+        };
+        Automaton::new(b.table.register("automaton"), vec![up, down], 0, 20)
+    }
+
+    #[test]
+    fn configurations_follow_the_transition_rules() {
+        let mut b = Bench::new(31);
+        let mut a = machine(&mut b);
+        // From 0: 3, 6 (up twice), then down: 5 (odd, stays), 4 (even, accepted).
+        let goals = b.run(&mut a, 0, 200);
+        assert!(!goals.is_empty());
+        assert!(goals.iter().all(|g| *g == 4), "{goals:?}");
+        // From 1: 4, 7, then 6 accepted.
+        let mut b = Bench::new(32);
+        let mut a = machine(&mut b);
+        let goals = b.run(&mut a, 1, 200);
+        assert!(
+            goals.iter().all(|g| *g == 6) && !goals.is_empty(),
+            "{goals:?}"
+        );
+    }
+
+    #[test]
+    fn cycles_are_bounded() {
+        let mut b = Bench::new(33);
+        let x = b.table.register("x");
+        let looping = AutomatonState {
+            name: "loop".into(),
+            action: Box::new(Primitive::new(x, Box::new(add(1)))),
+            transitions: vec![Transition {
+                guard: None,
+                target: Target::State(0),
+            }],
+        };
+        let mut a: Automaton<Line> = Automaton::new(b.table.register("a"), vec![looping], 0, 5);
+        assert!(b.run(&mut a, 0, 2_000).is_empty());
+        assert!(b.graph.states().all(|(_, n)| n.state <= 5));
+    }
+}
