@@ -42,21 +42,72 @@ pub struct Analysis {
     pub index: Index,
 }
 
-/// Analyses `text` as the `.ctask` file at `path`: the checker's diagnostics (exactly
-/// those of `ctask check`), then the syntax trees and the index for the editor's queries.
-pub fn analyze(path: &str, text: &str, loader: &mut dyn SourceLoader) -> Analysis {
+/// The result of `ctask check` on one text: the first half of an analysis, and all the
+/// editor needs for diagnostics.
+#[derive(Debug)]
+pub struct Checked {
+    /// The checked file ([`MAIN`]) and the files it reaches.
+    pub sources: SourceMap,
+    /// In the order `ctask check` reports them.
+    pub diagnostics: Vec<Diagnostic>,
+    pub model: Model,
+}
+
+/// Checks `text` as the `.ctask` file at `path`: exactly the diagnostics of `ctask check`.
+pub fn check(path: &str, text: &str, loader: &mut dyn SourceLoader) -> Checked {
     let mut sources = SourceMap::new();
     let checked = ctask_check::ctask::check(&mut sources, path, text.as_bytes(), loader);
     let mut diagnostics = checked.diagnostics;
     // `ctask check` reports in this order too.
     diagnostics.sort_by_key(|d| (d.span.file, d.span.start));
+    Checked {
+        sources,
+        diagnostics,
+        model: checked.model,
+    }
+}
 
-    // The checker keeps its trees to itself; the editor parses again (a few milliseconds
-    // for thousands of lines) into files of its own in the same source map.
-    let (module, _) = ctask_syntax::ctask::parse(MAIN, &sources.get(MAIN).text);
+/// Parses `text` as the analysed file, for [`index`]. The checker keeps its trees to
+/// itself, so the editor parses again; this is independent of [`check`] and can run at the
+/// same time on another thread.
+pub fn parse(text: &str) -> Module {
+    // Text the source map refuses (too large) is analysed as the empty text it keeps.
+    let text = if text.len() > SourceMap::MAX_FILE_BYTES {
+        ""
+    } else {
+        text
+    };
+    ctask_syntax::ctask::parse(MAIN, text).0
+}
+
+/// Analyses `text` as the `.ctask` file at `path`: the checker's diagnostics, then the
+/// syntax trees and the index for the editor's queries. The file is parsed for the index
+/// on a second thread while the checker runs.
+pub fn analyze(path: &str, text: &str, loader: &mut dyn SourceLoader) -> Analysis {
+    let (checked, module) = std::thread::scope(|s| {
+        let parsing = s.spawn(|| parse(text));
+        let checked = check(path, text, loader);
+        // A panic while parsing is a bug; it is passed on rather than hidden.
+        let module = parsing
+            .join()
+            .unwrap_or_else(|p| std::panic::resume_unwind(p));
+        (checked, module)
+    });
+    index(checked, module, loader)
+}
+
+/// Completes an analysis from the checker's result and the parsed file: loads what the
+/// file imports (through `loader`) and builds the index.
+pub fn index(checked: Checked, module: Module, loader: &mut dyn SourceLoader) -> Analysis {
+    let Checked {
+        mut sources,
+        diagnostics,
+        model,
+    } = checked;
+    let path = sources.get(MAIN).path.clone();
     let mut links = Vec::new();
     let mut imported = Vec::new();
-    let mut seen = vec![path.to_string()];
+    let mut seen = vec![path];
     load_imports(
         &mut sources,
         loader,
@@ -117,7 +168,7 @@ pub fn analyze(path: &str, text: &str, loader: &mut dyn SourceLoader) -> Analysi
         imported: imported.into_iter().map(|(_, m)| m).collect(),
         domains,
         diagnostics,
-        model: checked.model,
+        model,
         index,
     }
 }

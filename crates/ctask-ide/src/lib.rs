@@ -14,7 +14,7 @@ pub mod keywords;
 mod symbols;
 mod tokens;
 
-pub use analysis::{Analysis, DomainTree, MAIN, analyze};
+pub use analysis::{Analysis, Checked, DomainTree, MAIN, analyze, check, index, parse};
 pub use completion::{Completion, CompletionKind, completions};
 pub use ctask_check::ctask::{MemoryLoader, SourceLoader};
 pub use definition::{Target, definition};

@@ -3,7 +3,7 @@
 use std::str::FromStr;
 
 use ctask_ide::{Analysis, MAIN};
-use ctask_syntax::{Diagnostic, FileId, Severity, SourceFile, Span};
+use ctask_syntax::{Diagnostic, FileId, Severity, SourceFile, SourceMap, Span};
 use lsp_types as lsp;
 
 /// The LSP range of a span of `file`.
@@ -76,18 +76,18 @@ pub fn path_to_uri(path: &str) -> Option<lsp::Uri> {
 }
 
 /// The URI of a file of the analysis: the document's own for the analysed file.
-pub fn file_uri(a: &Analysis, doc: &lsp::Uri, file: FileId) -> Option<lsp::Uri> {
+pub fn file_uri(sources: &SourceMap, doc: &lsp::Uri, file: FileId) -> Option<lsp::Uri> {
     if file == MAIN {
         Some(doc.clone())
     } else {
-        path_to_uri(&a.sources.get(file).path)
+        path_to_uri(&sources.get(file).path)
     }
 }
 
 /// An LSP diagnostic: the code, the severity, source `ctask`, the message with the hint
 /// after it, and the secondary labels as related information.
-pub fn diagnostic(a: &Analysis, doc: &lsp::Uri, d: &Diagnostic) -> lsp::Diagnostic {
-    let file = a.sources.get(d.span.file);
+pub fn diagnostic(sources: &SourceMap, doc: &lsp::Uri, d: &Diagnostic) -> lsp::Diagnostic {
+    let file = sources.get(d.span.file);
     let severity = match d.severity {
         Severity::Error => lsp::DiagnosticSeverity::ERROR,
         Severity::Warning => lsp::DiagnosticSeverity::WARNING,
@@ -99,8 +99,8 @@ pub fn diagnostic(a: &Analysis, doc: &lsp::Uri, d: &Diagnostic) -> lsp::Diagnost
         .filter_map(|l| {
             Some(lsp::DiagnosticRelatedInformation {
                 location: lsp::Location {
-                    uri: file_uri(a, doc, l.span.file)?,
-                    range: range(a.sources.get(l.span.file), l.span),
+                    uri: file_uri(sources, doc, l.span.file)?,
+                    range: range(sources.get(l.span.file), l.span),
                 },
                 message: l.message.clone(),
             })

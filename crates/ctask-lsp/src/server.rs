@@ -273,19 +273,30 @@ impl Server {
         }
     }
 
-    /// A result from the worker: published when it is of the document's current version,
+    /// A result from the worker: used when it is of the document's current version,
     /// dropped when the document changed (or closed) since.
     fn analysed(&mut self, d: Done) {
-        let Some(doc) = self.docs.get(&d.uri) else {
-            return;
+        let (uri, version) = match &d {
+            Done::Diagnostics { uri, version, .. } | Done::Analysis { uri, version, .. } => {
+                (uri, *version)
+            }
         };
-        if doc.version != d.version {
+        if self.docs.get(uri).is_none_or(|doc| doc.version != version) {
             return;
         }
-        let params = handlers::diagnostics::publish(&d.analysis, &d.uri, d.version);
-        self.analyses
-            .insert(d.uri.as_str().to_string(), (d.version, d.analysis));
-        self.notify::<lsp::notification::PublishDiagnostics>(params);
+        match d {
+            Done::Diagnostics { params, .. } => {
+                self.notify::<lsp::notification::PublishDiagnostics>(params);
+            }
+            Done::Analysis {
+                uri,
+                version,
+                analysis,
+            } => {
+                self.analyses
+                    .insert(uri.as_str().to_string(), (version, analysis));
+            }
+        }
     }
 }
 

@@ -2,15 +2,20 @@
 //! analyses the newest snapshot of each document it has been sent, skipping versions that
 //! were superseded while it was busy, and sends the results back. The loop drops a result
 //! whose version is no longer the document's.
+//!
+//! Diagnostics go out as soon as the checker is done: the parse for the index runs on a
+//! second thread at the same time, and the index is built after the diagnostics are sent.
 
 use std::collections::HashMap;
+use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
 use std::thread;
 
 use crossbeam_channel::{Receiver, Sender};
 use ctask_ide::Analysis;
-use lsp_types::Uri;
+use lsp_types::{PublishDiagnosticsParams, Uri};
 
+use crate::handlers;
 use crate::loader::FsLoader;
 
 /// A document's text at one version.
@@ -22,15 +27,22 @@ pub struct Snapshot {
     pub text: String,
 }
 
-/// A finished analysis.
+/// What the worker sends back, in this order for each snapshot it analyses.
 #[derive(Debug)]
-pub struct Done {
-    pub uri: Uri,
-    pub version: i32,
-    pub analysis: Arc<Analysis>,
+pub enum Done {
+    Diagnostics {
+        uri: Uri,
+        version: i32,
+        params: PublishDiagnosticsParams,
+    },
+    Analysis {
+        uri: Uri,
+        version: i32,
+        analysis: Arc<Analysis>,
+    },
 }
 
-/// Analyses one snapshot.
+/// Analyses one snapshot at once (for queries that cannot wait for the worker).
 pub fn analyze(s: &Snapshot) -> Analysis {
     ctask_ide::analyze(&s.path, &s.text, &mut FsLoader)
 }
@@ -64,14 +76,38 @@ fn run(snapshots: Receiver<Snapshot>, done: Sender<Done>) {
         let s = pending
             .remove(&key)
             .expect("the key was just taken from the map");
-        let analysis = Arc::new(analyze(&s));
-        let result = Done {
-            uri: s.uri,
-            version: s.version,
-            analysis,
-        };
-        if done.send(result).is_err() {
+        // A panic is a bug in an analysis; the server stays up and the document simply
+        // gets no new results for this version.
+        let sent = catch_unwind(AssertUnwindSafe(|| process(&s, &done)));
+        if matches!(sent, Ok(false)) {
             return;
         }
     }
+}
+
+/// Checks, publishes, indexes; false when the loop has gone away.
+fn process(s: &Snapshot, done: &Sender<Done>) -> bool {
+    thread::scope(|scope| {
+        let parsing = scope.spawn(|| ctask_ide::parse(&s.text));
+        let checked = ctask_ide::check(&s.path, &s.text, &mut FsLoader);
+        let params = handlers::diagnostics::publish(&checked, &s.uri, s.version);
+        let sent = done.send(Done::Diagnostics {
+            uri: s.uri.clone(),
+            version: s.version,
+            params,
+        });
+        let module = parsing
+            .join()
+            .unwrap_or_else(|p| std::panic::resume_unwind(p));
+        if sent.is_err() {
+            return false;
+        }
+        let analysis = Arc::new(ctask_ide::index(checked, module, &mut FsLoader));
+        done.send(Done::Analysis {
+            uri: s.uri.clone(),
+            version: s.version,
+            analysis,
+        })
+        .is_ok()
+    })
 }

@@ -15,7 +15,7 @@ pub fn definition(
         .into_iter()
         .filter_map(|t| match t {
             Target::Span(s) => Some(lsp::Location {
-                uri: convert::file_uri(a, doc, s.file)?,
+                uri: convert::file_uri(&a.sources, doc, s.file)?,
                 range: convert::range(a.sources.get(s.file), s),
             }),
             Target::File(path) => Some(lsp::Location {
