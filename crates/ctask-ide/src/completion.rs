@@ -11,6 +11,8 @@ use crate::keywords::{ITEM_KEYWORDS, KEYWORDS, PDDL_KEYWORDS, PDDL_WORDS};
 pub enum CompletionKind {
     Keyword,
     Def(DefKind),
+    /// A built-in predicate, sampler or planner.
+    Builtin,
 }
 
 /// One completion item.
@@ -119,6 +121,16 @@ pub fn completions(a: &Analysis, offset: usize) -> Vec<Completion> {
     }
     for g in ix.all_globals() {
         push(def_item(a, g), &mut out);
+    }
+    for b in crate::builtins::all() {
+        push(
+            Completion {
+                label: b.name.to_string(),
+                kind: CompletionKind::Builtin,
+                detail: format!("{}: {}", b.kind, b.signature),
+            },
+            &mut out,
+        );
     }
     for k in KEYWORDS {
         push(keyword(k), &mut out);

@@ -33,7 +33,9 @@ pub fn hover(a: &Analysis, offset: usize) -> Option<Hover> {
             notes: Vec::new(),
         });
     }
-    let occ = ix.occurrence_at(offset)?;
+    let Some(occ) = ix.occurrence_at(offset) else {
+        return builtin_hover(a, offset);
+    };
     let def = ix.def(occ.def);
     let mut notes = Vec::new();
     if let Some(p) = def.parent {
@@ -70,5 +72,23 @@ pub fn hover(a: &Analysis, offset: usize) -> Option<Hover> {
         kind: def.kind.describe(),
         signature: def.signature.clone(),
         notes,
+    })
+}
+
+/// A hover on a built-in name, which has no definition in the index.
+fn builtin_hover(a: &Analysis, offset: usize) -> Option<Hover> {
+    let text = &a.sources.get(crate::MAIN).text;
+    let t = ctask_syntax::ctask::tokenize(crate::MAIN, text)
+        .into_iter()
+        .find(|t| t.span.start as usize <= offset && offset <= t.span.end as usize)?;
+    if t.kind != ctask_syntax::ctask::TokenKind::Ident {
+        return None;
+    }
+    let b = crate::builtins::find(text.get(t.span.range())?)?;
+    Some(Hover {
+        span: t.span,
+        kind: b.kind,
+        signature: b.signature,
+        notes: vec![b.doc.to_string()],
     })
 }

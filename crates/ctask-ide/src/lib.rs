@@ -5,6 +5,7 @@
 //! [`SourceLoader`], the checker's).
 
 mod analysis;
+mod builtins;
 mod completion;
 mod definition;
 mod format;
@@ -15,6 +16,7 @@ mod symbols;
 mod tokens;
 
 pub use analysis::{Analysis, Checked, DomainTree, MAIN, analyze, check, index, parse};
+pub use builtins::Builtin;
 pub use completion::{Completion, CompletionKind, completions};
 pub use ctask_check::ctask::{MemoryLoader, SourceLoader};
 pub use definition::{Target, definition};

@@ -91,6 +91,12 @@ fn hover_shows_kind_signature_and_pddl_binding() {
     let h = hover(&a, at(&text, "place_on(a, b)", 0, 2)).unwrap();
     assert_eq!(h.kind, "action");
     assert_eq!(h.signature, "action place_on(o: block, s: block | surface)");
+    // Built-ins have no definition; the hover comes from the checker's tables.
+    let h = hover(&a, at(&text, "= resting_on(x, y)", 0, 3)).unwrap();
+    assert_eq!(h.kind, "built-in predicate");
+    assert!(h.signature.starts_with("resting_on(x: object"), "{h:?}");
+    let h = hover(&a, at(&text, "via cbirrt", 0, 5)).unwrap();
+    assert_eq!(h.kind, "built-in planner");
     let h = hover(&a, at(&text, "attach o", 0, 7)).unwrap();
     assert_eq!(h.kind, "parameter");
     assert_eq!(h.signature, "o: block");
@@ -200,7 +206,16 @@ fn completion_fits_the_position() {
     );
     // Inside an action: names in scope, keywords and the action's parameters.
     let c = completions(&a, at(&text, "hand open\n  detach o onto s", 0, 0));
-    for want in ["s", "o", "grasp", "gripper", "sequence", "T"] {
+    for want in [
+        "s",
+        "o",
+        "grasp",
+        "gripper",
+        "sequence",
+        "T",
+        "resting_on",
+        "birrt",
+    ] {
         assert!(c.iter().any(|c| c.label == want), "{want} missing");
     }
     // Inside the PDDL block: its predicates and PDDL keywords.

@@ -21,8 +21,10 @@ pub fn completion(a: &Analysis, params: &lsp::CompletionParams) -> lsp::Completi
 
 fn kind(k: CompletionKind) -> lsp::CompletionItemKind {
     use DefKind::*;
-    let CompletionKind::Def(k) = k else {
-        return lsp::CompletionItemKind::KEYWORD;
+    let k = match k {
+        CompletionKind::Keyword => return lsp::CompletionItemKind::KEYWORD,
+        CompletionKind::Builtin => return lsp::CompletionItemKind::FUNCTION,
+        CompletionKind::Def(k) => k,
     };
     match k {
         Robot | World => lsp::CompletionItemKind::STRUCT,
