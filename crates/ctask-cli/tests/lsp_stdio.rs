@@ -292,6 +292,9 @@ fn protocol_errors_are_answered_and_the_server_carries_on() {
     c.raw(b"Content-Length: 9\r\n\r\n{not json");
     let r = c.response(Value::Null);
     assert_eq!(r["error"]["code"], -32700);
+    // Bytes that are not UTF-8 are not JSON either.
+    c.raw(b"Content-Length: 4\r\n\r\n\"\xff\xfe\"");
+    assert_eq!(c.response(Value::Null)["error"]["code"], -32700);
     // JSON that is not a message: InvalidRequest, with the id when there is one.
     c.send(&json!({"jsonrpc": "2.0", "id": 99}));
     assert_eq!(c.response(json!(99))["error"]["code"], -32600);

@@ -1,0 +1,50 @@
+//! `ctask fmt`: `--check` on the examples, and formatting a file in place.
+
+use std::process::Command;
+
+fn ctask() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_ctask"))
+}
+
+#[test]
+fn check_reports_unformatted_files_and_formatting_fixes_them() {
+    let dir = std::env::temp_dir().join(format!("ctask-fmt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("a.ctask");
+    let messy = "action a(o: object) = sequence {\n        hand close\n\n\n\n   attach o to g\n}";
+    std::fs::write(&file, messy).unwrap();
+
+    let out = ctask()
+        .args(["fmt", "--check"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("a.ctask"));
+    assert_eq!(
+        std::fs::read_to_string(&file).unwrap(),
+        messy,
+        "--check changes nothing"
+    );
+
+    let out = ctask().arg("fmt").arg(&file).output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(
+        std::fs::read_to_string(&file).unwrap(),
+        "action a(o: object) = sequence {\n  hand close\n\n  attach o to g\n}\n"
+    );
+    let out = ctask()
+        .args(["fmt", "--check"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+
+    let out = ctask()
+        .arg("fmt")
+        .arg(dir.join("missing.ctask"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&dir);
+}
