@@ -40,15 +40,10 @@ pub fn completions(a: &Analysis, offset: usize) -> Vec<Completion> {
 
     // `domain.` completes the domain's predicates.
     let before = &text[..offset];
-    let word_start = before
-        .rfind(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '-'))
-        .map_or(0, |i| i + 1);
-    if before[..word_start].ends_with('.') {
-        let qual = &before[..word_start - 1];
-        let q_start = qual
-            .rfind(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '-'))
-            .map_or(0, |i| i + 1);
-        let qual = &qual[q_start..];
+    let start = word_start(before);
+    if before[..start].ends_with('.') {
+        let qual = &before[..start - 1];
+        let qual = &qual[word_start(qual)..];
         if let Some(d) = ix
             .globals(qual)
             .iter()
@@ -109,7 +104,7 @@ pub fn completions(a: &Analysis, offset: usize) -> Vec<Completion> {
         let body = text.get(s..i.span.end as usize).unwrap_or("").trim_end();
         s < offset && offset <= s + body.len()
     }) || brace_depth(text, offset) > 0
-        || !text[..word_start].ends_with('\n') && word_start > 0;
+        || !text[..start].ends_with('\n') && start > 0;
     if !in_item {
         for k in ITEM_KEYWORDS {
             push(keyword(k), &mut out);
@@ -136,6 +131,15 @@ pub fn completions(a: &Analysis, offset: usize) -> Vec<Completion> {
         push(keyword(k), &mut out);
     }
     out
+}
+
+/// Where the name that ends `text` starts (after the last character that is not part of a
+/// name, which may be several bytes long).
+fn word_start(text: &str) -> usize {
+    text.char_indices()
+        .rev()
+        .find(|(_, c)| !(c.is_ascii_alphanumeric() || *c == '_' || *c == '-'))
+        .map_or(0, |(i, c)| i + c.len_utf8())
 }
 
 fn clamp(text: &str, offset: usize) -> usize {

@@ -267,3 +267,17 @@ fn tokens_classify_keywords_names_and_pddl() {
         assert!(w[0].span.end <= w[1].span.start, "{w:?}");
     }
 }
+
+#[test]
+fn queries_anywhere_in_text_with_multibyte_characters_do_not_panic() {
+    let text = "// é😀\naction a(o: object) = sequence { é😀 hand open }\nworld w { object 😀é: box(1,1,1) at (0,0,0) }\n";
+    let a = analyze("/x.ctask", text, &mut MemoryLoader::new());
+    for off in 0..=text.len() + 2 {
+        let _ = hover(&a, off);
+        let _ = definition(&a, off);
+        let _ = completions(&a, off);
+    }
+    let _ = semantic_tokens(&a);
+    let _ = document_symbols(&a);
+    let _ = ctask_ide::format(text);
+}
