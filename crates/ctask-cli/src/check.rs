@@ -3,7 +3,7 @@
 use crate::Format;
 use crate::render::{diagnostics_json, render};
 use ctask_check::ctask::{SourceLoader, check};
-use ctask_syntax::{SourceMap, has_errors};
+use ctask_syntax::{Diagnostic, FileId, SourceMap, Span, has_errors};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -67,9 +67,10 @@ pub fn run(args: CheckArgs) -> ExitCode {
     match args.format {
         Format::Text => {
             if !diags.is_empty() {
+                let (shown, shown_diags) = excerpts(&sources, &diags);
                 render(
-                    &sources,
-                    &diags,
+                    &shown,
+                    &shown_diags,
                     crate::stderr_color(),
                     &mut std::io::stderr().lock(),
                 );
@@ -89,4 +90,74 @@ pub fn run(args: CheckArgs) -> ExitCode {
     } else {
         ExitCode::from(CLEAN)
     }
+}
+
+/// Lines longer than this are shown as an excerpt around the diagnostic.
+const MAX_SHOWN_LINE: usize = 400;
+/// How much of a line to show on each side of a span in an excerpt.
+const CONTEXT: usize = 60;
+/// How much of a long span to underline in an excerpt.
+const MAX_SHOWN_SPAN: usize = 120;
+
+/// Sources and diagnostics for rendering, where each diagnostic on a very long line (a
+/// minified or generated file, or garbage) points into an excerpt of that line instead:
+/// the renderer prints whole lines, and a multi-megabyte line would flood the terminal and
+/// take seconds to lay out. The excerpt is preceded by as many newlines as the line has
+/// predecessors, so that line numbers stay right.
+fn excerpts(sources: &SourceMap, diags: &[Diagnostic]) -> (SourceMap, Vec<Diagnostic>) {
+    let mut shown = SourceMap::new();
+    for (_, f) in sources.files() {
+        shown.add(f.path.clone(), f.text.clone());
+    }
+    let mut out = Vec::with_capacity(diags.len());
+    for d in diags {
+        let f = sources.get(d.span.file);
+        let text = f.text.as_str();
+        let at = (d.span.start as usize).min(text.len());
+        let line_start = text[..at].rfind('\n').map_or(0, |p| p + 1);
+        let line_end = text[at..].find('\n').map_or(text.len(), |p| at + p);
+        if line_end - line_start <= MAX_SHOWN_LINE {
+            out.push(d.clone());
+            continue;
+        }
+        let floor = |mut i: usize| {
+            while !text.is_char_boundary(i) {
+                i -= 1;
+            }
+            i
+        };
+        let span_end = (d.span.end as usize).clamp(at, (at + MAX_SHOWN_SPAN).min(line_end));
+        let from = floor(at.saturating_sub(CONTEXT).max(line_start));
+        let to = floor((span_end + CONTEXT).min(line_end));
+        let line = f.line_of(at);
+        let mut excerpt = "\n".repeat(line);
+        let base = excerpt.len();
+        if from > line_start {
+            excerpt.push('…');
+        }
+        let shift = excerpt.len() - base;
+        excerpt.push_str(&text[from..to]);
+        if to < line_end {
+            excerpt.push('…');
+        }
+        let id: FileId = shown.add(f.path.clone(), excerpt);
+        let map = |s: Span| -> Option<Span> {
+            let (a, b) = (s.start as usize, s.end as usize);
+            (s.file == d.span.file && a >= from && a <= to).then(|| {
+                Span::new(
+                    id,
+                    base + shift + a - from,
+                    base + shift + b.min(span_end.max(a)).min(to) - from,
+                )
+            })
+        };
+        let mut e = d.clone();
+        e.span = map(d.span).unwrap_or(Span::new(id, base, base));
+        e.labels.retain(|l| map(l.span).is_some());
+        for l in &mut e.labels {
+            l.span = map(l.span).unwrap_or(l.span);
+        }
+        out.push(e);
+    }
+    (shown, out)
 }

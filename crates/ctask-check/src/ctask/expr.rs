@@ -1349,38 +1349,60 @@ impl Checker<'_> {
         let w = self.model.worlds[wdef.index].clone();
         let robot = w.scene().and_then(|s| s.robots.first()).map(|r| r.robot);
         // Everything the task reaches: its body, the actions it calls, the bindings of the
-        // domains it plans with, and so on.
+        // domains it plans with, and so on. World requirements of an action are checked once
+        // per world (a second task in the same world would only repeat the diagnostics), so
+        // many tasks over deep call graphs stay linear.
         let mut needs: Vec<(Need, Span)> = ctx.needs.clone();
-        let mut plans: Vec<PlanId> = ctx.plans.clone();
         let mut traverses: Vec<Span> = ctx.traverses.clone();
+        let mut seen = self.world_actions.remove(&wdef.index).unwrap_or_default();
         let mut stack: Vec<usize> = ctx.calls.iter().map(|(a, _)| a.idx()).collect();
-        let mut seen_actions = HashSet::new();
-        let mut seen_domains = HashSet::new();
-        let mut pi = 0;
+        let mut domains_done = HashSet::new();
+        let mut plans: Vec<PlanId> = ctx.plans.clone();
         loop {
             while let Some(a) = stack.pop() {
-                if !seen_actions.insert(a) {
+                if !seen.insert(a) {
                     continue;
                 }
                 needs.extend(self.needs[a].iter().cloned());
-                plans.extend(self.plans_in[a].iter().copied());
                 traverses.extend(self.traverses[a].iter().copied());
                 stack.extend(self.calls[a].iter().map(|(x, _)| x.idx()));
             }
-            if pi >= plans.len() {
-                break;
+            // Plans: every one the task can reach, through actions that reach any.
+            let reach = self.reaches_plans();
+            let mut pstack: Vec<usize> = ctx.calls.iter().map(|(a, _)| a.idx()).collect();
+            let mut pseen = HashSet::new();
+            while let Some(a) = pstack.pop() {
+                if !reach[a] || !pseen.insert(a) {
+                    continue;
+                }
+                plans.extend(self.plans_in[a].iter().copied());
+                pstack.extend(self.calls[a].iter().map(|(x, _)| x.idx()));
             }
-            while pi < plans.len() {
-                let d = self.model.plans[plans[pi].idx()].domain.idx();
-                pi += 1;
-                if seen_domains.insert(d) {
+            let mut more = false;
+            let mut k = 0;
+            while k < plans.len() {
+                let d = self.model.plans[plans[k].idx()].domain.idx();
+                k += 1;
+                if domains_done.insert(d) {
                     let info = &self.domain_info[d];
-                    needs.extend(info.needs.iter().cloned());
+                    if self.world_domains.insert((wdef.index, d)) {
+                        needs.extend(info.needs.iter().cloned());
+                    }
                     plans.extend(info.plans.iter().copied());
-                    stack.extend(info.calls.iter().map(|(x, _)| x.idx()));
+                    for (x, _) in &info.calls {
+                        more = true;
+                        stack.push(x.idx());
+                        ctx.calls.push((*x, Span::default()));
+                    }
                 }
             }
+            if !more {
+                break;
+            }
         }
+        self.world_actions.insert(wdef.index, seen);
+        plans.sort();
+        plans.dedup();
         let mut instances = Vec::new();
         match &w.kind {
             WorldKind::Gates(_) => {
@@ -1440,6 +1462,32 @@ impl Checker<'_> {
             goal,
             plans: instances,
         });
+    }
+
+    /// For each action: whether a `plan` is reachable from it through calls.
+    fn reaches_plans(&mut self) -> Vec<bool> {
+        if let Some(r) = &self.reaches_plans {
+            return r.clone();
+        }
+        let n = self.calls.len();
+        let mut callers: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for (a, cs) in self.calls.iter().enumerate() {
+            for (b, _) in cs {
+                if b.idx() < n {
+                    callers[b.idx()].push(a);
+                }
+            }
+        }
+        let mut r = vec![false; n];
+        let mut stack: Vec<usize> = (0..n).filter(|a| !self.plans_in[*a].is_empty()).collect();
+        while let Some(a) = stack.pop() {
+            if std::mem::replace(&mut r[a], true) {
+                continue;
+            }
+            stack.extend(callers[a].iter().copied());
+        }
+        self.reaches_plans = Some(r.clone());
+        r
     }
 
     fn check_needs(

@@ -123,6 +123,17 @@ pub fn check_file(sources: &mut SourceMap, file: FileId, loader: &mut dyn Source
     c.finish()
 }
 
+/// A string shortened for a message: a path or name a program wrote may be megabytes long.
+pub(crate) fn clip(s: &str) -> String {
+    const MAX: usize = 80;
+    if s.chars().count() <= MAX {
+        return s.to_string();
+    }
+    let mut out: String = s.chars().take(MAX).collect();
+    out.push('…');
+    out
+}
+
 /// The kinds of top-level names.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, PartialOrd, Ord)]
 pub(crate) enum DefKind {
@@ -223,6 +234,11 @@ pub(crate) struct Checker<'a> {
     pub bound_uses: Vec<(DomainId, usize, Span, bool)>,
     /// Diagnostics of plan instances already reported (several tasks may share a plan).
     pub reported: HashSet<(&'static str, Span)>,
+    /// Per world: the actions whose world requirements were already checked there.
+    pub world_actions: HashMap<usize, HashSet<usize>>,
+    /// (world, domain) pairs whose binding's requirements were already checked.
+    pub world_domains: HashSet<(usize, usize)>,
+    pub reaches_plans: Option<Vec<bool>>,
 }
 
 impl<'a> Checker<'a> {
@@ -250,6 +266,9 @@ impl<'a> Checker<'a> {
             plan_refs: Vec::new(),
             bound_uses: Vec::new(),
             reported: HashSet::new(),
+            world_actions: HashMap::new(),
+            world_domains: HashSet::new(),
+            reaches_plans: None,
         }
     }
 
@@ -279,7 +298,7 @@ impl<'a> Checker<'a> {
     ) {
         let mut d = Diagnostic::error(
             code,
-            format!("{container} has no {what} `{}`", name.text),
+            format!("{container} has no {what} `{}`", clip(&name.text)),
             name.span,
         );
         if let Some(s) = did_you_mean(&name.text, candidates) {
@@ -296,7 +315,11 @@ impl<'a> Checker<'a> {
         name: &ast::Ident,
         candidates: impl IntoIterator<Item = &'c str>,
     ) {
-        let mut d = Diagnostic::error(code, format!("unknown {what} `{}`", name.text), name.span);
+        let mut d = Diagnostic::error(
+            code,
+            format!("unknown {what} `{}`", clip(&name.text)),
+            name.span,
+        );
         if let Some(s) = did_you_mean(&name.text, candidates) {
             d = d.with_hint(format!("did you mean `{s}`?"));
         }
@@ -340,7 +363,7 @@ impl<'a> Checker<'a> {
                     Err(e) => self.push(
                         Diagnostic::error(
                             codes::CANNOT_READ,
-                            format!("cannot import `{}`: {e}", s.value),
+                            format!("cannot import `{}`: {}", clip(&s.value), clip(&e)),
                             s.span,
                         )
                         .with_hint("imports are read relative to the importing file"),
@@ -369,7 +392,11 @@ impl<'a> Checker<'a> {
                 self.push(
                     Diagnostic::error(
                         codes::CANNOT_READ,
-                        format!("cannot read the {what} `{}`: {e}", lit.value),
+                        format!(
+                            "cannot read the {what} `{}`: {}",
+                            clip(&lit.value),
+                            clip(&e)
+                        ),
                         lit.span,
                     )
                     .with_hint("paths are read relative to the .ctask file"),

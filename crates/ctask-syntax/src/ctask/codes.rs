@@ -15,3 +15,5 @@ pub const DUPLICATE_PART: &str = "C0005";
 pub const BAD_NUMBER: &str = "C0006";
 /// An item keyword used inside another item, where it cannot appear.
 pub const MISPLACED_ITEM: &str = "C0007";
+/// An item larger than [`super::MAX_ITEM_BYTES`], which is refused unparsed.
+pub const ITEM_TOO_LARGE: &str = "C0008";

@@ -13,7 +13,9 @@ mod parse;
 mod split;
 
 pub use goal::parse_goal;
-pub use split::{Chunk, ITEM_KEYWORDS, MAX_NESTING, Token, TokenKind, split, tokenize};
+pub use split::{
+    Chunk, ITEM_KEYWORDS, MAX_ITEM_BYTES, MAX_NESTING, Token, TokenKind, split, tokenize,
+};
 
 use crate::diagnostic::Diagnostic;
 use crate::pddl::Diags;
@@ -29,7 +31,7 @@ pub fn parse(file: FileId, text: &str) -> (Module, Vec<Diagnostic>) {
         let item = if c.skip {
             None
         } else {
-            parse::parse_item(file, text, c.start, c.end, &mut diags)
+            parse::parse_item(file, text, c.start, c.end, c.keyword, &mut diags)
         };
         match item {
             Some(i) => module.items.push(i),

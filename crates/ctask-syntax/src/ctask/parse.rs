@@ -22,9 +22,23 @@ pub(crate) fn parse_item(
     text: &str,
     start: usize,
     end: usize,
+    keyword: &str,
     diags: &mut Diags,
 ) -> Option<Item> {
     let src = &text[start..end];
+    let rule = match keyword {
+        "import" => Rule::item_import,
+        "robot" => Rule::item_robot,
+        "world" => Rule::item_world,
+        "domain" => Rule::item_domain,
+        "bind" => Rule::item_bind,
+        "predicate" => Rule::item_predicate,
+        "fact" => Rule::item_fact,
+        "extern" => Rule::item_extern,
+        "action" => Rule::item_action,
+        "task" => Rule::item_task,
+        _ => Rule::item,
+    };
     let convert = |pairs: pest::iterators::Pairs<Rule>, diags: &mut Diags| {
         let mut c = Conv {
             file,
@@ -33,17 +47,17 @@ pub(crate) fn parse_item(
         };
         pairs.into_iter().next().and_then(|p| c.item(p))
     };
-    match Grammar::parse(Rule::item, src) {
+    match Grammar::parse(rule, src) {
         Ok(pairs) => convert(pairs, diags),
         Err(e) => {
-            let (d, pos, complete) = syntax_error(file, text, start, src, &e);
+            let (d, pos, complete) = syntax_error(file, text, start, src, rule, &e);
             diags.push(d);
             // Text after a complete item (a stray word, a second item on its line) should
             // not cost the item itself: parse the part before the error again.
             if complete
                 && pos > 0
                 && pos < src.len()
-                && let Ok(pairs) = Grammar::parse(Rule::item, &src[..pos])
+                && let Ok(pairs) = Grammar::parse(rule, &src[..pos])
             {
                 return convert(pairs, diags);
             }
@@ -61,6 +75,7 @@ fn syntax_error(
     text: &str,
     base: usize,
     src: &str,
+    rule: Rule,
     e: &pest::error::Error<Rule>,
 ) -> (Diagnostic, usize, bool) {
     let mut pos = match e.location {
@@ -77,7 +92,7 @@ fn syntax_error(
     // different.
     if src.len() <= 1 << 20 {
         pest::set_error_detail(true);
-        if let Err(e2) = Grammar::parse(Rule::item, src)
+        if let Err(e2) = Grammar::parse(rule, src)
             && let Some(att) = e2.parse_attempts()
             && att.max_position >= pos
         {
@@ -193,6 +208,7 @@ fn found_at(file: FileId, text: &str, at: usize) -> (String, Span) {
 
 /// Rules that begin an action expression: listed together as "an action" in messages.
 const ACTION_STARTS: &[Rule] = &[
+    Rule::action_kw,
     Rule::k_sequence,
     Rule::k_parallel,
     Rule::k_repeat,

@@ -18,6 +18,10 @@ use crate::span::{FileId, Span};
 /// embedded PDDL blocks are not counted here because the PDDL parser bounds its own depth.
 pub const MAX_NESTING: usize = 128;
 
+/// The largest item the grammar is given. Hand-written items are a few kilobytes, and a
+/// bound keeps the work per item (and the time to report a broken one) bounded.
+pub const MAX_ITEM_BYTES: usize = 1 << 20;
+
 /// The kinds of `.ctask` tokens. Whitespace and comments are skipped.
 #[derive(Logos, Clone, Copy, PartialEq, Eq, Hash, Debug)]
 #[logos(skip r"[ \t\r\n\x0B\x0C\u{feff}]+")]
@@ -55,6 +59,8 @@ pub enum TokenKind {
     Punct,
     /// PDDL text between `pddl {` and `}` (produced by the splitter, never by logos).
     Pddl,
+    /// A run of characters no token starts with (produced by the splitter, never by logos).
+    Unknown,
 }
 
 /// Skips a block comment; an unclosed one runs to the end of the input.
@@ -106,7 +112,8 @@ pub struct Chunk {
 }
 
 /// Lexes the whole text into tokens (embedded PDDL blocks are one [`TokenKind::Pddl`] token
-/// each; characters no token starts with are left out). For editors and tests.
+/// each; a character no token starts with is an [`TokenKind::Unknown`] token). For editors
+/// and tests.
 pub fn tokenize(file: FileId, text: &str) -> Vec<Token> {
     let mut out = Vec::new();
     let mut lex = Lexer::new(file, text);
@@ -151,10 +158,7 @@ impl<'a> Lexer<'a> {
         loop {
             let item = self.inner.next()?;
             let r = self.inner.span();
-            let Ok(kind) = item else {
-                // An unknown character: the grammar reports it in context.
-                continue;
-            };
+            let kind = item.unwrap_or(TokenKind::Unknown);
             let tok = Token {
                 kind,
                 span: self.span(r.clone()),
@@ -243,6 +247,8 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
     let mut expect_name = false;
     let mut last_end = 0usize;
     let mut prev_word: Option<&str> = None;
+    // `not not not …` nests in the grammar without brackets; a run of them counts as depth.
+    let mut nots = 0usize;
     loop {
         let Some(t) = lex.next() else { break };
         let s = t.span.range();
@@ -325,6 +331,19 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
         } else {
             expect_name = false;
         }
+        if t.kind == TokenKind::Ident && word == "not" {
+            nots += 1;
+            if depth + nots > MAX_NESTING && !chunk.skip {
+                chunk.skip = true;
+                diags.push(Diagnostic::error(
+                    codes::NESTING_TOO_DEEP,
+                    format!("`not` nested deeper than {MAX_NESTING} levels; this item is skipped"),
+                    t.span,
+                ));
+            }
+        } else {
+            nots = 0;
+        }
         match t.kind {
             TokenKind::LBrace | TokenKind::LParen | TokenKind::LBracket => {
                 depth += 1;
@@ -354,10 +373,27 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
         // Trailing comments and blanks are not part of the item.
         c.end = last_end.max(c.start);
     }
-    // Trailing comments and blanks belong to the last item; pest skips them.
     for i in 0..chunks.len().saturating_sub(1) {
         let next = chunks[i + 1].start;
         chunks[i].end = chunks[i].end.max(chunks[i].start).min(next);
+    }
+    for c in &mut chunks {
+        if c.end - c.start > MAX_ITEM_BYTES && !c.skip {
+            c.skip = true;
+            let head = c.start + c.keyword.len();
+            diags.push(
+                Diagnostic::error(
+                    codes::ITEM_TOO_LARGE,
+                    format!(
+                        "this item is {} bytes long; items are limited to {} KiB and this one is skipped",
+                        c.end - c.start,
+                        MAX_ITEM_BYTES >> 10
+                    ),
+                    Span::new(file, c.start, head),
+                )
+                .with_hint("split it into several items"),
+            );
+        }
     }
     chunks
 }
