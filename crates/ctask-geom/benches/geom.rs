@@ -1,1 +1,212 @@
-fn main() {}
+//! Microbenchmarks of the geometric hot path: forward kinematics and one collision check, on
+//! a 7-link planar arm among boxes (the motion suite's arm7_shelves layout) and a 7-DOF
+//! capsule arm over a table. Run with `cargo bench -p ctask-geom`.
+
+use ctask_geom::fk::forward_frames;
+use ctask_geom::pose::Frame;
+use ctask_geom::{
+    CollisionConfig, CollisionModel, JointKind, LinkId, Point3, Pose, Robot, RobotBuilder,
+    SeededRng, Shape, VarLimit, Vector3, World, forward_kinematics,
+};
+
+fn main() {
+    divan::main();
+}
+
+fn planar_arm() -> (Robot, CollisionModel) {
+    let (n, len) = (7, 0.175);
+    let mut b = RobotBuilder::new("arm7");
+    b.link("base");
+    for i in 0..n {
+        let name = format!("l{i}");
+        b.link(name.clone());
+        b.geometry(
+            &name,
+            Shape::cuboid(0.5 * len, 0.02, 0.5),
+            Pose::translation(0.5 * len, 0.0, 0.0),
+        );
+        let parent = if i == 0 {
+            "base".to_string()
+        } else {
+            format!("l{}", i - 1)
+        };
+        let origin = if i == 0 {
+            Pose::identity()
+        } else {
+            Pose::translation(len, 0.0, 0.0)
+        };
+        b.joint(
+            format!("j{i}"),
+            JointKind::Revolute {
+                axis: Vector3::z_axis(),
+            },
+            &parent,
+            &name,
+            origin,
+            vec![VarLimit::new(-3.2, 3.2)],
+        );
+    }
+    let robot = b.build().expect("valid arm");
+    let mut w = World::new();
+    let boxes = [
+        ([-2.0, -2.0], [2.0, -0.06]),
+        ([0.55, -0.06], [1.6, 0.2]),
+        ([0.55, 0.34], [1.6, 0.5]),
+        ([-1.6, -0.06], [-0.45, 0.55]),
+        ([-1.6, 0.69], [-0.45, 0.85]),
+        ([-0.12, 0.75], [0.12, 2.0]),
+    ];
+    for (i, (lo, hi)) in boxes.iter().enumerate() {
+        w.add_object(
+            format!("b{i}"),
+            Shape::cuboid(0.5 * (hi[0] - lo[0]), 0.5 * (hi[1] - lo[1]), 0.5),
+            World::WORLD,
+            Pose::translation(0.5 * (hi[0] + lo[0]), 0.5 * (hi[1] + lo[1]), 0.0),
+        )
+        .expect("valid box");
+    }
+    let mut pairs = Vec::new();
+    for i in 1..=n {
+        for j in i + 2..=n {
+            pairs.push((LinkId::from_idx(i), LinkId::from_idx(j)));
+        }
+    }
+    let model = CollisionModel::new(&robot, &w, CollisionConfig { self_pairs: pairs });
+    (robot, model)
+}
+
+fn capsule_arm() -> (Robot, CollisionModel) {
+    let axes = [
+        Vector3::z_axis(),
+        Vector3::y_axis(),
+        Vector3::z_axis(),
+        Vector3::y_axis(),
+        Vector3::z_axis(),
+        Vector3::y_axis(),
+        Vector3::z_axis(),
+    ];
+    let offs = [0.0, 0.25, 0.2, 0.2, 0.2, 0.2, 0.08];
+    let lens = [0.25, 0.2, 0.2, 0.2, 0.2, 0.08, 0.15];
+    let radii = [0.06, 0.05, 0.05, 0.045, 0.045, 0.04, 0.03];
+    let mut b = RobotBuilder::new("arm7_capsules");
+    b.link("base");
+    for i in 0..7 {
+        let name = format!("l{i}");
+        b.link(name.clone());
+        b.geometry(
+            &name,
+            Shape::capsule(Point3::origin(), Point3::new(0.0, 0.0, lens[i]), radii[i]),
+            Pose::identity(),
+        );
+        let parent = if i == 0 {
+            "base".to_string()
+        } else {
+            format!("l{}", i - 1)
+        };
+        b.joint(
+            format!("j{i}"),
+            JointKind::Revolute { axis: axes[i] },
+            &parent,
+            &name,
+            Pose::translation(0.0, 0.0, offs[i]),
+            vec![VarLimit::new(-2.9, 2.9)],
+        );
+    }
+    let robot = b.build().expect("valid arm");
+    let mut w = World::new();
+    w.add_object(
+        "table",
+        Shape::cuboid(0.4, 0.6, 0.02),
+        World::WORLD,
+        Pose::translation(0.6, 0.0, 0.3),
+    )
+    .expect("valid");
+    w.add_object(
+        "shelf",
+        Shape::cuboid(0.2, 0.4, 0.02),
+        World::WORLD,
+        Pose::translation(-0.5, 0.3, 0.7),
+    )
+    .expect("valid");
+    let model = CollisionModel::new(&robot, &w, CollisionConfig::non_adjacent(&robot));
+    (robot, model)
+}
+
+/// Random configurations of which `valid` are collision-free (a mix, like a planner's checks).
+fn configs(robot: &Robot, model: &CollisionModel, n: usize) -> Vec<Vec<f64>> {
+    let mut rng = SeededRng::new(1);
+    let mut ws = model.workspace();
+    let mut out = Vec::new();
+    // Bounded, so that a model with no free configuration fails loudly instead of hanging.
+    for _ in 0..1_000_000 {
+        if out.len() == n {
+            break;
+        }
+        let q: Vec<f64> = robot
+            .var_limits()
+            .iter()
+            .map(|l| rng.range(l.lo, l.hi))
+            .collect();
+        // Keep collision-free ones: the expensive case, where every pair is tested.
+        if !model.config_in_collision(robot, &q, &mut ws) {
+            out.push(q);
+        }
+    }
+    assert_eq!(
+        out.len(),
+        n,
+        "the benchmark model has collision-free configurations"
+    );
+    out
+}
+
+#[divan::bench(args = ["planar7", "capsule7"])]
+fn fk_frames(bencher: divan::Bencher, which: &str) {
+    let (robot, model) = if which == "planar7" {
+        planar_arm()
+    } else {
+        capsule_arm()
+    };
+    let qs = configs(&robot, &model, 64);
+    let mut out = vec![Frame::identity(); robot.links().len()];
+    let mut k = 0;
+    bencher.bench_local(|| {
+        k = (k + 1) % qs.len();
+        forward_frames(&robot, divan::black_box(&qs[k]), &mut out);
+        out[robot.links().len() - 1].pos.x
+    });
+}
+
+#[divan::bench(args = ["planar7", "capsule7"])]
+fn fk_poses(bencher: divan::Bencher, which: &str) {
+    let (robot, model) = if which == "planar7" {
+        planar_arm()
+    } else {
+        capsule_arm()
+    };
+    let qs = configs(&robot, &model, 64);
+    let mut out = vec![Pose::identity(); robot.links().len()];
+    let mut k = 0;
+    bencher.bench_local(|| {
+        k = (k + 1) % qs.len();
+        forward_kinematics(&robot, divan::black_box(&qs[k]), &mut out);
+        out[robot.links().len() - 1].translation.vector.x
+    });
+}
+
+/// One full validity check (FK + world + self collision) of a collision-free configuration.
+#[divan::bench(args = ["planar7", "capsule7"])]
+fn collision_check(bencher: divan::Bencher, which: &str) {
+    let (robot, model) = if which == "planar7" {
+        planar_arm()
+    } else {
+        capsule_arm()
+    };
+    let qs = configs(&robot, &model, 64);
+    let mut ws = model.workspace();
+    let mut k = 0;
+    bencher.bench_local(|| {
+        k = (k + 1) % qs.len();
+        model.config_in_collision(&robot, divan::black_box(&qs[k]), &mut ws)
+    });
+}

@@ -5,9 +5,9 @@
 //! forward kinematics and a [`CollisionWorkspace`] of preallocated buffers, so a check
 //! allocates nothing. All shapes are closed sets: touching counts as collision.
 
-use crate::fk::forward_kinematics;
+use crate::fk::forward_frame_step;
 use crate::narrow;
-use crate::pose::{Pose, Vector3, pose_is_finite};
+use crate::pose::{Frame, Pose, Vector3, pose_is_finite};
 use crate::robot::{LinkId, Robot};
 use crate::shapes::{Shape, ShapeError, Solid};
 use crate::world::{ObjectId, World};
@@ -79,17 +79,42 @@ pub struct Attachment {
 #[derive(Clone, Debug)]
 struct RobotGeom {
     link: LinkId,
-    origin: Pose,
+    origin: Frame,
+    /// The origin has no rotation: placing the geometry is a translation of the link frame.
+    translation_only: bool,
     solid: Solid,
     part: ContactPart,
 }
 
-/// Preallocated buffers for queries: link poses, then per robot geometry its world pose and
-/// box.
+impl RobotGeom {
+    fn new(link: LinkId, origin: &Pose, solid: Solid, part: ContactPart) -> Self {
+        RobotGeom {
+            link,
+            origin: Frame::from_pose(origin),
+            translation_only: origin.rotation.angle() == 0.0,
+            solid,
+            part,
+        }
+    }
+
+    #[inline]
+    fn place(&self, link: &Frame) -> Frame {
+        if self.translation_only {
+            link.translated(&self.origin.pos)
+        } else {
+            link.mul(&self.origin)
+        }
+    }
+}
+
+/// Preallocated buffers for queries: link frames, then per robot geometry its world frame
+/// and box.
 #[derive(Clone, Debug)]
 pub struct CollisionWorkspace {
-    pub link_poses: Vec<Pose>,
-    geom_poses: Vec<Pose>,
+    /// The link frames of the last [`CollisionModel::config_in_collision`] (only the links
+    /// it reached before the first hit are current).
+    pub link_frames: Vec<Frame>,
+    geom_frames: Vec<Frame>,
     geom_boxes: Vec<[f64; 6]>,
 }
 
@@ -123,8 +148,10 @@ pub struct CollisionModel {
     config: CollisionConfig,
     attachments: Vec<Attachment>,
     n_link_geoms: usize,
+    /// For each link, the range of its geometry in `geoms`.
+    link_geoms: Vec<(u32, u32)>,
     world_solids: Vec<Solid>,
-    world_poses: Vec<Pose>,
+    world_frames: Vec<Frame>,
     world_ids: Vec<ObjectId>,
     world_boxes: Vec<[f64; 6]>,
     world_bvh: Option<Bvh>,
@@ -155,22 +182,26 @@ fn box_gap_sq(a: &[f64; 6], b: &[f64; 6]) -> f64 {
 impl CollisionModel {
     pub fn new(robot: &Robot, world: &World, config: CollisionConfig) -> Self {
         let mut geoms = Vec::new();
+        let mut link_geoms = Vec::with_capacity(robot.links().len());
         for (li, link) in robot.links().iter().enumerate() {
+            let first = geoms.len() as u32;
             for (gi, g) in link.geometry.iter().enumerate() {
-                geoms.push(RobotGeom {
-                    link: LinkId::from_idx(li),
-                    origin: g.origin,
-                    solid: g.solid.clone(),
-                    part: ContactPart::Link {
-                        link: LinkId::from_idx(li),
+                let id = LinkId::from_idx(li);
+                geoms.push(RobotGeom::new(
+                    id,
+                    &g.origin,
+                    g.solid.clone(),
+                    ContactPart::Link {
+                        link: id,
                         index: gi,
                     },
-                });
+                ));
             }
+            link_geoms.push((first, geoms.len() as u32));
         }
         let n_link_geoms = geoms.len();
         let mut world_solids = Vec::new();
-        let mut world_poses = Vec::new();
+        let mut world_frames = Vec::new();
         let mut world_ids = Vec::new();
         let mut world_boxes = Vec::new();
         for (i, o) in world.objects().iter().enumerate() {
@@ -179,7 +210,7 @@ impl CollisionModel {
             let (lo, hi) = o.solid.aabb(&pose);
             world_boxes.push(pack(lo, hi));
             world_solids.push(o.solid.clone());
-            world_poses.push(pose);
+            world_frames.push(Frame::from_pose(&pose));
             world_ids.push(id);
         }
         let world_bvh = (world_boxes.len() > LINEAR_SCAN_MAX).then(|| {
@@ -201,8 +232,9 @@ impl CollisionModel {
             config,
             attachments: Vec::new(),
             n_link_geoms,
+            link_geoms,
             world_solids,
-            world_poses,
+            world_frames,
             world_ids,
             world_boxes,
             world_bvh,
@@ -244,8 +276,8 @@ impl CollisionModel {
 
     pub fn workspace(&self) -> CollisionWorkspace {
         CollisionWorkspace {
-            link_poses: vec![Pose::identity(); self.n_links],
-            geom_poses: vec![Pose::identity(); self.geoms.len()],
+            link_frames: vec![Frame::identity(); self.n_links],
+            geom_frames: vec![Frame::identity(); self.geoms.len()],
             geom_boxes: vec![[0.0; 6]; self.geoms.len()],
         }
     }
@@ -273,12 +305,12 @@ impl CollisionModel {
             error,
         })?;
         let k = self.attachments.len();
-        self.geoms.push(RobotGeom {
-            link: att.link,
-            origin: att.pose,
+        self.geoms.push(RobotGeom::new(
+            att.link,
+            &att.pose,
             solid,
-            part: ContactPart::Attached(k),
-        });
+            ContactPart::Attached(k),
+        ));
         self.attachments.push(att);
         self.rebuild_pairs();
         Ok(k)
@@ -295,20 +327,36 @@ impl CollisionModel {
         &self.attachments
     }
 
-    /// Places every robot geometry from the link poses and computes its box.
+    /// A workspace made before an attach has too few slots; growing it keeps the query
+    /// correct (and allocates only that once).
     #[inline]
-    fn place(&self, link_poses: &[Pose], ws: &mut CollisionWorkspace) {
-        // A workspace made before an attach has too few slots; growing it here keeps the
-        // query correct (and allocates only that once).
-        if ws.geom_poses.len() < self.geoms.len() {
-            ws.geom_poses.resize(self.geoms.len(), Pose::identity());
+    fn fit(&self, ws: &mut CollisionWorkspace) {
+        if ws.geom_frames.len() < self.geoms.len() {
+            ws.geom_frames.resize(self.geoms.len(), Frame::identity());
             ws.geom_boxes.resize(self.geoms.len(), [0.0; 6]);
         }
-        for (i, g) in self.geoms.iter().enumerate() {
-            let p = link_poses[g.link.idx()] * g.origin;
-            let (lo, hi) = g.solid.aabb(&p);
-            ws.geom_poses[i] = p;
-            ws.geom_boxes[i] = pack(lo, hi);
+        if ws.link_frames.len() < self.n_links {
+            ws.link_frames.resize(self.n_links, Frame::identity());
+        }
+    }
+
+    /// Places robot geometry `i` from its link's frame and computes its box.
+    #[inline]
+    fn place_one(&self, i: usize, ws: &mut CollisionWorkspace) {
+        let g = &self.geoms[i];
+        let f = g.place(&ws.link_frames[g.link.idx()]);
+        let (lo, hi) = g.solid.aabb_frame(&f);
+        ws.geom_frames[i] = f;
+        ws.geom_boxes[i] = pack(lo, hi);
+    }
+
+    fn load_poses(&self, link_poses: &[Pose], ws: &mut CollisionWorkspace) {
+        self.fit(ws);
+        for (f, p) in ws.link_frames.iter_mut().zip(link_poses) {
+            *f = Frame::from_pose(p);
+        }
+        for i in 0..self.geoms.len() {
+            self.place_one(i, ws);
         }
     }
 
@@ -317,10 +365,15 @@ impl CollisionModel {
     fn world_hit(&self, i: usize, ws: &CollisionWorkspace) -> Option<usize> {
         let bb = &ws.geom_boxes[i];
         let g = &self.geoms[i];
-        let p = &ws.geom_poses[i];
+        let f = &ws.geom_frames[i];
         let test = |o: usize| {
             boxes_overlap(bb, &self.world_boxes[o])
-                && narrow::intersects(&g.solid, p, &self.world_solids[o], &self.world_poses[o])
+                && narrow::intersects_frames(
+                    &g.solid,
+                    f,
+                    &self.world_solids[o],
+                    &self.world_frames[o],
+                )
         };
         match &self.world_bvh {
             None => (0..self.world_solids.len()).find(|&o| test(o)),
@@ -343,11 +396,11 @@ impl CollisionModel {
             .map(|&(i, j)| (i as usize, j as usize))
             .find(|&(i, j)| {
                 boxes_overlap(&ws.geom_boxes[i], &ws.geom_boxes[j])
-                    && narrow::intersects(
+                    && narrow::intersects_frames(
                         &self.geoms[i].solid,
-                        &ws.geom_poses[i],
+                        &ws.geom_frames[i],
                         &self.geoms[j].solid,
-                        &ws.geom_poses[j],
+                        &ws.geom_frames[j],
                     )
             })
     }
@@ -358,7 +411,7 @@ impl CollisionModel {
         link_poses: &[Pose],
         ws: &mut CollisionWorkspace,
     ) -> Option<Contact> {
-        self.place(link_poses, ws);
+        self.load_poses(link_poses, ws);
         for i in 0..self.geoms.len() {
             if let Some(o) = self.world_hit(i, ws) {
                 return Some(Contact {
@@ -374,26 +427,15 @@ impl CollisionModel {
     }
 
     /// Whether the robot at these link poses touches the world or itself.
-    #[inline]
     pub fn in_collision(&self, link_poses: &[Pose], ws: &mut CollisionWorkspace) -> bool {
-        // Placing and testing geometry by geometry lets the first hit end the check before the
-        // remaining geometry is even placed.
-        if ws.geom_poses.len() < self.geoms.len() {
-            self.place(link_poses, ws);
-        }
-        for (i, g) in self.geoms.iter().enumerate() {
-            let p = link_poses[g.link.idx()] * g.origin;
-            let (lo, hi) = g.solid.aabb(&p);
-            ws.geom_poses[i] = p;
-            ws.geom_boxes[i] = pack(lo, hi);
-            if self.world_hit(i, ws).is_some() {
-                return true;
-            }
-        }
-        self.self_hit(ws).is_some()
+        self.load_poses(link_poses, ws);
+        (0..self.geoms.len()).any(|i| self.world_hit(i, ws).is_some())
+            || self.self_hit(ws).is_some()
     }
 
-    /// Forward kinematics into the workspace, then [`CollisionModel::in_collision`].
+    /// Whether configuration `q` of `robot` touches the world or itself: forward kinematics
+    /// link by link, each link's geometry tested against the world as soon as its frame is
+    /// known (so a hit near the root skips the rest of the chain), then self-collision.
     #[inline]
     pub fn config_in_collision(
         &self,
@@ -401,29 +443,42 @@ impl CollisionModel {
         q: &[f64],
         ws: &mut CollisionWorkspace,
     ) -> bool {
-        let mut poses = std::mem::take(&mut ws.link_poses);
-        forward_kinematics(robot, q, &mut poses);
-        let hit = self.in_collision(&poses, ws);
-        ws.link_poses = poses;
-        hit
+        self.fit(ws);
+        for step in std::iter::once(None).chain((0..robot.joints().len()).map(Some)) {
+            let link = forward_frame_step(robot, q, step, &mut ws.link_frames);
+            let (a, b) = self.link_geoms[link];
+            for i in a as usize..b as usize {
+                self.place_one(i, ws);
+                if self.world_hit(i, ws).is_some() {
+                    return true;
+                }
+            }
+        }
+        for i in self.n_link_geoms..self.geoms.len() {
+            self.place_one(i, ws);
+            if self.world_hit(i, ws).is_some() {
+                return true;
+            }
+        }
+        self.self_hit(ws).is_some()
     }
 
     /// The smallest distance between robot geometry (and attachments) and the world; 0 when
     /// they touch, infinity for an empty world. Pairs whose boxes are farther apart than the
     /// best distance so far are skipped.
     pub fn world_distance(&self, link_poses: &[Pose], ws: &mut CollisionWorkspace) -> f64 {
-        self.place(link_poses, ws);
+        self.load_poses(link_poses, ws);
         let mut best = f64::INFINITY;
         for (i, g) in self.geoms.iter().enumerate() {
             for o in 0..self.world_solids.len() {
                 if box_gap_sq(&ws.geom_boxes[i], &self.world_boxes[o]) >= best * best {
                     continue;
                 }
-                let d = narrow::distance(
+                let d = narrow::distance_frames(
                     &g.solid,
-                    &ws.geom_poses[i],
+                    &ws.geom_frames[i],
                     &self.world_solids[o],
-                    &self.world_poses[o],
+                    &self.world_frames[o],
                 );
                 best = best.min(d);
                 if best <= 0.0 {
@@ -436,18 +491,18 @@ impl CollisionModel {
 
     /// The smallest distance between the self-collision pairs; infinity when there are none.
     pub fn self_distance(&self, link_poses: &[Pose], ws: &mut CollisionWorkspace) -> f64 {
-        self.place(link_poses, ws);
+        self.load_poses(link_poses, ws);
         let mut best = f64::INFINITY;
         for &(i, j) in &self.self_pairs {
             let (i, j) = (i as usize, j as usize);
             if box_gap_sq(&ws.geom_boxes[i], &ws.geom_boxes[j]) >= best * best {
                 continue;
             }
-            best = best.min(narrow::distance(
+            best = best.min(narrow::distance_frames(
                 &self.geoms[i].solid,
-                &ws.geom_poses[i],
+                &ws.geom_frames[i],
                 &self.geoms[j].solid,
-                &ws.geom_poses[j],
+                &ws.geom_frames[j],
             ));
         }
         best
@@ -457,6 +512,7 @@ impl CollisionModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fk::forward_kinematics;
     use crate::pose::Point3;
     use crate::robot::{JointKind, RobotBuilder, VarLimit};
 
@@ -510,9 +566,9 @@ mod tests {
         );
         let mut ws = touching.workspace();
         assert!(touching.config_in_collision(&r, &[0.0, 0.0, 0.0], &mut ws));
-        let c = touching
-            .first_contact(&ws.link_poses.clone(), &mut ws)
-            .expect("a contact");
+        let mut fk = vec![Pose::identity(); r.links().len()];
+        crate::fk::forward_kinematics(&r, &[0.0, 0.0, 0.0], &mut fk);
+        let c = touching.first_contact(&fk, &mut ws).expect("a contact");
         assert_eq!(c.b, ContactPart::World(ObjectId(0)));
         let apart =
             CollisionModel::new(&r, &wall_at(3.75 + 1e-9), CollisionConfig::non_adjacent(&r));
@@ -520,7 +576,6 @@ mod tests {
         let m = apart;
         // Folded back onto itself: l3 crosses l1.
         assert!(m.config_in_collision(&r, &[0.0, 2.8, 2.8], &mut ws));
-        let mut fk = vec![Pose::identity(); r.links().len()];
         forward_kinematics(&r, &[0.0, 2.8, 2.8], &mut fk);
         let c = m.first_contact(&fk, &mut ws).expect("self contact");
         assert!(matches!(c.b, ContactPart::Link { .. }));
@@ -627,13 +682,18 @@ mod tests {
             let fast = m.in_collision(&fk, &mut ws);
             // Brute force over every pair, no broad phase.
             let mut slow = false;
-            for (i, g) in m.geoms.iter().enumerate() {
-                let p = fk[g.link.idx()] * g.origin;
+            for g in &m.geoms {
+                let f = g.place(&Frame::from_pose(&fk[g.link.idx()]));
                 for o in 0..m.world_solids.len() {
-                    slow |= narrow::intersects(&g.solid, &p, &m.world_solids[o], &m.world_poses[o]);
+                    slow |= narrow::intersects_frames(
+                        &g.solid,
+                        &f,
+                        &m.world_solids[o],
+                        &m.world_frames[o],
+                    );
                 }
-                let _ = i;
             }
+            assert_eq!(fast, m.config_in_collision(&r, &q, &mut ws));
             assert_eq!(fast, slow, "q = {q:?}");
         }
     }

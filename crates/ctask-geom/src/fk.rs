@@ -2,9 +2,141 @@
 //! topologically sorted joints. Writes into a caller-provided slice, so the hot path (one call
 //! per validity check) allocates nothing.
 
-use crate::pose::{Pose, Vector3};
-use crate::robot::{JointKind, Robot, ToolId};
+use crate::pose::{Frame, Pose, Vector3};
+use crate::robot::{Joint, JointKind, Robot, ToolId};
 use nalgebra::{Translation3, UnitQuaternion};
+
+/// A joint compiled for [`forward_frames`]: the origin as a matrix frame, and the motion in
+/// the cheapest form that is exact for it.
+#[derive(Clone, Debug)]
+pub(crate) struct FkStep {
+    parent: usize,
+    child: usize,
+    var: usize,
+    origin: Frame,
+    /// The origin has no rotation, so composing it is a translation only.
+    origin_translation_only: bool,
+    motion: Motion,
+}
+
+#[derive(Clone, Debug)]
+enum Motion {
+    None,
+    /// Rotation about a coordinate axis (`axis` 0, 1, 2 for x, y, z; `sign` ±1): only two
+    /// columns of the rotation mix.
+    Principal {
+        axis: usize,
+        sign: f64,
+    },
+    General(nalgebra::Unit<Vector3>),
+    Slide(Vector3),
+    Planar,
+}
+
+impl FkStep {
+    pub(crate) fn new(j: &Joint) -> Self {
+        let motion = match &j.kind {
+            JointKind::Fixed => Motion::None,
+            JointKind::Revolute { axis } => {
+                let a = axis.into_inner();
+                match (0..3).find(|&k| {
+                    (a[k].abs() - 1.0).abs() < 1e-15 && (0..3).all(|m| m == k || a[m] == 0.0)
+                }) {
+                    Some(k) => Motion::Principal {
+                        axis: k,
+                        sign: a[k].signum(),
+                    },
+                    None => Motion::General(*axis),
+                }
+            }
+            JointKind::Prismatic { axis } => Motion::Slide(axis.into_inner()),
+            JointKind::Planar => Motion::Planar,
+        };
+        FkStep {
+            parent: j.parent.idx(),
+            child: j.child.idx(),
+            var: j.first_var,
+            origin: Frame::from_pose(&j.origin),
+            origin_translation_only: j.origin.rotation.angle() == 0.0,
+            motion,
+        }
+    }
+
+    /// The child's frame from the parent's.
+    #[inline]
+    fn apply(&self, parent: &Frame, q: &[f64]) -> Frame {
+        let mut f = if self.origin_translation_only {
+            parent.translated(&self.origin.pos)
+        } else {
+            parent.mul(&self.origin)
+        };
+        match &self.motion {
+            Motion::None => {}
+            Motion::Principal { axis, sign } => rotate_columns(&mut f, *axis, sign * q[self.var]),
+            Motion::General(axis) => {
+                f.rot *= nalgebra::Rotation3::from_axis_angle(axis, q[self.var]).into_inner();
+            }
+            Motion::Slide(axis) => f.pos += f.rot * (axis * q[self.var]),
+            Motion::Planar => {
+                f.pos += f.rot * Vector3::new(q[self.var], q[self.var + 1], 0.0);
+                rotate_columns(&mut f, 2, q[self.var + 2]);
+            }
+        }
+        f
+    }
+}
+
+/// `f.rot = f.rot * R_axis(angle)`: rotating about coordinate axis `axis` mixes the other two
+/// columns.
+#[inline]
+fn rotate_columns(f: &mut Frame, axis: usize, angle: f64) {
+    let (s, c) = angle.sin_cos();
+    let (a, b) = match axis {
+        0 => (1, 2),
+        1 => (2, 0),
+        _ => (0, 1),
+    };
+    let ca = f.rot.column(a).into_owned();
+    let cb = f.rot.column(b).into_owned();
+    f.rot.set_column(a, &(ca * c + cb * s));
+    f.rot.set_column(b, &(cb * c - ca * s));
+}
+
+/// Forward kinematics in matrix frames, the form collision checking uses. Same contract as
+/// [`forward_kinematics`].
+#[inline]
+pub fn forward_frames(robot: &Robot, q: &[f64], out: &mut [Frame]) {
+    debug_assert_eq!(q.len(), robot.n_vars(), "configuration length");
+    debug_assert_eq!(out.len(), robot.links().len(), "output length");
+    out[robot.root().idx()] = Frame::from_pose(&robot.base_pose);
+    for st in &robot.steps {
+        out[st.child] = st.apply(&out[st.parent], q);
+    }
+}
+
+/// One joint of [`forward_frames`] at a time, for callers that test each link as soon as its
+/// frame is known: writes the root frame for `step == None`, else the child of joint `step`,
+/// and returns the link written.
+#[inline]
+pub(crate) fn forward_frame_step(
+    robot: &Robot,
+    q: &[f64],
+    step: Option<usize>,
+    out: &mut [Frame],
+) -> usize {
+    match step {
+        None => {
+            let r = robot.root().idx();
+            out[r] = Frame::from_pose(&robot.base_pose);
+            r
+        }
+        Some(i) => {
+            let st = &robot.steps[i];
+            out[st.child] = st.apply(&out[st.parent], q);
+            st.child
+        }
+    }
+}
 
 /// The motion a joint applies for its variables `q` (as many as the joint has).
 #[inline]
@@ -144,6 +276,82 @@ mod tests {
         assert!((out[flange].translation.vector - Vector3::new(1.0, 4.0, 0.0)).norm() < 1e-12);
         let tcp = tool_pose(&r, &out, r.tool_by_name("tcp").expect("exists"));
         assert!((tcp.translation.vector - Vector3::new(1.0, 4.0, 0.1)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn matrix_frames_agree_with_quaternion_poses() {
+        use crate::robot::RobotBuilder;
+        let mut b = RobotBuilder::new("mixed");
+        for l in ["a", "b", "c", "d", "e", "f"] {
+            b.link(l);
+        }
+        let tilted = Pose::new(Vector3::new(0.1, 0.2, 0.3), Vector3::new(0.3, -0.2, 0.5));
+        let general = nalgebra::Unit::new_normalize(Vector3::new(1.0, 2.0, -0.5));
+        b.joint(
+            "p",
+            JointKind::Planar,
+            "a",
+            "b",
+            tilted,
+            vec![
+                VarLimit::new(-5.0, 5.0),
+                VarLimit::new(-5.0, 5.0),
+                VarLimit::angle(),
+            ],
+        );
+        b.joint(
+            "x",
+            JointKind::Revolute {
+                axis: -Vector3::x_axis(),
+            },
+            "b",
+            "c",
+            Pose::translation(0.0, 0.0, 0.4),
+            vec![VarLimit::new(-3.0, 3.0)],
+        );
+        b.joint(
+            "g",
+            JointKind::Revolute { axis: general },
+            "c",
+            "d",
+            tilted,
+            vec![VarLimit::new(-3.0, 3.0)],
+        );
+        b.joint(
+            "s",
+            JointKind::Prismatic { axis: general },
+            "d",
+            "e",
+            Pose::identity(),
+            vec![VarLimit::new(0.0, 1.0)],
+        );
+        b.joint(
+            "y",
+            JointKind::Revolute {
+                axis: Vector3::y_axis(),
+            },
+            "e",
+            "f",
+            tilted,
+            vec![VarLimit::new(-3.0, 3.0)],
+        );
+        b.base_pose(Pose::new(
+            Vector3::new(1.0, 0.0, 0.0),
+            Vector3::new(0.0, 0.0, 0.7),
+        ));
+        let r = b.build().expect("valid");
+        let mut rng = crate::rng::SeededRng::new(8);
+        let mut poses = vec![Pose::identity(); r.links().len()];
+        let mut frames = vec![Frame::identity(); r.links().len()];
+        for _ in 0..100 {
+            let q: Vec<f64> = (0..r.n_vars()).map(|_| rng.range(-2.0, 2.0)).collect();
+            forward_kinematics(&r, &q, &mut poses);
+            forward_frames(&r, &q, &mut frames);
+            for (p, f) in poses.iter().zip(&frames) {
+                let pf = Frame::from_pose(p);
+                assert!((pf.rot - f.rot).norm() < 1e-12 && (pf.pos - f.pos).norm() < 1e-12);
+            }
+        }
     }
 
     #[test]

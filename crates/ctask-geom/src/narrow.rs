@@ -4,7 +4,7 @@
 //! other pair goes through parry's general query dispatcher.
 
 use crate::convert::{point_to_parry, pose_to_parry};
-use crate::pose::{Point3, Pose, Vector3};
+use crate::pose::{Frame, Point3, Pose, Vector3};
 use crate::segment::{
     point_box_dist_sq, point_segment_dist_sq, segment_box_dist_sq, segment_segment_dist_sq,
 };
@@ -12,20 +12,18 @@ use crate::shapes::Solid;
 use parry3d_f64::query;
 use parry3d_f64::shape::{Ball, Capsule, Cuboid, Shape as PShape};
 
-/// A solid reduced to what the closed forms need, in world coordinates.
-enum Round {
-    /// A point (sphere centre) or segment (capsule axis) with a radius.
-    Seg(Point3, Point3, f64),
-}
+/// A solid reduced to what the closed forms need, in world coordinates: a point (sphere
+/// centre) or segment (capsule axis) with a radius.
+struct Round(Point3, Point3, f64);
 
 #[inline]
-fn round(s: &Solid, p: &Pose) -> Option<Round> {
+fn round(s: &Solid, f: &Frame) -> Option<Round> {
     match s {
         Solid::Ball { radius } => {
-            let c = Point3::from(p.translation.vector);
-            Some(Round::Seg(c, c, *radius))
+            let c = Point3::from(f.pos);
+            Some(Round(c, c, *radius))
         }
-        Solid::Capsule { a, b, radius } => Some(Round::Seg(p * a, p * b, *radius)),
+        Solid::Capsule { a, b, radius } => Some(Round(f.point(a), f.point(b), *radius)),
         _ => None,
     }
 }
@@ -33,7 +31,7 @@ fn round(s: &Solid, p: &Pose) -> Option<Round> {
 /// Squared distance between two round solids' cores, and the sum of radii.
 #[inline]
 fn round_round(a: &Round, b: &Round) -> (f64, f64) {
-    let (Round::Seg(a0, a1, ra), Round::Seg(b0, b1, rb)) = (a, b);
+    let (Round(a0, a1, ra), Round(b0, b1, rb)) = (a, b);
     let d2 = if a0 == a1 {
         point_segment_dist_sq(a0, b0, b1)
     } else if b0 == b1 {
@@ -46,81 +44,119 @@ fn round_round(a: &Round, b: &Round) -> (f64, f64) {
 
 /// Squared distance from a round solid's core to a box, and the radius.
 #[inline]
-fn round_box(r: &Round, box_pose: &Pose, half: &Vector3) -> (f64, f64) {
-    let Round::Seg(a, b, radius) = r;
-    let inv = box_pose.inverse();
-    let la = (inv * a).coords;
-    let lb = (inv * b).coords;
+fn round_box(r: &Round, bf: &Frame, half: &Vector3) -> (f64, f64) {
+    let Round(a, b, radius) = r;
+    let la = bf.inverse_point(&a.coords);
     let d2 = if a == b {
         point_box_dist_sq(&la, half)
     } else {
-        segment_box_dist_sq(&la, &lb, half)
+        segment_box_dist_sq(&la, &bf.inverse_point(&b.coords), half)
     };
     (d2, *radius)
 }
 
 /// Runs `f` on the parry shape and pose of a solid. Shapes are built on the stack (they are a
 /// few numbers each), except the convex hull, which the solid owns.
-#[inline]
 fn with_parry<R>(
     s: &Solid,
-    p: &Pose,
+    fr: &Frame,
     f: impl FnOnce(&dyn PShape, parry3d_f64::math::Pose) -> R,
 ) -> R {
+    let p = fr.to_pose();
     match s {
         Solid::Cuboid { half } => f(
             &Cuboid::new(parry3d_f64::math::Vector::new(half.x, half.y, half.z)),
-            pose_to_parry(p),
+            pose_to_parry(&p),
         ),
-        Solid::Ball { radius } => f(&Ball::new(*radius), pose_to_parry(p)),
+        Solid::Ball { radius } => f(&Ball::new(*radius), pose_to_parry(&p)),
         Solid::Capsule { a, b, radius } => f(
             &Capsule::new(point_to_parry(a), point_to_parry(b), *radius),
-            pose_to_parry(p),
+            pose_to_parry(&p),
         ),
         Solid::Cylinder { shape, fix } => f(shape, pose_to_parry(&(p * fix))),
-        Solid::Convex { shape } => f(shape.as_ref(), pose_to_parry(p)),
+        Solid::Convex { shape } => f(shape.as_ref(), pose_to_parry(&p)),
     }
 }
 
-/// Whether two solids at the given world poses intersect or touch.
+/// Separating-axis test of two oriented boxes (the 15 axes of Gottschalk et al.: three face
+/// normals of each box and the nine edge cross products), with early exit on the first
+/// separating axis. A pair is apart only if some axis separates it strictly, so touching
+/// boxes intersect. Cross products of (nearly) parallel edges vanish and cannot separate
+/// anything the face axes do not; they are skipped rather than tested with rounding noise.
 #[inline]
-pub fn intersects(s1: &Solid, p1: &Pose, s2: &Solid, p2: &Pose) -> bool {
-    match (s1, s2) {
-        (Solid::Cuboid { half: h1 }, Solid::Cuboid { half: h2 }) => {
-            let pos12 = pose_to_parry(&(p1.inverse() * p2));
-            query::details::intersection_test_cuboid_cuboid(
-                &pos12,
-                &Cuboid::new(parry3d_f64::math::Vector::new(h1.x, h1.y, h1.z)),
-                &Cuboid::new(parry3d_f64::math::Vector::new(h2.x, h2.y, h2.z)),
-            )
+pub fn boxes_intersect(fa: &Frame, a: &Vector3, fb: &Frame, b: &Vector3) -> bool {
+    let t = fa.inverse_point(&fb.pos);
+    // Face axes of A first: they need only |R| rows, and most pairs separate here.
+    let r = fa.rot.tr_mul(&fb.rot);
+    let abs = r.abs();
+    for i in 0..3 {
+        let rb = b.x * abs[(i, 0)] + b.y * abs[(i, 1)] + b.z * abs[(i, 2)];
+        if t[i].abs() > a[i] + rb {
+            return false;
         }
-        (Solid::Cuboid { half }, _) => match round(s2, p2) {
+    }
+    for j in 0..3 {
+        let ra = a.x * abs[(0, j)] + a.y * abs[(1, j)] + a.z * abs[(2, j)];
+        let tj = t.x * r[(0, j)] + t.y * r[(1, j)] + t.z * r[(2, j)];
+        if tj.abs() > ra + b[j] {
+            return false;
+        }
+    }
+    for i in 0..3 {
+        let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+        for j in 0..3 {
+            if abs[(i, j)] > 1.0 - 1e-12 {
+                continue;
+            }
+            let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
+            let ra = a[i1] * abs[(i2, j)] + a[i2] * abs[(i1, j)];
+            let rb = b[j1] * abs[(i, j2)] + b[j2] * abs[(i, j1)];
+            let d = t[i2] * r[(i1, j)] - t[i1] * r[(i2, j)];
+            if d.abs() > ra + rb {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Whether two solids in the given frames intersect or touch (the collision hot path).
+#[inline]
+pub fn intersects_frames(s1: &Solid, f1: &Frame, s2: &Solid, f2: &Frame) -> bool {
+    match (s1, s2) {
+        (Solid::Cuboid { half: h1 }, Solid::Cuboid { half: h2 }) => boxes_intersect(f1, h1, f2, h2),
+        (Solid::Cuboid { half }, _) => match round(s2, f2) {
             Some(r) => {
-                let (d2, rad) = round_box(&r, p1, half);
+                let (d2, rad) = round_box(&r, f1, half);
                 d2 <= rad * rad
             }
-            None => general_intersects(s1, p1, s2, p2),
+            None => general_intersects(s1, f1, s2, f2),
         },
-        (_, Solid::Cuboid { half }) => match round(s1, p1) {
+        (_, Solid::Cuboid { half }) => match round(s1, f1) {
             Some(r) => {
-                let (d2, rad) = round_box(&r, p2, half);
+                let (d2, rad) = round_box(&r, f2, half);
                 d2 <= rad * rad
             }
-            None => general_intersects(s1, p1, s2, p2),
+            None => general_intersects(s1, f1, s2, f2),
         },
-        _ => match (round(s1, p1), round(s2, p2)) {
+        _ => match (round(s1, f1), round(s2, f2)) {
             (Some(a), Some(b)) => {
                 let (d2, rad) = round_round(&a, &b);
                 d2 <= rad * rad
             }
-            _ => general_intersects(s1, p1, s2, p2),
+            _ => general_intersects(s1, f1, s2, f2),
         },
     }
 }
 
-fn general_intersects(s1: &Solid, p1: &Pose, s2: &Solid, p2: &Pose) -> bool {
-    with_parry(s1, p1, |g1, q1| {
-        with_parry(s2, p2, |g2, q2| {
+/// Whether two solids at the given world poses intersect or touch.
+pub fn intersects(s1: &Solid, p1: &Pose, s2: &Solid, p2: &Pose) -> bool {
+    intersects_frames(s1, &Frame::from_pose(p1), s2, &Frame::from_pose(p2))
+}
+
+fn general_intersects(s1: &Solid, f1: &Frame, s2: &Solid, f2: &Frame) -> bool {
+    with_parry(s1, f1, |g1, q1| {
+        with_parry(s2, f2, |g2, q2| {
             // Every solid is convex, which parry supports; if a future shape were not, treating
             // the pair as colliding keeps the planner safe rather than silently wrong.
             query::intersection_test(&q1, g1, &q2, g2)
@@ -130,30 +166,35 @@ fn general_intersects(s1: &Solid, p1: &Pose, s2: &Solid, p2: &Pose) -> bool {
     })
 }
 
-/// The distance between two solids (0 when they touch or overlap).
-pub fn distance(s1: &Solid, p1: &Pose, s2: &Solid, p2: &Pose) -> f64 {
+/// The distance between two solids in the given frames (0 when they touch or overlap).
+pub fn distance_frames(s1: &Solid, f1: &Frame, s2: &Solid, f2: &Frame) -> f64 {
     let from_sq = |d2: f64, r: f64| (d2.sqrt() - r).max(0.0);
-    match (s1, s2, round(s1, p1), round(s2, p2)) {
+    match (s1, s2, round(s1, f1), round(s2, f2)) {
         (_, _, Some(a), Some(b)) => {
             let (d2, r) = round_round(&a, &b);
             from_sq(d2, r)
         }
         (Solid::Cuboid { half }, _, None, Some(b)) => {
-            let (d2, r) = round_box(&b, p1, half);
+            let (d2, r) = round_box(&b, f1, half);
             from_sq(d2, r)
         }
         (_, Solid::Cuboid { half }, Some(a), None) => {
-            let (d2, r) = round_box(&a, p2, half);
+            let (d2, r) = round_box(&a, f2, half);
             from_sq(d2, r)
         }
-        _ => with_parry(s1, p1, |g1, q1| {
-            with_parry(s2, p2, |g2, q2| {
+        _ => with_parry(s1, f1, |g1, q1| {
+            with_parry(s2, f2, |g2, q2| {
                 query::distance(&q1, g1, &q2, g2)
                     .map(|d| d.distance)
                     .unwrap_or(0.0)
             })
         }),
     }
+}
+
+/// The distance between two solids at the given world poses (0 when they touch or overlap).
+pub fn distance(s1: &Solid, p1: &Pose, s2: &Solid, p2: &Pose) -> f64 {
+    distance_frames(s1, &Frame::from_pose(p1), s2, &Frame::from_pose(p2))
 }
 
 #[cfg(test)]
@@ -270,6 +311,50 @@ mod tests {
             Vector3::z() * std::f64::consts::FRAC_PI_2,
         );
         assert!(!intersects(&a, &Pose::identity(), &a, &away));
+    }
+
+    #[test]
+    fn box_test_agrees_with_parry() {
+        let mut rng = crate::rng::SeededRng::new(9);
+        let mut hits = 0;
+        for n in 0..20_000 {
+            let h1 = Vector3::new(
+                rng.range(0.05, 1.0),
+                rng.range(0.05, 1.0),
+                rng.range(0.05, 1.0),
+            );
+            let h2 = Vector3::new(
+                rng.range(0.05, 1.0),
+                rng.range(0.05, 1.0),
+                rng.range(0.05, 1.0),
+            );
+            let axis = |rng: &mut crate::rng::SeededRng| {
+                Vector3::new(rng.normal(), rng.normal(), rng.normal())
+            };
+            // Every third pair turns only about z (the planar case with parallel edges).
+            let rot = |rng: &mut crate::rng::SeededRng| {
+                if n % 3 == 0 {
+                    Vector3::z() * rng.range(-3.2, 3.2)
+                } else {
+                    axis(rng) * rng.range(0.0, 1.0)
+                }
+            };
+            let p1 = Pose::new(axis(&mut rng) * 0.3, rot(&mut rng));
+            let p2 = Pose::new(axis(&mut rng) * 0.8, rot(&mut rng));
+            let ours = boxes_intersect(&Frame::from_pose(&p1), &h1, &Frame::from_pose(&p2), &h2);
+            let pos12 = pose_to_parry(&(p1.inverse() * p2));
+            let theirs = query::details::intersection_test_cuboid_cuboid(
+                &pos12,
+                &Cuboid::new(parry3d_f64::math::Vector::new(h1.x, h1.y, h1.z)),
+                &Cuboid::new(parry3d_f64::math::Vector::new(h2.x, h2.y, h2.z)),
+            );
+            assert_eq!(ours, theirs, "pair {n}: {p1:?} {h1} / {p2:?} {h2}");
+            hits += usize::from(ours);
+        }
+        assert!(
+            hits > 2000 && hits < 18_000,
+            "both outcomes are exercised ({hits})"
+        );
     }
 
     #[test]

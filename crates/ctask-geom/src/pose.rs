@@ -19,3 +19,76 @@ pub fn pose_is_finite(p: &Pose) -> bool {
     p.translation.vector.iter().all(|v| v.is_finite())
         && p.rotation.coords.iter().all(|v| v.is_finite())
 }
+
+pub type Matrix3 = nalgebra::Matrix3<f64>;
+
+/// A rigid transform as a rotation matrix and a translation: the form the hot path uses
+/// (forward kinematics for collision checks, boxes, separating axes), because composing and
+/// bounding need the matrix anyway and a joint about a principal axis then costs a few
+/// multiplications.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    pub rot: Matrix3,
+    pub pos: Vector3,
+}
+
+impl Default for Frame {
+    fn default() -> Self {
+        Frame::identity()
+    }
+}
+
+impl Frame {
+    #[inline]
+    pub fn identity() -> Self {
+        Frame {
+            rot: Matrix3::identity(),
+            pos: Vector3::zeros(),
+        }
+    }
+
+    #[inline]
+    pub fn from_pose(p: &Pose) -> Self {
+        Frame {
+            rot: p.rotation.to_rotation_matrix().into_inner(),
+            pos: p.translation.vector,
+        }
+    }
+
+    pub fn to_pose(&self) -> Pose {
+        let r = nalgebra::Rotation3::from_matrix_unchecked(self.rot);
+        Pose::from_parts(
+            nalgebra::Translation3::from(self.pos),
+            nalgebra::UnitQuaternion::from_rotation_matrix(&r),
+        )
+    }
+
+    /// `self * other`.
+    #[inline]
+    pub fn mul(&self, other: &Frame) -> Frame {
+        Frame {
+            rot: self.rot * other.rot,
+            pos: self.pos + self.rot * other.pos,
+        }
+    }
+
+    /// `self * Translation(t)`.
+    #[inline]
+    pub fn translated(&self, t: &Vector3) -> Frame {
+        Frame {
+            rot: self.rot,
+            pos: self.pos + self.rot * t,
+        }
+    }
+
+    #[inline]
+    pub fn point(&self, p: &Point3) -> Point3 {
+        Point3::from(self.pos + self.rot * p.coords)
+    }
+
+    /// The point `p` (world coordinates) in this frame's coordinates.
+    #[inline]
+    pub fn inverse_point(&self, p: &Vector3) -> Vector3 {
+        self.rot.tr_mul(&(p - self.pos))
+    }
+}

@@ -249,6 +249,7 @@ pub struct Robot {
     tools: Vec<Tool>,
     hands: Vec<Hand>,
     groups: Vec<JointGroup>,
+    pub(crate) steps: Vec<crate::fk::FkStep>,
 }
 
 impl Robot {
@@ -707,8 +708,10 @@ impl RobotBuilder {
                 what: "the robot base".into(),
             });
         }
+        let steps = joints.iter().map(crate::fk::FkStep::new).collect();
         Ok(Robot {
             name: self.name.clone(),
+            steps,
             links,
             joints,
             root,

@@ -2,7 +2,7 @@
 //! ([`Solid`]): box, cylinder, sphere, capsule and convex mesh (the convex hull of points).
 
 use crate::convert::{point_to_parry, pose_to_parry};
-use crate::pose::{Point3, Pose, Vector3};
+use crate::pose::{Frame, Point3, Pose, Vector3};
 use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::shape::{ConvexPolyhedron, Cylinder};
 use std::fmt;
@@ -199,18 +199,17 @@ impl Solid {
     }
 
     /// The axis-aligned bounding box of the solid placed at `pose`, as `(min, max)`.
-    #[inline]
     pub fn aabb(&self, pose: &Pose) -> (Vector3, Vector3) {
-        let c = pose.translation.vector;
+        self.aabb_frame(&Frame::from_pose(pose))
+    }
+
+    /// [`Solid::aabb`] for a matrix frame (the collision hot path).
+    #[inline]
+    pub fn aabb_frame(&self, f: &Frame) -> (Vector3, Vector3) {
+        let c = f.pos;
         match self {
             Solid::Cuboid { half } => {
-                let r = pose.rotation.to_rotation_matrix();
-                let m = r.matrix();
-                let h = Vector3::new(
-                    m[(0, 0)].abs() * half.x + m[(0, 1)].abs() * half.y + m[(0, 2)].abs() * half.z,
-                    m[(1, 0)].abs() * half.x + m[(1, 1)].abs() * half.y + m[(1, 2)].abs() * half.z,
-                    m[(2, 0)].abs() * half.x + m[(2, 1)].abs() * half.y + m[(2, 2)].abs() * half.z,
-                );
+                let h = f.rot.abs() * half;
                 (c - h, c + h)
             }
             Solid::Ball { radius } => {
@@ -218,22 +217,22 @@ impl Solid {
                 (c - h, c + h)
             }
             Solid::Capsule { a, b, radius } => {
-                let wa = pose * a;
-                let wb = pose * b;
+                let wa = f.point(a);
+                let wb = f.point(b);
                 let h = Vector3::repeat(*radius);
                 (wa.coords.inf(&wb.coords) - h, wa.coords.sup(&wb.coords) + h)
             }
-            Solid::Cylinder { shape, fix } => {
-                // Axis u (unit), half height hh, radius r: per coordinate the extent is
+            Solid::Cylinder { shape, .. } => {
+                // Axis u (unit, our z), half height hh, radius r: per coordinate the extent is
                 // hh |u_k| + r sqrt(1 - u_k^2).
-                let u = (pose * fix).rotation * Vector3::y();
+                let u = f.rot.column(2).into_owned();
                 let h = u.map(|uk| {
                     shape.half_height * uk.abs() + shape.radius * (1.0 - uk * uk).max(0.0).sqrt()
                 });
                 (c - h, c + h)
             }
             Solid::Convex { shape } => {
-                let bb: Aabb = shape.aabb(&pose_to_parry(pose));
+                let bb: Aabb = shape.aabb(&pose_to_parry(&f.to_pose()));
                 (
                     Vector3::new(bb.mins.x, bb.mins.y, bb.mins.z),
                     Vector3::new(bb.maxs.x, bb.maxs.y, bb.maxs.z),
