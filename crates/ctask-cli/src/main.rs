@@ -1,6 +1,7 @@
 //! The `ctask` command-line tool.
 
 mod check;
+mod experiment;
 mod fmt;
 mod lsp;
 mod plan;
@@ -31,6 +32,8 @@ enum Command {
     Lsp(lsp::LspArgs),
     /// Normalise the indentation and blank lines of .ctask files.
     Fmt(fmt::FmtArgs),
+    /// Measurement runs (the motion benchmark suite).
+    Experiment(experiment::ExperimentArgs),
 }
 
 /// Output format of commands that report to tools as well as people.
@@ -66,5 +69,6 @@ fn main() -> ExitCode {
         Command::Plan(a) => plan::run(a),
         Command::Lsp(a) => lsp::run(a),
         Command::Fmt(a) => fmt::run(a),
+        Command::Experiment(a) => experiment::run(a),
     }
 }

@@ -1,0 +1,181 @@
+//! A state space together with its validity checker, the motion validator, and the counters
+//! every planner reports. The motion rule is the benchmark suite's: an edge `s1 → s2` is split
+//! into `n = space.segments(s1, s2)` segments and the states `s(j/n)`, `j = 1..n`, are checked
+//! (`s1` is already known valid), `s2` first and then the interior in bisection order, as
+//! OMPL's `DiscreteMotionValidator` does, so that a blocked edge is usually refuted early.
+
+use crate::space::StateSpace;
+use crate::validity::ValidityChecker;
+use std::collections::VecDeque;
+use std::time::Duration;
+
+/// What a solve (or a simplification) cost.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Stats {
+    /// Calls of the validity checker.
+    pub validity_checks: u64,
+    /// Edges given to the motion validator.
+    pub motion_checks: u64,
+    /// States added to trees or roadmaps.
+    pub nodes: u64,
+    pub iterations: u64,
+    /// Time on the termination's clock.
+    pub time: Duration,
+}
+
+pub struct SpaceInfo<'a, S: StateSpace> {
+    pub space: &'a S,
+    checker: &'a mut dyn ValidityChecker,
+    pub stats: Stats,
+    scratch: Vec<f64>,
+    queue: VecDeque<(usize, usize)>,
+}
+
+impl<S: StateSpace + std::fmt::Debug> std::fmt::Debug for SpaceInfo<'_, S> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SpaceInfo")
+            .field("space", self.space)
+            .field("stats", &self.stats)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<'a, S: StateSpace> SpaceInfo<'a, S> {
+    pub fn new(space: &'a S, checker: &'a mut dyn ValidityChecker) -> Self {
+        SpaceInfo {
+            space,
+            checker,
+            stats: Stats::default(),
+            scratch: vec![0.0; space.dim()],
+            queue: VecDeque::with_capacity(64),
+        }
+    }
+
+    /// Counts and runs the validity checker.
+    #[inline]
+    pub fn is_valid(&mut self, s: &[f64]) -> bool {
+        self.stats.validity_checks += 1;
+        self.checker.is_valid(s)
+    }
+
+    /// Whether the edge `a → b` is valid; `a` must be valid already.
+    #[inline]
+    pub fn check_motion(&mut self, a: &[f64], b: &[f64]) -> bool {
+        self.stats.motion_checks += 1;
+        if !self.is_valid(b) {
+            return false;
+        }
+        self.check_interior(a, b)
+    }
+
+    /// Like [`SpaceInfo::check_motion`] for an edge whose end `b` is known to be valid (an
+    /// existing tree node): only the interior is checked.
+    #[inline]
+    pub fn check_motion_to_valid(&mut self, a: &[f64], b: &[f64]) -> bool {
+        self.stats.motion_checks += 1;
+        self.check_interior(a, b)
+    }
+
+    fn check_interior(&mut self, a: &[f64], b: &[f64]) -> bool {
+        let n = self.space.segments(a, b);
+        if n < 2 {
+            return true;
+        }
+        let mut scratch = std::mem::take(&mut self.scratch);
+        self.queue.clear();
+        self.queue.push_back((1, n - 1));
+        let mut ok = true;
+        while let Some((lo, hi)) = self.queue.pop_front() {
+            let mid = (lo + hi) / 2;
+            self.space
+                .interpolate(a, b, mid as f64 / n as f64, &mut scratch);
+            if !self.is_valid(&scratch) {
+                ok = false;
+                break;
+            }
+            if lo < mid {
+                self.queue.push_back((lo, mid - 1));
+            }
+            if hi > mid {
+                self.queue.push_back((mid + 1, hi));
+            }
+        }
+        self.scratch = scratch;
+        ok
+    }
+
+    /// Walks the edge `a → b` from `a` in order and returns the fraction of the last valid
+    /// checked state (1.0 when the whole edge is valid). For planners that keep the valid
+    /// prefix of a blocked edge.
+    pub fn check_motion_prefix(&mut self, a: &[f64], b: &[f64]) -> f64 {
+        self.stats.motion_checks += 1;
+        let n = self.space.segments(a, b);
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let mut last = 0.0;
+        for j in 1..=n {
+            let t = j as f64 / n as f64;
+            let valid = if j == n {
+                self.is_valid(b)
+            } else {
+                self.space.interpolate(a, b, t, &mut scratch);
+                self.is_valid(&scratch)
+            };
+            if !valid {
+                break;
+            }
+            last = t;
+        }
+        self.scratch = scratch;
+        last
+    }
+
+    /// Re-checks a whole path: every state and every edge (the benchmark's
+    /// `final_path_valid`).
+    pub fn path_valid(&mut self, path: &[Vec<f64>]) -> bool {
+        if path.is_empty() || !path.iter().all(|s| self.space.satisfies_bounds(s)) {
+            return false;
+        }
+        if !self.is_valid(&path[0]) {
+            return false;
+        }
+        path.windows(2).all(|w| self.check_motion(&w[0], &w[1]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::joint_space::JointSpace;
+    use crate::validity::FnChecker;
+
+    #[test]
+    fn bisection_order_and_counts() {
+        let space = JointSpace::new(&[[0.0, 10.0]], 1.0).expect("valid");
+        let mut seen = Vec::new();
+        let mut c = FnChecker(|s: &[f64]| {
+            seen.push(s[0]);
+            true
+        });
+        let mut si = SpaceInfo::new(&space, &mut c);
+        assert!(si.check_motion(&[0.0], &[8.0]));
+        assert_eq!(si.stats.validity_checks, 8);
+        assert_eq!(si.stats.motion_checks, 1);
+        drop(si);
+        // End first, then 4, then 2 and 6, then 1, 3, 5, 7 (OMPL's queue order).
+        assert_eq!(seen, vec![8.0, 4.0, 2.0, 6.0, 1.0, 3.0, 5.0, 7.0]);
+    }
+
+    #[test]
+    fn blocked_edges_and_prefixes() {
+        let space = JointSpace::new(&[[0.0, 10.0]], 1.0).expect("valid");
+        let mut c = FnChecker(|s: &[f64]| s[0] < 5.5);
+        let mut si = SpaceInfo::new(&space, &mut c);
+        assert!(!si.check_motion(&[0.0], &[8.0]));
+        assert!(si.check_motion(&[0.0], &[5.0]));
+        assert!(!si.check_motion_to_valid(&[0.0], &[8.0]));
+        assert_eq!(si.check_motion_prefix(&[0.0], &[8.0]), 5.0 / 8.0);
+        assert!(si.path_valid(&[vec![0.0], vec![3.0], vec![5.0]]));
+        assert!(!si.path_valid(&[vec![0.0], vec![6.0]]));
+        assert!(!si.path_valid(&[vec![f64::NAN]]));
+    }
+}
