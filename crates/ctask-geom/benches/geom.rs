@@ -210,3 +210,20 @@ fn collision_check(bencher: divan::Bencher, which: &str) {
         model.config_in_collision(&robot, divan::black_box(&qs[k]), &mut ws)
     });
 }
+
+/// Calibration: the eight `sin_cos` calls a planar-arm FK needs, alone.
+#[divan::bench]
+fn sincos_x8(bencher: divan::Bencher) {
+    let mut rng = SeededRng::new(2);
+    let qs: Vec<f64> = (0..64).map(|_| rng.range(-3.2, 3.2)).collect();
+    let mut k = 0;
+    bencher.bench_local(|| {
+        k = (k + 8) % 56;
+        let mut acc = 0.0;
+        for q in &qs[k..k + 8] {
+            let (s, c) = divan::black_box(*q).sin_cos();
+            acc += s * c;
+        }
+        acc
+    });
+}

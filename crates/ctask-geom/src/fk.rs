@@ -87,19 +87,22 @@ impl FkStep {
 }
 
 /// `f.rot = f.rot * R_axis(angle)`: rotating about coordinate axis `axis` mixes the other two
-/// columns.
+/// columns (written out on the column-major storage so it compiles to a few vector
+/// multiply-adds).
 #[inline]
 fn rotate_columns(f: &mut Frame, axis: usize, angle: f64) {
     let (s, c) = angle.sin_cos();
     let (a, b) = match axis {
-        0 => (1, 2),
-        1 => (2, 0),
-        _ => (0, 1),
+        0 => (3, 6),
+        1 => (6, 0),
+        _ => (0, 3),
     };
-    let ca = f.rot.column(a).into_owned();
-    let cb = f.rot.column(b).into_owned();
-    f.rot.set_column(a, &(ca * c + cb * s));
-    f.rot.set_column(b, &(cb * c - ca * s));
+    let m = f.rot.as_mut_slice();
+    for r in 0..3 {
+        let (x, y) = (m[a + r], m[b + r]);
+        m[a + r] = x * c + y * s;
+        m[b + r] = y * c - x * s;
+    }
 }
 
 /// Forward kinematics in matrix frames, the form collision checking uses. Same contract as
