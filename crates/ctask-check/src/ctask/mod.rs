@@ -522,6 +522,11 @@ impl<'a> Checker<'a> {
         self.predicate_cycles(&items);
         self.action_cycles();
         for (f, i) in &items {
+            // Once the diagnostic list is full, further tasks could only add diagnostics
+            // nobody sees, and the model is not used when there are errors.
+            if self.diags.is_full() {
+                break;
+            }
             if let ast::ItemKind::Task(t) = &i.kind {
                 self.task(*f, t, i.span);
             }
