@@ -130,7 +130,9 @@ fn a_five_megabyte_line_ends_in_diagnostics() {
     run(long_name.as_bytes());
     let long_item = format!("action a = sequence {{ {} }}", "b() ".repeat((5 << 20) / 4));
     assert_eq!(codes(&run(long_item.as_bytes())), ["C0008"]);
-    let items = "task t in w = a() ".repeat((5 << 20) / 18);
+    // A line of many small items costs what as many lines would; 1 MB of them keeps the
+    // suite quick in debug builds (the 5 MB case is measured in docs/benchmarks.md).
+    let items = "task t in w = a() ".repeat((1 << 20) / 18);
     assert!(codes(&run(items.as_bytes())).contains(&"C0004"));
     let long_string = format!("import \"{}\"", "x".repeat(5 << 20));
     assert_eq!(codes(&run(long_string.as_bytes())), ["C0008"]);

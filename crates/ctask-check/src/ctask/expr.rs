@@ -1420,9 +1420,7 @@ impl Checker<'_> {
                     self.push(
                         Diagnostic::error(
                             codes::WRONG_WORLD,
-                            format!(
-                                "a gate world has no robot or entities, but this task uses them"
-                            ),
+                            "a gate world has no robot or entities, but this task uses them",
                             *s,
                         )
                         .with_label(t.world.span, "the task's world"),

@@ -25,10 +25,9 @@ pub const MAX_ITEM_BYTES: usize = 1 << 20;
 /// The kinds of `.ctask` tokens. Whitespace and comments are skipped.
 #[derive(Logos, Clone, Copy, PartialEq, Eq, Hash, Debug)]
 #[logos(skip r"[ \t\r\n\x0B\x0C\u{feff}]+")]
-#[logos(skip(r"//[^\n]*", allow_greedy = true))]
-// A `;` comment only means something inside embedded PDDL, but skipping it everywhere keeps
-// the brace count of a goal such as `(and (on a b) ; {` right.
-#[logos(skip(r";[^\n]*", allow_greedy = true))]
+// Line comments: `//`, and `;`, which only means something inside embedded PDDL but, skipped
+// everywhere, keeps the brace count of a goal such as `(and (on a b) ; {` right.
+#[logos(skip(r"(//|;)[^\n]*", allow_greedy = true))]
 pub enum TokenKind {
     #[token("/*", block_comment)]
     BlockComment,
@@ -155,20 +154,18 @@ impl<'a> Lexer<'a> {
         if let Some(t) = self.pending.take() {
             return Some(t);
         }
-        loop {
-            let item = self.inner.next()?;
-            let r = self.inner.span();
-            let kind = item.unwrap_or(TokenKind::Unknown);
-            let tok = Token {
-                kind,
-                span: self.span(r.clone()),
-            };
-            if self.prev_was_pddl_word && kind == TokenKind::LBrace {
-                self.pending = Some(self.pddl());
-            }
-            self.prev_was_pddl_word = kind == TokenKind::Ident && &self.text[r] == "pddl";
-            return Some(tok);
+        let item = self.inner.next()?;
+        let r = self.inner.span();
+        let kind = item.unwrap_or(TokenKind::Unknown);
+        let tok = Token {
+            kind,
+            span: self.span(r.clone()),
+        };
+        if self.prev_was_pddl_word && kind == TokenKind::LBrace {
+            self.pending = Some(self.pddl());
         }
+        self.prev_was_pddl_word = kind == TokenKind::Ident && &self.text[r] == "pddl";
+        Some(tok)
     }
 
     /// After `pddl {`: consumes the PDDL text up to (not including) its `}` and returns it
