@@ -23,6 +23,8 @@ pub(crate) struct Ctx {
     pub needs: Vec<(Need, Span)>,
     pub plans: Vec<PlanId>,
     pub traverses: Vec<Span>,
+    /// The `predicate` definitions the body's conditions use.
+    pub preds: Vec<PredicateId>,
 }
 
 impl Ctx {
@@ -35,6 +37,7 @@ impl Ctx {
             needs: Vec::new(),
             plans: Vec::new(),
             traverses: Vec::new(),
+            preds: Vec::new(),
         }
     }
 }
@@ -47,6 +50,7 @@ impl Checker<'_> {
         self.needs[ai] = ctx.needs;
         self.plans_in[ai] = ctx.plans;
         self.traverses[ai] = ctx.traverses;
+        self.preds_in[ai] = ctx.preds;
     }
 
     fn type_error_code(ctx: &Ctx) -> &'static str {
@@ -1156,10 +1160,13 @@ impl Checker<'_> {
         };
         let args = self.args(&p.args, &params, p.args_span, &name.text, ctx);
         match def.kind {
-            DefKind::Predicate => Cond::User {
-                pred: PredicateId::from_idx(def.index),
-                args,
-            },
+            DefKind::Predicate => {
+                ctx.preds.push(PredicateId::from_idx(def.index));
+                Cond::User {
+                    pred: PredicateId::from_idx(def.index),
+                    args,
+                }
+            }
             DefKind::Fact => Cond::Fact {
                 fact: FactId::from_idx(def.index),
                 args,
@@ -1354,6 +1361,7 @@ impl Checker<'_> {
         // many tasks over deep call graphs stay linear.
         let mut needs: Vec<(Need, Span)> = ctx.needs.clone();
         let mut traverses: Vec<Span> = ctx.traverses.clone();
+        let mut preds: Vec<PredicateId> = ctx.preds.clone();
         let mut seen = self.world_actions.remove(&wdef.index).unwrap_or_default();
         let mut stack: Vec<usize> = ctx.calls.iter().map(|(a, _)| a.idx()).collect();
         let mut domains_done = HashSet::new();
@@ -1365,6 +1373,7 @@ impl Checker<'_> {
                 }
                 needs.extend(self.needs[a].iter().cloned());
                 traverses.extend(self.traverses[a].iter().copied());
+                preds.extend(self.preds_in[a].iter().copied());
                 stack.extend(self.calls[a].iter().map(|(x, _)| x.idx()));
             }
             // Plans: every one the task can reach, through actions that reach any.
@@ -1401,6 +1410,19 @@ impl Checker<'_> {
             }
         }
         self.world_actions.insert(wdef.index, seen);
+        // Named conditions reach into the world too, and may use each other.
+        let mut pseen = HashSet::new();
+        while let Some(p) = preds.pop() {
+            if !pseen.insert(p) || !self.world_preds.insert((wdef.index, p.idx())) {
+                continue;
+            }
+            if let Some(n) = self.pred_needs.get(p.idx()) {
+                needs.extend(n.iter().cloned());
+            }
+            let mut inner = Vec::new();
+            collect_user_preds(&self.model.predicates[p.idx()].body, &mut inner);
+            preds.extend(inner.into_iter().map(PredicateId::from_idx));
+        }
         plans.sort();
         plans.dedup();
         let mut instances = Vec::new();

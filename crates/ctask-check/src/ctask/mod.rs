@@ -220,6 +220,9 @@ pub(crate) struct Checker<'a> {
     /// Calls from each action body (and each binding, under `None`) and their spans.
     pub calls: Vec<Vec<(ActionId, Span)>>,
     pub needs: Vec<Vec<(Need, Span)>>,
+    /// The world requirements of each `predicate` body, and the predicates each action uses.
+    pub pred_needs: Vec<Vec<(Need, Span)>>,
+    pub preds_in: Vec<Vec<PredicateId>>,
     pub plans_in: Vec<Vec<PlanId>>,
     /// Where `traverse` appears in each action.
     pub traverses: Vec<Vec<Span>>,
@@ -236,6 +239,8 @@ pub(crate) struct Checker<'a> {
     pub reported: HashSet<(&'static str, Span)>,
     /// Per world: the actions whose world requirements were already checked there.
     pub world_actions: HashMap<usize, HashSet<usize>>,
+    /// (world, predicate) pairs whose requirements were already checked.
+    pub world_preds: HashSet<(usize, usize)>,
     /// (world, domain) pairs whose binding's requirements were already checked.
     pub world_domains: HashSet<(usize, usize)>,
     pub reaches_plans: Option<Vec<bool>>,
@@ -258,6 +263,8 @@ impl<'a> Checker<'a> {
             hands: BTreeMap::new(),
             calls: Vec::new(),
             needs: Vec::new(),
+            pred_needs: Vec::new(),
+            preds_in: Vec::new(),
             plans_in: Vec::new(),
             traverses: Vec::new(),
             root: None,
@@ -268,6 +275,7 @@ impl<'a> Checker<'a> {
             reported: HashSet::new(),
             world_actions: HashMap::new(),
             world_domains: HashSet::new(),
+            world_preds: HashSet::new(),
             reaches_plans: None,
         }
     }
@@ -485,6 +493,7 @@ impl<'a> Checker<'a> {
                     });
                     self.calls.push(Vec::new());
                     self.needs.push(Vec::new());
+                    self.preds_in.push(Vec::new());
                     self.plans_in.push(Vec::new());
                     self.traverses.push(Vec::new());
                 }
@@ -497,8 +506,10 @@ impl<'a> Checker<'a> {
             match &i.kind {
                 ast::ItemKind::Predicate(d) => {
                     let params = self.model.predicates[pi].params.clone();
-                    let body = self.cond(&d.body, &params, None);
+                    let mut ctx = expr::Ctx::new(params.clone());
+                    let body = self.cond(&d.body, &params, Some(&mut ctx));
                     self.model.predicates[pi].body = body;
+                    self.pred_needs.push(ctx.needs);
                     pi += 1;
                 }
                 ast::ItemKind::Action(d) => {
