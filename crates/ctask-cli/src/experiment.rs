@@ -53,6 +53,10 @@ struct MotionArgs {
     /// CPU-time limit per solve in seconds; default the suite's `time_limit_s`.
     #[arg(long, value_name = "S")]
     time_limit: Option<f64>,
+    /// Multiplies the suite's planner_range (RRT-Connect, RRT): a tuning knob; the default 1
+    /// uses the suite's value, as the OMPL runner does.
+    #[arg(long, default_value_t = 1.0, value_name = "F")]
+    range_scale: f64,
     /// Write the rows here instead of standard output.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
@@ -108,6 +112,12 @@ fn motion(a: MotionArgs) -> ExitCode {
         };
         return check_states(p, path);
     }
+    if !(a.range_scale.is_finite() && a.range_scale > 0.0) {
+        return fail(format!(
+            "--range-scale must be positive, got {}",
+            a.range_scale
+        ));
+    }
     if let Some(t) = a.time_limit {
         if !(t.is_finite() && t > 0.0) {
             return fail(format!(
@@ -141,6 +151,7 @@ fn motion(a: MotionArgs) -> ExitCode {
                 planner_name,
                 seed,
                 a.time_limit.unwrap_or(p.time_limit_s),
+                a.range_scale,
             );
             if row.solved {
                 solved += 1;
@@ -236,16 +247,24 @@ fn xy_length(space: &AnySpace, path: &[Vec<f64>]) -> f64 {
     }
 }
 
-fn run_one(p: &SuiteProblem, kind: PlannerKind, name: &'static str, seed: u64, limit: f64) -> Row {
+fn run_one(
+    p: &SuiteProblem,
+    kind: PlannerKind,
+    name: &'static str,
+    seed: u64,
+    limit: f64,
+    range_scale: f64,
+) -> Row {
+    let range = p.range * range_scale;
     let mut checker = p.checker();
     let mut si = SpaceInfo::new(&p.space, &mut checker);
     let mut rng = SeededRng::new(seed);
     let mut planner: Box<dyn Planner<AnySpace>> = match kind {
-        PlannerKind::RrtConnect => Box::new(RrtConnect::new(RrtConnectConfig {
-            range: Some(p.range),
-        })),
+        PlannerKind::RrtConnect => {
+            Box::new(RrtConnect::new(RrtConnectConfig { range: Some(range) }))
+        }
         PlannerKind::Rrt => Box::new(Rrt::new(RrtConfig {
-            range: Some(p.range),
+            range: Some(range),
             ..RrtConfig::default()
         })),
         PlannerKind::Prm => Box::new(Prm::new(PrmConfig::default())),

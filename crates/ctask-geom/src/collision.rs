@@ -5,7 +5,7 @@
 //! forward kinematics and a [`CollisionWorkspace`] of preallocated buffers, so a check
 //! allocates nothing. All shapes are closed sets: touching counts as collision.
 
-use crate::fk::forward_frame_step;
+use crate::fk::{step_frame, step_links};
 use crate::narrow;
 use crate::pose::{Frame, Pose, Vector3, pose_is_finite};
 use crate::robot::{LinkId, Robot};
@@ -97,7 +97,7 @@ impl RobotGeom {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn place(&self, link: &Frame) -> Frame {
         if self.translation_only {
             link.translated(&self.origin.pos)
@@ -343,8 +343,17 @@ impl CollisionModel {
     /// Places robot geometry `i` from its link's frame and computes its box.
     #[inline]
     fn place_one(&self, i: usize, ws: &mut CollisionWorkspace) {
+        let link = ws.link_frames[self.geoms[i].link.idx()];
+        self.place_from(i, &link, ws);
+    }
+
+    /// [`CollisionModel::place_one`] with the link frame given by value: the hot path passes
+    /// the frame forward kinematics just computed, which avoids reloading it from memory
+    /// right after it was stored (a store-forwarding stall on every check).
+    #[inline(always)]
+    fn place_from(&self, i: usize, link: &Frame, ws: &mut CollisionWorkspace) {
         let g = &self.geoms[i];
-        let f = g.place(&ws.link_frames[g.link.idx()]);
+        let f = g.place(link);
         let (lo, hi) = g.solid.aabb_frame(&f);
         ws.geom_frames[i] = f;
         ws.geom_boxes[i] = pack(lo, hi);
@@ -361,7 +370,7 @@ impl CollisionModel {
     }
 
     /// The first world obstacle that robot geometry `i` (already placed) touches.
-    #[inline]
+    #[inline(always)]
     fn world_hit(&self, i: usize, ws: &CollisionWorkspace) -> Option<usize> {
         let bb = &ws.geom_boxes[i];
         let g = &self.geoms[i];
@@ -444,15 +453,35 @@ impl CollisionModel {
         ws: &mut CollisionWorkspace,
     ) -> bool {
         self.fit(ws);
-        for step in std::iter::once(None).chain((0..robot.joints().len()).map(Some)) {
-            let link = forward_frame_step(robot, q, step, &mut ws.link_frames);
-            let (a, b) = self.link_geoms[link];
+        let root = robot.root().idx();
+        let mut prev = Frame::from_pose(&robot.base_pose);
+        let mut prev_link = root;
+        ws.link_frames[root] = prev;
+        for i in self.link_geoms[root].0 as usize..self.link_geoms[root].1 as usize {
+            self.place_from(i, &prev, ws);
+            if self.world_hit(i, ws).is_some() {
+                return true;
+            }
+        }
+        for step in 0..robot.joints().len() {
+            let (parent, child) = step_links(robot, step);
+            // In a chain the parent is the link just computed: use it from registers.
+            let pf = if parent == prev_link {
+                prev
+            } else {
+                ws.link_frames[parent]
+            };
+            let f = step_frame(robot, step, &pf, q);
+            ws.link_frames[child] = f;
+            let (a, b) = self.link_geoms[child];
             for i in a as usize..b as usize {
-                self.place_one(i, ws);
+                self.place_from(i, &f, ws);
                 if self.world_hit(i, ws).is_some() {
                     return true;
                 }
             }
+            prev = f;
+            prev_link = child;
         }
         for i in self.n_link_geoms..self.geoms.len() {
             self.place_one(i, ws);

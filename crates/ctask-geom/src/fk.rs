@@ -62,46 +62,53 @@ impl FkStep {
         }
     }
 
-    /// The child's frame from the parent's.
-    #[inline]
+    /// The child's frame from the parent's. Built from column values rather than updated in
+    /// place: narrow scalar stores followed by wide loads of the same frame stall the store
+    /// buffer, and this runs once per joint per validity check.
+    #[inline(always)]
     fn apply(&self, parent: &Frame, q: &[f64]) -> Frame {
-        let mut f = if self.origin_translation_only {
+        let f = if self.origin_translation_only {
             parent.translated(&self.origin.pos)
         } else {
             parent.mul(&self.origin)
         };
         match &self.motion {
-            Motion::None => {}
-            Motion::Principal { axis, sign } => rotate_columns(&mut f, *axis, sign * q[self.var]),
-            Motion::General(axis) => {
-                f.rot *= nalgebra::Rotation3::from_axis_angle(axis, q[self.var]).into_inner();
-            }
-            Motion::Slide(axis) => f.pos += f.rot * (axis * q[self.var]),
+            Motion::None => f,
+            Motion::Principal { axis, sign } => rotated(&f, *axis, sign * q[self.var]),
+            Motion::General(axis) => Frame {
+                rot: f.rot * nalgebra::Rotation3::from_axis_angle(axis, q[self.var]).into_inner(),
+                pos: f.pos,
+            },
+            Motion::Slide(axis) => Frame {
+                rot: f.rot,
+                pos: f.pos + f.rot * (axis * q[self.var]),
+            },
             Motion::Planar => {
-                f.pos += f.rot * Vector3::new(q[self.var], q[self.var + 1], 0.0);
-                rotate_columns(&mut f, 2, q[self.var + 2]);
+                let moved = Frame {
+                    rot: f.rot,
+                    pos: f.pos + f.rot * Vector3::new(q[self.var], q[self.var + 1], 0.0),
+                };
+                rotated(&moved, 2, q[self.var + 2])
             }
         }
-        f
     }
 }
 
-/// `f.rot = f.rot * R_axis(angle)`: rotating about coordinate axis `axis` mixes the other two
-/// columns (written out on the column-major storage so it compiles to a few vector
-/// multiply-adds).
-#[inline]
-fn rotate_columns(f: &mut Frame, axis: usize, angle: f64) {
+/// `f * R_axis(angle)`: rotating about coordinate axis `axis` mixes the other two columns.
+#[inline(always)]
+fn rotated(f: &Frame, axis: usize, angle: f64) -> Frame {
     let (s, c) = angle.sin_cos();
-    let (a, b) = match axis {
-        0 => (3, 6),
-        1 => (6, 0),
-        _ => (0, 3),
+    let c0 = f.rot.column(0).into_owned();
+    let c1 = f.rot.column(1).into_owned();
+    let c2 = f.rot.column(2).into_owned();
+    let cols = match axis {
+        0 => [c0, c1 * c + c2 * s, c2 * c - c1 * s],
+        1 => [c0 * c - c2 * s, c1, c2 * c + c0 * s],
+        _ => [c0 * c + c1 * s, c1 * c - c0 * s, c2],
     };
-    let m = f.rot.as_mut_slice();
-    for r in 0..3 {
-        let (x, y) = (m[a + r], m[b + r]);
-        m[a + r] = x * c + y * s;
-        m[b + r] = y * c - x * s;
+    Frame {
+        rot: crate::pose::Matrix3::from_columns(&cols),
+        pos: f.pos,
     }
 }
 
@@ -117,28 +124,18 @@ pub fn forward_frames(robot: &Robot, q: &[f64], out: &mut [Frame]) {
     }
 }
 
-/// One joint of [`forward_frames`] at a time, for callers that test each link as soon as its
-/// frame is known: writes the root frame for `step == None`, else the child of joint `step`,
-/// and returns the link written.
+/// The parent and child link of joint `step` (in topological order).
 #[inline]
-pub(crate) fn forward_frame_step(
-    robot: &Robot,
-    q: &[f64],
-    step: Option<usize>,
-    out: &mut [Frame],
-) -> usize {
-    match step {
-        None => {
-            let r = robot.root().idx();
-            out[r] = Frame::from_pose(&robot.base_pose);
-            r
-        }
-        Some(i) => {
-            let st = &robot.steps[i];
-            out[st.child] = st.apply(&out[st.parent], q);
-            st.child
-        }
-    }
+pub(crate) fn step_links(robot: &Robot, step: usize) -> (usize, usize) {
+    let st = &robot.steps[step];
+    (st.parent, st.child)
+}
+
+/// The child frame of joint `step` given its parent's frame, for callers that test each link
+/// as soon as its frame is known and keep the previous frame in registers.
+#[inline(always)]
+pub(crate) fn step_frame(robot: &Robot, step: usize, parent: &Frame, q: &[f64]) -> Frame {
+    robot.steps[step].apply(parent, q)
 }
 
 /// The motion a joint applies for its variables `q` (as many as the joint has).

@@ -204,7 +204,7 @@ impl Solid {
     }
 
     /// [`Solid::aabb`] for a matrix frame (the collision hot path).
-    #[inline]
+    #[inline(always)]
     pub fn aabb_frame(&self, f: &Frame) -> (Vector3, Vector3) {
         let c = f.pos;
         match self {
