@@ -20,22 +20,13 @@ pub trait Constraint {
     fn tolerance(&self) -> f64;
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct CBiRrtConfig {
     /// Length of one constrained step; `None` means 1/50 of the space's maximum extent.
     pub step: Option<f64>,
     /// Longest extension towards a random sample (the connect phase is unlimited); `None`
     /// means 0.2 × the maximum extent.
     pub range: Option<f64>,
-}
-
-impl Default for CBiRrtConfig {
-    fn default() -> Self {
-        CBiRrtConfig {
-            step: None,
-            range: None,
-        }
-    }
 }
 
 pub struct CBiRrt<'c> {

@@ -79,23 +79,17 @@ impl Stopper<'_> {
             return true;
         }
         self.polls += 1;
-        if self.term.max_iterations.is_some_and(|m| self.polls > m) {
-            self.stopped = true;
-        } else if self
+        let out_of_iterations = self.term.max_iterations.is_some_and(|m| self.polls > m);
+        let cancelled = self
             .term
             .cancel
             .as_ref()
-            .is_some_and(|c| c.load(Ordering::Relaxed))
-        {
-            self.stopped = true;
-        } else if self.polls % 16 == 1 {
-            if let Some(limit) = self.term.time_limit {
-                let now = self.term.clock.now(self.origin);
-                if now.saturating_sub(self.start) >= limit {
-                    self.stopped = true;
-                }
-            }
-        }
+            .is_some_and(|c| c.load(Ordering::Relaxed));
+        let out_of_time = self.polls % 16 == 1
+            && self.term.time_limit.is_some_and(|limit| {
+                self.term.clock.now(self.origin).saturating_sub(self.start) >= limit
+            });
+        self.stopped = out_of_iterations || cancelled || out_of_time;
         self.stopped
     }
 

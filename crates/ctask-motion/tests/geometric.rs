@@ -160,7 +160,6 @@ fn cbirrt_keeps_the_tool_in_a_tsr() {
     );
     assert_eq!(sol.status, Status::Solved);
     assert!(si.path_valid(&sol.path));
-    drop(planner);
     for q in &sol.path {
         assert!(
             constraint.distance(q) <= 1e-4,
