@@ -94,10 +94,54 @@ impl FkStep {
     }
 }
 
+/// `(sin x, cos x)` without a libm call: every joint of every validity check needs one, and
+/// libm's `sincos` was a fifth of a planar-arm check. The angle is reduced by multiples of
+/// pi/2 with pi/2 split into three parts of at most 33 significant bits (so each product with
+/// the quotient is exact for |x| < 1e5), then the Taylor series of sin and cos on
+/// [-pi/4, pi/4] through x^17 and x^18, whose truncation error is below 1e-19. The result is
+/// within a few ulps of libm; other inputs (huge, infinite, NaN) go to libm.
+#[inline(always)]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    const P1: f64 = 1.5707963267341256;
+    const P2: f64 = 6.077100506303966e-11;
+    const P3: f64 = 2.0222662487959506e-21;
+    // Adding and subtracting 1.5 * 2^52 rounds to the nearest integer with plain adds (no
+    // rounding instruction is guaranteed on baseline x86-64).
+    const ROUND: f64 = 6755399441055744.0;
+    if !(x.abs() <= 1.0e5) {
+        return x.sin_cos();
+    }
+    let k = (x * std::f64::consts::FRAC_2_PI + ROUND) - ROUND;
+    let r = ((x - k * P1) - k * P2) - k * P3;
+    let r2 = r * r;
+    let sp = -1.0 / 6.0
+        + r2 * (1.0 / 120.0
+            + r2 * (-1.0 / 5040.0
+                + r2 * (1.0 / 362880.0
+                    + r2 * (-1.0 / 39916800.0
+                        + r2 * (1.0 / 6227020800.0
+                            + r2 * (-1.0 / 1307674368000.0 + r2 * (1.0 / 355687428096000.0)))))));
+    let cp = 1.0 / 24.0
+        + r2 * (-1.0 / 720.0
+            + r2 * (1.0 / 40320.0
+                + r2 * (-1.0 / 3628800.0
+                    + r2 * (1.0 / 479001600.0
+                        + r2 * (-1.0 / 87178291200.0
+                            + r2 * (1.0 / 20922789888000.0 + r2 * (-1.0 / 6402373705728000.0)))))));
+    let s = r + r * r2 * sp;
+    let c = 1.0 - 0.5 * r2 + r2 * r2 * cp;
+    match (k as i64) & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
 /// `f * R_axis(angle)`: rotating about coordinate axis `axis` mixes the other two columns.
 #[inline(always)]
 fn rotated(f: &Frame, axis: usize, angle: f64) -> Frame {
-    let (s, c) = angle.sin_cos();
+    let (s, c) = sin_cos(angle);
     let c0 = f.rot.column(0).into_owned();
     let c1 = f.rot.column(1).into_owned();
     let c2 = f.rot.column(2).into_owned();
@@ -352,6 +396,29 @@ mod tests {
                 assert!((pf.rot - f.rot).norm() < 1e-12 && (pf.pos - f.pos).norm() < 1e-12);
             }
         }
+    }
+
+    #[test]
+    fn sin_cos_matches_libm() {
+        let mut rng = crate::rng::SeededRng::new(12);
+        let mut worst: f64 = 0.0;
+        for i in 0..200_000 {
+            let x = if i % 2 == 0 {
+                rng.range(-7.0, 7.0)
+            } else {
+                rng.range(-1e4, 1e4)
+            };
+            let (s, c) = sin_cos(x);
+            let (ls, lc) = x.sin_cos();
+            worst = worst.max((s - ls).abs()).max((c - lc).abs());
+        }
+        assert!(worst < 1e-15, "worst difference {worst:e}");
+        // Exact quadrant points and the libm fallbacks.
+        assert_eq!(sin_cos(0.0), (0.0, 1.0));
+        assert!((sin_cos(std::f64::consts::FRAC_PI_2).0 - 1.0).abs() < 1e-16);
+        assert!(sin_cos(f64::NAN).0.is_nan());
+        let (s, c) = sin_cos(1e9);
+        assert_eq!((s, c), 1e9f64.sin_cos());
     }
 
     #[test]
