@@ -7,28 +7,7 @@ use crate::shapes::{Shape, ShapeError, Solid};
 use nalgebra::Unit;
 use std::fmt;
 
-macro_rules! index_type {
-    ($(#[$doc:meta])* $name:ident) => {
-        $(#[$doc])*
-        #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
-        pub struct $name(pub u32);
-
-        impl $name {
-            /// The index as a `usize`, for indexing the owning vector.
-            #[inline]
-            pub fn idx(self) -> usize {
-                self.0 as usize
-            }
-
-            /// Wraps a vector position; models beyond `u32::MAX` entries are not supported.
-            #[inline]
-            pub fn from_idx(i: usize) -> Self {
-                Self(u32::try_from(i).expect("index fits in u32: model sizes are far smaller"))
-            }
-        }
-    };
-}
-pub(crate) use index_type;
+pub(crate) use ctask_index::index_type;
 
 index_type!(
     /// A link of a [`Robot`].
