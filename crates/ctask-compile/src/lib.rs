@@ -1,0 +1,1 @@
+//! Compiles a checked `.ctask` model into the hierarchical action graph.

@@ -1,0 +1,1 @@
+//! The ctask plan document (`ctask-plan/1`).
