@@ -14,5 +14,7 @@ pub mod stats;
 pub use action::{Action, ActionId, ActionTable, Cx, Domain};
 pub use graph::{Edge, EdgeId, StateId, StateNode, TrajectoryGraph};
 pub use policy::{OptionKey, Policy};
-pub use search::{SearchBudget, SearchOutcome, StopReason, deepest_state, find_path};
+pub use search::{
+    SearchBudget, SearchOutcome, StopReason, deepest_state, find_path, find_path_observed,
+};
 pub use stats::{ActionStats, Stats};

@@ -41,6 +41,17 @@ pub fn find_path<D: Domain>(
     cx: &mut Cx<'_, D>,
     budget: &SearchBudget,
 ) -> SearchOutcome {
+    find_path_observed(root, start, cx, budget, &mut |_| {})
+}
+
+/// [`find_path`], calling `observe` after every iteration (for progress reports).
+pub fn find_path_observed<D: Domain>(
+    root: &mut dyn Action<D>,
+    start: StateId,
+    cx: &mut Cx<'_, D>,
+    budget: &SearchBudget,
+    observe: &mut dyn FnMut(&Cx<'_, D>),
+) -> SearchOutcome {
     root.push_start(start, cx);
     let mut out = Vec::new();
     loop {
@@ -65,6 +76,7 @@ pub fn find_path<D: Domain>(
         }
         cx.stats.iterations += 1;
         root.step(cx, &mut out);
+        observe(cx);
         if let Some(goal) = out.first() {
             return SearchOutcome::Solved(*goal);
         }

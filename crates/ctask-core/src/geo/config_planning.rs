@@ -21,6 +21,8 @@ pub enum MotionPlannerKind {
     RrtConnect,
     Rrt,
     Prm,
+    /// The straight line in configuration space, checked at the scene's resolution.
+    Direct,
 }
 
 impl MotionPlannerKind {
@@ -29,26 +31,35 @@ impl MotionPlannerKind {
             "birrt" | "rrt_connect" | "rrt-connect" | "rrtconnect" => Some(Self::RrtConnect),
             "rrt" => Some(Self::Rrt),
             "prm" => Some(Self::Prm),
+            "direct" => Some(Self::Direct),
             _ => None,
         }
     }
 
-    fn planner(self) -> Box<dyn Planner<AnySpace>> {
-        match self {
+    fn planner(self) -> Option<Box<dyn Planner<AnySpace>>> {
+        Some(match self {
             Self::RrtConnect => Box::new(RrtConnect::new(RrtConnectConfig::default())),
             Self::Rrt => Box::new(Rrt::new(RrtConfig::default())),
             Self::Prm => Box::new(Prm::new(PrmConfig::default())),
-        }
+            Self::Direct => return None,
+        })
     }
 }
+
+/// How many planner iterations one second of a call's budget allows. A search must repeat
+/// exactly with the same seed, so calls are bounded by iterations, not by the clock.
+pub const ITERATIONS_PER_SECOND: f64 = 2000.0;
 
 /// Planner choice and budget of one planning call.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MotionSettings {
     pub planner: MotionPlannerKind,
-    /// CPU-time budget of one call, in seconds.
+    /// The budget of one call in seconds: `ITERATIONS_PER_SECOND` iterations per second, and
+    /// four times as long as a time ceiling.
     pub budget_s: f64,
     pub simplify: bool,
+    /// The search's own deadline: no call runs past it.
+    pub deadline: Option<Instant>,
 }
 
 impl Default for MotionSettings {
@@ -57,6 +68,7 @@ impl Default for MotionSettings {
             planner: MotionPlannerKind::RrtConnect,
             budget_s: 1.0,
             simplify: true,
+            deadline: None,
         }
     }
 }
@@ -87,11 +99,28 @@ pub fn plan_group(
         RobotChecker::new(&scene.robot, &model, vars.to_vec(), from.q.clone()).ok()?;
     let mut si = SpaceInfo::new(&space, &mut checker);
     let start: Vec<f64> = vars.iter().map(|v| from.q[*v]).collect();
-    let mut planner = settings.planner.planner();
+    let Some(mut planner) = settings.planner.planner() else {
+        // The straight line: valid or not, no search.
+        let ok = si.is_valid(target) && si.check_motion(&start, target);
+        stats.count("motion_calls", 1);
+        stats.count("collision_checks", si.stats.validity_checks);
+        stats.add_time("motion", t0.elapsed());
+        return ok.then(|| vec![start, target.to_vec()]);
+    };
+    // The iteration cap makes a call repeat exactly with the same seed; the time limit is
+    // a ceiling that only a much slower machine reaches.
+    let mut ceiling = settings.budget_s * 4.0;
+    if let Some(d) = settings.deadline {
+        ceiling = ceiling.min(d.saturating_duration_since(Instant::now()).as_secs_f64());
+    }
+    let termination = Termination {
+        max_iterations: Some((settings.budget_s * ITERATIONS_PER_SECOND).ceil().max(1.0) as u64),
+        ..Termination::seconds(ceiling)
+    };
     let sol = planner.solve(
         &mut si,
         &Problem::single(start, target.to_vec()),
-        &Termination::seconds(settings.budget_s),
+        &termination,
         rng,
     );
     stats.count("motion_calls", 1);
