@@ -1,9 +1,10 @@
 //! The scene (what stays fixed during a search) and the state (what changes).
 
+use super::extent::{Side, face};
 use crate::action::Domain;
 use ctask_geom::{
-    Attachment, CollisionConfig, CollisionModel, LinkId, Pose, Robot, Shape, World,
-    forward_kinematics,
+    Attachment, CollisionConfig, CollisionModel, JointKind, LinkId, ObjectId, Pose, Robot, Shape,
+    Vector3, World, forward_kinematics,
 };
 use std::collections::BTreeSet;
 
@@ -14,17 +15,40 @@ pub struct Movable {
     pub shape: Shape,
 }
 
+/// A named volume without collision (a bin's inside, a drop zone), for `inside` and for
+/// placing objects into.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Region {
+    pub name: String,
+    pub shape: Shape,
+    /// The shape's pose in the world.
+    pub pose: Pose,
+}
+
 /// Everything a search treats as fixed: the robot's model, fixed obstacles and surfaces,
-/// the movable objects' shapes, the collision settings and the validation resolution.
+/// the movable objects' shapes, the regions, the collision settings and the validation
+/// resolution.
 #[derive(Clone, Debug)]
 pub struct Scene {
     pub robot: Robot,
     /// Obstacles and surfaces (never move).
     pub fixed: World,
     pub movables: Vec<Movable>,
+    pub regions: Vec<Region>,
     pub collision: CollisionConfig,
     /// The largest joint-space step between checked states on an edge (radians or metres).
     pub max_step: f64,
+}
+
+/// An entity of a scene that predicates and samplers name: a movable object (by index in
+/// `Scene::movables`), a fixed obstacle or surface (an object of `Scene::fixed`), or a region
+/// (by index in `Scene::regions`). Refs are made by [`Scene::entity`], so they are in range
+/// for the scene that made them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum EntityRef {
+    Movable(usize),
+    Fixed(ObjectId),
+    Region(usize),
 }
 
 /// An object held by a link, at a fixed pose in that link's frame.
@@ -140,6 +164,77 @@ impl Scene {
     pub fn movable(&self, name: &str) -> Option<usize> {
         self.movables.iter().position(|m| m.name == name)
     }
+
+    /// The entity called `name`: a movable object first, then a fixed world object, then a
+    /// region (names are unique across kinds in a checked world, so the order only matters
+    /// for hand-built scenes).
+    pub fn entity(&self, name: &str) -> Option<EntityRef> {
+        if let Some(i) = self.movable(name) {
+            return Some(EntityRef::Movable(i));
+        }
+        if let Some(o) = self.fixed.objects().iter().position(|o| o.name == name) {
+            return Some(EntityRef::Fixed(ObjectId::from_idx(o)));
+        }
+        self.regions
+            .iter()
+            .position(|r| r.name == name)
+            .map(EntityRef::Region)
+    }
+
+    /// The name of an entity (`"?"` for a ref that is not of this scene, as reports use it).
+    pub fn entity_name(&self, e: EntityRef) -> &str {
+        match e {
+            EntityRef::Movable(i) => self.movables.get(i).map(|m| m.name.as_str()),
+            EntityRef::Fixed(o) => self.fixed.objects().get(o.idx()).map(|o| o.name.as_str()),
+            EntityRef::Region(i) => self.regions.get(i).map(|r| r.name.as_str()),
+        }
+        .unwrap_or("?")
+    }
+
+    /// The shape of an entity and its world pose in state `s` (a held object follows its
+    /// link).
+    ///
+    /// Panics when `e` is not of this scene: refs come from [`Scene::entity`].
+    pub fn entity_geometry(&self, s: &GeoState, e: EntityRef) -> (Shape, Pose) {
+        let (shape, pose) = self.placed(&self.object_poses(s), e);
+        (shape.clone(), pose)
+    }
+
+    /// [`Scene::entity_geometry`] with the movable objects' world poses already computed (by
+    /// [`Scene::object_poses`]), so that predicates over many entities run forward
+    /// kinematics once.
+    pub(crate) fn placed<'a>(&'a self, object_poses: &[Pose], e: EntityRef) -> (&'a Shape, Pose) {
+        match e {
+            EntityRef::Movable(i) => (&self.movables[i].shape, object_poses[i]),
+            EntityRef::Fixed(o) => (
+                &self.fixed.objects()[o.idx()].shape,
+                self.fixed.object_pose(o),
+            ),
+            EntityRef::Region(i) => (&self.regions[i].shape, self.regions[i].pose),
+        }
+    }
+
+    /// The centre of an entity's top face in state `s`: at the shape's highest point along
+    /// world z, above the middle of its outline, turned by the entity's yaw. For an upright
+    /// (yaw-only) pose of a centred shape this is `pose * (0, 0, half_height)`.
+    pub fn top_pose(&self, s: &GeoState, e: EntityRef) -> Pose {
+        let (shape, pose) = self.placed(&self.object_poses(s), e);
+        face(shape, &pose, Side::Top).frame
+    }
+
+    /// The world position of the robot's base in `s`: the link a planar (mobile base) joint
+    /// moves, for the first such joint, and otherwise the root link.
+    pub fn base_position(&self, s: &GeoState) -> Vector3 {
+        let mut links = vec![Pose::identity(); self.robot.links().len()];
+        forward_kinematics(&self.robot, &s.q, &mut links);
+        let base = self
+            .robot
+            .joints()
+            .iter()
+            .find(|j| j.kind == JointKind::Planar)
+            .map_or(self.robot.root(), |j| j.child);
+        links[base.idx()].translation.vector
+    }
 }
 
 #[cfg(test)]
@@ -235,6 +330,7 @@ pub(crate) mod tests {
                     half_extents: Vector3::new(0.02, 0.02, 0.02),
                 },
             }],
+            regions: Vec::new(),
             collision,
             max_step: 0.01,
         };
