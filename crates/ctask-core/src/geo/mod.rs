@@ -1,22 +1,29 @@
 //! The robot domain: configuration-space states of one robot among fixed obstacles and
 //! movable objects, the trajectory segments between them, the primitive actions of thesis
-//! §3.2 and §2.2 item 4 that plan them, and the geometry of entities
-//! (extents, top faces) that predicates and samplers measure.
+//! §3.2 and §2.2 item 4 that plan them and the built-in geometric predicates and
+//! conditions.
 
 pub mod attach;
+pub mod cond;
 pub mod config_planning;
 pub mod detach;
 pub mod extent;
 pub mod hand_movement;
+pub mod predicates;
 pub mod reach;
 pub mod scene;
 pub mod set_fact;
 
 pub use attach::AttachSolver;
+pub use cond::{BuiltinPred, CmpOp, ExternPredicates, GeoCond, Measure, NoExterns};
 pub use config_planning::{ConfigPlanning, MotionPlannerKind, MotionSettings};
 pub use detach::DetachSolver;
 pub use extent::{Face, Footprint, extent_along};
 pub use hand_movement::HandMovement;
+pub use predicates::{
+    at_edge, attached, clear_above, distance, hand_empty, height_above, inside, resting_on,
+    touching,
+};
 pub use reach::{FrameRef, PoseRegion, Reach, ReachConfig};
 pub use scene::{EntityRef, GeoState, Held, Movable, Region, Scene, Segment};
 pub use set_fact::SetFact;
