@@ -12,6 +12,7 @@ pub mod search;
 pub mod stats;
 
 pub use action::{Action, ActionId, ActionTable, Cx, Domain};
+pub use geo::{EntityRef, ExternPredicates, GeoCond, GeoState, GoalSampler, NoExterns, Scene};
 pub use graph::{Edge, EdgeId, StateId, StateNode, TrajectoryGraph};
 pub use policy::{OptionKey, Policy};
 pub use search::{

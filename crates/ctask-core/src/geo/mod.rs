@@ -1,7 +1,7 @@
 //! The robot domain: configuration-space states of one robot among fixed obstacles and
 //! movable objects, the trajectory segments between them, the primitive actions of thesis
-//! §3.2 and §2.2 item 4 that plan them and the built-in geometric predicates and
-//! conditions.
+//! §3.2 and §2.2 item 4 that plan them, the built-in geometric predicates and conditions,
+//! and the goal samplers of the reach meta-action.
 
 pub mod attach;
 pub mod cond;
@@ -11,6 +11,8 @@ pub mod extent;
 pub mod hand_movement;
 pub mod predicates;
 pub mod reach;
+pub mod sampler;
+pub mod samplers;
 pub mod scene;
 pub mod set_fact;
 
@@ -25,5 +27,9 @@ pub use predicates::{
     touching,
 };
 pub use reach::{FrameRef, PoseRegion, Reach, ReachConfig};
+pub use sampler::{GoalSampler, sampler_ik};
+pub use samplers::{
+    Approach, GraspSampler, PLACE_CLEARANCE, PlacementSampler, RingSampler, TsrSampler,
+};
 pub use scene::{EntityRef, GeoState, Held, Movable, Region, Scene, Segment};
 pub use set_fact::SetFact;

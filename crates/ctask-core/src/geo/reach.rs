@@ -1,17 +1,19 @@
-//! Reaching hand poses (thesis §3.2.2–3.2.4): the pose action, the sampled pose set action
-//! and the TSR action are one meta-action with different pose generators. For each start
-//! state it generates intermediate goal states — configurations whose tool frame is at a
-//! pose drawn from a Task Space Region placed in that state's geometry (a grasp follows the
-//! object to where it is in that state) — and delegates each (start, goal) edge to
-//! configuration planning. Each step the policy chooses between growing the goal set of a
-//! start state and planning one of its open edges.
+//! Reaching goal configurations (thesis §3.2.2–3.2.4): the pose action, the sampled pose
+//! set action, the TSR action and the `poses GROUP from SAMPLER` actions are one
+//! meta-action with different goal samplers ([`GoalSampler`]). For each start state it
+//! generates intermediate goal states — configurations drawn by the sampler in that state's
+//! geometry (a grasp follows the object to where it is in that state) that are free of
+//! collisions — and delegates each (start, goal) edge to configuration planning. Each step
+//! the policy chooses between growing the goal set of a start state and planning one of its
+//! open edges.
 
 use super::config_planning::{MotionSettings, plan_group};
+use super::sampler::GoalSampler;
 use super::scene::{GeoState, Scene, Segment};
 use crate::action::{Action, ActionId, Cx};
 use crate::graph::StateId;
 use crate::policy::OptionKey;
-use ctask_geom::{IkConfig, Pose, ToolId, Tsr, solve_ik};
+use ctask_geom::{Pose, Tsr};
 
 /// What a region is placed relative to.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -49,24 +51,18 @@ pub struct ReachConfig {
     pub goals_per_start: usize,
     /// Planning attempts per (start, goal) edge.
     pub tries_per_edge: u32,
-    /// Pose draws per start state that may fail IK or collision before the start is given up.
+    /// Sampler draws per start state that may fail (no configuration, or one in collision)
+    /// before the start is given up.
     pub max_generation_failures: u32,
-    pub ik: IkConfig,
     pub motion: MotionSettings,
 }
 
 impl Default for ReachConfig {
     fn default() -> Self {
-        // A few IK restarts per draw: a failed draw is cheap to replace with another one.
-        let ik = IkConfig {
-            restarts: 3,
-            ..IkConfig::default()
-        };
         ReachConfig {
             goals_per_start: 8,
             tries_per_edge: 2,
             max_generation_failures: 40,
-            ik,
             motion: MotionSettings::default(),
         }
     }
@@ -86,13 +82,14 @@ struct Start {
     failures: u32,
 }
 
+/// The reach meta-action: goal configurations of the group `vars` from `sampler`, planned
+/// to from each start state.
 #[derive(Debug)]
 pub struct Reach {
     id: ActionId,
     pub group: String,
     pub vars: Vec<usize>,
-    pub tool: ToolId,
-    pub region: PoseRegion,
+    pub sampler: Box<dyn GoalSampler>,
     pub config: ReachConfig,
     starts: Vec<Start>,
 }
@@ -102,16 +99,14 @@ impl Reach {
         id: ActionId,
         group: String,
         vars: Vec<usize>,
-        tool: ToolId,
-        region: PoseRegion,
+        sampler: Box<dyn GoalSampler>,
         config: ReachConfig,
     ) -> Self {
         Reach {
             id,
             group,
             vars,
-            tool,
-            region,
+            sampler,
             config,
             starts: Vec::new(),
         }
@@ -126,46 +121,30 @@ impl Reach {
         !g.done && g.tries < self.config.tries_per_edge
     }
 
-    /// Draws a pose in the region placed in the start state and solves IK for it.
+    /// Draws a goal configuration for the start state and keeps it if it is collision-free.
     fn generate(&mut self, si: usize, cx: &mut Cx<'_, Scene>) {
         let from = cx.graph.state(self.starts[si].state).clone();
         let scene = cx.domain;
-        let tsr = self.region.tsr(scene, &from);
-        cx.stats.count("ik_calls", 1);
-        // Exact IK to a pose drawn from the region suits arms with enough joints; an arm
-        // that cannot match every drawn pose instead moves from a random configuration of
-        // its group until its tool lies in the region.
-        let q = tsr.as_ref().and_then(|t| {
-            let pose = t.sample(cx.rng);
-            if let Ok(sol) = solve_ik(
-                &scene.robot,
-                self.tool,
-                &self.vars,
-                &pose,
-                &from.q,
-                &self.config.ik,
-                cx.rng,
-            ) {
-                return Some(sol.q);
-            }
-            let limits = scene.robot.var_limits();
-            let mut q = from.q.clone();
-            for v in &self.vars {
-                q[*v] = cx.rng.range(limits[*v].lo, limits[*v].hi);
-            }
-            let d = ctask_geom::project_to_tsr(
-                &scene.robot,
-                self.tool,
-                &self.vars,
-                t,
-                &mut q,
-                1e-4,
-                &self.config.ik,
-            )?;
-            (d <= 1e-4).then_some(q)
-        });
+        let q = self
+            .sampler
+            .sample(scene, &from, &self.vars, cx.rng, cx.stats)
+            // A sampler that returns a configuration of the wrong length or with non-numbers
+            // has failed this draw (as has every draw for variables the robot does not have).
+            .filter(|q| {
+                q.len() == from.q.len()
+                    && q.iter().all(|v| v.is_finite())
+                    && self.vars.iter().all(|v| *v < q.len())
+            });
+        // Only the group moves on the planned edge, so only its variables are taken from the
+        // draw.
         let goal = q
-            .map(|q| GeoState { q, ..from.clone() })
+            .map(|q| {
+                let mut g = from.clone();
+                for v in &self.vars {
+                    g.q[*v] = q[*v];
+                }
+                g
+            })
             .filter(|g| scene.valid(g));
         match goal {
             Some(g) => {
@@ -276,6 +255,8 @@ impl Action<Scene> for Reach {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geo::sampler::sampler_ik;
+    use crate::geo::samplers::TsrSampler;
     use crate::geo::scene::tests::arm_scene;
     use crate::graph::TrajectoryGraph;
     use crate::policy::Normalized;
@@ -289,12 +270,16 @@ mod tests {
     ) -> (Scene, TrajectoryGraph<GeoState, Segment>, SearchOutcome) {
         let (scene, start) = arm_scene();
         let tool = scene.robot.tool_by_name("tcp").expect("tcp");
+        let sampler = TsrSampler {
+            tool,
+            region,
+            ik: sampler_ik(),
+        };
         let mut reach = Reach::new(
             ActionId(0),
             "arm".into(),
             vec![0, 1],
-            tool,
-            region,
+            Box::new(sampler),
             ReachConfig::default(),
         );
         let mut graph = TrajectoryGraph::new();
@@ -368,5 +353,56 @@ mod tests {
             out,
             SearchOutcome::Stopped(crate::search::StopReason::NoWork)
         );
+    }
+
+    #[test]
+    fn any_goal_sampler_plugs_in_a_grasp_sampler_on_a_spatial_arm() {
+        let (scene, start) = crate::geo::samplers::tests::arm6_scene();
+        let tool = scene.robot.tool_by_name("tcp").expect("tcp");
+        let sampler = crate::geo::samplers::GraspSampler {
+            tool,
+            object: 0,
+            approach: crate::geo::samplers::Approach::Top,
+            ik: sampler_ik(),
+        };
+        let vars: Vec<usize> = (0..6).collect();
+        let mut reach = Reach::new(
+            ActionId(0),
+            "arm".into(),
+            vars,
+            Box::new(sampler),
+            ReachConfig::default(),
+        );
+        let mut graph = TrajectoryGraph::new();
+        let s = graph.add_start(start.clone());
+        let (mut rng, mut policy, mut stats) =
+            (SeededRng::new(6), Normalized::default(), Stats::default());
+        let out = find_path(
+            &mut reach,
+            s,
+            &mut Cx {
+                domain: &scene,
+                graph: &mut graph,
+                rng: &mut rng,
+                policy: &mut policy,
+                stats: &mut stats,
+            },
+            &SearchBudget {
+                max_iterations: Some(100),
+                ..Default::default()
+            },
+        );
+        let SearchOutcome::Solved(g) = out else {
+            panic!("{out:?}")
+        };
+        let goal = graph.state(g);
+        let mut links = vec![Pose::identity(); scene.robot.links().len()];
+        forward_kinematics(&scene.robot, &goal.q, &mut links);
+        let tcp = tool_pose(&scene.robot, &links, tool).translation.vector;
+        // The bottle's top is at z 0.34; a top grasp closes 2 cm under it.
+        let bottle = start.objects[0].translation.vector;
+        assert!((tcp - ctask_geom::Vector3::new(bottle.x, bottle.y, 0.32)).norm() < 1e-3);
+        assert_eq!(goal.q[6], start.q[6], "the finger stays");
+        assert!(stats.counters["ik_calls"] > 0);
     }
 }

@@ -1,0 +1,32 @@
+//! Goal samplers: where the reach meta-action's goal configurations come from. A sampler
+//! draws one configuration of a joint group per call, placed in the geometry of the start
+//! state (a grasp follows the object to where it is in that state); the reach action checks
+//! it for collisions and plans to it. The built-in samplers are in [`super::samplers`]; a
+//! program embedding ctask may add its own (`extern sampler` in `.ctask`).
+
+use super::scene::{GeoState, Scene};
+use crate::stats::Stats;
+use ctask_geom::{IkConfig, SeededRng};
+
+/// A generator of goal configurations for a joint group.
+pub trait GoalSampler: std::fmt::Debug {
+    /// A goal configuration (the full robot q) for the group `vars`, reached from `from`, or
+    /// None when this draw failed.
+    fn sample(
+        &mut self,
+        scene: &Scene,
+        from: &GeoState,
+        vars: &[usize],
+        rng: &mut SeededRng,
+        stats: &mut Stats,
+    ) -> Option<Vec<f64>>;
+}
+
+/// IK settings suited to goal sampling: a few restarts per draw, because a failed draw is
+/// cheap to replace with another one.
+pub fn sampler_ik() -> IkConfig {
+    IkConfig {
+        restarts: 3,
+        ..IkConfig::default()
+    }
+}
