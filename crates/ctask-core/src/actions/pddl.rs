@@ -21,6 +21,9 @@ pub type Evaluate<D> = Box<dyn Fn(&D, &<D as Domain>::State) -> Vec<GroundAtom>>
 /// Builds the ctask action bound to one symbolic step.
 pub type Bind<D> = Box<dyn FnMut(&PlanStep) -> Option<Box<dyn Action<D>>>>;
 
+/// Registers the sequence action made for a new plan and returns its id.
+pub type SeqId = Box<dyn FnMut(&[PlanStep]) -> ActionId>;
+
 pub struct PddlAction<D: Domain> {
     id: ActionId,
     lifted: LiftedTask,
@@ -28,7 +31,7 @@ pub struct PddlAction<D: Domain> {
     goal: ctask_strips::Goal,
     evaluate: Evaluate<D>,
     bind: Bind<D>,
-    seq_id: Box<dyn FnMut(&[PlanStep]) -> ActionId>,
+    seq_id: SeqId,
     /// One sequence per distinct plan, in the order plans were first found.
     plans: Vec<Vec<PlanStep>>,
     children: Vec<Box<dyn Action<D>>>,
@@ -56,7 +59,7 @@ impl<D: Domain> PddlAction<D> {
         goal: ctask_strips::Goal,
         evaluate: Evaluate<D>,
         bind: Bind<D>,
-        seq_id: Box<dyn FnMut(&[PlanStep]) -> ActionId>,
+        seq_id: SeqId,
     ) -> Self {
         PddlAction {
             id,

@@ -32,10 +32,9 @@ impl<D: Domain> Action<D> for Sequence<D> {
     }
 
     fn push_start(&mut self, state: StateId, cx: &mut Cx<'_, D>) {
-        match self.children.first_mut() {
-            Some(first) => first.push_start(state, cx),
-            // An empty sequence reaches its goal at once; the parent sees it on the next step.
-            None => {}
+        // An empty sequence reaches its goal at once; the parent sees it on the next step.
+        if let Some(first) = self.children.first_mut() {
+            first.push_start(state, cx);
         }
     }
 
