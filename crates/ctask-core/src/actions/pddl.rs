@@ -1,21 +1,27 @@
 //! The PDDL action (thesis §3.3.1, Fig. 3.8): a parallel action whose children are
 //! sequences made by a symbolic planner. For each start state, the bound predicates are
 //! evaluated on that state to give the symbolic initial state, the embedded STRIPS planner
-//! plans from it (on a grounding made once for the domain and objects), and the state is
+//! plans from it, and the state is
 //! handed to the sequence of bound actions for that plan. Start states with the same plan
 //! share one sequence, so different start configurations can yield different sequences.
+//!
+//! Bound predicates that no PDDL action changes (static ones, such as "graspable" read off
+//! the geometry) shape the grounding itself, so the domain is ground once per distinct set
+//! of static atoms (with every fluent possibly true, so that any evaluated state can be
+//! planned from) and the groundings are kept. Fluent atoms the grounding pruned as
+//! irrelevant to the goal are left out of the initial state.
 
 use super::choose_child;
 use super::sequence::Sequence;
 use crate::action::{Action, ActionId, Cx, Domain};
 use crate::graph::StateId;
 use ctask_strips::{
-    Budget, GroundAtom, GroundTask, LiftedTask, Outcome, PlanStep, PlannerConfig, plan,
+    Budget, GroundAtom, GroundConfig, GroundTask, LiftedTask, Outcome, PlanStep, PlannerConfig,
+    Reachability, ground, plan, static_predicates,
 };
 use std::time::Instant;
 
-/// The true atoms of a state (the bound predicates evaluated on it). Atoms of static
-/// predicates must agree with the grounding's statics.
+/// The true atoms of a state (the bound predicates evaluated on it).
 pub type Evaluate<D> = Box<dyn Fn(&D, &<D as Domain>::State) -> Vec<GroundAtom>>;
 
 /// Builds the ctask action bound to one symbolic step.
@@ -27,8 +33,9 @@ pub type SeqId = Box<dyn FnMut(&[PlanStep]) -> ActionId>;
 pub struct PddlAction<D: Domain> {
     id: ActionId,
     lifted: LiftedTask,
-    ground: GroundTask,
-    goal: ctask_strips::Goal,
+    static_preds: Vec<bool>,
+    /// One grounding per set of static atoms met so far (`None`: grounding failed).
+    groundings: Vec<(Vec<GroundAtom>, Option<GroundTask>)>,
     evaluate: Evaluate<D>,
     bind: Bind<D>,
     seq_id: SeqId,
@@ -49,23 +56,20 @@ impl<D: Domain> std::fmt::Debug for PddlAction<D> {
 }
 
 impl<D: Domain> PddlAction<D> {
-    /// `ground` must be ground with `Reachability::AllFluents` (so any evaluated state can be
-    /// planned from); `goal` is over its facts. `seq_id` registers the sequence made for a
-    /// new plan.
+    /// `lifted` is the domain with the task's objects and goal; its `init` is ignored (each
+    /// start state supplies its own). `seq_id` registers the sequence made for a new plan.
     pub fn new(
         id: ActionId,
         lifted: LiftedTask,
-        ground: GroundTask,
-        goal: ctask_strips::Goal,
         evaluate: Evaluate<D>,
         bind: Bind<D>,
         seq_id: SeqId,
     ) -> Self {
         PddlAction {
             id,
+            static_preds: static_predicates(&lifted),
             lifted,
-            ground,
-            goal,
+            groundings: Vec::new(),
             evaluate,
             bind,
             seq_id,
@@ -74,6 +78,34 @@ impl<D: Domain> PddlAction<D> {
             planner: PlannerConfig::default(),
             budget_s: 5.0,
         }
+    }
+
+    /// The grounding for these static atoms, made on first use.
+    fn grounding(&mut self, statics: Vec<GroundAtom>) -> Option<&GroundTask> {
+        let i = match self.groundings.iter().position(|(s, _)| *s == statics) {
+            Some(i) => i,
+            None => {
+                let mut task = self.lifted.clone();
+                task.init = statics.clone();
+                let g = ground(
+                    &task,
+                    &GroundConfig {
+                        reachability: Reachability::AllFluents,
+                        ..GroundConfig::default()
+                    },
+                )
+                .ok()
+                .map(|(g, _)| g);
+                self.groundings.push((statics, g));
+                self.groundings.len() - 1
+            }
+        };
+        self.groundings[i].1.as_ref()
+    }
+
+    /// How many groundings were made (one per distinct set of static atoms).
+    pub fn groundings(&self) -> usize {
+        self.groundings.len()
     }
 
     /// The symbolic plans found so far, one per child sequence.
@@ -94,28 +126,36 @@ impl<D: Domain + 'static> Action<D> for PddlAction<D> {
     fn push_start(&mut self, state: StateId, cx: &mut Cx<'_, D>) {
         let t0 = Instant::now();
         let atoms = (self.evaluate)(cx.domain, cx.graph.state(state));
-        let statics: std::collections::BTreeSet<&GroundAtom> =
-            self.ground.statics.atoms.iter().collect();
-        let is_static = |a: &GroundAtom| statics.contains(a) || self.ground.fact(a).is_none();
-        let init = self.ground.state_from_atoms(&atoms, is_static);
-        let outcome = init.ok().map(|init| {
-            plan(
-                &self.ground,
-                &init,
-                &self.goal,
-                self.planner,
-                &Budget::seconds(self.budget_s),
-            )
-            .0
+        let (mut statics, fluents): (Vec<GroundAtom>, Vec<GroundAtom>) = atoms
+            .into_iter()
+            .partition(|a| self.static_preds.get(a.pred.idx()).copied().unwrap_or(true));
+        statics.sort();
+        statics.dedup();
+        let budget = self.budget_s;
+        let planner = self.planner;
+        let found = self.grounding(statics).map(|g| {
+            let present: Vec<&GroundAtom> =
+                fluents.iter().filter(|a| g.fact(a).is_some()).collect();
+            let init = g.state_from_atoms(present, |_| false);
+            let outcome = init
+                .ok()
+                .map(|init| plan(g, &init, &g.goal, planner, &Budget::seconds(budget)).0);
+            match outcome {
+                Some(Outcome::Solved(ops)) => Some(
+                    ops.iter()
+                        .map(|o| g.op(*o).step())
+                        .collect::<Vec<PlanStep>>(),
+                ),
+                _ => None,
+            }
         });
         cx.stats.count("symbolic_plans", 1);
         cx.stats.add_time("symbolic", t0.elapsed());
-        let Some(Outcome::Solved(ops)) = outcome else {
+        let Some(Some(steps)) = found else {
             cx.stats.attempt(self.id, false);
             return;
         };
         cx.stats.attempt(self.id, true);
-        let steps: Vec<PlanStep> = ops.iter().map(|o| self.ground.op(*o).step()).collect();
         let child = match self.plans.iter().position(|p| *p == steps) {
             Some(i) => i,
             None => {
@@ -155,7 +195,7 @@ mod tests {
     use super::*;
     use crate::actions::Primitive;
     use crate::actions::testing::{Bench, Line, add};
-    use ctask_strips::{GroundConfig, ObjectId, Reachability, ground};
+    use ctask_strips::ObjectId;
     use std::cell::RefCell;
     use std::rc::Rc;
 
@@ -177,15 +217,6 @@ mod tests {
             ctask_check::pddl::load_files(&mut sources, &[("line.pddl", DOMAIN.as_bytes())]);
         assert!(diags.is_empty(), "{diags:?}");
         let lifted = task.expect("a task");
-        let (g, _) = ground(
-            &lifted,
-            &GroundConfig {
-                reachability: Reachability::AllFluents,
-                ..GroundConfig::default()
-            },
-        )
-        .expect("grounds");
-        let goal = g.goal.clone();
         let at = lifted.predicate_named("at").expect("at");
         let statics: Vec<GroundAtom> = lifted
             .init
@@ -218,7 +249,7 @@ mod tests {
                 .register(format!("plan of {} steps", steps.len()))
         });
         let id = t3.borrow_mut().register("pddl");
-        let mut act = PddlAction::new(id, lifted, g, goal, evaluate, bind, seq_id);
+        let mut act = PddlAction::new(id, lifted, evaluate, bind, seq_id);
         // Two start states: 0 and 3.
         let s0 = b.graph.add_start(0);
         let s3 = b.graph.add_start(3);
@@ -241,5 +272,52 @@ mod tests {
         assert_eq!(b.stats.counters["symbolic_plans"], 3);
         assert_eq!(b.stats.per_action[&id].attempts, 3);
         assert_eq!(b.stats.per_action[&id].successes, 2);
+        // All three start states share the static atoms: one grounding served them.
+        assert_eq!(act.groundings(), 1);
+    }
+
+    #[test]
+    fn static_atoms_read_off_the_state_shape_the_grounding() {
+        // `open` is static (no action changes it), yet it differs between start states:
+        // each set of static atoms gets its own grounding, and a start state whose door is
+        // closed has no plan.
+        const DOOR: &str = "(define (domain door) (:requirements :strips)
+            (:predicates (open) (inside))
+            (:action enter :parameters () :precondition (open) :effect (inside)))
+          (define (problem p) (:domain door) (:goal (inside)))";
+        let mut sources = ctask_syntax::SourceMap::new();
+        let (task, diags) =
+            ctask_check::pddl::load_files(&mut sources, &[("door.pddl", DOOR.as_bytes())]);
+        assert!(diags.is_empty(), "{diags:?}");
+        let lifted = task.expect("a task");
+        let open = lifted.predicate_named("open").expect("open");
+        let evaluate: Evaluate<Line> = Box::new(move |_, s: &i64| {
+            if *s > 0 {
+                vec![GroundAtom {
+                    pred: open,
+                    args: vec![],
+                }]
+            } else {
+                vec![]
+            }
+        });
+        let mut b = Bench::new(22);
+        let table = Rc::new(RefCell::new(std::mem::take(&mut b.table)));
+        let (t1, t2, t3) = (table.clone(), table.clone(), table.clone());
+        let bind: Bind<Line> = Box::new(move |_: &PlanStep| {
+            let id = t1.borrow_mut().register("enter");
+            Some(Box::new(Primitive::new(id, Box::new(add(10)))) as Box<dyn Action<Line>>)
+        });
+        let seq_id = Box::new(move |_: &[PlanStep]| t2.borrow_mut().register("plan"));
+        let id = t3.borrow_mut().register("pddl");
+        let mut act = PddlAction::new(id, lifted, evaluate, bind, seq_id);
+        for s in [1, 0, 2] {
+            let s = b.graph.add_start(s);
+            act.push_start(s, &mut b.cx());
+        }
+        assert_eq!(act.groundings(), 2);
+        assert_eq!(b.stats.per_action[&id].attempts, 3);
+        assert_eq!(b.stats.per_action[&id].successes, 2);
+        assert_eq!(act.plans().len(), 1);
     }
 }
