@@ -99,6 +99,13 @@ pub fn plan_group(
         RobotChecker::new(&scene.robot, &model, vars.to_vec(), from.q.clone()).ok()?;
     let mut si = SpaceInfo::new(&space, &mut checker);
     let start: Vec<f64> = vars.iter().map(|v| from.q[*v]).collect();
+    if !si.is_valid(&start) {
+        // No planner can leave a state in collision; say so rather than search.
+        stats.count("motion_calls", 1);
+        stats.count("motion_start_in_collision", 1);
+        stats.add_time("motion", t0.elapsed());
+        return None;
+    }
     let Some(mut planner) = settings.planner.planner() else {
         // The straight line: valid or not, no search.
         let ok = si.is_valid(target) && si.check_motion(&start, target);

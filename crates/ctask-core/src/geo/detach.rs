@@ -1,17 +1,24 @@
 //! Detach (a virtual action): a held object is released where the hand holds it; with a
-//! support height it is first lowered onto it (the gap left for collision-free placing
-//! closes), provided the drop is small.
+//! support it is first lowered onto the support's top as it is in this state (the gap left
+//! for collision-free placing closes, to [`REST_GAP`]), provided the drop is small.
 
-use super::scene::{GeoState, Scene, Segment};
+use super::extent::extent_along;
+use super::scene::{EntityRef, GeoState, Scene, Segment};
 use crate::actions::EdgeSolver;
 use crate::stats::Stats;
 use ctask_geom::SeededRng;
 
+/// How far above its support a released object rests: objects do not start a motion in
+/// contact with what they stand on.
+pub const REST_GAP: f64 = 0.001;
+
 #[derive(Clone, Debug)]
 pub struct DetachSolver {
     pub object: usize,
-    /// The height the object's centre comes to rest at, and the largest drop allowed.
-    pub rest_z: Option<(f64, f64)>,
+    /// What the object is put down on, if anything.
+    pub onto: Option<EntityRef>,
+    /// The largest drop allowed onto the support, in metres.
+    pub max_drop: f64,
 }
 
 impl EdgeSolver<Scene> for DetachSolver {
@@ -24,12 +31,16 @@ impl EdgeSolver<Scene> for DetachSolver {
     ) -> Option<(GeoState, Segment)> {
         from.held.get(self.object)?.as_ref()?;
         let mut pose = scene.object_poses(from)[self.object];
-        if let Some((z, max_drop)) = self.rest_z {
-            let drop = pose.translation.vector.z - z;
-            if !(0.0..=max_drop).contains(&drop) {
+        if let Some(onto) = self.onto {
+            let (shape, at) = scene.entity_geometry(from, onto);
+            let top = extent_along(&shape, &at, &ctask_geom::Vector3::z())[1];
+            let own = &scene.movables.get(self.object)?.shape;
+            let bottom = extent_along(own, &pose, &ctask_geom::Vector3::z())[0];
+            let drop = bottom - (top + REST_GAP);
+            if !(-REST_GAP..=self.max_drop).contains(&drop) {
                 return None;
             }
-            pose.translation.vector.z = z;
+            pose.translation.vector.z -= drop;
         }
         let mut to = from.clone();
         to.held[self.object] = None;
@@ -90,7 +101,8 @@ mod tests {
         moved.q[0] = -std::f64::consts::FRAC_PI_2;
         let (released, _) = DetachSolver {
             object: 0,
-            rest_z: None,
+            onto: None,
+            max_drop: 0.0,
         }
         .solve(&scene, &moved, &mut rng, &mut stats)
         .expect("held");
@@ -100,19 +112,23 @@ mod tests {
             "{p:?}"
         );
         assert!(released.held[0].is_none());
-        // Lowering onto a support: allowed for a small drop only.
+        // Lowering onto the table below (top at 0.22, the cube's bottom at 0.48): allowed
+        // when the drop is within the limit, and the cube then rests just above the top.
+        let table = scene.entity("table").expect("the table");
+        let lowered = DetachSolver {
+            object: 0,
+            onto: Some(table),
+            max_drop: 0.3,
+        }
+        .solve(&scene, &moved, &mut rng, &mut stats)
+        .expect("a drop of 0.26 m is allowed");
+        let z = lowered.0.objects[0].translation.vector.z;
+        assert!((z - (0.22 + REST_GAP + 0.02)).abs() < 1e-9, "{z}");
         assert!(
             DetachSolver {
                 object: 0,
-                rest_z: Some((0.49, 0.02))
-            }
-            .solve(&scene, &moved, &mut rng, &mut stats)
-            .is_some()
-        );
-        assert!(
-            DetachSolver {
-                object: 0,
-                rest_z: Some((0.2, 0.02))
+                onto: Some(table),
+                max_drop: 0.02,
             }
             .solve(&scene, &moved, &mut rng, &mut stats)
             .is_none()

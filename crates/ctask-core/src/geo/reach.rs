@@ -137,6 +137,9 @@ impl Reach {
             });
         // Only the group moves on the planned edge, so only its variables are taken from the
         // draw.
+        if q.is_none() {
+            cx.stats.count("goal_draws_failed", 1);
+        }
         let goal = q
             .map(|q| {
                 let mut g = from.clone();
@@ -145,7 +148,13 @@ impl Reach {
                 }
                 g
             })
-            .filter(|g| scene.valid(g));
+            .filter(|g| {
+                let ok = scene.valid(g);
+                if !ok {
+                    cx.stats.count("goal_draws_in_collision", 1);
+                }
+                ok
+            });
         match goal {
             Some(g) => {
                 let (id, _) = cx.graph.add_intermediate(self.starts[si].state, g, self.id);
@@ -155,7 +164,12 @@ impl Reach {
                     done: false,
                 });
             }
-            None => self.starts[si].failures += 1,
+            None => {
+                // A failed draw counts against the action, so that a run that cannot
+                // generate goals says which action could not.
+                cx.stats.attempt(self.id, false);
+                self.starts[si].failures += 1;
+            }
         }
     }
 

@@ -20,7 +20,7 @@ use nalgebra::{Translation3, UnitQuaternion};
 use std::f64::consts::PI;
 
 /// The gap left under a placed object, so that the goal configuration is free of collision
-/// with the support; releasing the object closes it (`DetachSolver::rest_z`).
+/// with the support; releasing the object closes it (`DetachSolver::onto`).
 pub const PLACE_CLEARANCE: f64 = 0.005;
 
 /// Goal configurations of the group that put the held movable object `object` onto `onto`.

@@ -1,6 +1,8 @@
 //! The Task Space Region sampler (thesis §3.2.2–3.2.4): a tool pose drawn from a region
 //! placed in the start state's geometry, reached by IK. The pose action is a region of one
-//! pose, the sampled pose set a region free in some coordinates.
+//! pose, the sampled pose set a region free in some coordinates. While the tool's link holds
+//! an object, the region is the held object's (a place region describes where the object
+//! goes); the tool's target follows from the grasp.
 
 use crate::geo::reach::PoseRegion;
 use crate::geo::sampler::GoalSampler;
@@ -29,7 +31,12 @@ impl GoalSampler for TsrSampler {
         rng: &mut SeededRng,
         stats: &mut Stats,
     ) -> Option<Vec<f64>> {
-        let tsr = self.region.tsr(scene, from)?;
+        let mut tsr = self.region.tsr(scene, from)?;
+        let tool = scene.robot.tool(self.tool);
+        if let Some(h) = from.held.iter().flatten().find(|h| h.link == tool.link) {
+            // object = link · rel and tool = link · offset, so tool = object · rel⁻¹ · offset.
+            tsr.offset = tsr.offset * h.rel.inverse() * tool.offset;
+        }
         stats.count("ik_calls", 1);
         // Exact IK to a pose drawn from the region suits arms with enough joints; an arm
         // that cannot match every drawn pose instead moves from a random configuration of
