@@ -1,1 +1,20 @@
-//! Compiles a checked `.ctask` model into the hierarchical action graph.
+//! Compiles a checked `.ctask` model into the hierarchical action graph of ctask-core and
+//! runs it: the task's world becomes a geometric scene (robot, fixed geometry, movable
+//! objects, regions), its action expression becomes actions with a side table from each
+//! action to its source span, and [`run`] searches configuration space through them.
+
+pub mod build;
+pub mod builtins;
+pub mod cond;
+pub mod document;
+pub mod filter;
+pub mod nodes;
+pub mod registry;
+pub mod run;
+pub mod scene;
+
+pub use build::{BuildSettings, Builder, CompileError};
+pub use nodes::{Node, Nodes};
+pub use registry::{Registry, SamplerArg, SamplerRequest};
+pub use run::{Failing, Progress, RunOptions, RunReport, hierarchy, run};
+pub use scene::{TaskWorld, task_world};

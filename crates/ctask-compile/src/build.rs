@@ -1,0 +1,854 @@
+//! Instantiates a task's action expression as the hierarchy of ctask-core actions (thesis
+//! ch. 3): sequences, parallels, repetitions, checkpoints, automata, the PDDL action, and
+//! at the leaves configuration planning, reach actions with their goal samplers, hand
+//! movements and the virtual actions. Every action gets a path-like name and its source
+//! span in the [`Nodes`] side table.
+
+use crate::cond::{Names, fact_text};
+use crate::filter::GoalFilter;
+use crate::nodes::Nodes;
+use crate::registry::{Registry, SamplerArg, SamplerRequest};
+use crate::scene::RobotLayout;
+use ctask_check::model::{
+    self, Anchor, ConfigTarget, Expr, ExprKind, Frame, Model, Planning, SamplerValue, Selector,
+    Task, Term,
+};
+use ctask_core::actions::{
+    Automaton, AutomatonState, Checkpoint, Parallel, PddlAction, Primitive, Repetition, Sequence,
+    Target, Transition,
+};
+use ctask_core::geo::{
+    AttachSolver, ConfigPlanning, DetachSolver, EntityRef, FrameRef, GeoCond, HandMovement,
+    MotionSettings, PoseRegion, Reach, ReachConfig, Scene, SetFact, TsrSampler,
+};
+use ctask_core::{Action, ActionId};
+use ctask_geom::{Pose, ToolId};
+use ctask_strips::{GroundAtom, ObjectId, PlanStep};
+use ctask_syntax::Span;
+use std::cell::RefCell;
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::rc::Rc;
+
+pub type BoxAction = Box<dyn Action<Scene>>;
+
+/// A compile error at a source span.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CompileError {
+    pub message: String,
+    pub span: Span,
+}
+
+/// Settings of the instantiated hierarchy.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BuildSettings {
+    /// Rounds of a repetition (and automaton states passed through) along one line of
+    /// configurations; `None` derives it from the number of objects.
+    pub max_rounds: Option<u32>,
+    /// The default time budget of one motion-planner call.
+    pub motion_budget_s: f64,
+    /// The time budget of one symbolic plan.
+    pub symbolic_budget_s: f64,
+    /// The search's deadline, which every motion-planner call respects.
+    pub deadline: Option<std::time::Instant>,
+}
+
+impl Default for BuildSettings {
+    fn default() -> Self {
+        BuildSettings {
+            max_rounds: None,
+            motion_budget_s: 1.0,
+            symbolic_budget_s: 5.0,
+            deadline: None,
+        }
+    }
+}
+
+/// Everything action construction needs; cheap to clone into the PDDL action's binder.
+#[derive(Clone)]
+pub struct Builder {
+    pub model: Rc<Model>,
+    pub task: Rc<Task>,
+    pub scene: Rc<Scene>,
+    pub layout: Rc<RobotLayout>,
+    pub registry: Rc<Registry>,
+    pub nodes: Rc<RefCell<Nodes>>,
+    pub settings: BuildSettings,
+}
+
+impl std::fmt::Debug for Builder {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Builder")
+            .field("task", &self.task.name)
+            .finish()
+    }
+}
+
+fn err(message: impl Into<String>, span: Span) -> CompileError {
+    CompileError {
+        message: message.into(),
+        span,
+    }
+}
+
+impl Builder {
+    fn names(&self) -> Names<'_> {
+        Names {
+            model: &self.model,
+            scene: &self.scene,
+            robot: self.task.robot.map(|r| &self.model.robots[r.idx()]),
+        }
+    }
+
+    fn robot(&self, span: Span) -> Result<&model::Robot, CompileError> {
+        self.task
+            .robot
+            .map(|r| &self.model.robots[r.idx()])
+            .ok_or_else(|| err("this world has no robot", span))
+    }
+
+    fn max_rounds(&self) -> u32 {
+        self.settings
+            .max_rounds
+            .unwrap_or(2 * self.scene.movables.len() as u32 + 4)
+    }
+
+    fn node(
+        &self,
+        name: String,
+        kind: &'static str,
+        span: Span,
+        parent: Option<ActionId>,
+    ) -> ActionId {
+        self.nodes.borrow_mut().add(name, kind, span, parent)
+    }
+
+    /// The task's root: its body, whose goal states must satisfy the task's goal.
+    pub fn root(&self) -> Result<(BoxAction, Option<GeoCond>), CompileError> {
+        let goal = match &self.task.goal {
+            Some(g) => Some(
+                self.names()
+                    .cond(g, &[])
+                    .map_err(|m| err(m, self.task.span))?,
+            ),
+            None => None,
+        };
+        let name = self.task.name.clone();
+        match &goal {
+            Some(g) => {
+                let id = self.node(name.clone(), "goal", self.task.span, None);
+                let body = self.expr(&self.task.body, &[], &name, Some(id))?;
+                let cond = g.clone();
+                let reg = self.registry.clone();
+                Ok((
+                    Box::new(GoalFilter::new(
+                        id,
+                        body,
+                        Box::new(move |scene: &Scene, s: &_| cond.eval(scene, s, reg.as_ref())),
+                    )),
+                    goal,
+                ))
+            }
+            None => Ok((self.expr(&self.task.body, &[], &name, None)?, None)),
+        }
+    }
+
+    fn group(&self, name: &str, span: Span) -> Result<(Vec<usize>, Option<ToolId>), CompileError> {
+        let r = self.robot(span)?;
+        let g = r
+            .group(name)
+            .ok_or_else(|| err(format!("the robot has no group `{name}`"), span))?;
+        let vars = self.layout.group_vars[g.idx()].clone();
+        let hand = r
+            .hands
+            .iter()
+            .position(|h| h.group == Some(g))
+            .or_else(|| (!r.hands.is_empty()).then_some(0));
+        Ok((vars, hand.map(|h| self.layout.hands[h].1)))
+    }
+
+    fn motion(&self, p: &Planning, span: Span) -> Result<MotionSettings, CompileError> {
+        let planner = self.registry.get_planner(&p.planner).ok_or_else(|| {
+            err(
+                format!("no primitive planner `{}` is registered", p.planner),
+                span,
+            )
+        })?;
+        Ok(MotionSettings {
+            planner,
+            budget_s: p.budget.unwrap_or(self.settings.motion_budget_s),
+            simplify: true,
+            deadline: self.settings.deadline,
+        })
+    }
+
+    fn reach(&self, p: &Planning, span: Span) -> Result<ReachConfig, CompileError> {
+        Ok(ReachConfig {
+            goals_per_start: p.count.max(1) as usize,
+            motion: self.motion(p, span)?,
+            ..ReachConfig::default()
+        })
+    }
+
+    fn entity(
+        &self,
+        t: &Term,
+        env: &[String],
+        span: Span,
+    ) -> Result<(String, EntityRef), CompileError> {
+        let n = self.names();
+        let name = n.term(t, env).map_err(|m| err(m, span))?;
+        let e = n.entity(&name).map_err(|m| err(m, span))?;
+        Ok((name, e))
+    }
+
+    fn movable(
+        &self,
+        t: &Term,
+        env: &[String],
+        span: Span,
+    ) -> Result<(String, usize), CompileError> {
+        match self.entity(t, env, span)? {
+            (n, EntityRef::Movable(i)) => Ok((n, i)),
+            (n, _) => Err(err(format!("`{n}` is not a movable object"), span)),
+        }
+    }
+
+    /// The half height of an entity's shape, from the model.
+    fn half_height(&self, name: &str) -> f64 {
+        self.model.worlds[self.task.world.idx()]
+            .scene()
+            .and_then(|s| {
+                s.entity(name)
+                    .map(|e| s.entities[e.idx()].shape.half_height())
+            })
+            .unwrap_or(0.0)
+    }
+
+    fn frame(
+        &self,
+        f: &Frame,
+        env: &[String],
+        span: Span,
+    ) -> Result<(FrameRef, Pose), CompileError> {
+        match f {
+            Frame::World => Ok((FrameRef::World(Pose::identity()), Pose::identity())),
+            Frame::Entity(t, anchor) => {
+                let (name, e) = self.entity(t, env, span)?;
+                let h = self.half_height(&name);
+                let dz = match anchor {
+                    Anchor::Centre => 0.0,
+                    Anchor::Top => h,
+                    Anchor::Bottom => -h,
+                };
+                let anchor = Pose::translation(0.0, 0.0, dz);
+                Ok(match e {
+                    EntityRef::Movable(i) => (FrameRef::Object(i), anchor),
+                    other => {
+                        let (_, pose) = self.scene.entity_geometry(&self.start_state(), other);
+                        (FrameRef::World(pose * anchor), Pose::identity())
+                    }
+                })
+            }
+        }
+    }
+
+    /// Fixed entities do not move, so any state gives their pose; the scene's start
+    /// layout is used.
+    fn start_state(&self) -> ctask_core::geo::GeoState {
+        ctask_core::geo::GeoState {
+            q: self.scene.robot.neutral(),
+            objects: vec![Pose::identity(); self.scene.movables.len()],
+            held: vec![None; self.scene.movables.len()],
+            facts: Default::default(),
+        }
+    }
+
+    /// Builds `e` with parameters bound to `env`; `path` names the enclosing action.
+    pub fn expr(
+        &self,
+        e: &Expr,
+        env: &[String],
+        path: &str,
+        parent: Option<ActionId>,
+    ) -> Result<BoxAction, CompileError> {
+        let span = e.span;
+        match &e.kind {
+            ExprKind::Sequence(items) | ExprKind::Parallel(items) => {
+                let seq = matches!(e.kind, ExprKind::Sequence(_));
+                let kind = if seq { "sequence" } else { "parallel" };
+                // Sequences and parallels structure the hierarchy but do not name a step
+                // of the plan: their children are named under the enclosing action.
+                let id = self.node(format!("{path}/{kind}"), kind, span, parent);
+                let children = items
+                    .iter()
+                    .map(|c| self.expr(c, env, path, Some(id)))
+                    .collect::<Result<Vec<_>, _>>()?;
+                Ok(if seq {
+                    Box::new(Sequence::new(id, children))
+                } else {
+                    Box::new(Parallel::new(id, children))
+                })
+            }
+            ExprKind::Repeat { until, body } => {
+                let here = format!("{path}/repeat");
+                let id = self.node(here.clone(), "repeat", span, parent);
+                let child = self.expr(body, env, &here, Some(id))?;
+                let cond = self.names().cond(until, env).map_err(|m| err(m, span))?;
+                let reg = self.registry.clone();
+                Ok(Box::new(Repetition::new(
+                    id,
+                    child,
+                    Box::new(move |scene: &Scene, s: &_| cond.eval(scene, s, reg.as_ref())),
+                    self.max_rounds(),
+                )))
+            }
+            ExprKind::Checkpoint(body) => {
+                let here = format!("{path}/checkpoint");
+                let id = self.node(here.clone(), "checkpoint", span, parent);
+                Ok(Box::new(Checkpoint::new(
+                    id,
+                    self.expr(body, env, &here, Some(id))?,
+                )))
+            }
+            ExprKind::Move {
+                group,
+                target,
+                planning,
+            } => {
+                let (vars, _) = self.group(group, span)?;
+                let r = self.robot(span)?;
+                let values = match target {
+                    ConfigTarget::Values(v) => v.clone(),
+                    ConfigTarget::Named(n) => {
+                        let g = r.group(group).ok_or_else(|| err("unknown group", span))?;
+                        r.config(g, n)
+                            .ok_or_else(|| {
+                                err(format!("no configuration `{n}` of `{group}`"), span)
+                            })?
+                            .values
+                            .clone()
+                    }
+                };
+                if values.len() != vars.len() {
+                    return Err(err(
+                        format!(
+                            "`{group}` has {} variables but the target lists {}",
+                            vars.len(),
+                            values.len()
+                        ),
+                        span,
+                    ));
+                }
+                let label = match target {
+                    ConfigTarget::Named(n) => n.clone(),
+                    ConfigTarget::Values(_) => "config".into(),
+                };
+                let id = self.node(
+                    format!("{path}/move {group} to {label}"),
+                    "move",
+                    span,
+                    parent,
+                );
+                Ok(Box::new(Primitive::new(
+                    id,
+                    Box::new(ConfigPlanning {
+                        group: group.clone(),
+                        vars,
+                        target: values,
+                        settings: self.motion(planning, span)?,
+                    }),
+                )))
+            }
+            ExprKind::Pose {
+                group,
+                pose,
+                frame,
+                planning,
+            } => {
+                let (vars, tool) = self.group(group, span)?;
+                let tool = tool.ok_or_else(|| err(format!("`{group}` moves no hand"), span))?;
+                let (frame, anchor) = self.frame(frame, env, span)?;
+                let region = PoseRegion {
+                    frame,
+                    offset: anchor * crate::scene::geom_pose(pose),
+                    bounds: [[0.0; 2]; 6],
+                };
+                let config = self.reach(planning, span)?;
+                let id = self.node(format!("{path}/pose {group}"), "pose", span, parent);
+                Ok(Box::new(Reach::new(
+                    id,
+                    group.clone(),
+                    vars,
+                    Box::new(TsrSampler {
+                        tool,
+                        region,
+                        ik: ctask_core::geo::sampler_ik(),
+                    }),
+                    config,
+                )))
+            }
+            ExprKind::Tsr {
+                group,
+                tsr,
+                planning,
+            } => {
+                let (vars, tool) = self.group(group, span)?;
+                let tool = tool.ok_or_else(|| err(format!("`{group}` moves no hand"), span))?;
+                let (frame, anchor) = self.frame(&tsr.frame, env, span)?;
+                let free = [
+                    [-5.0, 5.0],
+                    [-5.0, 5.0],
+                    [-5.0, 5.0],
+                    [-PI, PI],
+                    [-FRAC_PI_2, FRAC_PI_2],
+                    [-PI, PI],
+                ];
+                let mut bounds = [[0.0; 2]; 6];
+                for k in 0..6 {
+                    bounds[k] = match tsr.bounds[k] {
+                        Some(iv) => [iv.lo, iv.hi],
+                        None => free[k],
+                    };
+                }
+                // The anchor is a shift along the frame's z axis; the region's bounds are
+                // taken about the anchored point.
+                for k in 0..3 {
+                    let shift = [
+                        anchor.translation.x,
+                        anchor.translation.y,
+                        anchor.translation.z,
+                    ][k];
+                    bounds[k] = [bounds[k][0] + shift, bounds[k][1] + shift];
+                }
+                let region = PoseRegion {
+                    frame,
+                    offset: Pose::identity(),
+                    bounds,
+                };
+                let config = self.reach(planning, span)?;
+                let id = self.node(format!("{path}/tsr {group}"), "tsr", span, parent);
+                Ok(Box::new(Reach::new(
+                    id,
+                    group.clone(),
+                    vars,
+                    Box::new(TsrSampler {
+                        tool,
+                        region,
+                        ik: ctask_core::geo::sampler_ik(),
+                    }),
+                    config,
+                )))
+            }
+            ExprKind::Poses {
+                group,
+                sampler,
+                builtin: _,
+                args,
+                planning,
+            } => {
+                let (vars, tool) = self.group(group, span)?;
+                let factory = self
+                    .registry
+                    .get_sampler(sampler)
+                    .ok_or_else(|| err(format!("no sampler `{sampler}` is registered"), span))?
+                    .clone();
+                let mut entities = Vec::new();
+                let mut options = Vec::new();
+                let mut labels = Vec::new();
+                for (name, v) in args {
+                    let value = match v {
+                        SamplerValue::Term(t) => {
+                            let (n, e) = self.entity(t, env, span)?;
+                            labels.push(n);
+                            SamplerArg::Entity(e)
+                        }
+                        SamplerValue::Number(x) => SamplerArg::Number(*x),
+                        SamplerValue::Range(iv) => SamplerArg::Range(iv.lo, iv.hi),
+                        SamplerValue::Word(w) => SamplerArg::Word(w.clone()),
+                    };
+                    match name {
+                        None => match value {
+                            SamplerArg::Entity(e) => entities.push(e),
+                            other => options.push((String::new(), other)),
+                        },
+                        Some(n) => options.push((n.clone(), value)),
+                    }
+                }
+                let request = SamplerRequest {
+                    scene: &self.scene,
+                    vars: &vars,
+                    tool,
+                    entities,
+                    options,
+                };
+                let s = factory(&request).map_err(|m| err(m, span))?;
+                let config = self.reach(planning, span)?;
+                let id = self.node(
+                    format!("{path}/poses {group} from {sampler}({})", labels.join(", ")),
+                    "poses",
+                    span,
+                    parent,
+                );
+                Ok(Box::new(Reach::new(id, group.clone(), vars, s, config)))
+            }
+            ExprKind::Hand { hand, open } => {
+                let r = self.robot(span)?;
+                let h = match hand {
+                    Some(n) => r
+                        .hand(n)
+                        .ok_or_else(|| err(format!("no hand `{n}`"), span))?,
+                    None => {
+                        if r.hands.is_empty() {
+                            return Err(err("the robot has no hand", span));
+                        }
+                        model::HandId(0)
+                    }
+                };
+                let mh = &r.hands[h.idx()];
+                let (var, _) = self.layout.hands[h.idx()];
+                let word = if *open { "open" } else { "close" };
+                let id = self.node(format!("{path}/hand {word}"), "hand", span, parent);
+                Ok(Box::new(Primitive::new(
+                    id,
+                    Box::new(HandMovement {
+                        group: mh.name.clone(),
+                        vars: vec![var],
+                        target: vec![if *open { mh.open } else { mh.closed }],
+                    }),
+                )))
+            }
+            ExprKind::Attach { object, hand } => {
+                let (name, i) = self.movable(object, env, span)?;
+                let r = self.robot(span)?;
+                let h = r
+                    .hand(hand)
+                    .ok_or_else(|| err(format!("no hand `{hand}`"), span))?;
+                let (_, tool) = self.layout.hands[h.idx()];
+                let shape = &self.scene.movables[i].shape;
+                let id = self.node(format!("{path}/attach {name}"), "attach", span, parent);
+                Ok(Box::new(Primitive::new(
+                    id,
+                    Box::new(AttachSolver {
+                        object: i,
+                        tool,
+                        reach: crate::scene::bounding_radius(shape) + 0.02,
+                    }),
+                )))
+            }
+            ExprKind::Detach { object, onto } => {
+                let (name, i) = self.movable(object, env, span)?;
+                let onto = match onto {
+                    Some(t) => Some(self.entity(t, env, span)?.1),
+                    None => None,
+                };
+                let id = self.node(format!("{path}/detach {name}"), "detach", span, parent);
+                Ok(Box::new(Primitive::new(
+                    id,
+                    Box::new(DetachSolver {
+                        object: i,
+                        onto,
+                        max_drop: 0.05,
+                    }),
+                )))
+            }
+            ExprKind::Set { fact, args, value } => {
+                let n = self.names();
+                let args = args
+                    .iter()
+                    .map(|a| n.term(a, env))
+                    .collect::<Result<Vec<_>, _>>()
+                    .map_err(|m| err(m, span))?;
+                let text = fact_text(&self.model.facts[fact.idx()].name, &args);
+                let id = self.node(format!("{path}/set {text}"), "set", span, parent);
+                Ok(Box::new(Primitive::new(
+                    id,
+                    Box::new(SetFact {
+                        fact: text,
+                        value: *value,
+                    }),
+                )))
+            }
+            ExprKind::Plan(p) => self.plan(*p, span, path, parent),
+            ExprKind::Automaton(a) => self.automaton(a, env, span, path, parent),
+            ExprKind::Traverse => Err(err(
+                "`traverse` runs in the gate world, which `ctask run` does not plan in",
+                span,
+            )),
+            ExprKind::Call { action, args } => self.call(*action, args, env, span, path, parent),
+        }
+    }
+
+    /// The entities a selector covers, in world order.
+    fn select(&self, s: &Selector) -> Vec<String> {
+        let Some(sc) = self.model.worlds[self.task.world.idx()].scene() else {
+            return Vec::new();
+        };
+        sc.entities
+            .iter()
+            .filter(|e| match s {
+                Selector::Kind(k) => e.kind == *k,
+                Selector::Class(c) => e.class.as_deref() == Some(c.as_str()),
+                Selector::Names(n) => n.contains(&e.name),
+            })
+            .map(|e| e.name.clone())
+            .collect()
+    }
+
+    fn call(
+        &self,
+        action: model::ActionId,
+        args: &[Term],
+        env: &[String],
+        span: Span,
+        path: &str,
+        parent: Option<ActionId>,
+    ) -> Result<BoxAction, CompileError> {
+        let def = &self.model.actions[action.idx()];
+        // Each argument's alternatives; `any` gives several.
+        let n = self.names();
+        let mut choices: Vec<Vec<String>> = Vec::new();
+        for a in args {
+            choices.push(match a {
+                Term::Any(s) => self.select(s),
+                t => vec![n.term(t, env).map_err(|m| err(m, span))?],
+            });
+        }
+        let mut combos: Vec<Vec<String>> = vec![Vec::new()];
+        for c in &choices {
+            let mut next = Vec::new();
+            for prefix in &combos {
+                for v in c {
+                    let mut p = prefix.clone();
+                    p.push(v.clone());
+                    next.push(p);
+                }
+            }
+            combos = next;
+            if combos.len() > 10_000 {
+                return Err(err(
+                    "`any` arguments give more than 10 000 combinations",
+                    span,
+                ));
+            }
+        }
+        if path.matches('/').count() > 64 {
+            return Err(err("action calls nest more than 64 deep", span));
+        }
+        let one = |combo: &[String], parent: Option<ActionId>| -> Result<BoxAction, CompileError> {
+            let here = format!("{path}/{}({})", def.name, combo.join(", "));
+            let id = self.node(here.clone(), "call", span, parent);
+            let body = self.expr(&def.body, combo, &here, Some(id))?;
+            Ok(Box::new(Sequence::new(id, vec![body])))
+        };
+        if combos.len() == 1 && !args.iter().any(|a| matches!(a, Term::Any(_))) {
+            return one(&combos[0], parent);
+        }
+        if combos.is_empty() {
+            return Err(err("`any` selects no entity in this world", span));
+        }
+        let id = self.node(format!("{path}/any {}", def.name), "parallel", span, parent);
+        let children = combos
+            .iter()
+            .map(|c| one(c, Some(id)))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Box::new(Parallel::new(id, children)))
+    }
+
+    fn automaton(
+        &self,
+        a: &model::Automaton,
+        env: &[String],
+        span: Span,
+        path: &str,
+        parent: Option<ActionId>,
+    ) -> Result<BoxAction, CompileError> {
+        let here = format!("{path}/automaton");
+        let id = self.node(here.clone(), "automaton", span, parent);
+        let mut states = Vec::new();
+        for s in &a.states {
+            let sid = self.node(format!("{here}/{}", s.name), "state", s.span, Some(id));
+            let branch = match &s.branches[..] {
+                [b] => b,
+                [] => {
+                    // A state without actions (an accepting state is usually one) does
+                    // nothing with the configurations it receives.
+                    states.push(AutomatonState {
+                        name: s.name.clone(),
+                        action: Box::new(Parallel::new(sid, Vec::new())),
+                        transitions: Vec::new(),
+                    });
+                    continue;
+                }
+                _ => {
+                    return Err(err(
+                        "the runtime runs automaton states with one action each",
+                        s.span,
+                    ));
+                }
+            };
+            let action = self.expr(
+                &branch.action,
+                env,
+                &format!("{here}/{}", s.name),
+                Some(sid),
+            )?;
+            let mut transitions = Vec::new();
+            for t in &branch.transitions {
+                let guard = match &t.guard {
+                    Some(g) => {
+                        let c = self.names().cond(g, env).map_err(|m| err(m, t.span))?;
+                        let reg = self.registry.clone();
+                        Some(
+                            Box::new(move |scene: &Scene, st: &_| c.eval(scene, st, reg.as_ref()))
+                                as ctask_core::actions::automaton::Guard<Scene>,
+                        )
+                    }
+                    None => None,
+                };
+                let target = if a.accepting.contains(&t.target) {
+                    Target::Accept
+                } else {
+                    Target::State(t.target.idx())
+                };
+                transitions.push(Transition { guard, target });
+            }
+            states.push(AutomatonState {
+                name: s.name.clone(),
+                action: Box::new(Sequence::new(sid, vec![action])),
+                transitions,
+            });
+        }
+        Ok(Box::new(Automaton::new(
+            id,
+            states,
+            a.start.idx(),
+            self.max_rounds(),
+        )))
+    }
+
+    fn plan(
+        &self,
+        p: model::PlanId,
+        span: Span,
+        path: &str,
+        parent: Option<ActionId>,
+    ) -> Result<BoxAction, CompileError> {
+        let inst = self
+            .task
+            .plans
+            .iter()
+            .find(|i| i.plan == p)
+            .ok_or_else(|| err("this plan has no instance in the task's world", span))?
+            .clone();
+        let plan = &self.model.plans[p.idx()];
+        let domain = &self.model.domains[plan.domain.idx()];
+        let binding = domain.binding.clone().ok_or_else(|| {
+            err(
+                format!("the domain `{}` has no `bind` block", domain.name),
+                span,
+            )
+        })?;
+        let lifted = inst.task.clone();
+        // Every atom the bound predicates can make true, with its condition.
+        let by_type = lifted.objects_by_type();
+        let names = self.names();
+        let mut atoms: Vec<(GroundAtom, GeoCond)> = Vec::new();
+        for pb in &binding.predicates {
+            let pred = &lifted.predicates[pb.pred.idx()];
+            let mut tuples: Vec<Vec<ObjectId>> = vec![Vec::new()];
+            for types in &pred.params {
+                let mut objs: Vec<ObjectId> = types
+                    .iter()
+                    .flat_map(|t| by_type[t.idx()].iter().copied())
+                    .collect();
+                objs.sort();
+                objs.dedup();
+                let mut next = Vec::new();
+                for t in &tuples {
+                    for o in &objs {
+                        let mut v = t.clone();
+                        v.push(*o);
+                        next.push(v);
+                    }
+                }
+                tuples = next;
+                if tuples.len() > 100_000 {
+                    return Err(err(
+                        format!(
+                            "the predicate `{}` has too many ground atoms to evaluate",
+                            pred.name
+                        ),
+                        span,
+                    ));
+                }
+            }
+            for args in tuples {
+                let ents: Option<Vec<String>> = args
+                    .iter()
+                    .map(|o| inst.entity(*o).map(|e| self.entity_name(e)))
+                    .collect();
+                let Some(ents) = ents else { continue };
+                let c = names.cond(&pb.cond, &ents).map_err(|m| err(m, pb.span))?;
+                atoms.push((
+                    GroundAtom {
+                        pred: pb.pred,
+                        args,
+                    },
+                    c,
+                ));
+            }
+        }
+        let reg = self.registry.clone();
+        let evaluate = Box::new(move |scene: &Scene, s: &_| {
+            let v: Vec<GroundAtom> = atoms
+                .iter()
+                .filter(|(_, c)| c.eval(scene, s, reg.as_ref()))
+                .map(|(a, _)| a.clone())
+                .collect();
+            v
+        });
+        let here = format!("{path}/plan {}", domain.name);
+        let id = self.node(here.clone(), "plan", span, parent);
+        let b = self.clone();
+        let inst_b = inst.clone();
+        let lifted_b = lifted.clone();
+        let here_b = here.clone();
+        let bind = Box::new(move |step: &PlanStep| -> Option<BoxAction> {
+            let ab = binding.actions.iter().find(|a| a.action == step.action)?;
+            let args: Option<Vec<String>> = step
+                .args
+                .iter()
+                .map(|o| inst_b.entity(*o).map(|e| b.entity_name(e)))
+                .collect();
+            let args = args?;
+            let label = format!(
+                "{here_b}/{}({})",
+                lifted_b.actions[step.action.idx()].name,
+                args.join(", ")
+            );
+            let sid = b.node(label.clone(), "step", ab.span, Some(id));
+            let body = b.expr(&ab.body, &args, &label, Some(sid)).ok()?;
+            Some(Box::new(Sequence::new(sid, vec![body])) as BoxAction)
+        });
+        let nodes = self.nodes.clone();
+        let here_s = here.clone();
+        let seq_id = Box::new(move |steps: &[PlanStep]| {
+            nodes.borrow_mut().add(
+                format!("{here_s}/plan of {} steps", steps.len()),
+                "sequence",
+                span,
+                Some(id),
+            )
+        });
+        let mut act = PddlAction::new(id, lifted, evaluate, bind, seq_id);
+        act.budget_s = self.settings.symbolic_budget_s;
+        Ok(Box::new(act))
+    }
+
+    fn entity_name(&self, e: model::EntityId) -> String {
+        self.model.worlds[self.task.world.idx()]
+            .scene()
+            .map(|s| s.entities[e.idx()].name.clone())
+            .unwrap_or_default()
+    }
+}

@@ -1,0 +1,162 @@
+//! Conditions of the model (with parameters, user predicates and PDDL bindings) become
+//! plain [`GeoCond`] trees over the task's entities: parameters are substituted, user
+//! predicates and bound PDDL predicates are expanded in place.
+
+use ctask_check::model::{self, Cond, Model, Term};
+use ctask_core::geo::{BuiltinPred, CmpOp, EntityRef, GeoCond, Measure, Scene};
+
+/// How deep user predicates may expand into each other (the checker rejects cycles; this
+/// bounds the work regardless).
+const MAX_DEPTH: u32 = 64;
+
+/// Looks names up in a task's scene.
+#[derive(Debug)]
+pub struct Names<'a> {
+    pub model: &'a Model,
+    pub scene: &'a Scene,
+    pub robot: Option<&'a model::Robot>,
+}
+
+/// The entity names bound to the parameters of the definition being compiled.
+pub type Env = [String];
+
+impl Names<'_> {
+    pub fn term(&self, t: &Term, env: &Env) -> Result<String, String> {
+        match t {
+            Term::Param(p) => env
+                .get(p.idx())
+                .cloned()
+                .ok_or_else(|| "a parameter without a value".to_string()),
+            Term::Entity(n) => Ok(n.clone()),
+            Term::Any(_) => Err("`any` is not allowed here".into()),
+        }
+    }
+
+    pub fn entity(&self, name: &str) -> Result<EntityRef, String> {
+        self.scene
+            .entity(name)
+            .ok_or_else(|| format!("`{name}` is not an entity of this world"))
+    }
+
+    fn hand(&self, name: &str) -> Result<ctask_geom::HandId, String> {
+        self.scene
+            .robot
+            .hands()
+            .iter()
+            .position(|h| h.name == name)
+            .map(ctask_geom::HandId::from_idx)
+            .ok_or_else(|| format!("`{name}` is not a hand of the robot"))
+    }
+
+    pub fn cond(&self, c: &Cond, env: &Env) -> Result<GeoCond, String> {
+        self.cond_at(c, env, 0)
+    }
+
+    fn cond_at(&self, c: &Cond, env: &Env, depth: u32) -> Result<GeoCond, String> {
+        if depth > MAX_DEPTH {
+            return Err("predicates expand into each other too deeply".into());
+        }
+        let names = |args: &[Term]| -> Result<Vec<String>, String> {
+            args.iter().map(|a| self.term(a, env)).collect()
+        };
+        Ok(match c {
+            Cond::True => GeoCond::True,
+            Cond::False => GeoCond::False,
+            Cond::Builtin { name, args } => {
+                let pred = BuiltinPred::by_name(name)
+                    .ok_or_else(|| format!("the runtime has no predicate `{name}`"))?;
+                let args = names(args)?;
+                // A trailing argument that names a hand selects it.
+                let (hand, ents) = match args.split_last() {
+                    Some((last, rest)) if self.scene.entity(last).is_none() => {
+                        (Some(self.hand(last)?), rest.to_vec())
+                    }
+                    _ => (None, args),
+                };
+                let args = ents
+                    .iter()
+                    .map(|n| self.entity(n))
+                    .collect::<Result<_, _>>()?;
+                GeoCond::Pred {
+                    name: pred,
+                    args,
+                    hand,
+                }
+            }
+            Cond::Compare {
+                measure,
+                args,
+                op,
+                value,
+            } => {
+                let m = Measure::by_name(measure)
+                    .ok_or_else(|| format!("the runtime has no measure `{measure}`"))?;
+                let args = names(args)?;
+                let [a, b] = &args[..] else {
+                    return Err(format!("`{measure}` takes two arguments"));
+                };
+                GeoCond::Compare {
+                    measure: m,
+                    a: self.entity(a)?,
+                    b: self.entity(b)?,
+                    op: match op {
+                        model::CmpOp::Lt => CmpOp::Lt,
+                        model::CmpOp::Le => CmpOp::Le,
+                        model::CmpOp::Gt => CmpOp::Gt,
+                        model::CmpOp::Ge => CmpOp::Ge,
+                    },
+                    value: *value,
+                }
+            }
+            Cond::User { pred, args } => {
+                let def = &self.model.predicates[pred.idx()];
+                let inner = names(args)?;
+                self.cond_at(&def.body, &inner, depth + 1)?
+            }
+            Cond::Bound { domain, pred, args } => {
+                let d = &self.model.domains[domain.idx()];
+                let b = d
+                    .binding
+                    .as_ref()
+                    .ok_or_else(|| format!("the domain `{}` has no binding", d.name))?;
+                let pb = b
+                    .predicates
+                    .iter()
+                    .find(|p| p.pred == *pred)
+                    .ok_or_else(|| "a PDDL predicate without a binding".to_string())?;
+                let inner = names(args)?;
+                self.cond_at(&pb.cond, &inner, depth + 1)?
+            }
+            Cond::Fact { fact, args } => {
+                GeoCond::Fact(fact_text(&self.model.facts[fact.idx()].name, &names(args)?))
+            }
+            Cond::Extern { ext, args } => GeoCond::Extern {
+                name: self.model.externs[ext.idx()].name.clone(),
+                args: names(args)?
+                    .iter()
+                    .map(|n| self.entity(n))
+                    .collect::<Result<_, _>>()?,
+            },
+            Cond::Not(c) => GeoCond::Not(Box::new(self.cond_at(c, env, depth + 1)?)),
+            Cond::And(cs) => GeoCond::And(
+                cs.iter()
+                    .map(|c| self.cond_at(c, env, depth + 1))
+                    .collect::<Result<_, _>>()?,
+            ),
+            Cond::Or(cs) => GeoCond::Or(
+                cs.iter()
+                    .map(|c| self.cond_at(c, env, depth + 1))
+                    .collect::<Result<_, _>>()?,
+            ),
+        })
+    }
+}
+
+/// How a fact with arguments is written in a state's fact set: `name(a, b)`.
+pub fn fact_text(name: &str, args: &[String]) -> String {
+    if args.is_empty() {
+        name.to_string()
+    } else {
+        format!("{name}({})", args.join(", "))
+    }
+}

@@ -1,0 +1,382 @@
+//! The world of a task as the runtime sees it: the checked robot becomes a `ctask_geom`
+//! kinematic tree (a planar base joint when the robot drives, a prismatic finger joint per
+//! hand, a tool frame per hand), surfaces and obstacles become fixed collision geometry,
+//! objects become movables and regions stay collision-free volumes.
+
+use ctask_check::model::{self, EntityKind, GroupKind, JointKind as MJointKind, Model, Task};
+use ctask_core::geo::{GeoState, Movable, Region, Scene};
+use ctask_geom::ContactPart;
+use ctask_geom::{
+    CollisionConfig, CollisionModel, JointKind, Point3, Pose, Robot, RobotBuilder, Shape, VarLimit,
+    Vector3, World,
+};
+use nalgebra::{Quaternion, Translation3, Unit, UnitQuaternion};
+use std::collections::BTreeSet;
+
+/// The largest joint-space step between checked states on an edge: 0.01 rad or m, the
+/// resolution of ctask's motion benchmark.
+pub const MAX_STEP: f64 = 0.01;
+
+/// The name of the root link added under a robot with a planar base.
+pub const WORLD_LINK: &str = "world";
+
+/// The variable layout of a compiled robot, for looking up groups and configurations.
+#[derive(Clone, Debug)]
+pub struct RobotLayout {
+    /// The robot's variables of each model group, in the group's configuration order.
+    pub group_vars: Vec<Vec<usize>>,
+    /// For each model hand: its finger variable and its tool.
+    pub hands: Vec<(usize, ctask_geom::ToolId)>,
+}
+
+/// A task's scene, its start state and how the model's names map onto it.
+#[derive(Debug)]
+pub struct TaskWorld {
+    pub scene: Scene,
+    pub start: GeoState,
+    pub layout: RobotLayout,
+    /// Self-collision pairs left out because the links touch in the start configuration.
+    pub touching_pairs: usize,
+}
+
+pub fn geom_pose(p: &model::Pose) -> Pose {
+    let [w, x, y, z] = p.rotation;
+    let q = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z));
+    Pose::from_parts(
+        Translation3::new(p.translation[0], p.translation[1], p.translation[2]),
+        q,
+    )
+}
+
+pub fn geom_shape(s: &model::Shape) -> Shape {
+    match *s {
+        model::Shape::Box { size } => Shape::Box {
+            half_extents: Vector3::new(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0),
+        },
+        model::Shape::Cylinder { radius, height } => Shape::Cylinder {
+            radius,
+            half_height: height / 2.0,
+        },
+        model::Shape::Sphere { radius } => Shape::Sphere { radius },
+        model::Shape::Capsule { radius, length } => Shape::Capsule {
+            a: Point3::new(0.0, 0.0, -length / 2.0),
+            b: Point3::new(0.0, 0.0, length / 2.0),
+            radius,
+        },
+    }
+}
+
+/// The finger joint of a hand.
+pub fn finger_joint(hand: &str) -> String {
+    format!("{hand}.finger")
+}
+
+/// Builds the geometric robot. Variable order: the base (x, y, yaw) first when there is one,
+/// then the model's movable joints in order, then one finger per hand.
+pub fn build_robot(r: &model::Robot) -> Result<(Robot, RobotLayout), String> {
+    let mut b = RobotBuilder::new(r.name.clone());
+    if let Some(base) = &r.base {
+        b.link(WORLD_LINK);
+        let yaw = match base.yaw {
+            None => VarLimit::angle(),
+            Some(iv) => VarLimit::new(iv.lo, iv.hi),
+        };
+        b.joint(
+            "base",
+            JointKind::Planar,
+            WORLD_LINK,
+            &r.links[0].name,
+            Pose::identity(),
+            vec![
+                VarLimit::new(base.x.lo, base.x.hi),
+                VarLimit::new(base.y.lo, base.y.hi),
+                yaw,
+            ],
+        );
+    }
+    for l in &r.links {
+        b.link(l.name.clone());
+        for (s, p) in &l.shapes {
+            b.geometry(&l.name, geom_shape(s), geom_pose(p));
+        }
+    }
+    for j in &r.joints {
+        let axis = Unit::new_normalize(Vector3::new(j.axis[0], j.axis[1], j.axis[2]));
+        let (kind, limits) = match j.kind {
+            MJointKind::Fixed => (JointKind::Fixed, vec![]),
+            MJointKind::Revolute => (
+                JointKind::Revolute { axis },
+                vec![VarLimit::new(j.limits.lo, j.limits.hi)],
+            ),
+            MJointKind::Prismatic => (
+                JointKind::Prismatic { axis },
+                vec![VarLimit::new(j.limits.lo, j.limits.hi)],
+            ),
+        };
+        b.joint(
+            j.name.clone(),
+            kind,
+            &r.links[j.parent.idx()].name,
+            &r.links[j.child.idx()].name,
+            geom_pose(&j.origin),
+            limits,
+        );
+    }
+    for h in &r.hands {
+        let fingers = format!("{}.fingers", h.name);
+        b.link(fingers.clone());
+        let (lo, hi) = (h.open.min(h.closed), h.open.max(h.closed));
+        b.joint(
+            finger_joint(&h.name),
+            JointKind::Prismatic {
+                axis: Unit::new_normalize(Vector3::y()),
+            },
+            &r.links[h.link.idx()].name,
+            &fingers,
+            geom_pose(&h.tcp),
+            vec![VarLimit::new(lo, hi)],
+        );
+        b.tool(
+            h.name.clone(),
+            &r.links[h.link.idx()].name,
+            geom_pose(&h.tcp),
+        );
+        b.hand(h.name.clone(), &[&finger_joint(&h.name)], &h.name);
+    }
+    let joint_names = |g: &model::Group| -> Vec<String> {
+        let mut names = Vec::new();
+        let joints = match &g.kind {
+            GroupKind::Base => {
+                names.push("base".to_string());
+                &[][..]
+            }
+            GroupKind::Joints(j) => &j[..],
+            GroupKind::BaseAndJoints(j) => {
+                names.push("base".to_string());
+                &j[..]
+            }
+        };
+        names.extend(joints.iter().map(|j| r.joints[j.idx()].name.clone()));
+        names
+    };
+    for g in &r.groups {
+        let names = joint_names(g);
+        let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+        b.group(g.name.clone(), &refs);
+    }
+    for h in &r.hands {
+        if r.group(&h.name).is_none() {
+            b.group(h.name.clone(), &[&finger_joint(&h.name)]);
+        }
+    }
+    let robot = b
+        .build()
+        .map_err(|e| format!("robot `{}`: {e:?}", r.name))?;
+    let mut group_vars = Vec::new();
+    for g in &r.groups {
+        let ids: Option<Vec<_>> = joint_names(g)
+            .iter()
+            .map(|n| robot.joint_by_name(n))
+            .collect();
+        let ids = ids.ok_or_else(|| format!("group `{}` names a missing joint", g.name))?;
+        group_vars.push(robot.group_vars(&ids));
+    }
+    let mut hands = Vec::new();
+    for h in &r.hands {
+        let j = robot
+            .joint_by_name(&finger_joint(&h.name))
+            .ok_or("a hand lost its finger joint")?;
+        let tool = robot
+            .tool_by_name(&h.name)
+            .ok_or("a hand lost its tool frame")?;
+        hands.push((robot.joint(j).first_var, tool));
+    }
+    Ok((robot, RobotLayout { group_vars, hands }))
+}
+
+/// Links joined by at most two joints are not tested against each other: short links of a
+/// chain overlap their neighbours' neighbours at the joints by design.
+fn self_pairs(robot: &Robot) -> Vec<(ctask_geom::LinkId, ctask_geom::LinkId)> {
+    let n = robot.links().len();
+    let parent = |l: ctask_geom::LinkId| robot.link(l).parent_joint.map(|j| robot.joint(j).parent);
+    let ancestors = |l: ctask_geom::LinkId| {
+        let mut v = vec![l];
+        let mut at = l;
+        while let Some(p) = parent(at) {
+            v.push(p);
+            at = p;
+        }
+        v
+    };
+    let mut pairs = Vec::new();
+    for a in 0..n {
+        let aa = ancestors(ctask_geom::LinkId::from_idx(a));
+        for b in a + 1..n {
+            let bb = ancestors(ctask_geom::LinkId::from_idx(b));
+            // Tree distance through the lowest common ancestor.
+            let dist = aa
+                .iter()
+                .enumerate()
+                .find_map(|(i, x)| bb.iter().position(|y| y == x).map(|j| i + j));
+            if dist.is_none_or(|d| d > 2) {
+                pairs.push((
+                    ctask_geom::LinkId::from_idx(a),
+                    ctask_geom::LinkId::from_idx(b),
+                ));
+            }
+        }
+    }
+    pairs
+}
+
+/// The scene and start state of `task`.
+pub fn task_world(model: &Model, task: &Task) -> Result<TaskWorld, String> {
+    let world = &model.worlds[task.world.idx()];
+    let Some(sc) = world.scene() else {
+        return Err(format!(
+            "the world `{}` is a gate world, which `ctask run` does not plan in",
+            world.name
+        ));
+    };
+    let Some(rid) = task.robot else {
+        return Err(format!("the world `{}` has no robot", world.name));
+    };
+    let mr = &model.robots[rid.idx()];
+    let (robot, layout) = build_robot(mr)?;
+    let mut fixed = World::new();
+    let mut movables = Vec::new();
+    let mut regions = Vec::new();
+    let mut objects = Vec::new();
+    for e in &sc.entities {
+        let shape = geom_shape(&e.shape);
+        let pose = geom_pose(&e.pose);
+        match e.kind {
+            EntityKind::Surface | EntityKind::Obstacle => {
+                fixed
+                    .add_object(e.name.clone(), shape, World::WORLD, pose)
+                    .map_err(|err| format!("`{}`: {err:?}", e.name))?;
+            }
+            EntityKind::Object => {
+                movables.push(Movable {
+                    name: e.name.clone(),
+                    shape,
+                });
+                objects.push(pose);
+            }
+            EntityKind::Region => regions.push(Region {
+                name: e.name.clone(),
+                shape,
+                pose,
+            }),
+        }
+    }
+    // The start configuration: the placement for the base, zero (or the nearest limit) for
+    // every joint, hands open.
+    let limits = robot.var_limits();
+    let mut q: Vec<f64> = limits.iter().map(|l| 0.0f64.clamp(l.lo, l.hi)).collect();
+    let placement = sc.robots.iter().find(|p| p.robot == rid);
+    let mut robot = robot;
+    if let Some(p) = placement {
+        if mr.base.is_some() {
+            q[0] = p.x;
+            q[1] = p.y;
+            q[2] = p.yaw;
+        } else {
+            robot.base_pose = Pose::new(Vector3::new(p.x, p.y, 0.0), Vector3::z() * p.yaw);
+        }
+    }
+    for (h, (var, _)) in mr.hands.iter().zip(&layout.hands) {
+        q[*var] = h.open;
+    }
+    let mut collision = CollisionConfig {
+        self_pairs: self_pairs(&robot),
+    };
+    // Pairs already touching at the start are modelling overlaps, not collisions to avoid.
+    let before = collision.self_pairs.len();
+    let empty = World::new();
+    let mut links = vec![Pose::identity(); robot.links().len()];
+    ctask_geom::forward_kinematics(&robot, &q, &mut links);
+    for _ in 0..before {
+        let probe = CollisionModel::new(&robot, &empty, collision.clone());
+        let mut ws = probe.workspace();
+        let Some(c) = probe.first_contact(&links, &mut ws) else {
+            break;
+        };
+        let (ContactPart::Link { link: a, .. }, ContactPart::Link { link: b, .. }) = (c.a, c.b)
+        else {
+            break;
+        };
+        collision
+            .self_pairs
+            .retain(|p| *p != (a, b) && *p != (b, a));
+    }
+    let touching_pairs = before - collision.self_pairs.len();
+    let n = movables.len();
+    let scene = Scene {
+        robot,
+        fixed,
+        movables,
+        regions,
+        collision,
+        max_step: MAX_STEP,
+    };
+    let mut start = GeoState {
+        q,
+        objects,
+        held: vec![None; n],
+        facts: BTreeSet::new(),
+    };
+    settle(&scene, &mut start);
+    Ok(TaskWorld {
+        scene,
+        start,
+        layout,
+        touching_pairs,
+    })
+}
+
+/// The radius of a sphere about the shape's centre that contains it.
+pub fn bounding_radius(s: &Shape) -> f64 {
+    match s {
+        Shape::Box { half_extents } => half_extents.norm(),
+        Shape::Cylinder {
+            radius,
+            half_height,
+        } => (radius * radius + half_height * half_height).sqrt(),
+        Shape::Sphere { radius } => *radius,
+        Shape::Capsule { a, b, radius } => a.coords.norm().max(b.coords.norm()) + radius,
+        Shape::ConvexMesh { points } => points.iter().map(|p| p.coords.norm()).fold(0.0, f64::max),
+    }
+}
+
+/// Objects that rest on something (within the tolerance of `resting_on`) are set a hair
+/// above it, as released objects are, so that a grasped object does not begin its first
+/// motion in contact with its support. Lower objects settle first, so stacks stay stacked.
+fn settle(scene: &Scene, s: &mut GeoState) {
+    use ctask_core::geo::{EntityRef, extent::extent_along, predicates::resting_on};
+    let up = Vector3::z();
+    let bottom = |scene: &Scene, s: &GeoState, i: usize| {
+        extent_along(&scene.movables[i].shape, &s.objects[i], &up)[0]
+    };
+    let mut order: Vec<usize> = (0..scene.movables.len()).collect();
+    order.sort_by(|a, b| bottom(scene, s, *a).total_cmp(&bottom(scene, s, *b)));
+    let supports: Vec<EntityRef> = (0..scene.fixed.objects().len())
+        .map(|i| EntityRef::Fixed(ctask_geom::ObjectId::from_idx(i)))
+        .chain((0..scene.movables.len()).map(EntityRef::Movable))
+        .collect();
+    for i in order {
+        let x = EntityRef::Movable(i);
+        let top = supports
+            .iter()
+            .filter(|y| **y != x && resting_on(scene, s, x, **y))
+            .map(|y| {
+                let (shape, pose) = scene.entity_geometry(s, *y);
+                extent_along(&shape, &pose, &up)[1]
+            })
+            .fold(f64::NEG_INFINITY, f64::max);
+        if top.is_finite() {
+            let lift = top + ctask_core::geo::detach::REST_GAP - bottom(scene, s, i);
+            s.objects[i].translation.vector.z += lift;
+        }
+    }
+}
