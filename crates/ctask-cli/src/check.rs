@@ -26,7 +26,7 @@ const IO_ERROR: u8 = 2;
 
 /// Reads imports, URDF and PDDL files relative to the file that names them.
 #[derive(Debug)]
-struct FsLoader;
+pub(crate) struct FsLoader;
 
 impl SourceLoader for FsLoader {
     fn load(&mut self, from: &str, path: &str) -> Result<(String, Vec<u8>), String> {

@@ -3,9 +3,12 @@
 mod check;
 mod experiment;
 mod fmt;
+mod graph;
 mod lsp;
 mod plan;
 mod render;
+mod run;
+mod validate;
 
 use clap::{Parser, Subcommand};
 use std::io::IsTerminal;
@@ -26,6 +29,12 @@ struct Cli {
 enum Command {
     /// Check .ctask files and report their diagnostics.
     Check(check::CheckArgs),
+    /// Compile a task of a .ctask file and plan it: writes the plan document.
+    Run(run::RunArgs),
+    /// Print the hierarchy of actions a task compiles to (Graphviz dot or JSON).
+    Graph(graph::GraphArgs),
+    /// Replay a plan document and check it: continuity, collisions, attachments, goal.
+    Validate(validate::ValidateArgs),
     /// Solve a PDDL domain and problem with the embedded classical planner.
     Plan(plan::PlanArgs),
     /// Serve the Language Server Protocol on standard input and output (for editors).
@@ -66,6 +75,9 @@ fn main() -> ExitCode {
     };
     match cli.command {
         Command::Check(a) => check::run(a),
+        Command::Run(a) => run::run_cmd(a),
+        Command::Validate(a) => validate::run(a),
+        Command::Graph(a) => graph::run(a),
         Command::Plan(a) => plan::run(a),
         Command::Lsp(a) => lsp::run(a),
         Command::Fmt(a) => fmt::run(a),

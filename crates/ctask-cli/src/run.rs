@@ -1,0 +1,239 @@
+//! `ctask run FILE`: check a `.ctask` file, compile a task into the hierarchical action
+//! graph, search configuration space through it, and write the plan document.
+
+use crate::check::FsLoader;
+use crate::render::render;
+use ctask_check::ctask::check;
+use ctask_compile::document::{document, stop_text};
+use ctask_compile::{Registry, RunOptions, RunReport, run};
+use ctask_syntax::{Diagnostic, SourceMap, has_errors};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+#[derive(clap::Args, Debug)]
+pub struct RunArgs {
+    /// The `.ctask` file.
+    #[arg(value_name = "FILE")]
+    file: PathBuf,
+    /// The task to run (default: the file's only task, or its first).
+    #[arg(long)]
+    task: Option<String>,
+    /// Seed of the search's random numbers: the same seed gives the same plan.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Stop after this many iterations of Alg. 1.
+    #[arg(long, default_value_t = 20_000)]
+    max_iterations: u64,
+    /// Stop after this many seconds.
+    #[arg(long, default_value_t = 120.0)]
+    timeout: f64,
+    /// Edge-selection policy: `normalized` or `random`.
+    #[arg(long, default_value = "normalized")]
+    policy: String,
+    /// Where to write the plan document (JSON, ctask-plan/1).
+    #[arg(short = 'o', long = "output", value_name = "PLAN")]
+    output: Option<PathBuf>,
+    /// Include the trajectory graph's edges in the document.
+    #[arg(long)]
+    tree: bool,
+    /// Leave measured times out of the document, so that runs with the same seed write
+    /// byte-identical documents.
+    #[arg(long)]
+    no_timing: bool,
+    /// No progress bar or summary.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+const SOLVED: u8 = 0;
+const INPUT_ERROR: u8 = 1;
+const EXHAUSTED: u8 = 3;
+
+fn diag_exit(sources: &SourceMap, diags: &[Diagnostic]) {
+    render(
+        sources,
+        diags,
+        crate::stderr_color(),
+        &mut std::io::stderr().lock(),
+    );
+}
+
+pub fn run_cmd(args: RunArgs) -> ExitCode {
+    let path = args.file.display().to_string();
+    let bytes = match std::fs::read(&args.file) {
+        Ok(b) => b,
+        Err(e) => {
+            eprintln!("error: cannot read `{path}`: {e}");
+            return ExitCode::from(INPUT_ERROR);
+        }
+    };
+    let mut sources = SourceMap::new();
+    let checked = check(&mut sources, &path, &bytes, &mut FsLoader);
+    if has_errors(&checked.diagnostics) {
+        let errors: Vec<Diagnostic> = checked
+            .diagnostics
+            .into_iter()
+            .filter(Diagnostic::is_error)
+            .collect();
+        diag_exit(&sources, &errors);
+        return ExitCode::from(INPUT_ERROR);
+    }
+    let model = checked.model;
+    let task = match &args.task {
+        Some(t) => t.clone(),
+        None => match model.tasks.first() {
+            Some(t) => t.name.clone(),
+            None => {
+                eprintln!("error: `{path}` defines no task");
+                return ExitCode::from(INPUT_ERROR);
+            }
+        },
+    };
+    if model.task(&task).is_none() {
+        let names: Vec<&str> = model.tasks.iter().map(|t| t.name.as_str()).collect();
+        eprintln!(
+            "error: `{path}` has no task `{task}` (its tasks: {})",
+            names.join(", ")
+        );
+        return ExitCode::from(INPUT_ERROR);
+    }
+    if !(args.timeout.is_finite() && args.timeout >= 0.0) {
+        eprintln!("error: --timeout must be a non-negative number of seconds");
+        return ExitCode::from(INPUT_ERROR);
+    }
+    let cancel = Arc::new(AtomicBool::new(false));
+    {
+        let c = cancel.clone();
+        // A second Ctrl-C while the document is written ends the process the usual way.
+        let _ = ctrlc::set_handler(move || {
+            if c.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+        });
+    }
+    let opts = RunOptions {
+        seed: args.seed,
+        max_iterations: Some(args.max_iterations),
+        timeout_s: Some(args.timeout),
+        policy: args.policy.clone(),
+        cancel: Some(cancel.clone()),
+        ..RunOptions::default()
+    };
+    let show = !args.quiet && std::io::stderr().is_terminal();
+    let bar = if show {
+        let b = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
+        b.set_style(
+            ProgressStyle::with_template("{spinner} {elapsed_precise} {msg}")
+                .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+        );
+        b.enable_steady_tick(Duration::from_millis(120));
+        Some(b)
+    } else {
+        None
+    };
+    let mut observe = |p: ctask_compile::Progress| {
+        if let Some(b) = bar.as_ref().filter(|_| p.iterations % 8 == 1) {
+            b.set_message(format!(
+                "iterations {}  states {}  best depth {}",
+                p.iterations, p.states, p.best_depth
+            ));
+        }
+    };
+    let report = match run(
+        &model,
+        &task,
+        Registry::with_builtins(),
+        &opts,
+        &mut observe,
+    ) {
+        Ok(r) => r,
+        Err(e) => {
+            if let Some(b) = &bar {
+                b.finish_and_clear();
+            }
+            let d = Diagnostic::error("R0001", e.message, e.span);
+            diag_exit(&sources, &[d]);
+            return ExitCode::from(INPUT_ERROR);
+        }
+    };
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    if !args.quiet {
+        summary(&report, &sources);
+    }
+    if let Some(out) = &args.output {
+        let doc = document(&report, &path, &task, args.seed, args.tree, !args.no_timing);
+        if let Err(e) = std::fs::write(out, doc.to_json_pretty() + "\n") {
+            eprintln!("error: cannot write `{}`: {e}", out.display());
+            return ExitCode::from(INPUT_ERROR);
+        }
+    }
+    ExitCode::from(if report.solved { SOLVED } else { EXHAUSTED })
+}
+
+fn summary(r: &RunReport, sources: &SourceMap) {
+    let c = |k: &str| r.stats.counters.get(k).copied().unwrap_or(0);
+    let t = |k: &str| r.stats.time.get(k).map_or(0.0, |d| d.as_secs_f64());
+    let total = r.elapsed.as_secs_f64();
+    let (motion, symbolic) = (t("motion"), t("symbolic"));
+    let ik = t("ik");
+    if r.solved {
+        eprintln!(
+            "solved in {total:.3} s: {} segments, {} states",
+            r.segments.len(),
+            r.states
+        );
+    } else {
+        let why = r.stopped.map_or("the search stopped", stop_text);
+        eprintln!("not solved: {why} after {total:.3} s");
+    }
+    eprintln!(
+        "  iterations {}  states {}  motion-planner calls {}  collision checks {}  symbolic plans {}",
+        r.stats.iterations,
+        r.states,
+        c("motion_calls"),
+        c("collision_checks"),
+        c("symbolic_plans")
+    );
+    let framework = (total - motion - symbolic - ik).max(0.0);
+    eprintln!(
+        "  time: motion planning {motion:.3} s, inverse kinematics {ik:.3} s, symbolic planning {symbolic:.3} s, framework {framework:.3} s"
+    );
+    let (draws_failed, draws_hit) = (c("goal_draws_failed"), c("goal_draws_in_collision"));
+    if draws_failed + draws_hit > 0 {
+        eprintln!(
+            "  goal draws: {draws_failed} found no configuration (IK), {draws_hit} were in collision"
+        );
+    }
+    if c("motion_start_in_collision") > 0 {
+        eprintln!(
+            "  {} motion-planner calls started in collision",
+            c("motion_start_in_collision")
+        );
+    }
+    if let Some(f) = &r.failing {
+        let at = sources
+            .files()
+            .find(|(id, _)| *id == f.span.file)
+            .map(|(_, file)| {
+                let p = file.position(f.span.start as usize);
+                format!(" ({}:{}:{})", file.path, p.line + 1, p.character + 1)
+            })
+            .unwrap_or_default();
+        eprintln!(
+            "  kept failing: {}{at}: {} of {} attempts failed",
+            f.action,
+            f.stats.attempts - f.stats.successes,
+            f.stats.attempts
+        );
+    }
+    if r.goal.is_some() && !r.goal_satisfied {
+        eprintln!("  the task's goal does not hold at the end of the partial plan");
+    }
+}

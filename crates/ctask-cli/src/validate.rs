@@ -1,0 +1,49 @@
+//! `ctask validate PLAN`: replay a plan document on its own (no `.ctask` file, none of the
+//! planner's code paths) and report the first problems found, segment by segment.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(clap::Args, Debug)]
+pub struct ValidateArgs {
+    /// The plan document (`ctask run … -o plan.json`).
+    #[arg(value_name = "PLAN")]
+    plan: PathBuf,
+}
+
+/// Exit codes: 0 valid, 1 invalid, 2 unreadable.
+pub fn run(args: ValidateArgs) -> ExitCode {
+    let path = args.plan.display().to_string();
+    let text = match std::fs::read(&args.plan) {
+        Ok(b) => match String::from_utf8(b) {
+            Ok(t) => t,
+            Err(e) => {
+                eprintln!(
+                    "error: `{path}` is not UTF-8 (byte {})",
+                    e.utf8_error().valid_up_to()
+                );
+                return ExitCode::from(2);
+            }
+        },
+        Err(e) => {
+            eprintln!("error: cannot read `{path}`: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let doc = match ctask_plan::Document::from_json(&text) {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("error: `{path}`: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let report = ctask_plan::validate(&doc);
+    if report.ok {
+        println!("{path}: {report}");
+        ExitCode::SUCCESS
+    } else {
+        eprintln!("{path}: invalid");
+        eprintln!("{report}");
+        ExitCode::from(1)
+    }
+}
