@@ -173,6 +173,8 @@ mod tests {
                 limit: 1,
             }),
         );
+        // It keeps trying its start long enough for the iteration budget to bind.
+        root.max_tries = u32::MAX;
         let s = b.graph.add_start(0);
         let out = find_path(
             &mut root,

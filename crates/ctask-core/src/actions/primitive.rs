@@ -1,6 +1,9 @@
 //! A primitive action: it solves edges directly with an [`EdgeSolver`] (a motion planner,
 //! a hand movement, a virtual change of state). Each step chooses one of its start states
-//! through the policy and tries to reach a new state from it.
+//! through the policy and tries to reach a new state from it. A start state leaves the
+//! start set once it has been extended, or after [`Primitive::max_tries`] failed attempts
+//! (one, for a deterministic solver): solving the same edge again would only give another
+//! way to the same place, and alternatives come from the actions above.
 
 use crate::action::{Action, ActionId, Cx, Domain};
 use crate::graph::StateId;
@@ -28,7 +31,10 @@ pub trait EdgeSolver<D: Domain> {
 pub struct Primitive<D: Domain> {
     id: ActionId,
     solver: Box<dyn EdgeSolver<D>>,
-    starts: Vec<StateId>,
+    /// Open start states and their failed attempts so far.
+    starts: Vec<(StateId, u32)>,
+    /// Attempts a start state gets before it is given up.
+    pub max_tries: u32,
 }
 
 impl<D: Domain> std::fmt::Debug for Primitive<D> {
@@ -46,6 +52,7 @@ impl<D: Domain> Primitive<D> {
             id,
             solver,
             starts: Vec::new(),
+            max_tries: 3,
         }
     }
 }
@@ -56,7 +63,7 @@ impl<D: Domain> Action<D> for Primitive<D> {
     }
 
     fn push_start(&mut self, state: StateId, _cx: &mut Cx<'_, D>) {
-        self.starts.push(state);
+        self.starts.push((state, 0));
     }
 
     fn step(&mut self, cx: &mut Cx<'_, D>, out: &mut Vec<StateId>) -> bool {
@@ -66,18 +73,24 @@ impl<D: Domain> Action<D> for Primitive<D> {
         let keys: Vec<OptionKey> = self
             .starts
             .iter()
-            .map(|s| OptionKey {
+            .map(|(s, _)| OptionKey {
                 action: self.id,
                 item: s.index() as u64,
             })
             .collect();
         let pick = cx.policy.choose(&keys, cx.rng);
-        let from = self.starts[pick];
+        let from = self.starts[pick].0;
         let state = cx.graph.state(from).clone();
         let result = self.solver.solve(cx.domain, &state, cx.rng, cx.stats);
         cx.stats.attempt(self.id, result.is_some());
         cx.policy.feedback(keys[pick], result.is_some());
-        if self.solver.deterministic() {
+        self.starts[pick].1 += 1;
+        let tries = if self.solver.deterministic() {
+            1
+        } else {
+            self.max_tries.max(1)
+        };
+        if result.is_some() || self.starts[pick].1 >= tries {
             self.starts.remove(pick);
         }
         if let Some((to, traj)) = result {
@@ -98,19 +111,20 @@ mod tests {
     use crate::actions::testing::{Add, Bench, add};
 
     #[test]
-    fn each_success_adds_a_reached_state_with_its_trajectory() {
+    fn a_success_adds_a_reached_state_and_closes_the_start() {
         let mut b = Bench::new(1);
         let id = b.table.register("add");
         let mut a = Primitive::new(id, Box::new(add(3)));
         let goals = b.run(&mut a, 10, 3);
-        // Every step extends one of the start states (only the root is a start state).
-        assert_eq!(goals, [13, 13, 13]);
-        assert_eq!(b.stats.per_action[&id].attempts, 3);
-        assert_eq!(b.graph.num_states(), 4);
+        // The start state is extended once; then the action has nothing left to do.
+        assert_eq!(goals, [13]);
+        assert!(!a.has_work());
+        assert_eq!(b.stats.per_action[&id].attempts, 1);
+        assert_eq!(b.graph.num_states(), 2);
     }
 
     #[test]
-    fn failures_are_counted_and_budget_bounded() {
+    fn failures_are_counted_and_a_start_is_given_up_after_its_tries() {
         let mut b = Bench::new(2);
         let id = b.table.register("never");
         let mut a = Primitive::new(
@@ -121,8 +135,10 @@ mod tests {
                 limit: 100,
             }),
         );
+        a.max_tries = 5;
         assert!(b.run(&mut a, 0, 50).is_empty());
-        assert_eq!(b.stats.per_action[&id].attempts, 50);
+        assert_eq!(b.stats.per_action[&id].attempts, 5);
+        assert!(!a.has_work());
         assert_eq!(b.stats.most_failing().map(|(a, _)| a), Some(id));
     }
 }
