@@ -1,8 +1,8 @@
 //! The `placements` sampler: tool poses that put the held object down on (or into) a target,
 //! reached by IK.
 //!
-//! A draw keeps the object's orientation up to a turn about the vertical: its current world
-//! orientation is turned about world z by a yaw drawn uniformly. Its bottom goes
+//! A draw keeps the object's orientation up to a turn about the vertical: the world
+//! orientation it had when it was grasped is turned about world z by a yaw drawn uniformly. Its bottom goes
 //! [`PLACE_CLEARANCE`] above the top face of the target (above the bottom of a region), its
 //! centre uniformly over that face's footprint shrunk so that the object's outline stays
 //! on it ([`placement_area`]). The tool pose follows from the grasp the hand has in the
@@ -94,7 +94,10 @@ impl GoalSampler for PlacementSampler {
         };
         let face = face(&support, &support_pose, side);
         let yaw = rng.range(-PI, PI);
-        let rotation = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw) * object.rotation;
+        // The orientation the object had when it was grasped (it stood on something then),
+        // not the one the carrying arm gives it now.
+        let resting = from.objects[self.object].rotation;
+        let rotation = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw) * resting;
         let (u, v) = sample_footprint(&placement_area(&face, shape, &rotation), rng);
         let over = face.frame * Point3::new(u, v, 0.0);
         // The bottom of the turned object, relative to its centre.
