@@ -48,6 +48,9 @@ pub struct RunArgs {
     /// No progress bar or summary.
     #[arg(long, short)]
     quiet: bool,
+    /// After the summary, the attempts and successes of every action that tried something.
+    #[arg(long)]
+    stats: bool,
 }
 
 const SOLVED: u8 = 0;
@@ -166,6 +169,9 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
     }
     if !args.quiet {
         summary(&report, &sources);
+        if args.stats {
+            action_table(&report);
+        }
     }
     if let Some(out) = &args.output {
         let doc = document(&report, &path, &task, args.seed, args.tree, !args.no_timing);
@@ -211,6 +217,13 @@ fn summary(r: &RunReport, sources: &SourceMap) {
             "  goal draws: {draws_failed} found no configuration (IK), {draws_hit} were in collision"
         );
     }
+    if c("motion_failures") > 0 {
+        eprintln!(
+            "  {} motion-planner calls found no path ({:.3} s of the motion planning time)",
+            c("motion_failures"),
+            t("motion_failed")
+        );
+    }
     if c("motion_start_in_collision") > 0 {
         eprintln!(
             "  {} motion-planner calls started in collision",
@@ -235,5 +248,20 @@ fn summary(r: &RunReport, sources: &SourceMap) {
     }
     if r.goal.is_some() && !r.goal_satisfied {
         eprintln!("  the task's goal does not hold at the end of the partial plan");
+    }
+}
+
+/// Per-action attempts, most attempted first.
+fn action_table(r: &RunReport) {
+    let mut rows: Vec<(u64, u64, &str)> = r
+        .stats
+        .per_action
+        .iter()
+        .map(|(id, s)| (s.attempts, s.successes, r.nodes.name(*id)))
+        .collect();
+    rows.sort_by(|a, b| b.0.cmp(&a.0).then(a.2.cmp(b.2)));
+    eprintln!("  {:>9} {:>9}  action", "attempts", "successes");
+    for (a, s, name) in rows {
+        eprintln!("  {a:>9} {s:>9}  {name}");
     }
 }

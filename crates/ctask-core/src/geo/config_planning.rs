@@ -140,6 +140,10 @@ pub fn plan_group(
         si.stats.validity_checks + sol.stats.validity_checks,
     );
     stats.add_time("motion", t0.elapsed());
+    if !sol.solved() {
+        stats.count("motion_failures", 1);
+        stats.add_time("motion_failed", t0.elapsed());
+    }
     sol.solved().then_some(path)
 }
 
