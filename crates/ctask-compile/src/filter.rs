@@ -61,4 +61,8 @@ impl<D: Domain> Action<D> for GoalFilter<D> {
     fn has_work(&self) -> bool {
         self.child.has_work()
     }
+
+    fn deepest_work(&self, graph: &ctask_core::TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
+        self.child.deepest_work(graph)
+    }
 }

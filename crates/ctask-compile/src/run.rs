@@ -21,6 +21,9 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
+/// The depth focus `ctask run` uses unless told otherwise.
+pub const DEFAULT_FOCUS: f64 = 0.5;
+
 /// How to run.
 #[derive(Clone, Debug)]
 pub struct RunOptions {
@@ -29,6 +32,9 @@ pub struct RunOptions {
     pub timeout_s: Option<f64>,
     /// An edge-selection policy by name (`normalized`, `random`).
     pub policy: String,
+    /// Depth focus on top of the policy (`ctask_core::policy::Focused`); 0 leaves the
+    /// policy alone.
+    pub focus: f64,
     pub cancel: Option<Arc<AtomicBool>>,
     pub build: BuildSettings,
 }
@@ -40,6 +46,7 @@ impl Default for RunOptions {
             max_iterations: Some(20_000),
             timeout_s: Some(60.0),
             policy: "normalized".into(),
+            focus: DEFAULT_FOCUS,
             cancel: None,
             build: BuildSettings::default(),
         }
@@ -163,7 +170,8 @@ pub fn run(
     let mut graph: TrajectoryGraph<GeoState, Segment> = TrajectoryGraph::new();
     let start = graph.add_start(world.start.clone());
     let mut rng = SeededRng::new(opts.seed);
-    let mut policy = policy_box;
+    let mut policy: Box<dyn policy::Policy> =
+        Box::new(policy::Focused::new(policy_box, opts.focus));
     let mut stats = Stats::default();
     let budget = SearchBudget {
         max_iterations: opts.max_iterations,

@@ -54,6 +54,13 @@ pub trait Action<D: Domain> {
 
     /// Whether a step could make progress (some start state can still be worked on).
     fn has_work(&self) -> bool;
+
+    /// The depth (trajectories from the start) of the deepest state this action could
+    /// still work on, for policies that focus the search on carrying configurations
+    /// forward; `None` when it has no work or does not say.
+    fn deepest_work(&self, _graph: &TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
+        None
+    }
 }
 
 /// Hands out action ids while a hierarchy is instantiated, and remembers each action's

@@ -117,14 +117,22 @@ impl<D: Domain> Action<D> for Automaton<D> {
         if ready.is_empty() {
             return false;
         }
-        let keys: Vec<OptionKey> = ready
+        let depths = ready
             .iter()
-            .map(|i| OptionKey {
-                action: self.id,
-                item: *i as u64,
-            })
-            .collect();
-        let i = ready[cx.policy.choose(&keys, cx.rng)];
+            .map(|i| self.states[*i].action.deepest_work(cx.graph).or(Some(0)));
+        let i = match crate::policy::focus_pick(cx.policy.focus(), depths, cx.rng) {
+            Some(k) => ready[k],
+            None => {
+                let keys: Vec<OptionKey> = ready
+                    .iter()
+                    .map(|i| OptionKey {
+                        action: self.id,
+                        item: *i as u64,
+                    })
+                    .collect();
+                ready[cx.policy.choose(&keys, cx.rng)]
+            }
+        };
         let mut produced = Vec::new();
         self.states[i].action.step(cx, &mut produced);
         for s in produced {
@@ -155,6 +163,14 @@ impl<D: Domain> Action<D> for Automaton<D> {
 
     fn has_work(&self) -> bool {
         self.states.iter().any(|s| s.action.has_work())
+    }
+
+    fn deepest_work(&self, graph: &crate::TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
+        self.states
+            .iter()
+            .filter(|s| s.action.has_work())
+            .map(|s| s.action.deepest_work(graph).unwrap_or(0))
+            .max()
     }
 }
 

@@ -56,6 +56,12 @@ impl<D: Domain> Action<D> for Checkpoint<D> {
     fn has_work(&self) -> bool {
         !self.done && self.child.has_work()
     }
+
+    fn deepest_work(&self, graph: &crate::TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
+        (!self.done)
+            .then(|| self.child.deepest_work(graph))
+            .flatten()
+    }
 }
 
 #[cfg(test)]

@@ -21,6 +21,18 @@ use crate::action::{Action, Cx, Domain};
 use crate::policy::OptionKey;
 
 /// Chooses, through the policy, one of the children that has work; `None` when none has.
+/// The deepest work of any of `children`.
+pub(crate) fn deepest_of<D: Domain>(
+    children: &[Box<dyn Action<D>>],
+    graph: &crate::TrajectoryGraph<D::State, D::Traj>,
+) -> Option<u32> {
+    children
+        .iter()
+        .filter(|c| c.has_work())
+        .map(|c| c.deepest_work(graph).unwrap_or(0))
+        .max()
+}
+
 pub(crate) fn choose_child<D: Domain>(
     id: crate::ActionId,
     children: &[Box<dyn Action<D>>],
@@ -31,6 +43,12 @@ pub(crate) fn choose_child<D: Domain>(
         .collect();
     if ready.is_empty() {
         return None;
+    }
+    let depths = ready
+        .iter()
+        .map(|i| children[*i].deepest_work(cx.graph).or(Some(0)));
+    if let Some(k) = crate::policy::focus_pick(cx.policy.focus(), depths, cx.rng) {
+        return Some(ready[k]);
     }
     let keys: Vec<OptionKey> = ready
         .iter()

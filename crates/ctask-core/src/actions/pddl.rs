@@ -188,6 +188,10 @@ impl<D: Domain + 'static> Action<D> for PddlAction<D> {
     fn has_work(&self) -> bool {
         self.children.iter().any(|c| c.has_work())
     }
+
+    fn deepest_work(&self, graph: &crate::TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
+        super::deepest_of(&self.children, graph)
+    }
 }
 
 #[cfg(test)]

@@ -78,7 +78,14 @@ impl<D: Domain> Action<D> for Primitive<D> {
                 item: s.index() as u64,
             })
             .collect();
-        let pick = cx.policy.choose(&keys, cx.rng);
+        let depths = self
+            .starts
+            .iter()
+            .map(|(s, _)| Some(cx.graph.node(*s).depth));
+        let pick = match crate::policy::focus_pick(cx.policy.focus(), depths, cx.rng) {
+            Some(k) => k,
+            None => cx.policy.choose(&keys, cx.rng),
+        };
         let from = self.starts[pick].0;
         let state = cx.graph.state(from).clone();
         let result = self.solver.solve(cx.domain, &state, cx.rng, cx.stats);
@@ -102,6 +109,10 @@ impl<D: Domain> Action<D> for Primitive<D> {
 
     fn has_work(&self) -> bool {
         !self.starts.is_empty()
+    }
+
+    fn deepest_work(&self, graph: &crate::TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
+        self.starts.iter().map(|(s, _)| graph.node(*s).depth).max()
     }
 }
 

@@ -87,6 +87,10 @@ impl<D: Domain> Action<D> for Repetition<D> {
     fn has_work(&self) -> bool {
         self.child.has_work()
     }
+
+    fn deepest_work(&self, graph: &crate::TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
+        self.child.deepest_work(graph)
+    }
 }
 
 #[cfg(test)]

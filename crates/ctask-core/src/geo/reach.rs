@@ -244,6 +244,15 @@ impl Action<Scene> for Reach {
         if options.is_empty() {
             return false;
         }
+        // With focus, the policy chooses among the options of the deepest start state.
+        let depth = |si: usize| cx.graph.node(self.starts[si].state).depth;
+        let focus = cx.policy.focus();
+        if focus > 0.0
+            && cx.rng.uniform() < focus
+            && let Some(d) = options.iter().map(|(si, _)| depth(*si)).max()
+        {
+            options.retain(|(si, _)| depth(*si) == d);
+        }
         let keys: Vec<OptionKey> = options
             .iter()
             .map(|(s, g)| OptionKey {
@@ -257,6 +266,14 @@ impl Action<Scene> for Reach {
             Some(gi) => self.plan(si, gi, cx, out),
         }
         true
+    }
+
+    fn deepest_work(&self, graph: &crate::TrajectoryGraph<GeoState, Segment>) -> Option<u32> {
+        self.starts
+            .iter()
+            .filter(|s| self.can_generate(s) || s.goals.iter().any(|g| self.open(g)))
+            .map(|s| graph.node(s.state).depth)
+            .max()
     }
 
     fn has_work(&self) -> bool {
