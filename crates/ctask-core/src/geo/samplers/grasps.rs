@@ -2,12 +2,13 @@
 //! from the side or from the top, reached by IK.
 //!
 //! The tool frame's z axis is the approach direction and the hand closes along its y axis.
-//! A side grasp puts the tool at the object's centre with z horizontal, pointing at the
+//! A side grasp puts the tool at the object's centre (a wide object: at its rim, [`SIDE_GRIP_DEPTH`]
+//! inside its outline) with z horizontal, pointing at the
 //! object's vertical axis from an azimuth drawn uniformly, y horizontal too (so x points
 //! down). A top grasp puts the tool on the object's vertical axis, [`top_grasp_depth`] below
 //! its top, with z pointing down and a yaw about the vertical drawn uniformly.
 
-use crate::geo::extent::{Side, extent_along, face};
+use crate::geo::extent::{Side, extent_along, face, horizontal_radius};
 use crate::geo::sampler::GoalSampler;
 use crate::geo::scene::{GeoState, Scene};
 use crate::stats::Stats;
@@ -55,6 +56,9 @@ pub struct GraspSampler {
     pub ik: IkConfig,
 }
 
+/// How far past an object's outline, towards its vertical axis, a side grasp reaches.
+pub const SIDE_GRIP_DEPTH: f64 = 0.04;
+
 /// How far below an object's top a top grasp closes: a quarter of the object's height, at
 /// most 2 cm.
 pub fn top_grasp_depth(shape: &Shape, pose: &Pose) -> f64 {
@@ -100,7 +104,12 @@ impl GoalSampler for GraspSampler {
         };
         let angle = rng.range(-PI, PI);
         let target = if side {
-            side_grasp(&pose.translation.vector, angle)
+            // A wide object is held at its rim: the fingers reach at most SIDE_GRIP_DEPTH
+            // past its outline towards the axis (a glass is held at its axis).
+            let radius = horizontal_radius(shape, &pose.rotation);
+            let back = (radius - SIDE_GRIP_DEPTH).max(0.0);
+            let approach = Vector3::new(angle.cos(), angle.sin(), 0.0);
+            side_grasp(&(pose.translation.vector - approach * back), angle)
         } else {
             let top = face(shape, &pose, Side::Top).frame.translation.vector;
             let depth = top_grasp_depth(shape, &pose);
