@@ -8,7 +8,7 @@ use ctask_compile::document::{document, stop_text};
 use ctask_compile::{Registry, RunOptions, RunReport, run};
 use ctask_syntax::{Diagnostic, SourceMap, has_errors};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -35,6 +35,10 @@ pub struct RunArgs {
     /// Edge-selection policy: `normalized` or `random`.
     #[arg(long, default_value = "normalized")]
     policy: String,
+    /// Depth focus on top of the policy: the probability that an action works on its
+    /// deepest configuration instead of the one the policy picks (0: the policy alone).
+    #[arg(long, default_value_t = ctask_compile::run::DEFAULT_FOCUS)]
+    focus: f64,
     /// Where to write the plan document (JSON, ctask-plan/1).
     #[arg(short = 'o', long = "output", value_name = "PLAN")]
     output: Option<PathBuf>,
@@ -124,6 +128,7 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
         max_iterations: Some(args.max_iterations),
         timeout_s: Some(args.timeout),
         policy: args.policy.clone(),
+        focus: args.focus,
         cancel: Some(cancel.clone()),
         ..RunOptions::default()
     };
@@ -167,12 +172,6 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    if !args.quiet {
-        summary(&report, &sources);
-        if args.stats {
-            action_table(&report);
-        }
-    }
     if let Some(out) = &args.output {
         let doc = document(&report, &path, &task, args.seed, args.tree, !args.no_timing);
         if let Err(e) = std::fs::write(out, doc.to_json_pretty() + "\n") {
@@ -180,26 +179,36 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
             return ExitCode::from(INPUT_ERROR);
         }
     }
+    if !args.quiet {
+        summary(&report, &sources);
+        if args.stats {
+            action_table(&report);
+        }
+    }
     ExitCode::from(if report.solved { SOLVED } else { EXHAUSTED })
 }
 
 fn summary(r: &RunReport, sources: &SourceMap) {
+    // A reader that has gone away (a closed pipe) is no reason to fail the run.
+    let mut e = std::io::stderr().lock();
     let c = |k: &str| r.stats.counters.get(k).copied().unwrap_or(0);
     let t = |k: &str| r.stats.time.get(k).map_or(0.0, |d| d.as_secs_f64());
     let total = r.elapsed.as_secs_f64();
     let (motion, symbolic) = (t("motion"), t("symbolic"));
     let ik = t("ik");
     if r.solved {
-        eprintln!(
+        let _ = writeln!(
+            e,
             "solved in {total:.3} s: {} segments, {} states",
             r.segments.len(),
             r.states
         );
     } else {
         let why = r.stopped.map_or("the search stopped", stop_text);
-        eprintln!("not solved: {why} after {total:.3} s");
+        let _ = writeln!(e, "not solved: {why} after {total:.3} s");
     }
-    eprintln!(
+    let _ = writeln!(
+        e,
         "  iterations {}  states {}  motion-planner calls {}  collision checks {}  symbolic plans {}",
         r.stats.iterations,
         r.states,
@@ -208,24 +217,28 @@ fn summary(r: &RunReport, sources: &SourceMap) {
         c("symbolic_plans")
     );
     let framework = (total - motion - symbolic - ik).max(0.0);
-    eprintln!(
+    let _ = writeln!(
+        e,
         "  time: motion planning {motion:.3} s, inverse kinematics {ik:.3} s, symbolic planning {symbolic:.3} s, framework {framework:.3} s"
     );
     let (draws_failed, draws_hit) = (c("goal_draws_failed"), c("goal_draws_in_collision"));
     if draws_failed + draws_hit > 0 {
-        eprintln!(
+        let _ = writeln!(
+            e,
             "  goal draws: {draws_failed} found no configuration (IK), {draws_hit} were in collision"
         );
     }
     if c("motion_failures") > 0 {
-        eprintln!(
+        let _ = writeln!(
+            e,
             "  {} motion-planner calls found no path ({:.3} s of the motion planning time)",
             c("motion_failures"),
             t("motion_failed")
         );
     }
     if c("motion_start_in_collision") > 0 {
-        eprintln!(
+        let _ = writeln!(
+            e,
             "  {} motion-planner calls started in collision",
             c("motion_start_in_collision")
         );
@@ -239,7 +252,8 @@ fn summary(r: &RunReport, sources: &SourceMap) {
                 format!(" ({}:{}:{})", file.path, p.line + 1, p.character + 1)
             })
             .unwrap_or_default();
-        eprintln!(
+        let _ = writeln!(
+            e,
             "  kept failing: {}{at}: {} of {} attempts failed",
             f.action,
             f.stats.attempts - f.stats.successes,
@@ -247,12 +261,16 @@ fn summary(r: &RunReport, sources: &SourceMap) {
         );
     }
     if r.goal.is_some() && !r.goal_satisfied {
-        eprintln!("  the task's goal does not hold at the end of the partial plan");
+        let _ = writeln!(
+            e,
+            "  the task's goal does not hold at the end of the partial plan"
+        );
     }
 }
 
 /// Per-action attempts, most attempted first.
 fn action_table(r: &RunReport) {
+    let mut e = std::io::stderr().lock();
     let mut rows: Vec<(u64, u64, &str)> = r
         .stats
         .per_action
@@ -260,8 +278,8 @@ fn action_table(r: &RunReport) {
         .map(|(id, s)| (s.attempts, s.successes, r.nodes.name(*id)))
         .collect();
     rows.sort_by(|a, b| b.0.cmp(&a.0).then(a.2.cmp(b.2)));
-    eprintln!("  {:>9} {:>9}  action", "attempts", "successes");
+    let _ = writeln!(e, "  {:>9} {:>9}  action", "attempts", "successes");
     for (a, s, name) in rows {
-        eprintln!("  {a:>9} {s:>9}  {name}");
+        let _ = writeln!(e, "  {a:>9} {s:>9}  {name}");
     }
 }
