@@ -58,7 +58,8 @@ pub struct DocStats {
     pub planning_s: f64,
     /// The validation max step: consecutive checked states of a motion are at most this far
     /// apart in the Euclidean norm of the group's variables (radians and metres mixed, as in
-    /// the planner's joint spaces; a planar joint's yaw counts by its short-way difference).
+    /// the planner's joint spaces; wrapping variables by their short-way difference), or, for
+    /// a group that is one planar joint, at most this far in xy and in yaw each.
     pub resolution: f64,
     /// Seconds per component (`motion`, `symbolic`, …), when measured.
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -13,8 +13,8 @@ use crate::predicates::{FinalWorld, Placed};
 use crate::rebuild::{Model, rebuild};
 use crate::record::var_names;
 use ctask_geom::{
-    Attachment, CollisionModel, CollisionWorkspace, ContactPart, LinkId, Pose, VarLimit, World,
-    forward_kinematics,
+    Attachment, CollisionModel, CollisionWorkspace, ContactPart, JointKind, LinkId, Pose, VarLimit,
+    World, forward_kinematics,
 };
 use std::collections::{BTreeMap, BTreeSet};
 use std::f64::consts::{PI, TAU};
@@ -124,10 +124,20 @@ fn var_diff(limit: &VarLimit, a: f64, b: f64) -> f64 {
     }
 }
 
-/// How many interpolation steps the motion `a -> b` needs at `resolution`: the Euclidean
-/// norm of the (short-way) difference over the step, rounded up, at least one. For a planar
-/// joint this is at least as fine as counting xy and yaw separately.
-fn steps(limits: &[VarLimit], a: &[f64], b: &[f64], resolution: f64) -> f64 {
+/// How many interpolation steps the motion `a -> b` needs at `resolution`, by the rule the
+/// resolution is defined with (the motion benchmark's): for a group that is exactly one
+/// planar joint, the larger of the xy distance and the (short-way) yaw difference over the
+/// step; for any other group, the Euclidean norm of the (short-way) difference over the
+/// step; rounded up, at least one.
+fn steps(limits: &[VarLimit], a: &[f64], b: &[f64], resolution: f64, planar: bool) -> f64 {
+    if planar && a.len() == 3 && b.len() == 3 && limits.len() == 3 {
+        let dxy = (b[0] - a[0]).hypot(b[1] - a[1]);
+        let dth = var_diff(&limits[2], a[2], b[2]).abs();
+        return (dxy / resolution)
+            .ceil()
+            .max((dth / resolution).ceil())
+            .max(1.0);
+    }
     let d2: f64 = limits
         .iter()
         .zip(a.iter().zip(b))
@@ -415,6 +425,7 @@ impl Validator<'_> {
             ));
         };
         let vars = robot.group_vars(&g.joints);
+        let planar = matches!(&g.joints[..], [j] if robot.joint(*j).kind == JointKind::Planar);
         let names = var_names(robot);
         let all_limits = robot.var_limits();
         let limits: Vec<VarLimit> = vars.iter().map(|&v| all_limits[v]).collect();
@@ -460,7 +471,7 @@ impl Validator<'_> {
         check(&q, "at waypoint 0".into(), &mut self.checked.states_checked)?;
         for k in 0..path.len() - 1 {
             let (a, b) = (&path[k], &path[k + 1]);
-            let n = steps(&limits, a, b, resolution);
+            let n = steps(&limits, a, b, resolution, planar);
             if n > MAX_STATES_PER_EDGE as f64 {
                 return Err(format!(
                     "waypoints {k} and {} are {n} steps of {resolution} apart; the validator checks at most {MAX_STATES_PER_EDGE} per pair",
@@ -852,11 +863,14 @@ mod tests {
         assert!((circle_diff(3.0, -3.0) - (TAU - 6.0)).abs() < 1e-12);
         assert!((circle_diff(-3.0, 3.0) + (TAU - 6.0)).abs() < 1e-12);
         // 0.283 rad the short way: 29 steps of 0.01, not 600.
-        assert_eq!(steps(&[wrap], &[3.0], &[-3.0], 0.01), 29.0);
-        assert_eq!(steps(&[plain], &[3.0], &[-3.0], 0.01), 600.0);
-        assert_eq!(steps(&[plain, plain], &[0.0, 0.0], &[0.0, 0.0], 0.01), 1.0);
+        assert_eq!(steps(&[wrap], &[3.0], &[-3.0], 0.01, false), 29.0);
+        assert_eq!(steps(&[plain], &[3.0], &[-3.0], 0.01, false), 600.0);
         assert_eq!(
-            steps(&[plain, plain], &[0.0, 0.0], &[0.03, 0.04], 0.01),
+            steps(&[plain, plain], &[0.0, 0.0], &[0.0, 0.0], 0.01, false),
+            1.0
+        );
+        assert_eq!(
+            steps(&[plain, plain], &[0.0, 0.0], &[0.03, 0.04], 0.01, false),
             5.0
         );
     }
