@@ -195,7 +195,6 @@ fn summary(r: &RunReport, sources: &SourceMap) {
     let t = |k: &str| r.stats.time.get(k).map_or(0.0, |d| d.as_secs_f64());
     let total = r.elapsed.as_secs_f64();
     let (motion, symbolic) = (t("motion"), t("symbolic"));
-    let ik = t("ik");
     if r.solved {
         let _ = writeln!(
             e,
@@ -216,10 +215,12 @@ fn summary(r: &RunReport, sources: &SourceMap) {
         c("collision_checks"),
         c("symbolic_plans")
     );
-    let framework = (total - motion - symbolic - ik).max(0.0);
+    let (collision, sampling) = (t("collision"), t("sampling"));
+    let framework = (total - motion - symbolic - sampling).max(0.0);
     let _ = writeln!(
         e,
-        "  time: motion planning {motion:.3} s, inverse kinematics {ik:.3} s, symbolic planning {symbolic:.3} s, framework {framework:.3} s"
+        "  time: collision checking {collision:.3} s, rest of motion planning {:.3} s, goal sampling (IK) {sampling:.3} s, symbolic planning {symbolic:.3} s, framework {framework:.3} s",
+        (motion - collision).max(0.0)
     );
     let (draws_failed, draws_hit) = (c("goal_draws_failed"), c("goal_draws_in_collision"));
     if draws_failed + draws_hit > 0 {

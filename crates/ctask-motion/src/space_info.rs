@@ -21,12 +21,16 @@ pub struct Stats {
     pub iterations: u64,
     /// Time on the termination's clock.
     pub time: Duration,
+    /// Time inside the validity checker, when [`SpaceInfo::time_checks`] is on.
+    pub check_time: Duration,
 }
 
 pub struct SpaceInfo<'a, S: StateSpace> {
     pub space: &'a S,
     checker: &'a mut dyn ValidityChecker,
     pub stats: Stats,
+    /// Measure the time spent in the validity checker (two clock reads per check).
+    pub time_checks: bool,
     scratch: Vec<f64>,
     queue: VecDeque<(usize, usize)>,
 }
@@ -46,6 +50,7 @@ impl<'a, S: StateSpace> SpaceInfo<'a, S> {
             space,
             checker,
             stats: Stats::default(),
+            time_checks: false,
             scratch: vec![0.0; space.dim()],
             queue: VecDeque::with_capacity(64),
         }
@@ -55,7 +60,13 @@ impl<'a, S: StateSpace> SpaceInfo<'a, S> {
     #[inline]
     pub fn is_valid(&mut self, s: &[f64]) -> bool {
         self.stats.validity_checks += 1;
-        self.checker.is_valid(s)
+        if !self.time_checks {
+            return self.checker.is_valid(s);
+        }
+        let t0 = std::time::Instant::now();
+        let ok = self.checker.is_valid(s);
+        self.stats.check_time += t0.elapsed();
+        ok
     }
 
     /// Whether the edge `a → b` is valid; `a` must be valid already.

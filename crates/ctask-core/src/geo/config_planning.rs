@@ -98,6 +98,7 @@ pub fn plan_group(
     let mut checker =
         RobotChecker::new(&scene.robot, &model, vars.to_vec(), from.q.clone()).ok()?;
     let mut si = SpaceInfo::new(&space, &mut checker);
+    si.time_checks = true;
     let start: Vec<f64> = vars.iter().map(|v| from.q[*v]).collect();
     if !si.is_valid(&start) {
         // No planner can leave a state in collision; say so rather than search.
@@ -111,6 +112,7 @@ pub fn plan_group(
         let ok = si.is_valid(target) && si.check_motion(&start, target);
         stats.count("motion_calls", 1);
         stats.count("collision_checks", si.stats.validity_checks);
+        stats.add_time("collision", si.stats.check_time);
         stats.add_time("motion", t0.elapsed());
         return ok.then(|| vec![start, target.to_vec()]);
     };
@@ -135,10 +137,10 @@ pub fn plan_group(
     if sol.solved() && settings.simplify {
         simplify(&mut si, &mut path, &SimplifyConfig::default(), rng);
     }
-    stats.count(
-        "collision_checks",
-        si.stats.validity_checks + sol.stats.validity_checks,
-    );
+    // The planner's statistics are a snapshot of `si.stats`, which simplification then
+    // adds to: `si.stats` alone holds the whole call.
+    stats.count("collision_checks", si.stats.validity_checks);
+    stats.add_time("collision", si.stats.check_time);
     stats.add_time("motion", t0.elapsed());
     if !sol.solved() {
         stats.count("motion_failures", 1);

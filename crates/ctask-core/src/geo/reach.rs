@@ -123,6 +123,12 @@ impl Reach {
 
     /// Draws a goal configuration for the start state and keeps it if it is collision-free.
     fn generate(&mut self, si: usize, cx: &mut Cx<'_, Scene>) {
+        let t0 = std::time::Instant::now();
+        self.generate_inner(si, cx);
+        cx.stats.add_time("sampling", t0.elapsed());
+    }
+
+    fn generate_inner(&mut self, si: usize, cx: &mut Cx<'_, Scene>) {
         let from = cx.graph.state(self.starts[si].state).clone();
         let scene = cx.domain;
         let q = self
