@@ -1,0 +1,308 @@
+//! The thesis' tasks end to end: each shipped example is checked, compiled and run; its plan
+//! document passes the independent validator; the same seed gives the same document.
+
+use ctask_check::ctask::{SourceLoader, check};
+use ctask_compile::document::document;
+use ctask_compile::{Registry, RunOptions, RunReport, run};
+use ctask_syntax::{SourceMap, has_errors};
+use std::path::{Path, PathBuf};
+
+/// Reads files relative to the examples directory.
+struct Fs;
+
+impl SourceLoader for Fs {
+    fn load(&mut self, from: &str, path: &str) -> Result<(String, Vec<u8>), String> {
+        let full = Path::new(from).parent().unwrap_or(Path::new("")).join(path);
+        std::fs::read(&full)
+            .map(|b| (full.display().to_string(), b))
+            .map_err(|e| e.to_string())
+    }
+}
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name)
+}
+
+fn model(name: &str) -> ctask_check::model::Model {
+    let path = example(name);
+    let bytes = std::fs::read(&path).expect("the example exists");
+    let mut sources = SourceMap::new();
+    let checked = check(&mut sources, &path.display().to_string(), &bytes, &mut Fs);
+    assert!(
+        !has_errors(&checked.diagnostics),
+        "{name}: {:?}",
+        checked.diagnostics
+    );
+    checked.model
+}
+
+fn solve(name: &str, task: &str, seed: u64) -> RunReport {
+    let opts = RunOptions {
+        seed,
+        timeout_s: None,
+        max_iterations: Some(20_000),
+        ..RunOptions::default()
+    };
+    run(
+        &model(name),
+        task,
+        Registry::with_builtins(),
+        &opts,
+        &mut |_| {},
+    )
+    .unwrap_or_else(|e| panic!("{name}/{task}: {}", e.message))
+}
+
+/// Solved, goal satisfied, and the document validates on its own.
+fn assert_solved_and_valid(name: &str, task: &str, seed: u64) -> RunReport {
+    let r = solve(name, task, seed);
+    assert!(
+        r.solved,
+        "{name}/{task} seed {seed}: {:?} {:?}",
+        r.stopped, r.failing
+    );
+    assert!(r.goal_satisfied, "{name}/{task} seed {seed}");
+    let doc = document(&r, name, task, seed, false, false);
+    let json = doc.to_json_pretty();
+    let back = ctask_plan::Document::from_json(&json).expect("the document reads back");
+    let report = ctask_plan::validate(&back);
+    assert!(report.ok, "{name}/{task} seed {seed}: {report}");
+    r
+}
+
+fn segment_names(r: &RunReport) -> Vec<String> {
+    r.segments.iter().map(|(n, _)| n.clone()).collect()
+}
+
+#[test]
+fn pick_place_drives_grasps_tucks_drives_and_places() {
+    let r = assert_solved_and_valid("pick_place.ctask", "move_glass", 1);
+    let names = segment_names(&r);
+    // The order of thesis §4.1: drive, grasp (reach, close, attach), tuck, drive, place.
+    let order = [
+        "drive_near(glass)",
+        "grasp(glass)",
+        "attach glass",
+        "move arm to tuck",
+        "drive_near(table_b)",
+        "place(glass, table_b)",
+        "detach glass",
+    ];
+    let mut at = 0;
+    for step in order {
+        let found = names[at..].iter().position(|n| n.contains(step));
+        let Some(k) = found else {
+            panic!("`{step}` missing after segment {at}: {names:#?}")
+        };
+        at += k;
+    }
+}
+
+#[test]
+fn blocks_follow_the_symbolic_plan_made_for_the_start() {
+    let r = assert_solved_and_valid("blocks_rearrange.ctask", "rearrange", 1);
+    let steps: Vec<String> = segment_names(&r)
+        .iter()
+        .filter(|n| n.ends_with("/attach C") || n.ends_with("/attach B"))
+        .cloned()
+        .collect();
+    // C sits on A at the start, so it is moved first; B goes onto C last.
+    assert_eq!(steps.len(), 2, "{steps:?}");
+    assert!(steps[0].contains("grasp-block(C)"), "{steps:?}");
+    assert!(steps[1].contains("grasp-block(B)"), "{steps:?}");
+    assert!(
+        segment_names(&r)
+            .iter()
+            .any(|n| n.contains("place-block-next-to-block(C, A, T)")),
+        "{:#?}",
+        segment_names(&r)
+    );
+    assert_eq!(r.stats.counters["symbolic_plans"], 1);
+}
+
+#[test]
+fn table_clearing_slides_the_plate_then_grasps_it() {
+    let r = assert_solved_and_valid("table_clearing.ctask", "clear_table", 1);
+    let names = segment_names(&r);
+    let slide = names.iter().position(|n| n.contains("slide(plate, table)"));
+    let grasp = names
+        .iter()
+        .rposition(|n| n.ends_with("grasp(plate)/attach plate"));
+    assert!(slide.is_some() && grasp > slide, "{names:#?}");
+}
+
+#[test]
+fn three_glasses_end_in_the_bin() {
+    let r = assert_solved_and_valid("three_glasses_bin.ctask", "bin_glasses", 1);
+    // The goal (every glass inside the bin) holds; each glass was let go of at least once.
+    let names = segment_names(&r);
+    for g in ["glass1", "glass2", "glass3"] {
+        assert!(
+            names.iter().any(|n| n.ends_with(&format!("/detach {g}"))),
+            "{names:#?}"
+        );
+    }
+}
+
+#[test]
+fn four_of_five_other_seeds_solve_every_task() {
+    let tasks = [
+        ("pick_place.ctask", "move_glass"),
+        ("blocks_rearrange.ctask", "rearrange"),
+        ("table_clearing.ctask", "clear_table"),
+        ("three_glasses_bin.ctask", "bin_glasses"),
+    ];
+    for (file, task) in tasks {
+        let solved = (2..=6)
+            .filter(|seed| {
+                let r = solve(file, task, *seed);
+                if !r.solved {
+                    return false;
+                }
+                let doc = document(&r, file, task, *seed, false, false);
+                ctask_plan::validate(&doc).ok
+            })
+            .count();
+        assert!(solved >= 4, "{file}: {solved} of 5 seeds");
+    }
+}
+
+#[test]
+fn the_same_seed_writes_the_same_document_byte_for_byte() {
+    let a = solve("table_clearing.ctask", "clear_table", 7);
+    let b = solve("table_clearing.ctask", "clear_table", 7);
+    let da = document(&a, "t", "clear_table", 7, true, false).to_json_pretty();
+    let db = document(&b, "t", "clear_table", 7, true, false).to_json_pretty();
+    assert_eq!(da, db);
+    let c = solve("table_clearing.ctask", "clear_table", 8);
+    let dc = document(&c, "t", "clear_table", 8, true, false).to_json_pretty();
+    assert_ne!(da, dc, "another seed searches differently");
+}
+
+/// An arm on a table with a cube it cannot reach.
+const OUT_OF_REACH: &str = r#"
+robot arm {
+  chain arm from base at (0, 0, 0.75) {
+    joint j1 revolute axis z limit -2.9..2.9 link capsule(r: 0.05, len: 0.3)
+    joint j2 revolute axis y limit -1.7..1.7 link capsule(r: 0.05, len: 0.3)
+    joint j3 revolute axis y limit -2.0..2.0 link capsule(r: 0.04, len: 0.25)
+    joint j4 revolute axis z limit -2.9..2.9 link cylinder(r: 0.04, h: 0.04)
+  }
+  hand gripper on arm { open 0.08 closed 0.0 tcp (0, 0, 0.1) }
+}
+world far {
+  robot arm at (0, 0)
+  surface t: box(1.0, 1.0, 0.05) at (3.0, 0.0, 0.7)
+  object cube: box(0.05, 0.05, 0.05) on t at (0.0, 0.0)
+}
+action grab(o: object) = sequence {
+  poses arm from grasps(o, approach: top) count 4 via birrt
+  hand close
+  attach o to gripper
+}
+task fetch in far = grab(cube) goal attached(cube)
+"#;
+
+fn inline_model(src: &str) -> ctask_check::model::Model {
+    let mut sources = SourceMap::new();
+    let checked = check(
+        &mut sources,
+        "inline.ctask",
+        src.as_bytes(),
+        &mut ctask_check::ctask::MemoryLoader::new(),
+    );
+    assert!(
+        !has_errors(&checked.diagnostics),
+        "{:?}",
+        checked.diagnostics
+    );
+    checked.model
+}
+
+#[test]
+fn an_object_out_of_reach_ends_unsolved_naming_the_action_that_kept_failing() {
+    let m = inline_model(OUT_OF_REACH);
+    let r = run(
+        &m,
+        "fetch",
+        Registry::with_builtins(),
+        &RunOptions::default(),
+        &mut |_| {},
+    )
+    .expect("it compiles");
+    assert!(!r.solved);
+    assert_eq!(r.stopped, Some(ctask_core::StopReason::NoWork));
+    let f = r.failing.clone().expect("a failing action");
+    assert!(
+        f.action.ends_with("poses arm from grasps(cube)"),
+        "{}",
+        f.action
+    );
+    assert!(f.stats.attempts > f.stats.successes);
+    // The side table points at the `poses` line of the source.
+    let line = OUT_OF_REACH[..f.span.start as usize].matches('\n').count() + 1;
+    assert_eq!(line, 17, "{f:?}");
+    // The document of an unsolved run is still written, and says so.
+    let doc = document(&r, "inline.ctask", "fetch", 1, false, false);
+    assert!(!doc.solved);
+    assert!(doc.failure.is_some());
+}
+
+#[test]
+fn iteration_budget_and_cancellation_hold() {
+    let m = model("three_glasses_bin.ctask");
+    let opts = RunOptions {
+        max_iterations: Some(7),
+        ..RunOptions::default()
+    };
+    let r = run(
+        &m,
+        "bin_glasses",
+        Registry::with_builtins(),
+        &opts,
+        &mut |_| {},
+    )
+    .expect("runs");
+    assert!(!r.solved);
+    assert_eq!(r.stats.iterations, 7);
+    assert_eq!(r.stopped, Some(ctask_core::StopReason::Iterations));
+    let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(true));
+    let opts = RunOptions {
+        cancel: Some(cancel),
+        ..RunOptions::default()
+    };
+    let r = run(
+        &m,
+        "bin_glasses",
+        Registry::with_builtins(),
+        &opts,
+        &mut |_| {},
+    )
+    .expect("runs");
+    assert_eq!(r.stopped, Some(ctask_core::StopReason::Cancelled));
+    assert_eq!(r.stats.iterations, 0);
+}
+
+#[test]
+fn a_predicate_registered_from_rust_decides_the_goal() {
+    let src = OUT_OF_REACH
+        .replace(
+            "task fetch in far = grab(cube) goal attached(cube)",
+            "extern predicate always_false(o: object)\ntask idle in far = hand open goal always_false(cube)",
+        );
+    let m = inline_model(&src);
+    let mut registry = Registry::with_builtins();
+    let calls = std::rc::Rc::new(std::cell::Cell::new(0));
+    let seen = calls.clone();
+    registry.predicate("always_false", move |_, _, args| {
+        seen.set(seen.get() + 1);
+        assert_eq!(args.len(), 1);
+        false
+    });
+    let r = run(&m, "idle", registry, &RunOptions::default(), &mut |_| {}).expect("runs");
+    // The hand opens, but the goal never holds: the run cannot succeed.
+    assert!(!r.solved);
+    assert!(calls.get() >= 1);
+}
