@@ -1,0 +1,154 @@
+//! `ctask run`, `ctask validate` and `ctask graph` as a user calls them.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn ctask() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_ctask"))
+}
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name)
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("ctask-run-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    dir.join(name)
+}
+
+#[test]
+fn run_writes_a_document_that_validate_accepts_and_the_same_seed_repeats() {
+    let (a, b) = (tmp("a.json"), tmp("b.json"));
+    for out in [&a, &b] {
+        let o = ctask()
+            .arg("run")
+            .arg(example("pick_place.ctask"))
+            .args(["--seed", "3", "--no-timing", "-o"])
+            .arg(out)
+            .output()
+            .expect("runs");
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("solved in"), "{err}");
+        assert!(err.contains("collision checking"), "{err}");
+    }
+    let (ta, tb) = (std::fs::read(&a).expect("a"), std::fs::read(&b).expect("b"));
+    assert_eq!(ta, tb, "same seed, same document");
+    let doc: serde_json::Value = serde_json::from_slice(&ta).expect("JSON");
+    assert_eq!(doc["format"], "ctask-plan/1");
+    assert_eq!(doc["solved"], true);
+    assert_eq!(doc["goal"]["satisfied"], true);
+    let v = ctask().arg("validate").arg(&a).output().expect("runs");
+    assert_eq!(
+        v.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&v.stderr)
+    );
+}
+
+#[test]
+fn validate_names_the_segment_a_corrupted_document_breaks() {
+    let a = tmp("c.json");
+    let o = ctask()
+        .arg("run")
+        .arg(example("blocks_rearrange.ctask"))
+        .args(["-q", "-o"])
+        .arg(&a)
+        .output()
+        .expect("runs");
+    assert_eq!(o.status.code(), Some(0));
+    let mut doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&a).expect("doc")).expect("JSON");
+    // Teleport the arm: the first waypoint of the first motion no longer continues the start.
+    let w = &mut doc["segments"][0]["path"][0][0];
+    *w = serde_json::json!(w.as_f64().expect("a number") + 0.5);
+    std::fs::write(&a, serde_json::to_vec(&doc).expect("JSON")).expect("write");
+    let v = ctask().arg("validate").arg(&a).output().expect("runs");
+    assert_eq!(v.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&v.stderr);
+    assert!(err.contains("segment 0"), "{err}");
+    // Not JSON at all: exit 2 with a position.
+    std::fs::write(&a, b"{\"format\": ").expect("write");
+    let v = ctask().arg("validate").arg(&a).output().expect("runs");
+    assert_eq!(v.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&v.stderr).contains("line 1"));
+}
+
+#[test]
+fn an_exhausted_budget_exits_3_and_still_writes_the_document() {
+    let a = tmp("d.json");
+    let o = ctask()
+        .arg("run")
+        .arg(example("three_glasses_bin.ctask"))
+        .args(["--max-iterations", "5", "-o"])
+        .arg(&a)
+        .output()
+        .expect("runs");
+    assert_eq!(o.status.code(), Some(3));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("iteration budget"), "{err}");
+    let doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&a).expect("doc")).expect("JSON");
+    assert_eq!(doc["solved"], false);
+    assert_eq!(doc["stats"]["iterations"], 5);
+}
+
+#[test]
+fn input_errors_exit_1_with_a_located_diagnostic() {
+    let bad = tmp("bad.ctask");
+    std::fs::write(&bad, "task t in nowhere = hand open\n").expect("write");
+    let o = ctask().arg("run").arg(&bad).output().expect("runs");
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("bad.ctask"));
+    let o = ctask()
+        .arg("run")
+        .arg(example("pick_place.ctask"))
+        .args(["--task", "nope"])
+        .output()
+        .expect("runs");
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("move_glass"));
+    let o = ctask()
+        .arg("run")
+        .arg(example("gates.ctask"))
+        .output()
+        .expect("runs");
+    assert_eq!(o.status.code(), Some(1));
+}
+
+#[test]
+fn graph_prints_the_hierarchy_as_dot_and_json() {
+    let o = ctask()
+        .arg("graph")
+        .arg(example("pick_place.ctask"))
+        .output()
+        .expect("runs");
+    assert_eq!(o.status.code(), Some(0));
+    let dot = String::from_utf8_lossy(&o.stdout);
+    assert!(dot.starts_with("digraph ctask {"), "{dot}");
+    assert!(dot.contains("attach glass"), "{dot}");
+    let o = ctask()
+        .arg("graph")
+        .arg(example("blocks_rearrange.ctask"))
+        .args(["--format", "json"])
+        .output()
+        .expect("runs");
+    assert_eq!(o.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let actions = v["actions"].as_array().expect("actions");
+    let plan = actions
+        .iter()
+        .find(|a| a["kind"] == "plan")
+        .expect("the PDDL action");
+    assert_eq!(plan["line"], 92);
+    assert!(actions.iter().all(|a| a["line"].as_u64().is_some()));
+}
