@@ -6,6 +6,7 @@ use crate::render::render;
 use ctask_check::ctask::check;
 use ctask_compile::{Nodes, Registry, hierarchy};
 use ctask_syntax::{Diagnostic, SourceMap, Span, has_errors};
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -89,8 +90,13 @@ pub fn run(args: GraphArgs) -> ExitCode {
         }
     };
     match args.format {
-        GraphFormat::Dot => print!("{}", dot(&nodes, &sources)),
-        GraphFormat::Json => println!("{}", json(&nodes, &sources)),
+        // A closed pipe (`ctask graph … | head`) is not an error of the graph.
+        GraphFormat::Dot => {
+            let _ = write!(std::io::stdout().lock(), "{}", dot(&nodes, &sources));
+        }
+        GraphFormat::Json => {
+            let _ = writeln!(std::io::stdout().lock(), "{}", json(&nodes, &sources));
+        }
     }
     ExitCode::SUCCESS
 }

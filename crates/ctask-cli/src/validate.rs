@@ -1,6 +1,7 @@
 //! `ctask validate PLAN`: replay a plan document on its own (no `.ctask` file, none of the
 //! planner's code paths) and report the first problems found, segment by segment.
 
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -39,11 +40,11 @@ pub fn run(args: ValidateArgs) -> ExitCode {
     };
     let report = ctask_plan::validate(&doc);
     if report.ok {
-        println!("{path}: {report}");
+        // A reader that stopped reading (a closed pipe) does not change the verdict.
+        let _ = writeln!(std::io::stdout().lock(), "{path}: {report}");
         ExitCode::SUCCESS
     } else {
-        eprintln!("{path}: invalid");
-        eprintln!("{report}");
+        let _ = writeln!(std::io::stderr().lock(), "{path}: invalid\n{report}");
         ExitCode::from(1)
     }
 }
