@@ -134,6 +134,16 @@ fn table_clearing_slides_the_plate_then_grasps_it() {
 }
 
 #[test]
+fn table_clearing_as_an_automaton_reaches_its_accepting_state() {
+    let r = assert_solved_and_valid("table_clearing.ctask", "clear_table_automaton", 1);
+    let names = segment_names(&r);
+    assert!(
+        names.last().is_some_and(|n| n.contains("/ready/") && n.ends_with("attach plate")),
+        "{names:#?}"
+    );
+}
+
+#[test]
 fn three_glasses_end_in_the_bin() {
     let r = assert_solved_and_valid("three_glasses_bin.ctask", "bin_glasses", 1);
     // The goal (every glass inside the bin) holds; each glass was let go of at least once.
