@@ -237,6 +237,13 @@ fn summary(r: &RunReport, sources: &SourceMap) {
             t("motion_failed")
         );
     }
+    if c("constrained_motion_calls") > 0 {
+        let _ = writeln!(
+            e,
+            "  {} motion-planner calls held a TSR's fixed coordinates along the path",
+            c("constrained_motion_calls")
+        );
+    }
     if c("motion_start_in_collision") > 0 {
         let _ = writeln!(
             e,

@@ -88,6 +88,6 @@ pub fn register(r: &mut Registry) {
         .planner("birrt", MotionPlannerKind::RrtConnect)
         .planner("rrt", MotionPlannerKind::Rrt)
         .planner("prm", MotionPlannerKind::Prm)
-        .planner("cbirrt", MotionPlannerKind::RrtConnect)
+        .planner("cbirrt", MotionPlannerKind::CbiRrt)
         .planner("direct", MotionPlannerKind::Direct);
 }

@@ -25,7 +25,7 @@ pub use cbirrt::{CBiRrt, CBiRrtConfig, Constraint};
 pub use joint_space::JointSpace;
 pub use planner::{Planner, Problem, Solution, Status};
 pub use prm::{Prm, PrmConfig};
-pub use robot_checker::{RobotChecker, group_space};
+pub use robot_checker::{RobotChecker, TsrConstraint, group_space};
 pub use rrt::{Rrt, RrtConfig};
 pub use rrt_connect::{RrtConnect, RrtConnectConfig};
 pub use se2_space::Se2Space;

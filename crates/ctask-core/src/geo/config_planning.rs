@@ -8,8 +8,9 @@ use crate::actions::EdgeSolver;
 use crate::stats::Stats;
 use ctask_geom::SeededRng;
 use ctask_motion::{
-    AnySpace, Planner, Prm, PrmConfig, Problem, RobotChecker, Rrt, RrtConfig, RrtConnect,
-    RrtConnectConfig, SimplifyConfig, SpaceInfo, Termination, group_space, simplify,
+    AnySpace, CBiRrt, CBiRrtConfig, Constraint, Planner, Prm, PrmConfig, Problem, RobotChecker,
+    Rrt, RrtConfig, RrtConnect, RrtConnectConfig, SimplifyConfig, SpaceInfo, Termination,
+    TsrConstraint, group_space, simplify,
 };
 use std::time::Instant;
 
@@ -21,6 +22,9 @@ pub enum MotionPlannerKind {
     RrtConnect,
     Rrt,
     Prm,
+    /// Constrained bidirectional RRT: RRT-Connect with stepwise extensions projected onto a
+    /// path constraint (a TSR action's fixed coordinates); without one, RRT-Connect.
+    CbiRrt,
     /// The straight line in configuration space, checked at the scene's resolution.
     Direct,
 }
@@ -32,6 +36,7 @@ impl MotionPlannerKind {
             "rrt" => Some(Self::Rrt),
             "prm" => Some(Self::Prm),
             "direct" => Some(Self::Direct),
+            "cbirrt" => Some(Self::CbiRrt),
             _ => None,
         }
     }
@@ -41,7 +46,7 @@ impl MotionPlannerKind {
             Self::RrtConnect => Box::new(RrtConnect::new(RrtConnectConfig::default())),
             Self::Rrt => Box::new(Rrt::new(RrtConfig::default())),
             Self::Prm => Box::new(Prm::new(PrmConfig::default())),
-            Self::Direct => return None,
+            Self::Direct | Self::CbiRrt => return None,
         })
     }
 }
@@ -82,13 +87,26 @@ pub struct ConfigPlanning {
     pub settings: MotionSettings,
 }
 
-/// Plans a group from `from` to `target`; the path lists the group's variables.
+/// A path constraint: the tool frame stays in this region along the whole motion.
+#[derive(Clone, Debug)]
+pub struct PathConstraint {
+    pub tool: ctask_geom::ToolId,
+    pub tsr: ctask_geom::Tsr,
+}
+
+/// How close to a path constraint a state must be to count as on it.
+pub const CONSTRAINT_TOLERANCE: f64 = 1e-3;
+
+/// Plans a group from `from` to `target`; the path lists the group's variables. A
+/// `constraint` is honoured by the CBiRRT planner (and only by it).
+#[allow(clippy::too_many_arguments)]
 pub fn plan_group(
     scene: &Scene,
     from: &GeoState,
     vars: &[usize],
     target: &[f64],
     settings: &MotionSettings,
+    constraint: Option<&PathConstraint>,
     rng: &mut SeededRng,
     stats: &mut Stats,
 ) -> Option<Vec<Vec<f64>>> {
@@ -107,7 +125,7 @@ pub fn plan_group(
         stats.add_time("motion", t0.elapsed());
         return None;
     }
-    let Some(mut planner) = settings.planner.planner() else {
+    if settings.planner == MotionPlannerKind::Direct {
         // The straight line: valid or not, no search.
         let ok = si.is_valid(target) && si.check_motion(&start, target);
         stats.count("motion_calls", 1);
@@ -115,7 +133,7 @@ pub fn plan_group(
         stats.add_time("collision", si.stats.check_time);
         stats.add_time("motion", t0.elapsed());
         return ok.then(|| vec![start, target.to_vec()]);
-    };
+    }
     // The iteration cap makes a call repeat exactly with the same seed; the time limit is
     // a ceiling that only a much slower machine reaches.
     let mut ceiling = settings.budget_s * 4.0;
@@ -126,15 +144,34 @@ pub fn plan_group(
         max_iterations: Some((settings.budget_s * ITERATIONS_PER_SECOND).ceil().max(1.0) as u64),
         ..Termination::seconds(ceiling)
     };
-    let sol = planner.solve(
-        &mut si,
-        &Problem::single(start, target.to_vec()),
-        &termination,
-        rng,
-    );
+    let problem = Problem::single(start, target.to_vec());
+    let mut held = constraint
+        .filter(|_| settings.planner == MotionPlannerKind::CbiRrt)
+        .map(|c| {
+            TsrConstraint::new(
+                &scene.robot,
+                c.tool,
+                vars.to_vec(),
+                c.tsr.clone(),
+                from.q.clone(),
+                CONSTRAINT_TOLERANCE,
+            )
+        });
+    let constrained = held.is_some();
+    let sol = match settings.planner.planner() {
+        Some(mut planner) => planner.solve(&mut si, &problem, &termination, rng),
+        None => {
+            let c = held.as_mut().map(|c| c as &mut dyn Constraint);
+            CBiRrt::new(CBiRrtConfig::default(), c).solve(&mut si, &problem, &termination, rng)
+        }
+    };
+    if constrained {
+        stats.count("constrained_motion_calls", 1);
+    }
     stats.count("motion_calls", 1);
     let mut path = sol.path.clone();
-    if sol.solved() && settings.simplify {
+    // Shortcuts would leave the constraint: a constrained path is kept as planned.
+    if sol.solved() && settings.simplify && !constrained {
         simplify(&mut si, &mut path, &SimplifyConfig::default(), rng);
     }
     // The planner's statistics are a snapshot of `si.stats`, which simplification then
@@ -166,6 +203,7 @@ impl EdgeSolver<Scene> for ConfigPlanning {
             &self.vars,
             &self.target,
             &self.settings,
+            None,
             rng,
             stats,
         )?;

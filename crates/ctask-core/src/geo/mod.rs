@@ -18,7 +18,7 @@ pub mod set_fact;
 
 pub use attach::AttachSolver;
 pub use cond::{BuiltinPred, CmpOp, ExternPredicates, GeoCond, Measure, NoExterns};
-pub use config_planning::{ConfigPlanning, MotionPlannerKind, MotionSettings};
+pub use config_planning::{ConfigPlanning, MotionPlannerKind, MotionSettings, PathConstraint};
 pub use detach::DetachSolver;
 pub use extent::{Face, Footprint, extent_along};
 pub use hand_movement::HandMovement;

@@ -187,12 +187,14 @@ impl Reach {
             .iter()
             .map(|v| cx.graph.state(goal_id).q[*v])
             .collect();
+        let constraint = self.sampler.path_constraint(cx.domain, &from);
         let path = plan_group(
             cx.domain,
             &from,
             &self.vars,
             &target,
             &self.config.motion,
+            constraint.as_ref(),
             cx.rng,
             cx.stats,
         );

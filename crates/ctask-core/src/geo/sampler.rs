@@ -4,6 +4,7 @@
 //! it for collisions and plans to it. The built-in samplers are in [`super::samplers`]; a
 //! program embedding ctask may add its own (`extern sampler` in `.ctask`).
 
+use super::config_planning::PathConstraint;
 use super::scene::{GeoState, Scene};
 use crate::stats::Stats;
 use ctask_geom::{IkConfig, SeededRng};
@@ -20,6 +21,12 @@ pub trait GoalSampler: std::fmt::Debug {
         rng: &mut SeededRng,
         stats: &mut Stats,
     ) -> Option<Vec<f64>>;
+
+    /// What a constrained planner must hold along the way from `from` to a goal of this
+    /// sampler, if anything (a TSR action's fixed coordinates).
+    fn path_constraint(&self, _scene: &Scene, _from: &GeoState) -> Option<PathConstraint> {
+        None
+    }
 }
 
 /// IK settings suited to goal sampling: a few restarts per draw, because a failed draw is

@@ -4,6 +4,7 @@
 //! an object, the region is the held object's (a place region describes where the object
 //! goes); the tool's target follows from the grasp.
 
+use crate::geo::config_planning::{CONSTRAINT_TOLERANCE, PathConstraint};
 use crate::geo::reach::PoseRegion;
 use crate::geo::sampler::GoalSampler;
 use crate::geo::scene::{GeoState, Scene};
@@ -22,7 +23,57 @@ pub struct TsrSampler {
 /// [`ctask_geom::Tsr::distance`]).
 const PROJECTION_TOLERANCE: f64 = 1e-4;
 
+impl TsrSampler {
+    /// The region of the tool frame in state `from`: the region itself, or, while the
+    /// tool's link holds an object, the region of the object carried over to the tool.
+    fn tool_region(&self, scene: &Scene, from: &GeoState) -> Option<ctask_geom::Tsr> {
+        let mut tsr = self.region.tsr(scene, from)?;
+        let tool = scene.robot.tool(self.tool);
+        if let Some(h) = from.held.iter().flatten().find(|h| h.link == tool.link) {
+            // object = link · rel and tool = link · offset, so tool = object · rel⁻¹ · offset.
+            tsr.offset = tsr.offset * h.rel.inverse() * tool.offset;
+        }
+        Some(tsr)
+    }
+}
+
+/// Bounds of a path constraint on the coordinates a region leaves open (wide enough to be
+/// no constraint; pitch stays within the range roll-pitch-yaw can describe).
+const OPEN: [[f64; 2]; 6] = [
+    [-1.0e3, 1.0e3],
+    [-1.0e3, 1.0e3],
+    [-1.0e3, 1.0e3],
+    [-std::f64::consts::PI, std::f64::consts::PI],
+    [-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2],
+    [-std::f64::consts::PI, std::f64::consts::PI],
+];
+
 impl GoalSampler for TsrSampler {
+    /// The region's fixed coordinates (bounds of zero width), held along the path when the
+    /// start configuration already satisfies them: a plate slid across a table keeps its
+    /// height and stays flat. A start off that manifold has no constraint.
+    fn path_constraint(&self, scene: &Scene, from: &GeoState) -> Option<PathConstraint> {
+        let mut tsr = self.tool_region(scene, from)?;
+        let mut any_fixed = false;
+        for (k, b) in tsr.bounds.iter_mut().enumerate() {
+            if b[1] - b[0] > 1e-12 {
+                *b = OPEN[k];
+            } else {
+                any_fixed = true;
+            }
+        }
+        if !any_fixed {
+            return None;
+        }
+        let mut links = vec![ctask_geom::Pose::identity(); scene.robot.links().len()];
+        ctask_geom::forward_kinematics(&scene.robot, &from.q, &mut links);
+        let at = ctask_geom::tool_pose(&scene.robot, &links, self.tool);
+        (tsr.distance(&at) <= CONSTRAINT_TOLERANCE).then_some(PathConstraint {
+            tool: self.tool,
+            tsr,
+        })
+    }
+
     fn sample(
         &mut self,
         scene: &Scene,
@@ -31,12 +82,7 @@ impl GoalSampler for TsrSampler {
         rng: &mut SeededRng,
         stats: &mut Stats,
     ) -> Option<Vec<f64>> {
-        let mut tsr = self.region.tsr(scene, from)?;
-        let tool = scene.robot.tool(self.tool);
-        if let Some(h) = from.held.iter().flatten().find(|h| h.link == tool.link) {
-            // object = link · rel and tool = link · offset, so tool = object · rel⁻¹ · offset.
-            tsr.offset = tsr.offset * h.rel.inverse() * tool.offset;
-        }
+        let tsr = self.tool_region(scene, from)?;
         stats.count("ik_calls", 1);
         // Exact IK to a pose drawn from the region suits arms with enough joints; an arm
         // that cannot match every drawn pose instead moves from a random configuration of
@@ -61,5 +107,77 @@ impl GoalSampler for TsrSampler {
             &self.ik,
         )?;
         (d <= PROJECTION_TOLERANCE).then_some(q)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geo::config_planning::{MotionPlannerKind, MotionSettings, plan_group};
+    use crate::geo::reach::FrameRef;
+    use crate::geo::scene::tests::arm_scene;
+    use ctask_geom::Pose;
+
+    /// A region at tool height `z`, free in x and y (within a metre) and in yaw.
+    fn sampler(scene: &Scene, z: f64) -> TsrSampler {
+        TsrSampler {
+            tool: scene.robot.tool_by_name("tcp").expect("tcp"),
+            region: PoseRegion {
+                frame: FrameRef::World(Pose::identity()),
+                offset: Pose::identity(),
+                bounds: [
+                    [-1.0, 1.0],
+                    [-1.0, 1.0],
+                    [z, z],
+                    [0.0, 0.0],
+                    [0.0, 0.0],
+                    [-3.1, 3.1],
+                ],
+            },
+            ik: crate::geo::sampler::sampler_ik(),
+        }
+    }
+
+    #[test]
+    fn the_fixed_coordinates_become_a_path_constraint_when_the_start_is_on_them() {
+        // The planar arm's tool always moves at height 0.5, flat.
+        let (scene, start) = arm_scene();
+        let on = sampler(&scene, 0.5).path_constraint(&scene, &start);
+        let c = on.expect("the start holds z = 0.5, roll = pitch = 0");
+        // Only the fixed coordinates constrain: x and y are open.
+        assert!(c.tsr.bounds[0][1] - c.tsr.bounds[0][0] > 100.0);
+        assert_eq!(c.tsr.bounds[2], [0.5, 0.5]);
+        assert!(
+            sampler(&scene, 0.6)
+                .path_constraint(&scene, &start)
+                .is_none()
+        );
+        // CBiRRT plans around the post holding the constraint at every waypoint.
+        let settings = MotionSettings {
+            planner: MotionPlannerKind::CbiRrt,
+            ..MotionSettings::default()
+        };
+        let mut stats = Stats::default();
+        let path = plan_group(
+            &scene,
+            &start,
+            &[0, 1],
+            &[3.0, 0.0],
+            &settings,
+            Some(&c),
+            &mut SeededRng::new(3),
+            &mut stats,
+        )
+        .expect("a constrained path exists");
+        assert_eq!(stats.counters["constrained_motion_calls"], 1);
+        let mut links = vec![Pose::identity(); scene.robot.links().len()];
+        for w in &path {
+            let mut q = start.q.clone();
+            q[0] = w[0];
+            q[1] = w[1];
+            ctask_geom::forward_kinematics(&scene.robot, &q, &mut links);
+            let tool = ctask_geom::tool_pose(&scene.robot, &links, c.tool);
+            assert!(c.tsr.distance(&tool) <= CONSTRAINT_TOLERANCE, "{w:?}");
+        }
     }
 }
