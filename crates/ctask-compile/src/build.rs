@@ -178,6 +178,7 @@ impl Builder {
             budget_s: p.budget.unwrap_or(self.settings.motion_budget_s),
             simplify: true,
             deadline: self.settings.deadline,
+            custom: self.registry.get_custom_planner(&p.planner).cloned(),
         })
     }
 

@@ -3,6 +3,7 @@
 //! same way an embedding program registers its own (a program declares those with
 //! `extern predicate|sampler|planner NAME(params)`).
 
+use ctask_core::geo::config_planning::PlannerFactory;
 use ctask_core::geo::{EntityRef, GeoState, GoalSampler, MotionPlannerKind, Scene};
 use ctask_geom::ToolId;
 use std::collections::BTreeMap;
@@ -49,6 +50,7 @@ pub struct Registry {
     predicates: BTreeMap<String, PredicateFn>,
     samplers: BTreeMap<String, SamplerFactory>,
     planners: BTreeMap<String, MotionPlannerKind>,
+    custom_planners: BTreeMap<String, PlannerFactory>,
 }
 
 impl fmt::Debug for Registry {
@@ -57,6 +59,10 @@ impl fmt::Debug for Registry {
             .field("predicates", &self.predicates.keys().collect::<Vec<_>>())
             .field("samplers", &self.samplers.keys().collect::<Vec<_>>())
             .field("planners", &self.planners.keys().collect::<Vec<_>>())
+            .field(
+                "custom_planners",
+                &self.custom_planners.keys().collect::<Vec<_>>(),
+            )
             .finish()
     }
 }
@@ -91,6 +97,26 @@ impl Registry {
     pub fn planner(&mut self, name: impl Into<String>, kind: MotionPlannerKind) -> &mut Self {
         self.planners.insert(name.into(), kind);
         self
+    }
+
+    /// Registers a primitive planner implemented in Rust: `make` builds one for each call
+    /// (the search gives it the group's state space, its validity checker, the budget and
+    /// the seeded generator).
+    pub fn planner_fn(
+        &mut self,
+        name: impl Into<String>,
+        make: impl Fn() -> Box<dyn ctask_motion::Planner<ctask_motion::AnySpace>> + 'static,
+    ) -> &mut Self {
+        let name = name.into();
+        self.planners
+            .insert(name.clone(), MotionPlannerKind::Custom);
+        self.custom_planners.insert(name, std::rc::Rc::new(make));
+        self
+    }
+
+    /// The factory of a planner registered with [`Registry::planner_fn`].
+    pub fn get_custom_planner(&self, name: &str) -> Option<&PlannerFactory> {
+        self.custom_planners.get(name)
     }
 
     pub fn get_predicate(&self, name: &str) -> Option<&PredicateFn> {

@@ -138,7 +138,9 @@ fn table_clearing_as_an_automaton_reaches_its_accepting_state() {
     let r = assert_solved_and_valid("table_clearing.ctask", "clear_table_automaton", 1);
     let names = segment_names(&r);
     assert!(
-        names.last().is_some_and(|n| n.contains("/ready/") && n.ends_with("attach plate")),
+        names
+            .last()
+            .is_some_and(|n| n.contains("/ready/") && n.ends_with("attach plate")),
         "{names:#?}"
     );
 }
@@ -315,4 +317,57 @@ fn a_predicate_registered_from_rust_decides_the_goal() {
     // The hand opens, but the goal never holds: the run cannot succeed.
     assert!(!r.solved);
     assert!(calls.get() >= 1);
+}
+
+/// A planner written outside ctask: RRT-Connect behind a counter.
+struct Counting {
+    inner: ctask_motion::RrtConnect,
+    calls: std::rc::Rc<std::cell::Cell<u32>>,
+}
+
+impl ctask_motion::Planner<ctask_motion::AnySpace> for Counting {
+    fn name(&self) -> &'static str {
+        "counting"
+    }
+
+    fn solve(
+        &mut self,
+        si: &mut ctask_motion::SpaceInfo<'_, ctask_motion::AnySpace>,
+        problem: &ctask_motion::Problem,
+        termination: &ctask_motion::Termination,
+        rng: &mut ctask_geom::SeededRng,
+    ) -> ctask_motion::Solution {
+        self.calls.set(self.calls.get() + 1);
+        self.inner.solve(si, problem, termination, rng)
+    }
+}
+
+#[test]
+fn a_planner_registered_from_rust_plans_the_motions_that_name_it() {
+    let src = OUT_OF_REACH
+        .replace(
+            "task fetch in far = grab(cube) goal attached(cube)",
+            "extern planner counting\ntask reach_up in far = move arm to [0.5, 0.3, 0.2, 0.0] via counting",
+        )
+        .replace("surface t: box(1.0, 1.0, 0.05) at (3.0, 0.0, 0.7)", "surface t: box(1.0, 1.0, 0.05) at (3.0, 0.0, 0.2)");
+    let m = inline_model(&src);
+    let calls = std::rc::Rc::new(std::cell::Cell::new(0));
+    let mut registry = Registry::with_builtins();
+    let c = calls.clone();
+    registry.planner_fn("counting", move || {
+        Box::new(Counting {
+            inner: ctask_motion::RrtConnect::new(ctask_motion::RrtConnectConfig::default()),
+            calls: c.clone(),
+        })
+    });
+    let r = run(
+        &m,
+        "reach_up",
+        registry,
+        &RunOptions::default(),
+        &mut |_| {},
+    )
+    .expect("runs");
+    assert!(r.solved, "{:?}", r.failing);
+    assert_eq!(calls.get(), 1);
 }

@@ -27,6 +27,8 @@ pub enum MotionPlannerKind {
     CbiRrt,
     /// The straight line in configuration space, checked at the scene's resolution.
     Direct,
+    /// A planner registered from Rust: [`MotionSettings::custom`] makes it.
+    Custom,
 }
 
 impl MotionPlannerKind {
@@ -46,7 +48,7 @@ impl MotionPlannerKind {
             Self::RrtConnect => Box::new(RrtConnect::new(RrtConnectConfig::default())),
             Self::Rrt => Box::new(Rrt::new(RrtConfig::default())),
             Self::Prm => Box::new(Prm::new(PrmConfig::default())),
-            Self::Direct | Self::CbiRrt => return None,
+            Self::Direct | Self::CbiRrt | Self::Custom => return None,
         })
     }
 }
@@ -55,8 +57,11 @@ impl MotionPlannerKind {
 /// exactly with the same seed, so calls are bounded by iterations, not by the clock.
 pub const ITERATIONS_PER_SECOND: f64 = 2000.0;
 
+/// Makes a primitive planner registered from Rust, for one call.
+pub type PlannerFactory = std::rc::Rc<dyn Fn() -> Box<dyn Planner<AnySpace>>>;
+
 /// Planner choice and budget of one planning call.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone)]
 pub struct MotionSettings {
     pub planner: MotionPlannerKind,
     /// The budget of one call in seconds: `ITERATIONS_PER_SECOND` iterations per second, and
@@ -65,6 +70,19 @@ pub struct MotionSettings {
     pub simplify: bool,
     /// The search's own deadline: no call runs past it.
     pub deadline: Option<Instant>,
+    /// The planner of [`MotionPlannerKind::Custom`].
+    pub custom: Option<PlannerFactory>,
+}
+
+impl std::fmt::Debug for MotionSettings {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MotionSettings")
+            .field("planner", &self.planner)
+            .field("budget_s", &self.budget_s)
+            .field("simplify", &self.simplify)
+            .field("custom", &self.custom.is_some())
+            .finish()
+    }
 }
 
 impl Default for MotionSettings {
@@ -74,6 +92,7 @@ impl Default for MotionSettings {
             budget_s: 1.0,
             simplify: true,
             deadline: None,
+            custom: None,
         }
     }
 }
@@ -158,7 +177,12 @@ pub fn plan_group(
             )
         });
     let constrained = held.is_some();
-    let sol = match settings.planner.planner() {
+    let custom = match (settings.planner, &settings.custom) {
+        (MotionPlannerKind::Custom, Some(make)) => Some(make()),
+        (MotionPlannerKind::Custom, None) => return None,
+        _ => None,
+    };
+    let sol = match custom.or_else(|| settings.planner.planner()) {
         Some(mut planner) => planner.solve(&mut si, &problem, &termination, rng),
         None => {
             let c = held.as_mut().map(|c| c as &mut dyn Constraint);
