@@ -220,7 +220,12 @@ fn three_glasses_reads_its_robot_from_urdf_and_runs_an_automaton() {
     assert_eq!(r.groups[arm.idx()].dof(), 7);
     let hand = &r.hands[0];
     assert_eq!(r.links[hand.link.idx()].name, "tool");
+    // The PDDL form: one plan instance over the three glasses.
     let t = m.task("bin_glasses").expect("the task");
+    assert!(matches!(t.body.kind, ExprKind::Plan(_)));
+    assert_eq!(t.plans.len(), 1);
+    assert_eq!(t.plans[0].entities.iter().flatten().count(), 3);
+    let t = m.task("bin_glasses_automaton").expect("the automaton form");
     let ExprKind::Automaton(a) = &t.body.kind else {
         panic!("an automaton")
     };
