@@ -374,19 +374,8 @@ impl Builder {
                     offset: anchor * crate::scene::geom_pose(pose),
                     bounds: [[0.0; 2]; 6],
                 };
-                let config = self.reach(planning, span)?;
                 let id = self.node(format!("{path}/pose {group}"), "pose", span, parent);
-                Ok(Box::new(Reach::new(
-                    id,
-                    group.clone(),
-                    vars,
-                    Box::new(TsrSampler {
-                        tool,
-                        region,
-                        ik: ctask_core::geo::sampler_ik(),
-                    }),
-                    config,
-                )))
+                self.region_action(id, group, vars, tool, region, planning, span)
             }
             ExprKind::Tsr {
                 group,
@@ -426,19 +415,8 @@ impl Builder {
                     offset: Pose::identity(),
                     bounds,
                 };
-                let config = self.reach(planning, span)?;
                 let id = self.node(format!("{path}/tsr {group}"), "tsr", span, parent);
-                Ok(Box::new(Reach::new(
-                    id,
-                    group.clone(),
-                    vars,
-                    Box::new(TsrSampler {
-                        tool,
-                        region,
-                        ik: ctask_core::geo::sampler_ik(),
-                    }),
-                    config,
-                )))
+                self.region_action(id, group, vars, tool, region, planning, span)
             }
             ExprKind::Poses {
                 group,
@@ -577,6 +555,32 @@ impl Builder {
             )),
             ExprKind::Call { action, args } => self.call(*action, args, env, span, path, parent),
         }
+    }
+
+    /// A reach action to a pose region of the tool (a `pose` or a `tsr`).
+    #[allow(clippy::too_many_arguments)]
+    fn region_action(
+        &self,
+        id: ActionId,
+        group: &str,
+        vars: Vec<usize>,
+        tool: ToolId,
+        region: PoseRegion,
+        planning: &Planning,
+        span: Span,
+    ) -> Result<BoxAction, CompileError> {
+        let sampler = TsrSampler {
+            tool,
+            region,
+            ik: ctask_core::geo::sampler_ik(),
+        };
+        Ok(Box::new(Reach::new(
+            id,
+            group.to_string(),
+            vars,
+            Box::new(sampler),
+            self.reach(planning, span)?,
+        )))
     }
 
     /// The entities a selector covers, in world order.
