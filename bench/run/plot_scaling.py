@@ -55,8 +55,16 @@ def main() -> int:
         # Every run, spread a little sideways so that equal times stay visible.
         k = len(ts)
         xs = [n * math.exp(0.06 * ((j / max(k - 1, 1)) - 0.5)) for j in range(k)]
-        ax.scatter(xs, [min(t, top) for t in ts], s=12, color="tab:blue", alpha=0.45,
-                   linewidths=0, zorder=2, label="one run" if i == 0 else None)
+        ax.scatter([x for x, t in zip(xs, ts) if math.isfinite(t)],
+                   [t for t in ts if math.isfinite(t)], s=12, color="tab:blue",
+                   alpha=0.45, linewidths=0, zorder=2, label="one run" if i == 0 else None)
+        if any(math.isinf(t) for t in ts):
+            ax.scatter([x for x, t in zip(xs, ts) if math.isinf(t)],
+                       [top] * sum(1 for t in ts if math.isinf(t)), s=28, marker="x",
+                       color="tab:red", linewidths=1.4, zorder=5,
+                       label="unsolved run (drawn at the top)"
+                       if "unsolved run (drawn at the top)" not in
+                       ax.get_legend_handles_labels()[1] else None)
     # The median line joins the n whose median is a solved time; an n whose median is
     # unsolved gets a triangle at the top of the axes.
     ok = [j for j, m in enumerate(med) if math.isfinite(m)]
@@ -70,7 +78,7 @@ def main() -> int:
         ax.scatter([ns[j] for j in bad], [top] * len(bad), marker="^", s=60,
                    color="tab:red", zorder=5, label="median unsolved")
     if any(fails):
-        ax.text(0.98, 0.03, "unsolved runs (drawn at the top): " + ", ".join(
+        ax.text(0.98, 0.03, "unsolved runs: " + ", ".join(
                     f"{f}/{len([r for r in rows if int(r['n']) == n])} at n = {n}"
                     for n, f in zip(ns, fails) if f),
                 transform=ax.transAxes, ha="right", va="bottom", fontsize=8,
