@@ -84,6 +84,20 @@ pub trait Planner<S: StateSpace> {
 
 /// Checks a problem against the space and the validity checker; returns the indices of the
 /// usable starts and goals, or the status to report.
+/// The extension range of a tree planner: the configured one, or a fifth of the space's
+/// largest extent; anything not a positive number is bad input.
+pub(crate) fn extension_range<S: StateSpace>(
+    configured: Option<f64>,
+    si: &SpaceInfo<'_, S>,
+) -> Result<f64, Status> {
+    let range = configured.unwrap_or(0.2 * si.space.max_extent());
+    if range.is_finite() && range > 0.0 {
+        Ok(range)
+    } else {
+        Err(Status::BadInput(format!("bad range {range}")))
+    }
+}
+
 pub(crate) fn usable_endpoints<S: StateSpace>(
     si: &mut SpaceInfo<'_, S>,
     problem: &Problem,

@@ -2,7 +2,7 @@
 //! towards a random goal of the goal set with probability `goal_bias`. The path is found when
 //! an extension lands exactly on a goal.
 
-use crate::planner::{Planner, Problem, Solution, Status, usable_endpoints};
+use crate::planner::{Planner, Problem, Solution, Status, extension_range, usable_endpoints};
 use crate::rrt_connect::{Grow, grow};
 use crate::space::StateSpace;
 use crate::space_info::SpaceInfo;
@@ -54,10 +54,10 @@ impl<S: StateSpace> Planner<S> for Rrt {
             Ok(e) => e,
             Err(status) => return Solution::failed(status, si.stats),
         };
-        let range = self.config.range.unwrap_or(0.2 * si.space.max_extent());
-        if !(range.is_finite() && range > 0.0) {
-            return Solution::failed(Status::BadInput(format!("bad range {range}")), si.stats);
-        }
+        let range = match extension_range(self.config.range, si) {
+            Ok(r) => r,
+            Err(status) => return Solution::failed(status, si.stats),
+        };
         let dim = si.space.dim();
         let mut tree = Tree::new(si.space);
         for &i in &starts {

@@ -3,7 +3,7 @@
 //! and then greedily extends the other towards the new node until it is reached or blocked.
 //! The trees swap roles every iteration.
 
-use crate::planner::{Planner, Problem, Solution, Status, usable_endpoints};
+use crate::planner::{Planner, Problem, Solution, Status, extension_range, usable_endpoints};
 use crate::space::StateSpace;
 use crate::space_info::SpaceInfo;
 use crate::termination::Termination;
@@ -85,10 +85,10 @@ impl<S: StateSpace> Planner<S> for RrtConnect {
             Ok(e) => e,
             Err(status) => return Solution::failed(status, si.stats),
         };
-        let range = self.config.range.unwrap_or(0.2 * si.space.max_extent());
-        if !(range.is_finite() && range > 0.0) {
-            return Solution::failed(Status::BadInput(format!("bad range {range}")), si.stats);
-        }
+        let range = match extension_range(self.config.range, si) {
+            Ok(r) => r,
+            Err(status) => return Solution::failed(status, si.stats),
+        };
         let dim = si.space.dim();
         let mut ta = Tree::new(si.space);
         let mut tb = Tree::new(si.space);
