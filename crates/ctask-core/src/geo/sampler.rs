@@ -7,7 +7,7 @@
 use super::config_planning::PathConstraint;
 use super::scene::{GeoState, Scene};
 use crate::stats::Stats;
-use ctask_geom::{IkConfig, SeededRng};
+use ctask_geom::{IkConfig, Pose, SeededRng, ToolId, solve_ik};
 
 /// A generator of goal configurations for a joint group.
 pub trait GoalSampler: std::fmt::Debug {
@@ -36,4 +36,23 @@ pub fn sampler_ik() -> IkConfig {
         restarts: 3,
         ..IkConfig::default()
     }
+}
+
+/// A goal configuration whose tool frame is at `target`, by IK from `from`'s configuration
+/// (counted as an IK call); `None` when IK does not converge.
+#[allow(clippy::too_many_arguments)]
+pub fn ik_to(
+    scene: &Scene,
+    tool: ToolId,
+    vars: &[usize],
+    target: &Pose,
+    from: &GeoState,
+    ik: &IkConfig,
+    rng: &mut SeededRng,
+    stats: &mut Stats,
+) -> Option<Vec<f64>> {
+    stats.count("ik_calls", 1);
+    solve_ik(&scene.robot, tool, vars, target, &from.q, ik, rng)
+        .ok()
+        .map(|sol| sol.q)
 }

@@ -9,10 +9,10 @@
 //! its top, with z pointing down and a yaw about the vertical drawn uniformly.
 
 use crate::geo::extent::{Side, extent_along, face, horizontal_radius};
-use crate::geo::sampler::GoalSampler;
+use crate::geo::sampler::{GoalSampler, ik_to};
 use crate::geo::scene::{GeoState, Scene};
 use crate::stats::Stats;
-use ctask_geom::{IkConfig, Pose, SeededRng, Shape, ToolId, Vector3, solve_ik};
+use ctask_geom::{IkConfig, Pose, SeededRng, Shape, ToolId, Vector3};
 use nalgebra::{Translation3, UnitQuaternion};
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -115,18 +115,7 @@ impl GoalSampler for GraspSampler {
             let depth = top_grasp_depth(shape, &pose);
             top_grasp(&(top - Vector3::z() * depth), angle)
         };
-        stats.count("ik_calls", 1);
-        solve_ik(
-            &scene.robot,
-            self.tool,
-            vars,
-            &target,
-            &from.q,
-            &self.ik,
-            rng,
-        )
-        .ok()
-        .map(|sol| sol.q)
+        ik_to(scene, self.tool, vars, &target, from, &self.ik, rng, stats)
     }
 }
 

@@ -9,12 +9,11 @@
 //! start state: `target · (tool⁻¹ · object)⁻¹`.
 
 use crate::geo::extent::{Face, Footprint, Side, extent_along, face, horizontal_radius};
-use crate::geo::sampler::GoalSampler;
+use crate::geo::sampler::{GoalSampler, ik_to};
 use crate::geo::scene::{EntityRef, GeoState, Scene};
 use crate::stats::Stats;
 use ctask_geom::{
-    IkConfig, Point3, Pose, SeededRng, Shape, ToolId, Vector3, forward_kinematics, solve_ik,
-    tool_pose,
+    IkConfig, Point3, Pose, SeededRng, Shape, ToolId, Vector3, forward_kinematics, tool_pose,
 };
 use nalgebra::{Translation3, UnitQuaternion};
 use std::f64::consts::PI;
@@ -106,18 +105,17 @@ impl GoalSampler for PlacementSampler {
         let z = face.frame.translation.vector.z + PLACE_CLEARANCE - bottom;
         let target = Pose::from_parts(Translation3::new(over.x, over.y, z), rotation);
 
-        stats.count("ik_calls", 1);
-        solve_ik(
-            &scene.robot,
+        let tool_target = target * grasp.inverse();
+        ik_to(
+            scene,
             self.tool,
             vars,
-            &(target * grasp.inverse()),
-            &from.q,
+            &tool_target,
+            from,
             &self.ik,
             rng,
+            stats,
         )
-        .ok()
-        .map(|sol| sol.q)
     }
 }
 
@@ -128,6 +126,7 @@ mod tests {
     use crate::geo::samplers::grasps::top_grasp;
     use crate::geo::samplers::tests::arm6_scene;
     use crate::geo::scene::Held;
+    use ctask_geom::solve_ik;
 
     /// The arm6 scene with the bottle held in a top grasp above the table (turned a little,
     /// so that the object's yaw is not the tool's).

@@ -6,10 +6,10 @@
 
 use crate::geo::config_planning::{CONSTRAINT_TOLERANCE, PathConstraint};
 use crate::geo::reach::PoseRegion;
-use crate::geo::sampler::GoalSampler;
+use crate::geo::sampler::{GoalSampler, ik_to};
 use crate::geo::scene::{GeoState, Scene};
 use crate::stats::Stats;
-use ctask_geom::{IkConfig, SeededRng, ToolId, project_to_tsr, solve_ik};
+use ctask_geom::{IkConfig, SeededRng, ToolId, project_to_tsr};
 
 /// Goal configurations whose tool frame lies in a pose region.
 #[derive(Clone, Debug)]
@@ -83,13 +83,12 @@ impl GoalSampler for TsrSampler {
         stats: &mut Stats,
     ) -> Option<Vec<f64>> {
         let tsr = self.tool_region(scene, from)?;
-        stats.count("ik_calls", 1);
         // Exact IK to a pose drawn from the region suits arms with enough joints; an arm
         // that cannot match every drawn pose instead moves from a random configuration of
         // its group until its tool lies in the region.
         let pose = tsr.sample(rng);
-        if let Ok(sol) = solve_ik(&scene.robot, self.tool, vars, &pose, &from.q, &self.ik, rng) {
-            return Some(sol.q);
+        if let Some(q) = ik_to(scene, self.tool, vars, &pose, from, &self.ik, rng, stats) {
+            return Some(q);
         }
         let limits = scene.robot.var_limits();
         let mut q = from.q.clone();
