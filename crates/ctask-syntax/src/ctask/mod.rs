@@ -20,27 +20,100 @@ pub use split::{
 use crate::diagnostic::Diagnostic;
 use crate::pddl::Diags;
 use crate::span::FileId;
-use ast::{Ident, Module};
+use ast::{Ident, Item, Module};
 
 /// Parses a whole `.ctask` file.
+///
+/// Items are independent, so a large file's items are parsed on up to
+/// [`MAX_PARSE_THREADS`] threads in contiguous runs; the result (items and diagnostics, in
+/// file order) is the same as parsing them one after another.
 pub fn parse(file: FileId, text: &str) -> (Module, Vec<Diagnostic>) {
     let mut diags = Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
     let chunks = split(file, text, &mut diags);
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(MAX_PARSE_THREADS)
+        .min(text.len() / PARSE_BYTES_PER_THREAD)
+        .max(1);
+    let runs = runs_of(&chunks, threads);
+    let parsed: Vec<(Vec<Option<Item>>, Diags)> = if runs.len() <= 1 {
+        vec![parse_run(file, text, &chunks)]
+    } else {
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = runs
+                .iter()
+                .map(|r| scope.spawn(|| parse_run(file, text, &chunks[r.clone()])))
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| match h.join() {
+                    Ok(result) => result,
+                    Err(panic) => std::panic::resume_unwind(panic),
+                })
+                .collect()
+        })
+    };
     let mut module = Module::default();
-    for c in chunks {
-        let item = if c.skip {
-            None
-        } else {
-            parse::parse_item(file, text, c.start, c.end, c.keyword, &mut diags)
-        };
-        match item {
+    let mut items = parsed.into_iter().flat_map(|(items, run_diags)| {
+        diags.append(run_diags);
+        items
+    });
+    for c in &chunks {
+        match items.next().flatten() {
             Some(i) => module.items.push(i),
             None => {
-                if let Some((name, span)) = c.name {
-                    module.broken.push((c.keyword, Ident { text: name, span }));
+                if let Some((name, span)) = &c.name {
+                    module.broken.push((
+                        c.keyword,
+                        Ident {
+                            text: name.clone(),
+                            span: *span,
+                        },
+                    ));
                 }
             }
         }
     }
+    drop(items);
     (module, diags.into_vec())
+}
+
+/// At most this many threads parse one file.
+pub const MAX_PARSE_THREADS: usize = 4;
+/// A file gets one more parsing thread per this many bytes: below it, starting a thread
+/// costs more than it saves.
+const PARSE_BYTES_PER_THREAD: usize = 64 << 10;
+
+fn parse_run(file: FileId, text: &str, chunks: &[Chunk]) -> (Vec<Option<Item>>, Diags) {
+    let mut diags = Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
+    let items = chunks
+        .iter()
+        .map(|c| {
+            if c.skip {
+                None
+            } else {
+                parse::parse_item(file, text, c.start, c.end, c.keyword, &mut diags)
+            }
+        })
+        .collect();
+    (items, diags)
+}
+
+/// Cuts `chunks` into at most `n` contiguous runs of about equal byte size.
+fn runs_of(chunks: &[Chunk], n: usize) -> Vec<std::ops::Range<usize>> {
+    let total: usize = chunks.iter().map(|c| c.end - c.start).sum();
+    let mut runs = Vec::with_capacity(n);
+    let mut start = 0;
+    let mut bytes = 0;
+    for (i, c) in chunks.iter().enumerate() {
+        bytes += c.end - c.start;
+        if runs.len() + 1 < n && bytes * n >= total * (runs.len() + 1) {
+            runs.push(start..i + 1);
+            start = i + 1;
+        }
+    }
+    if start < chunks.len() {
+        runs.push(start..chunks.len());
+    }
+    runs
 }

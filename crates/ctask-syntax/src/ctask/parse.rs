@@ -48,7 +48,12 @@ pub(crate) fn parse_item(
         pairs.into_iter().next().and_then(|p| c.item(p))
     };
     match Grammar::parse(rule, src) {
-        Ok(pairs) => convert(pairs, diags),
+        Ok(pairs) => {
+            if reserved_name(file, start, &pairs, diags) {
+                return None;
+            }
+            convert(pairs, diags)
+        }
         Err(e) => {
             let (d, pos, complete) = syntax_error(file, text, start, src, rule, &e);
             diags.push(d);
@@ -64,6 +69,36 @@ pub(crate) fn parse_item(
             None
         }
     }
+}
+
+/// Reports every name in the parsed item spelled like an item keyword (the grammar's names
+/// do not exclude them, see `ident` in `grammar/ctask.pest`). True when there was one: the
+/// item then counts as not parsed, as for any other syntax error.
+fn reserved_name(
+    file: FileId,
+    base: usize,
+    pairs: &pest::iterators::Pairs<Rule>,
+    diags: &mut Diags,
+) -> bool {
+    let mut found = false;
+    for p in pairs.clone().flatten() {
+        if p.as_rule() == Rule::ident && super::ITEM_KEYWORDS.contains(&p.as_str()) {
+            let s = p.as_span();
+            diags.push(
+                Diagnostic::error(
+                    codes::MISPLACED_ITEM,
+                    format!(
+                        "`{}` starts an item and cannot be used as a name",
+                        p.as_str()
+                    ),
+                    Span::new(file, base + s.start(), base + s.end()),
+                )
+                .with_hint("item keywords (`action`, `task`, `world`, …) are reserved"),
+            );
+            found = true;
+        }
+    }
+    found
 }
 
 /// Builds the "expected …, found …" diagnostic for a pest error, re-parsing the item with
@@ -108,6 +143,12 @@ fn syntax_error(
             // Pest does not name the token type, but displays a literal token as itself.
             for t in att.expected_tokens() {
                 let token = t.to_string();
+                // A character range (shown as `a..b`) is a lexical rule (spaces, comments,
+                // name characters), never a token a user would type next.
+                let chars: Vec<char> = token.chars().collect();
+                if chars.len() == 4 && chars[1] == '.' && chars[2] == '.' {
+                    continue;
+                }
                 let punctuation = !token.is_empty()
                     && token
                         .chars()

@@ -60,6 +60,27 @@ impl Diags {
         self.full
     }
 
+    /// Appends the diagnostics of `other` (collected separately, e.g. on another thread) as
+    /// if they had been pushed here one by one, keeping the cap and the error count.
+    pub fn append(&mut self, other: Diags) {
+        let mut list = other.list;
+        let overflow = if other.full { list.pop() } else { None };
+        let counted = list
+            .iter()
+            .filter(|d| d.severity == Severity::Error)
+            .count();
+        for d in list {
+            self.push(d);
+        }
+        self.errors += other.errors - counted;
+        if let Some(note) = overflow
+            && !self.full
+        {
+            self.full = true;
+            self.list.push(note);
+        }
+    }
+
     pub fn as_slice(&self) -> &[Diagnostic] {
         &self.list
     }
@@ -84,5 +105,44 @@ mod tests {
         let v = d.into_vec();
         assert_eq!(v.len(), MAX_DIAGNOSTICS + 1);
         assert_eq!(v.last().map(|d| d.code), Some(codes::TOO_MANY_ERRORS));
+    }
+
+    #[test]
+    fn appending_matches_pushing_one_by_one() {
+        let mk = |i: usize| Diagnostic::error("X", "e", Span::new(FileId(0), i, i));
+        for (a, b) in [
+            (0, 0),
+            (3, 4),
+            (0, MAX_DIAGNOSTICS),
+            (60, 60),
+            (0, 500),
+            (500, 7),
+        ] {
+            let mut one = Diags::new();
+            let mut left = Diags::new();
+            let mut right = Diags::new();
+            for i in 0..a {
+                one.push(mk(i));
+                left.push(mk(i));
+            }
+            for i in a..a + b {
+                one.push(mk(i));
+                right.push(mk(i));
+            }
+            left.append(right);
+            assert_eq!(left.error_count(), one.error_count(), "{a} {b}");
+            assert_eq!(left.is_full(), one.is_full(), "{a} {b}");
+            let spans = |d: Diags| -> Vec<(u32, &str)> {
+                d.into_vec()
+                    .iter()
+                    .map(|d| (d.span.start, d.code))
+                    .collect()
+            };
+            let (l, o) = (spans(left), spans(one));
+            assert_eq!(l.len(), o.len(), "{a} {b}");
+            // The overflow note may point at a different dropped diagnostic; the rest match.
+            let n = l.len().min(MAX_DIAGNOSTICS);
+            assert_eq!(l[..n], o[..n], "{a} {b}");
+        }
     }
 }
