@@ -1,7 +1,7 @@
 //! `ctask check FILE…`: parse and check `.ctask` files and report their diagnostics.
 
 use crate::Format;
-use crate::render::{diagnostics_json, render};
+use crate::render::{diagnostics_json, render_at};
 use ctask_check::ctask::{SourceLoader, check};
 use ctask_syntax::{Diagnostic, FileId, SourceMap, Span, has_errors};
 use serde_json::json;
@@ -67,10 +67,11 @@ pub fn run(args: CheckArgs) -> ExitCode {
     match args.format {
         Format::Text => {
             if !diags.is_empty() {
-                let (shown, shown_diags) = excerpts(&sources, &diags);
-                render(
+                let (shown, shown_diags, columns) = excerpts(&sources, &diags);
+                render_at(
                     &shown,
                     &shown_diags,
+                    &columns,
                     crate::stderr_color(),
                     &mut std::io::stderr().lock(),
                 );
@@ -103,13 +104,19 @@ const MAX_SHOWN_SPAN: usize = 120;
 /// minified or generated file, or garbage) points into an excerpt of that line instead:
 /// the renderer prints whole lines, and a multi-megabyte line would flood the terminal and
 /// take seconds to lay out. The excerpt is preceded by as many newlines as the line has
-/// predecessors, so that line numbers stay right.
-fn excerpts(sources: &SourceMap, diags: &[Diagnostic]) -> (SourceMap, Vec<Diagnostic>) {
+/// predecessors, so that line numbers stay right; the third result is, for each excerpted
+/// diagnostic, its true column (1-based, in characters) for the report's header.
+fn excerpts(
+    sources: &SourceMap,
+    diags: &[Diagnostic],
+) -> (SourceMap, Vec<Diagnostic>, Vec<Option<usize>>) {
     let mut shown = SourceMap::new();
     for (_, f) in sources.files() {
         shown.add(f.path.clone(), f.text.clone());
     }
     let mut out = Vec::with_capacity(diags.len());
+    let mut columns = Vec::with_capacity(diags.len());
+    let mut counted: Option<(FileId, usize, usize, usize)> = None;
     for d in diags {
         let f = sources.get(d.span.file);
         let text = f.text.as_str();
@@ -118,6 +125,7 @@ fn excerpts(sources: &SourceMap, diags: &[Diagnostic]) -> (SourceMap, Vec<Diagno
         let line_end = text[at..].find('\n').map_or(text.len(), |p| at + p);
         if line_end - line_start <= MAX_SHOWN_LINE {
             out.push(d.clone());
+            columns.push(None);
             continue;
         }
         let floor = |mut i: usize| {
@@ -158,6 +166,19 @@ fn excerpts(sources: &SourceMap, diags: &[Diagnostic]) -> (SourceMap, Vec<Diagno
             l.span = map(l.span).unwrap_or(l.span);
         }
         out.push(e);
+        // Diagnostics come in file order: count characters on from the previous one on the
+        // same line rather than from the line's start each time.
+        let at = floor(at);
+        let chars = match counted {
+            Some((file, from_line, upto, n))
+                if file == d.span.file && from_line == line_start && upto <= at =>
+            {
+                n + text[upto..at].chars().count()
+            }
+            _ => text[line_start..at].chars().count(),
+        };
+        counted = Some((d.span.file, line_start, at, chars));
+        columns.push(Some(chars + 1));
     }
-    (shown, out)
+    (shown, out, columns)
 }

@@ -23,12 +23,26 @@ fn key(sources: &SourceMap, id: FileId) -> Key {
 
 /// Writes every diagnostic as an ariadne report.
 pub fn render(sources: &SourceMap, diags: &[Diagnostic], color: bool, out: &mut dyn Write) {
+    render_at(sources, diags, &[], color, out);
+}
+
+/// Like [`render`], where `columns[i]`, when present, is the 1-based column (in characters)
+/// that diagnostic `i` really starts at: its span points into an excerpt of a long line, and
+/// the report's `file:line:column` header should name the column in the file, not the one
+/// in the excerpt.
+pub fn render_at(
+    sources: &SourceMap,
+    diags: &[Diagnostic],
+    columns: &[Option<usize>],
+    color: bool,
+    out: &mut dyn Write,
+) {
     let mut cache = ariadne::sources(
         sources
             .files()
             .map(|(id, f)| (key(sources, id), f.text.clone())),
     );
-    for d in diags {
+    for (i, d) in diags.iter().enumerate() {
         let kind = match d.severity {
             Severity::Error => ReportKind::Error,
             Severity::Warning => ReportKind::Warning,
@@ -64,7 +78,24 @@ pub fn render(sources: &SourceMap, diags: &[Diagnostic], color: bool, out: &mut 
             r = r.with_help(h);
         }
         // A failed write to the terminal is not worth a second error.
-        let _ = r.finish().write(&mut cache, &mut *out);
+        match columns.get(i).copied().flatten() {
+            None => {
+                let _ = r.finish().write(&mut cache, &mut *out);
+            }
+            Some(column) => {
+                let mut buf = Vec::new();
+                let _ = r.finish().write(&mut cache, &mut buf);
+                let text = String::from_utf8_lossy(&buf);
+                let f = sources.get(d.span.file);
+                let at = clamp(d.span).start;
+                let line = f.line_of(at);
+                let line_start = f.text[..at].rfind('\n').map_or(0, |p| p + 1);
+                let shown = f.text[line_start..at].chars().count() + 1;
+                let header = format!(":{}:{shown} ]", line + 1);
+                let fixed = text.replacen(&header, &format!(":{}:{column} ]", line + 1), 1);
+                let _ = out.write_all(fixed.as_bytes());
+            }
+        }
     }
 }
 

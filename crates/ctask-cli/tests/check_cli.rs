@@ -164,6 +164,24 @@ fn bad_bytes_are_a_diagnostic_not_a_crash() {
     );
 }
 
+#[test]
+fn an_excerpt_of_a_long_line_names_the_true_column() {
+    // 1000 spaces, then an item with an unknown name: the report shows an excerpt of the
+    // line, and its header the column in the file.
+    let src = format!("{}task t in w = a()\n", " ".repeat(1000));
+    let p = tmp("wide.ctask", src.as_bytes());
+    let out = check(&[p.to_str().expect("utf-8 path")]);
+    assert_eq!(code(&out), 1);
+    let err = String::from_utf8_lossy(&out.stderr);
+    let header = err
+        .lines()
+        .find(|l| l.contains("wide.ctask:"))
+        .unwrap_or_else(|| panic!("a report header in {err}"));
+    // `w` is at byte 1010 of the line, column 1011.
+    assert!(header.contains("wide.ctask:1:1011 ]"), "{header}\n{err}");
+    assert!(err.contains('…'), "the line is shown as an excerpt: {err}");
+}
+
 /// Compares rendered output with a checked-in snapshot, or rewrites it.
 fn snapshot(name: &str, actual: &str) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
