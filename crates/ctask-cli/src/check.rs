@@ -2,7 +2,7 @@
 
 use crate::Format;
 use crate::render::{diagnostics_json, render_at};
-use ctask_check::ctask::{SourceLoader, check};
+use ctask_check::ctask::{SourceLoader, check, drop_in_background};
 use ctask_syntax::{Diagnostic, FileId, SourceMap, Span, has_errors};
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -61,6 +61,9 @@ pub fn run(args: CheckArgs) -> ExitCode {
             &mut FsLoader,
         );
         diags.extend(checked.diagnostics);
+        if checked.model.tasks.len() + checked.model.actions.len() >= BACKGROUND_DROP_DEFS {
+            drop_in_background(checked.model);
+        }
     }
     // Checks run in passes; the reader wants the findings in source order.
     diags.sort_by_key(|d| (d.span.file, d.span.start));
@@ -93,6 +96,9 @@ pub fn run(args: CheckArgs) -> ExitCode {
     }
 }
 
+/// A model with at least this many tasks and actions is freed off the main thread.
+const BACKGROUND_DROP_DEFS: usize = 10_000;
+
 /// Lines longer than this are shown as an excerpt around the diagnostic.
 const MAX_SHOWN_LINE: usize = 400;
 /// How much of a line to show on each side of a span in an excerpt.
@@ -121,8 +127,11 @@ fn excerpts(
         let f = sources.get(d.span.file);
         let text = f.text.as_str();
         let at = (d.span.start as usize).min(text.len());
-        let line_start = text[..at].rfind('\n').map_or(0, |p| p + 1);
-        let line_end = text[at..].find('\n').map_or(text.len(), |p| at + p);
+        let line = f.line_of(at);
+        let std::ops::Range {
+            start: line_start,
+            end: line_end,
+        } = f.line_range(line);
         if line_end - line_start <= MAX_SHOWN_LINE {
             out.push(d.clone());
             columns.push(None);
@@ -137,7 +146,6 @@ fn excerpts(
         let span_end = (d.span.end as usize).clamp(at, (at + MAX_SHOWN_SPAN).min(line_end));
         let from = floor(at.saturating_sub(CONTEXT).max(line_start));
         let to = floor((span_end + CONTEXT).min(line_end));
-        let line = f.line_of(at);
         let mut excerpt = "\n".repeat(line);
         let base = excerpt.len();
         if from > line_start {

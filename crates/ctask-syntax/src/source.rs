@@ -42,6 +42,19 @@ impl SourceFile {
         self.line_starts.partition_point(|&s| s <= offset) - 1
     }
 
+    /// The byte range of zero-based line `line`, without its line break (empty past the
+    /// end of the file).
+    pub fn line_range(&self, line: usize) -> std::ops::Range<usize> {
+        let Some(&start) = self.line_starts.get(line) else {
+            return self.text.len()..self.text.len();
+        };
+        let end = self
+            .line_starts
+            .get(line + 1)
+            .map_or(self.text.len(), |&e| e as usize - 1);
+        start as usize..end
+    }
+
     fn clamp_to_char(&self, offset: usize) -> usize {
         let mut o = offset.min(self.text.len());
         while !self.text.is_char_boundary(o) {
@@ -170,5 +183,22 @@ impl SourceMap {
             .iter()
             .enumerate()
             .map(|(i, f)| (FileId(i as u32), f))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_ranges_leave_out_the_line_break() {
+        let f = SourceFile::new("f", "ab\n\ncd");
+        assert_eq!(f.line_range(0), 0..2);
+        assert_eq!(f.line_range(1), 3..3);
+        assert_eq!(f.line_range(2), 4..6);
+        assert_eq!(f.line_range(3), 6..6);
+        assert_eq!(f.line_range(usize::MAX), 6..6);
+        let f = SourceFile::new("f", "x\n");
+        assert_eq!(f.line_range(1), 2..2);
     }
 }

@@ -123,6 +123,18 @@ pub fn check_file(sources: &mut SourceMap, file: FileId, loader: &mut dyn Source
     c.finish()
 }
 
+/// Syntax trees with at least this many items are freed off the caller's thread.
+const BACKGROUND_DROP_ITEMS: usize = 10_000;
+
+/// Frees `value` on a thread of its own. Freeing the hundreds of thousands of small
+/// allocations of a huge file's tree or model is a noticeable share of checking it, and
+/// nothing waits for it; if no thread can be started, it is freed here.
+pub fn drop_in_background<T: Send + 'static>(value: T) {
+    let _ = std::thread::Builder::new()
+        .name("ctask-free".into())
+        .spawn(move || drop(value));
+}
+
 /// A string shortened for a message: a path or name a program wrote may be megabytes long.
 pub(crate) fn clip(s: &str) -> String {
     const MAX: usize = 80;
@@ -280,7 +292,11 @@ impl<'a> Checker<'a> {
         }
     }
 
-    fn finish(self) -> Checked {
+    fn finish(mut self) -> Checked {
+        let items: usize = self.modules.iter().map(|(_, m)| m.items.len()).sum();
+        if items >= BACKGROUND_DROP_ITEMS {
+            drop_in_background(std::mem::take(&mut self.modules));
+        }
         Checked {
             model: self.model,
             diagnostics: self.diags.into_vec(),
