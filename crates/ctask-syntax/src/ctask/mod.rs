@@ -92,7 +92,15 @@ fn parse_run(file: FileId, text: &str, chunks: &[Chunk]) -> (Vec<Option<Item>>, 
             if c.skip {
                 None
             } else {
-                parse::parse_item(file, text, c.start, c.end, c.keyword, &mut diags)
+                parse::parse_item(
+                    file,
+                    text,
+                    c.start,
+                    c.end,
+                    c.keyword,
+                    c.keywords_inside,
+                    &mut diags,
+                )
             }
         })
         .collect();

@@ -23,6 +23,7 @@ pub(crate) fn parse_item(
     start: usize,
     end: usize,
     keyword: &str,
+    keywords_inside: bool,
     diags: &mut Diags,
 ) -> Option<Item> {
     let src = &text[start..end];
@@ -49,7 +50,7 @@ pub(crate) fn parse_item(
     };
     match Grammar::parse(rule, src) {
         Ok(pairs) => {
-            if reserved_name(file, start, &pairs, diags) {
+            if keywords_inside && reserved_name(file, start, &pairs, diags) {
                 return None;
             }
             convert(pairs, diags)
@@ -63,6 +64,7 @@ pub(crate) fn parse_item(
                 && pos > 0
                 && pos < src.len()
                 && let Ok(pairs) = Grammar::parse(rule, &src[..pos])
+                && !(keywords_inside && reserved_name(file, start, &pairs, diags))
             {
                 return convert(pairs, diags);
             }
@@ -300,7 +302,7 @@ fn describe(r: Rule) -> Option<&'static str> {
     use Rule::*;
     Some(match r {
         ident | path => "a name",
-        number | num => "a number",
+        number | num | range_or_number => "a number",
         string => "a string",
         range => "a range `lo..hi`",
         vector => "a vector `(…)`",
@@ -567,8 +569,25 @@ impl Conv<'_> {
         };
         match c.as_rule() {
             Rule::k_free => Value::Free(span),
-            Rule::range => Value::Range(self.range(c)),
-            Rule::number => Value::Number(self.number(c)),
+            Rule::range_or_number => {
+                let mut ns: Vec<Number> = c
+                    .into_inner()
+                    .filter(|x| x.as_rule() == Rule::number)
+                    .map(|x| self.number(x))
+                    .collect();
+                match (ns.pop(), ns.pop()) {
+                    (Some(hi), Some(lo)) => Value::Range(Range {
+                        span: Span {
+                            end: hi.span.end,
+                            ..lo.span
+                        },
+                        lo,
+                        hi,
+                    }),
+                    (Some(n), None) => Value::Number(n),
+                    _ => Value::Free(span),
+                }
+            }
             Rule::vector => Value::Vector(self.numbers(c)),
             Rule::list => Value::List(self.numbers(c)),
             Rule::shape => Value::Shape(self.shape(c)),
@@ -1736,12 +1755,22 @@ impl Conv<'_> {
                                     _ => {}
                                 }
                             }
-                            if let (Some(call), Some(n)) = (call, n) {
-                                inner = Some(Cond {
+                            // The spans come from the parts: the rule's own span takes in
+                            // the spaces after a call that no operator follows.
+                            inner = match (call, n) {
+                                (Some(call), Some(n)) => Some(Cond {
+                                    span: Span {
+                                        end: n.span.end,
+                                        ..call.span
+                                    },
                                     kind: CondKind::Compare(call, op, n),
-                                    span,
-                                });
-                            }
+                                }),
+                                (Some(call), None) => Some(Cond {
+                                    span: call.span,
+                                    kind: CondKind::Pred(call),
+                                }),
+                                (None, _) => None,
+                            };
                         }
                         _ => {}
                     }
@@ -1752,8 +1781,11 @@ impl Conv<'_> {
                 });
                 if negated {
                     Cond {
+                        span: Span {
+                            end: inner.span.end.max(span.start),
+                            ..span
+                        },
                         kind: CondKind::Not(Box::new(inner)),
-                        span,
                     }
                 } else {
                     inner

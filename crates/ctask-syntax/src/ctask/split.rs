@@ -108,6 +108,9 @@ pub struct Chunk {
     pub end: usize,
     /// True when the item was already reported (nested too deep) and must not be parsed.
     pub skip: bool,
+    /// True when an item keyword occurs inside the item (as a word, or glued to a number):
+    /// only then can the parse contain a name spelled like one, which the parser rejects.
+    pub keywords_inside: bool,
 }
 
 /// Lexes the whole text into tokens (embedded PDDL blocks are one [`TokenKind::Pddl`] token
@@ -287,6 +290,7 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
                 start: s.start,
                 end: usize::MAX,
                 skip: false,
+                keywords_inside: false,
             });
             depth = 0;
             in_garbage = false;
@@ -317,6 +321,13 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
         let chunk = chunks
             .last_mut()
             .expect("an open chunk exists: checked above");
+        if is_item_kw
+            || (t.kind == TokenKind::Number
+                && word.bytes().any(|b| b.is_ascii_alphabetic())
+                && ITEM_KEYWORDS.iter().any(|k| word.contains(k)))
+        {
+            chunk.keywords_inside = true;
+        }
         if expect_name && t.kind == TokenKind::Ident {
             // `extern predicate NAME`: the name comes after the kind.
             let is_kind =
