@@ -167,3 +167,24 @@ fn many_items_each_with_an_error() {
     let d = run(text.as_bytes());
     assert!(!d.is_empty());
 }
+
+#[test]
+fn many_definitions_with_unknown_names_stay_linear() {
+    // Each of 20 000 actions calls an unknown name: "did you mean" looks at names of about
+    // the same length only, within a budget, and stops once the list is full.
+    let text: String = (0..20_000)
+        .map(|i| format!("action a{i}() = a{i}x()\n"))
+        .collect();
+    let d = run(text.as_bytes());
+    assert!(
+        d.len() <= ctask_check::ctask::MAX_DIAGNOSTICS + 1,
+        "{}",
+        d.len()
+    );
+    let first = d
+        .iter()
+        .find(|d| d.code == "C0101")
+        .expect("an unknown name is reported");
+    assert_eq!(first.message, "unknown action `a0x`");
+    assert_eq!(first.hint.as_deref(), Some("did you mean `a0`?"));
+}

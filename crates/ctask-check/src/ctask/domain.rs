@@ -138,14 +138,11 @@ impl Checker<'_> {
 
     pub(super) fn bind(&mut self, _file: FileId, b: &ast::Bind, span: Span) {
         let Some(def) = self.defs.get(&b.domain.text).copied() else {
-            if !self.broken.contains(&b.domain.text) {
-                let cands = self.names_of(&[DefKind::Domain]);
-                self.unknown(
-                    codes::UNKNOWN_NAME,
-                    "domain",
-                    &b.domain,
-                    cands.iter().map(String::as_str),
-                );
+            if self.diags_full() {
+                self.count_dropped_error();
+            } else if !self.broken.contains(&b.domain.text) {
+                let similar = self.similar_name(&b.domain.text, &[DefKind::Domain], &[]);
+                self.unknown(codes::UNKNOWN_NAME, "domain", &b.domain, similar.as_deref());
             }
             return;
         };

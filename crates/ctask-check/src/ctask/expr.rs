@@ -1123,31 +1123,26 @@ impl Checker<'_> {
                 return Cond::True;
             }
             None => {
-                if !self.broken.contains(&name.text) {
-                    let mut cands = self.names_of(PRED_KINDS);
-                    cands.extend(
-                        builtins::BUILTIN_PREDICATES
-                            .iter()
-                            .map(|b| b.name.to_string()),
-                    );
+                if self.diags_full() {
+                    self.count_dropped_error();
+                } else if !self.broken.contains(&name.text) {
+                    let builtin: Vec<&str> = builtins::BUILTIN_PREDICATES
+                        .iter()
+                        .map(|b| b.name)
+                        .collect();
+                    let similar = self.similar_name(&name.text, PRED_KINDS, &builtin);
                     if ctx.in_guard {
                         let mut d = Diagnostic::error(
                             codes::GUARD_NOT_BOUND,
                             format!("the guard `{}` is not a bound predicate", name.text),
                             name.span,
                         );
-                        if let Some(s) = did_you_mean(&name.text, cands.iter().map(String::as_str))
-                        {
+                        if let Some(s) = similar {
                             d = d.with_hint(format!("did you mean `{s}`?"));
                         }
                         self.push(d);
                     } else {
-                        self.unknown(
-                            codes::UNKNOWN_NAME,
-                            "predicate",
-                            name,
-                            cands.iter().map(String::as_str),
-                        );
+                        self.unknown(codes::UNKNOWN_NAME, "predicate", name, similar.as_deref());
                     }
                 }
                 return Cond::True;

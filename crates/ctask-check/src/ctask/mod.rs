@@ -18,7 +18,7 @@ use std::collections::{BTreeMap, HashMap, HashSet};
 
 use ctask_syntax::ctask::ast;
 use ctask_syntax::pddl::Diags;
-use ctask_syntax::pddl::suggest::did_you_mean;
+use ctask_syntax::pddl::suggest::{did_you_mean, suggestion_limit};
 use ctask_syntax::{Diagnostic, FileId, SourceMap, Span};
 
 pub use builtins::{BUILTIN_PLANNERS, BUILTIN_PREDICATES, BUILTIN_SAMPLERS};
@@ -123,6 +123,9 @@ pub fn check_file(sources: &mut SourceMap, file: FileId, loader: &mut dyn Source
     c.finish()
 }
 
+/// How many defined names "did you mean" compares in one check, over all its suggestions.
+const SUGGEST_BUDGET: usize = 200_000;
+
 /// Syntax trees with at least this many items are freed off the caller's thread.
 const BACKGROUND_DROP_ITEMS: usize = 10_000;
 
@@ -217,6 +220,13 @@ pub(crate) struct Checker<'a> {
     /// Parsed files in load order; the root first.
     pub modules: Vec<(FileId, ast::Module)>,
     pub defs: HashMap<String, Def>,
+    /// The defined names by length in characters, for "did you mean": a suggestion is
+    /// within a third of the name's length, so only names of about the same length are
+    /// compared. Built once all names are declared.
+    by_length: Vec<(usize, DefKind, String)>,
+    /// How many more candidate names "did you mean" may compare: suggestions are a help,
+    /// and a file with a hundred thousand names of one length must not make them costly.
+    suggest_budget: std::cell::Cell<usize>,
     /// Names of items that did not parse, so their uses are not reported as unknown.
     pub broken: HashSet<String>,
     /// Uses of each definition, for the unused-definition warnings.
@@ -267,6 +277,8 @@ impl<'a> Checker<'a> {
             model: Model::default(),
             modules: Vec::new(),
             defs: HashMap::new(),
+            by_length: Vec::new(),
+            suggest_budget: std::cell::Cell::new(SUGGEST_BUDGET),
             broken: HashSet::new(),
             used: HashSet::new(),
             entities: BTreeMap::new(),
@@ -640,18 +652,49 @@ impl<'a> Checker<'a> {
                 );
             }
         }
-    }
-
-    /// Candidate names of the given kinds, for "did you mean".
-    pub fn names_of(&self, kinds: &[DefKind]) -> Vec<String> {
-        let mut v: Vec<String> = self
+        self.by_length = self
             .defs
             .iter()
-            .filter(|(_, d)| kinds.contains(&d.kind))
-            .map(|(n, _)| n.clone())
+            .map(|(n, d)| (n.chars().count(), d.kind, n.clone()))
             .collect();
-        v.sort();
-        v
+        self.by_length.sort_unstable_by_key(|(len, _, _)| *len);
+    }
+
+    /// The defined name of one of `kinds` (or one of `extra`) closest to `name`, for "did you
+    /// mean". One pass over the definitions, allocating only the answer: a file with a
+    /// hundred thousand definitions may have a hundred unknown names.
+    pub fn similar_name(&self, name: &str, kinds: &[DefKind], extra: &[&str]) -> Option<String> {
+        let len = name.chars().count();
+        let limit = suggestion_limit(name);
+        let lo = self
+            .by_length
+            .partition_point(|(l, _, _)| *l < len.saturating_sub(limit));
+        let hi = self
+            .by_length
+            .partition_point(|(l, _, _)| *l <= len.saturating_add(limit));
+        let window = &self.by_length[lo..hi.max(lo)];
+        let budget = self.suggest_budget.get();
+        let window = if window.len() <= budget {
+            self.suggest_budget.set(budget - window.len());
+            window
+        } else {
+            &[]
+        };
+        let defined = window
+            .iter()
+            .filter(|(_, k, _)| kinds.contains(k))
+            .map(|(_, _, n)| n.as_str());
+        did_you_mean(name, defined.chain(extra.iter().copied())).map(str::to_string)
+    }
+
+    /// True once the diagnostic list is full: a check may then skip building an error (and
+    /// its suggestions) and only count it with [`Checker::count_dropped_error`].
+    pub fn diags_full(&self) -> bool {
+        self.diags.is_full()
+    }
+
+    pub fn count_dropped_error(&mut self) {
+        self.diags.count_dropped_error();
     }
 
     /// Looks up a top-level name of one of `kinds`, marking it used; reports unknown names
@@ -689,15 +732,11 @@ impl<'a> Checker<'a> {
                 None
             }
             None => {
-                if !self.broken.contains(&name.text) {
-                    let mut cands = self.names_of(kinds);
-                    cands.extend(extra.iter().map(|s| s.to_string()));
-                    self.unknown(
-                        codes::UNKNOWN_NAME,
-                        what,
-                        name,
-                        cands.iter().map(String::as_str),
-                    );
+                if self.diags_full() {
+                    self.count_dropped_error();
+                } else if !self.broken.contains(&name.text) {
+                    let similar = self.similar_name(&name.text, kinds, extra);
+                    self.unknown(codes::UNKNOWN_NAME, what, name, similar.as_deref());
                 }
                 None
             }

@@ -50,6 +50,13 @@ impl Diags {
         self.list.push(d);
     }
 
+    /// Counts an error that is not built because the list is full (see [`Diags::is_full`]):
+    /// building one can cost a search for similar names, and nobody would see it.
+    pub fn count_dropped_error(&mut self) {
+        debug_assert!(self.full, "only a full list drops errors");
+        self.errors += 1;
+    }
+
     /// The number of errors pushed so far, including dropped ones.
     pub fn error_count(&self) -> usize {
         self.errors

@@ -3,6 +3,10 @@
 /// The Levenshtein distance between two strings, in characters, or `None` once it exceeds
 /// `limit` (which keeps the comparison cheap for long, unrelated names).
 pub fn edit_distance(a: &str, b: &str, limit: usize) -> Option<usize> {
+    // The length test needs no allocation: most candidates of a large file end here.
+    if a.chars().count().abs_diff(b.chars().count()) > limit {
+        return None;
+    }
     let a: Vec<char> = a.chars().collect();
     let b: Vec<char> = b.chars().collect();
     if a.len().abs_diff(b.len()) > limit {
@@ -27,8 +31,15 @@ pub fn edit_distance(a: &str, b: &str, limit: usize) -> Option<usize> {
     (d <= limit).then_some(d)
 }
 
+/// How many edits a suggestion for `name` may be away: a third of its length in characters,
+/// rounded up, and at least one.
+pub fn suggestion_limit(name: &str) -> usize {
+    name.chars().count().div_ceil(3).max(1)
+}
+
 /// The candidate closest to `name`, if one is close enough to be a plausible typo: within a
-/// third of the name's length (rounded up) (at least one edit), ties going to the earliest candidate.
+/// third of the name's length (rounded up) (at least one edit), ties going to the candidate
+/// that sorts first, so the answer does not depend on the candidates' order.
 /// Candidates differing only by `-` versus `_` count as one edit.
 pub fn did_you_mean<'a>(
     name: &str,
@@ -38,14 +49,14 @@ pub fn did_you_mean<'a>(
     if name.len() > 64 {
         return None;
     }
-    let limit = (name.chars().count().div_ceil(3)).max(1);
+    let limit = suggestion_limit(name);
     let mut best: Option<(usize, &'a str)> = None;
     for c in candidates {
         if c == name || c.len() > 64 {
             continue;
         }
         if let Some(d) = edit_distance(name, c, limit)
-            && best.is_none_or(|(bd, _)| d < bd)
+            && best.is_none_or(|(bd, bc)| d < bd || (d == bd && c < bc))
         {
             best = Some((d, c));
         }
@@ -71,6 +82,9 @@ mod tests {
         assert_eq!(did_you_mean("ontable", cands), Some("on-table"));
         assert_eq!(did_you_mean("clera", cands), Some("clear"));
         assert_eq!(did_you_mean("zzz", cands), None);
+        // Ties go to the name that sorts first, whatever the order of the candidates.
+        assert_eq!(did_you_mean("ab", ["ac", "aa"]), Some("aa"));
+        assert_eq!(did_you_mean("ab", ["aa", "ac"]), Some("aa"));
         assert_eq!(did_you_mean("clear", cands), None);
     }
 }
