@@ -629,6 +629,10 @@ impl<'a> Checker<'a> {
                     );
                 }
                 if let Some(first) = self.defs.get(&name.text) {
+                    if self.diags.is_full() {
+                        self.diags.count_dropped_error();
+                        continue;
+                    }
                     let d = Diagnostic::error(
                         codes::DUPLICATE,
                         format!(
