@@ -179,13 +179,23 @@ impl Checker<'_> {
             ctx.needs.push((Need::Entity(name.text.clone()), name.span));
             return Term::Entity(name.text.clone());
         }
-        let mut cands: Vec<String> = ctx.params.iter().map(|p| p.name.clone()).collect();
-        cands.extend(self.entities.keys().cloned());
+        if self.diags_full() {
+            self.count_dropped_error();
+            return Term::Entity(name.text.clone());
+        }
+        let similar = did_you_mean(
+            &name.text,
+            ctx.params
+                .iter()
+                .map(|p| p.name.as_str())
+                .chain(self.entities.keys().map(String::as_str)),
+        )
+        .map(str::to_string);
         self.unknown(
             codes::UNKNOWN_ENTITY,
             "entity or parameter",
             name,
-            cands.iter().map(String::as_str),
+            similar.as_deref(),
         );
         Term::Entity(name.text.clone())
     }
@@ -1228,12 +1238,123 @@ impl Checker<'_> {
             .iter()
             .map(|a| self.term(&a.value, &EntityType::any(), ctx, &format!("`{lower}`")))
             .collect();
+        // The kinds each argument may have are known once the binding is read.
+        for (k, a) in p.args.iter().enumerate() {
+            let ast::Value::Path(path) = &a.value else {
+                continue;
+            };
+            if path.parts.len() != 1 {
+                continue;
+            }
+            let name = path.head();
+            let have = if let Some(q) = ctx.params.iter().find(|q| q.name == name.text) {
+                ArgKind::Param(q.ty.clone(), q.span)
+            } else if let Some((kind, class)) = self.entities.get(&name.text).cloned() {
+                ArgKind::Entity(kind, class)
+            } else {
+                continue;
+            };
+            self.bound_args.push(BoundArg {
+                domain: DomainId::from_idx(def.index),
+                pred: pi,
+                index: k,
+                name: name.text.clone(),
+                span: name.span,
+                have,
+            });
+        }
         self.bound_uses
             .push((DomainId::from_idx(def.index), pi, pname.span, ctx.in_guard));
         Cond::Bound {
             domain: DomainId::from_idx(def.index),
             pred: ctask_strips::PredId::from_idx(pi),
             args,
+        }
+    }
+
+    /// Each argument of a `DOMAIN.pred(args)` use must be of a kind the binding maps the
+    /// predicate's PDDL parameter type to; checked once all bindings are read.
+    pub(super) fn check_bound_args(&mut self) {
+        for a in std::mem::take(&mut self.bound_args) {
+            let d = a.domain.idx();
+            if !self.domain_info[d].ok || self.model.domains[d].binding.is_none() {
+                continue;
+            }
+            let lifted = &self.model.domains[d].lifted;
+            let pred = &lifted.predicates[a.pred];
+            let Some(types) = pred.params.get(a.index) else {
+                continue;
+            };
+            let mut want = EntityType::default();
+            for t in types {
+                if let Some(ty) = self.domain_info[d].types.get(t.idx()) {
+                    want.kinds.extend(ty.kinds.iter().copied());
+                    want.classes.extend(ty.classes.iter().cloned());
+                }
+            }
+            if want.kinds.is_empty() && want.classes.is_empty() {
+                // The type is unbound, which the binding check reports.
+                continue;
+            }
+            want.kinds.sort_by_key(|k| *k as u8);
+            want.kinds.dedup();
+            want.classes.sort();
+            want.classes.dedup();
+            let pname = pred.name.clone();
+            let tnames: Vec<&str> = types
+                .iter()
+                .map(|t| lifted.types[t.idx()].name.as_str())
+                .collect();
+            let ptype = tnames.join(" or ");
+            let d = match &a.have {
+                ArgKind::Param(ty, decl) => {
+                    if self.type_fits(ty, &want) {
+                        continue;
+                    }
+                    Diagnostic::error(
+                        codes::WRONG_TYPE,
+                        format!(
+                            "`{}` is declared `{}`, but argument {} of `{pname}` has the PDDL type `{ptype}`, which the binding maps to {}",
+                            a.name,
+                            ty.describe(),
+                            a.index + 1,
+                            want.describe()
+                        ),
+                        a.span,
+                    )
+                    .with_label(*decl, "the parameter is declared here")
+                }
+                ArgKind::Entity(kind, class) => {
+                    if want.kinds.contains(kind)
+                        || class.as_ref().is_some_and(|c| want.classes.contains(c))
+                    {
+                        continue;
+                    }
+                    Diagnostic::error(
+                        codes::WRONG_TYPE,
+                        format!(
+                            "`{}` is {} {}{}, but argument {} of `{pname}` has the PDDL type `{ptype}`, which the binding maps to {}",
+                            a.name,
+                            if matches!(kind, EntityKind::Object | EntityKind::Obstacle) {
+                                "an"
+                            } else {
+                                "a"
+                            },
+                            kind.as_str(),
+                            class
+                                .as_ref()
+                                .map(|c| format!(" ({c})"))
+                                .unwrap_or_default(),
+                            a.index + 1,
+                            want.describe()
+                        ),
+                        a.span,
+                    )
+                }
+            };
+            self.push(d.with_hint(
+                "the binding's `type` lines say which entities each PDDL type stands for",
+            ));
         }
     }
 
@@ -1623,4 +1744,22 @@ fn find_cycles(edges: &[Vec<(usize, Span)>]) -> Vec<Vec<usize>> {
         }
     }
     cycles
+}
+
+/// What an argument of a `DOMAIN.pred(args)` use is, for the check against the binding.
+pub(crate) enum ArgKind {
+    /// A parameter of the enclosing definition: its declared type and declaration.
+    Param(EntityType, Span),
+    /// A world entity: its kind and class.
+    Entity(EntityKind, Option<String>),
+}
+
+/// An argument of a `DOMAIN.pred(args)` use, checked once the bindings are read.
+pub(crate) struct BoundArg {
+    pub domain: DomainId,
+    pub pred: usize,
+    pub index: usize,
+    pub name: String,
+    pub span: Span,
+    pub have: ArgKind,
 }

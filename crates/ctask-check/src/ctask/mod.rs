@@ -257,6 +257,9 @@ pub(crate) struct Checker<'a> {
     pub plan_refs: Vec<Span>,
     /// `DOMAIN.pred` uses: domain, predicate index, span, and whether in a guard.
     pub bound_uses: Vec<(DomainId, usize, Span, bool)>,
+    /// Arguments of `DOMAIN.pred(args)` uses, checked against the kinds the domain's binding
+    /// maps the predicate's PDDL parameter types to, once every binding is read.
+    pub bound_args: Vec<expr::BoundArg>,
     /// Diagnostics of plan instances already reported (several tasks may share a plan).
     pub reported: HashSet<(&'static str, Span)>,
     /// Per world: the actions whose world requirements were already checked there.
@@ -296,6 +299,7 @@ impl<'a> Checker<'a> {
             plan_goals: Vec::new(),
             plan_refs: Vec::new(),
             bound_uses: Vec::new(),
+            bound_args: Vec::new(),
             reported: HashSet::new(),
             world_actions: HashMap::new(),
             world_domains: HashSet::new(),
@@ -557,7 +561,6 @@ impl<'a> Checker<'a> {
             }
         }
         self.check_plans_bound();
-        self.check_bound_uses();
         self.predicate_cycles(&items);
         self.action_cycles();
         for (f, i) in &items {
@@ -570,6 +573,9 @@ impl<'a> Checker<'a> {
                 self.task(*f, t, i.span);
             }
         }
+        // After the tasks: their goals use `DOMAIN.pred` too.
+        self.check_bound_uses();
+        self.check_bound_args();
         self.unused(&items);
         modules.reverse();
         self.modules = modules;
