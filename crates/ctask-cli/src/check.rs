@@ -61,8 +61,9 @@ pub fn run(args: CheckArgs) -> ExitCode {
             &mut FsLoader,
         );
         diags.extend(checked.diagnostics);
-        if checked.model.tasks.len() + checked.model.actions.len() >= BACKGROUND_DROP_DEFS {
-            drop_in_background(checked.model);
+        let items: usize = checked.modules.iter().map(|(_, m)| m.items.len()).sum();
+        if items >= BACKGROUND_DROP_ITEMS {
+            drop_in_background((checked.model, checked.modules));
         }
     }
     // Checks run in passes; the reader wants the findings in source order.
@@ -96,8 +97,8 @@ pub fn run(args: CheckArgs) -> ExitCode {
     }
 }
 
-/// A model with at least this many tasks and actions is freed off the main thread.
-const BACKGROUND_DROP_DEFS: usize = 10_000;
+/// Syntax trees and a model of at least this many items are freed off the main thread.
+const BACKGROUND_DROP_ITEMS: usize = 10_000;
 
 /// Lines longer than this are shown as an excerpt around the diagnostic.
 const MAX_SHOWN_LINE: usize = 400;

@@ -51,6 +51,8 @@ pub struct Checked {
     /// In the order `ctask check` reports them.
     pub diagnostics: Vec<Diagnostic>,
     pub model: Model,
+    /// The checked file's syntax tree, as the checker parsed it.
+    pub module: Module,
 }
 
 /// Checks `text` as the `.ctask` file at `path`: exactly the diagnostics of `ctask check`.
@@ -60,49 +62,36 @@ pub fn check(path: &str, text: &str, loader: &mut dyn SourceLoader) -> Checked {
     let mut diagnostics = checked.diagnostics;
     // `ctask check` reports in this order too.
     diagnostics.sort_by_key(|d| (d.span.file, d.span.start));
+    // The checker parsed the file (unless it refused it, e.g. as too large, when there is
+    // nothing to index).
+    let module = checked
+        .modules
+        .into_iter()
+        .find(|(f, _)| *f == MAIN)
+        .map(|(_, m)| m)
+        .unwrap_or_default();
     Checked {
         sources,
         diagnostics,
         model: checked.model,
+        module,
     }
 }
 
-/// Parses `text` as the analysed file, for [`index`]. The checker keeps its trees to
-/// itself, so the editor parses again; this is independent of [`check`] and can run at the
-/// same time on another thread.
-pub fn parse(text: &str) -> Module {
-    // Text the source map refuses (too large) is analysed as the empty text it keeps.
-    let text = if text.len() > SourceMap::MAX_FILE_BYTES {
-        ""
-    } else {
-        text
-    };
-    ctask_syntax::ctask::parse(MAIN, text).0
-}
-
 /// Analyses `text` as the `.ctask` file at `path`: the checker's diagnostics, then the
-/// syntax trees and the index for the editor's queries. The file is parsed for the index
-/// on a second thread while the checker runs.
+/// index for the editor's queries, built from the checker's syntax tree.
 pub fn analyze(path: &str, text: &str, loader: &mut dyn SourceLoader) -> Analysis {
-    let (checked, module) = std::thread::scope(|s| {
-        let parsing = s.spawn(|| parse(text));
-        let checked = check(path, text, loader);
-        // A panic while parsing is a bug; it is passed on rather than hidden.
-        let module = parsing
-            .join()
-            .unwrap_or_else(|p| std::panic::resume_unwind(p));
-        (checked, module)
-    });
-    index(checked, module, loader)
+    index(check(path, text, loader), loader)
 }
 
-/// Completes an analysis from the checker's result and the parsed file: loads what the
-/// file imports (through `loader`) and builds the index.
-pub fn index(checked: Checked, module: Module, loader: &mut dyn SourceLoader) -> Analysis {
+/// Completes an analysis from the checker's result: loads what the file imports (through
+/// `loader`) and builds the index.
+pub fn index(checked: Checked, loader: &mut dyn SourceLoader) -> Analysis {
     let Checked {
         mut sources,
         diagnostics,
         model,
+        module,
     } = checked;
     let path = sources.get(MAIN).path.clone();
     let mut links = Vec::new();

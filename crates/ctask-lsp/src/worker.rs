@@ -3,8 +3,8 @@
 //! were superseded while it was busy, and sends the results back. The loop drops a result
 //! whose version is no longer the document's.
 //!
-//! Diagnostics go out as soon as the checker is done: the parse for the index runs on a
-//! second thread at the same time, and the index is built after the diagnostics are sent.
+//! Diagnostics go out as soon as the checker is done; the index is built from the checker's
+//! syntax tree after the diagnostics are sent.
 
 use std::collections::HashMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -87,27 +87,21 @@ fn run(snapshots: Receiver<Snapshot>, done: Sender<Done>) {
 
 /// Checks, publishes, indexes; false when the loop has gone away.
 fn process(s: &Snapshot, done: &Sender<Done>) -> bool {
-    thread::scope(|scope| {
-        let parsing = scope.spawn(|| ctask_ide::parse(&s.text));
-        let checked = ctask_ide::check(&s.path, &s.text, &mut FsLoader);
-        let params = handlers::diagnostics::publish(&checked, &s.uri, s.version);
-        let sent = done.send(Done::Diagnostics {
-            uri: s.uri.clone(),
-            version: s.version,
-            params,
-        });
-        let module = parsing
-            .join()
-            .unwrap_or_else(|p| std::panic::resume_unwind(p));
-        if sent.is_err() {
-            return false;
-        }
-        let analysis = Arc::new(ctask_ide::index(checked, module, &mut FsLoader));
-        done.send(Done::Analysis {
-            uri: s.uri.clone(),
-            version: s.version,
-            analysis,
-        })
-        .is_ok()
+    let checked = ctask_ide::check(&s.path, &s.text, &mut FsLoader);
+    let params = handlers::diagnostics::publish(&checked, &s.uri, s.version);
+    let sent = done.send(Done::Diagnostics {
+        uri: s.uri.clone(),
+        version: s.version,
+        params,
+    });
+    if sent.is_err() {
+        return false;
+    }
+    let analysis = Arc::new(ctask_ide::index(checked, &mut FsLoader));
+    done.send(Done::Analysis {
+        uri: s.uri.clone(),
+        version: s.version,
+        analysis,
     })
+    .is_ok()
 }

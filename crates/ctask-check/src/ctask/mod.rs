@@ -92,6 +92,10 @@ pub struct Checked {
     /// error.
     pub model: Model,
     pub diagnostics: Vec<Diagnostic>,
+    /// The syntax trees of the checked file and of the files it imports, in load order
+    /// (the checked file first), for tools such as the editor's index that need the trees
+    /// too and should not parse again.
+    pub modules: Vec<(FileId, ast::Module)>,
 }
 
 /// How many diagnostics one check reports before it stops listing them.
@@ -126,12 +130,9 @@ pub fn check_file(sources: &mut SourceMap, file: FileId, loader: &mut dyn Source
 /// How many defined names "did you mean" compares in one check, over all its suggestions.
 const SUGGEST_BUDGET: usize = 200_000;
 
-/// Syntax trees with at least this many items are freed off the caller's thread.
-const BACKGROUND_DROP_ITEMS: usize = 10_000;
-
 /// Frees `value` on a thread of its own. Freeing the hundreds of thousands of small
-/// allocations of a huge file's tree or model is a noticeable share of checking it, and
-/// nothing waits for it; if no thread can be started, it is freed here.
+/// allocations of a huge file's trees or model is a noticeable share of checking it, and
+/// a command-line tool need not wait for it; if no thread can be started, it is freed here.
 pub fn drop_in_background<T: Send + 'static>(value: T) {
     let _ = std::thread::Builder::new()
         .name("ctask-free".into())
@@ -308,14 +309,11 @@ impl<'a> Checker<'a> {
         }
     }
 
-    fn finish(mut self) -> Checked {
-        let items: usize = self.modules.iter().map(|(_, m)| m.items.len()).sum();
-        if items >= BACKGROUND_DROP_ITEMS {
-            drop_in_background(std::mem::take(&mut self.modules));
-        }
+    fn finish(self) -> Checked {
         Checked {
             model: self.model,
             diagnostics: self.diags.into_vec(),
+            modules: self.modules,
         }
     }
 
