@@ -152,3 +152,58 @@ fn graph_prints_the_hierarchy_as_dot_and_json() {
     assert_eq!(plan["line"], 92);
     assert!(actions.iter().all(|a| a["line"].as_u64().is_some()));
 }
+
+/// Ctrl-C (SIGINT) stops a run cleanly: exit 3, the summary says so, and the document of
+/// the partial plan is written.
+#[cfg(unix)]
+#[test]
+fn ctrl_c_stops_the_run_and_writes_what_it_has() {
+    // The pick-and-place task with the target table fenced in: the base fits inside the
+    // pen but can never drive in, so the search would go on for as long as it is allowed.
+    let src = std::fs::read_to_string(example("pick_place.ctask")).expect("the example");
+    let wall = "  obstacle wall:   box(0.1, 3.0, 1.0)  at (0.6, -0.9, 0.5)\n";
+    assert!(src.contains(wall), "the example still has its wall");
+    let pen = concat!(
+        "  obstacle pen_n:  box(3.2, 0.1, 1.0)  at (-2.0, 3.1, 0.5)\n",
+        "  obstacle pen_s:  box(3.2, 0.1, 1.0)  at (-2.0, -0.1, 0.5)\n",
+        "  obstacle pen_e:  box(0.1, 3.2, 1.0)  at (-0.4, 1.5, 0.5)\n",
+        "  obstacle pen_w:  box(0.1, 3.2, 1.0)  at (-3.6, 1.5, 0.5)\n",
+    );
+    let input = tmp("pen.ctask");
+    std::fs::write(&input, src.replace(wall, &format!("{wall}{pen}"))).expect("write");
+    let out = tmp("pen.json");
+    let mut child = ctask()
+        .arg("run")
+        .arg(&input)
+        .args(["--max-iterations", "1000000000", "--timeout", "600", "-o"])
+        .arg(&out)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("starts");
+    // Let the search get going, then interrupt it as a terminal's Ctrl-C would.
+    std::thread::sleep(std::time::Duration::from_secs(2));
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(sent.success());
+    // A run that ignored the signal would go on for ten minutes; give up long before.
+    let mut waited = 0;
+    while child.try_wait().expect("wait").is_none() {
+        if waited == 600 {
+            let _ = child.kill();
+            panic!("ctask run did not stop within a minute of SIGINT");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        waited += 1;
+    }
+    let o = child.wait_with_output().expect("output");
+    assert_eq!(o.status.code(), Some(3));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("interrupted"), "{err}");
+    let doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&out).expect("the document is written"))
+            .expect("JSON");
+    assert_eq!(doc["solved"], false);
+}
