@@ -14,8 +14,8 @@ use ctask_check::model::{
     Task, Term,
 };
 use ctask_core::actions::{
-    Automaton, AutomatonState, Checkpoint, Parallel, PddlAction, Primitive, Repetition, Sequence,
-    Target, Transition,
+    Automaton, AutomatonState, Branch, Checkpoint, Parallel, PddlAction, Primitive, Repetition,
+    Sequence, Target, Transition,
 };
 use ctask_core::geo::{
     AttachSolver, ConfigPlanning, DetachSolver, EntityRef, FrameRef, GeoCond, HandMovement,
@@ -672,55 +672,46 @@ impl Builder {
         let mut states = Vec::new();
         for s in &a.states {
             let sid = self.node(format!("{here}/{}", s.name), "state", s.span, Some(id));
-            let branch = match &s.branches[..] {
-                [b] => b,
-                [] => {
-                    // A state without actions (an accepting state is usually one) does
-                    // nothing with the configurations it receives.
-                    states.push(AutomatonState {
-                        name: s.name.clone(),
-                        action: Box::new(Parallel::new(sid, Vec::new())),
-                        transitions: Vec::new(),
-                    });
-                    continue;
-                }
-                _ => {
-                    return Err(err(
-                        "the runtime runs automaton states with one action each",
-                        s.span,
-                    ));
-                }
-            };
-            let action = self.expr(
-                &branch.action,
-                env,
-                &format!("{here}/{}", s.name),
-                Some(sid),
-            )?;
-            let mut transitions = Vec::new();
-            for t in &branch.transitions {
-                let guard = match &t.guard {
-                    Some(g) => {
-                        let c = self.names().cond(g, env).map_err(|m| err(m, t.span))?;
-                        let reg = self.registry.clone();
-                        Some(
-                            Box::new(move |scene: &Scene, st: &_| c.eval(scene, st, reg.as_ref()))
-                                as ctask_core::actions::automaton::Guard<Scene>,
-                        )
-                    }
-                    None => None,
-                };
-                let target = if a.accepting.contains(&t.target) {
-                    Target::Accept
+            // A state without branches (an accepting state is usually one) does nothing
+            // with the configurations it receives.
+            let mut branches = Vec::new();
+            for (k, branch) in s.branches.iter().enumerate() {
+                let (bpath, bid) = if s.branches.len() == 1 {
+                    (format!("{here}/{}", s.name), sid)
                 } else {
-                    Target::State(t.target.idx())
+                    let bpath = format!("{here}/{}/branch {}", s.name, k + 1);
+                    let bid = self.node(bpath.clone(), "branch", branch.action.span, Some(sid));
+                    (bpath, bid)
                 };
-                transitions.push(Transition { guard, target });
+                let action = self.expr(&branch.action, env, &bpath, Some(bid))?;
+                let mut transitions = Vec::new();
+                for t in &branch.transitions {
+                    let guard = match &t.guard {
+                        Some(g) => {
+                            let c = self.names().cond(g, env).map_err(|m| err(m, t.span))?;
+                            let reg = self.registry.clone();
+                            Some(Box::new(move |scene: &Scene, st: &_| {
+                                c.eval(scene, st, reg.as_ref())
+                            })
+                                as ctask_core::actions::automaton::Guard<Scene>)
+                        }
+                        None => None,
+                    };
+                    let target = if a.accepting.contains(&t.target) {
+                        Target::Accept
+                    } else {
+                        Target::State(t.target.idx())
+                    };
+                    transitions.push(Transition { guard, target });
+                }
+                branches.push(Branch {
+                    action: Box::new(Sequence::new(bid, vec![action])),
+                    transitions,
+                });
             }
             states.push(AutomatonState {
                 name: s.name.clone(),
-                action: Box::new(Sequence::new(sid, vec![action])),
-                transitions,
+                branches,
             });
         }
         Ok(Box::new(Automaton::new(

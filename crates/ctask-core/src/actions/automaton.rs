@@ -1,8 +1,10 @@
-//! The automaton action (thesis §3.3.2, Fig. 3.9): each automaton state is a sub-action;
-//! the goal states a sub-action produces are routed by the transition rules of its state —
-//! the first rule whose guard holds sends the configuration on to another automaton state
-//! or, for an accepting target, out of the action. It is a repetition over a parallel of
-//! the state actions, with the routing in place of the repetition's single condition.
+//! The automaton action (thesis §3.3.2, Fig. 3.9): each automaton state has branches, each
+//! a sub-action with its own transition rules. A configuration entering a state starts in
+//! every branch of it; a goal state a branch's action produces is routed by that branch's
+//! rules — the first whose guard holds sends the configuration on to another automaton
+//! state or, for an accepting target, out of the action. It is a repetition over a parallel
+//! of the branches' actions, with the routing in place of the repetition's single
+//! condition.
 
 use crate::action::{Action, ActionId, Cx, Domain};
 use crate::graph::StateId;
@@ -33,17 +35,49 @@ impl<D: Domain> std::fmt::Debug for Transition<D> {
     }
 }
 
-pub struct AutomatonState<D: Domain> {
-    pub name: String,
+/// One branch of an automaton state: an action and the rules that route what it produces.
+pub struct Branch<D: Domain> {
     pub action: Box<dyn Action<D>>,
     pub transitions: Vec<Transition<D>>,
+}
+
+impl<D: Domain> std::fmt::Debug for Branch<D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Branch")
+            .field("transitions", &self.transitions)
+            .finish()
+    }
+}
+
+pub struct AutomatonState<D: Domain> {
+    pub name: String,
+    /// Every branch receives each configuration that enters the state; a state without
+    /// branches (an accepting state, usually) does nothing with them.
+    pub branches: Vec<Branch<D>>,
+}
+
+impl<D: Domain> AutomatonState<D> {
+    /// A state of one branch.
+    pub fn single(
+        name: impl Into<String>,
+        action: Box<dyn Action<D>>,
+        transitions: Vec<Transition<D>>,
+    ) -> Self {
+        AutomatonState {
+            name: name.into(),
+            branches: vec![Branch {
+                action,
+                transitions,
+            }],
+        }
+    }
 }
 
 impl<D: Domain> std::fmt::Debug for AutomatonState<D> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("AutomatonState")
             .field("name", &self.name)
-            .field("transitions", &self.transitions)
+            .field("branches", &self.branches)
             .finish()
     }
 }
@@ -84,6 +118,10 @@ impl<D: Domain> Automaton<D> {
         }
     }
 
+    fn branches(&self) -> impl Iterator<Item = &Branch<D>> {
+        self.states.iter().flat_map(|s| s.branches.iter())
+    }
+
     fn visits_of(&self, cx: &Cx<'_, D>, s: StateId) -> u32 {
         let mut at = s;
         loop {
@@ -106,37 +144,50 @@ impl<D: Domain> Action<D> for Automaton<D> {
     fn push_start(&mut self, state: StateId, cx: &mut Cx<'_, D>) {
         if let Some(s) = self.states.get_mut(self.start) {
             self.visits.insert(state, 1);
-            s.action.push_start(state, cx);
+            for b in &mut s.branches {
+                b.action.push_start(state, cx);
+            }
         }
     }
 
     fn step(&mut self, cx: &mut Cx<'_, D>, out: &mut Vec<StateId>) -> bool {
-        let ready: Vec<usize> = (0..self.states.len())
-            .filter(|i| self.states[*i].action.has_work())
-            .collect();
+        // Every (state, branch) with work is an option, numbered in order.
+        let mut ready: Vec<(usize, usize, u64)> = Vec::new();
+        let mut number = 0u64;
+        for (i, st) in self.states.iter().enumerate() {
+            for (k, b) in st.branches.iter().enumerate() {
+                if b.action.has_work() {
+                    ready.push((i, k, number));
+                }
+                number += 1;
+            }
+        }
         if ready.is_empty() {
             return false;
         }
-        let depths = ready
-            .iter()
-            .map(|i| self.states[*i].action.deepest_work(cx.graph).or(Some(0)));
-        let i = match crate::policy::focus_pick(cx.policy.focus(), depths, cx.rng) {
-            Some(k) => ready[k],
+        let depths = ready.iter().map(|&(i, k, _)| {
+            self.states[i].branches[k]
+                .action
+                .deepest_work(cx.graph)
+                .or(Some(0))
+        });
+        let (i, k, _) = match crate::policy::focus_pick(cx.policy.focus(), depths, cx.rng) {
+            Some(r) => ready[r],
             None => {
                 let keys: Vec<OptionKey> = ready
                     .iter()
-                    .map(|i| OptionKey {
+                    .map(|&(_, _, n)| OptionKey {
                         action: self.id,
-                        item: *i as u64,
+                        item: n,
                     })
                     .collect();
                 ready[cx.policy.choose(&keys, cx.rng)]
             }
         };
         let mut produced = Vec::new();
-        self.states[i].action.step(cx, &mut produced);
+        self.states[i].branches[k].action.step(cx, &mut produced);
         for s in produced {
-            let target = self.states[i]
+            let target = self.states[i].branches[k]
                 .transitions
                 .iter()
                 .find(|t| {
@@ -151,7 +202,9 @@ impl<D: Domain> Action<D> for Automaton<D> {
                     let v = self.visits_of(cx, s) + 1;
                     if v <= self.max_visits && j < self.states.len() {
                         self.visits.insert(s, v);
-                        self.states[j].action.push_start(s, cx);
+                        for b in &mut self.states[j].branches {
+                            b.action.push_start(s, cx);
+                        }
                     }
                 }
                 // No rule applies: the configuration is a dead end of the automaton.
@@ -162,14 +215,13 @@ impl<D: Domain> Action<D> for Automaton<D> {
     }
 
     fn has_work(&self) -> bool {
-        self.states.iter().any(|s| s.action.has_work())
+        self.branches().any(|b| b.action.has_work())
     }
 
     fn deepest_work(&self, graph: &crate::TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
-        self.states
-            .iter()
-            .filter(|s| s.action.has_work())
-            .map(|s| s.action.deepest_work(graph).unwrap_or(0))
+        self.branches()
+            .filter(|b| b.action.has_work())
+            .map(|b| b.action.deepest_work(graph).unwrap_or(0))
             .max()
     }
 }
@@ -184,10 +236,10 @@ mod tests {
     /// `down`, which subtracts 1 and accepts on an even number.
     fn machine(b: &mut Bench) -> Automaton<Line> {
         let (u, d) = (b.table.register("up"), b.table.register("down"));
-        let up = AutomatonState {
-            name: "up".into(),
-            action: Box::new(Primitive::new(u, Box::new(add(3)))),
-            transitions: vec![
+        let up = AutomatonState::single(
+            "up",
+            Box::new(Primitive::new(u, Box::new(add(3)))),
+            vec![
                 Transition {
                     guard: Some(Box::new(|_, s: &i64| *s < 6)),
                     target: Target::State(0),
@@ -197,11 +249,11 @@ mod tests {
                     target: Target::State(1),
                 },
             ],
-        };
-        let down = AutomatonState {
-            name: "down".into(),
-            action: Box::new(Primitive::new(d, Box::new(add(-1)))),
-            transitions: vec![
+        );
+        let down = AutomatonState::single(
+            "down",
+            Box::new(Primitive::new(d, Box::new(add(-1)))),
+            vec![
                 Transition {
                     guard: Some(Box::new(|_, s: &i64| s % 2 == 0)),
                     target: Target::Accept,
@@ -211,7 +263,7 @@ mod tests {
                     target: Target::State(1),
                 },
             ],
-        };
+        );
         Automaton::new(b.table.register("automaton"), vec![up, down], 0, 20)
     }
 
@@ -237,16 +289,48 @@ mod tests {
     fn cycles_are_bounded() {
         let mut b = Bench::new(33);
         let x = b.table.register("x");
-        let looping = AutomatonState {
-            name: "loop".into(),
-            action: Box::new(Primitive::new(x, Box::new(add(1)))),
-            transitions: vec![Transition {
+        let looping = AutomatonState::single(
+            "loop",
+            Box::new(Primitive::new(x, Box::new(add(1)))),
+            vec![Transition {
                 guard: None,
                 target: Target::State(0),
             }],
-        };
+        );
         let mut a: Automaton<Line> = Automaton::new(b.table.register("a"), vec![looping], 0, 5);
         assert!(b.run(&mut a, 0, 2_000).is_empty());
         assert!(b.graph.states().all(|(_, n)| n.state <= 5));
+    }
+
+    #[test]
+    fn a_configuration_entering_a_state_starts_in_every_branch() {
+        // One state with two branches: +10 accepts only above 10, +1 accepts only at 1 or
+        // below. From 0 each branch reaches its own accepted goal, and nothing else leaves.
+        let mut b = Bench::new(34);
+        let (p, q) = (b.table.register("plus10"), b.table.register("plus1"));
+        let state = AutomatonState {
+            name: "both".into(),
+            branches: vec![
+                Branch {
+                    action: Box::new(Primitive::new(p, Box::new(add(10)))),
+                    transitions: vec![Transition {
+                        guard: Some(Box::new(|_, s: &i64| *s >= 10)),
+                        target: Target::Accept,
+                    }],
+                },
+                Branch {
+                    action: Box::new(Primitive::new(q, Box::new(add(1)))),
+                    transitions: vec![Transition {
+                        guard: Some(Box::new(|_, s: &i64| *s <= 1)),
+                        target: Target::Accept,
+                    }],
+                },
+            ],
+        };
+        let mut a: Automaton<Line> = Automaton::new(b.table.register("a"), vec![state], 0, 5);
+        let mut goals = b.run(&mut a, 0, 200);
+        goals.sort();
+        goals.dedup();
+        assert_eq!(goals, vec![1, 10]);
     }
 }

@@ -9,7 +9,7 @@ pub mod primitive;
 pub mod repetition;
 pub mod sequence;
 
-pub use automaton::{Automaton, AutomatonState, Target, Transition};
+pub use automaton::{Automaton, AutomatonState, Branch, Target, Transition};
 pub use checkpoint::Checkpoint;
 pub use parallel::Parallel;
 pub use pddl::PddlAction;
