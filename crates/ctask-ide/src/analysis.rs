@@ -57,8 +57,21 @@ pub struct Checked {
 
 /// Checks `text` as the `.ctask` file at `path`: exactly the diagnostics of `ctask check`.
 pub fn check(path: &str, text: &str, loader: &mut dyn SourceLoader) -> Checked {
+    check_cancellable(path, text, loader, &|| false)
+        .expect("a check that is never cancelled has a result")
+}
+
+/// Like [`check`], but gives up (`None`) once `cancel` says so: it is polled as the check
+/// goes, from several threads while parsing.
+pub fn check_cancellable(
+    path: &str,
+    text: &str,
+    loader: &mut dyn SourceLoader,
+    cancel: ctask_syntax::ctask::Cancel<'_>,
+) -> Option<Checked> {
     let mut sources = SourceMap::new();
-    let checked = ctask_check::ctask::check(&mut sources, path, text.as_bytes(), loader);
+    let checked =
+        ctask_check::ctask::check_cancellable(&mut sources, path, text.as_bytes(), loader, cancel)?;
     let mut diagnostics = checked.diagnostics;
     // `ctask check` reports in this order too.
     diagnostics.sort_by_key(|d| (d.span.file, d.span.start));
@@ -70,12 +83,12 @@ pub fn check(path: &str, text: &str, loader: &mut dyn SourceLoader) -> Checked {
         .find(|(f, _)| *f == MAIN)
         .map(|(_, m)| m)
         .unwrap_or_default();
-    Checked {
+    Some(Checked {
         sources,
         diagnostics,
         model: checked.model,
         module,
-    }
+    })
 }
 
 /// Analyses `text` as the `.ctask` file at `path`: the checker's diagnostics, then the

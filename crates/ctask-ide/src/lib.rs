@@ -15,7 +15,7 @@ pub mod keywords;
 mod symbols;
 mod tokens;
 
-pub use analysis::{Analysis, Checked, DomainTree, MAIN, analyze, check, index};
+pub use analysis::{Analysis, Checked, DomainTree, MAIN, analyze, check, check_cancellable, index};
 pub use builtins::Builtin;
 pub use completion::{Completion, CompletionKind, completions};
 pub use ctask_check::ctask::{MemoryLoader, SourceLoader};

@@ -37,6 +37,8 @@ struct Server {
     analyses: HashMap<String, (i32, Arc<Analysis>)>,
     to_worker: Sender<Snapshot>,
     from_worker: Receiver<Done>,
+    /// The newest version sent to the worker per document.
+    latest: worker::Latest,
 }
 
 /// Serves one client until `exit` (or the end of its input) and returns the exit code the
@@ -44,7 +46,8 @@ struct Server {
 pub fn serve(conn: Connection) -> i32 {
     let (to_worker, snapshots) = crossbeam_channel::unbounded();
     let (done, from_worker) = crossbeam_channel::unbounded();
-    let worker = worker::spawn(snapshots, done);
+    let latest = worker::Latest::default();
+    let worker = worker::spawn(snapshots, done, latest.clone());
     let mut s = Server {
         conn,
         phase: Phase::Starting,
@@ -52,6 +55,7 @@ pub fn serve(conn: Connection) -> i32 {
         analyses: HashMap::new(),
         to_worker,
         from_worker,
+        latest,
     };
     let code = s.run();
     let Server { to_worker, .. } = s;
@@ -264,6 +268,11 @@ impl Server {
 
     fn schedule(&self, uri: &lsp::Uri) {
         if let Some(d) = self.docs.get(uri) {
+            // Recorded before the snapshot is sent, so a check of an older version that
+            // polls in between already sees it superseded.
+            if let Ok(mut m) = self.latest.lock() {
+                m.insert(d.uri.as_str().to_string(), d.version);
+            }
             let _ = self.to_worker.send(Snapshot {
                 uri: d.uri.clone(),
                 version: d.version,

@@ -4,11 +4,13 @@
 //! whose version is no longer the document's.
 //!
 //! Diagnostics go out as soon as the checker is done; the index is built from the checker's
-//! syntax tree after the diagnostics are sent.
+//! syntax tree after the diagnostics are sent. A check whose document has a newer version
+//! scheduled (see [`Latest`]) stops early and is dropped, so after a burst of keystrokes
+//! the newest version does not wait for the rest of an older one.
 
 use std::collections::HashMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::thread;
 
 use crossbeam_channel::{Receiver, Sender};
@@ -17,6 +19,10 @@ use lsp_types::{PublishDiagnosticsParams, Uri};
 
 use crate::handlers;
 use crate::loader::FsLoader;
+
+/// The newest version the message loop has scheduled for each document (by URI), shared
+/// with the worker so that it can abandon a check that a newer version has superseded.
+pub type Latest = Arc<Mutex<HashMap<String, i32>>>;
 
 /// A document's text at one version.
 #[derive(Clone, Debug)]
@@ -48,14 +54,18 @@ pub fn analyze(s: &Snapshot) -> Analysis {
 }
 
 /// Starts the worker thread; it ends when `snapshots` is closed.
-pub fn spawn(snapshots: Receiver<Snapshot>, done: Sender<Done>) -> thread::JoinHandle<()> {
+pub fn spawn(
+    snapshots: Receiver<Snapshot>,
+    done: Sender<Done>,
+    latest: Latest,
+) -> thread::JoinHandle<()> {
     thread::Builder::new()
         .name("ctask-analysis".into())
-        .spawn(move || run(snapshots, done))
+        .spawn(move || run(snapshots, done, latest))
         .expect("spawning a thread succeeds unless the process is out of resources")
 }
 
-fn run(snapshots: Receiver<Snapshot>, done: Sender<Done>) {
+fn run(snapshots: Receiver<Snapshot>, done: Sender<Done>, latest: Latest) {
     let mut pending: HashMap<String, Snapshot> = HashMap::new();
     loop {
         if pending.is_empty() {
@@ -78,16 +88,27 @@ fn run(snapshots: Receiver<Snapshot>, done: Sender<Done>) {
             .expect("the key was just taken from the map");
         // A panic is a bug in an analysis; the server stays up and the document simply
         // gets no new results for this version.
-        let sent = catch_unwind(AssertUnwindSafe(|| process(&s, &done)));
+        let sent = catch_unwind(AssertUnwindSafe(|| process(&s, &done, &latest)));
         if matches!(sent, Ok(false)) {
             return;
         }
     }
 }
 
-/// Checks, publishes, indexes; false when the loop has gone away.
-fn process(s: &Snapshot, done: &Sender<Done>) -> bool {
-    let checked = ctask_ide::check(&s.path, &s.text, &mut FsLoader);
+/// Checks, publishes, indexes; false when the loop has gone away. A check that a newer
+/// version supersedes while it runs is dropped (the newer one is already queued).
+fn process(s: &Snapshot, done: &Sender<Done>, latest: &Latest) -> bool {
+    let key = s.uri.as_str();
+    let superseded = || {
+        latest
+            .lock()
+            .map(|m| m.get(key).is_some_and(|v| *v != s.version))
+            .unwrap_or(false)
+    };
+    let Some(checked) = ctask_ide::check_cancellable(&s.path, &s.text, &mut FsLoader, &superseded)
+    else {
+        return true;
+    };
     let params = handlers::diagnostics::publish(&checked, &s.uri, s.version);
     let sent = done.send(Done::Diagnostics {
         uri: s.uri.clone(),

@@ -119,6 +119,34 @@ pub fn check(
     c.finish()
 }
 
+/// Like [`check`], for an editor: `cancel` is polled as the check goes (from several
+/// threads while parsing), and once it says so the check stops and returns `None` (a newer
+/// version of the text has arrived, and this result would be thrown away).
+pub fn check_cancellable(
+    sources: &mut SourceMap,
+    path: &str,
+    bytes: &[u8],
+    loader: &mut dyn SourceLoader,
+    cancel: ctask_syntax::ctask::Cancel<'_>,
+) -> Option<Checked> {
+    let (file, err) = sources.add_bytes(path, bytes);
+    let mut c = Checker::new(sources, loader);
+    c.cancel = cancel;
+    if let Some(d) = err {
+        c.diags.push(d);
+        return Some(c.finish());
+    }
+    c.load_root(file);
+    if c.cancelled() {
+        return None;
+    }
+    c.run();
+    if c.cancelled() {
+        return None;
+    }
+    Some(c.finish())
+}
+
 /// Checks text already in `sources`.
 pub fn check_file(sources: &mut SourceMap, file: FileId, loader: &mut dyn SourceLoader) -> Checked {
     let mut c = Checker::new(sources, loader);
@@ -216,6 +244,11 @@ pub(crate) enum Need {
 pub(crate) struct Checker<'a> {
     pub sources: &'a mut SourceMap,
     pub loader: &'a mut dyn SourceLoader,
+    /// Polled between items and passes; once it says so the check winds down and its
+    /// result is discarded (see [`check_cancellable`]).
+    cancel: ctask_syntax::ctask::Cancel<'a>,
+    /// Set once `cancel` has said so.
+    stopped: bool,
     pub diags: Diags,
     pub model: Model,
     /// Parsed files in load order; the root first.
@@ -277,6 +310,8 @@ impl<'a> Checker<'a> {
         Checker {
             sources,
             loader,
+            cancel: &|| false,
+            stopped: false,
             diags: Diags::with_overflow_code(ctask_syntax::ctask::codes::TOO_MANY_ERRORS),
             model: Model::default(),
             modules: Vec::new(),
@@ -319,6 +354,14 @@ impl<'a> Checker<'a> {
 
     pub fn push(&mut self, d: Diagnostic) {
         self.diags.push(d);
+    }
+
+    /// True once the check has been cancelled (asks `cancel` until it says so).
+    pub fn cancelled(&mut self) -> bool {
+        if !self.stopped {
+            self.stopped = (self.cancel)();
+        }
+        self.stopped
     }
 
     pub fn error(&mut self, code: &'static str, msg: impl Into<String>, span: Span) {
@@ -374,7 +417,7 @@ impl<'a> Checker<'a> {
         while let Some(f) = queue.pop() {
             let (module, ds) = {
                 let text = &self.sources.get(f).text;
-                ctask_syntax::ctask::parse(f, text)
+                ctask_syntax::ctask::parse_cancellable(f, text, self.cancel)
             };
             for d in ds {
                 self.push(d);
@@ -530,9 +573,18 @@ impl<'a> Checker<'a> {
                 _ => {}
             }
         }
+        if self.cancelled() {
+            modules.reverse();
+            self.modules = modules;
+            return;
+        }
         let mut pi = 0;
         let mut ai = 0;
-        for (_, i) in &items {
+        for (n, (_, i)) in items.iter().enumerate() {
+            // Past a cancellation the bodies are not checked; the result is discarded.
+            if n % 64 == 63 && self.cancelled() {
+                break;
+            }
             match &i.kind {
                 ast::ItemKind::Predicate(d) => {
                     let params = self.model.predicates[pi].params.clone();
@@ -564,7 +616,7 @@ impl<'a> Checker<'a> {
         for (f, i) in &items {
             // Once the diagnostic list is full, further tasks could only add diagnostics
             // nobody sees, and the model is not used when there are errors.
-            if self.diags.is_full() {
+            if self.diags.is_full() || self.cancelled() {
                 break;
             }
             if let ast::ItemKind::Task(t) = &i.kind {

@@ -28,6 +28,21 @@ use ast::{Ident, Item, Module};
 /// [`MAX_PARSE_THREADS`] threads in contiguous runs; the result (items and diagnostics, in
 /// file order) is the same as parsing them one after another.
 pub fn parse(file: FileId, text: &str) -> (Module, Vec<Diagnostic>) {
+    parse_cancellable(file, text, &|| false)
+}
+
+/// A test, polled while parsing, that says the result is no longer wanted (an editor's
+/// newer version of the text has arrived). It may be called from several threads.
+pub type Cancel<'a> = &'a (dyn Fn() -> bool + Sync);
+
+/// Like [`parse`], but stops early once `cancel` says so (it is polled every
+/// [`CANCEL_POLL_ITEMS`] items); the result is then incomplete, and a caller that asked for
+/// cancellation discards it.
+pub fn parse_cancellable(
+    file: FileId,
+    text: &str,
+    cancel: Cancel<'_>,
+) -> (Module, Vec<Diagnostic>) {
     let mut diags = Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
     let chunks = split(file, text, &mut diags);
     let threads = std::thread::available_parallelism()
@@ -37,12 +52,12 @@ pub fn parse(file: FileId, text: &str) -> (Module, Vec<Diagnostic>) {
         .max(1);
     let runs = runs_of(&chunks, threads);
     let parsed: Vec<(Vec<Option<Item>>, Diags)> = if runs.len() <= 1 {
-        vec![parse_run(file, text, &chunks)]
+        vec![parse_run(file, text, &chunks, cancel)]
     } else {
         std::thread::scope(|scope| {
             let handles: Vec<_> = runs
                 .iter()
-                .map(|r| scope.spawn(|| parse_run(file, text, &chunks[r.clone()])))
+                .map(|r| scope.spawn(|| parse_run(file, text, &chunks[r.clone()], cancel)))
                 .collect();
             handles
                 .into_iter()
@@ -84,12 +99,25 @@ pub const MAX_PARSE_THREADS: usize = 4;
 /// costs more than it saves.
 const PARSE_BYTES_PER_THREAD: usize = 64 << 10;
 
-fn parse_run(file: FileId, text: &str, chunks: &[Chunk]) -> (Vec<Option<Item>>, Diags) {
+/// How often (in items) a cancellable parse asks whether to go on.
+pub const CANCEL_POLL_ITEMS: usize = 32;
+
+fn parse_run(
+    file: FileId,
+    text: &str,
+    chunks: &[Chunk],
+    cancel: Cancel<'_>,
+) -> (Vec<Option<Item>>, Diags) {
     let mut diags = Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
+    let mut stopped = false;
     let items = chunks
         .iter()
-        .map(|c| {
-            if c.skip {
+        .enumerate()
+        .map(|(i, c)| {
+            if !stopped && i % CANCEL_POLL_ITEMS == CANCEL_POLL_ITEMS - 1 {
+                stopped = cancel();
+            }
+            if c.skip || stopped {
                 None
             } else {
                 parse::parse_item(
