@@ -10,14 +10,21 @@
 //! of static atoms (with every fluent possibly true, so that any evaluated state can be
 //! planned from) and the groundings are kept. Fluent atoms the grounding pruned as
 //! irrelevant to the goal are left out of the initial state.
+//!
+//! When a plan's sequence runs out of work without having produced anything (its first
+//! step cannot be carried out from any of the start states it was given — a glass that
+//! cannot be grasped from anywhere the robot can stand), each of those start states is
+//! planned for again with the failed first step ruled out: the shortest plan that begins
+//! with another applicable step (one step of look-ahead, then the planner), so a different
+//! order of the symbolic steps is tried before the start state is given up.
 
 use super::choose_child;
 use super::sequence::Sequence;
 use crate::action::{Action, ActionId, Cx, Domain};
 use crate::graph::StateId;
 use ctask_strips::{
-    Budget, GroundAtom, GroundConfig, GroundTask, LiftedTask, Outcome, PlanStep, PlannerConfig,
-    Reachability, ground, plan, static_predicates,
+    Budget, GroundAtom, GroundConfig, GroundTask, LiftedTask, OpId, Outcome, PlanStep,
+    PlannerConfig, Reachability, ground, plan, static_predicates,
 };
 use std::time::Instant;
 
@@ -42,8 +49,23 @@ pub struct PddlAction<D: Domain> {
     /// One sequence per distinct plan, in the order plans were first found.
     plans: Vec<Vec<PlanStep>>,
     children: Vec<Box<dyn Action<D>>>,
+    /// Per child: whether it has produced a goal state yet, and the start states it was
+    /// given that may be planned for again if it runs dry without producing one.
+    produced: Vec<bool>,
+    waiting: Vec<Vec<Start>>,
     pub planner: PlannerConfig,
     pub budget_s: f64,
+}
+
+/// A start state handed to a plan's sequence, kept for planning again.
+#[derive(Clone, Debug)]
+struct Start {
+    state: StateId,
+    /// Index into `groundings`, and the symbolic initial state in that grounding.
+    grounding: usize,
+    init: Vec<u64>,
+    /// First steps ruled out for this start state, the current plan's first step last.
+    banned: Vec<OpId>,
 }
 
 impl<D: Domain> std::fmt::Debug for PddlAction<D> {
@@ -75,14 +97,16 @@ impl<D: Domain> PddlAction<D> {
             seq_id,
             plans: Vec::new(),
             children: Vec::new(),
+            produced: Vec::new(),
+            waiting: Vec::new(),
             planner: PlannerConfig::default(),
             budget_s: 5.0,
         }
     }
 
-    /// The grounding for these static atoms, made on first use.
-    fn grounding(&mut self, statics: Vec<GroundAtom>) -> Option<&GroundTask> {
-        let i = match self.groundings.iter().position(|(s, _)| *s == statics) {
+    /// The index of the grounding for these static atoms, made on first use.
+    fn grounding(&mut self, statics: Vec<GroundAtom>) -> usize {
+        match self.groundings.iter().position(|(s, _)| *s == statics) {
             Some(i) => i,
             None => {
                 let mut task = self.lifted.clone();
@@ -99,8 +123,71 @@ impl<D: Domain> PddlAction<D> {
                 self.groundings.push((statics, g));
                 self.groundings.len() - 1
             }
+        }
+    }
+}
+
+impl<D: Domain + 'static> PddlAction<D> {
+    /// Hands `start` to the sequence of the plan `ops` (made on first use); false when a
+    /// step has no binding.
+    fn route(&mut self, start: Start, ops: &[OpId], cx: &mut Cx<'_, D>) -> bool {
+        let Some(g) = self.groundings[start.grounding].1.as_ref() else {
+            return false;
         };
-        self.groundings[i].1.as_ref()
+        let steps: Vec<PlanStep> = ops.iter().map(|o| g.op(*o).step()).collect();
+        let child = match self.plans.iter().position(|p| *p == steps) {
+            Some(i) => i,
+            None => {
+                let mut actions = Vec::with_capacity(steps.len());
+                for s in &steps {
+                    match (self.bind)(s) {
+                        Some(a) => actions.push(a),
+                        // A step without a binding cannot be executed; the checker rules this
+                        // out for checked files, so only embedding code can get here.
+                        None => return false,
+                    }
+                }
+                let sid = (self.seq_id)(&steps);
+                self.plans.push(steps);
+                self.children.push(Box::new(Sequence::new(sid, actions)));
+                self.produced.push(false);
+                self.waiting.push(Vec::new());
+                self.children.len() - 1
+            }
+        };
+        let state = start.state;
+        let mut start = start;
+        if let Some(first) = ops.first() {
+            start.banned.push(*first);
+        }
+        if !self.produced[child] {
+            self.waiting[child].push(start);
+        }
+        self.children[child].push_start(state, cx);
+        true
+    }
+
+    /// Plans again for the start states of every sequence that ran dry without producing
+    /// a goal state, ruling out the first steps already tried from each.
+    fn retry_dry_plans(&mut self, cx: &mut Cx<'_, D>) {
+        for i in 0..self.children.len() {
+            if self.produced[i] || self.waiting[i].is_empty() || self.children[i].has_work() {
+                continue;
+            }
+            for start in std::mem::take(&mut self.waiting[i]) {
+                let t0 = Instant::now();
+                let alternative = self.groundings[start.grounding]
+                    .1
+                    .as_ref()
+                    .and_then(|g| other_first_step(g, &start, self.planner, self.budget_s));
+                cx.stats.count("symbolic_plans", 1);
+                cx.stats.add_time("symbolic", t0.elapsed());
+                cx.stats.attempt(self.id, alternative.is_some());
+                if let Some(ops) = alternative {
+                    self.route(start, &ops, cx);
+                }
+            }
+        }
     }
 
     /// How many groundings were made (one per distinct set of static atoms).
@@ -133,60 +220,50 @@ impl<D: Domain + 'static> Action<D> for PddlAction<D> {
         statics.dedup();
         let budget = self.budget_s;
         let planner = self.planner;
-        let found = self.grounding(statics).map(|g| {
+        let gi = self.grounding(statics);
+        let found = self.groundings[gi].1.as_ref().and_then(|g| {
             let present: Vec<&GroundAtom> =
                 fluents.iter().filter(|a| g.fact(a).is_some()).collect();
-            let init = g.state_from_atoms(present, |_| false);
-            let outcome = init
-                .ok()
-                .map(|init| plan(g, &init, &g.goal, planner, &Budget::seconds(budget)).0);
-            match outcome {
-                Some(Outcome::Solved(ops)) => Some(
-                    ops.iter()
-                        .map(|o| g.op(*o).step())
-                        .collect::<Vec<PlanStep>>(),
-                ),
+            let init = g.state_from_atoms(present, |_| false).ok()?;
+            match plan(g, &init, &g.goal, planner, &Budget::seconds(budget)).0 {
+                Outcome::Solved(ops) => Some((init, ops)),
                 _ => None,
             }
         });
         cx.stats.count("symbolic_plans", 1);
         cx.stats.add_time("symbolic", t0.elapsed());
-        let Some(Some(steps)) = found else {
+        let Some((init, ops)) = found else {
             cx.stats.attempt(self.id, false);
             return;
         };
         cx.stats.attempt(self.id, true);
-        let child = match self.plans.iter().position(|p| *p == steps) {
-            Some(i) => i,
-            None => {
-                let mut actions = Vec::with_capacity(steps.len());
-                for s in &steps {
-                    match (self.bind)(s) {
-                        Some(a) => actions.push(a),
-                        // A step without a binding cannot be executed; the checker rules this
-                        // out for checked files, so only embedding code can get here.
-                        None => return,
-                    }
-                }
-                let sid = (self.seq_id)(&steps);
-                self.plans.push(steps);
-                self.children.push(Box::new(Sequence::new(sid, actions)));
-                self.children.len() - 1
-            }
+        let start = Start {
+            state,
+            grounding: gi,
+            init,
+            banned: Vec::new(),
         };
-        self.children[child].push_start(state, cx);
+        self.route(start, &ops, cx);
     }
 
     fn step(&mut self, cx: &mut Cx<'_, D>, out: &mut Vec<StateId>) -> bool {
+        self.retry_dry_plans(cx);
         let Some(i) = choose_child(self.id, &self.children, cx) else {
             return false;
         };
+        let before = out.len();
         self.children[i].step(cx, out);
+        if out.len() > before {
+            self.produced[i] = true;
+            self.waiting[i].clear();
+        }
         true
     }
 
     fn has_work(&self) -> bool {
+        // A sequence that ran dry with start states to plan for again is work too.
         self.children.iter().any(|c| c.has_work())
+            || (0..self.children.len()).any(|i| !self.produced[i] && !self.waiting[i].is_empty())
     }
 
     fn deepest_work(&self, graph: &crate::TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
@@ -194,11 +271,52 @@ impl<D: Domain + 'static> Action<D> for PddlAction<D> {
     }
 }
 
+/// The shortest plan from `start` whose first step is none of `start.banned`: each other
+/// applicable operator, then the planner from the state it leads to. All the calls share
+/// one budget of `budget_s` seconds.
+fn other_first_step(
+    g: &GroundTask,
+    start: &Start,
+    planner: PlannerConfig,
+    budget_s: f64,
+) -> Option<Vec<OpId>> {
+    let t0 = Instant::now();
+    let mut best: Option<Vec<OpId>> = None;
+    for (k, op) in g.ops.iter().enumerate() {
+        let id = OpId::from_idx(k);
+        if start.banned.contains(&id) || !g.applicable(op, &start.init) {
+            continue;
+        }
+        let left = budget_s - t0.elapsed().as_secs_f64();
+        if left <= 0.0 {
+            break;
+        }
+        let next = g.apply(op, &start.init);
+        let rest = if g.goal.holds(&next) {
+            Some(Vec::new())
+        } else {
+            match plan(g, &next, &g.goal, planner, &Budget::seconds(left)).0 {
+                Outcome::Solved(ops) => Some(ops),
+                _ => None,
+            }
+        };
+        if let Some(rest) = rest
+            && best.as_ref().is_none_or(|b| rest.len() + 1 < b.len())
+        {
+            let mut ops = Vec::with_capacity(rest.len() + 1);
+            ops.push(id);
+            ops.extend(rest);
+            best = Some(ops);
+        }
+    }
+    best
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::actions::Primitive;
-    use crate::actions::testing::{Bench, Line, add};
+    use crate::actions::testing::{Add, Bench, Line, add};
     use ctask_strips::ObjectId;
     use std::cell::RefCell;
     use std::rc::Rc;
@@ -323,5 +441,84 @@ mod tests {
         assert_eq!(b.stats.per_action[&id].attempts, 3);
         assert_eq!(b.stats.per_action[&id].successes, 2);
         assert_eq!(act.plans().len(), 1);
+    }
+
+    #[test]
+    fn a_plan_whose_first_step_fails_everywhere_gives_way_to_another_order() {
+        // Fetch `a` and `b`, in either order. Geometrically `a` can only be fetched after
+        // `b` (the bound action for `a` refuses from 0): the first plan, `a` first, runs
+        // dry, and the start state is planned for again without that first step.
+        const FETCH: &str = "(define (domain fetch) (:requirements :strips :negative-preconditions)
+            (:predicates (done ?x))
+            (:action fetch :parameters (?x) :precondition (not (done ?x)) :effect (done ?x)))
+          (define (problem p) (:domain fetch) (:objects a b) (:goal (and (done a) (done b))))";
+        let mut sources = ctask_syntax::SourceMap::new();
+        let (task, diags) =
+            ctask_check::pddl::load_files(&mut sources, &[("fetch.pddl", FETCH.as_bytes())]);
+        assert!(diags.is_empty(), "{diags:?}");
+        let lifted = task.expect("a task");
+        let done = lifted.predicate_named("done").expect("done");
+        let (a, b) = (ObjectId(0), ObjectId(1));
+        assert_eq!(lifted.objects[0].name, "a");
+        // The state: 0 nothing fetched, 10 `b` fetched, -20 `a` only, -10 both.
+        let evaluate: Evaluate<Line> = Box::new(move |_, s: &i64| {
+            let mut v = Vec::new();
+            if *s < 0 {
+                v.push(GroundAtom {
+                    pred: done,
+                    args: vec![a],
+                });
+            }
+            if *s >= 10 || *s == -10 {
+                v.push(GroundAtom {
+                    pred: done,
+                    args: vec![b],
+                });
+            }
+            v
+        });
+        let mut bench = Bench::new(23);
+        let table = Rc::new(RefCell::new(std::mem::take(&mut bench.table)));
+        let (t1, t2, t3) = (table.clone(), table.clone(), table.clone());
+        let bind: Bind<Line> = Box::new(move |s: &PlanStep| {
+            let id = t1.borrow_mut().register(format!("fetch {:?}", s.args));
+            // `a`: from 0 to -20 is refused (past the limit), from 10 to -10 allowed.
+            let solver = if s.args == [a] {
+                Add {
+                    delta: -20,
+                    p: 1.0,
+                    limit: 15,
+                }
+            } else {
+                add(10)
+            };
+            Some(Box::new(Primitive::new(id, Box::new(solver))) as Box<dyn Action<Line>>)
+        });
+        let seq_id = Box::new(move |_: &[PlanStep]| t2.borrow_mut().register("plan"));
+        let id = t3.borrow_mut().register("pddl");
+        let mut act = PddlAction::new(id, lifted, evaluate, bind, seq_id);
+        let s0 = bench.graph.add_start(0);
+        act.push_start(s0, &mut bench.cx());
+        assert_eq!(act.plans().len(), 1);
+        assert_eq!(act.plans()[0][0].args, [a], "the planner tries `a` first");
+        let mut out = Vec::new();
+        for _ in 0..100 {
+            if !act.has_work() {
+                break;
+            }
+            act.step(&mut bench.cx(), &mut out);
+        }
+        let reached: Vec<i64> = out.iter().map(|s| *bench.graph.state(*s)).collect();
+        assert!(
+            !reached.is_empty() && reached.iter().all(|s| *s == -10),
+            "{reached:?}"
+        );
+        assert_eq!(act.plans().len(), 2);
+        assert_eq!(
+            act.plans()[1][0].args,
+            [b],
+            "the second plan fetches `b` first"
+        );
+        assert_eq!(bench.stats.counters["symbolic_plans"], 2);
     }
 }
