@@ -5,6 +5,7 @@ use std::collections::HashMap;
 use ctask_strips::{OBJECT_TYPE, PredId, TypeId};
 use ctask_syntax::ctask::ast;
 use ctask_syntax::pddl::ast::{self as pddl, Gd, GdKind, Name, Sym, TypeSpec, Typed};
+use ctask_syntax::pddl::suggest::did_you_mean;
 use ctask_syntax::pddl::{PddlItem, parse_pddl};
 use ctask_syntax::{Diagnostic, FileId, Span};
 
@@ -247,14 +248,18 @@ impl Checker<'_> {
                                     direct_ty[ti].kinds.push(k);
                                     v.push(n.text.clone());
                                 }
+                                None if self.diags_full() => self.count_dropped_error(),
                                 None => {
-                                    let cands: Vec<String> =
-                                        self.entities.keys().cloned().collect();
+                                    let similar = did_you_mean(
+                                        &n.text,
+                                        self.entities.keys().map(String::as_str),
+                                    )
+                                    .map(str::to_string);
                                     self.unknown(
                                         codes::UNKNOWN_ENTITY,
                                         "entity",
                                         n,
-                                        cands.iter().map(String::as_str),
+                                        similar.as_deref(),
                                     );
                                 }
                             }
