@@ -108,15 +108,8 @@ pub fn check(
     bytes: &[u8],
     loader: &mut dyn SourceLoader,
 ) -> Checked {
-    let (file, err) = sources.add_bytes(path, bytes);
-    let mut c = Checker::new(sources, loader);
-    if let Some(d) = err {
-        c.diags.push(d);
-        return c.finish();
-    }
-    c.load_root(file);
-    c.run();
-    c.finish()
+    check_cancellable(sources, path, bytes, loader, &|| false)
+        .expect("a check that is never cancelled has a result")
 }
 
 /// Like [`check`], for an editor: `cancel` is polled as the check goes (from several

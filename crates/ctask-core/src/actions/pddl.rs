@@ -321,6 +321,14 @@ mod tests {
     use std::cell::RefCell;
     use std::rc::Rc;
 
+    /// A domain and problem in one PDDL text, checked clean and lowered.
+    fn load(name: &str, text: &str) -> LiftedTask {
+        let mut sources = ctask_syntax::SourceMap::new();
+        let (task, diags) = ctask_check::pddl::load_files(&mut sources, &[(name, text.as_bytes())]);
+        assert!(diags.is_empty(), "{diags:?}");
+        task.expect("a task")
+    }
+
     const DOMAIN: &str = "(define (domain line) (:requirements :strips)
         (:predicates (at ?n) (succ ?a ?b) (succ2 ?a ?b))
         (:action step :parameters (?a ?b) :precondition (and (at ?a) (succ ?a ?b))
@@ -334,11 +342,7 @@ mod tests {
 
     #[test]
     fn each_start_state_gets_the_sequence_its_symbolic_state_calls_for() {
-        let mut sources = ctask_syntax::SourceMap::new();
-        let (task, diags) =
-            ctask_check::pddl::load_files(&mut sources, &[("line.pddl", DOMAIN.as_bytes())]);
-        assert!(diags.is_empty(), "{diags:?}");
-        let lifted = task.expect("a task");
+        let lifted = load("line.pddl", DOMAIN);
         let at = lifted.predicate_named("at").expect("at");
         let statics: Vec<GroundAtom> = lifted
             .init
@@ -407,11 +411,7 @@ mod tests {
             (:predicates (open) (inside))
             (:action enter :parameters () :precondition (open) :effect (inside)))
           (define (problem p) (:domain door) (:goal (inside)))";
-        let mut sources = ctask_syntax::SourceMap::new();
-        let (task, diags) =
-            ctask_check::pddl::load_files(&mut sources, &[("door.pddl", DOOR.as_bytes())]);
-        assert!(diags.is_empty(), "{diags:?}");
-        let lifted = task.expect("a task");
+        let lifted = load("door.pddl", DOOR);
         let open = lifted.predicate_named("open").expect("open");
         let evaluate: Evaluate<Line> = Box::new(move |_, s: &i64| {
             if *s > 0 {
@@ -452,11 +452,7 @@ mod tests {
             (:predicates (done ?x))
             (:action fetch :parameters (?x) :precondition (not (done ?x)) :effect (done ?x)))
           (define (problem p) (:domain fetch) (:objects a b) (:goal (and (done a) (done b))))";
-        let mut sources = ctask_syntax::SourceMap::new();
-        let (task, diags) =
-            ctask_check::pddl::load_files(&mut sources, &[("fetch.pddl", FETCH.as_bytes())]);
-        assert!(diags.is_empty(), "{diags:?}");
-        let lifted = task.expect("a task");
+        let lifted = load("fetch.pddl", FETCH);
         let done = lifted.predicate_named("done").expect("done");
         let (a, b) = (ObjectId(0), ObjectId(1));
         assert_eq!(lifted.objects[0].name, "a");
