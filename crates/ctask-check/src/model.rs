@@ -467,7 +467,22 @@ impl EntityType {
     }
 
     pub fn admits(&self, e: &Entity) -> bool {
-        self.kinds.contains(&e.kind) || e.class.as_ref().is_some_and(|c| self.classes.contains(c))
+        self.admits_kind(e.kind, e.class.as_deref())
+    }
+
+    /// True when an entity of `kind` and `class` is admitted.
+    pub fn admits_kind(&self, kind: EntityKind, class: Option<&str>) -> bool {
+        self.kinds.contains(&kind) || class.is_some_and(|c| self.classes.iter().any(|x| x == c))
+    }
+
+    /// Adds what `other` admits; kinds and classes stay sorted and without repeats.
+    pub fn add(&mut self, other: &EntityType) {
+        self.kinds.extend(other.kinds.iter().copied());
+        self.classes.extend(other.classes.iter().cloned());
+        self.kinds.sort_by_key(|k| *k as u8);
+        self.kinds.dedup();
+        self.classes.sort();
+        self.classes.dedup();
     }
 
     /// For messages: `object | surface`.

@@ -89,7 +89,7 @@ pub fn render_at(
                 let f = sources.get(d.span.file);
                 let at = clamp(d.span).start;
                 let line = f.line_of(at);
-                let line_start = f.text[..at].rfind('\n').map_or(0, |p| p + 1);
+                let line_start = f.line_range(line).start;
                 let shown = f.text[line_start..at].chars().count() + 1;
                 let header = format!(":{}:{shown} ]", line + 1);
                 let fixed = text.replacen(&header, &format!(":{}:{column} ]", line + 1), 1);

@@ -284,14 +284,9 @@ impl Checker<'_> {
                 if std::mem::replace(&mut seen[t], true) {
                     continue;
                 }
-                c.kinds.extend(direct_ty[t].kinds.iter().copied());
-                c.classes.extend(direct_ty[t].classes.iter().cloned());
+                c.add(&direct_ty[t]);
                 stack.extend(children[t].iter().copied());
             }
-            c.kinds.sort_by_key(|k| *k as u8);
-            c.kinds.dedup();
-            c.classes.sort();
-            c.classes.dedup();
         }
         for (i, t) in lifted.types.iter().enumerate() {
             let is_leaf = children[i].is_empty();
@@ -319,14 +314,8 @@ impl Checker<'_> {
         let param_ty = |types: &[TypeId]| -> EntityType {
             let mut e = EntityType::default();
             for t in types {
-                let c = &covered[t.idx()];
-                e.kinds.extend(c.kinds.iter().copied());
-                e.classes.extend(c.classes.iter().cloned());
+                e.add(&covered[t.idx()]);
             }
-            e.kinds.sort_by_key(|k| *k as u8);
-            e.kinds.dedup();
-            e.classes.sort();
-            e.classes.dedup();
             e
         };
 

@@ -155,22 +155,14 @@ impl Checker<'_> {
             return Term::Param(ParamId::from_idx(i));
         }
         if let Some((k, class)) = self.entities.get(&name.text).cloned() {
-            let fits =
-                want.kinds.contains(&k) || class.as_ref().is_some_and(|c| want.classes.contains(c));
-            if !fits {
+            if !want.admits_kind(k, class.as_deref()) {
                 let code = Self::type_error_code(ctx);
                 self.push(Diagnostic::error(
                     code,
                     format!(
-                        "`{}` is {} {}{}, but {what} takes {}",
+                        "`{}` is {}, but {what} takes {}",
                         name.text,
-                        if k == EntityKind::Object || k == EntityKind::Obstacle {
-                            "an"
-                        } else {
-                            "a"
-                        },
-                        k.as_str(),
-                        class.map(|c| format!(" ({c})")).unwrap_or_default(),
+                        entity_phrase(k, class.as_deref()),
                         want.describe()
                     ),
                     name.span,
@@ -1288,18 +1280,13 @@ impl Checker<'_> {
             let mut want = EntityType::default();
             for t in types {
                 if let Some(ty) = self.domain_info[d].types.get(t.idx()) {
-                    want.kinds.extend(ty.kinds.iter().copied());
-                    want.classes.extend(ty.classes.iter().cloned());
+                    want.add(ty);
                 }
             }
             if want.kinds.is_empty() && want.classes.is_empty() {
                 // The type is unbound, which the binding check reports.
                 continue;
             }
-            want.kinds.sort_by_key(|k| *k as u8);
-            want.kinds.dedup();
-            want.classes.sort();
-            want.classes.dedup();
             let pname = pred.name.clone();
             let tnames: Vec<&str> = types
                 .iter()
@@ -1325,26 +1312,15 @@ impl Checker<'_> {
                     .with_label(*decl, "the parameter is declared here")
                 }
                 ArgKind::Entity(kind, class) => {
-                    if want.kinds.contains(kind)
-                        || class.as_ref().is_some_and(|c| want.classes.contains(c))
-                    {
+                    if want.admits_kind(*kind, class.as_deref()) {
                         continue;
                     }
                     Diagnostic::error(
                         codes::WRONG_TYPE,
                         format!(
-                            "`{}` is {} {}{}, but argument {} of `{pname}` has the PDDL type `{ptype}`, which the binding maps to {}",
+                            "`{}` is {}, but argument {} of `{pname}` has the PDDL type `{ptype}`, which the binding maps to {}",
                             a.name,
-                            if matches!(kind, EntityKind::Object | EntityKind::Obstacle) {
-                                "an"
-                            } else {
-                                "a"
-                            },
-                            kind.as_str(),
-                            class
-                                .as_ref()
-                                .map(|c| format!(" ({c})"))
-                                .unwrap_or_default(),
+                            entity_phrase(*kind, class.as_deref()),
                             a.index + 1,
                             want.describe()
                         ),
@@ -1744,6 +1720,19 @@ fn find_cycles(edges: &[Vec<(usize, Span)>]) -> Vec<Vec<usize>> {
         }
     }
     cycles
+}
+
+/// An entity's kind and class for messages: "an object (glass)", "a surface".
+fn entity_phrase(kind: EntityKind, class: Option<&str>) -> String {
+    let article = if matches!(kind, EntityKind::Object | EntityKind::Obstacle) {
+        "an"
+    } else {
+        "a"
+    };
+    match class {
+        Some(c) => format!("{article} {} ({c})", kind.as_str()),
+        None => format!("{article} {}", kind.as_str()),
+    }
 }
 
 /// What an argument of a `DOMAIN.pred(args)` use is, for the check against the binding.
