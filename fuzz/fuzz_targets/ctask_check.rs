@@ -1,7 +1,8 @@
 //! Feeds arbitrary bytes through the whole `.ctask` front end: `check` with a loader that
 //! serves the same bytes as any imported `.ctask`, URDF or PDDL file (so imports, the URDF
 //! reader and embedded PDDL see fuzzed input too), then the lossily decoded text through
-//! the parser and the lexer. Any panic, stack overflow, or span outside its file is a bug.
+//! the parser (batched and item by item, which must agree) and the lexer. Any panic, stack
+//! overflow, span outside its file, or difference between the two parses is a bug.
 
 #![no_main]
 
@@ -37,7 +38,10 @@ fuzz_target!(|data: &[u8]| {
     check_spans(&sources, &checked.diagnostics);
 
     let text = String::from_utf8_lossy(data);
-    let (_, diags) = ctask_syntax::ctask::parse(FileId(0), &text);
+    let (module, diags) = ctask_syntax::ctask::parse(FileId(0), &text);
+    // Items of one kind are parsed in runs with one grammar call; that must change nothing.
+    let alone = ctask_syntax::ctask::parse_one_by_one(FileId(0), &text);
+    assert!(alone.0 == module && alone.1 == diags, "the batched parse differs");
     let mut sources = SourceMap::new();
     sources.add("fuzz.ctask", text.clone().into_owned());
     check_spans(&sources, &diags);

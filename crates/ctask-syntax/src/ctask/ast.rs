@@ -491,7 +491,7 @@ pub struct TaskDef {
     pub name: Ident,
     pub world: Ident,
     pub body: Expr,
-    pub goal: Option<Cond>,
+    pub goal: Option<Box<Cond>>,
 }
 
 // ----- actions -----
@@ -535,16 +535,16 @@ pub struct Call {
 pub enum ExprKind {
     Sequence(Vec<Expr>),
     Parallel(Vec<Expr>),
-    Repeat(Cond, Vec<Expr>),
+    Repeat(Box<Cond>, Vec<Expr>),
     Checkpoint(Vec<Expr>),
     /// `move GROUP to CONFIG`.
-    Move(Ident, MoveTarget, Opts),
+    Move(Ident, MoveTarget, Box<Opts>),
     /// `pose GROUP at … [in FRAME]`.
-    Pose(Ident, At, Option<Path>, Opts),
+    Pose(Ident, Box<At>, Option<Path>, Box<Opts>),
     /// `poses GROUP from SAMPLER(args)`.
-    Poses(Ident, Call, Opts),
+    Poses(Ident, Box<Call>, Box<Opts>),
     /// `tsr GROUP { frame: …, x: …, … }`.
-    Tsr(Ident, Vec<Field>, Opts),
+    Tsr(Ident, Vec<Field>, Box<Opts>),
     /// `hand [HAND] open|close`.
     Hand(Option<Ident>, HandSetting),
     /// `attach OBJECT to HAND`.

@@ -43,6 +43,22 @@ pub fn parse_cancellable(
     text: &str,
     cancel: Cancel<'_>,
 ) -> (Module, Vec<Diagnostic>) {
+    parse_with(file, text, cancel, MAX_BATCH_ITEMS)
+}
+
+/// [`parse`] with every item parsed by a grammar call of its own: what the batched parse
+/// must give (the tests and the fuzz target compare the two).
+#[doc(hidden)]
+pub fn parse_one_by_one(file: FileId, text: &str) -> (Module, Vec<Diagnostic>) {
+    parse_with(file, text, &|| false, 1)
+}
+
+fn parse_with(
+    file: FileId,
+    text: &str,
+    cancel: Cancel<'_>,
+    batch: usize,
+) -> (Module, Vec<Diagnostic>) {
     let mut diags = Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
     let chunks = split(file, text, &mut diags);
     let threads = std::thread::available_parallelism()
@@ -52,12 +68,12 @@ pub fn parse_cancellable(
         .max(1);
     let runs = runs_of(&chunks, threads);
     let parsed: Vec<(Vec<Option<Item>>, Diags)> = if runs.len() <= 1 {
-        vec![parse_run(file, text, &chunks, cancel)]
+        vec![parse_run(file, text, &chunks, cancel, batch)]
     } else {
         std::thread::scope(|scope| {
             let handles: Vec<_> = runs
                 .iter()
-                .map(|r| scope.spawn(|| parse_run(file, text, &chunks[r.clone()], cancel)))
+                .map(|r| scope.spawn(|| parse_run(file, text, &chunks[r.clone()], cancel, batch)))
                 .collect();
             handles
                 .into_iter()
@@ -68,28 +84,35 @@ pub fn parse_cancellable(
                 .collect()
         })
     };
-    let mut module = Module::default();
-    let mut items = parsed.into_iter().flat_map(|(items, run_diags)| {
+    // One slot per chunk, in file order. The first run's vector takes the others (a large
+    // allocation grows without copying its pages) and becomes the item list in place: a
+    // fresh list would touch every page of a huge file's items once more.
+    let mut parsed = parsed.into_iter();
+    let (mut slots, first_diags) = parsed.next().unwrap_or_default();
+    diags.append(first_diags);
+    for (items, run_diags) in parsed {
+        slots.extend(items);
         diags.append(run_diags);
-        items
-    });
-    for c in &chunks {
-        match items.next().flatten() {
-            Some(i) => module.items.push(i),
-            None => {
-                if let Some((name, span)) = &c.name {
-                    module.broken.push((
-                        c.keyword,
-                        Ident {
-                            text: name.clone(),
-                            span: *span,
-                        },
-                    ));
-                }
-            }
-        }
     }
-    drop(items);
+    let broken = chunks
+        .iter()
+        .zip(&slots)
+        .filter(|(_, item)| item.is_none())
+        .filter_map(|(c, _)| {
+            let span = c.name?;
+            Some((
+                c.keyword,
+                Ident {
+                    text: text[span.range()].to_string(),
+                    span,
+                },
+            ))
+        })
+        .collect();
+    // `filter_map` (unlike `flatten`) collects into the same allocation.
+    #[allow(clippy::filter_map_identity)]
+    let items = slots.into_iter().filter_map(|item| item).collect();
+    let module = Module { items, broken };
     (module, diags.into_vec())
 }
 
@@ -102,36 +125,74 @@ const PARSE_BYTES_PER_THREAD: usize = 64 << 10;
 /// How often (in items) a cancellable parse asks whether to go on.
 pub const CANCEL_POLL_ITEMS: usize = 32;
 
+/// At most this many items of one kind are parsed with one grammar call.
+const MAX_BATCH_ITEMS: usize = 128;
+
+/// Parses `chunks` in order: runs of up to `batch` neighbouring items of one kind with one
+/// grammar call each, the others (and any run that does not parse as a whole) one by one.
 fn parse_run(
     file: FileId,
     text: &str,
     chunks: &[Chunk],
     cancel: Cancel<'_>,
+    batch: usize,
 ) -> (Vec<Option<Item>>, Diags) {
     let mut diags = Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
-    let mut stopped = false;
-    let items = chunks
-        .iter()
-        .enumerate()
-        .map(|(i, c)| {
-            if !stopped && i % CANCEL_POLL_ITEMS == CANCEL_POLL_ITEMS - 1 {
-                stopped = cancel();
+    let mut items = Vec::with_capacity(chunks.len());
+    let mut next_poll = CANCEL_POLL_ITEMS;
+    let one = |c: &Chunk, diags: &mut Diags| {
+        parse::parse_item(
+            file,
+            text,
+            c.start,
+            c.end,
+            c.keyword,
+            c.keywords_inside,
+            diags,
+        )
+    };
+    let batchable = |c: &Chunk| !c.skip && !c.keywords_inside;
+    let mut i = 0;
+    while i < chunks.len() {
+        if items.len() >= next_poll {
+            next_poll = items.len() + CANCEL_POLL_ITEMS;
+            if cancel() {
+                items.resize_with(chunks.len(), || None);
+                break;
             }
-            if c.skip || stopped {
-                None
-            } else {
-                parse::parse_item(
-                    file,
-                    text,
-                    c.start,
-                    c.end,
-                    c.keyword,
-                    c.keywords_inside,
-                    &mut diags,
-                )
+        }
+        let c = &chunks[i];
+        if c.skip {
+            items.push(None);
+            i += 1;
+            continue;
+        }
+        let rule = parse::batch_rule(c.keyword).filter(|_| batch > 1 && batchable(c));
+        let run = chunks[i..]
+            .iter()
+            .take(batch)
+            .take_while(|d| d.keyword == c.keyword && batchable(d))
+            .count();
+        if let Some(rule) = rule
+            && run > 1
+        {
+            match parse::parse_batch(file, text, &chunks[i..i + run], rule, &mut diags) {
+                Ok(parsed) => {
+                    items.extend(parsed);
+                    i += run;
+                }
+                Err(k) => {
+                    for d in &chunks[i..=i + k] {
+                        items.push(one(d, &mut diags));
+                    }
+                    i += k + 1;
+                }
             }
-        })
-        .collect();
+        } else {
+            items.push(one(c, &mut diags));
+            i += 1;
+        }
+    }
     (items, diags)
 }
 

@@ -44,6 +44,7 @@ pub(crate) fn parse_item(
         let mut c = Conv {
             file,
             base: start,
+            end,
             diags,
         };
         pairs.into_iter().next().and_then(|p| c.item(p))
@@ -71,6 +72,85 @@ pub(crate) fn parse_item(
             None
         }
     }
+}
+
+/// The rule that parses a run of items with this keyword in one call.
+pub(crate) fn batch_rule(keyword: &str) -> Option<Rule> {
+    Some(match keyword {
+        "import" => Rule::batch_import,
+        "robot" => Rule::batch_robot,
+        "world" => Rule::batch_world,
+        "domain" => Rule::batch_domain,
+        "bind" => Rule::batch_bind,
+        "predicate" => Rule::batch_predicate,
+        "fact" => Rule::batch_fact,
+        "extern" => Rule::batch_extern,
+        "action" => Rule::batch_action,
+        "task" => Rule::batch_task,
+        _ => return None,
+    })
+}
+
+/// Parses the items of `chunks`, which share the keyword of `rule` (see [`batch_rule`]) and
+/// contain no item keyword, with one pest call.
+///
+/// The result is kept only when every item starts exactly where the splitter cut. Between an
+/// item's last token and the next item's keyword there is only trivia (the splitter's chunks
+/// end at their last token), which the grammar skips, and no rule that ends an item accepts
+/// an item keyword; so each item is what [`parse_item`] gives for its chunk alone, once its
+/// spans stop at the chunk's end (see [`Conv::end`]). `Err(k)`: that does not hold, and chunk
+/// `k` is the first that may differ (the caller parses chunks `..=k` one by one and goes on
+/// after it).
+pub(crate) fn parse_batch(
+    file: FileId,
+    text: &str,
+    chunks: &[super::Chunk],
+    rule: Rule,
+    diags: &mut Diags,
+) -> Result<Vec<Option<Item>>, usize> {
+    let (Some(first), Some(last)) = (chunks.first(), chunks.last()) else {
+        return Ok(Vec::new());
+    };
+    let base = first.start;
+    let pairs = match Grammar::parse(rule, &text[base..last.end]) {
+        Ok(pairs) => pairs,
+        Err(e) => {
+            let at = base
+                + match e.location {
+                    pest::error::InputLocation::Pos(p) => p,
+                    pest::error::InputLocation::Span((p, _)) => p,
+                };
+            return Err(chunks.partition_point(|c| c.start <= at).saturating_sub(1));
+        }
+    };
+    let mut items: Vec<P> = Vec::with_capacity(chunks.len());
+    for p in pairs {
+        if p.as_rule() == Rule::EOI {
+            break;
+        }
+        let i = items.len();
+        if i >= chunks.len() || base + p.as_span().start() != chunks[i].start {
+            return Err(i.min(chunks.len() - 1));
+        }
+        items.push(p);
+    }
+    if items.len() != chunks.len() {
+        return Err(items.len().min(chunks.len() - 1));
+    }
+    let mut c = Conv {
+        file,
+        base,
+        end: base,
+        diags,
+    };
+    Ok(items
+        .into_iter()
+        .zip(chunks)
+        .map(|(p, chunk)| {
+            c.end = chunk.end;
+            c.item(p)
+        })
+        .collect())
 }
 
 /// Reports every name in the parsed item spelled like an item keyword (the grammar's names
@@ -125,9 +205,14 @@ fn syntax_error(
     }
     let mut tokens: Vec<String> = Vec::new();
     // Error detail costs time, so it is only turned on to explain an error. The flag is
-    // process-wide; another parse running at the same time only gets slower, never
-    // different.
+    // process-wide and read when a parse starts: explanations take turns, so that one that
+    // ends cannot turn the detail off under another (another parse running meanwhile only
+    // gets slower, never different).
     if src.len() <= 1 << 20 {
+        static EXPLAINING: std::sync::Mutex<()> = std::sync::Mutex::new(());
+        let _turn = EXPLAINING
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
         pest::set_error_detail(true);
         if let Err(e2) = Grammar::parse(rule, src)
             && let Some(att) = e2.parse_attempts()
@@ -409,16 +494,35 @@ fn describe(r: Rule) -> Option<&'static str> {
 /// Turns pairs into syntax nodes. The grammar guarantees the shape of every pair, but the
 /// conversion still checks and skips instead of unwrapping, so that a grammar change can only
 /// lose a node, never panic.
+/// What `f` makes of the children of `p`, in a vector allocated once, for as many as `p`
+/// has children. A tree holds many short lists (most calls have one or two arguments, most
+/// paths one name), and a vector grown by pushes starts with room for four.
+fn of<T>(p: P, mut f: impl FnMut(P) -> Option<T>) -> Vec<T> {
+    let inner = p.into_inner();
+    let mut out = Vec::with_capacity(inner.len());
+    out.extend(inner.filter_map(&mut f));
+    out
+}
+
 struct Conv<'d> {
     file: FileId,
+    /// Where the parsed text starts in the file.
     base: usize,
+    /// Where the item ends in the file. A pair of an item parsed in a run may reach past it
+    /// into the trivia before the next item (pest gives a rule that ends in an optional part
+    /// the whitespace before it); spans stop here, as they do when the item is parsed alone.
+    end: usize,
     diags: &'d mut Diags,
 }
 
 impl Conv<'_> {
     fn span(&self, p: &P) -> Span {
         let s = p.as_span();
-        Span::new(self.file, self.base + s.start(), self.base + s.end())
+        Span::new(
+            self.file,
+            (self.base + s.start()).min(self.end),
+            (self.base + s.end()).min(self.end),
+        )
     }
 
     fn ident(&self, p: P) -> Ident {
@@ -491,11 +595,7 @@ impl Conv<'_> {
 
     fn numbers(&mut self, p: P) -> Numbers {
         let span = self.span(&p);
-        let items = p
-            .into_inner()
-            .filter(|c| c.as_rule() == Rule::number)
-            .map(|c| self.number(c))
-            .collect();
+        let items = of(p, |c| (c.as_rule() == Rule::number).then(|| self.number(c)));
         Numbers { items, span }
     }
 
@@ -517,11 +617,7 @@ impl Conv<'_> {
 
     fn path(&self, p: P) -> Path {
         let span = self.span(&p);
-        let parts: Vec<Ident> = p
-            .into_inner()
-            .filter(|c| c.as_rule() == Rule::ident)
-            .map(|c| self.ident(c))
-            .collect();
+        let parts = of(p, |c| (c.as_rule() == Rule::ident).then(|| self.ident(c)));
         if parts.is_empty() {
             return Path {
                 parts: vec![Ident {
@@ -622,15 +718,13 @@ impl Conv<'_> {
     }
 
     fn args(&mut self, p: P) -> Vec<Arg> {
-        p.into_inner()
-            .filter(|c| c.as_rule() == Rule::arg)
-            .map(|c| self.arg(c))
-            .collect()
+        of(p, |c| (c.as_rule() == Rule::arg).then(|| self.arg(c)))
     }
 
     fn fields(&mut self, p: P) -> Vec<Field> {
-        let mut out: Vec<Field> = Vec::new();
-        for f in p.into_inner().filter(|c| c.as_rule() == Rule::field) {
+        let inner = p.into_inner();
+        let mut out: Vec<Field> = Vec::with_capacity(inner.len());
+        for f in inner.filter(|c| c.as_rule() == Rule::field) {
             let span = self.span(&f);
             let mut name = None;
             let mut value = Value::Free(span);
@@ -702,15 +796,13 @@ impl Conv<'_> {
     }
 
     fn idents(&self, p: P) -> Vec<Ident> {
-        p.into_inner()
-            .filter(|c| c.as_rule() == Rule::ident)
-            .map(|c| self.ident(c))
-            .collect()
+        of(p, |c| (c.as_rule() == Rule::ident).then(|| self.ident(c)))
     }
 
     fn params(&mut self, p: P) -> Vec<Param> {
-        let mut out = Vec::new();
-        for q in p.into_inner().filter(|c| c.as_rule() == Rule::param) {
+        let inner = p.into_inner();
+        let mut out = Vec::with_capacity(inner.len());
+        for q in inner.filter(|c| c.as_rule() == Rule::param) {
             let span = self.span(&q);
             let mut name = None;
             let mut types = Vec::new();
@@ -820,26 +912,24 @@ impl Conv<'_> {
                 })
             }
             Rule::task => {
-                let mut ids = Vec::new();
-                let mut body = None;
-                let mut goal = None;
+                let (mut name, mut world, mut body, mut goal) = (None, None, None, None);
                 for c in p.into_inner() {
                     match c.as_rule() {
-                        Rule::ident => ids.push(self.ident(c)),
+                        Rule::ident if name.is_none() => name = Some(self.ident(c)),
+                        Rule::ident => world = Some(self.ident(c)),
                         Rule::task_goal => {
                             goal = c
                                 .into_inner()
                                 .find(|x| x.as_rule() == Rule::cond)
-                                .map(|x| self.cond(x))
+                                .map(|x| Box::new(self.cond(x)))
                         }
                         r if is_expr(r) => body = Some(self.expr(c)),
                         _ => {}
                     }
                 }
-                let mut ids = ids.into_iter();
                 ItemKind::Task(TaskDef {
-                    name: ids.next()?,
-                    world: ids.next()?,
+                    name: name?,
+                    world: world?,
                     body: body?,
                     goal,
                 })
@@ -1328,10 +1418,7 @@ impl Conv<'_> {
     // ----- actions -----
 
     fn block(&mut self, p: P) -> Vec<Expr> {
-        p.into_inner()
-            .filter(|c| is_expr(c.as_rule()))
-            .map(|c| self.expr(c))
-            .collect()
+        of(p, |c| is_expr(c.as_rule()).then(|| self.expr(c)))
     }
 
     fn opts(&mut self, c: P, opts: &mut Opts) -> bool {
@@ -1419,7 +1506,7 @@ impl Conv<'_> {
                     kind: CondKind::True,
                     span,
                 });
-                ExprKind::Repeat(cond, body)
+                ExprKind::Repeat(Box::new(cond), body)
             }
             Rule::move_to | Rule::pose | Rule::poses | Rule::tsr => {
                 let mut group = None;
@@ -1448,6 +1535,7 @@ impl Conv<'_> {
                     text: String::new(),
                     span,
                 });
+                let opts = Box::new(opts);
                 match rule {
                     Rule::move_to => ExprKind::Move(
                         group,
@@ -1459,20 +1547,20 @@ impl Conv<'_> {
                     ),
                     Rule::pose => ExprKind::Pose(
                         group,
-                        at.unwrap_or(At {
+                        Box::new(at.unwrap_or(At {
                             position: Numbers {
                                 items: Vec::new(),
                                 span,
                             },
                             rotation: None,
                             span,
-                        }),
+                        })),
                         frame,
                         opts,
                     ),
                     Rule::poses => ExprKind::Poses(
                         group,
-                        sampler.unwrap_or(Call {
+                        Box::new(sampler.unwrap_or(Call {
                             name: Ident {
                                 text: String::new(),
                                 span,
@@ -1480,7 +1568,7 @@ impl Conv<'_> {
                             args: Vec::new(),
                             args_span: span,
                             span,
-                        }),
+                        })),
                         opts,
                     ),
                     _ => ExprKind::Tsr(group, fields, opts),

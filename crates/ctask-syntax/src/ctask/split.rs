@@ -101,8 +101,9 @@ const NESTABLE: &[&str] = &["robot", "action", "predicate"];
 pub struct Chunk {
     /// The item keyword.
     pub keyword: &'static str,
-    /// The name after the keyword, when there is one (for `extern`, the name after the kind).
-    pub name: Option<(String, Span)>,
+    /// Where the name after the keyword is, when there is one (for `extern`, the name after
+    /// the kind).
+    pub name: Option<Span>,
     /// Byte range of the item in the file.
     pub start: usize,
     pub end: usize,
@@ -333,7 +334,7 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
             let is_kind =
                 chunk.keyword == "extern" && matches!(word, "predicate" | "sampler" | "planner");
             if !is_kind {
-                chunk.name = Some((word.to_string(), t.span));
+                chunk.name = Some(t.span);
                 expect_name = false;
             }
         } else {
@@ -426,7 +427,7 @@ mod tests {
                 .map(|c| {
                     (
                         c.keyword,
-                        c.name.map(|n| n.0),
+                        c.name.map(|n| text[n.range()].to_string()),
                         text[c.start..c.end].trim().to_string(),
                     )
                 })
