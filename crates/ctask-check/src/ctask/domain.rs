@@ -1,6 +1,6 @@
 //! Embedded PDDL domains, their bindings to the world, and `plan` instances per task.
 
-use std::collections::HashMap;
+use ctask_syntax::pddl::hash::{FastMap, FastSet};
 
 use ctask_strips::{OBJECT_TYPE, PredId, TypeId};
 use ctask_syntax::ctask::ast;
@@ -579,7 +579,7 @@ impl Checker<'_> {
         &mut self,
         plan: PlanId,
         scene: &Scene,
-        reported: &mut std::collections::HashSet<(&'static str, Span)>,
+        reported: &mut FastSet<(&'static str, Span)>,
     ) -> Option<PlanInstance> {
         let di = self.model.plans[plan.idx()].domain.idx();
         let info = &self.domain_info[di];
@@ -591,7 +591,7 @@ impl Checker<'_> {
         let binding = self.model.domains[di].binding.clone()?;
         let lifted = &self.model.domains[di].lifted;
         let mut objects = Vec::new();
-        let mut seen: HashMap<String, Span> = HashMap::new();
+        let mut seen: FastMap<String, Span> = FastMap::default();
         for e in &scene.entities {
             // The first PDDL type (in declaration order) whose binding selects the entity.
             let ty = binding.types.iter().enumerate().find_map(|(ti, sels)| {

@@ -1,7 +1,7 @@
 //! Action expressions, conditions, automata, tasks, and the call-graph checks (cycles, per
 //! task world requirements).
 
-use std::collections::HashSet;
+use ctask_syntax::pddl::hash::FastSet;
 
 use ctask_syntax::ctask::ast;
 use ctask_syntax::pddl::suggest::did_you_mean;
@@ -61,10 +61,17 @@ impl Checker<'_> {
         }
     }
 
-    /// An entity argument: a parameter, a world entity, or `any CLASS`.
-    fn term(&mut self, v: &ast::Value, want: &EntityType, ctx: &mut Ctx, what: &str) -> Term {
-        let path = match v {
-            ast::Value::Path(p) => p,
+    /// An entity argument: a parameter, a world entity, or `any CLASS`. `what_of` names the
+    /// slot for a report; it is only called when there is one.
+    fn term(
+        &mut self,
+        v: &ast::Value,
+        want: &EntityType,
+        ctx: &mut Ctx,
+        what_of: &dyn Fn() -> String,
+    ) -> Term {
+        match v {
+            ast::Value::Path(p) => self.term_path(p, want, ctx, what_of),
             ast::Value::Any(sel, span) => {
                 let (selector, ty) = if let Some(k) = EntityKind::of(&sel.text) {
                     (
@@ -98,6 +105,7 @@ impl Checker<'_> {
                 };
                 if !self.type_fits(&ty, want) {
                     let code = Self::type_error_code(ctx);
+                    let what = what_of();
                     self.push(Diagnostic::error(
                         code,
                         format!(
@@ -108,18 +116,30 @@ impl Checker<'_> {
                         *span,
                     ));
                 }
-                return Term::Any(selector);
+                Term::Any(selector)
             }
             other => {
+                let what = what_of();
                 self.push(Diagnostic::error(
                     codes::WRONG_VALUE,
                     format!("expected an entity for {what}, found {}", other.describe()),
                     other.span(),
                 ));
-                return Term::Entity(String::new());
+                Term::Entity(String::new())
             }
-        };
+        }
+    }
+
+    /// [`Self::term`] of a name.
+    fn term_path(
+        &mut self,
+        path: &ast::Path,
+        want: &EntityType,
+        ctx: &mut Ctx,
+        what_of: &dyn Fn() -> String,
+    ) -> Term {
         if path.parts.len() > 1 {
+            let what = what_of();
             self.push(
                 Diagnostic::error(
                     codes::WRONG_VALUE,
@@ -133,9 +153,10 @@ impl Checker<'_> {
         }
         let name = path.head();
         if let Some(i) = ctx.params.iter().position(|p| p.name == name.text) {
-            let pty = ctx.params[i].ty.clone();
-            if !self.type_fits(&pty, want) {
+            if !self.type_fits(&ctx.params[i].ty, want) {
+                let pty = ctx.params[i].ty.clone();
                 let code = Self::type_error_code(ctx);
+                let what = what_of();
                 let mut d = Diagnostic::error(
                     code,
                     format!(
@@ -154,9 +175,11 @@ impl Checker<'_> {
             }
             return Term::Param(ParamId::from_idx(i));
         }
-        if let Some((k, class)) = self.entities.get(&name.text).cloned() {
-            if !want.admits_kind(k, class.as_deref()) {
+        if let Some((k, class)) = self.entities.get(&name.text) {
+            if !want.admits_kind(*k, class.as_deref()) {
+                let (k, class) = (*k, class.clone());
                 let code = Self::type_error_code(ctx);
+                let what = what_of();
                 self.push(Diagnostic::error(
                     code,
                     format!(
@@ -200,7 +223,7 @@ impl Checker<'_> {
             parts: vec![p.head().clone()],
             span: p.head().span,
         };
-        let term = self.term(&ast::Value::Path(head), &EntityType::any(), ctx, "a frame");
+        let term = self.term_path(&head, &EntityType::any(), ctx, &|| "a frame".into());
         let anchor = match p.parts.get(1) {
             None => Anchor::Centre,
             Some(a) => match a.text.as_str() {
@@ -465,7 +488,7 @@ impl Checker<'_> {
                     kinds: vec![EntityKind::Object],
                     classes: Vec::new(),
                 };
-                let object = self.term(&ast::Value::Path(o.clone()), &want, ctx, "`attach`");
+                let object = self.term_path(o, &want, ctx, &|| "`attach`".into());
                 self.need_hand(h, ctx);
                 ExprKind::Attach {
                     object,
@@ -477,21 +500,24 @@ impl Checker<'_> {
                     kinds: vec![EntityKind::Object],
                     classes: Vec::new(),
                 };
-                let object = self.term(&ast::Value::Path(o.clone()), &want, ctx, "`detach`");
+                let object = self.term_path(o, &want, ctx, &|| "`detach`".into());
                 let onto = onto.as_ref().map(|p| {
                     let want = EntityType {
                         kinds: vec![EntityKind::Object, EntityKind::Surface, EntityKind::Region],
                         classes: Vec::new(),
                     };
-                    self.term(&ast::Value::Path(p.clone()), &want, ctx, "`onto`")
+                    self.term_path(p, &want, ctx, &|| "`onto`".into())
                 });
                 ExprKind::Detach { object, onto }
             }
             ast::ExprKind::Set(neg, call) => {
                 match self.lookup(&call.name, &[DefKind::Fact], "fact", &[]) {
                     Some(def) => {
-                        let params = self.model.facts[def.index].params.clone();
+                        // Taken for the call and put back: `args` reads no definition's
+                        // parameters but these.
+                        let params = std::mem::take(&mut self.model.facts[def.index].params);
                         let args = self.args(&call.args, &params, call.span, &call.name.text, ctx);
+                        self.model.facts[def.index].params = params;
                         ExprKind::Set {
                             fact: FactId::from_idx(def.index),
                             args,
@@ -516,9 +542,10 @@ impl Checker<'_> {
             ast::ExprKind::Call(call) => {
                 match self.lookup(&call.name, &[DefKind::Action], "action", &[]) {
                     Some(def) => {
-                        let params = self.model.actions[def.index].params.clone();
+                        let params = std::mem::take(&mut self.model.actions[def.index].params);
                         let args =
                             self.args(&call.args, &params, call.args_span, &call.name.text, ctx);
+                        self.model.actions[def.index].params = params;
                         let id = ActionId::from_idx(def.index);
                         ctx.calls.push((id, call.name.span));
                         ExprKind::Call { action: id, args }
@@ -564,12 +591,15 @@ impl Checker<'_> {
                     n.span,
                 ));
             }
-            let want = params.get(i).map_or_else(EntityType::any, |p| p.ty.clone());
-            let what = params.get(i).map_or_else(
-                || "an extra argument".to_string(),
-                |p| format!("`{}`", p.name),
-            );
-            out.push(self.term(&a.value, &want, ctx, &what));
+            let any = EntityType::any();
+            let want = params.get(i).map_or(&any, |p| &p.ty);
+            let what = || {
+                params.get(i).map_or_else(
+                    || "an extra argument".to_string(),
+                    |p| format!("`{}`", p.name),
+                )
+            };
+            out.push(self.term(&a.value, want, ctx, &what));
         }
         out
     }
@@ -614,8 +644,9 @@ impl Checker<'_> {
                             },
                             classes: Vec::new(),
                         };
-                        let t =
-                            self.term(&a.value, &want, ctx, &format!("`{pname}` of `{}`", s.name));
+                        let t = self.term(&a.value, &want, ctx, &|| {
+                            format!("`{pname}` of `{}`", s.name)
+                        });
                         out.push((None, SamplerValue::Term(t)));
                     }
                     Some(n) => {
@@ -635,12 +666,9 @@ impl Checker<'_> {
                                     kinds: k.to_vec(),
                                     classes: Vec::new(),
                                 };
-                                SamplerValue::Term(self.term(
-                                    v,
-                                    &want,
-                                    ctx,
-                                    &format!("`{}`", n.text),
-                                ))
+                                SamplerValue::Term(
+                                    self.term(v, &want, ctx, &|| format!("`{}`", n.text)),
+                                )
                             }
                             (OptionKind::LengthRange, ast::Value::Range(r)) => {
                                 let iv = self.interval(r, Quantity::Length, true);
@@ -712,8 +740,9 @@ impl Checker<'_> {
         }
         let extra: Vec<&str> = builtins::BUILTIN_SAMPLERS.iter().map(|s| s.name).collect();
         if let Some(def) = self.lookup(&call.name, &[DefKind::ExternSampler], "sampler", &extra) {
-            let params = self.model.externs[def.index].params.clone();
+            let params = std::mem::take(&mut self.model.externs[def.index].params);
             let terms = self.args(&call.args, &params, call.args_span, &call.name.text, ctx);
+            self.model.externs[def.index].params = params;
             out = terms
                 .into_iter()
                 .map(|t| (None, SamplerValue::Term(t)))
@@ -866,7 +895,7 @@ impl Checker<'_> {
                 span: *s,
             })
             .collect();
-        let mut seen = HashSet::new();
+        let mut seen = FastSet::default();
         for s in &a.states {
             let Some(i) = names.iter().position(|(n, _)| *n == s.name.text) else {
                 continue;
@@ -1064,7 +1093,9 @@ impl Checker<'_> {
                     kinds: kinds.to_vec(),
                     classes: Vec::new(),
                 };
-                args.push(self.term(&a.value, &want, ctx, &format!("`{pname}` of `{}`", b.name)));
+                args.push(self.term(&a.value, &want, ctx, &|| {
+                    format!("`{pname}` of `{}`", b.name)
+                }));
             }
             return match (b.measure, cmp) {
                 (true, Some((op, value, _))) => Cond::Compare {
@@ -1228,7 +1259,7 @@ impl Checker<'_> {
         let args = p
             .args
             .iter()
-            .map(|a| self.term(&a.value, &EntityType::any(), ctx, &format!("`{lower}`")))
+            .map(|a| self.term(&a.value, &EntityType::any(), ctx, &|| format!("`{lower}`")))
             .collect();
         // The kinds each argument may have are known once the binding is read.
         for (k, a) in p.args.iter().enumerate() {
@@ -1456,7 +1487,7 @@ impl Checker<'_> {
         let mut preds: Vec<PredicateId> = ctx.preds.clone();
         let mut seen = self.world_actions.remove(&wdef.index).unwrap_or_default();
         let mut stack: Vec<usize> = ctx.calls.iter().map(|(a, _)| a.idx()).collect();
-        let mut domains_done = HashSet::new();
+        let mut domains_done = FastSet::default();
         let mut plans: Vec<PlanId> = ctx.plans.clone();
         loop {
             while let Some(a) = stack.pop() {
@@ -1471,7 +1502,7 @@ impl Checker<'_> {
             // Plans: every one the task can reach, through actions that reach any.
             let reach = self.reaches_plans();
             let mut pstack: Vec<usize> = ctx.calls.iter().map(|(a, _)| a.idx()).collect();
-            let mut pseen = HashSet::new();
+            let mut pseen = FastSet::default();
             while let Some(a) = pstack.pop() {
                 if !reach[a] || !pseen.insert(a) {
                     continue;
@@ -1503,7 +1534,7 @@ impl Checker<'_> {
         }
         self.world_actions.insert(wdef.index, seen);
         // Named conditions reach into the world too, and may use each other.
-        let mut pseen = HashSet::new();
+        let mut pseen = FastSet::default();
         while let Some(p) = preds.pop() {
             if !pseen.insert(p) || !self.world_preds.insert((wdef.index, p.idx())) {
                 continue;
@@ -1553,7 +1584,7 @@ impl Checker<'_> {
                     );
                 }
                 self.check_needs(&needs, scene, robot, t, &w.name);
-                let mut done = HashSet::new();
+                let mut done = FastSet::default();
                 let mut reported = std::mem::take(&mut self.reported);
                 for p in &plans {
                     if done.insert(*p)
@@ -1610,7 +1641,7 @@ impl Checker<'_> {
         t: &ast::TaskDef,
         wname: &str,
     ) {
-        let mut reported = HashSet::new();
+        let mut reported = FastSet::default();
         let r = robot.map(|r| self.model.robots[r.idx()].clone());
         for (need, span) in needs {
             if !reported.insert(*span) {

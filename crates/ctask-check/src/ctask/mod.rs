@@ -14,7 +14,9 @@ mod robot;
 mod values;
 mod world;
 
-use std::collections::{BTreeMap, HashMap, HashSet};
+use std::collections::{BTreeMap, HashMap};
+
+use ctask_syntax::pddl::hash::{FastMap, FastSet};
 
 use ctask_syntax::ctask::ast;
 use ctask_syntax::pddl::Diags;
@@ -246,7 +248,7 @@ pub(crate) struct Checker<'a> {
     pub model: Model,
     /// Parsed files in load order; the root first.
     pub modules: Vec<(FileId, ast::Module)>,
-    pub defs: HashMap<String, Def>,
+    pub defs: FastMap<String, Def>,
     /// The defined names by length in characters, for "did you mean": a suggestion is
     /// within a third of the name's length, so only names of about the same length are
     /// compared. Built once all names are declared.
@@ -255,9 +257,9 @@ pub(crate) struct Checker<'a> {
     /// and a file with a hundred thousand names of one length must not make them costly.
     suggest_budget: std::cell::Cell<usize>,
     /// Names of items that did not parse, so their uses are not reported as unknown.
-    pub broken: HashSet<String>,
+    pub broken: FastSet<String>,
     /// Uses of each definition, for the unused-definition warnings.
-    pub used: HashSet<(DefKind, usize)>,
+    pub used: FastSet<(DefKind, usize)>,
     /// Every entity name in any world, with its kind and class (from the first world that
     /// has it).
     pub entities: BTreeMap<String, (EntityKind, Option<String>)>,
@@ -288,13 +290,13 @@ pub(crate) struct Checker<'a> {
     /// maps the predicate's PDDL parameter types to, once every binding is read.
     pub bound_args: Vec<expr::BoundArg>,
     /// Diagnostics of plan instances already reported (several tasks may share a plan).
-    pub reported: HashSet<(&'static str, Span)>,
+    pub reported: FastSet<(&'static str, Span)>,
     /// Per world: the actions whose world requirements were already checked there.
-    pub world_actions: HashMap<usize, HashSet<usize>>,
+    pub world_actions: FastMap<usize, FastSet<usize>>,
     /// (world, predicate) pairs whose requirements were already checked.
-    pub world_preds: HashSet<(usize, usize)>,
+    pub world_preds: FastSet<(usize, usize)>,
     /// (world, domain) pairs whose binding's requirements were already checked.
-    pub world_domains: HashSet<(usize, usize)>,
+    pub world_domains: FastSet<(usize, usize)>,
     pub reaches_plans: Option<Vec<bool>>,
 }
 
@@ -308,11 +310,11 @@ impl<'a> Checker<'a> {
             diags: Diags::with_overflow_code(ctask_syntax::ctask::codes::TOO_MANY_ERRORS),
             model: Model::default(),
             modules: Vec::new(),
-            defs: HashMap::new(),
+            defs: FastMap::default(),
             by_length: Vec::new(),
             suggest_budget: std::cell::Cell::new(SUGGEST_BUDGET),
-            broken: HashSet::new(),
-            used: HashSet::new(),
+            broken: FastSet::default(),
+            used: FastSet::default(),
             entities: BTreeMap::new(),
             classes: BTreeMap::new(),
             groups: BTreeMap::new(),
@@ -329,10 +331,10 @@ impl<'a> Checker<'a> {
             plan_refs: Vec::new(),
             bound_uses: Vec::new(),
             bound_args: Vec::new(),
-            reported: HashSet::new(),
-            world_actions: HashMap::new(),
-            world_domains: HashSet::new(),
-            world_preds: HashSet::new(),
+            reported: FastSet::default(),
+            world_actions: FastMap::default(),
+            world_domains: FastSet::default(),
+            world_preds: FastSet::default(),
             reaches_plans: None,
         }
     }
@@ -404,7 +406,7 @@ impl<'a> Checker<'a> {
 
     fn load_root(&mut self, file: FileId) {
         self.root = Some(file);
-        let mut seen: HashSet<String> = HashSet::new();
+        let mut seen: FastSet<String> = FastSet::default();
         seen.insert(self.sources.get(file).path.clone());
         let mut queue = vec![file];
         while let Some(f) = queue.pop() {
@@ -626,7 +628,7 @@ impl<'a> Checker<'a> {
 
     /// Registers every top-level name and reports duplicates.
     fn declare(&mut self, modules: &[(FileId, ast::Module)]) {
-        let mut counters: HashMap<DefKind, usize> = HashMap::new();
+        let mut counters: FastMap<DefKind, usize> = FastMap::default();
         let mut externs = 0usize;
         for (_, m) in modules {
             for item in &m.items {

@@ -4,6 +4,7 @@
 use std::f64::consts::PI;
 
 use ctask_syntax::ctask::ast;
+use ctask_syntax::pddl::hash::FastSet;
 use ctask_syntax::{Diagnostic, FileId, Span};
 
 use super::values::Quantity;
@@ -401,7 +402,7 @@ impl Checker<'_> {
             );
             return;
         }
-        let mut seen = std::collections::HashSet::new();
+        let mut seen = FastSet::default();
         joints.retain(|j| seen.insert(*j));
         let kind = match (base, joints.is_empty()) {
             (true, true) => GroupKind::Base,
@@ -631,8 +632,7 @@ impl Checker<'_> {
                 return;
             }
         };
-        let is_child: std::collections::HashSet<&str> =
-            u.joints.iter().map(|j| j.child.link.as_str()).collect();
+        let is_child: FastSet<&str> = u.joints.iter().map(|j| j.child.link.as_str()).collect();
         let roots: Vec<&urdf_rs::Link> = u
             .links
             .iter()
@@ -682,7 +682,7 @@ impl Checker<'_> {
         });
         // Joints in breadth-first order from the root, so that parents come first.
         let mut frontier = vec![roots[0].name.clone()];
-        let mut placed = std::collections::HashSet::new();
+        let mut placed = FastSet::default();
         while let Some(parent) = frontier.pop() {
             for j in u.joints.iter().filter(|j| j.parent.link == parent) {
                 if !placed.insert(j.name.clone()) {
