@@ -152,6 +152,9 @@ fn parse_run(
         )
     };
     let batchable = |c: &Chunk| !c.skip && !c.keywords_inside;
+    // After a run that did not parse as a whole, runs start short again and double with
+    // every success: in a file of broken items a long run would fail at once every time.
+    let mut size = batch;
     let mut i = 0;
     while i < chunks.len() {
         if items.len() >= next_poll {
@@ -167,10 +170,10 @@ fn parse_run(
             i += 1;
             continue;
         }
-        let rule = parse::batch_rule(c.keyword).filter(|_| batch > 1 && batchable(c));
+        let rule = parse::batch_rule(c.keyword).filter(|_| size > 1 && batchable(c));
         let run = chunks[i..]
             .iter()
-            .take(batch)
+            .take(size)
             .take_while(|d| d.keyword == c.keyword && batchable(d))
             .count();
         if let Some(rule) = rule
@@ -180,16 +183,22 @@ fn parse_run(
                 Ok(parsed) => {
                     items.extend(parsed);
                     i += run;
+                    size = (size * 2).min(batch);
                 }
                 Err(k) => {
                     for d in &chunks[i..=i + k] {
                         items.push(one(d, &mut diags));
                     }
                     i += k + 1;
+                    size = 1;
                 }
             }
         } else {
-            items.push(one(c, &mut diags));
+            let item = one(c, &mut diags);
+            if item.is_some() {
+                size = (size * 2).min(batch);
+            }
+            items.push(item);
             i += 1;
         }
     }

@@ -183,6 +183,35 @@ fn reserved_name(
     found
 }
 
+/// Pest's error detail, on while any value of this type lives (on any thread).
+struct ErrorDetail;
+
+/// How many [`ErrorDetail`] values live.
+static ERROR_DETAIL_USERS: std::sync::Mutex<usize> = std::sync::Mutex::new(0);
+
+impl ErrorDetail {
+    fn on() -> Self {
+        let mut users = ERROR_DETAIL_USERS
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        *users += 1;
+        pest::set_error_detail(true);
+        ErrorDetail
+    }
+}
+
+impl Drop for ErrorDetail {
+    fn drop(&mut self) {
+        let mut users = ERROR_DETAIL_USERS
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        *users -= 1;
+        if *users == 0 {
+            pest::set_error_detail(false);
+        }
+    }
+}
+
 /// Builds the "expected …, found …" diagnostic for a pest error, re-parsing the item with
 /// pest's error detail turned on to learn the farthest position reached and which literal
 /// tokens (`{`, `=`, …) would fit there. Also returns the error's offset in `src` and
@@ -205,15 +234,11 @@ fn syntax_error(
     }
     let mut tokens: Vec<String> = Vec::new();
     // Error detail costs time, so it is only turned on to explain an error. The flag is
-    // process-wide and read when a parse starts: explanations take turns, so that one that
-    // ends cannot turn the detail off under another (another parse running meanwhile only
-    // gets slower, never different).
+    // process-wide and read when a parse starts: it goes off only when the last of the
+    // explanations running at once ends, so that one cannot turn it off under another
+    // (another parse running meanwhile only gets slower, never different).
     if src.len() <= 1 << 20 {
-        static EXPLAINING: std::sync::Mutex<()> = std::sync::Mutex::new(());
-        let _turn = EXPLAINING
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner());
-        pest::set_error_detail(true);
+        let _detail = ErrorDetail::on();
         if let Err(e2) = Grammar::parse(rule, src)
             && let Some(att) = e2.parse_attempts()
             && att.max_position >= pos
@@ -245,7 +270,6 @@ fn syntax_error(
                 }
             }
         }
-        pest::set_error_detail(false);
     }
     let complete = rules.contains(&Rule::EOI);
     let mut expected: Vec<String> = Vec::new();
