@@ -194,8 +194,11 @@ fn parse_run(
                 }
             }
         } else {
+            let errors = diags.error_count();
             let item = one(c, &mut diags);
-            if item.is_some() {
+            // An item kept in spite of an error (text after it) is no sign that the next
+            // run would parse.
+            if item.is_some() && diags.error_count() == errors {
                 size = (size * 2).min(batch);
             }
             items.push(item);

@@ -57,8 +57,20 @@ pub(crate) fn parse_item(
             convert(pairs, diags)
         }
         Err(e) => {
-            let (d, pos, complete) = syntax_error(file, text, start, src, rule, &e);
-            diags.push(d);
+            // What is kept of the item depends on pest's plain error only; the explanation
+            // (a second parse with error detail) only words the diagnostic, so it is skipped
+            // once the list is full and the diagnostic would be dropped anyway.
+            let pos = error_offset(&e);
+            let complete = matches!(
+                &e.variant,
+                pest::error::ErrorVariant::ParsingError { positives, .. }
+                    if positives.contains(&Rule::EOI)
+            );
+            if diags.is_full() {
+                diags.count_dropped_error();
+            } else {
+                diags.push(syntax_error(file, text, start, src, rule, &e));
+            }
             // Text after a complete item (a stray word, a second item on its line) should
             // not cost the item itself: parse the part before the error again.
             if complete
@@ -212,10 +224,17 @@ impl Drop for ErrorDetail {
     }
 }
 
+/// Where in the parsed text pest's error is.
+fn error_offset(e: &pest::error::Error<Rule>) -> usize {
+    match e.location {
+        pest::error::InputLocation::Pos(p) => p,
+        pest::error::InputLocation::Span((a, _)) => a,
+    }
+}
+
 /// Builds the "expected …, found …" diagnostic for a pest error, re-parsing the item with
 /// pest's error detail turned on to learn the farthest position reached and which literal
-/// tokens (`{`, `=`, …) would fit there. Also returns the error's offset in `src` and
-/// whether the item could have ended there.
+/// tokens (`{`, `=`, …) would fit there.
 fn syntax_error(
     file: FileId,
     text: &str,
@@ -223,11 +242,8 @@ fn syntax_error(
     src: &str,
     rule: Rule,
     e: &pest::error::Error<Rule>,
-) -> (Diagnostic, usize, bool) {
-    let mut pos = match e.location {
-        pest::error::InputLocation::Pos(p) => p,
-        pest::error::InputLocation::Span((a, _)) => a,
-    };
+) -> Diagnostic {
+    let mut pos = error_offset(e);
     let mut rules: Vec<Rule> = Vec::new();
     if let pest::error::ErrorVariant::ParsingError { positives, .. } = &e.variant {
         rules.extend(positives.iter().copied());
@@ -271,7 +287,6 @@ fn syntax_error(
             }
         }
     }
-    let complete = rules.contains(&Rule::EOI);
     let mut expected: Vec<String> = Vec::new();
     let mut seen_action = false;
     let mut seen_cond = false;
@@ -312,14 +327,10 @@ fn syntax_error(
         n if n <= 8 => format!("{} or {}", expected[..n - 1].join(", "), expected[n - 1]),
         _ => format!("{}, …", expected[..8].join(", ")),
     };
-    (
-        Diagnostic::error(
-            codes::SYNTAX,
-            format!("expected {what}, found {found}"),
-            span,
-        ),
-        pos,
-        complete,
+    Diagnostic::error(
+        codes::SYNTAX,
+        format!("expected {what}, found {found}"),
+        span,
     )
 }
 
