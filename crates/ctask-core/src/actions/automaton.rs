@@ -171,19 +171,15 @@ impl<D: Domain> Action<D> for Automaton<D> {
                 .deepest_work(cx.graph)
                 .or(Some(0))
         });
-        let (i, k, _) = match crate::policy::focus_pick(cx.policy.focus(), depths, cx.rng) {
-            Some(r) => ready[r],
-            None => {
-                let keys: Vec<OptionKey> = ready
-                    .iter()
-                    .map(|&(_, _, n)| OptionKey {
-                        action: self.id,
-                        item: n,
-                    })
-                    .collect();
-                ready[cx.policy.choose(&keys, cx.rng)]
-            }
-        };
+        let keys: Vec<OptionKey> = ready
+            .iter()
+            .map(|&(_, _, n)| OptionKey {
+                action: self.id,
+                item: n,
+            })
+            .collect();
+        let (i, k, _) =
+            ready[crate::policy::choose_focused(&mut *cx.policy, &keys, depths, cx.rng)];
         let mut produced = Vec::new();
         self.states[i].branches[k].action.step(cx, &mut produced);
         for s in produced {

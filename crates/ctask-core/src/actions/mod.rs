@@ -47,9 +47,6 @@ pub(crate) fn choose_child<D: Domain>(
     let depths = ready
         .iter()
         .map(|i| children[*i].deepest_work(cx.graph).or(Some(0)));
-    if let Some(k) = crate::policy::focus_pick(cx.policy.focus(), depths, cx.rng) {
-        return Some(ready[k]);
-    }
     let keys: Vec<OptionKey> = ready
         .iter()
         .map(|i| OptionKey {
@@ -57,7 +54,7 @@ pub(crate) fn choose_child<D: Domain>(
             item: *i as u64,
         })
         .collect();
-    Some(ready[cx.policy.choose(&keys, cx.rng)])
+    Some(ready[crate::policy::choose_focused(&mut *cx.policy, &keys, depths, cx.rng)])
 }
 
 #[cfg(test)]

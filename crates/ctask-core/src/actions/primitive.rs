@@ -82,10 +82,7 @@ impl<D: Domain> Action<D> for Primitive<D> {
             .starts
             .iter()
             .map(|(s, _)| Some(cx.graph.node(*s).depth));
-        let pick = match crate::policy::focus_pick(cx.policy.focus(), depths, cx.rng) {
-            Some(k) => k,
-            None => cx.policy.choose(&keys, cx.rng),
-        };
+        let pick = crate::policy::choose_focused(&mut *cx.policy, &keys, depths, cx.rng);
         let from = self.starts[pick].0;
         let state = cx.graph.state(from).clone();
         let result = self.solver.solve(cx.domain, &state, cx.rng, cx.stats);

@@ -115,4 +115,36 @@ mod tests {
         assert_eq!(goals.len(), 1, "{goals:?}");
         assert!(goals[0] == 11 || goals[0] == 12, "{goals:?}");
     }
+
+    /// Alternatives that hold the same (equally deep) configurations, as those of an `any`
+    /// over several objects do: under full focus the policy shares the steps among them,
+    /// instead of a fixed tie-break giving every step to one.
+    #[test]
+    fn equally_deep_alternatives_share_the_focused_steps() {
+        let mut b = Bench::new(11);
+        b.policy = Box::new(Focused::new(Normalized::default(), 1.0));
+        let ids: Vec<ActionId> = (0..4).map(|i| b.table.register(format!("a{i}"))).collect();
+        let never = || {
+            Box::new(crate::actions::testing::Add {
+                delta: 1,
+                p: 0.0,
+                limit: 100,
+            })
+        };
+        let mut par = Parallel::new(
+            ids[0],
+            (1..4)
+                .map(|i| {
+                    let mut p = Primitive::new(ids[i], never());
+                    p.max_tries = 100;
+                    Box::new(p) as Box<dyn Action<_>>
+                })
+                .collect(),
+        );
+        assert!(b.run(&mut par, 0, 60).is_empty());
+        for id in &ids[1..] {
+            let tries = b.stats.per_action[id].attempts;
+            assert!((10..=30).contains(&tries), "{id:?}: {tries} of 60 steps");
+        }
+    }
 }

@@ -37,21 +37,33 @@ pub trait Policy {
     }
 }
 
-/// With probability `cx.policy.focus()`, the index (into `depths`) of the deepest option;
-/// ties go to the later option. `None` means: let the policy choose.
-pub(crate) fn focus_pick(
-    focus: f64,
+/// Chooses one of `keys` (never empty; `depths` gives each option's deepest configuration):
+/// with probability `policy.focus()` among the deepest options only, otherwise among all;
+/// either way the policy picks. Among equally deep options the policy decides too: the
+/// alternatives of a parallel often hold the same configurations (an `any` over n objects
+/// gives each the same start states), and a fixed tie-break would give every focused step
+/// to the same one.
+pub(crate) fn choose_focused(
+    policy: &mut dyn Policy,
+    keys: &[OptionKey],
     depths: impl Iterator<Item = Option<u32>>,
     rng: &mut SeededRng,
-) -> Option<usize> {
-    if !(focus > 0.0 && rng.uniform() < focus) {
-        return None;
+) -> usize {
+    let focus = policy.focus();
+    if focus > 0.0 && rng.uniform() < focus {
+        let depths: Vec<Option<u32>> = depths.collect();
+        if let Some(deepest) = depths.iter().flatten().max().copied() {
+            let tied: Vec<usize> = (0..keys.len())
+                .filter(|&i| depths.get(i).copied().flatten() == Some(deepest))
+                .collect();
+            if tied.len() == 1 {
+                return tied[0];
+            }
+            let tied_keys: Vec<OptionKey> = tied.iter().map(|&i| keys[i]).collect();
+            return tied[policy.choose(&tied_keys, rng)];
+        }
     }
-    depths
-        .enumerate()
-        .filter_map(|(i, d)| d.map(|d| (d, i)))
-        .max()
-        .map(|(_, i)| i)
+    policy.choose(keys, rng)
 }
 
 /// Builds a policy by name: `random` or `normalized`.
