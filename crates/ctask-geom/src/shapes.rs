@@ -64,6 +64,46 @@ fn finite_point(what: &'static str, p: &Point3) -> Result<(), ShapeError> {
 }
 
 impl Shape {
+    /// The shape grown by `by` on every side (a convex mesh: every point moved `by` away
+    /// from the points' centroid, which grows it by about `by`). For a clearance kept in
+    /// planning, well above the floating-point noise of the collision queries.
+    pub fn grown(&self, by: f64) -> Shape {
+        match self {
+            Shape::Box { half_extents } => Shape::Box {
+                half_extents: half_extents.add_scalar(by),
+            },
+            Shape::Cylinder {
+                radius,
+                half_height,
+            } => Shape::Cylinder {
+                radius: radius + by,
+                half_height: half_height + by,
+            },
+            Shape::Sphere { radius } => Shape::Sphere {
+                radius: radius + by,
+            },
+            Shape::Capsule { a, b, radius } => Shape::Capsule {
+                a: *a,
+                b: *b,
+                radius: radius + by,
+            },
+            Shape::ConvexMesh { points } => {
+                let n = points.len().max(1) as f64;
+                let centre = points.iter().fold(Vector3::zeros(), |c, p| c + p.coords) / n;
+                Shape::ConvexMesh {
+                    points: points
+                        .iter()
+                        .map(|p| {
+                            let d = p.coords - centre;
+                            let len = d.norm();
+                            if len > 0.0 { p + d * (by / len) } else { *p }
+                        })
+                        .collect(),
+                }
+            }
+        }
+    }
+
     pub fn cuboid(hx: f64, hy: f64, hz: f64) -> Self {
         Shape::Box {
             half_extents: Vector3::new(hx, hy, hz),
@@ -245,6 +285,32 @@ impl Solid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn grown_shapes_reach_further_on_every_side() {
+        let by = 1e-3;
+        let g = Shape::cuboid(0.1, 0.2, 0.3).grown(by);
+        assert_eq!(g, Shape::cuboid(0.101, 0.201, 0.301));
+        let Shape::Cylinder {
+            radius,
+            half_height,
+        } = (Shape::Cylinder {
+            radius: 0.05,
+            half_height: 0.1,
+        })
+        .grown(by)
+        else {
+            panic!("a cylinder")
+        };
+        assert!((radius - 0.051).abs() < 1e-12 && (half_height - 0.101).abs() < 1e-12);
+        let mesh = Shape::ConvexMesh {
+            points: vec![Point3::new(1.0, 0.0, 0.0), Point3::new(-1.0, 0.0, 0.0)],
+        };
+        let Shape::ConvexMesh { points } = mesh.grown(by) else {
+            panic!("a mesh")
+        };
+        assert!((points[0].x - 1.001).abs() < 1e-12 && (points[1].x + 1.001).abs() < 1e-12);
+    }
 
     #[test]
     fn degenerate_sizes_are_errors() {

@@ -25,6 +25,11 @@ pub struct Region {
     pub pose: Pose,
 }
 
+/// How far planned motions keep the robot and what it holds from every object (10 µm): far
+/// above the collision queries' numerical noise, far below the gap a released object rests
+/// at ([`super::detach::REST_GAP`], 1 mm).
+pub const PLANNING_CLEARANCE: f64 = 1e-5;
+
 /// Everything a search treats as fixed: the robot's model, fixed obstacles and surfaces,
 /// the movable objects' shapes, the regions, the collision settings and the validation
 /// resolution.
@@ -108,12 +113,36 @@ impl Scene {
 
     /// The collision model of state `s`: fixed geometry, the movable objects that are not
     /// held at their poses, and the held ones attached to their links.
+    ///
+    /// Every object in it is grown by [`PLANNING_CLEARANCE`], so what the planners accept
+    /// keeps that clearance: the collision queries resolve distances to about 10⁻⁷ m, and a
+    /// configuration a few hundred nanometres from contact could pass one query and fail
+    /// another (the plan validator's, on its own code path). Predicates and placements use
+    /// the true shapes.
     pub fn collision_model(&self, s: &GeoState) -> Result<CollisionModel, String> {
-        let mut w = self.fixed.clone();
+        let mut w = World::new();
+        for f in &self.fixed.frames()[1..] {
+            w.add_frame(f.name.clone(), f.parent, f.pose)
+                .map_err(|e| format!("frame `{}`: {e:?}", f.name))?;
+        }
+        for o in self.fixed.objects() {
+            w.add_object(
+                o.name.clone(),
+                o.shape.grown(PLANNING_CLEARANCE),
+                o.frame,
+                o.pose,
+            )
+            .map_err(|e| format!("object `{}`: {e:?}", o.name))?;
+        }
         for (i, m) in self.movables.iter().enumerate() {
             if s.held[i].is_none() {
-                w.add_object(m.name.clone(), m.shape.clone(), World::WORLD, s.objects[i])
-                    .map_err(|e| format!("object `{}`: {e:?}", m.name))?;
+                w.add_object(
+                    m.name.clone(),
+                    m.shape.grown(PLANNING_CLEARANCE),
+                    World::WORLD,
+                    s.objects[i],
+                )
+                .map_err(|e| format!("object `{}`: {e:?}", m.name))?;
             }
         }
         let mut model = CollisionModel::new(&self.robot, &w, self.collision.clone());
