@@ -372,6 +372,18 @@ pub(crate) mod tests {
         (scene, start)
     }
 
+    /// The arm (link `l1` spans z 0.48–0.52 at q = 0) above the cube: a gap smaller than
+    /// the planning clearance counts as contact for planning, a larger one does not.
+    #[test]
+    fn planning_keeps_the_clearance() {
+        let (scene, mut s) = arm_scene();
+        let below_arm = |gap: f64| Pose::translation(0.2, 0.0, 0.48 - 0.02 - gap);
+        s.objects[0] = below_arm(PLANNING_CLEARANCE / 2.0);
+        assert!(!scene.valid(&s), "half the clearance is too close");
+        s.objects[0] = below_arm(PLANNING_CLEARANCE * 2.0);
+        assert!(scene.valid(&s), "twice the clearance is far enough");
+    }
+
     #[test]
     fn held_objects_follow_their_link() {
         let (scene, mut s) = arm_scene();
