@@ -1,7 +1,7 @@
 //! Depth focus: a decorator that makes any policy prefer carrying configurations forward.
 //! With probability `focus`, an action gives its step to the option that holds its deepest
-//! state (the most trajectories from the start: the furthest along the task); otherwise the
-//! inner policy chooses as it would. Every option stays available, so a search that finds a
+//! state (the most trajectories from the start: the furthest along the task), the inner
+//! policy choosing among equally deep ones; otherwise the inner policy chooses among all. Every option stays available, so a search that finds a
 //! plan without focus still can with it; focus only orders the work.
 
 use super::{OptionKey, Policy};

@@ -31,7 +31,8 @@ pub trait Policy {
     fn feedback(&mut self, _key: OptionKey, _success: bool) {}
 
     /// The probability that an action gives a step to the option holding its deepest
-    /// configuration instead of asking [`Policy::choose`] (see [`Focused`]).
+    /// configuration, [`Policy::choose`] deciding only among equally deep ones (see
+    /// [`Focused`]).
     fn focus(&self) -> f64 {
         0.0
     }

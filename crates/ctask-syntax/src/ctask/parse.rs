@@ -27,19 +27,7 @@ pub(crate) fn parse_item(
     diags: &mut Diags,
 ) -> Option<Item> {
     let src = &text[start..end];
-    let rule = match keyword {
-        "import" => Rule::item_import,
-        "robot" => Rule::item_robot,
-        "world" => Rule::item_world,
-        "domain" => Rule::item_domain,
-        "bind" => Rule::item_bind,
-        "predicate" => Rule::item_predicate,
-        "fact" => Rule::item_fact,
-        "extern" => Rule::item_extern,
-        "action" => Rule::item_action,
-        "task" => Rule::item_task,
-        _ => Rule::item,
-    };
+    let rule = item_rules(keyword).map_or(Rule::item, |(one, _)| one);
     let convert = |pairs: pest::iterators::Pairs<Rule>, diags: &mut Diags| {
         let mut c = Conv {
             file,
@@ -86,21 +74,28 @@ pub(crate) fn parse_item(
     }
 }
 
-/// The rule that parses a run of items with this keyword in one call.
-pub(crate) fn batch_rule(keyword: &str) -> Option<Rule> {
+/// The rules for an item keyword: the one that parses one such item, and the one that
+/// parses a run of them in one call. `None` for a word that starts no item.
+fn item_rules(keyword: &str) -> Option<(Rule, Rule)> {
+    use Rule::*;
     Some(match keyword {
-        "import" => Rule::batch_import,
-        "robot" => Rule::batch_robot,
-        "world" => Rule::batch_world,
-        "domain" => Rule::batch_domain,
-        "bind" => Rule::batch_bind,
-        "predicate" => Rule::batch_predicate,
-        "fact" => Rule::batch_fact,
-        "extern" => Rule::batch_extern,
-        "action" => Rule::batch_action,
-        "task" => Rule::batch_task,
+        "import" => (item_import, batch_import),
+        "robot" => (item_robot, batch_robot),
+        "world" => (item_world, batch_world),
+        "domain" => (item_domain, batch_domain),
+        "bind" => (item_bind, batch_bind),
+        "predicate" => (item_predicate, batch_predicate),
+        "fact" => (item_fact, batch_fact),
+        "extern" => (item_extern, batch_extern),
+        "action" => (item_action, batch_action),
+        "task" => (item_task, batch_task),
         _ => return None,
     })
+}
+
+/// The rule that parses a run of items with this keyword in one call.
+pub(crate) fn batch_rule(keyword: &str) -> Option<Rule> {
+    item_rules(keyword).map(|(_, run)| run)
 }
 
 /// Parses the items of `chunks`, which share the keyword of `rule` (see [`batch_rule`]) and
@@ -127,11 +122,7 @@ pub(crate) fn parse_batch(
     let pairs = match Grammar::parse(rule, &text[base..last.end]) {
         Ok(pairs) => pairs,
         Err(e) => {
-            let at = base
-                + match e.location {
-                    pest::error::InputLocation::Pos(p) => p,
-                    pest::error::InputLocation::Span((p, _)) => p,
-                };
+            let at = base + error_offset(&e);
             return Err(chunks.partition_point(|c| c.start <= at).saturating_sub(1));
         }
     };
