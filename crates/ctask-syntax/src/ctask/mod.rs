@@ -67,7 +67,7 @@ fn parse_with(
         .min(text.len() / PARSE_BYTES_PER_THREAD)
         .max(1);
     let runs = runs_of(&chunks, threads);
-    let parsed: Vec<(Vec<Option<Item>>, Diags)> = if runs.len() <= 1 {
+    let parsed: Vec<Parsed> = if runs.len() <= 1 {
         vec![parse_run(file, text, &chunks, cancel, batch)]
     } else {
         std::thread::scope(|scope| {
@@ -84,21 +84,25 @@ fn parse_with(
                 .collect()
         })
     };
-    // One slot per chunk, in file order. The first run's vector takes the others (a large
-    // allocation grows without copying its pages) and becomes the item list in place: a
-    // fresh list would touch every page of a huge file's items once more.
-    let mut parsed = parsed.into_iter();
-    let (mut slots, first_diags) = parsed.next().unwrap_or_default();
-    diags.append(first_diags);
-    for (items, run_diags) in parsed {
-        slots.extend(items);
-        diags.append(run_diags);
+    // The first run's vector takes the others' items (a large allocation grows without
+    // copying its pages); the runs' failed chunks are numbered from the file's first chunk.
+    let mut parsed = parsed.into_iter().zip(&runs);
+    let mut items = Vec::new();
+    let mut failed = Vec::new();
+    if let Some((first, _)) = parsed.next() {
+        items = first.items;
+        failed = first.failed;
+        diags.append(first.diags);
     }
-    let broken = chunks
-        .iter()
-        .zip(&slots)
-        .filter(|(_, item)| item.is_none())
-        .filter_map(|(c, _)| {
+    for (run, range) in parsed {
+        items.extend(run.items);
+        failed.extend(run.failed.into_iter().map(|i| i + range.start));
+        diags.append(run.diags);
+    }
+    let broken = failed
+        .into_iter()
+        .filter_map(|i| {
+            let c = &chunks[i];
             let span = c.name?;
             Some((
                 c.keyword,
@@ -109,9 +113,6 @@ fn parse_with(
             ))
         })
         .collect();
-    // `filter_map` (unlike `flatten`) collects into the same allocation.
-    #[allow(clippy::filter_map_identity)]
-    let items = slots.into_iter().filter_map(|item| item).collect();
     let module = Module { items, broken };
     (module, diags.into_vec())
 }
@@ -128,6 +129,15 @@ pub const CANCEL_POLL_ITEMS: usize = 32;
 /// At most this many items of one kind are parsed with one grammar call.
 const MAX_BATCH_ITEMS: usize = 128;
 
+/// What a run of chunks parsed to.
+struct Parsed {
+    /// The items that parsed, in file order.
+    items: Vec<Item>,
+    /// The chunks that did not (or were not parsed), as indices into the run, ascending.
+    failed: Vec<usize>,
+    diags: Diags,
+}
+
 /// Parses `chunks` in order: runs of up to `batch` neighbouring items of one kind with one
 /// grammar call each, the others (and any run that does not parse as a whole) one by one.
 fn parse_run(
@@ -136,9 +146,16 @@ fn parse_run(
     chunks: &[Chunk],
     cancel: Cancel<'_>,
     batch: usize,
-) -> (Vec<Option<Item>>, Diags) {
+) -> Parsed {
     let mut diags = Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
+    // Failed chunks are kept as indices, not as empty slots among the items: a file of a
+    // million broken words would otherwise hold a million item-sized holes.
     let mut items = Vec::with_capacity(chunks.len());
+    let mut failed = Vec::new();
+    let mut keep = |i: usize, item: Option<Item>, items: &mut Vec<Item>| match item {
+        Some(item) => items.push(item),
+        None => failed.push(i),
+    };
     let mut next_poll = CANCEL_POLL_ITEMS;
     let one = |c: &Chunk, diags: &mut Diags| {
         parse::parse_item(
@@ -157,16 +174,16 @@ fn parse_run(
     let mut size = batch;
     let mut i = 0;
     while i < chunks.len() {
-        if items.len() >= next_poll {
-            next_poll = items.len() + CANCEL_POLL_ITEMS;
+        if i >= next_poll {
+            next_poll = i + CANCEL_POLL_ITEMS;
             if cancel() {
-                items.resize_with(chunks.len(), || None);
+                (i..chunks.len()).for_each(|j| keep(j, None, &mut items));
                 break;
             }
         }
         let c = &chunks[i];
         if c.skip {
-            items.push(None);
+            keep(i, None, &mut items);
             i += 1;
             continue;
         }
@@ -181,13 +198,16 @@ fn parse_run(
         {
             match parse::parse_batch(file, text, &chunks[i..i + run], rule, &mut diags) {
                 Ok(parsed) => {
-                    items.extend(parsed);
+                    for (j, item) in parsed.into_iter().enumerate() {
+                        keep(i + j, item, &mut items);
+                    }
                     i += run;
                     size = (size * 2).min(batch);
                 }
                 Err(k) => {
-                    for d in &chunks[i..=i + k] {
-                        items.push(one(d, &mut diags));
+                    for j in i..=i + k {
+                        let item = one(&chunks[j], &mut diags);
+                        keep(j, item, &mut items);
                     }
                     i += k + 1;
                     size = 1;
@@ -201,11 +221,15 @@ fn parse_run(
             if item.is_some() && diags.error_count() == errors {
                 size = (size * 2).min(batch);
             }
-            items.push(item);
+            keep(i, item, &mut items);
             i += 1;
         }
     }
-    (items, diags)
+    Parsed {
+        items,
+        failed,
+        diags,
+    }
 }
 
 /// Cuts `chunks` into at most `n` contiguous runs of about equal byte size.

@@ -660,8 +660,10 @@ impl Conv<'_> {
         let span = self.span(&p);
         let mut kind = ShapeKind::Box;
         let mut kind_span = span;
-        let mut args = Vec::new();
-        for c in p.into_inner() {
+        let inner = p.into_inner();
+        // Every child but the kind is an argument.
+        let mut args = Vec::with_capacity(inner.len().saturating_sub(1));
+        for c in inner {
             match c.as_rule() {
                 Rule::shape_kind => {
                     kind_span = self.span(&c);
@@ -979,7 +981,9 @@ impl Conv<'_> {
                         .map(|x| self.string(x))
                 }
                 Rule::robot_body => {
-                    for part in c.into_inner() {
+                    let inner = c.into_inner();
+                    parts.reserve_exact(inner.len());
+                    for part in inner {
                         if let Some(x) = self.robot_part(part) {
                             parts.push(x);
                         }
@@ -1235,8 +1239,9 @@ impl Conv<'_> {
                     kind = Some(WorldKind::Gates(fields, cspan));
                 }
                 Rule::world_body => {
-                    let mut parts = Vec::new();
-                    for x in c.into_inner() {
+                    let inner = c.into_inner();
+                    let mut parts = Vec::with_capacity(inner.len());
+                    for x in inner {
                         let xspan = self.span(&x);
                         match x.as_rule() {
                             Rule::robot_at => {
@@ -1363,14 +1368,20 @@ impl Conv<'_> {
             predicates: Vec::new(),
             actions: Vec::new(),
         };
-        for c in p.into_inner() {
+        let inner = p.into_inner();
+        let count = |rule: Rule| inner.clone().filter(|c| c.as_rule() == rule).count();
+        b.types.reserve_exact(count(Rule::bind_type));
+        b.predicates.reserve_exact(count(Rule::bind_pred));
+        b.actions.reserve_exact(count(Rule::bind_action));
+        for c in inner {
             let span = self.span(&c);
             match c.as_rule() {
                 Rule::ident => domain = Some(self.ident(c)),
                 Rule::bind_type => {
                     let mut name = None;
-                    let mut selectors = Vec::new();
-                    for x in c.into_inner() {
+                    let inner = c.into_inner();
+                    let mut selectors = Vec::with_capacity(inner.len().saturating_sub(1));
+                    for x in inner {
                         match x.as_rule() {
                             Rule::ident => name = Some(self.ident(x)),
                             Rule::selector => {
@@ -1520,8 +1531,9 @@ impl Conv<'_> {
             Rule::checkpoint => ExprKind::Checkpoint(self.block(p)),
             Rule::repeat => {
                 let mut cond = None;
-                let mut body = Vec::new();
-                for c in p.into_inner() {
+                let inner = p.into_inner();
+                let mut body = Vec::with_capacity(inner.len().saturating_sub(1));
+                for c in inner {
                     match c.as_rule() {
                         Rule::cond => cond = Some(self.cond(c)),
                         r if is_expr(r) => body.push(self.expr(c)),
@@ -1702,20 +1714,22 @@ impl Conv<'_> {
     }
 
     fn automaton(&mut self, p: P) -> Automaton {
+        let inner = p.into_inner();
         let mut a = Automaton {
             starts: Vec::new(),
             accepts: Vec::new(),
-            states: Vec::new(),
+            states: Vec::with_capacity(inner.len()),
         };
-        for c in p.into_inner() {
+        for c in inner {
             let span = self.span(&c);
             match c.as_rule() {
                 Rule::auto_start => a.starts.extend(self.idents(c)),
                 Rule::auto_accept => a.accepts.extend(self.idents(c)),
                 Rule::auto_state => {
                     let mut name = None;
-                    let mut branches = Vec::new();
-                    for x in c.into_inner() {
+                    let inner = c.into_inner();
+                    let mut branches = Vec::with_capacity(inner.len().saturating_sub(1));
+                    for x in inner {
                         match x.as_rule() {
                             Rule::ident => name = Some(self.ident(x)),
                             Rule::branch => branches.push(self.branch(x)),
@@ -1739,8 +1753,9 @@ impl Conv<'_> {
     fn branch(&mut self, p: P) -> Branch {
         let span = self.span(&p);
         let mut action = None;
-        let mut transitions = Vec::new();
-        for c in p.into_inner() {
+        let inner = p.into_inner();
+        let mut transitions = Vec::with_capacity(inner.len().saturating_sub(1));
+        for c in inner {
             let cspan = self.span(&c);
             match c.as_rule() {
                 Rule::transition => {
