@@ -14,6 +14,13 @@ use clap::{Parser, Subcommand};
 use std::io::IsTerminal;
 use std::process::ExitCode;
 
+/// Checking a large file builds hundreds of thousands of small nodes on several threads.
+/// glibc's allocator grows a thread's heap a page at a time, one `mprotect` call each, which
+/// made up a fifth of the time to check a 5 MB file; mimalloc takes memory from the system in
+/// large steps and keeps a free list per thread.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[derive(Parser, Debug)]
 #[command(
     name = "ctask",
