@@ -91,6 +91,24 @@ pub const ITEM_KEYWORDS: &[&str] = &[
     "task",
 ];
 
+/// The item keyword `word` is, if any: [`ITEM_KEYWORDS`] as one `match`, which tests the
+/// length before comparing bytes (the splitter asks this of every name in the file).
+fn item_keyword(word: &str) -> Option<&'static str> {
+    Some(match word {
+        "import" => "import",
+        "robot" => "robot",
+        "world" => "world",
+        "domain" => "domain",
+        "bind" => "bind",
+        "predicate" => "predicate",
+        "fact" => "fact",
+        "extern" => "extern",
+        "action" => "action",
+        "task" => "task",
+        _ => return None,
+    })
+}
+
 /// Item keywords that also appear inside other items (`robot` in a world, `action` and
 /// `predicate` in a binding). Inside braces they start a new item only at the start of a
 /// line (column 0), which recovers from a forgotten `}` without splitting well-indented items.
@@ -214,7 +232,7 @@ impl<'a> Lexer<'a> {
                         .iter()
                         .position(|b| !(b.is_ascii_alphanumeric() || *b == b'_'))
                         .map_or(bytes.len(), |p| i + p);
-                    if ITEM_KEYWORDS.contains(&&rest[i..word_end]) {
+                    if item_keyword(&rest[i..word_end]).is_some() {
                         end = i;
                         break;
                     }
@@ -242,7 +260,10 @@ fn at_line_start(text: &str, offset: usize) -> bool {
 /// item nested deeper than [`MAX_NESTING`] is reported and marked `skip`.
 pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
     let mut lex = Lexer::new(file, text);
-    let mut chunks: Vec<Chunk> = Vec::new();
+    // Room for an item every 16 bytes, far more than any program has: pages never written
+    // cost nothing, and a vector grown by doubling would copy a huge file's chunks again
+    // and again.
+    let mut chunks: Vec<Chunk> = Vec::with_capacity(text.len() / 16 + 1);
     let mut depth = 0usize;
     let mut in_garbage = false;
     let mut expect_name = false;
@@ -254,7 +275,12 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
         let Some(t) = lex.next() else { break };
         let s = t.span.range();
         let word = &text[s.clone()];
-        let is_item_kw = t.kind == TokenKind::Ident && ITEM_KEYWORDS.contains(&word);
+        let item_kw = if t.kind == TokenKind::Ident {
+            item_keyword(word)
+        } else {
+            None
+        };
+        let is_item_kw = item_kw.is_some();
         // `extern predicate NAME` is one item: the kind after `extern` starts nothing.
         let after_extern = prev_word == Some("extern");
         prev_word = (t.kind == TokenKind::Ident).then_some(word);
@@ -280,11 +306,7 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
                     );
                 }
             }
-            let keyword = ITEM_KEYWORDS
-                .iter()
-                .find(|k| **k == word)
-                .copied()
-                .unwrap_or("item");
+            let keyword = item_kw.unwrap_or("item");
             chunks.push(Chunk {
                 keyword,
                 name: None,
@@ -434,6 +456,16 @@ mod tests {
                 .collect(),
             d.into_vec(),
         )
+    }
+
+    #[test]
+    fn item_keyword_knows_exactly_the_item_keywords() {
+        for k in ITEM_KEYWORDS {
+            assert_eq!(item_keyword(k), Some(*k));
+        }
+        for w in ["", "tasks", "Task", "ask", "act", "worlds", "not", "in"] {
+            assert_eq!(item_keyword(w), None, "{w}");
+        }
     }
 
     #[test]
