@@ -413,7 +413,7 @@ fn describe(r: Rule) -> Option<&'static str> {
     use Rule::*;
     Some(match r {
         ident | path => "a name",
-        number | num | range_or_number => "a number",
+        number | range_or_number => "a number",
         string => "a string",
         range => "a range `lo..hi`",
         vector => "a vector `(…)`",
@@ -426,7 +426,6 @@ fn describe(r: Rule) -> Option<&'static str> {
         fields => "`{`",
         rotation => "a rotation (`yaw`, `rpy`, `quat`)",
         at => "`at`",
-        unit => "a unit",
         import | k_import => "`import`",
         robot | k_robot => "`robot`",
         world | k_world => "`world`",
@@ -597,24 +596,19 @@ impl Conv<'_> {
 
     fn number(&mut self, p: P) -> Number {
         let span = self.span(&p);
-        let mut value = 0.0;
-        let mut unit = None;
-        for c in p.into_inner() {
-            match c.as_rule() {
-                Rule::num => {
-                    value = c.as_str().parse::<f64>().unwrap_or(f64::INFINITY);
-                    if !value.is_finite() {
-                        self.diags.push(Diagnostic::error(
-                            codes::BAD_NUMBER,
-                            "this number is too large",
-                            span,
-                        ));
-                        value = 0.0;
-                    }
-                }
-                Rule::unit => unit = Unit::of(c.as_str()),
-                _ => {}
-            }
+        // The grammar's number ends in digits or in a unit's letters (an exponent's `e` is
+        // always followed by digits).
+        let text = p.as_str();
+        let digits = text.trim_end_matches(|c: char| c.is_ascii_alphabetic());
+        let unit = Unit::of(&text[digits.len()..]);
+        let mut value = digits.parse::<f64>().unwrap_or(f64::INFINITY);
+        if !value.is_finite() {
+            self.diags.push(Diagnostic::error(
+                codes::BAD_NUMBER,
+                "this number is too large",
+                span,
+            ));
+            value = 0.0;
         }
         Number { value, unit, span }
     }
