@@ -1,7 +1,7 @@
 //! Action expressions, conditions, automata, tasks, and the call-graph checks (cycles, per
 //! task world requirements).
 
-use ctask_syntax::pddl::hash::FastSet;
+use ctask_syntax::pddl::hash::{FastMap, FastSet};
 
 use ctask_syntax::ctask::ast;
 use ctask_syntax::pddl::suggest::did_you_mean;
@@ -814,30 +814,34 @@ impl Checker<'_> {
     }
 
     fn automaton(&mut self, a: &ast::Automaton, span: Span, ctx: &mut Ctx) -> Automaton {
-        let mut names: Vec<(String, Span)> = Vec::new();
+        // The states in order, and each name's index: an automaton may have thousands.
+        let mut names: Vec<(String, Span)> = Vec::with_capacity(a.states.len());
+        let mut index: FastMap<&str, usize> = FastMap::default();
         for s in &a.states {
-            if let Some((_, first)) = names.iter().find(|(n, _)| *n == s.name.text) {
+            if let Some(&first) = index.get(s.name.text.as_str()) {
                 self.push(
                     Diagnostic::error(
                         codes::DUPLICATE,
                         format!("the state `{}` is defined twice", s.name.text),
                         s.name.span,
                     )
-                    .with_label(*first, "first defined here"),
+                    .with_label(names[first].1, "first defined here"),
                 );
                 continue;
             }
+            index.insert(&s.name.text, names.len());
             names.push((s.name.text.clone(), s.name.span));
         }
         let with_body = names.len();
         for acc in &a.accepts {
-            if !names.iter().any(|(n, _)| *n == acc.text) {
+            if !index.contains_key(acc.text.as_str()) {
+                index.insert(&acc.text, names.len());
                 names.push((acc.text.clone(), acc.span));
             }
         }
         let resolve = |c: &mut Self, id: &ast::Ident| -> Option<StateId> {
-            match names.iter().position(|(n, _)| *n == id.text) {
-                Some(i) => Some(StateId::from_idx(i)),
+            match index.get(id.text.as_str()) {
+                Some(&i) => Some(StateId::from_idx(i)),
                 None => {
                     c.unknown(
                         codes::UNKNOWN_STATE,
@@ -895,22 +899,26 @@ impl Checker<'_> {
                 span: *s,
             })
             .collect();
+        let mut is_accepting = vec![false; names.len()];
+        for s in &accepting {
+            is_accepting[s.idx()] = true;
+        }
         let mut seen = FastSet::default();
         for s in &a.states {
-            let Some(i) = names.iter().position(|(n, _)| *n == s.name.text) else {
+            let Some(&i) = index.get(s.name.text.as_str()) else {
                 continue;
             };
             if !seen.insert(i) {
                 continue;
             }
-            if accepting.contains(&StateId::from_idx(i)) && !s.branches.is_empty() {
+            if is_accepting[i] && !s.branches.is_empty() {
                 self.push(Diagnostic::error(
                     codes::DUPLICATE,
                     format!("`{}` is accepting: its configurations leave the automaton, so it cannot run actions", s.name.text),
                     s.name.span,
                 ));
             }
-            if s.branches.is_empty() && !accepting.contains(&StateId::from_idx(i)) {
+            if s.branches.is_empty() && !is_accepting[i] {
                 self.push(Diagnostic::warning(
                     codes::EMPTY_STATE,
                     format!(

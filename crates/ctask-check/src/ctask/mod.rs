@@ -800,10 +800,12 @@ impl<'a> Checker<'a> {
 
     /// Lowers parameter declarations `name: kind | class`.
     pub fn params(&mut self, params: &[ast::Param]) -> Vec<Param> {
-        let mut out: Vec<Param> = Vec::new();
+        let mut out: Vec<Param> = Vec::with_capacity(params.len());
+        // Where each name was first declared: a map, since a generated action may have
+        // thousands of parameters.
+        let mut first_of: FastMap<&str, Span> = FastMap::default();
         for p in params {
-            if let Some(first) = out.iter().find(|q| q.name == p.name.text) {
-                let first = first.span;
+            if let Some(&first) = first_of.get(p.name.text.as_str()) {
                 self.push(
                     Diagnostic::error(
                         codes::DUPLICATE,
@@ -813,6 +815,7 @@ impl<'a> Checker<'a> {
                     .with_label(first, "first declared here"),
                 );
             }
+            first_of.entry(&p.name.text).or_insert(p.name.span);
             let ty = self.entity_type(&p.types);
             out.push(Param {
                 name: p.name.text.clone(),

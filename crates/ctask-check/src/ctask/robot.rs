@@ -4,7 +4,7 @@
 use std::f64::consts::PI;
 
 use ctask_syntax::ctask::ast;
-use ctask_syntax::pddl::hash::FastSet;
+use ctask_syntax::pddl::hash::{FastMap, FastSet};
 use ctask_syntax::{Diagnostic, FileId, Span};
 
 use super::values::Quantity;
@@ -22,6 +22,60 @@ fn reach(shape: &Shape) -> f64 {
         Shape::Cylinder { height, .. } => height,
         Shape::Sphere { .. } => 0.0,
         Shape::Capsule { length, .. } => length,
+    }
+}
+
+/// The chains of a robot being checked: name, last link, joints (which move).
+type Chains = Vec<(String, LinkId, Vec<JointId>)>;
+
+/// The first index of each name among a robot's parts, kept up to date as parts are added:
+/// a generated robot may have thousands of joints or groups, and each duplicate check and
+/// group member would otherwise scan them all.
+#[derive(Default)]
+struct PartIndex {
+    joints: FastMap<String, usize>,
+    links: FastMap<String, usize>,
+    groups: FastMap<String, usize>,
+    hands: FastMap<String, usize>,
+    chains: FastMap<String, usize>,
+    /// The first group whose last joint moves each link (a hand on that link moves with it).
+    group_ending_at: FastMap<LinkId, usize>,
+    configs: FastMap<(GroupId, String), Span>,
+}
+
+impl PartIndex {
+    /// The index of what the robot has so far (its URDF part).
+    fn of(robot: &Robot) -> Self {
+        let mut ix = PartIndex::default();
+        for (i, j) in robot.joints.iter().enumerate() {
+            note(&mut ix.joints, &j.name, i);
+        }
+        for (i, l) in robot.links.iter().enumerate() {
+            note(&mut ix.links, &l.name, i);
+        }
+        for i in 0..robot.groups.len() {
+            ix.group_added(robot, i);
+        }
+        ix
+    }
+
+    fn group_added(&mut self, robot: &Robot, i: usize) {
+        let g = &robot.groups[i];
+        note(&mut self.groups, &g.name, i);
+        if let GroupKind::Joints(j) | GroupKind::BaseAndJoints(j) = &g.kind
+            && let Some(last) = j.last()
+        {
+            self.group_ending_at
+                .entry(robot.joints[last.idx()].child)
+                .or_insert(i);
+        }
+    }
+}
+
+/// Records `name` at `i` unless it is already there (the first definition is the one used).
+fn note(map: &mut FastMap<String, usize>, name: &str, i: usize) {
+    if !map.contains_key(name) {
+        map.insert(name.to_string(), i);
     }
 }
 
@@ -49,8 +103,9 @@ impl Checker<'_> {
                 self.urdf(&text, u.span, &mut robot);
             }
         }
+        let mut index = PartIndex::of(&robot);
         // Chains remember their last link, so hands and later chains can mount on them.
-        let mut chains: Vec<(String, LinkId, Vec<JointId>)> = Vec::new();
+        let mut chains: Chains = Vec::new();
         let mut base_span: Option<Span> = None;
         for part in &r.parts {
             match part {
@@ -75,23 +130,24 @@ impl Checker<'_> {
                         kind: GroupKind::Base,
                         span: *span,
                     });
+                    index.group_added(&robot, robot.groups.len() - 1);
                 }
-                ast::RobotPart::Chain(c) => self.chain(c, &mut robot, &mut chains),
+                ast::RobotPart::Chain(c) => self.chain(c, &mut robot, &mut chains, &mut index),
                 _ => {}
             }
         }
         for part in &r.parts {
             match part {
                 ast::RobotPart::Group(name, members, span) => {
-                    self.group(name, members, *span, &mut robot, &chains)
+                    self.group(name, members, *span, &mut robot, &chains, &mut index)
                 }
-                ast::RobotPart::Hand(h) => self.hand(h, &mut robot, &chains),
+                ast::RobotPart::Hand(h) => self.hand(h, &mut robot, &chains, &mut index),
                 _ => {}
             }
         }
         for part in &r.parts {
             if let ast::RobotPart::Config(c) = part {
-                self.config(c, &mut robot);
+                self.config(c, &mut robot, &mut index);
             }
         }
         let id = RobotId::from_idx(self.model.robots.len());
@@ -166,16 +222,17 @@ impl Checker<'_> {
         &mut self,
         name: &ast::Ident,
         robot: &Robot,
-        chains: &[(String, LinkId, Vec<JointId>)],
+        chains: &Chains,
+        index: &PartIndex,
         what: &str,
     ) -> Option<(LinkId, Option<usize>)> {
         if name.text == "base" {
             return Some((LinkId(0), None));
         }
-        if let Some(i) = chains.iter().position(|c| c.0 == name.text) {
+        if let Some(&i) = index.chains.get(name.text.as_str()) {
             return Some((chains[i].1, Some(i)));
         }
-        if let Some(i) = robot.links.iter().position(|l| l.name == name.text) {
+        if let Some(&i) = index.links.get(name.text.as_str()) {
             return Some((LinkId::from_idx(i), None));
         }
         let mut cands: Vec<&str> = vec!["base"];
@@ -189,10 +246,11 @@ impl Checker<'_> {
         &mut self,
         c: &ast::Chain,
         robot: &mut Robot,
-        chains: &mut Vec<(String, LinkId, Vec<JointId>)>,
+        chains: &mut Chains,
+        index: &mut PartIndex,
     ) {
         let parent = self
-            .mount(&c.from, robot, chains, "chain or link")
+            .mount(&c.from, robot, chains, index, "chain or link")
             .map_or(LinkId(0), |m| m.0);
         let mut mount = match &c.at {
             Some(at) => self.pose(at, &[3]),
@@ -202,12 +260,8 @@ impl Checker<'_> {
         let mut last = parent;
         let mut joints = Vec::new();
         for (i, j) in c.joints.iter().enumerate() {
-            if robot.joints.iter().any(|x| x.name == j.name.text) {
-                let first = robot
-                    .joints
-                    .iter()
-                    .find(|x| x.name == j.name.text)
-                    .map_or(j.name.span, |x| x.span);
+            if let Some(&k) = index.joints.get(j.name.text.as_str()) {
+                let first = robot.joints[k].span;
                 self.push(
                     Diagnostic::error(
                         codes::DUPLICATE,
@@ -281,6 +335,8 @@ impl Checker<'_> {
                 };
                 shapes.push((shape, pose));
             }
+            note(&mut index.links, &j.name.text, robot.links.len());
+            note(&mut index.joints, &j.name.text, robot.joints.len());
             robot.links.push(Link {
                 name: j.name.text.clone(),
                 parent_joint: Some(jid),
@@ -308,8 +364,8 @@ impl Checker<'_> {
                 c.name.span,
             ));
         }
-        if let Some(first) = robot.groups.iter().find(|g| g.name == c.name.text) {
-            let first = first.span;
+        if let Some(&g) = index.groups.get(c.name.text.as_str()) {
+            let first = robot.groups[g].span;
             self.push(
                 Diagnostic::error(
                     codes::DUPLICATE,
@@ -325,6 +381,8 @@ impl Checker<'_> {
             kind: GroupKind::Joints(joints.clone()),
             span: c.name.span,
         });
+        index.group_added(robot, robot.groups.len() - 1);
+        note(&mut index.chains, &c.name.text, chains.len());
         chains.push((c.name.text.clone(), last, joints));
     }
 
@@ -356,17 +414,18 @@ impl Checker<'_> {
         members: &[ast::Ident],
         span: Span,
         robot: &mut Robot,
-        chains: &[(String, LinkId, Vec<JointId>)],
+        chains: &Chains,
+        index: &mut PartIndex,
     ) {
         let mut base = false;
         let mut joints: Vec<JointId> = Vec::new();
         for m in members {
             if m.text == "base" && robot.base.is_some() {
                 base = true;
-            } else if let Some(c) = chains.iter().find(|c| c.0 == m.text) {
-                joints.extend(c.2.iter().copied());
-            } else if let Some(g) = robot.groups.iter().find(|g| g.name == m.text) {
-                match &g.kind {
+            } else if let Some(&c) = index.chains.get(m.text.as_str()) {
+                joints.extend(chains[c].2.iter().copied());
+            } else if let Some(&g) = index.groups.get(m.text.as_str()) {
+                match &robot.groups[g].kind {
                     GroupKind::Base => base = true,
                     GroupKind::Joints(j) => joints.extend(j.iter().copied()),
                     GroupKind::BaseAndJoints(j) => {
@@ -374,7 +433,7 @@ impl Checker<'_> {
                         joints.extend(j.iter().copied())
                     }
                 }
-            } else if let Some(i) = robot.joints.iter().position(|j| j.name == m.text) {
+            } else if let Some(&i) = index.joints.get(m.text.as_str()) {
                 if robot.joints[i].kind == JointKind::Fixed {
                     self.push(Diagnostic::error(
                         codes::WRONG_TYPE,
@@ -390,8 +449,8 @@ impl Checker<'_> {
                 self.unknown(codes::UNKNOWN_ROBOT_PART, "joint or group", m, cands);
             }
         }
-        if let Some(first) = robot.groups.iter().find(|g| g.name == name.text) {
-            let first = first.span;
+        if let Some(&g) = index.groups.get(name.text.as_str()) {
+            let first = robot.groups[g].span;
             self.push(
                 Diagnostic::error(
                     codes::DUPLICATE,
@@ -414,31 +473,24 @@ impl Checker<'_> {
             kind,
             span,
         });
-        let _ = span;
+        index.group_added(robot, robot.groups.len() - 1);
     }
 
     fn hand(
         &mut self,
         h: &ast::HandDef,
         robot: &mut Robot,
-        chains: &[(String, LinkId, Vec<JointId>)],
+        chains: &Chains,
+        index: &mut PartIndex,
     ) {
-        let Some((link, chain)) = self.mount(&h.on, robot, chains, "chain or link") else {
+        let Some((link, chain)) = self.mount(&h.on, robot, chains, index, "chain or link") else {
             return;
         };
         let group = match chain {
-            Some(i) => robot.group(&chains[i].0),
-            None => robot
-                .groups
-                .iter()
-                .position(|g| match &g.kind {
-                    GroupKind::Joints(j) | GroupKind::BaseAndJoints(j) => j
-                        .last()
-                        .is_some_and(|j| robot.joints[j.idx()].child == link),
-                    GroupKind::Base => false,
-                })
-                .map(GroupId::from_idx),
-        };
+            Some(i) => index.groups.get(chains[i].0.as_str()),
+            None => index.group_ending_at.get(&link),
+        }
+        .map(|&g| GroupId::from_idx(g));
         let open = h.open.map_or(0.08, |n| self.length(&n));
         let closed = h.closed.map_or(0.0, |n| self.length(&n));
         for (v, n) in [(open, h.open), (closed, h.closed)] {
@@ -463,8 +515,8 @@ impl Checker<'_> {
             Some(at) => self.pose(at, &[3]),
             None => Pose::IDENTITY,
         };
-        if let Some(first) = robot.hands.iter().find(|x| x.name == h.name.text) {
-            let first = first.span;
+        if let Some(&k) = index.hands.get(h.name.text.as_str()) {
+            let first = robot.hands[k].span;
             self.push(
                 Diagnostic::error(
                     codes::DUPLICATE,
@@ -475,6 +527,7 @@ impl Checker<'_> {
             );
             return;
         }
+        note(&mut index.hands, &h.name.text, robot.hands.len());
         robot.hands.push(Hand {
             name: h.name.text.clone(),
             link,
@@ -486,8 +539,12 @@ impl Checker<'_> {
         });
     }
 
-    fn config(&mut self, c: &ast::ConfigDef, robot: &mut Robot) {
-        let Some(g) = robot.group(&c.group.text) else {
+    fn config(&mut self, c: &ast::ConfigDef, robot: &mut Robot, index: &mut PartIndex) {
+        let Some(g) = index
+            .groups
+            .get(c.group.text.as_str())
+            .map(|&g| GroupId::from_idx(g))
+        else {
             let cands: Vec<&str> = robot.groups.iter().map(|g| g.name.as_str()).collect();
             let container = format!("the robot `{}`", robot.name);
             self.unknown_in(
@@ -500,12 +557,7 @@ impl Checker<'_> {
             return;
         };
         let values = self.config_values(robot, g, &c.values);
-        if let Some(first) = robot
-            .configs
-            .iter()
-            .find(|x| x.group == g && x.name == c.name.text)
-        {
-            let first = first.span;
+        if let Some(&first) = index.configs.get(&(g, c.name.text.clone())) {
             self.push(
                 Diagnostic::error(
                     codes::DUPLICATE,
@@ -519,6 +571,7 @@ impl Checker<'_> {
             );
             return;
         }
+        index.configs.insert((g, c.name.text.clone()), c.name.span);
         robot.configs.push(Config {
             name: c.name.text.clone(),
             group: g,

@@ -2,6 +2,7 @@
 //! or the gate traversal toy world.
 
 use ctask_syntax::ctask::ast;
+use ctask_syntax::pddl::hash::FastMap;
 use ctask_syntax::{Diagnostic, Span};
 
 use super::{Checker, DefKind, codes};
@@ -99,9 +100,11 @@ impl Checker<'_> {
                 ast::WorldPart::Robot(..) => None,
             })
             .collect();
-        let mut names: Vec<&str> = Vec::new();
-        for e in &defs {
-            if let Some(i) = names.iter().position(|n| *n == e.name.text) {
+        let mut names: Vec<&str> = Vec::with_capacity(defs.len());
+        // Each name's first entity: a generated world may have thousands.
+        let mut index: FastMap<&str, usize> = FastMap::default();
+        for (k, e) in defs.iter().enumerate() {
+            if let Some(&i) = index.get(e.name.text.as_str()) {
                 let first = defs[i].name.span;
                 self.push(
                     Diagnostic::error(
@@ -114,6 +117,8 @@ impl Checker<'_> {
                     )
                     .with_label(first, "first defined here"),
                 );
+            } else {
+                index.insert(&e.name.text, k);
             }
             names.push(&e.name.text);
         }
@@ -127,25 +132,47 @@ impl Checker<'_> {
                 poses[i] = Some(self.pose(at, &[3]));
             }
         }
-        loop {
-            let mut progress = false;
-            for (i, e) in defs.iter().enumerate() {
-                if poses[i].is_some() {
-                    continue;
+        // Each entity placed on another is placed after its support: follow the supports
+        // from an unplaced entity to a placed one, then place back along the way. Every
+        // entity is walked once; a walk that meets itself is a cycle, one that meets an
+        // earlier walk's dead end or an unknown name places nothing.
+        let support = |i: usize| match &defs[i].placement {
+            ast::Placement::On(s, at) => index.get(s.text.as_str()).map(|&j| (s, at, j)),
+            ast::Placement::At(_) => None,
+        };
+        let mut walked = vec![usize::MAX; defs.len()];
+        let mut in_cycle = vec![false; defs.len()];
+        let mut path: Vec<usize> = Vec::new();
+        for first in 0..defs.len() {
+            path.clear();
+            let mut i = first;
+            let mut closed = false;
+            while poses[i].is_none() {
+                if walked[i] != usize::MAX {
+                    closed = walked[i] == first;
+                    break;
                 }
-                let ast::Placement::On(s, at) = &e.placement else {
-                    continue;
-                };
-                let Some(j) = names.iter().position(|n| *n == s.text) else {
-                    continue;
-                };
-                let Some(sp) = poses[j] else { continue };
-                poses[i] = Some(self.place_on(e, s, at, defs[j], &shapes[j], sp, &shapes[i]));
-                on[i] = Some(EntityId::from_idx(j));
-                progress = true;
+                walked[i] = first;
+                path.push(i);
+                match support(i) {
+                    Some((_, _, j)) => i = j,
+                    None => break,
+                }
             }
-            if !progress {
-                break;
+            if closed {
+                // The walk came back to `i`: it and the entities after it on the way form a
+                // cycle (the first ones merely rest on it).
+                let from = path.iter().position(|&k| k == i).unwrap_or(0);
+                for &k in &path[from..] {
+                    in_cycle[k] = true;
+                }
+            }
+            for &k in path.iter().rev() {
+                let Some((s, at, j)) = support(k) else { break };
+                let Some(sp) = poses[j] else { break };
+                let e = defs[k];
+                poses[k] = Some(self.place_on(e, s, at, defs[j], &shapes[j], sp, &shapes[k]));
+                on[k] = Some(EntityId::from_idx(j));
             }
         }
         for (i, e) in defs.iter().enumerate() {
@@ -153,7 +180,7 @@ impl Checker<'_> {
                 continue;
             }
             if let ast::Placement::On(s, _) = &e.placement {
-                if names.contains(&s.text.as_str()) {
+                if in_cycle[i] {
                     self.push(Diagnostic::error(
                         codes::CYCLE,
                         format!(
@@ -162,7 +189,7 @@ impl Checker<'_> {
                         ),
                         s.span,
                     ));
-                } else {
+                } else if !index.contains_key(s.text.as_str()) {
                     let cands = names.clone();
                     self.unknown(codes::UNKNOWN_ENTITY, "surface", s, cands);
                 }

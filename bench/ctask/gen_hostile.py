@@ -1,0 +1,102 @@
+#!/usr/bin/env python3
+"""Writes stress inputs for `ctask check`: each is one item of nearly the largest size the
+splitter accepts (1 MiB), built around one long list (entities, joints, parameters, states,
+conjuncts, …), so that any check that is quadratic in a list's length shows up. With
+--copies N, each file holds N such items (renamed) on one line, the "5 MB line" case.
+
+Usage: python3 bench/ctask/gen_hostile.py OUT_DIR [--copies N]
+"""
+import os
+import sys
+
+LIMIT = 1_000_000  # bytes per item, below the splitter's 1 MiB item limit
+
+
+def fill(head, unit, tail, limit=LIMIT):
+    """`head` + as many `unit(i)` as fit + `tail`."""
+    parts = [head]
+    size = len(head) + len(tail)
+    i = 0
+    while True:
+        u = unit(i)
+        if size + len(u) > limit:
+            break
+        parts.append(u)
+        size += len(u)
+        i += 1
+    parts.append(tail)
+    return "".join(parts)
+
+
+def cases(k):
+    """Each case: name -> text of one item (and the small items it needs), suffix k."""
+    w = f"world w{k} {{ robot r{k} at (0, 0) surface t: box(1, 1, 0.1) at (0, 0, 0.5) }}\n"
+    robot = (f"robot r{k} {{ chain arm from base {{ joint j revolute axis z limit -1..1 "
+             f"link capsule(r: 0.05, len: 0.3) }} hand h on arm {{ open 0.08 closed 0 tcp (0, 0, 0.1) }} }}\n")
+    c = {}
+    c["entities"] = fill(f"world w{k} {{ ",
+                         lambda i: f"object o{i}: box(1, 1, 1) at (0, 0, 0) ", "}\n")
+    # Each object rests on the next one; the last one is a surface: a chain resolved backwards.
+    c["placed_on_chain"] = fill(f"world w{k} {{ surface base_s: box(1, 1, 1) at (0, 0, 0) ",
+                                lambda i: f"object o{i}: box(1, 1, 1) on o{i + 1} at (0, 0) ",
+                                "object o_end: box(1, 1, 1) on base_s at (0, 0) }\n")
+    c["joints"] = fill(f"robot r{k} {{ chain arm from base {{ ",
+                       lambda i: f"joint j{i} revolute axis z limit -1..1 ", "} }\n")
+    c["groups"] = fill(f"robot r{k} {{ chain arm from base {{ joint j revolute }} ",
+                       lambda i: f"group g{i} = [arm] ", "}\n")
+    c["group_members"] = fill(f"robot r{k} {{ chain arm from base {{ joint j revolute }} group g = [",
+                              lambda i: "arm, ", "arm] }\n")
+    c["config_values"] = fill(f"robot r{k} {{ chain arm from base {{ joint j revolute }} config c: arm = [",
+                              lambda i: "0.0, ", "0.0] }\n")
+    c["params"] = w + fill(f"action a{k}(", lambda i: f"p{i}: object, ", "q: object) = b()\n")
+    c["param_uses"] = w + fill(
+        f"action a{k}(" + ", ".join(f"p{i}: object" for i in range(500)) + ") = sequence { ",
+        lambda i: "f(p499) ", "}\naction f(x: object) = sequence { }\n")
+    c["call_args"] = w + fill(f"action a{k}() = f(", lambda i: f"{i}, ", "0)\naction f(x: number) = sequence { }\n")
+    c["sequence"] = fill(f"action a{k}() = sequence {{ ", lambda i: f"b{i % 1000}() ", "}\n") + \
+        "".join(f"action b{i}() = sequence {{ }}\n" for i in range(1000))
+    c["states"] = w + fill(f"task t{k} in w{k} = automaton {{ start s0 ",
+                           lambda i: f"state s{i} {{ f() -> s{i + 1} }} ", "state s_end { } accept s_end }\n") + \
+        "action f() = sequence { }\n"
+    c["transitions"] = w + fill(f"task t{k} in w{k} = automaton {{ start s state s {{ f() ",
+                                lambda i: f"-> s when q() ", "-> e } state e { } accept e }\n") + \
+        "action f() = sequence { }\npredicate q() = true\n"
+    c["conjuncts"] = w + fill(f"predicate p{k}() = ", lambda i: f"q({i}) and ", "true\n") + \
+        "predicate q(x: number) = true\n"
+    c["goal_conjuncts"] = w + robot + fill(f"task t{k} in w{k} = f() goal ", lambda i: "q() and ", "true\n") + \
+        "action f() = sequence { }\npredicate q() = true\n"
+    c["nots"] = w + fill(f"predicate p{k}() = ", lambda i: "not (" if i < 100 else "true or ", "true" + ")" * 100 + "\n")
+    c["pddl_predicates"] = fill(f"domain d{k} = pddl {{ (define (domain d{k}) (:predicates ",
+                                lambda i: f"(p{i} ?x) ", ")) }\n")
+    c["pddl_actions"] = fill(f"domain d{k} = pddl {{ (define (domain d{k}) (:predicates (p ?x)) ",
+                             lambda i: f"(:action a{i} :parameters (?x) :precondition (p ?x) :effect (not (p ?x))) ",
+                             ") }\n")
+    c["bind_predicates"] = (
+        f"domain d{k} = pddl {{ (define (domain d{k}) (:predicates "
+        + " ".join(f"(p{i} ?x)" for i in range(3000)) + ")) }\n"
+        + fill(f"bind d{k} {{ ", lambda i: f"predicate p{i % 3000}(x) = true ", "}\n"))
+    c["selectors"] = (
+        w + f"domain d{k} = pddl {{ (define (domain d{k}) (:types thing) (:predicates (p ?x - thing))) }}\n"
+        + fill(f"bind d{k} {{ type thing = {{", lambda i: f"o{i}, ", "t} predicate p(x) = true }\n"))
+    c["plan_goal"] = (
+        w + robot + f"domain d{k} = pddl {{ (define (domain d{k}) (:predicates (p))) }}\nbind d{k} {{ predicate p() = true }}\n"
+        + fill(f"task t{k} in w{k} = plan d{k} goal (and ", lambda i: "(p) ", ")\n"))
+    c["fields"] = fill(f"robot r{k} {{ base planar {{ ", lambda i: f"x: -1..1, ", "y: -1..1 } }\n")
+    return c
+
+
+def main():
+    out = sys.argv[1]
+    copies = int(sys.argv[sys.argv.index("--copies") + 1]) if "--copies" in sys.argv else 1
+    os.makedirs(out, exist_ok=True)
+    names = cases(0).keys()
+    for name in names:
+        text = " ".join(cases(k)[name].replace("\n", " ") if copies > 1 else cases(k)[name]
+                        for k in range(copies))
+        with open(os.path.join(out, f"{name}.ctask"), "w") as f:
+            f.write(text)
+    print(" ".join(names))
+
+
+if __name__ == "__main__":
+    main()
