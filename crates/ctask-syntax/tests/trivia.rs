@@ -31,7 +31,14 @@ fn every_separator_the_splitter_skips_separates_tokens() {
     assert_eq!(plain.items.len(), 3);
     let expected = outline(&plain.items);
     for sep in [
-        "\t", "\r\n", "\u{b}", "\u{c}", "\u{feff}", "/* c */", " // c\n", "\t \u{c} ",
+        "\t",
+        "\r\n",
+        "\u{b}",
+        "\u{c}",
+        "\u{feff}",
+        "/* c */",
+        " // c\n",
+        "\t \u{c} ",
     ] {
         let text = PROGRAM.replace(' ', sep);
         let (m, diags) = parse(FileId(0), &text);
