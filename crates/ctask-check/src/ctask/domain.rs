@@ -28,6 +28,20 @@ pub(crate) struct DomainInfo {
     pub needs: Vec<(super::Need, Span)>,
     pub plans: Vec<PlanId>,
     pub bind_span: Option<Span>,
+    /// Each PDDL type, predicate and action name's index in the lifted domain: bindings and
+    /// conditions look names up once per use, and a domain may declare thousands.
+    pub type_index: FastMap<String, usize>,
+    pub pred_index: FastMap<String, usize>,
+    pub action_index: FastMap<String, usize>,
+}
+
+/// Each name's first index.
+fn index_of<'n>(names: impl Iterator<Item = &'n str>) -> FastMap<String, usize> {
+    let mut m = FastMap::default();
+    for (i, n) in names.enumerate() {
+        m.entry(n.to_string()).or_insert(i);
+    }
+    m
 }
 
 fn synthetic_problem(domain: &pddl::Domain, objects: Vec<Typed>, goal: Gd) -> pddl::Problem {
@@ -119,6 +133,9 @@ impl Checker<'_> {
     ) {
         let lifted = lifted.unwrap_or_else(|| ctask_strips::LiftedTask::new(&d.name.text, ""));
         let ntypes = lifted.types.len();
+        let type_index = index_of(lifted.types.iter().map(|x| x.name.as_str()));
+        let pred_index = index_of(lifted.predicates.iter().map(|x| x.name.as_str()));
+        let action_index = index_of(lifted.actions.iter().map(|x| x.name.as_str()));
         self.model.domains.push(Domain {
             name: d.name.text.clone(),
             span: d.name.span,
@@ -134,6 +151,9 @@ impl Checker<'_> {
             needs: Vec::new(),
             plans: Vec::new(),
             bind_span: None,
+            type_index,
+            pred_index,
+            action_index,
         });
     }
 
@@ -189,7 +209,7 @@ impl Checker<'_> {
         let mut type_span: Vec<Option<Span>> = vec![None; lifted.types.len()];
         for t in &b.types {
             let lower = t.pddl_type.text.to_ascii_lowercase();
-            let Some(ti) = lifted.types.iter().position(|x| x.name == lower) else {
+            let Some(&ti) = self.domain_info[di].type_index.get(&lower) else {
                 self.unknown_in(
                     codes::UNKNOWN_PDDL_NAME,
                     &format!("the domain `{dname}`"),
@@ -324,7 +344,7 @@ impl Checker<'_> {
         let mut pred_span: Vec<Option<Span>> = vec![None; lifted.predicates.len()];
         for p in &b.predicates {
             let lower = p.name.text.to_ascii_lowercase();
-            let Some(pi) = lifted.predicates.iter().position(|x| x.name == lower) else {
+            let Some(&pi) = self.domain_info[di].pred_index.get(&lower) else {
                 self.unknown_in(
                     codes::UNKNOWN_PDDL_NAME,
                     &format!("the domain `{dname}`"),
@@ -373,7 +393,7 @@ impl Checker<'_> {
         let mut plans = Vec::new();
         for a in &b.actions {
             let lower = a.name.text.to_ascii_lowercase();
-            let Some(ai) = lifted.actions.iter().position(|x| x.name == lower) else {
+            let Some(&ai) = self.domain_info[di].action_index.get(&lower) else {
                 self.unknown_in(
                     codes::UNKNOWN_PDDL_NAME,
                     &format!("the domain `{dname}`"),

@@ -15,7 +15,11 @@ use crate::model::*;
 /// The context of one body being lowered: its parameters, and what it reaches outside
 /// itself.
 pub(crate) struct Ctx {
-    pub params: Vec<Param>,
+    /// Shared, so that a condition inside the body (a guard, `until`) can take them while
+    /// the context is borrowed, without a copy each time.
+    pub params: std::rc::Rc<[Param]>,
+    /// Each parameter name's index, for bodies with many parameters (a few are scanned).
+    index: Option<FastMap<String, usize>>,
     /// True inside a binding, where kind mismatches are binding errors (C0404).
     pub binding: bool,
     pub in_guard: bool,
@@ -29,8 +33,16 @@ pub(crate) struct Ctx {
 
 impl Ctx {
     pub fn new(params: Vec<Param>) -> Self {
+        let index = (params.len() > 8).then(|| {
+            let mut m = FastMap::default();
+            for (i, p) in params.iter().enumerate() {
+                m.entry(p.name.clone()).or_insert(i);
+            }
+            m
+        });
         Ctx {
-            params,
+            params: params.into(),
+            index,
             binding: false,
             in_guard: false,
             calls: Vec::new(),
@@ -38,6 +50,14 @@ impl Ctx {
             plans: Vec::new(),
             traverses: Vec::new(),
             preds: Vec::new(),
+        }
+    }
+
+    /// The index of the parameter named `name` (the first, if it is declared twice).
+    pub fn param(&self, name: &str) -> Option<usize> {
+        match &self.index {
+            Some(m) => m.get(name).copied(),
+            None => self.params.iter().position(|p| p.name == name),
         }
     }
 }
@@ -152,9 +172,11 @@ impl Checker<'_> {
             );
         }
         let name = path.head();
-        if let Some(i) = ctx.params.iter().position(|p| p.name == name.text) {
-            if !self.type_fits(&ctx.params[i].ty, want) {
-                let pty = ctx.params[i].ty.clone();
+        if let Some(i) = ctx.param(&name.text) {
+            let param = &ctx.params[i];
+            if !self.type_fits(&param.ty, want) {
+                let pty = param.ty.clone();
+                let pspan = param.span;
                 let code = Self::type_error_code(ctx);
                 let what = what_of();
                 let mut d = Diagnostic::error(
@@ -167,7 +189,7 @@ impl Checker<'_> {
                     ),
                     name.span,
                 )
-                .with_label(ctx.params[i].span, "the parameter is declared here");
+                .with_label(pspan, "the parameter is declared here");
                 if ctx.binding {
                     d = d.with_hint("the PDDL parameter's type is mapped to these kinds by the binding's `type` lines");
                 }
@@ -1235,7 +1257,7 @@ impl Checker<'_> {
         };
         let lifted = &self.model.domains[def.index].lifted;
         let lower = pname.text.to_ascii_lowercase();
-        let Some(pi) = lifted.predicates.iter().position(|x| x.name == lower) else {
+        let Some(&pi) = self.domain_info[def.index].pred_index.get(&lower) else {
             let cands: Vec<String> = lifted.predicates.iter().map(|x| x.name.clone()).collect();
             if self.domain_info[def.index].ok {
                 let code = if ctx.in_guard {
@@ -1278,7 +1300,7 @@ impl Checker<'_> {
                 continue;
             }
             let name = path.head();
-            let have = if let Some(q) = ctx.params.iter().find(|q| q.name == name.text) {
+            let have = if let Some(q) = ctx.param(&name.text).map(|i| &ctx.params[i]) {
                 ArgKind::Param(q.ty.clone(), q.span)
             } else if let Some((kind, class)) = self.entities.get(&name.text).cloned() {
                 ArgKind::Entity(kind, class)
