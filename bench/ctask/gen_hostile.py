@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes stress inputs for `ctask check`: each is one item of nearly the largest size the
 splitter accepts (1 MiB), built around one long list (entities, joints, parameters, states,
-conjuncts, …), so that any check that is quadratic in a list's length shows up. With
+conjuncts, …), or 1 MB of small items whose calls form one long cycle, so that any check
+that is quadratic in a list's length (or a cycle's) shows up. With
 --copies N, each file holds N such items (renamed) on one line, the "5 MB line" case.
 
 Usage: python3 bench/ctask/gen_hostile.py OUT_DIR [--copies N]
@@ -82,6 +83,13 @@ def cases(k):
         w + robot + f"domain d{k} = pddl {{ (define (domain d{k}) (:predicates (p))) }}\nbind d{k} {{ predicate p() = true }}\n"
         + fill(f"task t{k} in w{k} = plan d{k} goal (and ", lambda i: "(p) ", ")\n"))
     c["fields"] = fill(f"robot r{k} {{ base planar {{ ", lambda i: f"x: -1..1, ", "y: -1..1 } }\n")
+    # Many small items whose calls form one long cycle, and a chain whose every action also
+    # calls the first (a back edge from ever deeper in the search).
+    n = LIMIT // 40
+    c["call_cycle"] = "".join(f"action a{k}_{i}() = a{k}_{(i + 1) % n}()\n" for i in range(n))
+    c["call_back_edges"] = "".join(
+        f"action a{k}_{i}() = sequence {{ a{k}_{i + 1}() a{k}_0() }}\n" for i in range(n)) + \
+        f"action a{k}_{n}() = sequence {{ }}\n"
     return c
 
 

@@ -37,6 +37,9 @@ pub fn render_at(
     color: bool,
     out: &mut dyn Write,
 ) {
+    // The renderer writes a report in many small pieces; unbuffered standard error would
+    // make each one a system call.
+    let mut out = std::io::BufWriter::new(out);
     let mut cache = ariadne::sources(
         sources
             .files()
@@ -80,7 +83,7 @@ pub fn render_at(
         // A failed write to the terminal is not worth a second error.
         match columns.get(i).copied().flatten() {
             None => {
-                let _ = r.finish().write(&mut cache, &mut *out);
+                let _ = r.finish().write(&mut cache, &mut out);
             }
             Some(column) => {
                 let mut buf = Vec::new();
@@ -97,6 +100,7 @@ pub fn render_at(
             }
         }
     }
+    let _ = out.flush();
 }
 
 fn range_json(sources: &SourceMap, s: ctask_syntax::Span) -> Value {

@@ -1447,14 +1447,13 @@ impl Checker<'_> {
             let mut d = Diagnostic::error(
                 codes::CYCLE,
                 format!(
-                    "the predicate `{}` depends on itself: {} → {}",
+                    "the predicate `{}` depends on itself: {}",
                     names[first],
-                    path.join(" → "),
-                    names[first]
+                    cycle_path(&path)
                 ),
                 spans[first],
             );
-            for i in cycle.iter().skip(1) {
+            for i in cycle.iter().skip(1).take(MAX_CYCLE_SHOWN) {
                 d = d.with_label(spans[*i], "part of the cycle");
             }
             self.push(d);
@@ -1480,17 +1479,16 @@ impl Checker<'_> {
             let mut d = Diagnostic::error(
                 codes::CYCLE,
                 format!(
-                    "the action `{}` calls itself: {} → {}",
+                    "the action `{}` calls itself: {}",
                     names[first],
-                    path.join(" → "),
-                    names[first]
+                    cycle_path(&path)
                 ),
                 call,
             )
             .with_hint(
                 "an action that repeats is written with `repeat until …`, not by calling itself",
             );
-            for w in cycle.windows(2).skip(1) {
+            for w in cycle.windows(2).skip(1).take(MAX_CYCLE_SHOWN) {
                 if let Some((_, s)) = edges[w[0]].iter().find(|(t, _)| *t == w[1]) {
                     d = d.with_label(*s, "part of the cycle");
                 }
@@ -1737,20 +1735,26 @@ fn collect_user_preds(c: &Cond, out: &mut Vec<usize>) {
 }
 
 /// The elementary cycles of a graph, one per strongly connected component that has one,
-/// each listed from its smallest node. Iterative, so deep call chains cannot overflow.
+/// each listed from its smallest node. Iterative, so deep call chains cannot overflow, and
+/// linear in the graph: each node on the stack knows its place in it, and the stack keeps a
+/// running count of the nodes already in a reported cycle, so a back edge is judged in
+/// constant time however deep the stack is.
 fn find_cycles(edges: &[Vec<(usize, Span)>]) -> Vec<Vec<usize>> {
     let n = edges.len();
     // Colours: 0 unvisited, 1 on the stack, 2 done.
     let mut colour = vec![0u8; n];
     let mut cycles = Vec::new();
     let mut in_cycle = vec![false; n];
+    let mut place = vec![0usize; n];
     for root in 0..n {
         if colour[root] != 0 {
             continue;
         }
-        let mut stack: Vec<(usize, usize)> = vec![(root, 0)];
+        // (node, next edge, nodes of reported cycles among the stack up to this one).
+        let mut stack: Vec<(usize, usize, usize)> = vec![(root, 0, usize::from(in_cycle[root]))];
         colour[root] = 1;
-        while let Some((node, next)) = stack.last_mut() {
+        place[root] = 0;
+        while let Some((node, next, _)) = stack.last_mut() {
             let node = *node;
             if let Some(&(t, _)) = edges[node].get(*next) {
                 *next += 1;
@@ -1760,14 +1764,20 @@ fn find_cycles(edges: &[Vec<(usize, Span)>]) -> Vec<Vec<usize>> {
                 match colour[t] {
                     0 => {
                         colour[t] = 1;
-                        stack.push((t, 0));
+                        place[t] = stack.len();
+                        let below = stack.last().map_or(0, |e| e.2);
+                        stack.push((t, 0, below + usize::from(in_cycle[t])));
                     }
                     1 => {
-                        let pos = stack.iter().position(|(x, _)| *x == t).unwrap_or(0);
-                        let cycle: Vec<usize> = stack[pos..].iter().map(|(x, _)| *x).collect();
-                        if !cycle.iter().any(|x| in_cycle[*x]) {
-                            for x in &cycle {
-                                in_cycle[*x] = true;
+                        let pos = place[t];
+                        let before = if pos == 0 { 0 } else { stack[pos - 1].2 };
+                        let top = stack.last().map_or(0, |e| e.2);
+                        if top == before {
+                            // No node from `t` up is in a reported cycle: report this one.
+                            let cycle: Vec<usize> = stack[pos..].iter().map(|e| e.0).collect();
+                            for (k, e) in stack.iter_mut().enumerate().skip(pos) {
+                                in_cycle[e.0] = true;
+                                e.2 = before + (k - pos + 1);
                             }
                             cycles.push(cycle);
                         }
@@ -1781,6 +1791,25 @@ fn find_cycles(edges: &[Vec<(usize, Span)>]) -> Vec<Vec<usize>> {
         }
     }
     cycles
+}
+
+/// How many names of a cycle a diagnostic spells out (and labels): a generated cycle may
+/// run through thousands of definitions.
+const MAX_CYCLE_SHOWN: usize = 8;
+
+/// `a → b → c → a`, or for a long cycle its first names, `…` and the count.
+fn cycle_path(names: &[&str]) -> String {
+    let Some(first) = names.first() else {
+        return String::new();
+    };
+    if names.len() <= MAX_CYCLE_SHOWN {
+        return format!("{} → {first}", names.join(" → "));
+    }
+    format!(
+        "{} → … → {first} ({} definitions)",
+        names[..MAX_CYCLE_SHOWN].join(" → "),
+        names.len()
+    )
 }
 
 /// An entity's kind and class for messages: "an object (glass)", "a surface".
@@ -1812,4 +1841,53 @@ pub(crate) struct BoundArg {
     pub name: String,
     pub span: Span,
     pub have: ArgKind,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn graph(n: usize, edges: &[(usize, usize)]) -> Vec<Vec<(usize, Span)>> {
+        let mut g = vec![Vec::new(); n];
+        for &(a, b) in edges {
+            g[a].push((b, Span::new(FileId(0), 0, 0)));
+        }
+        g
+    }
+
+    #[test]
+    fn one_cycle_per_strongly_connected_component() {
+        // 0 → 1 → 0 and 1 → 2 → 1 share node 1: one component, one cycle; 3 → 3 alone.
+        let g = graph(5, &[(0, 1), (1, 0), (1, 2), (2, 1), (3, 3), (4, 0)]);
+        assert_eq!(find_cycles(&g), vec![vec![0, 1], vec![3]]);
+        assert!(find_cycles(&graph(3, &[(0, 1), (1, 2)])).is_empty());
+    }
+
+    #[test]
+    fn long_cycles_and_many_back_edges() {
+        let n = 200_000;
+        let ring: Vec<(usize, usize)> = (0..n).map(|i| (i, (i + 1) % n)).collect();
+        let cycles = find_cycles(&graph(n, &ring));
+        assert_eq!(cycles.len(), 1);
+        assert_eq!(cycles[0].len(), n);
+        assert!(cycles[0].iter().enumerate().all(|(i, x)| i == *x));
+        // A chain whose every node also leads back to the first: the first back edge closes
+        // the whole chain, every later one falls inside it.
+        let mut edges: Vec<(usize, usize)> = (0..n - 1).map(|i| (i, i + 1)).collect();
+        edges.extend((0..n).map(|i| (i, 0)));
+        let cycles = find_cycles(&graph(n, &edges));
+        assert_eq!(cycles.len(), 1);
+        assert_eq!(cycles[0].len(), n);
+    }
+
+    #[test]
+    fn a_long_cycle_is_shortened_in_messages() {
+        assert_eq!(cycle_path(&["a", "b"]), "a → b → a");
+        let names: Vec<String> = (0..20).map(|i| format!("a{i}")).collect();
+        let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+        assert_eq!(
+            cycle_path(&refs),
+            "a0 → a1 → a2 → a3 → a4 → a5 → a6 → a7 → … → a0 (20 definitions)"
+        );
+    }
 }
