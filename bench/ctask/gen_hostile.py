@@ -14,9 +14,10 @@ LIMIT = 1_000_000  # bytes per item, below the splitter's 1 MiB item limit
 
 
 def fill(head, unit, tail, limit=LIMIT):
-    """`head` + as many `unit(i)` as fit + `tail`."""
+    """`head` + as many `unit(i)` as fit + `tail` (or `tail(n)`, given how many fit)."""
     parts = [head]
-    size = len(head) + len(tail)
+    end = tail if isinstance(tail, str) else tail(10**9)
+    size = len(head) + len(end)
     i = 0
     while True:
         u = unit(i)
@@ -25,7 +26,7 @@ def fill(head, unit, tail, limit=LIMIT):
         parts.append(u)
         size += len(u)
         i += 1
-    parts.append(tail)
+    parts.append(tail if isinstance(tail, str) else tail(i))
     return "".join(parts)
 
 
@@ -37,10 +38,10 @@ def cases(k):
     c = {}
     c["entities"] = fill(f"world w{k} {{ ",
                          lambda i: f"object o{i}: box(1, 1, 1) at (0, 0, 0) ", "}\n")
-    # Each object rests on the next one; the last one is a surface: a chain resolved backwards.
+    # Each object rests on the next one, the last on a surface: a stack written top first.
     c["placed_on_chain"] = fill(f"world w{k} {{ surface base_s: box(1, 1, 1) at (0, 0, 0) ",
                                 lambda i: f"object o{i}: box(1, 1, 1) on o{i + 1} at (0, 0) ",
-                                "object o_end: box(1, 1, 1) on base_s at (0, 0) }\n")
+                                lambda n: f"object o{n}: box(1, 1, 1) on base_s at (0, 0) }}\n")
     c["joints"] = fill(f"robot r{k} {{ chain arm from base {{ ",
                        lambda i: f"joint j{i} revolute axis z limit -1..1 ", "} }\n")
     c["groups"] = fill(f"robot r{k} {{ chain arm from base {{ joint j revolute }} ",

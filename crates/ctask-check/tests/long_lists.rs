@@ -1,0 +1,121 @@
+//! Long lists a program (or a generator) may write: thousands of parameters, states, joints,
+//! entities or mutually calling actions. The checks over them are linear (their timing is in
+//! docs/benchmarks.md, from `bench/ctask/hostile.sh`); here, that their results stay right.
+
+use ctask_check::ctask::{MemoryLoader, check};
+use ctask_check::model::{Model, WorldKind};
+use ctask_syntax::{Diagnostic, SourceMap};
+
+const N: usize = 3000;
+
+fn run(text: &str) -> (Model, Vec<Diagnostic>) {
+    let mut sources = SourceMap::new();
+    let c = check(
+        &mut sources,
+        "input.ctask",
+        text.as_bytes(),
+        &mut MemoryLoader::new(),
+    );
+    (c.model, c.diagnostics)
+}
+
+fn errors(d: &[Diagnostic]) -> Vec<String> {
+    d.iter()
+        .filter(|d| d.severity == ctask_syntax::Severity::Error)
+        .map(|d| format!("{} {}", d.code, d.message))
+        .collect()
+}
+
+#[test]
+fn a_stack_written_top_first_is_placed_bottom_up() {
+    let mut text = String::from("world w {\n  surface floor: box(1, 1, 0.1) at (0, 0, 0)\n");
+    for i in 0..N {
+        text += &format!(
+            "  object o{i}: box(0.1, 0.1, 0.1) on o{} at (0, 0)\n",
+            i + 1
+        );
+    }
+    text += &format!("  object o{N}: box(0.1, 0.1, 0.1) on floor at (0, 0)\n}}\n");
+    let (model, d) = run(&text);
+    assert!(errors(&d).is_empty(), "{:?}", errors(&d));
+    let WorldKind::Scene(scene) = &model.worlds[0].kind else {
+        panic!("a scene");
+    };
+    let z = |name: &str| {
+        let e = scene.entity(name).expect("defined");
+        scene.entities[e.idx()].pose.translation[2]
+    };
+    // The floor's top is at 0.05; each box is 0.1 high and rests on the one below.
+    let bottom = z(&format!("o{N}"));
+    let top = z("o0");
+    assert!((bottom - 0.1).abs() < 1e-6, "bottom at {bottom}");
+    assert!(
+        (top - (0.1 + N as f64 * 0.1)).abs() < 1e-6,
+        "top at {top}, expected {}",
+        0.1 + N as f64 * 0.1
+    );
+}
+
+#[test]
+fn a_duplicate_among_thousands_of_parameters_is_found() {
+    let params: Vec<String> = (0..N).map(|i| format!("p{i}: object")).collect();
+    let text = format!(
+        "action a({}, p{}: object) = sequence {{ }}\n",
+        params.join(", "),
+        N / 2
+    );
+    let (_, d) = run(&text);
+    let e = errors(&d);
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert!(
+        e[0].contains(&format!("`p{}` is declared twice", N / 2)),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn a_long_chain_of_states_is_reachable() {
+    let mut text = String::from("world w { }\naction f() = sequence { }\n");
+    text += "task t in w = automaton {\n  start s0\n";
+    for i in 0..N {
+        text += &format!("  state s{i} {{ f() -> s{} }}\n", i + 1);
+    }
+    text += &format!("  accept s{N}\n}}\n");
+    let (_, d) = run(&text);
+    assert!(d.is_empty(), "{:?}", errors(&d));
+}
+
+#[test]
+fn a_robot_with_thousands_of_joints_and_groups() {
+    let mut text = String::from("robot r {\n  chain arm from base {\n");
+    for i in 0..N {
+        text += &format!("    joint j{i} revolute axis z limit -1..1\n");
+    }
+    text += "  }\n";
+    for i in 0..N {
+        text += &format!("  group g{i} = [j{i}]\n");
+    }
+    text += &format!("  group g{} = [j0]\n", N / 3);
+    text += &format!("  config c: g{} = [0.5]\n}}\n", N - 1);
+    let (model, d) = run(&text);
+    let e = errors(&d);
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert!(e[0].contains(&format!("the group `g{}` is defined twice", N / 3)));
+    let r = &model.robots[0];
+    assert_eq!(r.joints.len(), N);
+    assert_eq!(r.configs.len(), 1);
+}
+
+#[test]
+fn a_ring_of_thousands_of_actions_is_one_short_cycle_report() {
+    let mut text = String::new();
+    for i in 0..N {
+        text += &format!("action a{i}() = a{}()\n", (i + 1) % N);
+    }
+    let (_, d) = run(&text);
+    let e = errors(&d);
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert!(e[0].contains(&format!("({N} definitions)")), "{e:?}");
+    assert!(e[0].len() < 200, "the message stays short: {}", e[0]);
+    assert!(d[0].labels.len() <= 8);
+}
