@@ -84,6 +84,13 @@ def cases(k):
         w + robot + f"domain d{k} = pddl {{ (define (domain d{k}) (:predicates (p))) }}\nbind d{k} {{ predicate p() = true }}\n"
         + fill(f"task t{k} in w{k} = plan d{k} goal (and ", lambda i: "(p) ", ")\n"))
     c["fields"] = fill(f"robot r{k} {{ base planar {{ ", lambda i: f"x: -1..1, ", "y: -1..1 } }\n")
+    # Every name unknown: each report looks for a similar name among all the others.
+    c["unknown_surfaces"] = fill(f"world w{k} {{ ",
+                                 lambda i: f"object o{i}: box(1, 1, 1) on zz{i} at (0, 0) ", "}\n")
+    c["unknown_members"] = fill(
+        f"robot r{k} {{ chain arm from base {{ "
+        + " ".join(f"joint j{i} revolute" for i in range(10000)) + " } group g = [",
+        lambda i: f"x{i}, ", "x] }\n")
     # Many small items whose calls form one long cycle, and a chain whose every action also
     # calls the first (a back edge from ever deeper in the search).
     n = LIMIT // 40

@@ -119,3 +119,21 @@ fn a_ring_of_thousands_of_actions_is_one_short_cycle_report() {
     assert!(e[0].len() < 200, "the message stays short: {}", e[0]);
     assert!(d[0].labels.len() <= 8);
 }
+
+#[test]
+fn thousands_of_unknown_surfaces_stop_at_the_cap() {
+    let mut text = String::from("world w {\n");
+    for i in 0..N {
+        text += &format!("  object o{i}: box(0.1, 0.1, 0.1) on zz{i} at (0, 0)\n");
+    }
+    text += "}\n";
+    let (_, d) = run(&text);
+    // The first reports, with a suggestion where one is close; then the cap's diagnostic.
+    assert_eq!(d.len(), ctask_check::ctask::MAX_DIAGNOSTICS + 1);
+    assert_eq!(d.last().map(|d| d.code), Some("C0004"));
+    assert!(
+        d[0].message.contains("unknown surface `zz0`"),
+        "{}",
+        d[0].message
+    );
+}

@@ -110,17 +110,21 @@ impl Checker<'_> {
                         },
                     )
                 } else {
-                    let mut cands: Vec<String> = ["object", "surface", "obstacle", "region"]
-                        .iter()
-                        .map(|s| s.to_string())
-                        .collect();
-                    cands.extend(self.classes.keys().cloned());
-                    self.unknown(
-                        codes::UNKNOWN_ENTITY,
-                        "kind or class",
-                        sel,
-                        cands.iter().map(String::as_str),
-                    );
+                    if self.diags_full() {
+                        self.count_dropped_error();
+                    } else {
+                        let mut cands: Vec<String> = ["object", "surface", "obstacle", "region"]
+                            .iter()
+                            .map(|s| s.to_string())
+                            .collect();
+                        cands.extend(self.classes.keys().cloned());
+                        self.unknown(
+                            codes::UNKNOWN_ENTITY,
+                            "kind or class",
+                            sel,
+                            cands.iter().map(String::as_str),
+                        );
+                    }
                     return Term::Any(Selector::Names(Vec::new()));
                 };
                 if !self.type_fits(&ty, want) {
@@ -275,6 +279,10 @@ impl Checker<'_> {
 
     fn need_group(&mut self, g: &ast::Ident, ctx: &mut Ctx) {
         if !self.groups.contains_key(&g.text) {
+            if self.diags_full() {
+                self.count_dropped_error();
+                return;
+            }
             let cands: Vec<String> = self.groups.keys().cloned().collect();
             self.unknown(
                 codes::UNKNOWN_ROBOT_PART,
@@ -289,6 +297,10 @@ impl Checker<'_> {
 
     fn need_hand(&mut self, h: &ast::Ident, ctx: &mut Ctx) {
         if !self.hands.contains_key(&h.text) {
+            if self.diags_full() {
+                self.count_dropped_error();
+                return;
+            }
             let cands: Vec<String> = self.hands.keys().cloned().collect();
             self.unknown(
                 codes::UNKNOWN_ROBOT_PART,
@@ -416,7 +428,9 @@ impl Checker<'_> {
                             r.group(&g.text)
                                 .is_some_and(|gi| r.config(gi, &c.text).is_some())
                         });
-                        if !known && self.groups.contains_key(&g.text) {
+                        if !known && self.groups.contains_key(&g.text) && self.diags_full() {
+                            self.count_dropped_error();
+                        } else if !known && self.groups.contains_key(&g.text) {
                             let cands: Vec<String> = self
                                 .model
                                 .robots
@@ -1258,6 +1272,12 @@ impl Checker<'_> {
         let lifted = &self.model.domains[def.index].lifted;
         let lower = pname.text.to_ascii_lowercase();
         let Some(&pi) = self.domain_info[def.index].pred_index.get(&lower) else {
+            if self.diags_full() {
+                if self.domain_info[def.index].ok {
+                    self.count_dropped_error();
+                }
+                return Cond::True;
+            }
             let cands: Vec<String> = lifted.predicates.iter().map(|x| x.name.clone()).collect();
             if self.domain_info[def.index].ok {
                 let code = if ctx.in_guard {

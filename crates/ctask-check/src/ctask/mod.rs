@@ -100,8 +100,9 @@ pub struct Checked {
     pub modules: Vec<(FileId, ast::Module)>,
 }
 
-/// How many diagnostics one check reports before it stops listing them.
-pub const MAX_DIAGNOSTICS: usize = 200;
+/// How many diagnostics one check lists before it only counts them (the limit of the
+/// diagnostic list every pass shares).
+pub use ctask_syntax::pddl::MAX_DIAGNOSTICS;
 
 /// Checks the `.ctask` file `path` with contents `bytes` (and whatever it imports).
 pub fn check(
@@ -372,6 +373,11 @@ impl<'a> Checker<'a> {
         name: &ast::Ident,
         candidates: impl IntoIterator<Item = &'c str>,
     ) {
+        // Past the cap the report is dropped: do not compare it with every candidate.
+        if self.diags.is_full() {
+            self.diags.count_dropped_error();
+            return;
+        }
         let mut d = Diagnostic::error(
             code,
             format!("{container} has no {what} `{}`", clip(&name.text)),
@@ -391,6 +397,11 @@ impl<'a> Checker<'a> {
         name: &ast::Ident,
         candidates: impl IntoIterator<Item = &'c str>,
     ) {
+        // Past the cap the report is dropped: do not compare it with every candidate.
+        if self.diags.is_full() {
+            self.diags.count_dropped_error();
+            return;
+        }
         let mut d = Diagnostic::error(
             code,
             format!("unknown {what} `{}`", clip(&name.text)),
@@ -836,6 +847,9 @@ impl<'a> Checker<'a> {
                 ty.kinds.push(k);
             } else if self.classes.contains_key(&n.text) {
                 ty.classes.push(n.text.clone());
+            } else if self.diags_full() {
+                self.count_dropped_error();
+                return EntityType::default();
             } else {
                 let mut cands: Vec<&str> =
                     vec!["object", "surface", "obstacle", "region", "entity"];

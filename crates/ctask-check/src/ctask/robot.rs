@@ -235,6 +235,10 @@ impl Checker<'_> {
         if let Some(&i) = index.links.get(name.text.as_str()) {
             return Some((LinkId::from_idx(i), None));
         }
+        if self.diags_full() {
+            self.count_dropped_error();
+            return None;
+        }
         let mut cands: Vec<&str> = vec!["base"];
         cands.extend(chains.iter().map(|c| c.0.as_str()));
         cands.extend(robot.links.iter().map(|l| l.name.as_str()));
@@ -443,6 +447,8 @@ impl Checker<'_> {
                     continue;
                 }
                 joints.push(JointId::from_idx(i));
+            } else if self.diags_full() {
+                self.count_dropped_error();
             } else {
                 let mut cands: Vec<&str> = robot.joints.iter().map(|j| j.name.as_str()).collect();
                 cands.extend(robot.groups.iter().map(|g| g.name.as_str()));
@@ -545,6 +551,10 @@ impl Checker<'_> {
             .get(c.group.text.as_str())
             .map(|&g| GroupId::from_idx(g))
         else {
+            if self.diags_full() {
+                self.count_dropped_error();
+                return;
+            }
             let cands: Vec<&str> = robot.groups.iter().map(|g| g.name.as_str()).collect();
             let container = format!("the robot `{}`", robot.name);
             self.unknown_in(

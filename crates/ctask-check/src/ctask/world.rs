@@ -190,8 +190,7 @@ impl Checker<'_> {
                         s.span,
                     ));
                 } else if !index.contains_key(s.text.as_str()) {
-                    let cands = names.clone();
-                    self.unknown(codes::UNKNOWN_ENTITY, "surface", s, cands);
+                    self.unknown(codes::UNKNOWN_ENTITY, "surface", s, names.iter().copied());
                 }
             }
         }
