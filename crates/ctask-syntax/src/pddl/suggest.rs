@@ -3,17 +3,40 @@
 /// The Levenshtein distance between two strings, in characters, or `None` once it exceeds
 /// `limit` (which keeps the comparison cheap for long, unrelated names).
 pub fn edit_distance(a: &str, b: &str, limit: usize) -> Option<usize> {
+    // ASCII names (nearly all) are compared as bytes, without collecting characters: a
+    // report may compare its name with every name of a large file.
+    if a.is_ascii() && b.is_ascii() {
+        return distance(a.as_bytes(), b.as_bytes(), limit);
+    }
     // The length test needs no allocation: most candidates of a large file end here.
     if a.chars().count().abs_diff(b.chars().count()) > limit {
         return None;
     }
     let a: Vec<char> = a.chars().collect();
     let b: Vec<char> = b.chars().collect();
+    distance(&a, &b, limit)
+}
+
+/// Rows this long live on the stack (suggestions are only looked for names up to 64 bytes).
+const STACK_ROW: usize = 66;
+
+fn distance<T: PartialEq>(a: &[T], b: &[T], limit: usize) -> Option<usize> {
     if a.len().abs_diff(b.len()) > limit {
         return None;
     }
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    let mut cur = vec![0; b.len() + 1];
+    let n = b.len() + 1;
+    let (mut stack_prev, mut stack_cur) = ([0usize; STACK_ROW], [0usize; STACK_ROW]);
+    let (mut heap_prev, mut heap_cur) = (Vec::new(), Vec::new());
+    let (mut prev, mut cur): (&mut [usize], &mut [usize]) = if n <= STACK_ROW {
+        (&mut stack_prev[..n], &mut stack_cur[..n])
+    } else {
+        heap_prev.resize(n, 0);
+        heap_cur.resize(n, 0);
+        (&mut heap_prev[..], &mut heap_cur[..])
+    };
+    for (j, p) in prev.iter_mut().enumerate() {
+        *p = j;
+    }
     for (i, ca) in a.iter().enumerate() {
         cur[0] = i + 1;
         let mut row_min = cur[0];
@@ -70,6 +93,12 @@ mod tests {
 
     #[test]
     fn distances() {
+        // Non-ASCII names count characters, not bytes.
+        assert_eq!(edit_distance("größe", "grösse", 5), Some(2));
+        assert_eq!(edit_distance("é", "e", 1), Some(1));
+        let long_a = "a".repeat(100);
+        let long_b = format!("{}b", "a".repeat(99));
+        assert_eq!(edit_distance(&long_a, &long_b, 3), Some(1));
         assert_eq!(edit_distance("kitten", "sitting", 5), Some(3));
         assert_eq!(edit_distance("", "abc", 5), Some(3));
         assert_eq!(edit_distance("abc", "abc", 0), Some(0));
