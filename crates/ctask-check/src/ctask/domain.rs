@@ -245,21 +245,10 @@ impl Checker<'_> {
                         } else if self.classes.contains_key(&n.text) {
                             direct[ti].push(Selector::Class(n.text.clone()));
                             direct_ty[ti].classes.push(n.text.clone());
-                        } else if self.diags_full() {
-                            // Past the cap the report would be dropped: skip its candidates.
-                            self.count_dropped_error();
                         } else {
-                            let mut cands: Vec<String> =
-                                ["object", "surface", "obstacle", "region", "entity"]
-                                    .iter()
-                                    .map(|s| s.to_string())
-                                    .collect();
-                            cands.extend(self.classes.keys().cloned());
-                            self.unknown(
-                                codes::UNKNOWN_ENTITY,
-                                "kind or class",
+                            self.unknown_kind_or_class(
                                 n,
-                                cands.iter().map(String::as_str),
+                                &["object", "surface", "obstacle", "region", "entity"],
                             );
                         }
                     }

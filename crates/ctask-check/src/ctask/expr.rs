@@ -110,21 +110,7 @@ impl Checker<'_> {
                         },
                     )
                 } else {
-                    if self.diags_full() {
-                        self.count_dropped_error();
-                    } else {
-                        let mut cands: Vec<String> = ["object", "surface", "obstacle", "region"]
-                            .iter()
-                            .map(|s| s.to_string())
-                            .collect();
-                        cands.extend(self.classes.keys().cloned());
-                        self.unknown(
-                            codes::UNKNOWN_ENTITY,
-                            "kind or class",
-                            sel,
-                            cands.iter().map(String::as_str),
-                        );
-                    }
+                    self.unknown_kind_or_class(sel, &["object", "surface", "obstacle", "region"]);
                     return Term::Any(Selector::Names(Vec::new()));
                 };
                 if !self.type_fits(&ty, want) {

@@ -389,6 +389,21 @@ impl<'a> Checker<'a> {
         self.diags.push(d);
     }
 
+    /// Reports an unknown kind or class, with `kinds` and every class as candidates (built
+    /// only when the report is kept).
+    pub fn unknown_kind_or_class(&mut self, name: &ast::Ident, kinds: &[&str]) {
+        if self.diags.is_full() {
+            self.diags.count_dropped_error();
+            return;
+        }
+        let classes: Vec<String> = self.classes.keys().cloned().collect();
+        let candidates = kinds
+            .iter()
+            .copied()
+            .chain(classes.iter().map(String::as_str));
+        self.unknown(codes::UNKNOWN_ENTITY, "kind or class", name, candidates);
+    }
+
     /// Reports an unknown name with a "did you mean" hint from `candidates`.
     pub fn unknown<'c>(
         &mut self,
