@@ -48,6 +48,10 @@ def cases(k):
                        lambda i: f"group g{i} = [arm] ", "}\n")
     c["group_members"] = fill(f"robot r{k} {{ chain arm from base {{ joint j revolute }} group g = [",
                               lambda i: "arm, ", "arm] }\n")
+    c["group_repeats"] = fill(
+        f"robot r{k} {{ chain arm from base {{ "
+        + " ".join(f"joint j{i} revolute" for i in range(10000)) + " } group g = [",
+        lambda i: "arm, ", "arm] }\n")
     c["config_values"] = fill(f"robot r{k} {{ chain arm from base {{ joint j revolute }} config c: arm = [",
                               lambda i: "0.0, ", "0.0] }\n")
     c["params"] = w + fill(f"action a{k}(", lambda i: f"p{i}: object, ", "q: object) = b()\n")

@@ -107,6 +107,31 @@ fn a_robot_with_thousands_of_joints_and_groups() {
 }
 
 #[test]
+fn a_chain_listed_thousands_of_times_in_a_group_adds_its_joints_once() {
+    let mut text = String::from("robot r {\n  chain arm from base {\n");
+    for i in 0..N {
+        text += &format!("    joint j{i} revolute axis z limit -1..1\n");
+    }
+    text += "  }\n  group sub = [arm, arm]\n  group g = [";
+    text += &vec!["arm, sub"; N].join(", ");
+    text += "]\n}\n";
+    let (model, d) = run(&text);
+    assert!(errors(&d).is_empty(), "{:?}", errors(&d));
+    let r = &model.robots[0];
+    let g = r.group("g").expect("the group");
+    match &r.groups[g.idx()].kind {
+        ctask_check::model::GroupKind::Joints(j) => {
+            assert_eq!(j.len(), N);
+            assert!(
+                j.iter().enumerate().all(|(i, x)| x.idx() == i),
+                "in chain order"
+            );
+        }
+        other => panic!("joints expected, found {other:?}"),
+    }
+}
+
+#[test]
 fn a_ring_of_thousands_of_actions_is_one_short_cycle_report() {
     let mut text = String::new();
     for i in 0..N {

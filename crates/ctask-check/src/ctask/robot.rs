@@ -423,12 +423,21 @@ impl Checker<'_> {
     ) {
         let mut base = false;
         let mut joints: Vec<JointId> = Vec::new();
+        // Each chain or group adds its joints once, however often it is listed: a member
+        // list repeating a long chain would otherwise copy it again for every mention.
+        let mut chains_in = FastSet::default();
+        let mut groups_in = FastSet::default();
         for m in members {
             if m.text == "base" && robot.base.is_some() {
                 base = true;
             } else if let Some(&c) = index.chains.get(m.text.as_str()) {
-                joints.extend(chains[c].2.iter().copied());
+                if chains_in.insert(c) {
+                    joints.extend(chains[c].2.iter().copied());
+                }
             } else if let Some(&g) = index.groups.get(m.text.as_str()) {
+                if !groups_in.insert(g) {
+                    continue;
+                }
                 match &robot.groups[g].kind {
                     GroupKind::Base => base = true,
                     GroupKind::Joints(j) => joints.extend(j.iter().copied()),
