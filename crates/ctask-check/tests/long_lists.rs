@@ -162,3 +162,60 @@ fn thousands_of_unknown_surfaces_stop_at_the_cap() {
         d[0].message
     );
 }
+
+/// A loader that counts its reads.
+struct Counting {
+    inner: MemoryLoader,
+    reads: usize,
+}
+
+impl ctask_check::ctask::SourceLoader for Counting {
+    fn load(&mut self, from: &str, path: &str) -> Result<(String, Vec<u8>), String> {
+        self.reads += 1;
+        self.inner.load(from, path)
+    }
+}
+
+#[test]
+fn an_import_written_thousands_of_times_is_read_once() {
+    let mut text = "import \"lib.ctask\"\n".repeat(N);
+    text += &"import \"missing.ctask\"\n".repeat(3);
+    let mut loader = Counting {
+        inner: MemoryLoader::new().with("lib.ctask", "world w { }\n"),
+        reads: 0,
+    };
+    let mut sources = SourceMap::new();
+    let c = check(&mut sources, "input.ctask", text.as_bytes(), &mut loader);
+    assert_eq!(loader.reads, 2, "one read per distinct import");
+    // Every import of the missing file is reported, each at its own line.
+    let missing: Vec<_> = c.diagnostics.iter().filter(|d| d.code == "C0901").collect();
+    assert_eq!(missing.len(), 3, "{:?}", c.diagnostics);
+    assert!(
+        missing
+            .windows(2)
+            .all(|w| w[0].span.start < w[1].span.start)
+    );
+}
+
+#[test]
+fn more_distinct_imports_than_the_limit_are_not_read() {
+    let limit = ctask_check::ctask::MAX_IMPORTS;
+    let text: String = (0..limit + 10)
+        .map(|i| format!("import \"m{i}.ctask\"\n"))
+        .collect();
+    // Files that exist, so that the limit's report is not hidden behind a hundred others.
+    let mut inner = MemoryLoader::new();
+    for i in 0..limit + 10 {
+        inner = inner.with(&format!("m{i}.ctask"), format!("fact f{i}()\n"));
+    }
+    let mut loader = Counting { inner, reads: 0 };
+    let mut sources = SourceMap::new();
+    let c = check(&mut sources, "input.ctask", text.as_bytes(), &mut loader);
+    assert_eq!(loader.reads, limit);
+    let over = c
+        .diagnostics
+        .iter()
+        .filter(|d| d.message.starts_with(&format!("more than {limit} imports")))
+        .count();
+    assert_eq!(over, 1, "the limit is reported once");
+}

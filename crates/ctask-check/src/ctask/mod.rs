@@ -151,6 +151,10 @@ pub fn check_file(sources: &mut SourceMap, file: FileId, loader: &mut dyn Source
     c.finish()
 }
 
+/// How many distinct imports one check reads (over all its files): a program imports a
+/// handful, and each is a file-system call.
+pub const MAX_IMPORTS: usize = 1024;
+
 /// How many defined names "did you mean" compares in one check, over all its suggestions.
 const SUGGEST_BUDGET: usize = 200_000;
 
@@ -434,6 +438,10 @@ impl<'a> Checker<'a> {
         self.root = Some(file);
         let mut seen: FastSet<String> = FastSet::default();
         seen.insert(self.sources.get(file).path.clone());
+        // What each import of each file came to (`None`: read), so that an import written
+        // many times is read once; and how many distinct imports were read.
+        let mut tried: FastMap<(FileId, String), Option<String>> = FastMap::default();
+        let mut reads = 0usize;
         let mut queue = vec![file];
         while let Some(f) = queue.pop() {
             let (module, ds) = {
@@ -448,7 +456,34 @@ impl<'a> Checker<'a> {
                 let ast::ItemKind::Import(s) = &item.kind else {
                     continue;
                 };
-                match self.loader.load(&from, &s.value) {
+                let key = (f, s.value.clone());
+                if let Some(earlier) = tried.get(&key) {
+                    match earlier {
+                        Some(_) if self.diags.is_full() => self.diags.count_dropped_error(),
+                        Some(e) => {
+                            let d = Self::cannot_import(s, e);
+                            self.push(d);
+                        }
+                        None => {}
+                    }
+                    continue;
+                }
+                reads += 1;
+                if reads > MAX_IMPORTS {
+                    if reads == MAX_IMPORTS + 1 {
+                        self.push(Diagnostic::error(
+                            codes::CANNOT_READ,
+                            format!(
+                                "more than {MAX_IMPORTS} imports in one check; this one and the later ones are not read"
+                            ),
+                            s.span,
+                        ));
+                    }
+                    continue;
+                }
+                let loaded = self.loader.load(&from, &s.value);
+                tried.insert(key, loaded.as_ref().err().cloned());
+                match loaded {
                     Ok((path, bytes)) => {
                         if !seen.insert(path.clone()) {
                             // Each file is loaded once, so import cycles are harmless.
@@ -462,18 +497,23 @@ impl<'a> Checker<'a> {
                             None => queue.push(id),
                         }
                     }
-                    Err(e) => self.push(
-                        Diagnostic::error(
-                            codes::CANNOT_READ,
-                            format!("cannot import `{}`: {}", clip(&s.value), clip(&e)),
-                            s.span,
-                        )
-                        .with_hint("imports are read relative to the importing file"),
-                    ),
+                    Err(e) => {
+                        let d = Self::cannot_import(s, &e);
+                        self.push(d);
+                    }
                 }
             }
             self.modules.push((f, module));
         }
+    }
+
+    fn cannot_import(s: &ast::StrLit, e: &str) -> Diagnostic {
+        Diagnostic::error(
+            codes::CANNOT_READ,
+            format!("cannot import `{}`: {}", clip(&s.value), clip(e)),
+            s.span,
+        )
+        .with_hint("imports are read relative to the importing file")
     }
 
     /// Loads a file a program refers to (URDF, PDDL) and adds it to the source map.
