@@ -219,3 +219,28 @@ fn more_distinct_imports_than_the_limit_are_not_read() {
         .count();
     assert_eq!(over, 1, "the limit is reported once");
 }
+
+#[test]
+fn thousands_of_tasks_in_one_large_world() {
+    let mut text = String::from("world w {\n");
+    for i in 0..N {
+        text += &format!("  object o{i}: box(0.1, 0.1, 0.1) at (0, 0, {i})\n");
+    }
+    text += "}\naction f(x: object) = sequence { }\n";
+    for i in 0..N {
+        text += &format!("task t{i} in w = f(o{i})\n");
+    }
+    // One task asks for an entity the world does not have.
+    text += "task bad in w = f(nothing)\n";
+    let (model, d) = run(&text);
+    let e = errors(&d);
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert!(e[0].contains("`nothing`"), "{e:?}");
+    assert_eq!(model.tasks.len(), N + 1);
+    // The world each task was checked against is still the model's, whole.
+    let WorldKind::Scene(scene) = &model.worlds[0].kind else {
+        panic!("a scene");
+    };
+    assert_eq!(model.worlds[0].name, "w");
+    assert_eq!(scene.entities.len(), N);
+}

@@ -1510,7 +1510,15 @@ impl Checker<'_> {
         let goal = t.goal.as_ref().map(|g| self.cond(g, &[], Some(&mut ctx)));
         let Some(wdef) = world else { return };
         let wid = WorldId::from_idx(wdef.index);
-        let w = self.model.worlds[wdef.index].clone();
+        // The world is lent out of the model while its task is checked (nothing below reads
+        // it there) and put back at the end: a copy per task would make many tasks over a
+        // large world quadratic.
+        let placeholder = World {
+            name: String::new(),
+            span: t.world.span,
+            kind: WorldKind::Scene(Scene::default()),
+        };
+        let w = std::mem::replace(&mut self.model.worlds[wdef.index], placeholder);
         let robot = w.scene().and_then(|s| s.robots.first()).map(|r| r.robot);
         // Everything the task reaches: its body, the actions it calls, the bindings of the
         // domains it plans with, and so on. World requirements of an action are checked once
@@ -1630,6 +1638,7 @@ impl Checker<'_> {
                 self.reported = reported;
             }
         }
+        self.model.worlds[wdef.index] = w;
         self.model.tasks.push(Task {
             name: t.name.text.clone(),
             span: t.name.span,
@@ -1642,7 +1651,7 @@ impl Checker<'_> {
     }
 
     /// For each action: whether a `plan` is reachable from it through calls.
-    fn reaches_plans(&mut self) -> Vec<bool> {
+    fn reaches_plans(&mut self) -> std::rc::Rc<[bool]> {
         if let Some(r) = &self.reaches_plans {
             return r.clone();
         }
@@ -1663,6 +1672,7 @@ impl Checker<'_> {
             }
             stack.extend(callers[a].iter().copied());
         }
+        let r: std::rc::Rc<[bool]> = r.into();
         self.reaches_plans = Some(r.clone());
         r
     }
@@ -1676,7 +1686,10 @@ impl Checker<'_> {
         wname: &str,
     ) {
         let mut reported = FastSet::default();
-        let r = robot.map(|r| self.model.robots[r.idx()].clone());
+        // The robots are lent out of the model for the loop (nothing in it reads them
+        // there): a copy per task would make many tasks with a large robot quadratic.
+        let robots = std::mem::take(&mut self.model.robots);
+        let r = robot.and_then(|r| robots.get(r.idx()));
         for (need, span) in needs {
             if !reported.insert(*span) {
                 continue;
@@ -1728,6 +1741,7 @@ impl Checker<'_> {
                 ),
             );
         }
+        self.model.robots = robots;
     }
 }
 

@@ -302,7 +302,7 @@ pub(crate) struct Checker<'a> {
     pub world_preds: FastSet<(usize, usize)>,
     /// (world, domain) pairs whose binding's requirements were already checked.
     pub world_domains: FastSet<(usize, usize)>,
-    pub reaches_plans: Option<Vec<bool>>,
+    pub reaches_plans: Option<std::rc::Rc<[bool]>>,
 }
 
 impl<'a> Checker<'a> {
