@@ -244,3 +244,31 @@ fn thousands_of_tasks_in_one_large_world() {
     assert_eq!(model.worlds[0].name, "w");
     assert_eq!(scene.entities.len(), N);
 }
+
+#[test]
+fn planning_instances_stop_at_the_budget_with_one_error() {
+    // 2 000 actions and a robot per plan instance: 300 tasks need about 600 000 elements,
+    // more than the budget.
+    let n = 2000;
+    let mut text = String::from(
+        "robot r { chain arm from base { joint j revolute } }\nworld w { robot r at (0, 0) object o1: box(1, 1, 1) at (0, 0, 0) }\naction f(x: object) = sequence { }\n",
+    );
+    text += "domain d = pddl { (define (domain d) (:predicates (p ?x))";
+    for i in 0..n {
+        text +=
+            &format!(" (:action a{i} :parameters (?x) :precondition (p ?x) :effect (not (p ?x)))");
+    }
+    text += ") }\nbind d { type object = object predicate p(x) = true";
+    for i in 0..n {
+        text += &format!(" action a{i}(x) -> f(x)");
+    }
+    text += " }\n";
+    for i in 0..300 {
+        text += &format!("task t{i} in w = plan d goal (p o1)\n");
+    }
+    let (_, d) = run(&text);
+    let over: Vec<_> = d.iter().filter(|d| d.code == "C0905").collect();
+    assert_eq!(over.len(), 1, "{:?}", errors(&d));
+    let budget = ctask_check::ctask::PLAN_BUDGET;
+    assert!(over[0].message.contains(&budget.to_string()));
+}

@@ -81,3 +81,6 @@ pub const WRONG_WORLD: &str = "C0903";
 /// A planner used for something it cannot do (a TSR without a constrained planner; a
 /// warning).
 pub const PLANNER_MISMATCH: &str = "C0904";
+/// More planning instances than one check builds: each `plan` of each task is its domain
+/// lowered with the world's entities, and their total size is bounded.
+pub const TOO_MANY_PLANS: &str = "C0905";

@@ -10,7 +10,7 @@ use ctask_syntax::pddl::{PddlItem, parse_pddl};
 use ctask_syntax::{Diagnostic, FileId, Span};
 
 use super::expr::Ctx;
-use super::{Checker, DefKind, codes};
+use super::{Checker, DefKind, PLAN_BUDGET, codes};
 use crate::model::*;
 use crate::pddl::{TaskSpans, lower_with_spans};
 
@@ -598,7 +598,28 @@ impl Checker<'_> {
         if !info.ok || info.bind_span.is_none() {
             return None;
         }
+        // Each instance holds its domain lowered anew: many tasks planning over a large
+        // domain would otherwise build gigabytes.
+        let lifted = &self.model.domains[di].lifted;
+        let size = lifted.actions.len() + lifted.predicates.len() + scene.entities.len();
+        if size > self.plan_budget {
+            if !std::mem::replace(&mut self.plan_budget_reported, true) {
+                self.diags.push(
+                    Diagnostic::error(
+                        codes::TOO_MANY_PLANS,
+                        format!(
+                            "the `plan`s of this check's tasks exceed {PLAN_BUDGET} PDDL actions, predicates and objects in all; this one and the later ones are not instantiated"
+                        ),
+                        self.model.plans[plan.idx()].goal_span,
+                    )
+                    .with_hint("share one task (or an action calling `plan`) among the goals"),
+                );
+            }
+            return None;
+        }
+        self.plan_budget -= size;
         let goal = self.plan_goals[plan.idx()].clone()?;
+        let info = &self.domain_info[di];
         let ast = info.ast.clone()?;
         let binding = self.model.domains[di].binding.clone()?;
         let lifted = &self.model.domains[di].lifted;

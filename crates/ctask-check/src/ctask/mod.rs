@@ -151,6 +151,12 @@ pub fn check_file(sources: &mut SourceMap, file: FileId, loader: &mut dyn Source
     c.finish()
 }
 
+/// How large all planning instances of one check may be in total, in PDDL actions,
+/// predicates and objects: each `plan` of each task is its domain lowered with the world's
+/// entities. The thesis tasks need a few dozen, the 50 000-line benchmark program a few
+/// thousand; half a million is some 250 MB of lowered domains.
+pub const PLAN_BUDGET: usize = 500_000;
+
 /// How many distinct imports one check reads (over all its files): a program imports a
 /// handful, and each is a file-system call.
 pub const MAX_IMPORTS: usize = 1024;
@@ -261,6 +267,9 @@ pub(crate) struct Checker<'a> {
     /// How many more candidate names "did you mean" may compare: suggestions are a help,
     /// and a file with a hundred thousand names of one length must not make them costly.
     suggest_budget: std::cell::Cell<usize>,
+    /// What is left of [`PLAN_BUDGET`], and whether running out was reported.
+    pub(crate) plan_budget: usize,
+    pub(crate) plan_budget_reported: bool,
     /// Names of items that did not parse, so their uses are not reported as unknown.
     pub broken: FastSet<String>,
     /// Uses of each definition, for the unused-definition warnings.
@@ -318,6 +327,8 @@ impl<'a> Checker<'a> {
             defs: FastMap::default(),
             by_length: Vec::new(),
             suggest_budget: std::cell::Cell::new(SUGGEST_BUDGET),
+            plan_budget: PLAN_BUDGET,
+            plan_budget_reported: false,
             broken: FastSet::default(),
             used: FastSet::default(),
             entities: BTreeMap::new(),
