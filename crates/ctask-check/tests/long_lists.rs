@@ -2,21 +2,29 @@
 //! entities or mutually calling actions. The checks over them are linear (their timing is in
 //! docs/benchmarks.md, from `bench/ctask/hostile.sh`); here, that their results stay right.
 
-use ctask_check::ctask::{MemoryLoader, check};
+use ctask_check::ctask::{Checked, MemoryLoader, SourceLoader, check};
 use ctask_check::model::{Model, WorldKind};
 use ctask_syntax::{Diagnostic, SourceMap};
 
 const N: usize = 3000;
 
 fn run(text: &str) -> (Model, Vec<Diagnostic>) {
-    let mut sources = SourceMap::new();
-    let c = check(
-        &mut sources,
+    let c = run_with(text, &mut MemoryLoader::new());
+    (c.model, c.diagnostics)
+}
+
+fn run_with(text: &str, loader: &mut dyn SourceLoader) -> Checked {
+    check(
+        &mut SourceMap::new(),
         "input.ctask",
         text.as_bytes(),
-        &mut MemoryLoader::new(),
-    );
-    (c.model, c.diagnostics)
+        loader,
+    )
+}
+
+/// `line(i)` for each `i` below `n`, joined.
+fn lines(n: usize, line: impl Fn(usize) -> String) -> String {
+    (0..n).map(line).collect()
 }
 
 fn errors(d: &[Diagnostic]) -> Vec<String> {
@@ -29,12 +37,12 @@ fn errors(d: &[Diagnostic]) -> Vec<String> {
 #[test]
 fn a_stack_written_top_first_is_placed_bottom_up() {
     let mut text = String::from("world w {\n  surface floor: box(1, 1, 0.1) at (0, 0, 0)\n");
-    for i in 0..N {
-        text += &format!(
+    text += &lines(N, |i| {
+        format!(
             "  object o{i}: box(0.1, 0.1, 0.1) on o{} at (0, 0)\n",
             i + 1
-        );
-    }
+        )
+    });
     text += &format!("  object o{N}: box(0.1, 0.1, 0.1) on floor at (0, 0)\n}}\n");
     let (model, d) = run(&text);
     assert!(errors(&d).is_empty(), "{:?}", errors(&d));
@@ -77,9 +85,7 @@ fn a_duplicate_among_thousands_of_parameters_is_found() {
 fn a_long_chain_of_states_is_reachable() {
     let mut text = String::from("world w { }\naction f() = sequence { }\n");
     text += "task t in w = automaton {\n  start s0\n";
-    for i in 0..N {
-        text += &format!("  state s{i} {{ f() -> s{} }}\n", i + 1);
-    }
+    text += &lines(N, |i| format!("  state s{i} {{ f() -> s{} }}\n", i + 1));
     text += &format!("  accept s{N}\n}}\n");
     let (_, d) = run(&text);
     assert!(d.is_empty(), "{:?}", errors(&d));
@@ -88,13 +94,11 @@ fn a_long_chain_of_states_is_reachable() {
 #[test]
 fn a_robot_with_thousands_of_joints_and_groups() {
     let mut text = String::from("robot r {\n  chain arm from base {\n");
-    for i in 0..N {
-        text += &format!("    joint j{i} revolute axis z limit -1..1\n");
-    }
+    text += &lines(N, |i| {
+        format!("    joint j{i} revolute axis z limit -1..1\n")
+    });
     text += "  }\n";
-    for i in 0..N {
-        text += &format!("  group g{i} = [j{i}]\n");
-    }
+    text += &lines(N, |i| format!("  group g{i} = [j{i}]\n"));
     text += &format!("  group g{} = [j0]\n", N / 3);
     text += &format!("  config c: g{} = [0.5]\n}}\n", N - 1);
     let (model, d) = run(&text);
@@ -109,9 +113,9 @@ fn a_robot_with_thousands_of_joints_and_groups() {
 #[test]
 fn a_chain_listed_thousands_of_times_in_a_group_adds_its_joints_once() {
     let mut text = String::from("robot r {\n  chain arm from base {\n");
-    for i in 0..N {
-        text += &format!("    joint j{i} revolute axis z limit -1..1\n");
-    }
+    text += &lines(N, |i| {
+        format!("    joint j{i} revolute axis z limit -1..1\n")
+    });
     text += "  }\n  group sub = [arm, arm]\n  group g = [";
     text += &vec!["arm, sub"; N].join(", ");
     text += "]\n}\n";
@@ -134,9 +138,7 @@ fn a_chain_listed_thousands_of_times_in_a_group_adds_its_joints_once() {
 #[test]
 fn a_ring_of_thousands_of_actions_is_one_short_cycle_report() {
     let mut text = String::new();
-    for i in 0..N {
-        text += &format!("action a{i}() = a{}()\n", (i + 1) % N);
-    }
+    text += &lines(N, |i| format!("action a{i}() = a{}()\n", (i + 1) % N));
     let (_, d) = run(&text);
     let e = errors(&d);
     assert_eq!(e.len(), 1, "{e:?}");
@@ -148,9 +150,9 @@ fn a_ring_of_thousands_of_actions_is_one_short_cycle_report() {
 #[test]
 fn thousands_of_unknown_surfaces_stop_at_the_cap() {
     let mut text = String::from("world w {\n");
-    for i in 0..N {
-        text += &format!("  object o{i}: box(0.1, 0.1, 0.1) on zz{i} at (0, 0)\n");
-    }
+    text += &lines(N, |i| {
+        format!("  object o{i}: box(0.1, 0.1, 0.1) on zz{i} at (0, 0)\n")
+    });
     text += "}\n";
     let (_, d) = run(&text);
     // The first reports, with a suggestion where one is close; then the cap's diagnostic.
@@ -169,7 +171,7 @@ struct Counting {
     reads: usize,
 }
 
-impl ctask_check::ctask::SourceLoader for Counting {
+impl SourceLoader for Counting {
     fn load(&mut self, from: &str, path: &str) -> Result<(String, Vec<u8>), String> {
         self.reads += 1;
         self.inner.load(from, path)
@@ -184,8 +186,7 @@ fn an_import_written_thousands_of_times_is_read_once() {
         inner: MemoryLoader::new().with("lib.ctask", "world w { }\n"),
         reads: 0,
     };
-    let mut sources = SourceMap::new();
-    let c = check(&mut sources, "input.ctask", text.as_bytes(), &mut loader);
+    let c = run_with(&text, &mut loader);
     assert_eq!(loader.reads, 2, "one read per distinct import");
     // Every import of the missing file is reported, each at its own line.
     let missing: Vec<_> = c.diagnostics.iter().filter(|d| d.code == "C0901").collect();
@@ -209,8 +210,7 @@ fn more_distinct_imports_than_the_limit_are_not_read() {
         inner = inner.with(&format!("m{i}.ctask"), format!("fact f{i}()\n"));
     }
     let mut loader = Counting { inner, reads: 0 };
-    let mut sources = SourceMap::new();
-    let c = check(&mut sources, "input.ctask", text.as_bytes(), &mut loader);
+    let c = run_with(&text, &mut loader);
     assert_eq!(loader.reads, limit);
     let over = c
         .diagnostics
@@ -223,13 +223,11 @@ fn more_distinct_imports_than_the_limit_are_not_read() {
 #[test]
 fn thousands_of_tasks_in_one_large_world() {
     let mut text = String::from("world w {\n");
-    for i in 0..N {
-        text += &format!("  object o{i}: box(0.1, 0.1, 0.1) at (0, 0, {i})\n");
-    }
+    text += &lines(N, |i| {
+        format!("  object o{i}: box(0.1, 0.1, 0.1) at (0, 0, {i})\n")
+    });
     text += "}\naction f(x: object) = sequence { }\n";
-    for i in 0..N {
-        text += &format!("task t{i} in w = f(o{i})\n");
-    }
+    text += &lines(N, |i| format!("task t{i} in w = f(o{i})\n"));
     // One task asks for an entity the world does not have.
     text += "task bad in w = f(nothing)\n";
     let (model, d) = run(&text);
@@ -254,18 +252,13 @@ fn planning_instances_stop_at_the_budget_with_one_error() {
         "robot r { chain arm from base { joint j revolute } }\nworld w { robot r at (0, 0) object o1: box(1, 1, 1) at (0, 0, 0) }\naction f(x: object) = sequence { }\n",
     );
     text += "domain d = pddl { (define (domain d) (:predicates (p ?x))";
-    for i in 0..n {
-        text +=
-            &format!(" (:action a{i} :parameters (?x) :precondition (p ?x) :effect (not (p ?x)))");
-    }
+    text += &lines(n, |i| {
+        format!(" (:action a{i} :parameters (?x) :precondition (p ?x) :effect (not (p ?x)))")
+    });
     text += ") }\nbind d { type object = object predicate p(x) = true";
-    for i in 0..n {
-        text += &format!(" action a{i}(x) -> f(x)");
-    }
+    text += &lines(n, |i| format!(" action a{i}(x) -> f(x)"));
     text += " }\n";
-    for i in 0..300 {
-        text += &format!("task t{i} in w = plan d goal (p o1)\n");
-    }
+    text += &lines(300, |i| format!("task t{i} in w = plan d goal (p o1)\n"));
     let (_, d) = run(&text);
     let over: Vec<_> = d.iter().filter(|d| d.code == "C0905").collect();
     assert_eq!(over.len(), 1, "{:?}", errors(&d));

@@ -598,10 +598,15 @@ impl Checker<'_> {
         if !info.ok || info.bind_span.is_none() {
             return None;
         }
+        let goal = self.plan_goals[plan.idx()].clone()?;
+        let ast = info.ast.clone()?;
+        let binding = self.model.domains[di].binding.clone()?;
         // Each instance holds its domain lowered anew: many tasks planning over a large
         // domain would otherwise build gigabytes.
-        let lifted = &self.model.domains[di].lifted;
-        let size = lifted.actions.len() + lifted.predicates.len() + scene.entities.len();
+        let size = {
+            let l = &self.model.domains[di].lifted;
+            l.actions.len() + l.predicates.len() + scene.entities.len()
+        };
         if size > self.plan_budget {
             if !std::mem::replace(&mut self.plan_budget_reported, true) {
                 self.diags.push(
@@ -618,10 +623,6 @@ impl Checker<'_> {
             return None;
         }
         self.plan_budget -= size;
-        let goal = self.plan_goals[plan.idx()].clone()?;
-        let info = &self.domain_info[di];
-        let ast = info.ast.clone()?;
-        let binding = self.model.domains[di].binding.clone()?;
         let lifted = &self.model.domains[di].lifted;
         let mut objects = Vec::new();
         let mut seen: FastMap<String, Span> = FastMap::default();
