@@ -62,7 +62,7 @@ pub fn run(args: CheckArgs) -> ExitCode {
         );
         diags.extend(checked.diagnostics);
         let items: usize = checked.modules.iter().map(|(_, m)| m.items.len()).sum();
-        if items >= BACKGROUND_DROP_ITEMS {
+        if items >= BACKGROUND_DROP_ITEMS || bytes.len() >= BACKGROUND_DROP_BYTES {
             drop_in_background((checked.model, checked.modules));
         }
     }
@@ -97,8 +97,11 @@ pub fn run(args: CheckArgs) -> ExitCode {
     }
 }
 
-/// Syntax trees and a model of at least this many items are freed off the main thread.
+/// Syntax trees and a model of at least this many items, or of a file of at least this many
+/// bytes (a few large items hold as many allocations as many small ones), are freed off the
+/// main thread.
 const BACKGROUND_DROP_ITEMS: usize = 10_000;
+const BACKGROUND_DROP_BYTES: usize = 256 << 10;
 
 /// Lines longer than this are shown as an excerpt around the diagnostic.
 const MAX_SHOWN_LINE: usize = 400;
