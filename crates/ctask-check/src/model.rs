@@ -702,55 +702,38 @@ pub struct Expr {
     pub span: Span,
 }
 
+/// The kinds of actions. Each variant holds at most 32 bytes (larger payloads are boxed),
+/// so that an expression is 56 bytes: a generated program's body of 100 000 calls is then
+/// 5.6 MB of expressions instead of 27 MB.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ExprKind {
     Sequence(Vec<Expr>),
     /// Alternatives: one of them must be performed.
     Parallel(Vec<Expr>),
     Repeat {
-        until: Cond,
+        until: Box<Cond>,
         body: Box<Expr>,
     },
     Checkpoint(Box<Expr>),
     /// Configuration planning to a named or literal configuration.
-    Move {
-        group: String,
-        target: ConfigTarget,
-        planning: Planning,
-    },
+    Move(Box<MoveExpr>),
     /// Sampled configurations whose hand (or base) reaches a pose.
-    Pose {
-        group: String,
-        pose: Pose,
-        frame: Frame,
-        planning: Planning,
-    },
+    Pose(Box<PoseExpr>),
     /// Poses from a generator, each delegated to a pose action.
-    Poses {
-        group: String,
-        sampler: String,
-        /// True for a built-in sampler, false for one registered from Rust.
-        builtin: bool,
-        args: Vec<(Option<String>, SamplerValue)>,
-        planning: Planning,
-    },
-    Tsr {
-        group: String,
-        tsr: Tsr,
-        planning: Planning,
-    },
+    Poses(Box<PosesExpr>),
+    Tsr(Box<TsrExpr>),
     /// Hand movement; `open` is the target setting.
     Hand {
         hand: Option<String>,
         open: bool,
     },
     Attach {
-        object: Term,
+        object: Box<Term>,
         hand: String,
     },
     Detach {
-        object: Term,
-        onto: Option<Term>,
+        object: Box<Term>,
+        onto: Option<Box<Term>>,
     },
     Set {
         fact: FactId,
@@ -758,12 +741,51 @@ pub enum ExprKind {
         value: bool,
     },
     Plan(PlanId),
-    Automaton(Automaton),
+    Automaton(Box<Automaton>),
     Traverse,
     Call {
         action: ActionId,
         args: Vec<Term>,
     },
+}
+
+// Keeps the variants small (a new large one would grow every expression of every program).
+const _: () = assert!(std::mem::size_of::<Expr>() <= 56);
+
+/// `move GROUP to TARGET`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MoveExpr {
+    pub group: String,
+    pub target: ConfigTarget,
+    pub planning: Planning,
+}
+
+/// `pose GROUP at … [in FRAME]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PoseExpr {
+    pub group: String,
+    pub pose: Pose,
+    pub frame: Frame,
+    pub planning: Planning,
+}
+
+/// `poses GROUP from SAMPLER(args)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PosesExpr {
+    pub group: String,
+    pub sampler: String,
+    /// True for a built-in sampler, false for one registered from Rust.
+    pub builtin: bool,
+    pub args: Vec<(Option<String>, SamplerValue)>,
+    pub planning: Planning,
+}
+
+/// `tsr GROUP { … }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TsrExpr {
+    pub group: String,
+    pub tsr: Tsr,
+    pub planning: Planning,
 }
 
 /// An automaton (thesis §3.3.2): a repetition over a parallel of its states' branches.

@@ -120,14 +120,14 @@ fn actions_keep_their_planning_options() {
     let ExprKind::Sequence(steps) = &place.body.kind else {
         panic!("a sequence")
     };
-    let ExprKind::Tsr {
+    let ExprKind::Tsr(t) = &steps[0].kind else {
+        panic!("a TSR first")
+    };
+    let TsrExpr {
         group,
         tsr,
         planning,
-    } = &steps[0].kind
-    else {
-        panic!("a TSR first")
-    };
+    } = &**t;
     assert_eq!(group, "arm");
     assert_eq!(planning.planner, "cbirrt");
     assert_eq!(planning.count, 8);
@@ -139,16 +139,16 @@ fn actions_keep_their_planning_options() {
     assert_eq!(tsr.bounds[2], Some(Interval::point(0.07)));
     assert_eq!(tsr.bounds[5], None);
     let drive = m.action("drive_near").expect("drive_near");
-    let ExprKind::Poses {
+    let ExprKind::Poses(p) = &drive.body.kind else {
+        panic!("a sampled pose set")
+    };
+    let PosesExpr {
         group,
         sampler,
         builtin,
         planning,
         ..
-    } = &drive.body.kind
-    else {
-        panic!("a sampled pose set")
-    };
+    } = &**p;
     assert_eq!(
         (group.as_str(), sampler.as_str(), *builtin),
         ("base", "ring", true)
@@ -193,7 +193,7 @@ fn table_clearing_is_a_repetition_over_a_parallel() {
         panic!("a repetition first")
     };
     assert!(matches!(
-        until,
+        **until,
         Cond::Builtin {
             name: "at_edge",
             ..

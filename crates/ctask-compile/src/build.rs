@@ -10,8 +10,8 @@ use crate::nodes::Nodes;
 use crate::registry::{Registry, SamplerArg, SamplerRequest};
 use crate::scene::RobotLayout;
 use ctask_check::model::{
-    self, Anchor, ConfigTarget, Expr, ExprKind, Frame, Model, Planning, SamplerValue, Selector,
-    Task, Term,
+    self, Anchor, ConfigTarget, Expr, ExprKind, Frame, Model, MoveExpr, Planning, PoseExpr,
+    PosesExpr, SamplerValue, Selector, Task, Term, TsrExpr,
 };
 use ctask_core::actions::{
     Automaton, AutomatonState, Branch, Checkpoint, Parallel, PddlAction, Primitive, Repetition,
@@ -311,11 +311,12 @@ impl Builder {
                     self.expr(body, env, &here, Some(id))?,
                 )))
             }
-            ExprKind::Move {
-                group,
-                target,
-                planning,
-            } => {
+            ExprKind::Move(m) => {
+                let MoveExpr {
+                    group,
+                    target,
+                    planning,
+                } = &**m;
                 let (vars, _) = self.group(group, span)?;
                 let r = self.robot(span)?;
                 let values = match target {
@@ -360,12 +361,13 @@ impl Builder {
                     }),
                 )))
             }
-            ExprKind::Pose {
-                group,
-                pose,
-                frame,
-                planning,
-            } => {
+            ExprKind::Pose(p) => {
+                let PoseExpr {
+                    group,
+                    pose,
+                    frame,
+                    planning,
+                } = &**p;
                 let (vars, tool) = self.group(group, span)?;
                 let tool = tool.ok_or_else(|| err(format!("`{group}` moves no hand"), span))?;
                 let (frame, anchor) = self.frame(frame, env, span)?;
@@ -377,11 +379,12 @@ impl Builder {
                 let id = self.node(format!("{path}/pose {group}"), "pose", span, parent);
                 self.region_action(id, group, vars, tool, region, planning, span)
             }
-            ExprKind::Tsr {
-                group,
-                tsr,
-                planning,
-            } => {
+            ExprKind::Tsr(t) => {
+                let TsrExpr {
+                    group,
+                    tsr,
+                    planning,
+                } = &**t;
                 let (vars, tool) = self.group(group, span)?;
                 let tool = tool.ok_or_else(|| err(format!("`{group}` moves no hand"), span))?;
                 let (frame, anchor) = self.frame(&tsr.frame, env, span)?;
@@ -418,13 +421,14 @@ impl Builder {
                 let id = self.node(format!("{path}/tsr {group}"), "tsr", span, parent);
                 self.region_action(id, group, vars, tool, region, planning, span)
             }
-            ExprKind::Poses {
-                group,
-                sampler,
-                builtin: _,
-                args,
-                planning,
-            } => {
+            ExprKind::Poses(p) => {
+                let PosesExpr {
+                    group,
+                    sampler,
+                    builtin: _,
+                    args,
+                    planning,
+                } = &**p;
                 let (vars, tool) = self.group(group, span)?;
                 let factory = self
                     .registry

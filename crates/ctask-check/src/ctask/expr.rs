@@ -402,7 +402,7 @@ impl Checker<'_> {
                 }
                 let until = self.cond(c, &ctx.params.clone(), Some(ctx));
                 ExprKind::Repeat {
-                    until,
+                    until: Box::new(until),
                     body: Box::new(self.seq(body, span, ctx)),
                 }
             }
@@ -453,11 +453,11 @@ impl Checker<'_> {
                     }
                 };
                 let planning = self.planning(opts, builtins::DEFAULT_PLANNER, false, false, span);
-                ExprKind::Move {
+                ExprKind::Move(Box::new(MoveExpr {
                     group: g.text.clone(),
                     target,
                     planning,
-                }
+                }))
             }
             ast::ExprKind::Pose(g, at, frame, opts) => {
                 self.need_group(g, ctx);
@@ -467,34 +467,34 @@ impl Checker<'_> {
                     None => Frame::World,
                 };
                 let planning = self.planning(opts, builtins::DEFAULT_PLANNER, true, false, span);
-                ExprKind::Pose {
+                ExprKind::Pose(Box::new(PoseExpr {
                     group: g.text.clone(),
                     pose,
                     frame,
                     planning,
-                }
+                }))
             }
             ast::ExprKind::Poses(g, call, opts) => {
                 self.need_group(g, ctx);
                 let (builtin, args) = self.sampler_args(call, ctx);
                 let planning = self.planning(opts, builtins::DEFAULT_PLANNER, true, false, span);
-                ExprKind::Poses {
+                ExprKind::Poses(Box::new(PosesExpr {
                     group: g.text.clone(),
                     sampler: call.name.text.clone(),
                     builtin,
                     args,
                     planning,
-                }
+                }))
             }
             ast::ExprKind::Tsr(g, fields, opts) => {
                 self.need_group(g, ctx);
                 let tsr = self.tsr(fields, span, ctx);
                 let planning = self.planning(opts, builtins::DEFAULT_TSR_PLANNER, true, true, span);
-                ExprKind::Tsr {
+                ExprKind::Tsr(Box::new(TsrExpr {
                     group: g.text.clone(),
                     tsr,
                     planning,
-                }
+                }))
             }
             ast::ExprKind::Hand(h, setting) => {
                 if let Some(h) = h {
@@ -513,7 +513,7 @@ impl Checker<'_> {
                 let object = self.term_path(o, &want, ctx, &|| "`attach`".into());
                 self.need_hand(h, ctx);
                 ExprKind::Attach {
-                    object,
+                    object: Box::new(object),
                     hand: h.text.clone(),
                 }
             }
@@ -530,7 +530,10 @@ impl Checker<'_> {
                     };
                     self.term_path(p, &want, ctx, &|| "`onto`".into())
                 });
-                ExprKind::Detach { object, onto }
+                ExprKind::Detach {
+                    object: Box::new(object),
+                    onto: onto.map(Box::new),
+                }
             }
             ast::ExprKind::Set(neg, call) => {
                 match self.lookup(&call.name, &[DefKind::Fact], "fact", &[]) {
@@ -556,7 +559,9 @@ impl Checker<'_> {
                 }
                 None => ExprKind::Sequence(Vec::new()),
             },
-            ast::ExprKind::Automaton(a) => ExprKind::Automaton(self.automaton(a, span, ctx)),
+            ast::ExprKind::Automaton(a) => {
+                ExprKind::Automaton(Box::new(self.automaton(a, span, ctx)))
+            }
             ast::ExprKind::Traverse => {
                 ctx.traverses.push(span);
                 ExprKind::Traverse
