@@ -413,7 +413,7 @@ fn describe(r: Rule) -> Option<&'static str> {
     use Rule::*;
     Some(match r {
         ident | path => "a name",
-        number | range_or_number => "a number",
+        number => "a number",
         string => "a string",
         range => "a range `lo..hi`",
         vector => "a vector `(…)`",
@@ -470,13 +470,6 @@ fn describe(r: Rule) -> Option<&'static str> {
         k_rpy => "`rpy`",
         k_quat => "`quat`",
         k_gate_traversal => "`gate_traversal`",
-        k_surface => "`surface`",
-        k_obstacle => "`obstacle`",
-        k_object => "`object`",
-        k_region => "`region`",
-        k_revolute => "`revolute`",
-        k_prismatic => "`prismatic`",
-        k_fixed => "`fixed`",
         k_type | bind_type => "`type`",
         bind_pred => "`predicate`",
         bind_action => "`action`",
@@ -507,10 +500,6 @@ fn describe(r: Rule) -> Option<&'static str> {
         k_and => "`and`",
         k_or => "`or`",
         cmp_op => "a comparison (`<`, `<=`, `>`, `>=`)",
-        k_box => "`box`",
-        k_cylinder => "`cylinder`",
-        k_sphere => "`sphere`",
-        k_capsule => "`capsule`",
         EOI => "the end of the item",
         _ => return None,
     })
@@ -682,28 +671,28 @@ impl Conv<'_> {
 
     fn value(&mut self, p: P) -> Value {
         let span = self.span(&p);
-        let Some(c) = p.into_inner().next() else {
+        let mut inner = p.into_inner();
+        let Some(c) = inner.next() else {
             return Value::Free(span);
         };
         match c.as_rule() {
             Rule::k_free => Value::Free(span),
-            Rule::range_or_number => {
-                let mut ns: Vec<Number> = c
-                    .into_inner()
-                    .filter(|x| x.as_rule() == Rule::number)
-                    .map(|x| self.number(x))
-                    .collect();
-                match (ns.pop(), ns.pop()) {
-                    (Some(hi), Some(lo)) => Value::Range(Range {
-                        span: Span {
-                            end: hi.span.end,
-                            ..lo.span
-                        },
-                        lo,
-                        hi,
-                    }),
-                    (Some(n), None) => Value::Number(n),
-                    _ => Value::Free(span),
+            Rule::number => {
+                let lo = self.number(c);
+                match inner.next() {
+                    // `lo..hi`: the grammar's only value of two numbers.
+                    Some(h) if h.as_rule() == Rule::number => {
+                        let hi = self.number(h);
+                        Value::Range(Range {
+                            span: Span {
+                                end: hi.span.end,
+                                ..lo.span
+                            },
+                            lo,
+                            hi,
+                        })
+                    }
+                    _ => Value::Number(lo),
                 }
             }
             Rule::vector => Value::Vector(self.numbers(c)),
