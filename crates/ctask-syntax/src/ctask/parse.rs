@@ -716,16 +716,47 @@ impl Conv<'_> {
 
     fn arg(&mut self, p: P) -> Arg {
         let span = self.span(&p);
-        let mut name = None;
-        let mut value = Value::Free(span);
-        for c in p.into_inner() {
-            match c.as_rule() {
-                Rule::ident => name = Some(self.ident(c)),
-                Rule::value => value = self.value(c),
-                _ => {}
-            }
+        let mut values = p.into_inner().filter(|c| c.as_rule() == Rule::value);
+        let (Some(first), second) = (values.next(), values.next()) else {
+            return Arg {
+                name: None,
+                value: Value::Free(span),
+                span,
+            };
+        };
+        let Some(second) = second else {
+            return Arg {
+                name: None,
+                value: self.value(first),
+                span,
+            };
+        };
+        // `name: value`: the grammar read the name as a value.
+        let name_span = self.span(&first);
+        let name = match self.value(first) {
+            Value::Path(mut path) if path.parts.len() == 1 => path.parts.pop(),
+            // The word `free` reads as the value of that name.
+            Value::Free(s) => Some(Ident {
+                text: "free".into(),
+                span: s,
+            }),
+            _ => None,
+        };
+        if name.is_none() {
+            self.diags.push(
+                Diagnostic::error(
+                    codes::SYNTAX,
+                    "expected an argument's name before `:`",
+                    name_span,
+                )
+                .with_hint("a named argument is written `name: value`"),
+            );
         }
-        Arg { name, value, span }
+        Arg {
+            name,
+            value: self.value(second),
+            span,
+        }
     }
 
     fn args(&mut self, p: P) -> Vec<Arg> {
