@@ -16,19 +16,24 @@ trap 'rm -rf "$work"' EXIT
 names=$(python3 bench/ctask/gen_hostile.py "$work/one")
 python3 bench/ctask/gen_hostile.py "$work/five" --copies 5 > /dev/null
 python3 - "$work" "$root/target/release/ctask" "$runs" "$names" $other <<'PY'
-import statistics, subprocess, sys, time
+import os, statistics, subprocess, sys, threading, time
 work, binary, runs, names = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4].split()
 binaries = [binary] + sys.argv[5:]
 LIMIT = 30.0
 
 def wall(b, path):
+    # A blocking wait, with a timer that kills the run at the limit: waiting with a timeout
+    # polls, and would round each time up to the next 50 ms.
     t = time.perf_counter()
-    try:
-        subprocess.run([b, "check", path], stdout=subprocess.DEVNULL,
-                       stderr=subprocess.DEVNULL, timeout=LIMIT)
-    except subprocess.TimeoutExpired:
-        return float("inf")
-    return time.perf_counter() - t
+    p = subprocess.Popen([b, "check", path], stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL)
+    timer = threading.Timer(LIMIT, p.kill)
+    timer.start()
+    os.waitpid(p.pid, 0)
+    elapsed = time.perf_counter() - t
+    timer.cancel()
+    p.returncode = 0  # reaped above
+    return float("inf") if elapsed >= LIMIT else elapsed
 
 def cell(ts):
     m = statistics.median(ts)

@@ -120,9 +120,29 @@ fn excerpts(
     sources: &SourceMap,
     diags: &[Diagnostic],
 ) -> (SourceMap, Vec<Diagnostic>, Vec<Option<usize>>) {
+    let on_long_line = |d: &Diagnostic| {
+        let f = sources.get(d.span.file);
+        let r = f.line_range(f.line_of((d.span.start as usize).min(f.text.len())));
+        r.end - r.start > MAX_SHOWN_LINE
+    };
+    // A file is shown whole only where a diagnostic on a short line (or its label) points
+    // into it; the others keep their place with no text, so that a multi-megabyte line is
+    // neither copied nor indexed again by the renderer.
+    let mut whole = vec![false; sources.files().count()];
+    for d in diags.iter().filter(|d| !on_long_line(d)) {
+        whole[d.span.file.0 as usize] = true;
+        for l in &d.labels {
+            whole[l.span.file.0 as usize] = true;
+        }
+    }
     let mut shown = SourceMap::new();
-    for (_, f) in sources.files() {
-        shown.add(f.path.clone(), f.text.clone());
+    for (id, f) in sources.files() {
+        let text = if whole[id.0 as usize] {
+            f.text.clone()
+        } else {
+            String::new()
+        };
+        shown.add(f.path.clone(), text);
     }
     let mut out = Vec::with_capacity(diags.len());
     let mut columns = Vec::with_capacity(diags.len());

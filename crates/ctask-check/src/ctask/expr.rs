@@ -606,7 +606,8 @@ impl Checker<'_> {
                 span,
             ));
         }
-        let mut out = Vec::new();
+        // Sized exactly: a program's calls are most of its model.
+        let mut out = Vec::with_capacity(args.len());
         for (i, a) in args.iter().enumerate() {
             if let Some(n) = &a.name {
                 self.push(Diagnostic::error(
@@ -618,8 +619,14 @@ impl Checker<'_> {
                     n.span,
                 ));
             }
-            let any = EntityType::any();
-            let want = params.get(i).map_or(&any, |p| &p.ty);
+            let any;
+            let want = match params.get(i) {
+                Some(p) => &p.ty,
+                None => {
+                    any = EntityType::any();
+                    &any
+                }
+            };
             let what = || {
                 params.get(i).map_or_else(
                     || "an extra argument".to_string(),
@@ -955,10 +962,10 @@ impl Checker<'_> {
                     s.name.span,
                 ));
             }
-            let mut branches = Vec::new();
+            let mut branches = Vec::with_capacity(s.branches.len());
             for b in &s.branches {
                 let action = self.expr(&b.action, ctx);
-                let mut transitions = Vec::new();
+                let mut transitions = Vec::with_capacity(b.transitions.len());
                 for t in &b.transitions {
                     let target = resolve(self, &t.target);
                     let guard = t.guard.as_ref().map(|g| {
@@ -1106,7 +1113,7 @@ impl Checker<'_> {
                     p.args_span,
                 ));
             }
-            let mut args = Vec::new();
+            let mut args = Vec::with_capacity(p.args.len().min(b.params.len()));
             for (i, a) in p.args.iter().enumerate().take(b.params.len()) {
                 let (pname, kinds) = b.params[i];
                 if kinds.is_empty() {
