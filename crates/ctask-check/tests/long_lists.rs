@@ -165,6 +165,27 @@ fn thousands_of_unknown_surfaces_stop_at_the_cap() {
     );
 }
 
+#[test]
+fn suggestions_for_unknown_names_have_a_budget() {
+    // Each report would compare its name with all 20 000 entities; the first reports still
+    // get their suggestion, and the check stops suggesting long before the hundredth.
+    let mut text = String::from("world w {\n");
+    text += &lines(20_000, |i| format!("object o{i}: box(1,1,1) at (0,0,0)\n"));
+    text += &lines(100, |i| {
+        format!("  object q{i}: box(1, 1, 1) on o{i}x at (0, 0)\n")
+    });
+    text += "}\n";
+    let (_, d) = run(&text);
+    let unknown: Vec<&Diagnostic> = d
+        .iter()
+        .filter(|d| d.message.starts_with("unknown surface"))
+        .collect();
+    assert_eq!(unknown.len(), 100);
+    assert_eq!(unknown[0].hint.as_deref(), Some("did you mean `o0`?"));
+    let hinted = unknown.iter().filter(|d| d.hint.is_some()).count();
+    assert!((1..20).contains(&hinted), "{hinted} reports have a suggestion");
+}
+
 /// A loader that counts its reads.
 struct Counting {
     inner: MemoryLoader,

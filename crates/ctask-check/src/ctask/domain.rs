@@ -5,7 +5,6 @@ use ctask_syntax::pddl::hash::{FastMap, FastSet};
 use ctask_strips::{OBJECT_TYPE, PredId, TypeId};
 use ctask_syntax::ctask::ast;
 use ctask_syntax::pddl::ast::{self as pddl, Gd, GdKind, Name, Sym, TypeSpec, Typed};
-use ctask_syntax::pddl::suggest::did_you_mean;
 use ctask_syntax::pddl::{PddlItem, parse_pddl};
 use ctask_syntax::{Diagnostic, FileId, Span};
 
@@ -262,11 +261,9 @@ impl Checker<'_> {
                                 }
                                 None if self.diags_full() => self.count_dropped_error(),
                                 None => {
-                                    let similar = did_you_mean(
-                                        &n.text,
-                                        self.entities.keys().map(String::as_str),
-                                    )
-                                    .map(str::to_string);
+                                    let similar = self
+                                        .suggest(&n.text, self.entities.keys().map(String::as_str))
+                                        .map(str::to_string);
                                     self.unknown(
                                         codes::UNKNOWN_ENTITY,
                                         "entity",

@@ -4,7 +4,6 @@
 use ctask_syntax::pddl::hash::{FastMap, FastSet};
 
 use ctask_syntax::ctask::ast;
-use ctask_syntax::pddl::suggest::did_you_mean;
 use ctask_syntax::{Diagnostic, FileId, Span};
 
 use super::builtins::{self, OptionKind};
@@ -210,14 +209,15 @@ impl Checker<'_> {
             self.count_dropped_error();
             return Term::Entity(name.text.clone());
         }
-        let similar = did_you_mean(
-            &name.text,
-            ctx.params
-                .iter()
-                .map(|p| p.name.as_str())
-                .chain(self.entities.keys().map(String::as_str)),
-        )
-        .map(str::to_string);
+        let similar = self
+            .suggest(
+                &name.text,
+                ctx.params
+                    .iter()
+                    .map(|p| p.name.as_str())
+                    .chain(self.entities.keys().map(String::as_str)),
+            )
+            .map(str::to_string);
         self.unknown(
             codes::UNKNOWN_ENTITY,
             "entity or parameter",
@@ -741,7 +741,7 @@ impl Checker<'_> {
                                 );
                                 if let ast::Value::Path(p) = v
                                     && let Some(s) =
-                                        did_you_mean(&p.head().text, words.iter().copied())
+                                        self.suggest(&p.head().text, words.iter().copied())
                                 {
                                     d = d.with_hint(format!("did you mean `{s}`?"));
                                 }

@@ -398,7 +398,7 @@ impl<'a> Checker<'a> {
             format!("{container} has no {what} `{}`", clip(&name.text)),
             name.span,
         );
-        if let Some(s) = did_you_mean(&name.text, candidates) {
+        if let Some(s) = self.suggest(&name.text, candidates) {
             d = d.with_hint(format!("did you mean `{s}`?"));
         }
         self.diags.push(d);
@@ -437,7 +437,7 @@ impl<'a> Checker<'a> {
             format!("unknown {what} `{}`", clip(&name.text)),
             name.span,
         );
-        if let Some(s) = did_you_mean(&name.text, candidates) {
+        if let Some(s) = self.suggest(&name.text, candidates) {
             d = d.with_hint(format!("did you mean `{s}`?"));
         }
         self.diags.push(d);
@@ -792,6 +792,24 @@ impl<'a> Checker<'a> {
         self.by_length.sort_unstable_by_key(|(len, _, _)| *len);
     }
 
+    /// The candidate closest to `name` ([`did_you_mean`]), within what is left of
+    /// [`SUGGEST_BUDGET`]: a candidate list longer than that gets no suggestion (a hundred
+    /// unknown surfaces in a world of twenty thousand entities would otherwise compare two
+    /// million names).
+    pub fn suggest<'c>(
+        &self,
+        name: &str,
+        candidates: impl IntoIterator<Item = &'c str>,
+    ) -> Option<&'c str> {
+        let budget = self.suggest_budget.get();
+        let candidates: Vec<&'c str> = candidates.into_iter().take(budget + 1).collect();
+        if candidates.len() > budget {
+            return None;
+        }
+        self.suggest_budget.set(budget - candidates.len());
+        did_you_mean(name, candidates)
+    }
+
     /// The defined name of one of `kinds` (or one of `extra`) closest to `name`, for "did you
     /// mean". One pass over the definitions, allocating only the answer: a file with a
     /// hundred thousand definitions may have a hundred unknown names.
@@ -929,7 +947,7 @@ impl<'a> Checker<'a> {
                 .with_hint(
                     "a parameter is an `object`, `surface`, `obstacle`, `region`, `entity`, or a class named with `as` in a world",
                 );
-                if let Some(s) = did_you_mean(&n.text, cands.iter().map(String::as_str)) {
+                if let Some(s) = self.suggest(&n.text, cands.iter().map(String::as_str)) {
                     d = d.with_hint(format!("did you mean `{s}`?"));
                 }
                 self.push(d);
