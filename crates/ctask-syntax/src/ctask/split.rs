@@ -251,6 +251,18 @@ impl<'a> Lexer<'a> {
     }
 }
 
+/// Marks `chunk` skipped and reports it when `depth` is past [`MAX_NESTING`] (once).
+fn too_deep(chunk: &mut Chunk, depth: usize, at: Span, diags: &mut Diags) {
+    if depth > MAX_NESTING && !chunk.skip {
+        chunk.skip = true;
+        diags.push(Diagnostic::error(
+            codes::NESTING_TOO_DEEP,
+            format!("nesting deeper than {MAX_NESTING} levels; this item is skipped"),
+            at,
+        ));
+    }
+}
+
 /// True when `offset` is in column 0.
 fn at_line_start(text: &str, offset: usize) -> bool {
     offset == 0 || text.as_bytes()[offset - 1] == b'\n'
@@ -274,6 +286,32 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
     loop {
         let Some(t) = lex.next() else { break };
         let s = t.span.range();
+        // Brackets and punctuation inside an item (most tokens of a dense file) only move
+        // the depth; the rest of the loop concerns words. Once an item has started, one is
+        // always open: only an item keyword closes it, and opens the next.
+        if let Some(chunk) = chunks.last_mut() {
+            let opens = matches!(
+                t.kind,
+                TokenKind::LBrace | TokenKind::LParen | TokenKind::LBracket
+            );
+            let closes = matches!(
+                t.kind,
+                TokenKind::RBrace | TokenKind::RParen | TokenKind::RBracket
+            );
+            if opens || closes || t.kind == TokenKind::Punct {
+                prev_word = None;
+                expect_name = false;
+                nots = 0;
+                if opens {
+                    depth += 1;
+                    too_deep(chunk, depth, t.span, diags);
+                } else if closes {
+                    depth = depth.saturating_sub(1);
+                }
+                last_end = s.end;
+                continue;
+            }
+        }
         let word = &text[s.clone()];
         let item_kw = if t.kind == TokenKind::Ident {
             item_keyword(word)
@@ -378,14 +416,7 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
         match t.kind {
             TokenKind::LBrace | TokenKind::LParen | TokenKind::LBracket => {
                 depth += 1;
-                if depth > MAX_NESTING && !chunk.skip {
-                    chunk.skip = true;
-                    diags.push(Diagnostic::error(
-                        codes::NESTING_TOO_DEEP,
-                        format!("nesting deeper than {MAX_NESTING} levels; this item is skipped"),
-                        t.span,
-                    ));
-                }
+                too_deep(chunk, depth, t.span, diags);
             }
             TokenKind::Pddl if lex.pddl_unclosed => {
                 // The block has no `}`: close it here so that the next item splits.
