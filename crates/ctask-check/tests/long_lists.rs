@@ -183,7 +183,10 @@ fn suggestions_for_unknown_names_have_a_budget() {
     assert_eq!(unknown.len(), 100);
     assert_eq!(unknown[0].hint.as_deref(), Some("did you mean `o0`?"));
     let hinted = unknown.iter().filter(|d| d.hint.is_some()).count();
-    assert!((1..20).contains(&hinted), "{hinted} reports have a suggestion");
+    assert!(
+        (1..20).contains(&hinted),
+        "{hinted} reports have a suggestion"
+    );
 }
 
 /// A loader that counts its reads.
