@@ -29,10 +29,10 @@ def wall(b, path):
                          stderr=subprocess.DEVNULL)
     timer = threading.Timer(LIMIT, p.kill)
     timer.start()
-    os.waitpid(p.pid, 0)
+    _, status = os.waitpid(p.pid, 0)
     elapsed = time.perf_counter() - t
     timer.cancel()
-    p.returncode = 0  # reaped above
+    p.returncode = os.waitstatus_to_exitcode(status)  # reaped here, not by Popen
     return float("inf") if elapsed >= LIMIT else elapsed
 
 def cell(ts):
