@@ -130,13 +130,15 @@ pub struct Shape {
 pub enum Value {
     /// `free`: the whole range of an axis.
     Free(Span),
-    Range(Range),
+    /// Boxed, as is a shape: the other forms fit in half the size, and a program's values
+    /// are mostly numbers and names.
+    Range(Box<Range>),
     Number(Number),
     /// `(…)`.
     Vector(Numbers),
     /// `[…]`.
     List(Numbers),
-    Shape(Shape),
+    Shape(Box<Shape>),
     /// `any glass`: every entity of a class or kind, as alternatives.
     Any(Ident, Span),
     String(StrLit),
@@ -175,10 +177,15 @@ impl Value {
 /// `[name:] value`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Arg {
-    pub name: Option<Ident>,
+    /// Boxed: most arguments have none.
+    pub name: Option<Box<Ident>>,
     pub value: Value,
     pub span: Span,
 }
+
+// Arguments are the most numerous nodes of a generated program's tree (a call of one
+// argument is mostly its argument); this keeps them from growing back.
+const _: () = assert!(std::mem::size_of::<Arg>() <= 80);
 
 /// `name: value` in a `{ … }` block.
 #[derive(Clone, Debug, PartialEq)]

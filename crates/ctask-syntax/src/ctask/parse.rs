@@ -683,21 +683,21 @@ impl Conv<'_> {
                     // `lo..hi`: the grammar's only value of two numbers.
                     Some(h) if h.as_rule() == Rule::number => {
                         let hi = self.number(h);
-                        Value::Range(Range {
+                        Value::Range(Box::new(Range {
                             span: Span {
                                 end: hi.span.end,
                                 ..lo.span
                             },
                             lo,
                             hi,
-                        })
+                        }))
                     }
                     _ => Value::Number(lo),
                 }
             }
             Rule::vector => Value::Vector(self.numbers(c)),
             Rule::list => Value::List(self.numbers(c)),
-            Rule::shape => Value::Shape(self.shape(c)),
+            Rule::shape => Value::Shape(Box::new(self.shape(c))),
             Rule::any => {
                 let name = c
                     .into_inner()
@@ -753,7 +753,7 @@ impl Conv<'_> {
             );
         }
         Arg {
-            name,
+            name: name.map(Box::new),
             value: self.value(second),
             span,
         }
