@@ -5,14 +5,9 @@
 # With a second argument, another `ctask` binary runs alternately with this tree's, run by
 # run, and each cell shows both medians (this tree / other). A run is cut off after 30 s.
 # Usage: bash bench/ctask/hostile.sh [RUNS [OTHER_BINARY]]
-set -euo pipefail
 runs=${1:-3}
 other=${2:-}
-root=$(cd "$(dirname "$0")/../.." && pwd)
-cd "$root"
-cargo build --release -q -p ctask-cli
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$(dirname "$0")/prelude.sh"
 names=$(python3 bench/ctask/gen_hostile.py "$work/one")
 python3 bench/ctask/gen_hostile.py "$work/five" --copies 5 > /dev/null
 python3 - "$work" "$root/target/release/ctask" "$runs" "$names" $other <<'PY'

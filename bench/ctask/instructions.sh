@@ -8,12 +8,8 @@
 # Usage: bash bench/ctask/instructions.sh [OTHER_BINARY]
 set -euo pipefail
 other=${1:-}
-root=$(cd "$(dirname "$0")/../.." && pwd)
-cd "$root"
 command -v valgrind >/dev/null || { echo "needs valgrind" >&2; exit 2; }
-cargo build --release -q -p ctask-cli
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$(dirname "$0")/prelude.sh"
 python3 bench/ctask/gen_hostile.py "$work" > /dev/null
 python3 bench/ctask/gen_large.py 50000 > "$work/large.ctask"
 # callgrind's summary goes to standard error; the check's own exit code (1 on inputs with

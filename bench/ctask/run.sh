@@ -12,14 +12,9 @@
 # alternately with this tree's on every input, run by run, and the table has a row for
 # each: the host's speed drifts by a third within minutes, so only interleaved runs compare.
 # Usage: bash bench/ctask/run.sh [RUNS [OTHER_BINARY]]
-set -euo pipefail
 runs=${1:-10}
 other=${2:-}
-root=$(cd "$(dirname "$0")/../.." && pwd)
-cd "$root"
-cargo build --release -q -p ctask-cli
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$(dirname "$0")/prelude.sh"
 python3 bench/ctask/gen_large.py 50000 > "$work/large.ctask"
 python3 - "$work" "$root/target/release/ctask" "$runs" $other <<'PY'
 import os, re, resource, statistics, subprocess, sys, time

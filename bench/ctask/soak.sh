@@ -4,13 +4,8 @@
 # each input's wall-time distribution: the host's speed drifts over minutes, and a bound such
 # as "within a second" has to hold in its slow phases too, not only in one good run.
 # Usage: bash bench/ctask/soak.sh [MINUTES]
-set -euo pipefail
 minutes=${1:-5}
-root=$(cd "$(dirname "$0")/../.." && pwd)
-cd "$root"
-cargo build --release -q -p ctask-cli
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$(dirname "$0")/prelude.sh"
 python3 bench/ctask/gen_hostile.py "$work" --copies 5 > /dev/null
 python3 - "$work" "$root/target/release/ctask" "$minutes" <<'PY'
 import os, statistics, subprocess, sys, time

@@ -120,16 +120,21 @@ fn excerpts(
     sources: &SourceMap,
     diags: &[Diagnostic],
 ) -> (SourceMap, Vec<Diagnostic>, Vec<Option<usize>>) {
-    let on_long_line = |d: &Diagnostic| {
-        let f = sources.get(d.span.file);
-        let r = f.line_range(f.line_of((d.span.start as usize).min(f.text.len())));
-        r.end - r.start > MAX_SHOWN_LINE
-    };
+    // Each diagnostic's line: its number and byte range.
+    let lines: Vec<(usize, std::ops::Range<usize>)> = diags
+        .iter()
+        .map(|d| {
+            let f = sources.get(d.span.file);
+            let line = f.line_of((d.span.start as usize).min(f.text.len()));
+            (line, f.line_range(line))
+        })
+        .collect();
+    let long = |r: &std::ops::Range<usize>| r.end - r.start > MAX_SHOWN_LINE;
     // A file is shown whole only where a diagnostic on a short line (or its label) points
     // into it; the others keep their place with no text, so that a multi-megabyte line is
     // neither copied nor indexed again by the renderer.
     let mut whole = vec![false; sources.files().count()];
-    for d in diags.iter().filter(|d| !on_long_line(d)) {
+    for (d, _) in diags.iter().zip(&lines).filter(|(_, (_, r))| !long(r)) {
         whole[d.span.file.0 as usize] = true;
         for l in &d.labels {
             whole[l.span.file.0 as usize] = true;
@@ -147,20 +152,16 @@ fn excerpts(
     let mut out = Vec::with_capacity(diags.len());
     let mut columns = Vec::with_capacity(diags.len());
     let mut counted: Option<(FileId, usize, usize, usize)> = None;
-    for d in diags {
+    for (d, (line, range)) in diags.iter().zip(lines) {
         let f = sources.get(d.span.file);
         let text = f.text.as_str();
         let at = (d.span.start as usize).min(text.len());
-        let line = f.line_of(at);
-        let std::ops::Range {
-            start: line_start,
-            end: line_end,
-        } = f.line_range(line);
-        if line_end - line_start <= MAX_SHOWN_LINE {
+        if !long(&range) {
             out.push(d.clone());
             columns.push(None);
             continue;
         }
+        let (line_start, line_end) = (range.start, range.end);
         let floor = |mut i: usize| {
             while !text.is_char_boundary(i) {
                 i -= 1;

@@ -251,18 +251,6 @@ impl<'a> Lexer<'a> {
     }
 }
 
-/// Marks `chunk` skipped and reports it when `depth` is past [`MAX_NESTING`] (once).
-fn too_deep(chunk: &mut Chunk, depth: usize, at: Span, diags: &mut Diags) {
-    if depth > MAX_NESTING && !chunk.skip {
-        chunk.skip = true;
-        diags.push(Diagnostic::error(
-            codes::NESTING_TOO_DEEP,
-            format!("nesting deeper than {MAX_NESTING} levels; this item is skipped"),
-            at,
-        ));
-    }
-}
-
 /// True when `offset` is in column 0.
 fn at_line_start(text: &str, offset: usize) -> bool {
     offset == 0 || text.as_bytes()[offset - 1] == b'\n'
@@ -304,7 +292,16 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
                 nots = 0;
                 if opens {
                     depth += 1;
-                    too_deep(chunk, depth, t.span, diags);
+                    if depth > MAX_NESTING && !chunk.skip {
+                        chunk.skip = true;
+                        diags.push(Diagnostic::error(
+                            codes::NESTING_TOO_DEEP,
+                            format!(
+                                "nesting deeper than {MAX_NESTING} levels; this item is skipped"
+                            ),
+                            t.span,
+                        ));
+                    }
                 } else if closes {
                     depth = depth.saturating_sub(1);
                 }
@@ -413,19 +410,10 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
         } else {
             nots = 0;
         }
-        match t.kind {
-            TokenKind::LBrace | TokenKind::LParen | TokenKind::LBracket => {
-                depth += 1;
-                too_deep(chunk, depth, t.span, diags);
-            }
-            TokenKind::Pddl if lex.pddl_unclosed => {
-                // The block has no `}`: close it here so that the next item splits.
-                depth = depth.saturating_sub(1);
-            }
-            TokenKind::RBrace | TokenKind::RParen | TokenKind::RBracket => {
-                depth = depth.saturating_sub(1);
-            }
-            _ => {}
+        // (Brackets never get here: the first branch of the loop took them.)
+        if t.kind == TokenKind::Pddl && lex.pddl_unclosed {
+            // The block has no `}`: close it here so that the next item splits.
+            depth = depth.saturating_sub(1);
         }
         last_end = s.end;
     }
