@@ -282,6 +282,9 @@ fn syntax_error(
     let mut seen_action = false;
     let mut seen_cond = false;
     for r in &rules {
+        if CONTINUED_BY_TOKENS.contains(r) {
+            continue;
+        }
         if ACTION_STARTS.contains(r) {
             if !std::mem::replace(&mut seen_action, true) {
                 expected.push("an action".into());
@@ -378,7 +381,7 @@ const ACTION_STARTS: &[Rule] = &[
     Rule::k_plan,
     Rule::k_automaton,
     Rule::k_traverse,
-    Rule::call,
+    Rule::branch,
     Rule::sequence,
     Rule::parallel,
     Rule::repeat,
@@ -390,11 +393,15 @@ const ACTION_STARTS: &[Rule] = &[
     Rule::hand_move,
     Rule::attach,
     Rule::detach,
-    Rule::set_fact,
     Rule::plan,
     Rule::automaton,
     Rule::traverse,
 ];
+
+/// Rules that start with a name or a keyword and go on with literal tokens (a call's `(`,
+/// `,` and `)`). Pest names a rule that fails at its one first child by that child, so one of
+/// these is named only for a token after its start, which the message lists itself.
+const CONTINUED_BY_TOKENS: &[Rule] = &[Rule::call, Rule::set_fact, Rule::pred_call];
 
 /// Rules that begin a condition.
 const COND_STARTS: &[Rule] = &[
@@ -402,7 +409,6 @@ const COND_STARTS: &[Rule] = &[
     Rule::k_true,
     Rule::k_false,
     Rule::compare,
-    Rule::pred_call,
     Rule::cond,
     Rule::cond_and,
     Rule::cond_not,
@@ -420,8 +426,9 @@ fn describe(r: Rule) -> Option<&'static str> {
         list => "a list `[…]`",
         names => "a list of names `[…]`",
         shape | shape_kind => "a shape (`box`, `cylinder`, `sphere`, `capsule`)",
-        value => "a value",
-        arg => "an argument",
+        // An argument's forms have no pair of their own: where it fails, or could go on, it is
+        // "a value", as is the value after its `:`.
+        value | arg | named => "a value",
         field => "a field `name: value`",
         fields => "`{`",
         rotation => "a rotation (`yaw`, `rpy`, `quat`)",
@@ -474,7 +481,7 @@ fn describe(r: Rule) -> Option<&'static str> {
         bind_pred => "`predicate`",
         bind_action => "`action`",
         selector => "a kind, a class or `{names}`",
-        placeholders | params | args => "`(`",
+        placeholders | params => "`(`",
         param => "a parameter `name: kind`",
         param_type => "a kind",
         extern_pred => "`predicate`",
@@ -492,7 +499,6 @@ fn describe(r: Rule) -> Option<&'static str> {
         auto_start | k_start => "`start`",
         auto_accept | k_accept => "`accept`",
         auto_state | k_state => "`state`",
-        branch => "an action",
         transition => "`->`",
         k_when => "`when`",
         k_any | any => "`any`",
@@ -671,17 +677,27 @@ impl Conv<'_> {
 
     fn value(&mut self, p: P) -> Value {
         let span = self.span(&p);
-        let mut inner = p.into_inner();
-        let Some(c) = inner.next() else {
+        self.value_parts(&mut p.into_inner().peekable(), span)
+    }
+
+    /// The value whose parts come next among `parts` (the grammar's `value_form`): its first
+    /// part tells the form, and a number followed by a number is a range, a name followed by
+    /// names a path. `span` stands in for a value with no parts.
+    fn value_parts<'i>(
+        &mut self,
+        parts: &mut std::iter::Peekable<impl Iterator<Item = P<'i>>>,
+        span: Span,
+    ) -> Value {
+        let Some(c) = parts.next() else {
             return Value::Free(span);
         };
         match c.as_rule() {
-            Rule::k_free => Value::Free(span),
+            Rule::k_free => Value::Free(self.span(&c)),
             Rule::number => {
                 let lo = self.number(c);
-                match inner.next() {
+                match parts.next_if(|h| h.as_rule() == Rule::number) {
                     // `lo..hi`: the grammar's only value of two numbers.
-                    Some(h) if h.as_rule() == Rule::number => {
+                    Some(h) => {
                         let hi = self.number(h);
                         Value::Range(Box::new(Range {
                             span: Span {
@@ -692,13 +708,14 @@ impl Conv<'_> {
                             hi,
                         }))
                     }
-                    _ => Value::Number(lo),
+                    None => Value::Number(lo),
                 }
             }
             Rule::vector => Value::Vector(self.numbers(c)),
             Rule::list => Value::List(self.numbers(c)),
             Rule::shape => Value::Shape(Box::new(self.shape(c))),
             Rule::any => {
+                let span = self.span(&c);
                 let name = c
                     .into_inner()
                     .find(|x| x.as_rule() == Rule::ident)
@@ -710,30 +727,39 @@ impl Conv<'_> {
                 Value::Any(name, span)
             }
             Rule::string => Value::String(self.string(c)),
-            _ => Value::Path(self.path(c)),
+            Rule::ident => {
+                let head = self.ident(c);
+                let mut span = head.span;
+                let mut parts_of = vec![head];
+                while let Some(next) = parts.next_if(|x| x.as_rule() == Rule::ident) {
+                    let next = self.ident(next);
+                    span.end = next.span.end;
+                    parts_of.push(next);
+                }
+                parts_of.shrink_to_fit();
+                Value::Path(Path {
+                    parts: parts_of,
+                    span,
+                })
+            }
+            _ => Value::Free(span),
         }
     }
 
     fn arg(&mut self, p: P) -> Arg {
         let span = self.span(&p);
-        let mut values = p.into_inner().filter(|c| c.as_rule() == Rule::value);
-        let (Some(first), second) = (values.next(), values.next()) else {
+        let mut parts = p.into_inner().peekable();
+        let first = self.value_parts(&mut parts, span);
+        let Some(second) = parts.find(|c| c.as_rule() == Rule::named) else {
             return Arg {
                 name: None,
-                value: Value::Free(span),
-                span,
-            };
-        };
-        let Some(second) = second else {
-            return Arg {
-                name: None,
-                value: self.value(first),
+                value: first,
                 span,
             };
         };
         // `name: value`: the grammar read the name as a value.
-        let name_span = self.span(&first);
-        let name = match self.value(first) {
+        let name_span = first.span();
+        let name = match first {
             Value::Path(mut path) if path.parts.len() == 1 => path.parts.pop(),
             // The word `free` reads as the value of that name.
             Value::Free(s) => Some(Ident {
@@ -752,15 +778,39 @@ impl Conv<'_> {
                 .with_hint("a named argument is written `name: value`"),
             );
         }
+        let value_span = self.span(&second);
         Arg {
             name: name.map(Box::new),
-            value: self.value(second),
+            value: self.value_parts(&mut second.into_inner().peekable(), value_span),
             span,
         }
     }
 
-    fn args(&mut self, p: P) -> Vec<Arg> {
-        of(p, |c| (c.as_rule() == Rule::arg).then(|| self.arg(c)))
+    /// The arguments of `p`, a call whose argument list `( … )` ends it and starts after
+    /// its name (which ends at `name_end`, a position in the parsed text), and the span of
+    /// that list.
+    fn args(&mut self, p: P, name_end: usize) -> (Vec<Arg>, Span) {
+        let end = p.as_span().end();
+        let open = open_paren(p.get_input(), name_end.min(end));
+        let span = Span::new(
+            self.file,
+            (self.base + open).min(self.end),
+            (self.base + end).min(self.end),
+        );
+        // The arguments are the last children: room for those after the name.
+        let inner = p.into_inner();
+        let leading = inner
+            .clone()
+            .take_while(|c| c.as_rule() != Rule::arg)
+            .count();
+        let mut args = Vec::with_capacity(inner.len() - leading);
+        args.extend(
+            inner
+                .skip(leading)
+                .filter(|c| c.as_rule() == Rule::arg)
+                .map(|c| self.arg(c)),
+        );
+        (args, span)
     }
 
     fn fields(&mut self, p: P) -> Vec<Field> {
@@ -1516,18 +1566,14 @@ impl Conv<'_> {
             text: String::new(),
             span,
         };
-        let mut args = Vec::new();
-        let mut args_span = span;
-        for c in p.into_inner() {
-            match c.as_rule() {
-                Rule::ident => name = self.ident(c),
-                Rule::args => {
-                    args_span = self.span(&c);
-                    args = self.args(c);
-                }
-                _ => {}
-            }
+        let mut name_end = p.as_span().start();
+        if let Some(c) = p.clone().into_inner().next()
+            && c.as_rule() == Rule::ident
+        {
+            name_end = c.as_span().end();
+            name = self.ident(c);
         }
+        let (args, args_span) = self.args(p, name_end);
         Call {
             name,
             args,
@@ -1682,21 +1728,21 @@ impl Conv<'_> {
                     span,
                 };
                 let mut first = None;
-                for c in p.into_inner() {
+                let mut name_end = p.as_span().start();
+                for c in p.clone().into_inner() {
                     match c.as_rule() {
                         Rule::k_not => negated = true,
                         Rule::ident => {
-                            let id = self.ident(c);
+                            let id = self.ident(c.clone());
                             first = Some(id.span);
+                            name_end = c.as_span().end();
                             call.name = id;
-                        }
-                        Rule::args => {
-                            call.args_span = self.span(&c);
-                            call.args = self.args(c);
+                            break;
                         }
                         _ => {}
                     }
                 }
+                (call.args, call.args_span) = self.args(p, name_end);
                 if let Some(f) = first {
                     call.span = f.join(call.args_span);
                 }
@@ -1808,18 +1854,14 @@ impl Conv<'_> {
     fn pred_call(&mut self, p: P) -> PredCall {
         let span = self.span(&p);
         let mut name = None;
-        let mut args = Vec::new();
-        let mut args_span = span;
-        for c in p.into_inner() {
-            match c.as_rule() {
-                Rule::path => name = Some(self.path(c)),
-                Rule::args => {
-                    args_span = self.span(&c);
-                    args = self.args(c);
-                }
-                _ => {}
-            }
+        let mut name_end = p.as_span().start();
+        if let Some(c) = p.clone().into_inner().next()
+            && c.as_rule() == Rule::path
+        {
+            name_end = c.as_span().end();
+            name = Some(self.path(c));
         }
+        let (args, args_span) = self.args(p, name_end);
         PredCall {
             name: name.unwrap_or(Path {
                 parts: vec![Ident {
@@ -1940,6 +1982,25 @@ impl Conv<'_> {
             },
         }
     }
+}
+
+/// Where a call's argument list starts: the `(` at or after `at` in `input`, past the
+/// spaces and comments between a name and its list (the grammar's `WHITESPACE`).
+fn open_paren(input: &str, mut at: usize) -> usize {
+    while let Some(rest) = input.get(at..) {
+        let skip = if rest.starts_with("//") {
+            rest.find('\n').unwrap_or(rest.len())
+        } else if let Some(body) = rest.strip_prefix("/*") {
+            body.find("*/").map_or(rest.len(), |i| i + 4)
+        } else {
+            match rest.chars().next() {
+                Some(c @ (' ' | '\t'..='\r' | '\u{feff}')) => c.len_utf8(),
+                _ => return at,
+            }
+        };
+        at += skip;
+    }
+    at
 }
 
 fn is_expr(r: Rule) -> bool {
