@@ -64,7 +64,12 @@ impl Ctx {
 const PRED_KINDS: &[DefKind] = &[DefKind::Predicate, DefKind::Fact, DefKind::ExternPredicate];
 
 impl Checker<'_> {
-    pub(super) fn finish_ctx(&mut self, ctx: Ctx, ai: usize) {
+    pub(super) fn finish_ctx(&mut self, mut ctx: Ctx, ai: usize) {
+        // Each callee once, at its first call: what the call graph's walks (cycles,
+        // reachability) need, and a generated body may call one action a million times.
+        let mut seen = FastSet::default();
+        ctx.calls.retain(|(a, _)| seen.insert(*a));
+        ctx.calls.shrink_to_fit();
         self.calls[ai] = ctx.calls;
         self.needs[ai] = ctx.needs;
         self.plans_in[ai] = ctx.plans;
@@ -1479,19 +1484,16 @@ impl Checker<'_> {
     }
 
     pub(super) fn action_cycles(&mut self) {
-        let edges: Vec<Vec<(usize, Span)>> = self
-            .calls
-            .iter()
-            .map(|v| v.iter().map(|(a, s)| (a.idx(), *s)).collect())
-            .collect();
+        let edges = &self.calls;
         let names: Vec<String> = self.model.actions.iter().map(|a| a.name.clone()).collect();
-        for cycle in find_cycles(&edges) {
+        let mut found = Vec::new();
+        for cycle in find_cycles(edges) {
             // Report at the call that closes the cycle, in the first action of it.
             let first = cycle[0];
             let next = cycle.get(1).copied().unwrap_or(first);
             let call = edges[first]
                 .iter()
-                .find(|(t, _)| *t == next)
+                .find(|(t, _)| t.idx() == next)
                 .map_or(self.model.actions[first].span, |(_, s)| *s);
             let path: Vec<&str> = cycle.iter().map(|i| names[*i].as_str()).collect();
             let mut d = Diagnostic::error(
@@ -1507,10 +1509,13 @@ impl Checker<'_> {
                 "an action that repeats is written with `repeat until …`, not by calling itself",
             );
             for w in cycle.windows(2).skip(1).take(MAX_CYCLE_SHOWN) {
-                if let Some((_, s)) = edges[w[0]].iter().find(|(t, _)| *t == w[1]) {
+                if let Some((_, s)) = edges[w[0]].iter().find(|(t, _)| t.idx() == w[1]) {
                     d = d.with_label(*s, "part of the cycle");
                 }
             }
+            found.push(d);
+        }
+        for d in found {
             self.push(d);
         }
     }
@@ -1766,12 +1771,29 @@ fn collect_user_preds(c: &Cond, out: &mut Vec<usize>) {
     }
 }
 
+/// A node of a graph given as edge lists: its index among them.
+trait Node: Copy {
+    fn node(self) -> usize;
+}
+
+impl Node for usize {
+    fn node(self) -> usize {
+        self
+    }
+}
+
+impl Node for ActionId {
+    fn node(self) -> usize {
+        self.idx()
+    }
+}
+
 /// The elementary cycles of a graph, one per strongly connected component that has one,
 /// each listed from its smallest node. Iterative, so deep call chains cannot overflow, and
 /// linear in the graph: each node on the stack knows its place in it, and the stack keeps a
 /// running count of the nodes already in a reported cycle, so a back edge is judged in
 /// constant time however deep the stack is.
-fn find_cycles(edges: &[Vec<(usize, Span)>]) -> Vec<Vec<usize>> {
+fn find_cycles<T: Node>(edges: &[Vec<(T, Span)>]) -> Vec<Vec<usize>> {
     let n = edges.len();
     // Colours: 0 unvisited, 1 on the stack, 2 done.
     let mut colour = vec![0u8; n];
@@ -1789,6 +1811,7 @@ fn find_cycles(edges: &[Vec<(usize, Span)>]) -> Vec<Vec<usize>> {
         while let Some((node, next, _)) = stack.last_mut() {
             let node = *node;
             if let Some(&(t, _)) = edges[node].get(*next) {
+                let t = t.node();
                 *next += 1;
                 if t >= n {
                     continue;
