@@ -1292,7 +1292,7 @@ impl<'a> Builder<'a> {
     }
 
     fn pred_call(&mut self, p: &ast::PredCall) {
-        let parts = &p.name.parts;
+        let parts = p.name.parts();
         if parts.len() >= 2
             && let Some(d) = self.domain_of(&parts[0].text)
         {

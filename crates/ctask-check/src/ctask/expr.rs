@@ -152,13 +152,13 @@ impl Checker<'_> {
         ctx: &mut Ctx,
         what_of: &dyn Fn() -> String,
     ) -> Term {
-        if path.parts.len() > 1 {
+        if path.parts().len() > 1 {
             let what = what_of();
             self.push(
                 Diagnostic::error(
                     codes::WRONG_VALUE,
                     format!("expected an entity for {what}, found a path"),
-                    path.span,
+                    path.span(),
                 )
                 .with_hint(
                     "`.top` and the like name frames, which only `tsr` and `pose … in` take",
@@ -233,15 +233,12 @@ impl Checker<'_> {
     }
 
     fn frame(&mut self, p: &ast::Path, ctx: &mut Ctx) -> Frame {
-        if p.parts.len() == 1 && p.head().text == "world" {
+        if p.parts().len() == 1 && p.head().text == "world" {
             return Frame::World;
         }
-        let head = ast::Path {
-            parts: vec![p.head().clone()],
-            span: p.head().span,
-        };
+        let head = ast::Path::name(p.head().clone());
         let term = self.term_path(&head, &EntityType::any(), ctx, &|| "a frame".into());
-        let anchor = match p.parts.get(1) {
+        let anchor = match p.parts().get(1) {
             None => Anchor::Centre,
             Some(a) => match a.text.as_str() {
                 "top" => Anchor::Top,
@@ -258,11 +255,11 @@ impl Checker<'_> {
                 }
             },
         };
-        if p.parts.len() > 2 {
+        if p.parts().len() > 2 {
             self.error(
                 codes::WRONG_VALUE,
                 "a frame is `ENTITY` or `ENTITY.ANCHOR`",
-                p.span,
+                p.span(),
             );
         }
         Frame::Entity(term, anchor)
@@ -725,7 +722,7 @@ impl Checker<'_> {
                                 SamplerValue::Range(Interval::point(v))
                             }
                             (OptionKind::Word(words), ast::Value::Path(p))
-                                if p.parts.len() == 1
+                                if p.parts().len() == 1
                                     && words.contains(&p.head().text.as_str()) =>
                             {
                                 SamplerValue::Word(p.head().text.clone())
@@ -1090,14 +1087,14 @@ impl Checker<'_> {
     }
 
     fn pred(&mut self, p: &ast::PredCall, cmp: Option<(CmpOp, f64, Span)>, ctx: &mut Ctx) -> Cond {
-        if p.name.parts.len() == 2 {
+        if p.name.parts().len() == 2 {
             return self.bound_pred(p, cmp, ctx);
         }
-        if p.name.parts.len() > 2 {
+        if p.name.parts().len() > 2 {
             self.error(
                 codes::WRONG_VALUE,
                 "a predicate is `NAME` or `DOMAIN.NAME`",
-                p.name.span,
+                p.name.span(),
             );
             return Cond::True;
         }
@@ -1124,7 +1121,7 @@ impl Checker<'_> {
                 if kinds.is_empty() {
                     // A hand name.
                     match &a.value {
-                        ast::Value::Path(h) if h.parts.len() == 1 => {
+                        ast::Value::Path(h) if h.parts().len() == 1 => {
                             self.need_hand(h.head(), ctx);
                             args.push(Term::Entity(h.head().text.clone()));
                         }
@@ -1267,8 +1264,8 @@ impl Checker<'_> {
                 span,
             );
         }
-        let dname = &p.name.parts[0];
-        let pname = &p.name.parts[1];
+        let dname = &p.name.parts()[0];
+        let pname = &p.name.parts()[1];
         let Some(def) = self.lookup(dname, &[DefKind::Domain], "domain", &[]) else {
             return Cond::True;
         };
@@ -1319,7 +1316,7 @@ impl Checker<'_> {
             let ast::Value::Path(path) = &a.value else {
                 continue;
             };
-            if path.parts.len() != 1 {
+            if path.parts().len() != 1 {
                 continue;
             }
             let name = path.head();

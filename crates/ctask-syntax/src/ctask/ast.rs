@@ -83,17 +83,70 @@ pub struct Numbers {
     pub span: Span,
 }
 
-/// `a.b.c`.
+/// `a.b.c`: a name, or names joined by dots. Its span runs from its first name to its last.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Path {
-    pub parts: Vec<Ident>,
-    pub span: Span,
+    parts: Parts,
+}
+
+/// A path's names. Most paths are one name, kept in place: a name argument would otherwise
+/// be an allocation of its own for a list of one.
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum Parts {
+    One([Ident; 1]),
+    Many(Box<[Ident]>),
 }
 
 impl Path {
+    /// The path of `parts` (an empty list reads as one empty name at `at`).
+    pub fn new(mut parts: Vec<Ident>, at: Span) -> Path {
+        let parts = match parts.len() {
+            0 => Parts::One([Ident {
+                text: String::new(),
+                span: at,
+            }]),
+            1 => Parts::One([parts.remove(0)]),
+            _ => Parts::Many(parts.into_boxed_slice()),
+        };
+        Path { parts }
+    }
+
+    /// The path of one name.
+    pub fn name(name: Ident) -> Path {
+        Path {
+            parts: Parts::One([name]),
+        }
+    }
+
+    /// From the first name to the last.
+    pub fn span(&self) -> Span {
+        let parts = self.parts();
+        let first = parts[0].span;
+        Span {
+            end: parts[parts.len() - 1].span.end.max(first.start),
+            ..first
+        }
+    }
+
+    /// The names, first to last (at least one).
+    pub fn parts(&self) -> &[Ident] {
+        match &self.parts {
+            Parts::One(one) => one,
+            Parts::Many(many) => many,
+        }
+    }
+
     /// The first name (every path has one).
     pub fn head(&self) -> &Ident {
-        &self.parts[0]
+        &self.parts()[0]
+    }
+
+    /// The path's name when it is one name, else the path.
+    pub fn into_name(self) -> Result<Ident, Path> {
+        match self.parts {
+            Parts::One([name]) => Ok(name),
+            Parts::Many(_) => Err(self),
+        }
     }
 }
 
@@ -154,7 +207,7 @@ impl Value {
             Value::Vector(v) | Value::List(v) => v.span,
             Value::Shape(s) => s.span,
             Value::String(s) => s.span,
-            Value::Path(p) => p.span,
+            Value::Path(p) => p.span(),
         }
     }
 

@@ -632,17 +632,10 @@ impl Conv<'_> {
 
     fn path(&self, p: P) -> Path {
         let span = self.span(&p);
-        let parts = of(p, |c| (c.as_rule() == Rule::ident).then(|| self.ident(c)));
-        if parts.is_empty() {
-            return Path {
-                parts: vec![Ident {
-                    text: String::new(),
-                    span,
-                }],
-                span,
-            };
-        }
-        Path { parts, span }
+        Path::new(
+            of(p, |c| (c.as_rule() == Rule::ident).then(|| self.ident(c))),
+            span,
+        )
     }
 
     fn shape(&mut self, p: P) -> Shape {
@@ -729,18 +722,15 @@ impl Conv<'_> {
             Rule::string => Value::String(self.string(c)),
             Rule::ident => {
                 let head = self.ident(c);
-                let mut span = head.span;
-                let mut parts_of = vec![head];
-                while let Some(next) = parts.next_if(|x| x.as_rule() == Rule::ident) {
-                    let next = self.ident(next);
-                    span.end = next.span.end;
-                    parts_of.push(next);
+                if parts.peek().is_none_or(|x| x.as_rule() != Rule::ident) {
+                    return Value::Path(Path::name(head));
                 }
-                parts_of.shrink_to_fit();
-                Value::Path(Path {
-                    parts: parts_of,
-                    span,
-                })
+                let at = head.span;
+                let mut names = vec![head];
+                while let Some(next) = parts.next_if(|x| x.as_rule() == Rule::ident) {
+                    names.push(self.ident(next));
+                }
+                Value::Path(Path::new(names, at))
             }
             _ => Value::Free(span),
         }
@@ -760,7 +750,7 @@ impl Conv<'_> {
         // `name: value`: the grammar read the name as a value.
         let name_span = first.span();
         let name = match first {
-            Value::Path(mut path) if path.parts.len() == 1 => path.parts.pop(),
+            Value::Path(path) => path.into_name().ok(),
             // The word `free` reads as the value of that name.
             Value::Free(s) => Some(Ident {
                 text: "free".into(),
@@ -1863,13 +1853,7 @@ impl Conv<'_> {
         }
         let (args, args_span) = self.args(p, name_end);
         PredCall {
-            name: name.unwrap_or(Path {
-                parts: vec![Ident {
-                    text: String::new(),
-                    span,
-                }],
-                span,
-            }),
+            name: name.unwrap_or(Path::new(Vec::new(), span)),
             args,
             args_span,
             span,
