@@ -1843,17 +1843,26 @@ impl Conv<'_> {
 
     fn pred_call(&mut self, p: P) -> PredCall {
         let span = self.span(&p);
-        let mut name = None;
         let mut name_end = p.as_span().start();
-        if let Some(c) = p.clone().into_inner().next()
-            && c.as_rule() == Rule::path
-        {
-            name_end = c.as_span().end();
-            name = Some(self.path(c));
-        }
+        let mut names = p
+            .clone()
+            .into_inner()
+            .take_while(|c| c.as_rule() == Rule::ident)
+            .map(|c| {
+                name_end = c.as_span().end();
+                self.ident(c)
+            });
+        let name = match (names.next(), names.next()) {
+            (Some(head), None) => Path::name(head),
+            (head, second) => {
+                let mut all: Vec<Ident> = head.into_iter().chain(second).collect();
+                all.extend(names);
+                Path::new(all, span)
+            }
+        };
         let (args, args_span) = self.args(p, name_end);
         PredCall {
-            name: name.unwrap_or(Path::new(Vec::new(), span)),
+            name,
             args,
             args_span,
             span,
