@@ -408,7 +408,6 @@ const COND_STARTS: &[Rule] = &[
     Rule::k_not,
     Rule::k_true,
     Rule::k_false,
-    Rule::compare,
     Rule::cond,
     Rule::cond_and,
     Rule::cond_not,
@@ -1892,6 +1891,9 @@ impl Conv<'_> {
             Rule::cond_not => {
                 let mut negated = false;
                 let mut inner = None;
+                let mut call = None;
+                let mut op = CmpOp::Lt;
+                let mut n = None;
                 for c in p.into_inner() {
                     match c.as_rule() {
                         Rule::k_not => negated = true,
@@ -1908,50 +1910,40 @@ impl Conv<'_> {
                             })
                         }
                         Rule::cond | Rule::cond_not => inner = Some(self.cond(c)),
-                        Rule::pred_call => {
-                            inner = Some(Cond {
-                                kind: CondKind::Pred(self.pred_call(c)),
-                                span,
-                            })
-                        }
-                        Rule::compare => {
-                            let mut call = None;
-                            let mut op = CmpOp::Lt;
-                            let mut n = None;
-                            for x in c.into_inner() {
-                                match x.as_rule() {
-                                    Rule::pred_call => call = Some(self.pred_call(x)),
-                                    Rule::cmp_op => {
-                                        op = match x.as_str() {
-                                            "<=" => CmpOp::Le,
-                                            ">" => CmpOp::Gt,
-                                            ">=" => CmpOp::Ge,
-                                            _ => CmpOp::Lt,
-                                        }
-                                    }
-                                    Rule::number => n = Some(self.number(x)),
-                                    _ => {}
-                                }
+                        // A predicate call, compared with a number when an operator
+                        // follows.
+                        Rule::pred_call => call = Some(self.pred_call(c)),
+                        Rule::cmp_op => {
+                            op = match c.as_str() {
+                                "<=" => CmpOp::Le,
+                                ">" => CmpOp::Gt,
+                                ">=" => CmpOp::Ge,
+                                _ => CmpOp::Lt,
                             }
-                            // The spans come from the parts: the rule's own span takes in
-                            // the spaces after a call that no operator follows.
-                            inner = match (call, n) {
-                                (Some(call), Some(n)) => Some(Cond {
-                                    span: Span {
-                                        end: n.span.end,
-                                        ..call.span
-                                    },
-                                    kind: CondKind::Compare(call, op, n),
-                                }),
-                                (Some(call), None) => Some(Cond {
-                                    span: call.span,
-                                    kind: CondKind::Pred(call),
-                                }),
-                                (None, _) => None,
-                            };
                         }
+                        Rule::number => n = Some(self.number(c)),
                         _ => {}
                     }
+                }
+                // The spans come from the parts: the rule's own span takes in the spaces
+                // after a call that no operator follows.
+                match (call, n) {
+                    (Some(call), Some(n)) => {
+                        inner = Some(Cond {
+                            span: Span {
+                                end: n.span.end,
+                                ..call.span
+                            },
+                            kind: CondKind::Compare(call, op, n),
+                        })
+                    }
+                    (Some(call), None) => {
+                        inner = Some(Cond {
+                            span: call.span,
+                            kind: CondKind::Pred(call),
+                        })
+                    }
+                    (None, _) => {}
                 }
                 let inner = inner.unwrap_or(Cond {
                     kind: CondKind::True,
