@@ -719,20 +719,30 @@ impl Conv<'_> {
                 Value::Any(name, span)
             }
             Rule::string => Value::String(self.string(c)),
-            Rule::ident => {
-                let head = self.ident(c);
-                if parts.peek().is_none_or(|x| x.as_rule() != Rule::ident) {
-                    return Value::Path(Path::name(head));
-                }
-                let at = head.span;
-                let mut names = vec![head];
-                while let Some(next) = parts.next_if(|x| x.as_rule() == Rule::ident) {
-                    names.push(self.ident(next));
-                }
-                Value::Path(Path::new(names, at))
-            }
+            Rule::ident => Value::Path(self.names(c, parts).0),
             _ => Value::Free(span),
         }
+    }
+
+    /// The path of `head`, a name, and the names that follow it among `parts`, and where
+    /// the last of them ends in the parsed text.
+    fn names<'i>(
+        &self,
+        head: P<'i>,
+        parts: &mut std::iter::Peekable<impl Iterator<Item = P<'i>>>,
+    ) -> (Path, usize) {
+        let mut end = head.as_span().end();
+        let head = self.ident(head);
+        if parts.peek().is_none_or(|x| x.as_rule() != Rule::ident) {
+            return (Path::name(head), end);
+        }
+        let at = head.span;
+        let mut names = vec![head];
+        while let Some(next) = parts.next_if(|x| x.as_rule() == Rule::ident) {
+            end = next.as_span().end();
+            names.push(self.ident(next));
+        }
+        (Path::new(names, at), end)
     }
 
     fn arg(&mut self, p: P) -> Arg {
@@ -795,7 +805,6 @@ impl Conv<'_> {
         let mut args = Vec::with_capacity(inner.len() - leading);
         args.extend(
             inner
-                .skip(leading)
                 .filter(|c| c.as_rule() == Rule::arg)
                 .map(|c| self.arg(c)),
         );
@@ -1842,22 +1851,10 @@ impl Conv<'_> {
 
     fn pred_call(&mut self, p: P) -> PredCall {
         let span = self.span(&p);
-        let mut name_end = p.as_span().start();
-        let mut names = p
-            .clone()
-            .into_inner()
-            .take_while(|c| c.as_rule() == Rule::ident)
-            .map(|c| {
-                name_end = c.as_span().end();
-                self.ident(c)
-            });
-        let name = match (names.next(), names.next()) {
-            (Some(head), None) => Path::name(head),
-            (head, second) => {
-                let mut all: Vec<Ident> = head.into_iter().chain(second).collect();
-                all.extend(names);
-                Path::new(all, span)
-            }
+        let mut parts = p.clone().into_inner().peekable();
+        let (name, name_end) = match parts.next_if(|c| c.as_rule() == Rule::ident) {
+            Some(head) => self.names(head, &mut parts),
+            None => (Path::new(Vec::new(), span), p.as_span().start()),
         };
         let (args, args_span) = self.args(p, name_end);
         PredCall {
