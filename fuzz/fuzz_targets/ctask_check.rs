@@ -1,8 +1,8 @@
 //! Feeds arbitrary bytes through the whole `.ctask` front end: `check` with a loader that
 //! serves the same bytes as any imported `.ctask`, URDF or PDDL file (so imports, the URDF
 //! reader and embedded PDDL see fuzzed input too), then the lossily decoded text through
-//! the parser (batched and item by item, which must agree) and the lexer. Any panic, stack
-//! overflow, span outside its file, or difference between the two parses is a bug.
+//! the parser (batched, in pieces and item by item, which must agree) and the lexer. Any
+//! panic, stack overflow, span outside its file, or difference between the parses is a bug.
 
 #![no_main]
 
@@ -42,6 +42,10 @@ fuzz_target!(|data: &[u8]| {
     // Items of one kind are parsed in runs with one grammar call; that must change nothing.
     let alone = ctask_syntax::ctask::parse_one_by_one(FileId(0), &text);
     assert!(alone.0 == module && alone.1 == diags, "the batched parse differs");
+    // Long lists may be parsed in pieces; with places to cut every few bytes, any list is.
+    let cut = (data.len() % 7 + 1) * 3;
+    let pieces = ctask_syntax::ctask::parse_in_pieces(FileId(0), &text, cut, 2 + data.len() % 3);
+    assert!(pieces == alone, "the parse in pieces differs");
     let mut sources = SourceMap::new();
     sources.add("fuzz.ctask", text.clone().into_owned());
     check_spans(&sources, &diags);

@@ -1,8 +1,9 @@
-//! Neighbouring items of one kind are parsed with one grammar call; the result must be what
-//! parsing every item alone gives, on good files and on damaged ones.
+//! Neighbouring items of one kind are parsed with one grammar call, and a long list inside
+//! an item may be parsed in pieces (on different threads); the result must be what parsing
+//! every item whole and alone gives, on good files and on damaged ones.
 
 use ctask_syntax::FileId;
-use ctask_syntax::ctask::{parse, parse_one_by_one};
+use ctask_syntax::ctask::{parse, parse_in_pieces, parse_one_by_one};
 
 fn sources() -> Vec<(String, String)> {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
@@ -35,10 +36,19 @@ fn same(name: &str, text: &str) {
         batched == alone,
         "{name}: the batched parse differs:\n{text}"
     );
+    // Places to cut every few bytes, and the work cut into several runs, so that lists of
+    // any length are cut, at every kind of place.
+    for (piece_bytes, runs) in [(1, 3), (40, 6)] {
+        let pieces = parse_in_pieces(FileId(0), text, piece_bytes, runs);
+        assert!(
+            pieces == alone,
+            "{name}: the parse in pieces ({piece_bytes} bytes, {runs} runs) differs:\n{text}"
+        );
+    }
 }
 
 #[test]
-fn shipped_files_parse_the_same_batched() {
+fn shipped_files_parse_the_same_batched_and_in_pieces() {
     for (name, text) in sources() {
         same(&name, &text);
     }
@@ -47,7 +57,7 @@ fn shipped_files_parse_the_same_batched() {
 /// Runs of items of one kind, with syntax errors, stray tokens, comments and glued tokens
 /// between them.
 #[test]
-fn runs_with_damage_parse_the_same_batched() {
+fn runs_with_damage_parse_the_same_batched_and_in_pieces() {
     let items = [
         "task t in w = a()",
         "task t in w = a() goal p(x) and not q(y) < 3cm",
@@ -87,7 +97,7 @@ fn runs_with_damage_parse_the_same_batched() {
 /// Each shipped file doubled (so items of one kind follow each other), then damaged by
 /// deleting or inserting a token at many places.
 #[test]
-fn damaged_files_parse_the_same_batched() {
+fn damaged_files_parse_the_same_batched_and_in_pieces() {
     let inserts = [
         "}", "{", "task", "-", "(", ")", "1", "\"", "//", "/*", "action x", "=", ",",
     ];

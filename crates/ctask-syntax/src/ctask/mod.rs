@@ -10,11 +10,13 @@ pub mod ast;
 pub mod codes;
 mod goal;
 mod parse;
+mod pieces;
 mod split;
 
 pub use goal::parse_goal;
 pub use split::{
-    Chunk, ITEM_KEYWORDS, MAX_ITEM_BYTES, MAX_NESTING, Token, TokenKind, split, tokenize,
+    Chunk, ITEM_KEYWORDS, List, ListKind, MAX_ITEM_BYTES, MAX_NESTING, PIECE_BYTES, Token,
+    TokenKind, split, tokenize,
 };
 
 use crate::diagnostic::Diagnostic;
@@ -25,8 +27,10 @@ use ast::{Ident, Item, Module};
 /// Parses a whole `.ctask` file.
 ///
 /// Items are independent, so a large file's items are parsed on up to
-/// [`MAX_PARSE_THREADS`] threads in contiguous runs; the result (items and diagnostics, in
-/// file order) is the same as parsing them one after another.
+/// [`MAX_PARSE_THREADS`] threads in contiguous runs of about equal size; where two runs meet
+/// inside an item with a long list (see [`List`]), the list is parsed in two pieces, one in
+/// each run. The result (items and diagnostics, in file order) is the same as parsing the
+/// items whole one after another.
 pub fn parse(file: FileId, text: &str) -> (Module, Vec<Diagnostic>) {
     parse_cancellable(file, text, &|| false)
 }
@@ -43,14 +47,35 @@ pub fn parse_cancellable(
     text: &str,
     cancel: Cancel<'_>,
 ) -> (Module, Vec<Diagnostic>) {
-    parse_with(file, text, cancel, MAX_BATCH_ITEMS)
+    parse_with(file, text, cancel, MAX_BATCH_ITEMS, PIECE_BYTES, 1)
 }
 
-/// [`parse`] with every item parsed by a grammar call of its own: what the batched parse
-/// must give (the tests and the fuzz target compare the two).
+/// [`parse`] with every item parsed whole by a grammar call of its own: what the batched
+/// parse, and the parse of lists in pieces, must give (the tests and the fuzz target
+/// compare them).
 #[doc(hidden)]
 pub fn parse_one_by_one(file: FileId, text: &str) -> (Module, Vec<Diagnostic>) {
-    parse_with(file, text, &|| false, 1)
+    parse_with(file, text, &|| false, 1, usize::MAX, 1)
+}
+
+/// [`parse`] with the work cut into (at least) `runs` runs, whatever the file's size, and
+/// lists with a place to cut every `piece_bytes`: for the tests and the fuzz target, which
+/// compare it with [`parse_one_by_one`]. The runs share the threads as in [`parse`].
+#[doc(hidden)]
+pub fn parse_in_pieces(
+    file: FileId,
+    text: &str,
+    piece_bytes: usize,
+    runs: usize,
+) -> (Module, Vec<Diagnostic>) {
+    parse_with(
+        file,
+        text,
+        &|| false,
+        MAX_BATCH_ITEMS,
+        piece_bytes.max(1),
+        runs,
+    )
 }
 
 fn parse_with(
@@ -58,46 +83,119 @@ fn parse_with(
     text: &str,
     cancel: Cancel<'_>,
     batch: usize,
+    piece_bytes: usize,
+    min_runs: usize,
 ) -> (Module, Vec<Diagnostic>) {
     let mut diags = Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
-    let chunks = split(file, text, &mut diags);
+    let chunks = split::split_with(file, text, &mut diags, piece_bytes);
     let threads = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
         .min(MAX_PARSE_THREADS)
         .min(text.len() / PARSE_BYTES_PER_THREAD)
         .max(1);
-    let runs = runs_of(&chunks, threads);
-    let parsed: Vec<Parsed> = if runs.len() <= 1 {
-        vec![parse_run(file, text, &chunks, cancel, batch)]
+    let mut runs = plan(&chunks, threads.max(min_runs));
+    if runs.len() > threads {
+        // More runs than threads (only for the tests): each thread takes neighbouring runs.
+        let per = runs.len().div_ceil(threads);
+        runs = runs.chunks(per).map(|r| r.concat()).collect();
+    }
+    let done: Vec<Done> = if runs.len() <= 1 {
+        runs.iter()
+            .flat_map(|w| run_work(file, text, &chunks, w, cancel, batch))
+            .collect()
     } else {
         std::thread::scope(|scope| {
             let handles: Vec<_> = runs
                 .iter()
-                .map(|r| scope.spawn(|| parse_run(file, text, &chunks[r.clone()], cancel, batch)))
+                .map(|work| {
+                    let chunks = &chunks;
+                    scope.spawn(move || run_work(file, text, chunks, work, cancel, batch))
+                })
                 .collect();
             handles
                 .into_iter()
-                .map(|h| match h.join() {
+                .flat_map(|h| match h.join() {
                     Ok(result) => result,
                     Err(panic) => std::panic::resume_unwind(panic),
                 })
                 .collect()
         })
     };
+    let work: Vec<Work> = runs.into_iter().flatten().collect();
+    finish(file, text, &chunks, &work, done, cancel, diags)
+}
+
+/// Puts together what the threads gave for `work`: the module and the diagnostics, in file
+/// order.
+fn finish(
+    file: FileId,
+    text: &str,
+    chunks: &[Chunk],
+    work: &[Work],
+    done: Vec<Done>,
+    cancel: Cancel<'_>,
+    mut diags: Diags,
+) -> (Module, Vec<Diagnostic>) {
     // The first run's vector takes the others' items (a large allocation grows without
-    // copying its pages); the runs' failed chunks are numbered from the file's first chunk.
-    let mut parsed = parsed.into_iter().zip(&runs);
+    // copying its pages).
     let mut items = Vec::new();
     let mut failed = Vec::new();
-    if let Some((first, _)) = parsed.next() {
-        items = first.items;
-        failed = first.failed;
-        diags.append(first.diags);
-    }
-    for (run, range) in parsed {
-        items.extend(run.items);
-        failed.extend(run.failed.into_iter().map(|i| i + range.start));
-        diags.append(run.diags);
+    let mut assembly: Option<Assembly> = None;
+    for (w, d) in work.iter().zip(done) {
+        match (w, d) {
+            (Work::Chunks(range), Done::Chunks(run)) => {
+                if items.is_empty() {
+                    items = run.items;
+                } else {
+                    items.extend(run.items);
+                }
+                failed.extend(run.failed.into_iter().map(|i| i + range.start));
+                diags.append(run.diags);
+            }
+            (&Work::Blanked(i, pieces), Done::Blanked(item)) => {
+                assembly = Some(Assembly {
+                    chunk: i,
+                    pieces,
+                    item,
+                    parts: Vec::new(),
+                });
+            }
+            (&Work::Piece(i, _), Done::Piece(parts)) => {
+                let Some(a) = assembly.as_mut().filter(|a| a.chunk == i) else {
+                    continue;
+                };
+                a.parts.push(parts);
+                let c = &chunks[i];
+                let Some(list) = c.list.as_deref() else {
+                    continue;
+                };
+                if a.parts.len() < a.pieces {
+                    continue;
+                }
+                let Some(a) = assembly.take() else { continue };
+                let whole = a.finish(list).or_else(|| {
+                    // Something was in doubt (usually a syntax error): the item is parsed
+                    // whole, as without pieces, unless nobody wants the result.
+                    if cancel() {
+                        return None;
+                    }
+                    parse::parse_item(
+                        file,
+                        text,
+                        c.start,
+                        c.end,
+                        c.keyword,
+                        c.keywords_inside,
+                        &mut diags,
+                    )
+                });
+                match whole {
+                    Some(item) => items.push(item),
+                    None => failed.push(i),
+                }
+            }
+            _ => {}
+        }
     }
     let broken = failed
         .into_iter()
@@ -128,6 +226,140 @@ pub const CANCEL_POLL_ITEMS: usize = 32;
 
 /// At most this many items of one kind are parsed with one grammar call.
 const MAX_BATCH_ITEMS: usize = 128;
+
+/// A part of the parsing work, in file order.
+#[derive(Clone, Debug)]
+enum Work {
+    /// Chunks parsed whole, in runs of one kind (see [`parse_run`]).
+    Chunks(std::ops::Range<usize>),
+    /// A chunk with a long list ([`Chunk::list`]), parsed with the list's text blanked out,
+    /// and how many pieces the list is parsed in.
+    Blanked(usize, usize),
+    /// A piece of a chunk's list: the chunk and the piece's byte range.
+    Piece(usize, std::ops::Range<usize>),
+}
+
+/// What a part of the work gave. A blanked chunk or a piece that gives `None` makes its
+/// item be parsed whole.
+enum Done {
+    Chunks(Parsed),
+    Blanked(Option<Item>),
+    Piece(Option<pieces::Parts>),
+}
+
+/// The parts of one chunk parsed in pieces, while they are gathered.
+struct Assembly {
+    chunk: usize,
+    pieces: usize,
+    item: Option<Item>,
+    parts: Vec<Option<pieces::Parts>>,
+}
+
+impl Assembly {
+    /// The whole item, when the blanked item and every piece parsed.
+    fn finish(self, list: &List) -> Option<Item> {
+        let mut item = self.item?;
+        let parts: Option<Vec<_>> = self.parts.into_iter().collect();
+        pieces::splice(&mut item, list, parts?).then_some(item)
+    }
+}
+
+/// Cuts the work for `chunks` into `n` contiguous runs of about equal byte size (fewer for
+/// a file of fewer items). A chunk is parsed whole, unless a place where two runs meet falls
+/// into one with a long list: then it is parsed blanked, and its list in pieces cut at the
+/// list's places to cut nearest to where the runs meet.
+fn plan(chunks: &[Chunk], n: usize) -> Vec<Vec<Work>> {
+    let total: usize = chunks.iter().map(|c| c.end - c.start).sum();
+    let mut runs: Vec<Vec<Work>> = vec![Vec::new()];
+    // Bytes of work in the chunks before the current one.
+    let mut before = 0;
+    for (i, c) in chunks.iter().enumerate() {
+        let len = c.end - c.start;
+        let mut cuts: Vec<usize> = Vec::new();
+        if let Some(list) = c.list.as_deref() {
+            // Where the next run should start, in bytes of work.
+            while runs.len() + cuts.len() < n {
+                let b = total * (runs.len() + cuts.len()) / n;
+                if b >= before + len {
+                    break;
+                }
+                let at = c.start + b.saturating_sub(before);
+                let after = cuts.last().copied().unwrap_or(list.open);
+                let Some(cut) = list
+                    .cuts
+                    .iter()
+                    .copied()
+                    .filter(|&k| k > after)
+                    .min_by_key(|&k| k.abs_diff(at))
+                else {
+                    break;
+                };
+                cuts.push(cut);
+            }
+        }
+        before += len;
+        match c.list.as_deref().filter(|_| !cuts.is_empty()) {
+            Some(list) => {
+                let mut run = runs.pop().unwrap_or_default();
+                run.push(Work::Blanked(i, cuts.len() + 1));
+                let mut from = list.open + 1;
+                for &cut in &cuts {
+                    run.push(Work::Piece(i, from..cut));
+                    runs.push(std::mem::take(&mut run));
+                    from = cut;
+                }
+                run.push(Work::Piece(i, from..list.close));
+                runs.push(run);
+            }
+            None => {
+                let run = runs.last_mut().expect("there is always a run");
+                match run.last_mut() {
+                    Some(Work::Chunks(r)) if r.end == i => r.end = i + 1,
+                    _ => run.push(Work::Chunks(i..i + 1)),
+                }
+            }
+        }
+        if runs.len() < n && before * n >= total * runs.len() && i + 1 < chunks.len() {
+            runs.push(Vec::new());
+        }
+    }
+    runs.retain(|r| !r.is_empty());
+    runs
+}
+
+/// Does `work` in order.
+fn run_work(
+    file: FileId,
+    text: &str,
+    chunks: &[Chunk],
+    work: &[Work],
+    cancel: Cancel<'_>,
+    batch: usize,
+) -> Vec<Done> {
+    work.iter()
+        .map(|w| match w {
+            Work::Chunks(r) => {
+                Done::Chunks(parse_run(file, text, &chunks[r.clone()], cancel, batch))
+            }
+            &Work::Blanked(i, _) => Done::Blanked(
+                chunks[i]
+                    .list
+                    .as_deref()
+                    .filter(|_| !cancel())
+                    .and_then(|l| pieces::parse_blanked(file, text, &chunks[i], l)),
+            ),
+            Work::Piece(i, range) => Done::Piece(
+                chunks[*i]
+                    .list
+                    .as_deref()
+                    .filter(|_| !cancel())
+                    .and_then(|l| {
+                        pieces::parse_piece(file, text, &chunks[*i], l.kind, range.clone())
+                    }),
+            ),
+        })
+        .collect()
+}
 
 /// What a run of chunks parsed to.
 struct Parsed {
@@ -232,21 +464,96 @@ fn parse_run(
     }
 }
 
-/// Cuts `chunks` into at most `n` contiguous runs of about equal byte size.
-fn runs_of(chunks: &[Chunk], n: usize) -> Vec<std::ops::Range<usize>> {
-    let total: usize = chunks.iter().map(|c| c.end - c.start).sum();
-    let mut runs = Vec::with_capacity(n);
-    let mut start = 0;
-    let mut bytes = 0;
-    for (i, c) in chunks.iter().enumerate() {
-        bytes += c.end - c.start;
-        if runs.len() + 1 < n && bytes * n >= total * (runs.len() + 1) {
-            runs.push(start..i + 1);
-            start = i + 1;
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The work for `text` cut into `runs` runs, and whether every blanked item and every
+    /// piece of it parsed (so that nothing fell back to parsing an item whole).
+    fn pieces_of(text: &str, piece_bytes: usize, runs: usize) -> (usize, bool) {
+        let mut d = Diags::new();
+        let chunks = split::split_with(FileId(0), text, &mut d, piece_bytes);
+        let work: Vec<Work> = plan(&chunks, runs).into_iter().flatten().collect();
+        let done = run_work(FileId(0), text, &chunks, &work, &|| false, MAX_BATCH_ITEMS);
+        let pieces = work.iter().filter(|w| matches!(w, Work::Piece(..))).count();
+        let parsed = done.iter().all(|d| match d {
+            Done::Chunks(_) => true,
+            Done::Blanked(item) => item.is_some(),
+            Done::Piece(parts) => parts.is_some(),
+        });
+        (pieces, parsed)
+    }
+
+    fn same_as_whole(text: &str, piece_bytes: usize, runs: usize) {
+        assert!(
+            parse_in_pieces(FileId(0), text, piece_bytes, runs)
+                == parse_one_by_one(FileId(0), text),
+            "{text}"
+        );
+    }
+
+    #[test]
+    fn a_long_block_is_cut_where_runs_meet() {
+        let body: String = (0..300)
+            .map(|i| match i % 4 {
+                0 => format!("f(a{i}) "),
+                1 => format!("pose arm at (0, 0, {i}) rpy (0, 0, 1) in t.top budget 2s\n  "),
+                2 => "sequence { g() h(1, x: 2) } ".to_string(),
+                _ => "move arm to home via rrt detach x onto y\n".to_string(),
+            })
+            .collect();
+        let text =
+            format!("world w {{ }}\naction a() = sequence {{ {body} }}\ntask t in w = a()\n");
+        for runs in [2, 3, 4] {
+            let (pieces, parsed) = pieces_of(&text, 64, runs);
+            assert_eq!(pieces, runs, "one piece for each run");
+            assert!(parsed, "every piece parsed");
+            same_as_whole(&text, 64, runs);
+        }
+        // Short lists or one run: no pieces.
+        assert_eq!(pieces_of(&text, 1 << 20, 4).0, 0);
+        assert_eq!(pieces_of(&text, 64, 1).0, 0);
+    }
+
+    #[test]
+    fn a_world_with_many_parts_is_cut_where_runs_meet() {
+        let parts: String = (0..300)
+            .map(|i| match i % 3 {
+                0 => format!("object o{i}: box(1, 1, 1) on t at (0, 0) yaw 90deg as glass\n"),
+                1 => format!("surface s{i}: box(1, 1, 0.1) at (0, 0, {i}) "),
+                _ => "robot r at (1, 2) rpy (0, 0, 1) ".to_string(),
+            })
+            .collect();
+        let text = format!("world w {{ {parts} }}\n");
+        let (pieces, parsed) = pieces_of(&text, 64, 3);
+        assert_eq!(pieces, 3);
+        assert!(parsed);
+        same_as_whole(&text, 64, 3);
+    }
+
+    #[test]
+    fn a_syntax_error_in_a_piece_parses_the_item_whole() {
+        let body: String = (0..200).map(|i| format!("f(a{i}) ")).collect();
+        let text = format!("action a() = sequence {{ {body} g(1 2) {body} }}\naction b() = f()\n");
+        let (pieces, parsed) = pieces_of(&text, 64, 2);
+        assert_eq!(pieces, 2);
+        assert!(!parsed, "the broken piece does not parse");
+        same_as_whole(&text, 64, 2);
+        let (_, diags) = parse_in_pieces(FileId(0), &text, 64, 2);
+        assert_eq!(diags.len(), 1, "{diags:?}");
+        assert_eq!(diags[0].code, codes::SYNTAX);
+    }
+
+    #[test]
+    fn a_reserved_name_in_a_piece_parses_the_item_whole() {
+        let body: String = (0..200).map(|i| format!("f(a{i}) ")).collect();
+        for bad in ["g(robot)", "action()"] {
+            let text = format!("action a() = sequence {{ {body} {bad} {body} }}\n");
+            assert!(!pieces_of(&text, 64, 2).1);
+            same_as_whole(&text, 64, 2);
+            let (_, diags) = parse_in_pieces(FileId(0), &text, 64, 2);
+            assert_eq!(diags.len(), 1, "{diags:?}");
+            assert_eq!(diags[0].code, codes::MISPLACED_ITEM);
         }
     }
-    if start < chunks.len() {
-        runs.push(start..chunks.len());
-    }
-    runs
 }

@@ -14,7 +14,7 @@ use crate::span::{FileId, Span};
 #[grammar = "../../../grammar/ctask.pest"]
 pub(crate) struct Grammar;
 
-type P<'i> = Pair<'i, Rule>;
+pub(super) type P<'i> = Pair<'i, Rule>;
 
 /// Parses `text[start..end]` as one item. Spans are offsets into the whole `text`.
 pub(crate) fn parse_item(
@@ -76,7 +76,7 @@ pub(crate) fn parse_item(
 
 /// The rules for an item keyword: the one that parses one such item, and the one that
 /// parses a run of them in one call. `None` for a word that starts no item.
-fn item_rules(keyword: &str) -> Option<(Rule, Rule)> {
+pub(super) fn item_rules(keyword: &str) -> Option<(Rule, Rule)> {
     use Rule::*;
     Some(match keyword {
         "import" => (item_import, batch_import),
@@ -159,7 +159,7 @@ pub(crate) fn parse_batch(
 /// Reports every name in the parsed item spelled like an item keyword (the grammar's names
 /// do not exclude them, see `ident` in `grammar/ctask.pest`). True when there was one: the
 /// item then counts as not parsed, as for any other syntax error.
-fn reserved_name(
+pub(super) fn reserved_name(
     file: FileId,
     base: usize,
     pairs: &pest::iterators::Pairs<Rule>,
@@ -510,9 +510,6 @@ fn describe(r: Rule) -> Option<&'static str> {
     })
 }
 
-/// Turns pairs into syntax nodes. The grammar guarantees the shape of every pair, but the
-/// conversion still checks and skips instead of unwrapping, so that a grammar change can only
-/// lose a node, never panic.
 /// What `f` makes of the children of `p`, in a vector allocated once, for as many as `p`
 /// has children. A tree holds many short lists (most calls have one or two arguments, most
 /// paths one name), and a vector grown by pushes starts with room for four.
@@ -523,15 +520,18 @@ fn of<T>(p: P, mut f: impl FnMut(P) -> Option<T>) -> Vec<T> {
     out
 }
 
-struct Conv<'d> {
-    file: FileId,
+/// Turns pairs into syntax nodes. The grammar guarantees the shape of every pair, but the
+/// conversion still checks and skips instead of unwrapping, so that a grammar change can only
+/// lose a node, never panic.
+pub(super) struct Conv<'d> {
+    pub(super) file: FileId,
     /// Where the parsed text starts in the file.
-    base: usize,
+    pub(super) base: usize,
     /// Where the item ends in the file. A pair of an item parsed in a run may reach past it
     /// into the trivia before the next item (pest gives a rule that ends in an optional part
     /// the whitespace before it); spans stop here, as they do when the item is parsed alone.
-    end: usize,
-    diags: &'d mut Diags,
+    pub(super) end: usize,
+    pub(super) diags: &'d mut Diags,
 }
 
 impl Conv<'_> {
@@ -912,7 +912,7 @@ impl Conv<'_> {
 
     // ----- items -----
 
-    fn item(&mut self, p: P) -> Option<Item> {
+    pub(super) fn item(&mut self, p: P) -> Option<Item> {
         let span = self.span(&p);
         let kind = match p.as_rule() {
             Rule::import => {
@@ -1288,6 +1288,27 @@ impl Conv<'_> {
         })
     }
 
+    /// A robot's placement or an entity of a world.
+    pub(super) fn world_part(&mut self, x: P) -> Option<WorldPart> {
+        let xspan = self.span(&x);
+        match x.as_rule() {
+            Rule::robot_at => {
+                let mut id = None;
+                let mut at = None;
+                for y in x.into_inner() {
+                    match y.as_rule() {
+                        Rule::ident => id = Some(self.ident(y)),
+                        Rule::at => at = Some(self.at(y)),
+                        _ => {}
+                    }
+                }
+                Some(WorldPart::Robot(id?, at, xspan))
+            }
+            Rule::entity => self.entity(x).map(WorldPart::Entity),
+            _ => None,
+        }
+    }
+
     fn world(&mut self, p: P) -> Option<World> {
         let mut name = None;
         let mut kind = None;
@@ -1301,34 +1322,7 @@ impl Conv<'_> {
                     kind = Some(WorldKind::Gates(fields, cspan));
                 }
                 Rule::world_body => {
-                    let inner = c.into_inner();
-                    let mut parts = Vec::with_capacity(inner.len());
-                    for x in inner {
-                        let xspan = self.span(&x);
-                        match x.as_rule() {
-                            Rule::robot_at => {
-                                let mut id = None;
-                                let mut at = None;
-                                for y in x.into_inner() {
-                                    match y.as_rule() {
-                                        Rule::ident => id = Some(self.ident(y)),
-                                        Rule::at => at = Some(self.at(y)),
-                                        _ => {}
-                                    }
-                                }
-                                if let Some(id) = id {
-                                    parts.push(WorldPart::Robot(id, at, xspan));
-                                }
-                            }
-                            Rule::entity => {
-                                if let Some(e) = self.entity(x) {
-                                    parts.push(WorldPart::Entity(e));
-                                }
-                            }
-                            _ => {}
-                        }
-                    }
-                    kind = Some(WorldKind::Scene(parts));
+                    kind = Some(WorldKind::Scene(of(c, |x| self.world_part(x))));
                 }
                 _ => {}
             }
@@ -1580,7 +1574,7 @@ impl Conv<'_> {
         }
     }
 
-    fn expr(&mut self, p: P) -> Expr {
+    pub(super) fn expr(&mut self, p: P) -> Expr {
         let span = self.span(&p);
         let rule = p.as_rule();
         let kind = match rule {
@@ -1985,7 +1979,7 @@ fn open_paren(input: &str, mut at: usize) -> usize {
     at
 }
 
-fn is_expr(r: Rule) -> bool {
+pub(super) fn is_expr(r: Rule) -> bool {
     use Rule::*;
     matches!(
         r,

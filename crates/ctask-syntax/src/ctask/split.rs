@@ -130,6 +130,84 @@ pub struct Chunk {
     /// True when an item keyword occurs inside the item (as a word, or glued to a number):
     /// only then can the parse contain a name spelled like one, which the parser rejects.
     pub keywords_inside: bool,
+    /// The item's longest list that can be parsed in pieces, if it is long enough to have
+    /// a place to cut.
+    pub list: Option<Box<List>>,
+}
+
+/// A list has a place to cut at most every this many bytes: where two threads' shares of a
+/// file meet inside it, the list is cut at the nearest one.
+pub const PIECE_BYTES: usize = 16 << 10;
+
+/// What a list's elements are.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ListKind {
+    /// The actions of a `sequence`, `parallel` or `checkpoint` block.
+    Actions,
+    /// The robots and entities of a world.
+    WorldParts,
+}
+
+/// A list between braces inside an item, and where it may be cut into pieces.
+///
+/// A place to cut is where a new element most likely starts: in an action block, at a call
+/// (a name and `(`), in a world at `surface`, `obstacle`, `object`, `region` or `robot`,
+/// each right after a token that can end an element (a closing bracket, a number, or a name
+/// after which no name of the same element follows). The parser does not rely on these
+/// guesses being right: it checks each piece.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct List {
+    pub kind: ListKind,
+    /// Where the node that holds the list starts: the block's keyword, or the world item.
+    pub node: usize,
+    /// Where the list's `{` and `}` are.
+    pub open: usize,
+    pub close: usize,
+    /// The places to cut, ascending, between `open` and `close`.
+    pub cuts: Vec<usize>,
+}
+
+/// Words followed by `(` that do not start a call: a pose's `at`, a rotation, a plan's
+/// `goal`, a robot's vectors, shapes.
+const NOT_CALLS: &[&str] = &[
+    "at", "rpy", "quat", "goal", "tcp", "axis", "box", "cylinder", "sphere", "capsule",
+];
+
+/// The words that start a world's parts.
+const PART_WORDS: &[&str] = &["surface", "obstacle", "object", "region", "robot"];
+
+/// True when a name after `word` continues the element that `word` is in: in an action
+/// block, the name of a fact to set, of a sampler or of a condition; in a world, a class, a
+/// surface or a part's name.
+fn goes_on(kind: ListKind, word: &str) -> bool {
+    match kind {
+        ListKind::Actions => matches!(
+            word,
+            "set" | "not" | "from" | "until" | "and" | "or" | "when"
+        ),
+        ListKind::WorldParts => word == "as" || word == "on" || PART_WORDS.contains(&word),
+    }
+}
+
+/// A `{` that may open a list, while the splitter is inside it.
+struct Frame {
+    kind: ListKind,
+    node: usize,
+    open: usize,
+    /// The bracket depth inside the `{`.
+    depth: usize,
+    cuts: Vec<usize>,
+    /// The last place to cut.
+    last: usize,
+}
+
+impl Frame {
+    fn cut(&mut self, at: usize, piece_bytes: usize) {
+        if at - self.last >= piece_bytes {
+            self.cuts.push(at);
+            self.last = at;
+        }
+    }
 }
 
 /// Lexes the whole text into tokens (embedded PDDL blocks are one [`TokenKind::Pddl`] token
@@ -259,6 +337,16 @@ fn at_line_start(text: &str, offset: usize) -> bool {
 /// Splits `text` into top-level items. Text outside any item is reported (once per run), an
 /// item nested deeper than [`MAX_NESTING`] is reported and marked `skip`.
 pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
+    split_with(file, text, diags, PIECE_BYTES)
+}
+
+/// [`split`], with pieces of lists at least `piece_bytes` long.
+pub(crate) fn split_with(
+    file: FileId,
+    text: &str,
+    diags: &mut Diags,
+    piece_bytes: usize,
+) -> Vec<Chunk> {
     let mut lex = Lexer::new(file, text);
     // Room for an item every 16 bytes, far more than any program has: pages never written
     // cost nothing, and a vector grown by doubling would copy a huge file's chunks again
@@ -271,6 +359,14 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
     let mut prev_word: Option<&str> = None;
     // `not not not …` nests in the grammar without brackets; a run of them counts as depth.
     let mut nots = 0usize;
+    // For lists that can be parsed in pieces: the previous token, the open `{`s that may
+    // hold one (innermost last), the current item's longest list with cuts so far, and a
+    // name that starts a piece if a `(` follows.
+    let mut prev_kind = TokenKind::Unknown;
+    let mut prev_start = 0usize;
+    let mut frames: Vec<Frame> = Vec::new();
+    let mut best: Option<List> = None;
+    let mut pending_cut: Option<usize> = None;
     loop {
         let Some(t) = lex.next() else { break };
         let s = t.span.range();
@@ -287,6 +383,57 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
                 TokenKind::RBrace | TokenKind::RParen | TokenKind::RBracket
             );
             if opens || closes || t.kind == TokenKind::Punct {
+                if let Some(at) = pending_cut.take()
+                    && t.kind == TokenKind::LParen
+                    && let Some(f) = frames.last_mut()
+                    && f.depth == depth
+                {
+                    f.cut(at, piece_bytes);
+                }
+                if t.kind == TokenKind::LBrace {
+                    let list = if matches!(prev_word, Some("sequence" | "parallel" | "checkpoint"))
+                    {
+                        Some((ListKind::Actions, prev_start))
+                    } else if chunk.keyword == "world"
+                        && depth == 0
+                        && chunk.name.is_some_and(|n| n.start as usize == prev_start)
+                    {
+                        Some((ListKind::WorldParts, chunk.start))
+                    } else {
+                        None
+                    };
+                    if let Some((kind, node)) = list {
+                        frames.push(Frame {
+                            kind,
+                            node,
+                            open: s.start,
+                            depth: depth + 1,
+                            cuts: Vec::new(),
+                            last: s.start,
+                        });
+                    }
+                }
+                if closes {
+                    while let Some(f) = frames.pop_if(|f| f.depth >= depth) {
+                        if t.kind == TokenKind::RBrace
+                            && f.depth == depth
+                            && !f.cuts.is_empty()
+                            && best
+                                .as_ref()
+                                .is_none_or(|b| b.close - b.open < s.start - f.open)
+                        {
+                            best = Some(List {
+                                kind: f.kind,
+                                node: f.node,
+                                open: f.open,
+                                close: s.start,
+                                cuts: f.cuts,
+                            });
+                        }
+                    }
+                }
+                prev_kind = t.kind;
+                prev_start = s.start;
                 prev_word = None;
                 expect_name = false;
                 nots = 0;
@@ -318,6 +465,7 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
         let is_item_kw = item_kw.is_some();
         // `extern predicate NAME` is one item: the kind after `extern` starts nothing.
         let after_extern = prev_word == Some("extern");
+        let prev_ident = prev_word;
         prev_word = (t.kind == TokenKind::Ident).then_some(word);
         let starts_item = is_item_kw
             && !after_extern
@@ -341,6 +489,11 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
                     );
                 }
             }
+            if let Some(c) = chunks.last_mut() {
+                c.list = best.take().map(Box::new);
+            }
+            frames.clear();
+            pending_cut = None;
             let keyword = item_kw.unwrap_or("item");
             chunks.push(Chunk {
                 keyword,
@@ -349,6 +502,7 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
                 end: usize::MAX,
                 skip: false,
                 keywords_inside: false,
+                list: None,
             });
             depth = 0;
             in_garbage = false;
@@ -410,6 +564,33 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
         } else {
             nots = 0;
         }
+        pending_cut = None;
+        if t.kind == TokenKind::Ident
+            && let Some(f) = frames.last_mut()
+            && f.depth == depth
+        {
+            let after_end = match prev_kind {
+                TokenKind::RParen | TokenKind::RBrace | TokenKind::RBracket | TokenKind::Number => {
+                    true
+                }
+                TokenKind::Ident => prev_ident.is_some_and(|w| !goes_on(f.kind, w)),
+                _ => false,
+            };
+            match f.kind {
+                ListKind::Actions => {
+                    if after_end && !NOT_CALLS.contains(&word) {
+                        pending_cut = Some(s.start);
+                    }
+                }
+                ListKind::WorldParts => {
+                    if after_end && PART_WORDS.contains(&word) {
+                        f.cut(s.start, piece_bytes);
+                    }
+                }
+            }
+        }
+        prev_kind = t.kind;
+        prev_start = s.start;
         // (Brackets never get here: the first branch of the loop took them.)
         if t.kind == TokenKind::Pddl && lex.pddl_unclosed {
             // The block has no `}`: close it here so that the next item splits.
@@ -417,11 +598,12 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
         }
         last_end = s.end;
     }
-    if let Some(c) = chunks.last_mut()
-        && c.end == usize::MAX
-    {
-        // Trailing comments and blanks are not part of the item.
-        c.end = last_end.max(c.start);
+    if let Some(c) = chunks.last_mut() {
+        c.list = best.take().map(Box::new);
+        if c.end == usize::MAX {
+            // Trailing comments and blanks are not part of the item.
+            c.end = last_end.max(c.start);
+        }
     }
     for i in 0..chunks.len().saturating_sub(1) {
         let next = chunks[i + 1].start;
@@ -443,6 +625,9 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
                 )
                 .with_hint("split it into several items"),
             );
+        }
+        if c.skip {
+            c.list = None;
         }
     }
     chunks

@@ -1,0 +1,301 @@
+//! Parsing one long list of an item in pieces, so that a large item is parsed on several
+//! threads instead of one.
+//!
+//! The splitter finds the list (an action block's actions, a world's parts) and where its
+//! pieces likely start ([`List`]). The item is parsed once with the list's text blanked out
+//! (same length, so every span stays right), each piece with the rule for the list's
+//! elements, and the elements near each piece's end once more with the text after the piece:
+//! an element's parse may look past its end (for an option or a rotation that could
+//! follow), so a piece's last elements are kept only where the text after the piece changes
+//! nothing. The list's elements are then put into the blanked item's empty list.
+//!
+//! Any doubt — a syntax error, a diagnostic, a name spelled like an item keyword, a piece
+//! whose end parses differently, a list that is not where the splitter said — returns `None`, and the caller parses the item
+//! whole. The result is therefore always the whole item's parse, only sooner (the tests and
+//! the fuzz target compare the two with pieces of a few bytes).
+
+use pest::Parser as _;
+use pest::iterators::Pairs;
+
+use super::ast::*;
+use super::parse::{Conv, Grammar, P, Rule, is_expr, item_rules, reserved_name};
+use super::split::{Chunk, List, ListKind};
+use crate::pddl::Diags;
+use crate::span::FileId;
+
+/// What one piece of a list parsed to.
+pub(crate) enum Parts {
+    Actions(Vec<Expr>),
+    WorldParts(Vec<WorldPart>),
+}
+
+/// Elements that start this close to their piece's end are checked against the text after
+/// the piece, besides the last one: what an element's parse reads past its end is a few
+/// tokens (a keyword, a name or number after it), so one that ends just before a short last
+/// element might read past the piece.
+const CHECKED_TAIL: usize = 256;
+
+/// Parses the piece `range` of a list of `kind` in `chunk`.
+pub(crate) fn parse_piece(
+    file: FileId,
+    text: &str,
+    chunk: &Chunk,
+    kind: ListKind,
+    range: std::ops::Range<usize>,
+) -> Option<Parts> {
+    let (rule, one) = match kind {
+        ListKind::Actions => (Rule::piece_actions, Rule::one_action),
+        ListKind::WorldParts => (Rule::piece_world_parts, Rule::one_world_part),
+    };
+    let src = text.get(range.clone())?;
+    let pairs = Grammar::parse(rule, src).ok()?;
+    if chunk.keywords_inside && reserved_name(file, range.start, &pairs, &mut Diags::new()) {
+        return None;
+    }
+    let elements: Vec<P> = pairs.filter(|p| p.as_rule() != Rule::EOI).collect();
+    let tail = src.len().saturating_sub(CHECKED_TAIL);
+    let first_checked = elements
+        .iter()
+        .position(|e| e.as_span().start() >= tail)
+        .unwrap_or(elements.len())
+        .min(elements.len().saturating_sub(1));
+    for e in &elements[first_checked..] {
+        let at = range.start + e.as_span().start();
+        let alone = Grammar::parse(one, text.get(at..chunk.end)?).ok()?;
+        if !same_tree(e, range.start, alone, at) {
+            return None;
+        }
+    }
+    let mut diags = Diags::new();
+    let mut c = Conv {
+        file,
+        base: range.start,
+        end: chunk.end,
+        diags: &mut diags,
+    };
+    let parts = match kind {
+        ListKind::Actions => Parts::Actions(
+            elements
+                .into_iter()
+                .filter(|p| is_expr(p.as_rule()))
+                .map(|p| c.expr(p))
+                .collect(),
+        ),
+        ListKind::WorldParts => Parts::WorldParts(
+            elements
+                .into_iter()
+                .filter_map(|p| c.world_part(p))
+                .collect(),
+        ),
+    };
+    diags.as_slice().is_empty().then_some(parts)
+}
+
+/// True when `alone` (parsed at `alone_base`) starts with a pair of the same rules and spans
+/// as `e` (parsed at `base`), all the way down.
+fn same_tree(e: &P, base: usize, alone: Pairs<Rule>, alone_base: usize) -> bool {
+    let Some(a) = alone.into_iter().next() else {
+        return false;
+    };
+    let key = |p: &P, base: usize| {
+        let s = p.as_span();
+        (p.as_rule(), base + s.start(), base + s.end())
+    };
+    key(e, base) == key(&a, alone_base)
+        && e.clone()
+            .into_inner()
+            .flatten()
+            .map(|p| key(&p, base))
+            .eq(a.into_inner().flatten().map(|p| key(&p, alone_base)))
+}
+
+/// Parses `chunk` with the text of `list` blanked out (a comment of the same length): the
+/// item with an empty list.
+pub(crate) fn parse_blanked(file: FileId, text: &str, chunk: &Chunk, list: &List) -> Option<Item> {
+    let (rule, _) = item_rules(chunk.keyword)?;
+    let mut bytes = text.get(chunk.start..chunk.end)?.as_bytes().to_vec();
+    let inside = bytes.get_mut(list.open + 1 - chunk.start..list.close - chunk.start)?;
+    // A comment, which the grammar skips with one search for its end (spaces are skipped
+    // one at a time).
+    inside.fill(b' ');
+    if let [a, b, .., y, z] = inside {
+        (*a, *b, *y, *z) = (b'/', b'*', b'*', b'/');
+    }
+    // The list lies between two braces, so the blanked text holds whole characters only.
+    let blanked = String::from_utf8(bytes).ok()?;
+    let pairs = Grammar::parse(rule, &blanked).ok()?;
+    if chunk.keywords_inside && reserved_name(file, chunk.start, &pairs, &mut Diags::new()) {
+        return None;
+    }
+    let mut diags = Diags::new();
+    let mut c = Conv {
+        file,
+        base: chunk.start,
+        end: chunk.end,
+        diags: &mut diags,
+    };
+    let item = pairs.into_iter().next().and_then(|p| c.item(p))?;
+    diags.as_slice().is_empty().then_some(item)
+}
+
+/// Puts the pieces' elements, in order, into the empty list of the blanked item. False when
+/// the item has no empty list where `list` is.
+pub(crate) fn splice(item: &mut Item, list: &List, parts: Vec<Parts>) -> bool {
+    let slot = match (&mut item.kind, list.kind) {
+        (ItemKind::World(w), ListKind::WorldParts) => match &mut w.kind {
+            WorldKind::Scene(v) if v.is_empty() => Slot::WorldParts(v),
+            _ => return false,
+        },
+        (ItemKind::Action(d), ListKind::Actions) => block_at(&mut d.body, list),
+        (ItemKind::Task(d), ListKind::Actions) => block_at(&mut d.body, list),
+        (ItemKind::Bind(b), ListKind::Actions) => b
+            .actions
+            .iter_mut()
+            .map(|a| block_at(&mut a.body, list))
+            .find(|s| !matches!(s, Slot::None))
+            .unwrap_or(Slot::None),
+        _ => Slot::None,
+    };
+    // The first piece's vector takes the others' elements: a copy of the rest only.
+    let total: usize = parts.iter().map(Parts::len).sum();
+    match slot {
+        Slot::Actions(v) => {
+            for p in parts {
+                let Parts::Actions(x) = p else { return false };
+                if v.is_empty() {
+                    *v = x;
+                    v.reserve(total - v.len());
+                } else {
+                    v.extend(x);
+                }
+            }
+            true
+        }
+        Slot::WorldParts(v) => {
+            for p in parts {
+                let Parts::WorldParts(x) = p else {
+                    return false;
+                };
+                if v.is_empty() {
+                    *v = x;
+                    v.reserve(total - v.len());
+                } else {
+                    v.extend(x);
+                }
+            }
+            true
+        }
+        Slot::None => false,
+    }
+}
+
+/// Where a list's elements go.
+enum Slot<'a> {
+    Actions(&'a mut Vec<Expr>),
+    WorldParts(&'a mut Vec<WorldPart>),
+    None,
+}
+
+impl Parts {
+    fn len(&self) -> usize {
+        match self {
+            Parts::Actions(v) => v.len(),
+            Parts::WorldParts(v) => v.len(),
+        }
+    }
+}
+
+/// The empty block in `e` whose keyword starts at `list.node` and whose `}` is `list.close`.
+fn block_at<'a>(e: &'a mut Expr, list: &List) -> Slot<'a> {
+    let (start, end) = (e.span.start as usize, e.span.end as usize);
+    if !(start <= list.node && list.close < end) {
+        return Slot::None;
+    }
+    let here = start == list.node && end == list.close + 1;
+    let inner: &'a mut [Expr] = match &mut e.kind {
+        ExprKind::Sequence(v) | ExprKind::Parallel(v) | ExprKind::Checkpoint(v) => {
+            if here {
+                return if v.is_empty() {
+                    Slot::Actions(v)
+                } else {
+                    Slot::None
+                };
+            }
+            v
+        }
+        ExprKind::Repeat(_, v) => v,
+        ExprKind::Automaton(a) => {
+            return a
+                .states
+                .iter_mut()
+                .flat_map(|s| s.branches.iter_mut())
+                .map(|b| block_at(&mut b.action, list))
+                .find(|s| !matches!(s, Slot::None))
+                .unwrap_or(Slot::None);
+        }
+        _ => return Slot::None,
+    };
+    inner
+        .iter_mut()
+        .map(|x| block_at(x, list))
+        .find(|s| !matches!(s, Slot::None))
+        .unwrap_or(Slot::None)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ctask::split::split_with;
+
+    fn chunk(text: &str) -> Chunk {
+        let mut d = Diags::new();
+        let mut chunks = split_with(FileId(0), text, &mut d, 1);
+        assert!(d.as_slice().is_empty(), "{:?}", d.as_slice());
+        chunks.remove(0)
+    }
+
+    #[test]
+    fn a_piece_that_ends_inside_an_element_is_refused() {
+        let text = "action a = sequence { f() pose arm at (0, 0, 0) rpy (0, 0, 1) g() }";
+        let c = chunk(text);
+        let list = c.list.as_deref().expect("the block has places to cut");
+        assert_eq!(list.kind, ListKind::Actions);
+        let open = list.open + 1;
+        // `rpy` after `at (…)` belongs to the pose: it is no place to cut, and a piece that
+        // ends before it would end the pose too early.
+        let rpy = text.find("rpy").expect("in the text");
+        assert!(!list.cuts.contains(&rpy), "{:?}", list.cuts);
+        assert!(parse_piece(FileId(0), text, &c, list.kind, open..rpy).is_none());
+        // A piece that ends where an element ends is kept.
+        let g = text.find("g()").expect("in the text");
+        assert!(list.cuts.contains(&g));
+        let Some(Parts::Actions(v)) = parse_piece(FileId(0), text, &c, list.kind, open..g) else {
+            panic!("the piece before `g()` parses");
+        };
+        assert_eq!(v.len(), 2);
+    }
+
+    #[test]
+    fn the_blanked_item_takes_the_pieces() {
+        let text = "task t in w = parallel { a() sequence { b() c() } d() }";
+        let c = chunk(text);
+        let list = c.list.as_deref().expect("the block has places to cut");
+        let mut item = parse_blanked(FileId(0), text, &c, list).expect("parses");
+        let cut = list.cuts[0];
+        let parts: Vec<Parts> = [list.open + 1..cut, cut..list.close]
+            .into_iter()
+            .map(|r| parse_piece(FileId(0), text, &c, list.kind, r).expect("parses"))
+            .collect();
+        assert!(splice(&mut item, list, parts));
+        let whole = super::super::parse::parse_item(
+            FileId(0),
+            text,
+            0,
+            text.len(),
+            "task",
+            false,
+            &mut Diags::new(),
+        );
+        assert_eq!(Some(item), whole);
+    }
+}
