@@ -43,7 +43,15 @@ fn run_target(data: &[u8]) {
     let checked = check(&mut sources, "fuzz.ctask", data, &mut Echo(data));
     check_spans(&sources, &checked.diagnostics);
     let text = String::from_utf8_lossy(data);
-    let (_, diags) = ctask_syntax::ctask::parse(FileId(0), &text);
+    let (module, diags) = ctask_syntax::ctask::parse(FileId(0), &text);
+    let alone = ctask_syntax::ctask::parse_one_by_one(FileId(0), &text);
+    assert!(
+        alone.0 == module && alone.1 == diags,
+        "the batched parse differs"
+    );
+    let cut = (data.len() % 7 + 1) * 3;
+    let pieces = ctask_syntax::ctask::parse_in_pieces(FileId(0), &text, cut, 2 + data.len() % 3);
+    assert!(pieces == alone, "the parse in pieces differs");
     let mut sources = SourceMap::new();
     sources.add("fuzz.ctask", text.clone().into_owned());
     check_spans(&sources, &diags);

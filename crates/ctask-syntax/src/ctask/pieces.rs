@@ -73,20 +73,24 @@ pub(crate) fn parse_piece(
         end: chunk.end,
         diags: &mut diags,
     };
+    // Sized once, as a whole item's lists are: a vector grown by doubling copies itself.
+    let n = elements.len();
     let parts = match kind {
-        ListKind::Actions => Parts::Actions(
-            elements
-                .into_iter()
-                .filter(|p| is_expr(p.as_rule()))
-                .map(|p| c.expr(p))
-                .collect(),
-        ),
-        ListKind::WorldParts => Parts::WorldParts(
-            elements
-                .into_iter()
-                .filter_map(|p| c.world_part(p))
-                .collect(),
-        ),
+        ListKind::Actions => {
+            let mut v = Vec::with_capacity(n);
+            v.extend(
+                elements
+                    .into_iter()
+                    .filter(|p| is_expr(p.as_rule()))
+                    .map(|p| c.expr(p)),
+            );
+            Parts::Actions(v)
+        }
+        ListKind::WorldParts => {
+            let mut v = Vec::with_capacity(n);
+            v.extend(elements.into_iter().filter_map(|p| c.world_part(p)));
+            Parts::WorldParts(v)
+        }
     };
     diags.as_slice().is_empty().then_some(parts)
 }

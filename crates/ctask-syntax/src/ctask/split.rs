@@ -340,7 +340,7 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
     split_with(file, text, diags, PIECE_BYTES)
 }
 
-/// [`split`], with pieces of lists at least `piece_bytes` long.
+/// [`split`], with the places to cut a list at least `piece_bytes` apart.
 pub(crate) fn split_with(
     file: FileId,
     text: &str,
