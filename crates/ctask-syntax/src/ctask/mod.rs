@@ -353,9 +353,7 @@ fn run_work(
                     .list
                     .as_deref()
                     .filter(|_| !cancel())
-                    .and_then(|l| {
-                        pieces::parse_piece(file, text, &chunks[*i], l.kind, range.clone())
-                    }),
+                    .and_then(|l| pieces::parse_piece(file, text, &chunks[*i], l, range.clone())),
             ),
         })
         .collect()

@@ -35,14 +35,15 @@ pub(crate) enum Parts {
 /// element might read past the piece.
 const CHECKED_TAIL: usize = 256;
 
-/// Parses the piece `range` of a list of `kind` in `chunk`.
+/// Parses the piece `range` of `list` in `chunk`.
 pub(crate) fn parse_piece(
     file: FileId,
     text: &str,
     chunk: &Chunk,
-    kind: ListKind,
+    list: &List,
     range: std::ops::Range<usize>,
 ) -> Option<Parts> {
+    let kind = list.kind;
     let (rule, one) = match kind {
         ListKind::Actions => (Rule::piece_actions, Rule::one_action),
         ListKind::WorldParts => (Rule::piece_world_parts, Rule::one_world_part),
@@ -74,7 +75,15 @@ pub(crate) fn parse_piece(
         diags: &mut diags,
     };
     // Sized once, as a whole item's lists are: a vector grown by doubling copies itself.
-    let n = elements.len();
+    // The first piece's vector is to take the others' elements, so it has room for as many
+    // as the whole list would hold at this piece's density (room never written costs no
+    // memory).
+    let n = if range.start == list.open + 1 {
+        let whole = elements.len() * (list.close - list.open) / range.len().max(1);
+        whole + whole / 8
+    } else {
+        elements.len()
+    };
     let parts = match kind {
         ListKind::Actions => {
             let mut v = Vec::with_capacity(n);
@@ -160,7 +169,8 @@ pub(crate) fn splice(item: &mut Item, list: &List, parts: Vec<Parts>) -> bool {
             .unwrap_or(Slot::None),
         _ => Slot::None,
     };
-    // The first piece's vector takes the others' elements: a copy of the rest only.
+    // The first piece's vector takes the others' elements (it has room for them, see
+    // `parse_piece`): a copy of the rest only.
     let total: usize = parts.iter().map(Parts::len).sum();
     match slot {
         Slot::Actions(v) => {
@@ -269,11 +279,11 @@ mod tests {
         // ends before it would end the pose too early.
         let rpy = text.find("rpy").expect("in the text");
         assert!(!list.cuts.contains(&rpy), "{:?}", list.cuts);
-        assert!(parse_piece(FileId(0), text, &c, list.kind, open..rpy).is_none());
+        assert!(parse_piece(FileId(0), text, &c, list, open..rpy).is_none());
         // A piece that ends where an element ends is kept.
         let g = text.find("g()").expect("in the text");
         assert!(list.cuts.contains(&g));
-        let Some(Parts::Actions(v)) = parse_piece(FileId(0), text, &c, list.kind, open..g) else {
+        let Some(Parts::Actions(v)) = parse_piece(FileId(0), text, &c, list, open..g) else {
             panic!("the piece before `g()` parses");
         };
         assert_eq!(v.len(), 2);
@@ -288,7 +298,7 @@ mod tests {
         let cut = list.cuts[0];
         let parts: Vec<Parts> = [list.open + 1..cut, cut..list.close]
             .into_iter()
-            .map(|r| parse_piece(FileId(0), text, &c, list.kind, r).expect("parses"))
+            .map(|r| parse_piece(FileId(0), text, &c, list, r).expect("parses"))
             .collect();
         assert!(splice(&mut item, list, parts));
         let whole = super::super::parse::parse_item(
