@@ -10,9 +10,10 @@
 //! nothing. The list's elements are then put into the blanked item's empty list.
 //!
 //! Any doubt — a syntax error, a diagnostic, a name spelled like an item keyword, a piece
-//! whose end parses differently, a list that is not where the splitter said — returns `None`, and the caller parses the item
-//! whole. The result is therefore always the whole item's parse, only sooner (the tests and
-//! the fuzz target compare the two with pieces of a few bytes).
+//! whose end parses differently, a list that is not where the splitter said — returns
+//! `None`, and the caller parses the item whole. The result is therefore always the whole
+//! item's parse, only sooner (the tests and the fuzz target compare the two with pieces of
+//! a few bytes).
 
 use pest::Parser as _;
 use pest::iterators::Pairs;
@@ -79,7 +80,7 @@ pub(crate) fn parse_piece(
     // as the whole list would hold at this piece's density (room never written costs no
     // memory).
     let n = if range.start == list.open + 1 {
-        let whole = elements.len() * (list.close - list.open) / range.len().max(1);
+        let whole = elements.len().saturating_mul(list.close - list.open) / range.len().max(1);
         whole + whole / 8
     } else {
         elements.len()

@@ -565,9 +565,11 @@ pub(crate) fn split_with(
             nots = 0;
         }
         pending_cut = None;
+        // Most names are too close to the last place to cut to be one: that is tested first.
         if t.kind == TokenKind::Ident
             && let Some(f) = frames.last_mut()
             && f.depth == depth
+            && s.start - f.last >= piece_bytes
         {
             let after_end = match prev_kind {
                 TokenKind::RParen | TokenKind::RBrace | TokenKind::RBracket | TokenKind::Number => {
