@@ -179,15 +179,7 @@ fn finish(
                     if cancel() {
                         return None;
                     }
-                    parse::parse_item(
-                        file,
-                        text,
-                        c.start,
-                        c.end,
-                        c.keyword,
-                        c.keywords_inside,
-                        &mut diags,
-                    )
+                    parse_chunk(file, text, c, &mut diags)
                 });
                 match whole {
                     Some(item) => items.push(item),
@@ -262,6 +254,19 @@ impl Assembly {
         let parts: Option<Vec<_>> = self.parts.into_iter().collect();
         pieces::splice(&mut item, list, parts?).then_some(item)
     }
+}
+
+/// Parses one chunk whole, with a grammar call of its own.
+fn parse_chunk(file: FileId, text: &str, c: &Chunk, diags: &mut Diags) -> Option<Item> {
+    parse::parse_item(
+        file,
+        text,
+        c.start,
+        c.end,
+        c.keyword,
+        c.keywords_inside,
+        diags,
+    )
 }
 
 /// Cuts the work for `chunks` into `n` contiguous runs of about equal byte size (fewer for
@@ -387,17 +392,7 @@ fn parse_run(
         None => failed.push(i),
     };
     let mut next_poll = CANCEL_POLL_ITEMS;
-    let one = |c: &Chunk, diags: &mut Diags| {
-        parse::parse_item(
-            file,
-            text,
-            c.start,
-            c.end,
-            c.keyword,
-            c.keywords_inside,
-            diags,
-        )
-    };
+    let one = |c: &Chunk, diags: &mut Diags| parse_chunk(file, text, c, diags);
     let batchable = |c: &Chunk| !c.skip && !c.keywords_inside;
     // After a run that did not parse as a whole, runs start short again and double with
     // every success: in a file of broken items a long run would fail at once every time.
