@@ -68,13 +68,6 @@ pub(crate) fn parse_piece(
             return None;
         }
     }
-    let mut diags = Diags::new();
-    let mut c = Conv {
-        file,
-        base: range.start,
-        end: chunk.end,
-        diags: &mut diags,
-    };
     // Sized once, as a whole item's lists are: a vector grown by doubling copies itself.
     // The first piece's vector is to take the others' elements, so it has room for as many
     // as the whole list would hold at this piece's density (room never written costs no
@@ -85,24 +78,44 @@ pub(crate) fn parse_piece(
     } else {
         elements.len()
     };
-    let parts = match kind {
-        ListKind::Actions => {
-            let mut v = Vec::with_capacity(n);
-            v.extend(
-                elements
-                    .into_iter()
-                    .filter(|p| is_expr(p.as_rule()))
-                    .map(|p| c.expr(p)),
-            );
-            Parts::Actions(v)
-        }
-        ListKind::WorldParts => {
-            let mut v = Vec::with_capacity(n);
-            v.extend(elements.into_iter().filter_map(|p| c.world_part(p)));
-            Parts::WorldParts(v)
-        }
-    };
-    diags.as_slice().is_empty().then_some(parts)
+    quietly(file, range.start, chunk.end, |c| {
+        Some(match kind {
+            ListKind::Actions => {
+                let mut v = Vec::with_capacity(n);
+                v.extend(
+                    elements
+                        .into_iter()
+                        .filter(|p| is_expr(p.as_rule()))
+                        .map(|p| c.expr(p)),
+                );
+                Parts::Actions(v)
+            }
+            ListKind::WorldParts => {
+                let mut v = Vec::with_capacity(n);
+                v.extend(elements.into_iter().filter_map(|p| c.world_part(p)));
+                Parts::WorldParts(v)
+            }
+        })
+    })
+}
+
+/// What `f` makes with a tree converter for text that starts at `base` in the file, when the
+/// conversion reports nothing (a diagnostic makes the caller parse the item whole, which
+/// reports it where a whole parse does).
+fn quietly<T>(
+    file: FileId,
+    base: usize,
+    end: usize,
+    f: impl FnOnce(&mut Conv) -> Option<T>,
+) -> Option<T> {
+    let mut diags = Diags::new();
+    let out = f(&mut Conv {
+        file,
+        base,
+        end,
+        diags: &mut diags,
+    });
+    out.filter(|_| diags.as_slice().is_empty())
 }
 
 /// True when `alone` (parsed at `alone_base`) starts with a pair of the same rules and spans
@@ -141,15 +154,9 @@ pub(crate) fn parse_blanked(file: FileId, text: &str, chunk: &Chunk, list: &List
     if chunk.keywords_inside && reserved_name(file, chunk.start, &pairs, &mut Diags::new()) {
         return None;
     }
-    let mut diags = Diags::new();
-    let mut c = Conv {
-        file,
-        base: chunk.start,
-        end: chunk.end,
-        diags: &mut diags,
-    };
-    let item = pairs.into_iter().next().and_then(|p| c.item(p))?;
-    diags.as_slice().is_empty().then_some(item)
+    quietly(file, chunk.start, chunk.end, |c| {
+        pairs.into_iter().next().and_then(|p| c.item(p))
+    })
 }
 
 /// Puts the pieces' elements, in order, into the empty list of the blanked item. False when
