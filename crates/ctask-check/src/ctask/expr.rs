@@ -569,6 +569,25 @@ impl Checker<'_> {
                 ExprKind::Traverse
             }
             ast::ExprKind::Call(call) => {
+                if let Some(form) = keyword_form(&call.name.text)
+                    && !self.defs.contains_key(&call.name.text)
+                {
+                    self.push(
+                        Diagnostic::error(
+                            codes::UNKNOWN_NAME,
+                            format!(
+                                "`{}` is an action keyword, not an action to call",
+                                call.name.text
+                            ),
+                            call.name.span,
+                        )
+                        .with_hint(format!("the action is written `{form}`")),
+                    );
+                    return Expr {
+                        kind: ExprKind::Sequence(Vec::new()),
+                        span,
+                    };
+                }
                 match self.lookup(&call.name, &[DefKind::Action], "action", &[]) {
                     Some(def) => {
                         let params = std::mem::take(&mut self.model.actions[def.index].params);
@@ -1942,4 +1961,27 @@ mod tests {
             "a0 → a1 → a2 → a3 → a4 → a5 → a6 → a7 → … → a0 (20 definitions)"
         );
     }
+}
+
+/// How the action that starts with keyword `word` is written, for a call spelled like one
+/// (`sequence()`, `traverse(x)`); `None` for any other name.
+fn keyword_form(word: &str) -> Option<&'static str> {
+    Some(match word {
+        "sequence" => "sequence { … }",
+        "parallel" => "parallel { … }",
+        "repeat" => "repeat until CONDITION { … }",
+        "checkpoint" => "checkpoint { … }",
+        "move" => "move GROUP to CONFIG",
+        "pose" => "pose GROUP at (x, y, z) …",
+        "poses" => "poses GROUP from SAMPLER(…)",
+        "tsr" => "tsr GROUP { … }",
+        "hand" => "hand [HAND] open|close",
+        "attach" => "attach OBJECT to HAND",
+        "detach" => "detach OBJECT [onto SURFACE]",
+        "set" => "set [not] FACT(…)",
+        "plan" => "plan DOMAIN goal (…)",
+        "automaton" => "automaton { … }",
+        "traverse" => "traverse",
+        _ => return None,
+    })
 }

@@ -167,16 +167,19 @@ pub(super) fn reserved_name(
 ) -> bool {
     let mut found = false;
     for p in pairs.clone().flatten() {
-        if p.as_rule() == Rule::ident && super::ITEM_KEYWORDS.contains(&p.as_str()) {
-            let s = p.as_span();
+        let name = match p.as_rule() {
+            Rule::ident => p.as_str(),
+            // A call's name is the start of its text (the grammar makes no pair for it).
+            Rule::call => &p.as_str()[..ident_len(p.as_str())],
+            _ => continue,
+        };
+        if super::ITEM_KEYWORDS.contains(&name) {
+            let start = p.as_span().start();
             diags.push(
                 Diagnostic::error(
                     codes::MISPLACED_ITEM,
-                    format!(
-                        "`{}` starts an item and cannot be used as a name",
-                        p.as_str()
-                    ),
-                    Span::new(file, base + s.start(), base + s.end()),
+                    format!("`{name}` starts an item and cannot be used as a name"),
+                    Span::new(file, base + start, base + start + name.len()),
                 )
                 .with_hint("item keywords (`action`, `task`, `world`, …) are reserved"),
             );
@@ -254,9 +257,26 @@ fn syntax_error(
                 pos = att.max_position;
                 rules.clear();
             }
+            // A call's name makes no pair of its own (see `call` in the grammar): where a call
+            // could go on with a letter, it could go on with a name. Where an action could
+            // start, "an action" says so already.
+            let letter = att
+                .expected_tokens()
+                .iter()
+                .any(|t| t.to_string() == "a..z");
+            let mut names = Vec::new();
             for cs in att.call_stacks() {
                 if let Some(r) = cs.deepest.get_rule().or(cs.parent.as_ref()) {
+                    if *r == Rule::call && letter {
+                        names.push(rules.len());
+                        rules.push(Rule::ident);
+                    }
                     rules.push(*r);
+                }
+            }
+            if rules.iter().any(|r| ACTION_STARTS.contains(r)) {
+                for i in names.into_iter().rev() {
+                    rules.remove(i);
                 }
             }
             // Pest does not name the token type, but displays a literal token as itself.
@@ -508,6 +528,23 @@ fn describe(r: Rule) -> Option<&'static str> {
         EOI => "the end of the item",
         _ => return None,
     })
+}
+
+/// The length of the name at the start of `s` (the grammar's `ident_raw`), 0 when `s` does
+/// not start with one.
+fn ident_len(s: &str) -> usize {
+    let b = s.as_bytes();
+    let word = |c: u8| c.is_ascii_alphanumeric() || c == b'_';
+    if b.first()
+        .is_none_or(|c| !(c.is_ascii_alphabetic() || *c == b'_'))
+    {
+        return 0;
+    }
+    let mut i = 1;
+    while i < b.len() && (word(b[i]) || b[i] == b'-' && b.get(i + 1).is_some_and(|c| word(*c))) {
+        i += 1;
+    }
+    i
 }
 
 /// What `f` makes of the children of `p`, in a vector allocated once, for as many as `p`
@@ -1558,12 +1595,19 @@ impl Conv<'_> {
             text: String::new(),
             span,
         };
-        let mut name_end = p.as_span().start();
-        if let Some(c) = p.clone().into_inner().next()
-            && c.as_rule() == Rule::ident
-        {
-            name_end = c.as_span().end();
-            name = self.ident(c);
+        // The name is the start of the call's text (the grammar makes no pair for it).
+        let text = p.as_str();
+        let start = p.as_span().start();
+        let name_end = start + ident_len(text);
+        if name_end > start {
+            name = Ident {
+                text: text[..name_end - start].to_string(),
+                span: Span::new(
+                    self.file,
+                    (self.base + start).min(self.end),
+                    (self.base + name_end).min(self.end),
+                ),
+            };
         }
         let (args, args_span) = self.args(p, name_end);
         Call {
