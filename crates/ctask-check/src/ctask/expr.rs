@@ -119,26 +119,33 @@ impl Checker<'_> {
                 };
                 if !self.type_fits(&ty, want) {
                     let code = Self::type_error_code(ctx);
-                    let what = what_of();
-                    self.push(Diagnostic::error(
-                        code,
-                        format!(
-                            "`any {}` does not fit {what}, which takes {}",
-                            sel.text,
-                            want.describe()
-                        ),
-                        *span,
-                    ));
+                    self.error_with(|| {
+                        Diagnostic::error(
+                            code,
+                            format!(
+                                "`any {}` does not fit {}, which takes {}",
+                                sel.text,
+                                what_of(),
+                                want.describe()
+                            ),
+                            *span,
+                        )
+                    });
                 }
                 Term::Any(selector)
             }
             other => {
-                let what = what_of();
-                self.push(Diagnostic::error(
-                    codes::WRONG_VALUE,
-                    format!("expected an entity for {what}, found {}", other.describe()),
-                    other.span(),
-                ));
+                self.error_with(|| {
+                    Diagnostic::error(
+                        codes::WRONG_VALUE,
+                        format!(
+                            "expected an entity for {}, found {}",
+                            what_of(),
+                            other.describe()
+                        ),
+                        other.span(),
+                    )
+                });
                 Term::Entity(String::new())
             }
         }
@@ -153,17 +160,14 @@ impl Checker<'_> {
         what_of: &dyn Fn() -> String,
     ) -> Term {
         if path.parts().len() > 1 {
-            let what = what_of();
-            self.push(
+            self.error_with(|| {
                 Diagnostic::error(
                     codes::WRONG_VALUE,
-                    format!("expected an entity for {what}, found a path"),
+                    format!("expected an entity for {}, found a path", what_of()),
                     path.span(),
                 )
-                .with_hint(
-                    "`.top` and the like name frames, which only `tsr` and `pose … in` take",
-                ),
-            );
+                .with_hint("`.top` and the like name frames, which only `tsr` and `pose … in` take")
+            });
         }
         let name = path.head();
         if let Some(i) = ctx.param(&name.text) {
@@ -172,22 +176,26 @@ impl Checker<'_> {
                 let pty = param.ty.clone();
                 let pspan = param.span;
                 let code = Self::type_error_code(ctx);
-                let what = what_of();
-                let mut d = Diagnostic::error(
-                    code,
-                    format!(
-                        "`{}` is declared `{}`, but {what} takes {}",
-                        name.text,
-                        pty.describe(),
-                        want.describe()
-                    ),
-                    name.span,
-                )
-                .with_label(pspan, "the parameter is declared here");
-                if ctx.binding {
-                    d = d.with_hint("the PDDL parameter's type is mapped to these kinds by the binding's `type` lines");
-                }
-                self.push(d);
+                let binding = ctx.binding;
+                self.error_with(|| {
+                    let d = Diagnostic::error(
+                        code,
+                        format!(
+                            "`{}` is declared `{}`, but {} takes {}",
+                            name.text,
+                            pty.describe(),
+                            what_of(),
+                            want.describe()
+                        ),
+                        name.span,
+                    )
+                    .with_label(pspan, "the parameter is declared here");
+                    if binding {
+                        d.with_hint("the PDDL parameter's type is mapped to these kinds by the binding's `type` lines")
+                    } else {
+                        d
+                    }
+                });
             }
             return Term::Param(ParamId::from_idx(i));
         }
@@ -195,17 +203,19 @@ impl Checker<'_> {
             if !want.admits_kind(*k, class.as_deref()) {
                 let (k, class) = (*k, class.clone());
                 let code = Self::type_error_code(ctx);
-                let what = what_of();
-                self.push(Diagnostic::error(
-                    code,
-                    format!(
-                        "`{}` is {}, but {what} takes {}",
-                        name.text,
-                        entity_phrase(k, class.as_deref()),
-                        want.describe()
-                    ),
-                    name.span,
-                ));
+                self.error_with(|| {
+                    Diagnostic::error(
+                        code,
+                        format!(
+                            "`{}` is {}, but {} takes {}",
+                            name.text,
+                            entity_phrase(k, class.as_deref()),
+                            what_of(),
+                            want.describe()
+                        ),
+                        name.span,
+                    )
+                });
             }
             ctx.needs.push((Need::Entity(name.text.clone()), name.span));
             return Term::Entity(name.text.clone());
@@ -615,30 +625,34 @@ impl Checker<'_> {
         ctx: &mut Ctx,
     ) -> Vec<Term> {
         if args.len() != params.len() {
-            self.push(Diagnostic::error(
-                codes::WRONG_ARITY,
-                format!(
-                    "`{name}` takes {} argument{}, but {} {} given",
-                    params.len(),
-                    if params.len() == 1 { "" } else { "s" },
-                    args.len(),
-                    if args.len() == 1 { "is" } else { "are" }
-                ),
-                span,
-            ));
+            self.error_with(|| {
+                Diagnostic::error(
+                    codes::WRONG_ARITY,
+                    format!(
+                        "`{name}` takes {} argument{}, but {} {} given",
+                        params.len(),
+                        if params.len() == 1 { "" } else { "s" },
+                        args.len(),
+                        if args.len() == 1 { "is" } else { "are" }
+                    ),
+                    span,
+                )
+            });
         }
         // Sized exactly: a program's calls are most of its model.
         let mut out = Vec::with_capacity(args.len());
         for (i, a) in args.iter().enumerate() {
             if let Some(n) = &a.name {
-                self.push(Diagnostic::error(
-                    codes::WRONG_VALUE,
-                    format!(
-                        "`{name}` takes positional arguments; `{}:` is not allowed",
-                        n.text
-                    ),
-                    n.span,
-                ));
+                self.error_with(|| {
+                    Diagnostic::error(
+                        codes::WRONG_VALUE,
+                        format!(
+                            "`{name}` takes positional arguments; `{}:` is not allowed",
+                            n.text
+                        ),
+                        n.span,
+                    )
+                });
             }
             let any;
             let want = match params.get(i) {

@@ -367,6 +367,16 @@ impl<'a> Checker<'a> {
         self.diags.push(d);
     }
 
+    /// Pushes the error `make` builds, or only counts it once the list is full: a long list
+    /// of wrong arguments would otherwise word thousands of messages nobody sees.
+    pub fn error_with(&mut self, make: impl FnOnce() -> Diagnostic) {
+        if self.diags.is_full() {
+            self.diags.count_dropped_error();
+        } else {
+            self.diags.push(make());
+        }
+    }
+
     /// True once the check has been cancelled (asks `cancel` until it says so).
     pub fn cancelled(&mut self) -> bool {
         if !self.stopped {
