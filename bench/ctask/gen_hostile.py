@@ -88,6 +88,9 @@ def cases(k):
         w + robot + f"domain d{k} = pddl {{ (define (domain d{k}) (:predicates (p))) }}\nbind d{k} {{ predicate p() = true }}\n"
         + fill(f"task t{k} in w{k} = plan d{k} goal (and ", lambda i: "(p) ", ")\n"))
     c["fields"] = fill(f"robot r{k} {{ base planar {{ ", lambda i: f"x: -1..1, ", "y: -1..1 } }\n")
+    # Distinct names: each field is compared with those before it for a duplicate.
+    c["distinct_fields"] = fill(f"action a{k}() = sequence {{ tsr arm {{ ",
+                                lambda i: f"f{i}: 0, ", "z: 0 } }\n")
     # Every name unknown: each report looks for a similar name among all the others.
     c["unknown_surfaces"] = fill(f"world w{k} {{ ",
                                  lambda i: f"object o{i}: box(1, 1, 1) on zz{i} at (0, 0) ", "}\n")

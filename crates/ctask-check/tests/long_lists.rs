@@ -82,6 +82,35 @@ fn a_duplicate_among_thousands_of_parameters_is_found() {
 }
 
 #[test]
+fn a_duplicate_among_thousands_of_fields_is_found() {
+    // A `tsr` block of thousands of distinct fields (all unknown but one) and one given
+    // twice: the duplicate is found by name, at its second place, pointing at the first.
+    let fields: Vec<String> = (0..N).map(|i| format!("f{i}: 0")).collect();
+    let text = format!(
+        "robot r {{ chain arm from base {{ joint j revolute }} }}\n\
+         world w {{ robot r at (0, 0) }}\n\
+         task t in w = sequence {{ tsr arm {{ {}, f{}: 1 }} }}\n",
+        fields.join(", "),
+        N / 2
+    );
+    let (_, d) = run(&text);
+    let twice: Vec<&Diagnostic> = d
+        .iter()
+        .filter(|d| d.message.contains("is given twice"))
+        .collect();
+    assert_eq!(twice.len(), 1, "{:?}", errors(&d));
+    assert_eq!(
+        twice[0].message,
+        format!("the field `f{}` is given twice", N / 2)
+    );
+    let at = |s: ctask_syntax::Span| &text[s.start as usize..s.end as usize];
+    assert_eq!(at(twice[0].span), format!("f{}", N / 2));
+    let first = twice[0].labels[0].span;
+    assert!(first.start < twice[0].span.start, "{first:?}");
+    assert_eq!(at(first), format!("f{}", N / 2));
+}
+
+#[test]
 fn a_long_chain_of_states_is_reachable() {
     let mut text = String::from("world w { }\naction f() = sequence { }\n");
     text += "task t in w = automaton {\n  start s0\n";

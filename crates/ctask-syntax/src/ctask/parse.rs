@@ -8,6 +8,7 @@ use super::ast::*;
 use super::codes;
 use crate::diagnostic::Diagnostic;
 use crate::pddl::Diags;
+use crate::pddl::hash::FastMap;
 use crate::span::{FileId, Span};
 
 #[derive(pest_derive::Parser)]
@@ -851,23 +852,30 @@ impl Conv<'_> {
     fn fields(&mut self, p: P) -> Vec<Field> {
         let inner = p.into_inner();
         let mut out: Vec<Field> = Vec::with_capacity(inner.len());
+        // Where each name was first given, by name: a block may hold thousands of fields.
+        let mut seen: FastMap<&str, Span> = FastMap::default();
         for f in inner.filter(|c| c.as_rule() == Rule::field) {
             let span = self.span(&f);
             let mut name = None;
             let mut value = Value::Free(span);
             for c in f.into_inner() {
                 match c.as_rule() {
-                    Rule::ident => name = Some(self.ident(c)),
+                    Rule::ident => name = Some((c.as_str(), self.ident(c))),
                     Rule::value => value = self.value(c),
                     _ => {}
                 }
             }
-            let Some(name) = name else { continue };
-            if let Some(first) = out.iter().find(|x| x.name.text == name.text) {
-                let first = first.name.span;
-                self.duplicate(&format!("the field `{}`", name.text), name.span, first);
+            let Some((text, name)) = name else { continue };
+            if let Some(first) = seen.get(text) {
+                let first = *first;
+                if self.diags.is_full() {
+                    self.diags.count_dropped_error();
+                } else {
+                    self.duplicate(&format!("the field `{text}`"), name.span, first);
+                }
                 continue;
             }
+            seen.insert(text, name.span);
             out.push(Field { name, value, span });
         }
         out
