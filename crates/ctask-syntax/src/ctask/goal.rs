@@ -2,11 +2,10 @@
 //! the PDDL lexer into the PDDL syntax tree, with spans into the `.ctask` file, so that the
 //! PDDL checker in `ctask-check` lowers them exactly like the `:goal` of a problem file.
 
-use std::collections::HashMap;
-
 use crate::diagnostic::Diagnostic;
 use crate::pddl::ast::{AtomAst, Gd, GdKind, Name, Sym, Term, TypeSpec, Typed};
 use crate::pddl::codes;
+use crate::pddl::hash::FastMap;
 use crate::pddl::{Token, TokenKind, tokenize};
 use crate::span::Span;
 
@@ -21,7 +20,8 @@ pub fn parse_goal(text: &str, span: Span) -> (Gd, Vec<Diagnostic>) {
         pos: 0,
         diags,
         end: span,
-        symbols: HashMap::new(),
+        symbols: FastMap::default(),
+        parts: Vec::new(),
     };
     let gd = p.gd();
     if let Some(t) = p.tokens.get(p.pos).copied() {
@@ -30,13 +30,20 @@ pub fn parse_goal(text: &str, span: Span) -> (Gd, Vec<Diagnostic>) {
     (gd, p.diags)
 }
 
+/// The words that start a goal description other than an atom.
+const CONNECTIVES: [&str; 6] = ["and", "or", "not", "imply", "exists", "forall"];
+
 struct GoalParser<'a> {
     text: &'a str,
     tokens: Vec<Token>,
     pos: usize,
     diags: Vec<Diagnostic>,
     end: Span,
-    symbols: HashMap<String, Sym>,
+    symbols: FastMap<String, Sym>,
+    /// The parts of the conjunctions and disjunctions being read, innermost last: each list
+    /// is moved out at its `)` into a vector of its exact length, where one grown by
+    /// doubling would hold (and copy) up to twice a long goal's parts.
+    parts: Vec<Gd>,
 }
 
 impl GoalParser<'_> {
@@ -66,13 +73,25 @@ impl GoalParser<'_> {
         }
     }
 
+    /// The lower-cased, interned name of a token; a name already in lower case (most are)
+    /// is looked up without a copy.
     fn name(&mut self, t: Token) -> Name {
-        let lower = self.text[t.span.range()].to_ascii_lowercase();
-        let text = self
-            .symbols
-            .entry(lower)
-            .or_insert_with_key(|k| Sym::new(k))
-            .clone();
+        let raw = &self.text[t.span.range()];
+        let folded;
+        let key = if raw.bytes().any(|b| b.is_ascii_uppercase()) {
+            folded = raw.to_ascii_lowercase();
+            folded.as_str()
+        } else {
+            raw
+        };
+        let text = match self.symbols.get(key) {
+            Some(s) => s.clone(),
+            None => {
+                let s = Sym::new(key);
+                self.symbols.insert(key.to_string(), s.clone());
+                s
+            }
+        };
         Name { text, span: t.span }
     }
 
@@ -143,14 +162,25 @@ impl GoalParser<'_> {
         }
         self.bump();
         let head = self.peek();
-        let kind = match head.map(|h| (h.kind, self.text[h.span.range()].to_ascii_lowercase())) {
+        // A connective, in any case, or "" for another name.
+        let text = self.text;
+        let word = |t: &Token| {
+            let w = &text[t.span.range()];
+            CONNECTIVES
+                .into_iter()
+                .find(|c| w.eq_ignore_ascii_case(c))
+                .unwrap_or("")
+        };
+        let kind = match head.map(|h| (h.kind, word(&h))) {
             Some((TokenKind::RParen, _)) => GdKind::And(Vec::new()),
             Some((TokenKind::Name, w)) if w == "and" || w == "or" => {
                 self.bump();
-                let mut parts = Vec::new();
+                let base = self.parts.len();
                 while self.peek().is_some_and(|t| t.kind == TokenKind::LParen) {
-                    parts.push(self.gd());
+                    let part = self.gd();
+                    self.parts.push(part);
                 }
+                let parts: Vec<Gd> = self.parts.drain(base..).collect();
                 if w == "and" {
                     GdKind::And(parts)
                 } else {

@@ -1916,11 +1916,16 @@ impl Conv<'_> {
         let rule = p.as_rule();
         match rule {
             Rule::cond | Rule::cond_and => {
-                let mut parts: Vec<Cond> = p
-                    .into_inner()
-                    .filter(|c| matches!(c.as_rule(), Rule::cond_and | Rule::cond_not))
-                    .map(|c| self.cond(c))
-                    .collect();
+                // The operands alternate with the `and`s (or `or`s) between them: room for
+                // exactly the operands, as a list grown by doubling would copy a long one
+                // again and again.
+                let inner = p.into_inner();
+                let mut parts: Vec<Cond> = Vec::with_capacity(inner.len().div_ceil(2));
+                parts.extend(
+                    inner
+                        .filter(|c| matches!(c.as_rule(), Rule::cond_and | Rule::cond_not))
+                        .map(|c| self.cond(c)),
+                );
                 if parts.len() == 1 {
                     return parts.pop().expect("one element: checked by the length");
                 }
