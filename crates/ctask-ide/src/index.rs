@@ -1242,13 +1242,11 @@ impl<'a> Builder<'a> {
             ExprKind::Plan(d, goal) => {
                 let domain = self.use_strict(d, &[DefKind::Domain]);
                 self.ix.pddl_regions.push(PddlRegion {
-                    span: *goal,
+                    span: goal.span,
                     domain,
                 });
-                let text = &self.sources.get(goal.file).text;
-                let (gd, _) = ctask_syntax::ctask::parse_goal(text, *goal);
                 if let Some(d) = domain {
-                    self.pddl_gd(d, &gd);
+                    self.pddl_gd(d, &goal.gd);
                 }
             }
             ExprKind::Automaton(a) => {

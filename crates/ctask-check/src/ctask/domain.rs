@@ -1,5 +1,7 @@
 //! Embedded PDDL domains, their bindings to the world, and `plan` instances per task.
 
+use std::sync::Arc;
+
 use ctask_syntax::pddl::hash::{FastMap, FastSet};
 
 use ctask_strips::{OBJECT_TYPE, PredId, TypeId};
@@ -11,7 +13,7 @@ use ctask_syntax::{Diagnostic, FileId, Span};
 use super::expr::Ctx;
 use super::{Checker, DefKind, PLAN_BUDGET, codes};
 use crate::model::*;
-use crate::pddl::{TaskSpans, lower_with_spans};
+use crate::pddl::{TaskSpans, lower_with_goal};
 
 /// What the checker keeps about a domain beyond the model: its syntax tree (to lower plan
 /// instances against), declaration spans, and whether it lowered cleanly.
@@ -43,7 +45,7 @@ fn index_of<'n>(names: impl Iterator<Item = &'n str>) -> FastMap<String, usize> 
     m
 }
 
-fn synthetic_problem(domain: &pddl::Domain, objects: Vec<Typed>, goal: Gd) -> pddl::Problem {
+fn synthetic_problem(domain: &pddl::Domain, objects: Vec<Typed>) -> pddl::Problem {
     pddl::Problem {
         name: Name {
             text: Sym::new("ctask"),
@@ -54,7 +56,7 @@ fn synthetic_problem(domain: &pddl::Domain, objects: Vec<Typed>, goal: Gd) -> pd
         requirements: None,
         objects,
         init: Vec::new(),
-        goal: Some(goal),
+        goal: None,
         has_syntax_errors: false,
     }
 }
@@ -112,8 +114,8 @@ impl Checker<'_> {
             kind: GdKind::And(Vec::new()),
             span: domain.name.span,
         };
-        let problem = synthetic_problem(&domain, Vec::new(), empty);
-        let lowered = lower_with_spans(&domain, &problem);
+        let problem = synthetic_problem(&domain, Vec::new());
+        let lowered = lower_with_goal(&domain, &problem, Some(&empty));
         for x in lowered.diagnostics {
             self.push(x);
         }
@@ -542,23 +544,23 @@ impl Checker<'_> {
         out
     }
 
-    /// Parses the goal of a `plan` expression and records it.
-    pub(super) fn plan_expr(&mut self, domain: &ast::Ident, goal: Span) -> Option<PlanId> {
+    /// Reports what reading the goal of a `plan` expression found, and records the plan.
+    pub(super) fn plan_expr(
+        &mut self,
+        domain: &ast::Ident,
+        goal: &Arc<ast::PlanGoal>,
+    ) -> Option<PlanId> {
         let def = self.lookup(domain, &[DefKind::Domain], "domain", &[])?;
-        let (gd, ds) = {
-            let text = &self.sources.get(goal.file).text;
-            ctask_syntax::ctask::parse_goal(text, goal)
-        };
-        let syntax_ok = ds.is_empty();
-        for d in ds {
-            self.push(d);
+        for d in &goal.diags {
+            self.push(d.clone());
         }
         let id = PlanId::from_idx(self.model.plans.len());
         self.model.plans.push(Plan {
             domain: DomainId::from_idx(def.index),
-            goal_span: goal,
+            goal_span: goal.span,
         });
-        self.plan_goals.push(syntax_ok.then_some(gd));
+        self.plan_goals
+            .push(goal.diags.is_empty().then(|| Arc::clone(goal)));
         self.plan_refs.push(domain.span);
         Some(id)
     }
@@ -595,8 +597,8 @@ impl Checker<'_> {
         if !info.ok || info.bind_span.is_none() {
             return None;
         }
-        let goal = self.plan_goals[plan.idx()].clone()?;
-        let ast = info.ast.clone()?;
+        self.plan_goals[plan.idx()].as_ref()?;
+        let ast = info.ast.as_ref()?;
         let binding = self.model.domains[di].binding.clone()?;
         // Each instance holds its domain lowered anew: many tasks planning over a large
         // domain would otherwise build gigabytes.
@@ -665,8 +667,11 @@ impl Checker<'_> {
                 }),
             });
         }
-        let problem = synthetic_problem(&ast, objects, goal);
-        let lowered = lower_with_spans(&ast, &problem);
+        // The goal is read where it is, not copied into the problem: a long goal is most of
+        // an instance, and several tasks may share the plan.
+        let goal = self.plan_goals[plan.idx()].clone()?;
+        let problem = synthetic_problem(ast, objects);
+        let lowered = lower_with_goal(ast, &problem, Some(&goal.gd));
         for d in lowered.diagnostics {
             // Domain diagnostics were reported when the domain was checked; report the
             // goal's once even when several tasks share the plan.

@@ -564,7 +564,7 @@ impl Checker<'_> {
                     None => ExprKind::Sequence(Vec::new()),
                 }
             }
-            ast::ExprKind::Plan(d, goal) => match self.plan_expr(d, *goal) {
+            ast::ExprKind::Plan(d, goal) => match self.plan_expr(d, goal) {
                 Some(id) => {
                     ctx.plans.push(id);
                     ExprKind::Plan(id)

@@ -295,7 +295,7 @@ pub(crate) struct Checker<'a> {
     pub root: Option<FileId>,
     pub domain_info: Vec<domain::DomainInfo>,
     /// The parsed goal of each plan (`None` after a syntax error in it).
-    pub plan_goals: Vec<Option<ctask_syntax::pddl::ast::Gd>>,
+    pub plan_goals: Vec<Option<std::sync::Arc<ast::PlanGoal>>>,
     /// Where each plan names its domain.
     pub plan_refs: Vec<Span>,
     /// `DOMAIN.pred` uses: domain, predicate index, span, and whether in a guard.

@@ -49,6 +49,17 @@ pub fn lower(
 
 /// Like [`lower`], and also returns where everything was declared.
 pub fn lower_with_spans(domain: &ast::Domain, problem: &ast::Problem) -> Lowered {
+    lower_with_goal(domain, problem, problem.goal.as_ref())
+}
+
+/// Like [`lower_with_spans`], with the goal given apart from the problem (which then has
+/// none of its own): a goal written outside a problem file, read once and lowered for each
+/// of its instances without a copy.
+pub fn lower_with_goal(
+    domain: &ast::Domain,
+    problem: &ast::Problem,
+    goal: Option<&ast::Gd>,
+) -> Lowered {
     let mut l = Lowerer::new(domain, problem);
     l.domain_declarations(domain);
     // Problem objects are declared before actions are checked, only so that an action naming
@@ -59,7 +70,7 @@ pub fn lower_with_spans(domain: &ast::Domain, problem: &ast::Problem) -> Lowered
     for a in &domain.actions {
         l.action(a);
     }
-    l.problem(domain, problem);
+    l.problem(domain, problem, goal);
     let ok = l.diags.error_count() == 0 && !domain.has_syntax_errors && !problem.has_syntax_errors;
     Lowered {
         task: ok.then_some(l.task),
@@ -909,7 +920,7 @@ impl Lowerer {
 
     // ----- problem -----
 
-    fn problem(&mut self, d: &ast::Domain, p: &ast::Problem) {
+    fn problem(&mut self, d: &ast::Domain, p: &ast::Problem, goal: Option<&ast::Gd>) {
         match &p.domain {
             Some(n) if n.text != d.name.text => self.push(
                 Diagnostic::error(
@@ -965,7 +976,7 @@ impl Lowerer {
         }
         dedup_keep_first(&mut self.task.init);
         let mut scope = Scope::default();
-        self.task.goal = match &p.goal {
+        self.task.goal = match goal {
             Some(g) => self.gd(g, &mut scope, Place::Goal),
             None => {
                 // A parse with errors may have lost the goal; that is reported already.

@@ -10,5 +10,5 @@ mod lower;
 mod plan;
 
 pub use load::{load_files, load_task};
-pub use lower::{Lowered, TaskSpans, lower, lower_with_spans};
+pub use lower::{Lowered, TaskSpans, lower, lower_with_goal, lower_with_spans};
 pub use plan::parse_plan;

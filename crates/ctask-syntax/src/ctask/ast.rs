@@ -5,6 +5,10 @@
 //! Nesting is bounded by [`super::MAX_NESTING`], so walking and dropping the tree
 //! recursively is safe.
 
+use std::sync::Arc;
+
+use crate::diagnostic::Diagnostic;
+use crate::pddl::ast::Gd;
 use crate::span::Span;
 
 /// A name as written.
@@ -613,8 +617,8 @@ pub enum ExprKind {
     Detach(Path, Option<Path>),
     /// `set [not] FACT(args)`.
     Set(bool, Call),
-    /// `plan DOMAIN goal (PDDL)`: the span is the PDDL goal text.
-    Plan(Ident, Span),
+    /// `plan DOMAIN goal (PDDL)`.
+    Plan(Ident, Arc<PlanGoal>),
     Automaton(Automaton),
     Traverse,
     Call(Call),
@@ -695,4 +699,17 @@ pub enum CondKind {
     Not(Box<Cond>),
     And(Vec<Cond>),
     Or(Vec<Cond>),
+}
+
+/// The PDDL goal of a `plan`, read with its item: on the parsing threads, not by each of
+/// the goal's readers (the checker, the editor index) on their own. Shared, as the checker
+/// keeps it for every instance of the plan.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanGoal {
+    /// The goal's text in the file, from its `(` to its `)`.
+    pub span: Span,
+    /// The goal as the PDDL front end reads it.
+    pub gd: Gd,
+    /// What reading it reported; the checker reports these.
+    pub diags: Vec<Diagnostic>,
 }

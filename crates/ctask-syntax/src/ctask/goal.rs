@@ -347,6 +347,40 @@ mod tests {
     }
 
     #[test]
+    fn connectives_and_names_are_read_in_any_case() {
+        let text = "(AND (On A b) (OR (on a B) (NOT (Clear C))) (and))";
+        let (gd, d) = parse_goal(text, Span::new(FileId(0), 0, text.len()));
+        assert!(d.is_empty(), "{d:?}");
+        let GdKind::And(parts) = gd.kind else {
+            panic!("expected a conjunction")
+        };
+        assert_eq!(parts.len(), 3);
+        let (GdKind::Atom(first), GdKind::Or(alts)) = (&parts[0].kind, &parts[1].kind) else {
+            panic!("expected an atom and a disjunction")
+        };
+        let GdKind::Atom(second) = &alts[0].kind else {
+            panic!("expected an atom")
+        };
+        // Folded to lower case and interned: one symbol for every spelling.
+        assert_eq!(first.pred.text, "on");
+        assert_eq!(first.pred.text, second.pred.text);
+        let names = |a: &AtomAst| {
+            a.args
+                .iter()
+                .map(|t| t.name().text.to_string())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(names(first), ["a", "b"]);
+        assert_eq!(names(second), ["a", "b"]);
+        assert!(
+            matches!(&alts[1].kind, GdKind::Not(g) if matches!(&g.kind, GdKind::Atom(c) if c.pred.text == "clear"))
+        );
+        assert!(matches!(&parts[2].kind, GdKind::And(v) if v.is_empty()));
+        // A nested list's parts stay its own.
+        assert_eq!(alts.len(), 2);
+    }
+
+    #[test]
     fn bad_parts_are_reported() {
         let text = "(and x (on a))";
         let (_, d) = parse_goal(text, Span::new(FileId(0), 0, text.len()));

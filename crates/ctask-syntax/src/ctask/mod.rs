@@ -488,10 +488,12 @@ mod tests {
     #[test]
     fn a_long_block_is_cut_where_runs_meet() {
         let body: String = (0..300)
-            .map(|i| match i % 4 {
+            .map(|i| match i % 5 {
                 0 => format!("f(a{i}) "),
                 1 => format!("pose arm at (0, 0, {i}) rpy (0, 0, 1) in t.top budget 2s\n  "),
                 2 => "sequence { g() h(1, x: 2) } ".to_string(),
+                // A plan's goal is read with the piece it is in.
+                3 => format!("plan d goal (and (on a b{i}) (Not (ON B c))) "),
                 _ => "move arm to home via rrt detach x onto y\n".to_string(),
             })
             .collect();

@@ -32,6 +32,7 @@ pub(crate) fn parse_item(
     let convert = |pairs: pest::iterators::Pairs<Rule>, diags: &mut Diags| {
         let mut c = Conv {
             file,
+            text,
             base: start,
             end,
             diags,
@@ -143,6 +144,7 @@ pub(crate) fn parse_batch(
     }
     let mut c = Conv {
         file,
+        text,
         base,
         end: base,
         diags,
@@ -563,6 +565,8 @@ fn of<T>(p: P, mut f: impl FnMut(P) -> Option<T>) -> Vec<T> {
 /// lose a node, never panic.
 pub(super) struct Conv<'d> {
     pub(super) file: FileId,
+    /// The whole file's text (a `plan`'s goal is read from it by the PDDL reader).
+    pub(super) text: &'d str,
     /// Where the parsed text starts in the file.
     pub(super) base: usize,
     /// Where the item ends in the file. A pair of an item parsed in a run may reach past it
@@ -1802,12 +1806,17 @@ impl Conv<'_> {
                         _ => {}
                     }
                 }
+                let (gd, diags) = super::goal::parse_goal(self.text, goal);
                 ExprKind::Plan(
                     domain.unwrap_or(Ident {
                         text: String::new(),
                         span,
                     }),
-                    goal,
+                    std::sync::Arc::new(PlanGoal {
+                        span: goal,
+                        gd,
+                        diags,
+                    }),
                 )
             }
             Rule::automaton => ExprKind::Automaton(self.automaton(p)),

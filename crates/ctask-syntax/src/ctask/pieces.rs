@@ -78,7 +78,7 @@ pub(crate) fn parse_piece(
     } else {
         elements.len()
     };
-    quietly(file, range.start, chunk.end, |c| {
+    quietly(file, text, range.start, chunk.end, |c| {
         Some(match kind {
             ListKind::Actions => {
                 let mut v = Vec::with_capacity(n);
@@ -99,11 +99,12 @@ pub(crate) fn parse_piece(
     })
 }
 
-/// What `f` makes with a tree converter for text that starts at `base` in the file, when the
+/// What `f` makes with a tree converter for text that starts at `base` in the file `text`, when the
 /// conversion reports nothing (a diagnostic makes the caller parse the item whole, which
 /// reports it where a whole parse does).
 fn quietly<T>(
     file: FileId,
+    text: &str,
     base: usize,
     end: usize,
     f: impl FnOnce(&mut Conv) -> Option<T>,
@@ -111,6 +112,7 @@ fn quietly<T>(
     let mut diags = Diags::new();
     let out = f(&mut Conv {
         file,
+        text,
         base,
         end,
         diags: &mut diags,
@@ -154,7 +156,7 @@ pub(crate) fn parse_blanked(file: FileId, text: &str, chunk: &Chunk, list: &List
     if chunk.keywords_inside && reserved_name(file, chunk.start, &pairs, &mut Diags::new()) {
         return None;
     }
-    quietly(file, chunk.start, chunk.end, |c| {
+    quietly(file, text, chunk.start, chunk.end, |c| {
         pairs.into_iter().next().and_then(|p| c.item(p))
     })
 }
