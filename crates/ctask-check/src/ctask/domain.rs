@@ -597,6 +597,7 @@ impl Checker<'_> {
         if !info.ok || info.bind_span.is_none() {
             return None;
         }
+        // A goal that did not read cleanly has no instance, and spends none of the budget.
         self.plan_goals[plan.idx()].as_ref()?;
         let ast = info.ast.as_ref()?;
         let binding = self.model.domains[di].binding.clone()?;

@@ -372,9 +372,10 @@ mod tests {
         };
         assert_eq!(names(first), ["a", "b"]);
         assert_eq!(names(second), ["a", "b"]);
-        assert!(
-            matches!(&alts[1].kind, GdKind::Not(g) if matches!(&g.kind, GdKind::Atom(c) if c.pred.text == "clear"))
-        );
+        let GdKind::Not(negated) = &alts[1].kind else {
+            panic!("expected a negation")
+        };
+        assert!(matches!(&negated.kind, GdKind::Atom(c) if c.pred.text == "clear"));
         assert!(matches!(&parts[2].kind, GdKind::And(v) if v.is_empty()));
         // A nested list's parts stay its own.
         assert_eq!(alts.len(), 2);

@@ -99,9 +99,9 @@ pub(crate) fn parse_piece(
     })
 }
 
-/// What `f` makes with a tree converter for text that starts at `base` in the file `text`, when the
-/// conversion reports nothing (a diagnostic makes the caller parse the item whole, which
-/// reports it where a whole parse does).
+/// What `f` makes with a tree converter for text that starts at `base` in the file `text`,
+/// when the conversion reports nothing (a diagnostic makes the caller parse the item whole,
+/// which reports it where a whole parse does).
 fn quietly<T>(
     file: FileId,
     text: &str,
