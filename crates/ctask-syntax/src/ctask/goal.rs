@@ -3,9 +3,9 @@
 //! PDDL checker in `ctask-check` lowers them exactly like the `:goal` of a problem file.
 
 use crate::diagnostic::Diagnostic;
-use crate::pddl::ast::{AtomAst, Gd, GdKind, Name, Sym, Term, TypeSpec, Typed};
+use crate::pddl::ast::{AtomAst, Gd, GdKind, Name, Term, TypeSpec, Typed};
 use crate::pddl::codes;
-use crate::pddl::hash::FastMap;
+use crate::pddl::intern::Symbols;
 use crate::pddl::{Token, TokenKind, tokenize};
 use crate::span::Span;
 
@@ -20,7 +20,7 @@ pub fn parse_goal(text: &str, span: Span) -> (Gd, Vec<Diagnostic>) {
         pos: 0,
         diags,
         end: span,
-        symbols: FastMap::default(),
+        symbols: Symbols::default(),
         parts: Vec::new(),
     };
     let gd = p.gd();
@@ -39,7 +39,7 @@ struct GoalParser<'a> {
     pos: usize,
     diags: Vec<Diagnostic>,
     end: Span,
-    symbols: FastMap<String, Sym>,
+    symbols: Symbols,
     /// The parts of the conjunctions and disjunctions being read, innermost last: each list
     /// is moved out at its `)` into a vector of its exact length, where one grown by
     /// doubling would hold (and copy) up to twice a long goal's parts.
@@ -73,25 +73,9 @@ impl GoalParser<'_> {
         }
     }
 
-    /// The lower-cased, interned name of a token; a name already in lower case (most are)
-    /// is looked up without a copy.
+    /// The lower-cased, interned name of a token.
     fn name(&mut self, t: Token) -> Name {
-        let raw = &self.text[t.span.range()];
-        let folded;
-        let key = if raw.bytes().any(|b| b.is_ascii_uppercase()) {
-            folded = raw.to_ascii_lowercase();
-            folded.as_str()
-        } else {
-            raw
-        };
-        let text = match self.symbols.get(key) {
-            Some(s) => s.clone(),
-            None => {
-                let s = Sym::new(key);
-                self.symbols.insert(key.to_string(), s.clone());
-                s
-            }
-        };
+        let text = self.symbols.intern(&self.text[t.span.range()]);
         Name { text, span: t.span }
     }
 

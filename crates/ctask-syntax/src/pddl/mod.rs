@@ -8,6 +8,7 @@ pub mod ast;
 pub mod codes;
 mod diags;
 pub mod hash;
+pub(crate) mod intern;
 pub mod lexer;
 mod parser;
 pub mod suggest;

@@ -13,7 +13,7 @@ use std::ops::Range;
 use super::ast::*;
 use super::codes;
 use super::diags::Diags;
-use super::hash::FastMap;
+use super::intern::Symbols;
 use super::lexer::{Lexer, Token, TokenKind};
 use super::suggest::did_you_mean;
 use crate::diagnostic::Diagnostic;
@@ -68,8 +68,7 @@ struct Parser<'a> {
     prev_end: usize,
     eof_reported: bool,
     /// Every distinct name seen so far, so that repeated names share one allocation.
-    symbols: FastMap<String, Sym>,
-    scratch: String,
+    symbols: Symbols,
     /// Where the last "expected …" error was reported, so that recovery in enclosing
     /// constructs does not report the same token again.
     last_error_at: Option<u32>,
@@ -94,8 +93,7 @@ impl<'a> Parser<'a> {
             prev_end: range.start.min(text.len()),
             eof_reported: false,
             last_error_at: None,
-            symbols: FastMap::default(),
-            scratch: String::new(),
+            symbols: Symbols::default(),
         }
     }
 
@@ -141,24 +139,7 @@ impl<'a> Parser<'a> {
 
     /// The lower-cased, interned name of a token.
     fn name_of(&mut self, t: Token) -> Name {
-        let raw = self.lexer.slice(t.span);
-        // Most PDDL is already lower case; copy only names that need folding.
-        let key = if raw.bytes().any(|b| b.is_ascii_uppercase()) {
-            self.scratch.clear();
-            self.scratch
-                .extend(raw.chars().map(|c| c.to_ascii_lowercase()));
-            self.scratch.as_str()
-        } else {
-            raw
-        };
-        let text = match self.symbols.get(key) {
-            Some(s) => s.clone(),
-            None => {
-                let s = Sym::new(key);
-                self.symbols.insert(key.to_string(), s.clone());
-                s
-            }
-        };
+        let text = self.symbols.intern(self.lexer.slice(t.span));
         Name { text, span: t.span }
     }
 
