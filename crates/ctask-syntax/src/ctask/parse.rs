@@ -593,7 +593,14 @@ impl Conv<'_> {
         }
     }
 
-    fn duplicate(&mut self, what: &str, span: Span, first: Span) {
+    /// Reports "`what` is given twice" at `span`, pointing at `first`; once the list of
+    /// diagnostics is full the error is only counted, and `what` is never worded (a block
+    /// may repeat thousands of names).
+    fn duplicate(&mut self, what: impl std::fmt::Display, span: Span, first: Span) {
+        if self.diags.is_full() {
+            self.diags.count_dropped_error();
+            return;
+        }
         self.diags.push(
             Diagnostic::error(
                 codes::DUPLICATE_PART,
@@ -872,11 +879,7 @@ impl Conv<'_> {
             let Some((text, name)) = name else { continue };
             if let Some(first) = seen.get(text) {
                 let first = *first;
-                if self.diags.is_full() {
-                    self.diags.count_dropped_error();
-                } else {
-                    self.duplicate(&format!("the field `{text}`"), name.span, first);
-                }
+                self.duplicate(format_args!("the field `{text}`"), name.span, first);
                 continue;
             }
             seen.insert(text, name.span);
