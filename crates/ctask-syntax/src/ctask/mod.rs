@@ -213,6 +213,12 @@ pub const MAX_PARSE_THREADS: usize = 4;
 /// costs more than it saves.
 const PARSE_BYTES_PER_THREAD: usize = 64 << 10;
 
+/// A list with at least this many places to cut is parsed in pieces at every one of them,
+/// on one thread or several: pest's token queue for one parse grows by doubling and is
+/// written to fresh memory, so a 1 MB list parsed whole takes about a hundred megabytes the
+/// kernel must clear, where pieces of one cut each reuse a few.
+const LONG_LIST_CUTS: usize = 8;
+
 /// How often (in items) a cancellable parse asks whether to go on.
 pub const CANCEL_POLL_ITEMS: usize = 32;
 
@@ -303,14 +309,24 @@ fn plan(chunks: &[Chunk], n: usize) -> Vec<Vec<Work>> {
             }
         }
         before += len;
-        match c.list.as_deref().filter(|_| !cuts.is_empty()) {
+        // A long list is cut at every place to cut, besides where runs meet.
+        let long = c.list.as_deref().filter(|l| l.cuts.len() >= LONG_LIST_CUTS);
+        match c
+            .list
+            .as_deref()
+            .filter(|_| !cuts.is_empty() || long.is_some())
+        {
             Some(list) => {
+                let at: &[usize] = if long.is_some() { &list.cuts } else { &cuts };
                 let mut run = runs.pop().unwrap_or_default();
-                run.push(Work::Blanked(i, cuts.len() + 1));
+                run.push(Work::Blanked(i, at.len() + 1));
                 let mut from = list.open + 1;
-                for &cut in &cuts {
+                let mut meet = cuts.iter().peekable();
+                for &cut in at {
                     run.push(Work::Piece(i, from..cut));
-                    runs.push(std::mem::take(&mut run));
+                    if meet.next_if_eq(&&cut).is_some() {
+                        runs.push(std::mem::take(&mut run));
+                    }
                     from = cut;
                 }
                 run.push(Work::Piece(i, from..list.close));
@@ -500,14 +516,40 @@ mod tests {
         let text =
             format!("world w {{ }}\naction a() = sequence {{ {body} }}\ntask t in w = a()\n");
         for runs in [2, 3, 4] {
-            let (pieces, parsed) = pieces_of(&text, 64, runs);
+            // Places to cut every 2 KB: fewer than a long list has.
+            let (pieces, parsed) = pieces_of(&text, 2048, runs);
             assert_eq!(pieces, runs, "one piece for each run");
             assert!(parsed, "every piece parsed");
-            same_as_whole(&text, 64, runs);
+            same_as_whole(&text, 2048, runs);
         }
         // Short lists or one run: no pieces.
         assert_eq!(pieces_of(&text, 1 << 20, 4).0, 0);
-        assert_eq!(pieces_of(&text, 64, 1).0, 0);
+        assert_eq!(pieces_of(&text, 2048, 1).0, 0);
+    }
+
+    #[test]
+    fn a_long_list_is_cut_at_every_place_to_cut() {
+        let body: String = (0..400)
+            .map(|i| match i % 4 {
+                0 => format!("f(a{i}) "),
+                1 => format!("pose arm at (0, 0, {i}) rpy (0, 0, 1) in t.top budget 2s\n  "),
+                2 => format!("plan d goal (and (on a b{i}) (Not (ON B c))) "),
+                _ => "sequence { g() h(1, x: 2) } detach x onto y\n".to_string(),
+            })
+            .collect();
+        let text = format!("action a() = sequence {{ {body} }}\ntask t in w = a()\n");
+        let mut d = Diags::new();
+        let chunks = split::split_with(FileId(0), &text, &mut d, 256);
+        let cuts = chunks[0].list.as_deref().map_or(0, |l| l.cuts.len());
+        assert!(cuts >= LONG_LIST_CUTS, "{cuts} places to cut");
+        for runs in [1, 2, 3] {
+            let (pieces, parsed) = pieces_of(&text, 256, runs);
+            assert_eq!(pieces, cuts + 1, "a piece between every two places to cut");
+            assert!(parsed, "every piece parsed");
+            // The pieces are shared out among the runs.
+            assert_eq!(plan(&chunks, runs).len(), runs);
+            same_as_whole(&text, 256, runs);
+        }
     }
 
     #[test]
@@ -520,9 +562,12 @@ mod tests {
             })
             .collect();
         let text = format!("world w {{ {parts} }}\n");
-        let (pieces, parsed) = pieces_of(&text, 64, 3);
+        let (pieces, parsed) = pieces_of(&text, 2048, 3);
         assert_eq!(pieces, 3);
         assert!(parsed);
+        same_as_whole(&text, 2048, 3);
+        // With places to cut every 64 bytes, at every one of them.
+        assert!(pieces_of(&text, 64, 3).0 > 100);
         same_as_whole(&text, 64, 3);
     }
 
@@ -530,9 +575,10 @@ mod tests {
     fn a_syntax_error_in_a_piece_parses_the_item_whole() {
         let body: String = (0..200).map(|i| format!("f(a{i}) ")).collect();
         let text = format!("action a() = sequence {{ {body} g(1 2) {body} }}\naction b() = f()\n");
-        let (pieces, parsed) = pieces_of(&text, 64, 2);
+        let (pieces, parsed) = pieces_of(&text, 512, 2);
         assert_eq!(pieces, 2);
         assert!(!parsed, "the broken piece does not parse");
+        same_as_whole(&text, 512, 2);
         same_as_whole(&text, 64, 2);
         let (_, diags) = parse_in_pieces(FileId(0), &text, 64, 2);
         assert_eq!(diags.len(), 1, "{diags:?}");
