@@ -295,7 +295,7 @@ fn plan(chunks: &[Chunk], n: usize) -> Vec<Vec<Work>> {
                     break;
                 }
                 let at = c.start + b.saturating_sub(before);
-                let after = cuts.last().copied().unwrap_or(list.open);
+                let after = cuts.last().copied().unwrap_or(list.body().start);
                 let Some(cut) = list
                     .cuts
                     .iter()
@@ -320,7 +320,7 @@ fn plan(chunks: &[Chunk], n: usize) -> Vec<Vec<Work>> {
                 let at: &[usize] = if long.is_some() { &list.cuts } else { &cuts };
                 let mut run = runs.pop().unwrap_or_default();
                 run.push(Work::Blanked(i, at.len() + 1));
-                let mut from = list.open + 1;
+                let mut from = list.body().start;
                 let mut meet = cuts.iter().peekable();
                 for &cut in at {
                     run.push(Work::Piece(i, from..cut));
@@ -329,7 +329,7 @@ fn plan(chunks: &[Chunk], n: usize) -> Vec<Vec<Work>> {
                     }
                     from = cut;
                 }
-                run.push(Work::Piece(i, from..list.close));
+                run.push(Work::Piece(i, from..list.body().end));
                 runs.push(run);
             }
             None => {
@@ -569,6 +569,51 @@ mod tests {
         // With places to cut every 64 bytes, at every one of them.
         assert!(pieces_of(&text, 64, 3).0 > 100);
         same_as_whole(&text, 64, 3);
+    }
+
+    #[test]
+    fn a_long_condition_is_cut_at_its_ands() {
+        let ops: Vec<String> = (0..300)
+            .map(|i| match i % 6 {
+                0 => format!("q(a{i})"),
+                1 => format!("distance(a, b{i}) < {i}cm"),
+                2 => "not not r()".to_string(),
+                3 => "(s(x) or t(y, z: 2) and true)".to_string(),
+                4 => "false".to_string(),
+                _ => format!("d.on(a, b) /* {i} */\n"),
+            })
+            .collect();
+        let cond = ops.join(" and ");
+        for text in [
+            format!("predicate p(a: object) = {cond}\naction b() = f()\n"),
+            format!("task t in w = sequence {{ f() plan d goal (and (on a b)) }} goal {cond}  "),
+        ] {
+            for runs in [1, 2, 3] {
+                let (pieces, parsed) = pieces_of(&text, 64, runs);
+                assert!(pieces > LONG_LIST_CUTS, "{pieces} pieces");
+                assert!(parsed, "every piece parsed");
+                same_as_whole(&text, 64, runs);
+            }
+        }
+        // One operand per piece, and pieces that end at the condition's end.
+        let text = "predicate p() = q(1) and r(2) and s(3)";
+        assert_eq!(pieces_of(text, 1, 3), (3, true));
+        same_as_whole(text, 1, 3);
+        // The operands of `or` are not cut; a damaged piece parses the item whole.
+        for text in [
+            format!("predicate p() = {cond} or q()"),
+            format!("predicate p() = q() or {cond}"),
+        ] {
+            assert_eq!(pieces_of(&text, 64, 2).0, 0);
+            same_as_whole(&text, 64, 2);
+        }
+        for bad in ["q(1) q(2)", "and q()", "q() and", "q(robot)", "q(1) > "] {
+            let text = format!("predicate p() = {cond} and {bad} and {cond}\n");
+            assert!(!pieces_of(&text, 64, 2).1, "{bad}");
+            same_as_whole(&text, 64, 2);
+            let (_, diags) = parse_in_pieces(FileId(0), &text, 64, 2);
+            assert_eq!(diags.len(), 1, "{bad}: {diags:?}");
+        }
     }
 
     #[test]

@@ -1923,7 +1923,7 @@ impl Conv<'_> {
         }
     }
 
-    fn cond(&mut self, p: P) -> Cond {
+    pub(super) fn cond(&mut self, p: P) -> Cond {
         let span = self.span(&p);
         let rule = p.as_rule();
         match rule {

@@ -1,9 +1,10 @@
 //! Parsing one long list of an item in pieces, so that a large item is parsed on several
 //! threads instead of one.
 //!
-//! The splitter finds the list (an action block's actions, a world's parts) and where its
-//! pieces likely start ([`List`]). The item is parsed once with the list's text blanked out
-//! (same length, so every span stays right), each piece with the rule for the list's
+//! The splitter finds the list (an action block's actions, a world's parts, the operands of
+//! a condition joined by `and`) and where its pieces likely start ([`List`]). The item is
+//! parsed once with the list's text blanked out (same length, so every span stays right;
+//! a condition becomes `true`), each piece with the rule for the list's
 //! elements, and the elements near each piece's end once more with the text after the piece:
 //! an element's parse may look past its end (for an option or a rotation that could
 //! follow), so a piece's last elements are kept only where the text after the piece changes
@@ -22,12 +23,15 @@ use super::ast::*;
 use super::parse::{Conv, Grammar, P, Rule, is_expr, item_rules, reserved_name};
 use super::split::{Chunk, List, ListKind};
 use crate::pddl::Diags;
-use crate::span::FileId;
+use crate::span::{FileId, Span};
 
 /// What one piece of a list parsed to.
 pub(crate) enum Parts {
     Actions(Vec<Expr>),
     WorldParts(Vec<WorldPart>),
+    /// A condition's operands, and where the first starts and the last ends in the file (as
+    /// the grammar's rules span them: with the blanks after an operand).
+    Conds(Vec<Cond>, usize, usize),
 }
 
 /// Elements that start this close to their piece's end are checked against the text after
@@ -48,13 +52,22 @@ pub(crate) fn parse_piece(
     let (rule, one) = match kind {
         ListKind::Actions => (Rule::piece_actions, Rule::one_action),
         ListKind::WorldParts => (Rule::piece_world_parts, Rule::one_world_part),
+        ListKind::Conds => (Rule::piece_conds, Rule::one_cond),
     };
     let src = text.get(range.clone())?;
     let pairs = Grammar::parse(rule, src).ok()?;
     if chunk.keywords_inside && reserved_name(file, range.start, &pairs, &mut Diags::new()) {
         return None;
     }
-    let elements: Vec<P> = pairs.filter(|p| p.as_rule() != Rule::EOI).collect();
+    let first = range.start == list.body().start;
+    // A condition's first piece starts with an operand, every other one with an `and`.
+    if kind == ListKind::Conds && pairs.peek().is_some_and(|p| p.as_rule() == Rule::k_and) == first
+    {
+        return None;
+    }
+    let elements: Vec<P> = pairs
+        .filter(|p| !matches!(p.as_rule(), Rule::EOI | Rule::k_and))
+        .collect();
     let tail = src.len().saturating_sub(CHECKED_TAIL);
     let first_checked = elements
         .iter()
@@ -72,8 +85,8 @@ pub(crate) fn parse_piece(
     // The first piece's vector is to take the others' elements, so it has room for as many
     // as the whole list would hold at this piece's density (room never written costs no
     // memory).
-    let n = if range.start == list.open + 1 {
-        let whole = elements.len().saturating_mul(list.close - list.open) / range.len().max(1);
+    let n = if first {
+        let whole = elements.len().saturating_mul(list.body().len()) / range.len().max(1);
         whole + whole / 8
     } else {
         elements.len()
@@ -94,6 +107,13 @@ pub(crate) fn parse_piece(
                 let mut v = Vec::with_capacity(n);
                 v.extend(elements.into_iter().filter_map(|p| c.world_part(p)));
                 Parts::WorldParts(v)
+            }
+            ListKind::Conds => {
+                let start = range.start + elements.first()?.as_span().start();
+                let end = range.start + elements.last()?.as_span().end();
+                let mut v = Vec::with_capacity(n);
+                v.extend(elements.into_iter().map(|p| c.cond(p)));
+                Parts::Conds(v, start, end)
             }
         })
     })
@@ -138,19 +158,26 @@ fn same_tree(e: &P, base: usize, alone: Pairs<Rule>, alone_base: usize) -> bool 
             .eq(a.into_inner().flatten().map(|p| key(&p, alone_base)))
 }
 
-/// Parses `chunk` with the text of `list` blanked out (a comment of the same length): the
-/// item with an empty list.
+/// Parses `chunk` with the text of `list` blanked out (a comment of the same length, after
+/// `true` for a condition): the item with an empty list, or with `true` for the condition.
 pub(crate) fn parse_blanked(file: FileId, text: &str, chunk: &Chunk, list: &List) -> Option<Item> {
     let (rule, _) = item_rules(chunk.keyword)?;
     let mut bytes = text.get(chunk.start..chunk.end)?.as_bytes().to_vec();
-    let inside = bytes.get_mut(list.open + 1 - chunk.start..list.close - chunk.start)?;
+    let body = list.body();
+    let mut inside = bytes.get_mut(body.start - chunk.start..body.end - chunk.start)?;
+    if list.kind == ListKind::Conds {
+        let (head, rest) = inside.split_at_mut_checked(4)?;
+        head.copy_from_slice(b"true");
+        inside = rest;
+    }
     // A comment, which the grammar skips with one search for its end (spaces are skipped
     // one at a time).
     inside.fill(b' ');
     if let [a, b, .., y, z] = inside {
         (*a, *b, *y, *z) = (b'/', b'*', b'*', b'/');
     }
-    // The list lies between two braces, so the blanked text holds whole characters only.
+    // The list lies between two braces, or starts and ends at a token, so the blanked text
+    // holds whole characters only.
     let blanked = String::from_utf8(bytes).ok()?;
     let pairs = Grammar::parse(rule, &blanked).ok()?;
     if chunk.keywords_inside && reserved_name(file, chunk.start, &pairs, &mut Diags::new()) {
@@ -164,6 +191,9 @@ pub(crate) fn parse_blanked(file: FileId, text: &str, chunk: &Chunk, list: &List
 /// Puts the pieces' elements, in order, into the empty list of the blanked item. False when
 /// the item has no empty list where `list` is.
 pub(crate) fn splice(item: &mut Item, list: &List, parts: Vec<Parts>) -> bool {
+    if list.kind == ListKind::Conds {
+        return splice_cond(item, list, parts);
+    }
     let slot = match (&mut item.kind, list.kind) {
         (ItemKind::World(w), ListKind::WorldParts) => match &mut w.kind {
             WorldKind::Scene(v) if v.is_empty() => Slot::WorldParts(v),
@@ -213,6 +243,46 @@ pub(crate) fn splice(item: &mut Item, list: &List, parts: Vec<Parts>) -> bool {
     }
 }
 
+/// Puts a condition's operands in place of the `true` that stands for them in the blanked
+/// item: the condition as the whole item's parse reads it, one operand alone or their `and`.
+fn splice_cond(item: &mut Item, list: &List, parts: Vec<Parts>) -> bool {
+    let slot = match &mut item.kind {
+        ItemKind::Predicate(d) => &mut d.body,
+        ItemKind::Task(d) => match d.goal.as_deref_mut() {
+            Some(goal) => goal,
+            None => return false,
+        },
+        _ => return false,
+    };
+    if slot.kind != CondKind::True || slot.span.start as usize != list.open {
+        return false;
+    }
+    let total: usize = parts.iter().map(Parts::len).sum();
+    let (mut all, mut start, mut end) = (Vec::new(), usize::MAX, 0);
+    for p in parts {
+        let Parts::Conds(x, from, to) = p else {
+            return false;
+        };
+        start = start.min(from);
+        end = end.max(to);
+        if all.is_empty() {
+            all = x;
+            all.reserve(total - all.len());
+        } else {
+            all.extend(x);
+        }
+    }
+    *slot = match all.len() {
+        0 => return false,
+        1 => all.pop().expect("one operand: checked by the length"),
+        _ => Cond {
+            kind: CondKind::And(all),
+            span: Span::new(slot.span.file, start, end),
+        },
+    };
+    true
+}
+
 /// Where a list's elements go.
 enum Slot<'a> {
     Actions(&'a mut Vec<Expr>),
@@ -225,6 +295,7 @@ impl Parts {
         match self {
             Parts::Actions(v) => v.len(),
             Parts::WorldParts(v) => v.len(),
+            Parts::Conds(v, ..) => v.len(),
         }
     }
 }

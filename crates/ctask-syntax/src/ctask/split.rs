@@ -146,9 +146,14 @@ pub enum ListKind {
     Actions,
     /// The robots and entities of a world.
     WorldParts,
+    /// The operands of a condition joined by `and`: a predicate's body or a task's goal,
+    /// which run to the end of their item. Its places to cut are at the `and`s between
+    /// operands, outside brackets.
+    Conds,
 }
 
-/// A list between braces inside an item, and where it may be cut into pieces.
+/// A list inside an item (between braces, or a condition), and where it may be cut into
+/// pieces.
 ///
 /// A place to cut is where a new element most likely starts: in an action block, at a call
 /// (a name and `(`), in a world at `surface`, `obstacle`, `object`, `region` or `robot`,
@@ -160,11 +165,21 @@ pub struct List {
     pub kind: ListKind,
     /// Where the node that holds the list starts: the block's keyword, or the world item.
     pub node: usize,
-    /// Where the list's `{` and `}` are.
+    /// Where the list's `{` and `}` are; for a condition, where its text starts and ends.
     pub open: usize,
     pub close: usize,
-    /// The places to cut, ascending, between `open` and `close`.
+    /// The places to cut, ascending, inside the list's [`List::body`].
     pub cuts: Vec<usize>,
+}
+
+impl List {
+    /// The text of the list's elements: between the braces, or the whole condition.
+    pub fn body(&self) -> std::ops::Range<usize> {
+        match self.kind {
+            ListKind::Actions | ListKind::WorldParts => self.open + 1..self.close,
+            ListKind::Conds => self.open..self.close,
+        }
+    }
 }
 
 /// Words followed by `(` that do not start a call: a pose's `at`, a rotation, a plan's
@@ -186,6 +201,8 @@ fn goes_on(kind: ListKind, word: &str) -> bool {
             "set" | "not" | "from" | "until" | "and" | "or" | "when"
         ),
         ListKind::WorldParts => word == "as" || word == "on" || PART_WORDS.contains(&word),
+        // An operand ends with `)`, a number, `true` or `false`.
+        ListKind::Conds => !matches!(word, "true" | "false"),
     }
 }
 
@@ -202,11 +219,45 @@ struct Frame {
 }
 
 impl Frame {
+    /// The frame of a condition that runs to the end of its item, before its first token.
+    fn condition() -> Frame {
+        Frame {
+            kind: ListKind::Conds,
+            node: usize::MAX,
+            open: usize::MAX,
+            depth: 0,
+            cuts: Vec::new(),
+            last: usize::MAX,
+        }
+    }
+
     fn cut(&mut self, at: usize, piece_bytes: usize) {
         if at - self.last >= piece_bytes {
             self.cuts.push(at);
             self.last = at;
         }
+    }
+}
+
+/// The longer of an item's longest list between braces and its condition that ends at
+/// `end`, when that has a place to cut.
+fn longest(best: Option<List>, cond: Option<Frame>, end: usize) -> Option<List> {
+    let cond = cond
+        .filter(|f| !f.cuts.is_empty() && f.open < end)
+        .map(|f| List {
+            kind: f.kind,
+            node: f.node,
+            open: f.open,
+            close: end,
+            cuts: f.cuts,
+        });
+    match (best, cond) {
+        (Some(b), Some(c)) => Some(if c.close - c.open > b.close - b.open {
+            c
+        } else {
+            b
+        }),
+        (b, c) => b.or(c),
     }
 }
 
@@ -367,9 +418,15 @@ pub(crate) fn split_with(
     let mut frames: Vec<Frame> = Vec::new();
     let mut best: Option<List> = None;
     let mut pending_cut: Option<usize> = None;
+    // The condition that runs to the end of the current item (a predicate's body, a task's
+    // goal), once its first token is known.
+    let mut cond: Option<Frame> = None;
     loop {
         let Some(t) = lex.next() else { break };
         let s = t.span.range();
+        if let Some(f) = cond.as_mut().filter(|f| f.open == usize::MAX) {
+            (f.node, f.open, f.last) = (s.start, s.start, s.start);
+        }
         // Brackets and punctuation inside an item (most tokens of a dense file) only move
         // the depth; the rest of the loop concerns words. Once an item has started, one is
         // always open: only an item keyword closes it, and opens the next.
@@ -432,6 +489,14 @@ pub(crate) fn split_with(
                         }
                     }
                 }
+                if t.kind == TokenKind::Punct
+                    && depth == 0
+                    && chunk.keyword == "predicate"
+                    && cond.is_none()
+                    && &text[s.clone()] == "="
+                {
+                    cond = Some(Frame::condition());
+                }
                 prev_kind = t.kind;
                 prev_start = s.start;
                 prev_word = None;
@@ -490,7 +555,7 @@ pub(crate) fn split_with(
                 }
             }
             if let Some(c) = chunks.last_mut() {
-                c.list = best.take().map(Box::new);
+                c.list = longest(best.take(), cond.take(), last_end).map(Box::new);
             }
             frames.clear();
             pending_cut = None;
@@ -565,6 +630,30 @@ pub(crate) fn split_with(
             nots = 0;
         }
         pending_cut = None;
+        if depth == 0 && t.kind == TokenKind::Ident {
+            match word {
+                // A task's goal follows its body (a plan's `goal` inside the body is
+                // followed by a PDDL formula, whose `and`s are inside brackets).
+                "goal" if chunk.keyword == "task" => cond = Some(Frame::condition()),
+                // The operands of an `or` are not cut.
+                "or" => cond = None,
+                "and" => {
+                    if let Some(f) = cond.as_mut()
+                        && s.start - f.last >= piece_bytes
+                    {
+                        let after_end = match prev_kind {
+                            TokenKind::RParen | TokenKind::Number => true,
+                            TokenKind::Ident => prev_ident.is_some_and(|w| !goes_on(f.kind, w)),
+                            _ => false,
+                        };
+                        if after_end {
+                            f.cut(s.start, piece_bytes);
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
         // Most names are too close to the last place to cut to be one: that is tested first.
         if t.kind == TokenKind::Ident
             && let Some(f) = frames.last_mut()
@@ -589,6 +678,8 @@ pub(crate) fn split_with(
                         f.cut(s.start, piece_bytes);
                     }
                 }
+                // Conditions are not between braces.
+                ListKind::Conds => {}
             }
         }
         prev_kind = t.kind;
@@ -601,7 +692,7 @@ pub(crate) fn split_with(
         last_end = s.end;
     }
     if let Some(c) = chunks.last_mut() {
-        c.list = best.take().map(Box::new);
+        c.list = longest(best.take(), cond.take(), last_end).map(Box::new);
         if c.end == usize::MAX {
             // Trailing comments and blanks are not part of the item.
             c.end = last_end.max(c.start);
