@@ -141,8 +141,23 @@ fn finish(
     let mut items = Vec::new();
     let mut failed = Vec::new();
     let mut assembly: Option<Assembly> = None;
+    // The last chunk in pieces whose item a thread gave whole.
+    let mut given: Option<usize> = None;
     for (w, d) in work.iter().zip(done) {
         match (w, d) {
+            (&(Work::Blanked(i, _) | Work::Piece(i, _)), Done::Item(run, _)) => {
+                if given == Some(i) {
+                    continue;
+                }
+                given = Some(i);
+                assembly = assembly.filter(|a| a.chunk != i);
+                items.extend(run.items);
+                if !run.failed.is_empty() {
+                    failed.push(i);
+                }
+                diags.append(run.diags);
+            }
+            (&(Work::Blanked(i, _) | Work::Piece(i, _)), _) if given == Some(i) => {}
             (Work::Chunks(range), Done::Chunks(run)) => {
                 if items.is_empty() {
                     items = run.items;
@@ -243,6 +258,13 @@ enum Done {
     Chunks(Parsed),
     Blanked(Option<Item>),
     Piece(Option<pieces::Parts>),
+    /// The whole item of a chunk in pieces, put together (or parsed whole) by the thread
+    /// that did the work: the item, or none and the chunk as failed, and the diagnostics.
+    /// The chunk's other parts, here and in other runs, are then not used. The flag says
+    /// whether the item was put together from its pieces (rather than parsed whole).
+    Item(Parsed, bool),
+    /// A part whose result went into an [`Done::Item`] of this run.
+    Used,
 }
 
 /// The parts of one chunk parsed in pieces, while they are gathered.
@@ -348,7 +370,9 @@ fn plan(chunks: &[Chunk], n: usize) -> Vec<Vec<Work>> {
     runs
 }
 
-/// Does `work` in order.
+/// Does `work` in order. A chunk whose parts are all in `work` is put together here, on
+/// the thread that parsed it; and a chunk with a part that does not parse (usually a
+/// syntax error) is parsed whole here at once, its remaining parts skipped.
 fn run_work(
     file: FileId,
     text: &str,
@@ -357,27 +381,110 @@ fn run_work(
     cancel: Cancel<'_>,
     batch: usize,
 ) -> Vec<Done> {
-    work.iter()
-        .map(|w| match w {
+    let mut out = Vec::with_capacity(work.len());
+    // The chunk whose parts this run holds all of, while they are gathered.
+    let mut gathering: Option<Assembly> = None;
+    // The last chunk this run parsed whole.
+    let mut whole: Option<usize> = None;
+    let parse_whole = |i: usize| {
+        let mut diags = Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
+        let item = if cancel() {
+            None
+        } else {
+            parse_chunk(file, text, &chunks[i], &mut diags)
+        };
+        Done::Item(
+            Parsed {
+                failed: if item.is_none() { vec![0] } else { Vec::new() },
+                items: item.into_iter().collect(),
+                diags,
+            },
+            false,
+        )
+    };
+    for (n, w) in work.iter().enumerate() {
+        let done = match w {
             Work::Chunks(r) => {
                 Done::Chunks(parse_run(file, text, &chunks[r.clone()], cancel, batch))
             }
-            &Work::Blanked(i, _) => Done::Blanked(
-                chunks[i]
+            &Work::Blanked(i, pieces) => {
+                let item = chunks[i]
                     .list
                     .as_deref()
                     .filter(|_| !cancel())
-                    .and_then(|l| pieces::parse_blanked(file, text, &chunks[i], l)),
-            ),
-            Work::Piece(i, range) => Done::Piece(
-                chunks[*i]
-                    .list
-                    .as_deref()
-                    .filter(|_| !cancel())
-                    .and_then(|l| pieces::parse_piece(file, text, &chunks[*i], l, range.clone())),
-            ),
-        })
-        .collect()
+                    .and_then(|l| pieces::parse_blanked(file, text, &chunks[i], l));
+                let held = work[n + 1..]
+                    .iter()
+                    .take_while(|x| matches!(x, Work::Piece(j, _) if *j == i))
+                    .count();
+                if item.is_none() {
+                    whole = Some(i);
+                    parse_whole(i)
+                } else if held == pieces {
+                    gathering = Some(Assembly {
+                        chunk: i,
+                        pieces,
+                        item,
+                        parts: Vec::with_capacity(pieces),
+                    });
+                    Done::Used
+                } else {
+                    Done::Blanked(item)
+                }
+            }
+            Work::Piece(i, range) => {
+                let i = *i;
+                if whole == Some(i) {
+                    Done::Used
+                } else {
+                    let parts = chunks[i]
+                        .list
+                        .as_deref()
+                        .filter(|_| !cancel())
+                        .and_then(|l| {
+                            pieces::parse_piece(file, text, &chunks[i], l, range.clone())
+                        });
+                    let mine = gathering.as_ref().is_some_and(|a| a.chunk == i);
+                    match parts {
+                        None => {
+                            if mine {
+                                gathering = None;
+                            }
+                            whole = Some(i);
+                            parse_whole(i)
+                        }
+                        Some(p) if mine => {
+                            let a = gathering.as_mut().expect("gathering chunk i: checked");
+                            a.parts.push(Some(p));
+                            if a.parts.len() < a.pieces {
+                                Done::Used
+                            } else {
+                                let a = gathering.take().expect("gathering chunk i: checked");
+                                match chunks[i].list.as_deref().and_then(|l| a.finish(l)) {
+                                    Some(item) => Done::Item(
+                                        Parsed {
+                                            items: vec![item],
+                                            failed: Vec::new(),
+                                            diags: Diags::with_overflow_code(
+                                                codes::TOO_MANY_ERRORS,
+                                            ),
+                                        },
+                                        true,
+                                    ),
+                                    // Something was in doubt: the item is parsed whole, as
+                                    // without pieces.
+                                    None => parse_whole(i),
+                                }
+                            }
+                        }
+                        Some(p) => Done::Piece(Some(p)),
+                    }
+                }
+            }
+        };
+        out.push(done);
+    }
+    out
 }
 
 /// What a run of chunks parsed to.
@@ -486,9 +593,10 @@ mod tests {
         let done = run_work(FileId(0), text, &chunks, &work, &|| false, MAX_BATCH_ITEMS);
         let pieces = work.iter().filter(|w| matches!(w, Work::Piece(..))).count();
         let parsed = done.iter().all(|d| match d {
-            Done::Chunks(_) => true,
+            Done::Chunks(_) | Done::Used => true,
             Done::Blanked(item) => item.is_some(),
             Done::Piece(parts) => parts.is_some(),
+            Done::Item(_, in_pieces) => *in_pieces,
         });
         (pieces, parsed)
     }
