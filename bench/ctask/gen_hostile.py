@@ -98,6 +98,12 @@ def cases(k):
         f"robot r{k} {{ chain arm from base {{ "
         + " ".join(f"joint j{i} revolute" for i in range(10000)) + " } group g = [",
         lambda i: f"x{i}, ", "x] }\n")
+    # Long lists with one syntax error halfway: the item is reported, not parsed in pieces.
+    half = LIMIT // 2 - 100
+    c["broken_block"] = fill(f"action a{k}() = sequence {{ ", lambda i: f"f(p{i}) ", "g(1 2) ", half) + \
+        fill("", lambda i: f"f(p{i}) ", "}\n", half)
+    c["broken_conjuncts"] = fill(f"predicate p{k}() = ", lambda i: f"q({i}) and ", "q(1 2) and ", half) + \
+        fill("", lambda i: f"q({i}) and ", "true\n", half)
     # Many small items whose calls form one long cycle, and a chain whose every action also
     # calls the first (a back edge from ever deeper in the search).
     n = LIMIT // 40
