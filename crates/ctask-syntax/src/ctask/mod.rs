@@ -145,7 +145,7 @@ fn finish(
     let mut given: Option<usize> = None;
     for (w, d) in work.iter().zip(done) {
         match (w, d) {
-            (&(Work::Blanked(i, _) | Work::Piece(i, _)), Done::Item(run, _)) => {
+            (&(Work::Blanked(i, _) | Work::Piece(i, _)), Done::Item(run)) => {
                 if given == Some(i) {
                     continue;
                 }
@@ -260,9 +260,8 @@ enum Done {
     Piece(Option<pieces::Parts>),
     /// The whole item of a chunk in pieces, put together (or parsed whole) by the thread
     /// that did the work: the item, or none and the chunk as failed, and the diagnostics.
-    /// The chunk's other parts, here and in other runs, are then not used. The flag says
-    /// whether the item was put together from its pieces (rather than parsed whole).
-    Item(Parsed, bool),
+    /// The chunk's other parts, here and in other runs, are then not used.
+    Item(Parsed),
     /// A part whose result went into an [`Done::Item`] of this run.
     Used,
 }
@@ -393,14 +392,11 @@ fn run_work(
         } else {
             parse_chunk(file, text, &chunks[i], &mut diags)
         };
-        Done::Item(
-            Parsed {
-                failed: if item.is_none() { vec![0] } else { Vec::new() },
-                items: item.into_iter().collect(),
-                diags,
-            },
-            false,
-        )
+        Done::Item(Parsed {
+            failed: if item.is_none() { vec![0] } else { Vec::new() },
+            items: item.into_iter().collect(),
+            diags,
+        })
     };
     for (n, w) in work.iter().enumerate() {
         let done = match w {
@@ -461,16 +457,11 @@ fn run_work(
                             } else {
                                 let a = gathering.take().expect("gathering chunk i: checked");
                                 match chunks[i].list.as_deref().and_then(|l| a.finish(l)) {
-                                    Some(item) => Done::Item(
-                                        Parsed {
-                                            items: vec![item],
-                                            failed: Vec::new(),
-                                            diags: Diags::with_overflow_code(
-                                                codes::TOO_MANY_ERRORS,
-                                            ),
-                                        },
-                                        true,
-                                    ),
+                                    Some(item) => Done::Item(Parsed {
+                                        items: vec![item],
+                                        failed: Vec::new(),
+                                        diags: Diags::with_overflow_code(codes::TOO_MANY_ERRORS),
+                                    }),
                                     // Something was in doubt: the item is parsed whole, as
                                     // without pieces.
                                     None => parse_whole(i),
@@ -590,13 +581,38 @@ mod tests {
         let mut d = Diags::new();
         let chunks = split::split_with(FileId(0), text, &mut d, piece_bytes);
         let work: Vec<Work> = plan(&chunks, runs).into_iter().flatten().collect();
-        let done = run_work(FileId(0), text, &chunks, &work, &|| false, MAX_BATCH_ITEMS);
         let pieces = work.iter().filter(|w| matches!(w, Work::Piece(..))).count();
-        let parsed = done.iter().all(|d| match d {
-            Done::Chunks(_) | Done::Used => true,
-            Done::Blanked(item) => item.is_some(),
-            Done::Piece(parts) => parts.is_some(),
-            Done::Item(_, in_pieces) => *in_pieces,
+        let list = |i: usize| {
+            chunks[i]
+                .list
+                .as_deref()
+                .expect("a chunk in pieces has a list")
+        };
+        // Each chunk in pieces, put together from its blanked item and its pieces.
+        let parsed = work.iter().all(|w| {
+            let &Work::Blanked(i, n) = w else {
+                return true;
+            };
+            let parts = work
+                .iter()
+                .filter_map(|p| match p {
+                    Work::Piece(j, range) if *j == i => Some(pieces::parse_piece(
+                        FileId(0),
+                        text,
+                        &chunks[i],
+                        list(i),
+                        range.clone(),
+                    )),
+                    _ => None,
+                })
+                .collect();
+            let a = Assembly {
+                chunk: i,
+                pieces: n,
+                item: pieces::parse_blanked(FileId(0), text, &chunks[i], list(i)),
+                parts,
+            };
+            a.finish(list(i)).is_some()
         });
         (pieces, parsed)
     }
