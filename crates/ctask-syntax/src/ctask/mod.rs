@@ -385,6 +385,10 @@ fn run_work(
     let mut gathering: Option<Assembly> = None;
     // The last chunk this run parsed whole.
     let mut whole: Option<usize> = None;
+    // The chunk whose blanked item and pieces so far this run parsed, and where the last
+    // piece's elements start: a syntax error after it is found with the list before that
+    // blanked out (see `pieces::syntax_error_after`).
+    let mut clean: Option<(usize, usize)> = None;
     let parse_whole = |i: usize| {
         let mut diags = Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
         let item = if cancel() {
@@ -413,6 +417,10 @@ fn run_work(
                     .iter()
                     .take_while(|x| matches!(x, Work::Piece(j, _) if *j == i))
                     .count();
+                clean = item
+                    .is_some()
+                    .then(|| chunks[i].list.as_deref().map(|l| (i, l.body().start)))
+                    .flatten();
                 if item.is_none() {
                     whole = Some(i);
                     parse_whole(i)
@@ -441,13 +449,34 @@ fn run_work(
                             pieces::parse_piece(file, text, &chunks[i], l, range.clone())
                         });
                     let mine = gathering.as_ref().is_some_and(|a| a.chunk == i);
+                    let after = clean.filter(|c| c.0 == i).map(|c| c.1);
+                    clean = match &parts {
+                        Some(p) if after.is_some() => Some((i, p.elements_start(range.start))),
+                        _ => None,
+                    };
                     match parts {
                         None => {
                             if mine {
                                 gathering = None;
                             }
                             whole = Some(i);
-                            parse_whole(i)
+                            let c = &chunks[i];
+                            let error = c.list.as_deref().zip(after).and_then(|(l, keep)| {
+                                pieces::syntax_error_after(file, text, c, l, keep, range.start)
+                            });
+                            match error {
+                                Some(d) => {
+                                    let mut diags =
+                                        Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
+                                    diags.push(d);
+                                    Done::Item(Parsed {
+                                        items: Vec::new(),
+                                        failed: vec![0],
+                                        diags,
+                                    })
+                                }
+                                None => parse_whole(i),
+                            }
                         }
                         Some(p) if mine => {
                             let a = gathering.as_mut().expect("gathering chunk i: checked");
@@ -752,6 +781,100 @@ mod tests {
         let (_, diags) = parse_in_pieces(FileId(0), &text, 64, 2);
         assert_eq!(diags.len(), 1, "{diags:?}");
         assert_eq!(diags[0].code, codes::SYNTAX);
+    }
+
+    /// For the first list of `text` in pieces of `piece_bytes`: the syntax error found from
+    /// the piece before the first one that does not parse, and the diagnostics of parsing
+    /// the item whole. `None` when every piece parses or the error is not found that way.
+    fn late_error(text: &str, piece_bytes: usize) -> Option<(Diagnostic, Vec<Diagnostic>)> {
+        let mut d = Diags::new();
+        let chunks = split::split_with(FileId(0), text, &mut d, piece_bytes);
+        let work: Vec<Work> = plan(&chunks, 1).into_iter().flatten().collect();
+        let mut keep = None;
+        for w in &work {
+            let Work::Piece(i, range) = w else { continue };
+            let c = &chunks[*i];
+            let list = c.list.as_deref()?;
+            match pieces::parse_piece(FileId(0), text, c, list, range.clone()) {
+                Some(p) => keep = Some(p.elements_start(range.start)),
+                None => {
+                    let error =
+                        pieces::syntax_error_after(FileId(0), text, c, list, keep?, range.start)?;
+                    let mut diags = Diags::new();
+                    assert!(parse_chunk(FileId(0), text, c, &mut diags).is_none());
+                    return Some((error, diags.into_vec()));
+                }
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn a_syntax_error_late_in_a_list_is_found_from_the_piece_before() {
+        let actions: String = (0..200)
+            .map(|i| match i % 4 {
+                0 => format!("f(a{i}) "),
+                1 => "move arm to home via rrt budget 2 ".to_string(),
+                2 => "pose h at (0, 0, 1) rpy (0, 0, 1) in w.t ".to_string(),
+                _ => "detach g onto t /* c */ ".to_string(),
+            })
+            .collect();
+        let parts: String = (0..200)
+            .map(|i| format!("object o{i}: box(1, 1, 1) on t at (0, 0) yaw 1 "))
+            .collect();
+        let conds: String = (0..600).map(|i| format!("q(a{i}) and ")).collect();
+        let cases: Vec<(String, &[&str])> = vec![
+            (
+                format!("action a() = sequence {{ {actions}BAD {actions} }}\n"),
+                &[
+                    "g(1 2)",
+                    "123",
+                    "via x",
+                    "pose h at (1, 2 x)",
+                    "detach x onto",
+                    "f(a) ,",
+                    "pose h at (0, 0, 1) yaw x",
+                ],
+            ),
+            (
+                format!("world w {{ surface t: box(1, 1, 1) at (0, 0, 0) {parts}BAD {parts} }}"),
+                &[
+                    "object o: box(1, 1) at (0, 0, 0) rpy (1, 2 x)",
+                    "object 5",
+                    "surface s box",
+                    "yaw 2",
+                ],
+            ),
+            (
+                format!("predicate p() = {conds}BAD and {conds}true\n"),
+                &["q(1 2)", "not", "(q() q())", "q() > x", "and"],
+            ),
+        ];
+        // An unclosed bracket leaves no list to cut where the splitter looks for one, and
+        // a condition with `or` at the top is not cut.
+        for b in ["pose h at (1, 2", "sequence {"] {
+            let text = format!("action a() = sequence {{ {actions}{b} {actions} }}\n");
+            assert!(late_error(&text, 64).is_none(), "{b}");
+            same_as_whole(&text, 64, 2);
+        }
+        let text = format!("predicate p() = {conds}q() or and {conds}true\n");
+        assert!(late_error(&text, 64).is_none());
+        same_as_whole(&text, 64, 2);
+        for (template, bad) in cases {
+            for b in bad {
+                let text = template.replace("BAD", b);
+                for piece_bytes in [64, 256, 1024] {
+                    let Some((error, whole)) = late_error(&text, piece_bytes) else {
+                        panic!(
+                            "{b} in pieces of {piece_bytes}: the error is found from the piece before"
+                        );
+                    };
+                    assert_eq!(whole, vec![error], "{b} in pieces of {piece_bytes}");
+                    same_as_whole(&text, piece_bytes, 1);
+                    same_as_whole(&text, piece_bytes, 2);
+                }
+            }
+        }
     }
 
     #[test]

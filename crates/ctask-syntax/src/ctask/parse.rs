@@ -51,11 +51,7 @@ pub(crate) fn parse_item(
             // (a second parse with error detail) only words the diagnostic, so it is skipped
             // once the list is full and the diagnostic would be dropped anyway.
             let pos = error_offset(&e);
-            let complete = matches!(
-                &e.variant,
-                pest::error::ErrorVariant::ParsingError { positives, .. }
-                    if positives.contains(&Rule::EOI)
-            );
+            let complete = ends_item(&e);
             if diags.is_full() {
                 diags.count_dropped_error();
             } else {
@@ -74,6 +70,37 @@ pub(crate) fn parse_item(
             None
         }
     }
+}
+
+/// The syntax error that parsing `src` reports, and where in `src` it is: `src` is the
+/// text of an item that starts at `start` in the file `text`, some of it blanked out (same
+/// length). `None` when `src` parses, or when only text after a complete item is wrong
+/// (the item itself is then kept, see [`parse_item`]).
+pub(crate) fn syntax_error_of(
+    file: FileId,
+    text: &str,
+    start: usize,
+    src: &str,
+    keyword: &str,
+) -> Option<(usize, Diagnostic)> {
+    let rule = item_rules(keyword).map_or(Rule::item, |(one, _)| one);
+    let e = Grammar::parse(rule, src).err()?;
+    if ends_item(&e) {
+        return None;
+    }
+    Some((
+        error_offset(&e),
+        syntax_error(file, text, start, src, rule, &e),
+    ))
+}
+
+/// True when the item could end where the error is: what follows is not part of it.
+fn ends_item(e: &pest::error::Error<Rule>) -> bool {
+    matches!(
+        &e.variant,
+        pest::error::ErrorVariant::ParsingError { positives, .. }
+            if positives.contains(&Rule::EOI)
+    )
 }
 
 /// The rules for an item keyword: the one that parses one such item, and the one that

@@ -20,8 +20,9 @@ use pest::Parser as _;
 use pest::iterators::Pairs;
 
 use super::ast::*;
-use super::parse::{Conv, Grammar, P, Rule, is_expr, item_rules, reserved_name};
+use super::parse::{Conv, Grammar, P, Rule, is_expr, item_rules, reserved_name, syntax_error_of};
 use super::split::{Chunk, List, ListKind};
+use crate::diagnostic::Diagnostic;
 use crate::pddl::Diags;
 use crate::span::{FileId, Span};
 
@@ -188,6 +189,41 @@ pub(crate) fn parse_blanked(file: FileId, text: &str, chunk: &Chunk, list: &List
     })
 }
 
+/// The syntax error of `chunk` when the pieces of `list` before `keep` parsed and the one
+/// from `failed` (after `keep`) does not: the item is parsed with the list's text before
+/// `keep` blanked out (a comment, passed with one search), so that the parse and pest's
+/// second parse that explains the error read the list from `keep` only. `None` when there
+/// is too little to blank, or the error is not in the piece that does not parse.
+///
+/// The error is the whole item's: `keep` is where a piece starts (for a condition, its first
+/// operand), every element before it parsed alone and ends where the whole item's parse ends
+/// it, so the whole parse reaches `keep` between two elements, as the blanked one does
+/// after the list's start; from there the two read the same text. What the whole parse
+/// tries inside the blanked elements, or just after them (an option that might follow the
+/// last), lies before `failed`, and pest reports only the farthest place it tried.
+pub(crate) fn syntax_error_after(
+    file: FileId,
+    text: &str,
+    chunk: &Chunk,
+    list: &List,
+    keep: usize,
+    failed: usize,
+) -> Option<Diagnostic> {
+    let body = list.body();
+    if keep < body.start + 4 || keep > failed {
+        return None;
+    }
+    let mut bytes = text.get(chunk.start..chunk.end)?.as_bytes().to_vec();
+    let blank = bytes.get_mut(body.start - chunk.start..keep - chunk.start)?;
+    blank.fill(b' ');
+    if let [a, b, .., y, z] = blank {
+        (*a, *b, *y, *z) = (b'/', b'*', b'*', b'/');
+    }
+    let src = String::from_utf8(bytes).ok()?;
+    let (at, diag) = syntax_error_of(file, text, chunk.start, &src, chunk.keyword)?;
+    (chunk.start + at >= failed).then_some(diag)
+}
+
 /// Puts the pieces' elements, in order, into the empty list of the blanked item. False when
 /// the item has no empty list where `list` is.
 pub(crate) fn splice(item: &mut Item, list: &List, parts: Vec<Parts>) -> bool {
@@ -291,6 +327,15 @@ enum Slot<'a> {
 }
 
 impl Parts {
+    /// Where the elements of a piece that starts at `piece_start` begin: at the piece's
+    /// start, or for a condition at its first operand (after the `and`).
+    pub(crate) fn elements_start(&self, piece_start: usize) -> usize {
+        match self {
+            Parts::Conds(_, start, _) => *start,
+            Parts::Actions(_) | Parts::WorldParts(_) => piece_start,
+        }
+    }
+
     fn len(&self) -> usize {
         match self {
             Parts::Actions(v) => v.len(),
