@@ -4,11 +4,13 @@
 # on one line ("5 MB line"). Prints a Markdown table of median wall times over RUNS runs.
 # With a second argument, another `ctask` binary runs alternately with this tree's, run by
 # run, and each cell shows both medians (this tree / other). A run is cut off after 30 s.
-# Usage: bash bench/ctask/hostile.sh [RUNS [OTHER_BINARY]]
+# CASES=a,b,… limits the table to those cases.
+# Usage: [CASES=…] bash bench/ctask/hostile.sh [RUNS [OTHER_BINARY]]
 runs=${1:-3}
 other=${2:-}
 source "$(dirname "$0")/prelude.sh"
 names=$(python3 bench/ctask/gen_hostile.py "$work/one")
+if [ -n "${CASES:-}" ]; then names=${CASES//,/ }; fi
 python3 bench/ctask/gen_hostile.py "$work/five" --copies 5 > /dev/null
 python3 - "$work" "$root/target/release/ctask" "$runs" "$names" $other <<'PY'
 import os, statistics, subprocess, sys, threading, time

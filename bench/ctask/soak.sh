@@ -15,7 +15,8 @@ import os, statistics, subprocess, sys, time
 work, minutes = sys.argv[1], float(sys.argv[3])
 binaries = [sys.argv[2]] + sys.argv[4:]
 names = ["param_uses", "conjuncts", "goal_conjuncts", "entities", "placed_on_chain",
-         "transitions", "groups", "plan_goal", "fields", "distinct_fields"]
+         "transitions", "groups", "plan_goal", "fields", "distinct_fields", "broken_block",
+         "broken_conjuncts"]
 times = {(n, b): [] for n in names for b in binaries}
 end = time.time() + 60 * minutes
 round_ = 0
