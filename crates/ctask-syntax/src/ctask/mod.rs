@@ -783,6 +783,59 @@ mod tests {
         assert_eq!(diags[0].code, codes::SYNTAX);
     }
 
+    #[test]
+    fn a_long_automaton_state_is_cut_at_its_arrows() {
+        let transitions: String = (0..300)
+            .map(|i| match i % 6 {
+                0 => format!("-> s{i} "),
+                1 => "-> s when q() and not r(1) ".to_string(),
+                2 => "-> t when dist(a, b) > 3 ".to_string(),
+                3 => format!("g(a{i}) -> s "),
+                4 => "sequence { f() } -> s when true ".to_string(),
+                _ => "move arm to [0, 1] -> s /* c */ ".to_string(),
+            })
+            .collect();
+        let state = format!("state s {{ f() {transitions}}}");
+        for text in [
+            format!("task t in w = automaton {{ start s {state} state e {{ }} accept e }}\n"),
+            format!("action a() = sequence {{ f() automaton {{ start s {state} accept s }} }}\n"),
+            format!("bind d {{ action m(x) -> automaton {{ start s {state} accept s }} }}\n"),
+        ] {
+            assert!(parse_one_by_one(FileId(0), &text).1.is_empty());
+            for runs in [1, 2, 3] {
+                let (pieces, parsed) = pieces_of(&text, 64, runs);
+                assert!(pieces > LONG_LIST_CUTS, "{pieces} pieces");
+                assert!(parsed, "every piece parsed, {runs} runs: {}", &text[..60]);
+                same_as_whole(&text, 64, runs);
+            }
+        }
+        // A branch without an action or without a transition, a transition that is not
+        // one: the item is parsed whole, with the whole parse's error.
+        for bad in [
+            "-> -> s",
+            "f() f() -> s",
+            "-> s when",
+            "-> s when q() or",
+            "} -> s {",
+        ] {
+            let text = format!(
+                "task t in w = automaton {{ start s state s {{ f() {transitions}{bad} {transitions}}} }}\n"
+            );
+            assert!(!parse_one_by_one(FileId(0), &text).1.is_empty(), "{bad}");
+            same_as_whole(&text, 64, 2);
+            same_as_whole(&text, 256, 1);
+        }
+        for text in [
+            format!("task t in w = automaton {{ start s state s {{ {transitions}}} }}\n"),
+            format!("task t in w = automaton {{ start s state s {{ f() {transitions} g() }} }}\n"),
+        ] {
+            assert!(!pieces_of(&text, 64, 2).1);
+            same_as_whole(&text, 64, 2);
+            let (_, diags) = parse_in_pieces(FileId(0), &text, 64, 2);
+            assert_eq!(diags.len(), 1, "{diags:?}");
+        }
+    }
+
     /// For the first list of `text` in pieces of `piece_bytes`: the syntax error found from
     /// the piece before the first one that does not parse, and the diagnostics of parsing
     /// the item whole. `None` when every piece parses or the error is not found that way.

@@ -1899,26 +1899,8 @@ impl Conv<'_> {
         let inner = p.into_inner();
         let mut transitions = Vec::with_capacity(inner.len().saturating_sub(1));
         for c in inner {
-            let cspan = self.span(&c);
             match c.as_rule() {
-                Rule::transition => {
-                    let mut target = None;
-                    let mut guard = None;
-                    for x in c.into_inner() {
-                        match x.as_rule() {
-                            Rule::ident => target = Some(self.ident(x)),
-                            Rule::cond => guard = Some(self.cond(x)),
-                            _ => {}
-                        }
-                    }
-                    if let Some(target) = target {
-                        transitions.push(Transition {
-                            target,
-                            guard,
-                            span: cspan,
-                        });
-                    }
-                }
+                Rule::transition => transitions.extend(self.transition(c)),
                 r if is_expr(r) => action = Some(self.expr(c)),
                 _ => {}
             }
@@ -1930,6 +1912,25 @@ impl Conv<'_> {
             }),
             transitions,
         }
+    }
+
+    /// `-> TARGET [when GUARD]`.
+    pub(super) fn transition(&mut self, p: P) -> Option<Transition> {
+        let span = self.span(&p);
+        let mut target = None;
+        let mut guard = None;
+        for x in p.into_inner() {
+            match x.as_rule() {
+                Rule::ident => target = Some(self.ident(x)),
+                Rule::cond => guard = Some(self.cond(x)),
+                _ => {}
+            }
+        }
+        Some(Transition {
+            target: target?,
+            guard,
+            span,
+        })
     }
 
     // ----- conditions -----

@@ -33,6 +33,14 @@ pub(crate) enum Parts {
     /// A condition's operands, and where the first starts and the last ends in the file (as
     /// the grammar's rules span them: with the blanks after an operand).
     Conds(Vec<Cond>, usize, usize),
+    /// A state's branches as their actions and transitions, in order.
+    Branches(Vec<BranchPart>),
+}
+
+/// An action that starts a branch of a state, or a transition of the branch before it.
+pub(crate) enum BranchPart {
+    Action(Expr),
+    Transition(Transition),
 }
 
 /// Elements that start this close to their piece's end are checked against the text after
@@ -54,6 +62,7 @@ pub(crate) fn parse_piece(
         ListKind::Actions => (Rule::piece_actions, Rule::one_action),
         ListKind::WorldParts => (Rule::piece_world_parts, Rule::one_world_part),
         ListKind::Conds => (Rule::piece_conds, Rule::one_cond),
+        ListKind::Branches => (Rule::piece_branches, Rule::one_branch_part),
     };
     let src = text.get(range.clone())?;
     let pairs = Grammar::parse(rule, src).ok()?;
@@ -115,6 +124,15 @@ pub(crate) fn parse_piece(
                 let mut v = Vec::with_capacity(n);
                 v.extend(elements.into_iter().map(|p| c.cond(p)));
                 Parts::Conds(v, start, end)
+            }
+            ListKind::Branches => {
+                let mut v = Vec::with_capacity(n);
+                v.extend(elements.into_iter().filter_map(|p| match p.as_rule() {
+                    Rule::transition => c.transition(p).map(BranchPart::Transition),
+                    r if is_expr(r) => Some(BranchPart::Action(c.expr(p))),
+                    _ => None,
+                }));
+                Parts::Branches(v)
             }
         })
     })
@@ -210,7 +228,8 @@ pub(crate) fn syntax_error_after(
     failed: usize,
 ) -> Option<Diagnostic> {
     let body = list.body();
-    if keep < body.start + 4 || keep > failed {
+    // A piece of branches may start inside a branch, where the list cannot start.
+    if keep < body.start + 4 || keep > failed || list.kind == ListKind::Branches {
         return None;
     }
     let mut bytes = text.get(chunk.start..chunk.end)?.as_bytes().to_vec();
@@ -227,8 +246,10 @@ pub(crate) fn syntax_error_after(
 /// Puts the pieces' elements, in order, into the empty list of the blanked item. False when
 /// the item has no empty list where `list` is.
 pub(crate) fn splice(item: &mut Item, list: &List, parts: Vec<Parts>) -> bool {
-    if list.kind == ListKind::Conds {
-        return splice_cond(item, list, parts);
+    match list.kind {
+        ListKind::Conds => return splice_cond(item, list, parts),
+        ListKind::Branches => return splice_branches(item, list, parts),
+        ListKind::Actions | ListKind::WorldParts => {}
     }
     let slot = match (&mut item.kind, list.kind) {
         (ItemKind::World(w), ListKind::WorldParts) => match &mut w.kind {
@@ -319,6 +340,83 @@ fn splice_cond(item: &mut Item, list: &List, parts: Vec<Parts>) -> bool {
     true
 }
 
+/// Puts a state's branches into the blanked item's state without any: an action starts a
+/// branch and the transitions after it are its own. False when the state is not there, or
+/// a branch would have no action or no transition (which the whole parse reports).
+fn splice_branches(item: &mut Item, list: &List, parts: Vec<Parts>) -> bool {
+    let slot = match &mut item.kind {
+        ItemKind::Action(d) => state_at(&mut d.body, list),
+        ItemKind::Task(d) => state_at(&mut d.body, list),
+        ItemKind::Bind(b) => b
+            .actions
+            .iter_mut()
+            .find_map(|a| state_at(&mut a.body, list)),
+        _ => None,
+    };
+    let Some(branches) = slot else {
+        return false;
+    };
+    // Each branch's transitions, counted first: its vector is then built at its length, as
+    // a whole parse builds it, rather than grown by doubling into fresh memory.
+    let mut counts: Vec<usize> = Vec::new();
+    for p in &parts {
+        let Parts::Branches(x) = p else { return false };
+        for e in x {
+            match e {
+                BranchPart::Action(_) => counts.push(0),
+                BranchPart::Transition(_) => match counts.last_mut() {
+                    Some(n) => *n += 1,
+                    None => return false,
+                },
+            }
+        }
+    }
+    branches.reserve_exact(counts.len());
+    let mut counts = counts.into_iter();
+    for p in parts {
+        let Parts::Branches(x) = p else { return false };
+        for e in x {
+            match e {
+                BranchPart::Action(action) => branches.push(Branch {
+                    action,
+                    transitions: Vec::with_capacity(counts.next().unwrap_or(0)),
+                }),
+                BranchPart::Transition(t) => match branches.last_mut() {
+                    Some(b) => b.transitions.push(t),
+                    None => return false,
+                },
+            }
+        }
+    }
+    !branches.is_empty() && branches.iter().all(|b| !b.transitions.is_empty())
+}
+
+/// The branches of the state without any in `e` whose keyword starts at `list.node` and
+/// whose `}` is `list.close`.
+fn state_at<'a>(e: &'a mut Expr, list: &List) -> Option<&'a mut Vec<Branch>> {
+    let (start, end) = (e.span.start as usize, e.span.end as usize);
+    if !(start <= list.node && list.close < end) {
+        return None;
+    }
+    match &mut e.kind {
+        ExprKind::Sequence(v)
+        | ExprKind::Parallel(v)
+        | ExprKind::Checkpoint(v)
+        | ExprKind::Repeat(_, v) => v.iter_mut().find_map(|x| state_at(x, list)),
+        ExprKind::Automaton(a) => a.states.iter_mut().find_map(|s| {
+            let here = s.span.start as usize == list.node && s.span.end as usize == list.close + 1;
+            if here {
+                s.branches.is_empty().then_some(&mut s.branches)
+            } else {
+                s.branches
+                    .iter_mut()
+                    .find_map(|b| state_at(&mut b.action, list))
+            }
+        }),
+        _ => None,
+    }
+}
+
 /// Where a list's elements go.
 enum Slot<'a> {
     Actions(&'a mut Vec<Expr>),
@@ -332,7 +430,7 @@ impl Parts {
     pub(crate) fn elements_start(&self, piece_start: usize) -> usize {
         match self {
             Parts::Conds(_, start, _) => *start,
-            Parts::Actions(_) | Parts::WorldParts(_) => piece_start,
+            Parts::Actions(_) | Parts::WorldParts(_) | Parts::Branches(_) => piece_start,
         }
     }
 
@@ -341,6 +439,7 @@ impl Parts {
             Parts::Actions(v) => v.len(),
             Parts::WorldParts(v) => v.len(),
             Parts::Conds(v, ..) => v.len(),
+            Parts::Branches(v) => v.len(),
         }
     }
 }

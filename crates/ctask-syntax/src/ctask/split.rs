@@ -150,6 +150,9 @@ pub enum ListKind {
     /// which run to the end of their item. Its places to cut are at the `and`s between
     /// operands, outside brackets.
     Conds,
+    /// The branches of an automaton's state: actions, each followed by its transitions.
+    /// Its places to cut are at the arrows of transitions.
+    Branches,
 }
 
 /// A list inside an item (between braces, or a condition), and where it may be cut into
@@ -176,7 +179,9 @@ impl List {
     /// The text of the list's elements: between the braces, or the whole condition.
     pub fn body(&self) -> std::ops::Range<usize> {
         match self.kind {
-            ListKind::Actions | ListKind::WorldParts => self.open + 1..self.close,
+            ListKind::Actions | ListKind::WorldParts | ListKind::Branches => {
+                self.open + 1..self.close
+            }
             ListKind::Conds => self.open..self.close,
         }
     }
@@ -203,6 +208,8 @@ fn goes_on(kind: ListKind, word: &str) -> bool {
         ListKind::WorldParts => word == "as" || word == "on" || PART_WORDS.contains(&word),
         // An operand ends with `)`, a number, `true` or `false`.
         ListKind::Conds => !matches!(word, "true" | "false"),
+        // A transition ends with its target or its guard.
+        ListKind::Branches => matches!(word, "when" | "and" | "or" | "not"),
     }
 }
 
@@ -421,6 +428,10 @@ pub(crate) fn split_with(
     // The condition that runs to the end of the current item (a predicate's body, a task's
     // goal), once its first token is known.
     let mut cond: Option<Frame> = None;
+    // Where the last `state` keyword is, and then it and its name: the `{` after them
+    // holds the state's branches.
+    let mut state_kw: Option<usize> = None;
+    let mut state_name: Option<(usize, usize)> = None;
     loop {
         let Some(t) = lex.next() else { break };
         let s = t.span.range();
@@ -456,6 +467,10 @@ pub(crate) fn split_with(
                         && chunk.name.is_some_and(|n| n.start as usize == prev_start)
                     {
                         Some((ListKind::WorldParts, chunk.start))
+                    } else if let Some((kw, name)) = state_name
+                        && name == prev_start
+                    {
+                        Some((ListKind::Branches, kw))
                     } else {
                         None
                     };
@@ -487,6 +502,26 @@ pub(crate) fn split_with(
                                 cuts: f.cuts,
                             });
                         }
+                    }
+                }
+                // A transition's arrow after the end of an action or of a transition.
+                if t.kind == TokenKind::Punct
+                    && let Some(f) = frames.last_mut()
+                    && f.kind == ListKind::Branches
+                    && f.depth == depth
+                    && s.start - f.last >= piece_bytes
+                    && &text[s.clone()] == "->"
+                {
+                    let after_end = match prev_kind {
+                        TokenKind::RParen
+                        | TokenKind::RBrace
+                        | TokenKind::RBracket
+                        | TokenKind::Number => true,
+                        TokenKind::Ident => prev_word.is_some_and(|w| !goes_on(f.kind, w)),
+                        _ => false,
+                    };
+                    if after_end {
+                        f.cut(s.start, piece_bytes);
                     }
                 }
                 if t.kind == TokenKind::Punct
@@ -630,6 +665,13 @@ pub(crate) fn split_with(
             nots = 0;
         }
         pending_cut = None;
+        if t.kind == TokenKind::Ident {
+            if word == "state" {
+                state_kw = Some(s.start);
+            } else if let Some(kw) = state_kw.filter(|&kw| kw == prev_start) {
+                state_name = Some((kw, s.start));
+            }
+        }
         if depth == 0 && t.kind == TokenKind::Ident {
             match word {
                 // A task's goal follows its body (a plan's `goal` inside the body is
@@ -678,8 +720,8 @@ pub(crate) fn split_with(
                         f.cut(s.start, piece_bytes);
                     }
                 }
-                // Conditions are not between braces.
-                ListKind::Conds => {}
+                // Conditions are not between braces; branches are cut at arrows.
+                ListKind::Conds | ListKind::Branches => {}
             }
         }
         prev_kind = t.kind;
