@@ -2,7 +2,8 @@
 //! threads instead of one.
 //!
 //! The splitter finds the list (an action block's actions, a world's parts, the operands of
-//! a condition joined by `and`) and where its pieces likely start ([`List`]). The item is
+//! a condition joined by `and`, a state's branches) and where its pieces likely start
+//! ([`List`]). The item is
 //! parsed once with the list's text blanked out (same length, so every span stays right;
 //! a condition becomes `true`), each piece with the rule for the list's
 //! elements, and the elements near each piece's end once more with the text after the piece:

@@ -160,7 +160,8 @@ pub enum ListKind {
 ///
 /// A place to cut is where a new element most likely starts: in an action block, at a call
 /// (a name and `(`), in a world at `surface`, `obstacle`, `object`, `region` or `robot`,
-/// each right after a token that can end an element (a closing bracket, a number, or a name
+/// in a condition at `and`, in a state's branches at a transition's `->`, each right after
+/// a token that can end an element (a closing bracket, a number, or a name
 /// after which no name of the same element follows). The parser does not rely on these
 /// guesses being right: it checks each piece.
 #[derive(Clone, Debug, PartialEq, Eq)]
