@@ -396,11 +396,7 @@ fn run_work(
         } else {
             parse_chunk(file, text, &chunks[i], &mut diags)
         };
-        Done::Item(Parsed {
-            failed: if item.is_none() { vec![0] } else { Vec::new() },
-            items: item.into_iter().collect(),
-            diags,
-        })
+        item_done(item, diags)
     };
     for (n, w) in work.iter().enumerate() {
         let done = match w {
@@ -417,10 +413,11 @@ fn run_work(
                     .iter()
                     .take_while(|x| matches!(x, Work::Piece(j, _) if *j == i))
                     .count();
-                clean = item
-                    .is_some()
-                    .then(|| chunks[i].list.as_deref().map(|l| (i, l.body().start)))
-                    .flatten();
+                clean = chunks[i]
+                    .list
+                    .as_deref()
+                    .filter(|_| item.is_some())
+                    .map(|l| (i, l.body().start));
                 if item.is_none() {
                     whole = Some(i);
                     parse_whole(i)
@@ -469,11 +466,7 @@ fn run_work(
                                     let mut diags =
                                         Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
                                     diags.push(d);
-                                    Done::Item(Parsed {
-                                        items: Vec::new(),
-                                        failed: vec![0],
-                                        diags,
-                                    })
+                                    item_done(None, diags)
                                 }
                                 None => parse_whole(i),
                             }
@@ -486,11 +479,10 @@ fn run_work(
                             } else {
                                 let a = gathering.take().expect("gathering chunk i: checked");
                                 match chunks[i].list.as_deref().and_then(|l| a.finish(l)) {
-                                    Some(item) => Done::Item(Parsed {
-                                        items: vec![item],
-                                        failed: Vec::new(),
-                                        diags: Diags::with_overflow_code(codes::TOO_MANY_ERRORS),
-                                    }),
+                                    Some(item) => item_done(
+                                        Some(item),
+                                        Diags::with_overflow_code(codes::TOO_MANY_ERRORS),
+                                    ),
                                     // Something was in doubt: the item is parsed whole, as
                                     // without pieces.
                                     None => parse_whole(i),
@@ -505,6 +497,16 @@ fn run_work(
         out.push(done);
     }
     out
+}
+
+/// The whole item of a chunk in pieces as a thread gives it: the item, or none and the
+/// chunk as failed, with its diagnostics.
+fn item_done(item: Option<Item>, diags: Diags) -> Done {
+    Done::Item(Parsed {
+        failed: if item.is_none() { vec![0] } else { Vec::new() },
+        items: item.into_iter().collect(),
+        diags,
+    })
 }
 
 /// What a run of chunks parsed to.

@@ -28,7 +28,7 @@ pub(crate) fn parse_item(
     diags: &mut Diags,
 ) -> Option<Item> {
     let src = &text[start..end];
-    let rule = item_rules(keyword).map_or(Rule::item, |(one, _)| one);
+    let rule = item_rule(keyword);
     let convert = |pairs: pest::iterators::Pairs<Rule>, diags: &mut Diags| {
         let mut c = Conv {
             file,
@@ -83,7 +83,7 @@ pub(crate) fn syntax_error_of(
     src: &str,
     keyword: &str,
 ) -> Option<(usize, Diagnostic)> {
-    let rule = item_rules(keyword).map_or(Rule::item, |(one, _)| one);
+    let rule = item_rule(keyword);
     let e = Grammar::parse(rule, src).err()?;
     if ends_item(&e) {
         return None;
@@ -92,6 +92,11 @@ pub(crate) fn syntax_error_of(
         error_offset(&e),
         syntax_error(file, text, start, src, rule, &e),
     ))
+}
+
+/// The rule that parses one item of `keyword` (any item, for a word that starts none).
+fn item_rule(keyword: &str) -> Rule {
+    item_rules(keyword).map_or(Rule::item, |(one, _)| one)
 }
 
 /// True when the item could end where the error is: what follows is not part of it.

@@ -190,12 +190,7 @@ pub(crate) fn parse_blanked(file: FileId, text: &str, chunk: &Chunk, list: &List
         head.copy_from_slice(b"true");
         inside = rest;
     }
-    // A comment, which the grammar skips with one search for its end (spaces are skipped
-    // one at a time).
-    inside.fill(b' ');
-    if let [a, b, .., y, z] = inside {
-        (*a, *b, *y, *z) = (b'/', b'*', b'*', b'/');
-    }
+    blank_out(inside);
     // The list lies between two braces, or starts and ends at a token, so the blanked text
     // holds whole characters only.
     let blanked = String::from_utf8(bytes).ok()?;
@@ -234,14 +229,19 @@ pub(crate) fn syntax_error_after(
         return None;
     }
     let mut bytes = text.get(chunk.start..chunk.end)?.as_bytes().to_vec();
-    let blank = bytes.get_mut(body.start - chunk.start..keep - chunk.start)?;
-    blank.fill(b' ');
-    if let [a, b, .., y, z] = blank {
-        (*a, *b, *y, *z) = (b'/', b'*', b'*', b'/');
-    }
+    blank_out(bytes.get_mut(body.start - chunk.start..keep - chunk.start)?);
     let src = String::from_utf8(bytes).ok()?;
     let (at, diag) = syntax_error_of(file, text, chunk.start, &src, chunk.keyword)?;
     (chunk.start + at >= failed).then_some(diag)
+}
+
+/// Turns `text` into a comment of the same length, which the grammar skips with one search
+/// for its end (spaces are skipped one at a time).
+fn blank_out(text: &mut [u8]) {
+    text.fill(b' ');
+    if let [a, b, .., y, z] = text {
+        (*a, *b, *y, *z) = (b'/', b'*', b'*', b'/');
+    }
 }
 
 /// Puts the pieces' elements, in order, into the empty list of the blanked item. False when

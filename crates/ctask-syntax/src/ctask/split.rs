@@ -214,6 +214,18 @@ fn goes_on(kind: ListKind, word: &str) -> bool {
     }
 }
 
+/// True when a token of `prev_kind` (the name `prev_word`, for a name) can end an element
+/// of a list of `kind`: a closing bracket, a number, or a name after which no name of the
+/// same element follows. A condition's operand ends with `)`, not `]` or `}`.
+fn ends_element(kind: ListKind, prev_kind: TokenKind, prev_word: Option<&str>) -> bool {
+    match prev_kind {
+        TokenKind::RParen | TokenKind::Number => true,
+        TokenKind::RBrace | TokenKind::RBracket => kind != ListKind::Conds,
+        TokenKind::Ident => prev_word.is_some_and(|w| !goes_on(kind, w)),
+        _ => false,
+    }
+}
+
 /// A `{` that may open a list, while the splitter is inside it.
 struct Frame {
     kind: ListKind,
@@ -513,15 +525,7 @@ pub(crate) fn split_with(
                     && s.start - f.last >= piece_bytes
                     && &text[s.clone()] == "->"
                 {
-                    let after_end = match prev_kind {
-                        TokenKind::RParen
-                        | TokenKind::RBrace
-                        | TokenKind::RBracket
-                        | TokenKind::Number => true,
-                        TokenKind::Ident => prev_word.is_some_and(|w| !goes_on(f.kind, w)),
-                        _ => false,
-                    };
-                    if after_end {
+                    if ends_element(f.kind, prev_kind, prev_word) {
                         f.cut(s.start, piece_bytes);
                     }
                 }
@@ -684,12 +688,7 @@ pub(crate) fn split_with(
                     if let Some(f) = cond.as_mut()
                         && s.start - f.last >= piece_bytes
                     {
-                        let after_end = match prev_kind {
-                            TokenKind::RParen | TokenKind::Number => true,
-                            TokenKind::Ident => prev_ident.is_some_and(|w| !goes_on(f.kind, w)),
-                            _ => false,
-                        };
-                        if after_end {
+                        if ends_element(f.kind, prev_kind, prev_ident) {
                             f.cut(s.start, piece_bytes);
                         }
                     }
@@ -703,13 +702,7 @@ pub(crate) fn split_with(
             && f.depth == depth
             && s.start - f.last >= piece_bytes
         {
-            let after_end = match prev_kind {
-                TokenKind::RParen | TokenKind::RBrace | TokenKind::RBracket | TokenKind::Number => {
-                    true
-                }
-                TokenKind::Ident => prev_ident.is_some_and(|w| !goes_on(f.kind, w)),
-                _ => false,
-            };
+            let after_end = ends_element(f.kind, prev_kind, prev_ident);
             match f.kind {
                 ListKind::Actions => {
                     if after_end && !NOT_CALLS.contains(&word) {
