@@ -1258,12 +1258,19 @@ impl Checker<'_> {
                 return Cond::True;
             }
         };
-        let params = match def.kind {
-            DefKind::Predicate => self.model.predicates[def.index].params.clone(),
-            DefKind::Fact => self.model.facts[def.index].params.clone(),
-            _ => self.model.externs[def.index].params.clone(),
-        };
+        // Borrowed out of the model while the arguments are checked against them (which
+        // reads no definition's parameters), as an action call's are: a copy for each of a
+        // long condition's calls would be two allocations each.
+        fn slot(m: &mut Model, kind: DefKind, index: usize) -> &mut Vec<Param> {
+            match kind {
+                DefKind::Predicate => &mut m.predicates[index].params,
+                DefKind::Fact => &mut m.facts[index].params,
+                _ => &mut m.externs[index].params,
+            }
+        }
+        let params = std::mem::take(slot(&mut self.model, def.kind, def.index));
         let args = self.args(&p.args, &params, p.args_span, &name.text, ctx);
+        *slot(&mut self.model, def.kind, def.index) = params;
         match def.kind {
             DefKind::Predicate => {
                 ctx.preds.push(PredicateId::from_idx(def.index));
@@ -1478,13 +1485,24 @@ impl Checker<'_> {
 
     pub(super) fn predicate_cycles(&mut self, _items: &[(FileId, &ast::Item)]) {
         let n = self.model.predicates.len();
+        // One edge per predicate a body uses, in the order of first use (the search meets
+        // the same cycles in the same order): a long condition calls a few predicates
+        // hundreds of thousands of times.
+        let mut seen = vec![false; n];
+        let mut out = Vec::new();
         let edges: Vec<Vec<(usize, Span)>> = (0..n)
             .map(|i| {
-                let mut out = Vec::new();
                 collect_user_preds(&self.model.predicates[i].body, &mut out);
-                out.into_iter()
-                    .map(|p| (p, self.model.predicates[i].span))
-                    .collect()
+                let span = self.model.predicates[i].span;
+                let edges: Vec<(usize, Span)> = out
+                    .drain(..)
+                    .filter(|&p| p < n && !std::mem::replace(&mut seen[p], true))
+                    .map(|p| (p, span))
+                    .collect();
+                for &(p, _) in &edges {
+                    seen[p] = false;
+                }
+                edges
             })
             .collect();
         let names: Vec<String> = self
