@@ -1279,7 +1279,8 @@ impl<'a> Builder<'a> {
     fn cond(&mut self, c: &ast::Cond) {
         match &c.kind {
             CondKind::True | CondKind::False => {}
-            CondKind::Pred(p) | CondKind::Compare(p, _, _) => self.pred_call(p),
+            CondKind::Pred(p) => self.pred_call(p),
+            CondKind::Compare(p, _, _) => self.pred_call(p),
             CondKind::Not(c) => self.cond(c),
             CondKind::And(cs) | CondKind::Or(cs) => {
                 for c in cs {

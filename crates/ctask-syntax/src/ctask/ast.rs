@@ -689,13 +689,17 @@ pub struct Cond {
     pub span: Span,
 }
 
+// A long condition is a vector of these; this keeps them from growing back.
+const _: () = assert!(std::mem::size_of::<Cond>() <= 104);
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum CondKind {
     True,
     False,
     Pred(PredCall),
-    /// `distance(a, b) < 0.1`.
-    Compare(PredCall, CmpOp, Number),
+    /// `distance(a, b) < 0.1`. The call is boxed: comparisons are rare, and unboxed it made
+    /// every condition a third larger.
+    Compare(Box<PredCall>, CmpOp, Number),
     Not(Box<Cond>),
     And(Vec<Cond>),
     Or(Vec<Cond>),

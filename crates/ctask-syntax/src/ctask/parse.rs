@@ -2027,7 +2027,7 @@ impl Conv<'_> {
                                 end: n.span.end,
                                 ..call.span
                             },
-                            kind: CondKind::Compare(call, op, n),
+                            kind: CondKind::Compare(Box::new(call), op, n),
                         })
                     }
                     (Some(call), None) => {
