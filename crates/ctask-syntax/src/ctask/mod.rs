@@ -438,14 +438,20 @@ fn run_work(
                 if whole == Some(i) {
                     Done::Used
                 } else {
+                    let mine = gathering.as_ref().is_some_and(|a| a.chunk == i);
+                    // The pieces after the first go straight into the first's elements.
+                    let into = gathering
+                        .as_mut()
+                        .filter(|a| a.chunk == i)
+                        .and_then(|a| a.parts.first_mut())
+                        .and_then(Option::as_mut);
                     let parts = chunks[i]
                         .list
                         .as_deref()
                         .filter(|_| !cancel())
                         .and_then(|l| {
-                            pieces::parse_piece(file, text, &chunks[i], l, range.clone())
+                            pieces::parse_piece(file, text, &chunks[i], l, range.clone(), into)
                         });
-                    let mine = gathering.as_ref().is_some_and(|a| a.chunk == i);
                     let after = clean.filter(|c| c.0 == i).map(|c| c.1);
                     clean = match &parts {
                         Some(p) if after.is_some() => Some((i, p.elements_start(range.start))),
@@ -633,6 +639,7 @@ mod tests {
                         &chunks[i],
                         list(i),
                         range.clone(),
+                        None,
                     )),
                     _ => None,
                 })
@@ -850,7 +857,7 @@ mod tests {
             let Work::Piece(i, range) = w else { continue };
             let c = &chunks[*i];
             let list = c.list.as_deref()?;
-            match pieces::parse_piece(FileId(0), text, c, list, range.clone()) {
+            match pieces::parse_piece(FileId(0), text, c, list, range.clone(), None) {
                 Some(p) => keep = Some(p.elements_start(range.start)),
                 None => {
                     let error =

@@ -50,13 +50,17 @@ pub(crate) enum BranchPart {
 /// element might read past the piece.
 const CHECKED_TAIL: usize = 256;
 
-/// Parses the piece `range` of `list` in `chunk`.
+/// Parses the piece `range` of `list` in `chunk`. With `into`, the parts of an earlier piece
+/// of the same list (the first, by the thread that gathers them all), the elements are
+/// appended to those and the result holds none: each element is written once, where the
+/// whole list goes. After a `None`, `into` is not to be used.
 pub(crate) fn parse_piece(
     file: FileId,
     text: &str,
     chunk: &Chunk,
     list: &List,
     range: std::ops::Range<usize>,
+    into: Option<&mut Parts>,
 ) -> Option<Parts> {
     let kind = list.kind;
     let (rule, one) = match kind {
@@ -105,38 +109,64 @@ pub(crate) fn parse_piece(
     quietly(file, text, range.start, chunk.end, |c| {
         Some(match kind {
             ListKind::Actions => {
-                let mut v = Vec::with_capacity(n);
-                v.extend(
-                    elements
-                        .into_iter()
-                        .filter(|p| is_expr(p.as_rule()))
-                        .map(|p| c.expr(p)),
-                );
-                Parts::Actions(v)
+                let into = into.and_then(|p| match p {
+                    Parts::Actions(v) => Some(v),
+                    _ => None,
+                });
+                let elements = elements
+                    .into_iter()
+                    .filter(|p| is_expr(p.as_rule()))
+                    .map(|p| c.expr(p));
+                Parts::Actions(fill(into, n, elements))
             }
             ListKind::WorldParts => {
-                let mut v = Vec::with_capacity(n);
-                v.extend(elements.into_iter().filter_map(|p| c.world_part(p)));
-                Parts::WorldParts(v)
+                let into = into.and_then(|p| match p {
+                    Parts::WorldParts(v) => Some(v),
+                    _ => None,
+                });
+                let elements = elements.into_iter().filter_map(|p| c.world_part(p));
+                Parts::WorldParts(fill(into, n, elements))
             }
             ListKind::Conds => {
                 let start = range.start + elements.first()?.as_span().start();
                 let end = range.start + elements.last()?.as_span().end();
-                let mut v = Vec::with_capacity(n);
-                v.extend(elements.into_iter().map(|p| c.cond(p)));
-                Parts::Conds(v, start, end)
+                let into = into.and_then(|p| match p {
+                    Parts::Conds(v, ..) => Some(v),
+                    _ => None,
+                });
+                let elements = elements.into_iter().map(|p| c.cond(p));
+                Parts::Conds(fill(into, n, elements), start, end)
             }
             ListKind::Branches => {
-                let mut v = Vec::with_capacity(n);
-                v.extend(elements.into_iter().filter_map(|p| match p.as_rule() {
+                let into = into.and_then(|p| match p {
+                    Parts::Branches(v) => Some(v),
+                    _ => None,
+                });
+                let elements = elements.into_iter().filter_map(|p| match p.as_rule() {
                     Rule::transition => c.transition(p).map(BranchPart::Transition),
                     r if is_expr(r) => Some(BranchPart::Action(c.expr(p))),
                     _ => None,
-                }));
-                Parts::Branches(v)
+                });
+                Parts::Branches(fill(into, n, elements))
             }
         })
     })
+}
+
+/// `elements` appended to `into` (and an empty vector), or in a vector of their own with
+/// room for `n`.
+fn fill<T>(into: Option<&mut Vec<T>>, n: usize, elements: impl Iterator<Item = T>) -> Vec<T> {
+    match into {
+        Some(v) => {
+            v.extend(elements);
+            Vec::new()
+        }
+        None => {
+            let mut v = Vec::with_capacity(n);
+            v.extend(elements);
+            v
+        }
+    }
 }
 
 /// What `f` makes with a tree converter for text that starts at `base` in the file `text`,
@@ -505,11 +535,11 @@ mod tests {
         // ends before it would end the pose too early.
         let rpy = text.find("rpy").expect("in the text");
         assert!(!list.cuts.contains(&rpy), "{:?}", list.cuts);
-        assert!(parse_piece(FileId(0), text, &c, list, open..rpy).is_none());
+        assert!(parse_piece(FileId(0), text, &c, list, open..rpy, None).is_none());
         // A piece that ends where an element ends is kept.
         let g = text.find("g()").expect("in the text");
         assert!(list.cuts.contains(&g));
-        let Some(Parts::Actions(v)) = parse_piece(FileId(0), text, &c, list, open..g) else {
+        let Some(Parts::Actions(v)) = parse_piece(FileId(0), text, &c, list, open..g, None) else {
             panic!("the piece before `g()` parses");
         };
         assert_eq!(v.len(), 2);
@@ -524,7 +554,7 @@ mod tests {
         let cut = list.cuts[0];
         let parts: Vec<Parts> = [list.open + 1..cut, cut..list.close]
             .into_iter()
-            .map(|r| parse_piece(FileId(0), text, &c, list, r).expect("parses"))
+            .map(|r| parse_piece(FileId(0), text, &c, list, r, None).expect("parses"))
             .collect();
         assert!(splice(&mut item, list, parts));
         let whole = super::super::parse::parse_item(
