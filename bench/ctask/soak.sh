@@ -62,7 +62,7 @@ def table(keep):
               f"{cell(n, statistics.median)} | {cell(n, p95)} | {cell(n, lambda ts: ts[-1])} |")
 
 fast = min(gauges)
-slow = [r for r, g in enumerate(gauges) if g >= 1.4 * fast]
+slow = {r for r, g in enumerate(gauges) if g >= 1.4 * fast}
 print(f"Host loop: fastest {fast:.3f} s, slowest {max(gauges):.3f} s, "
       f"{len(slow)} of {len(gauges)} rounds slow (at least 1.4 times the fastest).")
 print()
@@ -71,5 +71,5 @@ if slow:
     print()
     print("Slow rounds only:")
     print()
-    table(lambda r: r in set(slow))
+    table(lambda r: r in slow)
 PY
