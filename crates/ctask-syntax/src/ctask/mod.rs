@@ -188,7 +188,7 @@ fn finish(
                     continue;
                 }
                 let Some(a) = assembly.take() else { continue };
-                let whole = a.finish(list).or_else(|| {
+                let whole = a.finish(list, &mut diags).or_else(|| {
                     // Something was in doubt (usually a syntax error): the item is parsed
                     // whole, as without pieces, unless nobody wants the result.
                     if cancel() {
@@ -275,11 +275,12 @@ struct Assembly {
 }
 
 impl Assembly {
-    /// The whole item, when the blanked item and every piece parsed.
-    fn finish(self, list: &List) -> Option<Item> {
+    /// The whole item, when the blanked item and every piece parsed; what putting it
+    /// together reports (a block's repeated fields) goes to `diags`.
+    fn finish(self, list: &List, diags: &mut Diags) -> Option<Item> {
         let mut item = self.item?;
         let parts: Option<Vec<_>> = self.parts.into_iter().collect();
-        pieces::splice(&mut item, list, parts?).then_some(item)
+        pieces::splice(&mut item, list, parts?, diags).then_some(item)
     }
 }
 
@@ -484,11 +485,13 @@ fn run_work(
                                 Done::Used
                             } else {
                                 let a = gathering.take().expect("gathering chunk i: checked");
-                                match chunks[i].list.as_deref().and_then(|l| a.finish(l)) {
-                                    Some(item) => item_done(
-                                        Some(item),
-                                        Diags::with_overflow_code(codes::TOO_MANY_ERRORS),
-                                    ),
+                                let mut diags = Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
+                                match chunks[i]
+                                    .list
+                                    .as_deref()
+                                    .and_then(|l| a.finish(l, &mut diags))
+                                {
+                                    Some(item) => item_done(Some(item), diags),
                                     // Something was in doubt: the item is parsed whole, as
                                     // without pieces.
                                     None => parse_whole(i),
@@ -650,7 +653,7 @@ mod tests {
                 item: pieces::parse_blanked(FileId(0), text, &chunks[i], list(i)),
                 parts,
             };
-            a.finish(list(i)).is_some()
+            a.finish(list(i), &mut Diags::new()).is_some()
         });
         (pieces, parsed)
     }
@@ -775,6 +778,40 @@ mod tests {
             same_as_whole(&text, 64, 2);
             let (_, diags) = parse_in_pieces(FileId(0), &text, 64, 2);
             assert_eq!(diags.len(), 1, "{bad}: {diags:?}");
+        }
+    }
+
+    #[test]
+    fn a_long_field_block_is_cut_at_its_names() {
+        let fields: String = (0..300)
+            .map(|i| match i % 7 {
+                0 => format!("x{i}: -1..1, "),
+                1 => format!("y: {i}cm "),
+                2 => "footprint: box(0.5, 0.4), ".to_string(),
+                3 => format!("f{i}: any glass "),
+                4 => format!("g{i}: a.b /* {i} */\n"),
+                5 => format!("s{i}: \"{i}\", "),
+                _ => format!("v{i}: (1, 2, {i}) "),
+            })
+            .collect();
+        for text in [
+            format!("robot r {{ base planar {{ {fields} }} chain arm from base {{ }} }}\n"),
+            format!("world w = gate_traversal {{ {fields} }}\naction b() = f()\n"),
+        ] {
+            for runs in [1, 2, 3] {
+                let (pieces, parsed) = pieces_of(&text, 64, runs);
+                assert!(pieces > LONG_LIST_CUTS, "{pieces} pieces");
+                assert!(parsed, "every piece parsed");
+                same_as_whole(&text, 64, runs);
+            }
+            // `y` and `footprint`, 43 times each: every repeat is reported, in order, as by
+            // the whole parse (which `same_as_whole` compares).
+            let (_, diags) = parse_in_pieces(FileId(0), &text, 64, 2);
+            assert_eq!(diags.len(), 2 * 42);
+        }
+        for bad in ["x 1", "x: ", ": 1", "x: 1 2", "x: robot"] {
+            let text = format!("robot r {{ base planar {{ {fields} {bad} {fields} }} }}\n");
+            same_as_whole(&text, 64, 2);
         }
     }
 

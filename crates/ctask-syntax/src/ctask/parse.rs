@@ -629,18 +629,7 @@ impl Conv<'_> {
     /// diagnostics is full the error is only counted, and `what` is never worded (a block
     /// may repeat thousands of names).
     fn duplicate(&mut self, what: impl std::fmt::Display, span: Span, first: Span) {
-        if self.diags.is_full() {
-            self.diags.count_dropped_error();
-            return;
-        }
-        self.diags.push(
-            Diagnostic::error(
-                codes::DUPLICATE_PART,
-                format!("{what} is given twice"),
-                span,
-            )
-            .with_label(first, "first given here"),
-        );
+        duplicate(self.diags, what, span, first);
     }
 
     fn string(&self, p: P) -> StrLit {
@@ -898,26 +887,34 @@ impl Conv<'_> {
         // Where each name was first given, by name: a block may hold thousands of fields.
         let mut seen: FastMap<&str, Span> = FastMap::default();
         for f in inner.filter(|c| c.as_rule() == Rule::field) {
-            let span = self.span(&f);
-            let mut name = None;
-            let mut value = Value::Free(span);
-            for c in f.into_inner() {
-                match c.as_rule() {
-                    Rule::ident => name = Some((c.as_str(), self.ident(c))),
-                    Rule::value => value = self.value(c),
-                    _ => {}
-                }
-            }
-            let Some((text, name)) = name else { continue };
+            let Some((text, field)) = self.field(f) else {
+                continue;
+            };
             if let Some(first) = seen.get(text) {
-                let first = *first;
-                self.duplicate(format_args!("the field `{text}`"), name.span, first);
+                duplicate_field(self.diags, text, field.name.span, *first);
                 continue;
             }
-            seen.insert(text, name.span);
-            out.push(Field { name, value, span });
+            seen.insert(text, field.name.span);
+            out.push(field);
         }
         out
+    }
+
+    /// One `name: value` of a block, and its name's text in the parsed input. The block
+    /// drops a field whose name an earlier one has (see [`drop_duplicate_fields`]).
+    pub(crate) fn field<'i>(&mut self, f: P<'i>) -> Option<(&'i str, Field)> {
+        let span = self.span(&f);
+        let mut name = None;
+        let mut value = Value::Free(span);
+        for c in f.into_inner() {
+            match c.as_rule() {
+                Rule::ident => name = Some((c.as_str(), self.ident(c))),
+                Rule::value => value = self.value(c),
+                _ => {}
+            }
+        }
+        let (text, name) = name?;
+        Some((text, Field { name, value, span }))
     }
 
     fn rotation(&mut self, p: P) -> (Rotation, Span) {
@@ -2102,4 +2099,50 @@ pub(super) fn is_expr(r: Rule) -> bool {
             | traverse
             | call
     )
+}
+
+/// Reports `what` at `span` as given twice, first at `first`.
+fn duplicate(diags: &mut Diags, what: impl std::fmt::Display, span: Span, first: Span) {
+    if diags.is_full() {
+        diags.count_dropped_error();
+        return;
+    }
+    diags.push(
+        Diagnostic::error(
+            codes::DUPLICATE_PART,
+            format!("{what} is given twice"),
+            span,
+        )
+        .with_label(first, "first given here"),
+    );
+}
+
+fn duplicate_field(diags: &mut Diags, name: &str, span: Span, first: Span) {
+    duplicate(diags, format_args!("the field `{name}`"), span, first);
+}
+
+/// Drops each field whose name an earlier one has, reporting it as a block's conversion
+/// does: for the fields of a block parsed in pieces, which are converted one piece at a
+/// time.
+pub(crate) fn drop_duplicate_fields(fields: &mut Vec<Field>, diags: &mut Diags) {
+    let keep: Vec<bool> = {
+        let mut seen: FastMap<&str, Span> = FastMap::default();
+        fields
+            .iter()
+            .map(|f| match seen.get(f.name.text.as_str()) {
+                Some(first) => {
+                    duplicate_field(diags, &f.name.text, f.name.span, *first);
+                    false
+                }
+                None => {
+                    seen.insert(&f.name.text, f.name.span);
+                    true
+                }
+            })
+            .collect()
+    };
+    if keep.contains(&false) {
+        let mut keep = keep.into_iter();
+        fields.retain(|_| keep.next().unwrap_or(true));
+    }
 }

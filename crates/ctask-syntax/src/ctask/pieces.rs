@@ -2,7 +2,8 @@
 //! threads instead of one.
 //!
 //! The splitter finds the list (an action block's actions, a world's parts, the operands of
-//! a condition joined by `and`, a state's branches) and where its pieces likely start
+//! a condition joined by `and`, a state's branches, the fields of a planar base's or a gate
+//! world's block) and where its pieces likely start
 //! ([`List`]). The item is
 //! parsed once with the list's text blanked out (same length, so every span stays right;
 //! a condition becomes `true`), each piece with the rule for the list's
@@ -21,7 +22,10 @@ use pest::Parser as _;
 use pest::iterators::Pairs;
 
 use super::ast::*;
-use super::parse::{Conv, Grammar, P, Rule, is_expr, item_rules, reserved_name, syntax_error_of};
+use super::parse::{
+    Conv, Grammar, P, Rule, drop_duplicate_fields, is_expr, item_rules, reserved_name,
+    syntax_error_of,
+};
 use super::split::{Chunk, List, ListKind};
 use crate::diagnostic::Diagnostic;
 use crate::pddl::Diags;
@@ -36,6 +40,9 @@ pub(crate) enum Parts {
     Conds(Vec<Cond>, usize, usize),
     /// A state's branches as their actions and transitions, in order.
     Branches(Vec<BranchPart>),
+    /// A block's fields, with those whose name an earlier one has (the whole list drops
+    /// them once put together).
+    Fields(Vec<Field>),
 }
 
 /// An action that starts a branch of a state, or a transition of the branch before it.
@@ -68,6 +75,7 @@ pub(crate) fn parse_piece(
         ListKind::WorldParts => (Rule::piece_world_parts, Rule::one_world_part),
         ListKind::Conds => (Rule::piece_conds, Rule::one_cond),
         ListKind::Branches => (Rule::piece_branches, Rule::one_branch_part),
+        ListKind::Fields => (Rule::piece_fields, Rule::one_field),
     };
     let src = text.get(range.clone())?;
     let pairs = Grammar::parse(rule, src).ok()?;
@@ -148,6 +156,14 @@ pub(crate) fn parse_piece(
                     _ => None,
                 });
                 Parts::Branches(fill(into, n, elements))
+            }
+            ListKind::Fields => {
+                let into = into.and_then(|p| match p {
+                    Parts::Fields(v) => Some(v),
+                    _ => None,
+                });
+                let elements = elements.into_iter().filter_map(|p| c.field(p).map(|f| f.1));
+                Parts::Fields(fill(into, n, elements))
             }
         })
     })
@@ -276,10 +292,11 @@ fn blank_out(text: &mut [u8]) {
 
 /// Puts the pieces' elements, in order, into the empty list of the blanked item. False when
 /// the item has no empty list where `list` is.
-pub(crate) fn splice(item: &mut Item, list: &List, parts: Vec<Parts>) -> bool {
+pub(crate) fn splice(item: &mut Item, list: &List, parts: Vec<Parts>, diags: &mut Diags) -> bool {
     match list.kind {
         ListKind::Conds => return splice_cond(item, list, parts),
         ListKind::Branches => return splice_branches(item, list, parts),
+        ListKind::Fields => return splice_fields(item, list, parts, diags),
         ListKind::Actions | ListKind::WorldParts => {}
     }
     let slot = match (&mut item.kind, list.kind) {
@@ -422,6 +439,39 @@ fn splice_branches(item: &mut Item, list: &List, parts: Vec<Parts>) -> bool {
     !branches.is_empty() && branches.iter().all(|b| !b.transitions.is_empty())
 }
 
+/// Puts a block's fields into the blanked item's empty block (a planar base's, a gate
+/// world's), and drops and reports those whose name an earlier one has, as the whole
+/// block's conversion does.
+fn splice_fields(item: &mut Item, list: &List, parts: Vec<Parts>, diags: &mut Diags) -> bool {
+    let holds = |span: &Span| span.start as usize <= list.node && list.close < span.end as usize;
+    let slot = match &mut item.kind {
+        ItemKind::Robot(r) => r.parts.iter_mut().find_map(|p| match p {
+            RobotPart::Base(v, span) if holds(span) => Some(v),
+            _ => None,
+        }),
+        ItemKind::World(w) => match &mut w.kind {
+            WorldKind::Gates(v, span) if holds(span) => Some(v),
+            _ => None,
+        },
+        _ => None,
+    };
+    let Some(fields) = slot.filter(|v| v.is_empty()) else {
+        return false;
+    };
+    let total: usize = parts.iter().map(Parts::len).sum();
+    for p in parts {
+        let Parts::Fields(x) = p else { return false };
+        if fields.is_empty() {
+            *fields = x;
+            fields.reserve(total - fields.len());
+        } else {
+            fields.extend(x);
+        }
+    }
+    drop_duplicate_fields(fields, diags);
+    true
+}
+
 /// The branches of the state without any in `e` whose keyword starts at `list.node` and
 /// whose `}` is `list.close`.
 fn state_at<'a>(e: &'a mut Expr, list: &List) -> Option<&'a mut Vec<Branch>> {
@@ -461,7 +511,9 @@ impl Parts {
     pub(crate) fn elements_start(&self, piece_start: usize) -> usize {
         match self {
             Parts::Conds(_, start, _) => *start,
-            Parts::Actions(_) | Parts::WorldParts(_) | Parts::Branches(_) => piece_start,
+            Parts::Actions(_) | Parts::WorldParts(_) | Parts::Branches(_) | Parts::Fields(_) => {
+                piece_start
+            }
         }
     }
 
@@ -471,6 +523,7 @@ impl Parts {
             Parts::WorldParts(v) => v.len(),
             Parts::Conds(v, ..) => v.len(),
             Parts::Branches(v) => v.len(),
+            Parts::Fields(v) => v.len(),
         }
     }
 }
@@ -556,7 +609,7 @@ mod tests {
             .into_iter()
             .map(|r| parse_piece(FileId(0), text, &c, list, r, None).expect("parses"))
             .collect();
-        assert!(splice(&mut item, list, parts));
+        assert!(splice(&mut item, list, parts, &mut Diags::new()));
         let whole = super::super::parse::parse_item(
             FileId(0),
             text,

@@ -153,6 +153,9 @@ pub enum ListKind {
     /// The branches of an automaton's state: actions, each followed by its transitions.
     /// Its places to cut are at the arrows of transitions.
     Branches,
+    /// The `name: value` fields of a planar base's or a gate world's block. Its places to
+    /// cut are at a name followed by `:`.
+    Fields,
 }
 
 /// A list inside an item (between braces, or a condition), and where it may be cut into
@@ -160,7 +163,8 @@ pub enum ListKind {
 ///
 /// A place to cut is where a new element most likely starts: in an action block, at a call
 /// (a name and `(`), in a world at `surface`, `obstacle`, `object`, `region` or `robot`,
-/// in a condition at `and`, in a state's branches at a transition's `->`, each right after
+/// in a condition at `and`, in a state's branches at a transition's `->`, in a block of
+/// fields at a name followed by `:` (also right after a `,`), each right after
 /// a token that can end an element (a closing bracket, a number, or a name
 /// after which no name of the same element follows). The parser does not rely on these
 /// guesses being right: it checks each piece.
@@ -180,7 +184,7 @@ impl List {
     /// The text of the list's elements: between the braces, or the whole condition.
     pub fn body(&self) -> std::ops::Range<usize> {
         match self.kind {
-            ListKind::Actions | ListKind::WorldParts | ListKind::Branches => {
+            ListKind::Actions | ListKind::WorldParts | ListKind::Branches | ListKind::Fields => {
                 self.open + 1..self.close
             }
             ListKind::Conds => self.open..self.close,
@@ -211,6 +215,8 @@ fn goes_on(kind: ListKind, word: &str) -> bool {
         ListKind::Conds => !matches!(word, "true" | "false"),
         // A transition ends with its target or its guard.
         ListKind::Branches => matches!(word, "when" | "and" | "or" | "not"),
+        // `any glass`.
+        ListKind::Fields => word == "any",
     }
 }
 
@@ -464,10 +470,14 @@ pub(crate) fn split_with(
                 TokenKind::RBrace | TokenKind::RParen | TokenKind::RBracket
             );
             if opens || closes || t.kind == TokenKind::Punct {
+                // A call's name before `(`; a field's name before `:`.
                 if let Some(at) = pending_cut.take()
-                    && t.kind == TokenKind::LParen
                     && let Some(f) = frames.last_mut()
                     && f.depth == depth
+                    && match f.kind {
+                        ListKind::Fields => &text[s.clone()] == ":",
+                        _ => t.kind == TokenKind::LParen,
+                    }
                 {
                     f.cut(at, piece_bytes);
                 }
@@ -475,6 +485,8 @@ pub(crate) fn split_with(
                     let list = if matches!(prev_word, Some("sequence" | "parallel" | "checkpoint"))
                     {
                         Some((ListKind::Actions, prev_start))
+                    } else if matches!(prev_word, Some("planar" | "gate_traversal")) {
+                        Some((ListKind::Fields, prev_start))
                     } else if chunk.keyword == "world"
                         && depth == 0
                         && chunk.name.is_some_and(|n| n.start as usize == prev_start)
@@ -712,6 +724,15 @@ pub(crate) fn split_with(
                 ListKind::WorldParts => {
                     if after_end && PART_WORDS.contains(&word) {
                         f.cut(s.start, piece_bytes);
+                    }
+                }
+                // After a value, or after the `,` that may follow one.
+                ListKind::Fields => {
+                    if after_end
+                        || (prev_kind == TokenKind::Punct
+                            && text.as_bytes().get(prev_start) == Some(&b','))
+                    {
+                        pending_cut = Some(s.start);
                     }
                 }
                 // Conditions are not between braces; branches are cut at arrows.
