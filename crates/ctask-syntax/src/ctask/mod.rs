@@ -658,6 +658,18 @@ mod tests {
         (pieces, parsed)
     }
 
+    /// `text` is parsed in more than `LONG_LIST_CUTS` pieces, every one of which parses, for
+    /// one, two and three runs, with places to cut every 64 bytes; and the result is the
+    /// whole parse's.
+    fn cut_everywhere(text: &str) {
+        for runs in [1, 2, 3] {
+            let (pieces, parsed) = pieces_of(text, 64, runs);
+            assert!(pieces > LONG_LIST_CUTS, "{pieces} pieces");
+            assert!(parsed, "every piece parsed, {runs} runs: {}", &text[..60]);
+            same_as_whole(text, 64, runs);
+        }
+    }
+
     fn same_as_whole(text: &str, piece_bytes: usize, runs: usize) {
         assert!(
             parse_in_pieces(FileId(0), text, piece_bytes, runs)
@@ -753,12 +765,7 @@ mod tests {
             format!("predicate p(a: object) = {cond}\naction b() = f()\n"),
             format!("task t in w = sequence {{ f() plan d goal (and (on a b)) }} goal {cond}  "),
         ] {
-            for runs in [1, 2, 3] {
-                let (pieces, parsed) = pieces_of(&text, 64, runs);
-                assert!(pieces > LONG_LIST_CUTS, "{pieces} pieces");
-                assert!(parsed, "every piece parsed");
-                same_as_whole(&text, 64, runs);
-            }
+            cut_everywhere(&text);
         }
         // One operand per piece, and pieces that end at the condition's end.
         let text = "predicate p() = q(1) and r(2) and s(3)";
@@ -798,12 +805,7 @@ mod tests {
             format!("robot r {{ base planar {{ {fields} }} chain arm from base {{ }} }}\n"),
             format!("world w = gate_traversal {{ {fields} }}\naction b() = f()\n"),
         ] {
-            for runs in [1, 2, 3] {
-                let (pieces, parsed) = pieces_of(&text, 64, runs);
-                assert!(pieces > LONG_LIST_CUTS, "{pieces} pieces");
-                assert!(parsed, "every piece parsed");
-                same_as_whole(&text, 64, runs);
-            }
+            cut_everywhere(&text);
             // `y` and `footprint`, 43 times each: every repeat is reported, in order, as by
             // the whole parse (which `same_as_whole` compares).
             let (_, diags) = parse_in_pieces(FileId(0), &text, 64, 2);
@@ -848,12 +850,7 @@ mod tests {
             format!("bind d {{ action m(x) -> automaton {{ start s {state} accept s }} }}\n"),
         ] {
             assert!(parse_one_by_one(FileId(0), &text).1.is_empty());
-            for runs in [1, 2, 3] {
-                let (pieces, parsed) = pieces_of(&text, 64, runs);
-                assert!(pieces > LONG_LIST_CUTS, "{pieces} pieces");
-                assert!(parsed, "every piece parsed, {runs} runs: {}", &text[..60]);
-                same_as_whole(&text, 64, runs);
-            }
+            cut_everywhere(&text);
         }
         // A branch without an action or without a transition, a transition that is not
         // one: the item is parsed whole, with the whole parse's error.

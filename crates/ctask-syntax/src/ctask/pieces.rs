@@ -314,38 +314,38 @@ pub(crate) fn splice(item: &mut Item, list: &List, parts: Vec<Parts>, diags: &mu
             .unwrap_or(Slot::None),
         _ => Slot::None,
     };
-    // The first piece's vector takes the others' elements (it has room for them, see
-    // `parse_piece`): a copy of the rest only.
-    let total: usize = parts.iter().map(Parts::len).sum();
     match slot {
-        Slot::Actions(v) => {
-            for p in parts {
-                let Parts::Actions(x) = p else { return false };
-                if v.is_empty() {
-                    *v = x;
-                    v.reserve(total - v.len());
-                } else {
-                    v.extend(x);
-                }
-            }
-            true
-        }
-        Slot::WorldParts(v) => {
-            for p in parts {
-                let Parts::WorldParts(x) = p else {
-                    return false;
-                };
-                if v.is_empty() {
-                    *v = x;
-                    v.reserve(total - v.len());
-                } else {
-                    v.extend(x);
-                }
-            }
-            true
-        }
+        Slot::Actions(v) => gather(v, parts, |p| match p {
+            Parts::Actions(x) => Some(x),
+            _ => None,
+        }),
+        Slot::WorldParts(v) => gather(v, parts, |p| match p {
+            Parts::WorldParts(x) => Some(x),
+            _ => None,
+        }),
         Slot::None => false,
     }
+}
+
+/// Appends the pieces' elements, in order, to the empty `v`: the first piece's vector
+/// becomes `v` and takes the others' (it has room for them, see `parse_piece`), so only the
+/// rest are copied. False when `take` finds a piece of another kind.
+fn gather<T>(
+    v: &mut Vec<T>,
+    parts: Vec<Parts>,
+    mut take: impl FnMut(Parts) -> Option<Vec<T>>,
+) -> bool {
+    let total: usize = parts.iter().map(Parts::len).sum();
+    for p in parts {
+        let Some(x) = take(p) else { return false };
+        if v.is_empty() {
+            *v = x;
+            v.reserve(total - v.len());
+        } else {
+            v.extend(x);
+        }
+    }
+    true
 }
 
 /// Puts a condition's operands in place of the `true` that stands for them in the blanked
@@ -362,20 +362,17 @@ fn splice_cond(item: &mut Item, list: &List, parts: Vec<Parts>) -> bool {
     if slot.kind != CondKind::True || slot.span.start as usize != list.open {
         return false;
     }
-    let total: usize = parts.iter().map(Parts::len).sum();
     let (mut all, mut start, mut end) = (Vec::new(), usize::MAX, 0);
-    for p in parts {
-        let Parts::Conds(x, from, to) = p else {
-            return false;
-        };
-        start = start.min(from);
-        end = end.max(to);
-        if all.is_empty() {
-            all = x;
-            all.reserve(total - all.len());
-        } else {
-            all.extend(x);
+    let gathered = gather(&mut all, parts, |p| match p {
+        Parts::Conds(x, from, to) => {
+            start = start.min(from);
+            end = end.max(to);
+            Some(x)
         }
+        _ => None,
+    });
+    if !gathered {
+        return false;
     }
     *slot = match all.len() {
         0 => return false,
@@ -458,18 +455,14 @@ fn splice_fields(item: &mut Item, list: &List, parts: Vec<Parts>, diags: &mut Di
     let Some(fields) = slot.filter(|v| v.is_empty()) else {
         return false;
     };
-    let total: usize = parts.iter().map(Parts::len).sum();
-    for p in parts {
-        let Parts::Fields(x) = p else { return false };
-        if fields.is_empty() {
-            *fields = x;
-            fields.reserve(total - fields.len());
-        } else {
-            fields.extend(x);
-        }
+    let gathered = gather(fields, parts, |p| match p {
+        Parts::Fields(x) => Some(x),
+        _ => None,
+    });
+    if gathered {
+        drop_duplicate_fields(fields, diags);
     }
-    drop_duplicate_fields(fields, diags);
-    true
+    gathered
 }
 
 /// The branches of the state without any in `e` whose keyword starts at `list.node` and
