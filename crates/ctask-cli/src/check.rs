@@ -151,7 +151,6 @@ fn excerpts(
     }
     let mut out = Vec::with_capacity(diags.len());
     let mut columns = Vec::with_capacity(diags.len());
-    let mut counted: Option<(FileId, usize, usize, usize)> = None;
     for (d, (line, range)) in diags.iter().zip(lines) {
         let f = sources.get(d.span.file);
         let text = f.text.as_str();
@@ -199,19 +198,7 @@ fn excerpts(
             l.span = map(l.span).unwrap_or(l.span);
         }
         out.push(e);
-        // Diagnostics come in file order: count characters on from the previous one on the
-        // same line rather than from the line's start each time.
-        let at = floor(at);
-        let chars = match counted {
-            Some((file, from_line, upto, n))
-                if file == d.span.file && from_line == line_start && upto <= at =>
-            {
-                n + text[upto..at].chars().count()
-            }
-            _ => text[line_start..at].chars().count(),
-        };
-        counted = Some((d.span.file, line_start, at, chars));
-        columns.push(Some(chars + 1));
+        columns.push(Some(f.position(at).character as usize + 1));
     }
     (shown, out, columns)
 }

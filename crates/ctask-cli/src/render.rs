@@ -91,11 +91,10 @@ pub fn render_at(
                 let text = String::from_utf8_lossy(&buf);
                 let f = sources.get(d.span.file);
                 let at = clamp(d.span).start;
-                let line = f.line_of(at);
-                let line_start = f.line_range(line).start;
-                let shown = f.text[line_start..at].chars().count() + 1;
-                let header = format!(":{}:{shown} ]", line + 1);
-                let fixed = text.replacen(&header, &format!(":{}:{column} ]", line + 1), 1);
+                let p = f.position(at);
+                let line = p.line + 1;
+                let header = format!(":{line}:{} ]", p.character + 1);
+                let fixed = text.replacen(&header, &format!(":{line}:{column} ]"), 1);
                 let _ = out.write_all(fixed.as_bytes());
             }
         }

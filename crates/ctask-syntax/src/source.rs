@@ -9,6 +9,32 @@ pub struct SourceFile {
     pub path: String,
     pub text: String,
     line_starts: Vec<u32>,
+    /// Empty for an all-ASCII text, where a column is a byte count. Otherwise, for every
+    /// [`COLUMN_BLOCK`] bytes, what the text before that block holds beyond one byte per
+    /// column: its UTF-8 continuation bytes, and its four-byte characters (each is two UTF-16
+    /// units). A column is then counted from the nearest block, not from its line's start,
+    /// which on a multi-megabyte line would make every position cost a scan of the line.
+    wide: Vec<Wide>,
+}
+
+/// Bytes per entry of a file's column index.
+const COLUMN_BLOCK: usize = 256;
+
+/// Counts of the bytes before a place in a text: UTF-8 continuation bytes, and the first
+/// bytes of four-byte characters.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+struct Wide {
+    continuation: u32,
+    four_byte: u32,
+}
+
+impl Wide {
+    fn of(bytes: &[u8]) -> Wide {
+        Wide {
+            continuation: bytes.iter().filter(|&&b| b & 0xC0 == 0x80).count() as u32,
+            four_byte: bytes.iter().filter(|&&b| b >= 0xF0).count() as u32,
+        }
+    }
 }
 
 /// A zero-based line and column. `character` counts UTF-16 code units when produced by
@@ -29,11 +55,43 @@ impl SourceFile {
                 .filter(|(_, b)| *b == b'\n')
                 .map(|(i, _)| i as u32 + 1),
         );
+        let mut wide = Vec::new();
+        if !text.is_ascii() {
+            let mut at = Wide::default();
+            wide.reserve(text.len() / COLUMN_BLOCK + 1);
+            wide.push(at);
+            for block in text.as_bytes().chunks(COLUMN_BLOCK) {
+                let w = Wide::of(block);
+                at.continuation += w.continuation;
+                at.four_byte += w.four_byte;
+                wide.push(at);
+            }
+        }
         SourceFile {
             path: path.into(),
             text,
             line_starts,
+            wide,
         }
+    }
+
+    /// The counts of [`Wide`] for the text before byte `offset` (at most the text's length).
+    fn wide_before(&self, offset: usize) -> Wide {
+        let Some(&at) = self.wide.get(offset / COLUMN_BLOCK) else {
+            return Wide::default();
+        };
+        let rest = Wide::of(&self.text.as_bytes()[offset / COLUMN_BLOCK * COLUMN_BLOCK..offset]);
+        Wide {
+            continuation: at.continuation + rest.continuation,
+            four_byte: at.four_byte + rest.four_byte,
+        }
+    }
+
+    /// Characters and UTF-16 units of the text between char boundaries `from` and `to`.
+    fn columns(&self, from: usize, to: usize) -> (u32, u32) {
+        let (a, b) = (self.wide_before(from), self.wide_before(to));
+        let chars = (to - from) as u32 - (b.continuation - a.continuation);
+        (chars, chars + (b.four_byte - a.four_byte))
     }
 
     /// The zero-based line containing byte `offset` (clamped to the text).
@@ -70,7 +128,7 @@ impl SourceFile {
         let start = self.line_starts[line] as usize;
         Position {
             line: line as u32,
-            character: self.text[start..offset].chars().count() as u32,
+            character: self.columns(start, offset).0,
         }
     }
 
@@ -81,7 +139,7 @@ impl SourceFile {
         let start = self.line_starts[line] as usize;
         Position {
             line: line as u32,
-            character: self.text[start..offset].encode_utf16().count() as u32,
+            character: self.columns(start, offset).1,
         }
     }
 
@@ -96,10 +154,28 @@ impl SourceFile {
             .line_starts
             .get(pos.line as usize + 1)
             .map_or(self.text.len(), |&e| e as usize);
-        let mut units = 0u32;
-        for (i, ch) in self.text[start..end].char_indices() {
+        // Whole blocks are skipped: from the last block start on the line at or before the
+        // position (moved back to a char boundary), the rest is a scan of one block.
+        let first = start / COLUMN_BLOCK + 1;
+        let (mut lo, mut hi) = (first, end.div_ceil(COLUMN_BLOCK).max(first));
+        while lo < hi {
+            let mid = lo + (hi - lo) / 2;
+            let at = self.clamp_to_char(mid * COLUMN_BLOCK);
+            if self.columns(start, at).1 <= pos.character {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
+        }
+        let from = if lo > first {
+            self.clamp_to_char((lo - 1) * COLUMN_BLOCK)
+        } else {
+            start
+        };
+        let mut units = self.columns(start, from).1;
+        for (i, ch) in self.text[from..end].char_indices() {
             if units >= pos.character || ch == '\n' {
-                return start + i;
+                return from + i;
             }
             units += ch.len_utf16() as u32;
         }
@@ -200,5 +276,91 @@ mod tests {
         assert_eq!(f.line_range(usize::MAX), 6..6);
         let f = SourceFile::new("f", "x\n");
         assert_eq!(f.line_range(1), 2..2);
+    }
+
+    /// Texts of many lines, short and long, of ASCII and of one- to four-byte characters.
+    fn texts() -> Vec<String> {
+        let pieces = ["a", "é", "€", "😀", "\n", "\r\n", " ", "𝄞x", "ß\n"];
+        let mut state = 0x2545_f491_u32;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            state
+        };
+        let mut out = vec![String::new(), "abc".into(), "a\nb\n".into()];
+        for len in [1, 7, 300, 1_000, 5_000] {
+            for _ in 0..6 {
+                // Runs of one piece, so that lines are long and blocks change kind.
+                let mut t = String::new();
+                while t.len() < len {
+                    let p = pieces[next() as usize % pieces.len()];
+                    for _ in 0..next() % 200 {
+                        t.push_str(p);
+                    }
+                }
+                out.push(t);
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn positions_count_characters_and_utf16_units_from_the_line_start() {
+        for text in texts() {
+            let f = SourceFile::new("f", text.clone());
+            for offset in 0..=text.len() + 2 {
+                let at = f.clamp_to_char(offset);
+                let line = f.line_of(at);
+                let start = f.line_starts[line] as usize;
+                let expect = |character| Position {
+                    line: line as u32,
+                    character,
+                };
+                let chars = text[start..at].chars().count() as u32;
+                let units = text[start..at].encode_utf16().count() as u32;
+                assert_eq!(f.position(offset), expect(chars), "{text:?} at {offset}");
+                assert_eq!(
+                    f.position_utf16(offset),
+                    expect(units),
+                    "{text:?} at {offset}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn utf16_positions_map_back_to_offsets() {
+        // What a scan of the line gives: the first char boundary at or past the position,
+        // and the line's end (before its `\n`) for a position past it.
+        let scan = |f: &SourceFile, pos: Position| -> usize {
+            let Some(&start) = f.line_starts.get(pos.line as usize) else {
+                return f.text.len();
+            };
+            let start = start as usize;
+            let mut units = 0;
+            for (i, ch) in f.text[start..].char_indices() {
+                if units >= pos.character || ch == '\n' {
+                    return start + i;
+                }
+                units += ch.len_utf16() as u32;
+            }
+            f.text.len()
+        };
+        for text in texts() {
+            let f = SourceFile::new("f", text.clone());
+            for line in 0..f.line_count() as u32 + 1 {
+                let len = f.line_range(line as usize).len() as u32;
+                for character in (0..len + 3).chain([u32::MAX]) {
+                    let pos = Position { line, character };
+                    assert_eq!(f.offset_utf16(pos), scan(&f, pos), "{text:?} at {pos:?}");
+                }
+            }
+            for offset in 0..=text.len() {
+                if text.is_char_boundary(offset) {
+                    assert_eq!(f.offset_utf16(f.position_utf16(offset)), offset);
+                }
+            }
+        }
     }
 }
