@@ -1199,19 +1199,19 @@ impl<'a> Builder<'a> {
                     self.expr(e);
                 }
             }
-            ExprKind::Move(g, target, o) => {
-                self.use_strict(g, GROUP_KINDS);
-                if let ast::MoveTarget::Named(c) = target {
+            ExprKind::Move(m) => {
+                self.use_strict(&m.group, GROUP_KINDS);
+                if let ast::MoveTarget::Named(c) = &m.target {
                     self.use_strict(c, &[DefKind::Config]);
                 }
-                self.opts(o);
+                self.opts(&m.opts);
             }
-            ExprKind::Pose(g, _, frame, o) => {
-                self.use_strict(g, GROUP_KINDS);
-                if let Some(f) = frame {
+            ExprKind::Pose(p) => {
+                self.use_strict(&p.group, GROUP_KINDS);
+                if let Some(f) = &p.frame {
                     self.use_name(f.head(), VALUE_KINDS);
                 }
-                self.opts(o);
+                self.opts(&p.opts);
             }
             ExprKind::Poses(g, c, o) => {
                 self.use_strict(g, GROUP_KINDS);

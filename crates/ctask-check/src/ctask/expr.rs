@@ -418,7 +418,12 @@ impl Checker<'_> {
                     body: Box::new(self.seq(body, span, ctx)),
                 }
             }
-            ast::ExprKind::Move(g, target, opts) => {
+            ast::ExprKind::Move(m) => {
+                let ast::MoveTo {
+                    group: g,
+                    target,
+                    opts,
+                } = &**m;
                 self.need_group(g, ctx);
                 let target = match target {
                     ast::MoveTarget::Named(c) => {
@@ -471,7 +476,13 @@ impl Checker<'_> {
                     planning,
                 }))
             }
-            ast::ExprKind::Pose(g, at, frame, opts) => {
+            ast::ExprKind::Pose(p) => {
+                let ast::PoseAt {
+                    group: g,
+                    at,
+                    frame,
+                    opts,
+                } = &**p;
                 self.need_group(g, ctx);
                 let pose = self.pose(at, &[3]);
                 let frame = match frame {

@@ -164,7 +164,7 @@ impl Checker<'_> {
                         names.len(),
                         names.join(", ")
                     ),
-                    a.span,
+                    a.span(),
                 ));
                 continue;
             }

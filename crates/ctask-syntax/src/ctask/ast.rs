@@ -196,8 +196,9 @@ pub enum Value {
     /// `[…]`.
     List(Numbers),
     Shape(Box<Shape>),
-    /// `any glass`: every entity of a class or kind, as alternatives.
-    Any(Ident, Span),
+    /// `any glass`: every entity of a class or kind, as alternatives. The name is boxed: it
+    /// is the largest form, and rare.
+    Any(Box<Ident>, Span),
     String(StrLit),
     Path(Path),
 }
@@ -237,12 +238,19 @@ pub struct Arg {
     /// Boxed: most arguments have none.
     pub name: Option<Box<Ident>>,
     pub value: Value,
-    pub span: Span,
+}
+
+impl Arg {
+    /// From the name (if any) to the end of the value.
+    pub fn span(&self) -> Span {
+        let v = self.value.span();
+        self.name.as_ref().map_or(v, |n| n.span.join(v))
+    }
 }
 
 // Arguments are the most numerous nodes of a generated program's tree (a call of one
 // argument is mostly its argument); this keeps them from growing back.
-const _: () = assert!(std::mem::size_of::<Arg>() <= 80);
+const _: () = assert!(std::mem::size_of::<Arg>() <= 56);
 
 /// `name: value` in a `{ … }` block.
 #[derive(Clone, Debug, PartialEq)]
@@ -566,6 +574,9 @@ pub struct Expr {
     pub span: Span,
 }
 
+// A long sequence is a vector of these; this keeps them from growing back.
+const _: () = assert!(std::mem::size_of::<Expr>() <= 104);
+
 /// Options of the planning actions.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Opts {
@@ -601,10 +612,11 @@ pub enum ExprKind {
     Parallel(Vec<Expr>),
     Repeat(Box<Cond>, Vec<Expr>),
     Checkpoint(Vec<Expr>),
-    /// `move GROUP to CONFIG`.
-    Move(Ident, MoveTarget, Box<Opts>),
+    /// `move GROUP to CONFIG`. The rare forms with large payloads are boxed, so that the
+    /// common ones (calls) set the size of every action.
+    Move(Box<MoveTo>),
     /// `pose GROUP at … [in FRAME]`.
-    Pose(Ident, Box<At>, Option<Path>, Box<Opts>),
+    Pose(Box<PoseAt>),
     /// `poses GROUP from SAMPLER(args)`.
     Poses(Ident, Box<Call>, Box<Opts>),
     /// `tsr GROUP { frame: …, x: …, … }`.
@@ -616,12 +628,29 @@ pub enum ExprKind {
     /// `detach OBJECT [onto SURFACE]`.
     Detach(Path, Option<Path>),
     /// `set [not] FACT(args)`.
-    Set(bool, Call),
+    Set(bool, Box<Call>),
     /// `plan DOMAIN goal (PDDL)`.
     Plan(Ident, Arc<PlanGoal>),
     Automaton(Automaton),
     Traverse,
     Call(Call),
+}
+
+/// `move GROUP to CONFIG`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MoveTo {
+    pub group: Ident,
+    pub target: MoveTarget,
+    pub opts: Opts,
+}
+
+/// `pose GROUP at … [in FRAME]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PoseAt {
+    pub group: Ident,
+    pub at: At,
+    pub frame: Option<Path>,
+    pub opts: Opts,
 }
 
 #[derive(Clone, Debug, PartialEq)]

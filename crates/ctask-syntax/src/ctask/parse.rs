@@ -786,7 +786,7 @@ impl Conv<'_> {
                         text: String::new(),
                         span,
                     });
-                Value::Any(name, span)
+                Value::Any(Box::new(name), span)
             }
             Rule::string => Value::String(self.string(c)),
             Rule::ident => Value::Path(self.names(c, parts).0),
@@ -823,7 +823,6 @@ impl Conv<'_> {
             return Arg {
                 name: None,
                 value: first,
-                span,
             };
         };
         // `name: value`: the grammar read the name as a value.
@@ -851,7 +850,6 @@ impl Conv<'_> {
         Arg {
             name: name.map(Box::new),
             value: self.value_parts(&mut second.into_inner().peekable(), value_span),
-            span,
         }
     }
 
@@ -1713,29 +1711,28 @@ impl Conv<'_> {
                     text: String::new(),
                     span,
                 });
-                let opts = Box::new(opts);
                 match rule {
-                    Rule::move_to => ExprKind::Move(
+                    Rule::move_to => ExprKind::Move(Box::new(MoveTo {
                         group,
-                        target.unwrap_or(MoveTarget::Values(Numbers {
+                        target: target.unwrap_or(MoveTarget::Values(Numbers {
                             items: Vec::new(),
                             span,
                         })),
                         opts,
-                    ),
-                    Rule::pose => ExprKind::Pose(
+                    })),
+                    Rule::pose => ExprKind::Pose(Box::new(PoseAt {
                         group,
-                        Box::new(at.unwrap_or(At {
+                        at: at.unwrap_or(At {
                             position: Numbers {
                                 items: Vec::new(),
                                 span,
                             },
                             rotation: None,
                             span,
-                        })),
+                        }),
                         frame,
                         opts,
-                    ),
+                    })),
                     Rule::poses => ExprKind::Poses(
                         group,
                         Box::new(sampler.unwrap_or(Call {
@@ -1747,9 +1744,9 @@ impl Conv<'_> {
                             args_span: span,
                             span,
                         })),
-                        opts,
+                        Box::new(opts),
                     ),
-                    _ => ExprKind::Tsr(group, fields, opts),
+                    _ => ExprKind::Tsr(group, fields, Box::new(opts)),
                 }
             }
             Rule::hand_move => {
@@ -1826,7 +1823,7 @@ impl Conv<'_> {
                 if let Some(f) = first {
                     call.span = f.join(call.args_span);
                 }
-                ExprKind::Set(negated, call)
+                ExprKind::Set(negated, Box::new(call))
             }
             Rule::plan => {
                 let mut domain = None;
