@@ -23,14 +23,16 @@ use crate::diagnostic::Diagnostic;
 use crate::pddl::Diags;
 use crate::span::FileId;
 use ast::{Ident, Item, Module};
+use std::sync::Mutex;
 
 /// Parses a whole `.ctask` file.
 ///
 /// Items are independent, so a large file's items are parsed on up to
-/// [`MAX_PARSE_THREADS`] threads in contiguous runs of about equal size; where two runs meet
-/// inside an item with a long list (see [`List`]), the list is parsed in two pieces, one in
-/// each run. The result (items and diagnostics, in file order) is the same as parsing the
-/// items whole one after another.
+/// [`MAX_PARSE_THREADS`] threads, each starting on a contiguous run of about equal size;
+/// where two runs meet inside an item with a long list (see [`List`]), the list is parsed in
+/// two pieces, one in each run. A thread that is done takes the back half of what another
+/// has left. The result (items and diagnostics, in file order) is the same as parsing the
+/// items whole one after another, however the work was shared.
 pub fn parse(file: FileId, text: &str) -> (Module, Vec<Diagnostic>) {
     parse_cancellable(file, text, &|| false)
 }
@@ -99,17 +101,34 @@ fn parse_with(
         let per = runs.len().div_ceil(threads);
         runs = runs.chunks(per).map(|r| r.concat()).collect();
     }
-    let done: Vec<Done> = if runs.len() <= 1 {
-        runs.iter()
-            .flat_map(|w| run_work(file, text, &chunks, w, cancel, batch))
-            .collect()
+    let mut shares = Vec::with_capacity(runs.len());
+    let mut at = 0;
+    for r in &runs {
+        shares.push(Mutex::new(at..at + r.len()));
+        at += r.len();
+    }
+    let work: Vec<Work> = runs.into_iter().flatten().collect();
+    let done: Vec<Done> = if shares.len() <= 1 {
+        let mut all = 0..work.len();
+        run_work(
+            file,
+            text,
+            &chunks,
+            &work,
+            &mut || all.next(),
+            cancel,
+            batch,
+        )
     } else {
-        std::thread::scope(|scope| {
-            let handles: Vec<_> = runs
-                .iter()
-                .map(|work| {
-                    let chunks = &chunks;
-                    scope.spawn(move || run_work(file, text, chunks, work, cancel, batch))
+        let mut parts: Vec<(usize, Vec<Done>)> = std::thread::scope(|scope| {
+            let handles: Vec<_> = (0..shares.len())
+                .map(|me| {
+                    let (chunks, work, shares) = (&chunks, &work, &shares);
+                    scope.spawn(move || {
+                        share_work(shares, me, |next| {
+                            run_work(file, text, chunks, work, next, cancel, batch)
+                        })
+                    })
                 })
                 .collect();
             handles
@@ -119,10 +138,68 @@ fn parse_with(
                     Err(panic) => std::panic::resume_unwind(panic),
                 })
                 .collect()
-        })
+        });
+        parts.sort_unstable_by_key(|p| p.0);
+        parts.into_iter().flat_map(|p| p.1).collect()
     };
-    let work: Vec<Work> = runs.into_iter().flatten().collect();
     finish(file, text, &chunks, &work, done, cancel, diags)
+}
+
+/// The parts of the work (indices into it) a thread has yet to take: it takes them from the
+/// front, and a thread that has run out takes the back half of the most that another has
+/// left. Where the host lets one thread fall behind, the other does its work, rather than
+/// each doing a fixed half and the file taking as long as the slower half.
+type Share = Mutex<std::ops::Range<usize>>;
+
+fn lock(s: &Share) -> std::sync::MutexGuard<'_, std::ops::Range<usize>> {
+    s.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// Runs `run` on the work of thread `me` (a run of neighbouring parts each time: `run`
+/// takes them one after another with the function it is given), then on what it takes
+/// from others, until no thread has any left. Each run's first index and result.
+fn share_work<T>(
+    shares: &[Share],
+    me: usize,
+    mut run: impl FnMut(&mut dyn FnMut() -> Option<usize>) -> Vec<T>,
+) -> Vec<(usize, Vec<T>)> {
+    let mut out = Vec::new();
+    loop {
+        let mut first = None;
+        let mut next = || {
+            let mut r = lock(&shares[me]);
+            let k = r.next()?;
+            first.get_or_insert(k);
+            Some(k)
+        };
+        let done = run(&mut next);
+        if let Some(k) = first {
+            out.push((k, done));
+        }
+        // The thread with the most parts left gives the back half of them.
+        let stolen = loop {
+            let most = (0..shares.len())
+                .filter(|&t| t != me)
+                .map(|t| (lock(&shares[t]).len(), t))
+                .max();
+            let Some((_, from)) = most.filter(|m| m.0 > 0) else {
+                break None;
+            };
+            let mut r = lock(&shares[from]);
+            if r.is_empty() {
+                // Taken by its owner since: look again.
+                continue;
+            }
+            let mid = r.start + r.len() / 2;
+            let back = mid..r.end;
+            r.end = mid;
+            break Some(back);
+        };
+        match stolen {
+            Some(back) => *lock(&shares[me]) = back,
+            None => return out,
+        }
+    }
 }
 
 /// Puts together what the threads gave for `work`: the module and the diagnostics, in file
@@ -370,20 +447,22 @@ fn plan(chunks: &[Chunk], n: usize) -> Vec<Vec<Work>> {
     runs
 }
 
-/// Does `work` in order. A chunk whose parts are all in `work` is put together here, on
-/// the thread that parsed it; and a chunk with a part that does not parse (usually a
-/// syntax error) is parsed whole here at once, its remaining parts skipped.
+/// Does the parts of `work` that `next` gives, which follow one another, in order: one
+/// result for each. A chunk whose blanked item and pieces are all among them is put
+/// together here, on the thread that parsed it; and a chunk with a part that does not parse
+/// (usually a syntax error) is parsed whole here at once, its remaining parts skipped.
+/// Neighbouring pieces of a list go into one vector, the first's (see [`Gathering`]).
 fn run_work(
     file: FileId,
     text: &str,
     chunks: &[Chunk],
     work: &[Work],
+    next: &mut dyn FnMut() -> Option<usize>,
     cancel: Cancel<'_>,
     batch: usize,
 ) -> Vec<Done> {
-    let mut out = Vec::with_capacity(work.len());
-    // The chunk whose parts this run holds all of, while they are gathered.
-    let mut gathering: Option<Assembly> = None;
+    let mut out = Vec::new();
+    let mut gathering: Option<Gathering> = None;
     // The last chunk this run parsed whole.
     let mut whole: Option<usize> = None;
     // The chunk whose blanked item and pieces so far this run parsed, and where the last
@@ -399,21 +478,19 @@ fn run_work(
         };
         item_done(item, diags)
     };
-    for (n, w) in work.iter().enumerate() {
-        let done = match w {
+    while let Some(n) = next() {
+        let done = match &work[n] {
             Work::Chunks(r) => {
+                Gathering::flush(&mut gathering, &mut out);
                 Done::Chunks(parse_run(file, text, &chunks[r.clone()], cancel, batch))
             }
             &Work::Blanked(i, pieces) => {
+                Gathering::flush(&mut gathering, &mut out);
                 let item = chunks[i]
                     .list
                     .as_deref()
                     .filter(|_| !cancel())
                     .and_then(|l| pieces::parse_blanked(file, text, &chunks[i], l));
-                let held = work[n + 1..]
-                    .iter()
-                    .take_while(|x| matches!(x, Work::Piece(j, _) if *j == i))
-                    .count();
                 clean = chunks[i]
                     .list
                     .as_deref()
@@ -422,16 +499,18 @@ fn run_work(
                 if item.is_none() {
                     whole = Some(i);
                     parse_whole(i)
-                } else if held == pieces {
-                    gathering = Some(Assembly {
-                        chunk: i,
-                        pieces,
-                        item,
-                        parts: Vec::with_capacity(pieces),
+                } else {
+                    gathering = Some(Gathering {
+                        at: out.len(),
+                        blanked: true,
+                        a: Assembly {
+                            chunk: i,
+                            pieces,
+                            item,
+                            parts: Vec::with_capacity(pieces),
+                        },
                     });
                     Done::Used
-                } else {
-                    Done::Blanked(item)
                 }
             }
             Work::Piece(i, range) => {
@@ -439,12 +518,23 @@ fn run_work(
                 if whole == Some(i) {
                     Done::Used
                 } else {
-                    let mine = gathering.as_ref().is_some_and(|a| a.chunk == i);
-                    // The pieces after the first go straight into the first's elements.
+                    if gathering.as_ref().is_none_or(|g| g.a.chunk != i) {
+                        Gathering::flush(&mut gathering, &mut out);
+                        gathering = Some(Gathering {
+                            at: out.len(),
+                            blanked: false,
+                            a: Assembly {
+                                chunk: i,
+                                pieces: 0,
+                                item: None,
+                                parts: Vec::new(),
+                            },
+                        });
+                    }
+                    // The pieces after a run's first go straight into the first's elements.
                     let into = gathering
                         .as_mut()
-                        .filter(|a| a.chunk == i)
-                        .and_then(|a| a.parts.first_mut())
+                        .and_then(|g| g.a.parts.first_mut())
                         .and_then(Option::as_mut);
                     let parts = chunks[i]
                         .list
@@ -460,9 +550,8 @@ fn run_work(
                     };
                     match parts {
                         None => {
-                            if mine {
-                                gathering = None;
-                            }
+                            // The parts before are not used: the item is parsed whole.
+                            gathering = None;
                             whole = Some(i);
                             let c = &chunks[i];
                             let error = c.list.as_deref().zip(after).and_then(|(l, keep)| {
@@ -478,18 +567,18 @@ fn run_work(
                                 None => parse_whole(i),
                             }
                         }
-                        Some(p) if mine => {
-                            let a = gathering.as_mut().expect("gathering chunk i: checked");
-                            a.parts.push(Some(p));
-                            if a.parts.len() < a.pieces {
+                        Some(p) => {
+                            let g = gathering.as_mut().expect("gathering chunk i: set above");
+                            g.a.parts.push(Some(p));
+                            if !g.blanked || g.a.parts.len() < g.a.pieces {
                                 Done::Used
                             } else {
-                                let a = gathering.take().expect("gathering chunk i: checked");
+                                let g = gathering.take().expect("gathering chunk i: set above");
                                 let mut diags = Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
                                 match chunks[i]
                                     .list
                                     .as_deref()
-                                    .and_then(|l| a.finish(l, &mut diags))
+                                    .and_then(|l| g.a.finish(l, &mut diags))
                                 {
                                     Some(item) => item_done(Some(item), diags),
                                     // Something was in doubt: the item is parsed whole, as
@@ -498,14 +587,40 @@ fn run_work(
                                 }
                             }
                         }
-                        Some(p) => Done::Piece(Some(p)),
                     }
                 }
             }
         };
         out.push(done);
     }
+    Gathering::flush(&mut gathering, &mut out);
     out
+}
+
+/// A chunk's blanked item and pieces, or only pieces, that a run parsed one after another,
+/// while the run goes on: the pieces after the first append their elements to the first's
+/// (and give an empty vector). The run's results for them wait as [`Done::Used`] from
+/// `at` on; when the run ends, or moves on to another chunk, without the whole chunk, they
+/// become the blanked item and the pieces, put together with the other runs' parts.
+struct Gathering {
+    at: usize,
+    /// Whether the run parsed the blanked item (the chunk's first part) too.
+    blanked: bool,
+    a: Assembly,
+}
+
+impl Gathering {
+    fn flush(g: &mut Option<Gathering>, out: &mut [Done]) {
+        let Some(g) = g.take() else { return };
+        let mut at = g.at;
+        if g.blanked {
+            out[at] = Done::Blanked(g.a.item);
+            at += 1;
+        }
+        for (k, p) in g.a.parts.into_iter().enumerate() {
+            out[at + k] = Done::Piece(p);
+        }
+    }
 }
 
 /// The whole item of a chunk in pieces as a thread gives it: the item, or none and the
@@ -814,6 +929,120 @@ mod tests {
         for bad in ["x 1", "x: ", ": 1", "x: 1 2", "x: robot"] {
             let text = format!("robot r {{ base planar {{ {fields} {bad} {fields} }} }}\n");
             same_as_whole(&text, 64, 2);
+        }
+    }
+
+    /// `text` parsed with its work (as for one thread) cut into runs at `cuts`, each run
+    /// done on its own as a thread does it, and put together.
+    fn parse_cut_at(text: &str, piece_bytes: usize, cuts: &[usize]) -> (Module, Vec<Diagnostic>) {
+        let diags = Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
+        let mut d = Diags::new();
+        let chunks = split::split_with(FileId(0), text, &mut d, piece_bytes);
+        let work: Vec<Work> = plan(&chunks, 1).into_iter().flatten().collect();
+        let mut done = Vec::new();
+        let mut from = 0;
+        for &to in cuts.iter().chain([&work.len()]) {
+            let mut run = from..to.clamp(from, work.len());
+            let next = &mut || run.next();
+            done.extend(run_work(
+                FileId(0),
+                text,
+                &chunks,
+                &work,
+                next,
+                &|| false,
+                128,
+            ));
+            from = to.max(from);
+        }
+        assert_eq!(done.len(), work.len());
+        finish(FileId(0), text, &chunks, &work, done, &|| false, diags)
+    }
+
+    #[test]
+    fn any_division_of_the_work_among_threads_gives_the_whole_parse() {
+        // Where threads take work from each other, a run may start and end anywhere: at a
+        // chunk's blanked item, at any of its pieces, or between chunks.
+        let calls: String = (0..40).map(|i| format!("f(a{i}) g({i}, x: 2) ")).collect();
+        let ands: Vec<String> = (0..40).map(|i| format!("q(a{i})")).collect();
+        let ands = ands.join(" and ");
+        let fields: String = (0..40).map(|i| format!("x{i}: -1..1, y: {i} ")).collect();
+        let arrows: String = (0..30)
+            .map(|i| format!("g() -> s{i} -> t when q() "))
+            .collect();
+        let parts: String = (0..40)
+            .map(|i| format!("object o{i}: box(1, 1, 1) at (0, 0, 0) "))
+            .collect();
+        let good = format!(
+            "action a() = sequence {{ {calls} }}\npredicate p() = {ands}\n\
+             robot r {{ base planar {{ {fields} }} }}\nworld w {{ {parts} }}\n\
+             task t in w = automaton {{ start s state s {{ f() {arrows}}} accept s }}\n\
+             action b() = sequence {{ {calls} }}\n"
+        );
+        let broken = [
+            format!("action a() = sequence {{ {calls} g(1 2) {calls} }}\naction b() = f()\n"),
+            format!("action a() = sequence {{ {calls} {calls} g(1 2) }}\n"),
+            format!("predicate p() = {ands} and q(1) q(2) and {ands}\n"),
+            format!("robot r {{ base planar {{ {fields} x 1 {fields} }} }}\n"),
+        ];
+        for text in std::iter::once(&good).chain(&broken) {
+            let whole = parse_one_by_one(FileId(0), text);
+            let mut d = Diags::new();
+            let chunks = split::split_with(FileId(0), text, &mut d, 64);
+            let n = plan(&chunks, 1).into_iter().flatten().count();
+            assert!(n > LONG_LIST_CUTS, "{n} parts of the work");
+            for k in 0..=n {
+                assert!(parse_cut_at(text, 64, &[k]) == whole, "cut at {k}: {text}");
+            }
+            for k in (1..n).step_by(7) {
+                for j in (k + 1..n).step_by(5) {
+                    assert!(parse_cut_at(text, 64, &[k, j]) == whole, "cut at {k}, {j}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn threads_share_out_all_the_work_once() {
+        // Four threads of different speeds, one with all the work to begin with.
+        for first in [
+            vec![0..500, 500..500, 500..500, 500..500],
+            vec![0..1, 1..2, 2..3, 3..500],
+        ] {
+            let shares: Vec<Share> = first.into_iter().map(Mutex::new).collect();
+            let runs: Vec<(usize, Vec<usize>)> = std::thread::scope(|scope| {
+                let handles: Vec<_> = (0..4)
+                    .map(|me| {
+                        let shares = &shares;
+                        scope.spawn(move || {
+                            share_work(shares, me, |next| {
+                                let mut got = Vec::new();
+                                while let Some(k) = next() {
+                                    std::thread::sleep(std::time::Duration::from_micros(
+                                        me as u64 * 50,
+                                    ));
+                                    got.push(k);
+                                }
+                                got
+                            })
+                        })
+                    })
+                    .collect();
+                handles
+                    .into_iter()
+                    .flat_map(|h| h.join().expect("no panic"))
+                    .collect()
+            });
+            let mut runs = runs;
+            runs.sort();
+            // Each run is a range of neighbouring parts, and together they are all, once.
+            let mut all = Vec::new();
+            for (start, got) in runs {
+                assert_eq!(got.first(), Some(&start));
+                assert!(got.windows(2).all(|w| w[1] == w[0] + 1), "{got:?}");
+                all.extend(got);
+            }
+            assert_eq!(all, (0..500).collect::<Vec<_>>());
         }
     }
 

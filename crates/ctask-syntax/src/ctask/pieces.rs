@@ -58,9 +58,10 @@ pub(crate) enum BranchPart {
 const CHECKED_TAIL: usize = 256;
 
 /// Parses the piece `range` of `list` in `chunk`. With `into`, the parts of an earlier piece
-/// of the same list (the first, by the thread that gathers them all), the elements are
-/// appended to those and the result holds none: each element is written once, where the
-/// whole list goes. After a `None`, `into` is not to be used.
+/// of the same list (the first of the pieces a thread parsed one after another), the
+/// elements are appended to those and the result holds none: each element is written once,
+/// where the whole list goes, unless another thread parsed part of the list. After a
+/// `None`, `into` is not to be used.
 pub(crate) fn parse_piece(
     file: FileId,
     text: &str,
@@ -105,14 +106,15 @@ pub(crate) fn parse_piece(
         }
     }
     // Sized once, as a whole item's lists are: a vector grown by doubling copies itself.
-    // The first piece's vector is to take the others' elements, so it has room for as many
-    // as the whole list would hold at this piece's density (room never written costs no
-    // memory).
-    let n = if first {
-        let whole = elements.len().saturating_mul(list.body().len()) / range.len().max(1);
-        whole + whole / 8
+    // A piece's vector that is to take the following pieces' elements has room for as many
+    // as the rest of the list would hold at this piece's density (room never written costs
+    // no memory).
+    let n = if into.is_none() {
+        let rest = list.body().end.saturating_sub(range.start);
+        let all = elements.len().saturating_mul(rest) / range.len().max(1);
+        all + all / 8
     } else {
-        elements.len()
+        0
     };
     quietly(file, text, range.start, chunk.end, |c| {
         Some(match kind {
