@@ -67,8 +67,14 @@ impl Checker<'_> {
     pub(super) fn finish_ctx(&mut self, mut ctx: Ctx, ai: usize) {
         // Each callee once, at its first call: what the call graph's walks (cycles,
         // reachability) need, and a generated body may call one action a million times.
-        let mut seen = FastSet::default();
-        ctx.calls.retain(|(a, _)| seen.insert(*a));
+        self.bodies_done += 1;
+        let (marks, body) = (&mut self.call_marks, self.bodies_done);
+        ctx.calls.retain(|(a, _)| {
+            if marks.len() <= a.idx() {
+                marks.resize(a.idx() + 1, 0);
+            }
+            std::mem::replace(&mut marks[a.idx()], body) != body
+        });
         ctx.calls.shrink_to_fit();
         self.calls[ai] = ctx.calls;
         self.needs[ai] = ctx.needs;
@@ -1226,7 +1232,7 @@ impl Checker<'_> {
         }
         let def = match self.defs.get(&name.text).copied() {
             Some(d) if PRED_KINDS.contains(&d.kind) => {
-                self.used.insert((d.kind, d.index));
+                self.used.mark(d.kind, d.index);
                 d
             }
             Some(d) => {

@@ -184,6 +184,30 @@ pub(crate) fn clip(s: &str) -> String {
     out
 }
 
+/// Which definitions of each kind are used: a flag per definition, as a generated body may
+/// use one a million times, and a set would hash each use.
+#[derive(Debug, Default)]
+pub struct Used {
+    by_kind: [Vec<bool>; DefKind::COUNT],
+}
+
+impl Used {
+    pub(crate) fn mark(&mut self, kind: DefKind, index: usize) {
+        let v = &mut self.by_kind[kind as usize];
+        if v.len() <= index {
+            v.resize(index + 1, false);
+        }
+        v[index] = true;
+    }
+
+    pub(crate) fn contains(&self, kind: DefKind, index: usize) -> bool {
+        self.by_kind[kind as usize]
+            .get(index)
+            .copied()
+            .unwrap_or(false)
+    }
+}
+
 /// The kinds of top-level names.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, PartialOrd, Ord)]
 pub(crate) enum DefKind {
@@ -200,6 +224,8 @@ pub(crate) enum DefKind {
 }
 
 impl DefKind {
+    const COUNT: usize = DefKind::Task as usize + 1;
+
     /// The kind with its indefinite article, for messages ("an action").
     fn with_article(self) -> String {
         let d = self.describe();
@@ -273,7 +299,11 @@ pub(crate) struct Checker<'a> {
     /// Names of items that did not parse, so their uses are not reported as unknown.
     pub broken: FastSet<String>,
     /// Uses of each definition, for the unused-definition warnings.
-    pub used: FastSet<(DefKind, usize)>,
+    pub used: Used,
+    /// For each action, the last body whose calls were made unique that calls it (see
+    /// `finish_ctx`): a mark per action rather than a set of the calls of every body.
+    pub(crate) call_marks: Vec<u32>,
+    pub(crate) bodies_done: u32,
     /// Every entity name in any world, with its kind and class (from the first world that
     /// has it).
     pub entities: BTreeMap<String, (EntityKind, Option<String>)>,
@@ -330,7 +360,9 @@ impl<'a> Checker<'a> {
             plan_budget: PLAN_BUDGET,
             plan_budget_reported: false,
             broken: FastSet::default(),
-            used: FastSet::default(),
+            used: Used::default(),
+            call_marks: Vec::new(),
+            bodies_done: 0,
             entities: BTreeMap::new(),
             classes: BTreeMap::new(),
             groups: BTreeMap::new(),
@@ -868,7 +900,7 @@ impl<'a> Checker<'a> {
     ) -> Option<Def> {
         match self.defs.get(&name.text).copied() {
             Some(d) if kinds.contains(&d.kind) => {
-                self.used.insert((d.kind, d.index));
+                self.used.mark(d.kind, d.index);
                 Some(d)
             }
             Some(d) => {
@@ -1010,7 +1042,7 @@ impl<'a> Checker<'a> {
             let Some(def) = self.defs.get(&name.text).copied() else {
                 continue;
             };
-            if def.span != name.span || self.used.contains(&(kind, def.index)) {
+            if def.span != name.span || self.used.contains(kind, def.index) {
                 continue;
             }
             self.push(
