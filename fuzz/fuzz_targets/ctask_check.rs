@@ -1,7 +1,8 @@
 //! Feeds arbitrary bytes through the whole `.ctask` front end: `check` with a loader that
 //! serves the same bytes as any imported `.ctask`, URDF or PDDL file (so imports, the URDF
 //! reader and embedded PDDL see fuzzed input too), then the lossily decoded text through
-//! the parser (batched, in pieces and item by item, which must agree) and the lexer. Any
+//! the parser (batched, in pieces, with its work divided among runs, and item by item, which
+//! must agree) and the lexer. Any
 //! panic, stack overflow, span outside its file, or difference between the parses is a bug.
 
 #![no_main]
@@ -46,6 +47,11 @@ fuzz_target!(|data: &[u8]| {
     let cut = (data.len() % 7 + 1) * 3;
     let pieces = ctask_syntax::ctask::parse_in_pieces(FileId(0), &text, cut, 2 + data.len() % 3);
     assert!(pieces == alone, "the parse in pieces differs");
+    // Threads that take work from each other may divide it anywhere.
+    let a = data.iter().fold(0usize, |h, &b| h.wrapping_mul(31).wrapping_add(b as usize));
+    let cuts = [a % 16, a % 16 + 1 + (a >> 8) % 16];
+    let divided = ctask_syntax::ctask::parse_divided(FileId(0), &text, cut, &cuts);
+    assert!(divided == alone, "the divided parse differs");
     let mut sources = SourceMap::new();
     sources.add("fuzz.ctask", text.clone().into_owned());
     check_spans(&sources, &diags);

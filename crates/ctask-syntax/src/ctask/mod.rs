@@ -80,6 +80,40 @@ pub fn parse_in_pieces(
     )
 }
 
+/// [`parse`] on one thread, with lists cut every `piece_bytes` and the work divided into
+/// runs at the indices `cuts` (ascending; those past the end are ignored), each run done
+/// on its own as a thread does it and the runs put together: what any sharing of the work
+/// among threads may give. For the tests and the fuzz target, which compare it with
+/// [`parse_one_by_one`].
+#[doc(hidden)]
+pub fn parse_divided(
+    file: FileId,
+    text: &str,
+    piece_bytes: usize,
+    cuts: &[usize],
+) -> (Module, Vec<Diagnostic>) {
+    let mut diags = Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
+    let chunks = split::split_with(file, text, &mut diags, piece_bytes.max(1));
+    let work: Vec<Work> = plan(&chunks, 1).into_iter().flatten().collect();
+    let mut done = Vec::with_capacity(work.len());
+    let mut from = 0;
+    for &to in cuts.iter().chain([&work.len()]) {
+        let mut run = from..to.clamp(from, work.len());
+        from = run.end;
+        let next = &mut || run.next();
+        done.extend(run_work(
+            file,
+            text,
+            &chunks,
+            &work,
+            next,
+            &|| false,
+            MAX_BATCH_ITEMS,
+        ));
+    }
+    finish(file, text, &chunks, &work, done, &|| false, diags)
+}
+
 fn parse_with(
     file: FileId,
     text: &str,
@@ -932,33 +966,6 @@ mod tests {
         }
     }
 
-    /// `text` parsed with its work (as for one thread) cut into runs at `cuts`, each run
-    /// done on its own as a thread does it, and put together.
-    fn parse_cut_at(text: &str, piece_bytes: usize, cuts: &[usize]) -> (Module, Vec<Diagnostic>) {
-        let diags = Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
-        let mut d = Diags::new();
-        let chunks = split::split_with(FileId(0), text, &mut d, piece_bytes);
-        let work: Vec<Work> = plan(&chunks, 1).into_iter().flatten().collect();
-        let mut done = Vec::new();
-        let mut from = 0;
-        for &to in cuts.iter().chain([&work.len()]) {
-            let mut run = from..to.clamp(from, work.len());
-            let next = &mut || run.next();
-            done.extend(run_work(
-                FileId(0),
-                text,
-                &chunks,
-                &work,
-                next,
-                &|| false,
-                128,
-            ));
-            from = to.max(from);
-        }
-        assert_eq!(done.len(), work.len());
-        finish(FileId(0), text, &chunks, &work, done, &|| false, diags)
-    }
-
     #[test]
     fn any_division_of_the_work_among_threads_gives_the_whole_parse() {
         // Where threads take work from each other, a run may start and end anywhere: at a
@@ -992,11 +999,17 @@ mod tests {
             let n = plan(&chunks, 1).into_iter().flatten().count();
             assert!(n > LONG_LIST_CUTS, "{n} parts of the work");
             for k in 0..=n {
-                assert!(parse_cut_at(text, 64, &[k]) == whole, "cut at {k}: {text}");
+                assert!(
+                    parse_divided(FileId(0), text, 64, &[k]) == whole,
+                    "cut at {k}: {text}"
+                );
             }
             for k in (1..n).step_by(7) {
                 for j in (k + 1..n).step_by(5) {
-                    assert!(parse_cut_at(text, 64, &[k, j]) == whole, "cut at {k}, {j}");
+                    assert!(
+                        parse_divided(FileId(0), text, 64, &[k, j]) == whole,
+                        "cut at {k}, {j}"
+                    );
                 }
             }
         }
