@@ -94,7 +94,10 @@ pub fn parse_divided(
 ) -> (Module, Vec<Diagnostic>) {
     let mut diags = Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
     let chunks = split::split_with(file, text, &mut diags, piece_bytes.max(1));
-    let work: Vec<Work> = plan(&chunks, 1).into_iter().flatten().collect();
+    let work: Vec<Work> = plan(&chunks, 1, piece_bytes.max(1))
+        .into_iter()
+        .flatten()
+        .collect();
     let mut done = Vec::with_capacity(work.len());
     let mut from = 0;
     for &to in cuts.iter().chain([&work.len()]) {
@@ -129,7 +132,7 @@ fn parse_with(
         .min(MAX_PARSE_THREADS)
         .min(text.len() / PARSE_BYTES_PER_THREAD)
         .max(1);
-    let mut runs = plan(&chunks, threads.max(min_runs));
+    let mut runs = plan(&chunks, threads.max(min_runs), piece_bytes);
     if runs.len() > threads {
         // More runs than threads (only for the tests): each thread takes neighbouring runs.
         let per = runs.len().div_ceil(threads);
@@ -345,6 +348,11 @@ const PARSE_BYTES_PER_THREAD: usize = 64 << 10;
 /// kernel must clear, where pieces of one cut each reuse a few.
 const LONG_LIST_CUTS: usize = 8;
 
+/// Neighbouring chunks parsed whole make one part of the work of at most about this many
+/// times the bytes of a list's piece: a thread that is done takes half of the parts another
+/// has left, and a file of small items would otherwise be one part per thread.
+const CHUNKS_PART_PIECES: usize = 4;
+
 /// How often (in items) a cancellable parse asks whether to go on.
 pub const CANCEL_POLL_ITEMS: usize = 32;
 
@@ -373,7 +381,8 @@ enum Done {
     /// that did the work: the item, or none and the chunk as failed, and the diagnostics.
     /// The chunk's other parts, here and in other runs, are then not used.
     Item(Parsed),
-    /// A part whose result went into an [`Done::Item`] of this run.
+    /// A part whose result went into an [`Done::Item`] of this run, or into the
+    /// [`Done::Chunks`] of the chunks parsed whole just before it.
     Used,
 }
 
@@ -411,8 +420,10 @@ fn parse_chunk(file: FileId, text: &str, c: &Chunk, diags: &mut Diags) -> Option
 /// Cuts the work for `chunks` into `n` contiguous runs of about equal byte size (fewer for
 /// a file of fewer items). A chunk is parsed whole, unless a place where two runs meet falls
 /// into one with a long list: then it is parsed blanked, and its list in pieces cut at the
-/// list's places to cut nearest to where the runs meet.
-fn plan(chunks: &[Chunk], n: usize) -> Vec<Vec<Work>> {
+/// list's places to cut nearest to where the runs meet. Chunks parsed whole make parts of
+/// about [`CHUNKS_PART_PIECES`] times `piece_bytes` (the size of a list's piece) each.
+fn plan(chunks: &[Chunk], n: usize, piece_bytes: usize) -> Vec<Vec<Work>> {
+    let part_bytes = piece_bytes.saturating_mul(CHUNKS_PART_PIECES);
     let total: usize = chunks.iter().map(|c| c.end - c.start).sum();
     let mut runs: Vec<Vec<Work>> = vec![Vec::new()];
     // Bytes of work in the chunks before the current one.
@@ -468,7 +479,11 @@ fn plan(chunks: &[Chunk], n: usize) -> Vec<Vec<Work>> {
             None => {
                 let run = runs.last_mut().expect("there is always a run");
                 match run.last_mut() {
-                    Some(Work::Chunks(r)) if r.end == i => r.end = i + 1,
+                    Some(Work::Chunks(r))
+                        if r.end == i && c.end - chunks[r.start].start <= part_bytes =>
+                    {
+                        r.end = i + 1
+                    }
                     _ => run.push(Work::Chunks(i..i + 1)),
                 }
             }
@@ -503,6 +518,9 @@ fn run_work(
     // piece's elements start: a syntax error after it is found with the list before that
     // blanked out (see `pieces::syntax_error_after`).
     let mut clean: Option<(usize, usize)> = None;
+    // Where in `out` the result of the chunks parsed whole just before is, and the first
+    // of those chunks: neighbouring parts of chunks go into one result, as if one part.
+    let mut series: Option<(usize, usize)> = None;
     let parse_whole = |i: usize| {
         let mut diags = Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
         let item = if cancel() {
@@ -516,7 +534,36 @@ fn run_work(
         let done = match &work[n] {
             Work::Chunks(r) => {
                 Gathering::flush(&mut gathering, &mut out);
-                Done::Chunks(parse_run(file, text, &chunks[r.clone()], cancel, batch))
+                let run = &chunks[r.clone()];
+                match series {
+                    Some((at, first)) => match &mut out[at] {
+                        Done::Chunks(into) => {
+                            parse_run(file, text, run, r.start - first, cancel, batch, into);
+                            Done::Used
+                        }
+                        _ => unreachable!("a series starts with its chunks' result"),
+                    },
+                    None => {
+                        series = Some((out.len(), r.start));
+                        // Room for the items of all the parts of chunks that follow, as this
+                        // run may do them all: untouched room costs no memory, and a vector
+                        // grown as it goes would be copied each time.
+                        let room = work[n..]
+                            .iter()
+                            .map_while(|w| match w {
+                                Work::Chunks(r) => Some(r.len()),
+                                _ => None,
+                            })
+                            .sum();
+                        let mut into = Parsed {
+                            items: Vec::with_capacity(room),
+                            failed: Vec::new(),
+                            diags: Diags::with_overflow_code(codes::TOO_MANY_ERRORS),
+                        };
+                        parse_run(file, text, run, 0, cancel, batch, &mut into);
+                        Done::Chunks(into)
+                    }
+                }
             }
             &Work::Blanked(i, pieces) => {
                 Gathering::flush(&mut gathering, &mut out);
@@ -625,6 +672,9 @@ fn run_work(
                 }
             }
         };
+        if !matches!(work[n], Work::Chunks(_)) {
+            series = None;
+        }
         out.push(done);
     }
     Gathering::flush(&mut gathering, &mut out);
@@ -678,21 +728,30 @@ struct Parsed {
 
 /// Parses `chunks` in order: runs of up to `batch` neighbouring items of one kind with one
 /// grammar call each, the others (and any run that does not parse as a whole) one by one.
+/// What they give goes on after what `into` holds, as if they came `offset` chunks after
+/// the first chunk of `into` (to which the indices of failed chunks are relative): a
+/// thread's neighbouring parts of the work make one result, with one list of diagnostics
+/// that stops explaining errors once full.
 fn parse_run(
     file: FileId,
     text: &str,
     chunks: &[Chunk],
+    offset: usize,
     cancel: Cancel<'_>,
     batch: usize,
-) -> Parsed {
-    let mut diags = Diags::with_overflow_code(codes::TOO_MANY_ERRORS);
+    into: &mut Parsed,
+) {
+    let Parsed {
+        items,
+        failed,
+        diags,
+    } = into;
     // Failed chunks are kept as indices, not as empty slots among the items: a file of a
     // million broken words would otherwise hold a million item-sized holes.
-    let mut items = Vec::with_capacity(chunks.len());
-    let mut failed = Vec::new();
+    items.reserve(chunks.len());
     let mut keep = |i: usize, item: Option<Item>, items: &mut Vec<Item>| match item {
         Some(item) => items.push(item),
-        None => failed.push(i),
+        None => failed.push(offset + i),
     };
     let mut next_poll = CANCEL_POLL_ITEMS;
     let one = |c: &Chunk, diags: &mut Diags| parse_chunk(file, text, c, diags);
@@ -705,13 +764,13 @@ fn parse_run(
         if i >= next_poll {
             next_poll = i + CANCEL_POLL_ITEMS;
             if cancel() {
-                (i..chunks.len()).for_each(|j| keep(j, None, &mut items));
+                (i..chunks.len()).for_each(|j| keep(j, None, items));
                 break;
             }
         }
         let c = &chunks[i];
         if c.skip {
-            keep(i, None, &mut items);
+            keep(i, None, items);
             i += 1;
             continue;
         }
@@ -724,18 +783,18 @@ fn parse_run(
         if let Some(rule) = rule
             && run > 1
         {
-            match parse::parse_batch(file, text, &chunks[i..i + run], rule, &mut diags) {
+            match parse::parse_batch(file, text, &chunks[i..i + run], rule, diags) {
                 Ok(parsed) => {
                     for (j, item) in parsed.into_iter().enumerate() {
-                        keep(i + j, item, &mut items);
+                        keep(i + j, item, items);
                     }
                     i += run;
                     size = (size * 2).min(batch);
                 }
                 Err(k) => {
                     for j in i..=i + k {
-                        let item = one(&chunks[j], &mut diags);
-                        keep(j, item, &mut items);
+                        let item = one(&chunks[j], diags);
+                        keep(j, item, items);
                     }
                     i += k + 1;
                     size = 1;
@@ -743,20 +802,15 @@ fn parse_run(
             }
         } else {
             let errors = diags.error_count();
-            let item = one(c, &mut diags);
+            let item = one(c, diags);
             // An item kept in spite of an error (text after it) is no sign that the next
             // run would parse.
             if item.is_some() && diags.error_count() == errors {
                 size = (size * 2).min(batch);
             }
-            keep(i, item, &mut items);
+            keep(i, item, items);
             i += 1;
         }
-    }
-    Parsed {
-        items,
-        failed,
-        diags,
     }
 }
 
@@ -769,7 +823,10 @@ mod tests {
     fn pieces_of(text: &str, piece_bytes: usize, runs: usize) -> (usize, bool) {
         let mut d = Diags::new();
         let chunks = split::split_with(FileId(0), text, &mut d, piece_bytes);
-        let work: Vec<Work> = plan(&chunks, runs).into_iter().flatten().collect();
+        let work: Vec<Work> = plan(&chunks, runs, piece_bytes)
+            .into_iter()
+            .flatten()
+            .collect();
         let pieces = work.iter().filter(|w| matches!(w, Work::Piece(..))).count();
         let list = |i: usize| {
             chunks[i]
@@ -854,6 +911,41 @@ mod tests {
     }
 
     #[test]
+    fn small_items_make_parts_of_bounded_size_in_each_run() {
+        let text: String = (0..3000)
+            .map(|i| format!("task t{i} in w = a({i})\n"))
+            .collect();
+        let mut d = Diags::new();
+        let chunks = split::split_with(FileId(0), &text, &mut d, 256);
+        for runs in [1, 2] {
+            let plan = plan(&chunks, runs, 256);
+            assert_eq!(plan.len(), runs);
+            let mut next = 0;
+            for w in plan.iter().flatten() {
+                let Work::Chunks(r) = w else {
+                    panic!("small items are parsed whole: {w:?}")
+                };
+                assert_eq!(r.start, next, "the parts follow one another");
+                next = r.end;
+                let bytes = chunks[r.end - 1].end - chunks[r.start].start;
+                assert!(
+                    bytes <= 256 * CHUNKS_PART_PIECES || r.len() == 1,
+                    "{bytes} bytes in a part of {} chunks",
+                    r.len()
+                );
+            }
+            assert_eq!(next, chunks.len(), "every chunk in a part");
+            // Many parts in each run, for another thread to take half of.
+            assert!(
+                plan.iter().all(|run| run.len() >= 20),
+                "{:?}",
+                plan.iter().map(Vec::len).collect::<Vec<_>>()
+            );
+        }
+        same_as_whole(&text, 256, 2);
+    }
+
+    #[test]
     fn a_long_list_is_cut_at_every_place_to_cut() {
         let body: String = (0..400)
             .map(|i| match i % 4 {
@@ -873,7 +965,7 @@ mod tests {
             assert_eq!(pieces, cuts + 1, "a piece between every two places to cut");
             assert!(parsed, "every piece parsed");
             // The pieces are shared out among the runs.
-            assert_eq!(plan(&chunks, runs).len(), runs);
+            assert_eq!(plan(&chunks, runs, 256).len(), runs);
             same_as_whole(&text, 256, runs);
         }
     }
@@ -996,7 +1088,7 @@ mod tests {
             let whole = parse_one_by_one(FileId(0), text);
             let mut d = Diags::new();
             let chunks = split::split_with(FileId(0), text, &mut d, 64);
-            let n = plan(&chunks, 1).into_iter().flatten().count();
+            let n = plan(&chunks, 1, 64).into_iter().flatten().count();
             assert!(n > LONG_LIST_CUTS, "{n} parts of the work");
             for k in 0..=n {
                 assert!(
@@ -1127,7 +1219,10 @@ mod tests {
     fn late_error(text: &str, piece_bytes: usize) -> Option<(Diagnostic, Vec<Diagnostic>)> {
         let mut d = Diags::new();
         let chunks = split::split_with(FileId(0), text, &mut d, piece_bytes);
-        let work: Vec<Work> = plan(&chunks, 1).into_iter().flatten().collect();
+        let work: Vec<Work> = plan(&chunks, 1, piece_bytes)
+            .into_iter()
+            .flatten()
+            .collect();
         let mut keep = None;
         for w in &work {
             let Work::Piece(i, range) = w else { continue };
