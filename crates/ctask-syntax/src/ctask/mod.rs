@@ -500,7 +500,8 @@ fn plan(chunks: &[Chunk], n: usize, piece_bytes: usize) -> Vec<Vec<Work>> {
 /// result for each. A chunk whose blanked item and pieces are all among them is put
 /// together here, on the thread that parsed it; and a chunk with a part that does not parse
 /// (usually a syntax error) is parsed whole here at once, its remaining parts skipped.
-/// Neighbouring pieces of a list go into one vector, the first's (see [`Gathering`]).
+/// Neighbouring pieces of a list go into one vector, the first's (see [`Gathering`]), and
+/// neighbouring parts of chunks parsed whole into one result, the first's.
 fn run_work(
     file: FileId,
     text: &str,
