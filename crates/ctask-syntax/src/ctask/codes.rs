@@ -17,3 +17,5 @@ pub const BAD_NUMBER: &str = "C0006";
 pub const MISPLACED_ITEM: &str = "C0007";
 /// An item larger than [`super::MAX_ITEM_BYTES`], which is refused unparsed.
 pub const ITEM_TOO_LARGE: &str = "C0008";
+/// A block comment `/*` without its `*/`, which makes the rest of the file a comment.
+pub const UNCLOSED_COMMENT: &str = "C0009";

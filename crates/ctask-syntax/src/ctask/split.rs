@@ -28,6 +28,8 @@ pub const MAX_ITEM_BYTES: usize = 1 << 20;
 // Line comments: `//`, and `;`, which only means something inside embedded PDDL but, skipped
 // everywhere, keeps the brace count of a goal such as `(and (on a b) ; {` right.
 #[logos(skip(r"(//|;)[^\n]*", allow_greedy = true))]
+// Where a block comment without its `*/` starts (see `block_comment`).
+#[logos(extras = Option<usize>)]
 pub enum TokenKind {
     #[token("/*", block_comment)]
     BlockComment,
@@ -62,10 +64,17 @@ pub enum TokenKind {
     Unknown,
 }
 
-/// Skips a block comment; an unclosed one runs to the end of the input.
+/// Skips a block comment; an unclosed one runs to the end of the input, and where it
+/// starts is kept in the lexer's extras for the splitter to report.
 fn block_comment(lex: &mut logos::Lexer<TokenKind>) -> logos::Skip {
     let rest = lex.remainder();
-    let n = rest.find("*/").map_or(rest.len(), |i| i + 2);
+    let n = match rest.find("*/") {
+        Some(i) => i + 2,
+        None => {
+            lex.extras = Some(lex.span().start);
+            rest.len()
+        }
+    };
     lex.bump(n);
     logos::Skip
 }
@@ -748,6 +757,16 @@ pub(crate) fn split_with(
         }
         last_end = s.end;
     }
+    if let Some(at) = lex.inner.extras {
+        diags.push(
+            Diagnostic::error(
+                codes::UNCLOSED_COMMENT,
+                "this block comment is not closed, so the rest of the file is part of it",
+                Span::new(file, at, at + 2),
+            )
+            .with_hint("a block comment ends with `*/`"),
+        );
+    }
     if let Some(c) = chunks.last_mut() {
         c.list = longest(best.take(), cond.take(), last_end).map(Box::new);
         if c.end == usize::MAX {
@@ -830,6 +849,20 @@ mod tests {
         assert_eq!(c[1].0, "world");
         assert_eq!(c[1].1.as_deref(), Some("w"));
         assert_eq!(c[1].2, "world w { robot r at (0, 0) }");
+    }
+
+    #[test]
+    fn a_block_comment_without_its_end_is_reported_at_its_start() {
+        let text = "action a = b() /* c */ /*/ d */\ntask t in w = a() /* e /* f\naction x = y()";
+        let (c, d) = chunks(text);
+        assert_eq!(c.len(), 2, "the rest of the file is the comment: {c:?}");
+        assert_eq!(d.len(), 1, "{d:?}");
+        assert_eq!(d[0].code, codes::UNCLOSED_COMMENT);
+        let at = text.find("/* e").expect("the unclosed comment");
+        assert_eq!(d[0].span.range(), at..at + 2);
+        for closed in ["/* a */", "/**/", "action a = b() /* b */", "/* /* */"] {
+            assert!(chunks(closed).1.is_empty(), "{closed}");
+        }
     }
 
     #[test]
