@@ -273,6 +273,18 @@ fn syntax_error(
     e: &pest::error::Error<Rule>,
 ) -> Diagnostic {
     let mut pos = error_offset(e);
+    // A string that runs to the end of its line unclosed is the error, wherever pest gave up
+    // after it: say so at its opening quote.
+    if let Some(q) = super::split::unclosed_string(src, pos) {
+        return Diagnostic::error(
+            codes::SYNTAX,
+            "this string is not closed on its line",
+            Span::new(file, base + q, base + q + 1),
+        )
+        .with_hint(
+            "a string ends with `\"` on the line where it starts; `\\\"` writes a quote in one",
+        );
+    }
     let mut rules: Vec<Rule> = Vec::new();
     if let pest::error::ErrorVariant::ParsingError { positives, .. } = &e.variant {
         rules.extend(positives.iter().copied());

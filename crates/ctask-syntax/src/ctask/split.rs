@@ -415,6 +415,35 @@ impl<'a> Lexer<'a> {
     }
 }
 
+/// Where the first string literal of `src` that starts at or before byte `upto` and is not
+/// closed on its line starts (the lexer reads such a string to its line's end).
+pub(crate) fn unclosed_string(src: &str, upto: usize) -> Option<usize> {
+    let mut lex = Lexer::new(FileId(0), src);
+    while let Some(t) = lex.next() {
+        let r = t.span.range();
+        if r.start > upto {
+            break;
+        }
+        if t.kind == TokenKind::String {
+            let mut body = src.as_bytes()[r.start + 1..r.end].iter();
+            let mut closed = false;
+            while let Some(&b) = body.next() {
+                match b {
+                    b'\\' => {
+                        body.next();
+                    }
+                    b'"' => closed = true,
+                    _ => {}
+                }
+            }
+            if !closed {
+                return Some(r.start);
+            }
+        }
+    }
+    None
+}
+
 /// True when `offset` is in column 0.
 fn at_line_start(text: &str, offset: usize) -> bool {
     offset == 0 || text.as_bytes()[offset - 1] == b'\n'
@@ -863,6 +892,26 @@ mod tests {
         for closed in ["/* a */", "/**/", "action a = b() /* b */", "/* /* */"] {
             assert!(chunks(closed).1.is_empty(), "{closed}");
         }
+    }
+
+    #[test]
+    fn a_string_without_its_closing_quote_is_found_where_it_starts() {
+        let src = "import \"a\\\\\" // \"b\n/* \" */ f(\"c\\\" d)\n";
+        // `"a\\"` is closed, the quotes in comments are no strings, `"c\" d)` is not closed.
+        let at = src.find("\"c").expect("the open string");
+        assert_eq!(unclosed_string(src, src.len()), Some(at));
+        assert_eq!(
+            unclosed_string(src, at),
+            Some(at),
+            "a string at the error's place"
+        );
+        assert_eq!(
+            unclosed_string(src, at - 1),
+            None,
+            "only strings before the error"
+        );
+        assert_eq!(unclosed_string("import \"a\"", 100), None);
+        assert_eq!(unclosed_string("import \"", 100), Some(7));
     }
 
     #[test]
