@@ -415,16 +415,29 @@ impl<'a> Lexer<'a> {
     }
 }
 
-/// Where the first string literal of `src` that starts at or before byte `upto` and is not
-/// closed on its line starts (the lexer reads such a string to its line's end).
+/// Where a string literal of `src` that is not closed on its line starts (the lexer reads
+/// such a string to its line's end), when one starts on the line of byte `upto`, at or
+/// before it.
+///
+/// For a syntax error at `upto`: no rule reads past a string's line, so a string that causes
+/// the error starts on the error's line, and a line without a quote needs no lexing of the
+/// text before it (an item may be a megabyte).
 pub(crate) fn unclosed_string(src: &str, upto: usize) -> Option<usize> {
+    let mut upto = upto.min(src.len());
+    while !src.is_char_boundary(upto) {
+        upto -= 1;
+    }
+    let line = src[..upto].rfind('\n').map_or(0, |i| i + 1);
+    if !src.as_bytes()[line..(upto + 1).min(src.len())].contains(&b'"') {
+        return None;
+    }
     let mut lex = Lexer::new(FileId(0), src);
     while let Some(t) = lex.next() {
         let r = t.span.range();
         if r.start > upto {
             break;
         }
-        if t.kind == TokenKind::String {
+        if t.kind == TokenKind::String && r.start >= line {
             let mut body = src.as_bytes()[r.start + 1..r.end].iter();
             let mut closed = false;
             while let Some(&b) = body.next() {
@@ -899,7 +912,13 @@ mod tests {
         let src = "import \"a\\\\\" // \"b\n/* \" */ f(\"c\\\" d)\n";
         // `"a\\"` is closed, the quotes in comments are no strings, `"c\" d)` is not closed.
         let at = src.find("\"c").expect("the open string");
-        assert_eq!(unclosed_string(src, src.len()), Some(at));
+        let line_end = at + src[at..].find('\n').expect("a line end");
+        assert_eq!(unclosed_string(src, line_end), Some(at));
+        assert_eq!(
+            unclosed_string(src, src.len()),
+            None,
+            "an error on a later line"
+        );
         assert_eq!(
             unclosed_string(src, at),
             Some(at),
