@@ -536,34 +536,30 @@ fn run_work(
             Work::Chunks(r) => {
                 Gathering::flush(&mut gathering, &mut out);
                 let run = &chunks[r.clone()];
-                match series {
-                    Some((at, first)) => match &mut out[at] {
-                        Done::Chunks(into) => {
-                            parse_run(file, text, run, r.start - first, cancel, batch, into);
-                            Done::Used
-                        }
-                        _ => unreachable!("a series starts with its chunks' result"),
-                    },
-                    None => {
-                        series = Some((out.len(), r.start));
-                        // Room for the items of all the parts of chunks that follow, as this
-                        // run may do them all: untouched room costs no memory, and a vector
-                        // grown as it goes would be copied each time.
-                        let room = work[n..]
-                            .iter()
-                            .map_while(|w| match w {
-                                Work::Chunks(r) => Some(r.len()),
-                                _ => None,
-                            })
-                            .sum();
-                        let mut into = Parsed {
-                            items: Vec::with_capacity(room),
-                            failed: Vec::new(),
-                            diags: Diags::with_overflow_code(codes::TOO_MANY_ERRORS),
-                        };
-                        parse_run(file, text, run, 0, cancel, batch, &mut into);
-                        Done::Chunks(into)
-                    }
+                if let Some((at, first)) = series
+                    && let Done::Chunks(into) = &mut out[at]
+                {
+                    parse_run(file, text, run, r.start - first, cancel, batch, into);
+                    Done::Used
+                } else {
+                    series = Some((out.len(), r.start));
+                    // Room for the items of all the parts of chunks that follow, as this run
+                    // may do them all: untouched room costs no memory, and a vector grown as
+                    // it goes would be copied each time.
+                    let room = work[n..]
+                        .iter()
+                        .map_while(|w| match w {
+                            Work::Chunks(r) => Some(r.len()),
+                            _ => None,
+                        })
+                        .sum();
+                    let mut into = Parsed {
+                        items: Vec::with_capacity(room),
+                        failed: Vec::new(),
+                        diags: Diags::with_overflow_code(codes::TOO_MANY_ERRORS),
+                    };
+                    parse_run(file, text, run, 0, cancel, batch, &mut into);
+                    Done::Chunks(into)
                 }
             }
             &Work::Blanked(i, pieces) => {
@@ -732,7 +728,7 @@ struct Parsed {
 /// What they give goes on after what `into` holds, as if they came `offset` chunks after
 /// the first chunk of `into` (to which the indices of failed chunks are relative): a
 /// thread's neighbouring parts of the work make one result, with one list of diagnostics
-/// that stops explaining errors once full.
+/// that stops explaining errors once full (the caller reserves room for the items).
 fn parse_run(
     file: FileId,
     text: &str,
@@ -749,7 +745,6 @@ fn parse_run(
     } = into;
     // Failed chunks are kept as indices, not as empty slots among the items: a file of a
     // million broken words would otherwise hold a million item-sized holes.
-    items.reserve(chunks.len());
     let mut keep = |i: usize, item: Option<Item>, items: &mut Vec<Item>| match item {
         Some(item) => items.push(item),
         None => failed.push(offset + i),
