@@ -132,13 +132,14 @@ impl Checker<'_> {
         ok: bool,
         lifted: Option<ctask_strips::LiftedTask>,
     ) {
-        let lifted = lifted.unwrap_or_else(|| ctask_strips::LiftedTask::new(&d.name.text, ""));
+        let lifted =
+            lifted.unwrap_or_else(|| ctask_strips::LiftedTask::new(d.name.text.as_str(), ""));
         let ntypes = lifted.types.len();
         let type_index = index_of(lifted.types.iter().map(|x| x.name.as_str()));
         let pred_index = index_of(lifted.predicates.iter().map(|x| x.name.as_str()));
         let action_index = index_of(lifted.actions.iter().map(|x| x.name.as_str()));
         self.model.domains.push(Domain {
-            name: d.name.text.clone(),
+            name: d.name.text.to_string(),
             span: d.name.span,
             lifted,
             binding: None,
@@ -159,10 +160,10 @@ impl Checker<'_> {
     }
 
     pub(super) fn bind(&mut self, _file: FileId, b: &ast::Bind, span: Span) {
-        let Some(def) = self.defs.get(&b.domain.text).copied() else {
+        let Some(def) = self.defs.get(b.domain.text.as_str()).copied() else {
             if self.diags_full() {
                 self.count_dropped_error();
-            } else if !self.broken.contains(&b.domain.text) {
+            } else if !self.broken.contains(b.domain.text.as_str()) {
                 let similar = self.similar_name(&b.domain.text, &[DefKind::Domain], &[]);
                 self.unknown(codes::UNKNOWN_NAME, "domain", &b.domain, similar.as_deref());
             }
@@ -202,7 +203,7 @@ impl Checker<'_> {
         }
         let lifted = self.model.domains[di].lifted.clone();
         let pspans = self.domain_info[di].spans.clone();
-        let dname = b.domain.text.clone();
+        let dname = b.domain.text.to_string();
 
         // Types: each PDDL type to selections of entities.
         let mut direct: Vec<Vec<Selector>> = vec![Vec::new(); lifted.types.len()];
@@ -210,7 +211,7 @@ impl Checker<'_> {
         let mut type_span: Vec<Option<Span>> = vec![None; lifted.types.len()];
         for t in &b.types {
             let lower = t.pddl_type.text.to_ascii_lowercase();
-            let Some(&ti) = self.domain_info[di].type_index.get(&lower) else {
+            let Some(&ti) = self.domain_info[di].type_index.get(lower.as_str()) else {
                 self.unknown_in(
                     codes::UNKNOWN_PDDL_NAME,
                     &format!("the domain `{dname}`"),
@@ -243,9 +244,9 @@ impl Checker<'_> {
                                 direct[ti].push(Selector::Kind(k));
                                 direct_ty[ti].kinds.push(k);
                             }
-                        } else if self.classes.contains_key(&n.text) {
-                            direct[ti].push(Selector::Class(n.text.clone()));
-                            direct_ty[ti].classes.push(n.text.clone());
+                        } else if self.classes.contains_key(n.text.as_str()) {
+                            direct[ti].push(Selector::Class(n.text.to_string()));
+                            direct_ty[ti].classes.push(n.text.to_string());
                         } else {
                             self.unknown_kind_or_class(
                                 n,
@@ -256,10 +257,10 @@ impl Checker<'_> {
                     ast::Selector::Set(names, _) => {
                         let mut v = Vec::new();
                         for n in names {
-                            match self.entities.get(&n.text).cloned() {
+                            match self.entities.get(n.text.as_str()).cloned() {
                                 Some((k, _)) => {
                                     direct_ty[ti].kinds.push(k);
-                                    v.push(n.text.clone());
+                                    v.push(n.text.to_string());
                                 }
                                 None if self.diags_full() => self.count_dropped_error(),
                                 None => {
@@ -335,7 +336,7 @@ impl Checker<'_> {
         let mut pred_span: Vec<Option<Span>> = vec![None; lifted.predicates.len()];
         for p in &b.predicates {
             let lower = p.name.text.to_ascii_lowercase();
-            let Some(&pi) = self.domain_info[di].pred_index.get(&lower) else {
+            let Some(&pi) = self.domain_info[di].pred_index.get(lower.as_str()) else {
                 self.unknown_in(
                     codes::UNKNOWN_PDDL_NAME,
                     &format!("the domain `{dname}`"),
@@ -384,7 +385,7 @@ impl Checker<'_> {
         let mut plans = Vec::new();
         for a in &b.actions {
             let lower = a.name.text.to_ascii_lowercase();
-            let Some(&ai) = self.domain_info[di].action_index.get(&lower) else {
+            let Some(&ai) = self.domain_info[di].action_index.get(lower.as_str()) else {
                 self.unknown_in(
                     codes::UNKNOWN_PDDL_NAME,
                     &format!("the domain `{dname}`"),
@@ -536,7 +537,7 @@ impl Checker<'_> {
                 .map(|t| param_ty(t))
                 .unwrap_or_else(EntityType::any);
             out.push(Param {
-                name: n.text.clone(),
+                name: n.text.to_string(),
                 ty,
                 span: n.span,
             });

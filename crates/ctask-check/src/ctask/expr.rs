@@ -111,12 +111,12 @@ impl Checker<'_> {
                             classes: Vec::new(),
                         },
                     )
-                } else if self.classes.contains_key(&sel.text) {
+                } else if self.classes.contains_key(sel.text.as_str()) {
                     (
-                        Selector::Class(sel.text.clone()),
+                        Selector::Class(sel.text.to_string()),
                         EntityType {
                             kinds: Vec::new(),
-                            classes: vec![sel.text.clone()],
+                            classes: vec![sel.text.to_string()],
                         },
                     )
                 } else {
@@ -205,7 +205,7 @@ impl Checker<'_> {
             }
             return Term::Param(ParamId::from_idx(i));
         }
-        if let Some((k, class)) = self.entities.get(&name.text) {
+        if let Some((k, class)) = self.entities.get(name.text.as_str()) {
             if !want.admits_kind(*k, class.as_deref()) {
                 let (k, class) = (*k, class.clone());
                 let code = Self::type_error_code(ctx);
@@ -223,12 +223,13 @@ impl Checker<'_> {
                     )
                 });
             }
-            ctx.needs.push((Need::Entity(name.text.clone()), name.span));
-            return Term::Entity(name.text.clone());
+            ctx.needs
+                .push((Need::Entity(name.text.to_string()), name.span));
+            return Term::Entity(name.text.to_string());
         }
         if self.diags_full() {
             self.count_dropped_error();
-            return Term::Entity(name.text.clone());
+            return Term::Entity(name.text.to_string());
         }
         let similar = self
             .suggest(
@@ -245,7 +246,7 @@ impl Checker<'_> {
             name,
             similar.as_deref(),
         );
-        Term::Entity(name.text.clone())
+        Term::Entity(name.text.to_string())
     }
 
     fn frame(&mut self, p: &ast::Path, ctx: &mut Ctx) -> Frame {
@@ -282,7 +283,7 @@ impl Checker<'_> {
     }
 
     fn need_group(&mut self, g: &ast::Ident, ctx: &mut Ctx) {
-        if !self.groups.contains_key(&g.text) {
+        if !self.groups.contains_key(g.text.as_str()) {
             if self.diags_full() {
                 self.count_dropped_error();
                 return;
@@ -296,11 +297,11 @@ impl Checker<'_> {
             );
             return;
         }
-        ctx.needs.push((Need::Group(g.text.clone()), g.span));
+        ctx.needs.push((Need::Group(g.text.to_string()), g.span));
     }
 
     fn need_hand(&mut self, h: &ast::Ident, ctx: &mut Ctx) {
-        if !self.hands.contains_key(&h.text) {
+        if !self.hands.contains_key(h.text.as_str()) {
             if self.diags_full() {
                 self.count_dropped_error();
                 return;
@@ -314,7 +315,7 @@ impl Checker<'_> {
             );
             return;
         }
-        ctx.needs.push((Need::Hand(h.text.clone()), h.span));
+        ctx.needs.push((Need::Hand(h.text.to_string()), h.span));
     }
 
     fn planning(
@@ -327,7 +328,7 @@ impl Checker<'_> {
     ) -> Planning {
         let mut planner = default_planner.to_string();
         if let Some(v) = &opts.via {
-            planner = v.text.clone();
+            planner = v.text.to_string();
             match builtins::planner(&v.text) {
                 Some(b) => {
                     if constrained && !b.constrained {
@@ -437,9 +438,10 @@ impl Checker<'_> {
                             r.group(&g.text)
                                 .is_some_and(|gi| r.config(gi, &c.text).is_some())
                         });
-                        if !known && self.groups.contains_key(&g.text) && self.diags_full() {
+                        if !known && self.groups.contains_key(g.text.as_str()) && self.diags_full()
+                        {
                             self.count_dropped_error();
-                        } else if !known && self.groups.contains_key(&g.text) {
+                        } else if !known && self.groups.contains_key(g.text.as_str()) {
                             let cands: Vec<String> = self
                                 .model
                                 .robots
@@ -460,16 +462,18 @@ impl Checker<'_> {
                                 cands.iter().map(String::as_str),
                             );
                         } else {
-                            ctx.needs
-                                .push((Need::Config(g.text.clone(), c.text.clone()), c.span));
+                            ctx.needs.push((
+                                Need::Config(g.text.to_string(), c.text.to_string()),
+                                c.span,
+                            ));
                         }
-                        ConfigTarget::Named(c.text.clone())
+                        ConfigTarget::Named(c.text.to_string())
                     }
                     ast::MoveTarget::Values(v) => {
                         // The count and limits depend on the robot, so each task checks them
                         // against its own; here units only become metres and radians.
                         ctx.needs
-                            .push((Need::Values(g.text.clone(), v.clone()), v.span));
+                            .push((Need::Values(g.text.to_string(), v.clone()), v.span));
                         ConfigTarget::Values(
                             v.items.iter().map(super::values::base_units).collect(),
                         )
@@ -477,7 +481,7 @@ impl Checker<'_> {
                 };
                 let planning = self.planning(opts, builtins::DEFAULT_PLANNER, false, false, span);
                 ExprKind::Move(Box::new(MoveExpr {
-                    group: g.text.clone(),
+                    group: g.text.to_string(),
                     target,
                     planning,
                 }))
@@ -497,7 +501,7 @@ impl Checker<'_> {
                 };
                 let planning = self.planning(opts, builtins::DEFAULT_PLANNER, true, false, span);
                 ExprKind::Pose(Box::new(PoseExpr {
-                    group: g.text.clone(),
+                    group: g.text.to_string(),
                     pose,
                     frame,
                     planning,
@@ -508,8 +512,8 @@ impl Checker<'_> {
                 let (builtin, args) = self.sampler_args(call, ctx);
                 let planning = self.planning(opts, builtins::DEFAULT_PLANNER, true, false, span);
                 ExprKind::Poses(Box::new(PosesExpr {
-                    group: g.text.clone(),
-                    sampler: call.name.text.clone(),
+                    group: g.text.to_string(),
+                    sampler: call.name.text.to_string(),
                     builtin,
                     args,
                     planning,
@@ -520,7 +524,7 @@ impl Checker<'_> {
                 let tsr = self.tsr(fields, span, ctx);
                 let planning = self.planning(opts, builtins::DEFAULT_TSR_PLANNER, true, true, span);
                 ExprKind::Tsr(Box::new(TsrExpr {
-                    group: g.text.clone(),
+                    group: g.text.to_string(),
                     tsr,
                     planning,
                 }))
@@ -530,7 +534,7 @@ impl Checker<'_> {
                     self.need_hand(h, ctx);
                 }
                 ExprKind::Hand {
-                    hand: h.as_ref().map(|h| h.text.clone()),
+                    hand: h.as_ref().map(|h| h.text.to_string()),
                     open: *setting == ast::HandSetting::Open,
                 }
             }
@@ -543,7 +547,7 @@ impl Checker<'_> {
                 self.need_hand(h, ctx);
                 ExprKind::Attach {
                     object: Box::new(object),
-                    hand: h.text.clone(),
+                    hand: h.text.to_string(),
                 }
             }
             ast::ExprKind::Detach(o, onto) => {
@@ -597,7 +601,7 @@ impl Checker<'_> {
             }
             ast::ExprKind::Call(call) => {
                 if let Some(form) = keyword_form(&call.name.text)
-                    && !self.defs.contains_key(&call.name.text)
+                    && !self.defs.contains_key(call.name.text.as_str())
                 {
                     self.push(
                         Diagnostic::error(
@@ -775,7 +779,7 @@ impl Checker<'_> {
                                 if p.parts().len() == 1
                                     && words.contains(&p.head().text.as_str()) =>
                             {
-                                SamplerValue::Word(p.head().text.clone())
+                                SamplerValue::Word(p.head().text.to_string())
                             }
                             (OptionKind::Word(words), v) => {
                                 let mut d = Diagnostic::error(
@@ -809,7 +813,7 @@ impl Checker<'_> {
                                 continue;
                             }
                         };
-                        out.push((Some(n.text.clone()), v));
+                        out.push((Some(n.text.to_string()), v));
                     }
                 }
             }
@@ -916,13 +920,13 @@ impl Checker<'_> {
                 continue;
             }
             index.insert(&s.name.text, names.len());
-            names.push((s.name.text.clone(), s.name.span));
+            names.push((s.name.text.to_string(), s.name.span));
         }
         let with_body = names.len();
         for acc in &a.accepts {
             if !index.contains_key(acc.text.as_str()) {
                 index.insert(&acc.text, names.len());
-                names.push((acc.text.clone(), acc.span));
+                names.push((acc.text.to_string(), acc.span));
             }
         }
         let resolve = |c: &mut Self, id: &ast::Ident| -> Option<StateId> {
@@ -1173,7 +1177,7 @@ impl Checker<'_> {
                     match &a.value {
                         ast::Value::Path(h) if h.parts().len() == 1 => {
                             self.need_hand(h.head(), ctx);
-                            args.push(Term::Entity(h.head().text.clone()));
+                            args.push(Term::Entity(h.head().text.to_string()));
                         }
                         v => self.push(Diagnostic::error(
                             codes::WRONG_VALUE,
@@ -1230,7 +1234,7 @@ impl Checker<'_> {
                 span,
             ));
         }
-        let def = match self.defs.get(&name.text).copied() {
+        let def = match self.defs.get(name.text.as_str()).copied() {
             Some(d) if PRED_KINDS.contains(&d.kind) => {
                 self.used.mark(d.kind, d.index);
                 d
@@ -1252,7 +1256,7 @@ impl Checker<'_> {
             None => {
                 if self.diags_full() {
                     self.count_dropped_error();
-                } else if !self.broken.contains(&name.text) {
+                } else if !self.broken.contains(name.text.as_str()) {
                     let builtin: Vec<&str> = builtins::BUILTIN_PREDICATES
                         .iter()
                         .map(|b| b.name)
@@ -1328,7 +1332,7 @@ impl Checker<'_> {
         };
         let lifted = &self.model.domains[def.index].lifted;
         let lower = pname.text.to_ascii_lowercase();
-        let Some(&pi) = self.domain_info[def.index].pred_index.get(&lower) else {
+        let Some(&pi) = self.domain_info[def.index].pred_index.get(lower.as_str()) else {
             if self.diags_full() {
                 if self.domain_info[def.index].ok {
                     self.count_dropped_error();
@@ -1379,7 +1383,7 @@ impl Checker<'_> {
             let name = path.head();
             let have = if let Some(q) = ctx.param(&name.text).map(|i| &ctx.params[i]) {
                 ArgKind::Param(q.ty.clone(), q.span)
-            } else if let Some((kind, class)) = self.entities.get(&name.text).cloned() {
+            } else if let Some((kind, class)) = self.entities.get(name.text.as_str()).cloned() {
                 ArgKind::Entity(kind, class)
             } else {
                 continue;
@@ -1388,7 +1392,7 @@ impl Checker<'_> {
                 domain: DomainId::from_idx(def.index),
                 pred: pi,
                 index: k,
-                name: name.text.clone(),
+                name: name.text.to_string(),
                 span: name.span,
                 have,
             });
@@ -1722,7 +1726,7 @@ impl Checker<'_> {
         }
         self.model.worlds[wdef.index] = w;
         self.model.tasks.push(Task {
-            name: t.name.text.clone(),
+            name: t.name.text.to_string(),
             span: t.name.span,
             world: wid,
             robot,

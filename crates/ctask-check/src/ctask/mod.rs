@@ -609,7 +609,7 @@ impl<'a> Checker<'a> {
         modules.reverse();
         for (_, m) in &modules {
             for (_, id) in &m.broken {
-                self.broken.insert(id.text.clone());
+                self.broken.insert(id.text.to_string());
             }
         }
         self.declare(&modules);
@@ -639,7 +639,7 @@ impl<'a> Checker<'a> {
                 ast::ItemKind::Fact(d) => {
                     let params = self.params(&d.params);
                     self.model.facts.push(FactDef {
-                        name: d.name.text.clone(),
+                        name: d.name.text.to_string(),
                         params,
                         span: d.name.span,
                     });
@@ -652,7 +652,7 @@ impl<'a> Checker<'a> {
                         ast::ExternKind::Planner => ExternKind::Planner,
                     };
                     self.model.externs.push(Extern {
-                        name: d.name.text.clone(),
+                        name: d.name.text.to_string(),
                         kind,
                         params,
                         span: d.name.span,
@@ -661,7 +661,7 @@ impl<'a> Checker<'a> {
                 ast::ItemKind::Predicate(d) => {
                     let params = self.params(&d.params);
                     self.model.predicates.push(PredicateDef {
-                        name: d.name.text.clone(),
+                        name: d.name.text.to_string(),
                         params,
                         body: Cond::True,
                         span: d.name.span,
@@ -670,7 +670,7 @@ impl<'a> Checker<'a> {
                 ast::ItemKind::Action(d) => {
                     let params = self.params(&d.params);
                     self.model.actions.push(ActionDef {
-                        name: d.name.text.clone(),
+                        name: d.name.text.to_string(),
                         params,
                         body: Expr {
                             kind: ExprKind::Sequence(Vec::new()),
@@ -798,7 +798,7 @@ impl<'a> Checker<'a> {
                         .with_hint("choose another name; built-ins cannot be redefined"),
                     );
                 }
-                if let Some(first) = self.defs.get(&name.text) {
+                if let Some(first) = self.defs.get(name.text.as_str()) {
                     if self.diags.is_full() {
                         self.diags.count_dropped_error();
                         continue;
@@ -817,7 +817,7 @@ impl<'a> Checker<'a> {
                     continue;
                 }
                 self.defs.insert(
-                    name.text.clone(),
+                    name.text.to_string(),
                     Def {
                         kind,
                         index,
@@ -898,7 +898,7 @@ impl<'a> Checker<'a> {
         what: &str,
         extra: &[&str],
     ) -> Option<Def> {
-        match self.defs.get(&name.text).copied() {
+        match self.defs.get(name.text.as_str()).copied() {
             Some(d) if kinds.contains(&d.kind) => {
                 self.used.mark(d.kind, d.index);
                 Some(d)
@@ -926,7 +926,7 @@ impl<'a> Checker<'a> {
             None => {
                 if self.diags_full() {
                     self.count_dropped_error();
-                } else if !self.broken.contains(&name.text) {
+                } else if !self.broken.contains(name.text.as_str()) {
                     let similar = self.similar_name(&name.text, kinds, extra);
                     self.unknown(codes::UNKNOWN_NAME, what, name, similar.as_deref());
                 }
@@ -955,7 +955,7 @@ impl<'a> Checker<'a> {
             first_of.entry(&p.name.text).or_insert(p.name.span);
             let ty = self.entity_type(&p.types);
             out.push(Param {
-                name: p.name.text.clone(),
+                name: p.name.text.to_string(),
                 ty,
                 span: p.name.span,
             });
@@ -971,8 +971,8 @@ impl<'a> Checker<'a> {
                 ty.kinds.extend(EntityKind::ALL);
             } else if let Some(k) = EntityKind::of(&n.text) {
                 ty.kinds.push(k);
-            } else if self.classes.contains_key(&n.text) {
-                ty.classes.push(n.text.clone());
+            } else if self.classes.contains_key(n.text.as_str()) {
+                ty.classes.push(n.text.to_string());
             } else if self.diags_full() {
                 self.count_dropped_error();
                 return EntityType::default();
@@ -1039,7 +1039,7 @@ impl<'a> Checker<'a> {
                 ast::ItemKind::Domain(d) => (DefKind::Domain, &d.name),
                 _ => continue,
             };
-            let Some(def) = self.defs.get(&name.text).copied() else {
+            let Some(def) = self.defs.get(name.text.as_str()).copied() else {
                 continue;
             };
             if def.span != name.span || self.used.contains(kind, def.index) {

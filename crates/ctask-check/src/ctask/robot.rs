@@ -82,7 +82,7 @@ fn note(map: &mut FastMap<String, usize>, name: &str, i: usize) {
 impl Checker<'_> {
     pub(super) fn robot(&mut self, file: FileId, r: &ast::Robot, _span: Span) {
         let mut robot = Robot {
-            name: r.name.text.clone(),
+            name: r.name.text.to_string(),
             span: r.name.span,
             source: RobotSource::Inline,
             base: None,
@@ -99,7 +99,7 @@ impl Checker<'_> {
         if let Some(u) = &r.urdf {
             if let Some(id) = self.load_file(file, u, "URDF file") {
                 robot.source = RobotSource::Urdf(self.sources.get(id).path.clone());
-                let text = self.sources.get(id).text.clone();
+                let text = self.sources.get(id).text.to_string();
                 self.urdf(&text, u.span, &mut robot);
             }
         }
@@ -342,12 +342,12 @@ impl Checker<'_> {
             note(&mut index.links, &j.name.text, robot.links.len());
             note(&mut index.joints, &j.name.text, robot.joints.len());
             robot.links.push(Link {
-                name: j.name.text.clone(),
+                name: j.name.text.to_string(),
                 parent_joint: Some(jid),
                 shapes,
             });
             robot.joints.push(Joint {
-                name: j.name.text.clone(),
+                name: j.name.text.to_string(),
                 kind,
                 parent: last,
                 child,
@@ -381,13 +381,13 @@ impl Checker<'_> {
             return;
         }
         robot.groups.push(Group {
-            name: c.name.text.clone(),
+            name: c.name.text.to_string(),
             kind: GroupKind::Joints(joints.clone()),
             span: c.name.span,
         });
         index.group_added(robot, robot.groups.len() - 1);
         note(&mut index.chains, &c.name.text, chains.len());
-        chains.push((c.name.text.clone(), last, joints));
+        chains.push((c.name.text.to_string(), last, joints));
     }
 
     fn axis_vector(&mut self, v: &ast::Numbers) -> [f64; 3] {
@@ -484,7 +484,7 @@ impl Checker<'_> {
             (false, _) => GroupKind::Joints(joints),
         };
         robot.groups.push(Group {
-            name: name.text.clone(),
+            name: name.text.to_string(),
             kind,
             span,
         });
@@ -544,7 +544,7 @@ impl Checker<'_> {
         }
         note(&mut index.hands, &h.name.text, robot.hands.len());
         robot.hands.push(Hand {
-            name: h.name.text.clone(),
+            name: h.name.text.to_string(),
             link,
             group,
             open,
@@ -576,7 +576,7 @@ impl Checker<'_> {
             return;
         };
         let values = self.config_values(robot, g, &c.values);
-        if let Some(&first) = index.configs.get(&(g, c.name.text.clone())) {
+        if let Some(&first) = index.configs.get(&(g, c.name.text.to_string())) {
             self.push(
                 Diagnostic::error(
                     codes::DUPLICATE,
@@ -590,9 +590,11 @@ impl Checker<'_> {
             );
             return;
         }
-        index.configs.insert((g, c.name.text.clone()), c.name.span);
+        index
+            .configs
+            .insert((g, c.name.text.to_string()), c.name.span);
         robot.configs.push(Config {
-            name: c.name.text.clone(),
+            name: c.name.text.to_string(),
             group: g,
             values,
             span: c.name.span,

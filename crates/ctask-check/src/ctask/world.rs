@@ -15,7 +15,7 @@ impl Checker<'_> {
             ast::WorldKind::Scene(parts) => WorldKind::Scene(self.scene(parts)),
         };
         self.model.worlds.push(World {
-            name: w.name.text.clone(),
+            name: w.name.text.to_string(),
             span: w.name.span,
             kind,
         });
@@ -201,7 +201,7 @@ impl Checker<'_> {
                 ast::EntityKind::Object => EntityKind::Object,
                 ast::EntityKind::Region => EntityKind::Region,
             };
-            let class = e.class.as_ref().map(|c| c.text.clone());
+            let class = e.class.as_ref().map(|c| c.text.to_string());
             if let Some(c) = &e.class
                 && (EntityKind::of(&c.text).is_some() || c.text == "entity")
             {
@@ -218,10 +218,10 @@ impl Checker<'_> {
                 }
             }
             self.entities
-                .entry(e.name.text.clone())
+                .entry(e.name.text.to_string())
                 .or_insert((kind, class.clone()));
             scene.entities.push(Entity {
-                name: e.name.text.clone(),
+                name: e.name.text.to_string(),
                 kind,
                 class,
                 shape: shapes[i],

@@ -11,10 +11,15 @@ use crate::diagnostic::Diagnostic;
 use crate::pddl::ast::Gd;
 use crate::span::Span;
 
+/// The text of a name. Names of up to 24 bytes (nearly all) are held in place, without an
+/// allocation of their own: a generated program's tree holds a name for every call and
+/// argument, and the checker copies them into its model.
+pub type Name = compact_str::CompactString;
+
 /// A name as written.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Ident {
-    pub text: String,
+    pub text: Name,
     pub span: Span,
 }
 
@@ -106,7 +111,7 @@ impl Path {
     pub fn new(mut parts: Vec<Ident>, at: Span) -> Path {
         let parts = match parts.len() {
             0 => Parts::One([Ident {
-                text: String::new(),
+                text: Name::new(""),
                 span: at,
             }]),
             1 => Parts::One([parts.remove(0)]),

@@ -22,7 +22,7 @@ pub use split::{
 use crate::diagnostic::Diagnostic;
 use crate::pddl::Diags;
 use crate::span::FileId;
-use ast::{Ident, Item, Module};
+use ast::{Ident, Item, Module, Name};
 use std::sync::Mutex;
 
 /// Parses a whole `.ctask` file.
@@ -326,7 +326,7 @@ fn finish(
             Some((
                 c.keyword,
                 Ident {
-                    text: text[span.range()].to_string(),
+                    text: Name::new(&text[span.range()]),
                     span,
                 },
             ))

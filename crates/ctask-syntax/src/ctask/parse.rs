@@ -632,7 +632,7 @@ impl Conv<'_> {
 
     fn ident(&self, p: P) -> Ident {
         Ident {
-            text: p.as_str().to_string(),
+            text: Name::new(p.as_str()),
             span: self.span(&p),
         }
     }
@@ -795,7 +795,7 @@ impl Conv<'_> {
                     .find(|x| x.as_rule() == Rule::ident)
                     .map(|x| self.ident(x))
                     .unwrap_or(Ident {
-                        text: String::new(),
+                        text: Name::new(""),
                         span,
                     });
                 Value::Any(Box::new(name), span)
@@ -1508,7 +1508,7 @@ impl Conv<'_> {
         let mut domain = None;
         let mut b = Bind {
             domain: Ident {
-                text: String::new(),
+                text: Name::new(""),
                 span: self.span(&p),
             },
             types: Vec::new(),
@@ -1646,7 +1646,7 @@ impl Conv<'_> {
     fn call(&mut self, p: P) -> Call {
         let span = self.span(&p);
         let mut name = Ident {
-            text: String::new(),
+            text: Name::new(""),
             span,
         };
         // The name is the start of the call's text (the grammar makes no pair for it).
@@ -1655,7 +1655,7 @@ impl Conv<'_> {
         let name_end = start + ident_len(text);
         if name_end > start {
             name = Ident {
-                text: text[..name_end - start].to_string(),
+                text: Name::new(&text[..name_end - start]),
                 span: Span::new(
                     self.file,
                     (self.base + start).min(self.end),
@@ -1720,7 +1720,7 @@ impl Conv<'_> {
                     }
                 }
                 let group = group.unwrap_or(Ident {
-                    text: String::new(),
+                    text: Name::new(""),
                     span,
                 });
                 match rule {
@@ -1749,7 +1749,7 @@ impl Conv<'_> {
                         group,
                         Box::new(sampler.unwrap_or(Call {
                             name: Ident {
-                                text: String::new(),
+                                text: Name::new(""),
                                 span,
                             },
                             args: Vec::new(),
@@ -1809,7 +1809,7 @@ impl Conv<'_> {
                 let mut negated = false;
                 let mut call = Call {
                     name: Ident {
-                        text: String::new(),
+                        text: Name::new(""),
                         span,
                     },
                     args: Vec::new(),
@@ -1850,7 +1850,7 @@ impl Conv<'_> {
                 let (gd, diags) = super::goal::parse_goal(self.text, goal);
                 ExprKind::Plan(
                     domain.unwrap_or(Ident {
-                        text: String::new(),
+                        text: Name::new(""),
                         span,
                     }),
                     std::sync::Arc::new(PlanGoal {
