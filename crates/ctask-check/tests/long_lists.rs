@@ -318,3 +318,95 @@ fn planning_instances_stop_at_the_budget_with_one_error() {
     let budget = ctask_check::ctask::PLAN_BUDGET;
     assert!(over[0].message.contains(&budget.to_string()));
 }
+
+const URDF: &str = r#"<?xml version="1.0"?>
+<robot name="mini">
+  <link name="root"/>
+  <link name="tip"/>
+  <joint name="a" type="revolute"><parent link="root"/><child link="tip"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>
+"#;
+
+const PDDL: &str = "(define (domain d) (:predicates (p ?x)) (:action go :parameters (?x) :precondition (p ?x) :effect (not (p ?x))))\n";
+
+#[test]
+fn a_urdf_or_pddl_file_named_thousands_of_times_is_read_once() {
+    let mut text = lines(N, |i| format!("robot r{i} = urdf \"arm.urdf\"\n"));
+    text += &lines(N, |i| format!("domain d{i} = pddl file \"d.pddl\"\n"));
+    text += &"robot gone = urdf \"missing.urdf\"\n".repeat(3);
+    let mut loader = Counting {
+        inner: MemoryLoader::new()
+            .with("arm.urdf", URDF)
+            .with("d.pddl", PDDL),
+        reads: 0,
+    };
+    let c = run_with(&text, &mut loader);
+    assert_eq!(loader.reads, 3, "one read per distinct file");
+    // Each reference still makes a robot or domain of its own, built from the file.
+    assert_eq!(c.model.robots.len(), N + 3);
+    assert!(c.model.robots[..N].iter().all(|r| r.joints.len() == 1));
+    assert_eq!(c.model.domains.len(), N);
+    assert!(c.model.domains.iter().all(|d| d.lifted.actions.len() == 1));
+    // Every reference of the missing file is reported, each at its own line.
+    let missing: Vec<_> = c.diagnostics.iter().filter(|d| d.code == "C0901").collect();
+    assert_eq!(missing.len(), 3, "{:?}", errors(&c.diagnostics));
+    assert!(
+        missing
+            .windows(2)
+            .all(|w| w[0].span.start < w[1].span.start)
+    );
+}
+
+#[test]
+fn file_references_past_the_budget_are_not_read() {
+    let budget = ctask_check::ctask::REFERENCE_BUDGET;
+    // A domain made large by a comment, so that a few references reach the budget.
+    let big = format!(";{}\n{PDDL}", "x".repeat(budget / 4 - 1000));
+    let text = lines(6, |i| format!("domain d{i} = pddl file \"big.pddl\"\n"));
+    let mut loader = Counting {
+        inner: MemoryLoader::new().with("big.pddl", big),
+        reads: 0,
+    };
+    let c = run_with(&text, &mut loader);
+    assert_eq!(loader.reads, 1);
+    // Four references fit in the budget; the fifth is reported, once, and not read.
+    let over: Vec<_> = c.diagnostics.iter().filter(|d| d.code == "C0906").collect();
+    assert_eq!(over.len(), 1, "{:?}", errors(&c.diagnostics));
+    assert_eq!(over[0].span.start as usize, text.find("d4").unwrap() + 15);
+    let read: Vec<usize> = c
+        .model
+        .domains
+        .iter()
+        .map(|d| d.lifted.actions.len())
+        .collect();
+    assert_eq!(read, [1, 1, 1, 1, 0, 0]);
+}
+
+#[test]
+fn a_urdf_chain_of_thousands_of_links() {
+    let mut urdf =
+        String::from("<?xml version=\"1.0\"?>\n<robot name=\"long\">\n<link name=\"l0\"/>\n");
+    // Joints written last first: placing them from the root must not depend on the order.
+    for i in 1..=N {
+        urdf += &format!("<link name=\"l{i}\"/>\n");
+    }
+    for i in (1..=N).rev() {
+        urdf += &format!(
+            "<joint name=\"j{i}\" type=\"revolute\"><parent link=\"l{}\"/><child link=\"l{i}\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n",
+            i - 1
+        );
+    }
+    urdf += "</robot>\n";
+    let text = format!("robot r = urdf \"long.urdf\" {{ group all = [j1, j{N}] }}\n");
+    let mut loader = MemoryLoader::new().with("long.urdf", urdf);
+    let c = run_with(&text, &mut loader);
+    assert_eq!(errors(&c.diagnostics), Vec::<String>::new());
+    let r = &c.model.robots[0];
+    assert_eq!(r.joints.len(), N);
+    // Each joint hangs from the link the one before it moves.
+    for (k, j) in r.joints.iter().enumerate() {
+        assert_eq!(j.name, format!("j{}", k + 1));
+        assert_eq!(j.parent.idx(), k);
+        assert_eq!(j.child.idx(), k + 1);
+    }
+}

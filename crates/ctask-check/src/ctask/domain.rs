@@ -36,6 +36,16 @@ pub(crate) struct DomainInfo {
     pub action_index: FastMap<String, usize>,
 }
 
+/// A PDDL text read into a domain and lowered: what each domain item naming it gets.
+#[derive(Debug)]
+pub(crate) struct ReadDomain {
+    /// `None` when the text holds no domain.
+    ast: Option<pddl::Domain>,
+    spans: TaskSpans,
+    ok: bool,
+    lifted: Option<ctask_strips::LiftedTask>,
+}
+
 /// Each name's first index.
 fn index_of<'n>(names: impl Iterator<Item = &'n str>) -> FastMap<String, usize> {
     let mut m = FastMap::default();
@@ -63,16 +73,48 @@ fn synthetic_problem(domain: &pddl::Domain, objects: Vec<Typed>) -> pddl::Proble
 
 impl Checker<'_> {
     pub(super) fn domain(&mut self, file: FileId, d: &ast::Domain, _span: Span) {
-        let (pfile, range) = match &d.source {
-            ast::DomainSource::Inline(s) => (file, s.range()),
+        let read = match &d.source {
+            ast::DomainSource::Inline(s) => self.read_domain(file, s.range()),
             ast::DomainSource::File(lit) => match self.load_file(file, lit, "PDDL file") {
-                Some(id) => (id, 0..self.sources.get(id).text.len()),
+                // A file is read and lowered once, however many domains name it; what is
+                // wrong in it is reported once, where it is.
+                Some(id) => match self.pddl_files.get(&id) {
+                    Some(r) => r.clone(),
+                    None => {
+                        let r = self.read_domain(id, 0..self.sources.get(id).text.len());
+                        self.pddl_files.insert(id, r.clone());
+                        r
+                    }
+                },
                 None => {
                     self.push_domain(d, None, TaskSpans::default(), false, None);
                     return;
                 }
             },
         };
+        if read.ast.is_none() {
+            self.push(
+                Diagnostic::error(
+                    crate::pddl::codes::MISSING_DOMAIN_OR_PROBLEM,
+                    "no PDDL domain found",
+                    d.name.span,
+                )
+                .with_hint("the block needs a `(define (domain NAME) …)` form"),
+            );
+        }
+        self.push_domain(
+            d,
+            read.ast.clone(),
+            read.spans.clone(),
+            read.ok,
+            read.lifted.clone(),
+        );
+    }
+
+    /// Reads the PDDL text `range` of `pfile` into a domain and lowers it, reporting what
+    /// is wrong with it (except a missing domain, which each domain item naming the text
+    /// reports).
+    fn read_domain(&mut self, pfile: FileId, range: std::ops::Range<usize>) -> Arc<ReadDomain> {
         let (items, ds) = {
             let text = &self.sources.get(pfile).text;
             parse_pddl(pfile, text, range)
@@ -99,16 +141,12 @@ impl Checker<'_> {
             }
         }
         let Some(domain) = domain else {
-            self.push(
-                Diagnostic::error(
-                    crate::pddl::codes::MISSING_DOMAIN_OR_PROBLEM,
-                    "no PDDL domain found",
-                    d.name.span,
-                )
-                .with_hint("the block needs a `(define (domain NAME) …)` form"),
-            );
-            self.push_domain(d, None, TaskSpans::default(), false, None);
-            return;
+            return Arc::new(ReadDomain {
+                ast: None,
+                spans: TaskSpans::default(),
+                ok: false,
+                lifted: None,
+            });
         };
         let empty = Gd {
             kind: GdKind::And(Vec::new()),
@@ -119,9 +157,12 @@ impl Checker<'_> {
         for x in lowered.diagnostics {
             self.push(x);
         }
-        let ok = lowered.task.is_some();
-        let lifted = lowered.task;
-        self.push_domain(d, Some(domain), lowered.spans, ok, lifted);
+        Arc::new(ReadDomain {
+            ast: Some(domain),
+            spans: lowered.spans,
+            ok: lowered.task.is_some(),
+            lifted: lowered.task,
+        })
     }
 
     fn push_domain(

@@ -157,12 +157,29 @@ pub fn check_file(sources: &mut SourceMap, file: FileId, loader: &mut dyn Source
 /// thousand; half a million is some 250 MB of lowered domains.
 pub const PLAN_BUDGET: usize = 500_000;
 
+/// How many bytes of URDF and PDDL files one check takes in, counting a file once for each
+/// reference: a file is read once, but each reference is a robot or a domain of its own,
+/// built from the whole file. A robot's URDF is tens of kB to a few MB and a domain a few
+/// kB, so real programs stay far below; a 5 MB file of references to one file would
+/// otherwise build hundreds of thousands of robots or domains.
+pub const REFERENCE_BUDGET: usize = 16 << 20;
+
 /// How many distinct imports one check reads (over all its files): a program imports a
 /// handful, and each is a file-system call.
 pub const MAX_IMPORTS: usize = 1024;
 
 /// How many defined names "did you mean" compares in one check, over all its suggestions.
 const SUGGEST_BUDGET: usize = 200_000;
+
+/// What reading a URDF or PDDL file gave.
+#[derive(Clone, Debug)]
+enum Load {
+    File(FileId),
+    /// Read, but not text (the diagnostic of adding it to the sources).
+    Bad(Box<Diagnostic>),
+    /// The loader's error.
+    Unreadable(String),
+}
 
 /// Frees `value` on a thread of its own. Freeing the hundreds of thousands of small
 /// allocations of a huge file's trees or model is a noticeable share of checking it, and
@@ -296,6 +313,16 @@ pub(crate) struct Checker<'a> {
     /// What is left of [`PLAN_BUDGET`], and whether running out was reported.
     pub(crate) plan_budget: usize,
     pub(crate) plan_budget_reported: bool,
+    /// What each URDF or PDDL file reference read, by the file that names it and the path
+    /// as written: a file named again is not read, nor its failure found, a second time.
+    loads: FastMap<(FileId, String), Load>,
+    /// Each URDF file read, as links and joints.
+    urdfs: FastMap<FileId, std::sync::Arc<robot::BuiltUrdf>>,
+    /// Each PDDL file read, as a domain.
+    pddl_files: FastMap<FileId, std::sync::Arc<domain::ReadDomain>>,
+    /// What is left of [`REFERENCE_BUDGET`], and whether running out was reported.
+    reference_budget: usize,
+    reference_budget_reported: bool,
     /// Names of items that did not parse, so their uses are not reported as unknown.
     pub broken: FastSet<String>,
     /// Uses of each definition, for the unused-definition warnings.
@@ -359,6 +386,11 @@ impl<'a> Checker<'a> {
             suggest_budget: std::cell::Cell::new(SUGGEST_BUDGET),
             plan_budget: PLAN_BUDGET,
             plan_budget_reported: false,
+            loads: FastMap::default(),
+            urdfs: FastMap::default(),
+            pddl_files: FastMap::default(),
+            reference_budget: REFERENCE_BUDGET,
+            reference_budget_reported: false,
             broken: FastSet::default(),
             used: Used::default(),
             call_marks: Vec::new(),
@@ -571,19 +603,50 @@ impl<'a> Checker<'a> {
 
     /// Loads a file a program refers to (URDF, PDDL) and adds it to the source map.
     pub fn load_file(&mut self, from: FileId, lit: &ast::StrLit, what: &str) -> Option<FileId> {
-        let from_path = self.sources.get(from).path.clone();
-        match self.loader.load(&from_path, &lit.value) {
-            Ok((path, bytes)) => {
-                let (id, err) = self.sources.add_bytes(path, &bytes);
-                match err {
-                    Some(d) => {
-                        self.push(d.with_label(lit.span, format!("the {what} named here")));
-                        None
-                    }
-                    None => Some(id),
-                }
+        let key = (from, lit.value.clone());
+        let load = match self.loads.get(&key) {
+            Some(l) => l.clone(),
+            None => {
+                let from_path = self.sources.get(from).path.clone();
+                let l = match self.loader.load(&from_path, &lit.value) {
+                    Ok((path, bytes)) => match self.sources.add_bytes(path, &bytes) {
+                        (_, Some(d)) => Load::Bad(Box::new(d)),
+                        (id, None) => Load::File(id),
+                    },
+                    Err(e) => Load::Unreadable(e),
+                };
+                self.loads.insert(key, l.clone());
+                l
             }
-            Err(e) => {
+        };
+        match load {
+            Load::File(id) => {
+                let len = self.sources.get(id).text.len();
+                if len <= self.reference_budget {
+                    self.reference_budget -= len;
+                    return Some(id);
+                }
+                self.reference_budget = 0;
+                if !std::mem::replace(&mut self.reference_budget_reported, true) {
+                    self.push(
+                        Diagnostic::error(
+                            codes::TOO_MUCH_REFERENCED,
+                            format!(
+                                "the URDF and PDDL files this check reads exceed {} MiB in all (a file counts once for each reference); this {what} and the later ones are not read",
+                                REFERENCE_BUDGET >> 20
+                            ),
+                            lit.span,
+                        )
+                        .with_hint("define the robot or domain once and use it by name"),
+                    );
+                }
+                None
+            }
+            Load::Bad(d) => {
+                self.push(d.with_label(lit.span, format!("the {what} named here")));
+                None
+            }
+            Load::Unreadable(e) => {
                 self.push(
                     Diagnostic::error(
                         codes::CANNOT_READ,

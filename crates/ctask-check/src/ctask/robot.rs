@@ -2,6 +2,7 @@
 //! `.ctask` file or read from URDF (with urdf-rs) and completed in the `.ctask` file.
 
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 use ctask_syntax::ctask::ast;
 use ctask_syntax::pddl::hash::{FastMap, FastSet};
@@ -99,8 +100,7 @@ impl Checker<'_> {
         if let Some(u) = &r.urdf {
             if let Some(id) = self.load_file(file, u, "URDF file") {
                 robot.source = RobotSource::Urdf(self.sources.get(id).path.clone());
-                let text = self.sources.get(id).text.to_string();
-                self.urdf(&text, u.span, &mut robot);
+                self.urdf(id, u.span, &mut robot);
             }
         }
         let mut index = PartIndex::of(&robot);
@@ -666,177 +666,230 @@ impl Checker<'_> {
         out
     }
 
-    /// Fills `robot` with the links and joints of a URDF text; errors point at `at`.
-    fn urdf(&mut self, text: &str, at: Span, robot: &mut Robot) {
-        // The XML parser recurses over element nesting; refuse deep files before it runs.
-        let mut depth = 0usize;
-        let mut max = 0usize;
-        let b = text.as_bytes();
-        for i in 0..b.len() {
-            if b[i] == b'<' {
-                match b.get(i + 1) {
-                    Some(b'/') => depth = depth.saturating_sub(1),
-                    Some(b'?') | Some(b'!') => {}
-                    _ => {
-                        depth += 1;
-                        max = max.max(depth);
-                    }
-                }
-            } else if b[i] == b'>' && i > 0 && b[i - 1] == b'/' {
-                depth = depth.saturating_sub(1);
-            }
-        }
-        if max > MAX_URDF_DEPTH {
-            self.push(Diagnostic::error(
-                codes::BAD_URDF,
-                format!("the URDF file nests elements deeper than {MAX_URDF_DEPTH} levels"),
-                at,
-            ));
-            return;
-        }
-        let u = match urdf_rs::read_from_string(text) {
-            Ok(u) => u,
-            Err(e) => {
-                let msg: String = e.to_string().chars().take(300).collect();
-                self.push(Diagnostic::error(
-                    codes::BAD_URDF,
-                    format!("the URDF file does not parse: {msg}"),
-                    at,
-                ));
-                return;
+    /// Fills `robot` with the links and joints of the URDF file `id`; errors point at `at`.
+    /// A file is read into links and joints once, however many robots name it.
+    fn urdf(&mut self, id: FileId, at: Span, robot: &mut Robot) {
+        let built = match self.urdfs.get(&id) {
+            Some(b) => b.clone(),
+            None => {
+                let b = Arc::new(build_urdf(&self.sources.get(id).text));
+                self.urdfs.insert(id, b.clone());
+                b
             }
         };
-        let is_child: FastSet<&str> = u.joints.iter().map(|j| j.child.link.as_str()).collect();
-        let roots: Vec<&urdf_rs::Link> = u
-            .links
-            .iter()
-            .filter(|l| !is_child.contains(l.name.as_str()))
-            .collect();
-        if roots.len() != 1 {
-            self.push(Diagnostic::error(
-                codes::BAD_URDF,
-                format!(
-                    "a URDF robot needs exactly one root link, this one has {}",
-                    roots.len()
-                ),
-                at,
-            ));
-            return;
+        for (code, message) in &built.problems {
+            self.push(Diagnostic::error(*code, message.clone(), at));
         }
-        let shapes = |l: &urdf_rs::Link| -> Vec<(Shape, Pose)> {
-            l.collision
+        if let Some((links, joints)) = &built.parts {
+            robot.links.clone_from(links);
+            robot.joints = joints
                 .iter()
-                .filter_map(|c| {
-                    let o = &c.origin;
-                    let pose = Pose::from_rpy(o.xyz.0, o.rpy.0[0], o.rpy.0[1], o.rpy.0[2]);
-                    let shape = match &c.geometry {
-                        urdf_rs::Geometry::Box { size } => Shape::Box { size: size.0 },
-                        urdf_rs::Geometry::Cylinder { radius, length } => Shape::Cylinder {
-                            radius: *radius,
-                            height: *length,
-                        },
-                        urdf_rs::Geometry::Capsule { radius, length } => Shape::Capsule {
-                            radius: *radius,
-                            length: *length,
-                        },
-                        urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
-                        // Meshes need files the checker does not read; the link keeps its
-                        // other shapes.
-                        urdf_rs::Geometry::Mesh { .. } => return None,
-                    };
-                    Some((shape, pose))
-                })
-                .collect()
-        };
-        robot.links.clear();
-        robot.links.push(Link {
-            name: roots[0].name.clone(),
-            parent_joint: None,
-            shapes: shapes(roots[0]),
-        });
-        // Joints in breadth-first order from the root, so that parents come first.
-        let mut frontier = vec![roots[0].name.clone()];
-        let mut placed = FastSet::default();
-        while let Some(parent) = frontier.pop() {
-            for j in u.joints.iter().filter(|j| j.parent.link == parent) {
-                if !placed.insert(j.name.clone()) {
-                    continue;
-                }
-                let kind = match j.joint_type {
-                    urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
-                        JointKind::Revolute
-                    }
-                    urdf_rs::JointType::Prismatic => JointKind::Prismatic,
-                    urdf_rs::JointType::Fixed => JointKind::Fixed,
-                    ref other => {
-                        self.push(Diagnostic::error(
-                            codes::BAD_URDF,
-                            format!(
-                                "the URDF joint `{}` is {other:?}, which ctask does not support (revolute, continuous, prismatic and fixed are)",
-                                j.name
-                            ),
-                            at,
-                        ));
-                        JointKind::Fixed
-                    }
-                };
-                let limits = match (kind, &j.joint_type) {
-                    (JointKind::Fixed, _) => Interval::point(0.0),
-                    (_, urdf_rs::JointType::Continuous) => Interval { lo: -PI, hi: PI },
-                    _ => {
-                        let (lo, hi) = (j.limit.lower, j.limit.upper);
-                        if !(lo.is_finite() && hi.is_finite()) || lo > hi {
-                            self.push(Diagnostic::error(
-                                codes::BAD_RANGE,
-                                format!("the URDF joint `{}` has no usable limits", j.name),
-                                at,
-                            ));
-                            Interval { lo: -PI, hi: PI }
-                        } else {
-                            Interval { lo, hi }
-                        }
-                    }
-                };
-                let a = j.axis.xyz.0;
-                let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-                let axis = if n > 1e-9 {
-                    [a[0] / n, a[1] / n, a[2] / n]
-                } else {
-                    [1.0, 0.0, 0.0]
-                };
-                let parent_id = robot
-                    .links
-                    .iter()
-                    .position(|l| l.name == parent)
-                    .map_or(LinkId(0), LinkId::from_idx);
-                let jid = JointId::from_idx(robot.joints.len());
-                let child = LinkId::from_idx(robot.links.len());
-                let link = u.links.iter().find(|l| l.name == j.child.link);
-                robot.links.push(Link {
-                    name: j.child.link.clone(),
-                    parent_joint: Some(jid),
-                    shapes: link.map(shapes).unwrap_or_default(),
-                });
-                let o = &j.origin;
-                robot.joints.push(Joint {
-                    name: j.name.clone(),
-                    kind,
-                    parent: parent_id,
-                    child,
-                    origin: Pose::from_rpy(o.xyz.0, o.rpy.0[0], o.rpy.0[1], o.rpy.0[2]),
-                    axis,
-                    limits,
+                .map(|j| Joint {
                     span: at,
-                });
-                frontier.push(j.child.link.clone());
-            }
-        }
-        if placed.len() != u.joints.len() {
-            self.push(Diagnostic::error(
-                codes::BAD_URDF,
-                "some URDF joints are not connected to the root link",
-                at,
-            ));
+                    ..j.clone()
+                })
+                .collect();
         }
     }
+}
+
+/// A URDF file read into a robot's links and joints (`None` when it has no usable tree),
+/// with what is wrong with it as diagnostic codes and messages, to be reported at each
+/// robot that names the file.
+#[derive(Debug)]
+pub(super) struct BuiltUrdf {
+    parts: Option<(Vec<Link>, Vec<Joint>)>,
+    problems: Vec<(&'static str, String)>,
+}
+
+fn build_urdf(text: &str) -> BuiltUrdf {
+    let mut problems = Vec::new();
+    let parts = urdf_parts(text, &mut problems);
+    BuiltUrdf { parts, problems }
+}
+
+fn urdf_parts(
+    text: &str,
+    problems: &mut Vec<(&'static str, String)>,
+) -> Option<(Vec<Link>, Vec<Joint>)> {
+    // The XML parser recurses over element nesting; refuse deep files before it runs.
+    let mut depth = 0usize;
+    let mut max = 0usize;
+    let b = text.as_bytes();
+    for i in 0..b.len() {
+        if b[i] == b'<' {
+            match b.get(i + 1) {
+                Some(b'/') => depth = depth.saturating_sub(1),
+                Some(b'?') | Some(b'!') => {}
+                _ => {
+                    depth += 1;
+                    max = max.max(depth);
+                }
+            }
+        } else if b[i] == b'>' && i > 0 && b[i - 1] == b'/' {
+            depth = depth.saturating_sub(1);
+        }
+    }
+    if max > MAX_URDF_DEPTH {
+        problems.push((
+            codes::BAD_URDF,
+            format!("the URDF file nests elements deeper than {MAX_URDF_DEPTH} levels"),
+        ));
+        return None;
+    }
+    let u = match urdf_rs::read_from_string(text) {
+        Ok(u) => u,
+        Err(e) => {
+            let msg: String = e.to_string().chars().take(300).collect();
+            problems.push((
+                codes::BAD_URDF,
+                format!("the URDF file does not parse: {msg}"),
+            ));
+            return None;
+        }
+    };
+    let is_child: FastSet<&str> = u.joints.iter().map(|j| j.child.link.as_str()).collect();
+    let roots: Vec<&urdf_rs::Link> = u
+        .links
+        .iter()
+        .filter(|l| !is_child.contains(l.name.as_str()))
+        .collect();
+    if roots.len() != 1 {
+        problems.push((
+            codes::BAD_URDF,
+            format!(
+                "a URDF robot needs exactly one root link, this one has {}",
+                roots.len()
+            ),
+        ));
+        return None;
+    }
+    let shapes = |l: &urdf_rs::Link| -> Vec<(Shape, Pose)> {
+        l.collision
+            .iter()
+            .filter_map(|c| {
+                let o = &c.origin;
+                let pose = Pose::from_rpy(o.xyz.0, o.rpy.0[0], o.rpy.0[1], o.rpy.0[2]);
+                let shape = match &c.geometry {
+                    urdf_rs::Geometry::Box { size } => Shape::Box { size: size.0 },
+                    urdf_rs::Geometry::Cylinder { radius, length } => Shape::Cylinder {
+                        radius: *radius,
+                        height: *length,
+                    },
+                    urdf_rs::Geometry::Capsule { radius, length } => Shape::Capsule {
+                        radius: *radius,
+                        length: *length,
+                    },
+                    urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
+                    // Meshes need files the checker does not read; the link keeps its
+                    // other shapes.
+                    urdf_rs::Geometry::Mesh { .. } => return None,
+                };
+                Some((shape, pose))
+            })
+            .collect()
+    };
+    // Looked up by name once each: a URDF of thousands of links must not cost a scan of
+    // them per joint. The first link of a name is the one a joint names.
+    let mut link_by_name: FastMap<&str, &urdf_rs::Link> = FastMap::default();
+    for l in &u.links {
+        link_by_name.entry(l.name.as_str()).or_insert(l);
+    }
+    let mut joints_from: FastMap<&str, Vec<&urdf_rs::Joint>> = FastMap::default();
+    for j in &u.joints {
+        joints_from
+            .entry(j.parent.link.as_str())
+            .or_default()
+            .push(j);
+    }
+    let mut links = vec![Link {
+        name: roots[0].name.clone(),
+        parent_joint: None,
+        shapes: shapes(roots[0]),
+    }];
+    let mut joints: Vec<Joint> = Vec::new();
+    // The model's link of each name, the first one placed.
+    let mut placed_links: FastMap<&str, LinkId> = FastMap::default();
+    placed_links.insert(roots[0].name.as_str(), LinkId(0));
+    // Joints depth-first from the root, so that parents come first.
+    let mut frontier = vec![roots[0].name.as_str()];
+    let mut placed = FastSet::default();
+    while let Some(parent) = frontier.pop() {
+        for &j in joints_from.get(parent).map_or(&[][..], Vec::as_slice) {
+            if !placed.insert(j.name.as_str()) {
+                continue;
+            }
+            let kind = match j.joint_type {
+                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+                    JointKind::Revolute
+                }
+                urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+                urdf_rs::JointType::Fixed => JointKind::Fixed,
+                ref other => {
+                    problems.push((
+                        codes::BAD_URDF,
+                        format!(
+                            "the URDF joint `{}` is {other:?}, which ctask does not support (revolute, continuous, prismatic and fixed are)",
+                            j.name
+                        ),
+                    ));
+                    JointKind::Fixed
+                }
+            };
+            let limits = match (kind, &j.joint_type) {
+                (JointKind::Fixed, _) => Interval::point(0.0),
+                (_, urdf_rs::JointType::Continuous) => Interval { lo: -PI, hi: PI },
+                _ => {
+                    let (lo, hi) = (j.limit.lower, j.limit.upper);
+                    if !(lo.is_finite() && hi.is_finite()) || lo > hi {
+                        problems.push((
+                            codes::BAD_RANGE,
+                            format!("the URDF joint `{}` has no usable limits", j.name),
+                        ));
+                        Interval { lo: -PI, hi: PI }
+                    } else {
+                        Interval { lo, hi }
+                    }
+                }
+            };
+            let a = j.axis.xyz.0;
+            let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+            let axis = if n > 1e-9 {
+                [a[0] / n, a[1] / n, a[2] / n]
+            } else {
+                [1.0, 0.0, 0.0]
+            };
+            let parent_id = placed_links.get(parent).copied().unwrap_or(LinkId(0));
+            let jid = JointId::from_idx(joints.len());
+            let child = LinkId::from_idx(links.len());
+            placed_links.entry(j.child.link.as_str()).or_insert(child);
+            links.push(Link {
+                name: j.child.link.clone(),
+                parent_joint: Some(jid),
+                shapes: link_by_name
+                    .get(j.child.link.as_str())
+                    .map(|l| shapes(l))
+                    .unwrap_or_default(),
+            });
+            let o = &j.origin;
+            joints.push(Joint {
+                name: j.name.clone(),
+                kind,
+                parent: parent_id,
+                child,
+                origin: Pose::from_rpy(o.xyz.0, o.rpy.0[0], o.rpy.0[1], o.rpy.0[2]),
+                axis,
+                limits,
+                span: Span::default(),
+            });
+            frontier.push(j.child.link.as_str());
+        }
+    }
+    if placed.len() != u.joints.len() {
+        problems.push((
+            codes::BAD_URDF,
+            "some URDF joints are not connected to the root link".to_string(),
+        ));
+    }
+    Some((links, joints))
 }
