@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Writes stress inputs for `ctask check`: each is one item of nearly the largest size the
 splitter accepts (1 MiB), built around one long list (entities, joints, parameters, states,
-conjuncts, …), or 1 MB of small items whose calls form one long cycle, so that any check
-that is quadratic in a list's length (or a cycle's) shows up. With
+conjuncts, …), or 1 MB of small items whose calls form one long cycle or name one URDF or
+PDDL file, so that any check that is quadratic in a list's length (or a cycle's), or that
+repeats work per reference, shows up. With
 --copies N, each file holds N such items (renamed) on one line, the "5 MB line" case.
 
 Usage: python3 bench/ctask/gen_hostile.py OUT_DIR [--copies N]
@@ -111,13 +112,48 @@ def cases(k):
     c["call_back_edges"] = "".join(
         f"action a{k}_{i}() = sequence {{ a{k}_{i + 1}() a{k}_0() }}\n" for i in range(n)) + \
         f"action a{k}_{n}() = sequence {{ }}\n"
+    # Uses of a world's last entity, of a robot's last group and configuration, and of one
+    # URDF and one PDDL file (written next to the inputs) by every robot or domain: each use
+    # is looked up by name, and each file read once. The first two hold the world or robot
+    # and the task in 1 MB together.
+    world = f"world w{k} {{ " + " ".join(f"object o{i}: box(1, 1, 1) at (0, 0, {i})"
+                                         for i in range(10000)) + " }\n"
+    c["entity_uses"] = world + fill(f"task t{k} in w{k} = sequence {{ ", lambda i: "f(o9999) ",
+                                    "}\naction f(x: object) = sequence { }\n",
+                                    LIMIT - len(world))
+    parts = (f"robot r{k} {{ chain arm from base {{ joint j revolute axis z limit -1..1 }} "
+             + " ".join(f"group g{i} = [j]" for i in range(5000)) + " "
+             + " ".join(f"config c{i}: g{i} = [0]" for i in range(5000)) + " }\n")
+    parts += f"world w{k} {{ robot r{k} at (0, 0) }}\n"
+    c["config_moves"] = parts + fill(f"task t{k} in w{k} = sequence {{ ",
+                                     lambda i: "move g4999 to c4999 ", "}\n", LIMIT - len(parts))
+    c["urdf_refs"] = fill("", lambda i: f"robot u{k}_{i} = urdf \"hostile.urdf\"\n", "")
+    c["pddl_refs"] = fill("", lambda i: f"domain d{k}_{i} = pddl file \"hostile.pddl\"\n", "")
     return c
+
+
+# The files the `*_refs` cases name: a robot of one joint, and a domain of one action.
+URDF = """<?xml version="1.0"?>
+<robot name="hostile">
+  <link name="root"/>
+  <link name="tip"/>
+  <joint name="a" type="revolute"><parent link="root"/><child link="tip"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>
+"""
+PDDL = """(define (domain hostile) (:requirements :strips :typing) (:types block)
+  (:predicates (on ?x ?y - block) (clear ?x - block))
+  (:action move :parameters (?x ?y - block) :precondition (and (clear ?x) (clear ?y))
+    :effect (and (on ?x ?y) (not (clear ?y)))))
+"""
 
 
 def main():
     out = sys.argv[1]
     copies = int(sys.argv[sys.argv.index("--copies") + 1]) if "--copies" in sys.argv else 1
     os.makedirs(out, exist_ok=True)
+    for name, text in [("hostile.urdf", URDF), ("hostile.pddl", PDDL)]:
+        with open(os.path.join(out, name), "w") as f:
+            f.write(text)
     names = cases(0).keys()
     for name in names:
         text = " ".join(cases(k)[name].replace("\n", " ") if copies > 1 else cases(k)[name]

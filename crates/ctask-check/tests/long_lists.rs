@@ -410,3 +410,39 @@ fn a_urdf_chain_of_thousands_of_links() {
         assert_eq!(j.child.idx(), k + 1);
     }
 }
+
+#[test]
+fn thousands_of_entity_uses_over_a_large_world() {
+    let mut text = String::from("world w {\n");
+    text += &lines(N, |i| {
+        format!("  object o{i}: box(0.1, 0.1, 0.1) at (0, 0, {i})\n")
+    });
+    // An entity of another world only.
+    text += "}\nworld v { object elsewhere: box(0.1, 0.1, 0.1) at (0, 0, 0) }\n";
+    text += "action f(x: object) = sequence { }\ntask t in w = sequence {\n";
+    text += &lines(N, |i| format!("  f(o{})\n", N - 1 - i));
+    text += "  f(elsewhere)\n}\n";
+    let (_, d) = run(&text);
+    assert_eq!(
+        errors(&d),
+        ["C0903 the world `w` has no entity `elsewhere`"],
+        "only the missing entity is reported"
+    );
+}
+
+#[test]
+fn thousands_of_moves_over_a_robot_of_many_groups_and_configurations() {
+    let mut text =
+        String::from("robot r {\n  chain arm from base { joint j revolute axis z limit -1..1 }\n");
+    text += &lines(N, |i| format!("  group g{i} = [j]\n"));
+    text += &lines(N, |i| format!("  config c{i}: g{i} = [0]\n"));
+    text += "}\nworld w { robot r at (0, 0) }\ntask t in w = sequence {\n";
+    text += &lines(N, |i| format!("  move g{i} to c{i}\n"));
+    // A configuration of another group, and a hand the robot lacks.
+    text += "  move g0 to c1\n  hand h open\n}\n";
+    let (_, d) = run(&text);
+    let e = errors(&d);
+    assert_eq!(e.len(), 2, "{e:?}");
+    assert!(e[0].starts_with("C0102") && e[0].contains("c1"), "{e:?}");
+    assert!(e[1].contains("hand `h`"), "{e:?}");
+}

@@ -434,10 +434,7 @@ impl Checker<'_> {
                 self.need_group(g, ctx);
                 let target = match target {
                     ast::MoveTarget::Named(c) => {
-                        let known = self.model.robots.iter().any(|r| {
-                            r.group(&g.text)
-                                .is_some_and(|gi| r.config(gi, &c.text).is_some())
-                        });
+                        let known = self.config_known(&g.text, &c.text);
                         if !known && self.groups.contains_key(g.text.as_str()) && self.diags_full()
                         {
                             self.count_dropped_error();
@@ -1711,7 +1708,7 @@ impl Checker<'_> {
                         .with_label(t.world.span, "the task's world"),
                     );
                 }
-                self.check_needs(&needs, scene, robot, t, &w.name);
+                self.check_needs(&needs, wdef.index, scene, robot, t, &w.name);
                 let mut done = FastSet::default();
                 let mut reported = std::mem::take(&mut self.reported);
                 for p in &plans {
@@ -1766,6 +1763,7 @@ impl Checker<'_> {
     fn check_needs(
         &mut self,
         needs: &[(Need, Span)],
+        world: usize,
         scene: &Scene,
         robot: Option<RobotId>,
         t: &ast::TaskDef,
@@ -1776,17 +1774,34 @@ impl Checker<'_> {
         // there): a copy per task would make many tasks with a large robot quadratic.
         let robots = std::mem::take(&mut self.model.robots);
         let r = robot.and_then(|r| robots.get(r.idx()));
+        // Names are looked up through indexes built once per world and robot (all are
+        // complete before any task is checked): a scan of a world's entities for each use
+        // would make many uses over a large world quadratic.
+        let entities = std::mem::take(
+            self.entity_names
+                .entry(world)
+                .or_insert_with(|| scene.entities.iter().map(|e| e.name.clone()).collect()),
+        );
+        let parts = match (robot, r) {
+            (Some(id), Some(r)) => Some(std::mem::take(
+                self.robot_names
+                    .entry(id.idx())
+                    .or_insert_with(|| RobotNames::of(r)),
+            )),
+            _ => None,
+        };
+        let group = |g: &str| parts.as_ref().and_then(|p| p.groups.get(g).copied());
         for (need, span) in needs {
             if !reported.insert(*span) {
                 continue;
             }
             let msg = match need {
-                Need::Entity(n) if scene.entity(n).is_none() => {
+                Need::Entity(n) if !entities.contains(n.as_str()) => {
                     format!("the world `{wname}` has no entity `{n}`")
                 }
                 Need::Group(g) => match &r {
                     None => format!("the world `{wname}` has no robot to move the group `{g}`"),
-                    Some(r) if r.group(g).is_none() => {
+                    Some(r) if group(g).is_none() => {
                         format!(
                             "the robot `{}` of world `{wname}` has no group `{g}`",
                             r.name
@@ -1796,7 +1811,7 @@ impl Checker<'_> {
                 },
                 Need::Hand(h) => match &r {
                     None => format!("the world `{wname}` has no robot with the hand `{h}`"),
-                    Some(r) if r.hand(h).is_none() => {
+                    Some(r) if !parts.as_ref().is_some_and(|p| p.hands.contains(h.as_str())) => {
                         format!(
                             "the robot `{}` of world `{wname}` has no hand `{h}`",
                             r.name
@@ -1806,14 +1821,20 @@ impl Checker<'_> {
                 },
                 Need::Values(g, v) => {
                     if let Some(r) = &r
-                        && let Some(gi) = r.group(g)
+                        && let Some(gi) = group(g)
                     {
                         self.config_values(r, gi, v);
                     }
                     continue;
                 }
                 Need::Config(g, c) => match &r {
-                    Some(r) if r.group(g).is_some_and(|gi| r.config(gi, c).is_none()) => {
+                    Some(r)
+                        if group(g).is_some_and(|gi| {
+                            !parts
+                                .as_ref()
+                                .is_some_and(|p| p.configs.contains(&(gi, c.clone())))
+                        }) =>
+                    {
                         format!("the robot `{}` has no configuration `{c}` of `{g}`", r.name)
                     }
                     _ => continue,
@@ -1827,7 +1848,68 @@ impl Checker<'_> {
                 ),
             );
         }
+        self.entity_names.insert(world, entities);
+        if let (Some(id), Some(p)) = (robot, parts) {
+            self.robot_names.insert(id.idx(), p);
+        }
         self.model.robots = robots;
+    }
+}
+
+impl Checker<'_> {
+    /// Whether some robot has the configuration `config` of its group `group`. The pairs
+    /// are gathered at the first question (every robot is complete before any body is
+    /// checked): a scan of the robots for each `move` would make many moves over a robot of
+    /// many configurations quadratic.
+    fn config_known(&mut self, group: &str, config: &str) -> bool {
+        let robots = &self.model.robots;
+        let known = self.configs_known.get_or_insert_with(|| {
+            let mut m: FastMap<String, FastSet<String>> = FastMap::default();
+            for r in robots {
+                // Only the first group of a name has configurations that count, as in
+                // `Robot::group`.
+                let mut first: FastMap<&str, GroupId> = FastMap::default();
+                for (i, g) in r.groups.iter().enumerate() {
+                    first.entry(g.name.as_str()).or_insert(GroupId::from_idx(i));
+                }
+                for c in &r.configs {
+                    if let Some(g) = r.groups.get(c.group.idx())
+                        && first.get(g.name.as_str()) == Some(&c.group)
+                    {
+                        m.entry(g.name.clone()).or_default().insert(c.name.clone());
+                    }
+                }
+            }
+            m
+        });
+        known.get(group).is_some_and(|cs| cs.contains(config))
+    }
+}
+
+/// A robot's group, hand and configuration names, for lookups by name.
+#[derive(Debug, Default)]
+pub(super) struct RobotNames {
+    groups: FastMap<String, GroupId>,
+    hands: FastSet<String>,
+    configs: FastSet<(GroupId, String)>,
+}
+
+impl RobotNames {
+    fn of(r: &Robot) -> RobotNames {
+        let mut groups = FastMap::default();
+        for (i, g) in r.groups.iter().enumerate() {
+            // The first group of a name is the one `Robot::group` finds.
+            groups.entry(g.name.clone()).or_insert(GroupId::from_idx(i));
+        }
+        RobotNames {
+            groups,
+            hands: r.hands.iter().map(|h| h.name.clone()).collect(),
+            configs: r
+                .configs
+                .iter()
+                .map(|c| (c.group, c.name.clone()))
+                .collect(),
+        }
     }
 }
 

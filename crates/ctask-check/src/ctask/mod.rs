@@ -318,6 +318,13 @@ pub(crate) struct Checker<'a> {
     loads: FastMap<(FileId, String), Load>,
     /// Each URDF file read, as links and joints.
     urdfs: FastMap<FileId, std::sync::Arc<robot::BuiltUrdf>>,
+    /// The entity names of each world and the part names of each robot, by index, built
+    /// at their first task.
+    entity_names: FastMap<usize, FastSet<String>>,
+    robot_names: FastMap<usize, expr::RobotNames>,
+    /// The configuration names of each group name, over all robots, built at the first
+    /// `move … to CONFIG`.
+    configs_known: Option<FastMap<String, FastSet<String>>>,
     /// Each PDDL file read, as a domain.
     pddl_files: FastMap<FileId, std::sync::Arc<domain::ReadDomain>>,
     /// What is left of [`REFERENCE_BUDGET`], and whether running out was reported.
@@ -389,6 +396,9 @@ impl<'a> Checker<'a> {
             loads: FastMap::default(),
             urdfs: FastMap::default(),
             pddl_files: FastMap::default(),
+            entity_names: FastMap::default(),
+            robot_names: FastMap::default(),
+            configs_known: None,
             reference_budget: REFERENCE_BUDGET,
             reference_budget_reported: false,
             broken: FastSet::default(),
