@@ -446,3 +446,58 @@ fn thousands_of_moves_over_a_robot_of_many_groups_and_configurations() {
     assert!(e[0].starts_with("C0102") && e[0].contains("c1"), "{e:?}");
     assert!(e[1].contains("hand `h`"), "{e:?}");
 }
+
+#[test]
+fn a_file_imported_in_several_spellings_is_read_once() {
+    use ctask_check::ctask::{FsLoader, normal_path};
+    use std::path::Path;
+    assert_eq!(normal_path(Path::new("a/./b/../c")), Path::new("a/c"));
+    assert_eq!(normal_path(Path::new("../a/..")), Path::new(".."));
+    assert_eq!(normal_path(Path::new("/../a")), Path::new("/a"));
+    assert_eq!(normal_path(Path::new("a/..")), Path::new("."));
+    let dir = std::env::temp_dir().join(format!("ctask-spellings-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("sub")).unwrap();
+    std::fs::write(dir.join("lib.ctask"), "fact f()\n").unwrap();
+    let text = "import \"lib.ctask\"\nimport \"./lib.ctask\"\nimport \"sub/../lib.ctask\"\n\
+                import \"././sub/.././lib.ctask\"\nimport \"./root.ctask\"\n";
+    std::fs::write(dir.join("root.ctask"), text).unwrap();
+    let root = dir.join("root.ctask").display().to_string();
+    let c = check(&mut SourceMap::new(), &root, text.as_bytes(), &mut FsLoader);
+    std::fs::remove_dir_all(&dir).unwrap();
+    // The root and the library, each once: no definition is reported twice.
+    assert_eq!(c.modules.len(), 2);
+    assert_eq!(errors(&c.diagnostics), Vec::<String>::new());
+}
+
+#[test]
+fn a_plan_over_a_large_world_selects_by_name_sets_and_finds_each_object() {
+    let mut text = String::from("world w {\n");
+    // Mixed case: PDDL objects are the names in lower case.
+    text += &lines(N, |i| {
+        format!(
+            "  object Obj{i}: box(0.1, 0.1, 0.1) at (0, 0, {i}) as c{}\n",
+            i % 3
+        )
+    });
+    text += "}\naction f(x: object) = sequence { }\n";
+    text += "domain d = pddl { (define (domain d) (:types a b) (:predicates (p ?x))";
+    text += " (:action go :parameters (?x - a) :precondition (p ?x) :effect (not (p ?x)))) }\n";
+    // Type `a`: the even entities by name; type `b`: class c1 (odd ones of it not taken).
+    let evens: Vec<String> = (0..N).step_by(2).map(|i| format!("Obj{i}")).collect();
+    text += &format!(
+        "bind d {{ type a = {{{}}} type b = c1 predicate p(x) = true action go(x) -> f(x) }}\n",
+        evens.join(", ")
+    );
+    text += "task t in w = plan d goal (p obj0)\n";
+    let (model, d) = run(&text);
+    assert_eq!(errors(&d), Vec::<String>::new());
+    let inst = &model.tasks[0].plans[0];
+    let expected = (0..N).filter(|i| i % 2 == 0 || i % 3 == 1).count();
+    assert_eq!(inst.task.objects.len(), expected);
+    // Each object maps back to the entity of its name, in any case.
+    for (o, e) in inst.task.objects.iter().zip(&inst.entities) {
+        let e = e.expect("every object is an entity");
+        let scene = model.worlds[0].scene().unwrap();
+        assert_eq!(scene.entities[e.idx()].name.to_ascii_lowercase(), o.name);
+    }
+}

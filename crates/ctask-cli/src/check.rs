@@ -2,10 +2,11 @@
 
 use crate::Format;
 use crate::render::{diagnostics_json, render_at};
-use ctask_check::ctask::{SourceLoader, check, drop_in_background};
+pub(crate) use ctask_check::ctask::FsLoader;
+use ctask_check::ctask::{check, drop_in_background};
 use ctask_syntax::{Diagnostic, FileId, SourceMap, Span, has_errors};
 use serde_json::json;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(clap::Args, Debug)]
@@ -23,23 +24,6 @@ pub struct CheckArgs {
 const CLEAN: u8 = 0;
 const ERRORS: u8 = 1;
 const IO_ERROR: u8 = 2;
-
-/// Reads imports, URDF and PDDL files relative to the file that names them.
-#[derive(Debug)]
-pub(crate) struct FsLoader;
-
-impl SourceLoader for FsLoader {
-    fn load(&mut self, from: &str, path: &str) -> Result<(String, Vec<u8>), String> {
-        let full = Path::new(from)
-            .parent()
-            .unwrap_or_else(|| Path::new(""))
-            .join(path);
-        match std::fs::read(&full) {
-            Ok(b) => Ok((full.display().to_string(), b)),
-            Err(e) => Err(e.to_string()),
-        }
-    }
-}
 
 pub fn run(args: CheckArgs) -> ExitCode {
     let mut sources = SourceMap::new();

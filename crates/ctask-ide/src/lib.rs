@@ -18,7 +18,7 @@ mod tokens;
 pub use analysis::{Analysis, Checked, DomainTree, MAIN, analyze, check, check_cancellable, index};
 pub use builtins::Builtin;
 pub use completion::{Completion, CompletionKind, completions};
-pub use ctask_check::ctask::{MemoryLoader, SourceLoader};
+pub use ctask_check::ctask::{FsLoader, MemoryLoader, SourceLoader};
 pub use definition::{Target, definition};
 pub use format::format;
 pub use hover::{Hover, hover};

@@ -46,6 +46,22 @@ pub(crate) struct ReadDomain {
     lifted: Option<ctask_strips::LiftedTask>,
 }
 
+/// The entities a binding maps into one PDDL type: by kind, class or name.
+#[derive(Debug, Default)]
+pub(crate) struct TypeSelection {
+    kinds: Vec<EntityKind>,
+    classes: FastSet<String>,
+    names: FastSet<String>,
+}
+
+impl TypeSelection {
+    fn selects(&self, e: &Entity) -> bool {
+        self.kinds.contains(&e.kind)
+            || e.class.as_deref().is_some_and(|c| self.classes.contains(c))
+            || self.names.contains(e.name.as_str())
+    }
+}
+
 /// Each name's first index.
 fn index_of<'n>(names: impl Iterator<Item = &'n str>) -> FastMap<String, usize> {
     let mut m = FastMap::default();
@@ -627,6 +643,37 @@ impl Checker<'_> {
         }
     }
 
+    /// What the binding of domain `di` selects for each PDDL type, as sets, built at its
+    /// first plan instance (bindings are complete by then): each instance tests every
+    /// entity of its world against every type, and a selection may name thousands.
+    fn type_selections(&mut self, di: usize) -> Option<Arc<Vec<TypeSelection>>> {
+        if let Some(s) = self.type_selections.get(&di) {
+            return Some(s.clone());
+        }
+        let binding = self.model.domains[di].binding.as_ref()?;
+        let s: Arc<Vec<TypeSelection>> = Arc::new(
+            binding
+                .types
+                .iter()
+                .map(|sels| {
+                    let mut t = TypeSelection::default();
+                    for s in sels {
+                        match s {
+                            Selector::Kind(k) => t.kinds.push(*k),
+                            Selector::Class(c) => {
+                                t.classes.insert(c.clone());
+                            }
+                            Selector::Names(ns) => t.names.extend(ns.iter().cloned()),
+                        }
+                    }
+                    t
+                })
+                .collect(),
+        );
+        self.type_selections.insert(di, s.clone());
+        Some(s)
+    }
+
     /// Lowers a plan against one world: the world's entities become the problem's objects.
     pub(super) fn plan_instance(
         &mut self,
@@ -635,6 +682,7 @@ impl Checker<'_> {
         reported: &mut FastSet<(&'static str, Span)>,
     ) -> Option<PlanInstance> {
         let di = self.model.plans[plan.idx()].domain.idx();
+        let selects = self.type_selections(di)?;
         let info = &self.domain_info[di];
         if !info.ok || info.bind_span.is_none() {
             return None;
@@ -642,12 +690,13 @@ impl Checker<'_> {
         // A goal that did not read cleanly has no instance, and spends none of the budget.
         self.plan_goals[plan.idx()].as_ref()?;
         let ast = info.ast.as_ref()?;
-        let binding = self.model.domains[di].binding.clone()?;
+        let binding_span = self.model.domains[di].binding.as_ref()?.span;
         // Each instance holds its domain lowered anew: many tasks planning over a large
         // domain would otherwise build gigabytes.
         let size = {
             let l = &self.model.domains[di].lifted;
-            l.actions.len() + l.predicates.len() + scene.entities.len()
+            let objects: usize = scene.entities.iter().map(|e| 1 + e.name.len() / 64).sum();
+            l.actions.len() + l.predicates.len() + objects
         };
         if size > self.plan_budget {
             if !std::mem::replace(&mut self.plan_budget_reported, true) {
@@ -668,19 +717,15 @@ impl Checker<'_> {
         let lifted = &self.model.domains[di].lifted;
         let mut objects = Vec::new();
         let mut seen: FastMap<String, Span> = FastMap::default();
-        for e in &scene.entities {
-            // The first PDDL type (in declaration order) whose binding selects the entity.
-            let ty = binding.types.iter().enumerate().find_map(|(ti, sels)| {
-                sels.iter()
-                    .any(|s| match s {
-                        Selector::Kind(k) => *k == e.kind,
-                        Selector::Class(c) => e.class.as_deref() == Some(c.as_str()),
-                        Selector::Names(ns) => ns.contains(&e.name),
-                    })
-                    .then_some(ti)
-            });
-            let Some(ti) = ty else { continue };
+        // Each entity's first index by its name in lower case, as PDDL reads names.
+        let mut by_name: FastMap<String, usize> = FastMap::default();
+        for (i, e) in scene.entities.iter().enumerate() {
             let lower = e.name.to_ascii_lowercase();
+            by_name.entry(lower.clone()).or_insert(i);
+            // The first PDDL type (in declaration order) whose binding selects the entity.
+            let Some(ti) = selects.iter().position(|t| t.selects(e)) else {
+                continue;
+            };
             if let Some(first) = seen.get(&lower) {
                 let key = (codes::DUPLICATE, e.span);
                 if reported.insert(key) {
@@ -706,7 +751,7 @@ impl Checker<'_> {
                 },
                 ty: TypeSpec::Name(Name {
                     text: Sym::new(&lifted.types[ti].name),
-                    span: binding.span,
+                    span: binding_span,
                 }),
             });
         }
@@ -733,11 +778,9 @@ impl Checker<'_> {
             .objects
             .iter()
             .map(|o| {
-                scene
-                    .entities
-                    .iter()
-                    .position(|e| e.name.eq_ignore_ascii_case(&o.name))
-                    .map(EntityId::from_idx)
+                by_name
+                    .get(o.name.to_ascii_lowercase().as_str())
+                    .map(|&i| EntityId::from_idx(i))
             })
             .collect();
         Some(PlanInstance {

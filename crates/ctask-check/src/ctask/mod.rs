@@ -52,6 +52,52 @@ impl MemoryLoader {
     }
 }
 
+/// Reads files from disk, relative to the directory of the file that names them. The path
+/// it gives a file has `.` and `..` resolved lexically, so that one file named in several
+/// spellings (`lib.ctask`, `./lib.ctask`, `d/../lib.ctask`) is one file to the checker:
+/// imports are read once per path.
+#[derive(Debug, Default)]
+pub struct FsLoader;
+
+impl SourceLoader for FsLoader {
+    fn load(&mut self, from: &str, path: &str) -> Result<(String, Vec<u8>), String> {
+        let full = normal_path(
+            &std::path::Path::new(from)
+                .parent()
+                .unwrap_or_else(|| std::path::Path::new(""))
+                .join(path),
+        );
+        match std::fs::read(&full) {
+            Ok(b) => Ok((full.display().to_string(), b)),
+            Err(e) => Err(e.to_string()),
+        }
+    }
+}
+
+/// `p` without `.` components, and with each `..` after a name removed with the name.
+pub fn normal_path(p: &std::path::Path) -> std::path::PathBuf {
+    use std::path::Component;
+    let mut out = std::path::PathBuf::new();
+    for c in p.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir => match out.components().next_back() {
+                Some(Component::Normal(_)) => {
+                    out.pop();
+                }
+                // Above the root is the root.
+                Some(Component::RootDir | Component::Prefix(_)) => {}
+                _ => out.push(".."),
+            },
+            c => out.push(c.as_os_str()),
+        }
+    }
+    if out.as_os_str().is_empty() {
+        out.push(".");
+    }
+    out
+}
+
 /// `path` relative to the directory of `from`, with `.` and `..` resolved lexically.
 pub fn join_relative(from: &str, path: &str) -> String {
     let mut parts: Vec<&str> = if path.starts_with('/') {
@@ -152,9 +198,10 @@ pub fn check_file(sources: &mut SourceMap, file: FileId, loader: &mut dyn Source
 }
 
 /// How large all planning instances of one check may be in total, in PDDL actions,
-/// predicates and objects: each `plan` of each task is its domain lowered with the world's
-/// entities. The thesis tasks need a few dozen, the 50 000-line benchmark program a few
-/// thousand; half a million is some 250 MB of lowered domains.
+/// predicates and objects (an object counting once more for each 64 bytes of its name,
+/// which every instance holds): each `plan` of each task is its domain lowered with the
+/// world's entities. The thesis tasks need a few dozen, the 50 000-line benchmark program a
+/// few thousand; half a million is some 250 MB of lowered domains.
 pub const PLAN_BUDGET: usize = 500_000;
 
 /// How many bytes of URDF and PDDL files one check takes in, counting a file once for each
@@ -325,6 +372,8 @@ pub(crate) struct Checker<'a> {
     /// The configuration names of each group name, over all robots, built at the first
     /// `move … to CONFIG`.
     configs_known: Option<FastMap<String, FastSet<String>>>,
+    /// What each bound domain's binding selects per PDDL type, built at its first plan.
+    type_selections: FastMap<usize, std::sync::Arc<Vec<domain::TypeSelection>>>,
     /// Each PDDL file read, as a domain.
     pddl_files: FastMap<FileId, std::sync::Arc<domain::ReadDomain>>,
     /// What is left of [`REFERENCE_BUDGET`], and whether running out was reported.
@@ -396,6 +445,7 @@ impl<'a> Checker<'a> {
             loads: FastMap::default(),
             urdfs: FastMap::default(),
             pddl_files: FastMap::default(),
+            type_selections: FastMap::default(),
             entity_names: FastMap::default(),
             robot_names: FastMap::default(),
             configs_known: None,
@@ -532,7 +582,14 @@ impl<'a> Checker<'a> {
     fn load_root(&mut self, file: FileId) {
         self.root = Some(file);
         let mut seen: FastSet<String> = FastSet::default();
-        seen.insert(self.sources.get(file).path.clone());
+        let root = self.sources.get(file).path.clone();
+        // The root as a loader names it too, so that an import of it is not read again.
+        seen.insert(
+            normal_path(std::path::Path::new(&root))
+                .display()
+                .to_string(),
+        );
+        seen.insert(root);
         // What each import of each file came to (`None`: read), so that an import written
         // many times is read once; and how many distinct imports were read.
         let mut tried: FastMap<(FileId, String), Option<String>> = FastMap::default();
