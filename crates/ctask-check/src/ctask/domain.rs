@@ -46,19 +46,47 @@ pub(crate) struct ReadDomain {
     lifted: Option<ctask_strips::LiftedTask>,
 }
 
-/// The entities a binding maps into one PDDL type: by kind, class or name.
+/// Which PDDL type a binding maps each entity into: the first type (in declaration order)
+/// whose selections take the entity by its kind, class or name. Looked up by each of the
+/// three, so that an entity costs three lookups however many types the domain has.
 #[derive(Debug, Default)]
-pub(crate) struct TypeSelection {
-    kinds: Vec<EntityKind>,
-    classes: FastSet<String>,
-    names: FastSet<String>,
+pub(crate) struct TypeSelections {
+    by_kind: FastMap<EntityKind, usize>,
+    by_class: FastMap<String, usize>,
+    by_name: FastMap<String, usize>,
 }
 
-impl TypeSelection {
-    fn selects(&self, e: &Entity) -> bool {
-        self.kinds.contains(&e.kind)
-            || e.class.as_deref().is_some_and(|c| self.classes.contains(c))
-            || self.names.contains(e.name.as_str())
+impl TypeSelections {
+    fn of(types: &[Vec<Selector>]) -> TypeSelections {
+        let mut t = TypeSelections::default();
+        for (ti, sels) in types.iter().enumerate() {
+            for s in sels {
+                match s {
+                    Selector::Kind(k) => {
+                        t.by_kind.entry(*k).or_insert(ti);
+                    }
+                    Selector::Class(c) => {
+                        t.by_class.entry(c.clone()).or_insert(ti);
+                    }
+                    Selector::Names(ns) => {
+                        for n in ns {
+                            t.by_name.entry(n.clone()).or_insert(ti);
+                        }
+                    }
+                }
+            }
+        }
+        t
+    }
+
+    fn type_of(&self, e: &Entity) -> Option<usize> {
+        let kind = self.by_kind.get(&e.kind).copied();
+        let class = e
+            .class
+            .as_deref()
+            .and_then(|c| self.by_class.get(c).copied());
+        let name = self.by_name.get(e.name.as_str()).copied();
+        [kind, class, name].into_iter().flatten().min()
     }
 }
 
@@ -643,33 +671,15 @@ impl Checker<'_> {
         }
     }
 
-    /// What the binding of domain `di` selects for each PDDL type, as sets, built at its
-    /// first plan instance (bindings are complete by then): each instance tests every
-    /// entity of its world against every type, and a selection may name thousands.
-    fn type_selections(&mut self, di: usize) -> Option<Arc<Vec<TypeSelection>>> {
+    /// Which type the binding of domain `di` maps each entity into, built at its first plan
+    /// instance (bindings are complete by then): each instance looks up every entity of
+    /// its world, and a domain may have thousands of types, a selection thousands of names.
+    fn type_selections(&mut self, di: usize) -> Option<Arc<TypeSelections>> {
         if let Some(s) = self.type_selections.get(&di) {
             return Some(s.clone());
         }
         let binding = self.model.domains[di].binding.as_ref()?;
-        let s: Arc<Vec<TypeSelection>> = Arc::new(
-            binding
-                .types
-                .iter()
-                .map(|sels| {
-                    let mut t = TypeSelection::default();
-                    for s in sels {
-                        match s {
-                            Selector::Kind(k) => t.kinds.push(*k),
-                            Selector::Class(c) => {
-                                t.classes.insert(c.clone());
-                            }
-                            Selector::Names(ns) => t.names.extend(ns.iter().cloned()),
-                        }
-                    }
-                    t
-                })
-                .collect(),
-        );
+        let s = Arc::new(TypeSelections::of(&binding.types));
         self.type_selections.insert(di, s.clone());
         Some(s)
     }
@@ -696,7 +706,7 @@ impl Checker<'_> {
         let size = {
             let l = &self.model.domains[di].lifted;
             let objects: usize = scene.entities.iter().map(|e| 1 + e.name.len() / 64).sum();
-            l.actions.len() + l.predicates.len() + objects
+            l.types.len() + l.actions.len() + l.predicates.len() + objects
         };
         if size > self.plan_budget {
             if !std::mem::replace(&mut self.plan_budget_reported, true) {
@@ -723,7 +733,7 @@ impl Checker<'_> {
             let lower = e.name.to_ascii_lowercase();
             by_name.entry(lower.clone()).or_insert(i);
             // The first PDDL type (in declaration order) whose binding selects the entity.
-            let Some(ti) = selects.iter().position(|t| t.selects(e)) else {
+            let Some(ti) = selects.type_of(e) else {
                 continue;
             };
             if let Some(first) = seen.get(&lower) {

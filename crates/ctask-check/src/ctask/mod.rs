@@ -197,7 +197,7 @@ pub fn check_file(sources: &mut SourceMap, file: FileId, loader: &mut dyn Source
     c.finish()
 }
 
-/// How large all planning instances of one check may be in total, in PDDL actions,
+/// How large all planning instances of one check may be in total, in PDDL types, actions,
 /// predicates and objects (an object counting once more for each 64 bytes of its name,
 /// which every instance holds): each `plan` of each task is its domain lowered with the
 /// world's entities. The thesis tasks need a few dozen, the 50 000-line benchmark program a
@@ -373,7 +373,7 @@ pub(crate) struct Checker<'a> {
     /// `move … to CONFIG`.
     configs_known: Option<FastMap<String, FastSet<String>>>,
     /// What each bound domain's binding selects per PDDL type, built at its first plan.
-    type_selections: FastMap<usize, std::sync::Arc<Vec<domain::TypeSelection>>>,
+    type_selections: FastMap<usize, std::sync::Arc<domain::TypeSelections>>,
     /// Each PDDL file read, as a domain.
     pddl_files: FastMap<FileId, std::sync::Arc<domain::ReadDomain>>,
     /// What is left of [`REFERENCE_BUDGET`], and whether running out was reported.
