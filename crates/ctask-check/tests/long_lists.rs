@@ -218,6 +218,13 @@ fn suggestions_for_unknown_names_have_a_budget() {
     );
 }
 
+/// `n` diagnostics of `code`, each further on than the one before.
+fn assert_reported_in_order(d: &[Diagnostic], code: &str, n: usize) {
+    let found: Vec<_> = d.iter().filter(|d| d.code == code).collect();
+    assert_eq!(found.len(), n, "{:?}", errors(d));
+    assert!(found.windows(2).all(|w| w[0].span.start < w[1].span.start));
+}
+
 /// A loader that counts its reads.
 struct Counting {
     inner: MemoryLoader,
@@ -242,13 +249,7 @@ fn an_import_written_thousands_of_times_is_read_once() {
     let c = run_with(&text, &mut loader);
     assert_eq!(loader.reads, 2, "one read per distinct import");
     // Every import of the missing file is reported, each at its own line.
-    let missing: Vec<_> = c.diagnostics.iter().filter(|d| d.code == "C0901").collect();
-    assert_eq!(missing.len(), 3, "{:?}", c.diagnostics);
-    assert!(
-        missing
-            .windows(2)
-            .all(|w| w[0].span.start < w[1].span.start)
-    );
+    assert_reported_in_order(&c.diagnostics, "C0901", 3);
 }
 
 #[test]
@@ -348,13 +349,7 @@ fn a_urdf_or_pddl_file_named_thousands_of_times_is_read_once() {
     assert_eq!(c.model.domains.len(), N);
     assert!(c.model.domains.iter().all(|d| d.lifted.actions.len() == 1));
     // Every reference of the missing file is reported, each at its own line.
-    let missing: Vec<_> = c.diagnostics.iter().filter(|d| d.code == "C0901").collect();
-    assert_eq!(missing.len(), 3, "{:?}", errors(&c.diagnostics));
-    assert!(
-        missing
-            .windows(2)
-            .all(|w| w[0].span.start < w[1].span.start)
-    );
+    assert_reported_in_order(&c.diagnostics, "C0901", 3);
 }
 
 #[test]

@@ -1774,23 +1774,22 @@ impl Checker<'_> {
         // there): a copy per task would make many tasks with a large robot quadratic.
         let robots = std::mem::take(&mut self.model.robots);
         let r = robot.and_then(|r| robots.get(r.idx()));
-        // Names are looked up through indexes built once per world and robot (all are
-        // complete before any task is checked): a scan of a world's entities for each use
-        // would make many uses over a large world quadratic.
+        // Names are looked up through indexes: the world's entity names, built at its first
+        // task (every world is complete by then), and the robot's part index, kept from its
+        // check. A scan of a world's entities for each use would make many uses over a
+        // large world quadratic.
         let entities = std::mem::take(
             self.entity_names
                 .entry(world)
                 .or_insert_with(|| scene.entities.iter().map(|e| e.name.clone()).collect()),
         );
-        let parts = match (robot, r) {
-            (Some(id), Some(r)) => Some(std::mem::take(
-                self.robot_names
-                    .entry(id.idx())
-                    .or_insert_with(|| RobotNames::of(r)),
-            )),
-            _ => None,
+        let all_parts = std::mem::take(&mut self.robot_parts);
+        let parts = robot.and_then(|id| all_parts.get(id.idx()));
+        let group = |g: &str| {
+            parts
+                .and_then(|p| p.groups.get(g))
+                .map(|&i| GroupId::from_idx(i))
         };
-        let group = |g: &str| parts.as_ref().and_then(|p| p.groups.get(g).copied());
         for (need, span) in needs {
             if !reported.insert(*span) {
                 continue;
@@ -1811,7 +1810,7 @@ impl Checker<'_> {
                 },
                 Need::Hand(h) => match &r {
                     None => format!("the world `{wname}` has no robot with the hand `{h}`"),
-                    Some(r) if !parts.as_ref().is_some_and(|p| p.hands.contains(h.as_str())) => {
+                    Some(r) if !parts.is_some_and(|p| p.hands.contains_key(h.as_str())) => {
                         format!(
                             "the robot `{}` of world `{wname}` has no hand `{h}`",
                             r.name
@@ -1830,9 +1829,7 @@ impl Checker<'_> {
                 Need::Config(g, c) => match &r {
                     Some(r)
                         if group(g).is_some_and(|gi| {
-                            !parts
-                                .as_ref()
-                                .is_some_and(|p| p.configs.contains(&(gi, c.clone())))
+                            !parts.is_some_and(|p| p.configs.contains_key(&(gi, c.clone())))
                         }) =>
                     {
                         format!("the robot `{}` has no configuration `{c}` of `{g}`", r.name)
@@ -1849,9 +1846,7 @@ impl Checker<'_> {
             );
         }
         self.entity_names.insert(world, entities);
-        if let (Some(id), Some(p)) = (robot, parts) {
-            self.robot_names.insert(id.idx(), p);
-        }
+        self.robot_parts = all_parts;
         self.model.robots = robots;
     }
 }
@@ -1883,33 +1878,6 @@ impl Checker<'_> {
             m
         });
         known.get(group).is_some_and(|cs| cs.contains(config))
-    }
-}
-
-/// A robot's group, hand and configuration names, for lookups by name.
-#[derive(Debug, Default)]
-pub(super) struct RobotNames {
-    groups: FastMap<String, GroupId>,
-    hands: FastSet<String>,
-    configs: FastSet<(GroupId, String)>,
-}
-
-impl RobotNames {
-    fn of(r: &Robot) -> RobotNames {
-        let mut groups = FastMap::default();
-        for (i, g) in r.groups.iter().enumerate() {
-            // The first group of a name is the one `Robot::group` finds.
-            groups.entry(g.name.clone()).or_insert(GroupId::from_idx(i));
-        }
-        RobotNames {
-            groups,
-            hands: r.hands.iter().map(|h| h.name.clone()).collect(),
-            configs: r
-                .configs
-                .iter()
-                .map(|c| (c.group, c.name.clone()))
-                .collect(),
-        }
     }
 }
 

@@ -365,10 +365,10 @@ pub(crate) struct Checker<'a> {
     loads: FastMap<(FileId, String), Load>,
     /// Each URDF file read, as links and joints.
     urdfs: FastMap<FileId, std::sync::Arc<robot::BuiltUrdf>>,
-    /// The entity names of each world and the part names of each robot, by index, built
-    /// at their first task.
+    /// The entity names of each world, by index, built at its first task.
     entity_names: FastMap<usize, FastSet<String>>,
-    robot_names: FastMap<usize, expr::RobotNames>,
+    /// The part index of each robot, by robot index, as its check built it.
+    robot_parts: Vec<robot::PartIndex>,
     /// The configuration names of each group name, over all robots, built at the first
     /// `move … to CONFIG`.
     configs_known: Option<FastMap<String, FastSet<String>>>,
@@ -447,7 +447,7 @@ impl<'a> Checker<'a> {
             pddl_files: FastMap::default(),
             type_selections: FastMap::default(),
             entity_names: FastMap::default(),
-            robot_names: FastMap::default(),
+            robot_parts: Vec::new(),
             configs_known: None,
             reference_budget: REFERENCE_BUDGET,
             reference_budget_reported: false,

@@ -33,15 +33,15 @@ type Chains = Vec<(String, LinkId, Vec<JointId>)>;
 /// a generated robot may have thousands of joints or groups, and each duplicate check and
 /// group member would otherwise scan them all.
 #[derive(Default)]
-struct PartIndex {
+pub(super) struct PartIndex {
     joints: FastMap<String, usize>,
     links: FastMap<String, usize>,
-    groups: FastMap<String, usize>,
-    hands: FastMap<String, usize>,
+    pub(super) groups: FastMap<String, usize>,
+    pub(super) hands: FastMap<String, usize>,
     chains: FastMap<String, usize>,
     /// The first group whose last joint moves each link (a hand on that link moves with it).
     group_ending_at: FastMap<LinkId, usize>,
-    configs: FastMap<(GroupId, String), Span>,
+    pub(super) configs: FastMap<(GroupId, String), Span>,
 }
 
 impl PartIndex {
@@ -158,6 +158,8 @@ impl Checker<'_> {
             self.hands.entry(h.name.clone()).or_default().push(id);
         }
         self.model.robots.push(robot);
+        // Kept for the tasks, which look the robot's parts up by name.
+        self.robot_parts.push(index);
     }
 
     fn base(&mut self, fields: &[ast::Field], span: Span) -> PlanarBase {
