@@ -12,6 +12,7 @@
 
 use ctask_strips::{ActionId as PddlActionId, LiftedTask, ObjectId, PredId};
 use ctask_syntax::Span;
+use std::sync::Arc;
 
 macro_rules! id {
     ($(#[$doc:meta])* $name:ident) => {
@@ -455,14 +456,22 @@ pub struct GateWorld {
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct EntityType {
     pub kinds: Vec<EntityKind>,
-    pub classes: Vec<String>,
+    pub classes: Classes,
 }
 
 impl EntityType {
     pub fn any() -> Self {
         EntityType {
             kinds: EntityKind::ALL.to_vec(),
-            classes: Vec::new(),
+            classes: Classes::default(),
+        }
+    }
+
+    /// Entities of one kind.
+    pub fn kind(k: EntityKind) -> Self {
+        EntityType {
+            kinds: vec![k],
+            classes: Classes::default(),
         }
     }
 
@@ -472,24 +481,124 @@ impl EntityType {
 
     /// True when an entity of `kind` and `class` is admitted.
     pub fn admits_kind(&self, kind: EntityKind, class: Option<&str>) -> bool {
-        self.kinds.contains(&kind) || class.is_some_and(|c| self.classes.iter().any(|x| x == c))
+        self.kinds.contains(&kind) || class.is_some_and(|c| self.classes.contains(c))
+    }
+
+    /// True when nothing is admitted.
+    pub fn is_empty(&self) -> bool {
+        self.kinds.is_empty() && self.classes.is_empty()
     }
 
     /// Adds what `other` admits; kinds and classes stay sorted and without repeats.
     pub fn add(&mut self, other: &EntityType) {
         self.kinds.extend(other.kinds.iter().copied());
-        self.classes.extend(other.classes.iter().cloned());
         self.kinds.sort_by_key(|k| *k as u8);
         self.kinds.dedup();
-        self.classes.sort();
-        self.classes.dedup();
+        self.classes = self.classes.union(&other.classes);
     }
 
-    /// For messages: `object | surface`.
+    /// For messages: `object | surface`, the first [`DESCRIBED`] names of a longer list
+    /// and how many more there are.
     pub fn describe(&self) -> String {
         let mut parts: Vec<&str> = self.kinds.iter().map(|k| k.as_str()).collect();
-        parts.extend(self.classes.iter().map(String::as_str));
-        parts.join(" | ")
+        parts.extend(self.classes.iter().take(DESCRIBED));
+        let total = self.kinds.len() + self.classes.len();
+        let mut s = parts[..parts.len().min(DESCRIBED)].join(" | ");
+        if total > DESCRIBED {
+            s.push_str(&format!(" | … ({} more)", total - DESCRIBED));
+        }
+        s
+    }
+}
+
+/// How many kinds and classes a message lists.
+pub const DESCRIBED: usize = 12;
+
+/// Class names, sorted and without repeats. The list is shared: the PDDL types of a
+/// hierarchy hand one list up to each supertype that adds nothing of its own, so a chain
+/// of thousands of types holds one list, not thousands of copies.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Classes(Arc<[Arc<str>]>);
+
+impl Classes {
+    /// The classes of `names`, in any order and with repeats.
+    pub fn new(names: Vec<Arc<str>>) -> Self {
+        let mut names = names;
+        names.sort_unstable();
+        names.dedup();
+        Classes(names.into())
+    }
+
+    /// One class.
+    pub fn one(name: &str) -> Self {
+        Classes(Arc::from([Arc::from(name)]))
+    }
+
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    pub fn contains(&self, name: &str) -> bool {
+        self.0.binary_search_by(|c| (**c).cmp(name)).is_ok()
+    }
+
+    /// The names, sorted.
+    pub fn iter(&self) -> impl Iterator<Item = &str> {
+        self.0.iter().map(|c| &**c)
+    }
+
+    /// The shared names themselves, sorted.
+    pub fn names(&self) -> &[Arc<str>] {
+        &self.0
+    }
+
+    /// True when both are the same shared list (and so equal).
+    pub fn same(&self, other: &Classes) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+
+    /// The classes of either. When one holds all of the other's, that one is shared
+    /// rather than copied.
+    pub fn union(&self, other: &Classes) -> Classes {
+        if other.is_empty() || self.same(other) {
+            return self.clone();
+        }
+        if self.is_empty() {
+            return other.clone();
+        }
+        let (a, b) = (&self.0, &other.0);
+        let mut out: Vec<Arc<str>> = Vec::with_capacity(a.len().max(b.len()));
+        let (mut i, mut j) = (0, 0);
+        while i < a.len() && j < b.len() {
+            match a[i].cmp(&b[j]) {
+                std::cmp::Ordering::Less => {
+                    out.push(a[i].clone());
+                    i += 1;
+                }
+                std::cmp::Ordering::Greater => {
+                    out.push(b[j].clone());
+                    j += 1;
+                }
+                std::cmp::Ordering::Equal => {
+                    out.push(a[i].clone());
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        out.extend(a[i..].iter().cloned());
+        out.extend(b[j..].iter().cloned());
+        if out.len() == a.len() {
+            return self.clone();
+        }
+        if out.len() == b.len() {
+            return other.clone();
+        }
+        Classes(out.into())
     }
 }
 
@@ -520,9 +629,11 @@ pub struct Binding {
     /// For each type of [`Domain::lifted`] (by `TypeId` index): the world entities that are
     /// objects of exactly this type; empty for types only reached through subtypes.
     pub types: Vec<Vec<Selector>>,
-    /// One per predicate of the domain, in `PredId` order.
+    /// One per bound predicate of the domain (every one, in a binding without errors), in
+    /// `PredId` order.
     pub predicates: Vec<PredicateBinding>,
-    /// One per action of the domain, in `ActionId` order.
+    /// One per bound action of the domain (every one, in a binding without errors), in
+    /// `ActionId` order.
     pub actions: Vec<ActionBinding>,
 }
 

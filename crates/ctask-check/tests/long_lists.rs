@@ -496,3 +496,152 @@ fn a_plan_over_a_large_world_selects_by_name_sets_and_finds_each_object() {
         assert_eq!(scene.entities[e.idx()].name.to_ascii_lowercase(), o.name);
     }
 }
+
+/// A domain whose types `t0 … t{n-1}` form one chain of subtypes (`t{i+1}` under `t{i}`),
+/// with predicates `(p ?x - t0)` and `(q ?x - t0)`.
+fn chain_domain(n: usize) -> String {
+    let types: Vec<String> = (1..n).map(|i| format!("t{i} - t{}", i - 1)).collect();
+    format!(
+        "domain d = pddl {{ (define (domain d) (:requirements :typing) (:types {} t0) \
+         (:predicates (p ?x - t0) (q ?x - t0))) }}\n",
+        types.join(" ")
+    )
+}
+
+#[test]
+fn a_long_chain_of_subtypes_covers_its_leaf() {
+    let mut text = String::from(
+        "world w {\n  object g: box(0.1, 0.1, 0.1) at (0, 0, 1) as glass\n  \
+         object c: box(0.1, 0.1, 0.1) at (1, 0, 1) as cup\n}\n",
+    );
+    text += "predicate is_glass(x: glass) = attached(x)\npredicate is_cup(x: cup) = attached(x)\n";
+    text += &chain_domain(N);
+    // Only the leaf is bound; `t0`, at the top of the chain, covers the glass through it.
+    text += &format!(
+        "bind d {{ type t{} = glass predicate p(x) = is_glass(x) predicate q(x) = is_cup(x) }}\n",
+        N - 1
+    );
+    text += "task t in w = sequence { } goal d.p(g) and d.q(g) and d.p(c)\n";
+    let (_, d) = run(&text);
+    let e = errors(&d);
+    // `q` passes a glass where a cup is wanted; `d.p(c)` passes a cup as a `t0`.
+    assert_eq!(e.len(), 2, "{e:?}");
+    assert!(e[0].starts_with("C0404") && e[0].contains("`x`"), "{e:?}");
+    assert!(e[1].contains("`c`") && e[1].contains("t0"), "{e:?}");
+}
+
+#[test]
+fn a_long_chain_of_types_that_each_name_a_class_runs_out_of_budget() {
+    // Each type covers the classes of all those below it: n²/2 in all.
+    let n = 3000;
+    let mut text = String::from("world w {\n");
+    text += &lines(n, |i| {
+        format!("  object o{i}: box(0.1, 0.1, 0.1) at (0, 0, {i}) as c{i}\n")
+    });
+    text += "}\n";
+    text += &chain_domain(n);
+    text += "bind d {\n";
+    text += &lines(n, |i| format!("  type t{i} = c{i}\n"));
+    text += "  predicate p(x) = attached(x)\n  predicate q(x) = attached(x)\n}\n";
+    text += "task t in w = sequence { } goal d.p(o0)\n";
+    let (_, d) = run(&text);
+    let e = errors(&d);
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert!(e[0].starts_with("C0907"), "{e:?}");
+
+    // A shorter chain fits, and its top covers every class.
+    let n = 1000;
+    let mut text = String::from("world w {\n");
+    text += &lines(n, |i| {
+        format!("  object o{i}: box(0.1, 0.1, 0.1) at (0, 0, {i}) as c{i}\n")
+    });
+    text += "}\n";
+    text += &chain_domain(n);
+    text += "bind d {\n";
+    text += &lines(n, |i| format!("  type t{i} = c{i}\n"));
+    text += "  predicate p(x) = attached(x)\n  predicate q(x) = attached(x)\n}\n";
+    text += &format!(
+        "task t in w = sequence {{ }} goal d.p(o0) and d.q(o{})\n",
+        n - 1
+    );
+    let (_, d) = run(&text);
+    assert_eq!(errors(&d), Vec::<String>::new());
+}
+
+#[test]
+fn thousands_of_types_each_bound_to_a_class() {
+    // A flat hierarchy: `object` covers every class, each type its own.
+    let mut text = String::from("world w {\n");
+    text += &lines(N, |i| {
+        format!("  object o{i}: box(0.1, 0.1, 0.1) at (0, 0, {i}) as c{i}\n")
+    });
+    text += "}\n";
+    let types: Vec<String> = (0..N).map(|i| format!("t{i}")).collect();
+    text += &format!(
+        "domain d = pddl {{ (define (domain d) (:requirements :typing) (:types {}) \
+         (:predicates (p ?x) (q ?x - t7) (r ?x - (either t1 t2)))) }}\n",
+        types.join(" ")
+    );
+    text += "bind d {\n";
+    text += &lines(N, |i| format!("  type t{i} = c{i}\n"));
+    // `p`'s placeholder covers all classes, which every kind admits.
+    let all: Vec<String> = (0..N).map(|i| format!("c{i}")).collect();
+    text += &format!(
+        "  predicate p(x) = all_of(x)\n  predicate q(x) = all_of(x)\n  predicate r(x) = one_two(x)\n}}\n\
+         predicate all_of(x: {}) = attached(x)\npredicate one_two(x: c1 | c2) = attached(x)\n",
+        all.join(" | ")
+    );
+    // Uses: o7 fits `q`, o2 fits `r`, o3 does not.
+    text +=
+        "task t in w = sequence { } goal d.p(o5) and d.q(o7) and d.r(o2) and d.r(o3) and d.q(o8)\n";
+    let (_, d) = run(&text);
+    let e = errors(&d);
+    assert_eq!(e.len(), 2, "{e:?}");
+    assert!(e[0].contains("`o3`"), "{e:?}");
+    assert!(e[1].contains("`o8`"), "{e:?}");
+    // The messages list a dozen classes, not thousands.
+    assert!(d.iter().all(|d| d.message.len() < 400), "{e:?}");
+
+    // A placeholder covering every class passed where only some are taken.
+    let text = text.replace("predicate p(x) = all_of(x)", "predicate p(x) = one_two(x)");
+    let (_, d) = run(&text);
+    let e = errors(&d);
+    assert_eq!(e.len(), 3, "{e:?}");
+    assert!(e[0].starts_with("C0404") && e[0].contains("`x`"), "{e:?}");
+    assert!(e[0].len() < 400, "{e:?}");
+}
+
+#[test]
+fn a_duplicate_among_thousands_of_placeholders_is_found() {
+    let mut names: Vec<String> = (0..N).map(|i| format!("x{i}")).collect();
+    names.push("x17".into());
+    let text = format!(
+        "domain d = pddl {{ (define (domain d) (:predicates (p ?x))) }}\n\
+         bind d {{ type object = object predicate p({}) = true }}\n",
+        names.join(", ")
+    );
+    let (_, d) = run(&text);
+    let e = errors(&d);
+    assert_eq!(e.len(), 2, "{e:?}");
+    assert!(
+        e[0].contains(&format!("{} are written here", N + 1)),
+        "{e:?}"
+    );
+    assert!(e[1].contains("`x17` is written twice"), "{e:?}");
+}
+
+#[test]
+fn thousands_of_positional_sampler_arguments() {
+    let args: Vec<String> = (0..N).map(|_| "g".to_string()).collect();
+    let text = format!(
+        "world w {{ object g: box(0.1, 0.1, 0.1) at (0, 0, 1) }}\n\
+         action a() = poses arm from grasps({}, g)\n",
+        args.join(", ")
+    );
+    let (_, d) = run(&text);
+    let e = errors(&d);
+    // The action names no robot's group, which is reported too.
+    assert_eq!(e.len(), 2, "{e:?}");
+    assert!(e[0].starts_with("C0102"), "{e:?}");
+    assert!(e[1].contains(&format!("but {} are given", N + 1)), "{e:?}");
+}

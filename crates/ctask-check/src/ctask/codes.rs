@@ -87,3 +87,6 @@ pub const TOO_MANY_PLANS: &str = "C0905";
 /// More URDF and PDDL text than one check reads: each reference of a file reads it again
 /// (a robot or domain of its own), and their total is bounded.
 pub const TOO_MUCH_REFERENCED: &str = "C0906";
+/// PDDL types that cover more entity classes than one check builds: each type covers the
+/// classes of all its subtypes, and their total is bounded.
+pub const TOO_MANY_COVERED: &str = "C0907";

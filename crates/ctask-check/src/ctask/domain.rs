@@ -34,6 +34,8 @@ pub(crate) struct DomainInfo {
     pub type_index: FastMap<String, usize>,
     pub pred_index: FastMap<String, usize>,
     pub action_index: FastMap<String, usize>,
+    /// What parameters of several `either` types accept, by their types.
+    pub unions: FastMap<Vec<TypeId>, EntityType>,
 }
 
 /// A PDDL text read into a domain and lowered: what each domain item naming it gets.
@@ -241,6 +243,7 @@ impl Checker<'_> {
             type_index,
             pred_index,
             action_index,
+            unions: FastMap::default(),
         });
     }
 
@@ -292,7 +295,8 @@ impl Checker<'_> {
 
         // Types: each PDDL type to selections of entities.
         let mut direct: Vec<Vec<Selector>> = vec![Vec::new(); lifted.types.len()];
-        let mut direct_ty: Vec<EntityType> = vec![EntityType::default(); lifted.types.len()];
+        let mut direct_kinds: Vec<Vec<EntityKind>> = vec![Vec::new(); lifted.types.len()];
+        let mut direct_classes: Vec<Vec<Arc<str>>> = vec![Vec::new(); lifted.types.len()];
         let mut type_span: Vec<Option<Span>> = vec![None; lifted.types.len()];
         for t in &b.types {
             let lower = t.pddl_type.text.to_ascii_lowercase();
@@ -323,15 +327,15 @@ impl Checker<'_> {
                     ast::Selector::Name(n) => {
                         if let Some(k) = EntityKind::of(&n.text) {
                             direct[ti].push(Selector::Kind(k));
-                            direct_ty[ti].kinds.push(k);
+                            direct_kinds[ti].push(k);
                         } else if n.text == "entity" {
                             for k in EntityKind::ALL {
                                 direct[ti].push(Selector::Kind(k));
-                                direct_ty[ti].kinds.push(k);
+                                direct_kinds[ti].push(k);
                             }
                         } else if self.classes.contains_key(n.text.as_str()) {
                             direct[ti].push(Selector::Class(n.text.to_string()));
-                            direct_ty[ti].classes.push(n.text.to_string());
+                            direct_classes[ti].push(Arc::from(n.text.as_str()));
                         } else {
                             self.unknown_kind_or_class(
                                 n,
@@ -344,7 +348,7 @@ impl Checker<'_> {
                         for n in names {
                             match self.entities.get(n.text.as_str()).cloned() {
                                 Some((k, _)) => {
-                                    direct_ty[ti].kinds.push(k);
+                                    direct_kinds[ti].push(k);
                                     v.push(n.text.to_string());
                                 }
                                 None if self.diags_full() => self.count_dropped_error(),
@@ -373,18 +377,25 @@ impl Checker<'_> {
                 children[p.idx()].push(i);
             }
         }
-        let mut covered: Vec<EntityType> = vec![EntityType::default(); lifted.types.len()];
-        for (i, c) in covered.iter_mut().enumerate() {
-            let mut stack = vec![i];
-            let mut seen = vec![false; lifted.types.len()];
-            while let Some(t) = stack.pop() {
-                if std::mem::replace(&mut seen[t], true) {
-                    continue;
+        let direct_ty: Vec<EntityType> = direct_kinds
+            .into_iter()
+            .zip(direct_classes)
+            .map(|(mut kinds, classes)| {
+                kinds.sort_by_key(|k| *k as u8);
+                kinds.dedup();
+                EntityType {
+                    kinds,
+                    classes: Classes::new(classes),
                 }
-                c.add(&direct_ty[t]);
-                stack.extend(children[t].iter().copied());
-            }
-        }
+            })
+            .collect();
+        let Some(covered) =
+            super::cover::covered_types(&children, &direct_ty, &mut self.cover_budget)
+        else {
+            self.cover_budget_out(Some(b.domain.span));
+            self.domain_info[di].ok = false;
+            return;
+        };
         for (i, t) in lifted.types.iter().enumerate() {
             let is_leaf = children[i].is_empty();
             let object_only = i == OBJECT_TYPE.idx() && lifted.types.len() > 1;
@@ -407,14 +418,7 @@ impl Checker<'_> {
                 self.push(d);
             }
         }
-        self.domain_info[di].types = covered.clone();
-        let param_ty = |types: &[TypeId]| -> EntityType {
-            let mut e = EntityType::default();
-            for t in types {
-                e.add(&covered[t.idx()]);
-            }
-            e
-        };
+        self.domain_info[di].types = covered;
 
         // Predicates.
         let mut preds: Vec<Option<PredicateBinding>> = vec![None; lifted.predicates.len()];
@@ -448,7 +452,7 @@ impl Checker<'_> {
                 &p.params,
                 p.params_span,
                 &decl.params,
-                &param_ty,
+                di,
                 &lower,
                 pspans.predicates.get(pi).copied(),
             );
@@ -498,7 +502,7 @@ impl Checker<'_> {
                 &a.params,
                 a.params_span,
                 &ptypes,
-                &param_ty,
+                di,
                 &lower,
                 pspans.actions.get(ai).copied(),
             );
@@ -587,7 +591,7 @@ impl Checker<'_> {
         names: &[ast::Ident],
         span: Span,
         types: &[Vec<TypeId>],
-        param_ty: &dyn Fn(&[TypeId]) -> EntityType,
+        di: usize,
         pddl_name: &str,
         decl: Option<Span>,
     ) -> Vec<Param> {
@@ -609,8 +613,9 @@ impl Checker<'_> {
             self.push(d);
         }
         let mut out: Vec<Param> = Vec::new();
+        let mut written: FastSet<&str> = FastSet::default();
         for (i, n) in names.iter().enumerate() {
-            if out.iter().any(|p| p.name == n.text) {
+            if !written.insert(n.text.as_str()) {
                 self.push(Diagnostic::error(
                     codes::DUPLICATE,
                     format!("the placeholder `{}` is written twice", n.text),
@@ -619,7 +624,7 @@ impl Checker<'_> {
             }
             let ty = types
                 .get(i)
-                .map(|t| param_ty(t))
+                .map(|t| self.pddl_param_type(di, t))
                 .unwrap_or_else(EntityType::any);
             out.push(Param {
                 name: n.text.to_string(),
@@ -628,6 +633,62 @@ impl Checker<'_> {
             });
         }
         out
+    }
+
+    /// What a PDDL parameter of the `either` types `types` of domain `di` accepts: what
+    /// its binding maps into any of them. A union of several is built once per domain and
+    /// list, from [`super::cover::COVER_BUDGET`]; past that it is reported (C0907, once)
+    /// and the first type's stands in.
+    pub(super) fn pddl_param_type(&mut self, di: usize, types: &[TypeId]) -> EntityType {
+        let info = &self.domain_info[di];
+        let of = |t: &TypeId| info.types.get(t.idx()).cloned().unwrap_or_default();
+        match types {
+            [] => return EntityType::default(),
+            [t] => return of(t),
+            _ => {}
+        }
+        if let Some(u) = info.unions.get(types) {
+            return u.clone();
+        }
+        let parts: Vec<EntityType> = types.iter().map(of).collect();
+        let mut kinds: Vec<EntityKind> =
+            parts.iter().flat_map(|p| p.kinds.iter().copied()).collect();
+        kinds.sort_by_key(|k| *k as u8);
+        kinds.dedup();
+        let merged = super::cover::merge(
+            parts.iter().map(|p| &p.classes).collect(),
+            &mut self.cover_budget,
+        );
+        let u = match merged {
+            Some(classes) => EntityType { kinds, classes },
+            None => {
+                self.cover_budget_out(self.domain_info[di].bind_span);
+                parts[0].clone()
+            }
+        };
+        self.domain_info[di]
+            .unions
+            .insert(types.to_vec(), u.clone());
+        u
+    }
+
+    /// Reports, once per check, that the covered sets of PDDL types ran out of budget.
+    pub(super) fn cover_budget_out(&mut self, at: Option<Span>) {
+        if std::mem::replace(&mut self.cover_budget_reported, true) {
+            return;
+        }
+        let Some(at) = at else { return };
+        self.push(
+            Diagnostic::error(
+                codes::TOO_MANY_COVERED,
+                format!(
+                    "the PDDL types of the bindings cover more entity classes than one check holds ({} in all, each type counting every class of its subtypes)",
+                    super::cover::COVER_BUDGET
+                ),
+                at,
+            )
+            .with_hint("a type covers the classes its `type` line names and those of all its subtypes; a long chain of subtypes that each name classes of their own covers many"),
+        );
     }
 
     /// Reports what reading the goal of a `plan` expression found, and records the plan.

@@ -108,15 +108,15 @@ impl Checker<'_> {
                         Selector::Kind(k),
                         EntityType {
                             kinds: vec![k],
-                            classes: Vec::new(),
+                            classes: Classes::default(),
                         },
                     )
                 } else if self.classes.contains_key(sel.text.as_str()) {
                     (
-                        Selector::Class(sel.text.to_string()),
+                        Selector::Class(sel.text.as_str().to_owned()),
                         EntityType {
                             kinds: Vec::new(),
-                            classes: vec![sel.text.to_string()],
+                            classes: Classes::one(&sel.text),
                         },
                     )
                 } else {
@@ -223,13 +223,12 @@ impl Checker<'_> {
                     )
                 });
             }
-            ctx.needs
-                .push((Need::Entity(name.text.to_string()), name.span));
-            return Term::Entity(name.text.to_string());
+            ctx.needs.push((Need::Entity(name.text.clone()), name.span));
+            return Term::Entity(name.text.as_str().to_owned());
         }
         if self.diags_full() {
             self.count_dropped_error();
-            return Term::Entity(name.text.to_string());
+            return Term::Entity(name.text.as_str().to_owned());
         }
         let similar = self
             .suggest(
@@ -246,7 +245,7 @@ impl Checker<'_> {
             name,
             similar.as_deref(),
         );
-        Term::Entity(name.text.to_string())
+        Term::Entity(name.text.as_str().to_owned())
     }
 
     fn frame(&mut self, p: &ast::Path, ctx: &mut Ctx) -> Frame {
@@ -297,7 +296,7 @@ impl Checker<'_> {
             );
             return;
         }
-        ctx.needs.push((Need::Group(g.text.to_string()), g.span));
+        ctx.needs.push((Need::Group(g.text.clone()), g.span));
     }
 
     fn need_hand(&mut self, h: &ast::Ident, ctx: &mut Ctx) {
@@ -315,7 +314,7 @@ impl Checker<'_> {
             );
             return;
         }
-        ctx.needs.push((Need::Hand(h.text.to_string()), h.span));
+        ctx.needs.push((Need::Hand(h.text.clone()), h.span));
     }
 
     fn planning(
@@ -328,7 +327,7 @@ impl Checker<'_> {
     ) -> Planning {
         let mut planner = default_planner.to_string();
         if let Some(v) = &opts.via {
-            planner = v.text.to_string();
+            planner = v.text.as_str().to_owned();
             match builtins::planner(&v.text) {
                 Some(b) => {
                     if constrained && !b.constrained {
@@ -459,18 +458,16 @@ impl Checker<'_> {
                                 cands.iter().map(String::as_str),
                             );
                         } else {
-                            ctx.needs.push((
-                                Need::Config(g.text.to_string(), c.text.to_string()),
-                                c.span,
-                            ));
+                            ctx.needs
+                                .push((Need::Config(g.text.clone(), c.text.clone()), c.span));
                         }
-                        ConfigTarget::Named(c.text.to_string())
+                        ConfigTarget::Named(c.text.as_str().to_owned())
                     }
                     ast::MoveTarget::Values(v) => {
                         // The count and limits depend on the robot, so each task checks them
                         // against its own; here units only become metres and radians.
                         ctx.needs
-                            .push((Need::Values(g.text.to_string(), v.clone()), v.span));
+                            .push((Need::Values(g.text.clone(), v.clone()), v.span));
                         ConfigTarget::Values(
                             v.items.iter().map(super::values::base_units).collect(),
                         )
@@ -478,7 +475,7 @@ impl Checker<'_> {
                 };
                 let planning = self.planning(opts, builtins::DEFAULT_PLANNER, false, false, span);
                 ExprKind::Move(Box::new(MoveExpr {
-                    group: g.text.to_string(),
+                    group: g.text.as_str().to_owned(),
                     target,
                     planning,
                 }))
@@ -498,7 +495,7 @@ impl Checker<'_> {
                 };
                 let planning = self.planning(opts, builtins::DEFAULT_PLANNER, true, false, span);
                 ExprKind::Pose(Box::new(PoseExpr {
-                    group: g.text.to_string(),
+                    group: g.text.as_str().to_owned(),
                     pose,
                     frame,
                     planning,
@@ -509,8 +506,8 @@ impl Checker<'_> {
                 let (builtin, args) = self.sampler_args(call, ctx);
                 let planning = self.planning(opts, builtins::DEFAULT_PLANNER, true, false, span);
                 ExprKind::Poses(Box::new(PosesExpr {
-                    group: g.text.to_string(),
-                    sampler: call.name.text.to_string(),
+                    group: g.text.as_str().to_owned(),
+                    sampler: call.name.text.as_str().to_owned(),
                     builtin,
                     args,
                     planning,
@@ -521,7 +518,7 @@ impl Checker<'_> {
                 let tsr = self.tsr(fields, span, ctx);
                 let planning = self.planning(opts, builtins::DEFAULT_TSR_PLANNER, true, true, span);
                 ExprKind::Tsr(Box::new(TsrExpr {
-                    group: g.text.to_string(),
+                    group: g.text.as_str().to_owned(),
                     tsr,
                     planning,
                 }))
@@ -531,32 +528,32 @@ impl Checker<'_> {
                     self.need_hand(h, ctx);
                 }
                 ExprKind::Hand {
-                    hand: h.as_ref().map(|h| h.text.to_string()),
+                    hand: h.as_ref().map(|h| h.text.as_str().to_owned()),
                     open: *setting == ast::HandSetting::Open,
                 }
             }
             ast::ExprKind::Attach(o, h) => {
                 let want = EntityType {
                     kinds: vec![EntityKind::Object],
-                    classes: Vec::new(),
+                    classes: Classes::default(),
                 };
                 let object = self.term_path(o, &want, ctx, &|| "`attach`".into());
                 self.need_hand(h, ctx);
                 ExprKind::Attach {
                     object: Box::new(object),
-                    hand: h.text.to_string(),
+                    hand: h.text.as_str().to_owned(),
                 }
             }
             ast::ExprKind::Detach(o, onto) => {
                 let want = EntityType {
                     kinds: vec![EntityKind::Object],
-                    classes: Vec::new(),
+                    classes: Classes::default(),
                 };
                 let object = self.term_path(o, &want, ctx, &|| "`detach`".into());
                 let onto = onto.as_ref().map(|p| {
                     let want = EntityType {
                         kinds: vec![EntityKind::Object, EntityKind::Surface, EntityKind::Region],
-                        classes: Vec::new(),
+                        classes: Classes::default(),
                     };
                     self.term_path(p, &want, ctx, &|| "`onto`".into())
                 });
@@ -715,13 +712,12 @@ impl Checker<'_> {
                 ));
             }
             let mut seen: Vec<&str> = Vec::new();
+            let mut next_positional = 0usize;
             for a in &call.args {
                 match &a.name {
                     None => {
-                        let i = out
-                            .iter()
-                            .filter(|(n, _): &&(Option<String>, _)| n.is_none())
-                            .count();
+                        let i = next_positional;
+                        next_positional += 1;
                         let (pname, kinds) = s.params.get(i).copied().unwrap_or(("extra", &[]));
                         let want = EntityType {
                             kinds: if kinds.is_empty() {
@@ -729,7 +725,7 @@ impl Checker<'_> {
                             } else {
                                 kinds.to_vec()
                             },
-                            classes: Vec::new(),
+                            classes: Classes::default(),
                         };
                         let t = self.term(&a.value, &want, ctx, &|| {
                             format!("`{pname}` of `{}`", s.name)
@@ -751,7 +747,7 @@ impl Checker<'_> {
                             (OptionKind::Entity(k), v) => {
                                 let want = EntityType {
                                     kinds: k.to_vec(),
-                                    classes: Vec::new(),
+                                    classes: Classes::default(),
                                 };
                                 SamplerValue::Term(
                                     self.term(v, &want, ctx, &|| format!("`{}`", n.text)),
@@ -776,7 +772,7 @@ impl Checker<'_> {
                                 if p.parts().len() == 1
                                     && words.contains(&p.head().text.as_str()) =>
                             {
-                                SamplerValue::Word(p.head().text.to_string())
+                                SamplerValue::Word(p.head().text.as_str().to_owned())
                             }
                             (OptionKind::Word(words), v) => {
                                 let mut d = Diagnostic::error(
@@ -810,7 +806,7 @@ impl Checker<'_> {
                                 continue;
                             }
                         };
-                        out.push((Some(n.text.to_string()), v));
+                        out.push((Some(n.text.as_str().to_owned()), v));
                     }
                 }
             }
@@ -917,13 +913,13 @@ impl Checker<'_> {
                 continue;
             }
             index.insert(&s.name.text, names.len());
-            names.push((s.name.text.to_string(), s.name.span));
+            names.push((s.name.text.as_str().to_owned(), s.name.span));
         }
         let with_body = names.len();
         for acc in &a.accepts {
             if !index.contains_key(acc.text.as_str()) {
                 index.insert(&acc.text, names.len());
-                names.push((acc.text.to_string(), acc.span));
+                names.push((acc.text.as_str().to_owned(), acc.span));
             }
         }
         let resolve = |c: &mut Self, id: &ast::Ident| -> Option<StateId> {
@@ -1174,7 +1170,7 @@ impl Checker<'_> {
                     match &a.value {
                         ast::Value::Path(h) if h.parts().len() == 1 => {
                             self.need_hand(h.head(), ctx);
-                            args.push(Term::Entity(h.head().text.to_string()));
+                            args.push(Term::Entity(h.head().text.as_str().to_owned()));
                         }
                         v => self.push(Diagnostic::error(
                             codes::WRONG_VALUE,
@@ -1186,7 +1182,7 @@ impl Checker<'_> {
                 }
                 let want = EntityType {
                     kinds: kinds.to_vec(),
-                    classes: Vec::new(),
+                    classes: Classes::default(),
                 };
                 args.push(self.term(&a.value, &want, ctx, &|| {
                     format!("`{pname}` of `{}`", b.name)
@@ -1389,7 +1385,7 @@ impl Checker<'_> {
                 domain: DomainId::from_idx(def.index),
                 pred: pi,
                 index: k,
-                name: name.text.to_string(),
+                name: name.text.as_str().to_owned(),
                 span: name.span,
                 have,
             });
@@ -1411,18 +1407,17 @@ impl Checker<'_> {
             if !self.domain_info[d].ok || self.model.domains[d].binding.is_none() {
                 continue;
             }
-            let lifted = &self.model.domains[d].lifted;
-            let pred = &lifted.predicates[a.pred];
-            let Some(types) = pred.params.get(a.index) else {
+            let Some(types) = self.model.domains[d].lifted.predicates[a.pred]
+                .params
+                .get(a.index)
+                .cloned()
+            else {
                 continue;
             };
-            let mut want = EntityType::default();
-            for t in types {
-                if let Some(ty) = self.domain_info[d].types.get(t.idx()) {
-                    want.add(ty);
-                }
-            }
-            if want.kinds.is_empty() && want.classes.is_empty() {
+            let want = self.pddl_param_type(d, &types);
+            let lifted = &self.model.domains[d].lifted;
+            let pred = &lifted.predicates[a.pred];
+            if want.is_empty() {
                 // The type is unbound, which the binding check reports.
                 continue;
             }
@@ -1479,7 +1474,12 @@ impl Checker<'_> {
             let bound = self.model.domains[d.idx()]
                 .binding
                 .as_ref()
-                .is_some_and(|b| b.predicates.iter().any(|x| x.pred.idx() == pi));
+                // In `PredId` order.
+                .is_some_and(|b| {
+                    b.predicates
+                        .binary_search_by_key(&pi, |x| x.pred.idx())
+                        .is_ok()
+                });
             if !bound && self.domain_info[d.idx()].ok {
                 let code = if guard {
                     codes::GUARD_NOT_BOUND
@@ -1723,7 +1723,7 @@ impl Checker<'_> {
         }
         self.model.worlds[wdef.index] = w;
         self.model.tasks.push(Task {
-            name: t.name.text.to_string(),
+            name: t.name.text.as_str().to_owned(),
             span: t.name.span,
             world: wid,
             robot,
@@ -1829,7 +1829,7 @@ impl Checker<'_> {
                 Need::Config(g, c) => match &r {
                     Some(r)
                         if group(g).is_some_and(|gi| {
-                            !parts.is_some_and(|p| p.configs.contains_key(&(gi, c.clone())))
+                            !parts.is_some_and(|p| p.configs.contains_key(&(gi, c.to_string())))
                         }) =>
                     {
                         format!("the robot `{}` has no configuration `{c}` of `{g}`", r.name)

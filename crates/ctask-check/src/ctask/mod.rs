@@ -8,6 +8,7 @@
 
 pub mod builtins;
 pub mod codes;
+mod cover;
 mod domain;
 mod expr;
 mod robot;
@@ -328,13 +329,14 @@ pub(crate) struct Def {
 /// Where an action body reaches into the world: checked again per task against the task's
 /// world and robot.
 #[derive(Clone, Debug)]
+/// Names as written: most fit inline, and a body may use one entity a million times.
 pub(crate) enum Need {
-    Entity(String),
-    Group(String),
-    Hand(String),
-    Config(String, String),
+    Entity(ast::Name),
+    Group(ast::Name),
+    Hand(ast::Name),
+    Config(ast::Name, ast::Name),
     /// Literal configuration values for a group.
-    Values(String, ast::Numbers),
+    Values(ast::Name, ast::Numbers),
 }
 
 pub(crate) struct Checker<'a> {
@@ -379,6 +381,12 @@ pub(crate) struct Checker<'a> {
     /// What is left of [`REFERENCE_BUDGET`], and whether running out was reported.
     reference_budget: usize,
     reference_budget_reported: bool,
+    /// What is left of [`cover::COVER_BUDGET`].
+    pub(crate) cover_budget: usize,
+    cover_budget_reported: bool,
+    /// For each long class list compared by [`Checker::type_fits`], by address, the list
+    /// (which keeps the address its own) and how many of its classes have each kind mask.
+    fit_counts: std::cell::RefCell<FastMap<usize, (Classes, cover::MaskCounts)>>,
     /// Names of items that did not parse, so their uses are not reported as unknown.
     pub broken: FastSet<String>,
     /// Uses of each definition, for the unused-definition warnings.
@@ -451,6 +459,9 @@ impl<'a> Checker<'a> {
             configs_known: None,
             reference_budget: REFERENCE_BUDGET,
             reference_budget_reported: false,
+            cover_budget: cover::COVER_BUDGET,
+            cover_budget_reported: false,
+            fit_counts: Default::default(),
             broken: FastSet::default(),
             used: Used::default(),
             call_marks: Vec::new(),
@@ -1096,13 +1107,14 @@ impl<'a> Checker<'a> {
     /// `object | surface | glass`: kinds, `entity` (every kind), or classes.
     pub fn entity_type(&mut self, names: &[ast::Ident]) -> EntityType {
         let mut ty = EntityType::default();
+        let mut classes: Vec<std::sync::Arc<str>> = Vec::new();
         for n in names {
             if n.text == "entity" {
                 ty.kinds.extend(EntityKind::ALL);
             } else if let Some(k) = EntityKind::of(&n.text) {
                 ty.kinds.push(k);
             } else if self.classes.contains_key(n.text.as_str()) {
-                ty.classes.push(n.text.to_string());
+                classes.push(std::sync::Arc::from(n.text.as_str()));
             } else if self.diags_full() {
                 self.count_dropped_error();
                 return EntityType::default();
@@ -1129,19 +1141,33 @@ impl<'a> Checker<'a> {
         }
         ty.kinds.sort_by_key(|k| *k as u8);
         ty.kinds.dedup();
+        ty.classes = Classes::new(classes);
         ty
     }
 
-    /// True when every entity `sub` admits is admitted by `sup` (across all worlds).
+    /// True when every entity `sub` admits is admitted by `sup` (across all worlds): each
+    /// of its kinds is one of `sup`'s, and each of its classes is one of `sup`'s classes or
+    /// only ever of kinds `sup` admits.
     pub fn type_fits(&self, sub: &EntityType, sup: &EntityType) -> bool {
-        sub.kinds.iter().all(|k| sup.kinds.contains(k))
-            && sub.classes.iter().all(|c| {
-                sup.classes.contains(c)
-                    || self
-                        .classes
-                        .get(c)
-                        .is_some_and(|ks| ks.iter().all(|k| sup.kinds.contains(k)))
-            })
+        let sup_kinds = cover::kind_mask(&sup.kinds);
+        if cover::kind_mask(&sub.kinds) & !sup_kinds != 0 {
+            return false;
+        }
+        let mask = |c: &str| {
+            self.classes
+                .get(c)
+                .map_or(cover::UNDECLARED, |ks| cover::kind_mask(ks))
+        };
+        let counts = |c: &Classes| {
+            let key = c.names().as_ptr() as usize;
+            if let Some((_, n)) = self.fit_counts.borrow().get(&key) {
+                return *n;
+            }
+            let n = cover::mask_counts(c, &mask);
+            self.fit_counts.borrow_mut().insert(key, (c.clone(), n));
+            n
+        };
+        cover::classes_fit(&sub.classes, &sup.classes, sup_kinds, &mask, &counts)
     }
 
     /// Reports definitions nothing refers to.
