@@ -127,6 +127,46 @@ def cases(k):
     parts += f"world w{k} {{ robot r{k} at (0, 0) }}\n"
     c["config_moves"] = parts + fill(f"task t{k} in w{k} = sequence {{ ",
                                      lambda i: "move g4999 to c4999 ", "}\n", LIMIT - len(parts))
+    # PDDL types: a chain of subtypes above one bound leaf; thousands of types each bound
+    # to a class of its own, under `object`; and a chain whose every type names a class, so
+    # that the top covers them all (C0907 past the budget).
+    glass = f"world w{k} {{ object g{k}: box(1, 1, 1) at (0, 0, 0) as glass }}\n"
+    c["type_chain"] = glass + fill(
+        f"domain d{k} = pddl {{ (define (domain d{k}) (:requirements :typing) (:types ",
+        lambda i: f"t{i + 1} - t{i} ",
+        lambda n: f"t0) (:predicates (p ?x - t0))) }}\n"
+                  f"bind d{k} {{ type t{n} = glass predicate p(x) = attached(x) }}\n"
+                  f"task t{k} in w{k} = sequence {{ }} goal d{k}.p(g{k})\n",
+        LIMIT - len(glass))
+    n = 13500
+    classes = (f"world w{k} {{ " + " ".join(f"object o{i}: box(1, 1, 1) at (0, 0, 0) as c{i}"
+                                           for i in range(n)) + " }\n")
+    flat = (f"domain d{k} = pddl {{ (define (domain d{k}) (:requirements :typing) (:types "
+            + " ".join(f"t{i}" for i in range(n)) + ") (:predicates (p ?x))) }\n")
+    c["type_classes"] = classes + flat + (
+        f"bind d{k} {{ " + " ".join(f"type t{i} = c{i}" for i in range(n))
+        + " predicate p(x) = attached(x) }\n"
+        + f"task t{k} in w{k} = sequence {{ }} goal d{k}.p(o0)\n")
+    n = 9000
+    chain = (f"domain d{k} = pddl {{ (define (domain d{k}) (:requirements :typing) (:types "
+             + " ".join(f"t{i + 1} - t{i}" for i in range(n - 1)) + " t0) (:predicates (p ?x - t0))) }\n")
+    c["class_chain"] = classes + chain + (
+        f"bind d{k} {{ " + " ".join(f"type t{i} = c{i}" for i in range(n))
+        + " predicate p(x) = attached(x) }\n")
+    # A binding's placeholders, a sampler's positional arguments, and uses of the bound
+    # predicates of a domain that declares thousands.
+    c["placeholders"] = (f"domain d{k} = pddl {{ (define (domain d{k}) (:predicates (p ?x))) }}\n"
+                         + fill(f"bind d{k} {{ type object = object predicate p(",
+                                lambda i: f"x{i}, ", "y) = true }\n"))
+    c["sampler_args"] = w + robot + fill(f"action a{k}() = poses arm from grasps(",
+                                         lambda i: "t, ", "t)\n")
+    n = 15000
+    preds = (f"domain d{k} = pddl {{ (define (domain d{k}) (:predicates "
+             + " ".join(f"(p{i} ?x)" for i in range(n)) + ")) }\n"
+             + f"bind d{k} {{ type object = object "
+             + " ".join(f"predicate p{i}(x) = true" for i in range(n)) + " }\n")
+    c["bound_uses"] = preds + w + fill(f"predicate u{k}() = ", lambda i: f"d{k}.p{n - 1 - i % 100}(t) and ",
+                                       "true\n", LIMIT - len(preds) - len(w))
     c["urdf_refs"] = fill("", lambda i: f"robot u{k}_{i} = urdf \"hostile.urdf\"\n", "")
     c["pddl_refs"] = fill("", lambda i: f"domain d{k}_{i} = pddl file \"hostile.pddl\"\n", "")
     return c
@@ -154,10 +194,10 @@ def main():
     for name, text in [("hostile.urdf", URDF), ("hostile.pddl", PDDL)]:
         with open(os.path.join(out, name), "w") as f:
             f.write(text)
-    names = cases(0).keys()
+    made = [cases(k) for k in range(copies)]
+    names = made[0].keys()
     for name in names:
-        text = " ".join(cases(k)[name].replace("\n", " ") if copies > 1 else cases(k)[name]
-                        for k in range(copies))
+        text = " ".join(m[name].replace("\n", " ") if copies > 1 else m[name] for m in made)
         with open(os.path.join(out, f"{name}.ctask"), "w") as f:
             f.write(text)
     print(" ".join(names))
