@@ -236,6 +236,10 @@ impl SourceLoader for Counting {
         self.reads += 1;
         self.inner.load(from, path)
     }
+
+    fn resolve(&mut self, from: &str, path: &str) -> Option<String> {
+        self.inner.resolve(from, path)
+    }
 }
 
 #[test]
@@ -272,6 +276,31 @@ fn more_distinct_imports_than_the_limit_are_not_read() {
         .filter(|d| d.message.starts_with(&format!("more than {limit} imports")))
         .count();
     assert_eq!(over, 1, "the limit is reported once");
+}
+
+#[test]
+fn the_import_limit_counts_files_not_import_lines() {
+    // A chain of files that each import a shared library and the next file: twice as many
+    // import lines as files, and more lines than the limit.
+    let limit = ctask_check::ctask::MAX_IMPORTS;
+    let m = limit * 2 / 3;
+    let mut inner = MemoryLoader::new().with("lib.ctask", "fact shared()\n");
+    for i in 0..m {
+        let next = if i + 1 < m {
+            format!("import \"m{}.ctask\"\n", i + 1)
+        } else {
+            String::new()
+        };
+        inner = inner.with(
+            &format!("m{i}.ctask"),
+            format!("import \"./lib.ctask\"\n{next}fact f{i}()\n"),
+        );
+    }
+    let mut loader = Counting { inner, reads: 0 };
+    let c = run_with("import \"m0.ctask\"\nimport \"lib.ctask\"\n", &mut loader);
+    assert_eq!(errors(&c.diagnostics), Vec::<String>::new());
+    assert_eq!(loader.reads, m + 1, "each file read once");
+    assert_eq!(c.modules.len(), m + 2);
 }
 
 #[test]
@@ -350,6 +379,44 @@ fn a_urdf_or_pddl_file_named_thousands_of_times_is_read_once() {
     assert!(c.model.domains.iter().all(|d| d.lifted.actions.len() == 1));
     // Every reference of the missing file is reported, each at its own line.
     assert_reported_in_order(&c.diagnostics, "C0901", 3);
+}
+
+#[test]
+fn a_urdf_or_pddl_file_named_in_several_spellings_is_read_once() {
+    let spell = [
+        "arm.urdf",
+        "./arm.urdf",
+        "x/../arm.urdf",
+        "./x/.././arm.urdf",
+    ];
+    let mut text = lines(N, |i| format!("robot r{i} = urdf \"{}\"\n", spell[i % 4]));
+    let spell = ["d.pddl", "./d.pddl", "y/../d.pddl"];
+    text += &lines(N, |i| {
+        format!("domain d{i} = pddl file \"{}\"\n", spell[i % 3])
+    });
+    let mut loader = Counting {
+        inner: MemoryLoader::new()
+            .with("arm.urdf", URDF)
+            .with("d.pddl", PDDL),
+        reads: 0,
+    };
+    let mut sources = SourceMap::new();
+    let c = check(&mut sources, "input.ctask", text.as_bytes(), &mut loader);
+    // Only warnings (each robot and domain is unused), past the diagnostic cap.
+    assert!(
+        errors(&c.diagnostics)
+            .iter()
+            .all(|e| e.starts_with("C0004")),
+        "{:?}",
+        errors(&c.diagnostics)
+    );
+    assert_eq!(loader.reads, 2, "one read per file, in any spelling");
+    assert_eq!(c.model.robots.len(), N);
+    assert!(c.model.robots.iter().all(|r| r.joints.len() == 1));
+    assert_eq!(c.model.domains.len(), N);
+    assert!(c.model.domains.iter().all(|d| d.lifted.actions.len() == 1));
+    // The sources hold the input and each file once.
+    assert_eq!(sources.files().count(), 3);
 }
 
 #[test]

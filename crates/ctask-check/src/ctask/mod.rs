@@ -33,6 +33,13 @@ use crate::model::*;
 /// program wrote; the result is the path to show in messages and the file's bytes.
 pub trait SourceLoader {
     fn load(&mut self, from: &str, path: &str) -> Result<(String, Vec<u8>), String>;
+
+    /// The path [`SourceLoader::load`] would give the file, without reading it; `None` when
+    /// the loader cannot tell. A file already read under that path is not read again, in
+    /// whichever spelling a program names it.
+    fn resolve(&mut self, _from: &str, _path: &str) -> Option<String> {
+        None
+    }
 }
 
 /// A loader over files held in memory, for tests and embedding. Paths are joined to the
@@ -60,18 +67,28 @@ impl MemoryLoader {
 #[derive(Debug, Default)]
 pub struct FsLoader;
 
-impl SourceLoader for FsLoader {
-    fn load(&mut self, from: &str, path: &str) -> Result<(String, Vec<u8>), String> {
-        let full = normal_path(
+impl FsLoader {
+    fn full(from: &str, path: &str) -> std::path::PathBuf {
+        normal_path(
             &std::path::Path::new(from)
                 .parent()
                 .unwrap_or_else(|| std::path::Path::new(""))
                 .join(path),
-        );
+        )
+    }
+}
+
+impl SourceLoader for FsLoader {
+    fn load(&mut self, from: &str, path: &str) -> Result<(String, Vec<u8>), String> {
+        let full = Self::full(from, path);
         match std::fs::read(&full) {
             Ok(b) => Ok((full.display().to_string(), b)),
             Err(e) => Err(e.to_string()),
         }
+    }
+
+    fn resolve(&mut self, from: &str, path: &str) -> Option<String> {
+        Some(Self::full(from, path).display().to_string())
     }
 }
 
@@ -131,6 +148,10 @@ impl SourceLoader for MemoryLoader {
             Some(b) => Ok((full, b.clone())),
             None => Err(format!("no such file: {full}")),
         }
+    }
+
+    fn resolve(&mut self, from: &str, path: &str) -> Option<String> {
+        Some(join_relative(from, path))
     }
 }
 
@@ -365,6 +386,9 @@ pub(crate) struct Checker<'a> {
     /// What each URDF or PDDL file reference read, by the file that names it and the path
     /// as written: a file named again is not read, nor its failure found, a second time.
     loads: FastMap<(FileId, String), Load>,
+    /// The same, by the path the loader resolves a reference to: one file named in several
+    /// spellings is read once.
+    loads_by_path: FastMap<String, Load>,
     /// Each URDF file read, as links and joints.
     urdfs: FastMap<FileId, std::sync::Arc<robot::BuiltUrdf>>,
     /// The entity names of each world, by index, built at its first task.
@@ -451,6 +475,7 @@ impl<'a> Checker<'a> {
             plan_budget: PLAN_BUDGET,
             plan_budget_reported: false,
             loads: FastMap::default(),
+            loads_by_path: FastMap::default(),
             urdfs: FastMap::default(),
             pddl_files: FastMap::default(),
             type_selections: FastMap::default(),
@@ -602,7 +627,7 @@ impl<'a> Checker<'a> {
         );
         seen.insert(root);
         // What each import of each file came to (`None`: read), so that an import written
-        // many times is read once; and how many distinct imports were read.
+        // many times is read once; and how many distinct files were read.
         let mut tried: FastMap<(FileId, String), Option<String>> = FastMap::default();
         let mut reads = 0usize;
         let mut queue = vec![file];
@@ -629,6 +654,15 @@ impl<'a> Checker<'a> {
                         }
                         None => {}
                     }
+                    continue;
+                }
+                // A file already read, named in another spelling: nothing to read.
+                if self
+                    .loader
+                    .resolve(&from, &s.value)
+                    .is_some_and(|p| seen.contains(&p))
+                {
+                    tried.insert(key, None);
                     continue;
                 }
                 reads += 1;
@@ -686,12 +720,23 @@ impl<'a> Checker<'a> {
             Some(l) => l.clone(),
             None => {
                 let from_path = self.sources.get(from).path.clone();
-                let l = match self.loader.load(&from_path, &lit.value) {
-                    Ok((path, bytes)) => match self.sources.add_bytes(path, &bytes) {
-                        (_, Some(d)) => Load::Bad(Box::new(d)),
-                        (id, None) => Load::File(id),
-                    },
-                    Err(e) => Load::Unreadable(e),
+                let resolved = self.loader.resolve(&from_path, &lit.value);
+                let known = resolved.as_ref().and_then(|p| self.loads_by_path.get(p));
+                let l = match known {
+                    Some(l) => l.clone(),
+                    None => {
+                        let l = match self.loader.load(&from_path, &lit.value) {
+                            Ok((path, bytes)) => match self.sources.add_bytes(path, &bytes) {
+                                (_, Some(d)) => Load::Bad(Box::new(d)),
+                                (id, None) => Load::File(id),
+                            },
+                            Err(e) => Load::Unreadable(e),
+                        };
+                        if let Some(p) = resolved {
+                            self.loads_by_path.insert(p, l.clone());
+                        }
+                        l
+                    }
                 };
                 self.loads.insert(key, l.clone());
                 l
