@@ -15,6 +15,7 @@ pub mod sampler;
 pub mod samplers;
 pub mod scene;
 pub mod set_fact;
+pub mod settle;
 
 pub use attach::AttachSolver;
 pub use cond::{BuiltinPred, CmpOp, ExternPredicates, GeoCond, Measure, NoExterns};
@@ -33,3 +34,4 @@ pub use samplers::{
 };
 pub use scene::{EntityRef, GeoState, Held, Movable, Region, Scene, Segment};
 pub use set_fact::SetFact;
+pub use settle::settle;
