@@ -6,6 +6,7 @@
 
 use crate::cond::{Names, fact_text};
 use crate::filter::GoalFilter;
+use crate::index::NameIndex;
 use crate::nodes::Nodes;
 use crate::registry::{Registry, SamplerArg, SamplerRequest};
 use crate::scene::RobotLayout;
@@ -73,6 +74,8 @@ pub struct Builder {
     pub registry: Rc<Registry>,
     pub nodes: Rc<RefCell<Nodes>>,
     pub settings: BuildSettings,
+    /// The task's names, indexed once ([`NameIndex::new`] of the model, task and scene).
+    pub index: Rc<NameIndex>,
 }
 
 impl std::fmt::Debug for Builder {
@@ -96,6 +99,7 @@ impl Builder {
             model: &self.model,
             scene: &self.scene,
             robot: self.task.robot.map(|r| &self.model.robots[r.idx()]),
+            index: &self.index,
         }
     }
 
@@ -154,14 +158,17 @@ impl Builder {
 
     fn group(&self, name: &str, span: Span) -> Result<(Vec<usize>, Option<ToolId>), CompileError> {
         let r = self.robot(span)?;
-        let g = r
-            .group(name)
+        let g = *self
+            .index
+            .groups
+            .get(name)
             .ok_or_else(|| err(format!("the robot has no group `{name}`"), span))?;
         let vars = self.layout.group_vars[g.idx()].clone();
-        let hand = r
-            .hands
-            .iter()
-            .position(|h| h.group == Some(g))
+        let hand = self
+            .index
+            .group_hand
+            .get(&g)
+            .copied()
             .or_else(|| (!r.hands.is_empty()).then_some(0));
         Ok((vars, hand.map(|h| self.layout.hands[h].1)))
     }
@@ -219,7 +226,9 @@ impl Builder {
         self.model.worlds[self.task.world.idx()]
             .scene()
             .and_then(|s| {
-                s.entity(name)
+                self.index
+                    .model_entities
+                    .get(name)
                     .map(|e| s.entities[e.idx()].shape.half_height())
             })
             .unwrap_or(0.0)
@@ -322,13 +331,15 @@ impl Builder {
                 let values = match target {
                     ConfigTarget::Values(v) => v.clone(),
                     ConfigTarget::Named(n) => {
-                        let g = r.group(group).ok_or_else(|| err("unknown group", span))?;
-                        r.config(g, n)
-                            .ok_or_else(|| {
-                                err(format!("no configuration `{n}` of `{group}`"), span)
-                            })?
-                            .values
-                            .clone()
+                        let g = *self
+                            .index
+                            .groups
+                            .get(group.as_str())
+                            .ok_or_else(|| err("unknown group", span))?;
+                        let c = self.index.configs.get(&(g, n.clone())).ok_or_else(|| {
+                            err(format!("no configuration `{n}` of `{group}`"), span)
+                        })?;
+                        r.configs[*c].values.clone()
                     }
                 };
                 if values.len() != vars.len() {
@@ -477,8 +488,10 @@ impl Builder {
             ExprKind::Hand { hand, open } => {
                 let r = self.robot(span)?;
                 let h = match hand {
-                    Some(n) => r
-                        .hand(n)
+                    Some(n) => *self
+                        .index
+                        .hands
+                        .get(n.as_str())
                         .ok_or_else(|| err(format!("no hand `{n}`"), span))?,
                     None => {
                         if r.hands.is_empty() {
@@ -502,9 +515,11 @@ impl Builder {
             }
             ExprKind::Attach { object, hand } => {
                 let (name, i) = self.movable(object, env, span)?;
-                let r = self.robot(span)?;
-                let h = r
-                    .hand(hand)
+                self.robot(span)?;
+                let h = *self
+                    .index
+                    .hands
+                    .get(hand.as_str())
                     .ok_or_else(|| err(format!("no hand `{hand}`"), span))?;
                 let (_, tool) = self.layout.hands[h.idx()];
                 let shape = &self.scene.movables[i].shape;

@@ -2,6 +2,7 @@
 //! plain [`GeoCond`] trees over the task's entities: parameters are substituted, user
 //! predicates and bound PDDL predicates are expanded in place.
 
+use crate::index::NameIndex;
 use ctask_check::model::{self, Cond, Model, Term};
 use ctask_core::geo::{BuiltinPred, CmpOp, EntityRef, GeoCond, Measure, Scene};
 
@@ -15,6 +16,7 @@ pub struct Names<'a> {
     pub model: &'a Model,
     pub scene: &'a Scene,
     pub robot: Option<&'a model::Robot>,
+    pub index: &'a NameIndex,
 }
 
 /// The entity names bound to the parameters of the definition being compiled.
@@ -33,18 +35,18 @@ impl Names<'_> {
     }
 
     pub fn entity(&self, name: &str) -> Result<EntityRef, String> {
-        self.scene
-            .entity(name)
+        self.index
+            .entities
+            .get(name)
+            .copied()
             .ok_or_else(|| format!("`{name}` is not an entity of this world"))
     }
 
     fn hand(&self, name: &str) -> Result<ctask_geom::HandId, String> {
-        self.scene
-            .robot
-            .hands()
-            .iter()
-            .position(|h| h.name == name)
-            .map(ctask_geom::HandId::from_idx)
+        self.index
+            .scene_hands
+            .get(name)
+            .copied()
             .ok_or_else(|| format!("`{name}` is not a hand of the robot"))
     }
 
@@ -68,7 +70,7 @@ impl Names<'_> {
                 let args = names(args)?;
                 // A trailing argument that names a hand selects it.
                 let (hand, ents) = match args.split_last() {
-                    Some((last, rest)) if self.scene.entity(last).is_none() => {
+                    Some((last, rest)) if !self.index.entities.contains_key(last.as_str()) => {
                         (Some(self.hand(last)?), rest.to_vec())
                     }
                     _ => (None, args),

@@ -8,6 +8,7 @@ pub mod builtins;
 pub mod cond;
 pub mod document;
 pub mod filter;
+pub mod index;
 pub mod nodes;
 pub mod registry;
 pub mod run;

@@ -3,6 +3,7 @@
 //! list of named segments.
 
 use crate::build::{BuildSettings, Builder, CompileError};
+use crate::index::NameIndex;
 use crate::nodes::Nodes;
 use crate::registry::Registry;
 use crate::scene::{TaskWorld, task_world};
@@ -106,6 +107,7 @@ pub fn hierarchy(model: &Model, task: &str, registry: Registry) -> Result<Nodes,
     })?;
     let nodes = Rc::new(RefCell::new(Nodes::default()));
     let builder = Builder {
+        index: Rc::new(NameIndex::new(model, task_def, &world.scene)),
         model: Rc::new(model.clone()),
         task: Rc::new(task_def.clone()),
         scene: Rc::new(world.scene.clone()),
@@ -154,6 +156,7 @@ pub fn run(
     let registry = Rc::new(registry);
     let nodes = Rc::new(RefCell::new(Nodes::default()));
     let builder = Builder {
+        index: Rc::new(NameIndex::new(model, task_def, &world.scene)),
         model: Rc::new(model.clone()),
         task: Rc::new(task_def.clone()),
         scene: Rc::new(world.scene.clone()),

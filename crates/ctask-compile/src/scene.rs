@@ -326,7 +326,7 @@ pub fn task_world(model: &Model, task: &Task) -> Result<TaskWorld, String> {
         held: vec![None; n],
         facts: BTreeSet::new(),
     };
-    settle(&scene, &mut start);
+    ctask_core::geo::settle(&scene, &mut start);
     Ok(TaskWorld {
         scene,
         start,
@@ -346,37 +346,5 @@ pub fn bounding_radius(s: &Shape) -> f64 {
         Shape::Sphere { radius } => *radius,
         Shape::Capsule { a, b, radius } => a.coords.norm().max(b.coords.norm()) + radius,
         Shape::ConvexMesh { points } => points.iter().map(|p| p.coords.norm()).fold(0.0, f64::max),
-    }
-}
-
-/// Objects that rest on something (within the tolerance of `resting_on`) are set a hair
-/// above it, as released objects are, so that a grasped object does not begin its first
-/// motion in contact with its support. Lower objects settle first, so stacks stay stacked.
-fn settle(scene: &Scene, s: &mut GeoState) {
-    use ctask_core::geo::{EntityRef, extent::extent_along, predicates::resting_on};
-    let up = Vector3::z();
-    let bottom = |scene: &Scene, s: &GeoState, i: usize| {
-        extent_along(&scene.movables[i].shape, &s.objects[i], &up)[0]
-    };
-    let mut order: Vec<usize> = (0..scene.movables.len()).collect();
-    order.sort_by(|a, b| bottom(scene, s, *a).total_cmp(&bottom(scene, s, *b)));
-    let supports: Vec<EntityRef> = (0..scene.fixed.objects().len())
-        .map(|i| EntityRef::Fixed(ctask_geom::ObjectId::from_idx(i)))
-        .chain((0..scene.movables.len()).map(EntityRef::Movable))
-        .collect();
-    for i in order {
-        let x = EntityRef::Movable(i);
-        let top = supports
-            .iter()
-            .filter(|y| **y != x && resting_on(scene, s, x, **y))
-            .map(|y| {
-                let (shape, pose) = scene.entity_geometry(s, *y);
-                extent_along(&shape, &pose, &up)[1]
-            })
-            .fold(f64::NEG_INFINITY, f64::max);
-        if top.is_finite() {
-            let lift = top + ctask_core::geo::detach::REST_GAP - bottom(scene, s, i);
-            s.objects[i].translation.vector.z += lift;
-        }
     }
 }

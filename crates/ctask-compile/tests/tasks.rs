@@ -371,3 +371,51 @@ fn a_planner_registered_from_rust_plans_the_motions_that_name_it() {
     assert!(r.solved, "{:?}", r.failing);
     assert_eq!(calls.get(), 1);
 }
+
+#[test]
+fn a_stack_of_thousands_of_objects_settles_and_its_top_is_used_by_name() {
+    let n = 3000;
+    let mut src = OUT_OF_REACH.replace(
+        "  object cube: box(0.05, 0.05, 0.05) on t at (0.0, 0.0)\n",
+        "  object c0: box(0.05, 0.05, 0.05) on t at (0.0, 0.0)\n",
+    );
+    let stack: String = (1..n)
+        .map(|i| {
+            format!(
+                "  object c{i}: box(0.05, 0.05, 0.05) on c{} at (0.0, 0.0)\n",
+                i - 1
+            )
+        })
+        .collect();
+    src = src.replace("}\naction grab", &format!("{stack}}}\naction grab"));
+    let uses = format!("grab(c{}) ", n - 1).repeat(300);
+    src = src.replace(
+        "task fetch in far = grab(cube) goal attached(cube)",
+        &format!("task fetch in far = sequence {{ {uses}}}"),
+    );
+    let m = inline_model(&src);
+    let task = m.task("fetch").expect("the task");
+    let world = ctask_compile::task_world(&m, task).expect("the world builds");
+    // Each cube settles a hair above the one below it.
+    let z: Vec<f64> = (0..n)
+        .map(|i| world.start.objects[i].translation.vector.z)
+        .collect();
+    let gap = ctask_core::geo::detach::REST_GAP;
+    assert!((z[0] - (0.725 + 0.025 + gap)).abs() < 1e-9, "{}", z[0]);
+    for i in 1..n {
+        assert!(
+            (z[i] - z[i - 1] - 0.05 - gap).abs() < 1e-9,
+            "cube {i}: {} over {}",
+            z[i],
+            z[i - 1]
+        );
+    }
+    // Every use of the top cube compiles to a grasp of it.
+    let nodes = ctask_compile::hierarchy(&m, "fetch", Registry::with_builtins()).expect("compiles");
+    let grasps = nodes
+        .nodes
+        .iter()
+        .filter(|x| x.name.ends_with(&format!("grasps(c{})", n - 1)))
+        .count();
+    assert_eq!(grasps, 300);
+}
