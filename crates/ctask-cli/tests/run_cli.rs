@@ -126,6 +126,33 @@ fn input_errors_exit_1_with_a_located_diagnostic() {
 }
 
 #[test]
+fn errors_on_a_long_line_are_shown_as_excerpts() {
+    // A 1 MB line with an unknown name near its end, in `run` and `graph` as in `check`.
+    let long = tmp("long.ctask");
+    let calls = "f(nothing) ".repeat(90_000);
+    std::fs::write(
+        &long,
+        format!("action f(x: object) = sequence {{ }}\ntask t in w = sequence {{ {calls}}}\n"),
+    )
+    .expect("write");
+    for cmd in ["run", "graph"] {
+        let o = ctask().arg(cmd).arg(&long).output().expect("runs");
+        assert_eq!(o.status.code(), Some(1), "{cmd}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("long.ctask:2:"),
+            "{cmd}: {}",
+            &err[..err.len().min(2000)]
+        );
+        assert!(
+            o.stderr.len() < 100_000,
+            "{cmd}: the line is shown as an excerpt, not printed whole ({} bytes)",
+            o.stderr.len()
+        );
+    }
+}
+
+#[test]
 fn graph_prints_the_hierarchy_as_dot_and_json() {
     let o = ctask()
         .arg("graph")
