@@ -105,6 +105,12 @@ struct Hierarchy {
     intervals: Option<Vec<(u32, u32)>>,
     /// True when some type has several parents (through `either` in `:types`).
     multi: bool,
+    /// Without intervals: the answers given so far, since atoms ask the same questions
+    /// about the same few types again and again.
+    sub_memo: std::cell::RefCell<HashMap<(TypeId, TypeId), bool>>,
+    /// Each type's subtypes, when some type has several parents.
+    children: Vec<Vec<TypeId>>,
+    overlap_memo: std::cell::RefCell<HashMap<(TypeId, TypeId), bool>>,
 }
 
 impl Hierarchy {
@@ -132,10 +138,21 @@ impl Hierarchy {
             }
             iv
         });
+        let mut children = Vec::new();
+        if multi {
+            children = vec![Vec::new(); parents.len()];
+            for (t, ps) in parents.iter().enumerate() {
+                for p in ps {
+                    children[p.idx()].push(TypeId::from_idx(t));
+                }
+            }
+        }
         Hierarchy {
             parents,
             intervals,
             multi,
+            children,
+            ..Default::default()
         }
     }
 
@@ -148,17 +165,23 @@ impl Hierarchy {
             let (ia, ib) = (iv[a.idx()], iv[b.idx()]);
             return ib.0 <= ia.0 && ia.1 <= ib.1;
         }
+        if let Some(&r) = self.sub_memo.borrow().get(&(a, b)) {
+            return r;
+        }
         let mut seen = HashSet::default();
         let mut stack = vec![a];
+        let mut found = false;
         while let Some(t) = stack.pop() {
             if t == b {
-                return true;
+                found = true;
+                break;
             }
             if seen.insert(t) {
                 stack.extend(self.parents[t.idx()].iter().copied());
             }
         }
-        false
+        self.sub_memo.borrow_mut().insert((a, b), found);
+        found
     }
 
     /// True when some object could be of both types.
@@ -166,11 +189,33 @@ impl Hierarchy {
         if self.is_sub(a, b) || self.is_sub(b, a) {
             return true;
         }
-        self.multi
-            && (0..self.parents.len()).any(|t| {
-                let t = TypeId::from_idx(t);
-                self.is_sub(t, a) && self.is_sub(t, b)
-            })
+        if !self.multi {
+            return false;
+        }
+        let key = (a.min(b), a.max(b));
+        if let Some(&r) = self.overlap_memo.borrow().get(&key) {
+            return r;
+        }
+        // Some type below both: the types under `a`, then a walk down from `b` until one
+        // of them is met.
+        let below = |from: TypeId, seen: &mut Vec<bool>, stop: &dyn Fn(TypeId) -> bool| {
+            let mut stack = vec![from];
+            while let Some(x) = stack.pop() {
+                if stop(x) {
+                    return true;
+                }
+                if !std::mem::replace(&mut seen[x.idx()], true) {
+                    stack.extend(self.children[x.idx()].iter().copied());
+                }
+            }
+            false
+        };
+        let n = self.parents.len();
+        let mut under_a = vec![false; n];
+        below(a, &mut under_a, &|_| false);
+        let found = below(b, &mut vec![false; n], &|x| under_a[x.idx()]);
+        self.overlap_memo.borrow_mut().insert(key, found);
+        found
     }
 }
 
@@ -200,16 +245,39 @@ impl Place {
 #[derive(Default)]
 struct Scope {
     vars: Vec<Var>,
+    /// A stack: a quantifier pushes its variables and truncates them after its body.
     visible: Vec<(String, VarId)>,
+    /// Each visible name's places in `visible`; the last shadows the others. An action of
+    /// thousands of parameters looks each use up here rather than scanning them.
+    by_name: HashMap<String, Vec<usize>>,
 }
 
 impl Scope {
     fn lookup(&self, name: &str) -> Option<VarId> {
-        self.visible
-            .iter()
-            .rev()
-            .find(|(n, _)| n == name)
-            .map(|(_, v)| *v)
+        let at = *self.by_name.get(name)?.last()?;
+        Some(self.visible[at].1)
+    }
+
+    fn push(&mut self, name: String, id: VarId) {
+        self.by_name
+            .entry(name.clone())
+            .or_default()
+            .push(self.visible.len());
+        self.visible.push((name, id));
+    }
+
+    fn truncate(&mut self, mark: usize) {
+        while self.visible.len() > mark {
+            let Some((name, _)) = self.visible.pop() else {
+                break;
+            };
+            if let Some(places) = self.by_name.get_mut(&name) {
+                places.pop();
+                if places.is_empty() {
+                    self.by_name.remove(&name);
+                }
+            }
+        }
     }
 }
 
@@ -227,7 +295,13 @@ struct Lowerer {
     domain_reqs: HashSet<RequirementKind>,
     problem_reqs: HashSet<RequirementKind>,
     warned: HashSet<(RequirementKind, bool)>,
+    /// Candidates "did you mean" may still compare, over the whole lowering.
+    suggest_budget: std::cell::Cell<usize>,
 }
+
+/// How many candidate names the suggestions of one lowering compare in all: a domain of a
+/// hundred thousand names with as many misspellings gets suggestions for the first ones.
+const SUGGEST_BUDGET: usize = 200_000;
 
 impl Lowerer {
     fn new(domain: &ast::Domain, problem: &ast::Problem) -> Self {
@@ -253,11 +327,32 @@ impl Lowerer {
             domain_reqs,
             problem_reqs,
             warned: HashSet::default(),
+            suggest_budget: std::cell::Cell::new(SUGGEST_BUDGET),
         }
     }
 
     fn push(&mut self, d: Diagnostic) {
         self.diags.push(d);
+    }
+
+    /// "Did you mean" for `name` among `candidates`; none once the diagnostics are full
+    /// (nobody would see it) or the candidates exceed what is left of [`SUGGEST_BUDGET`].
+    fn suggest<'a>(
+        &self,
+        name: &str,
+        candidates: impl IntoIterator<Item = &'a str>,
+    ) -> Option<&'a str> {
+        if self.diags.is_full() {
+            return None;
+        }
+        let budget = self.suggest_budget.get();
+        let candidates: Vec<&'a str> = candidates.into_iter().take(budget + 1).collect();
+        if candidates.len() > budget {
+            self.suggest_budget.set(0);
+            return None;
+        }
+        self.suggest_budget.set(budget - candidates.len());
+        did_you_mean(name, candidates)
     }
 
     /// Warns (once per requirement and per domain or problem) when `what` is used without
@@ -381,8 +476,14 @@ impl Lowerer {
     /// Reports every cycle of the supertype relation and removes the edge that closes it, so
     /// that the hierarchy is acyclic afterwards.
     fn break_cycles(&mut self, d: &ast::Domain) {
+        // A removed edge is marked in place while its type is being searched, and the marks
+        // are dropped when the search leaves the type: a type with thousands of parents
+        // that close cycles is not rescanned for each.
+        let removed = TypeId::from_idx(u32::MAX as usize);
         let n = self.task.types.len();
         let mut color = vec![0u8; n];
+        // Where each type being searched is on the stack.
+        let mut place = vec![0usize; n];
         for start in 1..n {
             if color[start] != 0 {
                 continue;
@@ -393,6 +494,13 @@ impl Lowerer {
                 let Some(&p) = self.task.types[node].parents.get(i) else {
                     color[node] = 2;
                     stack.pop();
+                    let ps = &mut self.task.types[node].parents;
+                    if ps.contains(&removed) {
+                        ps.retain(|&x| x != removed);
+                        if ps.is_empty() {
+                            ps.push(OBJECT_TYPE);
+                        }
+                    }
                     continue;
                 };
                 if let Some(top) = stack.last_mut() {
@@ -401,34 +509,33 @@ impl Lowerer {
                 match color[p.idx()] {
                     0 => {
                         color[p.idx()] = 1;
+                        place[p.idx()] = stack.len();
                         stack.push((p.idx(), 0));
                     }
                     1 => {
-                        let from = stack.iter().position(|&(t, _)| t == p.idx()).unwrap_or(0);
-                        let mut path: Vec<&str> = stack[from..]
-                            .iter()
-                            .map(|&(t, _)| self.task.types[t].name.as_str())
-                            .collect();
-                        path.push(self.task.types[p.idx()].name.as_str());
-                        let message =
-                            format!("the type hierarchy has a cycle: {}", path.join(" - "));
-                        let span = stack[from..]
-                            .iter()
-                            .rev()
-                            .find_map(|&(t, _)| self.spans.types[t])
-                            .unwrap_or(d.name.span);
-                        self.push(
-                            Diagnostic::error(codes::TYPE_CYCLE, message, span)
-                                .with_hint("in `a - b`, `b` is the supertype of `a`; a type cannot be its own ancestor"),
-                        );
-                        let ps = &mut self.task.types[node].parents;
-                        ps.retain(|&x| x != p);
-                        if ps.is_empty() {
-                            ps.push(OBJECT_TYPE);
+                        if !self.diags.is_full() {
+                            let cycle = &stack[place[p.idx()]..];
+                            let names = cycle
+                                .iter()
+                                .map(|&(t, _)| self.task.types[t].name.as_str())
+                                .chain(std::iter::once(self.task.types[p.idx()].name.as_str()));
+                            let message = format!(
+                                "the type hierarchy has a cycle: {}",
+                                cycle_text(names, cycle.len() + 1)
+                            );
+                            let span = cycle
+                                .iter()
+                                .rev()
+                                .find_map(|&(t, _)| self.spans.types[t])
+                                .unwrap_or(d.name.span);
+                            self.push(
+                                Diagnostic::error(codes::TYPE_CYCLE, message, span)
+                                    .with_hint("in `a - b`, `b` is the supertype of `a`; a type cannot be its own ancestor"),
+                            );
+                        } else {
+                            self.diags.count_dropped_error();
                         }
-                        if let Some(top) = stack.last_mut() {
-                            top.1 = 0;
-                        }
+                        self.task.types[node].parents[i] = removed;
                     }
                     _ => {}
                 }
@@ -457,7 +564,7 @@ impl Lowerer {
                         n.span,
                     );
                     if let Some(s) =
-                        did_you_mean(&n.text, self.task.types.iter().map(|t| t.name.as_str()))
+                        self.suggest(&n.text, self.task.types.iter().map(|t| t.name.as_str()))
                     {
                         d = d.with_hint(format!("did you mean `{s}`?"));
                     } else if self.task.types.len() == 1 {
@@ -597,7 +704,7 @@ impl Lowerer {
                     name: v.name.text.to_string(),
                     types,
                 });
-                scope.visible.push((v.name.text.to_string(), id));
+                scope.push(v.name.text.to_string(), id);
                 id
             })
             .collect()
@@ -712,7 +819,7 @@ impl Lowerer {
                 let mark = scope.visible.len();
                 let ids = self.bind(scope, vars, in_problem, "quantified variable");
                 let body = Box::new(self.gd(body, scope, place));
-                scope.visible.truncate(mark);
+                scope.truncate(mark);
                 if exists {
                     Formula::Exists(ids, body)
                 } else {
@@ -742,7 +849,7 @@ impl Lowerer {
                 let mark = scope.visible.len();
                 let ids = self.bind(scope, vars, false, "quantified variable");
                 let body = Box::new(self.eff(body, scope));
-                scope.visible.truncate(mark);
+                scope.truncate(mark);
                 Effect::Forall(ids, body)
             }
             EffKind::When(cond, body) => {
@@ -767,7 +874,7 @@ impl Lowerer {
                     n.span,
                 );
                 if let Some(s) =
-                    did_you_mean(&n.text, scope.visible.iter().map(|(n, _)| n.as_str()))
+                    self.suggest(&n.text, scope.visible.iter().map(|(n, _)| n.as_str()))
                 {
                     d = d.with_hint(format!("did you mean `{s}`?"));
                 } else if scope.visible.is_empty() {
@@ -809,7 +916,7 @@ impl Lowerer {
                             n.span,
                         );
                         let cands = self.task.objects[..visible].iter().map(|o| o.name.as_str());
-                        if let Some(s) = did_you_mean(&n.text, cands) {
+                        if let Some(s) = self.suggest(&n.text, cands) {
                             d = d.with_hint(format!("did you mean `{s}`?"));
                         } else if !in_problem {
                             d = d.with_hint("a name in an action must be a constant declared in `(:constants …)`; variables start with `?`");
@@ -836,7 +943,7 @@ impl Lowerer {
                 format!("unknown predicate `{}`", a.pred.text),
                 a.pred.span,
             );
-            if let Some(s) = did_you_mean(
+            if let Some(s) = self.suggest(
                 &a.pred.text,
                 self.task.predicates.iter().map(|p| p.name.as_str()),
             ) {
@@ -1010,4 +1117,18 @@ fn dedup_keep_first(facts: &mut Vec<GroundAtom>) {
         i += 1;
         keep[i - 1]
     });
+}
+
+/// How many names of a type cycle a message spells out.
+const CYCLE_NAMES_SHOWN: usize = 12;
+
+/// `a - b - c - a`, or for a long cycle its first names, `…`, the last name and the count.
+fn cycle_text<'a>(names: impl Iterator<Item = &'a str>, len: usize) -> String {
+    if len <= CYCLE_NAMES_SHOWN {
+        return names.collect::<Vec<_>>().join(" - ");
+    }
+    let mut names = names;
+    let first: Vec<&str> = names.by_ref().take(CYCLE_NAMES_SHOWN - 1).collect();
+    let last = names.last().unwrap_or("");
+    format!("{} - … - {last} ({len} types)", first.join(" - "))
 }
