@@ -712,3 +712,169 @@ fn thousands_of_positional_sampler_arguments() {
     assert!(e[0].starts_with("C0102"), "{e:?}");
     assert!(e[1].contains(&format!("but {} are given", N + 1)), "{e:?}");
 }
+
+#[test]
+fn thousands_of_unknown_pddl_names_are_reported_up_to_the_cap_with_suggestions_first() {
+    let preds: String = (0..N).map(|i| format!("(p{i} ?x) ")).collect();
+    let uses: String = (0..N).map(|i| format!("(q{i} ?x) ")).collect();
+    let text = format!(
+        "domain d = pddl {{ (define (domain d) (:predicates {preds}) \
+         (:action a :parameters (?x) :precondition (and {uses}) :effect (p0 ?x))) }}\n"
+    );
+    let (_, d) = run(&text);
+    let unknown: Vec<_> = d.iter().filter(|d| d.code == "P0201").collect();
+    assert_eq!(unknown.len(), 100, "{:?}", errors(&d));
+    assert_eq!(unknown[0].hint.as_deref(), Some("did you mean `p0`?"));
+    assert!(d.iter().any(|d| d.code == "C0004"));
+}
+
+#[test]
+fn a_long_type_cycle_is_named_by_its_first_types() {
+    // t0 - t1 - … - t99 - t0: one cycle of a hundred types, and a type of its own.
+    let types: String = (0..100)
+        .map(|i| format!("t{i} - t{} ", (i + 1) % 100))
+        .collect();
+    let text = format!(
+        "domain d = pddl {{ (define (domain d) (:requirements :typing) (:types {types} u) \
+         (:predicates (p ?x - u))) }}\n"
+    );
+    let (_, d) = run(&text);
+    let cycles: Vec<_> = d.iter().filter(|d| d.code == "P0403").collect();
+    assert_eq!(cycles.len(), 1, "{:?}", errors(&d));
+    assert!(
+        cycles[0].message.contains("(101 types)"),
+        "{}",
+        cycles[0].message
+    );
+    assert!(
+        cycles[0]
+            .message
+            .starts_with("the type hierarchy has a cycle: t0 - t1 - t2")
+    );
+    assert!(cycles[0].message.len() < 300, "{}", cycles[0].message);
+}
+
+#[test]
+fn a_type_with_thousands_of_parents_that_close_cycles() {
+    // t0 - t1, t1 - t2, …, and t{n} - (either t0 … t{n-1}): every parent of t{n} closes a
+    // cycle through the chain.
+    let n = N;
+    let chain: String = (0..n).map(|i| format!("t{i} - t{} ", i + 1)).collect();
+    let all: String = (0..n).map(|i| format!("t{i} ")).collect();
+    let text = format!(
+        "domain d = pddl {{ (define (domain d) (:requirements :typing) \
+         (:types {chain} t{n} - (either {all})) (:predicates (p ?x - t0))) }}\n"
+    );
+    let (_, d) = run(&text);
+    let cycles = d.iter().filter(|d| d.code == "P0403").count();
+    assert_eq!(cycles, 100, "reported up to the cap");
+    assert!(d.iter().all(|d| d.message.len() < 400));
+}
+
+#[test]
+fn thousands_of_parameters_and_quantified_variables_resolve_innermost_first() {
+    let params: String = (0..N).map(|i| format!("?x{i} ")).collect();
+    // `?x7` is shadowed by a quantified variable of type `b`: `(q ?x7)` there takes a `b`.
+    let text = format!(
+        "domain d = pddl {{ (define (domain d) (:requirements :typing :universal-preconditions) \
+         (:types a b) (:predicates (p ?x - a) (q ?x - b)) \
+         (:action go :parameters ({params}- a) \
+          :precondition (and (p ?x{}) (forall (?x7 - b) (q ?x7)) (q ?x7) (p ?nope)) \
+          :effect (p ?x0))) }}\n",
+        N - 1
+    );
+    let (_, d) = run(&text);
+    let e = errors(&d);
+    // Outside the `forall`, `?x7` is the parameter again, an `a`; and `?nope` is unknown.
+    assert_eq!(e.len(), 2, "{e:?}");
+    assert!(
+        e[0].starts_with("P0402") || e[1].starts_with("P0402"),
+        "{e:?}"
+    );
+    assert!(
+        e.iter().any(|x| x.contains("unknown variable `?nope`")),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn configurations_of_a_group_of_thousands_of_joints() {
+    let joints: String = (0..N)
+        .map(|i| format!("joint j{i} revolute axis z limit -1..1 "))
+        .collect();
+    let mut values = vec!["0"; N];
+    values[N - 1] = "2";
+    let text = format!(
+        "robot r {{ chain arm from base {{ {joints}}} group g = [arm] \
+         config a: g = [0] config b: g = [{}] }}\n",
+        values.join(", ")
+    );
+    let (_, d) = run(&text);
+    let e = errors(&d);
+    assert_eq!(e.len(), 2, "{e:?}");
+    assert!(
+        e[0].contains(&format!("has {N} degrees of freedom, but 1 values")),
+        "{e:?}"
+    );
+    assert!(
+        e[1].contains(&format!("outside the limits of `j{}`", N - 1)),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn an_automaton_with_thousands_of_unreachable_accepting_states_labels_a_few() {
+    // States named only by `accept`, one per line: no transition reaches them.
+    let accepts: String = (0..N).map(|i| format!("accept s{i}\n")).collect();
+    let text =
+        format!("world w {{ }}\ntask t in w = automaton {{ start z state z {{ }}\n{accepts}}}\n");
+    let (_, d) = run(&text);
+    let none: Vec<_> = d.iter().filter(|d| d.code == "C0503").collect();
+    assert_eq!(none.len(), 1, "{:?}", errors(&d));
+    assert_eq!(none[0].labels.len(), 8);
+    assert_eq!(
+        none[0].hint.as_deref(),
+        Some(format!("{} more accepting states are unreachable too", N - 8).as_str())
+    );
+}
+
+#[test]
+fn plans_reached_through_one_long_chain_from_many_tasks() {
+    // A chain of actions ending in a plan; tasks in two worlds call its head.
+    let mut text = String::from(
+        "world w { object o: box(0.1, 0.1, 0.1) at (0, 0, 1) }\n\
+         world v { object o: box(0.1, 0.1, 0.1) at (0, 0, 1) }\n\
+         domain d = pddl { (define (domain d) (:predicates (p ?x))) }\n\
+         bind d { type object = object predicate p(x) = attached(x) }\n",
+    );
+    text += &lines(N, |i| format!("action a{i}() = a{}()\n", i + 1));
+    text += &format!("action a{N}() = plan d goal (p o)\n");
+    text += &lines(300, |i| {
+        format!(
+            "task t{i} in {} = a0()\n",
+            if i % 2 == 0 { "w" } else { "v" }
+        )
+    });
+    let (model, d) = run(&text);
+    assert_eq!(errors(&d), Vec::<String>::new());
+    assert!(model.tasks.iter().all(|t| t.plans.len() == 1));
+}
+
+#[test]
+fn the_plan_budget_counts_the_text_of_long_preconditions() {
+    // One action whose precondition is 10 000 atoms (about 7 800 units of the budget per
+    // instance): 80 tasks planning with it would lower 800 000 atoms.
+    let atoms: String = (0..10_000).map(|i| format!("(p o{:05}) ", i % 7)).collect();
+    let mut text = format!(
+        "world w {{ object o00000: box(0.1, 0.1, 0.1) at (0, 0, 1) }}\n\
+         domain d = pddl {{ (define (domain d) (:constants o00000 o00001 o00002 o00003 o00004 o00005 o00006) \
+         (:predicates (p ?x)) (:action go :parameters () :precondition (and {atoms}) :effect (p o00000))) }}\n\
+         bind d {{ type object = object predicate p(x) = attached(x) action go() -> sequence {{ }} }}\n"
+    );
+    text += &lines(80, |i| format!("task t{i} in w = plan d goal (p o00000)\n"));
+    let (model, d) = run(&text);
+    let over: Vec<_> = d.iter().filter(|d| d.code == "C0905").collect();
+    assert_eq!(over.len(), 1, "{:?}", errors(&d));
+    let planned = model.tasks.iter().filter(|t| !t.plans.is_empty()).count();
+    assert!((50..80).contains(&planned), "{planned} tasks planned");
+}

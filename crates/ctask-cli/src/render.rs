@@ -151,24 +151,22 @@ fn excerpts(
     sources: &SourceMap,
     diags: &[Diagnostic],
 ) -> (SourceMap, Vec<Diagnostic>, Vec<Option<usize>>) {
-    // Each diagnostic's line: its number and byte range.
-    let lines: Vec<(usize, std::ops::Range<usize>)> = diags
-        .iter()
-        .map(|d| {
-            let f = sources.get(d.span.file);
-            let line = f.line_of((d.span.start as usize).min(f.text.len()));
-            (line, f.line_range(line))
-        })
-        .collect();
+    // A span's line: its number and byte range.
+    let line_of = |s: Span| {
+        let f = sources.get(s.file);
+        let line = f.line_of((s.start as usize).min(f.text.len()));
+        (line, f.line_range(line))
+    };
     let long = |r: &std::ops::Range<usize>| r.end - r.start > MAX_SHOWN_LINE;
-    // A file is shown whole only where a diagnostic on a short line (or its label) points
-    // into it; the others keep their place with no text, so that a multi-megabyte line is
-    // neither copied nor indexed again by the renderer.
+    // A file is shown whole only where a span on a short line points into it; the others
+    // keep their place with no text, so that a multi-megabyte line is neither copied nor
+    // indexed again by the renderer.
     let mut whole = vec![false; sources.files().count()];
-    for (d, _) in diags.iter().zip(&lines).filter(|(_, (_, r))| !long(r)) {
-        whole[d.span.file.0 as usize] = true;
-        for l in &d.labels {
-            whole[l.span.file.0 as usize] = true;
+    for d in diags {
+        for s in std::iter::once(d.span).chain(d.labels.iter().map(|l| l.span)) {
+            if !long(&line_of(s).1) {
+                whole[s.file.0 as usize] = true;
+            }
         }
     }
     let mut shown = SourceMap::new();
@@ -182,15 +180,70 @@ fn excerpts(
     }
     let mut out = Vec::with_capacity(diags.len());
     let mut columns = Vec::with_capacity(diags.len());
-    for (d, (line, range)) in diags.iter().zip(lines) {
-        let f = sources.get(d.span.file);
-        let text = f.text.as_str();
-        let at = (d.span.start as usize).min(text.len());
-        if !long(&range) {
-            out.push(d.clone());
-            columns.push(None);
-            continue;
+    for d in diags {
+        let (line, range) = line_of(d.span);
+        let primary = long(&range).then(|| Excerpt::new(sources, &mut shown, d.span, line, range));
+        let mut e = d.clone();
+        e.labels.clear();
+        for l in &d.labels {
+            let (ll, lr) = line_of(l.span);
+            let mut l = l.clone();
+            match &primary {
+                // On the primary span's line: in its excerpt, or left out.
+                Some(x) if l.span.file == d.span.file && ll == line => match x.map(l.span) {
+                    Some(m) => l.span = m,
+                    None => continue,
+                },
+                // On another long line: an excerpt of its own.
+                _ if long(&lr) => {
+                    let x = Excerpt::new(sources, &mut shown, l.span, ll, lr);
+                    l.span = x.map(l.span).unwrap_or(Span::new(x.id, x.base, x.base));
+                }
+                _ => {}
+            }
+            e.labels.push(l);
         }
+        match &primary {
+            None => columns.push(None),
+            Some(x) => {
+                e.span = x.map(d.span).unwrap_or(Span::new(x.id, x.base, x.base));
+                let f = sources.get(d.span.file);
+                let at = (d.span.start as usize).min(f.text.len());
+                columns.push(Some(f.position(at).character as usize + 1));
+            }
+        }
+        out.push(e);
+    }
+    (shown, out, columns)
+}
+
+/// A cut of one long line around a span, added to the shown sources as a file of its own
+/// (with the original path, and as many newlines before it as the line has predecessors,
+/// so that line numbers stay right).
+struct Excerpt {
+    /// The file the line is in, and the excerpt's file among the shown sources.
+    file: FileId,
+    id: FileId,
+    /// Where the line's text starts in the excerpt, and the byte range of the line shown.
+    base: usize,
+    shift: usize,
+    from: usize,
+    to: usize,
+    /// The end of the span as underlined (a long span is cut short).
+    span_end: usize,
+}
+
+impl Excerpt {
+    fn new(
+        sources: &SourceMap,
+        shown: &mut SourceMap,
+        span: Span,
+        line: usize,
+        range: std::ops::Range<usize>,
+    ) -> Excerpt {
+        let f = sources.get(span.file);
+        let text = f.text.as_str();
+        let at = (span.start as usize).min(text.len());
         let (line_start, line_end) = (range.start, range.end);
         let floor = |mut i: usize| {
             while !text.is_char_boundary(i) {
@@ -198,7 +251,7 @@ fn excerpts(
             }
             i
         };
-        let span_end = (d.span.end as usize).clamp(at, (at + MAX_SHOWN_SPAN).min(line_end));
+        let span_end = (span.end as usize).clamp(at, (at + MAX_SHOWN_SPAN).min(line_end));
         let from = floor(at.saturating_sub(CONTEXT).max(line_start));
         let to = floor((span_end + CONTEXT).min(line_end));
         let mut excerpt = "\n".repeat(line);
@@ -211,25 +264,28 @@ fn excerpts(
         if to < line_end {
             excerpt.push('…');
         }
-        let id: FileId = shown.add(f.path.clone(), excerpt);
-        let map = |s: Span| -> Option<Span> {
-            let (a, b) = (s.start as usize, s.end as usize);
-            (s.file == d.span.file && a >= from && a <= to).then(|| {
-                Span::new(
-                    id,
-                    base + shift + a - from,
-                    base + shift + b.min(span_end.max(a)).min(to) - from,
-                )
-            })
-        };
-        let mut e = d.clone();
-        e.span = map(d.span).unwrap_or(Span::new(id, base, base));
-        e.labels.retain(|l| map(l.span).is_some());
-        for l in &mut e.labels {
-            l.span = map(l.span).unwrap_or(l.span);
+        let id = shown.add(f.path.clone(), excerpt);
+        Excerpt {
+            file: span.file,
+            id,
+            base,
+            shift,
+            from,
+            to,
+            span_end,
         }
-        out.push(e);
-        columns.push(Some(f.position(at).character as usize + 1));
     }
-    (shown, out, columns)
+
+    /// `s` in the excerpt, when it starts in the part of the line shown.
+    fn map(&self, s: Span) -> Option<Span> {
+        let (a, b) = (s.start as usize, s.end as usize);
+        (s.file == self.file && a >= self.from && a <= self.to).then(|| {
+            let end = b.min(self.span_end.max(a)).min(self.to);
+            Span::new(
+                self.id,
+                self.base + self.shift + a - self.from,
+                self.base + self.shift + end - self.from,
+            )
+        })
+    }
 }

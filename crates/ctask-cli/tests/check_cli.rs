@@ -182,6 +182,32 @@ fn an_excerpt_of_a_long_line_names_the_true_column() {
     assert!(err.contains('…'), "the line is shown as an excerpt: {err}");
 }
 
+#[test]
+fn labels_on_a_long_line_are_shown_as_excerpts() {
+    // A 1 MB first line of definitions, then short lines that define some of them again:
+    // each report's "first defined here" points into the long line.
+    let defs: String = (0..40_000).map(|i| format!("fact f{i}() ")).collect();
+    let again: String = (0..100).map(|i| format!("fact f{}()\n", i * 300)).collect();
+    let p = tmp("long_labels.ctask", format!("{defs}\n{again}").as_bytes());
+    let out = check(&[p.to_str().expect("utf-8 path")]);
+    assert_eq!(code(&out), 1);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("first defined here"),
+        "{}",
+        &err[..err.len().min(3000)]
+    );
+    assert!(
+        err.contains("fact f29700()"),
+        "the label's excerpt shows its definition"
+    );
+    assert!(
+        out.stderr.len() < 200_000,
+        "the long line is shown as excerpts, not printed whole ({} bytes)",
+        out.stderr.len()
+    );
+}
+
 /// Compares rendered output with a checked-in snapshot, or rewrites it.
 fn snapshot(name: &str, actual: &str) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))

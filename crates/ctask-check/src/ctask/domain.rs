@@ -12,6 +12,10 @@ use ctask_syntax::{Diagnostic, FileId, Span};
 
 use super::expr::Ctx;
 use super::{Checker, DefKind, PLAN_BUDGET, codes};
+
+/// Bytes of PDDL text (a domain's, a goal's) that count as one unit of [`PLAN_BUDGET`]:
+/// about one atom.
+pub const FORMULA_BYTES: usize = 16;
 use crate::model::*;
 use crate::pddl::{TaskSpans, lower_with_goal};
 
@@ -746,6 +750,9 @@ impl Checker<'_> {
     }
 
     /// Lowers a plan against one world: the world's entities become the problem's objects.
+    /// An instance counts against [`PLAN_BUDGET`] its domain's types, actions and
+    /// predicates, its objects, and one unit per [`FORMULA_BYTES`] of the domain's and the
+    /// goal's text.
     pub(super) fn plan_instance(
         &mut self,
         plan: PlanId,
@@ -767,7 +774,13 @@ impl Checker<'_> {
         let size = {
             let l = &self.model.domains[di].lifted;
             let objects: usize = scene.entities.iter().map(|e| 1 + e.name.len() / 64).sum();
-            l.types.len() + l.actions.len() + l.predicates.len() + objects
+            // The formulas, by their text: lowering them again is most of an instance of a
+            // domain with long preconditions, or of a long goal.
+            let text = ast.span.len()
+                + self.plan_goals[plan.idx()]
+                    .as_ref()
+                    .map_or(0, |g| g.span.len());
+            l.types.len() + l.actions.len() + l.predicates.len() + objects + text / FORMULA_BYTES
         };
         if size > self.plan_budget {
             if !std::mem::replace(&mut self.plan_budget_reported, true) {
@@ -775,7 +788,7 @@ impl Checker<'_> {
                     Diagnostic::error(
                         codes::TOO_MANY_PLANS,
                         format!(
-                            "the `plan`s of this check's tasks exceed {PLAN_BUDGET} PDDL actions, predicates and objects in all; this one and the later ones are not instantiated"
+                            "the `plan`s of this check's tasks exceed {PLAN_BUDGET} units in all (PDDL types, actions, predicates, objects, and formula text); this one and the later ones are not instantiated"
                         ),
                         self.model.plans[plan.idx()].goal_span,
                     )

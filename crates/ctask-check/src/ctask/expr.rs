@@ -1075,8 +1075,14 @@ impl Checker<'_> {
                     "no accepting state is reachable from the start state",
                     a.starts[0].span,
                 );
-                for acc in &a.accepts {
+                for acc in a.accepts.iter().take(MAX_ACCEPTS_SHOWN) {
                     d = d.with_label(acc.span, "accepting, but unreachable");
+                }
+                if a.accepts.len() > MAX_ACCEPTS_SHOWN {
+                    d = d.with_hint(format!(
+                        "{} more accepting states are unreachable too",
+                        a.accepts.len() - MAX_ACCEPTS_SHOWN
+                    ));
                 }
                 self.push(d);
             }
@@ -1402,65 +1408,79 @@ impl Checker<'_> {
     /// Each argument of a `DOMAIN.pred(args)` use must be of a kind the binding maps the
     /// predicate's PDDL parameter type to; checked once all bindings are read.
     pub(super) fn check_bound_args(&mut self) {
+        // What each predicate argument takes, once per domain, predicate and position: a
+        // program may pass thousands of arguments to one predicate of a long `either`.
+        let mut wants: FastMap<(usize, usize, usize), EntityType> = FastMap::default();
         for a in std::mem::take(&mut self.bound_args) {
             let d = a.domain.idx();
             if !self.domain_info[d].ok || self.model.domains[d].binding.is_none() {
                 continue;
             }
-            let Some(types) = self.model.domains[d].lifted.predicates[a.pred]
-                .params
-                .get(a.index)
-                .cloned()
-            else {
-                continue;
+            let key = (d, a.pred, a.index);
+            let want = match wants.get(&key) {
+                Some(w) => w.clone(),
+                None => {
+                    let Some(types) = self.model.domains[d].lifted.predicates[a.pred]
+                        .params
+                        .get(a.index)
+                        .cloned()
+                    else {
+                        continue;
+                    };
+                    let w = self.pddl_param_type(d, &types);
+                    wants.insert(key, w.clone());
+                    w
+                }
             };
-            let want = self.pddl_param_type(d, &types);
-            let lifted = &self.model.domains[d].lifted;
-            let pred = &lifted.predicates[a.pred];
             if want.is_empty() {
                 // The type is unbound, which the binding check reports.
                 continue;
             }
-            let pname = pred.name.clone();
-            let tnames: Vec<&str> = types
+            let fits = match &a.have {
+                ArgKind::Param(ty, _) => self.type_fits(ty, &want),
+                ArgKind::Entity(kind, class) => want.admits_kind(*kind, class.as_deref()),
+            };
+            if fits {
+                continue;
+            }
+            let lifted = &self.model.domains[d].lifted;
+            let pred = &lifted.predicates[a.pred];
+            let pname = &pred.name;
+            let types = &pred.params[a.index];
+            let mut ptype: Vec<&str> = types
                 .iter()
+                .take(DESCRIBED)
                 .map(|t| lifted.types[t.idx()].name.as_str())
                 .collect();
-            let ptype = tnames.join(" or ");
+            let more = format!("… ({} more)", types.len().saturating_sub(DESCRIBED));
+            if types.len() > DESCRIBED {
+                ptype.push(&more);
+            }
+            let ptype = ptype.join(" or ");
             let d = match &a.have {
-                ArgKind::Param(ty, decl) => {
-                    if self.type_fits(ty, &want) {
-                        continue;
-                    }
-                    Diagnostic::error(
-                        codes::WRONG_TYPE,
-                        format!(
-                            "`{}` is declared `{}`, but argument {} of `{pname}` has the PDDL type `{ptype}`, which the binding maps to {}",
-                            a.name,
-                            ty.describe(),
-                            a.index + 1,
-                            want.describe()
-                        ),
-                        a.span,
-                    )
-                    .with_label(*decl, "the parameter is declared here")
-                }
-                ArgKind::Entity(kind, class) => {
-                    if want.admits_kind(*kind, class.as_deref()) {
-                        continue;
-                    }
-                    Diagnostic::error(
-                        codes::WRONG_TYPE,
-                        format!(
-                            "`{}` is {}, but argument {} of `{pname}` has the PDDL type `{ptype}`, which the binding maps to {}",
-                            a.name,
-                            entity_phrase(*kind, class.as_deref()),
-                            a.index + 1,
-                            want.describe()
-                        ),
-                        a.span,
-                    )
-                }
+                ArgKind::Param(ty, decl) => Diagnostic::error(
+                    codes::WRONG_TYPE,
+                    format!(
+                        "`{}` is declared `{}`, but argument {} of `{pname}` has the PDDL type `{ptype}`, which the binding maps to {}",
+                        a.name,
+                        ty.describe(),
+                        a.index + 1,
+                        want.describe()
+                    ),
+                    a.span,
+                )
+                .with_label(*decl, "the parameter is declared here"),
+                ArgKind::Entity(kind, class) => Diagnostic::error(
+                    codes::WRONG_TYPE,
+                    format!(
+                        "`{}` is {}, but argument {} of `{pname}` has the PDDL type `{ptype}`, which the binding maps to {}",
+                        a.name,
+                        entity_phrase(*kind, class.as_deref()),
+                        a.index + 1,
+                        want.describe()
+                    ),
+                    a.span,
+                ),
             };
             self.push(d.with_hint(
                 "the binding's `type` lines say which entities each PDDL type stands for",
@@ -1614,6 +1634,7 @@ impl Checker<'_> {
         let mut stack: Vec<usize> = ctx.calls.iter().map(|(a, _)| a.idx()).collect();
         let mut domains_done = FastSet::default();
         let mut plans: Vec<PlanId> = ctx.plans.clone();
+        let mut roots_done = FastSet::default();
         loop {
             while let Some(a) = stack.pop() {
                 if !seen.insert(a) {
@@ -1625,15 +1646,32 @@ impl Checker<'_> {
                 stack.extend(self.calls[a].iter().map(|(x, _)| x.idx()));
             }
             // Plans: every one the task can reach, through actions that reach any.
+            // What each called action reaches is found once per check: many tasks may call
+            // the head of one long chain of actions.
             let reach = self.reaches_plans();
-            let mut pstack: Vec<usize> = ctx.calls.iter().map(|(a, _)| a.idx()).collect();
-            let mut pseen = FastSet::default();
-            while let Some(a) = pstack.pop() {
-                if !reach[a] || !pseen.insert(a) {
+            for &(root, _) in &ctx.calls {
+                let root = root.idx();
+                if !reach[root] || !roots_done.insert(root) {
                     continue;
                 }
-                plans.extend(self.plans_in[a].iter().copied());
-                pstack.extend(self.calls[a].iter().map(|(x, _)| x.idx()));
+                if let Some(found) = self.plans_from.get(&root) {
+                    plans.extend(found.iter().copied());
+                    continue;
+                }
+                let mut found = Vec::new();
+                let mut pstack = vec![root];
+                let mut pseen = FastSet::default();
+                while let Some(a) = pstack.pop() {
+                    if !reach[a] || !pseen.insert(a) {
+                        continue;
+                    }
+                    found.extend(self.plans_in[a].iter().copied());
+                    pstack.extend(self.calls[a].iter().map(|(x, _)| x.idx()));
+                }
+                found.sort();
+                found.dedup();
+                plans.extend(found.iter().copied());
+                self.plans_from.insert(root, found.into());
             }
             let mut more = false;
             let mut k = 0;
@@ -1970,6 +2008,9 @@ fn find_cycles<T: Node>(edges: &[Vec<(T, Span)>]) -> Vec<Vec<usize>> {
 /// How many names of a cycle a diagnostic spells out (and labels): a generated cycle may
 /// run through thousands of definitions.
 const MAX_CYCLE_SHOWN: usize = 8;
+
+/// How many unreachable accepting states a diagnostic labels; the rest are counted.
+const MAX_ACCEPTS_SHOWN: usize = 8;
 
 /// `a → b → c → a`, or for a long cycle its first names, `…` and the count.
 fn cycle_path(names: &[&str]) -> String {

@@ -411,6 +411,10 @@ pub(crate) struct Checker<'a> {
     /// For each long class list compared by [`Checker::type_fits`], by address, the list
     /// (which keeps the address its own) and how many of its classes have each kind mask.
     fit_counts: std::cell::RefCell<FastMap<usize, (Classes, cover::MaskCounts)>>,
+    /// Whether a long class list fits another (with a kind mask), by their addresses, with
+    /// the lists themselves (which keep the addresses their own).
+    #[allow(clippy::type_complexity)]
+    fits: std::cell::RefCell<FastMap<(usize, usize, cover::KindMask), (Classes, Classes, bool)>>,
     /// Names of items that did not parse, so their uses are not reported as unknown.
     pub broken: FastSet<String>,
     /// Uses of each definition, for the unused-definition warnings.
@@ -451,7 +455,9 @@ pub(crate) struct Checker<'a> {
     /// Diagnostics of plan instances already reported (several tasks may share a plan).
     pub reported: FastSet<(&'static str, Span)>,
     /// Per world: the actions whose world requirements were already checked there.
-    pub world_actions: FastMap<usize, FastSet<usize>>,
+    pub world_actions: FastMap<usize, Marks>,
+    /// The plans each action reaches through its calls, found at its first task.
+    pub plans_from: FastMap<usize, std::rc::Rc<[PlanId]>>,
     /// (world, predicate) pairs whose requirements were already checked.
     pub world_preds: FastSet<(usize, usize)>,
     /// (world, domain) pairs whose binding's requirements were already checked.
@@ -487,6 +493,7 @@ impl<'a> Checker<'a> {
             cover_budget: cover::COVER_BUDGET,
             cover_budget_reported: false,
             fit_counts: Default::default(),
+            fits: Default::default(),
             broken: FastSet::default(),
             used: Used::default(),
             call_marks: Vec::new(),
@@ -509,6 +516,7 @@ impl<'a> Checker<'a> {
             bound_args: Vec::new(),
             reported: FastSet::default(),
             world_actions: FastMap::default(),
+            plans_from: FastMap::default(),
             world_domains: FastSet::default(),
             world_preds: FastSet::default(),
             reaches_plans: None,
@@ -1212,7 +1220,27 @@ impl<'a> Checker<'a> {
             self.fit_counts.borrow_mut().insert(key, (c.clone(), n));
             n
         };
-        cover::classes_fit(&sub.classes, &sup.classes, sup_kinds, &mask, &counts)
+        if sub.classes.len() <= cover::SHORT || sub.classes.same(&sup.classes) {
+            return cover::classes_fit(&sub.classes, &sup.classes, sup_kinds, &mask, &counts);
+        }
+        // A long list is compared with each other list once: a program may pass one
+        // parameter of a thousand classes to the same action a thousand times.
+        let ptr = |c: &Classes| {
+            if c.is_empty() {
+                0
+            } else {
+                c.names().as_ptr() as usize
+            }
+        };
+        let key = (ptr(&sub.classes), ptr(&sup.classes), sup_kinds);
+        if let Some((.., fits)) = self.fits.borrow().get(&key) {
+            return *fits;
+        }
+        let fits = cover::classes_fit(&sub.classes, &sup.classes, sup_kinds, &mask, &counts);
+        self.fits
+            .borrow_mut()
+            .insert(key, (sub.classes.clone(), sup.classes.clone(), fits));
+        fits
     }
 
     /// Reports definitions nothing refers to.
@@ -1259,5 +1287,23 @@ impl<'a> Checker<'a> {
 
     fn modules_root(&self) -> Option<FileId> {
         self.root
+    }
+}
+
+/// A set of small indices as one bit each: a set per world of the actions its tasks reach
+/// stays small for thousands of worlds over thousands of actions.
+#[derive(Debug, Default, Clone)]
+pub(crate) struct Marks(Vec<u64>);
+
+impl Marks {
+    /// Marks `i`; true when it was not marked before.
+    pub fn insert(&mut self, i: usize) -> bool {
+        let (w, b) = (i / 64, 1u64 << (i % 64));
+        if w >= self.0.len() {
+            self.0.resize(w + 1, 0);
+        }
+        let fresh = self.0[w] & b == 0;
+        self.0[w] |= b;
+        fresh
     }
 }

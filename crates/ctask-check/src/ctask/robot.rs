@@ -611,36 +611,43 @@ impl Checker<'_> {
         values: &ast::Numbers,
     ) -> Vec<f64> {
         let group = &robot.groups[g.idx()];
-        // Each value's quantity and limits, in configuration order.
-        let mut slots: Vec<(String, Quantity, Option<Interval>)> = Vec::new();
+        // Each value's quantity and limits, in configuration order: the base's x, y and yaw,
+        // then the joints. Looked up by position, not gathered first: a move may give one
+        // value to a group of thousands of joints, and a program may hold thousands of moves.
         let joints: &[JointId] = match &group.kind {
             GroupKind::Base => &[],
             GroupKind::Joints(j) | GroupKind::BaseAndJoints(j) => j,
         };
-        if matches!(group.kind, GroupKind::Base | GroupKind::BaseAndJoints(_))
-            && let Some(b) = &robot.base
-        {
-            slots.push(("x".into(), Quantity::Length, Some(b.x)));
-            slots.push(("y".into(), Quantity::Length, Some(b.y)));
-            slots.push(("yaw".into(), Quantity::Angle, b.yaw));
-        }
-        for j in joints {
-            let joint = &robot.joints[j.idx()];
-            let q = if joint.kind == JointKind::Prismatic {
-                Quantity::Length
-            } else {
-                Quantity::Angle
-            };
-            slots.push((joint.name.clone(), q, Some(joint.limits)));
-        }
-        if values.items.len() != slots.len() {
+        let base = robot
+            .base
+            .as_ref()
+            .filter(|_| matches!(group.kind, GroupKind::Base | GroupKind::BaseAndJoints(_)));
+        let nbase = if base.is_some() { 3 } else { 0 };
+        let slot = |i: usize| -> (&str, Quantity, Option<Interval>) {
+            match (base, i) {
+                (Some(b), 0) => ("x", Quantity::Length, Some(b.x)),
+                (Some(b), 1) => ("y", Quantity::Length, Some(b.y)),
+                (Some(b), 2) => ("yaw", Quantity::Angle, b.yaw),
+                _ => {
+                    let joint = &robot.joints[joints[i - nbase].idx()];
+                    let q = if joint.kind == JointKind::Prismatic {
+                        Quantity::Length
+                    } else {
+                        Quantity::Angle
+                    };
+                    (joint.name.as_str(), q, Some(joint.limits))
+                }
+            }
+        };
+        let nslots = nbase + joints.len();
+        if values.items.len() != nslots {
             self.push(
                 Diagnostic::error(
                     codes::WRONG_ARITY,
                     format!(
                         "the group `{}` has {} degrees of freedom, but {} values are given",
                         group.name,
-                        slots.len(),
+                        nslots,
                         values.items.len()
                     ),
                     values.span,
@@ -649,8 +656,9 @@ impl Checker<'_> {
             );
         }
         let mut out = Vec::new();
-        for (n, (name, q, lim)) in values.items.iter().zip(&slots) {
-            let v = self.quantity(n, *q);
+        for (i, n) in values.items.iter().enumerate().take(nslots) {
+            let (name, q, lim) = slot(i);
+            let v = self.quantity(n, q);
             if let Some(l) = lim
                 && !(l.lo - 1e-9..=l.hi + 1e-9).contains(&v)
             {
