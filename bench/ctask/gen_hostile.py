@@ -167,6 +167,41 @@ def cases(k):
              + " ".join(f"predicate p{i}(x) = true" for i in range(n)) + " }\n")
     c["bound_uses"] = preds + w + fill(f"predicate u{k}() = ", lambda i: f"d{k}.p{n - 1 - i % 100}(t) and ",
                                        "true\n", LIMIT - len(preds) - len(w))
+    # PDDL names: a type whose parents close thousands of cycles, thousands of unknown
+    # predicates among thousands declared (each with a "did you mean"), and an action whose
+    # thousands of parameters are used thousands of times.
+    n = 30000
+    c["type_back_edges"] = (
+        f"domain d{k} = pddl {{ (define (domain d{k}) (:requirements :typing) (:types "
+        + " ".join(f"t{i} - t{i + 1}" for i in range(n)) + f" t{n} - (either "
+        + " ".join(f"t{i}" for i in range(n)) + ")) (:predicates (p ?x - t0))) }\n")
+    c["pddl_unknown_names"] = (
+        f"domain d{k} = pddl {{ (define (domain d{k}) (:predicates "
+        + " ".join(f"(p{i:05d})" for i in range(n)) + ") (:action a :parameters () :precondition (and "
+        + " ".join(f"(q{i:05d})" for i in range(n)) + ") :effect (and))) }\n")
+    c["pddl_param_uses"] = (
+        f"domain d{k} = pddl {{ (define (domain d{k}) (:predicates (p ?x)) (:action a :parameters ("
+        + " ".join(f"?v{i}" for i in range(n)) + ") :precondition (and "
+        + " ".join("(p ?v0)" for _ in range(n)) + ") :effect (not (p ?v0)))) }\n")
+    # Configurations of one value for a group of thousands of joints (each an arity error),
+    # and tasks calling the head of a long chain of actions that ends in a plan.
+    joints = " ".join(f"joint j{i} revolute" for i in range(20000))
+    c["config_slots"] = fill(f"robot r{k} {{ chain arm from base {{ {joints} }} ",
+                             lambda i: f"config c{i}: arm = [0] ", "}\n")
+    m = 15000
+    c["plan_chain"] = (
+        w + f"domain d{k} = pddl {{ (define (domain d{k}) (:predicates (p))) }}\n"
+        + f"bind d{k} {{ predicate p() = true }}\n"
+        + "".join(f"action a{k}_{i}() = a{k}_{i + 1}()\n" for i in range(m))
+        + f"action a{k}_{m}() = plan d{k} goal (p)\n"
+        + "".join(f"task t{k}_{i} in w{k} = a{k}_0()\n" for i in range(m)))
+    # Thousands of worlds whose tasks call the head of one chain of thousands of actions:
+    # each world's requirements are checked along the whole chain.
+    m = 12000
+    c["world_chain"] = (
+        "".join(f"action a{k}_{i}() = a{k}_{i + 1}()\n" for i in range(m))
+        + f"action a{k}_{m}() = sequence {{ }}\n"
+        + "".join(f"world w{k}_{i} {{ }}\ntask t{k}_{i} in w{k}_{i} = a{k}_0()\n" for i in range(m)))
     c["urdf_refs"] = fill("", lambda i: f"robot u{k}_{i} = urdf \"hostile.urdf\"\n", "")
     c["pddl_refs"] = fill("", lambda i: f"domain d{k}_{i} = pddl file \"hostile.pddl\"\n", "")
     return c

@@ -878,3 +878,53 @@ fn the_plan_budget_counts_the_text_of_long_preconditions() {
     let planned = model.tasks.iter().filter(|t| !t.plans.is_empty()).count();
     assert!((50..80).contains(&planned), "{planned} tasks planned");
 }
+
+#[test]
+fn many_worlds_over_one_long_chain_of_actions_check_what_the_chain_needs() {
+    // A chain of wrappers whose last action uses the entity `o`; every world but one has it.
+    let mut text = lines(N, |i| format!("action a{i}() = a{}()\n", i + 1));
+    text += &format!("action a{N}() = g(o)\naction g(x: object) = sequence {{ }}\n");
+    text += &lines(300, |i| {
+        let o = if i == 7 { "p" } else { "o" };
+        format!(
+            "world w{i} {{ object {o}: box(0.1, 0.1, 0.1) at (0, 0, 1) }}\ntask t{i} in w{i} = a0()\n"
+        )
+    });
+    let (_, d) = run(&text);
+    let e = errors(&d);
+    assert_eq!(
+        e,
+        vec!["C0903 the world `w7` has no entity `o`".to_string()]
+    );
+}
+
+#[test]
+fn many_worlds_over_a_chain_whose_every_action_needs_a_hand() {
+    let robot = |name: &str, hand: &str| {
+        format!(
+            "robot {name} {{ chain arm from base {{ joint j revolute axis z limit -1..1 }} \
+             hand {hand} on arm {{ open 0.08 closed 0 tcp (0, 0, 0.1) }} }}\n"
+        )
+    };
+    let mut text = robot("r1", "gripper") + &robot("r2", "claw");
+    text += &lines(50, |i| {
+        format!(
+            "action a{i}() = sequence {{ hand gripper open a{}() }}\n",
+            i + 1
+        )
+    });
+    text += "action a50() = sequence { }\n";
+    text += &lines(300, |i| {
+        let r = if i == 7 { "r2" } else { "r1" };
+        format!("world w{i} {{ robot {r} at (0, 0) }}\ntask t{i} in w{i} = a0()\n")
+    });
+    let (_, d) = run(&text);
+    let e = errors(&d);
+    // Each use of the hand, in the one world whose robot lacks it.
+    assert_eq!(e.len(), 50, "{e:?}");
+    assert!(
+        e.iter()
+            .all(|x| x == "C0903 the robot `r2` of world `w7` has no hand `gripper`"),
+        "{e:?}"
+    );
+}

@@ -1635,9 +1635,29 @@ impl Checker<'_> {
         let mut domains_done = FastSet::default();
         let mut plans: Vec<PlanId> = ctx.plans.clone();
         let mut roots_done = FastSet::default();
+        let needy = self.reaches_needs();
+        // Calls whose requirements are all names that hold in this world need no walk.
+        if let WorldKind::Scene(scene) = &w.kind {
+            let summaries = self.need_summaries();
+            let mut kept = Vec::with_capacity(stack.len());
+            let mut decided = FastSet::default();
+            for a in std::mem::take(&mut stack) {
+                if !decided.insert(a) {
+                    continue;
+                }
+                let holds = match summaries.get(a) {
+                    Some(Some(keys)) => self.needs_hold(keys, wdef.index, scene, robot),
+                    _ => false,
+                };
+                if !holds {
+                    kept.push(a);
+                }
+            }
+            stack = kept;
+        }
         loop {
             while let Some(a) = stack.pop() {
-                if !seen.insert(a) {
+                if !needy.get(a).copied().unwrap_or(true) || !seen.insert(a) {
                     continue;
                 }
                 needs.extend(self.needs[a].iter().cloned());
@@ -1776,6 +1796,132 @@ impl Checker<'_> {
         if let Some(r) = &self.reaches_plans {
             return r.clone();
         }
+        let r = self.reaching(|c, a| !c.plans_in[a].is_empty());
+        self.reaches_plans = Some(r.clone());
+        r
+    }
+
+    /// For each action, whether it or an action it calls, directly or not, has world
+    /// requirements: a task's walk over the actions it reaches, once per world, skips the
+    /// calls that have none (a long chain of wrappers over thousands of worlds).
+    fn reaches_needs(&mut self) -> std::rc::Rc<[bool]> {
+        if let Some(r) = &self.reaches_needs {
+            return r.clone();
+        }
+        let r = self.reaching(|c, a| {
+            !c.needs[a].is_empty() || !c.traverses[a].is_empty() || !c.preds_in[a].is_empty()
+        });
+        self.reaches_needs = Some(r.clone());
+        r
+    }
+
+    /// For each action, the distinct requirements it and everything it reaches have, when
+    /// they are all names: `None` where something below reads literal configuration values,
+    /// runs `traverse`, evaluates a named condition, or calls in a cycle, or once the lists
+    /// built exceed [`SUMMARY_BUDGET`] entries. A task whose calls' requirements all hold in
+    /// its world need not walk the actions below them: thousands of worlds over one long
+    /// chain of actions check a few names each.
+    fn need_summaries(&mut self) -> std::rc::Rc<[Option<NeedKeys>]> {
+        if let Some(s) = &self.need_summaries {
+            return s.clone();
+        }
+        let n = self.calls.len();
+        let mut state = vec![0u8; n];
+        let mut out: Vec<Option<NeedKeys>> = vec![None; n];
+        let mut budget = SUMMARY_BUDGET;
+        for start in 0..n {
+            if state[start] != 0 {
+                continue;
+            }
+            state[start] = 1;
+            let mut stack = vec![(start, 0usize)];
+            while let Some(top) = stack.last_mut() {
+                let (a, i) = *top;
+                if let Some(&(c, _)) = self.calls[a].get(i) {
+                    top.1 += 1;
+                    let c = c.idx();
+                    if c < n && state[c] == 0 {
+                        state[c] = 1;
+                        stack.push((c, 0));
+                    }
+                    continue;
+                }
+                stack.pop();
+                out[a] = self.summary_of(a, &out, &state, &mut budget);
+                state[a] = 2;
+            }
+        }
+        let out: std::rc::Rc<[Option<NeedKeys>]> = out.into();
+        self.need_summaries = Some(out.clone());
+        out
+    }
+
+    /// [`Self::need_summaries`] of action `a`, its callees done.
+    fn summary_of(
+        &self,
+        a: usize,
+        done: &[Option<NeedKeys>],
+        state: &[u8],
+        budget: &mut usize,
+    ) -> Option<NeedKeys> {
+        if !self.traverses[a].is_empty() || !self.preds_in[a].is_empty() {
+            return None;
+        }
+        let mut own: Vec<NeedKey> = Vec::with_capacity(self.needs[a].len());
+        for (need, _) in &self.needs[a] {
+            own.push(need_key(need)?);
+        }
+        let mut lists: Vec<&NeedKeys> = Vec::new();
+        for (c, _) in &self.calls[a] {
+            let c = c.idx();
+            // A callee still being walked is on a cycle.
+            if state.get(c) != Some(&2) {
+                return None;
+            }
+            lists.push(done[c].as_ref()?);
+        }
+        lists.sort_by_key(|l| std::cmp::Reverse(l.len()));
+        lists.dedup_by(|x, y| std::rc::Rc::ptr_eq(x, y));
+        let cost = own.len() + lists.iter().map(|l| l.len()).sum::<usize>();
+        if cost > *budget {
+            return None;
+        }
+        *budget -= cost;
+        if own.is_empty() && lists.len() == 1 {
+            return Some(lists[0].clone());
+        }
+        own.extend(lists.iter().flat_map(|l| l.iter().cloned()));
+        own.sort_unstable();
+        own.dedup();
+        // All of it already in the largest callee's list: share that one.
+        if let Some(first) = lists.first()
+            && first.len() == own.len()
+        {
+            return Some((*first).clone());
+        }
+        Some(own.into())
+    }
+
+    /// True when every requirement of `keys` holds in world `world` (a scene) and its robot.
+    fn needs_hold(
+        &mut self,
+        keys: &[NeedKey],
+        world: usize,
+        scene: &Scene,
+        robot: Option<RobotId>,
+    ) -> bool {
+        let entities = self
+            .entity_names
+            .entry(world)
+            .or_insert_with(|| scene.entities.iter().map(|e| e.name.clone()).collect());
+        let parts = robot.and_then(|id| self.robot_parts.get(id.idx()));
+        let r = robot.and_then(|id| self.model.robots.get(id.idx()));
+        keys.iter()
+            .all(|k| need_failure(&key_need(k), entities, parts, r, "").is_none())
+    }
+
+    /// For each action, whether it or an action it reaches has `own`.
+    fn reaching(&self, own: impl Fn(&Self, usize) -> bool) -> std::rc::Rc<[bool]> {
         let n = self.calls.len();
         let mut callers: Vec<Vec<usize>> = vec![Vec::new(); n];
         for (a, cs) in self.calls.iter().enumerate() {
@@ -1786,16 +1932,14 @@ impl Checker<'_> {
             }
         }
         let mut r = vec![false; n];
-        let mut stack: Vec<usize> = (0..n).filter(|a| !self.plans_in[*a].is_empty()).collect();
+        let mut stack: Vec<usize> = (0..n).filter(|a| own(self, *a)).collect();
         while let Some(a) = stack.pop() {
             if std::mem::replace(&mut r[a], true) {
                 continue;
             }
             stack.extend(callers[a].iter().copied());
         }
-        let r: std::rc::Rc<[bool]> = r.into();
-        self.reaches_plans = Some(r.clone());
-        r
+        r.into()
     }
 
     fn check_needs(
@@ -1833,29 +1977,6 @@ impl Checker<'_> {
                 continue;
             }
             let msg = match need {
-                Need::Entity(n) if !entities.contains(n.as_str()) => {
-                    format!("the world `{wname}` has no entity `{n}`")
-                }
-                Need::Group(g) => match &r {
-                    None => format!("the world `{wname}` has no robot to move the group `{g}`"),
-                    Some(r) if group(g).is_none() => {
-                        format!(
-                            "the robot `{}` of world `{wname}` has no group `{g}`",
-                            r.name
-                        )
-                    }
-                    _ => continue,
-                },
-                Need::Hand(h) => match &r {
-                    None => format!("the world `{wname}` has no robot with the hand `{h}`"),
-                    Some(r) if !parts.is_some_and(|p| p.hands.contains_key(h.as_str())) => {
-                        format!(
-                            "the robot `{}` of world `{wname}` has no hand `{h}`",
-                            r.name
-                        )
-                    }
-                    _ => continue,
-                },
                 Need::Values(g, v) => {
                     if let Some(r) = &r
                         && let Some(gi) = group(g)
@@ -1864,17 +1985,10 @@ impl Checker<'_> {
                     }
                     continue;
                 }
-                Need::Config(g, c) => match &r {
-                    Some(r)
-                        if group(g).is_some_and(|gi| {
-                            !parts.is_some_and(|p| p.configs.contains_key(&(gi, c.to_string())))
-                        }) =>
-                    {
-                        format!("the robot `{}` has no configuration `{c}` of `{g}`", r.name)
-                    }
-                    _ => continue,
+                _ => match need_failure(need, &entities, parts, r, wname) {
+                    Some(m) => m,
+                    None => continue,
                 },
-                _ => continue,
             };
             self.push(
                 Diagnostic::error(codes::WRONG_WORLD, msg, *span).with_label(
@@ -2003,6 +2117,96 @@ fn find_cycles<T: Node>(edges: &[Vec<(T, Span)>]) -> Vec<Vec<usize>> {
         }
     }
     cycles
+}
+
+/// How many requirement entries the summaries of one check build in all.
+const SUMMARY_BUDGET: usize = 1 << 22;
+
+/// A world requirement as a name (or a group's configuration name): `Need` without
+/// literal values, ordered so that a set of them can be sorted.
+pub(crate) type NeedKey = (u8, ast::Name, ast::Name);
+
+/// The distinct requirements an action and everything it reaches have, sorted; shared
+/// between an action and the one it calls when it adds none of its own.
+pub(crate) type NeedKeys = std::rc::Rc<[NeedKey]>;
+
+/// `need` as a key; `None` for literal configuration values, which are checked by reading
+/// the values, use by use.
+fn need_key(need: &Need) -> Option<NeedKey> {
+    let none = ast::Name::default();
+    Some(match need {
+        Need::Entity(n) => (0, n.clone(), none),
+        Need::Group(g) => (1, g.clone(), none),
+        Need::Hand(h) => (2, h.clone(), none),
+        Need::Config(g, c) => (3, g.clone(), c.clone()),
+        Need::Values(..) => return None,
+    })
+}
+
+/// The requirement a key stands for.
+fn key_need(k: &NeedKey) -> Need {
+    match k.0 {
+        0 => Need::Entity(k.1.clone()),
+        1 => Need::Group(k.1.clone()),
+        2 => Need::Hand(k.1.clone()),
+        _ => Need::Config(k.1.clone(), k.2.clone()),
+    }
+}
+
+/// Why `need` does not hold in world `wname` (with entity names `entities`, and the robot
+/// `r` with part index `parts`), or `None` when it holds. Literal values always hold here:
+/// they are checked by reading them.
+fn need_failure(
+    need: &Need,
+    entities: &FastSet<String>,
+    parts: Option<&super::robot::PartIndex>,
+    r: Option<&Robot>,
+    wname: &str,
+) -> Option<String> {
+    let group = |g: &str| {
+        parts
+            .and_then(|p| p.groups.get(g))
+            .map(|&i| GroupId::from_idx(i))
+    };
+    match need {
+        Need::Entity(n) if !entities.contains(n.as_str()) => {
+            Some(format!("the world `{wname}` has no entity `{n}`"))
+        }
+        Need::Entity(_) | Need::Values(..) => None,
+        Need::Group(g) => match r {
+            None => Some(format!(
+                "the world `{wname}` has no robot to move the group `{g}`"
+            )),
+            Some(r) if group(g).is_none() => Some(format!(
+                "the robot `{}` of world `{wname}` has no group `{g}`",
+                r.name
+            )),
+            _ => None,
+        },
+        Need::Hand(h) => match r {
+            None => Some(format!(
+                "the world `{wname}` has no robot with the hand `{h}`"
+            )),
+            Some(r) if !parts.is_some_and(|p| p.hands.contains_key(h.as_str())) => Some(format!(
+                "the robot `{}` of world `{wname}` has no hand `{h}`",
+                r.name
+            )),
+            _ => None,
+        },
+        Need::Config(g, c) => match r {
+            Some(r)
+                if group(g).is_some_and(|gi| {
+                    !parts.is_some_and(|p| p.configs.contains_key(&(gi, c.to_string())))
+                }) =>
+            {
+                Some(format!(
+                    "the robot `{}` has no configuration `{c}` of `{g}`",
+                    r.name
+                ))
+            }
+            _ => None,
+        },
+    }
 }
 
 /// How many names of a cycle a diagnostic spells out (and labels): a generated cycle may

@@ -348,9 +348,9 @@ pub(crate) struct Def {
 }
 
 /// Where an action body reaches into the world: checked again per task against the task's
-/// world and robot.
+/// world and robot. Names as written: most fit inline, and a body may use one entity a
+/// million times.
 #[derive(Clone, Debug)]
-/// Names as written: most fit inline, and a body may use one entity a million times.
 pub(crate) enum Need {
     Entity(ast::Name),
     Group(ast::Name),
@@ -463,6 +463,13 @@ pub(crate) struct Checker<'a> {
     /// (world, domain) pairs whose binding's requirements were already checked.
     pub world_domains: FastSet<(usize, usize)>,
     pub reaches_plans: Option<std::rc::Rc<[bool]>>,
+    /// For each action, whether it or an action it reaches has world requirements
+    /// (entities, parts, `traverse`, named conditions); built at the first task.
+    pub reaches_needs: Option<std::rc::Rc<[bool]>>,
+    /// For each action, the distinct world requirements it and the actions it reaches
+    /// have, when they are only names (see `Checker::need_summaries`); built at the first
+    /// task.
+    pub need_summaries: Option<std::rc::Rc<[Option<expr::NeedKeys>]>>,
 }
 
 impl<'a> Checker<'a> {
@@ -520,6 +527,8 @@ impl<'a> Checker<'a> {
             world_domains: FastSet::default(),
             world_preds: FastSet::default(),
             reaches_plans: None,
+            reaches_needs: None,
+            need_summaries: None,
         }
     }
 
