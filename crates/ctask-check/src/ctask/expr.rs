@@ -104,13 +104,7 @@ impl Checker<'_> {
             ast::Value::Path(p) => self.term_path(p, want, ctx, what_of),
             ast::Value::Any(sel, span) => {
                 let (selector, ty) = if let Some(k) = EntityKind::of(&sel.text) {
-                    (
-                        Selector::Kind(k),
-                        EntityType {
-                            kinds: vec![k],
-                            classes: Classes::default(),
-                        },
-                    )
+                    (Selector::Kind(k), EntityType::kind(k))
                 } else if self.classes.contains_key(sel.text.as_str()) {
                     (
                         Selector::Class(sel.text.as_str().to_owned()),
@@ -533,10 +527,7 @@ impl Checker<'_> {
                 }
             }
             ast::ExprKind::Attach(o, h) => {
-                let want = EntityType {
-                    kinds: vec![EntityKind::Object],
-                    classes: Classes::default(),
-                };
+                let want = EntityType::kind(EntityKind::Object);
                 let object = self.term_path(o, &want, ctx, &|| "`attach`".into());
                 self.need_hand(h, ctx);
                 ExprKind::Attach {
@@ -545,10 +536,7 @@ impl Checker<'_> {
                 }
             }
             ast::ExprKind::Detach(o, onto) => {
-                let want = EntityType {
-                    kinds: vec![EntityKind::Object],
-                    classes: Classes::default(),
-                };
+                let want = EntityType::kind(EntityKind::Object);
                 let object = self.term_path(o, &want, ctx, &|| "`detach`".into());
                 let onto = onto.as_ref().map(|p| {
                     let want = EntityType {
