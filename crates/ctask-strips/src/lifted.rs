@@ -175,44 +175,43 @@ impl LiftedTask {
     }
 
     /// For every type, the objects that belong to it (directly or through a subtype),
-    /// in object order.
+    /// in object order. Each object walks up from its own types once, so the work is what
+    /// the lists hold (a chain of thousands of types costs nothing for the types no object
+    /// is under).
     pub fn objects_by_type(&self) -> Vec<Vec<ObjectId>> {
-        let ancestors = self.type_ancestors();
-        let mut by_type = vec![Vec::new(); self.types.len()];
+        let n = self.types.len();
+        let mut by_type = vec![Vec::new(); n];
+        // The last object that reached each type.
+        let mut reached = vec![usize::MAX; n];
+        let mut stack = Vec::new();
         for (i, obj) in self.objects.iter().enumerate() {
-            let mut member = vec![false; self.types.len()];
-            member[OBJECT_TYPE.idx()] = true;
-            for t in &obj.types {
-                for a in &ancestors[t.idx()] {
-                    member[a.idx()] = true;
+            stack.clear();
+            stack.push(OBJECT_TYPE);
+            stack.extend(obj.types.iter().copied());
+            while let Some(t) = stack.pop() {
+                if std::mem::replace(&mut reached[t.idx()], i) == i {
+                    continue;
                 }
-            }
-            for (t, m) in member.iter().enumerate() {
-                if *m {
-                    by_type[t].push(ObjectId::from_idx(i));
-                }
+                by_type[t.idx()].push(ObjectId::from_idx(i));
+                stack.extend(self.types[t.idx()].parents.iter().copied());
             }
         }
         by_type
     }
 
-    /// For every type, itself and all its ancestors (each once).
-    pub fn type_ancestors(&self) -> Vec<Vec<TypeId>> {
-        (0..self.types.len())
-            .map(|t| {
-                let mut seen = vec![false; self.types.len()];
-                let mut stack = vec![TypeId::from_idx(t)];
-                let mut out = Vec::new();
-                while let Some(x) = stack.pop() {
-                    if std::mem::replace(&mut seen[x.idx()], true) {
-                        continue;
-                    }
-                    out.push(x);
-                    stack.extend(self.types[x.idx()].parents.iter().copied());
-                }
-                out
-            })
-            .collect()
+    /// The type itself and all its ancestors (each once).
+    pub fn ancestors_of(&self, t: TypeId) -> Vec<TypeId> {
+        let mut seen = std::collections::HashSet::new();
+        let mut stack = vec![t];
+        let mut out = Vec::new();
+        while let Some(x) = stack.pop() {
+            if !seen.insert(x) {
+                continue;
+            }
+            out.push(x);
+            stack.extend(self.types[x.idx()].parents.iter().copied());
+        }
+        out
     }
 
     /// The objects a variable with the given `either` types ranges over, sorted and unique.
@@ -288,5 +287,45 @@ impl fmt::Display for StepDisplay<'_> {
             write!(f, " {}", self.task.objects[a.idx()].name)?;
         }
         write!(f, ")")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn objects_belong_to_their_types_and_every_ancestor() {
+        // object > a > b > … (a chain of 3 000 types), and c with parents a and the last.
+        let mut t = LiftedTask::new("d", "p");
+        let n = 3000;
+        for i in 1..=n {
+            t.types.push(TypeDef {
+                name: format!("t{i}"),
+                parents: vec![TypeId::from_idx(i - 1)],
+            });
+        }
+        t.types.push(TypeDef {
+            name: "c".into(),
+            parents: vec![TypeId::from_idx(1), TypeId::from_idx(n)],
+        });
+        let c = TypeId::from_idx(n + 1);
+        for (name, types) in [
+            ("x", vec![TypeId::from_idx(n)]),
+            ("y", vec![c]),
+            ("z", vec![]),
+        ] {
+            t.objects.push(Object {
+                name: name.into(),
+                types,
+            });
+        }
+        let by = t.objects_by_type();
+        let ids = |v: &[usize]| v.iter().map(|&i| ObjectId::from_idx(i)).collect::<Vec<_>>();
+        assert_eq!(by[0], ids(&[0, 1, 2]), "everything is an object");
+        assert_eq!(by[1], ids(&[0, 1]));
+        assert_eq!(by[n], ids(&[0, 1]));
+        assert_eq!(by[n + 1], ids(&[1]));
+        assert_eq!(t.ancestors_of(c).len(), n + 2);
     }
 }

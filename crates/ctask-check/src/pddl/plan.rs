@@ -1,6 +1,6 @@
 //! Reading IPC plan files: one `(action arg …)` per step, `;` comments, any layout.
 
-use ctask_strips::{LiftedTask, ObjectId, PlanStep};
+use ctask_strips::{LiftedTask, ObjectId, PlanStep, TypeId};
 use ctask_syntax::pddl::{TokenKind, tokenize};
 use ctask_syntax::{Diagnostic, FileId, Span};
 
@@ -60,7 +60,10 @@ pub fn parse_plan(
 ) -> (Option<Vec<PlanStep>>, Vec<Diagnostic>) {
     let masked = mask_timestamps(text);
     let (tokens, mut diags) = tokenize(file, &masked, 0..masked.len());
-    let ancestors = task.type_ancestors();
+    // Each object type's ancestors, found at its first use: a domain may declare a chain
+    // of thousands of types that no plan step touches.
+    let mut ancestors: std::collections::HashMap<TypeId, Vec<TypeId>> =
+        std::collections::HashMap::new();
     let mut steps = Vec::new();
     let mut ok = diags.is_empty();
     let mut i = 0;
@@ -171,10 +174,13 @@ pub fn parse_plan(
                 ok = false;
                 continue;
             };
-            let fits = task.objects[o.idx()]
-                .types
-                .iter()
-                .any(|t| ancestors[t.idx()].iter().any(|a| param.types.contains(a)));
+            let fits = task.objects[o.idx()].types.iter().any(|t| {
+                ancestors
+                    .entry(*t)
+                    .or_insert_with(|| task.ancestors_of(*t))
+                    .iter()
+                    .any(|a| param.types.contains(a))
+            });
             if !fits {
                 diags.push(Diagnostic::error(
                     codes::PLAN_TYPE_MISMATCH,
