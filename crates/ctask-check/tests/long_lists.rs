@@ -928,3 +928,57 @@ fn many_worlds_over_a_chain_whose_every_action_needs_a_hand() {
         "{e:?}"
     );
 }
+
+#[test]
+fn messages_naming_very_long_names_are_cut_short() {
+    // Twelve classes of 5 000-character names, and a call passing a surface where only
+    // they are taken: the message would list all twelve.
+    let names: Vec<String> = (0..12)
+        .map(|i| format!("c{i}{}", "x".repeat(5000)))
+        .collect();
+    let mut text = String::from("world w {\n  surface table: box(1, 1, 0.1) at (0, 0, 0.5)\n");
+    for (i, n) in names.iter().enumerate() {
+        text += &format!("  object o{i}: box(0.1, 0.1, 0.1) at ({i}, 0, 1) as {n}\n");
+    }
+    text += "}\n";
+    text += &format!("action f(x: {}) = sequence {{ }}\n", names.join(" | "));
+    text += "task t in w = f(table)\n";
+    let (_, d) = run(&text);
+    let e: Vec<_> = d.iter().filter(|d| d.code == "C0302").collect();
+    assert_eq!(e.len(), 1, "{:?}", errors(&d));
+    assert!(
+        e[0].message.len() <= ctask_syntax::MAX_MESSAGE + 3,
+        "{}",
+        e[0].message.len()
+    );
+    assert!(e[0].message.ends_with('…'));
+    assert!(
+        e[0].message.starts_with("`table` is a surface"),
+        "{}",
+        &e[0].message[..80]
+    );
+}
+
+#[test]
+fn urdf_text_past_its_budget_is_not_read() {
+    let budget = ctask_check::ctask::URDF_BUDGET;
+    let big = URDF.replace(
+        "<robot name=\"mini\">",
+        &format!("<robot name=\"mini\"><!--{}-->", "x".repeat(budget)),
+    );
+    let text =
+        "robot a = urdf \"big.urdf\"\nrobot b = urdf \"big.urdf\"\nrobot c = urdf \"arm.urdf\"\n";
+    let mut loader = Counting {
+        inner: MemoryLoader::new()
+            .with("big.urdf", big)
+            .with("arm.urdf", URDF),
+        reads: 0,
+    };
+    let c = run_with(text, &mut loader);
+    let over: Vec<_> = c.diagnostics.iter().filter(|d| d.code == "C0906").collect();
+    assert_eq!(over.len(), 2, "{:?}", errors(&c.diagnostics));
+    assert!(over[0].message.contains("URDF"), "{}", over[0].message);
+    // The small file is still read into a robot.
+    assert_eq!(c.model.robots[2].joints.len(), 1);
+    assert!(c.model.robots[0].joints.is_empty());
+}

@@ -38,7 +38,37 @@ pub struct Diagnostic {
     pub hint: Option<String>,
 }
 
+/// The longest message, label or hint a diagnostic keeps, in bytes: names are quoted in
+/// messages, and a program may name things with tens of kilobytes.
+pub const MAX_MESSAGE: usize = 1000;
+
+/// `text` cut to at most [`MAX_MESSAGE`] bytes (at a character boundary), with `…` where it
+/// was cut.
+fn clip_text(text: &mut String) {
+    if text.len() <= MAX_MESSAGE {
+        return;
+    }
+    let mut at = MAX_MESSAGE;
+    while !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    text.truncate(at);
+    text.push('…');
+}
+
 impl Diagnostic {
+    /// The diagnostic with its message, labels and hint cut to [`MAX_MESSAGE`] bytes each.
+    pub fn clipped(mut self) -> Self {
+        clip_text(&mut self.message);
+        for l in &mut self.labels {
+            clip_text(&mut l.message);
+        }
+        if let Some(h) = &mut self.hint {
+            clip_text(h);
+        }
+        self
+    }
+
     pub fn new(
         severity: Severity,
         code: &'static str,

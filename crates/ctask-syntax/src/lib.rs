@@ -8,6 +8,6 @@ pub mod pddl;
 pub mod source;
 pub mod span;
 
-pub use diagnostic::{Diagnostic, Label, Severity, has_errors};
+pub use diagnostic::{Diagnostic, Label, MAX_MESSAGE, Severity, has_errors};
 pub use source::{Position, SourceFile, SourceMap};
 pub use span::{FileId, Span};

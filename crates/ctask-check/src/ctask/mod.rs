@@ -233,6 +233,10 @@ pub const PLAN_BUDGET: usize = 500_000;
 /// otherwise build hundreds of thousands of robots or domains.
 pub const REFERENCE_BUDGET: usize = 16 << 20;
 
+/// Bytes of distinct URDF files one check reads into links and joints: XML parsing costs
+/// about a quarter of a second per megabyte, so this keeps a check within a second.
+pub const URDF_BUDGET: usize = 3 << 20;
+
 /// How many distinct imports one check reads (over all its files): a program imports a
 /// handful, and each is a file-system call.
 pub const MAX_IMPORTS: usize = 1024;
@@ -405,6 +409,8 @@ pub(crate) struct Checker<'a> {
     /// What is left of [`REFERENCE_BUDGET`], and whether running out was reported.
     reference_budget: usize,
     reference_budget_reported: bool,
+    /// What is left of [`URDF_BUDGET`].
+    pub(crate) urdf_budget: usize,
     /// What is left of [`cover::COVER_BUDGET`].
     pub(crate) cover_budget: usize,
     cover_budget_reported: bool,
@@ -496,6 +502,7 @@ impl<'a> Checker<'a> {
             robot_parts: Vec::new(),
             configs_known: None,
             reference_budget: REFERENCE_BUDGET,
+            urdf_budget: URDF_BUDGET,
             reference_budget_reported: false,
             cover_budget: cover::COVER_BUDGET,
             cover_budget_reported: false,

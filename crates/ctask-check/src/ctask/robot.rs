@@ -682,7 +682,24 @@ impl Checker<'_> {
         let built = match self.urdfs.get(&id) {
             Some(b) => b.clone(),
             None => {
-                let b = Arc::new(build_urdf(&self.sources.get(id).text));
+                let len = self.sources.get(id).text.len();
+                let b = if len > self.urdf_budget {
+                    // Not read: reported at every robot that names the file, as its
+                    // other problems would be.
+                    Arc::new(BuiltUrdf {
+                        parts: None,
+                        problems: vec![(
+                            codes::TOO_MUCH_REFERENCED,
+                            format!(
+                                "this URDF file would take the URDF text this check reads past {} MiB, so it is not read",
+                                super::URDF_BUDGET >> 20
+                            ),
+                        )],
+                    })
+                } else {
+                    self.urdf_budget -= len;
+                    Arc::new(build_urdf(&self.sources.get(id).text))
+                };
                 self.urdfs.insert(id, b.clone());
                 b
             }

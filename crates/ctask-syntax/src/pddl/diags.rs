@@ -47,7 +47,7 @@ impl Diags {
             ));
             return;
         }
-        self.list.push(d);
+        self.list.push(d.clipped());
     }
 
     /// Counts an error that is not built because the list is full (see [`Diags::is_full`]):
