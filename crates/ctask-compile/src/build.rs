@@ -32,6 +32,12 @@ use std::rc::Rc;
 
 pub type BoxAction = Box<dyn Action<Scene>>;
 
+/// The most argument combinations one call's `any` arguments may give.
+const MAX_COMBINATIONS: usize = 10_000;
+
+/// The most ground atoms one bound predicate may have.
+const MAX_ATOMS: usize = 100_000;
+
 /// A compile error at a source span.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CompileError {
@@ -637,6 +643,18 @@ impl Builder {
                 t => vec![n.term(t, env).map_err(|m| err(m, span))?],
             });
         }
+        // The count is known before the combinations are built: a product of thousands of
+        // entities is refused without building it.
+        let count = choices
+            .iter()
+            .try_fold(1usize, |n, c| n.checked_mul(c.len()))
+            .filter(|&n| n <= MAX_COMBINATIONS);
+        if count.is_none() {
+            return Err(err(
+                "`any` arguments give more than 10 000 combinations",
+                span,
+            ));
+        }
         let mut combos: Vec<Vec<String>> = vec![Vec::new()];
         for c in &choices {
             let mut next = Vec::new();
@@ -648,12 +666,6 @@ impl Builder {
                 }
             }
             combos = next;
-            if combos.len() > 10_000 {
-                return Err(err(
-                    "`any` arguments give more than 10 000 combinations",
-                    span,
-                ));
-            }
         }
         if path.matches('/').count() > 64 {
             return Err(err("action calls nest more than 64 deep", span));
@@ -778,6 +790,15 @@ impl Builder {
                     .collect();
                 objs.sort();
                 objs.dedup();
+                if tuples.len().saturating_mul(objs.len()) > MAX_ATOMS {
+                    return Err(err(
+                        format!(
+                            "the predicate `{}` has too many ground atoms to evaluate",
+                            pred.name
+                        ),
+                        span,
+                    ));
+                }
                 let mut next = Vec::new();
                 for t in &tuples {
                     for o in &objs {
@@ -787,15 +808,6 @@ impl Builder {
                     }
                 }
                 tuples = next;
-                if tuples.len() > 100_000 {
-                    return Err(err(
-                        format!(
-                            "the predicate `{}` has too many ground atoms to evaluate",
-                            pred.name
-                        ),
-                        span,
-                    ));
-                }
             }
             for args in tuples {
                 let ents: Option<Vec<String>> = args
@@ -857,6 +869,7 @@ impl Builder {
         });
         let mut act = PddlAction::new(id, lifted, evaluate, bind, seq_id);
         act.budget_s = self.settings.symbolic_budget_s;
+        act.deadline = self.settings.deadline;
         Ok(Box::new(act))
     }
 

@@ -419,3 +419,25 @@ fn a_stack_of_thousands_of_objects_settles_and_its_top_is_used_by_name() {
         .count();
     assert_eq!(grasps, 300);
 }
+
+#[test]
+fn any_arguments_past_ten_thousand_combinations_are_refused() {
+    let n = 150;
+    let cubes: String = (0..n)
+        .map(|i| format!("  object k{i}: box(0.05, 0.05, 0.05) on t at (0.0, 0.0) as cube\n"))
+        .collect();
+    let src = OUT_OF_REACH
+        .replace("}\naction grab", &format!("{cubes}}}\naction grab"))
+        .replace(
+            "task fetch in far = grab(cube) goal attached(cube)",
+            "action two(a: object, b: object) = sequence { }\ntask fetch in far = two(any cube, any cube)",
+        );
+    let m = inline_model(&src);
+    let e = ctask_compile::hierarchy(&m, "fetch", Registry::with_builtins())
+        .expect_err("150 × 150 combinations");
+    assert!(
+        e.message.contains("more than 10 000 combinations"),
+        "{}",
+        e.message
+    );
+}

@@ -55,6 +55,8 @@ pub struct PddlAction<D: Domain> {
     waiting: Vec<Vec<Start>>,
     pub planner: PlannerConfig,
     pub budget_s: f64,
+    /// The search's deadline: a symbolic plan never runs past it, whatever `budget_s` is.
+    pub deadline: Option<Instant>,
 }
 
 /// A start state handed to a plan's sequence, kept for planning again.
@@ -101,6 +103,18 @@ impl<D: Domain> PddlAction<D> {
             waiting: Vec::new(),
             planner: PlannerConfig::default(),
             budget_s: 5.0,
+            deadline: None,
+        }
+    }
+
+    /// Seconds one symbolic plan may take now: `budget_s`, or what is left before the
+    /// deadline when that is less.
+    fn symbolic_budget(&self) -> f64 {
+        match self.deadline {
+            Some(d) => self
+                .budget_s
+                .min(d.saturating_duration_since(Instant::now()).as_secs_f64()),
+            None => self.budget_s,
         }
     }
 
@@ -176,10 +190,11 @@ impl<D: Domain + 'static> PddlAction<D> {
             }
             for start in std::mem::take(&mut self.waiting[i]) {
                 let t0 = Instant::now();
+                let budget = self.symbolic_budget();
                 let alternative = self.groundings[start.grounding]
                     .1
                     .as_ref()
-                    .and_then(|g| other_first_step(g, &start, self.planner, self.budget_s));
+                    .and_then(|g| other_first_step(g, &start, self.planner, budget));
                 cx.stats.count("symbolic_plans", 1);
                 cx.stats.add_time("symbolic", t0.elapsed());
                 cx.stats.attempt(self.id, alternative.is_some());
@@ -218,7 +233,7 @@ impl<D: Domain + 'static> Action<D> for PddlAction<D> {
             .partition(|a| self.static_preds.get(a.pred.idx()).copied().unwrap_or(true));
         statics.sort();
         statics.dedup();
-        let budget = self.budget_s;
+        let budget = self.symbolic_budget();
         let planner = self.planner;
         let gi = self.grounding(statics);
         let found = self.groundings[gi].1.as_ref().and_then(|g| {
