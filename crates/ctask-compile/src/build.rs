@@ -38,6 +38,10 @@ const MAX_COMBINATIONS: usize = 10_000;
 /// The most ground atoms one bound predicate may have.
 const MAX_ATOMS: usize = 100_000;
 
+/// The most actions one task compiles into, and bytes of their names.
+const MAX_NODES: usize = 500_000;
+const MAX_NAME_BYTES: usize = 64 << 20;
+
 /// A compile error at a source span.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CompileError {
@@ -122,14 +126,28 @@ impl Builder {
             .unwrap_or(2 * self.scene.movables.len() as u32 + 4)
     }
 
+    /// Registers an action of the hierarchy; past [`MAX_NODES`] actions, or
+    /// [`MAX_NAME_BYTES`] of their names, the task is refused: a call graph that doubles at
+    /// every level, or names that repeat a long call path, would otherwise compile into
+    /// gigabytes before the search starts.
     fn node(
         &self,
         name: String,
         kind: &'static str,
         span: Span,
         parent: Option<ActionId>,
-    ) -> ActionId {
-        self.nodes.borrow_mut().add(name, kind, span, parent)
+    ) -> Result<ActionId, CompileError> {
+        let mut nodes = self.nodes.borrow_mut();
+        if nodes.nodes.len() >= MAX_NODES || nodes.name_bytes() + name.len() > MAX_NAME_BYTES {
+            return Err(err(
+                format!(
+                    "the task compiles into more than {MAX_NODES} actions, or {} MiB of their names",
+                    MAX_NAME_BYTES >> 20
+                ),
+                span,
+            ));
+        }
+        Ok(nodes.add(name, kind, span, parent))
     }
 
     /// The task's root: its body, whose goal states must satisfy the task's goal.
@@ -145,7 +163,7 @@ impl Builder {
         let name = self.task.name.clone();
         match &goal {
             Some(g) => {
-                let id = self.node(name.clone(), "goal", self.task.span, None);
+                let id = self.node(name.clone(), "goal", self.task.span, None)?;
                 let body = self.expr(&self.task.body, &[], &name, Some(id))?;
                 let cond = g.clone();
                 let reg = self.registry.clone();
@@ -294,7 +312,7 @@ impl Builder {
                 let kind = if seq { "sequence" } else { "parallel" };
                 // Sequences and parallels structure the hierarchy but do not name a step
                 // of the plan: their children are named under the enclosing action.
-                let id = self.node(format!("{path}/{kind}"), kind, span, parent);
+                let id = self.node(format!("{path}/{kind}"), kind, span, parent)?;
                 let children = items
                     .iter()
                     .map(|c| self.expr(c, env, path, Some(id)))
@@ -307,7 +325,7 @@ impl Builder {
             }
             ExprKind::Repeat { until, body } => {
                 let here = format!("{path}/repeat");
-                let id = self.node(here.clone(), "repeat", span, parent);
+                let id = self.node(here.clone(), "repeat", span, parent)?;
                 let child = self.expr(body, env, &here, Some(id))?;
                 let cond = self.names().cond(until, env).map_err(|m| err(m, span))?;
                 let reg = self.registry.clone();
@@ -320,7 +338,7 @@ impl Builder {
             }
             ExprKind::Checkpoint(body) => {
                 let here = format!("{path}/checkpoint");
-                let id = self.node(here.clone(), "checkpoint", span, parent);
+                let id = self.node(here.clone(), "checkpoint", span, parent)?;
                 Ok(Box::new(Checkpoint::new(
                     id,
                     self.expr(body, env, &here, Some(id))?,
@@ -367,7 +385,7 @@ impl Builder {
                     "move",
                     span,
                     parent,
-                );
+                )?;
                 Ok(Box::new(Primitive::new(
                     id,
                     Box::new(ConfigPlanning {
@@ -393,7 +411,7 @@ impl Builder {
                     offset: anchor * crate::scene::geom_pose(pose),
                     bounds: [[0.0; 2]; 6],
                 };
-                let id = self.node(format!("{path}/pose {group}"), "pose", span, parent);
+                let id = self.node(format!("{path}/pose {group}"), "pose", span, parent)?;
                 self.region_action(id, group, vars, tool, region, planning, span)
             }
             ExprKind::Tsr(t) => {
@@ -435,7 +453,7 @@ impl Builder {
                     offset: Pose::identity(),
                     bounds,
                 };
-                let id = self.node(format!("{path}/tsr {group}"), "tsr", span, parent);
+                let id = self.node(format!("{path}/tsr {group}"), "tsr", span, parent)?;
                 self.region_action(id, group, vars, tool, region, planning, span)
             }
             ExprKind::Poses(p) => {
@@ -488,7 +506,7 @@ impl Builder {
                     "poses",
                     span,
                     parent,
-                );
+                )?;
                 Ok(Box::new(Reach::new(id, group.clone(), vars, s, config)))
             }
             ExprKind::Hand { hand, open } => {
@@ -509,7 +527,7 @@ impl Builder {
                 let mh = &r.hands[h.idx()];
                 let (var, _) = self.layout.hands[h.idx()];
                 let word = if *open { "open" } else { "close" };
-                let id = self.node(format!("{path}/hand {word}"), "hand", span, parent);
+                let id = self.node(format!("{path}/hand {word}"), "hand", span, parent)?;
                 Ok(Box::new(Primitive::new(
                     id,
                     Box::new(HandMovement {
@@ -529,7 +547,7 @@ impl Builder {
                     .ok_or_else(|| err(format!("no hand `{hand}`"), span))?;
                 let (_, tool) = self.layout.hands[h.idx()];
                 let shape = &self.scene.movables[i].shape;
-                let id = self.node(format!("{path}/attach {name}"), "attach", span, parent);
+                let id = self.node(format!("{path}/attach {name}"), "attach", span, parent)?;
                 Ok(Box::new(Primitive::new(
                     id,
                     Box::new(AttachSolver {
@@ -545,7 +563,7 @@ impl Builder {
                     Some(t) => Some(self.entity(t, env, span)?.1),
                     None => None,
                 };
-                let id = self.node(format!("{path}/detach {name}"), "detach", span, parent);
+                let id = self.node(format!("{path}/detach {name}"), "detach", span, parent)?;
                 Ok(Box::new(Primitive::new(
                     id,
                     Box::new(DetachSolver {
@@ -563,7 +581,7 @@ impl Builder {
                     .collect::<Result<Vec<_>, _>>()
                     .map_err(|m| err(m, span))?;
                 let text = fact_text(&self.model.facts[fact.idx()].name, &args);
-                let id = self.node(format!("{path}/set {text}"), "set", span, parent);
+                let id = self.node(format!("{path}/set {text}"), "set", span, parent)?;
                 Ok(Box::new(Primitive::new(
                     id,
                     Box::new(SetFact {
@@ -672,7 +690,7 @@ impl Builder {
         }
         let one = |combo: &[String], parent: Option<ActionId>| -> Result<BoxAction, CompileError> {
             let here = format!("{path}/{}({})", def.name, combo.join(", "));
-            let id = self.node(here.clone(), "call", span, parent);
+            let id = self.node(here.clone(), "call", span, parent)?;
             let body = self.expr(&def.body, combo, &here, Some(id))?;
             Ok(Box::new(Sequence::new(id, vec![body])))
         };
@@ -682,7 +700,7 @@ impl Builder {
         if combos.is_empty() {
             return Err(err("`any` selects no entity in this world", span));
         }
-        let id = self.node(format!("{path}/any {}", def.name), "parallel", span, parent);
+        let id = self.node(format!("{path}/any {}", def.name), "parallel", span, parent)?;
         let children = combos
             .iter()
             .map(|c| one(c, Some(id)))
@@ -699,10 +717,10 @@ impl Builder {
         parent: Option<ActionId>,
     ) -> Result<BoxAction, CompileError> {
         let here = format!("{path}/automaton");
-        let id = self.node(here.clone(), "automaton", span, parent);
+        let id = self.node(here.clone(), "automaton", span, parent)?;
         let mut states = Vec::new();
         for s in &a.states {
-            let sid = self.node(format!("{here}/{}", s.name), "state", s.span, Some(id));
+            let sid = self.node(format!("{here}/{}", s.name), "state", s.span, Some(id))?;
             // A state without branches (an accepting state is usually one) does nothing
             // with the configurations it receives.
             let mut branches = Vec::new();
@@ -711,7 +729,7 @@ impl Builder {
                     (format!("{here}/{}", s.name), sid)
                 } else {
                     let bpath = format!("{here}/{}/branch {}", s.name, k + 1);
-                    let bid = self.node(bpath.clone(), "branch", branch.action.span, Some(sid));
+                    let bid = self.node(bpath.clone(), "branch", branch.action.span, Some(sid))?;
                     (bpath, bid)
                 };
                 let action = self.expr(&branch.action, env, &bpath, Some(bid))?;
@@ -835,7 +853,7 @@ impl Builder {
             v
         });
         let here = format!("{path}/plan {}", domain.name);
-        let id = self.node(here.clone(), "plan", span, parent);
+        let id = self.node(here.clone(), "plan", span, parent)?;
         let b = self.clone();
         let inst_b = inst.clone();
         let lifted_b = lifted.clone();
@@ -853,7 +871,7 @@ impl Builder {
                 lifted_b.actions[step.action.idx()].name,
                 args.join(", ")
             );
-            let sid = b.node(label.clone(), "step", ab.span, Some(id));
+            let sid = b.node(label.clone(), "step", ab.span, Some(id)).ok()?;
             let body = b.expr(&ab.body, &args, &label, Some(sid)).ok()?;
             Some(Box::new(Sequence::new(sid, vec![body])) as BoxAction)
         });

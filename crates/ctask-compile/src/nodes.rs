@@ -17,6 +17,7 @@ pub struct Node {
 pub struct Nodes {
     pub nodes: Vec<Node>,
     table: ActionTable,
+    name_bytes: usize,
 }
 
 impl Nodes {
@@ -27,6 +28,7 @@ impl Nodes {
         span: Span,
         parent: Option<ActionId>,
     ) -> ActionId {
+        self.name_bytes += name.len();
         let id = self.table.register(name.clone());
         self.nodes.push(Node {
             name,
@@ -35,6 +37,11 @@ impl Nodes {
             parent,
         });
         id
+    }
+
+    /// The bytes of all the names added so far.
+    pub fn name_bytes(&self) -> usize {
+        self.name_bytes
     }
 
     pub fn get(&self, id: ActionId) -> Option<&Node> {

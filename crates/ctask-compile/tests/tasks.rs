@@ -441,3 +441,21 @@ fn any_arguments_past_ten_thousand_combinations_are_refused() {
         e.message
     );
 }
+
+#[test]
+fn a_call_graph_that_doubles_at_every_level_is_refused_at_the_node_budget() {
+    // a0 calls a1 twice, a1 calls a2 twice, …: 2^20 calls of a20 from a file of 1.5 kB.
+    let mut src = OUT_OF_REACH.replace("task fetch in far = grab(cube) goal attached(cube)", "");
+    for i in 0..20 {
+        src += &format!("action a{i}() = sequence {{ a{}() a{}() }}\n", i + 1, i + 1);
+    }
+    src += "action a20() = sequence { hand open }\ntask fetch in far = a0()\n";
+    let m = inline_model(&src);
+    let e = ctask_compile::hierarchy(&m, "fetch", Registry::with_builtins())
+        .expect_err("too many actions");
+    assert!(
+        e.message.contains("more than 500000 actions"),
+        "{}",
+        e.message
+    );
+}
