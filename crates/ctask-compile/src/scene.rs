@@ -5,7 +5,6 @@
 
 use ctask_check::model::{self, EntityKind, GroupKind, JointKind as MJointKind, Model, Task};
 use ctask_core::geo::{GeoState, Movable, Region, Scene};
-use ctask_geom::ContactPart;
 use ctask_geom::{
     CollisionConfig, CollisionModel, JointKind, Point3, Pose, Robot, RobotBuilder, Shape, VarLimit,
     Vector3, World,
@@ -197,32 +196,41 @@ pub fn build_robot(r: &model::Robot) -> Result<(Robot, RobotLayout), String> {
 /// Links joined by at most two joints are not tested against each other: short links of a
 /// chain overlap their neighbours' neighbours at the joints by design.
 fn self_pairs(robot: &Robot) -> Vec<(ctask_geom::LinkId, ctask_geom::LinkId)> {
+    use ctask_geom::LinkId;
     let n = robot.links().len();
-    let parent = |l: ctask_geom::LinkId| robot.link(l).parent_joint.map(|j| robot.joint(j).parent);
-    let ancestors = |l: ctask_geom::LinkId| {
-        let mut v = vec![l];
-        let mut at = l;
-        while let Some(p) = parent(at) {
-            v.push(p);
-            at = p;
-        }
-        v
+    let parent = |l: usize| {
+        robot
+            .link(LinkId::from_idx(l))
+            .parent_joint
+            .map(|j| robot.joint(j).parent.idx())
     };
+    // The pairs at most two joints apart: a link and its parent, its grandparent, and its
+    // siblings. Found link by link rather than by walking every pair's ancestors, which is
+    // quartic in a chain's length.
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); n];
+    let mut near: std::collections::HashSet<(usize, usize)> = std::collections::HashSet::new();
+    let key = |a: usize, b: usize| (a.min(b), a.max(b));
+    for l in 0..n {
+        if let Some(p) = parent(l) {
+            children[p].push(l);
+            near.insert(key(l, p));
+            if let Some(g) = parent(p) {
+                near.insert(key(l, g));
+            }
+        }
+    }
+    for cs in &children {
+        for (k, &a) in cs.iter().enumerate() {
+            for &b in &cs[k + 1..] {
+                near.insert(key(a, b));
+            }
+        }
+    }
     let mut pairs = Vec::new();
     for a in 0..n {
-        let aa = ancestors(ctask_geom::LinkId::from_idx(a));
         for b in a + 1..n {
-            let bb = ancestors(ctask_geom::LinkId::from_idx(b));
-            // Tree distance through the lowest common ancestor.
-            let dist = aa
-                .iter()
-                .enumerate()
-                .find_map(|(i, x)| bb.iter().position(|y| y == x).map(|j| i + j));
-            if dist.is_none_or(|d| d > 2) {
-                pairs.push((
-                    ctask_geom::LinkId::from_idx(a),
-                    ctask_geom::LinkId::from_idx(b),
-                ));
+            if !near.contains(&(a, b)) {
+                pairs.push((LinkId::from_idx(a), LinkId::from_idx(b)));
             }
         }
     }
@@ -296,20 +304,14 @@ pub fn task_world(model: &Model, task: &Task) -> Result<TaskWorld, String> {
     let empty = World::new();
     let mut links = vec![Pose::identity(); robot.links().len()];
     ctask_geom::forward_kinematics(&robot, &q, &mut links);
-    for _ in 0..before {
-        let probe = CollisionModel::new(&robot, &empty, collision.clone());
-        let mut ws = probe.workspace();
-        let Some(c) = probe.first_contact(&links, &mut ws) else {
-            break;
-        };
-        let (ContactPart::Link { link: a, .. }, ContactPart::Link { link: b, .. }) = (c.a, c.b)
-        else {
-            break;
-        };
-        collision
-            .self_pairs
-            .retain(|p| *p != (a, b) && *p != (b, a));
-    }
+    let probe = CollisionModel::new(&robot, &empty, collision.clone());
+    let mut ws = probe.workspace();
+    let touching: std::collections::HashSet<(ctask_geom::LinkId, ctask_geom::LinkId)> = probe
+        .self_contacts(&links, &mut ws)
+        .into_iter()
+        .flat_map(|(a, b)| [(a, b), (b, a)])
+        .collect();
+    collision.self_pairs.retain(|p| !touching.contains(p));
     let touching_pairs = before - collision.self_pairs.len();
     let n = movables.len();
     let scene = Scene {

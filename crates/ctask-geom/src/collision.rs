@@ -435,6 +435,39 @@ impl CollisionModel {
         })
     }
 
+    /// Every pair of links among the self-collision pairs that touch at these link poses
+    /// (each pair once, in the order of the pairs): one pass, for finding the pairs that a
+    /// robot's model makes overlap by design.
+    pub fn self_contacts(
+        &self,
+        link_poses: &[Pose],
+        ws: &mut CollisionWorkspace,
+    ) -> Vec<(LinkId, LinkId)> {
+        self.load_poses(link_poses, ws);
+        let mut out: Vec<(LinkId, LinkId)> = Vec::new();
+        let mut seen = std::collections::HashSet::new();
+        for &(i, j) in &self.self_pairs {
+            let (i, j) = (i as usize, j as usize);
+            let touch = boxes_overlap(&ws.geom_boxes[i], &ws.geom_boxes[j])
+                && narrow::intersects_frames(
+                    &self.geoms[i].solid,
+                    &ws.geom_frames[i],
+                    &self.geoms[j].solid,
+                    &ws.geom_frames[j],
+                );
+            if !touch {
+                continue;
+            }
+            if let (ContactPart::Link { link: a, .. }, ContactPart::Link { link: b, .. }) =
+                (self.geoms[i].part, self.geoms[j].part)
+                && seen.insert((a, b))
+            {
+                out.push((a, b));
+            }
+        }
+        out
+    }
+
     /// Whether the robot at these link poses touches the world or itself.
     pub fn in_collision(&self, link_poses: &[Pose], ws: &mut CollisionWorkspace) -> bool {
         self.load_poses(link_poses, ws);
