@@ -38,6 +38,10 @@ const MAX_COMBINATIONS: usize = 10_000;
 /// The most ground atoms one bound predicate may have.
 const MAX_ATOMS: usize = 100_000;
 
+/// The most ground atoms the bound predicates of one plan may have in all: each start
+/// state evaluates every one of them.
+const MAX_PLAN_ATOMS: usize = 1_000_000;
+
 /// The most actions one task compiles into, and bytes of their names.
 const MAX_NODES: usize = 500_000;
 const MAX_NAME_BYTES: usize = 64 << 20;
@@ -808,7 +812,16 @@ impl Builder {
                     .collect();
                 objs.sort();
                 objs.dedup();
-                if tuples.len().saturating_mul(objs.len()) > MAX_ATOMS {
+                let more = tuples.len().saturating_mul(objs.len());
+                if atoms.len().saturating_add(more) > MAX_PLAN_ATOMS {
+                    return Err(err(
+                        format!(
+                            "the bound predicates of this plan have more than {MAX_PLAN_ATOMS} ground atoms to evaluate"
+                        ),
+                        span,
+                    ));
+                }
+                if more > MAX_ATOMS {
                     return Err(err(
                         format!(
                             "the predicate `{}` has too many ground atoms to evaluate",
@@ -844,12 +857,20 @@ impl Builder {
             }
         }
         let reg = self.registry.clone();
+        // Thousands of atoms may take seconds to evaluate: past the search's deadline the
+        // evaluation stops, and the PDDL action, seeing the deadline passed, does not plan
+        // from the partial state.
+        let deadline = self.settings.deadline;
         let evaluate = Box::new(move |scene: &Scene, s: &_| {
-            let v: Vec<GroundAtom> = atoms
-                .iter()
-                .filter(|(_, c)| c.eval(scene, s, reg.as_ref()))
-                .map(|(a, _)| a.clone())
-                .collect();
+            let mut v: Vec<GroundAtom> = Vec::new();
+            for (k, (a, c)) in atoms.iter().enumerate() {
+                if k % 64 == 63 && deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+                    break;
+                }
+                if c.eval(scene, s, reg.as_ref()) {
+                    v.push(a.clone());
+                }
+            }
             v
         });
         let here = format!("{path}/plan {}", domain.name);

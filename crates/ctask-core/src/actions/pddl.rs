@@ -55,7 +55,9 @@ pub struct PddlAction<D: Domain> {
     waiting: Vec<Vec<Start>>,
     pub planner: PlannerConfig,
     pub budget_s: f64,
-    /// The search's deadline: a symbolic plan never runs past it, whatever `budget_s` is.
+    /// The search's deadline: a symbolic plan never runs past it, whatever `budget_s` is,
+    /// and a state evaluated after it is not planned from (an `evaluate` may stop early
+    /// there).
     pub deadline: Option<Instant>,
 }
 
@@ -228,6 +230,12 @@ impl<D: Domain + 'static> Action<D> for PddlAction<D> {
     fn push_start(&mut self, state: StateId, cx: &mut Cx<'_, D>) {
         let t0 = Instant::now();
         let atoms = (self.evaluate)(cx.domain, cx.graph.state(state));
+        // An evaluation cut short by the deadline is not a state to plan from.
+        if self.deadline.is_some_and(|d| Instant::now() >= d) {
+            cx.stats.add_time("symbolic", t0.elapsed());
+            cx.stats.attempt(self.id, false);
+            return;
+        }
         let (mut statics, fluents): (Vec<GroundAtom>, Vec<GroundAtom>) = atoms
             .into_iter()
             .partition(|a| self.static_preds.get(a.pred.idx()).copied().unwrap_or(true));
