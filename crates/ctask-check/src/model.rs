@@ -500,19 +500,27 @@ impl EntityType {
     /// For messages: `object | surface`, the first [`DESCRIBED`] names of a longer list
     /// and how many more there are.
     pub fn describe(&self) -> String {
-        let mut parts: Vec<&str> = self.kinds.iter().map(|k| k.as_str()).collect();
-        parts.extend(self.classes.iter().take(DESCRIBED));
-        let total = self.kinds.len() + self.classes.len();
-        let mut s = parts[..parts.len().min(DESCRIBED)].join(" | ");
-        if total > DESCRIBED {
-            s.push_str(&format!(" | … ({} more)", total - DESCRIBED));
-        }
-        s
+        let names = self
+            .kinds
+            .iter()
+            .map(|k| k.as_str())
+            .chain(self.classes.iter());
+        shown_list(names, self.kinds.len() + self.classes.len(), " | ")
     }
 }
 
-/// How many kinds and classes a message lists.
+/// How many names of a list a message shows.
 pub const DESCRIBED: usize = 12;
+
+/// The first [`DESCRIBED`] of `total` names joined by `sep`, then `… (N more)` when there
+/// are more.
+pub fn shown_list<'a>(names: impl Iterator<Item = &'a str>, total: usize, sep: &str) -> String {
+    let mut s = names.take(DESCRIBED).collect::<Vec<_>>().join(sep);
+    if total > DESCRIBED {
+        s.push_str(&format!("{sep}… ({} more)", total - DESCRIBED));
+    }
+    s
+}
 
 /// Class names, sorted and without repeats. The list is shared: the PDDL types of a
 /// hierarchy hand one list up to each supertype that adds nothing of its own, so a chain

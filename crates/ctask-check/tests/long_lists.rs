@@ -27,6 +27,21 @@ fn lines(n: usize, line: impl Fn(usize) -> String) -> String {
     (0..n).map(line).collect()
 }
 
+/// `world w { … }` holding objects `o0` … `o{n-1}` one above the other; with `classes`,
+/// `oI` is of class `cI`.
+fn world_of(n: usize, classes: bool) -> String {
+    let mut text = String::from("world w {\n");
+    text += &lines(n, |i| {
+        let class = if classes {
+            format!(" as c{i}")
+        } else {
+            String::new()
+        };
+        format!("  object o{i}: box(0.1, 0.1, 0.1) at (0, 0, {i}){class}\n")
+    });
+    text + "}\n"
+}
+
 fn errors(d: &[Diagnostic]) -> Vec<String> {
     d.iter()
         .filter(|d| d.severity == ctask_syntax::Severity::Error)
@@ -305,11 +320,8 @@ fn the_import_limit_counts_files_not_import_lines() {
 
 #[test]
 fn thousands_of_tasks_in_one_large_world() {
-    let mut text = String::from("world w {\n");
-    text += &lines(N, |i| {
-        format!("  object o{i}: box(0.1, 0.1, 0.1) at (0, 0, {i})\n")
-    });
-    text += "}\naction f(x: object) = sequence { }\n";
+    let mut text = world_of(N, false);
+    text += "action f(x: object) = sequence { }\n";
     text += &lines(N, |i| format!("task t{i} in w = f(o{i})\n"));
     // One task asks for an entity the world does not have.
     text += "task bad in w = f(nothing)\n";
@@ -475,12 +487,9 @@ fn a_urdf_chain_of_thousands_of_links() {
 
 #[test]
 fn thousands_of_entity_uses_over_a_large_world() {
-    let mut text = String::from("world w {\n");
-    text += &lines(N, |i| {
-        format!("  object o{i}: box(0.1, 0.1, 0.1) at (0, 0, {i})\n")
-    });
+    let mut text = world_of(N, false);
     // An entity of another world only.
-    text += "}\nworld v { object elsewhere: box(0.1, 0.1, 0.1) at (0, 0, 0) }\n";
+    text += "world v { object elsewhere: box(0.1, 0.1, 0.1) at (0, 0, 0) }\n";
     text += "action f(x: object) = sequence { }\ntask t in w = sequence {\n";
     text += &lines(N, |i| format!("  f(o{})\n", N - 1 - i));
     text += "  f(elsewhere)\n}\n";
@@ -599,50 +608,30 @@ fn a_long_chain_of_subtypes_covers_its_leaf() {
 
 #[test]
 fn a_long_chain_of_types_that_each_name_a_class_runs_out_of_budget() {
-    // Each type covers the classes of all those below it: n²/2 in all.
-    let n = 3000;
-    let mut text = String::from("world w {\n");
-    text += &lines(n, |i| {
-        format!("  object o{i}: box(0.1, 0.1, 0.1) at (0, 0, {i}) as c{i}\n")
-    });
-    text += "}\n";
-    text += &chain_domain(n);
-    text += "bind d {\n";
-    text += &lines(n, |i| format!("  type t{i} = c{i}\n"));
-    text += "  predicate p(x) = attached(x)\n  predicate q(x) = attached(x)\n}\n";
-    text += "task t in w = sequence { } goal d.p(o0)\n";
-    let (_, d) = run(&text);
+    // Types t0 … t{n-1} in one chain, each bound to a class of its own: each type covers
+    // the classes of all those below it, n²/2 in all.
+    let program = |n: usize, goal: &str| {
+        let mut text = world_of(n, true);
+        text += &chain_domain(n);
+        text += "bind d {\n";
+        text += &lines(n, |i| format!("  type t{i} = c{i}\n"));
+        text += "  predicate p(x) = attached(x)\n  predicate q(x) = attached(x)\n}\n";
+        text + &format!("task t in w = sequence {{ }} goal {goal}\n")
+    };
+    let (_, d) = run(&program(3000, "d.p(o0)"));
     let e = errors(&d);
     assert_eq!(e.len(), 1, "{e:?}");
     assert!(e[0].starts_with("C0907"), "{e:?}");
 
     // A shorter chain fits, and its top covers every class.
-    let n = 1000;
-    let mut text = String::from("world w {\n");
-    text += &lines(n, |i| {
-        format!("  object o{i}: box(0.1, 0.1, 0.1) at (0, 0, {i}) as c{i}\n")
-    });
-    text += "}\n";
-    text += &chain_domain(n);
-    text += "bind d {\n";
-    text += &lines(n, |i| format!("  type t{i} = c{i}\n"));
-    text += "  predicate p(x) = attached(x)\n  predicate q(x) = attached(x)\n}\n";
-    text += &format!(
-        "task t in w = sequence {{ }} goal d.p(o0) and d.q(o{})\n",
-        n - 1
-    );
-    let (_, d) = run(&text);
+    let (_, d) = run(&program(1000, "d.p(o0) and d.q(o999)"));
     assert_eq!(errors(&d), Vec::<String>::new());
 }
 
 #[test]
 fn thousands_of_types_each_bound_to_a_class() {
     // A flat hierarchy: `object` covers every class, each type its own.
-    let mut text = String::from("world w {\n");
-    text += &lines(N, |i| {
-        format!("  object o{i}: box(0.1, 0.1, 0.1) at (0, 0, {i}) as c{i}\n")
-    });
-    text += "}\n";
+    let mut text = world_of(N, true);
     let types: Vec<String> = (0..N).map(|i| format!("t{i}")).collect();
     text += &format!(
         "domain d = pddl {{ (define (domain d) (:requirements :typing) (:types {}) \

@@ -1435,16 +1435,11 @@ impl Checker<'_> {
             let pred = &lifted.predicates[a.pred];
             let pname = &pred.name;
             let types = &pred.params[a.index];
-            let mut ptype: Vec<&str> = types
-                .iter()
-                .take(DESCRIBED)
-                .map(|t| lifted.types[t.idx()].name.as_str())
-                .collect();
-            let more = format!("… ({} more)", types.len().saturating_sub(DESCRIBED));
-            if types.len() > DESCRIBED {
-                ptype.push(&more);
-            }
-            let ptype = ptype.join(" or ");
+            let ptype = shown_list(
+                types.iter().map(|t| lifted.types[t.idx()].name.as_str()),
+                types.len(),
+                " or ",
+            );
             let d = match &a.have {
                 ArgKind::Param(ty, decl) => Diagnostic::error(
                     codes::WRONG_TYPE,
