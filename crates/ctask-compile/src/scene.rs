@@ -19,6 +19,12 @@ pub const MAX_STEP: f64 = 0.01;
 /// The name of the root link added under a robot with a planar base.
 pub const WORLD_LINK: &str = "world";
 
+/// The most links a robot `ctask run` plans for has. Links three or more joints apart are
+/// checked against each other, so the pairs grow with the square of the links (two million
+/// at this size, where setting them up and writing them into the plan takes a fraction of
+/// a second); real robots have tens to a few hundred.
+pub const MAX_LINKS: usize = 2048;
+
 /// The variable layout of a compiled robot, for looking up groups and configurations.
 #[derive(Clone, Debug)]
 pub struct RobotLayout {
@@ -251,6 +257,13 @@ pub fn task_world(model: &Model, task: &Task) -> Result<TaskWorld, String> {
     };
     let mr = &model.robots[rid.idx()];
     let (robot, layout) = build_robot(mr)?;
+    if robot.links().len() > MAX_LINKS {
+        return Err(format!(
+            "the robot `{}` has {} links; `ctask run` plans for robots of at most {MAX_LINKS} links",
+            mr.name,
+            robot.links().len()
+        ));
+    }
     let mut fixed = World::new();
     let mut movables = Vec::new();
     let mut regions = Vec::new();

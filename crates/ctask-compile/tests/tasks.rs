@@ -459,3 +459,29 @@ fn a_call_graph_that_doubles_at_every_level_is_refused_at_the_node_budget() {
         e.message
     );
 }
+
+#[test]
+fn a_robot_of_more_links_than_the_runtime_plans_for_is_refused_by_name() {
+    // The arm of OUT_OF_REACH with its chain grown to the limit, then one link past it
+    // (the base link and the hand's finger are links too).
+    let chain = |joints: usize| {
+        let links: String = (5..=joints)
+            .map(|i| format!("    joint j{i} revolute axis z limit -1..1 link sphere(r: 0.01)\n"))
+            .collect();
+        OUT_OF_REACH.replace(
+            "link cylinder(r: 0.04, h: 0.04)\n",
+            &format!("link cylinder(r: 0.04, h: 0.04)\n{links}"),
+        )
+    };
+    let at_limit = inline_model(&chain(ctask_compile::scene::MAX_LINKS - 2));
+    let task = at_limit.task("fetch").expect("the task");
+    let world = ctask_compile::task_world(&at_limit, task).expect("at the limit it builds");
+    assert_eq!(world.scene.robot.links().len(), ctask_compile::scene::MAX_LINKS);
+    let past = inline_model(&chain(ctask_compile::scene::MAX_LINKS - 1));
+    let task = past.task("fetch").expect("the task");
+    let e = ctask_compile::task_world(&past, task).expect_err("one link too many");
+    assert!(
+        e.contains("the robot `arm` has 2049 links") && e.contains("at most 2048"),
+        "{e}"
+    );
+}

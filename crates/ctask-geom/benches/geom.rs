@@ -211,6 +211,48 @@ fn collision_check(bencher: divan::Bencher, which: &str) {
     });
 }
 
+/// A snake of `n` unit capsules in a plane, every non-adjacent pair tested for
+/// self-collision, at nearly straight collision-free configurations: the self-collision
+/// broad phase dominates (a sweep past `SWEEP_MIN_PAIRS` pairs, the pair list below).
+fn snake(n: usize) -> (Robot, CollisionModel, Vec<Vec<f64>>) {
+    let mut b = RobotBuilder::new("snake");
+    b.link("base");
+    for i in 0..n {
+        let name = format!("l{i}");
+        b.link(name.clone());
+        b.geometry(
+            &name,
+            Shape::capsule(Point3::origin(), Point3::new(1.0, 0.0, 0.0), 0.1),
+            Pose::identity(),
+        );
+        let parent = if i == 0 { "base".to_string() } else { format!("l{}", i - 1) };
+        let origin = if i == 0 { Pose::identity() } else { Pose::translation(1.0, 0.0, 0.0) };
+        b.joint(
+            format!("j{i}"),
+            JointKind::Revolute { axis: Vector3::z_axis() },
+            &parent,
+            &name,
+            origin,
+            vec![VarLimit::new(-0.1, 0.1)],
+        );
+    }
+    let robot = b.build().expect("valid snake");
+    let model = CollisionModel::new(&robot, &World::new(), CollisionConfig::non_adjacent(&robot));
+    let qs = configs(&robot, &model, 16);
+    (robot, model, qs)
+}
+
+#[divan::bench(args = [10, 20, 30, 40, 60, 100, 1000])]
+fn self_collision_snake(bencher: divan::Bencher, n: usize) {
+    let (robot, model, qs) = snake(n);
+    let mut ws = model.workspace();
+    let mut k = 0;
+    bencher.bench_local(|| {
+        k = (k + 1) % qs.len();
+        model.config_in_collision(&robot, divan::black_box(&qs[k]), &mut ws)
+    });
+}
+
 /// Calibration: the eight `sin_cos` calls a planar-arm FK needs, alone.
 #[divan::bench]
 fn sincos_x8(bencher: divan::Bencher) {

@@ -10,6 +10,7 @@ use crate::narrow;
 use crate::pose::{Frame, Pose, Vector3, pose_is_finite};
 use crate::robot::{LinkId, Robot};
 use crate::shapes::{Shape, ShapeError, Solid};
+use crate::sweep::PairSweep;
 use crate::world::{ObjectId, World};
 use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
@@ -17,6 +18,11 @@ use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
 /// Worlds with at most this many objects are scanned linearly: a packed array of boxes beats
 /// walking a tree at these sizes, and the tree takes over where the scan would grow linearly.
 const LINEAR_SCAN_MAX: usize = 16;
+
+/// Self-collision pair lists longer than this are tested with a sweep over the geometry's
+/// boxes instead of pair by pair (from about 24 links with every non-adjacent pair, where
+/// the two cost the same: `cargo bench -p ctask-geom -- self_collision`).
+const SWEEP_MIN_PAIRS: usize = 256;
 
 /// Which robot geometry is checked against what.
 #[derive(Clone, Debug, Default)]
@@ -116,6 +122,8 @@ pub struct CollisionWorkspace {
     pub link_frames: Vec<Frame>,
     geom_frames: Vec<Frame>,
     geom_boxes: Vec<[f64; 6]>,
+    /// The sweep's order of the geometry.
+    order: Vec<u32>,
 }
 
 /// Why a collision model could not be built or changed.
@@ -145,6 +153,8 @@ pub struct CollisionModel {
     geoms: Vec<RobotGeom>,
     /// Geometry pairs for self-collision, as indices into `geoms`.
     self_pairs: Vec<(u32, u32)>,
+    /// The same pairs arranged for a sweep, when there are many.
+    self_sweep: Option<PairSweep>,
     config: CollisionConfig,
     attachments: Vec<Attachment>,
     n_link_geoms: usize,
@@ -229,6 +239,7 @@ impl CollisionModel {
             n_links: robot.links().len(),
             geoms,
             self_pairs: Vec::new(),
+            self_sweep: None,
             config,
             attachments: Vec::new(),
             n_link_geoms,
@@ -246,22 +257,29 @@ impl CollisionModel {
     /// Expands the link pairs of the configuration (and the attachments' rules) into geometry
     /// pairs, once, so that a check only walks a flat list.
     fn rebuild_pairs(&mut self) {
+        // Each listed link pair once, then the geometry of the two links pair by pair, in
+        // the order of the geometry indices: the work follows the list, not the square of
+        // the links.
+        let mut links: Vec<(usize, usize)> = self
+            .config
+            .self_pairs
+            .iter()
+            .filter(|(a, b)| a != b && a.idx() < self.n_links && b.idx() < self.n_links)
+            .map(|&(a, b)| (a.idx().min(b.idx()), a.idx().max(b.idx())))
+            .collect();
+        links.sort_unstable();
+        links.dedup();
         let mut pairs = Vec::new();
-        let mut wanted = vec![false; self.n_links * self.n_links];
-        for &(a, b) in &self.config.self_pairs {
-            if a != b && a.idx() < self.n_links && b.idx() < self.n_links {
-                wanted[a.idx() * self.n_links + b.idx()] = true;
-                wanted[b.idx() * self.n_links + a.idx()] = true;
-            }
-        }
-        for i in 0..self.n_link_geoms {
-            for j in i + 1..self.n_link_geoms {
-                let (a, b) = (self.geoms[i].link, self.geoms[j].link);
-                if wanted[a.idx() * self.n_links + b.idx()] {
-                    pairs.push((i as u32, j as u32));
+        for (a, b) in links {
+            let (a0, a1) = self.link_geoms[a];
+            let (b0, b1) = self.link_geoms[b];
+            for i in a0..a1 {
+                for j in b0..b1 {
+                    pairs.push((i.min(j), i.max(j)));
                 }
             }
         }
+        pairs.sort_unstable();
         for (k, att) in self.attachments.iter().enumerate() {
             let gi = self.n_link_geoms + k;
             for j in 0..self.n_link_geoms {
@@ -271,6 +289,8 @@ impl CollisionModel {
                 }
             }
         }
+        self.self_sweep =
+            (pairs.len() > SWEEP_MIN_PAIRS).then(|| PairSweep::new(self.geoms.len(), &pairs));
         self.self_pairs = pairs;
     }
 
@@ -279,6 +299,7 @@ impl CollisionModel {
             link_frames: vec![Frame::identity(); self.n_links],
             geom_frames: vec![Frame::identity(); self.geoms.len()],
             geom_boxes: vec![[0.0; 6]; self.geoms.len()],
+            order: Vec::with_capacity(self.geoms.len()),
         }
     }
 
@@ -398,20 +419,58 @@ impl CollisionModel {
         }
     }
 
+    /// Whether placed robot geometry `i` and `j` touch.
+    #[inline(always)]
+    fn pair_touches(&self, i: usize, j: usize, ws: &CollisionWorkspace) -> bool {
+        boxes_overlap(&ws.geom_boxes[i], &ws.geom_boxes[j])
+            && narrow::intersects_frames(
+                &self.geoms[i].solid,
+                &ws.geom_frames[i],
+                &self.geoms[j].solid,
+                &ws.geom_frames[j],
+            )
+    }
+
+    /// The first self-collision pair (in the order of the pair list) that touches.
+    fn self_hit(&self, ws: &mut CollisionWorkspace) -> Option<(usize, usize)> {
+        let Some(sweep) = &self.self_sweep else {
+            return self
+                .self_pairs
+                .iter()
+                .map(|&(i, j)| (i as usize, j as usize))
+                .find(|&(i, j)| self.pair_touches(i, j, ws));
+        };
+        let mut order = std::mem::take(&mut ws.order);
+        let mut first: Option<u32> = None;
+        sweep.overlaps(&ws.geom_boxes, &mut order, |i, j| {
+            if let Some(pos) = sweep.position(i as u32, j as u32)
+                && first.is_none_or(|f| pos < f)
+                && self.pair_touches(i, j, ws)
+            {
+                first = Some(pos);
+            }
+            false
+        });
+        ws.order = order;
+        first.map(|pos| {
+            let (i, j) = self.self_pairs[pos as usize];
+            (i as usize, j as usize)
+        })
+    }
+
+    /// Whether any self-collision pair touches.
     #[inline]
-    fn self_hit(&self, ws: &CollisionWorkspace) -> Option<(usize, usize)> {
-        self.self_pairs
-            .iter()
-            .map(|&(i, j)| (i as usize, j as usize))
-            .find(|&(i, j)| {
-                boxes_overlap(&ws.geom_boxes[i], &ws.geom_boxes[j])
-                    && narrow::intersects_frames(
-                        &self.geoms[i].solid,
-                        &ws.geom_frames[i],
-                        &self.geoms[j].solid,
-                        &ws.geom_frames[j],
-                    )
-            })
+    fn self_touches(&self, ws: &mut CollisionWorkspace) -> bool {
+        let Some(sweep) = &self.self_sweep else {
+            return self
+                .self_pairs
+                .iter()
+                .any(|&(i, j)| self.pair_touches(i as usize, j as usize, ws));
+        };
+        let mut order = std::mem::take(&mut ws.order);
+        let hit = sweep.overlaps(&ws.geom_boxes, &mut order, |i, j| self.pair_touches(i, j, ws));
+        ws.order = order;
+        hit
     }
 
     /// The first contact for the given link poses, world contacts first.
@@ -471,8 +530,7 @@ impl CollisionModel {
     /// Whether the robot at these link poses touches the world or itself.
     pub fn in_collision(&self, link_poses: &[Pose], ws: &mut CollisionWorkspace) -> bool {
         self.load_poses(link_poses, ws);
-        (0..self.geoms.len()).any(|i| self.world_hit(i, ws).is_some())
-            || self.self_hit(ws).is_some()
+        (0..self.geoms.len()).any(|i| self.world_hit(i, ws).is_some()) || self.self_touches(ws)
     }
 
     /// Whether configuration `q` of `robot` touches the world or itself: forward kinematics
@@ -522,7 +580,7 @@ impl CollisionModel {
                 return true;
             }
         }
-        self.self_hit(ws).is_some()
+        self.self_touches(ws)
     }
 
     /// The smallest distance between robot geometry (and attachments) and the world; 0 when
@@ -709,6 +767,81 @@ mod tests {
             })
             .is_err()
         );
+    }
+
+    /// A planar snake of `n` unit-length capsule links: folds onto itself for most angles.
+    fn snake(n: usize) -> Robot {
+        let mut b = RobotBuilder::new("snake");
+        b.link("base");
+        for i in 0..n {
+            let name = format!("l{i}");
+            b.link(name.clone());
+            b.geometry(
+                &name,
+                Shape::capsule(Point3::origin(), Point3::new(1.0, 0.0, 0.0), 0.1),
+                Pose::identity(),
+            );
+            let parent = if i == 0 {
+                "base".to_string()
+            } else {
+                format!("l{}", i - 1)
+            };
+            let origin = if i == 0 {
+                Pose::identity()
+            } else {
+                Pose::translation(1.0, 0.0, 0.0)
+            };
+            b.joint(
+                format!("j{i}"),
+                JointKind::Revolute {
+                    axis: Vector3::z_axis(),
+                },
+                &parent,
+                &name,
+                origin,
+                vec![VarLimit::new(-3.2, 3.2)],
+            );
+        }
+        b.build().expect("valid snake")
+    }
+
+    #[test]
+    fn the_self_collision_sweep_agrees_with_the_pair_list() {
+        let r = snake(50);
+        let mut m = CollisionModel::new(&r, &World::new(), CollisionConfig::non_adjacent(&r));
+        assert!(m.self_pair_count() > SWEEP_MIN_PAIRS);
+        let tip = r.link_by_name("l49").expect("exists");
+        m.attach(Attachment {
+            name: "rod".into(),
+            link: tip,
+            shape: Shape::cuboid(0.5, 0.05, 0.05),
+            pose: Pose::translation(1.5, 0.0, 0.0),
+            touch_links: vec![],
+        })
+        .expect("valid attachment");
+        assert!(m.self_sweep.is_some());
+        let mut listed = m.clone();
+        listed.self_sweep = None;
+        let mut rng = crate::rng::SeededRng::new(11);
+        let mut ws = m.workspace();
+        let mut fk = vec![Pose::identity(); r.links().len()];
+        let (mut hits, mut misses) = (0, 0);
+        for round in 0..400 {
+            // From nearly straight (no contact) to curled past a full turn (contacts).
+            let curl = 0.3 * (round % 20) as f64 / 20.0;
+            let q: Vec<f64> = (0..50).map(|_| curl + rng.range(-0.05, 0.05)).collect();
+            forward_kinematics(&r, &q, &mut fk);
+            let swept = m.in_collision(&fk, &mut ws);
+            assert_eq!(swept, listed.in_collision(&fk, &mut ws), "{q:?}");
+            assert_eq!(swept, m.config_in_collision(&r, &q, &mut ws));
+            assert_eq!(
+                m.first_contact(&fk, &mut ws),
+                listed.first_contact(&fk, &mut ws),
+                "the same first pair of the list"
+            );
+            if swept { hits += 1 } else { misses += 1 }
+        }
+        assert!(hits > 20 && misses > 20, "{hits} hits, {misses} misses");
     }
 
     #[test]

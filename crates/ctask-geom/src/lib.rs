@@ -15,6 +15,7 @@ pub mod rng;
 pub mod robot;
 pub mod segment;
 pub mod shapes;
+mod sweep;
 pub mod tsr;
 pub mod urdf;
 pub mod world;

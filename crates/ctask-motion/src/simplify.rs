@@ -193,6 +193,10 @@ pub fn simplify<S: StateSpace>(
     dedup(si.space, path);
     let mut len = path_length(si.space, path);
     for _ in 0..cfg.max_rounds {
+        if si.expired() {
+            // Past the space's deadline no change can pass a check.
+            break;
+        }
         reduce_vertices(si, path);
         let attempts = cfg.shortcuts_per_vertex * path.len().max(4);
         shortcut(si, path, attempts, rng);

@@ -3,11 +3,20 @@
 //! into `n = space.segments(s1, s2)` segments and the states `s(j/n)`, `j = 1..n`, are checked
 //! (`s1` is already known valid), `s2` first and then the interior in bisection order, as
 //! OMPL's `DiscreteMotionValidator` does, so that a blocked edge is usually refuted early.
+//!
+//! A deadline, when set, bounds the time of everything that runs on the space: past it every
+//! state counts as invalid without being checked. Planners poll their termination once per
+//! iteration, but one iteration (or one simplification pass) may hold hundreds of checks, and
+//! on a robot of many links one check can take milliseconds; refusing states is the answer
+//! that is always safe, as nothing unchecked ever joins a path.
 
 use crate::space::StateSpace;
 use crate::validity::ValidityChecker;
 use std::collections::VecDeque;
-use std::time::Duration;
+use std::time::{Duration, Instant};
+
+/// Checks between two reads of the clock, when a deadline is set.
+const CHECKS_PER_CLOCK_READ: u32 = 8;
 
 /// What a solve (or a simplification) cost.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -33,6 +42,10 @@ pub struct SpaceInfo<'a, S: StateSpace> {
     pub time_checks: bool,
     scratch: Vec<f64>,
     queue: VecDeque<(usize, usize)>,
+    deadline: Option<Instant>,
+    /// Checks left before the clock is read again.
+    until_clock: u32,
+    expired: bool,
 }
 
 impl<S: StateSpace + std::fmt::Debug> std::fmt::Debug for SpaceInfo<'_, S> {
@@ -53,12 +66,47 @@ impl<'a, S: StateSpace> SpaceInfo<'a, S> {
             time_checks: false,
             scratch: vec![0.0; space.dim()],
             queue: VecDeque::with_capacity(64),
+            deadline: None,
+            until_clock: 0,
+            expired: false,
         }
+    }
+
+    /// From `deadline` on, every state counts as invalid without a check (see the module
+    /// documentation). The clock is read every few checks.
+    pub fn set_deadline(&mut self, deadline: Instant) {
+        self.deadline = Some(deadline);
+        self.until_clock = 0;
+        self.expired = false;
+    }
+
+    /// Whether the deadline has passed (as last seen by a check).
+    pub fn expired(&self) -> bool {
+        self.expired
+    }
+
+    #[inline]
+    fn out_of_time(&mut self) -> bool {
+        if self.expired {
+            return true;
+        }
+        let Some(deadline) = self.deadline else {
+            return false;
+        };
+        if self.until_clock == 0 {
+            self.until_clock = CHECKS_PER_CLOCK_READ;
+            self.expired = Instant::now() >= deadline;
+        }
+        self.until_clock -= 1;
+        self.expired
     }
 
     /// Counts and runs the validity checker.
     #[inline]
     pub fn is_valid(&mut self, s: &[f64]) -> bool {
+        if self.out_of_time() {
+            return false;
+        }
         self.stats.validity_checks += 1;
         if !self.time_checks {
             return self.checker.is_valid(s);
@@ -174,6 +222,28 @@ mod tests {
         drop(si);
         // End first, then 4, then 2 and 6, then 1, 3, 5, 7 (OMPL's queue order).
         assert_eq!(seen, vec![8.0, 4.0, 2.0, 6.0, 1.0, 3.0, 5.0, 7.0]);
+    }
+
+    #[test]
+    fn past_the_deadline_nothing_is_valid_and_nothing_is_checked() {
+        let space = JointSpace::new(&[[0.0, 10.0]], 1.0).expect("valid");
+        let mut calls = 0;
+        let mut c = FnChecker(|_: &[f64]| {
+            calls += 1;
+            true
+        });
+        let mut si = SpaceInfo::new(&space, &mut c);
+        si.set_deadline(Instant::now() + Duration::from_secs(3600));
+        assert!(si.check_motion(&[0.0], &[8.0]));
+        assert!(!si.expired());
+        si.set_deadline(Instant::now());
+        assert!(!si.is_valid(&[1.0]));
+        assert!(!si.check_motion(&[0.0], &[8.0]));
+        assert!(!si.path_valid(&[vec![0.0], vec![3.0]]));
+        assert!(si.expired());
+        assert_eq!(si.stats.validity_checks, 8);
+        drop(si);
+        assert_eq!(calls, 8);
     }
 
     #[test]

@@ -12,7 +12,7 @@ use ctask_motion::{
     Rrt, RrtConfig, RrtConnect, RrtConnectConfig, SimplifyConfig, SpaceInfo, Termination,
     TsrConstraint, group_space, simplify,
 };
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// The primitive planners a configuration planning action may use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -163,6 +163,10 @@ pub fn plan_group(
         max_iterations: Some((settings.budget_s * ITERATIONS_PER_SECOND).ceil().max(1.0) as u64),
         ..Termination::seconds(ceiling)
     };
+    // The planner polls its termination between iterations; the space refuses every state
+    // once the ceiling has passed, which bounds one iteration, and the simplification after
+    // it, however slow a collision check is.
+    si.set_deadline(Instant::now() + Duration::from_secs_f64(ceiling.clamp(0.0, 1e9)));
     let problem = Problem::single(start, target.to_vec());
     let mut held = constraint
         .filter(|_| settings.planner == MotionPlannerKind::CbiRrt)
