@@ -971,3 +971,38 @@ fn urdf_text_past_its_budget_is_not_read() {
     assert_eq!(c.model.robots[2].joints.len(), 1);
     assert!(c.model.robots[0].joints.is_empty());
 }
+
+#[test]
+fn named_files_that_are_not_regular_files_are_refused_before_they_are_read() {
+    use ctask_check::ctask::FsLoader;
+    let dir = std::env::temp_dir().join(format!("ctask-devices-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // A FIFO with no writer: opening it would wait for ever.
+    let fifo = dir.join("pipe.ctask");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .is_ok_and(|s| s.success());
+    let text = "import \"pipe.ctask\"\nrobot r = urdf \"/dev/zero\" { }\n\
+                domain d = pddl file \"/dev/zero\"\n";
+    let root = dir.join("root.ctask").display().to_string();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let c = check(&mut SourceMap::new(), &root, text.as_bytes(), &mut FsLoader);
+        let _ = tx.send(c.diagnostics);
+    });
+    let diags = rx
+        .recv_timeout(std::time::Duration::from_secs(60))
+        .expect("the check ends instead of waiting on the FIFO or reading /dev/zero");
+    std::fs::remove_dir_all(&dir).unwrap();
+    let refused: Vec<&str> = diags
+        .iter()
+        .filter(|d| d.code == "C0901" && d.message.contains("not a regular file"))
+        .map(|d| d.message.as_str())
+        .collect();
+    let expected = if made { 3 } else { 2 };
+    if !made {
+        println!("mkfifo is not available: only the two /dev/zero references are tested");
+    }
+    assert_eq!(refused.len(), expected, "{diags:?}");
+}

@@ -30,7 +30,7 @@ pub fn run(args: CheckArgs) -> ExitCode {
     let mut diags = Vec::new();
     let mut io_error = false;
     for f in &args.files {
-        let bytes = match std::fs::read(f) {
+        let bytes = match ctask_syntax::read_source(f, false) {
             Ok(b) => b,
             Err(e) => {
                 eprintln!("error: cannot read `{}`: {e}", f.display());

@@ -44,7 +44,7 @@ fn dot_escape(s: &str) -> String {
 
 pub fn run(args: GraphArgs) -> ExitCode {
     let path = args.file.display().to_string();
-    let bytes = match std::fs::read(&args.file) {
+    let bytes = match ctask_syntax::read_source(&args.file, false) {
         Ok(b) => b,
         Err(e) => {
             eprintln!("error: cannot read `{path}`: {e}");

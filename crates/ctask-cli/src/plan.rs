@@ -78,7 +78,8 @@ impl Report<'_> {
 }
 
 fn read(path: &PathBuf) -> Result<Vec<u8>, String> {
-    std::fs::read(path).map_err(|e| format!("cannot read `{}`: {e}", path.display()))
+    ctask_syntax::read_source(path, false)
+        .map_err(|e| format!("cannot read `{}`: {e}", path.display()))
 }
 
 pub fn run(args: PlanArgs) -> ExitCode {

@@ -72,7 +72,7 @@ fn diag_exit(sources: &SourceMap, diags: &[Diagnostic]) {
 
 pub fn run_cmd(args: RunArgs) -> ExitCode {
     let path = args.file.display().to_string();
-    let bytes = match std::fs::read(&args.file) {
+    let bytes = match ctask_syntax::read_source(&args.file, false) {
         Ok(b) => b,
         Err(e) => {
             eprintln!("error: cannot read `{path}`: {e}");

@@ -12,10 +12,20 @@ pub struct ValidateArgs {
     plan: PathBuf,
 }
 
+/// The largest plan document read: a long run of a large robot writes tens of megabytes.
+const MAX_PLAN_BYTES: usize = 512 << 20;
+
 /// Exit codes: 0 valid, 1 invalid, 2 unreadable.
 pub fn run(args: ValidateArgs) -> ExitCode {
     let path = args.plan.display().to_string();
-    let text = match std::fs::read(&args.plan) {
+    let text = match ctask_syntax::read_bounded(&args.plan, MAX_PLAN_BYTES, false) {
+        Ok(b) if b.len() > MAX_PLAN_BYTES => {
+            eprintln!(
+                "error: `{path}` is larger than {} MiB, more than a plan document holds",
+                MAX_PLAN_BYTES >> 20
+            );
+            return ExitCode::from(2);
+        }
         Ok(b) => match String::from_utf8(b) {
             Ok(t) => t,
             Err(e) => {

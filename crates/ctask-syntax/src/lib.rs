@@ -9,5 +9,5 @@ pub mod source;
 pub mod span;
 
 pub use diagnostic::{Diagnostic, Label, MAX_MESSAGE, Severity, has_errors};
-pub use source::{Position, SourceFile, SourceMap};
+pub use source::{Position, SourceFile, SourceMap, read_bounded, read_source};
 pub use span::{FileId, Span};

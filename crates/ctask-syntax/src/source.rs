@@ -187,6 +187,36 @@ impl SourceFile {
     }
 }
 
+/// Reads at most [`SourceMap::MAX_FILE_BYTES`] + 1 bytes of the file at `path`: enough for
+/// [`SourceMap::add_bytes`] to refuse a larger file by its size, without memory growing with
+/// a file that never ends (`/dev/zero`). With `regular_only`, anything but a regular file
+/// (after symbolic links) is refused before it is opened: opening a FIFO waits for a writer,
+/// and a device may never end. Files named inside other files are read that way; a file
+/// given on the command line may be a pipe.
+pub fn read_source(path: &std::path::Path, regular_only: bool) -> std::io::Result<Vec<u8>> {
+    read_bounded(path, SourceMap::MAX_FILE_BYTES, regular_only)
+}
+
+/// [`read_source`] with another limit: at most `limit` + 1 bytes are read, and a result
+/// longer than `limit` means the file is larger.
+pub fn read_bounded(
+    path: &std::path::Path,
+    limit: usize,
+    regular_only: bool,
+) -> std::io::Result<Vec<u8>> {
+    use std::io::Read;
+    if regular_only && !std::fs::metadata(path)?.is_file() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file",
+        ));
+    }
+    let file = std::fs::File::open(path)?;
+    let mut out = Vec::new();
+    file.take(limit as u64 + 1).read_to_end(&mut out)?;
+    Ok(out)
+}
+
 /// All files of one compilation. Diagnostics refer to files by [`FileId`].
 #[derive(Clone, Debug, Default)]
 pub struct SourceMap {
@@ -221,8 +251,7 @@ impl SourceMap {
             let d = Diagnostic::error(
                 "E0002",
                 format!(
-                    "file is too large: {} bytes (the limit is {} MiB)",
-                    bytes.len(),
+                    "file is too large: more than {} MiB",
                     Self::MAX_FILE_BYTES >> 20
                 ),
                 Span::new(id, 0, 0),

@@ -81,7 +81,7 @@ impl FsLoader {
 impl SourceLoader for FsLoader {
     fn load(&mut self, from: &str, path: &str) -> Result<(String, Vec<u8>), String> {
         let full = Self::full(from, path);
-        match std::fs::read(&full) {
+        match ctask_syntax::read_source(&full, true) {
             Ok(b) => Ok((full.display().to_string(), b)),
             Err(e) => Err(e.to_string()),
         }
@@ -230,8 +230,9 @@ pub const PLAN_BUDGET: usize = 500_000;
 /// reference: a file is read once, but each reference is a robot or a domain of its own,
 /// built from the whole file. A robot's URDF is tens of kB to a few MB and a domain a few
 /// kB, so real programs stay far below; a 5 MB file of references to one file would
-/// otherwise build hundreds of thousands of robots or domains.
-pub const REFERENCE_BUDGET: usize = 16 << 20;
+/// otherwise build hundreds of thousands of robots or domains. Reading and building cost
+/// about 0.15 s per megabyte, so the budget adds about a second at most to a check.
+pub const REFERENCE_BUDGET: usize = 8 << 20;
 
 /// Bytes of distinct URDF files one check reads into links and joints: XML parsing costs
 /// about a quarter of a second per megabyte, so this keeps a check within a second.
