@@ -19,7 +19,16 @@ pub fn run(args: FmtArgs) -> ExitCode {
     let mut unformatted = false;
     let mut failed = false;
     for f in &args.files {
-        let text = match std::fs::read(f).map(String::from_utf8) {
+        let text = match ctask_syntax::read_source(f, false).map(String::from_utf8) {
+            Ok(Ok(t)) if t.len() > ctask_syntax::SourceMap::MAX_FILE_BYTES => {
+                eprintln!(
+                    "error: `{}` is larger than {} MiB",
+                    f.display(),
+                    ctask_syntax::SourceMap::MAX_FILE_BYTES >> 20
+                );
+                failed = true;
+                continue;
+            }
             Ok(Ok(t)) => t,
             Ok(Err(_)) => {
                 eprintln!("error: `{}` is not UTF-8 text", f.display());
@@ -32,7 +41,15 @@ pub fn run(args: FmtArgs) -> ExitCode {
                 continue;
             }
         };
-        let out = ctask_ide::format(&text);
+        let Some(out) = ctask_ide::format(&text) else {
+            eprintln!(
+                "error: `{}`: brackets nest deeper than {} levels; not formatted",
+                f.display(),
+                ctask_syntax::ctask::MAX_NESTING
+            );
+            failed = true;
+            continue;
+        };
         if out == text {
             continue;
         }

@@ -6,7 +6,7 @@
 //! layout is the author's.
 
 use ctask_syntax::FileId;
-use ctask_syntax::ctask::{Token, TokenKind, tokenize};
+use ctask_syntax::ctask::{MAX_NESTING, Token, TokenKind, tokenize};
 
 /// Tokens that, ending a line, make the next line a continuation.
 const CONTINUE_AFTER: &[&str] = &[
@@ -19,14 +19,19 @@ const CONTINUE_BEFORE: &[&str] = &[
     "rpy", "quat", "as", "axis", "limit", "link", "onto", "to", "from", "in",
 ];
 
-/// Returns `text` formatted. Formatting the result again returns it unchanged.
-pub fn format(text: &str) -> String {
+/// Returns `text` formatted; formatting the result again returns it unchanged. `None` when
+/// brackets nest deeper than the parser reads ([`MAX_NESTING`]): such a text cannot be
+/// checked, and indenting it would grow with the square of its lines.
+pub fn format(text: &str) -> Option<String> {
     let tokens = tokenize(FileId(0), text);
     let comments = block_comments(text, &tokens);
     let pddl: Vec<&Token> = tokens
         .iter()
         .filter(|t| t.kind == TokenKind::Pddl)
         .collect();
+    // The PDDL blocks and comments that may hold the current line, found by walking each
+    // list along with the lines (both are in source order and do not overlap).
+    let (mut next_pddl, mut next_comment) = (0usize, 0usize);
 
     let mut out = String::with_capacity(text.len() + 64);
     // Open brackets with the (new) indentation of the line that opened them.
@@ -41,10 +46,18 @@ pub fn format(text: &str) -> String {
         let content = line.trim_end();
         let body = content.trim_start();
         let first = start + (content.len() - body.len());
+        while next_pddl < pddl.len() && (pddl[next_pddl].span.end as usize) <= first {
+            next_pddl += 1;
+        }
+        while next_comment < comments.len() && comments[next_comment].1 <= start {
+            next_comment += 1;
+        }
         let verbatim = pddl
-            .iter()
-            .any(|p| (p.span.start as usize) < start && first < p.span.end as usize)
-            || comments.iter().any(|c| c.0 < start && start < c.1);
+            .get(next_pddl)
+            .is_some_and(|p| (p.span.start as usize) < start && first < p.span.end as usize)
+            || comments
+                .get(next_comment)
+                .is_some_and(|c| c.0 < start && start < c.1);
         if verbatim {
             // Tokens never start inside these lines except the PDDL block's own.
             while ti < tokens.len() && (tokens[ti].span.start as usize) < start + content.len() {
@@ -102,6 +115,9 @@ pub fn format(text: &str) -> String {
         for (i, t) in line_tokens.iter().enumerate() {
             match t.kind {
                 TokenKind::LBrace | TokenKind::LParen | TokenKind::LBracket => {
+                    if stack.len() == MAX_NESTING {
+                        return None;
+                    }
                     stack.push((t.kind, indent));
                 }
                 TokenKind::RBrace | TokenKind::RParen | TokenKind::RBracket => {
@@ -123,7 +139,7 @@ pub fn format(text: &str) -> String {
             prev_last = Some(word(t));
         }
     }
-    out
+    Some(out)
 }
 
 /// The width of leading whitespace, a tab counting four columns.
@@ -170,14 +186,41 @@ mod tests {
     fn reindents_by_braces_and_keeps_continuations() {
         let src = "action a(o: object) = sequence {\n      hand close\n attach o to g\n}\n\n\n\ntask t in w =\n  a(x)\n      goal p(x)\n";
         let want = "action a(o: object) = sequence {\n  hand close\n  attach o to g\n}\n\ntask t in w =\n  a(x)\n      goal p(x)\n";
-        assert_eq!(format(src), want);
-        assert_eq!(format(want), want);
+        assert_eq!(format(src).as_deref(), Some(want));
+        assert_eq!(format(want).as_deref(), Some(want));
     }
 
     #[test]
     fn leaves_pddl_blocks_and_block_comments_alone() {
         let src = "domain d = pddl {\n(define (domain d)\n      (:predicates (p)))\n    }\n/* a\n      b */\n";
         let want = "domain d = pddl {\n(define (domain d)\n      (:predicates (p)))\n}\n/* a\n      b */\n";
-        assert_eq!(format(src), want);
+        assert_eq!(format(src).as_deref(), Some(want));
+    }
+
+    #[test]
+    fn brackets_deeper_than_the_parser_reads_are_left_alone() {
+        let deep = |n: usize| format!("action a() = sequence\n{}", "{\n".repeat(n));
+        let at_limit = format(&deep(super::MAX_NESTING)).expect("formats");
+        assert!(at_limit.ends_with(&format!("{}{{\n", " ".repeat(2 * (super::MAX_NESTING - 1)))));
+        assert_eq!(format(&deep(super::MAX_NESTING + 1)), None);
+        assert_eq!(format(&"f(\n".repeat(super::MAX_NESTING + 1)), None);
+    }
+
+    #[test]
+    fn lines_after_many_comments_and_pddl_blocks_are_formatted() {
+        let mut src = String::new();
+        for i in 0..50 {
+            src += &format!(
+                "/* c{i}\n   kept */\ndomain d{i} = pddl {{\n(define (domain d{i})\n   (:predicates (p)))\n}}\n"
+            );
+        }
+        src += "action a() = sequence {\n      hand open\n}\n";
+        let out = format(&src).expect("formats");
+        assert!(
+            out.ends_with("action a() = sequence {\n  hand open\n}\n"),
+            "{out}"
+        );
+        assert!(out.contains("/* c49\n   kept */\n"));
+        assert!(out.contains("(define (domain d49)\n   (:predicates (p)))\n"));
     }
 }

@@ -26,9 +26,13 @@ fn tokens(text: &str) -> Vec<(ctask_syntax::ctask::TokenKind, String)> {
 }
 
 fn check(name: &str, text: &str) {
-    let once = format(text);
+    let once = format(text).expect("an example formats");
     assert_eq!(tokens(text), tokens(&once), "{name}: tokens changed");
-    assert_eq!(format(&once), once, "{name}: not idempotent");
+    assert_eq!(
+        format(&once).as_ref(),
+        Some(&once),
+        "{name}: not idempotent"
+    );
 }
 
 #[test]
