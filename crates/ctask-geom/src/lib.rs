@@ -5,6 +5,7 @@
 //! Poses and linear algebra are nalgebra (`f64`); narrow-phase collision is parry3d-f64, whose
 //! glam-based types appear only in [`convert`].
 
+pub mod box_tree;
 pub mod collision;
 pub mod convert;
 pub mod fk;
@@ -20,6 +21,7 @@ pub mod tsr;
 pub mod urdf;
 pub mod world;
 
+pub use box_tree::BoxTree;
 pub use collision::{
     Attachment, CollisionConfig, CollisionError, CollisionModel, CollisionWorkspace, Contact,
     ContactPart,

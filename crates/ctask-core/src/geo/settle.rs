@@ -1,10 +1,10 @@
 //! Settling a world's objects on their supports before planning starts.
 
 use super::detach::REST_GAP;
-use super::extent::{Side, extent_along, face};
+use super::extent::{Face, Footprint, Side, extent_along, face};
 use super::predicates::REST_TOLERANCE;
 use super::scene::{EntityRef, GeoState, Scene};
-use ctask_geom::{ObjectId, Point3, Vector3};
+use ctask_geom::{BoxTree, ObjectId, Point3, Pose, Vector3};
 
 /// Sets every movable object that rests on something ([`super::predicates::resting_on`])
 /// [`REST_GAP`] above the highest entity it rests on, as a released object is, so that a
@@ -12,12 +12,19 @@ use ctask_geom::{ObjectId, Point3, Vector3};
 /// on what is decided on the placement as written; lower objects settle first and an
 /// object follows its supports as they rise, so stacks of any height stay stacked.
 ///
-/// Supports are looked up by the height of their tops rather than tested in pairs, so a
-/// world of thousands of objects settles in about `n log n`: an object's candidates are the
-/// entities whose top lies within [`REST_TOLERANCE`] of its bottom.
+/// At most this many candidate supports are tested in all; the objects left when they run
+/// out stay as placed. Only objects piled into one another reach it (thousands in one
+/// spot, each a candidate for every other).
+pub const MAX_SUPPORT_TESTS: usize = 1 << 24;
+
+/// Supports are looked up in a tree of boxes, one per support around its top face (its
+/// footprint's bounding square, [`REST_TOLERANCE`] above and below its top), so a world of
+/// thousands of objects settles in about `n log n` even when all their tops are at one
+/// height: an object's candidates are the supports whose box holds the centre of its
+/// bottom.
 pub fn settle(scene: &Scene, s: &mut GeoState) {
     let up = Vector3::z();
-    let mut poses = scene.object_poses(s);
+    let placed = scene.object_poses(s);
     let n = scene.movables.len();
     let bottom =
         |s: &GeoState, i: usize| extent_along(&scene.movables[i].shape, &s.objects[i], &up)[0];
@@ -27,17 +34,32 @@ pub fn settle(scene: &Scene, s: &mut GeoState) {
         .map(|i| EntityRef::Fixed(ObjectId::from_idx(i)))
         .chain((0..n).map(EntityRef::Movable))
         .collect();
-    let top_of = |poses: &[ctask_geom::Pose], y: EntityRef| {
-        let (shape, pose) = scene.placed(poses, y);
-        extent_along(shape, &pose, &up)[1]
-    };
-    let mut by_top: Vec<(f64, usize)> = supports
+    let tops: Vec<Face> = supports
         .iter()
-        .enumerate()
-        .map(|(k, y)| (top_of(&poses, *y), k))
+        .map(|&y| {
+            let (shape, pose) = scene.placed(&placed, y);
+            face(shape, &pose, Side::Top)
+        })
         .collect();
-    by_top.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let placed = poses.clone();
+    let tree = BoxTree::new(
+        tops.iter()
+            .map(|f| {
+                let r = match f.footprint {
+                    Footprint::Rect { half } => half[0].hypot(half[1]),
+                    Footprint::Disc { radius } => radius,
+                } + REST_TOLERANCE;
+                let c = f.frame.translation.vector;
+                let (lo, hi) = (c.z - REST_TOLERANCE, c.z + REST_TOLERANCE);
+                [c.x - r, c.y - r, lo, c.x + r, c.y + r, hi]
+            })
+            .collect(),
+    );
+    // Each face seen from its own frame, and where each support's top is now (as placed,
+    // then raised with the support as it settles).
+    let inverse: Vec<Pose> = tops.iter().map(|f| f.frame.inverse()).collect();
+    let mut top_now: Vec<f64> = tops.iter().map(|f| f.frame.translation.vector.z).collect();
+    let fixed = scene.fixed.objects().len();
+    let mut tests = 0usize;
     for i in order {
         if s.held.get(i).is_some_and(Option::is_some) {
             continue;
@@ -46,31 +68,29 @@ pub fn settle(scene: &Scene, s: &mut GeoState) {
         let (shape, pose) = scene.placed(&placed, x);
         let low = extent_along(shape, &pose, &up)[0];
         let centre = Point3::from(pose.translation.vector);
-        let first = by_top.partition_point(|(t, _)| *t < low - REST_TOLERANCE);
+        let candidates = tree.overlapping(&[centre.x, centre.y, low, centre.x, centre.y, low]);
+        tests += candidates.len();
+        if tests > MAX_SUPPORT_TESTS {
+            break;
+        }
         let mut top = f64::NEG_INFINITY;
-        for &(_, k) in by_top[first..]
-            .iter()
-            .take_while(|(t, _)| *t <= low + REST_TOLERANCE)
-        {
-            let y = supports[k];
-            if y == x {
+        for k in candidates {
+            if supports[k] == x {
                 continue;
             }
-            let (ys, yp) = scene.placed(&placed, y);
-            let f = face(ys, &yp, Side::Top);
+            let f = &tops[k];
             if (low - f.frame.translation.vector.z).abs() > REST_TOLERANCE {
                 continue;
             }
-            let c = f.frame.inverse() * centre;
+            let c = inverse[k] * centre;
             if f.footprint.contains(c.x, c.y) {
-                // Where the support's top is now, after it settled itself.
-                top = top.max(top_of(&poses, y));
+                top = top.max(top_now[k]);
             }
         }
         if top.is_finite() {
             let lift = top + REST_GAP - low;
             s.objects[i].translation.vector.z += lift;
-            poses[i].translation.vector.z += lift;
+            top_now[fixed + i] += lift;
         }
     }
 }
