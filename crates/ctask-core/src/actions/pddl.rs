@@ -131,6 +131,9 @@ impl<D: Domain> PddlAction<D> {
                     &task,
                     &GroundConfig {
                         reachability: Reachability::AllFluents,
+                        // A grounding cut short by the search's deadline is none: the
+                        // search ends there anyway.
+                        deadline: self.deadline,
                         ..GroundConfig::default()
                     },
                 )

@@ -119,6 +119,16 @@ fn conjoin<'a>(parts: impl Iterator<Item = (&'a Formula, bool)>) -> Option<Vec<B
                 ..Default::default()
             }],
         };
+        if let [b] = bs.as_slice() {
+            // One branch: every branch so far grows in place, so a long conjunction costs
+            // its length, not its length times the branches copied at each part.
+            for a in &mut acc {
+                a.evars.extend(b.evars.iter().copied());
+                a.lits.extend(b.lits.iter().cloned());
+                a.opaque.extend(b.opaque.iter().cloned());
+            }
+            continue;
+        }
         let mut next = Vec::with_capacity(acc.len() * bs.len());
         for a in &acc {
             for b in &bs {

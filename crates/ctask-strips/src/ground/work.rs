@@ -40,7 +40,7 @@ impl Work {
             self.state.set(TOO_LARGE);
             return false;
         }
-        if n % 65_536 == 0 && self.deadline.is_some_and(|d| Instant::now() >= d) {
+        if n % 1024 == 0 && self.deadline.is_some_and(|d| Instant::now() >= d) {
             self.state.set(TIMEOUT);
             return false;
         }

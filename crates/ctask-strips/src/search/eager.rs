@@ -163,7 +163,7 @@ fn run(
         if let Some(e) = budget.exhausted(stats.expanded) {
             return Outcome::Exhausted(e);
         }
-        if budget_memory_exceeded(&reg) {
+        if budget_memory_exceeded(&reg, (open[0].len() + open[1].len()) * size_of::<Entry>()) {
             return Outcome::Exhausted(Exhausted::Memory);
         }
         closed[id.idx()] = true;
@@ -176,6 +176,11 @@ fn run(
         succ.applicable(task, &state, &mut applicable);
         let g = space.g[id.idx()];
         for &o in &applicable {
+            // Each new successor is evaluated, and a heuristic evaluation may cost as much
+            // as all the operators together.
+            if let Some(e) = budget.interrupted() {
+                return Outcome::Exhausted(e);
+            }
             let op = task.op(o);
             task.apply_into(op, &state, &mut child);
             stats.generated += 1;
@@ -226,9 +231,11 @@ fn run(
     }
 }
 
-/// The search gives up before the state arena outgrows this many bytes.
-pub const MAX_REGISTRY_BYTES: usize = 12 << 30;
+/// The search gives up before its states and open lists outgrow this many bytes.
+pub const MAX_SEARCH_BYTES: usize = 4 << 30;
 
-pub(crate) fn budget_memory_exceeded(reg: &Registry) -> bool {
-    reg.bytes() > MAX_REGISTRY_BYTES
+/// Whether the state arena and `open_bytes` of open lists hold more than
+/// [`MAX_SEARCH_BYTES`].
+pub(crate) fn budget_memory_exceeded(reg: &Registry, open_bytes: usize) -> bool {
+    reg.bytes() + open_bytes > MAX_SEARCH_BYTES
 }

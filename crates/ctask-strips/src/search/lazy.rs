@@ -115,7 +115,7 @@ fn run(
             if !new {
                 continue;
             }
-            if budget_memory_exceeded(&reg) {
+            if budget_memory_exceeded(&reg, (open[0].len() + open[1].len()) * size_of::<Entry>()) {
                 return Outcome::Exhausted(Exhausted::Memory);
             }
             space.add(space.g[parent as usize] + op.cost, parent, o);

@@ -36,11 +36,18 @@ impl Budget {
         }
     }
 
-    /// Why the search must stop now, if it must. Checks the clock only every 64 expansions.
+    /// Why the search must stop now, if it must. The clock is read at every call: one
+    /// expansion of a task with many operators may evaluate thousands of successors.
     pub fn exhausted(&self, expanded: u64) -> Option<Exhausted> {
         if self.max_expansions.is_some_and(|m| expanded >= m) {
             return Some(Exhausted::Expansions);
         }
+        self.interrupted()
+    }
+
+    /// Whether the search was cancelled or is out of time, without counting expansions:
+    /// for the work inside one expansion.
+    pub fn interrupted(&self) -> Option<Exhausted> {
         if self
             .cancel
             .as_ref()
@@ -48,7 +55,7 @@ impl Budget {
         {
             return Some(Exhausted::Cancelled);
         }
-        if expanded % 64 == 0 && self.deadline.is_some_and(|d| Instant::now() >= d) {
+        if self.deadline.is_some_and(|d| Instant::now() >= d) {
             return Some(Exhausted::Time);
         }
         None
