@@ -476,7 +476,10 @@ fn a_robot_of_more_links_than_the_runtime_plans_for_is_refused_by_name() {
     let at_limit = inline_model(&chain(ctask_compile::scene::MAX_LINKS - 2));
     let task = at_limit.task("fetch").expect("the task");
     let world = ctask_compile::task_world(&at_limit, task).expect("at the limit it builds");
-    assert_eq!(world.scene.robot.links().len(), ctask_compile::scene::MAX_LINKS);
+    assert_eq!(
+        world.scene.robot.links().len(),
+        ctask_compile::scene::MAX_LINKS
+    );
     let past = inline_model(&chain(ctask_compile::scene::MAX_LINKS - 1));
     let task = past.task("fetch").expect("the task");
     let e = ctask_compile::task_world(&past, task).expect_err("one link too many");

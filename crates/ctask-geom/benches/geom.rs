@@ -225,11 +225,21 @@ fn snake(n: usize) -> (Robot, CollisionModel, Vec<Vec<f64>>) {
             Shape::capsule(Point3::origin(), Point3::new(1.0, 0.0, 0.0), 0.1),
             Pose::identity(),
         );
-        let parent = if i == 0 { "base".to_string() } else { format!("l{}", i - 1) };
-        let origin = if i == 0 { Pose::identity() } else { Pose::translation(1.0, 0.0, 0.0) };
+        let parent = if i == 0 {
+            "base".to_string()
+        } else {
+            format!("l{}", i - 1)
+        };
+        let origin = if i == 0 {
+            Pose::identity()
+        } else {
+            Pose::translation(1.0, 0.0, 0.0)
+        };
         b.joint(
             format!("j{i}"),
-            JointKind::Revolute { axis: Vector3::z_axis() },
+            JointKind::Revolute {
+                axis: Vector3::z_axis(),
+            },
             &parent,
             &name,
             origin,

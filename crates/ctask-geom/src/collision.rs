@@ -468,7 +468,9 @@ impl CollisionModel {
                 .any(|&(i, j)| self.pair_touches(i as usize, j as usize, ws));
         };
         let mut order = std::mem::take(&mut ws.order);
-        let hit = sweep.overlaps(&ws.geom_boxes, &mut order, |i, j| self.pair_touches(i, j, ws));
+        let hit = sweep.overlaps(&ws.geom_boxes, &mut order, |i, j| {
+            self.pair_touches(i, j, ws)
+        });
         ws.order = order;
         hit
     }

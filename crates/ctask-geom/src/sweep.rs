@@ -111,7 +111,8 @@ impl PairSweep {
         let axis = widest_axis(&boxes[..n]);
         order.clear();
         order.extend(0..n as u32);
-        order.sort_unstable_by(|&a, &b| boxes[a as usize][axis].total_cmp(&boxes[b as usize][axis]));
+        order
+            .sort_unstable_by(|&a, &b| boxes[a as usize][axis].total_cmp(&boxes[b as usize][axis]));
         for (k, &a) in order.iter().enumerate() {
             let ba = &boxes[a as usize];
             for &b in &order[k + 1..] {
