@@ -24,8 +24,181 @@ fn key(sources: &SourceMap, id: FileId) -> Key {
 /// Writes every diagnostic as an ariadne report; one on a very long line shows an excerpt
 /// of it (see [`excerpts`]).
 pub fn render(sources: &SourceMap, diags: &[Diagnostic], color: bool, out: &mut dyn Write) {
-    let (shown, shown_diags, columns) = excerpts(sources, diags);
-    render_at(&shown, &shown_diags, &columns, color, out);
+    let (shown, bases, shown_diags, columns) = excerpts(sources, diags);
+    render_at(&shown, &bases, &shown_diags, &columns, color, out);
+}
+
+/// The lines of the files one report shows, as ariadne sources: for each file, from the
+/// first line a span of the report is on to the last. Laying a report out from its lines
+/// alone keeps the renderer's line tables (some 30 bytes a line) off the rest of a file of
+/// millions of lines.
+struct Windows {
+    /// Per file: its key, the window, where it starts (byte) and its first line's number
+    /// in the shown file, and its last line's.
+    files: Vec<(Key, ariadne::Source<String>, usize, usize, usize)>,
+}
+
+/// `text` with every ASCII control character but tab and line ends shown as `?`: source
+/// text and messages go to a terminal, where an escape sequence from a hostile file would
+/// act. Byte offsets and columns stay as they are.
+fn printable(text: &str) -> std::borrow::Cow<'_, str> {
+    let bad = |c: char| c.is_ascii_control() && !matches!(c, '\t' | '\n' | '\r');
+    if text.contains(bad) {
+        text.replace(bad, "?").into()
+    } else {
+        text.into()
+    }
+}
+
+impl Windows {
+    /// The windows around `spans` (clamped to their files) and the spans moved into them.
+    fn new(
+        sources: &SourceMap,
+        bases: &[usize],
+        spans: &[Span],
+    ) -> (Self, Vec<(Key, std::ops::Range<usize>)>) {
+        let clamped: Vec<(FileId, usize, usize)> = spans
+            .iter()
+            .map(|s| {
+                let len = sources.get(s.file).text.len();
+                let start = (s.start as usize).min(len);
+                (s.file, start, (s.end as usize).clamp(start, len))
+            })
+            .collect();
+        // Per file: its first and last line.
+        let mut lines: Vec<(FileId, usize, usize)> = Vec::new();
+        for &(file, a, b) in &clamped {
+            let f = sources.get(file);
+            let (lo, hi) = (f.line_of(a), f.line_of(b));
+            match lines.iter_mut().find(|w| w.0 == file) {
+                Some(w) => {
+                    w.1 = w.1.min(lo);
+                    w.2 = w.2.max(hi);
+                }
+                None => lines.push((file, lo, hi)),
+            }
+        }
+        let files: Vec<_> = lines
+            .iter()
+            .map(|&(file, lo, hi)| {
+                let f = sources.get(file);
+                let from = f.line_range(lo).start;
+                let to = if hi + 1 < f.line_count() {
+                    f.line_range(hi).end + 1
+                } else {
+                    f.text.len()
+                };
+                // An excerpt's file holds its line alone: its lines count from the line's.
+                let base = bases.get(file.0 as usize).copied().unwrap_or(0);
+                let source = ariadne::Source::from(printable(&f.text[from..to]).into_owned())
+                    .with_display_line_offset(base + lo);
+                (key(sources, file), source, from, base + lo, base + hi)
+            })
+            .collect();
+        let moved = clamped
+            .iter()
+            .map(|&(file, a, b)| {
+                let k = lines.iter().position(|w| w.0 == file).unwrap_or(0);
+                let from = files[k].2;
+                (files[k].0.clone(), a - from..b - from)
+            })
+            .collect();
+        (Windows { files }, moved)
+    }
+
+    /// The report ariadne wrote from these windows, with the line numbers of its gutter
+    /// those of the file (ariadne numbers a source's gutter from 1 whatever its display
+    /// offset) and the gutter widened to fit them. Each file's section starts with a
+    /// `[ path:line:column ]` header, whose line is already right and tells the section's
+    /// window.
+    fn renumber(&self, report: &str) -> String {
+        let digits = |n: usize| n.max(1).to_string().len();
+        let width = self
+            .files
+            .iter()
+            .map(|f| digits(f.4 - f.3 + 1))
+            .max()
+            .unwrap_or(1);
+        let wide = self
+            .files
+            .iter()
+            .map(|f| digits(f.4 + 1))
+            .max()
+            .unwrap_or(1);
+        let extra = wide.saturating_sub(width);
+        let mut offset = 0usize;
+        let mut out = String::with_capacity(report.len() + 64);
+        for (i, line) in report.split_inclusive('\n').enumerate() {
+            if i == 0 {
+                out.push_str(line);
+                continue;
+            }
+            // Colour codes before the gutter stay where they are.
+            let mut cut = 0;
+            while line[cut..].starts_with("\x1b[") {
+                match line[cut..].find('m') {
+                    Some(m) => cut += m + 1,
+                    None => break,
+                }
+            }
+            let (codes, rest) = line.split_at(cut);
+            out.push_str(codes);
+            if rest.starts_with('─') {
+                out.extend(std::iter::repeat_n('─', extra));
+                out.push_str(rest);
+                continue;
+            }
+            let body = rest.trim_start_matches(' ');
+            let pad = rest.len() - body.len();
+            let number_len = body.bytes().take_while(u8::is_ascii_digit).count();
+            if number_len > 0 && body[number_len..].starts_with(" │") {
+                let local: usize = body[..number_len].parse().unwrap_or(0);
+                let real = (local + offset).to_string();
+                // The number stays right-aligned in the widened gutter.
+                let spaces = (pad + number_len + extra).saturating_sub(real.len());
+                out.extend(std::iter::repeat_n(' ', spaces));
+                out.push_str(&real);
+                out.push_str(&body[number_len..]);
+                continue;
+            }
+            if let Some(section) = self.section(body) {
+                offset = self.files[section].3;
+            }
+            out.extend(std::iter::repeat_n(' ', pad + extra));
+            out.push_str(body);
+        }
+        out
+    }
+
+    /// The window whose section a `╭─[ path:line:column ]` (or `├─[`) header opens.
+    fn section(&self, body: &str) -> Option<usize> {
+        let inner = body
+            .strip_prefix("╭─[ ")
+            .or_else(|| body.strip_prefix("├─[ "))?;
+        let inner = &inner[..inner.rfind(" ]")?];
+        let mut parts = inner.rsplitn(3, ':');
+        let (_column, line, path) = (parts.next()?, parts.next()?, parts.next()?);
+        let line: usize = line.parse().ok()?;
+        self.files
+            .iter()
+            .position(|f| f.0.1 == path && (f.3 + 1..=f.4 + 1).contains(&line))
+    }
+}
+
+impl ariadne::Cache<Key> for Windows {
+    type Storage = String;
+
+    fn fetch(&mut self, id: &Key) -> Result<&ariadne::Source<String>, impl fmt::Debug> {
+        self.files
+            .iter()
+            .find(|f| f.0 == *id)
+            .map(|f| &f.1)
+            .ok_or("a file no span of the report is in")
+    }
+
+    fn display<'b>(&self, id: &'b Key) -> Option<impl fmt::Display + 'b> {
+        Some(id.clone())
+    }
 }
 
 /// Like [`render`], where `columns[i]`, when present, is the 1-based column (in characters)
@@ -34,6 +207,7 @@ pub fn render(sources: &SourceMap, diags: &[Diagnostic], color: bool, out: &mut 
 /// in the excerpt.
 fn render_at(
     sources: &SourceMap,
+    bases: &[usize],
     diags: &[Diagnostic],
     columns: &[Option<usize>],
     color: bool,
@@ -42,23 +216,17 @@ fn render_at(
     // The renderer writes a report in many small pieces; unbuffered standard error would
     // make each one a system call.
     let mut out = std::io::BufWriter::new(out);
-    let mut cache = ariadne::sources(
-        sources
-            .files()
-            .map(|(id, f)| (key(sources, id), f.text.clone())),
-    );
     for (i, d) in diags.iter().enumerate() {
         let kind = match d.severity {
             Severity::Error => ReportKind::Error,
             Severity::Warning => ReportKind::Warning,
             Severity::Note => ReportKind::Advice,
         };
-        let clamp = |s: ctask_syntax::Span| {
-            let len = sources.get(s.file).text.len();
-            let start = (s.start as usize).min(len);
-            start..(s.end as usize).clamp(start, len)
-        };
-        let primary = (key(sources, d.span.file), clamp(d.span));
+        let spans: Vec<Span> = std::iter::once(d.span)
+            .chain(d.labels.iter().map(|l| l.span))
+            .collect();
+        let (mut cache, moved) = Windows::new(sources, bases, &spans);
+        let primary = moved[0].clone();
         let mut r = Report::build(kind, primary.clone())
             .with_config(
                 Config::default()
@@ -66,40 +234,39 @@ fn render_at(
                     .with_index_type(IndexType::Byte),
             )
             .with_code(d.code)
-            .with_message(&d.message)
+            .with_message(printable(&d.message))
             .with_label(
                 Label::new(primary)
-                    .with_message(&d.message)
+                    .with_message(printable(&d.message))
                     .with_color(Color::Red),
             );
-        for l in &d.labels {
+        for (l, at) in d.labels.iter().zip(&moved[1..]) {
             r = r.with_label(
-                Label::new((key(sources, l.span.file), clamp(l.span)))
-                    .with_message(&l.message)
+                Label::new(at.clone())
+                    .with_message(printable(&l.message))
                     .with_color(Color::Blue),
             );
         }
         if let Some(h) = &d.hint {
-            r = r.with_help(h);
+            r = r.with_help(printable(h));
         }
-        // A failed write to the terminal is not worth a second error.
-        match columns.get(i).copied().flatten() {
-            None => {
-                let _ = r.finish().write(&mut cache, &mut out);
-            }
+        let mut buf = Vec::new();
+        let _ = r.finish().write(&mut cache, &mut buf);
+        let text = cache.renumber(&String::from_utf8_lossy(&buf));
+        let text = match columns.get(i).copied().flatten() {
+            None => text,
             Some(column) => {
-                let mut buf = Vec::new();
-                let _ = r.finish().write(&mut cache, &mut buf);
-                let text = String::from_utf8_lossy(&buf);
                 let f = sources.get(d.span.file);
-                let at = clamp(d.span).start;
+                let at = (d.span.start as usize).min(f.text.len());
                 let p = f.position(at);
-                let line = p.line + 1;
+                let base = bases.get(d.span.file.0 as usize).copied().unwrap_or(0);
+                let line = base + p.line as usize + 1;
                 let header = format!(":{line}:{} ]", p.character + 1);
-                let fixed = text.replacen(&header, &format!(":{line}:{column} ]"), 1);
-                let _ = out.write_all(fixed.as_bytes());
+                text.replacen(&header, &format!(":{line}:{column} ]"), 1)
             }
-        }
+        };
+        // A failed write to the terminal is not worth a second error.
+        let _ = out.write_all(text.as_bytes());
     }
     let _ = out.flush();
 }
@@ -144,13 +311,15 @@ const MAX_SHOWN_SPAN: usize = 120;
 /// Sources and diagnostics for rendering, where each diagnostic on a very long line (a
 /// minified or generated file, or garbage) points into an excerpt of that line instead:
 /// the renderer prints whole lines, and a multi-megabyte line would flood the terminal and
-/// take seconds to lay out. The excerpt is preceded by as many newlines as the line has
-/// predecessors, so that line numbers stay right; the third result is, for each excerpted
-/// diagnostic, its true column (1-based, in characters) for the report's header.
+/// take seconds to lay out. The second result is, for each shown file, the number of the
+/// line its first line is (an excerpt's file holds the excerpt alone); the fourth, for
+/// each excerpted diagnostic, its true column (1-based, in characters) for the report's
+/// header.
+#[allow(clippy::type_complexity)]
 fn excerpts(
     sources: &SourceMap,
     diags: &[Diagnostic],
-) -> (SourceMap, Vec<Diagnostic>, Vec<Option<usize>>) {
+) -> (SourceMap, Vec<usize>, Vec<Diagnostic>, Vec<Option<usize>>) {
     // A span's line: its number and byte range.
     let line_of = |s: Span| {
         let f = sources.get(s.file);
@@ -170,7 +339,9 @@ fn excerpts(
         }
     }
     let mut shown = SourceMap::new();
+    let mut bases = Vec::new();
     for (id, f) in sources.files() {
+        bases.push(0);
         let text = if whole[id.0 as usize] {
             f.text.clone()
         } else {
@@ -182,7 +353,8 @@ fn excerpts(
     let mut columns = Vec::with_capacity(diags.len());
     for d in diags {
         let (line, range) = line_of(d.span);
-        let primary = long(&range).then(|| Excerpt::new(sources, &mut shown, d.span, line, range));
+        let primary = long(&range)
+            .then(|| Excerpt::new(sources, &mut shown, &mut bases, d.span, line, range));
         let mut e = d.clone();
         e.labels.clear();
         for l in &d.labels {
@@ -196,7 +368,7 @@ fn excerpts(
                 },
                 // On another long line: an excerpt of its own.
                 _ if long(&lr) => {
-                    let x = Excerpt::new(sources, &mut shown, l.span, ll, lr);
+                    let x = Excerpt::new(sources, &mut shown, &mut bases, l.span, ll, lr);
                     l.span = x.map(l.span).unwrap_or(Span::new(x.id, x.base, x.base));
                 }
                 _ => {}
@@ -214,12 +386,11 @@ fn excerpts(
         }
         out.push(e);
     }
-    (shown, out, columns)
+    (shown, bases, out, columns)
 }
 
 /// A cut of one long line around a span, added to the shown sources as a file of its own
-/// (with the original path, and as many newlines before it as the line has predecessors,
-/// so that line numbers stay right).
+/// (with the original path; its one line is numbered as the line it is cut from).
 struct Excerpt {
     /// The file the line is in, and the excerpt's file among the shown sources.
     file: FileId,
@@ -237,6 +408,7 @@ impl Excerpt {
     fn new(
         sources: &SourceMap,
         shown: &mut SourceMap,
+        bases: &mut Vec<usize>,
         span: Span,
         line: usize,
         range: std::ops::Range<usize>,
@@ -254,8 +426,8 @@ impl Excerpt {
         let span_end = (span.end as usize).clamp(at, (at + MAX_SHOWN_SPAN).min(line_end));
         let from = floor(at.saturating_sub(CONTEXT).max(line_start));
         let to = floor((span_end + CONTEXT).min(line_end));
-        let mut excerpt = "\n".repeat(line);
-        let base = excerpt.len();
+        let mut excerpt = String::new();
+        let base = 0;
         if from > line_start {
             excerpt.push('…');
         }
@@ -265,6 +437,7 @@ impl Excerpt {
             excerpt.push('…');
         }
         let id = shown.add(f.path.clone(), excerpt);
+        bases.push(line);
         Excerpt {
             file: span.file,
             id,
@@ -287,5 +460,97 @@ impl Excerpt {
                 self.base + self.shift + end - self.from,
             )
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn text(sources: &SourceMap, diags: &[Diagnostic]) -> String {
+        let mut out = Vec::new();
+        render(sources, diags, false, &mut out);
+        String::from_utf8(out).expect("UTF-8")
+    }
+
+    /// The column of the gutter's rule on every line after the first: one column for all.
+    fn rule_columns(report: &str) -> Vec<usize> {
+        report
+            .lines()
+            .skip(1)
+            .filter_map(|l| l.chars().position(|c| "│╭├╯┆·".contains(c)))
+            .collect()
+    }
+
+    #[test]
+    fn lines_far_into_a_file_keep_their_numbers_and_the_gutter_widens_to_fit() {
+        let mut sources = SourceMap::new();
+        let n = 1_000_000;
+        let body = "x\n".repeat(n - 1) + "bad\n";
+        let a = sources.add("far.ctask", body.clone());
+        let b = sources.add("near.ctask", "one\ntwo\nthree\n");
+        let at = body.len() - 4;
+        let d = Diagnostic::error("C0001", "far away", Span::new(a, at, at + 3))
+            .with_label(Span::new(a, 4, 5), "the third line")
+            .with_label(Span::new(b, 8, 13), "in another file");
+        let out = text(&sources, &[d]);
+        assert!(out.contains("far.ctask:1000000:1 ]"), "{out}");
+        assert!(out.contains(" 1000000 │ bad"), "{out}");
+        assert!(out.contains("       3 │ x"), "{out}");
+        assert!(out.contains("near.ctask:3:1 ]"), "{out}");
+        assert!(out.contains("       3 │ three"), "{out}");
+        let cols = rule_columns(&out);
+        assert!(
+            cols.len() > 6 && cols.iter().all(|&c| c == cols[0]),
+            "{cols:?}\n{out}"
+        );
+        // Near the top of a small file nothing changes: the same report as a whole file.
+        let d = Diagnostic::error("C0001", "near", Span::new(b, 4, 7));
+        let out = text(&sources, &[d]);
+        assert!(
+            out.contains("near.ctask:2:1 ]") && out.contains(" 2 │ two"),
+            "{out}"
+        );
+        assert!(!out.contains("one") && !out.contains("three"), "{out}");
+    }
+
+    #[test]
+    fn control_characters_of_the_source_and_messages_are_not_written() {
+        let mut sources = SourceMap::new();
+        let a = sources.add(
+            "esc.ctask",
+            "// \u{1b}[31mred\u{7}\nbad \u{1b}]0;title\u{7}\n",
+        );
+        let d = Diagnostic::error("C0001", "named \u{1b}[2J", Span::new(a, 16, 19))
+            .with_hint("hint \u{1b}[0m");
+        let out = text(&sources, &[d]);
+        assert!(!out.contains('\u{1b}') && !out.contains('\u{7}'), "{out:?}");
+        assert!(out.contains("2 │ bad ?]0;title?"), "{out}");
+        assert!(
+            out.contains("named ?[2J") && out.contains("hint ?[0m"),
+            "{out}"
+        );
+    }
+
+    #[test]
+    fn an_excerpt_of_a_long_line_far_into_a_file_is_numbered_as_that_line() {
+        let mut sources = SourceMap::new();
+        let long = "y ".repeat(2000);
+        let body = "x\n".repeat(99_999) + &long + "\n";
+        let a = sources.add("long.ctask", body.clone());
+        let at = body.len() - 1000;
+        let d = Diagnostic::error("C0001", "deep in a long line", Span::new(a, at, at + 1));
+        let out = text(&sources, &[d]);
+        let column = at - (body.len() - long.len() - 1) + 1;
+        assert!(
+            out.contains(&format!("long.ctask:100000:{column} ]")),
+            "{out}"
+        );
+        assert!(out.contains(" 100000 │ … y y"), "{out}");
+        assert!(
+            out.len() < 2_000,
+            "an excerpt, not the line: {} bytes",
+            out.len()
+        );
     }
 }
