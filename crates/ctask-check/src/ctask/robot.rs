@@ -841,9 +841,27 @@ fn urdf_parts(
     // Joints depth-first from the root, so that parents come first.
     let mut frontier = vec![roots[0].name.as_str()];
     let mut placed = FastSet::default();
+    // The joint that placed each link, and whether a link had a second one.
+    let mut child_of: FastMap<&str, &str> = FastMap::default();
+    let mut two_parents = false;
     while let Some(parent) = frontier.pop() {
         for &j in joints_from.get(parent).map_or(&[][..], Vec::as_slice) {
             if !placed.insert(j.name.as_str()) {
+                continue;
+            }
+            if let Some(first) = child_of.insert(j.child.link.as_str(), j.name.as_str()) {
+                // A second joint onto a link closes a loop or gives it two parents: the
+                // robot would not be a tree. Reported once, the joint left out.
+                if !two_parents {
+                    two_parents = true;
+                    problems.push((
+                        codes::BAD_URDF,
+                        format!(
+                            "the URDF link `{}` is the child of two joints (`{first}` and `{}`); a robot's links and joints must form a tree",
+                            j.child.link, j.name
+                        ),
+                    ));
+                }
                 continue;
             }
             let kind = match j.joint_type {
@@ -912,7 +930,7 @@ fn urdf_parts(
             frontier.push(j.child.link.as_str());
         }
     }
-    if placed.len() != u.joints.len() {
+    if placed.len() != u.joints.len() && !two_parents {
         problems.push((
             codes::BAD_URDF,
             "some URDF joints are not connected to the root link".to_string(),
