@@ -38,6 +38,9 @@ pub const DETACH_ROTATION: f64 = 0.01;
 /// The most interpolated states checked between two waypoints; more means the resolution
 /// or the path is absurd, and is reported rather than ground through.
 pub const MAX_STATES_PER_EDGE: u64 = 1_000_000;
+/// The most interpolated states checked for one document (about five seconds of checks):
+/// a plan of the thesis tasks needs a few ten thousand at its resolution.
+pub const MAX_STATES_CHECKED: u64 = 5_000_000;
 
 /// One problem found, with the segment it belongs to (its index in `segments`, from 0)
 /// when there is one.
@@ -467,18 +470,31 @@ impl Validator<'_> {
                 Some(c) => Err(format!("{c} {at}")),
             }
         };
+        // The states each pair of waypoints needs, all counted before any is checked.
+        let mut counts = Vec::with_capacity(path.len() - 1);
+        let mut total = self.checked.states_checked;
+        for k in 0..path.len() - 1 {
+            let n = steps(&limits, &path[k], &path[k + 1], resolution, planar);
+            if n > MAX_STATES_PER_EDGE as f64 {
+                return Err(format!(
+                    "waypoints {k} and {} are {n:.3e} steps of {resolution} apart; the validator checks at most {MAX_STATES_PER_EDGE} per pair",
+                    k + 1
+                ));
+            }
+            total += n as u64;
+            if total > MAX_STATES_CHECKED {
+                return Err(format!(
+                    "the plan needs more than {MAX_STATES_CHECKED} interpolated states at a resolution of {resolution}, more than the validator checks (reached between waypoints {k} and {})",
+                    k + 1
+                ));
+            }
+            counts.push(n as u64);
+        }
         // The start of the motion, then every interpolated state up to each waypoint.
         check(&q, "at waypoint 0".into(), &mut self.checked.states_checked)?;
         for k in 0..path.len() - 1 {
             let (a, b) = (&path[k], &path[k + 1]);
-            let n = steps(&limits, a, b, resolution, planar);
-            if n > MAX_STATES_PER_EDGE as f64 {
-                return Err(format!(
-                    "waypoints {k} and {} are {n} steps of {resolution} apart; the validator checks at most {MAX_STATES_PER_EDGE} per pair",
-                    k + 1
-                ));
-            }
-            let n = n as u64;
+            let n = counts[k];
             for j in 1..=n {
                 let t = j as f64 / n as f64;
                 for (i, &v) in vars.iter().enumerate() {

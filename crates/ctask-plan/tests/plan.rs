@@ -543,3 +543,33 @@ fn a_joint_with_a_missing_parent_link_is_found() {
     );
     assert_eq!(report.checked.segments, 0);
 }
+
+#[test]
+fn a_plan_past_the_validators_state_budget_is_refused_before_any_check() {
+    // One pair of waypoints past the per-pair bound.
+    let mut doc = document();
+    doc.stats.resolution = 1e-7;
+    let report = validate(&doc);
+    let f = only_finding(&report);
+    assert!(
+        f.message.contains("5.000e6 steps of 0.0000001 apart"),
+        "{f}"
+    );
+    assert_eq!(report.checked.states_checked, 0);
+    // Twelve pairs of 500 000 states each: within the per-pair bound, past the total.
+    let mut doc = document();
+    doc.stats.resolution = 1e-6;
+    let path = path_mut(&mut doc, 0);
+    path.truncate(1);
+    for k in 0..12 {
+        let j1 = if k % 2 == 0 { 0.5 } else { 1.0 };
+        path.push(vec![0.0, j1, 0.0]);
+    }
+    let report = validate(&doc);
+    let f = only_finding(&report);
+    assert!(
+        f.message.contains("more than 5000000 interpolated states"),
+        "{f}"
+    );
+    assert_eq!(report.checked.states_checked, 0, "counted, not checked");
+}
