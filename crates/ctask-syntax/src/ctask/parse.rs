@@ -203,7 +203,7 @@ pub(super) fn reserved_name(
     let mut found = false;
     for p in pairs.clone().flatten() {
         let name = match p.as_rule() {
-            Rule::ident => p.as_str(),
+            Rule::ident | Rule::name_arg => p.as_str(),
             // A call's name is the start of its text (the grammar makes no pair for it).
             Rule::call => &p.as_str()[..ident_len(p.as_str())],
             _ => continue,
@@ -494,7 +494,7 @@ fn describe(r: Rule) -> Option<&'static str> {
         shape | shape_kind => "a shape (`box`, `cylinder`, `sphere`, `capsule`)",
         // An argument's forms have no pair of their own: where it fails, or could go on, it is
         // "a value", as is the value after its `:`.
-        value | arg | named => "a value",
+        value | arg | named | name_arg => "a value",
         field => "a field `name: value`",
         fields => "`{`",
         rotation => "a rotation (`yaw`, `rpy`, `quat`)",
@@ -828,6 +828,12 @@ impl Conv<'_> {
     }
 
     fn arg(&mut self, p: P) -> Arg {
+        if p.as_rule() == Rule::name_arg {
+            return Arg {
+                name: None,
+                value: Value::Path(Path::name(self.ident(p))),
+            };
+        }
         let span = self.span(&p);
         let mut parts = p.into_inner().peekable();
         let first = self.value_parts(&mut parts, span);
@@ -878,16 +884,10 @@ impl Conv<'_> {
         );
         // The arguments are the last children: room for those after the name.
         let inner = p.into_inner();
-        let leading = inner
-            .clone()
-            .take_while(|c| c.as_rule() != Rule::arg)
-            .count();
+        let is_arg = |c: &P| matches!(c.as_rule(), Rule::arg | Rule::name_arg);
+        let leading = inner.clone().take_while(|c| !is_arg(c)).count();
         let mut args = Vec::with_capacity(inner.len() - leading);
-        args.extend(
-            inner
-                .filter(|c| c.as_rule() == Rule::arg)
-                .map(|c| self.arg(c)),
-        );
+        args.extend(inner.filter(is_arg).map(|c| self.arg(c)));
         (args, span)
     }
 
