@@ -182,6 +182,10 @@ pub struct DocRobot {
     /// Link pairs checked for self-collision (the search's collision settings).
     #[serde(default)]
     pub self_collision: Vec<[String; 2]>,
+    /// Instead of `self_collision`, for robots of many links: every pair of distinct links
+    /// is checked except these. The recorder writes the shorter of the two lists.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub self_collision_except: Option<Vec<[String; 2]>>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

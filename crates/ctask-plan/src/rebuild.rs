@@ -168,19 +168,57 @@ fn build_robot(doc: &DocRobot) -> Result<(Robot, CollisionConfig), String> {
             return Err(prefix(format!("two groups are called `{}`", g.name)));
         }
     }
-    let mut self_pairs = Vec::with_capacity(doc.self_collision.len());
-    for [a, b] in &doc.self_collision {
-        let id = |n: &str| -> Result<LinkId, String> {
-            robot.link_by_name(n).ok_or_else(|| {
-                prefix(format!(
-                    "the self-collision pair ({a}, {b}) names `{n}`, which is not a link"
-                ))
-            })
-        };
-        self_pairs.push((id(a)?, id(b)?));
-    }
+    let pair_ids = |list: &[[String; 2]]| -> Result<Vec<(LinkId, LinkId)>, String> {
+        let mut out = Vec::with_capacity(list.len());
+        for [a, b] in list {
+            let id = |n: &str| -> Result<LinkId, String> {
+                robot.link_by_name(n).ok_or_else(|| {
+                    prefix(format!(
+                        "the self-collision pair ({a}, {b}) names `{n}`, which is not a link"
+                    ))
+                })
+            };
+            out.push((id(a)?, id(b)?));
+        }
+        Ok(out)
+    };
+    let self_pairs = match &doc.self_collision_except {
+        None => pair_ids(&doc.self_collision)?,
+        Some(_) if !doc.self_collision.is_empty() => {
+            return Err(prefix(
+                "both `self_collision` and `self_collision_except` are given".to_string(),
+            ));
+        }
+        Some(except) => {
+            let n = robot.links().len();
+            if n > MAX_EXCEPT_LINKS {
+                return Err(prefix(format!(
+                    "`self_collision_except` on a robot of {n} links: at most {MAX_EXCEPT_LINKS} are read"
+                )));
+            }
+            let mut left_out: Vec<(usize, usize)> = pair_ids(except)?
+                .into_iter()
+                .map(|(a, b)| (a.idx().min(b.idx()), a.idx().max(b.idx())))
+                .collect();
+            left_out.sort_unstable();
+            let mut pairs = Vec::new();
+            for a in 0..n {
+                for b in a + 1..n {
+                    if left_out.binary_search(&(a, b)).is_err() {
+                        pairs.push((LinkId::from_idx(a), LinkId::from_idx(b)));
+                    }
+                }
+            }
+            pairs
+        }
+    };
     Ok((robot, CollisionConfig { self_pairs }))
 }
+
+/// The most links a document's `self_collision_except` is expanded for: every pair of
+/// them is checked but the listed ones (two million pairs here, as many as `ctask run`
+/// plans with).
+const MAX_EXCEPT_LINKS: usize = 2048;
 
 #[allow(clippy::type_complexity)]
 fn build_world(objects: &[DocObject]) -> Result<(World, Vec<Body>, Vec<usize>), Vec<String>> {

@@ -139,9 +139,48 @@ fn object_name(scene: &Scene, object: usize) -> String {
         .unwrap_or_else(|| format!("#{object}"))
 }
 
+/// The self-collision pairs as the document lists them: the pairs, or, when that is
+/// shorter, the pairs of distinct links left out (a chain of a thousand links checks half a
+/// million pairs and leaves out a few thousand).
+#[allow(clippy::type_complexity)]
+fn self_collision_to_doc(scene: &Scene) -> (Vec<[String; 2]>, Option<Vec<[String; 2]>>) {
+    let robot = &scene.robot;
+    let pairs = &scene.collision.self_pairs;
+    let name = |l: usize| link_name(robot, ctask_geom::LinkId::from_idx(l));
+    let n = robot.links().len();
+    let all = n * n.saturating_sub(1) / 2;
+    let mut checked: Vec<(usize, usize)> = pairs
+        .iter()
+        .filter(|(a, b)| a != b)
+        .map(|&(a, b)| (a.idx().min(b.idx()), a.idx().max(b.idx())))
+        .collect();
+    checked.sort_unstable();
+    checked.dedup();
+    if all - checked.len() >= checked.len() {
+        let listed = pairs
+            .iter()
+            .map(|&(a, b)| [name(a.idx()), name(b.idx())])
+            .collect();
+        return (listed, None);
+    }
+    let mut except = Vec::with_capacity(all - checked.len());
+    let mut next = checked.iter().peekable();
+    for a in 0..n {
+        for b in a + 1..n {
+            if next.peek() == Some(&&(a, b)) {
+                next.next();
+            } else {
+                except.push([name(a), name(b)]);
+            }
+        }
+    }
+    (Vec::new(), Some(except))
+}
+
 fn robot_to_doc(scene: &Scene) -> DocRobot {
     let robot = &scene.robot;
     let joint_name = |j: ctask_geom::JointId| robot.joint(j).name.clone();
+    let (self_collision, self_collision_except) = self_collision_to_doc(scene);
     DocRobot {
         name: robot.name.clone(),
         base_pose: Some(pose_to_doc(&robot.base_pose)),
@@ -215,12 +254,8 @@ fn robot_to_doc(scene: &Scene) -> DocRobot {
                 joints: g.joints.iter().map(|&j| joint_name(j)).collect(),
             })
             .collect(),
-        self_collision: scene
-            .collision
-            .self_pairs
-            .iter()
-            .map(|&(a, b)| [link_name(robot, a), link_name(robot, b)])
-            .collect(),
+        self_collision,
+        self_collision_except,
     }
 }
 

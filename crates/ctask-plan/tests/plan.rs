@@ -2,7 +2,9 @@
 //! corruption per test, each asserting which segment the finding names and why.
 
 use ctask_core::geo::{GeoState, Movable, Scene, Segment};
-use ctask_geom::{CollisionConfig, JointKind, Pose, RobotBuilder, Shape, VarLimit, Vector3, World};
+use ctask_geom::{
+    CollisionConfig, JointKind, LinkId, Pose, RobotBuilder, Shape, VarLimit, Vector3, World,
+};
 use ctask_plan::{
     CompareOp, Comparison, DocGoal, DocSegment, DocStats, Document, GoalCall, GoalCheck,
     RecordInput, Report, record, validate,
@@ -231,7 +233,11 @@ fn goal_check() -> GoalCheck {
 }
 
 fn recorded() -> Document {
-    let scene = scene();
+    recorded_in(&scene())
+}
+
+fn recorded_in(scene: &Scene) -> Document {
+    let scene = scene.clone();
     let (start, segments, end) = plan(&scene);
     record(RecordInput {
         source: "tests/plan.rs",
@@ -572,4 +578,52 @@ fn a_plan_past_the_validators_state_budget_is_refused_before_any_check() {
         "{f}"
     );
     assert_eq!(report.checked.states_checked, 0, "counted, not checked");
+}
+
+#[test]
+fn pairs_left_out_stand_for_the_pairs_checked_when_they_are_fewer() {
+    let doc = document();
+    let links: Vec<String> = doc
+        .world
+        .robot
+        .links
+        .iter()
+        .map(|l| l.name.clone())
+        .collect();
+    let listed = doc.world.robot.self_collision.clone();
+    assert_eq!(listed.len(), 1);
+    let mut except = Vec::new();
+    for (i, a) in links.iter().enumerate() {
+        for b in &links[i + 1..] {
+            let pair = [a.clone(), b.clone()];
+            if !listed.contains(&pair) {
+                except.push(pair);
+            }
+        }
+    }
+    // The same check written the other way: the one pair, as all but the rest.
+    let mut other = doc.clone();
+    other.world.robot.self_collision.clear();
+    other.world.robot.self_collision_except = Some(except.clone());
+    let (a, b) = (validate(&doc), validate(&other));
+    assert!(b.ok, "{b}");
+    assert_eq!(a.checked.states_checked, b.checked.states_checked);
+    // Both lists at once are refused.
+    other.world.robot.self_collision = listed;
+    assert!(!validate(&other).ok);
+    // The recorder writes the pairs left out when it checks most of them.
+    let mut scene = scene();
+    let n = scene.robot.links().len();
+    scene.collision.self_pairs = (0..n)
+        .flat_map(|a| (a + 1..n).map(move |b| (LinkId::from_idx(a), LinkId::from_idx(b))))
+        .filter(|&(a, b)| (a.idx(), b.idx()) != (0, 1))
+        .collect();
+    let doc = recorded_in(&scene);
+    assert!(doc.world.robot.self_collision.is_empty());
+    assert_eq!(
+        doc.world.robot.self_collision_except,
+        Some(vec![[links[0].clone(), links[1].clone()]])
+    );
+    let back = Document::from_json(&doc.to_json_pretty()).expect("reads back");
+    assert_eq!(back, doc);
 }
