@@ -1006,3 +1006,25 @@ fn named_files_that_are_not_regular_files_are_refused_before_they_are_read() {
     }
     assert_eq!(refused.len(), expected, "{diags:?}");
 }
+
+#[test]
+fn imported_text_past_its_budget_is_not_read() {
+    let budget = ctask_check::ctask::IMPORT_BUDGET;
+    // Two libraries of comments that fit one at a time but not together, then a small one.
+    let big = format!("// {}\nfact f()\n", "x".repeat(budget / 2 + 10));
+    let text = "import \"a.ctask\"\nimport \"b.ctask\"\nimport \"c.ctask\"\n";
+    let mut loader = MemoryLoader::new()
+        .with("a.ctask", big.clone())
+        .with("b.ctask", big)
+        .with("c.ctask", "fact g()\n");
+    let c = run_with(text, &mut loader);
+    let over: Vec<_> = c.diagnostics.iter().filter(|d| d.code == "C0906").collect();
+    assert_eq!(over.len(), 2, "{:?}", errors(&c.diagnostics));
+    assert!(
+        over[0].message.contains("imported text"),
+        "{}",
+        over[0].message
+    );
+    // The root and the first library are read; what comes after the budget is not.
+    assert_eq!(c.modules.len(), 2);
+}

@@ -25,6 +25,11 @@ pub const WORLD_LINK: &str = "world";
 /// a second); real robots have tens to a few hundred.
 pub const MAX_LINKS: usize = 2048;
 
+/// The most pairs of collision shapes a robot's self-collision check may test: links with
+/// many shapes each multiply the pairs of their links (four million here, what 2 048 links
+/// of one shape come to).
+pub const MAX_SHAPE_PAIRS: u64 = 1 << 22;
+
 /// The variable layout of a compiled robot, for looking up groups and configurations.
 #[derive(Clone, Debug)]
 pub struct RobotLayout {
@@ -312,6 +317,13 @@ pub fn task_world(model: &Model, task: &Task) -> Result<TaskWorld, String> {
     let mut collision = CollisionConfig {
         self_pairs: self_pairs(&robot),
     };
+    let shape_pairs = collision.geometry_pairs(&robot);
+    if shape_pairs > MAX_SHAPE_PAIRS {
+        return Err(format!(
+            "the robot `{}` would test {shape_pairs} pairs of collision shapes against each other; `ctask run` tests at most {MAX_SHAPE_PAIRS} (fewer links, or fewer shapes per link)",
+            mr.name
+        ));
+    }
     // Pairs already touching at the start are modelling overlaps, not collisions to avoid.
     let before = collision.self_pairs.len();
     let empty = World::new();

@@ -488,3 +488,40 @@ fn a_robot_of_more_links_than_the_runtime_plans_for_is_refused_by_name() {
         "{e}"
     );
 }
+
+#[test]
+fn a_robot_whose_links_hold_many_shapes_each_is_refused_by_its_shape_pairs() {
+    // 60 links of 120 boxes: some 1 600 link pairs apart, 23 M pairs of boxes.
+    let (links, shapes) = (60, 120);
+    let boxes =
+        "<collision><geometry><box size=\"0.01 0.01 0.01\"/></geometry></collision>".repeat(shapes);
+    let mut urdf =
+        String::from("<?xml version=\"1.0\"?>\n<robot name=\"r\">\n<link name=\"l0\"/>\n");
+    for i in 1..=links {
+        urdf += &format!("<link name=\"l{i}\">{boxes}</link>\n");
+        urdf += &format!(
+            "<joint name=\"j{i}\" type=\"revolute\"><parent link=\"l{}\"/><child link=\"l{i}\"/><origin xyz=\"0 0 0.1\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n",
+            i - 1
+        );
+    }
+    urdf += "</robot>\n";
+    let src = "robot r = urdf \"r.urdf\" { }\nworld w { robot r at (0, 0) }\ntask t in w = sequence { }\n";
+    let mut sources = SourceMap::new();
+    let checked = check(
+        &mut sources,
+        "inline.ctask",
+        src.as_bytes(),
+        &mut ctask_check::ctask::MemoryLoader::new().with("r.urdf", urdf),
+    );
+    assert!(
+        !has_errors(&checked.diagnostics),
+        "{:?}",
+        checked.diagnostics
+    );
+    let task = checked.model.task("t").expect("the task");
+    let e = ctask_compile::task_world(&checked.model, task).expect_err("too many shape pairs");
+    assert!(
+        e.contains("pairs of collision shapes") && e.contains("at most 4194304"),
+        "{e}"
+    );
+}

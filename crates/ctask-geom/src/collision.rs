@@ -32,6 +32,23 @@ pub struct CollisionConfig {
 }
 
 impl CollisionConfig {
+    /// How many geometry pairs the listed link pairs stand for on `robot` (each distinct
+    /// pair of links once): what a [`CollisionModel`] tests and holds for self-collision,
+    /// counted without building it.
+    pub fn geometry_pairs(&self, robot: &Robot) -> u64 {
+        let n = robot.links().len();
+        let mut links: Vec<(usize, usize)> = self
+            .self_pairs
+            .iter()
+            .filter(|(a, b)| a != b && a.idx() < n && b.idx() < n)
+            .map(|&(a, b)| (a.idx().min(b.idx()), a.idx().max(b.idx())))
+            .collect();
+        links.sort_unstable();
+        links.dedup();
+        let shapes = |l: usize| robot.links()[l].geometry.len() as u64;
+        links.iter().map(|&(a, b)| shapes(a) * shapes(b)).sum()
+    }
+
     /// Self-collision between every pair of links that are not joined by a joint: the usual
     /// default when adjacent links overlap at their joints by design.
     pub fn non_adjacent(robot: &Robot) -> Self {

@@ -212,13 +212,24 @@ fn build_robot(doc: &DocRobot) -> Result<(Robot, CollisionConfig), String> {
             pairs
         }
     };
-    Ok((robot, CollisionConfig { self_pairs }))
+    let config = CollisionConfig { self_pairs };
+    let shape_pairs = config.geometry_pairs(&robot);
+    if shape_pairs > MAX_SHAPE_PAIRS {
+        return Err(prefix(format!(
+            "the self-collision pairs come to {shape_pairs} pairs of collision shapes; at most {MAX_SHAPE_PAIRS} are checked"
+        )));
+    }
+    Ok((robot, config))
 }
 
 /// The most links a document's `self_collision_except` is expanded for: every pair of
 /// them is checked but the listed ones (two million pairs here, as many as `ctask run`
 /// plans with).
 const MAX_EXCEPT_LINKS: usize = 2048;
+
+/// The most pairs of collision shapes a document's self-collision list may stand for (as
+/// `ctask run` plans with).
+const MAX_SHAPE_PAIRS: u64 = 1 << 22;
 
 #[allow(clippy::type_complexity)]
 fn build_world(objects: &[DocObject]) -> Result<(World, Vec<Body>, Vec<usize>), Vec<String>> {

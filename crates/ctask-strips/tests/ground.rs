@@ -181,3 +181,20 @@ fn a_deadline_stops_an_explosive_grounding() {
     };
     assert_eq!(ground(&t, &config).err(), Some(GroundError::Timeout));
 }
+
+#[test]
+fn preconditions_and_goals_written_many_times_over_ground_as_written_once() {
+    let t = gripper(2);
+    let (want, _) = ground(&t, &GroundConfig::default()).expect("grounds");
+    let mut long = t.clone();
+    for a in &mut long.actions {
+        a.precondition = Formula::And(vec![a.precondition.clone(); 20_000]);
+    }
+    long.goal = Formula::And(vec![long.goal.clone(); 50_000]);
+    let (g, _) = ground(&long, &GroundConfig::default()).expect("grounds");
+    assert_eq!(g.ops.len(), want.ops.len());
+    assert_eq!(g.num_facts(), want.num_facts());
+    for (a, b) in g.ops.iter().zip(&want.ops) {
+        assert_eq!(a.pre, b.pre);
+    }
+}

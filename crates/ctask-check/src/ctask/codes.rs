@@ -84,8 +84,9 @@ pub const PLANNER_MISMATCH: &str = "C0904";
 /// More planning instances than one check builds: each `plan` of each task is its domain
 /// lowered with the world's entities, and their total size is bounded.
 pub const TOO_MANY_PLANS: &str = "C0905";
-/// More URDF and PDDL text than one check reads: each reference of a file reads it again
-/// (a robot or domain of its own), and their total is bounded.
+/// More URDF, PDDL or imported text than one check reads: each reference of a URDF or
+/// PDDL file reads it again (a robot or domain of its own), and their total is bounded, as
+/// is the imported `.ctask` text.
 pub const TOO_MUCH_REFERENCED: &str = "C0906";
 /// PDDL types that cover more entity classes than one check builds: each type covers the
 /// classes of all its subtypes, and their total is bounded.

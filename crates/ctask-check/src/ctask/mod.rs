@@ -242,6 +242,11 @@ pub const URDF_BUDGET: usize = 3 << 20;
 /// handful, and each is a file-system call.
 pub const MAX_IMPORTS: usize = 1024;
 
+/// Bytes of imported `.ctask` text one check reads (besides the file it checks): each file
+/// may hold 64 MiB, and a thousand of them would take minutes; a program's libraries are
+/// kilobytes.
+pub const IMPORT_BUDGET: usize = 16 << 20;
+
 /// How many defined names "did you mean" compares in one check, over all its suggestions.
 const SUGGEST_BUDGET: usize = 200_000;
 
@@ -655,6 +660,7 @@ impl<'a> Checker<'a> {
         // many times is read once; and how many distinct files were read.
         let mut tried: FastMap<(FileId, String), Option<String>> = FastMap::default();
         let mut reads = 0usize;
+        let mut import_budget = IMPORT_BUDGET;
         let mut queue = vec![file];
         while let Some(f) = queue.pop() {
             let (module, ds) = {
@@ -711,6 +717,19 @@ impl<'a> Checker<'a> {
                             // Each file is loaded once, so import cycles are harmless.
                             continue;
                         }
+                        if bytes.len() > import_budget {
+                            self.push(Diagnostic::error(
+                                codes::TOO_MUCH_REFERENCED,
+                                format!(
+                                    "this import would take the imported text of this check past {} MiB, so it is not read",
+                                    IMPORT_BUDGET >> 20
+                                ),
+                                s.span,
+                            ));
+                            import_budget = 0;
+                            continue;
+                        }
+                        import_budget -= bytes.len();
                         let (id, err) = self.sources.add_bytes(path, &bytes);
                         match err {
                             Some(d) => {

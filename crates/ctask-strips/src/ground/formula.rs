@@ -135,6 +135,12 @@ fn junction<'f>(
 ) -> GFormula {
     let mut out = Vec::new();
     for (g, n) in parts {
+        // Each part is a step: a formula kept whole (a long disjunction) is instantiated
+        // once per operator, and its parts must count against the work limit and the
+        // deadline. Once they say stop, the formula is false and the caller sees why.
+        if !ctx.work.tick() {
+            return GFormula::False;
+        }
         match inst(ctx, atoms, g, b, n, args) {
             GFormula::True if conj => {}
             GFormula::False if !conj => {}
@@ -251,6 +257,15 @@ pub fn dnf(f: &GFormula, cap: usize) -> Option<Vec<Conj>> {
                 let d = dnf(x, cap)?;
                 if d.len() * acc.len() > cap {
                     return None;
+                }
+                if let [c] = d.as_slice() {
+                    // One conjunction: every one so far grows in place (a long conjunction
+                    // costs its length, not its length times the copies at each part).
+                    for a in &mut acc {
+                        a.pos.extend_from_slice(&c.pos);
+                        a.neg.extend_from_slice(&c.neg);
+                    }
+                    continue;
                 }
                 let mut next = Vec::with_capacity(d.len() * acc.len());
                 for a in &acc {

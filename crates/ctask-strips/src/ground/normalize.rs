@@ -10,7 +10,7 @@
 use crate::lifted::{Action, Atom, Effect, Formula, Term, VarId};
 
 /// A lifted literal of a branch.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Lit {
     Pos(Atom),
     Neg(Atom),
@@ -205,7 +205,11 @@ pub struct Schema {
 pub fn schemas(action_index: usize, action: &Action) -> Vec<Schema> {
     branches(&action.precondition, false)
         .into_iter()
-        .map(|branch| {
+        .map(|mut branch| {
+            // A literal written twice is one condition: joining it again per copy would
+            // make a precondition repeating an atom thousands of times cost its square.
+            let mut seen = std::collections::HashSet::with_capacity(branch.lits.len());
+            branch.lits.retain(|l| seen.insert(l.clone()));
             let mut join_vars: Vec<VarId> = (0..action.num_params).map(VarId::from_idx).collect();
             join_vars.extend(branch.evars.iter().copied());
             Schema {
