@@ -382,11 +382,10 @@ impl Fixpoint<'_> {
                     self.limits.max_ops
                 )));
             }
-            if self.ops.len() % 4096 == 0
-                && self.limits.deadline.is_some_and(|d| Instant::now() >= d)
-            {
-                return Err(GroundError::Timeout);
-            }
+            // Every binding is a step, whether or not it makes an operator: bindings whose
+            // preconditions fail add none, and the deadline must be seen all the same.
+            self.work.tick();
+            self.work.check("instantiating operators")?;
             let mut b: Vec<Option<ObjectId>> = vec![None; action.vars.len()];
             for (v, o) in p.schema.join_vars.iter().zip(values) {
                 b[v.idx()] = Some(*o);
