@@ -133,39 +133,47 @@ impl Windows {
                 out.push_str(line);
                 continue;
             }
-            // Colour codes before the gutter stay where they are.
+            // A gutter is blanks, then (in colour) colour codes, then a number, a rule or a
+            // corner.
+            let lead = line.len() - line.trim_start_matches(' ').len();
+            let after = &line[lead..];
             let mut cut = 0;
-            while line[cut..].starts_with("\x1b[") {
-                match line[cut..].find('m') {
+            while after[cut..].starts_with("\x1b[") {
+                match after[cut..].find('m') {
                     Some(m) => cut += m + 1,
                     None => break,
                 }
             }
-            let (codes, rest) = line.split_at(cut);
-            out.push_str(codes);
-            if rest.starts_with('─') {
+            let (codes, rest) = after.split_at(cut);
+            if lead == 0 && rest.starts_with('─') {
+                out.push_str(codes);
                 out.extend(std::iter::repeat_n('─', extra));
                 out.push_str(rest);
                 continue;
             }
-            let body = rest.trim_start_matches(' ');
-            let pad = rest.len() - body.len();
-            let number_len = body.bytes().take_while(u8::is_ascii_digit).count();
-            if number_len > 0 && body[number_len..].starts_with(" │") {
-                let local: usize = body[..number_len].parse().unwrap_or(0);
+            // In colour the number's own padding follows the codes.
+            let inner = rest.len() - rest.trim_start_matches(' ').len();
+            let number = &rest[inner..];
+            let number_len = number.bytes().take_while(u8::is_ascii_digit).count();
+            if number_len > 0 && number[number_len..].starts_with(" │") {
+                let local: usize = number[..number_len].parse().unwrap_or(0);
                 let real = (local + offset).to_string();
                 // The number stays right-aligned in the widened gutter.
-                let spaces = (pad + number_len + extra).saturating_sub(real.len());
-                out.extend(std::iter::repeat_n(' ', spaces));
+                let pad = (lead + inner + number_len + extra).saturating_sub(real.len());
+                let before = pad.min(lead);
+                out.extend(std::iter::repeat_n(' ', before));
+                out.push_str(codes);
+                out.extend(std::iter::repeat_n(' ', pad - before));
                 out.push_str(&real);
-                out.push_str(&body[number_len..]);
+                out.push_str(&number[number_len..]);
                 continue;
             }
-            if let Some(section) = self.section(body) {
+            if let Some(section) = self.section(without_codes(rest).trim_start()) {
                 offset = self.files[section].3;
             }
-            out.extend(std::iter::repeat_n(' ', pad + extra));
-            out.push_str(body);
+            out.extend(std::iter::repeat_n(' ', lead + extra));
+            out.push_str(codes);
+            out.push_str(rest);
         }
         out
     }
@@ -183,6 +191,22 @@ impl Windows {
             .iter()
             .position(|f| f.0.1 == path && (f.3 + 1..=f.4 + 1).contains(&line))
     }
+}
+
+/// `line` without its colour codes (`ESC [ … m`).
+fn without_codes(line: &str) -> std::borrow::Cow<'_, str> {
+    if !line.contains('\u{1b}') {
+        return line.into();
+    }
+    let mut out = String::with_capacity(line.len());
+    let mut rest = line;
+    while let Some(at) = rest.find("\u{1b}[") {
+        out.push_str(&rest[..at]);
+        rest = &rest[at..];
+        rest = &rest[rest.find('m').map_or(rest.len(), |m| m + 1)..];
+    }
+    out.push_str(rest);
+    out.into()
 }
 
 impl ariadne::Cache<Key> for Windows {
@@ -493,7 +517,7 @@ mod tests {
         let d = Diagnostic::error("C0001", "far away", Span::new(a, at, at + 3))
             .with_label(Span::new(a, 4, 5), "the third line")
             .with_label(Span::new(b, 8, 13), "in another file");
-        let out = text(&sources, &[d]);
+        let out = text(&sources, std::slice::from_ref(&d));
         assert!(out.contains("far.ctask:1000000:1 ]"), "{out}");
         assert!(out.contains(" 1000000 │ bad"), "{out}");
         assert!(out.contains("       3 │ x"), "{out}");
@@ -504,6 +528,12 @@ mod tests {
             cols.len() > 6 && cols.iter().all(|&c| c == cols[0]),
             "{cols:?}\n{out}"
         );
+        // In colour the same report, once the colour codes are taken out.
+        let mut coloured = Vec::new();
+        render(&sources, std::slice::from_ref(&d), true, &mut coloured);
+        let coloured = String::from_utf8(coloured).expect("UTF-8");
+        assert!(coloured.contains('\u{1b}'));
+        assert_eq!(without_codes(&coloured), out);
         // Near the top of a small file nothing changes: the same report as a whole file.
         let d = Diagnostic::error("C0001", "near", Span::new(b, 4, 7));
         let out = text(&sources, &[d]);

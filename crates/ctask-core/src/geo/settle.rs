@@ -6,17 +6,17 @@ use super::predicates::REST_TOLERANCE;
 use super::scene::{EntityRef, GeoState, Scene};
 use ctask_geom::{BoxTree, ObjectId, Point3, Pose, Vector3};
 
+/// At most this many candidate supports are tested in all; the objects left when they run
+/// out stay as placed. Only objects piled into one another reach it (thousands in one
+/// spot, each a candidate for every other).
+pub const MAX_SUPPORT_TESTS: usize = 1 << 24;
+
 /// Sets every movable object that rests on something ([`super::predicates::resting_on`])
 /// [`REST_GAP`] above the highest entity it rests on, as a released object is, so that a
 /// grasped object does not begin its first motion in contact with its support. What rests
 /// on what is decided on the placement as written; lower objects settle first and an
 /// object follows its supports as they rise, so stacks of any height stay stacked.
 ///
-/// At most this many candidate supports are tested in all; the objects left when they run
-/// out stay as placed. Only objects piled into one another reach it (thousands in one
-/// spot, each a candidate for every other).
-pub const MAX_SUPPORT_TESTS: usize = 1 << 24;
-
 /// Supports are looked up in a tree of boxes, one per support around its top face (its
 /// footprint's bounding square, [`REST_TOLERANCE`] above and below its top), so a world of
 /// thousands of objects settles in about `n log n` even when all their tops are at one
