@@ -10,6 +10,11 @@ use ctask_core::geo::{BuiltinPred, CmpOp, EntityRef, GeoCond, Measure, Scene};
 /// bounds the work regardless).
 const MAX_DEPTH: u32 = 64;
 
+/// The most terms one condition may expand into. Predicates that use the one before them
+/// several times grow exponentially with the chain (twenty of them, each using the last
+/// twice, are a million terms from a few lines); real conditions have tens.
+pub const MAX_COND_TERMS: usize = 100_000;
+
 /// Looks names up in a task's scene.
 #[derive(Debug)]
 pub struct Names<'a> {
@@ -51,13 +56,26 @@ impl Names<'_> {
     }
 
     pub fn cond(&self, c: &Cond, env: &Env) -> Result<GeoCond, String> {
-        self.cond_at(c, env, 0)
+        let left = std::cell::Cell::new(MAX_COND_TERMS);
+        self.cond_at(c, env, 0, &left)
     }
 
-    fn cond_at(&self, c: &Cond, env: &Env, depth: u32) -> Result<GeoCond, String> {
+    fn cond_at(
+        &self,
+        c: &Cond,
+        env: &Env,
+        depth: u32,
+        left: &std::cell::Cell<usize>,
+    ) -> Result<GeoCond, String> {
         if depth > MAX_DEPTH {
             return Err("predicates expand into each other too deeply".into());
         }
+        if left.get() == 0 {
+            return Err(format!(
+                "a condition expands to more than {MAX_COND_TERMS} terms (predicates that use each other many times)"
+            ));
+        }
+        left.set(left.get() - 1);
         let names = |args: &[Term]| -> Result<Vec<String>, String> {
             args.iter().map(|a| self.term(a, env)).collect()
         };
@@ -113,7 +131,7 @@ impl Names<'_> {
             Cond::User { pred, args } => {
                 let def = &self.model.predicates[pred.idx()];
                 let inner = names(args)?;
-                self.cond_at(&def.body, &inner, depth + 1)?
+                self.cond_at(&def.body, &inner, depth + 1, left)?
             }
             Cond::Bound { domain, pred, args } => {
                 let d = &self.model.domains[domain.idx()];
@@ -127,7 +145,7 @@ impl Names<'_> {
                     .find(|p| p.pred == *pred)
                     .ok_or_else(|| "a PDDL predicate without a binding".to_string())?;
                 let inner = names(args)?;
-                self.cond_at(&pb.cond, &inner, depth + 1)?
+                self.cond_at(&pb.cond, &inner, depth + 1, left)?
             }
             Cond::Fact { fact, args } => {
                 GeoCond::Fact(fact_text(&self.model.facts[fact.idx()].name, &names(args)?))
@@ -139,15 +157,15 @@ impl Names<'_> {
                     .map(|n| self.entity(n))
                     .collect::<Result<_, _>>()?,
             },
-            Cond::Not(c) => GeoCond::Not(Box::new(self.cond_at(c, env, depth + 1)?)),
+            Cond::Not(c) => GeoCond::Not(Box::new(self.cond_at(c, env, depth + 1, left)?)),
             Cond::And(cs) => GeoCond::And(
                 cs.iter()
-                    .map(|c| self.cond_at(c, env, depth + 1))
+                    .map(|c| self.cond_at(c, env, depth + 1, left))
                     .collect::<Result<_, _>>()?,
             ),
             Cond::Or(cs) => GeoCond::Or(
                 cs.iter()
-                    .map(|c| self.cond_at(c, env, depth + 1))
+                    .map(|c| self.cond_at(c, env, depth + 1, left))
                     .collect::<Result<_, _>>()?,
             ),
         })

@@ -525,3 +525,27 @@ fn a_robot_whose_links_hold_many_shapes_each_is_refused_by_its_shape_pairs() {
         "{e}"
     );
 }
+
+#[test]
+fn predicates_that_use_the_one_before_twice_are_refused_past_the_term_budget() {
+    // p0 is one test; each p(i + 1) uses p(i) twice: p20 is two million terms.
+    let mut src = OUT_OF_REACH.replace(
+        "task fetch in far = grab(cube) goal attached(cube)",
+        "predicate p0(x: object) = attached(x)\n",
+    );
+    for i in 0..20 {
+        src += &format!("predicate p{}(x: object) = p{i}(x) or not p{i}(x)\n", i + 1);
+    }
+    let short = format!("{src}task fetch in far = grab(cube) goal p3(cube)\n");
+    let m = inline_model(&short);
+    ctask_compile::hierarchy(&m, "fetch", Registry::with_builtins()).expect("16 terms compile");
+    let long = format!("{src}task fetch in far = grab(cube) goal p20(cube)\n");
+    let m = inline_model(&long);
+    let e = ctask_compile::hierarchy(&m, "fetch", Registry::with_builtins())
+        .expect_err("two million terms");
+    assert!(
+        e.message.contains("expands to more than 100000 terms"),
+        "{}",
+        e.message
+    );
+}
