@@ -87,3 +87,23 @@ fn reads_numbered_steps_with_durations_as_other_planners_write_them() {
     let (steps, diags) = parse_plan(FileId(0), "(pick a) [x]\n", &task);
     assert!(steps.is_none() && !diags.is_empty());
 }
+
+#[test]
+fn a_plan_file_of_garbage_reports_at_most_the_diagnostic_cap() {
+    let task = blocks();
+    // Unclosed steps (two problems each) and unknown actions, thousands of them.
+    for text in ["(".repeat(50_000), "(pik a)\n".repeat(20_000)] {
+        let (steps, diags) = parse_plan(FileId(0), &text, &task);
+        assert!(steps.is_none());
+        assert!(
+            diags.len() <= ctask_syntax::pddl::MAX_DIAGNOSTICS + 1,
+            "{} diagnostics",
+            diags.len()
+        );
+        assert!(
+            diags
+                .iter()
+                .any(|d| d.message.starts_with("too many errors"))
+        );
+    }
+}

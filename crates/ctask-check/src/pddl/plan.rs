@@ -1,7 +1,7 @@
 //! Reading IPC plan files: one `(action arg …)` per step, `;` comments, any layout.
 
 use ctask_strips::{LiftedTask, ObjectId, PlanStep, TypeId};
-use ctask_syntax::pddl::{TokenKind, tokenize};
+use ctask_syntax::pddl::{Diags, TokenKind, tokenize};
 use ctask_syntax::{Diagnostic, FileId, Span};
 
 use super::codes;
@@ -59,13 +59,19 @@ pub fn parse_plan(
     task: &LiftedTask,
 ) -> (Option<Vec<PlanStep>>, Vec<Diagnostic>) {
     let masked = mask_timestamps(text);
-    let (tokens, mut diags) = tokenize(file, &masked, 0..masked.len());
+    let (tokens, lexed) = tokenize(file, &masked, 0..masked.len());
+    // At most MAX_DIAGNOSTICS are kept: a file of a million `(` is two million problems.
+    let mut diags = Diags::new();
+    let lexed_clean = lexed.is_empty();
+    for d in lexed {
+        diags.push(d);
+    }
     // Each object type's ancestors, found at its first use: a domain may declare a chain
     // of thousands of types that no plan step touches.
     let mut ancestors: std::collections::HashMap<TypeId, Vec<TypeId>> =
         std::collections::HashMap::new();
     let mut steps = Vec::new();
-    let mut ok = diags.is_empty();
+    let mut ok = lexed_clean;
     let mut i = 0;
     let slice = |s: Span| text[s.range()].to_ascii_lowercase();
     while i < tokens.len() {
@@ -199,6 +205,7 @@ pub fn parse_plan(
         }
     }
     // Lexer and step diagnostics were collected separately; present them in text order.
+    let mut diags = diags.into_vec();
     diags.sort_by_key(|d| d.span.start);
     (ok.then_some(steps), diags)
 }
