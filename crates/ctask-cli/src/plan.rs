@@ -169,7 +169,8 @@ fn validate_file(mut rep: Report<'_>, task: &LiftedTask, plan_path: &PathBuf) ->
         Err(e) => {
             let span = match &e {
                 ctask_strips::PlanError::BadStep { step, .. }
-                | ctask_strips::PlanError::NotApplicable { step, .. } => {
+                | ctask_strips::PlanError::NotApplicable { step, .. }
+                | ctask_strips::PlanError::TooLarge { step } => {
                     spans.get(*step).copied().unwrap_or(Span::new(file, 0, 0))
                 }
                 ctask_strips::PlanError::GoalNotReached { .. } => {

@@ -16,7 +16,14 @@ pub enum PlanError {
     NotApplicable { step: usize, reason: String },
     /// After the last step the goal does not hold; `reason` names a failing part.
     GoalNotReached { reason: String },
+    /// Replaying the plan up to step `step` took more than [`MAX_VALIDATION_STEPS`]
+    /// quantifier and effect steps (universal effects over large types, many times over).
+    TooLarge { step: usize },
 }
+
+/// The most quantifier bindings and effect atoms a replay goes through, over the whole plan
+/// (about a second of work).
+pub const MAX_VALIDATION_STEPS: u64 = 20_000_000;
 
 impl fmt::Display for PlanError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -28,6 +35,11 @@ impl fmt::Display for PlanError {
             PlanError::GoalNotReached { reason } => {
                 write!(f, "the goal does not hold after the plan: {reason}")
             }
+            PlanError::TooLarge { step } => write!(
+                f,
+                "replaying the plan up to step {} takes more than {MAX_VALIDATION_STEPS} quantifier and effect steps; not validated",
+                step + 1
+            ),
         }
     }
 }
@@ -37,6 +49,21 @@ impl std::error::Error for PlanError {}
 struct Eval<'a> {
     task: &'a LiftedTask,
     by_type: Vec<Vec<ObjectId>>,
+    /// Steps taken, against [`MAX_VALIDATION_STEPS`]; once over, every quantifier stops.
+    steps: std::cell::Cell<u64>,
+}
+
+impl Eval<'_> {
+    /// Counts a step; false once the budget is spent.
+    fn step(&self) -> bool {
+        let n = self.steps.get() + 1;
+        self.steps.set(n);
+        n <= MAX_VALIDATION_STEPS
+    }
+
+    fn over(&self) -> bool {
+        self.steps.get() > MAX_VALIDATION_STEPS
+    }
 }
 
 type State = FxHashSet<GroundAtom>;
@@ -135,6 +162,9 @@ impl Eval<'_> {
             return self.holds(g, s, vars, b).is_ok();
         };
         for o in self.domain(vars, *v) {
+            if !self.step() {
+                break;
+            }
             b[v.idx()] = Some(o);
             if self.exists(rest, g, s, vars, b) {
                 b[v.idx()] = None;
@@ -157,6 +187,10 @@ impl Eval<'_> {
             return self.holds(g, s, vars, b);
         };
         for o in self.domain(vars, *v) {
+            if !self.step() {
+                b[v.idx()] = None;
+                return Err("the replay's step budget ran out".into());
+            }
             b[v.idx()] = Some(o);
             if let Err(r) = self.forall(rest, g, s, vars, b) {
                 let name = &vars[v.idx()].name;
@@ -193,8 +227,9 @@ impl Eval<'_> {
             Effect::And(es) => es
                 .iter()
                 .for_each(|x| self.effects(x, s, vars, b, add, del)),
-            Effect::Add(a) => add.push(self.atom(a, b)),
-            Effect::Delete(a) => del.push(self.atom(a, b)),
+            Effect::Add(a) if self.step() => add.push(self.atom(a, b)),
+            Effect::Delete(a) if self.step() => del.push(self.atom(a, b)),
+            Effect::Add(_) | Effect::Delete(_) => {}
             Effect::When(c, x) => {
                 if self.holds(c, s, vars, b).is_ok() {
                     self.effects(x, s, vars, b, add, del);
@@ -219,6 +254,9 @@ impl Eval<'_> {
             return self.effects(x, s, vars, b, add, del);
         };
         for o in self.domain(vars, *v) {
+            if !self.step() {
+                break;
+            }
             b[v.idx()] = Some(o);
             self.forall_effects(rest, x, s, vars, b, add, del);
         }
@@ -242,6 +280,7 @@ pub fn validate_from(
     let ev = Eval {
         task,
         by_type: task.objects_by_type(),
+        steps: std::cell::Cell::new(0),
     };
     let mut s: State = init.iter().cloned().collect();
     for (i, step) in plan.iter().enumerate() {
@@ -289,18 +328,31 @@ pub fn validate_from(
             }
             b[k] = Some(*o);
         }
-        if let Err(reason) = ev.holds(&action.precondition, &s, &action.vars, &mut b) {
+        let applicable = ev.holds(&action.precondition, &s, &action.vars, &mut b);
+        if ev.over() {
+            return Err(PlanError::TooLarge { step: i });
+        }
+        if let Err(reason) = applicable {
             return Err(PlanError::NotApplicable { step: i, reason });
         }
         let (mut add, mut del) = (Vec::new(), Vec::new());
         ev.effects(&action.effect, &s, &action.vars, &mut b, &mut add, &mut del);
+        if ev.over() {
+            return Err(PlanError::TooLarge { step: i });
+        }
         for a in &del {
             s.remove(a);
         }
         s.extend(add);
     }
     let mut b = vec![None; goal_vars.len()];
-    if let Err(reason) = ev.holds(goal, &s, goal_vars, &mut b) {
+    let reached = ev.holds(goal, &s, goal_vars, &mut b);
+    if ev.over() {
+        return Err(PlanError::TooLarge {
+            step: plan.len().saturating_sub(1),
+        });
+    }
+    if let Err(reason) = reached {
         return Err(PlanError::GoalNotReached { reason });
     }
     let mut out: Vec<GroundAtom> = s.into_iter().collect();

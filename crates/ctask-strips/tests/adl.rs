@@ -199,3 +199,30 @@ fn static_facts_are_folded_away() {
     let plan = solve(&t, PlannerConfig::default()).expect("plan");
     validate(&t, &plan).expect("valid");
 }
+
+#[test]
+fn a_replay_past_its_step_budget_says_so_instead_of_running_on() {
+    // One action whose effect adds (r ?a ?b ?c) for every triple of 400 objects: 64 M atoms.
+    let mut b = B::new();
+    let obj = b.ty("obj", OBJECT_TYPE);
+    for i in 0..400 {
+        b.obj(&format!("o{i}"), obj);
+    }
+    let r = b.pred("r", &[obj, obj, obj]);
+    let eff = Effect::Forall(
+        vec![VarId::from_idx(0), VarId::from_idx(1), VarId::from_idx(2)],
+        Box::new(add(r, &[v(0), v(1), v(2)])),
+    );
+    let a = b.action("fill", &[obj, obj, obj], 0, Formula::True, eff);
+    let t = b.t;
+    let err = validate(
+        &t,
+        &[PlanStep {
+            action: a,
+            args: vec![],
+        }],
+    )
+    .expect_err("too large");
+    assert_eq!(err, PlanError::TooLarge { step: 0 });
+    assert!(err.to_string().contains("more than 20000000"), "{err}");
+}
