@@ -16,14 +16,20 @@ pub enum PlanError {
     NotApplicable { step: usize, reason: String },
     /// After the last step the goal does not hold; `reason` names a failing part.
     GoalNotReached { reason: String },
-    /// Replaying the plan up to step `step` took more than [`MAX_VALIDATION_STEPS`]
-    /// quantifier and effect steps (universal effects over large types, many times over).
+    /// Applying step `step` (or checking the goal after it) took more than
+    /// [`MAX_VALIDATION_STEPS`] quantifier bindings and effect atoms (universal effects
+    /// over large types), or the replay up to it more than [`MAX_REPLAY_STEPS`].
     TooLarge { step: usize },
 }
 
-/// The most quantifier bindings and effect atoms a replay goes through, over the whole plan
-/// (about a second of work).
-pub const MAX_VALIDATION_STEPS: u64 = 20_000_000;
+/// The most quantifier bindings and effect atoms one plan step (or the goal) goes through:
+/// an action touching a million atoms at once is no plan step, and replaying it would take
+/// seconds and gigabytes. A plan of many small steps is bounded by its file's size.
+pub const MAX_VALIDATION_STEPS: u64 = 1_000_000;
+
+/// The most of them a whole replay goes through (a few seconds): a plan of a million
+/// steps of a few effects each fits.
+pub const MAX_REPLAY_STEPS: u64 = 5_000_000;
 
 impl fmt::Display for PlanError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -37,7 +43,7 @@ impl fmt::Display for PlanError {
             }
             PlanError::TooLarge { step } => write!(
                 f,
-                "replaying the plan up to step {} takes more than {MAX_VALIDATION_STEPS} quantifier and effect steps; not validated",
+                "replaying step {} takes more than {MAX_VALIDATION_STEPS} quantifier bindings and effect atoms (or the plan up to it more than {MAX_REPLAY_STEPS}); not validated",
                 step + 1
             ),
         }
@@ -49,8 +55,11 @@ impl std::error::Error for PlanError {}
 struct Eval<'a> {
     task: &'a LiftedTask,
     by_type: Vec<Vec<ObjectId>>,
-    /// Steps taken, against [`MAX_VALIDATION_STEPS`]; once over, every quantifier stops.
+    /// Steps taken in the current plan step, against [`MAX_VALIDATION_STEPS`]; once over,
+    /// every quantifier stops.
     steps: std::cell::Cell<u64>,
+    /// Steps taken in the plan steps before, against [`MAX_REPLAY_STEPS`].
+    before: std::cell::Cell<u64>,
 }
 
 impl Eval<'_> {
@@ -58,11 +67,18 @@ impl Eval<'_> {
     fn step(&self) -> bool {
         let n = self.steps.get() + 1;
         self.steps.set(n);
-        n <= MAX_VALIDATION_STEPS
+        n <= MAX_VALIDATION_STEPS && self.before.get() + n <= MAX_REPLAY_STEPS
     }
 
     fn over(&self) -> bool {
-        self.steps.get() > MAX_VALIDATION_STEPS
+        let n = self.steps.get();
+        n > MAX_VALIDATION_STEPS || self.before.get() + n > MAX_REPLAY_STEPS
+    }
+
+    /// Starts counting the next plan step (or the goal).
+    fn next(&self) {
+        self.before.set(self.before.get() + self.steps.get());
+        self.steps.set(0);
     }
 }
 
@@ -281,6 +297,7 @@ pub fn validate_from(
         task,
         by_type: task.objects_by_type(),
         steps: std::cell::Cell::new(0),
+        before: std::cell::Cell::new(0),
     };
     let mut s: State = init.iter().cloned().collect();
     for (i, step) in plan.iter().enumerate() {
@@ -328,6 +345,7 @@ pub fn validate_from(
             }
             b[k] = Some(*o);
         }
+        ev.next();
         let applicable = ev.holds(&action.precondition, &s, &action.vars, &mut b);
         if ev.over() {
             return Err(PlanError::TooLarge { step: i });
@@ -346,6 +364,7 @@ pub fn validate_from(
         s.extend(add);
     }
     let mut b = vec![None; goal_vars.len()];
+    ev.next();
     let reached = ev.holds(goal, &s, goal_vars, &mut b);
     if ev.over() {
         return Err(PlanError::TooLarge {

@@ -224,5 +224,27 @@ fn a_replay_past_its_step_budget_says_so_instead_of_running_on() {
     )
     .expect_err("too large");
     assert_eq!(err, PlanError::TooLarge { step: 0 });
-    assert!(err.to_string().contains("more than 20000000"), "{err}");
+    assert!(err.to_string().contains("more than 1000000"), "{err}");
+    // Within the bound for one step, past it for the plan: the replay stops at the step
+    // that crosses it.
+    let mut b = B::new();
+    let obj = b.ty("obj", OBJECT_TYPE);
+    for i in 0..400 {
+        b.obj(&format!("o{i}"), obj);
+    }
+    let r = b.pred("r", &[obj, obj]);
+    let eff = Effect::Forall(
+        vec![VarId::from_idx(0), VarId::from_idx(1)],
+        Box::new(add(r, &[v(0), v(1)])),
+    );
+    let a = b.action("fill", &[obj, obj], 0, Formula::True, eff);
+    let t = b.t;
+    let step = PlanStep {
+        action: a,
+        args: vec![],
+    };
+    let err = validate(&t, &vec![step; 100]).expect_err("too large in all");
+    // Each step is 160 400 bindings and 160 000 atoms: the 5 M of the whole replay run out
+    // in the sixteenth.
+    assert_eq!(err, PlanError::TooLarge { step: 15 });
 }
