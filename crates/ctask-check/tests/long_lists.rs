@@ -526,7 +526,8 @@ fn a_file_imported_in_several_spellings_is_read_once() {
     assert_eq!(normal_path(Path::new("../a/..")), Path::new(".."));
     assert_eq!(normal_path(Path::new("/../a")), Path::new("/a"));
     assert_eq!(normal_path(Path::new("a/..")), Path::new("."));
-    let dir = std::env::temp_dir().join(format!("ctask-spellings-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("ctask-spellings-{}", std::process::id()));
     std::fs::create_dir_all(dir.join("sub")).unwrap();
     std::fs::write(dir.join("lib.ctask"), "fact f()\n").unwrap();
     let text = "import \"lib.ctask\"\nimport \"./lib.ctask\"\nimport \"sub/../lib.ctask\"\n\
@@ -975,7 +976,8 @@ fn urdf_text_past_its_budget_is_not_read() {
 #[test]
 fn named_files_that_are_not_regular_files_are_refused_before_they_are_read() {
     use ctask_check::ctask::FsLoader;
-    let dir = std::env::temp_dir().join(format!("ctask-devices-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("ctask-devices-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     // A FIFO with no writer: opening it would wait for ever.
     let fifo = dir.join("pipe.ctask");

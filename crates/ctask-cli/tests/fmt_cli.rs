@@ -8,7 +8,8 @@ fn ctask() -> Command {
 
 #[test]
 fn check_reports_unformatted_files_and_formatting_fixes_them() {
-    let dir = std::env::temp_dir().join(format!("ctask-fmt-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("ctask-fmt-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("a.ctask");
     let messy = "action a(o: object) = sequence {\n        hand close\n\n\n\n   attach o to g\n}";

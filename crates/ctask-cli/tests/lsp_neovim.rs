@@ -49,7 +49,8 @@ fn neovim_shows_the_diagnostics_of_an_example() {
     };
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let repo = std::fs::canonicalize(repo).unwrap();
-    let dir = std::env::temp_dir().join(format!("ctask-nvim-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("ctask-nvim-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let text = std::fs::read_to_string(repo.join("examples/pick_place.ctask")).unwrap();
     let broken = text.replace("  drive_near(s)", "  drive_nearr(s)");

@@ -20,7 +20,8 @@ fn example() -> (PathBuf, PathBuf) {
 }
 
 fn tmp(name: &str, text: &[u8]) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("ctask-cli-test-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("ctask-cli-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     let p = dir.join(name);
     std::fs::write(&p, text).expect("write temp file");
@@ -73,7 +74,8 @@ fn solves_the_shipped_example_and_prints_an_ipc_plan() {
 #[test]
 fn plan_file_round_trips_through_validate() {
     let (d, p) = example();
-    let plan = std::env::temp_dir().join(format!("ctask-plan-{}.txt", std::process::id()));
+    let plan = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("ctask-plan-{}.txt", std::process::id()));
     let out = ctask()
         .arg("plan")
         .arg(&d)
