@@ -253,10 +253,18 @@ fn solve(
         _ => Vec::new(),
     };
     if let Outcome::Solved(_) = outcome {
-        // The plan is re-checked on the lifted task by the independent validator.
-        if let Err(e) = ctask_strips::validate(task, &steps) {
-            eprintln!("ctask plan: internal error: the plan found does not validate: {e}");
-            return ExitCode::from(70);
+        // The plan is re-checked on the lifted task by the independent validator, unless
+        // replaying it is past the validator's budget (a plan that does not validate is a
+        // bug; one too large to replay is not).
+        match ctask_strips::validate(task, &steps) {
+            Ok(_) => {}
+            Err(e @ ctask_strips::PlanError::TooLarge { .. }) => {
+                eprintln!("note: the plan found is not re-checked: {e}");
+            }
+            Err(e) => {
+                eprintln!("ctask plan: internal error: the plan found does not validate: {e}");
+                return ExitCode::from(70);
+            }
         }
     }
     let lines: Vec<String> = steps.iter().map(|s| s.display(task).to_string()).collect();
