@@ -301,6 +301,7 @@ fn solve(
                 "stats": {
                     "facts": gstats.facts,
                     "operators": gstats.operators,
+                    "ground_bytes": gstats.bytes,
                     "expanded": sstats.expanded,
                     "evaluated": sstats.evaluated,
                     "generated": sstats.generated,

@@ -198,3 +198,121 @@ fn preconditions_and_goals_written_many_times_over_ground_as_written_once() {
         assert_eq!(a.pre, b.pre);
     }
 }
+
+/// `n` objects, `boom ?x` making `(p ?x)` true, and `go` whose precondition is a universal
+/// over `k` variables of `(or (and (p ?y1) … (p ?yk)) (never))`: fluent, so it is
+/// instantiated whole, and `never` is never reached, so it is one conjunction in the end.
+fn universal_precondition(n: usize, k: usize) -> LiftedTask {
+    let t = explosive(n, 1, 0);
+    let p = t.predicate_named("p").expect("p");
+    let mut b = B { t };
+    let done = b.pred("done", &[]);
+    let never = b.pred("never", &[]);
+    b.action("nv", &[], 0, at(never, &[]), add(never, &[]));
+    let vars: Vec<VarId> = (0..k as u32).map(VarId).collect();
+    let all = Formula::And(vars.iter().map(|x| at(p, &[Term::Var(*x)])).collect());
+    let body = Formula::Or(vec![all, at(never, &[])]);
+    b.action(
+        "go",
+        &vec![OBJECT_TYPE; k],
+        0,
+        Formula::Forall(vars, Box::new(body)),
+        add(done, &[]),
+    );
+    b.t.goal = at(done, &[]);
+    b.t
+}
+
+#[test]
+fn formulas_kept_whole_count_against_the_memory_limit() {
+    // 40^3 disjunctions of three atoms: a few MB of formula for one operator.
+    let t = universal_precondition(40, 3);
+    let (g, stats) = ground(&t, &GroundConfig::default()).expect("grounds");
+    assert!(
+        stats.bytes > 64_000 * 3 * 32,
+        "counted {} bytes",
+        stats.bytes
+    );
+    assert!(g.ops.iter().any(|o| t.actions[o.action.idx()].name == "go"));
+    let tight = GroundConfig {
+        max_bytes: 1 << 20,
+        ..GroundConfig::default()
+    };
+    match ground(&t, &tight) {
+        Err(GroundError::TooLarge(msg)) => assert!(msg.contains("memory limit"), "{msg}"),
+        other => panic!("expected TooLarge, got {:?}", other.map(|(_, s)| s)),
+    }
+}
+
+#[test]
+fn operators_count_against_the_memory_limit() {
+    let t = gripper(30);
+    let (_, stats) = ground(&t, &GroundConfig::default()).expect("grounds");
+    let tight = GroundConfig {
+        max_bytes: stats.bytes / 2,
+        ..GroundConfig::default()
+    };
+    match ground(&t, &tight) {
+        Err(GroundError::TooLarge(msg)) => assert!(msg.contains("memory limit"), "{msg}"),
+        other => panic!("expected TooLarge, got {:?}", other.map(|(_, s)| s)),
+    }
+}
+
+#[test]
+fn preconditions_split_into_alternatives_count_against_the_operator_limit() {
+    // Each of 100 bindings has 17 × 17 alternatives, more than normalisation splits into
+    // schemas: 100 proto-operators whose preconditions become 28 900 operators.
+    let mut b = B::new();
+    let ps: Vec<PredId> = (0..34)
+        .map(|i| b.pred(&format!("p{i}"), &[OBJECT_TYPE]))
+        .collect();
+    let done = b.pred("done", &[OBJECT_TYPE]);
+    for i in 0..100 {
+        b.obj(&format!("o{i}"), OBJECT_TYPE);
+    }
+    let all: Vec<Effect> = ps.iter().map(|p| add(*p, &[v(0)])).collect();
+    b.action("mk", &[OBJECT_TYPE], 1, Formula::True, Effect::And(all));
+    let or = |ps: &[PredId]| Formula::Or(ps.iter().map(|p| at(*p, &[v(0)])).collect());
+    b.action(
+        "go",
+        &[OBJECT_TYPE],
+        1,
+        Formula::And(vec![or(&ps[..17]), or(&ps[17..])]),
+        add(done, &[v(0)]),
+    );
+    b.t.goal = at(done, &[o(ObjectId(0))]);
+    let (g, _) = ground(&b.t, &GroundConfig::default()).expect("grounds");
+    assert_eq!(g.ops.len(), 100 + 28_900);
+    let tight = GroundConfig {
+        max_ops: 10_000,
+        ..GroundConfig::default()
+    };
+    match ground(&b.t, &tight) {
+        Err(GroundError::TooLarge(msg)) => assert!(msg.contains("into alternatives"), "{msg}"),
+        other => panic!("expected TooLarge, got {:?}", other.map(|(_, s)| s)),
+    }
+}
+
+#[test]
+fn a_few_alternatives_of_a_long_conjunction_hit_the_literal_limit() {
+    // 12 two-way disjunctions and `n` atoms: 4 096 alternatives of n + 12 literals each.
+    let goal = |n: usize| {
+        let t = explosive(n.max(24), 1, 0);
+        let p = t.predicate_named("p").expect("p");
+        let a = |i: usize| at(p, &[o(ObjectId(i as u32))]);
+        let mut parts: Vec<Formula> = (0..12)
+            .map(|i| Formula::Or(vec![a(2 * i), a(2 * i + 1)]))
+            .collect();
+        parts.extend((0..n).map(a));
+        LiftedTask {
+            goal: Formula::And(parts),
+            ..t
+        }
+    };
+    let (g, _) = ground(&goal(1_000), &GroundConfig::default()).expect("grounds");
+    assert_eq!(g.goal.alternatives.len(), 4_096);
+    match ground(&goal(5_000), &GroundConfig::default()) {
+        Err(GroundError::TooLarge(msg)) => assert!(msg.contains("literals"), "{msg}"),
+        other => panic!("expected TooLarge, got {:?}", other.map(|(_, s)| s)),
+    }
+}

@@ -14,7 +14,25 @@ pub struct AtomTable {
     scratch: Vec<u32>,
 }
 
+/// The bytes an atom of `arity` arguments takes once mentioned and reached, as the memory
+/// account of grounding counts them: the atom, its key in the table, its initial flag and
+/// its entries in the reachability index (one list per argument).
+pub fn atom_bytes(arity: usize) -> usize {
+    let atom = std::mem::size_of::<GroundAtom>() + 4 * arity;
+    let key = std::mem::size_of::<(Box<[u32]>, u32)>() * 2 + 4 * (arity + 1);
+    let index = 8 + arity * (4 + 48);
+    atom + key + 1 + index
+}
+
 impl AtomTable {
+    /// The bytes the atoms from `from` on take, by [`atom_bytes`].
+    pub fn bytes_since(&self, from: usize) -> usize {
+        self.atoms[from.min(self.atoms.len())..]
+            .iter()
+            .map(|a| atom_bytes(a.args.len()))
+            .sum()
+    }
+
     fn key(&mut self, pred: PredId, args: &[ObjectId]) {
         self.scratch.clear();
         self.scratch.push(pred.0);

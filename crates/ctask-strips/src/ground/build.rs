@@ -7,9 +7,13 @@
 //! which respects effect conditions, prunes what is still unreachable.
 
 use super::GroundError;
-use super::formula::{Conj, GFormula, dnf, simplify_unreached};
+use super::formula::{Conj, GFormula, MAX_DNF_LITERALS, dnf, simplify_unreached};
 use super::reachability::{ProtoOp, Reached};
+use super::work::Work;
 use crate::lifted::{ActionId, ObjectId};
+use rustc_hash::{FxBuildHasher, FxHashMap};
+use std::collections::hash_map::Entry;
+use std::hash::BuildHasher;
 
 /// The most disjuncts one precondition, effect condition or goal may expand into.
 pub const MAX_DNF: usize = 4096;
@@ -40,17 +44,40 @@ fn sorted(mut v: Vec<u32>) -> Vec<u32> {
     v
 }
 
-/// Builds the operators of one proto-operator.
+/// The bytes a ground operator takes, as the memory account of grounding counts them.
+pub fn op_bytes(op: &AtomOp) -> usize {
+    let lists = op.args.len() + op.pos.len() + op.neg.len() + op.add.len() + op.del.len();
+    let cond: usize = op
+        .cond
+        .iter()
+        .map(|c| {
+            std::mem::size_of::<AtomCond>()
+                + 4 * (c.pos.len() + c.neg.len() + c.add.len() + c.del.len())
+        })
+        .sum();
+    std::mem::size_of::<AtomOp>() + 4 * lists + cond
+}
+
+/// How many operators grounding may build, and the account their work and memory go to.
+#[derive(Clone, Copy, Debug)]
+pub struct BuildLimits<'a> {
+    pub max_ops: usize,
+    pub work: &'a Work,
+}
+
+/// Builds the operators of one proto-operator: one per alternative of its precondition,
+/// each a step of the work account and counted against its memory.
 pub fn build_op(
     p: &ProtoOp,
     reached: &[bool],
     action_name: &str,
     out: &mut Vec<AtomOp>,
+    limits: BuildLimits<'_>,
 ) -> Result<(), GroundError> {
     let rest = simplify_unreached(&p.rest, reached);
     let Some(alternatives) = dnf(&rest, MAX_DNF) else {
         return Err(GroundError::TooLarge(format!(
-            "the precondition of `{action_name}` expands into more than {MAX_DNF} alternatives"
+            "the precondition of `{action_name}` expands into more than {MAX_DNF} alternatives or {MAX_DNF_LITERALS} literals"
         )));
     };
     if alternatives.is_empty() {
@@ -75,7 +102,7 @@ pub fn build_op(
             c => {
                 let Some(ds) = dnf(&c, MAX_DNF) else {
                     return Err(GroundError::TooLarge(format!(
-                        "an effect condition of `{action_name}` expands into more than {MAX_DNF} alternatives"
+                        "an effect condition of `{action_name}` expands into more than {MAX_DNF} alternatives or {MAX_DNF_LITERALS} literals"
                     )));
                 };
                 for d in ds {
@@ -130,7 +157,13 @@ pub fn build_op(
                 del: sorted(c.del.clone()),
             })
             .collect();
-        out.push(AtomOp {
+        if out.len() >= limits.max_ops {
+            return Err(GroundError::TooLarge(format!(
+                "more than {} ground operators once preconditions are split into alternatives",
+                limits.max_ops
+            )));
+        }
+        let op = AtomOp {
             action: ActionId::from_idx(p.action),
             args: p.args.clone(),
             pos,
@@ -138,26 +171,41 @@ pub fn build_op(
             add: add.clone(),
             del: del.clone(),
             cond,
-        });
+        };
+        let held = limits.work.tick() && limits.work.alloc(op_bytes(&op));
+        if !held {
+            limits.work.check("building operators")?;
+        }
+        out.push(op);
     }
     Ok(())
 }
 
 /// Builds all operators, then prunes with exact relaxed reachability from `init`.
-/// Returns the operators and, per atom, whether it is reachable.
+/// Returns the operators and, per atom, whether it is reachable. The proto-operators are
+/// consumed as they are built, so that what is freed is freed inside the counted loops.
 pub fn build_all(
+    protos: Vec<ProtoOp>,
     r: &Reached,
     init: &[u32],
     names: &[String],
+    limits: BuildLimits<'_>,
 ) -> Result<(Vec<AtomOp>, Vec<bool>), GroundError> {
     let mut ops = Vec::new();
-    for p in &r.ops {
-        build_op(p, &r.reached, &names[p.action], &mut ops)?;
+    for p in protos {
+        build_op(&p, &r.reached, &names[p.action], &mut ops, limits)?;
     }
-    let reached = relaxed_reach(&ops, init, r.atoms.len());
-    let mut kept = Vec::with_capacity(ops.len());
-    let mut seen = rustc_hash::FxHashSet::default();
+    let reached = relaxed_reach(&ops, init, r.atoms.len(), limits.work);
+    limits.work.check("pruning operators")?;
+    let mut kept: Vec<AtomOp> = Vec::with_capacity(ops.len());
+    // Duplicates are found by hash, each hash naming the first operator kept with it and
+    // any later ones whose hash collides with it.
+    let mut first: FxHashMap<u64, u32> = FxHashMap::default();
+    let mut colliding: FxHashMap<u64, Vec<u32>> = FxHashMap::default();
     for mut op in ops {
+        if !limits.work.tick() {
+            break;
+        }
         if !op.pos.iter().all(|a| reached[*a as usize]) {
             continue;
         }
@@ -171,38 +219,78 @@ pub fn build_all(
         if op.add.is_empty() && op.del.is_empty() && op.cond.is_empty() {
             continue;
         }
-        if seen.insert(op.clone()) {
-            kept.push(op);
+        let h = FxBuildHasher.hash_one(&op);
+        let index = kept.len() as u32;
+        match first.entry(h) {
+            Entry::Vacant(e) => {
+                e.insert(index);
+            }
+            Entry::Occupied(e) => {
+                let same = |i: &u32| kept[*i as usize] == op;
+                let others = colliding.entry(h).or_default();
+                if same(e.get()) || others.iter().any(same) {
+                    continue;
+                }
+                others.push(index);
+            }
         }
+        kept.push(op);
     }
+    limits.work.check("removing duplicate operators")?;
     Ok((kept, reached))
 }
 
 /// Relaxed reachability over ground operators (negative literals ignored, effect conditions
-/// respected): a counter-based fixpoint, linear in the size of the operators.
-pub fn relaxed_reach(ops: &[AtomOp], init: &[u32], natoms: usize) -> Vec<bool> {
-    // Each operator and each conditional effect is a "trigger" with a precondition count.
-    let mut trig_pre: Vec<Vec<u32>> = Vec::new();
-    let mut trig_add: Vec<Vec<u32>> = Vec::new();
-    for op in ops {
-        trig_pre.push(op.pos.clone());
-        trig_add.push(op.add.clone());
-        for c in &op.cond {
-            trig_pre.push(op.pos.iter().chain(&c.pos).copied().collect());
-            trig_add.push(c.add.clone());
-        }
-    }
-    let mut watchers: Vec<Vec<u32>> = vec![Vec::new(); natoms];
-    let mut missing: Vec<u32> = Vec::with_capacity(trig_pre.len());
-    for (t, pre) in trig_pre.iter_mut().enumerate() {
-        pre.sort_unstable();
-        pre.dedup();
-        missing.push(pre.len() as u32);
-        for a in pre.iter() {
-            watchers[*a as usize].push(t as u32);
-        }
-    }
+/// respected): a counter-based fixpoint, linear in the size of the operators. Each operator
+/// and each atom reached is a step of `work`; once it says stop, what is reached so far is
+/// returned and the caller sees why.
+pub fn relaxed_reach(ops: &[AtomOp], init: &[u32], natoms: usize, work: &Work) -> Vec<bool> {
+    // Each operator and each conditional effect is a trigger: its preconditions, in one flat
+    // list, and the operator and condition whose adds it fires.
+    const OWN: u32 = u32::MAX;
+    let mut pre: Vec<u32> = Vec::new();
+    let mut start: Vec<usize> = vec![0];
+    let mut fires: Vec<(u32, u32)> = Vec::new();
     let mut reached = vec![false; natoms];
+    let mut scratch = Vec::new();
+    for (i, op) in ops.iter().enumerate() {
+        if !work.tick() {
+            return reached;
+        }
+        // Operators' preconditions are sorted and free of repeats (see `build_op`).
+        pre.extend_from_slice(&op.pos);
+        start.push(pre.len());
+        fires.push((i as u32, OWN));
+        for (j, c) in op.cond.iter().enumerate() {
+            scratch.clear();
+            scratch.extend(op.pos.iter().chain(&c.pos).copied());
+            scratch.sort_unstable();
+            scratch.dedup();
+            pre.extend_from_slice(&scratch);
+            start.push(pre.len());
+            fires.push((i as u32, j as u32));
+        }
+    }
+    let triggers = fires.len();
+    // Which triggers wait for each atom, as one list cut at `watch_start`.
+    let mut watch_start = vec![0usize; natoms + 1];
+    for &a in &pre {
+        watch_start[a as usize + 1] += 1;
+    }
+    for a in 0..natoms {
+        watch_start[a + 1] += watch_start[a];
+    }
+    let mut fill = watch_start.clone();
+    let mut watchers = vec![0u32; pre.len()];
+    let mut missing: Vec<u32> = Vec::with_capacity(triggers);
+    for t in 0..triggers {
+        let lits = &pre[start[t]..start[t + 1]];
+        missing.push(lits.len() as u32);
+        for &a in lits {
+            watchers[fill[a as usize]] = t as u32;
+            fill[a as usize] += 1;
+        }
+    }
     let mut queue: Vec<u32> = Vec::new();
     for &a in init {
         if !reached[a as usize] {
@@ -211,20 +299,30 @@ pub fn relaxed_reach(ops: &[AtomOp], init: &[u32], natoms: usize) -> Vec<bool> {
         }
     }
     let fire = |t: usize, reached: &mut Vec<bool>, queue: &mut Vec<u32>| {
-        for &a in &trig_add[t] {
+        let (op, cond) = fires[t];
+        let op = &ops[op as usize];
+        let adds = if cond == OWN {
+            &op.add
+        } else {
+            &op.cond[cond as usize].add
+        };
+        for &a in adds {
             if !reached[a as usize] {
                 reached[a as usize] = true;
                 queue.push(a);
             }
         }
     };
-    for t in 0..trig_pre.len() {
-        if missing[t] == 0 {
+    for (t, m) in missing.iter().enumerate() {
+        if *m == 0 {
             fire(t, &mut reached, &mut queue);
         }
     }
     while let Some(a) = queue.pop() {
-        for &t in &watchers[a as usize] {
+        if !work.tick() {
+            break;
+        }
+        for &t in &watchers[watch_start[a as usize]..watch_start[a as usize + 1]] {
             let m = &mut missing[t as usize];
             *m -= 1;
             if *m == 0 {
@@ -240,7 +338,7 @@ pub fn build_goal(goal: &GFormula, reached: &[bool]) -> Result<Vec<Conj>, Ground
     let g = simplify_unreached(goal, reached);
     dnf(&g, MAX_DNF).ok_or_else(|| {
         GroundError::TooLarge(format!(
-            "the goal expands into more than {MAX_DNF} alternatives"
+            "the goal expands into more than {MAX_DNF} alternatives or {MAX_DNF_LITERALS} literals"
         ))
     })
 }

@@ -42,6 +42,40 @@ pub fn resolve(t: Term, b: &Binding) -> ObjectId {
     }
 }
 
+/// The bytes one part of a junction takes in its list, as the memory account counts them.
+pub const PART_BYTES: usize = std::mem::size_of::<GFormula>();
+
+/// Adds a part to a conjunction's (`conj`) or disjunction's list, a junction of the same
+/// kind by its parts, counting it against the memory limit; false once that limit is
+/// passed (the caller sees why from the work account). Parts moved from a junction of the
+/// same kind were counted in its list, which is dropped.
+fn keep(ctx: &Ctx<'_>, conj: bool, parts: &mut Vec<GFormula>, x: GFormula) -> bool {
+    match x {
+        GFormula::And(xs) if conj => parts.extend(xs),
+        GFormula::Or(xs) if !conj => parts.extend(xs),
+        x => {
+            if !ctx.work.alloc(PART_BYTES) {
+                return false;
+            }
+            parts.push(x)
+        }
+    }
+    true
+}
+
+/// A junction of `parts`, the room its list holds beyond them counted too; false once that
+/// passes the memory limit.
+fn counted(ctx: &Ctx<'_>, conj: bool, parts: Vec<GFormula>) -> GFormula {
+    if parts.len() >= 2
+        && !ctx
+            .work
+            .alloc((parts.capacity() - parts.len()) * PART_BYTES)
+    {
+        return GFormula::False;
+    }
+    if conj { mk_and(parts) } else { mk_or(parts) }
+}
+
 fn mk_and(mut parts: Vec<GFormula>) -> GFormula {
     match parts.len() {
         0 => GFormula::True,
@@ -120,7 +154,7 @@ fn inst(
                     GFormula::True
                 };
             }
-            if conj { mk_and(parts) } else { mk_or(parts) }
+            counted(ctx, conj, parts)
         }
     }
 }
@@ -146,12 +180,14 @@ fn junction<'f>(
             GFormula::False if !conj => {}
             GFormula::False if conj => return GFormula::False,
             GFormula::True if !conj => return GFormula::True,
-            GFormula::And(xs) if conj => out.extend(xs),
-            GFormula::Or(xs) if !conj => out.extend(xs),
-            x => out.push(x),
+            x => {
+                if !keep(ctx, conj, &mut out, x) {
+                    return GFormula::False;
+                }
+            }
         }
     }
-    if conj { mk_and(out) } else { mk_or(out) }
+    counted(ctx, conj, out)
 }
 
 /// Expands a quantifier over the cartesian product of its variables' domains. Returns true
@@ -173,9 +209,8 @@ fn quantify(
             GFormula::True if conj => {}
             GFormula::False if !conj => {}
             GFormula::False | GFormula::True => return true,
-            GFormula::And(xs) if conj => parts.extend(xs),
-            GFormula::Or(xs) if !conj => parts.extend(xs),
-            x => parts.push(x),
+            // Past the memory limit the expansion stops; the caller reports it.
+            x => return !keep(ctx, conj, parts, x),
         }
         return false;
     };
@@ -227,8 +262,17 @@ pub fn simplify_unreached(f: &GFormula, reached: &[bool]) -> GFormula {
     }
 }
 
+/// The most literals a disjunctive normal form may hold over all its disjuncts: a few
+/// alternatives times a long conjunction is as large as many alternatives.
+pub const MAX_DNF_LITERALS: usize = 1 << 24;
+
+fn literals(v: &[Conj]) -> usize {
+    v.iter().map(|c| c.pos.len() + c.neg.len()).sum()
+}
+
 /// Converts to disjunctive normal form, dropping contradictory disjuncts. Returns `None`
-/// when the result would have more than `cap` disjuncts.
+/// when the result would have more than `cap` disjuncts or more than [`MAX_DNF_LITERALS`]
+/// literals.
 pub fn dnf(f: &GFormula, cap: usize) -> Option<Vec<Conj>> {
     let mut out = match f {
         GFormula::True => vec![Conj::default()],
@@ -243,9 +287,12 @@ pub fn dnf(f: &GFormula, cap: usize) -> Option<Vec<Conj>> {
         }],
         GFormula::Or(xs) => {
             let mut acc = Vec::new();
+            let mut lits = 0;
             for x in xs {
-                acc.extend(dnf(x, cap)?);
-                if acc.len() > cap {
+                let d = dnf(x, cap)?;
+                lits += literals(&d);
+                acc.extend(d);
+                if acc.len() > cap || lits > MAX_DNF_LITERALS {
                     return None;
                 }
             }
@@ -256,6 +303,11 @@ pub fn dnf(f: &GFormula, cap: usize) -> Option<Vec<Conj>> {
             for x in xs {
                 let d = dnf(x, cap)?;
                 if d.len() * acc.len() > cap {
+                    return None;
+                }
+                // Every disjunct so far is joined with every new one.
+                let grown = d.len() * literals(&acc) + acc.len() * literals(&d);
+                if grown > MAX_DNF_LITERALS {
                     return None;
                 }
                 if let [c] = d.as_slice() {

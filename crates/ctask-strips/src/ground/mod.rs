@@ -42,8 +42,14 @@ pub struct GroundConfig {
     /// Grounding gives up after this many elementary steps (join candidates, bindings,
     /// quantifier and universal-effect expansions), whatever the operator count.
     pub max_work: u64,
+    /// Grounding gives up once what it holds (formulas, operators, atoms) is estimated to
+    /// take more than this many bytes.
+    pub max_bytes: u64,
     pub deadline: Option<Instant>,
 }
+
+/// The default memory limit of grounding: 4 GiB, as much as the searches may use.
+pub const MAX_GROUND_BYTES: u64 = 4 << 30;
 
 impl Default for GroundConfig {
     fn default() -> Self {
@@ -51,6 +57,7 @@ impl Default for GroundConfig {
             reachability: Reachability::FromInit,
             max_ops: 4_000_000,
             max_work: 1_000_000_000,
+            max_bytes: MAX_GROUND_BYTES,
             deadline: None,
         }
     }
@@ -82,6 +89,8 @@ pub struct GroundStats {
     pub proto_ops: usize,
     pub facts: usize,
     pub operators: usize,
+    /// What grounding held at its largest, as its memory account estimates it.
+    pub bytes: u64,
     pub time_normalize: Duration,
     pub time_reachability: Duration,
     pub time_build: Duration,
@@ -184,7 +193,12 @@ pub fn ground(
         max_ops: config.max_ops,
         deadline: config.deadline,
     };
-    let work = work::Work::new(config.max_work, config.deadline);
+    let work = work::Work::new(
+        config.max_work,
+        config.max_bytes,
+        config.max_ops,
+        config.deadline,
+    );
     let mut reached = reachability::reach(
         task, &schemas, &effects, &is_static, &domains, atoms, &initial, &limits, &work,
     )?;
@@ -216,7 +230,12 @@ pub fn ground(
         .copied()
         .filter(|&a| !is_static[reached.atoms.atoms[a as usize].pred.idx()])
         .collect();
-    let (ops, live) = build::build_all(&reached, &fluent_init, &names)?;
+    let build_limits = build::BuildLimits {
+        max_ops: config.max_ops,
+        work: &work,
+    };
+    let protos = std::mem::take(&mut reached.ops);
+    let (ops, live) = build::build_all(protos, &reached, &fluent_init, &names, build_limits)?;
     let goal_alts = build::build_goal(&goal_formula, &live)?;
 
     // Re-index the live fluent atoms as facts, in atom order (deterministic).
@@ -232,9 +251,12 @@ pub fn ground(
     }
     let map =
         |v: &[u32]| -> Vec<FactId> { v.iter().map(|a| FactId(fact_of[*a as usize])).collect() };
-    let ops: Vec<Operator> = ops
-        .into_iter()
-        .map(|o| Operator {
+    let mut converted = Vec::with_capacity(ops.len());
+    for o in ops {
+        if !work.tick() {
+            break;
+        }
+        converted.push(Operator {
             action: o.action,
             args: o.args,
             pre: map(&o.pos),
@@ -252,8 +274,10 @@ pub fn ground(
                 })
                 .collect(),
             cost: 1,
-        })
-        .collect();
+        });
+    }
+    work.check("indexing operators")?;
+    let ops = converted;
     let goal = Goal {
         alternatives: goal_alts
             .iter()
@@ -285,6 +309,7 @@ pub fn ground(
     };
     stats.facts = facts.len();
     stats.operators = ops.len();
+    stats.bytes = work.bytes();
     stats.time_build = t2.elapsed();
     stats.total = t0.elapsed();
     let all_fluents = config.reachability == Reachability::AllFluents;

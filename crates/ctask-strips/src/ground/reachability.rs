@@ -386,6 +386,10 @@ impl Fixpoint<'_> {
             // preconditions fail add none, and the deadline must be seen all the same.
             self.work.tick();
             self.work.check("instantiating operators")?;
+            // What this binding's formulas take is forgotten again if it makes no operator;
+            // the atoms it mentions stay in the table and are counted all the same.
+            let mark = self.work.bytes();
+            let atoms_before = self.atoms.len();
             let mut b: Vec<Option<ObjectId>> = vec![None; action.vars.len()];
             for (v, o) in p.schema.join_vars.iter().zip(values) {
                 b[v.idx()] = Some(*o);
@@ -424,6 +428,7 @@ impl Fixpoint<'_> {
                 }
             }
             if dead {
+                self.work.alloc(self.atoms.bytes_since(atoms_before));
                 continue;
             }
             let mut rest = Vec::new();
@@ -438,6 +443,8 @@ impl Fixpoint<'_> {
                 }
             }
             if dead {
+                self.work.release_to(mark);
+                self.work.alloc(self.atoms.bytes_since(atoms_before));
                 continue;
             }
             op.rest = match rest.len() {
@@ -453,10 +460,14 @@ impl Fixpoint<'_> {
                     self.index.reach(&self.atoms, e.atom);
                 }
             }
+            self.work
+                .alloc(proto_bytes(&op) + self.atoms.bytes_since(atoms_before));
             // An expansion cut short by the work limit must not become an operator.
             self.work.check("instantiating operators")?;
             self.ops.push(op);
         }
+        // A binding cut short without making an operator leaves the reason in the account.
+        self.work.check("instantiating operators")?;
         Ok(())
     }
 
@@ -495,12 +506,22 @@ impl Fixpoint<'_> {
         };
         let args: Vec<ObjectId> = e.atom.args.iter().map(|t| resolve(*t, b)).collect();
         let atom = self.atoms.intern(e.atom.pred, &args);
+        // A universal effect makes one effect per binding: each is counted as it is made.
+        if !ctx.work.alloc(std::mem::size_of::<ProtoEffect>()) {
+            return;
+        }
         out.push(ProtoEffect {
             cond,
             add: e.add,
             atom,
         });
     }
+}
+
+/// The bytes a proto-operator takes besides its formulas and effects (counted as they were
+/// made).
+fn proto_bytes(op: &ProtoOp) -> usize {
+    std::mem::size_of::<ProtoOp>() + 4 * (op.args.len() + op.pos.len() + op.neg.len())
 }
 
 fn undo(b: &mut [Option<ObjectId>], newly: &[usize]) {
