@@ -215,6 +215,12 @@ fn collision_check(bencher: divan::Bencher, which: &str) {
 /// self-collision, at nearly straight collision-free configurations: the self-collision
 /// broad phase dominates (a sweep past `SWEEP_MIN_PAIRS` pairs, the pair list below).
 fn snake(n: usize) -> (Robot, CollisionModel, Vec<Vec<f64>>) {
+    lumpy_snake(n, 0)
+}
+
+/// The snake with `lump` more spheres on its middle link, overlapping one another along the
+/// link's capsule (a link modelled by many small shapes).
+fn lumpy_snake(n: usize, lump: usize) -> (Robot, CollisionModel, Vec<Vec<f64>>) {
     let mut b = RobotBuilder::new("snake");
     b.link("base");
     for i in 0..n {
@@ -225,6 +231,12 @@ fn snake(n: usize) -> (Robot, CollisionModel, Vec<Vec<f64>>) {
             Shape::capsule(Point3::origin(), Point3::new(1.0, 0.0, 0.0), 0.1),
             Pose::identity(),
         );
+        if i == n / 2 {
+            for k in 0..lump {
+                let x = (k as f64 + 0.5) / lump as f64;
+                b.geometry(&name, Shape::sphere(0.09), Pose::translation(x, 0.0, 0.0));
+            }
+        }
         let parent = if i == 0 {
             "base".to_string()
         } else {
@@ -255,6 +267,19 @@ fn snake(n: usize) -> (Robot, CollisionModel, Vec<Vec<f64>>) {
 #[divan::bench(args = [10, 20, 30, 40, 60, 100, 1000])]
 fn self_collision_snake(bencher: divan::Bencher, n: usize) {
     let (robot, model, qs) = snake(n);
+    let mut ws = model.workspace();
+    let mut k = 0;
+    bencher.bench_local(|| {
+        k = (k + 1) % qs.len();
+        model.config_in_collision(&robot, divan::black_box(&qs[k]), &mut ws)
+    });
+}
+
+/// A 30-link snake whose middle link carries `lump` overlapping spheres: every pair of them
+/// overlaps and none is tested.
+#[divan::bench(args = [0, 100, 1000, 4000])]
+fn self_collision_lumpy(bencher: divan::Bencher, lump: usize) {
+    let (robot, model, qs) = lumpy_snake(30, lump);
     let mut ws = model.workspace();
     let mut k = 0;
     bencher.bench_local(|| {

@@ -306,8 +306,14 @@ impl CollisionModel {
                 }
             }
         }
-        self.self_sweep =
-            (pairs.len() > SWEEP_MIN_PAIRS).then(|| PairSweep::new(self.geoms.len(), &pairs));
+        // A link's shapes are a group of the sweep (never paired with each other); each
+        // attachment is a group of its own.
+        let groups: Vec<u32> = self.geoms[..self.n_link_geoms]
+            .iter()
+            .map(|g| g.link.idx() as u32)
+            .collect();
+        self.self_sweep = (pairs.len() > SWEEP_MIN_PAIRS)
+            .then(|| PairSweep::grouped(self.geoms.len(), &pairs, &groups));
         self.self_pairs = pairs;
     }
 
@@ -790,6 +796,12 @@ mod tests {
 
     /// A planar snake of `n` unit-length capsule links: folds onto itself for most angles.
     fn snake(n: usize) -> Robot {
+        lumpy_snake(n, 0)
+    }
+
+    /// A snake whose middle link carries `lump` more spheres along its capsule, overlapping
+    /// one another.
+    fn lumpy_snake(n: usize, lump: usize) -> Robot {
         let mut b = RobotBuilder::new("snake");
         b.link("base");
         for i in 0..n {
@@ -800,6 +812,12 @@ mod tests {
                 Shape::capsule(Point3::origin(), Point3::new(1.0, 0.0, 0.0), 0.1),
                 Pose::identity(),
             );
+            if i == n / 2 {
+                for k in 0..lump {
+                    let x = (k as f64 + 0.5) / lump as f64;
+                    b.geometry(&name, Shape::sphere(0.12), Pose::translation(x, 0.0, 0.0));
+                }
+            }
             let parent = if i == 0 {
                 "base".to_string()
             } else {
@@ -826,7 +844,15 @@ mod tests {
 
     #[test]
     fn the_self_collision_sweep_agrees_with_the_pair_list() {
-        let r = snake(50);
+        sweep_agrees_with_the_pair_list(snake(50), false);
+    }
+
+    #[test]
+    fn the_sweep_by_links_agrees_with_the_pair_list() {
+        sweep_agrees_with_the_pair_list(lumpy_snake(50, 40), true);
+    }
+
+    fn sweep_agrees_with_the_pair_list(r: Robot, by_links: bool) {
         let mut m = CollisionModel::new(&r, &World::new(), CollisionConfig::non_adjacent(&r));
         assert!(m.self_pair_count() > SWEEP_MIN_PAIRS);
         let tip = r.link_by_name("l49").expect("exists");
@@ -839,6 +865,10 @@ mod tests {
         })
         .expect("valid attachment");
         assert!(m.self_sweep.is_some());
+        assert_eq!(
+            m.self_sweep.as_ref().is_some_and(|s| s.is_grouped()),
+            by_links
+        );
         let mut listed = m.clone();
         listed.self_sweep = None;
         let mut rng = crate::rng::SeededRng::new(11);
