@@ -14,7 +14,10 @@ pub mod state;
 pub mod task;
 pub mod validate;
 
-pub use ground::{GroundConfig, GroundError, GroundStats, Reachability, ground, static_predicates};
+pub use ground::{
+    GroundConfig, GroundError, GroundStats, MAX_GROUND_BYTES, Reachability, ground,
+    static_predicates,
+};
 pub use lifted::*;
 pub use planner::{HeuristicKind, PlannerConfig, SearchKind, plan};
 pub use search::{Budget, Exhausted, Outcome, SearchStats};

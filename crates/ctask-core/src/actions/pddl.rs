@@ -8,8 +8,9 @@
 //! Bound predicates that no PDDL action changes (static ones, such as "graspable" read off
 //! the geometry) shape the grounding itself, so the domain is ground once per distinct set
 //! of static atoms (with every fluent possibly true, so that any evaluated state can be
-//! planned from) and the groundings are kept. Fluent atoms the grounding pruned as
-//! irrelevant to the goal are left out of the initial state.
+//! planned from) and the groundings are kept, all of them together within one grounding's
+//! memory limit (a grounding past what is left fails, and its states have no plan). Fluent
+//! atoms the grounding pruned as irrelevant to the goal are left out of the initial state.
 //!
 //! When a plan's sequence runs out of work without having produced anything (its first
 //! step cannot be carried out from any of the start states it was given — a glass that
@@ -23,8 +24,8 @@ use super::sequence::Sequence;
 use crate::action::{Action, ActionId, Cx, Domain};
 use crate::graph::StateId;
 use ctask_strips::{
-    Budget, GroundAtom, GroundConfig, GroundTask, LiftedTask, OpId, Outcome, PlanStep,
-    PlannerConfig, Reachability, ground, plan, static_predicates,
+    Budget, GroundAtom, GroundConfig, GroundTask, LiftedTask, MAX_GROUND_BYTES, OpId, Outcome,
+    PlanStep, PlannerConfig, Reachability, ground, plan, static_predicates,
 };
 use std::time::Instant;
 
@@ -43,6 +44,9 @@ pub struct PddlAction<D: Domain> {
     static_preds: Vec<bool>,
     /// One grounding per set of static atoms met so far (`None`: grounding failed).
     groundings: Vec<(Vec<GroundAtom>, Option<GroundTask>)>,
+    /// What the groundings kept hold, as the grounder counts it: together they stay within
+    /// one grounding's memory limit.
+    ground_bytes: u64,
     evaluate: Evaluate<D>,
     bind: Bind<D>,
     seq_id: SeqId,
@@ -96,6 +100,7 @@ impl<D: Domain> PddlAction<D> {
             static_preds: static_predicates(&lifted),
             lifted,
             groundings: Vec::new(),
+            ground_bytes: 0,
             evaluate,
             bind,
             seq_id,
@@ -134,11 +139,15 @@ impl<D: Domain> PddlAction<D> {
                         // A grounding cut short by the search's deadline is none: the
                         // search ends there anyway.
                         deadline: self.deadline,
+                        max_bytes: MAX_GROUND_BYTES.saturating_sub(self.ground_bytes),
                         ..GroundConfig::default()
                     },
                 )
                 .ok()
-                .map(|(g, _)| g);
+                .map(|(g, stats)| {
+                    self.ground_bytes += stats.bytes;
+                    g
+                });
                 self.groundings.push((statics, g));
                 self.groundings.len() - 1
             }
@@ -467,6 +476,53 @@ mod tests {
         assert_eq!(b.stats.per_action[&id].attempts, 3);
         assert_eq!(b.stats.per_action[&id].successes, 2);
         assert_eq!(act.plans().len(), 1);
+    }
+
+    #[test]
+    fn the_groundings_of_an_action_share_one_memory_limit() {
+        // Two doors, one open in each start state: a grounding per door. Once the
+        // groundings kept hold the whole limit, the grounding for the other door fails and
+        // its start state gets no plan; the first door's grounding still serves.
+        const DOORS: &str = "(define (domain doors) (:requirements :strips)
+            (:predicates (open ?d) (inside))
+            (:action enter :parameters (?d) :precondition (open ?d) :effect (inside)))
+          (define (problem p) (:domain doors) (:objects d1 d2) (:goal (inside)))";
+        let lifted = load("doors.pddl", DOORS);
+        let open = lifted.predicate_named("open").expect("open");
+        let evaluate: Evaluate<Line> = Box::new(move |_, s: &i64| {
+            let door = if *s == 2 { 1 } else { 0 };
+            vec![GroundAtom {
+                pred: open,
+                args: vec![ObjectId(door)],
+            }]
+        });
+        let mut b = Bench::new(24);
+        let table = Rc::new(RefCell::new(std::mem::take(&mut b.table)));
+        let (t1, t2, t3) = (table.clone(), table.clone(), table.clone());
+        let bind: Bind<Line> = Box::new(move |_: &PlanStep| {
+            let id = t1.borrow_mut().register("enter");
+            Some(Box::new(Primitive::new(id, Box::new(add(10)))) as Box<dyn Action<Line>>)
+        });
+        let seq_id = Box::new(move |_: &[PlanStep]| t2.borrow_mut().register("plan"));
+        let id = t3.borrow_mut().register("pddl");
+        let mut act = PddlAction::new(id, lifted, evaluate, bind, seq_id);
+        let s = b.graph.add_start(1);
+        act.push_start(s, &mut b.cx());
+        assert!(act.ground_bytes > 0, "the first grounding is counted");
+        assert_eq!(b.stats.per_action[&id].successes, 1);
+        act.ground_bytes = MAX_GROUND_BYTES;
+        let s = b.graph.add_start(2);
+        act.push_start(s, &mut b.cx());
+        assert_eq!(act.groundings(), 2);
+        assert!(
+            act.groundings[1].1.is_none(),
+            "no memory left for a second grounding"
+        );
+        let s = b.graph.add_start(3);
+        act.push_start(s, &mut b.cx());
+        assert_eq!(act.groundings(), 2);
+        assert_eq!(b.stats.per_action[&id].attempts, 3);
+        assert_eq!(b.stats.per_action[&id].successes, 2);
     }
 
     #[test]
