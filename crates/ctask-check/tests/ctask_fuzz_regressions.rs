@@ -7,9 +7,13 @@ use std::path::Path;
 use ctask_check::ctask::{SourceLoader, check};
 use ctask_syntax::{Diagnostic, FileId, SourceMap};
 
-/// Inputs that made the fuzz target fail, each with what it exposed. None so far: the
-/// findings of earlier runs (see `fuzz/README.md`) were found by the bad-input tests first.
-const REGRESSIONS: &[(&str, &[u8])] = &[];
+/// Inputs that made the fuzz target fail, each with what it exposed (the findings of
+/// earlier runs, see `fuzz/README.md`, were found by the bad-input tests first).
+const REGRESSIONS: &[(&str, &[u8])] = &[(
+    "a comment opened inside an unclosed goal, after a stray `}`: the batched parse and the \
+     item-by-item parse disagreed",
+    b"}task t in l = plan e goal (//)\n\ntask t2 in l=p()\n",
+)];
 
 /// Serves the input itself as every file it names, as the fuzz target does.
 struct Echo<'a>(&'a [u8]);

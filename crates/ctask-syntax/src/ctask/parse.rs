@@ -135,11 +135,11 @@ pub(crate) fn batch_rule(keyword: &str) -> Option<Rule> {
 /// Parses the items of `chunks`, which share the keyword of `rule` (see [`batch_rule`]) and
 /// contain no item keyword, with one pest call.
 ///
-/// The result is kept only when every item starts exactly where the splitter cut. Between an
-/// item's last token and the next item's keyword there is only trivia (the splitter's chunks
-/// end at their last token), which the grammar skips, and no rule that ends an item accepts
-/// an item keyword; so each item is what [`parse_item`] gives for its chunk alone, once its
-/// spans stop at the chunk's end (see [`Conv::end`]). `Err(k)`: that does not hold, and chunk
+/// The result is kept only when every item starts exactly where the splitter cut and ends
+/// within its chunk. Between an item's last token and the next item's keyword there is only
+/// trivia (the splitter's chunks end at their last token), which the grammar skips, and no
+/// rule that ends an item accepts an item keyword; so each item is what [`parse_item`] gives
+/// for its chunk alone, once its spans stop at the chunk's end (see [`Conv::end`]). `Err(k)`: that does not hold, and chunk
 /// `k` is the first that may differ (the caller parses chunks `..=k` one by one and goes on
 /// after it).
 pub(crate) fn parse_batch(
@@ -166,7 +166,13 @@ pub(crate) fn parse_batch(
             break;
         }
         let i = items.len();
-        if i >= chunks.len() || base + p.as_span().start() != chunks[i].start {
+        // An item must also end within its chunk: an atomic rule (a goal's `sexpr`) may
+        // take the trivia after it as its text, which the item alone never sees.
+        let span = p.as_span();
+        if i >= chunks.len()
+            || base + span.start() != chunks[i].start
+            || base + span.end() > chunks[i].end
+        {
             return Err(i.min(chunks.len() - 1));
         }
         items.push(p);
