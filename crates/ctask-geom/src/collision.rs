@@ -185,7 +185,7 @@ pub struct CollisionModel {
 }
 
 #[inline]
-fn boxes_overlap(a: &[f64; 6], b: &[f64; 6]) -> bool {
+pub(crate) fn boxes_overlap(a: &[f64; 6], b: &[f64; 6]) -> bool {
     // Inclusive comparisons, matching the closed-set narrow phase.
     a[0] <= b[3] && b[0] <= a[3] && a[1] <= b[4] && b[1] <= a[4] && a[2] <= b[5] && b[2] <= a[5]
 }

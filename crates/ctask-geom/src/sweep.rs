@@ -16,6 +16,8 @@
 //! groups' bounding boxes first and then, for each pair of groups that overlap and have a
 //! listed pair, pairs the members of one with the members of the other only.
 
+use crate::collision::boxes_overlap;
+
 /// The largest bit matrix of listed pairs kept (bytes): 8 MiB, a matrix for 8 192 boxes.
 const MAX_MATRIX_BYTES: usize = 8 << 20;
 
@@ -165,17 +167,30 @@ impl PairSweep {
         axis: usize,
         visit: &mut impl FnMut(usize, usize) -> bool,
     ) -> bool {
-        for (k, &a) in order.iter().enumerate() {
-            let ba = &boxes[a as usize];
-            for &b in &order[k + 1..] {
-                let bb = &boxes[b as usize];
-                // Sorted by the low end: every later box starts past this one's end.
-                if !(bb[axis] <= ba[axis + 3]) {
-                    break;
-                }
-                if overlap(ba, bb) && self.is_listed(a, b) && visit(a as usize, b as usize) {
-                    return true;
-                }
+        let mut later = order.iter().enumerate();
+        later.any(|(k, &a)| self.scan(boxes, a, &order[k + 1..], axis, visit))
+    }
+
+    /// Pairs box `a` with `candidates`, sorted by their low end on `axis` and none starting
+    /// before `a`, up to the first that starts past `a`'s end.
+    #[inline]
+    fn scan(
+        &self,
+        boxes: &[[f64; 6]],
+        a: u32,
+        candidates: &[u32],
+        axis: usize,
+        visit: &mut impl FnMut(usize, usize) -> bool,
+    ) -> bool {
+        let ba = &boxes[a as usize];
+        for &b in candidates {
+            let bb = &boxes[b as usize];
+            // Sorted by the low end: every later box starts past this one's end.
+            if !(bb[axis] <= ba[axis + 3]) {
+                break;
+            }
+            if boxes_overlap(ba, bb) && self.is_listed(a, b) && visit(a as usize, b as usize) {
+                return true;
             }
         }
         false
@@ -289,34 +304,15 @@ fn cross(
 ) -> bool {
     let lo = |i: u32| boxes[i as usize][axis];
     let mut half = |first: &[u32], second: &[u32], tie: bool| {
-        for &i in first {
-            let bi = &boxes[i as usize];
+        first.iter().any(|&i| {
             // Partners start at or after this box (strictly after on the side that loses ties).
-            let from = second.partition_point(|&j| {
-                if tie {
-                    lo(j) < bi[axis]
-                } else {
-                    lo(j) <= bi[axis]
-                }
-            });
-            for &j in &second[from..] {
-                let bj = &boxes[j as usize];
-                if !(bj[axis] <= bi[axis + 3]) {
-                    break;
-                }
-                if overlap(bi, bj) && sweep.is_listed(i, j) && visit(i as usize, j as usize) {
-                    return true;
-                }
-            }
-        }
-        false
+            let start = lo(i);
+            let from =
+                second.partition_point(|&j| if tie { lo(j) < start } else { lo(j) <= start });
+            sweep.scan(boxes, i, &second[from..], axis, visit)
+        })
     };
     half(a, b, true) || half(b, a, false)
-}
-
-#[inline]
-fn overlap(a: &[f64; 6], b: &[f64; 6]) -> bool {
-    a[0] <= b[3] && b[0] <= a[3] && a[1] <= b[4] && b[1] <= a[4] && a[2] <= b[5] && b[2] <= a[5]
 }
 
 /// The axis along which the boxes' low ends spread most.
