@@ -437,6 +437,24 @@ mod tests {
         assert_eq!(act.groundings(), 1);
     }
 
+    /// A bench and a PDDL action over `lifted` whose every step is bound to adding 10.
+    fn entering(
+        seed: u64,
+        lifted: LiftedTask,
+        evaluate: Evaluate<Line>,
+    ) -> (Bench, ActionId, PddlAction<Line>) {
+        let mut b = Bench::new(seed);
+        let table = Rc::new(RefCell::new(std::mem::take(&mut b.table)));
+        let (t1, t2, t3) = (table.clone(), table.clone(), table.clone());
+        let bind: Bind<Line> = Box::new(move |_: &PlanStep| {
+            let id = t1.borrow_mut().register("enter");
+            Some(Box::new(Primitive::new(id, Box::new(add(10)))) as Box<dyn Action<Line>>)
+        });
+        let seq_id = Box::new(move |_: &[PlanStep]| t2.borrow_mut().register("plan"));
+        let id = t3.borrow_mut().register("pddl");
+        (b, id, PddlAction::new(id, lifted, evaluate, bind, seq_id))
+    }
+
     #[test]
     fn static_atoms_read_off_the_state_shape_the_grounding() {
         // `open` is static (no action changes it), yet it differs between start states:
@@ -458,16 +476,7 @@ mod tests {
                 vec![]
             }
         });
-        let mut b = Bench::new(22);
-        let table = Rc::new(RefCell::new(std::mem::take(&mut b.table)));
-        let (t1, t2, t3) = (table.clone(), table.clone(), table.clone());
-        let bind: Bind<Line> = Box::new(move |_: &PlanStep| {
-            let id = t1.borrow_mut().register("enter");
-            Some(Box::new(Primitive::new(id, Box::new(add(10)))) as Box<dyn Action<Line>>)
-        });
-        let seq_id = Box::new(move |_: &[PlanStep]| t2.borrow_mut().register("plan"));
-        let id = t3.borrow_mut().register("pddl");
-        let mut act = PddlAction::new(id, lifted, evaluate, bind, seq_id);
+        let (mut b, id, mut act) = entering(22, lifted, evaluate);
         for s in [1, 0, 2] {
             let s = b.graph.add_start(s);
             act.push_start(s, &mut b.cx());
@@ -496,16 +505,7 @@ mod tests {
                 args: vec![ObjectId(door)],
             }]
         });
-        let mut b = Bench::new(24);
-        let table = Rc::new(RefCell::new(std::mem::take(&mut b.table)));
-        let (t1, t2, t3) = (table.clone(), table.clone(), table.clone());
-        let bind: Bind<Line> = Box::new(move |_: &PlanStep| {
-            let id = t1.borrow_mut().register("enter");
-            Some(Box::new(Primitive::new(id, Box::new(add(10)))) as Box<dyn Action<Line>>)
-        });
-        let seq_id = Box::new(move |_: &[PlanStep]| t2.borrow_mut().register("plan"));
-        let id = t3.borrow_mut().register("pddl");
-        let mut act = PddlAction::new(id, lifted, evaluate, bind, seq_id);
+        let (mut b, id, mut act) = entering(24, lifted, evaluate);
         let s = b.graph.add_start(1);
         act.push_start(s, &mut b.cx());
         assert!(act.ground_bytes > 0, "the first grounding is counted");
