@@ -6,6 +6,14 @@ use common::*;
 use ctask_strips::ground::{normalize, static_predicates};
 use ctask_strips::*;
 
+/// Asserts that grounding refused the task as too large, saying `why`.
+fn assert_too_large(result: Result<(GroundTask, GroundStats), GroundError>, why: &str) {
+    match result {
+        Err(GroundError::TooLarge(msg)) => assert!(msg.contains(why), "{msg}"),
+        other => panic!("expected TooLarge, got {:?}", other.map(|(_, s)| s)),
+    }
+}
+
 #[test]
 fn gripper_grounds_to_exactly_the_reachable_atoms_and_operators() {
     let t = gripper(2);
@@ -146,10 +154,7 @@ fn universal_effects_and_quantified_goals_hit_the_work_limit() {
         max_work: 1_000_000,
         ..GroundConfig::default()
     };
-    match ground(&t, &config) {
-        Err(GroundError::TooLarge(msg)) => assert!(msg.contains("grounding limit"), "{msg}"),
-        other => panic!("expected TooLarge, got {:?}", other.map(|(_, s)| s)),
-    }
+    assert_too_large(ground(&t, &config), "grounding limit");
     // A goal quantified over 60^5 tuples.
     let mut t = explosive(60, 1, 0);
     let vars: Vec<VarId> = (0..5).map(VarId).collect();
@@ -238,10 +243,7 @@ fn formulas_kept_whole_count_against_the_memory_limit() {
         max_bytes: 1 << 20,
         ..GroundConfig::default()
     };
-    match ground(&t, &tight) {
-        Err(GroundError::TooLarge(msg)) => assert!(msg.contains("memory limit"), "{msg}"),
-        other => panic!("expected TooLarge, got {:?}", other.map(|(_, s)| s)),
-    }
+    assert_too_large(ground(&t, &tight), "memory limit");
 }
 
 #[test]
@@ -252,10 +254,7 @@ fn operators_count_against_the_memory_limit() {
         max_bytes: stats.bytes / 2,
         ..GroundConfig::default()
     };
-    match ground(&t, &tight) {
-        Err(GroundError::TooLarge(msg)) => assert!(msg.contains("memory limit"), "{msg}"),
-        other => panic!("expected TooLarge, got {:?}", other.map(|(_, s)| s)),
-    }
+    assert_too_large(ground(&t, &tight), "memory limit");
 }
 
 #[test]
@@ -287,10 +286,7 @@ fn preconditions_split_into_alternatives_count_against_the_operator_limit() {
         max_ops: 10_000,
         ..GroundConfig::default()
     };
-    match ground(&b.t, &tight) {
-        Err(GroundError::TooLarge(msg)) => assert!(msg.contains("into alternatives"), "{msg}"),
-        other => panic!("expected TooLarge, got {:?}", other.map(|(_, s)| s)),
-    }
+    assert_too_large(ground(&b.t, &tight), "into alternatives");
 }
 
 #[test]
@@ -311,8 +307,5 @@ fn a_few_alternatives_of_a_long_conjunction_hit_the_literal_limit() {
     };
     let (g, _) = ground(&goal(1_000), &GroundConfig::default()).expect("grounds");
     assert_eq!(g.goal.alternatives.len(), 4_096);
-    match ground(&goal(5_000), &GroundConfig::default()) {
-        Err(GroundError::TooLarge(msg)) => assert!(msg.contains("literals"), "{msg}"),
-        other => panic!("expected TooLarge, got {:?}", other.map(|(_, s)| s)),
-    }
+    assert_too_large(ground(&goal(5_000), &GroundConfig::default()), "literals");
 }
