@@ -19,16 +19,11 @@ pub const MAX_STEP: f64 = 0.01;
 /// The name of the root link added under a robot with a planar base.
 pub const WORLD_LINK: &str = "world";
 
-/// The most links a robot `ctask run` plans for has. Links three or more joints apart are
-/// checked against each other, so the pairs grow with the square of the links (two million
-/// at this size, where setting them up and writing them into the plan takes a fraction of
-/// a second); real robots have tens to a few hundred.
-pub const MAX_LINKS: usize = 2048;
+/// The most links a robot `ctask run` plans for has (see [`ctask_geom::MAX_ROBOT_LINKS`]).
+pub const MAX_LINKS: usize = ctask_geom::MAX_ROBOT_LINKS;
 
-/// The most pairs of collision shapes a robot's self-collision check may test: links with
-/// many shapes each multiply the pairs of their links (four million here, what 2 048 links
-/// of one shape come to).
-pub const MAX_SHAPE_PAIRS: u64 = 1 << 22;
+/// The most pairs of collision shapes a robot's self-collision check may test.
+pub use ctask_geom::MAX_SHAPE_PAIRS;
 
 /// The variable layout of a compiled robot, for looking up groups and configurations.
 #[derive(Clone, Debug)]

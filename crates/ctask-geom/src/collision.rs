@@ -31,6 +31,18 @@ pub struct CollisionConfig {
     pub self_pairs: Vec<(LinkId, LinkId)>,
 }
 
+/// The most links a robot's self-collision pairs are set up for, by `ctask run` and by
+/// `ctask validate` alike. Links three or more joints apart are checked against each other,
+/// so the pairs grow with the square of the links (two million at this size, where setting
+/// them up and writing them into a plan takes a fraction of a second); real robots have tens
+/// to a few hundred.
+pub const MAX_ROBOT_LINKS: usize = 2048;
+
+/// The most pairs of collision shapes a robot's self-collision check may test: links with
+/// many shapes each multiply the pairs of their links (four million here, what
+/// [`MAX_ROBOT_LINKS`] links of one shape come to).
+pub const MAX_SHAPE_PAIRS: u64 = 1 << 22;
+
 impl CollisionConfig {
     /// How many geometry pairs the listed link pairs stand for on `robot` (each distinct
     /// pair of links once): what a [`CollisionModel`] tests and holds for self-collision,

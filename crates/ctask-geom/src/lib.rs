@@ -24,7 +24,7 @@ pub mod world;
 pub use box_tree::BoxTree;
 pub use collision::{
     Attachment, CollisionConfig, CollisionError, CollisionModel, CollisionWorkspace, Contact,
-    ContactPart,
+    ContactPart, MAX_ROBOT_LINKS, MAX_SHAPE_PAIRS,
 };
 pub use fk::{forward_kinematics, forward_kinematics_batch, tool_pose};
 pub use ik::{IkConfig, IkError, IkSolution, project_to_tsr, solve_ik, tool_jacobian};

@@ -223,13 +223,12 @@ fn build_robot(doc: &DocRobot) -> Result<(Robot, CollisionConfig), String> {
 }
 
 /// The most links a document's `self_collision_except` is expanded for: every pair of
-/// them is checked but the listed ones (two million pairs here, as many as `ctask run`
-/// plans with).
-const MAX_EXCEPT_LINKS: usize = 2048;
+/// them is checked but the listed ones (as many as `ctask run` plans with).
+const MAX_EXCEPT_LINKS: usize = ctask_geom::MAX_ROBOT_LINKS;
 
 /// The most pairs of collision shapes a document's self-collision list may stand for (as
 /// `ctask run` plans with).
-const MAX_SHAPE_PAIRS: u64 = 1 << 22;
+const MAX_SHAPE_PAIRS: u64 = ctask_geom::MAX_SHAPE_PAIRS;
 
 #[allow(clippy::type_complexity)]
 fn build_world(objects: &[DocObject]) -> Result<(World, Vec<Body>, Vec<usize>), Vec<String>> {
