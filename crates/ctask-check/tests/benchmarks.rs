@@ -1,40 +1,39 @@
-//! Every IPC domain/problem pair in the shared benchmark set loads without errors.
+//! Every IPC domain/problem pair in the shared benchmark set loads without errors (skipped
+//! with the reason printed where `../shared` is absent, failed then under
+//! `CTASK_REQUIRE_SHARED=1`).
 
 use std::path::{Path, PathBuf};
 
 use ctask_check::pddl::load_task;
 use ctask_syntax::{Diagnostic, Severity, SourceMap};
 
-const BENCHMARKS: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../../shared/benchmarks/pddl"
-);
+/// The shared set's folder, or `None` after the skip is reported.
+fn benchmarks(test: &str) -> Option<PathBuf> {
+    ctask_testenv::shared_or_skip(test, "benchmarks/pddl")
+}
 
 /// The domain folders and, for each, its problem files in name order.
-fn suite() -> Option<Vec<(PathBuf, Vec<PathBuf>)>> {
-    let root = Path::new(BENCHMARKS);
+fn suite(root: &Path) -> Vec<(PathBuf, Vec<PathBuf>)> {
     let mut domains: Vec<PathBuf> = std::fs::read_dir(root)
-        .ok()?
+        .expect("the benchmark folder is readable")
         .filter_map(|e| e.ok().map(|e| e.path()))
         .collect();
     domains.retain(|d| d.join("domain.pddl").is_file());
     domains.sort();
-    Some(
-        domains
-            .into_iter()
-            .map(|d| {
-                let mut problems: Vec<PathBuf> = std::fs::read_dir(&d)
-                    .map(|rd| rd.filter_map(|e| e.ok().map(|e| e.path())).collect())
-                    .unwrap_or_default();
-                problems.retain(|p| {
-                    p.extension().is_some_and(|e| e == "pddl")
-                        && p.file_name().is_some_and(|n| n != "domain.pddl")
-                });
-                problems.sort();
-                (d, problems)
-            })
-            .collect(),
-    )
+    domains
+        .into_iter()
+        .map(|d| {
+            let mut problems: Vec<PathBuf> = std::fs::read_dir(&d)
+                .map(|rd| rd.filter_map(|e| e.ok().map(|e| e.path())).collect())
+                .unwrap_or_default();
+            problems.retain(|p| {
+                p.extension().is_some_and(|e| e == "pddl")
+                    && p.file_name().is_some_and(|n| n != "domain.pddl")
+            });
+            problems.sort();
+            (d, problems)
+        })
+        .collect()
 }
 
 fn render(sources: &SourceMap, diags: &[Diagnostic]) -> String {
@@ -59,10 +58,10 @@ fn render(sources: &SourceMap, diags: &[Diagnostic]) -> String {
 
 #[test]
 fn every_benchmark_pair_loads_without_errors() {
-    let Some(suite) = suite() else {
-        eprintln!("skipping: the benchmark folder {BENCHMARKS} is absent");
+    let Some(root) = benchmarks("every_benchmark_pair_loads_without_errors") else {
         return;
     };
+    let suite = suite(&root);
     let mut pairs = 0;
     for (dir, problems) in &suite {
         let domain_path = dir.join("domain.pddl");
@@ -137,24 +136,26 @@ fn every_benchmark_pair_loads_without_errors() {
 
 #[test]
 fn benchmark_object_counts_are_those_of_the_files() {
-    let Some(_) = suite() else {
-        eprintln!("skipping: the benchmark folder {BENCHMARKS} is absent");
+    let Some(root) = benchmarks("benchmark_object_counts_are_those_of_the_files") else {
         return;
     };
-    let root = Path::new(BENCHMARKS);
     let load = |dom: &str, prob: &str| {
-        let d = std::fs::read(root.join(dom).join("domain.pddl")).ok()?;
-        let p = std::fs::read(root.join(dom).join(prob)).ok()?;
+        let d = std::fs::read(root.join(dom).join("domain.pddl")).expect("the domain is there");
+        let p = std::fs::read(root.join(dom).join(prob)).expect("the problem is there");
         let mut sources = SourceMap::new();
-        load_task(&mut sources, ("domain.pddl", &d), (prob, &p)).0
+        load_task(&mut sources, ("domain.pddl", &d), (prob, &p))
+            .0
+            .expect("the task loads")
     };
-    if let Some(t) = load("blocks", "probBLOCKS-4-0.pddl") {
+    {
+        let t = load("blocks", "probBLOCKS-4-0.pddl");
         assert_eq!(t.objects.len(), 4);
         assert_eq!(t.predicates.len(), 5);
         assert_eq!(t.init.len(), 9);
         assert_eq!(t.types.len(), 1, "untyped: only `object`");
     }
-    if let Some(t) = load("miconic-simpleadl", "s1-0.pddl") {
+    {
+        let t = load("miconic-simpleadl", "s1-0.pddl");
         // passenger p0 and floors f0 f1; types object, passenger, floor.
         assert_eq!(t.objects.len(), 3);
         assert_eq!(t.types.len(), 3);

@@ -1004,7 +1004,10 @@ fn named_files_that_are_not_regular_files_are_refused_before_they_are_read() {
         .collect();
     let expected = if made { 3 } else { 2 };
     if !made {
-        println!("mkfifo is not available: only the two /dev/zero references are tested");
+        ctask_testenv::skip(
+            "named_files_that_are_not_regular_files_are_refused_before_they_are_read",
+            "mkfifo is not available: only the two /dev/zero references are tested",
+        );
     }
     assert_eq!(refused.len(), expected, "{diags:?}");
 }

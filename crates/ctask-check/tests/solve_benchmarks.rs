@@ -1,6 +1,8 @@
 //! The whole path on the shared IPC set: every pair parses, lowers and grounds; every
 //! problem is solved by the default planner and its plan validated; A* with h_max matches
-//! the optimal lengths measured by the peers on the problems small enough for it.
+//! the optimal lengths measured by the peers on the problems small enough for it. Skipped
+//! with the reason printed where `../shared` is absent, failed then under
+//! `CTASK_REQUIRE_SHARED=1`.
 
 use ctask_check::pddl::load_task;
 use ctask_strips::{
@@ -9,8 +11,6 @@ use ctask_strips::{
 };
 use ctask_syntax::{SourceMap, has_errors};
 use std::path::{Path, PathBuf};
-
-const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/benchmarks");
 
 fn load(domain: &Path, problem: &Path) -> LiftedTask {
     let mut sources = SourceMap::new();
@@ -25,10 +25,9 @@ fn load(domain: &Path, problem: &Path) -> LiftedTask {
     task.expect("a task when there are no errors")
 }
 
-fn pairs() -> Option<Vec<(String, PathBuf, PathBuf)>> {
-    let root = Path::new(SHARED).join("pddl");
+fn pairs(root: &Path) -> Option<Vec<(String, PathBuf, PathBuf)>> {
     let mut out = Vec::new();
-    let mut domains: Vec<PathBuf> = std::fs::read_dir(&root)
+    let mut domains: Vec<PathBuf> = std::fs::read_dir(root)
         .ok()?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .collect();
@@ -65,10 +64,11 @@ fn solve(task: &LiftedTask, config: PlannerConfig, budget: &Budget) -> Option<Ve
 
 #[test]
 fn every_shared_problem_grounds_solves_and_validates() {
-    let Some(pairs) = pairs() else {
-        println!("skipped: {SHARED}/pddl is absent");
+    let test = "every_shared_problem_grounds_solves_and_validates";
+    let Some(root) = ctask_testenv::shared_or_skip(test, "benchmarks/pddl") else {
         return;
     };
+    let pairs = pairs(&root).expect("the benchmark folders are readable");
     assert_eq!(
         pairs.len(),
         80,
@@ -91,10 +91,8 @@ fn every_shared_problem_grounds_solves_and_validates() {
 
 /// Optimal plan lengths the peers measured (A* with LM-cut, or h_max where LM-cut does not
 /// run), keyed by domain and problem file.
-fn known_optima() -> Vec<(String, String, usize)> {
-    let Ok(text) = std::fs::read_to_string(Path::new(SHARED).join("peers/classical.tsv")) else {
-        return Vec::new();
-    };
+fn known_optima(table: &Path) -> Vec<(String, String, usize)> {
+    let text = std::fs::read_to_string(table).expect("the peers table is readable");
     text.lines()
         .skip(1)
         .filter_map(|l| {
@@ -112,18 +110,22 @@ fn known_optima() -> Vec<(String, String, usize)> {
 
 #[test]
 fn astar_with_hmax_finds_the_known_optima() {
-    let optima = known_optima();
-    if optima.is_empty() {
-        println!("skipped: {SHARED}/peers/classical.tsv is absent");
+    let test = "astar_with_hmax_finds_the_known_optima";
+    let (Some(root), Some(table)) = (
+        ctask_testenv::shared_or_skip(test, "benchmarks/pddl"),
+        ctask_testenv::shared_or_skip(test, "benchmarks/peers/classical.tsv"),
+    ) else {
         return;
-    }
+    };
+    let optima = known_optima(&table);
+    assert!(!optima.is_empty(), "the peers table lists optimal plans");
     let mut checked = 0;
     for (domain, problem, optimum) in optima {
         // h_max is weak: only the short tasks are in reach of a test-time budget.
         if optimum > 12 {
             continue;
         }
-        let dir = Path::new(SHARED).join("pddl").join(&domain);
+        let dir = root.join(&domain);
         let task = load(&dir.join("domain.pddl"), &dir.join(&problem));
         let config = PlannerConfig {
             search: SearchKind::AStar,

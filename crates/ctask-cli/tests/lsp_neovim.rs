@@ -1,22 +1,16 @@
 //! `ctask lsp` with a real third-party client: Neovim's built-in LSP client, headless,
 //! set up by `editors/neovim/ctask.lua`, opening a copy of an example with an injected
-//! error and writing the diagnostics it received to a file. Skips (with the reason
-//! printed) where `nvim` is not installed; `.ci/run` installs it.
+//! error and writing the diagnostics it received to a file (Neovim 0.7 or later). Skips
+//! with the reason printed where `nvim` is not installed, and fails then under
+//! `CTASK_REQUIRE_SHARED=1`; `.ci/run` installs it and sets that variable.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// How long Neovim may take before the test gives up on it. It only keeps a broken setup
 /// from hanging the test run; it is not a performance threshold.
 const PATIENCE: Duration = Duration::from_secs(120);
-
-fn find_nvim() -> Option<PathBuf> {
-    let path = std::env::var_os("PATH")?;
-    std::env::split_paths(&path)
-        .map(|d| d.join("nvim"))
-        .find(|p| p.is_file())
-}
 
 const SCRIPT: &str = r#"
 local root = os.getenv('CTASK_REPO')
@@ -43,8 +37,8 @@ vim.cmd('qa!')
 
 #[test]
 fn neovim_shows_the_diagnostics_of_an_example() {
-    let Some(nvim) = find_nvim() else {
-        println!("skipped: `nvim` is not on PATH (apt-get install neovim)");
+    let test = "neovim_shows_the_diagnostics_of_an_example";
+    let Some(nvim) = ctask_testenv::program_or_skip(test, "nvim", "apt-get install neovim") else {
         return;
     };
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");

@@ -2,7 +2,7 @@
 //! (the suite's motion rule on a valid edge of planner length), one nearest-neighbour query in
 //! a 10 000-node kd-tree, and a whole RRT-Connect solve of the smallest problem. Run with
 //! `cargo bench -p ctask-motion`; without `../shared` beside the checkout it prints why it
-//! skips.
+//! skips (or fails, under `CTASK_REQUIRE_SHARED=1`).
 
 use ctask_geom::SeededRng;
 use ctask_motion::nn::KdTree;
@@ -12,17 +12,10 @@ use ctask_motion::{
 };
 
 fn suite() -> Option<Vec<SuiteProblem>> {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/benchmarks/motion/problems.json"
-    );
-    match std::fs::read_to_string(path) {
-        Ok(t) => Some(parse_suite(&t).expect("the shared suite parses")),
-        Err(e) => {
-            eprintln!("skipping the motion benchmarks: {path}: {e}");
-            None
-        }
-    }
+    let path =
+        ctask_testenv::shared_or_skip("the motion benchmarks", "benchmarks/motion/problems.json")?;
+    let text = std::fs::read_to_string(path).expect("the shared suite is readable");
+    Some(parse_suite(&text).expect("the shared suite parses"))
 }
 
 fn main() {

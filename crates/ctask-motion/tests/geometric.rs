@@ -1,6 +1,6 @@
 //! Planning on ctask-geom models: the geometric checker, joint-group spaces, a TSR-constrained
-//! plan with CBiRRT, and the shared benchmark suite (skipped with a message when
-//! `../shared` is absent).
+//! plan with CBiRRT, and the shared benchmark suite (skipped with the reason printed where
+//! `../shared` is absent, failed then under `CTASK_REQUIRE_SHARED=1`).
 
 use ctask_geom::{
     CollisionConfig, CollisionModel, IkConfig, JointKind, Pose, RobotBuilder, SeededRng, Shape,
@@ -198,23 +198,16 @@ fn start_in_collision_is_reported_not_planned() {
     assert_eq!(sol.status, Status::InvalidStart);
 }
 
-fn shared_suite() -> Option<String> {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/benchmarks/motion/problems.json"
-    );
-    match std::fs::read_to_string(path) {
-        Ok(t) => Some(t),
-        Err(e) => {
-            println!("skipping: the shared motion suite is not at {path}: {e}");
-            None
-        }
-    }
+fn shared_suite(test: &str) -> Option<String> {
+    let path = ctask_testenv::shared_or_skip(test, "benchmarks/motion/problems.json")?;
+    Some(std::fs::read_to_string(path).expect("the shared motion suite is readable"))
 }
 
 #[test]
 fn shared_suite_builds_and_its_endpoints_are_valid() {
-    let Some(text) = shared_suite() else { return };
+    let Some(text) = shared_suite("shared_suite_builds_and_its_endpoints_are_valid") else {
+        return;
+    };
     let suite = parse_suite(&text).expect("the shared suite parses");
     assert_eq!(suite.len(), 6);
     for p in &suite {
@@ -237,7 +230,9 @@ fn shared_suite_builds_and_its_endpoints_are_valid() {
 
 #[test]
 fn shared_suite_problems_solve_and_simplify() {
-    let Some(text) = shared_suite() else { return };
+    let Some(text) = shared_suite("shared_suite_problems_solve_and_simplify") else {
+        return;
+    };
     let suite = parse_suite(&text).expect("the shared suite parses");
     for id in ["arm3_shelves", "se2_bugtrap"] {
         let p = suite.iter().find(|p| p.id == id).expect("in the suite");

@@ -1,16 +1,12 @@
 //! The PDDL parser on real files: every benchmark file parses without diagnostics, and every
-//! name in the tree is the lower-cased text its span points at.
+//! name in the tree is the lower-cased text its span points at. Skipped with the reason
+//! printed where `../shared` is absent, failed then under `CTASK_REQUIRE_SHARED=1`.
 
 use std::path::Path;
 
 use ctask_syntax::FileId;
 use ctask_syntax::pddl::ast::{Eff, EffKind, Gd, GdKind, Name, PddlItem, Term, TypeSpec, Typed};
 use ctask_syntax::pddl::parse_pddl;
-
-const BENCHMARKS: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../../shared/benchmarks/pddl"
-);
 
 fn names_in_typed<'a>(list: &'a [Typed], out: &mut Vec<&'a Name>) {
     for t in list {
@@ -103,10 +99,11 @@ fn all_names(item: &PddlItem) -> Vec<&Name> {
 
 #[test]
 fn every_benchmark_file_parses_cleanly_with_faithful_spans() {
-    let Ok(dirs) = std::fs::read_dir(BENCHMARKS) else {
-        eprintln!("skipping: the benchmark folder {BENCHMARKS} is absent");
+    let test = "every_benchmark_file_parses_cleanly_with_faithful_spans";
+    let Some(root) = ctask_testenv::shared_or_skip(test, "benchmarks/pddl") else {
         return;
     };
+    let dirs = std::fs::read_dir(root).expect("the benchmark folder is readable");
     let mut files = 0;
     for dir in dirs.flatten() {
         let Ok(entries) = std::fs::read_dir(dir.path()) else {
