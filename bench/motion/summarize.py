@@ -6,7 +6,7 @@ usage: summarize.py CTASK.tsv OMPL.tsv [--ompl-planner RRTConnect] [--md-out FIL
 Both files have one row per (problem, planner, seed) with at least the columns
 problem, planner, seed, solved, time_s, validity_checks, simp_len, final_path_valid.
 Median time is over all runs with failures as +inf (as in the suite's summarize.py);
-checks and lengths are medians over solved runs. Targets (issue 4): 100 % success,
+checks and lengths are medians over solved runs. ctask's targets: 100 % success,
 median CPU time <= OMPL's, median checks <= 1.5x OMPL's, median simplified length
 <= 1.1x OMPL's. --strict exits 1 unless every target passes. Standard library only.
 """
