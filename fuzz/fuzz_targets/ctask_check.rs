@@ -1,9 +1,7 @@
 //! Feeds arbitrary bytes through the whole `.ctask` front end: `check` with a loader that
 //! serves the same bytes as any imported `.ctask`, URDF or PDDL file (so imports, the URDF
 //! reader and embedded PDDL see fuzzed input too), then the lossily decoded text through
-//! the parser (batched, in pieces, with its work divided among runs, and item by item, which
-//! must agree) and the lexer. Any
-//! panic, stack overflow, span outside its file, or difference between the parses is a bug.
+//! the parser and the lexer. Any panic, stack overflow or span outside its file is a bug.
 
 #![no_main]
 
@@ -39,19 +37,7 @@ fuzz_target!(|data: &[u8]| {
     check_spans(&sources, &checked.diagnostics);
 
     let text = String::from_utf8_lossy(data);
-    let (module, diags) = ctask_syntax::ctask::parse(FileId(0), &text);
-    // Items of one kind are parsed in runs with one grammar call; that must change nothing.
-    let alone = ctask_syntax::ctask::parse_one_by_one(FileId(0), &text);
-    assert!(alone.0 == module && alone.1 == diags, "the batched parse differs");
-    // Long lists may be parsed in pieces; with places to cut every few bytes, any list is.
-    let cut = (data.len() % 7 + 1) * 3;
-    let pieces = ctask_syntax::ctask::parse_in_pieces(FileId(0), &text, cut, 2 + data.len() % 3);
-    assert!(pieces == alone, "the parse in pieces differs");
-    // Threads that take work from each other may divide it anywhere.
-    let a = data.iter().fold(0usize, |h, &b| h.wrapping_mul(31).wrapping_add(b as usize));
-    let cuts = [a % 16, a % 16 + 1 + (a >> 8) % 16];
-    let divided = ctask_syntax::ctask::parse_divided(FileId(0), &text, cut, &cuts);
-    assert!(divided == alone, "the divided parse differs");
+    let (_, diags) = ctask_syntax::ctask::parse(FileId(0), &text);
     let mut sources = SourceMap::new();
     sources.add("fuzz.ctask", text.clone().into_owned());
     check_spans(&sources, &diags);

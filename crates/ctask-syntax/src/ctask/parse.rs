@@ -13,9 +13,9 @@ use crate::span::{FileId, Span};
 
 #[derive(pest_derive::Parser)]
 #[grammar = "../../../grammar/ctask.pest"]
-pub(crate) struct Grammar;
+struct Grammar;
 
-pub(super) type P<'i> = Pair<'i, Rule>;
+type P<'i> = Pair<'i, Rule>;
 
 /// Parses `text[start..end]` as one item. Spans are offsets into the whole `text`.
 pub(crate) fn parse_item(
@@ -34,7 +34,6 @@ pub(crate) fn parse_item(
             file,
             text,
             base: start,
-            end,
             diags,
         };
         pairs.into_iter().next().and_then(|p| c.item(p))
@@ -72,31 +71,23 @@ pub(crate) fn parse_item(
     }
 }
 
-/// The syntax error that parsing `src` reports, and where in `src` it is: `src` is the
-/// text of an item that starts at `start` in the file `text`, some of it blanked out (same
-/// length). `None` when `src` parses, or when only text after a complete item is wrong
-/// (the item itself is then kept, see [`parse_item`]).
-pub(crate) fn syntax_error_of(
-    file: FileId,
-    text: &str,
-    start: usize,
-    src: &str,
-    keyword: &str,
-) -> Option<(usize, Diagnostic)> {
-    let rule = item_rule(keyword);
-    let e = Grammar::parse(rule, src).err()?;
-    if ends_item(&e) {
-        return None;
-    }
-    Some((
-        error_offset(&e),
-        syntax_error(file, text, start, src, rule, &e),
-    ))
-}
-
-/// The rule that parses one item of `keyword` (any item, for a word that starts none).
+/// The rule that parses one item of `keyword` (any item, for a word that starts none): the
+/// splitter knows each item's keyword, so only that item's rule is tried.
 fn item_rule(keyword: &str) -> Rule {
-    item_rules(keyword).map_or(Rule::item, |(one, _)| one)
+    use Rule::*;
+    match keyword {
+        "import" => item_import,
+        "robot" => item_robot,
+        "world" => item_world,
+        "domain" => item_domain,
+        "bind" => item_bind,
+        "predicate" => item_predicate,
+        "fact" => item_fact,
+        "extern" => item_extern,
+        "action" => item_action,
+        "task" => item_task,
+        _ => item,
+    }
 }
 
 /// True when the item could end where the error is: what follows is not part of it.
@@ -108,99 +99,10 @@ fn ends_item(e: &pest::error::Error<Rule>) -> bool {
     )
 }
 
-/// The rules for an item keyword: the one that parses one such item, and the one that
-/// parses a run of them in one call. `None` for a word that starts no item.
-pub(super) fn item_rules(keyword: &str) -> Option<(Rule, Rule)> {
-    use Rule::*;
-    Some(match keyword {
-        "import" => (item_import, batch_import),
-        "robot" => (item_robot, batch_robot),
-        "world" => (item_world, batch_world),
-        "domain" => (item_domain, batch_domain),
-        "bind" => (item_bind, batch_bind),
-        "predicate" => (item_predicate, batch_predicate),
-        "fact" => (item_fact, batch_fact),
-        "extern" => (item_extern, batch_extern),
-        "action" => (item_action, batch_action),
-        "task" => (item_task, batch_task),
-        _ => return None,
-    })
-}
-
-/// The rule that parses a run of items with this keyword in one call.
-pub(crate) fn batch_rule(keyword: &str) -> Option<Rule> {
-    item_rules(keyword).map(|(_, run)| run)
-}
-
-/// Parses the items of `chunks`, which share the keyword of `rule` (see [`batch_rule`]) and
-/// contain no item keyword, with one pest call.
-///
-/// The result is kept only when every item starts exactly where the splitter cut and ends
-/// within its chunk. Between an item's last token and the next item's keyword there is only
-/// trivia (the splitter's chunks end at their last token), which the grammar skips, and no
-/// rule that ends an item accepts an item keyword; so each item is what [`parse_item`] gives
-/// for its chunk alone, once its spans stop at the chunk's end (see [`Conv::end`]). `Err(k)`: that does not hold, and chunk
-/// `k` is the first that may differ (the caller parses chunks `..=k` one by one and goes on
-/// after it).
-pub(crate) fn parse_batch(
-    file: FileId,
-    text: &str,
-    chunks: &[super::Chunk],
-    rule: Rule,
-    diags: &mut Diags,
-) -> Result<Vec<Option<Item>>, usize> {
-    let (Some(first), Some(last)) = (chunks.first(), chunks.last()) else {
-        return Ok(Vec::new());
-    };
-    let base = first.start;
-    let pairs = match Grammar::parse(rule, &text[base..last.end]) {
-        Ok(pairs) => pairs,
-        Err(e) => {
-            let at = base + error_offset(&e);
-            return Err(chunks.partition_point(|c| c.start <= at).saturating_sub(1));
-        }
-    };
-    let mut items: Vec<P> = Vec::with_capacity(chunks.len());
-    for p in pairs {
-        if p.as_rule() == Rule::EOI {
-            break;
-        }
-        let i = items.len();
-        // An item must also end within its chunk: an atomic rule (a goal's `sexpr`) may
-        // take the trivia after it as its text, which the item alone never sees.
-        let span = p.as_span();
-        if i >= chunks.len()
-            || base + span.start() != chunks[i].start
-            || base + span.end() > chunks[i].end
-        {
-            return Err(i.min(chunks.len() - 1));
-        }
-        items.push(p);
-    }
-    if items.len() != chunks.len() {
-        return Err(items.len().min(chunks.len() - 1));
-    }
-    let mut c = Conv {
-        file,
-        text,
-        base,
-        end: base,
-        diags,
-    };
-    Ok(items
-        .into_iter()
-        .zip(chunks)
-        .map(|(p, chunk)| {
-            c.end = chunk.end;
-            c.item(p)
-        })
-        .collect())
-}
-
 /// Reports every name in the parsed item spelled like an item keyword (the grammar's names
 /// do not exclude them, see `ident` in `grammar/ctask.pest`). True when there was one: the
 /// item then counts as not parsed, as for any other syntax error.
-pub(super) fn reserved_name(
+fn reserved_name(
     file: FileId,
     base: usize,
     pairs: &pest::iterators::Pairs<Rule>,
@@ -230,34 +132,10 @@ pub(super) fn reserved_name(
     found
 }
 
-/// Pest's error detail, on while any value of this type lives (on any thread).
-struct ErrorDetail;
-
-/// How many [`ErrorDetail`] values live.
-static ERROR_DETAIL_USERS: std::sync::Mutex<usize> = std::sync::Mutex::new(0);
-
-impl ErrorDetail {
-    fn on() -> Self {
-        let mut users = ERROR_DETAIL_USERS
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner());
-        *users += 1;
-        pest::set_error_detail(true);
-        ErrorDetail
-    }
-}
-
-impl Drop for ErrorDetail {
-    fn drop(&mut self) {
-        let mut users = ERROR_DETAIL_USERS
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner());
-        *users -= 1;
-        if *users == 0 {
-            pest::set_error_detail(false);
-        }
-    }
-}
+/// Held while pest's error detail is on. The flag is process-wide (pest reads it when a
+/// parse starts), so explanations take turns: one cannot turn it off under another, while a
+/// plain parse that starts meanwhile only gets slower, never different.
+static ERROR_DETAIL: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// Where in the parsed text pest's error is.
 fn error_offset(e: &pest::error::Error<Rule>) -> usize {
@@ -296,13 +174,18 @@ fn syntax_error(
         rules.extend(positives.iter().copied());
     }
     let mut tokens: Vec<String> = Vec::new();
-    // Error detail costs time, so it is only turned on to explain an error. The flag is
-    // process-wide and read when a parse starts: it goes off only when the last of the
-    // explanations running at once ends, so that one cannot turn it off under another
-    // (another parse running meanwhile only gets slower, never different).
+    // Error detail costs time, so it is only turned on to explain an error.
     if src.len() <= 1 << 20 {
-        let _detail = ErrorDetail::on();
-        if let Err(e2) = Grammar::parse(rule, src)
+        let detailed = {
+            let _turn = ERROR_DETAIL
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            pest::set_error_detail(true);
+            let e2 = Grammar::parse(rule, src).err();
+            pest::set_error_detail(false);
+            e2
+        };
+        if let Some(e2) = detailed
             && let Some(att) = e2.parse_attempts()
             && att.max_position >= pos
         {
@@ -613,27 +496,19 @@ fn of<T>(p: P, mut f: impl FnMut(P) -> Option<T>) -> Vec<T> {
 /// Turns pairs into syntax nodes. The grammar guarantees the shape of every pair, but the
 /// conversion still checks and skips instead of unwrapping, so that a grammar change can only
 /// lose a node, never panic.
-pub(super) struct Conv<'d> {
-    pub(super) file: FileId,
+struct Conv<'d> {
+    file: FileId,
     /// The whole file's text (a `plan`'s goal is read from it by the PDDL reader).
-    pub(super) text: &'d str,
+    text: &'d str,
     /// Where the parsed text starts in the file.
-    pub(super) base: usize,
-    /// Where the item ends in the file. A pair of an item parsed in a run may reach past it
-    /// into the trivia before the next item (pest gives a rule that ends in an optional part
-    /// the whitespace before it); spans stop here, as they do when the item is parsed alone.
-    pub(super) end: usize,
-    pub(super) diags: &'d mut Diags,
+    base: usize,
+    diags: &'d mut Diags,
 }
 
 impl Conv<'_> {
     fn span(&self, p: &P) -> Span {
         let s = p.as_span();
-        Span::new(
-            self.file,
-            (self.base + s.start()).min(self.end),
-            (self.base + s.end()).min(self.end),
-        )
+        Span::new(self.file, self.base + s.start(), self.base + s.end())
     }
 
     fn ident(&self, p: P) -> Ident {
@@ -883,11 +758,7 @@ impl Conv<'_> {
     fn args(&mut self, p: P, name_end: usize) -> (Vec<Arg>, Span) {
         let end = p.as_span().end();
         let open = open_paren(p.get_input(), name_end.min(end));
-        let span = Span::new(
-            self.file,
-            (self.base + open).min(self.end),
-            (self.base + end).min(self.end),
-        );
+        let span = Span::new(self.file, self.base + open, self.base + end);
         // The arguments are the last children: room for those after the name.
         let inner = p.into_inner();
         let is_arg = |c: &P| matches!(c.as_rule(), Rule::arg | Rule::name_arg);
@@ -917,8 +788,8 @@ impl Conv<'_> {
     }
 
     /// One `name: value` of a block, and its name's text in the parsed input. The block
-    /// drops a field whose name an earlier one has (see [`drop_duplicate_fields`]).
-    pub(crate) fn field<'i>(&mut self, f: P<'i>) -> Option<(&'i str, Field)> {
+    /// drops a field whose name an earlier one has.
+    fn field<'i>(&mut self, f: P<'i>) -> Option<(&'i str, Field)> {
         let span = self.span(&f);
         let mut name = None;
         let mut value = Value::Free(span);
@@ -1009,7 +880,7 @@ impl Conv<'_> {
 
     // ----- items -----
 
-    pub(super) fn item(&mut self, p: P) -> Option<Item> {
+    fn item(&mut self, p: P) -> Option<Item> {
         let span = self.span(&p);
         let kind = match p.as_rule() {
             Rule::import => {
@@ -1386,7 +1257,7 @@ impl Conv<'_> {
     }
 
     /// A robot's placement or an entity of a world.
-    pub(super) fn world_part(&mut self, x: P) -> Option<WorldPart> {
+    fn world_part(&mut self, x: P) -> Option<WorldPart> {
         let xspan = self.span(&x);
         match x.as_rule() {
             Rule::robot_at => {
@@ -1662,11 +1533,7 @@ impl Conv<'_> {
         if name_end > start {
             name = Ident {
                 text: Name::new(&text[..name_end - start]),
-                span: Span::new(
-                    self.file,
-                    (self.base + start).min(self.end),
-                    (self.base + name_end).min(self.end),
-                ),
+                span: Span::new(self.file, self.base + start, self.base + name_end),
             };
         }
         let (args, args_span) = self.args(p, name_end);
@@ -1678,7 +1545,7 @@ impl Conv<'_> {
         }
     }
 
-    pub(super) fn expr(&mut self, p: P) -> Expr {
+    fn expr(&mut self, p: P) -> Expr {
         let span = self.span(&p);
         let rule = p.as_rule();
         let kind = match rule {
@@ -1853,7 +1720,7 @@ impl Conv<'_> {
                         _ => {}
                     }
                 }
-                let (gd, diags) = super::goal::parse_goal(self.text, goal);
+                let (gd, diags) = crate::pddl::parse_goal(goal.file, self.text, goal.range());
                 ExprKind::Plan(
                     domain.unwrap_or(Ident {
                         text: Name::new(""),
@@ -1932,7 +1799,7 @@ impl Conv<'_> {
     }
 
     /// `-> TARGET [when GUARD]`.
-    pub(super) fn transition(&mut self, p: P) -> Option<Transition> {
+    fn transition(&mut self, p: P) -> Option<Transition> {
         let span = self.span(&p);
         let mut target = None;
         let mut guard = None;
@@ -1968,7 +1835,7 @@ impl Conv<'_> {
         }
     }
 
-    pub(super) fn cond(&mut self, p: P) -> Cond {
+    fn cond(&mut self, p: P) -> Cond {
         let span = self.span(&p);
         let rule = p.as_rule();
         match rule {
@@ -2093,7 +1960,7 @@ fn open_paren(input: &str, mut at: usize) -> usize {
     at
 }
 
-pub(super) fn is_expr(r: Rule) -> bool {
+fn is_expr(r: Rule) -> bool {
     use Rule::*;
     matches!(
         r,
@@ -2134,30 +2001,4 @@ fn duplicate(diags: &mut Diags, what: impl std::fmt::Display, span: Span, first:
 
 fn duplicate_field(diags: &mut Diags, name: &str, span: Span, first: Span) {
     duplicate(diags, format_args!("the field `{name}`"), span, first);
-}
-
-/// Drops each field whose name an earlier one has, reporting it as a block's conversion
-/// does: for the fields of a block parsed in pieces, which are converted one piece at a
-/// time.
-pub(crate) fn drop_duplicate_fields(fields: &mut Vec<Field>, diags: &mut Diags) {
-    let keep: Vec<bool> = {
-        let mut seen: FastMap<&str, Span> = FastMap::default();
-        fields
-            .iter()
-            .map(|f| match seen.get(f.name.text.as_str()) {
-                Some(first) => {
-                    duplicate_field(diags, &f.name.text, f.name.span, *first);
-                    false
-                }
-                None => {
-                    seen.insert(&f.name.text, f.name.span);
-                    true
-                }
-            })
-            .collect()
-    };
-    if keep.contains(&false) {
-        let mut keep = keep.into_iter();
-        fields.retain(|_| keep.next().unwrap_or(true));
-    }
 }

@@ -139,161 +139,6 @@ pub struct Chunk {
     /// True when an item keyword occurs inside the item (as a word, or glued to a number):
     /// only then can the parse contain a name spelled like one, which the parser rejects.
     pub keywords_inside: bool,
-    /// The item's longest list that can be parsed in pieces, if it is long enough to have
-    /// a place to cut.
-    pub list: Option<Box<List>>,
-}
-
-/// A list has a place to cut at most every this many bytes: where two threads' shares of a
-/// file meet inside it, the list is cut at the nearest one.
-pub const PIECE_BYTES: usize = 16 << 10;
-
-/// What a list's elements are.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ListKind {
-    /// The actions of a `sequence`, `parallel` or `checkpoint` block.
-    Actions,
-    /// The robots and entities of a world.
-    WorldParts,
-    /// The operands of a condition joined by `and`: a predicate's body or a task's goal,
-    /// which run to the end of their item. Its places to cut are at the `and`s between
-    /// operands, outside brackets.
-    Conds,
-    /// The branches of an automaton's state: actions, each followed by its transitions.
-    /// Its places to cut are at the arrows of transitions.
-    Branches,
-    /// The `name: value` fields of a planar base's or a gate world's block. Its places to
-    /// cut are at a name followed by `:`.
-    Fields,
-}
-
-/// A list inside an item (between braces, or a condition), and where it may be cut into
-/// pieces.
-///
-/// A place to cut is where a new element most likely starts: in an action block, at a call
-/// (a name and `(`), in a world at `surface`, `obstacle`, `object`, `region` or `robot`,
-/// in a condition at `and`, in a state's branches at a transition's `->`, in a block of
-/// fields at a name followed by `:` (also right after a `,`), each right after
-/// a token that can end an element (a closing bracket, a number, or a name
-/// after which no name of the same element follows). The parser does not rely on these
-/// guesses being right: it checks each piece.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct List {
-    pub kind: ListKind,
-    /// Where the node that holds the list starts: the block's keyword, or the world item.
-    pub node: usize,
-    /// Where the list's `{` and `}` are; for a condition, where its text starts and ends.
-    pub open: usize,
-    pub close: usize,
-    /// The places to cut, ascending, inside the list's [`List::body`].
-    pub cuts: Vec<usize>,
-}
-
-impl List {
-    /// The text of the list's elements: between the braces, or the whole condition.
-    pub fn body(&self) -> std::ops::Range<usize> {
-        match self.kind {
-            ListKind::Actions | ListKind::WorldParts | ListKind::Branches | ListKind::Fields => {
-                self.open + 1..self.close
-            }
-            ListKind::Conds => self.open..self.close,
-        }
-    }
-}
-
-/// Words followed by `(` that do not start a call: a pose's `at`, a rotation, a plan's
-/// `goal`, a robot's vectors, shapes.
-const NOT_CALLS: &[&str] = &[
-    "at", "rpy", "quat", "goal", "tcp", "axis", "box", "cylinder", "sphere", "capsule",
-];
-
-/// The words that start a world's parts.
-const PART_WORDS: &[&str] = &["surface", "obstacle", "object", "region", "robot"];
-
-/// True when a name after `word` continues the element that `word` is in: in an action
-/// block, the name of a fact to set, of a sampler or of a condition; in a world, a class, a
-/// surface or a part's name.
-fn goes_on(kind: ListKind, word: &str) -> bool {
-    match kind {
-        ListKind::Actions => matches!(
-            word,
-            "set" | "not" | "from" | "until" | "and" | "or" | "when"
-        ),
-        ListKind::WorldParts => word == "as" || word == "on" || PART_WORDS.contains(&word),
-        // An operand ends with `)`, a number, `true` or `false`.
-        ListKind::Conds => !matches!(word, "true" | "false"),
-        // A transition ends with its target or its guard.
-        ListKind::Branches => matches!(word, "when" | "and" | "or" | "not"),
-        // `any glass`.
-        ListKind::Fields => word == "any",
-    }
-}
-
-/// True when a token of `prev_kind` (the name `prev_word`, for a name) can end an element
-/// of a list of `kind`: a closing bracket, a number, or a name after which no name of the
-/// same element follows. A condition's operand ends with `)`, not `]` or `}`.
-fn ends_element(kind: ListKind, prev_kind: TokenKind, prev_word: Option<&str>) -> bool {
-    match prev_kind {
-        TokenKind::RParen | TokenKind::Number => true,
-        TokenKind::RBrace | TokenKind::RBracket => kind != ListKind::Conds,
-        TokenKind::Ident => prev_word.is_some_and(|w| !goes_on(kind, w)),
-        _ => false,
-    }
-}
-
-/// A `{` that may open a list, while the splitter is inside it.
-struct Frame {
-    kind: ListKind,
-    node: usize,
-    open: usize,
-    /// The bracket depth inside the `{`.
-    depth: usize,
-    cuts: Vec<usize>,
-    /// The last place to cut.
-    last: usize,
-}
-
-impl Frame {
-    /// The frame of a condition that runs to the end of its item, before its first token.
-    fn condition() -> Frame {
-        Frame {
-            kind: ListKind::Conds,
-            node: usize::MAX,
-            open: usize::MAX,
-            depth: 0,
-            cuts: Vec::new(),
-            last: usize::MAX,
-        }
-    }
-
-    fn cut(&mut self, at: usize, piece_bytes: usize) {
-        if at - self.last >= piece_bytes {
-            self.cuts.push(at);
-            self.last = at;
-        }
-    }
-}
-
-/// The longer of an item's longest list between braces and its condition that ends at
-/// `end`, when that has a place to cut.
-fn longest(best: Option<List>, cond: Option<Frame>, end: usize) -> Option<List> {
-    let cond = cond
-        .filter(|f| !f.cuts.is_empty() && f.open < end)
-        .map(|f| List {
-            kind: f.kind,
-            node: f.node,
-            open: f.open,
-            close: end,
-            cuts: f.cuts,
-        });
-    match (best, cond) {
-        (Some(b), Some(c)) => Some(if c.close - c.open > b.close - b.open {
-            c
-        } else {
-            b
-        }),
-        (b, c) => b.or(c),
-    }
 }
 
 /// Lexes the whole text into tokens (embedded PDDL blocks are one [`TokenKind::Pddl`] token
@@ -465,16 +310,6 @@ fn at_line_start(text: &str, offset: usize) -> bool {
 /// Splits `text` into top-level items. Text outside any item is reported (once per run), an
 /// item nested deeper than [`MAX_NESTING`] is reported and marked `skip`.
 pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
-    split_with(file, text, diags, PIECE_BYTES)
-}
-
-/// [`split`], with the places to cut a list at least `piece_bytes` apart.
-pub(crate) fn split_with(
-    file: FileId,
-    text: &str,
-    diags: &mut Diags,
-    piece_bytes: usize,
-) -> Vec<Chunk> {
     let mut lex = Lexer::new(file, text);
     // Room for an item every 16 bytes, far more than any program has: pages never written
     // cost nothing, and a vector grown by doubling would copy a huge file's chunks again
@@ -487,27 +322,8 @@ pub(crate) fn split_with(
     let mut prev_word: Option<&str> = None;
     // `not not not …` nests in the grammar without brackets; a run of them counts as depth.
     let mut nots = 0usize;
-    // For lists that can be parsed in pieces: the previous token, the open `{`s that may
-    // hold one (innermost last), the current item's longest list with cuts so far, and a
-    // name that starts a piece if a `(` follows.
-    let mut prev_kind = TokenKind::Unknown;
-    let mut prev_start = 0usize;
-    let mut frames: Vec<Frame> = Vec::new();
-    let mut best: Option<List> = None;
-    let mut pending_cut: Option<usize> = None;
-    // The condition that runs to the end of the current item (a predicate's body, a task's
-    // goal), once its first token is known.
-    let mut cond: Option<Frame> = None;
-    // Where the last `state` keyword is, and then it and its name: the `{` after them
-    // holds the state's branches.
-    let mut state_kw: Option<usize> = None;
-    let mut state_name: Option<(usize, usize)> = None;
-    loop {
-        let Some(t) = lex.next() else { break };
+    while let Some(t) = lex.next() {
         let s = t.span.range();
-        if let Some(f) = cond.as_mut().filter(|f| f.open == usize::MAX) {
-            (f.node, f.open, f.last) = (s.start, s.start, s.start);
-        }
         // Brackets and punctuation inside an item (most tokens of a dense file) only move
         // the depth; the rest of the loop concerns words. Once an item has started, one is
         // always open: only an item keyword closes it, and opens the next.
@@ -521,87 +337,6 @@ pub(crate) fn split_with(
                 TokenKind::RBrace | TokenKind::RParen | TokenKind::RBracket
             );
             if opens || closes || t.kind == TokenKind::Punct {
-                // A call's name before `(`; a field's name before `:`.
-                if let Some(at) = pending_cut.take()
-                    && let Some(f) = frames.last_mut()
-                    && f.depth == depth
-                    && match f.kind {
-                        ListKind::Fields => &text[s.clone()] == ":",
-                        _ => t.kind == TokenKind::LParen,
-                    }
-                {
-                    f.cut(at, piece_bytes);
-                }
-                if t.kind == TokenKind::LBrace {
-                    let list = if matches!(prev_word, Some("sequence" | "parallel" | "checkpoint"))
-                    {
-                        Some((ListKind::Actions, prev_start))
-                    } else if matches!(prev_word, Some("planar" | "gate_traversal")) {
-                        Some((ListKind::Fields, prev_start))
-                    } else if chunk.keyword == "world"
-                        && depth == 0
-                        && chunk.name.is_some_and(|n| n.start as usize == prev_start)
-                    {
-                        Some((ListKind::WorldParts, chunk.start))
-                    } else if let Some((kw, name)) = state_name
-                        && name == prev_start
-                    {
-                        Some((ListKind::Branches, kw))
-                    } else {
-                        None
-                    };
-                    if let Some((kind, node)) = list {
-                        frames.push(Frame {
-                            kind,
-                            node,
-                            open: s.start,
-                            depth: depth + 1,
-                            cuts: Vec::new(),
-                            last: s.start,
-                        });
-                    }
-                }
-                if closes {
-                    while let Some(f) = frames.pop_if(|f| f.depth >= depth) {
-                        if t.kind == TokenKind::RBrace
-                            && f.depth == depth
-                            && !f.cuts.is_empty()
-                            && best
-                                .as_ref()
-                                .is_none_or(|b| b.close - b.open < s.start - f.open)
-                        {
-                            best = Some(List {
-                                kind: f.kind,
-                                node: f.node,
-                                open: f.open,
-                                close: s.start,
-                                cuts: f.cuts,
-                            });
-                        }
-                    }
-                }
-                // A transition's arrow after the end of an action or of a transition.
-                if t.kind == TokenKind::Punct
-                    && let Some(f) = frames.last_mut()
-                    && f.kind == ListKind::Branches
-                    && f.depth == depth
-                    && s.start - f.last >= piece_bytes
-                    && &text[s.clone()] == "->"
-                {
-                    if ends_element(f.kind, prev_kind, prev_word) {
-                        f.cut(s.start, piece_bytes);
-                    }
-                }
-                if t.kind == TokenKind::Punct
-                    && depth == 0
-                    && chunk.keyword == "predicate"
-                    && cond.is_none()
-                    && &text[s.clone()] == "="
-                {
-                    cond = Some(Frame::condition());
-                }
-                prev_kind = t.kind;
-                prev_start = s.start;
                 prev_word = None;
                 expect_name = false;
                 nots = 0;
@@ -633,7 +368,6 @@ pub(crate) fn split_with(
         let is_item_kw = item_kw.is_some();
         // `extern predicate NAME` is one item: the kind after `extern` starts nothing.
         let after_extern = prev_word == Some("extern");
-        let prev_ident = prev_word;
         prev_word = (t.kind == TokenKind::Ident).then_some(word);
         let starts_item = is_item_kw
             && !after_extern
@@ -657,11 +391,6 @@ pub(crate) fn split_with(
                     );
                 }
             }
-            if let Some(c) = chunks.last_mut() {
-                c.list = longest(best.take(), cond.take(), last_end).map(Box::new);
-            }
-            frames.clear();
-            pending_cut = None;
             let keyword = item_kw.unwrap_or("item");
             chunks.push(Chunk {
                 keyword,
@@ -670,7 +399,6 @@ pub(crate) fn split_with(
                 end: usize::MAX,
                 skip: false,
                 keywords_inside: false,
-                list: None,
             });
             depth = 0;
             in_garbage = false;
@@ -732,66 +460,6 @@ pub(crate) fn split_with(
         } else {
             nots = 0;
         }
-        pending_cut = None;
-        if t.kind == TokenKind::Ident {
-            if word == "state" {
-                state_kw = Some(s.start);
-            } else if let Some(kw) = state_kw.filter(|&kw| kw == prev_start) {
-                state_name = Some((kw, s.start));
-            }
-        }
-        if depth == 0 && t.kind == TokenKind::Ident {
-            match word {
-                // A task's goal follows its body (a plan's `goal` inside the body is
-                // followed by a PDDL formula, whose `and`s are inside brackets).
-                "goal" if chunk.keyword == "task" => cond = Some(Frame::condition()),
-                // The operands of an `or` are not cut.
-                "or" => cond = None,
-                "and" => {
-                    if let Some(f) = cond.as_mut()
-                        && s.start - f.last >= piece_bytes
-                    {
-                        if ends_element(f.kind, prev_kind, prev_ident) {
-                            f.cut(s.start, piece_bytes);
-                        }
-                    }
-                }
-                _ => {}
-            }
-        }
-        // Most names are too close to the last place to cut to be one: that is tested first.
-        if t.kind == TokenKind::Ident
-            && let Some(f) = frames.last_mut()
-            && f.depth == depth
-            && s.start - f.last >= piece_bytes
-        {
-            let after_end = ends_element(f.kind, prev_kind, prev_ident);
-            match f.kind {
-                ListKind::Actions => {
-                    if after_end && !NOT_CALLS.contains(&word) {
-                        pending_cut = Some(s.start);
-                    }
-                }
-                ListKind::WorldParts => {
-                    if after_end && PART_WORDS.contains(&word) {
-                        f.cut(s.start, piece_bytes);
-                    }
-                }
-                // After a value, or after the `,` that may follow one.
-                ListKind::Fields => {
-                    if after_end
-                        || (prev_kind == TokenKind::Punct
-                            && text.as_bytes().get(prev_start) == Some(&b','))
-                    {
-                        pending_cut = Some(s.start);
-                    }
-                }
-                // Conditions are not between braces; branches are cut at arrows.
-                ListKind::Conds | ListKind::Branches => {}
-            }
-        }
-        prev_kind = t.kind;
-        prev_start = s.start;
         // (Brackets never get here: the first branch of the loop took them.)
         if t.kind == TokenKind::Pddl && lex.pddl_unclosed {
             // The block has no `}`: close it here so that the next item splits.
@@ -809,12 +477,11 @@ pub(crate) fn split_with(
             .with_hint("a block comment ends with `*/`"),
         );
     }
-    if let Some(c) = chunks.last_mut() {
-        c.list = longest(best.take(), cond.take(), last_end).map(Box::new);
-        if c.end == usize::MAX {
-            // Trailing comments and blanks are not part of the item.
-            c.end = last_end.max(c.start);
-        }
+    if let Some(c) = chunks.last_mut()
+        && c.end == usize::MAX
+    {
+        // Trailing comments and blanks are not part of the item.
+        c.end = last_end.max(c.start);
     }
     for i in 0..chunks.len().saturating_sub(1) {
         let next = chunks[i + 1].start;
@@ -836,9 +503,6 @@ pub(crate) fn split_with(
                 )
                 .with_hint("split it into several items"),
             );
-        }
-        if c.skip {
-            c.list = None;
         }
     }
     chunks

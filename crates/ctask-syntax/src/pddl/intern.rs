@@ -1,6 +1,5 @@
-//! PDDL names as symbols: lower-cased (PDDL ignores case), one shared allocation per
-//! distinct name, for the domain and problem parser and the reader of goals in `.ctask`
-//! items alike.
+//! PDDL names as symbols for the parser: lower-cased (PDDL ignores case), one shared
+//! allocation per distinct name.
 
 use super::ast::Sym;
 use super::hash::FastMap;

@@ -58,6 +58,19 @@ pub fn parse_pddl(
     (items, p.diags.into_vec())
 }
 
+/// Parses the goal description in `text[range]` as the `:goal` of a problem is read: the
+/// goal of a `plan` in a `.ctask` item, which the checker then lowers like a problem's
+/// goal. Anything after the goal is reported.
+pub fn parse_goal(file: FileId, text: &str, range: Range<usize>) -> (Gd, Vec<Diagnostic>) {
+    let mut p = Parser::new(file, text, range);
+    let gd = p.gd_operand("a goal description");
+    let t = p.peek();
+    if t.kind != TokenKind::Eof {
+        p.expected("the end of the goal", t);
+    }
+    (gd, p.diags.into_vec())
+}
+
 struct Parser<'a> {
     lexer: Lexer<'a>,
     file: FileId,
@@ -1798,5 +1811,68 @@ mod tests {
                 "P0002 expected an atom after `not` in an effect, found `and`"
             ]
         );
+    }
+    fn goal(text: &str) -> (Gd, Vec<Diagnostic>) {
+        parse_goal(FileId(0), text, 0..text.len())
+    }
+
+    #[test]
+    fn reads_a_goal_with_spans_into_the_text() {
+        let text = "task t in w = plan d goal (and (on A T) (not (next-to c a)))";
+        let start = text.find("(and").expect("present");
+        let (gd, d) = parse_goal(FileId(0), text, start..text.len());
+        assert!(d.is_empty(), "{d:?}");
+        let GdKind::And(parts) = gd.kind else {
+            panic!("expected a conjunction")
+        };
+        assert_eq!(parts.len(), 2);
+        let GdKind::Atom(a) = &parts[0].kind else {
+            panic!("expected an atom")
+        };
+        assert_eq!(a.pred.text, "on");
+        assert_eq!(&text[a.args[0].span().range()], "A");
+        assert_eq!(&text[a.span.range()], "(on A T)");
+        assert_eq!(gd.span, Span::new(FileId(0), start, text.len()));
+    }
+
+    #[test]
+    fn a_goal_reads_quantifiers_equality_and_any_case() {
+        let (gd, d) = goal("(forall (?x - block) (or (= ?x a) (clear ?x)))");
+        assert!(d.is_empty(), "{d:?}");
+        assert!(matches!(gd.kind, GdKind::Forall(ref v, _) if v.len() == 1));
+        let (gd, d) = goal("(AND (On A b) (OR (on a B) (NOT (Clear C))) (and))");
+        assert!(d.is_empty(), "{d:?}");
+        let GdKind::And(parts) = gd.kind else {
+            panic!("expected a conjunction")
+        };
+        assert_eq!(parts.len(), 3);
+        let (GdKind::Atom(first), GdKind::Or(alts)) = (&parts[0].kind, &parts[1].kind) else {
+            panic!("expected an atom and a disjunction")
+        };
+        let GdKind::Atom(second) = &alts[0].kind else {
+            panic!("expected an atom")
+        };
+        // Folded to lower case and interned: one symbol for every spelling.
+        assert_eq!(first.pred.text, "on");
+        assert_eq!(first.pred.text, second.pred.text);
+        assert!(matches!(&parts[2].kind, GdKind::And(v) if v.is_empty()));
+    }
+
+    #[test]
+    fn a_goal_reports_bad_parts_and_text_after_it() {
+        let (_, d) = goal("(and (held cup) x)");
+        assert_eq!(
+            messages(&d),
+            ["P0002 expected `)` or a goal description, found `x`"]
+        );
+        assert_eq!(d[0].span.range(), 16..17);
+        let (_, d) = goal("(on a) (on b)");
+        assert_eq!(
+            messages(&d),
+            ["P0002 expected the end of the goal, found `(`"]
+        );
+        let (gd, d) = goal("(:goal (on a))");
+        assert!(matches!(gd.kind, GdKind::Error));
+        assert_eq!(d.len(), 1, "{d:?}");
     }
 }
