@@ -99,7 +99,7 @@ def cases(k):
         f"robot r{k} {{ chain arm from base {{ "
         + " ".join(f"joint j{i} revolute" for i in range(10000)) + " } group g = [",
         lambda i: f"x{i}, ", "x] }\n")
-    # Long lists with one syntax error halfway: the item is reported, not parsed in pieces.
+    # Long lists with one syntax error halfway: the item is reported at the error.
     half = LIMIT // 2 - 100
     c["broken_block"] = fill(f"action a{k}() = sequence {{ ", lambda i: f"f(p{i}) ", "g(1 2) ", half) + \
         fill("", lambda i: f"f(p{i}) ", "}\n", half)

@@ -739,9 +739,9 @@ pub enum CondKind {
     Or(Vec<Cond>),
 }
 
-/// The PDDL goal of a `plan`, read with its item: on the parsing threads, not by each of
-/// the goal's readers (the checker, the editor index) on their own. Shared, as the checker
-/// keeps it for every instance of the plan.
+/// The PDDL goal of a `plan`, read by the PDDL parser with its item (on the parsing
+/// threads), not by each of the goal's readers (the checker, the editor index) on their
+/// own. Shared, as the checker keeps it for every instance of the plan.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanGoal {
     /// The goal's text in the file, from its `(` to its `)`.
