@@ -145,7 +145,9 @@ fn parse_block(
         failed: Vec::new(),
         diags: Diags::with_overflow_code(codes::TOO_MANY_ERRORS),
     };
-    let mut next_poll = range.start + CANCEL_POLL_ITEMS;
+    // A block asks once before it starts, as a thread may take it up long after the
+    // parse began.
+    let mut next_poll = range.start;
     for i in range.clone() {
         if i >= next_poll {
             next_poll = i + CANCEL_POLL_ITEMS;
@@ -238,5 +240,13 @@ mod tests {
         assert_eq!(module.broken.len(), one.failed.len());
         assert_eq!(diags, whole.into_vec());
         assert_eq!(diags.last().map(|d| d.code), Some(codes::TOO_MANY_ERRORS));
+    }
+
+    #[test]
+    fn a_parse_cancelled_from_the_start_parses_no_item() {
+        let text = "action a() = f()\n".repeat(PARALLEL_BYTES / 8);
+        let (module, _) = parse_cancellable(FileId(0), &text, &|| true);
+        assert!(module.items.is_empty());
+        assert_eq!(parse(FileId(0), &text).0.items.len(), PARALLEL_BYTES / 8);
     }
 }
