@@ -10,6 +10,7 @@ pub mod collision;
 pub mod convert;
 pub mod fk;
 pub mod ik;
+pub mod mesh;
 pub mod narrow;
 pub mod pose;
 pub mod rng;
@@ -36,5 +37,9 @@ pub use robot::{
 };
 pub use shapes::{Shape, ShapeError};
 pub use tsr::{Tsr, TsrError};
-pub use urdf::{MeshFiles, MeshSource, NoMeshes, UrdfError, UrdfOptions, robot_from_urdf};
+pub use mesh::{MeshError, MeshFormat};
+pub use urdf::{
+    MeshBudget, MeshProblem, MeshSource, Urdf, UrdfError, UrdfOptions, UrdfProblem, load_meshes,
+    read_urdf, robot_from_urdf,
+};
 pub use world::{FrameId, ObjectId, World, WorldObject};

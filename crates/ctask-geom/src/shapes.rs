@@ -165,7 +165,7 @@ impl Shape {
 
 /// Whether the points contain four that are not coplanar, relative to the points' own scale
 /// (so that tiny meshes are not rejected and huge flat ones are).
-fn spans_volume(points: &[Point3]) -> bool {
+pub(crate) fn spans_volume(points: &[Point3]) -> bool {
     if points.len() < 4 {
         return false;
     }

@@ -1,123 +1,663 @@
-//! URDF loading (through urdf-rs) into the same [`Robot`] model: links with box, cylinder,
-//! sphere, capsule and mesh collision geometry (a mesh becomes the convex hull of its
-//! vertices), and fixed, revolute, continuous, prismatic and planar joints. Mesh files are
-//! read through a [`MeshSource`], so the loader itself does no IO.
+//! The URDF reader: text → links (with their collision geometry and its origins) and joints
+//! (kinds, axes, limits) as plain data, in tree order, with what is wrong as values; then
+//! collision meshes, read through a [`MeshSource`] (the reader does no IO) and turned into
+//! convex hulls. XML is parsed by urdf-rs. Visual geometry is never read.
+//!
+//! Mesh URIs resolve as ROS resolves them: `package://NAME/rest` against a folder named
+//! `NAME` that holds the URDF (or one of its parents) or stands beside one of them, then
+//! against each folder of the package path (`ROS_PACKAGE_PATH`, given by the caller);
+//! `file://` and plain paths are relative to the URDF's folder unless absolute.
 
+use crate::mesh::{self, MeshError, MeshFormat};
 use crate::pose::{Point3, Pose, Vector3, pose_from_xyz_rpy};
 use crate::robot::{JointKind, ModelError, Robot, RobotBuilder, VarLimit};
 use crate::shapes::Shape;
 use nalgebra::Unit;
-use std::path::PathBuf;
+use std::collections::HashMap;
+use std::f64::consts::PI;
+use std::fmt;
+use std::sync::Arc;
 
-/// Supplies the vertices of a mesh file named in a URDF.
-pub trait MeshSource {
-    fn vertices(&mut self, filename: &str) -> Result<Vec<Point3>, String>;
+/// URDF files nested deeper than this are refused before the XML parser (which recurses)
+/// sees them.
+pub const MAX_URDF_DEPTH: usize = 64;
+
+/// How far above the URDF's folder `package://` looks for its package.
+const MAX_PACKAGE_LEVELS: usize = 64;
+
+/// A URDF `origin`: a translation and fixed-axis roll, pitch and yaw.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Origin {
+    pub xyz: [f64; 3],
+    pub rpy: [f64; 3],
 }
 
-/// A source that has no meshes: every mesh reference is an error.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct NoMeshes;
-
-impl MeshSource for NoMeshes {
-    fn vertices(&mut self, filename: &str) -> Result<Vec<Point3>, String> {
-        Err(format!("no mesh source was given for `{filename}`"))
+impl Origin {
+    pub fn pose(&self) -> Pose {
+        pose_from_xyz_rpy(self.xyz, self.rpy)
     }
 }
 
-/// Reads OBJ and STL (ASCII or binary) files relative to a directory; `package://` and
-/// `file://` prefixes are stripped.
+/// A collision element's geometry, in URDF's terms (full box sizes, cylinder and capsule
+/// lengths along z).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Geometry {
+    Box {
+        size: [f64; 3],
+    },
+    Cylinder {
+        radius: f64,
+        length: f64,
+    },
+    Sphere {
+        radius: f64,
+    },
+    Capsule {
+        radius: f64,
+        length: f64,
+    },
+    /// A mesh file; `hull` is the convex hull of its vertices, scaled, once
+    /// [`load_meshes`] has read it.
+    Mesh {
+        filename: String,
+        scale: [f64; 3],
+        hull: Option<Arc<[Point3]>>,
+    },
+}
+
+impl Geometry {
+    /// The collision shape; `None` for a mesh not (successfully) loaded.
+    pub fn shape(&self) -> Option<Shape> {
+        Some(match self {
+            Geometry::Box { size } => Shape::cuboid(0.5 * size[0], 0.5 * size[1], 0.5 * size[2]),
+            Geometry::Cylinder { radius, length } => Shape::cylinder(*radius, 0.5 * length),
+            Geometry::Sphere { radius } => Shape::sphere(*radius),
+            Geometry::Capsule { radius, length } => Shape::capsule(
+                Point3::new(0.0, 0.0, -0.5 * length),
+                Point3::new(0.0, 0.0, 0.5 * length),
+                *radius,
+            ),
+            Geometry::Mesh { hull, .. } => Shape::ConvexMesh {
+                points: hull.as_ref()?.to_vec(),
+            },
+        })
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Collision {
+    pub origin: Origin,
+    pub geometry: Geometry,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct UrdfLink {
+    pub name: String,
+    /// The index of the joint that places this link; `None` for the root.
+    pub parent_joint: Option<usize>,
+    pub collisions: Vec<Collision>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UrdfJointKind {
+    Fixed,
+    Revolute,
+    /// A revolute joint without limits: its range is one turn, −π..π.
+    Continuous,
+    Prismatic,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct UrdfJoint {
+    pub name: String,
+    pub kind: UrdfJointKind,
+    /// Indices into [`Urdf::links`].
+    pub parent: usize,
+    pub child: usize,
+    pub origin: Origin,
+    /// The unit axis; `None` when the file gives a zero or non-finite one.
+    pub axis: Option<[f64; 3]>,
+    /// `(lower, upper)`: the file's limits for revolute and prismatic joints (−π..π when
+    /// they are unusable, which is reported), −π..π for continuous ones, 0..0 when fixed.
+    pub limits: (f64, f64),
+}
+
+/// A URDF robot: `links[0]` is the root, and joints come parents first (depth first from
+/// the root), so a joint's parent link is the root or the child of an earlier joint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Urdf {
+    pub name: String,
+    pub links: Vec<UrdfLink>,
+    pub joints: Vec<UrdfJoint>,
+}
+
+/// What stops a collision mesh from becoming a shape.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MeshProblem {
+    /// The URI names no file (`package://` without a package or a path).
+    BadUri,
+    /// A URI scheme other than `package://` and `file://`.
+    Scheme(String),
+    /// None of the places the URI resolves to could be read: the paths tried (relative to
+    /// the URDF's folder unless absolute) and the first place's error.
+    Unread { tried: Vec<String>, error: String },
+    /// The file is read but gives no hull.
+    Mesh(MeshError),
+    /// A scale that is zero or not finite.
+    BadScale,
+    /// Reading the mesh would exceed what one check reads in all (`bytes` or `vertices`).
+    OverBudget { what: &'static str, limit: usize },
+}
+
+/// What is wrong with a URDF file. The first three leave no robot; the others leave one
+/// with the part in question left out or replaced, as each says.
+#[derive(Clone, Debug, PartialEq)]
+pub enum UrdfProblem {
+    TooDeep,
+    /// The XML parser's message, clipped.
+    Parse(String),
+    /// The number of links that are no joint's child, when it is not one.
+    Roots(usize),
+    /// A second joint onto a link (reported once; the joint is left out).
+    TwoParents {
+        link: String,
+        first: String,
+        second: String,
+    },
+    /// A joint kind ctask does not model (urdf-rs's name for it); the joint is made fixed.
+    UnsupportedJoint { joint: String, kind: String },
+    /// Limits that are missing, not finite or inverted; −π..π is used.
+    BadLimits { joint: String },
+    /// Some joints do not hang from the root.
+    Unconnected,
+    /// A collision mesh gives no shape; the link keeps its other shapes.
+    Mesh {
+        link: String,
+        /// The index of the collision element among the link's.
+        collision: usize,
+        uri: String,
+        problem: MeshProblem,
+    },
+}
+
+impl UrdfProblem {
+    /// The element the problem is about, as a path of elements (`robot/joint[@name='j']`).
+    pub fn element(&self) -> Option<String> {
+        match self {
+            UrdfProblem::TooDeep | UrdfProblem::Parse(_) | UrdfProblem::Roots(_) => None,
+            UrdfProblem::Unconnected => Some("robot/joint".into()),
+            UrdfProblem::TwoParents { second: joint, .. }
+            | UrdfProblem::UnsupportedJoint { joint, .. }
+            | UrdfProblem::BadLimits { joint } => Some(format!("robot/joint[@name='{joint}']")),
+            UrdfProblem::Mesh {
+                link, collision, ..
+            } => Some(format!(
+                "robot/link[@name='{link}']/collision[{}]/geometry/mesh",
+                collision + 1
+            )),
+        }
+    }
+}
+
+impl fmt::Display for UrdfProblem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            UrdfProblem::TooDeep => write!(
+                f,
+                "the URDF file nests elements deeper than {MAX_URDF_DEPTH} levels"
+            ),
+            UrdfProblem::Parse(m) => write!(f, "the URDF file does not parse: {m}"),
+            UrdfProblem::Roots(n) => write!(
+                f,
+                "a URDF robot needs exactly one root link, this one has {n}"
+            ),
+            UrdfProblem::TwoParents {
+                link,
+                first,
+                second,
+            } => write!(
+                f,
+                "the URDF link `{link}` is the child of two joints (`{first}` and `{second}`); a robot's links and joints must form a tree"
+            ),
+            UrdfProblem::UnsupportedJoint { joint, kind } => write!(
+                f,
+                "the URDF joint `{joint}` is {kind}, which ctask does not support (revolute, continuous, prismatic and fixed are)"
+            ),
+            UrdfProblem::BadLimits { joint } => {
+                write!(f, "the URDF joint `{joint}` has no usable limits")
+            }
+            UrdfProblem::Unconnected => {
+                write!(f, "some URDF joints are not connected to the root link")
+            }
+            UrdfProblem::Mesh {
+                link,
+                uri,
+                problem,
+                ..
+            } => {
+                write!(f, "the collision mesh `{uri}` of the URDF link `{link}` ")?;
+                match problem {
+                    MeshProblem::BadUri => write!(f, "names no file"),
+                    MeshProblem::Scheme(s) => write!(
+                        f,
+                        "uses the scheme `{s}://`; ctask reads `package://`, `file://` and plain paths"
+                    ),
+                    MeshProblem::Unread { tried, error } if tried.len() == 1 => {
+                        write!(f, "cannot be read: {error}")
+                    }
+                    MeshProblem::Unread { tried, error } => {
+                        let shown: Vec<String> =
+                            tried.iter().take(3).map(|t| format!("`{t}`")).collect();
+                        let more = if tried.len() > 3 { ", …" } else { "" };
+                        write!(
+                            f,
+                            "is not found beside or above the URDF file nor on the package path (tried {}{more}; {error})",
+                            shown.join(", ")
+                        )
+                    }
+                    MeshProblem::Mesh(e) => write!(f, "{e}"),
+                    MeshProblem::BadScale => write!(f, "has a scale that is zero or not finite"),
+                    MeshProblem::OverBudget { what, limit } => write!(
+                        f,
+                        "would take the mesh {what} this check reads past {limit}, so it is not read"
+                    ),
+                }
+            }
+        }
+    }
+}
+
+/// What [`read_urdf`] gives: the robot when the file has a usable tree, and its problems.
 #[derive(Clone, Debug)]
-pub struct MeshFiles {
-    pub base_dir: PathBuf,
+pub struct UrdfRead {
+    pub urdf: Option<Urdf>,
+    pub problems: Vec<UrdfProblem>,
 }
 
-impl MeshSource for MeshFiles {
-    fn vertices(&mut self, filename: &str) -> Result<Vec<Point3>, String> {
-        let rel = filename
-            .strip_prefix("package://")
-            .or_else(|| filename.strip_prefix("file://"))
-            .unwrap_or(filename);
-        let path = self.base_dir.join(rel);
-        let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let lower = rel.to_ascii_lowercase();
-        if lower.ends_with(".obj") {
-            let text = String::from_utf8_lossy(&bytes);
-            obj_vertices(&text)
-        } else if lower.ends_with(".stl") {
-            stl_vertices(&bytes)
-        } else {
-            Err(format!("`{rel}`: only OBJ and STL meshes are supported"))
+/// The deepest element nesting of an XML text, counted without parsing it.
+fn nesting(text: &str) -> usize {
+    let b = text.as_bytes();
+    let (mut depth, mut max) = (0usize, 0usize);
+    for i in 0..b.len() {
+        if b[i] == b'<' {
+            match b.get(i + 1) {
+                Some(b'/') => depth = depth.saturating_sub(1),
+                Some(b'?') | Some(b'!') => {}
+                _ => {
+                    depth += 1;
+                    max = max.max(depth);
+                }
+            }
+        } else if b[i] == b'>' && i > 0 && b[i - 1] == b'/' {
+            depth = depth.saturating_sub(1);
         }
+    }
+    max
+}
+
+fn origin(p: &urdf_rs::Pose) -> Origin {
+    Origin {
+        xyz: p.xyz.0,
+        rpy: p.rpy.0,
     }
 }
 
-/// The `v x y z` vertices of a Wavefront OBJ text.
-pub fn obj_vertices(text: &str) -> Result<Vec<Point3>, String> {
-    let mut out = Vec::new();
-    for (n, line) in text.lines().enumerate() {
-        let mut it = line.split_whitespace();
-        if it.next() != Some("v") {
-            continue;
-        }
-        let mut c = [0.0; 3];
-        for v in &mut c {
-            *v = it
-                .next()
-                .and_then(|s| s.parse().ok())
-                .ok_or_else(|| format!("OBJ line {}: a vertex needs three numbers", n + 1))?;
-        }
-        out.push(Point3::new(c[0], c[1], c[2]));
-    }
-    Ok(out)
+fn collisions(l: &urdf_rs::Link) -> Vec<Collision> {
+    l.collision
+        .iter()
+        .map(|c| Collision {
+            origin: origin(&c.origin),
+            geometry: match &c.geometry {
+                urdf_rs::Geometry::Box { size } => Geometry::Box { size: size.0 },
+                urdf_rs::Geometry::Cylinder { radius, length } => Geometry::Cylinder {
+                    radius: *radius,
+                    length: *length,
+                },
+                urdf_rs::Geometry::Capsule { radius, length } => Geometry::Capsule {
+                    radius: *radius,
+                    length: *length,
+                },
+                urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere { radius: *radius },
+                urdf_rs::Geometry::Mesh { filename, scale } => Geometry::Mesh {
+                    filename: filename.clone(),
+                    scale: scale.as_ref().map_or([1.0; 3], |s| s.0),
+                    hull: None,
+                },
+            },
+        })
+        .collect()
 }
 
-/// The vertices of an STL file, ASCII (`vertex x y z`) or binary.
-pub fn stl_vertices(bytes: &[u8]) -> Result<Vec<Point3>, String> {
-    let looks_ascii = bytes.starts_with(b"solid") && bytes.windows(6).any(|w| w == b"vertex");
-    if looks_ascii {
-        let text = String::from_utf8_lossy(bytes);
-        let mut out = Vec::new();
-        for line in text.lines() {
-            let mut it = line.split_whitespace();
-            if it.next() != Some("vertex") {
+/// Reads URDF text into links and joints; meshes are named, not read ([`load_meshes`]).
+pub fn read_urdf(text: &str) -> UrdfRead {
+    let mut problems = Vec::new();
+    let urdf = read_tree(text, &mut problems);
+    UrdfRead { urdf, problems }
+}
+
+fn read_tree(text: &str, problems: &mut Vec<UrdfProblem>) -> Option<Urdf> {
+    // The XML parser recurses over element nesting; refuse deep files before it runs.
+    if nesting(text) > MAX_URDF_DEPTH {
+        problems.push(UrdfProblem::TooDeep);
+        return None;
+    }
+    let u = match urdf_rs::read_from_string(text) {
+        Ok(u) => u,
+        Err(e) => {
+            problems.push(UrdfProblem::Parse(e.to_string().chars().take(300).collect()));
+            return None;
+        }
+    };
+    let is_child: std::collections::HashSet<&str> =
+        u.joints.iter().map(|j| j.child.link.as_str()).collect();
+    let roots: Vec<&urdf_rs::Link> = u
+        .links
+        .iter()
+        .filter(|l| !is_child.contains(l.name.as_str()))
+        .collect();
+    if roots.len() != 1 {
+        problems.push(UrdfProblem::Roots(roots.len()));
+        return None;
+    }
+    // Looked up by name once each: a URDF of thousands of links must not cost a scan of
+    // them per joint. The first link of a name is the one a joint names.
+    let mut link_by_name: HashMap<&str, &urdf_rs::Link> = HashMap::new();
+    for l in &u.links {
+        link_by_name.entry(l.name.as_str()).or_insert(l);
+    }
+    let mut joints_from: HashMap<&str, Vec<&urdf_rs::Joint>> = HashMap::new();
+    for j in &u.joints {
+        joints_from
+            .entry(j.parent.link.as_str())
+            .or_default()
+            .push(j);
+    }
+    let mut links = vec![UrdfLink {
+        name: roots[0].name.clone(),
+        parent_joint: None,
+        collisions: collisions(roots[0]),
+    }];
+    let mut joints: Vec<UrdfJoint> = Vec::new();
+    // The link of each name, the first one placed.
+    let mut placed_links: HashMap<&str, usize> = HashMap::new();
+    placed_links.insert(roots[0].name.as_str(), 0);
+    // Joints depth first from the root, so that parents come first; a joint's children
+    // in file order, each joint's in reverse (the order the checker has always given).
+    let mut frontier = vec![roots[0].name.as_str()];
+    let mut placed = std::collections::HashSet::new();
+    // The joint that placed each link, and whether a link had a second one.
+    let mut child_of: HashMap<&str, &str> = HashMap::new();
+    let mut two_parents = false;
+    while let Some(parent) = frontier.pop() {
+        for &j in joints_from.get(parent).map_or(&[][..], Vec::as_slice) {
+            if !placed.insert(j.name.as_str()) {
                 continue;
             }
-            let mut c = [0.0; 3];
-            for v in &mut c {
-                *v = it
-                    .next()
-                    .and_then(|s| s.parse().ok())
-                    .ok_or("STL: a vertex needs three numbers")?;
+            if let Some(first) = child_of.insert(j.child.link.as_str(), j.name.as_str()) {
+                // A second joint onto a link closes a loop or gives it two parents: the
+                // robot would not be a tree. Reported once, the joint left out.
+                if !two_parents {
+                    two_parents = true;
+                    problems.push(UrdfProblem::TwoParents {
+                        link: j.child.link.clone(),
+                        first: first.to_string(),
+                        second: j.name.clone(),
+                    });
+                }
+                continue;
             }
-            out.push(Point3::new(c[0], c[1], c[2]));
+            let kind = match j.joint_type {
+                urdf_rs::JointType::Revolute => UrdfJointKind::Revolute,
+                urdf_rs::JointType::Continuous => UrdfJointKind::Continuous,
+                urdf_rs::JointType::Prismatic => UrdfJointKind::Prismatic,
+                urdf_rs::JointType::Fixed => UrdfJointKind::Fixed,
+                ref other => {
+                    problems.push(UrdfProblem::UnsupportedJoint {
+                        joint: j.name.clone(),
+                        kind: format!("{other:?}"),
+                    });
+                    UrdfJointKind::Fixed
+                }
+            };
+            let limits = match kind {
+                UrdfJointKind::Fixed => (0.0, 0.0),
+                UrdfJointKind::Continuous => (-PI, PI),
+                UrdfJointKind::Revolute | UrdfJointKind::Prismatic => {
+                    let (lo, hi) = (j.limit.lower, j.limit.upper);
+                    if !(lo.is_finite() && hi.is_finite()) || lo > hi {
+                        problems.push(UrdfProblem::BadLimits {
+                            joint: j.name.clone(),
+                        });
+                        (-PI, PI)
+                    } else {
+                        (lo, hi)
+                    }
+                }
+            };
+            let a = j.axis.xyz.0;
+            let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+            let axis = (n > 1e-9 && n.is_finite()).then(|| [a[0] / n, a[1] / n, a[2] / n]);
+            let parent_id = placed_links.get(parent).copied().unwrap_or(0);
+            let child = links.len();
+            placed_links.entry(j.child.link.as_str()).or_insert(child);
+            links.push(UrdfLink {
+                name: j.child.link.clone(),
+                parent_joint: Some(joints.len()),
+                collisions: link_by_name
+                    .get(j.child.link.as_str())
+                    .map(|l| collisions(l))
+                    .unwrap_or_default(),
+            });
+            joints.push(UrdfJoint {
+                name: j.name.clone(),
+                kind,
+                parent: parent_id,
+                child,
+                origin: origin(&j.origin),
+                axis,
+                limits,
+            });
+            frontier.push(j.child.link.as_str());
+        }
+    }
+    if placed.len() != u.joints.len() && !two_parents {
+        problems.push(UrdfProblem::Unconnected);
+    }
+    Some(Urdf {
+        name: u.name,
+        links,
+        joints,
+    })
+}
+
+/// The paths a mesh URI may name, in the order they are tried: relative to the URDF's
+/// folder (the folder of `urdf_path`, a path with `/` separators) unless absolute.
+/// `package_path` is the list of folders that hold packages (`ROS_PACKAGE_PATH`).
+pub fn mesh_candidates(
+    uri: &str,
+    urdf_path: &str,
+    package_path: &[String],
+) -> Result<Vec<String>, MeshProblem> {
+    if let Some(rest) = uri.strip_prefix("package://") {
+        let (name, rest) = rest.split_once('/').ok_or(MeshProblem::BadUri)?;
+        if name.is_empty() || rest.is_empty() {
+            return Err(MeshProblem::BadUri);
+        }
+        let dir = urdf_path.rsplit_once('/').map_or("", |(d, _)| d);
+        let names: Vec<&str> = dir
+            .split('/')
+            .filter(|c| !c.is_empty() && *c != ".")
+            .collect();
+        let mut out = Vec::new();
+        // Level k is the URDF's folder's k-th parent: the package when it has the name,
+        // or the folder holding the package beside it.
+        for k in 0..=names.len().min(MAX_PACKAGE_LEVELS) {
+            let up = "../".repeat(k);
+            let named = k < names.len() && names[names.len() - 1 - k] == name;
+            if named {
+                out.push(format!("{up}{rest}"));
+            }
+            out.push(format!("{up}{name}/{rest}"));
+        }
+        for p in package_path.iter().filter(|p| !p.is_empty()) {
+            let p = p.trim_end_matches('/');
+            if p.rsplit('/').next() == Some(name) {
+                out.push(format!("{p}/{rest}"));
+            }
+            out.push(format!("{p}/{name}/{rest}"));
         }
         return Ok(out);
     }
-    // Binary: 80-byte header, u32 triangle count, 50 bytes per triangle (normal, 3 vertices,
-    // attribute count).
-    if bytes.len() < 84 {
-        return Err("STL: file too short".into());
+    let path = uri.strip_prefix("file://").unwrap_or(uri);
+    if let Some((scheme, _)) = path.split_once("://") {
+        return Err(MeshProblem::Scheme(scheme.chars().take(40).collect()));
     }
-    let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
-    if bytes.len() < 84 + 50 * n {
-        return Err(format!(
-            "STL: {n} triangles announced but the file is shorter"
-        ));
+    if path.is_empty() || path.ends_with('/') {
+        return Err(MeshProblem::BadUri);
     }
-    let f =
-        |o: usize| f32::from_le_bytes([bytes[o], bytes[o + 1], bytes[o + 2], bytes[o + 3]]) as f64;
-    let mut out = Vec::with_capacity(3 * n);
-    for t in 0..n {
-        let base = 84 + 50 * t + 12;
-        for v in 0..3 {
-            let o = base + 12 * v;
-            out.push(Point3::new(f(o), f(o + 4), f(o + 8)));
-        }
-    }
-    Ok(out)
+    Ok(vec![path.to_string()])
 }
 
-/// Options of the loader.
+/// Reads mesh files for [`load_meshes`].
+pub trait MeshSource {
+    /// The bytes of the file at `path` (relative to the URDF's folder unless absolute).
+    fn read(&mut self, path: &str) -> Result<Vec<u8>, String>;
+}
+
+/// What the meshes of one check may take in all: bytes read and vertices kept. Each mesh
+/// is further bounded by [`mesh::MAX_MESH_BYTES`] and [`mesh::MAX_MESH_VERTICES`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MeshBudget {
+    pub bytes: usize,
+    pub vertices: usize,
+}
+
+/// Reads the collision meshes of `urdf` through `source` into convex hulls (scaled as the
+/// URDF says), drawing on `budget`. A mesh file named several times is read once. Each
+/// mesh that gives no hull is a problem, and its collision element keeps `hull: None`.
+pub fn load_meshes(
+    urdf: &mut Urdf,
+    urdf_path: &str,
+    package_path: &[String],
+    source: &mut dyn MeshSource,
+    budget: &mut MeshBudget,
+) -> Vec<UrdfProblem> {
+    let mut problems = Vec::new();
+    // Unscaled hulls by the path that was read, and the path each URI was found at.
+    let mut hulls: HashMap<String, Result<Arc<[Point3]>, MeshProblem>> = HashMap::new();
+    let mut found: HashMap<String, Result<String, MeshProblem>> = HashMap::new();
+    for link in &mut urdf.links {
+        for (i, c) in link.collisions.iter_mut().enumerate() {
+            let Geometry::Mesh {
+                filename,
+                scale,
+                hull,
+            } = &mut c.geometry
+            else {
+                continue;
+            };
+            let got = if !scale.iter().all(|s| s.is_finite() && *s != 0.0) {
+                Err(MeshProblem::BadScale)
+            } else {
+                let path = match found.get(filename.as_str()) {
+                    Some(p) => p.clone(),
+                    None => {
+                        let p = read_mesh(filename, urdf_path, package_path, source, budget, &mut hulls);
+                        found.insert(filename.clone(), p.clone());
+                        p
+                    }
+                };
+                path.and_then(|p| {
+                    hulls
+                        .get(&p)
+                        .expect("read_mesh records a hull for every path it returns")
+                        .clone()
+                }).map(|h| {
+                    let s = *scale;
+                    h.iter()
+                        .map(|p| Point3::new(p.x * s[0], p.y * s[1], p.z * s[2]))
+                        .collect::<Arc<[Point3]>>()
+                })
+            };
+            match got {
+                Ok(h) => *hull = Some(h),
+                Err(problem) => problems.push(UrdfProblem::Mesh {
+                    link: link.name.clone(),
+                    collision: i,
+                    uri: filename.clone(),
+                    problem,
+                }),
+            }
+        }
+    }
+    problems
+}
+
+/// Finds and reads the mesh `uri` into `hulls`; the path it was read at.
+fn read_mesh(
+    uri: &str,
+    urdf_path: &str,
+    package_path: &[String],
+    source: &mut dyn MeshSource,
+    budget: &mut MeshBudget,
+    hulls: &mut HashMap<String, Result<Arc<[Point3]>, MeshProblem>>,
+) -> Result<String, MeshProblem> {
+    let tried = mesh_candidates(uri, urdf_path, package_path)?;
+    let mut first_error = None;
+    for path in &tried {
+        if hulls.contains_key(path) {
+            return Ok(path.clone());
+        }
+        let Some(format) = MeshFormat::of(path) else {
+            return Err(MeshProblem::Mesh(MeshError::Format));
+        };
+        match source.read(path) {
+            Ok(bytes) => {
+                let hull = hull_of(format, &bytes, budget);
+                hulls.insert(path.clone(), hull);
+                return Ok(path.clone());
+            }
+            Err(e) => {
+                first_error.get_or_insert(e);
+            }
+        }
+    }
+    Err(MeshProblem::Unread {
+        error: first_error.unwrap_or_default(),
+        tried,
+    })
+}
+
+fn hull_of(
+    format: MeshFormat,
+    bytes: &[u8],
+    budget: &mut MeshBudget,
+) -> Result<Arc<[Point3]>, MeshProblem> {
+    // A file past the per-mesh limit is refused by the reader and costs no budget.
+    if bytes.len() <= mesh::MAX_MESH_BYTES {
+        if bytes.len() > budget.bytes {
+            return Err(MeshProblem::OverBudget {
+                what: "bytes",
+                limit: budget.bytes,
+            });
+        }
+        budget.bytes -= bytes.len();
+    }
+    let max = mesh::MAX_MESH_VERTICES.min(budget.vertices);
+    let vertices = match mesh::mesh_vertices(format, bytes, max) {
+        Err(MeshError::TooManyVertices { .. }) if max < mesh::MAX_MESH_VERTICES => {
+            return Err(MeshProblem::OverBudget {
+                what: "vertices",
+                limit: budget.vertices,
+            });
+        }
+        r => r.map_err(MeshProblem::Mesh)?,
+    };
+    budget.vertices -= vertices.len();
+    Ok(mesh::convex_hull(vertices).map_err(MeshProblem::Mesh)?.into())
+}
+
+/// Options of [`robot_from_urdf`].
 #[derive(Clone, Debug, Default)]
 pub struct UrdfOptions {
     /// Put the URDF's root link on a planar mobile base (x, y, yaw) joined to a new root link
@@ -125,35 +665,23 @@ pub struct UrdfOptions {
     pub mobile_base: bool,
 }
 
+/// Why [`robot_from_urdf`] gives no robot.
 #[derive(Debug)]
 pub enum UrdfError {
-    /// The text is not a URDF robot (the parser's own message).
-    Parse(String),
-    Mesh {
-        link: String,
-        message: String,
-    },
-    Unsupported {
-        joint: String,
-        kind: String,
-    },
-    BadAxis {
-        joint: String,
-    },
+    /// A moving joint without a usable axis.
+    BadAxis { joint: String },
+    /// A mesh collision element without its hull (not loaded, or it failed).
+    NoHull { link: String },
     Model(ModelError),
 }
 
-impl std::fmt::Display for UrdfError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl fmt::Display for UrdfError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            UrdfError::Parse(m) => write!(f, "URDF: {m}"),
-            UrdfError::Mesh { link, message } => write!(f, "URDF link `{link}`: mesh: {message}"),
-            UrdfError::Unsupported { joint, kind } => {
-                write!(f, "URDF joint `{joint}`: {kind} joints are not supported")
-            }
             UrdfError::BadAxis { joint } => {
                 write!(f, "URDF joint `{joint}`: zero or non-finite axis")
             }
+            UrdfError::NoHull { link } => write!(f, "URDF link `{link}`: a mesh has no hull"),
             UrdfError::Model(e) => write!(f, "URDF: {e}"),
         }
     }
@@ -161,104 +689,47 @@ impl std::fmt::Display for UrdfError {
 
 impl std::error::Error for UrdfError {}
 
-fn pose(p: &urdf_rs::Pose) -> Pose {
-    pose_from_xyz_rpy(p.xyz.0, p.rpy.0)
-}
-
-fn shape(
-    g: &urdf_rs::Geometry,
-    link: &str,
-    meshes: &mut dyn MeshSource,
-) -> Result<Shape, UrdfError> {
-    Ok(match g {
-        urdf_rs::Geometry::Box { size } => {
-            Shape::cuboid(0.5 * size.0[0], 0.5 * size.0[1], 0.5 * size.0[2])
-        }
-        urdf_rs::Geometry::Cylinder { radius, length } => Shape::cylinder(*radius, 0.5 * length),
-        urdf_rs::Geometry::Capsule { radius, length } => Shape::capsule(
-            Point3::new(0.0, 0.0, -0.5 * length),
-            Point3::new(0.0, 0.0, 0.5 * length),
-            *radius,
-        ),
-        urdf_rs::Geometry::Sphere { radius } => Shape::sphere(*radius),
-        urdf_rs::Geometry::Mesh { filename, scale } => {
-            let s = scale.as_ref().map(|v| v.0).unwrap_or([1.0; 3]);
-            let pts = meshes
-                .vertices(filename)
-                .map_err(|message| UrdfError::Mesh {
-                    link: link.to_string(),
-                    message,
-                })?;
-            Shape::ConvexMesh {
-                points: pts
-                    .into_iter()
-                    .map(|p| Point3::new(p.x * s[0], p.y * s[1], p.z * s[2]))
-                    .collect(),
-            }
-        }
-    })
-}
-
-/// Builds a [`Robot`] from URDF text.
-pub fn robot_from_urdf(
-    text: &str,
-    meshes: &mut dyn MeshSource,
-    options: &UrdfOptions,
-) -> Result<Robot, UrdfError> {
-    let u = urdf_rs::read_from_string(text).map_err(|e| UrdfError::Parse(e.to_string()))?;
+/// A ctask-geom [`Robot`] of a URDF read by [`read_urdf`] (meshes loaded by
+/// [`load_meshes`]), for callers that take URDF robots as they are; continuous joints wrap.
+pub fn robot_from_urdf(u: &Urdf, options: &UrdfOptions) -> Result<Robot, UrdfError> {
     let mut b = RobotBuilder::new(u.name.clone());
     for l in &u.links {
         b.link(l.name.clone());
-        for c in &l.collision {
-            let s = shape(&c.geometry, &l.name, meshes)?;
-            b.geometry(&l.name, s, pose(&c.origin));
+        for c in &l.collisions {
+            let s = c.geometry.shape().ok_or_else(|| UrdfError::NoHull {
+                link: l.name.clone(),
+            })?;
+            b.geometry(&l.name, s, c.origin.pose());
         }
     }
     for j in &u.joints {
         let axis = || {
-            Unit::try_new(Vector3::from(j.axis.xyz.0), 1e-9)
-                .filter(|a| a.iter().all(|v| v.is_finite()))
+            j.axis
+                .map(|a| Unit::new_unchecked(Vector3::from(a)))
                 .ok_or_else(|| UrdfError::BadAxis {
                     joint: j.name.clone(),
                 })
         };
-        let limit = VarLimit::new(j.limit.lower, j.limit.upper);
-        let (kind, limits) = match j.joint_type {
-            urdf_rs::JointType::Fixed => (JointKind::Fixed, vec![]),
-            urdf_rs::JointType::Revolute => (JointKind::Revolute { axis: axis()? }, vec![limit]),
-            urdf_rs::JointType::Continuous => (
+        let limit = VarLimit::new(j.limits.0, j.limits.1);
+        let (kind, limits) = match j.kind {
+            UrdfJointKind::Fixed => (JointKind::Fixed, vec![]),
+            UrdfJointKind::Revolute => (JointKind::Revolute { axis: axis()? }, vec![limit]),
+            UrdfJointKind::Continuous => (
                 JointKind::Revolute { axis: axis()? },
                 vec![VarLimit::angle()],
             ),
-            urdf_rs::JointType::Prismatic => (JointKind::Prismatic { axis: axis()? }, vec![limit]),
-            ref other => {
-                return Err(UrdfError::Unsupported {
-                    joint: j.name.clone(),
-                    kind: format!("{other:?}").to_lowercase(),
-                });
-            }
+            UrdfJointKind::Prismatic => (JointKind::Prismatic { axis: axis()? }, vec![limit]),
         };
         b.joint(
             j.name.clone(),
             kind,
-            &j.parent.link,
-            &j.child.link,
-            pose(&j.origin),
+            &u.links[j.parent].name,
+            &u.links[j.child].name,
+            j.origin.pose(),
             limits,
         );
     }
     if options.mobile_base {
-        // The URDF root is the link that is no joint's child.
-        let root = u
-            .links
-            .iter()
-            .find(|l| !u.joints.iter().any(|j| j.child.link == l.name))
-            .map(|l| l.name.clone())
-            .ok_or_else(|| {
-                UrdfError::Model(ModelError::NotATree {
-                    detail: "no root link".into(),
-                })
-            })?;
         b.link("world");
         // Bounds on x and y are the planner's business (its state space); the model only needs
         // finite ones, so a generous default is used.
@@ -266,7 +737,7 @@ pub fn robot_from_urdf(
             "base",
             JointKind::Planar,
             "world",
-            &root,
+            &u.links[0].name,
             Pose::identity(),
             vec![
                 VarLimit::new(-100.0, 100.0),
@@ -282,53 +753,99 @@ pub fn robot_from_urdf(
 mod tests {
     use super::*;
 
-    #[test]
-    fn obj_and_stl_vertices() {
-        let v =
-            obj_vertices("# cube\nv 0 0 0\nv 1 0 0\nvn 0 0 1\nv 0 1 0\nf 1 2 3\n").expect("valid");
-        assert_eq!(v.len(), 3);
-        assert!(obj_vertices("v 1 2\n").is_err());
-        let ascii = b"solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
-        assert_eq!(stl_vertices(ascii).expect("valid").len(), 3);
-        let mut bin = vec![0u8; 84];
-        bin[80] = 1;
-        bin.extend_from_slice(&[0u8; 12]);
-        for v in [[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 2.0]] {
-            for c in v {
-                bin.extend_from_slice(&c.to_le_bytes());
-            }
-        }
-        bin.extend_from_slice(&[0u8; 2]);
-        let v = stl_vertices(&bin).expect("valid");
-        assert_eq!(v[2], Point3::new(0.0, 0.0, 2.0));
-        assert!(stl_vertices(&bin[..90]).is_err());
+    fn problems(text: &str) -> Vec<UrdfProblem> {
+        read_urdf(text).problems
     }
 
     #[test]
-    fn bad_urdf_is_an_error_not_a_panic() {
-        assert!(matches!(
-            robot_from_urdf("<robot", &mut NoMeshes, &UrdfOptions::default()),
-            Err(UrdfError::Parse(_))
-        ));
+    fn bad_urdf_is_a_problem_not_a_panic() {
+        assert!(matches!(&problems("<robot")[..], [UrdfProblem::Parse(_)]));
+        let deep = format!("<robot name=\"r\">{}", "<a>".repeat(100));
+        assert_eq!(problems(&deep), [UrdfProblem::TooDeep]);
         let floating = r#"<robot name="r"><link name="a"/><link name="b"/>
             <joint name="j" type="floating"><parent link="a"/><child link="b"/></joint></robot>"#;
-        assert!(matches!(
-            robot_from_urdf(floating, &mut NoMeshes, &UrdfOptions::default()),
-            Err(UrdfError::Unsupported { .. })
-        ));
+        assert_eq!(
+            problems(floating),
+            [UrdfProblem::UnsupportedJoint {
+                joint: "j".into(),
+                kind: "Floating".into()
+            }]
+        );
         let inverted = r#"<robot name="r"><link name="a"/><link name="b"/>
             <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
             <limit lower="1" upper="-1" effort="1" velocity="1"/></joint></robot>"#;
-        assert!(matches!(
-            robot_from_urdf(inverted, &mut NoMeshes, &UrdfOptions::default()),
-            Err(UrdfError::Model(ModelError::BadLimits { .. }))
-        ));
+        let r = read_urdf(inverted);
+        assert_eq!(r.problems, [UrdfProblem::BadLimits { joint: "j".into() }]);
+        assert_eq!(r.urdf.expect("a tree").joints[0].limits, (-PI, PI));
         let zero_axis = r#"<robot name="r"><link name="a"/><link name="b"/>
             <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 0"/>
             <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#;
+        let u = read_urdf(zero_axis).urdf.expect("a tree");
+        assert_eq!(u.joints[0].axis, None);
         assert!(matches!(
-            robot_from_urdf(zero_axis, &mut NoMeshes, &UrdfOptions::default()),
+            robot_from_urdf(&u, &UrdfOptions::default()),
             Err(UrdfError::BadAxis { .. })
         ));
+        let two_roots = r#"<robot name="r"><link name="a"/><link name="b"/></robot>"#;
+        assert_eq!(problems(two_roots), [UrdfProblem::Roots(2)]);
+    }
+
+    #[test]
+    fn problems_name_their_element() {
+        let p = UrdfProblem::Mesh {
+            link: "l".into(),
+            collision: 0,
+            uri: "m.stl".into(),
+            problem: MeshProblem::BadScale,
+        };
+        assert_eq!(
+            p.element().as_deref(),
+            Some("robot/link[@name='l']/collision[1]/geometry/mesh")
+        );
+        assert_eq!(
+            p.to_string(),
+            "the collision mesh `m.stl` of the URDF link `l` has a scale that is zero or not finite"
+        );
+    }
+
+    #[test]
+    fn package_uris_look_in_and_beside_the_urdf_folder_and_its_parents_then_the_package_path()
+    {
+        let c = mesh_candidates(
+            "package://desc/meshes/a.stl",
+            "/ws/src/desc/urdf/r.urdf",
+            &["/opt/ros/share".to_string(), "/x/desc".to_string()],
+        )
+        .expect("a package URI");
+        assert_eq!(
+            c,
+            [
+                "desc/meshes/a.stl",
+                "../meshes/a.stl",
+                "../desc/meshes/a.stl",
+                "../../desc/meshes/a.stl",
+                "../../../desc/meshes/a.stl",
+                "../../../../desc/meshes/a.stl",
+                "/opt/ros/share/desc/meshes/a.stl",
+                "/x/desc/meshes/a.stl",
+                "/x/desc/desc/meshes/a.stl",
+            ]
+        );
+        assert_eq!(
+            mesh_candidates("file:///m/a.obj", "r.urdf", &[]).expect("a path"),
+            ["/m/a.obj"]
+        );
+        assert_eq!(
+            mesh_candidates("meshes/a.obj", "r.urdf", &[]).expect("a path"),
+            ["meshes/a.obj"]
+        );
+        assert_eq!(
+            mesh_candidates("http://x/a.obj", "r.urdf", &[]),
+            Err(MeshProblem::Scheme("http".into()))
+        );
+        assert_eq!(
+            mesh_candidates("package://desc", "r.urdf", &[]),
+            Err(MeshProblem::BadUri)
+        );
     }
 }

@@ -2,20 +2,64 @@
 //! forward kinematics, IK and collision on it.
 
 use ctask_geom::fk::tool_pose;
+use ctask_geom::urdf::Geometry;
 use ctask_geom::{
-    CollisionConfig, CollisionModel, IkConfig, JointKind, MeshFiles, NoMeshes, Pose, SeededRng,
-    Shape, UrdfError, UrdfOptions, Vector3, World, forward_kinematics, robot_from_urdf, solve_ik,
+    CollisionConfig, CollisionModel, IkConfig, JointKind, MeshBudget, MeshProblem, MeshSource,
+    Pose, SeededRng, Shape, Urdf, UrdfError, UrdfOptions, UrdfProblem, Vector3, World,
+    forward_kinematics, load_meshes, read_urdf, robot_from_urdf, solve_ik,
 };
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 fn data() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data")
 }
 
+/// Mesh files on disk, relative to a URDF's folder.
+struct Files(PathBuf);
+
+impl MeshSource for Files {
+    fn read(&mut self, path: &str) -> Result<Vec<u8>, String> {
+        std::fs::read(self.0.join(path)).map_err(|e| e.to_string())
+    }
+}
+
+const BUDGET: MeshBudget = MeshBudget {
+    bytes: 64 << 20,
+    vertices: 4 << 20,
+};
+
+/// Reads a URDF file and its meshes; the problems of both.
+fn read_file(path: &Path) -> (Urdf, Vec<UrdfProblem>) {
+    let text = std::fs::read_to_string(path).expect("the URDF exists");
+    let read = read_urdf(&text);
+    let mut urdf = read.urdf.expect("the URDF has a tree");
+    let name = path.file_name().expect("a file").to_string_lossy();
+    let dir = path.parent().expect("a folder").to_path_buf();
+    let mut problems = read.problems;
+    problems.extend(load_meshes(&mut urdf, &name, &[], &mut Files(dir), &mut BUDGET.clone()));
+    (urdf, problems)
+}
+
 fn load(options: &UrdfOptions) -> ctask_geom::Robot {
-    let text = std::fs::read_to_string(data().join("test_arm.urdf")).expect("test URDF exists");
-    let mut meshes = MeshFiles { base_dir: data() };
-    robot_from_urdf(&text, &mut meshes, options).expect("the test URDF loads")
+    let (urdf, problems) = read_file(&data().join("test_arm.urdf"));
+    assert_eq!(problems, []);
+    robot_from_urdf(&urdf, options).expect("the test URDF loads")
+}
+
+/// The shared robot descriptions, or `None` (with the reason printed) when they are absent;
+/// with `CTASK_REQUIRE_SHARED=1` their absence fails the test instead.
+fn shared_robots() -> Option<PathBuf> {
+    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/robots"));
+    if dir.is_dir() {
+        return Some(dir);
+    }
+    let reason = format!("the shared robots are not at {}", dir.display());
+    assert!(
+        std::env::var("CTASK_REQUIRE_SHARED").as_deref() != Ok("1"),
+        "{reason}, and CTASK_REQUIRE_SHARED=1"
+    );
+    println!("skipping: {reason}");
+    None
 }
 
 #[test]
@@ -38,7 +82,8 @@ fn model_has_every_link_joint_and_shape() {
     assert!(shapes.iter().any(|s| matches!(s, Shape::Sphere { .. })));
     assert!(matches!(
         shapes.iter().find(|s| matches!(s, Shape::ConvexMesh { .. })),
-        Some(Shape::ConvexMesh { points }) if points.len() == 9
+        // The palm's box corners; its interior point is not on the hull.
+        Some(Shape::ConvexMesh { points }) if points.len() == 8
     ));
     assert!(matches!(
         r.joint(r.joint_by_name("slide").expect("exists")).kind,
@@ -125,15 +170,77 @@ fn mobile_base_and_missing_meshes() {
     assert_eq!(r.n_vars(), 8);
     assert_eq!(r.link(r.root()).name, "world");
     let text = std::fs::read_to_string(data().join("test_arm.urdf")).expect("exists");
+    let unloaded = read_urdf(&text).urdf.expect("a tree");
     assert!(matches!(
-        robot_from_urdf(&text, &mut NoMeshes, &UrdfOptions::default()),
-        Err(UrdfError::Mesh { .. })
+        robot_from_urdf(&unloaded, &UrdfOptions::default()),
+        Err(UrdfError::NoHull { .. })
     ));
-    let mut missing = MeshFiles {
-        base_dir: data().join("nowhere"),
-    };
+    let mut missing = unloaded.clone();
+    let problems = load_meshes(
+        &mut missing,
+        "test_arm.urdf",
+        &[],
+        &mut Files(data().join("nowhere")),
+        &mut BUDGET.clone(),
+    );
     assert!(matches!(
-        robot_from_urdf(&text, &mut missing, &UrdfOptions::default()),
-        Err(UrdfError::Mesh { .. })
+        &problems[..],
+        [UrdfProblem::Mesh { link, problem: MeshProblem::Unread { .. }, .. }] if link == "palm"
     ));
+}
+
+#[test]
+fn package_path_finds_a_package_elsewhere() {
+    let text = std::fs::read_to_string(data().join("test_arm.urdf")).expect("exists");
+    let mut urdf = read_urdf(&text).urdf.expect("a tree");
+    // From a folder without the package, only the package path reaches `meshes/`.
+    let elsewhere = std::env::temp_dir();
+    let path = [data().display().to_string()];
+    let problems = load_meshes(
+        &mut urdf,
+        "test_arm.urdf",
+        &path,
+        &mut Files(elsewhere),
+        &mut BUDGET.clone(),
+    );
+    assert_eq!(problems, []);
+}
+
+#[test]
+fn panda_links_with_collision_elements_all_get_hulls() {
+    let Some(dir) = shared_robots() else { return };
+    for urdf in ["panda/panda.urdf", "ur5/ur5.urdf"] {
+        let (u, problems) = read_file(&dir.join(urdf));
+        assert_eq!(problems, [], "{urdf}");
+        let mut meshes = 0;
+        for l in &u.links {
+            for c in &l.collisions {
+                if let Geometry::Mesh { hull, .. } = &c.geometry {
+                    meshes += 1;
+                    let hull = hull.as_ref().expect("every mesh loaded");
+                    assert!(hull.len() >= 4, "{urdf}: `{}` has a hull", l.name);
+                }
+            }
+        }
+        assert!(meshes >= 7, "{urdf}: {meshes} collision meshes");
+        let robot = robot_from_urdf(&u, &UrdfOptions::default()).expect("a robot");
+        for (l, ul) in robot.links().iter().zip(&u.links) {
+            assert_eq!(
+                l.geometry.len(),
+                ul.collisions.len(),
+                "{urdf}: `{}` keeps every collision shape",
+                l.name
+            );
+        }
+    }
+    // Every Panda link that declares collision geometry has it; the two frames without
+    // (the flange and the grasp target) are the only shape-less links.
+    let (u, _) = read_file(&dir.join("panda/panda.urdf"));
+    let bare: Vec<&str> = u
+        .links
+        .iter()
+        .filter(|l| l.collisions.is_empty())
+        .map(|l| l.name.as_str())
+        .collect();
+    assert_eq!(bare, ["panda_link8", "panda_grasptarget"]);
 }

@@ -1,0 +1,374 @@
+//! Collision meshes: the vertices of an OBJ or STL (binary or ASCII) file, read within
+//! limits, and their convex hull (parry's), which is the shape a mesh becomes. The reader
+//! takes bytes and does no IO; every error says where in the file it is.
+
+use crate::convert::point_to_parry;
+use crate::pose::Point3;
+use std::fmt;
+
+/// The largest mesh file read, in bytes: a robot's collision meshes are tens of kilobytes to
+/// a few megabytes (the finest in the shared robots is 2 MB).
+pub const MAX_MESH_BYTES: usize = 16 << 20;
+
+/// The most vertices read from one mesh: a binary STL of [`MAX_MESH_BYTES`] holds about a
+/// million (three per triangle, most of them repeated).
+pub const MAX_MESH_VERTICES: usize = 1 << 20;
+
+/// The mesh file formats read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshFormat {
+    Obj,
+    Stl,
+}
+
+impl MeshFormat {
+    /// The format a file name's extension names, in any letter case.
+    pub fn of(path: &str) -> Option<Self> {
+        let ext = path.rsplit_once('.')?.1;
+        if ext.eq_ignore_ascii_case("obj") {
+            Some(MeshFormat::Obj)
+        } else if ext.eq_ignore_ascii_case("stl") {
+            Some(MeshFormat::Stl)
+        } else {
+            None
+        }
+    }
+}
+
+/// Where in a mesh file something is wrong.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshPos {
+    /// A line of a text file, from 1.
+    Line(usize),
+    /// A byte offset of a binary file.
+    Byte(usize),
+}
+
+impl fmt::Display for MeshPos {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            MeshPos::Line(n) => write!(f, "line {n}"),
+            MeshPos::Byte(n) => write!(f, "byte {n}"),
+        }
+    }
+}
+
+/// Why a mesh file gives no shape.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MeshError {
+    /// The file name has no extension ctask reads.
+    Format,
+    /// The file is larger than the limit.
+    TooLarge { bytes: usize, max: usize },
+    /// The file holds more vertices than the limit.
+    TooManyVertices { max: usize },
+    /// A vertex line lacks its numbers.
+    Syntax { at: MeshPos, message: &'static str },
+    /// A binary STL announces more triangles than its bytes hold.
+    Truncated { triangles: u64, bytes: usize },
+    /// A coordinate is infinite or not a number.
+    NonFinite { at: MeshPos },
+    /// The file has no triangles (STL) or no vertices (OBJ).
+    Empty,
+    /// The vertices do not span a volume, so they have no convex hull.
+    Degenerate { vertices: usize },
+}
+
+impl fmt::Display for MeshError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            MeshError::Format => write!(f, "is neither OBJ nor STL (by its extension)"),
+            MeshError::TooLarge { bytes, max } => write!(
+                f,
+                "is larger than {} MiB ({bytes} bytes or more)",
+                max >> 20
+            ),
+            MeshError::TooManyVertices { max } => {
+                write!(f, "has more than {max} vertices")
+            }
+            MeshError::Syntax { at, message } => write!(f, "is broken at {at}: {message}"),
+            MeshError::Truncated { triangles, bytes } => write!(
+                f,
+                "announces {triangles} triangles, but its {bytes} bytes hold fewer"
+            ),
+            MeshError::NonFinite { at } => {
+                write!(f, "has a coordinate that is not a finite number at {at}")
+            }
+            MeshError::Empty => write!(f, "has no triangles"),
+            MeshError::Degenerate { vertices } => write!(
+                f,
+                "is flat: its {vertices} vertices do not span a volume"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for MeshError {}
+
+/// The vertices of a mesh file, at most `max_vertices` of them (a larger file is an error,
+/// found before its vertices are stored).
+pub fn mesh_vertices(
+    format: MeshFormat,
+    bytes: &[u8],
+    max_vertices: usize,
+) -> Result<Vec<Point3>, MeshError> {
+    if bytes.len() > MAX_MESH_BYTES {
+        return Err(MeshError::TooLarge {
+            bytes: bytes.len(),
+            max: MAX_MESH_BYTES,
+        });
+    }
+    let v = match format {
+        MeshFormat::Obj => obj_vertices(bytes, max_vertices)?,
+        MeshFormat::Stl => stl_vertices(bytes, max_vertices)?,
+    };
+    if v.is_empty() {
+        return Err(MeshError::Empty);
+    }
+    Ok(v)
+}
+
+/// Three numbers after a keyword on a text line.
+fn three(
+    mut it: std::str::SplitAsciiWhitespace<'_>,
+    at: MeshPos,
+) -> Result<Point3, MeshError> {
+    let mut c = [0.0; 3];
+    for v in &mut c {
+        *v = it
+            .next()
+            .and_then(|s| s.parse::<f64>().ok())
+            .ok_or(MeshError::Syntax {
+                at,
+                message: "a vertex needs three numbers",
+            })?;
+    }
+    if c.iter().any(|v| !v.is_finite()) {
+        return Err(MeshError::NonFinite { at });
+    }
+    Ok(Point3::new(c[0], c[1], c[2]))
+}
+
+/// The vertices of the text lines that start with `keyword`. Bytes that are not UTF-8 are
+/// replaced, which only matters inside comments and names.
+fn text_vertices(
+    bytes: &[u8],
+    keyword: &str,
+    max_vertices: usize,
+) -> Result<Vec<Point3>, MeshError> {
+    let text = String::from_utf8_lossy(bytes);
+    let mut out = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let mut it = line.split_ascii_whitespace();
+        if it.next() != Some(keyword) {
+            continue;
+        }
+        if out.len() == max_vertices {
+            return Err(MeshError::TooManyVertices { max: max_vertices });
+        }
+        out.push(three(it, MeshPos::Line(n + 1))?);
+    }
+    Ok(out)
+}
+
+/// The `v x y z` vertices of a Wavefront OBJ file (faces, normals and the rest are not
+/// needed for a hull).
+fn obj_vertices(bytes: &[u8], max_vertices: usize) -> Result<Vec<Point3>, MeshError> {
+    text_vertices(bytes, "v", max_vertices)
+}
+
+/// The vertices of an STL file. A binary STL is an 80-byte header, a little-endian `u32`
+/// triangle count and 50 bytes per triangle (normal, three vertices, attribute); a file
+/// whose size matches its count is binary even when its header starts with `solid`, as some
+/// exporters write. Any other file starting with `solid` is ASCII (`vertex x y z` lines).
+fn stl_vertices(bytes: &[u8], max_vertices: usize) -> Result<Vec<Point3>, MeshError> {
+    let count = (bytes.len() >= 84)
+        .then(|| u64::from(u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]])));
+    let binary_size = count.map(|n| 84 + 50 * n);
+    if binary_size != Some(bytes.len() as u64) && bytes.starts_with(b"solid") {
+        return text_vertices(bytes, "vertex", max_vertices);
+    }
+    let Some(n) = count else {
+        return Err(MeshError::Syntax {
+            at: MeshPos::Byte(bytes.len()),
+            message: "a binary STL needs an 84-byte header",
+        });
+    };
+    if 84 + 50 * n > bytes.len() as u64 {
+        return Err(MeshError::Truncated {
+            triangles: n,
+            bytes: bytes.len(),
+        });
+    }
+    // The count fits the bytes, so it is below 2^32 / 50 and 3 n is a usize.
+    let n = n as usize;
+    if 3 * n > max_vertices {
+        return Err(MeshError::TooManyVertices { max: max_vertices });
+    }
+    let f = |o: usize| f32::from_le_bytes([bytes[o], bytes[o + 1], bytes[o + 2], bytes[o + 3]]);
+    let mut out = Vec::with_capacity(3 * n);
+    for t in 0..n {
+        for v in 0..3 {
+            let o = 84 + 50 * t + 12 + 12 * v;
+            let c = [f(o), f(o + 4), f(o + 8)];
+            if c.iter().any(|x| !x.is_finite()) {
+                return Err(MeshError::NonFinite {
+                    at: MeshPos::Byte(o),
+                });
+            }
+            out.push(Point3::new(c[0].into(), c[1].into(), c[2].into()));
+        }
+    }
+    Ok(out)
+}
+
+/// The vertices of the convex hull of `points`, in a deterministic order. The points are
+/// deduplicated first: a triangle mesh repeats each vertex for every triangle around it.
+pub fn convex_hull(mut points: Vec<Point3>) -> Result<Vec<Point3>, MeshError> {
+    let key = |p: &Point3| p.coords.map(|c| (c + 0.0).to_bits());
+    points.sort_unstable_by(|a, b| {
+        let (ka, kb) = (key(a), key(b));
+        (ka.x, ka.y, ka.z).cmp(&(kb.x, kb.y, kb.z))
+    });
+    points.dedup_by(|a, b| key(a) == key(b));
+    let degenerate = MeshError::Degenerate {
+        vertices: points.len(),
+    };
+    if !crate::shapes::spans_volume(&points) {
+        return Err(degenerate);
+    }
+    let pts: Vec<_> = points.iter().map(point_to_parry).collect();
+    let (vertices, _) = parry3d_f64::transformation::try_convex_hull(&pts).map_err(|_| degenerate)?;
+    Ok(vertices
+        .into_iter()
+        .map(|v| Point3::new(v.x, v.y, v.z))
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A binary STL of the given triangles.
+    pub(crate) fn binary_stl(triangles: &[[[f32; 3]; 3]]) -> Vec<u8> {
+        let mut b = vec![0u8; 80];
+        b.extend_from_slice(&(triangles.len() as u32).to_le_bytes());
+        for t in triangles {
+            b.extend_from_slice(&[0u8; 12]);
+            for v in t {
+                for c in v {
+                    b.extend_from_slice(&c.to_le_bytes());
+                }
+            }
+            b.extend_from_slice(&[0u8; 2]);
+        }
+        b
+    }
+
+    const TET: [[[f32; 3]; 3]; 4] = [
+        [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+        [[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]],
+        [[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]],
+    ];
+
+    #[test]
+    fn formats_by_extension() {
+        assert_eq!(MeshFormat::of("a/b.OBJ"), Some(MeshFormat::Obj));
+        assert_eq!(MeshFormat::of("x.stl"), Some(MeshFormat::Stl));
+        assert_eq!(MeshFormat::of("x.dae"), None);
+        assert_eq!(MeshFormat::of("stl"), None);
+    }
+
+    #[test]
+    fn binary_stl_becomes_a_tetrahedron_hull() {
+        let v = mesh_vertices(MeshFormat::Stl, &binary_stl(&TET), 100).expect("valid");
+        assert_eq!(v.len(), 12);
+        let hull = convex_hull(v).expect("a volume");
+        assert_eq!(hull.len(), 4);
+    }
+
+    #[test]
+    fn binary_stl_whose_header_says_solid_is_binary() {
+        let mut b = binary_stl(&TET);
+        b[..5].copy_from_slice(b"solid");
+        assert_eq!(mesh_vertices(MeshFormat::Stl, &b, 100).expect("valid").len(), 12);
+    }
+
+    #[test]
+    fn ascii_stl_and_obj_vertices() {
+        let ascii = b"solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
+        assert_eq!(mesh_vertices(MeshFormat::Stl, ascii, 100).expect("valid").len(), 3);
+        let obj = b"# cube\nv 0 0 0\nv 1 0 0\nvn 0 0 1\nv 0 1 0\nf 1 2 3\n";
+        assert_eq!(mesh_vertices(MeshFormat::Obj, obj, 100).expect("valid").len(), 3);
+        assert_eq!(
+            mesh_vertices(MeshFormat::Obj, b"v 0 0 0\nv 1 2\n", 100),
+            Err(MeshError::Syntax {
+                at: MeshPos::Line(2),
+                message: "a vertex needs three numbers"
+            })
+        );
+    }
+
+    #[test]
+    fn hostile_meshes_are_errors() {
+        // A header claiming 2^32 - 1 triangles over no data: refused before any allocation.
+        let mut claim = vec![0u8; 80];
+        claim.extend_from_slice(&u32::MAX.to_le_bytes());
+        assert!(matches!(
+            mesh_vertices(MeshFormat::Stl, &claim, MAX_MESH_VERTICES),
+            Err(MeshError::Truncated { triangles: 4_294_967_295, .. })
+        ));
+        // Truncated in the middle of a triangle.
+        let full = binary_stl(&TET);
+        assert!(matches!(
+            mesh_vertices(MeshFormat::Stl, &full[..full.len() - 10], 100),
+            Err(MeshError::Truncated { triangles: 4, .. })
+        ));
+        assert!(mesh_vertices(MeshFormat::Stl, &full[..40], 100).is_err());
+        // No triangles, no vertices.
+        assert_eq!(
+            mesh_vertices(MeshFormat::Stl, &binary_stl(&[]), 100),
+            Err(MeshError::Empty)
+        );
+        assert_eq!(
+            mesh_vertices(MeshFormat::Obj, b"# nothing\n", 100),
+            Err(MeshError::Empty)
+        );
+        // NaN and infinite coordinates, binary and text.
+        let mut nan = TET;
+        nan[1][2][0] = f32::NAN;
+        assert!(matches!(
+            mesh_vertices(MeshFormat::Stl, &binary_stl(&nan), 100),
+            Err(MeshError::NonFinite { at: MeshPos::Byte(_) })
+        ));
+        assert_eq!(
+            mesh_vertices(MeshFormat::Obj, b"v 0 0 0\nv NaN 0 0\n", 100),
+            Err(MeshError::NonFinite {
+                at: MeshPos::Line(2)
+            })
+        );
+        assert!(mesh_vertices(MeshFormat::Obj, b"v 1e999 0 0\n", 100).is_err());
+        // More vertices than allowed, binary and text.
+        assert_eq!(
+            mesh_vertices(MeshFormat::Stl, &binary_stl(&TET), 11),
+            Err(MeshError::TooManyVertices { max: 11 })
+        );
+        assert_eq!(
+            mesh_vertices(MeshFormat::Obj, b"v 0 0 0\nv 1 0 0\nv 0 1 0\n", 2),
+            Err(MeshError::TooManyVertices { max: 2 })
+        );
+        // Too large to read at all.
+        let huge = vec![b' '; MAX_MESH_BYTES + 1];
+        assert!(matches!(
+            mesh_vertices(MeshFormat::Obj, &huge, MAX_MESH_VERTICES),
+            Err(MeshError::TooLarge { .. })
+        ));
+        // Flat: every vertex in one plane.
+        let flat = mesh_vertices(MeshFormat::Stl, &binary_stl(&TET[..1]), 100).expect("read");
+        assert_eq!(
+            convex_hull(flat),
+            Err(MeshError::Degenerate { vertices: 3 })
+        );
+    }
+}
