@@ -162,7 +162,7 @@ fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
 }
 
 /// A collision shape, centred on its frame; cylinders and capsules run along z.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
     /// Full side lengths.
     Box {
@@ -180,6 +180,11 @@ pub enum Shape {
         radius: f64,
         length: f64,
     },
+    /// The convex hull of these points (its vertices), in the shape's frame: a URDF
+    /// collision mesh. Shared, since every robot naming a URDF file holds its shapes.
+    Hull {
+        points: std::sync::Arc<[[f64; 3]]>,
+    },
 }
 
 impl Shape {
@@ -190,6 +195,7 @@ impl Shape {
             Shape::Cylinder { height, .. } => height / 2.0,
             Shape::Sphere { radius } => radius,
             Shape::Capsule { radius, length } => length / 2.0 + radius,
+            Shape::Hull { ref points } => points.iter().map(|p| p[2]).fold(0.0, f64::max),
         }
     }
 }

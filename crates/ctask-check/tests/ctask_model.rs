@@ -61,7 +61,7 @@ fn pick_place_robot_is_a_kinematic_description() {
     assert_eq!(r.joints[1].parent, r.joints[0].child);
     assert!(close(r.joints[0].limits.hi, 170f64.to_radians()));
     assert_eq!(r.joints[1].axis, [0.0, 1.0, 0.0]);
-    let (shape, pose) = r.links[r.joints[1].child.idx()].shapes[0];
+    let (shape, pose) = r.links[r.joints[1].child.idx()].shapes[0].clone();
     assert_eq!(
         shape,
         Shape::Capsule {

@@ -55,6 +55,11 @@ pub fn geom_pose(p: &model::Pose) -> Pose {
 
 pub fn geom_shape(s: &model::Shape) -> Shape {
     match *s {
+        // A URDF collision mesh: its hull's vertices, which the collision model takes as
+        // a convex mesh.
+        model::Shape::Hull { ref points } => Shape::ConvexMesh {
+            points: points.iter().map(|p| Point3::from(*p)).collect(),
+        },
         model::Shape::Box { size } => Shape::Box {
             half_extents: Vector3::new(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0),
         },

@@ -40,6 +40,12 @@ pub trait SourceLoader {
     fn resolve(&mut self, _from: &str, _path: &str) -> Option<String> {
         None
     }
+
+    /// The folders that hold packages for URDF `package://` mesh URIs (ROS's
+    /// `ROS_PACKAGE_PATH`); none unless the loader says.
+    fn package_path(&mut self) -> Vec<String> {
+        Vec::new()
+    }
 }
 
 /// A loader over files held in memory, for tests and embedding. Paths are joined to the
@@ -89,6 +95,13 @@ impl SourceLoader for FsLoader {
 
     fn resolve(&mut self, from: &str, path: &str) -> Option<String> {
         Some(Self::full(from, path).display().to_string())
+    }
+
+    /// `ROS_PACKAGE_PATH`, colon-separated.
+    fn package_path(&mut self) -> Vec<String> {
+        std::env::var("ROS_PACKAGE_PATH")
+            .map(|p| p.split(':').map(str::to_string).collect())
+            .unwrap_or_default()
     }
 }
 
@@ -237,6 +250,15 @@ pub const REFERENCE_BUDGET: usize = 8 << 20;
 /// Bytes of distinct URDF files one check reads into links and joints: XML parsing costs
 /// about a quarter of a second per megabyte, so this keeps a check within a second.
 pub const URDF_BUDGET: usize = 3 << 20;
+
+/// What the collision meshes of one check's URDF files may take in all: bytes of mesh files
+/// read and vertices kept (each mesh is bounded on its own as well, by
+/// `ctask_geom::mesh::MAX_MESH_BYTES` and `MAX_MESH_VERTICES`). Real arms need a few MB and
+/// a few hundred thousand vertices; hulls cost about a second per million vertices.
+pub const MESH_BUDGET: ctask_geom::MeshBudget = ctask_geom::MeshBudget {
+    bytes: 64 << 20,
+    vertices: 4 << 20,
+};
 
 /// How many distinct imports one check reads (over all its files): a program imports a
 /// handful, and each is a file-system call.
@@ -417,6 +439,8 @@ pub(crate) struct Checker<'a> {
     reference_budget_reported: bool,
     /// What is left of [`URDF_BUDGET`].
     pub(crate) urdf_budget: usize,
+    /// What is left of [`MESH_BUDGET`].
+    pub(crate) mesh_budget: ctask_geom::MeshBudget,
     /// What is left of [`cover::COVER_BUDGET`].
     pub(crate) cover_budget: usize,
     cover_budget_reported: bool,
@@ -509,6 +533,7 @@ impl<'a> Checker<'a> {
             configs_known: None,
             reference_budget: REFERENCE_BUDGET,
             urdf_budget: URDF_BUDGET,
+            mesh_budget: MESH_BUDGET,
             reference_budget_reported: false,
             cover_budget: cover::COVER_BUDGET,
             cover_budget_reported: false,

@@ -1,20 +1,18 @@
 //! Robots: a planar base, serial chains, hands, groups and configurations, written in the
-//! `.ctask` file or read from URDF (with urdf-rs) and completed in the `.ctask` file.
+//! `.ctask` file or read from URDF (ctask-geom's reader, collision meshes included) and
+//! completed in the `.ctask` file.
 
 use std::f64::consts::PI;
 use std::sync::Arc;
 
 use ctask_syntax::ctask::ast;
+use ctask_geom::urdf;
 use ctask_syntax::pddl::hash::{FastMap, FastSet};
 use ctask_syntax::{Diagnostic, FileId, Span};
 
 use super::values::Quantity;
 use super::{Checker, codes};
 use crate::model::*;
-
-/// URDF files nested deeper than this are refused before the XML parser (which recurses)
-/// sees them.
-const MAX_URDF_DEPTH: usize = 64;
 
 /// How far along z a link shape reaches from its joint: where the next joint sits by default.
 fn reach(shape: &Shape) -> f64 {
@@ -23,6 +21,7 @@ fn reach(shape: &Shape) -> f64 {
         Shape::Cylinder { height, .. } => height,
         Shape::Sphere { .. } => 0.0,
         Shape::Capsule { length, .. } => length,
+        Shape::Hull { ref points } => points.iter().map(|p| p[2]).fold(0.0, f64::max),
     }
 }
 
@@ -119,10 +118,9 @@ impl Checker<'_> {
                     }
                     base_span = Some(*span);
                     let base = self.base(fields, *span);
-                    if let Some(fp) = base.footprint {
-                        robot.links[0]
-                            .shapes
-                            .push((fp, Pose::from_translation([0.0, 0.0, fp.half_height()])));
+                    if let Some(fp) = &base.footprint {
+                        let at = Pose::from_translation([0.0, 0.0, fp.half_height()]);
+                        robot.links[0].shapes.push((fp.clone(), at));
                     }
                     robot.base = Some(base);
                     robot.groups.push(Group {
@@ -698,7 +696,7 @@ impl Checker<'_> {
                     })
                 } else {
                     self.urdf_budget -= len;
-                    Arc::new(build_urdf(&self.sources.get(id).text))
+                    Arc::new(self.build_urdf(id))
                 };
                 self.urdfs.insert(id, b.clone());
                 b
@@ -718,6 +716,33 @@ impl Checker<'_> {
                 .collect();
         }
     }
+
+    /// Reads the URDF file `id` (ctask-geom's reader) and its collision meshes (through
+    /// the loader, relative to the URDF file) into the model's links and joints.
+    fn build_urdf(&mut self, id: FileId) -> BuiltUrdf {
+        let read = urdf::read_urdf(&self.sources.get(id).text);
+        let mut problems: Vec<(&'static str, String)> =
+            read.problems.iter().map(problem).collect();
+        let Some(mut u) = read.urdf else {
+            return BuiltUrdf {
+                parts: None,
+                problems,
+            };
+        };
+        let path = self.sources.get(id).path.clone();
+        let package_path = self.loader.package_path();
+        let mut meshes = LoaderMeshes {
+            loader: &mut *self.loader,
+            urdf: &path,
+        };
+        let mesh_problems =
+            urdf::load_meshes(&mut u, &path, &package_path, &mut meshes, &mut self.mesh_budget);
+        problems.extend(mesh_problems.iter().map(problem));
+        BuiltUrdf {
+            parts: Some(parts(&u)),
+            problems,
+        }
+    }
 }
 
 /// A URDF file read into a robot's links and joints (`None` when it has no usable tree),
@@ -729,212 +754,95 @@ pub(super) struct BuiltUrdf {
     problems: Vec<(&'static str, String)>,
 }
 
-fn build_urdf(text: &str) -> BuiltUrdf {
-    let mut problems = Vec::new();
-    let parts = urdf_parts(text, &mut problems);
-    BuiltUrdf { parts, problems }
+/// Mesh files read through the checker's loader, relative to the URDF file.
+struct LoaderMeshes<'a> {
+    loader: &'a mut dyn super::SourceLoader,
+    urdf: &'a str,
 }
 
-fn urdf_parts(
-    text: &str,
-    problems: &mut Vec<(&'static str, String)>,
-) -> Option<(Vec<Link>, Vec<Joint>)> {
-    // The XML parser recurses over element nesting; refuse deep files before it runs.
-    let mut depth = 0usize;
-    let mut max = 0usize;
-    let b = text.as_bytes();
-    for i in 0..b.len() {
-        if b[i] == b'<' {
-            match b.get(i + 1) {
-                Some(b'/') => depth = depth.saturating_sub(1),
-                Some(b'?') | Some(b'!') => {}
-                _ => {
-                    depth += 1;
-                    max = max.max(depth);
-                }
-            }
-        } else if b[i] == b'>' && i > 0 && b[i - 1] == b'/' {
-            depth = depth.saturating_sub(1);
-        }
+impl urdf::MeshSource for LoaderMeshes<'_> {
+    fn read(&mut self, path: &str) -> Result<Vec<u8>, String> {
+        self.loader.load(self.urdf, path).map(|(_, bytes)| bytes)
     }
-    if max > MAX_URDF_DEPTH {
-        problems.push((
-            codes::BAD_URDF,
-            format!("the URDF file nests elements deeper than {MAX_URDF_DEPTH} levels"),
-        ));
-        return None;
-    }
-    let u = match urdf_rs::read_from_string(text) {
-        Ok(u) => u,
-        Err(e) => {
-            let msg: String = e.to_string().chars().take(300).collect();
-            problems.push((
-                codes::BAD_URDF,
-                format!("the URDF file does not parse: {msg}"),
-            ));
-            return None;
-        }
+}
+
+/// A URDF problem as a diagnostic code and message.
+fn problem(p: &urdf::UrdfProblem) -> (&'static str, String) {
+    use urdf::{MeshProblem, UrdfProblem};
+    let code = match p {
+        UrdfProblem::BadLimits { .. } => codes::BAD_RANGE,
+        UrdfProblem::Mesh {
+            problem: MeshProblem::Unread { .. },
+            ..
+        } => codes::CANNOT_READ,
+        UrdfProblem::Mesh {
+            problem: MeshProblem::OverBudget { .. },
+            ..
+        } => codes::TOO_MUCH_REFERENCED,
+        _ => codes::BAD_URDF,
     };
-    let is_child: FastSet<&str> = u.joints.iter().map(|j| j.child.link.as_str()).collect();
-    let roots: Vec<&urdf_rs::Link> = u
+    (code, p.to_string())
+}
+
+fn model_pose(o: &urdf::Origin) -> Pose {
+    Pose::from_rpy(o.xyz, o.rpy[0], o.rpy[1], o.rpy[2])
+}
+
+/// The model's links and joints of a URDF robot. A mesh without a hull (its problem is
+/// reported) gives no shape; a zero axis becomes x, as it always has.
+fn parts(u: &urdf::Urdf) -> (Vec<Link>, Vec<Joint>) {
+    let links = u
         .links
         .iter()
-        .filter(|l| !is_child.contains(l.name.as_str()))
+        .map(|l| Link {
+            name: l.name.clone(),
+            parent_joint: l.parent_joint.map(JointId::from_idx),
+            shapes: l
+                .collisions
+                .iter()
+                .filter_map(|c| {
+                    let shape = match &c.geometry {
+                        urdf::Geometry::Box { size } => Shape::Box { size: *size },
+                        urdf::Geometry::Cylinder { radius, length } => Shape::Cylinder {
+                            radius: *radius,
+                            height: *length,
+                        },
+                        urdf::Geometry::Capsule { radius, length } => Shape::Capsule {
+                            radius: *radius,
+                            length: *length,
+                        },
+                        urdf::Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
+                        urdf::Geometry::Mesh { hull, .. } => Shape::Hull {
+                            points: hull.as_ref()?.iter().map(|p| [p.x, p.y, p.z]).collect(),
+                        },
+                    };
+                    Some((shape, model_pose(&c.origin)))
+                })
+                .collect(),
+        })
         .collect();
-    if roots.len() != 1 {
-        problems.push((
-            codes::BAD_URDF,
-            format!(
-                "a URDF robot needs exactly one root link, this one has {}",
-                roots.len()
-            ),
-        ));
-        return None;
-    }
-    let shapes = |l: &urdf_rs::Link| -> Vec<(Shape, Pose)> {
-        l.collision
-            .iter()
-            .filter_map(|c| {
-                let o = &c.origin;
-                let pose = Pose::from_rpy(o.xyz.0, o.rpy.0[0], o.rpy.0[1], o.rpy.0[2]);
-                let shape = match &c.geometry {
-                    urdf_rs::Geometry::Box { size } => Shape::Box { size: size.0 },
-                    urdf_rs::Geometry::Cylinder { radius, length } => Shape::Cylinder {
-                        radius: *radius,
-                        height: *length,
-                    },
-                    urdf_rs::Geometry::Capsule { radius, length } => Shape::Capsule {
-                        radius: *radius,
-                        length: *length,
-                    },
-                    urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
-                    // Meshes need files the checker does not read; the link keeps its
-                    // other shapes.
-                    urdf_rs::Geometry::Mesh { .. } => return None,
-                };
-                Some((shape, pose))
-            })
-            .collect()
-    };
-    // Looked up by name once each: a URDF of thousands of links must not cost a scan of
-    // them per joint. The first link of a name is the one a joint names.
-    let mut link_by_name: FastMap<&str, &urdf_rs::Link> = FastMap::default();
-    for l in &u.links {
-        link_by_name.entry(l.name.as_str()).or_insert(l);
-    }
-    let mut joints_from: FastMap<&str, Vec<&urdf_rs::Joint>> = FastMap::default();
-    for j in &u.joints {
-        joints_from
-            .entry(j.parent.link.as_str())
-            .or_default()
-            .push(j);
-    }
-    let mut links = vec![Link {
-        name: roots[0].name.clone(),
-        parent_joint: None,
-        shapes: shapes(roots[0]),
-    }];
-    let mut joints: Vec<Joint> = Vec::new();
-    // The model's link of each name, the first one placed.
-    let mut placed_links: FastMap<&str, LinkId> = FastMap::default();
-    placed_links.insert(roots[0].name.as_str(), LinkId(0));
-    // Joints depth-first from the root, so that parents come first.
-    let mut frontier = vec![roots[0].name.as_str()];
-    let mut placed = FastSet::default();
-    // The joint that placed each link, and whether a link had a second one.
-    let mut child_of: FastMap<&str, &str> = FastMap::default();
-    let mut two_parents = false;
-    while let Some(parent) = frontier.pop() {
-        for &j in joints_from.get(parent).map_or(&[][..], Vec::as_slice) {
-            if !placed.insert(j.name.as_str()) {
-                continue;
-            }
-            if let Some(first) = child_of.insert(j.child.link.as_str(), j.name.as_str()) {
-                // A second joint onto a link closes a loop or gives it two parents: the
-                // robot would not be a tree. Reported once, the joint left out.
-                if !two_parents {
-                    two_parents = true;
-                    problems.push((
-                        codes::BAD_URDF,
-                        format!(
-                            "the URDF link `{}` is the child of two joints (`{first}` and `{}`); a robot's links and joints must form a tree",
-                            j.child.link, j.name
-                        ),
-                    ));
-                }
-                continue;
-            }
-            let kind = match j.joint_type {
-                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+    let joints = u
+        .joints
+        .iter()
+        .map(|j| Joint {
+            name: j.name.clone(),
+            kind: match j.kind {
+                urdf::UrdfJointKind::Revolute | urdf::UrdfJointKind::Continuous => {
                     JointKind::Revolute
                 }
-                urdf_rs::JointType::Prismatic => JointKind::Prismatic,
-                urdf_rs::JointType::Fixed => JointKind::Fixed,
-                ref other => {
-                    problems.push((
-                        codes::BAD_URDF,
-                        format!(
-                            "the URDF joint `{}` is {other:?}, which ctask does not support (revolute, continuous, prismatic and fixed are)",
-                            j.name
-                        ),
-                    ));
-                    JointKind::Fixed
-                }
-            };
-            let limits = match (kind, &j.joint_type) {
-                (JointKind::Fixed, _) => Interval::point(0.0),
-                (_, urdf_rs::JointType::Continuous) => Interval { lo: -PI, hi: PI },
-                _ => {
-                    let (lo, hi) = (j.limit.lower, j.limit.upper);
-                    if !(lo.is_finite() && hi.is_finite()) || lo > hi {
-                        problems.push((
-                            codes::BAD_RANGE,
-                            format!("the URDF joint `{}` has no usable limits", j.name),
-                        ));
-                        Interval { lo: -PI, hi: PI }
-                    } else {
-                        Interval { lo, hi }
-                    }
-                }
-            };
-            let a = j.axis.xyz.0;
-            let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-            let axis = if n > 1e-9 {
-                [a[0] / n, a[1] / n, a[2] / n]
-            } else {
-                [1.0, 0.0, 0.0]
-            };
-            let parent_id = placed_links.get(parent).copied().unwrap_or(LinkId(0));
-            let jid = JointId::from_idx(joints.len());
-            let child = LinkId::from_idx(links.len());
-            placed_links.entry(j.child.link.as_str()).or_insert(child);
-            links.push(Link {
-                name: j.child.link.clone(),
-                parent_joint: Some(jid),
-                shapes: link_by_name
-                    .get(j.child.link.as_str())
-                    .map(|l| shapes(l))
-                    .unwrap_or_default(),
-            });
-            let o = &j.origin;
-            joints.push(Joint {
-                name: j.name.clone(),
-                kind,
-                parent: parent_id,
-                child,
-                origin: Pose::from_rpy(o.xyz.0, o.rpy.0[0], o.rpy.0[1], o.rpy.0[2]),
-                axis,
-                limits,
-                span: Span::default(),
-            });
-            frontier.push(j.child.link.as_str());
-        }
-    }
-    if placed.len() != u.joints.len() && !two_parents {
-        problems.push((
-            codes::BAD_URDF,
-            "some URDF joints are not connected to the root link".to_string(),
-        ));
-    }
-    Some((links, joints))
+                urdf::UrdfJointKind::Prismatic => JointKind::Prismatic,
+                urdf::UrdfJointKind::Fixed => JointKind::Fixed,
+            },
+            parent: LinkId::from_idx(j.parent),
+            child: LinkId::from_idx(j.child),
+            origin: model_pose(&j.origin),
+            axis: j.axis.unwrap_or([1.0, 0.0, 0.0]),
+            limits: Interval {
+                lo: j.limits.0,
+                hi: j.limits.1,
+            },
+            span: Span::default(),
+        })
+        .collect();
+    (links, joints)
 }

@@ -224,7 +224,7 @@ impl Checker<'_> {
                 name: e.name.text.to_string(),
                 kind,
                 class,
-                shape: shapes[i],
+                shape: shapes[i].clone(),
                 pose: poses[i].unwrap_or(Pose::IDENTITY),
                 on: on[i],
                 span: e.name.span,
@@ -327,6 +327,9 @@ impl Checker<'_> {
             Shape::Box { size } => (size[0] / 2.0, size[1] / 2.0),
             Shape::Cylinder { radius, .. } | Shape::Sphere { radius } => (radius, radius),
             Shape::Capsule { radius, .. } => (radius, radius),
+            Shape::Hull { ref points } => points.iter().fold((0.0, 0.0), |(x, y), p| {
+                (f64::max(x, p[0].abs()), f64::max(y, p[1].abs()))
+            }),
         };
         if t[0].abs() > hx + 1e-9 || t[1].abs() > hy + 1e-9 {
             self.push(
