@@ -13,7 +13,10 @@ use std::path::PathBuf;
 /// The shared robot descriptions, or `None` (with the reason printed) when they are absent;
 /// with `CTASK_REQUIRE_SHARED=1` their absence fails the test instead.
 fn shared_robots() -> Option<PathBuf> {
-    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/robots"));
+    let dir = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/robots"
+    ));
     if dir.is_dir() {
         return Some(dir);
     }
@@ -74,9 +77,7 @@ fn a_panda_routes_around_a_post_its_mesh_links_would_hit_and_a_straight_plan_is_
         .collect();
     assert!(shapes.len() >= 10, "{} shapes", shapes.len());
     assert!(
-        shapes
-            .iter()
-            .all(|s| matches!(s, Shape::ConvexMesh { .. })),
+        shapes.iter().all(|s| matches!(s, Shape::ConvexMesh { .. })),
         "only hulls"
     );
     // Both ends are free, and the straight motion between them hits the post.
@@ -100,8 +101,14 @@ fn a_panda_routes_around_a_post_its_mesh_links_would_hit_and_a_straight_plan_is_
         max_iterations: Some(20_000),
         ..RunOptions::default()
     };
-    let report = run(&model, "swing", Registry::with_builtins(), &opts, &mut |_| {})
-        .unwrap_or_else(|e| panic!("{}", e.message));
+    let report = run(
+        &model,
+        "swing",
+        Registry::with_builtins(),
+        &opts,
+        &mut |_| {},
+    )
+    .unwrap_or_else(|e| panic!("{}", e.message));
     let doc = document(&report, "panda.ctask", "swing", 1, false, false);
     // Routed around the post (a lifted hand clears it), and the validator agrees.
     assert!(report.solved, "{:?} {:?}", report.stopped, report.failing);

@@ -29,6 +29,7 @@ pub use collision::{
 };
 pub use fk::{forward_kinematics, forward_kinematics_batch, tool_pose};
 pub use ik::{IkConfig, IkError, IkSolution, project_to_tsr, solve_ik, tool_jacobian};
+pub use mesh::{MeshError, MeshFormat};
 pub use pose::{Point3, Pose, Vector3, pose_from_xyz_rpy, pose_is_finite};
 pub use rng::SeededRng;
 pub use robot::{
@@ -37,7 +38,6 @@ pub use robot::{
 };
 pub use shapes::{Shape, ShapeError};
 pub use tsr::{Tsr, TsrError};
-pub use mesh::{MeshError, MeshFormat};
 pub use urdf::{
     MeshBudget, MeshProblem, MeshSource, Urdf, UrdfError, UrdfOptions, UrdfProblem, load_meshes,
     read_urdf, robot_from_urdf,

@@ -95,10 +95,9 @@ impl fmt::Display for MeshError {
                 write!(f, "has a coordinate that is not a finite number at {at}")
             }
             MeshError::Empty => write!(f, "has no triangles"),
-            MeshError::Degenerate { vertices } => write!(
-                f,
-                "is flat: its {vertices} vertices do not span a volume"
-            ),
+            MeshError::Degenerate { vertices } => {
+                write!(f, "is flat: its {vertices} vertices do not span a volume")
+            }
         }
     }
 }
@@ -129,10 +128,7 @@ pub fn mesh_vertices(
 }
 
 /// Three numbers after a keyword on a text line.
-fn three(
-    mut it: std::str::SplitAsciiWhitespace<'_>,
-    at: MeshPos,
-) -> Result<Point3, MeshError> {
+fn three(mut it: std::str::SplitAsciiWhitespace<'_>, at: MeshPos) -> Result<Point3, MeshError> {
     let mut c = [0.0; 3];
     for v in &mut c {
         *v = it
@@ -182,8 +178,11 @@ fn obj_vertices(bytes: &[u8], max_vertices: usize) -> Result<Vec<Point3>, MeshEr
 /// whose size matches its count is binary even when its header starts with `solid`, as some
 /// exporters write. Any other file starting with `solid` is ASCII (`vertex x y z` lines).
 fn stl_vertices(bytes: &[u8], max_vertices: usize) -> Result<Vec<Point3>, MeshError> {
-    let count = (bytes.len() >= 84)
-        .then(|| u64::from(u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]])));
+    let count = (bytes.len() >= 84).then(|| {
+        u64::from(u32::from_le_bytes([
+            bytes[80], bytes[81], bytes[82], bytes[83],
+        ]))
+    });
     let binary_size = count.map(|n| 84 + 50 * n);
     if binary_size != Some(bytes.len() as u64) && bytes.starts_with(b"solid") {
         return text_vertices(bytes, "vertex", max_vertices);
@@ -238,7 +237,8 @@ pub fn convex_hull(mut points: Vec<Point3>) -> Result<Vec<Point3>, MeshError> {
         return Err(degenerate);
     }
     let pts: Vec<_> = points.iter().map(point_to_parry).collect();
-    let (vertices, _) = parry3d_f64::transformation::try_convex_hull(&pts).map_err(|_| degenerate)?;
+    let (vertices, _) =
+        parry3d_f64::transformation::try_convex_hull(&pts).map_err(|_| degenerate)?;
     Ok(vertices
         .into_iter()
         .map(|v| Point3::new(v.x, v.y, v.z))
@@ -292,15 +292,30 @@ mod tests {
     fn binary_stl_whose_header_says_solid_is_binary() {
         let mut b = binary_stl(&TET);
         b[..5].copy_from_slice(b"solid");
-        assert_eq!(mesh_vertices(MeshFormat::Stl, &b, 100).expect("valid").len(), 12);
+        assert_eq!(
+            mesh_vertices(MeshFormat::Stl, &b, 100)
+                .expect("valid")
+                .len(),
+            12
+        );
     }
 
     #[test]
     fn ascii_stl_and_obj_vertices() {
         let ascii = b"solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
-        assert_eq!(mesh_vertices(MeshFormat::Stl, ascii, 100).expect("valid").len(), 3);
+        assert_eq!(
+            mesh_vertices(MeshFormat::Stl, ascii, 100)
+                .expect("valid")
+                .len(),
+            3
+        );
         let obj = b"# cube\nv 0 0 0\nv 1 0 0\nvn 0 0 1\nv 0 1 0\nf 1 2 3\n";
-        assert_eq!(mesh_vertices(MeshFormat::Obj, obj, 100).expect("valid").len(), 3);
+        assert_eq!(
+            mesh_vertices(MeshFormat::Obj, obj, 100)
+                .expect("valid")
+                .len(),
+            3
+        );
         assert_eq!(
             mesh_vertices(MeshFormat::Obj, b"v 0 0 0\nv 1 2\n", 100),
             Err(MeshError::Syntax {
@@ -317,7 +332,10 @@ mod tests {
         claim.extend_from_slice(&u32::MAX.to_le_bytes());
         assert!(matches!(
             mesh_vertices(MeshFormat::Stl, &claim, MAX_MESH_VERTICES),
-            Err(MeshError::Truncated { triangles: 4_294_967_295, .. })
+            Err(MeshError::Truncated {
+                triangles: 4_294_967_295,
+                ..
+            })
         ));
         // Truncated in the middle of a triangle.
         let full = binary_stl(&TET);
@@ -340,7 +358,9 @@ mod tests {
         nan[1][2][0] = f32::NAN;
         assert!(matches!(
             mesh_vertices(MeshFormat::Stl, &binary_stl(&nan), 100),
-            Err(MeshError::NonFinite { at: MeshPos::Byte(_) })
+            Err(MeshError::NonFinite {
+                at: MeshPos::Byte(_)
+            })
         ));
         assert_eq!(
             mesh_vertices(MeshFormat::Obj, b"v 0 0 0\nv NaN 0 0\n", 100),

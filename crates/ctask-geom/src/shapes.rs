@@ -28,6 +28,9 @@ pub enum ShapeError {
     NonFinite { what: &'static str },
     /// The points of a convex mesh do not span a volume (fewer than four, or all coplanar).
     DegenerateHull { points: usize },
+    /// A convex mesh of more points than [`crate::mesh::MAX_MESH_VERTICES`], whose hull
+    /// would cost seconds.
+    TooManyPoints { points: usize },
 }
 
 impl fmt::Display for ShapeError {
@@ -40,6 +43,11 @@ impl fmt::Display for ShapeError {
             ShapeError::DegenerateHull { points } => write!(
                 f,
                 "a convex mesh needs at least four points that are not coplanar ({points} given)"
+            ),
+            ShapeError::TooManyPoints { points } => write!(
+                f,
+                "a convex mesh has at most {} points ({points} given)",
+                crate::mesh::MAX_MESH_VERTICES
             ),
         }
     }
@@ -148,6 +156,11 @@ impl Shape {
                 positive("capsule radius", *radius)
             }
             Shape::ConvexMesh { points } => {
+                if points.len() > crate::mesh::MAX_MESH_VERTICES {
+                    return Err(ShapeError::TooManyPoints {
+                        points: points.len(),
+                    });
+                }
                 for p in points {
                     finite_point("convex mesh point", p)?;
                 }
@@ -339,6 +352,13 @@ mod tests {
             Err(ShapeError::DegenerateHull { points: 4 })
         ));
         assert!(Solid::new(&Shape::ConvexMesh { points: vec![] }).is_err());
+        let many = Shape::ConvexMesh {
+            points: vec![Point3::origin(); crate::mesh::MAX_MESH_VERTICES + 1],
+        };
+        assert!(matches!(
+            Solid::new(&many),
+            Err(ShapeError::TooManyPoints { .. })
+        ));
     }
 
     #[test]

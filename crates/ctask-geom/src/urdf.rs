@@ -165,9 +165,14 @@ pub enum UrdfProblem {
         second: String,
     },
     /// A joint kind ctask does not model (urdf-rs's name for it); the joint is made fixed.
-    UnsupportedJoint { joint: String, kind: String },
+    UnsupportedJoint {
+        joint: String,
+        kind: String,
+    },
     /// Limits that are missing, not finite or inverted; −π..π is used.
-    BadLimits { joint: String },
+    BadLimits {
+        joint: String,
+    },
     /// Some joints do not hang from the root.
     Unconnected,
     /// A collision mesh gives no shape; the link keeps its other shapes.
@@ -230,10 +235,7 @@ impl fmt::Display for UrdfProblem {
                 write!(f, "some URDF joints are not connected to the root link")
             }
             UrdfProblem::Mesh {
-                link,
-                uri,
-                problem,
-                ..
+                link, uri, problem, ..
             } => {
                 write!(f, "the collision mesh `{uri}` of the URDF link `{link}` ")?;
                 match problem {
@@ -344,7 +346,9 @@ fn read_tree(text: &str, problems: &mut Vec<UrdfProblem>) -> Option<Urdf> {
     let u = match urdf_rs::read_from_string(text) {
         Ok(u) => u,
         Err(e) => {
-            problems.push(UrdfProblem::Parse(e.to_string().chars().take(300).collect()));
+            problems.push(UrdfProblem::Parse(
+                e.to_string().chars().take(300).collect(),
+            ));
             return None;
         }
     };
@@ -562,7 +566,14 @@ pub fn load_meshes(
                 let path = match found.get(filename.as_str()) {
                     Some(p) => p.clone(),
                     None => {
-                        let p = read_mesh(filename, urdf_path, package_path, source, budget, &mut hulls);
+                        let p = read_mesh(
+                            filename,
+                            urdf_path,
+                            package_path,
+                            source,
+                            budget,
+                            &mut hulls,
+                        );
                         found.insert(filename.clone(), p.clone());
                         p
                     }
@@ -572,7 +583,8 @@ pub fn load_meshes(
                         .get(&p)
                         .expect("read_mesh records a hull for every path it returns")
                         .clone()
-                }).map(|h| {
+                })
+                .map(|h| {
                     let s = *scale;
                     h.iter()
                         .map(|p| Point3::new(p.x * s[0], p.y * s[1], p.z * s[2]))
@@ -654,7 +666,9 @@ fn hull_of(
         r => r.map_err(MeshProblem::Mesh)?,
     };
     budget.vertices -= vertices.len();
-    Ok(mesh::convex_hull(vertices).map_err(MeshProblem::Mesh)?.into())
+    Ok(mesh::convex_hull(vertices)
+        .map_err(MeshProblem::Mesh)?
+        .into())
 }
 
 /// Options of [`robot_from_urdf`].
@@ -669,9 +683,13 @@ pub struct UrdfOptions {
 #[derive(Debug)]
 pub enum UrdfError {
     /// A moving joint without a usable axis.
-    BadAxis { joint: String },
+    BadAxis {
+        joint: String,
+    },
     /// A mesh collision element without its hull (not loaded, or it failed).
-    NoHull { link: String },
+    NoHull {
+        link: String,
+    },
     Model(ModelError),
 }
 
@@ -790,6 +808,50 @@ mod tests {
         assert_eq!(problems(two_roots), [UrdfProblem::Roots(2)]);
     }
 
+    /// Mesh files held in memory.
+    struct Memory(HashMap<String, Vec<u8>>);
+
+    impl MeshSource for Memory {
+        fn read(&mut self, path: &str) -> Result<Vec<u8>, String> {
+            self.0
+                .get(path)
+                .cloned()
+                .ok_or_else(|| "no such file".into())
+        }
+    }
+
+    #[test]
+    fn meshes_draw_on_one_budget_and_a_file_named_twice_is_read_once() {
+        let text = r#"<robot name="r"><link name="a">
+            <collision><geometry><mesh filename="t.obj"/></geometry></collision>
+            <collision><geometry><mesh filename="t.obj" scale="2 2 2"/></geometry></collision>
+            </link><link name="b"><collision><geometry><mesh filename="u.obj"/></geometry></collision></link>
+            <joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint></robot>"#;
+        let obj = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n".to_vec();
+        let files = [("t.obj", obj.clone()), ("u.obj", obj.clone())];
+        let mut source = Memory(files.map(|(n, b)| (n.to_string(), b)).into());
+        let mut u = read_urdf(text).urdf.expect("a tree");
+        let mut budget = MeshBudget {
+            bytes: 1000,
+            vertices: 6,
+        };
+        let problems = load_meshes(&mut u, "r.urdf", &[], &mut source, &mut budget);
+        // `t.obj` is read once for both elements; `u.obj` is read, but its vertices would
+        // pass six.
+        assert_eq!(budget.vertices, 2);
+        assert_eq!(budget.bytes, 1000 - 2 * obj.len());
+        assert!(matches!(
+            &problems[..],
+            [UrdfProblem::Mesh { link, problem: MeshProblem::OverBudget { what: "vertices", .. }, .. }]
+                if link == "b"
+        ));
+        let shape = u.links[0].collisions[1].geometry.shape().expect("a hull");
+        let Shape::ConvexMesh { points } = shape else {
+            panic!("a mesh is a convex mesh")
+        };
+        assert!(points.iter().any(|p| p.x == 2.0), "scaled");
+    }
+
     #[test]
     fn problems_name_their_element() {
         let p = UrdfProblem::Mesh {
@@ -809,8 +871,7 @@ mod tests {
     }
 
     #[test]
-    fn package_uris_look_in_and_beside_the_urdf_folder_and_its_parents_then_the_package_path()
-    {
+    fn package_uris_look_in_and_beside_the_urdf_folder_and_its_parents_then_the_package_path() {
         let c = mesh_candidates(
             "package://desc/meshes/a.stl",
             "/ws/src/desc/urdf/r.urdf",

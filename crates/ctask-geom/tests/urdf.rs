@@ -36,7 +36,13 @@ fn read_file(path: &Path) -> (Urdf, Vec<UrdfProblem>) {
     let name = path.file_name().expect("a file").to_string_lossy();
     let dir = path.parent().expect("a folder").to_path_buf();
     let mut problems = read.problems;
-    problems.extend(load_meshes(&mut urdf, &name, &[], &mut Files(dir), &mut BUDGET.clone()));
+    problems.extend(load_meshes(
+        &mut urdf,
+        &name,
+        &[],
+        &mut Files(dir),
+        &mut BUDGET.clone(),
+    ));
     (urdf, problems)
 }
 
@@ -49,7 +55,10 @@ fn load(options: &UrdfOptions) -> ctask_geom::Robot {
 /// The shared robot descriptions, or `None` (with the reason printed) when they are absent;
 /// with `CTASK_REQUIRE_SHARED=1` their absence fails the test instead.
 fn shared_robots() -> Option<PathBuf> {
-    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/robots"));
+    let dir = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/robots"
+    ));
     if dir.is_dir() {
         return Some(dir);
     }

@@ -5,8 +5,8 @@
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use ctask_syntax::ctask::ast;
 use ctask_geom::urdf;
+use ctask_syntax::ctask::ast;
 use ctask_syntax::pddl::hash::{FastMap, FastSet};
 use ctask_syntax::{Diagnostic, FileId, Span};
 
@@ -721,8 +721,7 @@ impl Checker<'_> {
     /// the loader, relative to the URDF file) into the model's links and joints.
     fn build_urdf(&mut self, id: FileId) -> BuiltUrdf {
         let read = urdf::read_urdf(&self.sources.get(id).text);
-        let mut problems: Vec<(&'static str, String)> =
-            read.problems.iter().map(problem).collect();
+        let mut problems: Vec<(&'static str, String)> = read.problems.iter().map(problem).collect();
         let Some(mut u) = read.urdf else {
             return BuiltUrdf {
                 parts: None,
@@ -735,8 +734,13 @@ impl Checker<'_> {
             loader: &mut *self.loader,
             urdf: &path,
         };
-        let mesh_problems =
-            urdf::load_meshes(&mut u, &path, &package_path, &mut meshes, &mut self.mesh_budget);
+        let mesh_problems = urdf::load_meshes(
+            &mut u,
+            &path,
+            &package_path,
+            &mut meshes,
+            &mut self.mesh_budget,
+        );
         problems.extend(mesh_problems.iter().map(problem));
         BuiltUrdf {
             parts: Some(parts(&u)),
