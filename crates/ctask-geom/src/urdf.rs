@@ -145,8 +145,9 @@ pub enum MeshProblem {
     Mesh(MeshError),
     /// A scale that is zero or not finite.
     BadScale,
-    /// Reading the mesh would exceed what one check reads in all (`bytes` or `vertices`).
-    OverBudget { what: &'static str, limit: usize },
+    /// Reading the mesh would exceed what one check reads in all (`what`: bytes, vertices
+    /// or file reads).
+    OverBudget { what: &'static str },
 }
 
 /// What is wrong with a URDF file. The first three leave no robot; the others leave one
@@ -259,9 +260,9 @@ impl fmt::Display for UrdfProblem {
                     }
                     MeshProblem::Mesh(e) => write!(f, "{e}"),
                     MeshProblem::BadScale => write!(f, "has a scale that is zero or not finite"),
-                    MeshProblem::OverBudget { what, limit } => write!(
+                    MeshProblem::OverBudget { what } => write!(
                         f,
-                        "would take the mesh {what} this check reads past {limit}, so it is not read"
+                        "would take the mesh {what} one check makes past their limit, so it is not read"
                     ),
                 }
             }
@@ -528,12 +529,15 @@ pub trait MeshSource {
     fn read(&mut self, path: &str) -> Result<Vec<u8>, String>;
 }
 
-/// What the meshes of one check may take in all: bytes read and vertices kept. Each mesh
-/// is further bounded by [`mesh::MAX_MESH_BYTES`] and [`mesh::MAX_MESH_VERTICES`].
+/// What the meshes of one check may take in all: bytes read, vertices kept, and files
+/// read or looked for (a `package://` URI may be looked for in dozens of places, and a
+/// URDF may name thousands of missing files). Each mesh is further bounded by
+/// [`mesh::MAX_MESH_BYTES`] and [`mesh::MAX_MESH_VERTICES`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct MeshBudget {
     pub bytes: usize,
     pub vertices: usize,
+    pub reads: usize,
 }
 
 /// Reads the collision meshes of `urdf` through `source` into convex hulls (scaled as the
@@ -615,14 +619,16 @@ fn read_mesh(
     hulls: &mut HashMap<String, Result<Arc<[Point3]>, MeshProblem>>,
 ) -> Result<String, MeshProblem> {
     let tried = mesh_candidates(uri, urdf_path, package_path)?;
+    let format = MeshFormat::of(uri).ok_or(MeshProblem::Mesh(MeshError::Format))?;
     let mut first_error = None;
     for path in &tried {
         if hulls.contains_key(path) {
             return Ok(path.clone());
         }
-        let Some(format) = MeshFormat::of(path) else {
-            return Err(MeshProblem::Mesh(MeshError::Format));
-        };
+        if budget.reads == 0 {
+            return Err(MeshProblem::OverBudget { what: "file reads" });
+        }
+        budget.reads -= 1;
         match source.read(path) {
             Ok(bytes) => {
                 let hull = hull_of(format, &bytes, budget);
@@ -648,20 +654,14 @@ fn hull_of(
     // A file past the per-mesh limit is refused by the reader and costs no budget.
     if bytes.len() <= mesh::MAX_MESH_BYTES {
         if bytes.len() > budget.bytes {
-            return Err(MeshProblem::OverBudget {
-                what: "bytes",
-                limit: budget.bytes,
-            });
+            return Err(MeshProblem::OverBudget { what: "bytes" });
         }
         budget.bytes -= bytes.len();
     }
     let max = mesh::MAX_MESH_VERTICES.min(budget.vertices);
     let vertices = match mesh::mesh_vertices(format, bytes, max) {
         Err(MeshError::TooManyVertices { .. }) if max < mesh::MAX_MESH_VERTICES => {
-            return Err(MeshProblem::OverBudget {
-                what: "vertices",
-                limit: budget.vertices,
-            });
+            return Err(MeshProblem::OverBudget { what: "vertices" });
         }
         r => r.map_err(MeshProblem::Mesh)?,
     };
@@ -834,12 +834,14 @@ mod tests {
         let mut budget = MeshBudget {
             bytes: 1000,
             vertices: 6,
+            reads: 10,
         };
         let problems = load_meshes(&mut u, "r.urdf", &[], &mut source, &mut budget);
         // `t.obj` is read once for both elements; `u.obj` is read, but its vertices would
         // pass six.
         assert_eq!(budget.vertices, 2);
         assert_eq!(budget.bytes, 1000 - 2 * obj.len());
+        assert_eq!(budget.reads, 8);
         assert!(matches!(
             &problems[..],
             [UrdfProblem::Mesh { link, problem: MeshProblem::OverBudget { what: "vertices", .. }, .. }]
@@ -850,6 +852,18 @@ mod tests {
             panic!("a mesh is a convex mesh")
         };
         assert!(points.iter().any(|p| p.x == 2.0), "scaled");
+        // With no file reads left, nothing is looked for.
+        let mut u = read_urdf(text).urdf.expect("a tree");
+        budget.reads = 0;
+        let problems = load_meshes(&mut u, "r.urdf", &[], &mut source, &mut budget);
+        assert_eq!(problems.len(), 3);
+        assert!(problems.iter().all(|p| matches!(
+            p,
+            UrdfProblem::Mesh {
+                problem: MeshProblem::OverBudget { what: "file reads" },
+                ..
+            }
+        )));
     }
 
     #[test]

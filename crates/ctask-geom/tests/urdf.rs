@@ -26,6 +26,7 @@ impl MeshSource for Files {
 const BUDGET: MeshBudget = MeshBudget {
     bytes: 64 << 20,
     vertices: 4 << 20,
+    reads: 1000,
 };
 
 /// Reads a URDF file and its meshes; the problems of both.

@@ -252,12 +252,13 @@ pub const REFERENCE_BUDGET: usize = 8 << 20;
 pub const URDF_BUDGET: usize = 3 << 20;
 
 /// What the collision meshes of one check's URDF files may take in all: bytes of mesh files
-/// read and vertices kept (each mesh is bounded on its own as well, by
-/// `ctask_geom::mesh::MAX_MESH_BYTES` and `MAX_MESH_VERTICES`). Real arms need a few MB and
-/// a few hundred thousand vertices; hulls cost about a second per million vertices.
+/// read, vertices kept and files read or looked for (each mesh is bounded on its own as
+/// well, by `ctask_geom::mesh::MAX_MESH_BYTES` and `MAX_MESH_VERTICES`). Real arms need a
+/// few MB, a few hundred thousand vertices and a few dozen files.
 pub const MESH_BUDGET: ctask_geom::MeshBudget = ctask_geom::MeshBudget {
     bytes: 64 << 20,
     vertices: 4 << 20,
+    reads: 10_000,
 };
 
 /// How many distinct imports one check reads (over all its files): a program imports a
