@@ -499,6 +499,12 @@ mod tests {
                 Shape::capsule(Point3::origin(), Point3::new(1.0, 0.0, 0.0), 0.25),
                 r#"{"capsule":{"a":[0.0,0.0,0.0],"b":[1.0,0.0,0.0],"r":0.25}}"#,
             ),
+            (
+                Shape::ConvexMesh {
+                    points: vec![Point3::origin(), Point3::new(0.5, 0.0, 1.0)],
+                },
+                r#"{"convex_mesh":{"points":[[0.0,0.0,0.0],[0.5,0.0,1.0]]}}"#,
+            ),
         ];
         for (shape, json) in cases {
             let d = shape_to_doc(&shape);
