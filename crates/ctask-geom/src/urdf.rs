@@ -3,7 +3,7 @@
 //! collision meshes, read through a [`MeshSource`] (the reader does no IO) and turned into
 //! convex hulls. XML is parsed by urdf-rs. Visual geometry is never read.
 //!
-//! Mesh URIs resolve as ROS resolves them: `package://NAME/rest` against a folder named
+//! Mesh URIs resolve without a ROS installation: `package://NAME/rest` against a folder named
 //! `NAME` that holds the URDF (or one of its parents) or stands beside one of them, then
 //! against each folder of the package path (`ROS_PACKAGE_PATH`, given by the caller);
 //! `file://` and plain paths are relative to the URDF's folder unless absolute.
@@ -386,8 +386,8 @@ fn read_tree(text: &str, problems: &mut Vec<UrdfProblem>) -> Option<Urdf> {
     // The link of each name, the first one placed.
     let mut placed_links: HashMap<&str, usize> = HashMap::new();
     placed_links.insert(roots[0].name.as_str(), 0);
-    // Joints depth first from the root, so that parents come first; a joint's children
-    // in file order, each joint's in reverse (the order the checker has always given).
+    // Joints depth first from the root, so that parents come first: the joints from one
+    // link in file order, then the subtree of the last of them first (a stack).
     let mut frontier = vec![roots[0].name.as_str()];
     let mut placed = std::collections::HashSet::new();
     // The joint that placed each link, and whether a link had a second one.
