@@ -10,6 +10,7 @@ pub mod collision;
 pub mod convert;
 pub mod fk;
 pub mod ik;
+pub mod mesh;
 pub mod narrow;
 pub mod pose;
 pub mod rng;
@@ -28,6 +29,7 @@ pub use collision::{
 };
 pub use fk::{forward_kinematics, forward_kinematics_batch, tool_pose};
 pub use ik::{IkConfig, IkError, IkSolution, project_to_tsr, solve_ik, tool_jacobian};
+pub use mesh::{MeshError, MeshFormat};
 pub use pose::{Point3, Pose, Vector3, pose_from_xyz_rpy, pose_is_finite};
 pub use rng::SeededRng;
 pub use robot::{
@@ -36,5 +38,8 @@ pub use robot::{
 };
 pub use shapes::{Shape, ShapeError};
 pub use tsr::{Tsr, TsrError};
-pub use urdf::{MeshFiles, MeshSource, NoMeshes, UrdfError, UrdfOptions, robot_from_urdf};
+pub use urdf::{
+    MeshBudget, MeshProblem, MeshSource, Urdf, UrdfError, UrdfOptions, UrdfProblem, load_meshes,
+    read_urdf, robot_from_urdf,
+};
 pub use world::{FrameId, ObjectId, World, WorldObject};
