@@ -14,27 +14,8 @@ use ctask_strips::{ActionId as PddlActionId, LiftedTask, ObjectId, PredId};
 use ctask_syntax::Span;
 use std::sync::Arc;
 
-macro_rules! id {
-    ($(#[$doc:meta])* $name:ident) => {
-        $(#[$doc])*
-        #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
-        pub struct $name(pub u32);
-
-        impl $name {
-            /// The index into the owning table.
-            pub fn idx(self) -> usize {
-                self.0 as usize
-            }
-
-            /// Wraps a table position.
-            pub fn from_idx(i: usize) -> Self {
-                // Tables are bounded by the number of items in a source that fits in memory
-                // (files are capped at 64 MiB), far below `u32::MAX`.
-                Self(i as u32)
-            }
-        }
-    };
-}
+/// The typed indices of the model's tables are the workspace's one kind of typed index.
+use ctask_index::index_type as id;
 
 id!(/// A robot in [`Model::robots`].
     RobotId);
