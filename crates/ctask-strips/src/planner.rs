@@ -1,7 +1,7 @@
 //! One call from a ground task, a start state and a goal to a plan: the configuration
 //! names a search and a heuristic, and the default is what works best on the benchmarks.
 
-use crate::heuristic::{Blind, FF, GoalCount, HAdd, HMax, Heuristic};
+use crate::heuristic::{Blind, FF, GoalCount, Heuristic, RelaxedCost};
 use crate::search::{
     Budget, EagerConfig, LazyConfig, Outcome, SearchStats, eager_search, lazy_search,
 };
@@ -115,8 +115,8 @@ pub struct PlannerConfig {
 pub fn make_heuristic(kind: HeuristicKind, task: &GroundTask) -> Box<dyn Heuristic> {
     match kind {
         HeuristicKind::Ff => Box::new(FF::new(task)),
-        HeuristicKind::Add => Box::new(HAdd::new(task)),
-        HeuristicKind::Max => Box::new(HMax::new(task)),
+        HeuristicKind::Add => Box::new(RelaxedCost::add(task)),
+        HeuristicKind::Max => Box::new(RelaxedCost::max(task)),
         HeuristicKind::Blind => Box::new(Blind::new(task)),
         HeuristicKind::GoalCount => Box::new(GoalCount::new(task)),
     }

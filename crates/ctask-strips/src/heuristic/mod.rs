@@ -1,18 +1,17 @@
 //! Heuristics: estimates of the distance from a state to a goal. One file per heuristic;
-//! the relaxed ones share one exploration of the delete relaxation ([`relaxed`]).
+//! the relaxed ones share one exploration of the delete relaxation ([`relaxed`]), and h_add
+//! and h_max, which differ only in how it combines costs, are one evaluator ([`relaxed_cost`]).
 
 pub mod blind;
 pub mod ff;
 pub mod goal_count;
-pub mod hadd;
-pub mod hmax;
 pub mod relaxed;
+pub mod relaxed_cost;
 
 pub use blind::Blind;
 pub use ff::FF;
 pub use goal_count::GoalCount;
-pub use hadd::HAdd;
-pub use hmax::HMax;
+pub use relaxed_cost::RelaxedCost;
 
 use crate::task::{Goal, OpId};
 
