@@ -3,7 +3,7 @@
 use rustc_hash::FxHashSet;
 
 use crate::analysis::{Analysis, MAIN};
-use crate::index::{DefId, DefKind};
+use ctask_check::ctask::names::{DefId, DefKind};
 use crate::keywords::{ITEM_KEYWORDS, KEYWORDS, PDDL_KEYWORDS, PDDL_WORDS};
 
 /// What a completion inserts.
@@ -29,7 +29,7 @@ pub struct Completion {
 pub fn completions(a: &Analysis, offset: usize) -> Vec<Completion> {
     let text = &a.sources.get(MAIN).text;
     let offset = clamp(text, offset);
-    let ix = &a.index;
+    let ix = &a.names;
     let mut out = Vec::new();
     let mut seen = FxHashSet::default();
     let mut push = |c: Completion, out: &mut Vec<Completion>| {
@@ -59,7 +59,7 @@ pub fn completions(a: &Analysis, offset: usize) -> Vec<Completion> {
         return out;
     }
 
-    if let Some(region) = ix.pddl_region_at(offset) {
+    if let Some(region) = ix.pddl_region_at(MAIN, offset) {
         let in_goal = a.module.items.iter().all(|i| match &i.kind {
             ctask_syntax::ctask::ast::ItemKind::Domain(d) => match d.source {
                 ctask_syntax::ctask::ast::DomainSource::Inline(s) => s != region.span,
@@ -72,7 +72,7 @@ pub fn completions(a: &Analysis, offset: usize) -> Vec<Completion> {
                 push(def_item(a, m), &mut out);
             }
         }
-        for l in ix.locals_at(offset) {
+        for l in ix.locals_at(MAIN, offset) {
             if ix.def(l).kind == DefKind::PddlVariable {
                 push(def_item(a, l), &mut out);
             }
@@ -111,7 +111,7 @@ pub fn completions(a: &Analysis, offset: usize) -> Vec<Completion> {
         }
         return out;
     }
-    for l in ix.locals_at(offset) {
+    for l in ix.locals_at(MAIN, offset) {
         push(def_item(a, l), &mut out);
     }
     for g in ix.all_globals() {
@@ -176,7 +176,7 @@ fn keyword(k: &str) -> Completion {
 }
 
 fn def_item(a: &Analysis, d: DefId) -> Completion {
-    let def = a.index.def(d);
+    let def = a.names.def(d);
     let detail = match (def.kind, def.arity) {
         (DefKind::PddlPredicate, Some(n)) => format!("arity {n}: {}", def.signature),
         _ => def.signature.clone(),

@@ -15,7 +15,7 @@ pub enum Target {
 
 /// The definitions of the name (or file name) at byte `offset` of the analysed file.
 pub fn definition(a: &Analysis, offset: usize) -> Vec<Target> {
-    let ix = &a.index;
+    let ix = &a.names;
     if let Some(l) = ix
         .file_links
         .iter()
@@ -23,7 +23,7 @@ pub fn definition(a: &Analysis, offset: usize) -> Vec<Target> {
     {
         return vec![Target::File(l.target.clone())];
     }
-    match ix.occurrence_at(offset) {
+    match ix.occurrence_at(crate::MAIN, offset) {
         Some(o) => vec![Target::Span(ix.def(o.def).name_span)],
         None => Vec::new(),
     }

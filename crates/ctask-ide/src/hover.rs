@@ -3,7 +3,7 @@
 use ctask_syntax::Span;
 
 use crate::analysis::Analysis;
-use crate::index::DefKind;
+use ctask_check::ctask::names::DefKind;
 
 /// What a hover shows, as data; the editor server renders it.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -20,7 +20,7 @@ pub struct Hover {
 
 /// The hover at byte `offset` of the analysed file.
 pub fn hover(a: &Analysis, offset: usize) -> Option<Hover> {
-    let ix = &a.index;
+    let ix = &a.names;
     if let Some(l) = ix
         .file_links
         .iter()
@@ -33,7 +33,7 @@ pub fn hover(a: &Analysis, offset: usize) -> Option<Hover> {
             notes: Vec::new(),
         });
     }
-    let Some(occ) = ix.occurrence_at(offset) else {
+    let Some(occ) = ix.occurrence_at(crate::MAIN, offset) else {
         return builtin_hover(a, offset);
     };
     let def = ix.def(occ.def);

@@ -3,7 +3,7 @@
 use ctask_syntax::Span;
 
 use crate::analysis::{Analysis, MAIN};
-use crate::index::{DefId, DefKind};
+use ctask_check::ctask::names::{DefId, DefKind};
 
 /// One entry of the outline.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -21,7 +21,7 @@ pub struct Symbol {
 /// The definitions of the analysed file as a tree (robots hold their chains, worlds their
 /// entities, domains their PDDL types, predicates and actions), in source order.
 pub fn document_symbols(a: &Analysis) -> Vec<Symbol> {
-    let ix = &a.index;
+    let ix = &a.names;
     let shown = |d: DefId| {
         let def = ix.def(d);
         def.span.file == MAIN && !def.kind.is_local() && def.kind != DefKind::Class
@@ -29,7 +29,7 @@ pub fn document_symbols(a: &Analysis) -> Vec<Symbol> {
     let mut children: Vec<Vec<DefId>> = vec![Vec::new(); ix.defs.len()];
     let mut roots = Vec::new();
     for i in 0..ix.defs.len() {
-        let d = DefId(i as u32);
+        let d = DefId::from_idx(i);
         if !shown(d) {
             continue;
         }
@@ -39,7 +39,7 @@ pub fn document_symbols(a: &Analysis) -> Vec<Symbol> {
         }
     }
     fn build(a: &Analysis, d: DefId, children: &[Vec<DefId>], depth: usize) -> Symbol {
-        let def = a.index.def(d);
+        let def = a.names.def(d);
         let mut kids: Vec<Symbol> = if depth < 8 {
             children[d.idx()]
                 .iter()

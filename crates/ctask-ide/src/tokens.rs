@@ -5,7 +5,7 @@ use ctask_syntax::ctask::TokenKind;
 use ctask_syntax::pddl::TokenKind as PddlKind;
 
 use crate::analysis::{Analysis, MAIN};
-use crate::index::DefKind;
+use ctask_check::ctask::names::DefKind;
 use crate::keywords::{PDDL_WORDS, is_keyword};
 
 /// The classes of highlighted text. They follow the editor's usual vocabulary, so the
@@ -62,10 +62,10 @@ fn class_of(k: DefKind) -> TokenClass {
 /// Every token of the analysed file in order, embedded PDDL included.
 pub fn semantic_tokens(a: &Analysis) -> Vec<SemanticToken> {
     let text = &a.sources.get(MAIN).text;
-    let ix = &a.index;
+    let ix = &a.names;
     let mut out = Vec::new();
     let name = |span: Span, fallback: Option<TokenClass>| -> Option<SemanticToken> {
-        if let Some(o) = ix.occurrence_at(span.start as usize)
+        if let Some(o) = ix.occurrence_at(MAIN, span.start as usize)
             && o.span == span
         {
             return Some(SemanticToken {

@@ -55,9 +55,12 @@ fn every_example_analyses_without_diagnostics_and_with_faithful_spans() {
         if p.extension().is_some_and(|x| x == "ctask") {
             let (text, a) = example(p.file_name().unwrap().to_str().unwrap());
             assert!(a.diagnostics.is_empty(), "{p:?}: {:?}", a.diagnostics);
-            for o in &a.index.occurrences {
+            assert!(!a.names.occurrences_in(ctask_ide::MAIN).is_empty());
+            for o in &a.names.occurrences {
+                // Occurrences lie in the file they name (the analysed one or one it reads).
+                let text = &a.sources.get(o.span.file).text;
                 assert!(o.span.end as usize <= text.len());
-                let d = a.index.def(o.def);
+                let d = a.names.def(o.def);
                 // A name occurrence spells the name it refers to (PDDL names ignore case).
                 assert!(
                     text[o.span.range()].eq_ignore_ascii_case(&d.name) || d.kind == DefKind::Base,

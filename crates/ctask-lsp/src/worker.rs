@@ -3,8 +3,8 @@
 //! were superseded while it was busy, and sends the results back. The loop drops a result
 //! whose version is no longer the document's.
 //!
-//! Diagnostics go out as soon as the checker is done; the index is built from the checker's
-//! syntax tree after the diagnostics are sent. A check whose document has a newer version
+//! Diagnostics go out as soon as the checker is done; the analysis the queries read (the
+//! checker's syntax tree and table of names) follows them. A check whose document has a newer version
 //! scheduled (see [`Latest`]) stops early and is dropped, so after a burst of keystrokes
 //! the newest version does not wait for the rest of an older one.
 
@@ -95,7 +95,7 @@ fn run(snapshots: Receiver<Snapshot>, done: Sender<Done>, latest: Latest) {
     }
 }
 
-/// Checks, publishes, indexes; false when the loop has gone away. A check that a newer
+/// Checks, publishes, hands over the analysis; false when the loop has gone away. A check that a newer
 /// version supersedes while it runs is dropped (the newer one is already queued).
 fn process(s: &Snapshot, done: &Sender<Done>, latest: &Latest) -> bool {
     let key = s.uri.as_str();
@@ -118,7 +118,7 @@ fn process(s: &Snapshot, done: &Sender<Done>, latest: &Latest) -> bool {
     if sent.is_err() {
         return false;
     }
-    let analysis = Arc::new(ctask_ide::index(checked, &mut FsLoader));
+    let analysis = Arc::new(ctask_ide::analysis(checked));
     done.send(Done::Analysis {
         uri: s.uri.clone(),
         version: s.version,

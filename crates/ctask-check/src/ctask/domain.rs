@@ -50,6 +50,9 @@ pub(crate) struct ReadDomain {
     spans: TaskSpans,
     ok: bool,
     lifted: Option<ctask_strips::LiftedTask>,
+    /// The PDDL problems of the text, which the check ignores, kept only for the table of
+    /// names.
+    problems: Vec<pddl::Problem>,
 }
 
 /// Which PDDL type a binding maps each entity into: the first type (in declaration order)
@@ -142,6 +145,9 @@ impl Checker<'_> {
                 }
             },
         };
+        if !read.problems.is_empty() {
+            self.name_problems.insert(d.name.span, read.problems.clone());
+        }
         if read.ast.is_none() {
             self.push(
                 Diagnostic::error(
@@ -173,6 +179,7 @@ impl Checker<'_> {
             self.push(x);
         }
         let mut domain = None;
+        let mut problems = Vec::new();
         for it in items {
             match it {
                 PddlItem::Domain(x) if domain.is_none() => domain = Some(x),
@@ -181,13 +188,18 @@ impl Checker<'_> {
                     "a further PDDL domain in this block is ignored: one `domain` item holds one PDDL domain",
                     x.name.span,
                 )),
-                PddlItem::Problem(x) => self.push(
-                    Diagnostic::warning(
-                        crate::pddl::codes::EXTRA_DEFINITION,
-                        "a PDDL problem here is ignored: problems come from the world and the `plan … goal …` of a task",
-                        x.name.span,
-                    ),
-                ),
+                PddlItem::Problem(x) => {
+                    self.push(
+                        Diagnostic::warning(
+                            crate::pddl::codes::EXTRA_DEFINITION,
+                            "a PDDL problem here is ignored: problems come from the world and the `plan … goal …` of a task",
+                            x.name.span,
+                        ),
+                    );
+                    if self.record_names {
+                        problems.push(x);
+                    }
+                }
             }
         }
         let Some(domain) = domain else {
@@ -196,6 +208,7 @@ impl Checker<'_> {
                 spans: TaskSpans::default(),
                 ok: false,
                 lifted: None,
+                problems,
             });
         };
         let empty = Gd {
@@ -212,6 +225,7 @@ impl Checker<'_> {
             spans: lowered.spans,
             ok: lowered.task.is_some(),
             lifted: lowered.task,
+            problems,
         })
     }
 

@@ -11,6 +11,7 @@ pub mod codes;
 mod cover;
 mod domain;
 mod expr;
+pub mod names;
 mod robot;
 mod values;
 mod world;
@@ -166,6 +167,9 @@ pub struct Checked {
     /// (the checked file first), for tools such as the editor's index that need the trees
     /// too and should not parse again.
     pub modules: Vec<(FileId, ast::Module)>,
+    /// The definitions and uses of every name; empty unless the check was asked to record
+    /// them ([`check_with_names`]).
+    pub names: names::Names,
 }
 
 /// How many diagnostics one check lists before it only counts them (the limit of the
@@ -193,9 +197,33 @@ pub fn check_cancellable(
     loader: &mut dyn SourceLoader,
     cancel: ctask_syntax::ctask::Cancel<'_>,
 ) -> Option<Checked> {
+    check_recording(sources, path, bytes, loader, cancel, false)
+}
+
+/// Like [`check_cancellable`], and records the table of names ([`Checked::names`]) that
+/// the editor's queries read.
+pub fn check_with_names(
+    sources: &mut SourceMap,
+    path: &str,
+    bytes: &[u8],
+    loader: &mut dyn SourceLoader,
+    cancel: ctask_syntax::ctask::Cancel<'_>,
+) -> Option<Checked> {
+    check_recording(sources, path, bytes, loader, cancel, true)
+}
+
+fn check_recording(
+    sources: &mut SourceMap,
+    path: &str,
+    bytes: &[u8],
+    loader: &mut dyn SourceLoader,
+    cancel: ctask_syntax::ctask::Cancel<'_>,
+    record_names: bool,
+) -> Option<Checked> {
     let (file, err) = sources.add_bytes(path, bytes);
     let mut c = Checker::new(sources, loader);
     c.cancel = cancel;
+    c.record_names = record_names;
     if let Some(d) = err {
         c.diags.push(d);
         return Some(c.finish());
@@ -378,6 +406,13 @@ pub(crate) struct Checker<'a> {
     cancel: ctask_syntax::ctask::Cancel<'a>,
     /// Set once `cancel` has said so.
     stopped: bool,
+    /// Whether to record the table of names, and what it needs besides the trees: where
+    /// the checked file's imports led, and the PDDL problems of each domain item's text
+    /// (which the check itself ignores), by the span of the item's name.
+    record_names: bool,
+    import_links: Vec<names::FileLink>,
+    pub(crate) name_problems: FastMap<Span, Vec<ctask_syntax::pddl::ast::Problem>>,
+    names: names::Names,
     pub diags: Diags,
     pub model: Model,
     /// Parsed files in load order; the root first.
@@ -491,6 +526,10 @@ impl<'a> Checker<'a> {
             loader,
             cancel: &|| false,
             stopped: false,
+            record_names: false,
+            import_links: Vec::new(),
+            name_problems: FastMap::default(),
+            names: names::Names::default(),
             diags: Diags::with_overflow_code(ctask_syntax::ctask::codes::TOO_MANY_ERRORS),
             model: Model::default(),
             modules: Vec::new(),
@@ -550,6 +589,7 @@ impl<'a> Checker<'a> {
             model: self.model,
             diagnostics: self.diags.into_vec(),
             modules: self.modules,
+            names: self.names,
         }
     }
 
@@ -711,6 +751,15 @@ impl<'a> Checker<'a> {
                 }
                 let loaded = self.loader.load(&from, &s.value);
                 tried.insert(key, loaded.as_ref().err().cloned());
+                if self.record_names && f == file {
+                    self.import_links.push(names::FileLink {
+                        span: s.span,
+                        target: match &loaded {
+                            Ok((path, _)) => path.clone(),
+                            Err(_) => join_relative(&from, &s.value),
+                        },
+                    });
+                }
                 match loaded {
                     Ok((path, bytes)) => {
                         if !seen.insert(path.clone()) {
@@ -973,6 +1022,58 @@ impl<'a> Checker<'a> {
         self.unused(&items);
         modules.reverse();
         self.modules = modules;
+        if self.record_names {
+            self.build_names();
+        }
+    }
+
+    /// Builds the table of names from the trees this check read.
+    fn build_names(&mut self) {
+        let domain_of: FastMap<Span, usize> = self
+            .model
+            .domains
+            .iter()
+            .enumerate()
+            .map(|(i, d)| (d.span, i))
+            .collect();
+        let mut domains = Vec::new();
+        for (_, m) in &self.modules {
+            for item in &m.items {
+                let ast::ItemKind::Domain(d) = &item.kind else {
+                    continue;
+                };
+                let info = domain_of.get(&d.name.span).map(|&i| &self.domain_info[i]);
+                domains.push(names::DomainTrees {
+                    item: d,
+                    domain: info.and_then(|i| i.ast.as_ref()),
+                    problems: self
+                        .name_problems
+                        .get(&d.name.span)
+                        .map_or(&[], Vec::as_slice),
+                });
+            }
+        }
+        let mut links = std::mem::take(&mut self.import_links);
+        if let Some((root, m)) = self.modules.first() {
+            let importer = &self.sources.get(*root).path;
+            for item in &m.items {
+                let s = match &item.kind {
+                    ast::ItemKind::Robot(r) => r.urdf.as_ref(),
+                    ast::ItemKind::Domain(d) => match &d.source {
+                        ast::DomainSource::File(s) => Some(s),
+                        ast::DomainSource::Inline(_) => None,
+                    },
+                    _ => None,
+                };
+                if let Some(s) = s {
+                    links.push(names::FileLink {
+                        span: s.span,
+                        target: join_relative(importer, &s.value),
+                    });
+                }
+            }
+        }
+        self.names = names::build(self.sources, &self.modules, &domains, links);
     }
 
     /// Registers every top-level name and reports duplicates.

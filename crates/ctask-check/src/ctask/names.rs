@@ -1,27 +1,28 @@
-//! The definitions and references of one analysed file, built from the syntax trees.
+//! The name table of a check: every definition of the checked file and of the files it
+//! imports (items, robot parts, world entities, classes, parameters, automaton states,
+//! binding placeholders, the PDDL types, predicates, actions, constants, objects and
+//! variables of each domain), every use of a name with the definition it refers to, the
+//! scopes of local names, the PDDL regions and the strings naming other files.
 //!
-//! Every editor feature reads this table: hover and go-to-definition look up the occurrence
-//! under the cursor, document symbols list the definitions of the file, completion lists
-//! the names in scope, and semantic tokens colour names by what they refer to. The resolver
-//! here is an editor's resolver: it finds the definition a name most plausibly means and
-//! reports nothing (the checker does that). Names it cannot resolve (built-ins, names of a
-//! URDF file) simply get no occurrence.
-
-use rustc_hash::FxHashMap;
+//! It is plain data for tools that ask what a name is (the editor's hover, definition,
+//! symbols, completion and tokens; references and renaming read the same uses). Names
+//! resolve as a reader of the program means them, also where the check reports an error:
+//! a use gets the definition it most plausibly refers to, and nothing when it cannot be
+//! placed (built-ins, names of a URDF file). Reporting unknown names is the checker's job.
+//!
+//! It is recorded only when a check asks for it ([`super::check_with_names`]), from the
+//! syntax trees the check parsed, at O(1) hash lookups per use, so that `ctask check`
+//! pays nothing for it.
 
 use ctask_syntax::ctask::ast::{self, CondKind, ExprKind, ItemKind};
 use ctask_syntax::pddl::ast as pddl;
+use ctask_syntax::pddl::hash::FastMap;
 use ctask_syntax::{FileId, SourceMap, Span};
 
-/// A definition in [`Index::defs`].
-#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
-pub struct DefId(pub u32);
-
-impl DefId {
-    pub fn idx(self) -> usize {
-        self.0 as usize
-    }
-}
+ctask_index::index_type!(
+    /// A definition in [`Names::defs`].
+    DefId
+);
 
 /// What a name defines.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
@@ -61,6 +62,8 @@ pub enum DefKind {
 }
 
 impl DefKind {
+    const COUNT: usize = DefKind::PddlVariable as usize + 1;
+
     /// The word a hover or a symbol list shows for this kind.
     pub fn describe(self) -> &'static str {
         use DefKind::*;
@@ -120,7 +123,7 @@ impl DefKind {
 pub struct Def {
     pub name: String,
     pub kind: DefKind,
-    /// The name where it is defined.
+    /// The name where it is defined (its file is the file of the definition).
     pub name_span: Span,
     /// The whole definition.
     pub span: Span,
@@ -128,13 +131,14 @@ pub struct Def {
     pub signature: String,
     /// The enclosing definition (a robot for its chains, a domain for its predicates).
     pub parent: Option<DefId>,
-    /// For PDDL predicates and actions: the binding entry that gives them meaning.
+    /// For PDDL predicates and actions: the binding entry of the checked file that gives
+    /// them meaning.
     pub binding: Option<String>,
     /// For a PDDL predicate: how many arguments it takes.
     pub arity: Option<usize>,
 }
 
-/// A name that refers to a definition.
+/// A name that refers to a definition: a use, or the definition's own name.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub struct Occurrence {
     pub span: Span,
@@ -143,18 +147,20 @@ pub struct Occurrence {
     pub is_def: bool,
 }
 
-/// A region of the file with the local names visible in it.
+/// A region of a file with the local names visible in it.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Scope {
     pub span: Span,
     pub defs: Vec<DefId>,
 }
 
-/// A string naming another file (`import "…"`, `urdf "…"`, `pddl file "…"`).
+/// A string of the checked file naming another file (`import "…"`, `urdf "…"`,
+/// `pddl file "…"`).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct FileLink {
     pub span: Span,
-    /// The path as resolved by the loader (or as written when it could not be resolved).
+    /// The path as the loader gave it (or as written, joined to the file's directory,
+    /// when it could not be read or was not read).
     pub target: String,
 }
 
@@ -165,34 +171,52 @@ pub struct PddlRegion {
     pub domain: Option<DefId>,
 }
 
-/// The table of definitions and occurrences of one file.
+/// The global definitions of one name: all of them in definition order, and the first of
+/// each kind, so that resolving a use by a list of preferred kinds costs one step per kind
+/// however many definitions share the name.
+#[derive(Clone, Debug)]
+struct Global {
+    all: Vec<DefId>,
+    first: [Option<DefId>; DefKind::COUNT],
+}
+
+/// The table of definitions and occurrences of one check.
 #[derive(Clone, Debug, Default)]
-pub struct Index {
+pub struct Names {
     pub defs: Vec<Def>,
-    /// Occurrences in the analysed file, sorted by start.
+    /// Occurrences in every file of the check, sorted by file and start.
     pub occurrences: Vec<Occurrence>,
     pub scopes: Vec<Scope>,
     pub file_links: Vec<FileLink>,
     pub pddl_regions: Vec<PddlRegion>,
     /// Global (non-local) definitions by name.
-    globals: FxHashMap<String, Vec<DefId>>,
+    globals: FastMap<String, Global>,
     /// Definitions of each domain by lower-cased name.
-    members: FxHashMap<(DefId, String), Vec<DefId>>,
+    members: FastMap<(DefId, String), Vec<DefId>>,
 }
 
-impl Index {
+impl Names {
     pub fn def(&self, id: DefId) -> &Def {
         &self.defs[id.idx()]
     }
 
-    /// The occurrence whose span contains `offset` (a cursor just after a name counts).
-    pub fn occurrence_at(&self, offset: usize) -> Option<&Occurrence> {
+    /// The occurrences in `file`, in order.
+    pub fn occurrences_in(&self, file: FileId) -> &[Occurrence] {
+        let lo = self.occurrences.partition_point(|x| x.span.file < file);
+        let hi = self.occurrences.partition_point(|x| x.span.file <= file);
+        &self.occurrences[lo..hi]
+    }
+
+    /// The occurrence in `file` whose span contains `offset` (a cursor just after a name
+    /// counts).
+    pub fn occurrence_at(&self, file: FileId, offset: usize) -> Option<&Occurrence> {
         let o = offset as u32;
-        let i = self.occurrences.partition_point(|x| x.span.start <= o);
+        let occ = self.occurrences_in(file);
+        let i = occ.partition_point(|x| x.span.start <= o);
         // The candidates are the occurrences starting at or before the cursor; prefer one
         // that contains it strictly, then one that ends right at it.
         let mut best: Option<&Occurrence> = None;
-        for x in self.occurrences[..i].iter().rev().take(4) {
+        for x in occ[..i].iter().rev().take(4) {
             if x.span.start <= o && o < x.span.end {
                 return Some(x);
             }
@@ -203,9 +227,16 @@ impl Index {
         best
     }
 
+    /// Every use of a definition (its own name excluded), in file and source order.
+    pub fn uses_of(&self, def: DefId) -> impl Iterator<Item = &Occurrence> + '_ {
+        self.occurrences
+            .iter()
+            .filter(move |o| o.def == def && !o.is_def)
+    }
+
     /// Global definitions with this name.
     pub fn globals(&self, name: &str) -> &[DefId] {
-        self.globals.get(name).map_or(&[], Vec::as_slice)
+        self.globals.get(name).map_or(&[], |g| g.all.as_slice())
     }
 
     /// Every global definition (for completion).
@@ -214,7 +245,7 @@ impl Index {
             .iter()
             .enumerate()
             .filter(|(_, d)| !d.kind.is_local() && d.kind != DefKind::Binding)
-            .map(|(i, _)| DefId(i as u32))
+            .map(|(i, _)| DefId::from_idx(i))
     }
 
     /// The definitions of a domain (predicates, types, actions, constants).
@@ -223,35 +254,44 @@ impl Index {
             .iter()
             .enumerate()
             .filter(move |(_, d)| d.parent == Some(domain) && !d.kind.is_local())
-            .map(|(i, _)| DefId(i as u32))
+            .map(|(i, _)| DefId::from_idx(i))
     }
 
-    /// The local definitions visible at `offset`, innermost scope first.
-    pub fn locals_at(&self, offset: usize) -> Vec<DefId> {
+    /// The local definitions visible at `offset` of `file`, innermost scope first.
+    pub fn locals_at(&self, file: FileId, offset: usize) -> Vec<DefId> {
         let o = offset as u32;
         let mut scopes: Vec<&Scope> = self
             .scopes
             .iter()
-            .filter(|s| s.span.start <= o && o <= s.span.end)
+            .filter(|s| s.span.file == file && s.span.start <= o && o <= s.span.end)
             .collect();
         scopes.sort_by_key(|s| std::cmp::Reverse(s.span.start));
         scopes.iter().flat_map(|s| s.defs.iter().copied()).collect()
     }
 
-    /// The PDDL region containing `offset`, innermost (a goal inside nothing else) first.
-    pub fn pddl_region_at(&self, offset: usize) -> Option<PddlRegion> {
+    /// The PDDL region of `file` containing `offset`, innermost (a goal inside nothing
+    /// else) first.
+    pub fn pddl_region_at(&self, file: FileId, offset: usize) -> Option<PddlRegion> {
         let o = offset as u32;
         self.pddl_regions
             .iter()
-            .filter(|r| r.span.start <= o && o <= r.span.end)
+            .filter(|r| r.span.file == file && r.span.start <= o && o <= r.span.end)
             .min_by_key(|r| r.span.len())
             .copied()
     }
 
     fn add(&mut self, def: Def, global: bool) -> DefId {
-        let id = DefId(self.defs.len() as u32);
+        let id = DefId::from_idx(self.defs.len());
         if global {
-            self.globals.entry(def.name.clone()).or_default().push(id);
+            let g = self
+                .globals
+                .entry(def.name.clone())
+                .or_insert_with(|| Global {
+                    all: Vec::new(),
+                    first: [None; DefKind::COUNT],
+                });
+            g.all.push(id);
+            g.first[def.kind as usize].get_or_insert(id);
         }
         if let Some(p) = def.parent
             && self.defs[p.idx()].kind == DefKind::Domain
@@ -265,6 +305,11 @@ impl Index {
         id
     }
 
+    /// The first global definition of `name` of kind `kind`.
+    fn global(&self, name: &str, kind: DefKind) -> Option<DefId> {
+        self.globals.get(name)?.first[kind as usize]
+    }
+
     fn member(&self, domain: DefId, name: &str, kind: DefKind) -> Option<DefId> {
         self.members
             .get(&(domain, name.to_ascii_lowercase()))?
@@ -274,33 +319,36 @@ impl Index {
     }
 }
 
-/// A PDDL tree to index, and which domain definition it belongs to.
-#[derive(Clone, Debug)]
-pub struct DomainSourceTree<'a> {
-    pub domain: &'a ast::Domain,
-    pub items: &'a [pddl::PddlItem],
+/// The PDDL of one domain item: its `.ctask` definition and the PDDL trees read for it
+/// (none when its text could not be read).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct DomainTrees<'a> {
+    pub item: &'a ast::Domain,
+    pub domain: Option<&'a pddl::Domain>,
+    pub problems: &'a [pddl::Problem],
 }
 
-/// Builds the index of `main` (in file [`crate::MAIN`]); `imported` modules contribute their
-/// definitions, and `domains` (one per domain item, in order, of `main` then of imported
-/// modules) their PDDL. `file_links` are the resolved targets of the strings naming files.
+/// Builds the table of a check: `modules` are its syntax trees, the checked file first;
+/// `domains` the PDDL of each domain item; `file_links` the strings of the checked file
+/// naming files, as far as the check resolved them.
 pub(crate) fn build(
     sources: &SourceMap,
-    main: &ast::Module,
-    imported: &[&ast::Module],
-    domains: &[DomainSourceTree<'_>],
+    modules: &[(FileId, ast::Module)],
+    domains: &[DomainTrees<'_>],
     file_links: Vec<FileLink>,
-) -> Index {
+) -> Names {
+    let root = modules.first().map_or(FileId(0), |(f, _)| *f);
     let mut b = Builder {
         sources,
-        ix: Index::default(),
-        scopes: Vec::new(),
-        domain_defs: FxHashMap::default(),
-        main: FileId(0),
+        ix: Names::default(),
+        scope_defs: Vec::new(),
+        locals: FastMap::default(),
+        domain_defs: FastMap::default(),
+        in_root: false,
     };
     b.ix.file_links = file_links;
     // Definitions first, so that a use before its definition still resolves.
-    for m in std::iter::once(main).chain(imported.iter().copied()) {
+    for (_, m) in modules {
         for item in &m.items {
             b.define_item(item);
         }
@@ -308,27 +356,24 @@ pub(crate) fn build(
     for d in domains {
         b.define_pddl(d);
     }
-    for item in &main.items {
-        b.refs_item(item);
-    }
-    for d in domains {
-        if d.domain.name.span.file == b.main || pddl_in_main(d) {
-            b.refs_pddl(d);
+    for (f, m) in modules {
+        b.in_root = *f == root;
+        for item in &m.items {
+            b.refs_item(item);
         }
     }
-    b.ix.occurrences.retain(|o| o.span.file == FileId(0));
-    b.ix.occurrences.sort_by_key(|o| (o.span.start, o.span.end));
+    for d in domains {
+        b.refs_pddl(d);
+    }
+    b.ix.occurrences
+        .sort_by_key(|o| (o.span.file, o.span.start, o.span.end));
     b.ix.occurrences
         .dedup_by(|a, b| a.span == b.span && a.def == b.def);
     b.ix
 }
 
-fn pddl_in_main(d: &DomainSourceTree<'_>) -> bool {
-    d.items.iter().any(|i| i.span().file == FileId(0))
-}
-
 /// Collapses whitespace runs and clips, for one-line signatures.
-pub(crate) fn one_line(s: &str) -> String {
+fn one_line(s: &str) -> String {
     const MAX: usize = 160;
     let mut out = String::new();
     for w in s.split_whitespace() {
@@ -351,12 +396,16 @@ pub(crate) fn one_line(s: &str) -> String {
 
 struct Builder<'a> {
     sources: &'a SourceMap,
-    ix: Index,
-    /// Local names, innermost last.
-    scopes: Vec<Vec<(String, DefId)>>,
+    ix: Names,
+    /// The local definitions of each open scope, innermost last.
+    scope_defs: Vec<Vec<DefId>>,
+    /// The open local definitions of each name, the innermost (the latest) last.
+    locals: FastMap<String, Vec<DefId>>,
     /// The domain definition of each domain item, by the span of its name.
-    domain_defs: FxHashMap<Span, DefId>,
-    main: FileId,
+    domain_defs: FastMap<Span, DefId>,
+    /// Whether the item being read is in the checked file (only its bindings annotate the
+    /// PDDL names they bind).
+    in_root: bool,
 }
 
 /// Kinds a name in a value position may mean, in order of preference.
@@ -387,6 +436,10 @@ impl<'a> Builder<'a> {
     fn text(&self, s: Span) -> &'a str {
         let t = &self.sources.get(s.file).text;
         t.get(s.range()).unwrap_or("")
+    }
+
+    fn kind(&self, d: DefId) -> DefKind {
+        self.ix.defs[d.idx()].kind
     }
 
     fn def(
@@ -421,35 +474,37 @@ impl<'a> Builder<'a> {
     }
 
     fn local(&mut self, name: &str, kind: DefKind, span: Span, signature: String) -> DefId {
-        let parent = None;
-        let id = self.def(name, kind, span, span, signature, parent);
-        if let Some(s) = self.scopes.last_mut() {
-            s.push((name.to_string(), id));
+        let id = self.def(name, kind, span, span, signature, None);
+        if let Some(s) = self.scope_defs.last_mut() {
+            s.push(id);
+            self.locals.entry(name.to_string()).or_default().push(id);
         }
         id
     }
 
     fn push_scope(&mut self) {
-        self.scopes.push(Vec::new());
+        self.scope_defs.push(Vec::new());
     }
 
     fn pop_scope(&mut self, span: Span) {
-        let defs = self.scopes.pop().unwrap_or_default();
+        let defs = self.scope_defs.pop().unwrap_or_default();
+        // The scope's names were pushed last, so each is the last of its name's list.
+        for d in defs.iter().rev() {
+            let name = &self.ix.defs[d.idx()].name;
+            if let Some(v) = self.locals.get_mut(name.as_str()) {
+                v.pop();
+                if v.is_empty() {
+                    self.locals.remove(name.as_str());
+                }
+            }
+        }
         if !defs.is_empty() {
-            self.ix.scopes.push(Scope {
-                span,
-                defs: defs.into_iter().map(|(_, d)| d).collect(),
-            });
+            self.ix.scopes.push(Scope { span, defs });
         }
     }
 
     fn lookup_local(&self, name: &str) -> Option<DefId> {
-        self.scopes
-            .iter()
-            .rev()
-            .flat_map(|s| s.iter().rev())
-            .find(|(n, _)| n == name)
-            .map(|(_, d)| *d)
+        self.locals.get(name)?.last().copied()
     }
 
     /// Resolves a name: local names first, then globals of the preferred kinds in order,
@@ -458,13 +513,11 @@ impl<'a> Builder<'a> {
         if let Some(d) = self.lookup_local(name) {
             return Some(d);
         }
-        let g = self.ix.globals(name);
-        for k in prefer {
-            if let Some(d) = g.iter().find(|d| self.ix.defs[d.idx()].kind == *k) {
-                return Some(*d);
-            }
-        }
-        g.first().copied()
+        let g = self.ix.globals.get(name)?;
+        prefer
+            .iter()
+            .find_map(|k| g.first[*k as usize])
+            .or_else(|| g.all.first().copied())
     }
 
     fn use_name(&mut self, id: &ast::Ident, prefer: &[DefKind]) -> Option<DefId> {
@@ -477,24 +530,14 @@ impl<'a> Builder<'a> {
     fn use_strict(&mut self, id: &ast::Ident, kinds: &[DefKind]) -> Option<DefId> {
         let d = self
             .lookup_local(&id.text)
-            .filter(|d| kinds.contains(&self.ix.defs[d.idx()].kind))
-            .or_else(|| {
-                let g = self.ix.globals(&id.text);
-                kinds
-                    .iter()
-                    .find_map(|k| g.iter().find(|d| self.ix.defs[d.idx()].kind == *k))
-                    .copied()
-            })?;
+            .filter(|d| kinds.contains(&self.kind(*d)))
+            .or_else(|| kinds.iter().find_map(|k| self.ix.global(&id.text, *k)))?;
         self.occ(id.span, d, false);
         Some(d)
     }
 
     fn domain_of(&self, name: &str) -> Option<DefId> {
-        self.ix
-            .globals(name)
-            .iter()
-            .copied()
-            .find(|d| self.ix.defs[d.idx()].kind == DefKind::Domain)
+        self.ix.global(name, DefKind::Domain)
     }
 
     // ----- definitions -----
@@ -546,11 +589,7 @@ impl<'a> Builder<'a> {
                                 Some(world),
                             );
                             if let Some(c) = &e.class
-                                && !self
-                                    .ix
-                                    .globals(&c.text)
-                                    .iter()
-                                    .any(|d| self.ix.defs[d.idx()].kind == DefKind::Class)
+                                && self.ix.global(&c.text, DefKind::Class).is_none()
                             {
                                 self.def(
                                     &c.text,
@@ -731,144 +770,136 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn define_pddl(&mut self, d: &DomainSourceTree<'_>) {
-        let Some(&domain) = self.domain_defs.get(&d.domain.name.span) else {
+    fn define_pddl(&mut self, d: &DomainTrees<'_>) {
+        let Some(&domain) = self.domain_defs.get(&d.item.name.span) else {
             return;
         };
-        for item in d.items {
-            match item {
-                pddl::PddlItem::Domain(dom) => {
-                    for t in &dom.types {
-                        let sig = match &t.ty {
-                            pddl::TypeSpec::Name(n) => {
-                                format!("(:types {} - {})", t.name.text, n.text)
-                            }
-                            pddl::TypeSpec::Either(ns, _) => format!(
-                                "(:types {} - (either {}))",
-                                t.name.text,
-                                ns.iter()
-                                    .map(|n| n.text.as_str())
-                                    .collect::<Vec<_>>()
-                                    .join(" ")
-                            ),
-                            pddl::TypeSpec::Implicit => format!("(:types {})", t.name.text),
-                        };
-                        self.def(
-                            &t.name.text,
-                            DefKind::PddlType,
-                            t.name.span,
-                            t.name.span,
-                            sig,
-                            Some(domain),
-                        );
+        if let Some(dom) = d.domain {
+            for t in &dom.types {
+                let sig = match &t.ty {
+                    pddl::TypeSpec::Name(n) => {
+                        format!("(:types {} - {})", t.name.text, n.text)
                     }
-                    for c in &dom.constants {
-                        let sig = format!("(:constants {})", typed_sig(c));
-                        self.def(
-                            &c.name.text,
-                            DefKind::PddlConstant,
-                            c.name.span,
-                            c.name.span,
-                            sig,
-                            Some(domain),
-                        );
-                    }
-                    for p in &dom.predicates {
-                        let sig = one_line(self.text(p.span));
-                        let id = self.def(
-                            &p.name.text,
-                            DefKind::PddlPredicate,
-                            p.name.span,
-                            p.span,
-                            sig,
-                            Some(domain),
-                        );
-                        self.ix.defs[id.idx()].arity = Some(p.params.len());
-                    }
-                    for a in &dom.actions {
-                        let params: Vec<String> = a.params.iter().map(typed_sig).collect();
-                        let sig = format!(
-                            "(:action {} :parameters ({}))",
-                            a.name.text,
-                            params.join(" ")
-                        );
-                        let id = self.def(
-                            &a.name.text,
-                            DefKind::PddlAction,
-                            a.name.span,
-                            a.span,
-                            sig,
-                            Some(domain),
-                        );
-                        self.ix.defs[id.idx()].arity = Some(a.params.len());
-                    }
-                }
-                pddl::PddlItem::Problem(p) => {
-                    for o in &p.objects {
-                        let sig = format!("(:objects {})", typed_sig(o));
-                        self.def(
-                            &o.name.text,
-                            DefKind::PddlObject,
-                            o.name.span,
-                            o.name.span,
-                            sig,
-                            Some(domain),
-                        );
-                    }
-                }
+                    pddl::TypeSpec::Either(ns, _) => format!(
+                        "(:types {} - (either {}))",
+                        t.name.text,
+                        ns.iter()
+                            .map(|n| n.text.as_str())
+                            .collect::<Vec<_>>()
+                            .join(" ")
+                    ),
+                    pddl::TypeSpec::Implicit => format!("(:types {})", t.name.text),
+                };
+                self.def(
+                    &t.name.text,
+                    DefKind::PddlType,
+                    t.name.span,
+                    t.name.span,
+                    sig,
+                    Some(domain),
+                );
+            }
+            for c in &dom.constants {
+                let sig = format!("(:constants {})", typed_sig(c));
+                self.def(
+                    &c.name.text,
+                    DefKind::PddlConstant,
+                    c.name.span,
+                    c.name.span,
+                    sig,
+                    Some(domain),
+                );
+            }
+            for p in &dom.predicates {
+                let sig = one_line(self.text(p.span));
+                let id = self.def(
+                    &p.name.text,
+                    DefKind::PddlPredicate,
+                    p.name.span,
+                    p.span,
+                    sig,
+                    Some(domain),
+                );
+                self.ix.defs[id.idx()].arity = Some(p.params.len());
+            }
+            for a in &dom.actions {
+                let params: Vec<String> = a.params.iter().map(typed_sig).collect();
+                let sig = format!(
+                    "(:action {} :parameters ({}))",
+                    a.name.text,
+                    params.join(" ")
+                );
+                let id = self.def(
+                    &a.name.text,
+                    DefKind::PddlAction,
+                    a.name.span,
+                    a.span,
+                    sig,
+                    Some(domain),
+                );
+                self.ix.defs[id.idx()].arity = Some(a.params.len());
+            }
+        }
+        for p in d.problems {
+            for o in &p.objects {
+                let sig = format!("(:objects {})", typed_sig(o));
+                self.def(
+                    &o.name.text,
+                    DefKind::PddlObject,
+                    o.name.span,
+                    o.name.span,
+                    sig,
+                    Some(domain),
+                );
             }
         }
     }
 
     // ----- references: PDDL -----
 
-    fn refs_pddl(&mut self, d: &DomainSourceTree<'_>) {
-        let Some(&domain) = self.domain_defs.get(&d.domain.name.span) else {
+    fn refs_pddl(&mut self, d: &DomainTrees<'_>) {
+        let Some(&domain) = self.domain_defs.get(&d.item.name.span) else {
             return;
         };
-        if let ast::DomainSource::Inline(span) = d.domain.source {
+        if let ast::DomainSource::Inline(span) = d.item.source {
             self.ix.pddl_regions.push(PddlRegion {
                 span,
                 domain: Some(domain),
             });
         }
-        for item in d.items {
-            match item {
-                pddl::PddlItem::Domain(dom) => {
-                    for t in &dom.types {
-                        self.pddl_type_refs(domain, &t.ty);
-                    }
-                    for c in &dom.constants {
-                        self.pddl_type_refs(domain, &c.ty);
-                    }
-                    for p in &dom.predicates {
-                        self.push_scope();
-                        self.pddl_params(domain, &p.params);
-                        self.pop_scope(p.span);
-                    }
-                    for a in &dom.actions {
-                        self.push_scope();
-                        self.pddl_params(domain, &a.params);
-                        if let Some(g) = &a.precondition {
-                            self.pddl_gd(domain, g);
-                        }
-                        if let Some(e) = &a.effect {
-                            self.pddl_eff(domain, e);
-                        }
-                        self.pop_scope(a.span);
-                    }
+        if let Some(dom) = d.domain {
+            for t in &dom.types {
+                self.pddl_type_refs(domain, &t.ty);
+            }
+            for c in &dom.constants {
+                self.pddl_type_refs(domain, &c.ty);
+            }
+            for p in &dom.predicates {
+                self.push_scope();
+                self.pddl_params(domain, &p.params);
+                self.pop_scope(p.span);
+            }
+            for a in &dom.actions {
+                self.push_scope();
+                self.pddl_params(domain, &a.params);
+                if let Some(g) = &a.precondition {
+                    self.pddl_gd(domain, g);
                 }
-                pddl::PddlItem::Problem(p) => {
-                    for o in &p.objects {
-                        self.pddl_type_refs(domain, &o.ty);
-                    }
-                    for a in &p.init {
-                        self.pddl_atom(domain, a);
-                    }
-                    if let Some(g) = &p.goal {
-                        self.pddl_gd(domain, g);
-                    }
+                if let Some(e) = &a.effect {
+                    self.pddl_eff(domain, e);
                 }
+                self.pop_scope(a.span);
+            }
+        }
+        for p in d.problems {
+            for o in &p.objects {
+                self.pddl_type_refs(domain, &o.ty);
+            }
+            for a in &p.init {
+                self.pddl_atom(domain, a);
+            }
+            if let Some(g) = &p.goal {
+                self.pddl_gd(domain, g);
             }
         }
     }
@@ -1105,8 +1136,10 @@ impl<'a> Builder<'a> {
                 domain.and_then(|d| self.ix.member(d, &p.name.text, DefKind::PddlPredicate));
             if let Some(t) = target {
                 self.occ(p.name.span, t, false);
-                let text = one_line(self.text(p.span));
-                self.ix.defs[t.idx()].binding = Some(text);
+                if self.in_root {
+                    let text = one_line(self.text(p.span));
+                    self.ix.defs[t.idx()].binding = Some(text);
+                }
             }
             self.push_scope();
             for (i, x) in p.params.iter().enumerate() {
@@ -1120,8 +1153,10 @@ impl<'a> Builder<'a> {
             let target = domain.and_then(|d| self.ix.member(d, &a.name.text, DefKind::PddlAction));
             if let Some(t) = target {
                 self.occ(a.name.span, t, false);
-                let text = one_line(self.text(a.span));
-                self.ix.defs[t.idx()].binding = Some(text);
+                if self.in_root {
+                    let text = one_line(self.text(a.span));
+                    self.ix.defs[t.idx()].binding = Some(text);
+                }
             }
             self.push_scope();
             for (i, x) in a.params.iter().enumerate() {
