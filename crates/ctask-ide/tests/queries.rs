@@ -53,7 +53,7 @@ fn every_example_analyses_without_diagnostics_and_with_faithful_spans() {
     for e in std::fs::read_dir(dir).unwrap() {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "ctask") {
-            let (text, a) = example(p.file_name().unwrap().to_str().unwrap());
+            let (_, a) = example(p.file_name().unwrap().to_str().unwrap());
             assert!(a.diagnostics.is_empty(), "{p:?}: {:?}", a.diagnostics);
             assert!(!a.names.occurrences_in(ctask_ide::MAIN).is_empty());
             for o in &a.names.occurrences {

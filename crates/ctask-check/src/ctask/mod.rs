@@ -164,8 +164,8 @@ pub struct Checked {
     pub model: Model,
     pub diagnostics: Vec<Diagnostic>,
     /// The syntax trees of the checked file and of the files it imports, in load order
-    /// (the checked file first), for tools such as the editor's index that need the trees
-    /// too and should not parse again.
+    /// (the checked file first), for tools such as the editor that need the trees too and
+    /// should not parse again.
     pub modules: Vec<(FileId, ast::Module)>,
     /// The definitions and uses of every name; empty unless the check was asked to record
     /// them ([`check_with_names`]).
@@ -411,7 +411,7 @@ pub(crate) struct Checker<'a> {
     /// (which the check itself ignores), by the span of the item's name.
     record_names: bool,
     import_links: Vec<names::FileLink>,
-    pub(crate) name_problems: FastMap<Span, Vec<ctask_syntax::pddl::ast::Problem>>,
+    name_problems: FastMap<Span, Vec<ctask_syntax::pddl::ast::Problem>>,
     names: names::Names,
     pub diags: Diags,
     pub model: Model,

@@ -1,0 +1,169 @@
+//! The table of names a check records: definitions, and uses that point at them, in the
+//! checked file and in the files it imports.
+
+use ctask_check::ctask::names::{DefKind, Names};
+use ctask_check::ctask::{MemoryLoader, check, check_with_names};
+use ctask_syntax::SourceMap;
+
+const LIB: &str = "\
+robot r {
+  chain arm from base at (0, 0, 0) {
+    joint j1 revolute axis z limit -1..1 link capsule(r: 0.05, len: 0.3)
+  }
+  hand h on arm { open 0.08 closed 0.0 tcp (0, 0, 0.1) }
+  config home: arm = [0]
+}
+action helper(o: object) = sequence { move arm to home  attach o to h }
+";
+
+const MAIN: &str = "\
+import \"lib.ctask\"
+world w {
+  robot r at (0, 0)
+  surface t: box(1, 1, 0.1) at (0, 0, 0.5)
+  object g: box(0.05, 0.05, 0.05) on t at (0, 0) as glass
+}
+domain d = pddl {
+  (define (domain d) (:requirements :typing :negative-preconditions) (:types glass) (:predicates (held ?x - glass))
+    (:action take :parameters (?x - glass) :precondition (not (held ?x)) :effect (held ?x)))
+}
+bind d {
+  type glass = glass
+  predicate held(x) = attached(x)
+  action take(x) -> helper(x)
+}
+action twice(o: glass) = sequence { helper(o)  helper(o) }
+task main in w = sequence { plan d goal (held g)  twice(g) }
+";
+
+fn names() -> (SourceMap, Names) {
+    let mut files = MemoryLoader::new().with("/p/lib.ctask", LIB);
+    let mut sources = SourceMap::new();
+    let c = check_with_names(
+        &mut sources,
+        "/p/main.ctask",
+        MAIN.as_bytes(),
+        &mut files,
+        &|| false,
+    )
+    .expect("not cancelled");
+    assert!(c.diagnostics.is_empty(), "{:?}", c.diagnostics);
+    (sources, c.names)
+}
+
+fn the(n: &Names, name: &str, kind: DefKind) -> ctask_check::ctask::names::DefId {
+    let found: Vec<_> = (0..n.defs.len())
+        .map(ctask_check::ctask::names::DefId::from_idx)
+        .filter(|d| n.def(*d).name == name && n.def(*d).kind == kind)
+        .collect();
+    assert_eq!(found.len(), 1, "{name} as {kind:?}: {found:?}");
+    found[0]
+}
+
+#[test]
+fn uses_point_at_their_definition_in_every_file() {
+    let (sources, n) = names();
+    let helper = the(&n, "helper", DefKind::Action);
+    assert_eq!(
+        sources.get(n.def(helper).name_span.file).path,
+        "/p/lib.ctask"
+    );
+    // Two calls in the checked file and one in the binding.
+    let uses: Vec<_> = n.uses_of(helper).collect();
+    assert_eq!(uses.len(), 3, "{uses:?}");
+    for u in &uses {
+        let f = sources.get(u.span.file);
+        assert_eq!(f.path, "/p/main.ctask");
+        assert_eq!(&f.text[u.span.range()], "helper");
+    }
+    // Uses inside the imported file resolve too: the robot's chain, hand and configuration.
+    for (name, kind) in [
+        ("arm", DefKind::Chain),
+        ("h", DefKind::Hand),
+        ("home", DefKind::Config),
+    ] {
+        let d = the(&n, name, kind);
+        assert!(
+            n.uses_of(d)
+                .any(|u| sources.get(u.span.file).path == "/p/lib.ctask"),
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn pddl_names_resolve_in_the_domain_the_binding_and_the_goal() {
+    let (sources, n) = names();
+    let text = |s: ctask_syntax::Span| sources.get(s.file).text[s.range()].to_string();
+    let held = the(&n, "held", DefKind::PddlPredicate);
+    // In the precondition, the effect, the binding and the task's goal.
+    assert_eq!(n.uses_of(held).count(), 4);
+    assert_eq!(n.def(held).arity, Some(1));
+    assert!(
+        n.def(held)
+            .binding
+            .as_deref()
+            .unwrap()
+            .contains("attached(x)")
+    );
+    let glass_type = the(&n, "glass", DefKind::PddlType);
+    assert!(n.uses_of(glass_type).count() >= 3);
+    // The goal's `g` is the world's object.
+    let g = the(&n, "g", DefKind::Object);
+    assert!(n.uses_of(g).any(|u| text(u.span) == "g"));
+    // A PDDL variable resolves within its action.
+    let x_uses: usize = (0..n.defs.len())
+        .map(ctask_check::ctask::names::DefId::from_idx)
+        .filter(|d| n.def(*d).kind == DefKind::PddlVariable)
+        .map(|d| n.uses_of(d).count())
+        .sum();
+    assert_eq!(x_uses, 2);
+}
+
+#[test]
+fn imports_are_file_links_and_occurrences_are_sorted() {
+    let (sources, n) = names();
+    assert!(
+        n.file_links
+            .iter()
+            .any(|l| l.target == "/p/lib.ctask" && sources.get(l.span.file).path == "/p/main.ctask")
+    );
+    for w in n.occurrences.windows(2) {
+        assert!((w[0].span.file, w[0].span.start) <= (w[1].span.file, w[1].span.start));
+    }
+}
+
+#[test]
+fn a_plain_check_records_no_names() {
+    let mut files = MemoryLoader::new().with("/p/lib.ctask", LIB);
+    let mut sources = SourceMap::new();
+    let c = check(&mut sources, "/p/main.ctask", MAIN.as_bytes(), &mut files);
+    assert!(c.names.defs.is_empty() && c.names.occurrences.is_empty());
+}
+
+#[test]
+fn truncated_programs_record_names_within_their_files() {
+    for cut in (0..=MAIN.len()).step_by(5) {
+        let text = &MAIN[..cut];
+        let mut files = MemoryLoader::new().with("/p/lib.ctask", LIB);
+        let mut sources = SourceMap::new();
+        let c = check_with_names(
+            &mut sources,
+            "/p/main.ctask",
+            text.as_bytes(),
+            &mut files,
+            &|| false,
+        )
+        .expect("not cancelled");
+        for o in &c.names.occurrences {
+            let f = sources.get(o.span.file);
+            let spelled = f.text.get(o.span.range()).expect("in the file");
+            let def = c.names.def(o.def);
+            assert!(
+                spelled.eq_ignore_ascii_case(&def.name) || def.kind == DefKind::Base,
+                "cut {cut}: {spelled:?} → {:?}",
+                def.name
+            );
+        }
+    }
+}
