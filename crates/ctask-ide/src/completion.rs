@@ -3,8 +3,8 @@
 use rustc_hash::FxHashSet;
 
 use crate::analysis::{Analysis, MAIN};
-use ctask_check::ctask::names::{DefId, DefKind};
 use crate::keywords::{ITEM_KEYWORDS, KEYWORDS, PDDL_KEYWORDS, PDDL_WORDS};
+use ctask_check::ctask::names::{DefId, DefKind};
 
 /// What a completion inserts.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]

@@ -5,8 +5,8 @@ use ctask_syntax::ctask::TokenKind;
 use ctask_syntax::pddl::TokenKind as PddlKind;
 
 use crate::analysis::{Analysis, MAIN};
-use ctask_check::ctask::names::DefKind;
 use crate::keywords::{PDDL_WORDS, is_keyword};
+use ctask_check::ctask::names::DefKind;
 
 /// The classes of highlighted text. They follow the editor's usual vocabulary, so the
 /// editor server maps them one to one.

@@ -146,7 +146,8 @@ impl Checker<'_> {
             },
         };
         if !read.problems.is_empty() {
-            self.name_problems.insert(d.name.span, read.problems.clone());
+            self.name_problems
+                .insert(d.name.span, read.problems.clone());
         }
         if read.ast.is_none() {
             self.push(

@@ -67,18 +67,30 @@ mod tests {
     #[test]
     fn known_values_of_h_add() {
         let t = chain_task();
-        assert_eq!(RelaxedCost::add(&t).evaluate(&t.init, &t.goal, None), Some(2));
+        assert_eq!(
+            RelaxedCost::add(&t).evaluate(&t.init, &t.goal, None),
+            Some(2)
+        );
         // In the fork, b is counted twice: (1 + 1) + (1 + 1).
         let t = fork_task();
-        assert_eq!(RelaxedCost::add(&t).evaluate(&t.init, &t.goal, None), Some(4));
+        assert_eq!(
+            RelaxedCost::add(&t).evaluate(&t.init, &t.goal, None),
+            Some(4)
+        );
     }
 
     #[test]
     fn known_values_of_h_max() {
         let t = chain_task();
-        assert_eq!(RelaxedCost::max(&t).evaluate(&t.init, &t.goal, None), Some(2));
+        assert_eq!(
+            RelaxedCost::max(&t).evaluate(&t.init, &t.goal, None),
+            Some(2)
+        );
         let t = fork_task();
-        assert_eq!(RelaxedCost::max(&t).evaluate(&t.init, &t.goal, None), Some(2));
+        assert_eq!(
+            RelaxedCost::max(&t).evaluate(&t.init, &t.goal, None),
+            Some(2)
+        );
     }
 
     #[test]
