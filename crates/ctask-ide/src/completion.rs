@@ -44,12 +44,7 @@ pub fn completions(a: &Analysis, offset: usize) -> Vec<Completion> {
     if before[..start].ends_with('.') {
         let qual = &before[..start - 1];
         let qual = &qual[word_start(qual)..];
-        if let Some(d) = ix
-            .globals(qual)
-            .iter()
-            .copied()
-            .find(|d| ix.def(*d).kind == DefKind::Domain)
-        {
+        if let Some(d) = ix.global(qual, DefKind::Domain) {
             for m in ix.domain_members(d) {
                 if ix.def(m).kind == DefKind::PddlPredicate {
                     push(def_item(a, m), &mut out);

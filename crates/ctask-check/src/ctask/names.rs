@@ -62,8 +62,6 @@ pub enum DefKind {
 }
 
 impl DefKind {
-    const COUNT: usize = DefKind::PddlVariable as usize + 1;
-
     /// The word a hover or a symbol list shows for this kind.
     pub fn describe(self) -> &'static str {
         use DefKind::*;
@@ -171,15 +169,6 @@ pub struct PddlRegion {
     pub domain: Option<DefId>,
 }
 
-/// The global definitions of one name: all of them in definition order, and the first of
-/// each kind, so that resolving a use by a list of preferred kinds costs one step per kind
-/// however many definitions share the name.
-#[derive(Clone, Debug)]
-struct Global {
-    all: Vec<DefId>,
-    first: [Option<DefId>; DefKind::COUNT],
-}
-
 /// The table of definitions and occurrences of one check.
 #[derive(Clone, Debug, Default)]
 pub struct Names {
@@ -189,8 +178,10 @@ pub struct Names {
     pub scopes: Vec<Scope>,
     pub file_links: Vec<FileLink>,
     pub pddl_regions: Vec<PddlRegion>,
-    /// Global (non-local) definitions by name.
-    globals: FastMap<String, Global>,
+    /// The first global (non-local) definition of each kind a name has, in definition
+    /// order: a use resolves by a short list of preferred kinds in one step per kind,
+    /// however many definitions share its name.
+    globals: FastMap<String, Vec<DefId>>,
     /// Definitions of each domain by lower-cased name.
     members: FastMap<(DefId, String), Vec<DefId>>,
 }
@@ -234,9 +225,13 @@ impl Names {
             .filter(move |o| o.def == def && !o.is_def)
     }
 
-    /// Global definitions with this name.
-    pub fn globals(&self, name: &str) -> &[DefId] {
-        self.globals.get(name).map_or(&[], |g| g.all.as_slice())
+    /// The first global definition of `name` of kind `kind`.
+    pub fn global(&self, name: &str, kind: DefKind) -> Option<DefId> {
+        self.globals
+            .get(name)?
+            .iter()
+            .copied()
+            .find(|d| self.defs[d.idx()].kind == kind)
     }
 
     /// Every global definition (for completion).
@@ -283,15 +278,10 @@ impl Names {
     fn add(&mut self, def: Def, global: bool) -> DefId {
         let id = DefId::from_idx(self.defs.len());
         if global {
-            let g = self
-                .globals
-                .entry(def.name.clone())
-                .or_insert_with(|| Global {
-                    all: Vec::new(),
-                    first: [None; DefKind::COUNT],
-                });
-            g.all.push(id);
-            g.first[def.kind as usize].get_or_insert(id);
+            let first = self.globals.entry(def.name.clone()).or_default();
+            if !first.iter().any(|d| self.defs[d.idx()].kind == def.kind) {
+                first.push(id);
+            }
         }
         if let Some(p) = def.parent
             && self.defs[p.idx()].kind == DefKind::Domain
@@ -303,11 +293,6 @@ impl Names {
         }
         self.defs.push(def);
         id
-    }
-
-    /// The first global definition of `name` of kind `kind`.
-    fn global(&self, name: &str, kind: DefKind) -> Option<DefId> {
-        self.globals.get(name)?.first[kind as usize]
     }
 
     fn member(&self, domain: DefId, name: &str, kind: DefKind) -> Option<DefId> {
@@ -331,10 +316,10 @@ pub(crate) struct DomainTrees<'a> {
 /// Builds the table of a check: `modules` are its syntax trees, the checked file first;
 /// `domains` the PDDL of each domain item; `file_links` the strings of the checked file
 /// naming files, as far as the check resolved them.
-pub(crate) fn build(
-    sources: &SourceMap,
-    modules: &[(FileId, ast::Module)],
-    domains: &[DomainTrees<'_>],
+pub(crate) fn build<'a>(
+    sources: &'a SourceMap,
+    modules: &'a [(FileId, ast::Module)],
+    domains: &[DomainTrees<'a>],
     file_links: Vec<FileLink>,
 ) -> Names {
     let root = modules.first().map_or(FileId(0), |(f, _)| *f);
@@ -400,7 +385,7 @@ struct Builder<'a> {
     /// The local definitions of each open scope, innermost last.
     scope_defs: Vec<Vec<DefId>>,
     /// The open local definitions of each name, the innermost (the latest) last.
-    locals: FastMap<String, Vec<DefId>>,
+    locals: FastMap<&'a str, Vec<DefId>>,
     /// The domain definition of each domain item, by the span of its name.
     domain_defs: FastMap<Span, DefId>,
     /// Whether the item being read is in the checked file (only its bindings annotate the
@@ -473,11 +458,11 @@ impl<'a> Builder<'a> {
         self.ix.occurrences.push(Occurrence { span, def, is_def });
     }
 
-    fn local(&mut self, name: &str, kind: DefKind, span: Span, signature: String) -> DefId {
+    fn local(&mut self, name: &'a str, kind: DefKind, span: Span, signature: String) -> DefId {
         let id = self.def(name, kind, span, span, signature, None);
         if let Some(s) = self.scope_defs.last_mut() {
             s.push(id);
-            self.locals.entry(name.to_string()).or_default().push(id);
+            self.locals.entry(name).or_default().push(id);
         }
         id
     }
@@ -488,13 +473,15 @@ impl<'a> Builder<'a> {
 
     fn pop_scope(&mut self, span: Span) {
         let defs = self.scope_defs.pop().unwrap_or_default();
-        // The scope's names were pushed last, so each is the last of its name's list.
-        for d in defs.iter().rev() {
-            let name = &self.ix.defs[d.idx()].name;
-            if let Some(v) = self.locals.get_mut(name.as_str()) {
-                v.pop();
-                if v.is_empty() {
-                    self.locals.remove(name.as_str());
+        if self.scope_defs.is_empty() {
+            // Past an item's outermost scope no local name is visible.
+            self.locals.clear();
+        } else {
+            // The scope's names were pushed last, so each is the last of its name's list.
+            for d in &defs {
+                let name = self.ix.defs[d.idx()].name.as_str();
+                if let Some(v) = self.locals.get_mut(name) {
+                    v.pop();
                 }
             }
         }
@@ -513,21 +500,21 @@ impl<'a> Builder<'a> {
         if let Some(d) = self.lookup_local(name) {
             return Some(d);
         }
-        let g = self.ix.globals.get(name)?;
+        // The first definition of a name is the first of its kind.
         prefer
             .iter()
-            .find_map(|k| g.first[*k as usize])
-            .or_else(|| g.all.first().copied())
+            .find_map(|k| self.ix.global(name, *k))
+            .or_else(|| self.ix.globals.get(name)?.first().copied())
     }
 
-    fn use_name(&mut self, id: &ast::Ident, prefer: &[DefKind]) -> Option<DefId> {
+    fn use_name(&mut self, id: &'a ast::Ident, prefer: &[DefKind]) -> Option<DefId> {
         let d = self.resolve(&id.text, prefer)?;
         self.occ(id.span, d, false);
         Some(d)
     }
 
     /// A name that must be of one of these kinds (no fallback to other kinds).
-    fn use_strict(&mut self, id: &ast::Ident, kinds: &[DefKind]) -> Option<DefId> {
+    fn use_strict(&mut self, id: &'a ast::Ident, kinds: &[DefKind]) -> Option<DefId> {
         let d = self
             .lookup_local(&id.text)
             .filter(|d| kinds.contains(&self.kind(*d)))
@@ -542,7 +529,7 @@ impl<'a> Builder<'a> {
 
     // ----- definitions -----
 
-    fn define_item(&mut self, item: &ast::Item) {
+    fn define_item(&mut self, item: &'a ast::Item) {
         match &item.kind {
             ItemKind::Import(_) => {}
             ItemKind::Robot(r) => {
@@ -699,7 +686,7 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn define_robot_part(&mut self, robot: DefId, p: &ast::RobotPart) {
+    fn define_robot_part(&mut self, robot: DefId, p: &'a ast::RobotPart) {
         match p {
             ast::RobotPart::Base(_, span) => {
                 // `base` is the keyword that starts the part; it is also the group's name.
@@ -770,7 +757,7 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn define_pddl(&mut self, d: &DomainTrees<'_>) {
+    fn define_pddl(&mut self, d: &DomainTrees<'a>) {
         let Some(&domain) = self.domain_defs.get(&d.item.name.span) else {
             return;
         };
@@ -857,7 +844,7 @@ impl<'a> Builder<'a> {
 
     // ----- references: PDDL -----
 
-    fn refs_pddl(&mut self, d: &DomainTrees<'_>) {
+    fn refs_pddl(&mut self, d: &DomainTrees<'a>) {
         let Some(&domain) = self.domain_defs.get(&d.item.name.span) else {
             return;
         };
@@ -904,8 +891,8 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn pddl_type_refs(&mut self, domain: DefId, ty: &pddl::TypeSpec) {
-        let names: &[pddl::Name] = match ty {
+    fn pddl_type_refs(&mut self, domain: DefId, ty: &'a pddl::TypeSpec) {
+        let names: &'a [pddl::Name] = match ty {
             pddl::TypeSpec::Implicit => &[],
             pddl::TypeSpec::Name(n) => std::slice::from_ref(n),
             pddl::TypeSpec::Either(ns, _) => ns,
@@ -917,7 +904,7 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn pddl_params(&mut self, domain: DefId, params: &[pddl::Typed]) {
+    fn pddl_params(&mut self, domain: DefId, params: &'a [pddl::Typed]) {
         for p in params {
             self.pddl_type_refs(domain, &p.ty);
             let sig = typed_sig(p);
@@ -925,7 +912,7 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn pddl_term(&mut self, domain: DefId, t: &pddl::Term) {
+    fn pddl_term(&mut self, domain: DefId, t: &'a pddl::Term) {
         match t {
             pddl::Term::Var(n) => {
                 if let Some(d) = self.lookup_local(&n.text) {
@@ -950,7 +937,7 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn pddl_atom(&mut self, domain: DefId, a: &pddl::AtomAst) {
+    fn pddl_atom(&mut self, domain: DefId, a: &'a pddl::AtomAst) {
         if let Some(p) = self.ix.member(domain, &a.pred.text, DefKind::PddlPredicate) {
             self.occ(a.pred.span, p, false);
         }
@@ -959,7 +946,7 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn pddl_gd(&mut self, domain: DefId, g: &pddl::Gd) {
+    fn pddl_gd(&mut self, domain: DefId, g: &'a pddl::Gd) {
         match &g.kind {
             pddl::GdKind::Atom(a) => self.pddl_atom(domain, a),
             pddl::GdKind::Equals(a, b) => {
@@ -986,7 +973,7 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn pddl_eff(&mut self, domain: DefId, e: &pddl::Eff) {
+    fn pddl_eff(&mut self, domain: DefId, e: &'a pddl::Eff) {
         match &e.kind {
             pddl::EffKind::And(es) => {
                 for e in es {
@@ -1010,7 +997,7 @@ impl<'a> Builder<'a> {
 
     // ----- references: .ctask -----
 
-    fn refs_item(&mut self, item: &ast::Item) {
+    fn refs_item(&mut self, item: &'a ast::Item) {
         match &item.kind {
             ItemKind::Import(_) => {}
             ItemKind::Robot(r) => {
@@ -1098,7 +1085,7 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn bind(&mut self, b: &ast::Bind) {
+    fn bind(&mut self, b: &'a ast::Bind) {
         let domain = self.domain_of(&b.domain.text);
         if let Some(d) = domain {
             self.occ(b.domain.span, d, false);
@@ -1168,7 +1155,7 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn params(&mut self, params: &[ast::Param]) {
+    fn params(&mut self, params: &'a [ast::Param]) {
         for p in params {
             let types: Vec<&str> = p.types.iter().map(|t| t.text.as_str()).collect();
             let sig = format!("{}: {}", p.name.text, types.join(" | "));
@@ -1179,25 +1166,25 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn fields(&mut self, fields: &[ast::Field]) {
+    fn fields(&mut self, fields: &'a [ast::Field]) {
         for f in fields {
             self.value(&f.value);
         }
     }
 
-    fn shape(&mut self, s: &ast::Shape) {
+    fn shape(&mut self, s: &'a ast::Shape) {
         for a in &s.args {
             self.value(&a.value);
         }
     }
 
-    fn args(&mut self, args: &[ast::Arg]) {
+    fn args(&mut self, args: &'a [ast::Arg]) {
         for a in args {
             self.value(&a.value);
         }
     }
 
-    fn value(&mut self, v: &ast::Value) {
+    fn value(&mut self, v: &'a ast::Value) {
         match v {
             ast::Value::Path(p) => {
                 self.use_name(p.head(), VALUE_KINDS);
@@ -1210,18 +1197,18 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn opts(&mut self, o: &ast::Opts) {
+    fn opts(&mut self, o: &'a ast::Opts) {
         if let Some(v) = &o.via {
             self.use_strict(v, &[DefKind::Extern]);
         }
     }
 
-    fn call(&mut self, c: &ast::Call, prefer: &[DefKind]) {
+    fn call(&mut self, c: &'a ast::Call, prefer: &[DefKind]) {
         self.use_strict(&c.name, prefer);
         self.args(&c.args);
     }
 
-    fn expr(&mut self, e: &ast::Expr) {
+    fn expr(&mut self, e: &'a ast::Expr) {
         match &e.kind {
             ExprKind::Sequence(es) | ExprKind::Parallel(es) | ExprKind::Checkpoint(es) => {
                 for e in es {
@@ -1311,7 +1298,7 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn cond(&mut self, c: &ast::Cond) {
+    fn cond(&mut self, c: &'a ast::Cond) {
         match &c.kind {
             CondKind::True | CondKind::False => {}
             CondKind::Pred(p) => self.pred_call(p),
@@ -1325,7 +1312,7 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn pred_call(&mut self, p: &ast::PredCall) {
+    fn pred_call(&mut self, p: &'a ast::PredCall) {
         let parts = p.name.parts();
         if parts.len() >= 2
             && let Some(d) = self.domain_of(&parts[0].text)
