@@ -1,4 +1,5 @@
-//! Feeds arbitrary bytes through the whole `.ctask` front end: `check` with a loader that
+//! Feeds arbitrary bytes through the whole `.ctask` front end: `check_with_names` (the
+//! check and its table of names, whose occurrences must lie in their files) with a loader that
 //! serves the same bytes as any imported `.ctask`, URDF or PDDL file (so imports, the URDF
 //! reader and embedded PDDL see fuzzed input too), then the lossily decoded text through
 //! the parser (batched, in pieces, with its work divided among runs, and item by item, which
@@ -7,7 +8,7 @@
 
 #![no_main]
 
-use ctask_check::ctask::{SourceLoader, check};
+use ctask_check::ctask::{SourceLoader, check_with_names};
 use ctask_syntax::{Diagnostic, FileId, SourceMap};
 use libfuzzer_sys::fuzz_target;
 
@@ -35,8 +36,13 @@ fn check_spans(sources: &SourceMap, diags: &[Diagnostic]) {
 
 fuzz_target!(|data: &[u8]| {
     let mut sources = SourceMap::new();
-    let checked = check(&mut sources, "fuzz.ctask", data, &mut Echo(data));
+    let checked = check_with_names(&mut sources, "fuzz.ctask", data, &mut Echo(data), &|| false)
+        .expect("never cancelled");
     check_spans(&sources, &checked.diagnostics);
+    for o in &checked.names.occurrences {
+        let len = sources.get(o.span.file).text.len();
+        assert!(o.span.start <= o.span.end && o.span.end as usize <= len, "name {:?} outside 0..{len}", o.span);
+    }
 
     let text = String::from_utf8_lossy(data);
     let (module, diags) = ctask_syntax::ctask::parse(FileId(0), &text);

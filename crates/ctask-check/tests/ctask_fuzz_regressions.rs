@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use ctask_check::ctask::{SourceLoader, check};
+use ctask_check::ctask::{SourceLoader, check_with_names};
 use ctask_syntax::{Diagnostic, FileId, SourceMap};
 
 /// Inputs that made the fuzz target fail, each with what it exposed (the findings of
@@ -44,8 +44,17 @@ fn check_spans(sources: &SourceMap, diags: &[Diagnostic]) {
 /// The body of the fuzz target.
 fn run_target(data: &[u8]) {
     let mut sources = SourceMap::new();
-    let checked = check(&mut sources, "fuzz.ctask", data, &mut Echo(data));
+    let checked = check_with_names(&mut sources, "fuzz.ctask", data, &mut Echo(data), &|| false)
+        .expect("never cancelled");
     check_spans(&sources, &checked.diagnostics);
+    for o in &checked.names.occurrences {
+        let len = sources.get(o.span.file).text.len();
+        assert!(
+            o.span.start <= o.span.end && o.span.end as usize <= len,
+            "name {:?} outside 0..{len}",
+            o.span
+        );
+    }
     let text = String::from_utf8_lossy(data);
     let (module, diags) = ctask_syntax::ctask::parse(FileId(0), &text);
     let alone = ctask_syntax::ctask::parse_one_by_one(FileId(0), &text);
