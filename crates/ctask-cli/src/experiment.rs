@@ -4,7 +4,7 @@
 //! two can be summarised side by side. With `--check-states` it instead prints the validity
 //! (0/1) of the states in a file, one per line, to compare checkers.
 
-use ctask_geom::SeededRng;
+use ctask_index::rng::SeededRng;
 use ctask_motion::suite::{SuiteProblem, parse_suite};
 use ctask_motion::{
     AnySpace, CBiRrt, CBiRrtConfig, Clock, Planner, Prm, PrmConfig, Problem, Rrt, RrtConfig,

@@ -14,7 +14,7 @@ use ctask_core::{
     ActionStats, Cx, Edge, SearchBudget, SearchOutcome, Stats, StopReason, TrajectoryGraph,
     deepest_state, find_path_observed,
 };
-use ctask_geom::SeededRng;
+use ctask_index::rng::SeededRng;
 use ctask_syntax::Span;
 use std::cell::RefCell;
 use std::rc::Rc;

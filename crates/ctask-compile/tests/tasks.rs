@@ -335,7 +335,7 @@ impl ctask_motion::Planner<ctask_motion::AnySpace> for Counting {
         si: &mut ctask_motion::SpaceInfo<'_, ctask_motion::AnySpace>,
         problem: &ctask_motion::Problem,
         termination: &ctask_motion::Termination,
-        rng: &mut ctask_geom::SeededRng,
+        rng: &mut ctask_index::rng::SeededRng,
     ) -> ctask_motion::Solution {
         self.calls.set(self.calls.get() + 1);
         self.inner.solve(si, problem, termination, rng)

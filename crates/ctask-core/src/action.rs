@@ -9,7 +9,7 @@
 use crate::graph::{StateId, TrajectoryGraph};
 use crate::policy::Policy;
 use crate::stats::Stats;
-use ctask_geom::rng::SeededRng;
+use ctask_index::rng::SeededRng;
 use std::fmt;
 
 /// An action instance in one search.

@@ -224,7 +224,7 @@ mod tests {
             &mut self,
             _: &Line,
             from: &i64,
-            _: &mut ctask_geom::rng::SeededRng,
+            _: &mut ctask_index::rng::SeededRng,
             _: &mut crate::Stats,
         ) -> Option<(i64, (i64, i64))> {
             Some((from + 1, (*from, from + 1)))

@@ -5,9 +5,10 @@
 use ctask_geom::fk::forward_frames;
 use ctask_geom::pose::Frame;
 use ctask_geom::{
-    CollisionConfig, CollisionModel, JointKind, LinkId, Point3, Pose, Robot, RobotBuilder,
-    SeededRng, Shape, VarLimit, Vector3, World, forward_kinematics,
+    CollisionConfig, CollisionModel, JointKind, LinkId, Point3, Pose, Robot, RobotBuilder, Shape,
+    VarLimit, Vector3, World, forward_kinematics,
 };
+use ctask_index::rng::SeededRng;
 
 fn main() {
     divan::main();

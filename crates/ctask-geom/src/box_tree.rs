@@ -49,7 +49,7 @@ impl BoxTree {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rng::SeededRng;
+    use ctask_index::rng::SeededRng;
 
     #[test]
     fn the_tree_answers_as_a_scan_does() {

@@ -883,7 +883,7 @@ mod tests {
         );
         let mut listed = m.clone();
         listed.self_sweep = None;
-        let mut rng = crate::rng::SeededRng::new(11);
+        let mut rng = ctask_index::rng::SeededRng::new(11);
         let mut ws = m.workspace();
         let mut fk = vec![Pose::identity(); r.links().len()];
         let (mut hits, mut misses) = (0, 0);
@@ -909,7 +909,7 @@ mod tests {
     fn many_objects_use_the_tree_and_agree_with_the_scan() {
         let r = arm();
         let mut w = World::new();
-        let mut rng = crate::rng::SeededRng::new(5);
+        let mut rng = ctask_index::rng::SeededRng::new(5);
         for i in 0..60 {
             let p = Pose::translation(
                 rng.range(-3.0, 3.0),

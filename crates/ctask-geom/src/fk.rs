@@ -384,7 +384,7 @@ mod tests {
             Vector3::new(0.0, 0.0, 0.7),
         ));
         let r = b.build().expect("valid");
-        let mut rng = crate::rng::SeededRng::new(8);
+        let mut rng = ctask_index::rng::SeededRng::new(8);
         let mut poses = vec![Pose::identity(); r.links().len()];
         let mut frames = vec![Frame::identity(); r.links().len()];
         for _ in 0..100 {
@@ -400,7 +400,7 @@ mod tests {
 
     #[test]
     fn sin_cos_matches_libm() {
-        let mut rng = crate::rng::SeededRng::new(12);
+        let mut rng = ctask_index::rng::SeededRng::new(12);
         let mut worst: f64 = 0.0;
         for i in 0..200_000 {
             let x = if i % 2 == 0 {

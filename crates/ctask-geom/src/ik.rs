@@ -5,9 +5,9 @@
 
 use crate::fk::{forward_kinematics, joint_frame, tool_pose};
 use crate::pose::{Pose, Vector3, pose_is_finite};
-use crate::rng::SeededRng;
 use crate::robot::{JointKind, Robot, ToolId, VarLimit};
 use crate::tsr::{Tsr, wrap_angle};
+use ctask_index::rng::SeededRng;
 use nalgebra::{Matrix6, Vector6};
 
 /// Settings of the solver.

@@ -12,7 +12,6 @@ pub mod fk;
 pub mod ik;
 pub mod narrow;
 pub mod pose;
-pub mod rng;
 pub mod robot;
 pub mod segment;
 pub mod shapes;
@@ -29,7 +28,6 @@ pub use collision::{
 pub use fk::{forward_kinematics, forward_kinematics_batch, tool_pose};
 pub use ik::{IkConfig, IkError, IkSolution, project_to_tsr, solve_ik, tool_jacobian};
 pub use pose::{Point3, Pose, Vector3, pose_from_xyz_rpy, pose_is_finite};
-pub use rng::SeededRng;
 pub use robot::{
     Geometry, Hand, HandId, Joint, JointGroup, JointId, JointKind, Link, LinkId, ModelError, Robot,
     RobotBuilder, Tool, ToolId, VarLimit,

@@ -315,7 +315,7 @@ mod tests {
 
     #[test]
     fn box_test_agrees_with_parry() {
-        let mut rng = crate::rng::SeededRng::new(9);
+        let mut rng = ctask_index::rng::SeededRng::new(9);
         let mut hits = 0;
         for n in 0..20_000 {
             let h1 = Vector3::new(
@@ -328,11 +328,11 @@ mod tests {
                 rng.range(0.05, 1.0),
                 rng.range(0.05, 1.0),
             );
-            let axis = |rng: &mut crate::rng::SeededRng| {
+            let axis = |rng: &mut ctask_index::rng::SeededRng| {
                 Vector3::new(rng.normal(), rng.normal(), rng.normal())
             };
             // Every third pair turns only about z (the planar case with parallel edges).
-            let rot = |rng: &mut crate::rng::SeededRng| {
+            let rot = |rng: &mut ctask_index::rng::SeededRng| {
                 if n % 3 == 0 {
                     Vector3::z() * rng.range(-3.2, 3.2)
                 } else {

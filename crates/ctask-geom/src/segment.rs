@@ -231,7 +231,7 @@ mod tests {
 
     #[test]
     fn segment_box_matches_dense_sampling() {
-        let mut rng = crate::rng::SeededRng::new(3);
+        let mut rng = ctask_index::rng::SeededRng::new(3);
         let h = Vector3::new(0.3, 0.7, 0.2);
         for _ in 0..500 {
             let a = Vector3::new(

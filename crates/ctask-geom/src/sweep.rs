@@ -338,7 +338,7 @@ fn widest_axis(boxes: &[[f64; 6]]) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rng::SeededRng;
+    use ctask_index::rng::SeededRng;
 
     fn overlap(a: &[f64; 6], b: &[f64; 6]) -> bool {
         (0..3).all(|k| a[k] <= b[k + 3] && b[k] <= a[k + 3])

@@ -6,7 +6,7 @@
 //! then roll, pitch, yaw) lie in `bounds`.
 
 use crate::pose::{Pose, Vector3, pose_is_finite};
-use crate::rng::SeededRng;
+use ctask_index::rng::SeededRng;
 use nalgebra::{Translation3, UnitQuaternion};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 

@@ -3,9 +3,10 @@
 
 use ctask_geom::fk::tool_pose;
 use ctask_geom::{
-    CollisionConfig, CollisionModel, IkConfig, JointKind, MeshFiles, NoMeshes, Pose, SeededRng,
-    Shape, UrdfError, UrdfOptions, Vector3, World, forward_kinematics, robot_from_urdf, solve_ik,
+    CollisionConfig, CollisionModel, IkConfig, JointKind, MeshFiles, NoMeshes, Pose, Shape,
+    UrdfError, UrdfOptions, Vector3, World, forward_kinematics, robot_from_urdf, solve_ik,
 };
+use ctask_index::rng::SeededRng;
 use std::path::PathBuf;
 
 fn data() -> PathBuf {

@@ -4,7 +4,7 @@
 //! `cargo bench -p ctask-motion`; without `../shared` beside the checkout it prints why it
 //! skips.
 
-use ctask_geom::SeededRng;
+use ctask_index::rng::SeededRng;
 use ctask_motion::nn::KdTree;
 use ctask_motion::suite::{SuiteProblem, parse_suite};
 use ctask_motion::{

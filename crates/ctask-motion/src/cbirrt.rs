@@ -8,7 +8,7 @@ use crate::space::StateSpace;
 use crate::space_info::SpaceInfo;
 use crate::termination::Termination;
 use crate::tree::Tree;
-use ctask_geom::SeededRng;
+use ctask_index::rng::SeededRng;
 
 /// A constraint manifold in the planning space.
 pub trait Constraint {

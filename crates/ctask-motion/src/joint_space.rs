@@ -2,8 +2,8 @@
 //! Coordinates may wrap (continuous joints): those use the shortest arc.
 
 use crate::space::{StateSpace, segment_count};
-use ctask_geom::SeededRng;
 use ctask_geom::tsr::wrap_angle;
+use ctask_index::rng::SeededRng;
 use std::f64::consts::PI;
 
 #[derive(Clone, Debug)]

@@ -267,7 +267,7 @@ mod tests {
     use super::*;
     use crate::joint_space::JointSpace;
     use crate::se2_space::Se2Space;
-    use ctask_geom::SeededRng;
+    use ctask_index::rng::SeededRng;
 
     fn brute<S: StateSpace>(space: &S, states: &[f64], q: &[f64]) -> (u32, f64) {
         let d = space.dim();

@@ -5,7 +5,7 @@
 use crate::space::StateSpace;
 use crate::space_info::{SpaceInfo, Stats};
 use crate::termination::Termination;
-use ctask_geom::SeededRng;
+use ctask_index::rng::SeededRng;
 
 /// Plan from any of `starts` to any of `goals` (thesis §3.2.1: a configuration planning
 /// action plans from a start set to a goal set).

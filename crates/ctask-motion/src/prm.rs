@@ -9,7 +9,7 @@ use crate::planner::{Planner, Problem, Solution, Status, usable_endpoints};
 use crate::space::StateSpace;
 use crate::space_info::SpaceInfo;
 use crate::termination::Termination;
-use ctask_geom::SeededRng;
+use ctask_index::rng::SeededRng;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 

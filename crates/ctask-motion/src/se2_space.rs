@@ -4,7 +4,7 @@
 
 use crate::joint_space::SpaceError;
 use crate::space::{StateSpace, segment_count};
-use ctask_geom::SeededRng;
+use ctask_index::rng::SeededRng;
 use std::f64::consts::{PI, TAU};
 
 #[derive(Clone, Debug)]

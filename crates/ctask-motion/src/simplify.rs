@@ -5,7 +5,7 @@
 
 use crate::space::StateSpace;
 use crate::space_info::SpaceInfo;
-use ctask_geom::SeededRng;
+use ctask_index::rng::SeededRng;
 
 #[derive(Clone, Debug)]
 pub struct SimplifyConfig {

@@ -3,7 +3,7 @@
 
 use crate::joint_space::JointSpace;
 use crate::se2_space::Se2Space;
-use ctask_geom::SeededRng;
+use ctask_index::rng::SeededRng;
 
 /// A space of states stored as `&[f64]` slices of length [`StateSpace::dim`].
 pub trait StateSpace {

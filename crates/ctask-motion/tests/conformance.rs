@@ -1,7 +1,7 @@
 //! The planner conformance test: every planner solves, re-solves and honestly gives up on
 //! the same small problems, and rejects bad input the same way (after OMPL's PlannerTest).
 
-use ctask_geom::SeededRng;
+use ctask_index::rng::SeededRng;
 use ctask_motion::{
     CBiRrt, CBiRrtConfig, FnChecker, JointSpace, Planner, Prm, PrmConfig, Problem, Rrt, RrtConfig,
     RrtConnect, RrtConnectConfig, SpaceInfo, Status, Termination,

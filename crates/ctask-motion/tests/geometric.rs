@@ -3,9 +3,11 @@
 //! `../shared` is absent).
 
 use ctask_geom::{
-    CollisionConfig, CollisionModel, IkConfig, JointKind, Pose, RobotBuilder, SeededRng, Shape,
-    Tsr, VarLimit, Vector3, World, solve_ik,
+    CollisionConfig, CollisionModel, IkConfig, JointKind, Pose, RobotBuilder, Shape, Tsr, VarLimit,
+    Vector3, World, solve_ik,
 };
+
+use ctask_index::rng::SeededRng;
 use ctask_motion::robot_checker::TsrConstraint;
 use ctask_motion::suite::parse_suite;
 use ctask_motion::{

@@ -67,7 +67,7 @@ pub(crate) mod testing {
     use crate::graph::{StateId, TrajectoryGraph};
     use crate::policy::{Normalized, Policy};
     use crate::stats::Stats;
-    use ctask_geom::rng::SeededRng;
+    use ctask_index::rng::SeededRng;
 
     #[derive(Debug, Default)]
     pub struct Line;

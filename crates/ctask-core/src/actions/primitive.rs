@@ -9,7 +9,7 @@ use crate::action::{Action, ActionId, Cx, Domain};
 use crate::graph::StateId;
 use crate::policy::OptionKey;
 use crate::stats::Stats;
-use ctask_geom::rng::SeededRng;
+use ctask_index::rng::SeededRng;
 
 /// Plans one edge from a state: `Some((reached state, trajectory))` on success.
 pub trait EdgeSolver<D: Domain> {

@@ -5,7 +5,8 @@
 use super::scene::{GeoState, Held, Scene, Segment};
 use crate::actions::EdgeSolver;
 use crate::stats::Stats;
-use ctask_geom::{Pose, SeededRng, ToolId, forward_kinematics, tool_pose};
+use ctask_geom::{Pose, ToolId, forward_kinematics, tool_pose};
+use ctask_index::rng::SeededRng;
 
 #[derive(Clone, Debug)]
 pub struct AttachSolver {

@@ -6,7 +6,7 @@
 use super::scene::{GeoState, Scene, Segment};
 use crate::actions::EdgeSolver;
 use crate::stats::Stats;
-use ctask_geom::SeededRng;
+use ctask_index::rng::SeededRng;
 use ctask_motion::{
     AnySpace, CBiRrt, CBiRrtConfig, Constraint, Planner, Prm, PrmConfig, Problem, RobotChecker,
     Rrt, RrtConfig, RrtConnect, RrtConnectConfig, SimplifyConfig, SpaceInfo, Termination,

@@ -6,7 +6,7 @@ use super::extent::extent_along;
 use super::scene::{EntityRef, GeoState, Scene, Segment};
 use crate::actions::EdgeSolver;
 use crate::stats::Stats;
-use ctask_geom::SeededRng;
+use ctask_index::rng::SeededRng;
 
 /// How far above its support a released object rests: objects do not start a motion in
 /// contact with what they stand on.

@@ -5,7 +5,8 @@
 use super::scene::{GeoState, Scene, Segment};
 use crate::actions::EdgeSolver;
 use crate::stats::Stats;
-use ctask_geom::{CollisionModel, SeededRng};
+use ctask_geom::CollisionModel;
+use ctask_index::rng::SeededRng;
 
 #[derive(Clone, Debug)]
 pub struct HandMovement {

@@ -301,7 +301,8 @@ mod tests {
     use crate::policy::Normalized;
     use crate::search::{SearchBudget, SearchOutcome, find_path};
     use crate::stats::Stats;
-    use ctask_geom::{SeededRng, forward_kinematics, tool_pose};
+    use ctask_geom::{forward_kinematics, tool_pose};
+    use ctask_index::rng::SeededRng;
 
     fn run(
         region: PoseRegion,

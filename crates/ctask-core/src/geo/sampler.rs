@@ -7,7 +7,8 @@
 use super::config_planning::PathConstraint;
 use super::scene::{GeoState, Scene};
 use crate::stats::Stats;
-use ctask_geom::{IkConfig, Pose, SeededRng, ToolId, solve_ik};
+use ctask_geom::{IkConfig, Pose, ToolId, solve_ik};
+use ctask_index::rng::SeededRng;
 
 /// A generator of goal configurations for a joint group.
 pub trait GoalSampler: std::fmt::Debug {

@@ -4,7 +4,7 @@
 use super::scene::{GeoState, Scene, Segment};
 use crate::actions::EdgeSolver;
 use crate::stats::Stats;
-use ctask_geom::SeededRng;
+use ctask_index::rng::SeededRng;
 
 #[derive(Clone, Debug)]
 pub struct SetFact {

@@ -101,7 +101,8 @@ mod tests {
     use crate::geo::predicates::resting_on;
     use crate::geo::samplers::tests::arm6_scene;
     use crate::geo::scene::Movable;
-    use ctask_geom::{Pose, SeededRng, Shape, World};
+    use ctask_geom::{Pose, Shape, World};
+    use ctask_index::rng::SeededRng;
 
     /// Settling as the definition says: each object, lowest first, against every entity as
     /// placed, lifted to where its supports are now.

@@ -5,7 +5,7 @@
 //! plan without focus still can with it; focus only orders the work.
 
 use super::{OptionKey, Policy};
-use ctask_geom::rng::SeededRng;
+use ctask_index::rng::SeededRng;
 
 #[derive(Debug)]
 pub struct Focused<P> {

@@ -10,7 +10,7 @@ pub use normalized::Normalized;
 pub use random::Random;
 
 use crate::action::ActionId;
-use ctask_geom::rng::SeededRng;
+use ctask_index::rng::SeededRng;
 
 /// One option of one action: `item` is the action's own name for it (a state id, a child
 /// index, a pair of both).

@@ -3,7 +3,7 @@
 //! yet and backs off from ones that keep being chosen (and failing).
 
 use super::{OptionKey, Policy};
-use ctask_geom::rng::SeededRng;
+use ctask_index::rng::SeededRng;
 use rustc_hash::FxHashMap;
 
 #[derive(Clone, Debug, Default)]

@@ -1,7 +1,7 @@
 //! The random policy: every option equally likely.
 
 use super::{OptionKey, Policy};
-use ctask_geom::rng::SeededRng;
+use ctask_index::rng::SeededRng;
 
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Random;

@@ -12,7 +12,8 @@ use crate::geo::extent::{Side, extent_along, face, horizontal_radius};
 use crate::geo::sampler::{GoalSampler, ik_to};
 use crate::geo::scene::{GeoState, Scene};
 use crate::stats::Stats;
-use ctask_geom::{IkConfig, Pose, SeededRng, Shape, ToolId, Vector3};
+use ctask_geom::{IkConfig, Pose, Shape, ToolId, Vector3};
+use ctask_index::rng::SeededRng;
 use nalgebra::{Translation3, UnitQuaternion};
 use std::f64::consts::{FRAC_PI_2, PI};
 

@@ -12,9 +12,8 @@ use crate::geo::extent::{Face, Footprint, Side, extent_along, face, horizontal_r
 use crate::geo::sampler::{GoalSampler, ik_to};
 use crate::geo::scene::{EntityRef, GeoState, Scene};
 use crate::stats::Stats;
-use ctask_geom::{
-    IkConfig, Point3, Pose, SeededRng, Shape, ToolId, Vector3, forward_kinematics, tool_pose,
-};
+use ctask_geom::{IkConfig, Point3, Pose, Shape, ToolId, Vector3, forward_kinematics, tool_pose};
+use ctask_index::rng::SeededRng;
 use nalgebra::{Translation3, UnitQuaternion};
 use std::f64::consts::PI;
 

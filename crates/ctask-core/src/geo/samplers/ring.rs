@@ -7,7 +7,8 @@ use crate::geo::scene::{EntityRef, GeoState, Scene};
 use crate::stats::Stats;
 use ctask_geom::fk::joint_frame;
 use ctask_geom::tsr::wrap_angle;
-use ctask_geom::{JointKind, Point3, Pose, SeededRng, VarLimit, forward_kinematics};
+use ctask_geom::{JointKind, Point3, Pose, VarLimit, forward_kinematics};
+use ctask_index::rng::SeededRng;
 use std::f64::consts::{PI, TAU};
 
 /// Base configurations whose position, seen from above, lies on the annulus

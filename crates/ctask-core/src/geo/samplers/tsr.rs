@@ -9,7 +9,8 @@ use crate::geo::reach::PoseRegion;
 use crate::geo::sampler::{GoalSampler, ik_to};
 use crate::geo::scene::{GeoState, Scene};
 use crate::stats::Stats;
-use ctask_geom::{IkConfig, SeededRng, ToolId, project_to_tsr};
+use ctask_geom::{IkConfig, ToolId, project_to_tsr};
+use ctask_index::rng::SeededRng;
 
 /// Goal configurations whose tool frame lies in a pose region.
 #[derive(Clone, Debug)]

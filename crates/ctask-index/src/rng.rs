@@ -1,5 +1,6 @@
-//! The one random number generator of ctask's geometric code: a seeded, portable PCG, so that
-//! the same seed gives the same samples on every platform.
+//! The one random number generator of ctask: a seeded, portable PCG, so that the same seed
+//! gives the same samples on every platform. It lives below the geometry and the search
+//! framework, so that both draw from it and neither imports the other for it.
 
 use rand_core::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
