@@ -18,12 +18,12 @@ use ctask_core::actions::{
     Automaton, AutomatonState, Branch, Checkpoint, Parallel, PddlAction, Primitive, Repetition,
     Sequence, Target, Transition,
 };
-use ctask_core::geo::{
+use ctask_core::{Action, ActionId};
+use ctask_geom::{Pose, ToolId};
+use ctask_robot::{
     AttachSolver, ConfigPlanning, DetachSolver, EntityRef, FrameRef, GeoCond, HandMovement,
     MotionSettings, PoseRegion, Reach, ReachConfig, Scene, SetFact, TsrSampler,
 };
-use ctask_core::{Action, ActionId};
-use ctask_geom::{Pose, ToolId};
 use ctask_strips::{GroundAtom, ObjectId, PlanStep};
 use ctask_syntax::Span;
 use std::cell::RefCell;
@@ -292,8 +292,8 @@ impl Builder {
 
     /// Fixed entities do not move, so any state gives their pose; the scene's start
     /// layout is used.
-    fn start_state(&self) -> ctask_core::geo::GeoState {
-        ctask_core::geo::GeoState {
+    fn start_state(&self) -> ctask_robot::GeoState {
+        ctask_robot::GeoState {
             q: self.scene.robot.neutral(),
             objects: vec![Pose::identity(); self.scene.movables.len()],
             held: vec![None; self.scene.movables.len()],
@@ -619,7 +619,7 @@ impl Builder {
         let sampler = TsrSampler {
             tool,
             region,
-            ik: ctask_core::geo::sampler_ik(),
+            ik: ctask_robot::sampler_ik(),
         };
         Ok(Box::new(Reach::new(
             id,

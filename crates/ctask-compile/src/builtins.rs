@@ -2,11 +2,11 @@
 //! (`ctask_check::ctask::builtins`).
 
 use crate::registry::{Registry, SamplerArg, SamplerRequest};
-use ctask_core::geo::{
+use ctask_geom::IkConfig;
+use ctask_robot::{
     Approach, EntityRef, GoalSampler, GraspSampler, MotionPlannerKind, PlacementSampler,
     RingSampler,
 };
-use ctask_geom::IkConfig;
 
 fn ik() -> IkConfig {
     // A few restarts per draw: a failed draw is cheap to replace with another one.

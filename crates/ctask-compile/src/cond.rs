@@ -4,7 +4,7 @@
 
 use crate::index::NameIndex;
 use ctask_check::model::{self, Cond, Model, Term};
-use ctask_core::geo::{BuiltinPred, CmpOp, EntityRef, GeoCond, Measure, Scene};
+use ctask_robot::{BuiltinPred, CmpOp, EntityRef, GeoCond, Measure, Scene};
 
 /// How deep user predicates may expand into each other (the checker rejects cycles; this
 /// bounds the work regardless).
@@ -178,5 +178,26 @@ pub fn fact_text(name: &str, args: &[String]) -> String {
         name.to_string()
     } else {
         format!("{name}({})", args.join(", "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use ctask_robot::{BuiltinPred, Measure};
+
+    /// The robot domain names its predicates and measures on its own; every name is one the
+    /// checker knows, with the arity it declares, so no checked condition fails to compile.
+    #[test]
+    fn the_robot_domain_implements_the_checkers_built_ins() {
+        for p in BuiltinPred::ALL {
+            let b = ctask_check::ctask::builtins::predicate(p.name()).expect("a checker built-in");
+            assert!(!b.measure);
+            let entities = b.params.iter().filter(|(n, _)| *n != "hand").count();
+            assert_eq!(entities, p.arity(), "{}", p.name());
+        }
+        for m in Measure::ALL {
+            let b = ctask_check::ctask::builtins::predicate(m.name()).expect("a checker built-in");
+            assert!(b.measure);
+        }
     }
 }

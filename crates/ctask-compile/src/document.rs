@@ -3,16 +3,16 @@
 
 use crate::run::RunReport;
 use ctask_core::StopReason;
-use ctask_core::geo::{CmpOp, GeoCond, Scene};
 use ctask_plan::{
     CompareOp, Comparison, DocGoal, DocStats, Document, Failure, GoalCall, GoalCheck, RecordInput,
     record,
 };
+use ctask_robot::{CmpOp, GeoCond, Scene};
 use std::collections::BTreeMap;
 
 /// The goal condition in the document's terms.
 pub fn goal_check(c: &GeoCond, scene: &Scene) -> GoalCheck {
-    let names = |args: &[ctask_core::geo::EntityRef]| -> Vec<String> {
+    let names = |args: &[ctask_robot::EntityRef]| -> Vec<String> {
         args.iter()
             .map(|e| scene.entity_name(*e).to_string())
             .collect()

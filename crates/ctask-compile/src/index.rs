@@ -3,7 +3,7 @@
 //! a world may hold thousands of each.
 
 use ctask_check::model::{self, GroupId, HandId, Model, Task};
-use ctask_core::geo::{EntityRef, Scene};
+use ctask_robot::{EntityRef, Scene};
 use std::collections::HashMap;
 
 /// Names of the task's world and robot.

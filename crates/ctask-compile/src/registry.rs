@@ -3,9 +3,9 @@
 //! same way an embedding program registers its own (a program declares those with
 //! `extern predicate|sampler|planner NAME(params)`).
 
-use ctask_core::geo::config_planning::PlannerFactory;
-use ctask_core::geo::{EntityRef, GeoState, GoalSampler, MotionPlannerKind, Scene};
 use ctask_geom::ToolId;
+use ctask_robot::config_planning::PlannerFactory;
+use ctask_robot::{EntityRef, GeoState, GoalSampler, MotionPlannerKind, Scene};
 use std::collections::BTreeMap;
 use std::fmt;
 use std::rc::Rc;
@@ -132,7 +132,7 @@ impl Registry {
     }
 }
 
-impl ctask_core::geo::ExternPredicates for Registry {
+impl ctask_robot::ExternPredicates for Registry {
     fn eval(&self, name: &str, scene: &Scene, s: &GeoState, args: &[EntityRef]) -> Option<bool> {
         self.predicates.get(name).map(|f| f(scene, s, args))
     }

@@ -8,13 +8,13 @@ use crate::nodes::Nodes;
 use crate::registry::Registry;
 use crate::scene::{TaskWorld, task_world};
 use ctask_check::model::Model;
-use ctask_core::geo::{ExternPredicates, GeoCond, GeoState, Scene, Segment};
 use ctask_core::policy;
 use ctask_core::{
     ActionStats, Cx, Edge, SearchBudget, SearchOutcome, Stats, StopReason, TrajectoryGraph,
     deepest_state, find_path_observed,
 };
 use ctask_index::rng::SeededRng;
+use ctask_robot::{ExternPredicates, GeoCond, GeoState, Scene, Segment};
 use ctask_syntax::Span;
 use std::cell::RefCell;
 use std::rc::Rc;

@@ -4,11 +4,11 @@
 //! objects become movables and regions stay collision-free volumes.
 
 use ctask_check::model::{self, EntityKind, GroupKind, JointKind as MJointKind, Model, Task};
-use ctask_core::geo::{GeoState, Movable, Region, Scene};
 use ctask_geom::{
     CollisionConfig, CollisionModel, JointKind, Point3, Pose, Robot, RobotBuilder, Shape, VarLimit,
     Vector3, World,
 };
+use ctask_robot::{GeoState, Movable, Region, Scene};
 use nalgebra::{Quaternion, Translation3, Unit, UnitQuaternion};
 use std::collections::BTreeSet;
 
@@ -348,7 +348,7 @@ pub fn task_world(model: &Model, task: &Task) -> Result<TaskWorld, String> {
         held: vec![None; n],
         facts: BTreeSet::new(),
     };
-    ctask_core::geo::settle(&scene, &mut start);
+    ctask_robot::settle(&scene, &mut start);
     Ok(TaskWorld {
         scene,
         start,

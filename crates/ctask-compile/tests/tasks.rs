@@ -400,7 +400,7 @@ fn a_stack_of_thousands_of_objects_settles_and_its_top_is_used_by_name() {
     let z: Vec<f64> = (0..n)
         .map(|i| world.start.objects[i].translation.vector.z)
         .collect();
-    let gap = ctask_core::geo::detach::REST_GAP;
+    let gap = ctask_robot::detach::REST_GAP;
     assert!((z[0] - (0.725 + 0.025 + gap)).abs() < 1e-9, "{}", z[0]);
     for i in 1..n {
         assert!(

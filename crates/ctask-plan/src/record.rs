@@ -7,8 +7,8 @@ use crate::document::{
     DocRobot, DocSegment, DocState, DocStats, DocTool, DocWorld, Document, FORMAT, Failure,
     ObjectKind, pose_to_doc, shape_to_doc,
 };
-use ctask_core::geo::{GeoState, Scene, Segment};
 use ctask_geom::{JointKind, LinkId, ObjectId, Pose, Robot, forward_kinematics};
+use ctask_robot::{GeoState, Scene, Segment};
 use std::collections::BTreeMap;
 
 /// Everything a document is made from, as plain borrowed data.

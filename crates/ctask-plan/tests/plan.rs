@@ -1,7 +1,6 @@
 //! Record → JSON → read → validate on a small hand-built mobile manipulator, then one
 //! corruption per test, each asserting which segment the finding names and why.
 
-use ctask_core::geo::{GeoState, Movable, Scene, Segment};
 use ctask_geom::{
     CollisionConfig, JointKind, LinkId, Pose, RobotBuilder, Shape, VarLimit, Vector3, World,
 };
@@ -9,6 +8,7 @@ use ctask_plan::{
     CompareOp, Comparison, DocGoal, DocSegment, DocStats, Document, GoalCall, GoalCheck,
     RecordInput, Report, record, validate,
 };
+use ctask_robot::{GeoState, Movable, Scene, Segment};
 use std::collections::{BTreeMap, BTreeSet};
 
 /// A planar base (`base`) carrying a lift (`lift`, prismatic z) and a two-joint arm

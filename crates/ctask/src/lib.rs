@@ -25,8 +25,8 @@ pub use ctask_compile::document::document;
 pub use ctask_compile::{
     CompileError, Nodes, Progress, Registry, RunOptions, RunReport, SamplerArg, SamplerRequest,
 };
-pub use ctask_core::geo::{EntityRef, GeoState, GoalSampler, Scene};
 pub use ctask_plan::{Document, Report, validate};
+pub use ctask_robot::{EntityRef, GeoState, GoalSampler, Scene};
 pub use ctask_syntax::{Diagnostic, Severity, SourceMap, Span};
 
 /// A checked program: its sources (for locating spans) and its typed model.

@@ -6,7 +6,7 @@
 
 use super::config_planning::PathConstraint;
 use super::scene::{GeoState, Scene};
-use crate::stats::Stats;
+use ctask_core::stats::Stats;
 use ctask_geom::{IkConfig, Pose, ToolId, solve_ik};
 use ctask_index::rng::SeededRng;
 

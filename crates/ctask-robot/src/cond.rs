@@ -8,7 +8,8 @@ use super::scene::{EntityRef, GeoState, Scene};
 use ctask_geom::HandId;
 use std::fmt::Write as _;
 
-/// A built-in predicate (`ctask_check::ctask::BUILTIN_PREDICATES`, less the measures).
+/// A built-in predicate of the `.ctask` language, less the measures (the compiler's tests
+/// check that the two lists agree).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum BuiltinPred {
     /// `resting_on(x, y)`
@@ -365,8 +366,8 @@ impl GeoCond {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geo::predicates::tests::table_scene;
-    use crate::geo::scene::Held;
+    use crate::predicates::tests::table_scene;
+    use crate::scene::Held;
     use ctask_geom::Pose;
 
     fn e(scene: &Scene, name: &str) -> EntityRef {
@@ -403,17 +404,6 @@ mod tests {
         }
         assert_eq!(BuiltinPred::by_name("distance"), None);
         assert_eq!(Measure::by_name("resting_on"), None);
-        // Every name is one the checker knows, with the arity it declares.
-        for p in BuiltinPred::ALL {
-            let b = ctask_check::ctask::builtins::predicate(p.name()).expect("a checker built-in");
-            assert!(!b.measure);
-            let entities = b.params.iter().filter(|(n, _)| *n != "hand").count();
-            assert_eq!(entities, p.arity(), "{}", p.name());
-        }
-        for m in Measure::ALL {
-            let b = ctask_check::ctask::builtins::predicate(m.name()).expect("a checker built-in");
-            assert!(b.measure);
-        }
     }
 
     #[test]

@@ -10,9 +10,9 @@
 use super::config_planning::{MotionSettings, plan_group};
 use super::sampler::GoalSampler;
 use super::scene::{GeoState, Scene, Segment};
-use crate::action::{Action, ActionId, Cx};
-use crate::graph::StateId;
-use crate::policy::OptionKey;
+use ctask_core::action::{Action, ActionId, Cx};
+use ctask_core::graph::StateId;
+use ctask_core::policy::OptionKey;
 use ctask_geom::{Pose, Tsr};
 
 /// What a region is placed relative to.
@@ -276,7 +276,7 @@ impl Action<Scene> for Reach {
         true
     }
 
-    fn deepest_work(&self, graph: &crate::TrajectoryGraph<GeoState, Segment>) -> Option<u32> {
+    fn deepest_work(&self, graph: &ctask_core::TrajectoryGraph<GeoState, Segment>) -> Option<u32> {
         self.starts
             .iter()
             .filter(|s| self.can_generate(s) || s.goals.iter().any(|g| self.open(g)))
@@ -294,13 +294,13 @@ impl Action<Scene> for Reach {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geo::sampler::sampler_ik;
-    use crate::geo::samplers::TsrSampler;
-    use crate::geo::scene::tests::arm_scene;
-    use crate::graph::TrajectoryGraph;
-    use crate::policy::Normalized;
-    use crate::search::{SearchBudget, SearchOutcome, find_path};
-    use crate::stats::Stats;
+    use crate::sampler::sampler_ik;
+    use crate::samplers::TsrSampler;
+    use crate::scene::tests::arm_scene;
+    use ctask_core::graph::TrajectoryGraph;
+    use ctask_core::policy::Normalized;
+    use ctask_core::search::{SearchBudget, SearchOutcome, find_path};
+    use ctask_core::stats::Stats;
     use ctask_geom::{forward_kinematics, tool_pose};
     use ctask_index::rng::SeededRng;
 
@@ -391,18 +391,18 @@ mod tests {
         let (_, _, out) = run(region, 4);
         assert_eq!(
             out,
-            SearchOutcome::Stopped(crate::search::StopReason::NoWork)
+            SearchOutcome::Stopped(ctask_core::search::StopReason::NoWork)
         );
     }
 
     #[test]
     fn any_goal_sampler_plugs_in_a_grasp_sampler_on_a_spatial_arm() {
-        let (scene, start) = crate::geo::samplers::tests::arm6_scene();
+        let (scene, start) = crate::samplers::tests::arm6_scene();
         let tool = scene.robot.tool_by_name("tcp").expect("tcp");
-        let sampler = crate::geo::samplers::GraspSampler {
+        let sampler = crate::samplers::GraspSampler {
             tool,
             object: 0,
-            approach: crate::geo::samplers::Approach::Top,
+            approach: crate::samplers::Approach::Top,
             ik: sampler_ik(),
         };
         let vars: Vec<usize> = (0..6).collect();

@@ -4,8 +4,8 @@
 
 use super::extent::extent_along;
 use super::scene::{EntityRef, GeoState, Scene, Segment};
-use crate::actions::EdgeSolver;
-use crate::stats::Stats;
+use ctask_core::actions::EdgeSolver;
+use ctask_core::stats::Stats;
 use ctask_index::rng::SeededRng;
 
 /// How far above its support a released object rests: objects do not start a motion in
@@ -62,8 +62,8 @@ impl EdgeSolver<Scene> for DetachSolver {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geo::attach::AttachSolver;
-    use crate::geo::scene::tests::arm_scene;
+    use crate::attach::AttachSolver;
+    use crate::scene::tests::arm_scene;
 
     #[test]
     fn attach_then_detach_moves_the_object_with_the_hand() {

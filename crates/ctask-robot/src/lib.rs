@@ -1,4 +1,5 @@
-//! The robot domain: configuration-space states of one robot among fixed obstacles and
+//! The robot domain of ctask's search, a [`ctask_core::Domain`] over ctask-geom and
+//! ctask-motion: configuration-space states of one robot among fixed obstacles and
 //! movable objects, the trajectory segments between them, the primitive actions of thesis
 //! §3.2 and §2.2 item 4 that plan them, the built-in geometric predicates and conditions,
 //! and the goal samplers of the reach meta-action.

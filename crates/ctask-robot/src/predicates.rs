@@ -264,8 +264,8 @@ fn nearest_edge(fp: &Footprint, bx: f64, by: f64) -> Option<([f64; 2], f64)> {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::geo::scene::tests::arm_scene;
-    use crate::geo::scene::{Held, Movable, Region};
+    use crate::scene::tests::arm_scene;
+    use crate::scene::{Held, Movable, Region};
     use ctask_geom::World;
 
     /// The arm scene (table top at z 0.22 centred on (0, -0.6), 0.6 × 0.6; robot base at the

@@ -8,10 +8,10 @@
 //! down). A top grasp puts the tool on the object's vertical axis, [`top_grasp_depth`] below
 //! its top, with z pointing down and a yaw about the vertical drawn uniformly.
 
-use crate::geo::extent::{Side, extent_along, face, horizontal_radius};
-use crate::geo::sampler::{GoalSampler, ik_to};
-use crate::geo::scene::{GeoState, Scene};
-use crate::stats::Stats;
+use crate::extent::{Side, extent_along, face, horizontal_radius};
+use crate::sampler::{GoalSampler, ik_to};
+use crate::scene::{GeoState, Scene};
+use ctask_core::stats::Stats;
 use ctask_geom::{IkConfig, Pose, Shape, ToolId, Vector3};
 use ctask_index::rng::SeededRng;
 use nalgebra::{Translation3, UnitQuaternion};
@@ -123,8 +123,8 @@ impl GoalSampler for GraspSampler {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geo::samplers::tests::arm6_scene;
-    use crate::geo::scene::Held;
+    use crate::samplers::tests::arm6_scene;
+    use crate::scene::Held;
     use ctask_geom::{forward_kinematics, tool_pose};
 
     fn tool_at(scene: &Scene, q: &[f64], tool: ToolId) -> Pose {

@@ -4,11 +4,11 @@
 //! an object, the region is the held object's (a place region describes where the object
 //! goes); the tool's target follows from the grasp.
 
-use crate::geo::config_planning::{CONSTRAINT_TOLERANCE, PathConstraint};
-use crate::geo::reach::PoseRegion;
-use crate::geo::sampler::{GoalSampler, ik_to};
-use crate::geo::scene::{GeoState, Scene};
-use crate::stats::Stats;
+use crate::config_planning::{CONSTRAINT_TOLERANCE, PathConstraint};
+use crate::reach::PoseRegion;
+use crate::sampler::{GoalSampler, ik_to};
+use crate::scene::{GeoState, Scene};
+use ctask_core::stats::Stats;
 use ctask_geom::{IkConfig, ToolId, project_to_tsr};
 use ctask_index::rng::SeededRng;
 
@@ -113,9 +113,9 @@ impl GoalSampler for TsrSampler {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geo::config_planning::{MotionPlannerKind, MotionSettings, plan_group};
-    use crate::geo::reach::FrameRef;
-    use crate::geo::scene::tests::arm_scene;
+    use crate::config_planning::{MotionPlannerKind, MotionSettings, plan_group};
+    use crate::reach::FrameRef;
+    use crate::scene::tests::arm_scene;
     use ctask_geom::Pose;
 
     /// A region at tool height `z`, free in x and y (within a metre) and in yaw.
@@ -134,7 +134,7 @@ mod tests {
                     [-3.1, 3.1],
                 ],
             },
-            ik: crate::geo::sampler::sampler_ik(),
+            ik: crate::sampler::sampler_ik(),
         }
     }
 

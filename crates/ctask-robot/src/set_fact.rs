@@ -2,8 +2,8 @@
 //! mechanisms and bookkeeping the planner does not plan geometrically.
 
 use super::scene::{GeoState, Scene, Segment};
-use crate::actions::EdgeSolver;
-use crate::stats::Stats;
+use ctask_core::actions::EdgeSolver;
+use ctask_core::stats::Stats;
 use ctask_index::rng::SeededRng;
 
 #[derive(Clone, Debug)]
@@ -43,7 +43,7 @@ impl EdgeSolver<Scene> for SetFact {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geo::scene::tests::arm_scene;
+    use crate::scene::tests::arm_scene;
 
     #[test]
     fn sets_and_clears() {

@@ -3,8 +3,8 @@
 //! object is farther than `reach` from the tool frame, so a plan cannot grasp at a distance.
 
 use super::scene::{GeoState, Held, Scene, Segment};
-use crate::actions::EdgeSolver;
-use crate::stats::Stats;
+use ctask_core::actions::EdgeSolver;
+use ctask_core::stats::Stats;
 use ctask_geom::{Pose, ToolId, forward_kinematics, tool_pose};
 use ctask_index::rng::SeededRng;
 

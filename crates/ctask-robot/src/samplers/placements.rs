@@ -8,10 +8,10 @@
 //! on it ([`placement_area`]). The tool pose follows from the grasp the hand has in the
 //! start state: `target · (tool⁻¹ · object)⁻¹`.
 
-use crate::geo::extent::{Face, Footprint, Side, extent_along, face, horizontal_radius};
-use crate::geo::sampler::{GoalSampler, ik_to};
-use crate::geo::scene::{EntityRef, GeoState, Scene};
-use crate::stats::Stats;
+use crate::extent::{Face, Footprint, Side, extent_along, face, horizontal_radius};
+use crate::sampler::{GoalSampler, ik_to};
+use crate::scene::{EntityRef, GeoState, Scene};
+use ctask_core::stats::Stats;
 use ctask_geom::{IkConfig, Point3, Pose, Shape, ToolId, Vector3, forward_kinematics, tool_pose};
 use ctask_index::rng::SeededRng;
 use nalgebra::{Translation3, UnitQuaternion};
@@ -121,10 +121,10 @@ impl GoalSampler for PlacementSampler {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geo::predicates::{inside, resting_on};
-    use crate::geo::samplers::grasps::top_grasp;
-    use crate::geo::samplers::tests::arm6_scene;
-    use crate::geo::scene::Held;
+    use crate::predicates::{inside, resting_on};
+    use crate::samplers::grasps::top_grasp;
+    use crate::samplers::tests::arm6_scene;
+    use crate::scene::Held;
     use ctask_geom::solve_ik;
 
     /// The arm6 scene with the bottle held in a top grasp above the table (turned a little,

@@ -1,7 +1,7 @@
 //! The scene (what stays fixed during a search) and the state (what changes).
 
 use super::extent::{Side, face};
-use crate::action::Domain;
+use ctask_core::action::Domain;
 use ctask_geom::{
     Attachment, CollisionConfig, CollisionModel, JointKind, LinkId, ObjectId, Pose, Robot, Shape,
     Vector3, World, forward_kinematics,

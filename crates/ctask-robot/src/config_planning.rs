@@ -4,8 +4,8 @@
 //! with the robot and are collision-checked as part of it).
 
 use super::scene::{GeoState, Scene, Segment};
-use crate::actions::EdgeSolver;
-use crate::stats::Stats;
+use ctask_core::actions::EdgeSolver;
+use ctask_core::stats::Stats;
 use ctask_index::rng::SeededRng;
 use ctask_motion::{
     AnySpace, CBiRrt, CBiRrtConfig, Constraint, Planner, Prm, PrmConfig, Problem, RobotChecker,
@@ -253,7 +253,7 @@ impl EdgeSolver<Scene> for ConfigPlanning {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geo::scene::tests::arm_scene;
+    use crate::scene::tests::arm_scene;
 
     #[test]
     fn plans_around_the_post_and_keeps_the_rest_of_the_state() {

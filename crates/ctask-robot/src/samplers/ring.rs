@@ -1,10 +1,10 @@
 //! The `ring` sampler: base poses of a mobile robot on an annulus around an entity, turned to
 //! face an entity (the same one or another).
 
-use crate::geo::extent::yaw_of;
-use crate::geo::sampler::GoalSampler;
-use crate::geo::scene::{EntityRef, GeoState, Scene};
-use crate::stats::Stats;
+use crate::extent::yaw_of;
+use crate::sampler::GoalSampler;
+use crate::scene::{EntityRef, GeoState, Scene};
+use ctask_core::stats::Stats;
 use ctask_geom::fk::joint_frame;
 use ctask_geom::tsr::wrap_angle;
 use ctask_geom::{JointKind, Point3, Pose, VarLimit, forward_kinematics};
@@ -102,7 +102,7 @@ fn angle_within(l: &VarLimit, v: f64) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geo::scene::{Movable, Scene};
+    use crate::scene::{Movable, Scene};
     use ctask_geom::{CollisionConfig, RobotBuilder, Shape, Vector3, World};
     use std::collections::BTreeSet;
 

@@ -3,8 +3,8 @@
 //! object is the point of the motion, so contact with movable objects is intended.
 
 use super::scene::{GeoState, Scene, Segment};
-use crate::actions::EdgeSolver;
-use crate::stats::Stats;
+use ctask_core::actions::EdgeSolver;
+use ctask_core::stats::Stats;
 use ctask_geom::CollisionModel;
 use ctask_index::rng::SeededRng;
 
@@ -69,7 +69,7 @@ impl EdgeSolver<Scene> for HandMovement {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geo::scene::tests::arm_scene;
+    use crate::scene::tests::arm_scene;
 
     #[test]
     fn opens_the_hand_in_one_straight_segment() {

@@ -13,7 +13,7 @@ pub use tsr::TsrSampler;
 
 #[cfg(test)]
 pub(crate) mod tests {
-    use crate::geo::scene::{GeoState, Movable, Region, Scene};
+    use crate::scene::{GeoState, Movable, Region, Scene};
     use ctask_geom::{
         CollisionConfig, JointKind, Pose, RobotBuilder, Shape, VarLimit, Vector3, World,
     };

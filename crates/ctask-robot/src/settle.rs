@@ -98,9 +98,9 @@ pub fn settle(scene: &Scene, s: &mut GeoState) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geo::predicates::resting_on;
-    use crate::geo::samplers::tests::arm6_scene;
-    use crate::geo::scene::Movable;
+    use crate::predicates::resting_on;
+    use crate::samplers::tests::arm6_scene;
+    use crate::scene::Movable;
     use ctask_geom::{Pose, Shape, World};
     use ctask_index::rng::SeededRng;
 
