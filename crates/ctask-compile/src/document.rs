@@ -1,11 +1,11 @@
 //! A run's report as the plan document (`ctask-plan/1`): the goal becomes a check the
 //! validator can evaluate without the `.ctask` file.
 
+use crate::record::{RecordInput, record};
 use crate::run::RunReport;
 use ctask_core::StopReason;
 use ctask_plan::{
-    CompareOp, Comparison, DocGoal, DocStats, Document, Failure, GoalCall, GoalCheck, RecordInput,
-    record,
+    CompareOp, Comparison, DocGoal, DocStats, Document, Failure, GoalCall, GoalCheck,
 };
 use ctask_robot::{CmpOp, GeoCond, Scene};
 use std::collections::BTreeMap;

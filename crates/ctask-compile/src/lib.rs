@@ -10,12 +10,14 @@ pub mod document;
 pub mod filter;
 pub mod index;
 pub mod nodes;
+pub mod record;
 pub mod registry;
 pub mod run;
 pub mod scene;
 
 pub use build::{BuildSettings, Builder, CompileError};
 pub use nodes::{Node, Nodes};
+pub use record::{RecordInput, record};
 pub use registry::{Registry, SamplerArg, SamplerRequest};
 pub use run::{Failing, Progress, RunOptions, RunReport, hierarchy, run};
 pub use scene::{TaskWorld, task_world};

@@ -66,34 +66,6 @@ pub struct DocStats {
     pub time_s: Option<BTreeMap<String, f64>>,
 }
 
-impl DocStats {
-    /// The document's statistics from a search's counters. `states` is the number of states
-    /// in the trajectory graph; counters the search did not keep are zero.
-    pub fn from_search(
-        stats: &ctask_core::Stats,
-        states: u64,
-        planning_s: f64,
-        resolution: f64,
-    ) -> Self {
-        let counter = |name: &str| stats.counters.get(name).copied().unwrap_or(0);
-        let time_s: BTreeMap<String, f64> = stats
-            .time
-            .iter()
-            .map(|(k, d)| (k.to_string(), d.as_secs_f64()))
-            .collect();
-        DocStats {
-            iterations: stats.iterations,
-            states,
-            motion_calls: counter("motion_calls"),
-            collision_checks: counter("collision_checks"),
-            symbolic_plans: counter("symbolic_plans"),
-            planning_s,
-            resolution,
-            time_s: (!time_s.is_empty()).then_some(time_s),
-        }
-    }
-}
-
 /// The goal as the user wrote it, whether the run reached it, and optionally a formula the
 /// validator evaluates on the final state.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -1,13 +1,13 @@
-//! The ctask plan document (`ctask-plan/1`): [`record`] writes a search's result as a
-//! self-contained [`Document`], [`Document::to_json_pretty`] and [`Document::from_json`]
-//! move it to and from text, and [`validate`] replays it on a rebuilt robot and world,
-//! trusting nothing in it.
+//! The ctask plan document (`ctask-plan/1`): the self-contained [`Document`] types (the
+//! runtime, ctask-compile, writes them), [`Document::to_json_pretty`] and
+//! [`Document::from_json`] to move them to and from text, and [`validate`], which replays a
+//! document on a robot and world rebuilt from it, trusting nothing in it. The crate knows
+//! only geometry and the document, never the search that wrote it.
 
 pub mod document;
 pub mod goal;
 pub mod predicates;
 mod rebuild;
-pub mod record;
 pub mod validate;
 
 pub use document::{
@@ -15,5 +15,4 @@ pub use document::{
     DocShape, DocState, DocStats, DocWorld, Document, FORMAT, Failure, ObjectKind,
 };
 pub use goal::{CompareOp, Comparison, GoalCall, GoalCheck, Truth};
-pub use record::{RecordInput, record};
 pub use validate::{Counts, Finding, Report, validate};

@@ -10,7 +10,7 @@ use ctask_geom::{
     CollisionConfig, JointKind, LinkId, Pose, Robot, RobotBuilder, Shape, VarLimit, Vector3, World,
 };
 use nalgebra::Unit;
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// An axis whose norm is this close to 1 is normalized; a hand-written `[0, 0.7071, 0.7071]`
 /// is meant as a unit vector.
@@ -38,6 +38,9 @@ pub(crate) struct Model {
     pub bodies: Vec<Body>,
     /// Indices into `bodies` of the movable objects, in document order.
     pub movables: Vec<usize>,
+    /// The names of the robot's variables in configuration order, as the document format
+    /// defines them (`variable_names`).
+    pub var_names: Vec<String>,
 }
 
 impl Model {
@@ -68,12 +71,13 @@ fn pose(what: &str, p: &DocPose) -> Result<Pose, String> {
 }
 
 /// Rebuilds the robot and the world; the errors list everything found wrong.
-pub(crate) fn rebuild(robot: &DocRobot, objects: &[DocObject]) -> Result<Model, Vec<String>> {
+pub(crate) fn rebuild(robot_doc: &DocRobot, objects: &[DocObject]) -> Result<Model, Vec<String>> {
     let mut errors = Vec::new();
-    let robot_and_pairs = build_robot(robot).map_err(|e| errors.push(e));
+    let robot_and_pairs = build_robot(robot_doc).map_err(|e| errors.push(e));
     let world = build_world(objects).map_err(|mut e| errors.append(&mut e));
     match (robot_and_pairs, world) {
         (Ok((robot, collision)), Ok((fixed, bodies, movables))) => Ok(Model {
+            var_names: variable_names(robot_doc, &robot),
             robot,
             collision,
             fixed,
@@ -82,6 +86,29 @@ pub(crate) fn rebuild(robot: &DocRobot, objects: &[DocObject]) -> Result<Model, 
         }),
         _ => Err(errors),
     }
+}
+
+/// Names the rebuilt robot's variables as the document format does: a joint with one
+/// variable lends it its name, a planar joint `J` has `J.x`, `J.y` and `J.yaw`. The kinds are
+/// read from the document's joints, not from the code that wrote them, so that a writer
+/// naming variables wrongly is caught by the `joints` check.
+fn variable_names(doc: &DocRobot, robot: &Robot) -> Vec<String> {
+    let kinds: BTreeMap<&str, DocJointKind> = doc
+        .joints
+        .iter()
+        .map(|j| (j.name.as_str(), j.kind))
+        .collect();
+    let mut names = Vec::with_capacity(robot.n_vars());
+    for j in robot.joints() {
+        match kinds.get(j.name.as_str()) {
+            Some(DocJointKind::Planar) => {
+                names.extend(["x", "y", "yaw"].map(|v| format!("{}.{v}", j.name)));
+            }
+            Some(DocJointKind::Fixed) => {}
+            _ => names.push(j.name.clone()),
+        }
+    }
+    names
 }
 
 fn build_robot(doc: &DocRobot) -> Result<(Robot, CollisionConfig), String> {

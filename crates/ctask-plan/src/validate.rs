@@ -11,7 +11,6 @@ use crate::document::{DocSegment, DocState, Document, FORMAT, pose_from_doc};
 use crate::goal::Truth;
 use crate::predicates::{FinalWorld, Placed};
 use crate::rebuild::{Model, rebuild};
-use crate::record::var_names;
 use ctask_geom::{
     Attachment, CollisionModel, CollisionWorkspace, ContactPart, JointKind, LinkId, Pose, VarLimit,
     World, forward_kinematics,
@@ -254,9 +253,9 @@ impl Validator<'_> {
     /// `joints` and `groups` must name the rebuilt robot's variables exactly.
     fn check_names(&mut self, model: &Model) -> bool {
         let robot = &model.robot;
-        let vars = var_names(robot);
+        let vars = &model.var_names;
         let mut ok = true;
-        if self.doc.joints != vars {
+        if self.doc.joints != *vars {
             self.top(format!(
                 "`joints` lists [{}], but the robot's variables in configuration order are [{}]",
                 self.doc.joints.join(", "),
@@ -295,7 +294,7 @@ impl Validator<'_> {
                 q.len()
             ));
         }
-        let names = var_names(&model.robot);
+        let names = &model.var_names;
         let limits = model.robot.var_limits();
         for (k, x) in q.iter().enumerate() {
             check_value(&names[k], &limits[k], *x)?;
@@ -429,7 +428,7 @@ impl Validator<'_> {
         };
         let vars = robot.group_vars(&g.joints);
         let planar = matches!(&g.joints[..], [j] if robot.joint(*j).kind == JointKind::Planar);
-        let names = var_names(robot);
+        let names = &model.var_names;
         let all_limits = robot.var_limits();
         let limits: Vec<VarLimit> = vars.iter().map(|&v| all_limits[v]).collect();
         if path.is_empty() {
@@ -519,7 +518,7 @@ impl Validator<'_> {
 
     fn compare_final(&mut self, model: &Model, st: &Running) {
         let f: &DocState = &self.doc.final_state;
-        let names = var_names(&model.robot);
+        let names = &model.var_names;
         let limits = model.robot.var_limits();
         let bad = |v: &mut Self, m: String| v.top(format!("final: {m}"));
         if f.q.len() != st.q.len() {

@@ -2,12 +2,12 @@
 //! self-contained [`Document`]. The robot is written out joint by joint through
 //! `ctask_geom::Robot`'s accessors, so a reader needs neither the `.ctask` file nor a URDF.
 
-use crate::document::{
+use ctask_geom::{JointKind, LinkId, ObjectId, Pose, Robot, forward_kinematics};
+use ctask_plan::document::{
     DocGeometry, DocGoal, DocGroup, DocHand, DocJoint, DocJointKind, DocLimit, DocLink, DocObject,
     DocRobot, DocSegment, DocState, DocStats, DocTool, DocWorld, Document, FORMAT, Failure,
     ObjectKind, pose_to_doc, shape_to_doc,
 };
-use ctask_geom::{JointKind, LinkId, ObjectId, Pose, Robot, forward_kinematics};
 use ctask_robot::{GeoState, Scene, Segment};
 use std::collections::BTreeMap;
 
@@ -107,7 +107,7 @@ pub fn record(input: RecordInput<'_>) -> Document {
 
 /// The names of the robot's variables in configuration order: a one-variable joint's
 /// variable is the joint's name, a planar joint `J` has `J.x`, `J.y`, `J.yaw`.
-pub fn var_names(robot: &Robot) -> Vec<String> {
+fn var_names(robot: &Robot) -> Vec<String> {
     let mut names = Vec::with_capacity(robot.n_vars());
     for j in robot.joints() {
         match j.kind {

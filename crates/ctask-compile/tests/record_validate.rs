@@ -1,12 +1,13 @@
 //! Record → JSON → read → validate on a small hand-built mobile manipulator, then one
 //! corruption per test, each asserting which segment the finding names and why.
 
+use ctask_compile::{RecordInput, record};
 use ctask_geom::{
     CollisionConfig, JointKind, LinkId, Pose, RobotBuilder, Shape, VarLimit, Vector3, World,
 };
 use ctask_plan::{
-    CompareOp, Comparison, DocGoal, DocSegment, DocStats, Document, GoalCall, GoalCheck,
-    RecordInput, Report, record, validate,
+    CompareOp, Comparison, DocGoal, DocSegment, DocStats, Document, GoalCall, GoalCheck, Report,
+    validate,
 };
 use ctask_robot::{GeoState, Movable, Scene, Segment};
 use std::collections::{BTreeMap, BTreeSet};
