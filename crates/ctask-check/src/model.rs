@@ -10,6 +10,7 @@
 //! robot resolve them, and the checker has verified that they do. Spans point back at the
 //! source for messages of later stages.
 
+use ctask_index::cmp::CmpOp;
 use ctask_strips::{ActionId as PddlActionId, LiftedTask, ObjectId, PredId};
 use ctask_syntax::Span;
 use std::sync::Arc;
@@ -938,14 +939,6 @@ pub struct Transition {
 }
 
 // ----- conditions -----
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CmpOp {
-    Lt,
-    Le,
-    Gt,
-    Ge,
-}
 
 /// A condition over a configuration.
 #[derive(Clone, Debug, PartialEq)]

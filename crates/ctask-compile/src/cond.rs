@@ -4,7 +4,7 @@
 
 use crate::index::NameIndex;
 use ctask_check::model::{self, Cond, Model, Term};
-use ctask_robot::{BuiltinPred, CmpOp, EntityRef, GeoCond, Measure, Scene};
+use ctask_robot::{BuiltinPred, EntityRef, GeoCond, Measure, Scene};
 
 /// How deep user predicates may expand into each other (the checker rejects cycles; this
 /// bounds the work regardless).
@@ -119,12 +119,7 @@ impl Names<'_> {
                     measure: m,
                     a: self.entity(a)?,
                     b: self.entity(b)?,
-                    op: match op {
-                        model::CmpOp::Lt => CmpOp::Lt,
-                        model::CmpOp::Le => CmpOp::Le,
-                        model::CmpOp::Gt => CmpOp::Gt,
-                        model::CmpOp::Ge => CmpOp::Ge,
-                    },
+                    op: *op,
                     value: *value,
                 }
             }

@@ -4,10 +4,11 @@
 use crate::record::{RecordInput, record};
 use crate::run::RunReport;
 use ctask_core::StopReason;
+use ctask_index::cmp::CmpOp;
 use ctask_plan::{
     CompareOp, Comparison, DocGoal, DocStats, Document, Failure, GoalCall, GoalCheck,
 };
-use ctask_robot::{CmpOp, GeoCond, Scene};
+use ctask_robot::{GeoCond, Scene};
 use std::collections::BTreeMap;
 
 /// The goal condition in the document's terms.

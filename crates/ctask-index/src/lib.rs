@@ -1,8 +1,9 @@
 //! The vocabulary shared by ctask's crates. Typed indices: `index_type!(Name)` declares
 //! `pub struct Name(pub u32)` with `idx()` to index the owning vector and `from_idx()` to
 //! wrap a position, so ids of different tables cannot be mixed up. The seeded generator
-//! lives in [`rng`].
+//! lives in [`rng`], the comparison operators in [`cmp`].
 
+pub mod cmp;
 pub mod rng;
 
 /// Declares a typed index over `u32`. Doc comments and attributes before the name are kept.

@@ -6,6 +6,7 @@
 use super::predicates::{Snapshot, attached, hand_empty};
 use super::scene::{EntityRef, GeoState, Scene};
 use ctask_geom::HandId;
+use ctask_index::cmp::CmpOp;
 use std::fmt::Write as _;
 
 /// A built-in predicate of the `.ctask` language, less the measures (the compiler's tests
@@ -89,43 +90,6 @@ impl Measure {
         match self {
             Measure::Distance => "distance",
             Measure::HeightAbove => "height_above",
-        }
-    }
-}
-
-/// A comparison of a measure with a value.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum CmpOp {
-    Lt,
-    Le,
-    Gt,
-    Ge,
-}
-
-impl CmpOp {
-    pub const ALL: [CmpOp; 4] = [CmpOp::Lt, CmpOp::Le, CmpOp::Gt, CmpOp::Ge];
-
-    /// The operator for `<`, `<=`, `>` or `>=`.
-    pub fn by_symbol(symbol: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|o| o.symbol() == symbol)
-    }
-
-    pub fn symbol(self) -> &'static str {
-        match self {
-            CmpOp::Lt => "<",
-            CmpOp::Le => "<=",
-            CmpOp::Gt => ">",
-            CmpOp::Ge => ">=",
-        }
-    }
-
-    /// `a OP b`; false whenever either side is not a number.
-    pub fn holds(self, a: f64, b: f64) -> bool {
-        match self {
-            CmpOp::Lt => a < b,
-            CmpOp::Le => a <= b,
-            CmpOp::Gt => a > b,
-            CmpOp::Ge => a >= b,
         }
     }
 }
@@ -398,9 +362,6 @@ mod tests {
         }
         for m in Measure::ALL {
             assert_eq!(Measure::by_name(m.name()), Some(m));
-        }
-        for o in CmpOp::ALL {
-            assert_eq!(CmpOp::by_symbol(o.symbol()), Some(o));
         }
         assert_eq!(BuiltinPred::by_name("distance"), None);
         assert_eq!(Measure::by_name("resting_on"), None);

@@ -19,7 +19,7 @@ pub mod set_fact;
 pub mod settle;
 
 pub use attach::AttachSolver;
-pub use cond::{BuiltinPred, CmpOp, ExternPredicates, GeoCond, Measure, NoExterns};
+pub use cond::{BuiltinPred, ExternPredicates, GeoCond, Measure, NoExterns};
 pub use config_planning::{ConfigPlanning, MotionPlannerKind, MotionSettings, PathConstraint};
 pub use detach::DetachSolver;
 pub use extent::{Face, Footprint, extent_along};

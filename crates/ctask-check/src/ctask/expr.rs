@@ -1,6 +1,7 @@
 //! Action expressions, conditions, automata, tasks, and the call-graph checks (cycles, per
 //! task world requirements).
 
+use ctask_index::cmp::CmpOp;
 use ctask_syntax::pddl::hash::{FastMap, FastSet};
 
 use ctask_syntax::ctask::ast;
@@ -1104,14 +1105,8 @@ impl Checker<'_> {
             ast::CondKind::Or(v) => Cond::Or(v.iter().map(|x| self.cond_in(x, ctx)).collect()),
             ast::CondKind::Pred(p) => self.pred(p, None, ctx),
             ast::CondKind::Compare(p, op, n) => {
-                let op = match op {
-                    ast::CmpOp::Lt => CmpOp::Lt,
-                    ast::CmpOp::Le => CmpOp::Le,
-                    ast::CmpOp::Gt => CmpOp::Gt,
-                    ast::CmpOp::Ge => CmpOp::Ge,
-                };
                 let value = self.length(n);
-                self.pred(p, Some((op, value, n.span)), ctx)
+                self.pred(p, Some((*op, value, n.span)), ctx)
             }
         }
     }

@@ -5,6 +5,7 @@
 //! Nesting is bounded by [`super::MAX_NESTING`], so walking and dropping the tree
 //! recursively is safe.
 
+use ctask_index::cmp::CmpOp;
 use std::sync::Arc;
 
 use crate::diagnostic::Diagnostic;
@@ -688,25 +689,6 @@ pub struct Transition {
 }
 
 // ----- conditions -----
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CmpOp {
-    Lt,
-    Le,
-    Gt,
-    Ge,
-}
-
-impl CmpOp {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            CmpOp::Lt => "<",
-            CmpOp::Le => "<=",
-            CmpOp::Gt => ">",
-            CmpOp::Ge => ">=",
-        }
-    }
-}
 
 /// `name(args)` or `domain.name(args)` in a condition.
 #[derive(Clone, Debug, PartialEq)]

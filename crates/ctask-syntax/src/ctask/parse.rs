@@ -1,6 +1,7 @@
 //! Parsing one item with the pest grammar (`grammar/ctask.pest`) and turning its pairs into
 //! the typed syntax tree. Pest errors become diagnostics; this module never panics on input.
 
+use ctask_index::cmp::CmpOp;
 use pest::Parser as _;
 use pest::iterators::Pair;
 
