@@ -32,7 +32,8 @@ pub struct RunArgs {
     /// Stop after this many seconds.
     #[arg(long, default_value_t = 120.0)]
     timeout: f64,
-    /// Edge-selection policy: `normalized` or `random`.
+    /// Edge-selection policy: `normalized` (an option's weight is 1 / (1 + the times it was
+    /// chosen), whether or not the work on it succeeded) or `random` (uniform).
     #[arg(long, default_value = "normalized")]
     policy: String,
     /// Depth focus on top of the policy: the probability that an action works on its

@@ -1,6 +1,7 @@
 //! The normalized policy: an option is chosen with probability proportional to
 //! 1 / (1 + the number of times it was chosen before), which favours options not tried
-//! yet and backs off from ones that keep being chosen (and failing).
+//! yet and spreads the search over all of them. It counts choices only: whether the work
+//! on an option succeeded or failed does not change its weight.
 
 use super::{OptionKey, Policy};
 use ctask_index::rng::SeededRng;

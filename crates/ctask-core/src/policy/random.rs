@@ -15,3 +15,31 @@ impl Policy for Random {
         rng.below(options.len())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::action::ActionId;
+
+    #[test]
+    fn picks_every_option_and_repeats_with_the_seed() {
+        let keys: Vec<OptionKey> = (0..3)
+            .map(|i| OptionKey {
+                action: ActionId(0),
+                item: i,
+            })
+            .collect();
+        let picks = |seed| {
+            let mut rng = SeededRng::new(seed);
+            (0..60)
+                .map(|_| Random.choose(&keys, &mut rng))
+                .collect::<Vec<usize>>()
+        };
+        let a = picks(4);
+        assert_eq!(a, picks(4));
+        for i in 0..keys.len() {
+            assert!(a.contains(&i), "option {i} never picked");
+        }
+        assert!(a.iter().all(|&i| i < keys.len()));
+    }
+}
