@@ -2,9 +2,7 @@
 
 use crate::Format;
 use crate::render::{diagnostics_json, render};
-pub(crate) use ctask_check::ctask::FsLoader;
-use ctask_check::ctask::{check, drop_in_background};
-use ctask_syntax::{SourceMap, has_errors};
+use ctask_syntax::has_errors;
 use serde_json::json;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -26,38 +24,17 @@ const ERRORS: u8 = 1;
 const IO_ERROR: u8 = 2;
 
 pub fn run(args: CheckArgs) -> ExitCode {
-    let mut sources = SourceMap::new();
-    let mut diags = Vec::new();
-    let mut io_error = false;
-    for f in &args.files {
-        let bytes = match ctask_syntax::read_source(f, false) {
-            Ok(b) => b,
-            Err(e) => {
-                eprintln!("error: cannot read `{}`: {e}", f.display());
-                io_error = true;
-                continue;
-            }
-        };
-        let checked = check(
-            &mut sources,
-            &f.display().to_string(),
-            &bytes,
-            &mut FsLoader,
-        );
-        diags.extend(checked.diagnostics);
-        let items: usize = checked.modules.iter().map(|(_, m)| m.items.len()).sum();
-        if items >= BACKGROUND_DROP_ITEMS || bytes.len() >= BACKGROUND_DROP_BYTES {
-            drop_in_background((checked.model, checked.modules));
-        }
+    let checked = ctask::check_files(&args.files);
+    for message in &checked.unreadable {
+        eprintln!("error: {message}");
     }
-    // Checks run in passes; the reader wants the findings in source order.
-    diags.sort_by_key(|d| (d.span.file, d.span.start));
+    let (sources, diags) = (&checked.sources, &checked.diagnostics);
     match args.format {
         Format::Text => {
             if !diags.is_empty() {
                 render(
-                    &sources,
-                    &diags,
+                    sources,
+                    diags,
                     crate::stderr_color(),
                     &mut std::io::stderr().lock(),
                 );
@@ -66,21 +43,15 @@ pub fn run(args: CheckArgs) -> ExitCode {
         Format::Json => {
             println!(
                 "{}",
-                json!({ "diagnostics": diagnostics_json(&sources, &diags) })
+                json!({ "diagnostics": diagnostics_json(sources, diags) })
             );
         }
     }
-    if io_error {
+    if !checked.unreadable.is_empty() {
         ExitCode::from(IO_ERROR)
-    } else if has_errors(&diags) {
+    } else if has_errors(diags) {
         ExitCode::from(ERRORS)
     } else {
         ExitCode::from(CLEAN)
     }
 }
-
-/// Syntax trees and a model of at least this many items, or of a file of at least this many
-/// bytes (a few large items hold as many allocations as many small ones), are freed off the
-/// main thread.
-const BACKGROUND_DROP_ITEMS: usize = 10_000;
-const BACKGROUND_DROP_BYTES: usize = 256 << 10;

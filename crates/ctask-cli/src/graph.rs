@@ -1,11 +1,7 @@
 //! `ctask graph FILE`: print the hierarchy of actions a task compiles to, as Graphviz dot
 //! or JSON, each action with its kind and source location.
 
-use crate::check::FsLoader;
-use crate::render::render;
-use ctask_check::ctask::check;
-use ctask_compile::{Nodes, Registry, hierarchy};
-use ctask_syntax::{Diagnostic, SourceMap, Span, has_errors};
+use ctask::{Nodes, Registry, SourceMap, Span};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -43,59 +39,33 @@ fn dot_escape(s: &str) -> String {
 }
 
 pub fn run(args: GraphArgs) -> ExitCode {
-    let path = args.file.display().to_string();
-    let bytes = match ctask_syntax::read_source(&args.file, false) {
-        Ok(b) => b,
-        Err(e) => {
-            eprintln!("error: cannot read `{path}`: {e}");
-            return ExitCode::from(2);
-        }
+    let program = match crate::open_program(&args.file, 2) {
+        Ok(p) => p,
+        Err(code) => return code,
     };
-    let mut sources = SourceMap::new();
-    let checked = check(&mut sources, &path, &bytes, &mut FsLoader);
-    if has_errors(&checked.diagnostics) {
-        let errors: Vec<Diagnostic> = checked
-            .diagnostics
-            .into_iter()
-            .filter(Diagnostic::is_error)
-            .collect();
-        render(
-            &sources,
-            &errors,
-            crate::stderr_color(),
-            &mut std::io::stderr().lock(),
-        );
-        return ExitCode::from(1);
-    }
-    let model = checked.model;
     let Some(task) = args
         .task
         .clone()
-        .or_else(|| model.tasks.first().map(|t| t.name.clone()))
+        .or_else(|| program.default_task().map(str::to_string))
     else {
-        eprintln!("error: `{path}` defines no task");
+        eprintln!("error: `{}` defines no task", args.file.display());
         return ExitCode::from(1);
     };
-    let nodes = match hierarchy(&model, &task, Registry::with_builtins()) {
+    let nodes = match program.hierarchy(&task, Registry::with_builtins()) {
         Ok(n) => n,
         Err(e) => {
-            let d = Diagnostic::error("R0001", e.message, e.span);
-            render(
-                &sources,
-                &[d],
-                crate::stderr_color(),
-                &mut std::io::stderr().lock(),
-            );
+            crate::render_to_stderr(&program.sources, &[e.to_diagnostic()]);
             return ExitCode::from(1);
         }
     };
+    let sources = &program.sources;
     match args.format {
         // A closed pipe (`ctask graph … | head`) is not an error of the graph.
         GraphFormat::Dot => {
-            let _ = write!(std::io::stdout().lock(), "{}", dot(&nodes, &sources));
+            let _ = write!(std::io::stdout().lock(), "{}", dot(&nodes, sources));
         }
         GraphFormat::Json => {
-            let _ = writeln!(std::io::stdout().lock(), "{}", json(&nodes, &sources));
+            let _ = writeln!(std::io::stdout().lock(), "{}", json(&nodes, sources));
         }
     }
     ExitCode::SUCCESS

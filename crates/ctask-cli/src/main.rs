@@ -65,6 +65,37 @@ pub fn stderr_color() -> bool {
     std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none()
 }
 
+/// Opens the program at `path` through the facade, or reports why not: an unreadable file
+/// exits with `read_error`, a program with errors renders them and exits with 1.
+pub fn open_program(path: &std::path::Path, read_error: u8) -> Result<ctask::Program, ExitCode> {
+    match ctask::Program::open(path) {
+        Ok(p) => Ok(p),
+        Err(ctask::OpenError::Read(message)) => {
+            eprintln!("error: {message}");
+            Err(ExitCode::from(read_error))
+        }
+        Err(ctask::OpenError::Check {
+            sources,
+            diagnostics,
+        }) => {
+            let errors: Vec<ctask::Diagnostic> =
+                diagnostics.into_iter().filter(|d| d.is_error()).collect();
+            render_to_stderr(&sources, &errors);
+            Err(ExitCode::from(1))
+        }
+    }
+}
+
+/// Renders diagnostics on standard error, in colour on a terminal.
+pub fn render_to_stderr(sources: &ctask::SourceMap, diagnostics: &[ctask::Diagnostic]) {
+    render::render(
+        sources,
+        diagnostics,
+        stderr_color(),
+        &mut std::io::stderr().lock(),
+    );
+}
+
 fn main() -> ExitCode {
     let args: Vec<std::ffi::OsString> = std::env::args_os().collect();
     let cli = match Cli::try_parse_from(&args) {

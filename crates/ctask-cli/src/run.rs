@@ -1,12 +1,7 @@
 //! `ctask run FILE`: check a `.ctask` file, compile a task into the hierarchical action
 //! graph, search configuration space through it, and write the plan document.
 
-use crate::check::FsLoader;
-use crate::render::render;
-use ctask_check::ctask::check;
-use ctask_compile::document::{document, stop_text};
-use ctask_compile::{Registry, RunOptions, RunReport, run};
-use ctask_syntax::{Diagnostic, SourceMap, has_errors};
+use ctask::{DocumentOptions, Registry, RunOptions, RunReport, SourceMap, stop_text};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -38,7 +33,7 @@ pub struct RunArgs {
     policy: String,
     /// Depth focus on top of the policy: the probability that an action works on its
     /// deepest configuration instead of the one the policy picks (0: the policy alone).
-    #[arg(long, default_value_t = ctask_compile::run::DEFAULT_FOCUS)]
+    #[arg(long, default_value_t = ctask::DEFAULT_FOCUS)]
     focus: f64,
     /// Where to write the plan document (JSON, ctask-plan/1).
     #[arg(short = 'o', long = "output", value_name = "PLAN")]
@@ -62,51 +57,26 @@ const SOLVED: u8 = 0;
 const INPUT_ERROR: u8 = 1;
 const EXHAUSTED: u8 = 3;
 
-fn diag_exit(sources: &SourceMap, diags: &[Diagnostic]) {
-    render(
-        sources,
-        diags,
-        crate::stderr_color(),
-        &mut std::io::stderr().lock(),
-    );
-}
-
 pub fn run_cmd(args: RunArgs) -> ExitCode {
     let path = args.file.display().to_string();
-    let bytes = match ctask_syntax::read_source(&args.file, false) {
-        Ok(b) => b,
-        Err(e) => {
-            eprintln!("error: cannot read `{path}`: {e}");
-            return ExitCode::from(INPUT_ERROR);
-        }
+    let program = match crate::open_program(&args.file, INPUT_ERROR) {
+        Ok(p) => p,
+        Err(code) => return code,
     };
-    let mut sources = SourceMap::new();
-    let checked = check(&mut sources, &path, &bytes, &mut FsLoader);
-    if has_errors(&checked.diagnostics) {
-        let errors: Vec<Diagnostic> = checked
-            .diagnostics
-            .into_iter()
-            .filter(Diagnostic::is_error)
-            .collect();
-        diag_exit(&sources, &errors);
-        return ExitCode::from(INPUT_ERROR);
-    }
-    let model = checked.model;
     let task = match &args.task {
         Some(t) => t.clone(),
-        None => match model.tasks.first() {
-            Some(t) => t.name.clone(),
+        None => match program.default_task() {
+            Some(t) => t.to_string(),
             None => {
                 eprintln!("error: `{path}` defines no task");
                 return ExitCode::from(INPUT_ERROR);
             }
         },
     };
-    if model.task(&task).is_none() {
-        let names: Vec<&str> = model.tasks.iter().map(|t| t.name.as_str()).collect();
+    if program.model.task(&task).is_none() {
         eprintln!(
             "error: `{path}` has no task `{task}` (its tasks: {})",
-            names.join(", ")
+            program.tasks().join(", ")
         );
         return ExitCode::from(INPUT_ERROR);
     }
@@ -145,7 +115,7 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
     } else {
         None
     };
-    let mut observe = |p: ctask_compile::Progress| {
+    let mut observe = |p: ctask::Progress| {
         if let Some(b) = bar.as_ref().filter(|_| p.iterations % 8 == 1) {
             b.set_message(format!(
                 "iterations {}  states {}  best depth {}",
@@ -153,35 +123,35 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
             ));
         }
     };
-    let report = match run(
-        &model,
+    let documented = DocumentOptions {
+        tree: args.tree,
+        timing: !args.no_timing,
+    };
+    let plan = program.run_documented(
         &task,
         Registry::with_builtins(),
         &opts,
+        documented,
         &mut observe,
-    ) {
-        Ok(r) => r,
-        Err(e) => {
-            if let Some(b) = &bar {
-                b.finish_and_clear();
-            }
-            let d = Diagnostic::error("R0001", e.message, e.span);
-            diag_exit(&sources, &[d]);
-            return ExitCode::from(INPUT_ERROR);
-        }
-    };
+    );
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
+    let (report, doc) = match plan {
+        Ok(p) => (p.report, p.document),
+        Err(e) => {
+            crate::render_to_stderr(&program.sources, &[e.to_diagnostic()]);
+            return ExitCode::from(INPUT_ERROR);
+        }
+    };
     if let Some(out) = &args.output {
-        let doc = document(&report, &path, &task, args.seed, args.tree, !args.no_timing);
         if let Err(e) = std::fs::write(out, doc.to_json_pretty() + "\n") {
             eprintln!("error: cannot write `{}`: {e}", out.display());
             return ExitCode::from(INPUT_ERROR);
         }
     }
     if !args.quiet {
-        summary(&report, &sources);
+        summary(&report, &program.sources);
         if args.stats {
             action_table(&report);
         }

@@ -12,43 +12,17 @@ pub struct ValidateArgs {
     plan: PathBuf,
 }
 
-/// The largest plan document read: a long run of a large robot writes tens of megabytes.
-const MAX_PLAN_BYTES: usize = 512 << 20;
-
 /// Exit codes: 0 valid, 1 invalid, 2 unreadable.
 pub fn run(args: ValidateArgs) -> ExitCode {
     let path = args.plan.display().to_string();
-    let text = match ctask_syntax::read_bounded(&args.plan, MAX_PLAN_BYTES, false) {
-        Ok(b) if b.len() > MAX_PLAN_BYTES => {
-            eprintln!(
-                "error: `{path}` is larger than {} MiB, more than a plan document holds",
-                MAX_PLAN_BYTES >> 20
-            );
-            return ExitCode::from(2);
-        }
-        Ok(b) => match String::from_utf8(b) {
-            Ok(t) => t,
-            Err(e) => {
-                eprintln!(
-                    "error: `{path}` is not UTF-8 (byte {})",
-                    e.utf8_error().valid_up_to()
-                );
-                return ExitCode::from(2);
-            }
-        },
-        Err(e) => {
-            eprintln!("error: cannot read `{path}`: {e}");
-            return ExitCode::from(2);
-        }
-    };
-    let doc = match ctask_plan::Document::from_json(&text) {
+    let doc = match ctask::read_document(&args.plan) {
         Ok(d) => d,
         Err(e) => {
-            eprintln!("error: `{path}`: {e}");
+            eprintln!("error: {e}");
             return ExitCode::from(2);
         }
     };
-    let report = ctask_plan::validate(&doc);
+    let report = ctask::validate(&doc);
     if report.ok {
         // A reader that stopped reading (a closed pipe) does not change the verdict.
         let _ = writeln!(std::io::stdout().lock(), "{path}: {report}");

@@ -53,6 +53,13 @@ pub struct CompileError {
     pub span: Span,
 }
 
+impl CompileError {
+    /// The error as a located diagnostic (`R0001`), for the same rendering as the checker's.
+    pub fn to_diagnostic(&self) -> ctask_syntax::Diagnostic {
+        ctask_syntax::Diagnostic::error("R0001", self.message.clone(), self.span)
+    }
+}
+
 /// Settings of the instantiated hierarchy.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BuildSettings {

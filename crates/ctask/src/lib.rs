@@ -1,5 +1,7 @@
 //! ctask from Rust: check a `.ctask` program, register predicates, samplers and planners of
 //! your own, run a task through the hierarchical planner, and read or validate the plan.
+//! The `ctask` command runs every step of `check`, `run`, `graph` and `validate` through
+//! this crate, so an embedding program and the command line run the same code.
 //!
 //! ```no_run
 //! use ctask::{Program, Registry, RunOptions};
@@ -19,15 +21,131 @@
 //! Diagnostics are data ([`Diagnostic`]): each has a code, a severity, a message, a span
 //! into the [`SourceMap`] and labels; render them as you like.
 
-pub use ctask_check::ctask::{MemoryLoader, SourceLoader};
+pub use ctask_check::ctask::{FsLoader, MemoryLoader, SourceLoader};
 pub use ctask_check::model::Model;
-pub use ctask_compile::document::document;
+pub use ctask_compile::document::{document, stop_text};
+pub use ctask_compile::run::DEFAULT_FOCUS;
 pub use ctask_compile::{
     CompileError, Nodes, Progress, Registry, RunOptions, RunReport, SamplerArg, SamplerRequest,
 };
 pub use ctask_plan::{Document, Report, validate};
 pub use ctask_robot::{EntityRef, GeoState, GoalSampler, Scene};
 pub use ctask_syntax::{Diagnostic, Severity, SourceMap, Span};
+
+use std::path::Path;
+
+/// Why [`Program::open`] gave no program.
+#[derive(Debug)]
+pub enum OpenError {
+    /// The file could not be read; the message names it and says why.
+    Read(String),
+    /// The program has errors: all its diagnostics, located in `sources`.
+    Check {
+        sources: SourceMap,
+        diagnostics: Vec<Diagnostic>,
+    },
+}
+
+/// What checking files from the file system found, each file with what it imports.
+#[derive(Debug)]
+pub struct CheckedFiles {
+    pub sources: SourceMap,
+    /// Every file's diagnostics, in source order (file, then offset).
+    pub diagnostics: Vec<Diagnostic>,
+    /// One message per file that could not be read, naming it.
+    pub unreadable: Vec<String>,
+}
+
+/// Syntax trees and a model of at least this many items, or of a file of at least this many
+/// bytes (a few large items hold as many allocations as many small ones), are freed off the
+/// calling thread.
+const BACKGROUND_DROP_ITEMS: usize = 10_000;
+const BACKGROUND_DROP_BYTES: usize = 256 << 10;
+
+/// Checks each file on its own, with what it imports, into one source map, and keeps only
+/// the diagnostics.
+pub fn check_files<P: AsRef<Path>>(paths: &[P]) -> CheckedFiles {
+    let mut sources = SourceMap::new();
+    let mut diagnostics = Vec::new();
+    let mut unreadable = Vec::new();
+    for path in paths {
+        let path = path.as_ref();
+        let bytes = match read_program(path) {
+            Ok(b) => b,
+            Err(message) => {
+                unreadable.push(message);
+                continue;
+            }
+        };
+        let checked = ctask_check::ctask::check(
+            &mut sources,
+            &path.display().to_string(),
+            &bytes,
+            &mut FsLoader,
+        );
+        diagnostics.extend(checked.diagnostics);
+        let items: usize = checked.modules.iter().map(|(_, m)| m.items.len()).sum();
+        if items >= BACKGROUND_DROP_ITEMS || bytes.len() >= BACKGROUND_DROP_BYTES {
+            ctask_check::ctask::drop_in_background((checked.model, checked.modules));
+        }
+    }
+    // Checks run in passes; the reader wants the findings in source order.
+    diagnostics.sort_by_key(|d| (d.span.file, d.span.start));
+    CheckedFiles {
+        sources,
+        diagnostics,
+        unreadable,
+    }
+}
+
+/// A file named by the user, read up to the source size limit (it may be a pipe).
+fn read_program(path: &Path) -> Result<Vec<u8>, String> {
+    ctask_syntax::read_source(path, false)
+        .map_err(|e| format!("cannot read `{}`: {e}", path.display()))
+}
+
+/// The largest plan document read: a long run of a large robot writes tens of megabytes.
+const MAX_PLAN_BYTES: usize = 512 << 20;
+
+/// Reads a plan document (`ctask run … -o plan.json`) from a file; the error names the file
+/// and says what is wrong with it.
+pub fn read_document(path: &Path) -> Result<Document, String> {
+    let name = path.display();
+    let text = match ctask_syntax::read_bounded(path, MAX_PLAN_BYTES, false) {
+        Ok(b) if b.len() > MAX_PLAN_BYTES => {
+            return Err(format!(
+                "`{name}` is larger than {} MiB, more than a plan document holds",
+                MAX_PLAN_BYTES >> 20
+            ));
+        }
+        Ok(b) => String::from_utf8(b).map_err(|e| {
+            format!(
+                "`{name}` is not UTF-8 (byte {})",
+                e.utf8_error().valid_up_to()
+            )
+        })?,
+        Err(e) => return Err(format!("cannot read `{name}`: {e}")),
+    };
+    Document::from_json(&text).map_err(|e| format!("`{name}`: {e}"))
+}
+
+/// What the plan document holds besides the plan.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DocumentOptions {
+    /// The trajectory graph's edges.
+    pub tree: bool,
+    /// The measured times; without them, runs with the same seed write the same bytes.
+    pub timing: bool,
+}
+
+impl Default for DocumentOptions {
+    fn default() -> Self {
+        DocumentOptions {
+            tree: false,
+            timing: true,
+        }
+    }
+}
 
 /// A checked program: its sources (for locating spans) and its typed model.
 #[derive(Debug)]
@@ -64,9 +182,35 @@ impl Program {
         })
     }
 
+    /// Reads the file at `path` and checks it; the files it imports are read from the file
+    /// system relative to it.
+    pub fn open(path: &Path) -> Result<Program, OpenError> {
+        let bytes = read_program(path).map_err(OpenError::Read)?;
+        Self::load(&path.display().to_string(), &bytes, &mut FsLoader).map_err(
+            |(sources, diagnostics)| OpenError::Check {
+                sources,
+                diagnostics,
+            },
+        )
+    }
+
     /// Checks a self-contained program held in a string.
     pub fn from_source(path: &str, text: &str) -> Result<Program, (SourceMap, Vec<Diagnostic>)> {
         Self::load(path, text.as_bytes(), &mut MemoryLoader::new())
+    }
+
+    /// The path of the program's main file, as it was given.
+    pub fn path(&self) -> String {
+        self.sources
+            .files()
+            .next()
+            .map(|(_, f)| f.path.clone())
+            .unwrap_or_default()
+    }
+
+    /// The task to run when none is named: the program's first.
+    pub fn default_task(&self) -> Option<&str> {
+        self.model.tasks.first().map(|t| t.name.as_str())
     }
 
     /// The names of the program's tasks.
@@ -92,14 +236,21 @@ impl Program {
         opts: &RunOptions,
         observe: &mut dyn FnMut(Progress),
     ) -> Result<Plan, CompileError> {
+        self.run_documented(task, registry, opts, DocumentOptions::default(), observe)
+    }
+
+    /// [`Program::run_observed`], with a say in what the plan document holds. The search
+    /// stops early when `opts.cancel` is set, and the document holds what it found.
+    pub fn run_documented(
+        &self,
+        task: &str,
+        registry: Registry,
+        opts: &RunOptions,
+        doc: DocumentOptions,
+        observe: &mut dyn FnMut(Progress),
+    ) -> Result<Plan, CompileError> {
         let report = ctask_compile::run(&self.model, task, registry, opts, observe)?;
-        let source = self
-            .sources
-            .files()
-            .next()
-            .map(|(_, f)| f.path.clone())
-            .unwrap_or_default();
-        let document = document(&report, &source, task, opts.seed, false, true);
+        let document = document(&report, &self.path(), task, opts.seed, doc.tree, doc.timing);
         Ok(Plan { report, document })
     }
 
