@@ -40,3 +40,45 @@ fn errors_come_back_as_diagnostics() {
     };
     assert!(diagnostics.iter().any(|d| d.is_error()));
 }
+
+/// The file-system side the `ctask` command uses: opening a program, checking files, running
+/// with document options and reading the document back.
+#[test]
+fn a_program_opened_from_a_file_runs_to_a_document_that_reads_back() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let desk = dir.join("examples/desk.ctask");
+    let program = Program::open(&desk).expect("the example checks");
+    assert_eq!(program.default_task(), Some("tidy"));
+    assert_eq!(program.path(), desk.display().to_string());
+    let mut registry = Registry::with_builtins();
+    registry.predicate("left_of_robot", |_, _, _| true);
+    let opts = RunOptions {
+        max_iterations: Some(50),
+        ..RunOptions::default()
+    };
+    let untimed = ctask::DocumentOptions {
+        tree: true,
+        timing: false,
+    };
+    let plan = program
+        .run_documented("tidy", registry, &opts, untimed, &mut |_| {})
+        .expect("compiles");
+    assert!(plan.document.stats.time_s.is_none());
+    assert!(plan.document.tree.is_some());
+    let out = std::env::temp_dir().join(format!("ctask-facade-{}.json", std::process::id()));
+    std::fs::write(&out, plan.document.to_json_pretty()).expect("temporary file");
+    let back = ctask::read_document(&out);
+    let _ = std::fs::remove_file(&out);
+    assert_eq!(back.expect("reads back"), plan.document);
+
+    let missing = dir.join("examples/missing.ctask");
+    let checked = ctask::check_files(&[missing.clone(), desk]);
+    assert_eq!(checked.unreadable.len(), 1);
+    assert!(checked.unreadable[0].contains("missing.ctask"));
+    assert!(!checked.diagnostics.iter().any(|d| d.is_error()));
+    assert!(matches!(
+        Program::open(&missing),
+        Err(ctask::OpenError::Read(_))
+    ));
+    assert!(ctask::read_document(&missing).is_err());
+}
