@@ -144,11 +144,11 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
             return ExitCode::from(INPUT_ERROR);
         }
     };
-    if let Some(out) = &args.output {
-        if let Err(e) = std::fs::write(out, doc.to_json_pretty() + "\n") {
-            eprintln!("error: cannot write `{}`: {e}", out.display());
-            return ExitCode::from(INPUT_ERROR);
-        }
+    if let Some(out) = &args.output
+        && let Err(e) = std::fs::write(out, doc.to_json_pretty() + "\n")
+    {
+        eprintln!("error: cannot write `{}`: {e}", out.display());
+        return ExitCode::from(INPUT_ERROR);
     }
     if !args.quiet {
         summary(&report, &program.sources);

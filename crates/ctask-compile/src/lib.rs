@@ -1,7 +1,8 @@
 //! Compiles a checked `.ctask` model into the hierarchical action graph of ctask-core and
 //! runs it: the task's world becomes a geometric scene (robot, fixed geometry, movable
 //! objects, regions), its action expression becomes actions with a side table from each
-//! action to its source span, and [`run`] searches configuration space through them.
+//! action to its source span, and [`run`] searches configuration space through them;
+//! [`record`] writes what a run found as a plan document of ctask-plan.
 
 pub mod build;
 pub mod builtins;

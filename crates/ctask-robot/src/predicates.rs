@@ -1,5 +1,5 @@
-//! The built-in geometric predicates and measures of the `.ctask` language
-//! (`ctask_check::ctask::BUILTIN_PREDICATES`), evaluated on a state of a scene.
+//! The built-in geometric predicates and measures of the `.ctask` language (the list the
+//! checker declares), evaluated on a state of a scene.
 //!
 //! Every predicate is a pure function of the scene and the state. Entities are placed as
 //! [`Scene::entity_geometry`] places them (held objects follow their link); "centre" means
