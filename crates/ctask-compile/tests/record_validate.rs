@@ -241,7 +241,7 @@ fn recorded_in(scene: &Scene) -> Document {
     let scene = scene.clone();
     let (start, segments, end) = plan(&scene);
     record(RecordInput {
-        source: "tests/plan.rs",
+        source: "tests/record_validate.rs",
         task: "move_cube",
         seed: 7,
         solved: true,
