@@ -1,18 +1,19 @@
 //! A run's report as the plan document (`ctask-plan/1`): the goal becomes a check the
 //! validator can evaluate without the `.ctask` file.
 
+use crate::record::{RecordInput, record};
 use crate::run::RunReport;
 use ctask_core::StopReason;
-use ctask_core::geo::{CmpOp, GeoCond, Scene};
+use ctask_index::cmp::CmpOp;
 use ctask_plan::{
-    CompareOp, Comparison, DocGoal, DocStats, Document, Failure, GoalCall, GoalCheck, RecordInput,
-    record,
+    CompareOp, Comparison, DocGoal, DocStats, Document, Failure, GoalCall, GoalCheck,
 };
+use ctask_robot::{GeoCond, Scene};
 use std::collections::BTreeMap;
 
 /// The goal condition in the document's terms.
 pub fn goal_check(c: &GeoCond, scene: &Scene) -> GoalCheck {
-    let names = |args: &[ctask_core::geo::EntityRef]| -> Vec<String> {
+    let names = |args: &[ctask_robot::EntityRef]| -> Vec<String> {
         args.iter()
             .map(|e| scene.entity_name(*e).to_string())
             .collect()

@@ -335,7 +335,7 @@ impl ctask_motion::Planner<ctask_motion::AnySpace> for Counting {
         si: &mut ctask_motion::SpaceInfo<'_, ctask_motion::AnySpace>,
         problem: &ctask_motion::Problem,
         termination: &ctask_motion::Termination,
-        rng: &mut ctask_geom::SeededRng,
+        rng: &mut ctask_index::rng::SeededRng,
     ) -> ctask_motion::Solution {
         self.calls.set(self.calls.get() + 1);
         self.inner.solve(si, problem, termination, rng)
@@ -400,7 +400,7 @@ fn a_stack_of_thousands_of_objects_settles_and_its_top_is_used_by_name() {
     let z: Vec<f64> = (0..n)
         .map(|i| world.start.objects[i].translation.vector.z)
         .collect();
-    let gap = ctask_core::geo::detach::REST_GAP;
+    let gap = ctask_robot::detach::REST_GAP;
     assert!((z[0] - (0.725 + 0.025 + gap)).abs() < 1e-9, "{}", z[0]);
     for i in 1..n {
         assert!(

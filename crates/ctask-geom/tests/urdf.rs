@@ -5,9 +5,10 @@ use ctask_geom::fk::tool_pose;
 use ctask_geom::urdf::Geometry;
 use ctask_geom::{
     CollisionConfig, CollisionModel, IkConfig, JointKind, MeshBudget, MeshProblem, MeshSource,
-    Pose, SeededRng, Shape, Urdf, UrdfError, UrdfOptions, UrdfProblem, Vector3, World,
-    forward_kinematics, load_meshes, read_urdf, robot_from_urdf, solve_ik,
+    Pose, Shape, Urdf, UrdfError, UrdfOptions, UrdfProblem, Vector3, World, forward_kinematics,
+    load_meshes, read_urdf, robot_from_urdf, solve_ik,
 };
+use ctask_index::rng::SeededRng;
 use std::path::{Path, PathBuf};
 
 fn data() -> PathBuf {

@@ -6,9 +6,11 @@
 use super::predicates::{Snapshot, attached, hand_empty};
 use super::scene::{EntityRef, GeoState, Scene};
 use ctask_geom::HandId;
+use ctask_index::cmp::CmpOp;
 use std::fmt::Write as _;
 
-/// A built-in predicate (`ctask_check::ctask::BUILTIN_PREDICATES`, less the measures).
+/// A built-in predicate of the `.ctask` language, less the measures (the compiler's tests
+/// check that the two lists agree).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum BuiltinPred {
     /// `resting_on(x, y)`
@@ -88,43 +90,6 @@ impl Measure {
         match self {
             Measure::Distance => "distance",
             Measure::HeightAbove => "height_above",
-        }
-    }
-}
-
-/// A comparison of a measure with a value.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum CmpOp {
-    Lt,
-    Le,
-    Gt,
-    Ge,
-}
-
-impl CmpOp {
-    pub const ALL: [CmpOp; 4] = [CmpOp::Lt, CmpOp::Le, CmpOp::Gt, CmpOp::Ge];
-
-    /// The operator for `<`, `<=`, `>` or `>=`.
-    pub fn by_symbol(symbol: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|o| o.symbol() == symbol)
-    }
-
-    pub fn symbol(self) -> &'static str {
-        match self {
-            CmpOp::Lt => "<",
-            CmpOp::Le => "<=",
-            CmpOp::Gt => ">",
-            CmpOp::Ge => ">=",
-        }
-    }
-
-    /// `a OP b`; false whenever either side is not a number.
-    pub fn holds(self, a: f64, b: f64) -> bool {
-        match self {
-            CmpOp::Lt => a < b,
-            CmpOp::Le => a <= b,
-            CmpOp::Gt => a > b,
-            CmpOp::Ge => a >= b,
         }
     }
 }
@@ -365,8 +330,8 @@ impl GeoCond {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geo::predicates::tests::table_scene;
-    use crate::geo::scene::Held;
+    use crate::predicates::tests::table_scene;
+    use crate::scene::Held;
     use ctask_geom::Pose;
 
     fn e(scene: &Scene, name: &str) -> EntityRef {
@@ -398,22 +363,8 @@ mod tests {
         for m in Measure::ALL {
             assert_eq!(Measure::by_name(m.name()), Some(m));
         }
-        for o in CmpOp::ALL {
-            assert_eq!(CmpOp::by_symbol(o.symbol()), Some(o));
-        }
         assert_eq!(BuiltinPred::by_name("distance"), None);
         assert_eq!(Measure::by_name("resting_on"), None);
-        // Every name is one the checker knows, with the arity it declares.
-        for p in BuiltinPred::ALL {
-            let b = ctask_check::ctask::builtins::predicate(p.name()).expect("a checker built-in");
-            assert!(!b.measure);
-            let entities = b.params.iter().filter(|(n, _)| *n != "hand").count();
-            assert_eq!(entities, p.arity(), "{}", p.name());
-        }
-        for m in Measure::ALL {
-            let b = ctask_check::ctask::builtins::predicate(m.name()).expect("a checker built-in");
-            assert!(b.measure);
-        }
     }
 
     #[test]

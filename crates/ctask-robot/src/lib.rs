@@ -1,4 +1,5 @@
-//! The robot domain: configuration-space states of one robot among fixed obstacles and
+//! The robot domain of ctask's search, a [`ctask_core::Domain`] over ctask-geom and
+//! ctask-motion: configuration-space states of one robot among fixed obstacles and
 //! movable objects, the trajectory segments between them, the primitive actions of thesis
 //! §3.2 and §2.2 item 4 that plan them, the built-in geometric predicates and conditions,
 //! and the goal samplers of the reach meta-action.
@@ -18,7 +19,7 @@ pub mod set_fact;
 pub mod settle;
 
 pub use attach::AttachSolver;
-pub use cond::{BuiltinPred, CmpOp, ExternPredicates, GeoCond, Measure, NoExterns};
+pub use cond::{BuiltinPred, ExternPredicates, GeoCond, Measure, NoExterns};
 pub use config_planning::{ConfigPlanning, MotionPlannerKind, MotionSettings, PathConstraint};
 pub use detach::DetachSolver;
 pub use extent::{Face, Footprint, extent_along};

@@ -4,9 +4,9 @@
 
 use super::extent::extent_along;
 use super::scene::{EntityRef, GeoState, Scene, Segment};
-use crate::actions::EdgeSolver;
-use crate::stats::Stats;
-use ctask_geom::SeededRng;
+use ctask_core::actions::EdgeSolver;
+use ctask_core::stats::Stats;
+use ctask_index::rng::SeededRng;
 
 /// How far above its support a released object rests: objects do not start a motion in
 /// contact with what they stand on.
@@ -62,8 +62,8 @@ impl EdgeSolver<Scene> for DetachSolver {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geo::attach::AttachSolver;
-    use crate::geo::scene::tests::arm_scene;
+    use crate::attach::AttachSolver;
+    use crate::scene::tests::arm_scene;
 
     #[test]
     fn attach_then_detach_moves_the_object_with_the_hand() {

@@ -1,14 +1,15 @@
 //! Record → JSON → read → validate on a small hand-built mobile manipulator, then one
 //! corruption per test, each asserting which segment the finding names and why.
 
-use ctask_core::geo::{GeoState, Movable, Scene, Segment};
+use ctask_compile::{RecordInput, record};
 use ctask_geom::{
     CollisionConfig, JointKind, LinkId, Pose, RobotBuilder, Shape, VarLimit, Vector3, World,
 };
 use ctask_plan::{
-    CompareOp, Comparison, DocGoal, DocSegment, DocStats, Document, GoalCall, GoalCheck,
-    RecordInput, Report, record, validate,
+    CompareOp, Comparison, DocGoal, DocSegment, DocStats, Document, GoalCall, GoalCheck, Report,
+    validate,
 };
+use ctask_robot::{GeoState, Movable, Scene, Segment};
 use std::collections::{BTreeMap, BTreeSet};
 
 /// A planar base (`base`) carrying a lift (`lift`, prismatic z) and a two-joint arm
@@ -240,7 +241,7 @@ fn recorded_in(scene: &Scene) -> Document {
     let scene = scene.clone();
     let (start, segments, end) = plan(&scene);
     record(RecordInput {
-        source: "tests/plan.rs",
+        source: "tests/record_validate.rs",
         task: "move_cube",
         seed: 7,
         solved: true,
