@@ -5,21 +5,7 @@ use ctask_check::ctask::{MemoryLoader, SourceLoader, check};
 use ctask_check::model::{Model, Shape};
 use ctask_syntax::{Diagnostic, SourceMap, has_errors};
 
-/// A binary STL of the given triangles.
-fn binary_stl(triangles: &[[[f32; 3]; 3]]) -> Vec<u8> {
-    let mut b = vec![0u8; 80];
-    b.extend_from_slice(&(triangles.len() as u32).to_le_bytes());
-    for t in triangles {
-        b.extend_from_slice(&[0u8; 12]);
-        for v in t {
-            for c in v {
-                b.extend_from_slice(&c.to_le_bytes());
-            }
-        }
-        b.extend_from_slice(&[0u8; 2]);
-    }
-    b
-}
+use ctask_testenv::binary_stl;
 
 /// A tetrahedron of 0.1 m edges along the axes, as triangles.
 const TET: [[[f32; 3]; 3]; 4] = [

@@ -249,21 +249,7 @@ pub fn convex_hull(mut points: Vec<Point3>) -> Result<Vec<Point3>, MeshError> {
 mod tests {
     use super::*;
 
-    /// A binary STL of the given triangles.
-    pub(crate) fn binary_stl(triangles: &[[[f32; 3]; 3]]) -> Vec<u8> {
-        let mut b = vec![0u8; 80];
-        b.extend_from_slice(&(triangles.len() as u32).to_le_bytes());
-        for t in triangles {
-            b.extend_from_slice(&[0u8; 12]);
-            for v in t {
-                for c in v {
-                    b.extend_from_slice(&c.to_le_bytes());
-                }
-            }
-            b.extend_from_slice(&[0u8; 2]);
-        }
-        b
-    }
+    pub(crate) use ctask_testenv::binary_stl;
 
     const TET: [[[f32; 3]; 3]; 4] = [
         [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],

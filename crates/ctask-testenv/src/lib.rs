@@ -61,3 +61,21 @@ pub fn program_or_skip(test: &str, program: &str, install: &str) -> Option<PathB
     }
     found
 }
+
+/// A binary STL file of `triangles` (an 80-byte header, the triangle count, then per
+/// triangle a zero normal, its three vertices and a zero attribute word), for tests of
+/// mesh reading.
+pub fn binary_stl(triangles: &[[[f32; 3]; 3]]) -> Vec<u8> {
+    let mut b = vec![0u8; 80];
+    b.extend_from_slice(&(triangles.len() as u32).to_le_bytes());
+    for t in triangles {
+        b.extend_from_slice(&[0u8; 12]);
+        for v in t {
+            for c in v {
+                b.extend_from_slice(&c.to_le_bytes());
+            }
+        }
+        b.extend_from_slice(&[0u8; 2]);
+    }
+    b
+}
