@@ -179,7 +179,7 @@ impl<D: Domain> Action<D> for Automaton<D> {
             })
             .collect();
         let (i, k, _) =
-            ready[crate::policy::choose_focused(&mut *cx.policy, &keys, depths, cx.rng)];
+            ready[crate::policy::choose_focused(&mut *cx.policy, &keys, None, depths, cx.rng)];
         let mut produced = Vec::new();
         self.states[i].branches[k].action.step(cx, &mut produced);
         for s in produced {

@@ -54,7 +54,7 @@ pub(crate) fn choose_child<D: Domain>(
             item: *i as u64,
         })
         .collect();
-    Some(ready[crate::policy::choose_focused(&mut *cx.policy, &keys, depths, cx.rng)])
+    Some(ready[crate::policy::choose_focused(&mut *cx.policy, &keys, None, depths, cx.rng)])
 }
 
 #[cfg(test)]

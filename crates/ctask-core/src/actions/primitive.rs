@@ -3,11 +3,14 @@
 //! through the policy and tries to reach a new state from it. A start state leaves the
 //! start set once it has been extended, or after [`Primitive::max_tries`] failed attempts
 //! (one, for a deterministic solver): solving the same edge again would only give another
-//! way to the same place, and alternatives come from the actions above.
+//! way to the same place, and alternatives come from the actions above. A primitive whose
+//! every attempt samples a different successor (a transition drawn at random) keeps its
+//! extended states open instead ([`Primitive::keep_open`]). Every attempt is reported to
+//! the policy ([`crate::Policy::feedback`]).
 
 use crate::action::{Action, ActionId, Cx, Domain};
 use crate::graph::StateId;
-use crate::policy::OptionKey;
+use crate::policy::{Attempt, OptionKey};
 use crate::stats::Stats;
 use ctask_index::rng::SeededRng;
 
@@ -35,6 +38,9 @@ pub struct Primitive<D: Domain> {
     starts: Vec<(StateId, u32)>,
     /// Attempts a start state gets before it is given up.
     pub max_tries: u32,
+    /// Whether a start state stays open after it was extended, so that it can be extended
+    /// again to another successor.
+    pub keep_open: bool,
 }
 
 impl<D: Domain> std::fmt::Debug for Primitive<D> {
@@ -53,6 +59,7 @@ impl<D: Domain> Primitive<D> {
             solver,
             starts: Vec::new(),
             max_tries: 3,
+            keep_open: false,
         }
     }
 }
@@ -78,29 +85,27 @@ impl<D: Domain> Action<D> for Primitive<D> {
                 item: s.index() as u64,
             })
             .collect();
-        let depths = self
-            .starts
-            .iter()
-            .map(|(s, _)| Some(cx.graph.node(*s).depth));
-        let pick = crate::policy::choose_focused(&mut *cx.policy, &keys, depths, cx.rng);
+        let states: Vec<StateId> = self.starts.iter().map(|(s, _)| *s).collect();
+        let depths = states.iter().map(|s| Some(cx.graph.node(*s).depth));
+        let pick =
+            crate::policy::choose_focused(&mut *cx.policy, &keys, Some(&states), depths, cx.rng);
         let from = self.starts[pick].0;
         let state = cx.graph.state(from).clone();
         let result = self.solver.solve(cx.domain, &state, cx.rng, cx.stats);
         cx.stats.attempt(self.id, result.is_some());
-        cx.policy.feedback(keys[pick], result.is_some());
         self.starts[pick].1 += 1;
         let tries = if self.solver.deterministic() {
             1
         } else {
             self.max_tries.max(1)
         };
-        if result.is_some() || self.starts[pick].1 >= tries {
+        let extended = result.is_some();
+        if (extended && !self.keep_open) || self.starts[pick].1 >= tries {
             self.starts.remove(pick);
         }
-        if let Some((to, traj)) = result {
-            let id = cx.graph.add_reached(from, to, self.id, traj);
-            out.push(id);
-        }
+        let reached = result.map(|(to, traj)| cx.graph.add_reached(from, to, self.id, traj));
+        cx.policy.feedback(keys[pick], Attempt { from, reached });
+        out.extend(reached);
         true
     }
 

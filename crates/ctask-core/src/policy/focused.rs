@@ -4,7 +4,8 @@
 //! policy choosing among equally deep ones; otherwise the inner policy chooses among all. Every option stays available, so a search that finds a
 //! plan without focus still can with it; focus only orders the work.
 
-use super::{OptionKey, Policy};
+use super::{Attempt, OptionKey, Policy};
+use crate::graph::StateId;
 use ctask_index::rng::SeededRng;
 
 #[derive(Debug)]
@@ -34,8 +35,17 @@ impl<P: Policy> Policy for Focused<P> {
         self.inner.choose(options, rng)
     }
 
-    fn feedback(&mut self, key: OptionKey, success: bool) {
-        self.inner.feedback(key, success);
+    fn choose_state(
+        &mut self,
+        options: &[OptionKey],
+        states: &[StateId],
+        rng: &mut SeededRng,
+    ) -> usize {
+        self.inner.choose_state(options, states, rng)
+    }
+
+    fn feedback(&mut self, key: OptionKey, attempt: Attempt) {
+        self.inner.feedback(key, attempt);
     }
 
     fn focus(&self) -> f64 {
@@ -52,8 +62,17 @@ impl Policy for Box<dyn Policy> {
         self.as_mut().choose(options, rng)
     }
 
-    fn feedback(&mut self, key: OptionKey, success: bool) {
-        self.as_mut().feedback(key, success);
+    fn choose_state(
+        &mut self,
+        options: &[OptionKey],
+        states: &[StateId],
+        rng: &mut SeededRng,
+    ) -> usize {
+        self.as_mut().choose_state(options, states, rng)
+    }
+
+    fn feedback(&mut self, key: OptionKey, attempt: Attempt) {
+        self.as_mut().feedback(key, attempt);
     }
 
     fn focus(&self) -> f64 {

@@ -1,15 +1,20 @@
 //! Edge-selection policies (thesis §2.2 item 2): which of the options an action has (a
 //! child to step, a start state to extend) to work on next.
 
+pub mod backtracking;
 pub mod focused;
+pub mod mcts;
 pub mod normalized;
 pub mod random;
 
+pub use backtracking::Backtracking;
 pub use focused::Focused;
+pub use mcts::Mcts;
 pub use normalized::Normalized;
 pub use random::Random;
 
 use crate::action::ActionId;
+use crate::graph::StateId;
 use ctask_index::rng::SeededRng;
 
 /// One option of one action: `item` is the action's own name for it (a state id, a child
@@ -20,6 +25,21 @@ pub struct OptionKey {
     pub item: u64,
 }
 
+/// One attempt to extend a state: the state it started from, and the state it reached
+/// (`None` when it failed). The reached states, each with the state it came from, are the
+/// trajectory tree that learning policies keep.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub struct Attempt {
+    pub from: StateId,
+    pub reached: Option<StateId>,
+}
+
+impl Attempt {
+    pub fn success(&self) -> bool {
+        self.reached.is_some()
+    }
+}
+
 /// Chooses among options. Every random draw comes from the search's one generator.
 pub trait Policy {
     fn name(&self) -> &'static str;
@@ -27,8 +47,22 @@ pub trait Policy {
     /// The index of the chosen option; `options` is never empty.
     fn choose(&mut self, options: &[OptionKey], rng: &mut SeededRng) -> usize;
 
-    /// Reports whether working on an option succeeded (policies that learn use it).
-    fn feedback(&mut self, _key: OptionKey, _success: bool) {}
+    /// [`Policy::choose`] among options that are states to extend: `states[i]` is the
+    /// state of `options[i]`. Policies that keep the trajectory tree choose by it; the
+    /// others choose as among any options.
+    fn choose_state(
+        &mut self,
+        options: &[OptionKey],
+        _states: &[StateId],
+        rng: &mut SeededRng,
+    ) -> usize {
+        self.choose(options, rng)
+    }
+
+    /// Reports the attempt made on an option chosen by [`Policy::choose_state`]; every
+    /// primitive action reports each of its attempts, so a learning policy serves every
+    /// action kind.
+    fn feedback(&mut self, _key: OptionKey, _attempt: Attempt) {}
 
     /// The probability that an action gives a step to the option holding its deepest
     /// configuration, [`Policy::choose`] deciding only among equally deep ones (see
@@ -44,9 +78,11 @@ pub trait Policy {
 /// alternatives of a parallel often hold the same configurations (an `any` over n objects
 /// gives each the same start states), and a fixed tie-break would give every focused step
 /// to the same one.
+/// `states`, when given, holds the state of each option (see [`Policy::choose_state`]).
 pub(crate) fn choose_focused(
     policy: &mut dyn Policy,
     keys: &[OptionKey],
+    states: Option<&[StateId]>,
     depths: impl Iterator<Item = Option<u32>>,
     rng: &mut SeededRng,
 ) -> usize {
@@ -61,17 +97,94 @@ pub(crate) fn choose_focused(
                 return tied[0];
             }
             let tied_keys: Vec<OptionKey> = tied.iter().map(|&i| keys[i]).collect();
-            return tied[policy.choose(&tied_keys, rng)];
+            let pick = match states {
+                Some(states) => {
+                    let tied_states: Vec<StateId> = tied.iter().map(|&i| states[i]).collect();
+                    policy.choose_state(&tied_keys, &tied_states, rng)
+                }
+                None => policy.choose(&tied_keys, rng),
+            };
+            return tied[pick];
         }
     }
-    policy.choose(keys, rng)
+    match states {
+        Some(states) => policy.choose_state(keys, states, rng),
+        None => policy.choose(keys, rng),
+    }
 }
 
-/// Builds a policy by name: `random` or `normalized`.
+/// The names [`by_name`] knows, in the order a listing shows them.
+pub const NAMES: [&str; 4] = ["random", "normalized", "backtracking", "mcts"];
+
+/// Builds a policy by name: one of [`NAMES`].
 pub fn by_name(name: &str) -> Option<Box<dyn Policy>> {
     match name {
         "random" => Some(Box::new(Random)),
         "normalized" => Some(Box::new(Normalized::default())),
+        "backtracking" => Some(Box::new(Backtracking::default())),
+        "mcts" => Some(Box::new(Mcts::default())),
         _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `random` and `normalized` choose on a fixed stream of options exactly as they did
+    /// before the policies could see states, through both entry points, so the same seed
+    /// still gives the same plan.
+    #[test]
+    fn random_and_normalized_keep_their_draws() {
+        let expected: [(&str, [usize; 40]); 2] = [
+            (
+                "random",
+                [
+                    0, 0, 2, 2, 0, 0, 1, 1, 2, 0, 0, 1, 0, 3, 1, 0, 0, 2, 3, 1, 0, 1, 1, 0, 0, 0,
+                    0, 2, 0, 0, 0, 1, 2, 2, 0, 0, 0, 2, 0, 0,
+                ],
+            ),
+            (
+                "normalized",
+                [
+                    0, 0, 2, 2, 1, 0, 1, 2, 2, 0, 0, 1, 0, 3, 1, 0, 0, 1, 3, 1, 0, 1, 1, 0, 0, 0,
+                    0, 2, 0, 0, 0, 1, 2, 2, 0, 0, 0, 2, 0, 0,
+                ],
+            ),
+        ];
+        for as_states in [false, true] {
+            for (name, picks) in &expected {
+                let mut p = by_name(name).expect("a policy");
+                let mut rng = SeededRng::new(2024);
+                let got: Vec<usize> = (0..40u64)
+                    .map(|round| {
+                        let n = 1 + (round % 5) as usize;
+                        let keys: Vec<OptionKey> = (0..n)
+                            .map(|i| OptionKey {
+                                action: ActionId((i % 2) as u32),
+                                item: (round + i as u64) % 7,
+                            })
+                            .collect();
+                        if as_states {
+                            let states: Vec<StateId> =
+                                keys.iter().map(|k| StateId::new(k.item as usize)).collect();
+                            p.choose_state(&keys, &states, &mut rng)
+                        } else {
+                            p.choose(&keys, &mut rng)
+                        }
+                    })
+                    .collect();
+                assert_eq!(&got[..], &picks[..], "{name}");
+                assert_eq!(rng.next_u64(), 7379057662399572911, "{name}");
+            }
+        }
+    }
+
+    #[test]
+    fn every_listed_name_builds_its_policy() {
+        for name in NAMES {
+            assert_eq!(by_name(name).map(|p| p.name()), Some(name));
+        }
+        assert!(by_name("greedy").is_none());
     }
 }
