@@ -1,0 +1,11 @@
+//! The gate traversal world (thesis §5.3), a second domain of ctask's search beside the
+//! robot: a point crosses walls of the unit interval through gates it never sees, each
+//! sampled transition observed only as valid or not. [`world`] generates the worlds of the
+//! shared specification (feasible ones only, decided exactly); [`domain`] plans in one with
+//! ctask-core's actions and any policy, one search iteration per sampled transition.
+
+pub mod domain;
+pub mod world;
+
+pub use domain::{Gates, Point, Trial, run_trial};
+pub use world::{Generated, Interval, Spec, Wall, World, world_seed};
