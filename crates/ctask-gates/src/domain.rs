@@ -14,6 +14,8 @@ use ctask_core::{
     find_path, policy,
 };
 use ctask_index::rng::SeededRng;
+use std::cell::RefCell;
+use std::rc::Rc;
 
 /// The search's view of one world.
 #[derive(Clone, Debug)]
@@ -34,9 +36,19 @@ impl Domain for Gates {
     type Traj = (f64, f64);
 }
 
-/// The transition of the specification.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Transition;
+/// The transition of the specification. It tallies its attempts by the wall they start
+/// from, so a trial can say where a policy spent its samples.
+#[derive(Clone, Debug, Default)]
+pub struct Transition {
+    pub tally: Rc<RefCell<Vec<Attempts>>>,
+}
+
+/// The transitions tried from one wall, and how many of them were valid.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Attempts {
+    pub tried: u64,
+    pub valid: u64,
+}
 
 impl EdgeSolver<Gates> for Transition {
     fn solve(
@@ -49,7 +61,14 @@ impl EdgeSolver<Gates> for Transition {
         let wall = gates.world.walls.get(from.wall)?;
         let c = gates.world.step;
         let q = rng.range(from.height - c, from.height + c).clamp(0.0, 1.0);
-        wall.passes(q).then_some((
+        let valid = wall.passes(q);
+        let mut tally = self.tally.borrow_mut();
+        if tally.len() <= from.wall {
+            tally.resize(from.wall + 1, Attempts::default());
+        }
+        tally[from.wall].tried += 1;
+        tally[from.wall].valid += u64::from(valid);
+        valid.then_some((
             Point {
                 wall: from.wall + 1,
                 height: q,
@@ -59,9 +78,13 @@ impl EdgeSolver<Gates> for Transition {
     }
 }
 
-/// The action hierarchy for a world of `walls` walls.
-pub fn hierarchy(walls: usize, table: &mut ActionTable) -> Repetition<Gates> {
-    let mut transition = Primitive::new(table.register("gates/transition"), Box::new(Transition));
+/// The action hierarchy for a world of `walls` walls, over `transition`.
+pub fn hierarchy(
+    walls: usize,
+    transition: Transition,
+    table: &mut ActionTable,
+) -> Repetition<Gates> {
+    let mut transition = Primitive::new(table.register("gates/transition"), Box::new(transition));
     transition.keep_open = true;
     transition.max_tries = u32::MAX;
     Repetition::new(
@@ -80,6 +103,8 @@ pub struct Trial {
     pub iterations: u64,
     /// The heights crossed, one per wall, when solved.
     pub path: Vec<f64>,
+    /// Entry i: the transitions tried from wall i (0 is the start).
+    pub attempts: Vec<Attempts>,
 }
 
 /// Plans in `world` with the policy called `policy_name` (one of [`policy::NAMES`]) for at
@@ -101,13 +126,16 @@ pub fn run_trial(
             solved: true,
             iterations: 0,
             path: Vec::new(),
+            attempts: Vec::new(),
         });
     }
     let gates = Gates {
         world: world.clone(),
     };
     let mut table = ActionTable::new();
-    let mut root = hierarchy(world.walls.len(), &mut table);
+    let transition = Transition::default();
+    let tally = Rc::clone(&transition.tally);
+    let mut root = hierarchy(world.walls.len(), transition, &mut table);
     let mut graph = TrajectoryGraph::new();
     let start = graph.add_start(Point {
         wall: 0,
@@ -139,6 +167,7 @@ pub fn run_trial(
         solved: matches!(outcome, SearchOutcome::Solved(_)),
         iterations: stats.iterations,
         path,
+        attempts: tally.take(),
     })
 }
 
@@ -188,6 +217,8 @@ mod tests {
                 p = *q;
             }
             assert!(t.iterations >= 4);
+            let tried: u64 = t.attempts.iter().map(|a| a.tried).sum();
+            assert_eq!(tried, t.iterations, "{name}: one iteration, one transition");
         }
     }
 
