@@ -10,8 +10,8 @@
 use crate::world::World;
 use ctask_core::actions::{EdgeSolver, Primitive, Repetition};
 use ctask_core::{
-    Action, ActionTable, Cx, Domain, SearchBudget, SearchOutcome, Stats, TrajectoryGraph,
-    find_path, policy,
+    Action, ActionTable, Cx, Domain, Policy, SearchBudget, SearchOutcome, Stats,
+    TrajectoryGraph, find_path, policy,
 };
 use ctask_index::rng::SeededRng;
 use std::cell::RefCell;
@@ -115,19 +115,24 @@ pub fn run_trial(
     budget: u64,
     seed: u64,
 ) -> Result<Trial, String> {
-    let mut policy = policy::by_name(policy_name).ok_or_else(|| {
+    let policy = policy::by_name(policy_name).ok_or_else(|| {
         format!(
             "unknown policy `{policy_name}` (known: {})",
             policy::NAMES.join(", ")
         )
     })?;
+    Ok(run_trial_with(world, policy, budget, seed))
+}
+
+/// [`run_trial`] with a policy built by the caller (a decorated one, say).
+pub fn run_trial_with(world: &World, mut policy: Box<dyn Policy>, budget: u64, seed: u64) -> Trial {
     if world.walls.is_empty() {
-        return Ok(Trial {
+        return Trial {
             solved: true,
             iterations: 0,
             path: Vec::new(),
             attempts: Vec::new(),
-        });
+        };
     }
     let gates = Gates {
         world: world.clone(),
@@ -163,12 +168,12 @@ pub fn run_trial(
             .collect(),
         SearchOutcome::Stopped(_) => Vec::new(),
     };
-    Ok(Trial {
+    Trial {
         solved: matches!(outcome, SearchOutcome::Solved(_)),
         iterations: stats.iterations,
         path,
         attempts: tally.take(),
-    })
+    }
 }
 
 #[cfg(test)]

@@ -7,5 +7,5 @@
 pub mod domain;
 pub mod world;
 
-pub use domain::{Attempts, Gates, Point, Trial, run_trial};
+pub use domain::{Attempts, Gates, Point, Trial, run_trial, run_trial_with};
 pub use world::{Generated, Interval, Spec, Wall, World, world_seed};
