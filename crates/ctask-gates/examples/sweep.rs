@@ -20,7 +20,11 @@ fn main() {
         walls: arg(0, 3.0) as usize,
         step: arg(2, 0.3),
     };
-    let (worlds, budget, seed) = (arg(1, 200.0) as u64, arg(3, 10_000.0) as u64, arg(4, 1.0) as u64);
+    let (worlds, budget, seed) = (
+        arg(1, 200.0) as u64,
+        arg(3, 10_000.0) as u64,
+        arg(4, 1.0) as u64,
+    );
     let mut generated = Vec::new();
     let mut rejected = 0u64;
     for i in 0..worlds {
@@ -59,7 +63,8 @@ fn main() {
         }
         let n = its.len() as f64;
         let mean = its.iter().sum::<f64>() / n;
-        let sigma = (its.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
+        let sigma =
+            (its.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
         its.sort_by(f64::total_cmp);
         let at = |q: f64| its[((q * (n - 1.0)).round() as usize).min(its.len() - 1)];
         println!(
@@ -79,6 +84,9 @@ fn main() {
                 )
             })
             .collect();
-        println!("  tried from the start and each wall: {}", shares.join(", "));
+        println!(
+            "  tried from the start and each wall: {}",
+            shares.join(", ")
+        );
     }
 }

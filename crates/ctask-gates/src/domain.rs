@@ -10,8 +10,8 @@
 use crate::world::World;
 use ctask_core::actions::{EdgeSolver, Primitive, Repetition};
 use ctask_core::{
-    Action, ActionTable, Cx, Domain, Policy, SearchBudget, SearchOutcome, Stats,
-    TrajectoryGraph, find_path, policy,
+    Action, ActionTable, Cx, Domain, Policy, SearchBudget, SearchOutcome, Stats, TrajectoryGraph,
+    find_path, policy,
 };
 use ctask_index::rng::SeededRng;
 use std::cell::RefCell;
@@ -218,7 +218,10 @@ mod tests {
             assert_eq!(t.path.len(), 4, "{name}");
             let mut p = world.start;
             for (q, wall) in t.path.iter().zip(&world.walls) {
-                assert!(wall.passes(*q) && (q - p).abs() <= world.step, "{name}: {t:?}");
+                assert!(
+                    wall.passes(*q) && (q - p).abs() <= world.step,
+                    "{name}: {t:?}"
+                );
                 p = *q;
             }
             assert!(t.iterations >= 4);
@@ -236,7 +239,10 @@ mod tests {
         let world = spec.generate(world_seed(11, 0)).expect("feasible").world;
         for name in policy::NAMES {
             let a = run_trial(&world, name, 10_000, 5).expect("a known policy");
-            assert_eq!(a, run_trial(&world, name, 10_000, 5).expect("a known policy"));
+            assert_eq!(
+                a,
+                run_trial(&world, name, 10_000, 5).expect("a known policy")
+            );
         }
     }
 

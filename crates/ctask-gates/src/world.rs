@@ -91,7 +91,10 @@ impl Spec {
             return Err("a gate world needs at least one wall".into());
         }
         if !(self.step >= 0.0 && self.step.is_finite()) {
-            return Err(format!("the step must be a number at least 0, not {}", self.step));
+            return Err(format!(
+                "the step must be a number at least 0, not {}",
+                self.step
+            ));
         }
         let mut rng = SeededRng::new(seed);
         for rejected in 0..MAX_DRAWS {
@@ -124,7 +127,13 @@ fn dirichlet(rng: &mut SeededRng, total: f64) -> [f64; GATES] {
         *v = -(1.0 - rng.uniform()).ln();
     }
     let sum: f64 = x.iter().sum();
-    x.map(|v| if sum > 0.0 { total * v / sum } else { total / GATES as f64 })
+    x.map(|v| {
+        if sum > 0.0 {
+            total * v / sum
+        } else {
+            total / GATES as f64
+        }
+    })
 }
 
 fn draw_wall(rng: &mut SeededRng) -> Wall {
@@ -214,7 +223,10 @@ mod tests {
             }
         }
         // The coin comes up both ways, about equally often.
-        assert!(firsts.iter().all(|&n| (240..=360).contains(&n)), "{firsts:?}");
+        assert!(
+            firsts.iter().all(|&n| (240..=360).contains(&n)),
+            "{firsts:?}"
+        );
     }
 
     /// Brute force on a grid: a grid path is a real path, so grid-feasible worlds must be
@@ -276,7 +288,11 @@ mod tests {
             if narrowed(&w).feasible() {
                 assert!(by_grid, "{w:?}");
             }
-            if exact { feasible += 1 } else { infeasible += 1 }
+            if exact {
+                feasible += 1
+            } else {
+                infeasible += 1
+            }
         }
         assert!(feasible > 20 && infeasible > 20, "{feasible} {infeasible}");
     }
@@ -286,8 +302,14 @@ mod tests {
         let a = SPEC.generate(world_seed(7, 3)).expect("feasible");
         let b = SPEC.generate(world_seed(7, 3)).expect("feasible");
         assert_eq!(a, b);
-        assert_ne!(a.world, SPEC.generate(world_seed(7, 4)).expect("feasible").world);
-        assert_ne!(a.world, SPEC.generate(world_seed(8, 3)).expect("feasible").world);
+        assert_ne!(
+            a.world,
+            SPEC.generate(world_seed(7, 4)).expect("feasible").world
+        );
+        assert_ne!(
+            a.world,
+            SPEC.generate(world_seed(8, 3)).expect("feasible").world
+        );
     }
 
     #[test]
@@ -308,8 +330,29 @@ mod tests {
 
     #[test]
     fn a_specification_that_cannot_be_met_is_refused() {
-        assert!(Spec { walls: 0, step: 0.3 }.generate(1).is_err());
-        assert!(Spec { walls: 2, step: f64::NAN }.generate(1).is_err());
-        assert!(Spec { walls: 2, step: -1.0 }.generate(1).is_err());
+        assert!(
+            Spec {
+                walls: 0,
+                step: 0.3
+            }
+            .generate(1)
+            .is_err()
+        );
+        assert!(
+            Spec {
+                walls: 2,
+                step: f64::NAN
+            }
+            .generate(1)
+            .is_err()
+        );
+        assert!(
+            Spec {
+                walls: 2,
+                step: -1.0
+            }
+            .generate(1)
+            .is_err()
+        );
     }
 }
