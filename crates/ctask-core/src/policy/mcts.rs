@@ -124,29 +124,32 @@ impl Mcts {
         }
     }
 
-    /// The prior mean of node `n` (see the module docs), from its relatives' sums.
+    /// The prior mean of node `n` (see the module docs), from its relatives' sums, in one
+    /// walk up without allocating: the levels' recursion μ(k) = (μ(k + 1) + s(k)) / (1 + m(k))
+    /// unrolls to Σ s(k) / P(k) + ½ / P(top), with P(k) the product of (1 + m(j)) for j ≤ k.
     fn prior_of(&self, n: usize) -> f64 {
         let own = self.nodes[n].evidence;
-        // Level k + 1 of the relatives: the descendants of the (k + 1)-th ancestor at n's
-        // depth, without n itself.
-        let mut levels: Vec<(u32, f64)> = Vec::new();
+        // Level k of the relatives: the descendants of the k-th ancestor at n's depth,
+        // without n itself.
+        let level = |a: usize, k: usize| {
+            let (m, sum) = self.nodes[a].below.get(k - 1).copied().unwrap_or((1, own));
+            (m.saturating_sub(1), sum - own)
+        };
+        let (mut product, mut total) = (1.0, 0.0);
         let mut at = self.nodes[n].parent;
+        let mut k = 1;
         while let Some(a) = at {
-            let (m, sum) = self.nodes[a]
-                .below
-                .get(levels.len())
-                .copied()
-                .unwrap_or((1, own));
-            levels.push((m.saturating_sub(1), sum - own));
+            let (m, sum) = level(a, k);
+            product *= 1.0 + f64::from(m);
+            total += sum / product;
             at = self.nodes[a].parent;
+            // The next level stops the recursion when it does not widen this one.
+            if at.is_none_or(|next| level(next, k + 1).0 == m) {
+                break;
+            }
+            k += 1;
         }
-        let top = (0..levels.len())
-            .find(|&k| levels.get(k + 1).is_none_or(|next| next.0 == levels[k].0))
-            .map_or(0, |k| k + 1);
-        levels[..top]
-            .iter()
-            .rev()
-            .fold(JEFFREYS, |mu, &(m, sum)| (mu + sum) / (1.0 + f64::from(m)))
+        total + JEFFREYS / product
     }
 
     /// Recomputes the expectation and evidence of `n` and of each of its ancestors.
