@@ -26,7 +26,9 @@
 //! their ancestors; each refresh moves the descendant sums of the ancestors above it, so
 //! one attempt costs O(depth²) and never depends on the size of the tree. A state off
 //! that path keeps the expectation of its last refresh; its prior is read afresh (O(depth))
-//! whenever it is scored. Options that are not states (which child of a sequence to step)
+//! whenever it is scored. A state no attempt has been reported for (a start state, or one
+//! reached by an action that does not report) counts as a root of its own. Options that
+//! are not states (which child of a sequence to step)
 //! are chosen as `normalized` chooses them. Ties go to the first option, so the policy draws
 //! no random numbers among states.
 
