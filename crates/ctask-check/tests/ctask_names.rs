@@ -134,11 +134,14 @@ fn imports_are_file_links_and_occurrences_are_sorted() {
 }
 
 #[test]
-fn a_plain_check_records_no_names() {
+fn a_plain_check_resolves_the_same_names_without_file_links() {
     let mut files = MemoryLoader::new().with("/p/lib.ctask", LIB);
     let mut sources = SourceMap::new();
     let c = check(&mut sources, "/p/main.ctask", MAIN.as_bytes(), &mut files);
-    assert!(c.names.defs.is_empty() && c.names.occurrences.is_empty());
+    let (_, n) = names();
+    assert_eq!(c.names.defs, n.defs);
+    assert_eq!(c.names.occurrences, n.occurrences);
+    assert!(c.names.file_links.is_empty() && !n.file_links.is_empty());
 }
 
 #[test]

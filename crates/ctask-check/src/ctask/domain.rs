@@ -267,7 +267,7 @@ impl Checker<'_> {
     }
 
     pub(super) fn bind(&mut self, _file: FileId, b: &ast::Bind, span: Span) {
-        let Some(def) = self.defs.get(b.domain.text.as_str()).copied() else {
+        let Some(def) = self.names.item(&b.domain.text) else {
             if self.diags_full() {
                 self.count_dropped_error();
             } else if !self.broken.contains(b.domain.text.as_str()) {
@@ -287,7 +287,7 @@ impl Checker<'_> {
                     ),
                     b.domain.span,
                 )
-                .with_label(def.span, "defined here"),
+                .with_label(self.item_span(def), "defined here"),
             );
             return;
         }

@@ -584,7 +584,7 @@ impl Checker<'_> {
             }
             ast::ExprKind::Call(call) => {
                 if let Some(form) = keyword_form(&call.name.text)
-                    && !self.defs.contains_key(call.name.text.as_str())
+                    && self.names.item(&call.name.text).is_none()
                 {
                     self.push(
                         Diagnostic::error(
@@ -1216,7 +1216,7 @@ impl Checker<'_> {
                 span,
             ));
         }
-        let def = match self.defs.get(name.text.as_str()).copied() {
+        let def = match self.names.item(&name.text) {
             Some(d) if PRED_KINDS.contains(&d.kind) => {
                 self.used.mark(d.kind, d.index);
                 d
@@ -1230,7 +1230,7 @@ impl Checker<'_> {
                 if !self.guard_error(ctx, name.span, msg.clone()) {
                     self.push(
                         Diagnostic::error(codes::WRONG_TYPE, msg, name.span)
-                            .with_label(d.span, "defined here"),
+                            .with_label(self.item_span(d), "defined here"),
                     );
                 }
                 return Cond::True;

@@ -180,8 +180,9 @@ pub struct Checked {
     /// (the checked file first), for tools such as the editor that need the trees too and
     /// should not parse again.
     pub modules: Vec<(FileId, ast::Module)>,
-    /// The definitions and uses of every name; empty unless the check was asked to record
-    /// them ([`check_with_names`]).
+    /// The definitions and uses of every name, as the check resolved them; the strings
+    /// naming files and the PDDL problems of domain texts only when the check was asked to
+    /// record them ([`check_with_names`]).
     pub names: names::Names,
 }
 
@@ -213,8 +214,8 @@ pub fn check_cancellable(
     check_recording(sources, path, bytes, loader, cancel, false)
 }
 
-/// Like [`check_cancellable`], and records the table of names ([`Checked::names`]) that
-/// the editor's queries read.
+/// Like [`check_cancellable`], and records in the table of names ([`Checked::names`]) what
+/// only the editor's queries read: the file links and the PDDL problems of domain texts.
 pub fn check_with_names(
     sources: &mut SourceMap,
     path: &str,
@@ -400,14 +401,6 @@ impl DefKind {
     }
 }
 
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Def {
-    pub kind: DefKind,
-    /// The index in the model table of that kind (for externs, in `Model::externs`).
-    pub index: usize,
-    pub span: Span,
-}
-
 /// Where an action body reaches into the world: checked again per task against the task's
 /// world and robot. Names as written: most fit inline, and a body may use one entity a
 /// million times.
@@ -429,18 +422,19 @@ pub(crate) struct Checker<'a> {
     cancel: ctask_syntax::ctask::Cancel<'a>,
     /// Set once `cancel` has said so.
     stopped: bool,
-    /// Whether to record the table of names, and what it needs besides the trees: where
-    /// the checked file's imports led, and the PDDL problems of each domain item's text
-    /// (which the check itself ignores), by the span of the item's name.
+    /// Whether to record in the table of names what only the editor reads: where the
+    /// checked file's imports led, and the PDDL problems of each domain item's text (which
+    /// the check itself ignores), by the span of the item's name.
     record_names: bool,
     import_links: Vec<names::FileLink>,
     name_problems: FastMap<Span, Vec<ctask_syntax::pddl::ast::Problem>>,
-    names: names::Names,
+    /// The table of names: every definition and use; the checker declares its top-level
+    /// items in it and resolves their names through it.
+    pub(crate) names: names::Names,
     pub diags: Diags,
     pub model: Model,
     /// Parsed files in load order; the root first.
     pub modules: Vec<(FileId, ast::Module)>,
-    pub defs: FastMap<String, Def>,
     /// The defined names by length in characters, for "did you mean": a suggestion is
     /// within a third of the name's length, so only names of about the same length are
     /// compared. Built once all names are declared.
@@ -558,7 +552,6 @@ impl<'a> Checker<'a> {
             diags: Diags::with_overflow_code(ctask_syntax::ctask::codes::TOO_MANY_ERRORS),
             model: Model::default(),
             modules: Vec::new(),
-            defs: FastMap::default(),
             by_length: Vec::new(),
             suggest_budget: std::cell::Cell::new(SUGGEST_BUDGET),
             plan_budget: PLAN_BUDGET,
@@ -910,6 +903,7 @@ impl<'a> Checker<'a> {
 
     fn run(&mut self) {
         let mut modules = std::mem::take(&mut self.modules);
+        self.names = names::define(self.sources, &modules);
         // Imported files first: a name the root file redefines is reported in the root.
         modules.reverse();
         for (_, m) in &modules {
@@ -1048,13 +1042,11 @@ impl<'a> Checker<'a> {
         self.unused(&items);
         modules.reverse();
         self.modules = modules;
-        if self.record_names {
-            self.build_names();
-        }
+        self.resolve_names();
     }
 
-    /// Builds the table of names from the trees this check read.
-    fn build_names(&mut self) {
+    /// Completes the table of names with the PDDL this check read and every use.
+    fn resolve_names(&mut self) {
         let domain_of: FastMap<Span, usize> = self
             .model
             .domains
@@ -1080,7 +1072,7 @@ impl<'a> Checker<'a> {
             }
         }
         let mut links = std::mem::take(&mut self.import_links);
-        if let Some((root, m)) = self.modules.first() {
+        if let Some((root, m)) = self.modules.first().filter(|_| self.record_names) {
             let importer = &self.sources.get(*root).path;
             for item in &m.items {
                 let s = match &item.kind {
@@ -1099,7 +1091,8 @@ impl<'a> Checker<'a> {
                 }
             }
         }
-        self.names = names::build(self.sources, &self.modules, &domains, links);
+        let defined = std::mem::take(&mut self.names);
+        self.names = names::resolve(defined, self.sources, &self.modules, &domains, links);
     }
 
     /// Registers every top-level name and reports duplicates.
@@ -1155,7 +1148,11 @@ impl<'a> Checker<'a> {
                         .with_hint("choose another name; built-ins cannot be redefined"),
                     );
                 }
-                if let Some(first) = self.defs.get(name.text.as_str()) {
+                let Some(def) = self.names.item_def(name.span) else {
+                    continue;
+                };
+                let item = names::Item { def, kind, index };
+                if let Err(first) = self.names.declare_item(&name.text, item) {
                     if self.diags.is_full() {
                         self.diags.count_dropped_error();
                         continue;
@@ -1169,26 +1166,22 @@ impl<'a> Checker<'a> {
                         ),
                         name.span,
                     )
-                    .with_label(first.span, "first defined here");
+                    .with_label(self.item_span(first), "first defined here");
                     self.push(d);
-                    continue;
                 }
-                self.defs.insert(
-                    name.text.to_string(),
-                    Def {
-                        kind,
-                        index,
-                        span: name.span,
-                    },
-                );
             }
         }
         self.by_length = self
-            .defs
-            .iter()
-            .map(|(n, d)| (n.chars().count(), d.kind, n.clone()))
+            .names
+            .items()
+            .map(|(n, d)| (n.chars().count(), d.kind, n.to_string()))
             .collect();
         self.by_length.sort_unstable_by_key(|(len, _, _)| *len);
+    }
+
+    /// Where the top-level item `item` is named.
+    pub(crate) fn item_span(&self, item: names::Item) -> Span {
+        self.names.def(item.def).name_span
     }
 
     /// The candidate closest to `name` ([`did_you_mean`]), within what is left of
@@ -1254,8 +1247,8 @@ impl<'a> Checker<'a> {
         kinds: &[DefKind],
         what: &str,
         extra: &[&str],
-    ) -> Option<Def> {
-        match self.defs.get(name.text.as_str()).copied() {
+    ) -> Option<names::Item> {
+        match self.names.item(&name.text) {
             Some(d) if kinds.contains(&d.kind) => {
                 self.used.mark(d.kind, d.index);
                 Some(d)
@@ -1276,7 +1269,7 @@ impl<'a> Checker<'a> {
                         ),
                         name.span,
                     )
-                    .with_label(d.span, "defined here"),
+                    .with_label(self.item_span(d), "defined here"),
                 );
                 None
             }
@@ -1431,10 +1424,10 @@ impl<'a> Checker<'a> {
                 ast::ItemKind::Domain(d) => (DefKind::Domain, &d.name),
                 _ => continue,
             };
-            let Some(def) = self.defs.get(name.text.as_str()).copied() else {
+            let Some(def) = self.names.item(&name.text) else {
                 continue;
             };
-            if def.span != name.span || self.used.contains(kind, def.index) {
+            if self.item_span(def) != name.span || self.used.contains(kind, def.index) {
                 continue;
             }
             self.push(

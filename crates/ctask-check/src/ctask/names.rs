@@ -10,9 +10,10 @@
 //! a use gets the definition it most plausibly refers to, and nothing when it cannot be
 //! placed (built-ins, names of a URDF file). Reporting unknown names is the checker's job.
 //!
-//! It is recorded only when a check asks for it ([`super::check_with_names`]), from the
-//! syntax trees the check parsed, at O(1) hash lookups per use, so that `ctask check`
-//! pays nothing for it.
+//! Every check builds it from the syntax trees it parsed, at O(1) hash lookups per use:
+//! [`define`] records the definitions before the checker's passes, which declare the
+//! top-level items in it and ask it what a top-level name denotes ([`Names::item`]);
+//! [`resolve`] adds the PDDL definitions and the uses once the passes have read the PDDL.
 
 use ctask_syntax::ctask::ast::{self, CondKind, ExprKind, ItemKind};
 use ctask_syntax::pddl::ast as pddl;
@@ -184,6 +185,22 @@ pub struct Names {
     globals: FastMap<String, Vec<DefId>>,
     /// Definitions of each domain by lower-cased name.
     members: FastMap<(DefId, String), Vec<DefId>>,
+    /// The definition of each top-level item, by the span of its name.
+    item_at: FastMap<Span, DefId>,
+    /// The item each top-level name denotes for the checker: the first item of that name
+    /// in the order the checker declares them (imported files first), whatever its kind;
+    /// a later item of the name is a duplicate and denotes nothing.
+    items: FastMap<String, Item>,
+}
+
+/// A top-level item as the checker resolves names to it: its definition, the checker's
+/// kind (which tells the kinds of externs apart) and its index in the model's table of that
+/// kind (for externs, in `Model::externs`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Item {
+    pub def: DefId,
+    pub kind: super::DefKind,
+    pub index: usize,
 }
 
 impl Names {
@@ -295,6 +312,33 @@ impl Names {
         id
     }
 
+    /// The item the top-level name `name` denotes (see [`Names::declare_item`]).
+    pub(crate) fn item(&self, name: &str) -> Option<Item> {
+        self.items.get(name).copied()
+    }
+
+    /// The definition of the top-level item whose name is at `name_span`.
+    pub(crate) fn item_def(&self, name_span: Span) -> Option<DefId> {
+        self.item_at.get(&name_span).copied()
+    }
+
+    /// Makes `name` denote `item`, unless it already denotes an earlier item, which is
+    /// returned (the new one is then a duplicate).
+    pub(crate) fn declare_item(&mut self, name: &str, item: Item) -> Result<(), Item> {
+        match self.items.get(name) {
+            Some(first) => Err(*first),
+            None => {
+                self.items.insert(name.to_string(), item);
+                Ok(())
+            }
+        }
+    }
+
+    /// Every top-level name with the item it denotes, in no particular order.
+    pub(crate) fn items(&self) -> impl Iterator<Item = (&str, Item)> + '_ {
+        self.items.iter().map(|(n, i)| (n.as_str(), *i))
+    }
+
     fn member(&self, domain: DefId, name: &str, kind: DefKind) -> Option<DefId> {
         self.members
             .get(&(domain, name.to_ascii_lowercase()))?
@@ -313,10 +357,32 @@ pub(crate) struct DomainTrees<'a> {
     pub problems: &'a [pddl::Problem],
 }
 
-/// Builds the table of a check: `modules` are its syntax trees, the checked file first;
-/// `domains` the PDDL of each domain item; `file_links` the strings of the checked file
-/// naming files, as far as the check resolved them.
-pub(crate) fn build<'a>(
+/// Starts the table of a check with the definitions of its `.ctask` items and what they
+/// contain (robot parts, entities, classes): `modules` are its syntax trees, the checked
+/// file first. The checker declares its items in it ([`Names::declare_item`]) and asks it
+/// what a top-level name denotes; [`resolve`] completes it once the check has read the PDDL.
+pub(crate) fn define<'a>(sources: &'a SourceMap, modules: &'a [(FileId, ast::Module)]) -> Names {
+    let mut b = Builder {
+        sources,
+        ix: Names::default(),
+        scope_defs: Vec::new(),
+        locals: FastMap::default(),
+        in_root: false,
+    };
+    // Definitions first, so that a use before its definition still resolves.
+    for (_, m) in modules {
+        for item in &m.items {
+            b.define_item(item);
+        }
+    }
+    b.ix
+}
+
+/// Completes the table [`define`] started: `domains` are the PDDL of each domain item,
+/// `file_links` the strings of the checked file naming files, as far as the check resolved
+/// them; adds the PDDL definitions and every use.
+pub(crate) fn resolve<'a>(
+    names: Names,
     sources: &'a SourceMap,
     modules: &'a [(FileId, ast::Module)],
     domains: &[DomainTrees<'a>],
@@ -325,19 +391,12 @@ pub(crate) fn build<'a>(
     let root = modules.first().map_or(FileId(0), |(f, _)| *f);
     let mut b = Builder {
         sources,
-        ix: Names::default(),
+        ix: names,
         scope_defs: Vec::new(),
         locals: FastMap::default(),
-        domain_defs: FastMap::default(),
         in_root: false,
     };
     b.ix.file_links = file_links;
-    // Definitions first, so that a use before its definition still resolves.
-    for (_, m) in modules {
-        for item in &m.items {
-            b.define_item(item);
-        }
-    }
     for d in domains {
         b.define_pddl(d);
     }
@@ -386,8 +445,6 @@ struct Builder<'a> {
     scope_defs: Vec<Vec<DefId>>,
     /// The open local definitions of each name, the innermost (the latest) last.
     locals: FastMap<&'a str, Vec<DefId>>,
-    /// The domain definition of each domain item, by the span of its name.
-    domain_defs: FastMap<Span, DefId>,
     /// Whether the item being read is in the checked file (only its bindings annotate the
     /// PDDL names they bind).
     in_root: bool,
@@ -451,6 +508,19 @@ impl<'a> Builder<'a> {
             global,
         );
         self.occ(name_span, id, true);
+        if matches!(
+            kind,
+            DefKind::Robot
+                | DefKind::World
+                | DefKind::Domain
+                | DefKind::Action
+                | DefKind::Task
+                | DefKind::Predicate
+                | DefKind::Fact
+                | DefKind::Extern
+        ) {
+            self.ix.item_at.insert(name_span, id);
+        }
         id
     }
 
@@ -600,7 +670,7 @@ impl<'a> Builder<'a> {
                         format!("domain {} = pddl file {:?}", d.name.text, f.value)
                     }
                 };
-                let id = self.def(
+                self.def(
                     &d.name.text,
                     DefKind::Domain,
                     d.name.span,
@@ -608,7 +678,6 @@ impl<'a> Builder<'a> {
                     sig,
                     None,
                 );
-                self.domain_defs.insert(d.name.span, id);
             }
             ItemKind::Bind(b) => {
                 self.def(
@@ -758,7 +827,7 @@ impl<'a> Builder<'a> {
     }
 
     fn define_pddl(&mut self, d: &DomainTrees<'a>) {
-        let Some(&domain) = self.domain_defs.get(&d.item.name.span) else {
+        let Some(&domain) = self.ix.item_at.get(&d.item.name.span) else {
             return;
         };
         if let Some(dom) = d.domain {
@@ -845,7 +914,7 @@ impl<'a> Builder<'a> {
     // ----- references: PDDL -----
 
     fn refs_pddl(&mut self, d: &DomainTrees<'a>) {
-        let Some(&domain) = self.domain_defs.get(&d.item.name.span) else {
+        let Some(&domain) = self.ix.item_at.get(&d.item.name.span) else {
             return;
         };
         if let ast::DomainSource::Inline(span) = d.item.source {
