@@ -475,7 +475,7 @@ impl Checker<'_> {
                 &lower,
                 pspans.predicates.get(pi).copied(),
             );
-            let mut ctx = Ctx::new(params.clone());
+            let mut ctx = Ctx::new(params.clone(), &self.names);
             ctx.binding = true;
             let cond = self.cond(&p.body, &params, Some(&mut ctx));
             preds[pi] = Some(PredicateBinding {
@@ -525,7 +525,7 @@ impl Checker<'_> {
                 &lower,
                 pspans.actions.get(ai).copied(),
             );
-            let mut ctx = Ctx::new(params.clone());
+            let mut ctx = Ctx::new(params.clone(), &self.names);
             ctx.binding = true;
             let body = self.expr(&a.body, &mut ctx);
             calls.extend(ctx.calls);

@@ -9,6 +9,7 @@ use ctask_syntax::{Diagnostic, FileId, Span};
 
 use super::builtins::{self, OptionKind};
 use super::values::Quantity;
+use super::names::{DefId, Names};
 use super::{Checker, DefKind, Need, codes};
 use crate::model::*;
 
@@ -18,8 +19,9 @@ pub(crate) struct Ctx {
     /// Shared, so that a condition inside the body (a guard, `until`) can take them while
     /// the context is borrowed, without a copy each time.
     pub params: std::rc::Rc<[Param]>,
-    /// Each parameter name's index, for bodies with many parameters (a few are scanned).
-    index: Option<FastMap<String, usize>>,
+    /// The definition of the first parameter in the table of names, whose parameters
+    /// follow it in order: a use of a parameter is found by what the table resolved it to.
+    first_param: Option<DefId>,
     /// True inside a binding, where kind mismatches are binding errors (C0404).
     pub binding: bool,
     pub in_guard: bool,
@@ -32,17 +34,13 @@ pub(crate) struct Ctx {
 }
 
 impl Ctx {
-    pub fn new(params: Vec<Param>) -> Self {
-        let index = (params.len() > 8).then(|| {
-            let mut m = FastMap::default();
-            for (i, p) in params.iter().enumerate() {
-                m.entry(p.name.clone()).or_insert(i);
-            }
-            m
-        });
+    /// The context of a body with `params`; `names` is the check's table of names, where
+    /// their definitions are.
+    pub fn new(params: Vec<Param>, names: &Names) -> Self {
+        let first_param = params.first().and_then(|p| names.def_at(p.span));
         Ctx {
             params: params.into(),
-            index,
+            first_param,
             binding: false,
             in_guard: false,
             calls: Vec::new(),
@@ -53,12 +51,12 @@ impl Ctx {
         }
     }
 
-    /// The index of the parameter named `name` (the first, if it is declared twice).
-    pub fn param(&self, name: &str) -> Option<usize> {
-        match &self.index {
-            Some(m) => m.get(name).copied(),
-            None => self.params.iter().position(|p| p.name == name),
-        }
+    /// The index of the parameter the name `name` refers to, as the table of names
+    /// resolved its use (the first, if it is declared twice).
+    pub fn param(&self, name: &ast::Ident, names: &Names) -> Option<usize> {
+        let d = names.use_at(name.span)?;
+        let i = d.idx().checked_sub(self.first_param?.idx())?;
+        (self.params.get(i)?.span == names.def(d).name_span).then_some(i)
     }
 }
 
@@ -171,7 +169,7 @@ impl Checker<'_> {
             });
         }
         let name = path.head();
-        if let Some(i) = ctx.param(&name.text) {
+        if let Some(i) = ctx.param(name, &self.names) {
             let param = &ctx.params[i];
             if !self.type_fits(&param.ty, want) {
                 let pty = param.ty.clone();
@@ -1089,7 +1087,7 @@ impl Checker<'_> {
         let ctx = match ctx {
             Some(c) => c,
             None => {
-                own = Ctx::new(params.to_vec());
+                own = Ctx::new(params.to_vec(), &self.names);
                 &mut own
             }
         };
@@ -1363,7 +1361,7 @@ impl Checker<'_> {
                 continue;
             }
             let name = path.head();
-            let have = if let Some(q) = ctx.param(&name.text).map(|i| &ctx.params[i]) {
+            let have = if let Some(q) = ctx.param(name, &self.names).map(|i| &ctx.params[i]) {
                 ArgKind::Param(q.ty.clone(), q.span)
             } else if let Some((kind, class)) = self.entities.get(name.text.as_str()).cloned() {
                 ArgKind::Entity(kind, class)
@@ -1586,7 +1584,7 @@ impl Checker<'_> {
 
     pub(super) fn task(&mut self, _file: FileId, t: &ast::TaskDef, _span: Span) {
         let world = self.lookup(&t.world, &[DefKind::World], "world", &[]);
-        let mut ctx = Ctx::new(Vec::new());
+        let mut ctx = Ctx::new(Vec::new(), &self.names);
         let body = self.expr(&t.body, &mut ctx);
         let goal = t.goal.as_ref().map(|g| self.cond(g, &[], Some(&mut ctx)));
         let Some(wdef) = world else { return };

@@ -902,11 +902,10 @@ impl<'a> Checker<'a> {
     // ----- the passes -----
 
     fn run(&mut self) {
-        let mut modules = std::mem::take(&mut self.modules);
+        let modules = std::mem::take(&mut self.modules);
         self.names = names::define(self.sources, &modules);
         // Imported files first: a name the root file redefines is reported in the root.
-        modules.reverse();
-        for (_, m) in &modules {
+        for (_, m) in modules.iter().rev() {
             for (_, id) in &m.broken {
                 self.broken.insert(id.text.to_string());
             }
@@ -914,6 +913,7 @@ impl<'a> Checker<'a> {
         self.declare(&modules);
         let items: Vec<(FileId, &ast::Item)> = modules
             .iter()
+            .rev()
             .flat_map(|(f, m)| m.items.iter().map(move |i| (*f, i)))
             .collect();
 
@@ -932,6 +932,9 @@ impl<'a> Checker<'a> {
                 self.domain(*f, d, i.span);
             }
         }
+        // The uses of names resolved once the PDDL is read, for the passes that ask the
+        // table what a name in a body refers to.
+        self.resolve_names(&modules);
         // Signatures before bodies, so that any body may use any definition.
         for (_, i) in &items {
             match &i.kind {
@@ -987,7 +990,7 @@ impl<'a> Checker<'a> {
             }
         }
         if self.cancelled() {
-            modules.reverse();
+            drop(items);
             self.modules = modules;
             return;
         }
@@ -1001,7 +1004,7 @@ impl<'a> Checker<'a> {
             match &i.kind {
                 ast::ItemKind::Predicate(d) => {
                     let params = self.model.predicates[pi].params.clone();
-                    let mut ctx = expr::Ctx::new(params.clone());
+                    let mut ctx = expr::Ctx::new(params.clone(), &self.names);
                     let body = self.cond(&d.body, &params, Some(&mut ctx));
                     self.model.predicates[pi].body = body;
                     self.pred_needs.push(ctx.needs);
@@ -1009,7 +1012,7 @@ impl<'a> Checker<'a> {
                 }
                 ast::ItemKind::Action(d) => {
                     let params = self.model.actions[ai].params.clone();
-                    let mut ctx = expr::Ctx::new(params);
+                    let mut ctx = expr::Ctx::new(params, &self.names);
                     let body = self.expr(&d.body, &mut ctx);
                     self.model.actions[ai].body = body;
                     self.finish_ctx(ctx, ai);
@@ -1040,13 +1043,13 @@ impl<'a> Checker<'a> {
         self.check_bound_uses();
         self.check_bound_args();
         self.unused(&items);
-        modules.reverse();
+        drop(items);
         self.modules = modules;
-        self.resolve_names();
     }
 
-    /// Completes the table of names with the PDDL this check read and every use.
-    fn resolve_names(&mut self) {
+    /// Completes the table of names with the PDDL the domain pass read and every use, for
+    /// the passes after it: `modules` are the trees, the checked file first.
+    fn resolve_names(&mut self, modules: &[(FileId, ast::Module)]) {
         let domain_of: FastMap<Span, usize> = self
             .model
             .domains
@@ -1055,7 +1058,7 @@ impl<'a> Checker<'a> {
             .map(|(i, d)| (d.span, i))
             .collect();
         let mut domains = Vec::new();
-        for (_, m) in &self.modules {
+        for (_, m) in modules {
             for item in &m.items {
                 let ast::ItemKind::Domain(d) = &item.kind else {
                     continue;
@@ -1072,7 +1075,7 @@ impl<'a> Checker<'a> {
             }
         }
         let mut links = std::mem::take(&mut self.import_links);
-        if let Some((root, m)) = self.modules.first().filter(|_| self.record_names) {
+        if let Some((root, m)) = modules.first().filter(|_| self.record_names) {
             let importer = &self.sources.get(*root).path;
             for item in &m.items {
                 let s = match &item.kind {
@@ -1092,14 +1095,15 @@ impl<'a> Checker<'a> {
             }
         }
         let defined = std::mem::take(&mut self.names);
-        self.names = names::resolve(defined, self.sources, &self.modules, &domains, links);
+        self.names = names::resolve(defined, self.sources, modules, &domains, links);
     }
 
-    /// Registers every top-level name and reports duplicates.
+    /// Registers every top-level name in the table of names (imported files first) and
+    /// reports duplicates.
     fn declare(&mut self, modules: &[(FileId, ast::Module)]) {
         let mut counters: FastMap<DefKind, usize> = FastMap::default();
         let mut externs = 0usize;
-        for (_, m) in modules {
+        for (_, m) in modules.iter().rev() {
             for item in &m.items {
                 let (kind, name) = match &item.kind {
                     ast::ItemKind::Robot(r) => (DefKind::Robot, &r.name),

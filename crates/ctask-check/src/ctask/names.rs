@@ -13,7 +13,9 @@
 //! Every check builds it from the syntax trees it parsed, at O(1) hash lookups per use:
 //! [`define`] records the definitions before the checker's passes, which declare the
 //! top-level items in it and ask it what a top-level name denotes ([`Names::item`]);
-//! [`resolve`] adds the PDDL definitions and the uses once the passes have read the PDDL.
+//! [`resolve`] adds the PDDL definitions and the uses once the domain pass has read the
+//! PDDL, and the passes over bodies ask it which parameter a name refers to
+//! ([`Names::use_at`]).
 
 use ctask_syntax::ctask::ast::{self, CondKind, ExprKind, ItemKind};
 use ctask_syntax::pddl::ast as pddl;
@@ -233,6 +235,36 @@ impl Names {
             }
         }
         best
+    }
+
+    /// The occurrences whose span is exactly `span` (a binary search: they are sorted).
+    fn occurrences_at(&self, span: Span) -> &[Occurrence] {
+        let key = (span.file, span.start, span.end);
+        let lo = self
+            .occurrences
+            .partition_point(|x| (x.span.file, x.span.start, x.span.end) < key);
+        let hi = lo
+            + self.occurrences[lo..]
+                .iter()
+                .take_while(|x| x.span == span)
+                .count();
+        &self.occurrences[lo..hi]
+    }
+
+    /// The definition the name used at `span` refers to.
+    pub(crate) fn use_at(&self, span: Span) -> Option<DefId> {
+        self.occurrences_at(span)
+            .iter()
+            .find(|o| !o.is_def)
+            .map(|o| o.def)
+    }
+
+    /// The definition whose name is at `span`.
+    pub(crate) fn def_at(&self, span: Span) -> Option<DefId> {
+        self.occurrences_at(span)
+            .iter()
+            .find(|o| o.is_def)
+            .map(|o| o.def)
     }
 
     /// Every use of a definition (its own name excluded), in file and source order.
@@ -531,8 +563,20 @@ impl<'a> Builder<'a> {
     fn local(&mut self, name: &'a str, kind: DefKind, span: Span, signature: String) -> DefId {
         let id = self.def(name, kind, span, span, signature, None);
         if let Some(s) = self.scope_defs.last_mut() {
+            let open = self.locals.entry(name).or_default();
+            // A parameter or placeholder written twice in one list means its first
+            // declaration, as the checker lowers it (the second is reported). A scope's
+            // definitions come one after another, so an open one of at least the scope's
+            // first index is of this scope.
+            let repeated = matches!(kind, DefKind::Param | DefKind::Placeholder)
+                && open
+                    .last()
+                    .zip(s.first())
+                    .is_some_and(|(last, first)| last.idx() >= first.idx());
             s.push(id);
-            self.locals.entry(name).or_default().push(id);
+            if !repeated {
+                open.push(id);
+            }
         }
         id
     }
@@ -547,10 +591,13 @@ impl<'a> Builder<'a> {
             // Past an item's outermost scope no local name is visible.
             self.locals.clear();
         } else {
-            // The scope's names were pushed last, so each is the last of its name's list.
+            // The scope's names were pushed last, so each is the last of its name's list
+            // (unless it repeated a name of the scope, and was not pushed).
             for d in &defs {
                 let name = self.ix.defs[d.idx()].name.as_str();
-                if let Some(v) = self.locals.get_mut(name) {
+                if let Some(v) = self.locals.get_mut(name)
+                    && v.last() == Some(d)
+                {
                     v.pop();
                 }
             }
@@ -564,10 +611,17 @@ impl<'a> Builder<'a> {
         self.locals.get(name)?.last().copied()
     }
 
-    /// Resolves a name: local names first, then globals of the preferred kinds in order,
-    /// then any global of that name.
+    /// Resolves a name in a value position: local names first (an automaton state is not
+    /// a value, so a parameter of its name is still seen), then globals of the preferred
+    /// kinds in order, then any global of that name.
     fn resolve(&self, name: &str, prefer: &[DefKind]) -> Option<DefId> {
-        if let Some(d) = self.lookup_local(name) {
+        let local = self.locals.get(name).and_then(|v| {
+            v.iter()
+                .rev()
+                .copied()
+                .find(|d| self.kind(*d) != DefKind::State)
+        });
+        if let Some(d) = local {
             return Some(d);
         }
         // The first definition of a name is the first of its kind.
