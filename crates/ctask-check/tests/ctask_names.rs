@@ -170,3 +170,35 @@ fn truncated_programs_record_names_within_their_files() {
         }
     }
 }
+
+#[test]
+fn repeated_locals_mean_their_first_and_accepted_names_are_states() {
+    let text = "\
+action a(o: object, o: object) = automaton {
+  start s
+  state s { hand open -> s -> fin }
+  state s { hand close -> fin }
+  accept fin
+}
+";
+    let mut files = MemoryLoader::new();
+    let mut sources = SourceMap::new();
+    let c = check(&mut sources, "/p/a.ctask", text.as_bytes(), &mut files);
+    let n = &c.names;
+    let defs = |kind: DefKind, name: &str| -> Vec<_> {
+        (0..n.defs.len())
+            .map(ctask_check::ctask::names::DefId::from_idx)
+            .filter(|d| n.def(*d).kind == kind && n.def(*d).name == name)
+            .collect()
+    };
+    let states = defs(DefKind::State, "s");
+    assert_eq!(states.len(), 2);
+    // `start s` and both transitions to `s` mean the first state `s`.
+    assert_eq!(n.uses_of(states[0]).count(), 2);
+    assert_eq!(n.uses_of(states[1]).count(), 0);
+    // `fin` is defined where it is accepted, and the transitions to it are its uses.
+    let fin = defs(DefKind::State, "fin");
+    assert_eq!(fin.len(), 1);
+    assert_eq!(n.uses_of(fin[0]).count(), 2);
+    assert_eq!(defs(DefKind::Param, "o").len(), 2);
+}

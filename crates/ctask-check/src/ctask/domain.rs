@@ -632,9 +632,8 @@ impl Checker<'_> {
             self.push(d);
         }
         let mut out: Vec<Param> = Vec::new();
-        let mut written: FastSet<&str> = FastSet::default();
         for (i, n) in names.iter().enumerate() {
-            if !written.insert(n.text.as_str()) {
+            if self.repeated_local(n.span).is_some() {
                 self.push(Diagnostic::error(
                     codes::DUPLICATE,
                     format!("the placeholder `{}` is written twice", n.text),

@@ -884,34 +884,48 @@ impl Checker<'_> {
     }
 
     fn automaton(&mut self, a: &ast::Automaton, span: Span, ctx: &mut Ctx) -> Automaton {
-        // The states in order, and each name's index: an automaton may have thousands.
+        // The states in order. The table of names defines the states in a row, then the
+        // names only accepted, and resolves each use to the first state of its name: `of_def`
+        // is the state of each of those definitions, from the first (`None`: a repeat).
         let mut names: Vec<(String, Span)> = Vec::with_capacity(a.states.len());
-        let mut index: FastMap<&str, usize> = FastMap::default();
+        let mut of_def: Vec<Option<StateId>> = Vec::with_capacity(a.states.len());
         for s in &a.states {
-            if let Some(&first) = index.get(s.name.text.as_str()) {
+            if let Some(first) = self.repeated_local(s.name.span) {
                 self.push(
                     Diagnostic::error(
                         codes::DUPLICATE,
                         format!("the state `{}` is defined twice", s.name.text),
                         s.name.span,
                     )
-                    .with_label(names[first].1, "first defined here"),
+                    .with_label(first, "first defined here"),
                 );
+                of_def.push(None);
                 continue;
             }
-            index.insert(&s.name.text, names.len());
+            of_def.push(Some(StateId::from_idx(names.len())));
             names.push((s.name.text.as_str().to_owned(), s.name.span));
         }
         let with_body = names.len();
         for acc in &a.accepts {
-            if !index.contains_key(acc.text.as_str()) {
-                index.insert(&acc.text, names.len());
+            // A name only accepted is defined where it is first accepted.
+            if self.names.def_at(acc.span).is_some() {
+                of_def.push(Some(StateId::from_idx(names.len())));
                 names.push((acc.text.as_str().to_owned(), acc.span));
             }
         }
+        let first_def = a
+            .states
+            .first()
+            .map(|s| s.name.span)
+            .or_else(|| a.accepts.first().map(|n| n.span))
+            .and_then(|span| self.names.def_at(span));
+        let state_of = |c: &Self, id: &ast::Ident| -> Option<StateId> {
+            let d = c.names.use_at(id.span).or_else(|| c.names.def_at(id.span))?;
+            *of_def.get(d.idx().checked_sub(first_def?.idx())?)?
+        };
         let resolve = |c: &mut Self, id: &ast::Ident| -> Option<StateId> {
-            match index.get(id.text.as_str()) {
-                Some(&i) => Some(StateId::from_idx(i)),
+            match state_of(c, id) {
+                Some(i) => Some(i),
                 None => {
                     c.unknown(
                         codes::UNKNOWN_STATE,
@@ -973,14 +987,10 @@ impl Checker<'_> {
         for s in &accepting {
             is_accepting[s.idx()] = true;
         }
-        let mut seen = FastSet::default();
-        for s in &a.states {
-            let Some(&i) = index.get(s.name.text.as_str()) else {
+        for (s, i) in a.states.iter().zip(&of_def) {
+            let Some(i) = i.map(StateId::idx) else {
                 continue;
             };
-            if !seen.insert(i) {
-                continue;
-            }
             if is_accepting[i] && !s.branches.is_empty() {
                 self.push(Diagnostic::error(
                     codes::DUPLICATE,

@@ -1289,14 +1289,18 @@ impl<'a> Checker<'a> {
         }
     }
 
+    /// Where the first parameter, placeholder or state of its list is named, when the
+    /// one named at `span` repeats its name (as the table of names found).
+    pub(crate) fn repeated_local(&self, span: Span) -> Option<Span> {
+        let first = self.names.repeats(self.names.def_at(span)?)?;
+        Some(self.names.def(first).name_span)
+    }
+
     /// Lowers parameter declarations `name: kind | class`.
     pub fn params(&mut self, params: &[ast::Param]) -> Vec<Param> {
         let mut out: Vec<Param> = Vec::with_capacity(params.len());
-        // Where each name was first declared: a map, since a generated action may have
-        // thousands of parameters.
-        let mut first_of: FastMap<&str, Span> = FastMap::default();
         for p in params {
-            if let Some(&first) = first_of.get(p.name.text.as_str()) {
+            if let Some(first) = self.repeated_local(p.name.span) {
                 self.push(
                     Diagnostic::error(
                         codes::DUPLICATE,
@@ -1306,7 +1310,6 @@ impl<'a> Checker<'a> {
                     .with_label(first, "first declared here"),
                 );
             }
-            first_of.entry(&p.name.text).or_insert(p.name.span);
             let ty = self.entity_type(&p.types);
             out.push(Param {
                 name: p.name.text.to_string(),

@@ -14,8 +14,9 @@
 //! [`define`] records the definitions before the checker's passes, which declare the
 //! top-level items in it and ask it what a top-level name denotes ([`Names::item`]);
 //! [`resolve`] adds the PDDL definitions and the uses once the domain pass has read the
-//! PDDL, and the passes over bodies ask it which parameter a name refers to
-//! ([`Names::use_at`]).
+//! PDDL, and the passes over bodies ask it which parameter, placeholder or automaton
+//! state a name refers to ([`Names::use_at`]) and which of them repeat a name of their
+//! list ([`Names::repeats`]).
 
 use ctask_syntax::ctask::ast::{self, CondKind, ExprKind, ItemKind};
 use ctask_syntax::pddl::ast as pddl;
@@ -189,6 +190,9 @@ pub struct Names {
     members: FastMap<(DefId, String), Vec<DefId>>,
     /// The definition of each top-level item, by the span of its name.
     item_at: FastMap<Span, DefId>,
+    /// Each parameter, placeholder or automaton state that repeats a name of its own
+    /// list, with the first of that name, which its uses mean.
+    repeats: FastMap<DefId, DefId>,
     /// The item each top-level name denotes for the checker: the first item of that name
     /// in the order the checker declares them (imported files first), whatever its kind;
     /// a later item of the name is a duplicate and denotes nothing.
@@ -249,6 +253,11 @@ impl Names {
                 .take_while(|x| x.span == span)
                 .count();
         &self.occurrences[lo..hi]
+    }
+
+    /// The earlier definition of its list whose name the local definition `def` repeats.
+    pub(crate) fn repeats(&self, def: DefId) -> Option<DefId> {
+        self.repeats.get(&def).copied()
     }
 
     /// The definition the name used at `span` refers to.
@@ -564,18 +573,24 @@ impl<'a> Builder<'a> {
         let id = self.def(name, kind, span, span, signature, None);
         if let Some(s) = self.scope_defs.last_mut() {
             let open = self.locals.entry(name).or_default();
-            // A parameter or placeholder written twice in one list means its first
+            // A parameter, placeholder or state written twice in one list means its first
             // declaration, as the checker lowers it (the second is reported). A scope's
             // definitions come one after another, so an open one of at least the scope's
             // first index is of this scope.
-            let repeated = matches!(kind, DefKind::Param | DefKind::Placeholder)
-                && open
-                    .last()
-                    .zip(s.first())
-                    .is_some_and(|(last, first)| last.idx() >= first.idx());
+            let repeated = open
+                .last()
+                .zip(s.first())
+                .filter(|(last, first)| {
+                    matches!(kind, DefKind::Param | DefKind::Placeholder | DefKind::State)
+                        && last.idx() >= first.idx()
+                })
+                .map(|(last, _)| *last);
             s.push(id);
-            if !repeated {
-                open.push(id);
+            match repeated {
+                Some(first) => {
+                    self.ix.repeats.insert(id, first);
+                }
+                None => open.push(id),
             }
         }
         id
@@ -1399,6 +1414,19 @@ impl<'a> Builder<'a> {
                 for s in &a.states {
                     let sig = format!("state {} ({} branches)", s.name.text, s.branches.len());
                     self.local(&s.name.text, DefKind::State, s.name.span, sig);
+                }
+                // A name only accepted is a state without actions, defined where it is
+                // first accepted.
+                for n in &a.accepts {
+                    let first = self.scope_defs.last().and_then(|s| s.first().copied());
+                    let open = self.lookup_local(&n.text).filter(|d| {
+                        self.kind(*d) == DefKind::State
+                            && first.is_some_and(|f| d.idx() >= f.idx())
+                    });
+                    if open.is_none() {
+                        let sig = format!("state {} (accepting)", n.text);
+                        self.local(&n.text, DefKind::State, n.span, sig);
+                    }
                 }
                 for n in a.starts.iter().chain(&a.accepts) {
                     self.use_strict(n, &[DefKind::State]);
