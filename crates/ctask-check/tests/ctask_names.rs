@@ -134,13 +134,34 @@ fn imports_are_file_links_and_occurrences_are_sorted() {
 }
 
 #[test]
-fn a_plain_check_resolves_the_same_names_without_file_links() {
+fn a_plain_check_resolves_the_same_ctask_names_without_pddl_names_or_file_links() {
     let mut files = MemoryLoader::new().with("/p/lib.ctask", LIB);
     let mut sources = SourceMap::new();
     let c = check(&mut sources, "/p/main.ctask", MAIN.as_bytes(), &mut files);
     let (_, n) = names();
-    assert_eq!(c.names.defs, n.defs);
-    assert_eq!(c.names.occurrences, n.occurrences);
+    let pddl = |k: DefKind| {
+        matches!(
+            k,
+            DefKind::PddlType
+                | DefKind::PddlPredicate
+                | DefKind::PddlAction
+                | DefKind::PddlConstant
+                | DefKind::PddlObject
+                | DefKind::PddlVariable
+        )
+    };
+    let ctask_defs: Vec<_> = n.defs.iter().filter(|d| !pddl(d.kind)).cloned().collect();
+    assert!(ctask_defs.len() < n.defs.len());
+    assert_eq!(c.names.defs, ctask_defs);
+    // The same uses of the same definitions, which have other indices.
+    let uses = |x: &Names| -> Vec<_> {
+        x.occurrences
+            .iter()
+            .filter(|o| !pddl(x.def(o.def).kind))
+            .map(|o| (o.span, o.is_def, x.def(o.def).clone()))
+            .collect()
+    };
+    assert_eq!(uses(&c.names), uses(&n));
     assert!(c.names.file_links.is_empty() && !n.file_links.is_empty());
 }
 

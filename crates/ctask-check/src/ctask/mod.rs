@@ -180,9 +180,9 @@ pub struct Checked {
     /// (the checked file first), for tools such as the editor that need the trees too and
     /// should not parse again.
     pub modules: Vec<(FileId, ast::Module)>,
-    /// The definitions and uses of every name, as the check resolved them; the strings
-    /// naming files and the PDDL problems of domain texts only when the check was asked to
-    /// record them ([`check_with_names`]).
+    /// The definitions and uses of every name, as the check resolved them; the PDDL names,
+    /// the PDDL problems of domain texts and the strings naming files only when the check
+    /// was asked to record them ([`check_with_names`]).
     pub names: names::Names,
 }
 
@@ -215,7 +215,8 @@ pub fn check_cancellable(
 }
 
 /// Like [`check_cancellable`], and records in the table of names ([`Checked::names`]) what
-/// only the editor's queries read: the file links and the PDDL problems of domain texts.
+/// only the editor's queries read: the PDDL definitions and their uses, the PDDL problems
+/// of domain texts and the file links.
 pub fn check_with_names(
     sources: &mut SourceMap,
     path: &str,
@@ -422,9 +423,9 @@ pub(crate) struct Checker<'a> {
     cancel: ctask_syntax::ctask::Cancel<'a>,
     /// Set once `cancel` has said so.
     stopped: bool,
-    /// Whether to record in the table of names what only the editor reads: where the
-    /// checked file's imports led, and the PDDL problems of each domain item's text (which
-    /// the check itself ignores), by the span of the item's name.
+    /// Whether to record in the table of names what only the editor reads: the PDDL names,
+    /// where the checked file's imports led, and the PDDL problems of each domain item's
+    /// text (which the check itself ignores), by the span of the item's name.
     record_names: bool,
     import_links: Vec<names::FileLink>,
     name_problems: FastMap<Span, Vec<ctask_syntax::pddl::ast::Problem>>,
@@ -1064,9 +1065,14 @@ impl<'a> Checker<'a> {
                     continue;
                 };
                 let info = domain_of.get(&d.name.span).map(|&i| &self.domain_info[i]);
+                // The PDDL names only the editor reads: the checker resolves them while
+                // lowering, and a check of a program holding a million of them should not
+                // pay for a second table of them.
                 domains.push(names::DomainTrees {
                     item: d,
-                    domain: info.and_then(|i| i.ast.as_ref()),
+                    domain: info
+                        .and_then(|i| i.ast.as_ref())
+                        .filter(|_| self.record_names),
                     problems: self
                         .name_problems
                         .get(&d.name.span)

@@ -13,8 +13,8 @@
 //! Every check builds it from the syntax trees it parsed, at O(1) hash lookups per use:
 //! [`define`] records the definitions before the checker's passes, which declare the
 //! top-level items in it and ask it what a top-level name denotes ([`Names::item`]);
-//! [`resolve`] adds the PDDL definitions and the uses once the domain pass has read the
-//! PDDL, and the passes over bodies ask it which parameter, placeholder or automaton
+//! [`resolve`] adds the uses (and, for the editor, the PDDL definitions) once the domain
+//! pass has read the PDDL, and the passes over bodies ask it which parameter, placeholder or automaton
 //! state a name refers to ([`Names::use_at`]) and which of them repeat a name of their
 //! list ([`Names::repeats`]).
 
