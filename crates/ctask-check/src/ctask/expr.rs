@@ -54,8 +54,9 @@ impl Ctx {
     /// The index of the parameter the name `name` refers to, as the table of names
     /// resolved its use (the first, if it is declared twice).
     pub fn param(&self, name: &ast::Ident, names: &Names) -> Option<usize> {
+        let first = self.first_param?;
         let d = names.use_at(name.span)?;
-        let i = d.idx().checked_sub(self.first_param?.idx())?;
+        let i = d.idx().checked_sub(first.idx())?;
         (self.params.get(i)?.span == names.def(d).name_span).then_some(i)
     }
 }

@@ -182,10 +182,8 @@ pub struct Names {
     pub scopes: Vec<Scope>,
     pub file_links: Vec<FileLink>,
     pub pddl_regions: Vec<PddlRegion>,
-    /// The first global (non-local) definition of each kind a name has, in definition
-    /// order: a use resolves by a short list of preferred kinds in one step per kind,
-    /// however many definitions share its name.
-    globals: FastMap<String, Vec<DefId>>,
+    /// The global (non-local) definitions of each name.
+    globals: FastMap<String, Global>,
     /// Definitions of each domain by lower-cased name.
     members: FastMap<(DefId, String), Vec<DefId>>,
     /// The definition of each top-level item, by the span of its name.
@@ -193,10 +191,19 @@ pub struct Names {
     /// Each parameter, placeholder or automaton state that repeats a name of its own
     /// list, with the first of that name, which its uses mean.
     repeats: FastMap<DefId, DefId>,
-    /// The item each top-level name denotes for the checker: the first item of that name
-    /// in the order the checker declares them (imported files first), whatever its kind;
-    /// a later item of the name is a duplicate and denotes nothing.
-    items: FastMap<String, Item>,
+}
+
+/// The global definitions of one name.
+#[derive(Clone, Debug, Default)]
+struct Global {
+    /// The first definition of each kind the name has, in definition order: a use
+    /// resolves by a short list of preferred kinds in one step per kind, however many
+    /// definitions share its name.
+    defs: Vec<DefId>,
+    /// The item the name denotes for the checker: the first item of that name in the
+    /// order the checker declares them (imported files first), whatever its kind; a later
+    /// item of the name is a duplicate and denotes nothing.
+    item: Option<Item>,
 }
 
 /// A top-level item as the checker resolves names to it: its definition, the checker's
@@ -287,6 +294,7 @@ impl Names {
     pub fn global(&self, name: &str, kind: DefKind) -> Option<DefId> {
         self.globals
             .get(name)?
+            .defs
             .iter()
             .copied()
             .find(|d| self.defs[d.idx()].kind == kind)
@@ -336,7 +344,7 @@ impl Names {
     fn add(&mut self, def: Def, global: bool) -> DefId {
         let id = DefId::from_idx(self.defs.len());
         if global {
-            let first = self.globals.entry(def.name.clone()).or_default();
+            let first = &mut self.globals.entry(def.name.clone()).or_default().defs;
             if !first.iter().any(|d| self.defs[d.idx()].kind == def.kind) {
                 first.push(id);
             }
@@ -355,7 +363,7 @@ impl Names {
 
     /// The item the top-level name `name` denotes (see [`Names::declare_item`]).
     pub(crate) fn item(&self, name: &str) -> Option<Item> {
-        self.items.get(name).copied()
+        self.globals.get(name)?.item
     }
 
     /// The definition of the top-level item whose name is at `name_span`.
@@ -366,10 +374,15 @@ impl Names {
     /// Makes `name` denote `item`, unless it already denotes an earlier item, which is
     /// returned (the new one is then a duplicate).
     pub(crate) fn declare_item(&mut self, name: &str, item: Item) -> Result<(), Item> {
-        match self.items.get(name) {
+        // An item's definition is global, so its name has an entry.
+        let slot = match self.globals.get_mut(name) {
+            Some(g) => &mut g.item,
+            None => &mut self.globals.entry(name.to_string()).or_default().item,
+        };
+        match slot {
             Some(first) => Err(*first),
             None => {
-                self.items.insert(name.to_string(), item);
+                *slot = Some(item);
                 Ok(())
             }
         }
@@ -377,7 +390,9 @@ impl Names {
 
     /// Every top-level name with the item it denotes, in no particular order.
     pub(crate) fn items(&self) -> impl Iterator<Item = (&str, Item)> + '_ {
-        self.items.iter().map(|(n, i)| (n.as_str(), *i))
+        self.globals
+            .iter()
+            .filter_map(|(n, g)| Some((n.as_str(), g.item?)))
     }
 
     fn member(&self, domain: DefId, name: &str, kind: DefKind) -> Option<DefId> {
@@ -639,11 +654,17 @@ impl<'a> Builder<'a> {
         if let Some(d) = local {
             return Some(d);
         }
-        // The first definition of a name is the first of its kind.
-        prefer
+        // The first definition of a name is the first of its kind. One hash lookup: a
+        // generated body may use one name a million times.
+        let defs = &self.ix.globals.get(name)?.defs;
+        self.first_of(defs, prefer).or_else(|| defs.first().copied())
+    }
+
+    /// The first of `defs` of the first of `kinds` that has one.
+    fn first_of(&self, defs: &[DefId], kinds: &[DefKind]) -> Option<DefId> {
+        kinds
             .iter()
-            .find_map(|k| self.ix.global(name, *k))
-            .or_else(|| self.ix.globals.get(name)?.first().copied())
+            .find_map(|k| defs.iter().copied().find(|d| self.kind(*d) == *k))
     }
 
     fn use_name(&mut self, id: &'a ast::Ident, prefer: &[DefKind]) -> Option<DefId> {
@@ -657,7 +678,7 @@ impl<'a> Builder<'a> {
         let d = self
             .lookup_local(&id.text)
             .filter(|d| kinds.contains(&self.kind(*d)))
-            .or_else(|| kinds.iter().find_map(|k| self.ix.global(&id.text, *k)))?;
+            .or_else(|| self.first_of(&self.ix.globals.get(id.text.as_str())?.defs, kinds))?;
         self.occ(id.span, d, false);
         Some(d)
     }
