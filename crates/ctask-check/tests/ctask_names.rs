@@ -134,11 +134,35 @@ fn imports_are_file_links_and_occurrences_are_sorted() {
 }
 
 #[test]
-fn a_plain_check_records_no_names() {
+fn a_plain_check_resolves_the_same_ctask_names_without_pddl_names_or_file_links() {
     let mut files = MemoryLoader::new().with("/p/lib.ctask", LIB);
     let mut sources = SourceMap::new();
     let c = check(&mut sources, "/p/main.ctask", MAIN.as_bytes(), &mut files);
-    assert!(c.names.defs.is_empty() && c.names.occurrences.is_empty());
+    let (_, n) = names();
+    let pddl = |k: DefKind| {
+        matches!(
+            k,
+            DefKind::PddlType
+                | DefKind::PddlPredicate
+                | DefKind::PddlAction
+                | DefKind::PddlConstant
+                | DefKind::PddlObject
+                | DefKind::PddlVariable
+        )
+    };
+    let ctask_defs: Vec<_> = n.defs.iter().filter(|d| !pddl(d.kind)).cloned().collect();
+    assert!(ctask_defs.len() < n.defs.len());
+    assert_eq!(c.names.defs, ctask_defs);
+    // The same uses of the same definitions, which have other indices.
+    let uses = |x: &Names| -> Vec<_> {
+        x.occurrences
+            .iter()
+            .filter(|o| !pddl(x.def(o.def).kind))
+            .map(|o| (o.span, o.is_def, x.def(o.def).clone()))
+            .collect()
+    };
+    assert_eq!(uses(&c.names), uses(&n));
+    assert!(c.names.file_links.is_empty() && !n.file_links.is_empty());
 }
 
 #[test]
@@ -166,4 +190,36 @@ fn truncated_programs_record_names_within_their_files() {
             );
         }
     }
+}
+
+#[test]
+fn repeated_locals_mean_their_first_and_accepted_names_are_states() {
+    let text = "\
+action a(o: object, o: object) = automaton {
+  start s
+  state s { hand open -> s -> fin }
+  state s { hand close -> fin }
+  accept fin
+}
+";
+    let mut files = MemoryLoader::new();
+    let mut sources = SourceMap::new();
+    let c = check(&mut sources, "/p/a.ctask", text.as_bytes(), &mut files);
+    let n = &c.names;
+    let defs = |kind: DefKind, name: &str| -> Vec<_> {
+        (0..n.defs.len())
+            .map(ctask_check::ctask::names::DefId::from_idx)
+            .filter(|d| n.def(*d).kind == kind && n.def(*d).name == name)
+            .collect()
+    };
+    let states = defs(DefKind::State, "s");
+    assert_eq!(states.len(), 2);
+    // `start s` and both transitions to `s` mean the first state `s`.
+    assert_eq!(n.uses_of(states[0]).count(), 2);
+    assert_eq!(n.uses_of(states[1]).count(), 0);
+    // `fin` is defined where it is accepted, and the transitions to it are its uses.
+    let fin = defs(DefKind::State, "fin");
+    assert_eq!(fin.len(), 1);
+    assert_eq!(n.uses_of(fin[0]).count(), 2);
+    assert_eq!(defs(DefKind::Param, "o").len(), 2);
 }

@@ -267,7 +267,7 @@ impl Checker<'_> {
     }
 
     pub(super) fn bind(&mut self, _file: FileId, b: &ast::Bind, span: Span) {
-        let Some(def) = self.defs.get(b.domain.text.as_str()).copied() else {
+        let Some(def) = self.names.item(&b.domain.text) else {
             if self.diags_full() {
                 self.count_dropped_error();
             } else if !self.broken.contains(b.domain.text.as_str()) {
@@ -287,7 +287,7 @@ impl Checker<'_> {
                     ),
                     b.domain.span,
                 )
-                .with_label(def.span, "defined here"),
+                .with_label(self.item_span(def), "defined here"),
             );
             return;
         }
@@ -475,7 +475,7 @@ impl Checker<'_> {
                 &lower,
                 pspans.predicates.get(pi).copied(),
             );
-            let mut ctx = Ctx::new(params.clone());
+            let mut ctx = Ctx::new(params.clone(), &self.names);
             ctx.binding = true;
             let cond = self.cond(&p.body, &params, Some(&mut ctx));
             preds[pi] = Some(PredicateBinding {
@@ -525,7 +525,7 @@ impl Checker<'_> {
                 &lower,
                 pspans.actions.get(ai).copied(),
             );
-            let mut ctx = Ctx::new(params.clone());
+            let mut ctx = Ctx::new(params.clone(), &self.names);
             ctx.binding = true;
             let body = self.expr(&a.body, &mut ctx);
             calls.extend(ctx.calls);
@@ -632,9 +632,8 @@ impl Checker<'_> {
             self.push(d);
         }
         let mut out: Vec<Param> = Vec::new();
-        let mut written: FastSet<&str> = FastSet::default();
         for (i, n) in names.iter().enumerate() {
-            if !written.insert(n.text.as_str()) {
+            if self.repeated_local(n.span).is_some() {
                 self.push(Diagnostic::error(
                     codes::DUPLICATE,
                     format!("the placeholder `{}` is written twice", n.text),

@@ -9,6 +9,7 @@ use ctask_syntax::{Diagnostic, FileId, Span};
 
 use super::builtins::{self, OptionKind};
 use super::values::Quantity;
+use super::names::{DefId, Names};
 use super::{Checker, DefKind, Need, codes};
 use crate::model::*;
 
@@ -18,8 +19,9 @@ pub(crate) struct Ctx {
     /// Shared, so that a condition inside the body (a guard, `until`) can take them while
     /// the context is borrowed, without a copy each time.
     pub params: std::rc::Rc<[Param]>,
-    /// Each parameter name's index, for bodies with many parameters (a few are scanned).
-    index: Option<FastMap<String, usize>>,
+    /// The definition of the first parameter in the table of names, whose parameters
+    /// follow it in order: a use of a parameter is found by what the table resolved it to.
+    first_param: Option<DefId>,
     /// True inside a binding, where kind mismatches are binding errors (C0404).
     pub binding: bool,
     pub in_guard: bool,
@@ -32,17 +34,13 @@ pub(crate) struct Ctx {
 }
 
 impl Ctx {
-    pub fn new(params: Vec<Param>) -> Self {
-        let index = (params.len() > 8).then(|| {
-            let mut m = FastMap::default();
-            for (i, p) in params.iter().enumerate() {
-                m.entry(p.name.clone()).or_insert(i);
-            }
-            m
-        });
+    /// The context of a body with `params`; `names` is the check's table of names, where
+    /// their definitions are.
+    pub fn new(params: Vec<Param>, names: &Names) -> Self {
+        let first_param = params.first().and_then(|p| names.def_at(p.span));
         Ctx {
             params: params.into(),
-            index,
+            first_param,
             binding: false,
             in_guard: false,
             calls: Vec::new(),
@@ -53,12 +51,13 @@ impl Ctx {
         }
     }
 
-    /// The index of the parameter named `name` (the first, if it is declared twice).
-    pub fn param(&self, name: &str) -> Option<usize> {
-        match &self.index {
-            Some(m) => m.get(name).copied(),
-            None => self.params.iter().position(|p| p.name == name),
-        }
+    /// The index of the parameter the name `name` refers to, as the table of names
+    /// resolved its use (the first, if it is declared twice).
+    pub fn param(&self, name: &ast::Ident, names: &Names) -> Option<usize> {
+        let first = self.first_param?;
+        let d = names.use_at(name.span)?;
+        let i = d.idx().checked_sub(first.idx())?;
+        (self.params.get(i)?.span == names.def(d).name_span).then_some(i)
     }
 }
 
@@ -171,7 +170,7 @@ impl Checker<'_> {
             });
         }
         let name = path.head();
-        if let Some(i) = ctx.param(&name.text) {
+        if let Some(i) = ctx.param(name, &self.names) {
             let param = &ctx.params[i];
             if !self.type_fits(&param.ty, want) {
                 let pty = param.ty.clone();
@@ -584,7 +583,7 @@ impl Checker<'_> {
             }
             ast::ExprKind::Call(call) => {
                 if let Some(form) = keyword_form(&call.name.text)
-                    && !self.defs.contains_key(call.name.text.as_str())
+                    && self.names.item(&call.name.text).is_none()
                 {
                     self.push(
                         Diagnostic::error(
@@ -886,34 +885,48 @@ impl Checker<'_> {
     }
 
     fn automaton(&mut self, a: &ast::Automaton, span: Span, ctx: &mut Ctx) -> Automaton {
-        // The states in order, and each name's index: an automaton may have thousands.
+        // The states in order. The table of names defines the states in a row, then the
+        // names only accepted, and resolves each use to the first state of its name: `of_def`
+        // is the state of each of those definitions, from the first (`None`: a repeat).
         let mut names: Vec<(String, Span)> = Vec::with_capacity(a.states.len());
-        let mut index: FastMap<&str, usize> = FastMap::default();
+        let mut of_def: Vec<Option<StateId>> = Vec::with_capacity(a.states.len());
         for s in &a.states {
-            if let Some(&first) = index.get(s.name.text.as_str()) {
+            if let Some(first) = self.repeated_local(s.name.span) {
                 self.push(
                     Diagnostic::error(
                         codes::DUPLICATE,
                         format!("the state `{}` is defined twice", s.name.text),
                         s.name.span,
                     )
-                    .with_label(names[first].1, "first defined here"),
+                    .with_label(first, "first defined here"),
                 );
+                of_def.push(None);
                 continue;
             }
-            index.insert(&s.name.text, names.len());
+            of_def.push(Some(StateId::from_idx(names.len())));
             names.push((s.name.text.as_str().to_owned(), s.name.span));
         }
         let with_body = names.len();
         for acc in &a.accepts {
-            if !index.contains_key(acc.text.as_str()) {
-                index.insert(&acc.text, names.len());
+            // A name only accepted is defined where it is first accepted.
+            if self.names.def_at(acc.span).is_some() {
+                of_def.push(Some(StateId::from_idx(names.len())));
                 names.push((acc.text.as_str().to_owned(), acc.span));
             }
         }
+        let first_def = a
+            .states
+            .first()
+            .map(|s| s.name.span)
+            .or_else(|| a.accepts.first().map(|n| n.span))
+            .and_then(|span| self.names.def_at(span));
+        let state_of = |c: &Self, id: &ast::Ident| -> Option<StateId> {
+            let d = c.names.use_at(id.span).or_else(|| c.names.def_at(id.span))?;
+            *of_def.get(d.idx().checked_sub(first_def?.idx())?)?
+        };
         let resolve = |c: &mut Self, id: &ast::Ident| -> Option<StateId> {
-            match index.get(id.text.as_str()) {
-                Some(&i) => Some(StateId::from_idx(i)),
+            match state_of(c, id) {
+                Some(i) => Some(i),
                 None => {
                     c.unknown(
                         codes::UNKNOWN_STATE,
@@ -975,14 +988,10 @@ impl Checker<'_> {
         for s in &accepting {
             is_accepting[s.idx()] = true;
         }
-        let mut seen = FastSet::default();
-        for s in &a.states {
-            let Some(&i) = index.get(s.name.text.as_str()) else {
+        for (s, i) in a.states.iter().zip(&of_def) {
+            let Some(i) = i.map(StateId::idx) else {
                 continue;
             };
-            if !seen.insert(i) {
-                continue;
-            }
             if is_accepting[i] && !s.branches.is_empty() {
                 self.push(Diagnostic::error(
                     codes::DUPLICATE,
@@ -1089,7 +1098,7 @@ impl Checker<'_> {
         let ctx = match ctx {
             Some(c) => c,
             None => {
-                own = Ctx::new(params.to_vec());
+                own = Ctx::new(params.to_vec(), &self.names);
                 &mut own
             }
         };
@@ -1216,7 +1225,7 @@ impl Checker<'_> {
                 span,
             ));
         }
-        let def = match self.defs.get(name.text.as_str()).copied() {
+        let def = match self.names.item(&name.text) {
             Some(d) if PRED_KINDS.contains(&d.kind) => {
                 self.used.mark(d.kind, d.index);
                 d
@@ -1230,7 +1239,7 @@ impl Checker<'_> {
                 if !self.guard_error(ctx, name.span, msg.clone()) {
                     self.push(
                         Diagnostic::error(codes::WRONG_TYPE, msg, name.span)
-                            .with_label(d.span, "defined here"),
+                            .with_label(self.item_span(d), "defined here"),
                     );
                 }
                 return Cond::True;
@@ -1363,7 +1372,7 @@ impl Checker<'_> {
                 continue;
             }
             let name = path.head();
-            let have = if let Some(q) = ctx.param(&name.text).map(|i| &ctx.params[i]) {
+            let have = if let Some(q) = ctx.param(name, &self.names).map(|i| &ctx.params[i]) {
                 ArgKind::Param(q.ty.clone(), q.span)
             } else if let Some((kind, class)) = self.entities.get(name.text.as_str()).cloned() {
                 ArgKind::Entity(kind, class)
@@ -1586,7 +1595,7 @@ impl Checker<'_> {
 
     pub(super) fn task(&mut self, _file: FileId, t: &ast::TaskDef, _span: Span) {
         let world = self.lookup(&t.world, &[DefKind::World], "world", &[]);
-        let mut ctx = Ctx::new(Vec::new());
+        let mut ctx = Ctx::new(Vec::new(), &self.names);
         let body = self.expr(&t.body, &mut ctx);
         let goal = t.goal.as_ref().map(|g| self.cond(g, &[], Some(&mut ctx)));
         let Some(wdef) = world else { return };

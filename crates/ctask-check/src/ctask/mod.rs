@@ -180,8 +180,9 @@ pub struct Checked {
     /// (the checked file first), for tools such as the editor that need the trees too and
     /// should not parse again.
     pub modules: Vec<(FileId, ast::Module)>,
-    /// The definitions and uses of every name; empty unless the check was asked to record
-    /// them ([`check_with_names`]).
+    /// The definitions and uses of every name, as the check resolved them; the PDDL names,
+    /// the PDDL problems of domain texts and the strings naming files only when the check
+    /// was asked to record them ([`check_with_names`]).
     pub names: names::Names,
 }
 
@@ -213,8 +214,9 @@ pub fn check_cancellable(
     check_recording(sources, path, bytes, loader, cancel, false)
 }
 
-/// Like [`check_cancellable`], and records the table of names ([`Checked::names`]) that
-/// the editor's queries read.
+/// Like [`check_cancellable`], and records in the table of names ([`Checked::names`]) what
+/// only the editor's queries read: the PDDL definitions and their uses, the PDDL problems
+/// of domain texts and the file links.
 pub fn check_with_names(
     sources: &mut SourceMap,
     path: &str,
@@ -400,14 +402,6 @@ impl DefKind {
     }
 }
 
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Def {
-    pub kind: DefKind,
-    /// The index in the model table of that kind (for externs, in `Model::externs`).
-    pub index: usize,
-    pub span: Span,
-}
-
 /// Where an action body reaches into the world: checked again per task against the task's
 /// world and robot. Names as written: most fit inline, and a body may use one entity a
 /// million times.
@@ -429,18 +423,19 @@ pub(crate) struct Checker<'a> {
     cancel: ctask_syntax::ctask::Cancel<'a>,
     /// Set once `cancel` has said so.
     stopped: bool,
-    /// Whether to record the table of names, and what it needs besides the trees: where
-    /// the checked file's imports led, and the PDDL problems of each domain item's text
-    /// (which the check itself ignores), by the span of the item's name.
+    /// Whether to record in the table of names what only the editor reads: the PDDL names,
+    /// where the checked file's imports led, and the PDDL problems of each domain item's
+    /// text (which the check itself ignores), by the span of the item's name.
     record_names: bool,
     import_links: Vec<names::FileLink>,
     name_problems: FastMap<Span, Vec<ctask_syntax::pddl::ast::Problem>>,
-    names: names::Names,
+    /// The table of names: every definition and use; the checker declares its top-level
+    /// items in it and resolves their names through it.
+    pub(crate) names: names::Names,
     pub diags: Diags,
     pub model: Model,
     /// Parsed files in load order; the root first.
     pub modules: Vec<(FileId, ast::Module)>,
-    pub defs: FastMap<String, Def>,
     /// The defined names by length in characters, for "did you mean": a suggestion is
     /// within a third of the name's length, so only names of about the same length are
     /// compared. Built once all names are declared.
@@ -558,7 +553,6 @@ impl<'a> Checker<'a> {
             diags: Diags::with_overflow_code(ctask_syntax::ctask::codes::TOO_MANY_ERRORS),
             model: Model::default(),
             modules: Vec::new(),
-            defs: FastMap::default(),
             by_length: Vec::new(),
             suggest_budget: std::cell::Cell::new(SUGGEST_BUDGET),
             plan_budget: PLAN_BUDGET,
@@ -909,10 +903,10 @@ impl<'a> Checker<'a> {
     // ----- the passes -----
 
     fn run(&mut self) {
-        let mut modules = std::mem::take(&mut self.modules);
+        let modules = std::mem::take(&mut self.modules);
+        self.names = names::define(self.sources, &modules);
         // Imported files first: a name the root file redefines is reported in the root.
-        modules.reverse();
-        for (_, m) in &modules {
+        for (_, m) in modules.iter().rev() {
             for (_, id) in &m.broken {
                 self.broken.insert(id.text.to_string());
             }
@@ -920,6 +914,7 @@ impl<'a> Checker<'a> {
         self.declare(&modules);
         let items: Vec<(FileId, &ast::Item)> = modules
             .iter()
+            .rev()
             .flat_map(|(f, m)| m.items.iter().map(move |i| (*f, i)))
             .collect();
 
@@ -938,6 +933,9 @@ impl<'a> Checker<'a> {
                 self.domain(*f, d, i.span);
             }
         }
+        // The uses of names resolved once the PDDL is read, for the passes that ask the
+        // table what a name in a body refers to.
+        self.resolve_names(&modules);
         // Signatures before bodies, so that any body may use any definition.
         for (_, i) in &items {
             match &i.kind {
@@ -993,7 +991,7 @@ impl<'a> Checker<'a> {
             }
         }
         if self.cancelled() {
-            modules.reverse();
+            drop(items);
             self.modules = modules;
             return;
         }
@@ -1007,7 +1005,7 @@ impl<'a> Checker<'a> {
             match &i.kind {
                 ast::ItemKind::Predicate(d) => {
                     let params = self.model.predicates[pi].params.clone();
-                    let mut ctx = expr::Ctx::new(params.clone());
+                    let mut ctx = expr::Ctx::new(params.clone(), &self.names);
                     let body = self.cond(&d.body, &params, Some(&mut ctx));
                     self.model.predicates[pi].body = body;
                     self.pred_needs.push(ctx.needs);
@@ -1015,7 +1013,7 @@ impl<'a> Checker<'a> {
                 }
                 ast::ItemKind::Action(d) => {
                     let params = self.model.actions[ai].params.clone();
-                    let mut ctx = expr::Ctx::new(params);
+                    let mut ctx = expr::Ctx::new(params, &self.names);
                     let body = self.expr(&d.body, &mut ctx);
                     self.model.actions[ai].body = body;
                     self.finish_ctx(ctx, ai);
@@ -1046,15 +1044,13 @@ impl<'a> Checker<'a> {
         self.check_bound_uses();
         self.check_bound_args();
         self.unused(&items);
-        modules.reverse();
+        drop(items);
         self.modules = modules;
-        if self.record_names {
-            self.build_names();
-        }
     }
 
-    /// Builds the table of names from the trees this check read.
-    fn build_names(&mut self) {
+    /// Completes the table of names with the PDDL the domain pass read and every use, for
+    /// the passes after it: `modules` are the trees, the checked file first.
+    fn resolve_names(&mut self, modules: &[(FileId, ast::Module)]) {
         let domain_of: FastMap<Span, usize> = self
             .model
             .domains
@@ -1063,15 +1059,20 @@ impl<'a> Checker<'a> {
             .map(|(i, d)| (d.span, i))
             .collect();
         let mut domains = Vec::new();
-        for (_, m) in &self.modules {
+        for (_, m) in modules {
             for item in &m.items {
                 let ast::ItemKind::Domain(d) = &item.kind else {
                     continue;
                 };
                 let info = domain_of.get(&d.name.span).map(|&i| &self.domain_info[i]);
+                // The PDDL names only the editor reads: the checker resolves them while
+                // lowering, and a check of a program holding a million of them should not
+                // pay for a second table of them.
                 domains.push(names::DomainTrees {
                     item: d,
-                    domain: info.and_then(|i| i.ast.as_ref()),
+                    domain: info
+                        .and_then(|i| i.ast.as_ref())
+                        .filter(|_| self.record_names),
                     problems: self
                         .name_problems
                         .get(&d.name.span)
@@ -1080,7 +1081,7 @@ impl<'a> Checker<'a> {
             }
         }
         let mut links = std::mem::take(&mut self.import_links);
-        if let Some((root, m)) = self.modules.first() {
+        if let Some((root, m)) = modules.first().filter(|_| self.record_names) {
             let importer = &self.sources.get(*root).path;
             for item in &m.items {
                 let s = match &item.kind {
@@ -1099,14 +1100,16 @@ impl<'a> Checker<'a> {
                 }
             }
         }
-        self.names = names::build(self.sources, &self.modules, &domains, links);
+        let defined = std::mem::take(&mut self.names);
+        self.names = names::resolve(defined, self.sources, modules, &domains, links);
     }
 
-    /// Registers every top-level name and reports duplicates.
+    /// Registers every top-level name in the table of names (imported files first) and
+    /// reports duplicates.
     fn declare(&mut self, modules: &[(FileId, ast::Module)]) {
         let mut counters: FastMap<DefKind, usize> = FastMap::default();
         let mut externs = 0usize;
-        for (_, m) in modules {
+        for (_, m) in modules.iter().rev() {
             for item in &m.items {
                 let (kind, name) = match &item.kind {
                     ast::ItemKind::Robot(r) => (DefKind::Robot, &r.name),
@@ -1155,7 +1158,11 @@ impl<'a> Checker<'a> {
                         .with_hint("choose another name; built-ins cannot be redefined"),
                     );
                 }
-                if let Some(first) = self.defs.get(name.text.as_str()) {
+                let Some(def) = self.names.item_def(name.span) else {
+                    continue;
+                };
+                let item = names::Item { def, kind, index };
+                if let Err(first) = self.names.declare_item(&name.text, item) {
                     if self.diags.is_full() {
                         self.diags.count_dropped_error();
                         continue;
@@ -1169,26 +1176,22 @@ impl<'a> Checker<'a> {
                         ),
                         name.span,
                     )
-                    .with_label(first.span, "first defined here");
+                    .with_label(self.item_span(first), "first defined here");
                     self.push(d);
-                    continue;
                 }
-                self.defs.insert(
-                    name.text.to_string(),
-                    Def {
-                        kind,
-                        index,
-                        span: name.span,
-                    },
-                );
             }
         }
         self.by_length = self
-            .defs
-            .iter()
-            .map(|(n, d)| (n.chars().count(), d.kind, n.clone()))
+            .names
+            .items()
+            .map(|(n, d)| (n.chars().count(), d.kind, n.to_string()))
             .collect();
         self.by_length.sort_unstable_by_key(|(len, _, _)| *len);
+    }
+
+    /// Where the top-level item `item` is named.
+    pub(crate) fn item_span(&self, item: names::Item) -> Span {
+        self.names.def(item.def).name_span
     }
 
     /// The candidate closest to `name` ([`did_you_mean`]), within what is left of
@@ -1254,8 +1257,8 @@ impl<'a> Checker<'a> {
         kinds: &[DefKind],
         what: &str,
         extra: &[&str],
-    ) -> Option<Def> {
-        match self.defs.get(name.text.as_str()).copied() {
+    ) -> Option<names::Item> {
+        match self.names.item(&name.text) {
             Some(d) if kinds.contains(&d.kind) => {
                 self.used.mark(d.kind, d.index);
                 Some(d)
@@ -1276,7 +1279,7 @@ impl<'a> Checker<'a> {
                         ),
                         name.span,
                     )
-                    .with_label(d.span, "defined here"),
+                    .with_label(self.item_span(d), "defined here"),
                 );
                 None
             }
@@ -1292,14 +1295,18 @@ impl<'a> Checker<'a> {
         }
     }
 
+    /// Where the first parameter, placeholder or state of its list is named, when the
+    /// one named at `span` repeats its name (as the table of names found).
+    pub(crate) fn repeated_local(&self, span: Span) -> Option<Span> {
+        let first = self.names.repeats(self.names.def_at(span)?)?;
+        Some(self.names.def(first).name_span)
+    }
+
     /// Lowers parameter declarations `name: kind | class`.
     pub fn params(&mut self, params: &[ast::Param]) -> Vec<Param> {
         let mut out: Vec<Param> = Vec::with_capacity(params.len());
-        // Where each name was first declared: a map, since a generated action may have
-        // thousands of parameters.
-        let mut first_of: FastMap<&str, Span> = FastMap::default();
         for p in params {
-            if let Some(&first) = first_of.get(p.name.text.as_str()) {
+            if let Some(first) = self.repeated_local(p.name.span) {
                 self.push(
                     Diagnostic::error(
                         codes::DUPLICATE,
@@ -1309,7 +1316,6 @@ impl<'a> Checker<'a> {
                     .with_label(first, "first declared here"),
                 );
             }
-            first_of.entry(&p.name.text).or_insert(p.name.span);
             let ty = self.entity_type(&p.types);
             out.push(Param {
                 name: p.name.text.to_string(),
@@ -1431,10 +1437,10 @@ impl<'a> Checker<'a> {
                 ast::ItemKind::Domain(d) => (DefKind::Domain, &d.name),
                 _ => continue,
             };
-            let Some(def) = self.defs.get(name.text.as_str()).copied() else {
+            let Some(def) = self.names.item(&name.text) else {
                 continue;
             };
-            if def.span != name.span || self.used.contains(kind, def.index) {
+            if self.item_span(def) != name.span || self.used.contains(kind, def.index) {
                 continue;
             }
             self.push(

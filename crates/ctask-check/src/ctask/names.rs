@@ -10,9 +10,13 @@
 //! a use gets the definition it most plausibly refers to, and nothing when it cannot be
 //! placed (built-ins, names of a URDF file). Reporting unknown names is the checker's job.
 //!
-//! It is recorded only when a check asks for it ([`super::check_with_names`]), from the
-//! syntax trees the check parsed, at O(1) hash lookups per use, so that `ctask check`
-//! pays nothing for it.
+//! Every check builds it from the syntax trees it parsed, at O(1) hash lookups per use:
+//! [`define`] records the definitions before the checker's passes, which declare the
+//! top-level items in it and ask it what a top-level name denotes ([`Names::item`]);
+//! [`resolve`] adds the uses (and, for the editor, the PDDL definitions) once the domain
+//! pass has read the PDDL, and the passes over bodies ask it which parameter, placeholder or automaton
+//! state a name refers to ([`Names::use_at`]) and which of them repeat a name of their
+//! list ([`Names::repeats`]).
 
 use ctask_syntax::ctask::ast::{self, CondKind, ExprKind, ItemKind};
 use ctask_syntax::pddl::ast as pddl;
@@ -178,12 +182,38 @@ pub struct Names {
     pub scopes: Vec<Scope>,
     pub file_links: Vec<FileLink>,
     pub pddl_regions: Vec<PddlRegion>,
-    /// The first global (non-local) definition of each kind a name has, in definition
-    /// order: a use resolves by a short list of preferred kinds in one step per kind,
-    /// however many definitions share its name.
-    globals: FastMap<String, Vec<DefId>>,
+    /// The global (non-local) definitions of each name.
+    globals: FastMap<String, Global>,
     /// Definitions of each domain by lower-cased name.
     members: FastMap<(DefId, String), Vec<DefId>>,
+    /// The definition of each top-level item, by the span of its name.
+    item_at: FastMap<Span, DefId>,
+    /// Each parameter, placeholder or automaton state that repeats a name of its own
+    /// list, with the first of that name, which its uses mean.
+    repeats: FastMap<DefId, DefId>,
+}
+
+/// The global definitions of one name.
+#[derive(Clone, Debug, Default)]
+struct Global {
+    /// The first definition of each kind the name has, in definition order: a use
+    /// resolves by a short list of preferred kinds in one step per kind, however many
+    /// definitions share its name.
+    defs: Vec<DefId>,
+    /// The item the name denotes for the checker: the first item of that name in the
+    /// order the checker declares them (imported files first), whatever its kind; a later
+    /// item of the name is a duplicate and denotes nothing.
+    item: Option<Item>,
+}
+
+/// A top-level item as the checker resolves names to it: its definition, the checker's
+/// kind (which tells the kinds of externs apart) and its index in the model's table of that
+/// kind (for externs, in `Model::externs`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Item {
+    pub def: DefId,
+    pub kind: super::DefKind,
+    pub index: usize,
 }
 
 impl Names {
@@ -218,6 +248,41 @@ impl Names {
         best
     }
 
+    /// The occurrences whose span is exactly `span` (a binary search: they are sorted).
+    fn occurrences_at(&self, span: Span) -> &[Occurrence] {
+        let key = (span.file, span.start, span.end);
+        let lo = self
+            .occurrences
+            .partition_point(|x| (x.span.file, x.span.start, x.span.end) < key);
+        let hi = lo
+            + self.occurrences[lo..]
+                .iter()
+                .take_while(|x| x.span == span)
+                .count();
+        &self.occurrences[lo..hi]
+    }
+
+    /// The earlier definition of its list whose name the local definition `def` repeats.
+    pub(crate) fn repeats(&self, def: DefId) -> Option<DefId> {
+        self.repeats.get(&def).copied()
+    }
+
+    /// The definition the name used at `span` refers to.
+    pub(crate) fn use_at(&self, span: Span) -> Option<DefId> {
+        self.occurrences_at(span)
+            .iter()
+            .find(|o| !o.is_def)
+            .map(|o| o.def)
+    }
+
+    /// The definition whose name is at `span`.
+    pub(crate) fn def_at(&self, span: Span) -> Option<DefId> {
+        self.occurrences_at(span)
+            .iter()
+            .find(|o| o.is_def)
+            .map(|o| o.def)
+    }
+
     /// Every use of a definition (its own name excluded), in file and source order.
     pub fn uses_of(&self, def: DefId) -> impl Iterator<Item = &Occurrence> + '_ {
         self.occurrences
@@ -229,6 +294,7 @@ impl Names {
     pub fn global(&self, name: &str, kind: DefKind) -> Option<DefId> {
         self.globals
             .get(name)?
+            .defs
             .iter()
             .copied()
             .find(|d| self.defs[d.idx()].kind == kind)
@@ -278,7 +344,7 @@ impl Names {
     fn add(&mut self, def: Def, global: bool) -> DefId {
         let id = DefId::from_idx(self.defs.len());
         if global {
-            let first = self.globals.entry(def.name.clone()).or_default();
+            let first = &mut self.globals.entry(def.name.clone()).or_default().defs;
             if !first.iter().any(|d| self.defs[d.idx()].kind == def.kind) {
                 first.push(id);
             }
@@ -293,6 +359,40 @@ impl Names {
         }
         self.defs.push(def);
         id
+    }
+
+    /// The item the top-level name `name` denotes (see [`Names::declare_item`]).
+    pub(crate) fn item(&self, name: &str) -> Option<Item> {
+        self.globals.get(name)?.item
+    }
+
+    /// The definition of the top-level item whose name is at `name_span`.
+    pub(crate) fn item_def(&self, name_span: Span) -> Option<DefId> {
+        self.item_at.get(&name_span).copied()
+    }
+
+    /// Makes `name` denote `item`, unless it already denotes an earlier item, which is
+    /// returned (the new one is then a duplicate).
+    pub(crate) fn declare_item(&mut self, name: &str, item: Item) -> Result<(), Item> {
+        // An item's definition is global, so its name has an entry.
+        let slot = match self.globals.get_mut(name) {
+            Some(g) => &mut g.item,
+            None => &mut self.globals.entry(name.to_string()).or_default().item,
+        };
+        match slot {
+            Some(first) => Err(*first),
+            None => {
+                *slot = Some(item);
+                Ok(())
+            }
+        }
+    }
+
+    /// Every top-level name with the item it denotes, in no particular order.
+    pub(crate) fn items(&self) -> impl Iterator<Item = (&str, Item)> + '_ {
+        self.globals
+            .iter()
+            .filter_map(|(n, g)| Some((n.as_str(), g.item?)))
     }
 
     fn member(&self, domain: DefId, name: &str, kind: DefKind) -> Option<DefId> {
@@ -313,10 +413,32 @@ pub(crate) struct DomainTrees<'a> {
     pub problems: &'a [pddl::Problem],
 }
 
-/// Builds the table of a check: `modules` are its syntax trees, the checked file first;
-/// `domains` the PDDL of each domain item; `file_links` the strings of the checked file
-/// naming files, as far as the check resolved them.
-pub(crate) fn build<'a>(
+/// Starts the table of a check with the definitions of its `.ctask` items and what they
+/// contain (robot parts, entities, classes): `modules` are its syntax trees, the checked
+/// file first. The checker declares its items in it ([`Names::declare_item`]) and asks it
+/// what a top-level name denotes; [`resolve`] completes it once the check has read the PDDL.
+pub(crate) fn define<'a>(sources: &'a SourceMap, modules: &'a [(FileId, ast::Module)]) -> Names {
+    let mut b = Builder {
+        sources,
+        ix: Names::default(),
+        scope_defs: Vec::new(),
+        locals: FastMap::default(),
+        in_root: false,
+    };
+    // Definitions first, so that a use before its definition still resolves.
+    for (_, m) in modules {
+        for item in &m.items {
+            b.define_item(item);
+        }
+    }
+    b.ix
+}
+
+/// Completes the table [`define`] started: `domains` are the PDDL of each domain item,
+/// `file_links` the strings of the checked file naming files, as far as the check resolved
+/// them; adds the PDDL definitions and every use.
+pub(crate) fn resolve<'a>(
+    names: Names,
     sources: &'a SourceMap,
     modules: &'a [(FileId, ast::Module)],
     domains: &[DomainTrees<'a>],
@@ -325,19 +447,12 @@ pub(crate) fn build<'a>(
     let root = modules.first().map_or(FileId(0), |(f, _)| *f);
     let mut b = Builder {
         sources,
-        ix: Names::default(),
+        ix: names,
         scope_defs: Vec::new(),
         locals: FastMap::default(),
-        domain_defs: FastMap::default(),
         in_root: false,
     };
     b.ix.file_links = file_links;
-    // Definitions first, so that a use before its definition still resolves.
-    for (_, m) in modules {
-        for item in &m.items {
-            b.define_item(item);
-        }
-    }
     for d in domains {
         b.define_pddl(d);
     }
@@ -386,8 +501,6 @@ struct Builder<'a> {
     scope_defs: Vec<Vec<DefId>>,
     /// The open local definitions of each name, the innermost (the latest) last.
     locals: FastMap<&'a str, Vec<DefId>>,
-    /// The domain definition of each domain item, by the span of its name.
-    domain_defs: FastMap<Span, DefId>,
     /// Whether the item being read is in the checked file (only its bindings annotate the
     /// PDDL names they bind).
     in_root: bool,
@@ -451,6 +564,19 @@ impl<'a> Builder<'a> {
             global,
         );
         self.occ(name_span, id, true);
+        if matches!(
+            kind,
+            DefKind::Robot
+                | DefKind::World
+                | DefKind::Domain
+                | DefKind::Action
+                | DefKind::Task
+                | DefKind::Predicate
+                | DefKind::Fact
+                | DefKind::Extern
+        ) {
+            self.ix.item_at.insert(name_span, id);
+        }
         id
     }
 
@@ -461,8 +587,26 @@ impl<'a> Builder<'a> {
     fn local(&mut self, name: &'a str, kind: DefKind, span: Span, signature: String) -> DefId {
         let id = self.def(name, kind, span, span, signature, None);
         if let Some(s) = self.scope_defs.last_mut() {
+            let open = self.locals.entry(name).or_default();
+            // A parameter, placeholder or state written twice in one list means its first
+            // declaration, as the checker lowers it (the second is reported). A scope's
+            // definitions come one after another, so an open one of at least the scope's
+            // first index is of this scope.
+            let repeated = open
+                .last()
+                .zip(s.first())
+                .filter(|(last, first)| {
+                    matches!(kind, DefKind::Param | DefKind::Placeholder | DefKind::State)
+                        && last.idx() >= first.idx()
+                })
+                .map(|(last, _)| *last);
             s.push(id);
-            self.locals.entry(name).or_default().push(id);
+            match repeated {
+                Some(first) => {
+                    self.ix.repeats.insert(id, first);
+                }
+                None => open.push(id),
+            }
         }
         id
     }
@@ -477,10 +621,13 @@ impl<'a> Builder<'a> {
             // Past an item's outermost scope no local name is visible.
             self.locals.clear();
         } else {
-            // The scope's names were pushed last, so each is the last of its name's list.
+            // The scope's names were pushed last, so each is the last of its name's list
+            // (unless it repeated a name of the scope, and was not pushed).
             for d in &defs {
                 let name = self.ix.defs[d.idx()].name.as_str();
-                if let Some(v) = self.locals.get_mut(name) {
+                if let Some(v) = self.locals.get_mut(name)
+                    && v.last() == Some(d)
+                {
                     v.pop();
                 }
             }
@@ -494,17 +641,30 @@ impl<'a> Builder<'a> {
         self.locals.get(name)?.last().copied()
     }
 
-    /// Resolves a name: local names first, then globals of the preferred kinds in order,
-    /// then any global of that name.
+    /// Resolves a name in a value position: local names first (an automaton state is not
+    /// a value, so a parameter of its name is still seen), then globals of the preferred
+    /// kinds in order, then any global of that name.
     fn resolve(&self, name: &str, prefer: &[DefKind]) -> Option<DefId> {
-        if let Some(d) = self.lookup_local(name) {
+        let local = self.locals.get(name).and_then(|v| {
+            v.iter()
+                .rev()
+                .copied()
+                .find(|d| self.kind(*d) != DefKind::State)
+        });
+        if let Some(d) = local {
             return Some(d);
         }
-        // The first definition of a name is the first of its kind.
-        prefer
+        // The first definition of a name is the first of its kind. One hash lookup: a
+        // generated body may use one name a million times.
+        let defs = &self.ix.globals.get(name)?.defs;
+        self.first_of(defs, prefer).or_else(|| defs.first().copied())
+    }
+
+    /// The first of `defs` of the first of `kinds` that has one.
+    fn first_of(&self, defs: &[DefId], kinds: &[DefKind]) -> Option<DefId> {
+        kinds
             .iter()
-            .find_map(|k| self.ix.global(name, *k))
-            .or_else(|| self.ix.globals.get(name)?.first().copied())
+            .find_map(|k| defs.iter().copied().find(|d| self.kind(*d) == *k))
     }
 
     fn use_name(&mut self, id: &'a ast::Ident, prefer: &[DefKind]) -> Option<DefId> {
@@ -518,7 +678,7 @@ impl<'a> Builder<'a> {
         let d = self
             .lookup_local(&id.text)
             .filter(|d| kinds.contains(&self.kind(*d)))
-            .or_else(|| kinds.iter().find_map(|k| self.ix.global(&id.text, *k)))?;
+            .or_else(|| self.first_of(&self.ix.globals.get(id.text.as_str())?.defs, kinds))?;
         self.occ(id.span, d, false);
         Some(d)
     }
@@ -600,7 +760,7 @@ impl<'a> Builder<'a> {
                         format!("domain {} = pddl file {:?}", d.name.text, f.value)
                     }
                 };
-                let id = self.def(
+                self.def(
                     &d.name.text,
                     DefKind::Domain,
                     d.name.span,
@@ -608,7 +768,6 @@ impl<'a> Builder<'a> {
                     sig,
                     None,
                 );
-                self.domain_defs.insert(d.name.span, id);
             }
             ItemKind::Bind(b) => {
                 self.def(
@@ -758,7 +917,7 @@ impl<'a> Builder<'a> {
     }
 
     fn define_pddl(&mut self, d: &DomainTrees<'a>) {
-        let Some(&domain) = self.domain_defs.get(&d.item.name.span) else {
+        let Some(&domain) = self.ix.item_at.get(&d.item.name.span) else {
             return;
         };
         if let Some(dom) = d.domain {
@@ -845,7 +1004,7 @@ impl<'a> Builder<'a> {
     // ----- references: PDDL -----
 
     fn refs_pddl(&mut self, d: &DomainTrees<'a>) {
-        let Some(&domain) = self.domain_defs.get(&d.item.name.span) else {
+        let Some(&domain) = self.ix.item_at.get(&d.item.name.span) else {
             return;
         };
         if let ast::DomainSource::Inline(span) = d.item.source {
@@ -1276,6 +1435,19 @@ impl<'a> Builder<'a> {
                 for s in &a.states {
                     let sig = format!("state {} ({} branches)", s.name.text, s.branches.len());
                     self.local(&s.name.text, DefKind::State, s.name.span, sig);
+                }
+                // A name only accepted is a state without actions, defined where it is
+                // first accepted.
+                for n in &a.accepts {
+                    let first = self.scope_defs.last().and_then(|s| s.first().copied());
+                    let open = self.lookup_local(&n.text).filter(|d| {
+                        self.kind(*d) == DefKind::State
+                            && first.is_some_and(|f| d.idx() >= f.idx())
+                    });
+                    if open.is_none() {
+                        let sig = format!("state {} (accepting)", n.text);
+                        self.local(&n.text, DefKind::State, n.span, sig);
+                    }
                 }
                 for n in a.starts.iter().chain(&a.accepts) {
                     self.use_strict(n, &[DefKind::State]);
