@@ -28,11 +28,17 @@ pub struct RunArgs {
     #[arg(long, default_value_t = 120.0)]
     timeout: f64,
     /// Edge-selection policy: `normalized` (an option's weight is 1 / (1 + the times it was
-    /// chosen), whether or not the work on it succeeded) or `random` (uniform).
-    #[arg(long, default_value = "normalized")]
+    /// chosen), whether or not the work on it succeeded), `random` (uniform),
+    /// `backtracking` (extend the newest state; after a failure back off one step further
+    /// each time) or `mcts` (Bayes-UCT2 over Beta estimates of each state's chance to
+    /// lead to the end). With `--focus 0`, `normalized` and `mcts` are the thesis'
+    /// strategies exactly.
+    #[arg(long, default_value = "normalized",
+          value_parser = clap::builder::PossibleValuesParser::new(ctask::POLICIES))]
     policy: String,
-    /// Depth focus on top of the policy: the probability that an action works on its
-    /// deepest configuration instead of the one the policy picks (0: the policy alone).
+    /// Depth focus, a decorator on top of any policy rather than a policy of its own: the
+    /// probability that an action works on its deepest configuration instead of the one
+    /// the policy picks. 0 leaves the policy alone, as the thesis has it.
     #[arg(long, default_value_t = ctask::DEFAULT_FOCUS)]
     focus: f64,
     /// Where to write the plan document (JSON, ctask-plan/1).

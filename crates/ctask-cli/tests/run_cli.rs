@@ -235,3 +235,34 @@ fn ctrl_c_stops_the_run_and_writes_what_it_has() {
             .expect("JSON");
     assert_eq!(doc["solved"], false);
 }
+
+#[test]
+fn every_policy_is_accepted_and_help_names_the_thesis_strategies() {
+    for policy in ["random", "normalized", "backtracking", "mcts"] {
+        let o = ctask()
+            .arg("run")
+            .arg(example("three_glasses_bin.ctask"))
+            .args(["--max-iterations", "5", "--focus", "0", "--policy", policy])
+            .output()
+            .expect("runs");
+        assert_eq!(
+            o.status.code(),
+            Some(3),
+            "{policy}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    let o = ctask()
+        .arg("run")
+        .arg(example("three_glasses_bin.ctask"))
+        .args(["--policy", "greedy"])
+        .output()
+        .expect("runs");
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("mcts") && err.contains("backtracking"), "{err}");
+    let o = ctask().args(["run", "--help"]).output().expect("runs");
+    let help = String::from_utf8_lossy(&o.stdout);
+    assert!(help.contains("--focus 0"), "{help}");
+    assert!(help.contains("thesis"), "{help}");
+}

@@ -31,7 +31,7 @@ pub struct RunOptions {
     pub seed: u64,
     pub max_iterations: Option<u64>,
     pub timeout_s: Option<f64>,
-    /// An edge-selection policy by name (`normalized`, `random`).
+    /// An edge-selection policy by name, one of `ctask_core::policy::NAMES`.
     pub policy: String,
     /// Depth focus on top of the policy (`ctask_core::policy::Focused`); 0 leaves the
     /// policy alone.
@@ -150,7 +150,11 @@ pub fn run(
         .filter(|s| s.is_finite() && *s >= 0.0)
         .map(|s| t0 + Duration::from_secs_f64(s.min(1e9)));
     let policy_box = policy::by_name(&opts.policy).ok_or_else(|| CompileError {
-        message: format!("no policy `{}` (normalized, random)", opts.policy),
+        message: format!(
+            "no policy `{}` ({})",
+            opts.policy,
+            policy::NAMES.join(", ")
+        ),
         span: Span::default(),
     })?;
     let registry = Rc::new(registry);

@@ -25,6 +25,8 @@ pub use ctask_check::ctask::{FsLoader, MemoryLoader, SourceLoader};
 pub use ctask_check::model::Model;
 pub use ctask_compile::document::{document, stop_text};
 pub use ctask_compile::run::DEFAULT_FOCUS;
+/// The names `--policy` and [`RunOptions::policy`] accept.
+pub use ctask_core::policy::NAMES as POLICIES;
 pub use ctask_compile::{
     CompileError, Nodes, Progress, Registry, RunOptions, RunReport, SamplerArg, SamplerRequest,
 };
