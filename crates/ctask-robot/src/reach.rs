@@ -5,14 +5,17 @@
 //! geometry (a grasp follows the object to where it is in that state) that are free of
 //! collisions — and delegates each (start, goal) edge to configuration planning. Each step
 //! the policy chooses between growing the goal set of a start state and planning one of its
-//! open edges.
+//! open edges, seeing each option's start state, and hears of every attempt
+//! ([`ctask_core::Policy::feedback`]): a planned edge reaches its goal or fails, and a draw
+//! that gives no goal is a failed attempt from the start. A draw that gives a goal reaches
+//! no state yet, so it is not reported; the edge planned to it is.
 
 use super::config_planning::{MotionSettings, plan_group};
 use super::sampler::GoalSampler;
 use super::scene::{GeoState, Scene, Segment};
 use ctask_core::action::{Action, ActionId, Cx};
 use ctask_core::graph::StateId;
-use ctask_core::policy::OptionKey;
+use ctask_core::policy::{Attempt, OptionKey};
 use ctask_geom::{Pose, Tsr};
 
 /// What a region is placed relative to.
@@ -121,14 +124,16 @@ impl Reach {
         !g.done && g.tries < self.config.tries_per_edge
     }
 
-    /// Draws a goal configuration for the start state and keeps it if it is collision-free.
-    fn generate(&mut self, si: usize, cx: &mut Cx<'_, Scene>) {
+    /// Draws a goal configuration for the start state and keeps it if it is collision-free;
+    /// says whether it did.
+    fn generate(&mut self, si: usize, cx: &mut Cx<'_, Scene>) -> bool {
         let t0 = std::time::Instant::now();
-        self.generate_inner(si, cx);
+        let kept = self.generate_inner(si, cx);
         cx.stats.add_time("sampling", t0.elapsed());
+        kept
     }
 
-    fn generate_inner(&mut self, si: usize, cx: &mut Cx<'_, Scene>) {
+    fn generate_inner(&mut self, si: usize, cx: &mut Cx<'_, Scene>) -> bool {
         let from = cx.graph.state(self.starts[si].state).clone();
         let scene = cx.domain;
         let q = self
@@ -169,17 +174,26 @@ impl Reach {
                     tries: 0,
                     done: false,
                 });
+                true
             }
             None => {
                 // A failed draw counts against the action, so that a run that cannot
                 // generate goals says which action could not.
                 cx.stats.attempt(self.id, false);
                 self.starts[si].failures += 1;
+                false
             }
         }
     }
 
-    fn plan(&mut self, si: usize, gi: usize, cx: &mut Cx<'_, Scene>, out: &mut Vec<StateId>) {
+    /// Plans the edge from start `si` to its goal `gi`; gives the goal when it was reached.
+    fn plan(
+        &mut self,
+        si: usize,
+        gi: usize,
+        cx: &mut Cx<'_, Scene>,
+        out: &mut Vec<StateId>,
+    ) -> Option<StateId> {
         let (from_id, goal_id) = (self.starts[si].state, self.starts[si].goals[gi].state);
         let from = cx.graph.state(from_id).clone();
         let target: Vec<f64> = self
@@ -214,7 +228,9 @@ impl Reach {
                 },
             );
             out.push(goal_id);
+            return Some(goal_id);
         }
+        None
     }
 }
 
@@ -268,11 +284,19 @@ impl Action<Scene> for Reach {
                 item: item(*s, *g),
             })
             .collect();
-        let (si, gi) = options[cx.policy.choose(&keys, cx.rng)];
-        match gi {
-            None => self.generate(si, cx),
+        let states: Vec<StateId> = options
+            .iter()
+            .map(|(si, _)| self.starts[*si].state)
+            .collect();
+        let pick = cx.policy.choose_state(&keys, &states, cx.rng);
+        let (si, gi) = options[pick];
+        let from = self.starts[si].state;
+        let reached = match gi {
+            None if self.generate(si, cx) => return true,
+            None => None,
             Some(gi) => self.plan(si, gi, cx, out),
-        }
+        };
+        cx.policy.feedback(keys[pick], Attempt { from, reached });
         true
     }
 
@@ -308,6 +332,20 @@ mod tests {
         region: PoseRegion,
         seed: u64,
     ) -> (Scene, TrajectoryGraph<GeoState, Segment>, SearchOutcome) {
+        let (scene, graph, out, _) = run_with(region, seed, &mut Normalized::default());
+        (scene, graph, out)
+    }
+
+    fn run_with(
+        region: PoseRegion,
+        seed: u64,
+        policy: &mut dyn ctask_core::Policy,
+    ) -> (
+        Scene,
+        TrajectoryGraph<GeoState, Segment>,
+        SearchOutcome,
+        Stats,
+    ) {
         let (scene, start) = arm_scene();
         let tool = scene.robot.tool_by_name("tcp").expect("tcp");
         let sampler = TsrSampler {
@@ -325,14 +363,13 @@ mod tests {
         let mut graph = TrajectoryGraph::new();
         let s = graph.add_start(start);
         let mut rng = SeededRng::new(seed);
-        let mut policy = Normalized::default();
         let mut stats = Stats::default();
         let out = {
             let mut cx = Cx {
                 domain: &scene,
                 graph: &mut graph,
                 rng: &mut rng,
-                policy: &mut policy,
+                policy,
                 stats: &mut stats,
             };
             find_path(
@@ -345,7 +382,70 @@ mod tests {
                 },
             )
         };
-        (scene, graph, out)
+        (scene, graph, out, stats)
+    }
+
+    /// Tool position within 4 cm (in x, y) of a point 10 cm above the cube, any yaw.
+    fn above_the_cube() -> PoseRegion {
+        PoseRegion {
+            frame: FrameRef::Object(0),
+            offset: Pose::translation(0.0, 0.0, 0.26),
+            bounds: [
+                [-0.04, 0.04],
+                [-0.04, 0.04],
+                [0.0, 0.0],
+                [0.0, 0.0],
+                [0.0, 0.0],
+                [-3.2, 3.2],
+            ],
+        }
+    }
+
+    /// `normalized`, recording what it hears.
+    #[derive(Default)]
+    struct Recorder {
+        inner: Normalized,
+        heard: Vec<Attempt>,
+    }
+
+    impl ctask_core::Policy for Recorder {
+        fn name(&self) -> &'static str {
+            "recorder"
+        }
+        fn choose(&mut self, options: &[OptionKey], rng: &mut SeededRng) -> usize {
+            self.inner.choose(options, rng)
+        }
+        fn feedback(&mut self, _: OptionKey, attempt: Attempt) {
+            self.heard.push(attempt);
+        }
+    }
+
+    #[test]
+    fn every_attempt_is_reported_to_the_policy() {
+        let mut policy = Recorder::default();
+        let (_, graph, out, stats) = run_with(above_the_cube(), 3, &mut policy);
+        let SearchOutcome::Solved(g) = out else {
+            panic!("{out:?}")
+        };
+        // Every attempt the action counts (failed draws and planned edges) is heard, and
+        // the last one reached the goal.
+        let counted = stats.per_action.get(&ActionId(0)).expect("attempts");
+        assert_eq!(policy.heard.len() as u64, counted.attempts);
+        assert_eq!(
+            policy.heard.iter().filter(|a| a.success()).count() as u64,
+            counted.successes
+        );
+        assert_eq!(policy.heard.last().and_then(|a| a.reached), Some(g));
+        assert!(policy.heard.iter().all(|a| graph.node(a.from).reached));
+    }
+
+    #[test]
+    fn the_learning_policies_reach_the_region_too() {
+        for name in ["backtracking", "mcts"] {
+            let mut policy = ctask_core::policy::by_name(name).expect("a policy");
+            let (_, _, out, _) = run_with(above_the_cube(), 3, policy.as_mut());
+            assert!(matches!(out, SearchOutcome::Solved(_)), "{name}: {out:?}");
+        }
     }
 
     #[test]
