@@ -41,6 +41,18 @@ impl Domain for Gates {
 #[derive(Clone, Debug, Default)]
 pub struct Transition {
     pub tally: Rc<RefCell<Vec<Attempts>>>,
+    /// Every sampled transition in order, when `Some`: what a plan document lists.
+    pub log: Option<Rc<RefCell<Vec<Sample>>>>,
+}
+
+/// One sampled transition: from `from` on wall `wall` (0 is the start) to `to` on the
+/// next wall, and whether `to` lay in a gate there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    pub wall: usize,
+    pub from: f64,
+    pub to: f64,
+    pub valid: bool,
 }
 
 /// The transitions tried from one wall, and how many of them were valid.
@@ -68,6 +80,14 @@ impl EdgeSolver<Gates> for Transition {
         }
         tally[from.wall].tried += 1;
         tally[from.wall].valid += u64::from(valid);
+        if let Some(log) = &self.log {
+            log.borrow_mut().push(Sample {
+                wall: from.wall,
+                from: from.height,
+                to: q,
+                valid,
+            });
+        }
         valid.then_some((
             Point {
                 wall: from.wall + 1,
@@ -125,7 +145,29 @@ pub fn run_trial(
 }
 
 /// [`run_trial`] with a policy built by the caller (a decorated one, say).
-pub fn run_trial_with(world: &World, mut policy: Box<dyn Policy>, budget: u64, seed: u64) -> Trial {
+pub fn run_trial_with(world: &World, policy: Box<dyn Policy>, budget: u64, seed: u64) -> Trial {
+    run(world, policy, budget, seed, None)
+}
+
+/// [`run_trial_with`], and every sampled transition in order.
+pub fn run_logged(
+    world: &World,
+    policy: Box<dyn Policy>,
+    budget: u64,
+    seed: u64,
+) -> (Trial, Vec<Sample>) {
+    let log = Rc::new(RefCell::new(Vec::new()));
+    let trial = run(world, policy, budget, seed, Some(Rc::clone(&log)));
+    (trial, log.take())
+}
+
+fn run(
+    world: &World,
+    mut policy: Box<dyn Policy>,
+    budget: u64,
+    seed: u64,
+    log: Option<Rc<RefCell<Vec<Sample>>>>,
+) -> Trial {
     if world.walls.is_empty() {
         return Trial {
             solved: true,
@@ -138,7 +180,10 @@ pub fn run_trial_with(world: &World, mut policy: Box<dyn Policy>, budget: u64, s
         world: world.clone(),
     };
     let mut table = ActionTable::new();
-    let transition = Transition::default();
+    let transition = Transition {
+        log,
+        ..Transition::default()
+    };
     let tally = Rc::clone(&transition.tally);
     let mut root = hierarchy(world.walls.len(), transition, &mut table);
     let mut graph = TrajectoryGraph::new();
