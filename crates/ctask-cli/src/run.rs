@@ -109,6 +109,9 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
         cancel: Some(cancel.clone()),
         ..RunOptions::default()
     };
+    if program.is_gate_task(&task) {
+        return run_gates(&program, &task, &opts, &args);
+    }
     let show = !args.quiet && std::io::stderr().is_terminal();
     let bar = if show {
         let b = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
@@ -163,6 +166,47 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
         }
     }
     ExitCode::from(if report.solved { SOLVED } else { EXHAUSTED })
+}
+
+/// A task in a gate world: planned by ctask-gates, written as a `ctask-gates/1` document.
+fn run_gates(program: &ctask::Program, task: &str, opts: &RunOptions, args: &RunArgs) -> ExitCode {
+    let t0 = std::time::Instant::now();
+    let doc = match program.run_gates(task, opts) {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(INPUT_ERROR);
+        }
+    };
+    if let Some(out) = &args.output
+        && let Err(e) = std::fs::write(out, doc.to_json_pretty() + "\n")
+    {
+        eprintln!("error: cannot write `{}`: {e}", out.display());
+        return ExitCode::from(INPUT_ERROR);
+    }
+    if !args.quiet {
+        let mut e = std::io::stderr().lock();
+        let walls = doc.walls.len();
+        if doc.solved {
+            let _ = writeln!(
+                e,
+                "solved in {:.3} s: {walls} walls crossed",
+                t0.elapsed().as_secs_f64()
+            );
+        } else {
+            let _ = writeln!(
+                e,
+                "not solved: the iteration budget ran out after {:.3} s",
+                t0.elapsed().as_secs_f64()
+            );
+        }
+        let _ = writeln!(
+            e,
+            "  iterations {}  policy {}  focus {}",
+            doc.iterations, doc.policy, doc.focus
+        );
+    }
+    ExitCode::from(if doc.solved { SOLVED } else { EXHAUSTED })
 }
 
 fn summary(r: &RunReport, sources: &SourceMap) {

@@ -15,8 +15,9 @@ pub struct ValidateArgs {
 /// Exit codes: 0 valid, 1 invalid, 2 unreadable.
 pub fn run(args: ValidateArgs) -> ExitCode {
     let path = args.plan.display().to_string();
-    let doc = match ctask::read_document(&args.plan) {
-        Ok(d) => d,
+    let doc = match ctask::read_any_document(&args.plan) {
+        Ok(ctask::AnyDocument::Plan(d)) => d,
+        Ok(ctask::AnyDocument::Gates(g)) => return gates(&path, &g),
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::from(2);
@@ -29,6 +30,32 @@ pub fn run(args: ValidateArgs) -> ExitCode {
         ExitCode::SUCCESS
     } else {
         let _ = writeln!(std::io::stderr().lock(), "{path}: invalid\n{report}");
+        ExitCode::from(1)
+    }
+}
+
+/// A gate plan document: re-checked by ctask-gates' own checker.
+fn gates(path: &str, doc: &ctask::GateDocument) -> ExitCode {
+    let problems = ctask::check_gates(doc);
+    if problems.is_empty() {
+        let _ = writeln!(
+            std::io::stdout().lock(),
+            "{path}: valid ({} walls, {} transitions{})",
+            doc.walls.len(),
+            doc.transitions.len(),
+            if doc.solved {
+                ", solved"
+            } else {
+                ", not solved"
+            }
+        );
+        ExitCode::SUCCESS
+    } else {
+        let mut e = std::io::stderr().lock();
+        let _ = writeln!(e, "{path}: invalid");
+        for p in problems {
+            let _ = writeln!(e, "  {p}");
+        }
         ExitCode::from(1)
     }
 }

@@ -118,12 +118,56 @@ fn input_errors_exit_1_with_a_located_diagnostic() {
         .expect("runs");
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("move_glass"));
-    let o = ctask()
-        .arg("run")
-        .arg(example("gates.ctask"))
-        .output()
-        .expect("runs");
-    assert_eq!(o.status.code(), Some(1));
+}
+
+#[test]
+fn gates_plans_in_the_gate_world_and_validate_rechecks_it() {
+    let (a, b) = (tmp("g1.json"), tmp("g2.json"));
+    for out in [&a, &b] {
+        let o = ctask()
+            .arg("run")
+            .arg(example("gates.ctask"))
+            .args(["--focus", "0", "--policy", "mcts", "-o"])
+            .arg(out)
+            .output()
+            .expect("runs");
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    let text = std::fs::read(&a).expect("written");
+    assert_eq!(
+        text,
+        std::fs::read(&b).expect("written"),
+        "same seed, same plan"
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&text).expect("JSON");
+    assert_eq!(doc["format"], "ctask-gates/1");
+    assert_eq!(doc["solved"], true);
+    assert_eq!(doc["walls"].as_array().map(Vec::len), Some(8));
+    assert_eq!(doc["crossings"].as_array().map(Vec::len), Some(8));
+    assert_eq!(
+        doc["transitions"].as_array().map(|t| t.len() as u64),
+        doc["iterations"].as_u64()
+    );
+    let v = ctask().arg("validate").arg(&a).output().expect("runs");
+    assert_eq!(
+        v.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&v.stderr)
+    );
+    // A crossing moved out of its gate is caught.
+    let mut bad = doc.clone();
+    bad["crossings"][3] = serde_json::json!(1.5);
+    let c = tmp("g-bad.json");
+    std::fs::write(&c, bad.to_string()).expect("write");
+    let v = ctask().arg("validate").arg(&c).output().expect("runs");
+    assert_eq!(v.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&v.stderr).contains("crossing 4"));
 }
 
 #[test]
@@ -260,7 +304,10 @@ fn every_policy_is_accepted_and_help_names_the_thesis_strategies() {
         .expect("runs");
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("mcts") && err.contains("backtracking"), "{err}");
+    assert!(
+        err.contains("mcts") && err.contains("backtracking"),
+        "{err}"
+    );
     let o = ctask().args(["run", "--help"]).output().expect("runs");
     let help = String::from_utf8_lossy(&o.stdout);
     assert!(help.contains("--focus 0"), "{help}");

@@ -25,11 +25,12 @@ pub use ctask_check::ctask::{FsLoader, MemoryLoader, SourceLoader};
 pub use ctask_check::model::Model;
 pub use ctask_compile::document::{document, stop_text};
 pub use ctask_compile::run::DEFAULT_FOCUS;
-/// The names `--policy` and [`RunOptions::policy`] accept.
-pub use ctask_core::policy::NAMES as POLICIES;
 pub use ctask_compile::{
     CompileError, Nodes, Progress, Registry, RunOptions, RunReport, SamplerArg, SamplerRequest,
 };
+/// The names `--policy` and [`RunOptions::policy`] accept.
+pub use ctask_core::policy::NAMES as POLICIES;
+pub use ctask_gates::GateDocument;
 pub use ctask_plan::{Document, Report, validate};
 pub use ctask_robot::{EntityRef, GeoState, GoalSampler, Scene};
 pub use ctask_syntax::{Diagnostic, Severity, SourceMap, Span};
@@ -129,6 +130,40 @@ pub fn read_document(path: &Path) -> Result<Document, String> {
         Err(e) => return Err(format!("cannot read `{name}`: {e}")),
     };
     Document::from_json(&text).map_err(|e| format!("`{name}`: {e}"))
+}
+
+/// A document `ctask run` writes: a plan of the robot domain, or of a gate world.
+#[derive(Debug)]
+pub enum AnyDocument {
+    Plan(Box<Document>),
+    Gates(GateDocument),
+}
+
+/// [`read_document`] for either kind, told apart by the `format` field.
+pub fn read_any_document(path: &Path) -> Result<AnyDocument, String> {
+    let name = path.display();
+    let head = ctask_syntax::read_bounded(path, MAX_PLAN_BYTES, false)
+        .map_err(|e| format!("cannot read `{name}`: {e}"))?;
+    #[derive(serde::Deserialize)]
+    struct Format {
+        format: Option<String>,
+    }
+    let is_gates = serde_json::from_slice::<Format>(&head)
+        .ok()
+        .and_then(|f| f.format)
+        .is_some_and(|f| f == ctask_gates::document::FORMAT);
+    if is_gates {
+        let text = String::from_utf8(head).map_err(|_| format!("`{name}` is not UTF-8"))?;
+        return GateDocument::from_json(&text)
+            .map(AnyDocument::Gates)
+            .map_err(|e| format!("`{name}`: {e}"));
+    }
+    read_document(path).map(|d| AnyDocument::Plan(Box::new(d)))
+}
+
+/// Re-checks a gate plan document on its own; empty when it holds.
+pub fn check_gates(doc: &GateDocument) -> Vec<String> {
+    ctask_gates::check(doc)
 }
 
 /// What the plan document holds besides the plan.
@@ -254,6 +289,68 @@ impl Program {
         let report = ctask_compile::run(&self.model, task, registry, opts, observe)?;
         let document = document(&report, &self.path(), task, opts.seed, doc.tree, doc.timing);
         Ok(Plan { report, document })
+    }
+
+    /// Whether `task` runs in a gate world (`world … = gate_traversal { … }`), which
+    /// [`Program::run_gates`] plans in rather than [`Program::run`].
+    pub fn is_gate_task(&self, task: &str) -> bool {
+        self.gate_world(task).is_some()
+    }
+
+    fn gate_world(&self, task: &str) -> Option<&ctask_check::model::GateWorld> {
+        let t = self.model.task(task)?;
+        match &self.model.worlds.get(t.world.idx())?.kind {
+            ctask_check::model::WorldKind::Gates(g) => Some(g),
+            ctask_check::model::WorldKind::Scene(_) => None,
+        }
+    }
+
+    /// Plans `task` in its gate world with ctask-gates (thesis §5.3): the world is drawn
+    /// from the world's `seed`, the search from `opts.seed` with `opts.policy` under
+    /// `opts.focus`, for at most `opts.max_iterations` sampled transitions. The error says
+    /// why the task cannot run (not a gate task, a world other than the shared
+    /// specification's, an unknown policy).
+    pub fn run_gates(&self, task: &str, opts: &RunOptions) -> Result<GateDocument, String> {
+        let g = self
+            .gate_world(task)
+            .ok_or_else(|| format!("the task `{task}` does not run in a gate world"))?;
+        // The generator implements the shared specification's constants only.
+        if g.gates as usize != ctask_gates::world::GATES
+            || g.open != ctask_gates::world::OPEN
+            || g.dirichlet != 1.0
+        {
+            return Err(format!(
+                "ctask plans in gate worlds with {} gates, open {} and dirichlet 1 only, \
+                 as ../shared/benchmarks/gates/README.md specifies",
+                ctask_gates::world::GATES,
+                ctask_gates::world::OPEN
+            ));
+        }
+        let spec = ctask_gates::Spec {
+            walls: g.walls as usize,
+            step: g.step,
+        };
+        let world = spec.generate(g.seed)?.world;
+        let inner = ctask_core::policy::by_name(&opts.policy).ok_or_else(|| {
+            format!(
+                "no policy `{}` ({})",
+                opts.policy,
+                ctask_core::policy::NAMES.join(", ")
+            )
+        })?;
+        let policy = Box::new(ctask_core::policy::Focused::new(inner, opts.focus));
+        let budget = opts.max_iterations.unwrap_or(u64::MAX);
+        let (trial, samples) = ctask_gates::run_logged(&world, policy, budget, opts.seed);
+        let info = ctask_gates::RunInfo {
+            source: self.path(),
+            task: task.into(),
+            world_seed: g.seed,
+            seed: opts.seed,
+            policy: opts.policy.clone(),
+            focus: opts.focus,
+            budget,
+        };
+        Ok(ctask_gates::document(&world, info, &trial, &samples))
     }
 
     /// The hierarchy of actions `task` compiles to, before any search.
