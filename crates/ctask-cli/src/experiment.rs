@@ -1,4 +1,4 @@
-//! `ctask experiment`: measurement runs. `motion` solves the shared motion benchmark suite
+//! `ctask experiment`: measurement runs. `gates` and `merge` live in `gates.rs`. `motion` solves the shared motion benchmark suite
 //! (`../shared/benchmarks/motion/problems.json`) with one of ctask's planners and writes one
 //! TSV row per (problem, seed), in the columns of the OMPL runner beside the suite so that the
 //! two can be summarised side by side. With `--check-states` it instead prints the validity
@@ -26,6 +26,10 @@ pub struct ExperimentArgs {
 enum Which {
     /// Solve the motion benchmark suite and write one TSV row per run.
     Motion(MotionArgs),
+    /// Compare edge-selection policies in gate worlds (thesis §5.3): one TSV row per trial.
+    Gates(crate::gates::GatesArgs),
+    /// Join the tables of `gates --shard` runs into the one a single run would write.
+    Merge(crate::gates::MergeArgs),
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -87,6 +91,8 @@ fn fail(msg: impl std::fmt::Display) -> ExitCode {
 pub fn run(args: ExperimentArgs) -> ExitCode {
     match args.which {
         Which::Motion(a) => motion(a),
+        Which::Gates(a) => crate::gates::gates(a),
+        Which::Merge(a) => crate::gates::merge(a),
     }
 }
 

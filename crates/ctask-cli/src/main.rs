@@ -3,6 +3,7 @@
 mod check;
 mod experiment;
 mod fmt;
+mod gates;
 mod graph;
 mod lsp;
 mod plan;

@@ -112,3 +112,96 @@ fn check_states_prints_validity_per_line() {
         .expect("runs");
     assert_eq!(o.status.code(), Some(1));
 }
+
+fn gates_sweep(extra: &[&str], out: &std::path::Path) -> String {
+    let o = ctask()
+        .args([
+            "experiment",
+            "gates",
+            "--walls",
+            "3",
+            "--worlds",
+            "6",
+            "--step",
+            "0.3",
+        ])
+        .args([
+            "--budget",
+            "2000",
+            "--strategies",
+            "all",
+            "--seed",
+            "4",
+            "--out",
+        ])
+        .arg(out)
+        .args(extra)
+        .output()
+        .expect("runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The table without the measured times, which differ from run to run.
+fn untimed(path: &std::path::Path) -> Vec<String> {
+    std::fs::read_to_string(path)
+        .expect("written")
+        .lines()
+        .map(|l| l.rsplit_once('\t').map_or(l, |(a, _)| a).to_string())
+        .collect()
+}
+
+#[test]
+fn gates_writes_a_row_per_trial_and_shards_merge_into_the_same_table() {
+    let whole = tmp("gates-whole.tsv", "");
+    let err = gates_sweep(&[], &whole);
+    let rows = untimed(&whole);
+    assert_eq!(rows[0], "world\tstrategy\tsolved\titerations");
+    assert_eq!(rows.len(), 1 + 6 * 4);
+    for name in ["random", "normalized", "backtracking", "mcts"] {
+        assert!(err.contains(name), "{err}");
+        assert!(
+            err.contains(&format!("vs {name}")) || name == "random",
+            "{err}"
+        );
+    }
+    assert!(err.contains("median") && err.contains("p90"), "{err}");
+    let (a, b) = (tmp("gates-1.tsv", ""), tmp("gates-2.tsv", ""));
+    gates_sweep(&["--shard", "1/2"], &a);
+    gates_sweep(&["--shard", "2/2"], &b);
+    let merged = tmp("gates-merged.tsv", "");
+    let o = ctask()
+        .args(["experiment", "merge"])
+        .arg(&b)
+        .arg(&a)
+        .arg("--out")
+        .arg(&merged)
+        .output()
+        .expect("runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(untimed(&merged), rows);
+    // The summary depends on the iterations only, so the merge prints the same one.
+    let merged_err = String::from_utf8_lossy(&o.stderr);
+    let table = |s: &str| -> Vec<String> {
+        s.lines()
+            .filter(|l| !l.contains("worlds ("))
+            .map(String::from)
+            .collect()
+    };
+    assert_eq!(table(&merged_err), table(&err));
+}
+
+#[test]
+fn gates_refuses_an_unknown_strategy_and_a_bad_shard() {
+    let out = tmp("gates-bad.tsv", "");
+    for extra in [["--strategies", "greedy"], ["--shard", "3/2"]] {
+        let o = ctask()
+            .args(["experiment", "gates", "--worlds", "2"])
+            .args(extra)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .expect("runs");
+        assert_eq!(o.status.code(), Some(1), "{extra:?}");
+    }
+}
