@@ -172,7 +172,7 @@ pub fn merge(a: MergeArgs) -> ExitCode {
         }
     }
     let rank = |s: &str| order.iter().position(|o| o == s).unwrap_or(usize::MAX);
-    rows.sort_by(|x, y| (x.world, rank(&x.strategy)).cmp(&(y.world, rank(&y.strategy))));
+    rows.sort_by_key(|r| (r.world, rank(&r.strategy)));
     if let Err(e) = write_rows(&rows, a.out.as_ref()) {
         return fail(e);
     }

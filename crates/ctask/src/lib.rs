@@ -136,7 +136,7 @@ pub fn read_document(path: &Path) -> Result<Document, String> {
 #[derive(Debug)]
 pub enum AnyDocument {
     Plan(Box<Document>),
-    Gates(GateDocument),
+    Gates(Box<GateDocument>),
 }
 
 /// [`read_document`] for either kind, told apart by the `format` field.
@@ -155,7 +155,7 @@ pub fn read_any_document(path: &Path) -> Result<AnyDocument, String> {
     if is_gates {
         let text = String::from_utf8(head).map_err(|_| format!("`{name}` is not UTF-8"))?;
         return GateDocument::from_json(&text)
-            .map(AnyDocument::Gates)
+            .map(|d| AnyDocument::Gates(Box::new(d)))
             .map_err(|e| format!("`{name}`: {e}"));
     }
     read_document(path).map(|d| AnyDocument::Plan(Box::new(d)))
