@@ -309,7 +309,14 @@ fn every_policy_is_accepted_and_help_names_the_thesis_strategies() {
         "{err}"
     );
     let o = ctask().args(["run", "--help"]).output().expect("runs");
-    let help = String::from_utf8_lossy(&o.stdout);
-    assert!(help.contains("--focus 0"), "{help}");
+    // Help may be wrapped to a width, so words are compared without their line breaks.
+    let help = String::from_utf8_lossy(&o.stdout)
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    assert!(
+        help.contains("With `--focus 0`, `normalized` and `mcts` are the thesis'"),
+        "{help}"
+    );
     assert!(help.contains("thesis"), "{help}");
 }
