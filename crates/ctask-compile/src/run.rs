@@ -150,11 +150,7 @@ pub fn run(
         .filter(|s| s.is_finite() && *s >= 0.0)
         .map(|s| t0 + Duration::from_secs_f64(s.min(1e9)));
     let policy_box = policy::by_name(&opts.policy).ok_or_else(|| CompileError {
-        message: format!(
-            "no policy `{}` ({})",
-            opts.policy,
-            policy::NAMES.join(", ")
-        ),
+        message: format!("no policy `{}` ({})", opts.policy, policy::NAMES.join(", ")),
         span: Span::default(),
     })?;
     let registry = Rc::new(registry);
