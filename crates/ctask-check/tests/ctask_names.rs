@@ -223,3 +223,37 @@ action a(o: object, o: object) = automaton {
     assert_eq!(n.uses_of(fin[0]).count(), 2);
     assert_eq!(defs(DefKind::Param, "o").len(), 2);
 }
+
+#[test]
+fn an_entity_name_means_its_first_entity_in_imported_files_first() {
+    // `g` is a surface in the imported world and an object in the checked file's: its
+    // uses mean the imported surface, as the checker lowers imported files first. `h` is
+    // an object, then a surface, in one world: its uses mean the object.
+    let lib = "\
+world w1 {
+  surface g: box(1, 1, 0.1) at (0, 0, 0.5)
+}
+";
+    let main = "\
+import \"lib.ctask\"
+world w2 {
+  object g: box(0.05, 0.05, 0.05) at (0, 0, 1) as cup
+  object h: box(0.05, 0.05, 0.05) at (0, 0, 2) as cup
+  surface h: box(1, 1, 0.1) at (0, 0, 0.5)
+}
+action look(o: object) = sequence { }
+action take(c: cup) = sequence { look(c) }
+task main in w2 = sequence { look(g)  look(h)  take(h) }
+";
+    let mut files = MemoryLoader::new().with("/p/lib.ctask", lib);
+    let mut sources = SourceMap::new();
+    let c = check(&mut sources, "/p/main.ctask", main.as_bytes(), &mut files);
+    let messages: Vec<&str> = c.diagnostics.iter().map(|d| d.message.as_str()).collect();
+    assert_eq!(
+        messages,
+        [
+            "the entity `h` is defined twice in this world",
+            "`g` is a surface, but `o` takes object",
+        ]
+    );
+}

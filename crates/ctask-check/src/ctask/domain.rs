@@ -352,7 +352,7 @@ impl Checker<'_> {
                                 direct[ti].push(Selector::Kind(k));
                                 direct_kinds[ti].push(k);
                             }
-                        } else if self.classes.contains_key(n.text.as_str()) {
+                        } else if self.names.class_kinds(&n.text).is_some() {
                             direct[ti].push(Selector::Class(n.text.to_string()));
                             direct_classes[ti].push(Arc::from(n.text.as_str()));
                         } else {
@@ -365,7 +365,7 @@ impl Checker<'_> {
                     ast::Selector::Set(names, _) => {
                         let mut v = Vec::new();
                         for n in names {
-                            match self.entities.get(n.text.as_str()).cloned() {
+                            match self.names.entity(&n.text) {
                                 Some((k, _)) => {
                                     direct_kinds[ti].push(k);
                                     v.push(n.text.to_string());
@@ -373,7 +373,7 @@ impl Checker<'_> {
                                 None if self.diags_full() => self.count_dropped_error(),
                                 None => {
                                     let similar = self
-                                        .suggest(&n.text, self.entities.keys().map(String::as_str))
+                                        .suggest(&n.text, self.names.entity_names())
                                         .map(str::to_string);
                                     self.unknown(
                                         codes::UNKNOWN_ENTITY,

@@ -8,8 +8,8 @@ use ctask_syntax::ctask::ast;
 use ctask_syntax::{Diagnostic, FileId, Span};
 
 use super::builtins::{self, OptionKind};
-use super::values::Quantity;
 use super::names::{DefId, Names};
+use super::values::Quantity;
 use super::{Checker, DefKind, Need, codes};
 use crate::model::*;
 
@@ -105,7 +105,7 @@ impl Checker<'_> {
             ast::Value::Any(sel, span) => {
                 let (selector, ty) = if let Some(k) = EntityKind::of(&sel.text) {
                     (Selector::Kind(k), EntityType::kind(k))
-                } else if self.classes.contains_key(sel.text.as_str()) {
+                } else if self.names.class_kinds(&sel.text).is_some() {
                     (
                         Selector::Class(sel.text.as_str().to_owned()),
                         EntityType {
@@ -199,9 +199,9 @@ impl Checker<'_> {
             }
             return Term::Param(ParamId::from_idx(i));
         }
-        if let Some((k, class)) = self.entities.get(name.text.as_str()) {
-            if !want.admits_kind(*k, class.as_deref()) {
-                let (k, class) = (*k, class.clone());
+        if let Some((k, class)) = self.names.entity(&name.text) {
+            if !want.admits_kind(k, class) {
+                let class = class.map(str::to_owned);
                 let code = Self::type_error_code(ctx);
                 self.error_with(|| {
                     Diagnostic::error(
@@ -230,7 +230,7 @@ impl Checker<'_> {
                 ctx.params
                     .iter()
                     .map(|p| p.name.as_str())
-                    .chain(self.entities.keys().map(String::as_str)),
+                    .chain(self.names.entity_names()),
             )
             .map(str::to_string);
         self.unknown(
@@ -921,7 +921,10 @@ impl Checker<'_> {
             .or_else(|| a.accepts.first().map(|n| n.span))
             .and_then(|span| self.names.def_at(span));
         let state_of = |c: &Self, id: &ast::Ident| -> Option<StateId> {
-            let d = c.names.use_at(id.span).or_else(|| c.names.def_at(id.span))?;
+            let d = c
+                .names
+                .use_at(id.span)
+                .or_else(|| c.names.def_at(id.span))?;
             *of_def.get(d.idx().checked_sub(first_def?.idx())?)?
         };
         let resolve = |c: &mut Self, id: &ast::Ident| -> Option<StateId> {
@@ -1374,8 +1377,8 @@ impl Checker<'_> {
             let name = path.head();
             let have = if let Some(q) = ctx.param(name, &self.names).map(|i| &ctx.params[i]) {
                 ArgKind::Param(q.ty.clone(), q.span)
-            } else if let Some((kind, class)) = self.entities.get(name.text.as_str()).cloned() {
-                ArgKind::Entity(kind, class)
+            } else if let Some((kind, class)) = self.names.entity(&name.text) {
+                ArgKind::Entity(kind, class.map(str::to_owned))
             } else {
                 continue;
             };

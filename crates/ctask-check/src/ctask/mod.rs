@@ -490,11 +490,6 @@ pub(crate) struct Checker<'a> {
     /// `finish_ctx`): a mark per action rather than a set of the calls of every body.
     pub(crate) call_marks: Vec<u32>,
     pub(crate) bodies_done: u32,
-    /// Every entity name in any world, with its kind and class (from the first world that
-    /// has it).
-    pub entities: BTreeMap<String, (EntityKind, Option<String>)>,
-    /// Every class, with the kinds of the entities that have it.
-    pub classes: BTreeMap<String, Vec<EntityKind>>,
     /// Every group, hand and config name of any robot.
     pub groups: BTreeMap<String, Vec<RobotId>>,
     pub hands: BTreeMap<String, Vec<RobotId>>,
@@ -577,8 +572,6 @@ impl<'a> Checker<'a> {
             used: Used::default(),
             call_marks: Vec::new(),
             bodies_done: 0,
-            entities: BTreeMap::new(),
-            classes: BTreeMap::new(),
             groups: BTreeMap::new(),
             hands: BTreeMap::new(),
             calls: Vec::new(),
@@ -671,7 +664,7 @@ impl<'a> Checker<'a> {
             self.diags.count_dropped_error();
             return;
         }
-        let classes: Vec<String> = self.classes.keys().cloned().collect();
+        let classes: Vec<String> = self.names.class_names().map(String::from).collect();
         let candidates = kinds
             .iter()
             .copied()
@@ -1335,7 +1328,7 @@ impl<'a> Checker<'a> {
                 ty.kinds.extend(EntityKind::ALL);
             } else if let Some(k) = EntityKind::of(&n.text) {
                 ty.kinds.push(k);
-            } else if self.classes.contains_key(n.text.as_str()) {
+            } else if self.names.class_kinds(&n.text).is_some() {
                 classes.push(std::sync::Arc::from(n.text.as_str()));
             } else if self.diags_full() {
                 self.count_dropped_error();
@@ -1343,7 +1336,7 @@ impl<'a> Checker<'a> {
             } else {
                 let mut cands: Vec<&str> =
                     vec!["object", "surface", "obstacle", "region", "entity"];
-                cands.extend(self.classes.keys().map(String::as_str));
+                cands.extend(self.names.class_names());
                 let cands: Vec<String> = cands.into_iter().map(String::from).collect();
                 let mut d = Diagnostic::error(
                     codes::UNKNOWN_KIND,
@@ -1375,11 +1368,7 @@ impl<'a> Checker<'a> {
         if cover::kind_mask(&sub.kinds) & !sup_kinds != 0 {
             return false;
         }
-        let mask = |c: &str| {
-            self.classes
-                .get(c)
-                .map_or(cover::UNDECLARED, |ks| cover::kind_mask(ks))
-        };
+        let mask = |c: &str| self.names.class_kinds(c).unwrap_or(cover::UNDECLARED);
         let counts = |c: &Classes| {
             let key = c.names().as_ptr() as usize;
             if let Some((_, n)) = self.fit_counts.borrow().get(&key) {

@@ -12,16 +12,19 @@
 //!
 //! Every check builds it from the syntax trees it parsed, at O(1) hash lookups per use:
 //! [`define`] records the definitions before the checker's passes, which declare the
-//! top-level items in it and ask it what a top-level name denotes ([`Names::item`]);
+//! top-level items in it and ask it what a top-level name denotes ([`Names::item`]) and
+//! which world entity or class a name is ([`Names::entity`], [`Names::class_kinds`]);
 //! [`resolve`] adds the uses (and, for the editor, the PDDL definitions) once the domain
-//! pass has read the PDDL, and the passes over bodies ask it which parameter, placeholder or automaton
-//! state a name refers to ([`Names::use_at`]) and which of them repeat a name of their
-//! list ([`Names::repeats`]).
+//! pass has read the PDDL, and the passes over bodies ask it which parameter, placeholder
+//! or automaton state a name refers to ([`Names::use_at`]) and which of them repeat a name
+//! of their list ([`Names::repeats`]).
 
 use ctask_syntax::ctask::ast::{self, CondKind, ExprKind, ItemKind};
 use ctask_syntax::pddl::ast as pddl;
 use ctask_syntax::pddl::hash::FastMap;
 use ctask_syntax::{FileId, SourceMap, Span};
+
+use crate::model::EntityKind;
 
 ctask_index::index_type!(
     /// A definition in [`Names::defs`].
@@ -204,6 +207,20 @@ struct Global {
     /// order the checker declares them (imported files first), whatever its kind; a later
     /// item of the name is a duplicate and denotes nothing.
     item: Option<Item>,
+    /// The world entity the name denotes for the checker: the first of that name in the
+    /// order the checker lowers worlds (imported files first).
+    entity: Option<Entity>,
+    /// The kinds of the entities tagged with the name as their class, one bit per kind
+    /// (`cover::kind_bit`); zero when the name is no class.
+    class_kinds: u8,
+}
+
+/// A world entity as the checker resolves names to it: its definition and the definition
+/// of its class.
+#[derive(Clone, Copy, Debug)]
+struct Entity {
+    def: DefId,
+    class: Option<DefId>,
 }
 
 /// A top-level item as the checker resolves names to it: its definition, the checker's
@@ -395,6 +412,41 @@ impl Names {
             .filter_map(|(n, g)| Some((n.as_str(), g.item?)))
     }
 
+    /// The kind and class of the world entity `name` denotes for the checker (the first of
+    /// that name in the order the checker lowers worlds, imported files first).
+    pub(crate) fn entity(&self, name: &str) -> Option<(EntityKind, Option<&str>)> {
+        let e = self.globals.get(name)?.entity?;
+        let kind = match self.defs[e.def.idx()].kind {
+            DefKind::Surface => EntityKind::Surface,
+            DefKind::Obstacle => EntityKind::Obstacle,
+            DefKind::Region => EntityKind::Region,
+            _ => EntityKind::Object,
+        };
+        Some((kind, e.class.map(|c| self.defs[c.idx()].name.as_str())))
+    }
+
+    /// The kinds of the entities of any world tagged with the class `name`, one bit per
+    /// kind; `None` when no entity is.
+    pub(crate) fn class_kinds(&self, name: &str) -> Option<u8> {
+        Some(self.globals.get(name)?.class_kinds).filter(|&m| m != 0)
+    }
+
+    /// Every name of a world entity, in no particular order (for "did you mean").
+    pub(crate) fn entity_names(&self) -> impl Iterator<Item = &str> + '_ {
+        self.globals
+            .iter()
+            .filter(|(_, g)| g.entity.is_some())
+            .map(|(n, _)| n.as_str())
+    }
+
+    /// Every class name, in no particular order (for "did you mean").
+    pub(crate) fn class_names(&self) -> impl Iterator<Item = &str> + '_ {
+        self.globals
+            .iter()
+            .filter(|(_, g)| g.class_kinds != 0)
+            .map(|(n, _)| n.as_str())
+    }
+
     fn member(&self, domain: DefId, name: &str, kind: DefKind) -> Option<DefId> {
         self.members
             .get(&(domain, name.to_ascii_lowercase()))?
@@ -472,6 +524,16 @@ pub(crate) fn resolve<'a>(
     b.ix
 }
 
+/// The checker's kind of an entity written with the kind `k`.
+pub(crate) fn entity_kind(k: ast::EntityKind) -> EntityKind {
+    match k {
+        ast::EntityKind::Surface => EntityKind::Surface,
+        ast::EntityKind::Obstacle => EntityKind::Obstacle,
+        ast::EntityKind::Object => EntityKind::Object,
+        ast::EntityKind::Region => EntityKind::Region,
+    }
+}
+
 /// Collapses whitespace runs and clips, for one-line signatures.
 fn one_line(s: &str) -> String {
     const MAX: usize = 160;
@@ -538,6 +600,43 @@ impl<'a> Builder<'a> {
 
     fn kind(&self, d: DefId) -> DefKind {
         self.ix.defs[d.idx()].kind
+    }
+
+    /// Defines the entity `e` of `world`, and its class at the first entity tagged with it.
+    fn define_entity(&mut self, e: &ast::EntityDef, sig: String, world: DefId) {
+        let name = e.name.text.as_str();
+        let def = self.def(
+            name,
+            DefKind::entity(e.kind),
+            e.name.span,
+            e.span,
+            sig,
+            Some(world),
+        );
+        let class = e.class.as_ref().map(|c| {
+            let d = match self.ix.global(&c.text, DefKind::Class) {
+                Some(d) => d,
+                None => {
+                    let sig = format!("class {} (entities tagged `as {}`)", c.text, c.text);
+                    self.def(&c.text, DefKind::Class, c.span, c.span, sig, None)
+                }
+            };
+            // A definition just made global has an entry.
+            if let Some(g) = self.ix.globals.get_mut(c.text.as_str()) {
+                g.class_kinds |= super::cover::kind_bit(entity_kind(e.kind));
+            }
+            d
+        });
+        // The checker lowers the worlds of imported files first, and the modules come here
+        // the checked file first: an entity in another file than the one the name denotes
+        // so far comes earlier in the checker's order, and one in the same file later.
+        let defs = &self.ix.defs;
+        if let Some(g) = self.ix.globals.get_mut(name)
+            && g.entity
+                .is_none_or(|s| defs[s.def.idx()].name_span.file != e.name.span.file)
+        {
+            g.entity = Some(Entity { def, class });
+        }
     }
 
     fn def(
@@ -657,7 +756,8 @@ impl<'a> Builder<'a> {
         // The first definition of a name is the first of its kind. One hash lookup: a
         // generated body may use one name a million times.
         let defs = &self.ix.globals.get(name)?.defs;
-        self.first_of(defs, prefer).or_else(|| defs.first().copied())
+        self.first_of(defs, prefer)
+            .or_else(|| defs.first().copied())
     }
 
     /// The first of `defs` of the first of `kinds` that has one.
@@ -727,26 +827,7 @@ impl<'a> Builder<'a> {
                     for p in parts {
                         if let ast::WorldPart::Entity(e) = p {
                             let sig = one_line(self.text(e.span));
-                            self.def(
-                                &e.name.text,
-                                DefKind::entity(e.kind),
-                                e.name.span,
-                                e.span,
-                                sig,
-                                Some(world),
-                            );
-                            if let Some(c) = &e.class
-                                && self.ix.global(&c.text, DefKind::Class).is_none()
-                            {
-                                self.def(
-                                    &c.text,
-                                    DefKind::Class,
-                                    c.span,
-                                    c.span,
-                                    format!("class {} (entities tagged `as {}`)", c.text, c.text),
-                                    None,
-                                );
-                            }
+                            self.define_entity(e, sig, world);
                         }
                     }
                 }
@@ -1441,8 +1522,7 @@ impl<'a> Builder<'a> {
                 for n in &a.accepts {
                     let first = self.scope_defs.last().and_then(|s| s.first().copied());
                     let open = self.lookup_local(&n.text).filter(|d| {
-                        self.kind(*d) == DefKind::State
-                            && first.is_some_and(|f| d.idx() >= f.idx())
+                        self.kind(*d) == DefKind::State && first.is_some_and(|f| d.idx() >= f.idx())
                     });
                     if open.is_none() {
                         let sig = format!("state {} (accepting)", n.text);

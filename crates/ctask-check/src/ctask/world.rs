@@ -195,12 +195,7 @@ impl Checker<'_> {
             }
         }
         for (i, e) in defs.iter().enumerate() {
-            let kind = match e.kind {
-                ast::EntityKind::Surface => EntityKind::Surface,
-                ast::EntityKind::Obstacle => EntityKind::Obstacle,
-                ast::EntityKind::Object => EntityKind::Object,
-                ast::EntityKind::Region => EntityKind::Region,
-            };
+            let kind = super::names::entity_kind(e.kind);
             let class = e.class.as_ref().map(|c| c.text.to_string());
             if let Some(c) = &e.class
                 && (EntityKind::of(&c.text).is_some() || c.text == "entity")
@@ -211,15 +206,6 @@ impl Checker<'_> {
                     c.span,
                 ));
             }
-            if let Some(c) = &class {
-                let ks = self.classes.entry(c.clone()).or_default();
-                if !ks.contains(&kind) {
-                    ks.push(kind);
-                }
-            }
-            self.entities
-                .entry(e.name.text.to_string())
-                .or_insert((kind, class.clone()));
             scene.entities.push(Entity {
                 name: e.name.text.to_string(),
                 kind,
