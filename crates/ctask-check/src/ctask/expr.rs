@@ -1627,7 +1627,7 @@ impl Checker<'_> {
         let mut roots_done = FastSet::default();
         let needy = self.reaches_needs();
         // Calls whose requirements are all names that hold in this world need no walk.
-        if let WorldKind::Scene(scene) = &w.kind {
+        if let WorldKind::Scene(_) = &w.kind {
             let summaries = self.need_summaries();
             let mut kept = Vec::with_capacity(stack.len());
             let mut decided = FastSet::default();
@@ -1636,7 +1636,7 @@ impl Checker<'_> {
                     continue;
                 }
                 let holds = match summaries.get(a) {
-                    Some(Some(keys)) => self.needs_hold(keys, wdef.index, scene, robot),
+                    Some(Some(keys)) => self.needs_hold(keys, wdef.def, robot),
                     _ => false,
                 };
                 if !holds {
@@ -1756,7 +1756,7 @@ impl Checker<'_> {
                         .with_label(t.world.span, "the task's world"),
                     );
                 }
-                self.check_needs(&needs, wdef.index, scene, robot, t, &w.name);
+                self.check_needs(&needs, wdef.def, robot, t, &w.name);
                 let mut done = FastSet::default();
                 let mut reported = std::mem::take(&mut self.reported);
                 for p in &plans {
@@ -1892,22 +1892,14 @@ impl Checker<'_> {
         Some(own.into())
     }
 
-    /// True when every requirement of `keys` holds in world `world` (a scene) and its robot.
-    fn needs_hold(
-        &mut self,
-        keys: &[NeedKey],
-        world: usize,
-        scene: &Scene,
-        robot: Option<RobotId>,
-    ) -> bool {
-        let entities = self
-            .entity_names
-            .entry(world)
-            .or_insert_with(|| scene.entities.iter().map(|e| e.name.clone()).collect());
+    /// True when every requirement of `keys` holds in the world defined at `world` (a
+    /// scene) and its robot.
+    fn needs_hold(&mut self, keys: &[NeedKey], world: DefId, robot: Option<RobotId>) -> bool {
+        let has = |n: &str| self.names.world_entity(world, n).is_some();
         let parts = robot.and_then(|id| self.robot_parts.get(id.idx()));
         let r = robot.and_then(|id| self.model.robots.get(id.idx()));
         keys.iter()
-            .all(|k| need_failure(&key_need(k), entities, parts, r, "").is_none())
+            .all(|k| need_failure(&key_need(k), &has, parts, r, "").is_none())
     }
 
     /// For each action, whether it or an action it reaches has `own`.
@@ -1935,8 +1927,7 @@ impl Checker<'_> {
     fn check_needs(
         &mut self,
         needs: &[(Need, Span)],
-        world: usize,
-        scene: &Scene,
+        world: DefId,
         robot: Option<RobotId>,
         t: &ast::TaskDef,
         wname: &str,
@@ -1946,15 +1937,9 @@ impl Checker<'_> {
         // there): a copy per task would make many tasks with a large robot quadratic.
         let robots = std::mem::take(&mut self.model.robots);
         let r = robot.and_then(|r| robots.get(r.idx()));
-        // Names are looked up through indexes: the world's entity names, built at its first
-        // task (every world is complete by then), and the robot's part index, kept from its
-        // check. A scan of a world's entities for each use would make many uses over a
-        // large world quadratic.
-        let entities = std::mem::take(
-            self.entity_names
-                .entry(world)
-                .or_insert_with(|| scene.entities.iter().map(|e| e.name.clone()).collect()),
-        );
+        // Names are looked up through indexes: the world's entities in the table of names,
+        // and the robot's part index, kept from its check. A scan of a world's entities for
+        // each use would make many uses over a large world quadratic.
         let all_parts = std::mem::take(&mut self.robot_parts);
         let parts = robot.and_then(|id| all_parts.get(id.idx()));
         let group = |g: &str| {
@@ -1975,7 +1960,13 @@ impl Checker<'_> {
                     }
                     continue;
                 }
-                _ => match need_failure(need, &entities, parts, r, wname) {
+                _ => match need_failure(
+                    need,
+                    &|n| self.names.world_entity(world, n).is_some(),
+                    parts,
+                    r,
+                    wname,
+                ) {
                     Some(m) => m,
                     None => continue,
                 },
@@ -1987,7 +1978,6 @@ impl Checker<'_> {
                 ),
             );
         }
-        self.entity_names.insert(world, entities);
         self.robot_parts = all_parts;
         self.model.robots = robots;
     }
@@ -2143,12 +2133,12 @@ fn key_need(k: &NeedKey) -> Need {
     }
 }
 
-/// Why `need` does not hold in world `wname` (with entity names `entities`, and the robot
-/// `r` with part index `parts`), or `None` when it holds. Literal values always hold here:
-/// they are checked by reading them.
+/// Why `need` does not hold in world `wname` (where `has_entity` tells its entity names,
+/// with the robot `r` of part index `parts`), or `None` when it holds. Literal values
+/// always hold here: they are checked by reading them.
 fn need_failure(
     need: &Need,
-    entities: &FastSet<String>,
+    has_entity: &dyn Fn(&str) -> bool,
     parts: Option<&super::robot::PartIndex>,
     r: Option<&Robot>,
     wname: &str,
@@ -2159,7 +2149,7 @@ fn need_failure(
             .map(|&i| GroupId::from_idx(i))
     };
     match need {
-        Need::Entity(n) if !entities.contains(n.as_str()) => {
+        Need::Entity(n) if !has_entity(n) => {
             Some(format!("the world `{wname}` has no entity `{n}`"))
         }
         Need::Entity(_) | Need::Values(..) => None,

@@ -454,8 +454,6 @@ pub(crate) struct Checker<'a> {
     loads_by_path: FastMap<String, Load>,
     /// Each URDF file read, as links and joints.
     urdfs: FastMap<FileId, std::sync::Arc<robot::BuiltUrdf>>,
-    /// The entity names of each world, by index, built at its first task.
-    entity_names: FastMap<usize, FastSet<String>>,
     /// The part index of each robot, by robot index, as its check built it.
     robot_parts: Vec<robot::PartIndex>,
     /// The configuration names of each group name, over all robots, built at the first
@@ -557,7 +555,6 @@ impl<'a> Checker<'a> {
             urdfs: FastMap::default(),
             pddl_files: FastMap::default(),
             type_selections: FastMap::default(),
-            entity_names: FastMap::default(),
             robot_parts: Vec::new(),
             configs_known: None,
             reference_budget: REFERENCE_BUDGET,

@@ -189,6 +189,8 @@ pub struct Names {
     globals: FastMap<String, Global>,
     /// Definitions of each domain by lower-cased name.
     members: FastMap<(DefId, String), Vec<DefId>>,
+    /// The first entity of each name in each world, by world.
+    world_entities: FastMap<DefId, FastMap<String, DefId>>,
     /// The definition of each top-level item, by the span of its name.
     item_at: FastMap<Span, DefId>,
     /// Each parameter, placeholder or automaton state that repeats a name of its own
@@ -366,13 +368,19 @@ impl Names {
                 first.push(id);
             }
         }
-        if let Some(p) = def.parent
-            && self.defs[p.idx()].kind == DefKind::Domain
-        {
-            self.members
-                .entry((p, def.name.to_ascii_lowercase()))
-                .or_default()
-                .push(id);
+        if let Some(p) = def.parent {
+            match self.defs[p.idx()].kind {
+                DefKind::Domain => self
+                    .members
+                    .entry((p, def.name.to_ascii_lowercase()))
+                    .or_default()
+                    .push(id),
+                DefKind::World => {
+                    let entities = self.world_entities.entry(p).or_default();
+                    entities.entry(def.name.clone()).or_insert(id);
+                }
+                _ => {}
+            }
         }
         self.defs.push(def);
         id
@@ -423,6 +431,11 @@ impl Names {
             _ => EntityKind::Object,
         };
         Some((kind, e.class.map(|c| self.defs[c.idx()].name.as_str())))
+    }
+
+    /// The first entity named `name` in the world `world`.
+    pub(crate) fn world_entity(&self, world: DefId, name: &str) -> Option<DefId> {
+        self.world_entities.get(&world)?.get(name).copied()
     }
 
     /// The kinds of the entities of any world tagged with the class `name`, one bit per
