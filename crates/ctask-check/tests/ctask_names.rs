@@ -257,3 +257,40 @@ task main in w2 = sequence { look(g)  look(h)  take(h) }
         ]
     );
 }
+
+#[test]
+fn group_names_come_from_every_robot_with_suggestions() {
+    // The groups of the imported robot `r` (`arm`) and of the checked file's (its base and
+    // the group `both`) are known, whichever robot the task's world has; a misspelt one
+    // gets the closest of them.
+    let main = "\
+import \"lib.ctask\"
+robot q {
+  base planar { x: -1.0..1.0, y: -1.0..1.0, yaw: free }
+  chain leg from base at (0, 0, 0) {
+    joint k1 revolute axis z limit -1..1 link capsule(r: 0.05, len: 0.3)
+  }
+  group both = [base, k1]
+}
+action go() = sequence { move arm to home  move both to home  move bth to home  move base to home }
+task main in w = go()
+world w { robot q at (0, 0) }
+";
+    let mut files = MemoryLoader::new().with("/p/lib.ctask", LIB);
+    let mut sources = SourceMap::new();
+    let c = check(&mut sources, "/p/main.ctask", main.as_bytes(), &mut files);
+    let reports: Vec<(&str, Option<&str>)> = c
+        .diagnostics
+        .iter()
+        .map(|d| (d.message.as_str(), d.hint.as_deref()))
+        .collect();
+    assert_eq!(
+        reports,
+        [
+            ("`both` has no configuration `home`", None),
+            ("unknown joint group `bth`", Some("did you mean `both`?")),
+            ("`base` has no configuration `home`", None),
+            ("the robot `q` of world `w` has no group `arm`", None),
+        ]
+    );
+}

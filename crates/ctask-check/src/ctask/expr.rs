@@ -276,12 +276,12 @@ impl Checker<'_> {
     }
 
     fn need_group(&mut self, g: &ast::Ident, ctx: &mut Ctx) {
-        if !self.groups.contains_key(g.text.as_str()) {
+        if !self.names.is_group(&g.text) {
             if self.diags_full() {
                 self.count_dropped_error();
                 return;
             }
-            let cands: Vec<String> = self.groups.keys().cloned().collect();
+            let cands: Vec<String> = self.names.group_names().map(String::from).collect();
             self.unknown(
                 codes::UNKNOWN_ROBOT_PART,
                 "joint group",
@@ -428,10 +428,9 @@ impl Checker<'_> {
                 let target = match target {
                     ast::MoveTarget::Named(c) => {
                         let known = self.config_known(&g.text, &c.text);
-                        if !known && self.groups.contains_key(g.text.as_str()) && self.diags_full()
-                        {
+                        if !known && self.names.is_group(&g.text) && self.diags_full() {
                             self.count_dropped_error();
-                        } else if !known && self.groups.contains_key(g.text.as_str()) {
+                        } else if !known && self.names.is_group(&g.text) {
                             let cands: Vec<String> = self
                                 .model
                                 .robots

@@ -488,8 +488,7 @@ pub(crate) struct Checker<'a> {
     /// `finish_ctx`): a mark per action rather than a set of the calls of every body.
     pub(crate) call_marks: Vec<u32>,
     pub(crate) bodies_done: u32,
-    /// Every group, hand and config name of any robot.
-    pub groups: BTreeMap<String, Vec<RobotId>>,
+    /// Every hand name of any robot, with the robots that have it.
     pub hands: BTreeMap<String, Vec<RobotId>>,
     /// Calls from each action body (and each binding, under `None`) and their spans.
     pub calls: Vec<Vec<(ActionId, Span)>>,
@@ -569,7 +568,6 @@ impl<'a> Checker<'a> {
             used: Used::default(),
             call_marks: Vec::new(),
             bodies_done: 0,
-            groups: BTreeMap::new(),
             hands: BTreeMap::new(),
             calls: Vec::new(),
             needs: Vec::new(),

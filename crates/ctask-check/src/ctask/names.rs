@@ -438,6 +438,28 @@ impl Names {
         self.world_entities.get(&world)?.get(name).copied()
     }
 
+    /// Whether some robot has a joint group `name` (a chain, a group or its base).
+    pub(crate) fn is_group(&self, name: &str) -> bool {
+        self.globals.get(name).is_some_and(|g| {
+            g.defs
+                .iter()
+                .any(|d| GROUP_KINDS.contains(&self.defs[d.idx()].kind))
+        })
+    }
+
+    /// Every name of a joint group of any robot, in no particular order (for "did you
+    /// mean").
+    pub(crate) fn group_names(&self) -> impl Iterator<Item = &str> + '_ {
+        self.globals
+            .iter()
+            .filter(|(_, g)| {
+                g.defs
+                    .iter()
+                    .any(|d| GROUP_KINDS.contains(&self.defs[d.idx()].kind))
+            })
+            .map(|(n, _)| n.as_str())
+    }
+
     /// The kinds of the entities of any world tagged with the class `name`, one bit per
     /// kind; `None` when no entity is.
     pub(crate) fn class_kinds(&self, name: &str) -> Option<u8> {

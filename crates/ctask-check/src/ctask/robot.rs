@@ -149,9 +149,6 @@ impl Checker<'_> {
             }
         }
         let id = RobotId::from_idx(self.model.robots.len());
-        for g in &robot.groups {
-            self.groups.entry(g.name.clone()).or_default().push(id);
-        }
         for h in &robot.hands {
             self.hands.entry(h.name.clone()).or_default().push(id);
         }
