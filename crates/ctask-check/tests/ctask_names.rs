@@ -294,3 +294,33 @@ world w { robot q at (0, 0) }
         ]
     );
 }
+
+#[test]
+fn hand_names_are_the_hands_a_robot_mounted() {
+    // `h` of the imported robot is mounted and known; `loose` is on no chain of `q`, so a
+    // body naming it is told it is unknown, with the mounted `h` as the closest.
+    let main = "\
+import \"lib.ctask\"
+robot q {
+  hand loose on nowhere { open 0.05 }
+}
+action grab(o: object) = sequence { hand h open  hand loose open  attach o to hh }
+";
+    let mut files = MemoryLoader::new().with("/p/lib.ctask", LIB);
+    let mut sources = SourceMap::new();
+    let c = check(&mut sources, "/p/main.ctask", main.as_bytes(), &mut files);
+    let reports: Vec<(&str, Option<&str>)> = c
+        .diagnostics
+        .iter()
+        .filter(|d| d.code == "C0102")
+        .map(|d| (d.message.as_str(), d.hint.as_deref()))
+        .collect();
+    assert_eq!(
+        reports,
+        [
+            ("unknown chain or link `nowhere`", None),
+            ("unknown hand `loose`", None),
+            ("unknown hand `hh`", Some("did you mean `h`?")),
+        ]
+    );
+}

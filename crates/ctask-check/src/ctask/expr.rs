@@ -294,12 +294,12 @@ impl Checker<'_> {
     }
 
     fn need_hand(&mut self, h: &ast::Ident, ctx: &mut Ctx) {
-        if !self.hands.contains_key(h.text.as_str()) {
+        if !self.names.is_hand(&h.text) {
             if self.diags_full() {
                 self.count_dropped_error();
                 return;
             }
-            let cands: Vec<String> = self.hands.keys().cloned().collect();
+            let cands: Vec<String> = self.names.hand_names().map(String::from).collect();
             self.unknown(
                 codes::UNKNOWN_ROBOT_PART,
                 "hand",

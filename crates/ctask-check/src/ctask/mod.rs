@@ -16,7 +16,7 @@ mod robot;
 mod values;
 mod world;
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::HashMap;
 
 use ctask_syntax::pddl::hash::{FastMap, FastSet};
 
@@ -488,8 +488,6 @@ pub(crate) struct Checker<'a> {
     /// `finish_ctx`): a mark per action rather than a set of the calls of every body.
     pub(crate) call_marks: Vec<u32>,
     pub(crate) bodies_done: u32,
-    /// Every hand name of any robot, with the robots that have it.
-    pub hands: BTreeMap<String, Vec<RobotId>>,
     /// Calls from each action body (and each binding, under `None`) and their spans.
     pub calls: Vec<Vec<(ActionId, Span)>>,
     pub needs: Vec<Vec<(Need, Span)>>,
@@ -568,7 +566,6 @@ impl<'a> Checker<'a> {
             used: Used::default(),
             call_marks: Vec::new(),
             bodies_done: 0,
-            hands: BTreeMap::new(),
             calls: Vec::new(),
             needs: Vec::new(),
             pred_needs: Vec::new(),

@@ -215,6 +215,9 @@ struct Global {
     /// The kinds of the entities tagged with the name as their class, one bit per kind
     /// (`cover::kind_bit`); zero when the name is no class.
     class_kinds: u8,
+    /// Whether some robot has a hand of the name that the checker mounted (a hand on an
+    /// unknown chain or link is not).
+    hand: bool,
 }
 
 /// A world entity as the checker resolves names to it: its definition and the definition
@@ -436,6 +439,27 @@ impl Names {
     /// The first entity named `name` in the world `world`.
     pub(crate) fn world_entity(&self, world: DefId, name: &str) -> Option<DefId> {
         self.world_entities.get(&world)?.get(name).copied()
+    }
+
+    /// Records that the checker mounted a hand named `name` (defined, so it has an entry).
+    pub(crate) fn declare_hand(&mut self, name: &str) {
+        if let Some(g) = self.globals.get_mut(name) {
+            g.hand = true;
+        }
+    }
+
+    /// Whether some robot has a hand `name` that the checker mounted.
+    pub(crate) fn is_hand(&self, name: &str) -> bool {
+        self.globals.get(name).is_some_and(|g| g.hand)
+    }
+
+    /// Every name of a mounted hand of any robot, in no particular order (for "did you
+    /// mean").
+    pub(crate) fn hand_names(&self) -> impl Iterator<Item = &str> + '_ {
+        self.globals
+            .iter()
+            .filter(|(_, g)| g.hand)
+            .map(|(n, _)| n.as_str())
     }
 
     /// Whether some robot has a joint group `name` (a chain, a group or its base).

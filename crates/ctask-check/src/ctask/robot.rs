@@ -148,9 +148,9 @@ impl Checker<'_> {
                 self.config(c, &mut robot, &mut index);
             }
         }
-        let id = RobotId::from_idx(self.model.robots.len());
+        // The hands it mounted are the names a body may use as hands.
         for h in &robot.hands {
-            self.hands.entry(h.name.clone()).or_default().push(id);
+            self.names.declare_hand(&h.name);
         }
         self.model.robots.push(robot);
         // Kept for the tasks, which look the robot's parts up by name.
