@@ -223,3 +223,104 @@ action a(o: object, o: object) = automaton {
     assert_eq!(n.uses_of(fin[0]).count(), 2);
     assert_eq!(defs(DefKind::Param, "o").len(), 2);
 }
+
+#[test]
+fn an_entity_name_means_its_first_entity_in_imported_files_first() {
+    // `g` is a surface in the imported world and an object in the checked file's: its
+    // uses mean the imported surface, as the checker lowers imported files first. `h` is
+    // an object, then a surface, in one world: its uses mean the object.
+    let lib = "\
+world w1 {
+  surface g: box(1, 1, 0.1) at (0, 0, 0.5)
+}
+";
+    let main = "\
+import \"lib.ctask\"
+world w2 {
+  object g: box(0.05, 0.05, 0.05) at (0, 0, 1) as cup
+  object h: box(0.05, 0.05, 0.05) at (0, 0, 2) as cup
+  surface h: box(1, 1, 0.1) at (0, 0, 0.5)
+}
+action look(o: object) = sequence { }
+action take(c: cup) = sequence { look(c) }
+task main in w2 = sequence { look(g)  look(h)  take(h) }
+";
+    let mut files = MemoryLoader::new().with("/p/lib.ctask", lib);
+    let mut sources = SourceMap::new();
+    let c = check(&mut sources, "/p/main.ctask", main.as_bytes(), &mut files);
+    let messages: Vec<&str> = c.diagnostics.iter().map(|d| d.message.as_str()).collect();
+    assert_eq!(
+        messages,
+        [
+            "the entity `h` is defined twice in this world",
+            "`g` is a surface, but `o` takes object",
+        ]
+    );
+}
+
+#[test]
+fn group_names_come_from_every_robot_with_suggestions() {
+    // The groups of the imported robot `r` (`arm`) and of the checked file's (its base and
+    // the group `both`) are known, whichever robot the task's world has; a misspelt one
+    // gets the closest of them.
+    let main = "\
+import \"lib.ctask\"
+robot q {
+  base planar { x: -1.0..1.0, y: -1.0..1.0, yaw: free }
+  chain leg from base at (0, 0, 0) {
+    joint k1 revolute axis z limit -1..1 link capsule(r: 0.05, len: 0.3)
+  }
+  group both = [base, k1]
+}
+action go() = sequence { move arm to home  move both to home  move bth to home  move base to home }
+task main in w = go()
+world w { robot q at (0, 0) }
+";
+    let mut files = MemoryLoader::new().with("/p/lib.ctask", LIB);
+    let mut sources = SourceMap::new();
+    let c = check(&mut sources, "/p/main.ctask", main.as_bytes(), &mut files);
+    let reports: Vec<(&str, Option<&str>)> = c
+        .diagnostics
+        .iter()
+        .map(|d| (d.message.as_str(), d.hint.as_deref()))
+        .collect();
+    assert_eq!(
+        reports,
+        [
+            ("`both` has no configuration `home`", None),
+            ("unknown joint group `bth`", Some("did you mean `both`?")),
+            ("`base` has no configuration `home`", None),
+            ("the robot `q` of world `w` has no group `arm`", None),
+        ]
+    );
+}
+
+#[test]
+fn hand_names_are_the_hands_a_robot_mounted() {
+    // `h` of the imported robot is mounted and known; `loose` is on no chain of `q`, so a
+    // body naming it is told it is unknown, with the mounted `h` as the closest.
+    let main = "\
+import \"lib.ctask\"
+robot q {
+  hand loose on nowhere { open 0.05 }
+}
+action grab(o: object) = sequence { hand h open  hand loose open  attach o to hh }
+";
+    let mut files = MemoryLoader::new().with("/p/lib.ctask", LIB);
+    let mut sources = SourceMap::new();
+    let c = check(&mut sources, "/p/main.ctask", main.as_bytes(), &mut files);
+    let reports: Vec<(&str, Option<&str>)> = c
+        .diagnostics
+        .iter()
+        .filter(|d| d.code == "C0102")
+        .map(|d| (d.message.as_str(), d.hint.as_deref()))
+        .collect();
+    assert_eq!(
+        reports,
+        [
+            ("unknown chain or link `nowhere`", None),
+            ("unknown hand `loose`", None),
+            ("unknown hand `hh`", Some("did you mean `h`?")),
+        ]
+    );
+}

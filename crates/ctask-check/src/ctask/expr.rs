@@ -8,8 +8,8 @@ use ctask_syntax::ctask::ast;
 use ctask_syntax::{Diagnostic, FileId, Span};
 
 use super::builtins::{self, OptionKind};
-use super::values::Quantity;
 use super::names::{DefId, Names};
+use super::values::Quantity;
 use super::{Checker, DefKind, Need, codes};
 use crate::model::*;
 
@@ -105,7 +105,7 @@ impl Checker<'_> {
             ast::Value::Any(sel, span) => {
                 let (selector, ty) = if let Some(k) = EntityKind::of(&sel.text) {
                     (Selector::Kind(k), EntityType::kind(k))
-                } else if self.classes.contains_key(sel.text.as_str()) {
+                } else if self.names.class_kinds(&sel.text).is_some() {
                     (
                         Selector::Class(sel.text.as_str().to_owned()),
                         EntityType {
@@ -199,9 +199,9 @@ impl Checker<'_> {
             }
             return Term::Param(ParamId::from_idx(i));
         }
-        if let Some((k, class)) = self.entities.get(name.text.as_str()) {
-            if !want.admits_kind(*k, class.as_deref()) {
-                let (k, class) = (*k, class.clone());
+        if let Some((k, class)) = self.names.entity(&name.text) {
+            if !want.admits_kind(k, class) {
+                let class = class.map(str::to_owned);
                 let code = Self::type_error_code(ctx);
                 self.error_with(|| {
                     Diagnostic::error(
@@ -230,7 +230,7 @@ impl Checker<'_> {
                 ctx.params
                     .iter()
                     .map(|p| p.name.as_str())
-                    .chain(self.entities.keys().map(String::as_str)),
+                    .chain(self.names.entity_names()),
             )
             .map(str::to_string);
         self.unknown(
@@ -276,12 +276,12 @@ impl Checker<'_> {
     }
 
     fn need_group(&mut self, g: &ast::Ident, ctx: &mut Ctx) {
-        if !self.groups.contains_key(g.text.as_str()) {
+        if !self.names.is_group(&g.text) {
             if self.diags_full() {
                 self.count_dropped_error();
                 return;
             }
-            let cands: Vec<String> = self.groups.keys().cloned().collect();
+            let cands: Vec<String> = self.names.group_names().map(String::from).collect();
             self.unknown(
                 codes::UNKNOWN_ROBOT_PART,
                 "joint group",
@@ -294,12 +294,12 @@ impl Checker<'_> {
     }
 
     fn need_hand(&mut self, h: &ast::Ident, ctx: &mut Ctx) {
-        if !self.hands.contains_key(h.text.as_str()) {
+        if !self.names.is_hand(&h.text) {
             if self.diags_full() {
                 self.count_dropped_error();
                 return;
             }
-            let cands: Vec<String> = self.hands.keys().cloned().collect();
+            let cands: Vec<String> = self.names.hand_names().map(String::from).collect();
             self.unknown(
                 codes::UNKNOWN_ROBOT_PART,
                 "hand",
@@ -428,10 +428,9 @@ impl Checker<'_> {
                 let target = match target {
                     ast::MoveTarget::Named(c) => {
                         let known = self.config_known(&g.text, &c.text);
-                        if !known && self.groups.contains_key(g.text.as_str()) && self.diags_full()
-                        {
+                        if !known && self.names.is_group(&g.text) && self.diags_full() {
                             self.count_dropped_error();
-                        } else if !known && self.groups.contains_key(g.text.as_str()) {
+                        } else if !known && self.names.is_group(&g.text) {
                             let cands: Vec<String> = self
                                 .model
                                 .robots
@@ -921,7 +920,10 @@ impl Checker<'_> {
             .or_else(|| a.accepts.first().map(|n| n.span))
             .and_then(|span| self.names.def_at(span));
         let state_of = |c: &Self, id: &ast::Ident| -> Option<StateId> {
-            let d = c.names.use_at(id.span).or_else(|| c.names.def_at(id.span))?;
+            let d = c
+                .names
+                .use_at(id.span)
+                .or_else(|| c.names.def_at(id.span))?;
             *of_def.get(d.idx().checked_sub(first_def?.idx())?)?
         };
         let resolve = |c: &mut Self, id: &ast::Ident| -> Option<StateId> {
@@ -1374,8 +1376,8 @@ impl Checker<'_> {
             let name = path.head();
             let have = if let Some(q) = ctx.param(name, &self.names).map(|i| &ctx.params[i]) {
                 ArgKind::Param(q.ty.clone(), q.span)
-            } else if let Some((kind, class)) = self.entities.get(name.text.as_str()).cloned() {
-                ArgKind::Entity(kind, class)
+            } else if let Some((kind, class)) = self.names.entity(&name.text) {
+                ArgKind::Entity(kind, class.map(str::to_owned))
             } else {
                 continue;
             };
@@ -1624,7 +1626,7 @@ impl Checker<'_> {
         let mut roots_done = FastSet::default();
         let needy = self.reaches_needs();
         // Calls whose requirements are all names that hold in this world need no walk.
-        if let WorldKind::Scene(scene) = &w.kind {
+        if let WorldKind::Scene(_) = &w.kind {
             let summaries = self.need_summaries();
             let mut kept = Vec::with_capacity(stack.len());
             let mut decided = FastSet::default();
@@ -1633,7 +1635,7 @@ impl Checker<'_> {
                     continue;
                 }
                 let holds = match summaries.get(a) {
-                    Some(Some(keys)) => self.needs_hold(keys, wdef.index, scene, robot),
+                    Some(Some(keys)) => self.needs_hold(keys, wdef.def, robot),
                     _ => false,
                 };
                 if !holds {
@@ -1753,7 +1755,7 @@ impl Checker<'_> {
                         .with_label(t.world.span, "the task's world"),
                     );
                 }
-                self.check_needs(&needs, wdef.index, scene, robot, t, &w.name);
+                self.check_needs(&needs, wdef.def, robot, t, &w.name);
                 let mut done = FastSet::default();
                 let mut reported = std::mem::take(&mut self.reported);
                 for p in &plans {
@@ -1889,22 +1891,14 @@ impl Checker<'_> {
         Some(own.into())
     }
 
-    /// True when every requirement of `keys` holds in world `world` (a scene) and its robot.
-    fn needs_hold(
-        &mut self,
-        keys: &[NeedKey],
-        world: usize,
-        scene: &Scene,
-        robot: Option<RobotId>,
-    ) -> bool {
-        let entities = self
-            .entity_names
-            .entry(world)
-            .or_insert_with(|| scene.entities.iter().map(|e| e.name.clone()).collect());
+    /// True when every requirement of `keys` holds in the world defined at `world` (a
+    /// scene) and its robot.
+    fn needs_hold(&mut self, keys: &[NeedKey], world: DefId, robot: Option<RobotId>) -> bool {
+        let has = |n: &str| self.names.world_entity(world, n).is_some();
         let parts = robot.and_then(|id| self.robot_parts.get(id.idx()));
         let r = robot.and_then(|id| self.model.robots.get(id.idx()));
         keys.iter()
-            .all(|k| need_failure(&key_need(k), entities, parts, r, "").is_none())
+            .all(|k| need_failure(&key_need(k), &has, parts, r, "").is_none())
     }
 
     /// For each action, whether it or an action it reaches has `own`.
@@ -1932,8 +1926,7 @@ impl Checker<'_> {
     fn check_needs(
         &mut self,
         needs: &[(Need, Span)],
-        world: usize,
-        scene: &Scene,
+        world: DefId,
         robot: Option<RobotId>,
         t: &ast::TaskDef,
         wname: &str,
@@ -1943,15 +1936,9 @@ impl Checker<'_> {
         // there): a copy per task would make many tasks with a large robot quadratic.
         let robots = std::mem::take(&mut self.model.robots);
         let r = robot.and_then(|r| robots.get(r.idx()));
-        // Names are looked up through indexes: the world's entity names, built at its first
-        // task (every world is complete by then), and the robot's part index, kept from its
-        // check. A scan of a world's entities for each use would make many uses over a
-        // large world quadratic.
-        let entities = std::mem::take(
-            self.entity_names
-                .entry(world)
-                .or_insert_with(|| scene.entities.iter().map(|e| e.name.clone()).collect()),
-        );
+        // Names are looked up through indexes: the world's entities in the table of names,
+        // and the robot's part index, kept from its check. A scan of a world's entities for
+        // each use would make many uses over a large world quadratic.
         let all_parts = std::mem::take(&mut self.robot_parts);
         let parts = robot.and_then(|id| all_parts.get(id.idx()));
         let group = |g: &str| {
@@ -1972,7 +1959,13 @@ impl Checker<'_> {
                     }
                     continue;
                 }
-                _ => match need_failure(need, &entities, parts, r, wname) {
+                _ => match need_failure(
+                    need,
+                    &|n| self.names.world_entity(world, n).is_some(),
+                    parts,
+                    r,
+                    wname,
+                ) {
                     Some(m) => m,
                     None => continue,
                 },
@@ -1984,7 +1977,6 @@ impl Checker<'_> {
                 ),
             );
         }
-        self.entity_names.insert(world, entities);
         self.robot_parts = all_parts;
         self.model.robots = robots;
     }
@@ -2140,12 +2132,12 @@ fn key_need(k: &NeedKey) -> Need {
     }
 }
 
-/// Why `need` does not hold in world `wname` (with entity names `entities`, and the robot
-/// `r` with part index `parts`), or `None` when it holds. Literal values always hold here:
-/// they are checked by reading them.
+/// Why `need` does not hold in world `wname` (where `has_entity` tells its entity names,
+/// with the robot `r` of part index `parts`), or `None` when it holds. Literal values
+/// always hold here: they are checked by reading them.
 fn need_failure(
     need: &Need,
-    entities: &FastSet<String>,
+    has_entity: &dyn Fn(&str) -> bool,
     parts: Option<&super::robot::PartIndex>,
     r: Option<&Robot>,
     wname: &str,
@@ -2156,7 +2148,7 @@ fn need_failure(
             .map(|&i| GroupId::from_idx(i))
     };
     match need {
-        Need::Entity(n) if !entities.contains(n.as_str()) => {
+        Need::Entity(n) if !has_entity(n) => {
             Some(format!("the world `{wname}` has no entity `{n}`"))
         }
         Need::Entity(_) | Need::Values(..) => None,
