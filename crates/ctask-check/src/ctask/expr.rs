@@ -427,7 +427,7 @@ impl Checker<'_> {
                 self.need_group(g, ctx);
                 let target = match target {
                     ast::MoveTarget::Named(c) => {
-                        let known = self.config_known(&g.text, &c.text);
+                        let known = self.names.is_config(&g.text, &c.text);
                         if !known && self.names.is_group(&g.text) && self.diags_full() {
                             self.count_dropped_error();
                         } else if !known && self.names.is_group(&g.text) {
@@ -1979,36 +1979,6 @@ impl Checker<'_> {
         }
         self.robot_parts = all_parts;
         self.model.robots = robots;
-    }
-}
-
-impl Checker<'_> {
-    /// Whether some robot has the configuration `config` of its group `group`. The pairs
-    /// are gathered at the first question (every robot is complete before any body is
-    /// checked): a scan of the robots for each `move` would make many moves over a robot of
-    /// many configurations quadratic.
-    fn config_known(&mut self, group: &str, config: &str) -> bool {
-        let robots = &self.model.robots;
-        let known = self.configs_known.get_or_insert_with(|| {
-            let mut m: FastMap<String, FastSet<String>> = FastMap::default();
-            for r in robots {
-                // Only the first group of a name has configurations that count, as in
-                // `Robot::group`.
-                let mut first: FastMap<&str, GroupId> = FastMap::default();
-                for (i, g) in r.groups.iter().enumerate() {
-                    first.entry(g.name.as_str()).or_insert(GroupId::from_idx(i));
-                }
-                for c in &r.configs {
-                    if let Some(g) = r.groups.get(c.group.idx())
-                        && first.get(g.name.as_str()) == Some(&c.group)
-                    {
-                        m.entry(g.name.clone()).or_default().insert(c.name.clone());
-                    }
-                }
-            }
-            m
-        });
-        known.get(group).is_some_and(|cs| cs.contains(config))
     }
 }
 

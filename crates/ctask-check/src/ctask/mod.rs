@@ -456,9 +456,6 @@ pub(crate) struct Checker<'a> {
     urdfs: FastMap<FileId, std::sync::Arc<robot::BuiltUrdf>>,
     /// The part index of each robot, by robot index, as its check built it.
     robot_parts: Vec<robot::PartIndex>,
-    /// The configuration names of each group name, over all robots, built at the first
-    /// `move … to CONFIG`.
-    configs_known: Option<FastMap<String, FastSet<String>>>,
     /// What each bound domain's binding selects per PDDL type, built at its first plan.
     type_selections: FastMap<usize, std::sync::Arc<domain::TypeSelections>>,
     /// Each PDDL file read, as a domain.
@@ -553,7 +550,6 @@ impl<'a> Checker<'a> {
             pddl_files: FastMap::default(),
             type_selections: FastMap::default(),
             robot_parts: Vec::new(),
-            configs_known: None,
             reference_budget: REFERENCE_BUDGET,
             urdf_budget: URDF_BUDGET,
             mesh_budget: MESH_BUDGET,

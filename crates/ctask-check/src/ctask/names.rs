@@ -21,7 +21,7 @@
 
 use ctask_syntax::ctask::ast::{self, CondKind, ExprKind, ItemKind};
 use ctask_syntax::pddl::ast as pddl;
-use ctask_syntax::pddl::hash::FastMap;
+use ctask_syntax::pddl::hash::{FastMap, FastSet};
 use ctask_syntax::{FileId, SourceMap, Span};
 
 use crate::model::EntityKind;
@@ -218,6 +218,9 @@ struct Global {
     /// Whether some robot has a hand of the name that the checker mounted (a hand on an
     /// unknown chain or link is not).
     hand: bool,
+    /// When the name is a joint group's: the configurations some robot gives the first
+    /// group of the name among its groups (the one `move NAME to CONFIG` means).
+    configs: FastSet<String>,
 }
 
 /// A world entity as the checker resolves names to it: its definition and the definition
@@ -446,6 +449,23 @@ impl Names {
         if let Some(g) = self.globals.get_mut(name) {
             g.hand = true;
         }
+    }
+
+    /// Records that a robot has the configuration `config` of its first group named
+    /// `group` (a chain, group or base, so defined and with an entry).
+    pub(crate) fn declare_config(&mut self, group: &str, config: &str) {
+        if let Some(g) = self.globals.get_mut(group)
+            && !g.configs.contains(config)
+        {
+            g.configs.insert(config.to_string());
+        }
+    }
+
+    /// Whether some robot has the configuration `config` of its first group named `group`.
+    pub(crate) fn is_config(&self, group: &str, config: &str) -> bool {
+        self.globals
+            .get(group)
+            .is_some_and(|g| g.configs.contains(config))
     }
 
     /// Whether some robot has a hand `name` that the checker mounted.

@@ -152,6 +152,14 @@ impl Checker<'_> {
         for h in &robot.hands {
             self.names.declare_hand(&h.name);
         }
+        // Only the configurations of the first group of a name count, as in `Robot::group`.
+        for c in &robot.configs {
+            if let Some(g) = robot.groups.get(c.group.idx())
+                && index.groups.get(g.name.as_str()) == Some(&c.group.idx())
+            {
+                self.names.declare_config(&g.name, &c.name);
+            }
+        }
         self.model.robots.push(robot);
         // Kept for the tasks, which look the robot's parts up by name.
         self.robot_parts.push(index);
