@@ -1895,10 +1895,9 @@ impl Checker<'_> {
     /// scene) and its robot.
     fn needs_hold(&mut self, keys: &[NeedKey], world: DefId, robot: Option<RobotId>) -> bool {
         let has = |n: &str| self.names.world_entity(world, n).is_some();
-        let parts = robot.and_then(|id| self.robot_parts.get(id.idx()));
-        let r = robot.and_then(|id| self.model.robots.get(id.idx()));
+        let r = robot.and_then(|id| Some((id, self.model.robots.get(id.idx())?)));
         keys.iter()
-            .all(|k| need_failure(&key_need(k), &has, parts, r, "").is_none())
+            .all(|k| need_failure(&key_need(k), &has, &self.names, r, "").is_none())
     }
 
     /// For each action, whether it or an action it reaches has `own`.
@@ -1935,25 +1934,18 @@ impl Checker<'_> {
         // The robots are lent out of the model for the loop (nothing in it reads them
         // there): a copy per task would make many tasks with a large robot quadratic.
         let robots = std::mem::take(&mut self.model.robots);
-        let r = robot.and_then(|r| robots.get(r.idx()));
-        // Names are looked up through indexes: the world's entities in the table of names,
-        // and the robot's part index, kept from its check. A scan of a world's entities for
-        // each use would make many uses over a large world quadratic.
-        let all_parts = std::mem::take(&mut self.robot_parts);
-        let parts = robot.and_then(|id| all_parts.get(id.idx()));
-        let group = |g: &str| {
-            parts
-                .and_then(|p| p.groups.get(g))
-                .map(|&i| GroupId::from_idx(i))
-        };
+        let r = robot.and_then(|id| Some((id, robots.get(id.idx())?)));
+        // Names are looked up in the table of names, which keeps the world's entities and
+        // the robot's parts by name: a scan of a world's entities or a robot's parts for
+        // each use would make many uses over a large world or robot quadratic.
         for (need, span) in needs {
             if !reported.insert(*span) {
                 continue;
             }
             let msg = match need {
                 Need::Values(g, v) => {
-                    if let Some(r) = &r
-                        && let Some(gi) = group(g)
+                    if let Some((id, r)) = r
+                        && let Some(gi) = self.names.robot_group(id, g)
                     {
                         self.config_values(r, gi, v);
                     }
@@ -1962,7 +1954,7 @@ impl Checker<'_> {
                 _ => match need_failure(
                     need,
                     &|n| self.names.world_entity(world, n).is_some(),
-                    parts,
+                    &self.names,
                     r,
                     wname,
                 ) {
@@ -1977,7 +1969,6 @@ impl Checker<'_> {
                 ),
             );
         }
-        self.robot_parts = all_parts;
         self.model.robots = robots;
     }
 }
@@ -2108,15 +2099,11 @@ fn key_need(k: &NeedKey) -> Need {
 fn need_failure(
     need: &Need,
     has_entity: &dyn Fn(&str) -> bool,
-    parts: Option<&super::robot::PartIndex>,
-    r: Option<&Robot>,
+    names: &super::names::Names,
+    r: Option<(RobotId, &Robot)>,
     wname: &str,
 ) -> Option<String> {
-    let group = |g: &str| {
-        parts
-            .and_then(|p| p.groups.get(g))
-            .map(|&i| GroupId::from_idx(i))
-    };
+    let group = |g: &str| r.and_then(|(id, _)| names.robot_group(id, g));
     match need {
         Need::Entity(n) if !has_entity(n) => {
             Some(format!("the world `{wname}` has no entity `{n}`"))
@@ -2126,7 +2113,7 @@ fn need_failure(
             None => Some(format!(
                 "the world `{wname}` has no robot to move the group `{g}`"
             )),
-            Some(r) if group(g).is_none() => Some(format!(
+            Some((_, r)) if group(g).is_none() => Some(format!(
                 "the robot `{}` of world `{wname}` has no group `{g}`",
                 r.name
             )),
@@ -2136,23 +2123,16 @@ fn need_failure(
             None => Some(format!(
                 "the world `{wname}` has no robot with the hand `{h}`"
             )),
-            Some(r) if !parts.is_some_and(|p| p.hands.contains_key(h.as_str())) => Some(format!(
+            Some((id, r)) if !names.robot_has_hand(id, h) => Some(format!(
                 "the robot `{}` of world `{wname}` has no hand `{h}`",
                 r.name
             )),
             _ => None,
         },
         Need::Config(g, c) => match r {
-            Some(r)
-                if group(g).is_some_and(|gi| {
-                    !parts.is_some_and(|p| p.configs.contains_key(&(gi, c.to_string())))
-                }) =>
-            {
-                Some(format!(
-                    "the robot `{}` has no configuration `{c}` of `{g}`",
-                    r.name
-                ))
-            }
+            Some((id, r)) if group(g).is_some_and(|gi| !names.robot_has_config(id, gi, c)) => Some(
+                format!("the robot `{}` has no configuration `{c}` of `{g}`", r.name),
+            ),
             _ => None,
         },
     }

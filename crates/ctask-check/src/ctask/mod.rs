@@ -454,8 +454,6 @@ pub(crate) struct Checker<'a> {
     loads_by_path: FastMap<String, Load>,
     /// Each URDF file read, as links and joints.
     urdfs: FastMap<FileId, std::sync::Arc<robot::BuiltUrdf>>,
-    /// The part index of each robot, by robot index, as its check built it.
-    robot_parts: Vec<robot::PartIndex>,
     /// What each bound domain's binding selects per PDDL type, built at its first plan.
     type_selections: FastMap<usize, std::sync::Arc<domain::TypeSelections>>,
     /// Each PDDL file read, as a domain.
@@ -549,7 +547,6 @@ impl<'a> Checker<'a> {
             urdfs: FastMap::default(),
             pddl_files: FastMap::default(),
             type_selections: FastMap::default(),
-            robot_parts: Vec::new(),
             reference_budget: REFERENCE_BUDGET,
             urdf_budget: URDF_BUDGET,
             mesh_budget: MESH_BUDGET,

@@ -24,7 +24,7 @@ use ctask_syntax::pddl::ast as pddl;
 use ctask_syntax::pddl::hash::{FastMap, FastSet};
 use ctask_syntax::{FileId, SourceMap, Span};
 
-use crate::model::EntityKind;
+use crate::model::{EntityKind, GroupId, RobotId};
 
 ctask_index::index_type!(
     /// A definition in [`Names::defs`].
@@ -196,6 +196,18 @@ pub struct Names {
     /// Each parameter, placeholder or automaton state that repeats a name of its own
     /// list, with the first of that name, which its uses mean.
     repeats: FastMap<DefId, DefId>,
+    /// The parts of each robot a task may ask its own robot for, by robot index in the
+    /// model, as each robot's check declared them.
+    robot_parts: Vec<RobotParts>,
+}
+
+/// The parts of one robot that a task's uses resolve to: the first group of each name,
+/// the mounted hands, and the configurations of each group.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct RobotParts {
+    pub groups: FastMap<String, GroupId>,
+    pub hands: FastSet<String>,
+    pub configs: FastMap<GroupId, FastSet<String>>,
 }
 
 /// The global definitions of one name.
@@ -466,6 +478,31 @@ impl Names {
         self.globals
             .get(group)
             .is_some_and(|g| g.configs.contains(config))
+    }
+
+    /// Records the parts of the next robot of the model, which its check built.
+    pub(crate) fn declare_robot_parts(&mut self, parts: RobotParts) {
+        self.robot_parts.push(parts);
+    }
+
+    /// The group `name` of the robot `robot` (the first group of that name).
+    pub(crate) fn robot_group(&self, robot: RobotId, name: &str) -> Option<GroupId> {
+        self.robot_parts.get(robot.idx())?.groups.get(name).copied()
+    }
+
+    /// Whether the robot `robot` has a mounted hand `name`.
+    pub(crate) fn robot_has_hand(&self, robot: RobotId, name: &str) -> bool {
+        self.robot_parts
+            .get(robot.idx())
+            .is_some_and(|p| p.hands.contains(name))
+    }
+
+    /// Whether the group `group` of the robot `robot` has the configuration `name`.
+    pub(crate) fn robot_has_config(&self, robot: RobotId, group: GroupId, name: &str) -> bool {
+        self.robot_parts
+            .get(robot.idx())
+            .and_then(|p| p.configs.get(&group))
+            .is_some_and(|cs| cs.contains(name))
     }
 
     /// Whether some robot has a hand `name` that the checker mounted.

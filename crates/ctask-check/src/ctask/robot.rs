@@ -32,15 +32,15 @@ type Chains = Vec<(String, LinkId, Vec<JointId>)>;
 /// a generated robot may have thousands of joints or groups, and each duplicate check and
 /// group member would otherwise scan them all.
 #[derive(Default)]
-pub(super) struct PartIndex {
+struct PartIndex {
     joints: FastMap<String, usize>,
     links: FastMap<String, usize>,
-    pub(super) groups: FastMap<String, usize>,
-    pub(super) hands: FastMap<String, usize>,
+    groups: FastMap<String, usize>,
+    hands: FastMap<String, usize>,
     chains: FastMap<String, usize>,
     /// The first group whose last joint moves each link (a hand on that link moves with it).
     group_ending_at: FastMap<LinkId, usize>,
-    pub(super) configs: FastMap<(GroupId, String), Span>,
+    configs: FastMap<(GroupId, String), Span>,
 }
 
 impl PartIndex {
@@ -160,9 +160,18 @@ impl Checker<'_> {
                 self.names.declare_config(&g.name, &c.name);
             }
         }
+        // The tasks look the robot's groups, hands and configurations up by name in the
+        // table; the rest of the index only served this check.
+        let mut parts = super::names::RobotParts::default();
+        for (name, &i) in &index.groups {
+            parts.groups.insert(name.clone(), GroupId::from_idx(i));
+        }
+        parts.hands.extend(index.hands.into_keys());
+        for (g, name) in index.configs.into_keys() {
+            parts.configs.entry(g).or_default().insert(name);
+        }
+        self.names.declare_robot_parts(parts);
         self.model.robots.push(robot);
-        // Kept for the tasks, which look the robot's parts up by name.
-        self.robot_parts.push(index);
     }
 
     fn base(&mut self, fields: &[ast::Field], span: Span) -> PlanarBase {
