@@ -24,7 +24,7 @@ use ctask_syntax::pddl::ast as pddl;
 use ctask_syntax::pddl::hash::{FastMap, FastSet};
 use ctask_syntax::{FileId, SourceMap, Span};
 
-use crate::model::{EntityKind, GroupId, RobotId};
+use crate::model::{EntityKind, GroupId, HandId, RobotId};
 
 ctask_index::index_type!(
     /// A definition in [`Names::defs`].
@@ -201,13 +201,14 @@ pub struct Names {
     robot_parts: Vec<RobotParts>,
 }
 
-/// The parts of one robot that a task's uses resolve to: the first group of each name,
-/// the mounted hands, and the configurations of each group.
+/// The parts of one robot that a task's uses resolve to: the first group and the first
+/// mounted hand of each name, and the configurations of each group with where each is
+/// first defined (which the robot's check reports a repeat against).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct RobotParts {
     pub groups: FastMap<String, GroupId>,
-    pub hands: FastSet<String>,
-    pub configs: FastMap<GroupId, FastSet<String>>,
+    pub hands: FastMap<String, HandId>,
+    pub configs: FastMap<GroupId, FastMap<String, Span>>,
 }
 
 /// The global definitions of one name.
@@ -494,7 +495,7 @@ impl Names {
     pub(crate) fn robot_has_hand(&self, robot: RobotId, name: &str) -> bool {
         self.robot_parts
             .get(robot.idx())
-            .is_some_and(|p| p.hands.contains(name))
+            .is_some_and(|p| p.hands.contains_key(name))
     }
 
     /// Whether the group `group` of the robot `robot` has the configuration `name`.
@@ -502,7 +503,7 @@ impl Names {
         self.robot_parts
             .get(robot.idx())
             .and_then(|p| p.configs.get(&group))
-            .is_some_and(|cs| cs.contains(name))
+            .is_some_and(|cs| cs.contains_key(name))
     }
 
     /// Whether some robot has a hand `name` that the checker mounted.

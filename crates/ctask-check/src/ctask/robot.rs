@@ -10,6 +10,7 @@ use ctask_syntax::ctask::ast;
 use ctask_syntax::pddl::hash::{FastMap, FastSet};
 use ctask_syntax::{Diagnostic, FileId, Span};
 
+use super::names::RobotParts;
 use super::values::Quantity;
 use super::{Checker, codes};
 use crate::model::*;
@@ -35,12 +36,12 @@ type Chains = Vec<(String, LinkId, Vec<JointId>)>;
 struct PartIndex {
     joints: FastMap<String, usize>,
     links: FastMap<String, usize>,
-    groups: FastMap<String, usize>,
-    hands: FastMap<String, usize>,
     chains: FastMap<String, usize>,
     /// The first group whose last joint moves each link (a hand on that link moves with it).
     group_ending_at: FastMap<LinkId, usize>,
-    configs: FastMap<(GroupId, String), Span>,
+    /// The groups, hands and configurations, which the table of names keeps once the
+    /// robot is checked.
+    parts: RobotParts,
 }
 
 impl PartIndex {
@@ -61,7 +62,11 @@ impl PartIndex {
 
     fn group_added(&mut self, robot: &Robot, i: usize) {
         let g = &robot.groups[i];
-        note(&mut self.groups, &g.name, i);
+        if !self.parts.groups.contains_key(&g.name) {
+            self.parts
+                .groups
+                .insert(g.name.clone(), GroupId::from_idx(i));
+        }
         if let GroupKind::Joints(j) | GroupKind::BaseAndJoints(j) = &g.kind
             && let Some(last) = j.last()
         {
@@ -155,22 +160,14 @@ impl Checker<'_> {
         // Only the configurations of the first group of a name count, as in `Robot::group`.
         for c in &robot.configs {
             if let Some(g) = robot.groups.get(c.group.idx())
-                && index.groups.get(g.name.as_str()) == Some(&c.group.idx())
+                && index.parts.groups.get(g.name.as_str()) == Some(&c.group)
             {
                 self.names.declare_config(&g.name, &c.name);
             }
         }
         // The tasks look the robot's groups, hands and configurations up by name in the
         // table; the rest of the index only served this check.
-        let mut parts = super::names::RobotParts::default();
-        for (name, &i) in &index.groups {
-            parts.groups.insert(name.clone(), GroupId::from_idx(i));
-        }
-        parts.hands.extend(index.hands.into_keys());
-        for (g, name) in index.configs.into_keys() {
-            parts.configs.entry(g).or_default().insert(name);
-        }
-        self.names.declare_robot_parts(parts);
+        self.names.declare_robot_parts(index.parts);
         self.model.robots.push(robot);
     }
 
@@ -382,8 +379,8 @@ impl Checker<'_> {
                 c.name.span,
             ));
         }
-        if let Some(&g) = index.groups.get(c.name.text.as_str()) {
-            let first = robot.groups[g].span;
+        if let Some(&g) = index.parts.groups.get(c.name.text.as_str()) {
+            let first = robot.groups[g.idx()].span;
             self.push(
                 Diagnostic::error(
                     codes::DUPLICATE,
@@ -448,11 +445,11 @@ impl Checker<'_> {
                 if chains_in.insert(c) {
                     joints.extend(chains[c].2.iter().copied());
                 }
-            } else if let Some(&g) = index.groups.get(m.text.as_str()) {
+            } else if let Some(&g) = index.parts.groups.get(m.text.as_str()) {
                 if !groups_in.insert(g) {
                     continue;
                 }
-                match &robot.groups[g].kind {
+                match &robot.groups[g.idx()].kind {
                     GroupKind::Base => base = true,
                     GroupKind::Joints(j) => joints.extend(j.iter().copied()),
                     GroupKind::BaseAndJoints(j) => {
@@ -478,8 +475,8 @@ impl Checker<'_> {
                 self.unknown(codes::UNKNOWN_ROBOT_PART, "joint or group", m, cands);
             }
         }
-        if let Some(&g) = index.groups.get(name.text.as_str()) {
-            let first = robot.groups[g].span;
+        if let Some(&g) = index.parts.groups.get(name.text.as_str()) {
+            let first = robot.groups[g.idx()].span;
             self.push(
                 Diagnostic::error(
                     codes::DUPLICATE,
@@ -516,10 +513,12 @@ impl Checker<'_> {
             return;
         };
         let group = match chain {
-            Some(i) => index.groups.get(chains[i].0.as_str()),
-            None => index.group_ending_at.get(&link),
-        }
-        .map(|&g| GroupId::from_idx(g));
+            Some(i) => index.parts.groups.get(chains[i].0.as_str()).copied(),
+            None => index
+                .group_ending_at
+                .get(&link)
+                .map(|&g| GroupId::from_idx(g)),
+        };
         let open = h.open.map_or(0.08, |n| self.length(&n));
         let closed = h.closed.map_or(0.0, |n| self.length(&n));
         for (v, n) in [(open, h.open), (closed, h.closed)] {
@@ -544,8 +543,8 @@ impl Checker<'_> {
             Some(at) => self.pose(at, &[3]),
             None => Pose::IDENTITY,
         };
-        if let Some(&k) = index.hands.get(h.name.text.as_str()) {
-            let first = robot.hands[k].span;
+        if let Some(&k) = index.parts.hands.get(h.name.text.as_str()) {
+            let first = robot.hands[k.idx()].span;
             self.push(
                 Diagnostic::error(
                     codes::DUPLICATE,
@@ -556,7 +555,10 @@ impl Checker<'_> {
             );
             return;
         }
-        note(&mut index.hands, &h.name.text, robot.hands.len());
+        if !index.parts.hands.contains_key(h.name.text.as_str()) {
+            let k = HandId::from_idx(robot.hands.len());
+            index.parts.hands.insert(h.name.text.to_string(), k);
+        }
         robot.hands.push(Hand {
             name: h.name.text.to_string(),
             link,
@@ -569,11 +571,7 @@ impl Checker<'_> {
     }
 
     fn config(&mut self, c: &ast::ConfigDef, robot: &mut Robot, index: &mut PartIndex) {
-        let Some(g) = index
-            .groups
-            .get(c.group.text.as_str())
-            .map(|&g| GroupId::from_idx(g))
-        else {
+        let Some(&g) = index.parts.groups.get(c.group.text.as_str()) else {
             if self.diags_full() {
                 self.count_dropped_error();
                 return;
@@ -590,7 +588,12 @@ impl Checker<'_> {
             return;
         };
         let values = self.config_values(robot, g, &c.values);
-        if let Some(&first) = index.configs.get(&(g, c.name.text.to_string())) {
+        if let Some(&first) = index
+            .parts
+            .configs
+            .get(&g)
+            .and_then(|cs| cs.get(c.name.text.as_str()))
+        {
             self.push(
                 Diagnostic::error(
                     codes::DUPLICATE,
@@ -605,8 +608,11 @@ impl Checker<'_> {
             return;
         }
         index
+            .parts
             .configs
-            .insert((g, c.name.text.to_string()), c.name.span);
+            .entry(g)
+            .or_default()
+            .insert(c.name.text.to_string(), c.name.span);
         robot.configs.push(Config {
             name: c.name.text.to_string(),
             group: g,
