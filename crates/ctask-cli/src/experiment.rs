@@ -83,7 +83,8 @@ fn cpu_now() -> Duration {
     }
 }
 
-fn fail(msg: impl std::fmt::Display) -> ExitCode {
+/// Reports a failed experiment on standard error; its exit code.
+pub(crate) fn fail(msg: impl std::fmt::Display) -> ExitCode {
     eprintln!("error: {msg}");
     ExitCode::from(1)
 }

@@ -6,6 +6,7 @@
 //! its index only, so the table is the same for any thread count, and `--shard K/N` runs
 //! the worlds i with i mod N = K − 1 so that `merge` can join the parts.
 
+use crate::experiment::fail;
 use rayon::prelude::*;
 use std::io::Write;
 use std::path::PathBuf;
@@ -46,11 +47,6 @@ pub struct MergeArgs {
     files: Vec<PathBuf>,
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
-}
-
-fn fail(msg: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {msg}");
-    ExitCode::from(1)
 }
 
 /// One trial's row.

@@ -153,11 +153,8 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
             return ExitCode::from(INPUT_ERROR);
         }
     };
-    if let Some(out) = &args.output
-        && let Err(e) = std::fs::write(out, doc.to_json_pretty() + "\n")
-    {
-        eprintln!("error: cannot write `{}`: {e}", out.display());
-        return ExitCode::from(INPUT_ERROR);
+    if let Err(code) = write_document(args.output.as_deref(), &doc.to_json_pretty()) {
+        return code;
     }
     if !args.quiet {
         summary(&report, &program.sources);
@@ -178,11 +175,8 @@ fn run_gates(program: &ctask::Program, task: &str, opts: &RunOptions, args: &Run
             return ExitCode::from(INPUT_ERROR);
         }
     };
-    if let Some(out) = &args.output
-        && let Err(e) = std::fs::write(out, doc.to_json_pretty() + "\n")
-    {
-        eprintln!("error: cannot write `{}`: {e}", out.display());
-        return ExitCode::from(INPUT_ERROR);
+    if let Err(code) = write_document(args.output.as_deref(), &doc.to_json_pretty()) {
+        return code;
     }
     if !args.quiet {
         let mut e = std::io::stderr().lock();
@@ -311,4 +305,15 @@ fn action_table(r: &RunReport) {
     for (a, s, name) in rows {
         let _ = writeln!(e, "  {a:>9} {s:>9}  {name}");
     }
+}
+
+/// Writes a document to `out`, when one was asked for; the exit code when it cannot.
+fn write_document(out: Option<&std::path::Path>, json: &str) -> Result<(), ExitCode> {
+    if let Some(out) = out
+        && let Err(e) = std::fs::write(out, format!("{json}\n"))
+    {
+        eprintln!("error: cannot write `{}`: {e}", out.display());
+        return Err(ExitCode::from(INPUT_ERROR));
+    }
+    Ok(())
 }

@@ -450,20 +450,8 @@ mod tests {
 
     #[test]
     fn reaches_a_pose_region_placed_on_the_cube() {
-        // Tool position anywhere within 4 cm (in x, y) of a point 10 cm above the cube, any yaw;
-        // the planar arm cannot change roll or pitch, which are identity here.
-        let region = PoseRegion {
-            frame: FrameRef::Object(0),
-            offset: Pose::translation(0.0, 0.0, 0.26),
-            bounds: [
-                [-0.04, 0.04],
-                [-0.04, 0.04],
-                [0.0, 0.0],
-                [0.0, 0.0],
-                [0.0, 0.0],
-                [-3.2, 3.2],
-            ],
-        };
+        // The planar arm cannot change roll or pitch, which are identity here.
+        let region = above_the_cube();
         let (scene, graph, out) = run(region.clone(), 3);
         let SearchOutcome::Solved(g) = out else {
             panic!("{out:?}")
