@@ -1,7 +1,7 @@
 //! `ctask run`, `ctask validate` and `ctask graph` as a user calls them.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Output};
 
 fn ctask() -> Command {
     Command::new(env!("CARGO_BIN_EXE_ctask"))
@@ -11,6 +11,16 @@ fn example(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../examples")
         .join(name)
+}
+
+/// Asserts that a run exited with `code`, showing its standard error when it did not.
+fn assert_exit(o: &Output, code: i32, what: &str) {
+    assert_eq!(
+        o.status.code(),
+        Some(code),
+        "{what}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
 }
 
 fn tmp(name: &str) -> PathBuf {
@@ -31,12 +41,7 @@ fn run_writes_a_document_that_validate_accepts_and_the_same_seed_repeats() {
             .arg(out)
             .output()
             .expect("runs");
-        assert_eq!(
-            o.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        assert_exit(&o, 0, "ctask");
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains("solved in"), "{err}");
         assert!(err.contains("collision checking"), "{err}");
@@ -48,12 +53,7 @@ fn run_writes_a_document_that_validate_accepts_and_the_same_seed_repeats() {
     assert_eq!(doc["solved"], true);
     assert_eq!(doc["goal"]["satisfied"], true);
     let v = ctask().arg("validate").arg(&a).output().expect("runs");
-    assert_eq!(
-        v.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&v.stderr)
-    );
+    assert_exit(&v, 0, "ctask");
 }
 
 #[test]
@@ -131,12 +131,7 @@ fn gates_plans_in_the_gate_world_and_validate_rechecks_it() {
             .arg(out)
             .output()
             .expect("runs");
-        assert_eq!(
-            o.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        assert_exit(&o, 0, "ctask");
     }
     let text = std::fs::read(&a).expect("written");
     assert_eq!(
@@ -154,12 +149,7 @@ fn gates_plans_in_the_gate_world_and_validate_rechecks_it() {
         doc["iterations"].as_u64()
     );
     let v = ctask().arg("validate").arg(&a).output().expect("runs");
-    assert_eq!(
-        v.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&v.stderr)
-    );
+    assert_exit(&v, 0, "ctask");
     // A crossing moved out of its gate is caught.
     let mut bad = doc.clone();
     bad["crossings"][3] = serde_json::json!(1.5);
@@ -289,12 +279,7 @@ fn every_policy_is_accepted_and_help_names_the_thesis_strategies() {
             .args(["--max-iterations", "5", "--focus", "0", "--policy", policy])
             .output()
             .expect("runs");
-        assert_eq!(
-            o.status.code(),
-            Some(3),
-            "{policy}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        assert_exit(&o, 3, policy);
     }
     let o = ctask()
         .arg("run")
