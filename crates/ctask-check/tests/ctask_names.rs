@@ -2,7 +2,7 @@
 //! checked file and in the files it imports.
 
 use ctask_check::ctask::names::{DefKind, Names};
-use ctask_check::ctask::{MemoryLoader, check, check_with_names};
+use ctask_check::ctask::{Checked, MemoryLoader, check, check_with_names};
 use ctask_syntax::SourceMap;
 
 const LIB: &str = "\
@@ -36,17 +36,23 @@ action twice(o: glass) = sequence { helper(o)  helper(o) }
 task main in w = sequence { plan d goal (held g)  twice(g) }
 ";
 
-fn names() -> (SourceMap, Names) {
+/// `text` checked as `/p/main.ctask` beside the library, with its table of names.
+fn check_main(text: &str) -> (SourceMap, Checked) {
     let mut files = MemoryLoader::new().with("/p/lib.ctask", LIB);
     let mut sources = SourceMap::new();
     let c = check_with_names(
         &mut sources,
         "/p/main.ctask",
-        MAIN.as_bytes(),
+        text.as_bytes(),
         &mut files,
         &|| false,
     )
     .expect("not cancelled");
+    (sources, c)
+}
+
+fn names() -> (SourceMap, Names) {
+    let (sources, c) = check_main(MAIN);
     assert!(c.diagnostics.is_empty(), "{:?}", c.diagnostics);
     (sources, c.names)
 }
@@ -168,17 +174,7 @@ fn a_plain_check_resolves_the_same_ctask_names_without_pddl_names_or_file_links(
 #[test]
 fn truncated_programs_record_names_within_their_files() {
     for cut in (0..=MAIN.len()).step_by(5) {
-        let text = &MAIN[..cut];
-        let mut files = MemoryLoader::new().with("/p/lib.ctask", LIB);
-        let mut sources = SourceMap::new();
-        let c = check_with_names(
-            &mut sources,
-            "/p/main.ctask",
-            text.as_bytes(),
-            &mut files,
-            &|| false,
-        )
-        .expect("not cancelled");
+        let (sources, c) = check_main(&MAIN[..cut]);
         for o in &c.names.occurrences {
             let f = sources.get(o.span.file);
             let spelled = f.text.get(o.span.range()).expect("in the file");
