@@ -436,6 +436,8 @@ pub struct GateWorld {
     pub step: f64,
     pub dirichlet: f64,
     pub seed: u64,
+    /// The `gate_traversal { … }` block, for diagnostics about the world as a whole.
+    pub span: Span,
 }
 
 // ----- types of parameters -----

@@ -170,8 +170,8 @@ fn run_gates(program: &ctask::Program, task: &str, opts: &RunOptions, args: &Run
     let t0 = std::time::Instant::now();
     let doc = match program.run_gates(task, opts) {
         Ok(d) => d,
-        Err(e) => {
-            eprintln!("error: {e}");
+        Err(d) => {
+            crate::render_to_stderr(&program.sources, &[d]);
             return ExitCode::from(INPUT_ERROR);
         }
     };

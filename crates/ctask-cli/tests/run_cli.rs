@@ -305,3 +305,17 @@ fn every_policy_is_accepted_and_help_names_the_thesis_strategies() {
     );
     assert!(help.contains("thesis"), "{help}");
 }
+
+#[test]
+fn a_gate_world_off_the_specification_is_refused_on_its_world() {
+    let text = std::fs::read_to_string(example("gates.ctask"))
+        .expect("the example")
+        .replace("gates: 3,", "gates: 4,");
+    let path = tmp("gates4.ctask");
+    std::fs::write(&path, text).expect("written");
+    let o = ctask().arg("run").arg(&path).output().expect("runs");
+    assert_exit(&o, 1, "gates: 4");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("R0001") && err.contains("3 gates"), "{err}");
+    assert!(err.contains("gates4.ctask:4:"), "located on the world: {err}");
+}

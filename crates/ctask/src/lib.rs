@@ -307,36 +307,46 @@ impl Program {
 
     /// Plans `task` in its gate world with ctask-gates (thesis §5.3): the world is drawn
     /// from the world's `seed`, the search from `opts.seed` with `opts.policy` under
-    /// `opts.focus`, for at most `opts.max_iterations` sampled transitions. The error says
-    /// why the task cannot run (not a gate task, a world other than the shared
-    /// specification's, an unknown policy).
-    pub fn run_gates(&self, task: &str, opts: &RunOptions) -> Result<GateDocument, String> {
-        let g = self
-            .gate_world(task)
-            .ok_or_else(|| format!("the task `{task}` does not run in a gate world"))?;
+    /// `opts.focus`, for at most `opts.max_iterations` sampled transitions. The error, on
+    /// the task or its world, says why the task cannot run (not a gate task, a world other
+    /// than the shared specification's, one whose generator finds no feasible world, an
+    /// unknown policy).
+    pub fn run_gates(&self, task: &str, opts: &RunOptions) -> Result<GateDocument, Diagnostic> {
+        let refuse = |message: String, span: Span| Diagnostic::error("R0001", message, span);
+        let Some(g) = self.gate_world(task) else {
+            let span = self.model.task(task).map_or_else(Span::default, |t| t.span);
+            return Err(refuse(
+                format!("the task `{task}` does not run in a gate world"),
+                span,
+            ));
+        };
         // The generator implements the shared specification's constants only.
         if g.gates as usize != ctask_gates::world::GATES
             || g.open != ctask_gates::world::OPEN
             || g.dirichlet != 1.0
         {
-            return Err(format!(
-                "ctask plans in gate worlds with {} gates, open {} and dirichlet 1 only, \
-                 as ../shared/benchmarks/gates/README.md specifies",
-                ctask_gates::world::GATES,
-                ctask_gates::world::OPEN
+            return Err(refuse(
+                format!(
+                    "ctask plans in gate worlds with {} gates, open {} and dirichlet 1 only, \
+                     as ../shared/benchmarks/gates/README.md specifies",
+                    ctask_gates::world::GATES,
+                    ctask_gates::world::OPEN
+                ),
+                g.span,
             ));
         }
         let spec = ctask_gates::Spec {
             walls: g.walls as usize,
             step: g.step,
         };
-        let world = spec.generate(g.seed)?.world;
+        let world = spec.generate(g.seed).map_err(|e| refuse(e, g.span))?.world;
         let inner = ctask_core::policy::by_name(&opts.policy).ok_or_else(|| {
-            format!(
+            let message = format!(
                 "no policy `{}` ({})",
                 opts.policy,
                 ctask_core::policy::NAMES.join(", ")
-            )
+            );
+            refuse(message, g.span)
         })?;
         let policy = Box::new(ctask_core::policy::Focused::new(inner, opts.focus));
         let budget = opts.max_iterations.unwrap_or(u64::MAX);

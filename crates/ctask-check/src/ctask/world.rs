@@ -30,6 +30,7 @@ impl Checker<'_> {
             step: 0.3,
             dirichlet: 1.0,
             seed: 0,
+            span,
         };
         let mut has_walls = false;
         const FIELDS: [&str; 6] = ["walls", "gates", "open", "step", "dirichlet", "seed"];
