@@ -317,5 +317,8 @@ fn a_gate_world_off_the_specification_is_refused_on_its_world() {
     assert_exit(&o, 1, "gates: 4");
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("R0001") && err.contains("3 gates"), "{err}");
-    assert!(err.contains("gates4.ctask:4:"), "located on the world: {err}");
+    assert!(
+        err.contains("gates4.ctask:4:"),
+        "located on the world: {err}"
+    );
 }
