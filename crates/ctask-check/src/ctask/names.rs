@@ -17,14 +17,17 @@
 //! [`resolve`] adds the uses (and, for the editor, the PDDL definitions) once the domain
 //! pass has read the PDDL, and the passes over bodies ask it which parameter, placeholder
 //! or automaton state a name refers to ([`Names::use_at`]) and which of them repeat a name
-//! of their list ([`Names::repeats`]).
+//! of their list ([`Names::repeats`]). Each robot's check declares the robot's parts as it
+//! creates them (its URDF's joints and links included, which have no definition here) and
+//! resolves the names inside the robot block through the table ([`Names::robot_joint`]
+//! and its neighbours).
 
 use ctask_syntax::ctask::ast::{self, CondKind, ExprKind, ItemKind};
 use ctask_syntax::pddl::ast as pddl;
 use ctask_syntax::pddl::hash::{FastMap, FastSet};
 use ctask_syntax::{FileId, SourceMap, Span};
 
-use crate::model::{EntityKind, GroupId, HandId, RobotId};
+use crate::model::{EntityKind, GroupId, HandId, JointId, LinkId, RobotId};
 
 ctask_index::index_type!(
     /// A definition in [`Names::defs`].
@@ -196,19 +199,36 @@ pub struct Names {
     /// Each parameter, placeholder or automaton state that repeats a name of its own
     /// list, with the first of that name, which its uses mean.
     repeats: FastMap<DefId, DefId>,
-    /// The parts of each robot a task may ask its own robot for, by robot index in the
-    /// model, as each robot's check declared them.
+    /// The parts of each robot by name, by robot index in the model, as each robot's
+    /// check declared them.
     robot_parts: Vec<RobotParts>,
 }
 
-/// The parts of one robot that a task's uses resolve to: the first group and the first
-/// mounted hand of each name, and the configurations of each group with where each is
-/// first defined (which the robot's check reports a repeat against).
+/// The parts of one robot by name, as its check creates them (from its URDF, then from the
+/// `.ctask` block): the first joint, link, chain, group and mounted hand of each name, and
+/// the configurations of each group with where each is first defined. The robot's own check
+/// resolves its chains, group members, mounts and configurations here, and a task's uses
+/// resolve to its robot's groups, hands and configurations here.
 #[derive(Clone, Debug, Default)]
-pub(crate) struct RobotParts {
-    pub groups: FastMap<String, GroupId>,
-    pub hands: FastMap<String, HandId>,
-    pub configs: FastMap<GroupId, FastMap<String, Span>>,
+struct RobotParts {
+    joints: FastMap<String, JointId>,
+    links: FastMap<String, LinkId>,
+    /// Each chain's position in its robot's list of chains.
+    chains: FastMap<String, usize>,
+    groups: FastMap<String, GroupId>,
+    hands: FastMap<String, HandId>,
+    configs: FastMap<GroupId, FastMap<String, Span>>,
+}
+
+/// Records `name` as `id` unless the name is taken; returns what the name denotes.
+fn first_of_name<I: Copy>(map: &mut FastMap<String, I>, name: &str, id: I) -> I {
+    match map.get(name) {
+        Some(&first) => first,
+        None => {
+            map.insert(name.to_string(), id);
+            id
+        }
+    }
 }
 
 /// The global definitions of one name.
@@ -481,29 +501,96 @@ impl Names {
             .is_some_and(|g| g.configs.contains(config))
     }
 
-    /// Records the parts of the next robot of the model, which its check built.
-    pub(crate) fn declare_robot_parts(&mut self, parts: RobotParts) {
-        self.robot_parts.push(parts);
+    /// Opens the table of parts of the next robot of the model, which its check fills.
+    pub(crate) fn open_robot(&mut self) -> RobotId {
+        self.robot_parts.push(RobotParts::default());
+        RobotId::from_idx(self.robot_parts.len() - 1)
+    }
+
+    fn parts_mut(&mut self, robot: RobotId) -> &mut RobotParts {
+        &mut self.robot_parts[robot.idx()]
+    }
+
+    fn parts(&self, robot: RobotId) -> Option<&RobotParts> {
+        self.robot_parts.get(robot.idx())
+    }
+
+    /// Declares a joint of `robot`; returns the joint the name denotes (the first of it).
+    pub(crate) fn declare_joint(&mut self, robot: RobotId, name: &str, id: JointId) -> JointId {
+        first_of_name(&mut self.parts_mut(robot).joints, name, id)
+    }
+
+    /// Declares a link of `robot`; returns the link the name denotes (the first of it).
+    pub(crate) fn declare_link(&mut self, robot: RobotId, name: &str, id: LinkId) -> LinkId {
+        first_of_name(&mut self.parts_mut(robot).links, name, id)
+    }
+
+    /// Declares the chain at position `i` of `robot`'s chains.
+    pub(crate) fn declare_chain(&mut self, robot: RobotId, name: &str, i: usize) -> usize {
+        first_of_name(&mut self.parts_mut(robot).chains, name, i)
+    }
+
+    /// Declares a group of `robot`; returns the group the name denotes (the first of it).
+    pub(crate) fn declare_group(&mut self, robot: RobotId, name: &str, id: GroupId) -> GroupId {
+        first_of_name(&mut self.parts_mut(robot).groups, name, id)
+    }
+
+    /// Declares a mounted hand of `robot`; returns the hand the name denotes.
+    pub(crate) fn declare_robot_hand(&mut self, robot: RobotId, name: &str, id: HandId) -> HandId {
+        first_of_name(&mut self.parts_mut(robot).hands, name, id)
+    }
+
+    /// Declares the configuration `name` of `robot`'s group `group`, defined at `span`;
+    /// returns where the configuration of that name is first defined.
+    pub(crate) fn declare_robot_config(
+        &mut self,
+        robot: RobotId,
+        group: GroupId,
+        name: &str,
+        span: Span,
+    ) -> Span {
+        let configs = self.parts_mut(robot).configs.entry(group).or_default();
+        first_of_name(configs, name, span)
+    }
+
+    /// The joint `name` of the robot `robot`.
+    pub(crate) fn robot_joint(&self, robot: RobotId, name: &str) -> Option<JointId> {
+        self.parts(robot)?.joints.get(name).copied()
+    }
+
+    /// The link `name` of the robot `robot`.
+    pub(crate) fn robot_link(&self, robot: RobotId, name: &str) -> Option<LinkId> {
+        self.parts(robot)?.links.get(name).copied()
+    }
+
+    /// The position of the chain `name` among the robot `robot`'s chains.
+    pub(crate) fn robot_chain(&self, robot: RobotId, name: &str) -> Option<usize> {
+        self.parts(robot)?.chains.get(name).copied()
+    }
+
+    /// The hand `name` of the robot `robot`.
+    pub(crate) fn robot_hand(&self, robot: RobotId, name: &str) -> Option<HandId> {
+        self.parts(robot)?.hands.get(name).copied()
+    }
+
+    /// Where the configuration `name` of the robot's group `group` is first defined.
+    pub(crate) fn robot_config(&self, robot: RobotId, group: GroupId, name: &str) -> Option<Span> {
+        self.parts(robot)?.configs.get(&group)?.get(name).copied()
     }
 
     /// The group `name` of the robot `robot` (the first group of that name).
     pub(crate) fn robot_group(&self, robot: RobotId, name: &str) -> Option<GroupId> {
-        self.robot_parts.get(robot.idx())?.groups.get(name).copied()
+        self.parts(robot)?.groups.get(name).copied()
     }
 
     /// Whether the robot `robot` has a mounted hand `name`.
     pub(crate) fn robot_has_hand(&self, robot: RobotId, name: &str) -> bool {
-        self.robot_parts
-            .get(robot.idx())
-            .is_some_and(|p| p.hands.contains_key(name))
+        self.robot_hand(robot, name).is_some()
     }
 
     /// Whether the group `group` of the robot `robot` has the configuration `name`.
     pub(crate) fn robot_has_config(&self, robot: RobotId, group: GroupId, name: &str) -> bool {
-        self.robot_parts
-            .get(robot.idx())
-            .and_then(|p| p.configs.get(&group))
-            .is_some_and(|cs| cs.contains_key(name))
+        self.robot_config(robot, group, name).is_some()
     }
 
     /// Whether some robot has a hand `name` that the checker mounted.

@@ -10,7 +10,6 @@ use ctask_syntax::ctask::ast;
 use ctask_syntax::pddl::hash::{FastMap, FastSet};
 use ctask_syntax::{Diagnostic, FileId, Span};
 
-use super::names::RobotParts;
 use super::values::Quantity;
 use super::{Checker, codes};
 use crate::model::*;
@@ -29,59 +28,14 @@ fn reach(shape: &Shape) -> f64 {
 /// The chains of a robot being checked: name, last link, joints (which move).
 type Chains = Vec<(String, LinkId, Vec<JointId>)>;
 
-/// The first index of each name among a robot's parts, kept up to date as parts are added:
-/// a generated robot may have thousands of joints or groups, and each duplicate check and
-/// group member would otherwise scan them all.
-#[derive(Default)]
-struct PartIndex {
-    joints: FastMap<String, usize>,
-    links: FastMap<String, usize>,
-    chains: FastMap<String, usize>,
+/// What the check of one robot keeps beside the table of names, where its parts are
+/// declared as they are created and looked up by name: the robot's id, its chains and
+/// where its groups end.
+struct Build {
+    id: RobotId,
+    chains: Chains,
     /// The first group whose last joint moves each link (a hand on that link moves with it).
     group_ending_at: FastMap<LinkId, usize>,
-    /// The groups, hands and configurations, which the table of names keeps once the
-    /// robot is checked.
-    parts: RobotParts,
-}
-
-impl PartIndex {
-    /// The index of what the robot has so far (its URDF part).
-    fn of(robot: &Robot) -> Self {
-        let mut ix = PartIndex::default();
-        for (i, j) in robot.joints.iter().enumerate() {
-            note(&mut ix.joints, &j.name, i);
-        }
-        for (i, l) in robot.links.iter().enumerate() {
-            note(&mut ix.links, &l.name, i);
-        }
-        for i in 0..robot.groups.len() {
-            ix.group_added(robot, i);
-        }
-        ix
-    }
-
-    fn group_added(&mut self, robot: &Robot, i: usize) {
-        let g = &robot.groups[i];
-        if !self.parts.groups.contains_key(&g.name) {
-            self.parts
-                .groups
-                .insert(g.name.clone(), GroupId::from_idx(i));
-        }
-        if let GroupKind::Joints(j) | GroupKind::BaseAndJoints(j) = &g.kind
-            && let Some(last) = j.last()
-        {
-            self.group_ending_at
-                .entry(robot.joints[last.idx()].child)
-                .or_insert(i);
-        }
-    }
-}
-
-/// Records `name` at `i` unless it is already there (the first definition is the one used).
-fn note(map: &mut FastMap<String, usize>, name: &str, i: usize) {
-    if !map.contains_key(name) {
-        map.insert(name.to_string(), i);
-    }
 }
 
 impl Checker<'_> {
@@ -101,15 +55,29 @@ impl Checker<'_> {
             hands: Vec::new(),
             configs: Vec::new(),
         };
-        if let Some(u) = &r.urdf {
-            if let Some(id) = self.load_file(file, u, "URDF file") {
-                robot.source = RobotSource::Urdf(self.sources.get(id).path.clone());
-                self.urdf(id, u.span, &mut robot);
-            }
+        if let Some(u) = &r.urdf
+            && let Some(id) = self.load_file(file, u, "URDF file")
+        {
+            robot.source = RobotSource::Urdf(self.sources.get(id).path.clone());
+            self.urdf(id, u.span, &mut robot);
         }
-        let mut index = PartIndex::of(&robot);
         // Chains remember their last link, so hands and later chains can mount on them.
-        let mut chains: Chains = Vec::new();
+        let mut b = Build {
+            id: self.names.open_robot(),
+            chains: Vec::new(),
+            group_ending_at: FastMap::default(),
+        };
+        debug_assert_eq!(b.id.idx(), self.model.robots.len());
+        for (i, j) in robot.joints.iter().enumerate() {
+            self.names
+                .declare_joint(b.id, &j.name, JointId::from_idx(i));
+        }
+        for (i, l) in robot.links.iter().enumerate() {
+            self.names.declare_link(b.id, &l.name, LinkId::from_idx(i));
+        }
+        for i in 0..robot.groups.len() {
+            self.group_added(&mut b, &robot, i);
+        }
         let mut base_span: Option<Span> = None;
         for part in &r.parts {
             match part {
@@ -133,24 +101,24 @@ impl Checker<'_> {
                         kind: GroupKind::Base,
                         span: *span,
                     });
-                    index.group_added(&robot, robot.groups.len() - 1);
+                    self.group_added(&mut b, &robot, robot.groups.len() - 1);
                 }
-                ast::RobotPart::Chain(c) => self.chain(c, &mut robot, &mut chains, &mut index),
+                ast::RobotPart::Chain(c) => self.chain(c, &mut robot, &mut b),
                 _ => {}
             }
         }
         for part in &r.parts {
             match part {
                 ast::RobotPart::Group(name, members, span) => {
-                    self.group(name, members, *span, &mut robot, &chains, &mut index)
+                    self.group(name, members, *span, &mut robot, &mut b)
                 }
-                ast::RobotPart::Hand(h) => self.hand(h, &mut robot, &chains, &mut index),
+                ast::RobotPart::Hand(h) => self.hand(h, &mut robot, &b),
                 _ => {}
             }
         }
         for part in &r.parts {
             if let ast::RobotPart::Config(c) = part {
-                self.config(c, &mut robot, &mut index);
+                self.config(c, &mut robot, &b);
             }
         }
         // The hands it mounted are the names a body may use as hands.
@@ -160,15 +128,26 @@ impl Checker<'_> {
         // Only the configurations of the first group of a name count, as in `Robot::group`.
         for c in &robot.configs {
             if let Some(g) = robot.groups.get(c.group.idx())
-                && index.parts.groups.get(g.name.as_str()) == Some(&c.group)
+                && self.names.robot_group(b.id, &g.name) == Some(c.group)
             {
                 self.names.declare_config(&g.name, &c.name);
             }
         }
-        // The tasks look the robot's groups, hands and configurations up by name in the
-        // table; the rest of the index only served this check.
-        self.names.declare_robot_parts(index.parts);
         self.model.robots.push(robot);
+    }
+
+    /// Declares the robot's group `i` in the table and notes the link where it ends.
+    fn group_added(&mut self, b: &mut Build, robot: &Robot, i: usize) {
+        let g = &robot.groups[i];
+        self.names
+            .declare_group(b.id, &g.name, GroupId::from_idx(i));
+        if let GroupKind::Joints(j) | GroupKind::BaseAndJoints(j) = &g.kind
+            && let Some(last) = j.last()
+        {
+            b.group_ending_at
+                .entry(robot.joints[last.idx()].child)
+                .or_insert(i);
+        }
     }
 
     fn base(&mut self, fields: &[ast::Field], span: Span) -> PlanarBase {
@@ -233,39 +212,32 @@ impl Checker<'_> {
         &mut self,
         name: &ast::Ident,
         robot: &Robot,
-        chains: &Chains,
-        index: &PartIndex,
+        b: &Build,
         what: &str,
     ) -> Option<(LinkId, Option<usize>)> {
         if name.text == "base" {
             return Some((LinkId(0), None));
         }
-        if let Some(&i) = index.chains.get(name.text.as_str()) {
-            return Some((chains[i].1, Some(i)));
+        if let Some(i) = self.names.robot_chain(b.id, &name.text) {
+            return Some((b.chains[i].1, Some(i)));
         }
-        if let Some(&i) = index.links.get(name.text.as_str()) {
-            return Some((LinkId::from_idx(i), None));
+        if let Some(l) = self.names.robot_link(b.id, &name.text) {
+            return Some((l, None));
         }
         if self.diags_full() {
             self.count_dropped_error();
             return None;
         }
         let mut cands: Vec<&str> = vec!["base"];
-        cands.extend(chains.iter().map(|c| c.0.as_str()));
+        cands.extend(b.chains.iter().map(|c| c.0.as_str()));
         cands.extend(robot.links.iter().map(|l| l.name.as_str()));
         self.unknown(codes::UNKNOWN_ROBOT_PART, what, name, cands);
         None
     }
 
-    fn chain(
-        &mut self,
-        c: &ast::Chain,
-        robot: &mut Robot,
-        chains: &mut Chains,
-        index: &mut PartIndex,
-    ) {
+    fn chain(&mut self, c: &ast::Chain, robot: &mut Robot, b: &mut Build) {
         let parent = self
-            .mount(&c.from, robot, chains, index, "chain or link")
+            .mount(&c.from, robot, b, "chain or link")
             .map_or(LinkId(0), |m| m.0);
         let mut mount = match &c.at {
             Some(at) => self.pose(at, &[3]),
@@ -275,8 +247,8 @@ impl Checker<'_> {
         let mut last = parent;
         let mut joints = Vec::new();
         for (i, j) in c.joints.iter().enumerate() {
-            if let Some(&k) = index.joints.get(j.name.text.as_str()) {
-                let first = robot.joints[k].span;
+            if let Some(k) = self.names.robot_joint(b.id, &j.name.text) {
+                let first = robot.joints[k.idx()].span;
                 self.push(
                     Diagnostic::error(
                         codes::DUPLICATE,
@@ -350,8 +322,8 @@ impl Checker<'_> {
                 };
                 shapes.push((shape, pose));
             }
-            note(&mut index.links, &j.name.text, robot.links.len());
-            note(&mut index.joints, &j.name.text, robot.joints.len());
+            self.names.declare_link(b.id, &j.name.text, child);
+            self.names.declare_joint(b.id, &j.name.text, jid);
             robot.links.push(Link {
                 name: j.name.text.to_string(),
                 parent_joint: Some(jid),
@@ -379,7 +351,7 @@ impl Checker<'_> {
                 c.name.span,
             ));
         }
-        if let Some(&g) = index.parts.groups.get(c.name.text.as_str()) {
+        if let Some(g) = self.names.robot_group(b.id, &c.name.text) {
             let first = robot.groups[g.idx()].span;
             self.push(
                 Diagnostic::error(
@@ -396,9 +368,9 @@ impl Checker<'_> {
             kind: GroupKind::Joints(joints.clone()),
             span: c.name.span,
         });
-        index.group_added(robot, robot.groups.len() - 1);
-        note(&mut index.chains, &c.name.text, chains.len());
-        chains.push((c.name.text.to_string(), last, joints));
+        self.group_added(b, robot, robot.groups.len() - 1);
+        self.names.declare_chain(b.id, &c.name.text, b.chains.len());
+        b.chains.push((c.name.text.to_string(), last, joints));
     }
 
     fn axis_vector(&mut self, v: &ast::Numbers) -> [f64; 3] {
@@ -429,8 +401,7 @@ impl Checker<'_> {
         members: &[ast::Ident],
         span: Span,
         robot: &mut Robot,
-        chains: &Chains,
-        index: &mut PartIndex,
+        b: &mut Build,
     ) {
         let mut base = false;
         let mut joints: Vec<JointId> = Vec::new();
@@ -441,11 +412,11 @@ impl Checker<'_> {
         for m in members {
             if m.text == "base" && robot.base.is_some() {
                 base = true;
-            } else if let Some(&c) = index.chains.get(m.text.as_str()) {
+            } else if let Some(c) = self.names.robot_chain(b.id, &m.text) {
                 if chains_in.insert(c) {
-                    joints.extend(chains[c].2.iter().copied());
+                    joints.extend(b.chains[c].2.iter().copied());
                 }
-            } else if let Some(&g) = index.parts.groups.get(m.text.as_str()) {
+            } else if let Some(g) = self.names.robot_group(b.id, &m.text) {
                 if !groups_in.insert(g) {
                     continue;
                 }
@@ -457,8 +428,8 @@ impl Checker<'_> {
                         joints.extend(j.iter().copied())
                     }
                 }
-            } else if let Some(&i) = index.joints.get(m.text.as_str()) {
-                if robot.joints[i].kind == JointKind::Fixed {
+            } else if let Some(i) = self.names.robot_joint(b.id, &m.text) {
+                if robot.joints[i.idx()].kind == JointKind::Fixed {
                     self.push(Diagnostic::error(
                         codes::WRONG_TYPE,
                         format!("the joint `{}` is fixed and cannot be in a group", m.text),
@@ -466,7 +437,7 @@ impl Checker<'_> {
                     ));
                     continue;
                 }
-                joints.push(JointId::from_idx(i));
+                joints.push(i);
             } else if self.diags_full() {
                 self.count_dropped_error();
             } else {
@@ -475,7 +446,7 @@ impl Checker<'_> {
                 self.unknown(codes::UNKNOWN_ROBOT_PART, "joint or group", m, cands);
             }
         }
-        if let Some(&g) = index.parts.groups.get(name.text.as_str()) {
+        if let Some(g) = self.names.robot_group(b.id, &name.text) {
             let first = robot.groups[g.idx()].span;
             self.push(
                 Diagnostic::error(
@@ -499,25 +470,16 @@ impl Checker<'_> {
             kind,
             span,
         });
-        index.group_added(robot, robot.groups.len() - 1);
+        self.group_added(b, robot, robot.groups.len() - 1);
     }
 
-    fn hand(
-        &mut self,
-        h: &ast::HandDef,
-        robot: &mut Robot,
-        chains: &Chains,
-        index: &mut PartIndex,
-    ) {
-        let Some((link, chain)) = self.mount(&h.on, robot, chains, index, "chain or link") else {
+    fn hand(&mut self, h: &ast::HandDef, robot: &mut Robot, b: &Build) {
+        let Some((link, chain)) = self.mount(&h.on, robot, b, "chain or link") else {
             return;
         };
         let group = match chain {
-            Some(i) => index.parts.groups.get(chains[i].0.as_str()).copied(),
-            None => index
-                .group_ending_at
-                .get(&link)
-                .map(|&g| GroupId::from_idx(g)),
+            Some(i) => self.names.robot_group(b.id, &b.chains[i].0),
+            None => b.group_ending_at.get(&link).map(|&g| GroupId::from_idx(g)),
         };
         let open = h.open.map_or(0.08, |n| self.length(&n));
         let closed = h.closed.map_or(0.0, |n| self.length(&n));
@@ -543,7 +505,7 @@ impl Checker<'_> {
             Some(at) => self.pose(at, &[3]),
             None => Pose::IDENTITY,
         };
-        if let Some(&k) = index.parts.hands.get(h.name.text.as_str()) {
+        if let Some(k) = self.names.robot_hand(b.id, &h.name.text) {
             let first = robot.hands[k.idx()].span;
             self.push(
                 Diagnostic::error(
@@ -555,10 +517,8 @@ impl Checker<'_> {
             );
             return;
         }
-        if !index.parts.hands.contains_key(h.name.text.as_str()) {
-            let k = HandId::from_idx(robot.hands.len());
-            index.parts.hands.insert(h.name.text.to_string(), k);
-        }
+        let k = HandId::from_idx(robot.hands.len());
+        self.names.declare_robot_hand(b.id, &h.name.text, k);
         robot.hands.push(Hand {
             name: h.name.text.to_string(),
             link,
@@ -570,8 +530,8 @@ impl Checker<'_> {
         });
     }
 
-    fn config(&mut self, c: &ast::ConfigDef, robot: &mut Robot, index: &mut PartIndex) {
-        let Some(&g) = index.parts.groups.get(c.group.text.as_str()) else {
+    fn config(&mut self, c: &ast::ConfigDef, robot: &mut Robot, b: &Build) {
+        let Some(g) = self.names.robot_group(b.id, &c.group.text) else {
             if self.diags_full() {
                 self.count_dropped_error();
                 return;
@@ -588,12 +548,7 @@ impl Checker<'_> {
             return;
         };
         let values = self.config_values(robot, g, &c.values);
-        if let Some(&first) = index
-            .parts
-            .configs
-            .get(&g)
-            .and_then(|cs| cs.get(c.name.text.as_str()))
-        {
+        if let Some(first) = self.names.robot_config(b.id, g, &c.name.text) {
             self.push(
                 Diagnostic::error(
                     codes::DUPLICATE,
@@ -607,12 +562,8 @@ impl Checker<'_> {
             );
             return;
         }
-        index
-            .parts
-            .configs
-            .entry(g)
-            .or_default()
-            .insert(c.name.text.to_string(), c.name.span);
+        self.names
+            .declare_robot_config(b.id, g, &c.name.text, c.name.span);
         robot.configs.push(Config {
             name: c.name.text.to_string(),
             group: g,
@@ -723,7 +674,7 @@ impl Checker<'_> {
             }
         };
         for (code, message) in &built.problems {
-            self.push(Diagnostic::error(*code, message.clone(), at));
+            self.push(Diagnostic::error(code, message.clone(), at));
         }
         if let Some((links, joints)) = &built.parts {
             robot.links.clone_from(links);
