@@ -53,6 +53,12 @@ struct Node {
     evidence: f64,
     /// Entry j: the number and evidence sum of the descendants j + 1 levels below.
     below: Vec<(u32, f64)>,
+    /// The reached children, in the order they were reached.
+    children: Vec<usize>,
+    /// The attempts made from this state or a state below it.
+    subtree_attempts: u64,
+    /// The attempts from this state that reached a state.
+    reached: u32,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -74,12 +80,55 @@ impl Mcts {
     /// The mean and variance of a state's distribution (Jeffreys' for one not seen).
     pub fn distribution(&self, state: StateId) -> (f64, f64) {
         match self.index.get(&state) {
-            Some(&n) => {
-                let node = &self.nodes[n];
-                beta(self.prior_of(n), node.children_sum, node.attempts)
-            }
+            Some(&n) => self.node_distribution(n),
             None => beta(JEFFREYS, 0.0, 0),
         }
+    }
+
+    /// The distribution of node `n` (see [`Mcts::distribution`]).
+    pub(super) fn node_distribution(&self, n: usize) -> (f64, f64) {
+        let node = &self.nodes[n];
+        beta(self.prior_of(n), node.children_sum, node.attempts)
+    }
+
+    /// The mean and variance of what one more attempt from node `n` is worth: the chance
+    /// that it reaches a state (Beta over the attempts that did, from Jeffreys' prior)
+    /// times the prior mean a new child would get from the children there are.
+    pub(super) fn sample_distribution(&self, n: usize) -> (f64, f64) {
+        let node = &self.nodes[n];
+        let reached = f64::from(node.reached);
+        let tried = f64::from(node.attempts);
+        let (alpha, beta) = (JEFFREYS + reached, JEFFREYS + (tried - reached).max(0.0));
+        let total = alpha + beta;
+        let (m, sum) = node.below.first().copied().unwrap_or((0, 0.0));
+        let child_prior = (JEFFREYS + sum) / (1.0 + f64::from(m));
+        let mean = alpha / total;
+        let var = alpha * beta / (total * total * (total + 1.0));
+        (mean * child_prior, var * child_prior * child_prior)
+    }
+
+    pub(super) fn parent(&self, n: usize) -> Option<usize> {
+        self.nodes[n].parent
+    }
+
+    pub(super) fn children(&self, n: usize) -> &[usize] {
+        &self.nodes[n].children
+    }
+
+    pub(super) fn subtree_attempts(&self, n: usize) -> u64 {
+        self.nodes[n].subtree_attempts
+    }
+
+    pub(super) fn total_attempts(&self) -> u64 {
+        self.attempts
+    }
+
+    pub(super) fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    pub(super) fn others(&mut self) -> &mut Normalized {
+        &mut self.others
     }
 
     /// Nodes visited by the updates so far.
@@ -87,7 +136,7 @@ impl Mcts {
         self.visited
     }
 
-    fn node(&mut self, state: StateId) -> usize {
+    pub(super) fn node(&mut self, state: StateId) -> usize {
         if let Some(&n) = self.index.get(&state) {
             return n;
         }
@@ -103,6 +152,9 @@ impl Mcts {
             expectation: 0.0,
             evidence: JEFFREYS,
             below: Vec::new(),
+            children: Vec::new(),
+            subtree_attempts: 0,
+            reached: 0,
         });
         self.index.insert(state, n);
         n
@@ -213,9 +265,16 @@ impl Policy for Mcts {
         self.attempts += 1;
         let from = self.node(attempt.from);
         self.nodes[from].attempts += 1;
+        let mut at = Some(from);
+        while let Some(a) = at {
+            self.nodes[a].subtree_attempts += 1;
+            at = self.nodes[a].parent;
+        }
+        self.nodes[from].reached += u32::from(attempt.success());
         let start = match attempt.reached {
             Some(to) if !self.index.contains_key(&to) => {
                 let c = self.push(to, Some(from));
+                self.nodes[from].children.push(c);
                 self.add_to_ancestors(c, 1, JEFFREYS);
                 c
             }

@@ -2,12 +2,14 @@
 //! child to step, a start state to extend) to work on next.
 
 pub mod backtracking;
+pub mod descent;
 pub mod focused;
 pub mod mcts;
 pub mod normalized;
 pub mod random;
 
 pub use backtracking::Backtracking;
+pub use descent::MctsDescent;
 pub use focused::Focused;
 pub use mcts::Mcts;
 pub use normalized::Normalized;
@@ -114,7 +116,13 @@ pub(crate) fn choose_focused(
 }
 
 /// The names [`by_name`] knows, in the order a listing shows them.
-pub const NAMES: [&str; 4] = ["random", "normalized", "backtracking", "mcts"];
+pub const NAMES: [&str; 5] = [
+    "random",
+    "normalized",
+    "backtracking",
+    "mcts",
+    "mcts-descent",
+];
 
 /// Builds a policy by name: one of [`NAMES`].
 pub fn by_name(name: &str) -> Option<Box<dyn Policy>> {
@@ -123,6 +131,7 @@ pub fn by_name(name: &str) -> Option<Box<dyn Policy>> {
         "normalized" => Some(Box::new(Normalized::default())),
         "backtracking" => Some(Box::new(Backtracking::default())),
         "mcts" => Some(Box::new(Mcts::default())),
+        "mcts-descent" => Some(Box::new(MctsDescent::default())),
         _ => None,
     }
 }
