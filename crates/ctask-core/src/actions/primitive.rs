@@ -34,13 +34,77 @@ pub trait EdgeSolver<D: Domain> {
 pub struct Primitive<D: Domain> {
     id: ActionId,
     solver: Box<dyn EdgeSolver<D>>,
-    /// Open start states and their failed attempts so far.
-    starts: Vec<(StateId, u32)>,
+    /// Open start states and their attempts so far.
+    starts: Starts,
     /// Attempts a start state gets before it is given up.
     pub max_tries: u32,
     /// Whether a start state stays open after it was extended, so that it can be extended
     /// again to another successor.
     pub keep_open: bool,
+}
+
+/// The open start states in the order they came, kept as the lists a choice is offered
+/// (so a step copies nothing), with the attempts of each and the first option of each
+/// state by state index (so a policy can ask about one state at once).
+#[derive(Default)]
+struct Starts {
+    states: Vec<StateId>,
+    keys: Vec<OptionKey>,
+    tries: Vec<u32>,
+    /// Per state index: the first option holding the state, or `NONE`.
+    first: Vec<u32>,
+}
+
+const NONE: u32 = u32::MAX;
+
+impl Starts {
+    fn len(&self) -> usize {
+        self.states.len()
+    }
+
+    fn is_empty(&self) -> bool {
+        self.states.is_empty()
+    }
+
+    fn push(&mut self, state: StateId, action: ActionId) {
+        let i = state.index();
+        if self.first.len() <= i {
+            self.first.resize(i + 1, NONE);
+        }
+        if self.first[i] == NONE {
+            self.first[i] = self.len() as u32;
+        }
+        self.states.push(state);
+        self.keys.push(OptionKey {
+            action,
+            item: i as u64,
+        });
+        self.tries.push(0);
+    }
+
+    /// Removes option `pick`, keeping the others in order: the options after it move down
+    /// one place, and so do their first places.
+    fn remove(&mut self, pick: usize) {
+        let gone = self.states.remove(pick);
+        self.keys.remove(pick);
+        self.tries.remove(pick);
+        if self.first[gone.index()] == pick as u32 {
+            self.first[gone.index()] = NONE;
+        }
+        for (j, s) in self.states.iter().enumerate().skip(pick) {
+            let f = &mut self.first[s.index()];
+            if *f == NONE || *f as usize > j {
+                *f = j as u32;
+            }
+        }
+    }
+
+    fn option_of(&self, state: StateId) -> Option<usize> {
+        match self.first.get(state.index()) {
+            Some(&f) if f != NONE => Some(f as usize),
+            _ => None,
+        }
+    }
 }
 
 impl<D: Domain> std::fmt::Debug for Primitive<D> {
@@ -57,7 +121,7 @@ impl<D: Domain> Primitive<D> {
         Primitive {
             id,
             solver,
-            starts: Vec::new(),
+            starts: Starts::default(),
             max_tries: 3,
             keep_open: false,
         }
@@ -70,41 +134,39 @@ impl<D: Domain> Action<D> for Primitive<D> {
     }
 
     fn push_start(&mut self, state: StateId, _cx: &mut Cx<'_, D>) {
-        self.starts.push((state, 0));
+        self.starts.push(state, self.id);
     }
 
     fn step(&mut self, cx: &mut Cx<'_, D>, out: &mut Vec<StateId>) -> bool {
         if self.starts.is_empty() {
             return false;
         }
-        let keys: Vec<OptionKey> = self
-            .starts
-            .iter()
-            .map(|(s, _)| OptionKey {
-                action: self.id,
-                item: s.index() as u64,
-            })
-            .collect();
-        let states: Vec<StateId> = self.starts.iter().map(|(s, _)| *s).collect();
-        let depths = states.iter().map(|s| Some(cx.graph.node(*s).depth));
-        let pick =
-            crate::policy::choose_focused(&mut *cx.policy, &keys, Some(&states), depths, cx.rng);
-        let from = self.starts[pick].0;
+        let starts = &self.starts;
+        let depths = starts.states.iter().map(|s| Some(cx.graph.node(*s).depth));
+        let pick = crate::policy::choose_focused(
+            &mut *cx.policy,
+            &starts.keys,
+            Some((&starts.states, &|s| starts.option_of(s))),
+            depths,
+            cx.rng,
+        );
+        let from = self.starts.states[pick];
+        let key = self.starts.keys[pick];
         let state = cx.graph.state(from).clone();
         let result = self.solver.solve(cx.domain, &state, cx.rng, cx.stats);
         cx.stats.attempt(self.id, result.is_some());
-        self.starts[pick].1 += 1;
+        self.starts.tries[pick] += 1;
         let tries = if self.solver.deterministic() {
             1
         } else {
             self.max_tries.max(1)
         };
         let extended = result.is_some();
-        if (extended && !self.keep_open) || self.starts[pick].1 >= tries {
+        if (extended && !self.keep_open) || self.starts.tries[pick] >= tries {
             self.starts.remove(pick);
         }
         let reached = result.map(|(to, traj)| cx.graph.add_reached(from, to, self.id, traj));
-        cx.policy.feedback(keys[pick], Attempt { from, reached });
+        cx.policy.feedback(key, Attempt { from, reached });
         out.extend(reached);
         true
     }
@@ -114,7 +176,11 @@ impl<D: Domain> Action<D> for Primitive<D> {
     }
 
     fn deepest_work(&self, graph: &crate::TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
-        self.starts.iter().map(|(s, _)| graph.node(*s).depth).max()
+        self.starts
+            .states
+            .iter()
+            .map(|s| graph.node(*s).depth)
+            .max()
     }
 }
 

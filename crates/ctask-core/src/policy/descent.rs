@@ -15,14 +15,25 @@
 //! The flat argmax compares states of every depth on one scale, where a deep state's
 //! value is not higher than a shallow one's until some sample has reached the end.
 //!
-//! Only the states offered are arms: a child that is not an option of this choice is
-//! not descended into, and a state whose parent is not offered starts a descent of its
-//! own at the top. Choosing costs O(options) to mark the offered states plus
-//! O(depth · branching) for the descent.
+//! The descent scores each state with the prior of its last refresh (an attempt refreshes
+//! the states from the one it reached up to the root), so a step down costs O(branching)
+//! and not a walk up the tree per child.
+//!
+//! The descent starts at the roots of the tree and may pass through states that are not
+//! offered (a state of another action); only an offered state has its own arm. A caller
+//! that can tell at once which option holds a state ([`Policy::choose_state_indexed`], as
+//! a primitive action does) gets its choice in O(depth · branching) plus O(1) per option
+//! added since its last choice, which is checked to be known to the tree. Otherwise, or
+//! when the descent ends in a part of the tree where nothing is offered, every option is
+//! read once: offered states the tree does not know become roots. A descent that ends
+//! where nothing is offered takes the last offered state it passed, and one that passed
+//! none falls back to the flat Bayes-UCT2 argmax of [`Mcts`] over the options.
 
 use super::{Attempt, Mcts, OptionKey, Policy};
+use crate::action::ActionId;
 use crate::graph::StateId;
 use ctask_index::rng::SeededRng;
+use rustc_hash::FxHashMap;
 
 #[derive(Clone, Debug, Default)]
 pub struct MctsDescent {
@@ -30,12 +41,50 @@ pub struct MctsDescent {
     /// Per node: the choice that last offered it, and its position among the options.
     marks: Vec<(u32, usize)>,
     round: u32,
+    /// Per action: how many options its last choice offered.
+    offered_before: FxHashMap<ActionId, usize>,
 }
 
 impl MctsDescent {
     /// The tree the policy keeps.
     pub fn tree(&self) -> &Mcts {
         &self.tree
+    }
+
+    /// From the roots down, the offered state whose own arm wins (see the module docs).
+    /// A descent that reaches a state with no arm at all takes the last offered state it
+    /// passed, and `None` when it passed none.
+    fn descend(&self, offered: &dyn Fn(usize) -> Option<usize>) -> Option<usize> {
+        let log_total = (self.tree.total_attempts().max(1) as f64).ln();
+        let mut best: Option<(usize, f64)> = None;
+        for &r in self.tree.roots() {
+            let s = score(self.tree.stored_distribution(r), log_total);
+            if best.is_none_or(|(_, b)| s > b) {
+                best = Some((r, s));
+            }
+        }
+        let mut at = best?.0;
+        let mut passed = None;
+        loop {
+            let log_n = (self.tree.subtree_attempts(at).max(1) as f64).ln();
+            let own = offered(at);
+            passed = own.or(passed);
+            let mut pick: (Option<usize>, f64) = match own {
+                Some(_) => (None, score(self.tree.sample_distribution(at), log_n)),
+                None => (None, f64::NEG_INFINITY),
+            };
+            for &c in self.tree.children(at) {
+                let s = score(self.tree.stored_distribution(c), log_n);
+                if s > pick.1 {
+                    pick = (Some(c), s);
+                }
+            }
+            match (pick.0, own) {
+                (Some(c), _) => at = c,
+                (None, Some(i)) => return Some(i),
+                (None, None) => return passed,
+            }
+        }
     }
 
     fn offered(&self, n: usize) -> Option<usize> {
@@ -74,40 +123,38 @@ impl Policy for MctsDescent {
                 self.marks[n] = (self.round, i);
             }
         }
-        // The tops: offered states whose parent is not offered.
+        if let Some(i) = self.descend(&|n| self.offered(n)) {
+            return i;
+        }
         let log_total = (self.tree.total_attempts().max(1) as f64).ln();
-        let mut best: Option<(usize, f64)> = None;
-        for &n in &nodes {
-            let top = self
-                .tree
-                .parent(n)
-                .is_none_or(|p| self.offered(p).is_none());
-            if top && self.offered(n).is_some() {
-                let s = score(self.tree.node_distribution(n), log_total);
-                if best.is_none_or(|(_, b)| s > b) {
-                    best = Some((n, s));
-                }
+        let mut best = (0, f64::NEG_INFINITY);
+        for (i, &n) in nodes.iter().enumerate() {
+            let s = score(self.tree.node_distribution(n), log_total);
+            if s > best.1 {
+                best = (i, s);
             }
         }
-        let Some((mut at, _)) = best else {
-            return 0;
-        };
-        loop {
-            let log_n = (self.tree.subtree_attempts(at).max(1) as f64).ln();
-            let mut pick = (None, score(self.tree.sample_distribution(at), log_n));
-            for &c in self.tree.children(at) {
-                if self.offered(c).is_some() {
-                    let s = score(self.tree.node_distribution(c), log_n);
-                    if s > pick.1 {
-                        pick = (Some(c), s);
-                    }
-                }
-            }
-            match pick.0 {
-                Some(c) => at = c,
-                None => return self.offered(at).unwrap_or(0),
-            }
+        best.0
+    }
+
+    fn choose_state_indexed(
+        &mut self,
+        options: &[OptionKey],
+        states: &[StateId],
+        option_of: &dyn Fn(StateId) -> Option<usize>,
+        rng: &mut SeededRng,
+    ) -> usize {
+        let action = options.first().map_or(ActionId(u32::MAX), |k| k.action);
+        let before = self.offered_before.insert(action, states.len());
+        // The options added since the last choice are the last ones; each must be a state
+        // the tree knows, or the descent could never reach it.
+        let known = before.is_some_and(|b| {
+            b <= states.len() && states[b..].iter().all(|s| self.tree.lookup(*s).is_some())
+        });
+        if known && let Some(i) = self.descend(&|n| option_of(self.tree.state(n))) {
+            return i;
         }
+        self.choose_state(options, states, rng)
     }
 
     fn feedback(&mut self, key: OptionKey, attempt: Attempt) {
@@ -194,5 +241,52 @@ mod tests {
         assert_eq!(pick(&mut p, &[2, 0]), 2);
         // A state the policy never heard of is a top of its own.
         assert_eq!(pick(&mut p, &[7]), 7);
+    }
+
+    /// A caller that says which option holds a state gets the choices of one that does
+    /// not, and is asked about no more states than the descent passes.
+    #[test]
+    fn the_indexed_choice_agrees_and_reads_only_the_path() {
+        let (mut full, mut indexed) = (MctsDescent::default(), MctsDescent::default());
+        let mut open: Vec<u32> = vec![0];
+        let mut depth: Vec<usize> = vec![0; 400];
+        let mut next = 1;
+        let mut rng = SeededRng::new(9);
+        for round in 0..300u32 {
+            let states: Vec<StateId> = open.iter().map(|&i| s(i)).collect();
+            let keys: Vec<OptionKey> = open
+                .iter()
+                .map(|&i| OptionKey {
+                    action: ActionId(0),
+                    item: u64::from(i),
+                })
+                .collect();
+            let asked = std::cell::Cell::new(0usize);
+            let option_of = |x: StateId| {
+                asked.set(asked.get() + 1);
+                states.iter().position(|y| *y == x)
+            };
+            let a = full.choose_state(&keys, &states, &mut rng);
+            let b = indexed.choose_state_indexed(&keys, &states, &option_of, &mut rng);
+            assert_eq!(a, b, "round {round}");
+            // The descent asks about each state on its path once: at most the depth.
+            let deepest = open.iter().map(|&i| depth[i as usize]).max().unwrap_or(0);
+            if round > 0 {
+                assert!(
+                    asked.get() <= deepest + 1,
+                    "round {round}: asked {}",
+                    asked.get()
+                );
+            }
+            // Every third attempt reaches a new state, which is offered from then on.
+            let reached = (round % 3 == 0).then(|| {
+                next += 1;
+                open.push(next);
+                depth[next as usize] = depth[open[a] as usize] + 1;
+                next
+            });
+            attempt(&mut full, open[a], reached);
+            attempt(&mut indexed, open[a], reached);
+        }
     }
 }

@@ -44,6 +44,17 @@ impl<P: Policy> Policy for Focused<P> {
         self.inner.choose_state(options, states, rng)
     }
 
+    fn choose_state_indexed(
+        &mut self,
+        options: &[OptionKey],
+        states: &[StateId],
+        option_of: &dyn Fn(StateId) -> Option<usize>,
+        rng: &mut SeededRng,
+    ) -> usize {
+        self.inner
+            .choose_state_indexed(options, states, option_of, rng)
+    }
+
     fn feedback(&mut self, key: OptionKey, attempt: Attempt) {
         self.inner.feedback(key, attempt);
     }
@@ -69,6 +80,17 @@ impl Policy for Box<dyn Policy> {
         rng: &mut SeededRng,
     ) -> usize {
         self.as_mut().choose_state(options, states, rng)
+    }
+
+    fn choose_state_indexed(
+        &mut self,
+        options: &[OptionKey],
+        states: &[StateId],
+        option_of: &dyn Fn(StateId) -> Option<usize>,
+        rng: &mut SeededRng,
+    ) -> usize {
+        self.as_mut()
+            .choose_state_indexed(options, states, option_of, rng)
     }
 
     fn feedback(&mut self, key: OptionKey, attempt: Attempt) {

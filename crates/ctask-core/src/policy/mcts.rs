@@ -35,7 +35,9 @@
 use super::{Attempt, Normalized, OptionKey, Policy};
 use crate::graph::StateId;
 use ctask_index::rng::SeededRng;
-use rustc_hash::FxHashMap;
+
+/// The entry of [`Mcts::index`] for a state without a node.
+const NONE: u32 = u32::MAX;
 
 /// Jeffreys' prior mean, and the evidence of a state not tried yet.
 const JEFFREYS: f64 = 0.5;
@@ -46,8 +48,9 @@ struct Node {
     attempts: u32,
     /// The sum of the stored expectations of the reached children.
     children_sum: f64,
-    /// The expectation with the prior, as of the last refresh.
+    /// The expectation with the prior, and the prior, as of the last refresh.
     expectation: f64,
+    prior: f64,
     /// The expectation under Jeffreys' prior: what the state contributes to its
     /// relatives' priors.
     evidence: f64,
@@ -59,12 +62,17 @@ struct Node {
     subtree_attempts: u64,
     /// The attempts from this state that reached a state.
     reached: u32,
+    state: StateId,
 }
 
 #[derive(Clone, Debug, Default)]
 pub struct Mcts {
     nodes: Vec<Node>,
-    index: FxHashMap<StateId, usize>,
+    /// The node of each state, by state index (`NONE` where the state has none): state
+    /// ids are dense, and a choice looks up every state it is offered.
+    index: Vec<u32>,
+    /// The nodes without a parent, in the order they came.
+    roots: Vec<usize>,
     attempts: u64,
     /// Nodes visited by updates, so tests can bound their cost.
     visited: u64,
@@ -74,13 +82,13 @@ pub struct Mcts {
 impl Mcts {
     /// The prior mean of a state the policy knows.
     pub fn prior(&self, state: StateId) -> Option<f64> {
-        self.index.get(&state).map(|&n| self.prior_of(n))
+        self.lookup(state).map(|n| self.prior_of(n))
     }
 
     /// The mean and variance of a state's distribution (Jeffreys' for one not seen).
     pub fn distribution(&self, state: StateId) -> (f64, f64) {
-        match self.index.get(&state) {
-            Some(&n) => self.node_distribution(n),
+        match self.lookup(state) {
+            Some(n) => self.node_distribution(n),
             None => beta(JEFFREYS, 0.0, 0),
         }
     }
@@ -89,6 +97,13 @@ impl Mcts {
     pub(super) fn node_distribution(&self, n: usize) -> (f64, f64) {
         let node = &self.nodes[n];
         beta(self.prior_of(n), node.children_sum, node.attempts)
+    }
+
+    /// [`Mcts::node_distribution`] with the prior of node `n`'s last refresh: O(1), where
+    /// reading the prior afresh walks up the tree.
+    pub(super) fn stored_distribution(&self, n: usize) -> (f64, f64) {
+        let node = &self.nodes[n];
+        beta(node.prior, node.children_sum, node.attempts)
     }
 
     /// The mean and variance of what one more attempt from node `n` is worth: the chance
@@ -107,8 +122,12 @@ impl Mcts {
         (mean * child_prior, var * child_prior * child_prior)
     }
 
-    pub(super) fn parent(&self, n: usize) -> Option<usize> {
-        self.nodes[n].parent
+    pub(super) fn state(&self, n: usize) -> StateId {
+        self.nodes[n].state
+    }
+
+    pub(super) fn roots(&self) -> &[usize] {
+        &self.roots
     }
 
     pub(super) fn children(&self, n: usize) -> &[usize] {
@@ -136,8 +155,15 @@ impl Mcts {
         self.visited
     }
 
+    pub(super) fn lookup(&self, state: StateId) -> Option<usize> {
+        match self.index.get(state.index()) {
+            Some(&n) if n != NONE => Some(n as usize),
+            _ => None,
+        }
+    }
+
     pub(super) fn node(&mut self, state: StateId) -> usize {
-        if let Some(&n) = self.index.get(&state) {
+        if let Some(n) = self.lookup(state) {
             return n;
         }
         self.push(state, None)
@@ -150,13 +176,22 @@ impl Mcts {
             attempts: 0,
             children_sum: 0.0,
             expectation: 0.0,
+            prior: JEFFREYS,
             evidence: JEFFREYS,
             below: Vec::new(),
             children: Vec::new(),
             subtree_attempts: 0,
             reached: 0,
+            state,
         });
-        self.index.insert(state, n);
+        if parent.is_none() {
+            self.roots.push(n);
+        }
+        let i = state.index();
+        if self.index.len() <= i {
+            self.index.resize(i + 1, NONE);
+        }
+        self.index[i] = n as u32;
         n
     }
 
@@ -216,7 +251,9 @@ impl Mcts {
             let delta = evidence - node.evidence;
             self.nodes[n].evidence = evidence;
             self.add_to_ancestors(n, 0, delta);
-            let expectation = (self.prior_of(n) + sum) / (1.0 + attempts);
+            let prior = self.prior_of(n);
+            self.nodes[n].prior = prior;
+            let expectation = (prior + sum) / (1.0 + attempts);
             let change = expectation - self.nodes[n].expectation;
             self.nodes[n].expectation = expectation;
             match self.nodes[n].parent {
@@ -272,7 +309,7 @@ impl Policy for Mcts {
         }
         self.nodes[from].reached += u32::from(attempt.success());
         let start = match attempt.reached {
-            Some(to) if !self.index.contains_key(&to) => {
+            Some(to) if self.lookup(to).is_none() => {
                 let c = self.push(to, Some(from));
                 self.nodes[from].children.push(c);
                 self.add_to_ancestors(c, 1, JEFFREYS);

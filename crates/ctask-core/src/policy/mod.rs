@@ -61,6 +61,20 @@ pub trait Policy {
         self.choose(options, rng)
     }
 
+    /// [`Policy::choose_state`] when the caller can also tell at once which option, if
+    /// any, holds a state (`option_of`, the first such option): a policy that walks a tree
+    /// of its own then asks only about the states it visits instead of reading every
+    /// option. The others choose as [`Policy::choose_state`] does.
+    fn choose_state_indexed(
+        &mut self,
+        options: &[OptionKey],
+        states: &[StateId],
+        _option_of: &dyn Fn(StateId) -> Option<usize>,
+        rng: &mut SeededRng,
+    ) -> usize {
+        self.choose_state(options, states, rng)
+    }
+
     /// Reports the attempt made on an option chosen by [`Policy::choose_state`]; every
     /// primitive action reports each of its attempts, so a learning policy serves every
     /// action kind.
@@ -80,11 +94,12 @@ pub trait Policy {
 /// alternatives of a parallel often hold the same configurations (an `any` over n objects
 /// gives each the same start states), and a fixed tie-break would give every focused step
 /// to the same one.
-/// `states`, when given, holds the state of each option (see [`Policy::choose_state`]).
+/// `states`, when given, holds the state of each option (see [`Policy::choose_state`]),
+/// and which option holds a given state (see [`Policy::choose_state_indexed`]).
 pub(crate) fn choose_focused(
     policy: &mut dyn Policy,
     keys: &[OptionKey],
-    states: Option<&[StateId]>,
+    states: Option<StateOptions<'_>>,
     depths: impl Iterator<Item = Option<u32>>,
     rng: &mut SeededRng,
 ) -> usize {
@@ -100,7 +115,7 @@ pub(crate) fn choose_focused(
             }
             let tied_keys: Vec<OptionKey> = tied.iter().map(|&i| keys[i]).collect();
             let pick = match states {
-                Some(states) => {
+                Some((states, _)) => {
                     let tied_states: Vec<StateId> = tied.iter().map(|&i| states[i]).collect();
                     policy.choose_state(&tied_keys, &tied_states, rng)
                 }
@@ -110,10 +125,13 @@ pub(crate) fn choose_focused(
         }
     }
     match states {
-        Some(states) => policy.choose_state(keys, states, rng),
+        Some((states, option_of)) => policy.choose_state_indexed(keys, states, option_of, rng),
         None => policy.choose(keys, rng),
     }
 }
+
+/// The state of each option, and the first option holding a given state.
+pub(crate) type StateOptions<'a> = (&'a [StateId], &'a dyn Fn(StateId) -> Option<usize>);
 
 /// The names [`by_name`] knows, in the order a listing shows them.
 pub const NAMES: [&str; 5] = [
