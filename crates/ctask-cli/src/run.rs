@@ -30,9 +30,10 @@ pub struct RunArgs {
     /// Edge-selection policy: `normalized` (an option's weight is 1 / (1 + the times it was
     /// chosen), whether or not the work on it succeeded), `random` (uniform),
     /// `backtracking` (extend the newest state; after a failure back off one step further
-    /// each time) or `mcts` (Bayes-UCT2 over Beta estimates of each state's chance to
-    /// lead to the end). With `--focus 0`, `normalized` and `mcts` are the thesis'
-    /// strategies exactly.
+    /// each time), `mcts` (Bayes-UCT2 over Beta estimates of each state's chance to lead
+    /// to the end, the best state of all) or `mcts-descent` (the same estimates, searched
+    /// from the root down as game-tree MCTS does). With `--focus 0`, `normalized` and
+    /// `mcts` are the thesis' strategies exactly.
     #[arg(long, default_value = "normalized",
           value_parser = clap::builder::PossibleValuesParser::new(ctask::POLICIES))]
     policy: String,
