@@ -157,8 +157,8 @@ fn gates_writes_a_row_per_trial_and_shards_merge_into_the_same_table() {
     let err = gates_sweep(&[], &whole);
     let rows = untimed(&whole);
     assert_eq!(rows[0], "world\tstrategy\tsolved\titerations");
-    assert_eq!(rows.len(), 1 + 6 * 4);
-    for name in ["random", "normalized", "backtracking", "mcts"] {
+    assert_eq!(rows.len(), 1 + 6 * ctask::POLICIES.len());
+    for name in ctask::POLICIES {
         assert!(err.contains(name), "{err}");
         assert!(
             err.contains(&format!("vs {name}")) || name == "random",
