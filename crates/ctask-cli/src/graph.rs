@@ -48,7 +48,12 @@ pub fn run(args: GraphArgs) -> ExitCode {
         .clone()
         .or_else(|| program.default_task().map(str::to_string))
     else {
-        eprintln!("error: `{}` defines no task", args.file.display());
+        let own = if program.tasks().is_empty() {
+            ""
+        } else {
+            " of its own; name one with `--task`"
+        };
+        eprintln!("error: `{}` defines no task{own}", args.file.display());
         return ExitCode::from(1);
     };
     let nodes = match program.hierarchy(&task, Registry::with_builtins()) {

@@ -15,7 +15,7 @@ pub struct RunArgs {
     /// The `.ctask` file.
     #[arg(value_name = "FILE")]
     file: PathBuf,
-    /// The task to run (default: the file's only task, or its first).
+    /// The task to run (default: the first task of FILE itself, not of its imports).
     #[arg(long)]
     task: Option<String>,
     /// Seed of the search's random numbers: the same seed gives the same plan.
@@ -75,7 +75,15 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
         None => match program.default_task() {
             Some(t) => t.to_string(),
             None => {
-                eprintln!("error: `{path}` defines no task");
+                let imported = program.tasks();
+                if imported.is_empty() {
+                    eprintln!("error: `{path}` defines no task");
+                } else {
+                    eprintln!(
+                        "error: `{path}` defines no task of its own; name one of its imports' with `--task` ({})",
+                        imported.join(", ")
+                    );
+                }
                 return ExitCode::from(INPUT_ERROR);
             }
         },
@@ -158,7 +166,7 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
         return code;
     }
     if !args.quiet {
-        summary(&report, &program.sources);
+        summary(&task, &report, &program.sources);
         if args.stats {
             action_table(&report);
         }
@@ -185,13 +193,13 @@ fn run_gates(program: &ctask::Program, task: &str, opts: &RunOptions, args: &Run
         if doc.solved {
             let _ = writeln!(
                 e,
-                "solved in {:.3} s: {walls} walls crossed",
+                "task `{task}`: solved in {:.3} s: {walls} walls crossed",
                 t0.elapsed().as_secs_f64()
             );
         } else {
             let _ = writeln!(
                 e,
-                "not solved: the iteration budget ran out after {:.3} s",
+                "task `{task}`: not solved: the iteration budget ran out after {:.3} s",
                 t0.elapsed().as_secs_f64()
             );
         }
@@ -204,7 +212,7 @@ fn run_gates(program: &ctask::Program, task: &str, opts: &RunOptions, args: &Run
     ExitCode::from(if doc.solved { SOLVED } else { EXHAUSTED })
 }
 
-fn summary(r: &RunReport, sources: &SourceMap) {
+fn summary(task: &str, r: &RunReport, sources: &SourceMap) {
     // A reader that has gone away (a closed pipe) is no reason to fail the run.
     let mut e = std::io::stderr().lock();
     let c = |k: &str| r.stats.counters.get(k).copied().unwrap_or(0);
@@ -214,13 +222,13 @@ fn summary(r: &RunReport, sources: &SourceMap) {
     if r.solved {
         let _ = writeln!(
             e,
-            "solved in {total:.3} s: {} segments, {} states",
+            "task `{task}`: solved in {total:.3} s: {} segments, {} states",
             r.segments.len(),
             r.states
         );
     } else {
         let why = r.stopped.map_or("the search stopped", stop_text);
-        let _ = writeln!(e, "not solved: {why} after {total:.3} s");
+        let _ = writeln!(e, "task `{task}`: not solved: {why} after {total:.3} s");
     }
     let _ = writeln!(
         e,

@@ -12,7 +12,8 @@ pub struct ValidateArgs {
     plan: PathBuf,
 }
 
-/// Exit codes: 0 valid, 1 invalid, 2 unreadable.
+/// Exit codes: 0 valid and solved, 1 invalid, 2 unreadable, 3 a valid partial plan of a run
+/// that was not solved (as `ctask run` exits on it).
 pub fn run(args: ValidateArgs) -> ExitCode {
     let path = args.plan.display().to_string();
     let doc = match ctask::read_any_document(&args.plan) {
@@ -27,10 +28,23 @@ pub fn run(args: ValidateArgs) -> ExitCode {
     if report.ok {
         // A reader that stopped reading (a closed pipe) does not change the verdict.
         let _ = writeln!(std::io::stdout().lock(), "{path}: {report}");
-        ExitCode::SUCCESS
+        partial(path.as_str(), doc.solved)
     } else {
         let _ = writeln!(std::io::stderr().lock(), "{path}: invalid\n{report}");
         ExitCode::from(1)
+    }
+}
+
+/// The exit of a valid document: success when its run was solved, 3 for a partial plan.
+fn partial(path: &str, solved: bool) -> ExitCode {
+    if solved {
+        ExitCode::SUCCESS
+    } else {
+        let _ = writeln!(
+            std::io::stderr().lock(),
+            "{path}: a partial plan: the run that wrote it was not solved"
+        );
+        ExitCode::from(3)
     }
 }
 
@@ -49,7 +63,7 @@ fn gates(path: &str, doc: &ctask::GateDocument) -> ExitCode {
                 ", not solved"
             }
         );
-        ExitCode::SUCCESS
+        partial(path, doc.solved)
     } else {
         let mut e = std::io::stderr().lock();
         let _ = writeln!(e, "{path}: invalid");

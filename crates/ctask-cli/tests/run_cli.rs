@@ -101,6 +101,44 @@ fn an_exhausted_budget_exits_3_and_still_writes_the_document() {
         serde_json::from_slice(&std::fs::read(&a).expect("doc")).expect("JSON");
     assert_eq!(doc["solved"], false);
     assert_eq!(doc["stats"]["iterations"], 5);
+    // The partial plan is valid, but validating it does not report success.
+    let v = ctask().arg("validate").arg(&a).output().expect("runs");
+    assert_exit(&v, 3, "validate of a partial plan");
+    assert!(String::from_utf8_lossy(&v.stdout).contains("valid"));
+    assert!(String::from_utf8_lossy(&v.stderr).contains("not solved"));
+}
+
+#[test]
+fn without_task_the_file_runs_its_own_task_and_not_an_imported_one() {
+    let dir = tmp("imports");
+    std::fs::create_dir_all(&dir).expect("a folder");
+    std::fs::copy(example("pick_place.ctask"), dir.join("lib.ctask")).expect("copy");
+    let main = dir.join("main.ctask");
+    std::fs::write(
+        &main,
+        "import \"lib.ctask\"\n\ntask mine in kitchen = pick_place(glass, table_b) goal resting_on(glass, table_b)\n",
+    )
+    .expect("write");
+    let o = ctask()
+        .arg("run")
+        .arg(&main)
+        .args(["--seed", "2", "-o"])
+        .arg(dir.join("plan.json"))
+        .output()
+        .expect("runs");
+    assert_exit(&o, 0, "run");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("task `mine`: solved"), "{err}");
+    // A file with no task of its own names the imported ones rather than running one.
+    let only = dir.join("only_imports.ctask");
+    std::fs::write(&only, "import \"lib.ctask\"\n").expect("write");
+    let o = ctask().arg("run").arg(&only).output().expect("runs");
+    assert_exit(&o, 1, "run without a task of its own");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("no task of its own") && err.contains("move_glass"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -245,9 +245,16 @@ impl Program {
             .unwrap_or_default()
     }
 
-    /// The task to run when none is named: the program's first.
+    /// The task to run when none is named: the first task of the program's own file.
+    /// A task of an imported file is never the default; `None` when the file itself
+    /// defines no task.
     pub fn default_task(&self) -> Option<&str> {
-        self.model.tasks.first().map(|t| t.name.as_str())
+        let main = self.sources.files().next()?.0;
+        self.model
+            .tasks
+            .iter()
+            .find(|t| t.span.file == main)
+            .map(|t| t.name.as_str())
     }
 
     /// The names of the program's tasks.
