@@ -76,6 +76,11 @@ pub struct Pose {
 }
 
 impl Pose {
+    /// The pose as the geometry crate takes it.
+    pub fn geometry(&self) -> ctask_geom::Pose {
+        ctask_geom::pose_from_quaternion(self.translation, self.rotation)
+    }
+
     pub const IDENTITY: Pose = Pose {
         translation: [0.0; 3],
         rotation: [1.0, 0.0, 0.0, 0.0],
@@ -170,6 +175,29 @@ pub enum Shape {
 }
 
 impl Shape {
+    /// The shape as the geometry crate takes it (a hull as a convex mesh of its points).
+    pub fn geometry(&self) -> ctask_geom::Shape {
+        use ctask_geom::{Point3, Vector3};
+        match *self {
+            Shape::Hull { ref points } => ctask_geom::Shape::ConvexMesh {
+                points: points.iter().map(|p| Point3::from(*p)).collect(),
+            },
+            Shape::Box { size } => ctask_geom::Shape::Box {
+                half_extents: Vector3::new(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0),
+            },
+            Shape::Cylinder { radius, height } => ctask_geom::Shape::Cylinder {
+                radius,
+                half_height: height / 2.0,
+            },
+            Shape::Sphere { radius } => ctask_geom::Shape::Sphere { radius },
+            Shape::Capsule { radius, length } => ctask_geom::Shape::Capsule {
+                a: Point3::new(0.0, 0.0, -length / 2.0),
+                b: Point3::new(0.0, 0.0, length / 2.0),
+                radius,
+            },
+        }
+    }
+
     /// Half the extent along z: the distance from the centre to the top.
     pub fn half_height(&self) -> f64 {
         match *self {

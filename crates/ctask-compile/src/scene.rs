@@ -5,11 +5,11 @@
 
 use ctask_check::model::{self, EntityKind, GroupKind, JointKind as MJointKind, Model, Task};
 use ctask_geom::{
-    CollisionConfig, CollisionModel, JointKind, Point3, Pose, Robot, RobotBuilder, Shape, VarLimit,
+    CollisionConfig, CollisionModel, JointKind, Pose, Robot, RobotBuilder, Shape, VarLimit,
     Vector3, World,
 };
 use ctask_robot::{GeoState, Movable, Region, Scene};
-use nalgebra::{Quaternion, Translation3, Unit, UnitQuaternion};
+use nalgebra::Unit;
 use std::collections::BTreeSet;
 
 /// The largest joint-space step between checked states on an edge: 0.01 rad or m, the
@@ -45,35 +45,11 @@ pub struct TaskWorld {
 }
 
 pub fn geom_pose(p: &model::Pose) -> Pose {
-    let [w, x, y, z] = p.rotation;
-    let q = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z));
-    Pose::from_parts(
-        Translation3::new(p.translation[0], p.translation[1], p.translation[2]),
-        q,
-    )
+    p.geometry()
 }
 
 pub fn geom_shape(s: &model::Shape) -> Shape {
-    match *s {
-        // A URDF collision mesh: its hull's vertices, which the collision model takes as
-        // a convex mesh.
-        model::Shape::Hull { ref points } => Shape::ConvexMesh {
-            points: points.iter().map(|p| Point3::from(*p)).collect(),
-        },
-        model::Shape::Box { size } => Shape::Box {
-            half_extents: Vector3::new(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0),
-        },
-        model::Shape::Cylinder { radius, height } => Shape::Cylinder {
-            radius,
-            half_height: height / 2.0,
-        },
-        model::Shape::Sphere { radius } => Shape::Sphere { radius },
-        model::Shape::Capsule { radius, length } => Shape::Capsule {
-            a: Point3::new(0.0, 0.0, -length / 2.0),
-            b: Point3::new(0.0, 0.0, length / 2.0),
-            radius,
-        },
-    }
+    s.geometry()
 }
 
 /// The finger joint of a hand.

@@ -424,7 +424,13 @@ fn a_stack_of_thousands_of_objects_settles_and_its_top_is_used_by_name() {
 fn any_arguments_past_ten_thousand_combinations_are_refused() {
     let n = 150;
     let cubes: String = (0..n)
-        .map(|i| format!("  object k{i}: box(0.05, 0.05, 0.05) on t at (0.0, 0.0) as cube\n"))
+        .map(|i| {
+            // A grid of 15 columns and 14 rows 6 cm apart, clear of `cube` in the middle.
+            let x = -0.42 + 0.06 * f64::from(i % 15);
+            let row = i / 15;
+            let y = 0.06 * f64::from(row / 2 + 1) * if row % 2 == 0 { 1.0 } else { -1.0 };
+            format!("  object k{i}: box(0.05, 0.05, 0.05) on t at ({x:.3}, {y:.3}) as cube\n")
+        })
         .collect();
     let src = OUT_OF_REACH
         .replace("}\naction grab", &format!("{cubes}}}\naction grab"))

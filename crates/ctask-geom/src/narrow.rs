@@ -192,6 +192,22 @@ pub fn distance_frames(s1: &Solid, f1: &Frame, s2: &Solid, f2: &Frame) -> f64 {
     }
 }
 
+/// How deep two solids at the given world poses overlap: the distance one must move to
+/// separate them (0 when they are apart or only touch).
+pub fn penetration(s1: &Solid, p1: &Pose, s2: &Solid, p2: &Pose) -> f64 {
+    let (f1, f2) = (Frame::from_pose(p1), Frame::from_pose(p2));
+    with_parry(s1, &f1, |g1, q1| {
+        with_parry(s2, &f2, |g2, q2| {
+            match query::contact(&q1, g1, &q2, g2, 0.0) {
+                Ok(Some(c)) => (-c.dist).max(0.0),
+                Ok(None) => 0.0,
+                // Every solid is convex; were one not, report no depth rather than a guess.
+                Err(_) => 0.0,
+            }
+        })
+    })
+}
+
 /// The distance between two solids at the given world poses (0 when they touch or overlap).
 pub fn distance(s1: &Solid, p1: &Pose, s2: &Solid, p2: &Pose) -> f64 {
     distance_frames(s1, &Frame::from_pose(p1), s2, &Frame::from_pose(p2))

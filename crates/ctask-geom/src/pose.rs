@@ -13,6 +13,14 @@ pub fn pose_from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Pose {
     )
 }
 
+/// A pose from a translation and a unit quaternion `[w, x, y, z]` (normalized here).
+pub fn pose_from_quaternion(xyz: [f64; 3], [w, x, y, z]: [f64; 4]) -> Pose {
+    Pose::from_parts(
+        nalgebra::Translation3::new(xyz[0], xyz[1], xyz[2]),
+        nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z)),
+    )
+}
+
 /// Whether every number in the pose is finite. NaN poses would make every comparison in the
 /// collision tests false, i.e. look collision-free, so they are rejected at the boundary.
 pub fn pose_is_finite(p: &Pose) -> bool {

@@ -62,8 +62,10 @@ pub const BAD_SIZE: &str = "C0602";
 pub const OUT_OF_LIMITS: &str = "C0603";
 /// A value outside what the construct allows (a count of 0, `open: 1.5`).
 pub const OUT_OF_RANGE: &str = "C0604";
-/// An object placed outside the surface it is on (a warning).
+/// An object placed beside the top of the surface it is on, so nothing holds it up.
 pub const OFF_SURFACE: &str = "C0605";
+/// An object that starts inside an obstacle, a surface or another object.
+pub const OVERLAP: &str = "C0606";
 
 /// Action definitions that call each other in a cycle.
 pub const CYCLE: &str = "C0701";

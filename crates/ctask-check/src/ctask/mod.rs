@@ -12,6 +12,7 @@ mod cover;
 mod domain;
 mod expr;
 pub mod names;
+mod placement;
 mod robot;
 mod values;
 mod world;

@@ -217,6 +217,8 @@ impl Checker<'_> {
                 span: e.name.span,
             });
         }
+        let resolved: Vec<bool> = poses.iter().map(Option::is_some).collect();
+        self.check_placements(&scene.entities, &resolved);
         for p in parts {
             let ast::WorldPart::Robot(name, at, span) = p else {
                 continue;
@@ -320,10 +322,10 @@ impl Checker<'_> {
         };
         if t[0].abs() > hx + 1e-9 || t[1].abs() > hy + 1e-9 {
             self.push(
-                Diagnostic::warning(
+                Diagnostic::error(
                     codes::OFF_SURFACE,
                     format!(
-                        "`{}` is placed outside the top of `{}` (within ±{hx}, ±{hy})",
+                        "`{}` is placed beside the top of `{}`, with nothing to stand on (the top spans ±{hx}, ±{hy})",
                         e.name.text, s.text
                     ),
                     at.position.span,
