@@ -488,17 +488,15 @@ impl<'a> Parser<'a> {
         self.skip_group();
     }
 
-    fn domain_body(&mut self, open: Span, name: Name) -> Domain {
-        let mut d = Domain {
-            name,
-            span: open,
-            requirements: None,
-            types: Vec::new(),
-            constants: Vec::new(),
-            predicates: Vec::new(),
-            actions: Vec::new(),
-            has_syntax_errors: false,
-        };
+    /// The sections of a domain or problem up to and including its `)`: each `(:keyword …)`
+    /// is handed to `section` with its keyword in lower case; a run of anything else is
+    /// reported once, as not being `garbage_what`.
+    fn sections(
+        &mut self,
+        keyword_what: &str,
+        garbage_what: &str,
+        mut section: impl FnMut(&mut Self, Token, &str),
+    ) {
         let mut in_garbage = false;
         loop {
             let t = self.peek();
@@ -514,48 +512,63 @@ impl<'a> Parser<'a> {
                 }
                 TokenKind::LParen => {
                     in_garbage = false;
-                    let Some((kw, name)) =
-                        self.section_keyword("a domain section keyword such as `:action`")
-                    else {
-                        continue;
-                    };
-                    match name.as_str() {
-                        ":requirements" => {
-                            let reqs = self.requirements();
-                            d.requirements.get_or_insert_with(Vec::new).extend(reqs);
-                        }
-                        ":types" => {
-                            let list = self.typed_section(false, "a type name");
-                            d.types.extend(list);
-                        }
-                        ":constants" => {
-                            let list = self.typed_section(false, "a constant name");
-                            d.constants.extend(list);
-                        }
-                        ":predicates" => self.predicates(&mut d.predicates),
-                        ":action" => {
-                            if let Some(a) = self.action() {
-                                d.actions.push(a);
-                            }
-                        }
-                        ":functions" => {
-                            self.unsupported_section(kw, "`:numeric-fluents` (or `:action-costs`)")
-                        }
-                        ":durative-action" => self.unsupported_section(kw, "`:durative-actions`"),
-                        ":derived" => self.unsupported_section(kw, "`:derived-predicates`"),
-                        ":constraints" => self.unsupported_section(kw, "`:constraints`"),
-                        _ => self.unknown_section(kw, DOMAIN_SECTIONS, "domain"),
+                    if let Some((kw, name)) = self.section_keyword(keyword_what) {
+                        section(self, kw, &name);
                     }
                 }
                 _ => {
                     if !in_garbage {
-                        self.expected("a `(` starting a domain section, or `)`", t);
+                        self.expected(garbage_what, t);
                         in_garbage = true;
                     }
                     self.skip_item();
                 }
             }
         }
+    }
+
+    fn domain_body(&mut self, open: Span, name: Name) -> Domain {
+        let mut d = Domain {
+            name,
+            span: open,
+            requirements: None,
+            types: Vec::new(),
+            constants: Vec::new(),
+            predicates: Vec::new(),
+            actions: Vec::new(),
+            has_syntax_errors: false,
+        };
+        self.sections(
+            "a domain section keyword such as `:action`",
+            "a `(` starting a domain section, or `)`",
+            |parser, kw, name| match name {
+                ":requirements" => {
+                    let reqs = parser.requirements();
+                    d.requirements.get_or_insert_with(Vec::new).extend(reqs);
+                }
+                ":types" => {
+                    let list = parser.typed_section(false, "a type name");
+                    d.types.extend(list);
+                }
+                ":constants" => {
+                    let list = parser.typed_section(false, "a constant name");
+                    d.constants.extend(list);
+                }
+                ":predicates" => parser.predicates(&mut d.predicates),
+                ":action" => {
+                    if let Some(a) = parser.action() {
+                        d.actions.push(a);
+                    }
+                }
+                ":functions" => {
+                    parser.unsupported_section(kw, "`:numeric-fluents` (or `:action-costs`)")
+                }
+                ":durative-action" => parser.unsupported_section(kw, "`:durative-actions`"),
+                ":derived" => parser.unsupported_section(kw, "`:derived-predicates`"),
+                ":constraints" => parser.unsupported_section(kw, "`:constraints`"),
+                _ => parser.unknown_section(kw, DOMAIN_SECTIONS, "domain"),
+            },
+        );
         d.span = self.span_from(open);
         d
     }
@@ -571,99 +584,73 @@ impl<'a> Parser<'a> {
             goal: None,
             has_syntax_errors: false,
         };
-        let mut in_garbage = false;
-        loop {
-            let t = self.peek();
-            match t.kind {
-                TokenKind::RParen => {
-                    self.bump();
-                    self.open.pop();
-                    break;
-                }
-                TokenKind::Eof => {
-                    self.unclosed();
-                    break;
-                }
-                TokenKind::LParen => {
-                    in_garbage = false;
-                    let Some((kw, name)) =
-                        self.section_keyword("a problem section keyword such as `:init`")
-                    else {
-                        continue;
+        self.sections(
+            "a problem section keyword such as `:init`",
+            "a `(` starting a problem section, or `)`",
+            |parser, kw, name| match name {
+                ":domain" => {
+                    let Open::Entered(_) = parser.enter() else {
+                        return;
                     };
-                    match name.as_str() {
-                        ":domain" => {
-                            let Open::Entered(_) = self.enter() else {
-                                continue;
-                            };
-                            self.bump();
-                            let n = self.expect_name("the domain name");
-                            self.close(Some("`)` after the domain name"), true);
-                            if let Some(n) = n {
-                                if let Some(first) = &p.domain {
-                                    self.push(
-                                        Diagnostic::error(
-                                            codes::DUPLICATE_SECTION,
-                                            "the problem names its domain twice",
-                                            n.span,
-                                        )
-                                        .with_label(first.span, "first named here"),
-                                    );
-                                } else {
-                                    p.domain = Some(n);
-                                }
-                            }
-                        }
-                        ":requirements" => {
-                            let reqs = self.requirements();
-                            p.requirements.get_or_insert_with(Vec::new).extend(reqs);
-                        }
-                        ":objects" => {
-                            let list = self.typed_section(false, "an object name");
-                            p.objects.extend(list);
-                        }
-                        ":init" => self.init(&mut p.init),
-                        ":goal" => {
-                            let Open::Entered(_) = self.enter() else {
-                                continue;
-                            };
-                            self.bump();
-                            let g = self.gd_operand("a goal description");
-                            self.close(Some("`)` after the goal"), true);
-                            if p.goal.is_some() {
-                                self.push(Diagnostic::error(
+                    parser.bump();
+                    let n = parser.expect_name("the domain name");
+                    parser.close(Some("`)` after the domain name"), true);
+                    if let Some(n) = n {
+                        if let Some(first) = &p.domain {
+                            parser.push(
+                                Diagnostic::error(
                                     codes::DUPLICATE_SECTION,
-                                    "the problem has more than one `(:goal …)`",
-                                    kw.span,
-                                ));
-                            } else {
-                                p.goal = Some(g);
-                            }
+                                    "the problem names its domain twice",
+                                    n.span,
+                                )
+                                .with_label(first.span, "first named here"),
+                            );
+                        } else {
+                            p.domain = Some(n);
                         }
-                        ":metric" => {
-                            self.unsupported_section(kw, "`:numeric-fluents` (or `:action-costs`)")
-                        }
-                        ":constraints" => self.unsupported_section(kw, "`:constraints`"),
-                        ":length" => {
-                            self.push(Diagnostic::warning(
-                                codes::IGNORED,
-                                "the `(:length …)` section is ignored",
-                                kw.span,
-                            ));
-                            self.skip_group();
-                        }
-                        _ => self.unknown_section(kw, PROBLEM_SECTIONS, "problem"),
                     }
                 }
-                _ => {
-                    if !in_garbage {
-                        self.expected("a `(` starting a problem section, or `)`", t);
-                        in_garbage = true;
-                    }
-                    self.skip_item();
+                ":requirements" => {
+                    let reqs = parser.requirements();
+                    p.requirements.get_or_insert_with(Vec::new).extend(reqs);
                 }
-            }
-        }
+                ":objects" => {
+                    let list = parser.typed_section(false, "an object name");
+                    p.objects.extend(list);
+                }
+                ":init" => parser.init(&mut p.init),
+                ":goal" => {
+                    let Open::Entered(_) = parser.enter() else {
+                        return;
+                    };
+                    parser.bump();
+                    let g = parser.gd_operand("a goal description");
+                    parser.close(Some("`)` after the goal"), true);
+                    if p.goal.is_some() {
+                        parser.push(Diagnostic::error(
+                            codes::DUPLICATE_SECTION,
+                            "the problem has more than one `(:goal …)`",
+                            kw.span,
+                        ));
+                    } else {
+                        p.goal = Some(g);
+                    }
+                }
+                ":metric" => {
+                    parser.unsupported_section(kw, "`:numeric-fluents` (or `:action-costs`)")
+                }
+                ":constraints" => parser.unsupported_section(kw, "`:constraints`"),
+                ":length" => {
+                    parser.push(Diagnostic::warning(
+                        codes::IGNORED,
+                        "the `(:length …)` section is ignored",
+                        kw.span,
+                    ));
+                    parser.skip_group();
+                }
+                _ => parser.unknown_section(kw, PROBLEM_SECTIONS, "problem"),
+            },
+        );
         p.span = self.span_from(open);
         p
     }
@@ -760,12 +747,7 @@ impl<'a> Parser<'a> {
         loop {
             let t = self.peek();
             match t.kind {
-                TokenKind::Name if !vars => {
-                    self.bump();
-                    pending.push(self.name_of(t));
-                    in_garbage = false;
-                }
-                TokenKind::Var if vars => {
+                TokenKind::Name | TokenKind::Var if (t.kind == TokenKind::Var) == vars => {
                     self.bump();
                     pending.push(self.name_of(t));
                     in_garbage = false;
@@ -852,6 +834,37 @@ impl<'a> Parser<'a> {
 
     /// `(:predicates (p ?x - t) …)`, at its `(`.
     fn predicates(&mut self, out: &mut Vec<PredicateDecl>) {
+        self.entries(
+            "a `(` starting a predicate declaration, or `)`",
+            "a predicate declaration or `)`",
+            |parser, open| {
+                let name = parser.expect_name("a predicate name");
+                let params = if name.is_some() {
+                    parser.typed_list(true, "a variable")
+                } else {
+                    Vec::new()
+                };
+                parser.close(Some("a variable, `-` or `)`"), true);
+                if let Some(name) = name {
+                    out.push(PredicateDecl {
+                        name,
+                        params,
+                        span: parser.span_from(open),
+                    });
+                }
+            },
+        );
+    }
+
+    /// A section of parenthesized entries such as `(:init …)`, at its `(`: each entry's `(`
+    /// is entered and handed to `entry`; a run of anything else is reported once, as not
+    /// being `garbage_what`.
+    fn entries(
+        &mut self,
+        garbage_what: &str,
+        close_what: &str,
+        mut entry: impl FnMut(&mut Self, Span),
+    ) {
         let Open::Entered(_) = self.enter() else {
             return;
         };
@@ -862,36 +875,22 @@ impl<'a> Parser<'a> {
             match t.kind {
                 TokenKind::LParen if self.peek2().kind != TokenKind::Keyword => {
                     in_garbage = false;
-                    let Open::Entered(open) = self.enter() else {
-                        continue;
-                    };
-                    let name = self.expect_name("a predicate name");
-                    let params = if name.is_some() {
-                        self.typed_list(true, "a variable")
-                    } else {
-                        Vec::new()
-                    };
-                    self.close(Some("a variable, `-` or `)`"), true);
-                    if let Some(name) = name {
-                        out.push(PredicateDecl {
-                            name,
-                            params,
-                            span: self.span_from(open),
-                        });
+                    if let Open::Entered(open) = self.enter() {
+                        entry(self, open);
                     }
                 }
                 TokenKind::RParen | TokenKind::Eof | TokenKind::LParen => break,
                 _ if self.at_recovery_point() => break,
                 _ => {
                     if !in_garbage {
-                        self.expected("a `(` starting a predicate declaration, or `)`", t);
+                        self.expected(garbage_what, t);
                         in_garbage = true;
                     }
                     self.skip_item();
                 }
             }
         }
-        self.close(Some("a predicate declaration or `)`"), true);
+        self.close(Some(close_what), true);
     }
 
     /// `(:action name :parameters (…) :precondition … :effect …)`, at its `(`.
@@ -1001,69 +1000,49 @@ impl<'a> Parser<'a> {
 
     /// `(:init …)`, at its `(`.
     fn init(&mut self, out: &mut Vec<AtomAst>) {
-        let Open::Entered(_) = self.enter() else {
-            return;
-        };
-        self.bump();
-        let mut in_garbage = false;
-        loop {
-            let t = self.peek();
-            match t.kind {
-                TokenKind::LParen if self.peek2().kind != TokenKind::Keyword => {
-                    in_garbage = false;
-                    let Open::Entered(open) = self.enter() else {
-                        continue;
-                    };
-                    let h = self.peek();
-                    match h.kind {
-                        TokenKind::Name if self.text(h).eq_ignore_ascii_case("not") => {
-                            self.push(Diagnostic::warning(
-                                codes::IGNORED,
-                                "a negative literal in `:init` is ignored: facts not listed are false",
-                                h.span,
-                            ));
-                            self.close(None, true);
-                        }
-                        TokenKind::Name
-                            if self.text(h).eq_ignore_ascii_case("at")
-                                && self.peek2().kind == TokenKind::Number =>
-                        {
-                            self.unsupported(
-                                codes::UNSUPPORTED_EXPRESSION,
-                                "a timed initial literal needs the requirement `:timed-initial-literals`, which ctask does not support".into(),
-                                h.span,
-                            );
-                            self.close(None, true);
-                        }
-                        TokenKind::Name => {
-                            out.push(self.atom_rest(open));
-                        }
-                        TokenKind::Eq => {
-                            self.unsupported(
-                                codes::UNSUPPORTED_EXPRESSION,
-                                "a numeric initial value needs the requirement `:numeric-fluents`, which ctask does not support".into(),
-                                h.span,
-                            );
-                            self.close(None, true);
-                        }
-                        _ => {
-                            self.expected("a predicate name", h);
-                            self.close(None, true);
-                        }
+        self.entries(
+            "a `(` starting an initial fact, or `)`",
+            "an initial fact or `)`",
+            |parser, open| {
+                let h = parser.peek();
+                match h.kind {
+                    TokenKind::Name if parser.text(h).eq_ignore_ascii_case("not") => {
+                        parser.push(Diagnostic::warning(
+                            codes::IGNORED,
+                            "a negative literal in `:init` is ignored: facts not listed are false",
+                            h.span,
+                        ));
+                        parser.close(None, true);
+                    }
+                    TokenKind::Name
+                        if parser.text(h).eq_ignore_ascii_case("at")
+                            && parser.peek2().kind == TokenKind::Number =>
+                    {
+                        parser.unsupported(
+                            codes::UNSUPPORTED_EXPRESSION,
+                            "a timed initial literal needs the requirement `:timed-initial-literals`, which ctask does not support".into(),
+                            h.span,
+                        );
+                        parser.close(None, true);
+                    }
+                    TokenKind::Name => {
+                        out.push(parser.atom_rest(open));
+                    }
+                    TokenKind::Eq => {
+                        parser.unsupported(
+                            codes::UNSUPPORTED_EXPRESSION,
+                            "a numeric initial value needs the requirement `:numeric-fluents`, which ctask does not support".into(),
+                            h.span,
+                        );
+                        parser.close(None, true);
+                    }
+                    _ => {
+                        parser.expected("a predicate name", h);
+                        parser.close(None, true);
                     }
                 }
-                TokenKind::RParen | TokenKind::Eof | TokenKind::LParen => break,
-                _ if self.at_recovery_point() => break,
-                _ => {
-                    if !in_garbage {
-                        self.expected("a `(` starting an initial fact, or `)`", t);
-                        in_garbage = true;
-                    }
-                    self.skip_item();
-                }
-            }
-        }
-        self.close(Some("an initial fact or `)`"), true);
+            },
+        );
     }
 
     // ----- formulas -----
@@ -1142,6 +1121,26 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// The operands of `and` or `or` up to and including its `)`, each read by `formula` at
+    /// its `(`; anything else is reported as not being `what` and skipped.
+    fn formulas<T>(&mut self, what: &str, formula: fn(&mut Self) -> T) -> Vec<T> {
+        let mut out = Vec::new();
+        loop {
+            let t = self.peek();
+            match t.kind {
+                TokenKind::RParen | TokenKind::Eof => break,
+                _ if self.at_recovery_point() => break,
+                TokenKind::LParen => out.push(formula(self)),
+                _ => {
+                    self.expected(what, t);
+                    self.skip_item();
+                }
+            }
+        }
+        self.close(Some(what), true);
+        out
+    }
+
     /// A goal description where one is required; reports and returns an error node if
     /// there is none.
     fn gd_operand(&mut self, what: &str) -> Gd {
@@ -1180,20 +1179,7 @@ impl<'a> Parser<'a> {
                 match word.as_str() {
                     "and" | "or" => {
                         self.bump();
-                        let mut children = Vec::new();
-                        loop {
-                            let t = self.peek();
-                            match t.kind {
-                                TokenKind::RParen | TokenKind::Eof => break,
-                                _ if self.at_recovery_point() => break,
-                                TokenKind::LParen => children.push(self.gd()),
-                                _ => {
-                                    self.expected("`)` or a goal description", t);
-                                    self.skip_item();
-                                }
-                            }
-                        }
-                        self.close(Some("`)` or a goal description"), true);
+                        let children = self.formulas("`)` or a goal description", Self::gd);
                         if word == "and" {
                             GdKind::And(children)
                         } else {
@@ -1319,20 +1305,7 @@ impl<'a> Parser<'a> {
                 match word.as_str() {
                     "and" => {
                         self.bump();
-                        let mut children = Vec::new();
-                        loop {
-                            let t = self.peek();
-                            match t.kind {
-                                TokenKind::RParen | TokenKind::Eof => break,
-                                _ if self.at_recovery_point() => break,
-                                TokenKind::LParen => children.push(self.eff()),
-                                _ => {
-                                    self.expected("`)` or an effect", t);
-                                    self.skip_item();
-                                }
-                            }
-                        }
-                        self.close(Some("`)` or an effect"), true);
+                        let children = self.formulas("`)` or an effect", Self::eff);
                         EffKind::And(children)
                     }
                     "not" => {
