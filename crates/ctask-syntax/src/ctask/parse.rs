@@ -672,14 +672,9 @@ impl Conv<'_> {
             Rule::shape => Value::Shape(Box::new(self.shape(c))),
             Rule::any => {
                 let span = self.span(&c);
-                let name = c
-                    .into_inner()
-                    .find(|x| x.as_rule() == Rule::ident)
+                let name = child(c, Rule::ident)
                     .map(|x| self.ident(x))
-                    .unwrap_or(Ident {
-                        text: Name::new(""),
-                        span,
-                    });
+                    .unwrap_or(unnamed(span));
                 Value::Any(Box::new(name), span)
             }
             Rule::string => Value::String(self.string(c)),
@@ -834,24 +829,15 @@ impl Conv<'_> {
     }
 
     fn at(&mut self, p: P) -> At {
-        let span = self.span(&p);
-        let mut position = Numbers {
-            items: Vec::new(),
-            span,
-        };
-        let mut rotation = None;
+        let mut at = no_at(self.span(&p));
         for c in p.into_inner() {
             match c.as_rule() {
-                Rule::vector => position = self.numbers(c),
-                Rule::rotation => rotation = Some(self.rotation(c)),
+                Rule::vector => at.position = self.numbers(c),
+                Rule::rotation => at.rotation = Some(self.rotation(c)),
                 _ => {}
             }
         }
-        At {
-            position,
-            rotation,
-            span,
-        }
+        at
     }
 
     fn idents(&self, p: P) -> Vec<Ident> {
@@ -879,13 +865,31 @@ impl Conv<'_> {
         out
     }
 
+    /// The name and parameters of a definition; every other child of `p` goes to `rest`.
+    fn signature<'i>(
+        &mut self,
+        p: P<'i>,
+        mut rest: impl FnMut(&mut Self, P<'i>),
+    ) -> (Option<Ident>, Vec<Param>) {
+        let mut name = None;
+        let mut params = Vec::new();
+        for c in p.into_inner() {
+            match c.as_rule() {
+                Rule::ident => name = Some(self.ident(c)),
+                Rule::params => params = self.params(c),
+                _ => rest(self, c),
+            }
+        }
+        (name, params)
+    }
+
     // ----- items -----
 
     fn item(&mut self, p: P) -> Option<Item> {
         let span = self.span(&p);
         let kind = match p.as_rule() {
             Rule::import => {
-                let s = p.into_inner().find(|c| c.as_rule() == Rule::string)?;
+                let s = child(p, Rule::string)?;
                 ItemKind::Import(self.string(s))
             }
             Rule::robot => ItemKind::Robot(self.robot(p)?),
@@ -893,17 +897,12 @@ impl Conv<'_> {
             Rule::domain => ItemKind::Domain(self.domain(p)?),
             Rule::bind => ItemKind::Bind(self.bind(p)?),
             Rule::predicate => {
-                let mut name = None;
-                let mut params = Vec::new();
                 let mut body = None;
-                for c in p.into_inner() {
-                    match c.as_rule() {
-                        Rule::ident => name = Some(self.ident(c)),
-                        Rule::params => params = self.params(c),
-                        Rule::cond => body = Some(self.cond(c)),
-                        _ => {}
+                let (name, params) = self.signature(p, |conv, c| {
+                    if c.as_rule() == Rule::cond {
+                        body = Some(conv.cond(c));
                     }
-                }
+                });
                 ItemKind::Predicate(PredicateDef {
                     name: name?,
                     params,
@@ -911,15 +910,7 @@ impl Conv<'_> {
                 })
             }
             Rule::fact => {
-                let mut name = None;
-                let mut params = Vec::new();
-                for c in p.into_inner() {
-                    match c.as_rule() {
-                        Rule::ident => name = Some(self.ident(c)),
-                        Rule::params => params = self.params(c),
-                        _ => {}
-                    }
-                }
+                let (name, params) = self.signature(p, |_, _| {});
                 ItemKind::Fact(FactDef {
                     name: name?,
                     params,
@@ -937,15 +928,7 @@ impl Conv<'_> {
                     Rule::extern_sampler => ExternKind::Sampler,
                     _ => ExternKind::Planner,
                 };
-                let mut name = None;
-                let mut params = Vec::new();
-                for c in inner.into_inner() {
-                    match c.as_rule() {
-                        Rule::ident => name = Some(self.ident(c)),
-                        Rule::params => params = self.params(c),
-                        _ => {}
-                    }
-                }
+                let (name, params) = self.signature(inner, |_, _| {});
                 ItemKind::Extern(ExternDef {
                     kind,
                     name: name?,
@@ -953,17 +936,12 @@ impl Conv<'_> {
                 })
             }
             Rule::action => {
-                let mut name = None;
-                let mut params = Vec::new();
                 let mut body = None;
-                for c in p.into_inner() {
-                    match c.as_rule() {
-                        Rule::ident => name = Some(self.ident(c)),
-                        Rule::params => params = self.params(c),
-                        r if is_expr(r) => body = Some(self.expr(c)),
-                        _ => {}
+                let (name, params) = self.signature(p, |conv, c| {
+                    if is_expr(c.as_rule()) {
+                        body = Some(conv.expr(c));
                     }
-                }
+                });
                 ItemKind::Action(ActionDef {
                     name: name?,
                     params,
@@ -977,10 +955,7 @@ impl Conv<'_> {
                         Rule::ident if name.is_none() => name = Some(self.ident(c)),
                         Rule::ident => world = Some(self.ident(c)),
                         Rule::task_goal => {
-                            goal = c
-                                .into_inner()
-                                .find(|x| x.as_rule() == Rule::cond)
-                                .map(|x| Box::new(self.cond(x)))
+                            goal = child(c, Rule::cond).map(|x| Box::new(self.cond(x)))
                         }
                         r if is_expr(r) => body = Some(self.expr(c)),
                         _ => {}
@@ -1005,12 +980,7 @@ impl Conv<'_> {
         for c in p.into_inner() {
             match c.as_rule() {
                 Rule::ident => name = Some(self.ident(c)),
-                Rule::urdf_src => {
-                    urdf = c
-                        .into_inner()
-                        .find(|x| x.as_rule() == Rule::string)
-                        .map(|x| self.string(x))
-                }
+                Rule::urdf_src => urdf = child(c, Rule::string).map(|x| self.string(x)),
                 Rule::robot_body => {
                     let inner = c.into_inner();
                     parts.reserve_exact(inner.len());
@@ -1034,7 +1004,7 @@ impl Conv<'_> {
         let span = self.span(&p);
         Some(match p.as_rule() {
             Rule::base => {
-                let f = p.into_inner().find(|c| c.as_rule() == Rule::fields)?;
+                let f = child(p, Rule::fields)?;
                 RobotPart::Base(self.fields(f), span)
             }
             Rule::chain => {
@@ -1073,10 +1043,7 @@ impl Conv<'_> {
                         Rule::ident => ids.push(self.ident(c)),
                         Rule::hand_open | Rule::hand_closed => {
                             let is_open = c.as_rule() == Rule::hand_open;
-                            let n = c
-                                .into_inner()
-                                .find(|x| x.as_rule() == Rule::number)
-                                .map(|x| self.number(x));
+                            let n = child(c, Rule::number).map(|x| self.number(x));
                             let slot = if is_open { &mut open } else { &mut closed };
                             if let Some(first) = slot {
                                 let first = first.span;
@@ -1092,22 +1059,7 @@ impl Conv<'_> {
                                 self.duplicate("`tcp`", cspan, first);
                                 continue;
                             }
-                            let mut at = At {
-                                position: Numbers {
-                                    items: Vec::new(),
-                                    span: cspan,
-                                },
-                                rotation: None,
-                                span: cspan,
-                            };
-                            for x in c.into_inner() {
-                                match x.as_rule() {
-                                    Rule::vector => at.position = self.numbers(x),
-                                    Rule::rotation => at.rotation = Some(self.rotation(x)),
-                                    _ => {}
-                                }
-                            }
-                            tcp = Some(at);
+                            tcp = Some(self.at(c));
                         }
                         _ => {}
                     }
@@ -1212,10 +1164,7 @@ impl Conv<'_> {
                         self.duplicate("`limit`", cspan, first);
                         continue;
                     }
-                    limit = c
-                        .into_inner()
-                        .find(|x| x.as_rule() == Rule::range)
-                        .map(|x| self.range(x));
+                    limit = child(c, Rule::range).map(|x| self.range(x));
                 }
                 Rule::link => {
                     if link.is_some() {
@@ -1286,7 +1235,7 @@ impl Conv<'_> {
             match c.as_rule() {
                 Rule::ident => name = Some(self.ident(c)),
                 Rule::gate_world => {
-                    let f = c.into_inner().find(|x| x.as_rule() == Rule::fields);
+                    let f = child(c, Rule::fields);
                     let fields = f.map(|f| self.fields(f)).unwrap_or_default();
                     kind = Some(WorldKind::Gates(fields, cspan));
                 }
@@ -1336,12 +1285,7 @@ impl Conv<'_> {
                         placement = Some(Placement::On(s, at));
                     }
                 }
-                Rule::class_tag => {
-                    class = c
-                        .into_inner()
-                        .find(|x| x.as_rule() == Rule::ident)
-                        .map(|x| self.ident(x))
-                }
+                Rule::class_tag => class = child(c, Rule::ident).map(|x| self.ident(x)),
                 _ => {}
             }
         }
@@ -1362,16 +1306,10 @@ impl Conv<'_> {
             match c.as_rule() {
                 Rule::ident => name = Some(self.ident(c)),
                 Rule::pddl_file => {
-                    source = c
-                        .into_inner()
-                        .find(|x| x.as_rule() == Rule::string)
-                        .map(|x| DomainSource::File(self.string(x)))
+                    source = child(c, Rule::string).map(|x| DomainSource::File(self.string(x)))
                 }
                 Rule::pddl_block => {
-                    source = c
-                        .into_inner()
-                        .find(|x| x.as_rule() == Rule::pddl_text)
-                        .map(|x| DomainSource::Inline(self.span(&x)))
+                    source = child(c, Rule::pddl_text).map(|x| DomainSource::Inline(self.span(&x)))
                 }
                 _ => {}
             }
@@ -1385,10 +1323,7 @@ impl Conv<'_> {
     fn bind(&mut self, p: P) -> Option<Bind> {
         let mut domain = None;
         let mut b = Bind {
-            domain: Ident {
-                text: Name::new(""),
-                span: self.span(&p),
-            },
+            domain: unnamed(self.span(&p)),
             types: Vec::new(),
             predicates: Vec::new(),
             actions: Vec::new(),
@@ -1491,18 +1426,12 @@ impl Conv<'_> {
                     let first = first.span;
                     self.duplicate("`via`", span, first);
                 } else {
-                    opts.via = c
-                        .into_inner()
-                        .find(|x| x.as_rule() == Rule::ident)
-                        .map(|x| self.ident(x));
+                    opts.via = child(c, Rule::ident).map(|x| self.ident(x));
                 }
             }
             Rule::budget | Rule::count => {
                 let is_budget = c.as_rule() == Rule::budget;
-                let n = c
-                    .into_inner()
-                    .find(|x| x.as_rule() == Rule::number)
-                    .map(|x| self.number(x));
+                let n = child(c, Rule::number).map(|x| self.number(x));
                 let slot = if is_budget {
                     &mut opts.budget
                 } else {
@@ -1523,10 +1452,7 @@ impl Conv<'_> {
 
     fn call(&mut self, p: P) -> Call {
         let span = self.span(&p);
-        let mut name = Ident {
-            text: Name::new(""),
-            span,
-        };
+        let mut name = unnamed(span);
         // The name is the start of the call's text (the grammar makes no pair for it).
         let text = p.as_str();
         let start = p.as_span().start();
@@ -1564,10 +1490,7 @@ impl Conv<'_> {
                         _ => {}
                     }
                 }
-                let cond = cond.unwrap_or(Cond {
-                    kind: CondKind::True,
-                    span,
-                });
+                let cond = cond.unwrap_or(always(span));
                 ExprKind::Repeat(Box::new(cond), body)
             }
             Rule::move_to | Rule::pose | Rule::poses | Rule::tsr => {
@@ -1593,10 +1516,7 @@ impl Conv<'_> {
                         }
                     }
                 }
-                let group = group.unwrap_or(Ident {
-                    text: Name::new(""),
-                    span,
-                });
+                let group = group.unwrap_or(unnamed(span));
                 match rule {
                     Rule::move_to => ExprKind::Move(Box::new(MoveTo {
                         group,
@@ -1608,28 +1528,13 @@ impl Conv<'_> {
                     })),
                     Rule::pose => ExprKind::Pose(Box::new(PoseAt {
                         group,
-                        at: at.unwrap_or(At {
-                            position: Numbers {
-                                items: Vec::new(),
-                                span,
-                            },
-                            rotation: None,
-                            span,
-                        }),
+                        at: at.unwrap_or(no_at(span)),
                         frame,
                         opts,
                     })),
                     Rule::poses => ExprKind::Poses(
                         group,
-                        Box::new(sampler.unwrap_or(Call {
-                            name: Ident {
-                                text: Name::new(""),
-                                span,
-                            },
-                            args: Vec::new(),
-                            args_span: span,
-                            span,
-                        })),
+                        Box::new(sampler.unwrap_or(no_call(span))),
                         Box::new(opts),
                     ),
                     _ => ExprKind::Tsr(group, fields, Box::new(opts)),
@@ -1681,15 +1586,7 @@ impl Conv<'_> {
             }
             Rule::set_fact => {
                 let mut negated = false;
-                let mut call = Call {
-                    name: Ident {
-                        text: Name::new(""),
-                        span,
-                    },
-                    args: Vec::new(),
-                    args_span: span,
-                    span,
-                };
+                let mut call = no_call(span);
                 let mut first = None;
                 let mut name_end = p.as_span().start();
                 for c in p.clone().into_inner() {
@@ -1723,10 +1620,7 @@ impl Conv<'_> {
                 }
                 let (gd, diags) = crate::pddl::parse_goal(goal.file, self.text, goal.range());
                 ExprKind::Plan(
-                    domain.unwrap_or(Ident {
-                        text: Name::new(""),
-                        span,
-                    }),
+                    domain.unwrap_or(unnamed(span)),
                     std::sync::Arc::new(PlanGoal {
                         span: goal,
                         gd,
@@ -1870,12 +1764,7 @@ impl Conv<'_> {
                 for c in p.into_inner() {
                     match c.as_rule() {
                         Rule::k_not => negated = true,
-                        Rule::k_true => {
-                            inner = Some(Cond {
-                                kind: CondKind::True,
-                                span,
-                            })
-                        }
+                        Rule::k_true => inner = Some(always(span)),
                         Rule::k_false => {
                             inner = Some(Cond {
                                 kind: CondKind::False,
@@ -1918,10 +1807,7 @@ impl Conv<'_> {
                     }
                     (None, _) => {}
                 }
-                let inner = inner.unwrap_or(Cond {
-                    kind: CondKind::True,
-                    span,
-                });
+                let inner = inner.unwrap_or(always(span));
                 if negated {
                     Cond {
                         span: Span {
@@ -1934,11 +1820,51 @@ impl Conv<'_> {
                     inner
                 }
             }
-            _ => Cond {
-                kind: CondKind::True,
-                span,
-            },
+            _ => always(span),
         }
+    }
+}
+
+/// The first child of `p` that `rule` made.
+fn child(p: P, rule: Rule) -> Option<P> {
+    p.into_inner().find(|c| c.as_rule() == rule)
+}
+
+/// The name that stands in at `span` where the text gives none.
+fn unnamed(span: Span) -> Ident {
+    Ident {
+        text: Name::new(""),
+        span,
+    }
+}
+
+/// The call that stands in at `span` where the text gives none.
+fn no_call(span: Span) -> Call {
+    Call {
+        name: unnamed(span),
+        args: Vec::new(),
+        args_span: span,
+        span,
+    }
+}
+
+/// The placement with no position and no rotation at `span`.
+fn no_at(span: Span) -> At {
+    At {
+        position: Numbers {
+            items: Vec::new(),
+            span,
+        },
+        rotation: None,
+        span,
+    }
+}
+
+/// The condition that always holds, at `span`.
+fn always(span: Span) -> Cond {
+    Cond {
+        kind: CondKind::True,
+        span,
     }
 }
 

@@ -1141,19 +1141,25 @@ impl<'a> Parser<'a> {
         out
     }
 
+    /// A formula where one is required, read by `formula` at its `(`; where none starts,
+    /// reports `what` as expected and returns `error` at the token found instead.
+    fn operand<T>(&mut self, what: &str, formula: fn(&mut Self) -> T, error: fn(Span) -> T) -> T {
+        let t = self.peek();
+        if t.kind == TokenKind::LParen && self.peek2().kind != TokenKind::Keyword {
+            formula(self)
+        } else {
+            self.expected(what, t);
+            error(t.span)
+        }
+    }
+
     /// A goal description where one is required; reports and returns an error node if
     /// there is none.
     fn gd_operand(&mut self, what: &str) -> Gd {
-        let t = self.peek();
-        if t.kind == TokenKind::LParen && self.peek2().kind != TokenKind::Keyword {
-            self.gd()
-        } else {
-            self.expected(what, t);
-            Gd {
-                kind: GdKind::Error,
-                span: t.span,
-            }
-        }
+        self.operand(what, Self::gd, |span| Gd {
+            kind: GdKind::Error,
+            span,
+        })
     }
 
     /// A goal description at its `(`.
@@ -1269,17 +1275,12 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// An effect where one is required; reports and returns an error node if there is none.
     fn eff_operand(&mut self, what: &str) -> Eff {
-        let t = self.peek();
-        if t.kind == TokenKind::LParen && self.peek2().kind != TokenKind::Keyword {
-            self.eff()
-        } else {
-            self.expected(what, t);
-            Eff {
-                kind: EffKind::Error,
-                span: t.span,
-            }
-        }
+        self.operand(what, Self::eff, |span| Eff {
+            kind: EffKind::Error,
+            span,
+        })
     }
 
     /// An effect at its `(`.
