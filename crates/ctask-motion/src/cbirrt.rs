@@ -3,6 +3,7 @@
 //! constraint (for example "the hand stays in this Task Space Region"), so the whole path
 //! satisfies it. Without a constraint it is RRT-Connect with short, stepwise extensions.
 
+use crate::grow::{Phase, bidirectional};
 use crate::planner::{Planner, Problem, Solution, Status, usable_endpoints};
 use crate::space::StateSpace;
 use crate::space_info::SpaceInfo;
@@ -155,51 +156,21 @@ impl<S: StateSpace> Planner<S> for CBiRrt<'_> {
         if !(step.is_finite() && step > 0.0 && range.is_finite() && range > 0.0) {
             return Solution::failed(Status::BadInput("bad step or range".into()), si.stats);
         }
-        let mut ta = Tree::new(si.space);
-        let mut tb = Tree::new(si.space);
-        for &i in &starts {
-            ta.add_root(&problem.starts[i], i);
-        }
-        for &i in &goals {
-            tb.add_root(&problem.goals[i], i);
-        }
-        let mut sample = vec![0.0; si.space.dim()];
-        let mut target = vec![0.0; si.space.dim()];
-        let mut start_turn = true;
-        while !stop.should_stop() {
-            si.stats.iterations += 1;
-            si.space.sample_uniform(rng, &mut sample);
-            let (t1, t2) = if start_turn {
-                (&mut ta, &mut tb)
-            } else {
-                (&mut tb, &mut ta)
-            };
-            if let (Some(a), _) = self.extend(si, t1, &sample, step, range, false) {
-                target.copy_from_slice(t1.state(a));
-                if let (Some(b), true) = self.extend(si, t2, &target, step, f64::INFINITY, true) {
-                    let (sa, sb) = if start_turn { (a, b) } else { (b, a) };
-                    let mut path = ta.branch(sa);
-                    path.reverse();
-                    let mut tail = tb.branch(sb);
-                    if tail.first().is_some_and(|s| {
-                        si.space.distance(s, path.last().expect("non-empty")) == 0.0
-                    }) {
-                        tail.remove(0);
-                    }
-                    path.extend(tail);
-                    si.stats.time = stop.elapsed();
-                    return Solution {
-                        status: Status::Solved,
-                        path,
-                        start_index: Some(ta.root[sa as usize] as usize),
-                        goal_index: Some(tb.root[sb as usize] as usize),
-                        stats: si.stats,
-                    };
-                }
-            }
-            start_turn = !start_turn;
-        }
-        si.stats.time = stop.elapsed();
-        Solution::failed(Status::NoSolutionWithinBudget, si.stats)
+        let ta = Tree::rooted(si.space, &problem.starts, &starts);
+        let tb = Tree::rooted(si.space, &problem.goals, &goals);
+        bidirectional(
+            si,
+            &mut stop,
+            rng,
+            ta,
+            tb,
+            |si, tree, target, phase| match phase {
+                Phase::Explore => self.extend(si, tree, target, step, range, false).0,
+                Phase::Connect => match self.extend(si, tree, target, step, f64::INFINITY, true) {
+                    (Some(id), true) => Some(id),
+                    _ => None,
+                },
+            },
+        )
     }
 }

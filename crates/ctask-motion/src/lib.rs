@@ -5,6 +5,7 @@
 //! [`robot_checker`] builds a checker on ctask-geom's kinematics and collision model.
 
 pub mod cbirrt;
+mod grow;
 pub mod joint_space;
 pub mod nn;
 pub mod planner;

@@ -4,7 +4,7 @@
 
 use crate::space::StateSpace;
 use crate::space_info::{SpaceInfo, Stats};
-use crate::termination::Termination;
+use crate::termination::{Stopper, Termination};
 use ctask_index::rng::SeededRng;
 
 /// Plan from any of `starts` to any of `goals` (thesis §3.2.1: a configuration planning
@@ -54,6 +54,33 @@ impl Solution {
         self.status == Status::Solved
     }
 
+    /// The path found, with the counters of `si` and the time `stop` has run.
+    pub(crate) fn found<S: StateSpace>(
+        si: &mut SpaceInfo<'_, S>,
+        stop: &Stopper<'_>,
+        path: Vec<Vec<f64>>,
+        start_index: Option<usize>,
+        goal_index: Option<usize>,
+    ) -> Self {
+        si.stats.time = stop.elapsed();
+        Solution {
+            status: Status::Solved,
+            path,
+            start_index,
+            goal_index,
+            stats: si.stats,
+        }
+    }
+
+    /// No path when `stop` ended the search, with the counters of `si` and its time.
+    pub(crate) fn out_of_budget<S: StateSpace>(
+        si: &mut SpaceInfo<'_, S>,
+        stop: &Stopper<'_>,
+    ) -> Self {
+        si.stats.time = stop.elapsed();
+        Solution::failed(Status::NoSolutionWithinBudget, si.stats)
+    }
+
     pub(crate) fn failed(status: Status, stats: Stats) -> Self {
         Solution {
             status,
@@ -82,8 +109,6 @@ pub trait Planner<S: StateSpace> {
     fn clear(&mut self) {}
 }
 
-/// Checks a problem against the space and the validity checker; returns the indices of the
-/// usable starts and goals, or the status to report.
 /// The extension range of a tree planner: the configured one, or a fifth of the space's
 /// largest extent; anything not a positive number is bad input.
 pub(crate) fn extension_range<S: StateSpace>(
@@ -98,6 +123,8 @@ pub(crate) fn extension_range<S: StateSpace>(
     }
 }
 
+/// Checks a problem against the space and the validity checker; returns the indices of the
+/// usable starts and goals, or the status to report.
 pub(crate) fn usable_endpoints<S: StateSpace>(
     si: &mut SpaceInfo<'_, S>,
     problem: &Problem,

@@ -5,7 +5,7 @@
 //! goal share a component, and returns the shortest roadmap path (Dijkstra).
 
 use crate::nn::KdTree;
-use crate::planner::{Planner, Problem, Solution, Status, usable_endpoints};
+use crate::planner::{Planner, Problem, Solution, usable_endpoints};
 use crate::space::StateSpace;
 use crate::space_info::SpaceInfo;
 use crate::termination::Termination;
@@ -92,8 +92,7 @@ impl Prm {
             if self.find(id) == self.find(j) {
                 continue;
             }
-            let a = &self.states[j as usize * self.dim..(j as usize + 1) * self.dim];
-            if si.check_motion_to_valid(a, s) {
+            if si.check_motion_to_valid(self.state(j), s) {
                 self.adj[id as usize].push((j, d));
                 self.adj[j as usize].push((id, d));
                 self.union(id, j);
@@ -196,14 +195,7 @@ impl<S: StateSpace> Planner<S> for Prm {
                     let path = nodes.iter().map(|&i| self.state(i).to_vec()).collect();
                     let si_idx = start_nodes.iter().position(|&x| x == s).map(|p| starts[p]);
                     let gi_idx = goal_nodes.iter().position(|&x| x == g).map(|p| goals[p]);
-                    si.stats.time = stop.elapsed();
-                    return Solution {
-                        status: Status::Solved,
-                        path,
-                        start_index: si_idx,
-                        goal_index: gi_idx,
-                        stats: si.stats,
-                    };
+                    return Solution::found(si, &stop, path, si_idx, gi_idx);
                 }
             }
             if stop.should_stop() {
@@ -215,8 +207,7 @@ impl<S: StateSpace> Planner<S> for Prm {
                 self.add_node(si, &sample);
             }
         }
-        si.stats.time = stop.elapsed();
-        Solution::failed(Status::NoSolutionWithinBudget, si.stats)
+        Solution::out_of_budget(si, &stop)
     }
 
     fn clear(&mut self) {

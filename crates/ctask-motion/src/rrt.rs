@@ -2,8 +2,8 @@
 //! towards a random goal of the goal set with probability `goal_bias`. The path is found when
 //! an extension lands exactly on a goal.
 
-use crate::planner::{Planner, Problem, Solution, Status, extension_range, usable_endpoints};
-use crate::rrt_connect::{Grow, grow};
+use crate::grow::{Grow, grow};
+use crate::planner::{Planner, Problem, Solution, extension_range, usable_endpoints};
 use crate::space::StateSpace;
 use crate::space_info::SpaceInfo;
 use crate::termination::Termination;
@@ -59,10 +59,7 @@ impl<S: StateSpace> Planner<S> for Rrt {
             Err(status) => return Solution::failed(status, si.stats),
         };
         let dim = si.space.dim();
-        let mut tree = Tree::new(si.space);
-        for &i in &starts {
-            tree.add_root(&problem.starts[i], i);
-        }
+        let mut tree = Tree::rooted(si.space, &problem.starts, &starts);
         si.stats.nodes += starts.len() as u64;
         let mut sample = vec![0.0; dim];
         let mut buf = vec![0.0; dim];
@@ -79,17 +76,10 @@ impl<S: StateSpace> Planner<S> for Rrt {
             {
                 let mut path = tree.branch(id);
                 path.reverse();
-                si.stats.time = stop.elapsed();
-                return Solution {
-                    status: Status::Solved,
-                    path,
-                    start_index: Some(tree.root[id as usize] as usize),
-                    goal_index: Some(g),
-                    stats: si.stats,
-                };
+                let start_index = tree.root[id as usize] as usize;
+                return Solution::found(si, &stop, path, Some(start_index), Some(g));
             }
         }
-        si.stats.time = stop.elapsed();
-        Solution::failed(Status::NoSolutionWithinBudget, si.stats)
+        Solution::out_of_budget(si, &stop)
     }
 }

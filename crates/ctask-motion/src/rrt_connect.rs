@@ -3,7 +3,8 @@
 //! and then greedily extends the other towards the new node until it is reached or blocked.
 //! The trees swap roles every iteration.
 
-use crate::planner::{Planner, Problem, Solution, Status, extension_range, usable_endpoints};
+use crate::grow::{Grow, Phase, bidirectional, grow};
+use crate::planner::{Planner, Problem, Solution, extension_range, usable_endpoints};
 use crate::space::StateSpace;
 use crate::space_info::SpaceInfo;
 use crate::termination::Termination;
@@ -28,46 +29,6 @@ impl RrtConnect {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Grow {
-    Trapped,
-    Advanced(u32),
-    Reached(u32),
-}
-
-/// Extends `tree` from its nearest node one step (at most `range`) towards `target`.
-/// `buf` receives the new state.
-pub(crate) fn grow<S: StateSpace>(
-    si: &mut SpaceInfo<'_, S>,
-    tree: &mut Tree,
-    target: &[f64],
-    range: f64,
-    buf: &mut [f64],
-) -> Grow {
-    let (near, d) = tree.nearest(si.space, target);
-    if d == 0.0 {
-        // The target is already a node of this tree.
-        return Grow::Reached(near);
-    }
-    let reach = d <= range;
-    if reach {
-        buf.copy_from_slice(target);
-    } else {
-        si.space
-            .interpolate(tree.state(near), target, range / d, buf);
-    }
-    if !si.check_motion(tree.state(near), buf) {
-        return Grow::Trapped;
-    }
-    let id = tree.add(buf, near);
-    si.stats.nodes += 1;
-    if reach {
-        Grow::Reached(id)
-    } else {
-        Grow::Advanced(id)
-    }
-}
-
 impl<S: StateSpace> Planner<S> for RrtConnect {
     fn name(&self) -> &'static str {
         "rrt-connect"
@@ -89,65 +50,25 @@ impl<S: StateSpace> Planner<S> for RrtConnect {
             Ok(r) => r,
             Err(status) => return Solution::failed(status, si.stats),
         };
-        let dim = si.space.dim();
-        let mut ta = Tree::new(si.space);
-        let mut tb = Tree::new(si.space);
-        for &i in &starts {
-            ta.add_root(&problem.starts[i], i);
-        }
-        for &i in &goals {
-            tb.add_root(&problem.goals[i], i);
-        }
+        let ta = Tree::rooted(si.space, &problem.starts, &starts);
+        let tb = Tree::rooted(si.space, &problem.goals, &goals);
         si.stats.nodes += (starts.len() + goals.len()) as u64;
-        let mut sample = vec![0.0; dim];
-        let mut buf = vec![0.0; dim];
-        let mut target = vec![0.0; dim];
-        let mut start_turn = true;
-        while !stop.should_stop() {
-            si.stats.iterations += 1;
-            si.space.sample_uniform(rng, &mut sample);
-            let (t1, t2) = if start_turn {
-                (&mut ta, &mut tb)
-            } else {
-                (&mut tb, &mut ta)
-            };
-            let added = match grow(si, t1, &sample, range, &mut buf) {
-                Grow::Trapped => None,
-                Grow::Advanced(id) | Grow::Reached(id) => Some(id),
-            };
-            if let Some(a) = added {
-                target.copy_from_slice(t1.state(a));
-                let mut g = Grow::Advanced(0);
-                while let Grow::Advanced(_) = g {
-                    g = grow(si, t2, &target, range, &mut buf);
-                }
-                if let Grow::Reached(b) = g {
-                    let (sa, sb) = if start_turn { (a, b) } else { (b, a) };
-                    let mut path = ta.branch(sa);
-                    path.reverse();
-                    // The connection state is in both trees; keep it once.
-                    let mut tail = tb.branch(sb);
-                    if tail.first().is_some_and(|s| {
-                        si.space.distance(s, path.last().expect("non-empty")) == 0.0
-                    }) {
-                        tail.remove(0);
+        let mut buf = vec![0.0; si.space.dim()];
+        bidirectional(si, &mut stop, rng, ta, tb, |si, tree, target, phase| {
+            match phase {
+                Phase::Explore => match grow(si, tree, target, range, &mut buf) {
+                    Grow::Trapped => None,
+                    Grow::Advanced(id) | Grow::Reached(id) => Some(id),
+                },
+                // Greedily, until the target is reached or the way is blocked.
+                Phase::Connect => loop {
+                    match grow(si, tree, target, range, &mut buf) {
+                        Grow::Advanced(_) => {}
+                        Grow::Reached(id) => break Some(id),
+                        Grow::Trapped => break None,
                     }
-                    path.extend(tail);
-                    let start_index = ta.root[sa as usize] as usize;
-                    let goal_index = tb.root[sb as usize] as usize;
-                    si.stats.time = stop.elapsed();
-                    return Solution {
-                        status: Status::Solved,
-                        path,
-                        start_index: Some(start_index),
-                        goal_index: Some(goal_index),
-                        stats: si.stats,
-                    };
-                }
+                },
             }
-            start_turn = !start_turn;
-        }
-        si.stats.time = stop.elapsed();
-        Solution::failed(Status::NoSolutionWithinBudget, si.stats)
+        })
     }
 }

@@ -27,6 +27,15 @@ impl Tree {
         }
     }
 
+    /// A tree whose roots are the states `set[i]` for each `i` of `usable`.
+    pub fn rooted<S: StateSpace>(space: &S, set: &[Vec<f64>], usable: &[usize]) -> Self {
+        let mut tree = Tree::new(space);
+        for &i in usable {
+            tree.add_root(&set[i], i);
+        }
+        tree
+    }
+
     #[inline]
     pub fn state(&self, i: u32) -> &[f64] {
         &self.states[i as usize * self.dim..(i as usize + 1) * self.dim]
