@@ -3,14 +3,13 @@
 //! preferred operators, successors reached by one also enter a second open list, and the
 //! two lists alternate (the preferred one boosted whenever the best h improves).
 
+use super::open::OpenLists;
 use super::registry::{Registry, StateId};
 use super::successors::Successors;
-use super::{Budget, Exhausted, Outcome, SearchStats};
+use super::{Budget, Exhausted, Outcome, SearchStats, timed};
 use crate::heuristic::Heuristic;
 use crate::task::{Goal, GroundTask, OpId};
 use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-use std::time::Instant;
 
 /// How an eager search orders its open list.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -54,9 +53,6 @@ impl EagerConfig {
         }
     }
 }
-
-/// Boost given to the preferred open list whenever the best heuristic value improves.
-pub const PREFERRED_BOOST: i64 = 1000;
 
 pub(crate) struct Space {
     pub g: Vec<u32>,
@@ -102,11 +98,7 @@ pub fn eager_search(
     cfg: EagerConfig,
     budget: &Budget,
 ) -> (Outcome, SearchStats) {
-    let t0 = Instant::now();
-    let mut stats = SearchStats::default();
-    let outcome = run(task, init, goal, h, cfg, budget, &mut stats);
-    stats.time = t0.elapsed();
-    (outcome, stats)
+    timed(|stats| run(task, init, goal, h, cfg, budget, stats))
 }
 
 fn run(
@@ -123,8 +115,7 @@ fn run(
     let mut space = Space::new();
     let mut closed: Vec<bool> = Vec::new();
     let mut hval: Vec<u32> = Vec::new();
-    let mut open: [BinaryHeap<Entry>; 2] = [BinaryHeap::new(), BinaryHeap::new()];
-    let mut priority = [0i64; 2];
+    let mut open = OpenLists::<Entry>::new();
     let mut seq = 0u64;
     let f = |g: u32, hv: u32| g as u64 * cfg.g_weight as u64 + hv as u64 * cfg.h_weight as u64;
 
@@ -137,21 +128,15 @@ fn run(
     space.add(0, u32::MAX, u32::MAX);
     closed.push(false);
     hval.push(h0);
-    open[0].push(Reverse((f(0, h0), h0, seq, root.0)));
+    open.push(Reverse((f(0, h0), h0, seq, root.0)), false);
     let mut best_h = h0;
     let mut applicable = Vec::new();
     let mut preferred = Vec::new();
     let mut child = vec![0u64; task.words()];
     loop {
-        // Pick the non-empty list with the lowest priority counter.
-        let which = match (open[0].is_empty(), open[1].is_empty()) {
-            (true, true) => return Outcome::Unsolvable,
-            (false, true) => 0,
-            (true, false) => 1,
-            (false, false) => usize::from(priority[1] < priority[0]),
+        let Some(Reverse((_, _, _, id))) = open.pop() else {
+            return Outcome::Unsolvable;
         };
-        priority[which] += 1;
-        let Reverse((_, _, _, id)) = open[which].pop().expect("chosen list is non-empty");
         let id = StateId(id);
         if closed[id.idx()] {
             continue;
@@ -163,7 +148,7 @@ fn run(
         if let Some(e) = budget.exhausted(stats.expanded) {
             return Outcome::Exhausted(e);
         }
-        if budget_memory_exceeded(&reg, (open[0].len() + open[1].len()) * size_of::<Entry>()) {
+        if open.out_of_memory(&reg) {
             return Outcome::Exhausted(Exhausted::Memory);
         }
         closed[id.idx()] = true;
@@ -203,7 +188,7 @@ fn run(
                         if hv < best_h {
                             best_h = hv;
                             if cfg.preferred {
-                                priority[1] -= PREFERRED_BOOST;
+                                open.boost();
                             }
                         }
                     }
@@ -221,21 +206,8 @@ fn run(
             }
             let hv = hval[cid.idx()];
             seq += 1;
-            let e = Reverse((f(cg, hv), hv, seq, cid.0));
-            if is_pref {
-                open[1].push(e);
-            }
-            open[0].push(e);
+            open.push(Reverse((f(cg, hv), hv, seq, cid.0)), is_pref);
         }
         stats.registered = reg.len() as u64;
     }
-}
-
-/// The search gives up before its states and open lists outgrow this many bytes.
-pub const MAX_SEARCH_BYTES: usize = 4 << 30;
-
-/// Whether the state arena and `open_bytes` of open lists hold more than
-/// [`MAX_SEARCH_BYTES`].
-pub(crate) fn budget_memory_exceeded(reg: &Registry, open_bytes: usize) -> bool {
-    reg.bytes() + open_bytes > MAX_SEARCH_BYTES
 }

@@ -3,15 +3,14 @@
 //! evaluations. Successors reached by preferred operators also enter a second open list;
 //! the lists alternate and the preferred one is boosted whenever the best h improves.
 
-use super::eager::{PREFERRED_BOOST, Space, budget_memory_exceeded};
+use super::eager::Space;
+use super::open::OpenLists;
 use super::registry::{Registry, StateId};
 use super::successors::Successors;
-use super::{Budget, Exhausted, Outcome, SearchStats};
+use super::{Budget, Exhausted, Outcome, SearchStats, timed};
 use crate::heuristic::Heuristic;
 use crate::task::{Goal, GroundTask, OpId};
 use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-use std::time::Instant;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct LazyConfig {
@@ -30,10 +29,7 @@ pub fn lazy_search(
     cfg: LazyConfig,
     budget: &Budget,
 ) -> (Outcome, SearchStats) {
-    let t0 = Instant::now();
-    let mut stats = SearchStats::default();
-    let outcome = run(task, init, goal, h, cfg, budget, &mut stats);
-    stats.time = t0.elapsed();
+    let (outcome, mut stats) = timed(|stats| run(task, init, goal, h, cfg, budget, stats));
     stats.registered = stats.registered.max(1);
     (outcome, stats)
 }
@@ -50,8 +46,7 @@ fn run(
     let succ = Successors::new(task);
     let mut reg = Registry::new(task.words());
     let mut space = Space::new();
-    let mut open: [BinaryHeap<Entry>; 2] = [BinaryHeap::new(), BinaryHeap::new()];
-    let mut priority = [0i64; 2];
+    let mut open = OpenLists::<Entry>::new();
     let mut seq = 0u64;
     let mut applicable = Vec::new();
     let mut preferred: Vec<OpId> = Vec::new();
@@ -78,7 +73,7 @@ fn run(
                 }
                 if hv < best_h {
                     if best_h != u32::MAX && cfg.preferred {
-                        priority[1] -= PREFERRED_BOOST;
+                        open.boost();
                     }
                     best_h = hv;
                 }
@@ -86,11 +81,8 @@ fn run(
                 succ.applicable(task, &state, &mut applicable);
                 for &o in &applicable {
                     seq += 1;
-                    let e = Reverse((hv, seq, current.0, o.0));
-                    if cfg.preferred && preferred.contains(&o) {
-                        open[1].push(e);
-                    }
-                    open[0].push(e);
+                    let is_pref = cfg.preferred && preferred.contains(&o);
+                    open.push(Reverse((hv, seq, current.0, o.0)), is_pref);
                 }
             }
         }
@@ -99,14 +91,9 @@ fn run(
             if let Some(e) = budget.exhausted(stats.expanded) {
                 return Outcome::Exhausted(e);
             }
-            let which = match (open[0].is_empty(), open[1].is_empty()) {
-                (true, true) => return Outcome::Unsolvable,
-                (false, true) => 0,
-                (true, false) => 1,
-                (false, false) => usize::from(priority[1] < priority[0]),
+            let Some(Reverse((_, _, parent, o))) = open.pop() else {
+                return Outcome::Unsolvable;
             };
-            priority[which] += 1;
-            let Reverse((_, _, parent, o)) = open[which].pop().expect("chosen list is non-empty");
             let op = task.op(OpId(o));
             let mut child = vec![0u64; task.words()];
             task.apply_into(op, reg.get(StateId(parent)), &mut child);
@@ -115,7 +102,7 @@ fn run(
             if !new {
                 continue;
             }
-            if budget_memory_exceeded(&reg, (open[0].len() + open[1].len()) * size_of::<Entry>()) {
+            if open.out_of_memory(&reg) {
                 return Outcome::Exhausted(Exhausted::Memory);
             }
             space.add(space.g[parent as usize] + op.cost, parent, o);

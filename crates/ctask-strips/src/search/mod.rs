@@ -3,6 +3,7 @@
 
 pub mod eager;
 pub mod lazy;
+pub mod open;
 pub mod registry;
 pub mod successors;
 
@@ -60,6 +61,15 @@ impl Budget {
         }
         None
     }
+}
+
+/// Runs `search` on fresh counters and records its time in them.
+fn timed(search: impl FnOnce(&mut SearchStats) -> Outcome) -> (Outcome, SearchStats) {
+    let t0 = Instant::now();
+    let mut stats = SearchStats::default();
+    let outcome = search(&mut stats);
+    stats.time = t0.elapsed();
+    (outcome, stats)
 }
 
 /// Which budget ran out.
