@@ -63,14 +63,7 @@ fn conditional_effects_and_universal_preconditions() {
         let plan = solve(&t, c).unwrap_or_else(|| panic!("{c:?}: no plan"));
         validate(&t, &plan).unwrap_or_else(|e| panic!("{c:?}: {e}"));
     }
-    let opt = solve(
-        &t,
-        PlannerConfig {
-            search: SearchKind::AStar,
-            heuristic: HeuristicKind::Max,
-        },
-    )
-    .expect("plan");
+    let opt = solve(&t, ASTAR_MAX).expect("plan");
     // Toggle l1, l2, l3 on, all-on, toggle l0 off.
     assert_eq!(opt.len(), 5);
 }
@@ -80,11 +73,7 @@ fn existential_precondition_and_disjunctive_goal() {
     let (mut t, ls, [on, _, seen]) = lamps(3);
     // Some lamp is off initially, so any-off applies at once.
     t.goal = at(seen, &[]);
-    let astar = PlannerConfig {
-        search: SearchKind::AStar,
-        heuristic: HeuristicKind::Max,
-    };
-    assert_eq!(solve(&t, astar).map(|p| p.len()), Some(1));
+    assert_eq!(solve(&t, ASTAR_MAX).map(|p| p.len()), Some(1));
     let gbfs = solve(&t, PlannerConfig::default()).expect("plan");
     validate(&t, &gbfs).expect("valid");
     // Disjunctive goal: l1 on or l2 on: one toggle.
@@ -94,14 +83,7 @@ fn existential_precondition_and_disjunctive_goal() {
         assert!(!plan.is_empty());
         validate(&t, &plan).expect("valid");
     }
-    let opt = solve(
-        &t,
-        PlannerConfig {
-            search: SearchKind::AStar,
-            heuristic: HeuristicKind::Max,
-        },
-    )
-    .expect("plan");
+    let opt = solve(&t, ASTAR_MAX).expect("plan");
     assert_eq!(opt.len(), 1);
 }
 

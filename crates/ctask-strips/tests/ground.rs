@@ -45,18 +45,7 @@ fn reachability_from_init_is_smaller_than_from_all_fluents() {
     // With one ball the gripper `right` is never used if it starts... both are free here,
     // so instead compare on a task where some atoms are unreachable from init: a robot in
     // room a that cannot move.
-    let mut t = gripper(1);
-    let stuck = PredId::from_idx(t.predicates.len());
-    t.predicates.push(Predicate {
-        name: "can-move".into(),
-        params: vec![],
-    });
-    if let Formula::And(fs) = &mut t.actions[0].precondition {
-        fs.push(Formula::Atom(Atom {
-            pred: stuck,
-            args: vec![],
-        }));
-    }
+    let t = stuck_gripper();
     let (from_init, _) = ground(&t, &GroundConfig::default()).expect("grounds");
     let all = GroundConfig {
         reachability: Reachability::AllFluents,

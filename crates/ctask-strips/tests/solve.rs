@@ -62,18 +62,7 @@ fn goal_already_true_gives_the_empty_plan() {
 #[test]
 fn unreachable_goal_is_proved_unsolvable() {
     // Gripper whose robot cannot move: `move` requires a fact nothing makes true.
-    let mut t = gripper(1);
-    let stuck = PredId::from_idx(t.predicates.len());
-    t.predicates.push(Predicate {
-        name: "can-move".into(),
-        params: vec![],
-    });
-    if let Formula::And(fs) = &mut t.actions[0].precondition {
-        fs.push(Formula::Atom(Atom {
-            pred: stuck,
-            args: vec![],
-        }));
-    }
+    let t = stuck_gripper();
     let (g, _) = ground(&t, &GroundConfig::default()).expect("grounds");
     assert!(
         g.goal.alternatives.is_empty(),

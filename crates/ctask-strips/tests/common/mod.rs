@@ -257,6 +257,30 @@ pub fn gripper(n: usize) -> LiftedTask {
     b.t
 }
 
+/// Gripper with one ball whose robot cannot move: `move` requires `can-move`, which
+/// nothing makes true.
+pub fn stuck_gripper() -> LiftedTask {
+    let mut t = gripper(1);
+    let stuck = PredId::from_idx(t.predicates.len());
+    t.predicates.push(Predicate {
+        name: "can-move".into(),
+        params: vec![],
+    });
+    if let Formula::And(fs) = &mut t.actions[0].precondition {
+        fs.push(Formula::Atom(Atom {
+            pred: stuck,
+            args: vec![],
+        }));
+    }
+    t
+}
+
+/// A* with h_max: optimal plans.
+pub const ASTAR_MAX: PlannerConfig = PlannerConfig {
+    search: SearchKind::AStar,
+    heuristic: HeuristicKind::Max,
+};
+
 /// Grounds from the initial state and plans; panics only on a solver bug, which is what a
 /// test should report.
 pub fn solve(t: &LiftedTask, config: PlannerConfig) -> Option<Vec<PlanStep>> {
