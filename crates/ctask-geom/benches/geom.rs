@@ -5,8 +5,8 @@
 use ctask_geom::fk::forward_frames;
 use ctask_geom::pose::Frame;
 use ctask_geom::{
-    CollisionConfig, CollisionModel, JointKind, LinkId, Point3, Pose, Robot, RobotBuilder, Shape,
-    VarLimit, Vector3, World, forward_kinematics,
+    CollisionConfig, CollisionModel, JointKind, LinkId, PlanarChain, Point3, Pose, Robot,
+    RobotBuilder, Shape, VarLimit, Vector3, World, forward_kinematics,
 };
 use ctask_index::rng::SeededRng;
 
@@ -18,33 +18,19 @@ fn planar_arm() -> (Robot, CollisionModel) {
     let (n, len) = (7, 0.175);
     let mut b = RobotBuilder::new("arm7");
     b.link("base");
-    for i in 0..n {
-        let name = format!("l{i}");
-        b.link(name.clone());
+    let links = b.planar_chain(&PlanarChain {
+        link: "l",
+        joint: "j",
+        parent: "base",
+        origin: Pose::identity(),
+        spacing: len,
+        limits: vec![VarLimit::new(-3.2, 3.2); n],
+    });
+    for name in links {
         b.geometry(
             &name,
             Shape::cuboid(0.5 * len, 0.02, 0.5),
             Pose::translation(0.5 * len, 0.0, 0.0),
-        );
-        let parent = if i == 0 {
-            "base".to_string()
-        } else {
-            format!("l{}", i - 1)
-        };
-        let origin = if i == 0 {
-            Pose::identity()
-        } else {
-            Pose::translation(len, 0.0, 0.0)
-        };
-        b.joint(
-            format!("j{i}"),
-            JointKind::Revolute {
-                axis: Vector3::z_axis(),
-            },
-            &parent,
-            &name,
-            origin,
-            vec![VarLimit::new(-3.2, 3.2)],
         );
     }
     let robot = b.build().expect("valid arm");
@@ -133,6 +119,15 @@ fn capsule_arm() -> (Robot, CollisionModel) {
     (robot, model)
 }
 
+/// The arm a benchmark names: `planar7` or `capsule7`.
+fn arm(which: &str) -> (Robot, CollisionModel) {
+    if which == "planar7" {
+        planar_arm()
+    } else {
+        capsule_arm()
+    }
+}
+
 /// Random configurations of which `valid` are collision-free (a mix, like a planner's checks).
 fn configs(robot: &Robot, model: &CollisionModel, n: usize) -> Vec<Vec<f64>> {
     let mut rng = SeededRng::new(1);
@@ -163,11 +158,7 @@ fn configs(robot: &Robot, model: &CollisionModel, n: usize) -> Vec<Vec<f64>> {
 
 #[divan::bench(args = ["planar7", "capsule7"])]
 fn fk_frames(bencher: divan::Bencher, which: &str) {
-    let (robot, model) = if which == "planar7" {
-        planar_arm()
-    } else {
-        capsule_arm()
-    };
+    let (robot, model) = arm(which);
     let qs = configs(&robot, &model, 64);
     let mut out = vec![Frame::identity(); robot.links().len()];
     let mut k = 0;
@@ -180,11 +171,7 @@ fn fk_frames(bencher: divan::Bencher, which: &str) {
 
 #[divan::bench(args = ["planar7", "capsule7"])]
 fn fk_poses(bencher: divan::Bencher, which: &str) {
-    let (robot, model) = if which == "planar7" {
-        planar_arm()
-    } else {
-        capsule_arm()
-    };
+    let (robot, model) = arm(which);
     let qs = configs(&robot, &model, 64);
     let mut out = vec![Pose::identity(); robot.links().len()];
     let mut k = 0;
@@ -198,11 +185,7 @@ fn fk_poses(bencher: divan::Bencher, which: &str) {
 /// One full validity check (FK + world + self collision) of a collision-free configuration.
 #[divan::bench(args = ["planar7", "capsule7"])]
 fn collision_check(bencher: divan::Bencher, which: &str) {
-    let (robot, model) = if which == "planar7" {
-        planar_arm()
-    } else {
-        capsule_arm()
-    };
+    let (robot, model) = arm(which);
     let qs = configs(&robot, &model, 64);
     let mut ws = model.workspace();
     let mut k = 0;
@@ -224,40 +207,26 @@ fn snake(n: usize) -> (Robot, CollisionModel, Vec<Vec<f64>>) {
 fn lumpy_snake(n: usize, lump: usize) -> (Robot, CollisionModel, Vec<Vec<f64>>) {
     let mut b = RobotBuilder::new("snake");
     b.link("base");
-    for i in 0..n {
-        let name = format!("l{i}");
-        b.link(name.clone());
+    let links = b.planar_chain(&PlanarChain {
+        link: "l",
+        joint: "j",
+        parent: "base",
+        origin: Pose::identity(),
+        spacing: 1.0,
+        limits: vec![VarLimit::new(-0.1, 0.1); n],
+    });
+    for (i, name) in links.iter().enumerate() {
         b.geometry(
-            &name,
+            name,
             Shape::capsule(Point3::origin(), Point3::new(1.0, 0.0, 0.0), 0.1),
             Pose::identity(),
         );
         if i == n / 2 {
             for k in 0..lump {
                 let x = (k as f64 + 0.5) / lump as f64;
-                b.geometry(&name, Shape::sphere(0.09), Pose::translation(x, 0.0, 0.0));
+                b.geometry(name, Shape::sphere(0.09), Pose::translation(x, 0.0, 0.0));
             }
         }
-        let parent = if i == 0 {
-            "base".to_string()
-        } else {
-            format!("l{}", i - 1)
-        };
-        let origin = if i == 0 {
-            Pose::identity()
-        } else {
-            Pose::translation(1.0, 0.0, 0.0)
-        };
-        b.joint(
-            format!("j{i}"),
-            JointKind::Revolute {
-                axis: Vector3::z_axis(),
-            },
-            &parent,
-            &name,
-            origin,
-            vec![VarLimit::new(-0.1, 0.1)],
-        );
     }
     let robot = b.build().expect("valid snake");
     let model = CollisionModel::new(&robot, &World::new(), CollisionConfig::non_adjacent(&robot));

@@ -671,7 +671,7 @@ mod tests {
     use super::*;
     use crate::fk::forward_kinematics;
     use crate::pose::Point3;
-    use crate::robot::{JointKind, RobotBuilder, VarLimit};
+    use crate::robot::{JointKind, PlanarChain, RobotBuilder, VarLimit};
 
     /// A three-link arm of unit-length capsules (radius 0.25) turning about z at the origin.
     fn arm() -> Robot {
@@ -816,40 +816,26 @@ mod tests {
     fn lumpy_snake(n: usize, lump: usize) -> Robot {
         let mut b = RobotBuilder::new("snake");
         b.link("base");
-        for i in 0..n {
-            let name = format!("l{i}");
-            b.link(name.clone());
+        let links = b.planar_chain(&PlanarChain {
+            link: "l",
+            joint: "j",
+            parent: "base",
+            origin: Pose::identity(),
+            spacing: 1.0,
+            limits: vec![VarLimit::new(-3.2, 3.2); n],
+        });
+        for (i, name) in links.iter().enumerate() {
             b.geometry(
-                &name,
+                name,
                 Shape::capsule(Point3::origin(), Point3::new(1.0, 0.0, 0.0), 0.1),
                 Pose::identity(),
             );
             if i == n / 2 {
                 for k in 0..lump {
                     let x = (k as f64 + 0.5) / lump as f64;
-                    b.geometry(&name, Shape::sphere(0.12), Pose::translation(x, 0.0, 0.0));
+                    b.geometry(name, Shape::sphere(0.12), Pose::translation(x, 0.0, 0.0));
                 }
             }
-            let parent = if i == 0 {
-                "base".to_string()
-            } else {
-                format!("l{}", i - 1)
-            };
-            let origin = if i == 0 {
-                Pose::identity()
-            } else {
-                Pose::translation(1.0, 0.0, 0.0)
-            };
-            b.joint(
-                format!("j{i}"),
-                JointKind::Revolute {
-                    axis: Vector3::z_axis(),
-                },
-                &parent,
-                &name,
-                origin,
-                vec![VarLimit::new(-3.2, 3.2)],
-            );
         }
         b.build().expect("valid snake")
     }

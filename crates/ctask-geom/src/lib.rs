@@ -31,8 +31,8 @@ pub use ik::{IkConfig, IkError, IkSolution, project_to_tsr, solve_ik, tool_jacob
 pub use mesh::{MeshError, MeshFormat};
 pub use pose::{Point3, Pose, Vector3, pose_from_xyz_rpy, pose_is_finite};
 pub use robot::{
-    Geometry, Hand, HandId, Joint, JointGroup, JointId, JointKind, Link, LinkId, ModelError, Robot,
-    RobotBuilder, Tool, ToolId, VarLimit,
+    Geometry, Hand, HandId, Joint, JointGroup, JointId, JointKind, Link, LinkId, ModelError,
+    PlanarChain, Robot, RobotBuilder, Tool, ToolId, VarLimit,
 };
 pub use shapes::{Shape, ShapeError};
 pub use tsr::{Tsr, TsrError};

@@ -397,6 +397,22 @@ impl Robot {
     }
 }
 
+/// A chain of links that each turn about z, as [`RobotBuilder::planar_chain`] adds it.
+#[derive(Clone, Debug)]
+pub struct PlanarChain<'a> {
+    /// Link `i` is named `{link}{i}`, and the joint that turns it `{joint}{i}`.
+    pub link: &'a str,
+    pub joint: &'a str,
+    /// The link the chain hangs from.
+    pub parent: &'a str,
+    /// Where the first joint sits on `parent`.
+    pub origin: Pose,
+    /// How far along x each later joint sits from the one before.
+    pub spacing: f64,
+    /// How far each joint turns: one entry per link.
+    pub limits: Vec<VarLimit>,
+}
+
 /// Builds a [`Robot`] from links and joints added in any order; [`RobotBuilder::build`]
 /// checks that they form a tree and sorts the joints topologically.
 #[derive(Clone, Debug, Default)]
@@ -475,6 +491,32 @@ impl RobotBuilder {
         self.groups
             .push((name.into(), joints.iter().map(|s| s.to_string()).collect()));
         self
+    }
+
+    /// Adds the links and revolute joints of `chain` (the planar arms of the motion suite,
+    /// the tests and the benchmarks) and returns the links' names, to give them shapes.
+    pub fn planar_chain(&mut self, chain: &PlanarChain) -> Vec<String> {
+        let mut names: Vec<String> = Vec::with_capacity(chain.limits.len());
+        for (i, limit) in chain.limits.iter().enumerate() {
+            let name = format!("{}{i}", chain.link);
+            self.link(name.clone());
+            let (parent, origin) = match names.last() {
+                None => (chain.parent, chain.origin),
+                Some(last) => (last.as_str(), Pose::translation(chain.spacing, 0.0, 0.0)),
+            };
+            self.joint(
+                format!("{}{i}", chain.joint),
+                JointKind::Revolute {
+                    axis: Vector3::z_axis(),
+                },
+                parent,
+                &name,
+                origin,
+                vec![*limit],
+            );
+            names.push(name);
+        }
+        names
     }
 
     pub fn base_pose(&mut self, pose: Pose) -> &mut Self {

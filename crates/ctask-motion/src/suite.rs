@@ -7,8 +7,8 @@
 use crate::robot_checker::{RobotChecker, group_space};
 use crate::space::AnySpace;
 use ctask_geom::{
-    CollisionConfig, CollisionModel, JointKind, LinkId, Point3, Pose, Robot, RobotBuilder, Shape,
-    VarLimit, Vector3, World,
+    CollisionConfig, CollisionModel, JointKind, LinkId, PlanarChain, Point3, Pose, Robot,
+    RobotBuilder, Shape, VarLimit, Vector3, World,
 };
 use nalgebra::Unit;
 use serde::Deserialize;
@@ -218,33 +218,19 @@ fn build(p: RawProblem) -> Result<SuiteProblem, SuiteError> {
             }
             let mut b = RobotBuilder::new(id.clone());
             b.link("base");
-            for i in 0..a.n_links {
-                let name = format!("link{i}");
-                b.link(name.clone());
+            let links = b.planar_chain(&PlanarChain {
+                link: "link",
+                joint: "joint",
+                parent: "base",
+                origin: Pose::translation(a.base[0], a.base[1], 0.0),
+                spacing: a.link_length,
+                limits: limits.clone(),
+            });
+            for name in links {
                 b.geometry(
                     &name,
                     Shape::cuboid(0.5 * a.link_length, 0.5 * a.link_width, 0.5),
                     Pose::translation(0.5 * a.link_length, 0.0, 0.0),
-                );
-                let parent = if i == 0 {
-                    "base".to_string()
-                } else {
-                    format!("link{}", i - 1)
-                };
-                let origin = if i == 0 {
-                    Pose::translation(a.base[0], a.base[1], 0.0)
-                } else {
-                    Pose::translation(a.link_length, 0.0, 0.0)
-                };
-                b.joint(
-                    format!("joint{i}"),
-                    JointKind::Revolute {
-                        axis: Vector3::z_axis(),
-                    },
-                    &parent,
-                    &name,
-                    origin,
-                    vec![limits[i]],
                 );
             }
             let robot = b.build().map_err(|e| err(e.to_string()))?;

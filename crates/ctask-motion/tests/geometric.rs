@@ -3,8 +3,8 @@
 //! `../shared` is absent, failed then under `CTASK_REQUIRE_SHARED=1`).
 
 use ctask_geom::{
-    CollisionConfig, CollisionModel, IkConfig, JointKind, Pose, RobotBuilder, Shape, Tsr, VarLimit,
-    Vector3, World, solve_ik,
+    CollisionConfig, CollisionModel, IkConfig, JointKind, PlanarChain, Pose, RobotBuilder, Shape,
+    Tsr, VarLimit, World, solve_ik,
 };
 
 use ctask_index::rng::SeededRng;
@@ -20,33 +20,19 @@ use ctask_motion::{
 fn arm() -> (ctask_geom::Robot, World) {
     let mut b = RobotBuilder::new("arm3");
     b.link("base");
-    for i in 0..3 {
-        let name = format!("l{i}");
-        b.link(name.clone());
+    let links = b.planar_chain(&PlanarChain {
+        link: "l",
+        joint: "j",
+        parent: "base",
+        origin: Pose::identity(),
+        spacing: 1.0,
+        limits: vec![VarLimit::new(-3.0, 3.0); 3],
+    });
+    for name in links {
         b.geometry(
             &name,
             Shape::cuboid(0.5, 0.02, 0.02),
             Pose::translation(0.5, 0.0, 0.0),
-        );
-        let parent = if i == 0 {
-            "base".to_string()
-        } else {
-            format!("l{}", i - 1)
-        };
-        let origin = if i == 0 {
-            Pose::identity()
-        } else {
-            Pose::translation(1.0, 0.0, 0.0)
-        };
-        b.joint(
-            format!("j{i}"),
-            JointKind::Revolute {
-                axis: Vector3::z_axis(),
-            },
-            &parent,
-            &name,
-            origin,
-            vec![VarLimit::new(-3.0, 3.0)],
         );
     }
     b.tool("tip", "l2", Pose::translation(1.0, 0.0, 0.0));
