@@ -7,7 +7,7 @@ use crate::index::NameIndex;
 use crate::nodes::Nodes;
 use crate::registry::Registry;
 use crate::scene::{TaskWorld, task_world};
-use ctask_check::model::Model;
+use ctask_check::model::{Model, Task};
 use ctask_core::policy;
 use ctask_core::{
     ActionStats, Cx, Edge, SearchBudget, SearchOutcome, Stats, StopReason, TrajectoryGraph,
@@ -94,9 +94,8 @@ pub struct RunReport {
     pub tree: Vec<(usize, usize, String, bool)>,
 }
 
-/// Compiles `task` of `model` without running it: the hierarchy as instantiated before the
-/// search (a PDDL action's sequences appear only once a start state is planned).
-pub fn hierarchy(model: &Model, task: &str, registry: Registry) -> Result<Nodes, CompileError> {
+/// The task of `model` named `task` and its world, or why there is none.
+fn task_and_world<'m>(model: &'m Model, task: &str) -> Result<(&'m Task, TaskWorld), CompileError> {
     let task_def = model.task(task).ok_or_else(|| CompileError {
         message: format!("no task `{task}`"),
         span: Span::default(),
@@ -105,6 +104,13 @@ pub fn hierarchy(model: &Model, task: &str, registry: Registry) -> Result<Nodes,
         message: m,
         span: task_def.span,
     })?;
+    Ok((task_def, world))
+}
+
+/// Compiles `task` of `model` without running it: the hierarchy as instantiated before the
+/// search (a PDDL action's sequences appear only once a start state is planned).
+pub fn hierarchy(model: &Model, task: &str, registry: Registry) -> Result<Nodes, CompileError> {
+    let (task_def, world) = task_and_world(model, task)?;
     let nodes = Rc::new(RefCell::new(Nodes::default()));
     let builder = Builder {
         index: Rc::new(NameIndex::new(model, task_def, &world.scene)),
@@ -131,14 +137,7 @@ pub fn run(
     observe: &mut dyn FnMut(Progress),
 ) -> Result<RunReport, CompileError> {
     let t0 = Instant::now();
-    let task_def = model.task(task).ok_or_else(|| CompileError {
-        message: format!("no task `{task}`"),
-        span: Span::default(),
-    })?;
-    let world = task_world(model, task_def).map_err(|m| CompileError {
-        message: m,
-        span: task_def.span,
-    })?;
+    let (task_def, world) = task_and_world(model, task)?;
     if let Some(why) = start_collision(&world) {
         return Err(CompileError {
             message: format!("the start configuration is in collision: {why}"),

@@ -420,6 +420,15 @@ fn a_stack_of_thousands_of_objects_settles_and_its_top_is_used_by_name() {
     assert_eq!(grasps, 300);
 }
 
+/// Asserts that compiling the task `fetch` of `src` is refused with a message that says
+/// `why`.
+fn assert_fetch_refused(src: &str, why: &str) {
+    let m = inline_model(src);
+    let e = ctask_compile::hierarchy(&m, "fetch", Registry::with_builtins())
+        .expect_err("the task is refused");
+    assert!(e.message.contains(why), "{}", e.message);
+}
+
 #[test]
 fn any_arguments_past_ten_thousand_combinations_are_refused() {
     let n = 150;
@@ -432,14 +441,7 @@ fn any_arguments_past_ten_thousand_combinations_are_refused() {
             "task fetch in far = grab(cube) goal attached(cube)",
             "action two(a: object, b: object) = sequence { }\ntask fetch in far = two(any cube, any cube)",
         );
-    let m = inline_model(&src);
-    let e = ctask_compile::hierarchy(&m, "fetch", Registry::with_builtins())
-        .expect_err("150 × 150 combinations");
-    assert!(
-        e.message.contains("more than 10 000 combinations"),
-        "{}",
-        e.message
-    );
+    assert_fetch_refused(&src, "more than 10 000 combinations");
 }
 
 #[test]
@@ -450,14 +452,7 @@ fn a_call_graph_that_doubles_at_every_level_is_refused_at_the_node_budget() {
         src += &format!("action a{i}() = sequence {{ a{}() a{}() }}\n", i + 1, i + 1);
     }
     src += "action a20() = sequence { hand open }\ntask fetch in far = a0()\n";
-    let m = inline_model(&src);
-    let e = ctask_compile::hierarchy(&m, "fetch", Registry::with_builtins())
-        .expect_err("too many actions");
-    assert!(
-        e.message.contains("more than 500000 actions"),
-        "{}",
-        e.message
-    );
+    assert_fetch_refused(&src, "more than 500000 actions");
 }
 
 #[test]
@@ -540,12 +535,5 @@ fn predicates_that_use_the_one_before_twice_are_refused_past_the_term_budget() {
     let m = inline_model(&short);
     ctask_compile::hierarchy(&m, "fetch", Registry::with_builtins()).expect("16 terms compile");
     let long = format!("{src}task fetch in far = grab(cube) goal p20(cube)\n");
-    let m = inline_model(&long);
-    let e = ctask_compile::hierarchy(&m, "fetch", Registry::with_builtins())
-        .expect_err("two million terms");
-    assert!(
-        e.message.contains("expands to more than 100000 terms"),
-        "{}",
-        e.message
-    );
+    assert_fetch_refused(&long, "expands to more than 100000 terms");
 }
