@@ -1156,22 +1156,14 @@ impl<'a> Parser<'a> {
     /// A goal description where one is required; reports and returns an error node if
     /// there is none.
     fn gd_operand(&mut self, what: &str) -> Gd {
-        self.operand(what, Self::gd, |span| Gd {
-            kind: GdKind::Error,
-            span,
-        })
+        self.operand(what, Self::gd, gd_error)
     }
 
     /// A goal description at its `(`.
     fn gd(&mut self) -> Gd {
         let open = match self.enter() {
             Open::Entered(s) => s,
-            Open::Skipped(s) => {
-                return Gd {
-                    kind: GdKind::Error,
-                    span: s,
-                };
-            }
+            Open::Skipped(s) => return gd_error(s),
         };
         let head = self.peek();
         let kind = match head.kind {
@@ -1277,22 +1269,14 @@ impl<'a> Parser<'a> {
 
     /// An effect where one is required; reports and returns an error node if there is none.
     fn eff_operand(&mut self, what: &str) -> Eff {
-        self.operand(what, Self::eff, |span| Eff {
-            kind: EffKind::Error,
-            span,
-        })
+        self.operand(what, Self::eff, eff_error)
     }
 
     /// An effect at its `(`.
     fn eff(&mut self) -> Eff {
         let open = match self.enter() {
             Open::Entered(s) => s,
-            Open::Skipped(s) => {
-                return Eff {
-                    kind: EffKind::Error,
-                    span: s,
-                };
-            }
+            Open::Skipped(s) => return eff_error(s),
         };
         let head = self.peek();
         let kind = match head.kind {
@@ -1413,6 +1397,22 @@ const SUPPORTED_REQUIREMENTS: &[&str] = &[
     ":conditional-effects",
     ":adl",
 ];
+
+/// The goal description that stands in at `span` for one that could not be read.
+fn gd_error(span: Span) -> Gd {
+    Gd {
+        kind: GdKind::Error,
+        span,
+    }
+}
+
+/// The effect that stands in at `span` for one that could not be read.
+fn eff_error(span: Span) -> Eff {
+    Eff {
+        kind: EffKind::Error,
+        span,
+    }
+}
 
 /// Shortens long token text for messages.
 fn clip(s: &str) -> String {
