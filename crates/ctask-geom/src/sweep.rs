@@ -373,17 +373,7 @@ mod tests {
                 // The list alone, as for robots too large for the matrix.
                 sweep.matrix = None;
             }
-            let mut want: Vec<u32> = pairs
-                .iter()
-                .enumerate()
-                .filter(|&(_, &(i, j))| {
-                    i != j
-                        && (i as usize) < n
-                        && (j as usize) < n
-                        && overlap(&boxes[i as usize], &boxes[j as usize])
-                })
-                .map(|(k, _)| k as u32)
-                .collect();
+            let mut want = brute_force(&boxes, &pairs);
             let mut got = Vec::new();
             let mut order = Vec::new();
             let stopped = sweep.overlaps(&boxes, &mut order, |i, j| {
