@@ -2,8 +2,9 @@
 //! document passes the independent validator; the same seed gives the same document.
 
 use ctask_check::ctask::{SourceLoader, check};
+use ctask_check::model::Model;
 use ctask_compile::document::document;
-use ctask_compile::{Registry, RunOptions, RunReport, run};
+use ctask_compile::{CompileError, Registry, RunOptions, RunReport, run};
 use ctask_syntax::{SourceMap, has_errors};
 use std::path::{Path, PathBuf};
 
@@ -25,7 +26,7 @@ fn example(name: &str) -> PathBuf {
         .join(name)
 }
 
-fn model(name: &str) -> ctask_check::model::Model {
+fn model(name: &str) -> Model {
     let path = example(name);
     let bytes = std::fs::read(&path).expect("the example exists");
     let mut sources = SourceMap::new();
@@ -38,6 +39,11 @@ fn model(name: &str) -> ctask_check::model::Model {
     checked.model
 }
 
+/// Runs `task` of `m` with the built-in registry, observing nothing.
+fn run_builtin(m: &Model, task: &str, opts: &RunOptions) -> Result<RunReport, CompileError> {
+    run(m, task, Registry::with_builtins(), opts, &mut |_| {})
+}
+
 fn solve(name: &str, task: &str, seed: u64) -> RunReport {
     let opts = RunOptions {
         seed,
@@ -45,14 +51,8 @@ fn solve(name: &str, task: &str, seed: u64) -> RunReport {
         max_iterations: Some(20_000),
         ..RunOptions::default()
     };
-    run(
-        &model(name),
-        task,
-        Registry::with_builtins(),
-        &opts,
-        &mut |_| {},
-    )
-    .unwrap_or_else(|e| panic!("{name}/{task}: {}", e.message))
+    run_builtin(&model(name), task, &opts)
+        .unwrap_or_else(|e| panic!("{name}/{task}: {}", e.message))
 }
 
 /// Solved, goal satisfied, and the document validates on its own.
@@ -217,7 +217,7 @@ action grab(o: object) = sequence {
 task fetch in far = grab(cube) goal attached(cube)
 "#;
 
-fn inline_model(src: &str) -> ctask_check::model::Model {
+fn inline_model(src: &str) -> Model {
     let mut sources = SourceMap::new();
     let checked = check(
         &mut sources,
@@ -236,14 +236,7 @@ fn inline_model(src: &str) -> ctask_check::model::Model {
 #[test]
 fn an_object_out_of_reach_ends_unsolved_naming_the_action_that_kept_failing() {
     let m = inline_model(OUT_OF_REACH);
-    let r = run(
-        &m,
-        "fetch",
-        Registry::with_builtins(),
-        &RunOptions::default(),
-        &mut |_| {},
-    )
-    .expect("it compiles");
+    let r = run_builtin(&m, "fetch", &RunOptions::default()).expect("it compiles");
     assert!(!r.solved);
     assert_eq!(r.stopped, Some(ctask_core::StopReason::NoWork));
     let f = r.failing.clone().expect("a failing action");
@@ -269,14 +262,7 @@ fn iteration_budget_and_cancellation_hold() {
         max_iterations: Some(7),
         ..RunOptions::default()
     };
-    let r = run(
-        &m,
-        "bin_glasses",
-        Registry::with_builtins(),
-        &opts,
-        &mut |_| {},
-    )
-    .expect("runs");
+    let r = run_builtin(&m, "bin_glasses", &opts).expect("runs");
     assert!(!r.solved);
     assert_eq!(r.stats.iterations, 7);
     assert_eq!(r.stopped, Some(ctask_core::StopReason::Iterations));
@@ -285,14 +271,7 @@ fn iteration_budget_and_cancellation_hold() {
         cancel: Some(cancel),
         ..RunOptions::default()
     };
-    let r = run(
-        &m,
-        "bin_glasses",
-        Registry::with_builtins(),
-        &opts,
-        &mut |_| {},
-    )
-    .expect("runs");
+    let r = run_builtin(&m, "bin_glasses", &opts).expect("runs");
     assert_eq!(r.stopped, Some(ctask_core::StopReason::Cancelled));
     assert_eq!(r.stats.iterations, 0);
 }
