@@ -2,8 +2,9 @@
 //! document passes the independent validator; the same seed gives the same document.
 
 use ctask_check::ctask::{SourceLoader, check};
+use ctask_check::model::Model;
 use ctask_compile::document::document;
-use ctask_compile::{Registry, RunOptions, RunReport, run};
+use ctask_compile::{CompileError, Registry, RunOptions, RunReport, run};
 use ctask_syntax::{SourceMap, has_errors};
 use std::path::{Path, PathBuf};
 
@@ -25,7 +26,7 @@ fn example(name: &str) -> PathBuf {
         .join(name)
 }
 
-fn model(name: &str) -> ctask_check::model::Model {
+fn model(name: &str) -> Model {
     let path = example(name);
     let bytes = std::fs::read(&path).expect("the example exists");
     let mut sources = SourceMap::new();
@@ -38,6 +39,11 @@ fn model(name: &str) -> ctask_check::model::Model {
     checked.model
 }
 
+/// Runs `task` of `m` with the built-in registry, observing nothing.
+fn run_builtin(m: &Model, task: &str, opts: &RunOptions) -> Result<RunReport, CompileError> {
+    run(m, task, Registry::with_builtins(), opts, &mut |_| {})
+}
+
 fn solve(name: &str, task: &str, seed: u64) -> RunReport {
     let opts = RunOptions {
         seed,
@@ -45,14 +51,8 @@ fn solve(name: &str, task: &str, seed: u64) -> RunReport {
         max_iterations: Some(20_000),
         ..RunOptions::default()
     };
-    run(
-        &model(name),
-        task,
-        Registry::with_builtins(),
-        &opts,
-        &mut |_| {},
-    )
-    .unwrap_or_else(|e| panic!("{name}/{task}: {}", e.message))
+    run_builtin(&model(name), task, &opts)
+        .unwrap_or_else(|e| panic!("{name}/{task}: {}", e.message))
 }
 
 /// Solved, goal satisfied, and the document validates on its own.
@@ -217,7 +217,7 @@ action grab(o: object) = sequence {
 task fetch in far = grab(cube) goal attached(cube)
 "#;
 
-fn inline_model(src: &str) -> ctask_check::model::Model {
+fn inline_model(src: &str) -> Model {
     let mut sources = SourceMap::new();
     let checked = check(
         &mut sources,
@@ -236,14 +236,7 @@ fn inline_model(src: &str) -> ctask_check::model::Model {
 #[test]
 fn an_object_out_of_reach_ends_unsolved_naming_the_action_that_kept_failing() {
     let m = inline_model(OUT_OF_REACH);
-    let r = run(
-        &m,
-        "fetch",
-        Registry::with_builtins(),
-        &RunOptions::default(),
-        &mut |_| {},
-    )
-    .expect("it compiles");
+    let r = run_builtin(&m, "fetch", &RunOptions::default()).expect("it compiles");
     assert!(!r.solved);
     assert_eq!(r.stopped, Some(ctask_core::StopReason::NoWork));
     let f = r.failing.clone().expect("a failing action");
@@ -269,14 +262,7 @@ fn iteration_budget_and_cancellation_hold() {
         max_iterations: Some(7),
         ..RunOptions::default()
     };
-    let r = run(
-        &m,
-        "bin_glasses",
-        Registry::with_builtins(),
-        &opts,
-        &mut |_| {},
-    )
-    .expect("runs");
+    let r = run_builtin(&m, "bin_glasses", &opts).expect("runs");
     assert!(!r.solved);
     assert_eq!(r.stats.iterations, 7);
     assert_eq!(r.stopped, Some(ctask_core::StopReason::Iterations));
@@ -285,14 +271,7 @@ fn iteration_budget_and_cancellation_hold() {
         cancel: Some(cancel),
         ..RunOptions::default()
     };
-    let r = run(
-        &m,
-        "bin_glasses",
-        Registry::with_builtins(),
-        &opts,
-        &mut |_| {},
-    )
-    .expect("runs");
+    let r = run_builtin(&m, "bin_glasses", &opts).expect("runs");
     assert_eq!(r.stopped, Some(ctask_core::StopReason::Cancelled));
     assert_eq!(r.stats.iterations, 0);
 }
@@ -420,6 +399,15 @@ fn a_stack_of_thousands_of_objects_settles_and_its_top_is_used_by_name() {
     assert_eq!(grasps, 300);
 }
 
+/// Asserts that compiling the task `fetch` of `src` is refused with a message that says
+/// `why`.
+fn assert_fetch_refused(src: &str, why: &str) {
+    let m = inline_model(src);
+    let e = ctask_compile::hierarchy(&m, "fetch", Registry::with_builtins())
+        .expect_err("the task is refused");
+    assert!(e.message.contains(why), "{}", e.message);
+}
+
 #[test]
 fn any_arguments_past_ten_thousand_combinations_are_refused() {
     let n = 150;
@@ -438,14 +426,7 @@ fn any_arguments_past_ten_thousand_combinations_are_refused() {
             "task fetch in far = grab(cube) goal attached(cube)",
             "action two(a: object, b: object) = sequence { }\ntask fetch in far = two(any cube, any cube)",
         );
-    let m = inline_model(&src);
-    let e = ctask_compile::hierarchy(&m, "fetch", Registry::with_builtins())
-        .expect_err("150 × 150 combinations");
-    assert!(
-        e.message.contains("more than 10 000 combinations"),
-        "{}",
-        e.message
-    );
+    assert_fetch_refused(&src, "more than 10 000 combinations");
 }
 
 #[test]
@@ -456,14 +437,7 @@ fn a_call_graph_that_doubles_at_every_level_is_refused_at_the_node_budget() {
         src += &format!("action a{i}() = sequence {{ a{}() a{}() }}\n", i + 1, i + 1);
     }
     src += "action a20() = sequence { hand open }\ntask fetch in far = a0()\n";
-    let m = inline_model(&src);
-    let e = ctask_compile::hierarchy(&m, "fetch", Registry::with_builtins())
-        .expect_err("too many actions");
-    assert!(
-        e.message.contains("more than 500000 actions"),
-        "{}",
-        e.message
-    );
+    assert_fetch_refused(&src, "more than 500000 actions");
 }
 
 #[test]
@@ -546,12 +520,5 @@ fn predicates_that_use_the_one_before_twice_are_refused_past_the_term_budget() {
     let m = inline_model(&short);
     ctask_compile::hierarchy(&m, "fetch", Registry::with_builtins()).expect("16 terms compile");
     let long = format!("{src}task fetch in far = grab(cube) goal p20(cube)\n");
-    let m = inline_model(&long);
-    let e = ctask_compile::hierarchy(&m, "fetch", Registry::with_builtins())
-        .expect_err("two million terms");
-    assert!(
-        e.message.contains("expands to more than 100000 terms"),
-        "{}",
-        e.message
-    );
+    assert_fetch_refused(&long, "expands to more than 100000 terms");
 }
