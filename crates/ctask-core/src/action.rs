@@ -21,6 +21,19 @@ pub struct ActionId(pub u32);
 pub trait Domain {
     type State: Clone + fmt::Debug;
     type Traj: Clone + fmt::Debug;
+
+    /// What traversing a trajectory costs the executor (thesis §6.1); reversing it costs
+    /// the same. Every trajectory costs one unless the domain says otherwise, so that cost
+    /// counts edge traversals as the thesis does.
+    fn cost(&self, _traj: &Self::Traj) -> f64 {
+        1.0
+    }
+
+    /// Whether the robot can traverse a trajectory back. An irreversible one (an attach,
+    /// a detach, a set fact) is never started before the plan below it is complete.
+    fn reversible(&self, _traj: &Self::Traj) -> bool {
+        true
+    }
 }
 
 /// Everything an action may use while it steps.

@@ -34,6 +34,10 @@ impl Domain for Gates {
     type State = Point;
     /// The heights before and after a transition.
     type Traj = (f64, f64);
+
+    fn cost(&self, traj: &(f64, f64)) -> f64 {
+        (traj.1 - traj.0).abs()
+    }
 }
 
 /// The transition of the specification. It tallies its attempts by the wall they start
