@@ -6,6 +6,7 @@
 
 pub mod action;
 pub mod actions;
+pub mod execute;
 pub mod graph;
 pub mod policy;
 pub mod search;
