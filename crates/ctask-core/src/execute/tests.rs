@@ -378,3 +378,60 @@ fn the_robot_changes_nothing_in_the_search_and_the_same_seed_moves_it_the_same()
         "{moved_before_the_plan} {reversed}"
     );
 }
+
+/// An executor that writes down when the runtime starts and ends each edge.
+#[derive(Debug)]
+struct Recorder(std::rc::Rc<std::cell::RefCell<Vec<(bool, Motion)>>>);
+
+impl Executor<Synth> for Recorder {
+    fn begin(&mut self, motion: &Motion, traj: &(f64, bool)) {
+        assert_eq!(
+            traj.0, motion.cost,
+            "the runtime hands over the edge's trajectory"
+        );
+        self.0.borrow_mut().push((true, motion.clone()));
+    }
+
+    fn end(&mut self, motion: &Motion) {
+        self.0.borrow_mut().push((false, motion.clone()));
+    }
+}
+
+#[test]
+fn the_executor_hears_each_edge_start_and_end_in_order() {
+    let mut g = Graph::new();
+    let root = g.add_start(0);
+    let log = std::rc::Rc::new(std::cell::RefCell::new(Vec::new()));
+    let mut r: Interleaving<Synth> =
+        Interleaving::new(root, Box::new(Greedy), 0.4, Box::new(Recorder(log.clone())));
+    let x = g.add_reached(root, 0, ActionId(0), (1.0, true));
+    r.advance(&Synth, &g);
+    // Two branches: the robot heads down the first, then back when the second is deeper.
+    let y = grow(&mut g, x);
+    for _ in 0..4 {
+        r.advance(&Synth, &g);
+    }
+    let z = grow(&mut g, root);
+    let z2 = grow(&mut g, z);
+    let z3 = grow(&mut g, z2);
+    for _ in 0..3 {
+        r.advance(&Synth, &g);
+    }
+    // Mid-edge: started but not yet ended.
+    assert!(matches!(r.place(), Place::On { .. }), "{:?}", r.place());
+    let goal = grow(&mut g, z3);
+    r.advance(&Synth, &g);
+    r.finish(&Synth, &g, goal);
+    let log = log.borrow();
+    assert_eq!(log.len(), 2 * r.motion().len());
+    for (i, m) in r.motion().iter().enumerate() {
+        assert_eq!((log[2 * i].0, &log[2 * i].1), (true, m));
+        assert_eq!((log[2 * i + 1].0, &log[2 * i + 1].1), (false, m));
+    }
+    let visited: Vec<StateId> = r.motion().iter().map(|m| m.to).collect();
+    assert_eq!(visited, [x, y, x, root, z, z2, z3, goal]);
+    // The robot reached y in the sixth iteration, turned back in the seventh, and in the
+    // ninth, the one that found the goal, passed x and went a fifth of the way to the
+    // root: after planning it has the rest of that edge and four edges to the goal.
+    assert!((r.cost_after_plan().expect("finished") - 4.8).abs() < 1e-9);
+}
