@@ -69,6 +69,10 @@ pub struct Interleaving<D: Domain> {
     motion: Vec<Motion>,
     travelled: f64,
     after_plan: Option<f64>,
+    /// The last decision: the node, the tree's size then, and the target. A policy's
+    /// answer depends on nothing else, so a robot waiting at a node while the planner
+    /// finds nothing new does not ask again.
+    decided: Option<(Node, usize, Node)>,
 }
 
 impl<D: Domain> std::fmt::Debug for Interleaving<D> {
@@ -101,6 +105,7 @@ impl<D: Domain> Interleaving<D> {
             motion: Vec::new(),
             travelled: 0.0,
             after_plan: None,
+            decided: None,
         }
     }
 
@@ -126,7 +131,14 @@ impl<D: Domain> Interleaving<D> {
                         break;
                     }
                     decisions -= 1;
-                    let target = self.traversal.target(&self.tree, at);
+                    let target = match self.decided {
+                        Some((node, len, target)) if node == at && len == self.tree.len() => target,
+                        _ => {
+                            let target = self.traversal.target(&self.tree, at);
+                            self.decided = Some((at, self.tree.len(), target));
+                            target
+                        }
+                    };
                     let Some((edge_node, forward)) = self.tree.step_toward(at, target) else {
                         break;
                     };

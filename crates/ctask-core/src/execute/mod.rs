@@ -24,8 +24,9 @@ use std::fmt;
 
 /// Decides, each time the robot stands at a node while the plan is incomplete, which node
 /// of the tree to head for. The robot takes the first edge of the tree path there and asks
-/// again at the next node; answering `at` waits. Policies are deterministic, so the same
-/// tree gives the same motion.
+/// again at the next node; answering `at` waits. The answer depends on the tree and `at`
+/// alone (the robot asks again only when one of them changed), so the same tree gives the
+/// same motion.
 pub trait Traversal: fmt::Debug {
     /// The name `by_name` reads, with its parameter (`expected:1.5`).
     fn name(&self) -> String;
