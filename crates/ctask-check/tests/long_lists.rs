@@ -803,7 +803,7 @@ fn configurations_of_a_group_of_thousands_of_joints() {
     let e = errors(&d);
     assert_eq!(e.len(), 2, "{e:?}");
     assert!(
-        e[0].contains(&format!("has {N} degrees of freedom, but 1 values")),
+        e[0].contains(&format!("has {N} degrees of freedom, but 1 value is")),
         "{e:?}"
     );
     assert!(

@@ -1152,13 +1152,17 @@ impl Checker<'_> {
             let min = max - b.optional;
             if n < min || n > max {
                 let want = if min == max {
-                    format!("{max}")
+                    super::values::count(max, "argument")
                 } else {
-                    format!("{min} or {max}")
+                    format!("{min} or {max} arguments")
                 };
                 self.push(Diagnostic::error(
                     codes::WRONG_ARITY,
-                    format!("`{}` takes {want} arguments, but {n} are given", b.name),
+                    format!(
+                        "`{}` takes {want}, but {n} {} given",
+                        b.name,
+                        super::values::is_are(n)
+                    ),
                     p.args_span,
                 ));
             }
@@ -1354,8 +1358,10 @@ impl Checker<'_> {
             self.push(Diagnostic::error(
                 codes::WRONG_ARITY,
                 format!(
-                    "`{lower}` takes {arity} arguments, but {} are given",
-                    p.args.len()
+                    "`{lower}` takes {}, but {} {} given",
+                    super::values::count(arity, "argument"),
+                    p.args.len(),
+                    super::values::is_are(p.args.len())
                 ),
                 p.args_span,
             ));

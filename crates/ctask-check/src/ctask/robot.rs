@@ -614,10 +614,15 @@ impl Checker<'_> {
                 Diagnostic::error(
                     codes::WRONG_ARITY,
                     format!(
-                        "the group `{}` has {} degrees of freedom, but {} values are given",
+                        "the group `{}` has {}, but {} {} given",
                         group.name,
-                        nslots,
-                        values.items.len()
+                        if nslots == 1 {
+                            "1 degree of freedom".to_string()
+                        } else {
+                            format!("{nslots} degrees of freedom")
+                        },
+                        super::values::count(values.items.len(), "value"),
+                        super::values::is_are(values.items.len())
                     ),
                     values.span,
                 )

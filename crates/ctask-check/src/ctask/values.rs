@@ -40,10 +40,40 @@ pub(crate) fn base_units(n: &ast::Number) -> f64 {
     n.value * f
 }
 
+/// `n` and the word, in the plural unless `n` is 1 ("1 argument", "2 arguments").
+pub(super) fn count(n: usize, word: &str) -> String {
+    if n == 1 {
+        format!("1 {word}")
+    } else {
+        format!("{n} {word}s")
+    }
+}
+
+/// "is" for one, "are" for any other count.
+pub(super) fn is_are(n: usize) -> &'static str {
+    if n == 1 { "is" } else { "are" }
+}
+
 impl Checker<'_> {
     /// The value of a number in base units (m, rad, s), reporting a unit that does not fit.
     pub fn quantity(&mut self, n: &ast::Number, q: Quantity) -> f64 {
-        let Some(u) = n.unit else { return n.value };
+        let Some(u) = n.unit else {
+            // A bare number is radians; beyond a full turn it was most likely meant as degrees.
+            if q == Quantity::Angle && n.value.abs() > 2.0 * std::f64::consts::PI + 1e-9 {
+                self.push(
+                    Diagnostic::warning(
+                        codes::WRONG_UNIT,
+                        format!(
+                            "{} rad is more than a full turn; angles without a unit are radians",
+                            n.value
+                        ),
+                        n.span,
+                    )
+                    .with_hint(format!("for degrees write `{}deg`", n.value)),
+                );
+            }
+            return n.value;
+        };
         let factor = match (q, u) {
             (Quantity::Length, Unit::M) => Some(1.0),
             (Quantity::Length, Unit::Cm) => Some(0.01),
