@@ -1,4 +1,5 @@
-//! `ctask experiment`: measurement runs. `gates` and `merge` live in `gates.rs`. `motion` solves the shared motion benchmark suite
+//! `ctask experiment`: measurement runs. `gates` lives in `gates.rs`, `strategies` in
+//! `strategies.rs`, and `merge` with the table they share in `sweep.rs`. `motion` solves the shared motion benchmark suite
 //! (`../shared/benchmarks/motion/problems.json`) with one of ctask's planners and writes one
 //! TSV row per (problem, seed), in the columns of the OMPL runner beside the suite so that the
 //! two can be summarised side by side. With `--check-states` it instead prints the validity
@@ -28,8 +29,12 @@ enum Which {
     Motion(MotionArgs),
     /// Compare edge-selection policies in gate worlds (thesis §5.3): one TSV row per trial.
     Gates(crate::gates::GatesArgs),
-    /// Join the tables of `gates --shard` runs into the one a single run would write.
-    Merge(crate::gates::MergeArgs),
+    /// Compare edge-selection policies on a task of a `.ctask` file (thesis §5.4): one TSV
+    /// row per trial.
+    Strategies(crate::strategies::StrategiesArgs),
+    /// Join the tables of `gates --shard` or `strategies --shard` runs into the one a single
+    /// run would write.
+    Merge(crate::sweep::MergeArgs),
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -93,7 +98,8 @@ pub fn run(args: ExperimentArgs) -> ExitCode {
     match args.which {
         Which::Motion(a) => motion(a),
         Which::Gates(a) => crate::gates::gates(a),
-        Which::Merge(a) => crate::gates::merge(a),
+        Which::Strategies(a) => crate::strategies::strategies(a),
+        Which::Merge(a) => crate::sweep::merge(a),
     }
 }
 

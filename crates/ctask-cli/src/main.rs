@@ -7,8 +7,11 @@ mod gates;
 mod graph;
 mod lsp;
 mod plan;
+mod plot;
 mod render;
 mod run;
+mod strategies;
+mod sweep;
 mod validate;
 
 use clap::{Parser, Subcommand};
@@ -49,7 +52,7 @@ enum Command {
     Lsp(lsp::LspArgs),
     /// Normalise the indentation and blank lines of .ctask files.
     Fmt(fmt::FmtArgs),
-    /// Measurement runs (the motion benchmark suite).
+    /// Measurement runs: the motion benchmark suite and the strategy comparisons.
     Experiment(experiment::ExperimentArgs),
 }
 
@@ -85,6 +88,29 @@ pub fn open_program(path: &std::path::Path, read_error: u8) -> Result<ctask::Pro
             Err(ExitCode::from(1))
         }
     }
+}
+
+/// The task `name` of `program`, or its default task when none is named; the error says
+/// why there is none.
+pub fn resolve_task(
+    program: &ctask::Program,
+    path: &str,
+    name: Option<&str>,
+) -> Result<String, String> {
+    let task = match name {
+        Some(t) => t.to_string(),
+        None => match program.default_task() {
+            Some(t) => t.to_string(),
+            None => return Err(format!("`{path}` defines no task")),
+        },
+    };
+    if program.model.task(&task).is_none() {
+        return Err(format!(
+            "`{path}` has no task `{task}` (its tasks: {})",
+            program.tasks().join(", ")
+        ));
+    }
+    Ok(task)
 }
 
 /// Renders diagnostics on standard error, in colour on a terminal.

@@ -69,23 +69,13 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
         Ok(p) => p,
         Err(code) => return code,
     };
-    let task = match &args.task {
-        Some(t) => t.clone(),
-        None => match program.default_task() {
-            Some(t) => t.to_string(),
-            None => {
-                eprintln!("error: `{path}` defines no task");
-                return ExitCode::from(INPUT_ERROR);
-            }
-        },
+    let task = match crate::resolve_task(&program, &path, args.task.as_deref()) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(INPUT_ERROR);
+        }
     };
-    if program.model.task(&task).is_none() {
-        eprintln!(
-            "error: `{path}` has no task `{task}` (its tasks: {})",
-            program.tasks().join(", ")
-        );
-        return ExitCode::from(INPUT_ERROR);
-    }
     if !(args.timeout.is_finite() && args.timeout >= 0.0) {
         eprintln!("error: --timeout must be a non-negative number of seconds");
         return ExitCode::from(INPUT_ERROR);

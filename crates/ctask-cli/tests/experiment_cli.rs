@@ -1,4 +1,5 @@
-//! `ctask experiment motion`: exit codes, the TSV it writes, and the checker mode.
+//! `ctask experiment`: exit codes, the TSVs it writes, the checker mode of `motion`, the
+//! determinism, sharding and plots of `gates` and `strategies`.
 
 use std::process::Command;
 
@@ -142,11 +143,13 @@ fn gates_sweep(extra: &[&str], out: &std::path::Path) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// The table without the measured times, which differ from run to run.
+/// The table without the measured times, which differ from run to run, and without the
+/// settings' comment line.
 fn untimed(path: &std::path::Path) -> Vec<String> {
     std::fs::read_to_string(path)
         .expect("written")
         .lines()
+        .filter(|l| !l.starts_with('#'))
         .map(|l| l.rsplit_once('\t').map_or(l, |(a, _)| a).to_string())
         .collect()
 }
@@ -157,6 +160,11 @@ fn gates_writes_a_row_per_trial_and_shards_merge_into_the_same_table() {
     let err = gates_sweep(&[], &whole);
     let rows = untimed(&whole);
     assert_eq!(rows[0], "world\tstrategy\tsolved\titerations");
+    let comment = std::fs::read_to_string(&whole).expect("written");
+    assert!(
+        comment.starts_with("# ctask experiment gates\twalls=3\tworlds=6\tstep=0.3\tbudget=2000\t"),
+        "{comment}"
+    );
     assert_eq!(rows.len(), 1 + 6 * 4);
     for name in ["random", "normalized", "backtracking", "mcts"] {
         assert!(err.contains(name), "{err}");
@@ -204,4 +212,248 @@ fn gates_refuses_an_unknown_strategy_and_a_bad_shard() {
             .expect("runs");
         assert_eq!(o.status.code(), Some(1), "{extra:?}");
     }
+}
+
+#[test]
+fn gates_draws_a_plot_naming_every_strategy_and_the_sweep() {
+    let out = tmp("gates-plot.tsv", "");
+    let svg = out.with_file_name("gates-plot.svg");
+    gates_sweep(&["--plot", svg.to_str().expect("a UTF-8 path")], &out);
+    let text = std::fs::read_to_string(&svg).expect("plot written");
+    assert!(text.starts_with("<svg"), "{}", &text[..text.len().min(80)]);
+    assert!(
+        svg_texts(&text)
+            .contains(&"Gate world: 3 walls, 6 worlds, c = 0.3, budget 2000, seed 4".to_string()),
+        "title"
+    );
+    let texts = svg_texts(&text);
+    for name in strategies_of(&out) {
+        assert!(texts.contains(&name), "{name}: {texts:?}");
+    }
+    // `merge` draws the same figure from the shards.
+    let (a, b) = (tmp("gates-plot-1.tsv", ""), tmp("gates-plot-2.tsv", ""));
+    gates_sweep(&["--shard", "1/2"], &a);
+    gates_sweep(&["--shard", "2/2"], &b);
+    let merged_svg = out.with_file_name("gates-plot-merged.svg");
+    let o = ctask()
+        .args(["experiment", "merge"])
+        .arg(&a)
+        .arg(&b)
+        .arg("--out")
+        .arg(out.with_file_name("gates-plot-merged.tsv"))
+        .arg("--plot")
+        .arg(&merged_svg)
+        .output()
+        .expect("runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        std::fs::read_to_string(&merged_svg).expect("plot written"),
+        text
+    );
+}
+
+/// The texts of an SVG's `<text>` elements, trimmed.
+fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let body = t.split_once('>')?.1;
+            Some(body.split_once("</text>")?.0.trim().to_string())
+        })
+        .collect()
+}
+
+/// The strategies a table's settings line names.
+fn strategies_of(table: &std::path::Path) -> Vec<String> {
+    let text = std::fs::read_to_string(table).expect("written");
+    let first = text.lines().next().unwrap_or_default();
+    let list = first
+        .split('\t')
+        .find_map(|f| f.strip_prefix("strategies="))
+        .unwrap_or_else(|| panic!("no strategies in {first}"));
+    list.split(',').map(String::from).collect()
+}
+
+fn example(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name)
+}
+
+/// `experiment strategies` on the pick-and-place example, with `threads` rayon threads.
+fn strategies_sweep(extra: &[&str], out: &std::path::Path, threads: &str) -> String {
+    let o = ctask()
+        .env("RAYON_NUM_THREADS", threads)
+        .args(["experiment", "strategies"])
+        .arg(example("pick_place.ctask"))
+        .args([
+            "--trials",
+            "3",
+            "--strategies",
+            "all",
+            "--budgets",
+            "50,200,5000",
+        ])
+        .args(["--seed", "7", "--out"])
+        .arg(out)
+        .args(extra)
+        .output()
+        .expect("runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn strategies_writes_a_row_per_trial_the_same_for_any_thread_count() {
+    let one = tmp("strategies-1.tsv", "");
+    let svg = one.with_file_name("strategies.svg");
+    let err = strategies_sweep(&["--plot", svg.to_str().expect("a UTF-8 path")], &one, "1");
+    let text = std::fs::read_to_string(&one).expect("written");
+    let settings = text.lines().next().unwrap_or_default();
+    assert!(
+        settings.starts_with("# ctask experiment strategies\tfile=")
+            && settings.contains("\ttask=move_glass\ttrials=3\t")
+            && settings.contains("\tbudgets=50,200,5000\tseed=7\tfocus=0\t"),
+        "{settings}"
+    );
+    let names = strategies_of(&one);
+    assert!(names.len() >= 4, "{names:?}");
+    let rows = untimed(&one);
+    assert_eq!(rows[0], "trial\tstrategy\tsolved\titerations");
+    assert_eq!(rows.len(), 1 + 3 * names.len());
+    for (n, row) in rows[1..].iter().enumerate() {
+        let cols: Vec<&str> = row.split('\t').collect();
+        assert_eq!(cols[0], (n / names.len()).to_string(), "{row}");
+        assert_eq!(cols[1], names[n % names.len()], "{row}");
+        assert!(cols[2] == "0" || cols[2] == "1", "{row}");
+        let iterations: u64 = cols[3].parse().expect("iterations");
+        assert!(iterations <= 5000, "{row}");
+    }
+    // The summary gives the success rate per budget and the statistics per strategy.
+    assert!(
+        err.contains("success within") && err.contains("5000"),
+        "{err}"
+    );
+    assert!(err.contains("median") && err.contains("z-test"), "{err}");
+    for name in &names {
+        assert!(err.contains(name.as_str()), "{err}");
+    }
+    let plot = std::fs::read_to_string(&svg).expect("plot written");
+    assert!(plot.starts_with("<svg"), "{}", &plot[..plot.len().min(80)]);
+    let texts = svg_texts(&plot);
+    assert!(
+        texts.iter().any(|t| t.starts_with("Task move_glass (")),
+        "title: {texts:?}"
+    );
+    for name in &names {
+        assert!(texts.contains(name), "{name}: {texts:?}");
+    }
+    let two = tmp("strategies-2.tsv", "");
+    strategies_sweep(&[], &two, "2");
+    assert_eq!(untimed(&two), rows);
+}
+
+#[test]
+fn strategies_shards_merge_into_the_unsharded_table() {
+    let whole = tmp("strategies-whole.tsv", "");
+    let err = strategies_sweep(&[], &whole, "2");
+    let (a, b) = (tmp("strategies-s1.tsv", ""), tmp("strategies-s2.tsv", ""));
+    strategies_sweep(&["--shard", "1/2"], &a, "2");
+    strategies_sweep(&["--shard", "2/2"], &b, "2");
+    let merged = tmp("strategies-merged.tsv", "");
+    let o = ctask()
+        .args(["experiment", "merge"])
+        .arg(&b)
+        .arg(&a)
+        .arg("--out")
+        .arg(&merged)
+        .output()
+        .expect("runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(untimed(&merged), untimed(&whole));
+    // The merged table's settings are the unsharded run's.
+    let first = |p: &std::path::Path| {
+        std::fs::read_to_string(p)
+            .expect("written")
+            .lines()
+            .next()
+            .map(String::from)
+    };
+    assert_eq!(first(&merged), first(&whole));
+    let summary = |s: &str| -> Vec<String> {
+        s.lines()
+            .filter(|l| !l.contains("iteration limit"))
+            .map(String::from)
+            .collect()
+    };
+    assert_eq!(summary(&String::from_utf8_lossy(&o.stderr)), summary(&err));
+    // A shard missing, or one of another sweep, is refused.
+    let o = ctask()
+        .args(["experiment", "merge"])
+        .arg(&a)
+        .output()
+        .expect("runs");
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("shard 2/2 is missing"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let gates = tmp("strategies-gates.tsv", "");
+    gates_sweep(&["--shard", "2/2"], &gates);
+    let o = ctask()
+        .args(["experiment", "merge"])
+        .arg(&a)
+        .arg(&gates)
+        .output()
+        .expect("runs");
+    assert_eq!(o.status.code(), Some(1));
+}
+
+#[test]
+fn strategies_refuses_bad_arguments_with_a_diagnostic() {
+    let out = tmp("strategies-bad.tsv", "");
+    let pick = example("pick_place.ctask");
+    // One trial of ten iterations, unless `extra` says otherwise.
+    let run = |file: &std::path::Path, extra: &[&str]| {
+        let mut c = ctask();
+        c.args(["experiment", "strategies"]).arg(file);
+        for (flag, value) in [("--trials", "1"), ("--budgets", "10")] {
+            if !extra.contains(&flag) {
+                c.args([flag, value]);
+            }
+        }
+        let o = c.arg("--out").arg(&out).args(extra).output().expect("runs");
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let (code, err) = run(&pick, &["--task", "no_such_task"]);
+    assert_eq!(code, Some(1));
+    assert!(err.contains("has no task `no_such_task`"), "{err}");
+    let (code, err) = run(&pick, &["--strategies", "greedy"]);
+    assert_eq!(code, Some(1));
+    assert!(err.contains("no policy `greedy`"), "{err}");
+    let (code, err) = run(&pick, &["--budgets", "10,zero"]);
+    assert_eq!(code, Some(1));
+    assert!(err.contains("--budgets"), "{err}");
+    for extra in [
+        ["--shard", "3/2"],
+        ["--time-limit", "0"],
+        ["--focus", "2"],
+        ["--trials", "0"],
+    ] {
+        let (code, err) = run(&pick, &extra);
+        assert_eq!(code, Some(1), "{extra:?}");
+        assert!(err.contains("error:"), "{err}");
+    }
+    let (code, err) = run(std::path::Path::new("/nonexistent/a.ctask"), &[]);
+    assert_eq!(code, Some(1));
+    assert!(err.contains("/nonexistent/a.ctask"), "{err}");
+    // A file with errors is rendered with its location, as `ctask check` shows it.
+    let bad = tmp("bad.ctask", "task t {\n  nonsense here\n}\n");
+    let (code, err) = run(&bad, &[]);
+    assert_eq!(code, Some(1));
+    assert!(err.contains("bad.ctask:"), "{err}");
 }
