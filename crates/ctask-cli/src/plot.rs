@@ -110,7 +110,12 @@ fn success_panel(fig: &Figure, area: &DrawingArea<SVGBackend, Shift>) -> DrawRes
 }
 
 fn iterations_panel(fig: &Figure, area: &DrawingArea<SVGBackend, Shift>) -> DrawResult {
-    let n = fig.series.len().max(1) as i32;
+    // A segmented range a..b holds the b − a + 1 segments a to b, one per strategy; a lone
+    // strategy gets an empty segment on either side, which centres it.
+    let (first, last) = match fig.series.len() {
+        0 | 1 => (-1, 1),
+        n => (0, n as i32 - 1),
+    };
     let high = fig
         .series
         .iter()
@@ -121,7 +126,7 @@ fn iterations_panel(fig: &Figure, area: &DrawingArea<SVGBackend, Shift>) -> Draw
         .x_label_area_size(50)
         .y_label_area_size(72)
         .caption("Iterations per trial (mean ± σ)", (FONT, 19))
-        .build_cartesian_2d((0..n).into_segmented(), 0f64..high * 1.08)?;
+        .build_cartesian_2d((first..last).into_segmented(), 0f64..high * 1.08)?;
     let names: Vec<String> = fig.series.iter().map(|s| s.name.clone()).collect();
     chart
         .configure_mesh()
@@ -131,7 +136,10 @@ fn iterations_panel(fig: &Figure, area: &DrawingArea<SVGBackend, Shift>) -> Draw
         .y_label_formatter(&|y| format!("{y:.0}"))
         .x_labels(names.len().max(1))
         .x_label_formatter(&|v| match v {
-            SegmentValue::CenterOf(i) => names.get(*i as usize).cloned().unwrap_or_default(),
+            SegmentValue::CenterOf(i) => usize::try_from(*i)
+                .ok()
+                .and_then(|i| names.get(i).cloned())
+                .unwrap_or_default(),
             _ => String::new(),
         })
         .label_style((FONT, 15))
@@ -177,8 +185,10 @@ mod tests {
         let mut svg = String::new();
         draw(&fig, &mut svg).expect("draws");
         assert!(svg.starts_with("<svg"), "{}", &svg[..svg.len().min(80)]);
-        for text in ["a sweep", ">random<", ">mcts<", "iteration budget"] {
-            assert!(svg.contains(text), "{text}");
+        // plotters writes each text on a line of its own.
+        let lines: Vec<&str> = svg.lines().map(str::trim).collect();
+        for text in ["a sweep", "random", "mcts", "iteration budget"] {
+            assert!(lines.contains(&text), "{text}");
         }
     }
 }

@@ -457,3 +457,25 @@ fn strategies_refuses_bad_arguments_with_a_diagnostic() {
     assert_eq!(code, Some(1));
     assert!(err.contains("bad.ctask:"), "{err}");
 }
+
+#[test]
+fn strategies_runs_a_gate_world_task_too() {
+    let out = tmp("strategies-gates-task.tsv", "");
+    let o = ctask()
+        .args(["experiment", "strategies"])
+        .arg(example("gates.ctask"))
+        .args(["--trials", "4", "--strategies", "normalized,mcts"])
+        .args(["--budgets", "10,10000", "--seed", "2", "--out"])
+        .arg(&out)
+        .output()
+        .expect("runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = untimed(&out);
+    assert_eq!(rows.len(), 1 + 4 * 2, "{rows:?}");
+    for row in &rows[1..] {
+        let cols: Vec<&str> = row.split('\t').collect();
+        assert!(cols[2] == "0" || cols[2] == "1", "{row}");
+        let iterations: u64 = cols[3].parse().expect("iterations");
+        assert!(iterations <= 10_000, "{row}");
+    }
+}
