@@ -1,9 +1,10 @@
 //! `ctask experiment`: measurement runs. `gates` lives in `gates.rs`, `strategies` in
-//! `strategies.rs`, and `merge` with the table they share in `sweep.rs`. `motion` solves the shared motion benchmark suite
-//! (`../shared/benchmarks/motion/problems.json`) with one of ctask's planners and writes one
-//! TSV row per (problem, seed), in the columns of the OMPL runner beside the suite so that the
-//! two can be summarised side by side. With `--check-states` it instead prints the validity
-//! (0/1) of the states in a file, one per line, to compare checkers.
+//! `strategies.rs`, and `merge` with the table they share in `sweep.rs`. `motion` solves
+//! the shared motion benchmark suite (`../shared/benchmarks/motion/problems.json`) with one
+//! of ctask's planners and writes one TSV row per (problem, seed), in the columns of the
+//! OMPL runner beside the suite so that the two can be summarised side by side. With
+//! `--check-states` it instead prints the validity (0/1) of the states in a file, one per
+//! line, to compare checkers.
 
 use ctask_index::rng::SeededRng;
 use ctask_motion::suite::{SuiteProblem, parse_suite};
