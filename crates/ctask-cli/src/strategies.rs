@@ -36,7 +36,9 @@ pub struct StrategiesArgs {
     /// Depth focus on top of each policy; 0 runs the policies alone, as the thesis does.
     #[arg(long, default_value_t = 0.0)]
     focus: f64,
-    /// Seconds of wall-clock time a trial may take before it stops unsolved.
+    /// Seconds of wall-clock time a trial may take before it stops unsolved, so that one
+    /// stuck trial cannot hold up the sweep. A run it stops is the one result that depends
+    /// on the machine; the summary counts such runs.
     #[arg(long, default_value_t = 120.0, value_name = "S")]
     time_limit: f64,
     /// Run the K-th of N parts of the sweep (1-based): the trials i with i mod N = K − 1.
