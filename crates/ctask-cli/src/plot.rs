@@ -116,10 +116,12 @@ fn iterations_panel(fig: &Figure, area: &DrawingArea<SVGBackend, Shift>) -> Draw
         0 | 1 => (-1, 1),
         n => (0, n as i32 - 1),
     };
+    // A trial costs between 0 and budget + 1 iterations: the bars stop at those bounds.
+    let ceiling = fig.budget as f64 + 1.0;
     let high = fig
         .series
         .iter()
-        .map(|s| s.mean + s.sigma)
+        .map(|s| (s.mean + s.sigma).min(ceiling))
         .fold(1.0, f64::max);
     let mut chart = ChartBuilder::on(area)
         .margin(18)
@@ -148,14 +150,13 @@ fn iterations_panel(fig: &Figure, area: &DrawingArea<SVGBackend, Shift>) -> Draw
     for (i, s) in fig.series.iter().enumerate() {
         let c = colour(i);
         let x = SegmentValue::CenterOf(i as i32);
-        // Iterations are never negative: the lower bar stops at zero.
         let low = (s.mean - s.sigma).max(0.0);
         // The bar marks the mean with a filled dot of half its width.
         chart.draw_series(std::iter::once(ErrorBar::new_vertical(
             x,
             low,
             s.mean,
-            s.mean + s.sigma,
+            (s.mean + s.sigma).min(ceiling),
             c.filled().stroke_width(2),
             14,
         )))?;
