@@ -431,6 +431,8 @@ struct Summary {
     sigma: f64,
     median: f64,
     p90: f64,
+    /// Iterations per second of wall-clock time over all the strategy's trials.
+    rate: f64,
 }
 
 impl Summary {
@@ -512,7 +514,15 @@ fn summarize(name: &str, rows: &[&Row], budget: Option<u64>) -> Summary {
         .map(|r| r.iterations)
         .collect();
     solved_at.sort_unstable();
+    let (iterations, seconds) = rows
+        .iter()
+        .fold((0u64, 0.0), |(i, s), r| (i + r.iterations, s + r.wall_s));
     Summary {
+        rate: if seconds > 0.0 {
+            iterations as f64 / seconds
+        } else {
+            0.0
+        },
         name: name.into(),
         n,
         solved_at,
@@ -539,20 +549,21 @@ fn summary(sums: &[Summary]) {
     let mut e = std::io::stderr().lock();
     let _ = writeln!(
         e,
-        "{:<14} {:>6} {:>7} {:>10} {:>10} {:>8} {:>8}",
-        "strategy", "trials", "solved", "mean", "sigma", "median", "p90"
+        "{:<14} {:>6} {:>7} {:>10} {:>10} {:>8} {:>8} {:>14}",
+        "strategy", "trials", "solved", "mean", "sigma", "median", "p90", "iterations/s"
     );
     for s in sums {
         let _ = writeln!(
             e,
-            "{:<14} {:>6} {:>7} {:>10.1} {:>10.1} {:>8.1} {:>8.1}",
+            "{:<14} {:>6} {:>7} {:>10.1} {:>10.1} {:>8.1} {:>8.1} {:>14.0}",
             s.name,
             s.n,
             s.solved_at.len(),
             s.mean,
             s.sigma,
             s.median,
-            s.p90
+            s.p90,
+            s.rate
         );
     }
     for (i, a) in sums.iter().enumerate() {

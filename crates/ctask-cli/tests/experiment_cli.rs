@@ -173,7 +173,7 @@ fn gates_writes_a_row_per_trial_and_shards_merge_into_the_same_table() {
             "{err}"
         );
     }
-    assert!(err.contains("median") && err.contains("p90"), "{err}");
+    assert!(err.contains("median") && err.contains("p90") && err.contains("iterations/s"), "{err}");
     let (a, b) = (tmp("gates-1.tsv", ""), tmp("gates-2.tsv", ""));
     gates_sweep(&["--shard", "1/2"], &a);
     gates_sweep(&["--shard", "2/2"], &b);
