@@ -143,6 +143,30 @@ fn gates_sweep(extra: &[&str], out: &std::path::Path) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// A summary's lines with the last column of its strategy table (the measured
+/// iterations per second, which differ from run to run) cut off.
+fn without_rates(s: &str) -> Vec<String> {
+    let mut in_table = false;
+    s.lines()
+        .map(|l| {
+            if l.starts_with("strategy ") {
+                in_table = true;
+            } else if l.starts_with("z-test") || l.starts_with("success") {
+                in_table = false;
+            }
+            if in_table {
+                let l = l.trim_end();
+                l.rsplit_once(' ')
+                    .map_or(l, |(a, _)| a)
+                    .trim_end()
+                    .to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect()
+}
+
 /// The table without the measured times, which differ from run to run, and without the
 /// settings' comment line.
 fn untimed(path: &std::path::Path) -> Vec<String> {
@@ -173,7 +197,10 @@ fn gates_writes_a_row_per_trial_and_shards_merge_into_the_same_table() {
             "{err}"
         );
     }
-    assert!(err.contains("median") && err.contains("p90") && err.contains("iterations/s"), "{err}");
+    assert!(
+        err.contains("median") && err.contains("p90") && err.contains("iterations/s"),
+        "{err}"
+    );
     let (a, b) = (tmp("gates-1.tsv", ""), tmp("gates-2.tsv", ""));
     gates_sweep(&["--shard", "1/2"], &a);
     gates_sweep(&["--shard", "2/2"], &b);
@@ -188,12 +215,13 @@ fn gates_writes_a_row_per_trial_and_shards_merge_into_the_same_table() {
         .expect("runs");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(untimed(&merged), rows);
-    // The summary depends on the iterations only, so the merge prints the same one.
+    // The summary depends on the iterations only (besides the measured rates), so the
+    // merge prints the same one.
     let merged_err = String::from_utf8_lossy(&o.stderr);
     let table = |s: &str| -> Vec<String> {
-        s.lines()
+        without_rates(s)
+            .into_iter()
             .filter(|l| !l.contains("worlds ("))
-            .map(String::from)
             .collect()
     };
     assert_eq!(table(&merged_err), table(&err));
@@ -381,9 +409,9 @@ fn strategies_shards_merge_into_the_unsharded_table() {
     };
     assert_eq!(first(&merged), first(&whole));
     let summary = |s: &str| -> Vec<String> {
-        s.lines()
+        without_rates(s)
+            .into_iter()
             .filter(|l| !l.contains("iteration limit"))
-            .map(String::from)
             .collect()
     };
     assert_eq!(summary(&String::from_utf8_lossy(&o.stderr)), summary(&err));
