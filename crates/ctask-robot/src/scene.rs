@@ -7,6 +7,7 @@ use ctask_geom::{
     Vector3, World, forward_kinematics,
 };
 use std::collections::BTreeSet;
+use std::f64::consts::{PI, TAU};
 
 /// An object the robot can move.
 #[derive(Clone, Debug)]
@@ -94,6 +95,43 @@ pub enum Segment {
 impl Domain for Scene {
     type State = GeoState;
     type Traj = Segment;
+
+    /// A motion costs its path length in joint space: the sum over consecutive waypoints of
+    /// the Euclidean norm of the difference of the group's variables (radians and metres
+    /// mixed, wrapping variables the short way), unweighted, since a segment moves one group
+    /// and a length is what the planners' joint spaces measure. Attach, detach and a set
+    /// fact move nothing and cost nothing.
+    fn cost(&self, traj: &Segment) -> f64 {
+        let Segment::Motion { vars, path, .. } = traj else {
+            return 0.0;
+        };
+        let limits = self.robot.var_limits();
+        let wraps = |v: usize| limits.get(v).is_some_and(|l| l.wraps);
+        path.windows(2)
+            .map(|w| {
+                let d2: f64 = vars
+                    .iter()
+                    .zip(w[0].iter().zip(&w[1]))
+                    .map(|(&v, (a, b))| {
+                        let d = b - a;
+                        let d = if wraps(v) {
+                            (d + PI).rem_euclid(TAU) - PI
+                        } else {
+                            d
+                        };
+                        d * d
+                    })
+                    .sum();
+                d2.sqrt()
+            })
+            .sum()
+    }
+
+    /// A motion can be driven back along its path; an attach, a detach or a set fact
+    /// changes the world and is not undone by running it backwards.
+    fn reversible(&self, traj: &Segment) -> bool {
+        matches!(traj, Segment::Motion { .. })
+    }
 }
 
 impl Scene {
@@ -405,6 +443,62 @@ pub(crate) mod tests {
             q: vec![0.0, 0.0, 0.0],
             ..s.clone()
         }));
+    }
+
+    #[test]
+    fn motions_cost_their_joint_space_length_and_only_motions_reverse() {
+        let (scene, _) = arm_scene();
+        let motion = Segment::Motion {
+            group: "arm".into(),
+            vars: vec![0, 1],
+            path: vec![vec![0.0, 0.0], vec![0.3, 0.4], vec![0.3, 1.4]],
+        };
+        assert!((scene.cost(&motion) - 1.5).abs() < 1e-12);
+        assert!(scene.reversible(&motion));
+        let attach = Segment::Attach {
+            object: 0,
+            link: LinkId::from_idx(2),
+        };
+        let fact = Segment::Fact {
+            fact: "done".into(),
+            value: true,
+        };
+        let detach = Segment::Detach {
+            object: 0,
+            pose: Pose::identity(),
+        };
+        for seg in [attach, fact, detach] {
+            assert_eq!(scene.cost(&seg), 0.0);
+            assert!(!scene.reversible(&seg), "{seg:?}");
+        }
+    }
+
+    #[test]
+    fn a_wrapping_variable_costs_the_short_way_round() {
+        let mut b = RobotBuilder::new("base");
+        b.link("world").link("base");
+        b.joint(
+            "b",
+            JointKind::Planar,
+            "world",
+            "base",
+            Pose::identity(),
+            vec![
+                VarLimit::new(-5.0, 5.0),
+                VarLimit::new(-5.0, 5.0),
+                VarLimit::angle(),
+            ],
+        );
+        b.group("base", &["b"]);
+        let robot = b.build().expect("a planar base is well-formed");
+        let (mut scene, _) = arm_scene();
+        scene.robot = robot;
+        let turn = Segment::Motion {
+            group: "base".into(),
+            vars: vec![0, 1, 2],
+            path: vec![vec![0.0, 0.0, 3.0], vec![0.0, 0.0, -3.0]],
+        };
+        assert!((scene.cost(&turn) - (TAU - 6.0)).abs() < 1e-12);
     }
 
     #[test]
