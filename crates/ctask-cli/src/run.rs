@@ -58,7 +58,24 @@ pub struct RunArgs {
     /// After the summary, the attempts and successes of every action that tried something.
     #[arg(long)]
     stats: bool,
+    /// Move a simulated robot over the trajectory tree while the search runs (thesis
+    /// ch. 6) and record every edge it traversed in the document.
+    #[arg(long)]
+    execute: bool,
+    /// Where the robot heads while the plan is incomplete: `conservative` (stay at the
+    /// start), `greedy` (toward the deepest state), `expected:B` (the least expected cost to
+    /// the goal with branching factor B ≥ 1) or `dynamic` (B the tree's mean branching
+    /// factor). Needs `--execute`.
+    #[arg(long, value_name = "T")]
+    traversal: Option<String>,
+    /// The robot's speed with `--execute`: cost units (radians and metres of joint-space
+    /// path) per planner iteration.
+    #[arg(long, value_name = "R")]
+    exec_rate: Option<f64>,
 }
+
+/// The traversal `--execute` uses unless told otherwise, the thesis' best.
+const DEFAULT_TRAVERSAL: &str = "dynamic";
 
 const SOLVED: u8 = 0;
 const INPUT_ERROR: u8 = 1;
@@ -99,6 +116,13 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
         eprintln!("error: --timeout must be a non-negative number of seconds");
         return ExitCode::from(INPUT_ERROR);
     }
+    let execution = match execution(&args) {
+        Ok(e) => e,
+        Err(message) => {
+            eprintln!("error: {message}");
+            return ExitCode::from(INPUT_ERROR);
+        }
+    };
     let cancel = Arc::new(AtomicBool::new(false));
     {
         let c = cancel.clone();
@@ -119,6 +143,12 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
         ..RunOptions::default()
     };
     if program.is_gate_task(&task) {
+        if execution.is_some() {
+            eprintln!(
+                "error: `--execute` moves a robot over its trajectories; the task `{task}` runs in a gate world"
+            );
+            return ExitCode::from(INPUT_ERROR);
+        }
         return run_gates(&program, &task, &opts, &args);
     }
     let show = !args.quiet && std::io::stderr().is_terminal();
@@ -145,13 +175,11 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
         tree: args.tree,
         timing: !args.no_timing,
     };
-    let plan = program.run_documented(
-        &task,
-        Registry::with_builtins(),
-        &opts,
-        documented,
-        &mut observe,
-    );
+    let registry = Registry::with_builtins();
+    let plan = match execution {
+        Some(e) => program.run_interleaved(&task, registry, &opts, e, documented, &mut observe),
+        None => program.run_documented(&task, registry, &opts, documented, &mut observe),
+    };
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
@@ -172,6 +200,26 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
         }
     }
     ExitCode::from(if report.solved { SOLVED } else { EXHAUSTED })
+}
+
+/// The robot `--execute` asks for, or what is wrong with the flags.
+fn execution(args: &RunArgs) -> Result<Option<ctask::Execution>, String> {
+    if !args.execute {
+        if args.traversal.is_some() || args.exec_rate.is_some() {
+            return Err("`--traversal` and `--exec-rate` need `--execute`".into());
+        }
+        return Ok(None);
+    }
+    let rate = args.exec_rate.unwrap_or(ctask::DEFAULT_EXEC_RATE);
+    if !(rate.is_finite() && rate >= 0.0) {
+        return Err(format!(
+            "--exec-rate is {rate}; it must be a non-negative number of cost units per planner iteration"
+        ));
+    }
+    let traversal = args.traversal.as_deref().unwrap_or(DEFAULT_TRAVERSAL);
+    ctask::Execution::simulated(traversal, rate)
+        .map(Some)
+        .map_err(|e| format!("--traversal: {e}"))
 }
 
 /// A task in a gate world: planned by ctask-gates, written as a `ctask-gates/1` document.
@@ -273,6 +321,20 @@ fn summary(task: &str, r: &RunReport, sources: &SourceMap) {
             e,
             "  {} motion-planner calls started in collision",
             c("motion_start_in_collision")
+        );
+    }
+    if let Some(x) = &r.execution {
+        let back = x.motions.iter().filter(|(m, _, _)| !m.forward).count();
+        let after = x
+            .cost_after_plan
+            .map_or_else(String::new, |c| format!(", {c:.3} after planning"));
+        let _ = writeln!(
+            e,
+            "  executed ({}, rate {}): {} edges ({back} back), cost {:.3}{after}",
+            x.traversal,
+            x.rate,
+            x.motions.len(),
+            x.cost
         );
     }
     if let Some(f) = &r.failing {

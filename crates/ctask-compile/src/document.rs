@@ -146,5 +146,6 @@ pub fn document(
         goal,
         failure,
         tree,
+        execution: report.execution.as_ref(),
     })
 }

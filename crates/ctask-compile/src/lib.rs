@@ -20,5 +20,8 @@ pub use build::{BuildSettings, Builder, CompileError};
 pub use nodes::{Node, Nodes};
 pub use record::{RecordInput, record};
 pub use registry::{Registry, SamplerArg, SamplerRequest};
-pub use run::{Failing, Progress, RunOptions, RunReport, hierarchy, run};
+pub use run::{
+    DEFAULT_EXEC_RATE, Executed, Execution, Failing, Progress, RunOptions, RunReport, hierarchy,
+    run, run_interleaved,
+};
 pub use scene::{TaskWorld, task_world};

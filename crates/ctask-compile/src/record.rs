@@ -2,11 +2,12 @@
 //! self-contained [`Document`]. The robot is written out joint by joint through
 //! `ctask_geom::Robot`'s accessors, so a reader needs neither the `.ctask` file nor a URDF.
 
+use crate::run::Executed;
 use ctask_geom::{JointKind, LinkId, ObjectId, Pose, Robot, forward_kinematics};
 use ctask_plan::document::{
-    DocGeometry, DocGoal, DocGroup, DocHand, DocJoint, DocJointKind, DocLimit, DocLink, DocObject,
-    DocRobot, DocSegment, DocState, DocStats, DocTool, DocWorld, Document, FORMAT, Failure,
-    ObjectKind, pose_to_doc, shape_to_doc,
+    DocExecution, DocGeometry, DocGoal, DocGroup, DocHand, DocJoint, DocJointKind, DocLimit,
+    DocLink, DocObject, DocRobot, DocSegment, DocState, DocStats, DocTool, DocTraversal, DocWorld,
+    Document, FORMAT, Failure, ObjectKind, pose_to_doc, shape_to_doc,
 };
 use ctask_robot::{GeoState, Scene, Segment};
 use std::collections::BTreeMap;
@@ -27,6 +28,7 @@ pub struct RecordInput<'a> {
     pub goal: DocGoal,
     pub failure: Option<Failure>,
     pub tree: Option<serde_json::Value>,
+    pub execution: Option<&'a Executed>,
 }
 
 /// Writes the document. Nothing here can fail: an index the runtime got wrong (an object
@@ -102,6 +104,36 @@ pub fn record(input: RecordInput<'_>) -> Document {
         goal: input.goal,
         failure: input.failure,
         tree: input.tree,
+        execution: input.execution.map(|e| execution_to_doc(scene, e)),
+    }
+}
+
+/// The executed motion: each traversal's segment as the robot drove it.
+fn execution_to_doc(scene: &Scene, e: &Executed) -> DocExecution {
+    DocExecution {
+        traversal: e.traversal.clone(),
+        rate: e.rate,
+        cost: e.cost,
+        cost_after_plan: e.cost_after_plan,
+        trace: e
+            .motions
+            .iter()
+            .map(|(m, action, seg)| {
+                let mut segment = segment_to_doc(scene, action, seg);
+                if !m.forward
+                    && let DocSegment::Motion { path, .. } = &mut segment
+                {
+                    path.reverse();
+                }
+                DocTraversal {
+                    forward: m.forward,
+                    iteration: m.iteration,
+                    after_plan: m.after_plan,
+                    cost: m.cost,
+                    segment,
+                }
+            })
+            .collect(),
     }
 }
 

@@ -8,6 +8,9 @@ use crate::nodes::Nodes;
 use crate::registry::Registry;
 use crate::scene::{TaskWorld, task_world};
 use ctask_check::model::{Model, Task};
+use ctask_core::execute::{
+    Executor, Interleaving, Motion, Place, Simulated, Traversal, find_path_interleaved,
+};
 use ctask_core::policy;
 use ctask_core::{
     ActionStats, Cx, Edge, SearchBudget, SearchOutcome, Stats, StopReason, TrajectoryGraph,
@@ -54,6 +57,56 @@ impl Default for RunOptions {
     }
 }
 
+/// The execution rate `ctask run --execute` uses unless told otherwise: cost units (radians
+/// and metres of joint-space path) the robot moves per planner iteration. The thesis' tasks
+/// plan in a few hundred to a few thousand iterations and their plans are some ten to
+/// thirty units long, so at 0.02 a robot executes a plan in about as many iterations as
+/// the search takes to find it, where interleaving makes the most difference.
+pub const DEFAULT_EXEC_RATE: f64 = 0.02;
+
+/// A robot moved over the trajectory tree while the search runs (thesis ch. 6).
+pub struct Execution {
+    pub traversal: Box<dyn Traversal>,
+    /// Cost units per planner iteration.
+    pub rate: f64,
+    pub executor: Box<dyn Executor<Scene>>,
+}
+
+impl std::fmt::Debug for Execution {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Execution")
+            .field("traversal", &self.traversal.name())
+            .field("rate", &self.rate)
+            .finish()
+    }
+}
+
+impl Execution {
+    /// A simulated robot under the traversal named `traversal` (see
+    /// `ctask_core::execute::by_name`, whose error this returns).
+    pub fn simulated(traversal: &str, rate: f64) -> Result<Execution, String> {
+        Ok(Execution {
+            traversal: ctask_core::execute::by_name(traversal)?,
+            rate,
+            executor: Box::new(Simulated),
+        })
+    }
+}
+
+/// What the robot did during a run: every edge it traversed to its end, in order, with the
+/// trajectory as planned (a reversal runs it backwards), and what it cost.
+#[derive(Debug)]
+pub struct Executed {
+    pub traversal: String,
+    pub rate: f64,
+    /// Each traversal with the name of the action that made the edge.
+    pub motions: Vec<(Motion, String, Segment)>,
+    /// The cost of all the motions.
+    pub cost: f64,
+    /// What following the plan cost once it was complete; `None` for an unsolved run.
+    pub cost_after_plan: Option<f64>,
+}
+
 /// A progress report, after each iteration.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Progress {
@@ -92,6 +145,8 @@ pub struct RunReport {
     pub nodes: Nodes,
     /// Every edge of the trajectory graph as (from, to, action, solved), for `--tree`.
     pub tree: Vec<(usize, usize, String, bool)>,
+    /// The executed motion, for a run with a robot moving alongside.
+    pub execution: Option<Executed>,
 }
 
 /// The task of `model` named `task` and its world, or why there is none.
@@ -136,6 +191,31 @@ pub fn run(
     opts: &RunOptions,
     observe: &mut dyn FnMut(Progress),
 ) -> Result<RunReport, CompileError> {
+    run_with(model, task, registry, opts, None, observe)
+}
+
+/// [`run`] with a robot moving over the trajectory tree while the search runs; the report's
+/// `execution` says what it did. The robot draws no random numbers, so the search takes the
+/// same iterations as without it.
+pub fn run_interleaved(
+    model: &Model,
+    task: &str,
+    registry: Registry,
+    opts: &RunOptions,
+    execution: Execution,
+    observe: &mut dyn FnMut(Progress),
+) -> Result<RunReport, CompileError> {
+    run_with(model, task, registry, opts, Some(execution), observe)
+}
+
+fn run_with(
+    model: &Model,
+    task: &str,
+    registry: Registry,
+    opts: &RunOptions,
+    execution: Option<Execution>,
+    observe: &mut dyn FnMut(Progress),
+) -> Result<RunReport, CompileError> {
     let t0 = Instant::now();
     let (task_def, world) = task_and_world(model, task)?;
     if let Some(why) = start_collision(&world) {
@@ -171,6 +251,7 @@ pub fn run(
     let scene: &Scene = &world.scene;
     let mut graph: TrajectoryGraph<GeoState, Segment> = TrajectoryGraph::new();
     let start = graph.add_start(world.start.clone());
+    let mut robot = execution.map(|e| Interleaving::new(start, e.traversal, e.rate, e.executor));
     let mut rng = SeededRng::new(opts.seed);
     let mut policy: Box<dyn policy::Policy> =
         Box::new(policy::Focused::new(policy_box, opts.focus));
@@ -207,7 +288,12 @@ pub fn run(
                 elapsed: t0.elapsed(),
             });
         };
-        find_path_observed(root.as_mut(), start, &mut cx, &budget, &mut on_iter)
+        match robot.as_mut() {
+            Some(r) => {
+                find_path_interleaved(root.as_mut(), start, &mut cx, &budget, r, &mut on_iter)
+            }
+            None => find_path_observed(root.as_mut(), start, &mut cx, &budget, &mut on_iter),
+        }
     };
     let (solved, stopped, end) = match outcome {
         SearchOutcome::Solved(g) => (true, None, g),
@@ -249,6 +335,7 @@ pub fn run(
         })
         .collect();
     let states = graph.num_states();
+    let execution = robot.map(|r| executed(&r, &graph, &nodes));
     drop(root);
     Ok(RunReport {
         world,
@@ -264,7 +351,37 @@ pub fn run(
         failing,
         nodes,
         tree,
+        execution,
     })
+}
+
+/// The robot's record in the report's terms. An edge the robot is still on when an
+/// unsolved search stops is left out: the record holds whole edges only.
+fn executed(
+    robot: &Interleaving<Scene>,
+    graph: &TrajectoryGraph<GeoState, Segment>,
+    nodes: &Nodes,
+) -> Executed {
+    let mut done = robot.motion();
+    if let Place::On { .. } = robot.place() {
+        done = &done[..done.len().saturating_sub(1)];
+    }
+    let motions: Vec<(Motion, String, Segment)> = done
+        .iter()
+        .filter_map(|m| match graph.edge(m.edge) {
+            Edge::Trajectory { action, traj } => {
+                Some((m.clone(), nodes.name(*action).to_string(), traj.clone()))
+            }
+            Edge::Potential { .. } => None,
+        })
+        .collect();
+    Executed {
+        traversal: robot.traversal().name(),
+        rate: robot.rate(),
+        cost: motions.iter().map(|(m, _, _)| m.cost).sum(),
+        motions,
+        cost_after_plan: robot.cost_after_plan(),
+    }
 }
 
 /// What the robot touches in the start state, if anything.

@@ -266,6 +266,7 @@ fn recorded_in(scene: &Scene) -> Document {
         },
         failure: None,
         tree: None,
+        execution: None,
     })
 }
 

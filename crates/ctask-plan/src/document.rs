@@ -45,6 +45,38 @@ pub struct Document {
     /// The trajectory tree, when the caller asked for it; opaque to this crate.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tree: Option<serde_json::Value>,
+    /// The motion a robot executed while the plan was searched for, when one did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub execution: Option<DocExecution>,
+}
+
+/// What the robot executed during planning (thesis ch. 6): every edge it traversed, in
+/// order, reversals included, replayable from `start` as the plan's segments are.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DocExecution {
+    /// The traversal policy, as `ctask run --traversal` names it.
+    pub traversal: String,
+    /// Cost units the robot moved per planner iteration.
+    pub rate: f64,
+    /// The cost of the whole trace.
+    pub cost: f64,
+    /// The cost of the motion after the plan was complete; absent for an unsolved run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cost_after_plan: Option<f64>,
+    pub trace: Vec<DocTraversal>,
+}
+
+/// One edge as the robot traversed it. A reversed motion's path is written in the order
+/// the robot drove it, so the trace replays like a plan.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DocTraversal {
+    /// Whether the edge was traversed as planned rather than back.
+    pub forward: bool,
+    /// The planner iteration during which the robot started it, from 1; 0 after planning.
+    pub iteration: u64,
+    pub after_plan: bool,
+    pub cost: f64,
+    pub segment: DocSegment,
 }
 
 /// What the search counted, and the resolution its edges are re-checked at.

@@ -11,8 +11,9 @@ mod rebuild;
 pub mod validate;
 
 pub use document::{
-    DocGoal, DocJoint, DocJointKind, DocLimit, DocLink, DocObject, DocPose, DocRobot, DocSegment,
-    DocShape, DocState, DocStats, DocWorld, Document, FORMAT, Failure, ObjectKind,
+    DocExecution, DocGoal, DocJoint, DocJointKind, DocLimit, DocLink, DocObject, DocPose, DocRobot,
+    DocSegment, DocShape, DocState, DocStats, DocTraversal, DocWorld, Document, FORMAT, Failure,
+    ObjectKind,
 };
 pub use goal::{CompareOp, Comparison, GoalCall, GoalCheck, Truth};
 pub use validate::{Counts, Finding, Report, validate};

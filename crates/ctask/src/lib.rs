@@ -26,8 +26,14 @@ pub use ctask_check::model::Model;
 pub use ctask_compile::document::{document, stop_text};
 pub use ctask_compile::run::DEFAULT_FOCUS;
 pub use ctask_compile::{
-    CompileError, Nodes, Progress, Registry, RunOptions, RunReport, SamplerArg, SamplerRequest,
+    CompileError, DEFAULT_EXEC_RATE, Executed, Execution, Nodes, Progress, Registry, RunOptions,
+    RunReport, SamplerArg, SamplerRequest,
 };
+/// The names `--traversal` and [`Execution::simulated`] accept.
+pub use ctask_core::execute::NAMES as TRAVERSALS;
+/// What a robot of your own implements to be driven while the search runs, and what it is
+/// told of each edge.
+pub use ctask_core::execute::{Executor, Motion};
 /// The names `--policy` and [`RunOptions::policy`] accept.
 pub use ctask_core::policy::NAMES as POLICIES;
 pub use ctask_gates::GateDocument;
@@ -294,8 +300,30 @@ impl Program {
         observe: &mut dyn FnMut(Progress),
     ) -> Result<Plan, CompileError> {
         let report = ctask_compile::run(&self.model, task, registry, opts, observe)?;
+        Ok(self.plan(report, task, opts, doc))
+    }
+
+    /// [`Program::run_documented`] with a robot moving over the trajectory tree while the
+    /// search runs (thesis ch. 6): the document records, besides the plan, every edge the
+    /// robot traversed and what the motion after planning cost. The search takes the same
+    /// iterations as without the robot.
+    pub fn run_interleaved(
+        &self,
+        task: &str,
+        registry: Registry,
+        opts: &RunOptions,
+        execution: Execution,
+        doc: DocumentOptions,
+        observe: &mut dyn FnMut(Progress),
+    ) -> Result<Plan, CompileError> {
+        let report =
+            ctask_compile::run_interleaved(&self.model, task, registry, opts, execution, observe)?;
+        Ok(self.plan(report, task, opts, doc))
+    }
+
+    fn plan(&self, report: RunReport, task: &str, opts: &RunOptions, doc: DocumentOptions) -> Plan {
         let document = document(&report, &self.path(), task, opts.seed, doc.tree, doc.timing);
-        Ok(Plan { report, document })
+        Plan { report, document }
     }
 
     /// Whether `task` runs in a gate world (`world … = gate_traversal { … }`), which

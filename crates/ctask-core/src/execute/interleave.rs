@@ -263,6 +263,11 @@ impl<D: Domain> Interleaving<D> {
         self.after_plan
     }
 
+    /// The cost units the robot moves per planner iteration.
+    pub fn rate(&self) -> f64 {
+        self.rate
+    }
+
     pub fn traversal(&self) -> &dyn Traversal {
         self.traversal.as_ref()
     }
