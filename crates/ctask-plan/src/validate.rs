@@ -6,6 +6,10 @@
 //!
 //! The replay stops at the first broken segment: every later state depends on it, so later
 //! findings would mostly repeat the first one.
+//!
+//! A document with an executed trace (`execution`) has it replayed the same way, from
+//! `start` with the same segment checks: each traversed edge must start where the robot
+//! is and be collision-free, and the trace of a solved run must end in `final`.
 
 use crate::document::{DocSegment, DocState, Document, FORMAT, pose_from_doc};
 use crate::goal::Truth;
@@ -65,6 +69,8 @@ impl fmt::Display for Finding {
 pub struct Counts {
     /// Segments replayed without a finding.
     pub segments: usize,
+    /// Edges of the executed trace replayed without a finding.
+    pub executed: usize,
     /// Robot states tested for collision.
     pub states_checked: u64,
 }
@@ -82,8 +88,12 @@ pub struct Report {
 
 impl fmt::Display for Report {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let executed = match self.checked.executed {
+            0 => String::new(),
+            n => format!(", {n} executed edge{}", plural(n as u64)),
+        };
         let what = format!(
-            "{} segment{}, {} state{} checked",
+            "{} segment{}{executed}, {} state{} checked",
             self.checked.segments,
             plural(self.checked.segments as u64),
             self.checked.states_checked,
@@ -232,6 +242,8 @@ impl Validator<'_> {
                 .push("nothing was replayed: the start state is malformed".into());
             return;
         };
+        let start = state.clone();
+        let mut replayed = true;
         for (i, seg) in doc.segments.iter().enumerate() {
             if let Err(message) = self.segment(&model, &mut state, seg) {
                 self.findings.push(Finding {
@@ -242,12 +254,92 @@ impl Validator<'_> {
                 self.notes.push(format!(
                     "the replay stopped at segment {i}; the segments after it, the final state and the goal were not checked"
                 ));
-                return;
+                replayed = false;
+                break;
             }
             self.checked.segments += 1;
         }
-        self.compare_final(&model, &state);
-        self.goal(&model, &state);
+        if replayed {
+            self.compare_final(&model, &state, "final");
+            self.goal(&model, &state);
+        }
+        self.execution(&model, start);
+    }
+
+    /// Replays the executed trace from the start: the same checks as the plan's segments,
+    /// then, for a solved run, the robot must have ended where the plan does. Its costs
+    /// must be numbers that add up.
+    fn execution(&mut self, model: &Model, mut state: Running) {
+        let Some(x) = &self.doc.execution else {
+            return;
+        };
+        let sum: f64 = x.trace.iter().map(|t| t.cost).sum();
+        let after: f64 = x
+            .trace
+            .iter()
+            .filter(|t| t.after_plan)
+            .map(|t| t.cost)
+            .sum();
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()));
+        if !(x.rate.is_finite() && x.rate >= 0.0) {
+            self.top(format!(
+                "execution.rate is {}; it must be a non-negative number",
+                x.rate
+            ));
+        }
+        if x.trace
+            .iter()
+            .any(|t| !(t.cost.is_finite() && t.cost >= 0.0))
+        {
+            self.top("execution: an edge's cost is not a non-negative number".into());
+        } else if !close(sum, x.cost) {
+            self.top(format!(
+                "execution.cost is {} but the trace's edges cost {sum}",
+                x.cost
+            ));
+        }
+        // The motion after planning is the edges started after it and what was left of
+        // the edge the robot was on when the plan was complete.
+        let on_edge = x
+            .trace
+            .iter()
+            .rev()
+            .find(|t| !t.after_plan)
+            .map_or(0.0, |t| t.cost);
+        if let Some(c) = x.cost_after_plan
+            && !(c + 1e-9 >= after && c <= after + on_edge + 1e-9)
+        {
+            self.top(format!(
+                "execution.cost_after_plan is {c} but the trace's edges after planning cost {after}, and the edge before them {on_edge}"
+            ));
+        }
+        if let Some(k) = x
+            .trace
+            .windows(2)
+            .position(|w| w[0].after_plan && !w[1].after_plan)
+        {
+            self.top(format!(
+                "executed edge {} is marked as during planning but follows edges after it",
+                k + 1
+            ));
+        }
+        for (k, t) in x.trace.iter().enumerate() {
+            if let Err(message) = self.segment(model, &mut state, &t.segment) {
+                self.top(format!(
+                    "executed edge {k} ({}, {}): {message}",
+                    t.segment.action(),
+                    if t.forward { "forward" } else { "back" }
+                ));
+                self.notes.push(format!(
+                    "the replay of the executed trace stopped at edge {k}"
+                ));
+                return;
+            }
+            self.checked.executed += 1;
+        }
+        if self.doc.solved {
+            self.compare_final(model, &state, "the executed trace's end");
+        }
     }
 
     /// `joints` and `groups` must name the rebuilt robot's variables exactly.
@@ -516,11 +608,12 @@ impl Validator<'_> {
         Ok(())
     }
 
-    fn compare_final(&mut self, model: &Model, st: &Running) {
+    /// Compares the replayed state with `final`; findings start with `label`.
+    fn compare_final(&mut self, model: &Model, st: &Running, label: &str) {
         let f: &DocState = &self.doc.final_state;
         let names = &model.var_names;
         let limits = model.robot.var_limits();
-        let bad = |v: &mut Self, m: String| v.top(format!("final: {m}"));
+        let bad = |v: &mut Self, m: String| v.top(format!("{label}: {m}"));
         if f.q.len() != st.q.len() {
             bad(
                 self,
