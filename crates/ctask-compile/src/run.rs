@@ -58,11 +58,11 @@ impl Default for RunOptions {
 }
 
 /// The execution rate `ctask run --execute` uses unless told otherwise: cost units (radians
-/// and metres of joint-space path) the robot moves per planner iteration. The thesis' tasks
-/// plan in a few hundred to a few thousand iterations and their plans are some ten to
-/// thirty units long, so at 0.02 a robot executes a plan in about as many iterations as
-/// the search takes to find it, where interleaving makes the most difference.
-pub const DEFAULT_EXEC_RATE: f64 = 0.02;
+/// and metres of joint-space path) the robot moves per planner iteration. The shipped tasks
+/// plan in some tens to a few hundred iterations and their plans are some ten to sixty
+/// units long, so at 0.25 a robot executes a plan in about as many iterations as the search
+/// takes to find it, the regime where what the robot does meanwhile matters.
+pub const DEFAULT_EXEC_RATE: f64 = 0.25;
 
 /// A robot moved over the trajectory tree while the search runs (thesis ch. 6).
 pub struct Execution {
