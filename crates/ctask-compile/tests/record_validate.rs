@@ -6,8 +6,8 @@ use ctask_geom::{
     CollisionConfig, JointKind, LinkId, Pose, RobotBuilder, Shape, VarLimit, Vector3, World,
 };
 use ctask_plan::{
-    CompareOp, Comparison, DocGoal, DocSegment, DocStats, Document, GoalCall, GoalCheck, Report,
-    validate,
+    CompareOp, Comparison, DocExecution, DocGoal, DocSegment, DocStats, DocTraversal, Document,
+    GoalCall, GoalCheck, Report, validate,
 };
 use ctask_robot::{GeoState, Movable, Scene, Segment};
 use std::collections::{BTreeMap, BTreeSet};
@@ -628,4 +628,92 @@ fn pairs_left_out_stand_for_the_pairs_checked_when_they_are_fewer() {
     );
     let back = Document::from_json(&doc.to_json_pretty()).expect("reads back");
     assert_eq!(back, doc);
+}
+
+/// The plan's segments as a trace the robot drove: the first motion forward, back and
+/// forward again, then the rest of the plan after planning, every edge costing one.
+fn with_trace(mut doc: Document) -> Document {
+    let mut trace = Vec::new();
+    let step = |seg: &DocSegment, forward: bool, after_plan: bool| DocTraversal {
+        forward,
+        iteration: if after_plan { 0 } else { 1 },
+        after_plan,
+        cost: 1.0,
+        segment: seg.clone(),
+    };
+    let first = doc.segments[0].clone();
+    let DocSegment::Motion { mut path, .. } = first.clone() else {
+        panic!("the plan starts with a motion")
+    };
+    path.reverse();
+    let back = match first.clone() {
+        DocSegment::Motion { action, group, .. } => DocSegment::Motion {
+            action,
+            group,
+            path,
+        },
+        other => other,
+    };
+    trace.push(step(&first, true, false));
+    trace.push(step(&back, false, false));
+    trace.push(step(&first, true, true));
+    for seg in &doc.segments[1..] {
+        trace.push(step(seg, true, true));
+    }
+    let n = trace.len() as f64;
+    doc.execution = Some(DocExecution {
+        traversal: "greedy".into(),
+        rate: 0.25,
+        cost: n,
+        cost_after_plan: Some(n - 2.0),
+        trace,
+    });
+    doc
+}
+
+#[test]
+fn a_document_without_a_trace_writes_none_and_one_with_a_reversal_validates() {
+    assert!(!recorded().to_json_pretty().contains("\"execution\""));
+    let doc = with_trace(document());
+    let doc = Document::from_json(&doc.to_json_pretty()).expect("reads back");
+    let report = validate(&doc);
+    assert!(report.ok, "{report}");
+    assert_eq!(report.checked.executed, 10);
+}
+
+#[test]
+fn a_trace_that_skips_the_way_back_or_miscounts_its_cost_is_found() {
+    let mut doc = with_trace(document());
+    let x = doc.execution.as_mut().expect("a trace");
+    // Forward twice: the second drive starts at the first one's end, not at the start.
+    x.trace[1] = x.trace[0].clone();
+    let report = validate(&doc);
+    let f = only_finding(&report);
+    assert!(f.message.starts_with("executed edge 1"), "{report}");
+    assert!(f.message.contains("waypoint 0 puts"), "{report}");
+
+    let mut doc = with_trace(document());
+    let x = doc.execution.as_mut().expect("a trace");
+    x.cost += 1.0;
+    let report = validate(&doc);
+    assert!(
+        only_finding(&report).message.contains("execution.cost"),
+        "{report}"
+    );
+
+    // A solved run's trace must end where the plan does.
+    let mut doc = with_trace(document());
+    let x = doc.execution.as_mut().expect("a trace");
+    x.trace.pop();
+    x.cost -= 1.0;
+    x.cost_after_plan = Some(x.cost - 2.0);
+    let report = validate(&doc);
+    assert!(!report.ok, "{report}");
+    assert!(
+        report
+            .findings
+            .iter()
+            .all(|f| f.message.starts_with("the executed trace's end")),
+        "{report}"
+    );
 }
