@@ -278,11 +278,38 @@ fn syntax_error(
         n if n <= 8 => format!("{} or {}", expected[..n - 1].join(", "), expected[n - 1]),
         _ => format!("{}, …", expected[..8].join(", ")),
     };
-    Diagnostic::error(
+    let d = Diagnostic::error(
         codes::SYNTAX,
         format!("expected {what}, found {found}"),
         span,
-    )
+    );
+    match misspelt_block_keyword(text, at) {
+        Some((word, keyword)) => d.with_hint(format!(
+            "`{word}` is not a keyword: did you mean `{keyword}`?"
+        )),
+        None => d,
+    }
+}
+
+/// The keywords that open a block with `{`.
+const BLOCK_KEYWORDS: &[&str] = &["sequence", "parallel", "repeat", "checkpoint", "automaton"];
+
+/// When the text at `at` is a `{` right after a word that is no keyword but a plausible
+/// typo of one that opens a block (`sequnce {`), that word and the keyword.
+fn misspelt_block_keyword(text: &str, at: usize) -> Option<(&str, &'static str)> {
+    if !text.get(at..)?.starts_with('{') {
+        return None;
+    }
+    let before = text.get(..at)?.trim_end();
+    let start = before
+        .rfind(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .map_or(0, |i| i + 1);
+    let word = &before[start..];
+    if word.is_empty() || BLOCK_KEYWORDS.contains(&word) {
+        return None;
+    }
+    let keyword = crate::pddl::suggest::did_you_mean(word, BLOCK_KEYWORDS.iter().copied())?;
+    Some((word, keyword))
 }
 
 /// The token at a byte offset, for "found …", and its span.
