@@ -136,6 +136,38 @@ impl Checker<'_> {
         self.model.robots.push(robot);
     }
 
+    /// Warns about an offset (a tool frame, a chain's mount) longer than everything else of
+    /// the robot put end to end: most likely a length meant in centimetres or millimetres.
+    fn offset_within_reach(&mut self, offset: &Pose, at: &ast::At, robot: &Robot, what: &str) {
+        let norm = |t: [f64; 3]| (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
+        let length = norm(offset.translation);
+        let joints: f64 = robot
+            .joints
+            .iter()
+            .map(|j| norm(j.origin.translation))
+            .sum();
+        let links: f64 = robot
+            .links
+            .iter()
+            .flat_map(|l| &l.shapes)
+            .map(|(s, p)| reach(s) + norm(p.translation))
+            .sum();
+        // However small the robot, an offset up to a metre is plausible.
+        let reach = (joints + links).max(1.0);
+        if length > reach {
+            self.push(
+                Diagnostic::warning(
+                    codes::OUT_OF_RANGE,
+                    format!(
+                        "this {what} is {length:.2} m long, longer than the rest of the robot end to end ({reach:.2} m)"
+                    ),
+                    at.position.span,
+                )
+                .with_hint("lengths without a unit are metres; write `cm` or `mm` for smaller units"),
+            );
+        }
+    }
+
     /// Declares the robot's group `i` in the table and notes the link where it ends.
     fn group_added(&mut self, b: &mut Build, robot: &Robot, i: usize) {
         let g = &robot.groups[i];
@@ -240,7 +272,11 @@ impl Checker<'_> {
             .mount(&c.from, robot, b, "chain or link")
             .map_or(LinkId(0), |m| m.0);
         let mut mount = match &c.at {
-            Some(at) => self.pose(at, &[3]),
+            Some(at) => {
+                let mount = self.pose(at, &[3]);
+                self.offset_within_reach(&mount, at, robot, "mount offset");
+                mount
+            }
             None => Pose::IDENTITY,
         };
         let mut prev_reach = 0.0;
@@ -502,7 +538,11 @@ impl Checker<'_> {
             ));
         }
         let tcp = match &h.tcp {
-            Some(at) => self.pose(at, &[3]),
+            Some(at) => {
+                let tcp = self.pose(at, &[3]);
+                self.offset_within_reach(&tcp, at, robot, "tool frame");
+                tcp
+            }
             None => Pose::IDENTITY,
         };
         if let Some(k) = self.names.robot_hand(b.id, &h.name.text) {
