@@ -516,8 +516,12 @@ impl EntityType {
     }
 
     /// For messages: `object | surface`, the first [`DESCRIBED`] names of a longer list
-    /// and how many more there are.
+    /// and how many more there are; "no entity at all" for a type that admits nothing (a
+    /// PDDL type no `type` line binds), never an empty string.
     pub fn describe(&self) -> String {
+        if self.is_empty() {
+            return "no entity at all".to_string();
+        }
         let names = self
             .kinds
             .iter()
@@ -1040,5 +1044,17 @@ mod tests {
         assert!((q.translation[0] - 1.0).abs() < 1e-12);
         assert!((q.translation[1] - 1.0).abs() < 1e-12);
         assert!((p.yaw() - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    }
+}
+
+#[cfg(test)]
+mod describe_tests {
+    use super::*;
+
+    #[test]
+    fn an_empty_type_is_described_in_words() {
+        let empty = EntityType::default();
+        assert!(empty.is_empty());
+        assert_eq!(empty.describe(), "no entity at all");
     }
 }
