@@ -250,3 +250,42 @@ fn gates_world_keeps_its_parameters() {
     assert_eq!(m.tasks[0].body.kind, ExprKind::Traverse);
     assert_eq!(m.tasks[0].robot, None);
 }
+
+/// A chain mounted on another chain without `at` starts where that chain's last link ends,
+/// as a later joint within one chain starts where the previous link ends; with `at`, the
+/// offset is in the last link's frame.
+#[test]
+fn a_chain_on_a_chain_starts_at_the_end_of_its_last_link() {
+    let src = "robot r {
+  chain torso from base { joint t1 revolute link capsule(r: 0.05, len: 0.4) }
+  chain arm from torso { joint a1 revolute link capsule(r: 0.04, len: 0.3) joint a2 revolute }
+  chain head from torso at (0, 0, 0.1) { joint h1 revolute }
+}
+";
+    let mut sources = SourceMap::new();
+    let checked = check(
+        &mut sources,
+        "chains.ctask",
+        src.as_bytes(),
+        &mut ctask_check::ctask::MemoryLoader::new(),
+    );
+    assert!(
+        !has_errors(&checked.diagnostics),
+        "{:?}",
+        checked.diagnostics
+    );
+    let r = &checked.model.robots[0];
+    let z = |name: &str| {
+        r.joints
+            .iter()
+            .find(|j| j.name == name)
+            .map(|j| j.origin.translation[2])
+            .expect("a joint of the robot")
+    };
+    // Within a chain: a2 sits at the end of a1's link.
+    assert!(close(z("a2"), 0.3), "{}", z("a2"));
+    // On a chain: arm's first joint sits at the end of torso's last link.
+    assert!(close(z("a1"), 0.4), "{}", z("a1"));
+    // With `at`: the offset in torso's last link frame, nothing added.
+    assert!(close(z("h1"), 0.1), "{}", z("h1"));
+}

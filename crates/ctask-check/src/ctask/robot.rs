@@ -268,14 +268,23 @@ impl Checker<'_> {
     }
 
     fn chain(&mut self, c: &ast::Chain, robot: &mut Robot, b: &mut Build) {
-        let parent = self
+        let (parent, on_chain) = self
             .mount(&c.from, robot, b, "chain or link")
-            .map_or(LinkId(0), |m| m.0);
+            .map_or((LinkId(0), None), |m| m);
         let mut mount = match &c.at {
             Some(at) => {
                 let mount = self.pose(at, &[3]);
                 self.offset_within_reach(&mount, at, robot, "mount offset");
                 mount
+            }
+            // On another chain, the chain starts where that chain's last link ends, as a
+            // later joint within a chain starts where the link before it ends.
+            None if on_chain.is_some() => {
+                let end = robot.links[parent.idx()]
+                    .shapes
+                    .first()
+                    .map_or(0.0, |(s, _)| reach(s));
+                Pose::from_translation([0.0, 0.0, end])
             }
             None => Pose::IDENTITY,
         };
