@@ -289,3 +289,32 @@ fn a_chain_on_a_chain_starts_at_the_end_of_its_last_link() {
     // With `at`: the offset in torso's last link frame, nothing added.
     assert!(close(z("h1"), 0.1), "{}", z("h1"));
 }
+
+/// An import that cannot be read is the one error reported: the names it would have
+/// defined are not reported as unknown, and the import's error says how many were left
+/// out.
+#[test]
+fn a_missing_import_is_the_root_error_without_a_cascade() {
+    let src = "import \"nothere.ctask\"\n\ntask t in lab = grasp(cup) goal attached(cup)\n";
+    let mut sources = SourceMap::new();
+    let checked = check(
+        &mut sources,
+        "main.ctask",
+        src.as_bytes(),
+        &mut ctask_check::ctask::MemoryLoader::new(),
+    );
+    let errors: Vec<_> = checked
+        .diagnostics
+        .iter()
+        .filter(|d| d.severity == ctask_syntax::Severity::Error)
+        .collect();
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert_eq!(errors[0].code, "C0901");
+    assert!(
+        errors[0]
+            .hint
+            .as_deref()
+            .is_some_and(|h| h.contains("3 unknown names are not reported")),
+        "{errors:?}"
+    );
+}

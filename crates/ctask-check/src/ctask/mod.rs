@@ -424,6 +424,9 @@ pub(crate) struct Checker<'a> {
     cancel: ctask_syntax::ctask::Cancel<'a>,
     /// Set once `cancel` has said so.
     stopped: bool,
+    /// Whether an import could not be read: names it would have defined are then not
+    /// reported as unknown, only the import itself.
+    import_failed: bool,
     /// Whether to record in the table of names what only the editor reads: the PDDL names,
     /// where the checked file's imports led, and the PDDL problems of each domain item's
     /// text (which the check itself ignores), by the span of the item's name.
@@ -525,6 +528,38 @@ pub(crate) struct Checker<'a> {
     pub need_summaries: Option<std::rc::Rc<[Option<expr::NeedKeys>]>>,
 }
 
+/// After an import that could not be read, the names that file would have defined are
+/// not reported as unknown: they would bury the one root cause under a cascade. The
+/// import's error says how many were left out and comes first.
+fn root_cause_first(diagnostics: &mut Vec<Diagnostic>) {
+    let unknown = |d: &Diagnostic| {
+        d.severity == ctask_syntax::Severity::Error
+            && matches!(
+                d.code,
+                codes::UNKNOWN_NAME | codes::UNKNOWN_ENTITY | codes::UNKNOWN_KIND
+            )
+    };
+    let left_out = diagnostics.iter().filter(|d| unknown(d)).count();
+    diagnostics.retain(|d| !unknown(d));
+    // The import that could not be read, or whose bytes are no text (`E0001`, `E0002`).
+    let is_root = |d: &Diagnostic| matches!(d.code, codes::CANNOT_READ | "E0001" | "E0002");
+    if let Some(i) = diagnostics.iter().position(is_root) {
+        let mut root = diagnostics.remove(i);
+        if left_out > 0 {
+            let note = format!(
+                "{left_out} unknown name{} not reported, as the file may define {}",
+                if left_out == 1 { " is" } else { "s are" },
+                if left_out == 1 { "it" } else { "them" }
+            );
+            root.hint = Some(match root.hint.take() {
+                Some(h) => format!("{h}; {note}"),
+                None => note,
+            });
+        }
+        diagnostics.insert(0, root);
+    }
+}
+
 impl<'a> Checker<'a> {
     fn new(sources: &'a mut SourceMap, loader: &'a mut dyn SourceLoader) -> Self {
         Checker {
@@ -532,6 +567,7 @@ impl<'a> Checker<'a> {
             loader,
             cancel: &|| false,
             stopped: false,
+            import_failed: false,
             record_names: false,
             import_links: Vec::new(),
             name_problems: FastMap::default(),
@@ -584,9 +620,13 @@ impl<'a> Checker<'a> {
     }
 
     fn finish(self) -> Checked {
+        let mut diagnostics = self.diags.into_vec();
+        if self.import_failed {
+            root_cause_first(&mut diagnostics);
+        }
         Checked {
             model: self.model,
-            diagnostics: self.diags.into_vec(),
+            diagnostics,
             modules: self.modules,
             names: self.names,
         }
@@ -781,12 +821,14 @@ impl<'a> Checker<'a> {
                         let (id, err) = self.sources.add_bytes(path, &bytes);
                         match err {
                             Some(d) => {
+                                self.import_failed = true;
                                 self.push(d.with_label(s.span, "imported here"));
                             }
                             None => queue.push(id),
                         }
                     }
                     Err(e) => {
+                        self.import_failed = true;
                         let d = Self::cannot_import(s, &e);
                         self.push(d);
                     }
