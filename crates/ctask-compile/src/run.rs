@@ -105,6 +105,9 @@ pub struct Executed {
     pub cost: f64,
     /// What following the plan cost once it was complete; `None` for an unsolved run.
     pub cost_after_plan: Option<f64>,
+    /// The mean branching factor of the tree the robot saw last, the B `dynamic` would
+    /// choose by next.
+    pub mean_branching: f64,
 }
 
 /// A progress report, after each iteration.
@@ -381,6 +384,7 @@ fn executed(
         cost: motions.iter().map(|(m, _, _)| m.cost).sum(),
         motions,
         cost_after_plan: robot.cost_after_plan(),
+        mean_branching: robot.tree().mean_branching(),
     }
 }
 
