@@ -1,5 +1,6 @@
 //! `ctask experiment`: measurement runs. `gates` lives in `gates.rs`, `strategies` in
-//! `strategies.rs`, and `merge` with the table they share in `sweep.rs`. `motion` solves
+//! `strategies.rs`, `interleave` in `interleave.rs`, and `merge` with the table they share
+//! in `sweep.rs`. `motion` solves
 //! the shared motion benchmark suite (`../shared/benchmarks/motion/problems.json`) with one
 //! of ctask's planners and writes one TSV row per (problem, seed), in the columns of the
 //! OMPL runner beside the suite so that the two can be summarised side by side. With
@@ -33,8 +34,11 @@ enum Which {
     /// Compare edge-selection policies on a task of a `.ctask` file (thesis §5.4): one TSV
     /// row per trial.
     Strategies(crate::strategies::StrategiesArgs),
-    /// Join the tables of `gates --shard` or `strategies --shard` runs into the one a single
-    /// run would write.
+    /// Compare traversals of the trajectory tree while planning on a task of a `.ctask`
+    /// file (thesis §6.2): one TSV row per trial and traversal.
+    Interleave(crate::interleave::InterleaveArgs),
+    /// Join the tables of `gates`, `strategies` or `interleave` runs with `--shard` into the
+    /// one a single run would write.
     Merge(crate::sweep::MergeArgs),
 }
 
@@ -100,6 +104,7 @@ pub fn run(args: ExperimentArgs) -> ExitCode {
         Which::Motion(a) => motion(a),
         Which::Gates(a) => crate::gates::gates(a),
         Which::Strategies(a) => crate::strategies::strategies(a),
+        Which::Interleave(a) => crate::interleave::interleave(a),
         Which::Merge(a) => crate::sweep::merge(a),
     }
 }

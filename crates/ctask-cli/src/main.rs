@@ -5,6 +5,7 @@ mod experiment;
 mod fmt;
 mod gates;
 mod graph;
+mod interleave;
 mod lsp;
 mod plan;
 mod plot;

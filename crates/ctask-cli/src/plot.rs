@@ -5,6 +5,11 @@
 //! trials solved within each iteration budget, on a logarithmic budget axis because the
 //! strategies differ by orders of magnitude, and the mean iterations per trial with ±σ
 //! error bars.
+//!
+//! The interleaving comparison has one panel, after thesis Fig. 6.3: the distribution of
+//! the execution cost after planning per traversal, a box over the quartiles with the
+//! median, whiskers to the farthest trials within 1.5 interquartile ranges, the mean, and
+//! every trial as a dot beside it, since thirty trials are few enough to show.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -164,6 +169,140 @@ fn iterations_panel(fig: &Figure, area: &DrawingArea<SVGBackend, Shift>) -> Draw
     Ok(())
 }
 
+/// One traversal's trials.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sample {
+    pub name: String,
+    pub values: Vec<f64>,
+}
+
+/// A comparison of distributions: a title naming the sweep, one sample per traversal in
+/// the order of the axis.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Distributions {
+    pub title: String,
+    pub series: Vec<Sample>,
+}
+
+/// Draws `fig` as an SVG file at `path`; the error names the file.
+pub fn distributions(fig: &Distributions, path: &Path) -> Result<(), String> {
+    let mut svg = String::new();
+    draw_distributions(fig, &mut svg)
+        .map_err(|e| format!("cannot draw `{}`: {e}", path.display()))?;
+    std::fs::write(path, svg).map_err(|e| format!("cannot write `{}`: {e}", path.display()))
+}
+
+/// The quantile `p` of sorted `v` by linear interpolation between order statistics.
+fn quantile(v: &[f64], p: f64) -> f64 {
+    match v.len() {
+        0 => 0.0,
+        n => {
+            let h = p * (n - 1) as f64;
+            let (lo, hi) = (h.floor() as usize, h.ceil() as usize);
+            v[lo] + (h - lo as f64) * (v[hi] - v[lo])
+        }
+    }
+}
+
+fn draw_distributions(fig: &Distributions, svg: &mut String) -> DrawResult {
+    const BOX_SIZE: (u32, u32) = (960, 600);
+    let root = SVGBackend::with_string(svg, BOX_SIZE).into_drawing_area();
+    root.fill(&WHITE)?;
+    let root = root.titled(&fig.title, (FONT, 22))?;
+    let n = fig.series.len().max(1);
+    // The costs of one task lie close together: the axis spans them, not zero to them, so
+    // that the boxes are tall enough to compare.
+    let all = || fig.series.iter().flat_map(|s| s.values.iter().copied());
+    let (min, max) = all().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
+    let (min, max) = if min <= max { (min, max) } else { (0.0, 1.0) };
+    let pad = ((max - min) * 0.08).max(1.0);
+    let (low, high) = ((min - pad).max(0.0), max + pad);
+    // Traversal i sits at x = i; a plain axis (not a segmented one) lets the dots stand
+    // beside the box.
+    let mut chart = ChartBuilder::on(&root)
+        .margin(18)
+        .x_label_area_size(70)
+        .y_label_area_size(72)
+        .caption(
+            "Execution cost after planning per traversal (solved trials)",
+            (FONT, 19),
+        )
+        .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), low..high)?;
+    let names: Vec<String> = fig.series.iter().map(|s| s.name.clone()).collect();
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_desc("box: quartiles and median; whiskers: 1.5 IQR; ×: mean; dots: trials")
+        .y_desc("cost after planning (rad and m of joint-space path)")
+        .x_labels(n)
+        .x_label_formatter(&|x| {
+            let i = x.round();
+            if (x - i).abs() < 1e-6 && i >= 0.0 {
+                names.get(i as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        })
+        .y_label_formatter(&|y| format!("{y:.1}"))
+        .label_style((FONT, 16))
+        .axis_desc_style((FONT, 16))
+        .draw()?;
+    for (i, s) in fig.series.iter().enumerate() {
+        let c = colour(i);
+        let x = i as f64;
+        let mut v = s.values.clone();
+        v.sort_by(f64::total_cmp);
+        if v.is_empty() {
+            continue;
+        }
+        let (q1, med, q3) = (quantile(&v, 0.25), quantile(&v, 0.5), quantile(&v, 0.75));
+        let reach = 1.5 * (q3 - q1);
+        let bottom = v.iter().copied().find(|&y| y >= q1 - reach).unwrap_or(q1);
+        let top = v
+            .iter()
+            .rev()
+            .copied()
+            .find(|&y| y <= q3 + reach)
+            .unwrap_or(q3);
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let (bx0, bx1) = (x - 0.28, x + 0.02);
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(bx0, q1), (bx1, q3)],
+            c.mix(0.25).filled(),
+        )))?;
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(bx0, q1), (bx1, q3)],
+            c.stroke_width(2),
+        )))?;
+        let mid = (bx0 + bx1) / 2.0;
+        let cap = 0.07;
+        for seg in [
+            vec![(bx0, med), (bx1, med)],
+            vec![(mid, q3), (mid, top)],
+            vec![(mid, q1), (mid, bottom)],
+            vec![(mid - cap, top), (mid + cap, top)],
+            vec![(mid - cap, bottom), (mid + cap, bottom)],
+        ] {
+            chart.draw_series(std::iter::once(PathElement::new(seg, c.stroke_width(2))))?;
+        }
+        chart.draw_series(std::iter::once(Cross::new(
+            (mid, mean),
+            6,
+            BLACK.stroke_width(2),
+        )))?;
+        // The trials as dots to the right of the box, spread sideways by a fixed sequence
+        // so that equal costs stay visible and the picture is the same on every run.
+        chart.draw_series(v.iter().enumerate().map(|(j, &y)| {
+            let spread = ((j as f64 * 0.618_034) % 1.0) * 0.22;
+            Circle::new((x + 0.1 + spread, y), 4, c.mix(0.7).filled())
+        }))?;
+    }
+    root.present()?;
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -189,6 +328,41 @@ mod tests {
         // plotters writes each text on a line of its own.
         let lines: Vec<&str> = svg.lines().map(str::trim).collect();
         for text in ["a sweep", "random", "mcts", "iteration budget"] {
+            assert!(lines.contains(&text), "{text}");
+        }
+    }
+
+    #[test]
+    fn quantiles_interpolate_between_order_statistics() {
+        let v = [1.0, 2.0, 3.0, 4.0, 5.0];
+        assert_eq!(quantile(&v, 0.5), 3.0);
+        assert_eq!(quantile(&v, 0.25), 2.0);
+        assert_eq!(quantile(&[1.0, 2.0], 0.5), 1.5);
+        assert_eq!(quantile(&[], 0.5), 0.0);
+    }
+
+    #[test]
+    fn the_distribution_svg_names_every_traversal() {
+        let fig = Distributions {
+            title: "an interleaving sweep".into(),
+            series: ["conservative", "greedy", "expected:1.5", "dynamic"]
+                .iter()
+                .map(|n| Sample {
+                    name: n.to_string(),
+                    values: vec![40.0, 45.0, 50.0, 61.0],
+                })
+                .collect(),
+        };
+        let mut svg = String::new();
+        draw_distributions(&fig, &mut svg).expect("draws");
+        let lines: Vec<&str> = svg.lines().map(str::trim).collect();
+        for text in [
+            "an interleaving sweep",
+            "conservative",
+            "greedy",
+            "expected:1.5",
+            "dynamic",
+        ] {
             assert!(lines.contains(&text), "{text}");
         }
     }

@@ -1,11 +1,15 @@
-//! The table both strategy experiments write (`experiment gates`, `experiment strategies`),
-//! and what is read back from it: `experiment merge`, the summary on stderr and the plot.
+//! The table the experiments write (`experiment gates`, `experiment strategies`,
+//! `experiment interleave`), and what is read back from it: `experiment merge`, the summary
+//! on stderr and the plot.
 //!
 //! A table starts with a comment line holding the sweep's settings, then the header and one
-//! row per trial and strategy. The comment lets `merge` tell the two kinds apart, refuse
-//! shards of different sweeps and redraw the plot with the sweep's title and budgets; the
-//! header's first column (`world` or `trial`) tells the kind of a table written without it.
-//! An unsolved trial costs the largest budget + 1 iterations, as the thesis counts it.
+//! row per trial and strategy (or traversal). The comment lets `merge` tell the kinds apart,
+//! refuse shards of different sweeps and redraw the plot with the sweep's title and budgets;
+//! the header tells the kind of a table written without it. Every kind's first two columns
+//! are the trial (or world) and the strategy, which is all `merge` needs to order rows. In
+//! the strategy comparisons an unsolved trial costs the largest budget + 1 iterations, as
+//! the thesis counts it; in the interleaving comparison an unsolved trial has no execution
+//! cost after planning and the statistics are over the solved trials.
 
 use crate::experiment::fail;
 use crate::plot;
@@ -18,13 +22,17 @@ use std::process::ExitCode;
 pub enum Kind {
     Gates,
     Strategies,
+    Interleave,
 }
 
 impl Kind {
+    const ALL: [Kind; 3] = [Kind::Gates, Kind::Strategies, Kind::Interleave];
+
     fn name(self) -> &'static str {
         match self {
             Kind::Gates => "gates",
             Kind::Strategies => "strategies",
+            Kind::Interleave => "interleave",
         }
     }
 
@@ -33,13 +41,14 @@ impl Kind {
         match self {
             Kind::Gates => "world\tstrategy\tsolved\titerations\twall_s",
             Kind::Strategies => "trial\tstrategy\tsolved\titerations\twall_s",
+            Kind::Interleave => {
+                "trial\ttraversal\tb\texec_cost\texec_after_plan\tplanning_iterations\tsolved"
+            }
         }
     }
 
     fn from_header(line: &str) -> Option<Kind> {
-        [Kind::Gates, Kind::Strategies]
-            .into_iter()
-            .find(|k| k.header() == line)
+        Kind::ALL.into_iter().find(|k| k.header() == line)
     }
 }
 
@@ -87,11 +96,8 @@ impl Sweep {
 
     fn parse(line: &str) -> Option<Sweep> {
         let mut fields = line.strip_prefix(COMMENT)?.split('\t');
-        let kind = match fields.next()? {
-            "gates" => Kind::Gates,
-            "strategies" => Kind::Strategies,
-            _ => return None,
-        };
+        let name = fields.next()?;
+        let kind = Kind::ALL.into_iter().find(|k| k.name() == name)?;
         let mut settings = Vec::new();
         let mut shard = None;
         for f in fields {
@@ -121,8 +127,10 @@ impl Sweep {
         self.budgets().into_iter().max()
     }
 
+    /// The strategies (or traversals) in the sweep's order.
     fn strategies(&self) -> Vec<String> {
         self.get("strategies")
+            .or_else(|| self.get("traversals"))
             .map(|l| l.split(',').map(String::from).collect())
             .unwrap_or_default()
     }
@@ -145,6 +153,14 @@ impl Sweep {
                 g("file"),
                 g("trials"),
                 g("focus"),
+                g("seed")
+            ),
+            Kind::Interleave => format!(
+                "Task {} ({}): {} trials, execution rate {} per iteration, seed {}",
+                g("task"),
+                g("file"),
+                g("trials"),
+                g("exec-rate"),
                 g("seed")
             ),
         }
@@ -187,6 +203,15 @@ pub fn strategies_arg(list: &str) -> Result<Vec<String>, String> {
     Ok(names)
 }
 
+/// A row of a table: its trial (or world), its strategy (or traversal), and its text.
+pub trait TableRow: Sized {
+    fn index(&self) -> u64;
+    fn strategy(&self) -> &str;
+    /// The row as a line of the table, without the newline.
+    fn line(&self) -> String;
+    fn parse(line: &str) -> Option<Self>;
+}
+
 /// One trial of one strategy.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {
@@ -198,29 +223,121 @@ pub struct Row {
     pub wall_s: f64,
 }
 
-fn parse_row(line: &str) -> Option<Row> {
-    let c: Vec<&str> = line.split('\t').collect();
-    let [index, strategy, solved, iterations, wall_s] = c.as_slice() else {
-        return None;
-    };
-    Some(Row {
-        index: index.parse().ok()?,
-        strategy: strategy.to_string(),
-        solved: match *solved {
-            "1" => true,
-            "0" => false,
-            _ => return None,
-        },
-        iterations: iterations.parse().ok()?,
-        wall_s: wall_s.parse().ok()?,
-    })
+fn parse_flag(s: &str) -> Option<bool> {
+    match s {
+        "1" => Some(true),
+        "0" => Some(false),
+        _ => None,
+    }
+}
+
+impl TableRow for Row {
+    fn index(&self) -> u64 {
+        self.index
+    }
+
+    fn strategy(&self) -> &str {
+        &self.strategy
+    }
+
+    fn line(&self) -> String {
+        format!(
+            "{}\t{}\t{}\t{}\t{:.6}",
+            self.index,
+            self.strategy,
+            u8::from(self.solved),
+            self.iterations,
+            self.wall_s
+        )
+    }
+
+    fn parse(line: &str) -> Option<Row> {
+        let c: Vec<&str> = line.split('\t').collect();
+        let [index, strategy, solved, iterations, wall_s] = c.as_slice() else {
+            return None;
+        };
+        Some(Row {
+            index: index.parse().ok()?,
+            strategy: strategy.to_string(),
+            solved: parse_flag(solved)?,
+            iterations: iterations.parse().ok()?,
+            wall_s: wall_s.parse().ok()?,
+        })
+    }
+}
+
+/// One trial of one traversal in the interleaving comparison.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExecRow {
+    pub index: u64,
+    pub traversal: String,
+    /// The branching factor the traversal used: B for `expected:B`, the tree's final mean
+    /// branching factor for `dynamic`, none for the others.
+    pub b: Option<f64>,
+    /// All the robot moved, during planning and after.
+    pub exec_cost: f64,
+    /// What following the plan cost once it was complete; none for an unsolved trial.
+    pub exec_after_plan: Option<f64>,
+    pub planning_iterations: u64,
+    pub solved: bool,
+}
+
+/// A number that may be absent, written `-` then.
+fn optional(v: Option<f64>) -> String {
+    v.map_or_else(|| "-".into(), |v| format!("{v:.6}"))
+}
+
+fn parse_optional(s: &str) -> Option<Option<f64>> {
+    if s == "-" {
+        return Some(None);
+    }
+    s.parse::<f64>().ok().filter(|v| v.is_finite()).map(Some)
+}
+
+impl TableRow for ExecRow {
+    fn index(&self) -> u64 {
+        self.index
+    }
+
+    fn strategy(&self) -> &str {
+        &self.traversal
+    }
+
+    fn line(&self) -> String {
+        format!(
+            "{}\t{}\t{}\t{:.6}\t{}\t{}\t{}",
+            self.index,
+            self.traversal,
+            optional(self.b),
+            self.exec_cost,
+            optional(self.exec_after_plan),
+            self.planning_iterations,
+            u8::from(self.solved)
+        )
+    }
+
+    fn parse(line: &str) -> Option<ExecRow> {
+        let c: Vec<&str> = line.split('\t').collect();
+        let [index, traversal, b, cost, after, iterations, solved] = c.as_slice() else {
+            return None;
+        };
+        Some(ExecRow {
+            index: index.parse().ok()?,
+            traversal: traversal.to_string(),
+            b: parse_optional(b)?,
+            exec_cost: parse_optional(cost)??,
+            exec_after_plan: parse_optional(after)?,
+            planning_iterations: iterations.parse().ok()?,
+            solved: parse_flag(solved)?,
+        })
+    }
 }
 
 /// Writes the table, with the comment line when the settings are known.
-pub fn write_rows(
+pub fn write_rows<R: TableRow>(
     kind: Kind,
     sweep: Option<&Sweep>,
-    rows: &[Row],
+    rows: &[R],
     out: Option<&PathBuf>,
 ) -> Result<(), String> {
     let mut text = String::new();
@@ -231,14 +348,8 @@ pub fn write_rows(
     text.push_str(kind.header());
     text.push('\n');
     for r in rows {
-        text.push_str(&format!(
-            "{}\t{}\t{}\t{}\t{:.6}\n",
-            r.index,
-            r.strategy,
-            u8::from(r.solved),
-            r.iterations,
-            r.wall_s
-        ));
+        text.push_str(&r.line());
+        text.push('\n');
     }
     match out {
         Some(p) => {
@@ -253,7 +364,8 @@ pub fn write_rows(
 
 #[derive(clap::Args, Debug)]
 pub struct MergeArgs {
-    /// Shard tables written by `ctask experiment gates --shard` or `strategies --shard`.
+    /// Shard tables written by `ctask experiment gates`, `strategies` or `interleave` with
+    /// `--shard`.
     #[arg(required = true)]
     files: Vec<PathBuf>,
     #[arg(long, value_name = "FILE")]
@@ -263,11 +375,12 @@ pub struct MergeArgs {
     plot: Option<PathBuf>,
 }
 
-/// One table read back.
+/// One table read back: its rows as lines, each with where it stands in the file, checked
+/// against the kind's columns only when they are merged.
 struct Table {
     kind: Kind,
     sweep: Option<Sweep>,
-    rows: Vec<Row>,
+    rows: Vec<(String, String)>,
 }
 
 fn read_table(path: &Path) -> Result<Table, String> {
@@ -290,14 +403,13 @@ fn read_table(path: &Path) -> Result<Table, String> {
             sweep = Some(s);
             continue;
         }
-        let Some(k) = kind else {
+        if kind.is_none() {
             let k = Kind::from_header(line).ok_or_else(|| {
-                format!(
-                    "{}: expected the header `{}` or `{}`",
-                    at(),
-                    Kind::Gates.header(),
-                    Kind::Strategies.header()
-                )
+                let headers: Vec<String> = Kind::ALL
+                    .iter()
+                    .map(|k| format!("`{}`", k.header()))
+                    .collect();
+                format!("{}: expected the header {}", at(), headers.join(" or "))
             })?;
             if sweep.as_ref().is_some_and(|s| s.kind != k) {
                 return Err(format!(
@@ -307,8 +419,8 @@ fn read_table(path: &Path) -> Result<Table, String> {
             }
             kind = Some(k);
             continue;
-        };
-        rows.push(parse_row(line).ok_or_else(|| format!("{}: not a row of {}", at(), k.header()))?);
+        }
+        rows.push((at(), line.to_string()));
     }
     let kind = kind.ok_or_else(|| format!("`{name}` holds no table header"))?;
     Ok(Table { kind, sweep, rows })
@@ -368,20 +480,45 @@ fn merge_files(a: &MergeArgs) -> Result<(), String> {
         }
         None => None,
     };
-    let mut rows: Vec<Row> = tables.into_iter().flat_map(|t| t.rows).collect();
+    let lines: Vec<(String, String)> = tables.into_iter().flat_map(|t| t.rows).collect();
+    match kind {
+        Kind::Gates | Kind::Strategies => {
+            let rows = merged::<Row>(kind, whole.as_ref(), lines, a)?;
+            report(kind, whole.as_ref(), &rows, a.plot.as_deref())
+        }
+        Kind::Interleave => {
+            let rows = merged::<ExecRow>(kind, whole.as_ref(), lines, a)?;
+            report_execution(whole.as_ref(), &rows, a.plot.as_deref())
+        }
+    }
+}
+
+/// The shards' rows read as `kind`'s, in the order one machine writes them, and written.
+fn merged<R: TableRow>(
+    kind: Kind,
+    whole: Option<&Sweep>,
+    lines: Vec<(String, String)>,
+    a: &MergeArgs,
+) -> Result<Vec<R>, String> {
+    let mut rows = lines
+        .iter()
+        .map(|(at, line)| {
+            R::parse(line).ok_or_else(|| format!("{at}: not a row of {}", kind.header()))
+        })
+        .collect::<Result<Vec<R>, String>>()?;
     // One machine writes trial by trial, each trial's strategies in the sweep's order,
     // which is the order the settings list, or else the order any shard's first trial
     // shows them in.
-    let mut order = whole.as_ref().map(Sweep::strategies).unwrap_or_default();
+    let mut order = whole.map(Sweep::strategies).unwrap_or_default();
     for r in &rows {
-        if !order.contains(&r.strategy) {
-            order.push(r.strategy.clone());
+        if !order.iter().any(|o| o == r.strategy()) {
+            order.push(r.strategy().to_string());
         }
     }
     let rank = |s: &str| order.iter().position(|o| o == s).unwrap_or(usize::MAX);
-    rows.sort_by_key(|r| (r.index, rank(&r.strategy)));
-    write_rows(kind, whole.as_ref(), &rows, a.out.as_ref())?;
-    report(kind, whole.as_ref(), &rows, a.plot.as_deref())
+    rows.sort_by_key(|r| (r.index(), rank(r.strategy())));
+    write_rows(kind, whole, &rows, a.out.as_ref())?;
+    Ok(rows)
 }
 
 /// The summary on stderr and, when asked for, the plot.
@@ -485,29 +622,7 @@ fn summarize(name: &str, rows: &[&Row], budget: Option<u64>) -> Summary {
             (false, None) => r.iterations as f64 + 1.0,
         })
         .collect();
-    cost.sort_by(f64::total_cmp);
-    let n = cost.len();
-    let mean = cost.iter().sum::<f64>() / n.max(1) as f64;
-    let var = if n > 1 {
-        cost.iter().map(|c| (c - mean).powi(2)).sum::<f64>() / (n - 1) as f64
-    } else {
-        0.0
-    };
-    // Nearest-rank quantiles.
-    let q = |p: f64| {
-        if n == 0 {
-            0.0
-        } else {
-            cost[((p * n as f64).ceil() as usize).clamp(1, n) - 1]
-        }
-    };
-    let median = if n == 0 {
-        0.0
-    } else if n % 2 == 1 {
-        cost[n / 2]
-    } else {
-        (cost[n / 2 - 1] + cost[n / 2]) / 2.0
-    };
+    let stats = Stats::of(&mut cost);
     let mut solved_at: Vec<u64> = rows
         .iter()
         .filter(|r| r.solved)
@@ -524,12 +639,59 @@ fn summarize(name: &str, rows: &[&Row], budget: Option<u64>) -> Summary {
             0.0
         },
         name: name.into(),
-        n,
+        n: stats.n,
         solved_at,
-        mean,
-        sigma: var.sqrt(),
-        median,
-        p90: q(0.9),
+        mean: stats.mean,
+        sigma: stats.sigma,
+        median: stats.median,
+        p90: stats.p90,
+    }
+}
+
+/// The sample statistics the summaries give.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Stats {
+    n: usize,
+    mean: f64,
+    /// The sample standard deviation (n − 1 in the denominator).
+    sigma: f64,
+    median: f64,
+    p90: f64,
+}
+
+impl Stats {
+    /// The statistics of `values`, which it sorts; all zero for none.
+    fn of(values: &mut [f64]) -> Stats {
+        values.sort_by(f64::total_cmp);
+        let n = values.len();
+        let mean = values.iter().sum::<f64>() / n.max(1) as f64;
+        let var = if n > 1 {
+            values.iter().map(|c| (c - mean).powi(2)).sum::<f64>() / (n - 1) as f64
+        } else {
+            0.0
+        };
+        // Nearest-rank quantiles.
+        let q = |p: f64| {
+            if n == 0 {
+                0.0
+            } else {
+                values[((p * n as f64).ceil() as usize).clamp(1, n) - 1]
+            }
+        };
+        let median = if n == 0 {
+            0.0
+        } else if n % 2 == 1 {
+            values[n / 2]
+        } else {
+            (values[n / 2 - 1] + values[n / 2]) / 2.0
+        };
+        Stats {
+            n,
+            mean,
+            sigma: var.sqrt(),
+            median,
+            p90: q(0.9),
+        }
     }
 }
 
@@ -566,8 +728,26 @@ fn summary(sums: &[Summary]) {
             s.rate
         );
     }
-    for (i, a) in sums.iter().enumerate() {
-        for b in &sums[i + 1..] {
+    let tested: Vec<(&str, Stats)> = sums
+        .iter()
+        .map(|s| {
+            let st = Stats {
+                n: s.n,
+                mean: s.mean,
+                sigma: s.sigma,
+                median: s.median,
+                p90: s.p90,
+            };
+            (s.name.as_str(), st)
+        })
+        .collect();
+    z_tests(&mut e, &tested);
+}
+
+/// A two-sample z-test of the means between every pair.
+fn z_tests(e: &mut impl Write, sums: &[(&str, Stats)]) {
+    for (i, (an, a)) in sums.iter().enumerate() {
+        for (bn, b) in &sums[i + 1..] {
             let se =
                 (a.sigma.powi(2) / a.n.max(1) as f64 + b.sigma.powi(2) / b.n.max(1) as f64).sqrt();
             let z = if se > 0.0 {
@@ -576,13 +756,86 @@ fn summary(sums: &[Summary]) {
                 0.0
             };
             let p = erfc(z.abs() / std::f64::consts::SQRT_2);
-            let _ = writeln!(
-                e,
-                "z-test {} vs {}: z = {z:.2}, p = {p:.2e}",
-                a.name, b.name
-            );
+            let _ = writeln!(e, "z-test {an} vs {bn}: z = {z:.2}, p = {p:.2e}");
         }
     }
+}
+
+/// The traversals in the order their first rows show them, each with its rows.
+fn by_traversal(rows: &[ExecRow]) -> Vec<(&str, Vec<&ExecRow>)> {
+    let mut groups: Vec<(&str, Vec<&ExecRow>)> = Vec::new();
+    for r in rows {
+        match groups.iter_mut().find(|(n, _)| *n == r.traversal) {
+            Some((_, g)) => g.push(r),
+            None => groups.push((&r.traversal, vec![r])),
+        }
+    }
+    groups
+}
+
+/// The interleaving comparison's summary on stderr and, when asked for, its plot: per
+/// traversal the execution cost after planning over the solved trials (mean, σ, median),
+/// the whole cost moved, the planning iterations and the mean branching factor, then a
+/// z-test of the cost after planning between every pair.
+pub fn report_execution(
+    sweep: Option<&Sweep>,
+    rows: &[ExecRow],
+    plot_to: Option<&Path>,
+) -> Result<(), String> {
+    let groups = by_traversal(rows);
+    let mut e = std::io::stderr().lock();
+    let _ = writeln!(
+        e,
+        "{:<14} {:>6} {:>7} {:>10} {:>8} {:>8} {:>10} {:>10} {:>7}",
+        "traversal",
+        "trials",
+        "solved",
+        "after mean",
+        "sigma",
+        "median",
+        "exec mean",
+        "iter mean",
+        "b mean"
+    );
+    let mut tested = Vec::new();
+    let mut series = Vec::new();
+    for (name, g) in &groups {
+        let mut after: Vec<f64> = g.iter().filter_map(|r| r.exec_after_plan).collect();
+        let st = Stats::of(&mut after);
+        let mean = |v: &mut dyn Iterator<Item = f64>| {
+            let (sum, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+            (n > 0).then(|| sum / n as f64)
+        };
+        let cost = mean(&mut g.iter().map(|r| r.exec_cost)).unwrap_or(0.0);
+        let iterations = mean(&mut g.iter().map(|r| r.planning_iterations as f64)).unwrap_or(0.0);
+        let b = mean(&mut g.iter().filter_map(|r| r.b))
+            .map_or_else(|| "-".to_string(), |b| format!("{b:.3}"));
+        let _ = writeln!(
+            e,
+            "{:<14} {:>6} {:>7} {:>10.2} {:>8.2} {:>8.2} {:>10.2} {:>10.1} {:>7}",
+            name,
+            g.len(),
+            g.iter().filter(|r| r.solved).count(),
+            st.mean,
+            st.sigma,
+            st.median,
+            cost,
+            iterations,
+            b
+        );
+        tested.push((*name, st));
+        series.push(plot::Sample {
+            name: name.to_string(),
+            values: after,
+        });
+    }
+    z_tests(&mut e, &tested);
+    drop(e);
+    if let Some(path) = plot_to {
+        let title = sweep.map_or_else(|| "ctask experiment interleave".to_string(), Sweep::title);
+        plot::distributions(&plot::Distributions { title, series }, path)?;
+    }
+    Ok(())
 }
 
 /// The success rate per budget and strategy.

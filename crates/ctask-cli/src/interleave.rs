@@ -1,0 +1,218 @@
+//! `ctask experiment interleave FILE`: the traversal comparison of thesis §6.2 (Fig. 6.3) on
+//! any task of a `.ctask` file. Each trial plans the task once per traversal, through the
+//! facade as `ctask run --execute` does, with a seed derived from the sweep seed and the
+//! trial number alone: every traversal sees the same searches, which take the same
+//! iterations with a robot as without, so the traversals differ only in where the robot
+//! was when the plan was complete. The table is the same for any thread count; the
+//! summary and the plot are `sweep.rs`'s.
+
+use crate::experiment::fail;
+use crate::sweep::{self, ExecRow, Kind, Sweep};
+use ctask::{DocumentOptions, Execution, Program, Registry, RunOptions};
+use rayon::prelude::*;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(clap::Args, Debug)]
+pub struct InterleaveArgs {
+    /// The `.ctask` file.
+    #[arg(value_name = "FILE")]
+    file: PathBuf,
+    /// The task to run (default: the file's only task, or its first).
+    #[arg(long)]
+    task: Option<String>,
+    /// Trials per traversal.
+    #[arg(long, default_value_t = 30)]
+    trials: u64,
+    /// Comma-separated traversals (`conservative`, `greedy`, `expected:B` with B ≥ 1,
+    /// `dynamic`), or `all` for conservative, greedy, expected:1.5 and dynamic. The table's
+    /// `b` column holds B for `expected:B`, the tree's mean branching factor at the end of
+    /// the run for `dynamic`, and `-` for the others.
+    #[arg(long, default_value = "all")]
+    traversals: String,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Cost units (radians and metres of joint-space path) the robot moves per planner
+    /// iteration.
+    #[arg(long, default_value_t = ctask::DEFAULT_EXEC_RATE, value_name = "R")]
+    exec_rate: f64,
+    /// Seconds of wall-clock time a trial may take before it stops unsolved, so that one
+    /// stuck trial cannot hold up the sweep. A run it stops is the one result that depends
+    /// on the machine; the summary counts such runs.
+    #[arg(long, default_value_t = 120.0, value_name = "S")]
+    time_limit: f64,
+    /// Run the K-th of N parts of the sweep (1-based): the trials i with i mod N = K − 1.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// Where to write the rows (default: standard output).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Draw the distribution of the execution cost after planning per traversal (SVG) here.
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
+}
+
+/// What `--traversals all` runs: every traversal, with the thesis' fixed branching factor.
+const ALL: &[&str] = &["conservative", "greedy", "expected:1.5", "dynamic"];
+
+/// The `--traversals` argument as the traversals' own names (`expected: 2` reads as
+/// `expected:2`), each once.
+fn traversals_arg(list: &str, rate: f64) -> Result<Vec<String>, String> {
+    let given: Vec<&str> = if list == "all" {
+        ALL.to_vec()
+    } else {
+        list.split(',').map(str::trim).collect()
+    };
+    let mut names: Vec<String> = Vec::new();
+    for g in given {
+        let name = Execution::simulated(g, rate)
+            .map_err(|e| format!("--traversals: {e}"))?
+            .traversal
+            .name();
+        if names.contains(&name) {
+            return Err(format!("--traversals: `{name}` is listed twice"));
+        }
+        names.push(name);
+    }
+    Ok(names)
+}
+
+pub fn interleave(a: InterleaveArgs) -> ExitCode {
+    if !(a.exec_rate.is_finite() && a.exec_rate >= 0.0) {
+        return fail(format!(
+            "--exec-rate is {}; it must be a non-negative number of cost units per planner iteration",
+            a.exec_rate
+        ));
+    }
+    let names = match traversals_arg(&a.traversals, a.exec_rate) {
+        Ok(n) => n,
+        Err(e) => return fail(e),
+    };
+    let (k, n) = match sweep::shard_arg(a.shard.as_deref()) {
+        Ok(kn) => kn,
+        Err(e) => return fail(e),
+    };
+    if a.trials == 0 {
+        return fail("--trials must be at least 1");
+    }
+    if !(a.time_limit.is_finite() && a.time_limit > 0.0) {
+        return fail("--time-limit must be a positive number of seconds");
+    }
+    let path = a.file.display().to_string();
+    let program = match crate::open_program(&a.file, 1) {
+        Ok(p) => p,
+        Err(code) => return code,
+    };
+    let task = match crate::resolve_task(&program, &path, a.task.as_deref()) {
+        Ok(t) => t,
+        Err(e) => return fail(e),
+    };
+    if program.is_gate_task(&task) {
+        return fail(format!(
+            "the task `{task}` runs in a gate world, which has no robot to execute its trajectories"
+        ));
+    }
+    // A task that does not compile fails every trial alike: say so once, before the sweep.
+    if let Err(e) = program.hierarchy(&task, Registry::with_builtins()) {
+        crate::render_to_stderr(&program.sources, &[e.to_diagnostic()]);
+        return ExitCode::from(1);
+    }
+    let pairs: Vec<(u64, &String)> = (0..a.trials)
+        .filter(|i| i % n == k - 1)
+        .flat_map(|i| names.iter().map(move |t| (i, t)))
+        .collect();
+    let results: Vec<Result<ExecRow, ctask::Diagnostic>> = pairs
+        .par_iter()
+        .map(|&(i, traversal)| {
+            // The strategy sweep's derivation, so that trial i's seed depends on i alone.
+            let opts = RunOptions {
+                seed: ctask_gates::world_seed(a.seed, i),
+                timeout_s: Some(a.time_limit),
+                ..RunOptions::default()
+            };
+            trial(&program, &task, &opts, traversal, a.exec_rate).map(|mut r| {
+                r.index = i;
+                r
+            })
+        })
+        .collect();
+    let mut rows = Vec::with_capacity(results.len());
+    for r in results {
+        match r {
+            Ok(row) => rows.push(row),
+            Err(d) => {
+                crate::render_to_stderr(&program.sources, &[d]);
+                return ExitCode::from(1);
+            }
+        }
+    }
+    let settings = Sweep::new(
+        Kind::Interleave,
+        &[
+            ("file", path),
+            ("task", task),
+            ("trials", a.trials.to_string()),
+            ("traversals", names.join(",")),
+            ("seed", a.seed.to_string()),
+            ("exec-rate", a.exec_rate.to_string()),
+            ("time-limit", a.time_limit.to_string()),
+        ],
+        (k, n),
+    );
+    if let Err(e) = sweep::write_rows(Kind::Interleave, Some(&settings), &rows, a.out.as_ref()) {
+        return fail(e);
+    }
+    let unsolved = rows.iter().filter(|r| !r.solved).count();
+    eprintln!(
+        "{} trials × {} traversals at {} cost units per iteration; {unsolved} runs unsolved (iteration or time limit, or nothing left to try), left out of the cost after planning",
+        rows.len() / names.len().max(1),
+        names.len(),
+        a.exec_rate
+    );
+    match sweep::report_execution(Some(&settings), &rows, a.plot.as_deref()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => fail(e),
+    }
+}
+
+/// One run of `task` with a simulated robot under `traversal`; the row's trial number is
+/// the caller's to set.
+fn trial(
+    program: &Program,
+    task: &str,
+    opts: &RunOptions,
+    traversal: &str,
+    rate: f64,
+) -> Result<ExecRow, ctask::Diagnostic> {
+    // `traversals_arg` read every name and wrote it as the traversal names itself.
+    let execution =
+        Execution::simulated(traversal, rate).expect("the traversal names were checked");
+    let plan = program
+        .run_interleaved(
+            task,
+            Registry::with_builtins(),
+            opts,
+            execution,
+            DocumentOptions::default(),
+            &mut |_| {},
+        )
+        .map_err(|e| e.to_diagnostic())?;
+    let report = plan.report;
+    let executed = report
+        .execution
+        .expect("an interleaved run records its execution");
+    let b = match traversal.strip_prefix("expected:") {
+        Some(b) => b.parse().ok(),
+        None if traversal == "dynamic" => Some(executed.mean_branching),
+        None => None,
+    };
+    Ok(ExecRow {
+        index: 0,
+        traversal: traversal.to_string(),
+        b,
+        exec_cost: executed.cost,
+        exec_after_plan: executed.cost_after_plan,
+        planning_iterations: report.stats.iterations,
+        solved: report.solved,
+    })
+}
