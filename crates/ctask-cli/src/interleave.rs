@@ -15,38 +15,18 @@ use std::process::ExitCode;
 
 #[derive(clap::Args, Debug)]
 pub struct InterleaveArgs {
-    /// The `.ctask` file.
-    #[arg(value_name = "FILE")]
-    file: PathBuf,
-    /// The task to run (default: the file's only task, or its first).
-    #[arg(long)]
-    task: Option<String>,
-    /// Trials per traversal.
-    #[arg(long, default_value_t = 30)]
-    trials: u64,
+    #[command(flatten)]
+    sweep: sweep::TaskSweepArgs,
     /// Comma-separated traversals (`conservative`, `greedy`, `expected:B` with B ≥ 1,
     /// `dynamic`), or `all` for conservative, greedy, expected:1.5 and dynamic. The table's
     /// `b` column holds B for `expected:B`, the tree's mean branching factor at the end of
     /// the run for `dynamic`, and `-` for the others.
     #[arg(long, default_value = "all")]
     traversals: String,
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
     /// Cost units (radians and metres of joint-space path) the robot moves per planner
     /// iteration.
     #[arg(long, default_value_t = ctask::DEFAULT_EXEC_RATE, value_name = "R")]
     exec_rate: f64,
-    /// Seconds of wall-clock time a trial may take before it stops unsolved, so that one
-    /// stuck trial cannot hold up the sweep. A run it stops is the one result that depends
-    /// on the machine; the summary counts such runs.
-    #[arg(long, default_value_t = 120.0, value_name = "S")]
-    time_limit: f64,
-    /// Run the K-th of N parts of the sweep (1-based): the trials i with i mod N = K − 1.
-    #[arg(long, value_name = "K/N")]
-    shard: Option<String>,
-    /// Where to write the rows (default: standard output).
-    #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
     /// Draw the distribution of the execution cost after planning per traversal (SVG) here.
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
@@ -88,24 +68,13 @@ pub fn interleave(a: InterleaveArgs) -> ExitCode {
         Ok(n) => n,
         Err(e) => return fail(e),
     };
-    let (k, n) = match sweep::shard_arg(a.shard.as_deref()) {
+    let (k, n) = match a.sweep.check() {
         Ok(kn) => kn,
         Err(e) => return fail(e),
     };
-    if a.trials == 0 {
-        return fail("--trials must be at least 1");
-    }
-    if !(a.time_limit.is_finite() && a.time_limit > 0.0) {
-        return fail("--time-limit must be a positive number of seconds");
-    }
-    let path = a.file.display().to_string();
-    let program = match crate::open_program(&a.file, 1) {
-        Ok(p) => p,
+    let (program, task) = match a.sweep.open() {
+        Ok(pt) => pt,
         Err(code) => return code,
-    };
-    let task = match crate::resolve_task(&program, &path, a.task.as_deref()) {
-        Ok(t) => t,
-        Err(e) => return fail(e),
     };
     if program.is_gate_task(&task) {
         return fail(format!(
@@ -117,7 +86,7 @@ pub fn interleave(a: InterleaveArgs) -> ExitCode {
         crate::render_to_stderr(&program.sources, &[e.to_diagnostic()]);
         return ExitCode::from(1);
     }
-    let pairs: Vec<(u64, &String)> = (0..a.trials)
+    let pairs: Vec<(u64, &String)> = (0..a.sweep.trials)
         .filter(|i| i % n == k - 1)
         .flat_map(|i| names.iter().map(move |t| (i, t)))
         .collect();
@@ -126,8 +95,8 @@ pub fn interleave(a: InterleaveArgs) -> ExitCode {
         .map(|&(i, traversal)| {
             // The strategy sweep's derivation, so that trial i's seed depends on i alone.
             let opts = RunOptions {
-                seed: ctask_gates::world_seed(a.seed, i),
-                timeout_s: Some(a.time_limit),
+                seed: ctask_gates::world_seed(a.sweep.seed, i),
+                timeout_s: Some(a.sweep.time_limit),
                 ..RunOptions::default()
             };
             trial(&program, &task, &opts, traversal, a.exec_rate).map(|mut r| {
@@ -149,17 +118,22 @@ pub fn interleave(a: InterleaveArgs) -> ExitCode {
     let settings = Sweep::new(
         Kind::Interleave,
         &[
-            ("file", path),
+            ("file", a.sweep.file.display().to_string()),
             ("task", task),
-            ("trials", a.trials.to_string()),
+            ("trials", a.sweep.trials.to_string()),
             ("traversals", names.join(",")),
-            ("seed", a.seed.to_string()),
+            ("seed", a.sweep.seed.to_string()),
             ("exec-rate", a.exec_rate.to_string()),
-            ("time-limit", a.time_limit.to_string()),
+            ("time-limit", a.sweep.time_limit.to_string()),
         ],
         (k, n),
     );
-    if let Err(e) = sweep::write_rows(Kind::Interleave, Some(&settings), &rows, a.out.as_ref()) {
+    if let Err(e) = sweep::write_rows(
+        Kind::Interleave,
+        Some(&settings),
+        &rows,
+        a.sweep.out.as_ref(),
+    ) {
         return fail(e);
     }
     let unsolved = rows.iter().filter(|r| !r.solved).count();

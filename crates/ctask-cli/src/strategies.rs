@@ -15,15 +15,8 @@ use std::time::Instant;
 
 #[derive(clap::Args, Debug)]
 pub struct StrategiesArgs {
-    /// The `.ctask` file.
-    #[arg(value_name = "FILE")]
-    file: PathBuf,
-    /// The task to run (default: the file's only task, or its first).
-    #[arg(long)]
-    task: Option<String>,
-    /// Trials per strategy.
-    #[arg(long, default_value_t = 30)]
-    trials: u64,
+    #[command(flatten)]
+    sweep: sweep::TaskSweepArgs,
     /// Comma-separated policies, or `all` for every policy there is.
     #[arg(long, default_value = "all")]
     strategies: String,
@@ -31,22 +24,9 @@ pub struct StrategiesArgs {
     /// is every trial's iteration limit.
     #[arg(long, value_name = "LIST")]
     budgets: String,
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
     /// Depth focus on top of each policy; 0 runs the policies alone, as the thesis does.
     #[arg(long, default_value_t = 0.0)]
     focus: f64,
-    /// Seconds of wall-clock time a trial may take before it stops unsolved, so that one
-    /// stuck trial cannot hold up the sweep. A run it stops is the one result that depends
-    /// on the machine; the summary counts such runs.
-    #[arg(long, default_value_t = 120.0, value_name = "S")]
-    time_limit: f64,
-    /// Run the K-th of N parts of the sweep (1-based): the trials i with i mod N = K − 1.
-    #[arg(long, value_name = "K/N")]
-    shard: Option<String>,
-    /// Where to write the rows (default: standard output).
-    #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
     /// Draw the success rate against the budget and the iterations per strategy (SVG) here.
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
@@ -78,43 +58,32 @@ pub fn strategies(a: StrategiesArgs) -> ExitCode {
         Ok(b) => b,
         Err(e) => return fail(e),
     };
-    let (k, n) = match sweep::shard_arg(a.shard.as_deref()) {
+    let (k, n) = match a.sweep.check() {
         Ok(kn) => kn,
         Err(e) => return fail(e),
     };
-    if a.trials == 0 {
-        return fail("--trials must be at least 1");
-    }
-    if !(a.time_limit.is_finite() && a.time_limit > 0.0) {
-        return fail("--time-limit must be a positive number of seconds");
-    }
     if !(0.0..=1.0).contains(&a.focus) {
         return fail("--focus must be between 0 and 1");
     }
-    let path = a.file.display().to_string();
-    let program = match crate::open_program(&a.file, 1) {
-        Ok(p) => p,
+    let (program, task) = match a.sweep.open() {
+        Ok(pt) => pt,
         Err(code) => return code,
-    };
-    let task = match crate::resolve_task(&program, &path, a.task.as_deref()) {
-        Ok(t) => t,
-        Err(e) => return fail(e),
     };
     let budget = budgets.last().copied().unwrap_or(1);
     let options = |strategy: &str, seed: u64| RunOptions {
         seed,
         max_iterations: Some(budget),
-        timeout_s: Some(a.time_limit),
+        timeout_s: Some(a.sweep.time_limit),
         policy: strategy.into(),
         focus: a.focus,
         ..RunOptions::default()
     };
     // A task that does not compile fails every trial alike: say so once, before the sweep.
-    if let Err(d) = runnable(&program, &task, &options(&names[0], a.seed)) {
+    if let Err(d) = runnable(&program, &task, &options(&names[0], a.sweep.seed)) {
         crate::render_to_stderr(&program.sources, &[d]);
         return ExitCode::from(1);
     }
-    let pairs: Vec<(u64, &String)> = (0..a.trials)
+    let pairs: Vec<(u64, &String)> = (0..a.sweep.trials)
         .filter(|i| i % n == k - 1)
         .flat_map(|i| names.iter().map(move |s| (i, s)))
         .collect();
@@ -122,7 +91,7 @@ pub fn strategies(a: StrategiesArgs) -> ExitCode {
         .par_iter()
         .map(|&(i, strategy)| {
             // The gate sweep's derivation, so that trial i's seed depends on i alone.
-            let seed = ctask_gates::world_seed(a.seed, i);
+            let seed = ctask_gates::world_seed(a.sweep.seed, i);
             let t0 = Instant::now();
             let (solved, iterations) = trial(&program, &task, &options(strategy, seed))?;
             Ok(Row {
@@ -153,18 +122,23 @@ pub fn strategies(a: StrategiesArgs) -> ExitCode {
     let settings = Sweep::new(
         Kind::Strategies,
         &[
-            ("file", path),
+            ("file", a.sweep.file.display().to_string()),
             ("task", task),
-            ("trials", a.trials.to_string()),
+            ("trials", a.sweep.trials.to_string()),
             ("strategies", names.join(",")),
             ("budgets", list(&budgets)),
-            ("seed", a.seed.to_string()),
+            ("seed", a.sweep.seed.to_string()),
             ("focus", a.focus.to_string()),
-            ("time-limit", a.time_limit.to_string()),
+            ("time-limit", a.sweep.time_limit.to_string()),
         ],
         (k, n),
     );
-    if let Err(e) = sweep::write_rows(Kind::Strategies, Some(&settings), &rows, a.out.as_ref()) {
+    if let Err(e) = sweep::write_rows(
+        Kind::Strategies,
+        Some(&settings),
+        &rows,
+        a.sweep.out.as_ref(),
+    ) {
         return fail(e);
     }
     let timed_out = rows

@@ -558,6 +558,58 @@ pub fn report(
     Ok(())
 }
 
+/// What every sweep over one task of a `.ctask` file takes.
+#[derive(clap::Args, Debug)]
+pub struct TaskSweepArgs {
+    /// The `.ctask` file.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// The task to run (default: the first task of FILE itself, not of its imports).
+    #[arg(long)]
+    pub task: Option<String>,
+    /// Trials per strategy or traversal.
+    #[arg(long, default_value_t = 30)]
+    pub trials: u64,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Seconds of wall-clock time a trial may take before it stops unsolved, so that one
+    /// stuck trial cannot hold up the sweep. A run it stops is the one result that depends
+    /// on the machine; the summary counts such runs.
+    #[arg(long, default_value_t = 120.0, value_name = "S")]
+    pub time_limit: f64,
+    /// Run the K-th of N parts of the sweep (1-based): the trials i with i mod N = K − 1.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Where to write the rows (default: standard output).
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+}
+
+impl TaskSweepArgs {
+    /// The shard `(k, n)` once the counts and limits are checked, or what is wrong.
+    pub fn check(&self) -> Result<(u64, u64), String> {
+        let kn = shard_arg(self.shard.as_deref())?;
+        if self.trials == 0 {
+            return Err("--trials must be at least 1".into());
+        }
+        if !(self.time_limit.is_finite() && self.time_limit > 0.0) {
+            return Err("--time-limit must be a positive number of seconds".into());
+        }
+        Ok(kn)
+    }
+
+    /// The checked program and the name of the task to sweep, or the exit already
+    /// reported.
+    pub fn open(&self) -> Result<(ctask::Program, String), ExitCode> {
+        let path = self.file.display().to_string();
+        let program = crate::open_program(&self.file, 1)?;
+        match crate::resolve_task(&program, &path, self.task.as_deref()) {
+            Ok(t) => Ok((program, t)),
+            Err(e) => Err(fail(e)),
+        }
+    }
+}
+
 /// A strategy's results: the solved trials' iterations and the cost statistics.
 struct Summary {
     name: String,
