@@ -7,9 +7,8 @@
 //! summary and the plot are `sweep.rs`'s.
 
 use crate::experiment::fail;
-use crate::sweep::{self, ExecRow, Kind, Sweep};
+use crate::sweep::{self, ExecRow, Kind};
 use ctask::{DocumentOptions, Execution, Program, Registry, RunOptions};
-use rayon::prelude::*;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -86,16 +85,11 @@ pub fn interleave(a: InterleaveArgs) -> ExitCode {
         crate::render_to_stderr(&program.sources, &[e.to_diagnostic()]);
         return ExitCode::from(1);
     }
-    let pairs: Vec<(u64, &String)> = (0..a.sweep.trials)
-        .filter(|i| i % n == k - 1)
-        .flat_map(|i| names.iter().map(move |t| (i, t)))
-        .collect();
-    let results: Vec<Result<ExecRow, ctask::Diagnostic>> = pairs
-        .par_iter()
-        .map(|&(i, traversal)| {
-            // The strategy sweep's derivation, so that trial i's seed depends on i alone.
+    let rows = match a
+        .sweep
+        .run_trials((k, n), &names, &program, |i, seed, traversal| {
             let opts = RunOptions {
-                seed: ctask_gates::world_seed(a.sweep.seed, i),
+                seed,
                 timeout_s: Some(a.sweep.time_limit),
                 ..RunOptions::default()
             };
@@ -103,29 +97,15 @@ pub fn interleave(a: InterleaveArgs) -> ExitCode {
                 r.index = i;
                 r
             })
-        })
-        .collect();
-    let mut rows = Vec::with_capacity(results.len());
-    for r in results {
-        match r {
-            Ok(row) => rows.push(row),
-            Err(d) => {
-                crate::render_to_stderr(&program.sources, &[d]);
-                return ExitCode::from(1);
-            }
-        }
-    }
-    let settings = Sweep::new(
+        }) {
+        Ok(rows) => rows,
+        Err(code) => return code,
+    };
+    let settings = a.sweep.settings(
         Kind::Interleave,
-        &[
-            ("file", a.sweep.file.display().to_string()),
-            ("task", task),
-            ("trials", a.sweep.trials.to_string()),
-            ("traversals", names.join(",")),
-            ("seed", a.sweep.seed.to_string()),
-            ("exec-rate", a.exec_rate.to_string()),
-            ("time-limit", a.sweep.time_limit.to_string()),
-        ],
+        task,
+        &[("traversals", names.join(","))],
+        &[("exec-rate", a.exec_rate.to_string())],
         (k, n),
     );
     if let Err(e) = sweep::write_rows(

@@ -6,9 +6,8 @@
 //! share of trials solved within b iterations; the summary and the plot are `sweep.rs`'s.
 
 use crate::experiment::fail;
-use crate::sweep::{self, Kind, Row, Sweep};
+use crate::sweep::{self, Kind, Row};
 use ctask::{Program, Registry, RunOptions};
-use rayon::prelude::*;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -83,15 +82,9 @@ pub fn strategies(a: StrategiesArgs) -> ExitCode {
         crate::render_to_stderr(&program.sources, &[d]);
         return ExitCode::from(1);
     }
-    let pairs: Vec<(u64, &String)> = (0..a.sweep.trials)
-        .filter(|i| i % n == k - 1)
-        .flat_map(|i| names.iter().map(move |s| (i, s)))
-        .collect();
-    let results: Vec<Result<Row, ctask::Diagnostic>> = pairs
-        .par_iter()
-        .map(|&(i, strategy)| {
-            // The gate sweep's derivation, so that trial i's seed depends on i alone.
-            let seed = ctask_gates::world_seed(a.sweep.seed, i);
+    let rows = match a
+        .sweep
+        .run_trials((k, n), &names, &program, |i, seed, strategy| {
             let t0 = Instant::now();
             let (solved, iterations) = trial(&program, &task, &options(strategy, seed))?;
             Ok(Row {
@@ -101,36 +94,21 @@ pub fn strategies(a: StrategiesArgs) -> ExitCode {
                 iterations,
                 wall_s: t0.elapsed().as_secs_f64(),
             })
-        })
-        .collect();
-    let mut rows = Vec::with_capacity(results.len());
-    for r in results {
-        match r {
-            Ok(row) => rows.push(row),
-            Err(d) => {
-                crate::render_to_stderr(&program.sources, &[d]);
-                return ExitCode::from(1);
-            }
-        }
-    }
+        }) {
+        Ok(rows) => rows,
+        Err(code) => return code,
+    };
     let list = |v: &[u64]| {
         v.iter()
             .map(u64::to_string)
             .collect::<Vec<String>>()
             .join(",")
     };
-    let settings = Sweep::new(
+    let settings = a.sweep.settings(
         Kind::Strategies,
-        &[
-            ("file", a.sweep.file.display().to_string()),
-            ("task", task),
-            ("trials", a.sweep.trials.to_string()),
-            ("strategies", names.join(",")),
-            ("budgets", list(&budgets)),
-            ("seed", a.sweep.seed.to_string()),
-            ("focus", a.focus.to_string()),
-            ("time-limit", a.sweep.time_limit.to_string()),
-        ],
+        task,
+        &[("strategies", names.join(",")), ("budgets", list(&budgets))],
+        &[("focus", a.focus.to_string())],
         (k, n),
     );
     if let Err(e) = sweep::write_rows(

@@ -598,6 +598,59 @@ impl TaskSweepArgs {
         Ok(kn)
     }
 
+    /// Runs `run(trial, seed, name)` for every trial of the shard `(k, n)` and every name,
+    /// on rayon's threads, trial i's seed derived from the sweep seed and i alone (as the
+    /// gate sweep derives its worlds'), so every name sees the same seeds and the rows,
+    /// in trial then name order, do not depend on the thread count. The first failure is
+    /// rendered and becomes the exit.
+    pub fn run_trials<R: Send>(
+        &self,
+        (k, n): (u64, u64),
+        names: &[String],
+        program: &ctask::Program,
+        run: impl Fn(u64, u64, &String) -> Result<R, ctask::Diagnostic> + Sync,
+    ) -> Result<Vec<R>, ExitCode> {
+        use rayon::prelude::*;
+        let pairs: Vec<(u64, &String)> = (0..self.trials)
+            .filter(|i| i % n == k - 1)
+            .flat_map(|i| names.iter().map(move |s| (i, s)))
+            .collect();
+        let results: Vec<Result<R, ctask::Diagnostic>> = pairs
+            .par_iter()
+            .map(|&(i, name)| run(i, ctask_gates::world_seed(self.seed, i), name))
+            .collect();
+        results
+            .into_iter()
+            .collect::<Result<Vec<R>, _>>()
+            .map_err(|d| {
+                crate::render_to_stderr(&program.sources, &[d]);
+                ExitCode::from(1)
+            })
+    }
+
+    /// The settings line of a sweep of `kind` over `task`: the file, the task and the
+    /// trials, then `names` (what the sweep compares), the seed, `options`, and the time
+    /// limit.
+    pub fn settings(
+        &self,
+        kind: Kind,
+        task: String,
+        names: &[(&str, String)],
+        options: &[(&str, String)],
+        shard: (u64, u64),
+    ) -> Sweep {
+        let mut s = vec![
+            ("file", self.file.display().to_string()),
+            ("task", task),
+            ("trials", self.trials.to_string()),
+        ];
+        s.extend(names.iter().cloned());
+        s.push(("seed", self.seed.to_string()));
+        s.extend(options.iter().cloned());
+        s.push(("time-limit", self.time_limit.to_string()));
+        Sweep::new(kind, &s, shard)
+    }
+
     /// The checked program and the name of the task to sweep, or the exit already
     /// reported.
     pub fn open(&self) -> Result<(ctask::Program, String), ExitCode> {
