@@ -38,6 +38,17 @@ fn model(example: &str) -> Model {
     checked.model
 }
 
+/// Checks a self-contained program given as text (no file it imports exists).
+fn check_text(src: &str) -> ctask_check::ctask::Checked {
+    let mut sources = SourceMap::new();
+    check(
+        &mut sources,
+        "inline.ctask",
+        src.as_bytes(),
+        &mut ctask_check::ctask::MemoryLoader::new(),
+    )
+}
+
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() < 1e-9
 }
@@ -262,13 +273,7 @@ fn a_chain_on_a_chain_starts_at_the_end_of_its_last_link() {
   chain head from torso at (0, 0, 0.1) { joint h1 revolute }
 }
 ";
-    let mut sources = SourceMap::new();
-    let checked = check(
-        &mut sources,
-        "chains.ctask",
-        src.as_bytes(),
-        &mut ctask_check::ctask::MemoryLoader::new(),
-    );
+    let checked = check_text(src);
     assert!(
         !has_errors(&checked.diagnostics),
         "{:?}",
@@ -296,13 +301,7 @@ fn a_chain_on_a_chain_starts_at_the_end_of_its_last_link() {
 #[test]
 fn a_missing_import_is_the_root_error_without_a_cascade() {
     let src = "import \"nothere.ctask\"\n\ntask t in lab = grasp(cup) goal attached(cup)\n";
-    let mut sources = SourceMap::new();
-    let checked = check(
-        &mut sources,
-        "main.ctask",
-        src.as_bytes(),
-        &mut ctask_check::ctask::MemoryLoader::new(),
-    );
+    let checked = check_text(src);
     let errors: Vec<_> = checked
         .diagnostics
         .iter()
