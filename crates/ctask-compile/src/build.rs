@@ -419,7 +419,7 @@ impl Builder {
                 let (frame, anchor) = self.frame(frame, env, span)?;
                 let region = PoseRegion {
                     frame,
-                    offset: anchor * crate::scene::geom_pose(pose),
+                    offset: anchor * pose.geometry(),
                     bounds: [[0.0; 2]; 6],
                 };
                 let id = self.node(format!("{path}/pose {group}"), "pose", span, parent)?;

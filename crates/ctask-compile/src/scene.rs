@@ -44,14 +44,6 @@ pub struct TaskWorld {
     pub touching_pairs: usize,
 }
 
-pub fn geom_pose(p: &model::Pose) -> Pose {
-    p.geometry()
-}
-
-pub fn geom_shape(s: &model::Shape) -> Shape {
-    s.geometry()
-}
-
 /// The finger joint of a hand.
 pub fn finger_joint(hand: &str) -> String {
     format!("{hand}.finger")
@@ -83,7 +75,7 @@ pub fn build_robot(r: &model::Robot) -> Result<(Robot, RobotLayout), String> {
     for l in &r.links {
         b.link(l.name.clone());
         for (s, p) in &l.shapes {
-            b.geometry(&l.name, geom_shape(s), geom_pose(p));
+            b.geometry(&l.name, s.geometry(), p.geometry());
         }
     }
     for j in &r.joints {
@@ -104,7 +96,7 @@ pub fn build_robot(r: &model::Robot) -> Result<(Robot, RobotLayout), String> {
             kind,
             &r.links[j.parent.idx()].name,
             &r.links[j.child.idx()].name,
-            geom_pose(&j.origin),
+            j.origin.geometry(),
             limits,
         );
     }
@@ -119,13 +111,13 @@ pub fn build_robot(r: &model::Robot) -> Result<(Robot, RobotLayout), String> {
             },
             &r.links[h.link.idx()].name,
             &fingers,
-            geom_pose(&h.tcp),
+            h.tcp.geometry(),
             vec![VarLimit::new(lo, hi)],
         );
         b.tool(
             h.name.clone(),
             &r.links[h.link.idx()].name,
-            geom_pose(&h.tcp),
+            h.tcp.geometry(),
         );
         b.hand(h.name.clone(), &[&finger_joint(&h.name)], &h.name);
     }
@@ -250,8 +242,8 @@ pub fn task_world(model: &Model, task: &Task) -> Result<TaskWorld, String> {
     let mut regions = Vec::new();
     let mut objects = Vec::new();
     for e in &sc.entities {
-        let shape = geom_shape(&e.shape);
-        let pose = geom_pose(&e.pose);
+        let shape = e.shape.geometry();
+        let pose = e.pose.geometry();
         match e.kind {
             EntityKind::Surface | EntityKind::Obstacle => {
                 fixed

@@ -3,6 +3,11 @@
 use crate::diagnostic::Diagnostic;
 use crate::span::{FileId, Span};
 
+/// The code of a file whose bytes are not UTF-8.
+pub const NOT_UTF8: &str = "E0001";
+/// The code of a file past [`SourceMap::MAX_FILE_BYTES`].
+pub const TOO_LARGE: &str = "E0002";
+
 /// One loaded file.
 #[derive(Clone, Debug)]
 pub struct SourceFile {
@@ -249,7 +254,7 @@ impl SourceMap {
         if bytes.len() > Self::MAX_FILE_BYTES {
             let id = self.add(path, String::new());
             let d = Diagnostic::error(
-                "E0002",
+                TOO_LARGE,
                 format!(
                     "file is too large: more than {} MiB",
                     Self::MAX_FILE_BYTES >> 20
@@ -266,7 +271,7 @@ impl SourceMap {
                 let prefix = String::from_utf8_lossy(&bytes[..valid]).into_owned();
                 let id = self.add(path, prefix);
                 let d = Diagnostic::error(
-                    "E0001",
+                    NOT_UTF8,
                     format!(
                         "file is not valid UTF-8: invalid byte 0x{:02x} at offset {valid}",
                         bytes[valid]

@@ -24,7 +24,7 @@ use ctask_syntax::pddl::hash::{FastMap, FastSet};
 use ctask_syntax::ctask::ast;
 use ctask_syntax::pddl::Diags;
 use ctask_syntax::pddl::suggest::{did_you_mean, suggestion_limit};
-use ctask_syntax::{Diagnostic, FileId, SourceMap, Span};
+use ctask_syntax::{Diagnostic, FileId, SourceMap, Span, source};
 
 pub use builtins::{BUILTIN_PLANNERS, BUILTIN_PREDICATES, BUILTIN_SAMPLERS};
 
@@ -541,8 +541,10 @@ fn root_cause_first(diagnostics: &mut Vec<Diagnostic>) {
     };
     let left_out = diagnostics.iter().filter(|d| unknown(d)).count();
     diagnostics.retain(|d| !unknown(d));
-    // The import that could not be read, or whose bytes are no text (`E0001`, `E0002`).
-    let is_root = |d: &Diagnostic| matches!(d.code, codes::CANNOT_READ | "E0001" | "E0002");
+    // The import that could not be read, or whose bytes are no text or too many.
+    let is_root = |d: &Diagnostic| {
+        [codes::CANNOT_READ, source::NOT_UTF8, source::TOO_LARGE].contains(&d.code)
+    };
     if let Some(i) = diagnostics.iter().position(is_root) {
         let mut root = diagnostics.remove(i);
         if left_out > 0 {
