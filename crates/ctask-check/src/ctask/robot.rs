@@ -36,6 +36,22 @@ struct Build {
     chains: Chains,
     /// The first group whose last joint moves each link (a hand on that link moves with it).
     group_ending_at: FastMap<LinkId, usize>,
+    /// The robot's parts so far put end to end (joint offsets and link shapes), kept as
+    /// parts are added: an offset longer than that is suspicious, and summing every part at
+    /// each offset would cost a robot of many chains the square of its size.
+    length: f64,
+}
+
+fn norm(t: [f64; 3]) -> f64 {
+    (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt()
+}
+
+/// How far a link's shapes reach from its frame, summed.
+fn shapes_length(shapes: &[(Shape, Pose)]) -> f64 {
+    shapes
+        .iter()
+        .map(|(s, p)| reach(s) + norm(p.translation))
+        .sum()
 }
 
 impl Checker<'_> {
@@ -66,6 +82,16 @@ impl Checker<'_> {
             id: self.names.open_robot(),
             chains: Vec::new(),
             group_ending_at: FastMap::default(),
+            length: robot
+                .joints
+                .iter()
+                .map(|j| norm(j.origin.translation))
+                .sum::<f64>()
+                + robot
+                    .links
+                    .iter()
+                    .map(|l| shapes_length(&l.shapes))
+                    .sum::<f64>(),
         };
         debug_assert_eq!(b.id.idx(), self.model.robots.len());
         for (i, j) in robot.joints.iter().enumerate() {
@@ -93,6 +119,7 @@ impl Checker<'_> {
                     let base = self.base(fields, *span);
                     if let Some(fp) = &base.footprint {
                         let at = Pose::from_translation([0.0, 0.0, fp.half_height()]);
+                        b.length += shapes_length(&[(fp.clone(), at)]);
                         robot.links[0].shapes.push((fp.clone(), at));
                     }
                     robot.base = Some(base);
@@ -138,22 +165,10 @@ impl Checker<'_> {
 
     /// Warns about an offset (a tool frame, a chain's mount) longer than everything else of
     /// the robot put end to end: most likely a length meant in centimetres or millimetres.
-    fn offset_within_reach(&mut self, offset: &Pose, at: &ast::At, robot: &Robot, what: &str) {
-        let norm = |t: [f64; 3]| (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
+    fn offset_within_reach(&mut self, offset: &Pose, at: &ast::At, b: &Build, what: &str) {
         let length = norm(offset.translation);
-        let joints: f64 = robot
-            .joints
-            .iter()
-            .map(|j| norm(j.origin.translation))
-            .sum();
-        let links: f64 = robot
-            .links
-            .iter()
-            .flat_map(|l| &l.shapes)
-            .map(|(s, p)| reach(s) + norm(p.translation))
-            .sum();
         // However small the robot, an offset up to a metre is plausible.
-        let reach = (joints + links).max(1.0);
+        let reach = b.length.max(1.0);
         if length > reach {
             self.push(
                 Diagnostic::warning(
@@ -274,7 +289,7 @@ impl Checker<'_> {
         let mut mount = match &c.at {
             Some(at) => {
                 let mount = self.pose(at, &[3]);
-                self.offset_within_reach(&mount, at, robot, "mount offset");
+                self.offset_within_reach(&mount, at, b, "mount offset");
                 mount
             }
             // On another chain, the chain starts where that chain's last link ends, as a
@@ -369,6 +384,7 @@ impl Checker<'_> {
             }
             self.names.declare_link(b.id, &j.name.text, child);
             self.names.declare_joint(b.id, &j.name.text, jid);
+            b.length += norm(origin.translation) + shapes_length(&shapes);
             robot.links.push(Link {
                 name: j.name.text.to_string(),
                 parent_joint: Some(jid),
@@ -549,7 +565,7 @@ impl Checker<'_> {
         let tcp = match &h.tcp {
             Some(at) => {
                 let tcp = self.pose(at, &[3]);
-                self.offset_within_reach(&tcp, at, robot, "tool frame");
+                self.offset_within_reach(&tcp, at, b, "tool frame");
                 tcp
             }
             None => Pose::IDENTITY,
