@@ -109,7 +109,12 @@ impl Policy for MctsDescent {
         self.tree.others().choose(options, rng)
     }
 
-    fn choose_state(&mut self, _: &[OptionKey], states: &[StateId], _: &mut SeededRng) -> usize {
+    fn choose_state(
+        &mut self,
+        options: &[OptionKey],
+        states: &[StateId],
+        rng: &mut SeededRng,
+    ) -> usize {
         self.round = self.round.wrapping_add(1);
         if self.round == 0 {
             self.marks.clear();
@@ -126,15 +131,8 @@ impl Policy for MctsDescent {
         if let Some(i) = self.descend(&|n| self.offered(n)) {
             return i;
         }
-        let log_total = (self.tree.total_attempts().max(1) as f64).ln();
-        let mut best = (0, f64::NEG_INFINITY);
-        for (i, &n) in nodes.iter().enumerate() {
-            let s = score(self.tree.node_distribution(n), log_total);
-            if s > best.1 {
-                best = (i, s);
-            }
-        }
-        best.0
+        // Nothing offered on the way down: the flat argmax over the options.
+        self.tree.choose_state(options, states, rng)
     }
 
     fn choose_state_indexed(
