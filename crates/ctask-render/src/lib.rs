@@ -1,0 +1,3 @@
+//! Pictures of the documents ctask writes. Every renderer reads plain data (a plan
+//! document, a trajectory tree, a hierarchy) and returns the bytes of one file; the CLI
+//! decides where they go.
