@@ -786,6 +786,29 @@ pub enum Term {
     Entity(String),
     /// Every entity the selector covers, as alternatives (a parallel over them).
     Any(Selector),
+    /// `any KIND where COND`: the alternatives of [`Term::Any`], each tried only from the
+    /// configurations where the filter holds of its entity.
+    AnyWhere(Box<Filtered>),
+}
+
+/// The entities a selector covers that meet a condition, checked in each configuration.
+/// In `cond` the entity is the parameter `var`, which follows the enclosing definition's
+/// parameters (and the quantifiers around it).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Filtered {
+    pub selector: Selector,
+    pub var: ParamId,
+    pub cond: Cond,
+}
+
+/// `forall` (`all`) or `exists` over the entities a selector covers; in `body` the entity
+/// is the parameter `var`, as in [`Filtered`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Quant {
+    pub all: bool,
+    pub var: ParamId,
+    pub over: Selector,
+    pub body: Cond,
 }
 
 /// A frame for poses and TSRs: the world, or a point on an entity.
@@ -927,6 +950,8 @@ pub struct TsrExpr {
     pub group: String,
     pub tsr: Tsr,
     pub planning: Planning,
+    /// The coordinates (x, y, z, roll, pitch, yaw) the region keeps along the motion.
+    pub hold: [bool; 6],
 }
 
 /// An automaton (thesis §3.3.2): a repetition over a parallel of its states' branches.
@@ -999,6 +1024,7 @@ pub enum Cond {
     Not(Box<Cond>),
     And(Vec<Cond>),
     Or(Vec<Cond>),
+    Quant(Box<Quant>),
 }
 
 /// Everything a checked program defines.

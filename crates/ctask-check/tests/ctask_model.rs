@@ -138,8 +138,10 @@ fn actions_keep_their_planning_options() {
         group,
         tsr,
         planning,
+        hold,
     } = &**t;
     assert_eq!(group, "arm");
+    assert_eq!(*hold, [false; 6], "a place holds nothing on the way");
     assert_eq!(planning.planner, "cbirrt");
     assert_eq!(planning.count, 8);
     assert_eq!(

@@ -58,6 +58,10 @@ pub struct RunArgs {
     /// After the summary, the attempts and successes of every action that tried something.
     #[arg(long)]
     stats: bool,
+    /// After the summary, every action that tried something: its attempts, successes and
+    /// why its attempts failed, in words.
+    #[arg(long)]
+    explain: bool,
     /// Move a simulated robot over the trajectory tree while the search runs (thesis
     /// ch. 6) and record every edge it traversed in the document.
     #[arg(long)]
@@ -177,8 +181,8 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
     }
     if !args.quiet {
         summary(&task, &report, &program.sources);
-        if args.stats {
-            action_table(&report);
+        if args.stats || args.explain {
+            action_table(&report, args.explain);
         }
     }
     ExitCode::from(if report.solved { SOLVED } else { EXHAUSTED })
@@ -328,13 +332,30 @@ fn summary(task: &str, r: &RunReport, sources: &SourceMap) {
                 format!(" ({}:{}:{})", file.path, p.line + 1, p.character + 1)
             })
             .unwrap_or_default();
+        let what = if f.stats.successes == 0 {
+            "never succeeded"
+        } else {
+            "kept failing"
+        };
         let _ = writeln!(
             e,
-            "  kept failing: {}{at}: {} of {} attempts failed",
+            "  {what}: {}{at}: {} of {} attempts failed",
             f.action,
             f.stats.attempts - f.stats.successes,
             f.stats.attempts
         );
+        if let Some(last) = &f.last {
+            let _ = writeln!(e, "  its last failure: {last}");
+        }
+        if f.reasons.len() > 1
+            || f.reasons
+                .first()
+                .is_some_and(|(r, _)| Some(r) != f.last.as_ref())
+        {
+            for (reason, n) in &f.reasons {
+                let _ = writeln!(e, "    {n:>6} × {reason}");
+            }
+        }
     }
     if r.goal.is_some() && !r.goal_satisfied {
         let _ = writeln!(
@@ -344,19 +365,36 @@ fn summary(task: &str, r: &RunReport, sources: &SourceMap) {
     }
 }
 
-/// Per-action attempts, most attempted first.
-fn action_table(r: &RunReport) {
+/// Per-action attempts, most attempted first; with `reasons`, why each one's attempts
+/// failed below it.
+fn action_table(r: &RunReport, reasons: bool) {
     let mut e = std::io::stderr().lock();
-    let mut rows: Vec<(u64, u64, &str)> = r
+    let mut rows: Vec<_> = r
         .stats
         .per_action
         .iter()
-        .map(|(id, s)| (s.attempts, s.successes, r.nodes.name(*id)))
+        .map(|(id, s)| {
+            (
+                s.attempts,
+                s.successes,
+                r.nodes.name(*id),
+                r.stats.reasons.get(id),
+            )
+        })
         .collect();
     rows.sort_by(|a, b| b.0.cmp(&a.0).then(a.2.cmp(b.2)));
     let _ = writeln!(e, "  {:>9} {:>9}  action", "attempts", "successes");
-    for (a, s, name) in rows {
+    for (a, s, name, why) in rows {
         let _ = writeln!(e, "  {a:>9} {s:>9}  {name}");
+        let Some(why) = why.filter(|_| reasons) else {
+            continue;
+        };
+        for (reason, n) in why.by_count() {
+            let _ = writeln!(e, "  {:>9} {n:>9} × {reason}", "");
+        }
+        if why.other > 0 {
+            let _ = writeln!(e, "  {:>9} {:>9} × other reasons", "", why.other);
+        }
     }
 }
 

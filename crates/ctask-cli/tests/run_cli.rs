@@ -360,3 +360,47 @@ fn a_gate_world_off_the_specification_is_refused_on_its_world() {
         "located on the world: {err}"
     );
 }
+
+#[test]
+fn an_unsolved_run_names_the_action_that_never_succeeded_and_explain_lists_the_reasons() {
+    let file = tmp("blocked.ctask");
+    std::fs::write(
+        &file,
+        r#"
+robot arm {
+  chain arm from base at (0, 0, 0.75) {
+    joint j1 revolute axis z limit -2.9..2.9 link capsule(r: 0.05, len: 0.3)
+    joint j2 revolute axis y limit -1.7..1.7 link capsule(r: 0.05, len: 0.3)
+  }
+  hand gripper on arm { open 0.08 closed 0.0 tcp (0, 0, 0.1) }
+  config bent: arm = [0, 1.5]
+}
+world lab {
+  robot arm at (0, 0)
+  obstacle left:  box(0.3, 0.3, 0.3) at (0.45, 0, 0.9)
+  obstacle right: box(0.3, 0.3, 0.3) at (-0.45, 0, 0.9)
+}
+task bend in lab = move arm to bent via birrt
+"#,
+    )
+    .expect("written");
+    let o = ctask()
+        .arg("run")
+        .arg(&file)
+        .args(["--explain", "--no-timing"])
+        .output()
+        .expect("runs");
+    assert_exit(&o, 3, "ctask");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("never succeeded: bend/move arm"), "{err}");
+    assert!(
+        err.contains("its last failure: the target configuration is in collision: link `"),
+        "{err}"
+    );
+    // The table lists the move with its attempts and, below it, the reason and its count.
+    let table = err.split("successes  action").nth(1).expect("the table");
+    assert!(
+        table.contains("× the target configuration is in collision"),
+        "{err}"
+    );
+}

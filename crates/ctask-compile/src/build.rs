@@ -5,14 +5,15 @@
 //! span in the [`Nodes`] side table.
 
 use crate::cond::{Names, fact_text};
-use crate::filter::GoalFilter;
+use crate::filter::{GoalFilter, StartFilter};
 use crate::index::NameIndex;
+use crate::invariant;
 use crate::nodes::Nodes;
 use crate::registry::{Registry, SamplerArg, SamplerRequest};
 use crate::scene::RobotLayout;
 use ctask_check::model::{
     self, Anchor, ConfigTarget, Expr, ExprKind, Frame, Model, MoveExpr, Planning, PoseExpr,
-    PosesExpr, SamplerValue, Selector, Task, Term, TsrExpr,
+    PosesExpr, SamplerValue, Task, Term, TsrExpr,
 };
 use ctask_core::actions::{
     Automaton, AutomatonState, Branch, Checkpoint, Parallel, PddlAction, Primitive, Repetition,
@@ -121,6 +122,7 @@ impl Builder {
             scene: &self.scene,
             robot: self.task.robot.map(|r| &self.model.robots[r.idx()]),
             index: &self.index,
+            world: &self.model.worlds[self.task.world.idx()],
         }
     }
 
@@ -423,13 +425,14 @@ impl Builder {
                     bounds: [[0.0; 2]; 6],
                 };
                 let id = self.node(format!("{path}/pose {group}"), "pose", span, parent)?;
-                self.region_action(id, group, vars, tool, region, planning, span)
+                self.region_action(id, group, vars, tool, region, [false; 6], planning, span)
             }
             ExprKind::Tsr(t) => {
                 let TsrExpr {
                     group,
                     tsr,
                     planning,
+                    hold,
                 } = &**t;
                 let (vars, tool) = self.group(group, span)?;
                 let tool = tool.ok_or_else(|| err(format!("`{group}` moves no hand"), span))?;
@@ -465,7 +468,7 @@ impl Builder {
                     bounds,
                 };
                 let id = self.node(format!("{path}/tsr {group}"), "tsr", span, parent)?;
-                self.region_action(id, group, vars, tool, region, planning, span)
+                self.region_action(id, group, vars, tool, region, *hold, planning, span)
             }
             ExprKind::Poses(p) => {
                 let PosesExpr {
@@ -620,6 +623,7 @@ impl Builder {
         vars: Vec<usize>,
         tool: ToolId,
         region: PoseRegion,
+        hold: [bool; 6],
         planning: &Planning,
         span: Span,
     ) -> Result<BoxAction, CompileError> {
@@ -627,6 +631,7 @@ impl Builder {
             tool,
             region,
             ik: ctask_robot::sampler_ik(),
+            hold,
         };
         Ok(Box::new(Reach::new(
             id,
@@ -635,22 +640,6 @@ impl Builder {
             Box::new(sampler),
             self.reach(planning, span)?,
         )))
-    }
-
-    /// The entities a selector covers, in world order.
-    fn select(&self, s: &Selector) -> Vec<String> {
-        let Some(sc) = self.model.worlds[self.task.world.idx()].scene() else {
-            return Vec::new();
-        };
-        sc.entities
-            .iter()
-            .filter(|e| match s {
-                Selector::Kind(k) => e.kind == *k,
-                Selector::Class(c) => e.class.as_deref() == Some(c.as_str()),
-                Selector::Names(n) => n.contains(&e.name),
-            })
-            .map(|e| e.name.clone())
-            .collect()
     }
 
     fn call(
@@ -668,10 +657,20 @@ impl Builder {
         let mut choices: Vec<Vec<String>> = Vec::new();
         for a in args {
             choices.push(match a {
-                Term::Any(s) => self.select(s),
+                Term::Any(s) => n.select(s),
+                Term::AnyWhere(f) => n.select(&f.selector),
                 t => vec![n.term(t, env).map_err(|m| err(m, span))?],
             });
         }
+        // The filters of `any … where`, by argument, each with the enclosing definition's
+        // parameters followed by the entity chosen for it.
+        let filters: Vec<Option<&model::Filtered>> = args
+            .iter()
+            .map(|a| match a {
+                Term::AnyWhere(f) => Some(&**f),
+                _ => None,
+            })
+            .collect();
         // The count is known before the combinations are built: a product of thousands of
         // entities is refused without building it.
         let count = choices
@@ -703,9 +702,38 @@ impl Builder {
             let here = format!("{path}/{}({})", def.name, combo.join(", "));
             let id = self.node(here.clone(), "call", span, parent)?;
             let body = self.expr(&def.body, combo, &here, Some(id))?;
-            Ok(Box::new(Sequence::new(id, vec![body])))
+            let call: BoxAction = Box::new(Sequence::new(id, vec![body]));
+            let mut conds = Vec::new();
+            for (f, entity) in filters.iter().zip(combo) {
+                let Some(f) = f else { continue };
+                if f.var.idx() != env.len() {
+                    return Err(err("an `any … where` variable out of order", span));
+                }
+                let mut inner = env.to_vec();
+                inner.push(entity.clone());
+                conds.push(n.cond(&f.cond, &inner).map_err(|m| err(m, span))?);
+            }
+            if conds.is_empty() {
+                return Ok(call);
+            }
+            let cond = if conds.len() == 1 {
+                conds.pop().expect("one condition: checked by the length")
+            } else {
+                GeoCond::And(conds)
+            };
+            let fid = self.node(format!("{here}/where"), "filter", span, Some(id))?;
+            let reg = self.registry.clone();
+            Ok(Box::new(StartFilter::new(
+                fid,
+                call,
+                Box::new(move |scene: &Scene, s: &_| cond.eval(scene, s, reg.as_ref())),
+            )))
         };
-        if combos.len() == 1 && !args.iter().any(|a| matches!(a, Term::Any(_))) {
+        if combos.len() == 1
+            && !args
+                .iter()
+                .any(|a| matches!(a, Term::Any(_) | Term::AnyWhere(_)))
+        {
             return one(&combos[0], parent);
         }
         if combos.is_empty() {
@@ -717,6 +745,46 @@ impl Builder {
             .map(|c| one(c, Some(id)))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Box::new(Parallel::new(id, children)))
+    }
+
+    /// A branch whose every transition has a guard, started only from configurations
+    /// where some guard may hold after its action: one that the action cannot change
+    /// ([`invariant`]) is read where the branch starts, so a branch none of whose guards
+    /// can hold is skipped instead of run to be dropped.
+    fn guarded(
+        &self,
+        action: BoxAction,
+        expr: &Expr,
+        guards: Vec<GeoCond>,
+        env: &[String],
+        path: &str,
+        parent: ActionId,
+    ) -> Result<BoxAction, CompileError> {
+        let writes = invariant::Writes::of(&self.model, expr, &invariant::known(env));
+        let reads: Vec<invariant::Reads> = guards.iter().map(invariant::Reads::of).collect();
+        // Only when every guard can be unchanged somewhere (with nothing in the hand): the
+        // others never skip a branch, and the hierarchy stays as written.
+        let names = |i: usize| self.scene.movables.get(i).map(|m| m.name.as_str());
+        let n = self.scene.movables.len();
+        if !reads
+            .iter()
+            .all(|r| invariant::unchanged(r, &writes, &|_| false, n, &names))
+        {
+            return Ok(action);
+        }
+        let id = self.node(format!("{path}/guards"), "filter", expr.span, Some(parent))?;
+        let reg = self.registry.clone();
+        Ok(Box::new(StartFilter::new(
+            id,
+            action,
+            Box::new(move |scene: &Scene, st: &_| {
+                let name_of = |i: usize| scene.movables.get(i).map(|m| m.name.as_str());
+                guards.iter().zip(&reads).any(|(g, r)| {
+                    !invariant::unchanged_from(r, &writes, st, &name_of)
+                        || g.eval(scene, st, reg.as_ref())
+                })
+            }),
+        )))
     }
 
     fn automaton(
@@ -745,17 +813,26 @@ impl Builder {
                 };
                 let action = self.expr(&branch.action, env, &bpath, Some(bid))?;
                 let mut transitions = Vec::new();
+                // The guards, when every transition has one: those the action cannot change
+                // are decided where the branch starts.
+                let mut guards: Option<Vec<GeoCond>> = Some(Vec::new());
                 for t in &branch.transitions {
                     let guard = match &t.guard {
                         Some(g) => {
                             let c = self.names().cond(g, env).map_err(|m| err(m, t.span))?;
+                            if let Some(v) = &mut guards {
+                                v.push(c.clone());
+                            }
                             let reg = self.registry.clone();
                             Some(Box::new(move |scene: &Scene, st: &_| {
                                 c.eval(scene, st, reg.as_ref())
                             })
                                 as ctask_core::actions::automaton::Guard<Scene>)
                         }
-                        None => None,
+                        None => {
+                            guards = None;
+                            None
+                        }
                     };
                     let target = if a.accepting.contains(&t.target) {
                         Target::Accept
@@ -764,8 +841,12 @@ impl Builder {
                     };
                     transitions.push(Transition { guard, target });
                 }
+                let mut action: BoxAction = Box::new(Sequence::new(bid, vec![action]));
+                if let Some(guards) = guards.filter(|g| !g.is_empty()) {
+                    action = self.guarded(action, &branch.action, guards, env, &bpath, bid)?;
+                }
                 branches.push(Branch {
-                    action: Box::new(Sequence::new(bid, vec![action])),
+                    action,
                     transitions,
                 });
             }

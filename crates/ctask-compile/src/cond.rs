@@ -3,7 +3,7 @@
 //! predicates and bound PDDL predicates are expanded in place.
 
 use crate::index::NameIndex;
-use ctask_check::model::{self, Cond, Model, Term};
+use ctask_check::model::{self, Cond, Model, Selector, Term};
 use ctask_robot::{BuiltinPred, EntityRef, GeoCond, Measure, Scene};
 
 /// How deep user predicates may expand into each other (the checker rejects cycles; this
@@ -22,6 +22,8 @@ pub struct Names<'a> {
     pub scene: &'a Scene,
     pub robot: Option<&'a model::Robot>,
     pub index: &'a NameIndex,
+    /// The task's world, whose entities `any` and the quantifiers range over.
+    pub world: &'a model::World,
 }
 
 /// The entity names bound to the parameters of the definition being compiled.
@@ -35,8 +37,24 @@ impl Names<'_> {
                 .cloned()
                 .ok_or_else(|| "a parameter without a value".to_string()),
             Term::Entity(n) => Ok(n.clone()),
-            Term::Any(_) => Err("`any` is not allowed here".into()),
+            Term::Any(_) | Term::AnyWhere(_) => Err("`any` is not allowed here".into()),
         }
+    }
+
+    /// The entities a selector covers, in world order.
+    pub fn select(&self, s: &Selector) -> Vec<String> {
+        let Some(sc) = self.world.scene() else {
+            return Vec::new();
+        };
+        sc.entities
+            .iter()
+            .filter(|e| match s {
+                Selector::Kind(k) => e.kind == *k,
+                Selector::Class(c) => e.class.as_deref() == Some(c.as_str()),
+                Selector::Names(n) => n.contains(&e.name),
+            })
+            .map(|e| e.name.clone())
+            .collect()
     }
 
     pub fn entity(&self, name: &str) -> Result<EntityRef, String> {
@@ -163,6 +181,25 @@ impl Names<'_> {
                     .map(|c| self.cond_at(c, env, depth + 1, left))
                     .collect::<Result<_, _>>()?,
             ),
+            // A quantifier over the world's entities is the conjunction (or disjunction) of
+            // its body for each of them: the world is fixed, so this is its meaning.
+            Cond::Quant(q) => {
+                if q.var.idx() != env.len() {
+                    return Err("a quantifier's variable out of order".into());
+                }
+                let mut inner = env.to_vec();
+                inner.push(String::new());
+                let mut parts = Vec::new();
+                for e in self.select(&q.over) {
+                    inner[env.len()] = e;
+                    parts.push(self.cond_at(&q.body, &inner, depth + 1, left)?);
+                }
+                if q.all {
+                    GeoCond::And(parts)
+                } else {
+                    GeoCond::Or(parts)
+                }
+            }
         })
     }
 }

@@ -6,7 +6,7 @@ use crate::run::RunReport;
 use ctask_core::StopReason;
 use ctask_index::cmp::CmpOp;
 use ctask_plan::{
-    CompareOp, Comparison, DocGoal, DocStats, Document, Failure, GoalCall, GoalCheck,
+    Cause, CompareOp, Comparison, DocGoal, DocStats, Document, Failure, GoalCall, GoalCheck,
 };
 use ctask_robot::{GeoCond, Scene};
 use std::collections::BTreeMap;
@@ -107,19 +107,27 @@ pub fn document(
         check: report.goal.as_ref().map(|g| goal_check(g, scene)),
     };
     let failure = report.stopped.map(|r| {
-        let (action, attempts, failures) = match &report.failing {
+        let (action, attempts, failures, causes) = match &report.failing {
             Some(f) => (
                 f.action.clone(),
                 f.stats.attempts,
                 f.stats.attempts - f.stats.successes,
+                f.reasons
+                    .iter()
+                    .map(|(reason, count)| Cause {
+                        reason: reason.clone(),
+                        count: *count,
+                    })
+                    .collect(),
             ),
-            None => (task.to_string(), 0, 0),
+            None => (task.to_string(), 0, 0, Vec::new()),
         };
         Failure {
             action,
             attempts,
             failures,
             reason: stop_text(r).to_string(),
+            causes,
         }
     });
     let tree = with_tree.then(|| {

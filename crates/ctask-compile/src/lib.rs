@@ -10,6 +10,7 @@ pub mod cond;
 pub mod document;
 pub mod filter;
 pub mod index;
+pub mod invariant;
 pub mod nodes;
 pub mod record;
 pub mod registry;

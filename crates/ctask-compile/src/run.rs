@@ -126,6 +126,10 @@ pub struct Failing {
     pub action: String,
     pub span: Span,
     pub stats: ActionStats,
+    /// Why its attempts failed, most frequent first, with how often.
+    pub reasons: Vec<(String, u64)>,
+    /// The reason of its last failure, when it gave one.
+    pub last: Option<String>,
 }
 
 /// What a run produced.
@@ -319,12 +323,24 @@ fn run_with(
         None => solved,
     };
     let failing = (!solved)
-        .then(|| stats.most_failing())
+        .then(|| stats.blocking())
         .flatten()
-        .map(|(id, s)| Failing {
-            action: nodes.name(id).to_string(),
-            span: nodes.get(id).map(|n| n.span).unwrap_or_default(),
-            stats: s,
+        .map(|(id, s)| {
+            let why = stats.reasons.get(&id);
+            Failing {
+                action: nodes.name(id).to_string(),
+                span: nodes.get(id).map(|n| n.span).unwrap_or_default(),
+                stats: s,
+                reasons: why
+                    .map(|r| {
+                        r.by_count()
+                            .into_iter()
+                            .map(|(t, n)| (t.to_string(), n))
+                            .collect()
+                    })
+                    .unwrap_or_default(),
+                last: why.and_then(|r| r.last.map(|i| r.counts[i].0.clone())),
+            }
         });
     let tree = graph
         .edges()
@@ -390,36 +406,5 @@ fn executed(
 
 /// What the robot touches in the start state, if anything.
 pub fn start_collision(world: &TaskWorld) -> Option<String> {
-    let scene = &world.scene;
-    let model = match scene.collision_model(&world.start) {
-        Ok(m) => m,
-        Err(e) => return Some(e),
-    };
-    let mut links = vec![ctask_geom::Pose::identity(); scene.robot.links().len()];
-    ctask_geom::forward_kinematics(&scene.robot, &world.start.q, &mut links);
-    let mut ws = model.workspace();
-    let c = model.first_contact(&links, &mut ws)?;
-    let part = |p: ctask_geom::ContactPart| match p {
-        ctask_geom::ContactPart::Link { link, .. } => {
-            format!("link `{}`", scene.robot.link(link).name)
-        }
-        ctask_geom::ContactPart::Attached(i) => format!("the held object {i}"),
-        ctask_geom::ContactPart::World(o) => {
-            // The collision world lists the fixed geometry, then the objects not held.
-            let fixed = scene.fixed.objects().len();
-            let name = if o.idx() < fixed {
-                scene.fixed.objects()[o.idx()].name.clone()
-            } else {
-                scene
-                    .movables
-                    .iter()
-                    .zip(&world.start.held)
-                    .filter(|(_, h)| h.is_none())
-                    .nth(o.idx() - fixed)
-                    .map_or_else(|| "?".to_string(), |(m, _)| m.name.clone())
-            };
-            format!("`{name}`")
-        }
-    };
-    Some(format!("{} touches {}", part(c.a), part(c.b)))
+    world.scene.collision_text(&world.start)
 }

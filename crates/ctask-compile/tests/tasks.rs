@@ -522,3 +522,127 @@ fn predicates_that_use_the_one_before_twice_are_refused_past_the_term_budget() {
     let long = format!("{src}task fetch in far = grab(cube) goal p20(cube)\n");
     assert_fetch_refused(&long, "expands to more than 100000 terms");
 }
+
+/// The objects a plan attaches, in order.
+fn attached_objects(r: &RunReport) -> Vec<usize> {
+    r.segments
+        .iter()
+        .filter_map(|(_, s)| match s {
+            ctask_robot::Segment::Attach { object, .. } => Some(*object),
+            _ => None,
+        })
+        .collect()
+}
+
+#[test]
+fn a_filtered_any_moves_each_cup_once_and_the_quantified_goal_needs_no_names() {
+    for seed in [1, 2, 3] {
+        let r = assert_solved_and_valid("cups_tray.ctask", "cups_to_tray", seed);
+        let mut moved = attached_objects(&r);
+        moved.sort_unstable();
+        assert_eq!(moved, vec![0, 1, 2, 3], "seed {seed}: each cup once");
+    }
+}
+
+/// An automaton whose one branch leads on only when a fact holds that nothing sets.
+const NEVER_OPEN: &str = r#"
+robot arm {
+  chain arm from base at (0, 0, 0.75) {
+    joint j1 revolute axis z limit -2.9..2.9 link capsule(r: 0.05, len: 0.3)
+    joint j2 revolute axis y limit -1.7..1.7 link capsule(r: 0.05, len: 0.3)
+    joint j3 revolute axis y limit -2.0..2.0 link capsule(r: 0.04, len: 0.25)
+    joint j4 revolute axis z limit -2.9..2.9 link cylinder(r: 0.04, h: 0.04)
+  }
+  hand gripper on arm { open 0.08 closed 0.0 tcp (0, 0, 0.1) }
+  config up: arm = [0, 0, 0, 0]
+  config side: arm = [1.0, 0.5, 0.5, 0]
+}
+world lab {
+  robot arm at (0, 0)
+}
+fact door_open()
+task wait in lab = automaton {
+  start here
+  state here {
+    move arm to side via birrt -> there when door_open()
+  }
+  state there {
+    move arm to up via birrt -> done
+  }
+  accept done
+}
+task wait_unguarded in lab = automaton {
+  start here
+  state here {
+    move arm to side via birrt -> there when door_open()
+                               -> here
+  }
+  state there {
+    move arm to up via birrt -> done
+  }
+  accept done
+}
+"#;
+
+#[test]
+fn a_guard_the_action_cannot_change_is_read_before_the_action_runs() {
+    let m = inline_model(NEVER_OPEN);
+    let opts = RunOptions {
+        max_iterations: Some(200),
+        ..RunOptions::default()
+    };
+    // The motion cannot open the door: the branch is not started, so nothing is planned.
+    let r = run_builtin(&m, "wait", &opts).expect("it compiles");
+    assert!(!r.solved);
+    assert_eq!(r.stopped, Some(ctask_core::StopReason::NoWork));
+    assert_eq!(
+        r.states, 1,
+        "only the start state: {:?}",
+        r.stats.per_action
+    );
+    // With a transition that always holds the branch runs, as before.
+    let r = run_builtin(&m, "wait_unguarded", &opts).expect("it compiles");
+    assert!(!r.solved);
+    assert!(r.states > 1);
+}
+
+/// An arm whose one motion ends inside a block.
+const INTO_THE_BLOCK: &str = r#"
+robot arm {
+  chain arm from base at (0, 0, 0.75) {
+    joint j1 revolute axis z limit -2.9..2.9 link capsule(r: 0.05, len: 0.3)
+    joint j2 revolute axis y limit -1.7..1.7 link capsule(r: 0.05, len: 0.3)
+    joint j3 revolute axis y limit -2.0..2.0 link capsule(r: 0.04, len: 0.25)
+    joint j4 revolute axis z limit -2.9..2.9 link cylinder(r: 0.04, h: 0.04)
+  }
+  hand gripper on arm { open 0.08 closed 0.0 tcp (0, 0, 0.1) }
+  config bent: arm = [0, 1.5, 0, 0]
+}
+world lab {
+  robot arm at (0, 0)
+  obstacle left:  box(0.3, 0.3, 0.3) at (0.45, 0, 0.9)
+  obstacle right: box(0.3, 0.3, 0.3) at (-0.45, 0, 0.9)
+}
+task bend in lab = move arm to bent via birrt
+"#;
+
+#[test]
+fn an_unsolved_run_says_why_its_blocking_action_failed() {
+    let m = inline_model(INTO_THE_BLOCK);
+    let r = run_builtin(&m, "bend", &RunOptions::default()).expect("it compiles");
+    assert!(!r.solved);
+    let f = r.failing.clone().expect("a failing action");
+    assert_eq!(f.stats.successes, 0);
+    let last = f.last.clone().expect("a reason");
+    assert!(
+        last.starts_with("the target configuration is in collision: link `")
+            && (last.ends_with("touches `left`") || last.ends_with("touches `right`")),
+        "{last}"
+    );
+    assert_eq!(f.reasons.len(), 1, "{:?}", f.reasons);
+    // The document carries the reasons too.
+    let doc = document(&r, "inline.ctask", "bend", 1, false, false);
+    let causes = &doc.failure.expect("a failure").causes;
+    assert_eq!(causes.len(), 1);
+    assert_eq!(causes[0].reason, last);
+}

@@ -19,4 +19,4 @@ pub use policy::{OptionKey, Policy};
 pub use search::{
     SearchBudget, SearchOutcome, StopReason, deepest_state, find_path, find_path_observed,
 };
-pub use stats::{ActionStats, Stats};
+pub use stats::{ActionStats, Reasons, Stats};

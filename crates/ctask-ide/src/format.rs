@@ -10,13 +10,13 @@ use ctask_syntax::ctask::{MAX_NESTING, Token, TokenKind, tokenize};
 
 /// Tokens that, ending a line, make the next line a continuation.
 const CONTINUE_AFTER: &[&str] = &[
-    "=", "->", "|", "..", ":", "and", "or", "not", "when", "goal", "in", "from", "to", "onto",
-    "via", "budget", "count", "at",
+    "=", "->", "|", "..", ":", "and", "or", "not", "when", "where", "goal", "in", "from", "to",
+    "onto", "via", "budget", "count", "at",
 ];
 /// Tokens that, starting a line, make it a continuation of the previous one.
 const CONTINUE_BEFORE: &[&str] = &[
     "->", "|", "=", ".", "..", "count", "via", "budget", "goal", "and", "or", "when", "at", "yaw",
-    "rpy", "quat", "as", "axis", "limit", "link", "onto", "to", "from", "in",
+    "rpy", "quat", "as", "axis", "limit", "link", "onto", "to", "from", "in", "hold",
 ];
 
 /// Returns `text` formatted; formatting the result again returns it unchanged. `None` when

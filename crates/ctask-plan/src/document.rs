@@ -115,6 +115,16 @@ pub struct Failure {
     pub attempts: u64,
     pub failures: u64,
     pub reason: String,
+    /// Why the action's attempts failed, in words, most frequent first.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub causes: Vec<Cause>,
+}
+
+/// One reason an action's attempts failed, and how many did for it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Cause {
+    pub reason: String,
+    pub count: u64,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

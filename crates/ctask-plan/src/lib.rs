@@ -11,9 +11,9 @@ mod rebuild;
 pub mod validate;
 
 pub use document::{
-    DocExecution, DocGoal, DocJoint, DocJointKind, DocLimit, DocLink, DocObject, DocPose, DocRobot,
-    DocSegment, DocShape, DocState, DocStats, DocTraversal, DocWorld, Document, FORMAT, Failure,
-    ObjectKind,
+    Cause, DocExecution, DocGoal, DocJoint, DocJointKind, DocLimit, DocLink, DocObject, DocPose,
+    DocRobot, DocSegment, DocShape, DocState, DocStats, DocTraversal, DocWorld, Document, FORMAT,
+    Failure, ObjectKind,
 };
 pub use goal::{CompareOp, Comparison, GoalCall, GoalCheck, Truth};
 pub use validate::{Counts, Finding, Report, validate};

@@ -21,16 +21,22 @@ impl EdgeSolver<Scene> for AttachSolver {
         scene: &Scene,
         from: &GeoState,
         _rng: &mut SeededRng,
-        _stats: &mut Stats,
+        stats: &mut Stats,
     ) -> Option<(GeoState, Segment)> {
         if from.held.get(self.object)?.is_some() || from.held.iter().any(Option::is_some) {
+            stats.failure("the hand already holds an object");
             return None;
         }
         let mut links = vec![Pose::identity(); scene.robot.links().len()];
         forward_kinematics(&scene.robot, &from.q, &mut links);
         let tcp = tool_pose(&scene.robot, &links, self.tool);
         let obj = from.objects[self.object];
-        if (obj.translation.vector - tcp.translation.vector).norm() > self.reach {
+        let gap = (obj.translation.vector - tcp.translation.vector).norm();
+        if gap > self.reach {
+            stats.failure(format!(
+                "the tool frame is {gap:.3} m from the object's centre (at most {:.3} m to attach)",
+                self.reach
+            ));
             return None;
         }
         let link = scene.robot.tool(self.tool).link;

@@ -111,6 +111,22 @@ pub struct ConfigPlanning {
 pub struct PathConstraint {
     pub tool: ctask_geom::ToolId,
     pub tsr: ctask_geom::Tsr,
+    /// The coordinates (x, y, z, roll, pitch, yaw) it keeps; the others are open.
+    pub held: [bool; 6],
+}
+
+impl PathConstraint {
+    /// The held coordinates by name, for messages: `z, roll, pitch`.
+    pub fn held_names(&self) -> String {
+        const AXES: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
+        let names: Vec<&str> = AXES
+            .iter()
+            .zip(self.held)
+            .filter(|(_, h)| *h)
+            .map(|(a, _)| *a)
+            .collect();
+        names.join(", ")
+    }
 }
 
 /// How close to a path constraint a state must be to count as on it.
@@ -139,6 +155,10 @@ pub fn plan_group(
     let start: Vec<f64> = vars.iter().map(|v| from.q[*v]).collect();
     if !si.is_valid(&start) {
         // No planner can leave a state in collision; say so rather than search.
+        stats.failure(match scene.collision_text(from) {
+            Some(why) => format!("the motion starts in collision: {why}"),
+            None => "the motion starts in collision".to_string(),
+        });
         stats.count("motion_calls", 1);
         stats.count("motion_start_in_collision", 1);
         stats.add_time("motion", t0.elapsed());
@@ -147,6 +167,9 @@ pub fn plan_group(
     if settings.planner == MotionPlannerKind::Direct {
         // The straight line: valid or not, no search.
         let ok = si.is_valid(target) && si.check_motion(&start, target);
+        if !ok {
+            stats.failure("the straight line to the target is not collision-free");
+        }
         stats.count("motion_calls", 1);
         stats.count("collision_checks", si.stats.validity_checks);
         stats.add_time("collision", si.stats.check_time);
@@ -181,6 +204,23 @@ pub fn plan_group(
             )
         });
     let constrained = held.is_some();
+    let held_names = constraint
+        .map(PathConstraint::held_names)
+        .unwrap_or_default();
+    if let Some(c) = constraint.filter(|_| constrained) {
+        // A path that keeps coordinates must start where they hold.
+        let mut links = vec![ctask_geom::Pose::identity(); scene.robot.links().len()];
+        ctask_geom::forward_kinematics(&scene.robot, &from.q, &mut links);
+        let at = ctask_geom::tool_pose(&scene.robot, &links, c.tool);
+        if c.tsr.distance(&at) > CONSTRAINT_TOLERANCE {
+            stats.failure(format!(
+                "the motion starts where the region's {held_names} do not hold, so it cannot keep them"
+            ));
+            stats.count("motion_calls", 1);
+            stats.add_time("motion", t0.elapsed());
+            return None;
+        }
+    }
     let custom = match (settings.planner, &settings.custom) {
         (MotionPlannerKind::Custom, Some(make)) => Some(make()),
         (MotionPlannerKind::Custom, None) => return None,
@@ -208,6 +248,24 @@ pub fn plan_group(
     stats.add_time("collision", si.stats.check_time);
     stats.add_time("motion", t0.elapsed());
     if !sol.solved() {
+        stats.failure(if si.is_valid(target) {
+            if constrained {
+                format!(
+                    "the motion planner found no path that keeps {held_names} of the region within its budget"
+                )
+            } else {
+                "the motion planner found no path within its budget".to_string()
+            }
+        } else {
+            let mut goal = from.clone();
+            for (v, x) in vars.iter().zip(target) {
+                goal.q[*v] = *x;
+            }
+            match scene.collision_text(&goal) {
+                Some(why) => format!("the target configuration is in collision: {why}"),
+                None => "the target configuration is not valid".to_string(),
+            }
+        });
         stats.count("motion_failures", 1);
         stats.add_time("motion_failed", t0.elapsed());
     }

@@ -27,9 +27,12 @@ impl EdgeSolver<Scene> for DetachSolver {
         scene: &Scene,
         from: &GeoState,
         _rng: &mut SeededRng,
-        _stats: &mut Stats,
+        stats: &mut Stats,
     ) -> Option<(GeoState, Segment)> {
-        from.held.get(self.object)?.as_ref()?;
+        if from.held.get(self.object)?.is_none() {
+            stats.failure("the object is not held");
+            return None;
+        }
         let mut pose = scene.object_poses(from)[self.object];
         if let Some(onto) = self.onto {
             let (shape, at) = scene.entity_geometry(from, onto);
@@ -38,6 +41,17 @@ impl EdgeSolver<Scene> for DetachSolver {
             let bottom = extent_along(own, &pose, &ctask_geom::Vector3::z())[0];
             let drop = bottom - (top + REST_GAP);
             if !(-REST_GAP..=self.max_drop).contains(&drop) {
+                stats.failure(if drop < 0.0 {
+                    format!(
+                        "the object's bottom is {:.3} m below the support's top",
+                        -drop
+                    )
+                } else {
+                    format!(
+                        "the object would drop {drop:.3} m onto the support (at most {:.3} m)",
+                        self.max_drop
+                    )
+                });
                 return None;
             }
             pose.translation.vector.z -= drop;

@@ -150,6 +150,7 @@ impl Reach {
         // draw.
         if q.is_none() {
             cx.stats.count("goal_draws_failed", 1);
+            cx.stats.failure(self.sampler.no_goal());
         }
         let goal = q
             .map(|q| {
@@ -159,12 +160,14 @@ impl Reach {
                 }
                 g
             })
-            .filter(|g| {
-                let ok = scene.valid(g);
-                if !ok {
+            .filter(|g| match scene.invalid_reason(g) {
+                None => true,
+                Some(why) => {
                     cx.stats.count("goal_draws_in_collision", 1);
+                    cx.stats
+                        .failure(format!("the goal configuration is in collision: {why}"));
+                    false
                 }
-                ok
             });
         match goal {
             Some(g) => {
@@ -352,6 +355,7 @@ mod tests {
             tool,
             region,
             ik: sampler_ik(),
+            hold: [false; 6],
         };
         let mut reach = Reach::new(
             ActionId(0),

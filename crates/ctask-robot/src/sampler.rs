@@ -28,6 +28,11 @@ pub trait GoalSampler: std::fmt::Debug {
     fn path_constraint(&self, _scene: &Scene, _from: &GeoState) -> Option<PathConstraint> {
         None
     }
+
+    /// Why a draw gave nothing, in words, for failure reports.
+    fn no_goal(&self) -> &'static str {
+        "IK found no solution for a sampled pose"
+    }
 }
 
 /// IK settings suited to goal sampling: a few restarts per draw, because a failed draw is

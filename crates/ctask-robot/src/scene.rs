@@ -215,6 +215,65 @@ impl Scene {
         }
     }
 
+    /// Why the robot in state `s` is not collision-free, in words ("link `j4` touches
+    /// `shelf`", "the held `cup` touches `table`"); `None` when it is.
+    pub fn collision_text(&self, s: &GeoState) -> Option<String> {
+        let model = match self.collision_model(s) {
+            Ok(m) => m,
+            Err(e) => return Some(e),
+        };
+        self.contact_text(&model, s)
+    }
+
+    /// [`Scene::valid`], saying why not: `Some(reason)` when `s` is in collision.
+    pub fn invalid_reason(&self, s: &GeoState) -> Option<String> {
+        let model = match self.collision_model(s) {
+            Ok(m) => m,
+            Err(e) => return Some(e),
+        };
+        let mut ws = model.workspace();
+        if !model.config_in_collision(&self.robot, &s.q, &mut ws) {
+            return None;
+        }
+        Some(
+            self.contact_text(&model, s)
+                .unwrap_or_else(|| "the robot is in collision".to_string()),
+        )
+    }
+
+    /// The first contact of the robot in state `s` under `model`, in words.
+    fn contact_text(&self, model: &CollisionModel, s: &GeoState) -> Option<String> {
+        let mut links = vec![ctask_geom::Pose::identity(); self.robot.links().len()];
+        ctask_geom::forward_kinematics(&self.robot, &s.q, &mut links);
+        let mut ws = model.workspace();
+        let c = model.first_contact(&links, &mut ws)?;
+        let part = |p: ctask_geom::ContactPart| match p {
+            ctask_geom::ContactPart::Link { link, .. } => {
+                format!("link `{}`", self.robot.link(link).name)
+            }
+            ctask_geom::ContactPart::Attached(i) => match model.attachments().get(i) {
+                Some(a) => format!("the held `{}`", a.name),
+                None => "a held object".to_string(),
+            },
+            ctask_geom::ContactPart::World(o) => {
+                // The collision world lists the fixed geometry, then the objects not held.
+                let fixed = self.fixed.objects().len();
+                let name = if o.idx() < fixed {
+                    self.fixed.objects()[o.idx()].name.clone()
+                } else {
+                    self.movables
+                        .iter()
+                        .zip(&s.held)
+                        .filter(|(_, h)| h.is_none())
+                        .nth(o.idx() - fixed)
+                        .map_or_else(|| "?".to_string(), |(m, _)| m.name.clone())
+                };
+                format!("`{name}`")
+            }
+        };
+        Some(format!("{} touches {}", part(c.a), part(c.b)))
+    }
+
     /// Every link below `link` in the kinematic tree.
     pub fn descendants(&self, link: LinkId) -> Vec<LinkId> {
         let mut out = Vec::new();

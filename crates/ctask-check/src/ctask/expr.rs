@@ -25,12 +25,18 @@ pub(crate) struct Ctx {
     /// True inside a binding, where kind mismatches are binding errors (C0404).
     pub binding: bool,
     pub in_guard: bool,
+    /// True while a condition is lowered: an `any` there is an error.
+    in_condition: bool,
     pub calls: Vec<(ActionId, Span)>,
     pub needs: Vec<(Need, Span)>,
     pub plans: Vec<PlanId>,
     pub traverses: Vec<Span>,
     /// The `predicate` definitions the body's conditions use.
     pub preds: Vec<PredicateId>,
+    /// The names bound by the quantifiers and `any … where` filters around the condition
+    /// being lowered, innermost last: each is the parameter after the definition's own
+    /// (`params` holds them at its end while they are in scope).
+    bound: Vec<DefId>,
 }
 
 impl Ctx {
@@ -43,19 +49,49 @@ impl Ctx {
             first_param,
             binding: false,
             in_guard: false,
+            in_condition: false,
             calls: Vec::new(),
             needs: Vec::new(),
             plans: Vec::new(),
             traverses: Vec::new(),
             preds: Vec::new(),
+            bound: Vec::new(),
         }
+    }
+
+    /// Runs `f` with `param` bound to `def`, the name defined at its span (a quantifier's
+    /// variable), as the parameter after those in scope; returns the parameter's index and
+    /// what `f` returned.
+    fn binding<T>(
+        &mut self,
+        param: Param,
+        def: Option<DefId>,
+        f: impl FnOnce(&mut Self) -> T,
+    ) -> (usize, T) {
+        let index = self.params.len();
+        let saved = self.params.clone();
+        let mut params = saved.to_vec();
+        params.push(param);
+        self.params = params.into();
+        if let Some(d) = def {
+            self.bound.push(d);
+        }
+        let out = f(self);
+        if def.is_some() {
+            self.bound.pop();
+        }
+        self.params = saved;
+        (index, out)
     }
 
     /// The index of the parameter the name `name` refers to, as the table of names
     /// resolved its use (the first, if it is declared twice).
     pub fn param(&self, name: &ast::Ident, names: &Names) -> Option<usize> {
-        let first = self.first_param?;
         let d = names.use_at(name.span)?;
+        if let Some(k) = self.bound.iter().rposition(|b| *b == d) {
+            return Some(self.params.len() - self.bound.len() + k);
+        }
+        let first = self.first_param?;
         let i = d.idx().checked_sub(first.idx())?;
         (self.params.get(i)?.span == names.def(d).name_span).then_some(i)
     }
@@ -102,19 +138,26 @@ impl Checker<'_> {
     ) -> Term {
         match v {
             ast::Value::Path(p) => self.term_path(p, want, ctx, what_of),
-            ast::Value::Any(sel, span) => {
-                let (selector, ty) = if let Some(k) = EntityKind::of(&sel.text) {
-                    (Selector::Kind(k), EntityType::kind(k))
-                } else if self.names.class_kinds(&sel.text).is_some() {
-                    (
-                        Selector::Class(sel.text.as_str().to_owned()),
-                        EntityType {
-                            kinds: Vec::new(),
-                            classes: Classes::one(&sel.text),
-                        },
-                    )
-                } else {
-                    self.unknown_kind_or_class(sel, &["object", "surface", "obstacle", "region"]);
+            ast::Value::Any(any, span) => {
+                let sel = &any.kind;
+                if ctx.in_condition {
+                    self.error_with(|| {
+                        Diagnostic::error(
+                            codes::WRONG_VALUE,
+                            format!(
+                                "`any` chooses among an action's arguments; it cannot stand for {}",
+                                what_of()
+                            ),
+                            *span,
+                        )
+                        .with_hint(format!(
+                            "in a condition, say `exists x: {0} . …` or `forall x: {0} . …`",
+                            sel.text
+                        ))
+                    });
+                    return Term::Entity(String::new());
+                }
+                let Some((selector, ty)) = self.selector(sel) else {
                     return Term::Any(Selector::Names(Vec::new()));
                 };
                 if !self.type_fits(&ty, want) {
@@ -132,7 +175,21 @@ impl Checker<'_> {
                         )
                     });
                 }
-                Term::Any(selector)
+                let Some(filter) = &any.filter else {
+                    return Term::Any(selector);
+                };
+                let param = Param {
+                    name: sel.text.as_str().to_owned(),
+                    ty,
+                    span: sel.span,
+                };
+                let def = self.names.def_at(sel.span);
+                let (var, cond) = ctx.binding(param, def, |ctx| self.cond_in(filter, ctx));
+                Term::AnyWhere(Box::new(Filtered {
+                    selector,
+                    var: ParamId::from_idx(var),
+                    cond,
+                }))
             }
             other => {
                 self.error_with(|| {
@@ -509,11 +566,13 @@ impl Checker<'_> {
             ast::ExprKind::Tsr(g, fields, opts) => {
                 self.need_group(g, ctx);
                 let tsr = self.tsr(fields, span, ctx);
+                let hold = self.hold(&opts.hold, &tsr);
                 let planning = self.planning(opts, builtins::DEFAULT_TSR_PLANNER, true, true, span);
                 ExprKind::Tsr(Box::new(TsrExpr {
                     group: g.text.as_str().to_owned(),
                     tsr,
                     planning,
+                    hold,
                 }))
             }
             ast::ExprKind::Hand(h, setting) => {
@@ -883,6 +942,43 @@ impl Checker<'_> {
         Tsr { frame, bounds }
     }
 
+    /// The coordinates a `tsr … hold` names: each an axis of the region, once, and not
+    /// `free` (a free coordinate has nothing to keep).
+    fn hold(&mut self, names: &[ast::Ident], tsr: &Tsr) -> [bool; 6] {
+        const AXES: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
+        let mut hold = [false; 6];
+        for n in names {
+            let Some(i) = AXES.iter().position(|a| *a == n.text) else {
+                self.unknown(codes::UNKNOWN_FIELD, "TSR coordinate", n, AXES);
+                continue;
+            };
+            if hold[i] {
+                self.push(Diagnostic::warning(
+                    codes::DUPLICATE,
+                    format!("`{}` is held twice", n.text),
+                    n.span,
+                ));
+            } else if tsr.bounds[i].is_none() {
+                self.push(
+                    Diagnostic::error(
+                        codes::WRONG_VALUE,
+                        format!(
+                            "`{}` is `free` in this region, so there is nothing to hold",
+                            n.text
+                        ),
+                        n.span,
+                    )
+                    .with_hint(format!(
+                        "give `{}` a value or a range, or leave it out of `hold`",
+                        n.text
+                    )),
+                );
+            }
+            hold[i] = true;
+        }
+        hold
+    }
+
     fn automaton(&mut self, a: &ast::Automaton, span: Span, ctx: &mut Ctx) -> Automaton {
         // The states in order. The table of names defines the states in a row, then the
         // names only accepted, and resolves each use to the first state of its name: `of_def`
@@ -1108,6 +1204,13 @@ impl Checker<'_> {
     }
 
     fn cond_in(&mut self, c: &ast::Cond, ctx: &mut Ctx) -> Cond {
+        let outer = std::mem::replace(&mut ctx.in_condition, true);
+        let out = self.cond_kind(c, ctx);
+        ctx.in_condition = outer;
+        out
+    }
+
+    fn cond_kind(&mut self, c: &ast::Cond, ctx: &mut Ctx) -> Cond {
         match &c.kind {
             ast::CondKind::True => Cond::True,
             ast::CondKind::False => Cond::False,
@@ -1119,6 +1222,43 @@ impl Checker<'_> {
                 let value = self.length(n);
                 self.pred(p, Some((*op, value, n.span)), ctx)
             }
+            ast::CondKind::Quant(q) => {
+                let Some((over, ty)) = self.selector(&q.kind) else {
+                    return Cond::True;
+                };
+                let param = Param {
+                    name: q.var.text.as_str().to_owned(),
+                    ty,
+                    span: q.var.span,
+                };
+                let def = self.names.def_at(q.var.span);
+                let (var, body) = ctx.binding(param, def, |ctx| self.cond_in(&q.body, ctx));
+                Cond::Quant(Box::new(Quant {
+                    all: q.all,
+                    var: ParamId::from_idx(var),
+                    over,
+                    body,
+                }))
+            }
+        }
+    }
+
+    /// The entities a kind or class name covers, and their type; an unknown name is
+    /// reported.
+    fn selector(&mut self, name: &ast::Ident) -> Option<(Selector, EntityType)> {
+        if let Some(k) = EntityKind::of(&name.text) {
+            Some((Selector::Kind(k), EntityType::kind(k)))
+        } else if self.names.class_kinds(&name.text).is_some() {
+            Some((
+                Selector::Class(name.text.as_str().to_owned()),
+                EntityType {
+                    kinds: Vec::new(),
+                    classes: Classes::one(&name.text),
+                },
+            ))
+        } else {
+            self.unknown_kind_or_class(name, &["object", "surface", "obstacle", "region"]);
+            None
         }
     }
 

@@ -481,6 +481,9 @@ pub(crate) struct Checker<'a> {
     fits: std::cell::RefCell<FastMap<(usize, usize, cover::KindMask), (Classes, Classes, bool)>>,
     /// Names of items that did not parse, so their uses are not reported as unknown.
     pub broken: FastSet<String>,
+    /// The words of items that did not parse ([`ast::Module::broken_words`]): an unknown
+    /// name among them is not reported, nor is an item unused that one of them names.
+    pub broken_words: FastSet<String>,
     /// Uses of each definition, for the unused-definition warnings.
     pub used: Used,
     /// For each action, the last body whose calls were made unique that calls it (see
@@ -595,6 +598,7 @@ impl<'a> Checker<'a> {
             fit_counts: Default::default(),
             fits: Default::default(),
             broken: FastSet::default(),
+            broken_words: FastSet::default(),
             used: Used::default(),
             call_marks: Vec::new(),
             bodies_done: 0,
@@ -711,6 +715,10 @@ impl<'a> Checker<'a> {
         // Past the cap the report is dropped: do not compare it with every candidate.
         if self.diags.is_full() {
             self.diags.count_dropped_error();
+            return;
+        }
+        // A name an item that did not parse may define: that item's error is the cause.
+        if self.broken_words.contains(name.text.as_str()) {
             return;
         }
         let mut d = Diagnostic::error(
@@ -932,6 +940,9 @@ impl<'a> Checker<'a> {
         for (_, m) in modules.iter().rev() {
             for (_, id) in &m.broken {
                 self.broken.insert(id.text.to_string());
+            }
+            for w in &m.broken_words {
+                self.broken_words.insert(w.to_string());
             }
         }
         self.declare(&modules);
@@ -1459,7 +1470,10 @@ impl<'a> Checker<'a> {
             let Some(def) = self.names.item(&name.text) else {
                 continue;
             };
-            if self.item_span(def) != name.span || self.used.contains(kind, def.index) {
+            if self.item_span(def) != name.span
+                || self.used.contains(kind, def.index)
+                || self.broken_words.contains(name.text.as_str())
+            {
                 continue;
             }
             self.push(

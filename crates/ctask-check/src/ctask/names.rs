@@ -1633,8 +1633,16 @@ impl<'a> Builder<'a> {
             ast::Value::Path(p) => {
                 self.use_name(p.head(), VALUE_KINDS);
             }
-            ast::Value::Any(n, _) => {
-                self.use_name(n, &[DefKind::Class]);
+            ast::Value::Any(a, span) => {
+                self.use_name(&a.kind, &[DefKind::Class]);
+                if let Some(f) = &a.filter {
+                    // In the filter the kind's name stands for the entity chosen.
+                    self.push_scope();
+                    let sig = format!("{}: {}", a.kind.text, a.kind.text);
+                    self.local(&a.kind.text, DefKind::Param, a.kind.span, sig);
+                    self.cond(f);
+                    self.pop_scope(*span);
+                }
             }
             ast::Value::Shape(s) => self.shape(s),
             _ => {}
@@ -1764,6 +1772,14 @@ impl<'a> Builder<'a> {
                 for c in cs {
                     self.cond(c);
                 }
+            }
+            CondKind::Quant(q) => {
+                self.use_strict(&q.kind, &[DefKind::Class]);
+                self.push_scope();
+                let sig = format!("{}: {}", q.var.text, q.kind.text);
+                self.local(&q.var.text, DefKind::Param, q.var.span, sig);
+                self.cond(&q.body);
+                self.pop_scope(c.span);
             }
         }
     }

@@ -29,6 +29,9 @@ use ctask_strips::{
 };
 use std::time::Instant;
 
+/// The atoms a failure report shows of a symbolic state; the rest are counted.
+const MAX_SHOWN_ATOMS: usize = 24;
+
 /// The true atoms of a state (the bound predicates evaluated on it).
 pub type Evaluate<D> = Box<dyn Fn(&D, &<D as Domain>::State) -> Vec<GroundAtom>>;
 
@@ -268,6 +271,25 @@ impl<D: Domain + 'static> Action<D> for PddlAction<D> {
         cx.stats.count("symbolic_plans", 1);
         cx.stats.add_time("symbolic", t0.elapsed());
         let Some((init, ops)) = found else {
+            // The symbolic state the bound predicates gave, as a user reads it: the reason
+            // is the goal, unreachable from there (or not found within the budget).
+            let mut shown: Vec<String> = fluents.iter().map(|a| self.lifted.fmt_atom(a)).collect();
+            shown.sort();
+            shown.dedup();
+            let more = shown.len().saturating_sub(MAX_SHOWN_ATOMS);
+            shown.truncate(MAX_SHOWN_ATOMS);
+            let mut state = shown.join(" ");
+            if more > 0 {
+                state.push_str(&format!(" … and {more} more"));
+            }
+            cx.stats.failure(format!(
+                "no symbolic plan reaches the goal from the state the bound predicates give: {}",
+                if state.is_empty() {
+                    "(no true atom)".to_string()
+                } else {
+                    state
+                }
+            ));
             cx.stats.attempt(self.id, false);
             return;
         };

@@ -26,6 +26,10 @@ pub struct RingSampler {
 }
 
 impl GoalSampler for RingSampler {
+    fn no_goal(&self) -> &'static str {
+        "no base pose: the robot has no planar base among the group's joints, or the radius is not a range of lengths"
+    }
+
     fn sample(
         &mut self,
         scene: &Scene,

@@ -4,7 +4,7 @@
 //! an object, the region is the held object's (a place region describes where the object
 //! goes); the tool's target follows from the grasp.
 
-use crate::config_planning::{CONSTRAINT_TOLERANCE, PathConstraint};
+use crate::config_planning::PathConstraint;
 use crate::reach::PoseRegion;
 use crate::sampler::{GoalSampler, ik_to};
 use crate::scene::{GeoState, Scene};
@@ -18,6 +18,9 @@ pub struct TsrSampler {
     pub tool: ToolId,
     pub region: PoseRegion,
     pub ik: IkConfig,
+    /// The coordinates (x, y, z, roll, pitch, yaw) the region keeps along the whole motion
+    /// (`tsr … hold`); the others constrain only its end.
+    pub hold: [bool; 6],
 }
 
 /// How close to the region a projected tool pose must come (metres and radians mixed, as in
@@ -53,25 +56,23 @@ impl GoalSampler for TsrSampler {
     /// The region's fixed coordinates (bounds of zero width), held along the path when the
     /// start configuration already satisfies them: a plate slid across a table keeps its
     /// height and stays flat. A start off that manifold has no constraint.
+    /// Only the coordinates the file holds constrain the path, at their bounds; a region
+    /// without `hold` constrains only where the motion ends, even if the tool (or the held
+    /// object) already lies in it where the motion starts.
     fn path_constraint(&self, scene: &Scene, from: &GeoState) -> Option<PathConstraint> {
-        let mut tsr = self.tool_region(scene, from)?;
-        let mut any_fixed = false;
-        for (k, b) in tsr.bounds.iter_mut().enumerate() {
-            if b[1] - b[0] > 1e-12 {
-                *b = OPEN[k];
-            } else {
-                any_fixed = true;
-            }
-        }
-        if !any_fixed {
+        if !self.hold.contains(&true) {
             return None;
         }
-        let mut links = vec![ctask_geom::Pose::identity(); scene.robot.links().len()];
-        ctask_geom::forward_kinematics(&scene.robot, &from.q, &mut links);
-        let at = ctask_geom::tool_pose(&scene.robot, &links, self.tool);
-        (tsr.distance(&at) <= CONSTRAINT_TOLERANCE).then_some(PathConstraint {
+        let mut tsr = self.tool_region(scene, from)?;
+        for (k, b) in tsr.bounds.iter_mut().enumerate() {
+            if !self.hold[k] {
+                *b = OPEN[k];
+            }
+        }
+        Some(PathConstraint {
             tool: self.tool,
             tsr,
+            held: self.hold,
         })
     }
 
@@ -113,13 +114,16 @@ impl GoalSampler for TsrSampler {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config_planning::{MotionPlannerKind, MotionSettings, plan_group};
+    use crate::config_planning::{
+        CONSTRAINT_TOLERANCE, MotionPlannerKind, MotionSettings, plan_group,
+    };
     use crate::reach::FrameRef;
     use crate::scene::tests::arm_scene;
     use ctask_geom::Pose;
 
-    /// A region at tool height `z`, free in x and y (within a metre) and in yaw.
-    fn sampler(scene: &Scene, z: f64) -> TsrSampler {
+    /// A region at tool height `z`, free in x and y (within a metre) and in yaw, holding
+    /// the coordinates `hold` along the way.
+    fn sampler(scene: &Scene, z: f64, hold: [bool; 6]) -> TsrSampler {
         TsrSampler {
             tool: scene.robot.tool_by_name("tcp").expect("tcp"),
             region: PoseRegion {
@@ -135,23 +139,27 @@ mod tests {
                 ],
             },
             ik: crate::sampler::sampler_ik(),
+            hold,
         }
     }
 
+    const Z_FLAT: [bool; 6] = [false, false, true, true, true, false];
+
     #[test]
-    fn the_fixed_coordinates_become_a_path_constraint_when_the_start_is_on_them() {
+    fn only_the_held_coordinates_constrain_the_path() {
         // The planar arm's tool always moves at height 0.5, flat.
         let (scene, start) = arm_scene();
-        let on = sampler(&scene, 0.5).path_constraint(&scene, &start);
-        let c = on.expect("the start holds z = 0.5, roll = pitch = 0");
-        // Only the fixed coordinates constrain: x and y are open.
-        assert!(c.tsr.bounds[0][1] - c.tsr.bounds[0][0] > 100.0);
-        assert_eq!(c.tsr.bounds[2], [0.5, 0.5]);
+        // The start lies in the region, but a region without `hold` constrains its end only.
         assert!(
-            sampler(&scene, 0.6)
+            sampler(&scene, 0.5, [false; 6])
                 .path_constraint(&scene, &start)
                 .is_none()
         );
+        let on = sampler(&scene, 0.5, Z_FLAT).path_constraint(&scene, &start);
+        let c = on.expect("z, roll and pitch are held");
+        // Only the held coordinates constrain: x and y are open.
+        assert!(c.tsr.bounds[0][1] - c.tsr.bounds[0][0] > 100.0);
+        assert_eq!(c.tsr.bounds[2], [0.5, 0.5]);
         // CBiRRT plans around the post holding the constraint at every waypoint.
         let settings = MotionSettings {
             planner: MotionPlannerKind::CbiRrt,

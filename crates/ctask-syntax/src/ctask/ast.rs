@@ -202,9 +202,9 @@ pub enum Value {
     /// `[…]`.
     List(Numbers),
     Shape(Box<Shape>),
-    /// `any glass`: every entity of a class or kind, as alternatives. The name is boxed: it
-    /// is the largest form, and rare.
-    Any(Box<Ident>, Span),
+    /// `any glass` (`where COND`): every entity of a class or kind, as alternatives. Boxed:
+    /// it is the largest form, and rare.
+    Any(Box<AnyOf>, Span),
     String(StrLit),
     Path(Path),
 }
@@ -290,6 +290,10 @@ pub struct Module {
     pub items: Vec<Item>,
     /// Items that did not parse: their keyword and name (if the splitter found one).
     pub broken: Vec<(&'static str, Ident)>,
+    /// Every word inside the robots, worlds, domains and bindings that did not parse, once
+    /// each: the names they may have defined, which the checker then does not report as
+    /// unknown (their item's error is the root cause).
+    pub broken_words: Vec<Name>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -589,6 +593,8 @@ pub struct Opts {
     pub via: Option<Ident>,
     pub budget: Option<Number>,
     pub count: Option<Number>,
+    /// A `tsr`'s `hold` coordinates.
+    pub hold: Vec<Ident>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -708,6 +714,23 @@ pub struct Cond {
 // A long condition is a vector of these; this keeps them from growing back.
 const _: () = assert!(std::mem::size_of::<Cond>() <= 104);
 
+/// The entities an `any` stands for: those of a kind or class, and of them only those that
+/// meet `filter` (in which the kind's name stands for the entity) when it is given.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AnyOf {
+    pub kind: Ident,
+    pub filter: Option<Cond>,
+}
+
+/// `forall var: kind . body` (`all`) or `exists var: kind . body`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Quant {
+    pub all: bool,
+    pub var: Ident,
+    pub kind: Ident,
+    pub body: Cond,
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum CondKind {
     True,
@@ -719,6 +742,7 @@ pub enum CondKind {
     Not(Box<Cond>),
     And(Vec<Cond>),
     Or(Vec<Cond>),
+    Quant(Box<Quant>),
 }
 
 /// The PDDL goal of a `plan`, read by the PDDL parser with its item (on the parsing

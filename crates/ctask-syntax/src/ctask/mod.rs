@@ -69,6 +69,7 @@ pub fn parse_cancellable(
         failed.extend(p.failed);
         diags.append(p.diags);
     }
+    let broken_words = broken_words(file, text, &chunks, &failed);
     let broken = failed
         .into_iter()
         .filter_map(|i| {
@@ -83,7 +84,40 @@ pub fn parse_cancellable(
             ))
         })
         .collect();
-    (Module { items, broken }, diags.into_vec())
+    (
+        Module {
+            items,
+            broken,
+            broken_words,
+        },
+        diags.into_vec(),
+    )
+}
+
+/// The words of the failed items that define names other items use (see
+/// [`Module::broken_words`]), in the order they first come.
+fn broken_words(file: FileId, text: &str, chunks: &[split::Chunk], failed: &[usize]) -> Vec<Name> {
+    let mut seen = std::collections::HashSet::new();
+    let mut out = Vec::new();
+    for &i in failed {
+        let c = &chunks[i];
+        if !matches!(c.keyword, "robot" | "world" | "domain" | "bind") {
+            continue;
+        }
+        let end = c.end.min(text.len());
+        let Some(body) = text.get(c.start..end) else {
+            continue;
+        };
+        for t in tokenize(file, body) {
+            if t.kind == TokenKind::Ident {
+                let w = &body[t.span.range()];
+                if seen.insert(w) {
+                    out.push(Name::new(w));
+                }
+            }
+        }
+    }
+    out
 }
 
 /// A file at least this large is parsed on several threads: below it, handing out the work

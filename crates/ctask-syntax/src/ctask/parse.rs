@@ -699,10 +699,17 @@ impl Conv<'_> {
             Rule::shape => Value::Shape(Box::new(self.shape(c))),
             Rule::any => {
                 let span = self.span(&c);
-                let name = child(c, Rule::ident)
-                    .map(|x| self.ident(x))
-                    .unwrap_or(unnamed(span));
-                Value::Any(Box::new(name), span)
+                let mut kind = None;
+                let mut filter = None;
+                for x in c.into_inner() {
+                    match x.as_rule() {
+                        Rule::ident => kind = Some(self.ident(x)),
+                        Rule::cond => filter = Some(self.cond(x)),
+                        _ => {}
+                    }
+                }
+                let kind = kind.unwrap_or(unnamed(span));
+                Value::Any(Box::new(AnyOf { kind, filter }), span)
             }
             Rule::string => Value::String(self.string(c)),
             Rule::ident => Value::Path(self.names(c, parts).0),
@@ -1538,6 +1545,13 @@ impl Conv<'_> {
                         Rule::path => frame = Some(self.path(c)),
                         Rule::call => sampler = Some(self.call(c)),
                         Rule::fields => fields = self.fields(c),
+                        Rule::hold => {
+                            opts.hold = c
+                                .into_inner()
+                                .filter(|x| x.as_rule() == Rule::ident)
+                                .map(|x| self.ident(x))
+                                .collect()
+                        }
                         _ => {
                             self.opts(c, &mut opts);
                         }
@@ -1799,6 +1813,7 @@ impl Conv<'_> {
                             })
                         }
                         Rule::cond | Rule::cond_not => inner = Some(self.cond(c)),
+                        Rule::quant => inner = Some(self.quant(c)),
                         // A predicate call, compared with a number when an operator
                         // follows.
                         Rule::pred_call => call = Some(self.pred_call(c)),
@@ -1848,6 +1863,38 @@ impl Conv<'_> {
                 }
             }
             _ => always(span),
+        }
+    }
+
+    /// `forall x: KIND . COND` or `exists x: KIND . COND`.
+    fn quant(&mut self, p: P) -> Cond {
+        let span = self.span(&p);
+        let mut all = true;
+        let mut names = Vec::with_capacity(2);
+        let mut body = None;
+        for c in p.into_inner() {
+            match c.as_rule() {
+                Rule::k_exists => all = false,
+                Rule::ident => names.push(self.ident(c)),
+                Rule::cond => body = Some(self.cond(c)),
+                _ => {}
+            }
+        }
+        let mut names = names.into_iter();
+        let var = names.next().unwrap_or(unnamed(span));
+        let kind = names.next().unwrap_or(unnamed(span));
+        let body = body.unwrap_or(always(span));
+        Cond {
+            span: Span {
+                end: body.span.end.max(span.start),
+                ..span
+            },
+            kind: CondKind::Quant(Box::new(Quant {
+                all,
+                var,
+                kind,
+                body,
+            })),
         }
     }
 }

@@ -322,6 +322,10 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
     let mut prev_word: Option<&str> = None;
     // `not not not …` nests in the grammar without brackets; a run of them counts as depth.
     let mut nots = 0usize;
+    // A quantifier's condition runs to the end of the enclosing one, so each `forall` or
+    // `exists` of an item may nest in the ones before it: they count as depth until the
+    // item ends.
+    let mut quants = 0usize;
     while let Some(t) = lex.next() {
         let s = t.span.range();
         // Brackets and punctuation inside an item (most tokens of a dense file) only move
@@ -401,6 +405,7 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
                 keywords_inside: false,
             });
             depth = 0;
+            quants = 0;
             in_garbage = false;
             expect_name = true;
             last_end = s.end;
@@ -459,6 +464,19 @@ pub fn split(file: FileId, text: &str, diags: &mut Diags) -> Vec<Chunk> {
             }
         } else {
             nots = 0;
+        }
+        if t.kind == TokenKind::Ident && matches!(word, "forall" | "exists") {
+            quants += 1;
+            if depth + quants > MAX_NESTING && !chunk.skip {
+                chunk.skip = true;
+                diags.push(Diagnostic::error(
+                    codes::NESTING_TOO_DEEP,
+                    format!(
+                        "quantifiers nested deeper than {MAX_NESTING} levels; this item is skipped"
+                    ),
+                    t.span,
+                ));
+            }
         }
         // (Brackets never get here: the first branch of the loop took them.)
         if t.kind == TokenKind::Pddl && lex.pddl_unclosed {
