@@ -352,6 +352,32 @@ fn protocol_errors_are_answered_and_the_server_carries_on() {
     assert_eq!(c.child.wait().unwrap().code(), Some(0));
 }
 
+/// A header whose length cannot be read leaves its body unread; clients send no line break
+/// after a body, so that body runs into the next message's header. The server finds that
+/// header, and every well-formed request after the bad one is answered.
+#[test]
+fn a_bad_header_costs_only_its_own_message() {
+    let mut c = Client::start();
+    c.initialize();
+    for bad in [
+        "Content-Length: abc",
+        "Content-Length: -5",
+        "Content-Length: 12abc",
+        "Content-Lenght: 52",
+    ] {
+        let body = r#"{"jsonrpc":"2.0","id":"lost","method":"shutdown"}"#;
+        c.raw(format!("{bad}\r\n\r\n{body}").as_bytes());
+        let ids: Vec<i64> = (0..20)
+            .map(|_| c.request_id("textDocument/nonsense", json!({})))
+            .collect();
+        for id in ids {
+            let r = c.response(json!(id));
+            assert_eq!(r["error"]["code"], -32601, "after `{bad}`: {r}");
+        }
+    }
+    assert_eq!(c.finish(), 0);
+}
+
 #[test]
 fn exit_without_shutdown_is_code_1() {
     let mut c = Client::start();

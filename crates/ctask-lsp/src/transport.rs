@@ -130,8 +130,11 @@ fn error_reply(id: Value, code: ErrorCode, message: &str) -> Value {
 }
 
 /// Reads headers up to an empty line, then the body. Lines that are not `Name: value`
-/// headers are skipped, and an empty line before any `Content-Length` starts over, so that
-/// stray bytes between messages only cost the message they hit.
+/// headers are skipped, an empty line before any valid `Content-Length` starts over, and a
+/// `Content-Length:` header counts wherever it starts in its line: a message whose length
+/// could not be read (`abc`, `-5`, `12abc`, a misspelt name) leaves its body unread, and
+/// clients send no line break after a body, so the next message's header follows that body
+/// on the same line. Garbage thus costs only the message it hits.
 fn read_frame<R: BufRead>(input: &mut R) -> io::Result<Frame> {
     let mut length: Option<usize> = None;
     let mut line = Vec::new();
@@ -149,15 +152,28 @@ fn read_frame<R: BufRead>(input: &mut R) -> io::Result<Frame> {
             }
             continue;
         }
-        if let Some((name, value)) = text.split_once(':')
-            && name.trim().eq_ignore_ascii_case("content-length")
-        {
+        if let Some(value) = content_length(text) {
+            // A header that cannot be read spoils the message: its body is skipped as
+            // garbage up to the next `Content-Length:`.
             length = value.trim().parse().ok();
         }
     }
 }
 
-/// Reads one line (with its `\n`), keeping at most [`MAX_HEADER_LINE`] bytes of it.
+/// The value of the last `Content-Length:` header in `line` (a header runs to the end of its
+/// line, so only the last one can be whole), matched without regard to case.
+fn content_length(line: &str) -> Option<&str> {
+    const NAME: &[u8] = b"content-length:";
+    let bytes = line.as_bytes();
+    let at = bytes
+        .windows(NAME.len())
+        .rposition(|w| w.eq_ignore_ascii_case(NAME))?;
+    // `NAME` is ASCII, so `at + NAME.len()` is a character boundary.
+    Some(&line[at + NAME.len()..])
+}
+
+/// Reads one line (with its `\n`), keeping at most the last [`MAX_HEADER_LINE`] bytes of
+/// it: a header that follows an unread body on its line is at the line's end.
 fn read_line_capped<R: BufRead>(input: &mut R, out: &mut Vec<u8>) -> io::Result<usize> {
     let mut total = 0;
     loop {
@@ -173,11 +189,16 @@ fn read_line_capped<R: BufRead>(input: &mut R, out: &mut Vec<u8>) -> io::Result<
             Some(i) => (i + 1, true),
             None => (buf.len(), false),
         };
-        let room = MAX_HEADER_LINE.saturating_sub(out.len());
-        out.extend_from_slice(&buf[..used.min(room)]);
+        out.extend_from_slice(&buf[..used]);
+        if out.len() > 2 * MAX_HEADER_LINE {
+            out.drain(..out.len() - MAX_HEADER_LINE);
+        }
         input.consume(used);
         total += used;
         if done {
+            if out.len() > MAX_HEADER_LINE {
+                out.drain(..out.len() - MAX_HEADER_LINE);
+            }
             return Ok(total);
         }
     }
@@ -270,6 +291,49 @@ mod tests {
             f,
             vec![Frame::Body(b"{}".to_vec()), Frame::Body(b"[1]".to_vec())]
         );
+    }
+
+    /// After each kind of header whose length cannot be read, the bad message's body runs
+    /// into the next header (no line break after a body, as clients send it); the 20
+    /// well-formed messages after it all arrive.
+    #[test]
+    fn bad_headers_cost_only_their_own_message() {
+        let good = |i: usize| {
+            let body = format!(r#"{{"jsonrpc":"2.0","id":{i},"method":"shutdown"}}"#);
+            format!("Content-Length: {}\r\n\r\n{body}", body.len())
+        };
+        let body = r#"{"jsonrpc":"2.0","id":0,"method":"x","params":{"a":"b: c"}}"#;
+        for bad in [
+            "Content-Length: abc",
+            "Content-Length: -5",
+            "Content-Length: 12abc",
+            "Content-Lenght: 60",
+            "Content-Length:",
+            "Content-Type: application/json",
+        ] {
+            let mut input = format!("{bad}\r\n\r\n{body}");
+            for i in 1..=20 {
+                input.push_str(&good(i));
+            }
+            let f = frames(&input);
+            assert_eq!(f.len(), 20, "after `{bad}`: {f:?}");
+            for (i, frame) in f.iter().enumerate() {
+                let Frame::Body(b) = frame else {
+                    panic!("after `{bad}`: {frame:?}")
+                };
+                let v: Value = serde_json::from_slice(b).unwrap();
+                assert_eq!(v["id"], i + 1, "after `{bad}`");
+            }
+        }
+    }
+
+    #[test]
+    fn a_header_after_a_long_unread_body_is_found() {
+        let garbage = "x".repeat(5 * MAX_HEADER_LINE);
+        let f = frames(&format!(
+            "Content-Length: nope\r\n\r\n{garbage}Content-Length: 2\r\n\r\n{{}}"
+        ));
+        assert_eq!(f, vec![Frame::Body(b"{}".to_vec())]);
     }
 
     #[test]
