@@ -143,6 +143,45 @@ pub fn format(text: &str) -> Option<String> {
 }
 
 /// The width of leading whitespace, a tab counting four columns.
+/// Formatting of the lines that bytes `start..end` of `text` touch: the byte range of
+/// `text` to replace and its formatted text, or `None` when those lines are already
+/// formatted (or the text cannot be formatted). Lines are formatted as in the whole file, so
+/// their indentation follows the blocks around them.
+pub fn format_range(
+    text: &str,
+    start: usize,
+    end: usize,
+) -> Option<(std::ops::Range<usize>, String)> {
+    let new = format(text)?;
+    // Formatting changes indentation, trailing blanks and blank lines only, so the lines
+    // with content correspond one to one, in order.
+    let lines = |t: &str| -> Vec<(usize, usize)> {
+        let mut out = Vec::new();
+        let mut pos = 0;
+        for l in t.split_inclusive('\n') {
+            if !l.trim().is_empty() {
+                out.push((pos, pos + l.len()));
+            }
+            pos += l.len();
+        }
+        out
+    };
+    let (old_lines, new_lines) = (lines(text), lines(&new));
+    if old_lines.len() != new_lines.len() {
+        return None;
+    }
+    let (start, end) = (start.min(end), start.max(end).min(text.len()));
+    // The content lines that overlap the range (a range within blank lines has none).
+    let first = old_lines.partition_point(|l| l.1 <= start);
+    let last = old_lines.partition_point(|l| l.0 < end.max(start + 1));
+    if first >= last {
+        return None;
+    }
+    let old = old_lines[first].0..old_lines[last - 1].1;
+    let formatted = new[new_lines[first].0..new_lines[last - 1].1].to_string();
+    (text[old.clone()] != formatted).then_some((old, formatted))
+}
+
 fn indent_width(ws: &str) -> usize {
     ws.chars().map(|c| if c == '\t' { 4 } else { 1 }).sum()
 }

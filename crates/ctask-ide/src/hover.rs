@@ -16,6 +16,9 @@ pub struct Hover {
     pub signature: String,
     /// Further lines: where it is defined, its arity, its binding.
     pub notes: Vec<String>,
+    /// The comment block right above the definition (`//` lines in `.ctask`, `;` lines in
+    /// PDDL), without its markers.
+    pub doc: Option<String>,
 }
 
 /// The hover at byte `offset` of the analysed file.
@@ -31,6 +34,7 @@ pub fn hover(a: &Analysis, offset: usize) -> Option<Hover> {
             kind: "file",
             signature: l.target.clone(),
             notes: Vec::new(),
+            doc: None,
         });
     }
     let Some(occ) = ix.occurrence_at(crate::MAIN, offset) else {
@@ -72,7 +76,56 @@ pub fn hover(a: &Analysis, offset: usize) -> Option<Hover> {
         kind: def.kind.describe(),
         signature: def.signature.clone(),
         notes,
+        doc: doc_comment(a, def.span, is_pddl(def.kind)),
     })
+}
+
+fn is_pddl(k: DefKind) -> bool {
+    matches!(
+        k,
+        DefKind::PddlType
+            | DefKind::PddlPredicate
+            | DefKind::PddlAction
+            | DefKind::PddlConstant
+            | DefKind::PddlObject
+            | DefKind::PddlVariable
+    )
+}
+
+/// The comment lines directly above the line where `span` starts, markers and one space
+/// after them removed; a blank line ends the block. A definition that does not start its
+/// line (a PDDL predicate after another) has none: the comment above is about the line.
+fn doc_comment(a: &Analysis, span: Span, pddl: bool) -> Option<String> {
+    let text = &a.sources.get(span.file).text;
+    let start = (span.start as usize).min(text.len());
+    let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
+    if !text[line_start..start].trim().is_empty() {
+        return None;
+    }
+    let marker = if pddl { ";" } else { "//" };
+    let mut lines = Vec::new();
+    let mut end = line_start;
+    // A long run of comments is still one block; the cap keeps a hover short.
+    while end > 0 && lines.len() < 64 {
+        let prev_start = text[..end - 1].rfind('\n').map_or(0, |i| i + 1);
+        let line = text[prev_start..end - 1].trim();
+        let Some(body) = line.strip_prefix(marker) else {
+            break;
+        };
+        let body = body.trim_start_matches(marker.as_bytes()[0] as char);
+        lines.push(
+            body.strip_prefix(' ')
+                .unwrap_or(body)
+                .trim_end()
+                .to_string(),
+        );
+        end = prev_start;
+    }
+    if lines.is_empty() {
+        return None;
+    }
+    lines.reverse();
+    Some(lines.join("\n"))
 }
 
 /// A hover on a built-in name, which has no definition in the index.
@@ -90,5 +143,6 @@ fn builtin_hover(a: &Analysis, offset: usize) -> Option<Hover> {
         kind: b.kind,
         signature: b.signature,
         notes: vec![b.doc.to_string()],
+        doc: None,
     })
 }

@@ -1,5 +1,7 @@
-//! Editor analyses of `.ctask` files, as plain data: diagnostics, hover, go to definition,
-//! document symbols, completion, semantic tokens and formatting. Positions are byte offsets
+//! Editor analyses of `.ctask` files, as plain data: diagnostics (with those of the files
+//! read, on the strings naming them), hover, go to definition, references and highlights,
+//! rename, document and workspace symbols, folding ranges, completion, semantic tokens and
+//! formatting. Positions are byte offsets
 //! and results are spans into [`Analysis::sources`]; this crate knows nothing of LSP or
 //! JSON (the editor server, `ctask-lsp`, converts) and does no IO (files arrive through a
 //! [`SourceLoader`], the checker's).
@@ -8,11 +10,16 @@ mod analysis;
 mod builtins;
 mod completion;
 mod definition;
+mod folding;
 mod format;
 mod hover;
+mod imports;
 pub mod keywords;
+mod references;
+mod rename;
 mod symbols;
 mod tokens;
+mod workspace;
 
 pub use analysis::{Analysis, Checked, MAIN, analysis, analyze, check, check_cancellable};
 pub use builtins::Builtin;
@@ -20,7 +27,14 @@ pub use completion::{Completion, CompletionKind, completions};
 pub use ctask_check::ctask::names::{DefId, DefKind, Names};
 pub use ctask_check::ctask::{FsLoader, MemoryLoader, SourceLoader};
 pub use definition::{Target, definition};
-pub use format::format;
+pub use folding::{Fold, FoldKind, folding_ranges};
+pub use format::{format, format_range};
 pub use hover::{Hover, hover};
+pub use imports::{IN_READ_FILE, import_diagnostics};
+pub use references::{
+    DefKey, Reference, def_at, def_key, find_def, highlights, occurrences_of, references,
+};
+pub use rename::{prepare_rename, rename, rename_def};
 pub use symbols::{Symbol, document_symbols};
 pub use tokens::{SemanticToken, TokenClass, semantic_tokens};
+pub use workspace::{WorkspaceSymbol, workspace_symbols};
