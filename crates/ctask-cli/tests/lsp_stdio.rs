@@ -187,6 +187,12 @@ fn features_on_an_example() {
         "completionProvider",
         "semanticTokensProvider",
         "documentFormattingProvider",
+        "documentRangeFormattingProvider",
+        "referencesProvider",
+        "documentHighlightProvider",
+        "renameProvider",
+        "foldingRangeProvider",
+        "workspaceSymbolProvider",
     ] {
         assert!(!caps[cap].is_null(), "{cap} missing");
     }
@@ -479,5 +485,294 @@ fn an_edit_storm_ends_in_the_diagnostics_of_the_last_version() {
             .unwrap()
             .contains("action extra(o: block)")
     );
+    assert_eq!(c.finish(), 0);
+}
+
+/// A fresh directory for files a test writes.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("ctask-lsp-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn uri_of(p: &std::path::Path) -> String {
+    format!("file://{}", p.display())
+}
+
+#[test]
+fn references_highlights_rename_folding_symbols_and_range_formatting() {
+    let mut c = Client::start();
+    c.initialize();
+    let uri = example_uri("blocks_rearrange.ctask");
+    let text = example("blocks_rearrange.ctask");
+    c.open(&uri, &text);
+    assert!(c.diagnostics(&uri, 1).is_empty());
+    let at = |needle: &str, inside: usize| json!({"textDocument": {"uri": uri}, "position": pos(&text, needle, inside)});
+
+    // The PDDL predicate `next-to`: declared in the domain, used in effects, bound, and
+    // named in the plan goal and in the task goal.
+    let mut p = at("predicate next-to", 12);
+    p["context"] = json!({"includeDeclaration": true});
+    let r = c.request("textDocument/references", p.clone());
+    let locs = r["result"].as_array().unwrap();
+    assert_eq!(locs.len(), 8, "{r}");
+    assert!(locs.iter().all(|l| l["uri"] == uri.as_str()));
+    assert!(
+        locs.iter()
+            .any(|l| l["range"]["start"] == pos(&text, "next-to C A", 0))
+    );
+    p["context"] = json!({"includeDeclaration": false});
+    let r = c.request("textDocument/references", p);
+    assert_eq!(r["result"].as_array().unwrap().len(), 7);
+
+    let h = c.request("textDocument/documentHighlight", at("move arm to home", 13));
+    let hs = h["result"].as_array().unwrap();
+    assert_eq!(hs.len(), 2, "{h}");
+    assert_eq!(hs[0]["kind"], 3, "the definition is a write");
+    assert_eq!(hs[1]["kind"], 2);
+
+    let r = c.request("textDocument/prepareRename", at("action grasp(", 8));
+    assert_eq!(r["result"]["placeholder"], "grasp");
+    assert_eq!(
+        r["result"]["range"]["start"],
+        pos(&text, "grasp(o: block)", 0)
+    );
+    let mut p = at("action grasp(", 8);
+    p["newName"] = json!("take");
+    let r = c.request("textDocument/rename", p.clone());
+    let edits = r["result"]["changes"][uri.as_str()].as_array().unwrap();
+    assert_eq!(edits.len(), 2, "{r}");
+    assert!(edits.iter().all(|e| e["newText"] == "take"));
+    p["newName"] = json!("place_on");
+    let r = c.request("textDocument/rename", p.clone());
+    assert_eq!(r["error"]["code"], -32803, "{r}");
+    assert!(r["error"]["message"].as_str().unwrap().contains("already"));
+    p["newName"] = json!("sequence");
+    assert_eq!(c.request("textDocument/rename", p)["error"]["code"], -32803);
+    let r = c.request("textDocument/prepareRename", at("via birrt", 5));
+    assert_eq!(r["error"]["code"], -32803, "{r}");
+
+    let f = c.request(
+        "textDocument/foldingRange",
+        json!({"textDocument": {"uri": uri}}),
+    );
+    let folds = f["result"].as_array().unwrap();
+    let robot = pos(&text, "robot panda {", 0)["line"].clone();
+    assert!(
+        folds
+            .iter()
+            .any(|f| f["startLine"] == robot && f["kind"] == "region"),
+        "{f}"
+    );
+    assert!(folds.iter().any(|f| f["kind"] == "comment"));
+
+    let s = c.request("workspace/symbol", json!({"query": "place_on"}));
+    let names: Vec<&str> = s["result"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["place_on"], "{s}");
+
+    // Range formatting: only the misindented line the range touches changes.
+    let messy = text.replace("\n  hand close\n", "\n        hand close\n");
+    c.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [{"text": messy}]}),
+    );
+    let line = pos(&messy, "        hand close", 0)["line"].clone();
+    let r = c.request(
+        "textDocument/rangeFormatting",
+        json!({"textDocument": {"uri": uri}, "options": {"tabSize": 2, "insertSpaces": true},
+               "range": {"start": {"line": line, "character": 0}, "end": {"line": line, "character": 3}}}),
+    );
+    let e = r["result"].as_array().unwrap();
+    assert_eq!(e.len(), 1, "{r}");
+    assert_eq!(e[0]["newText"], "  hand close\n");
+    assert_eq!(e[0]["range"]["start"]["line"], line);
+    assert_eq!(c.finish(), 0);
+}
+
+#[test]
+fn rename_and_references_reach_the_open_files_that_import_a_file() {
+    let d = scratch("imports");
+    let lib = d.join("lib.ctask");
+    let main = d.join("main.ctask");
+    let lib_text = "action helper(o: object) = hand open\n";
+    let main_text =
+        "import \"lib.ctask\"\naction twice(o: object) = sequence { helper(o) helper(o) }\n";
+    std::fs::write(&lib, lib_text).unwrap();
+    std::fs::write(&main, main_text).unwrap();
+    let mut c = Client::start();
+    c.initialize();
+    let (lib_uri, main_uri) = (uri_of(&lib), uri_of(&main));
+    c.open(&lib_uri, lib_text);
+    c.diagnostics(&lib_uri, 1);
+    c.open(&main_uri, main_text);
+    c.diagnostics(&main_uri, 1);
+    // From the definition, in the file that is imported: the uses in the importer.
+    let p = json!({"textDocument": {"uri": lib_uri}, "position": {"line": 0, "character": 8},
+                   "context": {"includeDeclaration": true}});
+    let r = c.request("textDocument/references", p);
+    let uris: Vec<&str> = r["result"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l["uri"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        uris,
+        [lib_uri.as_str(), main_uri.as_str(), main_uri.as_str()],
+        "{r}"
+    );
+    let p = json!({"textDocument": {"uri": lib_uri}, "position": {"line": 0, "character": 8},
+                   "newName": "assist"});
+    let r = c.request("textDocument/rename", p);
+    let changes = &r["result"]["changes"];
+    assert_eq!(
+        changes[lib_uri.as_str()].as_array().unwrap().len(),
+        1,
+        "{r}"
+    );
+    assert_eq!(
+        changes[main_uri.as_str()].as_array().unwrap().len(),
+        2,
+        "{r}"
+    );
+    // From a use in the importer: the definition in the imported file.
+    let p = json!({"textDocument": {"uri": main_uri}, "position": pos(main_text, "helper(o) helper", 1),
+                   "newName": "twice"});
+    let r = c.request("textDocument/rename", p);
+    assert_eq!(r["error"]["code"], -32803, "a clash: {r}");
+    assert_eq!(c.finish(), 0);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// Errors in an imported file reach the editor: on the import line, and for the imported
+/// file's URI; fixing the file on disk (reported by the client) or in the editor checks
+/// the importer again.
+#[test]
+fn diagnostics_of_imported_files_and_rechecks_when_they_change() {
+    let d = scratch("imported-diags");
+    let lib = d.join("lib.ctask");
+    let main = d.join("main.ctask");
+    std::fs::write(&lib, "action helper(o: object) = nope(o)\n").unwrap();
+    let main_text = "import \"lib.ctask\"\ntask t in w = helper(x)\n";
+    std::fs::write(&main, main_text).unwrap();
+    let (lib_uri, main_uri) = (uri_of(&lib), uri_of(&main));
+    let mut c = Client::start();
+    c.initialize();
+    c.open(&main_uri, main_text);
+    let diags = c.diagnostics(&main_uri, 1);
+    let import = diags
+        .iter()
+        .find(|d| d["code"] == "E0001")
+        .unwrap_or_else(|| panic!("{diags:#?}"));
+    assert_eq!(import["range"]["start"], pos(main_text, "\"lib.ctask\"", 0));
+    assert_eq!(import["severity"], 1);
+    assert!(
+        import["message"]
+            .as_str()
+            .unwrap()
+            .contains("unknown action `nope`")
+    );
+    assert_eq!(
+        import["relatedInformation"][0]["location"]["uri"],
+        lib_uri.as_str()
+    );
+    // The imported file's own diagnostics, for its URI.
+    let m = loop {
+        let m = c.next();
+        if m["method"] == "textDocument/publishDiagnostics"
+            && m["params"]["uri"] == lib_uri.as_str()
+        {
+            break m;
+        }
+    };
+    assert_eq!(m["params"]["diagnostics"][0]["code"], "C0101", "{m}");
+
+    // Fixed on disk, as the client reports it.
+    std::fs::write(&lib, "action helper(o: object) = hand open\n").unwrap();
+    c.notify(
+        "workspace/didChangeWatchedFiles",
+        json!({"changes": [{"uri": lib_uri, "type": 2}]}),
+    );
+    let diags = c.diagnostics(&main_uri, 1);
+    assert!(diags.iter().all(|d| d["code"] != "E0001"), "{diags:#?}");
+    let m = loop {
+        let m = c.next();
+        if m["method"] == "textDocument/publishDiagnostics"
+            && m["params"]["uri"] == lib_uri.as_str()
+        {
+            break m;
+        }
+    };
+    assert_eq!(m["params"]["diagnostics"], json!([]), "cleared: {m}");
+
+    // Broken again in the editor, unsaved: the importer sees the editor's text.
+    c.open(&lib_uri, "action helper(o: object) = hand open\n");
+    c.diagnostics(&lib_uri, 1);
+    c.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": lib_uri, "version": 2}, "contentChanges": [{"text": "action helper(o: object) = zap(o)\n"}]}),
+    );
+    loop {
+        let diags = c.diagnostics(&main_uri, 1);
+        if diags
+            .iter()
+            .any(|d| d["code"] == "E0001" && d["message"].as_str().unwrap().contains("`zap`"))
+        {
+            break;
+        }
+    }
+    assert_eq!(c.finish(), 0);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// A query sent right after an edit is answered for the edited text (from the last
+/// finished analysis, mapped across the edit, or from the new one): the hover names the
+/// same action, at its place in the new text.
+#[test]
+fn queries_right_after_an_edit_answer_for_the_new_text() {
+    let mut c = Client::start();
+    c.initialize();
+    let uri = example_uri("pick_place.ctask");
+    let text = example("pick_place.ctask");
+    c.open(&uri, &text);
+    c.diagnostics(&uri, 1);
+    let mut version = 1;
+    let mut now = text.clone();
+    for i in 0..10 {
+        version += 1;
+        // Lines go in at the top, so every name moves down.
+        let line = format!("// note {i}\n");
+        now = line.clone() + &now;
+        c.notify(
+            "textDocument/didChange",
+            json!({"textDocument": {"uri": uri, "version": version}, "contentChanges": [
+                {"range": {"start": {"line": 0, "character": 0}, "end": {"line": 0, "character": 0}}, "text": line},
+            ]}),
+        );
+        let h = c.request(
+            "textDocument/hover",
+            json!({"textDocument": {"uri": uri}, "position": pos(&now, "pick_place(glass", 2)}),
+        );
+        if h.get("error").is_some() {
+            // Refused as content modified: allowed, never anything else.
+            assert_eq!(h["error"]["code"], -32801, "{h}");
+            continue;
+        }
+        let v = h["result"]["contents"]["value"].as_str().unwrap();
+        assert!(
+            v.contains("action pick_place(o: object, s: surface)"),
+            "{v}"
+        );
+        assert_eq!(
+            h["result"]["range"]["start"],
+            pos(&now, "pick_place(glass", 0)
+        );
+    }
     assert_eq!(c.finish(), 0);
 }

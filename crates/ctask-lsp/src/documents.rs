@@ -13,6 +13,20 @@ pub struct Document {
     pub text: String,
     /// The file-system path for `file:` URIs (imports resolve relative to it), else the URI.
     pub path: String,
+    /// The edits since the version the server last analysed, each with the version it
+    /// made, in order: what maps an older analysis onto the current text.
+    pub edits: Vec<(i32, Edit)>,
+}
+
+impl Document {
+    /// The edits made after `version`, in order.
+    pub fn edits_after(&self, version: i32) -> Vec<Edit> {
+        self.edits
+            .iter()
+            .filter(|(v, _)| *v > version)
+            .map(|(_, e)| *e)
+            .collect()
+    }
 }
 
 /// The open documents.
@@ -32,6 +46,7 @@ impl Documents {
                 version,
                 text,
                 path,
+                edits: Vec::new(),
             },
         );
         &self.docs[&key]
@@ -48,15 +63,23 @@ impl Documents {
     ) -> Option<&Document> {
         let doc = self.docs.get_mut(uri.as_str())?;
         for c in changes {
-            match c.range {
-                None => doc.text = c.text,
+            let (a, b) = match c.range {
+                None => (0, doc.text.len()),
                 Some(r) => {
                     let a = offset(&doc.text, r.start);
                     let b = offset(&doc.text, r.end);
-                    let (a, b) = (a.min(b), a.max(b));
-                    doc.text.replace_range(a..b, &c.text);
+                    (a.min(b), a.max(b))
                 }
-            }
+            };
+            doc.text.replace_range(a..b, &c.text);
+            doc.edits.push((
+                version,
+                Edit {
+                    start: a,
+                    end: b,
+                    len: c.text.len(),
+                },
+            ));
         }
         doc.version = version;
         Some(doc)
@@ -69,6 +92,65 @@ impl Documents {
     pub fn get(&self, uri: &Uri) -> Option<&Document> {
         self.docs.get(uri.as_str())
     }
+
+    /// Every open document, in no particular order.
+    pub fn docs(&self) -> impl Iterator<Item = &Document> + '_ {
+        self.docs.values()
+    }
+
+    /// Forgets the edits up to `version`, which the server has now analysed.
+    pub fn analysed(&mut self, uri: &Uri, version: i32) {
+        if let Some(d) = self.docs.get_mut(uri.as_str()) {
+            d.edits.retain(|(v, _)| *v > version);
+        }
+    }
+}
+
+/// One change of a text: bytes `start..end` were replaced by `len` bytes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Edit {
+    pub start: usize,
+    pub end: usize,
+    pub len: usize,
+}
+
+/// Which side of an edit a position at its boundary keeps to: a span's start moves with
+/// the text after it, its end stays with the text before it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    Start,
+    End,
+}
+
+/// Where byte `offset` of the text before `edits` is after them; `None` when the edits
+/// replaced the text there.
+pub fn forward(edits: &[Edit], mut offset: usize, side: Side) -> Option<usize> {
+    for e in edits {
+        let after = offset - offset.min(e.end) + e.start + e.len;
+        offset = match side {
+            Side::Start if offset < e.start => offset,
+            Side::Start if offset >= e.end => after,
+            Side::End if offset <= e.start => offset,
+            Side::End if offset > e.end => after,
+            _ => return None,
+        };
+    }
+    Some(offset)
+}
+
+/// Where byte `offset` of the text after `edits` was before them; `None` inside text they
+/// inserted. A position at an edit's boundary keeps to the text that did not change.
+pub fn backward(edits: &[Edit], mut offset: usize) -> Option<usize> {
+    for e in edits.iter().rev() {
+        offset = if offset <= e.start {
+            offset
+        } else if offset >= e.start + e.len {
+            offset - e.start - e.len + e.end
+        } else {
+            return None;
+        };
+    }
+    Some(offset)
 }
 
 /// The byte offset of a UTF-16 position in `text`: a line past the end is the end of the
@@ -115,5 +197,36 @@ mod tests {
         assert_eq!(offset(t, pos(1, 99)), 11);
         assert_eq!(offset(t, pos(2, 1)), 14);
         assert_eq!(offset(t, pos(40, 0)), t.len());
+    }
+
+    #[test]
+    fn offsets_map_across_edits_except_where_text_was_replaced() {
+        // "abc def" → "abc XYZ def" (insert at 4) → "abc XYZ df" (delete the `e`).
+        let edits = [
+            Edit {
+                start: 4,
+                end: 4,
+                len: 4,
+            },
+            Edit {
+                start: 9,
+                end: 10,
+                len: 0,
+            },
+        ];
+        // `abc` keeps its place; the start of `def` moves past the insertion.
+        assert_eq!(forward(&edits, 0, Side::Start), Some(0));
+        assert_eq!(forward(&edits, 3, Side::End), Some(3));
+        assert_eq!(forward(&edits, 4, Side::Start), Some(8));
+        assert_eq!(forward(&edits, 4, Side::End), Some(4));
+        // The deleted `e` starts nothing any more; what ends at it ends after the `d`.
+        assert_eq!(forward(&edits, 5, Side::Start), None);
+        assert_eq!(forward(&edits, 5, Side::End), Some(9));
+        assert_eq!(forward(&edits, 6, Side::Start), Some(9));
+        assert_eq!(forward(&edits, 7, Side::End), Some(10));
+        assert_eq!(backward(&edits, 2), Some(2));
+        assert_eq!(backward(&edits, 6), None);
+        assert_eq!(backward(&edits, 8), Some(4));
+        assert_eq!(backward(&edits, 10), Some(7));
     }
 }

@@ -9,6 +9,7 @@ mod documents;
 mod handlers;
 mod loader;
 mod server;
+mod stale;
 pub mod transport;
 mod worker;
 

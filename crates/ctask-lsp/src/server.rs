@@ -1,13 +1,19 @@
 //! The message loop: the protocol's life cycle, the document store, and dispatch of
 //! requests to the handlers. Analysis runs on the worker thread; the loop only applies
-//! edits, answers queries from the newest analysis, and publishes diagnostics.
+//! edits, answers queries from the last finished analysis (see [`crate::stale`]), and
+//! publishes diagnostics, those of files the documents read included. A document is
+//! checked again when a file it reads changes: in the editor, on disk as the client reports
+//! it (`workspace/didChangeWatchedFiles`), or on disk as the loop sees it, looking at the
+//! files' times and sizes once a second, for clients that report nothing.
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
+use std::time::{Duration, SystemTime};
 
 use crossbeam_channel::{Receiver, Sender, select};
-use ctask_ide::Analysis;
+use ctask_ide::{Analysis, MAIN};
+use ctask_syntax::SourceFile;
 use lsp_server::{Connection, ErrorCode, Message, Notification, Request, RequestId, Response};
 use lsp_types as lsp;
 use serde::Serialize;
@@ -15,7 +21,16 @@ use serde::de::DeserializeOwned;
 
 use crate::documents::Documents;
 use crate::handlers;
+use crate::loader::Overlay;
+use crate::stale::Stale;
 use crate::worker::{self, Done, Snapshot};
+
+/// LSP's "content modified" error code: the request was about text that has changed.
+const CONTENT_MODIFIED: i32 = -32801;
+/// LSP's "request failed" error code (a rename that is refused).
+const REQUEST_FAILED: i32 = -32803;
+/// How often the files the documents read are looked at for changes on disk.
+const POLL: Duration = Duration::from_secs(1);
 
 /// LSP's "server not initialized" error code.
 const SERVER_NOT_INITIALIZED: i32 = -32002;
@@ -39,6 +54,18 @@ struct Server {
     from_worker: Receiver<Done>,
     /// The newest version sent to the worker per document.
     latest: worker::Latest,
+    /// The line index of each document's current text, by version, for mapping positions.
+    lines: HashMap<String, (i32, Arc<SourceFile>)>,
+    /// The diagnostics of files that documents read, by the file's URI and by the reading
+    /// document's URI.
+    imported: HashMap<String, (lsp::Uri, BTreeMap<String, Vec<lsp::Diagnostic>>)>,
+    /// The time and size of each file the documents read, as last seen.
+    stamps: HashMap<String, Option<(SystemTime, u64)>>,
+    /// Whether the client re-asks for semantic tokens when told to.
+    tokens_refresh: bool,
+    /// A semantic tokens request was refused as stale since the last refresh.
+    tokens_refused: bool,
+    next_request: i32,
 }
 
 /// Serves one client until `exit` (or the end of its input) and returns the exit code the
@@ -56,6 +83,12 @@ pub fn serve(conn: Connection) -> i32 {
         to_worker,
         from_worker,
         latest,
+        lines: HashMap::new(),
+        imported: HashMap::new(),
+        stamps: HashMap::new(),
+        tokens_refresh: false,
+        tokens_refused: false,
+        next_request: 0,
     };
     let code = s.run();
     let Server { to_worker, .. } = s;
@@ -67,6 +100,7 @@ pub fn serve(conn: Connection) -> i32 {
 
 impl Server {
     fn run(&mut self) -> i32 {
+        let poll = crossbeam_channel::tick(POLL);
         loop {
             select! {
                 recv(self.conn.receiver) -> m => match m {
@@ -82,6 +116,7 @@ impl Server {
                         self.analysed(d);
                     }
                 }
+                recv(poll) -> _ => self.poll_files(),
             }
         }
     }
@@ -103,6 +138,11 @@ impl Server {
         match self.phase {
             Phase::Starting if r.method == "initialize" => {
                 self.phase = Phase::Running;
+                self.tokens_refresh = r
+                    .params
+                    .pointer("/capabilities/workspace/semanticTokens/refreshSupport")
+                    .and_then(serde_json::Value::as_bool)
+                    .unwrap_or(false);
                 self.send(Response::new_ok(r.id, initialize_result()));
             }
             Phase::Starting => self.reply_err(
@@ -142,13 +182,58 @@ impl Server {
             "textDocument/completion" => self.query(r, |a, p: lsp::CompletionParams| {
                 Some(handlers::completion::completion(a, &p))
             }),
-            "textDocument/semanticTokens/full" => self
-                .query(r, |a, _: lsp::SemanticTokensParams| {
+            "textDocument/semanticTokens/full" => {
+                // Tokens are one relative-encoded run that cannot be mapped across edits.
+                if self.refuse_stale(&r) {
+                    self.tokens_refused = true;
+                    return;
+                }
+                self.query(r, |a, _: lsp::SemanticTokensParams| {
                     Some(handlers::semantic_tokens::full(a))
+                })
+            }
+            "textDocument/references" => {
+                let others = self.others(&r);
+                self.query(r, |a, p: lsp::ReferenceParams| {
+                    handlers::references::references(a, &p, &others)
+                })
+            }
+            "textDocument/documentHighlight" => self
+                .query(r, |a, p: lsp::DocumentHighlightParams| {
+                    handlers::highlight::highlights(a, &p)
                 }),
-            "textDocument/formatting" => self.query(r, |a, _: lsp::DocumentFormattingParams| {
-                Some(handlers::formatting::formatting(a))
+            "textDocument/prepareRename" => {
+                if self.refuse_stale(&r) {
+                    return;
+                }
+                self.query_or_fail(r, |a, p: lsp::TextDocumentPositionParams| {
+                    handlers::rename::prepare(a, &p).map(Some)
+                })
+            }
+            "textDocument/rename" => {
+                // The edits must fit the text exactly, so only the current analysis will do.
+                if self.refuse_stale(&r) {
+                    return;
+                }
+                let others = self.others(&r);
+                self.query_or_fail(r, |a, p: lsp::RenameParams| {
+                    handlers::rename::rename(a, &p, &others).map(Some)
+                })
+            }
+            "textDocument/foldingRange" => self.query(r, |a, _: lsp::FoldingRangeParams| {
+                Some(handlers::folding::folding_ranges(a))
             }),
+            "workspace/symbol" => self.workspace_symbols(r),
+            "textDocument/formatting" => {
+                self.on_text(r, |path, text, _: lsp::DocumentFormattingParams| {
+                    handlers::formatting::formatting(path, text)
+                })
+            }
+            "textDocument/rangeFormatting" => {
+                self.on_text(r, |path, text, p: lsp::DocumentRangeFormattingParams| {
+                    handlers::formatting::range_formatting(path, text, p.range)
+                })
+            }
             _ => self.reply_err(
                 r.id,
                 ErrorCode::MethodNotFound as i32,
@@ -157,14 +242,94 @@ impl Server {
         }
     }
 
-    /// Answers a request about one document from its current analysis; `null` for a
-    /// document that is not open.
+    /// Answers a request about one document from its last finished analysis, mapped onto
+    /// the current text when the document changed since (refused as content modified when
+    /// the request or its answer is about edited text); `null` for a document that is not
+    /// open.
     fn query<P, R>(&mut self, r: Request, f: impl FnOnce(&Analysis, P) -> Option<R>)
     where
         P: DeserializeOwned + HasDocument,
         R: Serialize,
     {
-        let params: P = match serde_json::from_value(r.params) {
+        self.query_or_fail(r, |a, p| Ok(f(a, p)));
+    }
+
+    /// Like [`Server::query`], for requests that can be refused with a reason (a rename).
+    fn query_or_fail<P, R>(
+        &mut self,
+        r: Request,
+        f: impl FnOnce(&Analysis, P) -> Result<Option<R>, String>,
+    ) where
+        P: DeserializeOwned + HasDocument,
+        R: Serialize,
+    {
+        let uri = match serde_json::from_value::<P>(r.params.clone()) {
+            Ok(p) => p.document().clone(),
+            Err(e) => {
+                return self.reply_err(
+                    r.id,
+                    ErrorCode::InvalidParams as i32,
+                    format!("invalid parameters: {e}"),
+                );
+            }
+        };
+        let Some((a, stale)) = self.analysis_for(&uri) else {
+            return self.send(Response::new_ok(r.id, ()));
+        };
+        let mut params = r.params;
+        let edits = match &stale {
+            Some(s) => self
+                .docs
+                .get(&uri)
+                .map(|d| d.edits_after(s.0))
+                .unwrap_or_default(),
+            None => Vec::new(),
+        };
+        let view = stale.as_ref().map(|(_, new)| Stale {
+            old: a.sources.get(MAIN),
+            new: new.as_ref(),
+            edits: &edits,
+        });
+        if let Some(v) = &view
+            && !v.params_to_old(&mut params)
+        {
+            return self.reply_err(r.id, CONTENT_MODIFIED, "the text there changed since");
+        }
+        let Ok(params) = serde_json::from_value::<P>(params) else {
+            return self.reply_err(r.id, CONTENT_MODIFIED, "the text there changed since");
+        };
+        let result = match catch_unwind(AssertUnwindSafe(|| f(&a, params))) {
+            Ok(Ok(Some(result))) => serde_json::to_value(result).map_err(|e| e.to_string()),
+            Ok(Ok(None)) => Ok(serde_json::Value::Null),
+            Ok(Err(why)) => Err(why),
+            Err(_) => {
+                return self.reply_err(
+                    r.id,
+                    ErrorCode::InternalError as i32,
+                    "the request failed inside the server",
+                );
+            }
+        };
+        match result {
+            Ok(mut value) => {
+                if let Some(v) = &view
+                    && !v.result_to_new(&mut value, uri.as_str())
+                {
+                    return self.reply_err(r.id, CONTENT_MODIFIED, "the text there changed since");
+                }
+                self.send(Response::new_ok(r.id, value));
+            }
+            Err(why) => self.reply_err(r.id, REQUEST_FAILED, why),
+        }
+    }
+
+    /// Answers a request from the document's current text alone (formatting).
+    fn on_text<P, R>(&mut self, r: Request, f: impl FnOnce(&str, &str, P) -> R)
+    where
+        P: DeserializeOwned + HasDocument,
+        R: Serialize,
+    {
+        let p = match serde_json::from_value::<P>(r.params) {
             Ok(p) => p,
             Err(e) => {
                 return self.reply_err(
@@ -174,12 +339,12 @@ impl Server {
                 );
             }
         };
-        let Some(a) = self.current(params.document()) else {
+        let Some(doc) = self.docs.get(p.document()) else {
             return self.send(Response::new_ok(r.id, ()));
         };
-        match catch_unwind(AssertUnwindSafe(|| f(&a, params))) {
-            Ok(Some(result)) => self.send(Response::new_ok(r.id, result)),
-            Ok(None) => self.send(Response::new_ok(r.id, ())),
+        let (path, text) = (doc.path.clone(), doc.text.clone());
+        match catch_unwind(AssertUnwindSafe(|| f(&path, &text, p))) {
+            Ok(result) => self.send(Response::new_ok(r.id, result)),
             Err(_) => self.reply_err(
                 r.id,
                 ErrorCode::InternalError as i32,
@@ -188,25 +353,107 @@ impl Server {
         }
     }
 
-    /// The analysis of the document's current text: the newest one when it is current,
-    /// else computed now (a query must not see a stale analysis).
-    fn current(&mut self, uri: &lsp::Uri) -> Option<Arc<Analysis>> {
-        let doc = self.docs.get(uri)?;
-        if let Some((v, a)) = self.analyses.get(uri.as_str())
-            && *v == doc.version
-        {
-            return Some(a.clone());
-        }
-        let snap = Snapshot {
-            uri: doc.uri.clone(),
-            version: doc.version,
-            path: doc.path.clone(),
-            text: doc.text.clone(),
+    /// Refuses a request about a document whose last analysis is older than its text, as
+    /// content modified; true when it did.
+    fn refuse_stale(&mut self, r: &Request) -> bool {
+        let Some(uri) = r
+            .params
+            .pointer("/textDocument/uri")
+            .and_then(|u| u.as_str())
+        else {
+            return false;
         };
+        let stale = self
+            .docs
+            .docs()
+            .find(|d| d.uri.as_str() == uri)
+            .is_some_and(|d| self.analyses.get(uri).is_some_and(|(v, _)| *v != d.version));
+        if stale {
+            self.reply_err(
+                r.id.clone(),
+                CONTENT_MODIFIED,
+                "the document is being checked",
+            );
+        }
+        stale
+    }
+
+    /// The analyses of the other open documents whose analysis is of their current text.
+    fn others(&self, r: &Request) -> Vec<(lsp::Uri, Arc<Analysis>)> {
+        let me = r
+            .params
+            .pointer("/textDocument/uri")
+            .and_then(|u| u.as_str());
+        self.docs
+            .docs()
+            .filter(|d| Some(d.uri.as_str()) != me)
+            .filter_map(|d| {
+                let (v, a) = self.analyses.get(d.uri.as_str())?;
+                (*v == d.version).then(|| (d.uri.clone(), a.clone()))
+            })
+            .collect()
+    }
+
+    fn workspace_symbols(&mut self, r: Request) {
+        let p = match serde_json::from_value::<lsp::WorkspaceSymbolParams>(r.params) {
+            Ok(p) => p,
+            Err(e) => {
+                return self.reply_err(
+                    r.id,
+                    ErrorCode::InvalidParams as i32,
+                    format!("invalid parameters: {e}"),
+                );
+            }
+        };
+        // Documents in a stable order; a stale analysis still names its definitions, at
+        // the positions of the text it read.
+        let mut analyses: Vec<(lsp::Uri, Arc<Analysis>)> = self
+            .docs
+            .docs()
+            .filter_map(|d| Some((d.uri.clone(), self.analyses.get(d.uri.as_str())?.1.clone())))
+            .collect();
+        analyses.sort_by(|a, b| a.0.as_str().cmp(b.0.as_str()));
+        match catch_unwind(AssertUnwindSafe(|| {
+            handlers::workspace_symbols::workspace_symbols(&analyses, &p)
+        })) {
+            Ok(result) => self.send(Response::new_ok(r.id, result)),
+            Err(_) => self.reply_err(
+                r.id,
+                ErrorCode::InternalError as i32,
+                "the request failed inside the server",
+            ),
+        }
+    }
+
+    /// The last finished analysis of a document, with the line index of its current text
+    /// when the analysis is older (and its version); computed now when there is none yet.
+    #[allow(clippy::type_complexity)]
+    fn analysis_for(
+        &mut self,
+        uri: &lsp::Uri,
+    ) -> Option<(Arc<Analysis>, Option<(i32, Arc<SourceFile>)>)> {
+        let doc = self.docs.get(uri)?;
+        if let Some((v, a)) = self.analyses.get(uri.as_str()) {
+            if *v == doc.version {
+                return Some((a.clone(), None));
+            }
+            let (v, a) = (*v, a.clone());
+            let key = uri.as_str().to_string();
+            let index = match self.lines.get(&key) {
+                Some((lv, f)) if *lv == doc.version => f.clone(),
+                _ => {
+                    let f = Arc::new(SourceFile::new(doc.path.clone(), doc.text.clone()));
+                    self.lines.insert(key, (doc.version, f.clone()));
+                    f
+                }
+            };
+            return Some((a, Some((v, index))));
+        }
+        let snap = self.snapshot(uri)?;
         let a = Arc::new(catch_unwind(AssertUnwindSafe(|| worker::analyze(&snap))).ok()?);
         self.analyses
             .insert(uri.as_str().to_string(), (snap.version, a.clone()));
-        Some(a)
+        Some((a, None))
     }
 
     fn notification(&mut self, n: Notification) {
@@ -232,6 +479,7 @@ impl Server {
                         .is_some()
                     {
                         self.schedule(&uri);
+                        self.schedule_readers_of(&crate::convert::uri_to_path(&uri));
                     }
                 }
             }
@@ -239,6 +487,7 @@ impl Server {
                 // Files this one imports may have changed on disk as well.
                 if let Ok(p) = serde_json::from_value::<lsp::DidSaveTextDocumentParams>(n.params) {
                     self.schedule(&p.text_document.uri);
+                    self.schedule_readers_of(&crate::convert::uri_to_path(&p.text_document.uri));
                 }
             }
             "textDocument/didClose" => {
@@ -246,13 +495,32 @@ impl Server {
                     let uri = p.text_document.uri;
                     self.docs.close(&uri);
                     self.analyses.remove(uri.as_str());
+                    self.lines.remove(uri.as_str());
                     self.notify::<lsp::notification::PublishDiagnostics>(
                         lsp::PublishDiagnosticsParams {
-                            uri,
+                            uri: uri.clone(),
                             diagnostics: Vec::new(),
                             version: None,
                         },
                     );
+                    // Its diagnostics in the files it read go; the documents reading it
+                    // read it from disk again; what they found in it is shown again.
+                    let targets: Vec<String> = self.imported.keys().cloned().collect();
+                    for t in targets {
+                        self.set_imported(&t, uri.as_str(), None);
+                    }
+                    self.schedule_readers_of(&crate::convert::uri_to_path(&uri));
+                    self.publish_imported(uri.as_str());
+                }
+            }
+            "workspace/didChangeWatchedFiles" => {
+                if let Ok(p) = serde_json::from_value::<lsp::DidChangeWatchedFilesParams>(n.params)
+                {
+                    for c in p.changes {
+                        let path = crate::convert::uri_to_path(&c.uri);
+                        self.stamps.insert(path.clone(), stamp(&path));
+                        self.schedule_readers_of(&path);
+                    }
                 }
             }
             // `$/cancelRequest`, `initialized`, `$/setTrace`, configuration changes and
@@ -266,47 +534,208 @@ impl Server {
         self.send(Notification::new(N::METHOD.to_string(), params));
     }
 
+    /// The document's current text, with the open documents its last analysis read.
+    fn snapshot(&self, uri: &lsp::Uri) -> Option<Snapshot> {
+        let d = self.docs.get(uri)?;
+        let mut texts = HashMap::new();
+        if let Some((_, a)) = self.analyses.get(uri.as_str()) {
+            for (f, file) in a.sources.files() {
+                if f == MAIN {
+                    continue;
+                }
+                if let Some(o) = self.docs.docs().find(|o| o.path == file.path) {
+                    texts.insert(o.path.clone(), o.text.clone());
+                }
+            }
+        }
+        Some(Snapshot {
+            uri: d.uri.clone(),
+            version: d.version,
+            path: d.path.clone(),
+            text: d.text.clone(),
+            overlay: Overlay {
+                texts: Arc::new(texts),
+            },
+        })
+    }
+
     fn schedule(&self, uri: &lsp::Uri) {
-        if let Some(d) = self.docs.get(uri) {
+        if let Some(s) = self.snapshot(uri) {
             // Recorded before the snapshot is sent, so a check of an older version that
             // polls in between already sees it superseded.
             if let Ok(mut m) = self.latest.lock() {
-                m.insert(d.uri.as_str().to_string(), d.version);
+                m.insert(s.uri.as_str().to_string(), s.version);
             }
-            let _ = self.to_worker.send(Snapshot {
-                uri: d.uri.clone(),
-                version: d.version,
-                path: d.path.clone(),
-                text: d.text.clone(),
-            });
+            let _ = self.to_worker.send(s);
         }
     }
 
-    /// A result from the worker: used when it is of the document's current version,
-    /// dropped when the document changed (or closed) since.
-    fn analysed(&mut self, d: Done) {
-        let (uri, version) = match &d {
-            Done::Diagnostics { uri, version, .. } | Done::Analysis { uri, version, .. } => {
-                (uri, *version)
-            }
-        };
-        if self.docs.get(uri).is_none_or(|doc| doc.version != version) {
-            return;
+    /// The open documents whose last analysis read the file at `path`.
+    fn readers_of(&self, path: &str) -> Vec<lsp::Uri> {
+        let mut out: Vec<lsp::Uri> = self
+            .docs
+            .docs()
+            .filter(|d| d.path != path)
+            .filter(|d| {
+                self.analyses.get(d.uri.as_str()).is_some_and(|(_, a)| {
+                    a.sources
+                        .files()
+                        .any(|(f, file)| f != MAIN && file.path == path)
+                })
+            })
+            .map(|d| d.uri.clone())
+            .collect();
+        out.sort_by(|a, b| a.as_str().cmp(b.as_str()));
+        out
+    }
+
+    fn schedule_readers_of(&self, path: &str) {
+        for uri in self.readers_of(path) {
+            self.schedule(&uri);
         }
-        match d {
-            Done::Diagnostics { params, .. } => {
-                self.notify::<lsp::notification::PublishDiagnostics>(params);
+    }
+
+    /// Looks at the files the open documents read (and that are not open themselves) and
+    /// checks again the documents reading one that changed on disk.
+    fn poll_files(&mut self) {
+        let mut paths: Vec<String> = Vec::new();
+        for d in self.docs.docs() {
+            if let Some((_, a)) = self.analyses.get(d.uri.as_str()) {
+                for (f, file) in a.sources.files() {
+                    if f != MAIN && !self.docs.docs().any(|o| o.path == file.path) {
+                        paths.push(file.path.clone());
+                    }
+                }
             }
-            Done::Analysis {
-                uri,
-                version,
-                analysis,
-            } => {
-                self.analyses
-                    .insert(uri.as_str().to_string(), (version, analysis));
+        }
+        paths.sort();
+        paths.dedup();
+        for p in paths {
+            let now = stamp(&p);
+            match self.stamps.insert(p.clone(), now) {
+                Some(before) if before != now => self.schedule_readers_of(&p),
+                _ => {}
             }
         }
     }
+
+    /// A result from the worker. Its analysis replaces an older one (queries read it until a
+    /// newer one comes); its diagnostics are published only when it is of the document's
+    /// current version.
+    fn analysed(&mut self, d: Done) {
+        let Some(doc) = self.docs.get(&d.uri) else {
+            return;
+        };
+        let current = doc.version == d.version;
+        let key = d.uri.as_str().to_string();
+        if self.analyses.get(&key).is_some_and(|(v, _)| *v > d.version) {
+            return;
+        }
+        let first = !self.analyses.contains_key(&key);
+        for (f, file) in d.analysis.sources.files() {
+            if f != MAIN && !self.stamps.contains_key(&file.path) {
+                self.stamps.insert(file.path.clone(), stamp(&file.path));
+            }
+        }
+        self.docs.analysed(&d.uri, d.version);
+        self.analyses
+            .insert(key.clone(), (d.version, d.analysis.clone()));
+        if !current {
+            return;
+        }
+        self.notify::<lsp::notification::PublishDiagnostics>(d.params);
+        let mut now: HashMap<String, (lsp::Uri, Vec<lsp::Diagnostic>)> = d
+            .imported
+            .into_iter()
+            .map(|(u, ds)| (u.as_str().to_string(), (u, ds)))
+            .collect();
+        let mut targets: Vec<String> = self
+            .imported
+            .iter()
+            .filter(|(_, (_, by))| by.contains_key(&key))
+            .map(|(t, _)| t.clone())
+            .chain(now.keys().cloned())
+            .collect();
+        targets.sort();
+        targets.dedup();
+        for t in targets {
+            let entry = now.remove(&t);
+            if let Some((u, _)) = &entry {
+                self.imported
+                    .entry(t.clone())
+                    .or_insert_with(|| (u.clone(), BTreeMap::new()));
+            }
+            self.set_imported(&t, &key, entry.map(|(_, ds)| ds));
+        }
+        // The first check read the open documents it imports from disk; now that they are
+        // known, it is done again on the editor's text.
+        if first
+            && d.analysis
+                .sources
+                .files()
+                .any(|(f, file)| f != MAIN && self.docs.docs().any(|o| o.path == file.path))
+        {
+            self.schedule(&d.uri);
+        }
+        if self.tokens_refused && self.tokens_refresh {
+            self.tokens_refused = false;
+            self.next_request += 1;
+            self.send(Request::new(
+                RequestId::from(format!("ctask-{}", self.next_request)),
+                "workspace/semanticTokens/refresh".to_string(),
+                (),
+            ));
+        }
+    }
+
+    /// Records what `reader` found in the file `target` (nothing: `None`) and publishes the
+    /// file's diagnostics when that changed them.
+    fn set_imported(&mut self, target: &str, reader: &str, ds: Option<Vec<lsp::Diagnostic>>) {
+        let Some((_, by)) = self.imported.get_mut(target) else {
+            return;
+        };
+        let changed = match ds {
+            Some(ds) if !ds.is_empty() => by.insert(reader.to_string(), ds.clone()) != Some(ds),
+            _ => by.remove(reader).is_some(),
+        };
+        if changed {
+            self.publish_imported(target);
+        }
+    }
+
+    /// Publishes the diagnostics that the documents reading `target` found in it, each once,
+    /// unless it is open (its own analysis publishes them).
+    fn publish_imported(&mut self, target: &str) {
+        let Some((uri, by)) = self.imported.get(target) else {
+            return;
+        };
+        if self.docs.get(uri).is_some() {
+            return;
+        }
+        let mut all: Vec<lsp::Diagnostic> = Vec::new();
+        for ds in by.values() {
+            for d in ds {
+                if !all.contains(d) {
+                    all.push(d.clone());
+                }
+            }
+        }
+        let uri = uri.clone();
+        if by.is_empty() {
+            self.imported.remove(target);
+        }
+        self.notify::<lsp::notification::PublishDiagnostics>(lsp::PublishDiagnosticsParams {
+            uri,
+            diagnostics: all,
+            version: None,
+        });
+    }
+}
+
+/// The modification time and size of a file, as far as they can be read.
+fn stamp(path: &str) -> Option<(SystemTime, u64)> {
+    let m = std::fs::metadata(path).ok()?;
+    Some((m.modified().ok()?, m.len()))
 }
 
 /// Request parameters that name a document.
@@ -350,6 +779,42 @@ impl HasDocument for lsp::DocumentFormattingParams {
     }
 }
 
+impl HasDocument for lsp::ReferenceParams {
+    fn document(&self) -> &lsp::Uri {
+        &self.text_document_position.text_document.uri
+    }
+}
+
+impl HasDocument for lsp::DocumentHighlightParams {
+    fn document(&self) -> &lsp::Uri {
+        &self.text_document_position_params.text_document.uri
+    }
+}
+
+impl HasDocument for lsp::TextDocumentPositionParams {
+    fn document(&self) -> &lsp::Uri {
+        &self.text_document.uri
+    }
+}
+
+impl HasDocument for lsp::RenameParams {
+    fn document(&self) -> &lsp::Uri {
+        &self.text_document_position.text_document.uri
+    }
+}
+
+impl HasDocument for lsp::FoldingRangeParams {
+    fn document(&self) -> &lsp::Uri {
+        &self.text_document.uri
+    }
+}
+
+impl HasDocument for lsp::DocumentRangeFormattingParams {
+    fn document(&self) -> &lsp::Uri {
+        &self.text_document.uri
+    }
+}
+
 fn initialize_result() -> lsp::InitializeResult {
     lsp::InitializeResult {
         capabilities: lsp::ServerCapabilities {
@@ -380,6 +845,15 @@ fn initialize_result() -> lsp::InitializeResult {
                 ),
             ),
             document_formatting_provider: Some(lsp::OneOf::Left(true)),
+            document_range_formatting_provider: Some(lsp::OneOf::Left(true)),
+            references_provider: Some(lsp::OneOf::Left(true)),
+            document_highlight_provider: Some(lsp::OneOf::Left(true)),
+            rename_provider: Some(lsp::OneOf::Right(lsp::RenameOptions {
+                prepare_provider: Some(true),
+                work_done_progress_options: Default::default(),
+            })),
+            folding_range_provider: Some(lsp::FoldingRangeProviderCapability::Simple(true)),
+            workspace_symbol_provider: Some(lsp::OneOf::Left(true)),
             ..Default::default()
         },
         server_info: Some(lsp::ServerInfo {

@@ -3,10 +3,13 @@
 //! were superseded while it was busy, and sends the results back. The loop drops a result
 //! whose version is no longer the document's.
 //!
-//! Diagnostics go out as soon as the checker is done; the analysis the queries read (the
-//! checker's syntax tree and table of names) follows them. A check whose document has a newer version
-//! scheduled (see [`Latest`]) stops early and is dropped, so after a burst of keystrokes
-//! the newest version does not wait for the rest of an older one.
+//! A result holds the diagnostics to publish (the document's own, with those of the files
+//! it reads summed up on the strings naming them, and those files' own diagnostics for
+//! their URIs) and the analysis the queries read, together: once the editor has the
+//! diagnostics of a version, queries are answered from its analysis. A check whose
+//! document has a newer version scheduled (see [`Latest`]) stops early and is dropped, so
+//! after a burst of keystrokes the newest version does not wait for the rest of an older
+//! one.
 
 use std::collections::HashMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -15,10 +18,10 @@ use std::thread;
 
 use crossbeam_channel::{Receiver, Sender};
 use ctask_ide::Analysis;
-use lsp_types::{PublishDiagnosticsParams, Uri};
+use lsp_types::{Diagnostic, PublishDiagnosticsParams, Uri};
 
 use crate::handlers;
-use crate::loader::FsLoader;
+use crate::loader::Overlay;
 
 /// The newest version the message loop has scheduled for each document (by URI), shared
 /// with the worker so that it can abandon a check that a newer version has superseded.
@@ -31,26 +34,24 @@ pub struct Snapshot {
     pub version: i32,
     pub path: String,
     pub text: String,
+    /// The texts of the open documents this one reads.
+    pub overlay: Overlay,
 }
 
-/// What the worker sends back, in this order for each snapshot it analyses.
+/// What the worker sends back for each snapshot it analyses.
 #[derive(Debug)]
-pub enum Done {
-    Diagnostics {
-        uri: Uri,
-        version: i32,
-        params: PublishDiagnosticsParams,
-    },
-    Analysis {
-        uri: Uri,
-        version: i32,
-        analysis: Arc<Analysis>,
-    },
+pub struct Done {
+    pub uri: Uri,
+    pub version: i32,
+    pub params: PublishDiagnosticsParams,
+    /// The diagnostics of each other file the check read that has any, by its URI.
+    pub imported: Vec<(Uri, Vec<Diagnostic>)>,
+    pub analysis: Arc<Analysis>,
 }
 
-/// Analyses one snapshot at once (for queries that cannot wait for the worker).
+/// Analyses one snapshot at once (for a query about a document that has no analysis yet).
 pub fn analyze(s: &Snapshot) -> Analysis {
-    ctask_ide::analyze(&s.path, &s.text, &mut FsLoader)
+    ctask_ide::analyze(&s.path, &s.text, &mut s.overlay.clone())
 }
 
 /// Starts the worker thread; it ends when `snapshots` is closed.
@@ -105,23 +106,19 @@ fn process(s: &Snapshot, done: &Sender<Done>, latest: &Latest) -> bool {
             .map(|m| m.get(key).is_some_and(|v| *v != s.version))
             .unwrap_or(false)
     };
-    let Some(checked) = ctask_ide::check_cancellable(&s.path, &s.text, &mut FsLoader, &superseded)
+    let mut loader = s.overlay.clone();
+    let Some(checked) = ctask_ide::check_cancellable(&s.path, &s.text, &mut loader, &superseded)
     else {
         return true;
     };
     let params = handlers::diagnostics::publish(&checked, &s.uri, s.version);
-    let sent = done.send(Done::Diagnostics {
+    let imported = handlers::diagnostics::imported(&checked, &s.uri);
+    let analysis = Arc::new(ctask_ide::analysis(checked));
+    done.send(Done {
         uri: s.uri.clone(),
         version: s.version,
         params,
-    });
-    if sent.is_err() {
-        return false;
-    }
-    let analysis = Arc::new(ctask_ide::analysis(checked));
-    done.send(Done::Analysis {
-        uri: s.uri.clone(),
-        version: s.version,
+        imported,
         analysis,
     })
     .is_ok()

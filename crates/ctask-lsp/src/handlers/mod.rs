@@ -3,7 +3,12 @@
 pub mod completion;
 pub mod definition;
 pub mod diagnostics;
+pub mod folding;
 pub mod formatting;
+pub mod highlight;
 pub mod hover;
+pub mod references;
+pub mod rename;
 pub mod semantic_tokens;
 pub mod symbols;
+pub mod workspace_symbols;

@@ -30,7 +30,7 @@ pub fn document_symbols(a: &Analysis) -> lsp::DocumentSymbolResponse {
     )
 }
 
-fn kind(k: DefKind) -> lsp::SymbolKind {
+pub fn kind(k: DefKind) -> lsp::SymbolKind {
     use DefKind::*;
     match k {
         Robot | World => lsp::SymbolKind::STRUCT,
