@@ -1,6 +1,7 @@
 //! `ctask lsp` with a real third-party client: Neovim's built-in LSP client, headless,
 //! set up by `editors/neovim/ctask.lua`, opening a copy of an example with an injected
-//! error and writing the diagnostics it received to a file (Neovim 0.7 or later). Skips
+//! error, writing the diagnostics it received to a file, then finding the references of an
+//! action and renaming it with the client's own commands (Neovim 0.7 or later). Skips
 //! with the reason printed where `nvim` is not installed, and fails then under
 //! `CTASK_REQUIRE_SHARED=1`; `.ci/run` installs it and sets that variable.
 
@@ -29,6 +30,32 @@ for _, d in ipairs(vim.diagnostic.get(buf)) do
   local msg = d.message:gsub('\n', ' ')
   table.insert(lines, string.format('%s\t%d\t%d\t%s', code(d), d.lnum, d.col, msg))
 end
+-- References and rename of the action `grasp`, from its call in `pick_place`.
+local row = 0
+for i, l in ipairs(vim.api.nvim_buf_get_lines(buf, 0, -1, false)) do
+  if l == '  grasp(o)' then row = i end
+end
+vim.api.nvim_win_set_cursor(0, { row, 3 })
+vim.lsp.buf.references({ includeDeclaration = true })
+local refs = vim.wait(100000, function() return #vim.fn.getqflist() > 0 end, 50)
+table.insert(lines, 'references\t' .. tostring(refs) .. '\t' .. #vim.fn.getqflist())
+-- The references open the quickfix window; the rename is asked from the buffer again.
+vim.cmd('cclose')
+vim.api.nvim_set_current_buf(buf)
+vim.api.nvim_win_set_cursor(0, { row, 3 })
+vim.lsp.buf.rename('take')
+local function has(line)
+  for _, l in ipairs(vim.api.nvim_buf_get_lines(buf, 0, -1, false)) do
+    if l == line then return true end
+  end
+  return false
+end
+local renamed = vim.wait(100000, function() return has('  take(o)') end, 50)
+local def = false
+for _, l in ipairs(vim.api.nvim_buf_get_lines(buf, 0, -1, false)) do
+  if l:find('^action take%(o: object%) = sequence {$') then def = true end
+end
+table.insert(lines, 'rename\t' .. tostring(renamed) .. '\t' .. tostring(def))
 vim.fn.writefile(lines, os.getenv('CTASK_OUT'))
 for _, c in pairs(vim.lsp.get_active_clients()) do c.stop() end
 vim.wait(5000, function() return #vim.lsp.get_active_clients() == 0 end, 50)
@@ -36,8 +63,8 @@ vim.cmd('qa!')
 "#;
 
 #[test]
-fn neovim_shows_the_diagnostics_of_an_example() {
-    let test = "neovim_shows_the_diagnostics_of_an_example";
+fn neovim_shows_diagnostics_finds_references_and_renames() {
+    let test = "neovim_shows_diagnostics_finds_references_and_renames";
     let Some(nvim) = ctask_testenv::program_or_skip(test, "nvim", "apt-get install neovim") else {
         return;
     };
@@ -103,6 +130,10 @@ fn neovim_shows_the_diagnostics_of_an_example() {
         .count();
     let want = format!("C0101\t{line}\t2\tunknown action `drive_nearr`");
     assert!(lines[2..].iter().any(|l| l.starts_with(&want)), "{report}");
+    // The definition of `grasp` and its call, in the quickfix list; both renamed in the
+    // buffer.
+    assert!(lines.contains(&"references\ttrue\t2"), "{report}");
+    assert!(lines.contains(&"rename\ttrue\ttrue"), "{report}");
     println!("{report}");
     let _ = std::fs::remove_dir_all(&dir);
 }
