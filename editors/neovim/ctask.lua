@@ -1,6 +1,6 @@
 -- ctask support for Neovim's built-in LSP client: `.ctask` files get the `ctask` filetype
--- and a `ctask lsp` client (diagnostics, hover, go to definition, symbols, completion,
--- formatting). Works with Neovim 0.7 and later.
+-- and a `ctask lsp` client (diagnostics, hover, go to definition, references, rename,
+-- symbols, completion, formatting). Works with Neovim 0.7 and later.
 --
 -- Put this file on your 'runtimepath' as lua/ctask.lua (or anywhere on package.path) and
 -- call, from init.lua:
