@@ -16,6 +16,9 @@ pub struct Document {
     /// The edits since the version the server last analysed, each with the version it
     /// made, in order: what maps an older analysis onto the current text.
     pub edits: Vec<(i32, Edit)>,
+    /// `edits` holds every edit made after this version (an analysis of an older one
+    /// cannot be mapped onto the text).
+    pub edits_from: i32,
 }
 
 impl Document {
@@ -47,6 +50,7 @@ impl Documents {
                 text,
                 path,
                 edits: Vec::new(),
+                edits_from: version,
             },
         );
         &self.docs[&key]
@@ -102,6 +106,15 @@ impl Documents {
     pub fn analysed(&mut self, uri: &Uri, version: i32) {
         if let Some(d) = self.docs.get_mut(uri.as_str()) {
             d.edits.retain(|(v, _)| *v > version);
+            d.edits_from = d.edits_from.max(version);
+        }
+    }
+
+    /// Forgets every edit: no older analysis is to be mapped onto the text any more.
+    pub fn forget_edits(&mut self, uri: &Uri) {
+        if let Some(d) = self.docs.get_mut(uri.as_str()) {
+            d.edits.clear();
+            d.edits_from = d.version;
         }
     }
 }

@@ -29,6 +29,8 @@ use crate::worker::{self, Done, Snapshot};
 const CONTENT_MODIFIED: i32 = -32801;
 /// LSP's "request failed" error code (a rename that is refused).
 const REQUEST_FAILED: i32 = -32803;
+/// The most edits kept to map an older analysis onto the current text.
+const MAX_EDITS: usize = 4096;
 /// How often the files the documents read are looked at for changes on disk.
 const POLL: Duration = Duration::from_secs(1);
 
@@ -473,11 +475,16 @@ impl Server {
                 if let Ok(p) = serde_json::from_value::<lsp::DidChangeTextDocumentParams>(n.params)
                 {
                     let uri = p.text_document.uri;
-                    if self
-                        .docs
-                        .change(&uri, p.text_document.version, p.content_changes)
-                        .is_some()
+                    if let Some(doc) =
+                        self.docs
+                            .change(&uri, p.text_document.version, p.content_changes)
                     {
+                        // Past this many edits since the last analysis, mapping positions
+                        // costs more than analysing again: the next query does that.
+                        if doc.edits.len() > MAX_EDITS {
+                            self.analyses.remove(uri.as_str());
+                            self.docs.forget_edits(&uri);
+                        }
                         self.schedule(&uri);
                         self.schedule_readers_of(&crate::convert::uri_to_path(&uri));
                     }
@@ -627,6 +634,10 @@ impl Server {
             return;
         };
         let current = doc.version == d.version;
+        if d.version < doc.edits_from {
+            // Older than the edits kept: it cannot be mapped onto the text.
+            return;
+        }
         let key = d.uri.as_str().to_string();
         if self.analyses.get(&key).is_some_and(|(v, _)| *v > d.version) {
             return;

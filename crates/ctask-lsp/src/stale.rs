@@ -29,7 +29,12 @@ impl Stale<'_> {
     }
 
     fn to_new(&self, p: lsp::Position, side: Side) -> Option<lsp::Position> {
-        let o = forward(self.edits, offset(&self.old.text, p), side)?;
+        // Results are many (an outline of a large file), so the line index finds them.
+        let o = self.old.offset_utf16(ctask_syntax::Position {
+            line: p.line,
+            character: p.character,
+        });
+        let o = forward(self.edits, o, side)?;
         let q = self.new.position_utf16(o);
         Some(lsp::Position {
             line: q.line,
