@@ -7,7 +7,7 @@
 pub mod document;
 pub mod goal;
 pub mod predicates;
-mod rebuild;
+pub mod rebuild;
 pub mod validate;
 
 pub use document::{
@@ -16,4 +16,5 @@ pub use document::{
     ObjectKind,
 };
 pub use goal::{CompareOp, Comparison, GoalCall, GoalCheck, Truth};
+pub use rebuild::{Body, Model, rebuild};
 pub use validate::{Counts, Finding, Report, validate};

@@ -1,6 +1,6 @@
-//! Rebuilding the robot and the world from a document, for the validator. Every name,
-//! number and pose is checked on the way in; a malformed model becomes an error message,
-//! never a panic.
+//! Rebuilding the robot and the world from a document, for the validator and for any
+//! reader that needs the geometry (the pictures of a plan). Every name, number and pose is
+//! checked on the way in; a malformed model becomes an error message, never a panic.
 
 use crate::document::{
     DocJointKind, DocObject, DocPose, DocRobot, ObjectKind, pose_from_doc, shape_from_doc,
@@ -18,7 +18,7 @@ const AXIS_NORM_TOLERANCE: f64 = 1e-3;
 
 /// One object of the document's world, prepared for geometric queries.
 #[derive(Clone, Debug)]
-pub(crate) struct Body {
+pub struct Body {
     pub name: String,
     pub kind: ObjectKind,
     pub shape: Shape,
@@ -29,7 +29,7 @@ pub(crate) struct Body {
 
 /// The document's robot and world, rebuilt.
 #[derive(Debug)]
-pub(crate) struct Model {
+pub struct Model {
     pub robot: Robot,
     pub collision: CollisionConfig,
     /// The fixed objects only, in document order: the static part of every collision check.
@@ -71,7 +71,7 @@ fn pose(what: &str, p: &DocPose) -> Result<Pose, String> {
 }
 
 /// Rebuilds the robot and the world; the errors list everything found wrong.
-pub(crate) fn rebuild(robot_doc: &DocRobot, objects: &[DocObject]) -> Result<Model, Vec<String>> {
+pub fn rebuild(robot_doc: &DocRobot, objects: &[DocObject]) -> Result<Model, Vec<String>> {
     let mut errors = Vec::new();
     let robot_and_pairs = build_robot(robot_doc).map_err(|e| errors.push(e));
     let world = build_world(objects).map_err(|mut e| errors.append(&mut e));
