@@ -1,5 +1,6 @@
-//! `ctask graph FILE`: print the hierarchy of actions a task compiles to, as Graphviz dot
-//! or JSON, each action with its kind and source location.
+//! `ctask graph FILE`: print the hierarchy of actions a task compiles to, as Graphviz dot,
+//! JSON or an SVG picture laid out by ctask itself, each action with its kind and source
+//! location.
 
 use ctask::{Nodes, Registry, SourceMap, Span};
 use std::io::Write;
@@ -11,6 +12,7 @@ pub enum GraphFormat {
     #[default]
     Dot,
     Json,
+    Svg,
 }
 
 #[derive(clap::Args, Debug)]
@@ -72,6 +74,15 @@ pub fn run(args: GraphArgs) -> ExitCode {
         GraphFormat::Json => {
             let _ = writeln!(std::io::stdout().lock(), "{}", json(&nodes, sources));
         }
+        GraphFormat::Svg => match svg(&task, &nodes, sources) {
+            Ok(text) => {
+                let _ = write!(std::io::stdout().lock(), "{text}");
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(1);
+            }
+        },
     }
     ExitCode::SUCCESS
 }
@@ -98,6 +109,24 @@ fn dot(nodes: &Nodes, sources: &SourceMap) -> String {
     }
     out.push_str("}\n");
     out
+}
+
+fn svg(
+    task: &str,
+    nodes: &Nodes,
+    sources: &SourceMap,
+) -> Result<String, ctask_render::RenderError> {
+    let actions: Vec<ctask_render::hierarchy::Action> = nodes
+        .nodes
+        .iter()
+        .map(|n| ctask_render::hierarchy::Action {
+            label: label(&n.name).to_string(),
+            kind: n.kind.to_string(),
+            at: location(sources, n.span).map(|(f, l, _)| format!("{f}:{l}")),
+            parent: n.parent.map(|p| p.0 as usize),
+        })
+        .collect();
+    ctask_render::hierarchy::render(&format!("The action hierarchy of task {task}"), &actions)
 }
 
 fn json(nodes: &Nodes, sources: &SourceMap) -> String {

@@ -7,8 +7,8 @@ mod gates;
 mod graph;
 mod interleave;
 mod lsp;
+mod picture;
 mod plan;
-mod plot;
 mod render;
 mod run;
 mod strategies;
@@ -55,6 +55,8 @@ enum Command {
     Fmt(fmt::FmtArgs),
     /// Measurement runs: the motion benchmark suite and the strategy comparisons.
     Experiment(experiment::ExperimentArgs),
+    /// Draw a plan document (or, with --tree, its trajectory tree) as SVG or HTML.
+    Render(picture::RenderArgs),
 }
 
 /// Output format of commands that report to tools as well as people.
@@ -156,5 +158,6 @@ fn main() -> ExitCode {
         Command::Lsp(a) => lsp::run(a),
         Command::Fmt(a) => fmt::run(a),
         Command::Experiment(a) => experiment::run(a),
+        Command::Render(a) => picture::run(a),
     }
 }

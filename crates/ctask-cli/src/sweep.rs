@@ -12,7 +12,7 @@
 //! cost after planning and the statistics are over the solved trials.
 
 use crate::experiment::fail;
-use crate::plot;
+use ctask_render::plot;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -553,7 +553,7 @@ pub fn report(
                 })
                 .collect(),
         };
-        plot::strategies(&figure, path)?;
+        crate::picture::write_svg(path, plot::strategies(&figure))?;
     }
     Ok(())
 }
@@ -938,7 +938,10 @@ pub fn report_execution(
     drop(e);
     if let Some(path) = plot_to {
         let title = sweep.map_or_else(|| "ctask experiment interleave".to_string(), Sweep::title);
-        plot::distributions(&plot::Distributions { title, series }, path)?;
+        crate::picture::write_svg(
+            path,
+            plot::distributions(&plot::Distributions { title, series }),
+        )?;
     }
     Ok(())
 }

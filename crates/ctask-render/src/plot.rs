@@ -1,5 +1,5 @@
-//! Every plot ctask draws, as SVG through plotters. The experiments hand over plain numbers
-//! (`Figure`); this module decides only how they look.
+//! The plots of the experiment commands, as SVG through plotters. The experiments hand over
+//! plain numbers (`Figure`, `Distributions`); this module decides only how they look.
 //!
 //! The strategy comparison has two panels, after thesis Figs. 5.3 and 5.4: the share of
 //! trials solved within each iteration budget, on a logarithmic budget axis because the
@@ -11,9 +11,10 @@
 //! median, whiskers to the farthest trials within 1.5 interquartile ranges, the mean, and
 //! every trial as a dot beside it, since thirty trials are few enough to show.
 
+use crate::error::RenderError;
+use crate::style::{FONT, colour};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::path::Path;
 
 /// A strategy's numbers.
 #[derive(Clone, Debug, PartialEq)]
@@ -36,31 +37,13 @@ pub struct Figure {
     pub series: Vec<Series>,
 }
 
-/// Colours that stay apart for readers with the common colour-vision deficiencies (the
-/// Okabe–Ito palette), in the order strategies are listed.
-const COLOURS: [RGBColor; 8] = [
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(230, 159, 0),
-    RGBColor(86, 180, 233),
-    RGBColor(0, 0, 0),
-    RGBColor(240, 228, 66),
-];
-
-const FONT: &str = "sans-serif";
 const SIZE: (u32, u32) = (1280, 560);
 
-fn colour(i: usize) -> RGBColor {
-    COLOURS[i % COLOURS.len()]
-}
-
-/// Draws `fig` as an SVG file at `path`; the error names the file.
-pub fn strategies(fig: &Figure, path: &Path) -> Result<(), String> {
+/// The strategy comparison `fig` as SVG text.
+pub fn strategies(fig: &Figure) -> Result<String, RenderError> {
     let mut svg = String::new();
-    draw(fig, &mut svg).map_err(|e| format!("cannot draw `{}`: {e}", path.display()))?;
-    std::fs::write(path, svg).map_err(|e| format!("cannot write `{}`: {e}", path.display()))
+    draw(fig, &mut svg).map_err(|e| RenderError::Draw(e.to_string()))?;
+    Ok(svg)
 }
 
 type DrawResult = Result<(), Box<dyn std::error::Error>>;
@@ -184,12 +167,11 @@ pub struct Distributions {
     pub series: Vec<Sample>,
 }
 
-/// Draws `fig` as an SVG file at `path`; the error names the file.
-pub fn distributions(fig: &Distributions, path: &Path) -> Result<(), String> {
+/// The comparison of distributions `fig` as SVG text.
+pub fn distributions(fig: &Distributions) -> Result<String, RenderError> {
     let mut svg = String::new();
-    draw_distributions(fig, &mut svg)
-        .map_err(|e| format!("cannot draw `{}`: {e}", path.display()))?;
-    std::fs::write(path, svg).map_err(|e| format!("cannot write `{}`: {e}", path.display()))
+    draw_distributions(fig, &mut svg).map_err(|e| RenderError::Draw(e.to_string()))?;
+    Ok(svg)
 }
 
 /// The quantile `p` of sorted `v` by linear interpolation between order statistics.
