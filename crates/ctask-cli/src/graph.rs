@@ -122,7 +122,13 @@ fn svg(
         .map(|n| ctask_render::hierarchy::Action {
             label: label(&n.name).to_string(),
             kind: n.kind.to_string(),
-            at: location(sources, n.span).map(|(f, l, _)| format!("{f}:{l}")),
+            // The file's name is enough beside the line; the whole path would widen every box.
+            at: location(sources, n.span).map(|(f, l, _)| {
+                let name = std::path::Path::new(&f)
+                    .file_name()
+                    .map_or(f.clone(), |n| n.to_string_lossy().into_owned());
+                format!("{name}:{l}")
+            }),
             parent: n.parent.map(|p| p.0 as usize),
         })
         .collect();

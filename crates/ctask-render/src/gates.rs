@@ -93,6 +93,7 @@ pub fn render(doc: &GateDocument) -> Result<String, RenderError> {
         chart
             .configure_mesh()
             .disable_x_mesh()
+            .light_line_style(WHITE)
             .x_desc("wall (0: the start)")
             .y_desc("height")
             .x_labels(walls + 1)
