@@ -40,6 +40,8 @@ enum Which {
     /// Join the tables of `gates`, `strategies` or `interleave` runs with `--shard` into the
     /// one a single run would write.
     Merge(crate::sweep::MergeArgs),
+    /// Plot a scaling sweep's table (planning time against n, log-log) as SVG.
+    ScalingPlot(crate::scaling::ScalingArgs),
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -106,6 +108,7 @@ pub fn run(args: ExperimentArgs) -> ExitCode {
         Which::Strategies(a) => crate::strategies::strategies(a),
         Which::Interleave(a) => crate::interleave::interleave(a),
         Which::Merge(a) => crate::sweep::merge(a),
+        Which::ScalingPlot(a) => crate::scaling::run(a),
     }
 }
 

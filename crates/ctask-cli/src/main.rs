@@ -11,6 +11,7 @@ mod picture;
 mod plan;
 mod render;
 mod run;
+mod scaling;
 mod strategies;
 mod sweep;
 mod validate;

@@ -6,6 +6,12 @@
 //! strategies differ by orders of magnitude, and the mean iterations per trial with ±σ
 //! error bars.
 //!
+//! The scaling plot (the table-clearing task with n glasses) has one panel on log-log
+//! axes: every run as a faint dot, the median planning time per n with bars from p10 to
+//! p90 (nearest rank; an unsolved run counts as slower than any solved one and is drawn as
+//! a cross at the top), the least-squares fit t = a·n^b over the medians dashed, and a
+//! slope-2 line through the first median dotted, the "no worse than quadratic" target.
+//!
 //! The interleaving comparison has one panel, after thesis Fig. 6.3: the distribution of
 //! the execution cost after planning per traversal, a box over the quartiles with the
 //! median, whiskers to the farthest trials within 1.5 interquartile ranges, the mean, and
@@ -14,6 +20,7 @@
 use crate::error::RenderError;
 use crate::style::{FONT, colour};
 use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 /// A strategy's numbers.
@@ -285,6 +292,212 @@ fn draw_distributions(fig: &Distributions, svg: &mut String) -> DrawResult {
     Ok(())
 }
 
+/// One run of a scaling sweep.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Run {
+    pub n: u64,
+    /// The planning time in seconds; `None` for an unsolved run.
+    pub seconds: Option<f64>,
+}
+
+/// A scaling sweep: a title, the runs, and a note for the x axis (what each n holds).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scaling {
+    pub title: String,
+    pub x_note: String,
+    pub runs: Vec<Run>,
+}
+
+/// The median, counting an unsolved run (infinite) as larger than any solved one.
+fn median(v: &[f64]) -> f64 {
+    let n = v.len();
+    match n {
+        0 => f64::NAN,
+        _ if n % 2 == 1 => v[n / 2],
+        _ => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+    }
+}
+
+/// The nearest-rank percentile of sorted `v`: the smallest value with at least `p` % of
+/// the values at or below it.
+fn nearest_rank(v: &[f64], p: f64) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    let k = ((p / 100.0 * v.len() as f64).ceil() as usize).max(1);
+    v[k.min(v.len()) - 1]
+}
+
+/// The least-squares fit of log t = log a + b log n; `None` for fewer than two distinct n.
+pub fn fit_power(points: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let k = points.len() as f64;
+    let (xs, ys): (Vec<f64>, Vec<f64>) = points.iter().map(|&(n, t)| (n.ln(), t.ln())).unzip();
+    let (mx, my) = (xs.iter().sum::<f64>() / k, ys.iter().sum::<f64>() / k);
+    let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
+    if points.len() < 2 || sxx <= 0.0 {
+        return None;
+    }
+    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let b = sxy / sxx;
+    Some(((my - b * mx).exp(), b))
+}
+
+/// The scaling sweep `fig` as SVG text; the error says when there is nothing to draw.
+pub fn scaling(fig: &Scaling) -> Result<String, RenderError> {
+    let mut ns: Vec<u64> = fig.runs.iter().map(|r| r.n).filter(|&n| n > 0).collect();
+    ns.sort_unstable();
+    ns.dedup();
+    let solved: Vec<f64> = fig
+        .runs
+        .iter()
+        .filter_map(|r| r.seconds)
+        .filter(|t| t.is_finite() && *t > 0.0)
+        .collect();
+    if ns.is_empty() || solved.is_empty() {
+        return Err(RenderError::Input(
+            "the table has no solved run with a positive n and planning time to plot".into(),
+        ));
+    }
+    let mut svg = String::new();
+    draw_scaling(fig, &ns, &solved, &mut svg).map_err(|e| RenderError::Draw(e.to_string()))?;
+    Ok(svg)
+}
+
+fn draw_scaling(fig: &Scaling, ns: &[u64], solved: &[f64], svg: &mut String) -> DrawResult {
+    let top = solved.iter().copied().fold(0.0, f64::max) * 2.5;
+    let low = solved.iter().copied().fold(f64::INFINITY, f64::min) / 1.6;
+    let (n0, n1) = (ns[0] as f64, ns[ns.len() - 1] as f64);
+    let root = SVGBackend::with_string(svg, (1020, 624)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .margin(18)
+        .x_label_area_size(50)
+        .y_label_area_size(70)
+        .caption(&fig.title, (FONT, 19))
+        .build_cartesian_2d(
+            (n0 / 1.25..n1 * 1.25).log_scale(),
+            (low..top * 1.3).log_scale(),
+        )?;
+    chart
+        .configure_mesh()
+        .x_desc(&fig.x_note)
+        .y_desc("planning time per run (s, log scale)")
+        .x_label_formatter(&|x| format!("{x:.0}"))
+        .y_label_formatter(&|y| format!("{y}"))
+        .light_line_style(WHITE)
+        .label_style((FONT, 15))
+        .axis_desc_style((FONT, 16))
+        .draw()?;
+    let blue = colour(0);
+    let mut medians = Vec::new();
+    let mut first = true;
+    let mut first_fail = true;
+    for &n in ns {
+        let mut ts: Vec<f64> = fig
+            .runs
+            .iter()
+            .filter(|r| r.n == n)
+            .map(|r| r.seconds.filter(|t| t.is_finite()).unwrap_or(f64::INFINITY))
+            .collect();
+        ts.sort_by(f64::total_cmp);
+        let k = ts.len();
+        // Every run, spread a little sideways so that equal times stay visible.
+        let x = |j: usize| n as f64 * (0.06 * (j as f64 / (k.max(2) - 1) as f64 - 0.5)).exp();
+        let dots = chart.draw_series(
+            ts.iter()
+                .enumerate()
+                .filter(|(_, t)| t.is_finite())
+                .map(|(j, &t)| Circle::new((x(j), t), 3, blue.mix(0.45).filled())),
+        )?;
+        if first {
+            dots.label("one run")
+                .legend(move |(x, y)| Circle::new((x + 12, y), 3, blue.mix(0.45).filled()));
+        }
+        if ts.iter().any(|t| t.is_infinite()) {
+            let fails =
+                chart.draw_series(ts.iter().enumerate().filter(|(_, t)| t.is_infinite()).map(
+                    |(j, _)| Cross::new((x(j), top), 5, crate::style::FAILED.stroke_width(2)),
+                ))?;
+            if first_fail {
+                fails
+                    .label("unsolved run (drawn at the top)")
+                    .legend(|(x, y)| {
+                        Cross::new((x + 12, y), 5, crate::style::FAILED.stroke_width(2))
+                    });
+                first_fail = false;
+            }
+        }
+        first = false;
+        let m = median(&ts);
+        let (lo, hi) = (nearest_rank(&ts, 10.0), nearest_rank(&ts, 90.0).min(top));
+        if m.is_finite() {
+            chart.draw_series(std::iter::once(ErrorBar::new_vertical(
+                n as f64,
+                lo,
+                m,
+                hi,
+                blue.filled().stroke_width(2),
+                10,
+            )))?;
+            medians.push((n as f64, m));
+        }
+    }
+    chart
+        .draw_series(LineSeries::new(
+            medians.iter().copied(),
+            blue.stroke_width(2),
+        ))?
+        .label("median planning time, bars p10–p90")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], blue.stroke_width(2)));
+    let grid: Vec<f64> = (0..=50)
+        .map(|j| n0 * (n1 / n0).powf(j as f64 / 50.0))
+        .collect();
+    if let Some((a, b)) = fit_power(&medians) {
+        let orange = colour(1);
+        chart
+            .draw_series(std::iter::once(DashedPathElement::new(
+                grid.iter().map(|&g| (g, a * g.powf(b))).collect::<Vec<_>>(),
+                8,
+                5,
+                orange.stroke_width(2),
+            )))?
+            .label(format!(
+                "least-squares fit of the medians: {a:.3} s · n^{b:.2}"
+            ))
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 24, y)], orange.stroke_width(2))
+            });
+    }
+    if let Some(&(m0, t0)) = medians.first() {
+        let grey = RGBColor(90, 90, 90);
+        chart
+            .draw_series(std::iter::once(DashedPathElement::new(
+                // Only the part inside the axes: plotters would flatten the rest onto
+                // the top edge.
+                grid.iter()
+                    .map(|&g| (g, t0 * (g / m0).powi(2)))
+                    .filter(|&(_, t)| t <= top * 1.3)
+                    .collect::<Vec<_>>(),
+                2,
+                4,
+                grey.stroke_width(2),
+            )))?
+            .label("slope 2 (quadratic) through the first median")
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 24, y)], grey.stroke_width(1))
+            });
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .label_font((FONT, 14))
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -312,6 +525,59 @@ mod tests {
         for text in ["a sweep", "random", "mcts", "iteration budget"] {
             assert!(lines.contains(&text), "{text}");
         }
+    }
+
+    #[test]
+    fn the_fit_recovers_a_power_law_and_the_percentiles_are_nearest_rank() {
+        let pts: Vec<(f64, f64)> = [1.0, 2.0, 4.0, 8.0]
+            .iter()
+            .map(|&n| (n, 0.3 * n * n))
+            .collect();
+        let (a, b) = fit_power(&pts).expect("four points");
+        assert!((a - 0.3).abs() < 1e-9 && (b - 2.0).abs() < 1e-9);
+        assert!(fit_power(&[(2.0, 1.0)]).is_none());
+        let v: Vec<f64> = (1..=20).map(f64::from).collect();
+        assert_eq!(nearest_rank(&v, 90.0), 18.0);
+        assert_eq!(nearest_rank(&v, 10.0), 2.0);
+        assert_eq!(median(&[1.0, 3.0, f64::INFINITY]), 3.0);
+        assert!(median(&[1.0, f64::INFINITY]).is_infinite());
+    }
+
+    #[test]
+    fn the_scaling_plot_names_its_series_and_refuses_an_empty_table() {
+        let runs: Vec<Run> = [1u64, 2, 4, 8]
+            .iter()
+            .flat_map(|&n| {
+                (0..5).map(move |s| Run {
+                    n,
+                    seconds: (s != 4 || n != 8).then_some(0.1 * n as f64 + 0.01 * s as f64),
+                })
+            })
+            .collect();
+        let fig = Scaling {
+            title: "table clearing".into(),
+            x_note: "glasses".into(),
+            runs,
+        };
+        let svg = scaling(&fig).expect("draws");
+        let lines: Vec<&str> = svg.lines().map(str::trim).collect();
+        for text in [
+            "table clearing",
+            "one run",
+            "unsolved run (drawn at the top)",
+            "glasses",
+        ] {
+            assert!(lines.contains(&text), "{text}");
+        }
+        assert!(svg.contains("least-squares fit of the medians"));
+        let empty = Scaling {
+            runs: vec![Run {
+                n: 1,
+                seconds: None,
+            }],
+            ..fig
+        };
+        assert!(scaling(&empty).is_err());
     }
 
     #[test]

@@ -19,7 +19,7 @@ pub const PALETTE: [RGBColor; 8] = [
 /// The `i`-th colour: the palette, then the palette darkened, then again from the start.
 pub fn colour(i: usize) -> RGBColor {
     let RGBColor(r, g, b) = PALETTE[i % PALETTE.len()];
-    if (i / PALETTE.len()) % 2 == 0 {
+    if (i / PALETTE.len()) & 1 == 0 {
         RGBColor(r, g, b)
     } else {
         let dark = |c: u8| (f64::from(c) * 0.55) as u8;
