@@ -24,6 +24,9 @@ const X_LABELS: u32 = 40;
 const Y_LABELS: u32 = 60;
 const TITLE: u32 = 40;
 const CAPTION: u32 = 26;
+/// The farthest from the origin, in metres, that a point can be and still count for the
+/// frame.
+const MAX_COORD: f64 = 1e5;
 /// The tallest a panel's plotting area grows, and the least it shrinks to.
 const MAX_PANEL: f64 = 700.0;
 const MIN_PANEL: f64 = 140.0;
@@ -66,8 +69,12 @@ pub(crate) fn extent(scene: &Scene, view: View) -> (f64, f64, f64, f64) {
         f64::INFINITY,
         f64::NEG_INFINITY,
     );
+    // Points farther out than any world ctask plans in (a joint value of 1e300 puts a link
+    // there) are left out of the frame, so that the rest stays visible.
     let mut add = |(u, v): (f64, f64)| {
-        e = (e.0.min(u), e.1.max(u), e.2.min(v), e.3.max(v));
+        if u.abs() <= MAX_COORD && v.abs() <= MAX_COORD {
+            e = (e.0.min(u), e.1.max(u), e.2.min(v), e.3.max(v));
+        }
     };
     for b in &scene.bodies {
         for p in [&b.start, &b.end] {
@@ -323,6 +330,9 @@ pub(crate) fn draw_view(
             // The marker stands up and to the right of the spot, on a short leader, so
             // that the object under it stays visible.
             let at = view.project(&e.at);
+            if !(at.0.is_finite() && at.1.is_finite()) {
+                continue;
+            }
             let marker = EmptyElement::at(at)
                 + PathElement::new(vec![(0, 0), (12, -12)], BLACK.stroke_width(1))
                 + Circle::new((0, 0), 2, BLACK.filled())
@@ -350,7 +360,10 @@ fn path(
 ) -> Result<(), RenderError> {
     if pts.len() >= 2 {
         chart.draw_series(std::iter::once(PathElement::new(
-            pts.iter().map(|p| view.project(p)).collect::<Vec<_>>(),
+            pts.iter()
+                .map(|p| view.project(p))
+                .filter(|(u, v)| u.is_finite() && v.is_finite())
+                .collect::<Vec<_>>(),
             style,
         )))?;
     }

@@ -21,6 +21,10 @@ const DRAW_STEP: f64 = 0.05;
 /// At most this many states between two waypoints, whatever their distance.
 const MAX_STEPS_PER_PAIR: usize = 64;
 
+/// At most about this many interpolated states in all: a document of many waypoints gets
+/// fewer states between each two, so that drawing it stays a matter of a second.
+const MAX_STATES: usize = 400_000;
+
 /// How many base footprints are drawn along the base's path.
 const FOOTPRINTS: usize = 10;
 
@@ -204,6 +208,14 @@ pub fn replay(doc: &Document, segments: &[DocSegment]) -> Result<Scene, RenderEr
         }
     };
     record(&links, &mut base_poses, &mut tool_path);
+    let waypoints: usize = segments
+        .iter()
+        .map(|s| match s {
+            DocSegment::Motion { path, .. } => path.len(),
+            _ => 0,
+        })
+        .sum();
+    let max_steps = (MAX_STATES / waypoints.max(1)).clamp(1, MAX_STEPS_PER_PAIR);
     let mut events = Vec::new();
     for (k, s) in segments.iter().enumerate() {
         let at = |m: String| RenderError::input(format!("segment {k} ({}): {m}", s.action()));
@@ -239,7 +251,7 @@ pub fn replay(doc: &Document, segments: &[DocSegment]) -> Result<Scene, RenderEr
                         .collect();
                     let largest = delta.iter().fold(0.0f64, |m, d| m.max(d.abs()));
                     let steps =
-                        ((largest / DRAW_STEP).ceil() as usize).clamp(1, MAX_STEPS_PER_PAIR);
+                        ((largest / DRAW_STEP).ceil() as usize).clamp(1, max_steps);
                     for i in 1..=steps {
                         let t = i as f64 / steps as f64;
                         for ((&v, &fr), d) in vars.iter().zip(&from).zip(&delta) {

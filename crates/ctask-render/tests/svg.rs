@@ -139,6 +139,18 @@ fn a_nan_pose_or_configuration_is_an_error_naming_it() {
 }
 
 #[test]
+fn a_configuration_far_outside_the_world_still_draws_the_world() {
+    let mut d = doc("pick_place_tree.json");
+    if let DocSegment::Motion { path, .. } = &mut d.segments[0] {
+        let last = path.len() - 1;
+        path[last][0] = 1e300;
+    }
+    let text = plan_view::render(&d).expect("draws");
+    let t = texts(&parse(&text));
+    assert!(t.iter().any(|x| x == "table_a"));
+}
+
+#[test]
 fn a_document_inconsistent_with_its_robot_is_an_error() {
     let mut d = doc("pick_place_tree.json");
     d.start.q.pop();
