@@ -250,8 +250,7 @@ pub fn replay(doc: &Document, segments: &[DocSegment]) -> Result<Scene, RenderEr
                         })
                         .collect();
                     let largest = delta.iter().fold(0.0f64, |m, d| m.max(d.abs()));
-                    let steps =
-                        ((largest / DRAW_STEP).ceil() as usize).clamp(1, max_steps);
+                    let steps = ((largest / DRAW_STEP).ceil() as usize).clamp(1, max_steps);
                     for i in 1..=steps {
                         let t = i as f64 / steps as f64;
                         for ((&v, &fr), d) in vars.iter().zip(&from).zip(&delta) {
