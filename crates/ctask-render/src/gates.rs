@@ -23,11 +23,13 @@ pub fn render(doc: &GateDocument) -> Result<String, RenderError> {
         )));
     }
     let walls = doc.walls.len();
+    // Heights live in [0, 1]; far outside it a value is a broken document, and the axis
+    // could not be drawn.
     let finite = |what: &str, v: f64| {
-        if v.is_finite() {
+        if v.is_finite() && v.abs() <= 1e6 {
             Ok(v)
         } else {
-            Err(RenderError::input(format!("{what} is not a finite number")))
+            Err(RenderError::input(format!("{what} is {v}, not a height")))
         }
     };
     finite("the start height", doc.start)?;

@@ -204,8 +204,14 @@ pub(crate) fn panel<'a, 'b>(
     Ok(chart)
 }
 
+/// Whether a point is near enough to be drawn: plotters' pixel arithmetic overflows on
+/// coordinates far outside the frame, and nothing that far out could be seen.
+fn near(&(u, v): &(f64, f64)) -> bool {
+    u.abs() <= MAX_COORD && v.abs() <= MAX_COORD
+}
+
 fn polygon(chart: &mut Chart, pts: Vec<(f64, f64)>, style: ShapeStyle) -> Result<(), RenderError> {
-    if pts.len() >= 3 {
+    if pts.len() >= 3 && pts.iter().all(near) {
         chart.draw_series(std::iter::once(Polygon::new(pts, style)))?;
     }
     Ok(())
@@ -216,7 +222,7 @@ fn closed(
     mut pts: Vec<(f64, f64)>,
     style: ShapeStyle,
 ) -> Result<(), RenderError> {
-    if let Some(&first) = pts.first() {
+    if let Some(&first) = pts.first().filter(|_| pts.iter().all(near)) {
         pts.push(first);
         chart.draw_series(std::iter::once(PathElement::new(pts, style)))?;
     }
@@ -228,7 +234,7 @@ fn dashed(
     mut pts: Vec<(f64, f64)>,
     style: ShapeStyle,
 ) -> Result<(), RenderError> {
-    if let Some(&first) = pts.first() {
+    if let Some(&first) = pts.first().filter(|_| pts.iter().all(near)) {
         pts.push(first);
         chart.draw_series(std::iter::once(DashedPathElement::new(pts, 6, 4, style)))?;
     }
@@ -311,6 +317,9 @@ pub(crate) fn draw_view(
     if view == View::Top {
         for b in &scene.bodies {
             let c = b.start.translation.vector;
+            if !near(&(c.x, c.y)) {
+                continue;
+            }
             chart.draw_series(std::iter::once(Text::new(
                 b.name.clone(),
                 (c.x, c.y),
@@ -330,7 +339,7 @@ pub(crate) fn draw_view(
             // The marker stands up and to the right of the spot, on a short leader, so
             // that the object under it stays visible.
             let at = view.project(&e.at);
-            if !(at.0.is_finite() && at.1.is_finite()) {
+            if !near(&at) {
                 continue;
             }
             let marker = EmptyElement::at(at)
@@ -362,7 +371,7 @@ fn path(
         chart.draw_series(std::iter::once(PathElement::new(
             pts.iter()
                 .map(|p| view.project(p))
-                .filter(|(u, v)| u.is_finite() && v.is_finite())
+                .filter(near)
                 .collect::<Vec<_>>(),
             style,
         )))?;
