@@ -7,10 +7,11 @@ mod gates;
 mod graph;
 mod interleave;
 mod lsp;
+mod picture;
 mod plan;
-mod plot;
 mod render;
 mod run;
+mod scaling;
 mod strategies;
 mod sweep;
 mod validate;
@@ -55,6 +56,8 @@ enum Command {
     Fmt(fmt::FmtArgs),
     /// Measurement runs: the motion benchmark suite and the strategy comparisons.
     Experiment(experiment::ExperimentArgs),
+    /// Draw a plan document (or, with --tree, its trajectory tree) as SVG or HTML.
+    Render(picture::RenderArgs),
 }
 
 /// Output format of commands that report to tools as well as people.
@@ -156,5 +159,6 @@ fn main() -> ExitCode {
         Command::Lsp(a) => lsp::run(a),
         Command::Fmt(a) => fmt::run(a),
         Command::Experiment(a) => experiment::run(a),
+        Command::Render(a) => picture::run(a),
     }
 }
