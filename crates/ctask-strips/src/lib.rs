@@ -22,5 +22,5 @@ pub use lifted::*;
 pub use planner::{HeuristicKind, PlannerConfig, SearchKind, plan};
 pub use search::{Budget, Exhausted, Outcome, SearchStats};
 pub use state::{StateBits, StateBitsMut};
-pub use task::{CondEffect, FactId, Goal, GoalConj, GroundTask, OpId, Operator};
-pub use validate::{PlanError, validate, validate_from};
+pub use task::{CondEffect, FactId, Goal, GoalConj, GroundAxiom, GroundTask, OpId, Operator};
+pub use validate::{PlanError, plan_cost, validate, validate_from};

@@ -26,6 +26,10 @@ index_type!(
     ActionId
 );
 index_type!(
+    /// A static numeric function in [`LiftedTask::functions`].
+    FuncId
+);
+index_type!(
     /// A variable in the variable table of the enclosing action (or of the goal).
     VarId
 );
@@ -63,6 +67,29 @@ pub struct Predicate {
     pub name: String,
     /// One entry per argument: the types the argument may take.
     pub params: Vec<Vec<TypeId>>,
+}
+
+/// A numeric function whose values the problem's `:init` fixes (`:action-costs`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Function {
+    pub name: String,
+    pub params: Vec<Vec<TypeId>>,
+}
+
+/// One summand of an action's cost: `(increase (total-cost) 3)` or
+/// `(increase (total-cost) (road-length ?from ?to))`. Arguments name parameters or objects.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum CostTerm {
+    Const(u32),
+    Function(FuncId, Vec<Term>),
+}
+
+/// The value of a function at some arguments, from the problem's `:init`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FunctionValue {
+    pub func: FuncId,
+    pub args: Vec<ObjectId>,
+    pub value: u32,
 }
 
 /// An argument of an atom.
@@ -124,6 +151,9 @@ pub struct Action {
     pub num_params: usize,
     pub precondition: Formula,
     pub effect: Effect,
+    /// What one application costs, summed; empty costs nothing. Read only when the task
+    /// has [`LiftedTask::metric`]; otherwise every action costs 1.
+    pub cost: Vec<CostTerm>,
 }
 
 impl Action {
@@ -131,6 +161,21 @@ impl Action {
     pub fn params(&self) -> &[Var] {
         &self.vars[..self.num_params]
     }
+}
+
+/// A derived-predicate rule `(:derived (head ?x …) body)`: the head holds in a state
+/// exactly when some rule for it has a true body, the least fixpoint over the rules of
+/// each stratum, strata evaluated in order (negation reads only lower strata).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Axiom {
+    /// The head's variables first (`num_head` of them), then the body's free variables
+    /// (which range existentially), then those its quantifiers introduce.
+    pub vars: Vec<Var>,
+    pub num_head: usize,
+    /// The variables, the first `num_params` of `vars`, a ground rule binds.
+    pub num_params: usize,
+    pub head: Atom,
+    pub body: Formula,
 }
 
 /// A PDDL domain together with one problem's objects, initial state and goal.
@@ -141,6 +186,12 @@ impl Action {
 /// - atoms have exactly as many arguments as their predicate has parameters;
 /// - `init` and `goal` contain no variables except those quantified inside `goal`, whose
 ///   variables index `goal_vars`.
+/// - derived predicates (`derived[p]`) are the heads of axioms only: no action changes
+///   them and `init` lists none; `stratum` orders them so that every axiom reads a
+///   derived predicate negatively only from a lower stratum, positively from its own or
+///   a lower one.
+/// - cost terms name only action parameters; every function a ground action's cost reads
+///   has a value in `function_values`.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct LiftedTask {
     pub domain_name: String,
@@ -152,6 +203,16 @@ pub struct LiftedTask {
     pub init: Vec<GroundAtom>,
     pub goal: Formula,
     pub goal_vars: Vec<Var>,
+    /// `(:metric minimize (total-cost))`: actions cost what their cost terms say.
+    /// Without it every action costs 1, as in Fast Downward.
+    pub metric: bool,
+    pub functions: Vec<Function>,
+    pub function_values: Vec<FunctionValue>,
+    pub axioms: Vec<Axiom>,
+    /// For each predicate, whether axioms derive it.
+    pub derived: Vec<bool>,
+    /// For each predicate, its stratum (0 for those that are not derived).
+    pub stratum: Vec<u32>,
 }
 
 impl Default for Formula {
@@ -234,6 +295,98 @@ impl LiftedTask {
         }
         s.push(')');
         s
+    }
+
+    /// True when a predicate is derived by axioms.
+    pub fn is_derived(&self, p: PredId) -> bool {
+        self.derived.get(p.idx()).copied().unwrap_or(false)
+    }
+
+    /// The stratum of a predicate (0 unless it is derived).
+    pub fn stratum_of(&self, p: PredId) -> u32 {
+        self.stratum.get(p.idx()).copied().unwrap_or(0)
+    }
+
+    /// Fills [`LiftedTask::derived`] and [`LiftedTask::stratum`] from the axioms: a head's
+    /// stratum is at least that of every derived predicate its body reads, and above that
+    /// of one it reads under a negation. Fails with a predicate that would have to be
+    /// above itself (it depends negatively on itself), when no stratification exists.
+    pub fn stratify(&mut self) -> Result<(), PredId> {
+        let n = self.predicates.len();
+        self.derived = vec![false; n];
+        self.stratum = vec![0; n];
+        for ax in &self.axioms {
+            self.derived[ax.head.pred.idx()] = true;
+        }
+        // (head, read, negatively) for every derived predicate an axiom body reads.
+        let mut deps = Vec::new();
+        fn walk(f: &Formula, neg: bool, derived: &[bool], out: &mut Vec<(PredId, bool)>) {
+            match f {
+                Formula::Atom(a) if derived[a.pred.idx()] => out.push((a.pred, neg)),
+                Formula::Not(g) => walk(g, !neg, derived, out),
+                Formula::And(fs) | Formula::Or(fs) => {
+                    fs.iter().for_each(|g| walk(g, neg, derived, out))
+                }
+                Formula::Imply(a, b) => {
+                    walk(a, !neg, derived, out);
+                    walk(b, neg, derived, out);
+                }
+                Formula::Exists(_, g) | Formula::Forall(_, g) => walk(g, neg, derived, out),
+                _ => {}
+            }
+        }
+        for ax in &self.axioms {
+            let mut reads = Vec::new();
+            walk(&ax.body, false, &self.derived, &mut reads);
+            deps.extend(reads.into_iter().map(|(p, neg)| (ax.head.pred, p, neg)));
+        }
+        let derived_count = self.derived.iter().filter(|d| **d).count() as u32;
+        loop {
+            let mut changed = false;
+            for &(head, read, neg) in &deps {
+                let need = self.stratum[read.idx()] + u32::from(neg);
+                if self.stratum[head.idx()] < need {
+                    if need > derived_count {
+                        return Err(head);
+                    }
+                    self.stratum[head.idx()] = need;
+                    changed = true;
+                }
+            }
+            if !changed {
+                return Ok(());
+            }
+        }
+    }
+
+    /// What one application of `step` costs: 1 without a metric, else the sum of the
+    /// action's cost terms (`None` when a function value is missing).
+    pub fn step_cost(&self, step: &PlanStep) -> Option<u32> {
+        if !self.metric {
+            return Some(1);
+        }
+        let action = &self.actions[step.action.idx()];
+        let mut total = 0u32;
+        for t in &action.cost {
+            let c = match t {
+                CostTerm::Const(c) => *c,
+                CostTerm::Function(f, args) => {
+                    let args: Vec<ObjectId> = args
+                        .iter()
+                        .map(|t| match *t {
+                            Term::Object(o) => Some(o),
+                            Term::Var(v) => step.args.get(v.idx()).copied(),
+                        })
+                        .collect::<Option<_>>()?;
+                    self.function_values
+                        .iter()
+                        .find(|fv| fv.func == *f && fv.args == args)?
+                        .value
+                }
+            };
+            total = total.saturating_add(c);
+        }
+        Some(total)
     }
 
     /// Looks up an object by name (case-sensitive; the front end lower-cases PDDL names).

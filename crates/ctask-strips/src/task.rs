@@ -47,6 +47,17 @@ impl Operator {
     }
 }
 
+/// A ground axiom: `head` holds when every `pre` fact holds and no `neg_pre` fact does.
+/// Axioms are evaluated stratum by stratum; a `neg_pre` fact is never derived in the
+/// axiom's own stratum or above.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct GroundAxiom {
+    pub head: FactId,
+    pub pre: Vec<FactId>,
+    pub neg_pre: Vec<FactId>,
+    pub stratum: u32,
+}
+
 /// One way to satisfy the goal: a conjunction of fluent literals.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct GoalConj {
@@ -91,6 +102,10 @@ pub struct GroundTask {
     /// True when every type-consistent fluent atom is a fact, so that any initial state
     /// over the same objects and statics can be planned from.
     pub all_fluents: bool,
+    /// The ground axioms, by stratum; empty without derived predicates.
+    pub axioms: Vec<GroundAxiom>,
+    /// Every fact an axiom derives, sorted: none of them is set by an operator.
+    pub derived_facts: Vec<FactId>,
 }
 
 impl GroundTask {
@@ -142,6 +157,46 @@ impl GroundTask {
                 out.set(*f);
             }
         }
+        if !self.axioms.is_empty() {
+            self.derive(out);
+        }
+    }
+
+    /// Recomputes the derived facts of `state` from its other facts: all are cleared, then
+    /// each stratum's axioms fire until none adds anything (the least fixpoint).
+    pub fn derive(&self, state: &mut [u64]) {
+        if self.axioms.is_empty() {
+            return;
+        }
+        for f in &self.derived_facts {
+            state.clear(*f);
+        }
+        let mut start = 0;
+        while start < self.axioms.len() {
+            let stratum = self.axioms[start].stratum;
+            let end = start
+                + self.axioms[start..]
+                    .iter()
+                    .position(|a| a.stratum != stratum)
+                    .unwrap_or(self.axioms.len() - start);
+            let layer = &self.axioms[start..end];
+            loop {
+                let mut changed = false;
+                for a in layer {
+                    if !state.has(a.head)
+                        && a.pre.iter().all(|f| state.has(*f))
+                        && a.neg_pre.iter().all(|f| !state.has(*f))
+                    {
+                        state.set(a.head);
+                        changed = true;
+                    }
+                }
+                if !changed {
+                    break;
+                }
+            }
+            start = end;
+        }
     }
 
     /// The successor of `state` under `op` as a new vector.
@@ -173,6 +228,7 @@ impl GroundTask {
                 return Err(a.clone());
             }
         }
+        self.derive(&mut s);
         Ok(s)
     }
 

@@ -1,7 +1,8 @@
 //! Plan validation on the lifted task, independent of grounding and search: states are
 //! sets of ground atoms, formulas are evaluated directly with quantifiers ranging over the
 //! typed objects, and effects follow PDDL semantics (conditions read the old state; deletes
-//! first, then adds).
+//! first, then adds). Derived predicates are recomputed from the axioms after every step,
+//! stratum by stratum, by trying every binding of each axiom until nothing new holds.
 
 use crate::lifted::{Effect, Formula, GroundAtom, LiftedTask, ObjectId, PlanStep, Term, Var};
 use rustc_hash::FxHashSet;
@@ -85,6 +86,66 @@ impl Eval<'_> {
 type State = FxHashSet<GroundAtom>;
 
 impl Eval<'_> {
+    /// Replaces the derived atoms of `s` with those the axioms derive from the rest of it.
+    fn derive(&self, s: &mut State) {
+        let task = self.task;
+        if task.axioms.is_empty() {
+            return;
+        }
+        s.retain(|a| !task.is_derived(a.pred));
+        let mut strata: Vec<u32> = task
+            .axioms
+            .iter()
+            .map(|a| task.stratum_of(a.head.pred))
+            .collect();
+        strata.sort_unstable();
+        strata.dedup();
+        for layer in strata {
+            loop {
+                let mut new = Vec::new();
+                for ax in task
+                    .axioms
+                    .iter()
+                    .filter(|a| task.stratum_of(a.head.pred) == layer)
+                {
+                    let mut b = vec![None; ax.vars.len()];
+                    self.fire(ax, 0, s, &mut b, &mut new);
+                }
+                if new.is_empty() || self.over() {
+                    break;
+                }
+                s.extend(new);
+            }
+        }
+    }
+
+    /// Binds the axiom's variables from `k` on and collects the heads of true bodies that
+    /// `s` lacks.
+    fn fire(
+        &self,
+        ax: &crate::lifted::Axiom,
+        k: usize,
+        s: &State,
+        b: &mut Vec<Option<ObjectId>>,
+        new: &mut Vec<GroundAtom>,
+    ) {
+        if k == ax.num_params {
+            let head = self.atom(&ax.head, b);
+            if !s.contains(&head) && self.holds(&ax.body, s, &ax.vars, b).is_ok() {
+                new.push(head);
+            }
+            return;
+        }
+        for o in self.task.domain_of(&self.by_type, &ax.vars[k].types) {
+            if !self.step() {
+                break;
+            }
+            b[k] = Some(o);
+            self.fire(ax, k + 1, s, b, new);
+        }
+        b[k] = None;
+    }
+
     fn term(&self, t: Term, b: &[Option<ObjectId>]) -> ObjectId {
         match t {
             Term::Object(o) => o,
@@ -280,6 +341,14 @@ impl Eval<'_> {
     }
 }
 
+/// What a plan costs on the lifted task: the sum of its steps' costs (1 each without a
+/// metric); `None` when a step's cost reads an undefined function value.
+pub fn plan_cost(task: &LiftedTask, plan: &[PlanStep]) -> Option<u64> {
+    plan.iter().try_fold(0u64, |acc, step| {
+        Some(acc + u64::from(task.step_cost(step)?))
+    })
+}
+
 /// The state after each step, for callers that replay a plan.
 pub fn validate(task: &LiftedTask, plan: &[PlanStep]) -> Result<Vec<GroundAtom>, PlanError> {
     validate_from(task, &task.init, &task.goal, &task.goal_vars, plan)
@@ -300,6 +369,10 @@ pub fn validate_from(
         before: std::cell::Cell::new(0),
     };
     let mut s: State = init.iter().cloned().collect();
+    ev.derive(&mut s);
+    if ev.over() {
+        return Err(PlanError::TooLarge { step: 0 });
+    }
     for (i, step) in plan.iter().enumerate() {
         let Some(action) = task.actions.get(step.action.idx()) else {
             return Err(PlanError::BadStep {
@@ -353,6 +426,12 @@ pub fn validate_from(
         if let Err(reason) = applicable {
             return Err(PlanError::NotApplicable { step: i, reason });
         }
+        if task.step_cost(step).is_none() {
+            return Err(PlanError::NotApplicable {
+                step: i,
+                reason: "its cost reads a function value the problem does not define".into(),
+            });
+        }
         let (mut add, mut del) = (Vec::new(), Vec::new());
         ev.effects(&action.effect, &s, &action.vars, &mut b, &mut add, &mut del);
         if ev.over() {
@@ -362,6 +441,10 @@ pub fn validate_from(
             s.remove(a);
         }
         s.extend(add);
+        ev.derive(&mut s);
+        if ev.over() {
+            return Err(PlanError::TooLarge { step: i });
+        }
     }
     let mut b = vec![None; goal_vars.len()];
     ev.next();

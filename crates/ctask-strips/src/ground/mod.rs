@@ -13,12 +13,17 @@ pub mod normalize;
 pub mod reachability;
 pub mod work;
 
-use crate::lifted::{Effect, GroundAtom, LiftedTask, ObjectId, PredId};
+use crate::lifted::{
+    Action, CostTerm, Effect, FuncId, GroundAtom, LiftedTask, ObjectId, PredId, Term,
+};
 use crate::state::StateBitsMut;
-use crate::task::{CondEffect, FactId, Goal, GoalConj, GroundTask, Operator, StaticFacts};
+use crate::task::{
+    CondEffect, FactId, Goal, GoalConj, GroundAxiom, GroundTask, Operator, StaticFacts,
+};
 use atoms::AtomTable;
 use formula::{Ctx, instantiate};
 use rustc_hash::FxHashMap;
+use std::borrow::Cow;
 use std::fmt;
 use std::time::{Duration, Instant};
 
@@ -97,7 +102,7 @@ pub struct GroundStats {
     pub total: Duration,
 }
 
-/// Which predicates no action ever changes.
+/// Which predicates no action ever changes and no axiom derives.
 pub fn static_predicates(task: &LiftedTask) -> Vec<bool> {
     fn mark(e: &Effect, out: &mut [bool]) {
         match e {
@@ -110,7 +115,79 @@ pub fn static_predicates(task: &LiftedTask) -> Vec<bool> {
     for a in &task.actions {
         mark(&a.effect, &mut is_static);
     }
+    for ax in &task.axioms {
+        is_static[ax.head.pred.idx()] = false;
+    }
     is_static
+}
+
+/// The task with every axiom appended as an action that adds its head: reachability,
+/// simplification and pruning then treat axioms exactly like actions, and the ground
+/// "actions" past the real ones become the ground axioms.
+fn with_axiom_actions(task: &LiftedTask) -> Cow<'_, LiftedTask> {
+    if task.axioms.is_empty() {
+        return Cow::Borrowed(task);
+    }
+    let mut t = task.clone();
+    for ax in &task.axioms {
+        t.actions.push(Action {
+            name: format!("(derive {})", task.predicates[ax.head.pred.idx()].name),
+            vars: ax.vars.clone(),
+            num_params: ax.num_params,
+            precondition: ax.body.clone(),
+            effect: Effect::Add(ax.head.clone()),
+            cost: Vec::new(),
+        });
+    }
+    Cow::Owned(t)
+}
+
+/// The cost of each ground action: 1 without a metric, else the sum of its cost terms,
+/// `None` when one reads a function value the problem leaves undefined (which makes the
+/// action inapplicable, as in PDDL 2.1).
+struct Costs<'a> {
+    task: &'a LiftedTask,
+    values: FxHashMap<(FuncId, &'a [ObjectId]), u32>,
+}
+
+impl<'a> Costs<'a> {
+    fn new(task: &'a LiftedTask) -> Self {
+        let mut values = FxHashMap::default();
+        if task.metric {
+            for v in &task.function_values {
+                values.insert((v.func, v.args.as_slice()), v.value);
+            }
+        }
+        Costs { task, values }
+    }
+
+    fn of(&self, action: usize, args: &[ObjectId]) -> Option<u32> {
+        let Some(a) = self.task.actions.get(action) else {
+            return Some(0);
+        };
+        if !self.task.metric {
+            return Some(1);
+        }
+        let mut total = 0u32;
+        let mut bound = Vec::new();
+        for t in &a.cost {
+            let c = match t {
+                CostTerm::Const(c) => *c,
+                CostTerm::Function(f, fargs) => {
+                    bound.clear();
+                    for t in fargs {
+                        bound.push(match *t {
+                            Term::Object(o) => o,
+                            Term::Var(v) => *args.get(v.idx())?,
+                        });
+                    }
+                    *self.values.get(&(*f, bound.as_slice()))?
+                }
+            };
+            total = total.saturating_add(c);
+        }
+        Some(total)
+    }
 }
 
 /// Grounds `task`.
@@ -120,6 +197,10 @@ pub fn ground(
 ) -> Result<(GroundTask, GroundStats), GroundError> {
     let t0 = Instant::now();
     let mut stats = GroundStats::default();
+    let original = task;
+    let num_actions = task.actions.len();
+    let extended = with_axiom_actions(task);
+    let task: &LiftedTask = &extended;
     let is_static = static_predicates(task);
     let by_type = task.objects_by_type();
     let domains: Vec<Vec<Vec<ObjectId>>> = task
@@ -251,11 +332,28 @@ pub fn ground(
     }
     let map =
         |v: &[u32]| -> Vec<FactId> { v.iter().map(|a| FactId(fact_of[*a as usize])).collect() };
+    let costs = Costs::new(original);
     let mut converted = Vec::with_capacity(ops.len());
+    let mut axioms = Vec::new();
     for o in ops {
         if !work.tick() {
             break;
         }
+        if o.action.idx() >= num_actions {
+            let ax = &original.axioms[o.action.idx() - num_actions];
+            for head in map(&o.add) {
+                axioms.push(GroundAxiom {
+                    head,
+                    pre: map(&o.pos),
+                    neg_pre: map(&o.neg),
+                    stratum: original.stratum_of(ax.head.pred),
+                });
+            }
+            continue;
+        }
+        let Some(cost) = costs.of(o.action.idx(), &o.args) else {
+            continue;
+        };
         converted.push(Operator {
             action: o.action,
             args: o.args,
@@ -273,9 +371,11 @@ pub fn ground(
                     del: map(&c.del),
                 })
                 .collect(),
-            cost: 1,
+            cost,
         });
     }
+    // Strata in order; within one, the order of grounding (deterministic).
+    axioms.sort_by_key(|a| a.stratum);
     work.check("indexing operators")?;
     let ops = converted;
     let goal = Goal {
@@ -299,6 +399,9 @@ pub fn ground(
             init.set(*f);
         }
     }
+    let mut derived_facts: Vec<FactId> = axioms.iter().map(|a| a.head).collect();
+    derived_facts.sort_unstable();
+    derived_facts.dedup();
     let statics = StaticFacts {
         atoms: task
             .init
@@ -313,18 +416,21 @@ pub fn ground(
     stats.time_build = t2.elapsed();
     stats.total = t0.elapsed();
     let all_fluents = config.reachability == Reachability::AllFluents;
-    Ok((
-        GroundTask {
-            facts,
-            fact_index,
-            ops,
-            init,
-            goal,
-            statics,
-            all_fluents,
-        },
-        stats,
-    ))
+    let mut ground = GroundTask {
+        facts,
+        fact_index,
+        ops,
+        init,
+        goal,
+        statics,
+        all_fluents,
+        axioms,
+        derived_facts,
+    };
+    let mut init = std::mem::take(&mut ground.init);
+    ground.derive(&mut init);
+    ground.init = init;
+    Ok((ground, stats))
 }
 
 fn all_tuples(

@@ -13,13 +13,16 @@ pub struct FF {
     touched_ops: Vec<usize>,
     touched_facts: Vec<usize>,
     stack: Vec<u32>,
+    num_ops: usize,
 }
 
 impl FF {
     pub fn new(task: &GroundTask) -> Self {
         FF {
             relaxed: Relaxed::new(task),
-            marked_op: vec![false; task.ops.len()],
+            // Axioms count as relaxed operators numbered after the operators.
+            marked_op: vec![false; task.ops.len() + task.axioms.len()],
+            num_ops: task.ops.len(),
             marked_fact: vec![false; task.num_facts()],
             touched_ops: Vec::new(),
             touched_facts: Vec::new(),
@@ -59,7 +62,10 @@ impl Heuristic for FF {
                 self.touched_ops.push(base.idx());
                 h = h.saturating_add(r.op_cost(u));
             }
-            if let Some(p) = preferred.as_deref_mut() {
+            if let Some(p) = preferred
+                .as_deref_mut()
+                .filter(|_| base.idx() < self.num_ops)
+            {
                 // A relaxed-plan operator whose relaxed preconditions all hold now is applicable
                 // in the relaxation; the search re-checks real applicability.
                 if r.preconditions(u)

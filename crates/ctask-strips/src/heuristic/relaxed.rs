@@ -23,7 +23,8 @@ const UNREACHED: u32 = u32::MAX;
 #[derive(Debug)]
 pub struct Relaxed {
     /// For every relaxed operator, the range of its preconditions in `pre` and of its
-    /// effects in `eff`, its base operator and its cost.
+    /// effects in `eff`, its base operator and its cost. A base past the task's operators
+    /// is an axiom (`base - ops.len()`).
     pre_start: Vec<u32>,
     pre: Vec<u32>,
     eff_start: Vec<u32>,
@@ -81,6 +82,12 @@ impl Relaxed {
                 let mut pre: Vec<u32> = op.pre.iter().chain(&c.pre).map(|f| f.0).collect();
                 push(&mut r, i, &mut pre, &c.add, op.cost);
             }
+        }
+        // Axioms are relaxed operators of cost 0, numbered after the operators: derived
+        // facts cost what their bodies' positive facts cost (negations are relaxed away).
+        for (j, ax) in task.axioms.iter().enumerate() {
+            let mut pre: Vec<u32> = ax.pre.iter().map(|f| f.0).collect();
+            push(&mut r, task.ops.len() + j, &mut pre, &[ax.head], 0);
         }
         let n = r.base.len();
         let mut counts = vec![0u32; task.num_facts() + 1];
@@ -282,6 +289,8 @@ pub(crate) mod tests {
             },
             statics: StaticFacts::default(),
             all_fluents: false,
+            axioms: vec![],
+            derived_facts: vec![],
         }
     }
 

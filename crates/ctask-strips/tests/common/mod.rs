@@ -66,6 +66,7 @@ impl B {
             num_params: nparams,
             precondition: pre,
             effect: eff,
+            cost: Vec::new(),
         });
         ActionId::from_idx(self.t.actions.len() - 1)
     }
