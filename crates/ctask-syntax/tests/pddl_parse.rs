@@ -55,7 +55,7 @@ fn names_in_eff<'a>(e: &'a Eff, out: &mut Vec<&'a Name>) {
             names_in_gd(c, out);
             names_in_eff(e, out);
         }
-        EffKind::Error => {}
+        EffKind::Increase(..) | EffKind::Error => {}
     }
 }
 

@@ -94,6 +94,14 @@ pub enum RequirementKind {
     QuantifiedPreconditions,
     ConditionalEffects,
     Adl,
+    /// `:action-costs`: `total-cost`, `increase` by a number or a static function, and
+    /// `(:metric minimize (total-cost))`.
+    ActionCosts,
+    /// `:derived-predicates`: `(:derived …)` axioms.
+    DerivedPredicates,
+    /// `:fluents` and `:numeric-fluents`: accepted for the action costs they are often
+    /// declared for; numeric PDDL beyond costs is still reported where it is used.
+    NumericFluents,
     /// Defined by some PDDL version but not supported (`:fluents`, `:durative-actions`, …).
     Unsupported,
     /// Not a PDDL requirement at all.
@@ -115,6 +123,9 @@ impl RequirementKind {
             ":quantified-preconditions" => QuantifiedPreconditions,
             ":conditional-effects" => ConditionalEffects,
             ":adl" => Adl,
+            ":action-costs" => ActionCosts,
+            ":derived-predicates" => DerivedPredicates,
+            ":fluents" | ":numeric-fluents" => NumericFluents,
             k if UNSUPPORTED_REQUIREMENTS.contains(&k) => Unsupported,
             _ => Unknown,
         }
@@ -150,6 +161,10 @@ impl RequirementKind {
             ExistentialPreconditions => &[ExistentialPreconditions],
             UniversalPreconditions => &[UniversalPreconditions],
             ConditionalEffects => &[ConditionalEffects],
+            ActionCosts => &[ActionCosts],
+            DerivedPredicates => &[DerivedPredicates],
+            // Fast Downward reads costs under `:fluents` too.
+            NumericFluents => &[NumericFluents, ActionCosts],
             Unsupported => &[],
             Unknown => &[],
         }
@@ -169,6 +184,9 @@ impl RequirementKind {
             QuantifiedPreconditions => ":quantified-preconditions",
             ConditionalEffects => ":conditional-effects",
             Adl => ":adl",
+            ActionCosts => ":action-costs",
+            DerivedPredicates => ":derived-predicates",
+            NumericFluents => ":numeric-fluents",
             Unsupported => "(unsupported)",
             Unknown => "(unknown)",
         }
@@ -177,17 +195,13 @@ impl RequirementKind {
 
 /// Requirements of PDDL 1.2 – 3.1 that ctask recognises but does not support.
 pub const UNSUPPORTED_REQUIREMENTS: &[&str] = &[
-    ":fluents",
-    ":numeric-fluents",
     ":object-fluents",
     ":durative-actions",
     ":duration-inequalities",
     ":continuous-effects",
-    ":derived-predicates",
     ":timed-initial-literals",
     ":preferences",
     ":constraints",
-    ":action-costs",
     ":open-world",
     ":true-negation",
     ":ucpop",
@@ -305,6 +319,26 @@ pub enum GdKind {
     Error,
 }
 
+/// A numeric expression of `:action-costs`: a number or a function term.
+#[derive(Clone, Debug, PartialEq)]
+pub enum NumExpr {
+    /// A number as written; the span covers it.
+    Number(f64, Span),
+    /// A function applied to terms, such as `(road-length ?from ?to)` or `(total-cost)`.
+    Fluent(AtomAst),
+}
+
+impl Eq for NumExpr {}
+
+impl NumExpr {
+    pub fn span(&self) -> Span {
+        match self {
+            NumExpr::Number(_, s) => *s,
+            NumExpr::Fluent(a) => a.span,
+        }
+    }
+}
+
 /// An effect.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Eff {
@@ -321,8 +355,36 @@ pub enum EffKind {
     Delete(AtomAst),
     Forall(Vec<Typed>, Box<Eff>),
     When(Gd, Box<Eff>),
+    /// `(increase (f …) expr)`; only the total cost may be increased.
+    Increase(AtomAst, NumExpr),
     /// Something the parser reported and skipped.
     Error,
+}
+
+/// A `(:derived (p ?x - t …) condition)` axiom.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DerivedDecl {
+    /// The derived predicate and the variables of the head.
+    pub head: PredicateDecl,
+    pub body: Gd,
+    pub span: Span,
+}
+
+/// A numeric initial value `(= (f a b) 3)`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct InitValue {
+    pub fluent: AtomAst,
+    pub value: NumExpr,
+    pub span: Span,
+}
+
+/// `(:metric minimize expr)`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Metric {
+    /// `minimize` or `maximize`, lower-cased.
+    pub direction: Name,
+    pub expr: NumExpr,
+    pub span: Span,
 }
 
 /// A `(define (domain …) …)`.
@@ -337,6 +399,9 @@ pub struct Domain {
     pub types: Vec<Typed>,
     pub constants: Vec<Typed>,
     pub predicates: Vec<PredicateDecl>,
+    /// Entries of `(:functions …)`; their `- number` is implied.
+    pub functions: Vec<PredicateDecl>,
+    pub derived: Vec<DerivedDecl>,
     pub actions: Vec<ActionDecl>,
     /// True when the parser reported an error inside this form: the tree is then partial,
     /// and lowering it checks what it can but produces no task.
@@ -353,6 +418,9 @@ pub struct Problem {
     pub requirements: Option<Vec<Requirement>>,
     pub objects: Vec<Typed>,
     pub init: Vec<AtomAst>,
+    /// The `(= (f …) n)` entries of `:init`.
+    pub init_values: Vec<InitValue>,
     pub goal: Option<Gd>,
+    pub metric: Option<Metric>,
     pub has_syntax_errors: bool,
 }

@@ -24,9 +24,9 @@ pub const IGNORED: &str = "P0009";
 pub const UNSUPPORTED_REQUIREMENT: &str = "P0101";
 /// A requirement keyword PDDL does not define.
 pub const UNKNOWN_REQUIREMENT: &str = "P0102";
-/// A section that belongs to an unsupported requirement (`:functions`, `:durative-action`,
-/// `:derived`, `:constraints`, `:metric`).
+/// A section that belongs to an unsupported requirement (`:durative-action`,
+/// `:constraints`).
 pub const UNSUPPORTED_SECTION: &str = "P0103";
-/// A numeric expression or effect, or another construct of an unsupported requirement
-/// inside a formula (`increase`, `(< …)`, `(= (f) 1)` in `:init`, `preference`).
+/// A numeric expression or effect beyond action costs, or another construct of an
+/// unsupported requirement inside a formula (`decrease`, `(< …)`, arithmetic, `preference`).
 pub const UNSUPPORTED_EXPRESSION: &str = "P0104";

@@ -535,6 +535,8 @@ impl<'a> Parser<'a> {
             types: Vec::new(),
             constants: Vec::new(),
             predicates: Vec::new(),
+            functions: Vec::new(),
+            derived: Vec::new(),
             actions: Vec::new(),
             has_syntax_errors: false,
         };
@@ -560,11 +562,13 @@ impl<'a> Parser<'a> {
                         d.actions.push(a);
                     }
                 }
-                ":functions" => {
-                    parser.unsupported_section(kw, "`:numeric-fluents` (or `:action-costs`)")
-                }
+                ":functions" => parser.functions(&mut d.functions),
                 ":durative-action" => parser.unsupported_section(kw, "`:durative-actions`"),
-                ":derived" => parser.unsupported_section(kw, "`:derived-predicates`"),
+                ":derived" => {
+                    if let Some(a) = parser.derived() {
+                        d.derived.push(a);
+                    }
+                }
                 ":constraints" => parser.unsupported_section(kw, "`:constraints`"),
                 _ => parser.unknown_section(kw, DOMAIN_SECTIONS, "domain"),
             },
@@ -581,7 +585,9 @@ impl<'a> Parser<'a> {
             requirements: None,
             objects: Vec::new(),
             init: Vec::new(),
+            init_values: Vec::new(),
             goal: None,
+            metric: None,
             has_syntax_errors: false,
         };
         self.sections(
@@ -618,7 +624,7 @@ impl<'a> Parser<'a> {
                     let list = parser.typed_section(false, "an object name");
                     p.objects.extend(list);
                 }
-                ":init" => parser.init(&mut p.init),
+                ":init" => parser.init(&mut p.init, &mut p.init_values),
                 ":goal" => {
                     let Open::Entered(_) = parser.enter() else {
                         return;
@@ -637,7 +643,17 @@ impl<'a> Parser<'a> {
                     }
                 }
                 ":metric" => {
-                    parser.unsupported_section(kw, "`:numeric-fluents` (or `:action-costs`)")
+                    if let Some(m) = parser.metric() {
+                        if p.metric.is_some() {
+                            parser.push(Diagnostic::error(
+                                codes::DUPLICATE_SECTION,
+                                "the problem has more than one `(:metric …)`",
+                                kw.span,
+                            ));
+                        } else {
+                            p.metric = Some(m);
+                        }
+                    }
                 }
                 ":constraints" => parser.unsupported_section(kw, "`:constraints`"),
                 ":length" => {
@@ -856,6 +872,140 @@ impl<'a> Parser<'a> {
         );
     }
 
+    /// `(:functions (f ?x - t) - number …)`, at its `(`. The `- number` after an entry may
+    /// be left out (PDDL 3.1); object-valued functions are not supported.
+    fn functions(&mut self, out: &mut Vec<PredicateDecl>) {
+        let Open::Entered(_) = self.enter() else {
+            return;
+        };
+        self.bump();
+        loop {
+            let t = self.peek();
+            match t.kind {
+                TokenKind::LParen if self.peek2().kind != TokenKind::Keyword => {
+                    let Open::Entered(open) = self.enter() else {
+                        continue;
+                    };
+                    let name = self.expect_name("a function name");
+                    let params = if name.is_some() {
+                        self.typed_list(true, "a variable")
+                    } else {
+                        Vec::new()
+                    };
+                    self.close(Some("a variable, `-` or `)`"), true);
+                    if let Some(name) = name {
+                        out.push(PredicateDecl {
+                            name,
+                            params,
+                            span: self.span_from(open),
+                        });
+                    }
+                }
+                TokenKind::Dash => {
+                    self.bump();
+                    let t = self.peek();
+                    if t.kind == TokenKind::Name && self.text(t).eq_ignore_ascii_case("number") {
+                        self.bump();
+                    } else {
+                        self.unsupported(
+                            codes::UNSUPPORTED_EXPRESSION,
+                            "a function of a type other than `number` needs the requirement `:object-fluents`, which ctask does not support".into(),
+                            t.span,
+                        );
+                        self.skip_item();
+                    }
+                }
+                TokenKind::RParen | TokenKind::Eof | TokenKind::LParen => break,
+                _ => {
+                    self.expected("a function declaration, `- number` or `)`", t);
+                    self.skip_item();
+                }
+            }
+        }
+        self.close(Some("a function declaration or `)`"), true);
+    }
+
+    /// `(:derived (p ?x - t …) condition)`, at its `(`.
+    fn derived(&mut self) -> Option<DerivedDecl> {
+        let Open::Entered(open) = self.enter() else {
+            return None;
+        };
+        self.bump();
+        let t = self.peek();
+        let head = if t.kind == TokenKind::LParen && self.peek2().kind == TokenKind::Name {
+            match self.enter() {
+                Open::Entered(hopen) => {
+                    let name = self.expect_name("a predicate name");
+                    let params = self.typed_list(true, "a variable");
+                    self.close(Some("a variable, `-` or `)`"), true);
+                    name.map(|name| PredicateDecl {
+                        name,
+                        params,
+                        span: self.span_from(hopen),
+                    })
+                }
+                Open::Skipped(_) => None,
+            }
+        } else {
+            self.expected("`(` and the derived predicate with its variables", t);
+            None
+        };
+        let body = self.gd_operand("a goal description (the condition of the axiom)");
+        self.close(Some("`)` after the condition of the axiom"), true);
+        Some(DerivedDecl {
+            head: head?,
+            body,
+            span: self.span_from(open),
+        })
+    }
+
+    /// `(:metric minimize expr)`, at its `(`.
+    fn metric(&mut self) -> Option<Metric> {
+        let Open::Entered(open) = self.enter() else {
+            return None;
+        };
+        self.bump();
+        let direction = self.expect_name("`minimize` or `maximize`");
+        let expr = direction.as_ref().and_then(|_| self.num_expr());
+        self.close(Some("`)` after the metric"), true);
+        Some(Metric {
+            direction: direction?,
+            expr: expr?,
+            span: self.span_from(open),
+        })
+    }
+
+    /// A numeric expression of `:action-costs`: a number or a function term. Arithmetic
+    /// needs `:numeric-fluents` and is reported.
+    fn num_expr(&mut self) -> Option<NumExpr> {
+        let t = self.peek();
+        match t.kind {
+            TokenKind::Number => {
+                self.bump();
+                // The lexer's numbers are digits with an optional fraction, so they parse.
+                let v = self.text(t).parse::<f64>().unwrap_or(0.0);
+                Some(NumExpr::Number(v, t.span))
+            }
+            TokenKind::LParen if self.peek2().kind == TokenKind::Name => match self.enter() {
+                Open::Entered(open) => Some(NumExpr::Fluent(self.atom_rest(open))),
+                Open::Skipped(_) => None,
+            },
+            TokenKind::LParen if matches!(self.peek2().kind, TokenKind::Op | TokenKind::Dash) => {
+                self.unsupported(
+                    codes::UNSUPPORTED_EXPRESSION,
+                    "arithmetic needs the requirement `:numeric-fluents`, which ctask does not support".into(),
+                    t.span,
+                );
+                self.skip_group();
+                None
+            }
+            _ => {
+                self.expected("a number or a function term such as `(total-cost)`", t);
+                None
+            }
+        }
+    }
+
     /// A section of parenthesized entries such as `(:init …)`, at its `(`: each entry's `(`
     /// is entered and handed to `entry`; a run of anything else is reported once, as not
     /// being `garbage_what`.
@@ -999,7 +1149,7 @@ impl<'a> Parser<'a> {
     }
 
     /// `(:init …)`, at its `(`.
-    fn init(&mut self, out: &mut Vec<AtomAst>) {
+    fn init(&mut self, out: &mut Vec<AtomAst>, values: &mut Vec<InitValue>) {
         self.entries(
             "a `(` starting an initial fact, or `)`",
             "an initial fact or `)`",
@@ -1029,12 +1179,29 @@ impl<'a> Parser<'a> {
                         out.push(parser.atom_rest(open));
                     }
                     TokenKind::Eq => {
-                        parser.unsupported(
-                            codes::UNSUPPORTED_EXPRESSION,
-                            "a numeric initial value needs the requirement `:numeric-fluents`, which ctask does not support".into(),
-                            h.span,
-                        );
-                        parser.close(None, true);
+                        parser.bump();
+                        let t = parser.peek();
+                        let fluent = if t.kind == TokenKind::LParen
+                            && parser.peek2().kind == TokenKind::Name
+                        {
+                            match parser.enter() {
+                                Open::Entered(o) => Some(parser.atom_rest(o)),
+                                Open::Skipped(_) => None,
+                            }
+                        } else {
+                            parser.expected("a function term such as `(road-length a b)`", t);
+                            None
+                        };
+                        let value = fluent.as_ref().and_then(|_| parser.num_expr());
+                        let expected = value.as_ref().map(|_| "`)` after the value");
+                        parser.close(expected, true);
+                        if let (Some(fluent), Some(value)) = (fluent, value) {
+                            values.push(InitValue {
+                                fluent,
+                                value,
+                                span: parser.span_from(open),
+                            });
+                        }
                     }
                     _ => {
                         parser.expected("a predicate name", h);
@@ -1338,11 +1505,33 @@ impl<'a> Parser<'a> {
                         self.close(Some("`)` after the body of `when`"), true);
                         EffKind::When(cond, Box::new(body))
                     }
-                    "increase" | "decrease" | "assign" | "scale-up" | "scale-down" => {
+                    "increase" => {
+                        self.bump();
+                        let t = self.peek();
+                        let target = if t.kind == TokenKind::LParen
+                            && self.peek2().kind == TokenKind::Name
+                        {
+                            match self.enter() {
+                                Open::Entered(o) => Some(self.atom_rest(o)),
+                                Open::Skipped(_) => None,
+                            }
+                        } else {
+                            self.expected("the increased function, such as `(total-cost)`", t);
+                            None
+                        };
+                        let by = target.as_ref().and_then(|_| self.num_expr());
+                        let expected = by.as_ref().map(|_| "`)` after the increment");
+                        self.close(expected, true);
+                        match (target, by) {
+                            (Some(t), Some(b)) => EffKind::Increase(t, b),
+                            _ => EffKind::Error,
+                        }
+                    }
+                    "decrease" | "assign" | "scale-up" | "scale-down" => {
                         self.unsupported(
                             codes::UNSUPPORTED_EXPRESSION,
                             format!(
-                                "the numeric effect `{word}` needs the requirement `:numeric-fluents` (or `:action-costs`), which ctask does not support"
+                                "the numeric effect `{word}` needs the requirement `:numeric-fluents`, which ctask supports only for `(increase (total-cost) …)`"
                             ),
                             head.span,
                         );
@@ -1396,6 +1585,10 @@ const SUPPORTED_REQUIREMENTS: &[&str] = &[
     ":quantified-preconditions",
     ":conditional-effects",
     ":adl",
+    ":action-costs",
+    ":derived-predicates",
+    ":fluents",
+    ":numeric-fluents",
 ];
 
 /// The goal description that stands in at `span` for one that could not be read.
@@ -1541,8 +1734,9 @@ mod tests {
 
     #[test]
     fn several_requirements_and_their_kinds() {
-        let (d, diags) =
-            domain("(define (domain d) (:requirements :STRIPS :adl :fluents :frobnicate :typnig))");
+        let (d, diags) = domain(
+            "(define (domain d) (:requirements :STRIPS :adl :durative-actions :frobnicate :typnig))",
+        );
         let reqs = d.requirements.expect("the section is there");
         assert_eq!(reqs.len(), 5);
         assert_eq!(reqs[0].kind, RequirementKind::Strips);
@@ -1551,7 +1745,7 @@ mod tests {
         assert_eq!(reqs[3].kind, RequirementKind::Unknown);
         let m = messages(&diags);
         assert_eq!(m.len(), 3, "{m:?}");
-        assert!(m[0].starts_with("P0101") && m[0].contains(":fluents"));
+        assert!(m[0].starts_with("P0101") && m[0].contains(":durative-actions"));
         assert!(m[1].starts_with("P0102") && m[1].contains(":frobnicate"));
         assert_eq!(diags[2].hint.as_deref(), Some("did you mean `:typing`?"));
         assert!(d.has_syntax_errors);
@@ -1676,32 +1870,64 @@ mod tests {
     #[test]
     fn unsupported_sections_are_reported_and_skipped() {
         let (d, diags) = domain(
-            "(define (domain d) (:functions (total-cost)) (:predicates (p))
-               (:durative-action x :parameters ()) (:derived (q) (p))
-               (:action a :effect (and (p) (increase (total-cost) 1))))",
+            "(define (domain d) (:functions (total-cost) - number (f ?x) - object)
+               (:predicates (p)) (:durative-action x :parameters ())
+               (:action a :effect (and (p) (increase (total-cost) 1) (decrease (total-cost) 1))))",
         );
         let m = messages(&diags);
-        assert_eq!(m.len(), 4, "{m:?}");
-        assert!(m[0].starts_with("P0103") && m[0].contains(":numeric-fluents"));
+        assert_eq!(m.len(), 3, "{m:?}");
+        assert!(m[0].starts_with("P0104") && m[0].contains(":object-fluents"));
         assert!(m[1].contains(":durative-actions"));
-        assert!(m[2].contains(":derived-predicates"));
-        assert!(m[3].starts_with("P0104") && m[3].contains("increase"));
+        assert!(m[2].starts_with("P0104") && m[2].contains("decrease"));
         assert_eq!(d.predicates.len(), 1);
+        assert_eq!(d.functions.len(), 2);
         assert_eq!(d.actions.len(), 1);
     }
 
     #[test]
-    fn numeric_init_and_metric_are_unsupported() {
+    fn action_costs_and_derived_predicates_are_read() {
+        let (d, diags) = domain(
+            "(define (domain d) (:requirements :action-costs :derived-predicates)
+               (:functions (total-cost) (len ?a ?b) - number) (:predicates (p ?x) (q ?x))
+               (:derived (q ?x) (not (p ?x)))
+               (:action a :parameters (?x ?y)
+                 :effect (and (p ?x) (increase (total-cost) (len ?x ?y)) (increase (total-cost) 2))))",
+        );
+        assert!(diags.is_empty(), "{diags:?}");
+        let names: Vec<&str> = d.functions.iter().map(|f| f.name.text.as_str()).collect();
+        assert_eq!(names, ["total-cost", "len"]);
+        assert_eq!(d.derived.len(), 1);
+        assert_eq!(d.derived[0].head.name.text, "q");
+        assert!(matches!(d.derived[0].body.kind, GdKind::Not(_)));
+        let Some(Eff {
+            kind: EffKind::And(effs),
+            ..
+        }) = &d.actions[0].effect
+        else {
+            panic!("an `and` effect")
+        };
+        assert!(matches!(&effs[1].kind,
+            EffKind::Increase(t, NumExpr::Fluent(f)) if t.pred.text == "total-cost" && f.args.len() == 2));
+        assert!(matches!(&effs[2].kind, EffKind::Increase(_, NumExpr::Number(v, _)) if *v == 2.0));
+    }
+
+    #[test]
+    fn numeric_init_and_metric_are_read() {
         let (items, diags) = parse(
-            "(define (problem p) (:domain d) (:init (= (total-cost) 0) (p) (not (q)))
+            "(define (problem p) (:domain d) (:init (= (total-cost) 0) (= (len a b) 3.5) (p) (not (q)))
                (:goal (and (p) (< (f) 3))) (:metric minimize (total-cost)))",
         );
         let PddlItem::Problem(p) = &items[0] else {
             panic!("a problem")
         };
         assert_eq!(p.init.len(), 1);
+        assert_eq!(p.init_values.len(), 2);
+        assert!(matches!(p.init_values[1].value, NumExpr::Number(v, _) if v == 3.5));
+        let m = p.metric.as_ref().expect("the metric");
+        assert_eq!(m.direction.text, "minimize");
+        assert!(matches!(&m.expr, NumExpr::Fluent(f) if f.pred.text == "total-cost"));
         let codes: Vec<&str> = diags.iter().map(|d| d.code).collect();
-        assert_eq!(codes, ["P0104", "P0009", "P0104", "P0103"], "{diags:?}");
+        assert_eq!(codes, ["P0009", "P0104"], "{diags:?}");
     }
 
     #[test]
