@@ -119,7 +119,9 @@ fn synthetic_problem(domain: &pddl::Domain, objects: Vec<Typed>) -> pddl::Proble
         requirements: None,
         objects,
         init: Vec::new(),
+        init_values: Vec::new(),
         goal: None,
+        metric: None,
         has_syntax_errors: false,
     }
 }

@@ -1435,7 +1435,8 @@ impl<'a> Builder<'a> {
                 self.pddl_gd(domain, g);
                 self.pddl_eff(domain, e);
             }
-            pddl::EffKind::Error => {}
+            // Function terms are not in the table of names.
+            pddl::EffKind::Increase(..) | pddl::EffKind::Error => {}
         }
     }
 

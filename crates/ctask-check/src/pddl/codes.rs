@@ -1,4 +1,4 @@
-//! Stable diagnostic codes of the PDDL checker (`P02xx`–`P06xx`). The parser's codes
+//! Stable diagnostic codes of the PDDL checker (`P02xx`–`P07xx`). The parser's codes
 //! (`P00xx`, `P01xx`) are in `ctask_syntax::pddl::codes`; `README.md` lists them all.
 
 pub const UNKNOWN_PREDICATE: &str = "P0201";
@@ -25,6 +25,12 @@ pub const TYPE_CYCLE: &str = "P0403";
 pub const OBJECT_SUPERTYPE: &str = "P0404";
 
 pub const UNDECLARED_REQUIREMENT: &str = "P0501";
+
+pub const UNKNOWN_FUNCTION: &str = "P0701";
+pub const UNSUPPORTED_NUMERIC: &str = "P0702";
+pub const DUPLICATE_VALUE: &str = "P0703";
+pub const NOT_STRATIFIED: &str = "P0704";
+pub const DERIVED_IN_EFFECT: &str = "P0705";
 
 pub const PLAN_UNKNOWN_ACTION: &str = "P0601";
 pub const PLAN_WRONG_ARITY: &str = "P0602";

@@ -4,11 +4,12 @@
 use ctask_syntax::pddl::hash::{FastMap as HashMap, FastSet as HashSet};
 
 use ctask_strips::{
-    Action, ActionId, Atom, Effect, Formula, GroundAtom, LiftedTask, OBJECT_TYPE, Object, ObjectId,
-    PredId, Predicate, Term, TypeDef, TypeId, Var, VarId,
+    Action, ActionId, Atom, Axiom, CostTerm, Effect, Formula, FuncId, Function, FunctionValue,
+    GroundAtom, LiftedTask, OBJECT_TYPE, Object, ObjectId, PredId, Predicate, Term, TypeDef,
+    TypeId, Var, VarId,
 };
 use ctask_syntax::pddl::Diags;
-use ctask_syntax::pddl::ast::{self, EffKind, GdKind, RequirementKind, TypeSpec, Typed};
+use ctask_syntax::pddl::ast::{self, EffKind, GdKind, NumExpr, RequirementKind, TypeSpec, Typed};
 use ctask_syntax::pddl::suggest::did_you_mean;
 use ctask_syntax::{Diagnostic, Severity, Span};
 
@@ -70,6 +71,7 @@ pub fn lower_with_goal(
     for a in &domain.actions {
         l.action(a);
     }
+    l.axioms(domain);
     l.problem(domain, problem, goal);
     let ok = l.diags.error_count() == 0 && !domain.has_syntax_errors && !problem.has_syntax_errors;
     Lowered {
@@ -291,6 +293,13 @@ struct Lowerer {
     pred_ids: HashMap<String, PredId>,
     pred_param_spans: Vec<Vec<Span>>,
     action_ids: HashMap<String, ActionId>,
+    func_ids: HashMap<String, FuncId>,
+    /// Where `total-cost` was declared, if it was.
+    total_cost: Option<Span>,
+    /// The cost terms of the action being lowered.
+    cost: Vec<CostTerm>,
+    /// How many `forall` and `when` effects enclose the effect being lowered.
+    effect_depth: usize,
     hier: Hierarchy,
     domain_reqs: HashSet<RequirementKind>,
     problem_reqs: HashSet<RequirementKind>,
@@ -323,6 +332,10 @@ impl Lowerer {
             pred_ids: HashMap::default(),
             pred_param_spans: Vec::new(),
             action_ids: HashMap::default(),
+            func_ids: HashMap::default(),
+            total_cost: None,
+            cost: Vec::new(),
+            effect_depth: 0,
             hier: Hierarchy::default(),
             domain_reqs,
             problem_reqs,
@@ -440,24 +453,32 @@ impl Lowerer {
                 continue;
             }
             let id = self.add_type(name);
-            if let Some(first) = self.spans.types[id.idx()] {
-                self.push(
-                    Diagnostic::error(
-                        codes::DUPLICATE_TYPE,
-                        format!("the type `{name}` is declared twice"),
-                        entry.name.span,
-                    )
-                    .with_label(first, "first declared here"),
-                );
-                continue;
-            }
-            self.spans.types[id.idx()] = Some(entry.name.span);
             let parents: Vec<TypeId> = match &entry.ty {
                 TypeSpec::Implicit => vec![OBJECT_TYPE],
                 TypeSpec::Name(n) => vec![self.add_type(&n.text)],
                 TypeSpec::Either(ns, _) => ns.iter().map(|n| self.add_type(&n.text)).collect(),
             };
             let mut parents = parents;
+            if let Some(first) = self.spans.types[id.idx()] {
+                // IPC storage declares a type under two supertypes; like Fast Downward, the
+                // type gets both.
+                self.push(
+                    Diagnostic::warning(
+                        codes::DUPLICATE_TYPE,
+                        format!(
+                            "the type `{name}` is declared twice; it descends from every supertype given"
+                        ),
+                        entry.name.span,
+                    )
+                    .with_label(first, "first declared here"),
+                );
+                parents.extend(self.task.types[id.idx()].parents.iter().copied());
+                if parents.len() > 1 {
+                    parents.retain(|&p| p != OBJECT_TYPE);
+                }
+            } else {
+                self.spans.types[id.idx()] = Some(entry.name.span);
+            }
             parents.sort_unstable();
             parents.dedup();
             self.task.types[id.idx()].parents = parents;
@@ -588,29 +609,34 @@ impl Lowerer {
         let name = entry.name.text.as_str();
         if let Some(&id) = self.object_ids.get(name) {
             let first = self.spans.objects[id.idx()];
-            if !is_constant
-                && id.idx() < self.num_constants
-                && self.task.objects[id.idx()].types == types
-            {
-                self.push(
-                    Diagnostic::warning(
-                        codes::OBJECT_REPEATS_CONSTANT,
-                        format!("the object `{name}` repeats a constant of the domain"),
-                        entry.name.span,
-                    )
-                    .with_label(first, "declared as a constant here"),
-                );
+            let what = if is_constant { "constant" } else { "object" };
+            // Fast Downward accepts a name declared twice (problems repeat the domain's
+            // constants, sometimes under another type): the object gets every type given.
+            let (code, message) = if !is_constant && id.idx() < self.num_constants {
+                (
+                    codes::OBJECT_REPEATS_CONSTANT,
+                    format!("the object `{name}` repeats a constant of the domain"),
+                )
             } else {
-                let what = if is_constant { "constant" } else { "object" };
-                self.push(
-                    Diagnostic::error(
-                        codes::DUPLICATE_OBJECT,
-                        format!("the {what} `{name}` is declared twice"),
-                        entry.name.span,
-                    )
+                (
+                    codes::DUPLICATE_OBJECT,
+                    format!("the {what} `{name}` is declared twice"),
+                )
+            };
+            self.push(
+                Diagnostic::warning(code, message, entry.name.span)
                     .with_label(first, "first declared here"),
-                );
+            );
+            let obj = &mut self.task.objects[id.idx()];
+            for t in types {
+                if !obj.types.contains(&t) {
+                    obj.types.push(t);
+                }
             }
+            if obj.types.len() > 1 {
+                obj.types.retain(|&t| t != OBJECT_TYPE);
+            }
+            obj.types.sort_unstable();
             return;
         }
         let id = ObjectId::from_idx(self.task.objects.len());
@@ -633,6 +659,51 @@ impl Lowerer {
         for p in &d.predicates {
             self.predicate(p);
         }
+        for f in &d.functions {
+            self.function(f);
+        }
+    }
+
+    /// A `(:functions …)` entry. `total-cost` is the metric's accumulator, not a function
+    /// of the task; the others are static and read from the problem's `:init`.
+    fn function(&mut self, f: &ast::PredicateDecl) {
+        self.require(
+            RequirementKind::ActionCosts,
+            false,
+            f.name.span,
+            "declaring functions",
+        );
+        self.check_unique_vars(&f.params, "parameter", Severity::Warning);
+        let params: Vec<Vec<TypeId>> = f
+            .params
+            .iter()
+            .map(|v| self.resolve_types(&v.ty, false))
+            .collect();
+        if f.name.text == "total-cost" {
+            if !params.is_empty() {
+                self.push(Diagnostic::error(
+                    codes::WRONG_ARITY,
+                    "`total-cost` takes no arguments",
+                    f.span,
+                ));
+            }
+            self.total_cost = Some(f.name.span);
+            return;
+        }
+        if self.func_ids.contains_key(f.name.text.as_str()) {
+            self.push(Diagnostic::error(
+                codes::DUPLICATE_PREDICATE,
+                format!("the function `{}` is declared twice", f.name.text),
+                f.name.span,
+            ));
+            return;
+        }
+        let id = FuncId::from_idx(self.task.functions.len());
+        self.task.functions.push(Function {
+            name: f.name.text.to_string(),
+            params,
+        });
+        self.func_ids.insert(f.name.text.to_string(), id);
     }
 
     /// Reports a repeated name in one variable list (parameters or a quantifier).
@@ -718,10 +789,13 @@ impl Lowerer {
             Some(g) => self.gd(g, &mut scope, Place::Precondition),
             None => Formula::True,
         };
+        self.cost.clear();
+        self.effect_depth = 0;
         let effect = match &a.effect {
             Some(e) => self.eff(e, &mut scope),
             None => Effect::And(Vec::new()),
         };
+        let cost = std::mem::take(&mut self.cost);
         if let Some(&id) = self.action_ids.get(a.name.text.as_str()) {
             let first = self.spans.actions[id.idx()];
             self.push(
@@ -741,6 +815,7 @@ impl Lowerer {
             num_params,
             precondition,
             effect,
+            cost,
         });
         self.spans.actions.push(a.name.span);
         self.action_ids.insert(a.name.text.to_string(), id);
@@ -848,16 +923,254 @@ impl Lowerer {
                 );
                 let mark = scope.visible.len();
                 let ids = self.bind(scope, vars, false, "quantified variable");
+                self.effect_depth += 1;
                 let body = Box::new(self.eff(body, scope));
+                self.effect_depth -= 1;
                 scope.truncate(mark);
                 Effect::Forall(ids, body)
             }
             EffKind::When(cond, body) => {
                 self.require(RequirementKind::ConditionalEffects, false, e.span, "`when`");
                 let cond = self.gd(cond, scope, Place::Condition);
-                Effect::When(cond, Box::new(self.eff(body, scope)))
+                self.effect_depth += 1;
+                let body = Box::new(self.eff(body, scope));
+                self.effect_depth -= 1;
+                Effect::When(cond, body)
+            }
+            EffKind::Increase(target, by) => {
+                self.increase(e.span, target, by, scope);
+                Effect::And(Vec::new())
             }
             EffKind::Error => Effect::And(Vec::new()),
+        }
+    }
+
+    /// `(increase (total-cost) n)` or `(increase (total-cost) (f …))`: a cost term of the
+    /// action being lowered.
+    fn increase(&mut self, span: Span, target: &ast::AtomAst, by: &NumExpr, scope: &Scope) {
+        self.require(
+            RequirementKind::ActionCosts,
+            false,
+            span,
+            "`increase` in an effect",
+        );
+        if target.pred.text != "total-cost" || !target.args.is_empty() {
+            self.push(Diagnostic::error(
+                codes::UNSUPPORTED_NUMERIC,
+                format!(
+                    "only `(total-cost)` can be increased; `{}` needs the requirement `:numeric-fluents`, which ctask supports only for action costs",
+                    target.pred.text
+                ),
+                target.span,
+            ));
+            return;
+        }
+        if self.effect_depth > 0 {
+            self.push(Diagnostic::error(
+                codes::UNSUPPORTED_NUMERIC,
+                "a cost inside `forall` or `when` is not supported; increase `(total-cost)` at the top of the effect",
+                span,
+            ));
+            return;
+        }
+        if let Some(term) = self.cost_value(by, scope, false) {
+            self.cost.push(term);
+        }
+    }
+
+    /// A number or a static function term, as a cost term (in the problem: objects only).
+    fn cost_value(&mut self, e: &NumExpr, scope: &Scope, in_problem: bool) -> Option<CostTerm> {
+        match e {
+            NumExpr::Number(v, span) => match whole(*v) {
+                Some(c) => Some(CostTerm::Const(c)),
+                None => {
+                    self.push(Diagnostic::error(
+                        codes::UNSUPPORTED_NUMERIC,
+                        format!("a cost must be a whole number from 0 to {}", u32::MAX),
+                        *span,
+                    ));
+                    None
+                }
+            },
+            NumExpr::Fluent(a) => {
+                let (f, args) = self.function_term(a, scope, in_problem)?;
+                Some(CostTerm::Function(f, args))
+            }
+        }
+    }
+
+    /// Resolves `(f t1 …)` against the declared functions, checking arity and types.
+    fn function_term(
+        &mut self,
+        a: &ast::AtomAst,
+        scope: &Scope,
+        in_problem: bool,
+    ) -> Option<(FuncId, Vec<Term>)> {
+        let Some(&f) = self.func_ids.get(a.pred.text.as_str()) else {
+            let mut d = Diagnostic::error(
+                codes::UNKNOWN_FUNCTION,
+                format!("unknown function `{}`", a.pred.text),
+                a.pred.span,
+            );
+            if a.pred.text == "total-cost" {
+                d.message = "`total-cost` cannot be read, only increased".into();
+            } else if let Some(s) = self.suggest(
+                &a.pred.text,
+                self.task.functions.iter().map(|f| f.name.as_str()),
+            ) {
+                d = d.with_hint(format!("did you mean `{s}`?"));
+            }
+            self.push(d);
+            return None;
+        };
+        let arity = self.task.functions[f.idx()].params.len();
+        if arity != a.args.len() {
+            self.push(Diagnostic::error(
+                codes::WRONG_ARITY,
+                format!(
+                    "the function `{}` takes {arity} arguments, but {} are given",
+                    a.pred.text,
+                    a.args.len()
+                ),
+                a.pred.span,
+            ));
+            return None;
+        }
+        let mut out = Vec::with_capacity(arity);
+        for (i, t) in a.args.iter().enumerate() {
+            let term = self.term(t, scope, in_problem)?;
+            let want = &self.task.functions[f.idx()].params[i];
+            let fits = match term {
+                _ if want.is_empty() => true,
+                Term::Object(o) => {
+                    let ts = &self.task.objects[o.idx()].types;
+                    ts.is_empty()
+                        || ts
+                            .iter()
+                            .any(|&t| want.iter().any(|&w| self.hier.is_sub(t, w)))
+                }
+                Term::Var(v) => {
+                    let ts = &scope.vars[v.idx()].types;
+                    ts.is_empty()
+                        || ts
+                            .iter()
+                            .any(|&t| want.iter().any(|&w| self.hier.overlaps(t, w)))
+                }
+            };
+            if !fits {
+                self.push(Diagnostic::error(
+                    codes::TYPE_MISMATCH,
+                    format!(
+                        "`{}` cannot be of type {}, which argument {} of `{}` requires",
+                        t.name().text,
+                        self.types_text(want),
+                        i + 1,
+                        a.pred.text
+                    ),
+                    t.span(),
+                ));
+                return None;
+            }
+            out.push(term);
+        }
+        Some((f, out))
+    }
+
+    // ----- derived predicates -----
+
+    /// The `(:derived …)` axioms, then their strata.
+    fn axioms(&mut self, d: &ast::Domain) {
+        let mut first_span: HashMap<PredId, Span> = HashMap::default();
+        for ax in &d.derived {
+            self.require(
+                RequirementKind::DerivedPredicates,
+                false,
+                ax.span,
+                "`(:derived …)`",
+            );
+            let head = &ax.head;
+            let Some(&pred) = self.pred_ids.get(head.name.text.as_str()) else {
+                self.push(
+                    Diagnostic::error(
+                        codes::UNKNOWN_PREDICATE,
+                        format!("unknown predicate `{}`", head.name.text),
+                        head.name.span,
+                    )
+                    .with_hint("declare the derived predicate in `(:predicates …)`"),
+                );
+                continue;
+            };
+            let declared = self.task.predicates[pred.idx()].params.clone();
+            if declared.len() != head.params.len() {
+                self.push(
+                    Diagnostic::error(
+                        codes::WRONG_ARITY,
+                        format!(
+                            "the predicate `{}` takes {} arguments, but the axiom's head has {}",
+                            head.name.text,
+                            declared.len(),
+                            head.params.len()
+                        ),
+                        head.name.span,
+                    )
+                    .with_label(self.spans.predicates[pred.idx()], "declared here"),
+                );
+                continue;
+            }
+            let mut scope = Scope::default();
+            let ids = self.bind(&mut scope, &head.params, false, "parameter");
+            // An untyped head variable ranges over the predicate's declared types.
+            for (i, (v, entry)) in ids.iter().zip(&head.params).enumerate() {
+                if matches!(entry.ty, TypeSpec::Implicit) {
+                    scope.vars[v.idx()].types = declared[i].clone();
+                }
+            }
+            let num_head = scope.vars.len();
+            let body = self.gd(&ax.body, &mut scope, Place::Condition);
+            first_span.entry(pred).or_insert(head.name.span);
+            self.task.axioms.push(Axiom {
+                vars: scope.vars,
+                num_head,
+                num_params: num_head,
+                head: Atom {
+                    pred,
+                    args: ids.into_iter().map(Term::Var).collect(),
+                },
+                body,
+            });
+        }
+        if let Err(p) = self.task.stratify() {
+            let span = first_span.get(&p).copied().unwrap_or(d.name.span);
+            self.push(Diagnostic::error(
+                codes::NOT_STRATIFIED,
+                format!(
+                    "the derived predicate `{}` depends on its own negation, so the axioms have no stratification",
+                    self.task.predicates[p.idx()].name
+                ),
+                span,
+            ));
+        }
+        if self.task.axioms.is_empty() {
+            return;
+        }
+        // Actions may read derived predicates but never change them.
+        for (i, a) in self.task.actions.iter().enumerate() {
+            let mut changed = None;
+            effect_preds(&a.effect, &mut |p| {
+                if self.task.derived[p.idx()] {
+                    changed.get_or_insert(p);
+                }
+            });
+            if let Some(p) = changed {
+                let message = format!(
+                    "the action `{}` changes the derived predicate `{}`; only axioms may make it true",
+                    a.name,
+                    self.task.predicates[p.idx()].name
+                );
+                let span = self.spans.actions[i];
+                self.diags
+                    .push(Diagnostic::error(codes::DERIVED_IN_EFFECT, message, span));
+            }
         }
     }
 
@@ -1067,6 +1380,17 @@ impl Lowerer {
                 continue;
             }
             if let Some(atom) = self.atom(a, &empty, Place::Goal) {
+                if self.task.is_derived(atom.pred) {
+                    self.push(Diagnostic::error(
+                        codes::DERIVED_IN_EFFECT,
+                        format!(
+                            "the initial state lists the derived predicate `{}`; only axioms make it true",
+                            a.pred.text
+                        ),
+                        a.span,
+                    ));
+                    continue;
+                }
                 let args = atom
                     .args
                     .iter()
@@ -1082,6 +1406,8 @@ impl Lowerer {
             }
         }
         dedup_keep_first(&mut self.task.init);
+        self.init_values(p);
+        self.metric(p);
         let mut scope = Scope::default();
         self.task.goal = match goal {
             Some(g) => self.gd(g, &mut scope, Place::Goal),
@@ -1098,6 +1424,117 @@ impl Lowerer {
             }
         };
         self.task.goal_vars = scope.vars;
+    }
+}
+
+impl Lowerer {
+    /// The `(= (f …) n)` entries of `:init`: values of the static functions that costs read.
+    fn init_values(&mut self, p: &ast::Problem) {
+        let empty = Scope::default();
+        let mut seen: HashMap<(FuncId, Vec<ObjectId>), Span> = HashMap::default();
+        for iv in &p.init_values {
+            self.require(
+                RequirementKind::ActionCosts,
+                true,
+                iv.span,
+                "a numeric initial value",
+            );
+            let NumExpr::Number(v, vspan) = iv.value else {
+                self.push(Diagnostic::error(
+                    codes::UNSUPPORTED_NUMERIC,
+                    "an initial value must be a number",
+                    iv.value.span(),
+                ));
+                continue;
+            };
+            if iv.fluent.pred.text == "total-cost" && iv.fluent.args.is_empty() {
+                if v != 0.0 {
+                    self.push(Diagnostic::warning(
+                        codes::UNSUPPORTED_NUMERIC,
+                        "the total cost starts at 0; the initial value given is ignored",
+                        vspan,
+                    ));
+                }
+                continue;
+            }
+            let Some((f, args)) = self.function_term(&iv.fluent, &empty, true) else {
+                continue;
+            };
+            let Some(value) = whole(v) else {
+                self.push(Diagnostic::error(
+                    codes::UNSUPPORTED_NUMERIC,
+                    format!("a cost must be a whole number from 0 to {}", u32::MAX),
+                    vspan,
+                ));
+                continue;
+            };
+            let args: Vec<ObjectId> = args
+                .into_iter()
+                .filter_map(|t| match t {
+                    Term::Object(o) => Some(o),
+                    Term::Var(_) => None,
+                })
+                .collect();
+            if let Some(first) = seen.get(&(f, args.clone())) {
+                self.push(
+                    Diagnostic::warning(
+                        codes::DUPLICATE_VALUE,
+                        "this function value is given twice; the first one counts",
+                        iv.span,
+                    )
+                    .with_label(*first, "first given here"),
+                );
+                continue;
+            }
+            seen.insert((f, args.clone()), iv.span);
+            self.task.function_values.push(FunctionValue {
+                func: f,
+                args,
+                value,
+            });
+        }
+    }
+
+    /// `(:metric minimize (total-cost))`, the only metric ctask optimises.
+    fn metric(&mut self, p: &ast::Problem) {
+        let Some(m) = &p.metric else {
+            return;
+        };
+        self.require(RequirementKind::ActionCosts, true, m.span, "`(:metric …)`");
+        let total = matches!(&m.expr, NumExpr::Fluent(a) if a.pred.text == "total-cost" && a.args.is_empty());
+        if m.direction.text != "minimize" || !total {
+            self.push(Diagnostic::error(
+                codes::UNSUPPORTED_NUMERIC,
+                "the only metric ctask supports is `(:metric minimize (total-cost))`",
+                m.span,
+            ));
+            return;
+        }
+        if self.total_cost.is_none() {
+            self.push(
+                Diagnostic::warning(
+                    codes::UNSUPPORTED_NUMERIC,
+                    "the metric reads `(total-cost)`, which the domain does not declare",
+                    m.span,
+                )
+                .with_hint("add `(:functions (total-cost) - number)` to the domain"),
+            );
+        }
+        self.task.metric = true;
+    }
+}
+
+/// A whole, non-negative number that fits a cost.
+fn whole(v: f64) -> Option<u32> {
+    (v >= 0.0 && v.fract() == 0.0 && v <= f64::from(u32::MAX)).then_some(v as u32)
+}
+
+/// Calls `f` with the predicate of every atom an effect adds or deletes.
+fn effect_preds(e: &Effect, f: &mut impl FnMut(PredId)) {
+    match e {
+        Effect::And(es) => es.iter().for_each(|x| effect_preds(x, f)),
+        Effect::Add(a) | Effect::Delete(a) => f(a.pred),
+        Effect::Forall(_, x) | Effect::When(_, x) => effect_preds(x, f),
     }
 }
 
