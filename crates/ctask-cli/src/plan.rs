@@ -156,13 +156,18 @@ fn validate_file(mut rep: Report<'_>, task: &LiftedTask, plan_path: &PathBuf) ->
     match ctask_strips::validate(task, &steps) {
         Ok(_) => {
             rep.emit_diagnostics();
+            // A valid plan's steps all have a defined cost.
+            let cost = ctask_strips::plan_cost(task, &steps).unwrap_or(0);
             if rep.args.format == Format::Json {
                 println!(
                     "{}",
-                    json!({"status": "valid", "steps": steps.len(), "diagnostics": diagnostics_json(&rep.sources, &rep.diags)})
+                    json!({"status": "valid", "steps": steps.len(), "cost": cost, "diagnostics": diagnostics_json(&rep.sources, &rep.diags)})
                 );
             } else {
-                println!("plan valid: {} steps, goal reached", steps.len());
+                println!(
+                    "plan valid: {} steps, cost {cost}, goal reached",
+                    steps.len()
+                );
             }
             ExitCode::from(SOLVED)
         }
@@ -252,6 +257,10 @@ fn solve(
         Outcome::Solved(ops) => ops.iter().map(|o| ground.op(*o).step()).collect(),
         _ => Vec::new(),
     };
+    let cost: u64 = match &outcome {
+        Outcome::Solved(ops) => ops.iter().map(|o| u64::from(ground.op(*o).cost)).sum(),
+        _ => 0,
+    };
     if let Outcome::Solved(_) = outcome {
         // The plan is re-checked on the lifted task by the independent validator, unless
         // replaying it is past the validator's budget (a plan that does not validate is a
@@ -266,7 +275,19 @@ fn solve(
                 return ExitCode::from(70);
             }
         }
+        // The cost the search summed over ground operators, against the lifted task's.
+        if ctask_strips::plan_cost(task, &steps) != Some(cost) {
+            eprintln!(
+                "ctask plan: internal error: the plan's cost {cost} is not what the task gives its steps"
+            );
+            return ExitCode::from(70);
+        }
     }
+    let cost_kind = if task.metric {
+        "general cost"
+    } else {
+        "unit cost"
+    };
     let lines: Vec<String> = steps.iter().map(|s| s.display(task).to_string()).collect();
     let (status, code) = match outcome {
         Outcome::Solved(_) => ("solved", SOLVED),
@@ -275,7 +296,7 @@ fn solve(
     };
     if let (Some(path), Outcome::Solved(_)) = (&args.plan_file, &outcome) {
         let mut text = lines.join("\n");
-        text.push_str(&format!("\n; cost = {} (unit cost)\n", lines.len()));
+        text.push_str(&format!("\n; cost = {cost} ({cost_kind})\n"));
         if let Err(e) = std::fs::write(path, text) {
             eprintln!("error: cannot write `{}`: {e}", path.display());
             return ExitCode::from(INPUT_ERROR);
@@ -297,7 +318,7 @@ fn solve(
                 "search": args.search.to_string(),
                 "heuristic": args.heuristic.to_string(),
                 "plan": lines,
-                "cost": if status == "solved" { Some(lines.len()) } else { None },
+                "cost": if status == "solved" { Some(cost) } else { None },
                 "stats": {
                     "facts": gstats.facts,
                     "operators": gstats.operators,
@@ -321,11 +342,11 @@ fn solve(
                 let _ = writeln!(out, "{l}");
             }
             if status == "solved" {
-                let _ = writeln!(out, "; cost = {} (unit cost)", lines.len());
+                let _ = writeln!(out, "; cost = {cost} ({cost_kind})");
             }
             let mut err = std::io::stderr().lock();
             let what = match (status, reason) {
-                ("solved", _) => format!("solved, {} steps", lines.len()),
+                ("solved", _) => format!("solved, {} steps, cost {cost}", lines.len()),
                 ("unsolvable", _) => {
                     "proved unsolvable: the search space holds no path to the goal".to_string()
                 }

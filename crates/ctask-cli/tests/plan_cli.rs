@@ -246,7 +246,7 @@ fn hostile_inputs_end_in_diagnostics_with_exit_1() {
         ("binary.pddl", binary),
         ("truncated.pddl", b"(define (problem p) (:domain tabletop) (:objects a b".to_vec()),
         ("latin1.pddl", b"(define (problem caf\xe9) (:domain tabletop))".to_vec()),
-        ("fluents.pddl", b"(define (problem p) (:domain tabletop) (:requirements :fluents) (:init) (:goal (and)))".to_vec()),
+        ("durative.pddl", b"(define (problem p) (:domain tabletop) (:requirements :durative-actions) (:init) (:goal (and)))".to_vec()),
     ];
     for (name, bytes) in cases {
         let f = tmp(name, &bytes);
