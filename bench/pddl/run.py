@@ -233,9 +233,10 @@ def parse_json_object(text: str) -> dict | None:
 
 
 def run_ctask(ctask: Path, extra: list[str], prob: Problem, limit: float,
-              work: Path) -> Outcome:
+              work: Path, prefix: tuple[str, ...] = ()) -> Outcome:
+    """`prefix` goes before the command (ipc_run.py's memory limit)."""
     plan_file = work / "plan.ipc"
-    cmd = [str(ctask), "plan", str(prob.domain_file), str(prob.problem_file),
+    cmd = [*prefix, str(ctask), "plan", str(prob.domain_file), str(prob.problem_file),
            *extra, "--timeout", f"{limit:g}", "--format", "json",
            "--plan-file", str(plan_file)]
     r = run_limited(cmd, limit)
