@@ -309,8 +309,9 @@ impl LiftedTask {
 
     /// Fills [`LiftedTask::derived`] and [`LiftedTask::stratum`] from the axioms: a head's
     /// stratum is at least that of every derived predicate its body reads, and above that
-    /// of one it reads under a negation. Fails with a predicate that would have to be
-    /// above itself (it depends negatively on itself), when no stratification exists.
+    /// of one it reads under a negation. When no stratification exists, fails with a derived
+    /// predicate whose stratum would grow without bound: one on a cycle through a negation,
+    /// or one that depends on such a cycle.
     pub fn stratify(&mut self) -> Result<(), PredId> {
         let n = self.predicates.len();
         self.derived = vec![false; n];

@@ -216,5 +216,7 @@ fn derived_facts_are_recomputed_in_every_state() {
 fn a_predicate_depending_on_its_own_negation_has_no_stratum() {
     let (mut t, _, [_, _, reach, _]) = graph();
     t.axioms[1].body = not(at(reach, &[v(1)]));
-    assert_eq!(t.stratify(), Err(reach));
+    // `reach` is on the negative cycle; `cut`, which reads it, has no stratum either.
+    let err = t.stratify().expect_err("no stratification");
+    assert!(err == reach || err == t.predicate_named("cut").expect("cut"));
 }
