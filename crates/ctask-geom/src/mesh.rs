@@ -223,7 +223,15 @@ fn stl_vertices(bytes: &[u8], max_vertices: usize) -> Result<Vec<Point3>, MeshEr
 
 /// The vertices of the convex hull of `points`, in a deterministic order. The points are
 /// deduplicated first: a triangle mesh repeats each vertex for every triangle around it.
-pub fn convex_hull(mut points: Vec<Point3>) -> Result<Vec<Point3>, MeshError> {
+pub fn convex_hull(points: Vec<Point3>) -> Result<Vec<Point3>, MeshError> {
+    convex_hull_triangles(points).map(|(vertices, _)| vertices)
+}
+
+/// The convex hull of `points` as [`convex_hull`]'s vertices and the triangles over them
+/// (indices into the vertices), for drawing a hull.
+pub fn convex_hull_triangles(
+    mut points: Vec<Point3>,
+) -> Result<(Vec<Point3>, Vec<[u32; 3]>), MeshError> {
     let key = |p: &Point3| p.coords.map(|c| (c + 0.0).to_bits());
     points.sort_unstable_by(|a, b| {
         let (ka, kb) = (key(a), key(b));
@@ -237,12 +245,13 @@ pub fn convex_hull(mut points: Vec<Point3>) -> Result<Vec<Point3>, MeshError> {
         return Err(degenerate);
     }
     let pts: Vec<_> = points.iter().map(point_to_parry).collect();
-    let (vertices, _) =
+    let (vertices, triangles) =
         parry3d_f64::transformation::try_convex_hull(&pts).map_err(|_| degenerate)?;
-    Ok(vertices
+    let vertices = vertices
         .into_iter()
         .map(|v| Point3::new(v.x, v.y, v.z))
-        .collect())
+        .collect();
+    Ok((vertices, triangles))
 }
 
 #[cfg(test)]

@@ -1,8 +1,9 @@
 //! The ctask plan document (`ctask-plan/1`): the self-contained [`Document`] types (the
 //! runtime, ctask-compile, writes them), [`Document::to_json_pretty`] and
-//! [`Document::from_json`] to move them to and from text, and [`validate`], which replays a
-//! document on a robot and world rebuilt from it, trusting nothing in it. The crate knows
-//! only geometry and the document, never the search that wrote it.
+//! [`Document::from_json`] to move them to and from text, [`rebuild_robot`] for readers that
+//! draw the robot, and [`validate`], which replays a document on a robot and world rebuilt
+//! from it, trusting nothing in it. The crate knows only geometry and the document, never
+//! the search that wrote it.
 
 pub mod document;
 pub mod goal;
@@ -16,4 +17,5 @@ pub use document::{
     ObjectKind,
 };
 pub use goal::{CompareOp, Comparison, GoalCall, GoalCheck, Truth};
+pub use rebuild::robot as rebuild_robot;
 pub use validate::{Counts, Finding, Report, validate};

@@ -111,6 +111,12 @@ fn variable_names(doc: &DocRobot, robot: &Robot) -> Vec<String> {
     names
 }
 
+/// The document's robot, rebuilt and checked as the validator rebuilds it, for readers
+/// that draw or replay it; the error names what is malformed.
+pub fn robot(doc: &DocRobot) -> Result<Robot, String> {
+    build_robot(doc).map(|(robot, _)| robot)
+}
+
 fn build_robot(doc: &DocRobot) -> Result<(Robot, CollisionConfig), String> {
     let prefix = |e: String| format!("the robot `{}` is malformed: {e}", doc.name);
     let links: BTreeSet<&str> = doc.links.iter().map(|l| l.name.as_str()).collect();
