@@ -151,12 +151,11 @@ fn the_viewer_loads_checks_itself_and_moves_the_robot() {
     let page = dir.join("fetch.html");
     ctask_render::html::write(&fixture(), &page).expect("the fixture renders");
     let url = format!("file://{}", page.display());
-    let profile = dir.join("profile");
 
     // The page's own verdict, at the middle of the plan.
     let (dom, console) = chromium(
         &program,
-        &profile,
+        &dir.join("check"),
         &format!("{url}#t=0.5"),
         &["--dump-dom".into()],
     );
@@ -173,12 +172,13 @@ fn the_viewer_loads_checks_itself_and_moves_the_robot() {
     assert!(check.contains("segments 8"), "{check}");
     assert!(check.contains("webgl yes"), "{check}");
 
-    // Screenshots of the scene alone at the start and at the end.
+    // Screenshots of the scene alone at the start and at the end, taken side by side (each
+    // browser with a profile of its own).
     let shot = |t: &str, name: &str| -> Vec<[u8; 3]> {
-        let png = dir.join(name);
+        let png = dir.join(format!("{name}.png"));
         let (_, console) = chromium(
             &program,
-            &profile,
+            &dir.join(name),
             &format!("{url}#t={t}&bare"),
             &[format!("--screenshot={}", png.display())],
         );
@@ -189,8 +189,11 @@ fn the_viewer_loads_checks_itself_and_moves_the_robot() {
         );
         pixels(&png)
     };
-    let start = shot("0", "start.png");
-    let end = shot("1", "end.png");
+    let (start, end) = std::thread::scope(|s| {
+        let start = s.spawn(|| shot("0", "start"));
+        let end = shot("1", "end");
+        (start.join().expect("the start screenshot"), end)
+    });
     for (name, image) in [("start", &start), ("end", &end)] {
         let background = image[0];
         let drawn = image.iter().filter(|p| differ(**p, background)).count();

@@ -246,13 +246,23 @@ fn a_100_mb_document_is_refused_and_leaves_no_file() {
     let doc = Document::from_json(&text).expect("a large document is still a document");
     drop(text);
 
+    let waypoints: usize = doc
+        .segments
+        .iter()
+        .map(|s| match s {
+            DocSegment::Motion { path, .. } => path.len(),
+            _ => 0,
+        })
+        .sum();
+    assert!(waypoints > rows);
+
     let dir = scratch("large");
     let page = dir.join("plan.html");
     let e = html::write(&doc, &page)
         .expect_err("too large to draw")
         .to_string();
     assert!(
-        e.contains(&format!("{rows} waypoints"))
+        e.contains(&format!("{waypoints} waypoints"))
             && e.contains(&format!("at most {}", html::MAX_WAYPOINTS)),
         "{e}"
     );

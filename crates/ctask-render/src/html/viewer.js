@@ -309,10 +309,13 @@ function main(THREE, OrbitControls) {
   const toolPaths = R.tools.map(() => []);
   const basePath = [];
   const planar = R.joints.find((j) => j.kind === 'planar');
+  // Evenly in time, and at every waypoint unless there are very many, so that the lines
+  // pass through the corners of the plan's paths.
   const sampleTimes = [];
-  const n = Math.min(2000, Math.max(200, segs.length * 20));
+  const n = Math.min(4000, Math.max(200, segs.length * 20));
   for (let k = 0; k <= n; k++) sampleTimes.push((duration * k) / n);
-  for (const s of segs) if (s.kind === 'motion') sampleTimes.push(...s.times);
+  const waypoints = segs.reduce((sum, s) => sum + (s.kind === 'motion' ? s.times.length : 0), 0);
+  if (waypoints <= 20000) for (const s of segs) if (s.kind === 'motion') sampleTimes.push(...s.times);
   sampleTimes.sort((a, b) => a - b);
   const tmp = new THREE.Vector3();
   const bounds = new THREE.Box3();
@@ -332,7 +335,8 @@ function main(THREE, OrbitControls) {
   for (const p of toolPaths) if (p.length > 1) scene.add(line(p, COLORS.tool));
   if (basePath.length > 1) scene.add(line(basePath, COLORS.base));
 
-  // Markers where objects are grasped and released, at the object.
+  // Markers where objects are grasped and released, at the object, sized to the scene.
+  const markerRadius = Math.max(0.02, Math.min(0.1, bounds.getSize(new THREE.Vector3()).length() * 0.006));
   segs.forEach((s, i) => {
     if (s.kind !== 'attach' && s.kind !== 'detach') return;
     const st = states[i + 1];
@@ -340,10 +344,9 @@ function main(THREE, OrbitControls) {
     const h = s.kind === 'attach' ? st.held[s.object] : null;
     const m = h ? L[h.link].clone().multiply(h.rel) : st.free[s.object];
     const marker = new THREE.Mesh(
-      new THREE.SphereGeometry(0.025, 16, 8),
+      new THREE.SphereGeometry(markerRadius, 16, 8),
       new THREE.MeshBasicMaterial({ color: s.kind === 'attach' ? COLORS.grasp : COLORS.release }));
     marker.position.setFromMatrixPosition(m);
-    marker.position.z += 0.01;
     marker.userData.label = s.kind + ' ' + data.objects[s.object].name + ' (segment ' + i + ')';
     named.push(marker);
     scene.add(marker);
