@@ -418,11 +418,15 @@ function main(THREE, OrbitControls) {
   slider.max = String(duration);
   slider.step = String(Math.max(duration / 4000, 1e-4));
 
-  // The strip shows the actions just below the task, one block each, in plan order.
+  // The strip shows, one block each in plan order, the actions of the first level of the
+  // hierarchy where the segments part ways (below the task and any action all share).
   const strip = $('strip');
   const blocks = [];
+  let common = 0;
+  while (segs.length > 0 && segs.every((s) => s.hierarchy.length > common + 1 &&
+    s.hierarchy[common] === segs[0].hierarchy[common])) common++;
   segs.forEach((s, i) => {
-    const name = s.hierarchy.length > 1 ? s.hierarchy[1] : (s.hierarchy[0] || s.kind);
+    const name = s.hierarchy[Math.min(common, s.hierarchy.length - 1)] || s.kind;
     const last = blocks[blocks.length - 1];
     if (last && last.name === name) { last.t1 = s.t1; last.to = i; } else blocks.push({ name, t0: s.t0, t1: s.t1, from: i, to: i });
   });
