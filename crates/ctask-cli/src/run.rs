@@ -45,6 +45,10 @@ pub struct RunArgs {
     /// Where to write the plan document (JSON, ctask-plan/1).
     #[arg(short = 'o', long = "output", value_name = "PLAN")]
     output: Option<PathBuf>,
+    /// Also write the plan viewer (one self-contained HTML page) next to the document, with
+    /// the extension `.html`, and print its path.
+    #[arg(long, requires = "output")]
+    view: bool,
     /// Include the trajectory graph's edges in the document.
     #[arg(long)]
     tree: bool,
@@ -125,6 +129,12 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
         ..RunOptions::default()
     };
     if program.is_gate_task(&task) {
+        if args.view {
+            eprintln!(
+                "error: `--view` draws a robot's plan; the task `{task}` runs in a gate world"
+            );
+            return ExitCode::from(INPUT_ERROR);
+        }
         if execution.is_some() {
             eprintln!(
                 "error: `--execute` moves a robot over its trajectories; the task `{task}` runs in a gate world"
@@ -173,6 +183,11 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
         }
     };
     if let Err(code) = write_document(args.output.as_deref(), &doc.to_json_pretty()) {
+        return code;
+    }
+    if let Some(out) = args.output.as_deref().filter(|_| args.view)
+        && let Err(code) = write_view(out, &doc)
+    {
         return code;
     }
     if !args.quiet {
@@ -368,5 +383,26 @@ fn write_document(out: Option<&std::path::Path>, json: &str) -> Result<(), ExitC
         eprintln!("error: cannot write `{}`: {e}", out.display());
         return Err(ExitCode::from(INPUT_ERROR));
     }
+    Ok(())
+}
+
+/// Writes the plan viewer beside the document at `plan` (`plan.json` → `plan.html`, or
+/// `plan.view.html` when the document itself ends in `.html`) and prints where, as a URL a
+/// terminal can open.
+fn write_view(plan: &std::path::Path, doc: &ctask::Document) -> Result<(), ExitCode> {
+    let mut page = plan.with_extension("html");
+    if page == plan {
+        page = plan.with_extension("view.html");
+    }
+    if let Err(e) = ctask_render::html::write(doc, &page) {
+        eprintln!("error: the plan viewer: {e}");
+        return Err(ExitCode::from(INPUT_ERROR));
+    }
+    let shown = std::fs::canonicalize(&page).unwrap_or(page);
+    let _ = writeln!(
+        std::io::stdout().lock(),
+        "view the plan: file://{}",
+        shown.display()
+    );
     Ok(())
 }

@@ -57,6 +57,38 @@ fn run_writes_a_document_that_validate_accepts_and_the_same_seed_repeats() {
 }
 
 #[test]
+fn view_writes_the_viewer_beside_the_plan_and_prints_its_path() {
+    let plan = tmp("viewed.json");
+    let o = ctask()
+        .arg("run")
+        .arg(example("pick_place.ctask"))
+        .args(["--no-timing", "-q", "--view", "-o"])
+        .arg(&plan)
+        .output()
+        .expect("runs");
+    assert_exit(&o, 0, "ctask");
+    let page = plan.with_extension("html");
+    let out = String::from_utf8_lossy(&o.stdout);
+    let shown = std::fs::canonicalize(&page).expect("the page was written");
+    assert_eq!(
+        out.trim(),
+        format!("view the plan: file://{}", shown.display())
+    );
+    let html = std::fs::read_to_string(&page).expect("the page");
+    assert!(html.starts_with("<!DOCTYPE html>"), "{}", &html[..100]);
+    assert!(html.contains("\"task\":\"move_glass\""));
+    // The viewer needs the plan beside which it goes.
+    let o = ctask()
+        .arg("run")
+        .arg(example("pick_place.ctask"))
+        .arg("--view")
+        .output()
+        .expect("runs");
+    assert_exit(&o, 2, "ctask");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--output"));
+}
+
+#[test]
 fn validate_names_the_segment_a_corrupted_document_breaks() {
     let a = tmp("c.json");
     let o = ctask()
