@@ -86,10 +86,8 @@ fn render(args: &RenderArgs) -> Result<(), String> {
 }
 
 /// The 3-D viewer of a plan.
-fn html(_doc: &ctask::Document) -> Result<String, RenderError> {
-    Err(RenderError::Input(
-        "this build of ctask cannot write the HTML viewer; write `.svg`".to_string(),
-    ))
+fn html(doc: &ctask::Document) -> Result<String, RenderError> {
+    ctask_render::html::render(doc).map_err(|e| RenderError::Input(e.to_string()))
 }
 
 /// Writes an SVG that a renderer drew, or says why there is none; for the experiments'

@@ -1,12 +1,13 @@
 //! Pictures of the documents ctask writes. Every renderer reads plain data (a plan
 //! document, a trajectory tree, a hierarchy, an experiment's numbers) and returns the text
-//! of one SVG file; the CLI decides where it goes. All drawing goes through plotters' SVG
-//! backend.
+//! of one file: an SVG picture, drawn through plotters' SVG backend, or the self-contained
+//! HTML page of the 3-D plan viewer ([`html`]). The CLI decides where it goes.
 
 mod error;
 pub mod gates;
 mod geometry;
 pub mod hierarchy;
+pub mod html;
 pub mod layout;
 pub mod plan_view;
 pub mod plot;
