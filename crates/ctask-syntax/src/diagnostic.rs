@@ -26,8 +26,23 @@ pub struct Label {
     pub message: String,
 }
 
+/// One replacement of a span of text by another text (an insertion when the span is empty).
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct Edit {
+    pub span: Span,
+    pub text: String,
+}
+
+/// A change that resolves a diagnostic, as data, so that an editor can apply it without
+/// reading the message: a title for the menu and the edits, which never overlap.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct Fix {
+    pub title: String,
+    pub edits: Vec<Edit>,
+}
+
 /// One finding about the input: a stable code, a severity, a message, the primary span,
-/// secondary labels and an optional hint.
+/// secondary labels, an optional hint and the fixes that resolve it.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub struct Diagnostic {
     pub code: &'static str,
@@ -36,6 +51,7 @@ pub struct Diagnostic {
     pub span: Span,
     pub labels: Vec<Label>,
     pub hint: Option<String>,
+    pub fixes: Vec<Fix>,
 }
 
 /// The longest message, label or hint a diagnostic keeps, in bytes: names are quoted in
@@ -82,6 +98,7 @@ impl Diagnostic {
             span,
             labels: Vec::new(),
             hint: None,
+            fixes: Vec::new(),
         }
     }
 
@@ -103,6 +120,26 @@ impl Diagnostic {
 
     pub fn with_hint(mut self, hint: impl Into<String>) -> Self {
         self.hint = Some(hint.into());
+        self
+    }
+
+    /// A "did you mean" hint for the name at `span`, with replacing it as a fix.
+    pub fn with_suggestion(mut self, span: Span, replacement: &str) -> Self {
+        self.hint = Some(format!("did you mean `{replacement}`?"));
+        self.with_fix(
+            format!("Replace with `{replacement}`"),
+            vec![Edit {
+                span,
+                text: replacement.to_string(),
+            }],
+        )
+    }
+
+    pub fn with_fix(mut self, title: impl Into<String>, edits: Vec<Edit>) -> Self {
+        self.fixes.push(Fix {
+            title: title.into(),
+            edits,
+        });
         self
     }
 

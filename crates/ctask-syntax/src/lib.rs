@@ -8,6 +8,6 @@ pub mod pddl;
 pub mod source;
 pub mod span;
 
-pub use diagnostic::{Diagnostic, Label, MAX_MESSAGE, Severity, has_errors};
+pub use diagnostic::{Diagnostic, Edit, Fix, Label, MAX_MESSAGE, Severity, has_errors};
 pub use source::{Position, SourceFile, SourceMap, read_bounded, read_source};
 pub use span::{FileId, Span};

@@ -431,6 +431,18 @@ impl Checker<'_> {
                     "add `type {} = object` (or a class, or `{{a, b}}`) to the binding",
                     t.name
                 ));
+                // A class or kind of the type's name is most likely what it means.
+                let selector = if self.names.class_names().any(|c| c == t.name)
+                    || ["surface", "obstacle", "region"].contains(&t.name.as_str())
+                {
+                    t.name.as_str()
+                } else {
+                    "object"
+                };
+                let line = format!("type {} = {selector}", t.name);
+                if let Some(fix) = self.binding_lines(span, &[line]) {
+                    d.fixes.push(fix);
+                }
                 if let Some(Some(s)) = pspans.types.get(i) {
                     d = d.with_label(*s, "declared here");
                 }
@@ -582,6 +594,43 @@ impl Checker<'_> {
             } else {
                 format!("add `action {}(…) -> ACTION`", names[list[0]])
             });
+            // The fix binds each name to a placeholder that checks (`true`, an empty
+            // sequence), for the author to replace.
+            let lines: Option<Vec<String>> = list
+                .iter()
+                .map(|&i| {
+                    let name = &names[i];
+                    let pddl_params: Vec<String> = if what == "predicate" {
+                        self.domain_info[di]
+                            .ast
+                            .as_ref()
+                            .and_then(|a| {
+                                a.predicates.iter().find(|p| p.name.text.as_str() == name)
+                            })
+                            .map(|p| p.params.iter().map(|t| t.name.text.to_string()).collect())
+                            .unwrap_or_else(|| {
+                                vec![String::new(); lifted.predicates[i].params.len()]
+                            })
+                    } else {
+                        lifted.actions[i]
+                            .params()
+                            .iter()
+                            .map(|v| v.name.clone())
+                            .collect()
+                    };
+                    let params = placeholder_names(&pddl_params).join(", ");
+                    is_binding_name(name).then(|| {
+                        if what == "predicate" {
+                            format!("predicate {name}({params}) = true")
+                        } else {
+                            format!("action {name}({params}) -> sequence {{}}")
+                        }
+                    })
+                })
+                .collect();
+            if let Some(fix) = lines.and_then(|l| self.binding_lines(span, &l)) {
+                d.fixes.push(fix);
+            }
             for i in list.iter().take(4) {
                 if let Some(s) = decl_spans.get(*i) {
                     d = d.with_label(*s, "declared here");
@@ -887,4 +936,76 @@ impl Checker<'_> {
             entities,
         })
     }
+}
+
+impl Checker<'_> {
+    /// A fix that adds `lines` at the end of the binding whose item is `span` (which ends
+    /// with its `}`), indented like the binding's first line.
+    fn binding_lines(&self, span: Span, lines: &[String]) -> Option<ctask_syntax::Fix> {
+        let text = &self.sources.get(span.file).text;
+        let close = (span.end as usize).checked_sub(1)?;
+        if text.as_bytes().get(close) != Some(&b'}') {
+            return None;
+        }
+        let open = span.start as usize + text.get(span.start as usize..close)?.find('{')?;
+        let inner = &text[open + 1..close];
+        let indent = inner
+            .lines()
+            .skip(1)
+            .find(|l| !l.trim().is_empty())
+            .map(|l| &l[..l.len() - l.trim_start().len()])
+            .unwrap_or("  ");
+        let line_start = text[..close].rfind('\n').map_or(0, |i| i + 1);
+        let body: String = lines.iter().map(|l| format!("{indent}{l}\n")).collect();
+        // When the `}` starts its line the lines go before it; otherwise the `}` moves to a
+        // line of its own after them.
+        let (at, new) = if text[line_start..close].trim().is_empty() {
+            (line_start, body)
+        } else {
+            let at = text[..close].trim_end().len();
+            (at, format!("\n{body}"))
+        };
+        let title = match lines {
+            [one] => format!("Add `{one}` to the binding"),
+            _ => format!("Add {} lines to the binding", lines.len()),
+        };
+        Some(ctask_syntax::Fix {
+            title,
+            edits: vec![ctask_syntax::Edit {
+                span: Span::new(span.file, at, at),
+                text: new,
+            }],
+        })
+    }
+}
+
+/// Whether `name` can be written as a name in a binding (`.ctask` names, item keywords
+/// excluded).
+fn is_binding_name(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        && !name.ends_with('-')
+        && !name.contains("--")
+        && !ctask_syntax::ctask::ITEM_KEYWORDS.contains(&name)
+}
+
+/// Placeholder names for the PDDL parameters `pddl` (`?x` or empty when unknown): the PDDL
+/// name without its `?` where a binding can use it and it is not taken, else `x1`, `x2`, ….
+fn placeholder_names(pddl: &[String]) -> Vec<String> {
+    let mut out: Vec<String> = Vec::with_capacity(pddl.len());
+    for (i, p) in pddl.iter().enumerate() {
+        let bare = p.trim_start_matches('?');
+        let name = if is_binding_name(bare) && !out.iter().any(|o| o == bare) {
+            bare.to_string()
+        } else {
+            format!("x{}", i + 1)
+        };
+        out.push(name);
+    }
+    out
 }

@@ -779,7 +779,7 @@ impl Checker<'_> {
                                     && let Some(s) =
                                         self.suggest(&p.head().text, words.iter().copied())
                                 {
-                                    d = d.with_hint(format!("did you mean `{s}`?"));
+                                    d = d.with_suggestion(p.head().span, s);
                                 }
                                 self.push(d);
                                 continue;
@@ -1266,7 +1266,7 @@ impl Checker<'_> {
                             name.span,
                         );
                         if let Some(s) = similar {
-                            d = d.with_hint(format!("did you mean `{s}`?"));
+                            d = d.with_suggestion(name.span, &s);
                         }
                         self.push(d);
                     } else {

@@ -680,7 +680,7 @@ impl<'a> Checker<'a> {
             name.span,
         );
         if let Some(s) = self.suggest(&name.text, candidates) {
-            d = d.with_hint(format!("did you mean `{s}`?"));
+            d = d.with_suggestion(name.span, s);
         }
         self.diags.push(d);
     }
@@ -719,7 +719,7 @@ impl<'a> Checker<'a> {
             name.span,
         );
         if let Some(s) = self.suggest(&name.text, candidates) {
-            d = d.with_hint(format!("did you mean `{s}`?"));
+            d = d.with_suggestion(name.span, s);
         }
         self.diags.push(d);
     }
@@ -1377,7 +1377,7 @@ impl<'a> Checker<'a> {
                     "a parameter is an `object`, `surface`, `obstacle`, `region`, `entity`, or a class named with `as` in a world",
                 );
                 if let Some(s) = self.suggest(&n.text, cands.iter().map(String::as_str)) {
-                    d = d.with_hint(format!("did you mean `{s}`?"));
+                    d = d.with_suggestion(n.span, s);
                 }
                 self.push(d);
                 // An unknown kind fits everywhere, so that its uses are not reported again.

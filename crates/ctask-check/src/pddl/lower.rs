@@ -10,7 +10,7 @@ use ctask_strips::{
 use ctask_syntax::pddl::Diags;
 use ctask_syntax::pddl::ast::{self, EffKind, GdKind, RequirementKind, TypeSpec, Typed};
 use ctask_syntax::pddl::suggest::did_you_mean;
-use ctask_syntax::{Diagnostic, Severity, Span};
+use ctask_syntax::{Diagnostic, Edit, Severity, Span};
 
 use super::codes;
 
@@ -295,6 +295,10 @@ struct Lowerer {
     domain_reqs: HashSet<RequirementKind>,
     problem_reqs: HashSet<RequirementKind>,
     warned: HashSet<(RequirementKind, bool)>,
+    /// Where a missing requirement is added to the domain, and whether there it goes into an
+    /// existing `(:requirements …)` list (else it is a new section); `None` for an empty
+    /// list, which has no place to point at.
+    requirement_at: Option<(Span, bool)>,
     /// Candidates "did you mean" may still compare, over the whole lowering.
     suggest_budget: std::cell::Cell<usize>,
 }
@@ -327,6 +331,13 @@ impl Lowerer {
             domain_reqs,
             problem_reqs,
             warned: HashSet::default(),
+            requirement_at: match &domain.requirements {
+                None => Some((domain.after_header, false)),
+                Some(list) => list.last().map(|r| {
+                    let end = r.span.end as usize;
+                    (Span::new(r.span.file, end, end), true)
+                }),
+            },
             suggest_budget: std::cell::Cell::new(SUGGEST_BUDGET),
         }
     }
@@ -373,14 +384,25 @@ impl Lowerer {
         } else {
             "the domain does not"
         };
-        self.push(
-            Diagnostic::warning(
-                codes::UNDECLARED_REQUIREMENT,
-                format!("{what} needs the requirement `{kw}`, which {whose} declare"),
-                span,
-            )
-            .with_hint(format!("add `{kw}` to `(:requirements …)`")),
-        );
+        let mut d = Diagnostic::warning(
+            codes::UNDECLARED_REQUIREMENT,
+            format!("{what} needs the requirement `{kw}`, which {whose} declare"),
+            span,
+        )
+        .with_hint(format!("add `{kw}` to `(:requirements …)`"));
+        // The domain's requirements hold for its problems too, so the fix is always there.
+        if let Some((at, in_list)) = self.requirement_at {
+            let text = if in_list {
+                format!(" {kw}")
+            } else {
+                format!(" (:requirements {kw})")
+            };
+            d = d.with_fix(
+                format!("Add `{kw}` to the domain's requirements"),
+                vec![Edit { span: at, text }],
+            );
+        }
+        self.push(d);
     }
 
     fn type_name(&self, t: TypeId) -> &str {
@@ -566,7 +588,7 @@ impl Lowerer {
                     if let Some(s) =
                         self.suggest(&n.text, self.task.types.iter().map(|t| t.name.as_str()))
                     {
-                        d = d.with_hint(format!("did you mean `{s}`?"));
+                        d = d.with_suggestion(n.span, s);
                     } else if self.task.types.len() == 1 {
                         d = d.with_hint("declare it in the domain's `(:types …)`");
                     }
@@ -876,7 +898,7 @@ impl Lowerer {
                 if let Some(s) =
                     self.suggest(&n.text, scope.visible.iter().map(|(n, _)| n.as_str()))
                 {
-                    d = d.with_hint(format!("did you mean `{s}`?"));
+                    d = d.with_suggestion(n.span, s);
                 } else if scope.visible.is_empty() {
                     let hint = if in_problem {
                         "the goal can only use variables of an enclosing `exists` or `forall`"
@@ -917,7 +939,7 @@ impl Lowerer {
                         );
                         let cands = self.task.objects[..visible].iter().map(|o| o.name.as_str());
                         if let Some(s) = self.suggest(&n.text, cands) {
-                            d = d.with_hint(format!("did you mean `{s}`?"));
+                            d = d.with_suggestion(n.span, s);
                         } else if !in_problem {
                             d = d.with_hint("a name in an action must be a constant declared in `(:constants …)`; variables start with `?`");
                         }
@@ -947,7 +969,7 @@ impl Lowerer {
                 &a.pred.text,
                 self.task.predicates.iter().map(|p| p.name.as_str()),
             ) {
-                d = d.with_hint(format!("did you mean `{s}`?"));
+                d = d.with_suggestion(a.pred.span, s);
             } else if self.type_ids.contains_key(a.pred.text.as_str()) {
                 d = d.with_hint(format!(
                     "`{}` is a type; with `:typing`, write `?x - {}` instead",

@@ -147,7 +147,7 @@ pub fn parse_plan(
                 &action_name,
                 task.actions.iter().map(|a| a.name.as_str()),
             ) {
-                d = d.with_hint(format!("did you mean `{s}`?"));
+                d = d.with_suggestion(name, s);
             }
             diags.push(d);
             ok = false;

@@ -284,9 +284,14 @@ fn syntax_error(
         span,
     );
     match misspelt_block_keyword(text, at) {
-        Some((word, keyword)) => d.with_hint(format!(
-            "`{word}` is not a keyword: did you mean `{keyword}`?"
-        )),
+        Some((start, word, keyword)) => {
+            let span = Span::new(file, start, start + word.len());
+            let mut d = d.with_suggestion(span, keyword);
+            d.hint = Some(format!(
+                "`{word}` is not a keyword: did you mean `{keyword}`?"
+            ));
+            d
+        }
         None => d,
     }
 }
@@ -295,8 +300,9 @@ fn syntax_error(
 const BLOCK_KEYWORDS: &[&str] = &["sequence", "parallel", "repeat", "checkpoint", "automaton"];
 
 /// When the text at `at` is a `{` right after a word that is no keyword but a plausible
-/// typo of one that opens a block (`sequnce {`), that word and the keyword.
-fn misspelt_block_keyword(text: &str, at: usize) -> Option<(&str, &'static str)> {
+/// typo of one that opens a block (`sequnce {`), where that word starts, the word and the
+/// keyword.
+fn misspelt_block_keyword(text: &str, at: usize) -> Option<(usize, &str, &'static str)> {
     if !text.get(at..)?.starts_with('{') {
         return None;
     }
@@ -309,7 +315,7 @@ fn misspelt_block_keyword(text: &str, at: usize) -> Option<(&str, &'static str)>
         return None;
     }
     let keyword = crate::pddl::suggest::did_you_mean(word, BLOCK_KEYWORDS.iter().copied())?;
-    Some((word, keyword))
+    Some((start, word, keyword))
 }
 
 /// The token at a byte offset, for "found …", and its span.

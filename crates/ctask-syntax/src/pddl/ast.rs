@@ -331,6 +331,8 @@ pub struct Domain {
     pub name: Name,
     /// The whole `(define …)` form.
     pub span: Span,
+    /// The empty span right after `(domain NAME)`, where a missing section can be added.
+    pub after_header: Span,
     /// `None` when there is no `(:requirements …)` section (which means `:strips`).
     pub requirements: Option<Vec<Requirement>>,
     /// Entries of `(:types …)`; the type of an entry is its declared supertype.

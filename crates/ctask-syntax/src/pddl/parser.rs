@@ -423,9 +423,23 @@ impl<'a> Parser<'a> {
                 text: Sym::new(""),
                 span: kw.span,
             });
+        let after = self.peek();
+        let after_header = if after.kind == TokenKind::RParen {
+            Span::new(
+                after.span.file,
+                after.span.end as usize,
+                after.span.end as usize,
+            )
+        } else {
+            Span::new(
+                name.span.file,
+                name.span.end as usize,
+                name.span.end as usize,
+            )
+        };
         self.close(Some("`)` after the name"), false);
         let mut item = if kind == "domain" {
-            PddlItem::Domain(self.domain_body(open, name))
+            PddlItem::Domain(self.domain_body(open, name, after_header))
         } else {
             PddlItem::Problem(self.problem_body(open, name))
         };
@@ -482,7 +496,7 @@ impl<'a> Parser<'a> {
             };
             d.message = format!("`({name} …)` belongs in a {there}, not in a {place}");
         } else if let Some(s) = did_you_mean(&name, known.iter().copied()) {
-            d = d.with_hint(format!("did you mean `{s}`?"));
+            d = d.with_suggestion(kw.span, s);
         }
         self.push(d);
         self.skip_group();
@@ -527,10 +541,11 @@ impl<'a> Parser<'a> {
         }
     }
 
-    fn domain_body(&mut self, open: Span, name: Name) -> Domain {
+    fn domain_body(&mut self, open: Span, name: Name, after_header: Span) -> Domain {
         let mut d = Domain {
             name,
             span: open,
+            after_header,
             requirements: None,
             types: Vec::new(),
             constants: Vec::new(),
@@ -688,7 +703,7 @@ impl<'a> Parser<'a> {
                                 .chain(UNSUPPORTED_REQUIREMENTS)
                                 .copied();
                             if let Some(s) = did_you_mean(&name, known) {
-                                d = d.with_hint(format!("did you mean `{s}`?"));
+                                d = d.with_suggestion(t.span, s);
                             }
                             self.push(d);
                         }
@@ -941,7 +956,7 @@ impl<'a> Parser<'a> {
                             if let Some(s) =
                                 did_you_mean(&part, [":parameters", ":precondition", ":effect"])
                             {
-                                d = d.with_hint(format!("did you mean `{s}`?"));
+                                d = d.with_suggestion(t.span, s);
                             }
                             self.push(d);
                             if self.peek().kind != TokenKind::Keyword {
