@@ -187,6 +187,8 @@ fn features_on_an_example() {
         "completionProvider",
         "semanticTokensProvider",
         "documentFormattingProvider",
+        "codeActionProvider",
+        "signatureHelpProvider",
     ] {
         assert!(!caps[cap].is_null(), "{cap} missing");
     }
@@ -217,12 +219,39 @@ fn features_on_an_example() {
         pos(&text, "grasp(o: object) = sequence", 0)
     );
 
+    // The quick fix of the unknown name replaces it with the suggestion.
+    let fixes = c.request(
+        "textDocument/codeAction",
+        json!({"textDocument": {"uri": uri}, "range": unknown["range"], "context": {"diagnostics": [unknown]}}),
+    );
+    let fix = &fixes["result"][0];
+    assert_eq!(fix["kind"], "quickfix", "{fixes:#?}");
+    assert_eq!(fix["diagnostics"][0]["code"], "C0101");
+    let edit = &fix["edit"]["changes"][uri.as_str()][0];
+    assert_eq!(edit["newText"], "drive_near");
+    assert_eq!(edit["range"], unknown["range"]);
+
     let at = |needle: &str, inside: usize| json!({"textDocument": {"uri": uri}, "position": pos(&text, needle, inside)});
     let h = c.request("textDocument/hover", at("pick_place(glass", 2));
     let value = h["result"]["contents"]["value"].as_str().unwrap();
     assert!(
         value.contains("action pick_place(o: object, s: surface)"),
         "{value}"
+    );
+
+    let sig = c.request(
+        "textDocument/signatureHelp",
+        at("pick_place(glass, table_b", 18),
+    );
+    let sig = &sig["result"];
+    assert_eq!(
+        sig["signatures"][0]["label"],
+        "action pick_place(o: object, s: surface)"
+    );
+    assert_eq!(sig["activeParameter"], 1);
+    assert_eq!(
+        sig["signatures"][0]["parameters"][1]["label"],
+        json!([29, 39])
     );
 
     let d = c.request("textDocument/definition", at("move arm to tuck", 12));
@@ -243,15 +272,22 @@ fn features_on_an_example() {
     assert_eq!(names[..3], ["mm", "kitchen", "drive_near"]);
 
     let comp = c.request("textDocument/completion", at("  grasp(o)\n", 2));
-    let labels: Vec<&str> = comp["result"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|i| i["label"].as_str().unwrap())
-        .collect();
-    for want in ["grasp", "place", "o", "s", "sequence", "table_b"] {
+    // An action starts there: actions and action keywords, most relevant first.
+    assert_eq!(comp["result"]["isIncomplete"], false);
+    let items = comp["result"]["items"].as_array().unwrap();
+    let labels: Vec<&str> = items.iter().map(|i| i["label"].as_str().unwrap()).collect();
+    for want in ["grasp", "place", "sequence", "move"] {
         assert!(labels.contains(&want), "{want} not offered");
     }
+    assert!(
+        !labels.contains(&"table_b"),
+        "an entity does not start an action"
+    );
+    let sort: Vec<&str> = items
+        .iter()
+        .map(|i| i["sortText"].as_str().unwrap())
+        .collect();
+    assert!(sort.windows(2).all(|w| w[0] < w[1]), "{sort:?}");
 
     let t = c.request(
         "textDocument/semanticTokens/full",
@@ -331,7 +367,7 @@ fn protocol_errors_are_answered_and_the_server_carries_on() {
             "textDocument/completion",
             json!({"textDocument": {"uri": uri}, "position": {"line": line, "character": character}}),
         );
-        assert!(r["result"].is_array(), "{r}");
+        assert!(r["result"]["items"].is_array(), "{r}");
     }
     c.notify(
         "textDocument/didChange",

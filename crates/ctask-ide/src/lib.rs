@@ -6,21 +6,26 @@
 
 mod analysis;
 mod builtins;
+mod code_actions;
 mod completion;
 mod definition;
 mod format;
 mod hover;
 pub mod keywords;
+mod signature_help;
 mod symbols;
 mod tokens;
 
 pub use analysis::{Analysis, Checked, MAIN, analysis, analyze, check, check_cancellable};
 pub use builtins::Builtin;
-pub use completion::{Completion, CompletionKind, completions};
+pub use code_actions::{CodeAction, code_actions};
+pub use completion::{Completion, CompletionKind, Completions, MAX_COMPLETIONS, completions};
 pub use ctask_check::ctask::names::{DefId, DefKind, Names};
 pub use ctask_check::ctask::{FsLoader, MemoryLoader, SourceLoader};
+pub use ctask_syntax::{Edit, Fix};
 pub use definition::{Target, definition};
 pub use format::format;
 pub use hover::{Hover, hover};
+pub use signature_help::{SignatureHelp, signature_help};
 pub use symbols::{Symbol, document_symbols};
 pub use tokens::{SemanticToken, TokenClass, semantic_tokens};

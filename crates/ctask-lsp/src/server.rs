@@ -149,6 +149,12 @@ impl Server {
             "textDocument/formatting" => self.query(r, |a, _: lsp::DocumentFormattingParams| {
                 Some(handlers::formatting::formatting(a))
             }),
+            "textDocument/signatureHelp" => self.query(r, |a, p: lsp::SignatureHelpParams| {
+                handlers::signature_help::signature_help(a, &p)
+            }),
+            "textDocument/codeAction" => self.query(r, |a, p: lsp::CodeActionParams| {
+                Some(handlers::code_action::code_actions(a, &p))
+            }),
             _ => self.reply_err(
                 r.id,
                 ErrorCode::MethodNotFound as i32,
@@ -350,6 +356,18 @@ impl HasDocument for lsp::DocumentFormattingParams {
     }
 }
 
+impl HasDocument for lsp::SignatureHelpParams {
+    fn document(&self) -> &lsp::Uri {
+        &self.text_document_position_params.text_document.uri
+    }
+}
+
+impl HasDocument for lsp::CodeActionParams {
+    fn document(&self) -> &lsp::Uri {
+        &self.text_document.uri
+    }
+}
+
 fn initialize_result() -> lsp::InitializeResult {
     lsp::InitializeResult {
         capabilities: lsp::ServerCapabilities {
@@ -380,6 +398,16 @@ fn initialize_result() -> lsp::InitializeResult {
                 ),
             ),
             document_formatting_provider: Some(lsp::OneOf::Left(true)),
+            signature_help_provider: Some(lsp::SignatureHelpOptions {
+                trigger_characters: Some(vec!["(".to_string(), ",".to_string()]),
+                ..Default::default()
+            }),
+            code_action_provider: Some(lsp::CodeActionProviderCapability::Options(
+                lsp::CodeActionOptions {
+                    code_action_kinds: Some(vec![lsp::CodeActionKind::QUICKFIX]),
+                    ..Default::default()
+                },
+            )),
             ..Default::default()
         },
         server_info: Some(lsp::ServerInfo {

@@ -1,4 +1,5 @@
-//! `textDocument/completion`.
+//! `textDocument/completion`: the kinds of name that fit the cursor, most relevant first
+//! (`sortText`), marked incomplete when the list was cut.
 
 use ctask_ide::{Analysis, CompletionKind, DefKind};
 use lsp_types as lsp;
@@ -7,16 +8,25 @@ use crate::convert;
 
 pub fn completion(a: &Analysis, params: &lsp::CompletionParams) -> lsp::CompletionResponse {
     let off = convert::offset(a, params.text_document_position.position);
-    let items = ctask_ide::completions(a, off)
+    let found = ctask_ide::completions(a, off);
+    let items = found
+        .items
         .into_iter()
-        .map(|c| lsp::CompletionItem {
-            label: c.label,
+        .enumerate()
+        .map(|(i, c)| lsp::CompletionItem {
             kind: Some(kind(c.kind)),
             detail: Some(c.detail),
+            // The list comes sorted; the index keeps that order in editors that sort by
+            // `sortText` (all of them, when it is given).
+            sort_text: Some(format!("{i:04}")),
+            label: c.label,
             ..Default::default()
         })
         .collect();
-    lsp::CompletionResponse::Array(items)
+    lsp::CompletionResponse::List(lsp::CompletionList {
+        is_incomplete: found.incomplete,
+        items,
+    })
 }
 
 fn kind(k: CompletionKind) -> lsp::CompletionItemKind {
