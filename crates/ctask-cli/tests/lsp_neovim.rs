@@ -1,6 +1,7 @@
 //! `ctask lsp` with a real third-party client: Neovim's built-in LSP client, headless,
 //! set up by `editors/neovim/ctask.lua`, opening a copy of an example with an injected
-//! error and writing the diagnostics it received to a file (Neovim 0.7 or later). Skips
+//! error, writing the diagnostics it received to a file, then applying the quick fix the
+//! server offers and waiting for the diagnostics to clear (Neovim 0.7 or later). Skips
 //! with the reason printed where `nvim` is not installed, and fails then under
 //! `CTASK_REQUIRE_SHARED=1`; `.ci/run` installs it and sets that variable.
 
@@ -29,6 +30,26 @@ for _, d in ipairs(vim.diagnostic.get(buf)) do
   local msg = d.message:gsub('\n', ' ')
   table.insert(lines, string.format('%s\t%d\t%d\t%s', code(d), d.lnum, d.col, msg))
 end
+-- The quick fix of the unknown name, asked for and applied as Neovim 0.7 can (its
+-- `code_action` has no way to apply without asking).
+for _, d in ipairs(vim.diagnostic.get(buf)) do
+  if code(d) == 'C0101' then
+    vim.api.nvim_win_set_cursor(0, { d.lnum + 1, d.col })
+    local params = vim.lsp.util.make_range_params()
+    params.context = { diagnostics = {} }
+    local res = vim.lsp.buf_request_sync(buf, 'textDocument/codeAction', params, 100000)
+    for id, r in pairs(res or {}) do
+      local action = (r.result or {})[1]
+      if action and action.kind == 'quickfix' and action.edit then
+        vim.lsp.util.apply_workspace_edit(action.edit, vim.lsp.get_client_by_id(id).offset_encoding)
+        table.insert(lines, 'fixed\t' .. action.title)
+        table.insert(lines, 'line\t' .. vim.api.nvim_buf_get_lines(buf, d.lnum, d.lnum + 1, false)[1])
+      end
+    end
+  end
+end
+local clean = vim.wait(100000, function() return #vim.diagnostic.get(buf) == 0 end, 50)
+table.insert(lines, 'clean\t' .. tostring(clean))
 vim.fn.writefile(lines, os.getenv('CTASK_OUT'))
 for _, c in pairs(vim.lsp.get_active_clients()) do c.stop() end
 vim.wait(5000, function() return #vim.lsp.get_active_clients() == 0 end, 50)
@@ -103,6 +124,13 @@ fn neovim_shows_the_diagnostics_of_an_example() {
         .count();
     let want = format!("C0101\t{line}\t2\tunknown action `drive_nearr`");
     assert!(lines[2..].iter().any(|l| l.starts_with(&want)), "{report}");
+    for want in [
+        "fixed\tReplace with `drive_near`",
+        "line\t  drive_near(s)",
+        "clean\ttrue",
+    ] {
+        assert!(lines.contains(&want), "{want}: {report}");
+    }
     println!("{report}");
     let _ = std::fs::remove_dir_all(&dir);
 }
