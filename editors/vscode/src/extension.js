@@ -1,7 +1,8 @@
 // The ctask extension: starts `ctask lsp` for .ctask files. Highlighting comes from the
 // TextMate grammars in ../syntaxes (used even without the server), everything else
-// (diagnostics, hover, definitions, symbols, completion, semantic tokens, formatting)
-// from the server.
+// (diagnostics, hover, definitions, symbols, completion, signature help, quick fixes,
+// semantic tokens, formatting) from the server. `npm run bundle` makes this file and the
+// client library one file, dist/extension.js.
 'use strict';
 
 const vscode = require('vscode');

@@ -15,7 +15,7 @@ const examples = path.join(here, '..', '..', 'examples');
 
 const grammarFiles = {
   'source.ctask': path.join(here, 'syntaxes', 'ctask.tmLanguage.json'),
-  'source.pddl': path.join(here, 'syntaxes', 'pddl.tmLanguage.json'),
+  'source.ctask.pddl': path.join(here, 'syntaxes', 'pddl.tmLanguage.json'),
 };
 
 async function registry() {
