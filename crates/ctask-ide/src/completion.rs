@@ -1,8 +1,8 @@
 //! Completion that knows where it is: the tokens before the cursor say what kind of name
 //! fits there (an entity where an entity goes, a group after `move`, a sampler after
 //! `from`, a planner after `via`, …), and only names of that kind are offered, the most
-//! relevant first: names local to the cursor, then the file's own, then imported ones,
-//! then built-ins and keywords.
+//! relevant first: names local to the cursor, the keywords of the forms that fit there,
+//! the file's own names, imported ones, built-ins, and other keywords.
 
 use rustc_hash::FxHashSet;
 
@@ -34,8 +34,9 @@ pub struct Completion {
     pub kind: CompletionKind,
     /// A signature, or "arity N" for PDDL predicates.
     pub detail: String,
-    /// Lower is more relevant: 0 for names local to the cursor, 1 for the file's own
-    /// definitions, 2 for imported ones, 3 for built-ins, 4 for keywords.
+    /// Lower is more relevant: 0 for names local to the cursor, 1 for the keywords of the
+    /// forms that fit the position (`sequence` where an action starts), 2 for the file's
+    /// own definitions, 3 for imported ones, 4 for built-ins, 5 for other keywords.
     pub relevance: u8,
 }
 
@@ -143,12 +144,22 @@ impl Out<'_> {
         self.push(c);
     }
 
+    /// A keyword that may stand anywhere in the item.
     fn keyword(&mut self, k: &str) {
+        self.keyword_ranked(k, 5);
+    }
+
+    /// A keyword of a form that fits the position.
+    fn form(&mut self, k: &str) {
+        self.keyword_ranked(k, 1);
+    }
+
+    fn keyword_ranked(&mut self, k: &str, relevance: u8) {
         self.push(Completion {
             label: k.to_string(),
             kind: CompletionKind::Keyword,
             detail: "keyword".to_string(),
-            relevance: 4,
+            relevance,
         });
     }
 
@@ -158,7 +169,7 @@ impl Out<'_> {
                 label: b.name.to_string(),
                 kind: CompletionKind::Builtin,
                 detail: format!("{}: {}", b.kind, b.signature),
-                relevance: 3,
+                relevance: 4,
             });
         }
     }
@@ -451,7 +462,7 @@ fn offer(want: Want, offset: usize, out: &mut Out<'_>) {
         Want::Action => {
             out.globals(|d| d.kind == DefKind::Action);
             for k in ACTION_KEYWORDS {
-                out.keyword(k);
+                out.form(k);
             }
         }
         Want::Condition => {
@@ -464,7 +475,7 @@ fn offer(want: Want, offset: usize, out: &mut Out<'_>) {
                 out.builtin(p.name);
             }
             for k in ["not", "true", "false"] {
-                out.keyword(k);
+                out.form(k);
             }
         }
         Want::Entity => {
@@ -478,7 +489,7 @@ fn offer(want: Want, offset: usize, out: &mut Out<'_>) {
         Want::Hand => {
             out.globals(|d| d.kind == DefKind::Hand);
             for k in ["open", "close"] {
-                out.keyword(k);
+                out.form(k);
             }
         }
         Want::Sampler => {
@@ -500,7 +511,7 @@ fn offer(want: Want, offset: usize, out: &mut Out<'_>) {
         Want::Kind => {
             out.globals(|d| d.kind == DefKind::Class);
             for k in ENTITY_KINDS {
-                out.keyword(k);
+                out.form(k);
             }
         }
         Want::State => out.locals(offset, |k| k == DefKind::State),
@@ -534,9 +545,9 @@ fn def_item(a: &Analysis, d: DefId) -> Completion {
     let relevance = if def.kind.is_local() {
         0
     } else if def.name_span.file == MAIN {
-        1
-    } else {
         2
+    } else {
+        3
     };
     Completion {
         label: def.name.clone(),
