@@ -1,5 +1,6 @@
 //! Editor analyses of `.ctask` files, as plain data: diagnostics, hover, go to definition,
-//! document symbols, completion, semantic tokens and formatting. Positions are byte offsets
+//! document symbols, completion, signature help, quick fixes, semantic tokens and
+//! formatting. Positions are byte offsets
 //! and results are spans into [`Analysis::sources`]; this crate knows nothing of LSP or
 //! JSON (the editor server, `ctask-lsp`, converts) and does no IO (files arrive through a
 //! [`SourceLoader`], the checker's).
