@@ -25,6 +25,9 @@ pub fn code_actions(a: &Analysis, params: &lsp::CodeActionParams) -> lsp::CodeAc
     ctask_ide::code_actions(a, start, end)
         .into_iter()
         .filter_map(|c| {
+            // lsp-types keys `changes` by `Uri`, which hashes its text only: the cell inside
+            // it never changes the hash.
+            #[allow(clippy::mutable_key_type)]
             let mut changes: HashMap<lsp::Uri, Vec<lsp::TextEdit>> = HashMap::new();
             for e in &c.edits {
                 let uri = convert::file_uri(&a.sources, doc, e.span.file)?;
