@@ -82,6 +82,13 @@ fn did_you_mean_replaces_the_name() {
         "P0201",
     );
     fixes_clean(":typing :negative", ":typnig :negative", "P0102");
+    fixes_clean("(:predicates (on", "(:predicats (on", "P0007");
+    fixes_clean(
+        ":precondition (holding ?a)",
+        ":precondtion (holding ?a)",
+        "P0002",
+    );
+    fixes_clean("(graspable ?x - block)", "(graspable ?x - blok)", "P0202");
     fixes_clean("= sequence {\n  poses", "= sequnce {\n  poses", "C0002");
 }
 
