@@ -16,6 +16,7 @@ kinds the server does not advertise are left out.
 """
 import argparse
 import os
+import shutil
 import statistics
 import sys
 import tempfile
@@ -121,6 +122,7 @@ def main():
     s.request("shutdown", None)
     s.notify("exit", None)
     s.p.wait(timeout=30)
+    shutil.rmtree(d)
 
     print(f"file: {len(lines)} lines, {len(text)} bytes; {a.rounds} rounds of keystroke + request per kind")
     print("| request (right after an edit) | n | median | p95 | max |")
