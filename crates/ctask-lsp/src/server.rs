@@ -236,6 +236,12 @@ impl Server {
                     handlers::formatting::range_formatting(path, text, p.range)
                 })
             }
+            "textDocument/signatureHelp" => self.query(r, |a, p: lsp::SignatureHelpParams| {
+                handlers::signature_help::signature_help(a, &p)
+            }),
+            "textDocument/codeAction" => self.query(r, |a, p: lsp::CodeActionParams| {
+                Some(handlers::code_action::code_actions(a, &p))
+            }),
             _ => self.reply_err(
                 r.id,
                 ErrorCode::MethodNotFound as i32,
@@ -865,11 +871,33 @@ fn initialize_result() -> lsp::InitializeResult {
             })),
             folding_range_provider: Some(lsp::FoldingRangeProviderCapability::Simple(true)),
             workspace_symbol_provider: Some(lsp::OneOf::Left(true)),
+            signature_help_provider: Some(lsp::SignatureHelpOptions {
+                trigger_characters: Some(vec!["(".to_string(), ",".to_string()]),
+                ..Default::default()
+            }),
+            code_action_provider: Some(lsp::CodeActionProviderCapability::Options(
+                lsp::CodeActionOptions {
+                    code_action_kinds: Some(vec![lsp::CodeActionKind::QUICKFIX]),
+                    ..Default::default()
+                },
+            )),
             ..Default::default()
         },
         server_info: Some(lsp::ServerInfo {
             name: "ctask".to_string(),
             version: Some(env!("CARGO_PKG_VERSION").to_string()),
         }),
+    }
+}
+
+impl HasDocument for lsp::SignatureHelpParams {
+    fn document(&self) -> &lsp::Uri {
+        &self.text_document_position_params.text_document.uri
+    }
+}
+
+impl HasDocument for lsp::CodeActionParams {
+    fn document(&self) -> &lsp::Uri {
+        &self.text_document.uri
     }
 }
