@@ -2,9 +2,10 @@
 //! out. The crate takes plain data ([`lifted::LiftedTask`]) and knows nothing of source text.
 //!
 //! Pipeline: [`ground()`] (relaxed reachability, static folding) → [`planner::plan`] (a
-//! [`search`] engine with a [`heuristic`]) → [`validate()`] (an independent check on the
-//! lifted task).
+//! [`search`] engine with a [`heuristic`]), or [`anytime::anytime_plan`] to keep improving
+//! the plan's cost → [`validate()`] (an independent check on the lifted task).
 
+pub mod anytime;
 pub mod ground;
 pub mod heuristic;
 pub mod lifted;
@@ -14,10 +15,12 @@ pub mod state;
 pub mod task;
 pub mod validate;
 
+pub use anytime::{Anytime, anytime_plan, plan_cost};
 pub use ground::{
     GroundConfig, GroundError, GroundStats, MAX_GROUND_BYTES, Reachability, ground,
     static_predicates,
 };
+pub use heuristic::CostModel;
 pub use lifted::*;
 pub use planner::{HeuristicKind, PlannerConfig, SearchKind, plan};
 pub use search::{Budget, Exhausted, Outcome, SearchStats};

@@ -1,7 +1,7 @@
 //! One call from a ground task, a start state and a goal to a plan: the configuration
 //! names a search and a heuristic, and the default is what works best on the benchmarks.
 
-use crate::heuristic::{Blind, FF, GoalCount, Heuristic, RelaxedCost};
+use crate::heuristic::{Blind, CostModel, FF, GoalCount, Heuristic, LandmarkCount, RelaxedCost};
 use crate::search::{
     Budget, EagerConfig, LazyConfig, Outcome, SearchStats, eager_search, lazy_search,
 };
@@ -32,6 +32,12 @@ pub enum HeuristicKind {
     Max,
     Blind,
     GoalCount,
+    /// Landmark counting (path-dependent; lazy search follows its paths, eager search
+    /// evaluates every state as a start).
+    Landmarks,
+    /// h_FF and landmark counting, each with its own open lists, as in LAMA's first
+    /// search; only lazy search alternates them, the others use h_FF alone.
+    FfLandmarks,
 }
 
 impl FromStr for SearchKind {
@@ -72,9 +78,27 @@ impl FromStr for HeuristicKind {
             "max" | "hmax" => HeuristicKind::Max,
             "blind" => HeuristicKind::Blind,
             "goal-count" | "gc" => HeuristicKind::GoalCount,
+            "lm" | "lm-count" => HeuristicKind::Landmarks,
+            "ff+lm" | "lama" => HeuristicKind::FfLandmarks,
             _ => {
                 return Err(format!(
-                    "unknown heuristic `{s}`: expected ff, add, max, blind or goal-count"
+                    "unknown heuristic `{s}`: expected ff, add, max, blind, goal-count, lm or ff+lm"
+                ));
+            }
+        })
+    }
+}
+
+impl FromStr for CostModel {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Ok(match s {
+            "real" | "normal" => CostModel::Real,
+            "one" | "unit" => CostModel::One,
+            "plus-one" | "plusone" => CostModel::PlusOne,
+            _ => {
+                return Err(format!(
+                    "unknown cost model `{s}`: expected real, one or plus-one"
                 ));
             }
         })
@@ -100,25 +124,48 @@ impl fmt::Display for HeuristicKind {
             HeuristicKind::Max => "max",
             HeuristicKind::Blind => "blind",
             HeuristicKind::GoalCount => "goal-count",
+            HeuristicKind::Landmarks => "lm",
+            HeuristicKind::FfLandmarks => "ff+lm",
         })
     }
 }
 
-/// A search and a heuristic.
+/// A search, a heuristic, and how the heuristic counts operator costs (`None`: the
+/// search's own choice, see [`PlannerConfig::cost_model`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct PlannerConfig {
     pub search: SearchKind,
     pub heuristic: HeuristicKind,
+    pub costs: Option<CostModel>,
 }
 
-/// Builds the heuristic for a task.
-pub fn make_heuristic(kind: HeuristicKind, task: &GroundTask) -> Box<dyn Heuristic> {
-    match kind {
-        HeuristicKind::Ff => Box::new(FF::new(task)),
-        HeuristicKind::Add => Box::new(RelaxedCost::add(task)),
-        HeuristicKind::Max => Box::new(RelaxedCost::max(task)),
-        HeuristicKind::Blind => Box::new(Blind::new(task)),
-        HeuristicKind::GoalCount => Box::new(GoalCount::new(task)),
+impl PlannerConfig {
+    /// The cost model of the heuristic. Greedy searches look for any plan quickly, and
+    /// counting steps guides them best where some operators cost nothing (as in LAMA's
+    /// first search); A* and weighted A* minimise cost, so their heuristics count it.
+    pub fn cost_model(&self) -> CostModel {
+        self.costs.unwrap_or(match self.search {
+            SearchKind::LazyGbfs | SearchKind::EagerGbfs => CostModel::One,
+            SearchKind::AStar | SearchKind::WeightedAStar(_) => CostModel::Real,
+        })
+    }
+}
+
+/// Builds the heuristics of a configuration for a task: one, or for
+/// [`HeuristicKind::FfLandmarks`] under lazy search, h_FF and landmark counting.
+pub fn make_heuristics(config: PlannerConfig, task: &GroundTask) -> Vec<Box<dyn Heuristic>> {
+    let costs = config.cost_model();
+    let ff = || Box::new(FF::with_costs(task, costs)) as Box<dyn Heuristic>;
+    match config.heuristic {
+        HeuristicKind::FfLandmarks if config.search == SearchKind::LazyGbfs => {
+            vec![ff(), Box::new(LandmarkCount::new(task, costs))]
+        }
+        HeuristicKind::Ff | HeuristicKind::FfLandmarks => vec![ff()],
+        HeuristicKind::Add => vec![Box::new(RelaxedCost::add_with_costs(task, costs))],
+        HeuristicKind::Max => vec![Box::new(RelaxedCost::max_with_costs(task, costs))],
+        HeuristicKind::Blind => vec![Box::new(Blind::new(task))],
+        HeuristicKind::GoalCount => vec![Box::new(GoalCount::new(task))],
+        HeuristicKind::Landmarks => vec![Box::new(LandmarkCount::new(task, costs))],
     }
 }
 
@@ -131,8 +178,12 @@ pub fn plan(
     config: PlannerConfig,
     budget: &Budget,
 ) -> (Outcome, SearchStats) {
-    let mut h = make_heuristic(config.heuristic, task);
-    plan_with(task, init, goal, h.as_mut(), config.search, budget)
+    let mut hs = make_heuristics(config, task);
+    let mut refs: Vec<&mut dyn Heuristic> = hs
+        .iter_mut()
+        .map(|h| -> &mut dyn Heuristic { h.as_mut() })
+        .collect();
+    plan_with_all(task, init, goal, &mut refs, config.search, budget)
 }
 
 /// Like [`plan`], with a heuristic the caller keeps (to reuse its tables across calls).
@@ -144,18 +195,31 @@ pub fn plan_with(
     search: SearchKind,
     budget: &Budget,
 ) -> (Outcome, SearchStats) {
+    plan_with_all(task, init, goal, &mut [h], search, budget)
+}
+
+/// Like [`plan_with`], with several heuristics: lazy search alternates between them, the
+/// other searches use the first.
+pub fn plan_with_all(
+    task: &GroundTask,
+    init: &[u64],
+    goal: &Goal,
+    hs: &mut [&mut dyn Heuristic],
+    search: SearchKind,
+    budget: &Budget,
+) -> (Outcome, SearchStats) {
     if goal.alternatives.is_empty() {
         // Grounding proved the goal unreachable.
         return (Outcome::Unsolvable, SearchStats::default());
     }
-    match search {
+    assert!(!hs.is_empty(), "a search needs a heuristic");
+    let eager = match search {
         SearchKind::LazyGbfs => {
-            lazy_search(task, init, goal, h, LazyConfig { preferred: true }, budget)
+            return lazy_search(task, init, goal, hs, LazyConfig { preferred: true }, budget);
         }
-        SearchKind::EagerGbfs => eager_search(task, init, goal, h, EagerConfig::gbfs(true), budget),
-        SearchKind::AStar => eager_search(task, init, goal, h, EagerConfig::astar(), budget),
-        SearchKind::WeightedAStar(w) => {
-            eager_search(task, init, goal, h, EagerConfig::wastar(w), budget)
-        }
-    }
+        SearchKind::EagerGbfs => EagerConfig::gbfs(true),
+        SearchKind::AStar => EagerConfig::astar(),
+        SearchKind::WeightedAStar(w) => EagerConfig::wastar(w),
+    };
+    eager_search(task, init, goal, &mut *hs[0], eager, budget)
 }

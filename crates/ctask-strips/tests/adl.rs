@@ -110,6 +110,7 @@ fn negative_preconditions_imply_and_universal_effects() {
         PlannerConfig {
             search: SearchKind::AStar,
             heuristic: HeuristicKind::Blind,
+            costs: None,
         },
     )
     .expect("plan");

@@ -39,6 +39,7 @@ fn astar_with_hmax_and_blind_search_find_known_optima() {
                 PlannerConfig {
                     search: SearchKind::AStar,
                     heuristic: h,
+                    costs: None,
                 },
             )
             .expect("solvable");
@@ -102,7 +103,8 @@ fn unsolvable_with_reachable_goal_facts_exhausts_the_space() {
                 &t,
                 PlannerConfig {
                     search,
-                    heuristic: HeuristicKind::Ff
+                    heuristic: HeuristicKind::Ff,
+                    costs: None,
                 }
             ),
             None
@@ -129,6 +131,7 @@ fn expansion_budget_is_honoured() {
         PlannerConfig {
             search: SearchKind::AStar,
             heuristic: HeuristicKind::Blind,
+            costs: None,
         },
         &budget,
     );

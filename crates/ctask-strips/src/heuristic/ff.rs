@@ -1,8 +1,8 @@
 //! h_FF: the cost of a relaxed plan extracted from h_add's best supporters. Its relaxed
 //! plan operators applicable in the evaluated state are the preferred operators.
 
-use super::Heuristic;
 use super::relaxed::{Aggregate, Relaxed};
+use super::{CostModel, Heuristic};
 use crate::task::{Goal, GroundTask, OpId};
 
 #[derive(Debug)]
@@ -16,9 +16,16 @@ pub struct FF {
 }
 
 impl FF {
+    /// h_FF with the operators' own costs.
     pub fn new(task: &GroundTask) -> Self {
+        Self::with_costs(task, CostModel::Real)
+    }
+
+    /// h_FF with operator costs counted by `costs`, both for choosing supporters and for
+    /// the relaxed plan's cost.
+    pub fn with_costs(task: &GroundTask, costs: CostModel) -> Self {
         FF {
-            relaxed: Relaxed::new(task),
+            relaxed: Relaxed::with_costs(task, costs),
             marked_op: vec![false; task.ops.len()],
             marked_fact: vec![false; task.num_facts()],
             touched_ops: Vec::new(),

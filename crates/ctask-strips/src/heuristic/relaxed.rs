@@ -5,6 +5,7 @@
 //! exploration computes, per fact, its cost under additive or maximum aggregation and the
 //! relaxed operator that achieved it (its best supporter).
 
+use super::CostModel;
 use crate::state::StateBits;
 use crate::task::{FactId, Goal, GroundTask, OpId};
 use std::cmp::Reverse;
@@ -44,7 +45,13 @@ pub struct Relaxed {
 }
 
 impl Relaxed {
+    /// The relaxation with the operators' own costs.
     pub fn new(task: &GroundTask) -> Self {
+        Self::with_costs(task, CostModel::Real)
+    }
+
+    /// The relaxation with operator costs counted by `costs`.
+    pub fn with_costs(task: &GroundTask, costs: CostModel) -> Self {
         let mut r = Relaxed {
             pre_start: vec![0],
             pre: Vec::new(),
@@ -76,10 +83,11 @@ impl Relaxed {
         };
         for (i, op) in task.ops.iter().enumerate() {
             let mut pre: Vec<u32> = op.pre.iter().map(|f| f.0).collect();
-            push(&mut r, i, &mut pre, &op.add, op.cost);
+            let cost = costs.of(op);
+            push(&mut r, i, &mut pre, &op.add, cost);
             for c in &op.cond {
                 let mut pre: Vec<u32> = op.pre.iter().chain(&c.pre).map(|f| f.0).collect();
-                push(&mut r, i, &mut pre, &c.add, op.cost);
+                push(&mut r, i, &mut pre, &c.add, cost);
             }
         }
         let n = r.base.len();
@@ -116,6 +124,22 @@ impl Relaxed {
 
     pub fn preconditions(&self, u: u32) -> &[u32] {
         &self.pre[self.pre_start[u as usize] as usize..self.pre_start[u as usize + 1] as usize]
+    }
+
+    /// The facts relaxed operator `u` adds.
+    pub fn effects(&self, u: u32) -> &[u32] {
+        &self.eff[self.eff_start[u as usize] as usize..self.eff_start[u as usize + 1] as usize]
+    }
+
+    /// The relaxed operators fact `f` is a precondition of.
+    pub fn watchers(&self, f: u32) -> &[u32] {
+        &self.watch
+            [self.watch_start[f as usize] as usize..self.watch_start[f as usize + 1] as usize]
+    }
+
+    /// The relaxed operators without preconditions.
+    pub fn without_preconditions(&self) -> &[u32] {
+        &self.no_pre
     }
 
     pub fn op_cost(&self, u: u32) -> u32 {

@@ -3,8 +3,8 @@
 //! The two differ only in how [`Relaxed::explore`] combines costs, so they are one
 //! evaluator over the shared exploration, named by its [`Aggregate`].
 
-use super::Heuristic;
 use super::relaxed::{Aggregate, Relaxed};
+use super::{CostModel, Heuristic};
 use crate::task::{Goal, GroundTask, OpId};
 
 /// The relaxed cost of the goal under one way of combining fact costs.
@@ -17,17 +17,27 @@ pub struct RelaxedCost {
 impl RelaxedCost {
     /// h_add: precondition and goal costs are summed.
     pub fn add(task: &GroundTask) -> Self {
-        Self::new(task, Aggregate::Sum)
+        Self::add_with_costs(task, CostModel::Real)
     }
 
     /// h_max: the largest precondition or goal cost counts.
     pub fn max(task: &GroundTask) -> Self {
-        Self::new(task, Aggregate::Max)
+        Self::max_with_costs(task, CostModel::Real)
     }
 
-    fn new(task: &GroundTask, aggregate: Aggregate) -> Self {
+    /// h_add with operator costs counted by `costs`.
+    pub fn add_with_costs(task: &GroundTask, costs: CostModel) -> Self {
+        Self::new(task, Aggregate::Sum, costs)
+    }
+
+    /// h_max with operator costs counted by `costs`.
+    pub fn max_with_costs(task: &GroundTask, costs: CostModel) -> Self {
+        Self::new(task, Aggregate::Max, costs)
+    }
+
+    fn new(task: &GroundTask, aggregate: Aggregate, costs: CostModel) -> Self {
         RelaxedCost {
-            relaxed: Relaxed::new(task),
+            relaxed: Relaxed::with_costs(task, costs),
             aggregate,
         }
     }

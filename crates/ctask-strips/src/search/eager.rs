@@ -23,6 +23,9 @@ pub struct EagerConfig {
     pub reopen: bool,
     /// Use the heuristic's preferred operators with a second, boosted open list.
     pub preferred: bool,
+    /// Prune every path that costs this much or more: a search for a plan cheaper than
+    /// one already known.
+    pub bound: Option<u32>,
 }
 
 impl EagerConfig {
@@ -32,6 +35,7 @@ impl EagerConfig {
             h_weight: 1,
             reopen: false,
             preferred,
+            bound: None,
         }
     }
 
@@ -41,6 +45,7 @@ impl EagerConfig {
             h_weight: 1,
             reopen: true,
             preferred: false,
+            bound: None,
         }
     }
 
@@ -50,6 +55,7 @@ impl EagerConfig {
             h_weight: w,
             reopen: true,
             preferred: false,
+            bound: None,
         }
     }
 }
@@ -115,7 +121,7 @@ fn run(
     let mut space = Space::new();
     let mut closed: Vec<bool> = Vec::new();
     let mut hval: Vec<u32> = Vec::new();
-    let mut open = OpenLists::<Entry>::new();
+    let mut open = OpenLists::<Entry>::new(1);
     let mut seq = 0u64;
     let f = |g: u32, hv: u32| g as u64 * cfg.g_weight as u64 + hv as u64 * cfg.h_weight as u64;
 
@@ -128,7 +134,7 @@ fn run(
     space.add(0, u32::MAX, u32::MAX);
     closed.push(false);
     hval.push(h0);
-    open.push(Reverse((f(0, h0), h0, seq, root.0)), false);
+    open.push(0, Reverse((f(0, h0), h0, seq, root.0)), false);
     let mut best_h = h0;
     let mut applicable = Vec::new();
     let mut preferred = Vec::new();
@@ -169,7 +175,10 @@ fn run(
             let op = task.op(o);
             task.apply_into(op, &state, &mut child);
             stats.generated += 1;
-            let cg = g + op.cost;
+            let cg = g.saturating_add(op.cost);
+            if cfg.bound.is_some_and(|b| cg >= b) {
+                continue;
+            }
             let (cid, new) = reg.insert(&child);
             let is_pref = cfg.preferred && preferred.contains(&o);
             if new {
@@ -206,7 +215,7 @@ fn run(
             }
             let hv = hval[cid.idx()];
             seq += 1;
-            open.push(Reverse((f(cg, hv), hv, seq, cid.0)), is_pref);
+            open.push(0, Reverse((f(cg, hv), hv, seq, cid.0)), is_pref);
         }
         stats.registered = reg.len() as u64;
     }

@@ -1,7 +1,9 @@
-//! Lazy greedy best-first search: successors enter the open list with their parent's
-//! heuristic value and are evaluated only when removed from it, which saves most heuristic
-//! evaluations. Successors reached by preferred operators also enter a second open list;
-//! the lists alternate and the preferred one is boosted whenever the best h improves.
+//! Lazy greedy best-first search: successors enter the open lists with their parent's
+//! heuristic values and are evaluated only when removed, which saves most heuristic
+//! evaluations. Every heuristic has its own open list, ordered by its value (LAMA
+//! alternates h_FF and landmark counting this way); successors reached by preferred
+//! operators also enter each heuristic's preferred list. The lists take turns, and the
+//! preferred ones are boosted whenever some heuristic's best value improves.
 
 use super::eager::Space;
 use super::open::OpenLists;
@@ -20,16 +22,17 @@ pub struct LazyConfig {
 /// (parent's h, insertion order, parent state, operator)
 type Entry = Reverse<(u32, u64, u32, u32)>;
 
-/// Runs a lazy greedy best-first search from `init` to `goal`.
+/// Runs a lazy greedy best-first search from `init` to `goal`, alternating between the
+/// heuristics `hs` (at least one). A state is a dead end when one of them says so.
 pub fn lazy_search(
     task: &GroundTask,
     init: &[u64],
     goal: &Goal,
-    h: &mut dyn Heuristic,
+    hs: &mut [&mut dyn Heuristic],
     cfg: LazyConfig,
     budget: &Budget,
 ) -> (Outcome, SearchStats) {
-    let (outcome, mut stats) = timed(|stats| run(task, init, goal, h, cfg, budget, stats));
+    let (outcome, mut stats) = timed(|stats| run(task, init, goal, hs, cfg, budget, stats));
     stats.registered = stats.registered.max(1);
     (outcome, stats)
 }
@@ -38,7 +41,7 @@ fn run(
     task: &GroundTask,
     init: &[u64],
     goal: &Goal,
-    h: &mut dyn Heuristic,
+    hs: &mut [&mut dyn Heuristic],
     cfg: LazyConfig,
     budget: &Budget,
     stats: &mut SearchStats,
@@ -46,43 +49,62 @@ fn run(
     let succ = Successors::new(task);
     let mut reg = Registry::new(task.words());
     let mut space = Space::new();
-    let mut open = OpenLists::<Entry>::new();
+    let mut open = OpenLists::<Entry>::new(hs.len());
     let mut seq = 0u64;
     let mut applicable = Vec::new();
     let mut preferred: Vec<OpId> = Vec::new();
     let mut state = init.to_vec();
-    let mut best_h = u32::MAX;
+    let mut best_h = vec![u32::MAX; hs.len()];
+    let mut hv = vec![0u32; hs.len()];
 
     let (root, _) = reg.insert(init);
     space.add(0, u32::MAX, u32::MAX);
+    for h in hs.iter_mut() {
+        h.notify_initial(root.0, init, goal);
+    }
     let mut current = root;
     loop {
         // `current` is a newly registered state: evaluate, test, expand.
         preferred.clear();
         stats.evaluated += 1;
-        let pref = if cfg.preferred {
-            Some(&mut preferred)
+        let mut dead = false;
+        for (i, h) in hs.iter_mut().enumerate() {
+            let pref = if cfg.preferred {
+                Some(&mut preferred)
+            } else {
+                None
+            };
+            match h.evaluate_at(current.0, &state, goal, pref) {
+                Some(v) => hv[i] = v,
+                None => {
+                    dead = true;
+                    break;
+                }
+            }
+        }
+        if dead {
+            stats.dead_ends += 1;
         } else {
-            None
-        };
-        match h.evaluate(&state, goal, pref) {
-            None => stats.dead_ends += 1,
-            Some(hv) => {
-                if goal.holds(&state) {
-                    return Outcome::Solved(space.plan(current));
+            if goal.holds(&state) {
+                return Outcome::Solved(space.plan(current));
+            }
+            let mut progress = false;
+            for (best, &v) in best_h.iter_mut().zip(&hv) {
+                if v < *best {
+                    progress |= *best != u32::MAX;
+                    *best = v;
                 }
-                if hv < best_h {
-                    if best_h != u32::MAX && cfg.preferred {
-                        open.boost();
-                    }
-                    best_h = hv;
-                }
-                stats.expanded += 1;
-                succ.applicable(task, &state, &mut applicable);
-                for &o in &applicable {
-                    seq += 1;
-                    let is_pref = cfg.preferred && preferred.contains(&o);
-                    open.push(Reverse((hv, seq, current.0, o.0)), is_pref);
+            }
+            if progress && cfg.preferred {
+                open.boost();
+            }
+            stats.expanded += 1;
+            succ.applicable(task, &state, &mut applicable);
+            for &o in &applicable {
+                seq += 1;
+                let is_pref = cfg.preferred && preferred.contains(&o);
+                for (i, &v) in hv.iter().enumerate() {
+                    open.push(i, Reverse((v, seq, current.0, o.0)), is_pref);
                 }
             }
         }
@@ -99,6 +121,9 @@ fn run(
             task.apply_into(op, reg.get(StateId(parent)), &mut child);
             stats.generated += 1;
             let (cid, new) = reg.insert(&child);
+            for h in hs.iter_mut() {
+                h.notify_transition(parent, OpId(o), cid.0, &child);
+            }
             if !new {
                 continue;
             }

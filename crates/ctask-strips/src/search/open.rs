@@ -1,7 +1,7 @@
 //! The open lists of a best-first search with preferred operators (Fast Downward's
-//! alternation): every entry enters the main list, and one reached by a preferred operator
-//! also a second list; the two lists take turns, the preferred one boosted whenever the
-//! best heuristic value improves.
+//! alternation): for every heuristic, every entry enters its main list, and one reached by
+//! a preferred operator also its preferred list; the lists take turns, the preferred ones
+//! boosted whenever a best heuristic value improves.
 
 use super::registry::Registry;
 use std::collections::BinaryHeap;
@@ -12,54 +12,56 @@ pub const PREFERRED_BOOST: i64 = 1000;
 /// The search gives up before its states and open lists outgrow this many bytes.
 pub const MAX_SEARCH_BYTES: usize = 4 << 30;
 
-/// The main and the preferred open list, each a max-heap of `E`.
+/// For each heuristic a main and a preferred open list (at `2 i` and `2 i + 1`), each a
+/// max-heap of `E`.
 pub(crate) struct OpenLists<E> {
-    lists: [BinaryHeap<E>; 2],
-    /// How often each list was picked, less the boosts of the preferred one.
-    priority: [i64; 2],
+    lists: Vec<BinaryHeap<E>>,
+    /// How often each list was picked, less the boosts of the preferred ones.
+    priority: Vec<i64>,
 }
 
 impl<E: Ord> OpenLists<E> {
-    pub fn new() -> Self {
+    /// The lists of a search with `heuristics` heuristics (at least one).
+    pub fn new(heuristics: usize) -> Self {
+        let n = 2 * heuristics.max(1);
         OpenLists {
-            lists: [BinaryHeap::new(), BinaryHeap::new()],
-            priority: [0; 2],
+            lists: (0..n).map(|_| BinaryHeap::new()).collect(),
+            priority: vec![0; n],
         }
     }
 
-    /// Adds `e` to the main list and, when it was reached by a preferred operator, to the
-    /// preferred one.
-    pub fn push(&mut self, e: E, preferred: bool)
+    /// Adds `e` to the main list of heuristic `h` and, when it was reached by a preferred
+    /// operator, to its preferred one.
+    pub fn push(&mut self, h: usize, e: E, preferred: bool)
     where
         E: Copy,
     {
         if preferred {
-            self.lists[1].push(e);
+            self.lists[2 * h + 1].push(e);
         }
-        self.lists[0].push(e);
+        self.lists[2 * h].push(e);
     }
 
-    /// The best entry of the non-empty list picked least often, or `None` when both are
-    /// empty.
+    /// The best entry of the non-empty list picked least often (the first such list on a
+    /// tie), or `None` when all are empty.
     pub fn pop(&mut self) -> Option<E> {
-        let which = match (self.lists[0].is_empty(), self.lists[1].is_empty()) {
-            (true, true) => return None,
-            (false, true) => 0,
-            (true, false) => 1,
-            (false, false) => usize::from(self.priority[1] < self.priority[0]),
-        };
+        let which = (0..self.lists.len())
+            .filter(|&i| !self.lists[i].is_empty())
+            .min_by_key(|&i| self.priority[i])?;
         self.priority[which] += 1;
         self.lists[which].pop()
     }
 
-    /// Favours the preferred list for the next [`PREFERRED_BOOST`] picks.
+    /// Favours the preferred lists for the next [`PREFERRED_BOOST`] picks.
     pub fn boost(&mut self) {
-        self.priority[1] -= PREFERRED_BOOST;
+        for p in self.priority.iter_mut().skip(1).step_by(2) {
+            *p -= PREFERRED_BOOST;
+        }
     }
 
     /// Whether the state arena `reg` and these lists hold more than [`MAX_SEARCH_BYTES`].
     pub fn out_of_memory(&self, reg: &Registry) -> bool {
-        let open = (self.lists[0].len() + self.lists[1].len()) * size_of::<E>();
+        let open = self.lists.iter().map(BinaryHeap::len).sum::<usize>() * size_of::<E>();
         reg.bytes() + open > MAX_SEARCH_BYTES
     }
 }

@@ -279,6 +279,7 @@ pub fn stuck_gripper() -> LiftedTask {
 pub const ASTAR_MAX: PlannerConfig = PlannerConfig {
     search: SearchKind::AStar,
     heuristic: HeuristicKind::Max,
+    costs: None,
 };
 
 /// Grounds from the initial state and plans; panics only on a solver bug, which is what a
@@ -306,8 +307,14 @@ pub fn configs() -> Vec<PlannerConfig> {
             HeuristicKind::Max,
             HeuristicKind::Blind,
             HeuristicKind::GoalCount,
+            HeuristicKind::Landmarks,
+            HeuristicKind::FfLandmarks,
         ] {
-            out.push(PlannerConfig { search, heuristic });
+            out.push(PlannerConfig {
+                search,
+                heuristic,
+                costs: None,
+            });
         }
     }
     out
