@@ -95,9 +95,9 @@ pub fn find_landmarks(
     let mut of_fact: FxHashMap<u32, u32> = FxHashMap::default();
     let mut queue = VecDeque::new();
     for f in goal_facts(goal) {
-        if !of_fact.contains_key(&f.0) {
+        if let std::collections::hash_map::Entry::Vacant(e) = of_fact.entry(f.0) {
             let l = graph.add(vec![f], true);
-            of_fact.insert(f.0, l);
+            e.insert(l);
             queue.push_back(l);
         }
     }

@@ -16,6 +16,7 @@ use std::cmp::Reverse;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct LazyConfig {
+    /// Use the heuristics' preferred operators with boosted preferred open lists.
     pub preferred: bool,
 }
 
