@@ -3,8 +3,8 @@
 use crate::Format;
 use crate::render::{diagnostics_json, render};
 use ctask_strips::{
-    Budget, Exhausted, GroundConfig, GroundError, HeuristicKind, LiftedTask, Outcome, PlanStep,
-    PlannerConfig, SearchKind,
+    Budget, CostModel, Exhausted, GroundConfig, GroundError, GroundTask, HeuristicKind, LiftedTask,
+    OpId, Outcome, PlanStep, PlannerConfig, SearchKind,
 };
 use ctask_syntax::{Diagnostic, SourceMap, Span, has_errors};
 use serde_json::json;
@@ -22,9 +22,18 @@ pub struct PlanArgs {
     /// Search algorithm: lazy-gbfs, eager-gbfs, astar, wastar-W.
     #[arg(long, default_value = "lazy-gbfs")]
     search: SearchKind,
-    /// Heuristic: ff, add, max, blind, goal-count.
+    /// Heuristic: ff, add, max, blind, goal-count, lm (landmark counting), ff+lm (both,
+    /// alternated by lazy search as in LAMA).
     #[arg(long, default_value = "ff")]
     heuristic: HeuristicKind,
+    /// How the heuristic counts operator costs: real, one, plus-one (default: one for
+    /// greedy searches, real for A* and weighted A*).
+    #[arg(long, value_name = "MODEL")]
+    costs: Option<CostModel>,
+    /// After the first plan, keep searching for cheaper ones until the time limit (or until
+    /// one is proved the cheapest), printing each.
+    #[arg(long)]
+    anytime: bool,
     /// Time limit in seconds for grounding and search together.
     #[arg(long, value_name = "S")]
     timeout: Option<f64>,
@@ -189,6 +198,47 @@ fn validate_file(mut rep: Report<'_>, task: &LiftedTask, plan_path: &PathBuf) ->
     }
 }
 
+/// Reports a plan an anytime search found, cheaper than all before it: in text, the plan
+/// and its cost on standard output at once; in the plan file, which always holds the best
+/// plan so far. Returns its record for the JSON report. A plan that does not validate is
+/// reported as such and not written (it is a bug; the final plan is checked again).
+fn improved_plan(
+    args: &PlanArgs,
+    task: &LiftedTask,
+    ground: &GroundTask,
+    ops: &[OpId],
+    cost: u64,
+    at: Duration,
+) -> serde_json::Value {
+    let steps: Vec<PlanStep> = ops.iter().map(|o| ground.op(*o).step()).collect();
+    let valid = !matches!(
+        ctask_strips::validate(task, &steps),
+        Err(e) if !matches!(e, ctask_strips::PlanError::TooLarge { .. })
+    );
+    let lines: Vec<String> = steps.iter().map(|s| s.display(task).to_string()).collect();
+    if valid {
+        if args.format == Format::Text {
+            let mut out = std::io::stdout().lock();
+            for l in &lines {
+                let _ = writeln!(out, "{l}");
+            }
+            let _ = writeln!(out, "; cost = {cost}");
+            let _ = out.flush();
+            eprintln!(
+                "ctask plan: plan of cost {cost}, {} steps, after {:.4} s",
+                lines.len(),
+                at.as_secs_f64()
+            );
+        }
+        if let Some(path) = &args.plan_file {
+            let _ = std::fs::write(path, format!("{}\n; cost = {cost}\n", lines.join("\n")));
+        }
+    } else {
+        eprintln!("ctask plan: internal error: a plan of cost {cost} found does not validate");
+    }
+    json!({"cost": cost, "steps": lines.len(), "time_s": at.as_secs_f64(), "valid": valid})
+}
+
 /// The span of every `( … )` step in a plan file, skipping `;` comments.
 fn step_spans(file: ctask_syntax::FileId, text: &str) -> Vec<Span> {
     let mut out = Vec::new();
@@ -244,9 +294,27 @@ fn solve(
     let config = PlannerConfig {
         search: args.search,
         heuristic: args.heuristic,
+        costs: args.costs,
     };
-    let (outcome, sstats) =
-        ctask_strips::plan(&ground, &ground.init, &ground.goal, config, &budget);
+    let mut improvements = Vec::new();
+    let search_start = Instant::now();
+    let (outcome, sstats) = if args.anytime {
+        let mut report = |ops: &[OpId], cost: u64| {
+            let at = parse_time + gstats.total + search_start.elapsed();
+            improvements.push(improved_plan(args, task, &ground, ops, cost, at));
+        };
+        let (done, stats) = ctask_strips::anytime_plan(
+            &ground,
+            &ground.init,
+            &ground.goal,
+            config,
+            &budget,
+            &mut report,
+        );
+        (done.outcome, stats)
+    } else {
+        ctask_strips::plan(&ground, &ground.init, &ground.goal, config, &budget)
+    };
     let total = parse_time + gstats.total + sstats.time;
     let steps: Vec<PlanStep> = match &outcome {
         Outcome::Solved(ops) => ops.iter().map(|o| ground.op(*o).step()).collect(),
@@ -268,6 +336,7 @@ fn solve(
         }
     }
     let lines: Vec<String> = steps.iter().map(|s| s.display(task).to_string()).collect();
+    let printed = args.anytime && args.format == Format::Text;
     let (status, code) = match outcome {
         Outcome::Solved(_) => ("solved", SOLVED),
         Outcome::Unsolvable => ("unsolvable", UNSOLVABLE),
@@ -298,6 +367,7 @@ fn solve(
                 "heuristic": args.heuristic.to_string(),
                 "plan": lines,
                 "cost": if status == "solved" { Some(lines.len()) } else { None },
+                "improvements": if args.anytime { Some(&improvements) } else { None },
                 "stats": {
                     "facts": gstats.facts,
                     "operators": gstats.operators,
@@ -317,10 +387,11 @@ fn solve(
         }
         Format::Text => {
             let mut out = std::io::stdout().lock();
-            for l in &lines {
+            // An anytime search printed every plan as it found it.
+            for l in lines.iter().filter(|_| !printed) {
                 let _ = writeln!(out, "{l}");
             }
-            if status == "solved" {
+            if status == "solved" && !printed {
                 let _ = writeln!(out, "; cost = {} (unit cost)", lines.len());
             }
             let mut err = std::io::stderr().lock();
