@@ -15,7 +15,7 @@ pub mod state;
 pub mod task;
 pub mod validate;
 
-pub use anytime::{Anytime, anytime_plan, plan_cost};
+pub use anytime::{Anytime, anytime_plan};
 pub use ground::{
     GroundConfig, GroundError, GroundStats, MAX_GROUND_BYTES, Reachability, ground,
     static_predicates,
@@ -25,5 +25,5 @@ pub use lifted::*;
 pub use planner::{HeuristicKind, PlannerConfig, SearchKind, plan};
 pub use search::{Budget, Exhausted, Outcome, SearchStats};
 pub use state::{StateBits, StateBitsMut};
-pub use task::{CondEffect, FactId, Goal, GoalConj, GroundTask, OpId, Operator};
-pub use validate::{PlanError, validate, validate_from};
+pub use task::{CondEffect, FactId, Goal, GoalConj, GroundAxiom, GroundTask, OpId, Operator};
+pub use validate::{PlanError, plan_cost, validate, validate_from};
