@@ -8,6 +8,7 @@ use ctask_strips::*;
 const ASTAR_BLIND: PlannerConfig = PlannerConfig {
     search: SearchKind::AStar,
     heuristic: HeuristicKind::Blind,
+    costs: None,
 };
 
 /// Places x, y, z; `drive` along roads x→y→z costs their length (3 and 4), `fly` anywhere
