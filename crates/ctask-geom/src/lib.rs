@@ -16,6 +16,7 @@ pub mod pose;
 pub mod robot;
 pub mod segment;
 pub mod shapes;
+pub mod srdf;
 mod sweep;
 pub mod tsr;
 pub mod urdf;
@@ -35,9 +36,10 @@ pub use robot::{
     PlanarChain, Robot, RobotBuilder, Tool, ToolId, VarLimit,
 };
 pub use shapes::{Shape, ShapeError};
+pub use srdf::{Srdf, SrdfError};
 pub use tsr::{Tsr, TsrError};
 pub use urdf::{
-    MeshBudget, MeshProblem, MeshSource, Urdf, UrdfError, UrdfOptions, UrdfProblem, load_meshes,
-    read_urdf, robot_from_urdf,
+    FileSource, MeshBudget, MeshProblem, MeshSource, PackagePath, Urdf, UrdfError, UrdfOptions,
+    UrdfProblem, load_meshes, read_urdf, robot_from_urdf,
 };
 pub use world::{FrameId, ObjectId, World, WorldObject};

@@ -1,12 +1,15 @@
 //! The URDF reader: text → links (with their collision geometry and its origins) and joints
 //! (kinds, axes, limits) as plain data, in tree order, with what is wrong as values; then
 //! collision meshes, read through a [`MeshSource`] (the reader does no IO) and turned into
-//! convex hulls. XML is parsed by urdf-rs. Visual geometry is never read.
+//! convex hulls. XML is parsed by urdf-rs. Visual geometry is never read. [`load`] does both;
+//! [`FileSource`] and [`load_file`] are the only code of the crate that reads files.
 //!
-//! Mesh URIs resolve without a ROS installation: `package://NAME/rest` against a folder named
-//! `NAME` that holds the URDF (or one of its parents) or stands beside one of them, then
-//! against each folder of the package path (`ROS_PACKAGE_PATH`, given by the caller);
-//! `file://` and plain paths are relative to the URDF's folder unless absolute.
+//! Mesh URIs resolve without a ROS installation: `package://NAME/rest` against each folder of
+//! the package path ([`PackagePath`], the `ROS_PACKAGE_PATH` convention) first, then against
+//! a folder named `NAME` that holds the URDF (or one of its parents) or stands beside one of
+//! them, last against a parent whose `package.xml` names `NAME`. `rest` never climbs out of
+//! the package (`..` past its start is refused before anything is read). `file://` and plain
+//! paths are relative to the URDF's folder unless absolute.
 
 use crate::mesh::{self, MeshError, MeshFormat};
 use crate::pose::{Point3, Pose, Vector3, pose_from_xyz_rpy};
@@ -21,6 +24,9 @@ use std::sync::Arc;
 /// URDF files nested deeper than this are refused before the XML parser (which recurses)
 /// sees them.
 pub const MAX_URDF_DEPTH: usize = 64;
+
+/// [`load_file`] reads URDF files up to this size.
+pub const MAX_URDF_BYTES: usize = 64 << 20;
 
 /// How far above the URDF's folder `package://` looks for its package.
 const MAX_PACKAGE_LEVELS: usize = 64;
@@ -138,6 +144,8 @@ pub enum MeshProblem {
     BadUri,
     /// A URI scheme other than `package://` and `file://`.
     Scheme(String),
+    /// A `package://` URI whose path climbs out of its package (`package://p/../../x`).
+    OutsidePackage,
     /// None of the places the URI resolves to could be read: the paths tried (relative to
     /// the URDF's folder unless absolute) and the first place's error.
     Unread { tried: Vec<String>, error: String },
@@ -241,6 +249,10 @@ impl fmt::Display for UrdfProblem {
                 write!(f, "the collision mesh `{uri}` of the URDF link `{link}` ")?;
                 match problem {
                     MeshProblem::BadUri => write!(f, "names no file"),
+                    MeshProblem::OutsidePackage => write!(
+                        f,
+                        "leaves its package folder through `..`, so it is not read"
+                    ),
                     MeshProblem::Scheme(s) => write!(
                         f,
                         "uses the scheme `{s}://`; ctask reads `package://`, `file://` and plain paths"
@@ -475,25 +487,105 @@ fn read_tree(text: &str, problems: &mut Vec<UrdfProblem>) -> Option<Urdf> {
     })
 }
 
+/// The folders that hold ROS packages, searched for `package://NAME/…` before the URDF's own
+/// folder and its parents (the `ROS_PACKAGE_PATH` convention: each folder is a package or
+/// holds packages).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct PackagePath {
+    pub folders: Vec<String>,
+}
+
+impl PackagePath {
+    pub fn new(folders: Vec<String>) -> Self {
+        PackagePath {
+            folders: folders.into_iter().filter(|f| !f.is_empty()).collect(),
+        }
+    }
+
+    /// A `:`-separated list of folders, as `ROS_PACKAGE_PATH` holds it.
+    pub fn parse(list: &str) -> Self {
+        PackagePath::new(list.split(':').map(str::to_string).collect())
+    }
+
+    /// The folders of the environment's `ROS_PACKAGE_PATH` (none when it is unset).
+    pub fn from_env() -> Self {
+        std::env::var("ROS_PACKAGE_PATH")
+            .map(|p| PackagePath::parse(&p))
+            .unwrap_or_default()
+    }
+
+    /// These folders followed by `other`'s.
+    pub fn then(mut self, other: &PackagePath) -> Self {
+        self.folders.extend(other.folders.iter().cloned());
+        self
+    }
+}
+
+/// `rest` of a `package://NAME/rest` URI as a path inside the package: `.` and empty
+/// components dropped and each `..` taking back the name before it. A `..` with nothing
+/// before it would leave the package folder, so it is refused, and the URI is never read.
+fn inside_package(rest: &str) -> Result<String, MeshProblem> {
+    let mut parts: Vec<&str> = Vec::new();
+    for c in rest.split('/') {
+        match c {
+            "" | "." => {}
+            ".." => {
+                parts.pop().ok_or(MeshProblem::OutsidePackage)?;
+            }
+            c => parts.push(c),
+        }
+    }
+    if parts.is_empty() {
+        return Err(MeshProblem::BadUri);
+    }
+    Ok(parts.join("/"))
+}
+
+/// The package name and the path inside it of a `package://` URI, `None` for other URIs.
+fn package_uri(uri: &str) -> Option<Result<(&str, String), MeshProblem>> {
+    let rest = uri.strip_prefix("package://")?;
+    Some((|| {
+        let (name, rest) = rest.split_once('/').ok_or(MeshProblem::BadUri)?;
+        if name == "." || name == ".." {
+            return Err(MeshProblem::OutsidePackage);
+        }
+        if name.is_empty() || rest.is_empty() || rest.ends_with('/') {
+            return Err(MeshProblem::BadUri);
+        }
+        Ok((name, inside_package(rest)?))
+    })())
+}
+
+/// The URDF's folder's components (of `urdf_path`, a path with `/` separators).
+fn urdf_folders(urdf_path: &str) -> Vec<&str> {
+    let dir = urdf_path.rsplit_once('/').map_or("", |(d, _)| d);
+    dir.split('/')
+        .filter(|c| !c.is_empty() && *c != ".")
+        .collect()
+}
+
 /// The paths a mesh URI may name, in the order they are tried: relative to the URDF's
 /// folder (the folder of `urdf_path`, a path with `/` separators) unless absolute.
-/// `package_path` is the list of folders that hold packages (`ROS_PACKAGE_PATH`).
+/// `package_path` is the list of folders that hold packages (`ROS_PACKAGE_PATH`), tried
+/// first; then the URDF's folder and its parents, each the package when it has the
+/// package's name, or the folder holding the package beside it. (A parent whose
+/// `package.xml` names the package is tried by [`load_meshes`] when none of these is read.)
 pub fn mesh_candidates(
     uri: &str,
     urdf_path: &str,
     package_path: &[String],
 ) -> Result<Vec<String>, MeshProblem> {
-    if let Some(rest) = uri.strip_prefix("package://") {
-        let (name, rest) = rest.split_once('/').ok_or(MeshProblem::BadUri)?;
-        if name.is_empty() || rest.is_empty() {
-            return Err(MeshProblem::BadUri);
-        }
-        let dir = urdf_path.rsplit_once('/').map_or("", |(d, _)| d);
-        let names: Vec<&str> = dir
-            .split('/')
-            .filter(|c| !c.is_empty() && *c != ".")
-            .collect();
+    if let Some(parsed) = package_uri(uri) {
+        let (name, rest) = parsed?;
         let mut out = Vec::new();
+        for p in package_path.iter().filter(|p| !p.is_empty()) {
+            let p = p.trim_end_matches('/');
+            if p.rsplit('/').next() == Some(name) {
+                out.push(format!("{p}/{rest}"));
+            }
+            out.push(format!("{p}/{name}/{rest}"));
+        }
+        let names = urdf_folders(urdf_path);
         // Level k is the URDF's folder's k-th parent: the package when it has the name,
         // or the folder holding the package beside it.
         for k in 0..=names.len().min(MAX_PACKAGE_LEVELS) {
@@ -503,13 +595,6 @@ pub fn mesh_candidates(
                 out.push(format!("{up}{rest}"));
             }
             out.push(format!("{up}{name}/{rest}"));
-        }
-        for p in package_path.iter().filter(|p| !p.is_empty()) {
-            let p = p.trim_end_matches('/');
-            if p.rsplit('/').next() == Some(name) {
-                out.push(format!("{p}/{rest}"));
-            }
-            out.push(format!("{p}/{name}/{rest}"));
         }
         return Ok(out);
     }
@@ -521,6 +606,20 @@ pub fn mesh_candidates(
         return Err(MeshProblem::BadUri);
     }
     Ok(vec![path.to_string()])
+}
+
+/// A `package.xml` larger than this is not a package manifest ctask reads.
+const MAX_PACKAGE_XML_BYTES: usize = 1 << 20;
+
+/// The package name a `package.xml` declares (its `<name>` element).
+fn package_xml_name(bytes: &[u8]) -> Option<String> {
+    if bytes.len() > MAX_PACKAGE_XML_BYTES {
+        return None;
+    }
+    let text = std::str::from_utf8(bytes).ok()?;
+    let start = text.find("<name>")? + "<name>".len();
+    let len = text[start..].find("</name>")?;
+    Some(text[start..start + len].trim().to_string())
 }
 
 /// Reads mesh files for [`load_meshes`].
@@ -540,6 +639,88 @@ pub struct MeshBudget {
     pub reads: usize,
 }
 
+impl MeshBudget {
+    /// What loading one robot on its own may read: enough for the meshes of any real arm.
+    pub const ONE_ROBOT: MeshBudget = MeshBudget {
+        bytes: 64 << 20,
+        vertices: 4 << 20,
+        reads: 1000,
+    };
+}
+
+/// Mesh files on disk, relative to a folder (the URDF's) unless absolute: the source the
+/// front ends read through. A file is read up to one byte past [`mesh::MAX_MESH_BYTES`],
+/// so that a larger one is refused without being read whole.
+#[derive(Clone, Debug)]
+pub struct FileSource {
+    pub folder: std::path::PathBuf,
+}
+
+impl MeshSource for FileSource {
+    fn read(&mut self, path: &str) -> Result<Vec<u8>, String> {
+        use std::io::Read;
+        let file = std::fs::File::open(self.folder.join(path)).map_err(|e| e.to_string())?;
+        let mut bytes = Vec::new();
+        file.take(mesh::MAX_MESH_BYTES as u64 + 1)
+            .read_to_end(&mut bytes)
+            .map_err(|e| e.to_string())?;
+        Ok(bytes)
+    }
+}
+
+/// Reads URDF text and its collision meshes (through `source`, resolving `package://`
+/// against `packages` and then the folders of `urdf_path`): the one way ctask loads a URDF
+/// robot. The robot is there when the file has a usable tree; every problem is listed.
+pub fn load(
+    text: &str,
+    urdf_path: &str,
+    packages: &PackagePath,
+    source: &mut dyn MeshSource,
+    budget: &mut MeshBudget,
+) -> UrdfRead {
+    let mut read = read_urdf(text);
+    if let Some(u) = &mut read.urdf {
+        let problems = load_meshes(u, urdf_path, &packages.folders, source, budget);
+        read.problems.extend(problems);
+    }
+    read
+}
+
+/// [`load`] on a file and the meshes beside it on disk. Only reading the URDF file itself
+/// is an error here; what is wrong with its content is in the result.
+pub fn load_file(
+    path: &std::path::Path,
+    packages: &PackagePath,
+    budget: &mut MeshBudget,
+) -> Result<UrdfRead, String> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut text = String::new();
+    file.take(MAX_URDF_BYTES as u64 + 1)
+        .read_to_string(&mut text)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    if text.len() > MAX_URDF_BYTES {
+        return Err(format!(
+            "{}: the URDF file is larger than {} MiB",
+            path.display(),
+            MAX_URDF_BYTES >> 20
+        ));
+    }
+    let name = path
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    let folder = path
+        .parent()
+        .map_or_else(std::path::PathBuf::new, std::path::Path::to_path_buf);
+    Ok(load(
+        &text,
+        &name,
+        packages,
+        &mut FileSource { folder },
+        budget,
+    ))
+}
+
 /// Reads the collision meshes of `urdf` through `source` into convex hulls (scaled as the
 /// URDF says), drawing on `budget`. A mesh file named several times is read once. Each
 /// mesh that gives no hull is a problem, and its collision element keeps `hull: None`.
@@ -554,6 +735,8 @@ pub fn load_meshes(
     // Unscaled hulls by the path that was read, and the path each URI was found at.
     let mut hulls: HashMap<String, Result<Arc<[Point3]>, MeshProblem>> = HashMap::new();
     let mut found: HashMap<String, Result<String, MeshProblem>> = HashMap::new();
+    // The package each folder's `package.xml` names (`None`: none read), by folder.
+    let mut manifests: HashMap<String, Option<String>> = HashMap::new();
     for link in &mut urdf.links {
         for (i, c) in link.collisions.iter_mut().enumerate() {
             let Geometry::Mesh {
@@ -577,6 +760,7 @@ pub fn load_meshes(
                             source,
                             budget,
                             &mut hulls,
+                            &mut manifests,
                         );
                         found.insert(filename.clone(), p.clone());
                         p
@@ -617,26 +801,45 @@ fn read_mesh(
     source: &mut dyn MeshSource,
     budget: &mut MeshBudget,
     hulls: &mut HashMap<String, Result<Arc<[Point3]>, MeshProblem>>,
+    manifests: &mut HashMap<String, Option<String>>,
 ) -> Result<String, MeshProblem> {
-    let tried = mesh_candidates(uri, urdf_path, package_path)?;
+    let mut tried = mesh_candidates(uri, urdf_path, package_path)?;
     let format = MeshFormat::of(uri).ok_or(MeshProblem::Mesh(MeshError::Format))?;
     let mut first_error = None;
     for path in &tried {
-        if hulls.contains_key(path) {
-            return Ok(path.clone());
+        if let Some(found) = read_at(path, format, source, budget, hulls, &mut first_error)? {
+            return Ok(found);
         }
-        if budget.reads == 0 {
-            return Err(MeshProblem::OverBudget { what: "file reads" });
-        }
-        budget.reads -= 1;
-        match source.read(path) {
-            Ok(bytes) => {
-                let hull = hull_of(format, &bytes, budget);
-                hulls.insert(path.clone(), hull);
-                return Ok(path.clone());
-            }
-            Err(e) => {
-                first_error.get_or_insert(e);
+    }
+    // Last, the URDF's folder and its parents whose `package.xml` names the package, for
+    // packages kept in a folder of another name (a checkout, a copy).
+    if let Some(Ok((name, rest))) = package_uri(uri) {
+        let folders = urdf_folders(urdf_path);
+        for k in 0..=folders.len().min(MAX_PACKAGE_LEVELS) {
+            let up = "../".repeat(k);
+            let declared = match manifests.get(&up) {
+                Some(d) => d.clone(),
+                None => {
+                    if budget.reads == 0 {
+                        return Err(MeshProblem::OverBudget { what: "file reads" });
+                    }
+                    budget.reads -= 1;
+                    let d = source
+                        .read(&format!("{up}package.xml"))
+                        .ok()
+                        .and_then(|b| package_xml_name(&b));
+                    manifests.insert(up.clone(), d.clone());
+                    d
+                }
+            };
+            if declared.as_deref() == Some(name) {
+                let path = format!("{up}{rest}");
+                tried.push(path.clone());
+                if let Some(found) =
+                    read_at(&path, format, source, budget, hulls, &mut first_error)?
+                {
+                    return Ok(found);
+                }
             }
         }
     }
@@ -644,6 +847,35 @@ fn read_mesh(
         error: first_error.unwrap_or_default(),
         tried,
     })
+}
+
+/// Reads the mesh at `path` into `hulls` unless it is there; `None` when it cannot be read.
+fn read_at(
+    path: &str,
+    format: MeshFormat,
+    source: &mut dyn MeshSource,
+    budget: &mut MeshBudget,
+    hulls: &mut HashMap<String, Result<Arc<[Point3]>, MeshProblem>>,
+    first_error: &mut Option<String>,
+) -> Result<Option<String>, MeshProblem> {
+    if hulls.contains_key(path) {
+        return Ok(Some(path.to_string()));
+    }
+    if budget.reads == 0 {
+        return Err(MeshProblem::OverBudget { what: "file reads" });
+    }
+    budget.reads -= 1;
+    match source.read(path) {
+        Ok(bytes) => {
+            let hull = hull_of(format, &bytes, budget);
+            hulls.insert(path.to_string(), hull);
+            Ok(Some(path.to_string()))
+        }
+        Err(e) => {
+            first_error.get_or_insert(e);
+            Ok(None)
+        }
+    }
 }
 
 fn hull_of(
@@ -867,6 +1099,49 @@ mod tests {
     }
 
     #[test]
+    fn a_package_xml_names_a_package_kept_in_a_folder_of_another_name() {
+        let text = r#"<robot name="r"><link name="a">
+            <collision><geometry><mesh filename="package://desc/m/t.obj"/></geometry></collision>
+            </link></robot>"#;
+        let obj = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n".to_vec();
+        let manifest = b"<package><name> desc </name></package>".to_vec();
+        let files = [("../package.xml", manifest), ("../m/t.obj", obj)];
+        let mut source = Memory(files.map(|(n, b)| (n.to_string(), b)).into());
+        let read = load(
+            text,
+            "checkout/urdf/r.urdf",
+            &PackagePath::default(),
+            &mut source,
+            &mut MeshBudget::ONE_ROBOT.clone(),
+        );
+        assert_eq!(read.problems, []);
+        // Reading outside the package is refused before any file is looked for.
+        let text = text.replace("desc/m/t.obj", "desc/../../../etc/t.obj");
+        let mut budget = MeshBudget::ONE_ROBOT;
+        let read = load(
+            &text,
+            "r.urdf",
+            &PackagePath::default(),
+            &mut source,
+            &mut budget,
+        );
+        assert!(matches!(
+            &read.problems[..],
+            [p @ UrdfProblem::Mesh { problem: MeshProblem::OutsidePackage, .. }]
+                if p.to_string().contains("leaves its package folder")
+        ));
+        assert_eq!(budget.reads, MeshBudget::ONE_ROBOT.reads);
+    }
+
+    #[test]
+    fn package_path_lists_parse_like_ros_package_path() {
+        assert_eq!(
+            PackagePath::parse("/a::/b/").folders,
+            ["/a".to_string(), "/b/".to_string()]
+        );
+    }
+
+    #[test]
     fn problems_name_their_element() {
         let p = UrdfProblem::Mesh {
             link: "l".into(),
@@ -885,9 +1160,9 @@ mod tests {
     }
 
     #[test]
-    fn package_uris_look_in_and_beside_the_urdf_folder_and_its_parents_then_the_package_path() {
+    fn package_uris_look_on_the_package_path_then_in_and_beside_the_urdf_folder_and_its_parents() {
         let c = mesh_candidates(
-            "package://desc/meshes/a.stl",
+            "package://desc/meshes/./x/../a.stl",
             "/ws/src/desc/urdf/r.urdf",
             &["/opt/ros/share".to_string(), "/x/desc".to_string()],
         )
@@ -895,17 +1170,28 @@ mod tests {
         assert_eq!(
             c,
             [
+                "/opt/ros/share/desc/meshes/a.stl",
+                "/x/desc/meshes/a.stl",
+                "/x/desc/desc/meshes/a.stl",
                 "desc/meshes/a.stl",
                 "../meshes/a.stl",
                 "../desc/meshes/a.stl",
                 "../../desc/meshes/a.stl",
                 "../../../desc/meshes/a.stl",
                 "../../../../desc/meshes/a.stl",
-                "/opt/ros/share/desc/meshes/a.stl",
-                "/x/desc/meshes/a.stl",
-                "/x/desc/desc/meshes/a.stl",
             ]
         );
+        for escaping in [
+            "package://desc/../../etc/passwd.stl",
+            "package://desc/meshes/../../x.stl",
+            "package://../etc/x.stl",
+        ] {
+            assert_eq!(
+                mesh_candidates(escaping, "r.urdf", &[]),
+                Err(MeshProblem::OutsidePackage),
+                "{escaping}"
+            );
+        }
         assert_eq!(
             mesh_candidates("file:///m/a.obj", "r.urdf", &[]).expect("a path"),
             ["/m/a.obj"]

@@ -241,3 +241,34 @@ fn panda_links_with_collision_elements_all_get_hulls() {
         .collect();
     assert_eq!(bare, ["panda_link8", "panda_grasptarget"]);
 }
+
+#[test]
+fn the_shared_srdfs_name_parts_of_their_urdfs() {
+    use ctask_geom::srdf::Srdf;
+    use ctask_geom::urdf::{PackagePath, load_file};
+    let Some(dir) = shared_robots() else { return };
+    for (robot, arm, joints) in [
+        ("panda/panda", "panda_arm", 7),
+        ("ur5/ur5", "manipulator", 6),
+    ] {
+        let read = load_file(
+            &dir.join(format!("{robot}.urdf")),
+            &PackagePath::default(),
+            &mut MeshBudget::ONE_ROBOT.clone(),
+        )
+        .expect("the URDF is there");
+        assert_eq!(read.problems, [], "{robot}");
+        let urdf = read.urdf.expect("a tree");
+        let text = std::fs::read_to_string(dir.join(format!("{robot}.srdf"))).expect("exists");
+        let srdf = Srdf::read(&text).expect("the SRDF reads");
+        assert_eq!(srdf.check(&urdf), [], "{robot}");
+        let parts = srdf.group_parts(arm, &urdf).expect("the arm group");
+        let moving = parts
+            .joints
+            .iter()
+            .filter(|&&j| urdf.joints[j].kind != ctask_geom::urdf::UrdfJointKind::Fixed)
+            .count();
+        assert_eq!(moving, joints, "{robot}");
+        assert!(!srdf.disabled_collisions.is_empty());
+    }
+}
