@@ -237,6 +237,32 @@ pub struct Robot {
     pub groups: Vec<Group>,
     pub hands: Vec<Hand>,
     pub configs: Vec<Config>,
+    /// The SRDF file its groups, states and collision pairs came from (as resolved).
+    pub srdf: Option<String>,
+    /// Link pairs never checked against each other (the SRDF's `disable_collisions`); when
+    /// `None`, links three or more joints apart are checked.
+    pub disabled_pairs: Option<Vec<(LinkId, LinkId)>>,
+    pub collision: CollisionModelChoice,
+}
+
+/// Which collision model the robot plans and is validated with.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum CollisionKind {
+    /// The links' own shapes (a URDF's meshes as convex hulls).
+    #[default]
+    Hulls,
+    /// The spheres of a spherized URDF.
+    Spheres,
+}
+
+/// The collision model chosen for a robot, with the spheres of a spherized URDF when it
+/// names one: per link of the robot, in link order.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CollisionModelChoice {
+    pub kind: CollisionKind,
+    /// The spherized URDF (as resolved).
+    pub spheres_file: Option<String>,
+    pub spheres: Vec<Vec<(Shape, Pose)>>,
 }
 
 impl Robot {
@@ -341,6 +367,10 @@ pub struct Hand {
     /// Finger opening in metres when open and when closed.
     pub open: f64,
     pub closed: f64,
+    /// The robot's own joints that open and close the hand (each moves half the opening
+    /// when there are two, the whole opening when there is one); none for a hand whose
+    /// fingers are a joint of ctask's own.
+    pub fingers: Vec<JointId>,
     /// The tool frame in the link frame.
     pub tcp: Pose,
     pub span: Span,
@@ -399,7 +429,11 @@ pub struct RobotPlacement {
     pub robot: RobotId,
     pub x: f64,
     pub y: f64,
+    /// The height of the base above the floor.
+    pub z: f64,
     pub yaw: f64,
+    /// The configuration the robot starts in, of one of its groups: group and values.
+    pub config: Option<(GroupId, Vec<f64>)>,
     pub span: Span,
 }
 
@@ -863,6 +897,8 @@ pub enum ExprKind {
     /// Poses from a generator, each delegated to a pose action.
     Poses(Box<PosesExpr>),
     Tsr(Box<TsrExpr>),
+    /// A straight line of a group's tool frame.
+    Relative(Box<RelativeExpr>),
     /// Hand movement; `open` is the target setting.
     Hand {
         hand: Option<String>,
@@ -899,6 +935,19 @@ pub struct MoveExpr {
     pub group: String,
     pub target: ConfigTarget,
     pub planning: Planning,
+}
+
+/// `approach GROUP along AXIS DIST [in tool]` (or `retreat`): the tool frame of the hand on
+/// the group moves `distance` along `direction`, a unit axis of the frame the robot stands
+/// in (of the tool frame at the start when `in_tool`), keeping its orientation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RelativeExpr {
+    pub group: String,
+    pub direction: [f64; 3],
+    /// Metres.
+    pub distance: f64,
+    pub in_tool: bool,
+    pub retreat: bool,
 }
 
 /// `pose GROUP at … [in FRAME]`.

@@ -317,3 +317,48 @@ fn a_missing_import_is_the_root_error_without_a_cascade() {
         "{errors:?}"
     );
 }
+
+#[test]
+fn panda_takes_its_groups_states_and_collision_pairs_from_its_srdf() {
+    let m = model("panda_pick_place.ctask");
+    let r = m.robot("panda").expect("the robot");
+    assert!(r.srdf.as_deref().is_some_and(|p| p.ends_with("panda.srdf")));
+    // The SRDF's chain from link0 to link8 is the seven revolute joints.
+    let arm = r.group("panda_arm").expect("the SRDF's group");
+    let GroupKind::Joints(joints) = &r.groups[arm.idx()].kind else {
+        panic!("a group of joints")
+    };
+    let names: Vec<&str> = joints
+        .iter()
+        .map(|j| r.joints[j.idx()].name.as_str())
+        .collect();
+    assert_eq!(names.len(), 7);
+    assert_eq!(names[0], "panda_joint1");
+    assert_eq!(names[6], "panda_joint7");
+    let ready = r.config(arm, "ready").expect("the SRDF's state");
+    assert_eq!(ready.values[3], -2.356);
+    let pairs = r.disabled_pairs.as_ref().expect("the SRDF's pairs");
+    let named = |a: &str, b: &str| {
+        pairs.iter().any(|(x, y)| {
+            let (x, y) = (&r.links[x.idx()].name, &r.links[y.idx()].name);
+            (x == a && y == b) || (x == b && y == a)
+        })
+    };
+    assert!(named("panda_link0", "panda_link1"));
+    assert!(named("panda_hand", "panda_leftfinger"));
+    assert!(!named("panda_link0", "panda_hand"));
+    // The hand opens and closes by the URDF's two sliding finger joints.
+    let hand = &r.hands[0];
+    assert_eq!(hand.fingers.len(), 2);
+    assert_eq!(r.joints[hand.fingers[0].idx()].name, "panda_finger_joint1");
+    assert_eq!(r.links[hand.link.idx()].name, "panda_hand");
+    // The robot starts in `ready`.
+    let w = m.world("shelf_scene").expect("the world");
+    let p = &w.scene().expect("a scene").robots[0];
+    assert_eq!(p.config.as_ref().map(|(g, _)| *g), Some(arm));
+    let t = m.task("can_to_table").expect("the task");
+    let ExprKind::Sequence(steps) = &t.body.kind else {
+        panic!("a sequence")
+    };
+    assert_eq!(steps.len(), 3);
+}

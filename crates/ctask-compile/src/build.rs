@@ -22,7 +22,7 @@ use ctask_core::{Action, ActionId};
 use ctask_geom::{Pose, ToolId};
 use ctask_robot::{
     AttachSolver, ConfigPlanning, DetachSolver, EntityRef, FrameRef, GeoCond, HandMovement,
-    MotionSettings, PoseRegion, Reach, ReachConfig, Scene, SetFact, TsrSampler,
+    MotionSettings, PoseRegion, Reach, ReachConfig, Scene, SetFact, StraightLine, TsrSampler,
 };
 use ctask_strips::{GroundAtom, ObjectId, PlanStep};
 use ctask_syntax::Span;
@@ -520,6 +520,34 @@ impl Builder {
                 )?;
                 Ok(Box::new(Reach::new(id, group.clone(), vars, s, config)))
             }
+            ExprKind::Relative(r) => {
+                let (vars, tool) = self.group(&r.group, span)?;
+                let tool = tool.ok_or_else(|| {
+                    err(
+                        format!("the group `{}` moves no hand's tool frame", r.group),
+                        span,
+                    )
+                })?;
+                let word = if r.retreat { "retreat" } else { "approach" };
+                let id = self.node(
+                    format!("{path}/{word} {} {:.3} m", r.group, r.distance),
+                    word,
+                    span,
+                    parent,
+                )?;
+                let [x, y, z] = r.direction;
+                Ok(Box::new(Primitive::new(
+                    id,
+                    Box::new(StraightLine {
+                        group: r.group.clone(),
+                        vars,
+                        tool,
+                        direction: ctask_geom::Vector3::new(x, y, z),
+                        distance: r.distance,
+                        in_tool: r.in_tool,
+                    }),
+                )))
+            }
             ExprKind::Hand { hand, open } => {
                 let r = self.robot(span)?;
                 let h = match hand {
@@ -536,15 +564,19 @@ impl Builder {
                     }
                 };
                 let mh = &r.hands[h.idx()];
-                let (var, _) = self.layout.hands[h.idx()];
+                let vars = self.layout.hands[h.idx()].0.clone();
+                let width = if *open { mh.open } else { mh.closed };
                 let word = if *open { "open" } else { "close" };
                 let id = self.node(format!("{path}/hand {word}"), "hand", span, parent)?;
                 Ok(Box::new(Primitive::new(
                     id,
                     Box::new(HandMovement {
                         group: mh.name.clone(),
-                        vars: vec![var],
-                        target: vec![if *open { mh.open } else { mh.closed }],
+                        vars,
+                        target: self.layout.finger_values(h.idx(), width),
+                        // Finger links of the robot's own close on an object and stop
+                        // there; a hand's own finger joint has no shape to stop it.
+                        stop_at_contact: !*open && !mh.fingers.is_empty(),
                     }),
                 )))
             }

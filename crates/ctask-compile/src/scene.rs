@@ -30,8 +30,17 @@ pub use ctask_geom::MAX_SHAPE_PAIRS;
 pub struct RobotLayout {
     /// The robot's variables of each model group, in the group's configuration order.
     pub group_vars: Vec<Vec<usize>>,
-    /// For each model hand: its finger variable and its tool.
-    pub hands: Vec<(usize, ctask_geom::ToolId)>,
+    /// For each model hand: its finger variables and its tool.
+    pub hands: Vec<(Vec<usize>, ctask_geom::ToolId)>,
+}
+
+impl RobotLayout {
+    /// The finger values that open hand `h` to `width`: a hand's own finger joint takes the
+    /// width, and each of the robot's finger joints its share of it.
+    pub fn finger_values(&self, h: usize, width: f64) -> Vec<f64> {
+        let n = self.hands[h].0.len().max(1);
+        vec![width / n as f64; n]
+    }
 }
 
 /// A task's scene, its start state and how the model's names map onto it.
@@ -50,8 +59,10 @@ pub fn finger_joint(hand: &str) -> String {
 }
 
 /// Builds the geometric robot. Variable order: the base (x, y, yaw) first when there is one,
-/// then the model's movable joints in order, then one finger per hand.
-pub fn build_robot(r: &model::Robot) -> Result<(Robot, RobotLayout), String> {
+/// then the model's movable joints in order, then one finger per hand that has no finger
+/// joints of the robot's own. `spheres` takes the links' shapes from the spherized URDF
+/// the robot names instead of their own.
+pub fn build_robot(r: &model::Robot, spheres: bool) -> Result<(Robot, RobotLayout), String> {
     let mut b = RobotBuilder::new(r.name.clone());
     if let Some(base) = &r.base {
         b.link(WORLD_LINK);
@@ -72,9 +83,15 @@ pub fn build_robot(r: &model::Robot) -> Result<(Robot, RobotLayout), String> {
             ],
         );
     }
-    for l in &r.links {
+    let use_spheres = spheres && r.collision.spheres.len() == r.links.len();
+    for (i, l) in r.links.iter().enumerate() {
         b.link(l.name.clone());
-        for (s, p) in &l.shapes {
+        let shapes = if use_spheres {
+            &r.collision.spheres[i]
+        } else {
+            &l.shapes
+        };
+        for (s, p) in shapes {
             b.geometry(&l.name, s.geometry(), p.geometry());
         }
     }
@@ -101,6 +118,21 @@ pub fn build_robot(r: &model::Robot) -> Result<(Robot, RobotLayout), String> {
         );
     }
     for h in &r.hands {
+        if !h.fingers.is_empty() {
+            // The robot's own finger joints open and close the hand.
+            b.tool(
+                h.name.clone(),
+                &r.links[h.link.idx()].name,
+                h.tcp.geometry(),
+            );
+            let names: Vec<&str> = h
+                .fingers
+                .iter()
+                .map(|j| r.joints[j.idx()].name.as_str())
+                .collect();
+            b.hand(h.name.clone(), &names, &h.name);
+            continue;
+        }
         let fingers = format!("{}.fingers", h.name);
         b.link(fingers.clone());
         let (lo, hi) = (h.open.min(h.closed), h.open.max(h.closed));
@@ -144,7 +176,9 @@ pub fn build_robot(r: &model::Robot) -> Result<(Robot, RobotLayout), String> {
     }
     for h in &r.hands {
         if r.group(&h.name).is_none() {
-            b.group(h.name.clone(), &[&finger_joint(&h.name)]);
+            let names = hand_joints(r, h);
+            let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+            b.group(h.name.clone(), &refs);
         }
     }
     let robot = b
@@ -161,15 +195,60 @@ pub fn build_robot(r: &model::Robot) -> Result<(Robot, RobotLayout), String> {
     }
     let mut hands = Vec::new();
     for h in &r.hands {
-        let j = robot
-            .joint_by_name(&finger_joint(&h.name))
-            .ok_or("a hand lost its finger joint")?;
+        let mut vars = Vec::new();
+        for name in hand_joints(r, h) {
+            let j = robot
+                .joint_by_name(&name)
+                .ok_or("a hand lost its finger joint")?;
+            vars.push(robot.joint(j).first_var);
+        }
         let tool = robot
             .tool_by_name(&h.name)
             .ok_or("a hand lost its tool frame")?;
-        hands.push((robot.joint(j).first_var, tool));
+        hands.push((vars, tool));
     }
     Ok((robot, RobotLayout { group_vars, hands }))
+}
+
+/// The joints that open and close a hand: the robot's finger joints, or the hand's own.
+fn hand_joints(r: &model::Robot, h: &model::Hand) -> Vec<String> {
+    if h.fingers.is_empty() {
+        vec![finger_joint(&h.name)]
+    } else {
+        h.fingers
+            .iter()
+            .map(|j| r.joints[j.idx()].name.clone())
+            .collect()
+    }
+}
+
+/// The link pairs of `robot` checked against each other: every pair but the ones the
+/// robot's SRDF disables, or, without one, the pairs three or more joints apart.
+fn checked_pairs(r: &model::Robot, robot: &Robot) -> Vec<(ctask_geom::LinkId, ctask_geom::LinkId)> {
+    let Some(disabled) = &r.disabled_pairs else {
+        return self_pairs(robot);
+    };
+    let id = |l: model::LinkId| robot.link_by_name(&r.links[l.idx()].name);
+    let off: std::collections::HashSet<(usize, usize)> = disabled
+        .iter()
+        .filter_map(|&(a, b)| {
+            let (a, b) = (id(a)?.idx(), id(b)?.idx());
+            Some((a.min(b), a.max(b)))
+        })
+        .collect();
+    let n = robot.links().len();
+    let mut pairs = Vec::new();
+    for a in 0..n {
+        for b in a + 1..n {
+            if !off.contains(&(a, b)) {
+                pairs.push((
+                    ctask_geom::LinkId::from_idx(a),
+                    ctask_geom::LinkId::from_idx(b),
+                ));
+            }
+        }
+    }
+    pairs
 }
 
 /// Links joined by at most two joints are not tested against each other: short links of a
@@ -229,7 +308,8 @@ pub fn task_world(model: &Model, task: &Task) -> Result<TaskWorld, String> {
         return Err(format!("the world `{}` has no robot", world.name));
     };
     let mr = &model.robots[rid.idx()];
-    let (robot, layout) = build_robot(mr)?;
+    let spheres = mr.collision.kind != model::CollisionKind::Hulls;
+    let (robot, layout) = build_robot(mr, spheres)?;
     if robot.links().len() > MAX_LINKS {
         return Err(format!(
             "the robot `{}` has {} links; `ctask run` plans for robots of at most {MAX_LINKS} links",
@@ -275,15 +355,29 @@ pub fn task_world(model: &Model, task: &Task) -> Result<TaskWorld, String> {
             q[0] = p.x;
             q[1] = p.y;
             q[2] = p.yaw;
+            if p.z != 0.0 {
+                robot.base_pose = Pose::translation(0.0, 0.0, p.z);
+            }
         } else {
-            robot.base_pose = Pose::new(Vector3::new(p.x, p.y, 0.0), Vector3::z() * p.yaw);
+            robot.base_pose = Pose::new(Vector3::new(p.x, p.y, p.z), Vector3::z() * p.yaw);
         }
     }
-    for (h, (var, _)) in mr.hands.iter().zip(&layout.hands) {
-        q[*var] = h.open;
+    for (i, h) in mr.hands.iter().enumerate() {
+        for (var, x) in layout.hands[i]
+            .0
+            .iter()
+            .zip(layout.finger_values(i, h.open))
+        {
+            q[*var] = x;
+        }
+    }
+    if let Some((g, values)) = placement.and_then(|p| p.config.as_ref()) {
+        for (var, x) in layout.group_vars[g.idx()].iter().zip(values) {
+            q[*var] = *x;
+        }
     }
     let mut collision = CollisionConfig {
-        self_pairs: self_pairs(&robot),
+        self_pairs: checked_pairs(mr, &robot),
     };
     let shape_pairs = collision.geometry_pairs(&robot);
     if shape_pairs > MAX_SHAPE_PAIRS {

@@ -1,6 +1,8 @@
 //! Hand movement (thesis §3.2.5): the finger joints move straight to a target setting
 //! (open or closed). The motion is checked against the fixed geometry only: closing on an
-//! object is the point of the motion, so contact with movable objects is intended.
+//! object is the point of the motion, so contact with movable objects is intended. Fingers
+//! that have shapes of their own stop where they would first touch a movable object, so a
+//! grasp closes to the object's width.
 
 use super::scene::{GeoState, Scene, Segment};
 use ctask_core::actions::EdgeSolver;
@@ -13,7 +15,13 @@ pub struct HandMovement {
     pub group: String,
     pub vars: Vec<usize>,
     pub target: Vec<f64>,
+    /// Stop short of the first contact with a movable object (closing on it).
+    pub stop_at_contact: bool,
 }
+
+/// The finger step at which closing fingers look for contact: fine enough that the grasp
+/// ends within a millimetre of the object.
+const CONTACT_STEP: f64 = 0.0005;
 
 impl EdgeSolver<Scene> for HandMovement {
     fn solve(
@@ -33,10 +41,22 @@ impl EdgeSolver<Scene> for HandMovement {
             .map(|(a, b)| (a - b) * (a - b))
             .sum::<f64>()
             .sqrt();
-        let n = ((dist / scene.max_step).ceil() as usize).max(1);
+        let step = if self.stop_at_contact {
+            CONTACT_STEP
+        } else {
+            scene.max_step
+        };
+        let n = ((dist / step).ceil() as usize).max(1);
         let model = CollisionModel::new(&scene.robot, &scene.fixed, scene.collision.clone());
         let mut ws = model.workspace();
+        let full = if self.stop_at_contact {
+            Some(scene.collision_model(from).ok()?)
+        } else {
+            None
+        };
+        let mut full_ws = full.as_ref().map(|m| m.workspace());
         let mut q = from.q.clone();
+        let mut end = self.target.clone();
         for k in 1..=n {
             let t = k as f64 / n as f64;
             for (i, v) in self.vars.iter().enumerate() {
@@ -46,9 +66,23 @@ impl EdgeSolver<Scene> for HandMovement {
             if model.config_in_collision(&scene.robot, &q, &mut ws) {
                 return None;
             }
+            if let (Some(m), Some(w)) = (&full, &mut full_ws) {
+                stats.count("collision_checks", 1);
+                if m.config_in_collision(&scene.robot, &q, w) {
+                    // The fingers touch an object: the hand stays one step short of it.
+                    if k == 1 {
+                        return None;
+                    }
+                    let t = (k - 1) as f64 / n as f64;
+                    for (i, e) in end.iter_mut().enumerate() {
+                        *e = start[i] + t * (self.target[i] - start[i]);
+                    }
+                    break;
+                }
+            }
         }
         let mut to = from.clone();
-        for (v, x) in self.vars.iter().zip(&self.target) {
+        for (v, x) in self.vars.iter().zip(&end) {
             to.q[*v] = *x;
         }
         Some((
@@ -56,7 +90,7 @@ impl EdgeSolver<Scene> for HandMovement {
             Segment::Motion {
                 group: self.group.clone(),
                 vars: self.vars.clone(),
-                path: vec![start, self.target.clone()],
+                path: vec![start, end],
             },
         ))
     }
@@ -78,6 +112,7 @@ mod tests {
             group: "hand".into(),
             vars: vec![2],
             target: vec![0.04],
+            stop_at_contact: false,
         };
         let (to, seg) = h
             .solve(
@@ -100,6 +135,7 @@ mod tests {
             group: "hand".into(),
             vars: vec![2],
             target: vec![f64::NAN],
+            stop_at_contact: false,
         };
         assert!(
             bad.solve(

@@ -17,6 +17,7 @@ pub mod samplers;
 pub mod scene;
 pub mod set_fact;
 pub mod settle;
+pub mod straight_line;
 
 pub use attach::AttachSolver;
 pub use cond::{BuiltinPred, ExternPredicates, GeoCond, Measure, NoExterns};
@@ -36,3 +37,4 @@ pub use samplers::{
 pub use scene::{EntityRef, GeoState, Held, Movable, Region, Scene, Segment};
 pub use set_fact::SetFact;
 pub use settle::settle;
+pub use straight_line::StraightLine;

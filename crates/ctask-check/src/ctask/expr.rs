@@ -525,6 +525,26 @@ impl Checker<'_> {
                     open: *setting == ast::HandSetting::Open,
                 }
             }
+            ast::ExprKind::Relative(r) => {
+                self.need_group(&r.group, ctx);
+                let distance = self.length(&r.distance);
+                if !(distance > 0.0) {
+                    self.push(Diagnostic::error(
+                        codes::BAD_SIZE,
+                        "a straight-line motion moves a positive distance",
+                        r.distance.span,
+                    ));
+                }
+                let mut direction = [0.0; 3];
+                direction[r.axis as usize] = if r.negative { -1.0 } else { 1.0 };
+                ExprKind::Relative(Box::new(RelativeExpr {
+                    group: r.group.text.as_str().to_owned(),
+                    direction,
+                    distance,
+                    in_tool: r.in_tool,
+                    retreat: r.retreat,
+                }))
+            }
             ast::ExprKind::Attach(o, h) => {
                 let want = EntityType::kind(EntityKind::Object);
                 let object = self.term_path(o, &want, ctx, &|| "`attach`".into());

@@ -254,6 +254,9 @@ struct Global {
     /// When the name is a joint group's: the configurations some robot gives the first
     /// group of the name among its groups (the one `move NAME to CONFIG` means).
     configs: FastSet<String>,
+    /// Whether some robot has a group of the name that no definition here makes (one of
+    /// its SRDF file's).
+    described_group: bool,
 }
 
 /// A world entity as the checker resolves names to it: its definition and the definition
@@ -610,10 +613,19 @@ impl Names {
     /// Whether some robot has a joint group `name` (a chain, a group or its base).
     pub(crate) fn is_group(&self, name: &str) -> bool {
         self.globals.get(name).is_some_and(|g| {
-            g.defs
-                .iter()
-                .any(|d| GROUP_KINDS.contains(&self.defs[d.idx()].kind))
+            g.described_group
+                || g.defs
+                    .iter()
+                    .any(|d| GROUP_KINDS.contains(&self.defs[d.idx()].kind))
         })
+    }
+
+    /// Records a joint group a robot's SRDF file describes, which has no definition here.
+    pub(crate) fn declare_described_group(&mut self, name: &str) {
+        self.globals
+            .entry(name.to_string())
+            .or_default()
+            .described_group = true;
     }
 
     /// Every name of a joint group of any robot, in no particular order (for "did you
@@ -622,9 +634,10 @@ impl Names {
         self.globals
             .iter()
             .filter(|(_, g)| {
-                g.defs
-                    .iter()
-                    .any(|d| GROUP_KINDS.contains(&self.defs[d.idx()].kind))
+                g.described_group
+                    || g.defs
+                        .iter()
+                        .any(|d| GROUP_KINDS.contains(&self.defs[d.idx()].kind))
             })
             .map(|(n, _)| n.as_str())
     }
@@ -1198,6 +1211,7 @@ impl<'a> Builder<'a> {
                     Some(robot),
                 );
             }
+            ast::RobotPart::Collision(_) => {}
         }
     }
 
@@ -1459,6 +1473,9 @@ impl<'a> Builder<'a> {
                                 &h.on,
                                 &[DefKind::Chain, DefKind::Group, DefKind::Joint],
                             );
+                            for f in h.fingers.iter().flat_map(|(f, _)| f) {
+                                self.use_strict(f, &[DefKind::Joint]);
+                            }
                         }
                         ast::RobotPart::Group(_, members, _) => {
                             for m in members {
@@ -1468,6 +1485,7 @@ impl<'a> Builder<'a> {
                         ast::RobotPart::Config(c) => {
                             self.use_strict(&c.group, GROUP_KINDS);
                         }
+                        ast::RobotPart::Collision(_) => {}
                     }
                 }
             }
@@ -1476,8 +1494,11 @@ impl<'a> Builder<'a> {
                 ast::WorldKind::Scene(parts) => {
                     for p in parts {
                         match p {
-                            ast::WorldPart::Robot(r, _, _) => {
+                            ast::WorldPart::Robot(r, _, config, _) => {
                                 self.use_strict(r, &[DefKind::Robot]);
+                                if let Some(c) = config {
+                                    self.use_strict(c, &[DefKind::Config]);
+                                }
                             }
                             ast::WorldPart::Entity(e) => {
                                 self.shape(&e.shape);
@@ -1693,6 +1714,9 @@ impl<'a> Builder<'a> {
                 if let Some(h) = h {
                     self.use_strict(h, &[DefKind::Hand]);
                 }
+            }
+            ExprKind::Relative(r) => {
+                self.use_strict(&r.group, GROUP_KINDS);
             }
             ExprKind::Attach(o, h) => {
                 self.use_name(o.head(), VALUE_KINDS);

@@ -5,7 +5,7 @@
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use ctask_geom::urdf;
+use ctask_geom::{srdf, urdf};
 use ctask_syntax::ctask::ast;
 use ctask_syntax::pddl::hash::{FastMap, FastSet};
 use ctask_syntax::{Diagnostic, FileId, Span};
@@ -40,6 +40,8 @@ struct Build {
     /// parts are added: an offset longer than that is suspicious, and summing every part at
     /// each offset would cost a robot of many chains the square of its size.
     length: f64,
+    /// The SRDF's end effectors: name, the link a hand on it mounts on, its finger joints.
+    end_effectors: Vec<(String, LinkId, Vec<JointId>)>,
 }
 
 fn norm(t: [f64; 3]) -> f64 {
@@ -70,12 +72,24 @@ impl Checker<'_> {
             groups: Vec::new(),
             hands: Vec::new(),
             configs: Vec::new(),
+            srdf: None,
+            disabled_pairs: None,
+            collision: CollisionModelChoice::default(),
         };
+        let mut end_effectors = Vec::new();
         if let Some(u) = &r.urdf
             && let Some(id) = self.load_file(file, u, "URDF file")
         {
             robot.source = RobotSource::Urdf(self.sources.get(id).path.clone());
-            self.urdf(id, u.span, &mut robot);
+            let read = self.urdf(id, u.span, &mut robot);
+            if let Some(s) = &r.srdf
+                && let Some(sid) = self.load_file(file, s, "SRDF file")
+            {
+                robot.srdf = Some(self.sources.get(sid).path.clone());
+                if let Some(read) = read {
+                    end_effectors = self.srdf(sid, s.span, &read, &mut robot);
+                }
+            }
         }
         // Chains remember their last link, so hands and later chains can mount on them.
         let mut b = Build {
@@ -92,6 +106,7 @@ impl Checker<'_> {
                     .iter()
                     .map(|l| shapes_length(&l.shapes))
                     .sum::<f64>(),
+            end_effectors,
         };
         debug_assert_eq!(b.id.idx(), self.model.robots.len());
         for (i, j) in robot.joints.iter().enumerate() {
@@ -103,6 +118,14 @@ impl Checker<'_> {
         }
         for i in 0..robot.groups.len() {
             self.group_added(&mut b, &robot, i);
+        }
+        // The SRDF's groups and states.
+        for g in &robot.groups {
+            self.names.declare_described_group(&g.name);
+        }
+        for c in &robot.configs {
+            self.names
+                .declare_robot_config(b.id, c.group, &c.name, c.span);
         }
         let mut base_span: Option<Span> = None;
         for part in &r.parts {
@@ -131,6 +154,7 @@ impl Checker<'_> {
                     self.group_added(&mut b, &robot, robot.groups.len() - 1);
                 }
                 ast::RobotPart::Chain(c) => self.chain(c, &mut robot, &mut b),
+                ast::RobotPart::Collision(c) => self.collision(file, c, &mut robot),
                 _ => {}
             }
         }
@@ -161,6 +185,55 @@ impl Checker<'_> {
             }
         }
         self.model.robots.push(robot);
+    }
+
+    /// The collision model a robot chooses: its own shapes, or the spheres of a spherized
+    /// URDF of the same links (a link the file lacks gets no spheres).
+    fn collision(&mut self, file: FileId, c: &ast::CollisionDef, robot: &mut Robot) {
+        robot.collision.kind = match c.kind {
+            ast::CollisionKind::Hulls => CollisionKind::Hulls,
+            ast::CollisionKind::Spheres => CollisionKind::Spheres,
+        };
+        let Some(path) = &c.spheres else {
+            if c.kind == ast::CollisionKind::Spheres {
+                self.push(Diagnostic::error(
+                    codes::WRONG_ARITY,
+                    "`collision spheres` names the spherized URDF file its spheres come from",
+                    c.span,
+                ));
+            }
+            return;
+        };
+        if c.kind == ast::CollisionKind::Hulls {
+            self.push(Diagnostic::error(
+                codes::WRONG_ARITY,
+                "`collision hulls` takes the robot's own meshes and names no file",
+                path.span,
+            ));
+            return;
+        }
+        let Some(id) = self.load_file(file, path, "URDF file") else {
+            return;
+        };
+        let mut spheres = Robot {
+            links: Vec::new(),
+            joints: Vec::new(),
+            ..robot.clone()
+        };
+        self.urdf(id, path.span, &mut spheres);
+        robot.collision.spheres_file = Some(self.sources.get(id).path.clone());
+        robot.collision.spheres = robot
+            .links
+            .iter()
+            .map(|l| {
+                spheres
+                    .links
+                    .iter()
+                    .find(|s| s.name == l.name)
+                    .map(|s| s.shapes.clone())
+                    .unwrap_or_default()
+            })
+            .collect();
     }
 
     /// Warns about an offset (a tool frame, a chain's mount) longer than everything else of
@@ -535,7 +608,14 @@ impl Checker<'_> {
     }
 
     fn hand(&mut self, h: &ast::HandDef, robot: &mut Robot, b: &Build) {
-        let Some((link, chain)) = self.mount(&h.on, robot, b, "chain or link") else {
+        // A hand on an SRDF end effector mounts on its parent link, with the end
+        // effector's sliding joints as its fingers unless it names its own.
+        let ee = b.end_effectors.iter().find(|e| e.0 == h.on.text);
+        let mounted = match ee {
+            Some((_, link, _)) => Some((*link, None)),
+            None => self.mount(&h.on, robot, b, "chain or link"),
+        };
+        let Some((link, chain)) = mounted else {
             return;
         };
         let group = match chain {
@@ -582,6 +662,11 @@ impl Checker<'_> {
             );
             return;
         }
+        let fingers = match (&h.fingers, ee) {
+            (Some((names, span)), _) => self.fingers(names, *span, open, closed, robot, b),
+            (None, Some((_, _, f))) if (1..=2).contains(&f.len()) => f.clone(),
+            (None, _) => Vec::new(),
+        };
         let k = HandId::from_idx(robot.hands.len());
         self.names.declare_robot_hand(b.id, &h.name.text, k);
         robot.hands.push(Hand {
@@ -590,9 +675,78 @@ impl Checker<'_> {
             group,
             open,
             closed,
+            fingers,
             tcp,
             span: h.name.span,
         });
+    }
+
+    /// The finger joints of a hand: one or two prismatic joints of the robot, each able to
+    /// move its share of the opening (half of it when there are two).
+    fn fingers(
+        &mut self,
+        names: &[ast::Ident],
+        span: Span,
+        open: f64,
+        closed: f64,
+        robot: &Robot,
+        b: &Build,
+    ) -> Vec<JointId> {
+        if names.is_empty() || names.len() > 2 {
+            self.push(Diagnostic::error(
+                codes::WRONG_ARITY,
+                "a hand has one or two finger joints",
+                span,
+            ));
+            return Vec::new();
+        }
+        let share = names.len() as f64;
+        let mut out = Vec::new();
+        for n in names {
+            let Some(j) = self.names.robot_joint(b.id, &n.text) else {
+                if self.diags_full() {
+                    self.count_dropped_error();
+                } else {
+                    let cands: Vec<&str> = robot.joints.iter().map(|j| j.name.as_str()).collect();
+                    self.unknown(codes::UNKNOWN_ROBOT_PART, "joint", n, cands);
+                }
+                continue;
+            };
+            let joint = &robot.joints[j.idx()];
+            if joint.kind != JointKind::Prismatic {
+                self.push(Diagnostic::error(
+                    codes::WRONG_TYPE,
+                    format!(
+                        "the finger joint `{}` is not prismatic; a hand's fingers slide",
+                        n.text
+                    ),
+                    n.span,
+                ));
+                continue;
+            }
+            let l = joint.limits;
+            for w in [open, closed] {
+                if !(l.lo - 1e-9..=l.hi + 1e-9).contains(&(w / share)) {
+                    self.push(Diagnostic::error(
+                        codes::OUT_OF_LIMITS,
+                        format!(
+                            "the finger joint `{}` cannot move to {:.4} (its limits are {:.4}..{:.4}), the share of the opening {w:.4}",
+                            n.text,
+                            w / share,
+                            l.lo,
+                            l.hi
+                        ),
+                        n.span,
+                    ));
+                    break;
+                }
+            }
+            out.push(j);
+        }
+        if out.len() != names.len() {
+            return Vec::new();
+        }
+        out
     }
 
     fn config(&mut self, c: &ast::ConfigDef, robot: &mut Robot, b: &Build) {
@@ -717,7 +871,7 @@ impl Checker<'_> {
 
     /// Fills `robot` with the links and joints of the URDF file `id`; errors point at `at`.
     /// A file is read into links and joints once, however many robots name it.
-    fn urdf(&mut self, id: FileId, at: Span, robot: &mut Robot) {
+    fn urdf(&mut self, id: FileId, at: Span, robot: &mut Robot) -> Option<Arc<urdf::Urdf>> {
         let built = match self.urdfs.get(&id) {
             Some(b) => b.clone(),
             None => {
@@ -727,6 +881,7 @@ impl Checker<'_> {
                     // other problems would be.
                     Arc::new(BuiltUrdf {
                         parts: None,
+                        urdf: None,
                         problems: vec![(
                             codes::TOO_MUCH_REFERENCED,
                             format!(
@@ -756,6 +911,128 @@ impl Checker<'_> {
                 })
                 .collect();
         }
+        built.urdf.clone()
+    }
+
+    /// Takes the SRDF file `id`'s groups (their movable joints), named states (as
+    /// configurations) and disabled collision pairs into `robot`, built from `urdf`. Problems
+    /// are errors at `at`, the robot's SRDF path.
+    fn srdf(
+        &mut self,
+        id: FileId,
+        at: Span,
+        urdf: &urdf::Urdf,
+        robot: &mut Robot,
+    ) -> Vec<(String, LinkId, Vec<JointId>)> {
+        let srdf = match srdf::Srdf::read(&self.sources.get(id).text) {
+            Ok(s) => s,
+            Err(e) => {
+                self.push(Diagnostic::error(
+                    codes::BAD_URDF,
+                    format!("this SRDF file is broken: {e}"),
+                    at,
+                ));
+                return Vec::new();
+            }
+        };
+        for e in srdf.check(urdf) {
+            self.push(Diagnostic::error(
+                codes::BAD_URDF,
+                format!("this SRDF file does not fit its URDF: {e}"),
+                at,
+            ));
+        }
+        for g in &srdf.groups {
+            let Ok(parts) = srdf.group_parts(&g.name, urdf) else {
+                continue;
+            };
+            let joints: Vec<JointId> = parts
+                .joints
+                .iter()
+                .filter(|&&j| {
+                    robot
+                        .joints
+                        .get(j)
+                        .is_some_and(|j| j.kind != JointKind::Fixed)
+                })
+                .map(|&j| JointId::from_idx(j))
+                .collect();
+            if joints.is_empty() || robot.group(&g.name).is_some() {
+                continue;
+            }
+            robot.groups.push(Group {
+                name: g.name.clone(),
+                kind: GroupKind::Joints(joints),
+                span: at,
+            });
+        }
+        for s in &srdf.group_states {
+            let Some(g) = robot.group(&s.group) else {
+                continue;
+            };
+            let GroupKind::Joints(joints) = &robot.groups[g.idx()].kind else {
+                continue;
+            };
+            let mut values = Vec::with_capacity(joints.len());
+            for j in joints {
+                let joint = &robot.joints[j.idx()];
+                match s.values.iter().find(|(n, _)| *n == joint.name) {
+                    Some((_, v)) if v.len() == 1 && joint.limits.contains(v[0]) => {
+                        values.push(v[0])
+                    }
+                    _ => break,
+                }
+            }
+            if values.len() != joints.len() {
+                self.push(Diagnostic::error(
+                    codes::BAD_URDF,
+                    format!(
+                        "the SRDF state `{}` of `{}` does not give every joint of the group one value within its limits",
+                        s.name, s.group
+                    ),
+                    at,
+                ));
+                continue;
+            }
+            if robot.config(g, &s.name).is_none() {
+                robot.configs.push(Config {
+                    name: s.name.clone(),
+                    group: g,
+                    values,
+                    span: at,
+                });
+            }
+        }
+        let link = |name: &str| robot.links.iter().position(|l| l.name == name);
+        robot.disabled_pairs = Some(
+            srdf.disabled_collisions
+                .iter()
+                .filter_map(|p| {
+                    Some((
+                        LinkId::from_idx(link(&p.link1)?),
+                        LinkId::from_idx(link(&p.link2)?),
+                    ))
+                })
+                .collect(),
+        );
+        srdf.end_effectors
+            .iter()
+            .filter_map(|e| {
+                let fingers = srdf
+                    .group_parts(&e.group, urdf)
+                    .ok()?
+                    .joints
+                    .into_iter()
+                    .filter(|&j| robot.joints[j].kind == JointKind::Prismatic)
+                    .map(JointId::from_idx)
+                    .collect();
+                Some((
+                    e.name.clone(),
+                    LinkId::from_idx(link(&e.parent_link)?),
+                    fingers,
+                ))
+            })
+            .collect()
     }
 
     /// Reads the URDF file `id` (ctask-geom's reader) and its collision meshes (through
@@ -766,6 +1043,7 @@ impl Checker<'_> {
         let Some(mut u) = read.urdf else {
             return BuiltUrdf {
                 parts: None,
+                urdf: None,
                 problems,
             };
         };
@@ -785,6 +1063,7 @@ impl Checker<'_> {
         problems.extend(mesh_problems.iter().map(problem));
         BuiltUrdf {
             parts: Some(parts(&u)),
+            urdf: Some(Arc::new(u)),
             problems,
         }
     }
@@ -796,6 +1075,8 @@ impl Checker<'_> {
 #[derive(Debug)]
 pub(super) struct BuiltUrdf {
     parts: Option<(Vec<Link>, Vec<Joint>)>,
+    /// The file as read, for the SRDF that names its parts.
+    urdf: Option<Arc<urdf::Urdf>>,
     problems: Vec<(&'static str, String)>,
 }
 

@@ -220,7 +220,7 @@ impl Checker<'_> {
         let resolved: Vec<bool> = poses.iter().map(Option::is_some).collect();
         self.check_placements(&scene.entities, &resolved);
         for p in parts {
-            let ast::WorldPart::Robot(name, at, span) = p else {
+            let ast::WorldPart::Robot(name, at, config, span) = p else {
                 continue;
             };
             let Some(def) = self.lookup(name, &[DefKind::Robot], "robot", &[]) else {
@@ -237,11 +237,12 @@ impl Checker<'_> {
                 );
             }
             robot_span.get_or_insert(*span);
-            let (mut x, mut y, mut yaw) = (0.0, 0.0, 0.0);
+            let (mut x, mut y, mut z, mut yaw) = (0.0, 0.0, 0.0, 0.0);
             if let Some(at) = at {
-                let t = self.position(&at.position, &[2]);
+                let t = self.position(&at.position, &[2, 3]);
                 x = t[0];
                 y = t[1];
+                z = t[2];
                 if let Some((r, _)) = &at.rotation {
                     yaw = self.rotation(r, t, true).yaw();
                 }
@@ -261,15 +262,39 @@ impl Checker<'_> {
                     at.position.span,
                 ));
             }
+            let config = config
+                .as_ref()
+                .and_then(|c| self.start_config(def.index, c));
             scene.robots.push(RobotPlacement {
                 robot,
                 x,
                 y,
+                z,
                 yaw,
+                config,
                 span: *span,
             });
         }
         scene
+    }
+
+    /// The named configuration a robot starts in: the first of that name among its groups'.
+    fn start_config(&mut self, robot: usize, name: &ast::Ident) -> Option<(GroupId, Vec<f64>)> {
+        let r = self.model.robots.get(robot)?;
+        if let Some(c) = r.configs.iter().find(|c| c.name == name.text) {
+            return Some((c.group, c.values.clone()));
+        }
+        let container = format!("the robot `{}`", r.name);
+        let cands: Vec<String> = r.configs.iter().map(|c| c.name.clone()).collect();
+        let cands: Vec<&str> = cands.iter().map(String::as_str).collect();
+        self.unknown_in(
+            codes::UNKNOWN_ROBOT_PART,
+            &container,
+            "configuration",
+            name,
+            cands,
+        );
+        None
     }
 
     /// The world pose of an entity placed `on` a surface at `(x, y)` from the surface's

@@ -315,9 +315,28 @@ pub enum ItemKind {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Robot {
     pub name: Ident,
-    /// `= urdf "path"`.
+    /// `= urdf "path"` or `from urdf "path"`.
     pub urdf: Option<StrLit>,
+    /// `srdf "path"` after the URDF file.
+    pub srdf: Option<StrLit>,
     pub parts: Vec<RobotPart>,
+}
+
+/// Which collision model a robot plans and is validated with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CollisionKind {
+    /// The URDF's collision meshes as convex hulls.
+    Hulls,
+    /// The spheres of a spherized URDF.
+    Spheres,
+}
+
+/// `collision hulls` or `collision spheres "file"`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CollisionDef {
+    pub kind: CollisionKind,
+    pub spheres: Option<StrLit>,
+    pub span: Span,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -329,6 +348,7 @@ pub enum RobotPart {
     /// `group NAME = [a, b]`.
     Group(Ident, Vec<Ident>, Span),
     Config(ConfigDef),
+    Collision(CollisionDef),
 }
 
 /// `chain NAME from PARENT [at …] { joint … }`.
@@ -381,6 +401,8 @@ pub struct HandDef {
     pub open: Option<Number>,
     pub closed: Option<Number>,
     pub tcp: Option<At>,
+    /// `fingers [joint, …]`: the joints the hand opens and closes by.
+    pub fingers: Option<(Vec<Ident>, Span)>,
     pub span: Span,
 }
 
@@ -408,8 +430,8 @@ pub enum WorldKind {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum WorldPart {
-    /// `robot NAME [at …]`.
-    Robot(Ident, Option<At>, Span),
+    /// `robot NAME [at …] [config NAME]`.
+    Robot(Ident, Option<At>, Option<Ident>, Span),
     Entity(EntityDef),
 }
 
@@ -629,6 +651,8 @@ pub enum ExprKind {
     Tsr(Ident, Vec<Field>, Box<Opts>),
     /// `hand [HAND] open|close`.
     Hand(Option<Ident>, HandSetting),
+    /// `approach GROUP along AXIS DIST [in tool]`, `retreat …`.
+    Relative(Box<RelativeMove>),
     /// `attach OBJECT to HAND`.
     Attach(Path, Ident),
     /// `detach OBJECT [onto SURFACE]`.
@@ -648,6 +672,21 @@ pub struct MoveTo {
     pub group: Ident,
     pub target: MoveTarget,
     pub opts: Opts,
+}
+
+/// A straight line of the tool frame: `approach`/`retreat GROUP along AXIS DIST [in tool]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RelativeMove {
+    /// `retreat` rather than `approach` (the same motion; the word says what it is for).
+    pub retreat: bool,
+    pub group: Ident,
+    /// The axis index (0 x, 1 y, 2 z) and whether it is negated.
+    pub axis: u8,
+    pub negative: bool,
+    pub axis_span: Span,
+    pub distance: Number,
+    /// The axis is the tool's rather than the robot base's.
+    pub in_tool: bool,
 }
 
 /// `pose GROUP at … [in FRAME]`.

@@ -375,6 +375,7 @@ const ACTION_STARTS: &[Rule] = &[
     Rule::poses,
     Rule::tsr,
     Rule::hand_move,
+    Rule::relative,
     Rule::attach,
     Rule::detach,
     Rule::plan,
@@ -426,7 +427,16 @@ fn describe(r: Rule) -> Option<&'static str> {
         extern_decl | k_extern => "`extern`",
         action | k_action => "`action`",
         task | k_task => "`task`",
-        urdf_src => "`=`",
+        urdf_src => "`=` or `from`",
+        srdf_src | k_srdf => "`srdf`",
+        collision | k_collision => "`collision`",
+        collision_kind => "a collision model (`hulls`, `spheres`)",
+        fingers | k_fingers => "`fingers`",
+        relative => "`approach` or `retreat`",
+        k_approach => "`approach`",
+        k_retreat => "`retreat`",
+        k_along => "`along`",
+        k_tool => "`tool`",
         robot_body | world_body => "`{`",
         base | k_base => "`base`",
         chain | k_chain => "`chain`",
@@ -1003,11 +1013,20 @@ impl Conv<'_> {
     fn robot(&mut self, p: P) -> Option<Robot> {
         let mut name = None;
         let mut urdf = None;
+        let mut srdf = None;
         let mut parts = Vec::new();
         for c in p.into_inner() {
             match c.as_rule() {
                 Rule::ident => name = Some(self.ident(c)),
-                Rule::urdf_src => urdf = child(c, Rule::string).map(|x| self.string(x)),
+                Rule::urdf_src => {
+                    for x in c.into_inner() {
+                        match x.as_rule() {
+                            Rule::string => urdf = Some(self.string(x)),
+                            Rule::srdf_src => srdf = child(x, Rule::string).map(|y| self.string(y)),
+                            _ => {}
+                        }
+                    }
+                }
                 Rule::robot_body => {
                     let inner = c.into_inner();
                     parts.reserve_exact(inner.len());
@@ -1023,6 +1042,7 @@ impl Conv<'_> {
         Some(Robot {
             name: name?,
             urdf,
+            srdf,
             parts,
         })
     }
@@ -1064,6 +1084,7 @@ impl Conv<'_> {
                 let mut open: Option<Number> = None;
                 let mut closed: Option<Number> = None;
                 let mut tcp: Option<At> = None;
+                let mut fingers: Option<(Vec<Ident>, Span)> = None;
                 for c in p.into_inner() {
                     let cspan = self.span(&c);
                     match c.as_rule() {
@@ -1088,6 +1109,15 @@ impl Conv<'_> {
                             }
                             tcp = Some(self.at(c));
                         }
+                        Rule::fingers => {
+                            if let Some((_, first)) = &fingers {
+                                let first = *first;
+                                self.duplicate("`fingers`", cspan, first);
+                                continue;
+                            }
+                            let names = child(c, Rule::names).map(|n| self.idents(n));
+                            fingers = Some((names.unwrap_or_default(), cspan));
+                        }
                         _ => {}
                     }
                 }
@@ -1098,6 +1128,28 @@ impl Conv<'_> {
                     open,
                     closed,
                     tcp,
+                    fingers,
+                    span,
+                })
+            }
+            Rule::collision => {
+                let mut kind = CollisionKind::Hulls;
+                let mut spheres = None;
+                for c in p.into_inner() {
+                    match c.as_rule() {
+                        Rule::collision_kind => {
+                            kind = match c.as_str() {
+                                "spheres" => CollisionKind::Spheres,
+                                _ => CollisionKind::Hulls,
+                            }
+                        }
+                        Rule::string => spheres = Some(self.string(c)),
+                        _ => {}
+                    }
+                }
+                RobotPart::Collision(CollisionDef {
+                    kind,
+                    spheres,
                     span,
                 })
             }
@@ -1239,15 +1291,17 @@ impl Conv<'_> {
         match x.as_rule() {
             Rule::robot_at => {
                 let mut id = None;
+                let mut config = None;
                 let mut at = None;
                 for y in x.into_inner() {
                     match y.as_rule() {
-                        Rule::ident => id = Some(self.ident(y)),
+                        Rule::ident if id.is_none() => id = Some(self.ident(y)),
+                        Rule::ident => config = Some(self.ident(y)),
                         Rule::at => at = Some(self.at(y)),
                         _ => {}
                     }
                 }
-                Some(WorldPart::Robot(id?, at, xspan))
+                Some(WorldPart::Robot(id?, at, config, xspan))
             }
             Rule::entity => self.entity(x).map(WorldPart::Entity),
             _ => None,
@@ -1565,6 +1619,43 @@ impl Conv<'_> {
                         Box::new(opts),
                     ),
                     _ => ExprKind::Tsr(group, fields, Box::new(opts)),
+                }
+            }
+            Rule::relative => {
+                let mut retreat = false;
+                let mut group = None;
+                let mut axis = (2u8, false, span);
+                let mut distance = None;
+                let mut in_tool = false;
+                for c in p.into_inner() {
+                    match c.as_rule() {
+                        Rule::k_retreat => retreat = true,
+                        Rule::ident => group = Some(self.ident(c)),
+                        Rule::axis_name => {
+                            let s = c.as_str();
+                            let a = match s.trim_start_matches('-') {
+                                "x" => 0,
+                                "y" => 1,
+                                _ => 2,
+                            };
+                            axis = (a, s.starts_with('-'), self.span(&c));
+                        }
+                        Rule::number => distance = Some(self.number(c)),
+                        Rule::k_tool => in_tool = true,
+                        _ => {}
+                    }
+                }
+                match distance {
+                    Some(distance) => ExprKind::Relative(Box::new(RelativeMove {
+                        retreat,
+                        group: group.unwrap_or(unnamed(span)),
+                        axis: axis.0,
+                        negative: axis.1,
+                        axis_span: axis.2,
+                        distance,
+                        in_tool,
+                    })),
+                    None => ExprKind::Sequence(Vec::new()),
                 }
             }
             Rule::hand_move => {
@@ -1927,6 +2018,7 @@ fn is_expr(r: Rule) -> bool {
             | pose
             | tsr
             | hand_move
+            | relative
             | attach
             | detach
             | set_fact
