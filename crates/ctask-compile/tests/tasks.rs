@@ -159,6 +159,29 @@ fn three_glasses_end_in_the_bin() {
 }
 
 #[test]
+fn the_panda_picks_the_can_from_the_shelf_with_its_own_fingers() {
+    let r = assert_solved_and_valid("panda_pick_place.ctask", "can_to_table", 1);
+    let names = segment_names(&r);
+    let at = |part: &str| {
+        names
+            .iter()
+            .position(|n| n.contains(part))
+            .unwrap_or_else(|| panic!("no `{part}` in {names:#?}"))
+    };
+    assert!(at("hand close") < at("attach can"));
+    assert!(at("attach can") < at("retreat panda_arm 0.150 m"));
+    assert!(at("detach can") < at("retreat panda_arm 0.080 m"));
+    // The two finger joints close on the can, 6 cm wide, and stop short of it.
+    let close = &r.segments[at("hand close")].1;
+    let ctask_robot::Segment::Motion { path, vars, .. } = close else {
+        panic!("the hand moves")
+    };
+    assert_eq!(vars.len(), 2);
+    let end = path.last().expect("a path");
+    assert!(end.iter().all(|f| (0.030..0.031).contains(f)), "{end:?}");
+}
+
+#[test]
 fn four_of_five_other_seeds_solve_every_task() {
     let tasks = [
         ("pick_place.ctask", "move_glass"),

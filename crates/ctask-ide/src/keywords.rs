@@ -7,6 +7,15 @@ pub use ctask_syntax::ctask::ITEM_KEYWORDS;
 /// Keywords inside items (actions, robots, worlds, conditions).
 pub const KEYWORDS: &[&str] = &[
     "urdf",
+    "srdf",
+    "fingers",
+    "collision",
+    "hulls",
+    "spheres",
+    "approach",
+    "retreat",
+    "along",
+    "tool",
     "base",
     "planar",
     "chain",
