@@ -43,7 +43,7 @@ enum Which {
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-enum PlannerKind {
+pub(crate) enum PlannerKind {
     RrtConnect,
     Rrt,
     Prm,
@@ -51,40 +51,42 @@ enum PlannerKind {
 }
 
 #[derive(clap::Args, Debug)]
-struct MotionArgs {
-    /// The suite file (format motion-anchor-suite/1).
-    problems: PathBuf,
+pub(crate) struct MotionArgs {
+    /// The suite file (format motion-anchor-suite/1, or mbm-suite/1 for the
+    /// MotionBenchMaker suite).
+    pub(crate) problems: PathBuf,
     #[arg(long, value_enum, default_value = "rrt-connect")]
-    planner: PlannerKind,
+    pub(crate) planner: PlannerKind,
     /// Runs per problem, with seeds first-seed .. first-seed + N - 1.
     #[arg(long, default_value_t = 10)]
-    seeds: u64,
+    pub(crate) seeds: u64,
     #[arg(long, default_value_t = 1)]
-    first_seed: u64,
+    pub(crate) first_seed: u64,
     /// Only these problems (repeatable); default all.
     #[arg(long = "problem", value_name = "ID")]
-    only: Vec<String>,
-    /// CPU-time limit per solve in seconds; default the suite's `time_limit_s`.
+    pub(crate) only: Vec<String>,
+    /// CPU-time limit per solve in seconds; default the suite's `time_limit_s` (10 s for
+    /// mbm-suite/1, which has none).
     #[arg(long, value_name = "S")]
-    time_limit: Option<f64>,
+    pub(crate) time_limit: Option<f64>,
     /// Multiplies the suite's planner_range (RRT-Connect, RRT): a tuning knob; the default 1
     /// uses the suite's value, as the OMPL runner does.
     #[arg(long, default_value_t = 1.0, value_name = "F")]
-    range_scale: f64,
+    pub(crate) range_scale: f64,
     /// Write the rows here instead of standard output.
     #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
+    pub(crate) out: Option<PathBuf>,
     /// Print 0/1 validity for each state (one per line, space separated) of this file, for
     /// the single problem given with --problem, instead of planning.
     #[arg(long, value_name = "FILE")]
-    check_states: Option<PathBuf>,
+    pub(crate) check_states: Option<PathBuf>,
 }
 
-const HEADER: &str = "problem\tplanner\tseed\tsolved\ttime_s\tvalidity_checks\traw_len\tsimp_len\tfinal_path_valid\tmotion_checks\tnodes\traw_states\tsimp_states\tsimp_time_s\tsimp_checks\traw_xy_len\tsimp_xy_len\twall_s\tstatus";
+pub(crate) const HEADER: &str = "problem\tplanner\tseed\tsolved\ttime_s\tvalidity_checks\traw_len\tsimp_len\tfinal_path_valid\tmotion_checks\tnodes\traw_states\tsimp_states\tsimp_time_s\tsimp_checks\traw_xy_len\tsimp_xy_len\twall_s\tstatus";
 
 /// Process CPU time: the suite's time limit and `time_s` are on this clock, as in the OMPL
 /// runner, so that a busy machine does not distort the comparison.
-fn cpu_now() -> Duration {
+pub(crate) fn cpu_now() -> Duration {
     static START: std::sync::OnceLock<Instant> = std::sync::OnceLock::new();
     match cpu_time::ProcessTime::try_now() {
         Ok(t) => t.as_duration(),
@@ -114,6 +116,9 @@ fn motion(a: MotionArgs) -> ExitCode {
         Ok(t) => t,
         Err(e) => return fail(format!("{}: {e}", a.problems.display())),
     };
+    if ctask_motion::mbm::is_mbm_suite(&text) {
+        return crate::mbm::motion(&a, &text);
+    }
     let suite = match parse_suite(&text) {
         Ok(s) => s,
         Err(e) => return fail(format!("{}: {e}", a.problems.display())),
@@ -151,12 +156,7 @@ fn motion(a: MotionArgs) -> ExitCode {
         },
         None => Box::new(std::io::stdout().lock()),
     };
-    let planner_name = match a.planner {
-        PlannerKind::RrtConnect => "rrt-connect",
-        PlannerKind::Rrt => "rrt",
-        PlannerKind::Prm => "prm",
-        PlannerKind::Cbirrt => "cbirrt",
-    };
+    let planner_name = planner_name(a.planner);
     if writeln!(out, "{HEADER}").is_err() {
         return fail("cannot write the results");
     }
@@ -199,30 +199,30 @@ fn motion(a: MotionArgs) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-struct Row {
-    problem: String,
-    planner: &'static str,
-    seed: u64,
-    solved: bool,
-    time_s: f64,
-    checks: u64,
-    raw_len: f64,
-    simp_len: f64,
-    final_valid: i32,
-    motions: u64,
-    nodes: u64,
-    raw_states: usize,
-    simp_states: usize,
-    simp_time_s: f64,
-    simp_checks: u64,
-    raw_xy: f64,
-    simp_xy: f64,
-    wall_s: f64,
-    status: String,
+pub(crate) struct Row {
+    pub(crate) problem: String,
+    pub(crate) planner: &'static str,
+    pub(crate) seed: u64,
+    pub(crate) solved: bool,
+    pub(crate) time_s: f64,
+    pub(crate) checks: u64,
+    pub(crate) raw_len: f64,
+    pub(crate) simp_len: f64,
+    pub(crate) final_valid: i32,
+    pub(crate) motions: u64,
+    pub(crate) nodes: u64,
+    pub(crate) raw_states: usize,
+    pub(crate) simp_states: usize,
+    pub(crate) simp_time_s: f64,
+    pub(crate) simp_checks: u64,
+    pub(crate) raw_xy: f64,
+    pub(crate) simp_xy: f64,
+    pub(crate) wall_s: f64,
+    pub(crate) status: String,
 }
 
 impl Row {
-    fn tsv(&self) -> String {
+    pub(crate) fn tsv(&self) -> String {
         let f = |v: f64| {
             if v.is_finite() {
                 format!("{v:.6}")
@@ -266,6 +266,31 @@ fn xy_length(space: &AnySpace, path: &[Vec<f64>]) -> f64 {
     }
 }
 
+/// The name of `kind`, as the rows give it.
+pub(crate) fn planner_name(kind: PlannerKind) -> &'static str {
+    match kind {
+        PlannerKind::RrtConnect => "rrt-connect",
+        PlannerKind::Rrt => "rrt",
+        PlannerKind::Prm => "prm",
+        PlannerKind::Cbirrt => "cbirrt",
+    }
+}
+
+/// The planner of `kind`, with `range` for the RRTs.
+pub(crate) fn planner_of(kind: PlannerKind, range: f64) -> Box<dyn Planner<AnySpace>> {
+    match kind {
+        PlannerKind::RrtConnect => {
+            Box::new(RrtConnect::new(RrtConnectConfig { range: Some(range) }))
+        }
+        PlannerKind::Rrt => Box::new(Rrt::new(RrtConfig {
+            range: Some(range),
+            ..RrtConfig::default()
+        })),
+        PlannerKind::Prm => Box::new(Prm::new(PrmConfig::default())),
+        PlannerKind::Cbirrt => Box::new(CBiRrt::new(CBiRrtConfig::default(), None)),
+    }
+}
+
 fn run_one(
     p: &SuiteProblem,
     kind: PlannerKind,
@@ -278,17 +303,7 @@ fn run_one(
     let mut checker = p.checker();
     let mut si = SpaceInfo::new(&p.space, &mut checker);
     let mut rng = SeededRng::new(seed);
-    let mut planner: Box<dyn Planner<AnySpace>> = match kind {
-        PlannerKind::RrtConnect => {
-            Box::new(RrtConnect::new(RrtConnectConfig { range: Some(range) }))
-        }
-        PlannerKind::Rrt => Box::new(Rrt::new(RrtConfig {
-            range: Some(range),
-            ..RrtConfig::default()
-        })),
-        PlannerKind::Prm => Box::new(Prm::new(PrmConfig::default())),
-        PlannerKind::Cbirrt => Box::new(CBiRrt::new(CBiRrtConfig::default(), None)),
-    };
+    let mut planner = planner_of(kind, range);
     let term = Termination {
         time_limit: Some(Duration::from_secs_f64(limit)),
         clock: Clock::Custom(cpu_now),

@@ -7,6 +7,7 @@ mod gates;
 mod graph;
 mod interleave;
 mod lsp;
+mod mbm;
 mod plan;
 mod plot;
 mod render;

@@ -7,7 +7,7 @@
 //! nested file costs no stack. Elements the reader does not know are skipped, as MoveIt
 //! skips them.
 
-use crate::robot::{LinkId, Robot};
+use crate::robot::{JointKind, LinkId, Robot};
 use crate::urdf::Urdf;
 use quick_xml::events::{BytesStart, Event};
 use std::collections::{HashMap, HashSet};
@@ -492,6 +492,57 @@ impl Srdf {
         }
         pairs
     }
+
+    /// The link pairs of `robot` tested for self-collision as pinocchio (and so VAMP, whose
+    /// checkers are generated through it) reads an SRDF: links joined by fixed joints form
+    /// one rigid body and are never tested against each other, and a disabled pair of links
+    /// disables every pair between their two bodies. Where a spherized model gives a link
+    /// spheres that always overlap another link's body, this is the reading under which the
+    /// suite's start states are free.
+    pub fn self_pairs_by_body(&self, robot: &Robot) -> Vec<(LinkId, LinkId)> {
+        let n = robot.links().len();
+        // The body of each link: the nearest link at or above it whose joint moves.
+        let mut body: Vec<usize> = (0..n).collect();
+        for (l, b) in body.iter_mut().enumerate() {
+            let mut at = LinkId::from_idx(l);
+            while let Some(j) = robot.link(at).parent_joint {
+                let joint = robot.joint(j);
+                if joint.kind != JointKind::Fixed {
+                    break;
+                }
+                at = joint.parent;
+            }
+            *b = at.idx();
+        }
+        let by_name: HashMap<&str, usize> = robot
+            .links()
+            .iter()
+            .enumerate()
+            .map(|(i, l)| (l.name.as_str(), i))
+            .collect();
+        let disabled: HashSet<(usize, usize)> = self
+            .disabled_collisions
+            .iter()
+            .filter_map(|p| {
+                let a = body[*by_name.get(p.link1.as_str())?];
+                let b = body[*by_name.get(p.link2.as_str())?];
+                Some((a.min(b), a.max(b)))
+            })
+            .collect();
+        let shaped: Vec<usize> = (0..n)
+            .filter(|&l| !robot.links()[l].geometry.is_empty())
+            .collect();
+        let mut pairs = Vec::new();
+        for (k, &a) in shaped.iter().enumerate() {
+            for &b in &shaped[k + 1..] {
+                let (ba, bb) = (body[a].min(body[b]), body[a].max(body[b]));
+                if ba != bb && !disabled.contains(&(ba, bb)) {
+                    pairs.push((LinkId::from_idx(a), LinkId::from_idx(b)));
+                }
+            }
+        }
+        pairs
+    }
 }
 
 /// A URDF's joints and links by name.
@@ -723,5 +774,20 @@ mod tests {
         assert_eq!(named.len(), 8);
         assert!(!named.contains(&("base", "a")) && !named.contains(&("a", "b")));
         assert!(named.contains(&("base", "b")) && named.contains(&("f1", "f2")));
+        // By body: `f2` is fixed to `b`, so it is never tested against `b`, and the disabled
+        // `a`–`b` disables `a`–`f2` as well.
+        let by_body = s.self_pairs_by_body(&robot);
+        let named: Vec<(&str, &str)> = by_body.iter().map(|&(a, b)| (name(a), name(b))).collect();
+        assert_eq!(
+            named,
+            [
+                ("base", "b"),
+                ("base", "f1"),
+                ("base", "f2"),
+                ("a", "f1"),
+                ("b", "f1"),
+                ("f1", "f2")
+            ]
+        );
     }
 }

@@ -7,6 +7,7 @@
 pub mod cbirrt;
 mod grow;
 pub mod joint_space;
+pub mod mbm;
 pub mod nn;
 pub mod planner;
 pub mod prm;
