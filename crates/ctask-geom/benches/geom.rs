@@ -274,3 +274,30 @@ fn sincos_x8(bencher: divan::Bencher) {
         acc
     });
 }
+
+/// Loading the Panda as a `.ctask` robot or the motion suite does: the URDF, its 11
+/// collision meshes into convex hulls, and the SRDF with its self-collision pairs. Skipped
+/// without the shared robot descriptions.
+#[divan::bench]
+fn load_panda(bencher: divan::Bencher) {
+    use ctask_geom::srdf::Srdf;
+    use ctask_geom::urdf::{PackagePath, load_file};
+    use ctask_geom::{MeshBudget, UrdfOptions, robot_from_urdf};
+    let Some(dir) = ctask_testenv::shared_or_skip(module_path!(), "robots/panda") else {
+        return;
+    };
+    bencher.bench(|| {
+        let read = load_file(
+            &dir.join("panda.urdf"),
+            &PackagePath::default(),
+            &mut MeshBudget::ONE_ROBOT.clone(),
+        )
+        .expect("the URDF is there");
+        assert!(read.problems.is_empty());
+        let robot =
+            robot_from_urdf(&read.urdf.expect("a tree"), &UrdfOptions::default()).expect("a robot");
+        let text = std::fs::read_to_string(dir.join("panda.srdf")).expect("the SRDF is there");
+        let srdf = Srdf::read(&text).expect("the SRDF reads");
+        divan::black_box(srdf.self_pairs(&robot));
+    });
+}
