@@ -80,6 +80,7 @@ impl Writes {
             | ExprKind::Pose(_)
             | ExprKind::Poses(_)
             | ExprKind::Tsr(_)
+            | ExprKind::Relative(_)
             | ExprKind::Hand { .. } => self.motion = true,
             ExprKind::Attach { object, .. } => {
                 self.object(object, env);
