@@ -37,10 +37,10 @@ fuzz_target!(|data: &[u8]| {
     // Grounding stops within its deadline (and a generous margin for a slow machine).
     assert!(start.elapsed() < limit * 10, "grounding overran its deadline: {:?}", start.elapsed());
     let configs = [
-        PlannerConfig { search: SearchKind::LazyGbfs, heuristic: HeuristicKind::Ff },
-        PlannerConfig { search: SearchKind::EagerGbfs, heuristic: HeuristicKind::Add },
-        PlannerConfig { search: SearchKind::AStar, heuristic: HeuristicKind::Max },
-        PlannerConfig { search: SearchKind::AStar, heuristic: HeuristicKind::Blind },
+        PlannerConfig { search: SearchKind::LazyGbfs, heuristic: HeuristicKind::Ff, costs: None },
+        PlannerConfig { search: SearchKind::EagerGbfs, heuristic: HeuristicKind::Add, costs: None },
+        PlannerConfig { search: SearchKind::AStar, heuristic: HeuristicKind::Max, costs: None },
+        PlannerConfig { search: SearchKind::AStar, heuristic: HeuristicKind::Blind, costs: None },
     ];
     let mut solved = None;
     let mut unsolvable = None;

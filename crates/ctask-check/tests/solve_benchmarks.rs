@@ -130,6 +130,7 @@ fn astar_with_hmax_finds_the_known_optima() {
         let config = PlannerConfig {
             search: SearchKind::AStar,
             heuristic: HeuristicKind::Max,
+            costs: None,
         };
         let budget = Budget {
             max_expansions: Some(2_000_000),

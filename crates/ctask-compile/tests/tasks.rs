@@ -216,17 +216,25 @@ fn the_same_seed_writes_the_same_document_byte_for_byte() {
     assert_ne!(da, dc, "another seed searches differently");
 }
 
-/// An arm on a table with a cube it cannot reach.
-const OUT_OF_REACH: &str = r#"
-robot arm {
-  chain arm from base at (0, 0, 0.75) {
+/// The four-joint arm on a fixed base that the inline tasks below use, with its hand.
+macro_rules! arm_chain {
+    () => {
+        r#"  chain arm from base at (0, 0, 0.75) {
     joint j1 revolute axis z limit -2.9..2.9 link capsule(r: 0.05, len: 0.3)
     joint j2 revolute axis y limit -1.7..1.7 link capsule(r: 0.05, len: 0.3)
     joint j3 revolute axis y limit -2.0..2.0 link capsule(r: 0.04, len: 0.25)
     joint j4 revolute axis z limit -2.9..2.9 link cylinder(r: 0.04, h: 0.04)
   }
   hand gripper on arm { open 0.08 closed 0.0 tcp (0, 0, 0.1) }
+"#
+    };
 }
+
+/// An arm on a table with a cube it cannot reach.
+const OUT_OF_REACH: &str = concat!(
+    "\nrobot arm {\n",
+    arm_chain!(),
+    r#"}
 world far {
   robot arm at (0, 0)
   surface t: box(1.0, 1.0, 0.05) at (3.0, 0.0, 0.7)
@@ -238,7 +246,8 @@ action grab(o: object) = sequence {
   attach o to gripper
 }
 task fetch in far = grab(cube) goal attached(cube)
-"#;
+"#
+);
 
 fn inline_model(src: &str) -> Model {
     let mut sources = SourceMap::new();
@@ -568,16 +577,10 @@ fn a_filtered_any_moves_each_cup_once_and_the_quantified_goal_needs_no_names() {
 }
 
 /// An automaton whose one branch leads on only when a fact holds that nothing sets.
-const NEVER_OPEN: &str = r#"
-robot arm {
-  chain arm from base at (0, 0, 0.75) {
-    joint j1 revolute axis z limit -2.9..2.9 link capsule(r: 0.05, len: 0.3)
-    joint j2 revolute axis y limit -1.7..1.7 link capsule(r: 0.05, len: 0.3)
-    joint j3 revolute axis y limit -2.0..2.0 link capsule(r: 0.04, len: 0.25)
-    joint j4 revolute axis z limit -2.9..2.9 link cylinder(r: 0.04, h: 0.04)
-  }
-  hand gripper on arm { open 0.08 closed 0.0 tcp (0, 0, 0.1) }
-  config up: arm = [0, 0, 0, 0]
+const NEVER_OPEN: &str = concat!(
+    "\nrobot arm {\n",
+    arm_chain!(),
+    r#"  config up: arm = [0, 0, 0, 0]
   config side: arm = [1.0, 0.5, 0.5, 0]
 }
 world lab {
@@ -605,7 +608,8 @@ task wait_unguarded in lab = automaton {
   }
   accept done
 }
-"#;
+"#
+);
 
 #[test]
 fn a_guard_the_action_cannot_change_is_read_before_the_action_runs() {
@@ -630,16 +634,10 @@ fn a_guard_the_action_cannot_change_is_read_before_the_action_runs() {
 }
 
 /// An arm whose one motion ends inside a block.
-const INTO_THE_BLOCK: &str = r#"
-robot arm {
-  chain arm from base at (0, 0, 0.75) {
-    joint j1 revolute axis z limit -2.9..2.9 link capsule(r: 0.05, len: 0.3)
-    joint j2 revolute axis y limit -1.7..1.7 link capsule(r: 0.05, len: 0.3)
-    joint j3 revolute axis y limit -2.0..2.0 link capsule(r: 0.04, len: 0.25)
-    joint j4 revolute axis z limit -2.9..2.9 link cylinder(r: 0.04, h: 0.04)
-  }
-  hand gripper on arm { open 0.08 closed 0.0 tcp (0, 0, 0.1) }
-  config bent: arm = [0, 1.5, 0, 0]
+const INTO_THE_BLOCK: &str = concat!(
+    "\nrobot arm {\n",
+    arm_chain!(),
+    r#"  config bent: arm = [0, 1.5, 0, 0]
 }
 world lab {
   robot arm at (0, 0)
@@ -647,7 +645,8 @@ world lab {
   obstacle right: box(0.3, 0.3, 0.3) at (-0.45, 0, 0.9)
 }
 task bend in lab = move arm to bent via birrt
-"#;
+"#
+);
 
 #[test]
 fn an_unsolved_run_says_why_its_blocking_action_failed() {

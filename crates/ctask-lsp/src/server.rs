@@ -760,77 +760,26 @@ trait HasDocument {
     fn document(&self) -> &lsp::Uri;
 }
 
-impl HasDocument for lsp::HoverParams {
-    fn document(&self) -> &lsp::Uri {
-        &self.text_document_position_params.text_document.uri
-    }
+/// `HasDocument` for request parameters whose document `|p| …` reaches.
+macro_rules! has_document {
+    (|$p:ident| $uri:expr => $($params:ident),+ $(,)?) => {
+        $(impl HasDocument for lsp::$params {
+            fn document(&self) -> &lsp::Uri {
+                let $p = self;
+                &$uri
+            }
+        })+
+    };
 }
 
-impl HasDocument for lsp::GotoDefinitionParams {
-    fn document(&self) -> &lsp::Uri {
-        &self.text_document_position_params.text_document.uri
-    }
-}
-
-impl HasDocument for lsp::DocumentSymbolParams {
-    fn document(&self) -> &lsp::Uri {
-        &self.text_document.uri
-    }
-}
-
-impl HasDocument for lsp::CompletionParams {
-    fn document(&self) -> &lsp::Uri {
-        &self.text_document_position.text_document.uri
-    }
-}
-
-impl HasDocument for lsp::SemanticTokensParams {
-    fn document(&self) -> &lsp::Uri {
-        &self.text_document.uri
-    }
-}
-
-impl HasDocument for lsp::DocumentFormattingParams {
-    fn document(&self) -> &lsp::Uri {
-        &self.text_document.uri
-    }
-}
-
-impl HasDocument for lsp::ReferenceParams {
-    fn document(&self) -> &lsp::Uri {
-        &self.text_document_position.text_document.uri
-    }
-}
-
-impl HasDocument for lsp::DocumentHighlightParams {
-    fn document(&self) -> &lsp::Uri {
-        &self.text_document_position_params.text_document.uri
-    }
-}
-
-impl HasDocument for lsp::TextDocumentPositionParams {
-    fn document(&self) -> &lsp::Uri {
-        &self.text_document.uri
-    }
-}
-
-impl HasDocument for lsp::RenameParams {
-    fn document(&self) -> &lsp::Uri {
-        &self.text_document_position.text_document.uri
-    }
-}
-
-impl HasDocument for lsp::FoldingRangeParams {
-    fn document(&self) -> &lsp::Uri {
-        &self.text_document.uri
-    }
-}
-
-impl HasDocument for lsp::DocumentRangeFormattingParams {
-    fn document(&self) -> &lsp::Uri {
-        &self.text_document.uri
-    }
-}
+has_document!(|p| p.text_document_position_params.text_document.uri =>
+    HoverParams, GotoDefinitionParams, DocumentHighlightParams, SignatureHelpParams);
+has_document!(|p| p.text_document.uri =>
+    DocumentSymbolParams, SemanticTokensParams, DocumentFormattingParams,
+    TextDocumentPositionParams, FoldingRangeParams, DocumentRangeFormattingParams,
+    CodeActionParams);
+has_document!(|p| p.text_document_position.text_document.uri =>
+    CompletionParams, ReferenceParams, RenameParams);
 
 fn initialize_result() -> lsp::InitializeResult {
     lsp::InitializeResult {
@@ -887,17 +836,5 @@ fn initialize_result() -> lsp::InitializeResult {
             name: "ctask".to_string(),
             version: Some(env!("CARGO_PKG_VERSION").to_string()),
         }),
-    }
-}
-
-impl HasDocument for lsp::SignatureHelpParams {
-    fn document(&self) -> &lsp::Uri {
-        &self.text_document_position_params.text_document.uri
-    }
-}
-
-impl HasDocument for lsp::CodeActionParams {
-    fn document(&self) -> &lsp::Uri {
-        &self.text_document.uri
     }
 }

@@ -17,6 +17,6 @@ pub use document::{
     Failure, ObjectKind,
 };
 pub use goal::{CompareOp, Comparison, GoalCall, GoalCheck, Truth};
-pub use rebuild::{Body, Model, rebuild};
 pub use rebuild::robot as rebuild_robot;
+pub use rebuild::{Body, Model, rebuild};
 pub use validate::{Counts, Finding, Report, validate};

@@ -153,6 +153,24 @@ pub fn plan_group(
     let mut si = SpaceInfo::new(&space, &mut checker);
     si.time_checks = true;
     let start: Vec<f64> = vars.iter().map(|v| from.q[*v]).collect();
+    // A target past a joint's limits cannot be reached: say which joint, rather than let a
+    // planner search for it.
+    let limits = scene.robot.var_limits();
+    for (v, x) in vars.iter().zip(target) {
+        if let Some(l) = limits.get(*v)
+            && !l.wraps
+            && !(l.lo - 1e-9..=l.hi + 1e-9).contains(x)
+        {
+            let joint = &scene.robot.joint(scene.robot.var_joint(*v)).name;
+            stats.failure(format!(
+                "the target configuration is out of joint limits: `{joint}` at {x:.4} outside [{:.4}, {:.4}]",
+                l.lo, l.hi
+            ));
+            stats.count("motion_calls", 1);
+            stats.add_time("motion", t0.elapsed());
+            return None;
+        }
+    }
     if !si.is_valid(&start) {
         // No planner can leave a state in collision; say so rather than search.
         stats.failure(match scene.collision_text(from) {
