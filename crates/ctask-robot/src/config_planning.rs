@@ -231,8 +231,17 @@ pub fn plan_group(
         ctask_geom::forward_kinematics(&scene.robot, &from.q, &mut links);
         let at = ctask_geom::tool_pose(&scene.robot, &links, c.tool);
         if c.tsr.distance(&at) > CONSTRAINT_TOLERANCE {
+            // The held coordinate furthest out of its bounds.
+            const AXES: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
+            let off = c.tsr.displacement(&at);
+            let worst = (0..6)
+                .filter(|k| c.held[*k])
+                .max_by(|a, b| off[*a].abs().total_cmp(&off[*b].abs()))
+                .unwrap_or(0);
             stats.failure(format!(
-                "the motion starts where the region's {held_names} do not hold, so it cannot keep them"
+                "the motion starts {:.4} outside the region's held `{}` (it keeps {held_names}), so it cannot keep it",
+                off[worst].abs(),
+                AXES[worst]
             ));
             stats.count("motion_calls", 1);
             stats.add_time("motion", t0.elapsed());
