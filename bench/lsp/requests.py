@@ -95,6 +95,7 @@ def main():
     version = 1
     times = {k[0]: [] for k in kinds}
     checks = {}
+    refused = {}
     for r in range(a.rounds):
         for name, _, method, params in kinds:
             version += 1
@@ -104,8 +105,14 @@ def main():
             t0 = time.perf_counter()
             m = s.request(method, params())
             times[name].append((time.perf_counter() - t0) * 1000)
-            assert "error" not in m, (name, m)
-            checks[name] = m.get("result")
+            # Requests whose edits must fit the text exactly (rename, semantic tokens) are
+            # refused with ContentModified while the new text is being checked; that is an
+            # answer too, and counted.
+            if "error" in m:
+                assert m["error"]["code"] == -32801 and method in REFUSED_WHILE_CHECKING, (name, m)
+                refused[name] = refused.get(name, 0) + 1
+            else:
+                checks[name] = m.get("result")
 
     # The answers are the ones an editor wants, not errors or empty lists.
     comp = checks.get("completion, where an action starts")
@@ -125,11 +132,15 @@ def main():
     shutil.rmtree(d)
 
     print(f"file: {len(lines)} lines, {len(text)} bytes; {a.rounds} rounds of keystroke + request per kind")
-    print("| request (right after an edit) | n | median | p95 | max |")
-    print("|---|---|---|---|---|")
+    print("| request (right after an edit) | n | median | p95 | max | refused while checking |")
+    print("|---|---|---|---|---|---|")
     for name, _, _, _ in kinds:
         xs = times[name]
-        print(f"| {name} | {len(xs)} | {statistics.median(xs):.1f} ms | {pct(xs, 0.95):.1f} ms | {max(xs):.1f} ms |")
+        print(f"| {name} | {len(xs)} | {statistics.median(xs):.1f} ms | {pct(xs, 0.95):.1f} ms | {max(xs):.1f} ms | {refused.get(name, 0)} |")
+
+
+# The requests the server refuses with ContentModified while a newer text is being checked.
+REFUSED_WHILE_CHECKING = {"textDocument/prepareRename", "textDocument/rename", "textDocument/semanticTokens/full"}
 
 
 if __name__ == "__main__":
