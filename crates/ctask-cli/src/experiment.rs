@@ -11,8 +11,8 @@ use ctask_index::rng::SeededRng;
 use ctask_motion::suite::{SuiteProblem, parse_suite};
 use ctask_motion::{
     AnySpace, CBiRrt, CBiRrtConfig, Clock, Planner, Prm, PrmConfig, Problem, Rrt, RrtConfig,
-    RrtConnect, RrtConnectConfig, SimplifyConfig, SpaceInfo, StateSpace, Termination, path_length,
-    simplify,
+    RrtConnect, RrtConnectConfig, SimplifyConfig, Solution, SpaceInfo, StateSpace, Termination,
+    path_length, simplify,
 };
 use std::io::Write;
 use std::path::PathBuf;
@@ -225,6 +225,39 @@ pub(crate) struct Row {
 }
 
 impl Row {
+    /// The row of one planner call, before its path (if any) is measured and simplified:
+    /// what the planner itself reports, the rest unknown.
+    pub(crate) fn planned(
+        problem: &str,
+        planner: &'static str,
+        seed: u64,
+        sol: &Solution,
+        time_s: f64,
+        wall_s: f64,
+    ) -> Row {
+        Row {
+            problem: problem.to_string(),
+            planner,
+            seed,
+            solved: sol.solved(),
+            time_s,
+            checks: sol.stats.validity_checks,
+            raw_len: f64::NAN,
+            simp_len: f64::NAN,
+            final_valid: -1,
+            motions: sol.stats.motion_checks,
+            nodes: sol.stats.nodes,
+            raw_states: 0,
+            simp_states: 0,
+            simp_time_s: f64::NAN,
+            simp_checks: 0,
+            raw_xy: f64::NAN,
+            simp_xy: f64::NAN,
+            wall_s,
+            status: format!("{:?}", sol.status),
+        }
+    }
+
     pub(crate) fn tsv(&self) -> String {
         let f = |v: f64| {
             if v.is_finite() {
@@ -318,27 +351,7 @@ fn run_one(
     let sol = planner.solve(&mut si, &problem, &term, &mut rng);
     let time_s = (cpu_now() - c0).as_secs_f64();
     let wall_s = wall.elapsed().as_secs_f64();
-    let mut row = Row {
-        problem: p.id.clone(),
-        planner: name,
-        seed,
-        solved: sol.solved(),
-        time_s,
-        checks: sol.stats.validity_checks,
-        raw_len: f64::NAN,
-        simp_len: f64::NAN,
-        final_valid: -1,
-        motions: sol.stats.motion_checks,
-        nodes: sol.stats.nodes,
-        raw_states: 0,
-        simp_states: 0,
-        simp_time_s: f64::NAN,
-        simp_checks: 0,
-        raw_xy: f64::NAN,
-        simp_xy: f64::NAN,
-        wall_s,
-        status: format!("{:?}", sol.status),
-    };
+    let mut row = Row::planned(&p.id, name, seed, &sol, time_s, wall_s);
     if !sol.solved() {
         return row;
     }

@@ -115,27 +115,7 @@ fn run_one(
     let sol = planner.solve(&mut si, &problem, &term, &mut rng);
     let time_s = (cpu_now() - c0).as_secs_f64();
     let wall_s = wall.elapsed().as_secs_f64();
-    let mut row = Row {
-        problem: p.id.clone(),
-        planner: name,
-        seed,
-        solved: sol.solved(),
-        time_s,
-        checks: sol.stats.validity_checks,
-        raw_len: f64::NAN,
-        simp_len: f64::NAN,
-        final_valid: -1,
-        motions: sol.stats.motion_checks,
-        nodes: sol.stats.nodes,
-        raw_states: 0,
-        simp_states: 0,
-        simp_time_s: f64::NAN,
-        simp_checks: 0,
-        raw_xy: f64::NAN,
-        simp_xy: f64::NAN,
-        wall_s,
-        status: format!("{:?}", sol.status),
-    };
+    let mut row = Row::planned(&p.id, name, seed, &sol, time_s, wall_s);
     if !sol.solved() {
         return (row, -1);
     }
