@@ -1,27 +1,12 @@
 //! Completion offers only the kinds of name that fit the cursor, most relevant first.
 
 use ctask_ide::{
-    Analysis, CompletionKind, Completions, DefKind, MAX_COMPLETIONS, MemoryLoader, SourceLoader,
-    analyze, completions,
+    Analysis, CompletionKind, Completions, DefKind, MAX_COMPLETIONS, MemoryLoader, analyze,
+    completions,
 };
 
-struct Fs;
-
-impl SourceLoader for Fs {
-    fn load(&mut self, from: &str, path: &str) -> Result<(String, Vec<u8>), String> {
-        let full = ctask_check::ctask::join_relative(from, path);
-        std::fs::read(&full)
-            .map(|b| (full, b))
-            .map_err(|e| e.to_string())
-    }
-}
-
-fn example(name: &str) -> (String, Analysis) {
-    let path = format!("{}/../../examples/{name}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).expect("the example exists");
-    let a = analyze(&path, &text, &mut Fs);
-    (text, a)
-}
+mod common;
+use common::example;
 
 /// The completions right after the first occurrence of `needle`.
 fn after(text: &str, a: &Analysis, needle: &str) -> Completions {

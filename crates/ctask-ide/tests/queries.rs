@@ -1,37 +1,12 @@
 //! Hover, definition, symbols, completion and tokens on the examples and small inputs.
 
 use ctask_ide::{
-    Analysis, CompletionKind, DefKind, MemoryLoader, SourceLoader, Target, TokenClass, analyze,
-    completions, definition, document_symbols, hover, semantic_tokens,
+    Analysis, CompletionKind, DefKind, MemoryLoader, Target, TokenClass, analyze, completions,
+    definition, document_symbols, hover, semantic_tokens,
 };
 
-/// Reads files relative to the file naming them, as the editor server does.
-struct Fs;
-
-impl SourceLoader for Fs {
-    fn load(&mut self, from: &str, path: &str) -> Result<(String, Vec<u8>), String> {
-        let full = ctask_check::ctask::join_relative(from, path);
-        std::fs::read(&full)
-            .map(|b| (full, b))
-            .map_err(|e| e.to_string())
-    }
-}
-
-fn example(name: &str) -> (String, Analysis) {
-    let path = format!("{}/../../examples/{name}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).expect("the example exists");
-    let a = analyze(&path, &text, &mut Fs);
-    (text, a)
-}
-
-/// The byte offset of the `nth` occurrence of `needle`, plus `inside` bytes.
-fn at(text: &str, needle: &str, nth: usize, inside: usize) -> usize {
-    text.match_indices(needle)
-        .nth(nth)
-        .unwrap_or_else(|| panic!("{needle:?} occurs {nth} times"))
-        .0
-        + inside
-}
+mod common;
+use common::{at, example};
 
 fn def_line(a: &Analysis, t: &Target) -> (u32, String) {
     match t {

@@ -2,38 +2,13 @@
 //! workspace symbols, range formatting and the diagnostics of imported files.
 
 use ctask_ide::{
-    Analysis, FoldKind, MemoryLoader, SourceLoader, analyze, folding_ranges, format_range,
-    highlights, hover, import_diagnostics, prepare_rename, references, rename, workspace_symbols,
+    Analysis, FoldKind, MemoryLoader, analyze, folding_ranges, format_range, highlights, hover,
+    import_diagnostics, prepare_rename, references, rename, workspace_symbols,
 };
+
+mod common;
+use common::{Fs, at, example};
 use ctask_syntax::Severity;
-
-/// Reads files relative to the file naming them, as the editor server does.
-struct Fs;
-
-impl SourceLoader for Fs {
-    fn load(&mut self, from: &str, path: &str) -> Result<(String, Vec<u8>), String> {
-        let full = ctask_check::ctask::join_relative(from, path);
-        std::fs::read(&full)
-            .map(|b| (full, b))
-            .map_err(|e| e.to_string())
-    }
-}
-
-fn example(name: &str) -> (String, Analysis) {
-    let path = format!("{}/../../examples/{name}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).expect("the example exists");
-    let a = analyze(&path, &text, &mut Fs);
-    (text, a)
-}
-
-/// The byte offset of the `nth` occurrence of `needle`, plus `inside` bytes.
-fn at(text: &str, needle: &str, nth: usize, inside: usize) -> usize {
-    text.match_indices(needle)
-        .nth(nth)
-        .unwrap_or_else(|| panic!("{needle:?} occurs {nth} times"))
-        .0
-        + inside
-}
 
 /// Each reference as the text of its line (trimmed), with `*` before a definition.
 fn refs(a: &Analysis, offset: usize) -> Vec<String> {

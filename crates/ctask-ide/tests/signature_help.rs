@@ -1,24 +1,9 @@
 //! Signature help inside calls of actions, samplers and predicates.
 
-use ctask_ide::{Analysis, SourceLoader, analyze, signature_help};
+use ctask_ide::{Analysis, signature_help};
 
-struct Fs;
-
-impl SourceLoader for Fs {
-    fn load(&mut self, from: &str, path: &str) -> Result<(String, Vec<u8>), String> {
-        let full = ctask_check::ctask::join_relative(from, path);
-        std::fs::read(&full)
-            .map(|b| (full, b))
-            .map_err(|e| e.to_string())
-    }
-}
-
-fn example(name: &str) -> (String, Analysis) {
-    let path = format!("{}/../../examples/{name}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).expect("the example exists");
-    let a = analyze(&path, &text, &mut Fs);
-    (text, a)
-}
+mod common;
+use common::example;
 
 /// The signature label and the active parameter's text right after `needle`.
 fn help(text: &str, a: &Analysis, needle: &str) -> Option<(String, Option<String>)> {
