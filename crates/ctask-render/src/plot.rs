@@ -375,7 +375,10 @@ fn draw_scaling(fig: &Scaling, ns: &[u64], solved: &[f64], svg: &mut String) -> 
         .y_label_area_size(70)
         .caption(&fig.title, (FONT, 19))
         .build_cartesian_2d(
-            (n0 / 1.25..n1 * 1.25).log_scale(),
+            // The axis is labelled at the n the sweep ran, not at a log scale's own ticks.
+            (n0 / 1.25..n1 * 1.25)
+                .log_scale()
+                .with_key_points(ns.iter().map(|&n| n as f64).collect()),
             (low..top * 1.3).log_scale(),
         )?;
     chart
@@ -484,7 +487,7 @@ fn draw_scaling(fig: &Scaling, ns: &[u64], solved: &[f64], svg: &mut String) -> 
             )))?
             .label("slope 2 (quadratic) through the first median")
             .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 24, y)], grey.stroke_width(1))
+                DashedPathElement::new(vec![(x, y), (x + 24, y)], 2, 4, grey.stroke_width(2))
             });
     }
     chart
