@@ -26,6 +26,10 @@ pub struct InterleaveArgs {
     /// iteration.
     #[arg(long, default_value_t = ctask::DEFAULT_EXEC_RATE, value_name = "R")]
     exec_rate: f64,
+    /// What an edge costs the robot: `length`, `length:GROUP=WEIGHT,…` or
+    /// `duration:GROUP=SPEED,…` (as `ctask run --edge-cost`).
+    #[arg(long, default_value = "length", value_name = "MODEL")]
+    edge_cost: String,
     /// Draw the distribution of the execution cost after planning per traversal (SVG) here.
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
@@ -63,6 +67,10 @@ pub fn interleave(a: InterleaveArgs) -> ExitCode {
             a.exec_rate
         ));
     }
+    let edge_cost = match ctask::EdgeCost::parse(&a.edge_cost) {
+        Ok(m) => m,
+        Err(e) => return fail(format!("--edge-cost: {e}")),
+    };
     let names = match traversals_arg(&a.traversals, a.exec_rate) {
         Ok(n) => n,
         Err(e) => return fail(e),
@@ -93,7 +101,7 @@ pub fn interleave(a: InterleaveArgs) -> ExitCode {
                 timeout_s: Some(a.sweep.time_limit),
                 ..RunOptions::default()
             };
-            trial(&program, &task, &opts, traversal, a.exec_rate).map(|mut r| {
+            trial(&program, &task, &opts, traversal, a.exec_rate, &edge_cost).map(|mut r| {
                 r.index = i;
                 r
             })
@@ -105,7 +113,10 @@ pub fn interleave(a: InterleaveArgs) -> ExitCode {
         Kind::Interleave,
         task,
         &[("traversals", names.join(","))],
-        &[("exec-rate", a.exec_rate.to_string())],
+        &[
+            ("exec-rate", a.exec_rate.to_string()),
+            ("edge-cost", edge_cost.to_string()),
+        ],
         (k, n),
     );
     if let Err(e) = sweep::write_rows(
@@ -137,10 +148,13 @@ fn trial(
     opts: &RunOptions,
     traversal: &str,
     rate: f64,
+    edge_cost: &ctask::EdgeCost,
 ) -> Result<ExecRow, ctask::Diagnostic> {
     // `traversals_arg` read every name and wrote it as the traversal names itself.
-    let execution =
-        Execution::simulated(traversal, rate).expect("the traversal names were checked");
+    let execution = Execution {
+        edge_cost: edge_cost.clone(),
+        ..Execution::simulated(traversal, rate).expect("the traversal names were checked")
+    };
     let plan = program
         .run_interleaved(
             task,

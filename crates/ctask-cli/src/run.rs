@@ -80,6 +80,13 @@ pub struct RunArgs {
     /// path) per planner iteration.
     #[arg(long, value_name = "R")]
     exec_rate: Option<f64>,
+    /// What an edge costs the robot with `--execute`: `length` (joint-space path length, the
+    /// default), `length:GROUP=WEIGHT,…` (a group's length counts WEIGHT times; groups not
+    /// listed once) or `duration:GROUP=SPEED,…` (seconds: each step takes its largest joint
+    /// change over the group's speed, 1 unit per second when not listed). `--exec-rate` is
+    /// then in the same unit per planner iteration.
+    #[arg(long, value_name = "MODEL")]
+    edge_cost: Option<String>,
 }
 
 /// The traversal `--execute` uses unless told otherwise, the thesis' best.
@@ -206,8 +213,8 @@ pub fn run_cmd(args: RunArgs) -> ExitCode {
 /// The robot `--execute` asks for, or what is wrong with the flags.
 fn execution(args: &RunArgs) -> Result<Option<ctask::Execution>, String> {
     if !args.execute {
-        if args.traversal.is_some() || args.exec_rate.is_some() {
-            return Err("`--traversal` and `--exec-rate` need `--execute`".into());
+        if args.traversal.is_some() || args.exec_rate.is_some() || args.edge_cost.is_some() {
+            return Err("`--traversal`, `--exec-rate` and `--edge-cost` need `--execute`".into());
         }
         return Ok(None);
     }
@@ -218,9 +225,12 @@ fn execution(args: &RunArgs) -> Result<Option<ctask::Execution>, String> {
         ));
     }
     let traversal = args.traversal.as_deref().unwrap_or(DEFAULT_TRAVERSAL);
-    ctask::Execution::simulated(traversal, rate)
-        .map(Some)
-        .map_err(|e| format!("--traversal: {e}"))
+    let mut execution =
+        ctask::Execution::simulated(traversal, rate).map_err(|e| format!("--traversal: {e}"))?;
+    if let Some(m) = &args.edge_cost {
+        execution.edge_cost = ctask::EdgeCost::parse(m).map_err(|e| format!("--edge-cost: {e}"))?;
+    }
+    Ok(Some(execution))
 }
 
 /// A task in a gate world: planned by ctask-gates, written as a `ctask-gates/1` document.

@@ -120,7 +120,7 @@ fn the_robot_leaves_the_search_alone() {
 
 #[test]
 fn bad_execution_flags_exit_1_and_say_why() {
-    let cases: [(&[&str], &str); 4] = [
+    let cases: [(&[&str], &str); 7] = [
         (
             &["--execute", "--traversal", "fastest"],
             "unknown traversal `fastest`",
@@ -128,6 +128,15 @@ fn bad_execution_flags_exit_1_and_say_why() {
         (&["--execute", "--traversal", "expected:0.5"], "at least 1"),
         (&["--traversal", "greedy"], "need `--execute`"),
         (&["--execute", "--exec-rate=-1"], "--exec-rate"),
+        (&["--edge-cost", "duration"], "need `--execute`"),
+        (
+            &["--execute", "--edge-cost", "fast"],
+            "unknown edge cost `fast`",
+        ),
+        (
+            &["--execute", "--edge-cost", "length:wheels=2"],
+            "names group `wheels`, but the robot's groups are",
+        ),
     ];
     for (flags, expect) in cases {
         let o = ctask()
@@ -141,4 +150,34 @@ fn bad_execution_flags_exit_1_and_say_why() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains(expect), "{flags:?}: {err}");
     }
+}
+
+#[test]
+fn an_edge_cost_model_is_recorded_and_the_validator_measures_by_it() {
+    let plain = run_pick_place("2", &["--execute"], &tmp("length.json"));
+    let path = tmp("duration.json");
+    let flags = ["--execute", "--edge-cost", "duration:base=0.5,arm=2"];
+    let doc = run_pick_place("2", &flags, &path);
+    assert!(
+        plain["execution"].get("edge_cost").is_none(),
+        "length is the default"
+    );
+    assert_eq!(doc["execution"]["edge_cost"], "duration:arm=2,base=0.5");
+    // The model changes what the robot pays, never what the search finds.
+    assert_eq!(doc["segments"], plain["segments"]);
+    assert_ne!(doc["execution"]["cost"], plain["execution"]["cost"]);
+    assert_exit(&validate(&path), 0, "the duration trace validates");
+    // Claiming the default model for costs measured in seconds is found.
+    let mut text = std::fs::read_to_string(&path).expect("the document");
+    text = text.replace("\"edge_cost\": \"duration:arm=2,base=0.5\",", "");
+    let claimed = tmp("claimed.json");
+    std::fs::write(&claimed, text).expect("written");
+    let v = validate(&claimed);
+    assert_exit(&v, 1, "costs not measured as the document says");
+    let out = format!(
+        "{}{}",
+        String::from_utf8_lossy(&v.stdout),
+        String::from_utf8_lossy(&v.stderr)
+    );
+    assert!(out.contains("its path measures"), "{out}");
 }

@@ -106,6 +106,36 @@ fn writes_one_row_per_trial_and_traversal_the_same_for_any_thread_count() {
 }
 
 #[test]
+fn an_edge_cost_model_changes_what_the_robot_pays_and_nothing_else() {
+    let (length, duration) = (tmp("length.tsv"), tmp("duration.tsv"));
+    sweep(&[], &length, "1");
+    sweep(&["--edge-cost", "duration:base=0.5"], &duration, "1");
+    let (a, b) = (read(&length), read(&duration));
+    assert!(
+        b.lines()
+            .next()
+            .is_some_and(|l| l.contains("\tedge-cost=duration:base=0.5")),
+        "{b}"
+    );
+    let rows = |t: &str| -> Vec<Vec<String>> {
+        t.lines()
+            .skip(2)
+            .map(|l| l.split('\t').map(String::from).collect())
+            .collect()
+    };
+    let (ra, rb) = (rows(&a), rows(&b));
+    assert_eq!(ra.len(), rb.len());
+    let mut differ = 0;
+    for (x, y) in ra.iter().zip(&rb) {
+        // The same trial, traversal, iterations and outcome; only the costs are measured
+        // differently.
+        assert_eq!((&x[0], &x[1], &x[5], &x[6]), (&y[0], &y[1], &y[5], &y[6]));
+        differ += usize::from(x[3] != y[3]);
+    }
+    assert!(differ > 0, "a duration is not a length: {a}\n{b}");
+}
+
+#[test]
 fn shards_merge_into_the_unsharded_table_and_plot() {
     let whole = tmp("whole.tsv");
     let err = sweep(&[], &whole, "2");
@@ -251,6 +281,11 @@ fn bad_arguments_exit_1_with_a_clear_message() {
         (&["--trials", "0"], "--trials must be at least 1"),
         (&["--time-limit", "0"], "--time-limit must be"),
         (&["--task", "nope"], "has no task `nope`"),
+        (
+            &["--edge-cost", "fast"],
+            "--edge-cost: unknown edge cost `fast`",
+        ),
+        (&["--edge-cost", "length:wheels=2"], "names group `wheels`"),
     ] {
         let o = run(&pick, extra);
         let err = String::from_utf8_lossy(&o.stderr);

@@ -113,6 +113,7 @@ fn execution_to_doc(scene: &Scene, e: &Executed) -> DocExecution {
     DocExecution {
         traversal: e.traversal.clone(),
         rate: e.rate,
+        edge_cost: e.edge_cost.to_string(),
         cost: e.cost,
         cost_after_plan: e.cost_after_plan,
         trace: e

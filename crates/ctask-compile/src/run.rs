@@ -17,7 +17,7 @@ use ctask_core::{
     deepest_state, find_path_observed,
 };
 use ctask_index::rng::SeededRng;
-use ctask_robot::{ExternPredicates, GeoCond, GeoState, Scene, Segment};
+use ctask_robot::{EdgeCost, ExternPredicates, GeoCond, GeoState, Scene, Segment};
 use ctask_syntax::Span;
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -70,6 +70,9 @@ pub struct Execution {
     /// Cost units per planner iteration.
     pub rate: f64,
     pub executor: Box<dyn Executor<Scene>>,
+    /// What an edge costs the robot; its group names are checked against the task's robot
+    /// when the run starts.
+    pub edge_cost: EdgeCost,
 }
 
 impl std::fmt::Debug for Execution {
@@ -77,6 +80,7 @@ impl std::fmt::Debug for Execution {
         f.debug_struct("Execution")
             .field("traversal", &self.traversal.name())
             .field("rate", &self.rate)
+            .field("edge_cost", &self.edge_cost.to_string())
             .finish()
     }
 }
@@ -89,6 +93,7 @@ impl Execution {
             traversal: ctask_core::execute::by_name(traversal)?,
             rate,
             executor: Box::new(Simulated),
+            edge_cost: EdgeCost::default(),
         })
     }
 }
@@ -99,6 +104,8 @@ impl Execution {
 pub struct Executed {
     pub traversal: String,
     pub rate: f64,
+    /// The edge cost model the costs are measured in.
+    pub edge_cost: EdgeCost,
     /// Each traversal with the name of the action that made the edge.
     pub motions: Vec<(Motion, String, Segment)>,
     /// The cost of all the motions.
@@ -224,7 +231,16 @@ fn run_with(
     observe: &mut dyn FnMut(Progress),
 ) -> Result<RunReport, CompileError> {
     let t0 = Instant::now();
-    let (task_def, world) = task_and_world(model, task)?;
+    let (task_def, mut world) = task_and_world(model, task)?;
+    if let Some(e) = &execution {
+        e.edge_cost
+            .check_groups(&world.scene.robot)
+            .map_err(|message| CompileError {
+                message,
+                span: task_def.span,
+            })?;
+        world.scene.edge_cost = e.edge_cost.clone();
+    }
     if let Some(why) = start_collision(&world) {
         return Err(CompileError {
             message: format!("the start configuration is in collision: {why}"),
@@ -354,7 +370,7 @@ fn run_with(
         })
         .collect();
     let states = graph.num_states();
-    let execution = robot.map(|r| executed(&r, &graph, &nodes));
+    let execution = robot.map(|r| executed(scene, &r, &graph, &nodes));
     drop(root);
     Ok(RunReport {
         world,
@@ -377,6 +393,7 @@ fn run_with(
 /// The robot's record in the report's terms. An edge the robot is still on when an
 /// unsolved search stops is left out: the record holds whole edges only.
 fn executed(
+    scene: &Scene,
     robot: &Interleaving<Scene>,
     graph: &TrajectoryGraph<GeoState, Segment>,
     nodes: &Nodes,
@@ -397,6 +414,7 @@ fn executed(
     Executed {
         traversal: robot.traversal().name(),
         rate: robot.rate(),
+        edge_cost: scene.edge_cost.clone(),
         cost: motions.iter().map(|(m, _, _)| m.cost).sum(),
         motions,
         cost_after_plan: robot.cost_after_plan(),

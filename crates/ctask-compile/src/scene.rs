@@ -408,6 +408,7 @@ pub fn task_world(model: &Model, task: &Task) -> Result<TaskWorld, String> {
         regions,
         collision,
         max_step: MAX_STEP,
+        edge_cost: ctask_robot::EdgeCost::default(),
     };
     let mut start = GeoState {
         q,

@@ -130,6 +130,7 @@ fn scene() -> Scene {
         regions: Vec::new(),
         collision,
         max_step: 0.01,
+        edge_cost: ctask_robot::EdgeCost::default(),
     }
 }
 
@@ -630,15 +631,33 @@ fn pairs_left_out_stand_for_the_pairs_checked_when_they_are_fewer() {
     assert_eq!(back, doc);
 }
 
+/// The joint-space length of a motion (the steps of these plans are short, so no variable
+/// wraps within one), 0 for a segment that moves nothing.
+fn length(seg: &DocSegment) -> f64 {
+    let DocSegment::Motion { path, .. } = seg else {
+        return 0.0;
+    };
+    path.windows(2)
+        .map(|w| {
+            w[0].iter()
+                .zip(&w[1])
+                .map(|(a, b)| (b - a) * (b - a))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .sum()
+}
+
 /// The plan's segments as a trace the robot drove: the first motion forward, back and
-/// forward again, then the rest of the plan after planning, every edge costing one.
+/// forward again, then the rest of the plan after planning, every edge costing its
+/// joint-space length.
 fn with_trace(mut doc: Document) -> Document {
     let mut trace = Vec::new();
     let step = |seg: &DocSegment, forward: bool, after_plan: bool| DocTraversal {
         forward,
         iteration: if after_plan { 0 } else { 1 },
         after_plan,
-        cost: 1.0,
+        cost: length(seg),
         segment: seg.clone(),
     };
     let first = doc.segments[0].clone();
@@ -660,12 +679,14 @@ fn with_trace(mut doc: Document) -> Document {
     for seg in &doc.segments[1..] {
         trace.push(step(seg, true, true));
     }
-    let n = trace.len() as f64;
+    let cost: f64 = trace.iter().map(|t| t.cost).sum();
+    let after: f64 = trace.iter().filter(|t| t.after_plan).map(|t| t.cost).sum();
     doc.execution = Some(DocExecution {
         traversal: "greedy".into(),
         rate: 0.25,
-        cost: n,
-        cost_after_plan: Some(n - 2.0),
+        edge_cost: "length".into(),
+        cost,
+        cost_after_plan: Some(after),
         trace,
     });
     doc
@@ -701,12 +722,30 @@ fn a_trace_that_skips_the_way_back_or_miscounts_its_cost_is_found() {
         "{report}"
     );
 
+    // An edge's cost must be what its path measures under the document's model.
+    let mut doc = with_trace(document());
+    let x = doc.execution.as_mut().expect("a trace");
+    x.edge_cost = "duration:arm=0.5".into();
+    let report = validate(&doc);
+    assert!(
+        only_finding(&report).message.contains("its path measures"),
+        "{report}"
+    );
+    let mut doc = with_trace(document());
+    doc.execution.as_mut().expect("a trace").edge_cost = "speed".into();
+    assert!(
+        only_finding(&validate(&doc))
+            .message
+            .contains("execution.edge_cost"),
+        "bad model"
+    );
+
     // A solved run's trace must end where the plan does.
     let mut doc = with_trace(document());
     let x = doc.execution.as_mut().expect("a trace");
-    x.trace.pop();
-    x.cost -= 1.0;
-    x.cost_after_plan = Some(x.cost - 2.0);
+    let last = x.trace.pop().expect("a last edge");
+    x.cost -= last.cost;
+    x.cost_after_plan = x.cost_after_plan.map(|c| c - last.cost);
     let report = validate(&doc);
     assert!(!report.ok, "{report}");
     assert!(

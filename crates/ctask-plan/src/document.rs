@@ -58,12 +58,29 @@ pub struct DocExecution {
     pub traversal: String,
     /// Cost units the robot moved per planner iteration.
     pub rate: f64,
+    /// How an edge's cost is measured, as `ctask run --edge-cost` writes it: `length`
+    /// (joint-space path length, the default, then not written), `length:G=W,…` (group G's
+    /// length times W) or `duration:G=V,…` (seconds, each step its largest variable change
+    /// over group G's speed V; groups not listed count 1).
+    #[serde(
+        default = "default_edge_cost",
+        skip_serializing_if = "is_default_edge_cost"
+    )]
+    pub edge_cost: String,
     /// The cost of the whole trace.
     pub cost: f64,
     /// The cost of the motion after the plan was complete; absent for an unsolved run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cost_after_plan: Option<f64>,
     pub trace: Vec<DocTraversal>,
+}
+
+fn default_edge_cost() -> String {
+    "length".into()
+}
+
+fn is_default_edge_cost(s: &str) -> bool {
+    s == "length"
 }
 
 /// One edge as the robot traversed it. A reversed motion's path is written in the order

@@ -6,6 +6,7 @@
 //! the search that wrote it.
 
 pub mod document;
+pub mod edge_cost;
 pub mod goal;
 pub mod predicates;
 pub mod rebuild;

@@ -12,6 +12,7 @@
 //! is and be collision-free, and the trace of a solved run must end in `final`.
 
 use crate::document::{DocSegment, DocState, Document, FORMAT, pose_from_doc};
+use crate::edge_cost::CostModel;
 use crate::goal::Truth;
 use crate::predicates::{FinalWorld, Placed};
 use crate::rebuild::{Model, rebuild};
@@ -126,6 +127,26 @@ fn plural(n: u64) -> &'static str {
 /// The short-way difference `b - a` on the circle, in `[-pi, pi)`.
 fn circle_diff(a: f64, b: f64) -> f64 {
     (b - a + PI).rem_euclid(TAU) - PI
+}
+
+/// What `segment` costs under `m`: 0 for an edge that moves nothing, `None` for a motion
+/// whose group or waypoints the segment checks refuse anyway.
+fn edge_cost(model: &Model, m: &CostModel, segment: &DocSegment) -> Option<f64> {
+    let DocSegment::Motion { group, path, .. } = segment else {
+        return Some(0.0);
+    };
+    let robot = &model.robot;
+    let g = robot.group_by_name(group)?;
+    let all = robot.var_limits();
+    let limits: Vec<VarLimit> = robot
+        .group_vars(&g.joints)
+        .iter()
+        .map(|&v| all[v])
+        .collect();
+    if path.iter().any(|w| w.len() != limits.len()) {
+        return None;
+    }
+    Some(m.motion(group, path, |i, a, b| var_diff(&limits[i], a, b)))
 }
 
 fn var_diff(limit: &VarLimit, a: f64, b: f64) -> f64 {
@@ -322,6 +343,25 @@ impl Validator<'_> {
                 "executed edge {} is marked as during planning but follows edges after it",
                 k + 1
             ));
+        }
+        match CostModel::read(&x.edge_cost) {
+            Err(e) => self.top(format!("execution.edge_cost: {e}")),
+            Ok(m) => {
+                for (k, t) in x.trace.iter().enumerate() {
+                    if let Some(c) = edge_cost(model, &m, &t.segment)
+                        && t.cost.is_finite()
+                        && !((t.cost - c).abs() <= 1e-6 * (1.0 + c.abs()))
+                    {
+                        self.top(format!(
+                            "executed edge {k} ({}): its cost is {} but its path measures {c} under `{}`",
+                            t.segment.action(),
+                            t.cost,
+                            x.edge_cost
+                        ));
+                        break;
+                    }
+                }
+            }
         }
         for (k, t) in x.trace.iter().enumerate() {
             if let Err(message) = self.segment(model, &mut state, &t.segment) {

@@ -8,6 +8,7 @@ pub mod attach;
 pub mod cond;
 pub mod config_planning;
 pub mod detach;
+pub mod edge_cost;
 pub mod extent;
 pub mod hand_movement;
 pub mod predicates;
@@ -23,6 +24,7 @@ pub use attach::AttachSolver;
 pub use cond::{BuiltinPred, ExternPredicates, GeoCond, Measure, NoExterns};
 pub use config_planning::{ConfigPlanning, MotionPlannerKind, MotionSettings, PathConstraint};
 pub use detach::DetachSolver;
+pub use edge_cost::EdgeCost;
 pub use extent::{Face, Footprint, extent_along};
 pub use hand_movement::HandMovement;
 pub use predicates::{

@@ -1,5 +1,6 @@
 //! The scene (what stays fixed during a search) and the state (what changes).
 
+use super::edge_cost::EdgeCost;
 use super::extent::{Side, face};
 use ctask_core::action::Domain;
 use ctask_geom::{
@@ -7,7 +8,6 @@ use ctask_geom::{
     Vector3, World, forward_kinematics,
 };
 use std::collections::BTreeSet;
-use std::f64::consts::{PI, TAU};
 
 /// An object the robot can move.
 #[derive(Clone, Debug)]
@@ -44,6 +44,8 @@ pub struct Scene {
     pub collision: CollisionConfig,
     /// The largest joint-space step between checked states on an edge (radians or metres).
     pub max_step: f64,
+    /// What an edge costs the executor (joint-space length unless a run says otherwise).
+    pub edge_cost: EdgeCost,
 }
 
 /// An entity of a scene that predicates and samplers name: a movable object (by index in
@@ -96,35 +98,16 @@ impl Domain for Scene {
     type State = GeoState;
     type Traj = Segment;
 
-    /// A motion costs its path length in joint space: the sum over consecutive waypoints of
-    /// the Euclidean norm of the difference of the group's variables (radians and metres
-    /// mixed, wrapping variables the short way), unweighted, since a segment moves one group
-    /// and a length is what the planners' joint spaces measure. Attach, detach and a set
-    /// fact move nothing and cost nothing.
+    /// A motion costs what the scene's [`EdgeCost`] says (by default its path length in
+    /// joint space); attach, detach and a set fact move nothing and cost nothing.
     fn cost(&self, traj: &Segment) -> f64 {
-        let Segment::Motion { vars, path, .. } = traj else {
+        let Segment::Motion { group, vars, path } = traj else {
             return 0.0;
         };
         let limits = self.robot.var_limits();
-        let wraps = |v: usize| limits.get(v).is_some_and(|l| l.wraps);
-        path.windows(2)
-            .map(|w| {
-                let d2: f64 = vars
-                    .iter()
-                    .zip(w[0].iter().zip(&w[1]))
-                    .map(|(&v, (a, b))| {
-                        let d = b - a;
-                        let d = if wraps(v) {
-                            (d + PI).rem_euclid(TAU) - PI
-                        } else {
-                            d
-                        };
-                        d * d
-                    })
-                    .sum();
-                d2.sqrt()
-            })
-            .sum()
+        self.edge_cost.motion(group, vars, path, |v| {
+            limits.get(v).is_some_and(|l| l.wraps)
+        })
     }
 
     /// A motion can be driven back along its path; an attach, a detach or a set fact
@@ -459,6 +442,7 @@ pub(crate) mod tests {
             regions: Vec::new(),
             collision,
             max_step: 0.01,
+            edge_cost: crate::EdgeCost::default(),
         };
         let start = GeoState {
             q: vec![0.0, 0.0, 0.0],
@@ -557,7 +541,7 @@ pub(crate) mod tests {
             vars: vec![0, 1, 2],
             path: vec![vec![0.0, 0.0, 3.0], vec![0.0, 0.0, -3.0]],
         };
-        assert!((scene.cost(&turn) - (TAU - 6.0)).abs() < 1e-12);
+        assert!((scene.cost(&turn) - (std::f64::consts::TAU - 6.0)).abs() < 1e-12);
     }
 
     #[test]

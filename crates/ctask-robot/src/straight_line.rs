@@ -211,6 +211,7 @@ mod tests {
             regions: Vec::new(),
             collision: CollisionConfig::default(),
             max_step: 0.01,
+            edge_cost: crate::EdgeCost::default(),
         };
         let start = GeoState {
             q: vec![0.3, 0.1, 0.2],

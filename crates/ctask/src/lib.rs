@@ -38,7 +38,7 @@ pub use ctask_core::execute::{Executor, Motion};
 pub use ctask_core::policy::NAMES as POLICIES;
 pub use ctask_gates::GateDocument;
 pub use ctask_plan::{Document, Report, validate};
-pub use ctask_robot::{EntityRef, GeoState, GoalSampler, Scene, Segment};
+pub use ctask_robot::{EdgeCost, EntityRef, GeoState, GoalSampler, Scene, Segment};
 pub use ctask_syntax::{Diagnostic, Severity, SourceMap, Span};
 
 use std::path::Path;
