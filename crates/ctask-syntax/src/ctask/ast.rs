@@ -523,14 +523,54 @@ pub struct BindPredicate {
     pub span: Span,
 }
 
-/// `action a(x, y) -> ACTION`.
+/// `action a(x, y) -> ACTION [cost EXPR]`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BindAction {
     pub name: Ident,
     pub params: Vec<Ident>,
     pub params_span: Span,
     pub body: Expr,
+    pub cost: Option<CostExpr>,
     pub span: Span,
+}
+
+/// The numeric expression after `cost` in an action binding.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CostExpr {
+    Number(Number),
+    /// `distance(a, b)`: a measure (or, for the checker to reject, any other call).
+    Call {
+        name: Ident,
+        args: Vec<CostExpr>,
+        args_span: Span,
+        span: Span,
+    },
+    /// A bare name, which is never a number; kept so that the checker can say so.
+    Name(Ident),
+    Binary {
+        op: CostOp,
+        lhs: Box<CostExpr>,
+        rhs: Box<CostExpr>,
+        span: Span,
+    },
+}
+
+impl CostExpr {
+    pub fn span(&self) -> Span {
+        match self {
+            CostExpr::Number(n) => n.span,
+            CostExpr::Call { span, .. } | CostExpr::Binary { span, .. } => *span,
+            CostExpr::Name(n) => n.span,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CostOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
 }
 
 /// `name: kind | kind`.

@@ -479,6 +479,11 @@ fn describe(r: Rule) -> Option<&'static str> {
         k_type | bind_type => "`type`",
         bind_pred => "`predicate`",
         bind_action => "`action`",
+        bind_cost | k_cost => "`cost`",
+        cost_sum | cost_product | cost_call | cost_name => {
+            "a number, or a measure such as `distance(a, b)`"
+        }
+        cost_add | cost_mul => "an operator `+ - * /`",
         selector => "a kind, a class or `{names}`",
         placeholders | params => "`(`",
         param => "a parameter `name: kind`",
@@ -1466,6 +1471,7 @@ impl Conv<'_> {
                     let mut params_span = span;
                     let mut cond = None;
                     let mut expr = None;
+                    let mut cost = None;
                     for x in c.into_inner() {
                         match x.as_rule() {
                             Rule::ident => name = Some(self.ident(x)),
@@ -1474,6 +1480,12 @@ impl Conv<'_> {
                                 params = self.idents(x);
                             }
                             Rule::cond => cond = Some(self.cond(x)),
+                            Rule::bind_cost => {
+                                cost = x
+                                    .into_inner()
+                                    .find(|y| y.as_rule() == Rule::cost_sum)
+                                    .map(|y| self.cost_expr(y));
+                            }
                             r if is_expr(r) => expr = Some(self.expr(x)),
                             _ => {}
                         }
@@ -1495,6 +1507,7 @@ impl Conv<'_> {
                             params,
                             params_span,
                             body,
+                            cost,
                             span,
                         });
                     }
@@ -1504,6 +1517,79 @@ impl Conv<'_> {
         }
         b.domain = domain?;
         Some(b)
+    }
+
+    /// A `cost_sum`, `cost_product` or one of their operands as a tree; operators of one
+    /// level group to the left.
+    fn cost_expr(&mut self, p: P) -> CostExpr {
+        let span = self.span(&p);
+        match p.as_rule() {
+            Rule::cost_sum | Rule::cost_product => {
+                let mut acc: Option<CostExpr> = None;
+                let mut op = CostOp::Add;
+                for c in p.into_inner() {
+                    match c.as_rule() {
+                        Rule::cost_add | Rule::cost_mul => {
+                            op = match c.as_str() {
+                                "+" => CostOp::Add,
+                                "-" => CostOp::Sub,
+                                "*" => CostOp::Mul,
+                                _ => CostOp::Div,
+                            };
+                        }
+                        _ => {
+                            let rhs = self.cost_expr(c);
+                            acc = Some(match acc {
+                                None => rhs,
+                                Some(lhs) => CostExpr::Binary {
+                                    op,
+                                    span: lhs.span().join(rhs.span()),
+                                    lhs: Box::new(lhs),
+                                    rhs: Box::new(rhs),
+                                },
+                            });
+                        }
+                    }
+                }
+                acc.unwrap_or(CostExpr::Number(Number {
+                    value: 0.0,
+                    unit: None,
+                    span,
+                }))
+            }
+            Rule::number => CostExpr::Number(self.number(p)),
+            Rule::cost_call => {
+                let mut name = None;
+                let mut args = Vec::new();
+                let mut args_span = span;
+                for c in p.into_inner() {
+                    match c.as_rule() {
+                        Rule::ident => {
+                            let id = self.ident(c);
+                            args_span = Span {
+                                start: id.span.end,
+                                ..span
+                            };
+                            name = Some(id);
+                        }
+                        _ => args.push(self.cost_expr(c)),
+                    }
+                }
+                match name {
+                    Some(name) => CostExpr::Call {
+                        name,
+                        args,
+                        args_span,
+                        span,
+                    },
+                    None => CostExpr::Name(unnamed(span)),
+                }
+            }
+            _ => match p.into_inner().find(|c| c.as_rule() == Rule::ident) {
+                Some(id) => CostExpr::Name(self.ident(id)),
+                None => CostExpr::Name(unnamed(span)),
+            },
+        }
     }
 
     // ----- actions -----
