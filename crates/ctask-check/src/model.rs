@@ -723,7 +723,55 @@ pub struct ActionBinding {
     pub action: PddlActionId,
     pub params: Vec<Param>,
     pub body: Expr,
+    /// `cost EXPR`: what one application costs the symbolic planner, read off the
+    /// geometry of each start configuration; it replaces the domain's own cost.
+    pub cost: Option<CostExpr>,
     pub span: Span,
+}
+
+/// A numeric expression over an action binding's parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CostExpr {
+    Const(f64),
+    /// A built-in measure (`distance`, `height_above`) of the parameters `args`.
+    Measure {
+        measure: &'static str,
+        args: Vec<ParamId>,
+    },
+    Binary {
+        op: CostOp,
+        lhs: Box<CostExpr>,
+        rhs: Box<CostExpr>,
+    },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CostOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+}
+
+impl CostExpr {
+    /// The value, with `measure` giving each measure's value on its arguments. The result
+    /// is whatever the arithmetic gives (a division by zero is infinite or NaN); the runtime
+    /// rejects what is not a finite, non-negative cost.
+    pub fn eval(&self, measure: &mut dyn FnMut(&'static str, &[ParamId]) -> f64) -> f64 {
+        match self {
+            CostExpr::Const(c) => *c,
+            CostExpr::Measure { measure: m, args } => measure(m, args),
+            CostExpr::Binary { op, lhs, rhs } => {
+                let (a, b) = (lhs.eval(measure), rhs.eval(measure));
+                match op {
+                    CostOp::Add => a + b,
+                    CostOp::Sub => a - b,
+                    CostOp::Mul => a * b,
+                    CostOp::Div => a / b,
+                }
+            }
+        }
+    }
 }
 
 /// `predicate NAME(params) = CONDITION`.

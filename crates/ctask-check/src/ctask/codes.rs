@@ -42,6 +42,8 @@ pub const BINDING_TYPE_MISMATCH: &str = "C0404";
 pub const DOMAIN_NOT_BOUND: &str = "C0405";
 /// A domain bound twice.
 pub const DUPLICATE_BINDING: &str = "C0406";
+/// An action binding's `cost` that replaces the cost the PDDL action declares (a warning).
+pub const COST_OVERRIDDEN: &str = "C0407";
 
 /// An automaton without a start state, or with several.
 pub const AUTOMATON_START: &str = "C0501";

@@ -545,10 +545,27 @@ impl Checker<'_> {
             calls.extend(ctx.calls);
             needs.extend(ctx.needs);
             plans.extend(ctx.plans);
+            let cost = a.cost.as_ref().and_then(|c| {
+                let e = self.cost_expr(c, &params, &lower);
+                if !decl.cost.is_empty() && lifted.metric {
+                    self.push(
+                        Diagnostic::warning(
+                            codes::COST_OVERRIDDEN,
+                            format!(
+                                "this cost replaces the `increase (total-cost) …` of the PDDL action `{lower}`"
+                            ),
+                            c.span(),
+                        )
+                        .with_hint("the binding's cost is the one the planner counts; remove one of the two"),
+                    );
+                }
+                e
+            });
             acts[ai] = Some(ActionBinding {
                 action: ctask_strips::ActionId::from_idx(ai),
                 params,
                 body,
+                cost,
                 span: a.span,
             });
         }
@@ -651,6 +668,145 @@ impl Checker<'_> {
         info.calls = calls;
         info.needs = needs;
         info.plans = plans;
+    }
+
+    /// The `cost` of a bound action: numbers and built-in measures of the placeholders,
+    /// with `+ - * /`. Every error is reported; `None` when there was one.
+    fn cost_expr(&mut self, c: &ast::CostExpr, params: &[Param], action: &str) -> Option<CostExpr> {
+        Some(match c {
+            ast::CostExpr::Number(n) => CostExpr::Const(self.length(n)),
+            ast::CostExpr::Binary { op, lhs, rhs, .. } => {
+                let (l, r) = (
+                    self.cost_expr(lhs, params, action),
+                    self.cost_expr(rhs, params, action),
+                );
+                CostExpr::Binary {
+                    op: match op {
+                        ast::CostOp::Add => CostOp::Add,
+                        ast::CostOp::Sub => CostOp::Sub,
+                        ast::CostOp::Mul => CostOp::Mul,
+                        ast::CostOp::Div => CostOp::Div,
+                    },
+                    lhs: Box::new(l?),
+                    rhs: Box::new(r?),
+                }
+            }
+            ast::CostExpr::Name(n) => {
+                let what = if params.iter().any(|p| p.name == n.text.as_str()) {
+                    "a placeholder of the action, an entity"
+                } else {
+                    "a name"
+                };
+                self.push(
+                    Diagnostic::error(
+                        codes::WRONG_VALUE,
+                        format!("a cost is a number, but `{}` is {what}", n.text),
+                        n.span,
+                    )
+                    .with_hint("measure it: `distance(a, b)`, `height_above(a, b)`"),
+                );
+                return None;
+            }
+            ast::CostExpr::Call {
+                name,
+                args,
+                args_span,
+                span,
+            } => {
+                let measures = super::builtins::BUILTIN_PREDICATES
+                    .iter()
+                    .filter(|b| b.measure);
+                let Some(b) = super::builtins::predicate(&name.text) else {
+                    self.unknown_in(
+                        codes::UNKNOWN_NAME,
+                        "a cost",
+                        "measure",
+                        name,
+                        measures.map(|b| b.name),
+                    );
+                    return None;
+                };
+                if !b.measure {
+                    self.push(
+                        Diagnostic::error(
+                            codes::WRONG_VALUE,
+                            format!(
+                                "`{}` is true or false, not a number, so it cannot be a cost",
+                                b.name
+                            ),
+                            *span,
+                        )
+                        .with_hint("a cost uses measures such as `distance(a, b)`"),
+                    );
+                    return None;
+                }
+                if args.len() != b.params.len() {
+                    self.push(Diagnostic::error(
+                        codes::WRONG_ARITY,
+                        format!(
+                            "`{}` takes {}, but {} {} given",
+                            b.name,
+                            super::values::count(b.params.len(), "argument"),
+                            args.len(),
+                            super::values::is_are(args.len())
+                        ),
+                        *args_span,
+                    ));
+                    return None;
+                }
+                let mut ids = Vec::with_capacity(args.len());
+                for a in args {
+                    let found = match a {
+                        ast::CostExpr::Name(n) => params
+                            .iter()
+                            .position(|p| p.name == n.text.as_str())
+                            .ok_or(n),
+                        _ => {
+                            self.push(Diagnostic::error(
+                                codes::WRONG_VALUE,
+                                format!(
+                                    "an argument of `{}` in a cost is a placeholder of `{action}`",
+                                    b.name
+                                ),
+                                a.span(),
+                            ));
+                            return None;
+                        }
+                    };
+                    match found {
+                        Ok(i) => ids.push(ParamId::from_idx(i)),
+                        Err(n) => {
+                            let names: Vec<String> =
+                                params.iter().map(|p| format!("`{}`", p.name)).collect();
+                            let mut d = Diagnostic::error(
+                                codes::UNKNOWN_NAME,
+                                format!(
+                                    "`{}` is not a placeholder of the action `{action}`",
+                                    n.text
+                                ),
+                                n.span,
+                            )
+                            .with_hint(if names.is_empty() {
+                                format!("`{action}` has no placeholders to measure")
+                            } else {
+                                format!("a cost measures the placeholders {}", names.join(", "))
+                            });
+                            if let Some(s) =
+                                self.suggest(&n.text, params.iter().map(|p| p.name.as_str()))
+                            {
+                                d = d.with_suggestion(n.span, s);
+                            }
+                            self.push(d);
+                            return None;
+                        }
+                    }
+                }
+                CostExpr::Measure {
+                    measure: b.name,
+                    args: ids,
+                }
+            }
+        })
     }
 
     /// The parameters of a bound predicate or action: one placeholder per PDDL parameter,
