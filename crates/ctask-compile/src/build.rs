@@ -23,7 +23,8 @@ use ctask_core::{Action, ActionId};
 use ctask_geom::{Pose, ToolId};
 use ctask_robot::{
     AttachSolver, ConfigPlanning, DetachSolver, EntityRef, FrameRef, GeoCond, HandMovement,
-    MotionSettings, PoseRegion, Reach, ReachConfig, Scene, SetFact, StraightLine, TsrSampler,
+    Measure, MotionSettings, PoseRegion, Reach, ReachConfig, Scene, SetFact, StraightLine,
+    TsrSampler,
 };
 use ctask_strips::{GroundAtom, ObjectId, PlanStep};
 use ctask_syntax::Span;
@@ -976,6 +977,13 @@ impl Builder {
                 ));
             }
         }
+        // Each PDDL action's bound cost, by action index.
+        let mut lifted_costs: Vec<Option<model::CostExpr>> = vec![None; lifted.actions.len()];
+        for ab in &binding.actions {
+            if let (Some(c), Some(slot)) = (&ab.cost, lifted_costs.get_mut(ab.action.idx())) {
+                *slot = Some(c.clone());
+            }
+        }
         let reg = self.registry.clone();
         // Thousands of atoms may take seconds to evaluate: past the search's deadline the
         // evaluation stops, and the PDDL action, seeing the deadline passed, does not plan
@@ -1026,10 +1034,75 @@ impl Builder {
                 Some(id),
             )
         });
-        let mut act = PddlAction::new(id, lifted, evaluate, bind, seq_id);
+        let mut act = PddlAction::new(id, lifted.clone(), evaluate, bind, seq_id);
+        if let Some(costs) = self.step_costs(&lifted_costs, &inst, &lifted, span)? {
+            act = act.with_costs(costs);
+        }
         act.budget_s = self.settings.symbolic_budget_s;
         act.deadline = self.settings.deadline;
         Ok(Box::new(act))
+    }
+
+    /// The step costs a binding gives, as the PDDL action reads them off each start state:
+    /// every measure of a ground operator's arguments on that state's geometry (the poses
+    /// of the entities where the call starts). `None` when no action has a bound cost.
+    fn step_costs(
+        &self,
+        costs: &[Option<model::CostExpr>],
+        inst: &model::PlanInstance,
+        lifted: &ctask_strips::LiftedTask,
+        span: Span,
+    ) -> Result<Option<ctask_core::actions::pddl::Costs<Scene>>, CompileError> {
+        if costs.iter().all(Option::is_none) {
+            return Ok(None);
+        }
+        let names = self.names();
+        let mut refs: Vec<Option<EntityRef>> = Vec::with_capacity(lifted.objects.len());
+        for k in 0..lifted.objects.len() {
+            let e = inst.entity(ObjectId::from_idx(k));
+            refs.push(match e {
+                Some(e) => Some(
+                    names
+                        .entity(&self.entity_name(e))
+                        .map_err(|m| err(m, span))?,
+                ),
+                None => None,
+            });
+        }
+        let costs = costs.to_vec();
+        Ok(Some(Box::new(
+            move |scene: &Scene, s: &ctask_robot::GeoState, g: &ctask_strips::GroundTask| {
+                // A measure of the same entities is read once per state.
+                let mut seen: Vec<((Measure, EntityRef, EntityRef), f64)> = Vec::new();
+                g.ops
+                    .iter()
+                    .map(|op| {
+                        let e = costs.get(op.action.idx())?.as_ref()?;
+                        Some(e.eval(&mut |m, params| {
+                            let arg = |i: usize| {
+                                params
+                                    .get(i)
+                                    .and_then(|p| op.args.get(p.idx()))
+                                    .and_then(|o| refs.get(o.idx()).copied().flatten())
+                            };
+                            let (Some(m), Some(a), Some(b)) = (Measure::by_name(m), arg(0), arg(1))
+                            else {
+                                return f64::NAN;
+                            };
+                            if let Some((_, v)) = seen.iter().find(|(k, _)| *k == (m, a, b)) {
+                                return *v;
+                            }
+                            let v = match m {
+                                Measure::Distance => ctask_robot::distance(scene, s, a, b),
+                                Measure::HeightAbove => ctask_robot::height_above(scene, s, a, b),
+                            };
+                            seen.push(((m, a, b), v));
+                            v
+                        }))
+                    })
+                    .collect()
+            },
+        )))
     }
 
     fn entity_name(&self, e: model::EntityId) -> String {

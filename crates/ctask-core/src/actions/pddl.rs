@@ -18,6 +18,13 @@
 //! planned for again with the failed first step ruled out: the shortest plan that begins
 //! with another applicable step (one step of look-ahead, then the planner), so a different
 //! order of the symbolic steps is tried before the start state is given up.
+//!
+//! Step costs may be read off the start state too ([`PddlAction::with_costs`]): each call
+//! then weighs every ground operator by what it costs from there, in the domain's units
+//! (thousandths are the planner's integer unit), and the planner keeps improving the plan's
+//! cost (weighted A* restarted under the best cost) until it is proved cheapest or the
+//! symbolic budget runs out. A cost that is not a finite, non-negative number below
+//! [`MAX_STEP_COST`] fails the start state with a reason, before any search.
 
 use super::choose_child;
 use super::sequence::Sequence;
@@ -25,12 +32,24 @@ use crate::action::{Action, ActionId, Cx, Domain};
 use crate::graph::StateId;
 use ctask_strips::{
     Budget, GroundAtom, GroundConfig, GroundTask, LiftedTask, MAX_GROUND_BYTES, OpId, Outcome,
-    PlanStep, PlannerConfig, Reachability, ground, plan, static_predicates,
+    PlanStep, PlannerConfig, Reachability, anytime_plan, ground, plan, static_predicates,
 };
 use std::time::Instant;
 
 /// The atoms a failure report shows of a symbolic state; the rest are counted.
 const MAX_SHOWN_ATOMS: usize = 24;
+
+/// How many of the planner's integer cost units make one unit of a step cost: costs are
+/// counted in thousandths (millimetres, for a cost in metres).
+pub const COST_SCALE: f64 = 1000.0;
+
+/// The largest cost one step may have, in the domain's units: the planner sums costs in
+/// 32 bits, which holds thousands of steps of this cost.
+pub const MAX_STEP_COST: f64 = 1000.0;
+
+/// The cost of every operator of a grounding in a state, in the domain's units; `None`
+/// for an operator whose action has no cost of its own there (it keeps the domain's).
+pub type Costs<D> = Box<dyn Fn(&D, &<D as Domain>::State, &GroundTask) -> Vec<Option<f64>>>;
 
 /// The true atoms of a state (the bound predicates evaluated on it).
 pub type Evaluate<D> = Box<dyn Fn(&D, &<D as Domain>::State) -> Vec<GroundAtom>>;
@@ -51,6 +70,10 @@ pub struct PddlAction<D: Domain> {
     /// one grounding's memory limit.
     ground_bytes: u64,
     evaluate: Evaluate<D>,
+    /// Step costs read off each start state, and per grounding the operators' costs as
+    /// the domain gives them (those without a cost of their own keep them).
+    costs: Option<Costs<D>>,
+    domain_costs: Vec<Vec<u32>>,
     bind: Bind<D>,
     seq_id: SeqId,
     /// One sequence per distinct plan, in the order plans were first found.
@@ -77,6 +100,8 @@ struct Start {
     init: Vec<u64>,
     /// First steps ruled out for this start state, the current plan's first step last.
     banned: Vec<OpId>,
+    /// The operators' costs from this start state, when costs are read off states.
+    costs: Option<Vec<u32>>,
 }
 
 impl<D: Domain> std::fmt::Debug for PddlAction<D> {
@@ -105,6 +130,8 @@ impl<D: Domain> PddlAction<D> {
             groundings: Vec::new(),
             ground_bytes: 0,
             evaluate,
+            costs: None,
+            domain_costs: Vec::new(),
             bind,
             seq_id,
             plans: Vec::new(),
@@ -115,6 +142,55 @@ impl<D: Domain> PddlAction<D> {
             budget_s: 5.0,
             deadline: None,
         }
+    }
+
+    /// Reads step costs off each start state (see the module's documentation).
+    pub fn with_costs(mut self, costs: Costs<D>) -> Self {
+        self.costs = Some(costs);
+        self
+    }
+
+    /// The operators' costs, in the planner's units, from a start state: the bound ones
+    /// scaled, the others the domain's scaled the same way; or why a bound one is no cost.
+    fn start_costs(&self, gi: usize, bound: &[Option<f64>]) -> Result<Vec<u32>, String> {
+        let Some(g) = self.groundings[gi].1.as_ref() else {
+            return Ok(Vec::new());
+        };
+        let domain = &self.domain_costs[gi];
+        let mut out = Vec::with_capacity(g.ops.len());
+        for (k, op) in g.ops.iter().enumerate() {
+            let units = match bound.get(k).copied().flatten() {
+                Some(c) if c.is_finite() && (0.0..=MAX_STEP_COST).contains(&c) => {
+                    (c * COST_SCALE).round() as u32
+                }
+                Some(c) => {
+                    let why = if c.is_nan() {
+                        "is not a number".to_string()
+                    } else if c < 0.0 {
+                        format!("is negative ({c})")
+                    } else {
+                        format!("is more than {MAX_STEP_COST} ({c})")
+                    };
+                    let step = op.step();
+                    let args: Vec<&str> = step
+                        .args
+                        .iter()
+                        .map(|o| self.lifted.objects[o.idx()].name.as_str())
+                        .collect();
+                    return Err(format!(
+                        "the cost of the symbolic step ({} {}) {why} in this start state",
+                        self.lifted.actions[step.action.idx()].name,
+                        args.join(" ")
+                    ));
+                }
+                None => {
+                    let d = domain.get(k).copied().unwrap_or(1);
+                    (f64::from(d) * COST_SCALE).min(MAX_STEP_COST * COST_SCALE) as u32
+                }
+            };
+            out.push(units);
+        }
+        Ok(out)
     }
 
     /// Seconds one symbolic plan may take now: `budget_s`, or what is left before the
@@ -150,6 +226,10 @@ impl<D: Domain> PddlAction<D> {
                 .map(|(g, stats)| {
                     self.ground_bytes += stats.bytes;
                     g
+                });
+                self.domain_costs.push(match (&g, &self.costs) {
+                    (Some(g), Some(_)) => g.ops.iter().map(|o| o.cost).collect(),
+                    _ => Vec::new(),
                 });
                 self.groundings.push((statics, g));
                 self.groundings.len() - 1
@@ -208,10 +288,10 @@ impl<D: Domain + 'static> PddlAction<D> {
             for start in std::mem::take(&mut self.waiting[i]) {
                 let t0 = Instant::now();
                 let budget = self.symbolic_budget();
-                let alternative = self.groundings[start.grounding]
-                    .1
-                    .as_ref()
-                    .and_then(|g| other_first_step(g, &start, self.planner, budget));
+                let alternative = self.groundings[start.grounding].1.as_mut().and_then(|g| {
+                    set_costs(g, start.costs.as_deref());
+                    other_first_step(g, &start, self.planner, budget)
+                });
                 cx.stats.count("symbolic_plans", 1);
                 cx.stats.add_time("symbolic", t0.elapsed());
                 cx.stats.attempt(self.id, alternative.is_some());
@@ -259,14 +339,30 @@ impl<D: Domain + 'static> Action<D> for PddlAction<D> {
         let budget = self.symbolic_budget();
         let planner = self.planner;
         let gi = self.grounding(statics);
-        let found = self.groundings[gi].1.as_ref().and_then(|g| {
+        // The step costs from this state, before any search: a cost that is none is the
+        // reason the state fails.
+        let costs = match (&self.costs, self.groundings[gi].1.as_ref()) {
+            (Some(f), Some(g)) => {
+                let bound = f(cx.domain, cx.graph.state(state), g);
+                match self.start_costs(gi, &bound) {
+                    Ok(c) => Some(c),
+                    Err(why) => {
+                        cx.stats.add_time("symbolic", t0.elapsed());
+                        cx.stats.failure(why);
+                        cx.stats.attempt(self.id, false);
+                        return;
+                    }
+                }
+            }
+            _ => None,
+        };
+        let found = self.groundings[gi].1.as_mut().and_then(|g| {
+            set_costs(g, costs.as_deref());
             let present: Vec<&GroundAtom> =
                 fluents.iter().filter(|a| g.fact(a).is_some()).collect();
             let init = g.state_from_atoms(present, |_| false).ok()?;
-            match plan(g, &init, &g.goal, planner, &Budget::seconds(budget)).0 {
-                Outcome::Solved(ops) => Some((init, ops)),
-                _ => None,
-            }
+            let ops = search(g, &init, planner, budget, costs.is_some())?;
+            Some((init, ops))
         });
         cx.stats.count("symbolic_plans", 1);
         cx.stats.add_time("symbolic", t0.elapsed());
@@ -299,6 +395,7 @@ impl<D: Domain + 'static> Action<D> for PddlAction<D> {
             grounding: gi,
             init,
             banned: Vec::new(),
+            costs,
         };
         self.route(start, &ops, cx);
     }
@@ -328,9 +425,42 @@ impl<D: Domain + 'static> Action<D> for PddlAction<D> {
     }
 }
 
-/// The shortest plan from `start` whose first step is none of `start.banned`: each other
-/// applicable operator, then the planner from the state it leads to. All the calls share
-/// one budget of `budget_s` seconds.
+/// Gives the operators of `g` the costs of one start state (none: they keep theirs).
+fn set_costs(g: &mut GroundTask, costs: Option<&[u32]>) {
+    if let Some(costs) = costs {
+        for (op, c) in g.ops.iter_mut().zip(costs) {
+            op.cost = *c;
+        }
+    }
+}
+
+/// A plan from `init` to the goal of `g`: the configured planner's, or with `costed` the
+/// cheapest the anytime search finds within the budget.
+fn search(
+    g: &GroundTask,
+    init: &[u64],
+    planner: PlannerConfig,
+    budget_s: f64,
+    costed: bool,
+) -> Option<Vec<OpId>> {
+    let budget = Budget::seconds(budget_s);
+    let outcome = if costed {
+        anytime_plan(g, init, &g.goal, planner, &budget, &mut |_, _| {})
+            .0
+            .outcome
+    } else {
+        plan(g, init, &g.goal, planner, &budget).0
+    };
+    match outcome {
+        Outcome::Solved(ops) => Some(ops),
+        _ => None,
+    }
+}
+
+/// The shortest plan from `start` whose first step is none of `start.banned` (the
+/// cheapest, when costs are read off states): each other applicable operator, then the
+/// planner from the state it leads to. All the calls share one budget of `budget_s`
+/// seconds.
 fn other_first_step(
     g: &GroundTask,
     start: &Start,
@@ -349,16 +479,23 @@ fn other_first_step(
             break;
         }
         let next = g.apply(op, &start.init);
+        let costed = start.costs.is_some();
         let rest = if g.goal.holds(&next) {
             Some(Vec::new())
         } else {
-            match plan(g, &next, &g.goal, planner, &Budget::seconds(left)).0 {
-                Outcome::Solved(ops) => Some(ops),
-                _ => None,
+            search(g, &next, planner, left, costed)
+        };
+        let measure = |first: OpId, rest: &[OpId]| -> u64 {
+            if costed {
+                u64::from(g.op(first).cost) + ctask_strips::anytime::plan_cost(g, rest)
+            } else {
+                rest.len() as u64 + 1
             }
         };
         if let Some(rest) = rest
-            && best.as_ref().is_none_or(|b| rest.len() + 1 < b.len())
+            && best
+                .as_ref()
+                .is_none_or(|b| measure(id, &rest) < measure(b[0], &b[1..]))
         {
             let mut ops = Vec::with_capacity(rest.len() + 1);
             ops.push(id);
