@@ -668,3 +668,67 @@ fn an_unsolved_run_says_why_its_blocking_action_failed() {
     assert_eq!(causes.len(), 1);
     assert_eq!(causes[0].reason, last);
 }
+
+/// The points the tour's drives go to, in order, and the base's travel in the plane (m).
+fn tour(r: &RunReport) -> (Vec<String>, f64) {
+    let mut order = Vec::new();
+    let mut travel = 0.0;
+    for (name, seg) in &r.segments {
+        let ctask_robot::Segment::Motion { group, path, .. } = seg else {
+            continue;
+        };
+        if group != "base" {
+            continue;
+        }
+        if let Some(to) = name
+            .split("/drive_to(")
+            .nth(1)
+            .and_then(|s| s.split(')').next())
+            .and_then(|s| s.split(", ").nth(1))
+        {
+            order.push(to.to_string());
+        }
+        for w in path.windows(2) {
+            travel += (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
+        }
+    }
+    (order, travel)
+}
+
+#[test]
+fn a_drive_that_costs_its_distance_visits_the_near_points_first() {
+    let with = assert_solved_and_valid("inspection_tour.ctask", "inspect", 1);
+    let (order, travel) = tour(&with);
+    assert_eq!(order, ["near_post", "mid_post", "far_post"], "{order:?}");
+    // The same tour with steps counted instead: the planner drives to the far point first
+    // and comes back, which travels farther.
+    let text = std::fs::read_to_string(example("inspection_tour.ctask")).expect("the example");
+    assert!(text.contains(" cost distance(a, b)"));
+    let m = inline_model(&text.replace(" cost distance(a, b)", ""));
+    let opts = RunOptions {
+        seed: 1,
+        timeout_s: None,
+        max_iterations: Some(20_000),
+        ..RunOptions::default()
+    };
+    let without = run_builtin(&m, "inspect", &opts).expect("the task compiles");
+    assert!(without.solved, "{:?}", without.failing);
+    let (order_unit, travel_unit) = tour(&without);
+    assert_eq!(order_unit.len(), 3, "{order_unit:?}");
+    assert_ne!(order_unit, order);
+    assert!(travel < travel_unit, "{travel} m against {travel_unit} m");
+}
+
+#[test]
+fn a_negative_cost_fails_the_plan_with_a_reason() {
+    let text = std::fs::read_to_string(example("inspection_tour.ctask")).expect("the example");
+    let m = inline_model(&text.replace(" cost distance(a, b)", " cost 1 - distance(a, b)"));
+    let r = run_builtin(&m, "inspect", &RunOptions::default()).expect("the task compiles");
+    assert!(!r.solved);
+    let reasons = format!("{:?}", r.failing);
+    assert!(
+        reasons.contains("the cost of the symbolic step (drive ")
+            && reasons.contains("is negative"),
+        "{reasons}"
+    );
+}

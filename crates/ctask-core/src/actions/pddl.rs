@@ -166,6 +166,8 @@ impl<D: Domain> PddlAction<D> {
                 Some(c) => {
                     let why = if c.is_nan() {
                         "is not a number".to_string()
+                    } else if c.is_infinite() {
+                        "is infinite".to_string()
                     } else if c < 0.0 {
                         format!("is negative ({c})")
                     } else {
@@ -594,6 +596,82 @@ mod tests {
         assert_eq!(b.stats.per_action[&id].successes, 2);
         // All three start states share the static atoms: one grounding served them.
         assert_eq!(act.groundings(), 1);
+    }
+
+    /// The PDDL action of the line domain (goal `at n4`), planning from the number a state
+    /// holds, with every `step` costing `step_cost` and every `jump` costing `jump_cost`.
+    fn line_with_costs(
+        seed: u64,
+        step_cost: f64,
+        jump_cost: f64,
+    ) -> (Bench, ActionId, PddlAction<Line>) {
+        let lifted = load("line.pddl", DOMAIN);
+        let at = lifted.predicate_named("at").expect("at");
+        let jump = lifted.action_named("jump").expect("jump");
+        let init = lifted.init.clone();
+        let evaluate: Evaluate<Line> = Box::new(move |_, s: &i64| {
+            let mut v: Vec<GroundAtom> = init.iter().filter(|a| a.pred != at).cloned().collect();
+            v.push(GroundAtom {
+                pred: at,
+                args: vec![ObjectId(*s as u32)],
+            });
+            v
+        });
+        let (b, id, act) = entering(seed, lifted, evaluate);
+        let costs: Costs<Line> = Box::new(move |_, _, g: &GroundTask| {
+            g.ops
+                .iter()
+                .map(|o| {
+                    Some(if o.action == jump {
+                        jump_cost
+                    } else {
+                        step_cost
+                    })
+                })
+                .collect()
+        });
+        (b, id, act.with_costs(costs))
+    }
+
+    #[test]
+    fn step_costs_read_off_the_state_choose_the_cheaper_plan() {
+        // Steps count one each: jumping twice is the shortest plan. With a jump costing ten
+        // steps, four steps are the cheapest.
+        let (mut b, _, mut act) = line_with_costs(25, 1.0, 10.0);
+        let s0 = b.graph.add_start(0);
+        act.push_start(s0, &mut b.cx());
+        let jump = act.lifted().action_named("jump").expect("jump");
+        assert_eq!(act.plans().len(), 1);
+        assert_eq!(act.plans()[0].len(), 4, "{:?}", act.plans());
+        assert!(act.plans()[0].iter().all(|s| s.action != jump));
+        // Jumps cheap, steps dear: two jumps.
+        let (mut b, _, mut act) = line_with_costs(25, 10.0, 1.0);
+        let s0 = b.graph.add_start(0);
+        act.push_start(s0, &mut b.cx());
+        assert_eq!(act.plans()[0].len(), 2, "{:?}", act.plans());
+        assert!(act.plans()[0].iter().all(|s| s.action == jump));
+    }
+
+    #[test]
+    fn a_cost_that_is_no_number_fails_the_start_state_with_a_reason() {
+        for (bad, why) in [
+            (f64::NAN, "is not a number"),
+            (-1.0, "is negative"),
+            (f64::INFINITY, "is infinite"),
+            (5000.0, "is more than"),
+        ] {
+            let (mut b, id, mut act) = line_with_costs(26, 1.0, bad);
+            let s0 = b.graph.add_start(0);
+            act.push_start(s0, &mut b.cx());
+            assert!(act.plans().is_empty());
+            assert_eq!(b.stats.per_action[&id].successes, 0);
+            let reasons = format!("{:?}", b.stats.reasons[&id]);
+            assert!(
+                reasons.contains("the cost of the symbolic step (jump n0 n2)"),
+                "{reasons}"
+            );
+            assert!(reasons.contains(why), "{reasons}");
+        }
     }
 
     /// A bench and a PDDL action over `lifted` whose every step is bound to adding 10.
