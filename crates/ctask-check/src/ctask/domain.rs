@@ -547,7 +547,7 @@ impl Checker<'_> {
             plans.extend(ctx.plans);
             let cost = a.cost.as_ref().and_then(|c| {
                 let e = self.cost_expr(c, &params, &lower);
-                if !decl.cost.is_empty() && lifted.metric {
+                if !decl.cost.is_empty() {
                     self.push(
                         Diagnostic::warning(
                             codes::COST_OVERRIDDEN,
