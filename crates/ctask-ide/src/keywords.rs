@@ -78,6 +78,7 @@ pub const KEYWORDS: &[&str] = &[
     "traverse",
     "any",
     "where",
+    "cost",
     "forall",
     "exists",
     "hold",
