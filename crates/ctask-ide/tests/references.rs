@@ -404,3 +404,17 @@ fn diagnostics_of_imported_files_show_on_the_import_line() {
         s[0].message
     );
 }
+
+#[test]
+fn a_placeholder_measured_by_a_cost_is_renamed_there_too() {
+    let (text, a) = example("inspection_tour.ctask");
+    let line = "  action drive(a, b) -> drive_to(a, b) cost distance(a, b)";
+    assert!(text.contains(line));
+    // From the use inside the cost, the placeholder `a` and its three uses.
+    let offset = at(&text, "cost distance(a, b)", 0, "cost distance(".len());
+    let edited = renamed(&a, offset, "src").expect("a placeholder can be renamed");
+    assert!(
+        edited.contains("  action drive(src, b) -> drive_to(src, b) cost distance(src, b)"),
+        "{edited}"
+    );
+}

@@ -1617,7 +1617,25 @@ impl<'a> Builder<'a> {
                 self.local(&x.text, DefKind::Placeholder, x.span, sig);
             }
             self.expr(&a.body);
+            if let Some(c) = &a.cost {
+                self.cost(c);
+            }
             self.pop_scope(a.span);
+        }
+    }
+
+    /// The placeholders an action binding's cost measures.
+    fn cost(&mut self, c: &'a ast::CostExpr) {
+        match c {
+            ast::CostExpr::Number(_) => {}
+            ast::CostExpr::Name(n) => {
+                self.use_strict(n, &[DefKind::Placeholder]);
+            }
+            ast::CostExpr::Call { args, .. } => args.iter().for_each(|a| self.cost(a)),
+            ast::CostExpr::Binary { lhs, rhs, .. } => {
+                self.cost(lhs);
+                self.cost(rhs);
+            }
         }
     }
 
