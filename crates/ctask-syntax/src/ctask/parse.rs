@@ -480,9 +480,7 @@ fn describe(r: Rule) -> Option<&'static str> {
         bind_pred => "`predicate`",
         bind_action => "`action`",
         bind_cost | k_cost => "`cost`",
-        cost_sum | cost_product | cost_call | cost_name => {
-            "a number, or a measure such as `distance(a, b)`"
-        }
+        cost_sum | cost_product | cost_call | cost_name => "a measure such as `distance(a, b)`",
         cost_add | cost_mul => "an operator `+ - * /`",
         selector => "a kind, a class or `{names}`",
         placeholders | params => "`(`",
