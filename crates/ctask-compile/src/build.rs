@@ -1026,13 +1026,12 @@ impl Builder {
         });
         let nodes = self.nodes.clone();
         let here_s = here.clone();
-        let seq_id = Box::new(move |steps: &[PlanStep]| {
-            nodes.borrow_mut().add(
-                format!("{here_s}/plan of {} steps", steps.len()),
-                "sequence",
-                span,
-                Some(id),
-            )
+        let seq_id = Box::new(move |steps: &[PlanStep], cost: Option<f64>| {
+            let label = match cost {
+                Some(c) => format!("{here_s}/plan of {} steps, cost {c:.3}", steps.len()),
+                None => format!("{here_s}/plan of {} steps", steps.len()),
+            };
+            nodes.borrow_mut().add(label, "sequence", span, Some(id))
         });
         let mut act = PddlAction::new(id, lifted.clone(), evaluate, bind, seq_id);
         if let Some(costs) = self.step_costs(&lifted_costs, &inst, &lifted, span)? {

@@ -700,6 +700,15 @@ fn a_drive_that_costs_its_distance_visits_the_near_points_first() {
     let with = assert_solved_and_valid("inspection_tour.ctask", "inspect", 1);
     let (order, travel) = tour(&with);
     assert_eq!(order, ["near_post", "mid_post", "far_post"], "{order:?}");
+    // The plan's sequence says what it costs: three drives of 1.581 m between the points.
+    let plans: Vec<&str> = with
+        .nodes
+        .nodes
+        .iter()
+        .filter(|n| n.kind == "sequence" && n.name.contains("/plan of "))
+        .map(|n| n.name.as_str())
+        .collect();
+    assert_eq!(plans, ["inspect/plan tour/plan of 3 steps, cost 4.743"]);
     // The same tour with steps counted instead: the planner drives to the far point first
     // and comes back, which travels farther.
     let text = std::fs::read_to_string(example("inspection_tour.ctask")).expect("the example");

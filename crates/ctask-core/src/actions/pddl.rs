@@ -57,8 +57,9 @@ pub type Evaluate<D> = Box<dyn Fn(&D, &<D as Domain>::State) -> Vec<GroundAtom>>
 /// Builds the ctask action bound to one symbolic step.
 pub type Bind<D> = Box<dyn FnMut(&PlanStep) -> Option<Box<dyn Action<D>>>>;
 
-/// Registers the sequence action made for a new plan and returns its id.
-pub type SeqId = Box<dyn FnMut(&[PlanStep]) -> ActionId>;
+/// Registers the sequence action made for a new plan and returns its id; the plan's cost
+/// in the domain's units comes with it when step costs are read off states.
+pub type SeqId = Box<dyn FnMut(&[PlanStep], Option<f64>) -> ActionId>;
 
 pub struct PddlAction<D: Domain> {
     id: ActionId,
@@ -260,7 +261,15 @@ impl<D: Domain + 'static> PddlAction<D> {
                         None => return false,
                     }
                 }
-                let sid = (self.seq_id)(&steps);
+                // What the plan costs from the start state it is first made for.
+                let cost = start.costs.as_ref().map(|c| {
+                    let units: u64 = ops
+                        .iter()
+                        .map(|o| u64::from(c.get(o.idx()).copied().unwrap_or(0)))
+                        .sum();
+                    units as f64 / COST_SCALE
+                });
+                let sid = (self.seq_id)(&steps, cost);
                 self.plans.push(steps);
                 self.children.push(Box::new(Sequence::new(sid, actions)));
                 self.produced.push(false);
@@ -566,7 +575,7 @@ mod tests {
             let id = t1.borrow_mut().register(format!("bound{delta}"));
             Some(Box::new(Primitive::new(id, Box::new(add(delta)))) as Box<dyn Action<Line>>)
         });
-        let seq_id = Box::new(move |steps: &[PlanStep]| {
+        let seq_id = Box::new(move |steps: &[PlanStep], _| {
             t2.borrow_mut()
                 .register(format!("plan of {} steps", steps.len()))
         });
@@ -687,7 +696,7 @@ mod tests {
             let id = t1.borrow_mut().register("enter");
             Some(Box::new(Primitive::new(id, Box::new(add(10)))) as Box<dyn Action<Line>>)
         });
-        let seq_id = Box::new(move |_: &[PlanStep]| t2.borrow_mut().register("plan"));
+        let seq_id = Box::new(move |_: &[PlanStep], _| t2.borrow_mut().register("plan"));
         let id = t3.borrow_mut().register("pddl");
         (b, id, PddlAction::new(id, lifted, evaluate, bind, seq_id))
     }
@@ -809,7 +818,7 @@ mod tests {
             };
             Some(Box::new(Primitive::new(id, Box::new(solver))) as Box<dyn Action<Line>>)
         });
-        let seq_id = Box::new(move |_: &[PlanStep]| t2.borrow_mut().register("plan"));
+        let seq_id = Box::new(move |_: &[PlanStep], _| t2.borrow_mut().register("plan"));
         let id = t3.borrow_mut().register("pddl");
         let mut act = PddlAction::new(id, lifted, evaluate, bind, seq_id);
         let s0 = bench.graph.add_start(0);
