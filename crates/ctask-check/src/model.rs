@@ -412,6 +412,9 @@ impl World {
 pub struct Scene {
     pub robots: Vec<RobotPlacement>,
     pub entities: Vec<Entity>,
+    /// The height of the floor, the ground plane robots and objects stand on; `None` in a
+    /// world that says `floor none`. It is not an entity: no name refers to it.
+    pub floor: Option<f64>,
 }
 
 impl Scene {

@@ -37,7 +37,8 @@ fn world_of(n: usize, classes: bool) -> String {
         } else {
             String::new()
         };
-        format!("  object o{i}: box(0.1, 0.1, 0.1) at (0, 0, {i}){class}\n")
+        // Stacked a metre apart, the first one standing on the floor.
+        format!("  object o{i}: box(0.1, 0.1, 0.1) at (0, 0, {i}.05){class}\n")
     });
     text + "}\n"
 }

@@ -5,9 +5,9 @@
 use crate::run::Executed;
 use ctask_geom::{JointKind, LinkId, ObjectId, Pose, Robot, forward_kinematics};
 use ctask_plan::document::{
-    DocExecution, DocGeometry, DocGoal, DocGroup, DocHand, DocJoint, DocJointKind, DocLimit,
-    DocLink, DocObject, DocRobot, DocSegment, DocState, DocStats, DocTool, DocTraversal, DocWorld,
-    Document, FORMAT, Failure, ObjectKind, pose_to_doc, shape_to_doc,
+    DocExecution, DocFloor, DocGeometry, DocGoal, DocGroup, DocHand, DocJoint, DocJointKind,
+    DocLimit, DocLink, DocObject, DocRobot, DocSegment, DocState, DocStats, DocTool, DocTraversal,
+    DocWorld, Document, FORMAT, Failure, ObjectKind, pose_to_doc, shape_to_doc,
 };
 use ctask_robot::{GeoState, Scene, Segment};
 use std::collections::BTreeMap;
@@ -92,6 +92,7 @@ pub fn record(input: RecordInput<'_>) -> Document {
         groups,
         world: DocWorld {
             objects,
+            floor: scene.fixed.floor().map(|z| DocFloor { z }),
             robot: robot_to_doc(scene),
         },
         start: state_to_doc(scene, input.start),

@@ -318,6 +318,7 @@ pub fn task_world(model: &Model, task: &Task) -> Result<TaskWorld, String> {
         ));
     }
     let mut fixed = World::new();
+    fixed.set_floor(sc.floor);
     let mut movables = Vec::new();
     let mut regions = Vec::new();
     let mut objects = Vec::new();

@@ -717,3 +717,40 @@ fn a_trace_that_skips_the_way_back_or_miscounts_its_cost_is_found() {
         "{report}"
     );
 }
+
+#[test]
+fn the_floor_is_recorded_and_an_arm_through_it_is_found() {
+    // On the floor at z = 0 the base stands on it (its box reaches down to z = 0): the
+    // plan is valid, and the document says where the floor is.
+    let mut on_floor = scene();
+    on_floor.fixed.set_floor(Some(0.0));
+    let json = recorded_in(&on_floor).to_json_pretty();
+    let doc = Document::from_json(&json).expect("readable");
+    assert_eq!(doc.world.floor, Some(ctask_plan::DocFloor { z: 0.0 }));
+    let report = validate(&doc);
+    assert!(report.ok, "{report}");
+    // A document without the floor has none, as one from a world with `floor none`.
+    assert_eq!(document().world.floor, None);
+    // The floor at the arm's height: the arm (at z 0.48..0.52) is in it from the first
+    // motion on, while the base below it stands on it and is no finding.
+    let mut raised = doc.clone();
+    raised.world.floor = Some(ctask_plan::DocFloor { z: 0.5 });
+    let report = validate(&raised);
+    assert!(!report.ok, "{report}");
+    let f = &report.findings[0];
+    assert_eq!(f.segment, Some(0), "{report}");
+    assert!(
+        f.message
+            .starts_with("link `l1` (shape 0) touches the floor"),
+        "{}",
+        f.message
+    );
+    // Just above where the cube is put down (its bottom at 0.47, 1 cm lower than it was
+    // carried), and below all the robot holds and moves: only the release is a finding.
+    let mut sunk = doc;
+    sunk.world.floor = Some(ctask_plan::DocFloor { z: 0.4705 });
+    let report = validate(&sunk);
+    let f = only_finding(&report);
+    assert_eq!(f.segment, Some(5), "{report}");
+    assert_eq!(f.message, "`cube` is released 0.0005 m below the floor");
+}

@@ -90,6 +90,8 @@ pub enum ContactPart {
     Attached(usize),
     /// A world obstacle.
     World(ObjectId),
+    /// The world's floor.
+    Floor,
 }
 
 /// The first colliding pair found.
@@ -119,6 +121,8 @@ struct RobotGeom {
     translation_only: bool,
     solid: Solid,
     part: ContactPart,
+    /// The geometry stands on the floor and may touch it (a grounded link's).
+    on_floor: bool,
 }
 
 impl RobotGeom {
@@ -129,6 +133,7 @@ impl RobotGeom {
             translation_only: origin.rotation.angle() == 0.0,
             solid,
             part,
+            on_floor: false,
         }
     }
 
@@ -194,6 +199,9 @@ pub struct CollisionModel {
     world_ids: Vec<ObjectId>,
     world_boxes: Vec<[f64; 6]>,
     world_bvh: Option<Bvh>,
+    /// The floor's height: geometry that does not stand on it touches it when its lowest
+    /// point is at or below it.
+    floor: Option<f64>,
 }
 
 #[inline]
@@ -222,11 +230,12 @@ impl CollisionModel {
     pub fn new(robot: &Robot, world: &World, config: CollisionConfig) -> Self {
         let mut geoms = Vec::new();
         let mut link_geoms = Vec::with_capacity(robot.links().len());
+        let grounded = robot.grounded_links();
         for (li, link) in robot.links().iter().enumerate() {
             let first = geoms.len() as u32;
             for (gi, g) in link.geometry.iter().enumerate() {
                 let id = LinkId::from_idx(li);
-                geoms.push(RobotGeom::new(
+                let mut geom = RobotGeom::new(
                     id,
                     &g.origin,
                     g.solid.clone(),
@@ -234,7 +243,9 @@ impl CollisionModel {
                         link: id,
                         index: gi,
                     },
-                ));
+                );
+                geom.on_floor = grounded[li];
+                geoms.push(geom);
             }
             link_geoms.push((first, geoms.len() as u32));
         }
@@ -278,6 +289,7 @@ impl CollisionModel {
             world_ids,
             world_boxes,
             world_bvh,
+            floor: world.floor(),
         };
         m.rebuild_pairs();
         m
@@ -454,6 +466,20 @@ impl CollisionModel {
         }
     }
 
+    /// Whether placed robot geometry `i` reaches the floor. Every solid's box is exact in z
+    /// (its lowest point is the box's bottom), so the box alone decides.
+    #[inline(always)]
+    fn floor_hit(&self, i: usize, ws: &CollisionWorkspace) -> bool {
+        self.floor
+            .is_some_and(|z| !self.geoms[i].on_floor && ws.geom_boxes[i][2] <= z)
+    }
+
+    /// Whether placed robot geometry `i` touches the floor or a world obstacle.
+    #[inline(always)]
+    fn hits_world(&self, i: usize, ws: &CollisionWorkspace) -> bool {
+        self.floor_hit(i, ws) || self.world_hit(i, ws).is_some()
+    }
+
     /// Whether placed robot geometry `i` and `j` touch.
     #[inline(always)]
     fn pair_touches(&self, i: usize, j: usize, ws: &CollisionWorkspace) -> bool {
@@ -518,6 +544,12 @@ impl CollisionModel {
     ) -> Option<Contact> {
         self.load_poses(link_poses, ws);
         for i in 0..self.geoms.len() {
+            if self.floor_hit(i, ws) {
+                return Some(Contact {
+                    a: self.geoms[i].part,
+                    b: ContactPart::Floor,
+                });
+            }
             if let Some(o) = self.world_hit(i, ws) {
                 return Some(Contact {
                     a: self.geoms[i].part,
@@ -567,7 +599,7 @@ impl CollisionModel {
     /// Whether the robot at these link poses touches the world or itself.
     pub fn in_collision(&self, link_poses: &[Pose], ws: &mut CollisionWorkspace) -> bool {
         self.load_poses(link_poses, ws);
-        (0..self.geoms.len()).any(|i| self.world_hit(i, ws).is_some()) || self.self_touches(ws)
+        (0..self.geoms.len()).any(|i| self.hits_world(i, ws)) || self.self_touches(ws)
     }
 
     /// Whether configuration `q` of `robot` touches the world or itself: forward kinematics
@@ -587,7 +619,7 @@ impl CollisionModel {
         ws.link_frames[root] = prev;
         for i in self.link_geoms[root].0 as usize..self.link_geoms[root].1 as usize {
             self.place_from(i, &prev, ws);
-            if self.world_hit(i, ws).is_some() {
+            if self.hits_world(i, ws) {
                 return true;
             }
         }
@@ -604,7 +636,7 @@ impl CollisionModel {
             let (a, b) = self.link_geoms[child];
             for i in a as usize..b as usize {
                 self.place_from(i, &f, ws);
-                if self.world_hit(i, ws).is_some() {
+                if self.hits_world(i, ws) {
                     return true;
                 }
             }
@@ -613,20 +645,28 @@ impl CollisionModel {
         }
         for i in self.n_link_geoms..self.geoms.len() {
             self.place_one(i, ws);
-            if self.world_hit(i, ws).is_some() {
+            if self.hits_world(i, ws) {
                 return true;
             }
         }
         self.self_touches(ws)
     }
 
-    /// The smallest distance between robot geometry (and attachments) and the world; 0 when
-    /// they touch, infinity for an empty world. Pairs whose boxes are farther apart than the
+    /// The smallest distance between robot geometry (and attachments) and the world, its
+    /// floor included; 0 when they touch, infinity for an empty world. Pairs whose boxes are farther apart than the
     /// best distance so far are skipped.
     pub fn world_distance(&self, link_poses: &[Pose], ws: &mut CollisionWorkspace) -> f64 {
         self.load_poses(link_poses, ws);
         let mut best = f64::INFINITY;
         for (i, g) in self.geoms.iter().enumerate() {
+            if let Some(z) = self.floor
+                && !g.on_floor
+            {
+                best = best.min((ws.geom_boxes[i][2] - z).max(0.0));
+                if best <= 0.0 {
+                    return 0.0;
+                }
+            }
             for o in 0..self.world_solids.len() {
                 if box_gap_sq(&ws.geom_boxes[i], &self.world_boxes[o]) >= best * best {
                     continue;
@@ -742,6 +782,82 @@ mod tests {
         assert!(!m.in_collision(&fk, &mut ws));
         assert!(m.world_distance(&fk, &mut ws) > 0.0);
         assert!(m.self_distance(&fk, &mut ws) > 0.0);
+    }
+
+    #[test]
+    fn the_floor_stops_all_but_what_stands_on_it() {
+        // The arm turns in the plane z = 0 with capsules of radius 0.25: below a floor at
+        // z = -0.25 it touches it, above a floor at -0.3 it is free.
+        let mut b = RobotBuilder::new("arm");
+        let cap = Shape::capsule(Point3::origin(), Point3::new(1.0, 0.0, 0.0), 0.25);
+        b.link("base").link("plate").link("l1");
+        // The base and the plate fixed to it reach far below every floor here.
+        b.geometry("base", Shape::sphere(1.0), Pose::identity());
+        b.geometry("plate", Shape::cuboid(0.5, 0.5, 2.0), Pose::identity());
+        b.geometry("l1", cap, Pose::translation(0.5, 0.0, 0.0));
+        let z = JointKind::Revolute {
+            axis: Vector3::z_axis(),
+        };
+        b.joint(
+            "fix",
+            JointKind::Fixed,
+            "base",
+            "plate",
+            Pose::identity(),
+            vec![],
+        );
+        let lim = vec![VarLimit::new(-3.2, 3.2)];
+        b.joint("j1", z, "plate", "l1", Pose::identity(), lim);
+        let r = b.build().expect("valid arm");
+        assert_eq!(r.grounded_links(), vec![true, true, false]);
+        let q = [0.0];
+        let mut fk = vec![Pose::identity(); r.links().len()];
+        forward_kinematics(&r, &q, &mut fk);
+        for (floor, touches) in [(-0.25, true), (-0.3, false)] {
+            let mut w = World::new();
+            w.set_floor(Some(floor));
+            let m = CollisionModel::new(&r, &w, CollisionConfig::default());
+            let mut ws = m.workspace();
+            assert_eq!(m.config_in_collision(&r, &q, &mut ws), touches, "{floor}");
+            assert_eq!(m.in_collision(&fk, &mut ws), touches, "{floor}");
+            let c = m.first_contact(&fk, &mut ws);
+            assert_eq!(c.map(|c| c.b), touches.then_some(ContactPart::Floor));
+            let d = m.world_distance(&fk, &mut ws);
+            assert!((d - if touches { 0.0 } else { 0.05 }).abs() < 1e-12, "{d}");
+        }
+        // A carried object hanging below the floor touches it, whatever it hangs from.
+        let mut w = World::new();
+        w.set_floor(Some(-0.3));
+        let mut m = CollisionModel::new(&r, &w, CollisionConfig::default());
+        m.attach(Attachment {
+            name: "box".into(),
+            link: LinkId(0),
+            shape: Shape::cuboid(0.1, 0.1, 0.1),
+            pose: Pose::translation(0.0, 3.0, -0.25),
+            touch_links: vec![],
+        })
+        .expect("valid attachment");
+        let mut ws = m.workspace();
+        assert!(m.config_in_collision(&r, &q, &mut ws));
+        // A planar base slides on the floor: its link stands on it.
+        let mut b = RobotBuilder::new("cart");
+        b.link("world").link("body");
+        b.geometry("body", Shape::cuboid(0.5, 0.5, 0.5), Pose::identity());
+        let xy = VarLimit::new(-5.0, 5.0);
+        b.joint(
+            "base",
+            JointKind::Planar,
+            "world",
+            "body",
+            Pose::identity(),
+            vec![xy, xy, VarLimit::angle()],
+        );
+        let cart = b.build().expect("valid cart");
+        let mut w = World::new();
+        w.set_floor(Some(0.0));
+        let m = CollisionModel::new(&cart, &w, CollisionConfig::default());
+        let mut ws = m.workspace();
+        assert!(!m.config_in_collision(&cart, &[1.0, 2.0, 0.5], &mut ws));
     }
 
     #[test]

@@ -384,6 +384,23 @@ impl Robot {
         Ok(())
     }
 
+    /// The links the robot stands on, which may touch a world's floor: the root, a planar
+    /// base's link (it slides on the ground and never leaves it), and every link joined to
+    /// one of these by a fixed joint. Joints come parents first, so one pass finds them.
+    pub fn grounded_links(&self) -> Vec<bool> {
+        let mut grounded = vec![false; self.links.len()];
+        if let Some(g) = grounded.get_mut(self.root.idx()) {
+            *g = true;
+        }
+        for j in &self.joints {
+            let rigid = matches!(j.kind, JointKind::Fixed | JointKind::Planar);
+            if rigid && grounded[j.parent.idx()] {
+                grounded[j.child.idx()] = true;
+            }
+        }
+        grounded
+    }
+
     /// The joints from the root down to `link`, root first.
     pub fn chain_to(&self, link: LinkId) -> Vec<JointId> {
         let mut chain = Vec::new();

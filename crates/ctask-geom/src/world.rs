@@ -54,10 +54,15 @@ impl std::error::Error for WorldError {}
 
 /// Frames and obstacles. Frames may only refer to frames added before them, so the frame
 /// tree is acyclic by construction and world poses resolve in one pass.
+///
+/// A world may also have a floor: the ground plane at a height, below which nothing but the
+/// links a robot stands on ([`crate::Robot::grounded_links`]) may reach. It is not an
+/// object (it has no name and no shape), since it is infinite and only its height matters.
 #[derive(Clone, Debug)]
 pub struct World {
     frames: Vec<Frame>,
     objects: Vec<WorldObject>,
+    floor: Option<f64>,
 }
 
 impl Default for World {
@@ -75,7 +80,18 @@ impl World {
                 pose: Pose::identity(),
             }],
             objects: Vec::new(),
+            floor: None,
         }
+    }
+
+    /// Gives the world a floor at height `z` (or none); a non-finite height is no floor.
+    pub fn set_floor(&mut self, z: Option<f64>) {
+        self.floor = z.filter(|z| z.is_finite());
+    }
+
+    /// The floor's height, when the world has one.
+    pub fn floor(&self) -> Option<f64> {
+        self.floor
     }
 
     pub const WORLD: FrameId = FrameId(0);

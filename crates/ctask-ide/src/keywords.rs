@@ -40,6 +40,8 @@ pub const KEYWORDS: &[&str] = &[
     "rpy",
     "quat",
     "gate_traversal",
+    "floor",
+    "none",
     "surface",
     "obstacle",
     "object",

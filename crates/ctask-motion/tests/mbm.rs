@@ -32,6 +32,7 @@ fn contact(s: &MbmSuite, p: usize, which: Model, q: &[f64]) -> Option<String> {
         ContactPart::Link { link, .. } => robot.link(link).name.clone(),
         ContactPart::World(o) => p.world.objects()[o.idx()].name.clone(),
         ContactPart::Attached(i) => format!("attached {i}"),
+        ContactPart::Floor => "the floor".to_string(),
     };
     Some(format!("{} – {}", name(c.a), name(c.b)))
 }

@@ -130,7 +130,18 @@ pub struct Cause {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DocWorld {
     pub objects: Vec<DocObject>,
+    /// The world's floor; absent in a world without one (`floor none`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floor: Option<DocFloor>,
     pub robot: DocRobot,
+}
+
+/// The ground plane: nothing but the links the robot stands on (its root, a planar base's
+/// link and what is fixed to them) may reach down to it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DocFloor {
+    /// Its height in the world frame (metres).
+    pub z: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

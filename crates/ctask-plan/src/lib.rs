@@ -12,9 +12,9 @@ pub mod rebuild;
 pub mod validate;
 
 pub use document::{
-    Cause, DocExecution, DocGoal, DocJoint, DocJointKind, DocLimit, DocLink, DocObject, DocPose,
-    DocRobot, DocSegment, DocShape, DocState, DocStats, DocTraversal, DocWorld, Document, FORMAT,
-    Failure, ObjectKind,
+    Cause, DocExecution, DocFloor, DocGoal, DocJoint, DocJointKind, DocLimit, DocLink, DocObject,
+    DocPose, DocRobot, DocSegment, DocShape, DocState, DocStats, DocTraversal, DocWorld, Document,
+    FORMAT, Failure, ObjectKind,
 };
 pub use goal::{CompareOp, Comparison, GoalCall, GoalCheck, Truth};
 pub use rebuild::robot as rebuild_robot;

@@ -219,7 +219,7 @@ impl Validator<'_> {
         if doc.solved && !doc.goal.satisfied {
             self.top("the run is marked solved but goal.satisfied is false".into());
         }
-        let model = match rebuild(&doc.world.robot, &doc.world.objects) {
+        let mut model = match rebuild(&doc.world.robot, &doc.world.objects) {
             Ok(m) => m,
             Err(errors) => {
                 for e in errors {
@@ -231,6 +231,7 @@ impl Validator<'_> {
                 return;
             }
         };
+        model.fixed.set_floor(doc.world.floor.map(|f| f.z));
         if !self.check_names(&model) || !resolution_ok {
             self.notes.push(
                 "nothing was replayed: the document's variables do not match its robot".into(),
@@ -487,6 +488,16 @@ impl Validator<'_> {
                     return Err(format!(
                         "the detach pose is turned {angle:.3} rad from how link `{link_name}` holds {object} (at most {DETACH_ROTATION} rad)"
                     ));
+                }
+                if let Some(floor) = model.fixed.floor() {
+                    let body = &model.bodies[model.movables[i]];
+                    let bottom = body.solid.aabb(&pose).0.z;
+                    if bottom < floor {
+                        return Err(format!(
+                            "`{object}` is released {:.4} m below the floor",
+                            floor - bottom
+                        ));
+                    }
                 }
                 st.held[i] = None;
                 st.poses[i] = pose;
@@ -938,6 +949,7 @@ impl<'a> StateChecker<'a> {
                 Some(a) => format!("held object `{}`", a.name),
                 None => format!("held object #{k}"),
             },
+            ContactPart::Floor => "the floor".to_string(),
             ContactPart::World(id) => self
                 .world_names
                 .get(id.idx())

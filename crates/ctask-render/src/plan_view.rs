@@ -263,6 +263,16 @@ pub(crate) fn draw_view(
     view: View,
     layers: Layers,
 ) -> Result<(), RenderError> {
+    // The floor, seen from the side, is a line across the panel where it is in view.
+    if let (View::Side, Some(z)) = (view, scene.floor) {
+        let (u, v) = (chart.x_range(), chart.y_range());
+        if v.contains(&z) {
+            chart.draw_series(std::iter::once(PathElement::new(
+                vec![(u.start, z), (u.end, z)],
+                style::FIXED.stroke_width(2),
+            )))?;
+        }
+    }
     for b in &scene.bodies {
         let o = outline(&b.shape, &b.start, view);
         match b.role {

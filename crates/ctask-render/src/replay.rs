@@ -28,6 +28,10 @@ const MAX_STATES: usize = 400_000;
 /// How many base footprints are drawn along the base's path.
 const FOOTPRINTS: usize = 10;
 
+/// A floor farther from the origin than this is not drawn: no world ctask plans in
+/// reaches it, and plotters' pixel arithmetic would overflow on it.
+const MAX_FLOOR: f64 = 1e6;
+
 /// What an object of the world is in the picture.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Role {
@@ -78,6 +82,8 @@ pub struct Scene {
     /// The first hand's tool frame (or the first tool) along the plan.
     pub tool_path: Vec<Point3>,
     pub events: Vec<Event>,
+    /// The floor's height, when the world has one.
+    pub floor: Option<f64>,
 }
 
 fn finite(what: &str, v: &[f64]) -> Result<(), RenderError> {
@@ -357,6 +363,11 @@ pub fn replay(doc: &Document, segments: &[DocSegment]) -> Result<Scene, RenderEr
         footprints,
         tool_path: thin(tool_path),
         events,
+        floor: doc
+            .world
+            .floor
+            .map(|f| f.z)
+            .filter(|z| z.abs() <= MAX_FLOOR),
     })
 }
 

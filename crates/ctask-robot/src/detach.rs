@@ -1,6 +1,7 @@
 //! Detach (a virtual action): a held object is released where the hand holds it; with a
 //! support it is first lowered onto the support's top as it is in this state (the gap left
-//! for collision-free placing closes, to [`REST_GAP`]), provided the drop is small.
+//! for collision-free placing closes, to [`REST_GAP`]), provided the drop is small and it
+//! does not end below the world's floor.
 
 use super::extent::extent_along;
 use super::scene::{EntityRef, GeoState, Scene, Segment};
@@ -55,6 +56,18 @@ impl EdgeSolver<Scene> for DetachSolver {
                 return None;
             }
             pose.translation.vector.z -= drop;
+        }
+        // An object may rest on the floor but never below it (on a surface sunk into it).
+        if let Some(floor) = scene.fixed.floor() {
+            let own = &scene.movables.get(self.object)?.shape;
+            let bottom = extent_along(own, &pose, &ctask_geom::Vector3::z())[0];
+            if bottom < floor {
+                stats.failure(format!(
+                    "the object would rest {:.3} m below the floor",
+                    floor - bottom
+                ));
+                return None;
+            }
         }
         let mut to = from.clone();
         to.held[self.object] = None;

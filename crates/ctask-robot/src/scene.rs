@@ -152,13 +152,14 @@ impl Scene {
     /// The collision model of state `s`: fixed geometry, the movable objects that are not
     /// held at their poses, and the held ones attached to their links.
     ///
-    /// Every object in it is grown by [`PLANNING_CLEARANCE`], so what the planners accept
+    /// Every object in it is grown by [`PLANNING_CLEARANCE`] (the floor raised by as much), so what the planners accept
     /// keeps that clearance: the collision queries resolve distances to about 10⁻⁷ m, and a
     /// configuration a few hundred nanometres from contact could pass one query and fail
     /// another (the plan validator's, on its own code path). Predicates and placements use
     /// the true shapes.
     pub fn collision_model(&self, s: &GeoState) -> Result<CollisionModel, String> {
         let mut w = World::new();
+        w.set_floor(self.fixed.floor().map(|z| z + PLANNING_CLEARANCE));
         for f in &self.fixed.frames()[1..] {
             w.add_frame(f.name.clone(), f.parent, f.pose)
                 .map_err(|e| format!("frame `{}`: {e:?}", f.name))?;
@@ -255,6 +256,7 @@ impl Scene {
                 Some(a) => format!("the held `{}`", a.name),
                 None => "a held object".to_string(),
             },
+            ctask_geom::ContactPart::Floor => "the floor".to_string(),
             ctask_geom::ContactPart::World(o) => {
                 // The collision world lists the fixed geometry, then the objects not held.
                 let fixed = self.fixed.objects().len();

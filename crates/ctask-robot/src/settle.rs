@@ -11,8 +11,8 @@ use ctask_geom::{BoxTree, ObjectId, Point3, Pose, Vector3};
 /// spot, each a candidate for every other).
 pub const MAX_SUPPORT_TESTS: usize = 1 << 24;
 
-/// Sets every movable object that rests on something ([`super::predicates::resting_on`])
-/// [`REST_GAP`] above the highest entity it rests on, as a released object is, so that a
+/// Sets every movable object that rests on something ([`super::predicates::resting_on`], or
+/// the world's floor) [`REST_GAP`] above the highest entity it rests on, as a released object is, so that a
 /// grasped object does not begin its first motion in contact with its support. What rests
 /// on what is decided on the placement as written; lower objects settle first and an
 /// object follows its supports as they rise, so stacks of any height stay stacked.
@@ -86,6 +86,12 @@ pub fn settle(scene: &Scene, s: &mut GeoState) {
             if f.footprint.contains(c.x, c.y) {
                 top = top.max(top_now[k]);
             }
+        }
+        // The floor holds up what stands on it as a surface would.
+        if let Some(floor) = scene.fixed.floor()
+            && (low - floor).abs() <= REST_TOLERANCE
+        {
+            top = top.max(floor);
         }
         if top.is_finite() {
             let lift = top + REST_GAP - low;

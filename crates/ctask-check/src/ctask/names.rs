@@ -1501,6 +1501,7 @@ impl<'a> Builder<'a> {
                                     self.use_strict(c, &[DefKind::Config]);
                                 }
                             }
+                            ast::WorldPart::NoFloor(_) => {}
                             ast::WorldPart::Entity(e) => {
                                 self.shape(&e.shape);
                                 if let ast::Placement::On(s, _) = &e.placement {

@@ -1,5 +1,5 @@
 //! Where a world's objects stand: an object may not start inside an obstacle, a surface or
-//! another object. An object that overlaps something deeper than [`TOLERANCE`] gets one
+//! another object, nor below the world's floor. An object that overlaps something deeper than [`TOLERANCE`] gets one
 //! error, naming the deepest overlap and its depth: an object placed `on` a support touches
 //! it, and touching is allowed. Entities whose placement could not be resolved (a cycle, an
 //! unknown support) are left out, as they have no pose.
@@ -27,8 +27,15 @@ pub const MAX_PAIRS: usize = 200_000;
 pub const MAX_TESTS: usize = 2_000;
 
 impl Checker<'_> {
-    /// `resolved[i]` tells whether entity i's pose is known.
-    pub(super) fn check_placements(&mut self, entities: &[Entity], resolved: &[bool]) {
+    /// `resolved[i]` tells whether entity i's pose is known, `written[i]` whether its
+    /// position was written whole; `floor` is the world's floor.
+    pub(super) fn check_placements(
+        &mut self,
+        entities: &[Entity],
+        resolved: &[bool],
+        floor: Option<f64>,
+        written: &[bool],
+    ) {
         struct Placed {
             i: usize,
             solid: Solid,
@@ -47,6 +54,28 @@ impl Checker<'_> {
             };
             let pose = e.pose.geometry();
             let (lo, hi) = solid.aabb(&pose);
+            // A box's bottom is the shape's lowest point, so this is exact.
+            if let Some(floor) = floor
+                && e.kind == EntityKind::Object
+                && written.get(i).copied().unwrap_or(false)
+                && lo.z < floor - TOLERANCE
+            {
+                self.push(
+                    Diagnostic::error(
+                        codes::OVERLAP,
+                        format!(
+                            "`{}` starts below the floor: its bottom is {:.1} mm under it",
+                            e.name,
+                            (floor - lo.z) * 1000.0
+                        ),
+                        e.span,
+                    )
+                    .with_hint(
+                        "raise it or place it `on` a surface; a world without a floor says \
+                         `floor none`",
+                    ),
+                );
+            }
             placed.push(Placed {
                 i,
                 solid,

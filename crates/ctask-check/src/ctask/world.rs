@@ -98,9 +98,23 @@ impl Checker<'_> {
             .iter()
             .filter_map(|p| match p {
                 ast::WorldPart::Entity(e) => Some(e),
-                ast::WorldPart::Robot(..) => None,
+                ast::WorldPart::Robot(..) | ast::WorldPart::NoFloor(_) => None,
             })
             .collect();
+        // The floor is the plane z = 0 unless the world says `floor none`.
+        let mut no_floor: Option<Span> = None;
+        for p in parts {
+            if let ast::WorldPart::NoFloor(span) = p {
+                if let Some(first) = no_floor {
+                    self.push(
+                        Diagnostic::warning(codes::DUPLICATE, "`floor none` is said twice", *span)
+                            .with_label(first, "first said here"),
+                    );
+                }
+                no_floor.get_or_insert(*span);
+            }
+        }
+        scene.floor = no_floor.is_none().then_some(0.0);
         let mut names: Vec<&str> = Vec::with_capacity(defs.len());
         // Each name's first entity: a generated world may have thousands.
         let mut index: FastMap<&str, usize> = FastMap::default();
@@ -218,7 +232,15 @@ impl Checker<'_> {
             });
         }
         let resolved: Vec<bool> = poses.iter().map(Option::is_some).collect();
-        self.check_placements(&scene.entities, &resolved);
+        // A position written with too few numbers has had its error; its zeros are no height.
+        let written: Vec<bool> = defs
+            .iter()
+            .map(|e| match &e.placement {
+                ast::Placement::At(at) => at.position.items.len() == 3,
+                ast::Placement::On(..) => true,
+            })
+            .collect();
+        self.check_placements(&scene.entities, &resolved, scene.floor, &written);
         for p in parts {
             let ast::WorldPart::Robot(name, at, config, span) = p else {
                 continue;
@@ -246,6 +268,22 @@ impl Checker<'_> {
                 if let Some((r, _)) = &at.rotation {
                     yaw = self.rotation(r, t, true).yaw();
                 }
+            }
+            if let (Some(floor), Some(at)) = (scene.floor, at)
+                && z < floor
+            {
+                self.push(
+                    Diagnostic::error(
+                        codes::OUT_OF_LIMITS,
+                        format!(
+                            "the robot `{}` stands {:.1} mm below the floor",
+                            name.text,
+                            (floor - z) * 1000.0
+                        ),
+                        at.position.span,
+                    )
+                    .with_hint("raise it; a world without a floor says `floor none`"),
+                );
             }
             let robot = RobotId::from_idx(def.index);
             if let Some(b) = self

@@ -437,6 +437,8 @@ pub enum WorldPart {
     /// `robot NAME [at …] [config NAME]`.
     Robot(Ident, Option<At>, Option<Ident>, Span),
     Entity(EntityDef),
+    /// `floor none`: the world has no ground plane.
+    NoFloor(Span),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

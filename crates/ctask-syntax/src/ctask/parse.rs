@@ -462,6 +462,8 @@ fn describe(r: Rule) -> Option<&'static str> {
         config | k_config => "`config`",
         gate_world => "`=`",
         robot_at => "`robot`",
+        no_floor | k_floor => "`floor none`",
+        k_none => "`none`",
         entity | entity_kind => "an entity (`surface`, `obstacle`, `object`, `region`)",
         on_surface | k_on => "`on`",
         class_tag | k_as => "`as`",
@@ -1298,7 +1300,7 @@ impl Conv<'_> {
         })
     }
 
-    /// A robot's placement or an entity of a world.
+    /// A robot's placement, an entity of a world, or `floor none`.
     fn world_part(&mut self, x: P) -> Option<WorldPart> {
         let xspan = self.span(&x);
         match x.as_rule() {
@@ -1317,6 +1319,7 @@ impl Conv<'_> {
                 Some(WorldPart::Robot(id?, at, config, xspan))
             }
             Rule::entity => self.entity(x).map(WorldPart::Entity),
+            Rule::no_floor => Some(WorldPart::NoFloor(xspan)),
             _ => None,
         }
     }
