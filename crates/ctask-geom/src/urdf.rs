@@ -126,6 +126,8 @@ pub struct UrdfJoint {
     /// `(lower, upper)`: the file's limits for revolute and prismatic joints (−π..π when
     /// they are unusable, which is reported), −π..π for continuous ones, 0..0 when fixed.
     pub limits: (f64, f64),
+    /// The joint this one follows (`<mimic joint="…"/>`); kept to be reported, not obeyed.
+    pub mimic: Option<String>,
 }
 
 /// A URDF robot: `links[0]` is the root, and joints come parents first (depth first from
@@ -473,6 +475,7 @@ fn read_tree(text: &str, problems: &mut Vec<UrdfProblem>) -> Option<Urdf> {
                 origin: origin(&j.origin),
                 axis,
                 limits,
+                mimic: j.mimic.as_ref().map(|m| m.joint.clone()),
             });
             frontier.push(j.child.link.as_str());
         }

@@ -42,6 +42,8 @@ struct Build {
     length: f64,
     /// The SRDF's end effectors: name, the link a hand on it mounts on, its finger joints.
     end_effectors: Vec<(String, LinkId, Vec<JointId>)>,
+    /// The URDF's mimic joints: each joint's name and the joint it follows.
+    mimics: FastMap<String, String>,
 }
 
 fn norm(t: [f64; 3]) -> f64 {
@@ -77,11 +79,19 @@ impl Checker<'_> {
             collision: CollisionModelChoice::default(),
         };
         let mut end_effectors = Vec::new();
+        let mut mimics = FastMap::default();
         if let Some(u) = &r.urdf
             && let Some(id) = self.load_file(file, u, "URDF file")
         {
             robot.source = RobotSource::Urdf(self.sources.get(id).path.clone());
             let read = self.urdf(id, u.span, &mut robot);
+            if let Some(read) = &read {
+                mimics = read
+                    .joints
+                    .iter()
+                    .filter_map(|j| Some((j.name.clone(), j.mimic.clone()?)))
+                    .collect();
+            }
             if let Some(s) = &r.srdf
                 && let Some(sid) = self.load_file(file, s, "SRDF file")
             {
@@ -107,6 +117,7 @@ impl Checker<'_> {
                     .map(|l| shapes_length(&l.shapes))
                     .sum::<f64>(),
             end_effectors,
+            mimics,
         };
         debug_assert_eq!(b.id.idx(), self.model.robots.len());
         for (i, j) in robot.joints.iter().enumerate() {
@@ -713,6 +724,25 @@ impl Checker<'_> {
                 continue;
             };
             let joint = &robot.joints[j.idx()];
+            if joint.kind == JointKind::Fixed {
+                // A URDF may describe a gripper's linkage with its fingers fixed open: the
+                // hand is still usable, only not by moving them.
+                self.push(
+                    Diagnostic::warning(
+                        codes::WRONG_TYPE,
+                        format!(
+                            "the finger joint `{}` is fixed in the robot's description, so the hand cannot move it",
+                            n.text
+                        ),
+                        n.span,
+                    )
+                    .with_hint(
+                        "without `fingers` the hand grasps by its tool frame, and its finger links \
+                         collide where the description puts them",
+                    ),
+                );
+                continue;
+            }
             if joint.kind != JointKind::Prismatic {
                 self.push(Diagnostic::error(
                     codes::WRONG_TYPE,
@@ -723,6 +753,25 @@ impl Checker<'_> {
                     n.span,
                 ));
                 continue;
+            }
+            // ctask moves each named finger on its own: a joint the URDF ties to another
+            // one moves as that one does only when the hand names both.
+            if let Some(leader) = b.mimics.get(n.text.as_str())
+                && !names.iter().any(|m| m.text.as_str() == leader.as_str())
+            {
+                self.push(
+                    Diagnostic::warning(
+                        codes::WRONG_TYPE,
+                        format!(
+                            "the finger joint `{}` mimics `{leader}` in the robot's description, which this hand does not move",
+                            n.text
+                        ),
+                        n.span,
+                    )
+                    .with_hint(format!(
+                        "name `{leader}` among the fingers too: the hand moves each finger it names by its share of the opening, and no other joint"
+                    )),
+                );
             }
             let l = joint.limits;
             for w in [open, closed] {
