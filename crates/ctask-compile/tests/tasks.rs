@@ -182,6 +182,30 @@ fn the_panda_picks_the_can_from_the_shelf_with_its_own_fingers() {
 }
 
 #[test]
+fn the_ur5_puts_both_boxes_into_the_bin_above_the_floor() {
+    let r = assert_solved_and_valid("ur5_bin.ctask", "boxes_to_bin", 1);
+    let names = segment_names(&r);
+    for b in ["box1", "box2"] {
+        let at = |part: &str| {
+            names
+                .iter()
+                .position(|n| n.contains(&format!("box_to_bin({b})")) && n.contains(part))
+                .unwrap_or_else(|| panic!("no `{part}` for {b} in {names:#?}"))
+        };
+        assert!(at(&format!("attach {b}")) < at("retreat manipulator 0.100 m"));
+        assert!(at(&format!("detach {b}")) < names.len());
+    }
+    // The Robotiq fingers are fixed: the hand closes its own shapeless finger joint.
+    let doc = document(&r, "ur5_bin.ctask", "boxes_to_bin", 1, false, false);
+    assert!(
+        doc.joints.iter().any(|j| j == "gripper.finger"),
+        "{:?}",
+        doc.joints
+    );
+    assert_eq!(doc.world.floor, Some(ctask_plan::DocFloor { z: 0.0 }));
+}
+
+#[test]
 fn four_of_five_other_seeds_solve_every_task() {
     let tasks = [
         ("pick_place.ctask", "move_glass"),
