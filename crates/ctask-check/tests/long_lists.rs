@@ -490,7 +490,7 @@ fn a_urdf_chain_of_thousands_of_links() {
 fn thousands_of_entity_uses_over_a_large_world() {
     let mut text = world_of(N, false);
     // An entity of another world only.
-    text += "world v { object elsewhere: box(0.1, 0.1, 0.1) at (0, 0, 0) }\n";
+    text += "world v { object elsewhere: box(0.1, 0.1, 0.1) at (0, 0, 0.05) }\n";
     text += "action f(x: object) = sequence { }\ntask t in w = sequence {\n";
     text += &lines(N, |i| format!("  f(o{})\n", N - 1 - i));
     text += "  f(elsewhere)\n}\n";
@@ -548,7 +548,7 @@ fn a_plan_over_a_large_world_selects_by_name_sets_and_finds_each_object() {
     // Mixed case: PDDL objects are the names in lower case.
     text += &lines(N, |i| {
         format!(
-            "  object Obj{i}: box(0.1, 0.1, 0.1) at (0, 0, {i}) as c{}\n",
+            "  object Obj{i}: box(0.1, 0.1, 0.1) at (0, 0, {i}.05) as c{}\n",
             i % 3
         )
     });
