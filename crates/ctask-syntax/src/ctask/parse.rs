@@ -174,6 +174,7 @@ fn syntax_error(
     if let pest::error::ErrorVariant::ParsingError { positives, .. } = &e.variant {
         rules.extend(positives.iter().copied());
     }
+    let plain = rules.clone();
     let mut tokens: Vec<String> = Vec::new();
     // Error detail costs time, so it is only turned on to explain an error.
     if src.len() <= 1 << 20 {
@@ -207,6 +208,13 @@ fn syntax_error(
                     if *r == Rule::call && letter {
                         names.push(rules.len());
                         rules.push(Rule::ident);
+                    }
+                    // Pest folds a rule's call stacks into the rule once it has four
+                    // or more children that failed, so a body such as a world's may come
+                    // back for an error inside it. It is expected only where it would
+                    // start, and there the plain error names it too.
+                    if BRACKETED.contains(r) && !plain.contains(r) {
+                        continue;
                     }
                     rules.push(*r);
                 }
@@ -402,6 +410,14 @@ const COND_STARTS: &[Rule] = &[
     Rule::cond,
     Rule::cond_and,
     Rule::cond_not,
+];
+
+/// Rules described by the bracket they open.
+const BRACKETED: &[Rule] = &[
+    Rule::world_body,
+    Rule::robot_body,
+    Rule::fields,
+    Rule::pddl_block,
 ];
 
 /// How a rule reads in "expected …".
