@@ -39,7 +39,7 @@ pub use shapes::{Shape, ShapeError};
 pub use srdf::{Srdf, SrdfError};
 pub use tsr::{Tsr, TsrError};
 pub use urdf::{
-    FileSource, MeshBudget, MeshProblem, MeshSource, PackagePath, Urdf, UrdfError, UrdfOptions,
-    UrdfProblem, load_meshes, read_urdf, robot_from_urdf,
+    FileSource, MeshBudget, MeshFile, MeshProblem, MeshSource, PackagePath, Urdf, UrdfError,
+    UrdfOptions, UrdfProblem, load_meshes, read_urdf, robot_from_urdf, sha256_hex,
 };
 pub use world::{FrameId, ObjectId, World, WorldObject};

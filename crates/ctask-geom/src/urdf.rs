@@ -63,12 +63,36 @@ pub enum Geometry {
         length: f64,
     },
     /// A mesh file; `hull` is the convex hull of its vertices, scaled, once
-    /// [`load_meshes`] has read it.
+    /// [`load_meshes`] has read it, and `file` where it was found and what it held.
     Mesh {
         filename: String,
         scale: [f64; 3],
         hull: Option<Arc<[Point3]>>,
+        file: Option<MeshFile>,
     },
+}
+
+/// The file a mesh URI was read from: its path (relative to the URDF's folder unless
+/// absolute) and the SHA-256 of its bytes, so that a plan can name the exact file it was
+/// planned with.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct MeshFile {
+    pub path: String,
+    pub sha256: String,
+}
+
+/// The SHA-256 of `bytes` as 64 lowercase hexadecimal digits: how a plan document names
+/// the content of a robot file.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::{Digest, Sha256};
+    use std::fmt::Write;
+    let digest = Sha256::digest(bytes);
+    let mut out = String::with_capacity(64);
+    for b in digest {
+        // Writing to a String cannot fail.
+        let _ = write!(out, "{b:02x}");
+    }
+    out
 }
 
 impl Geometry {
@@ -135,6 +159,25 @@ pub struct Urdf {
     pub name: String,
     pub links: Vec<UrdfLink>,
     pub joints: Vec<UrdfJoint>,
+}
+
+impl Urdf {
+    /// The mesh files its collision elements were read from, by URI (each once, in URI
+    /// order); a mesh not read is absent.
+    pub fn mesh_files(&self) -> std::collections::BTreeMap<String, MeshFile> {
+        let mut out = std::collections::BTreeMap::new();
+        for c in self.links.iter().flat_map(|l| &l.collisions) {
+            if let Geometry::Mesh {
+                filename,
+                file: Some(f),
+                ..
+            } = &c.geometry
+            {
+                out.entry(filename.clone()).or_insert_with(|| f.clone());
+            }
+        }
+        out
+    }
 }
 
 /// What stops a collision mesh from becoming a shape.
@@ -337,6 +380,7 @@ fn collisions(l: &urdf_rs::Link) -> Vec<Collision> {
                     filename: filename.clone(),
                     scale: scale.as_ref().map_or([1.0; 3], |s| s.0),
                     hull: None,
+                    file: None,
                 },
             },
         })
@@ -732,8 +776,9 @@ pub fn load_meshes(
     budget: &mut MeshBudget,
 ) -> Vec<UrdfProblem> {
     let mut problems = Vec::new();
-    // Unscaled hulls by the path that was read, and the path each URI was found at.
-    let mut hulls: HashMap<String, Result<Arc<[Point3]>, MeshProblem>> = HashMap::new();
+    // Unscaled hulls and content hashes by the path that was read, and the path each URI
+    // was found at.
+    let mut hulls: Hulls = HashMap::new();
     let mut found: HashMap<String, Result<String, MeshProblem>> = HashMap::new();
     // The package each folder's `package.xml` names (`None`: none read), by folder.
     let mut manifests: HashMap<String, Option<String>> = HashMap::new();
@@ -743,6 +788,7 @@ pub fn load_meshes(
                 filename,
                 scale,
                 hull,
+                file,
             } = &mut c.geometry
             else {
                 continue;
@@ -767,10 +813,14 @@ pub fn load_meshes(
                     }
                 };
                 path.and_then(|p| {
-                    hulls
+                    let (h, sha256) = hulls
                         .get(&p)
-                        .expect("read_mesh records a hull for every path it returns")
-                        .clone()
+                        .expect("read_mesh records a hull for every path it returns");
+                    *file = Some(MeshFile {
+                        path: p,
+                        sha256: sha256.clone(),
+                    });
+                    h.clone()
                 })
                 .map(|h| {
                     let s = *scale;
@@ -793,6 +843,10 @@ pub fn load_meshes(
     problems
 }
 
+/// The meshes read so far: by path, the unscaled hull (or why there is none) and the
+/// SHA-256 of the file's bytes.
+type Hulls = HashMap<String, (Result<Arc<[Point3]>, MeshProblem>, String)>;
+
 /// Finds and reads the mesh `uri` into `hulls`; the path it was read at.
 fn read_mesh(
     uri: &str,
@@ -800,7 +854,7 @@ fn read_mesh(
     package_path: &[String],
     source: &mut dyn MeshSource,
     budget: &mut MeshBudget,
-    hulls: &mut HashMap<String, Result<Arc<[Point3]>, MeshProblem>>,
+    hulls: &mut Hulls,
     manifests: &mut HashMap<String, Option<String>>,
 ) -> Result<String, MeshProblem> {
     let mut tried = mesh_candidates(uri, urdf_path, package_path)?;
@@ -855,7 +909,7 @@ fn read_at(
     format: MeshFormat,
     source: &mut dyn MeshSource,
     budget: &mut MeshBudget,
-    hulls: &mut HashMap<String, Result<Arc<[Point3]>, MeshProblem>>,
+    hulls: &mut Hulls,
     first_error: &mut Option<String>,
 ) -> Result<Option<String>, MeshProblem> {
     if hulls.contains_key(path) {
@@ -868,7 +922,7 @@ fn read_at(
     match source.read(path) {
         Ok(bytes) => {
             let hull = hull_of(format, &bytes, budget);
-            hulls.insert(path.to_string(), hull);
+            hulls.insert(path.to_string(), (hull, sha256_hex(&bytes)));
             Ok(Some(path.to_string()))
         }
         Err(e) => {
@@ -1040,6 +1094,14 @@ mod tests {
         assert_eq!(problems(two_roots), [UrdfProblem::Roots(2)]);
     }
 
+    #[test]
+    fn the_content_hash_is_sha256_in_lowercase_hex() {
+        assert_eq!(
+            sha256_hex(b"abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+    }
+
     /// Mesh files held in memory.
     struct Memory(HashMap<String, Vec<u8>>);
 
@@ -1084,6 +1146,12 @@ mod tests {
             panic!("a mesh is a convex mesh")
         };
         assert!(points.iter().any(|p| p.x == 2.0), "scaled");
+        // Both files were read and are named by their content, `t.obj` once for two URIs'
+        // worth of elements, `u.obj` although its hull was refused.
+        let files = u.mesh_files();
+        assert_eq!(files.keys().collect::<Vec<_>>(), ["t.obj", "u.obj"]);
+        assert_eq!(files["t.obj"].path, "t.obj");
+        assert_eq!(files["t.obj"].sha256, sha256_hex(&obj));
         // With no file reads left, nothing is looked for.
         let mut u = read_urdf(text).urdf.expect("a tree");
         budget.reads = 0;
