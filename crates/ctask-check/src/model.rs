@@ -243,6 +243,41 @@ pub struct Robot {
     /// `None`, links three or more joints apart are checked.
     pub disabled_pairs: Option<Vec<(LinkId, LinkId)>>,
     pub collision: CollisionModelChoice,
+    /// The files a URDF robot was read from, with their content hashes; `None` for a robot
+    /// described in the `.ctask` file.
+    pub files: Option<RobotFiles>,
+}
+
+/// A file a robot was read from: the path as the program wrote it, as the loader resolved
+/// it, and the SHA-256 of the bytes read.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct FileRef {
+    pub written: String,
+    pub path: String,
+    pub sha256: String,
+}
+
+/// A collision mesh a URDF names: its URI, the path it was read at (as the loader
+/// resolved it) and the SHA-256 of its bytes.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct MeshRef {
+    pub uri: String,
+    pub path: String,
+    pub sha256: String,
+}
+
+/// Every file a URDF robot was read from, so that a plan can be checked against them
+/// later.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct RobotFiles {
+    pub urdf: FileRef,
+    pub srdf: Option<FileRef>,
+    /// The spherized URDF of `collision spheres` or `collision both`.
+    pub spheres: Option<FileRef>,
+    /// The folders `package://` URIs were looked for in before the URDF's own.
+    pub package_path: Vec<String>,
+    /// The URDF's collision meshes that were read, by URI, each once, in URI order.
+    pub meshes: Vec<MeshRef>,
 }
 
 /// Which collision model the robot plans and is validated with.
@@ -253,6 +288,9 @@ pub enum CollisionKind {
     Hulls,
     /// The spheres of a spherized URDF.
     Spheres,
+    /// The spheres to plan with; every planned motion is then checked on the links' own
+    /// shapes before it is accepted, and the plan is validated on those.
+    Both,
 }
 
 /// The collision model chosen for a robot, with the spheres of a spherized URDF when it

@@ -1,5 +1,7 @@
 //! `ctask validate PLAN`: replay a plan document on its own (no `.ctask` file, none of the
-//! planner's code paths) and report the first problems found, segment by segment.
+//! planner's code paths) and report the first problems found, segment by segment. A robot
+//! read from a URDF is also rebuilt from the files the document names, and the plan
+//! replayed on the URDF's meshes as hulls.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -10,6 +12,13 @@ pub struct ValidateArgs {
     /// The plan document (`ctask run … -o plan.json`).
     #[arg(value_name = "PLAN")]
     plan: PathBuf,
+    /// Check the document alone: do not read the robot's URDF, SRDF and meshes again.
+    #[arg(long)]
+    no_rebuild: bool,
+    /// A folder holding ROS packages for `package://` mesh URIs, searched before the ones
+    /// the document recorded (repeatable).
+    #[arg(long = "package-path", value_name = "DIR")]
+    package_path: Vec<PathBuf>,
 }
 
 /// Exit codes: 0 valid and solved, 1 invalid, 2 unreadable, 3 a valid partial plan of a run
@@ -24,7 +33,15 @@ pub fn run(args: ValidateArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let report = ctask::validate(&doc);
+    let options = ctask::ValidateOptions {
+        rebuild: !args.no_rebuild,
+        package_path: args
+            .package_path
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect(),
+    };
+    let report = ctask::validate_with(&doc, &options);
     if report.ok {
         // A reader that stopped reading (a closed pipe) does not change the verdict.
         let _ = writeln!(std::io::stdout().lock(), "{path}: {report}");

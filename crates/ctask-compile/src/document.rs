@@ -155,5 +155,6 @@ pub fn document(
         failure,
         tree,
         execution: report.execution.as_ref(),
+        robot_source: report.world.robot_source.as_ref(),
     })
 }

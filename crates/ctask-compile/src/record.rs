@@ -6,8 +6,8 @@ use crate::run::Executed;
 use ctask_geom::{JointKind, LinkId, ObjectId, Pose, Robot, forward_kinematics};
 use ctask_plan::document::{
     DocExecution, DocGeometry, DocGoal, DocGroup, DocHand, DocJoint, DocJointKind, DocLimit,
-    DocLink, DocObject, DocRobot, DocSegment, DocState, DocStats, DocTool, DocTraversal, DocWorld,
-    Document, FORMAT, Failure, ObjectKind, pose_to_doc, shape_to_doc,
+    DocLink, DocObject, DocRobot, DocRobotSource, DocSegment, DocState, DocStats, DocTool,
+    DocTraversal, DocWorld, Document, FORMAT, Failure, ObjectKind, pose_to_doc, shape_to_doc,
 };
 use ctask_robot::{GeoState, Scene, Segment};
 use std::collections::BTreeMap;
@@ -29,6 +29,8 @@ pub struct RecordInput<'a> {
     pub failure: Option<Failure>,
     pub tree: Option<serde_json::Value>,
     pub execution: Option<&'a Executed>,
+    /// Where a URDF robot came from.
+    pub robot_source: Option<&'a DocRobotSource>,
 }
 
 /// Writes the document. Nothing here can fail: an index the runtime got wrong (an object
@@ -92,7 +94,7 @@ pub fn record(input: RecordInput<'_>) -> Document {
         groups,
         world: DocWorld {
             objects,
-            robot: robot_to_doc(scene),
+            robot: robot_to_doc(scene, input.robot_source),
         },
         start: state_to_doc(scene, input.start),
         segments: input
@@ -175,9 +177,10 @@ fn object_name(scene: &Scene, object: usize) -> String {
 /// shorter, the pairs of distinct links left out (a chain of a thousand links checks half a
 /// million pairs and leaves out a few thousand).
 #[allow(clippy::type_complexity)]
-fn self_collision_to_doc(scene: &Scene) -> (Vec<[String; 2]>, Option<Vec<[String; 2]>>) {
-    let robot = &scene.robot;
-    let pairs = &scene.collision.self_pairs;
+fn self_collision_to_doc(
+    robot: &Robot,
+    pairs: &[(LinkId, LinkId)],
+) -> (Vec<[String; 2]>, Option<Vec<[String; 2]>>) {
     let name = |l: usize| link_name(robot, ctask_geom::LinkId::from_idx(l));
     let n = robot.links().len();
     let all = n * n.saturating_sub(1) / 2;
@@ -209,14 +212,20 @@ fn self_collision_to_doc(scene: &Scene) -> (Vec<[String; 2]>, Option<Vec<[String
     (Vec::new(), Some(except))
 }
 
-fn robot_to_doc(scene: &Scene) -> DocRobot {
+/// The robot as the document holds it. A scene with a hull check plans on spheres and is
+/// validated on the hulls: the links' shapes and checked pairs are the hull check's.
+fn robot_to_doc(scene: &Scene, source: Option<&DocRobotSource>) -> DocRobot {
     let robot = &scene.robot;
+    let (shapes, pairs) = match &scene.hull_check {
+        Some(h) => (&h.robot, &h.collision.self_pairs),
+        None => (robot, &scene.collision.self_pairs),
+    };
     let joint_name = |j: ctask_geom::JointId| robot.joint(j).name.clone();
-    let (self_collision, self_collision_except) = self_collision_to_doc(scene);
+    let (self_collision, self_collision_except) = self_collision_to_doc(robot, pairs);
     DocRobot {
         name: robot.name.clone(),
         base_pose: Some(pose_to_doc(&robot.base_pose)),
-        links: robot
+        links: shapes
             .links()
             .iter()
             .map(|l| DocLink {
@@ -288,6 +297,7 @@ fn robot_to_doc(scene: &Scene) -> DocRobot {
             .collect(),
         self_collision,
         self_collision_except,
+        source: source.cloned(),
     }
 }
 

@@ -51,6 +51,8 @@ pub struct TaskWorld {
     pub layout: RobotLayout,
     /// Self-collision pairs left out because the links touch in the start configuration.
     pub touching_pairs: usize,
+    /// Where a URDF robot came from, as the plan document records it.
+    pub robot_source: Option<ctask_plan::DocRobotSource>,
 }
 
 /// The finger joint of a hand.
@@ -310,6 +312,12 @@ pub fn task_world(model: &Model, task: &Task) -> Result<TaskWorld, String> {
     let mr = &model.robots[rid.idx()];
     let spheres = mr.collision.kind != model::CollisionKind::Hulls;
     let (robot, layout) = build_robot(mr, spheres)?;
+    // `collision both`: the same robot with its own shapes checks every planned motion.
+    let mut hull_robot = if mr.collision.kind == model::CollisionKind::Both {
+        Some(build_robot(mr, false)?.0)
+    } else {
+        None
+    };
     if robot.links().len() > MAX_LINKS {
         return Err(format!(
             "the robot `{}` has {} links; `ctask run` plans for robots of at most {MAX_LINKS} links",
@@ -362,6 +370,9 @@ pub fn task_world(model: &Model, task: &Task) -> Result<TaskWorld, String> {
             robot.base_pose = Pose::new(Vector3::new(p.x, p.y, p.z), Vector3::z() * p.yaw);
         }
     }
+    if let Some(h) = &mut hull_robot {
+        h.base_pose = robot.base_pose;
+    }
     for (i, h) in mr.hands.iter().enumerate() {
         for (var, x) in layout.hands[i]
             .0
@@ -376,30 +387,14 @@ pub fn task_world(model: &Model, task: &Task) -> Result<TaskWorld, String> {
             q[*var] = *x;
         }
     }
-    let mut collision = CollisionConfig {
-        self_pairs: checked_pairs(mr, &robot),
+    let (collision, touching_pairs) = self_collision(mr, &robot, &q)?;
+    let hull_check = match hull_robot {
+        Some(robot) => {
+            let (collision, _) = self_collision(mr, &robot, &q)?;
+            Some(ctask_robot::HullCheck { robot, collision })
+        }
+        None => None,
     };
-    let shape_pairs = collision.geometry_pairs(&robot);
-    if shape_pairs > MAX_SHAPE_PAIRS {
-        return Err(format!(
-            "the robot `{}` would test {shape_pairs} pairs of collision shapes against each other; `ctask run` tests at most {MAX_SHAPE_PAIRS} (fewer links, or fewer shapes per link)",
-            mr.name
-        ));
-    }
-    // Pairs already touching at the start are modelling overlaps, not collisions to avoid.
-    let before = collision.self_pairs.len();
-    let empty = World::new();
-    let mut links = vec![Pose::identity(); robot.links().len()];
-    ctask_geom::forward_kinematics(&robot, &q, &mut links);
-    let probe = CollisionModel::new(&robot, &empty, collision.clone());
-    let mut ws = probe.workspace();
-    let touching: std::collections::HashSet<(ctask_geom::LinkId, ctask_geom::LinkId)> = probe
-        .self_contacts(&links, &mut ws)
-        .into_iter()
-        .flat_map(|(a, b)| [(a, b), (b, a)])
-        .collect();
-    collision.self_pairs.retain(|p| !touching.contains(p));
-    let touching_pairs = before - collision.self_pairs.len();
     let n = movables.len();
     let scene = Scene {
         robot,
@@ -408,6 +403,7 @@ pub fn task_world(model: &Model, task: &Task) -> Result<TaskWorld, String> {
         regions,
         collision,
         max_step: MAX_STEP,
+        hull_check,
     };
     let mut start = GeoState {
         q,
@@ -421,6 +417,71 @@ pub fn task_world(model: &Model, task: &Task) -> Result<TaskWorld, String> {
         start,
         layout,
         touching_pairs,
+        robot_source: robot_source(mr),
+    })
+}
+
+/// The link pairs of `robot` checked against each other in configuration `q`, and how
+/// many were left out because they touch there.
+fn self_collision(
+    mr: &model::Robot,
+    robot: &Robot,
+    q: &[f64],
+) -> Result<(CollisionConfig, usize), String> {
+    let mut collision = CollisionConfig {
+        self_pairs: checked_pairs(mr, robot),
+    };
+    let shape_pairs = collision.geometry_pairs(robot);
+    if shape_pairs > MAX_SHAPE_PAIRS {
+        return Err(format!(
+            "the robot `{}` would test {shape_pairs} pairs of collision shapes against each other; `ctask run` tests at most {MAX_SHAPE_PAIRS} (fewer links, or fewer shapes per link)",
+            mr.name
+        ));
+    }
+    // Pairs already touching at the start are modelling overlaps, not collisions to avoid.
+    let before = collision.self_pairs.len();
+    let empty = World::new();
+    let mut links = vec![Pose::identity(); robot.links().len()];
+    ctask_geom::forward_kinematics(robot, q, &mut links);
+    let probe = CollisionModel::new(robot, &empty, collision.clone());
+    let mut ws = probe.workspace();
+    let touching: std::collections::HashSet<(ctask_geom::LinkId, ctask_geom::LinkId)> = probe
+        .self_contacts(&links, &mut ws)
+        .into_iter()
+        .flat_map(|(a, b)| [(a, b), (b, a)])
+        .collect();
+    collision.self_pairs.retain(|p| !touching.contains(p));
+    let touching_pairs = before - collision.self_pairs.len();
+    Ok((collision, touching_pairs))
+}
+
+/// The files a URDF robot was read from, as the plan document records them.
+fn robot_source(mr: &model::Robot) -> Option<ctask_plan::DocRobotSource> {
+    let f = mr.files.as_ref()?;
+    let file = |r: &model::FileRef| ctask_plan::DocFile {
+        path: r.path.clone(),
+        written: r.written.clone(),
+        sha256: r.sha256.clone(),
+    };
+    Some(ctask_plan::DocRobotSource {
+        urdf: file(&f.urdf),
+        srdf: f.srdf.as_ref().map(file),
+        collision: match mr.collision.kind {
+            model::CollisionKind::Hulls => ctask_plan::DocCollision::Hulls,
+            model::CollisionKind::Spheres => ctask_plan::DocCollision::Spheres,
+            model::CollisionKind::Both => ctask_plan::DocCollision::Both,
+        },
+        spheres: f.spheres.as_ref().map(file),
+        package_path: f.package_path.clone(),
+        meshes: f
+            .meshes
+            .iter()
+            .map(|m| ctask_plan::DocMeshFile {
+                uri: m.uri.clone(),
+                path: m.path.clone(),
+                sha256: m.sha256.clone(),
+            })
+            .collect(),
     })
 }
 

@@ -130,6 +130,7 @@ fn scene() -> Scene {
         regions: Vec::new(),
         collision,
         max_step: 0.01,
+        hull_check: None,
     }
 }
 
@@ -267,6 +268,7 @@ fn recorded_in(scene: &Scene) -> Document {
         failure: None,
         tree: None,
         execution: None,
+        robot_source: None,
     })
 }
 

@@ -200,6 +200,68 @@ pub struct DocRobot {
     /// is checked except these. The recorder writes the shorter of the two lists.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub self_collision_except: Option<Vec<[String; 2]>>,
+    /// Where a robot read from a URDF came from, for a validator that rebuilds it from the
+    /// same files; absent for a robot described in the `.ctask` file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<DocRobotSource>,
+}
+
+/// The files a URDF robot was read from and the collision model it planned with.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DocRobotSource {
+    pub urdf: DocFile,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub srdf: Option<DocFile>,
+    pub collision: DocCollision,
+    /// The spherized URDF of `spheres` and `both`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spheres: Option<DocFile>,
+    /// The folders `package://` URIs were looked for in before the URDF's own folder and
+    /// its parents.
+    #[serde(default)]
+    pub package_path: Vec<String>,
+    /// The URDF's collision meshes, each once, in URI order.
+    #[serde(default)]
+    pub meshes: Vec<DocMeshFile>,
+}
+
+/// A file as the program named it (`written`), as it was read (`path`, relative to the
+/// folder `ctask run` ran in unless absolute), and the SHA-256 of its bytes.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct DocFile {
+    pub path: String,
+    pub written: String,
+    pub sha256: String,
+}
+
+/// A collision mesh: the URI the URDF names, the path it was read at and its SHA-256.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct DocMeshFile {
+    pub uri: String,
+    pub path: String,
+    pub sha256: String,
+}
+
+/// The collision model a robot planned with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DocCollision {
+    /// The URDF's meshes as convex hulls (and its other shapes).
+    Hulls,
+    /// The spheres of a spherized URDF; the document's link geometry is those spheres.
+    Spheres,
+    /// Spheres to plan, hulls to check: the document's link geometry is the hulls.
+    Both,
+}
+
+impl DocCollision {
+    pub fn name(self) -> &'static str {
+        match self {
+            DocCollision::Hulls => "hulls",
+            DocCollision::Spheres => "spheres",
+            DocCollision::Both => "both",
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

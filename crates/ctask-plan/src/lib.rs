@@ -9,14 +9,15 @@ pub mod document;
 pub mod goal;
 pub mod predicates;
 pub mod rebuild;
+pub mod source;
 pub mod validate;
 
 pub use document::{
-    Cause, DocExecution, DocGoal, DocJoint, DocJointKind, DocLimit, DocLink, DocObject, DocPose,
-    DocRobot, DocSegment, DocShape, DocState, DocStats, DocTraversal, DocWorld, Document, FORMAT,
-    Failure, ObjectKind,
+    Cause, DocCollision, DocExecution, DocFile, DocGoal, DocJoint, DocJointKind, DocLimit, DocLink,
+    DocMeshFile, DocObject, DocPose, DocRobot, DocRobotSource, DocSegment, DocShape, DocState,
+    DocStats, DocTraversal, DocWorld, Document, FORMAT, Failure, ObjectKind,
 };
 pub use goal::{CompareOp, Comparison, GoalCall, GoalCheck, Truth};
 pub use rebuild::robot as rebuild_robot;
 pub use rebuild::{Body, Model, rebuild};
-pub use validate::{Counts, Finding, Report, validate};
+pub use validate::{Counts, Finding, Options, Report, validate, validate_with};

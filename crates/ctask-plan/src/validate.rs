@@ -158,15 +158,35 @@ fn steps(limits: &[VarLimit], a: &[f64], b: &[f64], resolution: f64, planar: boo
     (d2.sqrt() / resolution).ceil().max(1.0)
 }
 
-/// Validates a document; see the module documentation.
+/// How [`validate_with`] validates beyond the document itself.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Options {
+    /// For a robot read from a URDF (`world.robot.source`): read its files again, compare
+    /// their hashes, and replay the plan on the URDF's own shapes (meshes as hulls) too.
+    pub rebuild: bool,
+    /// Folders searched for `package://` URIs before the ones the document recorded.
+    pub package_path: Vec<String>,
+}
+
+/// Validates a document on its own, reading no file; see the module documentation.
 pub fn validate(doc: &Document) -> Report {
+    validate_with(doc, &Options::default())
+}
+
+/// [`validate`], and with `options.rebuild` the robot rebuilt from its files as well.
+pub fn validate_with(doc: &Document, options: &Options) -> Report {
     let mut v = Validator {
         doc,
         findings: Vec::new(),
         notes: Vec::new(),
         checked: Counts::default(),
+        label: None,
+        pass_base: 0,
     };
     v.run();
+    if options.rebuild {
+        v.from_files(options);
+    }
     Report {
         ok: v.findings.is_empty(),
         findings: v.findings,
@@ -180,6 +200,11 @@ struct Validator<'a> {
     findings: Vec<Finding>,
     notes: Vec<String>,
     checked: Counts,
+    /// Which collision model a contact was found on, when the document says (a robot
+    /// read from a URDF): it starts every contact finding.
+    label: Option<String>,
+    /// The states checked before the current replay began: each replay has the budget.
+    pass_base: u64,
 }
 
 /// The replayed state: every variable, every movable object's world pose while it is free,
@@ -201,8 +226,77 @@ impl Validator<'_> {
         });
     }
 
+    /// Reads the robot's files again and replays the plan on the URDF's own shapes.
+    fn from_files(&mut self, options: &Options) {
+        let doc = self.doc;
+        let Some(source) = &doc.world.robot.source else {
+            return;
+        };
+        let got = crate::source::from_files(&doc.world.robot, source, &options.package_path);
+        for f in got.findings {
+            self.top(f);
+        }
+        let Some(robot) = got.robot else {
+            self.notes.push(
+                "the plan was not replayed on the URDF's own shapes: the URDF could not be read"
+                    .into(),
+            );
+            return;
+        };
+        let model = match rebuild(&robot, &doc.world.objects) {
+            Ok(m) => m,
+            Err(errors) => {
+                for e in errors {
+                    self.top(format!("the robot rebuilt from its URDF: {e}"));
+                }
+                return;
+            }
+        };
+        let res = doc.stats.resolution;
+        if model.var_names != doc.joints || !(res.is_finite() && res > 0.0) {
+            // The replay on the document's robot has reported why.
+            return;
+        }
+        self.label = Some("on the hulls rebuilt from the URDF".into());
+        self.pass_base = self.checked.states_checked;
+        let Some(mut state) = self.start(&model) else {
+            return;
+        };
+        let mut replayed = 0;
+        for (i, seg) in doc.segments.iter().enumerate() {
+            if let Err(message) = self.segment(&model, &mut state, seg) {
+                let f = Finding {
+                    segment: Some(i),
+                    action: Some(seg.action().to_string()),
+                    message,
+                };
+                // A problem of the plan itself, not of the shapes, is reported once.
+                if !self.findings.contains(&f) {
+                    self.findings.push(f);
+                }
+                self.notes.push(format!(
+                    "the replay on the hulls rebuilt from the URDF stopped at segment {i}"
+                ));
+                return;
+            }
+            replayed += 1;
+        }
+        self.notes.push(format!(
+            "the robot was rebuilt from its URDF ({} collision model when planned) and {replayed} segment{} replayed on the URDF's own shapes, meshes as hulls",
+            source.collision.name(),
+            plural(replayed as u64)
+        ));
+    }
+
     fn run(&mut self) {
         let doc = self.doc;
+        if let Some(s) = &doc.world.robot.source {
+            let shapes = match s.collision {
+                crate::document::DocCollision::Spheres => "spheres",
+                _ => "hulls",
+            };
+            self.label = Some(format!("on the document's {shapes}"));
+        }
         if doc.format != FORMAT {
             self.top(format!(
                 "the format is `{}`; this validator checks `{FORMAT}`",
@@ -554,16 +648,18 @@ impl Validator<'_> {
         let resolution = self.doc.stats.resolution;
         let mut checker = StateChecker::new(model, st)?;
         let mut q = st.q.clone();
+        let label = self.label.clone();
         let mut check = |q: &[f64], at: String, checked: &mut u64| -> Result<(), String> {
             *checked += 1;
-            match checker.contact(q) {
-                None => Ok(()),
-                Some(c) => Err(format!("{c} {at}")),
+            match (checker.contact(q), &label) {
+                (None, _) => Ok(()),
+                (Some(c), None) => Err(format!("{c} {at}")),
+                (Some(c), Some(l)) => Err(format!("{l}, {c} {at}")),
             }
         };
         // The states each pair of waypoints needs, all counted before any is checked.
         let mut counts = Vec::with_capacity(path.len() - 1);
-        let mut total = self.checked.states_checked;
+        let mut total = self.checked.states_checked - self.pass_base;
         for k in 0..path.len() - 1 {
             let n = steps(&limits, &path[k], &path[k + 1], resolution, planar);
             if n > MAX_STATES_PER_EDGE as f64 {

@@ -192,7 +192,8 @@ pub fn plan_group(
         stats.count("collision_checks", si.stats.validity_checks);
         stats.add_time("collision", si.stats.check_time);
         stats.add_time("motion", t0.elapsed());
-        return ok.then(|| vec![start, target.to_vec()]);
+        let path = ok.then(|| vec![start, target.to_vec()])?;
+        return hull_checked(scene, from, vars, path, stats);
     }
     // The iteration cap makes a call repeat exactly with the same seed; the time limit is
     // a ceiling that only a much slower machine reaches.
@@ -296,7 +297,36 @@ pub fn plan_group(
         stats.count("motion_failures", 1);
         stats.add_time("motion_failed", t0.elapsed());
     }
-    sol.solved().then_some(path)
+    let path = sol.solved().then_some(path)?;
+    hull_checked(scene, from, vars, path, stats)
+}
+
+/// `path` (of `vars`, from `from`) when it passes the scene's hull check, which a scene
+/// planning on spheres has; otherwise a failed call whose reason names the contact, so the
+/// search tries again rather than keep a motion through a mesh.
+pub(crate) fn hull_checked(
+    scene: &Scene,
+    from: &GeoState,
+    vars: &[usize],
+    path: Vec<Vec<f64>>,
+    stats: &mut Stats,
+) -> Option<Vec<Vec<f64>>> {
+    if scene.hull_check.is_none() {
+        return Some(path);
+    }
+    let t0 = Instant::now();
+    let checked = scene.hull_check_motion(from, vars, &path);
+    stats.add_time("collision", t0.elapsed());
+    match checked {
+        Ok(()) => Some(path),
+        Err(why) => {
+            stats.failure(format!(
+                "the motion planned on the spheres fails the hull check: {why}"
+            ));
+            stats.count("hull_check_failures", 1);
+            None
+        }
+    }
 }
 
 impl EdgeSolver<Scene> for ConfigPlanning {

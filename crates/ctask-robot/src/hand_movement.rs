@@ -81,8 +81,10 @@ impl EdgeSolver<Scene> for HandMovement {
                 }
             }
         }
+        let path =
+            crate::config_planning::hull_checked(scene, from, &self.vars, vec![start, end], stats)?;
         let mut to = from.clone();
-        for (v, x) in self.vars.iter().zip(&end) {
+        for (v, x) in self.vars.iter().zip(&path[1]) {
             to.q[*v] = *x;
         }
         Some((
@@ -90,7 +92,7 @@ impl EdgeSolver<Scene> for HandMovement {
             Segment::Motion {
                 group: self.group.clone(),
                 vars: self.vars.clone(),
-                path: vec![start, end],
+                path,
             },
         ))
     }

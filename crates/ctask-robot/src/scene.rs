@@ -44,6 +44,17 @@ pub struct Scene {
     pub collision: CollisionConfig,
     /// The largest joint-space step between checked states on an edge (radians or metres).
     pub max_step: f64,
+    /// A second collision model of the same robot that every motion must also pass before
+    /// it is accepted (`collision both`: the robot plans on spheres, the hulls check).
+    pub hull_check: Option<HullCheck>,
+}
+
+/// The robot with other link shapes (the same links, joints and variables) and the link
+/// pairs checked on them, which every planned motion is checked on edge by edge.
+#[derive(Clone, Debug)]
+pub struct HullCheck {
+    pub robot: Robot,
+    pub collision: CollisionConfig,
 }
 
 /// An entity of a scene that predicates and samplers name: a movable object (by index in
@@ -158,6 +169,17 @@ impl Scene {
     /// another (the plan validator's, on its own code path). Predicates and placements use
     /// the true shapes.
     pub fn collision_model(&self, s: &GeoState) -> Result<CollisionModel, String> {
+        self.collision_model_of(&self.robot, &self.collision, s)
+    }
+
+    /// [`Scene::collision_model`] for `robot` (the scene's, or the one of its hull check)
+    /// with its own checked pairs.
+    fn collision_model_of(
+        &self,
+        robot: &Robot,
+        collision: &CollisionConfig,
+        s: &GeoState,
+    ) -> Result<CollisionModel, String> {
         let mut w = World::new();
         for f in &self.fixed.frames()[1..] {
             w.add_frame(f.name.clone(), f.parent, f.pose)
@@ -183,7 +205,7 @@ impl Scene {
                 .map_err(|e| format!("object `{}`: {e:?}", m.name))?;
             }
         }
-        let mut model = CollisionModel::new(&self.robot, &w, self.collision.clone());
+        let mut model = CollisionModel::new(robot, &w, collision.clone());
         for (i, h) in s.held.iter().enumerate() {
             if let Some(h) = h {
                 let m = &self.movables[i];
@@ -241,15 +263,87 @@ impl Scene {
         )
     }
 
+    /// Whether the motion of variables `vars` along `path`, from state `from`, passes the
+    /// hull check (always, without one): every waypoint and the states between them at
+    /// most `max_step` apart, wrapping variables the short way. The reason names the
+    /// first contact and where it is.
+    pub fn hull_check_motion(
+        &self,
+        from: &GeoState,
+        vars: &[usize],
+        path: &[Vec<f64>],
+    ) -> Result<(), String> {
+        let Some(check) = &self.hull_check else {
+            return Ok(());
+        };
+        let model = self.collision_model_of(&check.robot, &check.collision, from)?;
+        let mut ws = model.workspace();
+        let limits = check.robot.var_limits();
+        let mut s = from.clone();
+        let mut test = |s: &GeoState, at: String| -> Result<(), String> {
+            if !model.config_in_collision(&check.robot, &s.q, &mut ws) {
+                return Ok(());
+            }
+            let why = self
+                .contact_text_of(&check.robot, &model, s)
+                .unwrap_or_else(|| "the robot is in collision".to_string());
+            Err(format!("on the hulls, {why} {at}"))
+        };
+        let diff = |v: usize, a: f64, b: f64| {
+            if limits.get(v).is_some_and(|l| l.wraps) {
+                (b - a + PI).rem_euclid(TAU) - PI
+            } else {
+                b - a
+            }
+        };
+        if let Some(first) = path.first() {
+            for (&v, x) in vars.iter().zip(first) {
+                s.q[v] = *x;
+            }
+            test(&s, "at waypoint 0".into())?;
+        }
+        for (k, w) in path.windows(2).enumerate() {
+            let d2: f64 = vars
+                .iter()
+                .zip(w[0].iter().zip(&w[1]))
+                .map(|(&v, (a, b))| diff(v, *a, *b).powi(2))
+                .sum();
+            // A step count beyond any real path means a broken one: refuse it, unchecked.
+            let n = (d2.sqrt() / self.max_step).ceil().max(1.0);
+            if !n.is_finite() || n > 1e7 {
+                return Err(format!("waypoints {k} and {} are too far apart", k + 1));
+            }
+            let n = n as u64;
+            for j in 1..=n {
+                let t = j as f64 / n as f64;
+                for (i, &v) in vars.iter().enumerate() {
+                    s.q[v] = w[0][i] + t * diff(v, w[0][i], w[1][i]);
+                }
+                test(&s, format!("between waypoints {k} and {}", k + 1))?;
+            }
+        }
+        Ok(())
+    }
+
     /// The first contact of the robot in state `s` under `model`, in words.
     fn contact_text(&self, model: &CollisionModel, s: &GeoState) -> Option<String> {
-        let mut links = vec![ctask_geom::Pose::identity(); self.robot.links().len()];
-        ctask_geom::forward_kinematics(&self.robot, &s.q, &mut links);
+        self.contact_text_of(&self.robot, model, s)
+    }
+
+    /// [`Scene::contact_text`] for `robot`, the scene's or its hull check's.
+    fn contact_text_of(
+        &self,
+        robot: &Robot,
+        model: &CollisionModel,
+        s: &GeoState,
+    ) -> Option<String> {
+        let mut links = vec![ctask_geom::Pose::identity(); robot.links().len()];
+        ctask_geom::forward_kinematics(robot, &s.q, &mut links);
         let mut ws = model.workspace();
         let c = model.first_contact(&links, &mut ws)?;
         let part = |p: ctask_geom::ContactPart| match p {
             ctask_geom::ContactPart::Link { link, .. } => {
-                format!("link `{}`", self.robot.link(link).name)
+                format!("link `{}`", robot.link(link).name)
             }
             ctask_geom::ContactPart::Attached(i) => match model.attachments().get(i) {
                 Some(a) => format!("the held `{}`", a.name),
@@ -459,6 +553,7 @@ pub(crate) mod tests {
             regions: Vec::new(),
             collision,
             max_step: 0.01,
+            hull_check: None,
         };
         let start = GeoState {
             q: vec![0.0, 0.0, 0.0],

@@ -127,6 +127,7 @@ impl StraightLine {
         if !ok {
             return None;
         }
+        let path = crate::config_planning::hull_checked(scene, from, &self.vars, path, stats)?;
         let mut to = from.clone();
         for v in &self.vars {
             to.q[*v] = q[*v];
@@ -211,6 +212,7 @@ mod tests {
             regions: Vec::new(),
             collision: CollisionConfig::default(),
             max_step: 0.01,
+            hull_check: None,
         };
         let start = GeoState {
             q: vec![0.3, 0.1, 0.2],

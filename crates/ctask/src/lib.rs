@@ -37,7 +37,7 @@ pub use ctask_core::execute::{Executor, Motion};
 /// The names `--policy` and [`RunOptions::policy`] accept.
 pub use ctask_core::policy::NAMES as POLICIES;
 pub use ctask_gates::GateDocument;
-pub use ctask_plan::{Document, Report, validate};
+pub use ctask_plan::{Document, Options as ValidateOptions, Report, validate, validate_with};
 pub use ctask_robot::{EntityRef, GeoState, GoalSampler, Scene, Segment};
 pub use ctask_syntax::{Diagnostic, Severity, SourceMap, Span};
 

@@ -75,6 +75,7 @@ impl Checker<'_> {
             srdf: None,
             disabled_pairs: None,
             collision: CollisionModelChoice::default(),
+            files: None,
         };
         let mut end_effectors = Vec::new();
         if let Some(u) = &r.urdf
@@ -82,10 +83,31 @@ impl Checker<'_> {
         {
             robot.source = RobotSource::Urdf(self.sources.get(id).path.clone());
             let read = self.urdf(id, u.span, &mut robot);
+            let path = self.sources.get(id).path.clone();
+            robot.files = Some(RobotFiles {
+                urdf: self.file_ref(id, u),
+                srdf: None,
+                spheres: None,
+                package_path: self.package_path(),
+                meshes: read.as_ref().map_or_else(Vec::new, |u| {
+                    u.mesh_files()
+                        .into_iter()
+                        .map(|(uri, m)| MeshRef {
+                            uri,
+                            path: super::join_relative(&path, &m.path),
+                            sha256: m.sha256,
+                        })
+                        .collect()
+                }),
+            });
             if let Some(s) = &r.srdf
                 && let Some(sid) = self.load_file(file, s, "SRDF file")
             {
                 robot.srdf = Some(self.sources.get(sid).path.clone());
+                let srdf = self.file_ref(sid, s);
+                if let Some(f) = &mut robot.files {
+                    f.srdf = Some(srdf);
+                }
                 if let Some(read) = read {
                     end_effectors = self.srdf(sid, s.span, &read, &mut robot);
                 }
@@ -187,18 +209,45 @@ impl Checker<'_> {
         self.model.robots.push(robot);
     }
 
-    /// The collision model a robot chooses: its own shapes, or the spheres of a spherized
-    /// URDF of the same links (a link the file lacks gets no spheres).
+    /// The path as written, as resolved, and the content hash of the loaded file `id`.
+    fn file_ref(&self, id: FileId, written: &ast::StrLit) -> FileRef {
+        let f = self.sources.get(id);
+        FileRef {
+            written: written.value.clone(),
+            path: f.path.clone(),
+            sha256: urdf::sha256_hex(f.text.as_bytes()),
+        }
+    }
+
+    /// The folders `package://` URIs are looked for in, as the loader gives them.
+    fn package_path(&mut self) -> Vec<String> {
+        self.loader
+            .package_path()
+            .into_iter()
+            .filter(|p| !p.is_empty())
+            .collect()
+    }
+
+    /// The collision model a robot chooses: its own shapes, the spheres of a spherized
+    /// URDF of the same links, or both (spheres to plan, its own shapes to check).
     fn collision(&mut self, file: FileId, c: &ast::CollisionDef, robot: &mut Robot) {
         robot.collision.kind = match c.kind {
             ast::CollisionKind::Hulls => CollisionKind::Hulls,
             ast::CollisionKind::Spheres => CollisionKind::Spheres,
+            ast::CollisionKind::Both => CollisionKind::Both,
         };
         let Some(path) = &c.spheres else {
-            if c.kind == ast::CollisionKind::Spheres {
+            if c.kind != ast::CollisionKind::Hulls {
+                let kind = if c.kind == ast::CollisionKind::Both {
+                    "both"
+                } else {
+                    "spheres"
+                };
                 self.push(Diagnostic::error(
                     codes::WRONG_ARITY,
-                    "`collision spheres` names the spherized URDF file its spheres come from",
+                    format!(
+                        "`collision {kind}` names the spherized URDF file its spheres come from"
+                    ),
                     c.span,
                 ));
             }
@@ -222,6 +271,37 @@ impl Checker<'_> {
         };
         self.urdf(id, path.span, &mut spheres);
         robot.collision.spheres_file = Some(self.sources.get(id).path.clone());
+        let spheres_ref = self.file_ref(id, path);
+        if let Some(f) = &mut robot.files {
+            f.spheres = Some(spheres_ref);
+        }
+        // The spheres stand in for the links' shapes: a link of the file the robot lacks
+        // is a misnamed file, and a link with shapes but no spheres would plan through
+        // anything.
+        for s in &spheres.links {
+            if !robot.links.iter().any(|l| l.name == s.name) {
+                self.push(Diagnostic::error(
+                    codes::BAD_URDF,
+                    format!(
+                        "the spherized URDF has a link `{}`, which the robot does not have",
+                        super::clip(&s.name)
+                    ),
+                    path.span,
+                ));
+            }
+        }
+        for l in &robot.links {
+            if !l.shapes.is_empty() && !spheres.links.iter().any(|s| s.name == l.name) {
+                self.push(Diagnostic::error(
+                    codes::BAD_URDF,
+                    format!(
+                        "the spherized URDF has no link `{}`, which has collision shapes: it would have no collision shape at all",
+                        super::clip(&l.name)
+                    ),
+                    path.span,
+                ));
+            }
+        }
         robot.collision.spheres = robot
             .links
             .iter()

@@ -93,6 +93,7 @@ pub(crate) mod tests {
             }],
             collision: CollisionConfig::default(),
             max_step: 0.01,
+            hull_check: None,
         };
         let s = GeoState {
             q: vec![0.0, 0.3, 0.6, 0.0, 0.5, 0.0, 0.02],

@@ -159,6 +159,7 @@ mod tests {
             regions: Vec::new(),
             collision: CollisionConfig::default(),
             max_step: 0.01,
+            hull_check: None,
         };
         let s = GeoState {
             q: vec![0.0, 0.0, 0.0, 0.3],

@@ -333,9 +333,11 @@ pub enum CollisionKind {
     Hulls,
     /// The spheres of a spherized URDF.
     Spheres,
+    /// The spheres to plan with, the hulls to check every planned motion on.
+    Both,
 }
 
-/// `collision hulls` or `collision spheres "file"`.
+/// `collision hulls`, `collision spheres "file"` or `collision both "file"`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CollisionDef {
     pub kind: CollisionKind,

@@ -1153,6 +1153,7 @@ impl Conv<'_> {
                         Rule::collision_kind => {
                             kind = match c.as_str() {
                                 "spheres" => CollisionKind::Spheres,
+                                "both" => CollisionKind::Both,
                                 _ => CollisionKind::Hulls,
                             }
                         }
