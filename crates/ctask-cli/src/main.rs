@@ -37,6 +37,10 @@ static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// A folder holding ROS packages for URDF `package://` mesh URIs, searched before
+    /// `ROS_PACKAGE_PATH` and the URDF's own folder (repeatable).
+    #[arg(long = "package-path", value_name = "DIR", global = true)]
+    package_path: Vec<std::path::PathBuf>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -151,6 +155,12 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    ctask::PackagePath::set_given(
+        cli.package_path
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect(),
+    );
     match cli.command {
         Command::Check(a) => check::run(a),
         Command::Run(a) => run::run_cmd(a),

@@ -15,10 +15,6 @@ pub struct ValidateArgs {
     /// Check the document alone: do not read the robot's URDF, SRDF and meshes again.
     #[arg(long)]
     no_rebuild: bool,
-    /// A folder holding ROS packages for `package://` mesh URIs, searched before the ones
-    /// the document recorded (repeatable).
-    #[arg(long = "package-path", value_name = "DIR")]
-    package_path: Vec<PathBuf>,
 }
 
 /// Exit codes: 0 valid and solved, 1 invalid, 2 unreadable, 3 a valid partial plan of a run
@@ -33,13 +29,10 @@ pub fn run(args: ValidateArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    // `--package-path` and `ROS_PACKAGE_PATH` come before the folders the document recorded.
     let options = ctask::ValidateOptions {
         rebuild: !args.no_rebuild,
-        package_path: args
-            .package_path
-            .iter()
-            .map(|p| p.display().to_string())
-            .collect(),
+        package_path: ctask::PackagePath::from_env().folders,
     };
     let report = ctask::validate_with(&doc, &options);
     if report.ok {

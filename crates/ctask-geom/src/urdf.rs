@@ -551,11 +551,23 @@ impl PackagePath {
         PackagePath::new(list.split(':').map(str::to_string).collect())
     }
 
-    /// The folders of the environment's `ROS_PACKAGE_PATH` (none when it is unset).
+    /// The process's package path: the folders a front end was given
+    /// ([`PackagePath::set_given`], the `--package-path` flag), then those of the
+    /// environment's `ROS_PACKAGE_PATH` (none when it is unset).
     pub fn from_env() -> Self {
-        std::env::var("ROS_PACKAGE_PATH")
+        let given = GIVEN_FOLDERS.read().map(|g| g.clone()).unwrap_or_default();
+        let ros = std::env::var("ROS_PACKAGE_PATH")
             .map(|p| PackagePath::parse(&p))
-            .unwrap_or_default()
+            .unwrap_or_default();
+        PackagePath::new(given).then(&ros)
+    }
+
+    /// Sets the folders [`PackagePath::from_env`] puts before `ROS_PACKAGE_PATH`, for the
+    /// whole process: a front end's `--package-path`, read by every URDF it loads.
+    pub fn set_given(folders: Vec<String>) {
+        if let Ok(mut g) = GIVEN_FOLDERS.write() {
+            *g = folders;
+        }
     }
 
     /// These folders followed by `other`'s.
@@ -564,6 +576,9 @@ impl PackagePath {
         self
     }
 }
+
+/// The folders of [`PackagePath::set_given`].
+static GIVEN_FOLDERS: std::sync::RwLock<Vec<String>> = std::sync::RwLock::new(Vec::new());
 
 /// `rest` of a `package://NAME/rest` URI as a path inside the package: `.` and empty
 /// components dropped and each `..` taking back the name before it. A `..` with nothing

@@ -37,6 +37,9 @@ pub use ctask_core::execute::{Executor, Motion};
 /// The names `--policy` and [`RunOptions::policy`] accept.
 pub use ctask_core::policy::NAMES as POLICIES;
 pub use ctask_gates::GateDocument;
+/// The folders `package://` mesh URIs are looked for in; `PackagePath::set_given` sets
+/// those of `--package-path` for every URDF the process reads.
+pub use ctask_geom::urdf::PackagePath;
 pub use ctask_plan::{Document, Options as ValidateOptions, Report, validate, validate_with};
 pub use ctask_robot::{EntityRef, GeoState, GoalSampler, Scene, Segment};
 pub use ctask_syntax::{Diagnostic, Severity, SourceMap, Span};

@@ -99,11 +99,9 @@ impl SourceLoader for FsLoader {
         Some(Self::full(from, path).display().to_string())
     }
 
-    /// `ROS_PACKAGE_PATH`, colon-separated.
+    /// The process's package path: `--package-path`'s folders, then `ROS_PACKAGE_PATH`.
     fn package_path(&mut self) -> Vec<String> {
-        std::env::var("ROS_PACKAGE_PATH")
-            .map(|p| p.split(':').map(str::to_string).collect())
-            .unwrap_or_default()
+        ctask_geom::urdf::PackagePath::from_env().folders
     }
 }
 
