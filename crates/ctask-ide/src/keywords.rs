@@ -12,6 +12,7 @@ pub const KEYWORDS: &[&str] = &[
     "collision",
     "hulls",
     "spheres",
+    "both",
     "approach",
     "retreat",
     "along",

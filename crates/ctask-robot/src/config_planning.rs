@@ -403,6 +403,47 @@ mod tests {
     }
 
     #[test]
+    fn a_path_the_hull_check_refuses_is_a_failed_call_that_says_why() {
+        let (mut scene, start) = arm_scene();
+        // The same arm with a first link a metre long: swinging from +x to -x passes it
+        // through the post whatever the second joint does.
+        scene.hull_check = Some(crate::scene::HullCheck {
+            robot: crate::scene::tests::arm_robot(1.0),
+            collision: scene.collision.clone(),
+        });
+        let mut solver = ConfigPlanning {
+            group: "arm".into(),
+            vars: vec![0, 1],
+            target: vec![3.0, 0.0],
+            settings: MotionSettings::default(),
+        };
+        let mut stats = Stats::default();
+        let got = solver.solve(&scene, &start, &mut SeededRng::new(1), &mut stats);
+        assert!(got.is_none(), "a path through the post on the hulls");
+        assert_eq!(stats.counters["hull_check_failures"], 1);
+        let action = ctask_core::action::ActionId(0);
+        stats.attempt(action, false);
+        let why = stats.reasons[&action].counts[0].0.clone();
+        assert!(why.contains("fails the hull check"), "{why}");
+        assert!(why.contains("link `l1` touches `post`"), "{why}");
+        // A motion the hulls allow is accepted as planned.
+        let mut short = ConfigPlanning {
+            target: vec![0.3, 0.0],
+            ..solver
+        };
+        assert!(
+            short
+                .solve(
+                    &scene,
+                    &start,
+                    &mut SeededRng::new(1),
+                    &mut Stats::default()
+                )
+                .is_some()
+        );
+    }
+
+    #[test]
     fn a_target_in_collision_fails_honestly() {
         let (scene, start) = arm_scene();
         let mut solver = ConfigPlanning {

@@ -469,13 +469,18 @@ pub(crate) mod tests {
     /// A planar two-link arm (revolute about z, links along x) on a fixed base at the
     /// origin, with a two-finger prismatic hand, above a table; a cube lies on the table.
     pub fn arm_scene() -> (Scene, GeoState) {
+        arm_scene_with(arm_robot(0.4))
+    }
+
+    /// The arm of [`arm_scene`] with a first link `l1` shapes long (its joint stays 0.4 out).
+    pub fn arm_robot(l1: f64) -> Robot {
         let mut b = RobotBuilder::new("arm");
         let link = |len: f64| Shape::Box {
             half_extents: Vector3::new(len / 2.0, 0.02, 0.02),
         };
         let at_x = |x: f64| Pose::translation(x, 0.0, 0.0);
         b.link("base").link("l1").link("l2").link("finger");
-        b.geometry("l1", link(0.4), at_x(0.2));
+        b.geometry("l1", link(l1), at_x(l1 / 2.0));
         b.geometry("l2", link(0.3), at_x(0.15));
         b.geometry(
             "finger",
@@ -517,7 +522,10 @@ pub(crate) mod tests {
         b.hand("hand", &["f"], "tcp");
         b.group("arm", &["j1", "j2"]);
         b.group("hand", &["f"]);
-        let robot = b.build().expect("the test robot is well-formed");
+        b.build().expect("the test robot is well-formed")
+    }
+
+    pub fn arm_scene_with(robot: Robot) -> (Scene, GeoState) {
         let mut fixed = World::new();
         fixed
             .add_object(
