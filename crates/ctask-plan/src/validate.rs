@@ -243,7 +243,7 @@ impl Validator<'_> {
             );
             return;
         };
-        let model = match rebuild(&robot, &doc.world.objects) {
+        let mut model = match rebuild(&robot, &doc.world.objects) {
             Ok(m) => m,
             Err(errors) => {
                 for e in errors {
@@ -253,10 +253,25 @@ impl Validator<'_> {
             }
         };
         let res = doc.stats.resolution;
-        if model.var_names != doc.joints || !(res.is_finite() && res > 0.0) {
+        if model.var_names != doc.joints
+            || !(res.is_finite() && res > 0.0)
+            || doc.start.q.len() != model.robot.n_vars()
+        {
             // The replay on the document's robot has reported why.
             return;
         }
+        // As when planning, link pairs that touch in the start configuration on these
+        // shapes are overlaps of the model, not collisions (the document's pairs were
+        // chosen on its own shapes, which may be spheres).
+        let links = link_poses(&model, &doc.start.q);
+        let probe = CollisionModel::new(&model.robot, &World::new(), model.collision.clone());
+        let mut ws = probe.workspace();
+        let touching: BTreeSet<(LinkId, LinkId)> = probe
+            .self_contacts(&links, &mut ws)
+            .into_iter()
+            .flat_map(|(a, b)| [(a, b), (b, a)])
+            .collect();
+        model.collision.self_pairs.retain(|p| !touching.contains(p));
         self.label = Some("on the hulls rebuilt from the URDF".into());
         self.pass_base = self.checked.states_checked;
         let Some(mut state) = self.start(&model) else {
