@@ -185,7 +185,7 @@ pub fn validate_with(doc: &Document, options: &Options) -> Report {
     };
     v.run();
     if options.rebuild {
-        v.from_files(options);
+        v.replay_rebuilt(options);
     }
     Report {
         ok: v.findings.is_empty(),
@@ -227,7 +227,7 @@ impl Validator<'_> {
     }
 
     /// Reads the robot's files again and replays the plan on the URDF's own shapes.
-    fn from_files(&mut self, options: &Options) {
+    fn replay_rebuilt(&mut self, options: &Options) {
         let doc = self.doc;
         let Some(source) = &doc.world.robot.source else {
             return;
