@@ -131,6 +131,7 @@ fn scene() -> Scene {
         collision,
         max_step: 0.01,
         edge_cost: ctask_robot::EdgeCost::default(),
+        hull_check: None,
     }
 }
 
@@ -268,6 +269,7 @@ fn recorded_in(scene: &Scene) -> Document {
         failure: None,
         tree: None,
         execution: None,
+        robot_source: None,
     })
 }
 

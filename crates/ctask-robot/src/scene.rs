@@ -8,6 +8,7 @@ use ctask_geom::{
     Vector3, World, forward_kinematics,
 };
 use std::collections::BTreeSet;
+use std::f64::consts::{PI, TAU};
 
 /// An object the robot can move.
 #[derive(Clone, Debug)]
@@ -46,6 +47,17 @@ pub struct Scene {
     pub max_step: f64,
     /// What an edge costs the executor (joint-space length unless a run says otherwise).
     pub edge_cost: EdgeCost,
+    /// A second collision model of the same robot that every motion must also pass before
+    /// it is accepted (`collision both`: the robot plans on spheres, the hulls check).
+    pub hull_check: Option<HullCheck>,
+}
+
+/// The robot with other link shapes (the same links, joints and variables) and the link
+/// pairs checked on them, which every planned motion is checked on edge by edge.
+#[derive(Clone, Debug)]
+pub struct HullCheck {
+    pub robot: Robot,
+    pub collision: CollisionConfig,
 }
 
 /// An entity of a scene that predicates and samplers name: a movable object (by index in
@@ -141,6 +153,17 @@ impl Scene {
     /// another (the plan validator's, on its own code path). Predicates and placements use
     /// the true shapes.
     pub fn collision_model(&self, s: &GeoState) -> Result<CollisionModel, String> {
+        self.collision_model_of(&self.robot, &self.collision, s)
+    }
+
+    /// [`Scene::collision_model`] for `robot` (the scene's, or the one of its hull check)
+    /// with its own checked pairs.
+    fn collision_model_of(
+        &self,
+        robot: &Robot,
+        collision: &CollisionConfig,
+        s: &GeoState,
+    ) -> Result<CollisionModel, String> {
         let mut w = World::new();
         w.set_floor(self.fixed.floor().map(|z| z + PLANNING_CLEARANCE));
         for f in &self.fixed.frames()[1..] {
@@ -167,7 +190,7 @@ impl Scene {
                 .map_err(|e| format!("object `{}`: {e:?}", m.name))?;
             }
         }
-        let mut model = CollisionModel::new(&self.robot, &w, self.collision.clone());
+        let mut model = CollisionModel::new(robot, &w, collision.clone());
         for (i, h) in s.held.iter().enumerate() {
             if let Some(h) = h {
                 let m = &self.movables[i];
@@ -225,15 +248,87 @@ impl Scene {
         )
     }
 
+    /// Whether the motion of variables `vars` along `path`, from state `from`, passes the
+    /// hull check (always, without one): every waypoint and the states between them at
+    /// most `max_step` apart, wrapping variables the short way. The reason names the
+    /// first contact and where it is.
+    pub fn hull_check_motion(
+        &self,
+        from: &GeoState,
+        vars: &[usize],
+        path: &[Vec<f64>],
+    ) -> Result<(), String> {
+        let Some(check) = &self.hull_check else {
+            return Ok(());
+        };
+        let model = self.collision_model_of(&check.robot, &check.collision, from)?;
+        let mut ws = model.workspace();
+        let limits = check.robot.var_limits();
+        let mut s = from.clone();
+        let mut test = |s: &GeoState, at: String| -> Result<(), String> {
+            if !model.config_in_collision(&check.robot, &s.q, &mut ws) {
+                return Ok(());
+            }
+            let why = self
+                .contact_text_of(&check.robot, &model, s)
+                .unwrap_or_else(|| "the robot is in collision".to_string());
+            Err(format!("on the hulls, {why} {at}"))
+        };
+        let diff = |v: usize, a: f64, b: f64| {
+            if limits.get(v).is_some_and(|l| l.wraps) {
+                (b - a + PI).rem_euclid(TAU) - PI
+            } else {
+                b - a
+            }
+        };
+        if let Some(first) = path.first() {
+            for (&v, x) in vars.iter().zip(first) {
+                s.q[v] = *x;
+            }
+            test(&s, "at waypoint 0".into())?;
+        }
+        for (k, w) in path.windows(2).enumerate() {
+            let d2: f64 = vars
+                .iter()
+                .zip(w[0].iter().zip(&w[1]))
+                .map(|(&v, (a, b))| diff(v, *a, *b).powi(2))
+                .sum();
+            // A step count beyond any real path means a broken one: refuse it, unchecked.
+            let n = (d2.sqrt() / self.max_step).ceil().max(1.0);
+            if !n.is_finite() || n > 1e7 {
+                return Err(format!("waypoints {k} and {} are too far apart", k + 1));
+            }
+            let n = n as u64;
+            for j in 1..=n {
+                let t = j as f64 / n as f64;
+                for (i, &v) in vars.iter().enumerate() {
+                    s.q[v] = w[0][i] + t * diff(v, w[0][i], w[1][i]);
+                }
+                test(&s, format!("between waypoints {k} and {}", k + 1))?;
+            }
+        }
+        Ok(())
+    }
+
     /// The first contact of the robot in state `s` under `model`, in words.
     fn contact_text(&self, model: &CollisionModel, s: &GeoState) -> Option<String> {
-        let mut links = vec![ctask_geom::Pose::identity(); self.robot.links().len()];
-        ctask_geom::forward_kinematics(&self.robot, &s.q, &mut links);
+        self.contact_text_of(&self.robot, model, s)
+    }
+
+    /// [`Scene::contact_text`] for `robot`, the scene's or its hull check's.
+    fn contact_text_of(
+        &self,
+        robot: &Robot,
+        model: &CollisionModel,
+        s: &GeoState,
+    ) -> Option<String> {
+        let mut links = vec![ctask_geom::Pose::identity(); robot.links().len()];
+        ctask_geom::forward_kinematics(robot, &s.q, &mut links);
         let mut ws = model.workspace();
         let c = model.first_contact(&links, &mut ws)?;
         let part = |p: ctask_geom::ContactPart| match p {
             ctask_geom::ContactPart::Link { link, .. } => {
-                format!("link `{}`", self.robot.link(link).name)
+                format!("link `{}`", robot.link(link).name)
             }
             ctask_geom::ContactPart::Attached(i) => match model.attachments().get(i) {
                 Some(a) => format!("the held `{}`", a.name),
@@ -360,13 +455,18 @@ pub(crate) mod tests {
     /// A planar two-link arm (revolute about z, links along x) on a fixed base at the
     /// origin, with a two-finger prismatic hand, above a table; a cube lies on the table.
     pub fn arm_scene() -> (Scene, GeoState) {
+        arm_scene_with(arm_robot(0.4))
+    }
+
+    /// The arm of [`arm_scene`] with a first link `l1` shapes long (its joint stays 0.4 out).
+    pub fn arm_robot(l1: f64) -> Robot {
         let mut b = RobotBuilder::new("arm");
         let link = |len: f64| Shape::Box {
             half_extents: Vector3::new(len / 2.0, 0.02, 0.02),
         };
         let at_x = |x: f64| Pose::translation(x, 0.0, 0.0);
         b.link("base").link("l1").link("l2").link("finger");
-        b.geometry("l1", link(0.4), at_x(0.2));
+        b.geometry("l1", link(l1), at_x(l1 / 2.0));
         b.geometry("l2", link(0.3), at_x(0.15));
         b.geometry(
             "finger",
@@ -408,7 +508,10 @@ pub(crate) mod tests {
         b.hand("hand", &["f"], "tcp");
         b.group("arm", &["j1", "j2"]);
         b.group("hand", &["f"]);
-        let robot = b.build().expect("the test robot is well-formed");
+        b.build().expect("the test robot is well-formed")
+    }
+
+    pub fn arm_scene_with(robot: Robot) -> (Scene, GeoState) {
         let mut fixed = World::new();
         fixed
             .add_object(
@@ -445,6 +548,7 @@ pub(crate) mod tests {
             collision,
             max_step: 0.01,
             edge_cost: crate::EdgeCost::default(),
+            hull_check: None,
         };
         let start = GeoState {
             q: vec![0.0, 0.0, 0.0],
@@ -543,7 +647,7 @@ pub(crate) mod tests {
             vars: vec![0, 1, 2],
             path: vec![vec![0.0, 0.0, 3.0], vec![0.0, 0.0, -3.0]],
         };
-        assert!((scene.cost(&turn) - (std::f64::consts::TAU - 6.0)).abs() < 1e-12);
+        assert!((scene.cost(&turn) - (TAU - 6.0)).abs() < 1e-12);
     }
 
     #[test]

@@ -127,6 +127,7 @@ impl StraightLine {
         if !ok {
             return None;
         }
+        let path = crate::config_planning::hull_checked(scene, from, &self.vars, path, stats)?;
         let mut to = from.clone();
         for v in &self.vars {
             to.q[*v] = q[*v];
@@ -212,6 +213,7 @@ mod tests {
             collision: CollisionConfig::default(),
             max_step: 0.01,
             edge_cost: crate::EdgeCost::default(),
+            hull_check: None,
         };
         let start = GeoState {
             q: vec![0.3, 0.1, 0.2],

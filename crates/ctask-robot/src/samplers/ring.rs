@@ -160,6 +160,7 @@ mod tests {
             collision: CollisionConfig::default(),
             max_step: 0.01,
             edge_cost: crate::EdgeCost::default(),
+            hull_check: None,
         };
         let s = GeoState {
             q: vec![0.0, 0.0, 0.0, 0.3],
