@@ -134,7 +134,12 @@ fn run(
     space.add(0, u32::MAX, u32::MAX);
     closed.push(false);
     hval.push(h0);
-    open.push(0, Reverse((f(0, h0), h0, seq, root.0)), false);
+    if open
+        .push(0, Reverse((f(0, h0), h0, seq, root.0)), false)
+        .is_err()
+    {
+        return Outcome::Exhausted(Exhausted::Memory);
+    }
     let mut best_h = h0;
     let mut applicable = Vec::new();
     let mut preferred = Vec::new();
@@ -215,7 +220,12 @@ fn run(
             }
             let hv = hval[cid.idx()];
             seq += 1;
-            open.push(0, Reverse((f(cg, hv), hv, seq, cid.0)), is_pref);
+            if open
+                .push(0, Reverse((f(cg, hv), hv, seq, cid.0)), is_pref)
+                .is_err()
+            {
+                return Outcome::Exhausted(Exhausted::Memory);
+            }
         }
         stats.registered = reg.len() as u64;
     }

@@ -20,8 +20,30 @@ pub struct LazyConfig {
     pub preferred: bool,
 }
 
-/// (parent's h, insertion order, parent state, operator)
-type Entry = Reverse<(u32, u64, u32, u32)>;
+/// An open-list entry, 16 bytes: the open lists hold every successor once per heuristic
+/// and often once more, so their size bounds the search. Ordered as the tuple (parent's h,
+/// insertion order, parent state, operator), packed as h (32 bits) and the insertion order
+/// (40 bits) then the parent (32 bits) and the operator (24 bits); see [`entry`].
+type Entry = Reverse<(u64, u64)>;
+
+/// Bits of the insertion order, and of the operator, in an [`Entry`].
+const SEQ_BITS: u32 = 40;
+const OP_BITS: u32 = 24;
+
+/// The entry of operator `op` from state `parent`, whose h is `h`, pushed `seq`-th.
+/// Insertion orders wrap after 2^40 pushes and only order ties.
+fn entry(h: u32, seq: u64, parent: u32, op: u32) -> Entry {
+    let seq = seq & ((1 << SEQ_BITS) - 1);
+    let hi = (u64::from(h) << 32) | (seq >> (SEQ_BITS - 32));
+    let lo = (seq << (64 - (SEQ_BITS - 32))) | (u64::from(parent) << OP_BITS) | u64::from(op);
+    Reverse((hi, lo))
+}
+
+/// The parent state and operator of an entry.
+fn edge(e: &Entry) -> (u32, u32) {
+    let lo = e.0.1;
+    ((lo >> OP_BITS) as u32, (lo & ((1 << OP_BITS) - 1)) as u32)
+}
 
 /// Runs a lazy greedy best-first search from `init` to `goal`, alternating between the
 /// heuristics `hs` (at least one). A state is a dead end when one of them says so.
@@ -47,6 +69,10 @@ fn run(
     budget: &Budget,
     stats: &mut SearchStats,
 ) -> Outcome {
+    if task.ops.len() > 1 << OP_BITS {
+        // Far past grounding's own operator limit: an entry could not name the operator.
+        return Outcome::Exhausted(Exhausted::Memory);
+    }
     let succ = Successors::new(task);
     let mut reg = Registry::new(task.words());
     let mut space = Space::new();
@@ -105,7 +131,12 @@ fn run(
                 seq += 1;
                 let is_pref = cfg.preferred && preferred.contains(&o);
                 for (i, &v) in hv.iter().enumerate() {
-                    open.push(i, Reverse((v, seq, current.0, o.0)), is_pref);
+                    if open
+                        .push(i, entry(v, seq, current.0, o.0), is_pref)
+                        .is_err()
+                    {
+                        return Outcome::Exhausted(Exhausted::Memory);
+                    }
                 }
             }
         }
@@ -114,9 +145,10 @@ fn run(
             if let Some(e) = budget.exhausted(stats.expanded) {
                 return Outcome::Exhausted(e);
             }
-            let Some(Reverse((_, _, parent, o))) = open.pop() else {
+            let Some(e) = open.pop() else {
                 return Outcome::Unsolvable;
             };
+            let (parent, o) = edge(&e);
             let op = task.op(OpId(o));
             let mut child = vec![0u64; task.words()];
             task.apply_into(op, reg.get(StateId(parent)), &mut child);
@@ -137,5 +169,23 @@ fn run(
             state = child;
             break;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn entries_order_by_h_then_insertion_and_keep_their_edge() {
+        let a = entry(3, 7, u32::MAX, (1 << OP_BITS) - 1);
+        let b = entry(3, 8, 0, 0);
+        let c = entry(2, 1 << 39, 5, 6);
+        // Reverse: the greatest entry is the one with the least (h, insertion order).
+        assert!(a > b && c > a);
+        assert_eq!(edge(&a), (u32::MAX, (1 << OP_BITS) - 1));
+        assert_eq!(edge(&b), (0, 0));
+        assert_eq!(edge(&c), (5, 6));
+        assert!(entry(u32::MAX, 0, 0, 0) < entry(u32::MAX - 1, (1 << SEQ_BITS) - 1, 0, 0));
     }
 }

@@ -12,6 +12,10 @@ pub const PREFERRED_BOOST: i64 = 1000;
 /// The search gives up before its states and open lists outgrow this many bytes.
 pub const MAX_SEARCH_BYTES: usize = 4 << 30;
 
+/// An open list could not grow.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct OutOfMemory;
+
 /// For each heuristic a main and a preferred open list (at `2 i` and `2 i + 1`), each a
 /// max-heap of `E`.
 pub(crate) struct OpenLists<E> {
@@ -31,15 +35,26 @@ impl<E: Ord> OpenLists<E> {
     }
 
     /// Adds `e` to the main list of heuristic `h` and, when it was reached by a preferred
-    /// operator, to its preferred one.
-    pub fn push(&mut self, h: usize, e: E, preferred: bool)
+    /// operator, to its preferred one. Fails, adding nothing, when the memory for it cannot
+    /// be had: a list grows by doubling, and under an address-space limit the doubling can
+    /// fail long before the search's own byte count reaches [`MAX_SEARCH_BYTES`].
+    pub fn push(&mut self, h: usize, e: E, preferred: bool) -> Result<(), OutOfMemory>
     where
         E: Copy,
     {
-        if preferred {
-            self.lists[2 * h + 1].push(e);
+        let main = 2 * h;
+        let lists = if preferred {
+            main..main + 2
+        } else {
+            main..main + 1
+        };
+        for i in lists.clone() {
+            self.lists[i].try_reserve(1).map_err(|_| OutOfMemory)?;
         }
-        self.lists[2 * h].push(e);
+        for i in lists {
+            self.lists[i].push(e);
+        }
+        Ok(())
     }
 
     /// The best entry of the non-empty list picked least often (the first such list on a
@@ -63,5 +78,28 @@ impl<E: Ord> OpenLists<E> {
     pub fn out_of_memory(&self, reg: &Registry) -> bool {
         let open = self.lists.iter().map(BinaryHeap::len).sum::<usize>() * size_of::<E>();
         reg.bytes() + open > MAX_SEARCH_BYTES
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn preferred_lists_take_turns_and_are_boosted() {
+        let mut o = OpenLists::<std::cmp::Reverse<u32>>::new(1);
+        for (v, pref) in [(5, false), (3, true), (1, false), (4, true)] {
+            o.push(0, std::cmp::Reverse(v), pref).unwrap();
+        }
+        // Main list first (picked least often, first on a tie), then the preferred one.
+        assert_eq!(o.pop(), Some(std::cmp::Reverse(1)));
+        assert_eq!(o.pop(), Some(std::cmp::Reverse(3)));
+        o.boost();
+        // Boosted, the preferred list is picked until it is empty.
+        assert_eq!(o.pop(), Some(std::cmp::Reverse(4)));
+        assert_eq!(o.pop(), Some(std::cmp::Reverse(3)));
+        assert_eq!(o.pop(), Some(std::cmp::Reverse(4)));
+        assert_eq!(o.pop(), Some(std::cmp::Reverse(5)));
+        assert_eq!(o.pop(), None);
     }
 }
