@@ -10,6 +10,7 @@ use super::{Budget, Exhausted, Outcome, SearchStats, timed};
 use crate::heuristic::Heuristic;
 use crate::task::{Goal, GroundTask, OpId};
 use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 
 /// How an eager search orders its open list.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -121,7 +122,7 @@ fn run(
     let mut space = Space::new();
     let mut closed: Vec<bool> = Vec::new();
     let mut hval: Vec<u32> = Vec::new();
-    let mut open = OpenLists::<Entry>::new(1);
+    let mut open = OpenLists::<BinaryHeap<Entry>>::new(1);
     let mut seq = 0u64;
     let f = |g: u32, hv: u32| g as u64 * cfg.g_weight as u64 + hv as u64 * cfg.h_weight as u64;
 

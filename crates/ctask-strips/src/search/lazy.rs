@@ -6,43 +6,17 @@
 //! preferred ones are boosted whenever some heuristic's best value improves.
 
 use super::eager::Space;
-use super::open::OpenLists;
+use super::open::{Buckets, OpenLists};
 use super::registry::{Registry, StateId};
 use super::successors::Successors;
 use super::{Budget, Exhausted, Outcome, SearchStats, timed};
 use crate::heuristic::Heuristic;
 use crate::task::{Goal, GroundTask, OpId};
-use std::cmp::Reverse;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct LazyConfig {
     /// Use the heuristics' preferred operators with boosted preferred open lists.
     pub preferred: bool,
-}
-
-/// An open-list entry, 16 bytes: the open lists hold every successor once per heuristic
-/// and often once more, so their size bounds the search. Ordered as the tuple (parent's h,
-/// insertion order, parent state, operator), packed as h (32 bits) and the insertion order
-/// (40 bits) then the parent (32 bits) and the operator (24 bits); see [`entry`].
-type Entry = Reverse<(u64, u64)>;
-
-/// Bits of the insertion order, and of the operator, in an [`Entry`].
-const SEQ_BITS: u32 = 40;
-const OP_BITS: u32 = 24;
-
-/// The entry of operator `op` from state `parent`, whose h is `h`, pushed `seq`-th.
-/// Insertion orders wrap after 2^40 pushes and only order ties.
-fn entry(h: u32, seq: u64, parent: u32, op: u32) -> Entry {
-    let seq = seq & ((1 << SEQ_BITS) - 1);
-    let hi = (u64::from(h) << 32) | (seq >> (SEQ_BITS - 32));
-    let lo = (seq << (64 - (SEQ_BITS - 32))) | (u64::from(parent) << OP_BITS) | u64::from(op);
-    Reverse((hi, lo))
-}
-
-/// The parent state and operator of an entry.
-fn edge(e: &Entry) -> (u32, u32) {
-    let lo = e.0.1;
-    ((lo >> OP_BITS) as u32, (lo & ((1 << OP_BITS) - 1)) as u32)
 }
 
 /// Runs a lazy greedy best-first search from `init` to `goal`, alternating between the
@@ -69,15 +43,10 @@ fn run(
     budget: &Budget,
     stats: &mut SearchStats,
 ) -> Outcome {
-    if task.ops.len() > 1 << OP_BITS {
-        // Far past grounding's own operator limit: an entry could not name the operator.
-        return Outcome::Exhausted(Exhausted::Memory);
-    }
     let succ = Successors::new(task);
     let mut reg = Registry::new(task.words());
     let mut space = Space::new();
-    let mut open = OpenLists::<Entry>::new(hs.len());
-    let mut seq = 0u64;
+    let mut open = OpenLists::<Buckets<u64>>::new(hs.len());
     let mut applicable = Vec::new();
     let mut preferred: Vec<OpId> = Vec::new();
     let mut state = init.to_vec();
@@ -128,13 +97,12 @@ fn run(
             stats.expanded += 1;
             succ.applicable(task, &state, &mut applicable);
             for &o in &applicable {
-                seq += 1;
                 let is_pref = cfg.preferred && preferred.contains(&o);
+                // The edge to the successor, entered with the parent's h: ties go to the
+                // oldest entry.
+                let edge = (u64::from(current.0) << 32) | u64::from(o.0);
                 for (i, &v) in hv.iter().enumerate() {
-                    if open
-                        .push(i, entry(v, seq, current.0, o.0), is_pref)
-                        .is_err()
-                    {
+                    if open.push(i, (v, edge), is_pref).is_err() {
                         return Outcome::Exhausted(Exhausted::Memory);
                     }
                 }
@@ -145,10 +113,10 @@ fn run(
             if let Some(e) = budget.exhausted(stats.expanded) {
                 return Outcome::Exhausted(e);
             }
-            let Some(e) = open.pop() else {
+            let Some((_, edge)) = open.pop() else {
                 return Outcome::Unsolvable;
             };
-            let (parent, o) = edge(&e);
+            let (parent, o) = ((edge >> 32) as u32, edge as u32);
             let op = task.op(OpId(o));
             let mut child = vec![0u64; task.words()];
             task.apply_into(op, reg.get(StateId(parent)), &mut child);
@@ -169,23 +137,5 @@ fn run(
             state = child;
             break;
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn entries_order_by_h_then_insertion_and_keep_their_edge() {
-        let a = entry(3, 7, u32::MAX, (1 << OP_BITS) - 1);
-        let b = entry(3, 8, 0, 0);
-        let c = entry(2, 1 << 39, 5, 6);
-        // Reverse: the greatest entry is the one with the least (h, insertion order).
-        assert!(a > b && c > a);
-        assert_eq!(edge(&a), (u32::MAX, (1 << OP_BITS) - 1));
-        assert_eq!(edge(&b), (0, 0));
-        assert_eq!(edge(&c), (5, 6));
-        assert!(entry(u32::MAX, 0, 0, 0) < entry(u32::MAX - 1, (1 << SEQ_BITS) - 1, 0, 0));
     }
 }
