@@ -23,8 +23,8 @@ pub struct PlanArgs {
     #[arg(long, default_value = "lazy-gbfs")]
     search: SearchKind,
     /// Heuristic: ff, add, max, blind, goal-count, lm (landmark counting), ff+lm (both,
-    /// alternated by lazy search as in LAMA).
-    #[arg(long, default_value = "ff")]
+    /// alternated by lazy search as in LAMA's first search; the default).
+    #[arg(long, default_value = "ff+lm")]
     heuristic: HeuristicKind,
     /// How the heuristic counts operator costs: real, one, plus-one (default: one for
     /// greedy searches, real for A* and weighted A*).
