@@ -10,6 +10,7 @@ use super::{Budget, Exhausted, Outcome, SearchStats, timed};
 use crate::heuristic::Heuristic;
 use crate::task::{Goal, GroundTask, OpId};
 use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 
 /// How an eager search orders its open list.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -121,7 +122,7 @@ fn run(
     let mut space = Space::new();
     let mut closed: Vec<bool> = Vec::new();
     let mut hval: Vec<u32> = Vec::new();
-    let mut open = OpenLists::<Entry>::new(1);
+    let mut open = OpenLists::<BinaryHeap<Entry>>::new(1);
     let mut seq = 0u64;
     let f = |g: u32, hv: u32| g as u64 * cfg.g_weight as u64 + hv as u64 * cfg.h_weight as u64;
 
@@ -134,7 +135,12 @@ fn run(
     space.add(0, u32::MAX, u32::MAX);
     closed.push(false);
     hval.push(h0);
-    open.push(0, Reverse((f(0, h0), h0, seq, root.0)), false);
+    if open
+        .push(0, Reverse((f(0, h0), h0, seq, root.0)), false)
+        .is_err()
+    {
+        return Outcome::Exhausted(Exhausted::Memory);
+    }
     let mut best_h = h0;
     let mut applicable = Vec::new();
     let mut preferred = Vec::new();
@@ -215,7 +221,12 @@ fn run(
             }
             let hv = hval[cid.idx()];
             seq += 1;
-            open.push(0, Reverse((f(cg, hv), hv, seq, cid.0)), is_pref);
+            if open
+                .push(0, Reverse((f(cg, hv), hv, seq, cid.0)), is_pref)
+                .is_err()
+            {
+                return Outcome::Exhausted(Exhausted::Memory);
+            }
         }
         stats.registered = reg.len() as u64;
     }

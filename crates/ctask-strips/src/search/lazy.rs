@@ -6,22 +6,18 @@
 //! preferred ones are boosted whenever some heuristic's best value improves.
 
 use super::eager::Space;
-use super::open::OpenLists;
+use super::open::{Buckets, OpenLists};
 use super::registry::{Registry, StateId};
 use super::successors::Successors;
 use super::{Budget, Exhausted, Outcome, SearchStats, timed};
 use crate::heuristic::Heuristic;
 use crate::task::{Goal, GroundTask, OpId};
-use std::cmp::Reverse;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct LazyConfig {
     /// Use the heuristics' preferred operators with boosted preferred open lists.
     pub preferred: bool,
 }
-
-/// (parent's h, insertion order, parent state, operator)
-type Entry = Reverse<(u32, u64, u32, u32)>;
 
 /// Runs a lazy greedy best-first search from `init` to `goal`, alternating between the
 /// heuristics `hs` (at least one). A state is a dead end when one of them says so.
@@ -50,8 +46,7 @@ fn run(
     let succ = Successors::new(task);
     let mut reg = Registry::new(task.words());
     let mut space = Space::new();
-    let mut open = OpenLists::<Entry>::new(hs.len());
-    let mut seq = 0u64;
+    let mut open = OpenLists::<Buckets<u64>>::new(hs.len());
     let mut applicable = Vec::new();
     let mut preferred: Vec<OpId> = Vec::new();
     let mut state = init.to_vec();
@@ -102,10 +97,14 @@ fn run(
             stats.expanded += 1;
             succ.applicable(task, &state, &mut applicable);
             for &o in &applicable {
-                seq += 1;
                 let is_pref = cfg.preferred && preferred.contains(&o);
+                // The edge to the successor, entered with the parent's h: ties go to the
+                // oldest entry.
+                let edge = (u64::from(current.0) << 32) | u64::from(o.0);
                 for (i, &v) in hv.iter().enumerate() {
-                    open.push(i, Reverse((v, seq, current.0, o.0)), is_pref);
+                    if open.push(i, (v, edge), is_pref).is_err() {
+                        return Outcome::Exhausted(Exhausted::Memory);
+                    }
                 }
             }
         }
@@ -114,9 +113,10 @@ fn run(
             if let Some(e) = budget.exhausted(stats.expanded) {
                 return Outcome::Exhausted(e);
             }
-            let Some(Reverse((_, _, parent, o))) = open.pop() else {
+            let Some((_, edge)) = open.pop() else {
                 return Outcome::Unsolvable;
             };
+            let (parent, o) = ((edge >> 32) as u32, edge as u32);
             let op = task.op(OpId(o));
             let mut child = vec![0u64; task.words()];
             task.apply_into(op, reg.get(StateId(parent)), &mut child);
