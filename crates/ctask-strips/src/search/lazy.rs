@@ -131,7 +131,7 @@ fn run(
             if open.out_of_memory(&reg) {
                 return Outcome::Exhausted(Exhausted::Memory);
             }
-            space.add(space.g[parent as usize] + op.cost, parent, o);
+            space.add(space.g[parent as usize].saturating_add(op.cost), parent, o);
             stats.registered = reg.len() as u64;
             current = cid;
             state = child;
