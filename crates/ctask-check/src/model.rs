@@ -786,13 +786,8 @@ pub enum CostExpr {
     },
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CostOp {
-    Add,
-    Sub,
-    Mul,
-    Div,
-}
+/// The arithmetic of a cost is the syntax's own operator type.
+pub use ctask_syntax::ctask::ast::CostOp;
 
 impl CostExpr {
     /// The value, with `measure` giving each measure's value on its arguments. The result

@@ -98,8 +98,16 @@ fn a_solved_panda_plan_names_its_files_and_validates_with_the_robot_rebuilt() {
     let doc = read(&p);
     let source = &doc["world"]["robot"]["source"];
     assert_eq!(source["urdf"]["written"], "robots/panda/panda.urdf");
-    assert_eq!(source["urdf"]["path"], "robots/panda/panda.urdf");
-    assert_eq!(source["srdf"]["path"], "robots/panda/panda.srdf");
+    // Recorded paths are absolute, so that the plan validates from any folder.
+    let abs = |rel: &str| std::path::absolute(dir.join(rel)).expect("a path");
+    assert_eq!(
+        source["urdf"]["path"].as_str().map(PathBuf::from),
+        Some(abs("robots/panda/panda.urdf"))
+    );
+    assert_eq!(
+        source["srdf"]["path"].as_str().map(PathBuf::from),
+        Some(abs("robots/panda/panda.srdf"))
+    );
     assert_eq!(source["collision"], "hulls");
     let meshes = source["meshes"].as_array().expect("meshes");
     // The Panda's collision meshes, each once, in URI order.
@@ -122,6 +130,13 @@ fn a_solved_panda_plan_names_its_files_and_validates_with_the_robot_rebuilt() {
         "{}",
         text(&v)
     );
+    // From another folder the robot is rebuilt from the same files.
+    let elsewhere = validate(
+        &dir.join("robots"),
+        &std::path::absolute(&p).expect("a path"),
+        &[],
+    );
+    assert_exit(&elsewhere, 0, "ctask validate from another folder");
     // The same seed writes the same bytes.
     plan(&dir, "panda_pick_place.ctask");
     assert_eq!(std::fs::read(&p).expect("the plan"), first);
@@ -242,10 +257,7 @@ fn a_missing_srdf_is_a_finding() {
     let v = validate(&dir, &p, &[]);
     assert_exit(&v, 1, "ctask validate");
     let t = text(&v);
-    assert!(
-        t.contains("the SRDF `robots/panda/panda.srdf` cannot be read"),
-        "{t}"
-    );
+    assert!(t.contains("robots/panda/panda.srdf` cannot be read"), "{t}");
     assert!(t.contains("the document recorded SHA-256"), "{t}");
 }
 
@@ -408,8 +420,10 @@ fn collision_both_plans_on_spheres_and_the_plan_validates_on_the_hulls() {
     let robot = &doc["world"]["robot"];
     assert_eq!(robot["source"]["collision"], "both");
     assert_eq!(
-        robot["source"]["spheres"]["path"],
-        "robots/panda/panda_spherized.urdf"
+        robot["source"]["spheres"]["path"]
+            .as_str()
+            .map(PathBuf::from),
+        Some(std::path::absolute(dir.join("robots/panda/panda_spherized.urdf")).expect("a path"))
     );
     // The document holds the hulls, which the validator checks.
     assert!(robot["links"][0]["geometry"][0]["shape"]["convex_mesh"].is_object());

@@ -458,10 +458,19 @@ fn self_collision(
 }
 
 /// The files a URDF robot was read from, as the plan document records them.
+/// The robot's files as the plan document records them. Paths are made absolute (against
+/// the working directory of the run, without touching the file system), so that `ctask
+/// validate` finds the files from any folder; `written` keeps each as the file wrote it.
 fn robot_source(mr: &model::Robot) -> Option<ctask_plan::DocRobotSource> {
     let f = mr.files.as_ref()?;
+    let absolute = |p: &str| -> String {
+        std::path::absolute(p)
+            .ok()
+            .and_then(|a| a.to_str().map(String::from))
+            .unwrap_or_else(|| p.to_string())
+    };
     let file = |r: &model::FileRef| ctask_plan::DocFile {
-        path: r.path.clone(),
+        path: absolute(&r.path),
         written: r.written.clone(),
         sha256: r.sha256.clone(),
     };
@@ -474,13 +483,13 @@ fn robot_source(mr: &model::Robot) -> Option<ctask_plan::DocRobotSource> {
             model::CollisionKind::Both => ctask_plan::DocCollision::Both,
         },
         spheres: f.spheres.as_ref().map(file),
-        package_path: f.package_path.clone(),
+        package_path: f.package_path.iter().map(|p| absolute(p)).collect(),
         meshes: f
             .meshes
             .iter()
             .map(|m| ctask_plan::DocMeshFile {
                 uri: m.uri.clone(),
-                path: m.path.clone(),
+                path: absolute(&m.path),
                 sha256: m.sha256.clone(),
             })
             .collect(),

@@ -681,12 +681,7 @@ impl Checker<'_> {
                     self.cost_expr(rhs, params, action),
                 );
                 CostExpr::Binary {
-                    op: match op {
-                        ast::CostOp::Add => CostOp::Add,
-                        ast::CostOp::Sub => CostOp::Sub,
-                        ast::CostOp::Mul => CostOp::Mul,
-                        ast::CostOp::Div => CostOp::Div,
-                    },
+                    op: *op,
                     lhs: Box::new(l?),
                     rhs: Box::new(r?),
                 }
