@@ -12,6 +12,7 @@
 use super::landmarks::{LandmarkGraph, find_landmarks};
 use super::relaxed::Relaxed;
 use super::{CostModel, Heuristic};
+use crate::search::open::OutOfMemory;
 use crate::task::{Goal, GroundTask, OpId};
 
 #[derive(Debug)]
@@ -29,6 +30,18 @@ pub struct LandmarkCount {
 }
 
 impl LandmarkCount {
+    /// Grows the accepted sets to `len` words (zeros), failing instead of aborting when
+    /// they cannot grow.
+    fn grow_to(&mut self, len: usize) -> Result<(), OutOfMemory> {
+        if self.accepted.len() < len {
+            self.accepted
+                .try_reserve(len - self.accepted.len())
+                .map_err(|_| OutOfMemory)?;
+            self.accepted.resize(len, 0);
+        }
+        Ok(())
+    }
+
     /// Landmark counting with landmark costs taken from the cheapest achiever under
     /// `costs` (with [`CostModel::One`], the number of landmarks).
     pub fn new(task: &GroundTask, costs: CostModel) -> Self {
@@ -120,25 +133,36 @@ impl Heuristic for LandmarkCount {
         false
     }
 
-    fn notify_initial(&mut self, id: u32, state: &[u64], goal: &Goal) {
+    fn notify_initial(&mut self, id: u32, state: &[u64], goal: &Goal) -> Result<(), OutOfMemory> {
         self.prepare(state, goal);
         let w = self.words;
         let mut acc = std::mem::take(&mut self.scratch);
         self.true_in(state, &mut acc);
         let at = id as usize * w;
-        if self.accepted.len() < at + w {
-            self.accepted.resize(at + w, 0);
+        let grown = self.grow_to(at + w);
+        if grown.is_ok() {
+            self.accepted[at..at + w].copy_from_slice(&acc);
         }
-        self.accepted[at..at + w].copy_from_slice(&acc);
         self.scratch = acc;
+        grown
     }
 
-    fn notify_transition(&mut self, parent: u32, _op: OpId, child: u32, state: &[u64]) {
+    fn state_bytes(&self) -> usize {
+        self.accepted.capacity() * 8
+    }
+
+    fn notify_transition(
+        &mut self,
+        parent: u32,
+        _op: OpId,
+        child: u32,
+        state: &[u64],
+    ) -> Result<(), OutOfMemory> {
         let w = self.words;
         let (p, c) = (parent as usize * w, child as usize * w);
         if self.accepted.len() < p + w {
             // The parent was never registered with this heuristic: nothing to carry.
-            return;
+            return Ok(());
         }
         let mut acc = std::mem::take(&mut self.scratch);
         acc.clear();
@@ -156,7 +180,10 @@ impl Heuristic for LandmarkCount {
             }
         }
         if self.accepted.len() <= c {
-            self.accepted.resize(c + w, 0);
+            if let Err(e) = self.grow_to(c + w) {
+                self.scratch = acc;
+                return Err(e);
+            }
             self.accepted[c..c + w].copy_from_slice(&acc);
         } else {
             for (a, b) in self.accepted[c..c + w].iter_mut().zip(&acc) {
@@ -164,6 +191,7 @@ impl Heuristic for LandmarkCount {
             }
         }
         self.scratch = acc;
+        Ok(())
     }
 
     fn evaluate_at(
@@ -200,15 +228,15 @@ mod tests {
         // Landmarks of the fork: c, d (goals), b, a (true at the start).
         let t = fork_task();
         let mut h = LandmarkCount::new(&t, CostModel::One);
-        h.notify_initial(0, &t.init, &t.goal);
+        h.notify_initial(0, &t.init, &t.goal).unwrap();
         assert_eq!(h.evaluate_at(0, &t.init, &t.goal, None), Some(3));
         let mut b = t.init.clone();
         b.set(FactId(1));
-        h.notify_transition(0, OpId(0), 1, &b);
+        h.notify_transition(0, OpId(0), 1, &b).unwrap();
         assert_eq!(h.evaluate_at(1, &b, &t.goal, None), Some(2));
         let mut bc = b.clone();
         bc.set(FactId(2));
-        h.notify_transition(1, OpId(1), 2, &bc);
+        h.notify_transition(1, OpId(1), 2, &bc).unwrap();
         assert_eq!(h.evaluate_at(2, &bc, &t.goal, None), Some(1));
     }
 
@@ -216,16 +244,16 @@ mod tests {
     fn a_landmark_reached_before_its_parent_is_not_accepted() {
         let t = fork_task();
         let mut h = LandmarkCount::new(&t, CostModel::One);
-        h.notify_initial(0, &t.init, &t.goal);
+        h.notify_initial(0, &t.init, &t.goal).unwrap();
         // c appears together with b: b was not accepted in the predecessor, so c is not
         // accepted yet, but b is.
         let mut bc = t.init.clone();
         bc.set(FactId(1));
         bc.set(FactId(2));
-        h.notify_transition(0, OpId(0), 1, &bc);
+        h.notify_transition(0, OpId(0), 1, &bc).unwrap();
         assert_eq!(h.evaluate_at(1, &bc, &t.goal, None), Some(2));
         // A second path to the same state that accepted nothing keeps the intersection.
-        h.notify_transition(0, OpId(1), 1, &t.init);
+        h.notify_transition(0, OpId(1), 1, &t.init).unwrap();
         assert_eq!(h.evaluate_at(1, &bc, &t.goal, None), Some(3));
     }
 
@@ -237,10 +265,10 @@ mod tests {
         for f in [1, 2, 3] {
             bcd.set(FactId(f));
         }
-        h.notify_initial(0, &bcd, &t.goal);
+        h.notify_initial(0, &bcd, &t.goal).unwrap();
         let mut bd = bcd.clone();
         crate::state::StateBitsMut::clear(&mut bd, FactId(2));
-        h.notify_transition(0, OpId(0), 1, &bd);
+        h.notify_transition(0, OpId(0), 1, &bd).unwrap();
         assert_eq!(h.evaluate_at(1, &bd, &t.goal, None), Some(1));
         assert_eq!(h.evaluate_at(0, &bcd, &t.goal, None), Some(0));
     }

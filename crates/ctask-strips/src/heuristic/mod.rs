@@ -17,6 +17,7 @@ pub use landmarks::{LandmarkGraph, find_landmarks};
 pub use lm_count::LandmarkCount;
 pub use relaxed_cost::RelaxedCost;
 
+use crate::search::open::OutOfMemory;
 use crate::task::{Goal, OpId, Operator};
 
 /// How a heuristic counts the cost of an operator. Guidance by real costs alone goes astray
@@ -66,12 +67,35 @@ pub trait Heuristic {
     /// Tells a path-dependent heuristic (landmark counting) of the initial state of a
     /// search, registered as `id`. Engines that support such heuristics call this once
     /// before anything else, then [`Heuristic::notify_transition`] for every transition and
-    /// [`Heuristic::evaluate_at`] to evaluate; other heuristics ignore it.
-    fn notify_initial(&mut self, _id: u32, _state: &[u64], _goal: &Goal) {}
+    /// [`Heuristic::evaluate_at`] to evaluate; other heuristics ignore it. Fails when the
+    /// heuristic's per-state records cannot grow.
+    fn notify_initial(
+        &mut self,
+        _id: u32,
+        _state: &[u64],
+        _goal: &Goal,
+    ) -> Result<(), OutOfMemory> {
+        Ok(())
+    }
 
     /// Tells a path-dependent heuristic that `op` led from the registered state `parent` to
-    /// `child` (`state`), which is new when `child` is the next unused id.
-    fn notify_transition(&mut self, _parent: u32, _op: OpId, _child: u32, _state: &[u64]) {}
+    /// `child` (`state`), which is new when `child` is the next unused id. Fails when the
+    /// heuristic's per-state records cannot grow.
+    fn notify_transition(
+        &mut self,
+        _parent: u32,
+        _op: OpId,
+        _child: u32,
+        _state: &[u64],
+    ) -> Result<(), OutOfMemory> {
+        Ok(())
+    }
+
+    /// Bytes the heuristic keeps per registered state, in all, for the search's memory
+    /// bound.
+    fn state_bytes(&self) -> usize {
+        0
+    }
 
     /// The estimate for the registered state `id`; the same as [`Heuristic::evaluate`] for
     /// heuristics that do not depend on the path.

@@ -3,7 +3,7 @@
 //! preferred operators, successors reached by one also enter a second open list, and the
 //! two lists alternate (the preferred one boosted whenever the best h improves).
 
-use super::open::OpenLists;
+use super::open::{OpenLists, OutOfMemory};
 use super::registry::{Registry, StateId};
 use super::successors::Successors;
 use super::{Budget, Exhausted, Outcome, SearchStats, timed};
@@ -76,10 +76,20 @@ impl Space {
         }
     }
 
-    pub fn add(&mut self, g: u32, parent: u32, op: u32) {
+    /// Records a new state; fails, leaving the records as they were, when they cannot grow.
+    pub fn add(&mut self, g: u32, parent: u32, op: u32) -> Result<(), OutOfMemory> {
+        for v in [&mut self.g, &mut self.parent, &mut self.op] {
+            v.try_reserve(1).map_err(|_| OutOfMemory)?;
+        }
         self.g.push(g);
         self.parent.push(parent);
         self.op.push(op);
+        Ok(())
+    }
+
+    /// Bytes held, for memory accounting.
+    pub fn bytes(&self) -> usize {
+        (self.g.capacity() + self.parent.capacity() + self.op.capacity()) * 4
     }
 
     /// The operators on the path from the root to `id`.
@@ -126,13 +136,17 @@ fn run(
     let mut seq = 0u64;
     let f = |g: u32, hv: u32| g as u64 * cfg.g_weight as u64 + hv as u64 * cfg.h_weight as u64;
 
-    let (root, _) = reg.insert(init);
+    let Ok((root, _)) = reg.insert(init) else {
+        return Outcome::Exhausted(Exhausted::Memory);
+    };
     stats.evaluated += 1;
     let Some(h0) = h.evaluate(init, goal, None) else {
         stats.dead_ends += 1;
         return Outcome::Unsolvable;
     };
-    space.add(0, u32::MAX, u32::MAX);
+    if space.add(0, u32::MAX, u32::MAX).is_err() {
+        return Outcome::Exhausted(Exhausted::Memory);
+    }
     closed.push(false);
     hval.push(h0);
     if open
@@ -160,7 +174,8 @@ fn run(
         if let Some(e) = budget.exhausted(stats.expanded) {
             return Outcome::Exhausted(e);
         }
-        if open.out_of_memory(&reg) {
+        let records = space.bytes() + closed.capacity() + hval.capacity() * 4 + h.state_bytes();
+        if open.out_of_memory(&reg, records) {
             return Outcome::Exhausted(Exhausted::Memory);
         }
         closed[id.idx()] = true;
@@ -185,10 +200,17 @@ fn run(
             if cfg.bound.is_some_and(|b| cg >= b) {
                 continue;
             }
-            let (cid, new) = reg.insert(&child);
+            let Ok((cid, new)) = reg.insert(&child) else {
+                return Outcome::Exhausted(Exhausted::Memory);
+            };
             let is_pref = cfg.preferred && preferred.contains(&o);
             if new {
-                space.add(cg, id.0, o.0);
+                if space.add(cg, id.0, o.0).is_err()
+                    || closed.try_reserve(1).is_err()
+                    || hval.try_reserve(1).is_err()
+                {
+                    return Outcome::Exhausted(Exhausted::Memory);
+                }
                 closed.push(false);
                 stats.evaluated += 1;
                 match h.evaluate(&child, goal, None) {

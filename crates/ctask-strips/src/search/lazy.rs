@@ -53,10 +53,16 @@ fn run(
     let mut best_h = vec![u32::MAX; hs.len()];
     let mut hv = vec![0u32; hs.len()];
 
-    let (root, _) = reg.insert(init);
-    space.add(0, u32::MAX, u32::MAX);
+    let Ok((root, _)) = reg.insert(init) else {
+        return Outcome::Exhausted(Exhausted::Memory);
+    };
+    if space.add(0, u32::MAX, u32::MAX).is_err() {
+        return Outcome::Exhausted(Exhausted::Memory);
+    }
     for h in hs.iter_mut() {
-        h.notify_initial(root.0, init, goal);
+        if h.notify_initial(root.0, init, goal).is_err() {
+            return Outcome::Exhausted(Exhausted::Memory);
+        }
     }
     let mut current = root;
     loop {
@@ -121,17 +127,27 @@ fn run(
             let mut child = vec![0u64; task.words()];
             task.apply_into(op, reg.get(StateId(parent)), &mut child);
             stats.generated += 1;
-            let (cid, new) = reg.insert(&child);
+            let Ok((cid, new)) = reg.insert(&child) else {
+                return Outcome::Exhausted(Exhausted::Memory);
+            };
             for h in hs.iter_mut() {
-                h.notify_transition(parent, OpId(o), cid.0, &child);
+                if h.notify_transition(parent, OpId(o), cid.0, &child).is_err() {
+                    return Outcome::Exhausted(Exhausted::Memory);
+                }
             }
             if !new {
                 continue;
             }
-            if open.out_of_memory(&reg) {
+            let records = space.bytes() + hs.iter().map(|h| h.state_bytes()).sum::<usize>();
+            if open.out_of_memory(&reg, records) {
                 return Outcome::Exhausted(Exhausted::Memory);
             }
-            space.add(space.g[parent as usize].saturating_add(op.cost), parent, o);
+            if space
+                .add(space.g[parent as usize].saturating_add(op.cost), parent, o)
+                .is_err()
+            {
+                return Outcome::Exhausted(Exhausted::Memory);
+            }
             stats.registered = reg.len() as u64;
             current = cid;
             state = child;

@@ -12,9 +12,10 @@ pub const PREFERRED_BOOST: i64 = 1000;
 /// The search gives up before its states and open lists outgrow this many bytes.
 pub const MAX_SEARCH_BYTES: usize = 4 << 30;
 
-/// An open list could not grow.
+/// A search structure (an open list, the state registry, the per-state records) could not
+/// grow.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) struct OutOfMemory;
+pub struct OutOfMemory;
 
 /// One open list: entries out, best first.
 pub(crate) trait OpenList: Default {
@@ -137,10 +138,11 @@ impl<L: OpenList> OpenLists<L> {
         }
     }
 
-    /// Whether the state arena `reg` and these lists hold more than [`MAX_SEARCH_BYTES`].
-    pub fn out_of_memory(&self, reg: &Registry) -> bool {
+    /// Whether the registry, these lists and `others` bytes of per-state records together
+    /// pass [`MAX_SEARCH_BYTES`].
+    pub fn out_of_memory(&self, reg: &Registry, others: usize) -> bool {
         let open = self.lists.iter().map(L::bytes).sum::<usize>();
-        reg.bytes() + open > MAX_SEARCH_BYTES
+        reg.bytes() + open + others > MAX_SEARCH_BYTES
     }
 }
 

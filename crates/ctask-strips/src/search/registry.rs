@@ -1,6 +1,7 @@
 //! The state registry: every state the search has seen, stored once in a flat arena and
 //! identified by a dense [`StateId`].
 
+use super::open::OutOfMemory;
 use crate::lifted::index_type;
 use hashbrown::HashTable;
 use rustc_hash::FxHasher;
@@ -47,22 +48,34 @@ impl Registry {
         &self.arena[id.idx() * self.words..(id.idx() + 1) * self.words]
     }
 
-    /// The id of `state`, and whether it was new.
-    pub fn insert(&mut self, state: &[u64]) -> (StateId, bool) {
+    /// The id of `state`, and whether it was new. The arena and the table grow by
+    /// doubling, and under an address-space limit a doubling can fail long before the
+    /// search's own byte count says stop: then the state is not registered and the
+    /// search ends with memory exhausted instead of aborting.
+    pub fn insert(&mut self, state: &[u64]) -> Result<(StateId, bool), OutOfMemory> {
         let h = hash(state);
         let (arena, words) = (&self.arena, self.words);
         if let Some(&id) = self.table.find(h, |&id| {
             &arena[id as usize * words..(id as usize + 1) * words] == state
         }) {
-            return (StateId(id), false);
+            return Ok((StateId(id), false));
         }
+        self.arena
+            .try_reserve(self.words)
+            .map_err(|_| OutOfMemory)?;
+        let (arena, words) = (&self.arena, self.words);
+        self.table
+            .try_reserve(1, |&i| {
+                hash(&arena[i as usize * words..(i as usize + 1) * words])
+            })
+            .map_err(|_| OutOfMemory)?;
         let id = self.len() as u32;
         self.arena.extend_from_slice(state);
         let (arena, words) = (&self.arena, self.words);
         self.table.insert_unique(h, id, |&i| {
             hash(&arena[i as usize * words..(i as usize + 1) * words])
         });
-        (StateId(id), true)
+        Ok((StateId(id), true))
     }
 
     /// Bytes held, for memory accounting.
@@ -78,9 +91,9 @@ mod tests {
     #[test]
     fn states_are_registered_once() {
         let mut r = Registry::new(2);
-        let (a, new_a) = r.insert(&[1, 2]);
-        let (b, new_b) = r.insert(&[3, 4]);
-        let (c, new_c) = r.insert(&[1, 2]);
+        let (a, new_a) = r.insert(&[1, 2]).unwrap();
+        let (b, new_b) = r.insert(&[3, 4]).unwrap();
+        let (c, new_c) = r.insert(&[1, 2]).unwrap();
         assert!(new_a && new_b && !new_c);
         assert_eq!(a, c);
         assert_ne!(a, b);
