@@ -8,6 +8,7 @@
 pub mod box_tree;
 pub mod collision;
 pub mod convert;
+pub mod decompose;
 pub mod fk;
 pub mod ik;
 pub mod mesh;
@@ -29,7 +30,7 @@ pub use collision::{
 };
 pub use fk::{forward_kinematics, forward_kinematics_batch, tool_pose};
 pub use ik::{IkConfig, IkError, IkSolution, project_to_tsr, solve_ik, tool_jacobian};
-pub use mesh::{MeshError, MeshFormat, convex_hull_triangles};
+pub use mesh::{MeshError, MeshFormat, TriMesh, convex_hull_triangles};
 pub use pose::{Point3, Pose, Vector3, pose_from_quaternion, pose_from_xyz_rpy, pose_is_finite};
 pub use robot::{
     Geometry, Hand, HandId, Joint, JointGroup, JointId, JointKind, Link, LinkId, ModelError,

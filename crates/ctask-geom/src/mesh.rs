@@ -1,6 +1,7 @@
-//! Collision meshes: the vertices of an OBJ or STL (binary or ASCII) file, read within
-//! limits, and their convex hull (parry's), which is the shape a mesh becomes. The reader
-//! takes bytes and does no IO; every error says where in the file it is.
+//! Collision meshes: the vertices and triangles of an OBJ or STL (binary or ASCII) file,
+//! read within limits, and their convex hull (parry's), which is the shape a mesh becomes
+//! unless it is decomposed (`decompose.rs`). The reader takes bytes and does no IO; every
+//! error says where in the file it is.
 
 use crate::convert::point_to_parry;
 use crate::pose::Point3;
@@ -62,6 +63,10 @@ pub enum MeshError {
     TooLarge { bytes: usize, max: usize },
     /// The file holds more vertices than the limit.
     TooManyVertices { max: usize },
+    /// The file holds more triangles than the limit.
+    TooManyTriangles { max: usize },
+    /// A face names a vertex the file does not have (`index` as written).
+    BadIndex { at: MeshPos, index: i64 },
     /// A vertex line lacks its numbers.
     Syntax { at: MeshPos, message: &'static str },
     /// A binary STL announces more triangles than its bytes hold.
@@ -86,6 +91,13 @@ impl fmt::Display for MeshError {
             MeshError::TooManyVertices { max } => {
                 write!(f, "has more than {max} vertices")
             }
+            MeshError::TooManyTriangles { max } => {
+                write!(f, "has more than {max} triangles")
+            }
+            MeshError::BadIndex { at, index } => write!(
+                f,
+                "is broken at {at}: a face names vertex {index}, which the file does not have"
+            ),
             MeshError::Syntax { at, message } => write!(f, "is broken at {at}: {message}"),
             MeshError::Truncated { triangles, bytes } => write!(
                 f,
@@ -104,27 +116,41 @@ impl fmt::Display for MeshError {
 
 impl std::error::Error for MeshError {}
 
-/// The vertices of a mesh file, at most `max_vertices` of them (a larger file is an error,
-/// found before its vertices are stored).
-pub fn mesh_vertices(
+/// The most triangles read from one mesh: a binary STL of [`MAX_MESH_BYTES`] holds about
+/// 335 000, and an OBJ polygon of many corners becomes as many triangles less two.
+pub const MAX_MESH_TRIANGLES: usize = 1 << 20;
+
+/// A triangle mesh as read: its distinct vertices and the triangles over them (indices
+/// into `vertices`). An OBJ file of vertices only (a point cloud) has no triangles.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TriMesh {
+    pub vertices: Vec<Point3>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// Reads a mesh file into vertices and triangles. At most `max_vertices` vertices are read
+/// (counted as the file writes them, before an STL's repeated corners are welded) and at
+/// most [`MAX_MESH_TRIANGLES`] triangles; a larger file is an error, found before they are
+/// stored.
+pub fn read_mesh(
     format: MeshFormat,
     bytes: &[u8],
     max_vertices: usize,
-) -> Result<Vec<Point3>, MeshError> {
+) -> Result<TriMesh, MeshError> {
     if bytes.len() > MAX_MESH_BYTES {
         return Err(MeshError::TooLarge {
             bytes: bytes.len(),
             max: MAX_MESH_BYTES,
         });
     }
-    let v = match format {
-        MeshFormat::Obj => obj_vertices(bytes, max_vertices)?,
-        MeshFormat::Stl => stl_vertices(bytes, max_vertices)?,
+    let m = match format {
+        MeshFormat::Obj => obj_mesh(bytes, max_vertices)?,
+        MeshFormat::Stl => stl_mesh(bytes, max_vertices)?,
     };
-    if v.is_empty() {
+    if m.vertices.is_empty() {
         return Err(MeshError::Empty);
     }
-    Ok(v)
+    Ok(m)
 }
 
 /// Three numbers after a keyword on a text line.
@@ -145,39 +171,151 @@ fn three(mut it: std::str::SplitAsciiWhitespace<'_>, at: MeshPos) -> Result<Poin
     Ok(Point3::new(c[0], c[1], c[2]))
 }
 
-/// The vertices of the text lines that start with `keyword`. Bytes that are not UTF-8 are
-/// replaced, which only matters inside comments and names.
-fn text_vertices(
-    bytes: &[u8],
-    keyword: &str,
-    max_vertices: usize,
-) -> Result<Vec<Point3>, MeshError> {
+/// Adds the polygon `corners` to `triangles` as a fan around its first corner.
+fn fan(corners: &[u32], triangles: &mut Vec<[u32; 3]>) -> Result<(), MeshError> {
+    for w in corners.windows(2).skip(1) {
+        if triangles.len() == MAX_MESH_TRIANGLES {
+            return Err(MeshError::TooManyTriangles {
+                max: MAX_MESH_TRIANGLES,
+            });
+        }
+        triangles.push([corners[0], w[0], w[1]]);
+    }
+    Ok(())
+}
+
+/// Gives each distinct vertex one index, in the order vertices first appear, so that the
+/// triangles of a file that repeats every corner (STL) share them. Coordinates are compared
+/// exactly (`-0` as `0`).
+#[derive(Default)]
+struct Welder {
+    index: std::collections::HashMap<[u64; 3], u32>,
+    vertices: Vec<Point3>,
+}
+
+impl Welder {
+    fn add(&mut self, p: Point3) -> u32 {
+        let key = [p.x, p.y, p.z].map(|c| (c + 0.0).to_bits());
+        *self.index.entry(key).or_insert_with(|| {
+            self.vertices.push(p);
+            // At most `MAX_MESH_VERTICES` vertices are added, far below `u32::MAX`.
+            (self.vertices.len() - 1) as u32
+        })
+    }
+}
+
+/// A Wavefront OBJ file: its `v x y z` vertices and `f` faces (polygons fanned into
+/// triangles). A face corner is `v`, `v/vt`, `v//vn` or `v/vt/vn`, `v` counting from 1 or,
+/// when negative, back from the last vertex read; normals, textures and the rest are not
+/// needed for collision.
+fn obj_mesh(bytes: &[u8], max_vertices: usize) -> Result<TriMesh, MeshError> {
+    // Bytes that are not UTF-8 are replaced, which only matters inside comments and names.
     let text = String::from_utf8_lossy(bytes);
-    let mut out = Vec::new();
+    let mut vertices = Vec::new();
+    let mut triangles = Vec::new();
+    let mut corners = Vec::new();
+    // The largest vertex number a face names before that vertex is read, and its line:
+    // checked once every vertex is read.
+    let mut ahead: Option<(u64, usize)> = None;
+    for (n, line) in text.lines().enumerate() {
+        let at = MeshPos::Line(n + 1);
+        let mut it = line.split_ascii_whitespace();
+        match it.next() {
+            Some("v") => {
+                if vertices.len() == max_vertices {
+                    return Err(MeshError::TooManyVertices { max: max_vertices });
+                }
+                vertices.push(three(it, at)?);
+            }
+            Some("f") => {
+                corners.clear();
+                for c in it {
+                    let v = c.split('/').next().unwrap_or_default();
+                    let bad = MeshError::Syntax {
+                        at,
+                        message: "a face corner needs a vertex number",
+                    };
+                    let k: i64 = v.parse().map_err(|_| bad.clone())?;
+                    let read = vertices.len() as i64;
+                    let index = match k {
+                        0 => return Err(bad),
+                        k if k < 0 && read + k < 0 => {
+                            return Err(MeshError::BadIndex { at, index: k });
+                        }
+                        k if k < 0 => read + k,
+                        k => {
+                            if k > read && ahead.is_none_or(|(a, _)| a < k as u64) {
+                                ahead = Some((k as u64, n + 1));
+                            }
+                            k - 1
+                        }
+                    };
+                    if index > i64::from(u32::MAX) {
+                        return Err(MeshError::BadIndex { at, index: k });
+                    }
+                    corners.push(index as u32);
+                }
+                if corners.len() < 3 {
+                    return Err(MeshError::Syntax {
+                        at,
+                        message: "a face needs three corners",
+                    });
+                }
+                fan(&corners, &mut triangles)?;
+            }
+            _ => {}
+        }
+    }
+    if let Some((k, line)) = ahead
+        && k > vertices.len() as u64
+    {
+        return Err(MeshError::BadIndex {
+            at: MeshPos::Line(line),
+            index: k as i64,
+        });
+    }
+    Ok(TriMesh {
+        vertices,
+        triangles,
+    })
+}
+
+/// An ASCII STL file: `vertex x y z` lines, each `outer loop … endloop` a facet (fanned
+/// when it has more than three corners), vertices welded.
+fn ascii_stl_mesh(bytes: &[u8], max_vertices: usize) -> Result<TriMesh, MeshError> {
+    let text = String::from_utf8_lossy(bytes);
+    let mut welder = Welder::default();
+    let mut triangles = Vec::new();
+    let mut corners = Vec::new();
+    let mut read = 0;
     for (n, line) in text.lines().enumerate() {
         let mut it = line.split_ascii_whitespace();
-        if it.next() != Some(keyword) {
-            continue;
+        match it.next() {
+            Some("vertex") => {
+                if read == max_vertices {
+                    return Err(MeshError::TooManyVertices { max: max_vertices });
+                }
+                read += 1;
+                corners.push(welder.add(three(it, MeshPos::Line(n + 1))?));
+            }
+            Some("endloop") => {
+                fan(&corners, &mut triangles)?;
+                corners.clear();
+            }
+            _ => {}
         }
-        if out.len() == max_vertices {
-            return Err(MeshError::TooManyVertices { max: max_vertices });
-        }
-        out.push(three(it, MeshPos::Line(n + 1))?);
     }
-    Ok(out)
+    Ok(TriMesh {
+        vertices: welder.vertices,
+        triangles,
+    })
 }
 
-/// The `v x y z` vertices of a Wavefront OBJ file (faces, normals and the rest are not
-/// needed for a hull).
-fn obj_vertices(bytes: &[u8], max_vertices: usize) -> Result<Vec<Point3>, MeshError> {
-    text_vertices(bytes, "v", max_vertices)
-}
-
-/// The vertices of an STL file. A binary STL is an 80-byte header, a little-endian `u32`
-/// triangle count and 50 bytes per triangle (normal, three vertices, attribute); a file
-/// whose size matches its count is binary even when its header starts with `solid`, as some
-/// exporters write. Any other file starting with `solid` is ASCII (`vertex x y z` lines).
-fn stl_vertices(bytes: &[u8], max_vertices: usize) -> Result<Vec<Point3>, MeshError> {
+/// An STL file. A binary STL is an 80-byte header, a little-endian `u32` triangle count and
+/// 50 bytes per triangle (normal, three vertices, attribute); a file whose size matches its
+/// count is binary even when its header starts with `solid`, as some exporters write. Any
+/// other file starting with `solid` is ASCII. Vertices are welded.
+fn stl_mesh(bytes: &[u8], max_vertices: usize) -> Result<TriMesh, MeshError> {
     let count = (bytes.len() >= 84).then(|| {
         u64::from(u32::from_le_bytes([
             bytes[80], bytes[81], bytes[82], bytes[83],
@@ -185,7 +323,7 @@ fn stl_vertices(bytes: &[u8], max_vertices: usize) -> Result<Vec<Point3>, MeshEr
     });
     let binary_size = count.map(|n| 84 + 50 * n);
     if binary_size != Some(bytes.len() as u64) && bytes.starts_with(b"solid") {
-        return text_vertices(bytes, "vertex", max_vertices);
+        return ascii_stl_mesh(bytes, max_vertices);
     }
     let Some(n) = count else {
         return Err(MeshError::Syntax {
@@ -204,10 +342,17 @@ fn stl_vertices(bytes: &[u8], max_vertices: usize) -> Result<Vec<Point3>, MeshEr
     if 3 * n > max_vertices {
         return Err(MeshError::TooManyVertices { max: max_vertices });
     }
+    if n > MAX_MESH_TRIANGLES {
+        return Err(MeshError::TooManyTriangles {
+            max: MAX_MESH_TRIANGLES,
+        });
+    }
     let f = |o: usize| f32::from_le_bytes([bytes[o], bytes[o + 1], bytes[o + 2], bytes[o + 3]]);
-    let mut out = Vec::with_capacity(3 * n);
+    let mut welder = Welder::default();
+    let mut triangles = Vec::with_capacity(n);
     for t in 0..n {
-        for v in 0..3 {
+        let mut tri = [0; 3];
+        for (v, corner) in tri.iter_mut().enumerate() {
             let o = 84 + 50 * t + 12 + 12 * v;
             let c = [f(o), f(o + 4), f(o + 8)];
             if c.iter().any(|x| !x.is_finite()) {
@@ -215,10 +360,14 @@ fn stl_vertices(bytes: &[u8], max_vertices: usize) -> Result<Vec<Point3>, MeshEr
                     at: MeshPos::Byte(o),
                 });
             }
-            out.push(Point3::new(c[0].into(), c[1].into(), c[2].into()));
+            *corner = welder.add(Point3::new(c[0].into(), c[1].into(), c[2].into()));
         }
+        triangles.push(tri);
     }
-    Ok(out)
+    Ok(TriMesh {
+        vertices: welder.vertices,
+        triangles,
+    })
 }
 
 /// The vertices of the convex hull of `points`, in a deterministic order. The points are
@@ -277,9 +426,11 @@ mod tests {
 
     #[test]
     fn binary_stl_becomes_a_tetrahedron_hull() {
-        let v = mesh_vertices(MeshFormat::Stl, &binary_stl(&TET), 100).expect("valid");
-        assert_eq!(v.len(), 12);
-        let hull = convex_hull(v).expect("a volume");
+        let m = read_mesh(MeshFormat::Stl, &binary_stl(&TET), 100).expect("valid");
+        // Twelve corners written, four distinct: welded.
+        assert_eq!(m.vertices.len(), 4);
+        assert_eq!(m.triangles.len(), 4);
+        let hull = convex_hull(m.vertices).expect("a volume");
         assert_eq!(hull.len(), 4);
     }
 
@@ -288,10 +439,11 @@ mod tests {
         let mut b = binary_stl(&TET);
         b[..5].copy_from_slice(b"solid");
         assert_eq!(
-            mesh_vertices(MeshFormat::Stl, &b, 100)
+            read_mesh(MeshFormat::Stl, &b, 100)
                 .expect("valid")
+                .triangles
                 .len(),
-            12
+            4
         );
     }
 
@@ -299,20 +451,26 @@ mod tests {
     fn ascii_stl_and_obj_vertices() {
         let ascii = b"solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
         assert_eq!(
-            mesh_vertices(MeshFormat::Stl, ascii, 100)
-                .expect("valid")
-                .len(),
-            3
+            read_mesh(MeshFormat::Stl, ascii, 100).expect("valid"),
+            TriMesh {
+                vertices: vec![
+                    Point3::new(0.0, 0.0, 0.0),
+                    Point3::new(1.0, 0.0, 0.0),
+                    Point3::new(0.0, 1.0, 0.0)
+                ],
+                triangles: vec![[0, 1, 2]],
+            }
         );
         let obj = b"# cube\nv 0 0 0\nv 1 0 0\nvn 0 0 1\nv 0 1 0\nf 1 2 3\n";
         assert_eq!(
-            mesh_vertices(MeshFormat::Obj, obj, 100)
+            read_mesh(MeshFormat::Obj, obj, 100)
                 .expect("valid")
+                .vertices
                 .len(),
             3
         );
         assert_eq!(
-            mesh_vertices(MeshFormat::Obj, b"v 0 0 0\nv 1 2\n", 100),
+            read_mesh(MeshFormat::Obj, b"v 0 0 0\nv 1 2\n", 100),
             Err(MeshError::Syntax {
                 at: MeshPos::Line(2),
                 message: "a vertex needs three numbers"
@@ -326,7 +484,7 @@ mod tests {
         let mut claim = vec![0u8; 80];
         claim.extend_from_slice(&u32::MAX.to_le_bytes());
         assert!(matches!(
-            mesh_vertices(MeshFormat::Stl, &claim, MAX_MESH_VERTICES),
+            read_mesh(MeshFormat::Stl, &claim, MAX_MESH_VERTICES),
             Err(MeshError::Truncated {
                 triangles: 4_294_967_295,
                 ..
@@ -335,55 +493,128 @@ mod tests {
         // Truncated in the middle of a triangle.
         let full = binary_stl(&TET);
         assert!(matches!(
-            mesh_vertices(MeshFormat::Stl, &full[..full.len() - 10], 100),
+            read_mesh(MeshFormat::Stl, &full[..full.len() - 10], 100),
             Err(MeshError::Truncated { triangles: 4, .. })
         ));
-        assert!(mesh_vertices(MeshFormat::Stl, &full[..40], 100).is_err());
+        assert!(read_mesh(MeshFormat::Stl, &full[..40], 100).is_err());
         // No triangles, no vertices.
         assert_eq!(
-            mesh_vertices(MeshFormat::Stl, &binary_stl(&[]), 100),
+            read_mesh(MeshFormat::Stl, &binary_stl(&[]), 100),
             Err(MeshError::Empty)
         );
         assert_eq!(
-            mesh_vertices(MeshFormat::Obj, b"# nothing\n", 100),
+            read_mesh(MeshFormat::Obj, b"# nothing\n", 100),
             Err(MeshError::Empty)
         );
         // NaN and infinite coordinates, binary and text.
         let mut nan = TET;
         nan[1][2][0] = f32::NAN;
         assert!(matches!(
-            mesh_vertices(MeshFormat::Stl, &binary_stl(&nan), 100),
+            read_mesh(MeshFormat::Stl, &binary_stl(&nan), 100),
             Err(MeshError::NonFinite {
                 at: MeshPos::Byte(_)
             })
         ));
         assert_eq!(
-            mesh_vertices(MeshFormat::Obj, b"v 0 0 0\nv NaN 0 0\n", 100),
+            read_mesh(MeshFormat::Obj, b"v 0 0 0\nv NaN 0 0\n", 100),
             Err(MeshError::NonFinite {
                 at: MeshPos::Line(2)
             })
         );
-        assert!(mesh_vertices(MeshFormat::Obj, b"v 1e999 0 0\n", 100).is_err());
+        assert!(read_mesh(MeshFormat::Obj, b"v 1e999 0 0\n", 100).is_err());
         // More vertices than allowed, binary and text.
         assert_eq!(
-            mesh_vertices(MeshFormat::Stl, &binary_stl(&TET), 11),
+            read_mesh(MeshFormat::Stl, &binary_stl(&TET), 11),
             Err(MeshError::TooManyVertices { max: 11 })
         );
         assert_eq!(
-            mesh_vertices(MeshFormat::Obj, b"v 0 0 0\nv 1 0 0\nv 0 1 0\n", 2),
+            read_mesh(MeshFormat::Obj, b"v 0 0 0\nv 1 0 0\nv 0 1 0\n", 2),
             Err(MeshError::TooManyVertices { max: 2 })
         );
         // Too large to read at all.
         let huge = vec![b' '; MAX_MESH_BYTES + 1];
         assert!(matches!(
-            mesh_vertices(MeshFormat::Obj, &huge, MAX_MESH_VERTICES),
+            read_mesh(MeshFormat::Obj, &huge, MAX_MESH_VERTICES),
             Err(MeshError::TooLarge { .. })
         ));
         // Flat: every vertex in one plane.
-        let flat = mesh_vertices(MeshFormat::Stl, &binary_stl(&TET[..1]), 100).expect("read");
+        let flat = read_mesh(MeshFormat::Stl, &binary_stl(&TET[..1]), 100)
+            .expect("read")
+            .vertices;
         assert_eq!(
             convex_hull(flat),
             Err(MeshError::Degenerate { vertices: 3 })
+        );
+    }
+
+    #[test]
+    fn obj_faces_are_fanned_with_relative_and_textured_corners() {
+        let obj = b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\n\
+            f 1/1/1 2/2/2 3/3/3 4/4/4\nf -5//1 -4//1 -1//1\nf 2 3 5\n";
+        let m = read_mesh(MeshFormat::Obj, obj, 100).expect("valid");
+        assert_eq!(m.vertices.len(), 5);
+        assert_eq!(
+            m.triangles,
+            vec![[0, 1, 2], [0, 2, 3], [0, 1, 4], [1, 2, 4]]
+        );
+    }
+
+    #[test]
+    fn broken_obj_faces_are_located_errors() {
+        let v = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+        let read = |faces: &str| read_mesh(MeshFormat::Obj, format!("{v}{faces}").as_bytes(), 100);
+        assert_eq!(
+            read("f 1 2 4\n"),
+            Err(MeshError::BadIndex {
+                at: MeshPos::Line(4),
+                index: 4
+            })
+        );
+        assert_eq!(
+            read("f -4 1 2\n"),
+            Err(MeshError::BadIndex {
+                at: MeshPos::Line(4),
+                index: -4
+            })
+        );
+        assert!(matches!(
+            read("\nf 0 1 2\n"),
+            Err(MeshError::Syntax {
+                at: MeshPos::Line(5),
+                ..
+            })
+        ));
+        assert!(matches!(read("f 1 2\n"), Err(MeshError::Syntax { .. })));
+        assert!(matches!(read("f 1 x 2\n"), Err(MeshError::Syntax { .. })));
+        assert!(matches!(
+            read("f 1 2 99999999999999999999\n"),
+            Err(MeshError::Syntax { .. })
+        ));
+        // A face may name a vertex written after it.
+        assert_eq!(
+            read_mesh(
+                MeshFormat::Obj,
+                b"f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\n",
+                100
+            )
+            .expect("valid")
+            .triangles,
+            vec![[0, 1, 2]]
+        );
+    }
+
+    #[test]
+    fn a_polygon_of_too_many_corners_is_refused() {
+        let mut obj = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\nf");
+        for _ in 0..MAX_MESH_TRIANGLES + 2 {
+            obj.push_str(" 1");
+        }
+        obj.push_str(" 2 3\n");
+        assert_eq!(
+            read_mesh(MeshFormat::Obj, obj.as_bytes(), 100),
+            Err(MeshError::TooManyTriangles {
+                max: MAX_MESH_TRIANGLES
+            })
         );
     }
 }

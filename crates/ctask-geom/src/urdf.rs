@@ -11,7 +11,8 @@
 //! the package (`..` past its start is refused before anything is read). `file://` and plain
 //! paths are relative to the URDF's folder unless absolute.
 
-use crate::mesh::{self, MeshError, MeshFormat};
+use crate::decompose;
+use crate::mesh::{self, MeshError, MeshFormat, TriMesh};
 use crate::pose::{Point3, Pose, Vector3, pose_from_xyz_rpy};
 use crate::robot::{JointKind, ModelError, Robot, RobotBuilder, VarLimit};
 use crate::shapes::Shape;
@@ -63,11 +64,13 @@ pub enum Geometry {
         length: f64,
     },
     /// A mesh file; `hull` is the convex hull of its vertices, scaled, once
-    /// [`load_meshes`] has read it, and `file` where it was found and what it held.
+    /// [`load_meshes`] has read it, `mesh` its vertices and triangles as read (unscaled,
+    /// for [`Geometry::decomposed`]), and `file` where it was found and what it held.
     Mesh {
         filename: String,
         scale: [f64; 3],
         hull: Option<Arc<[Point3]>>,
+        mesh: Option<Arc<TriMesh>>,
         file: Option<MeshFile>,
     },
 }
@@ -111,6 +114,35 @@ impl Geometry {
                 points: hull.as_ref()?.to_vec(),
             },
         })
+    }
+
+    /// The collision shapes when meshes are decomposed: a mesh as the convex parts of its
+    /// decomposition ([`crate::decompose`], scaled as the URDF says), any other geometry as
+    /// [`Geometry::shape`]; nothing for a mesh not (successfully) loaded.
+    pub fn decomposed(&self) -> Vec<Shape> {
+        let Geometry::Mesh {
+            scale,
+            hull: Some(hull),
+            mesh: Some(mesh),
+            ..
+        } = self
+        else {
+            return self.shape().into_iter().collect();
+        };
+        // A linear map keeps a part convex, so the parts of the unscaled mesh, scaled, are
+        // the parts of the scaled mesh; a mesh with a hull always has them, and the hull
+        // stands in should V-HACD give none.
+        let parts = decompose::convex_parts(mesh).unwrap_or_else(|_| vec![hull.to_vec()]);
+        let s = *scale;
+        parts
+            .into_iter()
+            .map(|part| Shape::ConvexMesh {
+                points: part
+                    .iter()
+                    .map(|p| Point3::new(p.x * s[0], p.y * s[1], p.z * s[2]))
+                    .collect(),
+            })
+            .collect()
     }
 }
 
@@ -382,6 +414,7 @@ fn collisions(l: &urdf_rs::Link) -> Vec<Collision> {
                     filename: filename.clone(),
                     scale: scale.as_ref().map_or([1.0; 3], |s| s.0),
                     hull: None,
+                    mesh: None,
                     file: None,
                 },
             },
@@ -806,6 +839,7 @@ pub fn load_meshes(
                 filename,
                 scale,
                 hull,
+                mesh,
                 file,
             } = &mut c.geometry
             else {
@@ -840,15 +874,20 @@ pub fn load_meshes(
                     });
                     h.clone()
                 })
-                .map(|h| {
+                .map(|(h, m)| {
                     let s = *scale;
-                    h.iter()
+                    let h = h
+                        .iter()
                         .map(|p| Point3::new(p.x * s[0], p.y * s[1], p.z * s[2]))
-                        .collect::<Arc<[Point3]>>()
+                        .collect::<Arc<[Point3]>>();
+                    (h, m)
                 })
             };
             match got {
-                Ok(h) => *hull = Some(h),
+                Ok((h, m)) => {
+                    *hull = Some(h);
+                    *mesh = Some(m);
+                }
                 Err(problem) => problems.push(UrdfProblem::Mesh {
                     link: link.name.clone(),
                     collision: i,
@@ -861,9 +900,9 @@ pub fn load_meshes(
     problems
 }
 
-/// The meshes read so far: by path, the unscaled hull (or why there is none) and the
-/// SHA-256 of the file's bytes.
-type Hulls = HashMap<String, (Result<Arc<[Point3]>, MeshProblem>, String)>;
+/// The meshes read so far: by path, the unscaled hull and mesh (or why there are none) and
+/// the SHA-256 of the file's bytes.
+type Hulls = HashMap<String, (Result<(Arc<[Point3]>, Arc<TriMesh>), MeshProblem>, String)>;
 
 /// Finds and reads the mesh `uri` into `hulls`; the path it was read at.
 fn read_mesh(
@@ -954,7 +993,7 @@ fn hull_of(
     format: MeshFormat,
     bytes: &[u8],
     budget: &mut MeshBudget,
-) -> Result<Arc<[Point3]>, MeshProblem> {
+) -> Result<(Arc<[Point3]>, Arc<TriMesh>), MeshProblem> {
     // A file past the per-mesh limit is refused by the reader and costs no budget.
     if bytes.len() <= mesh::MAX_MESH_BYTES {
         if bytes.len() > budget.bytes {
@@ -963,16 +1002,15 @@ fn hull_of(
         budget.bytes -= bytes.len();
     }
     let max = mesh::MAX_MESH_VERTICES.min(budget.vertices);
-    let vertices = match mesh::mesh_vertices(format, bytes, max) {
+    let m = match mesh::read_mesh(format, bytes, max) {
         Err(MeshError::TooManyVertices { .. }) if max < mesh::MAX_MESH_VERTICES => {
             return Err(MeshProblem::OverBudget { what: "vertices" });
         }
         r => r.map_err(MeshProblem::Mesh)?,
     };
-    budget.vertices -= vertices.len();
-    Ok(mesh::convex_hull(vertices)
-        .map_err(MeshProblem::Mesh)?
-        .into())
+    budget.vertices -= m.vertices.len();
+    let hull = mesh::convex_hull(m.vertices.clone()).map_err(MeshProblem::Mesh)?;
+    Ok((hull.into(), Arc::new(m)))
 }
 
 /// Options of [`robot_from_urdf`].
