@@ -291,6 +291,9 @@ pub enum CollisionKind {
     /// The spheres to plan with; every planned motion is then checked on the links' own
     /// shapes before it is accepted, and the plan is validated on those.
     Both,
+    /// The links' own shapes with each URDF mesh decomposed into convex parts
+    /// (ctask-geom's V-HACD) instead of its one hull.
+    Decomposed,
 }
 
 /// The collision model chosen for a robot, with the spheres of a spherized URDF when it

@@ -310,7 +310,10 @@ pub fn task_world(model: &Model, task: &Task) -> Result<TaskWorld, String> {
         return Err(format!("the world `{}` has no robot", world.name));
     };
     let mr = &model.robots[rid.idx()];
-    let spheres = mr.collision.kind != model::CollisionKind::Hulls;
+    let spheres = matches!(
+        mr.collision.kind,
+        model::CollisionKind::Spheres | model::CollisionKind::Both
+    );
     let (robot, layout) = build_robot(mr, spheres)?;
     // `collision both`: the same robot with its own shapes checks every planned motion.
     let mut hull_robot = if mr.collision.kind == model::CollisionKind::Both {
@@ -481,6 +484,7 @@ fn robot_source(mr: &model::Robot) -> Option<ctask_plan::DocRobotSource> {
             model::CollisionKind::Hulls => ctask_plan::DocCollision::Hulls,
             model::CollisionKind::Spheres => ctask_plan::DocCollision::Spheres,
             model::CollisionKind::Both => ctask_plan::DocCollision::Both,
+            model::CollisionKind::Decomposed => ctask_plan::DocCollision::Decomposed,
         },
         spheres: f.spheres.as_ref().map(file),
         package_path: f.package_path.iter().map(|p| absolute(p)).collect(),

@@ -13,6 +13,7 @@ pub const KEYWORDS: &[&str] = &[
     "hulls",
     "spheres",
     "both",
+    "decomposed",
     "approach",
     "retreat",
     "along",

@@ -280,6 +280,9 @@ pub enum DocCollision {
     Spheres,
     /// Spheres to plan, hulls to check: the document's link geometry is the hulls.
     Both,
+    /// The URDF's meshes decomposed into convex parts (ctask-geom's decomposition); the
+    /// document's link geometry is those parts.
+    Decomposed,
 }
 
 impl DocCollision {
@@ -288,6 +291,16 @@ impl DocCollision {
             DocCollision::Hulls => "hulls",
             DocCollision::Spheres => "spheres",
             DocCollision::Both => "both",
+            DocCollision::Decomposed => "decomposed",
+        }
+    }
+
+    /// What the URDF's meshes are under this model when a robot is rebuilt from its files:
+    /// hulls, unless the plan was made on their decomposition.
+    pub fn meshes(self) -> &'static str {
+        match self {
+            DocCollision::Decomposed => "convex parts",
+            _ => "hulls",
         }
     }
 }

@@ -2,8 +2,10 @@
 //! file is read again and compared with the SHA-256 the document recorded, the URDF's
 //! collision meshes are resolved by the same rules as when it was planned (ctask-geom's
 //! reader, on the recorded package path after the caller's folders), and the robot's link
-//! shapes are replaced by the URDF's own, meshes as convex hulls, whatever collision
-//! model the plan used. The validator replays the plan on that robot too.
+//! shapes are replaced by the URDF's own, meshes as convex hulls whatever collision model
+//! the plan used, except that a plan made on decomposed meshes gets the same decomposition
+//! (deterministic: the same file gives the same parts). The validator replays the plan on
+//! that robot too.
 //!
 //! A document is untrusted: its paths are checked before anything is opened, only regular
 //! files are read and only up to a size, and the mesh paths it records are compared, never
@@ -88,7 +90,8 @@ pub fn from_files(robot: &DocRobot, source: &DocRobotSource, package_path: &[Str
         };
     };
     compare_meshes(&u, source, &mut findings);
-    let rebuilt = with_urdf_shapes(robot, &u, &mut findings);
+    let decomposed = source.collision == crate::document::DocCollision::Decomposed;
+    let rebuilt = with_urdf_shapes(robot, &u, decomposed, &mut findings);
     FromFiles {
         findings,
         robot: Some(rebuilt),
@@ -210,8 +213,14 @@ fn compare_meshes(u: &urdf::Urdf, source: &DocRobotSource, findings: &mut Vec<St
 }
 
 /// The document's robot with every link the URDF has given the URDF's collision shapes
-/// (meshes as hulls), and its joints compared with the URDF's.
-fn with_urdf_shapes(robot: &DocRobot, u: &urdf::Urdf, findings: &mut Vec<String>) -> DocRobot {
+/// (meshes as hulls, or as their convex parts when `decomposed`), and its joints compared
+/// with the URDF's.
+fn with_urdf_shapes(
+    robot: &DocRobot,
+    u: &urdf::Urdf,
+    decomposed: bool,
+    findings: &mut Vec<String>,
+) -> DocRobot {
     let mut out = robot.clone();
     for l in &u.links {
         let Some(link) = out.links.iter_mut().find(|d| d.name == l.name) else {
@@ -224,7 +233,12 @@ fn with_urdf_shapes(robot: &DocRobot, u: &urdf::Urdf, findings: &mut Vec<String>
         let mut geometry = Vec::with_capacity(l.collisions.len());
         for c in &l.collisions {
             // A mesh without a hull is among the URDF's problems already.
-            if let Some(shape) = c.geometry.shape() {
+            let shapes = if decomposed {
+                c.geometry.decomposed()
+            } else {
+                c.geometry.shape().into_iter().collect()
+            };
+            for shape in shapes {
                 geometry.push(DocGeometry {
                     shape: crate::document::shape_to_doc(&shape),
                     origin: pose_to_doc(&c.origin.pose()),

@@ -293,7 +293,8 @@ impl Validator<'_> {
             .flat_map(|(a, b)| [(a, b), (b, a)])
             .collect();
         model.collision.self_pairs.retain(|p| !touching.contains(p));
-        self.label = Some("on the hulls rebuilt from the URDF".into());
+        let meshes = source.collision.meshes();
+        self.label = Some(format!("on the {meshes} rebuilt from the URDF"));
         self.pass_base = self.checked.states_checked;
         let Some(mut state) = self.start(&model) else {
             return;
@@ -311,14 +312,14 @@ impl Validator<'_> {
                     self.findings.push(f);
                 }
                 self.notes.push(format!(
-                    "the replay on the hulls rebuilt from the URDF stopped at segment {i}"
+                    "the replay on the {meshes} rebuilt from the URDF stopped at segment {i}"
                 ));
                 return;
             }
             replayed += 1;
         }
         self.notes.push(format!(
-            "the robot was rebuilt from its URDF ({} collision model when planned) and {replayed} segment{} replayed on the URDF's own shapes, meshes as hulls",
+            "the robot was rebuilt from its URDF ({} collision model when planned) and {replayed} segment{} replayed on the URDF's own shapes, meshes as {meshes}",
             source.collision.name(),
             plural(replayed as u64)
         ));
@@ -329,7 +330,7 @@ impl Validator<'_> {
         if let Some(s) = &doc.world.robot.source {
             let shapes = match s.collision {
                 crate::document::DocCollision::Spheres => "spheres",
-                _ => "hulls",
+                c => c.meshes(),
             };
             self.label = Some(format!("on the document's {shapes}"));
         }

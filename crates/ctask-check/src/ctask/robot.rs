@@ -86,6 +86,15 @@ impl Checker<'_> {
         {
             robot.source = RobotSource::Urdf(self.sources.get(id).path.clone());
             let read = self.urdf(id, u.span, &mut robot);
+            // Decomposed meshes replace the URDF's shapes before anything (a base's
+            // footprint, the robot's length) is added to or measured on them.
+            if let Some(u) = &read
+                && decomposed(r)
+            {
+                for (link, shapes) in robot.links.iter_mut().zip(decomposed_shapes(u)) {
+                    link.shapes = shapes;
+                }
+            }
             let path = self.sources.get(id).path.clone();
             robot.files = Some(RobotFiles {
                 urdf: self.file_ref(id, u),
@@ -246,9 +255,21 @@ impl Checker<'_> {
             ast::CollisionKind::Hulls => CollisionKind::Hulls,
             ast::CollisionKind::Spheres => CollisionKind::Spheres,
             ast::CollisionKind::Both => CollisionKind::Both,
+            ast::CollisionKind::Decomposed => CollisionKind::Decomposed,
         };
+        let own = matches!(
+            c.kind,
+            ast::CollisionKind::Hulls | ast::CollisionKind::Decomposed
+        );
+        if c.kind == ast::CollisionKind::Decomposed && robot.files.is_none() {
+            self.push(Diagnostic::warning(
+                codes::UNUSED,
+                "`collision decomposed` decomposes the collision meshes of a URDF, and this robot is not read from one: it plans on its own shapes",
+                c.span,
+            ));
+        }
         let Some(path) = &c.spheres else {
-            if c.kind != ast::CollisionKind::Hulls {
+            if !own {
                 let kind = if c.kind == ast::CollisionKind::Both {
                     "both"
                 } else {
@@ -264,10 +285,15 @@ impl Checker<'_> {
             }
             return;
         };
-        if c.kind == ast::CollisionKind::Hulls {
+        if own {
+            let kind = if c.kind == ast::CollisionKind::Hulls {
+                "hulls"
+            } else {
+                "decomposed"
+            };
             self.push(Diagnostic::error(
                 codes::WRONG_ARITY,
-                "`collision hulls` takes the robot's own meshes and names no file",
+                format!("`collision {kind}` takes the robot's own meshes and names no file"),
                 path.span,
             ));
             return;
@@ -1243,6 +1269,63 @@ fn model_pose(o: &urdf::Origin) -> Pose {
     Pose::from_rpy(o.xyz, o.rpy[0], o.rpy[1], o.rpy[2])
 }
 
+/// Whether the robot asks for its meshes decomposed (`collision decomposed`).
+fn decomposed(r: &ast::Robot) -> bool {
+    r.parts.iter().any(
+        |p| matches!(p, ast::RobotPart::Collision(c) if c.kind == ast::CollisionKind::Decomposed),
+    )
+}
+
+/// The shapes of each link of a URDF robot with its meshes decomposed into convex parts
+/// (ctask-geom's decomposition), its other geometry as [`parts`] gives it.
+fn decomposed_shapes(u: &urdf::Urdf) -> Vec<Vec<(Shape, Pose)>> {
+    u.links
+        .iter()
+        .map(|l| {
+            l.collisions
+                .iter()
+                .flat_map(|c| {
+                    let pose = model_pose(&c.origin);
+                    let shapes: Vec<Shape> = match &c.geometry {
+                        urdf::Geometry::Mesh { .. } => c
+                            .geometry
+                            .decomposed()
+                            .into_iter()
+                            .filter_map(|s| match s {
+                                ctask_geom::Shape::ConvexMesh { points } => Some(Shape::Hull {
+                                    points: points.iter().map(|p| [p.x, p.y, p.z]).collect(),
+                                }),
+                                _ => None,
+                            })
+                            .collect(),
+                        g => model_shape(g).into_iter().collect(),
+                    };
+                    shapes.into_iter().map(move |s| (s, pose))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The model's shape of a URDF geometry; `None` for a mesh without a hull.
+fn model_shape(g: &urdf::Geometry) -> Option<Shape> {
+    Some(match g {
+        urdf::Geometry::Box { size } => Shape::Box { size: *size },
+        urdf::Geometry::Cylinder { radius, length } => Shape::Cylinder {
+            radius: *radius,
+            height: *length,
+        },
+        urdf::Geometry::Capsule { radius, length } => Shape::Capsule {
+            radius: *radius,
+            length: *length,
+        },
+        urdf::Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
+        urdf::Geometry::Mesh { hull, .. } => Shape::Hull {
+            points: hull.as_ref()?.iter().map(|p| [p.x, p.y, p.z]).collect(),
+        },
+    })
+}
+
 /// The model's links and joints of a URDF robot. A mesh without a hull (its problem is
 /// reported) gives no shape; a zero axis becomes x, as it always has.
 fn parts(u: &urdf::Urdf) -> (Vec<Link>, Vec<Joint>) {
@@ -1255,24 +1338,7 @@ fn parts(u: &urdf::Urdf) -> (Vec<Link>, Vec<Joint>) {
             shapes: l
                 .collisions
                 .iter()
-                .filter_map(|c| {
-                    let shape = match &c.geometry {
-                        urdf::Geometry::Box { size } => Shape::Box { size: *size },
-                        urdf::Geometry::Cylinder { radius, length } => Shape::Cylinder {
-                            radius: *radius,
-                            height: *length,
-                        },
-                        urdf::Geometry::Capsule { radius, length } => Shape::Capsule {
-                            radius: *radius,
-                            length: *length,
-                        },
-                        urdf::Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
-                        urdf::Geometry::Mesh { hull, .. } => Shape::Hull {
-                            points: hull.as_ref()?.iter().map(|p| [p.x, p.y, p.z]).collect(),
-                        },
-                    };
-                    Some((shape, model_pose(&c.origin)))
-                })
+                .filter_map(|c| Some((model_shape(&c.geometry)?, model_pose(&c.origin))))
                 .collect(),
         })
         .collect();

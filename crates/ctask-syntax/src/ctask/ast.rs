@@ -335,9 +335,12 @@ pub enum CollisionKind {
     Spheres,
     /// The spheres to plan with, the hulls to check every planned motion on.
     Both,
+    /// The URDF's collision meshes as the convex parts of their decomposition.
+    Decomposed,
 }
 
-/// `collision hulls`, `collision spheres "file"` or `collision both "file"`.
+/// `collision hulls`, `collision spheres "file"`, `collision both "file"` or `collision
+/// decomposed`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CollisionDef {
     pub kind: CollisionKind,

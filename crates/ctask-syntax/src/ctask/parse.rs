@@ -452,7 +452,7 @@ fn describe(r: Rule) -> Option<&'static str> {
         urdf_src => "`=` or `from`",
         srdf_src | k_srdf => "`srdf`",
         collision | k_collision => "`collision`",
-        collision_kind => "a collision model (`hulls`, `spheres`)",
+        collision_kind => "a collision model (`hulls`, `spheres`, `both`, `decomposed`)",
         fingers | k_fingers => "`fingers`",
         relative => "`approach` or `retreat`",
         k_approach => "`approach`",
@@ -1175,6 +1175,7 @@ impl Conv<'_> {
                             kind = match c.as_str() {
                                 "spheres" => CollisionKind::Spheres,
                                 "both" => CollisionKind::Both,
+                                "decomposed" => CollisionKind::Decomposed,
                                 _ => CollisionKind::Hulls,
                             }
                         }
