@@ -1,7 +1,8 @@
 //! A robot read from its URDF, end to end as a user meets it: the plan document names the
 //! files it was planned with, `ctask validate` reads them again and replays the plan on
 //! the meshes' hulls, and `--package-path` finds a package kept elsewhere. Every test works
-//! on its own copy of `examples/robots/panda`, so that it can change the files.
+//! on its own copy of `examples/robots/panda` (or of a small robot it writes), so that it
+//! can change the files.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -477,4 +478,204 @@ fn collision_both_needs_a_spherized_file_of_the_robots_links() {
         "{o}"
     );
     assert!(o.contains("has no link `panda_link5`"), "{o}");
+}
+
+/// A folder holding a fork that slides up a post standing between its prongs: a URDF whose
+/// one mesh, a U of three boxes, is concave, and a `.ctask` file planning it with
+/// `collision KIND`.
+fn fork_copy(name: &str, kind: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("ctask-robots-cli-{}", std::process::id()))
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("a folder");
+    // The bar at x = 0, the prongs along x at |y| from 0.1 to 0.2: a gap of 0.2 m.
+    let boxes = [
+        ([0.0, -0.2, -0.02], [0.05, 0.2, 0.02]),
+        ([0.05, 0.1, -0.02], [0.5, 0.2, 0.02]),
+        ([0.05, -0.2, -0.02], [0.5, -0.1, 0.02]),
+    ];
+    let faces = [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ];
+    let mut obj = String::new();
+    for (b, (lo, hi)) in boxes.iter().enumerate() {
+        for i in 0..8 {
+            let c = |k: usize| if i >> k & 1 == 1 { hi[k] } else { lo[k] };
+            obj.push_str(&format!("v {} {} {}\n", c(0), c(1), c(2)));
+        }
+        for f in faces {
+            let corners: Vec<String> = f.iter().map(|x| (8 * b + x + 1).to_string()).collect();
+            obj.push_str(&format!("f {}\n", corners.join(" ")));
+        }
+    }
+    std::fs::write(dir.join("fork.obj"), obj).expect("written");
+    std::fs::write(
+        dir.join("fork.urdf"),
+        r#"<robot name="fork">
+  <link name="base"/>
+  <link name="carriage"/>
+  <link name="fork"><collision><geometry><mesh filename="fork.obj"/></geometry></collision></link>
+  <joint name="lift" type="prismatic">
+    <parent link="base"/><child link="carriage"/><axis xyz="0 0 1"/>
+    <limit lower="0.1" upper="0.9" effort="1" velocity="1"/>
+  </joint>
+  <joint name="turn" type="revolute">
+    <parent link="carriage"/><child link="fork"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+</robot>"#,
+    )
+    .expect("written");
+    std::fs::write(
+        dir.join("fork.ctask"),
+        format!(
+            r#"robot fork from urdf "fork.urdf" {{
+  group arm = [lift, turn]
+  config low: arm = [0.2, 0.0]
+  config high: arm = [0.8, 0.0]
+  collision {kind}
+}}
+
+world post_world {{
+  robot fork at (0, 0, 0) yaw 0 config low
+  obstacle post: box(0.04, 0.04, 1.0) at (0.3, 0, 0.5)
+}}
+
+task up in post_world = move arm to high
+"#
+        ),
+    )
+    .expect("written");
+    dir
+}
+
+#[test]
+fn collision_decomposed_plans_between_the_prongs_and_validates_on_the_same_parts() {
+    // The fork's hull holds the post: its start is in collision.
+    let hulls = fork_copy("fork-hulls", "hulls");
+    let o = ctask(&hulls)
+        .args(["run", "fork.ctask", "--seed", "1", "-q", "-o", "plan.json"])
+        .output()
+        .expect("runs");
+    assert_exit(&o, 1, "ctask run on the hull");
+    assert!(
+        text(&o).contains("start configuration is in collision: link `fork` touches `post`"),
+        "{}",
+        text(&o)
+    );
+    let dir = fork_copy("fork", "decomposed");
+    assert_exit(
+        &ctask(&dir)
+            .args(["check", "fork.ctask"])
+            .output()
+            .expect("runs"),
+        0,
+        "ctask check",
+    );
+    let p = plan(&dir, "fork.ctask");
+    let first = std::fs::read(&p).expect("the plan");
+    let doc = read(&p);
+    let robot = &doc["world"]["robot"];
+    assert_eq!(robot["source"]["collision"], "decomposed");
+    let fork = robot["links"]
+        .as_array()
+        .expect("links")
+        .iter()
+        .find(|l| l["name"] == "fork")
+        .expect("the fork");
+    let parts = fork["geometry"].as_array().expect("shapes");
+    assert!(parts.len() > 1, "{parts:?}");
+    assert!(parts.iter().all(|g| g["shape"]["convex_mesh"].is_object()));
+    let v = validate(&dir, &p, &[]);
+    assert_exit(&v, 0, "ctask validate");
+    assert!(
+        text(&v).contains("(decomposed collision model when planned)")
+            && text(&v).contains("meshes as convex parts"),
+        "{}",
+        text(&v)
+    );
+    // The same seed writes the same bytes: the same file gives the same parts.
+    plan(&dir, "fork.ctask");
+    assert_eq!(std::fs::read(&p).expect("the plan"), first);
+    // Halfway up, the fork turned 0.6 rad: a prong crosses the post.
+    let turned = |mut d: serde_json::Value| {
+        let path = d["segments"][0]["path"].as_array_mut().expect("a motion");
+        path.insert(1, serde_json::json!([0.5, 0.6]));
+        d
+    };
+    write(&p, &turned(doc.clone()));
+    let caught = validate(&dir, &p, &["--no-rebuild"]);
+    assert_exit(&caught, 1, "ctask validate of a turned fork");
+    assert!(
+        text(&caught).contains("on the document's convex parts, link `fork`")
+            && text(&caught).contains("touches fixed object `post`"),
+        "{}",
+        text(&caught)
+    );
+    // The document's parts shrunk to nothing: only the parts rebuilt from the URDF see
+    // the prong cross the post.
+    let mut shrunk = turned(doc);
+    for g in shrunk["world"]["robot"]["links"]
+        .as_array_mut()
+        .expect("links")
+        .iter_mut()
+        .flat_map(|l| l["geometry"].as_array_mut().expect("shapes"))
+    {
+        for c in g["shape"]["convex_mesh"]["points"]
+            .as_array_mut()
+            .expect("points")
+            .iter_mut()
+            .flat_map(|p| p.as_array_mut().expect("xyz"))
+        {
+            *c = serde_json::json!(c.as_f64().expect("a number") * 1e-3);
+        }
+    }
+    write(&p, &shrunk);
+    assert_exit(
+        &validate(&dir, &p, &["--no-rebuild"]),
+        0,
+        "ctask validate --no-rebuild of shrunk parts",
+    );
+    let rebuilt = validate(&dir, &p, &[]);
+    assert_exit(&rebuilt, 1, "ctask validate of shrunk parts");
+    assert!(
+        text(&rebuilt).contains("on the convex parts rebuilt from the URDF, link `fork`"),
+        "{}",
+        text(&rebuilt)
+    );
+}
+
+#[test]
+fn collision_decomposed_names_no_file_and_wants_a_urdf() {
+    let dir = fork_copy("fork-check", "decomposed \"fork.urdf\"");
+    let o = ctask(&dir)
+        .args(["check", "fork.ctask"])
+        .output()
+        .expect("runs");
+    assert_exit(&o, 1, "collision decomposed with a file");
+    assert!(
+        text(&o).contains("`collision decomposed` takes the robot's own meshes and names no file"),
+        "{}",
+        text(&o)
+    );
+    std::fs::write(
+        dir.join("inline.ctask"),
+        "robot r { collision decomposed }\n",
+    )
+    .expect("written");
+    let o = ctask(&dir)
+        .args(["check", "inline.ctask"])
+        .output()
+        .expect("runs");
+    assert!(
+        text(&o).contains("`collision decomposed` decomposes the collision meshes of a URDF"),
+        "{}",
+        text(&o)
+    );
 }
