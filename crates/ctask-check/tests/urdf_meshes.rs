@@ -156,7 +156,16 @@ fn hostile_meshes_are_diagnostics_on_the_urdf_path() {
             b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n".to_vec(),
             "is flat",
         ),
-        ("mesh.dae", b"<COLLADA/>".to_vec(), "neither OBJ nor STL"),
+        (
+            "mesh.ply",
+            b"ply\n".to_vec(),
+            "neither OBJ, STL nor COLLADA",
+        ),
+        (
+            "cut.dae",
+            b"<COLLADA><library_geometries>".to_vec(),
+            "is not well-formed XML",
+        ),
         ("header.stl", vec![0u8; 30], "84-byte header"),
     ];
     let names: Vec<String> = cases.iter().map(|c| format!("m/{}", c.0)).collect();

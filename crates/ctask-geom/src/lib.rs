@@ -8,6 +8,7 @@
 pub mod box_tree;
 pub mod collision;
 pub mod convert;
+mod dae;
 pub mod decompose;
 pub mod fk;
 pub mod ik;

@@ -1,5 +1,5 @@
-//! Collision meshes: the vertices and triangles of an OBJ or STL (binary or ASCII) file,
-//! read within limits, and their convex hull (parry's), which is the shape a mesh becomes
+//! Collision meshes: the vertices and triangles of an OBJ, STL (binary or ASCII) or COLLADA
+//! file (`dae.rs`), read within limits, and their convex hull (parry's), which is the shape a mesh becomes
 //! unless it is decomposed (`decompose.rs`). The reader takes bytes and does no IO; every
 //! error says where in the file it is.
 
@@ -20,6 +20,7 @@ pub const MAX_MESH_VERTICES: usize = 1 << 20;
 pub enum MeshFormat {
     Obj,
     Stl,
+    Dae,
 }
 
 impl MeshFormat {
@@ -30,6 +31,8 @@ impl MeshFormat {
             Some(MeshFormat::Obj)
         } else if ext.eq_ignore_ascii_case("stl") {
             Some(MeshFormat::Stl)
+        } else if ext.eq_ignore_ascii_case("dae") {
+            Some(MeshFormat::Dae)
         } else {
             None
         }
@@ -43,6 +46,8 @@ pub enum MeshPos {
     Line(usize),
     /// A byte offset of a binary file.
     Byte(usize),
+    /// A vertex of the meshes a COLLADA file's scene holds, from 0, in the order read.
+    Vertex(usize),
 }
 
 impl fmt::Display for MeshPos {
@@ -50,6 +55,7 @@ impl fmt::Display for MeshPos {
         match self {
             MeshPos::Line(n) => write!(f, "line {n}"),
             MeshPos::Byte(n) => write!(f, "byte {n}"),
+            MeshPos::Vertex(n) => write!(f, "vertex {n}"),
         }
     }
 }
@@ -73,6 +79,11 @@ pub enum MeshError {
     Truncated { triangles: u64, bytes: usize },
     /// A coordinate is infinite or not a number.
     NonFinite { at: MeshPos },
+    /// A COLLADA file its reader refuses or cannot be trusted with, and where, when known.
+    Collada {
+        at: Option<MeshPos>,
+        message: String,
+    },
     /// The file has no triangles (STL) or no vertices (OBJ).
     Empty,
     /// The vertices do not span a volume, so they have no convex hull.
@@ -82,7 +93,12 @@ pub enum MeshError {
 impl fmt::Display for MeshError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            MeshError::Format => write!(f, "is neither OBJ nor STL (by its extension)"),
+            MeshError::Format => write!(f, "is neither OBJ, STL nor COLLADA (by its extension)"),
+            MeshError::Collada {
+                at: Some(at),
+                message,
+            } => write!(f, "{message} (at {at})"),
+            MeshError::Collada { at: None, message } => write!(f, "{message}"),
             MeshError::TooLarge { bytes, max } => write!(
                 f,
                 "is larger than {} MiB ({bytes} bytes or more)",
@@ -146,6 +162,7 @@ pub fn read_mesh(
     let m = match format {
         MeshFormat::Obj => obj_mesh(bytes, max_vertices)?,
         MeshFormat::Stl => stl_mesh(bytes, max_vertices)?,
+        MeshFormat::Dae => crate::dae::dae_mesh(bytes, max_vertices)?,
     };
     if m.vertices.is_empty() {
         return Err(MeshError::Empty);
@@ -188,13 +205,13 @@ fn fan(corners: &[u32], triangles: &mut Vec<[u32; 3]>) -> Result<(), MeshError> 
 /// triangles of a file that repeats every corner (STL) share them. Coordinates are compared
 /// exactly (`-0` as `0`).
 #[derive(Default)]
-struct Welder {
+pub(crate) struct Welder {
     index: std::collections::HashMap<[u64; 3], u32>,
-    vertices: Vec<Point3>,
+    pub(crate) vertices: Vec<Point3>,
 }
 
 impl Welder {
-    fn add(&mut self, p: Point3) -> u32 {
+    pub(crate) fn add(&mut self, p: Point3) -> u32 {
         let key = [p.x, p.y, p.z].map(|c| (c + 0.0).to_bits());
         *self.index.entry(key).or_insert_with(|| {
             self.vertices.push(p);
@@ -420,7 +437,8 @@ mod tests {
     fn formats_by_extension() {
         assert_eq!(MeshFormat::of("a/b.OBJ"), Some(MeshFormat::Obj));
         assert_eq!(MeshFormat::of("x.stl"), Some(MeshFormat::Stl));
-        assert_eq!(MeshFormat::of("x.dae"), None);
+        assert_eq!(MeshFormat::of("x.Dae"), Some(MeshFormat::Dae));
+        assert_eq!(MeshFormat::of("x.ply"), None);
         assert_eq!(MeshFormat::of("stl"), None);
     }
 
