@@ -12,7 +12,8 @@ use crate::mesh::{MeshError, TriMesh, convex_hull};
 use crate::pose::Point3;
 use parry3d_f64::transformation::vhacd::{VHACD, VHACDParameters};
 
-/// Voxels along the longest side of a mesh's bounding box (memory grows with its cube).
+/// Voxels along the longest side of a mesh's bounding box (parry's default; memory and
+/// time grow with its cube). At 48 even a box is cut in two, at 64 it is not.
 pub const RESOLUTION: u32 = 64;
 
 /// The most convex parts one mesh becomes.
