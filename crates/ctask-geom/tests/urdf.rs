@@ -272,3 +272,42 @@ fn the_shared_srdfs_name_parts_of_their_urdfs() {
         assert!(!srdf.disabled_collisions.is_empty());
     }
 }
+
+#[test]
+fn the_example_pandas_meshes_decompose_into_parts_within_their_hulls() {
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/robots/panda/panda.urdf");
+    let (u, problems) = read_file(&path);
+    assert_eq!(problems, []);
+    let mut split = 0;
+    for c in u.links.iter().flat_map(|l| &l.collisions) {
+        let Geometry::Mesh {
+            hull: Some(hull), ..
+        } = &c.geometry
+        else {
+            continue;
+        };
+        let parts = c.geometry.decomposed();
+        assert!(!parts.is_empty() && parts.len() <= 16, "{}", parts.len());
+        split += usize::from(parts.len() > 1);
+        // Each part lies within the hull's box, up to a hair.
+        let (lo, hi) = hull.iter().fold(
+            (Vector3::repeat(f64::MAX), Vector3::repeat(f64::MIN)),
+            |(lo, hi), p| (lo.inf(&p.coords), hi.sup(&p.coords)),
+        );
+        for s in &parts {
+            let Shape::ConvexMesh { points } = s else {
+                panic!("a part is a convex mesh: {s:?}")
+            };
+            for p in points {
+                assert!(
+                    (p.coords - lo).min() >= -1e-6 && (hi - p.coords).min() >= -1e-6,
+                    "{p} outside the hull's box"
+                );
+            }
+        }
+        // The same mesh gives the same parts.
+        assert_eq!(c.geometry.decomposed(), parts);
+    }
+    assert!(split >= 5, "{split} meshes split");
+}
