@@ -4,13 +4,18 @@
 //!
 //! The decomposition is bounded so that one mesh cannot take unbounded time or memory: the
 //! mesh is voxelized at [`RESOLUTION`] cells along its longest side and split into at most
-//! [`MAX_PARTS`] parts, none split further once it is within [`CONCAVITY`] of convex. It is deterministic: the same mesh gives the same parts, so a plan
-//! made on them is validated on them.
+//! [`MAX_PARTS`] parts, none split further once it is within [`CONCAVITY`] of convex. It
+//! is deterministic: the same mesh gives the same parts, so a plan made on them is
+//! validated on them. A process keeps the parts of the meshes it has decomposed
+//! ([`MAX_CACHED`] of them), so that an editor checking a file again on every edit pays
+//! for each mesh once.
 
 use crate::convert::point_to_parry;
 use crate::mesh::{MeshError, TriMesh, convex_hull};
 use crate::pose::Point3;
 use parry3d_f64::transformation::vhacd::{VHACD, VHACDParameters};
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 
 /// Voxels along the longest side of a mesh's bounding box (parry's default; memory and
 /// time grow with its cube). At 48 even a box is cut in two, at 64 it is not.
@@ -24,11 +29,60 @@ pub const MAX_PARTS: u32 = 16;
 /// box is cut into several parts.
 pub const CONCAVITY: f64 = 0.05;
 
+/// The most meshes whose parts a process keeps; past it the cache starts again empty.
+/// A robot has tens of meshes, so this holds several robots.
+pub const MAX_CACHED: usize = 256;
+
+type Parts = Arc<Result<Vec<Vec<Point3>>, MeshError>>;
+
+/// The parts of the meshes decomposed so far, by the SHA-256 of their vertices and
+/// triangles: the decomposition is a function of those alone.
+static CACHE: Mutex<Option<HashMap<[u8; 32], Parts>>> = Mutex::new(None);
+
+fn mesh_key(mesh: &TriMesh) -> [u8; 32] {
+    use sha2::{Digest, Sha256};
+    let mut h = Sha256::new();
+    h.update((mesh.vertices.len() as u64).to_le_bytes());
+    for v in &mesh.vertices {
+        for c in [v.x, v.y, v.z] {
+            h.update(c.to_bits().to_le_bytes());
+        }
+    }
+    for t in &mesh.triangles {
+        for i in t {
+            h.update(i.to_le_bytes());
+        }
+    }
+    h.finalize().into()
+}
+
 /// The convex parts of `mesh`, each as the vertices of its hull (in [`convex_hull`]'s
 /// order). A mesh that cannot be decomposed (fewer than four proper triangles, or
 /// triangles that enclose nothing V-HACD can voxelize) is its own hull as its one part;
 /// a mesh with no hull at all (flat, or fewer than four distinct points) is an error.
 pub fn convex_parts(mesh: &TriMesh) -> Result<Vec<Vec<Point3>>, MeshError> {
+    let key = mesh_key(mesh);
+    let cached = CACHE
+        .lock()
+        .ok()
+        .and_then(|c| c.as_ref().and_then(|m| m.get(&key).cloned()));
+    if let Some(parts) = cached {
+        return (*parts).clone();
+    }
+    // Decomposed outside the lock: two threads may decompose one mesh at once, and both
+    // get the same parts.
+    let parts = decompose(mesh);
+    if let Ok(mut c) = CACHE.lock() {
+        let map = c.get_or_insert_with(HashMap::new);
+        if map.len() >= MAX_CACHED {
+            map.clear();
+        }
+        map.insert(key, Arc::new(parts.clone()));
+    }
+    parts
+}
+
+fn decompose(mesh: &TriMesh) -> Result<Vec<Vec<Point3>>, MeshError> {
     let whole = || convex_hull(mesh.vertices.clone()).map(|h| vec![h]);
     let n = mesh.vertices.len();
     // A triangle that names one vertex twice encloses nothing; one naming a vertex the mesh
