@@ -119,10 +119,6 @@ impl Registry {
         self.custom_planners.get(name)
     }
 
-    pub fn get_predicate(&self, name: &str) -> Option<&PredicateFn> {
-        self.predicates.get(name)
-    }
-
     pub fn get_sampler(&self, name: &str) -> Option<&SamplerFactory> {
         self.samplers.get(name)
     }

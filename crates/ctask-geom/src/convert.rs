@@ -16,11 +16,6 @@ pub fn pose_from_parry(p: &PPose) -> Pose {
 }
 
 #[inline]
-pub fn vector_to_parry(v: &Vector3) -> PVector {
-    PVector::new(v.x, v.y, v.z)
-}
-
-#[inline]
 pub fn point_to_parry(p: &Point3) -> PVector {
     PVector::new(p.x, p.y, p.z)
 }

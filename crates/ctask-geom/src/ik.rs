@@ -6,7 +6,7 @@
 use crate::fk::{forward_kinematics, joint_frame, tool_pose};
 use crate::pose::{Pose, Vector3, pose_is_finite};
 use crate::robot::{JointKind, Robot, ToolId, VarLimit};
-use crate::tsr::{Tsr, wrap_angle};
+use crate::tsr::Tsr;
 use ctask_index::rng::SeededRng;
 use nalgebra::{Matrix6, Vector6};
 
@@ -316,15 +316,6 @@ pub fn project_to_tsr(
         );
     }
     None
-}
-
-/// Wraps every wrapping variable of `q` into its range (after arithmetic on angles).
-pub fn normalize_angles(robot: &Robot, q: &mut [f64]) {
-    for (v, l) in q.iter_mut().zip(robot.var_limits()) {
-        if l.wraps {
-            *v = wrap_angle(*v);
-        }
-    }
 }
 
 #[cfg(test)]

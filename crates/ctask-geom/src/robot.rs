@@ -368,22 +368,6 @@ impl Robot {
         Ok(HandId::from_idx(self.hands.len() - 1))
     }
 
-    /// Adds a named joint group to a built robot.
-    pub fn add_group(
-        &mut self,
-        name: impl Into<String>,
-        joints: Vec<JointId>,
-    ) -> Result<(), ModelError> {
-        if let Some(j) = joints.iter().find(|j| j.idx() >= self.joints.len()) {
-            return Err(ModelError::UnknownJoint(format!("#{}", j.0)));
-        }
-        self.groups.push(JointGroup {
-            name: name.into(),
-            joints,
-        });
-        Ok(())
-    }
-
     /// The links the robot stands on, which may touch a world's floor: the root, a planar
     /// base's link (it slides on the ground and never leaves it), and every link joined to
     /// one of these by a fixed joint. Joints come parents first, so one pass finds them.

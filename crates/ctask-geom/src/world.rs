@@ -149,13 +149,6 @@ impl World {
         &self.objects
     }
 
-    pub fn frame_by_name(&self, name: &str) -> Option<FrameId> {
-        self.frames
-            .iter()
-            .position(|f| f.name == name)
-            .map(FrameId::from_idx)
-    }
-
     /// The pose of a frame in the world frame.
     pub fn frame_pose(&self, id: FrameId) -> Pose {
         let mut pose = Pose::identity();

@@ -231,45 +231,4 @@ impl GroundTask {
         self.derive(&mut s);
         Ok(s)
     }
-
-    /// A conjunctive goal over ground atoms, for planning toward a goal other than the
-    /// problem's with the same grounding. A positive fluent atom the grounding did not keep
-    /// is unreachable, which makes the goal unsatisfiable (no alternatives); a negative one
-    /// holds everywhere. Static atoms are checked against the statics.
-    pub fn goal_from_atoms(
-        &self,
-        pos: &[GroundAtom],
-        neg: &[GroundAtom],
-        is_static: impl Fn(&GroundAtom) -> bool,
-    ) -> Goal {
-        let unsatisfiable = Goal {
-            alternatives: Vec::new(),
-        };
-        let mut conj = GoalConj::default();
-        for a in pos {
-            match self.fact(a) {
-                Some(f) => conj.pos.push(f),
-                None if is_static(a) && self.statics.atoms.contains(a) => {}
-                None => return unsatisfiable,
-            }
-        }
-        for a in neg {
-            match self.fact(a) {
-                Some(f) => conj.neg.push(f),
-                None if is_static(a) && self.statics.atoms.contains(a) => return unsatisfiable,
-                None => {}
-            }
-        }
-        Goal {
-            alternatives: vec![conj],
-        }
-    }
-
-    /// The true facts of a state, in fact order.
-    pub fn true_facts(&self, state: &[u64]) -> Vec<FactId> {
-        (0..self.facts.len())
-            .map(FactId::from_idx)
-            .filter(|f| state.has(*f))
-            .collect()
-    }
 }

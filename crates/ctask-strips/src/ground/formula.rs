@@ -2,7 +2,7 @@
 //! their finite domains, static atoms and equalities evaluated away.
 
 use super::atoms::AtomTable;
-use crate::lifted::{Formula, ObjectId, PredId, Term};
+use crate::lifted::{Formula, ObjectId, Term};
 
 /// A ground formula over fluent atoms (by atom id).
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -341,10 +341,4 @@ pub fn dnf(f: &GFormula, cap: usize) -> Option<Vec<Conj>> {
     }
     out.retain(|c| !c.pos.iter().any(|a| c.neg.binary_search(a).is_ok()));
     Some(out)
-}
-
-/// Whether an atom of predicate `p` over `args` is static and true initially: a helper for
-/// stages that check literals outside a formula.
-pub fn static_holds(atoms: &mut AtomTable, p: PredId, args: &[ObjectId]) -> bool {
-    atoms.holds_initially(p, args)
 }

@@ -55,11 +55,6 @@ impl LandmarkGraph {
         self.facts[l].iter().any(|f| state.has(*f))
     }
 
-    /// The number of orderings.
-    pub fn num_orderings(&self) -> usize {
-        self.parents.iter().map(Vec::len).sum()
-    }
-
     fn add(&mut self, facts: Vec<FactId>, goal: bool) -> u32 {
         self.facts.push(facts);
         self.parents.push(Vec::new());

@@ -6,7 +6,6 @@
 //! relaxed operator that achieved it (its best supporter).
 
 use super::CostModel;
-use crate::state::StateBits;
 use crate::task::{FactId, Goal, GroundTask, OpId};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -260,11 +259,6 @@ impl Relaxed {
             }
         }
         best
-    }
-
-    /// True when every precondition of relaxed operator `u` holds in `state`.
-    pub fn pre_holds(&self, u: u32, state: &[u64]) -> bool {
-        self.preconditions(u).iter().all(|&f| state.has(FactId(f)))
     }
 }
 
