@@ -2,12 +2,11 @@
 //! snapshots of the rendered diagnostics. Snapshots live in `tests/snapshots/`; run with
 //! `UPDATE_SNAPSHOTS=1` to rewrite them after an intended change, and review the diff.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
+use common::*;
 
 /// Runs `ctask check` from the repository root, so that paths in the output are relative.
 fn check(args: &[&str]) -> Output {
@@ -18,19 +17,6 @@ fn check(args: &[&str]) -> Output {
         .env_remove("NO_COLOR")
         .output()
         .expect("the ctask binary runs")
-}
-
-fn code(o: &Output) -> i32 {
-    o.status.code().expect("exited normally")
-}
-
-fn tmp(name: &str, text: &[u8]) -> PathBuf {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("ctask-check-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let p = dir.join(name);
-    std::fs::write(&p, text).expect("write temp file");
-    p
 }
 
 #[test]
@@ -103,7 +89,7 @@ fn unreadable_files_and_usage_errors_exit_2() {
 
 #[test]
 fn json_has_the_editor_shape() {
-    let p = tmp(
+    let p = tmp_file(
         "shape.ctask",
         "world w {\n  object o: box(1, 1, 1) at (0, 0, 0.5)\n}\ntask t in w = grasp(o)\n"
             .as_bytes(),
@@ -128,7 +114,7 @@ fn json_has_the_editor_shape() {
     assert!(d["labels"].is_array());
     assert!(d["hint"].is_null());
     // Labels carry the same fields.
-    let p = tmp(
+    let p = tmp_file(
         "labels.ctask",
         b"action a = hand open\naction a = hand close\n",
     );
@@ -150,13 +136,13 @@ fn json_has_the_editor_shape() {
 
 #[test]
 fn bad_bytes_are_a_diagnostic_not_a_crash() {
-    let p = tmp("binary.ctask", &[0x00, 0xff, 0xfe, 0x41, 0x80]);
+    let p = tmp_file("binary.ctask", &[0x00, 0xff, 0xfe, 0x41, 0x80]);
     let out = check(&["--format", "json", p.to_str().expect("utf-8 path")]);
     assert_eq!(code(&out), 1);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
     assert_eq!(v["diagnostics"][0]["code"], "E0001");
     let long = format!("{}\n", "x".repeat(3 << 20));
-    let p = tmp("long.ctask", long.as_bytes());
+    let p = tmp_file("long.ctask", long.as_bytes());
     let out = check(&[p.to_str().expect("utf-8 path")]);
     assert_eq!(code(&out), 1);
     assert!(
@@ -170,7 +156,7 @@ fn an_excerpt_of_a_long_line_names_the_true_column() {
     // 1000 spaces, then an item with an unknown name: the report shows an excerpt of the
     // line, and its header the column in the file.
     let src = format!("{}task t in w = a()\n", " ".repeat(1000));
-    let p = tmp("wide.ctask", src.as_bytes());
+    let p = tmp_file("wide.ctask", src.as_bytes());
     let out = check(&[p.to_str().expect("utf-8 path")]);
     assert_eq!(code(&out), 1);
     let err = String::from_utf8_lossy(&out.stderr);
@@ -189,7 +175,7 @@ fn labels_on_a_long_line_are_shown_as_excerpts() {
     // each report's "first defined here" points into the long line.
     let defs: String = (0..40_000).map(|i| format!("fact f{i}() ")).collect();
     let again: String = (0..100).map(|i| format!("fact f{}()\n", i * 300)).collect();
-    let p = tmp("long_labels.ctask", format!("{defs}\n{again}").as_bytes());
+    let p = tmp_file("long_labels.ctask", format!("{defs}\n{again}").as_bytes());
     let out = check(&[p.to_str().expect("utf-8 path")]);
     assert_eq!(code(&out), 1);
     let err = String::from_utf8_lossy(&out.stderr);

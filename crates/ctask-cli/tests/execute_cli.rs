@@ -1,34 +1,11 @@
 //! `ctask run --execute`: the robot moved over the trajectory tree while the search runs,
 //! its trace in the plan document, and `ctask validate` replaying that trace.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Output;
 
-fn ctask() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_ctask"))
-}
-
-fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name)
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("ctask-execute-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("a temporary directory");
-    dir.join(name)
-}
-
-fn assert_exit(o: &Output, code: i32, what: &str) {
-    assert_eq!(
-        o.status.code(),
-        Some(code),
-        "{what}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-}
+mod common;
+use common::*;
 
 /// Runs pick_place with `extra` flags and returns the document.
 fn run_pick_place(seed: &str, extra: &[&str], out: &Path) -> serde_json::Value {

@@ -1,20 +1,8 @@
 //! `ctask experiment`: exit codes, the TSVs it writes, the checker mode of `motion`, the
 //! determinism, sharding and plots of `gates` and `strategies`.
 
-use std::process::Command;
-
-fn ctask() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_ctask"))
-}
-
-fn tmp(name: &str, text: &str) -> std::path::PathBuf {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("ctask-experiment-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let p = dir.join(name);
-    std::fs::write(&p, text).expect("write temp file");
-    p
-}
+mod common;
+use common::*;
 
 /// A tiny SE(2) problem: a square around a wall with a gap.
 const SUITE: &str = r#"{"format": "motion-anchor-suite/1", "problems": [{"id": "gap", "kind": "se2_rigid",
@@ -25,7 +13,7 @@ const SUITE: &str = r#"{"format": "motion-anchor-suite/1", "problems": [{"id": "
 
 #[test]
 fn solves_and_writes_one_row_per_seed() {
-    let suite = tmp("suite.json", SUITE);
+    let suite = tmp_file("suite.json", SUITE);
     let out = suite.with_file_name("out.tsv");
     for planner in ["rrt-connect", "rrt", "prm", "cbirrt"] {
         let st = ctask()
@@ -52,7 +40,7 @@ fn solves_and_writes_one_row_per_seed() {
 
 #[test]
 fn bad_input_is_exit_code_one_with_a_location() {
-    let bad = tmp(
+    let bad = tmp_file(
         "bad.json",
         "{\"format\": \"motion-anchor-suite/1\",\n \"problems\": [ {\"id\": } ]}",
     );
@@ -69,7 +57,7 @@ fn bad_input_is_exit_code_one_with_a_location() {
         .output()
         .expect("runs");
     assert_eq!(o.status.code(), Some(1));
-    let suite = tmp("suite2.json", SUITE);
+    let suite = tmp_file("suite2.json", SUITE);
     let o = ctask()
         .args(["experiment", "motion"])
         .arg(&suite)
@@ -88,8 +76,8 @@ fn bad_input_is_exit_code_one_with_a_location() {
 
 #[test]
 fn check_states_prints_validity_per_line() {
-    let suite = tmp("suite3.json", SUITE);
-    let states = tmp(
+    let suite = tmp_file("suite3.json", SUITE);
+    let states = tmp_file(
         "states.txt",
         "0.5 1.0 0.0\n1.0 0.5 0.0\n1.0 1.0 0.0\n1.0 1.0 1.5707963267948966\n",
     );
@@ -103,7 +91,7 @@ fn check_states_prints_validity_per_line() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // Free, inside the wall, in the gap, in the gap turned (a square: still fits).
     assert_eq!(String::from_utf8_lossy(&o.stdout), "1\n0\n1\n1\n");
-    let short = tmp("short.txt", "0.5 1.0\n");
+    let short = tmp_file("short.txt", "0.5 1.0\n");
     let o = ctask()
         .args(["experiment", "motion"])
         .arg(&suite)
@@ -180,7 +168,7 @@ fn untimed(path: &std::path::Path) -> Vec<String> {
 
 #[test]
 fn gates_writes_a_row_per_trial_and_shards_merge_into_the_same_table() {
-    let whole = tmp("gates-whole.tsv", "");
+    let whole = tmp_file("gates-whole.tsv", "");
     let err = gates_sweep(&[], &whole);
     let rows = untimed(&whole);
     assert_eq!(rows[0], "world\tstrategy\tsolved\titerations");
@@ -201,10 +189,10 @@ fn gates_writes_a_row_per_trial_and_shards_merge_into_the_same_table() {
         err.contains("median") && err.contains("p90") && err.contains("iterations/s"),
         "{err}"
     );
-    let (a, b) = (tmp("gates-1.tsv", ""), tmp("gates-2.tsv", ""));
+    let (a, b) = (tmp_file("gates-1.tsv", ""), tmp_file("gates-2.tsv", ""));
     gates_sweep(&["--shard", "1/2"], &a);
     gates_sweep(&["--shard", "2/2"], &b);
-    let merged = tmp("gates-merged.tsv", "");
+    let merged = tmp_file("gates-merged.tsv", "");
     let o = ctask()
         .args(["experiment", "merge"])
         .arg(&b)
@@ -229,7 +217,7 @@ fn gates_writes_a_row_per_trial_and_shards_merge_into_the_same_table() {
 
 #[test]
 fn gates_refuses_an_unknown_strategy_and_a_bad_shard() {
-    let out = tmp("gates-bad.tsv", "");
+    let out = tmp_file("gates-bad.tsv", "");
     for extra in [["--strategies", "greedy"], ["--shard", "3/2"]] {
         let o = ctask()
             .args(["experiment", "gates", "--worlds", "2"])
@@ -244,7 +232,7 @@ fn gates_refuses_an_unknown_strategy_and_a_bad_shard() {
 
 #[test]
 fn gates_draws_a_plot_naming_every_strategy_and_the_sweep() {
-    let out = tmp("gates-plot.tsv", "");
+    let out = tmp_file("gates-plot.tsv", "");
     let svg = out.with_file_name("gates-plot.svg");
     gates_sweep(&["--plot", svg.to_str().expect("a UTF-8 path")], &out);
     let text = std::fs::read_to_string(&svg).expect("plot written");
@@ -259,7 +247,10 @@ fn gates_draws_a_plot_naming_every_strategy_and_the_sweep() {
         assert!(texts.contains(&name), "{name}: {texts:?}");
     }
     // `merge` draws the same figure from the shards.
-    let (a, b) = (tmp("gates-plot-1.tsv", ""), tmp("gates-plot-2.tsv", ""));
+    let (a, b) = (
+        tmp_file("gates-plot-1.tsv", ""),
+        tmp_file("gates-plot-2.tsv", ""),
+    );
     gates_sweep(&["--shard", "1/2"], &a);
     gates_sweep(&["--shard", "2/2"], &b);
     let merged_svg = out.with_file_name("gates-plot-merged.svg");
@@ -280,17 +271,6 @@ fn gates_draws_a_plot_naming_every_strategy_and_the_sweep() {
     );
 }
 
-/// The texts of an SVG's `<text>` elements, trimmed.
-fn svg_texts(svg: &str) -> Vec<String> {
-    svg.split("<text")
-        .skip(1)
-        .filter_map(|t| {
-            let body = t.split_once('>')?.1;
-            Some(body.split_once("</text>")?.0.trim().to_string())
-        })
-        .collect()
-}
-
 /// The strategies a table's settings line names.
 fn strategies_of(table: &std::path::Path) -> Vec<String> {
     let text = std::fs::read_to_string(table).expect("written");
@@ -300,12 +280,6 @@ fn strategies_of(table: &std::path::Path) -> Vec<String> {
         .find_map(|f| f.strip_prefix("strategies="))
         .unwrap_or_else(|| panic!("no strategies in {first}"));
     list.split(',').map(String::from).collect()
-}
-
-fn example(name: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name)
 }
 
 /// `experiment strategies` on the pick-and-place example, with `threads` rayon threads.
@@ -333,7 +307,7 @@ fn strategies_sweep(extra: &[&str], out: &std::path::Path, threads: &str) -> Str
 
 #[test]
 fn strategies_writes_a_row_per_trial_the_same_for_any_thread_count() {
-    let one = tmp("strategies-1.tsv", "");
+    let one = tmp_file("strategies-1.tsv", "");
     let svg = one.with_file_name("strategies.svg");
     let err = strategies_sweep(&["--plot", svg.to_str().expect("a UTF-8 path")], &one, "1");
     let text = std::fs::read_to_string(&one).expect("written");
@@ -376,19 +350,22 @@ fn strategies_writes_a_row_per_trial_the_same_for_any_thread_count() {
     for name in &names {
         assert!(texts.contains(name), "{name}: {texts:?}");
     }
-    let two = tmp("strategies-2.tsv", "");
+    let two = tmp_file("strategies-2.tsv", "");
     strategies_sweep(&[], &two, "2");
     assert_eq!(untimed(&two), rows);
 }
 
 #[test]
 fn strategies_shards_merge_into_the_unsharded_table() {
-    let whole = tmp("strategies-whole.tsv", "");
+    let whole = tmp_file("strategies-whole.tsv", "");
     let err = strategies_sweep(&[], &whole, "2");
-    let (a, b) = (tmp("strategies-s1.tsv", ""), tmp("strategies-s2.tsv", ""));
+    let (a, b) = (
+        tmp_file("strategies-s1.tsv", ""),
+        tmp_file("strategies-s2.tsv", ""),
+    );
     strategies_sweep(&["--shard", "1/2"], &a, "2");
     strategies_sweep(&["--shard", "2/2"], &b, "2");
-    let merged = tmp("strategies-merged.tsv", "");
+    let merged = tmp_file("strategies-merged.tsv", "");
     let o = ctask()
         .args(["experiment", "merge"])
         .arg(&b)
@@ -427,7 +404,7 @@ fn strategies_shards_merge_into_the_unsharded_table() {
         "{}",
         String::from_utf8_lossy(&o.stderr)
     );
-    let gates = tmp("strategies-gates.tsv", "");
+    let gates = tmp_file("strategies-gates.tsv", "");
     gates_sweep(&["--shard", "2/2"], &gates);
     let o = ctask()
         .args(["experiment", "merge"])
@@ -440,7 +417,7 @@ fn strategies_shards_merge_into_the_unsharded_table() {
 
 #[test]
 fn strategies_refuses_bad_arguments_with_a_diagnostic() {
-    let out = tmp("strategies-bad.tsv", "");
+    let out = tmp_file("strategies-bad.tsv", "");
     let pick = example("pick_place.ctask");
     // One trial of ten iterations, unless `extra` says otherwise.
     let run = |file: &std::path::Path, extra: &[&str]| {
@@ -480,7 +457,7 @@ fn strategies_refuses_bad_arguments_with_a_diagnostic() {
     assert_eq!(code, Some(1));
     assert!(err.contains("/nonexistent/a.ctask"), "{err}");
     // A file with errors is rendered with its location, as `ctask check` shows it.
-    let bad = tmp("bad.ctask", "task t {\n  nonsense here\n}\n");
+    let bad = tmp_file("bad.ctask", "task t {\n  nonsense here\n}\n");
     let (code, err) = run(&bad, &[]);
     assert_eq!(code, Some(1));
     assert!(err.contains("bad.ctask:"), "{err}");
@@ -488,7 +465,7 @@ fn strategies_refuses_bad_arguments_with_a_diagnostic() {
 
 #[test]
 fn strategies_runs_a_gate_world_task_too() {
-    let out = tmp("strategies-gates-task.tsv", "");
+    let out = tmp_file("strategies-gates-task.tsv", "");
     let o = ctask()
         .args(["experiment", "strategies"])
         .arg(example("gates.ctask"))

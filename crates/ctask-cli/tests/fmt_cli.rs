@@ -1,19 +1,12 @@
 //! `ctask fmt`: `--check` on the examples, and formatting a file in place.
 
-use std::process::Command;
-
-fn ctask() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_ctask"))
-}
+mod common;
+use common::*;
 
 #[test]
 fn check_reports_unformatted_files_and_formatting_fixes_them() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("ctask-fmt-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("a.ctask");
     let messy = "action a(o: object) = sequence {\n        hand close\n\n\n\n   attach o to g\n}";
-    std::fs::write(&file, messy).unwrap();
+    let file = tmp_file("a.ctask", messy);
 
     let out = ctask()
         .args(["fmt", "--check"])
@@ -43,9 +36,9 @@ fn check_reports_unformatted_files_and_formatting_fixes_them() {
 
     let out = ctask()
         .arg("fmt")
-        .arg(dir.join("missing.ctask"))
+        .arg(tmp("missing.ctask"))
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
-    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(file.parent().expect("a folder"));
 }

@@ -1,27 +1,13 @@
 //! `ctask experiment interleave`: its columns, the same table for any thread count, shards
 //! that merge into the unsharded table, the plot, and bad arguments.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Output;
+
+mod common;
+use common::*;
 
 const HEADER: &str = "trial\ttraversal\tb\texec_cost\texec_after_plan\tplanning_iterations\tsolved";
-
-fn ctask() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_ctask"))
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("ctask-interleave-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir.join(name)
-}
-
-fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name)
-}
 
 /// Three trials of every traversal on the pick-and-place example, with `threads` rayon
 /// threads; the summary on stderr.
@@ -204,16 +190,6 @@ fn shards_merge_into_the_unsharded_table_and_plot() {
     assert_eq!(o.status.code(), Some(1));
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("broken.tsv:2: not a row of"), "{e}");
-}
-
-fn svg_texts(svg: &str) -> Vec<String> {
-    svg.split("<text")
-        .skip(1)
-        .filter_map(|t| {
-            let body = t.split_once('>')?.1;
-            Some(body.split_once("</text>")?.0.trim().to_string())
-        })
-        .collect()
 }
 
 #[test]

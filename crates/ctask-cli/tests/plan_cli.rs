@@ -1,15 +1,9 @@
 //! `ctask plan` end to end: the real binary, real files, exit codes and output formats.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::PathBuf;
 
-fn ctask() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_ctask"))
-}
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
+use common::*;
 
 fn example() -> (PathBuf, PathBuf) {
     let d = root().join("examples/pddl");
@@ -17,19 +11,6 @@ fn example() -> (PathBuf, PathBuf) {
         d.join("tabletop-domain.pddl"),
         d.join("tabletop-problem.pddl"),
     )
-}
-
-fn tmp(name: &str, text: &[u8]) -> PathBuf {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("ctask-cli-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let p = dir.join(name);
-    std::fs::write(&p, text).expect("write temp file");
-    p
-}
-
-fn code(o: &Output) -> i32 {
-    o.status.code().expect("exited normally")
 }
 
 #[test]
@@ -97,7 +78,7 @@ fn plan_file_round_trips_through_validate() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("plan valid"));
     // Placing the tray without picking it up: the message names the step, the failing
     // precondition, and points at the step's line in the plan file.
-    let bad = tmp(
+    let bad = tmp_file(
         "broken.plan",
         b"; comment\n(drive counter shelf)\n(PLACE tray1 shelf)\n",
     );
@@ -117,7 +98,7 @@ fn plan_file_round_trips_through_validate() {
     );
     assert!(err.contains("broken.plan:3:1"), "{err}");
     // An empty plan does not reach the goal.
-    let empty = tmp("empty.plan", b"; nothing\n");
+    let empty = tmp_file("empty.plan", b"; nothing\n");
     let out = ctask()
         .arg("plan")
         .arg(&d)
@@ -170,7 +151,7 @@ fn json_output_has_status_plan_and_statistics() {
 fn exit_codes_distinguish_unsolvable_budget_and_input_errors() {
     let (d, _) = example();
     // The tray cannot be on two tables at once: unsolvable, proved by exhausting the space.
-    let unsolvable = tmp(
+    let unsolvable = tmp_file(
         "unsolvable.pddl",
         b"(define (problem two-places) (:domain tabletop)
            (:objects a b - table t - tray)
@@ -210,7 +191,7 @@ fn exit_codes_distinguish_unsolvable_budget_and_input_errors() {
         .output()
         .expect("runs");
     assert_eq!(code(&out), 1);
-    let broken = tmp("broken.pddl", b"(define (problem p) (:domain tabletop) (:objects a - table) (:init (robot-at a)) (:goal (robot-at nowhere)))");
+    let broken = tmp_file("broken.pddl", b"(define (problem p) (:domain tabletop) (:objects a - table) (:init (robot-at a)) (:goal (robot-at nowhere)))");
     let out = ctask()
         .arg("plan")
         .arg(&d)
@@ -249,7 +230,7 @@ fn hostile_inputs_end_in_diagnostics_with_exit_1() {
         ("durative.pddl", b"(define (problem p) (:domain tabletop) (:requirements :durative-actions) (:init) (:goal (and)))".to_vec()),
     ];
     for (name, bytes) in cases {
-        let f = tmp(name, &bytes);
+        let f = tmp_file(name, &bytes);
         let out = ctask().arg("plan").arg(&d).arg(&f).output().expect("runs");
         assert_eq!(
             code(&out),
@@ -274,7 +255,7 @@ fn a_100_mb_file_is_refused_with_a_diagnostic() {
     let (d, _) = example();
     let mut big = b"(define (problem p) (:domain tabletop) (:objects ".to_vec();
     big.resize(100 << 20, b'a');
-    let f = tmp("huge.pddl", &big);
+    let f = tmp_file("huge.pddl", &big);
     let out = ctask().arg("plan").arg(&d).arg(&f).output().expect("runs");
     std::fs::remove_file(&f).ok();
     assert_eq!(code(&out), 1);

@@ -3,23 +3,15 @@
 //! not JSON) ends with a clear error, exit 1 and no file left behind.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn ctask() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_ctask"))
-}
+mod common;
+use common::*;
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../ctask-render/tests/data")
         .join(name)
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("ctask-render-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("a temporary directory");
-    dir.join(name)
 }
 
 fn render(plan: &Path, out: &Path, tree: bool) -> Output {
@@ -171,7 +163,7 @@ fn an_existing_picture_survives_a_failed_render() {
 
 #[test]
 fn graph_draws_the_hierarchy_as_svg() {
-    let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/pick_place.ctask");
+    let example = example("pick_place.ctask");
     let o = ctask()
         .arg("graph")
         .arg(example)

@@ -6,26 +6,13 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+mod common;
+use common::*;
+
 fn ctask(dir: &Path) -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_ctask"));
     c.current_dir(dir);
     c
-}
-
-fn examples() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
-
-fn assert_exit(o: &Output, code: i32, what: &str) {
-    assert_eq!(o.status.code(), Some(code), "{what}: {}", text(o));
 }
 
 fn copy_dir(from: &Path, to: &Path) {
@@ -47,9 +34,9 @@ fn panda_copy(name: &str) -> PathBuf {
         .join(format!("ctask-robots-cli-{}", std::process::id()))
         .join(name);
     let _ = std::fs::remove_dir_all(&dir);
-    copy_dir(&examples().join("robots/panda"), &dir.join("robots/panda"));
+    copy_dir(&example("robots/panda"), &dir.join("robots/panda"));
     for f in ["panda_pick_place.ctask", "panda_pick_place_both.ctask"] {
-        std::fs::copy(examples().join(f), dir.join(f)).expect("the example");
+        std::fs::copy(example(f), dir.join(f)).expect("the example");
     }
     dir
 }

@@ -1,34 +1,7 @@
 //! `ctask run`, `ctask validate` and `ctask graph` as a user calls them.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn ctask() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_ctask"))
-}
-
-fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name)
-}
-
-/// Asserts that a run exited with `code`, showing its standard error when it did not.
-fn assert_exit(o: &Output, code: i32, what: &str) {
-    assert_eq!(
-        o.status.code(),
-        Some(code),
-        "{what}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("ctask-run-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("a temporary directory");
-    dir.join(name)
-}
+mod common;
+use common::*;
 
 #[test]
 fn run_writes_a_document_that_validate_accepts_and_the_same_seed_repeats() {
@@ -315,7 +288,7 @@ fn ctrl_c_stops_the_run_and_writes_what_it_has() {
         .expect("starts");
     // Let the search get going, then interrupt it as a terminal's Ctrl-C would.
     std::thread::sleep(std::time::Duration::from_secs(2));
-    let sent = Command::new("kill")
+    let sent = std::process::Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
         .expect("kill runs");
