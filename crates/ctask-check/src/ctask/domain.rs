@@ -321,28 +321,13 @@ impl Checker<'_> {
         let mut type_span: Vec<Option<Span>> = vec![None; lifted.types.len()];
         for t in &b.types {
             let lower = t.pddl_type.text.to_ascii_lowercase();
-            let Some(&ti) = self.domain_info[di].type_index.get(lower.as_str()) else {
-                self.unknown_in(
-                    codes::UNKNOWN_PDDL_NAME,
-                    &format!("the domain `{dname}`"),
-                    "type",
-                    &t.pddl_type,
-                    lifted.types.iter().map(|x| x.name.as_str()),
-                );
+            let found = self.domain_info[di].type_index.get(lower.as_str()).copied();
+            let known = lifted.types.iter().map(|x| x.name.as_str());
+            let Some(ti) =
+                self.bound_slot(found, &t.pddl_type, "type", &dname, known, &mut type_span)
+            else {
                 continue;
             };
-            if let Some(first) = type_span[ti] {
-                self.push(
-                    Diagnostic::error(
-                        codes::DUPLICATE,
-                        format!("the type `{lower}` is bound twice"),
-                        t.pddl_type.span,
-                    )
-                    .with_label(first, "first bound here"),
-                );
-                continue;
-            }
-            type_span[ti] = Some(t.pddl_type.span);
             for s in &t.selectors {
                 match s {
                     ast::Selector::Name(n) => {
@@ -458,28 +443,13 @@ impl Checker<'_> {
         let mut pred_span: Vec<Option<Span>> = vec![None; lifted.predicates.len()];
         for p in &b.predicates {
             let lower = p.name.text.to_ascii_lowercase();
-            let Some(&pi) = self.domain_info[di].pred_index.get(lower.as_str()) else {
-                self.unknown_in(
-                    codes::UNKNOWN_PDDL_NAME,
-                    &format!("the domain `{dname}`"),
-                    "predicate",
-                    &p.name,
-                    lifted.predicates.iter().map(|x| x.name.as_str()),
-                );
+            let found = self.domain_info[di].pred_index.get(lower.as_str()).copied();
+            let known = lifted.predicates.iter().map(|x| x.name.as_str());
+            let Some(pi) =
+                self.bound_slot(found, &p.name, "predicate", &dname, known, &mut pred_span)
+            else {
                 continue;
             };
-            if let Some(first) = pred_span[pi] {
-                self.push(
-                    Diagnostic::error(
-                        codes::DUPLICATE,
-                        format!("the predicate `{lower}` is bound twice"),
-                        p.name.span,
-                    )
-                    .with_label(first, "first bound here"),
-                );
-                continue;
-            }
-            pred_span[pi] = Some(p.name.span);
             let decl = &lifted.predicates[pi];
             let params = self.placeholders(
                 &p.params,
@@ -507,28 +477,15 @@ impl Checker<'_> {
         let mut plans = Vec::new();
         for a in &b.actions {
             let lower = a.name.text.to_ascii_lowercase();
-            let Some(&ai) = self.domain_info[di].action_index.get(lower.as_str()) else {
-                self.unknown_in(
-                    codes::UNKNOWN_PDDL_NAME,
-                    &format!("the domain `{dname}`"),
-                    "action",
-                    &a.name,
-                    lifted.actions.iter().map(|x| x.name.as_str()),
-                );
+            let found = self.domain_info[di]
+                .action_index
+                .get(lower.as_str())
+                .copied();
+            let known = lifted.actions.iter().map(|x| x.name.as_str());
+            let Some(ai) = self.bound_slot(found, &a.name, "action", &dname, known, &mut act_span)
+            else {
                 continue;
             };
-            if let Some(first) = act_span[ai] {
-                self.push(
-                    Diagnostic::error(
-                        codes::DUPLICATE,
-                        format!("the action `{lower}` is bound twice"),
-                        a.name.span,
-                    )
-                    .with_label(first, "first bound here"),
-                );
-                continue;
-            }
-            act_span[ai] = Some(a.name.span);
             let decl = &lifted.actions[ai];
             let ptypes: Vec<Vec<TypeId>> = decl.params().iter().map(|v| v.types.clone()).collect();
             let params = self.placeholders(
@@ -802,6 +759,39 @@ impl Checker<'_> {
                 }
             }
         })
+    }
+
+    /// The slot of a bound PDDL name (a type, predicate or action of the domain `dname`),
+    /// where `found` says the domain has it. A name the domain lacks, or one bound twice, is
+    /// reported and has none.
+    fn bound_slot<'c>(
+        &mut self,
+        found: Option<usize>,
+        name: &ast::Ident,
+        what: &str,
+        dname: &str,
+        known: impl IntoIterator<Item = &'c str>,
+        bound: &mut [Option<Span>],
+    ) -> Option<usize> {
+        let Some(i) = found else {
+            let container = format!("the domain `{dname}`");
+            self.unknown_in(codes::UNKNOWN_PDDL_NAME, &container, what, name, known);
+            return None;
+        };
+        if let Some(first) = bound[i] {
+            let lower = name.text.to_ascii_lowercase();
+            self.push(
+                Diagnostic::error(
+                    codes::DUPLICATE,
+                    format!("the {what} `{lower}` is bound twice"),
+                    name.span,
+                )
+                .with_label(first, "first bound here"),
+            );
+            return None;
+        }
+        bound[i] = Some(name.span);
+        Some(i)
     }
 
     /// The parameters of a bound predicate or action: one placeholder per PDDL parameter,

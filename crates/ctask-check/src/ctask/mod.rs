@@ -1143,23 +1143,8 @@ impl<'a> Checker<'a> {
         let mut externs = 0usize;
         for (_, m) in modules.iter().rev() {
             for item in &m.items {
-                let (kind, name) = match &item.kind {
-                    ast::ItemKind::Robot(r) => (DefKind::Robot, &r.name),
-                    ast::ItemKind::World(w) => (DefKind::World, &w.name),
-                    ast::ItemKind::Domain(d) => (DefKind::Domain, &d.name),
-                    ast::ItemKind::Predicate(p) => (DefKind::Predicate, &p.name),
-                    ast::ItemKind::Fact(p) => (DefKind::Fact, &p.name),
-                    ast::ItemKind::Extern(e) => (
-                        match e.kind {
-                            ast::ExternKind::Predicate => DefKind::ExternPredicate,
-                            ast::ExternKind::Sampler => DefKind::ExternSampler,
-                            ast::ExternKind::Planner => DefKind::ExternPlanner,
-                        },
-                        &e.name,
-                    ),
-                    ast::ItemKind::Action(a) => (DefKind::Action, &a.name),
-                    ast::ItemKind::Task(t) => (DefKind::Task, &t.name),
-                    ast::ItemKind::Import(_) | ast::ItemKind::Bind(_) => continue,
+                let Some((kind, name)) = item_name(&item.kind) else {
+                    continue;
                 };
                 let index = if matches!(
                     kind,
@@ -1448,22 +1433,9 @@ impl<'a> Checker<'a> {
             if Some(*f) != root {
                 continue;
             }
-            let (kind, name) = match &i.kind {
-                ast::ItemKind::Action(a) => (DefKind::Action, &a.name),
-                ast::ItemKind::Predicate(p) => (DefKind::Predicate, &p.name),
-                ast::ItemKind::Fact(p) => (DefKind::Fact, &p.name),
-                ast::ItemKind::Extern(e) => (
-                    match e.kind {
-                        ast::ExternKind::Predicate => DefKind::ExternPredicate,
-                        ast::ExternKind::Sampler => DefKind::ExternSampler,
-                        ast::ExternKind::Planner => DefKind::ExternPlanner,
-                    },
-                    &e.name,
-                ),
-                ast::ItemKind::Robot(r) => (DefKind::Robot, &r.name),
-                ast::ItemKind::World(w) => (DefKind::World, &w.name),
-                ast::ItemKind::Domain(d) => (DefKind::Domain, &d.name),
-                _ => continue,
+            // A task is run, not referred to.
+            let Some((kind, name)) = item_name(&i.kind).filter(|(k, _)| *k != DefKind::Task) else {
+                continue;
             };
             let Some(def) = self.names.item(&name.text) else {
                 continue;
@@ -1506,4 +1478,26 @@ impl Marks {
         self.0[w] |= b;
         fresh
     }
+}
+
+/// The kind and name of a named top-level item (all but imports and bindings).
+fn item_name(kind: &ast::ItemKind) -> Option<(DefKind, &ast::Ident)> {
+    Some(match kind {
+        ast::ItemKind::Robot(r) => (DefKind::Robot, &r.name),
+        ast::ItemKind::World(w) => (DefKind::World, &w.name),
+        ast::ItemKind::Domain(d) => (DefKind::Domain, &d.name),
+        ast::ItemKind::Predicate(p) => (DefKind::Predicate, &p.name),
+        ast::ItemKind::Fact(p) => (DefKind::Fact, &p.name),
+        ast::ItemKind::Extern(e) => (
+            match e.kind {
+                ast::ExternKind::Predicate => DefKind::ExternPredicate,
+                ast::ExternKind::Sampler => DefKind::ExternSampler,
+                ast::ExternKind::Planner => DefKind::ExternPlanner,
+            },
+            &e.name,
+        ),
+        ast::ItemKind::Action(a) => (DefKind::Action, &a.name),
+        ast::ItemKind::Task(t) => (DefKind::Task, &t.name),
+        ast::ItemKind::Import(_) | ast::ItemKind::Bind(_) => return None,
+    })
 }

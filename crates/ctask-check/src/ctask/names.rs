@@ -1006,6 +1006,30 @@ impl<'a> Builder<'a> {
 
     // ----- definitions -----
 
+    /// A definition named by `name`, spanning `span`.
+    fn def_ident(
+        &mut self,
+        name: &ast::Ident,
+        kind: DefKind,
+        span: Span,
+        sig: String,
+        parent: Option<DefId>,
+    ) -> DefId {
+        self.def(&name.text, kind, name.span, span, sig, parent)
+    }
+
+    /// A definition of a PDDL domain or problem, named by `name`.
+    fn def_pddl(
+        &mut self,
+        name: &pddl::Name,
+        kind: DefKind,
+        span: Span,
+        sig: String,
+        domain: DefId,
+    ) -> DefId {
+        self.def(&name.text, kind, name.span, span, sig, Some(domain))
+    }
+
     fn define_item(&mut self, item: &'a ast::Item) {
         match &item.kind {
             ItemKind::Import(_) => {}
@@ -1014,32 +1038,17 @@ impl<'a> Builder<'a> {
                     Some(u) => format!("robot {} = urdf {:?}", r.name.text, u.value),
                     None => format!("robot {}", r.name.text),
                 };
-                let robot = self.def(
-                    &r.name.text,
-                    DefKind::Robot,
-                    r.name.span,
-                    item.span,
-                    head,
-                    None,
-                );
+                let robot = self.def_ident(&r.name, DefKind::Robot, item.span, head, None);
                 for p in &r.parts {
                     self.define_robot_part(robot, p);
                 }
             }
             ItemKind::World(w) => {
-                let world = self.def(
-                    &w.name.text,
-                    DefKind::World,
-                    w.name.span,
-                    item.span,
-                    match &w.kind {
-                        ast::WorldKind::Gates(..) => {
-                            format!("world {} = gate_traversal", w.name.text)
-                        }
-                        ast::WorldKind::Scene(_) => format!("world {}", w.name.text),
-                    },
-                    None,
-                );
+                let sig = match &w.kind {
+                    ast::WorldKind::Gates(..) => format!("world {} = gate_traversal", w.name.text),
+                    ast::WorldKind::Scene(_) => format!("world {}", w.name.text),
+                };
+                let world = self.def_ident(&w.name, DefKind::World, item.span, sig, None);
                 if let ast::WorldKind::Scene(parts) = &w.kind {
                     for p in parts {
                         if let ast::WorldPart::Entity(e) = p {
@@ -1058,46 +1067,19 @@ impl<'a> Builder<'a> {
                         format!("domain {} = pddl file {:?}", d.name.text, f.value)
                     }
                 };
-                self.def(
-                    &d.name.text,
-                    DefKind::Domain,
-                    d.name.span,
-                    item.span,
-                    sig,
-                    None,
-                );
+                self.def_ident(&d.name, DefKind::Domain, item.span, sig, None);
             }
             ItemKind::Bind(b) => {
-                self.def(
-                    &b.domain.text,
-                    DefKind::Binding,
-                    b.domain.span,
-                    item.span,
-                    format!("bind {}", b.domain.text),
-                    None,
-                );
+                let sig = format!("bind {}", b.domain.text);
+                self.def_ident(&b.domain, DefKind::Binding, item.span, sig, None);
             }
             ItemKind::Predicate(p) => {
                 let sig = format!("predicate {}({})", p.name.text, params_sig(&p.params));
-                self.def(
-                    &p.name.text,
-                    DefKind::Predicate,
-                    p.name.span,
-                    item.span,
-                    sig,
-                    None,
-                );
+                self.def_ident(&p.name, DefKind::Predicate, item.span, sig, None);
             }
             ItemKind::Fact(f) => {
                 let sig = format!("fact {}({})", f.name.text, params_sig(&f.params));
-                self.def(
-                    &f.name.text,
-                    DefKind::Fact,
-                    f.name.span,
-                    item.span,
-                    sig,
-                    None,
-                );
+                self.def_ident(&f.name, DefKind::Fact, item.span, sig, None);
             }
             ItemKind::Extern(e) => {
                 let sig = match e.kind {
@@ -1109,36 +1091,15 @@ impl<'a> Builder<'a> {
                         params_sig(&e.params)
                     ),
                 };
-                self.def(
-                    &e.name.text,
-                    DefKind::Extern,
-                    e.name.span,
-                    item.span,
-                    sig,
-                    None,
-                );
+                self.def_ident(&e.name, DefKind::Extern, item.span, sig, None);
             }
             ItemKind::Action(a) => {
                 let sig = format!("action {}({})", a.name.text, params_sig(&a.params));
-                self.def(
-                    &a.name.text,
-                    DefKind::Action,
-                    a.name.span,
-                    item.span,
-                    sig,
-                    None,
-                );
+                self.def_ident(&a.name, DefKind::Action, item.span, sig, None);
             }
             ItemKind::Task(t) => {
                 let sig = format!("task {} in {}", t.name.text, t.world.text);
-                self.def(
-                    &t.name.text,
-                    DefKind::Task,
-                    t.name.span,
-                    item.span,
-                    sig,
-                    None,
-                );
+                self.def_ident(&t.name, DefKind::Task, item.span, sig, None);
             }
         }
     }
@@ -1158,58 +1119,23 @@ impl<'a> Builder<'a> {
                     c.from.text,
                     c.joints.len()
                 );
-                let chain = self.def(
-                    &c.name.text,
-                    DefKind::Chain,
-                    c.name.span,
-                    c.span,
-                    sig,
-                    Some(robot),
-                );
+                let chain = self.def_ident(&c.name, DefKind::Chain, c.span, sig, Some(robot));
                 for j in &c.joints {
                     let sig = one_line(self.text(j.span));
-                    self.def(
-                        &j.name.text,
-                        DefKind::Joint,
-                        j.name.span,
-                        j.span,
-                        sig,
-                        Some(chain),
-                    );
+                    self.def_ident(&j.name, DefKind::Joint, j.span, sig, Some(chain));
                 }
             }
             ast::RobotPart::Hand(h) => {
                 let sig = one_line(self.text(h.span));
-                self.def(
-                    &h.name.text,
-                    DefKind::Hand,
-                    h.name.span,
-                    h.span,
-                    sig,
-                    Some(robot),
-                );
+                self.def_ident(&h.name, DefKind::Hand, h.span, sig, Some(robot));
             }
             ast::RobotPart::Group(name, _, span) => {
                 let sig = one_line(self.text(*span));
-                self.def(
-                    &name.text,
-                    DefKind::Group,
-                    name.span,
-                    *span,
-                    sig,
-                    Some(robot),
-                );
+                self.def_ident(&name, DefKind::Group, *span, sig, Some(robot));
             }
             ast::RobotPart::Config(c) => {
                 let sig = one_line(self.text(c.span));
-                self.def(
-                    &c.name.text,
-                    DefKind::Config,
-                    c.name.span,
-                    c.span,
-                    sig,
-                    Some(robot),
-                );
+                self.def_ident(&c.name, DefKind::Config, c.span, sig, Some(robot));
             }
             ast::RobotPart::Collision(_) => {}
         }
@@ -1235,36 +1161,15 @@ impl<'a> Builder<'a> {
                     ),
                     pddl::TypeSpec::Implicit => format!("(:types {})", t.name.text),
                 };
-                self.def(
-                    &t.name.text,
-                    DefKind::PddlType,
-                    t.name.span,
-                    t.name.span,
-                    sig,
-                    Some(domain),
-                );
+                self.def_pddl(&t.name, DefKind::PddlType, t.name.span, sig, domain);
             }
             for c in &dom.constants {
                 let sig = format!("(:constants {})", typed_sig(c));
-                self.def(
-                    &c.name.text,
-                    DefKind::PddlConstant,
-                    c.name.span,
-                    c.name.span,
-                    sig,
-                    Some(domain),
-                );
+                self.def_pddl(&c.name, DefKind::PddlConstant, c.name.span, sig, domain);
             }
             for p in &dom.predicates {
                 let sig = one_line(self.text(p.span));
-                let id = self.def(
-                    &p.name.text,
-                    DefKind::PddlPredicate,
-                    p.name.span,
-                    p.span,
-                    sig,
-                    Some(domain),
-                );
+                let id = self.def_pddl(&p.name, DefKind::PddlPredicate, p.span, sig, domain);
                 self.ix.defs[id.idx()].arity = Some(p.params.len());
             }
             for a in &dom.actions {
@@ -1274,28 +1179,14 @@ impl<'a> Builder<'a> {
                     a.name.text,
                     params.join(" ")
                 );
-                let id = self.def(
-                    &a.name.text,
-                    DefKind::PddlAction,
-                    a.name.span,
-                    a.span,
-                    sig,
-                    Some(domain),
-                );
+                let id = self.def_pddl(&a.name, DefKind::PddlAction, a.span, sig, domain);
                 self.ix.defs[id.idx()].arity = Some(a.params.len());
             }
         }
         for p in d.problems {
             for o in &p.objects {
                 let sig = format!("(:objects {})", typed_sig(o));
-                self.def(
-                    &o.name.text,
-                    DefKind::PddlObject,
-                    o.name.span,
-                    o.name.span,
-                    sig,
-                    Some(domain),
-                );
+                self.def_pddl(&o.name, DefKind::PddlObject, o.name.span, sig, domain);
             }
         }
     }
