@@ -5,7 +5,7 @@
 //! span in the [`Nodes`] side table.
 
 use crate::cond::{Names, fact_text};
-use crate::filter::{GoalFilter, StartFilter};
+use crate::filter::Filter;
 use crate::index::NameIndex;
 use crate::invariant;
 use crate::nodes::Nodes;
@@ -182,7 +182,7 @@ impl Builder {
                 let cond = g.clone();
                 let reg = self.registry.clone();
                 Ok((
-                    Box::new(GoalFilter::new(
+                    Box::new(Filter::goal(
                         id,
                         body,
                         Box::new(move |scene: &Scene, s: &_| cond.eval(scene, s, reg.as_ref())),
@@ -756,7 +756,7 @@ impl Builder {
             };
             let fid = self.node(format!("{here}/where"), "filter", span, Some(id))?;
             let reg = self.registry.clone();
-            Ok(Box::new(StartFilter::new(
+            Ok(Box::new(Filter::start(
                 fid,
                 call,
                 Box::new(move |scene: &Scene, s: &_| cond.eval(scene, s, reg.as_ref())),
@@ -807,7 +807,7 @@ impl Builder {
         }
         let id = self.node(format!("{path}/guards"), "filter", expr.span, Some(parent))?;
         let reg = self.registry.clone();
-        Ok(Box::new(StartFilter::new(
+        Ok(Box::new(Filter::start(
             id,
             action,
             Box::new(move |scene: &Scene, st: &_| {

@@ -5,47 +5,74 @@
 
 use ctask_core::{Action, ActionId, Cx, Domain, StateId};
 
-/// The condition a goal state must meet.
+/// The condition a state must meet.
 pub type Accept<D> = Box<dyn Fn(&D, &<D as Domain>::State) -> bool>;
 
-pub struct GoalFilter<D: Domain> {
+/// A child whose goal states ([`Filter::goal`]) or start states ([`Filter::start`]) must
+/// meet a condition.
+pub struct Filter<D: Domain> {
     id: ActionId,
     child: Box<dyn Action<D>>,
     accept: Accept<D>,
-    /// Goal states of the body that failed the condition.
+    /// Whether the condition filters start states rather than goal states.
+    on_start: bool,
+    /// States the condition turned away.
     pub rejected: u64,
 }
 
-impl<D: Domain> std::fmt::Debug for GoalFilter<D> {
+impl<D: Domain> std::fmt::Debug for Filter<D> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("GoalFilter")
-            .field("id", &self.id)
-            .field("rejected", &self.rejected)
-            .finish()
+        f.debug_struct(if self.on_start {
+            "StartFilter"
+        } else {
+            "GoalFilter"
+        })
+        .field("id", &self.id)
+        .field("rejected", &self.rejected)
+        .finish()
     }
 }
 
-impl<D: Domain> GoalFilter<D> {
-    pub fn new(id: ActionId, child: Box<dyn Action<D>>, accept: Accept<D>) -> Self {
-        GoalFilter {
+impl<D: Domain> Filter<D> {
+    /// A task's goal: a goal state of the body that fails the condition is a dead end.
+    pub fn goal(id: ActionId, child: Box<dyn Action<D>>, accept: Accept<D>) -> Self {
+        Filter {
             id,
             child,
             accept,
+            on_start: false,
             rejected: 0,
+        }
+    }
+
+    /// `any KIND where COND`: one alternative of the `any`, given only the start states where
+    /// the filter holds of its entity. The filter is read in each state it is offered, so a
+    /// `repeat` or an automaton that comes back to the call does not redo finished work.
+    pub fn start(id: ActionId, child: Box<dyn Action<D>>, accept: Accept<D>) -> Self {
+        Filter {
+            on_start: true,
+            ..Self::goal(id, child, accept)
         }
     }
 }
 
-impl<D: Domain> Action<D> for GoalFilter<D> {
+impl<D: Domain> Action<D> for Filter<D> {
     fn id(&self) -> ActionId {
         self.id
     }
 
     fn push_start(&mut self, state: StateId, cx: &mut Cx<'_, D>) {
-        self.child.push_start(state, cx);
+        if !self.on_start || (self.accept)(cx.domain, cx.graph.state(state)) {
+            self.child.push_start(state, cx);
+        } else {
+            self.rejected += 1;
+        }
     }
 
     fn step(&mut self, cx: &mut Cx<'_, D>, out: &mut Vec<StateId>) -> bool {
+        if self.on_start {
+            return self.child.step(cx, out);
+        }
         let mut reached = Vec::new();
         let worked = self.child.step(cx, &mut reached);
         for s in reached {
@@ -57,63 +84,6 @@ impl<D: Domain> Action<D> for GoalFilter<D> {
             }
         }
         worked
-    }
-
-    fn has_work(&self) -> bool {
-        self.child.has_work()
-    }
-
-    fn deepest_work(&self, graph: &ctask_core::TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
-        self.child.deepest_work(graph)
-    }
-}
-
-/// `any KIND where COND`: one alternative of the `any`, given only the start states where
-/// the filter holds of its entity. The filter is read in each state it is offered, so a
-/// `repeat` or an automaton that comes back to the call no longer redoes finished work.
-pub struct StartFilter<D: Domain> {
-    id: ActionId,
-    child: Box<dyn Action<D>>,
-    accept: Accept<D>,
-    /// Start states the filter turned away.
-    pub rejected: u64,
-}
-
-impl<D: Domain> std::fmt::Debug for StartFilter<D> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("StartFilter")
-            .field("id", &self.id)
-            .field("rejected", &self.rejected)
-            .finish()
-    }
-}
-
-impl<D: Domain> StartFilter<D> {
-    pub fn new(id: ActionId, child: Box<dyn Action<D>>, accept: Accept<D>) -> Self {
-        StartFilter {
-            id,
-            child,
-            accept,
-            rejected: 0,
-        }
-    }
-}
-
-impl<D: Domain> Action<D> for StartFilter<D> {
-    fn id(&self) -> ActionId {
-        self.id
-    }
-
-    fn push_start(&mut self, state: StateId, cx: &mut Cx<'_, D>) {
-        if (self.accept)(cx.domain, cx.graph.state(state)) {
-            self.child.push_start(state, cx);
-        } else {
-            self.rejected += 1;
-        }
-    }
-
-    fn step(&mut self, cx: &mut Cx<'_, D>, out: &mut Vec<StateId>) -> bool {
-        self.child.step(cx, out)
     }
 
     fn has_work(&self) -> bool {
