@@ -82,7 +82,7 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         )),
     };
     let text = drawn.map_err(|e| format!("`{name}`: {e}"))?;
-    write_atomic(&args.output, text.as_bytes())
+    ctask_render::write_atomic(&args.output, text.as_bytes())
 }
 
 /// The 3-D viewer of a plan.
@@ -94,24 +94,5 @@ fn html(doc: &ctask::Document) -> Result<String, RenderError> {
 /// `--plot`.
 pub fn write_svg(path: &Path, drawn: Result<String, RenderError>) -> Result<(), String> {
     let text = drawn.map_err(|e| format!("cannot draw `{}`: {e}", path.display()))?;
-    write_atomic(path, text.as_bytes())
-}
-
-/// Writes `bytes` to a temporary file in `path`'s directory and renames it to `path`, so
-/// that a reader never sees half a picture and a failure leaves nothing behind.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let file = path
-        .file_name()
-        .map(|f| f.to_string_lossy().into_owned())
-        .ok_or_else(|| format!("`{}` names no file", path.display()))?;
-    let tmp = dir.join(format!(".{file}.{}.tmp", std::process::id()));
-    let written = std::fs::write(&tmp, bytes).and_then(|()| std::fs::rename(&tmp, path));
-    written.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        format!("cannot write `{}`: {e}", path.display())
-    })
+    ctask_render::write_atomic(path, text.as_bytes())
 }

@@ -96,18 +96,7 @@ pub fn render(doc: &Document) -> Result<String, Error> {
 /// (and an older page at `path` untouched).
 pub fn write(doc: &Document, path: &Path) -> Result<(), Error> {
     let page = render(doc)?;
-    let name = path
-        .file_name()
-        .ok_or_else(|| Error::new(format!("`{}` names no file", path.display())))?;
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(name);
-    tmp_name.push(format!(".{}.tmp", std::process::id()));
-    let tmp = path.with_file_name(tmp_name);
-    let result = std::fs::write(&tmp, page).and_then(|()| std::fs::rename(&tmp, path));
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::new(format!("cannot write `{}`: {e}", path.display()))
-    })
+    crate::write_atomic(path, page.as_bytes()).map_err(Error::new)
 }
 
 /// Replaces each `{{NAME}}` of the template by its text. Only the template is scanned, so
