@@ -350,18 +350,7 @@ impl EdgeSolver<Scene> for ConfigPlanning {
             rng,
             stats,
         )?;
-        let mut to = from.clone();
-        for (v, x) in self.vars.iter().zip(&self.target) {
-            to.q[*v] = *x;
-        }
-        Some((
-            to,
-            Segment::Motion {
-                group: self.group.clone(),
-                vars: self.vars.clone(),
-                path,
-            },
-        ))
+        Some(from.moved(&self.group, &self.vars, &self.target, path))
     }
 }
 

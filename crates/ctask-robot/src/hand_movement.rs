@@ -83,18 +83,8 @@ impl EdgeSolver<Scene> for HandMovement {
         }
         let path =
             crate::config_planning::hull_checked(scene, from, &self.vars, vec![start, end], stats)?;
-        let mut to = from.clone();
-        for (v, x) in self.vars.iter().zip(&path[1]) {
-            to.q[*v] = *x;
-        }
-        Some((
-            to,
-            Segment::Motion {
-                group: self.group.clone(),
-                vars: self.vars.clone(),
-                path,
-            },
-        ))
+        let end = path[1].clone();
+        Some(from.moved(&self.group, &self.vars, &end, path))
     }
 
     fn deterministic(&self) -> bool {

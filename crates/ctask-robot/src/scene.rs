@@ -89,6 +89,26 @@ pub struct GeoState {
     pub facts: BTreeSet<String>,
 }
 
+impl GeoState {
+    /// The motion of `group` (its robot variables `vars`) along `path` to `end`: the state
+    /// it leaves, the rest unchanged, and its segment.
+    pub fn moved(
+        &self,
+        group: &str,
+        vars: &[usize],
+        end: &[f64],
+        path: Vec<Vec<f64>>,
+    ) -> (GeoState, Segment) {
+        let mut to = self.clone();
+        for (v, x) in vars.iter().zip(end) {
+            to.q[*v] = *x;
+        }
+        let group = group.to_string();
+        let vars = vars.to_vec();
+        (to, Segment::Motion { group, vars, path })
+    }
+}
+
 /// What an edge of the trajectory graph does.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Segment {

@@ -128,18 +128,8 @@ impl StraightLine {
             return None;
         }
         let path = crate::config_planning::hull_checked(scene, from, &self.vars, path, stats)?;
-        let mut to = from.clone();
-        for v in &self.vars {
-            to.q[*v] = q[*v];
-        }
-        Some((
-            to,
-            Segment::Motion {
-                group: self.group.clone(),
-                vars: self.vars.clone(),
-                path,
-            },
-        ))
+        let end: Vec<f64> = self.vars.iter().map(|v| q[*v]).collect();
+        Some(from.moved(&self.group, &self.vars, &end, path))
     }
 }
 
@@ -235,17 +225,14 @@ mod tests {
         }
     }
 
+    fn run(mut l: StraightLine, scene: &Scene, start: &GeoState) -> Option<(GeoState, Segment)> {
+        l.solve(scene, start, &mut SeededRng::new(0), &mut Stats::default())
+    }
+
     #[test]
     fn the_tool_moves_along_the_line_in_small_steps() {
         let (scene, start) = gantry(false);
-        let (to, seg) = line(0.3)
-            .solve(
-                &scene,
-                &start,
-                &mut SeededRng::new(0),
-                &mut Stats::default(),
-            )
-            .expect("a free line");
+        let (to, seg) = run(line(0.3), &scene, &start).expect("a free line");
         assert!((to.q[0] - 0.6).abs() < 1e-3, "{:?}", to.q);
         assert!((to.q[1] - 0.1).abs() < 1e-3 && (to.q[2] - 0.2).abs() < 1e-3);
         let Segment::Motion { path, vars, .. } = seg else {
@@ -264,37 +251,14 @@ mod tests {
     #[test]
     fn a_line_through_a_wall_or_out_of_reach_fails() {
         let (scene, start) = gantry(true);
+        assert!(run(line(0.3), &scene, &start).is_none());
         assert!(
-            line(0.3)
-                .solve(
-                    &scene,
-                    &start,
-                    &mut SeededRng::new(0),
-                    &mut Stats::default()
-                )
-                .is_none()
-        );
-        assert!(
-            line(0.1)
-                .solve(
-                    &scene,
-                    &start,
-                    &mut SeededRng::new(0),
-                    &mut Stats::default()
-                )
-                .is_some(),
+            run(line(0.1), &scene, &start).is_some(),
             "short of the wall"
         );
         let (scene, start) = gantry(false);
         assert!(
-            line(2.0)
-                .solve(
-                    &scene,
-                    &start,
-                    &mut SeededRng::new(0),
-                    &mut Stats::default()
-                )
-                .is_none(),
+            run(line(2.0), &scene, &start).is_none(),
             "past the joint limit"
         );
     }
