@@ -26,15 +26,13 @@ def main():
     ap.add_argument("files", nargs="+")
     a = ap.parse_args()
     s = Server(a.binary)
-    s.request("initialize", {"processId": None, "rootUri": None, "capabilities": {}})
-    s.notify("initialized", {})
+    s.initialize()
     print("| file | bytes | lines | tokens | median | max |")
     print("|---|---|---|---|---|---|")
     for version, path in enumerate(a.files, start=1):
         text = open(path, encoding="utf-8").read()
         uri = "file://" + os.path.abspath(path)
-        s.notify("textDocument/didOpen", {"textDocument": {
-            "uri": uri, "languageId": "ctask", "version": version, "text": text}})
+        s.open(uri, text, version)
         s.diagnostics(uri, version)
         times, count = [], 0
         for _ in range(a.runs):
