@@ -25,10 +25,11 @@ from __future__ import annotations
 
 import argparse
 import math
-import re
 import subprocess
 import sys
 from pathlib import Path
+
+from run import natural_key
 
 # One domain per family, with the IPC that introduced the family. The shared
 # set's families (blocks, depot, driverlog, gripper, logistics, miconic,
@@ -69,10 +70,6 @@ DOMAINS = [
     ("tetris-sat14-strips", 2014),
     ("thoughtful-sat14-strips", 2014),
 ]
-
-
-def natural_key(s: str) -> list:
-    return [int(t) if t.isdigit() else t.lower() for t in re.split(r"(\d+)", s)]
 
 
 class Source:
