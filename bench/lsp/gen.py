@@ -42,7 +42,9 @@ action place(o: object, s: surface) = sequence {
 """
 
 
-def write(lines, out):
+def main():
+    lines = int(sys.argv[1]) if len(sys.argv) > 1 else 5000
+    out = sys.argv[2] if len(sys.argv) > 2 else "/dev/stdout"
     # Lines per unit: one glass (1 line), one action (8 lines), one task (2 lines).
     units = max(1, (lines - 60) // 11)
     parts = [HEAD, "\nworld kitchen {\n  robot mm at (0, 0) yaw 0\n",
@@ -68,11 +70,6 @@ action pick_place{i}(o: object, s: surface) = sequence {{
         parts.append(f"\ntask move{i} in kitchen = pick_place{i}(glass{i}, table_b) goal resting_on(glass{i}, table_b)\n")
     with open(out, "w") as f:
         f.write("".join(parts))
-
-
-def main():
-    write(int(sys.argv[1]) if len(sys.argv) > 1 else 5000,
-          sys.argv[2] if len(sys.argv) > 2 else "/dev/stdout")
 
 
 if __name__ == "__main__":

@@ -70,28 +70,6 @@ class Server:
     def notify(self, method, params):
         self.send({"jsonrpc": "2.0", "method": method, "params": params})
 
-    def initialize(self):
-        """`initialize`, then `initialized`; returns the server's capabilities."""
-        r = self.request("initialize", {"processId": None, "rootUri": None, "capabilities": {}})
-        self.notify("initialized", {})
-        return r["result"]["capabilities"]
-
-    def open(self, uri, text, version=1):
-        self.notify("textDocument/didOpen", {"textDocument": {
-            "uri": uri, "languageId": "ctask", "version": version, "text": text}})
-
-    def replace(self, uri, version, row, col, text, length=1):
-        """Changes the document to `version` by putting `text` for `length` characters at
-        (row, col)."""
-        end = {"line": row, "character": col + length}
-        self.notify("textDocument/didChange", {"textDocument": {"uri": uri, "version": version}, "contentChanges": [
-            {"range": {"start": {"line": row, "character": col}, "end": end}, "text": text}]})
-
-    def shutdown(self):
-        self.request("shutdown", None)
-        self.notify("exit", None)
-        self.p.wait(timeout=30)
-
     def diagnostics(self, uri, version):
         while True:
             t, m = self.q.get(timeout=120)
@@ -99,20 +77,6 @@ class Server:
             if m.get("method") == "textDocument/publishDiagnostics" and p.get("uri") == uri \
                     and p.get("version") == version:
                 return t, p["diagnostics"]
-
-
-def big_file(lines, prefix):
-    """gen.py's file of about `lines` lines in a new temporary folder: (folder, path, text)."""
-    d = tempfile.mkdtemp(prefix=prefix)
-    path = os.path.join(d, "big.ctask")
-    gen.write(lines, path)
-    return d, path, open(path).read()
-
-
-def glass_digit(lines):
-    """Where a keystroke changes a digit: the last one of the first glass's position."""
-    row = next(i for i, l in enumerate(lines) if l.startswith("  object glass0:"))
-    return row, lines[row].index(") as glass") - 1
 
 
 def pct(xs, q):
@@ -128,24 +92,32 @@ def main():
     ap.add_argument("--bursts", type=int, default=20)
     a = ap.parse_args()
 
-    _, path, text = big_file(a.lines, "ctask-lsp-bench-")
+    d = tempfile.mkdtemp(prefix="ctask-lsp-bench-")
+    path = os.path.join(d, "big.ctask")
+    sys.argv = ["gen.py", str(a.lines), path]
+    gen.main()
+    text = open(path).read()
     lines = text.split("\n")
     uri = "file://" + path
     s = Server(a.binary)
-    s.initialize()
+    s.request("initialize", {"processId": None, "rootUri": None, "capabilities": {}})
+    s.notify("initialized", {})
     t0 = time.perf_counter()
-    s.open(uri, text)
+    s.notify("textDocument/didOpen", {"textDocument": {"uri": uri, "languageId": "ctask", "version": 1, "text": text}})
     t, diags = s.diagnostics(uri, 1)
     assert diags == [], diags
     open_ms = (t - t0) * 1000
 
-    row, col = glass_digit(lines)
+    # The digit to change: the last one of the first glass's position.
+    row = next(i for i, l in enumerate(lines) if l.startswith("  object glass0:"))
+    col = lines[row].index(") as glass") - 1
     version = 1
 
     def keystroke(ch):
         nonlocal version
         version += 1
-        s.replace(uri, version, row, col, ch)
+        s.notify("textDocument/didChange", {"textDocument": {"uri": uri, "version": version}, "contentChanges": [
+            {"range": {"start": {"line": row, "character": col}, "end": {"line": row, "character": col + 1}}, "text": ch}]})
 
     single = []
     for i in range(a.edits):
@@ -169,14 +141,18 @@ def main():
     for i in range(a.bursts):
         version += 1
         insert = i % 2 == 0
+        change = {"range": {"start": {"line": row2, "character": 12}, "end": {"line": row2, "character": 12 if insert else 13}},
+                  "text": "x" if insert else ""}
         t0 = time.perf_counter()
-        s.replace(uri, version, row2, 12, "x" if insert else "", 0 if insert else 1)
+        s.notify("textDocument/didChange", {"textDocument": {"uri": uri, "version": version}, "contentChanges": [change]})
         t, diags = s.diagnostics(uri, version)
         codes = [x["code"] for x in diags]
         assert codes == (["C0101"] if insert else []), codes
         errors.append((t - t0) * 1000)
 
-    s.shutdown()
+    s.request("shutdown", None)
+    s.notify("exit", None)
+    s.p.wait(timeout=30)
 
     print(f"file: {a.lines} lines requested, {len(lines)} written, {len(text)} bytes")
     print(f"open → diagnostics: {open_ms:.1f} ms")

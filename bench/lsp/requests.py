@@ -19,12 +19,14 @@ import os
 import shutil
 import statistics
 import sys
+import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
-from latency import Server, big_file, glass_digit, pct  # noqa: E402
+import gen  # noqa: E402
+from latency import Server, pct  # noqa: E402
 
 
 def main():
@@ -34,7 +36,11 @@ def main():
     ap.add_argument("--rounds", type=int, default=50)
     a = ap.parse_args()
 
-    d, path, text = big_file(a.lines, "ctask-lsp-requests-")
+    d = tempfile.mkdtemp(prefix="ctask-lsp-requests-")
+    path = os.path.join(d, "big.ctask")
+    sys.argv = ["gen.py", str(a.lines), path]
+    gen.main()
+    text = open(path).read()
     lines = text.split("\n")
     # The action in the middle of the file, with its first call misspelt.
     head = next(i for i, l in enumerate(lines) if l.startswith("action pick_place224("))
@@ -43,8 +49,9 @@ def main():
     uri = "file://" + path
 
     s = Server(a.binary)
-    caps = s.initialize()
-    s.open(uri, text)
+    caps = s.request("initialize", {"processId": None, "rootUri": None, "capabilities": {}})["result"]["capabilities"]
+    s.notify("initialized", {})
+    s.notify("textDocument/didOpen", {"textDocument": {"uri": uri, "languageId": "ctask", "version": 1, "text": text}})
     _, diags = s.diagnostics(uri, 1)
     assert [x["code"] for x in diags] == ["C0101"], diags
 
@@ -83,7 +90,8 @@ def main():
     caps["prepareProvider"] = isinstance(rename, dict) and rename.get("prepareProvider")
     kinds = [k for k in kinds if caps.get(k[1])]
 
-    row, col = glass_digit(lines)
+    row = next(i for i, l in enumerate(lines) if l.startswith("  object glass0:"))
+    col = lines[row].index(") as glass") - 1
     version = 1
     times = {k[0]: [] for k in kinds}
     checks = {}
@@ -91,7 +99,9 @@ def main():
     for r in range(a.rounds):
         for name, _, method, params in kinds:
             version += 1
-            s.replace(uri, version, row, col, str((r + version) % 10))
+            s.notify("textDocument/didChange", {"textDocument": {"uri": uri, "version": version}, "contentChanges": [
+                {"range": {"start": {"line": row, "character": col}, "end": {"line": row, "character": col + 1}},
+                 "text": str((r + version) % 10)}]})
             t0 = time.perf_counter()
             m = s.request(method, params())
             times[name].append((time.perf_counter() - t0) * 1000)
@@ -116,7 +126,9 @@ def main():
     if sig is not None:
         assert sig["signatures"][0]["label"] == "action place(o: object, s: surface)" and sig["activeParameter"] == 1, sig
 
-    s.shutdown()
+    s.request("shutdown", None)
+    s.notify("exit", None)
+    s.p.wait(timeout=30)
     shutil.rmtree(d)
 
     print(f"file: {len(lines)} lines, {len(text)} bytes; {a.rounds} rounds of keystroke + request per kind")

@@ -20,7 +20,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
 import gen  # noqa: E402
-from latency import Server, glass_digit, pct  # noqa: E402
+from latency import Server, pct  # noqa: E402
 
 
 def main():
@@ -35,7 +35,8 @@ def main():
     # gen.py writes about 40 bytes a line; grow the line count until the file is large enough.
     lines = max(1000, a.bytes // 40)
     while True:
-        gen.write(lines, path)
+        sys.argv = ["gen.py", str(lines), path]
+        gen.main()
         if os.path.getsize(path) >= a.bytes:
             break
         lines = int(lines * a.bytes / os.path.getsize(path)) + 1000
@@ -43,11 +44,13 @@ def main():
     rows = text.split("\n")
     uri = "file://" + path
     s = Server(a.binary)
-    s.initialize()
-    s.open(uri, text)
+    s.request("initialize", {"processId": None, "rootUri": None, "capabilities": {}})
+    s.notify("initialized", {})
+    s.notify("textDocument/didOpen", {"textDocument": {"uri": uri, "languageId": "ctask", "version": 1, "text": text}})
     s.diagnostics(uri, 1)
 
-    row, col = glass_digit(rows)
+    row = next(i for i, l in enumerate(rows) if l.startswith("  object glass0:"))
+    col = rows[row].index(") as glass") - 1
     # The hover: the first call of `drive_near`, near the end of the file.
     hrow = max(i for i, l in enumerate(rows) if l == "  drive_near(o)")
     version = 1
@@ -58,7 +61,9 @@ def main():
     for i in range(a.edits):
         version += 1
         t_edit = time.perf_counter()
-        s.replace(uri, version, row, col, str(i % 10))
+        s.notify("textDocument/didChange", {"textDocument": {"uri": uri, "version": version}, "contentChanges": [
+            {"range": {"start": {"line": row, "character": col}, "end": {"line": row, "character": col + 1}},
+             "text": str(i % 10)}]})
         t0 = time.perf_counter()
         r = s.request("textDocument/hover", {"textDocument": {"uri": uri}, "position": {"line": hrow, "character": 4}})
         times.append((time.perf_counter() - t0) * 1000)
@@ -72,7 +77,9 @@ def main():
         s.request("textDocument/hover", {"textDocument": {"uri": uri}, "position": {"line": hrow, "character": 4}})
         idle.append((time.perf_counter() - t0) * 1000)
 
-    s.shutdown()
+    s.request("shutdown", None)
+    s.notify("exit", None)
+    s.p.wait(timeout=30)
     print(f"file: {len(text)} bytes, {len(rows)} lines")
     print(f"hover after an edit: n={len(times)} median {statistics.median(times):.1f} ms, "
           f"p95 {pct(times, 0.95):.1f} ms, max {max(times):.1f} ms; {answered} with a result")

@@ -26,13 +26,15 @@ def main():
     ap.add_argument("files", nargs="+")
     a = ap.parse_args()
     s = Server(a.binary)
-    s.initialize()
+    s.request("initialize", {"processId": None, "rootUri": None, "capabilities": {}})
+    s.notify("initialized", {})
     print("| file | bytes | lines | tokens | median | max |")
     print("|---|---|---|---|---|---|")
     for version, path in enumerate(a.files, start=1):
         text = open(path, encoding="utf-8").read()
         uri = "file://" + os.path.abspath(path)
-        s.open(uri, text, version)
+        s.notify("textDocument/didOpen", {"textDocument": {
+            "uri": uri, "languageId": "ctask", "version": version, "text": text}})
         s.diagnostics(uri, version)
         times, count = [], 0
         for _ in range(a.runs):
