@@ -357,7 +357,7 @@ impl EdgeSolver<Scene> for ConfigPlanning {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::tests::arm_scene;
+    use crate::scene::tests::{arm_scene, solve_once};
 
     #[test]
     fn plans_around_the_post_and_keeps_the_rest_of_the_state() {
@@ -420,16 +420,7 @@ mod tests {
             target: vec![0.3, 0.0],
             ..solver
         };
-        assert!(
-            short
-                .solve(
-                    &scene,
-                    &start,
-                    &mut SeededRng::new(1),
-                    &mut Stats::default()
-                )
-                .is_some()
-        );
+        assert!(solve_once(&mut short, &scene, &start, 1).is_some());
     }
 
     #[test]
@@ -444,15 +435,6 @@ mod tests {
                 ..MotionSettings::default()
             },
         };
-        assert!(
-            solver
-                .solve(
-                    &scene,
-                    &start,
-                    &mut SeededRng::new(2),
-                    &mut Stats::default()
-                )
-                .is_none()
-        );
+        assert!(solve_once(&mut solver, &scene, &start, 2).is_none());
     }
 }

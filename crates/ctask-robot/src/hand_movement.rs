@@ -95,7 +95,7 @@ impl EdgeSolver<Scene> for HandMovement {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::tests::arm_scene;
+    use crate::scene::tests::{arm_scene, solve_once};
 
     #[test]
     fn opens_the_hand_in_one_straight_segment() {
@@ -106,14 +106,7 @@ mod tests {
             target: vec![0.04],
             stop_at_contact: false,
         };
-        let (to, seg) = h
-            .solve(
-                &scene,
-                &start,
-                &mut SeededRng::new(0),
-                &mut Stats::default(),
-            )
-            .expect("free");
+        let (to, seg) = solve_once(&mut h, &scene, &start, 0).expect("free");
         assert_eq!(to.q[2], 0.04);
         assert_eq!(
             seg,
@@ -129,14 +122,6 @@ mod tests {
             target: vec![f64::NAN],
             stop_at_contact: false,
         };
-        assert!(
-            bad.solve(
-                &scene,
-                &start,
-                &mut SeededRng::new(0),
-                &mut Stats::default()
-            )
-            .is_none()
-        );
+        assert!(solve_once(&mut bad, &scene, &start, 0).is_none());
     }
 }

@@ -468,6 +468,22 @@ pub(crate) mod tests {
     use super::*;
     use ctask_geom::{JointKind, RobotBuilder, VarLimit, Vector3};
 
+    /// One call of `solver` from `start`, with the generator seeded by `seed`.
+    pub fn solve_once(
+        solver: &mut impl ctask_core::actions::EdgeSolver<Scene>,
+        scene: &Scene,
+        start: &GeoState,
+        seed: u64,
+    ) -> Option<(GeoState, Segment)> {
+        let mut stats = ctask_core::stats::Stats::default();
+        solver.solve(
+            scene,
+            start,
+            &mut ctask_index::rng::SeededRng::new(seed),
+            &mut stats,
+        )
+    }
+
     fn nalgebra_unit(v: Vector3) -> nalgebra::Unit<Vector3> {
         nalgebra::Unit::new_normalize(v)
     }
