@@ -145,25 +145,14 @@ fn a_plain_check_resolves_the_same_ctask_names_without_pddl_names_or_file_links(
     let mut sources = SourceMap::new();
     let c = check(&mut sources, "/p/main.ctask", MAIN.as_bytes(), &mut files);
     let (_, n) = names();
-    let pddl = |k: DefKind| {
-        matches!(
-            k,
-            DefKind::PddlType
-                | DefKind::PddlPredicate
-                | DefKind::PddlAction
-                | DefKind::PddlConstant
-                | DefKind::PddlObject
-                | DefKind::PddlVariable
-        )
-    };
-    let ctask_defs: Vec<_> = n.defs.iter().filter(|d| !pddl(d.kind)).cloned().collect();
+    let ctask_defs: Vec<_> = n.defs.iter().filter(|d| !d.kind.is_pddl()).cloned().collect();
     assert!(ctask_defs.len() < n.defs.len());
     assert_eq!(c.names.defs, ctask_defs);
     // The same uses of the same definitions, which have other indices.
     let uses = |x: &Names| -> Vec<_> {
         x.occurrences
             .iter()
-            .filter(|o| !pddl(x.def(o.def).kind))
+            .filter(|o| !x.def(o.def).kind.is_pddl())
             .map(|o| (o.span, o.is_def, x.def(o.def).clone()))
             .collect()
     };

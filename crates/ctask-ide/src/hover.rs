@@ -76,20 +76,8 @@ pub fn hover(a: &Analysis, offset: usize) -> Option<Hover> {
         kind: def.kind.describe(),
         signature: def.signature.clone(),
         notes,
-        doc: doc_comment(a, def.span, is_pddl(def.kind)),
+        doc: doc_comment(a, def.span, def.kind.is_pddl()),
     })
-}
-
-fn is_pddl(k: DefKind) -> bool {
-    matches!(
-        k,
-        DefKind::PddlType
-            | DefKind::PddlPredicate
-            | DefKind::PddlAction
-            | DefKind::PddlConstant
-            | DefKind::PddlObject
-            | DefKind::PddlVariable
-    )
 }
 
 /// The comment lines directly above the line where `span` starts, markers and one space

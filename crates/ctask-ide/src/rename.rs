@@ -69,21 +69,9 @@ fn renamable(a: &Analysis, def: DefId) -> Result<(), String> {
     Ok(())
 }
 
-fn is_pddl(k: DefKind) -> bool {
-    matches!(
-        k,
-        DefKind::PddlType
-            | DefKind::PddlPredicate
-            | DefKind::PddlAction
-            | DefKind::PddlConstant
-            | DefKind::PddlObject
-            | DefKind::PddlVariable
-    )
-}
-
 /// PDDL names are case-insensitive; `.ctask` names are not.
 fn same_name(k: DefKind, x: &str, y: &str) -> bool {
-    if is_pddl(k) {
+    if k.is_pddl() {
         x.eq_ignore_ascii_case(y)
     } else {
         x == y
@@ -164,9 +152,9 @@ fn clash(a: &Analysis, def: DefId, new: &str) -> Option<String> {
         if other == def || !same_name(d.kind, &e.name, new) || e.kind == DefKind::Binding {
             continue;
         }
-        let clashes = if is_pddl(d.kind) && d.kind != DefKind::PddlVariable {
+        let clashes = if d.kind.is_pddl() && d.kind != DefKind::PddlVariable {
             // Members of one domain share its namespace; other domains are theirs.
-            is_pddl(e.kind) && e.kind != DefKind::PddlVariable && e.parent == d.parent
+            e.kind.is_pddl() && e.kind != DefKind::PddlVariable && e.parent == d.parent
         } else if d.kind.is_local() {
             // Locals of one scope, or of scopes inside each other, would meet.
             e.kind.is_local()
@@ -175,7 +163,7 @@ fn clash(a: &Analysis, def: DefId, new: &str) -> Option<String> {
                     .any(|s| mine.iter().any(|m| nested(*m, *s)))
         } else {
             // Top-level items, robot parts and world entities share the global names.
-            !is_pddl(e.kind) && !e.kind.is_local()
+            !e.kind.is_pddl() && !e.kind.is_local()
         };
         if clashes {
             return taken(other);

@@ -116,6 +116,19 @@ impl DefKind {
         )
     }
 
+    /// Kinds of names from PDDL, which are case-insensitive.
+    pub fn is_pddl(self) -> bool {
+        matches!(
+            self,
+            DefKind::PddlType
+                | DefKind::PddlPredicate
+                | DefKind::PddlAction
+                | DefKind::PddlConstant
+                | DefKind::PddlObject
+                | DefKind::PddlVariable
+        )
+    }
+
     fn entity(k: ast::EntityKind) -> DefKind {
         match k {
             ast::EntityKind::Surface => DefKind::Surface,
