@@ -3,9 +3,7 @@
 //! between them. States are only ever added, so ids stay valid for the whole search.
 
 use crate::ActionId;
-use petgraph::Direction;
 use petgraph::graph::{DiGraph, EdgeIndex, NodeIndex};
-use petgraph::visit::EdgeRef;
 
 /// A state in the [`TrajectoryGraph`].
 pub type StateId = NodeIndex<u32>;
@@ -151,17 +149,6 @@ impl<S, T> TrajectoryGraph<S, T> {
         out
     }
 
-    /// Edges leaving `id`, in insertion order.
-    pub fn out_edges(&self, id: StateId) -> Vec<EdgeId> {
-        let mut v: Vec<EdgeId> = self
-            .g
-            .edges_directed(id, Direction::Outgoing)
-            .map(|e| e.id())
-            .collect();
-        v.sort();
-        v
-    }
-
     /// Every state with its id, in insertion order.
     pub fn states(&self) -> impl Iterator<Item = (StateId, &StateNode<S>)> {
         self.g.node_indices().map(|i| (i, &self.g[i]))
@@ -202,6 +189,5 @@ mod tests {
         assert_eq!(path, ["s→x", "x→y"]);
         assert_eq!(g.node(y).depth, 2);
         assert_eq!(g.num_states(), 3);
-        assert_eq!(g.out_edges(x).len(), 2);
     }
 }

@@ -163,31 +163,6 @@ impl<'a, S: StateSpace> SpaceInfo<'a, S> {
         ok
     }
 
-    /// Walks the edge `a → b` from `a` in order and returns the fraction of the last valid
-    /// checked state (1.0 when the whole edge is valid). For planners that keep the valid
-    /// prefix of a blocked edge.
-    pub fn check_motion_prefix(&mut self, a: &[f64], b: &[f64]) -> f64 {
-        self.stats.motion_checks += 1;
-        let n = self.space.segments(a, b);
-        let mut scratch = std::mem::take(&mut self.scratch);
-        let mut last = 0.0;
-        for j in 1..=n {
-            let t = j as f64 / n as f64;
-            let valid = if j == n {
-                self.is_valid(b)
-            } else {
-                self.space.interpolate(a, b, t, &mut scratch);
-                self.is_valid(&scratch)
-            };
-            if !valid {
-                break;
-            }
-            last = t;
-        }
-        self.scratch = scratch;
-        last
-    }
-
     /// Re-checks a whole path: every state and every edge (the benchmark's
     /// `final_path_valid`).
     pub fn path_valid(&mut self, path: &[Vec<f64>]) -> bool {
@@ -247,14 +222,13 @@ mod tests {
     }
 
     #[test]
-    fn blocked_edges_and_prefixes() {
+    fn blocked_edges_and_paths() {
         let space = JointSpace::new(&[[0.0, 10.0]], 1.0).expect("valid");
         let mut c = FnChecker(|s: &[f64]| s[0] < 5.5);
         let mut si = SpaceInfo::new(&space, &mut c);
         assert!(!si.check_motion(&[0.0], &[8.0]));
         assert!(si.check_motion(&[0.0], &[5.0]));
         assert!(!si.check_motion_to_valid(&[0.0], &[8.0]));
-        assert_eq!(si.check_motion_prefix(&[0.0], &[8.0]), 5.0 / 8.0);
         assert!(si.path_valid(&[vec![0.0], vec![3.0], vec![5.0]]));
         assert!(!si.path_valid(&[vec![0.0], vec![6.0]]));
         assert!(!si.path_valid(&[vec![f64::NAN]]));
