@@ -2019,12 +2019,8 @@ impl Conv<'_> {
                         // follows.
                         Rule::pred_call => call = Some(self.pred_call(c)),
                         Rule::cmp_op => {
-                            op = match c.as_str() {
-                                "<=" => CmpOp::Le,
-                                ">" => CmpOp::Gt,
-                                ">=" => CmpOp::Ge,
-                                _ => CmpOp::Lt,
-                            }
+                            // The grammar admits only the four symbols.
+                            op = CmpOp::by_symbol(c.as_str()).unwrap_or(CmpOp::Lt);
                         }
                         Rule::number => n = Some(self.number(c)),
                         _ => {}
