@@ -17,7 +17,7 @@ struct Echo<'a>(&'a [u8]);
 
 impl SourceLoader for Echo<'_> {
     fn load(&mut self, _from: &str, path: &str) -> Result<(String, Vec<u8>), String> {
-        if path.len() % 5 == 0 {
+        if path.len().is_multiple_of(5) {
             return Err("not found".into());
         }
         Ok((path.to_string(), self.0.to_vec()))

@@ -136,7 +136,7 @@ fn json_has_the_editor_shape() {
 
 #[test]
 fn bad_bytes_are_a_diagnostic_not_a_crash() {
-    let p = tmp_file("binary.ctask", &[0x00, 0xff, 0xfe, 0x41, 0x80]);
+    let p = tmp_file("binary.ctask", [0x00, 0xff, 0xfe, 0x41, 0x80]);
     let out = check(&["--format", "json", p.to_str().expect("utf-8 path")]);
     assert_eq!(code(&out), 1);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");

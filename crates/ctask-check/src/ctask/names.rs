@@ -1144,7 +1144,7 @@ impl<'a> Builder<'a> {
             }
             ast::RobotPart::Group(name, _, span) => {
                 let sig = one_line(self.text(*span));
-                self.def_ident(&name, DefKind::Group, *span, sig, Some(robot));
+                self.def_ident(name, DefKind::Group, *span, sig, Some(robot));
             }
             ast::RobotPart::Config(c) => {
                 let sig = one_line(self.text(c.span));
