@@ -145,7 +145,12 @@ fn a_plain_check_resolves_the_same_ctask_names_without_pddl_names_or_file_links(
     let mut sources = SourceMap::new();
     let c = check(&mut sources, "/p/main.ctask", MAIN.as_bytes(), &mut files);
     let (_, n) = names();
-    let ctask_defs: Vec<_> = n.defs.iter().filter(|d| !d.kind.is_pddl()).cloned().collect();
+    let ctask_defs: Vec<_> = n
+        .defs
+        .iter()
+        .filter(|d| !d.kind.is_pddl())
+        .cloned()
+        .collect();
     assert!(ctask_defs.len() < n.defs.len());
     assert_eq!(c.names.defs, ctask_defs);
     // The same uses of the same definitions, which have other indices.
