@@ -350,25 +350,14 @@ impl EdgeSolver<Scene> for ConfigPlanning {
             rng,
             stats,
         )?;
-        let mut to = from.clone();
-        for (v, x) in self.vars.iter().zip(&self.target) {
-            to.q[*v] = *x;
-        }
-        Some((
-            to,
-            Segment::Motion {
-                group: self.group.clone(),
-                vars: self.vars.clone(),
-                path,
-            },
-        ))
+        Some(from.moved(&self.group, &self.vars, &self.target, path))
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::tests::arm_scene;
+    use crate::scene::tests::{arm_scene, solve_once};
 
     #[test]
     fn plans_around_the_post_and_keeps_the_rest_of_the_state() {
@@ -431,16 +420,7 @@ mod tests {
             target: vec![0.3, 0.0],
             ..solver
         };
-        assert!(
-            short
-                .solve(
-                    &scene,
-                    &start,
-                    &mut SeededRng::new(1),
-                    &mut Stats::default()
-                )
-                .is_some()
-        );
+        assert!(solve_once(&mut short, &scene, &start, 1).is_some());
     }
 
     #[test]
@@ -455,15 +435,6 @@ mod tests {
                 ..MotionSettings::default()
             },
         };
-        assert!(
-            solver
-                .solve(
-                    &scene,
-                    &start,
-                    &mut SeededRng::new(2),
-                    &mut Stats::default()
-                )
-                .is_none()
-        );
+        assert!(solve_once(&mut solver, &scene, &start, 2).is_none());
     }
 }

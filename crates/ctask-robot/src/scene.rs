@@ -89,6 +89,26 @@ pub struct GeoState {
     pub facts: BTreeSet<String>,
 }
 
+impl GeoState {
+    /// The motion of `group` (its robot variables `vars`) along `path` to `end`: the state
+    /// it leaves, the rest unchanged, and its segment.
+    pub fn moved(
+        &self,
+        group: &str,
+        vars: &[usize],
+        end: &[f64],
+        path: Vec<Vec<f64>>,
+    ) -> (GeoState, Segment) {
+        let mut to = self.clone();
+        for (v, x) in vars.iter().zip(end) {
+            to.q[*v] = *x;
+        }
+        let group = group.to_string();
+        let vars = vars.to_vec();
+        (to, Segment::Motion { group, vars, path })
+    }
+}
+
 /// What an edge of the trajectory graph does.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Segment {
@@ -447,6 +467,22 @@ impl Scene {
 pub(crate) mod tests {
     use super::*;
     use ctask_geom::{JointKind, RobotBuilder, VarLimit, Vector3};
+
+    /// One call of `solver` from `start`, with the generator seeded by `seed`.
+    pub fn solve_once(
+        solver: &mut impl ctask_core::actions::EdgeSolver<Scene>,
+        scene: &Scene,
+        start: &GeoState,
+        seed: u64,
+    ) -> Option<(GeoState, Segment)> {
+        let mut stats = ctask_core::stats::Stats::default();
+        solver.solve(
+            scene,
+            start,
+            &mut ctask_index::rng::SeededRng::new(seed),
+            &mut stats,
+        )
+    }
 
     fn nalgebra_unit(v: Vector3) -> nalgebra::Unit<Vector3> {
         nalgebra::Unit::new_normalize(v)
