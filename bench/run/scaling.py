@@ -5,7 +5,8 @@ For n in --ns (default 1, 2, 4, 8, 12) and seeds 1..K (default 10), generate the
 task with bench/run/gen_table_clearing.py (layout seed = the run's seed, so
 each seed is a different table as well as a different search; --layout-seed S
 fixes one layout per n instead), check it with `ctask check`, and solve it with
-`ctask run --task clear_table --seed SEED --timeout T` pinned to one core, then
+`ctask run --task clear_table --seed SEED --timeout T` (with --policy and --focus
+when given) pinned to one core, then
 validate the plan. Runs are sequential, seeds in the outer loop, so a change of
 machine load falls on every n alike.
 
@@ -127,6 +128,10 @@ def main() -> int:
                     help="ctask run --timeout in seconds (default 120)")
     ap.add_argument("--max-iterations", type=int, default=None,
                     help="ctask run --max-iterations (default: the CLI's own)")
+    ap.add_argument("--policy", default=None,
+                    help="ctask run --policy (default: the CLI's own)")
+    ap.add_argument("--focus", type=float, default=None,
+                    help="ctask run --focus (default: the CLI's own)")
     ap.add_argument("--ctask", type=Path, default=common.DEFAULT_CTASK)
     ap.add_argument("--out", type=Path, default=common.OUT_DIR / "scaling.tsv")
     ap.add_argument("--gen-dir", type=Path, default=common.OUT_DIR / "generated")
@@ -168,7 +173,10 @@ def main() -> int:
     meta = common.machine_meta(args.ctask, cpu)
     meta.update(ns=ns, seeds=args.seeds, layout_seed=args.layout_seed or "per run",
                 timeout_s=args.timeout, max_iterations=args.max_iterations,
+                policy=args.policy or "default", focus=args.focus,
                 example=str(args.example))
+    extra = (["--policy", args.policy] if args.policy else []) + \
+        (["--focus", f"{args.focus:g}"] if args.focus is not None else [])
     with open(args.out, "w") as out, open(f"{args.out}.details.jsonl", "w") as det:
         out.write("\t".join(HEADER) + "\n")
         for seed in range(1, args.seeds + 1):
@@ -177,7 +185,7 @@ def main() -> int:
                 f, in_way = files[(n, ls)]
                 row, details = common.run_one(
                     args.ctask, f, "clear_table", seed, timeout_s=args.timeout,
-                    max_iterations=args.max_iterations, cpu=cpu)
+                    max_iterations=args.max_iterations, cpu=cpu, extra_args=extra)
                 moved = {o: k for o, k in details["detaches"].items() if o != "plate"}
                 solved = row["solved"] == 1
                 row.update(
