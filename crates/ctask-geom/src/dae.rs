@@ -28,8 +28,8 @@ pub(crate) fn dae_mesh(bytes: &[u8], max_vertices: usize) -> Result<TriMesh, Mes
     screen(text)?;
     // The reader's own invariants are its business; one it breaks on a file that passed
     // the screen is a file it cannot read, not a reason to stop ctask.
-    let scene = std::panic::catch_unwind(|| mesh_loader::collada::from_str(text))
-        .map_err(|_| MeshError::Collada {
+    let scene = crate::contained::contained(|| mesh_loader::collada::from_str(text))
+        .ok_or_else(|| MeshError::Collada {
             at: None,
             message: "cannot be read by the COLLADA reader".into(),
         })?

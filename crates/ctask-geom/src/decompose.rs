@@ -108,11 +108,11 @@ fn decompose(mesh: &TriMesh) -> Result<Vec<Vec<Point3>>, MeshError> {
     };
     // V-HACD asserts its own invariants; a mesh that breaks one (open, self-intersecting,
     // inside out) is a mesh it cannot decompose, and keeps its hull.
-    let decomposed = std::panic::catch_unwind(|| {
+    let decomposed = crate::contained::contained(|| {
         VHACD::decompose(&params, &points, &triangles, true)
             .compute_exact_convex_hulls(&points, &triangles)
     });
-    let Ok(hulls) = decomposed else {
+    let Some(hulls) = decomposed else {
         return Ok(hull);
     };
     let parts: Vec<Vec<Point3>> = hulls

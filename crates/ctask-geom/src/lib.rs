@@ -7,6 +7,7 @@
 
 pub mod box_tree;
 pub mod collision;
+mod contained;
 pub mod convert;
 mod dae;
 pub mod decompose;
