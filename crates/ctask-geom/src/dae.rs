@@ -251,14 +251,7 @@ mod tests {
     /// (`triangles` or `polylist`).
     fn cube(unit: f64, polylist: bool) -> String {
         let positions = "0 0 0 1 0 0 0 1 0 1 1 0 0 0 1 1 0 1 0 1 1 1 1 1";
-        let quads = [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ];
+        let quads = crate::decompose::tests::BOX_FACES;
         let primitive = if polylist {
             let p: Vec<String> = quads.iter().flatten().map(|i| i.to_string()).collect();
             format!(

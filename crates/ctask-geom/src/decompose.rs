@@ -134,8 +134,19 @@ fn decompose(mesh: &TriMesh) -> Result<Vec<Vec<Point3>>, MeshError> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
+
+    /// The six faces of a box whose corner i has bit 0, 1, 2 of i set for its high x, y, z,
+    /// each as four corners counter-clockwise seen from outside.
+    pub(crate) const BOX_FACES: [[u32; 4]; 6] = [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ];
 
     /// A closed box mesh from `lo` to `hi`: 8 vertices (offset by `base`), 12 triangles
     /// facing outwards.
@@ -144,15 +155,7 @@ mod tests {
             let c = |bit: u32, k: usize| if i & bit == 0 { lo[k] } else { hi[k] };
             m.vertices.push(Point3::new(c(1, 0), c(2, 1), c(4, 2)));
         }
-        const FACES: [[u32; 4]; 6] = [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ];
-        for f in FACES {
+        for f in BOX_FACES {
             m.triangles.push([base + f[0], base + f[1], base + f[2]]);
             m.triangles.push([base + f[0], base + f[2], base + f[3]]);
         }
