@@ -31,9 +31,11 @@ pub struct RunArgs {
     /// chosen), whether or not the work on it succeeded), `random` (uniform),
     /// `backtracking` (extend the newest state; after a failure back off one step further
     /// each time), `mcts` (Bayes-UCT2 over Beta estimates of each state's chance to lead
-    /// to the end, the best state of all) or `mcts-descent` (the same estimates, searched
-    /// from the root down as game-tree MCTS does). With `--focus 0`, `normalized` and
-    /// `mcts` are the thesis' strategies exactly.
+    /// to the end, the best state of all), `mcts-descent` (the same estimates, searched
+    /// from the root down as game-tree MCTS does) or `directed` (`normalized`, except that
+    /// a failure blamed on an object, "the held plate touches glass6", sends the search to
+    /// the action called on that object and then back to what failed). With `--focus 0`,
+    /// `normalized` and `mcts` are the thesis' strategies exactly.
     #[arg(long, default_value = "normalized",
           value_parser = clap::builder::PossibleValuesParser::new(ctask::POLICIES))]
     policy: String,

@@ -409,3 +409,52 @@ task bend in lab = move arm to bent via birrt
         "{err}"
     );
 }
+
+/// `--policy directed` on table clearing: the slide's failures name the glass in the way,
+/// the plan moves glasses only before it slides the plate, it validates, and the same seed
+/// repeats it byte for byte.
+#[test]
+fn the_directed_policy_clears_the_table_with_a_valid_repeatable_plan() {
+    let (a, b) = (tmp("directed-a.json"), tmp("directed-b.json"));
+    for out in [&a, &b] {
+        let o = ctask()
+            .arg("run")
+            .arg(example("table_clearing.ctask"))
+            .args([
+                "--task",
+                "clear_table",
+                "--policy",
+                "directed",
+                "--seed",
+                "3",
+            ])
+            .args(["--no-timing", "-q", "-o"])
+            .arg(out)
+            .output()
+            .expect("runs");
+        assert_exit(&o, 0, "ctask");
+    }
+    let (ta, tb) = (std::fs::read(&a).expect("a"), std::fs::read(&b).expect("b"));
+    assert_eq!(ta, tb, "same seed, same document");
+    let doc: serde_json::Value = serde_json::from_slice(&ta).expect("JSON");
+    assert_eq!(doc["solved"], true);
+    let attached: Vec<&str> = doc["segments"]
+        .as_array()
+        .expect("segments")
+        .iter()
+        .filter(|s| s["kind"] == "attach")
+        .filter_map(|s| s["object"].as_str())
+        .collect();
+    let first_plate = attached
+        .iter()
+        .position(|o| *o == "plate")
+        .expect("the plate is held");
+    assert!(
+        attached[..first_plate]
+            .iter()
+            .all(|o| o.starts_with("glass")),
+        "{attached:?}"
+    );
+    let v = ctask().arg("validate").arg(&a).output().expect("runs");
+    assert_exit(&v, 0, "ctask");
+}

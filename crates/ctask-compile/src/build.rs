@@ -17,7 +17,7 @@ use ctask_check::model::{
 };
 use ctask_core::actions::{
     Automaton, AutomatonState, Branch, Checkpoint, Parallel, PddlAction, Primitive, Repetition,
-    Sequence, Target, Transition,
+    Sequence, Tagged, Target, Transition,
 };
 use ctask_core::{Action, ActionId};
 use ctask_geom::{Pose, ToolId};
@@ -735,7 +735,19 @@ impl Builder {
             let here = format!("{path}/{}({})", def.name, combo.join(", "));
             let id = self.node(here.clone(), "call", span, parent)?;
             let body = self.expr(&def.body, combo, &here, Some(id))?;
+            // A call works on the movable objects it is called on, so that a policy that
+            // reads blamed failures can send the search to it (`--policy directed`).
+            let tags: Vec<_> = combo
+                .iter()
+                .filter_map(|a| self.scene.movable(a))
+                .map(ctask_robot::object_tag)
+                .collect();
             let call: BoxAction = Box::new(Sequence::new(id, vec![body]));
+            let call: BoxAction = if tags.is_empty() {
+                call
+            } else {
+                Box::new(Tagged::new(id, tags, call))
+            };
             let mut conds = Vec::new();
             for (f, entity) in filters.iter().zip(combo) {
                 let Some(f) = f else { continue };

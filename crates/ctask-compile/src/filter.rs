@@ -93,4 +93,8 @@ impl<D: Domain> Action<D> for Filter<D> {
     fn deepest_work(&self, graph: &ctask_core::TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
         self.child.deepest_work(graph)
     }
+
+    fn seek(&self, what: ctask_core::policy::Seek) -> Option<ActionId> {
+        what.here(self.id).or_else(|| self.child.seek(what))
+    }
 }

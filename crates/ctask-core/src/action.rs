@@ -7,7 +7,7 @@
 //! delegates it to a sub-action by stepping the sub-action.
 
 use crate::graph::{StateId, TrajectoryGraph};
-use crate::policy::Policy;
+use crate::policy::{Policy, Seek};
 use crate::stats::Stats;
 use ctask_index::rng::SeededRng;
 use std::fmt;
@@ -73,6 +73,14 @@ pub trait Action<D: Domain> {
     /// forward; `None` when it has no work or does not say.
     fn deepest_work(&self, _graph: &TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
         None
+    }
+
+    /// The outermost action in this subtree that is what `what` seeks: one that works on a
+    /// tag ([`crate::actions::Tagged`]), or a given action. Where a policy sends the search
+    /// when a failure blamed a tag, and back to the action that failed once it is moved.
+    /// Containers ask themselves and then their children.
+    fn seek(&self, what: Seek) -> Option<ActionId> {
+        what.here(self.id())
     }
 }
 

@@ -1,6 +1,7 @@
 //! Counters of one search, per action and in total.
 
 use crate::action::ActionId;
+use crate::policy::Tag;
 use rustc_hash::FxHashMap;
 use std::time::Duration;
 
@@ -23,6 +24,8 @@ pub struct Stats {
     pub reasons: FxHashMap<ActionId, Reasons>,
     /// The reason a solver gave for the attempt being recorded next.
     pending: Option<String>,
+    /// What a solver blamed the attempt being recorded next on.
+    pending_blame: Option<Tag>,
 }
 
 /// The distinct reasons of one action's failures, each with its count, in the order they
@@ -62,7 +65,9 @@ impl Reasons {
 impl Stats {
     /// Records one attempt of an edge by `action` and whether it succeeded. A failure takes
     /// the reason its solver gave ([`Stats::failure`]), if any.
-    pub fn attempt(&mut self, action: ActionId, success: bool) {
+    /// Gives what the solver blamed a failure on ([`Stats::blame`]), for the action to
+    /// pass on to the policy ([`crate::policy::Attempt::blame`]).
+    pub fn attempt(&mut self, action: ActionId, success: bool) -> Option<Tag> {
         let s = self.per_action.entry(action).or_default();
         s.attempts += 1;
         s.successes += u64::from(success);
@@ -70,6 +75,14 @@ impl Stats {
         if !success && let Some(r) = reason {
             self.reasons.entry(action).or_default().add(r);
         }
+        let blame = self.pending_blame.take();
+        if success { None } else { blame }
+    }
+
+    /// Says what the attempt about to be recorded failed on (the thing that was in the
+    /// way), as the domain names it.
+    pub fn blame(&mut self, tag: Tag) {
+        self.pending_blame = Some(tag);
     }
 
     /// Says why the attempt about to be recorded failed, in words a user reads ("IK found

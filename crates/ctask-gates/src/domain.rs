@@ -295,6 +295,25 @@ mod tests {
         }
     }
 
+    /// The gate world blames no failure on anything, so `directed` is `normalized` there,
+    /// draw for draw.
+    #[test]
+    fn without_blame_directed_is_normalized() {
+        let spec = Spec {
+            walls: 5,
+            step: 0.3,
+        };
+        for i in 0..5 {
+            let world = spec.generate(world_seed(3, i)).expect("feasible").world;
+            let a = run_trial(&world, "directed", 5_000, i).expect("a known policy");
+            let b = run_trial(&world, "normalized", 5_000, i).expect("a known policy");
+            assert_eq!(
+                (a.solved, a.iterations, a.path),
+                (b.solved, b.iterations, b.path)
+            );
+        }
+    }
+
     #[test]
     fn the_budget_binds_and_an_unknown_policy_is_refused() {
         let mut world = easy(2);

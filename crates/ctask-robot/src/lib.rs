@@ -36,7 +36,9 @@ pub use sampler::{GoalSampler, sampler_ik};
 pub use samplers::{
     Approach, GraspSampler, PLACE_CLEARANCE, PlacementSampler, RingSampler, TsrSampler,
 };
-pub use scene::{EntityRef, GeoState, Held, HullCheck, Movable, Region, Scene, Segment};
+pub use scene::{
+    EntityRef, GeoState, Held, HullCheck, Movable, Region, Scene, Segment, object_tag,
+};
 pub use set_fact::SetFact;
 pub use settle::settle;
 pub use straight_line::StraightLine;

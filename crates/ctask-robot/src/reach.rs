@@ -95,6 +95,8 @@ pub struct Reach {
     pub sampler: Box<dyn GoalSampler>,
     pub config: ReachConfig,
     starts: Vec<Start>,
+    /// What the last attempt's failure was blamed on, for the policy.
+    blame: Option<ctask_core::policy::Tag>,
 }
 
 impl Reach {
@@ -112,6 +114,7 @@ impl Reach {
             sampler,
             config,
             starts: Vec::new(),
+            blame: None,
         }
     }
 
@@ -162,10 +165,13 @@ impl Reach {
             })
             .filter(|g| match scene.invalid_reason(g) {
                 None => true,
-                Some(why) => {
+                Some((why, object)) => {
                     cx.stats.count("goal_draws_in_collision", 1);
                     cx.stats
                         .failure(format!("the goal configuration is in collision: {why}"));
+                    if let Some(i) = object {
+                        cx.stats.blame(super::scene::object_tag(i));
+                    }
                     false
                 }
             });
@@ -182,7 +188,7 @@ impl Reach {
             None => {
                 // A failed draw counts against the action, so that a run that cannot
                 // generate goals says which action could not.
-                cx.stats.attempt(self.id, false);
+                self.blame = cx.stats.attempt(self.id, false);
                 self.starts[si].failures += 1;
                 false
             }
@@ -215,7 +221,7 @@ impl Reach {
             cx.rng,
             cx.stats,
         );
-        cx.stats.attempt(self.id, path.is_some());
+        self.blame = cx.stats.attempt(self.id, path.is_some());
         let goal = &mut self.starts[si].goals[gi];
         goal.tries += 1;
         if let Some(path) = path {
@@ -271,35 +277,52 @@ impl Action<Scene> for Reach {
         if options.is_empty() {
             return false;
         }
-        // With focus, the policy chooses among the options of the deepest start state.
-        let depth = |si: usize| cx.graph.node(self.starts[si].state).depth;
-        let focus = cx.policy.focus();
-        if focus > 0.0
-            && cx.rng.uniform() < focus
-            && let Some(d) = options.iter().map(|(si, _)| depth(*si)).max()
-        {
-            options.retain(|(si, _)| depth(*si) == d);
-        }
-        let keys: Vec<OptionKey> = options
-            .iter()
-            .map(|(s, g)| OptionKey {
-                action: self.id,
-                item: item(*s, *g),
-            })
-            .collect();
-        let states: Vec<StateId> = options
-            .iter()
-            .map(|(si, _)| self.starts[*si].state)
-            .collect();
-        let pick = cx.policy.choose_state(&keys, &states, cx.rng);
+        let keys_of = |options: &[(usize, Option<usize>)]| -> (Vec<OptionKey>, Vec<StateId>) {
+            options
+                .iter()
+                .map(|(si, g)| {
+                    let key = OptionKey {
+                        action: self.id,
+                        item: item(*si, *g),
+                    };
+                    (key, self.starts[*si].state)
+                })
+                .unzip()
+        };
+        let (mut keys, mut states) = keys_of(&options);
+        let pick = match cx.policy.steer(&keys, &states, cx.rng) {
+            Some(pick) if pick < options.len() => pick,
+            _ => {
+                // With focus, the policy chooses among the options of the deepest start.
+                let depth = |si: usize| cx.graph.node(self.starts[si].state).depth;
+                let focus = cx.policy.focus();
+                if focus > 0.0
+                    && cx.rng.uniform() < focus
+                    && let Some(d) = options.iter().map(|(si, _)| depth(*si)).max()
+                {
+                    options.retain(|(si, _)| depth(*si) == d);
+                    (keys, states) = keys_of(&options);
+                }
+                cx.policy.choose_state(&keys, &states, cx.rng)
+            }
+        };
         let (si, gi) = options[pick];
         let from = self.starts[si].state;
+        self.blame = None;
         let reached = match gi {
             None if self.generate(si, cx) => return true,
             None => None,
             Some(gi) => self.plan(si, gi, cx, out),
         };
-        cx.policy.feedback(keys[pick], Attempt { from, reached });
+        let blame = self.blame.take();
+        cx.policy.feedback(
+            keys[pick],
+            Attempt {
+                from,
+                reached,
+                blame,
+            },
+        );
         true
     }
 
@@ -315,6 +338,19 @@ impl Action<Scene> for Reach {
         self.starts
             .iter()
             .any(|s| self.can_generate(s) || s.goals.iter().any(|g| self.open(g)))
+    }
+
+    fn seek(&self, what: ctask_core::policy::Seek) -> Option<ActionId> {
+        match what {
+            ctask_core::policy::Seek::WorkAt(at) => self
+                .starts
+                .iter()
+                .any(|s| {
+                    s.state == at && (self.can_generate(s) || s.goals.iter().any(|g| self.open(g)))
+                })
+                .then_some(self.id),
+            _ => what.here(self.id),
+        }
     }
 }
 

@@ -32,6 +32,13 @@ pub struct Region {
 /// at ([`super::detach::REST_GAP`], 1 mm).
 pub const PLANNING_CLEARANCE: f64 = 1e-5;
 
+/// The tag the robot domain gives movable object `i` (its index among the scene's
+/// movables): what a failure in collision with it blames, and what an action called on it
+/// works on ([`ctask_core::policy::Tag`]).
+pub fn object_tag(i: usize) -> ctask_core::policy::Tag {
+    ctask_core::policy::Tag(u32::try_from(i).unwrap_or(u32::MAX))
+}
+
 /// Everything a search treats as fixed: the robot's model, fixed obstacles and surfaces,
 /// the movable objects' shapes, the regions, the collision settings and the validation
 /// resolution.
@@ -252,19 +259,21 @@ impl Scene {
         self.contact_text(&model, s)
     }
 
-    /// [`Scene::valid`], saying why not: `Some(reason)` when `s` is in collision.
-    pub fn invalid_reason(&self, s: &GeoState) -> Option<String> {
+    /// [`Scene::valid`], saying why not: `Some((reason, object))` when `s` is in collision,
+    /// `object` the movable object (not held) that the robot or what it holds touches, if
+    /// the first contact is with one: what would have to move.
+    pub fn invalid_reason(&self, s: &GeoState) -> Option<(String, Option<usize>)> {
         let model = match self.collision_model(s) {
             Ok(m) => m,
-            Err(e) => return Some(e),
+            Err(e) => return Some((e, None)),
         };
         let mut ws = model.workspace();
         if !model.config_in_collision(&self.robot, &s.q, &mut ws) {
             return None;
         }
         Some(
-            self.contact_text(&model, s)
-                .unwrap_or_else(|| "the robot is in collision".to_string()),
+            self.contact_of(&self.robot, &model, s)
+                .unwrap_or_else(|| ("the robot is in collision".to_string(), None)),
         )
     }
 
@@ -342,10 +351,38 @@ impl Scene {
         model: &CollisionModel,
         s: &GeoState,
     ) -> Option<String> {
+        self.contact_of(robot, model, s).map(|(text, _)| text)
+    }
+
+    /// The first contact in words, and the movable object not held in it, if any.
+    fn contact_of(
+        &self,
+        robot: &Robot,
+        model: &CollisionModel,
+        s: &GeoState,
+    ) -> Option<(String, Option<usize>)> {
         let mut links = vec![ctask_geom::Pose::identity(); robot.links().len()];
         ctask_geom::forward_kinematics(robot, &s.q, &mut links);
         let mut ws = model.workspace();
         let c = model.first_contact(&links, &mut ws)?;
+        // The collision world lists the fixed geometry, then the objects not held: an
+        // object's name, and its index among the movables when it is one.
+        let world_object = |o: ctask_geom::ObjectId| -> (String, Option<usize>) {
+            let fixed = self.fixed.objects().len();
+            if o.idx() < fixed {
+                return (self.fixed.objects()[o.idx()].name.clone(), None);
+            }
+            self.movables
+                .iter()
+                .zip(&s.held)
+                .enumerate()
+                .filter(|(_, (_, h))| h.is_none())
+                .nth(o.idx() - fixed)
+                .map_or_else(
+                    || ("?".to_string(), None),
+                    |(i, (m, _))| (m.name.clone(), Some(i)),
+                )
+        };
         let part = |p: ctask_geom::ContactPart| match p {
             ctask_geom::ContactPart::Link { link, .. } => {
                 format!("link `{}`", robot.link(link).name)
@@ -355,23 +392,13 @@ impl Scene {
                 None => "a held object".to_string(),
             },
             ctask_geom::ContactPart::Floor => "the floor".to_string(),
-            ctask_geom::ContactPart::World(o) => {
-                // The collision world lists the fixed geometry, then the objects not held.
-                let fixed = self.fixed.objects().len();
-                let name = if o.idx() < fixed {
-                    self.fixed.objects()[o.idx()].name.clone()
-                } else {
-                    self.movables
-                        .iter()
-                        .zip(&s.held)
-                        .filter(|(_, h)| h.is_none())
-                        .nth(o.idx() - fixed)
-                        .map_or_else(|| "?".to_string(), |(m, _)| m.name.clone())
-                };
-                format!("`{name}`")
-            }
+            ctask_geom::ContactPart::World(o) => format!("`{}`", world_object(o).0),
         };
-        Some(format!("{} touches {}", part(c.a), part(c.b)))
+        let movable = [c.a, c.b].into_iter().find_map(|p| match p {
+            ctask_geom::ContactPart::World(o) => world_object(o).1,
+            _ => None,
+        });
+        Some((format!("{} touches {}", part(c.a), part(c.b)), movable))
     }
 
     /// Every link below `link` in the kinematic tree.
@@ -684,6 +711,25 @@ pub(crate) mod tests {
             path: vec![vec![0.0, 0.0, 3.0], vec![0.0, 0.0, -3.0]],
         };
         assert!((scene.cost(&turn) - (TAU - 6.0)).abs() < 1e-12);
+    }
+
+    /// A contact names the movable object to blame (its index), a fixed one nothing: a
+    /// post cannot be moved out of the way.
+    #[test]
+    fn a_collision_blames_the_movable_object_it_touches() {
+        let (scene, s) = arm_scene();
+        assert_eq!(scene.invalid_reason(&s), None);
+        let mut on_cube = s.clone();
+        on_cube.objects[0] = Pose::translation(0.2, 0.0, 0.5);
+        let (why, blamed) = scene.invalid_reason(&on_cube).expect("in collision");
+        assert_eq!(blamed, Some(0), "{why}");
+        assert!(why.contains("`cube`"), "{why}");
+        assert_eq!(object_tag(0), ctask_core::policy::Tag(0));
+        let mut on_post = s.clone();
+        on_post.q[0] = std::f64::consts::FRAC_PI_2;
+        let (why, blamed) = scene.invalid_reason(&on_post).expect("in collision");
+        assert_eq!(blamed, None, "{why}");
+        assert!(why.contains("`post`"), "{why}");
     }
 
     #[test]

@@ -178,8 +178,12 @@ impl<D: Domain> Action<D> for Automaton<D> {
                 item: n,
             })
             .collect();
+        let seek = |o: usize, what| {
+            let (i, k, _) = ready[o];
+            self.states[i].branches[k].action.seek(what)
+        };
         let (i, k, _) =
-            ready[crate::policy::choose_focused(&mut *cx.policy, &keys, None, depths, cx.rng)];
+            ready[crate::policy::choose_action(&mut *cx.policy, &keys, &seek, depths, cx.rng)];
         let mut produced = Vec::new();
         self.states[i].branches[k].action.step(cx, &mut produced);
         for s in produced {
@@ -219,6 +223,11 @@ impl<D: Domain> Action<D> for Automaton<D> {
             .filter(|b| b.action.has_work())
             .map(|b| b.action.deepest_work(graph).unwrap_or(0))
             .max()
+    }
+
+    fn seek(&self, what: crate::policy::Seek) -> Option<ActionId> {
+        what.here(self.id)
+            .or_else(|| self.branches().find_map(|b| b.action.seek(what)))
     }
 }
 

@@ -62,6 +62,13 @@ impl<D: Domain> Action<D> for Checkpoint<D> {
             .then(|| self.child.deepest_work(graph))
             .flatten()
     }
+
+    fn seek(&self, what: crate::policy::Seek) -> Option<ActionId> {
+        if self.done && matches!(what, crate::policy::Seek::WorkAt(_)) {
+            return None;
+        }
+        what.here(self.id).or_else(|| self.child.seek(what))
+    }
 }
 
 #[cfg(test)]

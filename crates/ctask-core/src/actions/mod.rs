@@ -8,6 +8,7 @@ pub mod pddl;
 pub mod primitive;
 pub mod repetition;
 pub mod sequence;
+pub mod tagged;
 
 pub use automaton::{Automaton, AutomatonState, Branch, Target, Transition};
 pub use checkpoint::Checkpoint;
@@ -16,6 +17,7 @@ pub use pddl::PddlAction;
 pub use primitive::{EdgeSolver, Primitive};
 pub use repetition::Repetition;
 pub use sequence::Sequence;
+pub use tagged::Tagged;
 
 use crate::action::{Action, Cx, Domain};
 use crate::policy::OptionKey;
@@ -54,7 +56,8 @@ pub(crate) fn choose_child<D: Domain>(
             item: *i as u64,
         })
         .collect();
-    Some(ready[crate::policy::choose_focused(&mut *cx.policy, &keys, None, depths, cx.rng)])
+    let seek = |i: usize, what| children[ready[i]].seek(what);
+    Some(ready[crate::policy::choose_action(&mut *cx.policy, &keys, &seek, depths, cx.rng)])
 }
 
 #[cfg(test)]

@@ -51,6 +51,11 @@ impl<D: Domain> Action<D> for Parallel<D> {
     fn deepest_work(&self, graph: &crate::TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
         super::deepest_of(&self.children, graph)
     }
+
+    fn seek(&self, what: crate::policy::Seek) -> Option<ActionId> {
+        what.here(self.id)
+            .or_else(|| self.children.iter().find_map(|c| c.seek(what)))
+    }
 }
 
 #[cfg(test)]

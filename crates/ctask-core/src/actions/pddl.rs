@@ -434,6 +434,11 @@ impl<D: Domain + 'static> Action<D> for PddlAction<D> {
     fn deepest_work(&self, graph: &crate::TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
         super::deepest_of(&self.children, graph)
     }
+
+    fn seek(&self, what: crate::policy::Seek) -> Option<ActionId> {
+        what.here(self.id)
+            .or_else(|| self.children.iter().find_map(|c| c.seek(what)))
+    }
 }
 
 /// Gives the operators of `g` the costs of one start state (none: they keep theirs).

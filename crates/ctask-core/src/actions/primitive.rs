@@ -154,7 +154,7 @@ impl<D: Domain> Action<D> for Primitive<D> {
         let key = self.starts.keys[pick];
         let state = cx.graph.state(from).clone();
         let result = self.solver.solve(cx.domain, &state, cx.rng, cx.stats);
-        cx.stats.attempt(self.id, result.is_some());
+        let blame = cx.stats.attempt(self.id, result.is_some());
         self.starts.tries[pick] += 1;
         let tries = if self.solver.deterministic() {
             1
@@ -166,13 +166,27 @@ impl<D: Domain> Action<D> for Primitive<D> {
             self.starts.remove(pick);
         }
         let reached = result.map(|(to, traj)| cx.graph.add_reached(from, to, self.id, traj));
-        cx.policy.feedback(key, Attempt { from, reached });
+        cx.policy.feedback(
+            key,
+            Attempt {
+                from,
+                reached,
+                blame,
+            },
+        );
         out.extend(reached);
         true
     }
 
     fn has_work(&self) -> bool {
         !self.starts.is_empty()
+    }
+
+    fn seek(&self, what: crate::policy::Seek) -> Option<ActionId> {
+        match what {
+            crate::policy::Seek::WorkAt(s) => self.starts.option_of(s).map(|_| self.id),
+            _ => what.here(self.id),
+        }
     }
 
     fn deepest_work(&self, graph: &crate::TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {

@@ -91,6 +91,10 @@ impl<D: Domain> Action<D> for Repetition<D> {
     fn deepest_work(&self, graph: &crate::TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
         self.child.deepest_work(graph)
     }
+
+    fn seek(&self, what: crate::policy::Seek) -> Option<ActionId> {
+        what.here(self.id).or_else(|| self.child.seek(what))
+    }
 }
 
 #[cfg(test)]

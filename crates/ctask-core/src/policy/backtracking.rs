@@ -109,6 +109,7 @@ mod tests {
                 Attempt {
                     from: s(i),
                     reached: Some(s(i + 1)),
+                    blame: None,
                 },
             );
         }
@@ -121,6 +122,7 @@ mod tests {
                 Attempt {
                     from,
                     reached: None,
+                    blame: None,
                 },
             );
             backed.push(pick(&mut p, &open));
@@ -133,6 +135,7 @@ mod tests {
             Attempt {
                 from: s(0),
                 reached: Some(s(4)),
+                blame: None,
             },
         );
         assert_eq!(pick(&mut p, &open), s(4));
@@ -148,6 +151,7 @@ mod tests {
                 Attempt {
                     from: s(i),
                     reached: Some(s(i + 1)),
+                    blame: None,
                 },
             );
         }

@@ -179,6 +179,7 @@ mod tests {
             Attempt {
                 from: s(from),
                 reached: reached.map(s),
+                blame: None,
             },
         );
     }

@@ -4,7 +4,8 @@
 //! policy choosing among equally deep ones; otherwise the inner policy chooses among all. Every option stays available, so a search that finds a
 //! plan without focus still can with it; focus only orders the work.
 
-use super::{Attempt, OptionKey, Policy};
+use super::{Attempt, OptionKey, Policy, Seek};
+use crate::action::ActionId;
 use crate::graph::StateId;
 use ctask_index::rng::SeededRng;
 
@@ -59,6 +60,28 @@ impl<P: Policy> Policy for Focused<P> {
         self.inner.feedback(key, attempt);
     }
 
+    fn direct(
+        &mut self,
+        options: &[OptionKey],
+        seek: &dyn Fn(usize, Seek) -> Option<ActionId>,
+        rng: &mut SeededRng,
+    ) -> Option<usize> {
+        self.inner.direct(options, seek, rng)
+    }
+
+    fn steer(
+        &mut self,
+        options: &[OptionKey],
+        states: &[StateId],
+        rng: &mut SeededRng,
+    ) -> Option<usize> {
+        self.inner.steer(options, states, rng)
+    }
+
+    fn finished(&mut self, action: ActionId, reached: StateId) {
+        self.inner.finished(action, reached);
+    }
+
     fn focus(&self) -> f64 {
         self.focus
     }
@@ -95,6 +118,28 @@ impl Policy for Box<dyn Policy> {
 
     fn feedback(&mut self, key: OptionKey, attempt: Attempt) {
         self.as_mut().feedback(key, attempt);
+    }
+
+    fn direct(
+        &mut self,
+        options: &[OptionKey],
+        seek: &dyn Fn(usize, Seek) -> Option<ActionId>,
+        rng: &mut SeededRng,
+    ) -> Option<usize> {
+        self.as_mut().direct(options, seek, rng)
+    }
+
+    fn steer(
+        &mut self,
+        options: &[OptionKey],
+        states: &[StateId],
+        rng: &mut SeededRng,
+    ) -> Option<usize> {
+        self.as_mut().steer(options, states, rng)
+    }
+
+    fn finished(&mut self, action: ActionId, reached: StateId) {
+        self.as_mut().finished(action, reached);
     }
 
     fn focus(&self) -> f64 {

@@ -343,6 +343,7 @@ mod tests {
             Attempt {
                 from: s(from),
                 reached: reached.map(s),
+                blame: None,
             },
         );
     }

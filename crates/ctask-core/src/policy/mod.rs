@@ -3,6 +3,7 @@
 
 pub mod backtracking;
 pub mod descent;
+pub mod directed;
 pub mod focused;
 pub mod mcts;
 pub mod normalized;
@@ -10,6 +11,7 @@ pub mod random;
 
 pub use backtracking::Backtracking;
 pub use descent::MctsDescent;
+pub use directed::Directed;
 pub use focused::Focused;
 pub use mcts::Mcts;
 pub use normalized::Normalized;
@@ -27,6 +29,33 @@ pub struct OptionKey {
     pub item: u64,
 }
 
+/// An opaque name a domain gives to a thing its actions work on (the robot domain: a
+/// movable object). A failed attempt may blame one ([`Attempt::blame`]: the object that
+/// was in the way), and an action may say it works on one ([`crate::Action::seek`]), so
+/// that a policy can send the search to the action that moves what was in the way without
+/// knowing what either is.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, PartialOrd, Ord)]
+pub struct Tag(pub u32);
+
+/// What [`crate::Action::seek`] looks for.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Seek {
+    /// An action that works on the tag.
+    Tag(Tag),
+    /// The action itself.
+    Action(ActionId),
+    /// An action that could work on the state now (it is one of its open start states).
+    WorkAt(StateId),
+}
+
+impl Seek {
+    /// `Some(id)` when the action `id` is the one sought for itself (tags are a
+    /// [`crate::actions::Tagged`]'s to answer, open states a leaf action's).
+    pub fn here(self, id: ActionId) -> Option<ActionId> {
+        (self == Seek::Action(id)).then_some(id)
+    }
+}
+
 /// One attempt to extend a state: the state it started from, and the state it reached
 /// (`None` when it failed). The reached states, each with the state it came from, are the
 /// trajectory tree that learning policies keep.
@@ -34,6 +63,8 @@ pub struct OptionKey {
 pub struct Attempt {
     pub from: StateId,
     pub reached: Option<StateId>,
+    /// What a failure was blamed on, when the solver could tell.
+    pub blame: Option<Tag>,
 }
 
 impl Attempt {
@@ -80,6 +111,34 @@ pub trait Policy {
     /// action kind.
     fn feedback(&mut self, _key: OptionKey, _attempt: Attempt) {}
 
+    /// Asked before any other choice among options that are actions (the children of a
+    /// sequence, a parallel, an automaton): `seek(i, what)` is what option `i`'s action
+    /// answers to [`crate::Action::seek`]. `Some(i)` takes option `i` at once,
+    /// depth focus included; `None` (what every policy but [`Directed`] says) leaves the
+    /// choice to focus and [`Policy::choose`]. Must draw nothing from `rng` when it says
+    /// `None`, so that the other policies keep their draws.
+    fn direct(
+        &mut self,
+        _options: &[OptionKey],
+        _seek: &dyn Fn(usize, Seek) -> Option<ActionId>,
+        _rng: &mut SeededRng,
+    ) -> Option<usize> {
+        None
+    }
+
+    /// [`Policy::direct`] for options that are states to extend, asked before depth focus.
+    fn steer(
+        &mut self,
+        _options: &[OptionKey],
+        _states: &[StateId],
+        _rng: &mut SeededRng,
+    ) -> Option<usize> {
+        None
+    }
+
+    /// A tagged action ([`crate::actions::Tagged`]) reached the goal state `reached`.
+    fn finished(&mut self, _action: ActionId, _reached: StateId) {}
+
     /// The probability that an action gives a step to the option holding its deepest
     /// configuration, [`Policy::choose`] deciding only among equally deep ones (see
     /// [`Focused`]).
@@ -103,6 +162,11 @@ pub(crate) fn choose_focused(
     depths: impl Iterator<Item = Option<u32>>,
     rng: &mut SeededRng,
 ) -> usize {
+    if let Some((states, _)) = states
+        && let Some(i) = policy.steer(keys, states, rng)
+    {
+        return i;
+    }
     let focus = policy.focus();
     if focus > 0.0 && rng.uniform() < focus {
         let depths: Vec<Option<u32>> = depths.collect();
@@ -130,16 +194,32 @@ pub(crate) fn choose_focused(
     }
 }
 
+/// [`choose_focused`] among options that are actions, the policy first asked to direct
+/// the choice ([`Policy::direct`]); `seek(i, what)` asks option `i`'s action.
+pub(crate) fn choose_action(
+    policy: &mut dyn Policy,
+    keys: &[OptionKey],
+    seek: &dyn Fn(usize, Seek) -> Option<ActionId>,
+    depths: impl Iterator<Item = Option<u32>>,
+    rng: &mut SeededRng,
+) -> usize {
+    match policy.direct(keys, seek, rng) {
+        Some(i) if i < keys.len() => i,
+        _ => choose_focused(policy, keys, None, depths, rng),
+    }
+}
+
 /// The state of each option, and the first option holding a given state.
 pub(crate) type StateOptions<'a> = (&'a [StateId], &'a dyn Fn(StateId) -> Option<usize>);
 
 /// The names [`by_name`] knows, in the order a listing shows them.
-pub const NAMES: [&str; 5] = [
+pub const NAMES: [&str; 6] = [
     "random",
     "normalized",
     "backtracking",
     "mcts",
     "mcts-descent",
+    "directed",
 ];
 
 /// Builds a policy by name: one of [`NAMES`].
@@ -150,6 +230,7 @@ pub fn by_name(name: &str) -> Option<Box<dyn Policy>> {
         "backtracking" => Some(Box::new(Backtracking::default())),
         "mcts" => Some(Box::new(Mcts::default())),
         "mcts-descent" => Some(Box::new(MctsDescent::default())),
+        "directed" => Some(Box::new(Directed::new(Normalized::default()))),
         _ => None,
     }
 }
