@@ -33,8 +33,10 @@ use crate::graph::StateId;
 use ctask_index::rng::SeededRng;
 use rustc_hash::FxHashMap;
 
-/// Attempts one directive gets at most.
-pub const MAX_DIRECTED: u32 = 64;
+/// Attempts one directive gets at most: enough for a move whose placement succeeds in
+/// one draw of thirty (a crowded table), few enough that an object the action cannot move
+/// does not hold the search for long.
+pub const MAX_DIRECTED: u32 = 256;
 /// Failures of one action in a row blamed on one tag that replace a move under way.
 pub const EVIDENCE: u32 = 3;
 
