@@ -122,29 +122,7 @@ impl<P: Policy> Policy for Directed<P> {
         "directed"
     }
 
-    fn choose(&mut self, options: &[OptionKey], rng: &mut SeededRng) -> usize {
-        self.inner.choose(options, rng)
-    }
-
-    fn choose_state(
-        &mut self,
-        options: &[OptionKey],
-        states: &[StateId],
-        rng: &mut SeededRng,
-    ) -> usize {
-        self.inner.choose_state(options, states, rng)
-    }
-
-    fn choose_state_indexed(
-        &mut self,
-        options: &[OptionKey],
-        states: &[StateId],
-        option_of: &dyn Fn(StateId) -> Option<usize>,
-        rng: &mut SeededRng,
-    ) -> usize {
-        self.inner
-            .choose_state_indexed(options, states, option_of, rng)
-    }
+    forward_choices!(|s| s.inner);
 
     fn feedback(&mut self, key: OptionKey, attempt: Attempt) {
         self.inner.feedback(key, attempt);

@@ -32,55 +32,8 @@ impl<P: Policy> Policy for Focused<P> {
         self.inner.name()
     }
 
-    fn choose(&mut self, options: &[OptionKey], rng: &mut SeededRng) -> usize {
-        self.inner.choose(options, rng)
-    }
-
-    fn choose_state(
-        &mut self,
-        options: &[OptionKey],
-        states: &[StateId],
-        rng: &mut SeededRng,
-    ) -> usize {
-        self.inner.choose_state(options, states, rng)
-    }
-
-    fn choose_state_indexed(
-        &mut self,
-        options: &[OptionKey],
-        states: &[StateId],
-        option_of: &dyn Fn(StateId) -> Option<usize>,
-        rng: &mut SeededRng,
-    ) -> usize {
-        self.inner
-            .choose_state_indexed(options, states, option_of, rng)
-    }
-
-    fn feedback(&mut self, key: OptionKey, attempt: Attempt) {
-        self.inner.feedback(key, attempt);
-    }
-
-    fn direct(
-        &mut self,
-        options: &[OptionKey],
-        seek: &dyn Fn(usize, Seek) -> Option<ActionId>,
-        rng: &mut SeededRng,
-    ) -> Option<usize> {
-        self.inner.direct(options, seek, rng)
-    }
-
-    fn steer(
-        &mut self,
-        options: &[OptionKey],
-        states: &[StateId],
-        rng: &mut SeededRng,
-    ) -> Option<usize> {
-        self.inner.steer(options, states, rng)
-    }
-
-    fn finished(&mut self, action: ActionId, reached: StateId) {
-        self.inner.finished(action, reached);
-    }
+    forward_choices!(|s| s.inner);
+    forward_hearing!(|s| s.inner);
 
     fn focus(&self) -> f64 {
         self.focus
@@ -92,55 +45,8 @@ impl Policy for Box<dyn Policy> {
         self.as_ref().name()
     }
 
-    fn choose(&mut self, options: &[OptionKey], rng: &mut SeededRng) -> usize {
-        self.as_mut().choose(options, rng)
-    }
-
-    fn choose_state(
-        &mut self,
-        options: &[OptionKey],
-        states: &[StateId],
-        rng: &mut SeededRng,
-    ) -> usize {
-        self.as_mut().choose_state(options, states, rng)
-    }
-
-    fn choose_state_indexed(
-        &mut self,
-        options: &[OptionKey],
-        states: &[StateId],
-        option_of: &dyn Fn(StateId) -> Option<usize>,
-        rng: &mut SeededRng,
-    ) -> usize {
-        self.as_mut()
-            .choose_state_indexed(options, states, option_of, rng)
-    }
-
-    fn feedback(&mut self, key: OptionKey, attempt: Attempt) {
-        self.as_mut().feedback(key, attempt);
-    }
-
-    fn direct(
-        &mut self,
-        options: &[OptionKey],
-        seek: &dyn Fn(usize, Seek) -> Option<ActionId>,
-        rng: &mut SeededRng,
-    ) -> Option<usize> {
-        self.as_mut().direct(options, seek, rng)
-    }
-
-    fn steer(
-        &mut self,
-        options: &[OptionKey],
-        states: &[StateId],
-        rng: &mut SeededRng,
-    ) -> Option<usize> {
-        self.as_mut().steer(options, states, rng)
-    }
-
-    fn finished(&mut self, action: ActionId, reached: StateId) {
-        self.as_mut().finished(action, reached);
-    }
+    forward_choices!(|s| s.as_mut());
+    forward_hearing!(|s| s.as_mut());
 
     fn focus(&self) -> f64 {
         self.as_ref().focus()

@@ -1,6 +1,75 @@
 //! Edge-selection policies (thesis §2.2 item 2): which of the options an action has (a
 //! child to step, a start state to extend) to work on next.
 
+/// Forwards [`Policy::choose`], [`Policy::choose_state`] and
+/// [`Policy::choose_state_indexed`] to an inner policy: `forward_choices!(|s| s.inner)`
+/// inside a decorator's `impl Policy`.
+macro_rules! forward_choices {
+    (|$s:ident| $inner:expr) => {
+        fn choose(&mut self, options: &[OptionKey], rng: &mut SeededRng) -> usize {
+            let $s = self;
+            $inner.choose(options, rng)
+        }
+
+        fn choose_state(
+            &mut self,
+            options: &[OptionKey],
+            states: &[StateId],
+            rng: &mut SeededRng,
+        ) -> usize {
+            let $s = self;
+            $inner.choose_state(options, states, rng)
+        }
+
+        fn choose_state_indexed(
+            &mut self,
+            options: &[OptionKey],
+            states: &[StateId],
+            option_of: &dyn Fn(StateId) -> Option<usize>,
+            rng: &mut SeededRng,
+        ) -> usize {
+            let $s = self;
+            $inner.choose_state_indexed(options, states, option_of, rng)
+        }
+    };
+}
+
+/// Forwards what a policy hears and is asked besides choosing ([`Policy::feedback`],
+/// [`Policy::direct`], [`Policy::steer`], [`Policy::finished`]) to an inner policy.
+macro_rules! forward_hearing {
+    (|$s:ident| $inner:expr) => {
+        fn feedback(&mut self, key: OptionKey, attempt: Attempt) {
+            let $s = self;
+            $inner.feedback(key, attempt);
+        }
+
+        fn direct(
+            &mut self,
+            options: &[OptionKey],
+            seek: &dyn Fn(usize, Seek) -> Option<ActionId>,
+            rng: &mut SeededRng,
+        ) -> Option<usize> {
+            let $s = self;
+            $inner.direct(options, seek, rng)
+        }
+
+        fn steer(
+            &mut self,
+            options: &[OptionKey],
+            states: &[StateId],
+            rng: &mut SeededRng,
+        ) -> Option<usize> {
+            let $s = self;
+            $inner.steer(options, states, rng)
+        }
+
+        fn finished(&mut self, action: ActionId, reached: StateId) {
+            let $s = self;
+            $inner.finished(action, reached);
+        }
+    };
+}
+
 pub mod backtracking;
 pub mod descent;
 pub mod directed;
