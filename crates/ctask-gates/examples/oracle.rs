@@ -1,9 +1,18 @@
-//! A lower bound for every policy in the gate world: a planner that knows, on each wall,
-//! the heights from which the last wall can still be reached, and always extends the
-//! newest state, keeping only samples that land there. It wastes no sample on a dead end,
-//! so its iterations per trial are what the luck of sampling alone costs.
+//! What knowing the gates is worth: three figures no learning policy is expected to beat.
 //!
-//! `cargo run --release -p ctask-gates --example oracle -- WALLS WORLDS STEP SEED`
+//! - `bound`: a lower bound on every policy's expected iterations. Until a draw from the
+//!   start lands on a height of wall 1 from which the last wall can be reached, nothing
+//!   drawn later can lead to a solution, so that first useful state costs a geometric
+//!   number of draws, and every further wall at least one more.
+//! - `cheapest to finish first`: a planner that knows the useful heights and the expected
+//!   draws still needed from each (dynamic programming over a grid of heights), keeps every
+//!   useful state it reaches and always draws from the one cheapest to finish from.
+//! - `oracle`: a planner that knows the useful heights and always extends the newest state.
+//!
+//! `cargo run --release -p ctask-gates --example oracle -- WALLS WORLDS STEP SEED [BUDGET [RUNS]]`
+//!
+//! With RUNS, the cheapest-first planner runs that many times a world and its figures are
+//! over each world's mean.
 
 use ctask_gates::{Spec, World, world_seed};
 use ctask_index::rng::SeededRng;
@@ -34,6 +43,128 @@ fn alive(world: &World) -> Vec<Vec<(f64, f64)>> {
     out
 }
 
+/// The chance that one draw from height `p` lands in `set`: U[p − c, p + c] clipped to
+/// [0, 1], so the parts of the window below 0 and above 1 land on 0 and on 1.
+fn chance(set: &[(f64, f64)], p: f64, c: f64) -> f64 {
+    let mut v: Vec<(f64, f64)> = set.to_vec();
+    v.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (lo, hi) = ((p - c).max(0.0), (p + c).min(1.0));
+    let (mut covered, mut end) = (0.0, f64::NEG_INFINITY);
+    for (a, b) in v {
+        let (a, b) = (a.max(lo).max(end), b.min(hi));
+        if a < b {
+            covered += b - a;
+            end = b;
+        }
+    }
+    let has = |q: f64| set.iter().any(|&(a, b)| a <= q && q <= b);
+    let mut mass = covered;
+    if p - c < 0.0 && has(0.0) {
+        mass += c - p;
+    }
+    if p + c > 1.0 && has(1.0) {
+        mass += p + c - 1.0;
+    }
+    mass / (2.0 * c)
+}
+
+/// A lower bound on any policy's expected iterations in `world` with budget `budget`
+/// (an unsolved trial counted as budget + 1): until a draw from the start lands on a
+/// height of wall 1 from which the last wall can be reached, no state of any later wall
+/// can lead to a solution (a state's successors can only reach what it can), so the first
+/// useful state costs a geometric number of draws from the start, and every later wall at
+/// least one more.
+fn bound(world: &World, alive: &[Vec<(f64, f64)>], budget: f64) -> f64 {
+    let p = chance(&alive[0], world.start, world.step);
+    let k = (world.walls.len() - 1) as f64;
+    let m = budget + 1.0;
+    // E[min(G + k, m)] for G geometric on 1, 2, … with success chance p.
+    (k + 1.0) + (1.0 - p) * (1.0 - (1.0 - p).powf(m - 1.0 - k)) / p
+}
+
+/// Heights on a grid of `BINS` per wall, for the expected cost to go.
+const BINS: usize = 2000;
+
+/// The expected draws still needed from a state at height `h` on wall `w` when every draw
+/// is made from the newest useful state: 1 / chance of landing on a useful height of the
+/// next wall, plus the mean cost to go from where it lands (dynamic programming over a
+/// grid, from the last wall back): `cost[w][bin]` for a state on wall `w`, 0 on the last.
+fn cost_to_go(world: &World, alive: &[Vec<(f64, f64)>]) -> Vec<Vec<f64>> {
+    let n = world.walls.len();
+    let c = world.step;
+    let at = |i: usize| (i as f64 + 0.5) / BINS as f64;
+    let mut cost = vec![vec![f64::INFINITY; BINS]; n];
+    cost[n - 1] = vec![0.0; BINS];
+    for w in (0..n - 1).rev() {
+        for i in 0..BINS {
+            cost[w][i] = landing_cost(&alive[w + 1], &cost[w + 1], at(i), c);
+        }
+    }
+    cost
+}
+
+/// The expected draws to finish from height `h` whose draws land on the wall with useful
+/// heights `next` and cost to go `next_cost`.
+fn landing_cost(next: &[(f64, f64)], next_cost: &[f64], h: f64, c: f64) -> f64 {
+    let at = |i: usize| (i as f64 + 0.5) / BINS as f64;
+    let inside = |q: f64| next.iter().any(|&(a, b)| a <= q && q <= b);
+    let p = chance(next, h, c);
+    if p <= 0.0 {
+        return f64::INFINITY;
+    }
+    let (lo, hi) = ((h - c).max(0.0), (h + c).min(1.0));
+    let (b0, b1) = (
+        (lo * BINS as f64) as usize,
+        ((hi * BINS as f64) as usize).min(BINS - 1),
+    );
+    let (mut sum, mut k) = (0.0, 0usize);
+    for (j, &cj) in next_cost.iter().enumerate().take(b1 + 1).skip(b0) {
+        if inside(at(j)) && cj.is_finite() {
+            sum += cj;
+            k += 1;
+        }
+    }
+    if k > 0 {
+        1.0 / p + sum / k as f64
+    } else {
+        1.0 / p
+    }
+}
+
+/// A planner that knows the useful heights and their cost to go, and always draws from the
+/// reached state that is cheapest to finish from.
+fn cheapest_first(
+    world: &World,
+    alive: &[Vec<(f64, f64)>],
+    cost: &[Vec<f64>],
+    rng: &mut SeededRng,
+    budget: u64,
+) -> u64 {
+    let bin = |q: f64| ((q * BINS as f64) as usize).min(BINS - 1);
+    let n = world.walls.len();
+    let c = world.step;
+    // (wall of the state + 1, height, cost to go); the start is wall 0.
+    let start_cost = landing_cost(&alive[0], &cost[0], world.start, c);
+    let mut states = vec![(0usize, world.start, start_cost)];
+    let mut its = 0u64;
+    while its < budget {
+        let &(w, h, _) = states
+            .iter()
+            .min_by(|a, b| a.2.total_cmp(&b.2))
+            .expect("the start");
+        its += 1;
+        let q = rng.range(h - c, h + c).clamp(0.0, 1.0);
+        if alive[w].iter().any(|&(a, b)| a <= q && q <= b) {
+            if w + 1 == n {
+                return its;
+            }
+            let cq = cost[w][bin(q)];
+            states.push((w + 1, q, if cq.is_finite() { cq } else { 1e12 }));
+        }
+    }
+    budget + 1
+}
+
 fn main() {
     let args: Vec<f64> = std::env::args()
         .skip(1)
@@ -45,10 +176,20 @@ fn main() {
         step: arg(2, 0.3),
     };
     let (worlds, seed) = (arg(1, 200.0) as u64, arg(3, 1.0) as u64);
-    let mut its = Vec::new();
+    let budget = arg(4, 10_000.0);
+    let reps = arg(5, 1.0) as u64;
+    let (mut its, mut bounds, mut cheap) = (Vec::new(), Vec::new(), Vec::new());
     for i in 0..worlds {
         let world = spec.generate(world_seed(seed, i)).expect("feasible").world;
         let alive = alive(&world);
+        bounds.push(bound(&world, &alive, budget));
+        let cost = cost_to_go(&world, &alive);
+        let mut sum = 0.0;
+        for r in 0..reps {
+            let mut rng = SeededRng::new(world_seed(seed ^ 0xC0575 ^ (r << 32), i));
+            sum += cheapest_first(&world, &alive, &cost, &mut rng, budget as u64) as f64;
+        }
+        cheap.push(sum / reps as f64);
         let inside = |w: usize, q: f64| alive[w].iter().any(|&(a, b)| a <= q && q <= b);
         let mut rng = SeededRng::new(world_seed(seed ^ 0x5EED, i));
         let (mut h, mut n) = (world.start, 0u64);
@@ -67,6 +208,19 @@ fn main() {
     let mean = its.iter().sum::<f64>() / its.len() as f64;
     let var = its.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / its.len() as f64;
     its.sort_by(f64::total_cmp);
+    println!(
+        "bound for any policy (budget {budget}): mean {:.1}",
+        bounds.iter().sum::<f64>() / bounds.len() as f64
+    );
+    let cheap_mean = cheap.iter().sum::<f64>() / cheap.len() as f64;
+    let cheap_var =
+        cheap.iter().map(|x| (x - cheap_mean).powi(2)).sum::<f64>() / cheap.len() as f64;
+    cheap.sort_by(f64::total_cmp);
+    println!(
+        "cheapest to finish first: mean {cheap_mean:.1} sigma {:.1} median {}",
+        cheap_var.sqrt(),
+        cheap[cheap.len() / 2]
+    );
     println!(
         "oracle: walls {} worlds {worlds} step {}: mean {mean:.1} sigma {:.1} median {}",
         spec.walls,
