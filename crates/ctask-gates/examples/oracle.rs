@@ -1,9 +1,9 @@
 //! What knowing the gates is worth: three figures no learning policy is expected to beat.
 //!
-//! - `bound`: a lower bound on every policy's expected iterations. Until a draw from the
-//!   start lands on a height of wall 1 from which the last wall can be reached, nothing
-//!   drawn later can lead to a solution, so that first useful state costs a geometric
-//!   number of draws, and every further wall at least one more.
+//! - `bound`: a lower bound on every policy's expected iterations. A useful state (one from
+//!   which the last wall can be reached) on a wall can only come from a useful state on
+//!   the wall before, with at most the best chance any such state has, so the first
+//!   useful state on the last wall costs at least a sum of geometric draws, one a wall.
 //! - `cheapest to finish first`: a planner that knows the useful heights and the expected
 //!   draws still needed from each (dynamic programming over a grid of heights), keeps every
 //!   useful state it reaches and always draws from the one cheapest to finish from.
@@ -69,17 +69,61 @@ fn chance(set: &[(f64, f64)], p: f64, c: f64) -> f64 {
 }
 
 /// A lower bound on any policy's expected iterations in `world` with budget `budget`
-/// (an unsolved trial counted as budget + 1): until a draw from the start lands on a
-/// height of wall 1 from which the last wall can be reached, no state of any later wall
-/// can lead to a solution (a state's successors can only reach what it can), so the first
-/// useful state costs a geometric number of draws from the start, and every later wall at
-/// least one more.
+/// (an unsolved trial counted as budget + 1). A state from which the last wall cannot be
+/// reached has no successor from which it can, so until some useful state stands on wall
+/// i, only draws from useful states on wall i − 1 can put one there, and each succeeds with
+/// at most the best chance `m_i` any useful reachable height of wall i − 1 has (the start
+/// for wall 1). The first iteration with a useful state on the last wall therefore comes
+/// no sooner, in distribution, than a sum of independent geometric draws with chances
+/// `m_1 … m_W`; the bound is that sum's expectation, capped at budget + 1.
 fn bound(world: &World, alive: &[Vec<(f64, f64)>], budget: f64) -> f64 {
-    let p = chance(&alive[0], world.start, world.step);
-    let k = (world.walls.len() - 1) as f64;
-    let m = budget + 1.0;
-    // E[min(G + k, m)] for G geometric on 1, 2, … with success chance p.
-    (k + 1.0) + (1.0 - p) * (1.0 - (1.0 - p).powf(m - 1.0 - k)) / p
+    let c = world.step;
+    let reach = world.reachable();
+    let mut best = vec![chance(&alive[0], world.start, c)];
+    for w in 1..world.walls.len() {
+        // The useful reachable heights of the wall before.
+        let mut from = Vec::new();
+        for &(a, b) in &reach[w - 1] {
+            for &(x, y) in &alive[w - 1] {
+                if a.max(x) <= b.min(y) {
+                    from.push((a.max(x), b.min(y)));
+                }
+            }
+        }
+        // The chance is piecewise linear in the height, so its maximum over an interval
+        // lies at an end or at a corner: where the window's edge meets a useful interval's
+        // end or the edge of [0, 1].
+        let mut at: Vec<f64> = from.iter().flat_map(|&(a, b)| [a, b]).collect();
+        for &(a, b) in &alive[w] {
+            at.extend([a - c, a + c, b - c, b + c]);
+        }
+        at.extend([c, 1.0 - c]);
+        let m = at
+            .into_iter()
+            .filter(|&h| from.iter().any(|&(a, b)| a <= h && h <= b))
+            .map(|h| chance(&alive[w], h, c))
+            .fold(0.0, f64::max);
+        best.push(m);
+    }
+    // P(S = n) for the sum S of the geometric draws so far, n = 0 … budget + 1.
+    let top = budget as usize + 1;
+    let mut pmf = vec![0.0; top + 1];
+    pmf[0] = 1.0;
+    for &m in &best {
+        let mut next = vec![0.0; top + 1];
+        for n in 1..=top {
+            next[n] = (1.0 - m) * next[n - 1] + m * pmf[n - 1];
+        }
+        pmf = next;
+    }
+    // E[min(S, budget + 1)] = Σ over n below budget + 1 of P(S > n).
+    let mut below = 0.0;
+    let mut sum = 0.0;
+    for &p in pmf.iter().take(top) {
+        below += p;
+        sum += 1.0 - below;
+    }
+    sum
 }
 
 /// Heights on a grid of `BINS` per wall, for the expected cost to go.
