@@ -4,7 +4,7 @@
 //! satisfies it. Without a constraint it is RRT-Connect with short, stepwise extensions.
 
 use crate::grow::{Phase, bidirectional};
-use crate::planner::{Planner, Problem, Solution, Status, usable_endpoints};
+use crate::planner::{Planner, Problem, Solution, Status, or_fail, usable_endpoints};
 use crate::space::StateSpace;
 use crate::space_info::SpaceInfo;
 use crate::termination::Termination;
@@ -124,10 +124,7 @@ impl<S: StateSpace> Planner<S> for CBiRrt<'_> {
         rng: &mut SeededRng,
     ) -> Solution {
         let mut stop = term.start();
-        let (starts, goals) = match usable_endpoints(si, problem) {
-            Ok(e) => e,
-            Err(status) => return Solution::failed(status, si.stats),
-        };
+        let (starts, goals) = or_fail!(si, usable_endpoints(si, problem));
         // Every endpoint must satisfy the constraint, or no path of the manifold joins them.
         let on = |c: &mut Option<&mut dyn Constraint>, s: &[f64]| match c.as_deref_mut() {
             Some(c) => {

@@ -109,6 +109,18 @@ pub trait Planner<S: StateSpace> {
     fn clear(&mut self) {}
 }
 
+/// The value of a `Result<_, Status>`, or else a return from the enclosing `solve` with a
+/// failed solution of that status and the counters of `si`.
+macro_rules! or_fail {
+    ($si:expr, $result:expr) => {
+        match $result {
+            Ok(value) => value,
+            Err(status) => return $crate::planner::Solution::failed(status, $si.stats),
+        }
+    };
+}
+pub(crate) use or_fail;
+
 /// The extension range of a tree planner: the configured one, or a fifth of the space's
 /// largest extent; anything not a positive number is bad input.
 pub(crate) fn extension_range<S: StateSpace>(

@@ -5,7 +5,7 @@
 //! goal share a component, and returns the shortest roadmap path (Dijkstra).
 
 use crate::nn::KdTree;
-use crate::planner::{Planner, Problem, Solution, usable_endpoints};
+use crate::planner::{Planner, Problem, Solution, or_fail, usable_endpoints};
 use crate::space::StateSpace;
 use crate::space_info::SpaceInfo;
 use crate::termination::Termination;
@@ -168,10 +168,7 @@ impl<S: StateSpace> Planner<S> for Prm {
         rng: &mut SeededRng,
     ) -> Solution {
         let mut stop = term.start();
-        let (starts, goals) = match usable_endpoints(si, problem) {
-            Ok(e) => e,
-            Err(status) => return Solution::failed(status, si.stats),
-        };
+        let (starts, goals) = or_fail!(si, usable_endpoints(si, problem));
         if self.dim != si.space.dim() {
             // A roadmap from another space is useless here.
             <Prm as Planner<S>>::clear(self);

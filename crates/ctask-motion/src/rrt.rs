@@ -3,7 +3,7 @@
 //! an extension lands exactly on a goal.
 
 use crate::grow::{Grow, grow};
-use crate::planner::{Planner, Problem, Solution, extension_range, usable_endpoints};
+use crate::planner::{Planner, Problem, Solution, extension_range, or_fail, usable_endpoints};
 use crate::space::StateSpace;
 use crate::space_info::SpaceInfo;
 use crate::termination::Termination;
@@ -50,14 +50,8 @@ impl<S: StateSpace> Planner<S> for Rrt {
         rng: &mut SeededRng,
     ) -> Solution {
         let mut stop = term.start();
-        let (starts, goals) = match usable_endpoints(si, problem) {
-            Ok(e) => e,
-            Err(status) => return Solution::failed(status, si.stats),
-        };
-        let range = match extension_range(self.config.range, si) {
-            Ok(r) => r,
-            Err(status) => return Solution::failed(status, si.stats),
-        };
+        let (starts, goals) = or_fail!(si, usable_endpoints(si, problem));
+        let range = or_fail!(si, extension_range(self.config.range, si));
         let dim = si.space.dim();
         let mut tree = Tree::rooted(si.space, &problem.starts, &starts);
         si.stats.nodes += starts.len() as u64;

@@ -4,7 +4,7 @@
 //! The trees swap roles every iteration.
 
 use crate::grow::{Grow, Phase, bidirectional, grow};
-use crate::planner::{Planner, Problem, Solution, extension_range, usable_endpoints};
+use crate::planner::{Planner, Problem, Solution, extension_range, or_fail, usable_endpoints};
 use crate::space::StateSpace;
 use crate::space_info::SpaceInfo;
 use crate::termination::Termination;
@@ -42,14 +42,8 @@ impl<S: StateSpace> Planner<S> for RrtConnect {
         rng: &mut SeededRng,
     ) -> Solution {
         let mut stop = term.start();
-        let (starts, goals) = match usable_endpoints(si, problem) {
-            Ok(e) => e,
-            Err(status) => return Solution::failed(status, si.stats),
-        };
-        let range = match extension_range(self.config.range, si) {
-            Ok(r) => r,
-            Err(status) => return Solution::failed(status, si.stats),
-        };
+        let (starts, goals) = or_fail!(si, usable_endpoints(si, problem));
+        let range = or_fail!(si, extension_range(self.config.range, si));
         let ta = Tree::rooted(si.space, &problem.starts, &starts);
         let tb = Tree::rooted(si.space, &problem.goals, &goals);
         si.stats.nodes += (starts.len() + goals.len()) as u64;
