@@ -158,22 +158,19 @@ impl KdTree {
         (best.1 != u32::MAX).then_some((best.1, best.0))
     }
 
-    fn search<S: StateSpace>(
+    fn search<S: StateSpace, K: Keep>(
         &self,
         n: usize,
         space: &S,
         states: &[f64],
         q: &[f64],
-        best: &mut (f64, u32),
+        keep: &mut K,
     ) {
         match &self.nodes[n] {
             Node::Leaf(items) => {
                 for &i in items {
                     let s = &states[i as usize * self.dim..(i as usize + 1) * self.dim];
-                    let d = space.distance(q, s);
-                    if d < best.0 {
-                        *best = (d, i);
-                    }
+                    keep.offer(space.distance(q, s), i);
                 }
             }
             Node::Split {
@@ -189,9 +186,9 @@ impl KdTree {
                 } else {
                     (*right, *left)
                 };
-                self.search(near as usize, space, states, q, best);
-                if weight * diff.abs() < best.0 {
-                    self.search(far as usize, space, states, q, best);
+                self.search(near as usize, space, states, q, keep);
+                if weight * diff.abs() < keep.bound() {
+                    self.search(far as usize, space, states, q, keep);
                 }
             }
         }
@@ -208,56 +205,51 @@ impl KdTree {
     ) {
         out.clear();
         if k > 0 {
-            self.search_k(0, space, states, q, k, out);
+            self.search(0, space, states, q, &mut KNearest { k, out });
+        }
+    }
+}
+
+/// What a search keeps of the points it meets: the distance a point or a subtree must beat to
+/// matter, and each point met with its distance.
+trait Keep {
+    fn bound(&self) -> f64;
+    fn offer(&mut self, d: f64, i: u32);
+}
+
+/// The nearest point met: its distance and id.
+impl Keep for (f64, u32) {
+    fn bound(&self) -> f64 {
+        self.0
+    }
+
+    fn offer(&mut self, d: f64, i: u32) {
+        if d < self.0 {
+            *self = (d, i);
+        }
+    }
+}
+
+/// The `k` nearest points met, nearest first.
+struct KNearest<'a> {
+    k: usize,
+    out: &'a mut Vec<(f64, u32)>,
+}
+
+impl Keep for KNearest<'_> {
+    fn bound(&self) -> f64 {
+        if self.out.len() < self.k {
+            f64::INFINITY
+        } else {
+            self.out[self.out.len() - 1].0
         }
     }
 
-    fn search_k<S: StateSpace>(
-        &self,
-        n: usize,
-        space: &S,
-        states: &[f64],
-        q: &[f64],
-        k: usize,
-        out: &mut Vec<(f64, u32)>,
-    ) {
-        let worst = |out: &Vec<(f64, u32)>| {
-            if out.len() < k {
-                f64::INFINITY
-            } else {
-                out[out.len() - 1].0
-            }
-        };
-        match &self.nodes[n] {
-            Node::Leaf(items) => {
-                for &i in items {
-                    let s = &states[i as usize * self.dim..(i as usize + 1) * self.dim];
-                    let d = space.distance(q, s);
-                    if d < worst(out) {
-                        let pos = out.partition_point(|e| e.0 <= d);
-                        out.insert(pos, (d, i));
-                        out.truncate(k);
-                    }
-                }
-            }
-            Node::Split {
-                axis,
-                weight,
-                value,
-                left,
-                right,
-            } => {
-                let diff = q[*axis] - value;
-                let (near, far) = if diff <= 0.0 {
-                    (*left, *right)
-                } else {
-                    (*right, *left)
-                };
-                self.search_k(near as usize, space, states, q, k, out);
-                if weight * diff.abs() < worst(out) {
-                    self.search_k(far as usize, space, states, q, k, out);
-                }
-            }
+    fn offer(&mut self, d: f64, i: u32) {
+        if d < self.bound() {
+            let pos = self.out.partition_point(|e| e.0 <= d);
+            self.out.insert(pos, (d, i));
+            self.out.truncate(self.k);
         }
     }
 }
