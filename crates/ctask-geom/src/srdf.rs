@@ -462,35 +462,8 @@ impl Srdf {
     /// with collision geometry, except those the file disables. A disabled pair naming a
     /// link the robot lacks disables nothing ([`Srdf::check`] reports it).
     pub fn self_pairs(&self, robot: &Robot) -> Vec<(LinkId, LinkId)> {
-        let by_name: HashMap<&str, usize> = robot
-            .links()
-            .iter()
-            .enumerate()
-            .map(|(i, l)| (l.name.as_str(), i))
-            .collect();
-        let disabled: HashSet<(usize, usize)> = self
-            .disabled_collisions
-            .iter()
-            .filter_map(|p| {
-                let (a, b) = (
-                    *by_name.get(p.link1.as_str())?,
-                    *by_name.get(p.link2.as_str())?,
-                );
-                Some((a.min(b), a.max(b)))
-            })
-            .collect();
-        let shaped: Vec<usize> = (0..robot.links().len())
-            .filter(|&l| !robot.links()[l].geometry.is_empty())
-            .collect();
-        let mut pairs = Vec::new();
-        for (k, &a) in shaped.iter().enumerate() {
-            for &b in &shaped[k + 1..] {
-                if !disabled.contains(&(a, b)) {
-                    pairs.push((LinkId::from_idx(a), LinkId::from_idx(b)));
-                }
-            }
-        }
-        pairs
+        let each_alone: Vec<usize> = (0..robot.links().len()).collect();
+        self.pairs_between_bodies(robot, &each_alone)
     }
 
     /// The link pairs of `robot` tested for self-collision as pinocchio (and so VAMP, whose
@@ -514,6 +487,12 @@ impl Srdf {
             }
             *b = at.idx();
         }
+        self.pairs_between_bodies(robot, &body)
+    }
+
+    /// The pairs of distinct links of `robot` with collision geometry whose bodies (`body`
+    /// of each link index) differ and are not disabled by a pair of links of the file.
+    fn pairs_between_bodies(&self, robot: &Robot, body: &[usize]) -> Vec<(LinkId, LinkId)> {
         let by_name: HashMap<&str, usize> = robot
             .links()
             .iter()
@@ -529,7 +508,7 @@ impl Srdf {
                 Some((a.min(b), a.max(b)))
             })
             .collect();
-        let shaped: Vec<usize> = (0..n)
+        let shaped: Vec<usize> = (0..robot.links().len())
             .filter(|&l| !robot.links()[l].geometry.is_empty())
             .collect();
         let mut pairs = Vec::new();
