@@ -751,10 +751,18 @@ impl RobotBuilder {
 mod tests {
     use super::*;
 
-    fn z() -> JointKind {
-        JointKind::Revolute {
-            axis: Vector3::z_axis(),
-        }
+    /// Joins `parent` to `child` by `name`, a hinge about z with the limits `lo..hi`.
+    fn hinge(b: &mut RobotBuilder, name: &str, parent: &str, child: &str, lo: f64, hi: f64) {
+        b.joint(
+            name,
+            JointKind::Revolute {
+                axis: Vector3::z_axis(),
+            },
+            parent,
+            child,
+            Pose::identity(),
+            vec![VarLimit::new(lo, hi)],
+        );
     }
 
     #[test]
@@ -762,22 +770,8 @@ mod tests {
         let mut b = RobotBuilder::new("r");
         b.link("base").link("a").link("b");
         // Added child-first on purpose.
-        b.joint(
-            "j2",
-            z(),
-            "a",
-            "b",
-            Pose::identity(),
-            vec![VarLimit::new(-1.0, 1.0)],
-        );
-        b.joint(
-            "j1",
-            z(),
-            "base",
-            "a",
-            Pose::identity(),
-            vec![VarLimit::new(-1.0, 1.0)],
-        );
+        hinge(&mut b, "j2", "a", "b", -1.0, 1.0);
+        hinge(&mut b, "j1", "base", "a", -1.0, 1.0);
         let r = b.build().expect("a chain is a tree");
         assert_eq!(r.joints()[0].name, "j1");
         assert_eq!(r.joints()[1].name, "j2");
@@ -789,34 +783,13 @@ mod tests {
     fn inverted_limits_and_cycles_are_errors() {
         let mut b = RobotBuilder::new("r");
         b.link("base").link("a");
-        b.joint(
-            "j",
-            z(),
-            "base",
-            "a",
-            Pose::identity(),
-            vec![VarLimit::new(1.0, -1.0)],
-        );
+        hinge(&mut b, "j", "base", "a", 1.0, -1.0);
         assert!(matches!(b.build(), Err(ModelError::BadLimits { .. })));
 
         let mut b = RobotBuilder::new("r");
         b.link("a").link("b");
-        b.joint(
-            "j1",
-            z(),
-            "a",
-            "b",
-            Pose::identity(),
-            vec![VarLimit::new(-1.0, 1.0)],
-        );
-        b.joint(
-            "j2",
-            z(),
-            "b",
-            "a",
-            Pose::identity(),
-            vec![VarLimit::new(-1.0, 1.0)],
-        );
+        hinge(&mut b, "j1", "a", "b", -1.0, 1.0);
+        hinge(&mut b, "j2", "b", "a", -1.0, 1.0);
         assert!(matches!(b.build(), Err(ModelError::NotATree { .. })));
 
         let mut b = RobotBuilder::new("r");
