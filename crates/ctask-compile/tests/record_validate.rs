@@ -46,11 +46,7 @@ fn scene() -> Scene {
         "world",
         "base_link",
         Pose::identity(),
-        vec![
-            VarLimit::new(-5.0, 5.0),
-            VarLimit::new(-5.0, 5.0),
-            VarLimit::angle(),
-        ],
+        VarLimit::planar(5.0),
     );
     b.joint(
         "lift",

@@ -843,14 +843,13 @@ mod tests {
         let mut b = RobotBuilder::new("cart");
         b.link("world").link("body");
         b.geometry("body", Shape::cuboid(0.5, 0.5, 0.5), Pose::identity());
-        let xy = VarLimit::new(-5.0, 5.0);
         b.joint(
             "base",
             JointKind::Planar,
             "world",
             "body",
             Pose::identity(),
-            vec![xy, xy, VarLimit::angle()],
+            VarLimit::planar(5.0),
         );
         let cart = b.build().expect("valid cart");
         let mut w = World::new();

@@ -267,11 +267,7 @@ mod tests {
             "world",
             "base",
             Pose::identity(),
-            vec![
-                VarLimit::new(-5.0, 5.0),
-                VarLimit::new(-5.0, 5.0),
-                VarLimit::angle(),
-            ],
+            VarLimit::planar(5.0),
         );
         let z = JointKind::Revolute {
             axis: Vector3::z_axis(),
@@ -337,11 +333,7 @@ mod tests {
             "a",
             "b",
             tilted,
-            vec![
-                VarLimit::new(-5.0, 5.0),
-                VarLimit::new(-5.0, 5.0),
-                VarLimit::angle(),
-            ],
+            VarLimit::planar(5.0),
         );
         b.joint(
             "x",

@@ -98,6 +98,16 @@ impl VarLimit {
         }
     }
 
+    /// The three variables of a planar joint free to turn anywhere on the square
+    /// `[-half, half]²` of its parent's floor: x, y and the heading.
+    pub fn planar(half: f64) -> Vec<VarLimit> {
+        vec![
+            VarLimit::new(-half, half),
+            VarLimit::new(-half, half),
+            VarLimit::angle(),
+        ]
+    }
+
     #[inline]
     pub fn contains(&self, v: f64) -> bool {
         // NaN fails both comparisons and is therefore never inside.

@@ -1099,11 +1099,7 @@ pub fn robot_from_urdf(u: &Urdf, options: &UrdfOptions) -> Result<Robot, UrdfErr
             "world",
             &u.links[0].name,
             Pose::identity(),
-            vec![
-                VarLimit::new(-100.0, 100.0),
-                VarLimit::new(-100.0, 100.0),
-                VarLimit::angle(),
-            ],
+            VarLimit::planar(100.0),
         );
     }
     b.build().map_err(UrdfError::Model)

@@ -695,11 +695,7 @@ pub(crate) mod tests {
             "world",
             "base",
             Pose::identity(),
-            vec![
-                VarLimit::new(-5.0, 5.0),
-                VarLimit::new(-5.0, 5.0),
-                VarLimit::angle(),
-            ],
+            VarLimit::planar(5.0),
         );
         b.group("base", &["b"]);
         let robot = b.build().expect("a planar base is well-formed");

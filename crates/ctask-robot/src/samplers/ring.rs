@@ -122,11 +122,7 @@ mod tests {
             "world",
             "base",
             Pose::new(Vector3::new(0.5, -0.2, 0.0), Vector3::z() * 0.4),
-            vec![
-                VarLimit::new(-4.0, 4.0),
-                VarLimit::new(-4.0, 4.0),
-                VarLimit::angle(),
-            ],
+            VarLimit::planar(4.0),
         );
         b.joint(
             "lift",
