@@ -330,13 +330,9 @@ impl GeoCond {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::predicates::tests::table_scene;
+    use crate::predicates::tests::{e, entities, table_scene};
     use crate::scene::Held;
     use ctask_geom::Pose;
-
-    fn e(scene: &Scene, name: &str) -> EntityRef {
-        scene.entity(name).expect("a test entity")
-    }
 
     /// Extern predicates of a test program: `is_cube(x)` by name.
     #[derive(Debug)]
@@ -370,12 +366,7 @@ mod tests {
     #[test]
     fn evaluates_predicates_measures_facts_and_externs() {
         let (scene, mut s) = table_scene();
-        let (cube, cube2, can, table) = (
-            e(&scene, "cube"),
-            e(&scene, "cube2"),
-            e(&scene, "can"),
-            e(&scene, "table"),
-        );
+        let [cube, cube2, can, table] = entities(&scene, ["cube", "cube2", "can", "table"]);
         let on = |x, y| GeoCond::Pred {
             name: BuiltinPred::RestingOn,
             args: vec![x, y],

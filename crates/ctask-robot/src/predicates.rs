@@ -293,8 +293,14 @@ pub(crate) mod tests {
         (scene, s)
     }
 
-    fn e(scene: &Scene, name: &str) -> EntityRef {
+    /// The entity of `scene` named `name`.
+    pub(crate) fn e(scene: &Scene, name: &str) -> EntityRef {
         scene.entity(name).expect("a test entity")
+    }
+
+    /// The entities of `scene` with these names.
+    pub(crate) fn entities<const N: usize>(scene: &Scene, names: [&str; N]) -> [EntityRef; N] {
+        names.map(|name| e(scene, name))
     }
 
     #[test]
@@ -320,12 +326,7 @@ pub(crate) mod tests {
     #[test]
     fn resting_on_needs_contact_footprint_and_no_hand() {
         let (scene, mut s) = table_scene();
-        let (cube, cube2, can, table) = (
-            e(&scene, "cube"),
-            e(&scene, "cube2"),
-            e(&scene, "can"),
-            e(&scene, "table"),
-        );
+        let [cube, cube2, can, table] = entities(&scene, ["cube", "cube2", "can", "table"]);
         assert!(resting_on(&scene, &s, cube, table));
         assert!(resting_on(&scene, &s, cube2, cube));
         assert!(resting_on(&scene, &s, can, table));
@@ -425,12 +426,7 @@ pub(crate) mod tests {
     #[test]
     fn inside_regions_objects_and_over_surfaces() {
         let (scene, mut s) = table_scene();
-        let (cube, can, bin, table) = (
-            e(&scene, "cube"),
-            e(&scene, "can"),
-            e(&scene, "bin"),
-            e(&scene, "table"),
-        );
+        let [cube, can, bin, table] = entities(&scene, ["cube", "can", "bin", "table"]);
         assert!(inside(&scene, &s, cube, table), "just above the table");
         assert!(!inside(&scene, &s, cube, bin));
         s.objects[0] = Pose::translation(0.69, -0.6, 0.05);
@@ -508,13 +504,8 @@ pub(crate) mod tests {
     #[test]
     fn touching_distance_and_height() {
         let (scene, mut s) = table_scene();
-        let (cube, cube2, can, table, post) = (
-            e(&scene, "cube"),
-            e(&scene, "cube2"),
-            e(&scene, "can"),
-            e(&scene, "table"),
-            e(&scene, "post"),
-        );
+        let [cube, cube2, can, table, post] =
+            entities(&scene, ["cube", "cube2", "can", "table", "post"]);
         assert!(touching(&scene, &s, cube, table));
         assert!(touching(&scene, &s, cube, cube2));
         assert!(!touching(&scene, &s, cube2, table));
