@@ -217,25 +217,22 @@ fn polygon(chart: &mut Chart, pts: Vec<(f64, f64)>, style: ShapeStyle) -> Result
     Ok(())
 }
 
-fn closed(
-    chart: &mut Chart,
-    mut pts: Vec<(f64, f64)>,
-    style: ShapeStyle,
-) -> Result<(), RenderError> {
-    if let Some(&first) = pts.first().filter(|_| pts.iter().all(near)) {
-        pts.push(first);
+/// `pts` closed by its first point again, when there is one and every point is near.
+fn ring(mut pts: Vec<(f64, f64)>) -> Option<Vec<(f64, f64)>> {
+    let first = *pts.first().filter(|_| pts.iter().all(near))?;
+    pts.push(first);
+    Some(pts)
+}
+
+fn closed(chart: &mut Chart, pts: Vec<(f64, f64)>, style: ShapeStyle) -> Result<(), RenderError> {
+    if let Some(pts) = ring(pts) {
         chart.draw_series(std::iter::once(PathElement::new(pts, style)))?;
     }
     Ok(())
 }
 
-fn dashed(
-    chart: &mut Chart,
-    mut pts: Vec<(f64, f64)>,
-    style: ShapeStyle,
-) -> Result<(), RenderError> {
-    if let Some(&first) = pts.first().filter(|_| pts.iter().all(near)) {
-        pts.push(first);
+fn dashed(chart: &mut Chart, pts: Vec<(f64, f64)>, style: ShapeStyle) -> Result<(), RenderError> {
+    if let Some(pts) = ring(pts) {
         chart.draw_series(std::iter::once(DashedPathElement::new(pts, 6, 4, style)))?;
     }
     Ok(())
