@@ -180,21 +180,36 @@ fn task_and_world<'m>(model: &'m Model, task: &str) -> Result<(&'m Task, TaskWor
 /// search (a PDDL action's sequences appear only once a start state is planned).
 pub fn hierarchy(model: &Model, task: &str, registry: Registry) -> Result<Nodes, CompileError> {
     let (task_def, world) = task_and_world(model, task)?;
-    let nodes = Rc::new(RefCell::new(Nodes::default()));
-    let builder = Builder {
+    let builder = builder(
+        model,
+        task_def,
+        &world,
+        Rc::new(registry),
+        BuildSettings::default(),
+    );
+    builder.root()?;
+    let n = builder.nodes.borrow().clone();
+    Ok(n)
+}
+
+/// The builder of `task_def` of `model` in `world`, with no nodes built yet.
+fn builder(
+    model: &Model,
+    task_def: &Task,
+    world: &TaskWorld,
+    registry: Rc<Registry>,
+    settings: BuildSettings,
+) -> Builder {
+    Builder {
         index: Rc::new(NameIndex::new(model, task_def, &world.scene)),
         model: Rc::new(model.clone()),
         task: Rc::new(task_def.clone()),
         scene: Rc::new(world.scene.clone()),
         layout: Rc::new(world.layout.clone()),
-        registry: Rc::new(registry),
-        nodes: nodes.clone(),
-        settings: BuildSettings::default(),
-    };
-    let root = builder.root()?;
-    drop(root);
-    let n = nodes.borrow().clone();
-    Ok(n)
+        registry,
+        nodes: Rc::new(RefCell::new(Nodes::default())),
+        settings,
+    }
 }
 
 /// Compiles `task` of `model` and runs it. `observe` sees every iteration.
@@ -256,20 +271,12 @@ fn run_with(
         span: Span::default(),
     })?;
     let registry = Rc::new(registry);
-    let nodes = Rc::new(RefCell::new(Nodes::default()));
-    let builder = Builder {
-        index: Rc::new(NameIndex::new(model, task_def, &world.scene)),
-        model: Rc::new(model.clone()),
-        task: Rc::new(task_def.clone()),
-        scene: Rc::new(world.scene.clone()),
-        layout: Rc::new(world.layout.clone()),
-        registry: registry.clone(),
-        nodes: nodes.clone(),
-        settings: BuildSettings {
-            deadline,
-            ..opts.build
-        },
+    let settings = BuildSettings {
+        deadline,
+        ..opts.build
     };
+    let builder = builder(model, task_def, &world, registry.clone(), settings);
+    let nodes = builder.nodes.clone();
     let (mut root, goal) = builder.root()?;
     let scene: &Scene = &world.scene;
     let mut graph: TrajectoryGraph<GeoState, Segment> = TrajectoryGraph::new();
