@@ -280,21 +280,8 @@ pub struct RobotFiles {
     pub meshes: Vec<MeshRef>,
 }
 
-/// Which collision model the robot plans and is validated with.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum CollisionKind {
-    /// The links' own shapes (a URDF's meshes as convex hulls).
-    #[default]
-    Hulls,
-    /// The spheres of a spherized URDF.
-    Spheres,
-    /// The spheres to plan with; every planned motion is then checked on the links' own
-    /// shapes before it is accepted, and the plan is validated on those.
-    Both,
-    /// The links' own shapes with each URDF mesh decomposed into convex parts
-    /// (ctask-geom's V-HACD) instead of its one hull.
-    Decomposed,
-}
+/// Which collision model the robot plans and is validated with, as the syntax names it.
+pub use ctask_syntax::ctask::ast::CollisionKind;
 
 /// The collision model chosen for a robot, with the spheres of a spherized URDF when it
 /// names one: per link of the robot, in link order.
@@ -348,12 +335,8 @@ pub struct Link {
     pub shapes: Vec<(Shape, Pose)>,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum JointKind {
-    Revolute,
-    Prismatic,
-    Fixed,
-}
+/// The kind of a joint, as the syntax names it.
+pub use ctask_syntax::ctask::ast::JointKind;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
@@ -481,41 +464,8 @@ pub struct RobotPlacement {
     pub span: Span,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum EntityKind {
-    Surface,
-    Obstacle,
-    Object,
-    Region,
-}
-
-impl EntityKind {
-    pub const ALL: [EntityKind; 4] = [
-        EntityKind::Object,
-        EntityKind::Surface,
-        EntityKind::Obstacle,
-        EntityKind::Region,
-    ];
-
-    pub fn as_str(self) -> &'static str {
-        match self {
-            EntityKind::Surface => "surface",
-            EntityKind::Obstacle => "obstacle",
-            EntityKind::Object => "object",
-            EntityKind::Region => "region",
-        }
-    }
-
-    pub fn of(s: &str) -> Option<EntityKind> {
-        Some(match s {
-            "surface" => EntityKind::Surface,
-            "obstacle" => EntityKind::Obstacle,
-            "object" => EntityKind::Object,
-            "region" => EntityKind::Region,
-            _ => return None,
-        })
-    }
-}
+/// The kind of a world entity, as the syntax names it.
+pub use ctask_syntax::ctask::ast::EntityKind;
 
 /// A surface, obstacle, movable object or region (a volume with no collision, for
 /// `inside`).
@@ -830,12 +780,8 @@ pub struct FactDef {
     pub span: Span,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ExternKind {
-    Predicate,
-    Sampler,
-    Planner,
-}
+/// What an extern registers, as the syntax names it.
+pub use ctask_syntax::ctask::ast::ExternKind;
 
 /// A predicate, sampler or planner that the embedding program registers by name.
 #[derive(Clone, Debug, PartialEq)]

@@ -981,14 +981,9 @@ impl<'a> Checker<'a> {
                 }
                 ast::ItemKind::Extern(d) => {
                     let params = self.params(&d.params);
-                    let kind = match d.kind {
-                        ast::ExternKind::Predicate => ExternKind::Predicate,
-                        ast::ExternKind::Sampler => ExternKind::Sampler,
-                        ast::ExternKind::Planner => ExternKind::Planner,
-                    };
                     self.model.externs.push(Extern {
                         name: d.name.text.to_string(),
-                        kind,
+                        kind: d.kind,
                         params,
                         span: d.name.span,
                     });

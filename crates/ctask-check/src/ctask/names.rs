@@ -754,16 +754,6 @@ pub(crate) fn resolve<'a>(
     b.ix
 }
 
-/// The checker's kind of an entity written with the kind `k`.
-pub(crate) fn entity_kind(k: ast::EntityKind) -> EntityKind {
-    match k {
-        ast::EntityKind::Surface => EntityKind::Surface,
-        ast::EntityKind::Obstacle => EntityKind::Obstacle,
-        ast::EntityKind::Object => EntityKind::Object,
-        ast::EntityKind::Region => EntityKind::Region,
-    }
-}
-
 /// Collapses whitespace runs and clips, for one-line signatures.
 fn one_line(s: &str) -> String {
     const MAX: usize = 160;
@@ -853,7 +843,7 @@ impl<'a> Builder<'a> {
             };
             // A definition just made global has an entry.
             if let Some(g) = self.ix.globals.get_mut(c.text.as_str()) {
-                g.class_kinds |= super::cover::kind_bit(entity_kind(e.kind));
+                g.class_kinds |= super::cover::kind_bit(e.kind);
             }
             d
         });

@@ -251,12 +251,7 @@ impl Checker<'_> {
     /// The collision model a robot chooses: its own shapes, the spheres of a spherized
     /// URDF of the same links, or both (spheres to plan, its own shapes to check).
     fn collision(&mut self, file: FileId, c: &ast::CollisionDef, robot: &mut Robot) {
-        robot.collision.kind = match c.kind {
-            ast::CollisionKind::Hulls => CollisionKind::Hulls,
-            ast::CollisionKind::Spheres => CollisionKind::Spheres,
-            ast::CollisionKind::Both => CollisionKind::Both,
-            ast::CollisionKind::Decomposed => CollisionKind::Decomposed,
-        };
+        robot.collision.kind = c.kind;
         let own = matches!(
             c.kind,
             ast::CollisionKind::Hulls | ast::CollisionKind::Decomposed
@@ -515,11 +510,7 @@ impl Checker<'_> {
             };
             let origin = if i == 0 { mount.compose(&own) } else { own };
             mount = Pose::IDENTITY;
-            let kind = match j.kind {
-                ast::JointKind::Revolute => JointKind::Revolute,
-                ast::JointKind::Prismatic => JointKind::Prismatic,
-                ast::JointKind::Fixed => JointKind::Fixed,
-            };
+            let kind = j.kind;
             let axis = match &j.axis {
                 None => [0.0, 0.0, 1.0],
                 Some(ast::AxisDef::Named { axis, negative, .. }) => {

@@ -210,7 +210,7 @@ impl Checker<'_> {
             }
         }
         for (i, e) in defs.iter().enumerate() {
-            let kind = super::names::entity_kind(e.kind);
+            let kind = e.kind;
             let class = e.class.as_ref().map(|c| c.text.to_string());
             if let Some(c) = &e.class
                 && (EntityKind::of(&c.text).is_some() || c.text == "entity")

@@ -326,16 +326,20 @@ pub struct Robot {
     pub parts: Vec<RobotPart>,
 }
 
-/// Which collision model a robot plans and is validated with.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Which collision model a robot plans and is validated with; the checked model keeps the
+/// same type.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum CollisionKind {
-    /// The URDF's collision meshes as convex hulls.
+    /// The links' own shapes (a URDF's meshes as convex hulls).
+    #[default]
     Hulls,
     /// The spheres of a spherized URDF.
     Spheres,
-    /// The spheres to plan with, the hulls to check every planned motion on.
+    /// The spheres to plan with; every planned motion is then checked on the links' own
+    /// shapes before it is accepted, and the plan is validated on those.
     Both,
-    /// The URDF's collision meshes as the convex parts of their decomposition.
+    /// The links' own shapes with each URDF mesh decomposed into convex parts
+    /// (ctask-geom's V-HACD) instead of its one hull.
     Decomposed,
 }
 
@@ -370,6 +374,7 @@ pub struct Chain {
     pub span: Span,
 }
 
+/// The kind of a joint; the checked model keeps the same type.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum JointKind {
     Revolute,
@@ -446,7 +451,8 @@ pub enum WorldPart {
     NoFloor(Span),
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// The kind of a world entity; the checked model keeps the same type.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum EntityKind {
     Surface,
     Obstacle,
@@ -455,6 +461,13 @@ pub enum EntityKind {
 }
 
 impl EntityKind {
+    pub const ALL: [EntityKind; 4] = [
+        EntityKind::Object,
+        EntityKind::Surface,
+        EntityKind::Obstacle,
+        EntityKind::Region,
+    ];
+
     pub fn as_str(self) -> &'static str {
         match self {
             EntityKind::Surface => "surface",
@@ -462,6 +475,16 @@ impl EntityKind {
             EntityKind::Object => "object",
             EntityKind::Region => "region",
         }
+    }
+
+    pub fn of(s: &str) -> Option<EntityKind> {
+        Some(match s {
+            "surface" => EntityKind::Surface,
+            "obstacle" => EntityKind::Obstacle,
+            "object" => EntityKind::Object,
+            "region" => EntityKind::Region,
+            _ => return None,
+        })
     }
 }
 
@@ -603,6 +626,7 @@ pub struct FactDef {
     pub params: Vec<Param>,
 }
 
+/// What an `extern` registers; the checked model keeps the same type.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ExternKind {
     Predicate,

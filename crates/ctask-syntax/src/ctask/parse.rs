@@ -1378,14 +1378,7 @@ impl Conv<'_> {
         let mut class = None;
         for c in p.into_inner() {
             match c.as_rule() {
-                Rule::entity_kind => {
-                    kind = match c.as_str() {
-                        "surface" => EntityKind::Surface,
-                        "obstacle" => EntityKind::Obstacle,
-                        "region" => EntityKind::Region,
-                        _ => EntityKind::Object,
-                    }
-                }
+                Rule::entity_kind => kind = EntityKind::of(c.as_str()).unwrap_or(EntityKind::Object),
                 Rule::ident => name = Some(self.ident(c)),
                 Rule::shape => shape = Some(self.shape(c)),
                 Rule::at => placement = Some(Placement::At(self.at(c))),
