@@ -671,20 +671,12 @@ impl<'a> Checker<'a> {
         name: &ast::Ident,
         candidates: impl IntoIterator<Item = &'c str>,
     ) {
-        // Past the cap the report is dropped: do not compare it with every candidate.
-        if self.diags.is_full() {
-            self.diags.count_dropped_error();
-            return;
-        }
-        let mut d = Diagnostic::error(
+        self.unknown_report(
             code,
-            format!("{container} has no {what} `{}`", clip(&name.text)),
-            name.span,
+            || format!("{container} has no {what} `{}`", clip(&name.text)),
+            name,
+            candidates,
         );
-        if let Some(s) = self.suggest(&name.text, candidates) {
-            d = d.with_suggestion(name.span, s);
-        }
-        self.diags.push(d);
     }
 
     /// Reports an unknown kind or class, with `kinds` and every class as candidates (built
@@ -710,20 +702,33 @@ impl<'a> Checker<'a> {
         name: &ast::Ident,
         candidates: impl IntoIterator<Item = &'c str>,
     ) {
-        // Past the cap the report is dropped: do not compare it with every candidate.
+        // A name an item that did not parse may define: that item's error is the cause.
+        if !self.diags.is_full() && self.broken_words.contains(name.text.as_str()) {
+            return;
+        }
+        self.unknown_report(
+            code,
+            || format!("unknown {what} `{}`", clip(&name.text)),
+            name,
+            candidates,
+        );
+    }
+
+    /// Reports the error `message` words at `name` with a "did you mean" hint from
+    /// `candidates`; past the cap it only counts it, without comparing it with every
+    /// candidate.
+    fn unknown_report<'c>(
+        &mut self,
+        code: &'static str,
+        message: impl FnOnce() -> String,
+        name: &ast::Ident,
+        candidates: impl IntoIterator<Item = &'c str>,
+    ) {
         if self.diags.is_full() {
             self.diags.count_dropped_error();
             return;
         }
-        // A name an item that did not parse may define: that item's error is the cause.
-        if self.broken_words.contains(name.text.as_str()) {
-            return;
-        }
-        let mut d = Diagnostic::error(
-            code,
-            format!("unknown {what} `{}`", clip(&name.text)),
-            name.span,
-        );
+        let mut d = Diagnostic::error(code, message(), name.span);
         if let Some(s) = self.suggest(&name.text, candidates) {
             d = d.with_suggestion(name.span, s);
         }
