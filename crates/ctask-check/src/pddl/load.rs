@@ -1,7 +1,7 @@
 //! From file bytes to a lifted task: decode, parse, pick the domain and problem, lower.
 
 use ctask_strips::LiftedTask;
-use ctask_syntax::pddl::ast::{Domain, Problem};
+use ctask_syntax::pddl::ast::{Domain, Name, Problem};
 use ctask_syntax::pddl::{PddlItem, parse_pddl};
 use ctask_syntax::{Diagnostic, FileId, SourceMap, Span};
 
@@ -60,25 +60,19 @@ pub fn load_files(
             PddlItem::Domain(_) => None,
         })
         .collect();
-    for d in domains.iter().skip(1) {
-        diags.push(Diagnostic::warning(
-            codes::EXTRA_DEFINITION,
-            format!(
-                "this domain is ignored: the task uses the domain `{}`",
-                domains[0].name.text
-            ),
-            d.name.span,
-        ));
-    }
-    for p in problems.iter().skip(1) {
-        diags.push(Diagnostic::warning(
-            codes::EXTRA_DEFINITION,
-            format!(
-                "this problem is ignored: the task uses the problem `{}`",
-                problems[0].name.text
-            ),
-            p.name.span,
-        ));
+    let domain_names: Vec<&Name> = domains.iter().map(|d| &d.name).collect();
+    let problem_names: Vec<&Name> = problems.iter().map(|p| &p.name).collect();
+    for (what, names) in [("domain", domain_names), ("problem", problem_names)] {
+        for n in names.iter().skip(1) {
+            diags.push(Diagnostic::warning(
+                codes::EXTRA_DEFINITION,
+                format!(
+                    "this {what} is ignored: the task uses the {what} `{}`",
+                    names[0].text
+                ),
+                n.span,
+            ));
+        }
     }
     if unreadable {
         return (None, diags);
