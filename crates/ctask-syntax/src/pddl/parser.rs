@@ -863,27 +863,29 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// A declaration `(p ?x - t …)` of a predicate or function after its `(` was entered,
+    /// up to and including its `)`; `None` without a name (`what`, reported).
+    fn declaration(&mut self, open: Span, what: &str) -> Option<PredicateDecl> {
+        let name = self.expect_name(what);
+        let params = if name.is_some() {
+            self.typed_list(true, "a variable")
+        } else {
+            Vec::new()
+        };
+        self.close(Some("a variable, `-` or `)`"), true);
+        Some(PredicateDecl {
+            name: name?,
+            params,
+            span: self.span_from(open),
+        })
+    }
+
     /// `(:predicates (p ?x - t) …)`, at its `(`.
     fn predicates(&mut self, out: &mut Vec<PredicateDecl>) {
         self.entries(
             "a `(` starting a predicate declaration, or `)`",
             "a predicate declaration or `)`",
-            |parser, open| {
-                let name = parser.expect_name("a predicate name");
-                let params = if name.is_some() {
-                    parser.typed_list(true, "a variable")
-                } else {
-                    Vec::new()
-                };
-                parser.close(Some("a variable, `-` or `)`"), true);
-                if let Some(name) = name {
-                    out.push(PredicateDecl {
-                        name,
-                        params,
-                        span: parser.span_from(open),
-                    });
-                }
-            },
+            |parser, open| out.extend(parser.declaration(open, "a predicate name")),
         );
     }
 
@@ -901,20 +903,7 @@ impl<'a> Parser<'a> {
                     let Open::Entered(open) = self.enter() else {
                         continue;
                     };
-                    let name = self.expect_name("a function name");
-                    let params = if name.is_some() {
-                        self.typed_list(true, "a variable")
-                    } else {
-                        Vec::new()
-                    };
-                    self.close(Some("a variable, `-` or `)`"), true);
-                    if let Some(name) = name {
-                        out.push(PredicateDecl {
-                            name,
-                            params,
-                            span: self.span_from(open),
-                        });
-                    }
+                    out.extend(self.declaration(open, "a function name"));
                 }
                 TokenKind::Dash => {
                     self.bump();
@@ -1001,10 +990,9 @@ impl<'a> Parser<'a> {
                 let v = self.text(t).parse::<f64>().unwrap_or(0.0);
                 Some(NumExpr::Number(v, t.span))
             }
-            TokenKind::LParen if self.peek2().kind == TokenKind::Name => match self.enter() {
-                Open::Entered(open) => Some(NumExpr::Fluent(self.atom_rest(open))),
-                Open::Skipped(_) => None,
-            },
+            TokenKind::LParen if self.peek2().kind == TokenKind::Name => {
+                self.atom().map(NumExpr::Fluent)
+            }
             TokenKind::LParen if matches!(self.peek2().kind, TokenKind::Op | TokenKind::Dash) => {
                 self.unsupported(
                     codes::UNSUPPORTED_EXPRESSION,
@@ -1195,18 +1183,8 @@ impl<'a> Parser<'a> {
                     }
                     TokenKind::Eq => {
                         parser.bump();
-                        let t = parser.peek();
-                        let fluent = if t.kind == TokenKind::LParen
-                            && parser.peek2().kind == TokenKind::Name
-                        {
-                            match parser.enter() {
-                                Open::Entered(o) => Some(parser.atom_rest(o)),
-                                Open::Skipped(_) => None,
-                            }
-                        } else {
-                            parser.expected("a function term such as `(road-length a b)`", t);
-                            None
-                        };
+                        let fluent =
+                            parser.function_term("a function term such as `(road-length a b)`");
                         let value = fluent.as_ref().and_then(|_| parser.num_expr());
                         let expected = value.as_ref().map(|_| "`)` after the value");
                         parser.close(expected, true);
@@ -1229,6 +1207,26 @@ impl<'a> Parser<'a> {
 
     // ----- formulas -----
 
+    /// An atom at its `(`; `None` when it nests too deep (and was skipped).
+    fn atom(&mut self) -> Option<AtomAst> {
+        match self.enter() {
+            Open::Entered(open) => Some(self.atom_rest(open)),
+            Open::Skipped(_) => None,
+        }
+    }
+
+    /// A function term `(f …)` where one is required; where none starts, reports `what` as
+    /// expected.
+    fn function_term(&mut self, what: &str) -> Option<AtomAst> {
+        let t = self.peek();
+        if t.kind == TokenKind::LParen && self.peek2().kind == TokenKind::Name {
+            self.atom()
+        } else {
+            self.expected(what, t);
+            None
+        }
+    }
+
     /// An atom after its `(` was entered and with its predicate name next.
     fn atom_rest(&mut self, open: Span) -> AtomAst {
         let pred = self.bump();
@@ -1248,14 +1246,7 @@ impl<'a> Parser<'a> {
         loop {
             let t = self.peek();
             match t.kind {
-                TokenKind::Name => {
-                    self.bump();
-                    args.push(Term::Name(self.name_of(t)));
-                }
-                TokenKind::Var => {
-                    self.bump();
-                    args.push(Term::Var(self.name_of(t)));
-                }
+                TokenKind::Name | TokenKind::Var => args.extend(self.plain_term(t)),
                 TokenKind::RParen | TokenKind::Eof => break,
                 _ if self.at_recovery_point() => break,
                 TokenKind::LParen => {
@@ -1275,18 +1266,23 @@ impl<'a> Parser<'a> {
         args
     }
 
+    /// The name or `?variable` `t`, the next token, as a term, consumed; `None` (consuming
+    /// nothing) for any other token.
+    fn plain_term(&mut self, t: Token) -> Option<Term> {
+        let term = match t.kind {
+            TokenKind::Name => Term::Name,
+            TokenKind::Var => Term::Var,
+            _ => return None,
+        };
+        self.bump();
+        Some(term(self.name_of(t)))
+    }
+
     /// A single term, as in `(= a b)`.
     fn term(&mut self) -> Option<Term> {
         let t = self.peek();
         match t.kind {
-            TokenKind::Name => {
-                self.bump();
-                Some(Term::Name(self.name_of(t)))
-            }
-            TokenKind::Var => {
-                self.bump();
-                Some(Term::Var(self.name_of(t)))
-            }
+            TokenKind::Name | TokenKind::Var => self.plain_term(t),
             TokenKind::LParen if self.peek2().kind != TokenKind::Keyword => {
                 self.unsupported(
                     codes::UNSUPPORTED_EXPRESSION,
@@ -1482,10 +1478,7 @@ impl<'a> Parser<'a> {
                             && self.peek2().kind == TokenKind::Name
                             && !CONNECTIVES.iter().any(|c| self.peek2_is_word(c));
                         let atom = if is_atom {
-                            match self.enter() {
-                                Open::Entered(o) => Some(self.atom_rest(o)),
-                                Open::Skipped(_) => None,
-                            }
+                            self.atom()
                         } else {
                             let t = if t.kind == TokenKind::LParen {
                                 self.peek2()
@@ -1522,18 +1515,8 @@ impl<'a> Parser<'a> {
                     }
                     "increase" => {
                         self.bump();
-                        let t = self.peek();
-                        let target = if t.kind == TokenKind::LParen
-                            && self.peek2().kind == TokenKind::Name
-                        {
-                            match self.enter() {
-                                Open::Entered(o) => Some(self.atom_rest(o)),
-                                Open::Skipped(_) => None,
-                            }
-                        } else {
-                            self.expected("the increased function, such as `(total-cost)`", t);
-                            None
-                        };
+                        let target =
+                            self.function_term("the increased function, such as `(total-cost)`");
                         let by = target.as_ref().and_then(|_| self.num_expr());
                         let expected = by.as_ref().map(|_| "`)` after the increment");
                         self.close(expected, true);
