@@ -1,7 +1,7 @@
 //! The table of names a check records: definitions, and uses that point at them, in the
 //! checked file and in the files it imports.
 
-use ctask_check::ctask::names::{DefKind, Names};
+use ctask_check::ctask::names::{DefId, DefKind, Names};
 use ctask_check::ctask::{Checked, MemoryLoader, check, check_with_names};
 use ctask_syntax::SourceMap;
 
@@ -51,15 +51,27 @@ fn check_main(text: &str) -> (SourceMap, Checked) {
     (sources, c)
 }
 
+/// `text` checked plainly (without PDDL names) as `/p/main.ctask` beside `lib` as
+/// `/p/lib.ctask`.
+fn check_beside(lib: &str, text: &str) -> Checked {
+    let mut files = MemoryLoader::new().with("/p/lib.ctask", lib);
+    let mut sources = SourceMap::new();
+    check(&mut sources, "/p/main.ctask", text.as_bytes(), &mut files)
+}
+
+/// Every definition of the table.
+fn def_ids(n: &Names) -> impl Iterator<Item = DefId> + '_ {
+    (0..n.defs.len()).map(DefId::from_idx)
+}
+
 fn names() -> (SourceMap, Names) {
     let (sources, c) = check_main(MAIN);
     assert!(c.diagnostics.is_empty(), "{:?}", c.diagnostics);
     (sources, c.names)
 }
 
-fn the(n: &Names, name: &str, kind: DefKind) -> ctask_check::ctask::names::DefId {
-    let found: Vec<_> = (0..n.defs.len())
-        .map(ctask_check::ctask::names::DefId::from_idx)
+fn the(n: &Names, name: &str, kind: DefKind) -> DefId {
+    let found: Vec<_> = def_ids(n)
         .filter(|d| n.def(*d).name == name && n.def(*d).kind == kind)
         .collect();
     assert_eq!(found.len(), 1, "{name} as {kind:?}: {found:?}");
@@ -118,8 +130,7 @@ fn pddl_names_resolve_in_the_domain_the_binding_and_the_goal() {
     let g = the(&n, "g", DefKind::Object);
     assert!(n.uses_of(g).any(|u| text(u.span) == "g"));
     // A PDDL variable resolves within its action.
-    let x_uses: usize = (0..n.defs.len())
-        .map(ctask_check::ctask::names::DefId::from_idx)
+    let x_uses: usize = def_ids(&n)
         .filter(|d| n.def(*d).kind == DefKind::PddlVariable)
         .map(|d| n.uses_of(d).count())
         .sum();
@@ -141,9 +152,7 @@ fn imports_are_file_links_and_occurrences_are_sorted() {
 
 #[test]
 fn a_plain_check_resolves_the_same_ctask_names_without_pddl_names_or_file_links() {
-    let mut files = MemoryLoader::new().with("/p/lib.ctask", LIB);
-    let mut sources = SourceMap::new();
-    let c = check(&mut sources, "/p/main.ctask", MAIN.as_bytes(), &mut files);
+    let c = check_beside(LIB, MAIN);
     let (_, n) = names();
     let ctask_defs: Vec<_> = n
         .defs
@@ -197,8 +206,7 @@ action a(o: object, o: object) = automaton {
     let c = check(&mut sources, "/p/a.ctask", text.as_bytes(), &mut files);
     let n = &c.names;
     let defs = |kind: DefKind, name: &str| -> Vec<_> {
-        (0..n.defs.len())
-            .map(ctask_check::ctask::names::DefId::from_idx)
+        def_ids(n)
             .filter(|d| n.def(*d).kind == kind && n.def(*d).name == name)
             .collect()
     };
@@ -235,9 +243,7 @@ action look(o: object) = sequence { }
 action take(c: cup) = sequence { look(c) }
 task main in w2 = sequence { look(g)  look(h)  take(h) }
 ";
-    let mut files = MemoryLoader::new().with("/p/lib.ctask", lib);
-    let mut sources = SourceMap::new();
-    let c = check(&mut sources, "/p/main.ctask", main.as_bytes(), &mut files);
+    let c = check_beside(lib, main);
     let messages: Vec<&str> = c.diagnostics.iter().map(|d| d.message.as_str()).collect();
     assert_eq!(
         messages,
@@ -266,9 +272,7 @@ action go() = sequence { move arm to home  move both to home  move bth to home  
 task main in w = go()
 world w { robot q at (0, 0) }
 ";
-    let mut files = MemoryLoader::new().with("/p/lib.ctask", LIB);
-    let mut sources = SourceMap::new();
-    let c = check(&mut sources, "/p/main.ctask", main.as_bytes(), &mut files);
+    let c = check_beside(LIB, main);
     let reports: Vec<(&str, Option<&str>)> = c
         .diagnostics
         .iter()
@@ -296,9 +300,7 @@ robot q {
 }
 action grab(o: object) = sequence { hand h open  hand loose open  attach o to hh }
 ";
-    let mut files = MemoryLoader::new().with("/p/lib.ctask", LIB);
-    let mut sources = SourceMap::new();
-    let c = check(&mut sources, "/p/main.ctask", main.as_bytes(), &mut files);
+    let c = check_beside(LIB, main);
     let reports: Vec<(&str, Option<&str>)> = c
         .diagnostics
         .iter()
