@@ -1007,13 +1007,10 @@ impl Checker<'_> {
         let mut of_def: Vec<Option<StateId>> = Vec::with_capacity(a.states.len());
         for s in &a.states {
             if let Some(first) = self.repeated_local(s.name.span) {
-                self.push(
-                    Diagnostic::error(
-                        codes::DUPLICATE,
-                        format!("the state `{}` is defined twice", s.name.text),
-                        s.name.span,
-                    )
-                    .with_label(first, "first defined here"),
+                self.defined_twice(
+                    format!("the state `{}` is defined twice", s.name.text),
+                    s.name.span,
+                    first,
                 );
                 of_def.push(None);
                 continue;

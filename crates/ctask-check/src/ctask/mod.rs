@@ -640,6 +640,15 @@ impl<'a> Checker<'a> {
         self.diags.push(d);
     }
 
+    /// Reports `message`, that a name at `span` is defined a second time, pointing at its
+    /// first definition at `first`.
+    pub fn defined_twice(&mut self, message: String, span: Span, first: Span) {
+        self.push(
+            Diagnostic::error(codes::DUPLICATE, message, span)
+                .with_label(first, "first defined here"),
+        );
+    }
+
     /// Pushes the error `make` builds, or only counts it once the list is full: a long list
     /// of wrong arguments would otherwise word thousands of messages nobody sees.
     pub fn error_with(&mut self, make: impl FnOnce() -> Diagnostic) {
@@ -1184,17 +1193,16 @@ impl<'a> Checker<'a> {
                         self.diags.count_dropped_error();
                         continue;
                     }
-                    let d = Diagnostic::error(
-                        codes::DUPLICATE,
+                    let first_span = self.item_span(first);
+                    self.defined_twice(
                         format!(
                             "`{}` is defined twice (first as {})",
                             name.text,
                             first.kind.with_article()
                         ),
                         name.span,
-                    )
-                    .with_label(self.item_span(first), "first defined here");
-                    self.push(d);
+                        first_span,
+                    );
                 }
             }
         }

@@ -494,13 +494,10 @@ impl Checker<'_> {
         for (i, j) in c.joints.iter().enumerate() {
             if let Some(k) = self.names.robot_joint(b.id, &j.name.text) {
                 let first = robot.joints[k.idx()].span;
-                self.push(
-                    Diagnostic::error(
-                        codes::DUPLICATE,
-                        format!("the joint `{}` is defined twice", j.name.text),
-                        j.name.span,
-                    )
-                    .with_label(first, "first defined here"),
+                self.defined_twice(
+                    format!("the joint `{}` is defined twice", j.name.text),
+                    j.name.span,
+                    first,
                 );
                 continue;
             }
@@ -595,13 +592,10 @@ impl Checker<'_> {
         }
         if let Some(g) = self.names.robot_group(b.id, &c.name.text) {
             let first = robot.groups[g.idx()].span;
-            self.push(
-                Diagnostic::error(
-                    codes::DUPLICATE,
-                    format!("the group `{}` is defined twice", c.name.text),
-                    c.name.span,
-                )
-                .with_label(first, "first defined here"),
+            self.defined_twice(
+                format!("the group `{}` is defined twice", c.name.text),
+                c.name.span,
+                first,
             );
             return;
         }
@@ -690,13 +684,10 @@ impl Checker<'_> {
         }
         if let Some(g) = self.names.robot_group(b.id, &name.text) {
             let first = robot.groups[g.idx()].span;
-            self.push(
-                Diagnostic::error(
-                    codes::DUPLICATE,
-                    format!("the group `{}` is defined twice", name.text),
-                    name.span,
-                )
-                .with_label(first, "first defined here"),
+            self.defined_twice(
+                format!("the group `{}` is defined twice", name.text),
+                name.span,
+                first,
             );
             return;
         }
@@ -760,13 +751,10 @@ impl Checker<'_> {
         };
         if let Some(k) = self.names.robot_hand(b.id, &h.name.text) {
             let first = robot.hands[k.idx()].span;
-            self.push(
-                Diagnostic::error(
-                    codes::DUPLICATE,
-                    format!("the hand `{}` is defined twice", h.name.text),
-                    h.name.span,
-                )
-                .with_label(first, "first defined here"),
+            self.defined_twice(
+                format!("the hand `{}` is defined twice", h.name.text),
+                h.name.span,
+                first,
             );
             return;
         }
@@ -914,16 +902,13 @@ impl Checker<'_> {
         };
         let values = self.config_values(robot, g, &c.values);
         if let Some(first) = self.names.robot_config(b.id, g, &c.name.text) {
-            self.push(
-                Diagnostic::error(
-                    codes::DUPLICATE,
-                    format!(
-                        "the configuration `{}` of `{}` is defined twice",
-                        c.name.text, c.group.text
-                    ),
-                    c.name.span,
-                )
-                .with_label(first, "first defined here"),
+            self.defined_twice(
+                format!(
+                    "the configuration `{}` of `{}` is defined twice",
+                    c.name.text, c.group.text
+                ),
+                c.name.span,
+                first,
             );
             return;
         }

@@ -121,16 +121,13 @@ impl Checker<'_> {
         for (k, e) in defs.iter().enumerate() {
             if let Some(&i) = index.get(e.name.text.as_str()) {
                 let first = defs[i].name.span;
-                self.push(
-                    Diagnostic::error(
-                        codes::DUPLICATE,
-                        format!(
-                            "the entity `{}` is defined twice in this world",
-                            e.name.text
-                        ),
-                        e.name.span,
-                    )
-                    .with_label(first, "first defined here"),
+                self.defined_twice(
+                    format!(
+                        "the entity `{}` is defined twice in this world",
+                        e.name.text
+                    ),
+                    e.name.span,
+                    first,
                 );
             } else {
                 index.insert(&e.name.text, k);
