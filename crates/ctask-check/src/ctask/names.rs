@@ -1480,42 +1480,43 @@ impl<'a> Builder<'a> {
             }
         }
         for p in &b.predicates {
-            let target =
-                domain.and_then(|d| self.ix.member(d, &p.name.text, DefKind::PddlPredicate));
-            if let Some(t) = target {
-                self.occ(p.name.span, t, false);
-                if self.in_root {
-                    let text = one_line(self.text(p.span));
-                    self.ix.defs[t.idx()].binding = Some(text);
-                }
-            }
-            self.push_scope();
-            for (i, x) in p.params.iter().enumerate() {
-                let sig = format!("{} (argument {} of {})", x.text, i + 1, p.name.text);
-                self.local(&x.text, DefKind::Placeholder, x.span, sig);
-            }
+            let kind = DefKind::PddlPredicate;
+            self.enter_binding(domain, kind, &p.name, &p.params, p.span);
             self.cond(&p.body);
             self.pop_scope(p.span);
         }
         for a in &b.actions {
-            let target = domain.and_then(|d| self.ix.member(d, &a.name.text, DefKind::PddlAction));
-            if let Some(t) = target {
-                self.occ(a.name.span, t, false);
-                if self.in_root {
-                    let text = one_line(self.text(a.span));
-                    self.ix.defs[t.idx()].binding = Some(text);
-                }
-            }
-            self.push_scope();
-            for (i, x) in a.params.iter().enumerate() {
-                let sig = format!("{} (argument {} of {})", x.text, i + 1, a.name.text);
-                self.local(&x.text, DefKind::Placeholder, x.span, sig);
-            }
+            self.enter_binding(domain, DefKind::PddlAction, &a.name, &a.params, a.span);
             self.expr(&a.body);
             if let Some(c) = &a.cost {
                 self.cost(c);
             }
             self.pop_scope(a.span);
+        }
+    }
+
+    /// Enters the binding at `span` of the member `name` of kind `kind` of `domain`: records
+    /// the use of the member and, in the root file, the binding's text on it, and opens a
+    /// scope with the placeholders `params`.
+    fn enter_binding(
+        &mut self,
+        domain: Option<DefId>,
+        kind: DefKind,
+        name: &'a ast::Ident,
+        params: &'a [ast::Ident],
+        span: Span,
+    ) {
+        if let Some(t) = domain.and_then(|d| self.ix.member(d, &name.text, kind)) {
+            self.occ(name.span, t, false);
+            if self.in_root {
+                let text = one_line(self.text(span));
+                self.ix.defs[t.idx()].binding = Some(text);
+            }
+        }
+        self.push_scope();
+        for (i, x) in params.iter().enumerate() {
+            let sig = format!("{} (argument {} of {})", x.text, i + 1, name.text);
+            self.local(&x.text, DefKind::Placeholder, x.span, sig);
         }
     }
 
