@@ -625,12 +625,15 @@ impl Names {
 
     /// Whether some robot has a joint group `name` (a chain, a group or its base).
     pub(crate) fn is_group(&self, name: &str) -> bool {
-        self.globals.get(name).is_some_and(|g| {
-            g.described_group
-                || g.defs
-                    .iter()
-                    .any(|d| GROUP_KINDS.contains(&self.defs[d.idx()].kind))
-        })
+        self.globals.get(name).is_some_and(|g| self.names_group(g))
+    }
+
+    /// Whether a global name is a joint group: described by an SRDF file or defined as one.
+    fn names_group(&self, g: &Global) -> bool {
+        g.described_group
+            || g.defs
+                .iter()
+                .any(|d| GROUP_KINDS.contains(&self.defs[d.idx()].kind))
     }
 
     /// Records a joint group a robot's SRDF file describes, which has no definition here.
@@ -646,12 +649,7 @@ impl Names {
     pub(crate) fn group_names(&self) -> impl Iterator<Item = &str> + '_ {
         self.globals
             .iter()
-            .filter(|(_, g)| {
-                g.described_group
-                    || g.defs
-                        .iter()
-                        .any(|d| GROUP_KINDS.contains(&self.defs[d.idx()].kind))
-            })
+            .filter(|(_, g)| self.names_group(g))
             .map(|(n, _)| n.as_str())
     }
 
@@ -700,13 +698,7 @@ pub(crate) struct DomainTrees<'a> {
 /// file first. The checker declares its items in it ([`Names::declare_item`]) and asks it
 /// what a top-level name denotes; [`resolve`] completes it once the check has read the PDDL.
 pub(crate) fn define<'a>(sources: &'a SourceMap, modules: &'a [(FileId, ast::Module)]) -> Names {
-    let mut b = Builder {
-        sources,
-        ix: Names::default(),
-        scope_defs: Vec::new(),
-        locals: FastMap::default(),
-        in_root: false,
-    };
+    let mut b = Builder::new(sources, Names::default());
     // Definitions first, so that a use before its definition still resolves.
     for (_, m) in modules {
         for item in &m.items {
@@ -727,13 +719,7 @@ pub(crate) fn resolve<'a>(
     file_links: Vec<FileLink>,
 ) -> Names {
     let root = modules.first().map_or(FileId(0), |(f, _)| *f);
-    let mut b = Builder {
-        sources,
-        ix: names,
-        scope_defs: Vec::new(),
-        locals: FastMap::default(),
-        in_root: false,
-    };
+    let mut b = Builder::new(sources, names);
     b.ix.file_links = file_links;
     for d in domains {
         b.define_pddl(d);
@@ -813,6 +799,17 @@ const ENTITY_KINDS: &[DefKind] = &[
 ];
 
 impl<'a> Builder<'a> {
+    /// A builder adding to the table `ix`, outside any scope.
+    fn new(sources: &'a SourceMap, ix: Names) -> Self {
+        Builder {
+            sources,
+            ix,
+            scope_defs: Vec::new(),
+            locals: FastMap::default(),
+            in_root: false,
+        }
+    }
+
     fn text(&self, s: Span) -> &'a str {
         let t = &self.sources.get(s.file).text;
         t.get(s.range()).unwrap_or("")
