@@ -1147,20 +1147,7 @@ impl<'a> Builder<'a> {
         };
         if let Some(dom) = d.domain {
             for t in &dom.types {
-                let sig = match &t.ty {
-                    pddl::TypeSpec::Name(n) => {
-                        format!("(:types {} - {})", t.name.text, n.text)
-                    }
-                    pddl::TypeSpec::Either(ns, _) => format!(
-                        "(:types {} - (either {}))",
-                        t.name.text,
-                        ns.iter()
-                            .map(|n| n.text.as_str())
-                            .collect::<Vec<_>>()
-                            .join(" ")
-                    ),
-                    pddl::TypeSpec::Implicit => format!("(:types {})", t.name.text),
-                };
+                let sig = format!("(:types {})", typed_sig(t));
                 self.def_pddl(&t.name, DefKind::PddlType, t.name.span, sig, domain);
             }
             for c in &dom.constants {
