@@ -695,12 +695,7 @@ impl Lowerer {
             f.name.span,
             "declaring functions",
         );
-        self.check_unique_vars(&f.params, "parameter", Severity::Warning);
-        let params: Vec<Vec<TypeId>> = f
-            .params
-            .iter()
-            .map(|v| self.resolve_types(&v.ty, false))
-            .collect();
+        let params = self.declared_params(&f.params);
         if f.name.text == "total-cost" {
             if !params.is_empty() {
                 self.push(Diagnostic::error(
@@ -728,6 +723,16 @@ impl Lowerer {
         self.func_ids.insert(f.name.text.to_string(), id);
     }
 
+    /// The types of the parameters of a predicate or function declaration, with repeated
+    /// names reported.
+    fn declared_params(&mut self, params: &[Typed]) -> Vec<Vec<TypeId>> {
+        self.check_unique_vars(params, "parameter", Severity::Warning);
+        params
+            .iter()
+            .map(|v| self.resolve_types(&v.ty, false))
+            .collect()
+    }
+
     /// Reports a repeated name in one variable list (parameters or a quantifier).
     /// In a predicate declaration the names are mere placeholders, so a repeat is only a
     /// warning there (the IPC logistics domain declares `(in ?obj ?obj)`).
@@ -751,12 +756,7 @@ impl Lowerer {
     }
 
     fn predicate(&mut self, p: &ast::PredicateDecl) {
-        self.check_unique_vars(&p.params, "parameter", Severity::Warning);
-        let params: Vec<Vec<TypeId>> = p
-            .params
-            .iter()
-            .map(|v| self.resolve_types(&v.ty, false))
-            .collect();
+        let params = self.declared_params(&p.params);
         if let Some(&id) = self.pred_ids.get(p.name.text.as_str()) {
             let first = self.spans.predicates[id.idx()];
             self.push(
