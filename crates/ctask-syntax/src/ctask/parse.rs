@@ -1378,7 +1378,9 @@ impl Conv<'_> {
         let mut class = None;
         for c in p.into_inner() {
             match c.as_rule() {
-                Rule::entity_kind => kind = EntityKind::of(c.as_str()).unwrap_or(EntityKind::Object),
+                Rule::entity_kind => {
+                    kind = EntityKind::of(c.as_str()).unwrap_or(EntityKind::Object)
+                }
                 Rule::ident => name = Some(self.ident(c)),
                 Rule::shape => shape = Some(self.shape(c)),
                 Rule::at => placement = Some(Placement::At(self.at(c))),
