@@ -640,6 +640,15 @@ impl<'a> Checker<'a> {
         self.diags.push(d);
     }
 
+    /// Reports `message`, that a name at `span` is defined a second time, pointing at its
+    /// first definition at `first`.
+    pub fn defined_twice(&mut self, message: String, span: Span, first: Span) {
+        self.push(
+            Diagnostic::error(codes::DUPLICATE, message, span)
+                .with_label(first, "first defined here"),
+        );
+    }
+
     /// Pushes the error `make` builds, or only counts it once the list is full: a long list
     /// of wrong arguments would otherwise word thousands of messages nobody sees.
     pub fn error_with(&mut self, make: impl FnOnce() -> Diagnostic) {
@@ -671,20 +680,12 @@ impl<'a> Checker<'a> {
         name: &ast::Ident,
         candidates: impl IntoIterator<Item = &'c str>,
     ) {
-        // Past the cap the report is dropped: do not compare it with every candidate.
-        if self.diags.is_full() {
-            self.diags.count_dropped_error();
-            return;
-        }
-        let mut d = Diagnostic::error(
+        self.unknown_report(
             code,
-            format!("{container} has no {what} `{}`", clip(&name.text)),
-            name.span,
+            || format!("{container} has no {what} `{}`", clip(&name.text)),
+            name,
+            candidates,
         );
-        if let Some(s) = self.suggest(&name.text, candidates) {
-            d = d.with_suggestion(name.span, s);
-        }
-        self.diags.push(d);
     }
 
     /// Reports an unknown kind or class, with `kinds` and every class as candidates (built
@@ -710,20 +711,33 @@ impl<'a> Checker<'a> {
         name: &ast::Ident,
         candidates: impl IntoIterator<Item = &'c str>,
     ) {
-        // Past the cap the report is dropped: do not compare it with every candidate.
+        // A name an item that did not parse may define: that item's error is the cause.
+        if !self.diags.is_full() && self.broken_words.contains(name.text.as_str()) {
+            return;
+        }
+        self.unknown_report(
+            code,
+            || format!("unknown {what} `{}`", clip(&name.text)),
+            name,
+            candidates,
+        );
+    }
+
+    /// Reports the error `message` words at `name` with a "did you mean" hint from
+    /// `candidates`; past the cap it only counts it, without comparing it with every
+    /// candidate.
+    fn unknown_report<'c>(
+        &mut self,
+        code: &'static str,
+        message: impl FnOnce() -> String,
+        name: &ast::Ident,
+        candidates: impl IntoIterator<Item = &'c str>,
+    ) {
         if self.diags.is_full() {
             self.diags.count_dropped_error();
             return;
         }
-        // A name an item that did not parse may define: that item's error is the cause.
-        if self.broken_words.contains(name.text.as_str()) {
-            return;
-        }
-        let mut d = Diagnostic::error(
-            code,
-            format!("unknown {what} `{}`", clip(&name.text)),
-            name.span,
-        );
+        let mut d = Diagnostic::error(code, message(), name.span);
         if let Some(s) = self.suggest(&name.text, candidates) {
             d = d.with_suggestion(name.span, s);
         }
@@ -981,14 +995,9 @@ impl<'a> Checker<'a> {
                 }
                 ast::ItemKind::Extern(d) => {
                     let params = self.params(&d.params);
-                    let kind = match d.kind {
-                        ast::ExternKind::Predicate => ExternKind::Predicate,
-                        ast::ExternKind::Sampler => ExternKind::Sampler,
-                        ast::ExternKind::Planner => ExternKind::Planner,
-                    };
                     self.model.externs.push(Extern {
                         name: d.name.text.to_string(),
-                        kind,
+                        kind: d.kind,
                         params,
                         span: d.name.span,
                     });
@@ -1184,17 +1193,16 @@ impl<'a> Checker<'a> {
                         self.diags.count_dropped_error();
                         continue;
                     }
-                    let d = Diagnostic::error(
-                        codes::DUPLICATE,
+                    let first_span = self.item_span(first);
+                    self.defined_twice(
                         format!(
                             "`{}` is defined twice (first as {})",
                             name.text,
                             first.kind.with_article()
                         ),
                         name.span,
-                    )
-                    .with_label(self.item_span(first), "first defined here");
-                    self.push(d);
+                        first_span,
+                    );
                 }
             }
         }

@@ -625,12 +625,15 @@ impl Names {
 
     /// Whether some robot has a joint group `name` (a chain, a group or its base).
     pub(crate) fn is_group(&self, name: &str) -> bool {
-        self.globals.get(name).is_some_and(|g| {
-            g.described_group
-                || g.defs
-                    .iter()
-                    .any(|d| GROUP_KINDS.contains(&self.defs[d.idx()].kind))
-        })
+        self.globals.get(name).is_some_and(|g| self.names_group(g))
+    }
+
+    /// Whether a global name is a joint group: described by an SRDF file or defined as one.
+    fn names_group(&self, g: &Global) -> bool {
+        g.described_group
+            || g.defs
+                .iter()
+                .any(|d| GROUP_KINDS.contains(&self.defs[d.idx()].kind))
     }
 
     /// Records a joint group a robot's SRDF file describes, which has no definition here.
@@ -646,12 +649,7 @@ impl Names {
     pub(crate) fn group_names(&self) -> impl Iterator<Item = &str> + '_ {
         self.globals
             .iter()
-            .filter(|(_, g)| {
-                g.described_group
-                    || g.defs
-                        .iter()
-                        .any(|d| GROUP_KINDS.contains(&self.defs[d.idx()].kind))
-            })
+            .filter(|(_, g)| self.names_group(g))
             .map(|(n, _)| n.as_str())
     }
 
@@ -700,13 +698,7 @@ pub(crate) struct DomainTrees<'a> {
 /// file first. The checker declares its items in it ([`Names::declare_item`]) and asks it
 /// what a top-level name denotes; [`resolve`] completes it once the check has read the PDDL.
 pub(crate) fn define<'a>(sources: &'a SourceMap, modules: &'a [(FileId, ast::Module)]) -> Names {
-    let mut b = Builder {
-        sources,
-        ix: Names::default(),
-        scope_defs: Vec::new(),
-        locals: FastMap::default(),
-        in_root: false,
-    };
+    let mut b = Builder::new(sources, Names::default());
     // Definitions first, so that a use before its definition still resolves.
     for (_, m) in modules {
         for item in &m.items {
@@ -727,13 +719,7 @@ pub(crate) fn resolve<'a>(
     file_links: Vec<FileLink>,
 ) -> Names {
     let root = modules.first().map_or(FileId(0), |(f, _)| *f);
-    let mut b = Builder {
-        sources,
-        ix: names,
-        scope_defs: Vec::new(),
-        locals: FastMap::default(),
-        in_root: false,
-    };
+    let mut b = Builder::new(sources, names);
     b.ix.file_links = file_links;
     for d in domains {
         b.define_pddl(d);
@@ -752,16 +738,6 @@ pub(crate) fn resolve<'a>(
     b.ix.occurrences
         .dedup_by(|a, b| a.span == b.span && a.def == b.def);
     b.ix
-}
-
-/// The checker's kind of an entity written with the kind `k`.
-pub(crate) fn entity_kind(k: ast::EntityKind) -> EntityKind {
-    match k {
-        ast::EntityKind::Surface => EntityKind::Surface,
-        ast::EntityKind::Obstacle => EntityKind::Obstacle,
-        ast::EntityKind::Object => EntityKind::Object,
-        ast::EntityKind::Region => EntityKind::Region,
-    }
 }
 
 /// Collapses whitespace runs and clips, for one-line signatures.
@@ -823,6 +799,17 @@ const ENTITY_KINDS: &[DefKind] = &[
 ];
 
 impl<'a> Builder<'a> {
+    /// A builder adding to the table `ix`, outside any scope.
+    fn new(sources: &'a SourceMap, ix: Names) -> Self {
+        Builder {
+            sources,
+            ix,
+            scope_defs: Vec::new(),
+            locals: FastMap::default(),
+            in_root: false,
+        }
+    }
+
     fn text(&self, s: Span) -> &'a str {
         let t = &self.sources.get(s.file).text;
         t.get(s.range()).unwrap_or("")
@@ -853,7 +840,7 @@ impl<'a> Builder<'a> {
             };
             // A definition just made global has an entry.
             if let Some(g) = self.ix.globals.get_mut(c.text.as_str()) {
-                g.class_kinds |= super::cover::kind_bit(entity_kind(e.kind));
+                g.class_kinds |= super::cover::kind_bit(e.kind);
             }
             d
         });
@@ -1160,20 +1147,7 @@ impl<'a> Builder<'a> {
         };
         if let Some(dom) = d.domain {
             for t in &dom.types {
-                let sig = match &t.ty {
-                    pddl::TypeSpec::Name(n) => {
-                        format!("(:types {} - {})", t.name.text, n.text)
-                    }
-                    pddl::TypeSpec::Either(ns, _) => format!(
-                        "(:types {} - (either {}))",
-                        t.name.text,
-                        ns.iter()
-                            .map(|n| n.text.as_str())
-                            .collect::<Vec<_>>()
-                            .join(" ")
-                    ),
-                    pddl::TypeSpec::Implicit => format!("(:types {})", t.name.text),
-                };
+                let sig = format!("(:types {})", typed_sig(t));
                 self.def_pddl(&t.name, DefKind::PddlType, t.name.span, sig, domain);
             }
             for c in &dom.constants {
@@ -1490,42 +1464,43 @@ impl<'a> Builder<'a> {
             }
         }
         for p in &b.predicates {
-            let target =
-                domain.and_then(|d| self.ix.member(d, &p.name.text, DefKind::PddlPredicate));
-            if let Some(t) = target {
-                self.occ(p.name.span, t, false);
-                if self.in_root {
-                    let text = one_line(self.text(p.span));
-                    self.ix.defs[t.idx()].binding = Some(text);
-                }
-            }
-            self.push_scope();
-            for (i, x) in p.params.iter().enumerate() {
-                let sig = format!("{} (argument {} of {})", x.text, i + 1, p.name.text);
-                self.local(&x.text, DefKind::Placeholder, x.span, sig);
-            }
+            let kind = DefKind::PddlPredicate;
+            self.enter_binding(domain, kind, &p.name, &p.params, p.span);
             self.cond(&p.body);
             self.pop_scope(p.span);
         }
         for a in &b.actions {
-            let target = domain.and_then(|d| self.ix.member(d, &a.name.text, DefKind::PddlAction));
-            if let Some(t) = target {
-                self.occ(a.name.span, t, false);
-                if self.in_root {
-                    let text = one_line(self.text(a.span));
-                    self.ix.defs[t.idx()].binding = Some(text);
-                }
-            }
-            self.push_scope();
-            for (i, x) in a.params.iter().enumerate() {
-                let sig = format!("{} (argument {} of {})", x.text, i + 1, a.name.text);
-                self.local(&x.text, DefKind::Placeholder, x.span, sig);
-            }
+            self.enter_binding(domain, DefKind::PddlAction, &a.name, &a.params, a.span);
             self.expr(&a.body);
             if let Some(c) = &a.cost {
                 self.cost(c);
             }
             self.pop_scope(a.span);
+        }
+    }
+
+    /// Enters the binding at `span` of the member `name` of kind `kind` of `domain`: records
+    /// the use of the member and, in the root file, the binding's text on it, and opens a
+    /// scope with the placeholders `params`.
+    fn enter_binding(
+        &mut self,
+        domain: Option<DefId>,
+        kind: DefKind,
+        name: &'a ast::Ident,
+        params: &'a [ast::Ident],
+        span: Span,
+    ) {
+        if let Some(t) = domain.and_then(|d| self.ix.member(d, &name.text, kind)) {
+            self.occ(name.span, t, false);
+            if self.in_root {
+                let text = one_line(self.text(span));
+                self.ix.defs[t.idx()].binding = Some(text);
+            }
+        }
+        self.push_scope();
+        for (i, x) in params.iter().enumerate() {
+            let sig = format!("{} (argument {} of {})", x.text, i + 1, name.text);
+            self.local(&x.text, DefKind::Placeholder, x.span, sig);
         }
     }
 

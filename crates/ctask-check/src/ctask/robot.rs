@@ -251,12 +251,7 @@ impl Checker<'_> {
     /// The collision model a robot chooses: its own shapes, the spheres of a spherized
     /// URDF of the same links, or both (spheres to plan, its own shapes to check).
     fn collision(&mut self, file: FileId, c: &ast::CollisionDef, robot: &mut Robot) {
-        robot.collision.kind = match c.kind {
-            ast::CollisionKind::Hulls => CollisionKind::Hulls,
-            ast::CollisionKind::Spheres => CollisionKind::Spheres,
-            ast::CollisionKind::Both => CollisionKind::Both,
-            ast::CollisionKind::Decomposed => CollisionKind::Decomposed,
-        };
+        robot.collision.kind = c.kind;
         let own = matches!(
             c.kind,
             ast::CollisionKind::Hulls | ast::CollisionKind::Decomposed
@@ -499,13 +494,10 @@ impl Checker<'_> {
         for (i, j) in c.joints.iter().enumerate() {
             if let Some(k) = self.names.robot_joint(b.id, &j.name.text) {
                 let first = robot.joints[k.idx()].span;
-                self.push(
-                    Diagnostic::error(
-                        codes::DUPLICATE,
-                        format!("the joint `{}` is defined twice", j.name.text),
-                        j.name.span,
-                    )
-                    .with_label(first, "first defined here"),
+                self.defined_twice(
+                    format!("the joint `{}` is defined twice", j.name.text),
+                    j.name.span,
+                    first,
                 );
                 continue;
             }
@@ -515,11 +507,7 @@ impl Checker<'_> {
             };
             let origin = if i == 0 { mount.compose(&own) } else { own };
             mount = Pose::IDENTITY;
-            let kind = match j.kind {
-                ast::JointKind::Revolute => JointKind::Revolute,
-                ast::JointKind::Prismatic => JointKind::Prismatic,
-                ast::JointKind::Fixed => JointKind::Fixed,
-            };
+            let kind = j.kind;
             let axis = match &j.axis {
                 None => [0.0, 0.0, 1.0],
                 Some(ast::AxisDef::Named { axis, negative, .. }) => {
@@ -604,13 +592,10 @@ impl Checker<'_> {
         }
         if let Some(g) = self.names.robot_group(b.id, &c.name.text) {
             let first = robot.groups[g.idx()].span;
-            self.push(
-                Diagnostic::error(
-                    codes::DUPLICATE,
-                    format!("the group `{}` is defined twice", c.name.text),
-                    c.name.span,
-                )
-                .with_label(first, "first defined here"),
+            self.defined_twice(
+                format!("the group `{}` is defined twice", c.name.text),
+                c.name.span,
+                first,
             );
             return;
         }
@@ -699,13 +684,10 @@ impl Checker<'_> {
         }
         if let Some(g) = self.names.robot_group(b.id, &name.text) {
             let first = robot.groups[g.idx()].span;
-            self.push(
-                Diagnostic::error(
-                    codes::DUPLICATE,
-                    format!("the group `{}` is defined twice", name.text),
-                    name.span,
-                )
-                .with_label(first, "first defined here"),
+            self.defined_twice(
+                format!("the group `{}` is defined twice", name.text),
+                name.span,
+                first,
             );
             return;
         }
@@ -769,13 +751,10 @@ impl Checker<'_> {
         };
         if let Some(k) = self.names.robot_hand(b.id, &h.name.text) {
             let first = robot.hands[k.idx()].span;
-            self.push(
-                Diagnostic::error(
-                    codes::DUPLICATE,
-                    format!("the hand `{}` is defined twice", h.name.text),
-                    h.name.span,
-                )
-                .with_label(first, "first defined here"),
+            self.defined_twice(
+                format!("the hand `{}` is defined twice", h.name.text),
+                h.name.span,
+                first,
             );
             return;
         }
@@ -923,16 +902,13 @@ impl Checker<'_> {
         };
         let values = self.config_values(robot, g, &c.values);
         if let Some(first) = self.names.robot_config(b.id, g, &c.name.text) {
-            self.push(
-                Diagnostic::error(
-                    codes::DUPLICATE,
-                    format!(
-                        "the configuration `{}` of `{}` is defined twice",
-                        c.name.text, c.group.text
-                    ),
-                    c.name.span,
-                )
-                .with_label(first, "first defined here"),
+            self.defined_twice(
+                format!(
+                    "the configuration `{}` of `{}` is defined twice",
+                    c.name.text, c.group.text
+                ),
+                c.name.span,
+                first,
             );
             return;
         }

@@ -121,16 +121,13 @@ impl Checker<'_> {
         for (k, e) in defs.iter().enumerate() {
             if let Some(&i) = index.get(e.name.text.as_str()) {
                 let first = defs[i].name.span;
-                self.push(
-                    Diagnostic::error(
-                        codes::DUPLICATE,
-                        format!(
-                            "the entity `{}` is defined twice in this world",
-                            e.name.text
-                        ),
-                        e.name.span,
-                    )
-                    .with_label(first, "first defined here"),
+                self.defined_twice(
+                    format!(
+                        "the entity `{}` is defined twice in this world",
+                        e.name.text
+                    ),
+                    e.name.span,
+                    first,
                 );
             } else {
                 index.insert(&e.name.text, k);
@@ -210,7 +207,7 @@ impl Checker<'_> {
             }
         }
         for (i, e) in defs.iter().enumerate() {
-            let kind = super::names::entity_kind(e.kind);
+            let kind = e.kind;
             let class = e.class.as_ref().map(|c| c.text.to_string());
             if let Some(c) = &e.class
                 && (EntityKind::of(&c.text).is_some() || c.text == "entity")

@@ -1379,12 +1379,7 @@ impl Conv<'_> {
         for c in p.into_inner() {
             match c.as_rule() {
                 Rule::entity_kind => {
-                    kind = match c.as_str() {
-                        "surface" => EntityKind::Surface,
-                        "obstacle" => EntityKind::Obstacle,
-                        "region" => EntityKind::Region,
-                        _ => EntityKind::Object,
-                    }
+                    kind = EntityKind::of(c.as_str()).unwrap_or(EntityKind::Object)
                 }
                 Rule::ident => name = Some(self.ident(c)),
                 Rule::shape => shape = Some(self.shape(c)),
