@@ -193,14 +193,7 @@ fn gates_writes_a_row_per_trial_and_shards_merge_into_the_same_table() {
     gates_sweep(&["--shard", "1/2"], &a);
     gates_sweep(&["--shard", "2/2"], &b);
     let merged = tmp_file("gates-merged.tsv", "");
-    let o = ctask()
-        .args(["experiment", "merge"])
-        .arg(&b)
-        .arg(&a)
-        .arg("--out")
-        .arg(&merged)
-        .output()
-        .expect("runs");
+    let o = merge(&[&b, &a], Some(&merged), None);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(untimed(&merged), rows);
     // The summary depends on the iterations only (besides the measured rates), so the
@@ -254,16 +247,11 @@ fn gates_draws_a_plot_naming_every_strategy_and_the_sweep() {
     gates_sweep(&["--shard", "1/2"], &a);
     gates_sweep(&["--shard", "2/2"], &b);
     let merged_svg = out.with_file_name("gates-plot-merged.svg");
-    let o = ctask()
-        .args(["experiment", "merge"])
-        .arg(&a)
-        .arg(&b)
-        .arg("--out")
-        .arg(out.with_file_name("gates-plot-merged.tsv"))
-        .arg("--plot")
-        .arg(&merged_svg)
-        .output()
-        .expect("runs");
+    let o = merge(
+        &[&a, &b],
+        Some(&out.with_file_name("gates-plot-merged.tsv")),
+        Some(&merged_svg),
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(
         std::fs::read_to_string(&merged_svg).expect("plot written"),
@@ -366,14 +354,7 @@ fn strategies_shards_merge_into_the_unsharded_table() {
     strategies_sweep(&["--shard", "1/2"], &a, "2");
     strategies_sweep(&["--shard", "2/2"], &b, "2");
     let merged = tmp_file("strategies-merged.tsv", "");
-    let o = ctask()
-        .args(["experiment", "merge"])
-        .arg(&b)
-        .arg(&a)
-        .arg("--out")
-        .arg(&merged)
-        .output()
-        .expect("runs");
+    let o = merge(&[&b, &a], Some(&merged), None);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(untimed(&merged), untimed(&whole));
     // The merged table's settings are the unsharded run's.
@@ -393,11 +374,7 @@ fn strategies_shards_merge_into_the_unsharded_table() {
     };
     assert_eq!(summary(&String::from_utf8_lossy(&o.stderr)), summary(&err));
     // A shard missing, or one of another sweep, is refused.
-    let o = ctask()
-        .args(["experiment", "merge"])
-        .arg(&a)
-        .output()
-        .expect("runs");
+    let o = merge(&[&a], None, None);
     assert_eq!(o.status.code(), Some(1));
     assert!(
         String::from_utf8_lossy(&o.stderr).contains("shard 2/2 is missing"),
@@ -406,12 +383,7 @@ fn strategies_shards_merge_into_the_unsharded_table() {
     );
     let gates = tmp_file("strategies-gates.tsv", "");
     gates_sweep(&["--shard", "2/2"], &gates);
-    let o = ctask()
-        .args(["experiment", "merge"])
-        .arg(&a)
-        .arg(&gates)
-        .output()
-        .expect("runs");
+    let o = merge(&[&a, &gates], None, None);
     assert_eq!(o.status.code(), Some(1));
 }
 

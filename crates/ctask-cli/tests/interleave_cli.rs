@@ -130,16 +130,7 @@ fn shards_merge_into_the_unsharded_table_and_plot() {
     sweep(&["--shard", "2/2"], &b, "2");
     assert!(read(&a).lines().next().unwrap().ends_with("\tshard=1/2"));
     let (merged, svg) = (tmp("merged.tsv"), tmp("merged.svg"));
-    let o = ctask()
-        .args(["experiment", "merge"])
-        .arg(&b)
-        .arg(&a)
-        .arg("--out")
-        .arg(&merged)
-        .arg("--plot")
-        .arg(&svg)
-        .output()
-        .expect("runs");
+    let o = merge(&[&b, &a], Some(&merged), Some(&svg));
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(read(&merged), read(&whole));
     // The summary is the unsharded run's, less the line counting the runs.
@@ -155,11 +146,7 @@ fn shards_merge_into_the_unsharded_table_and_plot() {
         assert!(texts.iter().any(|t| t == name), "{name}: {texts:?}");
     }
     // A shard missing is refused, as is a shard of a strategy sweep.
-    let o = ctask()
-        .args(["experiment", "merge"])
-        .arg(&a)
-        .output()
-        .expect("runs");
+    let o = merge(&[&a], None, None);
     assert_eq!(o.status.code(), Some(1));
     assert!(
         String::from_utf8_lossy(&o.stderr).contains("shard 2/2 is missing"),
@@ -172,21 +159,12 @@ fn shards_merge_into_the_unsharded_table_and_plot() {
         "trial\tstrategy\tsolved\titerations\twall_s\n0\trandom\t1\t10\t0.1\n",
     )
     .expect("write");
-    let o = ctask()
-        .args(["experiment", "merge"])
-        .arg(&a)
-        .arg(&strategies)
-        .output()
-        .expect("runs");
+    let o = merge(&[&a, &strategies], None, None);
     assert_eq!(o.status.code(), Some(1));
     // A row that is not one of the table's is named by its line.
     let broken = tmp("broken.tsv");
     std::fs::write(&broken, format!("{HEADER}\n0\tgreedy\t-\tlots\t-\t10\t1\n")).expect("write");
-    let o = ctask()
-        .args(["experiment", "merge"])
-        .arg(&broken)
-        .output()
-        .expect("runs");
+    let o = merge(&[&broken], None, None);
     assert_eq!(o.status.code(), Some(1));
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("broken.tsv:2: not a row of"), "{e}");

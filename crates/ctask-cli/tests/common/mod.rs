@@ -68,3 +68,16 @@ pub fn svg_texts(svg: &str) -> Vec<String> {
         })
         .collect()
 }
+
+/// `ctask experiment merge` of `shards`, with `--out` and `--plot` when given.
+pub fn merge(shards: &[&Path], out: Option<&Path>, plot: Option<&Path>) -> Output {
+    let mut c = ctask();
+    c.args(["experiment", "merge"]).args(shards);
+    if let Some(out) = out {
+        c.arg("--out").arg(out);
+    }
+    if let Some(plot) = plot {
+        c.arg("--plot").arg(plot);
+    }
+    c.output().expect("runs")
+}
