@@ -1,22 +1,30 @@
 //! `ctask plan` end to end: the real binary, real files, exit codes and output formats.
 
+use std::ffi::OsStr;
 use std::path::PathBuf;
+use std::process::Command;
 
 mod common;
 use common::*;
 
-fn example() -> (PathBuf, PathBuf) {
-    let d = root().join("examples/pddl");
-    (
-        d.join("tabletop-domain.pddl"),
-        d.join("tabletop-problem.pddl"),
-    )
+/// `ctask plan` of the example domain and `problem`.
+fn ctask_plan(problem: impl AsRef<OsStr>) -> Command {
+    let mut c = ctask();
+    c.arg("plan")
+        .arg(root().join("examples/pddl/tabletop-domain.pddl"))
+        .arg(problem);
+    c
+}
+
+/// The example problem of the tabletop domain.
+fn problem() -> PathBuf {
+    root().join("examples/pddl/tabletop-problem.pddl")
 }
 
 #[test]
 fn solves_the_shipped_example_and_prints_an_ipc_plan() {
-    let (d, p) = example();
-    let out = ctask().arg("plan").arg(&d).arg(&p).output().expect("runs");
+    let p = problem();
+    let out = ctask_plan(&p).output().expect("runs");
     assert_eq!(
         code(&out),
         0,
@@ -54,22 +62,16 @@ fn solves_the_shipped_example_and_prints_an_ipc_plan() {
 
 #[test]
 fn plan_file_round_trips_through_validate() {
-    let (d, p) = example();
+    let p = problem();
     let plan = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
         .join(format!("ctask-plan-{}.txt", std::process::id()));
-    let out = ctask()
-        .arg("plan")
-        .arg(&d)
-        .arg(&p)
+    let out = ctask_plan(&p)
         .arg("--plan-file")
         .arg(&plan)
         .output()
         .expect("runs");
     assert_eq!(code(&out), 0);
-    let out = ctask()
-        .arg("plan")
-        .arg(&d)
-        .arg(&p)
+    let out = ctask_plan(&p)
         .arg("--validate")
         .arg(&plan)
         .output()
@@ -82,10 +84,7 @@ fn plan_file_round_trips_through_validate() {
         "broken.plan",
         b"; comment\n(drive counter shelf)\n(PLACE tray1 shelf)\n",
     );
-    let out = ctask()
-        .arg("plan")
-        .arg(&d)
-        .arg(&p)
+    let out = ctask_plan(&p)
         .arg("--validate")
         .arg(&bad)
         .output()
@@ -99,10 +98,7 @@ fn plan_file_round_trips_through_validate() {
     assert!(err.contains("broken.plan:3:1"), "{err}");
     // An empty plan does not reach the goal.
     let empty = tmp_file("empty.plan", b"; nothing\n");
-    let out = ctask()
-        .arg("plan")
-        .arg(&d)
-        .arg(&p)
+    let out = ctask_plan(&p)
         .arg("--validate")
         .arg(&empty)
         .output()
@@ -113,11 +109,8 @@ fn plan_file_round_trips_through_validate() {
 
 #[test]
 fn json_output_has_status_plan_and_statistics() {
-    let (d, p) = example();
-    let out = ctask()
-        .arg("plan")
-        .arg(&d)
-        .arg(&p)
+    let p = problem();
+    let out = ctask_plan(&p)
         .args([
             "--format",
             "json",
@@ -149,7 +142,6 @@ fn json_output_has_status_plan_and_statistics() {
 
 #[test]
 fn exit_codes_distinguish_unsolvable_budget_and_input_errors() {
-    let (d, _) = example();
     // The tray cannot be on two tables at once: unsolvable, proved by exhausting the space.
     let unsolvable = tmp_file(
         "unsolvable.pddl",
@@ -158,52 +150,30 @@ fn exit_codes_distinguish_unsolvable_budget_and_input_errors() {
            (:init (robot-at a) (hand-empty) (on t a))
            (:goal (and (on t a) (on t b))))",
     );
-    let out = ctask()
-        .arg("plan")
-        .arg(&d)
-        .arg(&unsolvable)
-        .output()
-        .expect("runs");
+    let out = ctask_plan(&unsolvable).output().expect("runs");
     assert_eq!(code(&out), 2, "{}", String::from_utf8_lossy(&out.stderr));
     // One expansion is not enough for the example.
-    let (_, p) = example();
-    let out = ctask()
-        .arg("plan")
-        .arg(&d)
-        .arg(&p)
+    let p = problem();
+    let out = ctask_plan(&p)
         .args(["--max-expansions", "1"])
         .output()
         .expect("runs");
     assert_eq!(code(&out), 3);
-    let out = ctask()
-        .arg("plan")
-        .arg(&d)
-        .arg(&p)
+    let out = ctask_plan(&p)
         .args(["--timeout", "0"])
         .output()
         .expect("runs");
     assert_eq!(code(&out), 3);
     // Input errors: a missing file, a broken problem, a bad flag.
-    let out = ctask()
-        .arg("plan")
-        .arg(&d)
-        .arg("/nonexistent/problem.pddl")
+    let out = ctask_plan("/nonexistent/problem.pddl")
         .output()
         .expect("runs");
     assert_eq!(code(&out), 1);
     let broken = tmp_file("broken.pddl", b"(define (problem p) (:domain tabletop) (:objects a - table) (:init (robot-at a)) (:goal (robot-at nowhere)))");
-    let out = ctask()
-        .arg("plan")
-        .arg(&d)
-        .arg(&broken)
-        .output()
-        .expect("runs");
+    let out = ctask_plan(&broken).output().expect("runs");
     assert_eq!(code(&out), 1);
     assert!(String::from_utf8_lossy(&out.stderr).contains("nowhere"));
-    let out = ctask()
-        .arg("plan")
-        .arg(&d)
-        .arg(&p)
+    let out = ctask_plan(&p)
         .args(["--search", "nonsense"])
         .output()
         .expect("runs");
@@ -212,7 +182,6 @@ fn exit_codes_distinguish_unsolvable_budget_and_input_errors() {
 
 #[test]
 fn hostile_inputs_end_in_diagnostics_with_exit_1() {
-    let (d, _) = example();
     let nested = format!(
         "(define (problem p) (:domain tabletop) (:goal {}{}))",
         "(".repeat(100_000),
@@ -231,7 +200,7 @@ fn hostile_inputs_end_in_diagnostics_with_exit_1() {
     ];
     for (name, bytes) in cases {
         let f = tmp_file(name, &bytes);
-        let out = ctask().arg("plan").arg(&d).arg(&f).output().expect("runs");
+        let out = ctask_plan(&f).output().expect("runs");
         assert_eq!(
             code(&out),
             1,
@@ -252,11 +221,10 @@ fn hostile_inputs_end_in_diagnostics_with_exit_1() {
 
 #[test]
 fn a_100_mb_file_is_refused_with_a_diagnostic() {
-    let (d, _) = example();
     let mut big = b"(define (problem p) (:domain tabletop) (:objects ".to_vec();
     big.resize(100 << 20, b'a');
     let f = tmp_file("huge.pddl", &big);
-    let out = ctask().arg("plan").arg(&d).arg(&f).output().expect("runs");
+    let out = ctask_plan(&f).output().expect("runs");
     std::fs::remove_file(&f).ok();
     assert_eq!(code(&out), 1);
     let err = String::from_utf8_lossy(&out.stderr);
