@@ -2,18 +2,27 @@
 
 mod common;
 use common::*;
+use std::ffi::OsStr;
+use std::process::Command;
+
+/// `ctask run` of `file` with `flags`.
+fn run(file: impl AsRef<OsStr>, flags: &[&str]) -> Command {
+    let mut c = ctask();
+    c.arg("run").arg(file).args(flags);
+    c
+}
 
 #[test]
 fn run_writes_a_document_that_validate_accepts_and_the_same_seed_repeats() {
     let (a, b) = (tmp("a.json"), tmp("b.json"));
     for out in [&a, &b] {
-        let o = ctask()
-            .arg("run")
-            .arg(example("pick_place.ctask"))
-            .args(["--seed", "3", "--no-timing", "-o"])
-            .arg(out)
-            .output()
-            .expect("runs");
+        let o = run(
+            example("pick_place.ctask"),
+            &["--seed", "3", "--no-timing", "-o"],
+        )
+        .arg(out)
+        .output()
+        .expect("runs");
         assert_exit(&o, 0, "ctask");
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains("solved in"), "{err}");
@@ -32,13 +41,13 @@ fn run_writes_a_document_that_validate_accepts_and_the_same_seed_repeats() {
 #[test]
 fn view_writes_the_viewer_beside_the_plan_and_prints_its_path() {
     let plan = tmp("viewed.json");
-    let o = ctask()
-        .arg("run")
-        .arg(example("pick_place.ctask"))
-        .args(["--no-timing", "-q", "--view", "-o"])
-        .arg(&plan)
-        .output()
-        .expect("runs");
+    let o = run(
+        example("pick_place.ctask"),
+        &["--no-timing", "-q", "--view", "-o"],
+    )
+    .arg(&plan)
+    .output()
+    .expect("runs");
     assert_exit(&o, 0, "ctask");
     let page = plan.with_extension("html");
     let out = String::from_utf8_lossy(&o.stdout);
@@ -51,10 +60,7 @@ fn view_writes_the_viewer_beside_the_plan_and_prints_its_path() {
     assert!(html.starts_with("<!DOCTYPE html>"), "{}", &html[..100]);
     assert!(html.contains("\"task\":\"move_glass\""));
     // The viewer needs the plan beside which it goes.
-    let o = ctask()
-        .arg("run")
-        .arg(example("pick_place.ctask"))
-        .arg("--view")
+    let o = run(example("pick_place.ctask"), &["--view"])
         .output()
         .expect("runs");
     assert_exit(&o, 2, "ctask");
@@ -64,10 +70,7 @@ fn view_writes_the_viewer_beside_the_plan_and_prints_its_path() {
 #[test]
 fn validate_names_the_segment_a_corrupted_document_breaks() {
     let a = tmp("c.json");
-    let o = ctask()
-        .arg("run")
-        .arg(example("blocks_rearrange.ctask"))
-        .args(["-q", "-o"])
+    let o = run(example("blocks_rearrange.ctask"), &["-q", "-o"])
         .arg(&a)
         .output()
         .expect("runs");
@@ -92,13 +95,13 @@ fn validate_names_the_segment_a_corrupted_document_breaks() {
 #[test]
 fn an_exhausted_budget_exits_3_and_still_writes_the_document() {
     let a = tmp("d.json");
-    let o = ctask()
-        .arg("run")
-        .arg(example("three_glasses_bin.ctask"))
-        .args(["--max-iterations", "5", "-o"])
-        .arg(&a)
-        .output()
-        .expect("runs");
+    let o = run(
+        example("three_glasses_bin.ctask"),
+        &["--max-iterations", "5", "-o"],
+    )
+    .arg(&a)
+    .output()
+    .expect("runs");
     assert_eq!(o.status.code(), Some(3));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("iteration budget"), "{err}");
@@ -124,10 +127,7 @@ fn without_task_the_file_runs_its_own_task_and_not_an_imported_one() {
         "import \"lib.ctask\"\n\ntask mine in kitchen = pick_place(glass, table_b) goal resting_on(glass, table_b)\n",
     )
     .expect("write");
-    let o = ctask()
-        .arg("run")
-        .arg(&main)
-        .args(["--seed", "2", "-o"])
+    let o = run(&main, &["--seed", "2", "-o"])
         .arg(dir.join("plan.json"))
         .output()
         .expect("runs");
@@ -137,7 +137,7 @@ fn without_task_the_file_runs_its_own_task_and_not_an_imported_one() {
     // A file with no task of its own names the imported ones rather than running one.
     let only = dir.join("only_imports.ctask");
     std::fs::write(&only, "import \"lib.ctask\"\n").expect("write");
-    let o = ctask().arg("run").arg(&only).output().expect("runs");
+    let o = run(&only, &[]).output().expect("runs");
     assert_exit(&o, 1, "run without a task of its own");
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
@@ -150,13 +150,10 @@ fn without_task_the_file_runs_its_own_task_and_not_an_imported_one() {
 fn input_errors_exit_1_with_a_located_diagnostic() {
     let bad = tmp("bad.ctask");
     std::fs::write(&bad, "task t in nowhere = hand open\n").expect("write");
-    let o = ctask().arg("run").arg(&bad).output().expect("runs");
+    let o = run(&bad, &[]).output().expect("runs");
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("bad.ctask"));
-    let o = ctask()
-        .arg("run")
-        .arg(example("pick_place.ctask"))
-        .args(["--task", "nope"])
+    let o = run(example("pick_place.ctask"), &["--task", "nope"])
         .output()
         .expect("runs");
     assert_eq!(o.status.code(), Some(1));
@@ -167,13 +164,13 @@ fn input_errors_exit_1_with_a_located_diagnostic() {
 fn gates_plans_in_the_gate_world_and_validate_rechecks_it() {
     let (a, b) = (tmp("g1.json"), tmp("g2.json"));
     for out in [&a, &b] {
-        let o = ctask()
-            .arg("run")
-            .arg(example("gates.ctask"))
-            .args(["--focus", "0", "--policy", "mcts", "-o"])
-            .arg(out)
-            .output()
-            .expect("runs");
+        let o = run(
+            example("gates.ctask"),
+            &["--focus", "0", "--policy", "mcts", "-o"],
+        )
+        .arg(out)
+        .output()
+        .expect("runs");
         assert_exit(&o, 0, "ctask");
     }
     let text = std::fs::read(&a).expect("written");
@@ -277,15 +274,15 @@ fn ctrl_c_stops_the_run_and_writes_what_it_has() {
     let input = tmp("pen.ctask");
     std::fs::write(&input, src.replace(wall, &format!("{wall}{pen}"))).expect("write");
     let out = tmp("pen.json");
-    let mut child = ctask()
-        .arg("run")
-        .arg(&input)
-        .args(["--max-iterations", "1000000000", "--timeout", "600", "-o"])
-        .arg(&out)
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .expect("starts");
+    let mut child = run(
+        &input,
+        &["--max-iterations", "1000000000", "--timeout", "600", "-o"],
+    )
+    .arg(&out)
+    .stdout(std::process::Stdio::piped())
+    .stderr(std::process::Stdio::piped())
+    .spawn()
+    .expect("starts");
     // Let the search get going, then interrupt it as a terminal's Ctrl-C would.
     std::thread::sleep(std::time::Duration::from_secs(2));
     let sent = std::process::Command::new("kill")
@@ -316,18 +313,15 @@ fn ctrl_c_stops_the_run_and_writes_what_it_has() {
 #[test]
 fn every_policy_is_accepted_and_help_names_the_thesis_strategies() {
     for policy in ["random", "normalized", "backtracking", "mcts"] {
-        let o = ctask()
-            .arg("run")
-            .arg(example("three_glasses_bin.ctask"))
-            .args(["--max-iterations", "5", "--focus", "0", "--policy", policy])
-            .output()
-            .expect("runs");
+        let o = run(
+            example("three_glasses_bin.ctask"),
+            &["--max-iterations", "5", "--focus", "0", "--policy", policy],
+        )
+        .output()
+        .expect("runs");
         assert_exit(&o, 3, policy);
     }
-    let o = ctask()
-        .arg("run")
-        .arg(example("three_glasses_bin.ctask"))
-        .args(["--policy", "greedy"])
+    let o = run(example("three_glasses_bin.ctask"), &["--policy", "greedy"])
         .output()
         .expect("runs");
     assert_eq!(o.status.code(), Some(2));
@@ -356,7 +350,7 @@ fn a_gate_world_off_the_specification_is_refused_on_its_world() {
         .replace("gates: 3,", "gates: 4,");
     let path = tmp("gates4.ctask");
     std::fs::write(&path, text).expect("written");
-    let o = ctask().arg("run").arg(&path).output().expect("runs");
+    let o = run(&path, &[]).output().expect("runs");
     assert_exit(&o, 1, "gates: 4");
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("R0001") && err.contains("3 gates"), "{err}");
@@ -389,10 +383,7 @@ task bend in lab = move arm to bent via birrt
 "#,
     )
     .expect("written");
-    let o = ctask()
-        .arg("run")
-        .arg(&file)
-        .args(["--explain", "--no-timing"])
+    let o = run(&file, &["--explain", "--no-timing"])
         .output()
         .expect("runs");
     assert_exit(&o, 3, "ctask");
@@ -417,21 +408,21 @@ task bend in lab = move arm to bent via birrt
 fn the_directed_policy_clears_the_table_with_a_valid_repeatable_plan() {
     let (a, b) = (tmp("directed-a.json"), tmp("directed-b.json"));
     for out in [&a, &b] {
-        let o = ctask()
-            .arg("run")
-            .arg(example("table_clearing.ctask"))
-            .args([
+        let o = run(
+            example("table_clearing.ctask"),
+            &[
                 "--task",
                 "clear_table",
                 "--policy",
                 "directed",
                 "--seed",
                 "3",
-            ])
-            .args(["--no-timing", "-q", "-o"])
-            .arg(out)
-            .output()
-            .expect("runs");
+            ],
+        )
+        .args(["--no-timing", "-q", "-o"])
+        .arg(out)
+        .output()
+        .expect("runs");
         assert_exit(&o, 0, "ctask");
     }
     let (ta, tb) = (std::fs::read(&a).expect("a"), std::fs::read(&b).expect("b"));
