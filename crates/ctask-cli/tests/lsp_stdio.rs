@@ -111,17 +111,39 @@ impl Client {
         }
     }
 
+    /// The next publication of diagnostics for `uri` (earlier messages are skipped).
+    fn published(&self, uri: &str) -> Value {
+        loop {
+            let m = self.next();
+            if m["method"] == "textDocument/publishDiagnostics" && m["params"]["uri"] == uri {
+                return m;
+            }
+        }
+    }
+
     /// The next diagnostics published for `uri` with `version` (earlier ones are skipped).
     fn diagnostics(&self, uri: &str, version: i64) -> Vec<Value> {
         loop {
-            let m = self.next();
-            if m["method"] == "textDocument/publishDiagnostics"
-                && m["params"]["uri"] == uri
-                && m["params"]["version"] == version
-            {
+            let m = self.published(uri);
+            if m["params"]["version"] == version {
                 return m["params"]["diagnostics"].as_array().unwrap().clone();
             }
         }
+    }
+
+    /// `textDocument/didChange` of `uri` to `version` by `changes`.
+    fn change(&mut self, uri: &str, version: i64, changes: Value) {
+        self.notify(
+            "textDocument/didChange",
+            json!({"textDocument": {"uri": uri, "version": version}, "contentChanges": changes}),
+        );
+    }
+
+    /// A client that has started the server and initialized it.
+    fn ready() -> Client {
+        let mut c = Client::start();
+        c.initialize();
+        c
     }
 
     fn initialize(&mut self) -> Value {
@@ -149,21 +171,17 @@ impl Client {
     }
 }
 
+/// The path of a file of `examples/`.
+fn example_path(name: &str) -> String {
+    format!("{}/../../examples/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
 fn example(name: &str) -> String {
-    std::fs::read_to_string(format!(
-        "{}/../../examples/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
+    std::fs::read_to_string(example_path(name)).unwrap()
 }
 
 fn example_uri(name: &str) -> String {
-    let p = std::fs::canonicalize(format!(
-        "{}/../../examples/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap();
-    format!("file://{}", p.display())
+    uri_of(&std::fs::canonicalize(example_path(name)).unwrap())
 }
 
 fn pos(text: &str, needle: &str, inside: usize) -> Value {
@@ -309,10 +327,7 @@ fn features_on_an_example() {
 
     // Formatting a misindented copy gives back one edit with the example's layout.
     let messy = text.replace("\n  hand close\n", "\n        hand close\n");
-    c.notify(
-        "textDocument/didChange",
-        json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [{"text": messy}]}),
-    );
+    c.change(&uri, 2, json!([{"text": messy}]));
     let f = c.request(
         "textDocument/formatting",
         json!({"textDocument": {"uri": uri}, "options": {"tabSize": 2, "insertSpaces": true}}),
@@ -375,11 +390,12 @@ fn protocol_errors_are_answered_and_the_server_carries_on() {
         );
         assert!(r["result"]["items"].is_array(), "{r}");
     }
-    c.notify(
-        "textDocument/didChange",
-        json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [
+    c.change(
+        &uri,
+        2,
+        json!([
             {"range": {"start": {"line": 90, "character": 0}, "end": {"line": 99, "character": 9}}, "text": "\ntask t in w = a(x)\n"},
-        ]}),
+        ]),
     );
     let d = c.diagnostics(uri, 2);
     // The text went to the end of the file: the task names an unknown world.
@@ -399,8 +415,7 @@ fn protocol_errors_are_answered_and_the_server_carries_on() {
 /// header, and every well-formed request after the bad one is answered.
 #[test]
 fn a_bad_header_costs_only_its_own_message() {
-    let mut c = Client::start();
-    c.initialize();
+    let mut c = Client::ready();
     for bad in [
         "Content-Length: abc",
         "Content-Length: -5",
@@ -422,16 +437,14 @@ fn a_bad_header_costs_only_its_own_message() {
 
 #[test]
 fn exit_without_shutdown_is_code_1() {
-    let mut c = Client::start();
-    c.initialize();
+    let mut c = Client::ready();
     c.notify("exit", Value::Null);
     assert_eq!(c.child.wait().unwrap().code(), Some(1));
 }
 
 #[test]
 fn utf16_columns_with_astral_characters() {
-    let mut c = Client::start();
-    c.initialize();
+    let mut c = Client::ready();
     let uri = "file:///tmp/ctask-lsp-test/utf16.ctask";
     // Comments with characters outside the basic plane put the names at UTF-16 columns
     // that differ from byte and character columns.
@@ -451,12 +464,13 @@ fn utf16_columns_with_astral_characters() {
 
     // Edits by UTF-16 ranges, one of them starting inside a surrogate pair (which clamps
     // past the pair instead of splitting it).
-    c.notify(
-        "textDocument/didChange",
-        json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [
+    c.change(
+        &uri,
+        2,
+        json!([
             {"range": {"start": {"line": 1, "character": 31}, "end": {"line": 1, "character": 33}}, "text": "a"},
             {"range": {"start": {"line": 0, "character": 4}, "end": {"line": 0, "character": 4}}, "text": "x"},
-        ]}),
+        ]),
     );
     let d = c.diagnostics(uri, 2);
     assert!(d.iter().all(|d| d["code"] != "C0101"), "{d:#?}");
@@ -471,8 +485,7 @@ fn utf16_columns_with_astral_characters() {
 
 #[test]
 fn an_edit_storm_ends_in_the_diagnostics_of_the_last_version() {
-    let mut c = Client::start();
-    c.initialize();
+    let mut c = Client::ready();
     let uri = example_uri("blocks_rearrange.ctask");
     let text = example("blocks_rearrange.ctask");
     c.open(&uri, &text);
@@ -485,11 +498,12 @@ fn an_edit_storm_ends_in_the_diagnostics_of_the_last_version() {
     let mut line = end_line as u32;
     for ch in typed.chars() {
         version += 1;
-        c.notify(
-            "textDocument/didChange",
-            json!({"textDocument": {"uri": uri, "version": version}, "contentChanges": [
+        c.change(
+            &uri,
+            version,
+            json!([
                 {"range": {"start": {"line": line, "character": col}, "end": {"line": line, "character": col}}, "text": ch.to_string()},
-            ]}),
+            ]),
         );
         if ch == '\n' {
             line += 1;
@@ -538,8 +552,7 @@ fn uri_of(p: &std::path::Path) -> String {
 
 #[test]
 fn references_highlights_rename_folding_symbols_and_range_formatting() {
-    let mut c = Client::start();
-    c.initialize();
+    let mut c = Client::ready();
     let uri = example_uri("blocks_rearrange.ctask");
     let text = example("blocks_rearrange.ctask");
     c.open(&uri, &text);
@@ -614,10 +627,7 @@ fn references_highlights_rename_folding_symbols_and_range_formatting() {
 
     // Range formatting: only the misindented line the range touches changes.
     let messy = text.replace("\n  hand close\n", "\n        hand close\n");
-    c.notify(
-        "textDocument/didChange",
-        json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [{"text": messy}]}),
-    );
+    c.change(&uri, 2, json!([{"text": messy}]));
     let line = pos(&messy, "        hand close", 0)["line"].clone();
     let r = c.request(
         "textDocument/rangeFormatting",
@@ -641,8 +651,7 @@ fn rename_and_references_reach_the_open_files_that_import_a_file() {
         "import \"lib.ctask\"\naction twice(o: object) = sequence { helper(o) helper(o) }\n";
     std::fs::write(&lib, lib_text).unwrap();
     std::fs::write(&main, main_text).unwrap();
-    let mut c = Client::start();
-    c.initialize();
+    let mut c = Client::ready();
     let (lib_uri, main_uri) = (uri_of(&lib), uri_of(&main));
     c.open(&lib_uri, lib_text);
     c.diagnostics(&lib_uri, 1);
@@ -698,8 +707,7 @@ fn diagnostics_of_imported_files_and_rechecks_when_they_change() {
     let main_text = "import \"lib.ctask\"\ntask t in w = helper(x)\n";
     std::fs::write(&main, main_text).unwrap();
     let (lib_uri, main_uri) = (uri_of(&lib), uri_of(&main));
-    let mut c = Client::start();
-    c.initialize();
+    let mut c = Client::ready();
     c.open(&main_uri, main_text);
     let diags = c.diagnostics(&main_uri, 1);
     let import = diags
@@ -719,14 +727,7 @@ fn diagnostics_of_imported_files_and_rechecks_when_they_change() {
         lib_uri.as_str()
     );
     // The imported file's own diagnostics, for its URI.
-    let m = loop {
-        let m = c.next();
-        if m["method"] == "textDocument/publishDiagnostics"
-            && m["params"]["uri"] == lib_uri.as_str()
-        {
-            break m;
-        }
-    };
+    let m = c.published(&lib_uri);
     assert_eq!(m["params"]["diagnostics"][0]["code"], "C0101", "{m}");
 
     // Fixed on disk, as the client reports it.
@@ -737,22 +738,16 @@ fn diagnostics_of_imported_files_and_rechecks_when_they_change() {
     );
     let diags = c.diagnostics(&main_uri, 1);
     assert!(diags.iter().all(|d| d["code"] != "E0001"), "{diags:#?}");
-    let m = loop {
-        let m = c.next();
-        if m["method"] == "textDocument/publishDiagnostics"
-            && m["params"]["uri"] == lib_uri.as_str()
-        {
-            break m;
-        }
-    };
+    let m = c.published(&lib_uri);
     assert_eq!(m["params"]["diagnostics"], json!([]), "cleared: {m}");
 
     // Broken again in the editor, unsaved: the importer sees the editor's text.
     c.open(&lib_uri, "action helper(o: object) = hand open\n");
     c.diagnostics(&lib_uri, 1);
-    c.notify(
-        "textDocument/didChange",
-        json!({"textDocument": {"uri": lib_uri, "version": 2}, "contentChanges": [{"text": "action helper(o: object) = zap(o)\n"}]}),
+    c.change(
+        &lib_uri,
+        2,
+        json!([{"text": "action helper(o: object) = zap(o)\n"}]),
     );
     loop {
         let diags = c.diagnostics(&main_uri, 1);
@@ -772,8 +767,7 @@ fn diagnostics_of_imported_files_and_rechecks_when_they_change() {
 /// same action, at its place in the new text.
 #[test]
 fn queries_right_after_an_edit_answer_for_the_new_text() {
-    let mut c = Client::start();
-    c.initialize();
+    let mut c = Client::ready();
     let uri = example_uri("pick_place.ctask");
     let text = example("pick_place.ctask");
     c.open(&uri, &text);
@@ -785,11 +779,12 @@ fn queries_right_after_an_edit_answer_for_the_new_text() {
         // Lines go in at the top, so every name moves down.
         let line = format!("// note {i}\n");
         now = line.clone() + &now;
-        c.notify(
-            "textDocument/didChange",
-            json!({"textDocument": {"uri": uri, "version": version}, "contentChanges": [
+        c.change(
+            &uri,
+            version,
+            json!([
                 {"range": {"start": {"line": 0, "character": 0}, "end": {"line": 0, "character": 0}}, "text": line},
-            ]}),
+            ]),
         );
         let h = c.request(
             "textDocument/hover",
