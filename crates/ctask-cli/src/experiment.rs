@@ -103,6 +103,21 @@ pub(crate) fn fail(msg: impl std::fmt::Display) -> ExitCode {
     ExitCode::from(1)
 }
 
+/// The file of `--out` (standard output without it), with `header` written to it.
+pub(crate) fn table_out(a: &MotionArgs, header: &str) -> Result<Box<dyn Write>, ExitCode> {
+    let mut out: Box<dyn Write> = match &a.out {
+        Some(p) => match std::fs::File::create(p) {
+            Ok(f) => Box::new(std::io::BufWriter::new(f)),
+            Err(e) => return Err(fail(format!("{}: {e}", p.display()))),
+        },
+        None => Box::new(std::io::stdout().lock()),
+    };
+    if writeln!(out, "{header}").is_err() {
+        return Err(fail("cannot write the results"));
+    }
+    Ok(out)
+}
+
 pub fn run(args: ExperimentArgs) -> ExitCode {
     match args.which {
         Which::Motion(a) => motion(a),
@@ -152,17 +167,11 @@ fn motion(a: MotionArgs) -> ExitCode {
             ));
         }
     }
-    let mut out: Box<dyn Write> = match &a.out {
-        Some(p) => match std::fs::File::create(p) {
-            Ok(f) => Box::new(std::io::BufWriter::new(f)),
-            Err(e) => return fail(format!("{}: {e}", p.display())),
-        },
-        None => Box::new(std::io::stdout().lock()),
+    let mut out = match table_out(&a, HEADER) {
+        Ok(out) => out,
+        Err(code) => return code,
     };
     let planner_name = planner_name(a.planner);
-    if writeln!(out, "{HEADER}").is_err() {
-        return fail("cannot write the results");
-    }
     for p in &chosen {
         let mut solved = 0;
         let mut times = Vec::new();

@@ -3,7 +3,9 @@
 //! (problem, seed) in the columns of the other suite, and one more: whether the simplified
 //! path also passes under the robot's mesh hulls (checked at the same resolution).
 
-use crate::experiment::{HEADER, MotionArgs, Row, cpu_now, fail, planner_name, planner_of};
+use crate::experiment::{
+    HEADER, MotionArgs, Row, cpu_now, fail, planner_name, planner_of, table_out,
+};
 use ctask_index::rng::SeededRng;
 use ctask_motion::mbm::{MbmProblem, MbmSuite, Model, load_suite};
 use ctask_motion::{Clock, Problem, SimplifyConfig, SpaceInfo, Termination, path_length, simplify};
@@ -47,16 +49,10 @@ pub fn motion(a: &MotionArgs, text: &str) -> ExitCode {
             "--time-limit must be a positive number of seconds, got {limit}"
         ));
     }
-    let mut out: Box<dyn Write> = match &a.out {
-        Some(p) => match std::fs::File::create(p) {
-            Ok(f) => Box::new(std::io::BufWriter::new(f)),
-            Err(e) => return fail(format!("{}: {e}", p.display())),
-        },
-        None => Box::new(std::io::stdout().lock()),
+    let mut out = match table_out(a, &format!("{HEADER}\thull_valid")) {
+        Ok(out) => out,
+        Err(code) => return code,
     };
-    if writeln!(out, "{HEADER}\thull_valid").is_err() {
-        return fail("cannot write the results");
-    }
     let name = planner_name(a.planner);
     let (mut runs, mut solved, mut valid, mut hull_valid) = (0, 0, 0, 0);
     for p in suite
