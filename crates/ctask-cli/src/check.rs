@@ -1,7 +1,7 @@
 //! `ctask check FILE…`: parse and check `.ctask` files and report their diagnostics.
 
 use crate::Format;
-use crate::render::{diagnostics_json, render};
+use crate::render::diagnostics_json;
 use ctask_syntax::has_errors;
 use serde_json::json;
 use std::path::PathBuf;
@@ -32,12 +32,7 @@ pub fn run(args: CheckArgs) -> ExitCode {
     match args.format {
         Format::Text => {
             if !diags.is_empty() {
-                render(
-                    sources,
-                    diags,
-                    crate::stderr_color(),
-                    &mut std::io::stderr().lock(),
-                );
+                crate::render_to_stderr(sources, diags);
             }
         }
         Format::Json => {

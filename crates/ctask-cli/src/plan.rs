@@ -1,7 +1,7 @@
 //! `ctask plan`: parse, check, ground and solve a PDDL domain and problem, or validate a plan.
 
 use crate::Format;
-use crate::render::{diagnostics_json, render};
+use crate::render::diagnostics_json;
 use ctask_strips::{
     Budget, CostModel, Exhausted, GroundConfig, GroundError, GroundTask, HeuristicKind, LiftedTask,
     OpId, Outcome, PlanStep, PlannerConfig, SearchKind,
@@ -66,12 +66,7 @@ struct Report<'a> {
 impl Report<'_> {
     fn emit_diagnostics(&self) {
         if self.args.format == Format::Text && !self.diags.is_empty() {
-            render(
-                &self.sources,
-                &self.diags,
-                crate::stderr_color(),
-                &mut std::io::stderr().lock(),
-            );
+            crate::render_to_stderr(&self.sources, &self.diags);
         }
     }
 
