@@ -136,6 +136,21 @@ impl Server {
         self.send(Response::new_err(id, code, message.into()));
     }
 
+    /// A request's parameters as `P`; `None` once the request is answered as invalid.
+    fn params<P: DeserializeOwned>(&self, id: &RequestId, params: serde_json::Value) -> Option<P> {
+        match serde_json::from_value::<P>(params) {
+            Ok(p) => Some(p),
+            Err(e) => {
+                self.reply_err(
+                    id.clone(),
+                    ErrorCode::InvalidParams as i32,
+                    format!("invalid parameters: {e}"),
+                );
+                None
+            }
+        }
+    }
+
     fn request(&mut self, r: Request) {
         match self.phase {
             Phase::Starting if r.method == "initialize" => {
@@ -271,16 +286,10 @@ impl Server {
         P: DeserializeOwned + HasDocument,
         R: Serialize,
     {
-        let uri = match serde_json::from_value::<P>(r.params.clone()) {
-            Ok(p) => p.document().clone(),
-            Err(e) => {
-                return self.reply_err(
-                    r.id,
-                    ErrorCode::InvalidParams as i32,
-                    format!("invalid parameters: {e}"),
-                );
-            }
+        let Some(p) = self.params::<P>(&r.id, r.params.clone()) else {
+            return;
         };
+        let uri = p.document().clone();
         let Some((a, stale)) = self.analysis_for(&uri) else {
             return self.send(Response::new_ok(r.id, ()));
         };
@@ -337,15 +346,8 @@ impl Server {
         P: DeserializeOwned + HasDocument,
         R: Serialize,
     {
-        let p = match serde_json::from_value::<P>(r.params) {
-            Ok(p) => p,
-            Err(e) => {
-                return self.reply_err(
-                    r.id,
-                    ErrorCode::InvalidParams as i32,
-                    format!("invalid parameters: {e}"),
-                );
-            }
+        let Some(p) = self.params::<P>(&r.id, r.params) else {
+            return;
         };
         let Some(doc) = self.docs.get(p.document()) else {
             return self.send(Response::new_ok(r.id, ()));
@@ -403,15 +405,8 @@ impl Server {
     }
 
     fn workspace_symbols(&mut self, r: Request) {
-        let p = match serde_json::from_value::<lsp::WorkspaceSymbolParams>(r.params) {
-            Ok(p) => p,
-            Err(e) => {
-                return self.reply_err(
-                    r.id,
-                    ErrorCode::InvalidParams as i32,
-                    format!("invalid parameters: {e}"),
-                );
-            }
+        let Some(p) = self.params::<lsp::WorkspaceSymbolParams>(&r.id, r.params) else {
+            return;
         };
         // Documents in a stable order; a stale analysis still names its definitions, at
         // the positions of the text it read.
