@@ -1,6 +1,55 @@
 //! The action library. General-purpose actions (thesis §3.1) are generic over the domain;
 //! each lives in its own file with tests of its semantics.
 
+/// Declares an action over a list of children, `$name { id, children }`, with its `Debug`
+/// and `new`.
+macro_rules! over_children {
+    ($name:ident) => {
+        pub struct $name<D: Domain> {
+            id: ActionId,
+            children: Vec<Box<dyn Action<D>>>,
+        }
+
+        impl<D: Domain> std::fmt::Debug for $name<D> {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.debug_struct(stringify!($name))
+                    .field("id", &self.id)
+                    .field("children", &self.children.len())
+                    .finish()
+            }
+        }
+
+        impl<D: Domain> $name<D> {
+            pub fn new(id: ActionId, children: Vec<Box<dyn Action<D>>>) -> Self {
+                $name { id, children }
+            }
+        }
+    };
+}
+
+/// The [`Action`] methods of an action declared by `over_children!` that are answered from
+/// its children alone: `id`, `has_work`, `deepest_work` and `seek`.
+macro_rules! children_answers {
+    () => {
+        fn id(&self) -> ActionId {
+            self.id
+        }
+
+        fn has_work(&self) -> bool {
+            self.children.iter().any(|c| c.has_work())
+        }
+
+        fn deepest_work(&self, graph: &crate::TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
+            super::deepest_of(&self.children, graph)
+        }
+
+        fn seek(&self, what: crate::policy::Seek) -> Option<ActionId> {
+            what.here(self.id)
+                .or_else(|| self.children.iter().find_map(|c| c.seek(what)))
+        }
+    };
+}
+
 pub mod automaton;
 pub mod checkpoint;
 pub mod parallel;
@@ -22,7 +71,6 @@ pub use tagged::Tagged;
 use crate::action::{Action, Cx, Domain};
 use crate::policy::OptionKey;
 
-/// Chooses, through the policy, one of the children that has work; `None` when none has.
 /// The deepest work of any of `children`.
 pub(crate) fn deepest_of<D: Domain>(
     children: &[Box<dyn Action<D>>],
@@ -35,6 +83,7 @@ pub(crate) fn deepest_of<D: Domain>(
         .max()
 }
 
+/// Chooses, through the policy, one of the children that has work; `None` when none has.
 pub(crate) fn choose_child<D: Domain>(
     id: crate::ActionId,
     children: &[Box<dyn Action<D>>],

@@ -5,30 +5,10 @@ use super::choose_child;
 use crate::action::{Action, ActionId, Cx, Domain};
 use crate::graph::StateId;
 
-pub struct Parallel<D: Domain> {
-    id: ActionId,
-    children: Vec<Box<dyn Action<D>>>,
-}
-
-impl<D: Domain> std::fmt::Debug for Parallel<D> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Parallel")
-            .field("id", &self.id)
-            .field("children", &self.children.len())
-            .finish()
-    }
-}
-
-impl<D: Domain> Parallel<D> {
-    pub fn new(id: ActionId, children: Vec<Box<dyn Action<D>>>) -> Self {
-        Parallel { id, children }
-    }
-}
+over_children!(Parallel);
 
 impl<D: Domain> Action<D> for Parallel<D> {
-    fn id(&self) -> ActionId {
-        self.id
-    }
+    children_answers!();
 
     fn push_start(&mut self, state: StateId, cx: &mut Cx<'_, D>) {
         for c in &mut self.children {
@@ -42,19 +22,6 @@ impl<D: Domain> Action<D> for Parallel<D> {
         };
         self.children[i].step(cx, out);
         true
-    }
-
-    fn has_work(&self) -> bool {
-        self.children.iter().any(|c| c.has_work())
-    }
-
-    fn deepest_work(&self, graph: &crate::TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
-        super::deepest_of(&self.children, graph)
-    }
-
-    fn seek(&self, what: crate::policy::Seek) -> Option<ActionId> {
-        what.here(self.id)
-            .or_else(|| self.children.iter().find_map(|c| c.seek(what)))
     }
 }
 

@@ -6,30 +6,10 @@ use super::choose_child;
 use crate::action::{Action, ActionId, Cx, Domain};
 use crate::graph::StateId;
 
-pub struct Sequence<D: Domain> {
-    id: ActionId,
-    children: Vec<Box<dyn Action<D>>>,
-}
-
-impl<D: Domain> std::fmt::Debug for Sequence<D> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Sequence")
-            .field("id", &self.id)
-            .field("children", &self.children.len())
-            .finish()
-    }
-}
-
-impl<D: Domain> Sequence<D> {
-    pub fn new(id: ActionId, children: Vec<Box<dyn Action<D>>>) -> Self {
-        Sequence { id, children }
-    }
-}
+over_children!(Sequence);
 
 impl<D: Domain> Action<D> for Sequence<D> {
-    fn id(&self) -> ActionId {
-        self.id
-    }
+    children_answers!();
 
     fn push_start(&mut self, state: StateId, cx: &mut Cx<'_, D>) {
         // An empty sequence reaches its goal at once; the parent sees it on the next step.
@@ -52,19 +32,6 @@ impl<D: Domain> Action<D> for Sequence<D> {
             }
         }
         true
-    }
-
-    fn has_work(&self) -> bool {
-        self.children.iter().any(|c| c.has_work())
-    }
-
-    fn deepest_work(&self, graph: &crate::TrajectoryGraph<D::State, D::Traj>) -> Option<u32> {
-        super::deepest_of(&self.children, graph)
-    }
-
-    fn seek(&self, what: crate::policy::Seek) -> Option<ActionId> {
-        what.here(self.id)
-            .or_else(|| self.children.iter().find_map(|c| c.seek(what)))
     }
 }
 
