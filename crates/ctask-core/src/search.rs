@@ -96,7 +96,7 @@ pub fn deepest_state<S, T>(graph: &crate::graph::TrajectoryGraph<S, T>) -> Optio
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::actions::testing::{Add, Bench, Line, add};
+    use crate::actions::testing::{Add, Bench, Line, add, iteration_budget};
     use crate::actions::{Primitive, Repetition, Sequence};
     use crate::policy::Random;
 
@@ -123,15 +123,7 @@ mod tests {
         let mut b = Bench::new(11);
         let mut root = task(&mut b);
         let s = b.graph.add_start(0);
-        let out = find_path(
-            &mut root,
-            s,
-            &mut b.cx(),
-            &SearchBudget {
-                max_iterations: Some(1000),
-                ..Default::default()
-            },
-        );
+        let out = find_path(&mut root, s, &mut b.cx(), &iteration_budget(1000));
         let SearchOutcome::Solved(g) = out else {
             panic!("{out:?}")
         };
@@ -146,15 +138,7 @@ mod tests {
             b.policy = Box::new(Random);
             let mut root = task(&mut b);
             let s = b.graph.add_start(0);
-            let out = find_path(
-                &mut root,
-                s,
-                &mut b.cx(),
-                &SearchBudget {
-                    max_iterations: Some(1000),
-                    ..Default::default()
-                },
-            );
+            let out = find_path(&mut root, s, &mut b.cx(), &iteration_budget(1000));
             (out, b.stats.iterations, b.graph.num_states())
         };
         assert_eq!(run(5), run(5));
@@ -176,15 +160,7 @@ mod tests {
         // It keeps trying its start long enough for the iteration budget to bind.
         root.max_tries = u32::MAX;
         let s = b.graph.add_start(0);
-        let out = find_path(
-            &mut root,
-            s,
-            &mut b.cx(),
-            &SearchBudget {
-                max_iterations: Some(25),
-                ..Default::default()
-            },
-        );
+        let out = find_path(&mut root, s, &mut b.cx(), &iteration_budget(25));
         assert_eq!(out, SearchOutcome::Stopped(StopReason::Iterations));
         assert_eq!(b.stats.iterations, 25);
         let past = SearchBudget {

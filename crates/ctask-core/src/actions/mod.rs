@@ -158,6 +158,14 @@ pub(crate) mod testing {
         }
     }
 
+    /// A search budget of `n` iterations.
+    pub fn iteration_budget(n: u64) -> crate::search::SearchBudget {
+        crate::search::SearchBudget {
+            max_iterations: Some(n),
+            ..Default::default()
+        }
+    }
+
     /// Everything a test needs to step actions.
     pub struct Bench {
         pub domain: Line,

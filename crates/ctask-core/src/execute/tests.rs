@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::action::{ActionId, Domain};
-use crate::actions::testing::{Add, Bench, Line};
+use crate::actions::testing::{Add, Bench, Line, iteration_budget};
 use crate::actions::{Primitive, Repetition};
 use crate::graph::{StateId, TrajectoryGraph};
 use crate::search::{SearchBudget, SearchOutcome, find_path};
@@ -291,10 +291,7 @@ fn branching(b: &mut Bench) -> Repetition<Line> {
 }
 
 fn budget() -> SearchBudget {
-    SearchBudget {
-        max_iterations: Some(5000),
-        ..Default::default()
-    }
+    iteration_budget(5000)
 }
 
 /// The outcome, iterations and states of a search, and the robot's motion when one ran.

@@ -240,10 +240,10 @@ impl<P: Policy> Policy for Directed<P> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::actions::testing::{Bench, Line};
+    use crate::actions::testing::{Bench, Line, iteration_budget};
     use crate::actions::{EdgeSolver, Parallel, Primitive, Repetition, Tagged};
     use crate::policy::{Normalized, Tag};
-    use crate::search::{SearchBudget, SearchOutcome, find_path};
+    use crate::search::{SearchOutcome, find_path};
     use crate::stats::Stats;
     use crate::{Action, Policy};
 
@@ -317,15 +317,7 @@ mod tests {
             64,
         );
         let s = b.graph.add_start(blocked);
-        let out = find_path(
-            &mut root,
-            s,
-            &mut b.cx(),
-            &SearchBudget {
-                max_iterations: Some(5000),
-                ..Default::default()
-            },
-        );
+        let out = find_path(&mut root, s, &mut b.cx(), &iteration_budget(5000));
         matches!(out, SearchOutcome::Solved(_)).then_some(b.stats.iterations)
     }
 
