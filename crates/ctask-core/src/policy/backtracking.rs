@@ -79,18 +79,7 @@ impl Policy for Backtracking {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::action::ActionId;
-
-    fn key(s: StateId) -> OptionKey {
-        OptionKey {
-            action: ActionId(0),
-            item: s.index() as u64,
-        }
-    }
-
-    fn s(i: u32) -> StateId {
-        StateId::new(i as usize)
-    }
+    use crate::policy::testing::{attempt, key, s};
 
     fn pick(p: &mut Backtracking, open: &[StateId]) -> StateId {
         let keys: Vec<OptionKey> = open.iter().map(|s| key(*s)).collect();
@@ -104,40 +93,19 @@ mod tests {
         let mut p = Backtracking::default();
         let open: Vec<StateId> = (0..4).map(s).collect();
         for i in 0..3 {
-            p.feedback(
-                key(s(i)),
-                Attempt {
-                    from: s(i),
-                    reached: Some(s(i + 1)),
-                    blame: None,
-                },
-            );
+            attempt(&mut p, i, Some(i + 1));
         }
         assert_eq!(pick(&mut p, &open), s(3));
         let mut backed = Vec::new();
         for _ in 0..5 {
             let from = pick(&mut p, &open);
-            p.feedback(
-                key(from),
-                Attempt {
-                    from,
-                    reached: None,
-                    blame: None,
-                },
-            );
+            attempt(&mut p, from.index() as u32, None);
             backed.push(pick(&mut p, &open));
         }
         assert_eq!(backed, [s(2), s(1), s(0), s(0), s(0)]);
         let mut open = open;
         open.push(s(4));
-        p.feedback(
-            key(s(0)),
-            Attempt {
-                from: s(0),
-                reached: Some(s(4)),
-                blame: None,
-            },
-        );
+        attempt(&mut p, 0, Some(4));
         assert_eq!(pick(&mut p, &open), s(4));
     }
 
@@ -146,14 +114,7 @@ mod tests {
     fn a_closed_target_gives_way_to_its_nearest_open_ancestor() {
         let mut p = Backtracking::default();
         for i in 0..3 {
-            p.feedback(
-                key(s(i)),
-                Attempt {
-                    from: s(i),
-                    reached: Some(s(i + 1)),
-                    blame: None,
-                },
-            );
+            attempt(&mut p, i, Some(i + 1));
         }
         assert_eq!(pick(&mut p, &[s(0), s(1)]), s(1));
         assert_eq!(pick(&mut p, &[s(7), s(5)]), s(7));

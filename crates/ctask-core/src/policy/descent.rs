@@ -163,36 +163,16 @@ impl Policy for MctsDescent {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::action::ActionId;
+    use crate::policy::testing::{attempt, key, s};
 
-    fn s(i: u32) -> StateId {
-        StateId::new(i as usize)
-    }
-
-    fn attempt(p: &mut MctsDescent, from: u32, reached: Option<u32>) {
-        let key = OptionKey {
-            action: ActionId(0),
-            item: u64::from(from),
-        };
-        p.feedback(
-            key,
-            Attempt {
-                from: s(from),
-                reached: reached.map(s),
-                blame: None,
-            },
-        );
+    /// The options of action 0 for the states `open`.
+    fn keys(open: &[u32]) -> Vec<OptionKey> {
+        open.iter().map(|&i| key(s(i))).collect()
     }
 
     fn pick(p: &mut MctsDescent, open: &[u32]) -> u32 {
         let states: Vec<StateId> = open.iter().map(|&i| s(i)).collect();
-        let keys: Vec<OptionKey> = open
-            .iter()
-            .map(|&i| OptionKey {
-                action: ActionId(0),
-                item: u64::from(i),
-            })
-            .collect();
+        let keys = keys(open);
         open[p.choose_state(&keys, &states, &mut SeededRng::new(1))]
     }
 
@@ -253,13 +233,7 @@ mod tests {
         let mut rng = SeededRng::new(9);
         for round in 0..300u32 {
             let states: Vec<StateId> = open.iter().map(|&i| s(i)).collect();
-            let keys: Vec<OptionKey> = open
-                .iter()
-                .map(|&i| OptionKey {
-                    action: ActionId(0),
-                    item: u64::from(i),
-                })
-                .collect();
+            let keys = keys(&open);
             let asked = std::cell::Cell::new(0usize);
             let option_of = |x: StateId| {
                 asked.set(asked.get() + 1);

@@ -324,29 +324,7 @@ impl Policy for Mcts {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::action::ActionId;
-
-    fn s(i: u32) -> StateId {
-        StateId::new(i as usize)
-    }
-
-    fn key(state: StateId) -> OptionKey {
-        OptionKey {
-            action: ActionId(0),
-            item: state.index() as u64,
-        }
-    }
-
-    fn attempt(p: &mut Mcts, from: u32, reached: Option<u32>) {
-        p.feedback(
-            key(s(from)),
-            Attempt {
-                from: s(from),
-                reached: reached.map(s),
-                blame: None,
-            },
-        );
-    }
+    use crate::policy::testing::{attempt, key, s};
 
     fn close(a: f64, b: f64) -> bool {
         (a - b).abs() < 1e-12

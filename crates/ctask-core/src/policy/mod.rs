@@ -90,6 +90,40 @@ use crate::action::ActionId;
 use crate::graph::StateId;
 use ctask_index::rng::SeededRng;
 
+#[cfg(test)]
+pub(crate) mod testing {
+    //! What the policies' tests share: states named by numbers, their options, attempts.
+
+    use super::{Attempt, OptionKey, Policy};
+    use crate::action::ActionId;
+    use crate::graph::StateId;
+
+    /// State `i`.
+    pub fn s(i: u32) -> StateId {
+        StateId::new(i as usize)
+    }
+
+    /// The option of action 0 that extends `state`.
+    pub fn key(state: StateId) -> OptionKey {
+        OptionKey {
+            action: ActionId(0),
+            item: state.index() as u64,
+        }
+    }
+
+    /// Tells `p` of an attempt from state `from` that reached `reached`, blaming nothing.
+    pub fn attempt(p: &mut dyn Policy, from: u32, reached: Option<u32>) {
+        p.feedback(
+            key(s(from)),
+            Attempt {
+                from: s(from),
+                reached: reached.map(s),
+                blame: None,
+            },
+        );
+    }
+}
+
 /// One option of one action: `item` is the action's own name for it (a state id, a child
 /// index, a pair of both).
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, PartialOrd, Ord)]
