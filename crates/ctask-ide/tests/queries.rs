@@ -201,31 +201,17 @@ fn tokens_classify_keywords_names_and_pddl() {
             .find(|t| t.span.start as usize == off)
             .map(|t| t.class)
     };
-    assert_eq!(
-        class(at(&text, "robot panda", 0, 0)),
-        Some(TokenClass::Keyword)
-    );
-    assert_eq!(
-        class(at(&text, "robot panda", 0, 6)),
-        Some(TokenClass::Struct)
-    );
-    assert_eq!(
-        class(at(&text, "(:action grasp-block", 0, 1)),
-        Some(TokenClass::Keyword)
-    );
-    assert_eq!(
-        class(at(&text, "(:action grasp-block", 0, 9)),
-        Some(TokenClass::Function)
-    );
-    assert_eq!(
-        class(at(&text, "(holding ?b)", 0, 1)),
-        Some(TokenClass::Method)
-    );
-    assert_eq!(
-        class(at(&text, "(holding ?b)", 0, 9)),
-        Some(TokenClass::Parameter)
-    );
-    assert_eq!(class(at(&text, "0.75)", 0, 0)), Some(TokenClass::Number));
+    for (needle, inside, want) in [
+        ("robot panda", 0, TokenClass::Keyword),
+        ("robot panda", 6, TokenClass::Struct),
+        ("(:action grasp-block", 1, TokenClass::Keyword),
+        ("(:action grasp-block", 9, TokenClass::Function),
+        ("(holding ?b)", 1, TokenClass::Method),
+        ("(holding ?b)", 9, TokenClass::Parameter),
+        ("0.75)", 0, TokenClass::Number),
+    ] {
+        assert_eq!(class(at(&text, needle, 0, inside)), Some(want), "{needle}");
+    }
     // Sorted and disjoint, as editors require.
     for w in toks.windows(2) {
         assert!(w[0].span.end <= w[1].span.start, "{w:?}");
