@@ -141,36 +141,27 @@ fn graph() -> (LiftedTask, [ObjectId; 4], [PredId; 4]) {
         name: name.into(),
         types: vec![node],
     };
-    b.t.axioms.push(Axiom {
-        vars: vec![var("?a")],
+    // An axiom with one head variable, the first of `vars`.
+    let axiom = |vars, num_params, pred, body| Axiom {
+        vars,
         num_head: 1,
-        num_params: 1,
+        num_params,
         head: Atom {
-            pred: reach,
+            pred,
             args: vec![v(0)],
         },
-        body: at(start, &[v(0)]),
-    });
-    b.t.axioms.push(Axiom {
-        vars: vec![var("?a"), var("?b")],
-        num_head: 1,
-        num_params: 2,
-        head: Atom {
-            pred: reach,
-            args: vec![v(0)],
-        },
-        body: Formula::And(vec![at(reach, &[v(1)]), at(edge, &[v(1), v(0)])]),
-    });
-    b.t.axioms.push(Axiom {
-        vars: vec![var("?a")],
-        num_head: 1,
-        num_params: 1,
-        head: Atom {
-            pred: cut,
-            args: vec![v(0)],
-        },
-        body: not(at(reach, &[v(0)])),
-    });
+        body,
+    };
+    b.t.axioms
+        .push(axiom(vec![var("?a")], 1, reach, at(start, &[v(0)])));
+    b.t.axioms.push(axiom(
+        vec![var("?a"), var("?b")],
+        2,
+        reach,
+        Formula::And(vec![at(reach, &[v(1)]), at(edge, &[v(1), v(0)])]),
+    ));
+    b.t.axioms
+        .push(axiom(vec![var("?a")], 1, cut, not(at(reach, &[v(0)]))));
     b.t.stratify().expect("stratified");
     b.init(start, &[ns[0]]);
     b.init(edge, &[ns[0], ns[1]]);
