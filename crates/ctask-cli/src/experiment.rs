@@ -336,6 +336,47 @@ pub(crate) fn planner_of(kind: PlannerKind, range: f64) -> Box<dyn Planner<AnySp
     }
 }
 
+/// Plans `problem` with `planner` within `limit` seconds of CPU time, then simplifies the
+/// path found: the row of `(problem id, planner name, seed)` without the final path's
+/// checks, and the simplified path (none when unsolved).
+pub(crate) fn plan_and_simplify(
+    si: &mut SpaceInfo<'_, AnySpace>,
+    planner: &mut dyn Planner<AnySpace>,
+    problem: &Problem,
+    limit: f64,
+    rng: &mut SeededRng,
+    (id, name, seed): (&str, &'static str, u64),
+) -> (Row, Option<Vec<Vec<f64>>>) {
+    let term = Termination {
+        time_limit: Some(Duration::from_secs_f64(limit)),
+        clock: Clock::Custom(cpu_now),
+        ..Termination::default()
+    };
+    let wall = Instant::now();
+    let c0 = cpu_now();
+    let sol = planner.solve(si, problem, &term, rng);
+    let time_s = (cpu_now() - c0).as_secs_f64();
+    let wall_s = wall.elapsed().as_secs_f64();
+    let mut row = Row::planned(id, name, seed, &sol, time_s, wall_s);
+    if !sol.solved() {
+        return (row, None);
+    }
+    let space = si.space;
+    let mut path = sol.path;
+    row.raw_len = path_length(space, &path);
+    row.raw_states = path.len();
+    row.raw_xy = xy_length(space, &path);
+    si.stats = Default::default();
+    let s0 = cpu_now();
+    simplify(si, &mut path, &SimplifyConfig::default(), rng);
+    row.simp_time_s = (cpu_now() - s0).as_secs_f64();
+    row.simp_checks = si.stats.validity_checks;
+    row.simp_len = path_length(space, &path);
+    row.simp_states = path.len();
+    row.simp_xy = xy_length(space, &path);
+    (row, Some(path))
+}
+
 fn run_one(
     p: &SuiteProblem,
     kind: PlannerKind,
@@ -349,33 +390,13 @@ fn run_one(
     let mut si = SpaceInfo::new(&p.space, &mut checker);
     let mut rng = SeededRng::new(seed);
     let mut planner = planner_of(kind, range);
-    let term = Termination {
-        time_limit: Some(Duration::from_secs_f64(limit)),
-        clock: Clock::Custom(cpu_now),
-        ..Termination::default()
-    };
     let problem = Problem::single(p.start.clone(), p.goal.clone());
-    let wall = Instant::now();
-    let c0 = cpu_now();
-    let sol = planner.solve(&mut si, &problem, &term, &mut rng);
-    let time_s = (cpu_now() - c0).as_secs_f64();
-    let wall_s = wall.elapsed().as_secs_f64();
-    let mut row = Row::planned(&p.id, name, seed, &sol, time_s, wall_s);
-    if !sol.solved() {
+    let run = (p.id.as_str(), name, seed);
+    let (mut row, path) =
+        plan_and_simplify(&mut si, planner.as_mut(), &problem, limit, &mut rng, run);
+    let Some(path) = path else {
         return row;
-    }
-    let mut path = sol.path;
-    row.raw_len = path_length(&p.space, &path);
-    row.raw_states = path.len();
-    row.raw_xy = xy_length(&p.space, &path);
-    si.stats = Default::default();
-    let s0 = cpu_now();
-    simplify(&mut si, &mut path, &SimplifyConfig::default(), &mut rng);
-    row.simp_time_s = (cpu_now() - s0).as_secs_f64();
-    row.simp_checks = si.stats.validity_checks;
-    row.simp_len = path_length(&p.space, &path);
-    row.simp_states = path.len();
-    row.simp_xy = xy_length(&p.space, &path);
+    };
     // An independent re-check of the final path at the suite's resolution, with a fresh
     // checker so no state of the planning run can leak into it.
     let mut fresh = p.checker();

@@ -4,14 +4,13 @@
 //! path also passes under the robot's mesh hulls (checked at the same resolution).
 
 use crate::experiment::{
-    HEADER, MotionArgs, Row, cpu_now, fail, planner_name, planner_of, table_out,
+    HEADER, MotionArgs, Row, fail, plan_and_simplify, planner_name, planner_of, table_out,
 };
 use ctask_index::rng::SeededRng;
 use ctask_motion::mbm::{MbmProblem, MbmSuite, Model, load_suite};
-use ctask_motion::{Clock, Problem, SimplifyConfig, SpaceInfo, Termination, path_length, simplify};
+use ctask_motion::{Problem, SpaceInfo};
 use std::io::Write;
 use std::process::ExitCode;
-use std::time::{Duration, Instant};
 
 /// The CPU-time limit per solve when none is given: the suite has none, and VAMP solves
 /// every problem in milliseconds.
@@ -97,34 +96,16 @@ fn run_one(
     let mut si = SpaceInfo::new(space, &mut checker);
     let mut rng = SeededRng::new(seed);
     let mut planner = planner_of(a.planner, robot.range * a.range_scale);
-    let term = Termination {
-        time_limit: Some(Duration::from_secs_f64(limit)),
-        clock: Clock::Custom(cpu_now),
-        ..Termination::default()
-    };
     let problem = Problem {
         starts: vec![p.start.clone()],
         goals: p.goals.clone(),
     };
-    let wall = Instant::now();
-    let c0 = cpu_now();
-    let sol = planner.solve(&mut si, &problem, &term, &mut rng);
-    let time_s = (cpu_now() - c0).as_secs_f64();
-    let wall_s = wall.elapsed().as_secs_f64();
-    let mut row = Row::planned(&p.id, name, seed, &sol, time_s, wall_s);
-    if !sol.solved() {
+    let run = (p.id.as_str(), name, seed);
+    let (mut row, path) =
+        plan_and_simplify(&mut si, planner.as_mut(), &problem, limit, &mut rng, run);
+    let Some(path) = path else {
         return (row, -1);
-    }
-    let mut path = sol.path;
-    row.raw_len = path_length(space, &path);
-    row.raw_states = path.len();
-    si.stats = Default::default();
-    let s0 = cpu_now();
-    simplify(&mut si, &mut path, &SimplifyConfig::default(), &mut rng);
-    row.simp_time_s = (cpu_now() - s0).as_secs_f64();
-    row.simp_checks = si.stats.validity_checks;
-    row.simp_len = path_length(space, &path);
-    row.simp_states = path.len();
+    };
     // Independent re-checks of the final path at the suite's resolution with fresh
     // checkers, on the spheres and on the hulls.
     let ends_right =
