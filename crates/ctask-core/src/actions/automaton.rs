@@ -121,19 +121,6 @@ impl<D: Domain> Automaton<D> {
     fn branches(&self) -> impl Iterator<Item = &Branch<D>> {
         self.states.iter().flat_map(|s| s.branches.iter())
     }
-
-    fn visits_of(&self, cx: &Cx<'_, D>, s: StateId) -> u32 {
-        let mut at = s;
-        loop {
-            if let Some(v) = self.visits.get(&at) {
-                return *v;
-            }
-            match cx.graph.node(at).reached_by {
-                Some(e) => at = cx.graph.endpoints(e).0,
-                None => return 0,
-            }
-        }
-    }
 }
 
 impl<D: Domain> Action<D> for Automaton<D> {
@@ -199,7 +186,7 @@ impl<D: Domain> Action<D> for Automaton<D> {
             match target {
                 Some(Target::Accept) => out.push(s),
                 Some(Target::State(j)) => {
-                    let v = self.visits_of(cx, s) + 1;
+                    let v = super::nearest_count(&self.visits, cx, s) + 1;
                     if v <= self.max_visits && j < self.states.len() {
                         self.visits.insert(s, v);
                         for b in &mut self.states[j].branches {

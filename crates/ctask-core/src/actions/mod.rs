@@ -71,6 +71,25 @@ pub use tagged::Tagged;
 use crate::action::{Action, Cx, Domain};
 use crate::policy::OptionKey;
 
+/// What `counts` holds for `s` or for its nearest ancestor in the graph that has an entry;
+/// 0 when none has.
+pub(crate) fn nearest_count<D: Domain>(
+    counts: &rustc_hash::FxHashMap<crate::graph::StateId, u32>,
+    cx: &Cx<'_, D>,
+    s: crate::graph::StateId,
+) -> u32 {
+    let mut at = s;
+    loop {
+        if let Some(v) = counts.get(&at) {
+            return *v;
+        }
+        match cx.graph.node(at).reached_by {
+            Some(e) => at = cx.graph.endpoints(e).0,
+            None => return 0,
+        }
+    }
+}
+
 /// The deepest work of any of `children`.
 pub(crate) fn deepest_of<D: Domain>(
     children: &[Box<dyn Action<D>>],

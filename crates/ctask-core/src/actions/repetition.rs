@@ -37,20 +37,6 @@ impl<D: Domain> Repetition<D> {
             round: FxHashMap::default(),
         }
     }
-
-    /// The round of the nearest ancestor of `s` that entered the child.
-    fn round_of(&self, cx: &Cx<'_, D>, s: StateId) -> u32 {
-        let mut at = s;
-        loop {
-            if let Some(r) = self.round.get(&at) {
-                return *r;
-            }
-            match cx.graph.node(at).reached_by {
-                Some(e) => at = cx.graph.endpoints(e).0,
-                None => return 0,
-            }
-        }
-    }
 }
 
 impl<D: Domain> Action<D> for Repetition<D> {
@@ -74,7 +60,8 @@ impl<D: Domain> Action<D> for Repetition<D> {
             if (self.until)(cx.domain, cx.graph.state(s)) {
                 out.push(s);
             } else {
-                let r = self.round_of(cx, s) + 1;
+                // One more than the round of the nearest ancestor of `s` that entered the child.
+                let r = super::nearest_count(&self.round, cx, s) + 1;
                 if r < self.max_rounds {
                     self.round.insert(s, r);
                     self.child.push_start(s, cx);
