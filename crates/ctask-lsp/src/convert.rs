@@ -84,6 +84,14 @@ pub fn file_uri(sources: &SourceMap, doc: &lsp::Uri, file: FileId) -> Option<lsp
     }
 }
 
+/// Where `span` is, in the document `doc` for the analysed file.
+pub fn location(sources: &SourceMap, doc: &lsp::Uri, span: Span) -> Option<lsp::Location> {
+    Some(lsp::Location {
+        uri: file_uri(sources, doc, span.file)?,
+        range: range(sources.get(span.file), span),
+    })
+}
+
 /// An LSP diagnostic: the code, the severity, source `ctask`, the message with the hint
 /// after it, and the secondary labels as related information.
 pub fn diagnostic(sources: &SourceMap, doc: &lsp::Uri, d: &Diagnostic) -> lsp::Diagnostic {
@@ -98,10 +106,7 @@ pub fn diagnostic(sources: &SourceMap, doc: &lsp::Uri, d: &Diagnostic) -> lsp::D
         .iter()
         .filter_map(|l| {
             Some(lsp::DiagnosticRelatedInformation {
-                location: lsp::Location {
-                    uri: file_uri(sources, doc, l.span.file)?,
-                    range: range(sources.get(l.span.file), l.span),
-                },
+                location: location(sources, doc, l.span)?,
                 message: l.message.clone(),
             })
         })

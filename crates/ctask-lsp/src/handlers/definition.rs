@@ -14,10 +14,7 @@ pub fn definition(
     let locations: Vec<lsp::Location> = ctask_ide::definition(a, off)
         .into_iter()
         .filter_map(|t| match t {
-            Target::Span(s) => Some(lsp::Location {
-                uri: convert::file_uri(&a.sources, doc, s.file)?,
-                range: convert::range(a.sources.get(s.file), s),
-            }),
+            Target::Span(s) => convert::location(&a.sources, doc, s),
             Target::File(path) => Some(lsp::Location {
                 uri: convert::path_to_uri(&path)?,
                 range: lsp::Range::default(),

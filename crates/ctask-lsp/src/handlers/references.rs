@@ -22,7 +22,7 @@ pub fn references(
     let mut out = Vec::new();
     for r in ctask_ide::occurrences_of(a, def) {
         if include || !r.is_def {
-            out.extend(location(a, doc, r.span));
+            out.extend(convert::location(&a.sources, doc, r.span));
         }
     }
     let key = ctask_ide::def_key(a, def);
@@ -32,7 +32,7 @@ pub fn references(
         };
         for r in ctask_ide::occurrences_of(b, d) {
             if (include || !r.is_def) && !reads(a, &b.sources.get(r.span.file).path) {
-                out.extend(location(b, uri, r.span));
+                out.extend(convert::location(&b.sources, uri, r.span));
             }
         }
     }
@@ -42,11 +42,4 @@ pub fn references(
 /// Whether the analysis read the file at `path` (its occurrences there are its own).
 pub fn reads(a: &Analysis, path: &str) -> bool {
     a.sources.files().any(|(_, f)| f.path == path)
-}
-
-fn location(a: &Analysis, doc: &lsp::Uri, span: ctask_syntax::Span) -> Option<lsp::Location> {
-    Some(lsp::Location {
-        uri: convert::file_uri(&a.sources, doc, span.file)?,
-        range: convert::range(a.sources.get(span.file), span),
-    })
 }

@@ -24,7 +24,7 @@ pub fn workspace_symbols(
             if out.len() >= LIMIT || !seen.insert((s.path.clone(), s.span.start, s.span.end)) {
                 continue;
             }
-            let Some(u) = convert::file_uri(&a.sources, uri, s.span.file) else {
+            let Some(location) = convert::location(&a.sources, uri, s.span) else {
                 continue;
             };
             #[allow(deprecated)]
@@ -34,10 +34,7 @@ pub fn workspace_symbols(
                 tags: None,
                 // Required by the struct; superseded by `tags`.
                 deprecated: None,
-                location: lsp::Location {
-                    uri: u,
-                    range: convert::range(a.sources.get(s.span.file), s.span),
-                },
+                location,
                 container_name: s.container,
             });
         }
