@@ -6,7 +6,7 @@ use crate::action::{ActionId, Domain};
 use crate::actions::testing::{Add, Bench, Line, iteration_budget};
 use crate::actions::{Primitive, Repetition};
 use crate::graph::{StateId, TrajectoryGraph};
-use crate::search::{SearchBudget, SearchOutcome, find_path};
+use crate::search::{SearchOutcome, find_path};
 use ctask_index::rng::SeededRng;
 
 /// A synthetic tree: each trajectory carries its cost and whether it is reversible.
@@ -290,17 +290,13 @@ fn branching(b: &mut Bench) -> Repetition<Line> {
     )
 }
 
-fn budget() -> SearchBudget {
-    iteration_budget(5000)
-}
-
 /// The outcome, iterations and states of a search, and the robot's motion when one ran.
 fn plan(seed: u64, traversal: Option<&str>) -> (SearchOutcome, u64, usize, Vec<Motion>, f64) {
     let mut b = Bench::new(seed);
     let mut root = branching(&mut b);
     let s = b.graph.add_start(0);
     let Some(traversal) = traversal else {
-        let out = find_path(&mut root, s, &mut b.cx(), &budget());
+        let out = find_path(&mut root, s, &mut b.cx(), &iteration_budget(5000));
         return (
             out,
             b.stats.iterations,
@@ -315,7 +311,14 @@ fn plan(seed: u64, traversal: Option<&str>) -> (SearchOutcome, u64, usize, Vec<M
         0.5,
         Box::new(Simulated),
     );
-    let out = find_path_interleaved(&mut root, s, &mut b.cx(), &budget(), &mut r, &mut |_| {});
+    let out = find_path_interleaved(
+        &mut root,
+        s,
+        &mut b.cx(),
+        &iteration_budget(5000),
+        &mut r,
+        &mut |_| {},
+    );
     if let SearchOutcome::Solved(goal) = out {
         // The executed motion is continuous: from the start, each edge where the last
         // ended, and the last at the goal.
