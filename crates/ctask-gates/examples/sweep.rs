@@ -6,8 +6,9 @@
 //!
 //! `cargo run --release -p ctask-gates --example sweep -- WALLS WORLDS STEP BUDGET SEED`
 
+use ctask_core::ActionId;
 use ctask_core::graph::StateId;
-use ctask_core::policy::{Attempt, NAMES, OptionKey, Policy, by_name};
+use ctask_core::policy::{Attempt, NAMES, OptionKey, Policy, Seek, by_name};
 use ctask_gates::{Spec, run_trial_with, world_seed};
 use ctask_index::rng::SeededRng;
 use std::cell::Cell;
@@ -71,6 +72,28 @@ impl Policy for Timed {
             return self.inner.feedback(key, attempt);
         }
         self.time(|p| p.feedback(key, attempt))
+    }
+    fn direct(
+        &mut self,
+        options: &[OptionKey],
+        seek: &dyn Fn(usize, Seek) -> Option<ActionId>,
+        rng: &mut SeededRng,
+    ) -> Option<usize> {
+        self.time(|p| p.direct(options, seek, rng))
+    }
+    fn steer(
+        &mut self,
+        options: &[OptionKey],
+        states: &[StateId],
+        rng: &mut SeededRng,
+    ) -> Option<usize> {
+        self.time(|p| p.steer(options, states, rng))
+    }
+    fn finished(&mut self, action: ActionId, reached: StateId) {
+        self.time(|p| p.finished(action, reached))
+    }
+    fn focus(&self) -> f64 {
+        self.inner.focus()
     }
 }
 
