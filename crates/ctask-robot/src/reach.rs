@@ -127,6 +127,12 @@ impl Reach {
         !g.done && g.tries < self.config.tries_per_edge
     }
 
+    /// Whether the action can still work from start `s`: draw a goal for it, or plan to
+    /// one of its open goals.
+    fn works_from(&self, s: &Start) -> bool {
+        self.can_generate(s) || s.goals.iter().any(|g| self.open(g))
+    }
+
     /// Draws a goal configuration for the start state and keeps it if it is collision-free;
     /// says whether it did.
     fn generate(&mut self, si: usize, cx: &mut Cx<'_, Scene>) -> bool {
@@ -329,15 +335,13 @@ impl Action<Scene> for Reach {
     fn deepest_work(&self, graph: &ctask_core::TrajectoryGraph<GeoState, Segment>) -> Option<u32> {
         self.starts
             .iter()
-            .filter(|s| self.can_generate(s) || s.goals.iter().any(|g| self.open(g)))
+            .filter(|s| self.works_from(s))
             .map(|s| graph.node(s.state).depth)
             .max()
     }
 
     fn has_work(&self) -> bool {
-        self.starts
-            .iter()
-            .any(|s| self.can_generate(s) || s.goals.iter().any(|g| self.open(g)))
+        self.starts.iter().any(|s| self.works_from(s))
     }
 
     fn seek(&self, what: ctask_core::policy::Seek) -> Option<ActionId> {
@@ -345,9 +349,7 @@ impl Action<Scene> for Reach {
             ctask_core::policy::Seek::WorkAt(at) => self
                 .starts
                 .iter()
-                .any(|s| {
-                    s.state == at && (self.can_generate(s) || s.goals.iter().any(|g| self.open(g)))
-                })
+                .any(|s| s.state == at && self.works_from(s))
                 .then_some(self.id),
             _ => what.here(self.id),
         }
